@@ -1,0 +1,1 @@
+//! Closed-form and dimensionless solutions from the source reports, used to validate the engine.

@@ -1,0 +1,14 @@
+//! touchdown: Monte Carlo simulation of oleo-pneumatic landing-gear impacts.
+//!
+//! The physics (`model`) follows NACA Report 1154 (Milwitzky & Cook, 1953) with the extensions of
+//! the other seed reports; `solver` integrates one landing in f64 with an adaptive Dormand-Prince
+//! method and events; `gear` reads gear files with units; `analytic` holds the closed-form and
+//! dimensionless solutions of the reports used by `validate`.
+#![warn(missing_docs)]
+
+pub mod analytic;
+pub mod gear;
+pub mod model;
+pub mod solver;
+pub mod units;
+pub mod validate;

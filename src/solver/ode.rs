@@ -1,0 +1,248 @@
+//! Explicit Runge-Kutta steppers for small fixed-size systems: Dormand-Prince 5(4) with its
+//! 4th-order dense output, and classical fixed-step RK4 with a cubic Hermite interpolant.
+//!
+//! They know nothing of landing gears: `solver::landing` drives them with events and phases, and
+//! `analytic` uses them for the dimensionless systems of the reports. Fixed-size arrays and no
+//! allocation, so that the same algorithm reads one-to-one in the WGSL shader.
+
+/// A vector field y' = f(t, y) of dimension `N`.
+pub trait OdeSystem<const N: usize> {
+    /// The derivative at `(t, y)`.
+    fn rhs(&mut self, t: f64, y: &[f64; N]) -> [f64; N];
+}
+
+impl<const N: usize, F: FnMut(f64, &[f64; N]) -> [f64; N]> OdeSystem<N> for F {
+    fn rhs(&mut self, t: f64, y: &[f64; N]) -> [f64; N] {
+        self(t, y)
+    }
+}
+
+// Dormand & Prince (1980) coefficients, as in Hairer, Norsett & Wanner, Solving ODEs I, Table 5.2.
+const C2: f64 = 1.0 / 5.0;
+const C3: f64 = 3.0 / 10.0;
+const C4: f64 = 4.0 / 5.0;
+const C5: f64 = 8.0 / 9.0;
+const A21: f64 = 1.0 / 5.0;
+const A31: f64 = 3.0 / 40.0;
+const A32: f64 = 9.0 / 40.0;
+const A41: f64 = 44.0 / 45.0;
+const A42: f64 = -56.0 / 15.0;
+const A43: f64 = 32.0 / 9.0;
+const A51: f64 = 19372.0 / 6561.0;
+const A52: f64 = -25360.0 / 2187.0;
+const A53: f64 = 64448.0 / 6561.0;
+const A54: f64 = -212.0 / 729.0;
+const A61: f64 = 9017.0 / 3168.0;
+const A62: f64 = -355.0 / 33.0;
+const A63: f64 = 46732.0 / 5247.0;
+const A64: f64 = 49.0 / 176.0;
+const A65: f64 = -5103.0 / 18656.0;
+const A71: f64 = 35.0 / 384.0;
+const A73: f64 = 500.0 / 1113.0;
+const A74: f64 = 125.0 / 192.0;
+const A75: f64 = -2187.0 / 6784.0;
+const A76: f64 = 11.0 / 84.0;
+// Error weights b - b_hat.
+const E1: f64 = 71.0 / 57600.0;
+const E3: f64 = -71.0 / 16695.0;
+const E4: f64 = 71.0 / 1920.0;
+const E5: f64 = -17253.0 / 339200.0;
+const E6: f64 = 22.0 / 525.0;
+const E7: f64 = -1.0 / 40.0;
+// Dense output (Hairer's DOPRI5 `contd5`).
+const D1: f64 = -12715105075.0 / 11282082432.0;
+const D3: f64 = 87487479700.0 / 32700410799.0;
+const D4: f64 = -10690763975.0 / 1880347072.0;
+const D5: f64 = 701980252875.0 / 199316789632.0;
+const D6: f64 = -1453857185.0 / 822651844.0;
+const D7: f64 = 69997945.0 / 29380423.0;
+
+/// Interpolant over one step `[t0, t0 + h]`, evaluated at the fraction `theta` in [0, 1].
+#[derive(Clone, Copy, Debug)]
+pub struct Dense<const N: usize> {
+    /// Start of the step.
+    pub t0: f64,
+    /// Step length.
+    pub h: f64,
+    r: [[f64; N]; 5],
+}
+
+impl<const N: usize> Dense<N> {
+    /// The interpolated state at `t0 + theta * h`.
+    pub fn eval(&self, theta: f64) -> [f64; N] {
+        let s = 1.0 - theta;
+        let r = &self.r;
+        std::array::from_fn(|i| {
+            r[0][i] + theta * (r[1][i] + s * (r[2][i] + theta * (r[3][i] + s * r[4][i])))
+        })
+    }
+
+    /// Cubic Hermite interpolant from the end values and derivatives (used with RK4).
+    pub fn hermite(t0: f64, h: f64, y0: &[f64; N], f0: &[f64; N], y1: &[f64; N], f1: &[f64; N]) -> Self {
+        // Same nested form as DOPRI5 with the quartic term zero.
+        let mut r = [[0.0; N]; 5];
+        for i in 0..N {
+            let ydiff = y1[i] - y0[i];
+            let bspl = h * f0[i] - ydiff;
+            r[0][i] = y0[i];
+            r[1][i] = ydiff;
+            r[2][i] = bspl;
+            r[3][i] = ydiff - h * f1[i] - bspl;
+        }
+        Dense { t0, h, r }
+    }
+}
+
+/// One Dormand-Prince step: the 5th-order solution, the embedded error estimate, the derivative
+/// at the new point (first stage of the next step) and the dense output.
+#[derive(Clone, Copy, Debug)]
+pub struct Dopri5Step<const N: usize> {
+    /// Solution at `t0 + h`.
+    pub y: [f64; N],
+    /// Local error estimate (5th minus 4th order solution).
+    pub err: [f64; N],
+    /// Derivative at `(t0 + h, y)`.
+    pub f_end: [f64; N],
+    /// Interpolant over the step.
+    pub dense: Dense<N>,
+}
+
+fn axpy<const N: usize>(y: &[f64; N], h: f64, terms: &[(f64, &[f64; N])]) -> [f64; N] {
+    std::array::from_fn(|i| y[i] + h * terms.iter().map(|(a, k)| a * k[i]).sum::<f64>())
+}
+
+/// Take one Dormand-Prince 5(4) step of size `h` from `(t0, y0)`, where `k1 = f(t0, y0)`.
+pub fn dopri5_step<const N: usize, S: OdeSystem<N>>(
+    sys: &mut S,
+    t0: f64,
+    y0: &[f64; N],
+    k1: &[f64; N],
+    h: f64,
+) -> Dopri5Step<N> {
+    let k2 = sys.rhs(t0 + C2 * h, &axpy(y0, h, &[(A21, k1)]));
+    let k3 = sys.rhs(t0 + C3 * h, &axpy(y0, h, &[(A31, k1), (A32, &k2)]));
+    let k4 = sys.rhs(t0 + C4 * h, &axpy(y0, h, &[(A41, k1), (A42, &k2), (A43, &k3)]));
+    let k5 = sys.rhs(t0 + C5 * h, &axpy(y0, h, &[(A51, k1), (A52, &k2), (A53, &k3), (A54, &k4)]));
+    let y6 = axpy(y0, h, &[(A61, k1), (A62, &k2), (A63, &k3), (A64, &k4), (A65, &k5)]);
+    let k6 = sys.rhs(t0 + h, &y6);
+    let y = axpy(y0, h, &[(A71, k1), (A73, &k3), (A74, &k4), (A75, &k5), (A76, &k6)]);
+    let k7 = sys.rhs(t0 + h, &y);
+    let mut err = [0.0; N];
+    let mut r = [[0.0; N]; 5];
+    for i in 0..N {
+        err[i] = h * (E1 * k1[i] + E3 * k3[i] + E4 * k4[i] + E5 * k5[i] + E6 * k6[i] + E7 * k7[i]);
+        let ydiff = y[i] - y0[i];
+        let bspl = h * k1[i] - ydiff;
+        r[0][i] = y0[i];
+        r[1][i] = ydiff;
+        r[2][i] = bspl;
+        r[3][i] = ydiff - h * k7[i] - bspl;
+        r[4][i] = h * (D1 * k1[i] + D3 * k3[i] + D4 * k4[i] + D5 * k5[i] + D6 * k6[i] + D7 * k7[i]);
+    }
+    Dopri5Step { y, err, f_end: k7, dense: Dense { t0, h, r } }
+}
+
+/// Weighted RMS norm of an error estimate: below 1 means the step is accepted.
+pub fn error_norm<const N: usize>(err: &[f64; N], y0: &[f64; N], y1: &[f64; N], rtol: f64, atol: &[f64; N]) -> f64 {
+    let sum: f64 = (0..N)
+        .map(|i| {
+            let sc = atol[i] + rtol * y0[i].abs().max(y1[i].abs());
+            (err[i] / sc).powi(2)
+        })
+        .sum();
+    (sum / N as f64).sqrt()
+}
+
+/// Step-size factor after a step with error norm `err` (5th-order method, safety 0.9).
+pub fn step_factor(err: f64) -> f64 {
+    if err <= 0.0 { 5.0 } else { (0.9 * err.powf(-0.2)).clamp(0.2, 5.0) }
+}
+
+/// One classical 4th-order Runge-Kutta step; returns the new state.
+pub fn rk4_step<const N: usize, S: OdeSystem<N>>(sys: &mut S, t0: f64, y0: &[f64; N], k1: &[f64; N], h: f64) -> [f64; N] {
+    let k2 = sys.rhs(t0 + 0.5 * h, &axpy(y0, h, &[(0.5, k1)]));
+    let k3 = sys.rhs(t0 + 0.5 * h, &axpy(y0, h, &[(0.5, &k2)]));
+    let k4 = sys.rhs(t0 + h, &axpy(y0, h, &[(1.0, &k3)]));
+    axpy(y0, h, &[(1.0 / 6.0, k1), (2.0 / 6.0, &k2), (2.0 / 6.0, &k3), (1.0 / 6.0, &k4)])
+}
+
+/// Locate a root of `g` on [0, 1] by the Illinois variant of regula falsi, given `g(0) = g0` and
+/// `g(1) = g1` of opposite signs. Returns the fraction of the interval.
+pub fn find_root(mut g: impl FnMut(f64) -> f64, g0: f64, g1: f64) -> f64 {
+    let (mut a, mut b, mut ga, mut gb) = (0.0, 1.0, g0, g1);
+    let mut side = 0i8;
+    for _ in 0..60 {
+        let m = if ga != gb { (a * gb - b * ga) / (gb - ga) } else { 0.5 * (a + b) };
+        let m = if m > a && m < b { m } else { 0.5 * (a + b) };
+        let gm = g(m);
+        if gm == 0.0 {
+            return m;
+        }
+        if (gm > 0.0) == (gb > 0.0) {
+            b = m;
+            gb = gm;
+            if side == 1 {
+                ga *= 0.5;
+            }
+            side = 1;
+        } else {
+            a = m;
+            ga = gm;
+            if side == -1 {
+                gb *= 0.5;
+            }
+            side = -1;
+        }
+        if b - a < 1e-13 {
+            break;
+        }
+    }
+    // The side where the event has already happened, so the caller lands just past the root.
+    b
+}
+
+#[cfg(test)]
+mod tests {
+    use super::*;
+
+    /// y' = -y has y = exp(-t): the 5th-order step and the dense output must reproduce it.
+    #[test]
+    fn dopri5_exponential_decay() {
+        let mut f = |_t: f64, y: &[f64; 1]| [-y[0]];
+        let (mut t, mut y) = (0.0, [1.0]);
+        let h = 0.1;
+        let mut k = f(t, &y);
+        for _ in 0..10 {
+            let st = dopri5_step(&mut f, t, &y, &k, h);
+            let mid = st.dense.eval(0.5)[0];
+            assert!((mid - (-(t + 0.05f64)).exp()).abs() < 1e-7, "dense output {mid}");
+            y = st.y;
+            k = st.f_end;
+            t += h;
+        }
+        assert!((y[0] - (-1.0f64).exp()).abs() < 1e-8);
+    }
+
+    /// Harmonic oscillator: RK4 error falls 16-fold when the step halves (4th order).
+    #[test]
+    fn rk4_is_fourth_order() {
+        let run = |h: f64| {
+            let mut f = |_t: f64, y: &[f64; 2]| [y[1], -y[0]];
+            let mut y = [1.0, 0.0];
+            let n = (1.0 / h).round() as usize;
+            for i in 0..n {
+                let k = f(i as f64 * h, &y);
+                y = rk4_step(&mut f, i as f64 * h, &y, &k, h);
+            }
+            (y[0] - 1.0f64.cos()).abs()
+        };
+        let ratio = run(0.1) / run(0.05);
+        assert!((ratio - 16.0).abs() < 1.0, "ratio {ratio}");
+    }
+
+    #[test]
+    fn root_finder_locates_crossing() {
+        let r = find_root(|x| x * x - 0.3, -0.3, 0.7);
+        assert!((r - 0.3f64.sqrt()).abs() < 1e-12);
+    }
+}

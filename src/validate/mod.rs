@@ -1,0 +1,2 @@
+//! The validation suite: the engine against the numbers and findings of the source reports.
+pub mod check;
