@@ -1,0 +1,1 @@
+//! Gear files: TOML with units, read into `model::params`.
