@@ -1,0 +1,161 @@
+//! The equations of motion: every force on the two masses and their accelerations, for a
+//! telescoping or a locked strut. Seed 000 eqs. (4)-(17), seed 004 §3.2-3.3 and §3.12.
+
+use super::params::{GearParams, LandingConditions};
+use super::state::{ix, Discrete, Phase, N_STATE};
+use super::{strut, tire};
+use crate::units::G;
+
+/// Case constants derived once from the gear and the landing conditions.
+#[derive(Clone, Copy, Debug)]
+pub struct CaseConstants {
+    /// Upper mass, kg.
+    pub m1: f64,
+    /// Lower mass, kg.
+    pub m2: f64,
+    /// Lift, N (K_L x total weight, on the upper mass).
+    pub lift_n: f64,
+    /// cos(phi).
+    pub cos_phi: f64,
+    /// sin(phi).
+    pub sin_phi: f64,
+    /// Forward speed, m/s.
+    pub forward_speed_mps: f64,
+}
+
+impl CaseConstants {
+    /// Derive the constants of one case.
+    pub fn new(gear: &GearParams, landing: &LandingConditions) -> Self {
+        let (m1, m2) = (gear.mass.upper_kg, gear.mass.lower_kg);
+        CaseConstants {
+            m1,
+            m2,
+            lift_n: landing.lift_factor * (m1 + m2) * G,
+            cos_phi: gear.strut.inclination_rad.cos(),
+            sin_phi: gear.strut.inclination_rad.sin(),
+            forward_speed_mps: landing.forward_speed_mps,
+        }
+    }
+}
+
+/// Every force and acceleration at one instant.
+#[derive(Clone, Copy, Debug, Default, PartialEq)]
+pub struct Forces {
+    /// Stroke, m.
+    pub stroke_m: f64,
+    /// Stroke rate, m/s (positive in compression).
+    pub stroke_rate_mps: f64,
+    /// Vertical ground force on the tire, N.
+    pub ground_force_n: f64,
+    /// Drag (horizontal ground force, rearward), N.
+    pub drag_force_n: f64,
+    /// Hydraulic force, N.
+    pub hydraulic_force_n: f64,
+    /// Pneumatic force, N.
+    pub air_force_n: f64,
+    /// Friction (bearings and seal) plus end stop; when locked, whatever the lock carries
+    /// beyond the air force, N.
+    pub friction_force_n: f64,
+    /// Total axial strut force, N.
+    pub strut_force_n: f64,
+    /// Force normal to the strut axis at the axle, F_N, N.
+    pub normal_force_n: f64,
+    /// Acceleration of the upper mass, m/s^2 (positive down).
+    pub a1_mps2: f64,
+    /// Acceleration of the lower mass, m/s^2 (positive down).
+    pub a2_mps2: f64,
+    /// Angular acceleration of the wheel, rad/s^2.
+    pub omega_dot: f64,
+}
+
+/// Tire drag while the wheel skids: F_H = mu F_V until spin-up. Seed 000 §1.8 [RECON-MED].
+pub fn drag_force_n(gear: &GearParams, c: &CaseConstants, d: &Discrete, ground_force_n: f64) -> f64 {
+    if d.spun_up || c.forward_speed_mps <= 0.0 {
+        0.0
+    } else {
+        gear.tire.skid_friction * ground_force_n
+    }
+}
+
+/// Locked strut: the common acceleration and the axial force the lock must carry.
+/// Seed 004 eq. (4) and A4: z1'' = z2'' = g - (L + F_V)/(m1 + m2); F_req from the upper mass.
+pub fn locked_strut_force_n(c: &CaseConstants, ground_force_n: f64, b_n: f64) -> (f64, f64, f64) {
+    let a = G - (c.lift_n + ground_force_n) / (c.m1 + c.m2);
+    let f_normal = b_n + c.m2 * c.sin_phi * a;
+    let f_req = (c.m1 * G - c.lift_n - c.m1 * a - f_normal * c.sin_phi) / c.cos_phi;
+    (a, f_normal, f_req)
+}
+
+/// Static friction band of a locked strut at stroke `s_m`: what friction can hold, N.
+/// Seed 000 eq. (11a) with the static coefficients, plus the seal friction.
+pub fn static_friction_n(gear: &GearParams, s_m: f64, f_normal_n: f64) -> f64 {
+    let p = &gear.strut;
+    let k = strut::bearing_friction_factor(p, s_m, p.upper_bearing_static_friction, p.lower_bearing_static_friction);
+    k * f_normal_n.abs() + p.seal_friction_n
+}
+
+/// Forces and accelerations at state `y`. The bearing friction depends on F_N, which depends on
+/// the upper-mass acceleration: the implicit system is solved exactly for each sign of F_N and
+/// the consistent branch is kept (seed 000 §1.3 note, seed 004 §3.12 step 6).
+pub fn evaluate(gear: &GearParams, c: &CaseConstants, d: &Discrete, y: &[f64; N_STATE]) -> Forces {
+    let p = &gear.strut;
+    let (m1, m2) = (c.m1, c.m2);
+    let (z2, v1, v2) = (y[ix::Z2], y[ix::V1], y[ix::V2]);
+    let s = (y[ix::Z1] - z2) / c.cos_phi;
+    let sdot = (v1 - v2) / c.cos_phi;
+    let fv = tire::tire_force_n(&gear.tire, z2, d.tire_max_deflection_m.max(z2));
+    let fh = drag_force_n(gear, c, d, fv);
+    let omega_dot = if fh > 0.0 { fh * gear.tire.rolling_radius_m / gear.tire.wheel_inertia_kg_m2 } else { 0.0 };
+    // Normal force at the axle less its inertia term: F_N = b + m2 sin(phi) z1'' (eq. 4c).
+    let b = fv * c.sin_phi - fh * c.cos_phi - m2 * G * c.sin_phi;
+    let mut f = Forces { stroke_m: s, stroke_rate_mps: sdot, ground_force_n: fv, drag_force_n: fh, omega_dot, ..Forces::default() };
+    match d.phase {
+        Phase::Locked { stroke_m } => {
+            let (a, f_normal, f_req) = locked_strut_force_n(c, fv, b);
+            f.air_force_n = strut::air_force_n(p, stroke_m);
+            f.friction_force_n = f_req - f.air_force_n;
+            f.strut_force_n = f_req;
+            f.normal_force_n = f_normal;
+            f.a1_mps2 = a;
+            f.a2_mps2 = a;
+        }
+        Phase::Free { slip_dir } => {
+            f.hydraulic_force_n = strut::hydraulic_force_n(p, s, sdot);
+            f.air_force_n = strut::air_force_n(p, s);
+            let f_core = f.hydraulic_force_n + f.air_force_n + strut::end_stop_force_n(p, s, sdot) + slip_dir * p.seal_friction_n;
+            let k = strut::bearing_friction_factor(p, s, p.upper_bearing_friction, p.lower_bearing_friction);
+            let drive = m1 * G - c.lift_n - f_core * c.cos_phi;
+            let (mut a1, mut f_normal) = (0.0, 0.0);
+            for sign_n in [1.0, -1.0] {
+                let cc = slip_dir * k * sign_n * c.cos_phi + c.sin_phi;
+                a1 = (drive - cc * b) / (m1 + cc * m2 * c.sin_phi);
+                f_normal = b + m2 * c.sin_phi * a1;
+                if f_normal * sign_n >= 0.0 {
+                    break;
+                }
+            }
+            let f_friction = slip_dir * k * f_normal.abs();
+            f.friction_force_n = f_core - f.hydraulic_force_n - f.air_force_n + f_friction;
+            f.strut_force_n = f_core + f_friction;
+            f.normal_force_n = f_normal;
+            f.a1_mps2 = a1;
+            f.a2_mps2 = G + (f.strut_force_n * c.cos_phi + f_normal * c.sin_phi - fv) / m2;
+        }
+    }
+    f
+}
+
+/// Time derivative of the state from the forces (the right-hand side of the ODE).
+pub fn derivative(c: &CaseConstants, y: &[f64; N_STATE], f: &Forces) -> [f64; N_STATE] {
+    let (v1, v2) = (y[ix::V1], y[ix::V2]);
+    let mut dy = [0.0; N_STATE];
+    dy[ix::Z1] = v1;
+    dy[ix::Z2] = v2;
+    dy[ix::V1] = f.a1_mps2;
+    dy[ix::V2] = f.a2_mps2;
+    dy[ix::OMEGA] = f.omega_dot;
+    dy[ix::W_STRUT] = (f.strut_force_n * c.cos_phi + f.normal_force_n * c.sin_phi) * (v1 - v2);
+    dy[ix::W_TIRE] = f.ground_force_n * v2;
+    dy[ix::W_AXIAL] = f.strut_force_n * f.stroke_rate_mps;
+    dy
+}

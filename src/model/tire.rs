@@ -1,0 +1,71 @@
+//! Vertical tire force against deflection: NACA 1154 power-law regimes or linear segments with
+//! bottoming and hysteresis, or a table. Seed 000 §1.4.
+
+use super::params::{TireLaw, TireParams, TireSegment};
+
+/// Force of one segment, k (z - z0)^r above z0, else 0.
+pub fn segment_force_n(seg: &TireSegment, z_m: f64) -> f64 {
+    let x = z_m - seg.z0_m;
+    if x <= 0.0 {
+        0.0
+    } else if seg.r == 1.0 {
+        seg.k * x
+    } else {
+        seg.k * x.powf(seg.r)
+    }
+}
+
+/// Force on the loading (virgin) curve at deflection `z_m`. Seed 000 eq. (5) [RECON-HIGH].
+pub fn loading_force_n(law: &TireLaw, z_m: f64) -> f64 {
+    if z_m <= 0.0 {
+        return 0.0;
+    }
+    match law {
+        TireLaw::Segments { len, loading, breaks_m, .. } => {
+            let mut i = 0;
+            while i + 1 < *len && z_m >= breaks_m[i + 1] {
+                i += 1;
+            }
+            segment_force_n(&loading[i], z_m)
+        }
+        TireLaw::Table { len, deflection_m, force_n } => {
+            let n = *len;
+            let mut i = 1;
+            while i + 1 < n && z_m > deflection_m[i] {
+                i += 1;
+            }
+            // Linear between points; the last segment is extended beyond the table.
+            let f = (z_m - deflection_m[i - 1]) / (deflection_m[i] - deflection_m[i - 1]);
+            force_n[i - 1] + f * (force_n[i] - force_n[i - 1])
+        }
+    }
+}
+
+/// Vertical ground force at deflection `z_m` when the largest deflection so far is `x_max_m`.
+///
+/// Below `x_max_m` a hysteretic tire follows its unloading curve, the digest author's rule
+/// (seed 000 §4.4): F = min(F_load, max(F_max (z/x_max)^r3, unloading regimes)). The curve is
+/// continuous and increasing in z, so a tire that reloads retraces it up to the loading curve.
+pub fn tire_force_n(tire: &TireParams, z_m: f64, x_max_m: f64) -> f64 {
+    let f_load = loading_force_n(&tire.law, z_m);
+    if z_m <= 0.0 || z_m >= x_max_m {
+        return f_load;
+    }
+    let TireLaw::Segments { hysteresis: Some(h), .. } = &tire.law else {
+        return f_load;
+    };
+    let f_max = loading_force_n(&tire.law, x_max_m);
+    let mut f_unload = f_max * (z_m / x_max_m).powf(h.first_unloading_exponent);
+    for seg in &h.unloading[..h.len] {
+        f_unload = f_unload.max(segment_force_n(seg, z_m));
+    }
+    f_load.min(f_unload)
+}
+
+/// Deflections where the loading law changes regime (kinks the solver treats as events).
+pub fn regime_breaks_m(tire: &TireParams) -> &[f64] {
+    match &tire.law {
+        TireLaw::Segments { len, breaks_m, .. } => &breaks_m[1..*len],
+        TireLaw::Table { .. } => &[],
+    }
+}

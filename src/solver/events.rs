@@ -1,0 +1,127 @@
+//! Event functions of a landing: the switches of the model, located inside a step as sign
+//! changes of these functions on the dense output.
+//!
+//! Mode switches (breakout, sticking, top-out, spin-up) change the equations and are handled by
+//! the driver's actions. Kinks (tire contact, tire regime breaks, end-stop contact) are located
+//! too, so that no step straddles them; the orifice switch between compression and extension
+//! C_d is smooth to first order (F_h ~ sdot^2) and coincides with the stroke-rate event.
+
+use crate::model::forces::{locked_strut_force_n, static_friction_n, CaseConstants, Forces};
+use crate::model::params::{GearParams, MAX_TIRE_SEGMENTS};
+use crate::model::state::{ix, Discrete, Phase, N_STATE};
+use crate::model::strut;
+use crate::units::G;
+
+/// Number of event functions.
+pub const N_EVENTS: usize = 11 + MAX_TIRE_SEGMENTS - 1;
+
+/// Which sign change of an event function counts.
+#[derive(Clone, Copy, Debug, PartialEq, Eq)]
+pub enum Direction {
+    /// From negative to non-negative.
+    Rising,
+    /// From positive to non-positive.
+    Falling,
+    /// Either.
+    Both,
+}
+
+/// The event functions.
+pub mod ev {
+    /// Tire deflection z2: touchdown (rising) and lift-off (falling).
+    pub const CONTACT: usize = 0;
+    /// Lower-mass velocity falling through 0: largest tire deflection (hysteresis memory).
+    pub const TIRE_PEAK: usize = 1;
+    /// Upper-mass velocity falling through 0: largest upper-mass displacement.
+    pub const UPPER_LOWEST: usize = 2;
+    /// Upper-mass velocity rising through 0: top of the rebound.
+    pub const UPPER_HIGHEST: usize = 3;
+    /// Wheel peripheral speed reaching the forward speed: spin-up.
+    pub const SPIN_UP: usize = 4;
+    /// Stroke rate through 0 against the sliding direction: stick or reverse.
+    pub const STROKE_REVERSAL: usize = 5;
+    /// Stroke falling through 0 while extending: top-out.
+    pub const TOP_OUT: usize = 6;
+    /// Stroke through the maximum stroke: end stop.
+    pub const END_STOP: usize = 7;
+    /// Air volume ratio falling through its minimum.
+    pub const AIR_EXHAUSTED: usize = 8;
+    /// Locked strut: required force exceeds what air and static friction hold (compression).
+    pub const BREAKOUT_COMPRESSION: usize = 9;
+    /// Locked strut at a stroke: required force below air less static friction (extension).
+    pub const BREAKOUT_EXTENSION: usize = 10;
+    /// First tire regime break; the others follow.
+    pub const TIRE_BREAK: usize = 11;
+}
+
+/// Direction of each event.
+pub const DIRECTIONS: [Direction; N_EVENTS] = {
+    let mut d = [Direction::Both; N_EVENTS];
+    d[ev::TIRE_PEAK] = Direction::Falling;
+    d[ev::UPPER_LOWEST] = Direction::Falling;
+    d[ev::UPPER_HIGHEST] = Direction::Rising;
+    d[ev::SPIN_UP] = Direction::Rising;
+    d[ev::STROKE_REVERSAL] = Direction::Falling;
+    d[ev::TOP_OUT] = Direction::Falling;
+    d[ev::AIR_EXHAUSTED] = Direction::Falling;
+    d[ev::BREAKOUT_COMPRESSION] = Direction::Rising;
+    d[ev::BREAKOUT_EXTENSION] = Direction::Rising;
+    d
+};
+
+/// Whether `g0 -> g1` is a crossing in direction `dir`.
+pub fn crossed(dir: Direction, g0: f64, g1: f64) -> bool {
+    let rising = g0 < 0.0 && g1 >= 0.0;
+    let falling = g0 > 0.0 && g1 <= 0.0;
+    match dir {
+        Direction::Rising => rising,
+        Direction::Falling => falling,
+        Direction::Both => rising || falling,
+    }
+}
+
+/// Values of all event functions; an inactive event reads 1 and never crosses.
+pub fn event_values(gear: &GearParams, c: &CaseConstants, d: &Discrete, y: &[f64; N_STATE], f: &Forces) -> [f64; N_EVENTS] {
+    let p = &gear.strut;
+    let mut g = [1.0; N_EVENTS];
+    g[ev::CONTACT] = y[ix::Z2];
+    if y[ix::Z2] > 0.0 {
+        g[ev::TIRE_PEAK] = y[ix::V2];
+    }
+    g[ev::UPPER_LOWEST] = y[ix::V1];
+    g[ev::UPPER_HIGHEST] = y[ix::V1];
+    if !d.spun_up && c.forward_speed_mps > 0.0 {
+        g[ev::SPIN_UP] = (y[ix::OMEGA] * gear.tire.rolling_radius_m - c.forward_speed_mps) / c.forward_speed_mps;
+    }
+    match d.phase {
+        Phase::Free { slip_dir } => {
+            g[ev::STROKE_REVERSAL] = slip_dir * f.stroke_rate_mps;
+            if slip_dir < 0.0 {
+                g[ev::TOP_OUT] = f.stroke_m;
+            }
+            g[ev::END_STOP] = f.stroke_m - p.max_stroke_m;
+            g[ev::AIR_EXHAUSTED] = strut::air_volume_ratio(p, f.stroke_m) - strut::MIN_AIR_VOLUME_RATIO;
+        }
+        Phase::Locked { stroke_m } => {
+            let scale = (c.m1 + c.m2) * G;
+            let band = static_friction_n(gear, stroke_m, f.normal_force_n);
+            g[ev::BREAKOUT_COMPRESSION] = (f.strut_force_n - f.air_force_n - band) / scale;
+            if stroke_m > 0.0 {
+                g[ev::BREAKOUT_EXTENSION] = (f.air_force_n - band - f.strut_force_n) / scale;
+            }
+        }
+    }
+    for (i, zb) in crate::model::tire::regime_breaks_m(&gear.tire).iter().enumerate() {
+        g[ev::TIRE_BREAK + i] = y[ix::Z2] - zb;
+    }
+    g
+}
+
+/// Whether a locked strut at the state's stroke would stay stuck: the force it must carry lies
+/// within the air force plus or minus static friction (seed 000 eq. 11 generalized to any stroke).
+pub fn would_stick(gear: &GearParams, c: &CaseConstants, f: &Forces) -> bool {
+    let b = f.ground_force_n * c.sin_phi - f.drag_force_n * c.cos_phi - c.m2 * G * c.sin_phi;
+    let (_, f_normal, f_req) = locked_strut_force_n(c, f.ground_force_n, b);
+    let band = static_friction_n(gear, f.stroke_m, f_normal);
+    band > 0.0 && (f_req - strut::air_force_n(&gear.strut, f.stroke_m)).abs() <= band
+}

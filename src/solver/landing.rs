@@ -1,0 +1,439 @@
+//! The landing driver: integrates one case from tire contact to its physical end with the
+//! Dormand-Prince 5(4) method (or fixed-step RK4), locating events and peaks inside steps.
+//!
+//! Every case has a physical end (`EndReason`), so no integrator chatters on after the loads
+//! are over: the upper mass at the top of its rebound with the tire on the ground, or a lift-off
+//! from which it cannot come back, or the time and bounce limits.
+
+use super::events::{self, crossed, ev, event_values, N_EVENTS};
+use super::ode::{self, Dense, OdeSystem};
+use super::outcome::{Breakout, EndReason, HistoryRow, Outcome, Status};
+use super::peaks::{metric, PeakTracker, N_METRICS};
+use crate::model::forces::{self, CaseConstants, Forces};
+use crate::model::params::{GearParams, LandingConditions};
+use crate::model::state::{ix, Discrete, Phase, N_STATE};
+use crate::units::G;
+
+/// Integration method.
+#[derive(Clone, Copy, Debug, PartialEq)]
+pub enum Method {
+    /// Adaptive Dormand-Prince 5(4) with relative tolerance `rtol` (absolute tolerances are
+    /// `rtol` times each variable's natural scale).
+    Dopri5 {
+        /// Relative tolerance.
+        rtol: f64,
+    },
+    /// Classical RK4 at a fixed step, as in the report's own Runge-Kutta runs.
+    Rk4 {
+        /// Step, s.
+        dt_s: f64,
+    },
+}
+
+/// Default relative tolerance: every validation peak within 0.1 % of a 1e-10 run (tested).
+pub const DEFAULT_RTOL: f64 = 1e-6;
+
+/// Solver settings.
+#[derive(Clone, Copy, Debug, PartialEq)]
+pub struct SolverOptions {
+    /// Integration method.
+    pub method: Method,
+    /// Budget of attempted steps; exhausting it gives status `max_steps`.
+    pub max_steps: u32,
+    /// Longest simulated time, s.
+    pub max_time_s: f64,
+    /// Longest step, s (keeps a step from spanning a whole bounce).
+    pub max_step_s: f64,
+    /// Most tire contacts (the first impact and its bounces).
+    pub max_impacts: u32,
+    /// Record a time history.
+    pub record_history: bool,
+}
+
+impl Default for SolverOptions {
+    fn default() -> Self {
+        SolverOptions {
+            method: Method::Dopri5 { rtol: DEFAULT_RTOL },
+            max_steps: 100_000,
+            max_time_s: 2.0,
+            max_step_s: 5e-3,
+            max_impacts: 5,
+            record_history: false,
+        }
+    }
+}
+
+/// The equations of motion for one case as an ODE system; remembers the forces of its last
+/// evaluation (the end of a step, by FSAL).
+struct LandingOde<'a> {
+    gear: &'a GearParams,
+    c: CaseConstants,
+    d: Discrete,
+    last: Forces,
+    evaluations: u32,
+}
+
+impl OdeSystem<N_STATE> for LandingOde<'_> {
+    fn rhs(&mut self, _t: f64, y: &[f64; N_STATE]) -> [f64; N_STATE] {
+        self.evaluations += 1;
+        self.last = forces::evaluate(self.gear, &self.c, &self.d, y);
+        forces::derivative(&self.c, y, &self.last)
+    }
+}
+
+impl LandingOde<'_> {
+    fn forces(&mut self, y: &[f64; N_STATE]) -> Forces {
+        self.evaluations += 1;
+        forces::evaluate(self.gear, &self.c, &self.d, y)
+    }
+}
+
+fn metric_values(y: &[f64; N_STATE], f: &Forces) -> [f64; N_METRICS] {
+    let mut m = [0.0; N_METRICS];
+    m[metric::GROUND_FORCE] = f.ground_force_n;
+    m[metric::STRUT_FORCE] = f.strut_force_n;
+    m[metric::UPPER_ACCEL] = -f.a1_mps2 / G;
+    m[metric::LOWER_ACCEL] = -f.a2_mps2 / G;
+    m[metric::STROKE] = f.stroke_m;
+    m[metric::TIRE_DEFLECTION] = y[ix::Z2];
+    m[metric::STROKE_RATE] = f.stroke_rate_mps;
+    m[metric::DRAG_FORCE] = f.drag_force_n;
+    m[metric::UPPER_DISPLACEMENT] = y[ix::Z1];
+    m
+}
+
+/// Bookkeeping of one run besides the integrator state.
+struct Run {
+    peaks: PeakTracker,
+    history: Vec<HistoryRow>,
+    record: bool,
+    /// Dense outputs of the previous and the current (sub)step with the end of their validity,
+    /// for refining peaks.
+    dense: [Option<(Dense<N_STATE>, f64)>; 2],
+    broke_out: bool,
+    bottomed: bool,
+    passed_lowest: bool,
+    in_contact: bool,
+    impacts: u32,
+    breakout: Option<Breakout>,
+    spin_up: Option<f64>,
+    energy_lost_j: f64,
+    axial_work_at_max_stroke_j: f64,
+    end: Option<(EndReason, Option<Status>)>,
+}
+
+impl Run {
+    fn sample(&mut self, ode: &mut LandingOde, t: f64, y: &[f64; N_STATE], f: &Forces) {
+        if self.record {
+            self.history.push(HistoryRow {
+                t_s: t,
+                z1_m: y[ix::Z1],
+                z2_m: y[ix::Z2],
+                v1_mps: y[ix::V1],
+                v2_mps: y[ix::V2],
+                stroke_m: f.stroke_m,
+                stroke_rate_mps: f.stroke_rate_mps,
+                ground_force_n: f.ground_force_n,
+                drag_force_n: f.drag_force_n,
+                strut_force_n: f.strut_force_n,
+                hydraulic_force_n: f.hydraulic_force_n,
+                air_force_n: f.air_force_n,
+                friction_force_n: f.friction_force_n,
+                upper_accel_g: -f.a1_mps2 / G,
+                lower_accel_g: -f.a2_mps2 / G,
+                locked: if matches!(ode.d.phase, Phase::Locked { .. }) { 1.0 } else { 0.0 },
+            });
+        }
+        let want = self.peaks.push(t, &metric_values(y, f));
+        for (j, tw) in want.iter().enumerate() {
+            let Some(tr) = *tw else { continue };
+            let Some((dense, _)) = self.dense.iter().flatten().find(|(d, t_end)| tr >= d.t0 && tr <= *t_end) else { continue };
+            let yr = dense.eval((tr - dense.t0) / dense.h);
+            let fr = ode.forces(&yr);
+            self.peaks.refine(j, tr, metric_values(&yr, &fr)[j]);
+        }
+    }
+}
+
+/// Simulate one landing from first tire contact.
+pub fn simulate(gear: &GearParams, landing: &LandingConditions, opts: &SolverOptions) -> Outcome {
+    let c = CaseConstants::new(gear, landing);
+    let no_spin_up = landing.forward_speed_mps <= 0.0 || gear.tire.wheel_inertia_kg_m2 <= 0.0;
+    let d = Discrete { phase: Phase::Locked { stroke_m: 0.0 }, tire_max_deflection_m: 0.0, spun_up: no_spin_up };
+    let mut ode = LandingOde { gear, c, d, last: Forces::default(), evaluations: 0 };
+    let v0 = landing.sink_rate_mps;
+    let mut y = [0.0; N_STATE];
+    y[ix::V1] = v0;
+    y[ix::V2] = v0;
+    let m_total = c.m1 + c.m2;
+    let ke0 = 0.5 * m_total * v0 * v0;
+
+    // Natural scales of the variables, for the absolute tolerances.
+    let len = gear.strut.max_stroke_m.max(0.01);
+    let vel = v0.max(0.1);
+    let omega = (landing.forward_speed_mps / gear.tire.rolling_radius_m).max(1.0);
+    let work = ke0.max(m_total * G * len);
+    let scale = [len, len, vel, vel, omega, work, work, work];
+
+    let mut run = Run {
+        peaks: PeakTracker::default(),
+        history: Vec::new(),
+        record: opts.record_history,
+        dense: [None, None],
+        broke_out: false,
+        bottomed: false,
+        passed_lowest: false,
+        in_contact: true,
+        impacts: 1,
+        breakout: None,
+        spin_up: None,
+        energy_lost_j: 0.0,
+        axial_work_at_max_stroke_j: 0.0,
+        end: None,
+    };
+
+    let mut t = 0.0;
+    let mut k = ode.rhs(t, &y);
+    let mut f = ode.last;
+    run.sample(&mut ode, t, &y, &f);
+    let mut g = event_values(gear, &ode.c, &ode.d, &y, &f);
+    let (mut h, rtol) = match opts.method {
+        Method::Dopri5 { rtol } => (1e-4f64.min(opts.max_step_s), rtol),
+        Method::Rk4 { dt_s } => (dt_s, 0.0),
+    };
+    let atol: [f64; N_STATE] = std::array::from_fn(|i| rtol * scale[i]);
+    let (mut steps, mut rejected) = (0u32, 0u32);
+
+    while run.end.is_none() {
+        if steps + rejected >= opts.max_steps {
+            run.end = Some((EndReason::Failure, Some(Status::MaxSteps)));
+            break;
+        }
+        if t >= opts.max_time_s * (1.0 - 1e-12) {
+            run.end = Some((EndReason::TimeLimit, None));
+            break;
+        }
+        let h_try = h.min(opts.max_step_s).min(opts.max_time_s - t);
+        // One step: new state, its forces and derivative, the dense output, the error norm.
+        let (y1, f1, k1, dense, err) = match opts.method {
+            Method::Dopri5 { .. } => {
+                let st = ode::dopri5_step(&mut ode, t, &y, &k, h_try);
+                let err = ode::error_norm(&st.err, &y, &st.y, rtol, &atol);
+                (st.y, ode.last, st.f_end, st.dense, err)
+            }
+            Method::Rk4 { .. } => {
+                let y1 = ode::rk4_step(&mut ode, t, &y, &k, h_try);
+                let k1 = ode.rhs(t + h_try, &y1);
+                (y1, ode.last, k1, Dense::hermite(t, h_try, &y, &k, &y1, &k1), 0.0)
+            }
+        };
+        if !(err <= 1.0) || y1.iter().any(|v| !v.is_finite()) {
+            rejected += 1;
+            h = h_try * if err.is_finite() { ode::step_factor(err) } else { 0.2 };
+            if h < 1e-13 {
+                run.end = Some((EndReason::Failure, Some(Status::Diverged)));
+            }
+            continue;
+        }
+        steps += 1;
+        let h_next = match opts.method {
+            Method::Dopri5 { .. } => h_try * ode::step_factor(err),
+            Method::Rk4 { dt_s } => dt_s,
+        };
+        let g1 = event_values(gear, &ode.c, &ode.d, &y1, &f1);
+        // The earliest event inside the step.
+        let mut theta_ev = f64::INFINITY;
+        for e in 0..N_EVENTS {
+            if crossed(events::DIRECTIONS[e], g[e], g1[e]) {
+                let th = ode::find_root(
+                    |th| {
+                        let ys = dense.eval(th);
+                        let fs = forces::evaluate(gear, &ode.c, &ode.d, &ys);
+                        event_values(gear, &ode.c, &ode.d, &ys, &fs)[e]
+                    },
+                    g[e],
+                    g1[e],
+                );
+                theta_ev = theta_ev.min(th);
+            }
+        }
+        if theta_ev.is_finite() {
+            let ye = dense.eval(theta_ev);
+            let te = t + theta_ev * h_try;
+            run.dense = [run.dense[1], Some((dense, te))];
+            let fm = ode.forces(&dense.eval(0.5 * theta_ev));
+            run.sample(&mut ode, t + 0.5 * theta_ev * h_try, &dense.eval(0.5 * theta_ev), &fm);
+            let fe = ode.forces(&ye);
+            run.sample(&mut ode, te, &ye, &fe);
+            let ge = event_values(gear, &ode.c, &ode.d, &ye, &fe);
+            // Every event whose root is here (within the root finder's resolution).
+            let mut fired = [false; N_EVENTS];
+            for e in 0..N_EVENTS {
+                fired[e] = crossed(events::DIRECTIONS[e], g[e], ge[e]);
+            }
+            let mut ye = ye;
+            apply_events(&mut ode, &mut run, &fired, te, &mut ye, &fe, opts);
+            // The discrete state changed: no parabola or refinement may reach back across it.
+            run.peaks.break_segment();
+            run.dense = [None, None];
+            t = te;
+            y = ye;
+            k = ode.rhs(t, &y);
+            f = ode.last;
+            run.sample(&mut ode, t, &y, &f);
+            g = event_values(gear, &ode.c, &ode.d, &y, &f);
+            h = h_next;
+        } else {
+            run.dense = [run.dense[1], Some((dense, t + h_try))];
+            let fm = ode.forces(&dense.eval(0.5));
+            run.sample(&mut ode, t + 0.5 * h_try, &dense.eval(0.5), &fm);
+            t += h_try;
+            y = y1;
+            k = k1;
+            f = f1;
+            run.sample(&mut ode, t, &y, &f);
+            g = g1;
+            h = h_next;
+        }
+        // Airborne with lift at least the weight and the centre of mass rising: it never returns.
+        if run.end.is_none() && y[ix::Z2] < 0.0 && landing.lift_factor >= 1.0 && c.m1 * y[ix::V1] + c.m2 * y[ix::V2] < 0.0 {
+            run.end = Some((EndReason::LiftOff, None));
+        }
+    }
+
+    let (end_reason, failure) = run.end.unwrap_or((EndReason::TimeLimit, None));
+    let status = failure.unwrap_or(if run.bottomed {
+        Status::BottomedOut
+    } else if !run.broke_out {
+        Status::NoBreakout
+    } else {
+        Status::Ok
+    });
+    let p = &run.peaks;
+    // Energy balance (seed 000 V10): kinetic energy + strut and tire work + losses at top-out
+    // = initial kinetic energy + work of gravity and lift.
+    let work_in = (c.m1 * G - c.lift_n) * y[ix::Z1] + c.m2 * G * y[ix::Z2];
+    let ke = 0.5 * c.m1 * y[ix::V1].powi(2) + 0.5 * c.m2 * y[ix::V2].powi(2);
+    let residual = ke + y[ix::W_STRUT] + y[ix::W_TIRE] + run.energy_lost_j - ke0 - work_in;
+    let energy_ref = (ke0 + work_in.abs()).max(f64::MIN_POSITIVE);
+    let peak_strut = p.best[metric::STRUT_FORCE];
+    let max_stroke = p.best[metric::STROKE].max(0.0);
+    Outcome {
+        status,
+        end_reason,
+        peak_ground_force_n: p.best[metric::GROUND_FORCE],
+        time_peak_ground_force_s: p.best_t[metric::GROUND_FORCE],
+        peak_strut_force_n: peak_strut,
+        time_peak_strut_force_s: p.best_t[metric::STRUT_FORCE],
+        peak_upper_accel_g: p.best[metric::UPPER_ACCEL],
+        time_peak_upper_accel_s: p.best_t[metric::UPPER_ACCEL],
+        peak_lower_accel_g: p.best[metric::LOWER_ACCEL],
+        time_peak_lower_accel_s: p.best_t[metric::LOWER_ACCEL],
+        max_stroke_m: max_stroke,
+        time_max_stroke_s: p.best_t[metric::STROKE],
+        max_tire_deflection_m: p.best[metric::TIRE_DEFLECTION],
+        max_stroke_rate_mps: p.best[metric::STROKE_RATE].max(0.0),
+        max_upper_displacement_m: p.best[metric::UPPER_DISPLACEMENT],
+        peak_drag_force_n: p.best[metric::DRAG_FORCE],
+        strut_efficiency: if peak_strut > 0.0 && max_stroke > 0.0 {
+            run.axial_work_at_max_stroke_j / (peak_strut * max_stroke)
+        } else {
+            0.0
+        },
+        energy_error: residual / energy_ref,
+        breakout: run.breakout,
+        time_spin_up_s: run.spin_up,
+        impacts: run.impacts,
+        end_time_s: t,
+        steps,
+        rejected_steps: rejected,
+        evaluations: ode.evaluations,
+        history: run.history,
+    }
+}
+
+/// Carry out the events that fired at time `t`.
+fn apply_events(
+    ode: &mut LandingOde,
+    run: &mut Run,
+    fired: &[bool; N_EVENTS],
+    t: f64,
+    y: &mut [f64; N_STATE],
+    f: &Forces,
+    opts: &SolverOptions,
+) {
+    let gear = ode.gear;
+    let c = ode.c;
+    let m_total = c.m1 + c.m2;
+    // Make the strut rigid at stroke `s`, with the momentum-conserving common velocity.
+    let lock = |ode: &mut LandingOde, run: &mut Run, y: &mut [f64; N_STATE], s: f64| {
+        let v = (c.m1 * y[ix::V1] + c.m2 * y[ix::V2]) / m_total;
+        run.energy_lost_j += 0.5 * c.m1 * c.m2 / m_total * (y[ix::V1] - y[ix::V2]).powi(2);
+        y[ix::V1] = v;
+        y[ix::V2] = v;
+        y[ix::Z1] = y[ix::Z2] + s * c.cos_phi;
+        ode.d.phase = Phase::Locked { stroke_m: s };
+    };
+    if fired[ev::CONTACT] {
+        if y[ix::Z2] <= 0.0 {
+            run.in_contact = false;
+        } else {
+            run.in_contact = true;
+            run.impacts += 1;
+            if run.impacts > opts.max_impacts {
+                run.end = Some((EndReason::ImpactLimit, None));
+            }
+        }
+    }
+    if fired[ev::TIRE_PEAK] {
+        ode.d.tire_max_deflection_m = ode.d.tire_max_deflection_m.max(y[ix::Z2]);
+    }
+    if fired[ev::UPPER_LOWEST] {
+        run.passed_lowest = true;
+    }
+    if fired[ev::UPPER_HIGHEST] && run.passed_lowest && y[ix::Z2] > 0.0 {
+        run.end = Some((EndReason::Rebound, None));
+    }
+    if fired[ev::SPIN_UP] {
+        ode.d.spun_up = true;
+        run.spin_up = Some(t);
+    }
+    if fired[ev::END_STOP] && f.stroke_m >= gear.strut.max_stroke_m {
+        run.bottomed = true;
+    }
+    if fired[ev::AIR_EXHAUSTED] {
+        run.end = Some((EndReason::Failure, Some(Status::AirExhausted)));
+    }
+    match ode.d.phase {
+        Phase::Locked { .. } => {
+            if fired[ev::BREAKOUT_COMPRESSION] || fired[ev::BREAKOUT_EXTENSION] {
+                if !run.broke_out {
+                    run.broke_out = true;
+                    run.breakout = Some(Breakout {
+                        time_s: t,
+                        displacement_m: y[ix::Z2],
+                        velocity_mps: y[ix::V2],
+                        accel_mps2: f.a1_mps2,
+                        ground_force_n: f.ground_force_n,
+                    });
+                }
+                let slip_dir = if fired[ev::BREAKOUT_COMPRESSION] { 1.0 } else { -1.0 };
+                ode.d.phase = Phase::Free { slip_dir };
+            }
+        }
+        Phase::Free { slip_dir } => {
+            if fired[ev::TOP_OUT] {
+                lock(ode, run, y, 0.0);
+            } else if fired[ev::STROKE_REVERSAL] {
+                if slip_dir > 0.0 && f.stroke_m >= run.peaks.best[metric::STROKE] - 1e-12 {
+                    run.axial_work_at_max_stroke_j = y[ix::W_AXIAL];
+                }
+                if events::would_stick(gear, &c, f) {
+                    lock(ode, run, y, f.stroke_m.max(0.0));
+                } else {
+                    ode.d.phase = Phase::Free { slip_dir: -slip_dir };
+                }
+            }
+        }
+    }
+}

@@ -1,0 +1,211 @@
+//! What one landing produces: its status, the metrics of the contract (§5) and, on request, a
+//! time history.
+
+/// How a case ended, as the contract's `status` column. Codes are shared with the GPU path.
+#[derive(Clone, Copy, Debug, PartialEq, Eq, Hash)]
+#[repr(u32)]
+pub enum Status {
+    /// Completed normally.
+    Ok = 0,
+    /// The strut reached its maximum stroke (the end stop acted); the values are valid.
+    BottomedOut = 1,
+    /// The strut never broke out: the gear acted as a rigid body on its tire.
+    NoBreakout = 2,
+    /// The step budget ran out before the case reached its physical end; values are null.
+    MaxSteps = 3,
+    /// The integration failed (non-finite state or step-size underflow); values are null.
+    Diverged = 4,
+    /// The air volume was exhausted (compression ratio over 1000); values are null.
+    AirExhausted = 5,
+}
+
+impl Status {
+    /// Every status, in code order.
+    pub const ALL: [Status; 6] =
+        [Status::Ok, Status::BottomedOut, Status::NoBreakout, Status::MaxSteps, Status::Diverged, Status::AirExhausted];
+
+    /// The name used in outputs.
+    pub fn as_str(self) -> &'static str {
+        match self {
+            Status::Ok => "ok",
+            Status::BottomedOut => "bottomed_out",
+            Status::NoBreakout => "no_breakout",
+            Status::MaxSteps => "max_steps",
+            Status::Diverged => "diverged",
+            Status::AirExhausted => "air_exhausted",
+        }
+    }
+
+    /// Whether the case's metrics are physical results (false: they must be reported as null).
+    pub fn has_values(self) -> bool {
+        matches!(self, Status::Ok | Status::BottomedOut | Status::NoBreakout)
+    }
+}
+
+/// Which physical criterion ended the case.
+#[derive(Clone, Copy, Debug, PartialEq, Eq)]
+pub enum EndReason {
+    /// The upper mass reached the top of its rebound with the tire on the ground.
+    Rebound,
+    /// The tire left the ground with the centre of mass rising and lift at least the weight: it
+    /// cannot come back.
+    LiftOff,
+    /// The simulated time limit was reached.
+    TimeLimit,
+    /// The limit on the number of tire contacts (bounces) was reached.
+    ImpactLimit,
+    /// The case failed (see its status).
+    Failure,
+}
+
+impl EndReason {
+    /// The name used in outputs.
+    pub fn as_str(self) -> &'static str {
+        match self {
+            EndReason::Rebound => "rebound",
+            EndReason::LiftOff => "lift_off",
+            EndReason::TimeLimit => "time_limit",
+            EndReason::ImpactLimit => "impact_limit",
+            EndReason::Failure => "failure",
+        }
+    }
+}
+
+/// The state at the instant the strut first breaks out (seed 000 eqs. 12-15).
+#[derive(Clone, Copy, Debug, PartialEq)]
+pub struct Breakout {
+    /// Time after contact, s.
+    pub time_s: f64,
+    /// Displacement of the (rigid) gear, m.
+    pub displacement_m: f64,
+    /// Velocity, m/s (down).
+    pub velocity_mps: f64,
+    /// Acceleration just before breakout, m/s^2 (down positive).
+    pub accel_mps2: f64,
+    /// Ground force, N.
+    pub ground_force_n: f64,
+}
+
+/// One sample of a time history.
+#[derive(Clone, Copy, Debug, Default, PartialEq)]
+pub struct HistoryRow {
+    /// Time after contact, s.
+    pub t_s: f64,
+    /// Upper-mass displacement, m (down).
+    pub z1_m: f64,
+    /// Lower-mass displacement = tire deflection, m.
+    pub z2_m: f64,
+    /// Upper-mass velocity, m/s.
+    pub v1_mps: f64,
+    /// Lower-mass velocity, m/s.
+    pub v2_mps: f64,
+    /// Stroke, m.
+    pub stroke_m: f64,
+    /// Stroke rate, m/s.
+    pub stroke_rate_mps: f64,
+    /// Vertical ground force, N.
+    pub ground_force_n: f64,
+    /// Drag load, N.
+    pub drag_force_n: f64,
+    /// Axial strut force, N.
+    pub strut_force_n: f64,
+    /// Hydraulic force, N.
+    pub hydraulic_force_n: f64,
+    /// Air-spring force, N.
+    pub air_force_n: f64,
+    /// Friction and end-stop force (or the lock's share when locked), N.
+    pub friction_force_n: f64,
+    /// Upward acceleration of the upper mass, g.
+    pub upper_accel_g: f64,
+    /// Upward acceleration of the lower mass, g.
+    pub lower_accel_g: f64,
+    /// 1 while the strut is locked (rigid), 0 while it telescopes.
+    pub locked: f64,
+}
+
+/// The results of one landing.
+#[derive(Clone, Debug, PartialEq)]
+pub struct Outcome {
+    /// Status of the case.
+    pub status: Status,
+    /// What ended it.
+    pub end_reason: EndReason,
+    /// Largest vertical ground force, N.
+    pub peak_ground_force_n: f64,
+    /// When, s.
+    pub time_peak_ground_force_s: f64,
+    /// Largest axial strut force, N.
+    pub peak_strut_force_n: f64,
+    /// When, s.
+    pub time_peak_strut_force_s: f64,
+    /// Largest upward acceleration of the upper mass, g.
+    pub peak_upper_accel_g: f64,
+    /// When, s.
+    pub time_peak_upper_accel_s: f64,
+    /// Largest upward acceleration of the lower mass, g.
+    pub peak_lower_accel_g: f64,
+    /// When, s.
+    pub time_peak_lower_accel_s: f64,
+    /// Largest stroke, m.
+    pub max_stroke_m: f64,
+    /// When, s.
+    pub time_max_stroke_s: f64,
+    /// Largest tire deflection, m.
+    pub max_tire_deflection_m: f64,
+    /// Largest compression velocity of the strut, m/s.
+    pub max_stroke_rate_mps: f64,
+    /// Largest downward displacement of the upper mass, m.
+    pub max_upper_displacement_m: f64,
+    /// Largest drag (spin-up) load, N.
+    pub peak_drag_force_n: f64,
+    /// Energy absorbed by the strut in compression / (peak strut force x max stroke).
+    pub strut_efficiency: f64,
+    /// Relative residual of the energy balance at the end of the case.
+    pub energy_error: f64,
+    /// State at first breakout, if the strut broke out.
+    pub breakout: Option<Breakout>,
+    /// Time of wheel spin-up, s, if it happened.
+    pub time_spin_up_s: Option<f64>,
+    /// Number of tire contacts (1 + bounces).
+    pub impacts: u32,
+    /// Time at which the case ended, s.
+    pub end_time_s: f64,
+    /// Accepted steps.
+    pub steps: u32,
+    /// Rejected steps.
+    pub rejected_steps: u32,
+    /// Evaluations of the equations of motion.
+    pub evaluations: u32,
+    /// Time history (empty unless requested).
+    pub history: Vec<HistoryRow>,
+}
+
+impl Outcome {
+    /// The per-case metrics under their contract names (§5), in output order; `None` where the
+    /// status says the case could not be computed.
+    pub fn metrics(&self) -> Vec<(&'static str, Option<f64>)> {
+        let ok = self.status.has_values();
+        let v = |x: f64| if ok && x.is_finite() { Some(x) } else { None };
+        vec![
+            ("peak_ground_force_n", v(self.peak_ground_force_n)),
+            ("time_peak_ground_force_s", v(self.time_peak_ground_force_s)),
+            ("peak_strut_force_n", v(self.peak_strut_force_n)),
+            ("time_peak_strut_force_s", v(self.time_peak_strut_force_s)),
+            ("peak_upper_accel_g", v(self.peak_upper_accel_g)),
+            ("time_peak_upper_accel_s", v(self.time_peak_upper_accel_s)),
+            ("peak_lower_accel_g", v(self.peak_lower_accel_g)),
+            ("time_peak_lower_accel_s", v(self.time_peak_lower_accel_s)),
+            ("max_stroke_m", v(self.max_stroke_m)),
+            ("time_max_stroke_s", v(self.time_max_stroke_s)),
+            ("max_tire_deflection_m", v(self.max_tire_deflection_m)),
+            ("max_stroke_rate_mps", v(self.max_stroke_rate_mps)),
+            ("max_upper_displacement_m", v(self.max_upper_displacement_m)),
+            ("peak_drag_force_n", v(self.peak_drag_force_n)),
+            ("strut_efficiency", v(self.strut_efficiency)),
+            ("energy_error", v(self.energy_error)),
+            ("time_breakout_s", self.breakout.and_then(|b| v(b.time_s))),
+            ("time_spin_up_s", self.time_spin_up_s.and_then(v)),
+            ("end_time_s", Some(self.end_time_s)),
+        ]
+    }
+}
