@@ -1,1 +1,29 @@
-//! Gear files: TOML with units, read into `model::params`.
+//! Gear files: TOML with units, read into `model::params` (contract §3).
+//!
+//! A gear file describes one landing gear and the mass it carries. Every physical quantity
+//! carries its unit, either in an SI key suffix with a plain number (`orifice_area_m2 = 5.189e-5`)
+//! or in a string (`orifice_area = "0.0804 in^2"`); everything is converted to SI here, once.
+//! Unknown keys are errors with a "did you mean" hint. `touchdown case GEAR --set KEY=VALUE`
+//! overrides go through the same schema (`split_assignment`, then `load_gear`).
+//!
+//! This module reads and checks; it does not simulate. Its only output types are
+//! `model::params::GearParams` and the optional reference landing `LandingSpec`.
+
+mod dimension;
+mod error;
+mod file;
+mod overrides;
+mod quantity;
+mod reader;
+mod schema;
+mod strut;
+mod tire;
+
+#[cfg(test)]
+mod tests;
+
+pub use dimension::Dimension;
+pub use error::{GearError, QuantityError};
+pub use file::{GearFile, LandingSpec, load_gear, parse_gear};
+pub use overrides::split_assignment;
+pub use quantity::parse_quantity;

@@ -63,11 +63,18 @@ pub fn bearing_friction_factor(p: &StrutParams, s_m: f64, mu1: f64, mu2: f64) ->
     (mu1 + mu2) * (p.axle_to_lower_bearing_m - s_m) / (p.bearing_spacing_m + s_m) + mu2
 }
 
-/// Stiff end stop beyond the maximum stroke: a spring with damping that never pulls.
+/// Penetration of the end stop over which its damping builds up, as a fraction of the stroke.
+pub const END_STOP_DAMPING_RAMP: f64 = 0.01;
+
+/// Stiff end stop beyond the maximum stroke: a spring with damping that never pulls. The damping
+/// grows linearly over the first `END_STOP_DAMPING_RAMP` of penetration, so that the force is
+/// continuous when the stop is struck at speed (a jump there would make the peak depend on the
+/// step size).
 pub fn end_stop_force_n(p: &StrutParams, s_m: f64, sdot_mps: f64) -> f64 {
     let pen = s_m - p.max_stroke_m;
     if pen <= 0.0 {
         return 0.0;
     }
-    (p.end_stop_stiffness_n_per_m * pen + p.end_stop_damping_n_s_per_m * sdot_mps).max(0.0)
+    let ramp = (pen / (END_STOP_DAMPING_RAMP * p.max_stroke_m)).min(1.0);
+    (p.end_stop_stiffness_n_per_m * pen + ramp * p.end_stop_damping_n_s_per_m * sdot_mps).max(0.0)
 }

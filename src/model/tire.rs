@@ -1,7 +1,7 @@
 //! Vertical tire force against deflection: NACA 1154 power-law regimes or linear segments with
 //! bottoming and hysteresis, or a table. Seed 000 §1.4.
 
-use super::params::{TireLaw, TireParams, TireSegment};
+use super::params::{TireLaw, TireParams, TireSegment, MAX_TIRE_SEGMENTS};
 
 /// Force of one segment, k (z - z0)^r above z0, else 0.
 pub fn segment_force_n(seg: &TireSegment, z_m: f64) -> f64 {
@@ -62,10 +62,17 @@ pub fn tire_force_n(tire: &TireParams, z_m: f64, x_max_m: f64) -> f64 {
     f_load.min(f_unload)
 }
 
-/// Deflections where the loading law changes regime (kinks the solver treats as events).
-pub fn regime_breaks_m(tire: &TireParams) -> &[f64] {
-    match &tire.law {
-        TireLaw::Segments { len, breaks_m, .. } => &breaks_m[1..*len],
-        TireLaw::Table { .. } => &[],
+/// Deflections where the loading law has a kink, which the solver treats as events: where the
+/// first segment's force starts (a dead zone, as Theisen's tire) and each regime break.
+pub fn kinks_m(tire: &TireParams) -> [Option<f64>; MAX_TIRE_SEGMENTS] {
+    let mut k = [None; MAX_TIRE_SEGMENTS];
+    if let TireLaw::Segments { len, loading, breaks_m, .. } = &tire.law {
+        if loading[0].z0_m > 0.0 {
+            k[0] = Some(loading[0].z0_m);
+        }
+        for i in 1..*len {
+            k[i] = Some(breaks_m[i]);
+        }
     }
+    k
 }

@@ -13,7 +13,7 @@ use crate::model::strut;
 use crate::units::G;
 
 /// Number of event functions.
-pub const N_EVENTS: usize = 11 + MAX_TIRE_SEGMENTS - 1;
+pub const N_EVENTS: usize = 11 + MAX_TIRE_SEGMENTS;
 
 /// Which sign change of an event function counts.
 #[derive(Clone, Copy, Debug, PartialEq, Eq)]
@@ -50,8 +50,8 @@ pub mod ev {
     pub const BREAKOUT_COMPRESSION: usize = 9;
     /// Locked strut at a stroke: required force below air less static friction (extension).
     pub const BREAKOUT_EXTENSION: usize = 10;
-    /// First tire regime break; the others follow.
-    pub const TIRE_BREAK: usize = 11;
+    /// Tire kinks: the start of the first segment's force, then the regime breaks.
+    pub const TIRE_KINK: usize = 11;
 }
 
 /// Direction of each event.
@@ -111,8 +111,10 @@ pub fn event_values(gear: &GearParams, c: &CaseConstants, d: &Discrete, y: &[f64
             }
         }
     }
-    for (i, zb) in crate::model::tire::regime_breaks_m(&gear.tire).iter().enumerate() {
-        g[ev::TIRE_BREAK + i] = y[ix::Z2] - zb;
+    for (i, zk) in crate::model::tire::kinks_m(&gear.tire).iter().enumerate() {
+        if let Some(zk) = zk {
+            g[ev::TIRE_KINK + i] = y[ix::Z2] - zk;
+        }
     }
     g
 }

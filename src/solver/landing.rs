@@ -139,6 +139,7 @@ impl Run {
                 hydraulic_force_n: f.hydraulic_force_n,
                 air_force_n: f.air_force_n,
                 friction_force_n: f.friction_force_n,
+                normal_force_n: f.normal_force_n,
                 upper_accel_g: -f.a1_mps2 / G,
                 lower_accel_g: -f.a2_mps2 / G,
                 locked: if matches!(ode.d.phase, Phase::Locked { .. }) { 1.0 } else { 0.0 },
@@ -242,10 +243,10 @@ pub fn simulate(gear: &GearParams, landing: &LandingConditions, opts: &SolverOpt
         };
         let g1 = event_values(gear, &ode.c, &ode.d, &y1, &f1);
         // The earliest event inside the step.
-        let mut theta_ev = f64::INFINITY;
+        let mut roots = [f64::INFINITY; N_EVENTS];
         for e in 0..N_EVENTS {
             if crossed(events::DIRECTIONS[e], g[e], g1[e]) {
-                let th = ode::find_root(
+                roots[e] = ode::find_root(
                     |th| {
                         let ys = dense.eval(th);
                         let fs = forces::evaluate(gear, &ode.c, &ode.d, &ys);
@@ -254,23 +255,32 @@ pub fn simulate(gear: &GearParams, landing: &LandingConditions, opts: &SolverOpt
                     g[e],
                     g1[e],
                 );
-                theta_ev = theta_ev.min(th);
             }
         }
+        let theta_ev = roots.iter().copied().fold(f64::INFINITY, f64::min);
         if theta_ev.is_finite() {
-            let ye = dense.eval(theta_ev);
-            let te = t + theta_ev * h_try;
+            // Redo the step up to the event, so that no stage sees past the switch or kink.
+            let he = theta_ev * h_try;
+            let (ye, dense) = match opts.method {
+                Method::Dopri5 { .. } => {
+                    let st = ode::dopri5_step(&mut ode, t, &y, &k, he);
+                    (st.y, st.dense)
+                }
+                Method::Rk4 { .. } => {
+                    let ye = ode::rk4_step(&mut ode, t, &y, &k, he);
+                    let ke = ode.rhs(t + he, &ye);
+                    (ye, Dense::hermite(t, he, &y, &k, &ye, &ke))
+                }
+            };
+            let te = t + he;
             run.dense = [run.dense[1], Some((dense, te))];
-            let fm = ode.forces(&dense.eval(0.5 * theta_ev));
-            run.sample(&mut ode, t + 0.5 * theta_ev * h_try, &dense.eval(0.5 * theta_ev), &fm);
+            let ym = dense.eval(0.5);
+            let fm = ode.forces(&ym);
+            run.sample(&mut ode, t + 0.5 * he, &ym, &fm);
             let fe = ode.forces(&ye);
             run.sample(&mut ode, te, &ye, &fe);
-            let ge = event_values(gear, &ode.c, &ode.d, &ye, &fe);
             // Every event whose root is here (within the root finder's resolution).
-            let mut fired = [false; N_EVENTS];
-            for e in 0..N_EVENTS {
-                fired[e] = crossed(events::DIRECTIONS[e], g[e], ge[e]);
-            }
+            let fired: [bool; N_EVENTS] = std::array::from_fn(|e| roots[e] <= theta_ev + 1e-9);
             let mut ye = ye;
             apply_events(&mut ode, &mut run, &fired, te, &mut ye, &fe, opts);
             // The discrete state changed: no parabola or refinement may reach back across it.
@@ -282,6 +292,13 @@ pub fn simulate(gear: &GearParams, landing: &LandingConditions, opts: &SolverOpt
             f = ode.last;
             run.sample(&mut ode, t, &y, &f);
             g = event_values(gear, &ode.c, &ode.d, &y, &f);
+            // A function that fired starts from 0, which triggers no direction: the event cannot
+            // fire again before its function has left zero and crossed back.
+            for e in 0..N_EVENTS {
+                if fired[e] {
+                    g[e] = 0.0;
+                }
+            }
             h = h_next;
         } else {
             run.dense = [run.dense[1], Some((dense, t + h_try))];

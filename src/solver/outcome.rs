@@ -115,6 +115,8 @@ pub struct HistoryRow {
     pub air_force_n: f64,
     /// Friction and end-stop force (or the lock's share when locked), N.
     pub friction_force_n: f64,
+    /// Force normal to the strut axis at the axle, N.
+    pub normal_force_n: f64,
     /// Upward acceleration of the upper mass, g.
     pub upper_accel_g: f64,
     /// Upward acceleration of the lower mass, g.

@@ -1,2 +1,50 @@
-//! The validation suite: the engine against the numbers and findings of the source reports.
+//! The validation suite: the engine against the numbers and findings of the source reports,
+//! exact analytic solutions, invariants and converged reference runs. Each check names its
+//! source. `touchdown validate` prints them; the tests assert that they pass.
 pub mod check;
+pub mod convergence;
+pub mod naca1154;
+pub mod runs;
+pub mod theisen;
+pub mod wahi;
+
+pub use check::{Check, Tolerance};
+
+/// Every check of the suite.
+pub fn all() -> Vec<Check> {
+    let mut checks = naca1154::checks();
+    checks.extend(theisen::checks());
+    checks.extend(wahi::checks());
+    checks.extend(convergence::checks());
+    checks
+}
+
+/// The checks as a text table: case, quantity, expected (source), computed, tolerance, result.
+pub fn table(checks: &[Check], failures_only: bool) -> String {
+    let mut s = format!(
+        "{:<22} {:<58} {:>14} {:>14} {:>11} {:<4}  {}\n",
+        "case", "quantity", "expected", "computed", "tolerance", "", "source"
+    );
+    for c in checks.iter().filter(|c| !failures_only || !c.passed()) {
+        let tol = match c.tolerance {
+            Tolerance::Relative(t) => format!("{t:.0e} rel"),
+            Tolerance::Absolute(t) => format!("{t:.1e} abs"),
+            Tolerance::Holds => "holds".to_string(),
+        };
+        let (exp, comp) = match c.tolerance {
+            Tolerance::Holds => ("true".to_string(), if c.passed() { "true" } else { "false" }.to_string()),
+            _ => (format!("{:.6e}", c.expected), format!("{:.6e}", c.computed)),
+        };
+        s += &format!(
+            "{:<22} {:<58} {:>14} {:>14} {:>11} {:<4}  {}\n",
+            c.case,
+            c.quantity,
+            exp,
+            comp,
+            tol,
+            if c.passed() { "pass" } else { "FAIL" },
+            c.source
+        );
+    }
+    s
+}

@@ -1,0 +1,78 @@
+//! Command-line interface (clap derive types only).
+
+use clap::{Parser, Subcommand, ValueEnum};
+use std::path::PathBuf;
+
+/// touchdown: landing-gear impact simulation.
+#[derive(Debug, Parser)]
+#[command(name = "touchdown", version, about)]
+pub struct Cli {
+    /// What to do.
+    #[command(subcommand)]
+    pub command: Command,
+}
+
+/// Integration method for `case`.
+#[derive(Debug, Clone, Copy, ValueEnum, PartialEq)]
+pub enum MethodArg {
+    /// Adaptive Dormand-Prince 5(4) (default).
+    Dopri5,
+    /// Classical fixed-step RK4 (the reports' method); set the step with --dt.
+    Rk4,
+}
+
+/// Which computing path to use.
+#[derive(Debug, Clone, Copy, ValueEnum, PartialEq)]
+pub enum DeviceArg {
+    /// The best available path.
+    Auto,
+    /// The CPU reference path (f64, all cores).
+    Cpu,
+}
+
+/// The subcommands.
+#[derive(Debug, Subcommand)]
+pub enum Command {
+    /// Simulate one landing and print its results.
+    Case {
+        /// Gear file (TOML with units).
+        gear: PathBuf,
+        /// Override a gear key or landing condition: KEY=VALUE (repeatable), e.g.
+        /// sink_rate_mps=2.7, lift_factor=1, strut.discharge_coefficient=0.7.
+        #[arg(long = "set", value_name = "KEY=VALUE")]
+        set: Vec<String>,
+        /// Write the time history to FILE (.parquet or .csv).
+        #[arg(long, value_name = "FILE")]
+        history: Option<PathBuf>,
+        /// Print one JSON object keyed by the contract's metric names.
+        #[arg(long)]
+        json: bool,
+        /// Integration method.
+        #[arg(long, value_enum, default_value = "dopri5")]
+        method: MethodArg,
+        /// Relative tolerance of the adaptive method.
+        #[arg(long, default_value_t = crate::solver::DEFAULT_RTOL)]
+        rtol: f64,
+        /// Fixed step of the RK4 method, s.
+        #[arg(long, default_value_t = 1e-5)]
+        dt: f64,
+        /// Longest simulated time, s.
+        #[arg(long, default_value_t = 2.0)]
+        max_time: f64,
+    },
+    /// Run the validation suite from the source reports; exit 1 on any failure.
+    Validate {
+        /// Print only failures and the summary.
+        #[arg(long)]
+        failures_only: bool,
+    },
+    /// Measure throughput (cases/s) on the NACA 1154 gear with a spread of sink rates.
+    Bench {
+        /// Number of cases.
+        #[arg(long, default_value_t = 100_000)]
+        cases: usize,
+        /// Computing path.
+        #[arg(long, value_enum, default_value = "auto")]
+        device: DeviceArg,
+    },
+}

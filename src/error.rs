@@ -1,0 +1,32 @@
+//! The crate's error type and its mapping to the contract's exit codes.
+
+use crate::gear::GearError;
+use crate::output::OutputError;
+
+/// Everything that can end a command early.
+#[derive(Debug, thiserror::Error)]
+pub enum Error {
+    /// A bad gear file or override (exit 2).
+    #[error(transparent)]
+    Gear(#[from] GearError),
+    /// Other bad input (exit 2).
+    #[error("{0}")]
+    Input(String),
+    /// Writing an output failed (exit 3).
+    #[error(transparent)]
+    Output(#[from] OutputError),
+    /// A check or validation failed (exit 1).
+    #[error("{0}")]
+    Failed(String),
+}
+
+impl Error {
+    /// The process exit code of the contract (§2): 1 check failed, 2 bad input, 3 runtime.
+    pub fn exit_code(&self) -> u8 {
+        match self {
+            Error::Failed(_) => 1,
+            Error::Gear(_) | Error::Input(_) => 2,
+            Error::Output(_) => 3,
+        }
+    }
+}

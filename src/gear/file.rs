@@ -1,0 +1,179 @@
+//! A gear file as a whole: read the TOML, apply `--set` overrides, check every key against the
+//! schema, and build `GearParams` plus the gear's reference landing (`LandingSpec`).
+//!
+//! The layout is contract §3; the per-table rules are in `strut` and `tire`. Nothing here
+//! simulates: the result is plain SI parameters.
+
+use std::path::{Path, PathBuf};
+
+use toml::Table;
+
+use super::error::GearError;
+use super::overrides::apply_overrides;
+use super::reader::{Bound, Section};
+use super::schema;
+use super::strut::read_strut;
+use super::tire::read_tire;
+use crate::model::params::{GearParams, LandingConditions, MassParams};
+
+/// The `[landing]` table: the gear's reference landing, each value optional (the defaults of
+/// `touchdown case`). All SI.
+#[derive(Clone, Copy, Debug, Default, PartialEq)]
+pub struct LandingSpec {
+    /// Sink rate at tire contact, m/s (>= 0).
+    pub sink_rate_mps: Option<f64>,
+    /// Lift / weight during the impact, in [0, 2].
+    pub lift_factor: Option<f64>,
+    /// Forward speed, m/s (>= 0).
+    pub forward_speed_mps: Option<f64>,
+}
+
+impl LandingSpec {
+    /// The landing conditions: the values given here, the others from `defaults`.
+    pub fn conditions_or(&self, defaults: LandingConditions) -> LandingConditions {
+        LandingConditions {
+            sink_rate_mps: self.sink_rate_mps.unwrap_or(defaults.sink_rate_mps),
+            lift_factor: self.lift_factor.unwrap_or(defaults.lift_factor),
+            forward_speed_mps: self.forward_speed_mps.unwrap_or(defaults.forward_speed_mps),
+        }
+    }
+}
+
+/// A gear file, read and checked.
+#[derive(Clone, Debug, PartialEq)]
+pub struct GearFile {
+    /// `name`: the gear's short name.
+    pub name: String,
+    /// `description`, if given.
+    pub description: Option<String>,
+    /// `source`: where the numbers come from, if given.
+    pub source: Option<String>,
+    /// The file it was read from (as given to `load_gear` or `parse_gear`).
+    pub path: PathBuf,
+    /// The gear, in SI, after the overrides.
+    pub gear: GearParams,
+    /// The reference landing of `[landing]`, after the overrides.
+    pub landing: LandingSpec,
+}
+
+/// Reads the gear file at `path` and applies `overrides` (KEY, VALUE pairs, see
+/// `split_assignment`). A missing or unreadable file is an error naming the path.
+pub fn load_gear(path: &Path, overrides: &[(String, String)]) -> Result<GearFile, GearError> {
+    let text = std::fs::read_to_string(path).map_err(|source| GearError::Io {
+        path: path.to_path_buf(),
+        source,
+    })?;
+    parse_gear(&text, path, overrides)
+}
+
+/// Reads a gear file from `text`; `path` names it in messages. See `load_gear`.
+///
+/// ```
+/// use std::path::Path;
+/// use touchdown::gear::parse_gear;
+/// let text = r#"
+/// name = "demo"
+/// [mass]
+/// upper = "2411 lb"
+/// lower_kg = 59.4
+/// [strut]
+/// hydraulic_area = "0.04708 ft^2"
+/// pneumatic_area = "0.05761 ft^2"
+/// orifice_area = "0.0005585 ft^2"
+/// discharge_coefficient = 0.9
+/// oil_density = "1.65 slug/ft^3"
+/// air_volume = "0.03545 ft^3"
+/// air_pressure = "6264 lb/ft^2"
+/// air_pressure_reference = "absolute"
+/// polytropic_exponent = 1.12
+/// max_stroke = "0.6 ft"
+/// [tire]
+/// model = "power_law"
+/// diameter = "27 in"
+/// loading = [{ coefficient = "78.6e3 lb", exponent = 1.34 }]
+/// "#;
+/// let sets = [("sink_rate_mps".to_string(), "2.7".to_string())];
+/// let g = parse_gear(text, Path::new("demo.toml"), &sets).unwrap();
+/// assert!((g.gear.mass.upper_kg - 2411.0 * 0.45359237).abs() < 1e-9);
+/// assert_eq!(g.landing.sink_rate_mps, Some(2.7));
+/// ```
+pub fn parse_gear(
+    text: &str,
+    path: &Path,
+    overrides: &[(String, String)],
+) -> Result<GearFile, GearError> {
+    let mut table: Table = text
+        .parse()
+        .map_err(|e: toml::de::Error| syntax_error(text, path, &e))?;
+    apply_overrides(&mut table, overrides, path)?;
+    schema::check_unknown(&table, schema::TOP, "", path)?;
+    let top = Section::top(path, &table);
+    let name = top
+        .text("name")?
+        .ok_or_else(|| top.missing("name", "name = \"<short name of the gear>\""))?;
+    if name.trim().is_empty() {
+        return Err(top.bad("name", "must not be empty: give the gear a short name"));
+    }
+    let description = top.text("description")?;
+    let source = top.text("source")?;
+    let mass = read_mass(&top.require_table("mass")?)?;
+    let strut = read_strut(&top.require_table("strut")?, &mass)?;
+    let tire = read_tire(&top.require_table("tire")?)?;
+    let landing = match top.table("landing")? {
+        Some(sec) => read_landing(&sec)?,
+        None => LandingSpec::default(),
+    };
+    Ok(GearFile {
+        name,
+        description,
+        source,
+        path: path.to_path_buf(),
+        gear: GearParams { mass, strut, tire },
+        landing,
+    })
+}
+
+/// A TOML syntax error with its line and column (from 1).
+fn syntax_error(text: &str, path: &Path, e: &toml::de::Error) -> GearError {
+    let mut offset = e.span().map_or(0, |s| s.start.min(text.len()));
+    while !text.is_char_boundary(offset) {
+        offset -= 1;
+    }
+    let before = &text[..offset];
+    let line = before.matches('\n').count() + 1;
+    let column = before.rsplit('\n').next().map_or(0, |l| l.chars().count()) + 1;
+    let message = e.message().trim().replace('\n', "; ");
+    GearError::Syntax {
+        path: path.to_path_buf(),
+        line,
+        column,
+        message,
+    }
+}
+
+fn read_mass(sec: &Section) -> Result<MassParams, GearError> {
+    let upper_kg = sec.check(&sec.require_quantity("upper")?, Bound::Positive)?;
+    let lower_kg = sec.check(&sec.require_quantity("lower")?, Bound::Positive)?;
+    Ok(MassParams { upper_kg, lower_kg })
+}
+
+fn read_landing(sec: &Section) -> Result<LandingSpec, GearError> {
+    let optional = |name: &str, bound: Bound| -> Result<Option<f64>, GearError> {
+        sec.quantity(name)?
+            .map(|v| sec.check(&v, bound))
+            .transpose()
+    };
+    Ok(LandingSpec {
+        sink_rate_mps: optional("sink_rate", Bound::NonNegative)?,
+        lift_factor: sec.number_in(
+            "lift_factor",
+            Bound::Range {
+                lo: 0.0,
+                lo_open: false,
+                hi: 2.0,
+                hi_open: false,
+            },
+        )?,
+        forward_speed_mps: optional("forward_speed", Bound::NonNegative)?,
+    })
+}

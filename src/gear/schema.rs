@@ -1,0 +1,343 @@
+//! The keys a gear file may have, table by table, with what each one holds.
+//!
+//! One list drives three things: the unknown-key check (with its "did you mean" hint), typed
+//! reading in `reader`, and the resolution of `--set` keys in `overrides`. A quantity key has
+//! several forms: the bare name takes a string with a unit, the name plus its SI suffix takes a
+//! number (`orifice_area`, `orifice_area_m2`; angles also `_deg`).
+
+use std::path::Path;
+
+use toml::{Table, Value};
+
+use super::dimension::Dimension;
+use super::error::GearError;
+
+/// What a key holds.
+#[derive(Clone, Copy, Debug)]
+pub(crate) enum Kind {
+    /// A string.
+    Text,
+    /// A plain number.
+    Number,
+    /// A physical quantity.
+    Quantity(Dimension),
+    /// An array of physical quantities.
+    Quantities(Dimension),
+    /// A sub-table.
+    Table(&'static [Field]),
+    /// An array of tables.
+    Tables(&'static [Field]),
+}
+
+/// One key of a table.
+#[derive(Debug)]
+pub(crate) struct Field {
+    /// The key without an SI suffix.
+    pub name: &'static str,
+    /// What it holds.
+    pub kind: Kind,
+    /// Keys of one group are alternatives: a `--set` of one removes the others ("" = none).
+    pub group: &'static str,
+}
+
+/// How a key form gives its value.
+#[derive(Clone, Copy, Debug, PartialEq)]
+pub(crate) enum Form {
+    /// The bare name: text, plain number, table, or a string with a unit for a quantity.
+    Bare,
+    /// An SI-suffixed quantity key: a number, times this factor to SI.
+    Si(f64),
+}
+
+const fn f(name: &'static str, kind: Kind) -> Field {
+    Field {
+        name,
+        kind,
+        group: "",
+    }
+}
+
+const fn alt(name: &'static str, kind: Kind, group: &'static str) -> Field {
+    Field { name, kind, group }
+}
+
+use Dimension as D;
+use Kind::{Number, Quantities, Quantity, Tables, Text};
+
+/// `[strut.metering_pin]`.
+pub(crate) const METERING_PIN: &[Field] = &[
+    f("stroke", Quantities(D::Length)),
+    f("area", Quantities(D::Area)),
+];
+
+/// `[mass]`.
+pub(crate) const MASS: &[Field] = &[f("upper", Quantity(D::Mass)), f("lower", Quantity(D::Mass))];
+
+/// `[strut]`.
+pub(crate) const STRUT: &[Field] = &[
+    f("hydraulic_area", Quantity(D::Area)),
+    f("pneumatic_area", Quantity(D::Area)),
+    alt("orifice_area", Quantity(D::Area), "orifice"),
+    alt("metering_pin", Kind::Table(METERING_PIN), "orifice"),
+    f("extension_orifice_area", Quantity(D::Area)),
+    f("discharge_coefficient", Number),
+    f("extension_discharge_coefficient", Number),
+    f("oil_density", Quantity(D::Density)),
+    f("air_volume", Quantity(D::Volume)),
+    f("air_pressure", Quantity(D::Pressure)),
+    f("air_pressure_reference", Text),
+    f("atmospheric_pressure", Quantity(D::Pressure)),
+    f("polytropic_exponent", Number),
+    f("max_stroke", Quantity(D::Length)),
+    f("end_stop_stiffness", Quantity(D::Stiffness)),
+    f("end_stop_damping", Quantity(D::Damping)),
+    f("inclination", Quantity(D::Angle)),
+    f("bearing_spacing", Quantity(D::Length)),
+    f("axle_to_lower_bearing", Quantity(D::Length)),
+    f("upper_bearing_friction", Number),
+    f("lower_bearing_friction", Number),
+    f("upper_bearing_static_friction", Number),
+    f("lower_bearing_static_friction", Number),
+    f("seal_friction", Quantity(D::Force)),
+];
+
+/// One tire segment: power law (`coefficient`, `exponent`) or straight line (`slope`,
+/// `intercept`).
+pub(crate) const SEGMENT: &[Field] = &[
+    f("coefficient", Quantity(D::Force)),
+    f("exponent", Number),
+    f("slope", Quantity(D::Stiffness)),
+    f("intercept", Quantity(D::Force)),
+];
+
+/// `[tire.hysteresis]`.
+pub(crate) const HYSTERESIS: &[Field] = &[
+    f("first_unloading_exponent", Number),
+    f("unloading", Tables(SEGMENT)),
+];
+
+/// `[tire]`.
+pub(crate) const TIRE: &[Field] = &[
+    f("model", Text),
+    f("diameter", Quantity(D::Length)),
+    f("rolling_radius", Quantity(D::Length)),
+    f("wheel_inertia", Quantity(D::Inertia)),
+    f("skid_friction", Number),
+    f("loading", Tables(SEGMENT)),
+    f("deflection", Quantities(D::Length)),
+    f("force", Quantities(D::Force)),
+    f("hysteresis", Kind::Table(HYSTERESIS)),
+];
+
+/// `[landing]`: the gear's reference landing.
+pub(crate) const LANDING: &[Field] = &[
+    f("sink_rate", Quantity(D::Velocity)),
+    f("lift_factor", Number),
+    f("forward_speed", Quantity(D::Velocity)),
+];
+
+/// The top level of a gear file.
+pub(crate) const TOP: &[Field] = &[
+    f("name", Text),
+    f("description", Text),
+    f("source", Text),
+    f("mass", Kind::Table(MASS)),
+    f("strut", Kind::Table(STRUT)),
+    f("tire", Kind::Table(TIRE)),
+    f("landing", Kind::Table(LANDING)),
+];
+
+impl Field {
+    /// Every key form, the bare name first.
+    pub fn forms(&self) -> Vec<(String, Form)> {
+        let mut v = vec![(self.name.to_string(), Form::Bare)];
+        if let Quantity(d) | Quantities(d) = self.kind {
+            for &(suffix, factor) in d.suffixes() {
+                v.push((format!("{}{suffix}", self.name), Form::Si(factor)));
+            }
+        }
+        v
+    }
+
+    /// The primary SI form, `orifice_area_m2` (the bare name for a non-quantity).
+    pub fn si_key(&self) -> String {
+        match self.kind {
+            Quantity(d) | Quantities(d) => format!("{}{}", self.name, d.si_suffix()),
+            _ => self.name.to_string(),
+        }
+    }
+}
+
+/// The field of `fields` that `key` is a form of.
+pub(crate) fn find<'a>(fields: &'a [Field], key: &str) -> Option<(&'a Field, Form)> {
+    fields.iter().find_map(|f| {
+        f.forms()
+            .into_iter()
+            .find(|(k, _)| k == key)
+            .map(|(_, form)| (f, form))
+    })
+}
+
+/// `prefix.key`, or `key` at the top level.
+pub(crate) fn join(prefix: &str, key: &str) -> String {
+    if prefix.is_empty() {
+        key.to_string()
+    } else {
+        format!("{prefix}.{key}")
+    }
+}
+
+/// Every key of the file with its dotted path, through sub-tables (not into arrays of tables).
+fn all_keys(fields: &[Field], prefix: &str, out: &mut Vec<String>) {
+    for field in fields {
+        for (k, _) in field.forms() {
+            out.push(join(prefix, &k));
+        }
+        if let Kind::Table(sub) = field.kind {
+            all_keys(sub, &join(prefix, field.name), out);
+        }
+    }
+}
+
+/// The candidate most like `s`, if it is like enough.
+fn closest<'a>(candidates: impl Iterator<Item = &'a str>, s: &str) -> Option<&'a str> {
+    candidates
+        .map(|c| (strsim::jaro_winkler(c, s), c))
+        .filter(|(score, _)| *score >= 0.8)
+        .max_by(|a, b| a.0.total_cmp(&b.0))
+        .map(|(_, c)| c)
+}
+
+/// A hint for the unknown key `leaf` in the table at `prefix` with `fields`.
+pub(crate) fn hint_in_table(fields: &[Field], prefix: &str, leaf: &str) -> Option<String> {
+    // a quantity with an SI suffix that does not exist: orifice_area_in2
+    for field in fields {
+        if let Quantity(d) | Quantities(d) = field.kind {
+            if leaf.starts_with(&format!("{}_", field.name)) {
+                return Some(format!(
+                    "{} (a number in {}) or {} = \"{}\" (a string with a unit)",
+                    field.si_key(),
+                    d.si_unit(),
+                    field.name,
+                    d.example()
+                ));
+            }
+        }
+    }
+    let forms: Vec<String> = fields
+        .iter()
+        .flat_map(|f| f.forms().into_iter().map(|(k, _)| k))
+        .collect();
+    if let Some(c) = closest(forms.iter().map(String::as_str), leaf) {
+        return Some(format!("\"{c}\""));
+    }
+    // the right key in the wrong table
+    let mut everywhere = Vec::new();
+    all_keys(TOP, "", &mut everywhere);
+    everywhere.iter().find_map(|k| {
+        let (table, key_leaf) = k.rsplit_once('.').unwrap_or(("", k));
+        (key_leaf == leaf && table != prefix).then(|| match table {
+            "" => format!("\"{k}\" (it belongs at the top level)"),
+            t => format!("\"{k}\" (it belongs in [{t}])"),
+        })
+    })
+}
+
+/// A hint for the unknown dotted key `key` of a `--set`.
+pub(crate) fn hint_for_dotted(key: &str) -> Option<String> {
+    let mut keys = Vec::new();
+    all_keys(TOP, "", &mut keys);
+    for field in LANDING {
+        keys.extend(field.forms().into_iter().map(|(k, _)| k));
+    }
+    if let Some(c) = closest(keys.iter().map(String::as_str), key) {
+        return Some(format!("\"{c}\""));
+    }
+    let leaf = key.rsplit('.').next().unwrap_or(key);
+    keys.iter()
+        .find(|k| k.rsplit('.').next() == Some(leaf))
+        .map(|k| format!("\"{k}\""))
+}
+
+/// Checks that every key of `table` (and of its sub-tables) is in the schema.
+pub(crate) fn check_unknown(
+    table: &Table,
+    fields: &[Field],
+    prefix: &str,
+    path: &Path,
+) -> Result<(), GearError> {
+    for (key, value) in table {
+        let Some((field, _)) = find(fields, key) else {
+            return Err(GearError::UnknownKey {
+                path: path.to_path_buf(),
+                key: join(prefix, key),
+                hint: hint_in_table(fields, prefix, key),
+                from_set: false,
+            });
+        };
+        match (field.kind, value) {
+            (Kind::Table(sub), Value::Table(t)) => check_unknown(t, sub, &join(prefix, key), path)?,
+            (Tables(sub), Value::Array(items)) => {
+                for (i, item) in items.iter().enumerate() {
+                    if let Value::Table(t) = item {
+                        check_unknown(t, sub, &format!("{}[{i}]", join(prefix, key)), path)?;
+                    }
+                }
+            }
+            _ => {}
+        }
+    }
+    Ok(())
+}
+
+#[cfg(test)]
+mod tests {
+    use super::*;
+
+    #[test]
+    fn forms_of_quantities_and_angles() {
+        let (field, form) = find(STRUT, "orifice_area_m2").unwrap();
+        assert_eq!((field.name, form), ("orifice_area", Form::Si(1.0)));
+        let (field, form) = find(STRUT, "inclination_deg").unwrap();
+        assert_eq!(field.name, "inclination");
+        assert!(matches!(form, Form::Si(f) if (f - std::f64::consts::PI / 180.0).abs() < 1e-18));
+        assert!(find(STRUT, "discharge_coefficient_m").is_none());
+        assert!(find(TIRE, "deflection_m").is_some());
+    }
+
+    #[test]
+    fn hints() {
+        assert_eq!(
+            hint_in_table(STRUT, "strut", "orifce_area").as_deref(),
+            Some("\"orifice_area\"")
+        );
+        assert!(
+            hint_in_table(STRUT, "strut", "orifice_area_in2")
+                .unwrap()
+                .starts_with("orifice_area_m2 (a number in m^2)")
+        );
+        assert_eq!(
+            hint_in_table(STRUT, "strut", "sink_rate_mps").as_deref(),
+            Some("\"landing.sink_rate_mps\" (it belongs in [landing])")
+        );
+        assert_eq!(
+            hint_for_dotted("strut.dischage_coefficient").as_deref(),
+            Some("\"strut.discharge_coefficient\"")
+        );
+        assert_eq!(
+            hint_for_dotted("upper_kg").as_deref(),
+            Some("\"mass.upper_kg\"")
+        );
+        assert_eq!(hint_for_dotted("zzzz"), None);
+    }
+
+    #[test]
+    fn groups_pair_the_orifice_forms() {
+        let groups: Vec<_> = STRUT
+            .iter()
+            .filter(|f| f.group == "orifice")
+            .map(|f| f.name)
+            .collect();
+        assert_eq!(groups, ["orifice_area", "metering_pin"]);
+    }
+}

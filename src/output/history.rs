@@ -1,0 +1,69 @@
+//! Time history of one landing as Parquet or CSV (by the file's extension).
+
+use super::atomic::AtomicFile;
+use super::OutputError;
+use crate::solver::outcome::HistoryRow;
+use arrow_array::{ArrayRef, Float64Array, RecordBatch};
+use arrow_schema::{DataType, Field, Schema};
+use std::io::Write;
+use std::path::Path;
+use std::sync::Arc;
+
+/// Column names (with units) and accessors, in output order.
+pub const COLUMNS: [(&str, fn(&HistoryRow) -> f64); 17] = [
+    ("t_s", |r| r.t_s),
+    ("z1_m", |r| r.z1_m),
+    ("z2_m", |r| r.z2_m),
+    ("v1_mps", |r| r.v1_mps),
+    ("v2_mps", |r| r.v2_mps),
+    ("stroke_m", |r| r.stroke_m),
+    ("stroke_rate_mps", |r| r.stroke_rate_mps),
+    ("ground_force_n", |r| r.ground_force_n),
+    ("drag_force_n", |r| r.drag_force_n),
+    ("strut_force_n", |r| r.strut_force_n),
+    ("hydraulic_force_n", |r| r.hydraulic_force_n),
+    ("air_force_n", |r| r.air_force_n),
+    ("friction_force_n", |r| r.friction_force_n),
+    ("normal_force_n", |r| r.normal_force_n),
+    ("upper_accel_g", |r| r.upper_accel_g),
+    ("lower_accel_g", |r| r.lower_accel_g),
+    ("locked", |r| r.locked),
+];
+
+/// Write a history to `path`: `.parquet` or `.csv`.
+pub fn write_history(path: &Path, rows: &[HistoryRow]) -> Result<(), OutputError> {
+    let ext = path.extension().and_then(|e| e.to_str()).map(str::to_ascii_lowercase);
+    match ext.as_deref() {
+        Some("parquet") => write_parquet(path, rows),
+        Some("csv") => write_csv(path, rows),
+        _ => Err(OutputError::UnknownFormat { path: path.to_path_buf() }),
+    }
+}
+
+fn write_csv(path: &Path, rows: &[HistoryRow]) -> Result<(), OutputError> {
+    let mut out = AtomicFile::create(path)?;
+    let mut text = COLUMNS.iter().map(|(n, _)| *n).collect::<Vec<_>>().join(",");
+    text.push('\n');
+    for r in rows {
+        let line: Vec<String> = COLUMNS.iter().map(|(_, get)| format!("{:e}", get(r))).collect();
+        text.push_str(&line.join(","));
+        text.push('\n');
+    }
+    out.file().write_all(text.as_bytes()).map_err(|source| OutputError::Io { path: path.to_path_buf(), source })?;
+    out.commit()
+}
+
+fn write_parquet(path: &Path, rows: &[HistoryRow]) -> Result<(), OutputError> {
+    let encode = |e: &dyn std::fmt::Display| OutputError::Encode { path: path.to_path_buf(), message: e.to_string() };
+    let schema = Arc::new(Schema::new(
+        COLUMNS.iter().map(|(n, _)| Field::new(*n, DataType::Float64, false)).collect::<Vec<_>>(),
+    ));
+    let arrays: Vec<ArrayRef> =
+        COLUMNS.iter().map(|(_, get)| Arc::new(Float64Array::from_iter_values(rows.iter().map(get))) as ArrayRef).collect();
+    let batch = RecordBatch::try_new(schema.clone(), arrays).map_err(|e| encode(&e))?;
+    let mut out = AtomicFile::create(path)?;
+    let mut writer = parquet::arrow::ArrowWriter::try_new(out.take(), schema, None).map_err(|e| encode(&e))?;
+    writer.write(&batch).map_err(|e| encode(&e))?;
+    writer.close().map_err(|e| encode(&e))?;
+    out.commit()
+}

@@ -1,0 +1,34 @@
+//! Files the engine writes. Every file is written under a temporary name and renamed when
+//! complete, so that a reader never sees half a result.
+pub mod atomic;
+pub mod history;
+
+pub use history::write_history;
+
+/// Failure to write an output file.
+#[derive(Debug, thiserror::Error)]
+pub enum OutputError {
+    /// An I/O error on a named file.
+    #[error("{}: {source}", path.display())]
+    Io {
+        /// The file.
+        path: std::path::PathBuf,
+        /// The error.
+        #[source]
+        source: std::io::Error,
+    },
+    /// A Parquet or Arrow encoding error.
+    #[error("{}: {message}", path.display())]
+    Encode {
+        /// The file.
+        path: std::path::PathBuf,
+        /// What went wrong.
+        message: String,
+    },
+    /// An output format that the extension does not name.
+    #[error("{}: unknown output format: use a .parquet or .csv extension", path.display())]
+    UnknownFormat {
+        /// The file.
+        path: std::path::PathBuf,
+    },
+}

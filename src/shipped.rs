@@ -1,0 +1,34 @@
+//! The gear files shipped in `campaigns/gears/`, embedded in the binary so that `validate` and
+//! `bench` run from any directory on exactly the files a user can read.
+
+use crate::gear::{parse_gear, GearError, GearFile};
+use std::path::Path;
+
+/// (path relative to the repository, contents) of every shipped gear file.
+pub const GEARS: [(&str, &str); 3] = [
+    ("campaigns/gears/naca1154.toml", include_str!("../campaigns/gears/naca1154.toml")),
+    ("campaigns/gears/naca1154-fig3a.toml", include_str!("../campaigns/gears/naca1154-fig3a.toml")),
+    ("campaigns/gears/theisen.toml", include_str!("../campaigns/gears/theisen.toml")),
+];
+
+/// Load the shipped gear `name` (file stem, e.g. "naca1154") with overrides `KEY=VALUE`.
+pub fn gear(name: &str, overrides: &[(&str, &str)]) -> Result<GearFile, GearError> {
+    let (path, text) = GEARS
+        .iter()
+        .find(|(p, _)| Path::new(p).file_stem().and_then(|s| s.to_str()) == Some(name))
+        .unwrap_or_else(|| panic!("no shipped gear named {name}"));
+    let ov: Vec<(String, String)> = overrides.iter().map(|(k, v)| (k.to_string(), v.to_string())).collect();
+    parse_gear(text, Path::new(path), &ov)
+}
+
+#[cfg(test)]
+mod tests {
+    /// Every shipped gear file parses.
+    #[test]
+    fn shipped_gears_parse() {
+        for (path, _) in super::GEARS {
+            let stem = std::path::Path::new(path).file_stem().unwrap().to_str().unwrap();
+            super::gear(stem, &[]).unwrap_or_else(|e| panic!("{e}"));
+        }
+    }
+}
