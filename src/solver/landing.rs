@@ -281,8 +281,11 @@ pub fn simulate(gear: &GearParams, landing: &LandingConditions, opts: &SolverOpt
             run.sample(&mut ode, te, &ye, &fe);
             // Every event whose root is here (within the root finder's resolution).
             let fired: [bool; N_EVENTS] = std::array::from_fn(|e| roots[e] <= theta_ev + 1e-9);
+            // The direction of each crossing, from the side it started on (the event state may
+            // lie a hair before the root).
+            let rising: [bool; N_EVENTS] = std::array::from_fn(|e| g[e] < 0.0);
             let mut ye = ye;
-            apply_events(&mut ode, &mut run, &fired, te, &mut ye, &fe, opts);
+            apply_events(&mut ode, &mut run, &fired, &rising, te, &mut ye, &fe, opts);
             // The discrete state changed: no parabola or refinement may reach back across it.
             run.peaks.break_segment();
             run.dense = [None, None];
@@ -374,6 +377,7 @@ fn apply_events(
     ode: &mut LandingOde,
     run: &mut Run,
     fired: &[bool; N_EVENTS],
+    rising: &[bool; N_EVENTS],
     t: f64,
     y: &mut [f64; N_STATE],
     f: &Forces,
@@ -392,7 +396,7 @@ fn apply_events(
         ode.d.phase = Phase::Locked { stroke_m: s };
     };
     if fired[ev::CONTACT] {
-        if y[ix::Z2] <= 0.0 {
+        if !rising[ev::CONTACT] {
             run.in_contact = false;
         } else {
             run.in_contact = true;
@@ -408,14 +412,14 @@ fn apply_events(
     if fired[ev::UPPER_LOWEST] {
         run.passed_lowest = true;
     }
-    if fired[ev::UPPER_HIGHEST] && run.passed_lowest && y[ix::Z2] > 0.0 {
+    if fired[ev::UPPER_HIGHEST] && run.passed_lowest && run.in_contact {
         run.end = Some((EndReason::Rebound, None));
     }
     if fired[ev::SPIN_UP] {
         ode.d.spun_up = true;
         run.spin_up = Some(t);
     }
-    if fired[ev::END_STOP] && f.stroke_m >= gear.strut.max_stroke_m {
+    if fired[ev::END_STOP] && rising[ev::END_STOP] {
         run.bottomed = true;
     }
     if fired[ev::AIR_EXHAUSTED] {

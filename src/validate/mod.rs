@@ -13,6 +13,7 @@ pub use check::{Check, Tolerance};
 /// Every check of the suite.
 pub fn all() -> Vec<Check> {
     let mut checks = naca1154::checks();
+    checks.extend(crate::analytic::checks());
     checks.extend(theisen::checks());
     checks.extend(wahi::checks());
     checks.extend(convergence::checks());

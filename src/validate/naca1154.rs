@@ -2,7 +2,7 @@
 //! initial-velocity parameters, the drop tests and the report's parameter studies.
 
 use super::check::{Check, Tolerance};
-use super::runs::{damping_coefficient, default_opts, gear, landing_fps, linear_tire, regime1_only, run, tight_opts, u0_prime};
+use super::runs::{damping_coefficient, default_opts, gear, landing_fps, linear_tire, regime1_only, run, tight_opts};
 use crate::model::params::GearParams;
 use crate::model::tire::loading_force_n;
 use crate::units::{FT, G, LBF};
@@ -74,7 +74,7 @@ fn initial_velocity_parameter(c: &mut Vec<Check>) {
     let v0 = 8.86 * FT;
     for (a_lb_ft, printed) in [(18.5e3, 2.57), (21.3e3, 2.39)] {
         let a = a_lb_ft * LBF / FT;
-        let u0 = u0_prime(damping, w1, a, v0);
+        let u0 = crate::analytic::initial_velocity_parameter(damping, w1, a, v0, G);
         c.push(Check::value("NACA 1154 V2", &format!("u0' at 8.86 ft/s, a = {a_lb_ft} lb/ft"), printed, &format!("{SRC} text, Table III"), u0, Tolerance::Absolute(0.01)));
     }
     let beta = (18.5e3 * LBF / FT * G / w1).sqrt();
@@ -216,7 +216,7 @@ fn simplified_systems(c: &mut Vec<Check>) {
     let g = simple("0.5 lb");
     let damping = damping_coefficient(&g);
     let a = 21.3e3 * LBF / FT;
-    let u0 = u0_prime(damping, g.mass.upper_kg * G, a, l.sink_rate_mps);
+    let u0 = crate::analytic::initial_velocity_parameter(damping, g.mass.upper_kg * G, a, l.sink_rate_mps, G);
     let generalized = crate::analytic::generalized::generalized_solution(u0);
     let peak_g = generalized.u2_max * a / damping / G;
     c.push(Check::value("NACA 1154 V9 W2 -> 0", "peak upper accel vs generalized solution, g", peak_g, &format!("{SRC} eq. (21), §1.10 scale factors"), s0.peak_upper_accel_g, Tolerance::Relative(5e-3)));

@@ -3,7 +3,7 @@
 use crate::model::params::{GearParams, LandingConditions, TireLaw, TireSegment, MAX_TIRE_SEGMENTS};
 use crate::shipped;
 use crate::solver::{simulate, Method, Outcome, SolverOptions};
-use crate::units::{FT, G, LBF};
+use crate::units::{FT, LBF};
 
 /// A shipped gear with overrides; panics if a shipped file is broken (a test covers them).
 pub fn gear(name: &str, overrides: &[(&str, &str)]) -> GearParams {
@@ -30,17 +30,10 @@ pub fn run(gear: &GearParams, landing: &LandingConditions, opts: &SolverOptions)
     simulate(gear, landing, opts)
 }
 
-/// Orifice damping coefficient of a gear, A = rho A_h^3 / (2 (C_d A_n)^2), N s^2/m^2
-/// (seed 000 §1.7, eq. 2).
+/// Orifice damping coefficient of a gear's compression orifice, A = rho A_h^3 / (2 (C_d A_n)^2).
 pub fn damping_coefficient(g: &GearParams) -> f64 {
     let s = &g.strut;
-    s.oil_density_kg_m3 * s.hydraulic_area_m2.powi(3) / (2.0 * (s.discharge_coefficient * s.orifice.area_m2[0]).powi(2))
-}
-
-/// Initial-velocity parameter of the generalized solution, u0' = z'0 A sqrt(g / (W1 a)) (seed
-/// 000 eq. 21; seed 001 eq. 30).
-pub fn u0_prime(damping: f64, w1_n: f64, a_n_per_m: f64, v0_mps: f64) -> f64 {
-    v0_mps * damping * (G / (w1_n * a_n_per_m)).sqrt()
+    crate::analytic::orifice_coefficient(s.oil_density_kg_m3, s.hydraulic_area_m2, s.discharge_coefficient, s.orifice.area_m2[0])
 }
 
 /// A single-segment tire law without hysteresis.

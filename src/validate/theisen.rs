@@ -2,7 +2,7 @@
 //! two-mass model in the limit W2 -> 0 against the thesis's exact solutions.
 
 use super::check::{Check, Tolerance};
-use super::runs::{damping_coefficient, gear, landing_fps, linear_tire, run, tight_opts, u0_prime};
+use super::runs::{damping_coefficient, gear, landing_fps, linear_tire, run, tight_opts};
 use crate::analytic;
 use crate::solver::SolverOptions;
 use crate::units::{FT, G, LBF};
@@ -30,7 +30,7 @@ pub fn checks() -> Vec<Check> {
     let g0 = gear("theisen", &[("mass.lower", "0.5 lb")]);
     let w1 = g0.mass.upper_kg * G;
     let a = damping_coefficient(&g0);
-    let u0: f64 = u0_prime(a, w1, k_g, l.sink_rate_mps);
+    let u0: f64 = crate::analytic::initial_velocity_parameter(a, w1, k_g, l.sink_rate_mps, G);
     let exact = analytic::theisen::solve(u0, 0.0, &[], &analytic::theisen::TheisenOptions::default());
     let f_max = exact.u_m / u0 * l.sink_rate_mps * (k_g * w1 / G).sqrt();
     let o0 = run(&g0, &landing_fps(8.86, 1.0), &tight_opts());
