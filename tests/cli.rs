@@ -1,0 +1,249 @@
+//! The `touchdown` binary end to end (contract §2): `case`, `validate`, `bench`, exit codes.
+
+use std::path::{Path, PathBuf};
+use std::process::{Command, Output};
+
+const GEAR: &str = "campaigns/gears/naca1154.toml";
+const FT: f64 = 0.3048;
+/// The metric names of contract §5 that `case --json` must carry.
+const METRICS: [&str; 12] = [
+    "peak_ground_force_n",
+    "time_peak_ground_force_s",
+    "peak_strut_force_n",
+    "peak_upper_accel_g",
+    "time_peak_upper_accel_s",
+    "peak_lower_accel_g",
+    "max_stroke_m",
+    "time_max_stroke_s",
+    "max_tire_deflection_m",
+    "max_stroke_rate_mps",
+    "strut_efficiency",
+    "energy_error",
+];
+
+fn touchdown(args: &[&str]) -> Output {
+    Command::new(env!("CARGO_BIN_EXE_touchdown"))
+        .args(args)
+        .current_dir(env!("CARGO_MANIFEST_DIR"))
+        .output()
+        .expect("the touchdown binary runs")
+}
+
+fn stdout(o: &Output) -> String {
+    String::from_utf8_lossy(&o.stdout).into_owned()
+}
+
+fn stderr(o: &Output) -> String {
+    String::from_utf8_lossy(&o.stderr).into_owned()
+}
+
+/// A fresh temporary directory, removed on drop.
+struct TempDir(PathBuf);
+
+impl TempDir {
+    fn new(test: &str) -> Self {
+        let dir = std::env::temp_dir().join(format!("touchdown-cli-{}-{test}", std::process::id()));
+        let _ = std::fs::remove_dir_all(&dir);
+        std::fs::create_dir_all(&dir).unwrap();
+        TempDir(dir)
+    }
+    fn path(&self, name: &str) -> PathBuf {
+        self.0.join(name)
+    }
+    fn entries(&self) -> Vec<String> {
+        let mut v: Vec<String> =
+            std::fs::read_dir(&self.0).unwrap().map(|e| e.unwrap().file_name().to_string_lossy().into_owned()).collect();
+        v.sort();
+        v
+    }
+}
+
+impl Drop for TempDir {
+    fn drop(&mut self) {
+        let _ = std::fs::remove_dir_all(&self.0);
+    }
+}
+
+/// Run `case GEAR ... --json`, require exit 0, and parse the single JSON object.
+fn case_json(gear: &str, extra: &[&str]) -> serde_json::Map<String, serde_json::Value> {
+    let mut args = vec!["case", gear];
+    args.extend_from_slice(extra);
+    args.push("--json");
+    let o = touchdown(&args);
+    assert!(o.status.success(), "{args:?}: exit {:?}\nstderr: {}", o.status.code(), stderr(&o));
+    let text = stdout(&o);
+    let lines: Vec<&str> = text.lines().filter(|l| !l.trim().is_empty()).collect();
+    assert_eq!(lines.len(), 1, "--json must print exactly one JSON object, got:\n{text}");
+    match serde_json::from_str::<serde_json::Value>(lines[0]).expect("stdout is valid JSON") {
+        serde_json::Value::Object(m) => m,
+        v => panic!("expected a JSON object, got {v}"),
+    }
+}
+
+fn num(m: &serde_json::Map<String, serde_json::Value>, key: &str) -> f64 {
+    m.get(key).and_then(serde_json::Value::as_f64).unwrap_or_else(|| panic!("{key} is not a number: {:?}", m.get(key)))
+}
+
+/// Assert a bad-input exit: code 2, stderr containing every `needles`, and nothing written.
+fn assert_bad_input(args: &[&str], needles: &[&str], dir: &TempDir) {
+    let o = touchdown(args);
+    let err = stderr(&o);
+    assert_eq!(o.status.code(), Some(2), "{args:?}: expected exit 2\nstderr: {err}");
+    for n in needles {
+        assert!(err.contains(n), "{args:?}: stderr should mention {n:?}, got: {err}");
+    }
+    assert!(o.stdout.is_empty() || !stdout(&o).contains("peak_ground_force_n"), "{args:?}: printed results");
+    let left: Vec<String> = dir.entries().into_iter().filter(|n| n.starts_with("h.") || n.starts_with('.')).collect();
+    assert!(left.is_empty(), "{args:?}: wrote {left:?} despite bad input");
+}
+
+// Guards the JSON shape of `case`: every §5 metric, status ok, finite values, the gear's sink rate.
+#[test]
+fn case_json_has_contract_metrics_and_gear_sink_rate() {
+    let m = case_json(GEAR, &[]);
+    assert_eq!(m.get("status").and_then(|v| v.as_str()), Some("ok"), "status: {:?}", m.get("status"));
+    for key in METRICS {
+        let v = num(&m, key);
+        assert!(v.is_finite(), "{key} = {v} is not finite");
+    }
+    let sink = num(&m, "sink_rate_mps");
+    assert!((sink - 11.63 * FT).abs() < 1e-9, "sink_rate_mps = {sink}, expected 11.63 ft/s = {}", 11.63 * FT);
+    assert!(num(&m, "peak_ground_force_n") > 0.0 && num(&m, "max_stroke_m") > 0.0);
+}
+
+// Guards that --set reaches the simulation: sink rate override and the C_d trend of NACA 1154.
+#[test]
+fn case_set_overrides_change_results() {
+    let base = case_json(GEAR, &[]);
+    let slow = case_json(GEAR, &["--set", "sink_rate_mps=2.7", "--set", "lift_factor=1"]);
+    assert!((num(&slow, "sink_rate_mps") - 2.7).abs() < 1e-12, "sink_rate_mps = {}", num(&slow, "sink_rate_mps"));
+    assert!(
+        num(&slow, "peak_ground_force_n") < num(&base, "peak_ground_force_n"),
+        "a slower sink must lower the peak ground force: {} vs {}",
+        num(&slow, "peak_ground_force_n"),
+        num(&base, "peak_ground_force_n")
+    );
+    let at = |cd: &str| {
+        let set = format!("strut.discharge_coefficient={cd}");
+        num(&case_json(GEAR, &["--set", "sink_rate_mps=2.7", "--set", "lift_factor=1", "--set", &set]), "peak_upper_accel_g")
+    };
+    let (low_cd, high_cd) = (at("0.7"), at("0.9"));
+    assert!(low_cd > high_cd, "C_d 0.7 must raise peak_upper_accel_g over C_d 0.9: {low_cd} vs {high_cd}");
+}
+
+// Guards the human-readable table of `case`.
+#[test]
+fn case_table_output() {
+    let o = touchdown(&["case", GEAR]);
+    assert!(o.status.success(), "exit {:?}: {}", o.status.code(), stderr(&o));
+    let out = stdout(&o);
+    assert!(out.contains("status"), "no status in:\n{out}");
+    assert!(out.contains("peak_ground_force_n"), "no peak_ground_force_n in:\n{out}");
+}
+
+// Guards --history: readable Parquet with the expected columns and time order, CSV header, no temp leftovers.
+#[test]
+fn case_history_parquet_and_csv() {
+    use arrow_array::{Array, Float64Array};
+    use parquet::arrow::arrow_reader::ParquetRecordBatchReaderBuilder;
+
+    let dir = TempDir::new("history");
+    let pq = dir.path("h.parquet");
+    let o = touchdown(&["case", GEAR, "--history", pq.to_str().unwrap()]);
+    assert!(o.status.success(), "exit {:?}: {}", o.status.code(), stderr(&o));
+    let reader = ParquetRecordBatchReaderBuilder::try_new(std::fs::File::open(&pq).unwrap()).unwrap().build().unwrap();
+    let (mut rows, mut t) = (0usize, Vec::new());
+    for batch in reader {
+        let batch = batch.unwrap();
+        for col in ["t_s", "ground_force_n", "strut_force_n"] {
+            assert!(batch.schema().index_of(col).is_ok(), "no column {col} in {:?}", batch.schema());
+        }
+        rows += batch.num_rows();
+        let ts = batch.column_by_name("t_s").unwrap().as_any().downcast_ref::<Float64Array>().expect("t_s is f64");
+        assert_eq!(ts.null_count(), 0);
+        t.extend(ts.values().iter().copied());
+    }
+    assert!(rows > 50, "only {rows} history rows");
+    assert!(t.windows(2).all(|w| w[1] >= w[0]), "t_s is not non-decreasing");
+    assert!(t.iter().all(|x| x.is_finite()));
+
+    let csv = dir.path("h.csv");
+    let o = touchdown(&["case", GEAR, "--history", csv.to_str().unwrap()]);
+    assert!(o.status.success(), "exit {:?}: {}", o.status.code(), stderr(&o));
+    let text = std::fs::read_to_string(&csv).unwrap();
+    assert!(text.starts_with("t_s,"), "CSV header: {:?}", text.lines().next());
+    assert!(text.lines().count() > 51, "CSV has {} lines", text.lines().count());
+
+    let hidden: Vec<String> = dir.entries().into_iter().filter(|n| n.starts_with('.')).collect();
+    assert!(hidden.is_empty(), "temporary files left behind: {hidden:?}");
+    assert_eq!(dir.entries(), vec!["h.csv".to_string(), "h.parquet".to_string()]);
+}
+
+// Guards exit code 2 with a useful message and no history file on each kind of bad input.
+#[test]
+fn case_bad_input_exits_2_and_writes_nothing() {
+    let dir = TempDir::new("badinput");
+    let h = dir.path("h.parquet");
+    let h = h.to_str().unwrap();
+
+    // Misspelled gear key via --set.
+    assert_bad_input(&["case", GEAR, "--set", "strut.orifce_area=1", "--history", h], &["strut.orifce_area", "did you mean"], &dir);
+    // Missing gear file.
+    let missing = dir.path("no_such_gear.toml");
+    let missing = missing.to_str().unwrap();
+    assert_bad_input(&["case", missing, "--history", h], &["no_such_gear.toml"], &dir);
+    // Malformed --set.
+    assert_bad_input(&["case", GEAR, "--set", "strut.discharge_coefficient", "--history", h], &[], &dir);
+
+    // A wrong unit in a gear file.
+    let text = std::fs::read_to_string(Path::new(env!("CARGO_MANIFEST_DIR")).join(GEAR)).unwrap();
+    assert!(text.contains(r#"air_volume = "0.03545 ft^3""#), "the shipped gear changed; update this test");
+    let bad_unit = dir.path("bad_unit.toml");
+    std::fs::write(&bad_unit, text.replace(r#"air_volume = "0.03545 ft^3""#, r#"air_volume = "3 psi""#)).unwrap();
+    assert_bad_input(&["case", bad_unit.to_str().unwrap(), "--history", h], &["strut.air_volume", "bad_unit.toml"], &dir);
+
+    // A TOML syntax error on line 3.
+    let syntax = dir.path("syntax.toml");
+    std::fs::write(&syntax, "name = \"x\"\n\n[mass\nupper = \"2411 lb\"\n").unwrap();
+    assert_bad_input(&["case", syntax.to_str().unwrap(), "--history", h], &["syntax.toml", "line 3"], &dir);
+
+    // Unknown history extension: fails, and neither the file nor a temporary is left.
+    let txt = dir.path("h.txt");
+    let o = touchdown(&["case", GEAR, "--history", txt.to_str().unwrap()]);
+    assert!(!o.status.success(), "--history h.txt must fail");
+    assert!(stderr(&o).contains("h.txt"), "stderr should name the file: {}", stderr(&o));
+    let left: Vec<String> = dir.entries().into_iter().filter(|n| n.contains("h.")).collect();
+    assert!(left.is_empty(), "unknown extension left {left:?}");
+}
+
+// Guards the validation suite: exit 0 and an all-pass summary line.
+#[test]
+fn validate_passes() {
+    let o = touchdown(&["validate"]);
+    let out = stdout(&o);
+    assert_eq!(o.status.code(), Some(0), "validate failed:\n{out}\n{}", stderr(&o));
+    let last = out.lines().rev().find(|l| !l.trim().is_empty()).expect("validate printed nothing");
+    let mut words = last.split_whitespace();
+    let passed: usize = words.next().and_then(|w| w.parse().ok()).unwrap_or_else(|| panic!("summary: {last:?}"));
+    assert!(passed > 0, "summary: {last:?}");
+    assert_eq!(words.next(), Some("passed,"), "summary: {last:?}");
+    assert_eq!(words.next(), Some("0"), "summary: {last:?}");
+    assert!(words.next().is_some_and(|w| w.starts_with("failed")), "summary: {last:?}");
+}
+
+// Guards the bench command on the CPU path.
+#[test]
+fn bench_cpu_reports_throughput() {
+    let o = touchdown(&["bench", "--cases", "200", "--device", "cpu"]);
+    assert_eq!(o.status.code(), Some(0), "bench failed: {}", stderr(&o));
+    assert!(stdout(&o).contains("cases/s"), "no cases/s in:\n{}", stdout(&o));
+}
+
+// Guards the fixed-step RK4 mode against the adaptive default (same peak within 0.1 %).
+#[test]
+fn case_rk4_matches_adaptive() {
+    let adaptive = num(&case_json(GEAR, &[]), "peak_upper_accel_g");
+    let rk4 = num(&case_json(GEAR, &["--method", "rk4", "--dt", "1e-5"]), "peak_upper_accel_g");
+    let rel = (rk4 - adaptive).abs() / adaptive.abs();
+    assert!(rel < 1e-3, "RK4 {rk4} vs adaptive {adaptive}: {:.3} % apart", rel * 100.0);
+}

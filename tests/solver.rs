@@ -1,0 +1,140 @@
+//! Behaviour of the landing solver beyond the report cases: bounces, top-out, sticking friction,
+//! failure statuses, the fixed-step RK4 mode, determinism and robustness over a sweep.
+
+use touchdown::model::params::LandingConditions;
+use touchdown::shipped;
+use touchdown::solver::{simulate, Method, SolverOptions, Status};
+use touchdown::units::FT;
+
+fn naca(overrides: &[(&str, &str)]) -> touchdown::model::params::GearParams {
+    shipped::gear("naca1154", overrides).expect("shipped gear").gear
+}
+
+fn landing(sink: f64, lift: f64) -> LandingConditions {
+    LandingConditions { sink_rate_mps: sink, lift_factor: lift, forward_speed_mps: 0.0 }
+}
+
+fn with_history() -> SolverOptions {
+    SolverOptions { record_history: true, ..SolverOptions::default() }
+}
+
+/// With lift below weight the rebound throws the tire off the ground and the gear lands again.
+#[test]
+fn tire_leaves_the_ground_and_lands_again() {
+    let o = simulate(&naca(&[]), &landing(3.0, 0.8), &with_history());
+    assert_eq!(o.status, Status::Ok);
+    assert!(o.impacts >= 2, "impacts {}", o.impacts);
+    let airborne = o.history.iter().position(|r| r.z2_m < -0.01).expect("airborne phase");
+    assert!(o.history[airborne].ground_force_n == 0.0);
+    assert!(o.history[airborne..].iter().any(|r| r.ground_force_n > 1000.0), "no second contact load");
+}
+
+/// On rebound the strut extends fully and locks again (top-out), with both masses at one speed.
+#[test]
+fn strut_tops_out_and_relocks() {
+    let o = simulate(&naca(&[]), &landing(3.0, 0.8), &with_history());
+    let b = o.breakout.expect("breakout").time_s;
+    let relocked = o.history.iter().find(|r| r.t_s > b + 0.01 && r.locked == 1.0).expect("top-out");
+    assert_eq!(relocked.stroke_m, 0.0);
+    assert_eq!(relocked.v1_mps, relocked.v2_mps);
+}
+
+/// Static bearing friction on an inclined strut holds it at its maximum stroke for a while.
+#[test]
+fn static_friction_sticks_the_strut_at_a_stroke() {
+    let g = naca(&[
+        ("strut.inclination", "10 deg"),
+        ("strut.upper_bearing_friction", "0.1"),
+        ("strut.lower_bearing_friction", "0.1"),
+        ("strut.upper_bearing_static_friction", "0.15"),
+        ("strut.lower_bearing_static_friction", "0.15"),
+    ]);
+    let o = simulate(&g, &landing(2.0, 0.7), &with_history());
+    let stuck = o.history.iter().find(|r| r.locked == 1.0 && r.stroke_m > 0.05).expect("sticking");
+    assert!((stuck.stroke_m - o.max_stroke_m).abs() < 1e-6 * o.max_stroke_m, "stuck at {} of {}", stuck.stroke_m, o.max_stroke_m);
+    assert_eq!(o.status, Status::Ok);
+}
+
+/// A constant-pressure strut (n = 0) with too little air runs out of volume: a status, with null
+/// metrics, never a NaN.
+#[test]
+fn exhausted_air_volume_is_a_status() {
+    let mut g = naca(&[("strut.polytropic_exponent", "0")]);
+    g.strut.air_volume_m3 = g.strut.pneumatic_area_m2 * 0.05;
+    let o = simulate(&g, &landing(3.0, 1.0), &SolverOptions::default());
+    assert_eq!(o.status, Status::AirExhausted);
+    assert!(o.metrics().iter().filter(|(k, _)| k.starts_with("peak")).all(|(_, v)| v.is_none()));
+}
+
+/// An exhausted step budget is the status `max_steps`, with null metrics.
+#[test]
+fn step_budget_is_a_status() {
+    let o = simulate(&naca(&[]), &landing(3.0, 1.0), &SolverOptions { max_steps: 10, ..SolverOptions::default() });
+    assert_eq!(o.status, Status::MaxSteps);
+    assert!(o.metrics().iter().find(|(k, _)| *k == "peak_ground_force_n").unwrap().1.is_none());
+}
+
+/// A gear so stiff that it never breaks out acts as a rigid body on its tire.
+#[test]
+fn rigid_gear_is_no_breakout() {
+    let o = simulate(&naca(&[("strut.air_pressure", "1e9 Pa")]), &landing(2.7, 1.0), &SolverOptions::default());
+    assert_eq!(o.status, Status::NoBreakout);
+    assert!(o.max_stroke_m == 0.0 && o.peak_ground_force_n > 0.0);
+}
+
+/// NACA 1154 V10: classical RK4 at dt = 5 us closes the energy balance to 1e-6 and matches the
+/// adaptive reference peaks to 0.1 %.
+#[test]
+fn fixed_step_rk4_matches_the_adaptive_reference() {
+    let g = shipped::gear("naca1154-fig3a", &[]).unwrap().gear;
+    let l = landing(8.86 * FT, 1.0);
+    let rk4 = simulate(&g, &l, &SolverOptions { method: Method::Rk4 { dt_s: 5e-6 }, max_steps: 1_000_000, ..SolverOptions::default() });
+    let reference = simulate(&g, &l, &SolverOptions { method: Method::Dopri5 { rtol: 1e-10 }, ..SolverOptions::default() });
+    assert!(rk4.energy_error.abs() < 1e-6, "energy {}", rk4.energy_error);
+    for (a, b) in [
+        (rk4.peak_upper_accel_g, reference.peak_upper_accel_g),
+        (rk4.peak_lower_accel_g, reference.peak_lower_accel_g),
+        (rk4.max_stroke_m, reference.max_stroke_m),
+        (rk4.peak_ground_force_n, reference.peak_ground_force_n),
+    ] {
+        assert!((a / b - 1.0).abs() < 1e-3, "rk4 {a} vs {b}");
+    }
+}
+
+/// The same input gives bit-identical results.
+#[test]
+fn runs_are_deterministic() {
+    let g = naca(&[("strut.inclination", "5 deg"), ("strut.upper_bearing_friction", "0.05")]);
+    let l = LandingConditions { sink_rate_mps: 3.1, lift_factor: 0.9, forward_speed_mps: 60.0 };
+    assert_eq!(simulate(&g, &l, &SolverOptions::default()), simulate(&g, &l, &SolverOptions::default()));
+}
+
+/// Over a sweep of sink rates, lift, C_d, inclination, friction and forward speed: no NaN in any
+/// reported metric, no divergence, and physically ordered results.
+#[test]
+fn sweep_gives_finite_physical_results() {
+    for sink in [0.0, 0.5, 1.5, 3.0, 4.5, 6.0] {
+        for lift in [0.0, 0.67, 1.0, 1.2] {
+            for (cd, phi, mu, v_h) in [("0.9", "0 deg", "0", 0.0), ("0.6", "8 deg", "0.1", 70.0), ("1.2", "-5 deg", "0.3", 30.0)] {
+                let g = naca(&[
+                    ("strut.discharge_coefficient", cd),
+                    ("strut.inclination", phi),
+                    ("strut.upper_bearing_friction", mu),
+                    ("strut.lower_bearing_friction", mu),
+                ]);
+                let l = LandingConditions { sink_rate_mps: sink, lift_factor: lift, forward_speed_mps: v_h };
+                let o = simulate(&g, &l, &SolverOptions::default());
+                let what = format!("sink {sink} lift {lift} C_d {cd} phi {phi} mu {mu}: {:?}", o.status);
+                assert!(o.status.has_values(), "{what}");
+                for (k, v) in o.metrics() {
+                    assert!(v.is_none_or(f64::is_finite), "{what}: {k} = {v:?}");
+                }
+                assert!(o.peak_ground_force_n >= 0.0 && o.max_stroke_m >= 0.0, "{what}");
+                assert!(o.max_stroke_m <= g.strut.max_stroke_m * 1.05, "{what}: stroke {}", o.max_stroke_m);
+                if sink > 0.0 {
+                    assert!(o.energy_error.abs() < 1e-4, "{what}: energy {}", o.energy_error);
+                }
+            }
+        }
+    }
+}

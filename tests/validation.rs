@@ -1,0 +1,37 @@
+//! The validation suite (`touchdown validate`) as tests: every check of every source must pass.
+//! Each check carries its source (report, equation, analytic solution or reference run); see
+//! `src/validate/`.
+
+use touchdown::validate::{self, Check};
+
+fn assert_all_pass(group: &str, checks: Vec<Check>, at_least: usize) {
+    let failed: Vec<Check> = checks.iter().filter(|c| !c.passed()).cloned().collect();
+    assert!(failed.is_empty(), "{group}: {} of {} checks failed:\n{}", failed.len(), checks.len(), validate::table(&failed, false));
+    assert!(checks.len() >= at_least, "{group}: only {} checks", checks.len());
+}
+
+#[test]
+fn naca1154_breakout_u0_drop_tests_and_parameter_studies() {
+    assert_all_pass("NACA 1154", validate::naca1154::checks(), 40);
+}
+
+#[test]
+fn generalized_and_theisen_analytic_solutions() {
+    assert_all_pass("analytic", touchdown::analytic::checks(), 50);
+}
+
+#[test]
+fn theisen_dead_zone_and_exact_case_with_the_engine() {
+    assert_all_pass("Theisen (engine)", validate::theisen::checks(), 6);
+}
+
+#[test]
+fn wahi_exact_checks() {
+    assert_all_pass("Wahi", validate::wahi::checks(), 10);
+}
+
+/// Default settings: every peak within 0.1 % of a 1e-10 run; energy closed to 1e-6 there.
+#[test]
+fn default_settings_converge_to_the_tight_reference() {
+    assert_all_pass("convergence", validate::convergence::checks(), 100);
+}
