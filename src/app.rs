@@ -26,6 +26,9 @@ pub fn run(cli: Cli) -> Result<(), Error> {
 }
 
 fn case(path: &Path, set: &[String], history: Option<&Path>, json: bool, method: Method, max_time_s: f64) -> Result<(), Error> {
+    if let Some(h) = history {
+        crate::output::history::history_format(h)?;
+    }
     let overrides = set.iter().map(|s| split_assignment(s)).collect::<Result<Vec<_>, _>>()?;
     let file = load_gear(path, &overrides)?;
     let sink_rate_mps = file.landing.sink_rate_mps.ok_or_else(|| {

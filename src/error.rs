@@ -25,7 +25,7 @@ impl Error {
     pub fn exit_code(&self) -> u8 {
         match self {
             Error::Failed(_) => 1,
-            Error::Gear(_) | Error::Input(_) => 2,
+            Error::Gear(_) | Error::Input(_) | Error::Output(OutputError::UnknownFormat { .. }) => 2,
             Error::Output(_) => 3,
         }
     }

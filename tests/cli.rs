@@ -207,10 +207,10 @@ fn case_bad_input_exits_2_and_writes_nothing() {
     std::fs::write(&syntax, "name = \"x\"\n\n[mass\nupper = \"2411 lb\"\n").unwrap();
     assert_bad_input(&["case", syntax.to_str().unwrap(), "--history", h], &["syntax.toml", "line 3"], &dir);
 
-    // Unknown history extension: fails, and neither the file nor a temporary is left.
+    // Unknown history extension: bad input (exit 2), and neither the file nor a temporary is left.
     let txt = dir.path("h.txt");
     let o = touchdown(&["case", GEAR, "--history", txt.to_str().unwrap()]);
-    assert!(!o.status.success(), "--history h.txt must fail");
+    assert_eq!(o.status.code(), Some(2), "--history h.txt is bad input");
     assert!(stderr(&o).contains("h.txt"), "stderr should name the file: {}", stderr(&o));
     let left: Vec<String> = dir.entries().into_iter().filter(|n| n.contains("h.")).collect();
     assert!(left.is_empty(), "unknown extension left {left:?}");

@@ -30,13 +30,30 @@ pub const COLUMNS: [(&str, fn(&HistoryRow) -> f64); 17] = [
     ("locked", |r| r.locked),
 ];
 
-/// Write a history to `path`: `.parquet` or `.csv`.
-pub fn write_history(path: &Path, rows: &[HistoryRow]) -> Result<(), OutputError> {
+/// Output formats of a history.
+#[derive(Clone, Copy, Debug, PartialEq, Eq)]
+pub enum HistoryFormat {
+    /// Apache Parquet.
+    Parquet,
+    /// Comma-separated text with a header row.
+    Csv,
+}
+
+/// The format a history path asks for by its extension (checked before any case runs).
+pub fn history_format(path: &Path) -> Result<HistoryFormat, OutputError> {
     let ext = path.extension().and_then(|e| e.to_str()).map(str::to_ascii_lowercase);
     match ext.as_deref() {
-        Some("parquet") => write_parquet(path, rows),
-        Some("csv") => write_csv(path, rows),
+        Some("parquet") => Ok(HistoryFormat::Parquet),
+        Some("csv") => Ok(HistoryFormat::Csv),
         _ => Err(OutputError::UnknownFormat { path: path.to_path_buf() }),
+    }
+}
+
+/// Write a history to `path`: `.parquet` or `.csv`.
+pub fn write_history(path: &Path, rows: &[HistoryRow]) -> Result<(), OutputError> {
+    match history_format(path)? {
+        HistoryFormat::Parquet => write_parquet(path, rows),
+        HistoryFormat::Csv => write_csv(path, rows),
     }
 }
 
