@@ -108,7 +108,7 @@ fn print_table(path: &Path, name: &str, l: &LandingConditions, out: &Outcome, hi
         out.evaluations
     );
     println!();
-    println!("{:<28} {:>16}   {}", "metric", "value", "in report units");
+    println!("{:<28} {:>16}   in report units", "metric", "value");
     for (k, v) in out.metrics() {
         match v {
             Some(v) => println!("{k:<28} {v:>16.6}   {}", us_units(k, v)),

@@ -9,8 +9,11 @@ use std::io::Write;
 use std::path::Path;
 use std::sync::Arc;
 
+/// A history column: its name (with unit) and how to read it from a row.
+pub type Column = (&'static str, fn(&HistoryRow) -> f64);
+
 /// Column names (with units) and accessors, in output order.
-pub const COLUMNS: [(&str, fn(&HistoryRow) -> f64); 17] = [
+pub const COLUMNS: [Column; 17] = [
     ("t_s", |r| r.t_s),
     ("z1_m", |r| r.z1_m),
     ("z2_m", |r| r.z2_m),

@@ -119,6 +119,7 @@ struct Run {
     spin_up: Option<f64>,
     energy_lost_j: f64,
     axial_work_at_max_stroke_j: f64,
+    max_impacts: u32,
     end: Option<(EndReason, Option<Status>)>,
 }
 
@@ -190,6 +191,7 @@ pub fn simulate(gear: &GearParams, landing: &LandingConditions, opts: &SolverOpt
         spin_up: None,
         energy_lost_j: 0.0,
         axial_work_at_max_stroke_j: 0.0,
+        max_impacts: opts.max_impacts,
         end: None,
     };
 
@@ -228,7 +230,7 @@ pub fn simulate(gear: &GearParams, landing: &LandingConditions, opts: &SolverOpt
                 (y1, ode.last, k1, Dense::hermite(t, h_try, &y, &k, &y1, &k1), 0.0)
             }
         };
-        if !(err <= 1.0) || y1.iter().any(|v| !v.is_finite()) {
+        if err.is_nan() || err > 1.0 || y1.iter().any(|v| !v.is_finite()) {
             rejected += 1;
             h = h_try * if err.is_finite() { ode::step_factor(err) } else { 0.2 };
             if h < 1e-13 {
@@ -285,7 +287,7 @@ pub fn simulate(gear: &GearParams, landing: &LandingConditions, opts: &SolverOpt
             // lie a hair before the root).
             let rising: [bool; N_EVENTS] = std::array::from_fn(|e| g[e] < 0.0);
             let mut ye = ye;
-            apply_events(&mut ode, &mut run, &fired, &rising, te, &mut ye, &fe, opts);
+            apply_events(&mut ode, &mut run, &fired, &rising, te, &mut ye, &fe);
             // The discrete state changed: no parabola or refinement may reach back across it.
             run.peaks.break_segment();
             run.dense = [None, None];
@@ -381,7 +383,6 @@ fn apply_events(
     t: f64,
     y: &mut [f64; N_STATE],
     f: &Forces,
-    opts: &SolverOptions,
 ) {
     let gear = ode.gear;
     let c = ode.c;
@@ -401,7 +402,7 @@ fn apply_events(
         } else {
             run.in_contact = true;
             run.impacts += 1;
-            if run.impacts > opts.max_impacts {
+            if run.impacts > run.max_impacts {
                 run.end = Some((EndReason::ImpactLimit, None));
             }
         }
