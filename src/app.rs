@@ -4,7 +4,7 @@ use crate::cli::{Cli, Command, DeviceArg, MethodArg};
 use crate::error::Error;
 use crate::gear::{load_gear, split_assignment};
 use crate::model::params::LandingConditions;
-use crate::solver::{simulate, simulate_batch, Method, Outcome, SolverOptions};
+use crate::solver::{Method, Outcome, SolverOptions, simulate, simulate_batch};
 use crate::units::{FT, LBF};
 use crate::{shipped, validate};
 use std::path::Path;
@@ -25,7 +25,14 @@ pub fn run(cli: Cli) -> Result<(), Error> {
     }
 }
 
-fn case(path: &Path, set: &[String], history: Option<&Path>, json: bool, method: Method, max_time_s: f64) -> Result<(), Error> {
+fn case(
+    path: &Path,
+    set: &[String],
+    history: Option<&Path>,
+    json: bool,
+    method: Method,
+    max_time_s: f64,
+) -> Result<(), Error> {
     if let Some(h) = history {
         crate::output::history::history_format(h)?;
     }

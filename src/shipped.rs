@@ -1,7 +1,7 @@
 //! The gear files shipped in `campaigns/gears/`, embedded in the binary so that `validate` and
 //! `bench` run from any directory on exactly the files a user can read.
 
-use crate::gear::{parse_gear, GearError, GearFile};
+use crate::gear::{GearError, GearFile, parse_gear};
 use std::path::Path;
 
 /// (path relative to the repository, contents) of every shipped gear file.

@@ -51,8 +51,10 @@ impl TempDir {
         self.0.join(name)
     }
     fn entries(&self) -> Vec<String> {
-        let mut v: Vec<String> =
-            std::fs::read_dir(&self.0).unwrap().map(|e| e.unwrap().file_name().to_string_lossy().into_owned()).collect();
+        let mut v: Vec<String> = std::fs::read_dir(&self.0)
+            .unwrap()
+            .map(|e| e.unwrap().file_name().to_string_lossy().into_owned())
+            .collect();
         v.sort();
         v
     }
@@ -125,7 +127,10 @@ fn case_set_overrides_change_results() {
     );
     let at = |cd: &str| {
         let set = format!("strut.discharge_coefficient={cd}");
-        num(&case_json(GEAR, &["--set", "sink_rate_mps=2.7", "--set", "lift_factor=1", "--set", &set]), "peak_upper_accel_g")
+        num(
+            &case_json(GEAR, &["--set", "sink_rate_mps=2.7", "--set", "lift_factor=1", "--set", &set]),
+            "peak_upper_accel_g",
+        )
     };
     let (low_cd, high_cd) = (at("0.7"), at("0.9"));
     assert!(low_cd > high_cd, "C_d 0.7 must raise peak_upper_accel_g over C_d 0.9: {low_cd} vs {high_cd}");
@@ -187,7 +192,11 @@ fn case_bad_input_exits_2_and_writes_nothing() {
     let h = h.to_str().unwrap();
 
     // Misspelled gear key via --set.
-    assert_bad_input(&["case", GEAR, "--set", "strut.orifce_area=1", "--history", h], &["strut.orifce_area", "did you mean"], &dir);
+    assert_bad_input(
+        &["case", GEAR, "--set", "strut.orifce_area=1", "--history", h],
+        &["strut.orifce_area", "did you mean"],
+        &dir,
+    );
     // Missing gear file.
     let missing = dir.path("no_such_gear.toml");
     let missing = missing.to_str().unwrap();
@@ -200,7 +209,11 @@ fn case_bad_input_exits_2_and_writes_nothing() {
     assert!(text.contains(r#"air_volume = "0.03545 ft^3""#), "the shipped gear changed; update this test");
     let bad_unit = dir.path("bad_unit.toml");
     std::fs::write(&bad_unit, text.replace(r#"air_volume = "0.03545 ft^3""#, r#"air_volume = "3 psi""#)).unwrap();
-    assert_bad_input(&["case", bad_unit.to_str().unwrap(), "--history", h], &["strut.air_volume", "bad_unit.toml"], &dir);
+    assert_bad_input(
+        &["case", bad_unit.to_str().unwrap(), "--history", h],
+        &["strut.air_volume", "bad_unit.toml"],
+        &dir,
+    );
 
     // A TOML syntax error on line 3.
     let syntax = dir.path("syntax.toml");

@@ -52,10 +52,7 @@ fn rel(a: f64, b: f64) -> f64 {
 }
 
 fn sets(pairs: &[&str]) -> Vec<(String, String)> {
-    pairs
-        .iter()
-        .map(|s| split_assignment(s).expect("KEY=VALUE"))
-        .collect()
+    pairs.iter().map(|s| split_assignment(s).expect("KEY=VALUE")).collect()
 }
 
 #[test]
@@ -72,9 +69,7 @@ fn loads_and_converts() {
     assert!(rel(s.oil_density_kg_m3, 1.65 * SLUG / FT.powi(3)) < 1e-14);
     assert!(rel(s.air_pressure_abs_pa, 6264.0 * LBF / (FT * FT)) < 1e-14);
     assert!(rel(g.gear.tire.wheel_inertia_kg_m2, 0.5 * 1.3558179483314) < 1e-12);
-    let TireLaw::Segments { len, breaks_m, .. } = g.gear.tire.law else {
-        panic!("power-law tire")
-    };
+    let TireLaw::Segments { len, breaks_m, .. } = g.gear.tire.law else { panic!("power-law tire") };
     assert_eq!(len, 2);
     let d = 27.0 * INCH;
     assert!(rel(breaks_m[1], d * (78.6f64 / 813.6).powf(1.0 / 1.46)) < 1e-12);
@@ -108,60 +103,36 @@ fn error_messages_name_file_key_and_fix() {
     let missing = Path::new("/nonexistent/touchdown/gear.toml");
     let e = load_gear(missing, &[]).unwrap_err();
     assert!(matches!(e, GearError::Io { .. }));
-    assert!(
-        e.to_string()
-            .starts_with("/nonexistent/touchdown/gear.toml: cannot read the gear file"),
-        "{e}"
-    );
+    assert!(e.to_string().starts_with("/nonexistent/touchdown/gear.toml: cannot read the gear file"), "{e}");
 
     let path = write_gear(
         "errors",
         "bad.toml",
-        &GEAR.replace(
-            "orifice_area = \"0.0005585 ft^2\"",
-            "orifice_area = \"3 psi\"",
-        ),
+        &GEAR.replace("orifice_area = \"0.0005585 ft^2\"", "orifice_area = \"3 psi\""),
     );
     let e = load_gear(&path, &[]).unwrap_err().to_string();
     let want = "strut.orifice_area: expected an area such as \"0.08 in^2\" or orifice_area_m2 = 5.2e-5, got \"3 psi\" (a pressure)";
     assert_eq!(e, format!("{}: {want}", path.display()));
 
-    let path = write_gear(
-        "errors",
-        "typo.toml",
-        &GEAR.replace("max_stroke =", "max_strok ="),
-    );
+    let path = write_gear("errors", "typo.toml", &GEAR.replace("max_stroke =", "max_strok ="));
     let e = load_gear(&path, &[]).unwrap_err();
-    assert!(
-        matches!(&e, GearError::UnknownKey { hint: Some(h), .. } if h.contains("max_stroke")),
-        "{e}"
-    );
+    assert!(matches!(&e, GearError::UnknownKey { hint: Some(h), .. } if h.contains("max_stroke")), "{e}");
 
     let path = write_gear("errors", "ok.toml", GEAR);
-    let e = load_gear(&path, &sets(&["strut.polytropic_exponnt=1.3"]))
-        .unwrap_err()
-        .to_string();
-    assert!(e.ends_with("--set strut.polytropic_exponnt: unknown key; did you mean \"strut.polytropic_exponent\"?"), "{e}");
-
-    let e = load_gear(&path, &sets(&["strut.air_volume_m3=1e-4"]))
-        .unwrap_err()
-        .to_string();
+    let e = load_gear(&path, &sets(&["strut.polytropic_exponnt=1.3"])).unwrap_err().to_string();
     assert!(
-        e.contains("strut.air_volume_m3: air volume too small for the stroke"),
+        e.ends_with("--set strut.polytropic_exponnt: unknown key; did you mean \"strut.polytropic_exponent\"?"),
         "{e}"
     );
+
+    let e = load_gear(&path, &sets(&["strut.air_volume_m3=1e-4"])).unwrap_err().to_string();
+    assert!(e.contains("strut.air_volume_m3: air volume too small for the stroke"), "{e}");
 }
 
 #[test]
 fn quantities_by_dimension() {
     assert_eq!(parse_quantity("1 in", Dimension::Length).unwrap(), 0.0254);
-    assert_eq!(
-        parse_quantity("78.6e3 lb", Dimension::Force).unwrap(),
-        78.6e3 * LBF
-    );
+    assert_eq!(parse_quantity("78.6e3 lb", Dimension::Force).unwrap(), 78.6e3 * LBF);
     let e = parse_quantity("3 psi", Dimension::Area).unwrap_err();
-    assert_eq!(
-        e.to_string(),
-        "expected an area such as \"0.08 in^2\", got \"3 psi\" (a pressure)"
-    );
+    assert_eq!(e.to_string(), "expected an area such as \"0.08 in^2\", got \"3 psi\" (a pressure)");
 }

@@ -3,7 +3,7 @@
 
 use touchdown::model::params::LandingConditions;
 use touchdown::shipped;
-use touchdown::solver::{simulate, Method, SolverOptions, Status};
+use touchdown::solver::{Method, SolverOptions, Status, simulate};
 use touchdown::units::FT;
 
 fn naca(overrides: &[(&str, &str)]) -> touchdown::model::params::GearParams {
@@ -51,7 +51,12 @@ fn static_friction_sticks_the_strut_at_a_stroke() {
     ]);
     let o = simulate(&g, &landing(2.0, 0.7), &with_history());
     let stuck = o.history.iter().find(|r| r.locked == 1.0 && r.stroke_m > 0.05).expect("sticking");
-    assert!((stuck.stroke_m - o.max_stroke_m).abs() < 1e-6 * o.max_stroke_m, "stuck at {} of {}", stuck.stroke_m, o.max_stroke_m);
+    assert!(
+        (stuck.stroke_m - o.max_stroke_m).abs() < 1e-6 * o.max_stroke_m,
+        "stuck at {} of {}",
+        stuck.stroke_m,
+        o.max_stroke_m
+    );
     assert_eq!(o.status, Status::Ok);
 }
 
@@ -88,8 +93,13 @@ fn rigid_gear_is_no_breakout() {
 fn fixed_step_rk4_matches_the_adaptive_reference() {
     let g = shipped::gear("naca1154-fig3a", &[]).unwrap().gear;
     let l = landing(8.86 * FT, 1.0);
-    let rk4 = simulate(&g, &l, &SolverOptions { method: Method::Rk4 { dt_s: 5e-6 }, max_steps: 1_000_000, ..SolverOptions::default() });
-    let reference = simulate(&g, &l, &SolverOptions { method: Method::Dopri5 { rtol: 1e-10 }, ..SolverOptions::default() });
+    let rk4 = simulate(
+        &g,
+        &l,
+        &SolverOptions { method: Method::Rk4 { dt_s: 5e-6 }, max_steps: 1_000_000, ..SolverOptions::default() },
+    );
+    let reference =
+        simulate(&g, &l, &SolverOptions { method: Method::Dopri5 { rtol: 1e-10 }, ..SolverOptions::default() });
     assert!(rk4.energy_error.abs() < 1e-6, "energy {}", rk4.energy_error);
     for (a, b) in [
         (rk4.peak_upper_accel_g, reference.peak_upper_accel_g),
@@ -115,7 +125,9 @@ fn runs_are_deterministic() {
 fn sweep_gives_finite_physical_results() {
     for sink in [0.0, 0.5, 1.5, 3.0, 4.5, 6.0] {
         for lift in [0.0, 0.67, 1.0, 1.2] {
-            for (cd, phi, mu, v_h) in [("0.9", "0 deg", "0", 0.0), ("0.6", "8 deg", "0.1", 70.0), ("1.2", "-5 deg", "0.3", 30.0)] {
+            for (cd, phi, mu, v_h) in
+                [("0.9", "0 deg", "0", 0.0), ("0.6", "8 deg", "0.1", 70.0), ("1.2", "-5 deg", "0.3", 30.0)]
+            {
                 let g = naca(&[
                     ("strut.discharge_coefficient", cd),
                     ("strut.inclination", phi),

@@ -6,7 +6,13 @@ use touchdown::validate::{self, Check};
 
 fn assert_all_pass(group: &str, checks: Vec<Check>, at_least: usize) {
     let failed: Vec<Check> = checks.iter().filter(|c| !c.passed()).cloned().collect();
-    assert!(failed.is_empty(), "{group}: {} of {} checks failed:\n{}", failed.len(), checks.len(), validate::table(&failed, false));
+    assert!(
+        failed.is_empty(),
+        "{group}: {} of {} checks failed:\n{}",
+        failed.len(),
+        checks.len(),
+        validate::table(&failed, false)
+    );
     assert!(checks.len() >= at_least, "{group}: only {} checks", checks.len());
 }
 

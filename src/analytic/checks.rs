@@ -40,10 +40,7 @@ pub(crate) fn theisen_vc1(c: &mut Vec<Check>, u0ps: &[f64]) {
         let cf = EquivalentSolution::exact_k1_ninth(u);
         if !cf.reaches_end() {
             // λ <= 2K: the closed form tends to ξ = 0 only as x → ∞; so must the exact solution.
-            let o = TheisenOptions {
-                certify: true,
-                ..TheisenOptions::default()
-            };
+            let o = TheisenOptions { certify: true, ..TheisenOptions::default() };
             let n = theisen::solve(u, k1, &[], &o);
             let q = format!(
                 "u0'={u}: λ={:.4} <= 2K={two_k:.4}, closed-form end rows skipped; no end numerically",
@@ -85,14 +82,7 @@ pub(crate) fn theisen_vc1(c: &mut Vec<Check>, u0ps: &[f64]) {
             1e-5,
         ));
         for &(th, un) in &n.samples {
-            c.push(rel(
-                case,
-                &format!("u(θ={th}), {tag}"),
-                cf.u(th),
-                &format!("{T} eqs. (46)-(47)"),
-                un,
-                1e-5,
-            ));
+            c.push(rel(case, &format!("u(θ={th}), {tag}"), cf.u(th), &format!("{T} eqs. (46)-(47)"), un, 1e-5));
         }
         let (tp, up) = cf.peak();
         c.push(rel(
@@ -103,14 +93,7 @@ pub(crate) fn theisen_vc1(c: &mut Vec<Check>, u0ps: &[f64]) {
             n.u_m,
             1e-5,
         ));
-        c.push(rel(
-            case,
-            &format!("θ at u_m, {tag}"),
-            tp,
-            &format!("{T} eq. (45) at the peak"),
-            n.theta_u_m,
-            1e-5,
-        ));
+        c.push(rel(case, &format!("θ at u_m, {tag}"), tp, &format!("{T} eq. (45) at the peak"), n.theta_u_m, 1e-5));
         let tr = cf.theta_rest().unwrap_or(f64::NAN);
         c.push(rel(
             case,
@@ -168,14 +151,7 @@ pub(crate) fn theisen_vc3(c: &mut Vec<Check>, u0ps: &[f64]) {
             1e-9,
         ));
         if u >= 5.0 {
-            c.push(rel(
-                case,
-                &format!("u_m from (B9) vs exact, u0'={u}"),
-                n.u_m,
-                &src,
-                um_b9,
-                0.02,
-            ));
+            c.push(rel(case, &format!("u_m from (B9) vs exact, u0'={u}"), n.u_m, &src, um_b9, 0.02));
         }
         c.push(Check::value(
             "Theisen VC10",
@@ -190,11 +166,7 @@ pub(crate) fn theisen_vc3(c: &mut Vec<Check>, u0ps: &[f64]) {
     let grows = b9_errors.windows(2).all(|w| w[0] > w[1]);
     let q = format!(
         "(B9) u_m error grows as u0' falls ({})",
-        b9_errors
-            .iter()
-            .map(|e| format!("{:.2}%", 100.0 * e))
-            .collect::<Vec<_>>()
-            .join(", ")
+        b9_errors.iter().map(|e| format!("{:.2}%", 100.0 * e)).collect::<Vec<_>>().join(", ")
     );
     c.push(Check::finding(
         case,
@@ -233,14 +205,7 @@ pub(crate) fn theisen_vc4(c: &mut Vec<Check>) {
     let (a, b) = (1.5, 3.0);
     let g = |f: f64| r_exact(a + f * (b - a)) - 0.2;
     let cross = a + find_root(g, g(0.0), g(1.0)) * (b - a);
-    c.push(Check::value(
-        case,
-        "u0' where r(exact u_m) = 0.2",
-        2.0,
-        &src,
-        cross,
-        Tolerance::Absolute(0.1),
-    ));
+    c.push(Check::value(case, "u0' where r(exact u_m) = 0.2", 2.0, &src, cross, Tolerance::Absolute(0.1)));
 }
 
 /// VC11: the elliptic kernel at k² = ½.
@@ -255,14 +220,7 @@ pub(crate) fn theisen_vc11(c: &mut Vec<Check>) {
         k,
         Tolerance::Absolute(5e-5),
     ));
-    c.push(rel(
-        case,
-        "sd²(K, k²=½)",
-        2.0,
-        &format!("{T} eq. (B6): sd²K = 1/k'²"),
-        jacobi(k, 0.5).sd().powi(2),
-        1e-7,
-    ));
+    c.push(rel(case, "sd²(K, k²=½)", 2.0, &format!("{T} eq. (B6): sd²K = 1/k'²"), jacobi(k, 0.5).sd().powi(2), 1e-7));
     c.push(rel(
         case,
         "∫₀^{2K} E(am v) dv (quadrature)",
@@ -281,33 +239,10 @@ pub(crate) fn naca_v3(c: &mut Vec<Check>, u0ps: &[f64]) {
         let ad = generalized_solution(u);
         let rk = solve_rk4(u, 0.08, 1e3);
         let src = format!("{N} App. A (A32), V3: RK4 at Δθ = 0.08 within 0.1 % on the peaks");
-        c.push(rel(
-            case,
-            &format!("u2,max, RK4 Δθ=0.08 vs DP5 rtol 1e-11, u0'={u}"),
-            ad.u2_max,
-            &src,
-            rk.u2_max,
-            1e-3,
-        ));
-        let (u1a, u1r) = (
-            ad.rest.map_or(f64::NAN, |r| r.u1_max),
-            rk.rest.map_or(f64::NAN, |r| r.u1_max),
-        );
-        c.push(rel(
-            case,
-            &format!("u1,max, RK4 Δθ=0.08 vs DP5 rtol 1e-11, u0'={u}"),
-            u1a,
-            &src,
-            u1r,
-            1e-3,
-        ));
-        let loose = solve_adaptive(
-            u,
-            &AdaptiveOptions {
-                rtol: 1e-9,
-                ..AdaptiveOptions::default()
-            },
-        );
+        c.push(rel(case, &format!("u2,max, RK4 Δθ=0.08 vs DP5 rtol 1e-11, u0'={u}"), ad.u2_max, &src, rk.u2_max, 1e-3));
+        let (u1a, u1r) = (ad.rest.map_or(f64::NAN, |r| r.u1_max), rk.rest.map_or(f64::NAN, |r| r.u1_max));
+        c.push(rel(case, &format!("u1,max, RK4 Δθ=0.08 vs DP5 rtol 1e-11, u0'={u}"), u1a, &src, u1r, 1e-3));
+        let loose = solve_adaptive(u, &AdaptiveOptions { rtol: 1e-9, ..AdaptiveOptions::default() });
         c.push(rel(
             case,
             &format!("u1,max converged (DP5 rtol 1e-9 vs 1e-11), u0'={u}"),
@@ -336,14 +271,7 @@ pub(crate) fn naca_v3(c: &mut Vec<Check>, u0ps: &[f64]) {
         let th = theisen::solve(u, 0.0, &[], &TheisenOptions::default());
         let src = format!("{T} eqs. (28)-(39) with K1 = 0 ≡ {N} eq. (21)");
         let (te, u1e, _) = th.end.unwrap_or((f64::NAN, f64::NAN, f64::NAN));
-        c.push(rel(
-            case,
-            &format!("u2,max in θ vs ξ-x variables, u0'={u}"),
-            th.u_m,
-            &src,
-            ad.u2_max,
-            1e-8,
-        ));
+        c.push(rel(case, &format!("u2,max in θ vs ξ-x variables, u0'={u}"), th.u_m, &src, ad.u2_max, 1e-8));
         c.push(rel(
             case,
             &format!("u1,max in θ vs ξ-x variables, u0'={u}"),
@@ -353,22 +281,8 @@ pub(crate) fn naca_v3(c: &mut Vec<Check>, u0ps: &[f64]) {
             1e-8,
         ));
         let end = ad.end.map_or((f64::NAN, f64::NAN), |e| (e.theta, e.sigma_max));
-        c.push(rel(
-            case,
-            &format!("θ_end (u2 back to 0) in θ vs ξ-x variables, u0'={u}"),
-            te,
-            &src,
-            end.0,
-            1e-8,
-        ));
-        c.push(rel(
-            case,
-            &format!("σ_max (at u2 = 0) in θ vs ξ-x variables, u0'={u}"),
-            u1e,
-            &src,
-            end.1,
-            1e-8,
-        ));
+        c.push(rel(case, &format!("θ_end (u2 back to 0) in θ vs ξ-x variables, u0'={u}"), te, &src, end.0, 1e-8));
+        c.push(rel(case, &format!("σ_max (at u2 = 0) in θ vs ξ-x variables, u0'={u}"), u1e, &src, end.1, 1e-8));
     }
 }
 
@@ -377,25 +291,12 @@ pub(crate) fn naca_v3_threshold(c: &mut Vec<Check>) {
     let case = "NACA 1154 V3 threshold";
     let opts = AdaptiveOptions::default();
     let th = rest_threshold(1.3, 1.6, 1e-6, &opts);
-    let q = format!(
-        "rest threshold u0' (bisection bracket [{:.7}, {:.7}])",
-        th.below, th.above
-    );
+    let q = format!("rest threshold u0' (bisection bracket [{:.7}, {:.7}])", th.below, th.above);
     let src = "issue: threshold near u0' ≈ 1.43 (tol = rounding of 2 decimals); seed 000 §1.10 footnote, §4.4";
-    c.push(Check::value(
-        case,
-        &q,
-        1.43,
-        src,
-        th.estimate(),
-        Tolerance::Absolute(0.005),
-    ));
+    c.push(Check::value(case, &q, 1.43, src, th.estimate(), Tolerance::Absolute(0.005)));
     let below = th.below - 0.005;
     let s = solve_adaptive(below, &opts);
-    let q = format!(
-        "u0'={below:.4}: no rest by θ={}, w≈1/(θ+c): u2/w² = {:.4} ≈ 1",
-        opts.theta_max, s.decay_slope
-    );
+    let q = format!("u0'={below:.4}: no rest by θ={}, w≈1/(θ+c): u2/w² = {:.4} ≈ 1", opts.theta_max, s.decay_slope);
     c.push(Check::finding(
         case,
         &q,
@@ -406,12 +307,7 @@ pub(crate) fn naca_v3_threshold(c: &mut Vec<Check>) {
     let s = solve_adaptive(above, &opts);
     let tr = s.rest.map_or(f64::NAN, |r| r.theta);
     let q = format!("u0'={above:.4}: comes to rest at θ = {tr:.4}, compression ends");
-    c.push(Check::finding(
-        case,
-        &q,
-        &format!("{N} V3"),
-        tr < 10.0 && s.end.is_some(),
-    ));
+    c.push(Check::finding(case, &q, &format!("{N} V3"), tr < 10.0 && s.end.is_some()));
     let (tb, ta) = theisen::no_rebound_threshold(0.0, 1.2, 1.7, 1e-6);
     let q = format!("no-rebound threshold of Theisen K1 = 0, ξ-x variables ([{tb:.7}, {ta:.7}])");
     c.push(Check::value(

@@ -23,11 +23,7 @@ impl<const N: usize> StepView<'_, N> {
         if !(g0 > 0.0 && g1 <= 0.0) {
             return None;
         }
-        let s = if g1 == 0.0 {
-            1.0
-        } else {
-            find_root(|s| g(&self.dense.eval(s)), g0, g1)
-        };
+        let s = if g1 == 0.0 { 1.0 } else { find_root(|s| g(&self.dense.eval(s)), g0, g1) };
         Some((self.dense.t0 + s * self.dense.h, self.dense.eval(s)))
     }
 
@@ -74,22 +70,14 @@ pub fn run_dopri5<const N: usize, S: OdeSystem<N>>(
         let err = error_norm(&st.err, &y, &st.y, rtol, &atol);
         if err.is_nan() || err > 1.0 {
             stats.rejected += 1;
-            let f = if err.is_finite() {
-                step_factor(err).min(1.0)
-            } else {
-                0.2
-            };
+            let f = if err.is_finite() { step_factor(err).min(1.0) } else { 0.2 };
             h *= f;
             last_rejected = true;
             assert!(h > 1e-300, "step size underflow at t = {t}");
             continue;
         }
         stats.accepted += 1;
-        let view = StepView {
-            y0: &y,
-            y1: &st.y,
-            dense: &st.dense,
-        };
+        let view = StepView { y0: &y, y1: &st.y, dense: &st.dense };
         let stop = observe(&view);
         t += h;
         y = st.y;
@@ -117,10 +105,7 @@ pub fn run_rk4<const N: usize, S: OdeSystem<N>>(
     mut observe: impl FnMut(&StepView<N>) -> bool,
 ) -> RunStats {
     let (mut y, mut k) = (y0, sys.rhs(t0, &y0));
-    let mut stats = RunStats {
-        t: t0,
-        ..RunStats::default()
-    };
+    let mut stats = RunStats { t: t0, ..RunStats::default() };
     let n = ((t_end - t0) / h).ceil() as usize;
     for i in 0..n {
         let t = t0 + i as f64 * h;
@@ -128,11 +113,7 @@ pub fn run_rk4<const N: usize, S: OdeSystem<N>>(
         let k1 = sys.rhs(t + h, &y1);
         let dense = Dense::hermite(t, h, &y, &k, &y1, &k1);
         stats.accepted += 1;
-        let stop = observe(&StepView {
-            y0: &y,
-            y1: &y1,
-            dense: &dense,
-        });
+        let stop = observe(&StepView { y0: &y, y1: &y1, dense: &dense });
         y = y1;
         k = k1;
         stats.t = t + h;

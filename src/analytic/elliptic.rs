@@ -49,11 +49,7 @@ pub fn ellip_k(m: f64) -> f64 {
 pub fn ellip_e(m: f64) -> f64 {
     check_m(m);
     let (a, c) = agm_sequence(m);
-    let sum: f64 = c
-        .iter()
-        .enumerate()
-        .map(|(n, cn)| 2f64.powi(n as i32 - 1) * cn * cn)
-        .sum();
+    let sum: f64 = c.iter().enumerate().map(|(n, cn)| 2f64.powi(n as i32 - 1) * cn * cn).sum();
     PI / (2.0 * a[a.len() - 1]) * (1.0 - sum)
 }
 
@@ -159,11 +155,7 @@ fn integrate_jacobi(u: f64, m: f64, f: impl Fn(f64) -> f64) -> f64 {
     let mut sum = 0.0;
     for p in 0..panels {
         let mid = (p as f64 + 0.5) * h;
-        sum += x
-            .iter()
-            .zip(w.iter())
-            .map(|(xi, wi)| wi * f(mid + 0.5 * h * xi))
-            .sum::<f64>();
+        sum += x.iter().zip(w.iter()).map(|(xi, wi)| wi * f(mid + 0.5 * h * xi)).sum::<f64>();
     }
     0.5 * h * sum
 }
@@ -309,10 +301,9 @@ mod tests {
         let v = 1.7;
         let n = 2000;
         let h = v / n as f64;
-        let trap: f64 = (0..=n)
-            .map(|i| legendre_e_of_u(i as f64 * h, 0.5) * if i == 0 || i == n { 0.5 } else { 1.0 })
-            .sum::<f64>()
-            * h;
+        let trap: f64 =
+            (0..=n).map(|i| legendre_e_of_u(i as f64 * h, 0.5) * if i == 0 || i == n { 0.5 } else { 1.0 }).sum::<f64>()
+                * h;
         assert!((integral_of_e(v, 0.5) - trap).abs() < 1e-6);
         assert!((integral_of_e(v, 0.0) - v * v / 2.0).abs() < 1e-14);
     }

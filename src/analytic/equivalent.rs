@@ -38,11 +38,7 @@ pub struct EquivalentSolution {
 impl EquivalentSolution {
     /// The solution for a given H. Seed 001 §2.3.
     pub fn new(u0p: f64, h: f64) -> Self {
-        EquivalentSolution {
-            u0p,
-            h,
-            lambda: 3.0 * (2.0 * h * u0p).sqrt(),
-        }
+        EquivalentSolution { u0p, h, lambda: 3.0 * (2.0 * h * u0p).sqrt() }
     }
 
     /// The exact case K1 = 1/9, H = 1 (seed 001 §2.1, VC1).
@@ -123,10 +119,7 @@ impl EquivalentSolution {
         };
         let v = find_root(g, g(0.0), g(1.0)) * k;
         let e = 1.0 - v / self.lambda;
-        (
-            self.theta_of_v(v),
-            self.u0p / (2.0 * self.h) * e * e * jacobi(v, M).sd().powi(2),
-        )
+        (self.theta_of_v(v), self.u0p / (2.0 * self.h) * e * e * jacobi(v, M).sd().powi(2))
     }
 
     /// θ where u1' = 0 by eq. (50): the root of `u1p` on (θ at the peak, π/H), if it changes sign.
@@ -211,21 +204,12 @@ mod tests {
                 let du1p = (cf.u1p(t + h) - cf.u1p(t - h)) / (2.0 * h);
                 assert!((dudt - up).abs() < 1e-7 * (1.0 + up.abs()), "u0' {u0} θ {t}: eq. 48");
                 // eq. (28): (u1' - u')² = u, with u1' - u' >= 0 (eq. 31).
-                assert!(
-                    (u1p - up - u.sqrt()).abs() < 1e-10 * (1.0 + u0),
-                    "u0' {u0} θ {t}: eq. 28"
-                );
+                assert!((u1p - up - u.sqrt()).abs() < 1e-10 * (1.0 + u0), "u0' {u0} θ {t}: eq. 28");
                 let resid = d2u + 0.5 * up / u.sqrt() + hh * hh * u + 1.0 / 9.0;
-                assert!(
-                    resid.abs() < 1e-4 * (1.0 + u0),
-                    "u0' {u0} θ {t}: eq. 33/40 residual {resid}"
-                );
+                assert!(resid.abs() < 1e-4 * (1.0 + u0), "u0' {u0} θ {t}: eq. 33/40 residual {resid}");
                 if hh == 1.0 {
                     // eq. (29) with K1 = 1/9.
-                    assert!(
-                        (du1p + u + K1_NINTH).abs() < 1e-7 * (1.0 + u0),
-                        "u0' {u0} θ {t}: eq. 29"
-                    );
+                    assert!((du1p + u + K1_NINTH).abs() < 1e-7 * (1.0 + u0), "u0' {u0} θ {t}: eq. 29");
                 }
             }
             // Eq. (45) and eq. (47) are inverse to each other.

@@ -66,13 +66,7 @@ pub struct AdaptiveOptions {
 
 impl Default for AdaptiveOptions {
     fn default() -> Self {
-        AdaptiveOptions {
-            rtol: 1e-11,
-            atol: 1e-14,
-            theta_max: 1e3,
-            max_steps: 10_000_000,
-            certify: false,
-        }
+        AdaptiveOptions { rtol: 1e-11, atol: 1e-14, theta_max: 1e3, max_steps: 10_000_000, certify: false }
     }
 }
 
@@ -231,12 +225,7 @@ impl Tracker {
         });
         let end = self.end.map(|(t, y)| {
             let sigma = y[0] - y[2].max(0.0);
-            EndOfCompression {
-                theta: t,
-                sigma_max: sigma,
-                eta_s: y[3] / (u2_max * sigma),
-                w: y[1],
-            }
+            EndOfCompression { theta: t, sigma_max: sigma, eta_s: y[3] / (u2_max * sigma), w: y[1] }
         });
         GeneralizedSolution {
             u0p: self.u0p,
@@ -261,17 +250,9 @@ fn run_adaptive(u0p: f64, opts: &AdaptiveOptions, stop_at_rest: bool) -> General
     let y0 = series_start(u0p, theta0);
     let mut tr = Tracker::new(u0p, stop_at_rest, opts.certify, theta0, y0);
     let mut sys = |_t: f64, y: &[f64; 5]| rhs(y);
-    let st = run_dopri5(
-        &mut sys,
-        theta0,
-        y0,
-        theta0,
-        opts.rtol,
-        [opts.atol; 5],
-        opts.theta_max,
-        opts.max_steps,
-        |s| tr.observe(s),
-    );
+    let st = run_dopri5(&mut sys, theta0, y0, theta0, opts.rtol, [opts.atol; 5], opts.theta_max, opts.max_steps, |s| {
+        tr.observe(s)
+    });
     tr.finish(st.accepted)
 }
 
@@ -334,18 +315,10 @@ impl RestThreshold {
 /// u1,max, and just above it there is").
 pub fn rest_threshold(lo: f64, hi: f64, tol: f64, opts: &AdaptiveOptions) -> RestThreshold {
     // Pure relative error control: the deciding states u2 and w pass very close to 0.
-    let opts = AdaptiveOptions {
-        certify: true,
-        atol: opts.atol.min(1e-30),
-        ..*opts
-    };
+    let opts = AdaptiveOptions { certify: true, atol: opts.atol.min(1e-30), ..*opts };
     let rests = |u: f64| {
         let s = run_adaptive(u, &opts, true);
-        assert!(
-            s.rest.is_some() || s.no_rest_certified,
-            "u0' = {u}: undecided at θ = {}",
-            s.theta_last
-        );
+        assert!(s.rest.is_some() || s.no_rest_certified, "u0' = {u}: undecided at θ = {}", s.theta_last);
         s.rest.is_some()
     };
     assert!(!rests(lo), "u0' = {lo} comes to rest: not a lower bracket");
@@ -360,11 +333,7 @@ pub fn rest_threshold(lo: f64, hi: f64, tol: f64, opts: &AdaptiveOptions) -> Res
         }
         iterations += 1;
     }
-    RestThreshold {
-        below,
-        above,
-        iterations,
-    }
+    RestThreshold { below, above, iterations }
 }
 
 #[cfg(test)]
@@ -381,11 +350,7 @@ mod tests {
             let f = rhs(&y);
             for i in 0..5 {
                 let d = (p[i] - q[i]) / (2.0 * h);
-                assert!(
-                    (d - f[i]).abs() < 1e-6 * (1.0 + f[i].abs()),
-                    "a {a} component {i}: {d} vs {}",
-                    f[i]
-                );
+                assert!((d - f[i]).abs() < 1e-6 * (1.0 + f[i].abs()), "a {a} component {i}: {d} vs {}", f[i]);
             }
         }
     }
@@ -394,13 +359,7 @@ mod tests {
     #[test]
     fn adaptive_results_converge_and_keep_invariants() {
         for u in [1.5, 2.0, 2.57, 5.0, 8.0] {
-            let a = solve_adaptive(
-                u,
-                &AdaptiveOptions {
-                    rtol: 1e-13,
-                    ..Default::default()
-                },
-            );
+            let a = solve_adaptive(u, &AdaptiveOptions { rtol: 1e-13, ..Default::default() });
             let b = generalized_solution(u);
             let (ra, rb) = (a.rest.unwrap(), b.rest.unwrap());
             let (ea, eb) = (a.end.unwrap(), b.end.unwrap());
@@ -466,10 +425,7 @@ mod tests {
     fn rest_threshold_is_sharp() {
         let o = AdaptiveOptions::default();
         let th = rest_threshold(1.0, 2.0, 1e-6, &o);
-        assert!(
-            th.above - th.below <= 1e-6 && th.below > 1.4270 && th.above < 1.4272,
-            "{th:?}"
-        );
+        assert!(th.above - th.below <= 1e-6 && th.below > 1.4270 && th.above < 1.4272, "{th:?}");
         let cert = AdaptiveOptions { certify: true, ..o };
         for u in [0.1, 1.0, 1.3, 1.42, 1.44, 1.6, 3.0] {
             let long = solve_adaptive(u, &o);
@@ -479,11 +435,7 @@ mod tests {
             assert_eq!(short.no_rest_certified, u < 1.4271, "u0' {u}");
             if long.rest.is_none() {
                 // w ≈ 1/(θ + c): d(1/w)/dθ = u2/w² → 1, and u1 keeps growing.
-                assert!(
-                    (long.decay_slope - 1.0).abs() < 0.01 && long.w_last > 0.0,
-                    "u0' {u}: {}",
-                    long.decay_slope
-                );
+                assert!((long.decay_slope - 1.0).abs() < 0.01 && long.w_last > 0.0, "u0' {u}: {}", long.decay_slope);
                 assert!(long.end.is_none() && long.theta_last >= o.theta_max);
             }
         }

@@ -18,14 +18,7 @@ use super::driver::run_dopri5;
 pub fn rhs(k1: f64, y: &[f64; 6]) -> [f64; 6] {
     let (xi, p) = (y[0], y[1]);
     let xi2 = xi * xi;
-    [
-        p,
-        -p - 2.0 * k1 * xi - 2.0 * xi2 * xi,
-        2.0 * xi,
-        2.0 * xi * (p + xi),
-        -2.0 * xi * (xi2 + k1),
-        2.0 * xi2 * xi2,
-    ]
+    [p, -p - 2.0 * k1 * xi - 2.0 * xi2 * xi, 2.0 * xi, 2.0 * xi * (p + xi), -2.0 * xi * (xi2 + k1), 2.0 * xi2 * xi2]
 }
 
 /// Settings of the numerical solution.
@@ -45,13 +38,7 @@ pub struct TheisenOptions {
 
 impl Default for TheisenOptions {
     fn default() -> Self {
-        TheisenOptions {
-            rtol: 1e-11,
-            atol: 1e-14,
-            theta_max: 1e3,
-            x_max: 1e6,
-            certify: false,
-        }
+        TheisenOptions { rtol: 1e-11, atol: 1e-14, theta_max: 1e3, x_max: 1e6, certify: false }
     }
 }
 
@@ -120,52 +107,42 @@ pub fn solve(u0p: f64, k1: f64, samples: &[f64], opts: &TheisenOptions) -> Theis
     let mut next_sample = 0;
     let mut sys = |_x: f64, y: &[f64; 6]| rhs(k1, y);
     let h0 = 1e-3 / (1.0 + u0p);
-    run_dopri5(
-        &mut sys,
-        0.0,
-        y0,
-        h0,
-        opts.rtol,
-        [opts.atol; 6],
-        opts.x_max,
-        usize::MAX,
-        |s| {
-            if sol.u_m.is_nan()
-                && let Some((_, y)) = s.falling_root(|y| y[1])
-            {
-                sol.u_m = y[0] * y[0];
-                sol.theta_u_m = y[2];
+    run_dopri5(&mut sys, 0.0, y0, h0, opts.rtol, [opts.atol; 6], opts.x_max, usize::MAX, |s| {
+        if sol.u_m.is_nan()
+            && let Some((_, y)) = s.falling_root(|y| y[1])
+        {
+            sol.u_m = y[0] * y[0];
+            sol.theta_u_m = y[2];
+        }
+        if sol.rest.is_none() {
+            sol.rest = s.falling_root(|y| y[4]).map(|(_, y)| (y[2], y[3]));
+        }
+        let end = s.falling_root(|y| y[0]);
+        while next_sample < samples.len() {
+            let ts = samples[next_sample];
+            let hit = s.falling_root(|y| ts - y[2]);
+            let Some((_, y)) = hit else { break };
+            if end.is_some_and(|(_, ye)| ye[2] < ts) {
+                break;
             }
-            if sol.rest.is_none() {
-                sol.rest = s.falling_root(|y| y[4]).map(|(_, y)| (y[2], y[3]));
-            }
-            let end = s.falling_root(|y| y[0]);
-            while next_sample < samples.len() {
-                let ts = samples[next_sample];
-                let hit = s.falling_root(|y| ts - y[2]);
-                let Some((_, y)) = hit else { break };
-                if end.is_some_and(|(_, ye)| ye[2] < ts) {
-                    break;
-                }
-                sol.samples[next_sample].1 = y[0] * y[0];
-                next_sample += 1;
-            }
-            sol.consistency = sol.consistency.max((s.y1[4] - s.y1[1] - s.y1[0]).abs());
-            if let Some((_, y)) = end {
-                sol.energy_drift = sol.energy_drift.max(energy(&y));
-                sol.end = Some((y[2], y[3], y[4]));
-                sol.last = (y[2], y[4]);
-                return true;
-            }
-            sol.energy_drift = sol.energy_drift.max(energy(s.y1));
-            sol.last = (s.y1[2], s.y1[4]);
-            if opts.certify && never_ends(k1, s.y1) {
-                sol.no_end_certified = true;
-                return true;
-            }
-            s.y1[2] >= opts.theta_max
-        },
-    );
+            sol.samples[next_sample].1 = y[0] * y[0];
+            next_sample += 1;
+        }
+        sol.consistency = sol.consistency.max((s.y1[4] - s.y1[1] - s.y1[0]).abs());
+        if let Some((_, y)) = end {
+            sol.energy_drift = sol.energy_drift.max(energy(&y));
+            sol.end = Some((y[2], y[3], y[4]));
+            sol.last = (y[2], y[4]);
+            return true;
+        }
+        sol.energy_drift = sol.energy_drift.max(energy(s.y1));
+        sol.last = (s.y1[2], s.y1[4]);
+        if opts.certify && never_ends(k1, s.y1) {
+            sol.no_end_certified = true;
+            return true;
+        }
+        s.y1[2] >= opts.theta_max
+    });
     sol
 }
 
@@ -174,10 +151,7 @@ pub fn solve(u0p: f64, k1: f64, samples: &[f64], opts: &TheisenOptions) -> Theis
 /// (no end) and `hi` (end), to a bracket narrower than `tol`; returns `(below, above)`. Each
 /// trial stops at the end of compression or at the `never_ends` certificate. Needs K1 < 1/8.
 pub fn no_rebound_threshold(k1: f64, lo: f64, hi: f64, tol: f64) -> (f64, f64) {
-    let opts = TheisenOptions {
-        certify: true,
-        ..TheisenOptions::default()
-    };
+    let opts = TheisenOptions { certify: true, ..TheisenOptions::default() };
     let ends = |u: f64| {
         let s = solve(u, k1, &[], &opts);
         assert!(s.end.is_some() || s.no_end_certified, "u0' = {u}: undecided");

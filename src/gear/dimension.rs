@@ -23,21 +23,11 @@ pub(crate) struct Dims {
 impl Dims {
     /// Dimensions from exponents of (mass, length, time).
     pub const fn mlt(mass: i32, length: i32, time: i32) -> Self {
-        Dims {
-            mass,
-            length,
-            time,
-            angle: 0,
-        }
+        Dims { mass, length, time, angle: 0 }
     }
 
     /// The plane angle.
-    pub const ANGLE: Dims = Dims {
-        mass: 0,
-        length: 0,
-        time: 0,
-        angle: 1,
-    };
+    pub const ANGLE: Dims = Dims { mass: 0, length: 0, time: 0, angle: 1 };
 
     /// `self` times `other` raised to `power`.
     pub fn mul_pow(self, other: Dims, power: i32) -> Dims {
@@ -66,12 +56,7 @@ impl Dims {
             return n.to_string();
         }
         let mut parts = Vec::new();
-        for (sym, e) in [
-            ("kg", self.mass),
-            ("m", self.length),
-            ("s", self.time),
-            ("rad", self.angle),
-        ] {
+        for (sym, e) in [("kg", self.mass), ("m", self.length), ("s", self.time), ("rad", self.angle)] {
             match e {
                 0 => {}
                 1 => parts.push(sym.to_string()),

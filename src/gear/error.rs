@@ -78,10 +78,7 @@ impl QuantityError {
                 format!("{}, got an empty string", expected(*d))
             }
             QuantityError::NoNumber { text, expected: d } => {
-                format!(
-                    "{}, got \"{text}\" (it does not start with a number)",
-                    expected(*d)
-                )
+                format!("{}, got \"{text}\" (it does not start with a number)", expected(*d))
             }
             QuantityError::NotFinite { text } => {
                 format!("\"{text}\" is not a finite number: give a finite value")
@@ -93,20 +90,14 @@ impl QuantityError {
                 let mut s = format!("unknown unit \"{unit}\" in \"{text}\"");
                 match hint {
                     Some(h) => s += &format!(" (did you mean \"{h}\"?)"),
-                    None => {
-                        s += " (known units include m, mm, in, ft, kg, lb, slug, N, lbf, Pa, psi, deg, kn)"
-                    }
+                    None => s += " (known units include m, mm, in, ft, kg, lb, slug, N, lbf, Pa, psi, deg, kn)",
                 }
                 s
             }
             QuantityError::BadExpression { text, detail } => {
                 format!("cannot read the unit of \"{text}\": {detail}")
             }
-            QuantityError::WrongDimension {
-                text,
-                expected: d,
-                found,
-            } => {
+            QuantityError::WrongDimension { text, expected: d, found } => {
                 format!("{}, got \"{text}\" ({found})", expected(*d))
             }
         }
@@ -228,19 +219,13 @@ mod tests {
             hint: Some("\"orifice_area\"".into()),
             from_set: true,
         };
-        assert_eq!(
-            e.to_string(),
-            "g.toml: --set strut.orifce_area: unknown key; did you mean \"orifice_area\"?"
-        );
+        assert_eq!(e.to_string(), "g.toml: --set strut.orifce_area: unknown key; did you mean \"orifice_area\"?");
         let q = QuantityError::WrongDimension {
             text: "3 psi".into(),
             expected: Dimension::Area,
             found: "a pressure".into(),
         };
-        assert_eq!(
-            q.to_string(),
-            "expected an area such as \"0.08 in^2\", got \"3 psi\" (a pressure)"
-        );
+        assert_eq!(q.to_string(), "expected an area such as \"0.08 in^2\", got \"3 psi\" (a pressure)");
         let e = GearError::Quantity {
             path: "campaigns/gears/x.toml".into(),
             key: "strut.orifice_area".into(),

@@ -59,10 +59,7 @@ pub struct GearFile {
 /// Reads the gear file at `path` and applies `overrides` (KEY, VALUE pairs, see
 /// `split_assignment`). A missing or unreadable file is an error naming the path.
 pub fn load_gear(path: &Path, overrides: &[(String, String)]) -> Result<GearFile, GearError> {
-    let text = std::fs::read_to_string(path).map_err(|source| GearError::Io {
-        path: path.to_path_buf(),
-        source,
-    })?;
+    let text = std::fs::read_to_string(path).map_err(|source| GearError::Io { path: path.to_path_buf(), source })?;
     parse_gear(&text, path, overrides)
 }
 
@@ -97,20 +94,12 @@ pub fn load_gear(path: &Path, overrides: &[(String, String)]) -> Result<GearFile
 /// assert!((g.gear.mass.upper_kg - 2411.0 * 0.45359237).abs() < 1e-9);
 /// assert_eq!(g.landing.sink_rate_mps, Some(2.7));
 /// ```
-pub fn parse_gear(
-    text: &str,
-    path: &Path,
-    overrides: &[(String, String)],
-) -> Result<GearFile, GearError> {
-    let mut table: Table = text
-        .parse()
-        .map_err(|e: toml::de::Error| syntax_error(text, path, &e))?;
+pub fn parse_gear(text: &str, path: &Path, overrides: &[(String, String)]) -> Result<GearFile, GearError> {
+    let mut table: Table = text.parse().map_err(|e: toml::de::Error| syntax_error(text, path, &e))?;
     apply_overrides(&mut table, overrides, path)?;
     schema::check_unknown(&table, schema::TOP, "", path)?;
     let top = Section::top(path, &table);
-    let name = top
-        .text("name")?
-        .ok_or_else(|| top.missing("name", "name = \"<short name of the gear>\""))?;
+    let name = top.text("name")?.ok_or_else(|| top.missing("name", "name = \"<short name of the gear>\""))?;
     if name.trim().is_empty() {
         return Err(top.bad("name", "must not be empty: give the gear a short name"));
     }
@@ -143,12 +132,7 @@ fn syntax_error(text: &str, path: &Path, e: &toml::de::Error) -> GearError {
     let line = before.matches('\n').count() + 1;
     let column = before.rsplit('\n').next().map_or(0, |l| l.chars().count()) + 1;
     let message = e.message().trim().replace('\n', "; ");
-    GearError::Syntax {
-        path: path.to_path_buf(),
-        line,
-        column,
-        message,
-    }
+    GearError::Syntax { path: path.to_path_buf(), line, column, message }
 }
 
 fn read_mass(sec: &Section) -> Result<MassParams, GearError> {
@@ -159,21 +143,11 @@ fn read_mass(sec: &Section) -> Result<MassParams, GearError> {
 
 fn read_landing(sec: &Section) -> Result<LandingSpec, GearError> {
     let optional = |name: &str, bound: Bound| -> Result<Option<f64>, GearError> {
-        sec.quantity(name)?
-            .map(|v| sec.check(&v, bound))
-            .transpose()
+        sec.quantity(name)?.map(|v| sec.check(&v, bound)).transpose()
     };
     Ok(LandingSpec {
         sink_rate_mps: optional("sink_rate", Bound::NonNegative)?,
-        lift_factor: sec.number_in(
-            "lift_factor",
-            Bound::Range {
-                lo: 0.0,
-                lo_open: false,
-                hi: 2.0,
-                hi_open: false,
-            },
-        )?,
+        lift_factor: sec.number_in("lift_factor", Bound::Range { lo: 0.0, lo_open: false, hi: 2.0, hi_open: false })?,
         forward_speed_mps: optional("forward_speed", Bound::NonNegative)?,
     })
 }

@@ -36,16 +36,11 @@ pub fn split_assignment(s: &str) -> Result<(String, String), GearError> {
 /// The TOML value of an override's VALUE: a TOML value if it parses, else a bare string.
 pub(crate) fn override_value(text: &str) -> Value {
     let text = text.trim();
-    text.parse::<Value>()
-        .unwrap_or_else(|_| Value::String(text.to_string()))
+    text.parse::<Value>().unwrap_or_else(|_| Value::String(text.to_string()))
 }
 
 /// Applies `overrides` in order to the parsed gear file `root`.
-pub(crate) fn apply_overrides(
-    root: &mut Table,
-    overrides: &[(String, String)],
-    path: &Path,
-) -> Result<(), GearError> {
+pub(crate) fn apply_overrides(root: &mut Table, overrides: &[(String, String)], path: &Path) -> Result<(), GearError> {
     for (key, value) in overrides {
         apply_one(root, key.trim(), override_value(value), path)?;
     }
@@ -54,8 +49,7 @@ pub(crate) fn apply_overrides(
 
 /// Removes every form of `field` and of the fields of its group from `table`.
 fn remove_forms(table: &mut Table, fields: &[Field], field: &Field) {
-    let same =
-        |f: &Field| f.name == field.name || (!field.group.is_empty() && f.group == field.group);
+    let same = |f: &Field| f.name == field.name || (!field.group.is_empty() && f.group == field.group);
     for f in fields.iter().filter(|f| same(f)) {
         for (k, _) in f.forms() {
             table.remove(&k);
@@ -70,11 +64,7 @@ fn apply_one(root: &mut Table, key: &str, value: Value, path: &Path) -> Result<(
         hint: schema::hint_for_dotted(key),
         from_set: true,
     };
-    let bad = |problem: String| GearError::BadValue {
-        path: path.to_path_buf(),
-        key: format!("--set {key}"),
-        problem,
-    };
+    let bad = |problem: String| GearError::BadValue { path: path.to_path_buf(), key: format!("--set {key}"), problem };
     let mut segs: Vec<&str> = key.split('.').collect();
     if segs.iter().any(|s| s.is_empty()) {
         return Err(unknown());
@@ -102,15 +92,11 @@ fn apply_one(root: &mut Table, key: &str, value: Value, path: &Path) -> Result<(
                         cur.insert(seg.to_string(), v);
                     }
                 }
-                let entry = cur
-                    .entry(seg.to_string())
-                    .or_insert_with(|| Value::Table(Table::new()));
+                let entry = cur.entry(seg.to_string()).or_insert_with(|| Value::Table(Table::new()));
                 cur = match entry {
                     Value::Table(t) => t,
                     _ => {
-                        return Err(bad(format!(
-                            "{here} in the file is not a table, so it has no keys to set"
-                        )));
+                        return Err(bad(format!("{here} in the file is not a table, so it has no keys to set")));
                     }
                 };
                 fields = sub;
@@ -120,14 +106,10 @@ fn apply_one(root: &mut Table, key: &str, value: Value, path: &Path) -> Result<(
                 let example = format!("{here}.0.{}", sub[0].name);
                 let index = segs.get(i + 1).and_then(|s| s.parse::<usize>().ok());
                 let (Some(index), true) = (index, i + 2 < segs.len()) else {
-                    return Err(bad(format!(
-                        "{here} is an array of tables: set a key of one entry, as in {example}"
-                    )));
+                    return Err(bad(format!("{here} is an array of tables: set a key of one entry, as in {example}")));
                 };
                 let Some(Value::Array(items)) = cur.get_mut(seg) else {
-                    return Err(bad(format!(
-                        "the file has no {here} array to set an entry of"
-                    )));
+                    return Err(bad(format!("the file has no {here} array to set an entry of")));
                 };
                 let len = items.len();
                 cur = match items.get_mut(index) {
@@ -142,9 +124,7 @@ fn apply_one(root: &mut Table, key: &str, value: Value, path: &Path) -> Result<(
                 i += 2;
             }
             _ => {
-                return Err(bad(format!(
-                    "{here} is a value, not a table, so it has no keys to set"
-                )));
+                return Err(bad(format!("{here} is a value, not a table, so it has no keys to set")));
             }
         }
     }
@@ -156,32 +136,17 @@ mod tests {
 
     fn applied(file: &str, sets: &[(&str, &str)]) -> Result<Table, GearError> {
         let mut t: Table = file.parse().expect("test toml");
-        let sets: Vec<(String, String)> = sets
-            .iter()
-            .map(|(k, v)| (k.to_string(), v.to_string()))
-            .collect();
+        let sets: Vec<(String, String)> = sets.iter().map(|(k, v)| (k.to_string(), v.to_string())).collect();
         apply_overrides(&mut t, &sets, Path::new("g.toml"))?;
         Ok(t)
     }
 
     #[test]
     fn split_assignment_forms() {
-        assert_eq!(
-            split_assignment("lift_factor=0.667").unwrap(),
-            ("lift_factor".into(), "0.667".into())
-        );
-        assert_eq!(
-            split_assignment("a=b=c").unwrap(),
-            ("a".into(), "b=c".into())
-        );
-        assert!(matches!(
-            split_assignment("=3"),
-            Err(GearError::BadAssignment { .. })
-        ));
-        assert!(matches!(
-            split_assignment("x"),
-            Err(GearError::BadAssignment { .. })
-        ));
+        assert_eq!(split_assignment("lift_factor=0.667").unwrap(), ("lift_factor".into(), "0.667".into()));
+        assert_eq!(split_assignment("a=b=c").unwrap(), ("a".into(), "b=c".into()));
+        assert!(matches!(split_assignment("=3"), Err(GearError::BadAssignment { .. })));
+        assert!(matches!(split_assignment("x"), Err(GearError::BadAssignment { .. })));
     }
 
     #[test]
@@ -190,20 +155,13 @@ mod tests {
         assert_eq!(override_value("1094"), Value::Integer(1094));
         assert_eq!(override_value("\"gauge\""), Value::String("gauge".into()));
         assert_eq!(override_value("gauge"), Value::String("gauge".into()));
-        assert_eq!(
-            override_value("0.08 in^2"),
-            Value::String("0.08 in^2".into())
-        );
+        assert_eq!(override_value("0.08 in^2"), Value::String("0.08 in^2".into()));
         assert!(matches!(override_value("[0, 0.1]"), Value::Array(a) if a.len() == 2));
     }
 
     #[test]
     fn one_form_replaces_the_others() {
-        let t = applied(
-            "[mass]\nupper = \"2411 lb\"\nlower = \"131 lb\"",
-            &[("mass.upper_kg", "1094")],
-        )
-        .unwrap();
+        let t = applied("[mass]\nupper = \"2411 lb\"\nlower = \"131 lb\"", &[("mass.upper_kg", "1094")]).unwrap();
         let mass = t["mass"].as_table().unwrap();
         assert_eq!(mass.get("upper"), None);
         assert_eq!(mass["upper_kg"], Value::Integer(1094));
@@ -217,11 +175,7 @@ mod tests {
         let strut = t["strut"].as_table().unwrap();
         assert_eq!(strut.get("metering_pin"), None);
         assert_eq!(strut["orifice_area"], Value::String("0.08 in^2".into()));
-        let t = applied(
-            "[strut]\norifice_area_m2 = 5e-5",
-            &[("strut.metering_pin.stroke_m", "[0, 0.2]")],
-        )
-        .unwrap();
+        let t = applied("[strut]\norifice_area_m2 = 5e-5", &[("strut.metering_pin.stroke_m", "[0, 0.2]")]).unwrap();
         let strut = t["strut"].as_table().unwrap();
         assert_eq!(strut.get("orifice_area_m2"), None);
         assert!(strut["metering_pin"]["stroke_m"].is_array());
@@ -229,18 +183,10 @@ mod tests {
 
     #[test]
     fn landing_keys_at_top_level_create_the_table() {
-        let t = applied(
-            "name = \"x\"",
-            &[("sink_rate_mps", "2.7"), ("lift_factor", "0.667")],
-        )
-        .unwrap();
+        let t = applied("name = \"x\"", &[("sink_rate_mps", "2.7"), ("lift_factor", "0.667")]).unwrap();
         assert_eq!(t["landing"]["sink_rate_mps"], Value::Float(2.7));
         assert_eq!(t["landing"]["lift_factor"], Value::Float(0.667));
-        let t = applied(
-            "[landing]\nsink_rate = \"8.86 ft/s\"",
-            &[("landing.sink_rate_mps", "3")],
-        )
-        .unwrap();
+        let t = applied("[landing]\nsink_rate = \"8.86 ft/s\"", &[("landing.sink_rate_mps", "3")]).unwrap();
         assert_eq!(t["landing"].as_table().unwrap().get("sink_rate"), None);
     }
 
@@ -263,15 +209,9 @@ mod tests {
             "g.toml: --set strut.dischage_coefficient: unknown key; did you mean \"strut.discharge_coefficient\"?"
         );
         let e = applied("", &[("upper_kg", "1000")]).unwrap_err();
-        assert!(
-            e.to_string().contains("did you mean \"mass.upper_kg\""),
-            "{e}"
-        );
+        assert!(e.to_string().contains("did you mean \"mass.upper_kg\""), "{e}");
         let e = applied("", &[("mass.upper_kg.x", "1")]).unwrap_err();
         assert!(e.to_string().contains("is a value, not a table"), "{e}");
-        assert!(matches!(
-            applied("", &[("strut..x", "1")]),
-            Err(GearError::UnknownKey { from_set: true, .. })
-        ));
+        assert!(matches!(applied("", &[("strut..x", "1")]), Err(GearError::UnknownKey { from_set: true, .. })));
     }
 }

@@ -120,10 +120,7 @@ pub fn parse_quantity(text: &str, dim: Dimension) -> Result<f64, QuantityError> 
         return Err(QuantityError::Empty { expected: dim });
     }
     let split = number_end(t);
-    let no_number = || QuantityError::NoNumber {
-        text: t.to_string(),
-        expected: dim,
-    };
+    let no_number = || QuantityError::NoNumber { text: t.to_string(), expected: dim };
     if split == 0 {
         return Err(no_number());
     }
@@ -131,20 +128,13 @@ pub fn parse_quantity(text: &str, dim: Dimension) -> Result<f64, QuantityError> 
     let unit_text = t[split..].trim();
     if unit_text.is_empty() {
         if dim != Dimension::Dimensionless {
-            return Err(QuantityError::MissingUnit {
-                text: t.to_string(),
-                expected: dim,
-            });
+            return Err(QuantityError::MissingUnit { text: t.to_string(), expected: dim });
         }
         return finite(number, t);
     }
     let (mut factor, dims, uses_lb) = parse_unit(unit_text, Lb::Mass, t)?;
     if dims != dim.dims() {
-        let as_force = if uses_lb {
-            Some(parse_unit(unit_text, Lb::Force, t)?)
-        } else {
-            None
-        };
+        let as_force = if uses_lb { Some(parse_unit(unit_text, Lb::Force, t)?) } else { None };
         match as_force {
             Some((f, d, _)) if d == dim.dims() => factor = f,
             _ => {
@@ -160,13 +150,7 @@ pub fn parse_quantity(text: &str, dim: Dimension) -> Result<f64, QuantityError> 
 }
 
 fn finite(v: f64, text: &str) -> Result<f64, QuantityError> {
-    if v.is_finite() {
-        Ok(v)
-    } else {
-        Err(QuantityError::NotFinite {
-            text: text.to_string(),
-        })
-    }
+    if v.is_finite() { Ok(v) } else { Err(QuantityError::NotFinite { text: text.to_string() }) }
 }
 
 /// Byte length of the leading number: `[+-]digits[.digits][(e|E)[+-]digits]`, 0 if none.
@@ -178,11 +162,7 @@ fn number_end(t: &str) -> usize {
         }
         i
     };
-    let mut i = if matches!(b.first(), Some(b'+' | b'-')) {
-        1
-    } else {
-        0
-    };
+    let mut i = if matches!(b.first(), Some(b'+' | b'-')) { 1 } else { 0 };
     let int_end = digits(i);
     let mut any = int_end > i;
     i = int_end;
@@ -209,10 +189,7 @@ fn number_end(t: &str) -> usize {
 
 /// Reads a unit expression: (SI factor, dimensions, whether it contains a bare `lb`).
 fn parse_unit(expr: &str, lb: Lb, text: &str) -> Result<(f64, Dims, bool), QuantityError> {
-    let bad = |detail: String| QuantityError::BadExpression {
-        text: text.to_string(),
-        detail,
-    };
+    let bad = |detail: String| QuantityError::BadExpression { text: text.to_string(), detail };
     let chars: Vec<char> = expr.chars().collect();
     let (mut factor, mut dims, mut uses_lb) = (1.0_f64, Dims::default(), false);
     let mut sign = 1; // +1 multiply, -1 divide the next unit
@@ -239,18 +216,12 @@ fn parse_unit(expr: &str, lb: Lb, text: &str) -> Result<(f64, Dims, bool), Quant
             i = next;
             let (f, d) = if name == "lb" {
                 uses_lb = true;
-                if lb == Lb::Mass {
-                    (LB, MASS)
-                } else {
-                    (LBF, FORCE)
-                }
+                if lb == Lb::Mass { (LB, MASS) } else { (LBF, FORCE) }
             } else {
-                let u = UNITS.iter().find(|u| u.name == name).ok_or_else(|| {
-                    QuantityError::UnknownUnit {
-                        text: text.to_string(),
-                        hint: unit_hint(&name),
-                        unit: name.clone(),
-                    }
+                let u = UNITS.iter().find(|u| u.name == name).ok_or_else(|| QuantityError::UnknownUnit {
+                    text: text.to_string(),
+                    hint: unit_hint(&name),
+                    unit: name.clone(),
                 })?;
                 (u.factor, u.dims)
             };
@@ -259,9 +230,7 @@ fn parse_unit(expr: &str, lb: Lb, text: &str) -> Result<(f64, Dims, bool), Quant
             sign = 1;
             after_op = false;
         } else if c == '(' || c == ')' {
-            return Err(bad(
-                "parentheses are not supported: write kg/m^3 or kg*m^-3".to_string(),
-            ));
+            return Err(bad("parentheses are not supported: write kg/m^3 or kg*m^-3".to_string()));
         } else {
             return Err(bad(format!("unexpected character \"{c}\"")));
         }
@@ -307,9 +276,7 @@ fn unit_hint(name: &str) -> Option<&'static str> {
         return Some(n);
     }
     if name.len() >= 3 {
-        return names
-            .filter(|n| n.len() >= 2)
-            .find(|n| strsim::levenshtein(n, name) == 1);
+        return names.filter(|n| n.len() >= 2).find(|n| strsim::levenshtein(n, name) == 1);
     }
     None
 }
@@ -414,19 +381,13 @@ mod tests {
         assert!(matches!(e, QuantityError::WrongDimension { .. }), "{e}");
         // neither reading fits: the mass reading is reported
         let e = parse_quantity("3 lb", Length).unwrap_err();
-        assert_eq!(
-            e.to_string(),
-            "expected a length such as \"12 in\", got \"3 lb\" (a mass)"
-        );
+        assert_eq!(e.to_string(), "expected a length such as \"12 in\", got \"3 lb\" (a mass)");
     }
 
     #[test]
     fn dimension_mismatch_says_expected_and_found() {
         let e = parse_quantity("3 psi", Area).unwrap_err();
-        assert_eq!(
-            e.to_string(),
-            "expected an area such as \"0.08 in^2\", got \"3 psi\" (a pressure)"
-        );
+        assert_eq!(e.to_string(), "expected an area such as \"0.08 in^2\", got \"3 psi\" (a pressure)");
         let e = parse_quantity("3 ft/s^2", Velocity).unwrap_err();
         assert!(e.to_string().ends_with("(an acceleration)"), "{e}");
         let e = parse_quantity("3 deg", Dimensionless).unwrap_err();
@@ -437,46 +398,16 @@ mod tests {
 
     #[test]
     fn malformed_strings() {
-        assert!(matches!(
-            parse_quantity("", Length),
-            Err(QuantityError::Empty { .. })
-        ));
-        assert!(matches!(
-            parse_quantity("in 3", Length),
-            Err(QuantityError::NoNumber { .. })
-        ));
-        assert!(matches!(
-            parse_quantity("nan m", Length),
-            Err(QuantityError::NoNumber { .. })
-        ));
-        assert!(matches!(
-            parse_quantity("1e999 m", Length),
-            Err(QuantityError::NotFinite { .. })
-        ));
-        assert!(matches!(
-            parse_quantity("0.08", Area),
-            Err(QuantityError::MissingUnit { .. })
-        ));
-        assert!(matches!(
-            parse_quantity("3 in^", Length),
-            Err(QuantityError::BadExpression { .. })
-        ));
-        assert!(matches!(
-            parse_quantity("3 /in", Length),
-            Err(QuantityError::BadExpression { .. })
-        ));
-        assert!(matches!(
-            parse_quantity("3 N/", Force),
-            Err(QuantityError::BadExpression { .. })
-        ));
-        assert!(matches!(
-            parse_quantity("3 kg/(m)", Density),
-            Err(QuantityError::BadExpression { .. })
-        ));
-        assert!(matches!(
-            parse_quantity("3 m%", Length),
-            Err(QuantityError::BadExpression { .. })
-        ));
+        assert!(matches!(parse_quantity("", Length), Err(QuantityError::Empty { .. })));
+        assert!(matches!(parse_quantity("in 3", Length), Err(QuantityError::NoNumber { .. })));
+        assert!(matches!(parse_quantity("nan m", Length), Err(QuantityError::NoNumber { .. })));
+        assert!(matches!(parse_quantity("1e999 m", Length), Err(QuantityError::NotFinite { .. })));
+        assert!(matches!(parse_quantity("0.08", Area), Err(QuantityError::MissingUnit { .. })));
+        assert!(matches!(parse_quantity("3 in^", Length), Err(QuantityError::BadExpression { .. })));
+        assert!(matches!(parse_quantity("3 /in", Length), Err(QuantityError::BadExpression { .. })));
+        assert!(matches!(parse_quantity("3 N/", Force), Err(QuantityError::BadExpression { .. })));
+        assert!(matches!(parse_quantity("3 kg/(m)", Density), Err(QuantityError::BadExpression { .. })));
+        assert!(matches!(parse_quantity("3 m%", Length), Err(QuantityError::BadExpression { .. })));
     }
 
     #[test]
@@ -491,9 +422,6 @@ mod tests {
         assert_eq!(hint("3 slg"), Some("slug"));
         assert_eq!(hint("3 qq"), None);
         let e = parse_quantity("3 inch", Length).unwrap_err();
-        assert_eq!(
-            e.to_string(),
-            "unknown unit \"inch\" in \"3 inch\" (did you mean \"in\"?)"
-        );
+        assert_eq!(e.to_string(), "unknown unit \"inch\" in \"3 inch\" (did you mean \"in\"?)");
     }
 }

@@ -34,12 +34,7 @@ pub(crate) enum Bound {
     /// Zero or more.
     NonNegative,
     /// Between `lo` and `hi`; `open` ends are excluded.
-    Range {
-        lo: f64,
-        lo_open: bool,
-        hi: f64,
-        hi_open: bool,
-    },
+    Range { lo: f64, lo_open: bool, hi: f64, hi_open: bool },
 }
 
 impl Bound {
@@ -47,12 +42,7 @@ impl Bound {
         match self {
             Bound::Positive => v > 0.0,
             Bound::NonNegative => v >= 0.0,
-            Bound::Range {
-                lo,
-                lo_open,
-                hi,
-                hi_open,
-            } => {
+            Bound::Range { lo, lo_open, hi, hi_open } => {
                 (if lo_open { v > lo } else { v >= lo }) && (if hi_open { v < hi } else { v <= hi })
             }
         }
@@ -64,16 +54,8 @@ impl fmt::Display for Bound {
         match *self {
             Bound::Positive => f.write_str("> 0"),
             Bound::NonNegative => f.write_str(">= 0"),
-            Bound::Range {
-                lo,
-                lo_open,
-                hi,
-                hi_open,
-            } => {
-                let (l, r) = (
-                    if lo_open { "(" } else { "[" },
-                    if hi_open { ")" } else { "]" },
-                );
+            Bound::Range { lo, lo_open, hi, hi_open } => {
+                let (l, r) = (if lo_open { "(" } else { "[" }, if hi_open { ")" } else { "]" });
                 write!(f, "in {l}{lo}, {hi}{r}")
             }
         }
@@ -93,12 +75,7 @@ pub(crate) struct Section<'a> {
 impl<'a> Section<'a> {
     /// The top level of a parsed file.
     pub fn top(path: &'a Path, table: &'a Table) -> Self {
-        Section {
-            path,
-            prefix: String::new(),
-            table,
-            fields: schema::TOP,
-        }
+        Section { path, prefix: String::new(), table, fields: schema::TOP }
     }
 
     /// The dotted key of `name` in this table.
@@ -108,11 +85,7 @@ impl<'a> Section<'a> {
 
     /// An error about `key` (already dotted).
     pub fn bad(&self, key: impl Into<String>, problem: impl Into<String>) -> GearError {
-        GearError::BadValue {
-            path: self.path.to_path_buf(),
-            key: key.into(),
-            problem: problem.into(),
-        }
+        GearError::BadValue { path: self.path.to_path_buf(), key: key.into(), problem: problem.into() }
     }
 
     /// The error for a required key that is absent.
@@ -122,19 +95,12 @@ impl<'a> Section<'a> {
             p if p.contains('[') => format!("to {p}"),
             p => format!("to [{p}]"),
         };
-        GearError::Missing {
-            path: self.path.to_path_buf(),
-            key: self.key(name),
-            fix: format!("add {what} {place}"),
-        }
+        GearError::Missing { path: self.path.to_path_buf(), key: self.key(name), fix: format!("add {what} {place}") }
     }
 
     /// Whether any form of `name` is present.
     pub fn has(&self, name: &str) -> bool {
-        self.field(name)
-            .forms()
-            .iter()
-            .any(|(k, _)| self.table.contains_key(k))
+        self.field(name).forms().iter().any(|(k, _)| self.table.contains_key(k))
     }
 
     /// Checks `v` against `bound`.
@@ -148,23 +114,16 @@ impl<'a> Section<'a> {
 
     fn field(&self, name: &str) -> &'static Field {
         let fields: &'static [Field] = self.fields;
-        fields
-            .iter()
-            .find(|f| f.name == name)
-            .expect("every key read is in the schema")
+        fields.iter().find(|f| f.name == name).expect("every key read is in the schema")
     }
 
     /// The one form of `name` present, if any; two forms are a conflict.
     fn single(&self, name: &str) -> Result<Option<(String, Form, &'a Value)>, GearError> {
         let table: &'a Table = self.table;
-        let mut found = self
-            .field(name)
-            .forms()
-            .into_iter()
-            .filter_map(|(k, form)| {
-                let v = table.get(&k)?;
-                Some((k, form, v))
-            });
+        let mut found = self.field(name).forms().into_iter().filter_map(|(k, form)| {
+            let v = table.get(&k)?;
+            Some((k, form, v))
+        });
         let first = found.next();
         if let (Some((a, ..)), Some((b, ..))) = (&first, found.next()) {
             return Err(GearError::Conflict {
@@ -180,9 +139,7 @@ impl<'a> Section<'a> {
     /// A quantity: `name = "<number> <unit>"` or `name<suffix> = <number>`.
     pub fn quantity(&self, name: &str) -> Result<Option<Val>, GearError> {
         let field = self.field(name);
-        let Kind::Quantity(dim) = field.kind else {
-            panic!("{name} is not a quantity in the schema")
-        };
+        let Kind::Quantity(dim) = field.kind else { panic!("{name} is not a quantity in the schema") };
         match self.single(name)? {
             None => Ok(None),
             Some((k, form, v)) => self.quantity_value(field, dim, &k, form, v).map(Some),
@@ -192,25 +149,15 @@ impl<'a> Section<'a> {
     /// A required quantity.
     pub fn require_quantity(&self, name: &str) -> Result<Val, GearError> {
         let field = self.field(name);
-        let (Kind::Quantity(d) | Kind::Quantities(d)) = field.kind else {
-            panic!("{name} is not a quantity")
-        };
-        let what = format!(
-            "{name} = \"{}\" or {} = {}",
-            d.example(),
-            field.si_key(),
-            d.si_example()
-        );
-        self.quantity(name)?
-            .ok_or_else(|| self.missing(name, &what))
+        let (Kind::Quantity(d) | Kind::Quantities(d)) = field.kind else { panic!("{name} is not a quantity") };
+        let what = format!("{name} = \"{}\" or {} = {}", d.example(), field.si_key(), d.si_example());
+        self.quantity(name)?.ok_or_else(|| self.missing(name, &what))
     }
 
     /// An array of quantities: `name = ["0 in", ...]` or `name<suffix> = [0.0, ...]`.
     pub fn quantities(&self, name: &str) -> Result<Option<Vec<Val>>, GearError> {
         let field = self.field(name);
-        let Kind::Quantities(dim) = field.kind else {
-            panic!("{name} is not a quantity array in the schema")
-        };
+        let Kind::Quantities(dim) = field.kind else { panic!("{name} is not a quantity array in the schema") };
         let Some((k, form, v)) = self.single(name)? else {
             return Ok(None);
         };
@@ -219,42 +166,22 @@ impl<'a> Section<'a> {
                 Form::Bare => format!("[\"{}\", ...]", dim.example()),
                 Form::Si(_) => format!("[{}, ...]", dim.si_example()),
             };
-            return Err(self.bad(
-                self.key(&k),
-                format!("expected an array such as {k} = {example}, got {}", show(v)),
-            ));
+            return Err(self.bad(self.key(&k), format!("expected an array such as {k} = {example}, got {}", show(v))));
         };
-        let vals = items
-            .iter()
-            .enumerate()
-            .map(|(i, item)| self.quantity_value(field, dim, &format!("{k}[{i}]"), form, item));
+        let vals =
+            items.iter().enumerate().map(|(i, item)| self.quantity_value(field, dim, &format!("{k}[{i}]"), form, item));
         vals.collect::<Result<Vec<_>, _>>().map(Some)
     }
 
     /// A required array of quantities.
     pub fn require_quantities(&self, name: &str) -> Result<Vec<Val>, GearError> {
         let field = self.field(name);
-        let Kind::Quantities(d) = field.kind else {
-            panic!("{name} is not a quantity array")
-        };
-        let what = format!(
-            "{name} = [\"{}\", ...] or {} = [{}, ...]",
-            d.example(),
-            field.si_key(),
-            d.si_example()
-        );
-        self.quantities(name)?
-            .ok_or_else(|| self.missing(name, &what))
+        let Kind::Quantities(d) = field.kind else { panic!("{name} is not a quantity array") };
+        let what = format!("{name} = [\"{}\", ...] or {} = [{}, ...]", d.example(), field.si_key(), d.si_example());
+        self.quantities(name)?.ok_or_else(|| self.missing(name, &what))
     }
 
-    fn quantity_value(
-        &self,
-        field: &Field,
-        dim: Dimension,
-        k: &str,
-        form: Form,
-        v: &Value,
-    ) -> Result<Val, GearError> {
+    fn quantity_value(&self, field: &Field, dim: Dimension, k: &str, form: Form, v: &Value) -> Result<Val, GearError> {
         let key = self.key(k);
         match (form, v) {
             (Form::Bare, Value::String(s)) => match parse_quantity(s, dim) {
@@ -301,26 +228,18 @@ impl<'a> Section<'a> {
         };
         let key = self.key(&k);
         let x = self.finite(&key, v)?;
-        Ok(Some(Val {
-            v: x,
-            key,
-            shown: show(v),
-        }))
+        Ok(Some(Val { v: x, key, shown: show(v) }))
     }
 
     /// A required plain number; `bound` goes into the message.
     pub fn require_number(&self, name: &str, bound: Bound) -> Result<f64, GearError> {
-        let val = self
-            .number(name)?
-            .ok_or_else(|| self.missing(name, &format!("{name} = <a number {bound}>")))?;
+        let val = self.number(name)?.ok_or_else(|| self.missing(name, &format!("{name} = <a number {bound}>")))?;
         self.check(&val, bound)
     }
 
     /// An optional plain number within `bound`.
     pub fn number_in(&self, name: &str, bound: Bound) -> Result<Option<f64>, GearError> {
-        self.number(name)?
-            .map(|v| self.check(&v, bound))
-            .transpose()
+        self.number(name)?.map(|v| self.check(&v, bound)).transpose()
     }
 
     fn finite(&self, key: &str, v: &Value) -> Result<f64, GearError> {
@@ -331,11 +250,7 @@ impl<'a> Section<'a> {
                 return Err(self.bad(key, format!("expected a plain number, got {}", show(other))));
             }
         };
-        if x.is_finite() {
-            Ok(x)
-        } else {
-            Err(self.bad(key, format!("must be a finite number, got {}", show(v))))
-        }
+        if x.is_finite() { Ok(x) } else { Err(self.bad(key, format!("must be a finite number, got {}", show(v)))) }
     }
 
     /// A string.
@@ -343,23 +258,14 @@ impl<'a> Section<'a> {
         match self.single(name)? {
             None => Ok(None),
             Some((_, _, Value::String(s))) => Ok(Some(s.clone())),
-            Some((k, _, v)) => Err(self.bad(
-                self.key(&k),
-                format!("expected a string in quotes, got {}", show(v)),
-            )),
+            Some((k, _, v)) => Err(self.bad(self.key(&k), format!("expected a string in quotes, got {}", show(v)))),
         }
     }
 
     /// One of `choices`, required.
     pub fn require_choice(&self, name: &str, choices: &[&str]) -> Result<String, GearError> {
-        let list = choices
-            .iter()
-            .map(|c| format!("\"{c}\""))
-            .collect::<Vec<_>>()
-            .join(" or ");
-        let s = self
-            .text(name)?
-            .ok_or_else(|| self.missing(name, &format!("{name} = {list}")))?;
+        let list = choices.iter().map(|c| format!("\"{c}\"")).collect::<Vec<_>>().join(" or ");
+        let s = self.text(name)?.ok_or_else(|| self.missing(name, &format!("{name} = {list}")))?;
         if choices.contains(&s.as_str()) {
             Ok(s)
         } else {
@@ -370,65 +276,40 @@ impl<'a> Section<'a> {
     /// A sub-table.
     pub fn table(&self, name: &str) -> Result<Option<Section<'a>>, GearError> {
         let field = self.field(name);
-        let Kind::Table(fields) = field.kind else {
-            panic!("{name} is not a table in the schema")
-        };
+        let Kind::Table(fields) = field.kind else { panic!("{name} is not a table in the schema") };
         match self.table.get(name) {
             None => Ok(None),
-            Some(Value::Table(t)) => Ok(Some(Section {
-                path: self.path,
-                prefix: self.key(name),
-                table: t,
-                fields,
-            })),
-            Some(v) => Err(self.bad(
-                self.key(name),
-                format!("expected a table ([{}]), got {}", self.key(name), show(v)),
-            )),
+            Some(Value::Table(t)) => Ok(Some(Section { path: self.path, prefix: self.key(name), table: t, fields })),
+            Some(v) => {
+                Err(self.bad(self.key(name), format!("expected a table ([{}]), got {}", self.key(name), show(v))))
+            }
         }
     }
 
     /// A required sub-table.
     pub fn require_table(&self, name: &str) -> Result<Section<'a>, GearError> {
-        self.table(name)?
-            .ok_or_else(|| self.missing(name, &format!("a [{}] table", self.key(name))))
+        self.table(name)?.ok_or_else(|| self.missing(name, &format!("a [{}] table", self.key(name))))
     }
 
     /// An array of tables (`name = [{...}, {...}]` or `[[name]]`).
     pub fn tables(&self, name: &str) -> Result<Option<Vec<Section<'a>>>, GearError> {
         let field = self.field(name);
-        let Kind::Tables(fields) = field.kind else {
-            panic!("{name} is not an array of tables in the schema")
-        };
+        let Kind::Tables(fields) = field.kind else { panic!("{name} is not an array of tables in the schema") };
         let key = self.key(name);
         let items = match self.table.get(name) {
             None => return Ok(None),
             Some(Value::Array(items)) => items,
             Some(v) => {
-                return Err(self.bad(
-                    key,
-                    format!(
-                        "expected an array of tables [{{ ... }}, ...], got {}",
-                        show(v)
-                    ),
-                ));
+                return Err(self.bad(key, format!("expected an array of tables [{{ ... }}, ...], got {}", show(v))));
             }
         };
         let mut out = Vec::new();
         for (i, item) in items.iter().enumerate() {
             let prefix = format!("{key}[{i}]");
             match item {
-                Value::Table(t) => out.push(Section {
-                    path: self.path,
-                    prefix,
-                    table: t,
-                    fields,
-                }),
+                Value::Table(t) => out.push(Section { path: self.path, prefix, table: t, fields }),
                 v => {
-                    return Err(self.bad(
-                        prefix,
-                        format!("expected a table {{ ... }}, got {}", show(v)),
-                    ));
+                    return Err(self.bad(prefix, format!("expected a table {{ ... }}, got {}", show(v))));
                 }
             }
         }
@@ -438,11 +319,7 @@ impl<'a> Section<'a> {
 
 /// The SI unit of a suffixed key, for messages (`_deg` keys are in degrees).
 fn suffix_unit(key: &str, dim: Dimension) -> &'static str {
-    if key.ends_with("_deg") {
-        "deg"
-    } else {
-        dim.si_unit()
-    }
+    if key.ends_with("_deg") { "deg" } else { dim.si_unit() }
 }
 
 /// A TOML value as the user wrote it, roughly.
@@ -467,11 +344,7 @@ pub(crate) fn sig4(v: f64) -> String {
     if (-3..6).contains(&exp) {
         let decimals = (3 - exp).max(0) as usize;
         let s = format!("{v:.decimals$}");
-        if s.contains('.') {
-            s.trim_end_matches('0').trim_end_matches('.').to_string()
-        } else {
-            s
-        }
+        if s.contains('.') { s.trim_end_matches('0').trim_end_matches('.').to_string() } else { s }
     } else {
         format!("{v:.3e}")
     }
@@ -483,12 +356,7 @@ mod tests {
 
     #[test]
     fn bounds_and_numbers_print_plainly() {
-        let b = Bound::Range {
-            lo: 0.0,
-            lo_open: true,
-            hi: 2.0,
-            hi_open: false,
-        };
+        let b = Bound::Range { lo: 0.0, lo_open: true, hi: 2.0, hi_open: false };
         assert_eq!(b.to_string(), "in (0, 2]");
         assert!(b.holds(2.0) && !b.holds(0.0));
         assert_eq!(sig4(1.0115625e-3), "0.001012");

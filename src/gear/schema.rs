@@ -50,11 +50,7 @@ pub(crate) enum Form {
 }
 
 const fn f(name: &'static str, kind: Kind) -> Field {
-    Field {
-        name,
-        kind,
-        group: "",
-    }
+    Field { name, kind, group: "" }
 }
 
 const fn alt(name: &'static str, kind: Kind, group: &'static str) -> Field {
@@ -65,10 +61,7 @@ use Dimension as D;
 use Kind::{Number, Quantities, Quantity, Tables, Text};
 
 /// `[strut.metering_pin]`.
-pub(crate) const METERING_PIN: &[Field] = &[
-    f("stroke", Quantities(D::Length)),
-    f("area", Quantities(D::Area)),
-];
+pub(crate) const METERING_PIN: &[Field] = &[f("stroke", Quantities(D::Length)), f("area", Quantities(D::Area))];
 
 /// `[mass]`.
 pub(crate) const MASS: &[Field] = &[f("upper", Quantity(D::Mass)), f("lower", Quantity(D::Mass))];
@@ -111,10 +104,7 @@ pub(crate) const SEGMENT: &[Field] = &[
 ];
 
 /// `[tire.hysteresis]`.
-pub(crate) const HYSTERESIS: &[Field] = &[
-    f("first_unloading_exponent", Number),
-    f("unloading", Tables(SEGMENT)),
-];
+pub(crate) const HYSTERESIS: &[Field] = &[f("first_unloading_exponent", Number), f("unloading", Tables(SEGMENT))];
 
 /// `[tire]`.
 pub(crate) const TIRE: &[Field] = &[
@@ -130,11 +120,8 @@ pub(crate) const TIRE: &[Field] = &[
 ];
 
 /// `[landing]`: the gear's reference landing.
-pub(crate) const LANDING: &[Field] = &[
-    f("sink_rate", Quantity(D::Velocity)),
-    f("lift_factor", Number),
-    f("forward_speed", Quantity(D::Velocity)),
-];
+pub(crate) const LANDING: &[Field] =
+    &[f("sink_rate", Quantity(D::Velocity)), f("lift_factor", Number), f("forward_speed", Quantity(D::Velocity))];
 
 /// The top level of a gear file.
 pub(crate) const TOP: &[Field] = &[
@@ -170,21 +157,12 @@ impl Field {
 
 /// The field of `fields` that `key` is a form of.
 pub(crate) fn find<'a>(fields: &'a [Field], key: &str) -> Option<(&'a Field, Form)> {
-    fields.iter().find_map(|f| {
-        f.forms()
-            .into_iter()
-            .find(|(k, _)| k == key)
-            .map(|(_, form)| (f, form))
-    })
+    fields.iter().find_map(|f| f.forms().into_iter().find(|(k, _)| k == key).map(|(_, form)| (f, form)))
 }
 
 /// `prefix.key`, or `key` at the top level.
 pub(crate) fn join(prefix: &str, key: &str) -> String {
-    if prefix.is_empty() {
-        key.to_string()
-    } else {
-        format!("{prefix}.{key}")
-    }
+    if prefix.is_empty() { key.to_string() } else { format!("{prefix}.{key}") }
 }
 
 /// Every key of the file with its dotted path, through sub-tables (not into arrays of tables).
@@ -224,10 +202,7 @@ pub(crate) fn hint_in_table(fields: &[Field], prefix: &str, leaf: &str) -> Optio
             }
         }
     }
-    let forms: Vec<String> = fields
-        .iter()
-        .flat_map(|f| f.forms().into_iter().map(|(k, _)| k))
-        .collect();
+    let forms: Vec<String> = fields.iter().flat_map(|f| f.forms().into_iter().map(|(k, _)| k)).collect();
     if let Some(c) = closest(forms.iter().map(String::as_str), leaf) {
         return Some(format!("\"{c}\""));
     }
@@ -254,18 +229,11 @@ pub(crate) fn hint_for_dotted(key: &str) -> Option<String> {
         return Some(format!("\"{c}\""));
     }
     let leaf = key.rsplit('.').next().unwrap_or(key);
-    keys.iter()
-        .find(|k| k.rsplit('.').next() == Some(leaf))
-        .map(|k| format!("\"{k}\""))
+    keys.iter().find(|k| k.rsplit('.').next() == Some(leaf)).map(|k| format!("\"{k}\""))
 }
 
 /// Checks that every key of `table` (and of its sub-tables) is in the schema.
-pub(crate) fn check_unknown(
-    table: &Table,
-    fields: &[Field],
-    prefix: &str,
-    path: &Path,
-) -> Result<(), GearError> {
+pub(crate) fn check_unknown(table: &Table, fields: &[Field], prefix: &str, path: &Path) -> Result<(), GearError> {
     for (key, value) in table {
         let Some((field, _)) = find(fields, key) else {
             return Err(GearError::UnknownKey {
@@ -307,37 +275,22 @@ mod tests {
 
     #[test]
     fn hints() {
-        assert_eq!(
-            hint_in_table(STRUT, "strut", "orifce_area").as_deref(),
-            Some("\"orifice_area\"")
-        );
+        assert_eq!(hint_in_table(STRUT, "strut", "orifce_area").as_deref(), Some("\"orifice_area\""));
         assert!(
-            hint_in_table(STRUT, "strut", "orifice_area_in2")
-                .unwrap()
-                .starts_with("orifice_area_m2 (a number in m^2)")
+            hint_in_table(STRUT, "strut", "orifice_area_in2").unwrap().starts_with("orifice_area_m2 (a number in m^2)")
         );
         assert_eq!(
             hint_in_table(STRUT, "strut", "sink_rate_mps").as_deref(),
             Some("\"landing.sink_rate_mps\" (it belongs in [landing])")
         );
-        assert_eq!(
-            hint_for_dotted("strut.dischage_coefficient").as_deref(),
-            Some("\"strut.discharge_coefficient\"")
-        );
-        assert_eq!(
-            hint_for_dotted("upper_kg").as_deref(),
-            Some("\"mass.upper_kg\"")
-        );
+        assert_eq!(hint_for_dotted("strut.dischage_coefficient").as_deref(), Some("\"strut.discharge_coefficient\""));
+        assert_eq!(hint_for_dotted("upper_kg").as_deref(), Some("\"mass.upper_kg\""));
         assert_eq!(hint_for_dotted("zzzz"), None);
     }
 
     #[test]
     fn groups_pair_the_orifice_forms() {
-        let groups: Vec<_> = STRUT
-            .iter()
-            .filter(|f| f.group == "orifice")
-            .map(|f| f.name)
-            .collect();
+        let groups: Vec<_> = STRUT.iter().filter(|f| f.group == "orifice").map(|f| f.name).collect();
         assert_eq!(groups, ["orifice_area", "metering_pin"]);
     }
 }

@@ -21,20 +21,12 @@ const DEFAULT_BEARING_LENGTH_M: f64 = 1.0;
 
 /// Reads `[strut]`; `mass` feeds the end-stop defaults.
 pub(crate) fn read_strut(sec: &Section, mass: &MassParams) -> Result<StrutParams, GearError> {
-    let required = |name: &str, bound: Bound| -> Result<f64, GearError> {
-        sec.check(&sec.require_quantity(name)?, bound)
-    };
+    let required =
+        |name: &str, bound: Bound| -> Result<f64, GearError> { sec.check(&sec.require_quantity(name)?, bound) };
     let optional = |name: &str, bound: Bound| -> Result<Option<f64>, GearError> {
-        sec.quantity(name)?
-            .map(|v| sec.check(&v, bound))
-            .transpose()
+        sec.quantity(name)?.map(|v| sec.check(&v, bound)).transpose()
     };
-    let cd = Bound::Range {
-        lo: 0.0,
-        lo_open: true,
-        hi: 2.0,
-        hi_open: false,
-    };
+    let cd = Bound::Range { lo: 0.0, lo_open: true, hi: 2.0, hi_open: false };
     let fraction = Bound::NonNegative;
 
     let hydraulic_area_m2 = required("hydraulic_area", Bound::Positive)?;
@@ -42,9 +34,8 @@ pub(crate) fn read_strut(sec: &Section, mass: &MassParams) -> Result<StrutParams
     let orifice = read_orifice(sec)?;
     let extension_orifice_area_m2 = optional("extension_orifice_area", Bound::Positive)?;
     let discharge_coefficient = sec.require_number("discharge_coefficient", cd)?;
-    let extension_discharge_coefficient = sec
-        .number_in("extension_discharge_coefficient", cd)?
-        .unwrap_or(discharge_coefficient);
+    let extension_discharge_coefficient =
+        sec.number_in("extension_discharge_coefficient", cd)?.unwrap_or(discharge_coefficient);
     let oil_density_kg_m3 = required("oil_density", Bound::Positive)?;
 
     let air_volume = sec.require_quantity("air_volume")?;
@@ -53,20 +44,10 @@ pub(crate) fn read_strut(sec: &Section, mass: &MassParams) -> Result<StrutParams
     let reference = sec.require_choice("air_pressure_reference", &["absolute", "gauge"])?;
     let atmospheric_pressure_pa =
         optional("atmospheric_pressure", Bound::NonNegative)?.unwrap_or(STANDARD_ATMOSPHERE_PA);
-    let air_pressure_abs_pa = if reference == "gauge" {
-        air_pressure_pa + atmospheric_pressure_pa
-    } else {
-        air_pressure_pa
-    };
-    let polytropic_exponent = sec.require_number(
-        "polytropic_exponent",
-        Bound::Range {
-            lo: 0.0,
-            lo_open: false,
-            hi: 2.0,
-            hi_open: false,
-        },
-    )?;
+    let air_pressure_abs_pa =
+        if reference == "gauge" { air_pressure_pa + atmospheric_pressure_pa } else { air_pressure_pa };
+    let polytropic_exponent =
+        sec.require_number("polytropic_exponent", Bound::Range { lo: 0.0, lo_open: false, hi: 2.0, hi_open: false })?;
     let max_stroke_m = required("max_stroke", Bound::Positive)?;
     check_air_volume(sec, &air_volume, pneumatic_area_m2, max_stroke_m)?;
 
@@ -79,30 +60,20 @@ pub(crate) fn read_strut(sec: &Section, mass: &MassParams) -> Result<StrutParams
         None => 0.0,
         Some(v) if v.v.abs() < MAX_INCLINATION_RAD => v.v,
         Some(v) => {
-            let problem = format!(
-                "must be between -60 deg and 60 deg, got {} ({} deg)",
-                v.shown,
-                sig4(v.v.to_degrees())
-            );
+            let problem =
+                format!("must be between -60 deg and 60 deg, got {} ({} deg)", v.shown, sig4(v.v.to_degrees()));
             return Err(sec.bad(&v.key, problem));
         }
     };
-    let bearing_spacing_m =
-        optional("bearing_spacing", Bound::Positive)?.unwrap_or(DEFAULT_BEARING_LENGTH_M);
+    let bearing_spacing_m = optional("bearing_spacing", Bound::Positive)?.unwrap_or(DEFAULT_BEARING_LENGTH_M);
     let axle_to_lower_bearing_m = read_axle_to_lower_bearing(sec, max_stroke_m)?;
 
-    let upper_bearing_friction = sec
-        .number_in("upper_bearing_friction", fraction)?
-        .unwrap_or(0.0);
-    let lower_bearing_friction = sec
-        .number_in("lower_bearing_friction", fraction)?
-        .unwrap_or(0.0);
-    let upper_bearing_static_friction = sec
-        .number_in("upper_bearing_static_friction", fraction)?
-        .unwrap_or(upper_bearing_friction);
-    let lower_bearing_static_friction = sec
-        .number_in("lower_bearing_static_friction", fraction)?
-        .unwrap_or(lower_bearing_friction);
+    let upper_bearing_friction = sec.number_in("upper_bearing_friction", fraction)?.unwrap_or(0.0);
+    let lower_bearing_friction = sec.number_in("lower_bearing_friction", fraction)?.unwrap_or(0.0);
+    let upper_bearing_static_friction =
+        sec.number_in("upper_bearing_static_friction", fraction)?.unwrap_or(upper_bearing_friction);
+    let lower_bearing_static_friction =
+        sec.number_in("lower_bearing_static_friction", fraction)?.unwrap_or(lower_bearing_friction);
     let seal_friction_n = optional("seal_friction", Bound::NonNegative)?.unwrap_or(0.0);
 
     Ok(StrutParams {
@@ -132,12 +103,7 @@ pub(crate) fn read_strut(sec: &Section, mass: &MassParams) -> Result<StrutParams
 }
 
 /// The air must not be compressed to nothing within the stroke.
-fn check_air_volume(
-    sec: &Section,
-    air: &Val,
-    pneumatic_area_m2: f64,
-    max_stroke_m: f64,
-) -> Result<(), GearError> {
+fn check_air_volume(sec: &Section, air: &Val, pneumatic_area_m2: f64, max_stroke_m: f64) -> Result<(), GearError> {
     let swept = pneumatic_area_m2 * max_stroke_m;
     if air.v > swept {
         return Ok(());
@@ -158,11 +124,7 @@ fn check_air_volume(
 fn read_axle_to_lower_bearing(sec: &Section, max_stroke_m: f64) -> Result<f64, GearError> {
     let (l2, key, shown) = match sec.quantity("axle_to_lower_bearing")? {
         Some(v) => (sec.check(&v, Bound::Positive)?, v.key, v.shown),
-        None => (
-            DEFAULT_BEARING_LENGTH_M,
-            sec.key("axle_to_lower_bearing"),
-            "the default 1 m".to_string(),
-        ),
+        None => (DEFAULT_BEARING_LENGTH_M, sec.key("axle_to_lower_bearing"), "the default 1 m".to_string()),
     };
     if l2 > max_stroke_m {
         return Ok(l2);
@@ -199,11 +161,7 @@ fn read_metering_pin(pin: &Section) -> Result<OrificeTable, GearError> {
     let stroke = pin.require_quantities("stroke")?;
     let area = pin.require_quantities("area")?;
     if stroke.len() != area.len() {
-        let problem = format!(
-            "has {} points but stroke has {}: give one area per stroke",
-            area.len(),
-            stroke.len()
-        );
+        let problem = format!("has {} points but stroke has {}: give one area per stroke", area.len(), stroke.len());
         return Err(pin.bad(pin.key("area"), problem));
     }
     if !(2..=MAX_PIN_POINTS).contains(&stroke.len()) {
@@ -211,23 +169,12 @@ fn read_metering_pin(pin: &Section) -> Result<OrificeTable, GearError> {
         return Err(pin.bad(pin.key("stroke"), problem));
     }
     if stroke[0].v != 0.0 {
-        return Err(pin.bad(
-            &stroke[0].key,
-            format!("the first stroke must be 0, got {}", stroke[0].shown),
-        ));
+        return Err(pin.bad(&stroke[0].key, format!("the first stroke must be 0, got {}", stroke[0].shown)));
     }
-    let mut table = OrificeTable {
-        len: stroke.len(),
-        stroke_m: [0.0; MAX_PIN_POINTS],
-        area_m2: [0.0; MAX_PIN_POINTS],
-    };
+    let mut table = OrificeTable { len: stroke.len(), stroke_m: [0.0; MAX_PIN_POINTS], area_m2: [0.0; MAX_PIN_POINTS] };
     for i in 0..stroke.len() {
         if i > 0 && stroke[i].v <= stroke[i - 1].v {
-            let problem = format!(
-                "must be strictly increasing, got {} after {}",
-                stroke[i].shown,
-                stroke[i - 1].shown
-            );
+            let problem = format!("must be strictly increasing, got {} after {}", stroke[i].shown, stroke[i - 1].shown);
             return Err(pin.bad(&stroke[i].key, problem));
         }
         table.stroke_m[i] = stroke[i].v;

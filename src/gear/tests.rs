@@ -54,25 +54,15 @@ fn parse(text: &str) -> Result<GearFile, GearError> {
 }
 
 fn parse_set(text: &str, sets: &[(&str, &str)]) -> Result<GearFile, GearError> {
-    let sets: Vec<_> = sets
-        .iter()
-        .map(|(k, v)| (k.to_string(), v.to_string()))
-        .collect();
+    let sets: Vec<_> = sets.iter().map(|(k, v)| (k.to_string(), v.to_string())).collect();
     parse_gear(text, Path::new(PATH), &sets)
 }
 
 /// BASE with the line starting with `old` replaced by `new` ("" deletes it).
 fn edit(old: &str, new: &str) -> String {
     let lines: Vec<&str> = BASE.lines().collect();
-    assert!(
-        lines.iter().any(|l| l.starts_with(old)),
-        "no line starts with {old}"
-    );
-    lines
-        .iter()
-        .map(|l| if l.starts_with(old) { new } else { l })
-        .collect::<Vec<_>>()
-        .join("\n")
+    assert!(lines.iter().any(|l| l.starts_with(old)), "no line starts with {old}");
+    lines.iter().map(|l| if l.starts_with(old) { new } else { l }).collect::<Vec<_>>().join("\n")
 }
 
 fn err(text: &str) -> String {
@@ -90,10 +80,7 @@ fn base_file_converts_to_si() {
     assert_eq!(s.orifice.len, 1);
     assert!(close(s.orifice.area_m2[0], 0.0005585 * FT * FT));
     assert!(close(s.oil_density_kg_m3, 1.65 * SLUG / (FT * FT * FT)));
-    assert!(
-        close(s.air_pressure_abs_pa, 6264.0 * LBF / (FT * FT)),
-        "lb/ft^2 is read as lbf/ft^2"
-    );
+    assert!(close(s.air_pressure_abs_pa, 6264.0 * LBF / (FT * FT)), "lb/ft^2 is read as lbf/ft^2");
     assert_eq!(s.atmospheric_pressure_pa, 0.0);
     assert!(close(s.max_stroke_m, 0.6 * FT));
     assert!(close(s.bearing_spacing_m, 0.5521 * FT));
@@ -103,14 +90,7 @@ fn base_file_converts_to_si() {
     let k = 1000.0 * (2411.0 + 131.0) * LB * G / (0.6 * FT);
     assert!(close(s.end_stop_stiffness_n_per_m, k));
     assert!(close(s.end_stop_damping_n_s_per_m, (k * 131.0 * LB).sqrt()));
-    assert_eq!(
-        (
-            s.inclination_rad,
-            s.seal_friction_n,
-            s.upper_bearing_static_friction
-        ),
-        (0.0, 0.0, 0.0)
-    );
+    assert_eq!((s.inclination_rad, s.seal_friction_n, s.upper_bearing_static_friction), (0.0, 0.0, 0.0));
     let t = g.gear.tire;
     assert!(close(t.diameter_m, 27.0 * INCH) && close(t.rolling_radius_m, 13.5 * INCH));
     assert_eq!((t.wheel_inertia_kg_m2, t.skid_friction), (0.0, 0.55));
@@ -122,25 +102,13 @@ fn base_file_converts_to_si() {
 fn tire_segments_and_break() {
     let g = parse(BASE).unwrap();
     let d = 27.0 * INCH;
-    let TireLaw::Segments {
-        len,
-        loading,
-        breaks_m,
-        hysteresis,
-    } = g.gear.tire.law
-    else {
-        panic!("segments")
-    };
+    let TireLaw::Segments { len, loading, breaks_m, hysteresis } = g.gear.tire.law else { panic!("segments") };
     assert_eq!(len, 2);
     assert!(close(loading[0].k, 78.6e3 * LBF / d.powf(1.34)));
     assert_eq!((loading[0].z0_m, loading[1].r), (0.0, 2.80));
     assert_eq!(breaks_m[0], 0.0);
     let closed = d * (78.6f64 / 813.6).powf(1.0 / 1.46);
-    assert!(
-        (breaks_m[1] - closed).abs() <= 1e-12 * closed,
-        "{} vs {closed}",
-        breaks_m[1]
-    );
+    assert!((breaks_m[1] - closed).abs() <= 1e-12 * closed, "{} vs {closed}", breaks_m[1]);
     assert!((breaks_m[1] / FT - 0.454).abs() < 1e-3);
     let h = hysteresis.expect("hysteresis");
     assert_eq!((h.first_unloading_exponent, h.len), (9.70, 2));
@@ -153,27 +121,14 @@ fn suffix_and_unit_forms_agree_and_conflict() {
     assert_eq!(a.gear.mass.upper_kg, 1093.6);
     let b = parse(&edit("orifice_area =", "orifice_area_m2 = 5.189e-5")).unwrap();
     assert_eq!(b.gear.strut.orifice.area_m2[0], 5.189e-5);
-    let c = parse(&edit(
-        "max_stroke =",
-        "inclination_deg = 3\nmax_stroke_m = 0.18288",
-    ))
-    .unwrap();
+    let c = parse(&edit("max_stroke =", "inclination_deg = 3\nmax_stroke_m = 0.18288")).unwrap();
     assert!(close(c.gear.strut.inclination_rad, 3f64.to_radians()));
     let e = err(&edit("upper =", "upper = \"2411 lb\"\nupper_kg = 1093.6"));
-    assert_eq!(
-        e,
-        format!("{PATH}: mass.upper: given twice, as upper and as upper_kg; keep one")
-    );
+    assert_eq!(e, format!("{PATH}: mass.upper: given twice, as upper and as upper_kg; keep one"));
     let e = err(&edit("upper =", "upper = 2411"));
-    assert!(
-        e.starts_with(&format!("{PATH}: mass.upper: expected a mass with a unit")),
-        "{e}"
-    );
+    assert!(e.starts_with(&format!("{PATH}: mass.upper: expected a mass with a unit")), "{e}");
     let e = err(&edit("upper =", "upper_kg = \"1094 kg\""));
-    assert!(
-        e.contains("upper_kg takes a plain number in kg") && e.contains("upper = \"1094 kg\""),
-        "{e}"
-    );
+    assert!(e.contains("upper_kg takes a plain number in kg") && e.contains("upper = \"1094 kg\""), "{e}");
 }
 
 #[test]
@@ -191,28 +146,13 @@ fn dimension_mismatch_names_file_key_and_forms() {
 #[test]
 fn unknown_keys_get_hints() {
     let e = err(&edit("orifice_area =", "orifce_area = \"0.08 in^2\""));
-    assert_eq!(
-        e,
-        format!("{PATH}: strut.orifce_area: unknown key; did you mean \"orifice_area\"?")
-    );
+    assert_eq!(e, format!("{PATH}: strut.orifce_area: unknown key; did you mean \"orifice_area\"?"));
     let e = err(&format!("{BASE}\n[gaer]\nx = 1"));
     assert!(e.starts_with(&format!("{PATH}: gaer: unknown key")), "{e}");
-    let e = err(&edit(
-        "description",
-        "description = \"x\"\nsink_rate_mps = 3",
-    ));
-    assert!(
-        e.contains("did you mean \"landing.sink_rate_mps\" (it belongs in [landing])"),
-        "{e}"
-    );
-    let e = err(&edit(
-        "loading =",
-        "loading = [ { coeficient = \"78.6e3 lb\", exponent = 1.34 } ]",
-    ));
-    assert!(
-        e.contains("tire.loading[0].coeficient: unknown key; did you mean \"coefficient\"?"),
-        "{e}"
-    );
+    let e = err(&edit("description", "description = \"x\"\nsink_rate_mps = 3"));
+    assert!(e.contains("did you mean \"landing.sink_rate_mps\" (it belongs in [landing])"), "{e}");
+    let e = err(&edit("loading =", "loading = [ { coeficient = \"78.6e3 lb\", exponent = 1.34 } ]"));
+    assert!(e.contains("tire.loading[0].coeficient: unknown key; did you mean \"coefficient\"?"), "{e}");
 }
 
 #[test]
@@ -226,36 +166,26 @@ fn missing_keys_are_named() {
         )
     );
     let e = err(&edit("discharge_coefficient", ""));
-    assert!(e.contains("strut.discharge_coefficient: missing required key; add discharge_coefficient = <a number in (0, 2]>"), "{e}");
+    assert!(
+        e.contains(
+            "strut.discharge_coefficient: missing required key; add discharge_coefficient = <a number in (0, 2]>"
+        ),
+        "{e}"
+    );
     let e = err(&edit("name =", ""));
     assert!(e.contains(": name: missing required key"), "{e}");
     let e = err(&edit("air_pressure_reference", ""));
-    assert!(
-        e.contains("add air_pressure_reference = \"absolute\" or \"gauge\" to [strut]"),
-        "{e}"
-    );
+    assert!(e.contains("add air_pressure_reference = \"absolute\" or \"gauge\" to [strut]"), "{e}");
     let e = err(&edit("orifice_area", ""));
-    assert!(
-        e.contains("strut.orifice_area: missing required key; add orifice_area = \"0.08 in^2\""),
-        "{e}"
-    );
+    assert!(e.contains("strut.orifice_area: missing required key; add orifice_area = \"0.08 in^2\""), "{e}");
     let e = err("name = \"x\"");
-    assert!(
-        e.contains("mass: missing required key; add a [mass] table"),
-        "{e}"
-    );
+    assert!(e.contains("mass: missing required key; add a [mass] table"), "{e}");
 }
 
 #[test]
 fn nan_and_infinity_are_rejected() {
-    let e = err(&edit(
-        "discharge_coefficient",
-        "discharge_coefficient = nan",
-    ));
-    assert_eq!(
-        e,
-        format!("{PATH}: strut.discharge_coefficient: must be a finite number, got NaN")
-    );
+    let e = err(&edit("discharge_coefficient", "discharge_coefficient = nan"));
+    assert_eq!(e, format!("{PATH}: strut.discharge_coefficient: must be a finite number, got NaN"));
     let e = err(&edit("upper =", "upper_kg = inf"));
     assert!(e.contains("mass.upper_kg: must be a finite number"), "{e}");
     let e = err(&edit("upper =", "upper = \"1e999 lb\""));
@@ -264,72 +194,30 @@ fn nan_and_infinity_are_rejected() {
 
 #[test]
 fn ranges_and_consistency() {
-    let e = err(&edit(
-        "discharge_coefficient",
-        "discharge_coefficient = 2.5",
-    ));
-    assert_eq!(
-        e,
-        format!("{PATH}: strut.discharge_coefficient: must be in (0, 2], got 2.5")
-    );
+    let e = err(&edit("discharge_coefficient", "discharge_coefficient = 2.5"));
+    assert_eq!(e, format!("{PATH}: strut.discharge_coefficient: must be in (0, 2], got 2.5"));
     let e = err(&edit("lower =", "lower = \"-3 lb\""));
     assert_eq!(e, format!("{PATH}: mass.lower: must be > 0, got \"-3 lb\""));
     let e = err(&edit("air_volume", "air_volume = \"0.03 ft^3\""));
-    assert!(
-        e.contains("strut.air_volume: air volume too small for the stroke"),
-        "{e}"
-    );
-    assert!(
-        e.contains("= 8.495e-4 m^3") && e.contains("= 9.788e-4 m^3"),
-        "both volumes: {e}"
-    );
-    let e = err(&edit(
-        "axle_to_lower_bearing",
-        "axle_to_lower_bearing = \"0.5 ft\"",
-    ));
-    assert!(
-        e.contains("strut.axle_to_lower_bearing: must exceed max_stroke"),
-        "{e}"
-    );
-    let e = err(&edit(
-        "max_stroke",
-        "inclination = \"60 deg\"\nmax_stroke = \"0.6 ft\"",
-    ));
-    assert!(
-        e.contains("strut.inclination: must be between -60 deg and 60 deg"),
-        "{e}"
-    );
-    let e = err(&edit(
-        "air_pressure_reference",
-        "air_pressure_reference = \"abs\"",
-    ));
-    assert!(
-        e.contains("expected \"absolute\" or \"gauge\", got \"abs\""),
-        "{e}"
-    );
+    assert!(e.contains("strut.air_volume: air volume too small for the stroke"), "{e}");
+    assert!(e.contains("= 8.495e-4 m^3") && e.contains("= 9.788e-4 m^3"), "both volumes: {e}");
+    let e = err(&edit("axle_to_lower_bearing", "axle_to_lower_bearing = \"0.5 ft\""));
+    assert!(e.contains("strut.axle_to_lower_bearing: must exceed max_stroke"), "{e}");
+    let e = err(&edit("max_stroke", "inclination = \"60 deg\"\nmax_stroke = \"0.6 ft\""));
+    assert!(e.contains("strut.inclination: must be between -60 deg and 60 deg"), "{e}");
+    let e = err(&edit("air_pressure_reference", "air_pressure_reference = \"abs\""));
+    assert!(e.contains("expected \"absolute\" or \"gauge\", got \"abs\""), "{e}");
     let e = err(&edit("sink_rate", "lift_factor = 3"));
-    assert!(
-        e.contains("landing.lift_factor: must be in [0, 2], got 3"),
-        "{e}"
-    );
+    assert!(e.contains("landing.lift_factor: must be in [0, 2], got 3"), "{e}");
 }
 
 #[test]
 fn gauge_pressure_adds_the_atmosphere() {
-    let text = edit(
-        "air_pressure_reference",
-        "air_pressure_reference = \"gauge\"",
-    );
+    let text = edit("air_pressure_reference", "air_pressure_reference = \"gauge\"");
     let g = parse(&edit("atmospheric_pressure", "")).unwrap();
-    assert!(close(
-        g.gear.strut.air_pressure_abs_pa,
-        6264.0 * LBF / (FT * FT)
-    ));
+    assert!(close(g.gear.strut.air_pressure_abs_pa, 6264.0 * LBF / (FT * FT)));
     let g = parse(&text.replace("atmospheric_pressure = \"0 Pa\"\n", "")).unwrap();
-    assert!(close(
-        g.gear.strut.air_pressure_abs_pa,
-        6264.0 * LBF / (FT * FT) + 101325.0
-    ));
+    assert!(close(g.gear.strut.air_pressure_abs_pa, 6264.0 * LBF / (FT * FT) + 101325.0));
     assert_eq!(g.gear.strut.atmospheric_pressure_pa, 101325.0);
 }
 
@@ -340,31 +228,13 @@ fn metering_pin() {
     let o = g.gear.strut.orifice;
     assert_eq!(o.len, 3);
     assert!(close(o.stroke_m[2], 8.0 * INCH) && close(o.area_m2[1], 0.08 * INCH * INCH));
-    let e = err(&edit(
-        "orifice_area",
-        "metering_pin = { stroke_m = [0, 0.1, 0.1], area_m2 = [1e-4, 1e-4, 1e-4] }",
-    ));
-    assert!(
-        e.contains("strut.metering_pin.stroke_m[2]: must be strictly increasing"),
-        "{e}"
-    );
-    let e = err(&edit(
-        "orifice_area",
-        "metering_pin = { stroke_m = [0.01, 0.1], area_m2 = [1e-4, 1e-4] }",
-    ));
+    let e = err(&edit("orifice_area", "metering_pin = { stroke_m = [0, 0.1, 0.1], area_m2 = [1e-4, 1e-4, 1e-4] }"));
+    assert!(e.contains("strut.metering_pin.stroke_m[2]: must be strictly increasing"), "{e}");
+    let e = err(&edit("orifice_area", "metering_pin = { stroke_m = [0.01, 0.1], area_m2 = [1e-4, 1e-4] }"));
     assert!(e.contains("the first stroke must be 0"), "{e}");
-    let e = err(&edit(
-        "orifice_area",
-        "metering_pin = { stroke_m = [0, 0.1], area_m2 = [1e-4, 0] }",
-    ));
-    assert!(
-        e.contains("strut.metering_pin.area_m2[1]: must be > 0"),
-        "{e}"
-    );
-    let e = err(&edit(
-        "orifice_area",
-        &format!("orifice_area = \"0.08 in^2\"\n{pin}"),
-    ));
+    let e = err(&edit("orifice_area", "metering_pin = { stroke_m = [0, 0.1], area_m2 = [1e-4, 0] }"));
+    assert!(e.contains("strut.metering_pin.area_m2[1]: must be > 0"), "{e}");
+    let e = err(&edit("orifice_area", &format!("orifice_area = \"0.08 in^2\"\n{pin}")));
     assert!(e.contains("give either orifice_area"), "{e}");
 }
 
@@ -380,15 +250,7 @@ fn linear_and_table_tires() {
         "",
     );
     let g = parse(&text).unwrap();
-    let TireLaw::Segments {
-        loading,
-        breaks_m,
-        hysteresis,
-        ..
-    } = g.gear.tire.law
-    else {
-        panic!("segments")
-    };
+    let TireLaw::Segments { loading, breaks_m, hysteresis, .. } = g.gear.tire.law else { panic!("segments") };
     assert!(close(loading[0].k, 21.3e3 * LBF / FT) && close(loading[0].z0_m, 1080.0 / 21.3e3 * FT));
     assert_eq!(loading[1].r, 1.0);
     assert!((breaks_m[1] - 39920.0 / 86700.0 * FT).abs() < 1e-12);
@@ -397,14 +259,7 @@ fn linear_and_table_tires() {
     let table = "model = \"table\"\ndiameter = \"27 in\"\ndeflection = [\"0 in\", \"1 in\", \"3 in\"]\nforce_n = [0, 5000, 40000]";
     let base_tire = text.replace(linear, table);
     let g = parse(&base_tire).unwrap();
-    let TireLaw::Table {
-        len,
-        deflection_m,
-        force_n,
-    } = g.gear.tire.law
-    else {
-        panic!("table")
-    };
+    let TireLaw::Table { len, deflection_m, force_n } = g.gear.tire.law else { panic!("table") };
     assert_eq!((len, force_n[2]), (3, 40000.0));
     assert!(close(deflection_m[2], 3.0 * INCH));
     let e = err(&base_tire.replace("force_n = [0, 5000, 40000]", "force_n = [10, 5000, 40000]"));
@@ -412,10 +267,7 @@ fn linear_and_table_tires() {
     let e = err(&base_tire.replace("force_n = [0, 5000, 40000]", "force_n = [0, 5000, 4000]"));
     assert!(e.contains("tire.force_n[2]: must not decrease"), "{e}");
     let e = err(&edit("model =", "model = \"table\""));
-    assert!(
-        e.contains("tire.loading: is for model = \"power_law\" or \"linear\""),
-        "{e}"
-    );
+    assert!(e.contains("tire.loading: is for model = \"power_law\" or \"linear\""), "{e}");
 }
 
 #[test]
@@ -426,38 +278,18 @@ fn segments_that_never_meet() {
     ));
     assert!(e.contains("tire.loading[1]: never meets segment 0"), "{e}");
     let e = err(&edit("loading =", "loading = [ { slope = \"1 N/m\" } ]"));
-    assert!(
-        e.contains("tire.loading[0].slope: is for model = \"linear\""),
-        "{e}"
-    );
-    let e = err(&edit(
-        "loading =",
-        "loading = [ { coefficient = \"78.6e3 lb\", exponent = 0 } ]",
-    ));
-    assert!(
-        e.contains("tire.loading[0].exponent: must be > 0, got 0"),
-        "{e}"
-    );
+    assert!(e.contains("tire.loading[0].slope: is for model = \"linear\""), "{e}");
+    let e = err(&edit("loading =", "loading = [ { coefficient = \"78.6e3 lb\", exponent = 0 } ]"));
+    assert!(e.contains("tire.loading[0].exponent: must be > 0, got 0"), "{e}");
 }
 
 #[test]
 fn syntax_errors_give_the_line() {
     let text = BASE.replace("polytropic_exponent = 1.12", "polytropic_exponent = = 1.12");
-    let line = text
-        .lines()
-        .position(|l| l.starts_with("polytropic_exponent"))
-        .unwrap()
-        + 1;
+    let line = text.lines().position(|l| l.starts_with("polytropic_exponent")).unwrap() + 1;
     let e = parse(&text).unwrap_err();
-    assert!(
-        matches!(e, GearError::Syntax { line: l, .. } if l == line),
-        "{e:?}"
-    );
-    assert!(
-        e.to_string()
-            .starts_with(&format!("{PATH}: line {line}, column")),
-        "{e}"
-    );
+    assert!(matches!(e, GearError::Syntax { line: l, .. } if l == line), "{e:?}");
+    assert!(e.to_string().starts_with(&format!("{PATH}: line {line}, column")), "{e}");
 }
 
 #[test]
@@ -475,26 +307,17 @@ fn overrides_in_parse_gear() {
     )
     .unwrap();
     assert_eq!(g.gear.strut.discharge_coefficient, 0.7);
-    assert_eq!(
-        g.gear.strut.extension_discharge_coefficient, 0.7,
-        "extension follows unless given"
-    );
+    assert_eq!(g.gear.strut.extension_discharge_coefficient, 0.7, "extension follows unless given");
     assert_eq!(g.gear.mass.upper_kg, 1094.0);
     assert!(close(g.gear.strut.orifice.area_m2[0], 0.08 * INCH * INCH));
     assert_eq!(
         g.landing,
-        LandingSpec {
-            sink_rate_mps: Some(2.7),
-            lift_factor: Some(0.667),
-            forward_speed_mps: Some(40.0)
-        }
+        LandingSpec { sink_rate_mps: Some(2.7), lift_factor: Some(0.667), forward_speed_mps: Some(40.0) }
     );
     let e = parse_set(BASE, &[("strut.orifce_area", "0.08 in^2")]).unwrap_err();
     assert_eq!(
         e.to_string(),
-        format!(
-            "{PATH}: --set strut.orifce_area: unknown key; did you mean \"strut.orifice_area\"?"
-        )
+        format!("{PATH}: --set strut.orifce_area: unknown key; did you mean \"strut.orifice_area\"?")
     );
     let e = parse_set(BASE, &[("strut.orifice_area", "3 psi")]).unwrap_err();
     assert!(e.to_string().contains("got \"3 psi\" (a pressure)"), "{e}");

@@ -8,9 +8,7 @@
 
 use super::error::GearError;
 use super::reader::{Bound, Section, sig4};
-use crate::model::params::{
-    MAX_TIRE_SEGMENTS, MAX_TIRE_TABLE, TireHysteresis, TireLaw, TireParams, TireSegment,
-};
+use crate::model::params::{MAX_TIRE_SEGMENTS, MAX_TIRE_TABLE, TireHysteresis, TireLaw, TireParams, TireSegment};
 
 /// Breaks are searched up to this many tire diameters.
 const SEARCH_DIAMETERS: f64 = 10.0;
@@ -39,47 +37,27 @@ pub(crate) fn read_tire(sec: &Section) -> Result<TireParams, GearError> {
         Some(v) => sec.check(&v, Bound::NonNegative)?,
         None => 0.0,
     };
-    let skid_friction = sec
-        .number_in("skid_friction", Bound::NonNegative)?
-        .unwrap_or(0.55);
+    let skid_friction = sec.number_in("skid_friction", Bound::NonNegative)?.unwrap_or(0.55);
     let law = match model.as_str() {
         "table" => read_table(sec)?,
         m => read_segments(sec, m == "power_law", diameter_m)?,
     };
-    Ok(TireParams {
-        law,
-        diameter_m,
-        rolling_radius_m,
-        wheel_inertia_kg_m2,
-        skid_friction,
-    })
+    Ok(TireParams { law, diameter_m, rolling_radius_m, wheel_inertia_kg_m2, skid_friction })
 }
 
 /// `key` is present but belongs to another tire model.
 fn forbid(sec: &Section, name: &str, why: &str) -> Result<(), GearError> {
-    if sec.has(name) {
-        Err(sec.bad(sec.key(name), why))
-    } else {
-        Ok(())
-    }
+    if sec.has(name) { Err(sec.bad(sec.key(name), why)) } else { Ok(()) }
 }
 
 fn read_table(sec: &Section) -> Result<TireLaw, GearError> {
     let why = "is for model = \"power_law\" or \"linear\"; a \"table\" tire takes deflection and force arrays";
     forbid(sec, "loading", why)?;
-    forbid(
-        sec,
-        "hysteresis",
-        "a \"table\" tire is elastic: remove [tire.hysteresis] or use a segment model",
-    )?;
+    forbid(sec, "hysteresis", "a \"table\" tire is elastic: remove [tire.hysteresis] or use a segment model")?;
     let z = sec.require_quantities("deflection")?;
     let f = sec.require_quantities("force")?;
     if z.len() != f.len() {
-        let problem = format!(
-            "has {} points but deflection has {}: give one force per deflection",
-            f.len(),
-            z.len()
-        );
+        let problem = format!("has {} points but deflection has {}: give one force per deflection", f.len(), z.len());
         return Err(sec.bad(sec.key("force"), problem));
     }
     if !(2..=MAX_TIRE_TABLE).contains(&z.len()) {
@@ -87,38 +65,23 @@ fn read_table(sec: &Section) -> Result<TireLaw, GearError> {
         return Err(sec.bad(sec.key("deflection"), problem));
     }
     if z[0].v != 0.0 || f[0].v != 0.0 {
-        let problem = format!(
-            "the first point must be (0, 0), got ({}, {})",
-            z[0].shown, f[0].shown
-        );
+        let problem = format!("the first point must be (0, 0), got ({}, {})", z[0].shown, f[0].shown);
         return Err(sec.bad(sec.key("deflection"), problem));
     }
     let (mut deflection_m, mut force_n) = ([0.0; MAX_TIRE_TABLE], [0.0; MAX_TIRE_TABLE]);
     for i in 0..z.len() {
         if i > 0 && z[i].v <= z[i - 1].v {
-            let problem = format!(
-                "must be strictly increasing, got {} after {}",
-                z[i].shown,
-                z[i - 1].shown
-            );
+            let problem = format!("must be strictly increasing, got {} after {}", z[i].shown, z[i - 1].shown);
             return Err(sec.bad(&z[i].key, problem));
         }
         if i > 0 && f[i].v < f[i - 1].v {
-            let problem = format!(
-                "must not decrease, got {} after {}",
-                f[i].shown,
-                f[i - 1].shown
-            );
+            let problem = format!("must not decrease, got {} after {}", f[i].shown, f[i - 1].shown);
             return Err(sec.bad(&f[i].key, problem));
         }
         deflection_m[i] = z[i].v;
         force_n[i] = f[i].v;
     }
-    Ok(TireLaw::Table {
-        len: z.len(),
-        deflection_m,
-        force_n,
-    })
+    Ok(TireLaw::Table { len: z.len(), deflection_m, force_n })
 }
 
 fn read_segments(sec: &Section, power: bool, diameter_m: f64) -> Result<TireLaw, GearError> {
@@ -130,14 +93,9 @@ fn read_segments(sec: &Section, power: bool, diameter_m: f64) -> Result<TireLaw,
     } else {
         "loading = [{ slope = \"21.3e3 lbf/ft\", intercept = \"-1080 lbf\" }]"
     };
-    let items = sec
-        .tables("loading")?
-        .ok_or_else(|| sec.missing("loading", example))?;
+    let items = sec.tables("loading")?.ok_or_else(|| sec.missing("loading", example))?;
     if !(1..=MAX_TIRE_SEGMENTS).contains(&items.len()) {
-        let problem = format!(
-            "needs 1 to {MAX_TIRE_SEGMENTS} segments, got {}",
-            items.len()
-        );
+        let problem = format!("needs 1 to {MAX_TIRE_SEGMENTS} segments, got {}", items.len());
         return Err(sec.bad(sec.key("loading"), problem));
     }
     let mut loading = [TireSegment::default(); MAX_TIRE_SEGMENTS];
@@ -145,8 +103,7 @@ fn read_segments(sec: &Section, power: bool, diameter_m: f64) -> Result<TireLaw,
         loading[i] = read_segment(item, power, diameter_m)?;
     }
     if loading[0].z0_m < 0.0 {
-        let problem =
-            "the first segment must give no force at zero deflection: its intercept must be <= 0";
+        let problem = "the first segment must give no force at zero deflection: its intercept must be <= 0";
         return Err(sec.bad(items[0].key("intercept"), problem));
     }
     let mut breaks_m = [0.0; MAX_TIRE_SEGMENTS];
@@ -177,38 +134,21 @@ fn read_segments(sec: &Section, power: bool, diameter_m: f64) -> Result<TireLaw,
         None => None,
         Some(h) => Some(read_hysteresis(&h, power, diameter_m)?),
     };
-    Ok(TireLaw::Segments {
-        len: items.len(),
-        loading,
-        breaks_m,
-        hysteresis,
-    })
+    Ok(TireLaw::Segments { len: items.len(), loading, breaks_m, hysteresis })
 }
 
-fn read_hysteresis(
-    sec: &Section,
-    power: bool,
-    diameter_m: f64,
-) -> Result<TireHysteresis, GearError> {
-    let first_unloading_exponent =
-        sec.require_number("first_unloading_exponent", Bound::Positive)?;
+fn read_hysteresis(sec: &Section, power: bool, diameter_m: f64) -> Result<TireHysteresis, GearError> {
+    let first_unloading_exponent = sec.require_number("first_unloading_exponent", Bound::Positive)?;
     let items = sec.tables("unloading")?.unwrap_or_default();
     if items.len() > MAX_TIRE_SEGMENTS {
-        let problem = format!(
-            "has at most {MAX_TIRE_SEGMENTS} segments, got {}",
-            items.len()
-        );
+        let problem = format!("has at most {MAX_TIRE_SEGMENTS} segments, got {}", items.len());
         return Err(sec.bad(sec.key("unloading"), problem));
     }
     let mut unloading = [TireSegment::default(); MAX_TIRE_SEGMENTS];
     for (i, item) in items.iter().enumerate() {
         unloading[i] = read_segment(item, power, diameter_m)?;
     }
-    Ok(TireHysteresis {
-        first_unloading_exponent,
-        len: items.len(),
-        unloading,
-    })
+    Ok(TireHysteresis { first_unloading_exponent, len: items.len(), unloading })
 }
 
 /// One segment, in the form of the tire model.
@@ -219,32 +159,20 @@ fn read_segment(sec: &Section, power: bool, diameter_m: f64) -> Result<TireSegme
         forbid(sec, "intercept", why)?;
         let m = sec.check(&sec.require_quantity("coefficient")?, Bound::Positive)?;
         let r = sec.require_number("exponent", Bound::Positive)?;
-        Ok(TireSegment {
-            k: m / diameter_m.powf(r),
-            z0_m: 0.0,
-            r,
-        })
+        Ok(TireSegment { k: m / diameter_m.powf(r), z0_m: 0.0, r })
     } else {
         let why = "is for model = \"power_law\"; a linear segment takes slope and intercept";
         forbid(sec, "coefficient", why)?;
         forbid(sec, "exponent", why)?;
         let slope = sec.check(&sec.require_quantity("slope")?, Bound::Positive)?;
         let intercept = sec.quantity("intercept")?.map_or(0.0, |v| v.v);
-        Ok(TireSegment {
-            k: slope,
-            z0_m: -intercept / slope,
-            r: 1.0,
-        })
+        Ok(TireSegment { k: slope, z0_m: -intercept / slope, r: 1.0 })
     }
 }
 
 /// Force of one segment at deflection `z_m`.
 fn segment_force(s: &TireSegment, z_m: f64) -> f64 {
-    if z_m > s.z0_m {
-        s.k * (z_m - s.z0_m).powf(s.r)
-    } else {
-        0.0
-    }
+    if z_m > s.z0_m { s.k * (z_m - s.z0_m).powf(s.r) } else { 0.0 }
 }
 
 /// The smallest deflection above both segments' zero-force points, and below `z_max`, where the
@@ -273,11 +201,7 @@ pub(crate) fn intersection(a: &TireSegment, b: &TireSegment, z_max: f64) -> Opti
                 if m <= l || m >= h {
                     break;
                 }
-                if diff(m).signum() == d_prev.signum() {
-                    l = m
-                } else {
-                    h = m
-                }
+                if diff(m).signum() == d_prev.signum() { l = m } else { h = m }
             }
             return Some(0.5 * (l + h));
         }
@@ -294,39 +218,19 @@ mod tests {
     #[test]
     fn power_law_break_matches_closed_form() {
         let d = 27.0 * INCH;
-        let a = TireSegment {
-            k: 78.6e3 * LBF / d.powf(1.34),
-            z0_m: 0.0,
-            r: 1.34,
-        };
-        let b = TireSegment {
-            k: 813.6e3 * LBF / d.powf(2.80),
-            z0_m: 0.0,
-            r: 2.80,
-        };
+        let a = TireSegment { k: 78.6e3 * LBF / d.powf(1.34), z0_m: 0.0, r: 1.34 };
+        let b = TireSegment { k: 813.6e3 * LBF / d.powf(2.80), z0_m: 0.0, r: 2.80 };
         let z = intersection(&a, &b, 10.0 * d).unwrap();
         let closed = d * (78.6f64 / 813.6).powf(1.0 / 1.46);
         assert!((z - closed).abs() <= 1e-12 * closed, "{z} vs {closed}");
-        assert!(
-            (z / 0.3048 - 0.454).abs() < 1e-3,
-            "about 0.454 ft, got {} ft",
-            z / 0.3048
-        );
+        assert!((z / 0.3048 - 0.454).abs() < 1e-3, "about 0.454 ft, got {} ft", z / 0.3048);
     }
 
     #[test]
     fn linear_break_matches_closed_form() {
         // F = 21.3e3 z - 1080 and F = 108.0e3 z - 41.0e3 (lbf, ft) meet at z = 39920 / 86700 ft
-        let a = TireSegment {
-            k: 21.3e3 * LBF / 0.3048,
-            z0_m: 1080.0 / 21.3e3 * 0.3048,
-            r: 1.0,
-        };
-        let b = TireSegment {
-            k: 108.0e3 * LBF / 0.3048,
-            z0_m: 41.0e3 / 108.0e3 * 0.3048,
-            r: 1.0,
-        };
+        let a = TireSegment { k: 21.3e3 * LBF / 0.3048, z0_m: 1080.0 / 21.3e3 * 0.3048, r: 1.0 };
+        let b = TireSegment { k: 108.0e3 * LBF / 0.3048, z0_m: 41.0e3 / 108.0e3 * 0.3048, r: 1.0 };
         let z = intersection(&a, &b, 10.0).unwrap();
         let closed = 39920.0 / 86700.0 * 0.3048;
         assert!((z - closed).abs() <= 1e-12 * closed, "{z} vs {closed}");
@@ -334,16 +238,8 @@ mod tests {
 
     #[test]
     fn parallel_segments_never_meet() {
-        let a = TireSegment {
-            k: 1e5,
-            z0_m: 0.0,
-            r: 1.0,
-        };
-        let b = TireSegment {
-            k: 1e5,
-            z0_m: 0.01,
-            r: 1.0,
-        };
+        let a = TireSegment { k: 1e5, z0_m: 0.0, r: 1.0 };
+        let b = TireSegment { k: 1e5, z0_m: 0.01, r: 1.0 };
         assert_eq!(intersection(&a, &b, 5.0), None);
     }
 }

@@ -2,7 +2,7 @@
 //! telescoping or a locked strut. Seed 000 eqs. (4)-(17), seed 004 §3.2-3.3 and §3.12.
 
 use super::params::{GearParams, LandingConditions};
-use super::state::{ix, Discrete, Phase, N_STATE};
+use super::state::{Discrete, N_STATE, Phase, ix};
 use super::{strut, tire};
 use crate::units::G;
 
@@ -70,11 +70,7 @@ pub struct Forces {
 
 /// Tire drag while the wheel skids: F_H = mu F_V until spin-up. Seed 000 §1.8 [RECON-MED].
 pub fn drag_force_n(gear: &GearParams, c: &CaseConstants, d: &Discrete, ground_force_n: f64) -> f64 {
-    if d.spun_up || c.forward_speed_mps <= 0.0 {
-        0.0
-    } else {
-        gear.tire.skid_friction * ground_force_n
-    }
+    if d.spun_up || c.forward_speed_mps <= 0.0 { 0.0 } else { gear.tire.skid_friction * ground_force_n }
 }
 
 /// Locked strut: the common acceleration and the axial force the lock must carry.
@@ -108,7 +104,14 @@ pub fn evaluate(gear: &GearParams, c: &CaseConstants, d: &Discrete, y: &[f64; N_
     let omega_dot = if fh > 0.0 { fh * gear.tire.rolling_radius_m / gear.tire.wheel_inertia_kg_m2 } else { 0.0 };
     // Normal force at the axle less its inertia term: F_N = b + m2 sin(phi) z1'' (eq. 4c).
     let b = fv * c.sin_phi - fh * c.cos_phi - m2 * G * c.sin_phi;
-    let mut f = Forces { stroke_m: s, stroke_rate_mps: sdot, ground_force_n: fv, drag_force_n: fh, omega_dot, ..Forces::default() };
+    let mut f = Forces {
+        stroke_m: s,
+        stroke_rate_mps: sdot,
+        ground_force_n: fv,
+        drag_force_n: fh,
+        omega_dot,
+        ..Forces::default()
+    };
     match d.phase {
         Phase::Locked { stroke_m } => {
             let (a, f_normal, f_req) = locked_strut_force_n(c, fv, b);
@@ -122,7 +125,10 @@ pub fn evaluate(gear: &GearParams, c: &CaseConstants, d: &Discrete, y: &[f64; N_
         Phase::Free { slip_dir } => {
             f.hydraulic_force_n = strut::hydraulic_force_n(p, s, sdot);
             f.air_force_n = strut::air_force_n(p, s);
-            let f_core = f.hydraulic_force_n + f.air_force_n + strut::end_stop_force_n(p, s, sdot) + slip_dir * p.seal_friction_n;
+            let f_core = f.hydraulic_force_n
+                + f.air_force_n
+                + strut::end_stop_force_n(p, s, sdot)
+                + slip_dir * p.seal_friction_n;
             let k = strut::bearing_friction_factor(p, s, p.upper_bearing_friction, p.lower_bearing_friction);
             let drive = m1 * G - c.lift_n - f_core * c.cos_phi;
             let (mut a1, mut f_normal) = (0.0, 0.0);

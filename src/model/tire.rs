@@ -1,7 +1,7 @@
 //! Vertical tire force against deflection: NACA 1154 power-law regimes or linear segments with
 //! bottoming and hysteresis, or a table. Seed 000 §1.4.
 
-use super::params::{TireLaw, TireParams, TireSegment, MAX_TIRE_SEGMENTS};
+use super::params::{MAX_TIRE_SEGMENTS, TireLaw, TireParams, TireSegment};
 
 /// Force of one segment, k (z - z0)^r above z0, else 0.
 pub fn segment_force_n(seg: &TireSegment, z_m: f64) -> f64 {

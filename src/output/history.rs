@@ -1,7 +1,7 @@
 //! Time history of one landing as Parquet or CSV (by the file's extension).
 
-use super::atomic::AtomicFile;
 use super::OutputError;
+use super::atomic::AtomicFile;
 use crate::solver::outcome::HistoryRow;
 use arrow_array::{ArrayRef, Float64Array, RecordBatch};
 use arrow_schema::{DataType, Field, Schema};
@@ -78,8 +78,10 @@ fn write_parquet(path: &Path, rows: &[HistoryRow]) -> Result<(), OutputError> {
     let schema = Arc::new(Schema::new(
         COLUMNS.iter().map(|(n, _)| Field::new(*n, DataType::Float64, false)).collect::<Vec<_>>(),
     ));
-    let arrays: Vec<ArrayRef> =
-        COLUMNS.iter().map(|(_, get)| Arc::new(Float64Array::from_iter_values(rows.iter().map(get))) as ArrayRef).collect();
+    let arrays: Vec<ArrayRef> = COLUMNS
+        .iter()
+        .map(|(_, get)| Arc::new(Float64Array::from_iter_values(rows.iter().map(get))) as ArrayRef)
+        .collect();
     let batch = RecordBatch::try_new(schema.clone(), arrays).map_err(|e| encode(&e))?;
     let mut out = AtomicFile::create(path)?;
     let mut writer = parquet::arrow::ArrowWriter::try_new(out.take(), schema, None).map_err(|e| encode(&e))?;

@@ -1,6 +1,6 @@
 //! Many landings of one gear in parallel on all cores (the CPU reference path).
 
-use super::landing::{simulate, SolverOptions};
+use super::landing::{SolverOptions, simulate};
 use super::outcome::Outcome;
 use crate::model::params::{GearParams, LandingConditions};
 use rayon::prelude::*;

@@ -6,9 +6,9 @@
 //! too, so that no step straddles them; the orifice switch between compression and extension
 //! C_d is smooth to first order (F_h ~ sdot^2) and coincides with the stroke-rate event.
 
-use crate::model::forces::{locked_strut_force_n, static_friction_n, CaseConstants, Forces};
+use crate::model::forces::{CaseConstants, Forces, locked_strut_force_n, static_friction_n};
 use crate::model::params::{GearParams, MAX_TIRE_SEGMENTS};
-use crate::model::state::{ix, Discrete, Phase, N_STATE};
+use crate::model::state::{Discrete, N_STATE, Phase, ix};
 use crate::model::strut;
 use crate::units::G;
 
@@ -81,7 +81,13 @@ pub fn crossed(dir: Direction, g0: f64, g1: f64) -> bool {
 }
 
 /// Values of all event functions; an inactive event reads 1 and never crosses.
-pub fn event_values(gear: &GearParams, c: &CaseConstants, d: &Discrete, y: &[f64; N_STATE], f: &Forces) -> [f64; N_EVENTS] {
+pub fn event_values(
+    gear: &GearParams,
+    c: &CaseConstants,
+    d: &Discrete,
+    y: &[f64; N_STATE],
+    f: &Forces,
+) -> [f64; N_EVENTS] {
     let p = &gear.strut;
     let mut g = [1.0; N_EVENTS];
     g[ev::CONTACT] = y[ix::Z2];

@@ -5,13 +5,13 @@
 //! are over: the upper mass at the top of its rebound with the tire on the ground, or a lift-off
 //! from which it cannot come back, or the time and bounce limits.
 
-use super::events::{self, crossed, ev, event_values, N_EVENTS};
+use super::events::{self, N_EVENTS, crossed, ev, event_values};
 use super::ode::{self, Dense, OdeSystem};
 use super::outcome::{Breakout, EndReason, HistoryRow, Outcome, Status};
-use super::peaks::{metric, PeakTracker, N_METRICS};
+use super::peaks::{N_METRICS, PeakTracker, metric};
 use crate::model::forces::{self, CaseConstants, Forces};
 use crate::model::params::{GearParams, LandingConditions};
-use crate::model::state::{ix, Discrete, Phase, N_STATE};
+use crate::model::state::{Discrete, N_STATE, Phase, ix};
 use crate::units::G;
 
 /// Integration method.
@@ -149,7 +149,9 @@ impl Run {
         let want = self.peaks.push(t, &metric_values(y, f));
         for (j, tw) in want.iter().enumerate() {
             let Some(tr) = *tw else { continue };
-            let Some((dense, _)) = self.dense.iter().flatten().find(|(d, t_end)| tr >= d.t0 && tr <= *t_end) else { continue };
+            let Some((dense, _)) = self.dense.iter().flatten().find(|(d, t_end)| tr >= d.t0 && tr <= *t_end) else {
+                continue;
+            };
             let yr = dense.eval((tr - dense.t0) / dense.h);
             let fr = ode.forces(&yr);
             self.peaks.refine(j, tr, metric_values(&yr, &fr)[j]);
@@ -318,7 +320,11 @@ pub fn simulate(gear: &GearParams, landing: &LandingConditions, opts: &SolverOpt
             h = h_next;
         }
         // Airborne with lift at least the weight and the centre of mass rising: it never returns.
-        if run.end.is_none() && y[ix::Z2] < 0.0 && landing.lift_factor >= 1.0 && c.m1 * y[ix::V1] + c.m2 * y[ix::V2] < 0.0 {
+        if run.end.is_none()
+            && y[ix::Z2] < 0.0
+            && landing.lift_factor >= 1.0
+            && c.m1 * y[ix::V1] + c.m2 * y[ix::V2] < 0.0
+        {
             run.end = Some((EndReason::LiftOff, None));
         }
     }

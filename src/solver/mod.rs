@@ -10,5 +10,5 @@ pub mod outcome;
 pub mod peaks;
 
 pub use batch::simulate_batch;
-pub use landing::{simulate, Method, SolverOptions, DEFAULT_RTOL};
+pub use landing::{DEFAULT_RTOL, Method, SolverOptions, simulate};
 pub use outcome::{EndReason, Outcome, Status};

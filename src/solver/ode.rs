@@ -72,9 +72,7 @@ impl<const N: usize> Dense<N> {
     pub fn eval(&self, theta: f64) -> [f64; N] {
         let s = 1.0 - theta;
         let r = &self.r;
-        std::array::from_fn(|i| {
-            r[0][i] + theta * (r[1][i] + s * (r[2][i] + theta * (r[3][i] + s * r[4][i])))
-        })
+        std::array::from_fn(|i| r[0][i] + theta * (r[1][i] + s * (r[2][i] + theta * (r[3][i] + s * r[4][i]))))
     }
 
     /// Cubic Hermite interpolant from the end values and derivatives (used with RK4).
@@ -159,7 +157,13 @@ pub fn step_factor(err: f64) -> f64 {
 }
 
 /// One classical 4th-order Runge-Kutta step; returns the new state.
-pub fn rk4_step<const N: usize, S: OdeSystem<N>>(sys: &mut S, t0: f64, y0: &[f64; N], k1: &[f64; N], h: f64) -> [f64; N] {
+pub fn rk4_step<const N: usize, S: OdeSystem<N>>(
+    sys: &mut S,
+    t0: f64,
+    y0: &[f64; N],
+    k1: &[f64; N],
+    h: f64,
+) -> [f64; N] {
     let k2 = sys.rhs(t0 + 0.5 * h, &axpy(y0, h, &[(0.5, k1)]));
     let k3 = sys.rhs(t0 + 0.5 * h, &axpy(y0, h, &[(0.5, &k2)]));
     let k4 = sys.rhs(t0 + h, &axpy(y0, h, &[(1.0, &k3)]));

@@ -106,7 +106,8 @@ impl PeakTracker {
         }
         let (wt, wv) = (self.win_t[j], self.win_v[j]);
         // The refining point lies in one of the two intervals of the window.
-        let pts = if t < wt[1] { ([wt[0], t, wt[1]], [wv[0], v, wv[1]]) } else { ([wt[1], t, wt[2]], [wv[1], v, wv[2]]) };
+        let pts =
+            if t < wt[1] { ([wt[0], t, wt[1]], [wv[0], v, wv[1]]) } else { ([wt[1], t, wt[2]], [wv[1], v, wv[2]]) };
         let (pt, pv) = if v >= pts.1[0] && v >= pts.1[2] {
             pts
         } else if t < wt[1] {

@@ -31,14 +31,7 @@ pub struct Check {
 impl Check {
     /// A numeric comparison.
     pub fn value(case: &str, quantity: &str, expected: f64, source: &str, computed: f64, tolerance: Tolerance) -> Self {
-        Check {
-            case: case.into(),
-            quantity: quantity.into(),
-            expected,
-            source: source.into(),
-            computed,
-            tolerance,
-        }
+        Check { case: case.into(), quantity: quantity.into(), expected, source: source.into(), computed, tolerance }
     }
 
     /// A finding that must hold (for example "lower C_d raises the peak acceleration").

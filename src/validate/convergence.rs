@@ -14,7 +14,10 @@ pub fn cases() -> Vec<(String, GearParams, LandingConditions)> {
     r1.tire.law = regime1_only(&fig3a);
     let mut lin = fig3a;
     lin.tire.law = linear_tire(47.9e3 / 2.25, -10.8e2);
-    let mut simple = gear("naca1154-fig3a", &[("strut.air_pressure", "0 Pa"), ("strut.air_volume", "1 ft^3"), ("strut.max_stroke", "1.5 ft")]);
+    let mut simple = gear(
+        "naca1154-fig3a",
+        &[("strut.air_pressure", "0 Pa"), ("strut.air_volume", "1 ft^3"), ("strut.max_stroke", "1.5 ft")],
+    );
     simple.tire.law = linear_tire(21.3e3, -1080.0);
     let inclined = gear(
         "naca1154",
@@ -34,7 +37,11 @@ pub fn cases() -> Vec<(String, GearParams, LandingConditions)> {
         ("V6 regime-1 tire".into(), r1, landing_fps(8.86, 1.0)),
         ("V6 linear tire".into(), lin, landing_fps(8.86, 1.0)),
         ("V6 rigid strut".into(), gear("naca1154-fig3a", &[("strut.air_pressure", "1e9 Pa")]), landing_fps(8.86, 1.0)),
-        ("V7 C_d 0.7".into(), gear("naca1154-fig3a", &[("strut.discharge_coefficient", "0.7")]), landing_fps(8.86, 1.0)),
+        (
+            "V7 C_d 0.7".into(),
+            gear("naca1154-fig3a", &[("strut.discharge_coefficient", "0.7")]),
+            landing_fps(8.86, 1.0),
+        ),
         ("V8 n = 0".into(), gear("naca1154-fig3a", &[("strut.polytropic_exponent", "0")]), landing_fps(8.86, 1.0)),
         ("V9 simplified".into(), simple, landing_fps(8.86, 1.0)),
         ("inclined, friction, spin-up".into(), inclined, spin),
@@ -64,13 +71,25 @@ pub fn checks() -> Vec<Check> {
     for (name, gear, landing) in cases() {
         let (d, t) = (run(&gear, &landing, &default_opts()), run(&gear, &landing, &tight_opts()));
         let case = format!("convergence: {name}");
-        c.push(Check::finding(&case, &format!("status {} equals the reference's", d.status.as_str()), "rtol 1e-10 reference run", d.status == t.status));
+        c.push(Check::finding(
+            &case,
+            &format!("status {} equals the reference's", d.status.as_str()),
+            "rtol 1e-10 reference run",
+            d.status == t.status,
+        ));
         for ((m, dv), (_, tv)) in peaks(&d).iter().zip(peaks(&t).iter()) {
             if *tv != 0.0 {
                 c.push(Check::value(&case, m, *tv, "rtol 1e-10 reference run", *dv, Tolerance::Relative(1e-3)));
             }
         }
-        c.push(Check::value(&case, "energy balance residual at rtol 1e-10", 0.0, "NACA 1154 V10 energy check", t.energy_error, Tolerance::Absolute(1e-6)));
+        c.push(Check::value(
+            &case,
+            "energy balance residual at rtol 1e-10",
+            0.0,
+            "NACA 1154 V10 energy check",
+            t.energy_error,
+            Tolerance::Absolute(1e-6),
+        ));
     }
     c
 }

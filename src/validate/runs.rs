@@ -1,8 +1,8 @@
 //! Building blocks of the validation cases: the shipped gears and their variants, and runs.
 
-use crate::model::params::{GearParams, LandingConditions, TireLaw, TireSegment, MAX_TIRE_SEGMENTS};
+use crate::model::params::{GearParams, LandingConditions, MAX_TIRE_SEGMENTS, TireLaw, TireSegment};
 use crate::shipped;
-use crate::solver::{simulate, Method, Outcome, SolverOptions};
+use crate::solver::{Method, Outcome, SolverOptions, simulate};
 use crate::units::{FT, LBF};
 
 /// A shipped gear with overrides; panics if a shipped file is broken (a test covers them).
@@ -33,7 +33,12 @@ pub fn run(gear: &GearParams, landing: &LandingConditions, opts: &SolverOptions)
 /// Orifice damping coefficient of a gear's compression orifice, A = rho A_h^3 / (2 (C_d A_n)^2).
 pub fn damping_coefficient(g: &GearParams) -> f64 {
     let s = &g.strut;
-    crate::analytic::orifice_coefficient(s.oil_density_kg_m3, s.hydraulic_area_m2, s.discharge_coefficient, s.orifice.area_m2[0])
+    crate::analytic::orifice_coefficient(
+        s.oil_density_kg_m3,
+        s.hydraulic_area_m2,
+        s.discharge_coefficient,
+        s.orifice.area_m2[0],
+    )
 }
 
 /// A single-segment tire law without hysteresis.

@@ -20,10 +20,31 @@ pub fn checks() -> Vec<Check> {
     let t1 = 0.0508 * FT / l.sink_rate_mps;
     let contact = o.history.iter().find(|r| r.ground_force_n > 0.0).map_or(f64::NAN, |r| r.t_s);
     let before = o.history.iter().take_while(|r| r.ground_force_n == 0.0).last().map_or(f64::NAN, |r| r.t_s);
-    c.push(Check::value("Theisen VC9", "last instant with zero ground force, s", t1, &format!("{SRC} eqs. (13), (25)"), before, Tolerance::Relative(1e-9)));
-    c.push(Check::finding("Theisen VC9", "ground force rises right after the dead zone", &format!("{SRC} eq. (13)"), contact > t1 && contact < t1 + 1e-3));
-    let steady = o.history.iter().take_while(|r| r.t_s <= t1).all(|r| (r.v1_mps - l.sink_rate_mps).abs() < 1e-12 * l.sink_rate_mps);
-    c.push(Check::finding("Theisen VC9", "constant velocity across the dead zone (L = W_T)", &format!("{SRC} eq. (25)"), steady));
+    c.push(Check::value(
+        "Theisen VC9",
+        "last instant with zero ground force, s",
+        t1,
+        &format!("{SRC} eqs. (13), (25)"),
+        before,
+        Tolerance::Relative(1e-9),
+    ));
+    c.push(Check::finding(
+        "Theisen VC9",
+        "ground force rises right after the dead zone",
+        &format!("{SRC} eq. (13)"),
+        contact > t1 && contact < t1 + 1e-3,
+    ));
+    let steady = o
+        .history
+        .iter()
+        .take_while(|r| r.t_s <= t1)
+        .all(|r| (r.v1_mps - l.sink_rate_mps).abs() < 1e-12 * l.sink_rate_mps);
+    c.push(Check::finding(
+        "Theisen VC9",
+        "constant velocity across the dead zone (L = W_T)",
+        &format!("{SRC} eq. (25)"),
+        steady,
+    ));
 
     // VC6/VC7: the thesis's drop test, W2 -> 0 (0.5 lb), against the exact dimensionless
     // solution (K1 = 0) scaled back: F_V,max = (u_m/u0') z'0 sqrt(K_G W1/g).
@@ -34,7 +55,14 @@ pub fn checks() -> Vec<Check> {
     let exact = analytic::theisen::solve(u0, 0.0, &[], &analytic::theisen::TheisenOptions::default());
     let f_max = exact.u_m / u0 * l.sink_rate_mps * (k_g * w1 / G).sqrt();
     let o0 = run(&g0, &landing_fps(8.86, 1.0), &tight_opts());
-    c.push(Check::value("Theisen VC6/VC7", &format!("peak ground force, W2 -> 0, u0' = {u0:.3}, N"), f_max, &format!("{SRC} eqs. (22)-(30)"), o0.peak_ground_force_n, Tolerance::Relative(5e-3)));
+    c.push(Check::value(
+        "Theisen VC6/VC7",
+        &format!("peak ground force, W2 -> 0, u0' = {u0:.3}, N"),
+        f_max,
+        &format!("{SRC} eqs. (22)-(30)"),
+        o0.peak_ground_force_n,
+        Tolerance::Relative(5e-3),
+    ));
 
     // VC1 with the engine: K1 = 1/9 (lift L = W1 (1 + K_G/(9 A g))), tire through the origin, so
     // compression ends exactly at theta = pi: t = pi sqrt(W1/(g K_G)), with the stroke
@@ -48,7 +76,21 @@ pub fn checks() -> Vec<Check> {
     let kk = analytic::elliptic::ellip_k(0.5);
     let lambda = 3.0 * (2.0 * u0).sqrt();
     let u1_end = 2.0 * std::f64::consts::PI * (u0 / 2.0).sqrt() * (1.0 / kk - 1.0 / lambda);
-    c.push(Check::value("Theisen VC1 engine", "end of compression (max stroke) time, s", std::f64::consts::PI * tau, &format!("{SRC} eq. (40), H = 1: theta_end = pi"), o9.time_max_stroke_s, Tolerance::Relative(5e-3)));
-    c.push(Check::value("Theisen VC1 engine", "max stroke at the end of compression, m", u1_end * w1 / (a * G), &format!("{SRC} eqs. (43)-(51), K1 = 1/9"), o9.max_stroke_m, Tolerance::Relative(5e-3)));
+    c.push(Check::value(
+        "Theisen VC1 engine",
+        "end of compression (max stroke) time, s",
+        std::f64::consts::PI * tau,
+        &format!("{SRC} eq. (40), H = 1: theta_end = pi"),
+        o9.time_max_stroke_s,
+        Tolerance::Relative(5e-3),
+    ));
+    c.push(Check::value(
+        "Theisen VC1 engine",
+        "max stroke at the end of compression, m",
+        u1_end * w1 / (a * G),
+        &format!("{SRC} eqs. (43)-(51), K1 = 1/9"),
+        o9.max_stroke_m,
+        Tolerance::Relative(5e-3),
+    ));
     c
 }

@@ -5,8 +5,8 @@ use super::check::{Check, Tolerance};
 use super::runs::{gear, landing_fps, linear_tire, run, tight_opts};
 use crate::model::params::LandingConditions;
 use crate::model::strut::air_force_n;
-use crate::solver::ode::{dopri5_step, error_norm, step_factor};
 use crate::solver::SolverOptions;
+use crate::solver::ode::{dopri5_step, error_norm, step_factor};
 use crate::units::G;
 
 const SRC: &str = "Wahi §7A";
@@ -46,7 +46,14 @@ fn polytropic_ode(c: &mut Vec<Check>) {
             h *= step_factor(err);
         }
         let closed = air_force_n(&g, s_end) / f_a0 - 1.0;
-        c.push(Check::value("Wahi A3", &format!("air spring y at A_a S/V0 = {r}, n = 1.1"), y[0], &format!("{SRC} eq. (7) integrated"), closed, Tolerance::Relative(1e-6)));
+        c.push(Check::value(
+            "Wahi A3",
+            &format!("air spring y at A_a S/V0 = {r}, n = 1.1"),
+            y[0],
+            &format!("{SRC} eq. (7) integrated"),
+            closed,
+            Tolerance::Relative(1e-6),
+        ));
     }
 }
 
@@ -64,13 +71,32 @@ fn locked_and_vertical(c: &mut Vec<Check>) {
         .iter()
         .map(|r| ((-r.upper_accel_g * G) - (G - (l.lift_factor * m * G + r.ground_force_n) / m)).abs())
         .fold(0.0, f64::max);
-    c.push(Check::value("Wahi A4", "locked phase: |z'' - (g - (L + F_V)/M)|, m/s^2", 0.0, &format!("{SRC} eqs. (2), (4)"), worst, Tolerance::Absolute(1e-9)));
+    c.push(Check::value(
+        "Wahi A4",
+        "locked phase: |z'' - (g - (L + F_V)/M)|, m/s^2",
+        0.0,
+        &format!("{SRC} eqs. (2), (4)"),
+        worst,
+        Tolerance::Absolute(1e-9),
+    ));
     let f_a0 = air_force_n(&g.strut, 0.0);
     let held = locked.iter().all(|r| r.stroke_m == 0.0 && r.strut_force_n <= f_a0 * (1.0 + 1e-9));
-    c.push(Check::finding("Wahi A4", "stroke 0 and strut force <= F_a0 until breakout", &format!("{SRC} eq. (6)"), held && !locked.is_empty()));
+    c.push(Check::finding(
+        "Wahi A4",
+        "stroke 0 and strut force <= F_a0 until breakout",
+        &format!("{SRC} eq. (6)"),
+        held && !locked.is_empty(),
+    ));
     let gf = gear("naca1154", &[("strut.upper_bearing_friction", "0.2"), ("strut.lower_bearing_friction", "0.2")]);
     let (a, b) = (run(&g, &l, &tight_opts()), run(&gf, &l, &tight_opts()));
-    c.push(Check::value("Wahi A5", "phi = 0, no drag: peak upper accel with mu = 0.2 vs mu = 0, g", a.peak_upper_accel_g, &format!("{SRC} eqs. (9)-(10): F_Na = 0"), b.peak_upper_accel_g, Tolerance::Relative(1e-14)));
+    c.push(Check::value(
+        "Wahi A5",
+        "phi = 0, no drag: peak upper accel with mu = 0.2 vs mu = 0, g",
+        a.peak_upper_accel_g,
+        &format!("{SRC} eqs. (9)-(10): F_Na = 0"),
+        b.peak_upper_accel_g,
+        Tolerance::Relative(1e-14),
+    ));
 }
 
 /// A8: on an inclined strut with friction and spin-up drag, every sample satisfies the
@@ -79,7 +105,12 @@ fn locked_and_vertical(c: &mut Vec<Check>) {
 fn equations_of_motion(c: &mut Vec<Check>) {
     let g = gear(
         "naca1154",
-        &[("strut.inclination", "12 deg"), ("strut.upper_bearing_friction", "0.1"), ("strut.lower_bearing_friction", "0.1"), ("strut.seal_friction", "300 N")],
+        &[
+            ("strut.inclination", "12 deg"),
+            ("strut.upper_bearing_friction", "0.1"),
+            ("strut.lower_bearing_friction", "0.1"),
+            ("strut.seal_friction", "300 N"),
+        ],
     );
     let l = LandingConditions { sink_rate_mps: 3.0, lift_factor: 0.9, forward_speed_mps: 50.0 };
     let o = run(&g, &l, &SolverOptions { record_history: true, ..tight_opts() });
@@ -94,9 +125,28 @@ fn equations_of_motion(c: &mut Vec<Check>) {
         let f_na = r.ground_force_n * sp - r.drag_force_n * cp + m2 * a1 * sp - m2 * G * sp;
         normal = normal.max((r.normal_force_n - f_na).abs() / scale);
     }
-    c.push(Check::value("Wahi A8", "upper-mass equation residual / weight, all samples", 0.0, &format!("{SRC} eqs. (1)-(3)"), upper, Tolerance::Absolute(1e-12)));
-    c.push(Check::value("Wahi A8", "normal-force equation residual / weight, all samples", 0.0, &format!("{SRC} eq. (10)"), normal, Tolerance::Absolute(1e-12)));
-    c.push(Check::finding("Wahi A8", "friction acts (inclined strut with drag)", &format!("{SRC} eq. (9)"), o.history.iter().any(|r| r.normal_force_n.abs() > 100.0)));
+    c.push(Check::value(
+        "Wahi A8",
+        "upper-mass equation residual / weight, all samples",
+        0.0,
+        &format!("{SRC} eqs. (1)-(3)"),
+        upper,
+        Tolerance::Absolute(1e-12),
+    ));
+    c.push(Check::value(
+        "Wahi A8",
+        "normal-force equation residual / weight, all samples",
+        0.0,
+        &format!("{SRC} eq. (10)"),
+        normal,
+        Tolerance::Absolute(1e-12),
+    ));
+    c.push(Check::finding(
+        "Wahi A8",
+        "friction acts (inclined strut with drag)",
+        &format!("{SRC} eq. (9)"),
+        o.history.iter().any(|r| r.normal_force_n.abs() > 100.0),
+    ));
 }
 
 /// A9: no orifice, no friction, linear tire, no lift, no drag: kinetic + gravity + tire +
@@ -115,7 +165,9 @@ fn conservative_energy(c: &mut Vec<Check>) {
     let air = |st: f64| p0 * v0 / (n - 1.0) * ((1.0 - aa * st / v0).powf(1.0 - n) - 1.0);
     let (m1, m2) = (g.mass.upper_kg, g.mass.lower_kg);
     let energy = |r: &crate::solver::outcome::HistoryRow| {
-        0.5 * m1 * r.v1_mps.powi(2) + 0.5 * m2 * r.v2_mps.powi(2) - (m1 * r.z1_m + m2 * r.z2_m) * G + 0.5 * k * r.z2_m.max(0.0).powi(2) + air(r.stroke_m)
+        0.5 * m1 * r.v1_mps.powi(2) + 0.5 * m2 * r.v2_mps.powi(2) - (m1 * r.z1_m + m2 * r.z2_m) * G
+            + 0.5 * k * r.z2_m.max(0.0).powi(2)
+            + air(r.stroke_m)
     };
     let e0 = energy(&o.history[0]);
     let t_b = o.breakout.map_or(0.0, |b| b.time_s);
@@ -126,7 +178,14 @@ fn conservative_energy(c: &mut Vec<Check>) {
         .take_while(|r| r.locked == 0.0 && r.stroke_m < s.max_stroke_m)
         .map(|r| (energy(r) - e0).abs() / e0)
         .fold(0.0, f64::max);
-    c.push(Check::value("Wahi A9", "energy drift until first top-out, relative", 0.0, &format!("{SRC} A9 (conservative system)"), drift, Tolerance::Absolute(1e-6)));
+    c.push(Check::value(
+        "Wahi A9",
+        "energy drift until first top-out, relative",
+        0.0,
+        &format!("{SRC} A9 (conservative system)"),
+        drift,
+        Tolerance::Absolute(1e-6),
+    ));
 }
 
 /// A10: during spin-up the impulse of the drag load equals I V_H / r^2 (impulse-momentum on the
@@ -135,7 +194,16 @@ fn conservative_energy(c: &mut Vec<Check>) {
 fn spin_up(c: &mut Vec<Check>) {
     let g = gear("naca1154", &[("tire.wheel_inertia", "2.0 slug*ft^2")]);
     let l = LandingConditions { sink_rate_mps: 2.7, lift_factor: 1.0, forward_speed_mps: 25.0 };
-    let o = run(&g, &l, &SolverOptions { record_history: true, method: crate::solver::Method::Dopri5 { rtol: 1e-10 }, max_step_s: 2e-5, ..SolverOptions::default() });
+    let o = run(
+        &g,
+        &l,
+        &SolverOptions {
+            record_history: true,
+            method: crate::solver::Method::Dopri5 { rtol: 1e-10 },
+            max_step_s: 2e-5,
+            ..SolverOptions::default()
+        },
+    );
     let t_su = o.time_spin_up_s.unwrap_or(f64::NAN);
     let impulse: f64 = o
         .history
@@ -145,7 +213,14 @@ fn spin_up(c: &mut Vec<Check>) {
         .sum();
     let r = g.tire.rolling_radius_m;
     let expected = g.tire.wheel_inertia_kg_m2 * l.forward_speed_mps / (r * r);
-    c.push(Check::value("Wahi A10", "drag impulse until spin-up, N s", expected, "NACA 1154 §1.8, Wahi eqs. (12)-(17)", impulse, Tolerance::Relative(1e-4)));
+    c.push(Check::value(
+        "Wahi A10",
+        "drag impulse until spin-up, N s",
+        expected,
+        "NACA 1154 §1.8, Wahi eqs. (12)-(17)",
+        impulse,
+        Tolerance::Relative(1e-4),
+    ));
     let after = o.history.iter().filter(|h| h.t_s > t_su + 1e-9).all(|h| h.drag_force_n == 0.0);
     c.push(Check::finding("Wahi A10", "no drag after spin-up", "NACA 1154 §1.8", after && t_su > 0.0));
 }
