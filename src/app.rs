@@ -118,6 +118,8 @@ fn print_table(path: &Path, name: &str, l: &LandingConditions, out: &Outcome, hi
     println!("{:<28} {:>16}   in report units", "metric", "value");
     for (k, v) in out.metrics() {
         match v {
+            // Small values (the energy residual) in scientific notation, so they do not read as 0.
+            Some(v) if v != 0.0 && v.abs() < 1e-3 => println!("{k:<28} {v:>16.3e}   {}", us_units(k, v)),
             Some(v) => println!("{k:<28} {v:>16.6}   {}", us_units(k, v)),
             None => println!("{k:<28} {:>16}", "null"),
         }
