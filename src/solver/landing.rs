@@ -159,6 +159,30 @@ impl Run {
     }
 }
 
+/// One step of the chosen method: the new state with its forces and derivative, the interpolant
+/// over the step, and the local error estimate (zero for RK4, which has none).
+struct Step {
+    y: [f64; N_STATE],
+    f: Forces,
+    k: [f64; N_STATE],
+    dense: Dense<N_STATE>,
+    err: [f64; N_STATE],
+}
+
+fn take_step(ode: &mut LandingOde, method: Method, t: f64, y: &[f64; N_STATE], k: &[f64; N_STATE], h: f64) -> Step {
+    match method {
+        Method::Dopri5 { .. } => {
+            let st = ode::dopri5_step(ode, t, y, k, h);
+            Step { y: st.y, f: ode.last, k: st.f_end, dense: st.dense, err: st.err }
+        }
+        Method::Rk4 { .. } => {
+            let y1 = ode::rk4_step(ode, t, y, k, h);
+            let k1 = ode.rhs(t + h, &y1);
+            Step { y: y1, f: ode.last, k: k1, dense: Dense::hermite(t, h, y, k, &y1, &k1), err: [0.0; N_STATE] }
+        }
+    }
+}
+
 /// Simulate one landing from first tire contact.
 pub fn simulate(gear: &GearParams, landing: &LandingConditions, opts: &SolverOptions) -> Outcome {
     let c = CaseConstants::new(gear, landing);
@@ -220,17 +244,11 @@ pub fn simulate(gear: &GearParams, landing: &LandingConditions, opts: &SolverOpt
         }
         let h_try = h.min(opts.max_step_s).min(opts.max_time_s - t);
         // One step: new state, its forces and derivative, the dense output, the error norm.
-        let (y1, f1, k1, dense, err) = match opts.method {
-            Method::Dopri5 { .. } => {
-                let st = ode::dopri5_step(&mut ode, t, &y, &k, h_try);
-                let err = ode::error_norm(&st.err, &y, &st.y, rtol, &atol);
-                (st.y, ode.last, st.f_end, st.dense, err)
-            }
-            Method::Rk4 { .. } => {
-                let y1 = ode::rk4_step(&mut ode, t, &y, &k, h_try);
-                let k1 = ode.rhs(t + h_try, &y1);
-                (y1, ode.last, k1, Dense::hermite(t, h_try, &y, &k, &y1, &k1), 0.0)
-            }
+        let step = take_step(&mut ode, opts.method, t, &y, &k, h_try);
+        let (y1, f1, k1, dense) = (step.y, step.f, step.k, step.dense);
+        let err = match opts.method {
+            Method::Dopri5 { .. } => ode::error_norm(&step.err, &y, &y1, rtol, &atol),
+            Method::Rk4 { .. } => 0.0,
         };
         if err.is_nan() || err > 1.0 || y1.iter().any(|v| !v.is_finite()) {
             rejected += 1;
@@ -265,17 +283,7 @@ pub fn simulate(gear: &GearParams, landing: &LandingConditions, opts: &SolverOpt
         if theta_ev.is_finite() {
             // Redo the step up to the event, so that no stage sees past the switch or kink.
             let he = theta_ev * h_try;
-            let (ye, dense) = match opts.method {
-                Method::Dopri5 { .. } => {
-                    let st = ode::dopri5_step(&mut ode, t, &y, &k, he);
-                    (st.y, st.dense)
-                }
-                Method::Rk4 { .. } => {
-                    let ye = ode::rk4_step(&mut ode, t, &y, &k, he);
-                    let ke = ode.rhs(t + he, &ye);
-                    (ye, Dense::hermite(t, he, &y, &k, &ye, &ke))
-                }
-            };
+            let Step { y: ye, dense, .. } = take_step(&mut ode, opts.method, t, &y, &k, he);
             let te = t + he;
             run.dense = [run.dense[1], Some((dense, te))];
             let ym = dense.eval(0.5);
