@@ -26,6 +26,8 @@ pub enum MethodArg {
 pub enum DeviceArg {
     /// The best available path.
     Auto,
+    /// A GPU adapter (hardware or software); an error if none is usable.
+    Gpu,
     /// The CPU reference path (f64, all cores).
     Cpu,
 }

@@ -9,6 +9,7 @@
 pub mod analytic;
 pub mod app;
 pub mod cli;
+pub mod engine;
 pub mod error;
 pub mod gear;
 pub mod model;

@@ -1,0 +1,84 @@
+//! Computing paths behind one interface: a batch of cases in, one `Outcome` per case out.
+//!
+//! The campaign runner and the benchmark see only `Engine`; `select` picks the CPU reference path
+//! or the GPU path from the `--device` and `--adapter` options.
+
+use crate::cli::DeviceArg;
+use crate::error::Error;
+use crate::model::params::{GearParams, LandingConditions};
+use crate::solver::{Outcome, SolverOptions};
+use rayon::prelude::*;
+
+/// One case to integrate: its own gear (campaign inputs may change any gear key) and landing.
+#[derive(Clone, Copy, Debug, PartialEq)]
+pub struct CaseInput {
+    /// Gear parameters of this case.
+    pub gear: GearParams,
+    /// Landing conditions of this case.
+    pub landing: LandingConditions,
+}
+
+/// What a run records about the path that computed it (the manifest's `device`, `adapter`,
+/// `precision`).
+#[derive(Clone, Debug, PartialEq, Eq)]
+pub struct EngineInfo {
+    /// `gpu` or `cpu`.
+    pub device: String,
+    /// Adapter name (GPU) or a description of the processor threads (CPU).
+    pub adapter: String,
+    /// Floating-point precision of the integration: `f32` or `f64`.
+    pub precision: String,
+}
+
+/// A computing path.
+pub trait Engine: Send {
+    /// Which path this is.
+    fn info(&self) -> EngineInfo;
+    /// Integrate every case; results in input order.
+    fn run_batch(&mut self, cases: &[CaseInput]) -> Vec<Outcome>;
+    /// Cases that had to be recomputed on the CPU path (a lost GPU device), so far.
+    fn cases_recomputed_on_cpu(&self) -> u64 {
+        0
+    }
+}
+
+/// The CPU reference path: f64, every core (rayon).
+pub struct CpuEngine {
+    /// Solver settings.
+    pub opts: SolverOptions,
+}
+
+impl Engine for CpuEngine {
+    fn info(&self) -> EngineInfo {
+        EngineInfo {
+            device: "cpu".into(),
+            adapter: format!("cpu reference path, {} threads", rayon::current_num_threads()),
+            precision: "f64".into(),
+        }
+    }
+
+    fn run_batch(&mut self, cases: &[CaseInput]) -> Vec<Outcome> {
+        cases.par_iter().map(|c| crate::solver::simulate(&c.gear, &c.landing, &self.opts)).collect()
+    }
+}
+
+/// The engine chosen for a run, with a line saying which and why (printed unless `--quiet`).
+pub struct Selected {
+    /// The computing path.
+    pub engine: Box<dyn Engine>,
+    /// What was chosen and why, e.g. that `auto` fell back to the CPU path.
+    pub note: String,
+}
+
+/// Choose the computing path for `--device` and `--adapter` (contract §2).
+pub fn select(device: DeviceArg, adapter: Option<&str>, opts: SolverOptions) -> Result<Selected, Error> {
+    let _ = adapter;
+    match device {
+        DeviceArg::Cpu => Ok(Selected { engine: Box::new(CpuEngine { opts }), note: "device cpu".into() }),
+        DeviceArg::Auto => Ok(Selected {
+            engine: Box::new(CpuEngine { opts }),
+            note: "device auto: no GPU path in this build; using the CPU reference path".into(),
+        }),
+        DeviceArg::Gpu => Err(Error::Input("--device gpu: no GPU path in this build".into())),
+    }
+}
