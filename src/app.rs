@@ -1,14 +1,23 @@
 //! Orchestration of the commands: reads inputs, runs the engine, prints results.
 
-use crate::cli::{Cli, Command, DeviceArg, MethodArg};
+use crate::campaign::{Campaign, Overrides, RunOptions, Shard, merge, run_campaign};
+use crate::cli::{BenchDevice, Cli, Command, DeviceArg, MethodArg};
+use crate::engine::{CaseInput, Engine};
 use crate::error::Error;
 use crate::gear::{load_gear, split_assignment};
+use crate::gpu::{self, GpuEngine};
 use crate::model::params::LandingConditions;
-use crate::solver::{Method, Outcome, SolverOptions, simulate, simulate_batch};
+use crate::output::Manifest;
+use crate::solver::{Method, Outcome, SolverOptions, simulate};
 use crate::units::{FT, LBF};
-use crate::{shipped, validate};
-use std::path::Path;
-use std::time::Instant;
+use crate::{engine, shipped, validate};
+use indicatif::{ProgressBar, ProgressStyle};
+use std::io::IsTerminal;
+use std::path::{Path, PathBuf};
+use std::time::{Duration, Instant};
+
+/// Seconds between progress lines when stderr is not a terminal.
+const LOG_INTERVAL_S: f64 = 5.0;
 
 /// Run one command.
 pub fn run(cli: Cli) -> Result<(), Error> {
@@ -20,9 +29,82 @@ pub fn run(cli: Cli) -> Result<(), Error> {
             };
             case(&gear, &set, history.as_deref(), json, method, max_time)
         }
+        Command::Run { campaign, out, device, adapter, cases, seed, shard, quiet, batch_size } => {
+            let shard = shard.as_deref().map(Shard::parse).transpose()?.unwrap_or(Shard::WHOLE);
+            let campaign = Campaign::load(&campaign, Overrides { cases, seed })?;
+            let out = out.unwrap_or_else(|| PathBuf::from("output").join(&campaign.name));
+            run_cmd(&campaign, device, adapter.as_deref(), shard, out, batch_size, quiet)
+        }
+        Command::Merge { dirs, out } => {
+            let manifest = merge(&dirs, &out)?;
+            print_summary(&manifest, &out);
+            Ok(())
+        }
         Command::Validate { failures_only } => validate_all(failures_only),
-        Command::Bench { cases, device } => bench(cases, device),
+        Command::Bench { cases, device, adapter } => bench(cases, device, adapter.as_deref()),
+        Command::Adapters => adapters(),
     }
+}
+
+/// `touchdown run`: the campaign through the chosen engine, with progress on stderr.
+fn run_cmd(
+    campaign: &Campaign,
+    device: DeviceArg,
+    adapter: Option<&str>,
+    shard: Shard,
+    out_dir: PathBuf,
+    batch_size: usize,
+    quiet: bool,
+) -> Result<(), Error> {
+    let engine::Selected { mut engine, note } = engine::select(device, adapter, SolverOptions::default())?;
+    if !quiet {
+        eprintln!("{note}");
+    }
+    let opts = RunOptions { out_dir: out_dir.clone(), shard, batch_size, device_note: note };
+    let manifest = if quiet {
+        run_campaign(campaign, engine.as_mut(), &opts, &mut |_, _| {})?
+    } else if std::io::stderr().is_terminal() {
+        let total = shard.range(campaign.cases).count() as u64;
+        let bar = ProgressBar::new(total);
+        let style = ProgressStyle::with_template("{bar:40} {human_pos}/{human_len} cases  {per_sec}  ETA {eta}")
+            .expect("the progress template is valid");
+        bar.set_style(style);
+        bar.enable_steady_tick(Duration::from_millis(500));
+        let manifest = run_campaign(campaign, engine.as_mut(), &opts, &mut |done, _| bar.set_position(done));
+        bar.finish_and_clear();
+        manifest?
+    } else {
+        let started = Instant::now();
+        let mut last = 0.0;
+        run_campaign(campaign, engine.as_mut(), &opts, &mut |done, total| {
+            let t = started.elapsed().as_secs_f64();
+            if t - last >= LOG_INTERVAL_S || done == total {
+                last = t;
+                let rate = done as f64 / t.max(1e-9);
+                eprintln!(
+                    "touchdown: {done}/{total} cases ({:.1} %), {rate:.0} cases/s, ETA {:.0} s",
+                    100.0 * done as f64 / total as f64,
+                    (total - done) as f64 / rate.max(1e-9)
+                );
+            }
+        })?
+    };
+    if !quiet {
+        print_summary(&manifest, &out_dir);
+    }
+    Ok(())
+}
+
+/// The closing summary of `run` and `merge` on stdout.
+fn print_summary(m: &Manifest, out_dir: &Path) {
+    let n = m.case_range[1] - m.case_range[0];
+    let statuses: Vec<String> =
+        m.status_counts.iter().filter(|(_, c)| **c > 0).map(|(s, c)| format!("{s} {c}")).collect();
+    println!("campaign   {} ({n} of {} cases, shard {}, seed {})", m.campaign, m.cases, m.shard, m.seed);
+    println!("statuses   {}", statuses.join(", "));
+    println!("wall time  {:.2} s ({:.0} cases/s)", m.wall_time_s, m.cases_per_second);
+    println!("device     {} ({}, {}): {}", m.device, m.adapter, m.precision, m.device_note);
+    println!("output     {}", out_dir.display());
 }
 
 fn case(
@@ -147,35 +229,84 @@ fn validate_all(failures_only: bool) -> Result<(), Error> {
     Ok(())
 }
 
-/// Throughput of the CPU reference path on the NACA 1154 gear, sink rates spread over
-/// 1 to 4 m/s (the range of the regulations' limit and reserve-energy sink rates).
-fn bench(cases: usize, device: DeviceArg) -> Result<(), Error> {
+/// Throughput on the NACA 1154 gear, sink rates spread over 1 to 4 m/s (the range of the
+/// regulations' limit and reserve-energy sink rates), end to end: upload, integrate, read back.
+fn bench(cases: usize, device: BenchDevice, adapter: Option<&str>) -> Result<(), Error> {
     if cases == 0 {
         return Err(Error::Input("--cases 0: give at least one case".into()));
     }
-    let file = shipped::gear("naca1154", &[])?;
-    let landings: Vec<LandingConditions> = (0..cases)
-        .map(|i| LandingConditions {
-            sink_rate_mps: 1.0 + 3.0 * (i as f64 + 0.5) / cases as f64,
-            lift_factor: 1.0,
-            forward_speed_mps: 0.0,
+    let gear = shipped::gear("naca1154", &[])?.gear;
+    let inputs: Vec<CaseInput> = (0..cases)
+        .map(|i| CaseInput {
+            gear,
+            landing: LandingConditions {
+                sink_rate_mps: 1.0 + 3.0 * (i as f64 + 0.5) / cases as f64,
+                lift_factor: 1.0,
+                forward_speed_mps: 0.0,
+            },
         })
         .collect();
-    if device == DeviceArg::Auto {
-        println!("device auto: no GPU path in this build; using the CPU reference path");
-    }
     let opts = SolverOptions::default();
-    let started = Instant::now();
-    let outs = simulate_batch(&file.gear, &landings, &opts);
-    let wall = started.elapsed().as_secs_f64();
-    let steps: u64 = outs.iter().map(|o| u64::from(o.steps)).sum();
-    let evals: u64 = outs.iter().map(|o| u64::from(o.evaluations)).sum();
-    println!(
-        "cpu  {} threads  {cases} cases in {wall:.3} s  {:.0} cases/s  ({:.1} steps, {:.1} evaluations per case)",
-        rayon::current_num_threads(),
-        cases as f64 / wall,
-        steps as f64 / cases as f64,
-        evals as f64 / cases as f64
-    );
+    let mut engines: Vec<Box<dyn Engine>> = Vec::new();
+    match device {
+        BenchDevice::Cpu => engines.push(engine::select(DeviceArg::Cpu, None, opts)?.engine),
+        BenchDevice::Auto => engines.push(engine::select(DeviceArg::Auto, adapter, opts)?.engine),
+        BenchDevice::Gpu => engines.push(engine::select(DeviceArg::Gpu, adapter, opts)?.engine),
+        BenchDevice::All => {
+            engines.push(engine::select(DeviceArg::Cpu, None, opts)?.engine);
+            for a in gpu::context::adapters(&gpu::context::instance()) {
+                let name = a.get_info().name;
+                match GpuEngine::new(Some(&name), opts) {
+                    Ok(e) => engines.push(Box::new(e)),
+                    Err(e) => println!("gpu  {name}: not usable: {e}"),
+                }
+            }
+        }
+    }
+    for mut e in engines {
+        let info = e.info();
+        if info.device == "gpu" {
+            // The first batch compiles the pipeline's code on some drivers: warm up outside the timing.
+            e.run_batch(&inputs[..inputs.len().min(64)]);
+        }
+        let started = Instant::now();
+        let outs = e.run_batch(&inputs);
+        let wall = started.elapsed().as_secs_f64();
+        let steps: u64 = outs.iter().map(|o| u64::from(o.steps)).sum();
+        let evals: u64 = outs.iter().map(|o| u64::from(o.evaluations)).sum();
+        println!(
+            "{:<4} {} ({})  {cases} cases in {wall:.3} s  {:.0} cases/s  ({:.1} steps, {:.1} evaluations per case)",
+            info.device,
+            info.adapter,
+            info.precision,
+            cases as f64 / wall,
+            steps as f64 / cases as f64,
+            evals as f64 / cases as f64
+        );
+        if e.cases_recomputed_on_cpu() > 0 {
+            println!("     {} cases were recomputed on the CPU after a device failure", e.cases_recomputed_on_cpu());
+        }
+    }
+    Ok(())
+}
+
+/// `touchdown adapters`: every adapter wgpu finds, headless.
+fn adapters() -> Result<(), Error> {
+    let list = gpu::context::adapters(&gpu::context::instance());
+    if list.is_empty() {
+        println!("no GPU adapter found (for the software adapter on Debian: apt-get install mesa-vulkan-drivers)");
+    }
+    for a in &list {
+        let r = gpu::context::report(a);
+        println!("{}", r.name);
+        println!("  backend      {}", r.backend);
+        println!("  device type  {} ({})", r.device_type, if r.software { "software" } else { "hardware" });
+        println!("  driver       {}", r.driver);
+        println!("  f64          {}", if r.f64 { "yes (SHADER_F64)" } else { "no" });
+        println!("  max storage buffer binding  {} bytes", r.max_storage_buffer_binding_size);
+        println!("  max buffer size             {} bytes", r.max_buffer_size);
+        println!("  max workgroups per dimension {}", r.max_compute_workgroups_per_dimension);
+        println!("  max invocations per workgroup {}", r.max_compute_invocations_per_workgroup);
+    }
     Ok(())
 }

@@ -62,19 +62,78 @@ pub enum Command {
         #[arg(long, default_value_t = 2.0)]
         max_time: f64,
     },
+    /// Run a Monte Carlo campaign: cases.parquet, statistics.parquet, exceedance.parquet and
+    /// manifest.json in the output directory.
+    Run {
+        /// Campaign file (TOML).
+        campaign: PathBuf,
+        /// Output directory [default: output/CAMPAIGN_NAME/, the campaign's `name`].
+        #[arg(long, value_name = "DIR")]
+        out: Option<PathBuf>,
+        /// Computing path.
+        #[arg(long, value_enum, default_value = "auto")]
+        device: DeviceArg,
+        /// Use the GPU adapter whose name contains SUBSTRING.
+        #[arg(long, value_name = "SUBSTRING")]
+        adapter: Option<String>,
+        /// Number of cases (replaces the campaign's `cases`).
+        #[arg(long, value_name = "N")]
+        cases: Option<u64>,
+        /// Master seed (replaces the campaign's `seed`).
+        #[arg(long, value_name = "S")]
+        seed: Option<u64>,
+        /// Run only shard K of N: the K-th of N contiguous blocks of case ids (K from 1).
+        #[arg(long, value_name = "K/N")]
+        shard: Option<String>,
+        /// Print nothing but errors.
+        #[arg(long)]
+        quiet: bool,
+        /// Cases per batch and Parquet row group (results do not depend on it).
+        #[arg(long, value_name = "N", default_value_t = crate::campaign::DEFAULT_BATCH_SIZE)]
+        batch_size: usize,
+    },
+    /// Merge the output directories of the shards of one campaign into one result, identical to
+    /// an unsharded run.
+    Merge {
+        /// The shards' output directories.
+        #[arg(required = true, value_name = "DIR")]
+        dirs: Vec<PathBuf>,
+        /// Output directory of the merged result.
+        #[arg(long, value_name = "DIR")]
+        out: PathBuf,
+    },
     /// Run the validation suite from the source reports; exit 1 on any failure.
     Validate {
         /// Print only failures and the summary.
         #[arg(long)]
         failures_only: bool,
     },
-    /// Measure throughput (cases/s) on the NACA 1154 gear with a spread of sink rates.
+    /// Measure throughput (cases/s) on the NACA 1154 gear with a spread of sink rates: the CPU
+    /// path, and the GPU path on each usable adapter (`--device all`, the default).
     Bench {
         /// Number of cases.
         #[arg(long, default_value_t = 100_000)]
         cases: usize,
-        /// Computing path.
-        #[arg(long, value_enum, default_value = "auto")]
-        device: DeviceArg,
+        /// Computing path: all (CPU and every adapter), cpu, gpu (the best adapter) or auto.
+        #[arg(long, value_enum, default_value = "all")]
+        device: BenchDevice,
+        /// With --device gpu: the adapter whose name contains SUBSTRING.
+        #[arg(long, value_name = "SUBSTRING")]
+        adapter: Option<String>,
     },
+    /// List every GPU adapter: name, backend, device type, f64 support, key limits.
+    Adapters,
+}
+
+/// Paths measured by `bench`.
+#[derive(Debug, Clone, Copy, ValueEnum, PartialEq)]
+pub enum BenchDevice {
+    /// The CPU path and the GPU path on every adapter.
+    All,
+    /// As `run --device auto`.
+    Auto,
+    /// The GPU path.
+    Gpu,
+    /// The CPU reference path.
+    Cpu,
 }

@@ -5,6 +5,7 @@
 
 use crate::cli::DeviceArg;
 use crate::error::Error;
+use crate::gpu::GpuEngine;
 use crate::model::params::{GearParams, LandingConditions};
 use crate::solver::{Outcome, SolverOptions};
 use rayon::prelude::*;
@@ -70,15 +71,25 @@ pub struct Selected {
     pub note: String,
 }
 
-/// Choose the computing path for `--device` and `--adapter` (contract §2).
+/// Choose the computing path for `--device` and `--adapter` (contract §2): `cpu` the reference
+/// path; `gpu` the best adapter (or the one matching `adapter`), an error if there is none;
+/// `auto` the CPU path for now, as the GPU path is not yet verified on every case (issue 3).
 pub fn select(device: DeviceArg, adapter: Option<&str>, opts: SolverOptions) -> Result<Selected, Error> {
-    let _ = adapter;
+    let gpu = || GpuEngine::new(adapter, opts);
+    let described = |e: &GpuEngine| format!("device gpu: {}, f32", e.info().adapter);
     match device {
-        DeviceArg::Cpu => Ok(Selected { engine: Box::new(CpuEngine { opts }), note: "device cpu".into() }),
+        DeviceArg::Cpu => {
+            Ok(Selected { engine: Box::new(CpuEngine { opts }), note: "device cpu: f64 reference path".into() })
+        }
+        DeviceArg::Gpu => {
+            let e = gpu()?;
+            Ok(Selected { note: described(&e), engine: Box::new(e) })
+        }
+        // The GPU path does not yet match the CPU reference on every case (issue 3), so `auto`
+        // does not choose it; `--device gpu` runs it on request.
         DeviceArg::Auto => Ok(Selected {
             engine: Box::new(CpuEngine { opts }),
-            note: "device auto: no GPU path in this build; using the CPU reference path".into(),
+            note: "device auto: CPU reference path (f64); the GPU path is experimental, --device gpu runs it".into(),
         }),
-        DeviceArg::Gpu => Err(Error::Input("--device gpu: no GPU path in this build".into())),
     }
 }

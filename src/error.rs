@@ -1,5 +1,6 @@
 //! The crate's error type and its mapping to the contract's exit codes.
 
+use crate::campaign::CampaignError;
 use crate::gear::GearError;
 use crate::output::OutputError;
 
@@ -9,12 +10,18 @@ pub enum Error {
     /// A bad gear file or override (exit 2).
     #[error(transparent)]
     Gear(#[from] GearError),
+    /// A bad campaign file, cases file, shard or merge (exit 2).
+    #[error(transparent)]
+    Campaign(#[from] CampaignError),
     /// Other bad input (exit 2).
     #[error("{0}")]
     Input(String),
     /// Writing an output failed (exit 3).
     #[error(transparent)]
     Output(#[from] OutputError),
+    /// The GPU path could not start or failed (exit 3).
+    #[error(transparent)]
+    Gpu(#[from] crate::gpu::GpuError),
     /// A check or validation failed (exit 1).
     #[error("{0}")]
     Failed(String),
@@ -25,8 +32,11 @@ impl Error {
     pub fn exit_code(&self) -> u8 {
         match self {
             Error::Failed(_) => 1,
-            Error::Gear(_) | Error::Input(_) | Error::Output(OutputError::UnknownFormat { .. }) => 2,
-            Error::Output(_) => 3,
+            Error::Gear(_)
+            | Error::Campaign(_)
+            | Error::Input(_)
+            | Error::Output(OutputError::UnknownFormat { .. }) => 2,
+            Error::Output(_) | Error::Gpu(_) => 3,
         }
     }
 }

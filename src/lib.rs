@@ -3,15 +3,18 @@
 //! The physics (`model`) follows NACA Report 1154 (Milwitzky & Cook, 1953) with the extensions of
 //! the other seed reports; `solver` integrates one landing in f64 with an adaptive Dormand-Prince
 //! method and events; `gear` reads gear files with units; `analytic` holds the closed-form and
-//! dimensionless solutions of the reports used by `validate`; `output` writes result files.
+//! dimensionless solutions of the reports used by `validate`; `output` writes result files;
+//! `campaign` runs Monte Carlo campaigns through an `engine`.
 #![warn(missing_docs)]
 
 pub mod analytic;
 pub mod app;
+pub mod campaign;
 pub mod cli;
 pub mod engine;
 pub mod error;
 pub mod gear;
+pub mod gpu;
 pub mod model;
 pub mod output;
 pub mod shipped;

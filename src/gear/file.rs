@@ -95,10 +95,20 @@ pub fn load_gear(path: &Path, overrides: &[(String, String)]) -> Result<GearFile
 /// assert_eq!(g.landing.sink_rate_mps, Some(2.7));
 /// ```
 pub fn parse_gear(text: &str, path: &Path, overrides: &[(String, String)]) -> Result<GearFile, GearError> {
-    let mut table: Table = text.parse().map_err(|e: toml::de::Error| syntax_error(text, path, &e))?;
+    let mut table = parse_table(text, path)?;
     apply_overrides(&mut table, overrides, path)?;
-    schema::check_unknown(&table, schema::TOP, "", path)?;
-    let top = Section::top(path, &table);
+    read_file(&table, path)
+}
+
+/// The TOML of a gear file, not yet checked against the schema.
+pub(crate) fn parse_table(text: &str, path: &Path) -> Result<Table, GearError> {
+    text.parse().map_err(|e: toml::de::Error| syntax_error(text, path, &e))
+}
+
+/// Checks and reads a parsed gear file (after its overrides).
+pub(crate) fn read_file(table: &Table, path: &Path) -> Result<GearFile, GearError> {
+    schema::check_unknown(table, schema::TOP, "", path)?;
+    let top = Section::top(path, table);
     let name = top.text("name")?.ok_or_else(|| top.missing("name", "name = \"<short name of the gear>\""))?;
     if name.trim().is_empty() {
         return Err(top.bad("name", "must not be empty: give the gear a short name"));

@@ -7,7 +7,8 @@
 //! overrides go through the same schema (`split_assignment`, then `load_gear`).
 //!
 //! This module reads and checks; it does not simulate. Its only output types are
-//! `model::params::GearParams` and the optional reference landing `LandingSpec`.
+//! `model::params::GearParams` and the optional reference landing `LandingSpec`; `GearTemplate`
+//! applies campaign inputs to a gear read once.
 
 mod dimension;
 mod error;
@@ -17,6 +18,7 @@ mod quantity;
 mod reader;
 mod schema;
 mod strut;
+mod template;
 mod tire;
 
 #[cfg(test)]
@@ -27,3 +29,4 @@ pub use error::{GearError, QuantityError};
 pub use file::{GearFile, LandingSpec, load_gear, parse_gear};
 pub use overrides::split_assignment;
 pub use quantity::parse_quantity;
+pub use template::{GearTemplate, Setter};

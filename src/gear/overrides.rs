@@ -47,6 +47,15 @@ pub(crate) fn apply_overrides(root: &mut Table, overrides: &[(String, String)], 
     Ok(())
 }
 
+/// Applies typed `values` (dotted KEY, TOML value) in order to the parsed gear file `root`: the
+/// campaign inputs, with the semantics of `--set`.
+pub(crate) fn apply_values(root: &mut Table, values: &[(String, Value)], path: &Path) -> Result<(), GearError> {
+    for (key, value) in values {
+        apply_one(root, key, value.clone(), path)?;
+    }
+    Ok(())
+}
+
 /// Removes every form of `field` and of the fields of its group from `table`.
 fn remove_forms(table: &mut Table, fields: &[Field], field: &Field) {
     let same = |f: &Field| f.name == field.name || (!field.group.is_empty() && f.group == field.group);

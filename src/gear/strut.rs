@@ -51,10 +51,10 @@ pub(crate) fn read_strut(sec: &Section, mass: &MassParams) -> Result<StrutParams
     let max_stroke_m = required("max_stroke", Bound::Positive)?;
     check_air_volume(sec, &air_volume, pneumatic_area_m2, max_stroke_m)?;
 
-    let end_stop_stiffness_n_per_m = optional("end_stop_stiffness", Bound::Positive)?
-        .unwrap_or(1000.0 * (mass.upper_kg + mass.lower_kg) * G / max_stroke_m);
+    let end_stop_stiffness_n_per_m =
+        optional("end_stop_stiffness", Bound::Positive)?.unwrap_or(default_end_stop_stiffness(mass, max_stroke_m));
     let end_stop_damping_n_s_per_m = optional("end_stop_damping", Bound::NonNegative)?
-        .unwrap_or((end_stop_stiffness_n_per_m * mass.lower_kg).sqrt());
+        .unwrap_or(default_end_stop_damping(end_stop_stiffness_n_per_m, mass.lower_kg));
 
     let inclination_rad = match sec.quantity("inclination")? {
         None => 0.0,
@@ -100,6 +100,16 @@ pub(crate) fn read_strut(sec: &Section, mass: &MassParams) -> Result<StrutParams
         lower_bearing_static_friction,
         seal_friction_n,
     })
+}
+
+/// The default end-stop stiffness, N/m: 1000 x the gear weight per unit of maximum stroke.
+pub(crate) fn default_end_stop_stiffness(mass: &MassParams, max_stroke_m: f64) -> f64 {
+    1000.0 * (mass.upper_kg + mass.lower_kg) * G / max_stroke_m
+}
+
+/// The default end-stop damping, N s/m: sqrt(stiffness x lower mass).
+pub(crate) fn default_end_stop_damping(stiffness_n_per_m: f64, lower_kg: f64) -> f64 {
+    (stiffness_n_per_m * lower_kg).sqrt()
 }
 
 /// The air must not be compressed to nothing within the stroke.

@@ -25,6 +25,11 @@ impl AtomicFile {
         self.file.as_mut().expect("the file is open until commit")
     }
 
+    /// The temporary path being written (to read a finished file back before `commit`).
+    pub fn tmp_path(&self) -> &Path {
+        &self.tmp
+    }
+
     /// Take the file handle (for writers that own it); `commit` still renames it.
     pub fn take(&mut self) -> File {
         self.file.take().expect("the file is open until commit")

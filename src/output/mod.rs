@@ -1,9 +1,13 @@
 //! Files the engine writes. Every file is written under a temporary name and renamed when
 //! complete, so that a reader never sees half a result.
 pub mod atomic;
+pub mod cases;
 pub mod history;
+pub mod manifest;
+pub mod statistics;
 
 pub use history::write_history;
+pub use manifest::Manifest;
 
 /// Failure to write an output file.
 #[derive(Debug, thiserror::Error)]

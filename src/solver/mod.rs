@@ -11,4 +11,4 @@ pub mod peaks;
 
 pub use batch::simulate_batch;
 pub use landing::{DEFAULT_RTOL, Method, SolverOptions, simulate};
-pub use outcome::{EndReason, Outcome, Status};
+pub use outcome::{Breakout, EndReason, Outcome, Status};

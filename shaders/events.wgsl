@@ -1,0 +1,170 @@
+// Event functions: mirrors src/solver/events.rs. Event indices (EV_*), their directions
+// (EVENT_DIRECTIONS) and the direction codes (DIR_*) are generated from Rust.
+
+// mirrors solver::events::crossed
+fn crossed(dir: u32, g0: f32, g1: f32) -> bool {
+    let rising = g0 < 0.0 && g1 >= 0.0;
+    let falling = g0 > 0.0 && g1 <= 0.0;
+    if dir == DIR_RISING {
+        return rising;
+    } else if dir == DIR_FALLING {
+        return falling;
+    }
+    return rising || falling;
+}
+
+alias Events = array<f32, N_EVENTS>;
+
+// mirrors solver::events::event_values
+fn event_values(c: CaseConstants, d: Discrete, y: State, f: Forces) -> Events {
+    var e = Events();
+    for (var i = 0u; i < N_EVENTS; i++) {
+        e[i] = 1.0;
+    }
+    e[EV_CONTACT] = y[IX_Z2];
+    if y[IX_Z2] > 0.0 {
+        e[EV_TIRE_PEAK] = y[IX_V2];
+    }
+    e[EV_UPPER_LOWEST] = y[IX_V1];
+    e[EV_UPPER_HIGHEST] = y[IX_V1];
+    if d.spun_up == 0u && c.forward_speed_mps > 0.0 {
+        e[EV_SPIN_UP] = (y[IX_OMEGA] * gear.tire.rolling_radius_m - c.forward_speed_mps) / c.forward_speed_mps;
+    }
+    if d.locked == 0u {
+        e[EV_STROKE_REVERSAL] = d.slip_dir * f.stroke_rate_mps;
+        if d.slip_dir < 0.0 {
+            e[EV_TOP_OUT] = f.stroke_m;
+        }
+        e[EV_END_STOP] = f.stroke_m - gear.strut.max_stroke_m;
+        e[EV_AIR_EXHAUSTED] = air_volume_ratio(f.stroke_m) - MIN_AIR_VOLUME_RATIO;
+    } else {
+        let stroke_m = d.locked_stroke_m;
+        let scale = (c.m1 + c.m2) * G;
+        let band = static_friction_n(stroke_m, f.normal_force_n);
+        e[EV_BREAKOUT_COMPRESSION] = (f.strut_force_n - f.air_force_n - band) / scale;
+        if stroke_m > 0.0 {
+            e[EV_BREAKOUT_EXTENSION] = (f.air_force_n - band - f.strut_force_n) / scale;
+        }
+    }
+    for (var i = 0u; i < MAX_TIRE_SEGMENTS; i++) {
+        let zk = kink_m(i);
+        if zk > 0.0 {
+            e[EV_TIRE_KINK + i] = y[IX_Z2] - zk;
+        }
+    }
+    return e;
+}
+
+// mirrors solver::events::would_stick
+fn would_stick(c: CaseConstants, f: Forces) -> bool {
+    let b = f.ground_force_n * c.sin_phi - f.drag_force_n * c.cos_phi - c.m2 * G * c.sin_phi;
+    let lk = locked_strut_force_n(c, f.ground_force_n, b);
+    let band = static_friction_n(f.stroke_m, lk.y);
+    return band > 0.0 && abs(lk.z - air_force_n(f.stroke_m)) <= band;
+}
+
+// The forces that `event_values` reads, and only those: the kinematics, and for a locked strut the
+// lock's force, its air force and the normal force. They are the same expressions as in
+// `evaluate`, so the event functions take the same values; the free strut's hydraulic force and
+// friction solve, which no event function reads, are left out so that the root finder's loop stays
+// small (a full `evaluate` there made the driver's compiler take many minutes).
+fn event_forces(c: CaseConstants, d: Discrete, y: State) -> Forces {
+    var f = Forces();
+    f.stroke_m = (y[IX_Z1] - y[IX_Z2]) / c.cos_phi;
+    f.stroke_rate_mps = (y[IX_V1] - y[IX_V2]) / c.cos_phi;
+    if d.locked != 0u {
+        let z2 = y[IX_Z2];
+        let fv = tire_force_n(z2, max(d.tire_max_deflection_m, z2));
+        let fh = drag_force_n(c, d, fv);
+        let b = fv * c.sin_phi - fh * c.cos_phi - c.m2 * G * c.sin_phi;
+        let lk = locked_strut_force_n(c, fv, b);
+        f.air_force_n = air_force_n(d.locked_stroke_m);
+        f.strut_force_n = lk.z;
+        f.normal_force_n = lk.y;
+    }
+    return f;
+}
+
+// Value of event `e` at the fraction `theta` of the step whose interpolant is `dense`: the
+// closure that solver::landing::simulate hands to the root finder.
+fn event_value_at(dense: ptr<function, Dense>, theta: f32, e: u32) -> f32 {
+    let ys = dense_eval(dense, theta);
+    let fs = event_forces(cc, disc, ys);
+    return event_values(cc, disc, ys, fs)[e];
+}
+
+// The roots of every event function that crossed in the step (2 = none), each by the Illinois
+// iteration of solver::ode::find_root on the step's interpolant, exactly as solver::landing
+// calls it event by event. The events share one loop so that the shader holds a single copy of
+// the event function: drivers inline every call, and the copies made compiling slow.
+// The resolution ROOT_TOL is that of f32 fractions of a step, where f64 uses 1e-13.
+fn find_event_roots(dense: ptr<function, Dense>, g: Events, g1: Events) -> Events {
+    var roots = Events();
+    for (var i = 0u; i < N_EVENTS; i++) {
+        roots[i] = 2.0;
+    }
+    // A copy: naga's SPIR-V writer cannot index a module constant dynamically.
+    var directions = EVENT_DIRECTIONS;
+    var e = 0u;
+    var searching_root = false;
+    var a = 0.0;
+    var b = 1.0;
+    var ga = 0.0;
+    var gb = 0.0;
+    var side = 0;
+    var it = 0u;
+    loop {
+        if !searching_root {
+            while e < N_EVENTS && !crossed(directions[e], g[e], g1[e]) {
+                e++;
+            }
+            if e >= N_EVENTS {
+                break;
+            }
+            searching_root = true;
+            a = 0.0;
+            b = 1.0;
+            ga = g[e];
+            gb = g1[e];
+            side = 0;
+            it = 0u;
+        }
+        var m = 0.5 * (a + b);
+        if ga != gb {
+            m = (a * gb - b * ga) / (gb - ga);
+        }
+        if !(m > a && m < b) {
+            m = 0.5 * (a + b);
+        }
+        let gm = event_value_at(dense, m, e);
+        if gm == 0.0 {
+            roots[e] = m;
+        } else {
+            if (gm > 0.0) == (gb > 0.0) {
+                b = m;
+                gb = gm;
+                if side == 1 {
+                    ga *= 0.5;
+                }
+                side = 1;
+            } else {
+                a = m;
+                ga = gm;
+                if side == -1 {
+                    gb *= 0.5;
+                }
+                side = -1;
+            }
+            it++;
+            if b - a < ROOT_TOL || it >= 60u {
+                // The side where the event has already happened: the step lands just past it.
+                roots[e] = b;
+            }
+        }
+        if roots[e] <= 1.0 {
+            searching_root = false;
+            e++;
+        }
+    }
+    return roots;
+}

@@ -1,0 +1,443 @@
+// The landing driver and the entry point: mirrors src/solver/landing.rs. One invocation
+// integrates one case from tire contact to its physical end, in f32.
+//
+// Where f64 uses tolerances near its precision, f32 needs its own (all named here):
+// f32 resolves about 6e-8 of a quantity.
+
+// Resolution of event roots, as a fraction of the step (f64: 1e-13).
+const ROOT_TOL: f32 = 1e-6;
+// Roots this close to the earliest count as simultaneous (f64: 1e-9).
+const SAME_ROOT_TOL: f32 = 2e-6;
+// The time limit counts as reached this close to it, relative (f64: 1e-12).
+const TIME_EPS: f32 = 1e-6;
+// A stroke reversal this close below the largest stroke is at the largest stroke, m (f64: 1e-12).
+const STROKE_TOL_M: f32 = 1e-6;
+// The step has underflowed when shorter than this fraction of the time (f64: 1e-13 s absolute).
+const H_MIN_REL: f32 = 1e-6;
+// No failure status (mirrors Option<Status>::None).
+const NO_STATUS: u32 = 0xffffffffu;
+
+@group(0) @binding(0) var<uniform> opts: SolverParams;
+@group(0) @binding(1) var<storage, read> cases: array<CaseParams>;
+@group(0) @binding(2) var<storage, read_write> results: array<CaseResult>;
+
+// mirrors solver::landing::LandingOde: the case's gear, constants and discrete state, the forces
+// of the last evaluation and the evaluation count.
+var<private> gear: GearParams;
+var<private> cc: CaseConstants;
+var<private> disc: Discrete;
+var<private> last: Forces;
+var<private> evaluations: u32;
+
+// mirrors LandingOde::rhs
+fn landing_rhs(t: f32, y: State) -> State {
+    evaluations += 1u;
+    last = evaluate(cc, disc, y);
+    return derivative(cc, y, last);
+}
+
+// mirrors LandingOde::forces
+fn landing_forces(y: State) -> Forces {
+    evaluations += 1u;
+    return evaluate(cc, disc, y);
+}
+
+// mirrors solver::landing::metric_values
+fn metric_values(y: State, f: Forces) -> Metrics {
+    var m = Metrics();
+    m[METRIC_GROUND_FORCE] = f.ground_force_n;
+    m[METRIC_STRUT_FORCE] = f.strut_force_n;
+    m[METRIC_UPPER_ACCEL] = -f.a1_mps2 / G;
+    m[METRIC_LOWER_ACCEL] = -f.a2_mps2 / G;
+    m[METRIC_STROKE] = f.stroke_m;
+    m[METRIC_TIRE_DEFLECTION] = y[IX_Z2];
+    m[METRIC_STROKE_RATE] = f.stroke_rate_mps;
+    m[METRIC_DRAG_FORCE] = f.drag_force_n;
+    m[METRIC_UPPER_DISPLACEMENT] = y[IX_Z1];
+    return m;
+}
+
+// mirrors solver::landing::Run (no time history on the GPU path). The two interpolants are
+// Rust's `dense: [Option<(Dense, f64)>; 2]`; `end`/`failure` are Rust's `end`.
+struct Run {
+    dense: array<Dense, 2>,
+    dense_end: array<f32, 2>,
+    dense_valid: array<u32, 2>,
+    broke_out: u32,
+    bottomed: u32,
+    passed_lowest: u32,
+    in_contact: u32,
+    impacts: u32,
+    breakout_time_s: f32,
+    breakout_displacement_m: f32,
+    breakout_velocity_mps: f32,
+    breakout_accel_mps2: f32,
+    breakout_ground_force_n: f32,
+    spun_up: u32,
+    spin_up_s: f32,
+    energy_lost_j: f32,
+    axial_work_at_max_stroke_j: f32,
+    max_impacts: u32,
+    ended: u32,
+    end_reason: u32,
+    failure: u32,
+}
+
+var<private> run: Run;
+// Run::peaks, a variable of its own: naga passes pointers to whole variables only.
+var<private> peaks: PeakTracker;
+
+// mirrors Run::sample
+fn run_sample(t: f32, y: State, f: Forces) {
+    let want = peaks_push(&peaks, t, metric_values(y, f));
+    for (var j = 0u; j < N_METRICS; j++) {
+        let tr = want[j];
+        for (var q = 0u; q < 2u; q++) {
+            if tr >= 0.0 && run.dense_valid[q] != 0u && tr >= run.dense[q].t0 && tr <= run.dense_end[q] {
+                var dense = run.dense[q];
+                let yr = dense_eval(&dense, (tr - dense.t0) / dense.h);
+                let fr = landing_forces(yr);
+                peaks_refine(&peaks, j, tr, metric_values(yr, fr)[j]);
+                break;
+            }
+        }
+    }
+}
+
+// Keep the interpolant of the (sub)step just taken, valid up to `t_end`, and the previous one.
+fn run_push_dense(dense: Dense, t_end: f32) {
+    run.dense[0] = run.dense[1];
+    run.dense_end[0] = run.dense_end[1];
+    run.dense_valid[0] = run.dense_valid[1];
+    run.dense[1] = dense;
+    run.dense_end[1] = t_end;
+    run.dense_valid[1] = 1u;
+}
+
+fn run_end(reason: u32, failure: u32) {
+    run.ended = 1u;
+    run.end_reason = reason;
+    run.failure = failure;
+}
+
+// mirrors solver::landing::Step
+struct Step {
+    y: State,
+    f: Forces,
+    k: State,
+    dense: Dense,
+    err: State,
+}
+
+// mirrors solver::landing::take_step
+fn take_step(t: f32, y: State, k: State, h: f32) -> Step {
+    let st = rk_stages(t, y, k, h, opts.method);
+    var s = Step();
+    s.y = st.y;
+    s.f = last;
+    s.k = st.k[st.last];
+    if opts.method == METHOD_DOPRI5 {
+        let d = dopri5_finish(t, y, h, st);
+        s.dense = d.dense;
+        s.err = d.err;
+    } else {
+        s.dense = dense_hermite(t, h, y, k, s.y, s.k);
+    }
+    return s;
+}
+
+// mirrors solver::landing::simulate (the case's gear is already in `gear`)
+fn simulate(landing: LandingConditions) -> CaseResult {
+    cc = case_constants(landing);
+    let c = cc;
+    let no_spin_up = landing.forward_speed_mps <= 0.0 || gear.tire.wheel_inertia_kg_m2 <= 0.0;
+    disc = Discrete(1u, 0.0, 1.0, 0.0, u32(no_spin_up));
+    evaluations = 0u;
+    let v0 = landing.sink_rate_mps;
+    var y = State();
+    y[IX_V1] = v0;
+    y[IX_V2] = v0;
+    let m_total = c.m1 + c.m2;
+    let ke0 = 0.5 * m_total * v0 * v0;
+
+    // Natural scales of the variables, for the absolute tolerances.
+    let len = max(gear.strut.max_stroke_m, 0.01);
+    let vel = max(v0, 0.1);
+    let omega = max(landing.forward_speed_mps / gear.tire.rolling_radius_m, 1.0);
+    let work = max(ke0, m_total * G * len);
+    let scale = State(len, len, vel, vel, omega, work, work, work);
+
+    run = Run();
+    peaks = peaks_new();
+    run.in_contact = 1u;
+    run.impacts = 1u;
+    run.max_impacts = opts.max_impacts;
+    run.failure = NO_STATUS;
+
+    var t = 0.0;
+    var k = landing_rhs(t, y);
+    var f = last;
+    run_sample(t, y, f);
+    var g = event_values(cc, disc, y, f);
+    var h = opts.dt_s;
+    var rtol = 0.0;
+    if opts.method == METHOD_DOPRI5 {
+        h = min(1e-4, opts.max_step_s);
+        rtol = opts.rtol;
+    }
+    var atol = State();
+    for (var i = 0u; i < N_STATE; i++) {
+        atol[i] = rtol * scale[i];
+    }
+    var steps = 0u;
+    var rejected = 0u;
+
+    // A step in which an event is found is redone up to the event on the next pass of the loop
+    // (`event_h` > 0), where solver::landing redoes it at once: the shader then takes, samples
+    // and accepts its steps in one place each, because drivers inline every call and the
+    // copies made compiling slow. The order of the operations is the same.
+    var event_h = 0.0;
+    var event_theta = 0.0;
+    var event_roots = Events();
+    var h_after_event = 0.0;
+    loop {
+        if run.ended != 0u {
+            break;
+        }
+        let redo = event_h > 0.0;
+        if !redo && steps + rejected >= opts.max_steps {
+            run_end(END_FAILURE, STATUS_MAX_STEPS);
+            break;
+        }
+        if !redo && t >= opts.max_time_s * (1.0 - TIME_EPS) {
+            run_end(END_TIME_LIMIT, NO_STATUS);
+            break;
+        }
+        var h_try = min(min(h, opts.max_step_s), opts.max_time_s - t);
+        if redo {
+            h_try = event_h;
+        }
+        // One step: new state, its forces and derivative, the dense output, the error norm.
+        let step = take_step(t, y, k, h_try);
+        // The interpolant as a variable of its own, to pass by pointer.
+        var dense = step.dense;
+        // Whether this pass accepts a step (no `continue`: with it, lavapipe
+        // ran some cases wrongly).
+        var accept = true;
+        if !redo {
+            var err = 0.0;
+            if opts.method == METHOD_DOPRI5 {
+                err = error_norm(step.err, y, step.y, rtol, atol);
+            }
+            var finite = is_finite_f32(err);
+            for (var i = 0u; i < N_STATE; i++) {
+                finite = finite && is_finite_f32(step.y[i]);
+            }
+            if !finite || err > 1.0 {
+                accept = false;
+                rejected += 1u;
+                h = h_try * select(0.2, step_factor(err), is_finite_f32(err));
+                if h < H_MIN_REL * max(t, 1e-3) {
+                    run_end(END_FAILURE, STATUS_DIVERGED);
+                }
+            } else {
+                steps += 1u;
+                var h_next = opts.dt_s;
+                if opts.method == METHOD_DOPRI5 {
+                    h_next = h_try * step_factor(err);
+                }
+                let g1 = event_values(cc, disc, step.y, step.f);
+                // The earliest event inside the step (2 = none, as fractions lie in [0, 1]).
+                let roots = find_event_roots(&dense, g, g1);
+                var theta_ev = 2.0;
+                for (var e = 0u; e < N_EVENTS; e++) {
+                    theta_ev = min(theta_ev, roots[e]);
+                }
+                if theta_ev <= 1.0 {
+                    // Redo the step up to the event, so that no stage sees past the switch or kink.
+                    accept = false;
+                    event_h = theta_ev * h_try;
+                    event_theta = theta_ev;
+                    event_roots = roots;
+                    h_after_event = h_next;
+                } else {
+                    g = g1;
+                    h = h_next;
+                }
+            }
+        }
+        if accept {
+            // Accept the step, or the step redone up to an event: sample its middle and its end
+            // (the forces at the end are those of the step's last stage, FSAL).
+            run_push_dense(dense, t + h_try);
+            let ym = dense_eval(&dense, 0.5);
+            let fm = landing_forces(ym);
+            run_sample(t + 0.5 * h_try, ym, fm);
+            t += h_try;
+            y = step.y;
+            k = step.k;
+            f = step.f;
+            run_sample(t, y, f);
+            if redo {
+                // Every event whose root is here, and the direction of each crossing from the side
+                // it started on (the event state may lie a hair before the root).
+                var fired: array<u32, N_EVENTS>;
+                var rising: array<u32, N_EVENTS>;
+                for (var e = 0u; e < N_EVENTS; e++) {
+                    fired[e] = u32(event_roots[e] <= event_theta + SAME_ROOT_TOL);
+                    rising[e] = u32(g[e] < 0.0);
+                }
+                apply_events(fired, rising, t, &y, f);
+                // The discrete state changed: no parabola or refinement may reach back across it.
+                peaks_break_segment(&peaks);
+                run.dense_valid[0] = 0u;
+                run.dense_valid[1] = 0u;
+                k = landing_rhs(t, y);
+                f = last;
+                run_sample(t, y, f);
+                g = event_values(cc, disc, y, f);
+                // A function that fired starts from 0, which triggers no direction.
+                for (var e = 0u; e < N_EVENTS; e++) {
+                    if fired[e] != 0u {
+                        g[e] = 0.0;
+                    }
+                }
+                h = h_after_event;
+                event_h = 0.0;
+            }
+            // Airborne with lift at least the weight and the centre of mass rising: it never returns.
+            if run.ended == 0u && y[IX_Z2] < 0.0 && landing.lift_factor >= 1.0 && c.m1 * y[IX_V1] + c.m2 * y[IX_V2] < 0.0 {
+                run_end(END_LIFT_OFF, NO_STATUS);
+            }
+        }
+    }
+
+    var r = CaseResult();
+    r.status = run.failure;
+    if run.failure == NO_STATUS {
+        if run.bottomed != 0u {
+            r.status = STATUS_BOTTOMED_OUT;
+        } else if run.broke_out == 0u {
+            r.status = STATUS_NO_BREAKOUT;
+        } else {
+            r.status = STATUS_OK;
+        }
+    }
+    r.end_reason = run.end_reason;
+    // Energy balance (seed 000 V10): kinetic energy + strut and tire work + losses at top-out
+    // = initial kinetic energy + work of gravity and lift.
+    let work_in = (c.m1 * G - c.lift_n) * y[IX_Z1] + c.m2 * G * y[IX_Z2];
+    let ke = 0.5 * c.m1 * y[IX_V1] * y[IX_V1] + 0.5 * c.m2 * y[IX_V2] * y[IX_V2];
+    let residual = ke + y[IX_W_STRUT] + y[IX_W_TIRE] + run.energy_lost_j - ke0 - work_in;
+    let energy_ref = max(ke0 + abs(work_in), 1.17549435e-38);
+    let peak_strut = peaks.best[METRIC_STRUT_FORCE];
+    let max_stroke = max(peaks.best[METRIC_STROKE], 0.0);
+    r.best = peaks.best;
+    r.best_t = peaks.best_t;
+    if peak_strut > 0.0 && max_stroke > 0.0 {
+        r.strut_efficiency = run.axial_work_at_max_stroke_j / (peak_strut * max_stroke);
+    }
+    r.energy_error = residual / energy_ref;
+    r.broke_out = run.broke_out;
+    r.breakout_time_s = run.breakout_time_s;
+    r.breakout_displacement_m = run.breakout_displacement_m;
+    r.breakout_velocity_mps = run.breakout_velocity_mps;
+    r.breakout_accel_mps2 = run.breakout_accel_mps2;
+    r.breakout_ground_force_n = run.breakout_ground_force_n;
+    r.spun_up = run.spun_up;
+    r.time_spin_up_s = run.spin_up_s;
+    r.impacts = run.impacts;
+    r.end_time_s = t;
+    r.steps = steps;
+    r.rejected_steps = rejected;
+    r.evaluations = evaluations;
+    return r;
+}
+
+// mirrors the `lock` closure of solver::landing::apply_events: make the strut rigid at stroke
+// `s`, with the momentum-conserving common velocity.
+fn lock_strut(y: ptr<function, State>, s: f32) {
+    let c = cc;
+    let m_total = c.m1 + c.m2;
+    let v = (c.m1 * y[IX_V1] + c.m2 * y[IX_V2]) / m_total;
+    let dv = y[IX_V1] - y[IX_V2];
+    run.energy_lost_j += 0.5 * c.m1 * c.m2 / m_total * dv * dv;
+    y[IX_V1] = v;
+    y[IX_V2] = v;
+    y[IX_Z1] = y[IX_Z2] + s * c.cos_phi;
+    disc.locked = 1u;
+    disc.locked_stroke_m = s;
+}
+
+// mirrors solver::landing::apply_events
+fn apply_events(fired: array<u32, N_EVENTS>, rising: array<u32, N_EVENTS>, t: f32, y: ptr<function, State>, f: Forces) {
+    if (fired[EV_CONTACT] != 0u) {
+        if rising[EV_CONTACT] == 0u {
+            run.in_contact = 0u;
+        } else {
+            run.in_contact = 1u;
+            run.impacts += 1u;
+            if run.impacts > run.max_impacts {
+                run_end(END_IMPACT_LIMIT, NO_STATUS);
+            }
+        }
+    }
+    if (fired[EV_TIRE_PEAK] != 0u) {
+        disc.tire_max_deflection_m = max(disc.tire_max_deflection_m, y[IX_Z2]);
+    }
+    if (fired[EV_UPPER_LOWEST] != 0u) {
+        run.passed_lowest = 1u;
+    }
+    if (fired[EV_UPPER_HIGHEST] != 0u) && run.passed_lowest != 0u && run.in_contact != 0u {
+        run_end(END_REBOUND, NO_STATUS);
+    }
+    if (fired[EV_SPIN_UP] != 0u) {
+        disc.spun_up = 1u;
+        run.spun_up = 1u;
+        run.spin_up_s = t;
+    }
+    if (fired[EV_END_STOP] != 0u) && (rising[EV_END_STOP] != 0u) {
+        run.bottomed = 1u;
+    }
+    if (fired[EV_AIR_EXHAUSTED] != 0u) {
+        run_end(END_FAILURE, STATUS_AIR_EXHAUSTED);
+    }
+    if disc.locked != 0u {
+        if (fired[EV_BREAKOUT_COMPRESSION] != 0u) || (fired[EV_BREAKOUT_EXTENSION] != 0u) {
+            if run.broke_out == 0u {
+                run.broke_out = 1u;
+                run.breakout_time_s = t;
+                run.breakout_displacement_m = y[IX_Z2];
+                run.breakout_velocity_mps = y[IX_V2];
+                run.breakout_accel_mps2 = f.a1_mps2;
+                run.breakout_ground_force_n = f.ground_force_n;
+            }
+            disc.locked = 0u;
+            disc.slip_dir = select(-1.0, 1.0, fired[EV_BREAKOUT_COMPRESSION] != 0u);
+        }
+    } else {
+        let slip_dir = disc.slip_dir;
+        if (fired[EV_TOP_OUT] != 0u) {
+            lock_strut(y, 0.0);
+        } else if (fired[EV_STROKE_REVERSAL] != 0u) {
+            if slip_dir > 0.0 && f.stroke_m >= peaks.best[METRIC_STROKE] - STROKE_TOL_M {
+                run.axial_work_at_max_stroke_j = y[IX_W_AXIAL];
+            }
+            if would_stick(cc, f) {
+                lock_strut(y, max(f.stroke_m, 0.0));
+            } else {
+                disc.slip_dir = -slip_dir;
+            }
+        }
+    }
+}
+
+@compute @workgroup_size(WORKGROUP_SIZE)
+fn simulate_cases(@builtin(global_invocation_id) gid: vec3<u32>, @builtin(num_workgroups) groups: vec3<u32>) {
+    let i = gid.x + gid.y * groups.x * WORKGROUP_SIZE;
+    if i >= opts.case_count {
+        return;
+    }
+    gear = cases[i].gear;
+    results[i] = simulate(cases[i].landing);
+}

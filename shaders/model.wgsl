@@ -1,0 +1,276 @@
+// The physics, in f32: mirrors src/model/strut.rs, tire.rs and forces.rs function by function,
+// with the same names, local names and order of evaluation. Where Rust passes `&gear`,
+// `&gear.strut` or `&gear.tire`, WGSL reads the invocation's private `gear` (landing.wgsl):
+// naga's SPIR-V writer cannot pass a pointer to a struct member, and passing the structs by value
+// made per-call copies of several hundred bytes that lavapipe ran slowly and, at that stack
+// size, wrongly.
+
+// ---- src/model/strut.rs ----------------------------------------------------------------------
+
+// mirrors model::strut::net_orifice_area_m2
+fn net_orifice_area_m2(s_m: f32, sdot_mps: f32) -> f32 {
+    if sdot_mps < 0.0 && gear.strut.has_extension_orifice != 0u {
+        return gear.strut.extension_orifice_area_m2;
+    }
+    let n = gear.strut.orifice_len;
+    if n == 1u || s_m <= gear.strut.orifice_stroke_m[0] {
+        return gear.strut.orifice_area_m2[0];
+    }
+    for (var i = 1u; i < n; i++) {
+        if s_m < gear.strut.orifice_stroke_m[i] {
+            let f = (s_m - gear.strut.orifice_stroke_m[i - 1u]) / (gear.strut.orifice_stroke_m[i] - gear.strut.orifice_stroke_m[i - 1u]);
+            return gear.strut.orifice_area_m2[i - 1u] + f * (gear.strut.orifice_area_m2[i] - gear.strut.orifice_area_m2[i - 1u]);
+        }
+    }
+    return gear.strut.orifice_area_m2[n - 1u];
+}
+
+// mirrors model::strut::hydraulic_force_n
+fn hydraulic_force_n(s_m: f32, sdot_mps: f32) -> f32 {
+    let cd = select(gear.strut.extension_discharge_coefficient, gear.strut.discharge_coefficient, sdot_mps >= 0.0);
+    let cda = cd * net_orifice_area_m2(s_m, sdot_mps);
+    let ah = gear.strut.hydraulic_area_m2;
+    return gear.strut.oil_density_kg_m3 * ah * ah * ah * sdot_mps * abs(sdot_mps) / (2.0 * cda * cda);
+}
+
+// mirrors model::strut::air_volume_ratio
+fn air_volume_ratio(s_m: f32) -> f32 {
+    return 1.0 - gear.strut.pneumatic_area_m2 * s_m / gear.strut.air_volume_m3;
+}
+
+// mirrors model::strut::air_force_n
+fn air_force_n(s_m: f32) -> f32 {
+    let ratio = max(air_volume_ratio(s_m), MIN_AIR_VOLUME_RATIO);
+    var pressure: f32;
+    if gear.strut.polytropic_exponent == 0.0 {
+        pressure = gear.strut.air_pressure_abs_pa;
+    } else {
+        pressure = gear.strut.air_pressure_abs_pa * pow(ratio, -gear.strut.polytropic_exponent);
+    }
+    return gear.strut.pneumatic_area_m2 * (pressure - gear.strut.atmospheric_pressure_pa);
+}
+
+// mirrors model::strut::bearing_friction_factor
+fn bearing_friction_factor(s_m: f32, mu1: f32, mu2: f32) -> f32 {
+    return (mu1 + mu2) * (gear.strut.axle_to_lower_bearing_m - s_m) / (gear.strut.bearing_spacing_m + s_m) + mu2;
+}
+
+// mirrors model::strut::end_stop_force_n
+fn end_stop_force_n(s_m: f32, sdot_mps: f32) -> f32 {
+    let pen = s_m - gear.strut.max_stroke_m;
+    if pen <= 0.0 {
+        return 0.0;
+    }
+    let ramp = min(pen / (END_STOP_DAMPING_RAMP * gear.strut.max_stroke_m), 1.0);
+    return max(gear.strut.end_stop_stiffness_n_per_m * pen + ramp * gear.strut.end_stop_damping_n_s_per_m * sdot_mps, 0.0);
+}
+
+// ---- src/model/tire.rs -----------------------------------------------------------------------
+
+// mirrors model::tire::segment_force_n (a segment is passed as its three numbers)
+fn segment_force_n(k: f32, z0_m: f32, r: f32, z_m: f32) -> f32 {
+    let x = z_m - z0_m;
+    if x <= 0.0 {
+        return 0.0;
+    } else if r == 1.0 {
+        return k * x;
+    }
+    return k * pow(x, r);
+}
+
+// mirrors model::tire::loading_force_n
+fn loading_force_n(z_m: f32) -> f32 {
+    if z_m <= 0.0 {
+        return 0.0;
+    }
+    if gear.tire.law == TIRE_LAW_SEGMENTS {
+        var i = 0u;
+        while i + 1u < gear.tire.segment_len && z_m >= gear.tire.breaks_m[i + 1u] {
+            i++;
+        }
+        return segment_force_n(gear.tire.loading_k[i], gear.tire.loading_z0_m[i], gear.tire.loading_r[i], z_m);
+    }
+    let n = gear.tire.table_len;
+    var i = 1u;
+    while i + 1u < n && z_m > gear.tire.table_deflection_m[i] {
+        i++;
+    }
+    // Linear between points; the last segment is extended beyond the table.
+    let f = (z_m - gear.tire.table_deflection_m[i - 1u]) / (gear.tire.table_deflection_m[i] - gear.tire.table_deflection_m[i - 1u]);
+    return gear.tire.table_force_n[i - 1u] + f * (gear.tire.table_force_n[i] - gear.tire.table_force_n[i - 1u]);
+}
+
+// mirrors model::tire::tire_force_n
+fn tire_force_n(z_m: f32, x_max_m: f32) -> f32 {
+    let f_load = loading_force_n(z_m);
+    if z_m <= 0.0 || z_m >= x_max_m {
+        return f_load;
+    }
+    if gear.tire.law != TIRE_LAW_SEGMENTS || gear.tire.has_hysteresis == 0u {
+        return f_load;
+    }
+    let f_max = loading_force_n(x_max_m);
+    var f_unload = f_max * pow(z_m / x_max_m, gear.tire.first_unloading_exponent);
+    for (var i = 0u; i < gear.tire.unloading_len; i++) {
+        f_unload = max(f_unload, segment_force_n(gear.tire.unloading_k[i], gear.tire.unloading_z0_m[i], gear.tire.unloading_r[i], z_m));
+    }
+    return min(f_load, f_unload);
+}
+
+// mirrors model::tire::kinks_m: the kink deflection of slot i, or a negative number for none.
+fn kink_m(i: u32) -> f32 {
+    if gear.tire.law != TIRE_LAW_SEGMENTS {
+        return -1.0;
+    }
+    if i == 0u {
+        return select(-1.0, gear.tire.loading_z0_m[0], gear.tire.loading_z0_m[0] > 0.0);
+    }
+    return select(-1.0, gear.tire.breaks_m[i], i < gear.tire.segment_len);
+}
+
+// ---- src/model/state.rs ----------------------------------------------------------------------
+
+// mirrors model::state::Discrete, with Phase flattened: `locked` with its stroke, or free with
+// its sliding direction. Flags are u32 (0 or 1): booleans inside structs ran wrongly on lavapipe.
+struct Discrete {
+    locked: u32,
+    locked_stroke_m: f32,
+    slip_dir: f32,
+    tire_max_deflection_m: f32,
+    spun_up: u32,
+}
+
+// ---- src/model/forces.rs ---------------------------------------------------------------------
+
+// mirrors model::forces::CaseConstants
+struct CaseConstants {
+    m1: f32,
+    m2: f32,
+    lift_n: f32,
+    cos_phi: f32,
+    sin_phi: f32,
+    forward_speed_mps: f32,
+}
+
+// mirrors model::forces::CaseConstants::new
+fn case_constants(l: LandingConditions) -> CaseConstants {
+    let m1 = gear.mass.upper_kg;
+    let m2 = gear.mass.lower_kg;
+    return CaseConstants(m1, m2, l.lift_factor * (m1 + m2) * G, cos(gear.strut.inclination_rad),
+        sin(gear.strut.inclination_rad), l.forward_speed_mps);
+}
+
+// mirrors model::forces::Forces
+struct Forces {
+    stroke_m: f32,
+    stroke_rate_mps: f32,
+    ground_force_n: f32,
+    drag_force_n: f32,
+    hydraulic_force_n: f32,
+    air_force_n: f32,
+    friction_force_n: f32,
+    strut_force_n: f32,
+    normal_force_n: f32,
+    a1_mps2: f32,
+    a2_mps2: f32,
+    omega_dot: f32,
+}
+
+// mirrors model::forces::drag_force_n
+fn drag_force_n(c: CaseConstants, d: Discrete, ground_force_n: f32) -> f32 {
+    if d.spun_up != 0u || c.forward_speed_mps <= 0.0 {
+        return 0.0;
+    }
+    return gear.tire.skid_friction * ground_force_n;
+}
+
+// mirrors model::forces::locked_strut_force_n: (a, f_normal, f_req)
+fn locked_strut_force_n(c: CaseConstants, ground_force_n: f32, b_n: f32) -> vec3<f32> {
+    let a = G - (c.lift_n + ground_force_n) / (c.m1 + c.m2);
+    let f_normal = b_n + c.m2 * c.sin_phi * a;
+    let f_req = (c.m1 * G - c.lift_n - c.m1 * a - f_normal * c.sin_phi) / c.cos_phi;
+    return vec3<f32>(a, f_normal, f_req);
+}
+
+// mirrors model::forces::static_friction_n
+fn static_friction_n(s_m: f32, f_normal_n: f32) -> f32 {
+    let k = bearing_friction_factor(s_m, gear.strut.upper_bearing_static_friction,
+        gear.strut.lower_bearing_static_friction);
+    return k * abs(f_normal_n) + gear.strut.seal_friction_n;
+}
+
+// mirrors model::forces::evaluate
+fn evaluate(c: CaseConstants, d: Discrete, y: State) -> Forces {
+    let m1 = c.m1;
+    let m2 = c.m2;
+    let z2 = y[IX_Z2];
+    let v1 = y[IX_V1];
+    let v2 = y[IX_V2];
+    let s = (y[IX_Z1] - z2) / c.cos_phi;
+    let sdot = (v1 - v2) / c.cos_phi;
+    let fv = tire_force_n(z2, max(d.tire_max_deflection_m, z2));
+    let fh = drag_force_n(c, d, fv);
+    var omega_dot = 0.0;
+    if fh > 0.0 {
+        omega_dot = fh * gear.tire.rolling_radius_m / gear.tire.wheel_inertia_kg_m2;
+    }
+    // Normal force at the axle less its inertia term: F_N = b + m2 sin(phi) z1'' (eq. 4c).
+    let b = fv * c.sin_phi - fh * c.cos_phi - m2 * G * c.sin_phi;
+    var f = Forces();
+    f.stroke_m = s;
+    f.stroke_rate_mps = sdot;
+    f.ground_force_n = fv;
+    f.drag_force_n = fh;
+    f.omega_dot = omega_dot;
+    if d.locked != 0u {
+        let lk = locked_strut_force_n(c, fv, b);
+        f.air_force_n = air_force_n(d.locked_stroke_m);
+        f.friction_force_n = lk.z - f.air_force_n;
+        f.strut_force_n = lk.z;
+        f.normal_force_n = lk.y;
+        f.a1_mps2 = lk.x;
+        f.a2_mps2 = lk.x;
+    } else {
+        let slip_dir = d.slip_dir;
+        f.hydraulic_force_n = hydraulic_force_n(s, sdot);
+        f.air_force_n = air_force_n(s);
+        let f_core = f.hydraulic_force_n + f.air_force_n + end_stop_force_n(s, sdot)
+            + slip_dir * gear.strut.seal_friction_n;
+        let k = bearing_friction_factor(s, gear.strut.upper_bearing_friction, gear.strut.lower_bearing_friction);
+        let drive = m1 * G - c.lift_n - f_core * c.cos_phi;
+        var a1 = 0.0;
+        var f_normal = 0.0;
+        for (var n = 0u; n < 2u; n++) {
+            let sign_n = select(-1.0, 1.0, n == 0u);
+            let cc = slip_dir * k * sign_n * c.cos_phi + c.sin_phi;
+            a1 = (drive - cc * b) / (m1 + cc * m2 * c.sin_phi);
+            f_normal = b + m2 * c.sin_phi * a1;
+            if f_normal * sign_n >= 0.0 {
+                break;
+            }
+        }
+        let f_friction = slip_dir * k * abs(f_normal);
+        f.friction_force_n = f_core - f.hydraulic_force_n - f.air_force_n + f_friction;
+        f.strut_force_n = f_core + f_friction;
+        f.normal_force_n = f_normal;
+        f.a1_mps2 = a1;
+        f.a2_mps2 = G + (f.strut_force_n * c.cos_phi + f_normal * c.sin_phi - fv) / m2;
+    }
+    return f;
+}
+
+// mirrors model::forces::derivative
+fn derivative(c: CaseConstants, y: State, f: Forces) -> State {
+    let v1 = y[IX_V1];
+    let v2 = y[IX_V2];
+    var dy = State();
+    dy[IX_Z1] = v1;
+    dy[IX_Z2] = v2;
+    dy[IX_V1] = f.a1_mps2;
+    dy[IX_V2] = f.a2_mps2;
+    dy[IX_OMEGA] = f.omega_dot;
+    dy[IX_W_STRUT] = (f.strut_force_n * c.cos_phi + f.normal_force_n * c.sin_phi) * (v1 - v2);
+    dy[IX_W_TIRE] = f.ground_force_n * v2;
+    dy[IX_W_AXIAL] = f.strut_force_n * f.stroke_rate_mps;
+    return dy;
+}

@@ -1,0 +1,178 @@
+// The Runge-Kutta steppers: mirrors src/solver/ode.rs. WGSL has no generics or closures, so the
+// vector field is always the landing's, `landing_rhs` (landing.wgsl), and the root finder is
+// written for the event functions (`find_event_roots`, events.wgsl).
+
+// Dormand & Prince (1980) coefficients, as in Hairer, Norsett & Wanner, Solving ODEs I, Table 5.2.
+const C2: f32 = 1.0 / 5.0;
+const C3: f32 = 3.0 / 10.0;
+const C4: f32 = 4.0 / 5.0;
+const C5: f32 = 8.0 / 9.0;
+const A21: f32 = 1.0 / 5.0;
+const A31: f32 = 3.0 / 40.0;
+const A32: f32 = 9.0 / 40.0;
+const A41: f32 = 44.0 / 45.0;
+const A42: f32 = -56.0 / 15.0;
+const A43: f32 = 32.0 / 9.0;
+const A51: f32 = 19372.0 / 6561.0;
+const A52: f32 = -25360.0 / 2187.0;
+const A53: f32 = 64448.0 / 6561.0;
+const A54: f32 = -212.0 / 729.0;
+const A61: f32 = 9017.0 / 3168.0;
+const A62: f32 = -355.0 / 33.0;
+const A63: f32 = 46732.0 / 5247.0;
+const A64: f32 = 49.0 / 176.0;
+const A65: f32 = -5103.0 / 18656.0;
+const A71: f32 = 35.0 / 384.0;
+const A73: f32 = 500.0 / 1113.0;
+const A74: f32 = 125.0 / 192.0;
+const A75: f32 = -2187.0 / 6784.0;
+const A76: f32 = 11.0 / 84.0;
+// Error weights b - b_hat.
+const E1: f32 = 71.0 / 57600.0;
+const E3: f32 = -71.0 / 16695.0;
+const E4: f32 = 71.0 / 1920.0;
+const E5: f32 = -17253.0 / 339200.0;
+const E6: f32 = 22.0 / 525.0;
+const E7: f32 = -1.0 / 40.0;
+// Dense output (Hairer's DOPRI5 `contd5`).
+const D1: f32 = -12715105075.0 / 11282082432.0;
+const D3: f32 = 87487479700.0 / 32700410799.0;
+const D4: f32 = -10690763975.0 / 1880347072.0;
+const D5: f32 = 701980252875.0 / 199316789632.0;
+const D6: f32 = -1453857185.0 / 822651844.0;
+const D7: f32 = 69997945.0 / 29380423.0;
+
+// mirrors solver::ode::Dense
+struct Dense {
+    t0: f32,
+    h: f32,
+    r: array<State, 5>,
+}
+
+// mirrors solver::ode::Dense::eval
+fn dense_eval(d: ptr<function, Dense>, theta: f32) -> State {
+    let s = 1.0 - theta;
+    var y = State();
+    for (var i = 0u; i < N_STATE; i++) {
+        y[i] = d.r[0][i] + theta * (d.r[1][i] + s * (d.r[2][i] + theta * (d.r[3][i] + s * d.r[4][i])));
+    }
+    return y;
+}
+
+// mirrors solver::ode::Dense::hermite
+fn dense_hermite(t0: f32, h: f32, y0: State, f0: State, y1: State, f1: State) -> Dense {
+    var d = Dense();
+    d.t0 = t0;
+    d.h = h;
+    for (var i = 0u; i < N_STATE; i++) {
+        let ydiff = y1[i] - y0[i];
+        let bspl = h * f0[i] - ydiff;
+        d.r[0][i] = y0[i];
+        d.r[1][i] = ydiff;
+        d.r[2][i] = bspl;
+        d.r[3][i] = ydiff - h * f1[i] - bspl;
+    }
+    return d;
+}
+
+// mirrors solver::ode::Dopri5Step
+struct Dopri5Step {
+    y: State,
+    err: State,
+    f_end: State,
+    dense: Dense,
+}
+
+// The stages of one explicit Runge-Kutta step, for both methods: ode::dopri5_step's seven
+// evaluations (the first is `k1`, given; the last is at the new point, FSAL), or ode::rk4_step's
+// four followed by the evaluation at the new point that solver::landing::take_step makes. Each
+// row of `a` holds the weights of the stage's input; the last row's input is the new point.
+// One loop instead of the stages written out, because drivers inline every call and a single
+// call site of `landing_rhs` keeps the shader small enough to compile quickly; the arithmetic
+// is the same, term by term (a zero weight adds an exact 0).
+struct Stages {
+    k: array<State, 7>,
+    y: State,
+    last: u32,
+}
+
+fn rk_stages(t0: f32, y0: State, k1: State, h: f32, method: u32) -> Stages {
+    var a: array<array<f32, 6>, 7>;
+    var c: array<f32, 7>;
+    var last = 6u;
+    if method == METHOD_DOPRI5 {
+        a[1] = array<f32, 6>(A21, 0.0, 0.0, 0.0, 0.0, 0.0);
+        a[2] = array<f32, 6>(A31, A32, 0.0, 0.0, 0.0, 0.0);
+        a[3] = array<f32, 6>(A41, A42, A43, 0.0, 0.0, 0.0);
+        a[4] = array<f32, 6>(A51, A52, A53, A54, 0.0, 0.0);
+        a[5] = array<f32, 6>(A61, A62, A63, A64, A65, 0.0);
+        a[6] = array<f32, 6>(A71, 0.0, A73, A74, A75, A76);
+        c = array<f32, 7>(0.0, C2, C3, C4, C5, 1.0, 1.0);
+    } else {
+        a[1] = array<f32, 6>(0.5, 0.0, 0.0, 0.0, 0.0, 0.0);
+        a[2] = array<f32, 6>(0.0, 0.5, 0.0, 0.0, 0.0, 0.0);
+        a[3] = array<f32, 6>(0.0, 0.0, 1.0, 0.0, 0.0, 0.0);
+        a[4] = array<f32, 6>(1.0 / 6.0, 2.0 / 6.0, 2.0 / 6.0, 1.0 / 6.0, 0.0, 0.0);
+        c = array<f32, 7>(0.0, 0.5, 0.5, 1.0, 1.0, 0.0, 0.0);
+        last = 4u;
+    }
+    var st = Stages();
+    st.k[0] = k1;
+    st.last = last;
+    for (var s = 1u; s <= last; s++) {
+        for (var i = 0u; i < N_STATE; i++) {
+            var sum = 0.0;
+            for (var j = 0u; j < s; j++) {
+                sum += a[s][j] * st.k[j][i];
+            }
+            st.y[i] = y0[i] + h * sum;
+        }
+        st.k[s] = landing_rhs(t0 + c[s] * h, st.y);
+    }
+    return st;
+}
+
+// mirrors solver::ode::dopri5_step: its error estimate and dense output from the stages.
+fn dopri5_finish(t0: f32, y0: State, h: f32, st: Stages) -> Dopri5Step {
+    var out = Dopri5Step();
+    out.y = st.y;
+    out.f_end = st.k[6];
+    out.dense.t0 = t0;
+    out.dense.h = h;
+    for (var i = 0u; i < N_STATE; i++) {
+        let k1 = st.k[0][i];
+        let k3 = st.k[2][i];
+        let k4 = st.k[3][i];
+        let k5 = st.k[4][i];
+        let k6 = st.k[5][i];
+        let k7 = st.k[6][i];
+        out.err[i] = h * (E1 * k1 + E3 * k3 + E4 * k4 + E5 * k5 + E6 * k6 + E7 * k7);
+        let ydiff = st.y[i] - y0[i];
+        let bspl = h * k1 - ydiff;
+        out.dense.r[0][i] = y0[i];
+        out.dense.r[1][i] = ydiff;
+        out.dense.r[2][i] = bspl;
+        out.dense.r[3][i] = ydiff - h * k7 - bspl;
+        out.dense.r[4][i] = h * (D1 * k1 + D3 * k3 + D4 * k4 + D5 * k5 + D6 * k6 + D7 * k7);
+    }
+    return out;
+}
+
+// mirrors solver::ode::error_norm
+fn error_norm(err: State, y0: State, y1: State, rtol: f32, atol: State) -> f32 {
+    var sum = 0.0;
+    for (var i = 0u; i < N_STATE; i++) {
+        let sc = atol[i] + rtol * max(abs(y0[i]), abs(y1[i]));
+        let e = err[i] / sc;
+        sum += e * e;
+    }
+    return sqrt(sum / f32(N_STATE));
+}
+
+// mirrors solver::ode::step_factor
+fn step_factor(err: f32) -> f32 {
+    if err <= 0.0 {
+        return 5.0;
+    }
+    return clamp(0.9 * pow(err, -0.2), 0.2, 5.0);
+}

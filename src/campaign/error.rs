@@ -1,0 +1,92 @@
+//! Errors of campaign files, shards and merges (`CampaignError`).
+//!
+//! Every message names the file (or argument), the key and what to do, in lower case without a
+//! trailing period (style guide §6). All of them are bad input (exit 2): they are found before a
+//! case runs, except `Case`, a case whose sampled gear the reader rejects, which ends the run
+//! with nothing written.
+
+use std::path::PathBuf;
+
+use crate::gear::GearError;
+
+/// Anything wrong with a campaign file, a cases file, a `--shard` or the directories of a merge.
+#[derive(Debug, thiserror::Error)]
+pub enum CampaignError {
+    /// The campaign file cannot be read.
+    #[error("{}: cannot read the campaign file: {source}", path.display())]
+    Io {
+        /// The campaign file.
+        path: PathBuf,
+        /// The underlying error.
+        #[source]
+        source: std::io::Error,
+    },
+    /// The campaign file is not valid TOML.
+    #[error("{}: line {line}, column {column}: toml syntax error: {message}", path.display())]
+    Syntax {
+        /// The campaign file.
+        path: PathBuf,
+        /// Line of the error, from 1.
+        line: usize,
+        /// Column of the error, from 1.
+        column: usize,
+        /// What the TOML parser says.
+        message: String,
+    },
+    /// A key of the campaign file that is unknown, missing, or has a bad value.
+    #[error("{}: {key}: {problem}", path.display())]
+    Bad {
+        /// The campaign file.
+        path: PathBuf,
+        /// The dotted key (`inputs."strut.discharge_coefficient".sd`).
+        key: String,
+        /// What is wrong and how to fix it.
+        problem: String,
+    },
+    /// The gear file, or an input key or value that the gear file rejects.
+    #[error("{}: {key}: {source}", path.display())]
+    Gear {
+        /// The campaign file.
+        path: PathBuf,
+        /// The campaign key (`gear`, `inputs."mass.upper_kg"`).
+        key: String,
+        /// What the gear reader says.
+        #[source]
+        source: Box<GearError>,
+    },
+    /// A `cases_file` that cannot be read or does not fit the campaign.
+    #[error("{}: {problem}", path.display())]
+    CasesFile {
+        /// The cases file.
+        path: PathBuf,
+        /// What is wrong and how to fix it.
+        problem: String,
+    },
+    /// A bad `--shard K/N`.
+    #[error("--shard {arg}: {problem}")]
+    Shard {
+        /// The argument as given.
+        arg: String,
+        /// What is wrong.
+        problem: String,
+    },
+    /// Directories given to `merge` that are not the shards of one campaign.
+    #[error("merge: {}: {problem}", dir.display())]
+    Merge {
+        /// The directory at fault (or the first one).
+        dir: PathBuf,
+        /// What is wrong and how to fix it.
+        problem: String,
+    },
+    /// A case whose sampled gear the reader rejects (found while running; nothing is written).
+    #[error(
+        "case {case_id}: {source}; narrow or truncate the distributions (min/max) so that every case is a valid gear"
+    )]
+    Case {
+        /// The case.
+        case_id: u64,
+        /// What the gear reader says.
+        #[source]
+        source: Box<GearError>,
+    },
+}

@@ -1,0 +1,27 @@
+//! Monte Carlo campaigns (contract §4): a campaign file, its inputs and how they are drawn,
+//! and the run that streams the cases through an engine into Parquet (contract §5).
+//!
+//! `spec` mirrors the TOML; `plan` checks it into a `Campaign`; `distributions`, `normal` and
+//! `sampling` draw case i's inputs as a pure function of (seed, i); `cases_file` reads a table
+//! of explicit cases; `shard` slices a campaign; `runner` runs it; `merge` joins shard outputs.
+
+mod cases_file;
+mod distributions;
+mod error;
+mod merge;
+mod normal;
+mod plan;
+mod runner;
+mod sampling;
+mod shard;
+mod spec;
+
+pub use distributions::{Distribution, Law, U_MAX, U_MIN};
+pub use error::CampaignError;
+pub use merge::merge;
+pub use normal::{cdf as normal_cdf, quantile as normal_quantile};
+pub use plan::{Campaign, Input, Overrides, sha256_hex};
+pub use runner::{DEFAULT_BATCH_SIZE, RESULT_FILES, RunOptions, run_campaign, sample_batch};
+pub use sampling::{Permutation, Sampler, Sampling, unit};
+pub use shard::Shard;
+pub use spec::CampaignSpec;

@@ -1,0 +1,438 @@
+//! A campaign file read and checked: everything that can be wrong with it is found here, before
+//! any case runs.
+//!
+//! `Campaign::load` reads the TOML (`spec`), the gear file, each input's key and distribution
+//! (or the cases file), settles the case count and the seed (with the `--cases` and `--seed`
+//! overrides), and runs the gear reader on every combination of the inputs' extreme values (or
+//! on every row of a cases file), so that no case can come out as an invalid gear.
+//!
+//! Case counts: `cases` is required, except with a grid, whose size G is then the default (one
+//! pass over the grid); with a grid, `cases` must be a multiple of G (each pass redraws the
+//! random inputs). With a cases file the count is its number of rows (`--cases N` runs the
+//! first N).
+
+use std::collections::{BTreeMap, HashMap};
+use std::path::{Path, PathBuf};
+
+use rayon::prelude::*;
+use sha2::{Digest, Sha256};
+
+use super::cases_file::{CasesTable, ColumnRule};
+use super::distributions::{Distribution, closest};
+use super::error::CampaignError;
+use super::sampling::{Sampler, Sampling};
+use super::spec::{CampaignSpec, KEYS};
+use crate::engine::CaseInput;
+use crate::gear::{GearTemplate, Setter};
+
+/// `--cases` and `--seed` of `touchdown run`.
+#[derive(Clone, Copy, Debug, Default, PartialEq, Eq)]
+pub struct Overrides {
+    /// Replaces `cases`.
+    pub cases: Option<u64>,
+    /// Replaces `seed`.
+    pub seed: Option<u64>,
+}
+
+/// One input of the campaign (an output column of `cases.parquet`).
+#[derive(Clone, Debug)]
+pub struct Input {
+    /// The key as written in the campaign (the column name).
+    pub key: String,
+    /// The unit of its values (the column's `unit` metadata): SI, `deg`, or "" for a number.
+    pub unit: &'static str,
+    /// Its distribution (`None` for a column of a cases file).
+    pub distribution: Option<Distribution>,
+}
+
+/// Where the case inputs come from.
+#[derive(Clone, Debug)]
+enum Source {
+    Sampler(Box<Sampler>),
+    /// Columns of a cases file, one per input.
+    Table(Vec<Vec<f64>>),
+}
+
+/// A campaign, checked and ready to run.
+#[derive(Clone, Debug)]
+pub struct Campaign {
+    /// `name`.
+    pub name: String,
+    /// `description`, if given.
+    pub description: Option<String>,
+    /// The campaign file.
+    pub path: PathBuf,
+    /// The gear file (resolved against the campaign file's folder).
+    pub gear_path: PathBuf,
+    /// SHA-256 of the campaign file's bytes, hex.
+    pub campaign_sha256: String,
+    /// SHA-256 of the gear file's bytes, hex.
+    pub gear_sha256: String,
+    /// SHA-256 of the cases file's bytes, hex, if there is one.
+    pub cases_file_sha256: Option<String>,
+    /// The campaign file's text, with the overrides noted at its end.
+    pub campaign_toml: String,
+    /// Number of cases (after `--cases`).
+    pub cases: u64,
+    /// Master seed (after `--seed`; 0 for a cases file without one).
+    pub seed: u64,
+    /// How the uniform numbers are spread.
+    pub sampling: Sampling,
+    /// The inputs, in sorted key order (the order of draws and of the output columns).
+    pub inputs: Vec<Input>,
+    template: GearTemplate,
+    setters: Vec<Setter>,
+    source: Source,
+}
+
+impl Campaign {
+    /// Reads and checks the campaign file at `path` with the command-line `overrides`.
+    pub fn load(path: &Path, overrides: Overrides) -> Result<Campaign, CampaignError> {
+        let bytes = std::fs::read(path).map_err(|source| CampaignError::Io { path: path.to_path_buf(), source })?;
+        let text = String::from_utf8(bytes.clone()).map_err(|_| CampaignError::Bad {
+            path: path.to_path_buf(),
+            key: String::new(),
+            problem: "is not UTF-8 text: save the campaign file as UTF-8".into(),
+        })?;
+        let spec = read_spec(&text, path)?;
+        let bad =
+            |key: &str, problem: String| CampaignError::Bad { path: path.to_path_buf(), key: key.into(), problem };
+
+        if spec.name.is_empty() || !spec.name.chars().all(|c| c.is_ascii_alphanumeric() || "._-".contains(c)) {
+            return Err(bad(
+                "name",
+                format!(
+                    "\"{}\" is not a usable name: use letters, digits, '.', '_' and '-' (it names the output folder)",
+                    spec.name
+                ),
+            ));
+        }
+        let dir = path.parent().unwrap_or(Path::new("."));
+        let gear_path = dir.join(&spec.gear);
+        let gear_bytes = std::fs::read(&gear_path).map_err(|e| {
+            bad(
+                "gear",
+                format!(
+                    "cannot read the gear file {}: {e}; give its path relative to the campaign file",
+                    gear_path.display()
+                ),
+            )
+        })?;
+        let template = GearTemplate::load(&gear_path).map_err(|source| CampaignError::Gear {
+            path: path.to_path_buf(),
+            key: "gear".into(),
+            source: Box::new(source),
+        })?;
+
+        let sampling = match spec.sampling.as_deref() {
+            None | Some("monte_carlo") => Sampling::MonteCarlo,
+            Some("latin_hypercube") => Sampling::LatinHypercube,
+            Some(other) => {
+                let names = ["monte_carlo", "latin_hypercube"];
+                let hint = closest(&names, other).map_or(String::new(), |c| format!("did you mean \"{c}\"? "));
+                return Err(bad(
+                    "sampling",
+                    format!("unknown sampling \"{other}\"; {hint}use \"monte_carlo\" or \"latin_hypercube\""),
+                ));
+            }
+        };
+
+        let (setters, inputs, cases, seed, source, cases_file_sha256) = match (&spec.inputs, &spec.cases_file) {
+            (Some(_), Some(_)) => {
+                return Err(bad("cases_file", "give either [inputs] or cases_file, not both".into()));
+            }
+            (None, None) => {
+                return Err(bad(
+                    "inputs",
+                    "missing: add an [inputs] table (key = { dist = ... }) or cases_file = \"cases.csv\"".into(),
+                ));
+            }
+            (Some(table), None) => {
+                let (setters, inputs) = read_inputs(path, &template, table)?;
+                let dists: Vec<Distribution> = inputs.iter().filter_map(|i| i.distribution.clone()).collect();
+                let grid: u64 = dists.iter().filter_map(|d| d.grid_values()).map(|v| v.len() as u64).product();
+                let has_grid = dists.iter().any(|d| d.grid_values().is_some());
+                let cases = match overrides.cases.or(spec.cases) {
+                    Some(n) => n,
+                    None if has_grid => grid,
+                    None => {
+                        return Err(bad(
+                            "cases",
+                            "missing: add cases = <number of cases>, such as cases = 100_000".into(),
+                        ));
+                    }
+                };
+                let what = if overrides.cases.is_some() { "--cases" } else { "cases" };
+                if cases == 0 {
+                    return Err(bad("cases", format!("{what} is 0: give at least one case")));
+                }
+                if cases % grid != 0 {
+                    return Err(bad(
+                        "cases",
+                        format!(
+                            "{what} = {cases} is not a multiple of the grid size {grid}: give {grid} x the number of repeats, or leave cases out for one pass"
+                        ),
+                    ));
+                }
+                let seed = overrides.seed.or(spec.seed).ok_or_else(|| {
+                    bad("seed", "missing: add seed = <a whole number>, such as seed = 20261212".into())
+                })?;
+                let sampler = Sampler::new(dists, seed, cases, sampling);
+                (setters, inputs, cases, seed, Source::Sampler(Box::new(sampler)), None)
+            }
+            (None, Some(file)) => {
+                let file_path = dir.join(file);
+                let (setters, inputs, columns) = read_cases_file(path, &file_path, &template)?;
+                let rows = columns.first().map_or(0, Vec::len) as u64;
+                if let Some(n) = spec.cases.filter(|&n| n != rows) {
+                    return Err(bad(
+                        "cases",
+                        format!("is {n} but {} has {rows} rows: remove cases or make them agree", file_path.display()),
+                    ));
+                }
+                let cases = match overrides.cases {
+                    Some(n) if n == 0 || n > rows => {
+                        return Err(bad(
+                            "cases",
+                            format!("--cases {n}: the cases file has {rows} rows; give 1 to {rows}"),
+                        ));
+                    }
+                    Some(n) => n,
+                    None => rows,
+                };
+                let sha = std::fs::read(&file_path).map(|b| sha256_hex(&b)).ok();
+                (setters, inputs, cases, overrides.seed.or(spec.seed).unwrap_or(0), Source::Table(columns), sha)
+            }
+        };
+
+        if template.file().landing.sink_rate_mps.is_none() && !setters.iter().any(Setter::sets_sink_rate) {
+            return Err(bad(
+                "inputs",
+                format!(
+                    "no sink rate: add sink_rate_mps = {{ dist = ... }} to [inputs], or a sink rate to [landing] of {}",
+                    gear_path.display()
+                ),
+            ));
+        }
+
+        let campaign_toml = match (overrides.cases, overrides.seed) {
+            (None, None) => text.clone(),
+            (c, s) => {
+                let mut t = text.clone();
+                t += "\n# overrides:";
+                if let Some(c) = c {
+                    t += &format!(" --cases {c}");
+                }
+                if let Some(s) = s {
+                    t += &format!(" --seed {s}");
+                }
+                t += "\n";
+                t
+            }
+        };
+        let campaign = Campaign {
+            name: spec.name,
+            description: spec.description,
+            path: path.to_path_buf(),
+            gear_path,
+            campaign_sha256: sha256_hex(&bytes),
+            gear_sha256: sha256_hex(&gear_bytes),
+            cases_file_sha256,
+            campaign_toml,
+            cases,
+            seed,
+            sampling,
+            inputs,
+            template,
+            setters,
+            source,
+        };
+        campaign.check_ranges()?;
+        Ok(campaign)
+    }
+
+    /// The lowest and highest value each input's distribution can give.
+    fn ranges(&self) -> Vec<(f64, f64)> {
+        self.inputs.iter().filter_map(|i| i.distribution.as_ref()).map(Distribution::range).collect()
+    }
+
+    /// Every case is a valid gear: each row of a cases file, or every combination of the
+    /// extreme values of the distributions.
+    fn check_ranges(&self) -> Result<(), CampaignError> {
+        if let Source::Table(_) = &self.source {
+            let n_in = self.inputs.len();
+            return (0..self.cases).into_par_iter().try_for_each(|case| {
+                let mut row = vec![0.0; n_in];
+                self.draw(case, &mut row);
+                self.case_input_exact(case, &row).map(|_| ())
+            });
+        }
+        self.template.check_extremes(&self.setters, &self.ranges()).map_err(|(values, e)| {
+            let at: Vec<String> = self.inputs.iter().zip(&values).map(|(i, v)| format!("{} = {v}", i.key)).collect();
+            CampaignError::Bad {
+                path: self.path.clone(),
+                key: "inputs".into(),
+                problem: format!(
+                    "some cases would be invalid gears: at {} the gear reader says: {e}; narrow the ranges or truncate \
+                     them with min/max",
+                    at.join(", ")
+                ),
+            }
+        })
+    }
+
+    /// Writes case `case`'s input values into `out` (one per input, in the inputs' units).
+    pub fn draw(&self, case: u64, out: &mut [f64]) {
+        match &self.source {
+            Source::Sampler(s) => s.draw(case, out),
+            Source::Table(cols) => {
+                for (o, c) in out.iter_mut().zip(cols) {
+                    *o = c[case as usize];
+                }
+            }
+        }
+    }
+
+    /// The case to integrate for input values `values` (from `draw`).
+    pub fn case_input(&self, case: u64, values: &[f64]) -> Result<CaseInput, CampaignError> {
+        let (gear, landing) = self
+            .template
+            .apply(&self.setters, values)
+            .map_err(|source| CampaignError::Case { case_id: case, source: Box::new(source) })?;
+        Ok(CaseInput { gear, landing })
+    }
+
+    /// The case through the gear reader, as `touchdown case --set KEY=VALUE` gives it.
+    pub fn case_input_exact(&self, case: u64, values: &[f64]) -> Result<CaseInput, CampaignError> {
+        let (gear, landing) = self
+            .template
+            .apply_exact(&self.setters, values)
+            .map_err(|source| CampaignError::Case { case_id: case, source: Box::new(source) })?;
+        Ok(CaseInput { gear, landing })
+    }
+}
+
+/// The TOML, with unknown top-level keys reported with a hint before serde reads the rest.
+fn read_spec(text: &str, path: &Path) -> Result<CampaignSpec, CampaignError> {
+    let syntax = |e: toml::de::Error| {
+        let mut offset = e.span().map_or(0, |s| s.start.min(text.len()));
+        while !text.is_char_boundary(offset) {
+            offset -= 1;
+        }
+        let before = &text[..offset];
+        CampaignError::Syntax {
+            path: path.to_path_buf(),
+            line: before.matches('\n').count() + 1,
+            column: before.rsplit('\n').next().map_or(0, |l| l.chars().count()) + 1,
+            message: e.message().trim().replace('\n', "; "),
+        }
+    };
+    let table: toml::Table = text.parse().map_err(syntax)?;
+    for key in table.keys() {
+        if !KEYS.contains(&key.as_str()) {
+            let problem = match closest(&KEYS, key) {
+                Some(c) => format!("unknown key; did you mean \"{c}\"?"),
+                None if key.contains('.') || key.ends_with("_mps") || key.ends_with("_kg") => {
+                    "unknown key; input keys go in the [inputs] table".to_string()
+                }
+                None => format!("unknown key; a campaign file has {}", KEYS.join(", ")),
+            };
+            return Err(CampaignError::Bad { path: path.to_path_buf(), key: key.clone(), problem });
+        }
+    }
+    for key in ["name", "gear"] {
+        if !table.contains_key(key) {
+            let example = if key == "name" { "name = \"my-campaign\"" } else { "gear = \"gears/naca1154.toml\"" };
+            return Err(CampaignError::Bad {
+                path: path.to_path_buf(),
+                key: key.into(),
+                problem: format!("missing required key: add {example}"),
+            });
+        }
+    }
+    toml::from_str(text).map_err(syntax)
+}
+
+/// Setters and inputs of `[inputs]`, in sorted key order.
+fn read_inputs(
+    path: &Path,
+    template: &GearTemplate,
+    table: &BTreeMap<String, toml::Value>,
+) -> Result<(Vec<Setter>, Vec<Input>), CampaignError> {
+    if table.is_empty() {
+        return Err(CampaignError::Bad {
+            path: path.to_path_buf(),
+            key: "inputs".into(),
+            problem: "is empty: give at least one input, such as sink_rate_mps = { dist = \"uniform\", min = 1.0, max = 3.5 }".into(),
+        });
+    }
+    let mut setters = Vec::new();
+    let mut inputs = Vec::new();
+    let mut seen: HashMap<String, String> = HashMap::new();
+    for (key, value) in table {
+        let setter = setter(path, template, key, &mut seen)?;
+        let distribution = Distribution::parse(path, &setter, value)?;
+        inputs.push(Input { key: key.clone(), unit: setter.unit(), distribution: Some(distribution) });
+        setters.push(setter);
+    }
+    Ok((setters, inputs))
+}
+
+/// The setter of input `key`; two keys for one parameter are an error.
+fn setter(
+    path: &Path,
+    template: &GearTemplate,
+    key: &str,
+    seen: &mut HashMap<String, String>,
+) -> Result<Setter, CampaignError> {
+    let input_key = format!("inputs.\"{key}\"");
+    let s = template.setter(key).map_err(|source| CampaignError::Gear {
+        path: path.to_path_buf(),
+        key: input_key.clone(),
+        source: Box::new(source),
+    })?;
+    if let Some(other) = seen.insert(s.parameter().to_string(), key.to_string()) {
+        return Err(CampaignError::Bad {
+            path: path.to_path_buf(),
+            key: input_key,
+            problem: format!("sets {} like \"{other}\" does: keep one of them", s.parameter()),
+        });
+    }
+    Ok(s)
+}
+
+/// The setters, inputs and value columns of a cases file.
+type CasesColumns = (Vec<Setter>, Vec<Input>, Vec<Vec<f64>>);
+
+/// Setters, inputs and value columns of a cases file, in sorted key order.
+fn read_cases_file(path: &Path, file_path: &Path, template: &GearTemplate) -> Result<CasesColumns, CampaignError> {
+    let table = CasesTable::read(file_path)?;
+    let mut order: Vec<usize> = (0..table.names.len()).collect();
+    order.sort_by(|&a, &b| table.names[a].cmp(&table.names[b]));
+    let (mut setters, mut inputs, mut columns) = (Vec::new(), Vec::new(), Vec::new());
+    let mut seen = HashMap::new();
+    for i in order {
+        let name = &table.names[i];
+        if name == "case_id" {
+            table.check_case_ids(file_path, i)?;
+            continue;
+        }
+        let s = setter(path, template, name, &mut seen)?;
+        let rule = ColumnRule { takes_units: s.takes_units(), dimension: s.dimension() };
+        columns.push(table.column(file_path, i, &rule)?);
+        inputs.push(Input { key: name.clone(), unit: s.unit(), distribution: None });
+        setters.push(s);
+    }
+    if setters.is_empty() {
+        return Err(CampaignError::CasesFile {
+            path: file_path.to_path_buf(),
+            problem: "has no input columns: give one column per input key, such as sink_rate_mps".into(),
+        });
+    }
+    Ok((setters, inputs, columns))
+}
+
+/// SHA-256 of `bytes`, lower-case hex.
+pub fn sha256_hex(bytes: &[u8]) -> String {
+    Sha256::digest(bytes).iter().map(|b| format!("{b:02x}")).collect()
+}

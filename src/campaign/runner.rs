@@ -1,0 +1,234 @@
+//! Running a campaign: sample, integrate and write in batches, then the statistics and the
+//! manifest.
+//!
+//! Three stages overlap, joined by bounded channels (one batch in flight between each): a
+//! sampler thread draws the inputs of the next batch and builds its cases, this thread runs the
+//! engine on the current one, and a writer thread encodes the previous one as a Parquet row
+//! group. Memory holds a few batches, whatever the case count. When `cases.parquet` is complete
+//! (still under its temporary name), the statistics are computed from it, and the files are
+//! renamed in the order cases, statistics, exceedance, manifest: the manifest marks a finished
+//! result. Old result files in the directory are removed first, so an error never leaves a mix.
+
+use std::collections::BTreeMap;
+use std::ops::Range;
+use std::path::{Path, PathBuf};
+use std::sync::mpsc::sync_channel;
+use std::time::Instant;
+
+use rayon::prelude::*;
+
+use super::error::CampaignError;
+use super::plan::Campaign;
+use super::shard::Shard;
+use crate::engine::{CaseInput, Engine};
+use crate::error::Error;
+use crate::output::atomic::AtomicFile;
+use crate::output::cases::{CasesWriter, SCHEMA_VERSION, cases_schema, keys};
+use crate::output::statistics::write_statistics;
+use crate::output::{Manifest, OutputError};
+use crate::solver::{Outcome, Status};
+
+/// Cases per batch (and per Parquet row group) unless told otherwise.
+pub const DEFAULT_BATCH_SIZE: usize = 65_536;
+
+/// The files of a finished result, in the order they are renamed into place.
+pub const RESULT_FILES: [&str; 4] = ["cases.parquet", "statistics.parquet", "exceedance.parquet", "manifest.json"];
+
+/// How to run a campaign.
+#[derive(Clone, Debug)]
+pub struct RunOptions {
+    /// Output directory (created if needed).
+    pub out_dir: PathBuf,
+    /// The slice of the campaign to run.
+    pub shard: Shard,
+    /// Cases per batch and row group.
+    pub batch_size: usize,
+    /// What `--device` chose and why (recorded in the manifest).
+    pub device_note: String,
+}
+
+/// Inputs and cases of one batch, sampled.
+struct Sampled {
+    first: u64,
+    values: Vec<f64>,
+    cases: Vec<CaseInput>,
+}
+
+/// Draws cases `range` of `c`: their input values (row-major) and the cases to integrate.
+pub fn sample_batch(c: &Campaign, range: Range<u64>) -> Result<(Vec<f64>, Vec<CaseInput>), CampaignError> {
+    let n_in = c.inputs.len();
+    let mut values = vec![0.0; (range.end - range.start) as usize * n_in];
+    let cases = values
+        .par_chunks_mut(n_in)
+        .enumerate()
+        .map(|(k, row)| {
+            let case = range.start + k as u64;
+            c.draw(case, row);
+            c.case_input(case, row)
+        })
+        .collect::<Result<Vec<_>, _>>()?;
+    Ok((values, cases))
+}
+
+/// Removes the result files of an earlier run from `dir`.
+pub(crate) fn clear_results(dir: &Path) -> Result<(), OutputError> {
+    std::fs::create_dir_all(dir).map_err(|source| OutputError::Io { path: dir.to_path_buf(), source })?;
+    for name in RESULT_FILES {
+        let path = dir.join(name);
+        match std::fs::remove_file(&path) {
+            Err(e) if e.kind() != std::io::ErrorKind::NotFound => return Err(OutputError::Io { path, source: e }),
+            _ => {}
+        }
+    }
+    Ok(())
+}
+
+/// Renames the finished files into place, the manifest last.
+pub(crate) fn commit_all(files: Vec<AtomicFile>) -> Result<(), OutputError> {
+    files.into_iter().try_for_each(AtomicFile::commit)
+}
+
+/// Runs shard `opts.shard` of campaign `c` on `engine` into `opts.out_dir`; `progress(done,
+/// total)` is called after each batch. Returns the manifest written.
+pub fn run_campaign(
+    c: &Campaign,
+    engine: &mut dyn Engine,
+    opts: &RunOptions,
+    progress: &mut dyn FnMut(u64, u64),
+) -> Result<Manifest, Error> {
+    if opts.shard.count > c.cases {
+        return Err(CampaignError::Shard {
+            arg: opts.shard.to_string(),
+            problem: format!("the campaign has {} cases: give at most {} shards", c.cases, c.cases),
+        }
+        .into());
+    }
+    let started = Instant::now();
+    let range = opts.shard.range(c.cases);
+    let total = range.end - range.start;
+    let dir = &opts.out_dir;
+    clear_results(dir)?;
+    let info = engine.info();
+    let metadata = vec![
+        (keys::SCHEMA_VERSION, SCHEMA_VERSION.to_string()),
+        (keys::VERSION, env!("CARGO_PKG_VERSION").to_string()),
+        (keys::BACKEND, info.device.clone()),
+        (keys::ADAPTER, info.adapter.clone()),
+        (keys::PRECISION, info.precision.clone()),
+        (keys::MASTER_SEED, c.seed.to_string()),
+        (keys::CAMPAIGN, c.name.clone()),
+        (keys::CASES, c.cases.to_string()),
+        (keys::SHARD, opts.shard.to_string()),
+        (keys::CAMPAIGN_TOML, c.campaign_toml.clone()),
+    ];
+    let inputs: Vec<(String, &str)> = c.inputs.iter().map(|i| (i.key.clone(), i.unit)).collect();
+    let cases_path = dir.join("cases.parquet");
+    let batch = opts.batch_size.max(1) as u64;
+    let batches: Vec<Range<u64>> =
+        (range.start..range.end).step_by(batch as usize).map(|s| s..(s + batch).min(range.end)).collect();
+
+    let (cases_file, counts, metric_names) = std::thread::scope(|scope| -> Result<_, Error> {
+        let (case_tx, case_rx) = sync_channel::<Result<Sampled, CampaignError>>(1);
+        let (out_tx, out_rx) = sync_channel::<(Sampled, Vec<Outcome>)>(1);
+        scope.spawn(move || {
+            for r in batches {
+                let sampled =
+                    sample_batch(c, r.clone()).map(|(values, cases)| Sampled { first: r.start, values, cases });
+                let failed = sampled.is_err();
+                if case_tx.send(sampled).is_err() || failed {
+                    break;
+                }
+            }
+        });
+        let writer = scope.spawn(move || -> Result<_, OutputError> {
+            let mut writer: Option<CasesWriter> = None;
+            let mut counts = [0u64; Status::ALL.len()];
+            for (s, outcomes) in out_rx {
+                let w = match &mut writer {
+                    Some(w) => w,
+                    None => {
+                        let names: Vec<&str> = outcomes[0].metrics().iter().map(|m| m.0).collect();
+                        writer.insert(CasesWriter::create(&cases_path, cases_schema(&inputs, &names), &metadata)?)
+                    }
+                };
+                w.write_cases(s.first, &s.values, &outcomes)?;
+                for o in &outcomes {
+                    counts[o.status as usize] += 1;
+                }
+            }
+            let w =
+                writer.ok_or_else(|| OutputError::Encode { path: cases_path.clone(), message: "no cases".into() })?;
+            let names: Vec<String> = metric_columns(w.schema());
+            Ok((w.finish()?, counts, names))
+        });
+        let mut failure = None;
+        let mut done = 0;
+        for sampled in case_rx {
+            match sampled {
+                Ok(s) => {
+                    let outcomes = engine.run_batch(&s.cases);
+                    done += outcomes.len() as u64;
+                    if out_tx.send((s, outcomes)).is_err() {
+                        break;
+                    }
+                    progress(done, total);
+                }
+                Err(e) => {
+                    failure = Some(e);
+                    break;
+                }
+            }
+        }
+        drop(out_tx);
+        let written = writer.join().map_err(|_| OutputError::Encode {
+            path: dir.join("cases.parquet"),
+            message: "the writer thread panicked".into(),
+        })?;
+        if let Some(e) = failure {
+            return Err(e.into());
+        }
+        Ok(written?)
+    })?;
+
+    let first_metric = c.inputs.len() + 2;
+    let metrics: Vec<(usize, String)> =
+        metric_names.into_iter().enumerate().map(|(k, m)| (first_metric + k, m)).collect();
+    let (stats_file, exc_file) = write_statistics(cases_file.tmp_path(), &metrics, dir)?;
+    let wall_time_s = started.elapsed().as_secs_f64();
+    let status_counts: BTreeMap<String, u64> =
+        Status::ALL.iter().map(|s| (s.as_str().to_string(), counts[*s as usize])).collect();
+    let manifest = Manifest {
+        campaign: c.name.clone(),
+        campaign_file: c.path.display().to_string(),
+        campaign_sha256: c.campaign_sha256.clone(),
+        gear: c.gear_path.display().to_string(),
+        gear_sha256: c.gear_sha256.clone(),
+        cases_file_sha256: c.cases_file_sha256.clone(),
+        touchdown_version: env!("CARGO_PKG_VERSION").to_string(),
+        seed: c.seed,
+        cases: c.cases,
+        shard: opts.shard.to_string(),
+        case_range: [range.start, range.end],
+        sampling: c.sampling.as_str().to_string(),
+        inputs: c.inputs.iter().map(|i| i.key.clone()).collect(),
+        device: info.device,
+        adapter: info.adapter,
+        precision: info.precision,
+        device_note: opts.device_note.clone(),
+        wall_time_s,
+        cases_per_second: total as f64 / wall_time_s,
+        status_counts,
+        cases_recomputed_on_cpu: engine.cases_recomputed_on_cpu(),
+        merged_from: Vec::new(),
+    };
+    let manifest_file = manifest.write(dir)?;
+    commit_all(vec![cases_file, stats_file, exc_file, manifest_file])?;
+    Ok(manifest)
+}
+
+/// The metric columns of a cases schema: every column after `status`.
+pub(crate) fn metric_columns(schema: &arrow_schema::Schema) -> Vec<String> {
+    let fields = schema.fields();
+    let status = fields.iter().position(|f| f.name() == "status").map_or(fields.len(), |s| s + 1);
+    fields[status..].iter().map(|f| f.name().clone()).collect()
+}

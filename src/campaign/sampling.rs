@@ -1,0 +1,193 @@
+//! The generator of case inputs: case i's values are a pure function of (campaign, seed, i).
+//!
+//! Case i owns the random stream `ChaCha8Rng::seed_from_u64(seed)` with `set_stream(i)`. Every
+//! input, in sorted key order, takes exactly one 64-bit word of it, whether it uses it or not
+//! (fixed and grid inputs do not), so changing one input's distribution leaves the draws of the
+//! others alone. The word becomes a uniform `u = (w >> 12 + 0.5) / 2^52` in (0, 1), and the
+//! value is the distribution's inverse CDF at `u`.
+//!
+//! Latin hypercube (`sampling = "latin_hypercube"`): over the campaign's N cases, input j puts
+//! case i in stratum `pi_j(i)`, where `pi_j` is a permutation of 0..N keyed by (seed, j): a
+//! 4-round Feistel network on the next power of 4 above N, cycle-walked back into 0..N. Then
+//! `u = (pi_j(i) + u_i) / N`, so each stratum of each input holds exactly one case, and any
+//! shard computes its cases alone.
+//!
+//! Grid inputs form a full factorial: with G the product of the grid sizes, case i takes grid
+//! point `i mod G`, the last grid key (in sorted order) varying fastest; cases `k G .. (k+1) G`
+//! are repeat k, with the random inputs drawn anew.
+
+use rand_chacha::ChaCha8Rng;
+use rand_core::{Rng, SeedableRng};
+
+use super::distributions::{Distribution, U_MAX, U_MIN};
+
+/// How the uniform numbers of a campaign are spread.
+#[derive(Clone, Copy, Debug, PartialEq, Eq)]
+pub enum Sampling {
+    /// Independent draws (the default).
+    MonteCarlo,
+    /// Latin hypercube over the campaign's cases, per input.
+    LatinHypercube,
+}
+
+impl Sampling {
+    /// The name used in campaign files and manifests.
+    pub fn as_str(self) -> &'static str {
+        match self {
+            Sampling::MonteCarlo => "monte_carlo",
+            Sampling::LatinHypercube => "latin_hypercube",
+        }
+    }
+}
+
+/// The uniform number in (0, 1) of one 64-bit word.
+pub fn unit(word: u64) -> f64 {
+    ((word >> 12) as f64 + 0.5) * (1.0 / 4_503_599_627_370_496.0)
+}
+
+/// SplitMix64's finalizer: a fast, well-mixed 64-bit hash.
+fn mix(mut z: u64) -> u64 {
+    z = z.wrapping_add(0x9e37_79b9_7f4a_7c15);
+    z = (z ^ (z >> 30)).wrapping_mul(0xbf58_476d_1ce4_e5b9);
+    z = (z ^ (z >> 27)).wrapping_mul(0x94d0_49bb_1331_11eb);
+    z ^ (z >> 31)
+}
+
+/// A permutation of 0..n keyed by `key`, evaluated one index at a time.
+#[derive(Clone, Copy, Debug)]
+pub struct Permutation {
+    n: u64,
+    half_bits: u32,
+    key: u64,
+}
+
+impl Permutation {
+    /// The permutation of 0..n for `key`.
+    pub fn new(n: u64, key: u64) -> Self {
+        let bits = 64 - n.saturating_sub(1).leading_zeros();
+        Permutation { n, half_bits: bits.div_ceil(2).max(1), key }
+    }
+
+    fn feistel(&self, x: u64) -> u64 {
+        let mask = (1u64 << self.half_bits) - 1;
+        let (mut left, mut right) = (x >> self.half_bits, x & mask);
+        for round in 0..4u64 {
+            let f = mix(self.key ^ (round << 58) ^ right) & mask;
+            (left, right) = (right, left ^ f);
+        }
+        (left << self.half_bits) | right
+    }
+
+    /// The image of `i` (< n).
+    pub fn apply(&self, i: u64) -> u64 {
+        let mut x = self.feistel(i);
+        while x >= self.n {
+            x = self.feistel(x);
+        }
+        x
+    }
+}
+
+/// Draws the inputs of any case of a campaign.
+#[derive(Clone, Debug)]
+pub struct Sampler {
+    root: ChaCha8Rng,
+    dists: Vec<Distribution>,
+    /// Per input, its LHS permutation (Latin hypercube only; None for fixed and grid inputs).
+    strata: Vec<Option<Permutation>>,
+    cases: u64,
+    grid_size: u64,
+}
+
+impl Sampler {
+    /// The sampler of a campaign: its inputs' distributions in sorted key order, its seed, case
+    /// count and sampling.
+    pub fn new(dists: Vec<Distribution>, seed: u64, cases: u64, sampling: Sampling) -> Self {
+        let grid_size = dists.iter().filter_map(|d| d.grid_values()).map(|v| v.len() as u64).product();
+        let strata = dists
+            .iter()
+            .enumerate()
+            .map(|(j, d)| {
+                let random = !matches!(d, Distribution::Fixed(_) | Distribution::Grid(_));
+                (sampling == Sampling::LatinHypercube && random)
+                    .then(|| Permutation::new(cases, mix(seed ^ mix(j as u64 + 1))))
+            })
+            .collect();
+        Sampler { root: ChaCha8Rng::seed_from_u64(seed), dists, strata, cases, grid_size }
+    }
+
+    /// The product of the grid sizes (1 without grid inputs).
+    pub fn grid_size(&self) -> u64 {
+        self.grid_size
+    }
+
+    /// Writes the inputs of case `case` into `out` (one per input, in sorted key order).
+    pub fn draw(&self, case: u64, out: &mut [f64]) {
+        let mut rng = self.root.clone();
+        rng.set_stream(case);
+        let mut point = case % self.grid_size;
+        // Grid digits from the last grid input (fastest) backwards.
+        for (j, d) in self.dists.iter().enumerate().rev() {
+            if let Some(values) = d.grid_values() {
+                let n = values.len() as u64;
+                out[j] = values[(point % n) as usize];
+                point /= n;
+            }
+        }
+        for (j, d) in self.dists.iter().enumerate() {
+            let u = unit(rng.next_u64());
+            if d.grid_values().is_some() {
+                continue;
+            }
+            let u = match &self.strata[j] {
+                Some(p) => ((p.apply(case) as f64 + u) / self.cases as f64).clamp(U_MIN, U_MAX),
+                None => u,
+            };
+            out[j] = d.quantile(u);
+        }
+    }
+}
+
+#[cfg(test)]
+mod tests {
+    use super::*;
+
+    #[test]
+    fn permutations_are_bijections() {
+        for n in [1u64, 2, 3, 7, 64, 1000, 4097] {
+            let p = Permutation::new(n, 12345 + n);
+            let mut seen = vec![false; n as usize];
+            for i in 0..n {
+                let j = p.apply(i) as usize;
+                assert!(!seen[j], "n = {n}: {j} twice");
+                seen[j] = true;
+            }
+        }
+    }
+
+    #[test]
+    fn units_stay_inside_the_open_interval() {
+        assert_eq!(unit(0), U_MIN);
+        assert_eq!(unit(u64::MAX), U_MAX);
+    }
+
+    #[test]
+    fn grid_enumerates_the_full_factorial_last_key_fastest() {
+        let dists = vec![
+            Distribution::Grid(vec![1.0, 2.0]),
+            Distribution::Uniform { min: 0.0, max: 1.0 },
+            Distribution::Grid(vec![10.0, 20.0, 30.0]),
+        ];
+        let s = Sampler::new(dists, 7, 12, Sampling::MonteCarlo);
+        assert_eq!(s.grid_size(), 6);
+        let mut out = [0.0; 3];
+        let mut points = Vec::new();
+        for case in 0..12 {
+            s.draw(case, &mut out);
+            points.push((out[0], out[2]));
+        }
+        let one: Vec<(f64, f64)> = [1.0, 2.0].iter().flat_map(|&a| [10.0, 20.0, 30.0].map(|b| (a, b))).collect();
+        assert_eq!(points[..6], one[..]);
+        assert_eq!(points[6..], one[..], "the second repeat enumerates the grid again");
+    }
+}

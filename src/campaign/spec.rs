@@ -1,0 +1,32 @@
+//! The campaign file as written (serde mirror of contract §4), before any check.
+//!
+//! `plan` turns it into a checked `Campaign`; this module only knows the keys.
+
+use std::collections::BTreeMap;
+
+use serde::Deserialize;
+
+/// Top-level keys of a campaign file, for the unknown-key check and its hint.
+pub const KEYS: [&str; 8] = ["name", "description", "gear", "cases", "seed", "sampling", "inputs", "cases_file"];
+
+/// A campaign file.
+#[derive(Clone, Debug, Deserialize)]
+#[serde(deny_unknown_fields)]
+pub struct CampaignSpec {
+    /// Short name; the default output directory is `output/<name>/`.
+    pub name: String,
+    /// What the campaign is for.
+    pub description: Option<String>,
+    /// The gear file, relative to the campaign file.
+    pub gear: String,
+    /// Number of cases (optional with a grid, whose size is then the default, or a cases file).
+    pub cases: Option<u64>,
+    /// Master seed of the case streams (optional with a cases file).
+    pub seed: Option<u64>,
+    /// `monte_carlo` (default) or `latin_hypercube`.
+    pub sampling: Option<String>,
+    /// Input key -> distribution table, in sorted key order.
+    pub inputs: Option<BTreeMap<String, toml::Value>>,
+    /// A CSV or Parquet table of cases, instead of `inputs`, relative to the campaign file.
+    pub cases_file: Option<String>,
+}

@@ -1,0 +1,83 @@
+//! The GPU path behind `engine::Engine`: batches go to the shader, and a batch the device fails
+//! on (a lost device, a driver error) is recomputed on the CPU reference path and counted.
+
+use super::context::{self, AdapterReport, GpuError};
+use super::runner::GpuRunner;
+use crate::engine::{CaseInput, CpuEngine, Engine, EngineInfo};
+use crate::solver::{Outcome, SolverOptions};
+
+/// The landing shader on one adapter, with the CPU path as its fallback.
+pub struct GpuEngine {
+    runner: Option<GpuRunner>,
+    adapter: AdapterReport,
+    opts: SolverOptions,
+    cpu: CpuEngine,
+    recomputed: u64,
+    failure: Option<GpuError>,
+}
+
+impl GpuEngine {
+    /// Open the best adapter whose name contains `adapter` (any adapter if `None`, hardware
+    /// first) and build the pipeline.
+    pub fn new(adapter: Option<&str>, opts: SolverOptions) -> Result<Self, GpuError> {
+        let instance = context::instance();
+        let a = context::pick_adapter(&instance, adapter)?;
+        let report = context::report(&a);
+        let (device, queue) = context::open_device(&a)?;
+        Ok(GpuEngine {
+            runner: Some(GpuRunner::new(device, queue)?),
+            adapter: report,
+            opts,
+            cpu: CpuEngine { opts },
+            recomputed: 0,
+            failure: None,
+        })
+    }
+
+    /// The adapter in use.
+    pub fn adapter(&self) -> &AdapterReport {
+        &self.adapter
+    }
+
+    /// The device failure that sent batches to the CPU, if any.
+    pub fn failure(&self) -> Option<&GpuError> {
+        self.failure.as_ref()
+    }
+
+    /// Simulate a device loss (for tests of the CPU fallback).
+    pub fn destroy_device(&self) {
+        if let Some(r) = &self.runner {
+            r.destroy_device();
+        }
+    }
+}
+
+impl Engine for GpuEngine {
+    fn info(&self) -> EngineInfo {
+        let kind = if self.adapter.software { "software" } else { "hardware" };
+        EngineInfo {
+            device: "gpu".into(),
+            adapter: format!("{} ({}, {kind})", self.adapter.name, self.adapter.backend),
+            precision: "f32".into(),
+        }
+    }
+
+    fn run_batch(&mut self, cases: &[CaseInput]) -> Vec<Outcome> {
+        if let Some(runner) = &mut self.runner {
+            match runner.run(cases, &self.opts) {
+                Ok(results) => return results.iter().map(|r| r.to_outcome()).collect(),
+                Err(e) => {
+                    // The device is gone for good: this batch and every later one go to the CPU.
+                    self.failure = Some(e);
+                    self.runner = None;
+                }
+            }
+        }
+        self.recomputed += cases.len() as u64;
+        self.cpu.run_batch(cases)
+    }
+
+    fn cases_recomputed_on_cpu(&self) -> u64 {
+        self.recomputed
+    }
+}

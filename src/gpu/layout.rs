@@ -1,0 +1,411 @@
+//! The structs shared with the WGSL shader, `#[repr(C)]` and `Pod`: the f32 mirrors of the model's
+//! parameter structs (same names and field order as `shaders/common.wgsl`), the solver options and
+//! the per-case result, with the conversions from and to the f64 model types.
+//!
+//! Fields are `f32`, `u32` or fixed arrays of them only (never vec3), padded to 16 bytes, so that
+//! Rust and WGSL agree on every offset; `tests/gpu_layout.rs` checks each struct with naga.
+
+use crate::engine::CaseInput;
+use crate::model::params::{self as model, MAX_PIN_POINTS, MAX_TIRE_SEGMENTS, MAX_TIRE_TABLE, TireLaw};
+use crate::solver::peaks::{N_METRICS, metric};
+use crate::solver::{Breakout, EndReason, Method, Outcome, SolverOptions, Status};
+use bytemuck::{Pod, Zeroable};
+
+/// Tire law codes of `TireParams::law`.
+pub const TIRE_LAW_SEGMENTS: u32 = 0;
+/// A force-deflection table.
+pub const TIRE_LAW_TABLE: u32 = 1;
+
+/// Mirror of `model::params::MassParams`.
+#[repr(C)]
+#[derive(Clone, Copy, Debug, Pod, Zeroable)]
+pub struct MassParams {
+    /// Upper mass, kg.
+    pub upper_kg: f32,
+    /// Lower mass, kg.
+    pub lower_kg: f32,
+    /// Padding.
+    pub _pad0: u32,
+    /// Padding.
+    pub _pad1: u32,
+}
+
+/// Mirror of `model::params::StrutParams`, with the orifice table flattened and the optional
+/// extension orifice as a flag.
+#[repr(C)]
+#[derive(Clone, Copy, Debug, Pod, Zeroable)]
+pub struct StrutParams {
+    /// A_h, m^2.
+    pub hydraulic_area_m2: f32,
+    /// A_a, m^2.
+    pub pneumatic_area_m2: f32,
+    /// 1 if `extension_orifice_area_m2` is given, else 0 (the compression orifice).
+    pub has_extension_orifice: u32,
+    /// Extension orifice area, m^2.
+    pub extension_orifice_area_m2: f32,
+    /// C_d in compression.
+    pub discharge_coefficient: f32,
+    /// C_d in extension.
+    pub extension_discharge_coefficient: f32,
+    /// Oil density, kg/m^3.
+    pub oil_density_kg_m3: f32,
+    /// Air volume at full extension, m^3.
+    pub air_volume_m3: f32,
+    /// Absolute air pressure at full extension, Pa.
+    pub air_pressure_abs_pa: f32,
+    /// Ambient pressure, Pa.
+    pub atmospheric_pressure_pa: f32,
+    /// Polytropic exponent.
+    pub polytropic_exponent: f32,
+    /// Maximum stroke, m.
+    pub max_stroke_m: f32,
+    /// End-stop stiffness, N/m.
+    pub end_stop_stiffness_n_per_m: f32,
+    /// End-stop damping, N s/m.
+    pub end_stop_damping_n_s_per_m: f32,
+    /// Inclination, rad.
+    pub inclination_rad: f32,
+    /// l1, m.
+    pub bearing_spacing_m: f32,
+    /// l2, m.
+    pub axle_to_lower_bearing_m: f32,
+    /// mu_1 (kinetic).
+    pub upper_bearing_friction: f32,
+    /// mu_2 (kinetic).
+    pub lower_bearing_friction: f32,
+    /// mu_1 (static).
+    pub upper_bearing_static_friction: f32,
+    /// mu_2 (static).
+    pub lower_bearing_static_friction: f32,
+    /// Seal friction, N.
+    pub seal_friction_n: f32,
+    /// Points in the orifice table.
+    pub orifice_len: u32,
+    /// Padding.
+    pub _pad0: u32,
+    /// Orifice table strokes, m.
+    pub orifice_stroke_m: [f32; MAX_PIN_POINTS],
+    /// Orifice table areas, m^2.
+    pub orifice_area_m2: [f32; MAX_PIN_POINTS],
+}
+
+/// Mirror of `model::params::TireParams`: both laws' fields, `law` says which is used.
+#[repr(C)]
+#[derive(Clone, Copy, Debug, Pod, Zeroable)]
+pub struct TireParams {
+    /// `TIRE_LAW_SEGMENTS` or `TIRE_LAW_TABLE`.
+    pub law: u32,
+    /// Number of loading segments.
+    pub segment_len: u32,
+    /// 1 if unloading follows the hysteresis rule.
+    pub has_hysteresis: u32,
+    /// Number of unloading segments.
+    pub unloading_len: u32,
+    /// Loading segments: k, N/m^r.
+    pub loading_k: [f32; MAX_TIRE_SEGMENTS],
+    /// Loading segments: z0, m.
+    pub loading_z0_m: [f32; MAX_TIRE_SEGMENTS],
+    /// Loading segments: exponent r.
+    pub loading_r: [f32; MAX_TIRE_SEGMENTS],
+    /// Start of each loading segment, m.
+    pub breaks_m: [f32; MAX_TIRE_SEGMENTS],
+    /// Unloading segments: k.
+    pub unloading_k: [f32; MAX_TIRE_SEGMENTS],
+    /// Unloading segments: z0, m.
+    pub unloading_z0_m: [f32; MAX_TIRE_SEGMENTS],
+    /// Unloading segments: r.
+    pub unloading_r: [f32; MAX_TIRE_SEGMENTS],
+    /// Exponent of the first unloading regime.
+    pub first_unloading_exponent: f32,
+    /// Points of the table law.
+    pub table_len: u32,
+    /// Rolling radius, m.
+    pub rolling_radius_m: f32,
+    /// Wheel polar inertia, kg m^2.
+    pub wheel_inertia_kg_m2: f32,
+    /// Table deflections, m.
+    pub table_deflection_m: [f32; MAX_TIRE_TABLE],
+    /// Table forces, N.
+    pub table_force_n: [f32; MAX_TIRE_TABLE],
+    /// Skid friction coefficient.
+    pub skid_friction: f32,
+    /// Padding.
+    pub _pad0: u32,
+    /// Padding.
+    pub _pad1: u32,
+    /// Padding.
+    pub _pad2: u32,
+}
+
+/// Mirror of `model::params::GearParams`.
+#[repr(C)]
+#[derive(Clone, Copy, Debug, Pod, Zeroable)]
+pub struct GearParams {
+    /// Masses.
+    pub mass: MassParams,
+    /// Strut.
+    pub strut: StrutParams,
+    /// Tire.
+    pub tire: TireParams,
+}
+
+/// Mirror of `model::params::LandingConditions`.
+#[repr(C)]
+#[derive(Clone, Copy, Debug, Pod, Zeroable)]
+pub struct LandingConditions {
+    /// Sink rate, m/s.
+    pub sink_rate_mps: f32,
+    /// Lift factor.
+    pub lift_factor: f32,
+    /// Forward speed, m/s.
+    pub forward_speed_mps: f32,
+    /// Padding.
+    pub _pad0: u32,
+}
+
+/// Mirror of `engine::CaseInput`: one element of the input storage buffer.
+#[repr(C)]
+#[derive(Clone, Copy, Debug, Pod, Zeroable)]
+pub struct CaseParams {
+    /// Gear.
+    pub gear: GearParams,
+    /// Landing.
+    pub landing: LandingConditions,
+}
+
+/// Integration method codes of `SolverParams::method`.
+pub const METHOD_DOPRI5: u32 = 0;
+/// Fixed-step RK4.
+pub const METHOD_RK4: u32 = 1;
+
+/// Mirror of `solver::SolverOptions` (the uniform buffer), with the batch's case count.
+#[repr(C)]
+#[derive(Clone, Copy, Debug, Pod, Zeroable)]
+pub struct SolverParams {
+    /// `METHOD_DOPRI5` or `METHOD_RK4`.
+    pub method: u32,
+    /// Relative tolerance (Dopri5).
+    pub rtol: f32,
+    /// Step (RK4), s.
+    pub dt_s: f32,
+    /// Step budget.
+    pub max_steps: u32,
+    /// Time limit, s.
+    pub max_time_s: f32,
+    /// Longest step, s.
+    pub max_step_s: f32,
+    /// Most tire contacts.
+    pub max_impacts: u32,
+    /// Cases in this dispatch.
+    pub case_count: u32,
+}
+
+/// One element of the output storage buffer: everything an `Outcome` needs but the history.
+#[repr(C)]
+#[derive(Clone, Copy, Debug, Pod, Zeroable)]
+pub struct CaseResult {
+    /// `Status` code.
+    pub status: u32,
+    /// `EndReason` code (`END_*` constants).
+    pub end_reason: u32,
+    /// Tire contacts.
+    pub impacts: u32,
+    /// Accepted steps.
+    pub steps: u32,
+    /// Rejected steps.
+    pub rejected_steps: u32,
+    /// Evaluations of the equations of motion.
+    pub evaluations: u32,
+    /// 1 if the strut broke out.
+    pub broke_out: u32,
+    /// 1 if the wheel spun up.
+    pub spun_up: u32,
+    /// Best value of each tracked metric (`solver::peaks::metric`).
+    pub best: [f32; N_METRICS],
+    /// Time of each best value, s.
+    pub best_t: [f32; N_METRICS],
+    /// Strut efficiency.
+    pub strut_efficiency: f32,
+    /// Relative energy residual.
+    pub energy_error: f32,
+    /// Time at which the case ended, s.
+    pub end_time_s: f32,
+    /// Time of spin-up, s.
+    pub time_spin_up_s: f32,
+    /// Breakout time, s.
+    pub breakout_time_s: f32,
+    /// Breakout displacement, m.
+    pub breakout_displacement_m: f32,
+    /// Breakout velocity, m/s.
+    pub breakout_velocity_mps: f32,
+    /// Breakout acceleration, m/s^2.
+    pub breakout_accel_mps2: f32,
+    /// Breakout ground force, N.
+    pub breakout_ground_force_n: f32,
+    /// Padding.
+    pub _pad0: u32,
+}
+
+/// End-reason codes written by the shader.
+pub const END_REASONS: [EndReason; 5] =
+    [EndReason::Rebound, EndReason::LiftOff, EndReason::TimeLimit, EndReason::ImpactLimit, EndReason::Failure];
+
+fn f32s<const N: usize>(a: &[f64; N]) -> [f32; N] {
+    a.map(|x| x as f32)
+}
+
+impl From<&model::StrutParams> for StrutParams {
+    fn from(p: &model::StrutParams) -> Self {
+        StrutParams {
+            hydraulic_area_m2: p.hydraulic_area_m2 as f32,
+            pneumatic_area_m2: p.pneumatic_area_m2 as f32,
+            has_extension_orifice: u32::from(p.extension_orifice_area_m2.is_some()),
+            extension_orifice_area_m2: p.extension_orifice_area_m2.unwrap_or(0.0) as f32,
+            discharge_coefficient: p.discharge_coefficient as f32,
+            extension_discharge_coefficient: p.extension_discharge_coefficient as f32,
+            oil_density_kg_m3: p.oil_density_kg_m3 as f32,
+            air_volume_m3: p.air_volume_m3 as f32,
+            air_pressure_abs_pa: p.air_pressure_abs_pa as f32,
+            atmospheric_pressure_pa: p.atmospheric_pressure_pa as f32,
+            polytropic_exponent: p.polytropic_exponent as f32,
+            max_stroke_m: p.max_stroke_m as f32,
+            end_stop_stiffness_n_per_m: p.end_stop_stiffness_n_per_m as f32,
+            end_stop_damping_n_s_per_m: p.end_stop_damping_n_s_per_m as f32,
+            inclination_rad: p.inclination_rad as f32,
+            bearing_spacing_m: p.bearing_spacing_m as f32,
+            axle_to_lower_bearing_m: p.axle_to_lower_bearing_m as f32,
+            upper_bearing_friction: p.upper_bearing_friction as f32,
+            lower_bearing_friction: p.lower_bearing_friction as f32,
+            upper_bearing_static_friction: p.upper_bearing_static_friction as f32,
+            lower_bearing_static_friction: p.lower_bearing_static_friction as f32,
+            seal_friction_n: p.seal_friction_n as f32,
+            orifice_len: p.orifice.len as u32,
+            _pad0: 0,
+            orifice_stroke_m: f32s(&p.orifice.stroke_m),
+            orifice_area_m2: f32s(&p.orifice.area_m2),
+        }
+    }
+}
+
+impl From<&model::TireParams> for TireParams {
+    fn from(t: &model::TireParams) -> Self {
+        let mut g = TireParams::zeroed();
+        g.rolling_radius_m = t.rolling_radius_m as f32;
+        g.wheel_inertia_kg_m2 = t.wheel_inertia_kg_m2 as f32;
+        g.skid_friction = t.skid_friction as f32;
+        match &t.law {
+            TireLaw::Segments { len, loading, breaks_m, hysteresis } => {
+                g.law = TIRE_LAW_SEGMENTS;
+                g.segment_len = *len as u32;
+                g.loading_k = loading.map(|seg| seg.k as f32);
+                g.loading_z0_m = loading.map(|seg| seg.z0_m as f32);
+                g.loading_r = loading.map(|seg| seg.r as f32);
+                g.breaks_m = f32s(breaks_m);
+                if let Some(h) = hysteresis {
+                    g.has_hysteresis = 1;
+                    g.first_unloading_exponent = h.first_unloading_exponent as f32;
+                    g.unloading_len = h.len as u32;
+                    g.unloading_k = h.unloading.map(|seg| seg.k as f32);
+                    g.unloading_z0_m = h.unloading.map(|seg| seg.z0_m as f32);
+                    g.unloading_r = h.unloading.map(|seg| seg.r as f32);
+                }
+            }
+            TireLaw::Table { len, deflection_m, force_n } => {
+                g.law = TIRE_LAW_TABLE;
+                g.table_len = *len as u32;
+                g.table_deflection_m = f32s(deflection_m);
+                g.table_force_n = f32s(force_n);
+            }
+        }
+        g
+    }
+}
+
+impl From<&CaseInput> for CaseParams {
+    fn from(c: &CaseInput) -> Self {
+        let m = &c.gear.mass;
+        let l = &c.landing;
+        CaseParams {
+            gear: GearParams {
+                mass: MassParams { upper_kg: m.upper_kg as f32, lower_kg: m.lower_kg as f32, _pad0: 0, _pad1: 0 },
+                strut: (&c.gear.strut).into(),
+                tire: (&c.gear.tire).into(),
+            },
+            landing: LandingConditions {
+                sink_rate_mps: l.sink_rate_mps as f32,
+                lift_factor: l.lift_factor as f32,
+                forward_speed_mps: l.forward_speed_mps as f32,
+                _pad0: 0,
+            },
+        }
+    }
+}
+
+impl SolverParams {
+    /// The options for a dispatch of `case_count` cases.
+    pub fn new(opts: &SolverOptions, case_count: u32) -> Self {
+        let (method, rtol, dt_s) = match opts.method {
+            Method::Dopri5 { rtol } => (METHOD_DOPRI5, rtol as f32, 0.0),
+            Method::Rk4 { dt_s } => (METHOD_RK4, 0.0, dt_s as f32),
+        };
+        SolverParams {
+            method,
+            rtol,
+            dt_s,
+            max_steps: opts.max_steps,
+            max_time_s: opts.max_time_s as f32,
+            max_step_s: opts.max_step_s as f32,
+            max_impacts: opts.max_impacts,
+            case_count,
+        }
+    }
+}
+
+impl CaseResult {
+    /// The `Outcome` of this result (no history), as `solver::simulate` builds it. A result with
+    /// codes the shader never writes is reported as `diverged`, never trusted.
+    pub fn to_outcome(&self) -> Outcome {
+        let known = Status::ALL.iter().find(|s| **s as u32 == self.status);
+        let end = END_REASONS.get(self.end_reason as usize);
+        let (status, end_reason) = match (known, end) {
+            (Some(s), Some(e)) => (*s, *e),
+            _ => (Status::Diverged, EndReason::Failure),
+        };
+        let b = |j: usize| f64::from(self.best[j]);
+        let bt = |j: usize| f64::from(self.best_t[j]);
+        Outcome {
+            status,
+            end_reason,
+            peak_ground_force_n: b(metric::GROUND_FORCE),
+            time_peak_ground_force_s: bt(metric::GROUND_FORCE),
+            peak_strut_force_n: b(metric::STRUT_FORCE),
+            time_peak_strut_force_s: bt(metric::STRUT_FORCE),
+            peak_upper_accel_g: b(metric::UPPER_ACCEL),
+            time_peak_upper_accel_s: bt(metric::UPPER_ACCEL),
+            peak_lower_accel_g: b(metric::LOWER_ACCEL),
+            time_peak_lower_accel_s: bt(metric::LOWER_ACCEL),
+            max_stroke_m: b(metric::STROKE).max(0.0),
+            time_max_stroke_s: bt(metric::STROKE),
+            max_tire_deflection_m: b(metric::TIRE_DEFLECTION),
+            max_stroke_rate_mps: b(metric::STROKE_RATE).max(0.0),
+            max_upper_displacement_m: b(metric::UPPER_DISPLACEMENT),
+            peak_drag_force_n: b(metric::DRAG_FORCE),
+            strut_efficiency: f64::from(self.strut_efficiency),
+            energy_error: f64::from(self.energy_error),
+            breakout: (self.broke_out != 0).then(|| Breakout {
+                time_s: f64::from(self.breakout_time_s),
+                displacement_m: f64::from(self.breakout_displacement_m),
+                velocity_mps: f64::from(self.breakout_velocity_mps),
+                accel_mps2: f64::from(self.breakout_accel_mps2),
+                ground_force_n: f64::from(self.breakout_ground_force_n),
+            }),
+            time_spin_up_s: (self.spun_up != 0).then(|| f64::from(self.time_spin_up_s)),
+            impacts: self.impacts,
+            end_time_s: f64::from(self.end_time_s),
+            steps: self.steps,
+            rejected_steps: self.rejected_steps,
+            evaluations: self.evaluations,
+            history: Vec::new(),
+        }
+    }
+}

@@ -1,0 +1,18 @@
+//! The GPU path: the landing model and its adaptive integrator in WGSL compute shaders
+//! (`shaders/`), one case per invocation, run through wgpu on a hardware GPU or headless on a
+//! software adapter (lavapipe), in f32.
+//!
+//! `layout` holds the structs shared with the shader, `shader` assembles its source, `context`
+//! finds adapters and opens a device, `runner` uploads, dispatches and reads back batches, and
+//! `engine` puts it behind `engine::Engine` with the CPU path as the fallback.
+
+pub mod context;
+pub mod engine;
+pub mod layout;
+pub mod runner;
+pub mod shader;
+
+pub use context::GpuError;
+pub use engine::GpuEngine;
+pub use runner::GpuRunner;
+pub use shader::shader_source;

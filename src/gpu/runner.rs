@@ -1,0 +1,242 @@
+//! Upload, dispatch and readback: runs any number of cases through the landing shader in
+//! submissions sized to the adapter, two in flight, so that the device computes one while the
+//! host converts the next and reads back the previous.
+//!
+//! Each submission is timed, and the next is sized to take about `TARGET_SUBMISSION_S`: long
+//! enough to amortize the overhead, far below the 1-2 s after which a desktop driver's watchdog
+//! resets the GPU.
+
+use super::context::GpuError;
+use super::layout::{CaseParams, CaseResult, SolverParams};
+use super::shader::{ENTRY_POINT, WORKGROUP_SIZE, shader_source};
+use crate::engine::CaseInput;
+use crate::solver::SolverOptions;
+use std::collections::VecDeque;
+use std::sync::mpsc;
+use std::sync::{Arc, Mutex};
+use std::time::{Duration, Instant};
+
+/// Wall time a submission should take, s.
+pub const TARGET_SUBMISSION_S: f64 = 0.1;
+/// Cases in the first submission, before any timing is known.
+const FIRST_CHUNK: usize = 8192;
+/// Fewest cases in a submission.
+const MIN_CHUNK: usize = 1024;
+/// Most cases in a submission, whatever the limits allow (bounds host and device memory).
+const MAX_CHUNK: usize = 1 << 20;
+/// Longest wait for one submission before the device counts as lost.
+const SUBMISSION_TIMEOUT: Duration = Duration::from_secs(900);
+
+/// Buffers of one submission in flight.
+struct Slot {
+    params: wgpu::Buffer,
+    cases: wgpu::Buffer,
+    results: wgpu::Buffer,
+    staging: wgpu::Buffer,
+    bind: wgpu::BindGroup,
+    capacity: usize,
+}
+
+/// A submission waiting for its results.
+struct InFlight {
+    slot: usize,
+    count: usize,
+    submission: wgpu::SubmissionIndex,
+    submitted: Instant,
+    mapped: mpsc::Receiver<Result<(), wgpu::BufferAsyncError>>,
+}
+
+/// The landing shader on one device.
+pub struct GpuRunner {
+    device: wgpu::Device,
+    queue: wgpu::Queue,
+    pipeline: wgpu::ComputePipeline,
+    slots: [Option<Slot>; 2],
+    max_chunk: usize,
+    max_groups_per_dim: u32,
+    chunk: usize,
+    /// The first error the device reported outside a scope, or its loss.
+    failure: Arc<Mutex<Option<String>>>,
+}
+
+impl GpuRunner {
+    /// Compile the shader and build the pipeline on `device`.
+    pub fn new(device: wgpu::Device, queue: wgpu::Queue) -> Result<Self, GpuError> {
+        let failure = Arc::new(Mutex::new(None::<String>));
+        let f = failure.clone();
+        device.on_uncaptured_error(Arc::new(move |e| {
+            f.lock().expect("error slot").get_or_insert(e.to_string());
+        }));
+        let f = failure.clone();
+        device.set_device_lost_callback(move |reason, msg| {
+            f.lock().expect("error slot").get_or_insert(format!("device lost ({reason:?}): {msg}"));
+        });
+        let scope = device.push_error_scope(wgpu::ErrorFilter::Validation);
+        let module = device.create_shader_module(wgpu::ShaderModuleDescriptor {
+            label: Some("landing shader"),
+            source: wgpu::ShaderSource::Wgsl(shader_source().into()),
+        });
+        let pipeline = device.create_compute_pipeline(&wgpu::ComputePipelineDescriptor {
+            label: Some("landing pipeline"),
+            layout: None,
+            module: &module,
+            entry_point: Some(ENTRY_POINT),
+            compilation_options: wgpu::PipelineCompilationOptions::default(),
+            cache: None,
+        });
+        if let Some(e) = pollster::block_on(scope.pop()) {
+            return Err(GpuError::Lost(format!("the landing shader does not compile: {e}")));
+        }
+        let limits = device.limits();
+        let per_case = size_of::<CaseParams>().max(size_of::<CaseResult>()) as u64;
+        let by_memory = (limits.max_storage_buffer_binding_size.min(limits.max_buffer_size) / per_case) as usize;
+        let groups = u64::from(limits.max_compute_workgroups_per_dimension);
+        let by_dispatch = (groups * groups * u64::from(WORKGROUP_SIZE)).min(usize::MAX as u64) as usize;
+        let max_chunk = MAX_CHUNK.min(by_memory).min(by_dispatch).max(1);
+        Ok(GpuRunner {
+            device,
+            queue,
+            pipeline,
+            slots: [None, None],
+            max_chunk,
+            max_groups_per_dim: limits.max_compute_workgroups_per_dimension,
+            chunk: FIRST_CHUNK.min(max_chunk),
+            failure,
+        })
+    }
+
+    /// Simulate a device loss (for tests of the CPU fallback).
+    pub fn destroy_device(&self) {
+        self.device.destroy();
+    }
+
+    fn check(&self) -> Result<(), GpuError> {
+        match self.failure.lock().expect("error slot").clone() {
+            Some(e) => Err(GpuError::Lost(e)),
+            None => Ok(()),
+        }
+    }
+
+    /// Make sure slot `i` holds at least `count` cases.
+    fn reserve(&mut self, i: usize, count: usize) {
+        if self.slots[i].as_ref().is_none_or(|s| s.capacity < count) {
+            let capacity = count.max(self.chunk).min(self.max_chunk).max(count);
+            self.slots[i] = Some(self.make_slot(capacity));
+        }
+    }
+
+    fn make_slot(&self, capacity: usize) -> Slot {
+        let d = &self.device;
+        let buffer = |label, size: usize, usage| {
+            d.create_buffer(&wgpu::BufferDescriptor {
+                label: Some(label),
+                size: size as u64,
+                usage,
+                mapped_at_creation: false,
+            })
+        };
+        use wgpu::BufferUsages as U;
+        let params = buffer("solver params", size_of::<SolverParams>(), U::UNIFORM | U::COPY_DST);
+        let cases = buffer("cases", capacity * size_of::<CaseParams>(), U::STORAGE | U::COPY_DST);
+        let results = buffer("results", capacity * size_of::<CaseResult>(), U::STORAGE | U::COPY_SRC);
+        let staging = buffer("results readback", capacity * size_of::<CaseResult>(), U::MAP_READ | U::COPY_DST);
+        let bind = d.create_bind_group(&wgpu::BindGroupDescriptor {
+            label: Some("landing bindings"),
+            layout: &self.pipeline.get_bind_group_layout(0),
+            entries: &[
+                wgpu::BindGroupEntry { binding: 0, resource: params.as_entire_binding() },
+                wgpu::BindGroupEntry { binding: 1, resource: cases.as_entire_binding() },
+                wgpu::BindGroupEntry { binding: 2, resource: results.as_entire_binding() },
+            ],
+        });
+        Slot { params, cases, results, staging, bind, capacity }
+    }
+
+    fn submit(&mut self, slot: usize, cases: &[CaseInput], opts: &SolverOptions) -> InFlight {
+        let count = cases.len();
+        let params: Vec<CaseParams> = cases.iter().map(CaseParams::from).collect();
+        let groups = (count as u32).div_ceil(WORKGROUP_SIZE);
+        let gx = groups.min(self.max_groups_per_dim);
+        let gy = groups.div_ceil(gx);
+        self.reserve(slot, count);
+        let s = self.slots[slot].as_ref().expect("slot reserved");
+        self.queue.write_buffer(&s.cases, 0, bytemuck::cast_slice(&params));
+        self.queue.write_buffer(&s.params, 0, bytemuck::bytes_of(&SolverParams::new(opts, count as u32)));
+        let mut enc =
+            self.device.create_command_encoder(&wgpu::CommandEncoderDescriptor { label: Some("landing batch") });
+        {
+            let mut pass =
+                enc.begin_compute_pass(&wgpu::ComputePassDescriptor { label: Some("landing"), timestamp_writes: None });
+            pass.set_pipeline(&self.pipeline);
+            pass.set_bind_group(0, &s.bind, &[]);
+            pass.dispatch_workgroups(gx, gy, 1);
+        }
+        let bytes = (count * size_of::<CaseResult>()) as u64;
+        enc.copy_buffer_to_buffer(&s.results, 0, &s.staging, 0, bytes);
+        let submission = self.queue.submit([enc.finish()]);
+        let (tx, mapped) = mpsc::channel();
+        s.staging.slice(..bytes).map_async(wgpu::MapMode::Read, move |r| {
+            // The receiver waits for exactly this message; it cannot be gone before it arrives.
+            let _ = tx.send(r);
+        });
+        InFlight { slot, count, submission, submitted: Instant::now(), mapped }
+    }
+
+    fn collect(&mut self, f: InFlight, out: &mut Vec<CaseResult>) -> Result<(), GpuError> {
+        self.device
+            .poll(wgpu::PollType::Wait { submission_index: Some(f.submission), timeout: Some(SUBMISSION_TIMEOUT) })
+            .map_err(|e| GpuError::Lost(e.to_string()))?;
+        self.check()?;
+        match f.mapped.recv_timeout(SUBMISSION_TIMEOUT) {
+            Ok(Ok(())) => {}
+            Ok(Err(e)) => return Err(GpuError::Lost(format!("reading results back: {e}"))),
+            Err(_) => return Err(GpuError::Lost("results never came back".into())),
+        }
+        let s = self.slots[f.slot].as_ref().expect("slot in flight");
+        let bytes = (f.count * size_of::<CaseResult>()) as u64;
+        {
+            let view = s.staging.slice(..bytes).get_mapped_range().map_err(|e| GpuError::Lost(e.to_string()))?;
+            out.extend_from_slice(bytemuck::cast_slice(&view));
+        }
+        s.staging.unmap();
+        Ok(())
+    }
+
+    /// Size the next submission from the rate of the one just finished.
+    fn adapt(&mut self, count: usize, busy_s: f64) {
+        if busy_s > 0.0 {
+            let want = (count as f64 / busy_s * TARGET_SUBMISSION_S) as usize;
+            let want = want.clamp(MIN_CHUNK, self.max_chunk);
+            self.chunk = want.div_ceil(WORKGROUP_SIZE as usize) * WORKGROUP_SIZE as usize;
+            self.chunk = self.chunk.min(self.max_chunk);
+        }
+    }
+
+    /// Integrate every case; results in input order.
+    pub fn run(&mut self, cases: &[CaseInput], opts: &SolverOptions) -> Result<Vec<CaseResult>, GpuError> {
+        // Deliver any pending loss or error callback before trusting the device.
+        self.device.poll(wgpu::PollType::Poll).map_err(|e| GpuError::Lost(e.to_string()))?;
+        self.check()?;
+        let mut out = Vec::with_capacity(cases.len());
+        let mut inflight: VecDeque<InFlight> = VecDeque::new();
+        let mut pos = 0;
+        let mut last_done = Instant::now();
+        while pos < cases.len() || !inflight.is_empty() {
+            if pos < cases.len() && inflight.len() < 2 {
+                let n = self.chunk.min(cases.len() - pos);
+                let slot = inflight.front().map_or(0, |f| 1 - f.slot);
+                let f = self.submit(slot, &cases[pos..pos + n], opts);
+                inflight.push_back(f);
+                pos += n;
+                continue;
+            }
+            let f = inflight.pop_front().expect("a submission in flight");
+            let (count, started) = (f.count, f.submitted.max(last_done));
+            self.collect(f, &mut out)?;
+            let now = Instant::now();
+            self.adapt(count, (now - started).as_secs_f64());
+            last_done = now;
+        }
+        Ok(out)
+    }
+}

@@ -1,0 +1,145 @@
+//! `cases.parquet`: one row per case (contract §5), written one row group per batch.
+//!
+//! Columns: `case_id` (UInt64), one Float64 per input key named as in the campaign, `status`
+//! (dictionary-encoded Utf8), then every metric of `Outcome::metrics` (Float64, null where the
+//! status has no values). Physical columns carry field metadata `unit`; file metadata keys are
+//! under `touchdown.`. ZSTD compression.
+
+use std::collections::HashMap;
+use std::fs::File;
+use std::path::Path;
+use std::sync::Arc;
+
+use arrow_array::types::Int8Type;
+use arrow_array::{ArrayRef, DictionaryArray, Float64Array, Int8Array, RecordBatch, StringArray, UInt64Array};
+use arrow_schema::{DataType, Field, Schema, SchemaRef};
+use parquet::arrow::ArrowWriter;
+use parquet::basic::{Compression, ZstdLevel};
+use parquet::file::metadata::KeyValue;
+use parquet::file::properties::WriterProperties;
+
+use super::OutputError;
+use super::atomic::AtomicFile;
+use crate::solver::{Outcome, Status};
+
+/// Version of the `cases.parquet` layout (`touchdown.schema_version`).
+pub const SCHEMA_VERSION: &str = "1";
+
+/// File metadata keys.
+pub mod keys {
+    /// Layout version.
+    pub const SCHEMA_VERSION: &str = "touchdown.schema_version";
+    /// touchdown's version.
+    pub const VERSION: &str = "touchdown.version";
+    /// `gpu` or `cpu`.
+    pub const BACKEND: &str = "touchdown.backend";
+    /// The adapter or CPU description.
+    pub const ADAPTER: &str = "touchdown.adapter";
+    /// `f32` or `f64`.
+    pub const PRECISION: &str = "touchdown.precision";
+    /// The campaign's master seed.
+    pub const MASTER_SEED: &str = "touchdown.master_seed";
+    /// The effective campaign file (with the overrides noted).
+    pub const CAMPAIGN_TOML: &str = "touchdown.campaign_toml";
+    /// The campaign's name.
+    pub const CAMPAIGN: &str = "touchdown.campaign";
+    /// The campaign's number of cases.
+    pub const CASES: &str = "touchdown.cases";
+    /// The shard, `K/N`.
+    pub const SHARD: &str = "touchdown.shard";
+}
+
+/// The unit of a metric, from its name's suffix ("1" for a ratio).
+pub fn metric_unit(name: &str) -> &'static str {
+    let suffixes = [("_mps", "m/s"), ("_n", "N"), ("_s", "s"), ("_g", "g"), ("_m", "m")];
+    suffixes.iter().find(|(s, _)| name.ends_with(s)).map_or("1", |(_, u)| u)
+}
+
+fn with_unit(field: Field, unit: &str) -> Field {
+    field.with_metadata(HashMap::from([("unit".to_string(), if unit.is_empty() { "1" } else { unit }.to_string())]))
+}
+
+/// The dictionary type of `status`.
+fn status_type() -> DataType {
+    DataType::Dictionary(Box::new(DataType::Int8), Box::new(DataType::Utf8))
+}
+
+/// The schema of `cases.parquet`: `inputs` are (key, unit), `metrics` the metric names.
+pub fn cases_schema(inputs: &[(String, &str)], metrics: &[&str]) -> SchemaRef {
+    let mut fields = vec![Field::new("case_id", DataType::UInt64, false)];
+    fields.extend(inputs.iter().map(|(k, u)| with_unit(Field::new(k, DataType::Float64, false), u)));
+    fields.push(Field::new("status", status_type(), false));
+    fields.extend(metrics.iter().map(|m| with_unit(Field::new(*m, DataType::Float64, true), metric_unit(m))));
+    Arc::new(Schema::new(fields))
+}
+
+/// Writes `cases.parquet` under its temporary name.
+pub struct CasesWriter {
+    file: AtomicFile,
+    writer: ArrowWriter<File>,
+    schema: SchemaRef,
+    inputs: usize,
+    path: std::path::PathBuf,
+}
+
+impl CasesWriter {
+    /// Starts `path` (written as `.cases.parquet.tmp` until `finish` and commit) with `schema`
+    /// and the file metadata `metadata`.
+    pub fn create(path: &Path, schema: SchemaRef, metadata: &[(&str, String)]) -> Result<Self, OutputError> {
+        let mut file = AtomicFile::create(path)?;
+        let props = WriterProperties::builder()
+            .set_compression(Compression::ZSTD(ZstdLevel::try_new(1).map_err(|e| encode(path, &e))?))
+            .set_key_value_metadata(Some(
+                metadata.iter().map(|(k, v)| KeyValue::new(k.to_string(), v.clone())).collect(),
+            ))
+            .build();
+        let writer = ArrowWriter::try_new(file.take(), schema.clone(), Some(props)).map_err(|e| encode(path, &e))?;
+        let inputs = schema.fields().iter().position(|f| f.name() == "status").map_or(0, |s| s - 1);
+        Ok(CasesWriter { file, writer, schema, inputs, path: path.to_path_buf() })
+    }
+
+    /// The schema being written.
+    pub fn schema(&self) -> &SchemaRef {
+        &self.schema
+    }
+
+    /// Writes one row group: cases `first..first + outcomes.len()`, their input values
+    /// (row-major, one per input) and outcomes.
+    pub fn write_cases(&mut self, first: u64, values: &[f64], outcomes: &[Outcome]) -> Result<(), OutputError> {
+        let n = outcomes.len();
+        let mut columns: Vec<ArrayRef> = Vec::with_capacity(self.schema.fields().len());
+        columns.push(Arc::new(UInt64Array::from_iter_values(first..first + n as u64)));
+        for j in 0..self.inputs {
+            columns.push(Arc::new(Float64Array::from_iter_values((0..n).map(|i| values[i * self.inputs + j]))));
+        }
+        let keys = Int8Array::from_iter_values(outcomes.iter().map(|o| o.status as i8));
+        let names = StringArray::from_iter_values(Status::ALL.iter().map(|s| s.as_str()));
+        let status = DictionaryArray::<Int8Type>::try_new(keys, Arc::new(names)).map_err(|e| encode(&self.path, &e))?;
+        columns.push(Arc::new(status));
+        let metrics: Vec<Vec<(&str, Option<f64>)>> = outcomes.iter().map(Outcome::metrics).collect();
+        let first_metric = self.inputs + 2;
+        for (m, field) in self.schema.fields()[first_metric..].iter().enumerate() {
+            debug_assert!(metrics.first().is_none_or(|row| row[m].0 == field.name()));
+            columns.push(Arc::new(metrics.iter().map(|row| row[m].1).collect::<Float64Array>()));
+        }
+        let batch = RecordBatch::try_new(self.schema.clone(), columns).map_err(|e| encode(&self.path, &e))?;
+        self.write_batch(&batch)
+    }
+
+    /// Writes one row group of rows already in this schema (a shard's, in `merge`).
+    pub fn write_batch(&mut self, batch: &RecordBatch) -> Result<(), OutputError> {
+        self.writer.write(batch).map_err(|e| encode(&self.path, &e))?;
+        self.writer.flush().map_err(|e| encode(&self.path, &e))
+    }
+
+    /// Writes the footer; the file stays under its temporary name until `commit`.
+    pub fn finish(self) -> Result<AtomicFile, OutputError> {
+        self.writer.close().map_err(|e| encode(&self.path, &e))?;
+        Ok(self.file)
+    }
+}
+
+/// An encoding error on `path`.
+pub(crate) fn encode(path: &Path, e: &dyn std::fmt::Display) -> OutputError {
+    OutputError::Encode { path: path.to_path_buf(), message: e.to_string() }
+}
