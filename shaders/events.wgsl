@@ -93,42 +93,19 @@ fn event_value_at(dense: ptr<function, Dense>, theta: f32, e: u32) -> f32 {
     return event_values(cc, disc, ys, fs)[e];
 }
 
-// The roots of every event function that crossed in the step (2 = none), each by the Illinois
-// iteration of solver::ode::find_root on the step's interpolant, exactly as solver::landing
-// calls it event by event. The events share one loop so that the shader holds a single copy of
-// the event function: drivers inline every call, and the copies made compiling slow.
-// The resolution ROOT_TOL is that of f32 fractions of a step, where f64 uses 1e-13.
-fn find_event_roots(dense: ptr<function, Dense>, g: Events, g1: Events) -> Events {
-    var roots = Events();
-    for (var i = 0u; i < N_EVENTS; i++) {
-        roots[i] = 2.0;
-    }
-    // A copy: naga's SPIR-V writer cannot index a module constant dynamically.
-    var directions = EVENT_DIRECTIONS;
-    var e = 0u;
-    var searching_root = false;
+// mirrors solver::ode::find_root (Illinois), for event `e` on the step's interpolant. The
+// resolution ROOT_TOL is that of f32 fractions of a step, where f64 uses 1e-13.
+fn find_event_root(dense: ptr<function, Dense>, e: u32, g0: f32, g1: f32) -> f32 {
     var a = 0.0;
     var b = 1.0;
-    var ga = 0.0;
-    var gb = 0.0;
+    var ga = g0;
+    var gb = g1;
     var side = 0;
-    var it = 0u;
-    loop {
-        if !searching_root {
-            while e < N_EVENTS && !crossed(directions[e], g[e], g1[e]) {
-                e++;
-            }
-            if e >= N_EVENTS {
-                break;
-            }
-            searching_root = true;
-            a = 0.0;
-            b = 1.0;
-            ga = g[e];
-            gb = g1[e];
-            side = 0;
-            it = 0u;
-        }
+    // The side where the event has already happened, so the caller lands just past the root,
+    // unless an iterate hits the root exactly. The loop ends by its condition only: a `break` or
+    // `return` inside it ended the caller's loop on lavapipe.
+    var root = -1.0;
+    for (var it = 0u; it < 60u && root < 0.0; it++) {
         var m = 0.5 * (a + b);
         if ga != gb {
             m = (a * gb - b * ga) / (gb - ga);
@@ -138,7 +115,7 @@ fn find_event_roots(dense: ptr<function, Dense>, g: Events, g1: Events) -> Event
         }
         let gm = event_value_at(dense, m, e);
         if gm == 0.0 {
-            roots[e] = m;
+            root = m;
         } else {
             if (gm > 0.0) == (gb > 0.0) {
                 b = m;
@@ -155,16 +132,33 @@ fn find_event_roots(dense: ptr<function, Dense>, g: Events, g1: Events) -> Event
                 }
                 side = -1;
             }
-            it++;
-            if b - a < ROOT_TOL || it >= 60u {
-                // The side where the event has already happened: the step lands just past it.
-                roots[e] = b;
+            if b - a < ROOT_TOL {
+                root = b;
             }
         }
-        if roots[e] <= 1.0 {
-            searching_root = false;
-            e++;
+    }
+    return select(b, root, root >= 0.0);
+}
+
+// The root of every event function that crossed in the step (2 = none), as solver::landing finds
+// them event by event.
+fn find_event_roots(dense: ptr<function, Dense>, g: Events, g1: Events) -> Events {
+    var roots = Events();
+    // A copy: naga's SPIR-V writer cannot index a module constant dynamically.
+    var directions = EVENT_DIRECTIONS;
+    // Which events crossed, in a loop the driver unrolls; then one pass per crossed event only,
+    // as lavapipe counts every pass of a runtime loop against a limit per invocation.
+    var crossed_mask = 0u;
+    for (var e = 0u; e < N_EVENTS; e++) {
+        roots[e] = 2.0;
+        if crossed(directions[e], g[e], g1[e]) {
+            crossed_mask |= 1u << e;
         }
+    }
+    while crossed_mask != 0u {
+        let e = firstTrailingBit(crossed_mask);
+        crossed_mask &= crossed_mask - 1u;
+        roots[e] = find_event_root(dense, e, g[e], g1[e]);
     }
     return roots;
 }

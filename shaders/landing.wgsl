@@ -10,12 +10,13 @@ const ROOT_TOL: f32 = 1e-6;
 const SAME_ROOT_TOL: f32 = 2e-6;
 // The time limit counts as reached this close to it, relative (f64: 1e-12).
 const TIME_EPS: f32 = 1e-6;
-// A stroke reversal this close below the largest stroke is at the largest stroke, m (f64: 1e-12).
-const STROKE_TOL_M: f32 = 1e-6;
 // The step has underflowed when shorter than this fraction of the time (f64: 1e-13 s absolute).
 const H_MIN_REL: f32 = 1e-6;
 // No failure status (mirrors Option<Status>::None).
 const NO_STATUS: u32 = 0xffffffffu;
+// lavapipe (Mesa's llvmpipe) ends every loop of an invocation once 65,535 loop passes have run
+// in all, inner loops included. A case cut short that way leaves the driver loop without having
+// ended, and is handed back (STATUS_NEEDS_CPU) for the engine to compute on the CPU path.
 
 @group(0) @binding(0) var<uniform> opts: SolverParams;
 @group(0) @binding(1) var<storage, read> cases: array<CaseParams>;
@@ -77,6 +78,7 @@ struct Run {
     spin_up_s: f32,
     energy_lost_j: f32,
     axial_work_at_max_stroke_j: f32,
+    max_sampled_stroke_m: f32,
     max_impacts: u32,
     ended: u32,
     end_reason: u32,
@@ -89,17 +91,37 @@ var<private> peaks: PeakTracker;
 
 // mirrors Run::sample
 fn run_sample(t: f32, y: State, f: Forces) {
+    // The energy absorbed up to the largest stroke (see Run::sample).
+    if f.stroke_m > run.max_sampled_stroke_m {
+        run.max_sampled_stroke_m = f.stroke_m;
+        run.axial_work_at_max_stroke_j = y[IX_W_AXIAL];
+    }
     let want = peaks_push(&peaks, t, metric_values(y, f));
+    // The metrics that want a refinement, then one pass per such metric only (lavapipe counts
+    // every pass of a runtime loop against a limit per invocation).
+    var wanted = 0u;
     for (var j = 0u; j < N_METRICS; j++) {
+        if want[j] >= 0.0 {
+            wanted |= 1u << j;
+        }
+    }
+    while wanted != 0u {
+        let j = firstTrailingBit(wanted);
+        wanted &= wanted - 1u;
         let tr = want[j];
-        for (var q = 0u; q < 2u; q++) {
-            if tr >= 0.0 && run.dense_valid[q] != 0u && tr >= run.dense[q].t0 && tr <= run.dense_end[q] {
-                var dense = run.dense[q];
-                let yr = dense_eval(&dense, (tr - dense.t0) / dense.h);
-                let fr = landing_forces(yr);
-                peaks_refine(&peaks, j, tr, metric_values(yr, fr)[j]);
-                break;
-            }
+        // The interpolant that covers the wanted time, the older one first.
+        var q = 2u;
+        if run.dense_valid[1] != 0u && tr >= run.dense[1].t0 && tr <= run.dense_end[1] {
+            q = 1u;
+        }
+        if run.dense_valid[0] != 0u && tr >= run.dense[0].t0 && tr <= run.dense_end[0] {
+            q = 0u;
+        }
+        if q < 2u {
+            var dense = run.dense[q];
+            let yr = dense_eval(&dense, (tr - dense.t0) / dense.h);
+            let fr = landing_forces(yr);
+            peaks_refine(&peaks, j, tr, metric_values(yr, fr)[j]);
         }
     }
 }
@@ -313,6 +335,11 @@ fn simulate(landing: LandingConditions) -> CaseResult {
     }
 
     var r = CaseResult();
+    // A loop ended by the driver: the case never reached its end.
+    if run.ended == 0u {
+        r.status = STATUS_NEEDS_CPU;
+        return r;
+    }
     r.status = run.failure;
     if run.failure == NO_STATUS {
         if run.bottomed != 0u {
@@ -420,9 +447,6 @@ fn apply_events(fired: array<u32, N_EVENTS>, rising: array<u32, N_EVENTS>, t: f3
         if (fired[EV_TOP_OUT] != 0u) {
             lock_strut(y, 0.0);
         } else if (fired[EV_STROKE_REVERSAL] != 0u) {
-            if slip_dir > 0.0 && f.stroke_m >= peaks.best[METRIC_STROKE] - STROKE_TOL_M {
-                run.axial_work_at_max_stroke_j = y[IX_W_AXIAL];
-            }
             if would_stick(cc, f) {
                 lock_strut(y, max(f.stroke_m, 0.0));
             } else {

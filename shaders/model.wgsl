@@ -16,11 +16,16 @@ fn net_orifice_area_m2(s_m: f32, sdot_mps: f32) -> f32 {
     if n == 1u || s_m <= gear.strut.orifice_stroke_m[0] {
         return gear.strut.orifice_area_m2[0];
     }
-    for (var i = 1u; i < n; i++) {
-        if s_m < gear.strut.orifice_stroke_m[i] {
-            let f = (s_m - gear.strut.orifice_stroke_m[i - 1u]) / (gear.strut.orifice_stroke_m[i] - gear.strut.orifice_stroke_m[i - 1u]);
-            return gear.strut.orifice_area_m2[i - 1u] + f * (gear.strut.orifice_area_m2[i] - gear.strut.orifice_area_m2[i - 1u]);
+    // The first point beyond the stroke (n = clamped beyond the table), by a fixed-count loop.
+    var i = n;
+    for (var k = MAX_PIN_POINTS - 1u; k >= 1u; k--) {
+        if k < n && s_m < gear.strut.orifice_stroke_m[k] {
+            i = k;
         }
+    }
+    if i < n {
+        let f = (s_m - gear.strut.orifice_stroke_m[i - 1u]) / (gear.strut.orifice_stroke_m[i] - gear.strut.orifice_stroke_m[i - 1u]);
+        return gear.strut.orifice_area_m2[i - 1u] + f * (gear.strut.orifice_area_m2[i] - gear.strut.orifice_area_m2[i - 1u]);
     }
     return gear.strut.orifice_area_m2[n - 1u];
 }
@@ -84,16 +89,23 @@ fn loading_force_n(z_m: f32) -> f32 {
         return 0.0;
     }
     if gear.tire.law == TIRE_LAW_SEGMENTS {
+        // The last segment whose start lies at or below z (the breaks increase), by a fixed-count
+        // loop: lavapipe counts every pass of a runtime loop against a limit per invocation.
         var i = 0u;
-        while i + 1u < gear.tire.segment_len && z_m >= gear.tire.breaks_m[i + 1u] {
-            i++;
+        for (var k = 1u; k < MAX_TIRE_SEGMENTS; k++) {
+            if k < gear.tire.segment_len && z_m >= gear.tire.breaks_m[k] {
+                i = k;
+            }
         }
         return segment_force_n(gear.tire.loading_k[i], gear.tire.loading_z0_m[i], gear.tire.loading_r[i], z_m);
     }
     let n = gear.tire.table_len;
-    var i = 1u;
-    while i + 1u < n && z_m > gear.tire.table_deflection_m[i] {
-        i++;
+    // The first point at or beyond z, at least 1 and at most n - 1 (the last segment is extended).
+    var i = n - 1u;
+    for (var k = MAX_TIRE_TABLE - 2u; k >= 1u; k--) {
+        if k + 1u < n && z_m <= gear.tire.table_deflection_m[k] {
+            i = k;
+        }
     }
     // Linear between points; the last segment is extended beyond the table.
     let f = (z_m - gear.tire.table_deflection_m[i - 1u]) / (gear.tire.table_deflection_m[i] - gear.tire.table_deflection_m[i - 1u]);
@@ -111,8 +123,10 @@ fn tire_force_n(z_m: f32, x_max_m: f32) -> f32 {
     }
     let f_max = loading_force_n(x_max_m);
     var f_unload = f_max * pow(z_m / x_max_m, gear.tire.first_unloading_exponent);
-    for (var i = 0u; i < gear.tire.unloading_len; i++) {
-        f_unload = max(f_unload, segment_force_n(gear.tire.unloading_k[i], gear.tire.unloading_z0_m[i], gear.tire.unloading_r[i], z_m));
+    for (var i = 0u; i < MAX_TIRE_SEGMENTS; i++) {
+        if i < gear.tire.unloading_len {
+            f_unload = max(f_unload, segment_force_n(gear.tire.unloading_k[i], gear.tire.unloading_z0_m[i], gear.tire.unloading_r[i], z_m));
+        }
     }
     return min(f_load, f_unload);
 }
@@ -238,16 +252,17 @@ fn evaluate(c: CaseConstants, d: Discrete, y: State) -> Forces {
             + slip_dir * gear.strut.seal_friction_n;
         let k = bearing_friction_factor(s, gear.strut.upper_bearing_friction, gear.strut.lower_bearing_friction);
         let drive = m1 * G - c.lift_n - f_core * c.cos_phi;
-        var a1 = 0.0;
-        var f_normal = 0.0;
-        for (var n = 0u; n < 2u; n++) {
-            let sign_n = select(-1.0, 1.0, n == 0u);
-            let cc = slip_dir * k * sign_n * c.cos_phi + c.sin_phi;
+        // The branch F_N >= 0 first, then F_N < 0 if that one is inconsistent (written out: no
+        // runtime loop, see loading_force_n).
+        var sign_n = 1.0;
+        var cc = slip_dir * k * sign_n * c.cos_phi + c.sin_phi;
+        var a1 = (drive - cc * b) / (m1 + cc * m2 * c.sin_phi);
+        var f_normal = b + m2 * c.sin_phi * a1;
+        if !(f_normal * sign_n >= 0.0) {
+            sign_n = -1.0;
+            cc = slip_dir * k * sign_n * c.cos_phi + c.sin_phi;
             a1 = (drive - cc * b) / (m1 + cc * m2 * c.sin_phi);
             f_normal = b + m2 * c.sin_phi * a1;
-            if f_normal * sign_n >= 0.0 {
-                break;
-            }
         }
         let f_friction = slip_dir * k * abs(f_normal);
         f.friction_force_n = f_core - f.hydraulic_force_n - f.air_force_n + f_friction;

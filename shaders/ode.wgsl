@@ -120,10 +120,14 @@ fn rk_stages(t0: f32, y0: State, k1: State, h: f32, method: u32) -> Stages {
     st.k[0] = k1;
     st.last = last;
     for (var s = 1u; s <= last; s++) {
+        // Fixed trip counts, so that the driver unrolls these loops: lavapipe ends every loop of
+        // an invocation after 65,535 passes in all, and only unrolled loops do not count.
+        let ks = st.k;
+        let row = a[s];
         for (var i = 0u; i < N_STATE; i++) {
             var sum = 0.0;
-            for (var j = 0u; j < s; j++) {
-                sum += a[s][j] * st.k[j][i];
+            for (var j = 0u; j < 6u; j++) {
+                sum += row[j] * ks[j][i];
             }
             st.y[i] = y0[i] + h * sum;
         }

@@ -37,7 +37,8 @@ pub trait Engine: Send {
     fn info(&self) -> EngineInfo;
     /// Integrate every case; results in input order.
     fn run_batch(&mut self, cases: &[CaseInput]) -> Vec<Outcome>;
-    /// Cases that had to be recomputed on the CPU path (a lost GPU device), so far.
+    /// Cases that had to be computed on the CPU path instead (a lost GPU device, or cases the
+    /// shader handed back), so far.
     fn cases_recomputed_on_cpu(&self) -> u64 {
         0
     }
@@ -73,23 +74,39 @@ pub struct Selected {
 
 /// Choose the computing path for `--device` and `--adapter` (contract §2): `cpu` the reference
 /// path; `gpu` the best adapter (or the one matching `adapter`), an error if there is none;
-/// `auto` the CPU path for now, as the GPU path is not yet verified on every case (issue 3).
+/// `auto` a hardware GPU (or the adapter named), else the CPU path, saying which and why.
 pub fn select(device: DeviceArg, adapter: Option<&str>, opts: SolverOptions) -> Result<Selected, Error> {
-    let gpu = || GpuEngine::new(adapter, opts);
     let described = |e: &GpuEngine| format!("device gpu: {}, f32", e.info().adapter);
     match device {
         DeviceArg::Cpu => {
             Ok(Selected { engine: Box::new(CpuEngine { opts }), note: "device cpu: f64 reference path".into() })
         }
         DeviceArg::Gpu => {
-            let e = gpu()?;
+            let e = GpuEngine::new(adapter, opts)?;
             Ok(Selected { note: described(&e), engine: Box::new(e) })
         }
-        // The GPU path does not yet match the CPU reference on every case (issue 3), so `auto`
-        // does not choose it; `--device gpu` runs it on request.
-        DeviceArg::Auto => Ok(Selected {
-            engine: Box::new(CpuEngine { opts }),
-            note: "device auto: CPU reference path (f64); the GPU path is experimental, --device gpu runs it".into(),
-        }),
+        // A hardware GPU if there is one. A software adapter is not chosen by `auto`: on the
+        // development machine lavapipe ran the GPU path at 5,000-8,000 cases/s against the CPU
+        // path's 15,000 (`touchdown bench`); `--device gpu` runs it on request.
+        DeviceArg::Auto => {
+            let hardware = crate::gpu::context::adapters(&crate::gpu::context::instance())
+                .into_iter()
+                .find(|a| !crate::gpu::context::is_software(a))
+                .map(|a| a.get_info().name);
+            let wanted = adapter.map(str::to_string).or(hardware);
+            match wanted.map(|name| GpuEngine::new(Some(&name), opts)) {
+                Some(Ok(e)) => Ok(Selected { note: format!("device auto: {}", described(&e)), engine: Box::new(e) }),
+                Some(Err(err)) => Ok(Selected {
+                    engine: Box::new(CpuEngine { opts }),
+                    note: format!("device auto: {err}; using the CPU reference path (f64)"),
+                }),
+                None => Ok(Selected {
+                    engine: Box::new(CpuEngine { opts }),
+                    note: "device auto: no hardware GPU; using the CPU reference path (f64), faster here than a \
+                           software adapter (--device gpu runs one)"
+                        .into(),
+                }),
+            }
+        }
     }
 }

@@ -1,5 +1,6 @@
-//! The GPU path behind `engine::Engine`: batches go to the shader, and a batch the device fails
-//! on (a lost device, a driver error) is recomputed on the CPU reference path and counted.
+//! The GPU path behind `engine::Engine`: batches go to the shader; a batch the device fails on
+//! (a lost device, a driver error), and any case the shader hands back (out of the adapter's
+//! loop budget), is computed on the CPU reference path and counted.
 
 use super::context::{self, AdapterReport, GpuError};
 use super::runner::GpuRunner;
@@ -65,7 +66,24 @@ impl Engine for GpuEngine {
     fn run_batch(&mut self, cases: &[CaseInput]) -> Vec<Outcome> {
         if let Some(runner) = &mut self.runner {
             match runner.run(cases, &self.opts) {
-                Ok(results) => return results.iter().map(|r| r.to_outcome()).collect(),
+                Ok(results) => {
+                    // Cases the shader handed back (out of the adapter's loop budget) are
+                    // computed on the CPU path, together, and counted.
+                    let back: Vec<usize> = (0..results.len()).filter(|&i| results[i].needs_cpu()).collect();
+                    let redo: Vec<CaseInput> = back.iter().map(|&i| cases[i]).collect();
+                    let mut cpu = self.cpu.run_batch(&redo).into_iter();
+                    self.recomputed += back.len() as u64;
+                    return results
+                        .iter()
+                        .map(|r| {
+                            if r.needs_cpu() {
+                                cpu.next().expect("one CPU result per case handed back")
+                            } else {
+                                r.to_outcome()
+                            }
+                        })
+                        .collect();
+                }
                 Err(e) => {
                     // The device is gone for good: this batch and every later one go to the CPU.
                     self.failure = Some(e);

@@ -246,6 +246,10 @@ pub struct CaseResult {
     pub _pad0: u32,
 }
 
+/// Status code of a case the shader could not finish within the adapter's loop budget: the
+/// engine computes it on the CPU path (never reported as a status).
+pub const STATUS_NEEDS_CPU: u32 = 255;
+
 /// End-reason codes written by the shader.
 pub const END_REASONS: [EndReason; 5] =
     [EndReason::Rebound, EndReason::LiftOff, EndReason::TimeLimit, EndReason::ImpactLimit, EndReason::Failure];
@@ -362,6 +366,11 @@ impl SolverParams {
 }
 
 impl CaseResult {
+    /// Whether the shader handed this case back to the CPU path.
+    pub fn needs_cpu(&self) -> bool {
+        self.status == STATUS_NEEDS_CPU
+    }
+
     /// The `Outcome` of this result (no history), as `solver::simulate` builds it. A result with
     /// codes the shader never writes is reported as `diverged`, never trusted.
     pub fn to_outcome(&self) -> Outcome {

@@ -72,10 +72,22 @@ impl GpuRunner {
             f.lock().expect("error slot").get_or_insert(format!("device lost ({reason:?}): {msg}"));
         });
         let scope = device.push_error_scope(wgpu::ErrorFilter::Validation);
-        let module = device.create_shader_module(wgpu::ShaderModuleDescriptor {
-            label: Some("landing shader"),
-            source: wgpu::ShaderSource::Wgsl(shader_source().into()),
-        });
+        // naga's forced loop bound (a 64-bit counter in every loop, against infinite loops) ended
+        // the driver loop after some 60 passes on lavapipe (Mesa 22.3): every loop of this shader
+        // is bounded by its own limits (the step budget, fixed counts), so the guard is switched
+        // off. Index bounds checks stay on.
+        let checks = wgpu::ShaderRuntimeChecks { force_loop_bounding: false, ..wgpu::ShaderRuntimeChecks::checked() };
+        // SAFETY: the one check switched off guards against unbounded loops, and every loop in
+        // the shader has a fixed or budgeted trip count (`SolverParams::max_steps`).
+        let module = unsafe {
+            device.create_shader_module_trusted(
+                wgpu::ShaderModuleDescriptor {
+                    label: Some("landing shader"),
+                    source: wgpu::ShaderSource::Wgsl(shader_source().into()),
+                },
+                checks,
+            )
+        };
         let pipeline = device.create_compute_pipeline(&wgpu::ComputePipelineDescriptor {
             label: Some("landing pipeline"),
             layout: None,

@@ -103,6 +103,7 @@ pub fn shader_source() -> String {
     for st in Status::ALL {
         u(&format!("STATUS_{}", upper(st.as_str())), st as u32);
     }
+    u("STATUS_NEEDS_CPU", super::layout::STATUS_NEEDS_CPU);
     for (i, e) in super::layout::END_REASONS.iter().enumerate() {
         u(&format!("END_{}", upper(e.as_str())), i as u32);
     }

@@ -119,6 +119,8 @@ struct Run {
     spin_up: Option<f64>,
     energy_lost_j: f64,
     axial_work_at_max_stroke_j: f64,
+    /// Largest stroke sampled so far, m, where `axial_work_at_max_stroke_j` was taken.
+    max_sampled_stroke_m: f64,
     max_impacts: u32,
     end: Option<(EndReason, Option<Status>)>,
 }
@@ -145,6 +147,13 @@ impl Run {
                 lower_accel_g: -f.a2_mps2 / G,
                 locked: if matches!(ode.d.phase, Phase::Locked { .. }) { 1.0 } else { 0.0 },
             });
+        }
+        // The energy absorbed up to the largest stroke (where dW/dt = F ds/dt vanishes, so the
+        // work at the largest sample is that at the peak to second order). A strut without an
+        // air spring may never turn back, so this is not tied to the stroke reversal.
+        if f.stroke_m > self.max_sampled_stroke_m {
+            self.max_sampled_stroke_m = f.stroke_m;
+            self.axial_work_at_max_stroke_j = y[ix::W_AXIAL];
         }
         let want = self.peaks.push(t, &metric_values(y, f));
         for (j, tw) in want.iter().enumerate() {
@@ -217,6 +226,7 @@ pub fn simulate(gear: &GearParams, landing: &LandingConditions, opts: &SolverOpt
         spin_up: None,
         energy_lost_j: 0.0,
         axial_work_at_max_stroke_j: 0.0,
+        max_sampled_stroke_m: 0.0,
         max_impacts: opts.max_impacts,
         end: None,
     };
@@ -461,9 +471,6 @@ fn apply_events(
             if fired[ev::TOP_OUT] {
                 lock(ode, run, y, 0.0);
             } else if fired[ev::STROKE_REVERSAL] {
-                if slip_dir > 0.0 && f.stroke_m >= run.peaks.best[metric::STROKE] - 1e-12 {
-                    run.axial_work_at_max_stroke_j = y[ix::W_AXIAL];
-                }
                 if events::would_stick(gear, &c, f) {
                     lock(ode, run, y, f.stroke_m.max(0.0));
                 } else {
