@@ -44,7 +44,7 @@ pub const MIN_AIR_VOLUME_RATIO: f64 = 1e-3;
 
 /// Pneumatic force, polytropic law p v^n = const on the absolute pressure, less the ambient
 /// pressure on the pneumatic area: F_a = A_a (p_0 (v0/v)^n - p_atm). Seed 000 eq. (3)
-/// [RECON-HIGH]; seed 004 §3.4 (absolute pressure in the gas law) [I]. The volume ratio is held
+/// [RECON-HIGH]; seed 004 §3.4 (absolute pressure in the gas law) \[I\]. The volume ratio is held
 /// at `MIN_AIR_VOLUME_RATIO`, where the solver ends the case, so the force stays finite.
 pub fn air_force_n(p: &StrutParams, s_m: f64) -> f64 {
     let ratio = air_volume_ratio(p, s_m).max(MIN_AIR_VOLUME_RATIO);
