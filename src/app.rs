@@ -283,11 +283,29 @@ fn bench(cases: usize, device: BenchDevice, adapter: Option<&str>) -> Result<(),
             steps as f64 / cases as f64,
             evals as f64 / cases as f64
         );
+        if info.device == "gpu" {
+            println!(
+                "     divergence: {:.2} (evaluations of the slowest of each 8 neighbouring cases / their mean; lavapipe runs 8 lanes together)",
+                divergence(&outs, 8)
+            );
+        }
         if e.cases_recomputed_on_cpu() > 0 {
             println!("     {} cases were recomputed on the CPU after a device failure", e.cases_recomputed_on_cpu());
         }
     }
     Ok(())
+}
+
+/// How much lanes that run together wait for their slowest: over groups of `lanes` neighbouring
+/// cases, the sum of each group's largest evaluation count over the sum of its mean (1 = none).
+fn divergence(outs: &[Outcome], lanes: usize) -> f64 {
+    let (mut slowest, mut mean) = (0.0, 0.0);
+    for group in outs.chunks(lanes) {
+        let evals = group.iter().map(|o| f64::from(o.evaluations));
+        slowest += evals.clone().fold(0.0, f64::max);
+        mean += evals.sum::<f64>() / group.len() as f64;
+    }
+    if mean > 0.0 { slowest / mean } else { 1.0 }
 }
 
 /// `touchdown adapters`: every adapter wgpu finds, headless.
