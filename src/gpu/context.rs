@@ -73,7 +73,7 @@ pub fn report(a: &Adapter) -> AdapterReport {
         name: info.name.clone(),
         backend: format!("{:?}", info.backend),
         device_type: format!("{:?}", info.device_type),
-        software: info.device_type == DeviceType::Cpu,
+        software: is_software(a),
         f64: a.features().contains(Features::SHADER_F64),
         driver: format!("{} {}", info.driver, info.driver_info).trim().to_string(),
         max_storage_buffer_binding_size: limits.max_storage_buffer_binding_size,

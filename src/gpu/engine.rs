@@ -35,11 +35,6 @@ impl GpuEngine {
         })
     }
 
-    /// The adapter in use.
-    pub fn adapter(&self) -> &AdapterReport {
-        &self.adapter
-    }
-
     /// The device failure that sent batches to the CPU, if any.
     pub fn failure(&self) -> Option<&GpuError> {
         self.failure.as_ref()

@@ -132,7 +132,8 @@ impl GpuRunner {
     /// Make sure slot `i` holds at least `count` cases.
     fn reserve(&mut self, i: usize, count: usize) {
         if self.slots[i].as_ref().is_none_or(|s| s.capacity < count) {
-            let capacity = count.max(self.chunk).min(self.max_chunk).max(count);
+            // Room for a full submission, so that a slot is made once.
+            let capacity = count.max(self.chunk);
             self.slots[i] = Some(self.make_slot(capacity));
         }
     }

@@ -6,9 +6,9 @@ use super::layout::{METHOD_DOPRI5, METHOD_RK4, TIRE_LAW_SEGMENTS, TIRE_LAW_TABLE
 use crate::model::params::{MAX_PIN_POINTS, MAX_TIRE_SEGMENTS, MAX_TIRE_TABLE};
 use crate::model::state::{N_STATE, ix};
 use crate::model::strut::{END_STOP_DAMPING_RAMP, MIN_AIR_VOLUME_RATIO};
+use crate::solver::Status;
 use crate::solver::events::{DIRECTIONS, Direction, N_EVENTS, ev};
 use crate::solver::peaks::{N_METRICS, metric};
-use crate::solver::{EndReason, Status};
 use crate::units::G;
 use std::fmt::Write;
 
@@ -117,9 +117,4 @@ pub fn shader_source() -> String {
         s.push_str(part);
     }
     s
-}
-
-/// Code of each end reason in `CaseResult::end_reason` (its index in `END_REASONS`).
-pub fn end_reason_code(e: EndReason) -> u32 {
-    super::layout::END_REASONS.iter().position(|x| *x == e).expect("every end reason is listed") as u32
 }

@@ -293,13 +293,12 @@ pub fn simulate(gear: &GearParams, landing: &LandingConditions, opts: &SolverOpt
         if theta_ev.is_finite() {
             // Redo the step up to the event, so that no stage sees past the switch or kink.
             let he = theta_ev * h_try;
-            let Step { y: ye, dense, .. } = take_step(&mut ode, opts.method, t, &y, &k, he);
+            let Step { y: ye, f: fe, dense, .. } = take_step(&mut ode, opts.method, t, &y, &k, he);
             let te = t + he;
             run.dense = [run.dense[1], Some((dense, te))];
             let ym = dense.eval(0.5);
             let fm = ode.forces(&ym);
             run.sample(&mut ode, t + 0.5 * he, &ym, &fm);
-            let fe = ode.forces(&ye);
             run.sample(&mut ode, te, &ye, &fe);
             // Every event whose root is here (within the root finder's resolution).
             let fired: [bool; N_EVENTS] = std::array::from_fn(|e| roots[e] <= theta_ev + 1e-9);

@@ -2,13 +2,11 @@
 //!
 //! `ode` holds the generic steppers, `events` the switches of the model, `peaks` the location of
 //! maxima inside steps, `landing` the driver, `outcome` what a case returns.
-pub mod batch;
 pub mod events;
 pub mod landing;
 pub mod ode;
 pub mod outcome;
 pub mod peaks;
 
-pub use batch::simulate_batch;
 pub use landing::{DEFAULT_RTOL, Method, SolverOptions, simulate};
 pub use outcome::{Breakout, EndReason, Outcome, Status};
