@@ -89,6 +89,10 @@ struct SolverParams {
     max_step_s: f32,
     max_impacts: u32,
     case_count: u32,
+    exact_flights: u32,
+    _pad0: u32,
+    _pad1: u32,
+    _pad2: u32,
 }
 
 struct CaseResult {

@@ -152,9 +152,24 @@ struct Step {
 }
 
 // mirrors solver::landing::take_step
-fn take_step(t: f32, y: State, k: State, h: f32) -> Step {
-    let st = rk_stages(t, y, k, h, opts.method);
+fn take_step(t: f32, y: State, k: State, h: f32, flight: bool) -> Step {
     var s = Step();
+    if flight {
+        // Constant acceleration; no strut, tire or wheel motion, so no work is done.
+        let a = G - cc.lift_n / (cc.m1 + cc.m2);
+        let dz = y[IX_V1] * h + 0.5 * a * h * h;
+        s.y = y;
+        s.y[IX_Z1] += dz;
+        s.y[IX_Z2] += dz;
+        s.y[IX_V1] += a * h;
+        s.y[IX_V2] = s.y[IX_V1];
+        s.k = landing_rhs(t + h, s.y);
+        s.f = last;
+        // The cubic Hermite interpolant is exact for this quadratic motion.
+        s.dense = dense_hermite(t, h, y, k, s.y, s.k);
+        return s;
+    }
+    let st = rk_stages(t, y, k, h, opts.method);
     s.y = st.y;
     s.f = last;
     s.k = st.k[st.last];
@@ -166,6 +181,22 @@ fn take_step(t: f32, y: State, k: State, h: f32) -> Step {
         s.dense = dense_hermite(t, h, y, k, s.y, s.k);
     }
     return s;
+}
+
+// mirrors solver::landing::flight_time_s (reads `disc` and `run`); -1 for none
+fn flight_time_s(c: CaseConstants, landing: LandingConditions, y: State) -> f32 {
+    let rigid_at_top_out = disc.locked != 0u && disc.locked_stroke_m == 0.0;
+    if run.in_contact != 0u || y[IX_Z2] >= 0.0 || !rigid_at_top_out || landing.lift_factor >= 1.0 {
+        return -1.0;
+    }
+    let a = G - c.lift_n / (c.m1 + c.m2);
+    let z = y[IX_Z2];
+    let v = y[IX_V1];
+    let root = sqrt(v * v - 2.0 * a * z);
+    if v >= 0.0 {
+        return -2.0 * z / (v + root);
+    }
+    return (root - v) / a;
 }
 
 // mirrors solver::landing::simulate (the case's gear is already in `gear`)
@@ -207,6 +238,7 @@ fn simulate(landing: LandingConditions) -> CaseResult {
         h = min(1e-4, opts.max_step_s);
         rtol = opts.rtol;
     }
+    let h_start = h;
     var atol = State();
     for (var i = 0u; i < N_STATE; i++) {
         atol[i] = rtol * scale[i];
@@ -226,7 +258,7 @@ fn simulate(landing: LandingConditions) -> CaseResult {
         if run.ended != 0u {
             break;
         }
-        let redo = event_h > 0.0;
+        var redo = event_h > 0.0;
         if !redo && steps + rejected >= opts.max_steps {
             run_end(END_FAILURE, STATUS_MAX_STEPS);
             break;
@@ -239,8 +271,28 @@ fn simulate(landing: LandingConditions) -> CaseResult {
         if redo {
             h_try = event_h;
         }
+        var flight_s = -1.0;
+        if !redo && opts.exact_flights != 0u {
+            flight_s = flight_time_s(c, landing, y);
+        }
+        let flight = flight_s >= 0.0;
+        if flight {
+            // The whole flight in one step, accepted as a step redone to its contact event (or
+            // ended by the time limit).
+            h_try = min(flight_s, opts.max_time_s - t);
+            for (var e = 0u; e < N_EVENTS; e++) {
+                event_roots[e] = 2.0;
+            }
+            if h_try == flight_s {
+                event_roots[EV_CONTACT] = 1.0;
+            }
+            event_theta = 1.0;
+            h_after_event = h_start;
+            steps += 1u;
+            redo = true;
+        }
         // One step: new state, its forces and derivative, the dense output, the error norm.
-        let step = take_step(t, y, k, h_try);
+        let step = take_step(t, y, k, h_try, flight);
         // The interpolant as a variable of its own, to pass by pointer.
         var dense = step.dense;
         // Whether this pass accepts a step (no `continue`: with it, lavapipe
@@ -308,6 +360,10 @@ fn simulate(landing: LandingConditions) -> CaseResult {
                 for (var e = 0u; e < N_EVENTS; e++) {
                     fired[e] = u32(event_roots[e] <= event_theta + SAME_ROOT_TOL);
                     rising[e] = u32(g[e] < 0.0);
+                }
+                // A flight ends on the ground going down (its start was the lift-off root).
+                if flight {
+                    rising[EV_CONTACT] = 1u;
                 }
                 apply_events(fired, rising, t, &y, f);
                 // The discrete state changed: no parabola or refinement may reach back across it.

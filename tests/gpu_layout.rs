@@ -92,7 +92,20 @@ fn shared_structs_have_the_same_layout() {
     assert_same_layout!(m, CaseParams { gear, landing });
     assert_same_layout!(
         m,
-        SolverParams { method, rtol, dt_s, max_steps, max_time_s, max_step_s, max_impacts, case_count }
+        SolverParams {
+            method,
+            rtol,
+            dt_s,
+            max_steps,
+            max_time_s,
+            max_step_s,
+            max_impacts,
+            case_count,
+            exact_flights,
+            _pad0,
+            _pad1,
+            _pad2
+        }
     );
     assert_same_layout!(
         m,

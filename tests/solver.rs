@@ -150,3 +150,61 @@ fn sweep_gives_finite_physical_results() {
         }
     }
 }
+
+/// A bounce's flight taken as one exact step (the default) agrees with integrating it: over
+/// bouncing landings of the Monte Carlo campaign's range (lift below weight, low to high sink
+/// rates, both NACA tires), run to the time limit at rtol 1e-10, every metric agrees to 1e-4 and
+/// the number of impacts is the same; the flights cost far fewer steps. (The least converged
+/// metric, the lower-mass acceleration peak at a later bounce's breakout, moves by 2e-5 from
+/// rtol 1e-10 to 1e-12 itself: `case --set sink_rate_mps=0.3 --set lift_factor=0.95 --json`.)
+#[test]
+fn exact_flights_agree_with_integrated_flights() {
+    let tight = |exact_flights| SolverOptions {
+        method: Method::Dopri5 { rtol: 1e-10 },
+        exact_flights,
+        ..SolverOptions::default()
+    };
+    let (mut steps_exact, mut steps_integrated, mut bounced) = (0, 0, 0);
+    for gear in ["naca1154", "naca1154-fig3a"] {
+        let g = shipped::gear(gear, &[]).expect("shipped gear").gear;
+        for sink in [0.15, 0.3, 0.6, 1.2, 2.4] {
+            for lift in [0.8, 0.9, 0.95] {
+                let l = landing(sink, lift);
+                let (a, b) = (simulate(&g, &l, &tight(true)), simulate(&g, &l, &tight(false)));
+                let what = format!("{gear} sink {sink} lift {lift}");
+                assert_eq!((a.status, a.end_reason, a.impacts), (b.status, b.end_reason, b.impacts), "{what}");
+                for ((k, x), (_, y)) in a.metrics().into_iter().zip(b.metrics()) {
+                    let (x, y) = (x.unwrap_or(0.0), y.unwrap_or(0.0));
+                    let scale = if k == "energy_error" { 1.0 } else { x.abs().max(y.abs()).max(1e-6) };
+                    assert!((x - y).abs() <= 1e-4 * scale, "{what}: {k} {x} against {y}");
+                }
+                bounced += usize::from(a.impacts > 1);
+                // The saving, at the default tolerance.
+                let default = |exact_flights| SolverOptions { exact_flights, ..SolverOptions::default() };
+                steps_exact += simulate(&g, &l, &default(true)).steps;
+                steps_integrated += simulate(&g, &l, &default(false)).steps;
+            }
+        }
+    }
+    assert!(bounced >= 15, "only {bounced} of 30 landings bounced");
+    assert!(steps_exact * 10 < steps_integrated * 8, "steps {steps_exact} against {steps_integrated}");
+}
+
+/// A recorded history shows the flight at the longest step's spacing, on the exact parabola.
+#[test]
+fn recorded_flight_follows_the_parabola() {
+    let l = landing(1.0, 0.9);
+    let o = simulate(&naca(&[]), &l, &with_history());
+    assert!(o.history.windows(2).all(|w| w[0].t_s <= w[1].t_s), "history out of time order");
+    let airborne = |r: &touchdown::solver::HistoryRow| r.z2_m < 0.0;
+    let flight: Vec<_> = o.history.windows(2).filter(|w| airborne(&w[0]) && airborne(&w[1])).collect();
+    assert!(flight.len() > 20, "{} airborne rows", flight.len());
+    // In flight both masses fall together with a = g (1 - lift factor).
+    let a = touchdown::units::G * (1.0 - l.lift_factor);
+    for w in flight {
+        let dt = w[1].t_s - w[0].t_s;
+        assert!(dt <= SolverOptions::default().max_step_s * 1.0001, "gap {dt} s");
+        assert!((w[1].v1_mps - w[0].v1_mps - a * dt).abs() < 1e-9, "not ballistic at {} s", w[0].t_s);
+        assert_eq!(w[0].z1_m, w[0].z2_m);
+    }
+}

@@ -198,6 +198,14 @@ pub struct SolverParams {
     pub max_impacts: u32,
     /// Cases in this dispatch.
     pub case_count: u32,
+    /// 1 to take a rigid gear's flight as one exact step.
+    pub exact_flights: u32,
+    /// Padding (a uniform struct's size is a multiple of 16 bytes).
+    pub _pad0: u32,
+    /// Padding.
+    pub _pad1: u32,
+    /// Padding.
+    pub _pad2: u32,
 }
 
 /// One element of the output storage buffer: everything an `Outcome` needs but the history.
@@ -361,6 +369,10 @@ impl SolverParams {
             max_step_s: opts.max_step_s as f32,
             max_impacts: opts.max_impacts,
             case_count,
+            exact_flights: u32::from(opts.exact_flights),
+            _pad0: 0,
+            _pad1: 0,
+            _pad2: 0,
         }
     }
 }

@@ -3,7 +3,8 @@
 //!
 //! Every case has a physical end (`EndReason`), so no integrator chatters on after the loads
 //! are over: the upper mass at the top of its rebound with the tire on the ground, or a lift-off
-//! from which it cannot come back, or the time and bounce limits.
+//! from which it cannot come back, or the time and bounce limits. A bounce's flight, where the
+//! gear is one rigid body under gravity and lift, is taken as one exact step.
 
 use super::events::{self, N_EVENTS, crossed, ev, event_values};
 use super::ode::{self, Dense, OdeSystem};
@@ -48,6 +49,9 @@ pub struct SolverOptions {
     pub max_impacts: u32,
     /// Record a time history.
     pub record_history: bool,
+    /// Take a rigid gear's flight between bounces as one exact step (`flight_time_s`), rather
+    /// than integrating it; the results agree to the tolerance (tested).
+    pub exact_flights: bool,
 }
 
 impl Default for SolverOptions {
@@ -59,6 +63,7 @@ impl Default for SolverOptions {
             max_step_s: 5e-3,
             max_impacts: 5,
             record_history: false,
+            exact_flights: true,
         }
     }
 }
@@ -127,27 +132,7 @@ struct Run {
 
 impl Run {
     fn sample(&mut self, ode: &mut LandingOde, t: f64, y: &[f64; N_STATE], f: &Forces) {
-        if self.record {
-            self.history.push(HistoryRow {
-                t_s: t,
-                z1_m: y[ix::Z1],
-                z2_m: y[ix::Z2],
-                v1_mps: y[ix::V1],
-                v2_mps: y[ix::V2],
-                stroke_m: f.stroke_m,
-                stroke_rate_mps: f.stroke_rate_mps,
-                ground_force_n: f.ground_force_n,
-                drag_force_n: f.drag_force_n,
-                strut_force_n: f.strut_force_n,
-                hydraulic_force_n: f.hydraulic_force_n,
-                air_force_n: f.air_force_n,
-                friction_force_n: f.friction_force_n,
-                normal_force_n: f.normal_force_n,
-                upper_accel_g: -f.a1_mps2 / G,
-                lower_accel_g: -f.a2_mps2 / G,
-                locked: if matches!(ode.d.phase, Phase::Locked { .. }) { 1.0 } else { 0.0 },
-            });
-        }
+        self.record_row(ode, t, y, f);
         // The energy absorbed up to the largest stroke (where dW/dt = F ds/dt vanishes, so the
         // work at the largest sample is that at the peak to second order). A strut without an
         // air spring may never turn back, so this is not tied to the stroke reversal.
@@ -166,6 +151,32 @@ impl Run {
             self.peaks.refine(j, tr, metric_values(&yr, &fr)[j]);
         }
     }
+
+    /// A row of the time history, if one is recorded.
+    fn record_row(&mut self, ode: &LandingOde, t: f64, y: &[f64; N_STATE], f: &Forces) {
+        if !self.record {
+            return;
+        }
+        self.history.push(HistoryRow {
+            t_s: t,
+            z1_m: y[ix::Z1],
+            z2_m: y[ix::Z2],
+            v1_mps: y[ix::V1],
+            v2_mps: y[ix::V2],
+            stroke_m: f.stroke_m,
+            stroke_rate_mps: f.stroke_rate_mps,
+            ground_force_n: f.ground_force_n,
+            drag_force_n: f.drag_force_n,
+            strut_force_n: f.strut_force_n,
+            hydraulic_force_n: f.hydraulic_force_n,
+            air_force_n: f.air_force_n,
+            friction_force_n: f.friction_force_n,
+            normal_force_n: f.normal_force_n,
+            upper_accel_g: -f.a1_mps2 / G,
+            lower_accel_g: -f.a2_mps2 / G,
+            locked: if matches!(ode.d.phase, Phase::Locked { .. }) { 1.0 } else { 0.0 },
+        });
+    }
 }
 
 /// One step of the chosen method: the new state with its forces and derivative, the interpolant
@@ -178,7 +189,29 @@ struct Step {
     err: [f64; N_STATE],
 }
 
-fn take_step(ode: &mut LandingOde, method: Method, t: f64, y: &[f64; N_STATE], k: &[f64; N_STATE], h: f64) -> Step {
+/// A `flight` step is the exact motion of the rigid gear in free flight (`flight_time_s`).
+fn take_step(
+    ode: &mut LandingOde,
+    method: Method,
+    flight: bool,
+    t: f64,
+    y: &[f64; N_STATE],
+    k: &[f64; N_STATE],
+    h: f64,
+) -> Step {
+    if flight {
+        // Constant acceleration; no strut, tire or wheel motion, so no work is done.
+        let a = G - ode.c.lift_n / (ode.c.m1 + ode.c.m2);
+        let dz = y[ix::V1] * h + 0.5 * a * h * h;
+        let mut y1 = *y;
+        y1[ix::Z1] += dz;
+        y1[ix::Z2] += dz;
+        y1[ix::V1] += a * h;
+        y1[ix::V2] = y1[ix::V1];
+        let k1 = ode.rhs(t + h, &y1);
+        // The cubic Hermite interpolant is exact for this quadratic motion.
+        return Step { y: y1, f: ode.last, k: k1, dense: Dense::hermite(t, h, y, k, &y1, &k1), err: [0.0; N_STATE] };
+    }
     match method {
         Method::Dopri5 { .. } => {
             let st = ode::dopri5_step(ode, t, y, k, h);
@@ -190,6 +223,59 @@ fn take_step(ode: &mut LandingOde, method: Method, t: f64, y: &[f64; N_STATE], k
             Step { y: y1, f: ode.last, k: k1, dense: Dense::hermite(t, h, y, k, &y1, &k1), err: [0.0; N_STATE] }
         }
     }
+}
+
+/// The time to the next tire contact when the gear is in a flight that is one rigid body:
+/// airborne, the strut locked at top-out (which holds it in tension) and lift below the weight,
+/// so that it falls back with the constant acceleration `a = g - L / M`. The root of
+/// `z2 + v t + a t^2 / 2 = 0` is taken in the form without cancellation for either sign of `v`.
+fn flight_time_s(c: &CaseConstants, landing: &LandingConditions, d: &Discrete, in_contact: bool, y: &[f64; N_STATE]) -> Option<f64> {
+    let rigid_at_top_out = matches!(d.phase, Phase::Locked { stroke_m } if stroke_m == 0.0);
+    if in_contact || y[ix::Z2] >= 0.0 || !rigid_at_top_out || landing.lift_factor >= 1.0 {
+        return None;
+    }
+    let a = G - c.lift_n / (c.m1 + c.m2);
+    let (z, v) = (y[ix::Z2], y[ix::V1]);
+    let root = (v * v - 2.0 * a * z).sqrt();
+    Some(if v >= 0.0 { -2.0 * z / (v + root) } else { (root - v) / a })
+}
+
+/// Accept a step of length `h` from `t` that ends at an event: sample its middle and its end,
+/// carry out the events that `fired`, and restart the integration there. Returns the new
+/// time, state, derivative and event values.
+#[allow(clippy::too_many_arguments)]
+fn finish_at_event(
+    ode: &mut LandingOde,
+    run: &mut Run,
+    t: f64,
+    h: f64,
+    step: Step,
+    fired: &[bool; N_EVENTS],
+    rising: &[bool; N_EVENTS],
+) -> (f64, [f64; N_STATE], [f64; N_STATE], [f64; N_EVENTS]) {
+    let te = t + h;
+    run.dense = [run.dense[1], Some((step.dense, te))];
+    let ym = step.dense.eval(0.5);
+    let fm = ode.forces(&ym);
+    run.sample(ode, t + 0.5 * h, &ym, &fm);
+    run.sample(ode, te, &step.y, &step.f);
+    let mut y = step.y;
+    apply_events(ode, run, fired, rising, te, &mut y, &step.f);
+    // The discrete state changed: no parabola or refinement may reach back across it.
+    run.peaks.break_segment();
+    run.dense = [None, None];
+    let k = ode.rhs(te, &y);
+    let f = ode.last;
+    run.sample(ode, te, &y, &f);
+    let mut g = event_values(ode.gear, &ode.c, &ode.d, &y, &f);
+    // A function that fired starts from 0, which triggers no direction: the event cannot fire
+    // again before its function has left zero and crossed back.
+    for e in 0..N_EVENTS {
+        if fired[e] {
+            g[e] = 0.0;
+        }
+    }
+    (te, y, k, g)
 }
 
 /// Simulate one landing from first tire contact.
@@ -233,13 +319,14 @@ pub fn simulate(gear: &GearParams, landing: &LandingConditions, opts: &SolverOpt
 
     let mut t = 0.0;
     let mut k = ode.rhs(t, &y);
-    let mut f = ode.last;
+    let f = ode.last;
     run.sample(&mut ode, t, &y, &f);
     let mut g = event_values(gear, &ode.c, &ode.d, &y, &f);
     let (mut h, rtol) = match opts.method {
         Method::Dopri5 { rtol } => (1e-4f64.min(opts.max_step_s), rtol),
         Method::Rk4 { dt_s } => (dt_s, 0.0),
     };
+    let h_start = h;
     let atol: [f64; N_STATE] = std::array::from_fn(|i| rtol * scale[i]);
     let (mut steps, mut rejected) = (0u32, 0u32);
 
@@ -252,9 +339,34 @@ pub fn simulate(gear: &GearParams, landing: &LandingConditions, opts: &SolverOpt
             run.end = Some((EndReason::TimeLimit, None));
             break;
         }
+        let flight = if opts.exact_flights { flight_time_s(&c, landing, &ode.d, run.in_contact, &y) } else { None };
+        if let Some(t_contact) = flight {
+            // The whole flight in one step, ending at the contact event (or the time limit).
+            let he = t_contact.min(opts.max_time_s - t);
+            let step = take_step(&mut ode, opts.method, true, t, &y, &k, he);
+            steps += 1;
+            // The recorded history gets the flight at the longest step's spacing (the motion
+            // is exact; these rows are not samples of the peaks).
+            let first_row = run.history.len();
+            if run.record {
+                let n = (he / opts.max_step_s).ceil().max(1.0) as usize;
+                for i in 1..n {
+                    let ys = step.dense.eval(i as f64 / n as f64);
+                    run.record_row(&ode, t + he * i as f64 / n as f64, &ys, &forces::evaluate(gear, &c, &ode.d, &ys));
+                }
+            }
+            let mut fired = [false; N_EVENTS];
+            fired[ev::CONTACT] = he == t_contact;
+            let mut rising = [false; N_EVENTS];
+            rising[ev::CONTACT] = true;
+            (t, y, k, g) = finish_at_event(&mut ode, &mut run, t, he, step, &fired, &rising);
+            run.history[first_row..].sort_by(|a, b| a.t_s.total_cmp(&b.t_s));
+            h = h_start;
+            continue;
+        }
         let h_try = h.min(opts.max_step_s).min(opts.max_time_s - t);
         // One step: new state, its forces and derivative, the dense output, the error norm.
-        let step = take_step(&mut ode, opts.method, t, &y, &k, h_try);
+        let step = take_step(&mut ode, opts.method, false, t, &y, &k, h_try);
         let (y1, f1, k1, dense) = (step.y, step.f, step.k, step.dense);
         let err = match opts.method {
             Method::Dopri5 { .. } => ode::error_norm(&step.err, &y, &y1, rtol, &atol),
@@ -293,36 +405,13 @@ pub fn simulate(gear: &GearParams, landing: &LandingConditions, opts: &SolverOpt
         if theta_ev.is_finite() {
             // Redo the step up to the event, so that no stage sees past the switch or kink.
             let he = theta_ev * h_try;
-            let Step { y: ye, f: fe, dense, .. } = take_step(&mut ode, opts.method, t, &y, &k, he);
-            let te = t + he;
-            run.dense = [run.dense[1], Some((dense, te))];
-            let ym = dense.eval(0.5);
-            let fm = ode.forces(&ym);
-            run.sample(&mut ode, t + 0.5 * he, &ym, &fm);
-            run.sample(&mut ode, te, &ye, &fe);
+            let step = take_step(&mut ode, opts.method, false, t, &y, &k, he);
             // Every event whose root is here (within the root finder's resolution).
             let fired: [bool; N_EVENTS] = std::array::from_fn(|e| roots[e] <= theta_ev + 1e-9);
             // The direction of each crossing, from the side it started on (the event state may
             // lie a hair before the root).
             let rising: [bool; N_EVENTS] = std::array::from_fn(|e| g[e] < 0.0);
-            let mut ye = ye;
-            apply_events(&mut ode, &mut run, &fired, &rising, te, &mut ye, &fe);
-            // The discrete state changed: no parabola or refinement may reach back across it.
-            run.peaks.break_segment();
-            run.dense = [None, None];
-            t = te;
-            y = ye;
-            k = ode.rhs(t, &y);
-            f = ode.last;
-            run.sample(&mut ode, t, &y, &f);
-            g = event_values(gear, &ode.c, &ode.d, &y, &f);
-            // A function that fired starts from 0, which triggers no direction: the event cannot
-            // fire again before its function has left zero and crossed back.
-            for e in 0..N_EVENTS {
-                if fired[e] {
-                    g[e] = 0.0;
-                }
-            }
+            (t, y, k, g) = finish_at_event(&mut ode, &mut run, t, he, step, &fired, &rising);
             h = h_next;
         } else {
             run.dense = [run.dense[1], Some((dense, t + h_try))];
@@ -331,8 +420,7 @@ pub fn simulate(gear: &GearParams, landing: &LandingConditions, opts: &SolverOpt
             t += h_try;
             y = y1;
             k = k1;
-            f = f1;
-            run.sample(&mut ode, t, &y, &f);
+            run.sample(&mut ode, t, &y, &f1);
             g = g1;
             h = h_next;
         }
