@@ -39,6 +39,39 @@ impl LandingSpec {
     }
 }
 
+/// Which load factor a design value is (regulations.md §1.6).
+#[derive(Clone, Copy, Debug, Default, PartialEq, Eq)]
+pub enum LoadFactorKind {
+    /// The limit inertia load factor at the centre of gravity, n_ground + L (the default).
+    #[default]
+    Inertia,
+    /// The ground reaction load factor, F_v / W.
+    Ground,
+}
+
+impl LoadFactorKind {
+    /// The metric of `cases.parquet` that this load factor is.
+    pub fn metric(self) -> &'static str {
+        match self {
+            LoadFactorKind::Inertia => "inertia_load_factor",
+            LoadFactorKind::Ground => "ground_load_factor",
+        }
+    }
+}
+
+/// The `[design]` table: the design values regulatory checks compare with, each optional. SI.
+#[derive(Clone, Copy, Debug, Default, PartialEq)]
+pub struct DesignSpec {
+    /// The design limit load factor (> 0).
+    pub limit_load_factor: Option<f64>,
+    /// Which load factor `limit_load_factor` is.
+    pub load_factor: LoadFactorKind,
+    /// The ultimate vertical ground force the gear is designed for, N.
+    pub ultimate_ground_force_n: Option<f64>,
+    /// Wing loading W/S of the airplane, Pa (the Part 23 descent velocity depends on it).
+    pub wing_loading_pa: Option<f64>,
+}
+
 /// A gear file, read and checked.
 #[derive(Clone, Debug, PartialEq)]
 pub struct GearFile {
@@ -54,6 +87,8 @@ pub struct GearFile {
     pub gear: GearParams,
     /// The reference landing of `[landing]`, after the overrides.
     pub landing: LandingSpec,
+    /// The design values of `[design]`.
+    pub design: DesignSpec,
 }
 
 /// Reads the gear file at `path` and applies `overrides` (KEY, VALUE pairs, see
@@ -122,6 +157,10 @@ pub(crate) fn read_file(table: &Table, path: &Path) -> Result<GearFile, GearErro
         Some(sec) => read_landing(&sec)?,
         None => LandingSpec::default(),
     };
+    let design = match top.table("design")? {
+        Some(sec) => read_design(&sec)?,
+        None => DesignSpec::default(),
+    };
     Ok(GearFile {
         name,
         description,
@@ -129,6 +168,7 @@ pub(crate) fn read_file(table: &Table, path: &Path) -> Result<GearFile, GearErro
         path: path.to_path_buf(),
         gear: GearParams { mass, strut, tire },
         landing,
+        design,
     })
 }
 
@@ -159,5 +199,27 @@ fn read_landing(sec: &Section) -> Result<LandingSpec, GearError> {
         sink_rate_mps: optional("sink_rate", Bound::NonNegative)?,
         lift_factor: sec.number_in("lift_factor", Bound::Range { lo: 0.0, lo_open: false, hi: 2.0, hi_open: false })?,
         forward_speed_mps: optional("forward_speed", Bound::NonNegative)?,
+    })
+}
+
+fn read_design(sec: &Section) -> Result<DesignSpec, GearError> {
+    let optional = |name: &str| -> Result<Option<f64>, GearError> {
+        sec.quantity(name)?.map(|v| sec.check(&v, Bound::Positive)).transpose()
+    };
+    let load_factor = match sec.text("load_factor")?.as_deref() {
+        None | Some("inertia") => LoadFactorKind::Inertia,
+        Some("ground") => LoadFactorKind::Ground,
+        Some(other) => {
+            return Err(sec.bad(
+                "load_factor",
+                format!("\"{other}\" is not a load factor: write \"inertia\" (n_ground + L, the default) or \"ground\" (F_v / W)"),
+            ));
+        }
+    };
+    Ok(DesignSpec {
+        limit_load_factor: sec.number_in("limit_load_factor", Bound::Positive)?,
+        load_factor,
+        ultimate_ground_force_n: optional("ultimate_ground_force")?,
+        wing_loading_pa: optional("wing_loading")?,
     })
 }

@@ -26,7 +26,7 @@ mod tests;
 
 pub use dimension::Dimension;
 pub use error::{GearError, QuantityError};
-pub use file::{GearFile, LandingSpec, load_gear, parse_gear};
+pub use file::{DesignSpec, GearFile, LandingSpec, LoadFactorKind, load_gear, parse_gear};
 pub use overrides::split_assignment;
 pub use quantity::parse_quantity;
 pub use template::{GearTemplate, Setter};

@@ -123,6 +123,14 @@ pub(crate) const TIRE: &[Field] = &[
 pub(crate) const LANDING: &[Field] =
     &[f("sink_rate", Quantity(D::Velocity)), f("lift_factor", Number), f("forward_speed", Quantity(D::Velocity))];
 
+/// `[design]`: the design values that regulatory checks compare with (regulations.md §1.6, §2).
+pub(crate) const DESIGN: &[Field] = &[
+    f("limit_load_factor", Number),
+    f("load_factor", Text),
+    f("ultimate_ground_force", Quantity(D::Force)),
+    f("wing_loading", Quantity(D::Pressure)),
+];
+
 /// The top level of a gear file.
 pub(crate) const TOP: &[Field] = &[
     f("name", Text),
@@ -132,6 +140,7 @@ pub(crate) const TOP: &[Field] = &[
     f("strut", Kind::Table(STRUT)),
     f("tire", Kind::Table(TIRE)),
     f("landing", Kind::Table(LANDING)),
+    f("design", Kind::Table(DESIGN)),
 ];
 
 impl Field {

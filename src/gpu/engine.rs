@@ -70,11 +70,12 @@ impl Engine for GpuEngine {
                     self.recomputed += back.len() as u64;
                     return results
                         .iter()
-                        .map(|r| {
+                        .zip(cases)
+                        .map(|(r, case)| {
                             if r.needs_cpu() {
                                 cpu.next().expect("one CPU result per case handed back")
                             } else {
-                                r.to_outcome()
+                                r.to_outcome(case)
                             }
                         })
                         .collect();

@@ -8,7 +8,7 @@
 use crate::engine::CaseInput;
 use crate::model::params::{self as model, MAX_PIN_POINTS, MAX_TIRE_SEGMENTS, MAX_TIRE_TABLE, TireLaw};
 use crate::solver::peaks::{N_METRICS, metric};
-use crate::solver::{Breakout, EndReason, Method, Outcome, SolverOptions, Status};
+use crate::solver::{Breakout, EndReason, Method, Outcome, SolverOptions, Status, load_factors};
 use bytemuck::{Pod, Zeroable};
 
 /// Tire law codes of `TireParams::law`.
@@ -385,7 +385,7 @@ impl CaseResult {
 
     /// The `Outcome` of this result (no history), as `solver::simulate` builds it. A result with
     /// codes the shader never writes is reported as `diverged`, never trusted.
-    pub fn to_outcome(&self) -> Outcome {
+    pub fn to_outcome(&self, case: &CaseInput) -> Outcome {
         let known = Status::ALL.iter().find(|s| **s as u32 == self.status);
         let end = END_REASONS.get(self.end_reason as usize);
         let (status, end_reason) = match (known, end) {
@@ -394,10 +394,14 @@ impl CaseResult {
         };
         let b = |j: usize| f64::from(self.best[j]);
         let bt = |j: usize| f64::from(self.best_t[j]);
+        let (ground_load_factor, inertia_load_factor) =
+            load_factors(&case.gear, &case.landing, b(metric::GROUND_FORCE));
         Outcome {
             status,
             end_reason,
             peak_ground_force_n: b(metric::GROUND_FORCE),
+            ground_load_factor,
+            inertia_load_factor,
             time_peak_ground_force_s: bt(metric::GROUND_FORCE),
             peak_strut_force_n: b(metric::STRUT_FORCE),
             time_peak_strut_force_s: bt(metric::STRUT_FORCE),

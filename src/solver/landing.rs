@@ -8,7 +8,7 @@
 
 use super::events::{self, N_EVENTS, crossed, ev, event_values};
 use super::ode::{self, Dense, OdeSystem};
-use super::outcome::{Breakout, EndReason, HistoryRow, Outcome, Status};
+use super::outcome::{Breakout, EndReason, HistoryRow, Outcome, Status, load_factors};
 use super::peaks::{N_METRICS, PeakTracker, metric};
 use crate::model::forces::{self, CaseConstants, Forces};
 use crate::model::params::{GearParams, LandingConditions};
@@ -451,10 +451,13 @@ pub fn simulate(gear: &GearParams, landing: &LandingConditions, opts: &SolverOpt
     let energy_ref = (ke0 + work_in.abs()).max(f64::MIN_POSITIVE);
     let peak_strut = p.best[metric::STRUT_FORCE];
     let max_stroke = p.best[metric::STROKE].max(0.0);
+    let (n_ground, n_inertia) = load_factors(gear, landing, p.best[metric::GROUND_FORCE]);
     Outcome {
         status,
         end_reason,
         peak_ground_force_n: p.best[metric::GROUND_FORCE],
+        ground_load_factor: n_ground,
+        inertia_load_factor: n_inertia,
         time_peak_ground_force_s: p.best_t[metric::GROUND_FORCE],
         peak_strut_force_n: peak_strut,
         time_peak_strut_force_s: p.best_t[metric::STRUT_FORCE],

@@ -9,4 +9,4 @@ pub mod outcome;
 pub mod peaks;
 
 pub use landing::{DEFAULT_RTOL, Method, SolverOptions, simulate};
-pub use outcome::{Breakout, EndReason, HistoryRow, Outcome, Status};
+pub use outcome::{Breakout, EndReason, HistoryRow, Outcome, Status, load_factors};

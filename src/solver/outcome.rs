@@ -1,6 +1,9 @@
 //! What one landing produces: its status, the metrics of the contract (§5) and, on request, a
 //! time history.
 
+use crate::model::params::{GearParams, LandingConditions};
+use crate::units::G;
+
 /// How a case ended, as the contract's `status` column. Codes are shared with the GPU path.
 #[derive(Clone, Copy, Debug, PartialEq, Eq, Hash)]
 #[repr(u32)]
@@ -136,6 +139,11 @@ pub struct Outcome {
     pub peak_ground_force_n: f64,
     /// When, s.
     pub time_peak_ground_force_s: f64,
+    /// Ground reaction load factor n_ground = F_v,max / W, with W the static weight on the gear
+    /// (both masses): regulations.md §1.6, 23.473(e).
+    pub ground_load_factor: f64,
+    /// Limit inertia load factor at the centre of gravity, n_ground + L (lift / weight).
+    pub inertia_load_factor: f64,
     /// Largest axial strut force, N.
     pub peak_strut_force_n: f64,
     /// When, s.
@@ -191,6 +199,8 @@ impl Outcome {
         vec![
             ("peak_ground_force_n", v(self.peak_ground_force_n)),
             ("time_peak_ground_force_s", v(self.time_peak_ground_force_s)),
+            ("ground_load_factor", v(self.ground_load_factor)),
+            ("inertia_load_factor", v(self.inertia_load_factor)),
             ("peak_strut_force_n", v(self.peak_strut_force_n)),
             ("time_peak_strut_force_s", v(self.time_peak_strut_force_s)),
             ("peak_upper_accel_g", v(self.peak_upper_accel_g)),
@@ -210,4 +220,13 @@ impl Outcome {
             ("end_time_s", Some(self.end_time_s)),
         ]
     }
+}
+
+/// The load factors of a landing whose largest ground force is `peak_ground_force_n`:
+/// (n_ground, n_inertia) with n_ground = F_v,max / W and n_inertia = n_ground + L, for a rigid
+/// airplane with constant lift (regulations.md §1.6, from 23.473(d), (e)).
+pub fn load_factors(gear: &GearParams, landing: &LandingConditions, peak_ground_force_n: f64) -> (f64, f64) {
+    let weight_n = (gear.mass.upper_kg + gear.mass.lower_kg) * G;
+    let n_ground = peak_ground_force_n / weight_n;
+    (n_ground, n_ground + landing.lift_factor)
 }
