@@ -122,7 +122,7 @@ pub fn parse_quantity(text: &str, dim: Dimension) -> Result<f64, QuantityError> 
     let split = number_end(t);
     let no_number = || QuantityError::NoNumber { text: t.to_string(), expected: dim };
     if split == 0 {
-        return Err(no_number());
+        return Err(if names_non_finite(t) { QuantityError::NotFinite { text: t.to_string() } } else { no_number() });
     }
     let number: f64 = t[..split].parse().map_err(|_| no_number())?;
     let unit_text = t[split..].trim();
@@ -147,6 +147,13 @@ pub fn parse_quantity(text: &str, dim: Dimension) -> Result<f64, QuantityError> 
         }
     }
     finite(number * factor, t)
+}
+
+/// Whether `t` starts with NaN or infinity spelled as a word (`NaN ft^3`, `-inf psi`), which
+/// deserves "not finite" rather than "no number".
+fn names_non_finite(t: &str) -> bool {
+    let word: String = t.trim_start_matches(['+', '-']).chars().take_while(char::is_ascii_alphabetic).collect();
+    ["nan", "inf", "infinity"].iter().any(|w| word.eq_ignore_ascii_case(w))
 }
 
 fn finite(v: f64, text: &str) -> Result<f64, QuantityError> {
@@ -400,7 +407,9 @@ mod tests {
     fn malformed_strings() {
         assert!(matches!(parse_quantity("", Length), Err(QuantityError::Empty { .. })));
         assert!(matches!(parse_quantity("in 3", Length), Err(QuantityError::NoNumber { .. })));
-        assert!(matches!(parse_quantity("nan m", Length), Err(QuantityError::NoNumber { .. })));
+        assert!(matches!(parse_quantity("nan m", Length), Err(QuantityError::NotFinite { .. })));
+        assert!(matches!(parse_quantity("-Infinity psi", Pressure), Err(QuantityError::NotFinite { .. })));
+        assert!(matches!(parse_quantity("info 3", Length), Err(QuantityError::NoNumber { .. })));
         assert!(matches!(parse_quantity("1e999 m", Length), Err(QuantityError::NotFinite { .. })));
         assert!(matches!(parse_quantity("0.08", Area), Err(QuantityError::MissingUnit { .. })));
         assert!(matches!(parse_quantity("3 in^", Length), Err(QuantityError::BadExpression { .. })));

@@ -60,8 +60,14 @@ const fn alt(name: &'static str, kind: Kind, group: &'static str) -> Field {
 use Dimension as D;
 use Kind::{Number, Quantities, Quantity, Tables, Text};
 
-/// `[strut.metering_pin]`.
-pub(crate) const METERING_PIN: &[Field] = &[f("stroke", Quantities(D::Length)), f("area", Quantities(D::Area))];
+/// `[strut.metering_pin]`: the net orifice area at each stroke, either directly (`area`) or as
+/// the annulus between the orifice and the pin (`orifice_diameter`, `pin_diameter`).
+pub(crate) const METERING_PIN: &[Field] = &[
+    f("stroke", Quantities(D::Length)),
+    f("area", Quantities(D::Area)),
+    f("orifice_diameter", Quantity(D::Length)),
+    f("pin_diameter", Quantities(D::Length)),
+];
 
 /// `[mass]`.
 pub(crate) const MASS: &[Field] = &[f("upper", Quantity(D::Mass)), f("lower", Quantity(D::Mass))];

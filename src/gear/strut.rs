@@ -169,10 +169,10 @@ fn read_orifice(sec: &Section) -> Result<OrificeTable, GearError> {
 
 fn read_metering_pin(pin: &Section) -> Result<OrificeTable, GearError> {
     let stroke = pin.require_quantities("stroke")?;
-    let area = pin.require_quantities("area")?;
+    let area = pin_areas(pin)?;
     if stroke.len() != area.len() {
-        let problem = format!("has {} points but stroke has {}: give one area per stroke", area.len(), stroke.len());
-        return Err(pin.bad(pin.key("area"), problem));
+        let problem = format!("has {} points but stroke has {}: give one per stroke", area.len(), stroke.len());
+        return Err(pin.bad(&area.key, problem));
     }
     if !(2..=MAX_PIN_POINTS).contains(&stroke.len()) {
         let problem = format!("needs 2 to {MAX_PIN_POINTS} points, got {}", stroke.len());
@@ -188,7 +188,64 @@ fn read_metering_pin(pin: &Section) -> Result<OrificeTable, GearError> {
             return Err(pin.bad(&stroke[i].key, problem));
         }
         table.stroke_m[i] = stroke[i].v;
-        table.area_m2[i] = pin.check(&area[i], Bound::Positive)?;
+        table.area_m2[i] = area.values[i];
     }
     Ok(table)
+}
+
+/// The net areas of a metering pin, each checked to be > 0, with the key they came from.
+struct PinAreas {
+    /// The key of the array (`strut.metering_pin.area` or `.pin_diameter`), for messages.
+    key: String,
+    /// Net orifice area at each point, m^2.
+    values: Vec<f64>,
+}
+
+impl PinAreas {
+    fn len(&self) -> usize {
+        self.values.len()
+    }
+}
+
+/// `area = [...]`, or the annulus `pi/4 (orifice_diameter^2 - pin_diameter^2)` at each point;
+/// exactly one of the two forms. A pin as wide as its orifice would close it: an error here,
+/// not a division by zero in the hydraulic force.
+fn pin_areas(pin: &Section) -> Result<PinAreas, GearError> {
+    let diameters = pin.has("orifice_diameter") || pin.has("pin_diameter");
+    match (pin.has("area"), diameters) {
+        (true, true) => Err(pin.bad(
+            pin.key("area"),
+            "give either area (the net orifice area) or orifice_diameter and pin_diameter, not both",
+        )),
+        (true, false) | (false, false) => {
+            let area = pin.quantities("area")?.ok_or_else(|| {
+                pin.missing(
+                    "area",
+                    "area = [\"0.08 in^2\", ...] (net orifice area), or orifice_diameter = \"0.5 in\" and \
+                     pin_diameter = [\"0.2 in\", ...],",
+                )
+            })?;
+            let values = area.iter().map(|a| pin.check(a, Bound::Positive)).collect::<Result<_, _>>()?;
+            Ok(PinAreas { key: pin.key("area"), values })
+        }
+        (false, true) => {
+            let hole = pin.require_quantity("orifice_diameter")?;
+            let d_hole = pin.check(&hole, Bound::Positive)?;
+            let pins = pin.require_quantities("pin_diameter")?;
+            let mut values = Vec::with_capacity(pins.len());
+            for p in &pins {
+                let d_pin = pin.check(p, Bound::NonNegative)?;
+                if d_pin >= d_hole {
+                    let problem = format!(
+                        "the pin ({}) is not narrower than its orifice (orifice_diameter {}), so no oil could \
+                         pass: make the pin narrower than the orifice",
+                        p.shown, hole.shown
+                    );
+                    return Err(pin.bad(&p.key, problem));
+                }
+                values.push(PI / 4.0 * (d_hole * d_hole - d_pin * d_pin));
+            }
+            Ok(PinAreas { key: pin.key("pin_diameter"), values })
+        }
+    }
 }

@@ -239,6 +239,28 @@ fn metering_pin() {
 }
 
 #[test]
+fn metering_pin_by_diameters() {
+    let pin = |d: &str| {
+        format!(
+            "metering_pin = {{ stroke = [\"0 in\", \"8 in\"], orifice_diameter = \"0.5 in\", pin_diameter = [\"0.2 in\", \"{d}\"] }}"
+        )
+    };
+    let g = parse(&edit("orifice_area", &pin("0.4 in"))).unwrap();
+    let o = g.gear.strut.orifice;
+    let annulus = |d_in: f64| std::f64::consts::PI / 4.0 * (0.25 - d_in * d_in) * INCH * INCH;
+    assert!(close(o.area_m2[0], annulus(0.2)) && close(o.area_m2[1], annulus(0.4)), "{o:?}");
+    for wide in ["0.5 in", "0.6 in"] {
+        let e = err(&edit("orifice_area", &pin(wide)));
+        assert!(e.contains("strut.metering_pin.pin_diameter[1]: the pin"), "{e}");
+        assert!(e.contains("is not narrower than its orifice"), "{e}");
+    }
+    let both = pin("0.4 in").replace(" }", ", area = [\"0.1 in^2\", \"0.1 in^2\"] }");
+    assert!(err(&edit("orifice_area", &both)).contains("strut.metering_pin.area: give either area"));
+    let no_hole = pin("0.4 in").replace("orifice_diameter = \"0.5 in\", ", "");
+    assert!(err(&edit("orifice_area", &no_hole)).contains("strut.metering_pin.orifice_diameter: missing required key"));
+}
+
+#[test]
 fn linear_and_table_tires() {
     let linear = "model = \"linear\"\ndiameter = \"27 in\"\nloading = [ { slope = \"21.3e3 lbf/ft\", intercept = \"-1080 lbf\" }, { slope = \"108.0e3 lbf/ft\", intercept = \"-41.0e3 lbf\" } ]";
     let text = edit("[tire.hysteresis]", "").replace(
