@@ -30,6 +30,26 @@ pub struct CasesTable {
     columns: Vec<Vec<Cell>>,
     /// Number of rows.
     pub rows: usize,
+    /// Where each row is in the file, for messages.
+    pub places: RowPlaces,
+}
+
+/// Where the rows of a cases file are, for messages: "row 1 (line 3)" in a CSV file, whose
+/// header and quoted line breaks shift the lines, or "row 1" in a Parquet file.
+#[derive(Clone, Debug)]
+pub struct RowPlaces {
+    /// The line (from 1) on which each CSV row starts; `None` for Parquet.
+    csv_lines: Option<Vec<u64>>,
+}
+
+impl RowPlaces {
+    /// Row `row` (from 0, the `case_id`) for a message.
+    pub fn describe(&self, row: usize) -> String {
+        match self.csv_lines.as_ref().and_then(|l| l.get(row)) {
+            Some(line) => format!("row {row} (line {line})"),
+            None => format!("row {row}"),
+        }
+    }
 }
 
 /// How one column's cells are read.
@@ -61,7 +81,7 @@ impl CasesTable {
         let name = &self.names[index];
         let bad = |row: usize, problem: String| CampaignError::CasesFile {
             path: path.to_path_buf(),
-            problem: format!("row {row}, column \"{name}\": {problem}"),
+            problem: format!("{}, column \"{name}\": {problem}", self.places.describe(row)),
         };
         let d = rule.dimension;
         self.columns[index]
@@ -101,7 +121,8 @@ impl CasesTable {
             Some((i, id)) => Err(CampaignError::CasesFile {
                 path: path.to_path_buf(),
                 problem: format!(
-                    "row {i}: case_id is {id}, expected {i}: case ids count rows from 0 (or drop the column)"
+                    "{}, column \"case_id\": is {id}, expected {i}: case ids count rows from 0 (or drop the column)",
+                    self.places.describe(i)
                 ),
             }),
         }
@@ -109,21 +130,42 @@ impl CasesTable {
 }
 
 fn read_csv(path: &Path) -> Result<CasesTable, String> {
-    let mut reader = csv::ReaderBuilder::new().trim(csv::Trim::All).from_path(path).map_err(|e| e.to_string())?;
-    let names: Vec<String> = reader.headers().map_err(|e| e.to_string())?.iter().map(str::to_string).collect();
+    let mut reader = csv::ReaderBuilder::new().trim(csv::Trim::All).from_path(path).map_err(csv_problem)?;
+    let names: Vec<String> = reader.headers().map_err(csv_problem)?.iter().map(str::to_string).collect();
     let mut columns: Vec<Vec<Cell>> = names.iter().map(|_| Vec::new()).collect();
-    for (row, record) in reader.records().enumerate() {
-        let record = record.map_err(|e| format!("row {row}: {e}"))?;
+    let mut lines = Vec::new();
+    for record in reader.records() {
+        let record = record.map_err(csv_problem)?;
+        lines.push(record.position().map_or(0, csv::Position::line));
         for (col, cell) in record.iter().enumerate() {
             columns[col].push(Cell::Text(cell.to_string()));
         }
     }
     let rows = columns.first().map_or(0, Vec::len);
-    Ok(CasesTable { names, columns, rows })
+    Ok(CasesTable { names, columns, rows, places: RowPlaces { csv_lines: Some(lines) } })
+}
+
+/// A CSV reading error, with its line and what to do.
+fn csv_problem(e: csv::Error) -> String {
+    match e.kind() {
+        csv::ErrorKind::Io(io) => {
+            format!("cannot read the cases file: {io}; give its path relative to the campaign file")
+        }
+        csv::ErrorKind::UnequalLengths { pos, expected_len, len } => format!(
+            "line {}: has {len} cells but the header has {expected_len} columns: give one cell per column",
+            pos.as_ref().map_or(0, csv::Position::line)
+        ),
+        csv::ErrorKind::Utf8 { pos, .. } => format!(
+            "line {}: is not UTF-8 text: save the cases file as UTF-8",
+            pos.as_ref().map_or(0, csv::Position::line)
+        ),
+        _ => e.to_string(),
+    }
 }
 
 fn read_parquet(path: &Path) -> Result<CasesTable, String> {
-    let file = File::open(path).map_err(|e| e.to_string())?;
+    let file = File::open(path)
+        .map_err(|e| format!("cannot read the cases file: {e}; give its path relative to the campaign file"))?;
     let builder = ParquetRecordBatchReaderBuilder::try_new(file).map_err(|e| e.to_string())?;
     let names: Vec<String> = builder.schema().fields().iter().map(|f| f.name().clone()).collect();
     let mut columns: Vec<Vec<Cell>> = names.iter().map(|_| Vec::new()).collect();
@@ -135,7 +177,7 @@ fn read_parquet(path: &Path) -> Result<CasesTable, String> {
         }
     }
     let rows = columns.first().map_or(0, Vec::len);
-    Ok(CasesTable { names, columns, rows })
+    Ok(CasesTable { names, columns, rows, places: RowPlaces { csv_lines: None } })
 }
 
 /// Appends the cells of one Parquet column chunk; a null is an error later (as NaN).

@@ -509,7 +509,7 @@ impl Fields<'_> {
 }
 
 /// A TOML value as the user wrote it, roughly.
-fn show(v: &Value) -> String {
+pub(crate) fn show(v: &Value) -> String {
     match v {
         Value::String(s) => format!("\"{s}\""),
         Value::Integer(i) => i.to_string(),

@@ -17,8 +17,8 @@ use std::path::{Path, PathBuf};
 use rayon::prelude::*;
 use sha2::{Digest, Sha256};
 
-use super::cases_file::{CasesTable, ColumnRule};
-use super::distributions::{Distribution, closest};
+use super::cases_file::{CasesTable, ColumnRule, RowPlaces};
+use super::distributions::{Distribution, closest, show};
 use super::error::CampaignError;
 use super::sampling::{Sampler, Sampling};
 use super::spec::{CampaignSpec, KEYS};
@@ -49,8 +49,12 @@ pub struct Input {
 #[derive(Clone, Debug)]
 enum Source {
     Sampler(Box<Sampler>),
-    /// Columns of a cases file, one per input.
-    Table(Vec<Vec<f64>>),
+    /// A cases file: its path, where its rows are, and its columns (one per input).
+    Table {
+        path: PathBuf,
+        places: RowPlaces,
+        columns: Vec<Vec<f64>>,
+    },
 }
 
 /// A campaign, checked and ready to run.
@@ -182,7 +186,7 @@ impl Campaign {
             }
             (None, Some(file)) => {
                 let file_path = dir.join(file);
-                let (setters, inputs, columns) = read_cases_file(path, &file_path, &template)?;
+                let (setters, inputs, columns, places) = read_cases_file(path, &file_path, &template)?;
                 let rows = columns.first().map_or(0, Vec::len) as u64;
                 if let Some(n) = spec.cases.filter(|&n| n != rows) {
                     return Err(bad(
@@ -201,7 +205,8 @@ impl Campaign {
                     None => rows,
                 };
                 let sha = std::fs::read(&file_path).map(|b| sha256_hex(&b)).ok();
-                (setters, inputs, cases, overrides.seed.or(spec.seed).unwrap_or(0), Source::Table(columns), sha)
+                let seed = overrides.seed.or(spec.seed).unwrap_or(0);
+                (setters, inputs, cases, seed, Source::Table { path: file_path, places, columns }, sha)
             }
         };
 
@@ -259,12 +264,15 @@ impl Campaign {
     /// Every case is a valid gear: each row of a cases file, or every combination of the
     /// extreme values of the distributions.
     fn check_ranges(&self) -> Result<(), CampaignError> {
-        if let Source::Table(_) = &self.source {
+        if let Source::Table { path, places, .. } = &self.source {
             let n_in = self.inputs.len();
             return (0..self.cases).into_par_iter().try_for_each(|case| {
                 let mut row = vec![0.0; n_in];
                 self.draw(case, &mut row);
-                self.case_input_exact(case, &row).map(|_| ())
+                self.template.apply_exact(&self.setters, &row).map(|_| ()).map_err(|e| CampaignError::CasesFile {
+                    path: path.clone(),
+                    problem: format!("{}: the gear reader says: {e}; correct the row", places.describe(case as usize)),
+                })
             });
         }
         self.template.check_extremes(&self.setters, &self.ranges()).map_err(|(values, e)| {
@@ -285,8 +293,8 @@ impl Campaign {
     pub fn draw(&self, case: u64, out: &mut [f64]) {
         match &self.source {
             Source::Sampler(s) => s.draw(case, out),
-            Source::Table(cols) => {
-                for (o, c) in out.iter_mut().zip(cols) {
+            Source::Table { columns, .. } => {
+                for (o, c) in out.iter_mut().zip(columns) {
                     *o = c[case as usize];
                 }
             }
@@ -340,6 +348,11 @@ fn read_spec(text: &str, path: &Path) -> Result<CampaignSpec, CampaignError> {
             return Err(CampaignError::Bad { path: path.to_path_buf(), key: key.clone(), problem });
         }
     }
+    for (key, value) in &table {
+        if let Some(problem) = type_problem(key, value) {
+            return Err(CampaignError::Bad { path: path.to_path_buf(), key: key.clone(), problem });
+        }
+    }
     for key in ["name", "gear"] {
         if !table.contains_key(key) {
             let example = if key == "name" { "name = \"my-campaign\"" } else { "gear = \"gears/naca1154.toml\"" };
@@ -351,6 +364,22 @@ fn read_spec(text: &str, path: &Path) -> Result<CampaignSpec, CampaignError> {
         }
     }
     toml::from_str(text).map_err(syntax)
+}
+
+/// What is wrong with the type of top-level `value` under `key`, if anything. Checked here so
+/// that serde's "invalid type" never reaches the user as a syntax error.
+fn type_problem(key: &str, value: &toml::Value) -> Option<String> {
+    use toml::Value;
+    let shown = show(value);
+    match (key, value) {
+        ("cases" | "seed", Value::Integer(i)) if *i >= 0 => None,
+        ("cases", _) => Some(format!("expected a whole number of cases >= 0, such as cases = 100_000, got {shown}")),
+        ("seed", _) => Some(format!("expected a whole number >= 0, such as seed = 20261212, got {shown}")),
+        ("inputs", Value::Table(_)) => None,
+        ("inputs", _) => Some(format!("expected a table [inputs] of key = {{ dist = ... }}, got {shown}")),
+        (_, Value::String(_)) => None,
+        _ => Some(format!("expected a string in quotes, got {shown}")),
+    }
 }
 
 /// Setters and inputs of `[inputs]`, in sorted key order.
@@ -401,8 +430,8 @@ fn setter(
     Ok(s)
 }
 
-/// The setters, inputs and value columns of a cases file.
-type CasesColumns = (Vec<Setter>, Vec<Input>, Vec<Vec<f64>>);
+/// The setters, inputs and value columns of a cases file, and where its rows are.
+type CasesColumns = (Vec<Setter>, Vec<Input>, Vec<Vec<f64>>, RowPlaces);
 
 /// Setters, inputs and value columns of a cases file, in sorted key order.
 fn read_cases_file(path: &Path, file_path: &Path, template: &GearTemplate) -> Result<CasesColumns, CampaignError> {
@@ -411,13 +440,27 @@ fn read_cases_file(path: &Path, file_path: &Path, template: &GearTemplate) -> Re
     order.sort_by(|&a, &b| table.names[a].cmp(&table.names[b]));
     let (mut setters, mut inputs, mut columns) = (Vec::new(), Vec::new(), Vec::new());
     let mut seen = HashMap::new();
+    let in_header = |name: &str, problem: String| CampaignError::CasesFile {
+        path: file_path.to_path_buf(),
+        problem: format!("column \"{name}\" of the header: {problem}"),
+    };
     for i in order {
         let name = &table.names[i];
         if name == "case_id" {
             table.check_case_ids(file_path, i)?;
             continue;
         }
-        let s = setter(path, template, name, &mut seen)?;
+        if name.is_empty() {
+            let problem =
+                format!("column {} has no name: head each column with an input key, such as sink_rate_mps", i + 1);
+            return Err(CampaignError::CasesFile { path: file_path.to_path_buf(), problem });
+        }
+        // Name the cases file and its column, not the campaign's [inputs], which it has none of.
+        let s = setter(path, template, name, &mut seen).map_err(|e| match e {
+            CampaignError::Gear { source, .. } => in_header(name, source.to_string()),
+            CampaignError::Bad { problem, .. } => in_header(name, problem),
+            other => other,
+        })?;
         let rule = ColumnRule { takes_units: s.takes_units(), dimension: s.dimension() };
         columns.push(table.column(file_path, i, &rule)?);
         inputs.push(Input { key: name.clone(), unit: s.unit(), distribution: None });
@@ -429,7 +472,7 @@ fn read_cases_file(path: &Path, file_path: &Path, template: &GearTemplate) -> Re
             problem: "has no input columns: give one column per input key, such as sink_rate_mps".into(),
         });
     }
-    Ok((setters, inputs, columns))
+    Ok((setters, inputs, columns, table.places))
 }
 
 /// SHA-256 of `bytes`, lower-case hex.
