@@ -165,6 +165,13 @@ const CASES: &[(&str, &[&str], &str, &str)] = &[
         "cases = 8 is not a multiple of the grid size 3: give 3 x the",
     ),
     (
+        "campaigns/grid_count_too_large.toml",
+        &["campaigns/grid_count_too_large.toml"],
+        "inputs.\"sink_rate_mps\".count",
+        "grid values are too many",
+    ),
+    ("campaigns/grids_overflow.toml", &["campaigns/grids_overflow.toml"], "inputs", "more cases than can be counted"),
+    (
         "campaigns/inf_parameter.toml",
         &["campaigns/inf_parameter.toml"],
         "inputs.\"strut.discharge_coefficient\".mean",

@@ -31,6 +31,10 @@ pub const U_MIN: f64 = 0.5 / 4_503_599_627_370_496.0;
 /// Largest uniform draw.
 pub const U_MAX: f64 = 1.0 - U_MIN;
 
+/// Most values of one `grid` given by `min`, `max` and `count`: a million points is already far
+/// more than a full factorial can afford, and a larger count would only exhaust memory.
+const MAX_GRID_COUNT: i64 = 1_000_000;
+
 /// Distribution names, for the "did you mean" hint.
 const NAMES: [&str; 8] = ["fixed", "uniform", "normal", "lognormal", "weibull", "choices", "empirical", "grid"];
 
@@ -492,6 +496,11 @@ impl Fields<'_> {
         }
         let (min, max) = (self.quantity("min")?, self.quantity("max")?);
         let count = match self.t.get("count") {
+            Some(Value::Integer(n)) if *n > MAX_GRID_COUNT => {
+                let problem =
+                    format!("{n} grid values are too many (they are held in memory): give at most {MAX_GRID_COUNT}");
+                return Err(self.reader.bad("count", problem));
+            }
             Some(Value::Integer(n)) if *n >= 1 => *n as usize,
             Some(v) => return Err(self.reader.bad("count", format!("expected a whole number >= 1, got {}", show(v)))),
             None => return Err(self.reader.bad("count", "missing: add count = <number of grid values>")),

@@ -154,7 +154,13 @@ impl Campaign {
             (Some(table), None) => {
                 let (setters, inputs) = read_inputs(path, &template, table)?;
                 let dists: Vec<Distribution> = inputs.iter().filter_map(|i| i.distribution.clone()).collect();
-                let grid: u64 = dists.iter().filter_map(|d| d.grid_values()).map(|v| v.len() as u64).product();
+                let grid = dists
+                    .iter()
+                    .filter_map(|d| d.grid_values())
+                    .try_fold(1u64, |n, v| n.checked_mul(v.len() as u64))
+                    .ok_or_else(|| {
+                        bad("inputs", "the grids make more cases than can be counted: use fewer grid values".into())
+                    })?;
                 let has_grid = dists.iter().any(|d| d.grid_values().is_some());
                 let cases = match overrides.cases.or(spec.cases) {
                     Some(n) => n,
