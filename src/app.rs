@@ -1,6 +1,8 @@
 //! Orchestration of the commands: reads inputs, runs the engine, prints results.
 
-use crate::campaign::{Campaign, Overrides, RunOptions, Shard, merge, run_campaign};
+use crate::campaign::{
+    Campaign, Overrides, RunEvent, RunOptions, Shard, WORK_DIR, merge, run_campaign, scheduler_shard,
+};
 use crate::cli::{BenchDevice, Cli, Command, DeviceArg, MethodArg};
 use crate::engine::{CaseInput, Engine};
 use crate::error::Error;
@@ -30,9 +32,26 @@ pub fn run(cli: Cli) -> Result<(), Error> {
             case(&gear, &set, history.as_deref(), json, method, max_time)
         }
         Command::Run { campaign, out, device, adapter, cases, seed, shard, quiet, batch_size } => {
-            let shard = shard.as_deref().map(Shard::parse).transpose()?.unwrap_or(Shard::WHOLE);
+            let explicit = shard.as_deref().map(Shard::parse).transpose()?;
+            // `--shard` wins; else a Slurm array task or Kubernetes Indexed Job takes its shard
+            // from the environment, and writes it to a folder of its own inside DIR.
+            let scheduled = match explicit {
+                Some(_) => None,
+                None => scheduler_shard(&|k| std::env::var(k).ok())?,
+            };
             let campaign = Campaign::load(&campaign, Overrides { cases, seed })?;
-            let out = out.unwrap_or_else(|| PathBuf::from("output").join(&campaign.name));
+            let mut out = out.unwrap_or_else(|| PathBuf::from("output").join(&campaign.name));
+            let shard = match (explicit, scheduled) {
+                (Some(s), _) => s,
+                (None, Some(s)) => {
+                    out = out.join(format!("shard-{}-of-{}", s.shard.index, s.shard.count));
+                    if !quiet {
+                        eprintln!("shard {} from {}: writing {}", s.shard, s.source, out.display());
+                    }
+                    s.shard
+                }
+                (None, None) => Shard::WHOLE,
+            };
             run_cmd(&campaign, device, adapter.as_deref(), shard, out, batch_size, quiet)
         }
         Command::Merge { dirs, out } => {
@@ -61,8 +80,14 @@ fn run_cmd(
         eprintln!("{note}");
     }
     let opts = RunOptions { out_dir: out_dir.clone(), shard, batch_size, device_note: note };
+    let resumed = |from_case: u64, done: u64, total: u64| {
+        eprintln!(
+            "touchdown: resuming the interrupted run in {} from case {from_case} ({done} of {total} cases done)",
+            out_dir.display()
+        );
+    };
     let manifest = if quiet {
-        run_campaign(campaign, engine.as_mut(), &opts, &mut |_, _| {})?
+        run_campaign(campaign, engine.as_mut(), &opts, &mut |_| {})
     } else if std::io::stderr().is_terminal() {
         let total = shard.range(campaign.cases).count() as u64;
         let bar = ProgressBar::new(total);
@@ -70,25 +95,47 @@ fn run_cmd(
             .expect("the progress template is valid");
         bar.set_style(style);
         bar.enable_steady_tick(Duration::from_millis(500));
-        let manifest = run_campaign(campaign, engine.as_mut(), &opts, &mut |done, _| bar.set_position(done));
+        let manifest = run_campaign(campaign, engine.as_mut(), &opts, &mut |event| match event {
+            RunEvent::Resumed { from_case, done, total } => {
+                bar.suspend(|| resumed(from_case, done, total));
+                bar.reset();
+                bar.set_position(done);
+            }
+            RunEvent::Progress { done, .. } => bar.set_position(done),
+        });
         bar.finish_and_clear();
-        manifest?
+        manifest
     } else {
         let started = Instant::now();
-        let mut last = 0.0;
-        run_campaign(campaign, engine.as_mut(), &opts, &mut |done, total| {
-            let t = started.elapsed().as_secs_f64();
-            if t - last >= LOG_INTERVAL_S || done == total {
-                last = t;
-                let rate = done as f64 / t.max(1e-9);
-                eprintln!(
-                    "touchdown: {done}/{total} cases ({:.1} %), {rate:.0} cases/s, ETA {:.0} s",
-                    100.0 * done as f64 / total as f64,
-                    (total - done) as f64 / rate.max(1e-9)
-                );
+        let (mut last, mut first) = (0.0, 0);
+        run_campaign(campaign, engine.as_mut(), &opts, &mut |event| match event {
+            RunEvent::Resumed { from_case, done, total } => {
+                resumed(from_case, done, total);
+                first = done;
             }
-        })?
+            RunEvent::Progress { done, total } => {
+                let t = started.elapsed().as_secs_f64();
+                if t - last >= LOG_INTERVAL_S || done == total {
+                    last = t;
+                    let rate = (done - first) as f64 / t.max(1e-9);
+                    eprintln!(
+                        "touchdown: {done}/{total} cases ({:.1} %), {rate:.0} cases/s, ETA {:.0} s",
+                        100.0 * done as f64 / total as f64,
+                        (total - done) as f64 / rate.max(1e-9)
+                    );
+                }
+            }
+        })
     };
+    let manifest = manifest.map_err(|e| {
+        // A runtime failure keeps the completed batches: say how to pick them up.
+        let work = out_dir.join(WORK_DIR);
+        if e.exit_code() == 3 && work.join("checkpoint.json").is_file() {
+            Error::Interrupted { source: Box::new(e), work_dir: work }
+        } else {
+            e
+        }
+    })?;
     if !quiet {
         print_summary(&manifest, &out_dir);
     }

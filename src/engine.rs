@@ -42,6 +42,10 @@ pub trait Engine: Send {
     fn cases_recomputed_on_cpu(&self) -> u64 {
         0
     }
+    /// Why cases went to the CPU path instead (the device failure), if they did.
+    fn fallback_reason(&self) -> Option<String> {
+        None
+    }
 }
 
 /// The CPU reference path: f64, every core (rayon).

@@ -22,6 +22,15 @@ pub enum Error {
     /// The GPU path could not start or failed (exit 3).
     #[error(transparent)]
     Gpu(#[from] crate::gpu::GpuError),
+    /// A run that failed at runtime with its completed batches kept in its checkpoint (the
+    /// exit code of `source`).
+    #[error("{source}\n  the completed batches are kept in {}: rerun the same command to resume", work_dir.display())]
+    Interrupted {
+        /// What went wrong.
+        source: Box<Error>,
+        /// The checkpoint directory.
+        work_dir: std::path::PathBuf,
+    },
     /// A check or validation failed (exit 1).
     #[error("{0}")]
     Failed(String),
@@ -37,6 +46,7 @@ impl Error {
             | Error::Input(_)
             | Error::Output(OutputError::UnknownFormat { .. }) => 2,
             Error::Output(_) | Error::Gpu(_) => 3,
+            Error::Interrupted { source, .. } => source.exit_code(),
         }
     }
 }

@@ -70,6 +70,25 @@ pub enum CampaignError {
         /// What is wrong.
         problem: String,
     },
+    /// A shard given by a scheduler's environment (Slurm, Kubernetes) that does not make sense.
+    #[error("{vars}: {problem}")]
+    SchedulerShard {
+        /// The environment variables read, `NAME=VALUE`.
+        vars: String,
+        /// What is wrong and how to fix it.
+        problem: String,
+    },
+    /// An output directory holding the checkpoint of a run with other inputs.
+    #[error(
+        "{}: {problem}: rerun the command that started it to resume, or delete this directory to start over",
+        dir.display()
+    )]
+    Resume {
+        /// The checkpoint directory.
+        dir: PathBuf,
+        /// What differs.
+        problem: String,
+    },
     /// Directories given to `merge` that are not the shards of one campaign.
     #[error("merge: {}: {problem}", dir.display())]
     Merge {

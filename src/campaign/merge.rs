@@ -176,6 +176,8 @@ pub fn merge(dirs: &[PathBuf], out: &Path) -> Result<Manifest, Error> {
     manifest.wall_time_s = parts.iter().map(|p| p.manifest.wall_time_s).sum();
     manifest.cases_per_second = m0.cases as f64 / manifest.wall_time_s;
     manifest.cases_recomputed_on_cpu = parts.iter().map(|p| p.manifest.cases_recomputed_on_cpu).sum();
+    manifest.device_failure = parts.iter().find_map(|p| p.manifest.device_failure.clone());
+    manifest.resumed_from_case = None;
     let joined = |get: fn(&Manifest) -> &String| {
         let mut seen: Vec<&str> = Vec::new();
         for p in &parts {

@@ -3,9 +3,11 @@
 //!
 //! `spec` mirrors the TOML; `plan` checks it into a `Campaign`; `distributions`, `normal` and
 //! `sampling` draw case i's inputs as a pure function of (seed, i); `cases_file` reads a table
-//! of explicit cases; `shard` slices a campaign; `runner` runs it; `merge` joins shard outputs.
+//! of explicit cases; `shard` slices a campaign (or takes the slice a scheduler gives); `runner` runs it,
+//! `checkpoint` keeps its completed batches so that a killed run resumes; `merge` joins shard outputs.
 
 mod cases_file;
+mod checkpoint;
 mod distributions;
 mod error;
 mod merge;
@@ -16,12 +18,13 @@ mod sampling;
 mod shard;
 mod spec;
 
+pub use checkpoint::WORK_DIR;
 pub use distributions::{Distribution, Law, U_MAX, U_MIN};
 pub use error::CampaignError;
 pub use merge::merge;
 pub use normal::{cdf as normal_cdf, quantile as normal_quantile};
 pub use plan::{Campaign, Input, Overrides, sha256_hex};
-pub use runner::{DEFAULT_BATCH_SIZE, RESULT_FILES, RunOptions, run_campaign, sample_batch};
+pub use runner::{DEFAULT_BATCH_SIZE, RESULT_FILES, RunEvent, RunOptions, run_campaign, sample_batch};
 pub use sampling::{Permutation, Sampler, Sampling, unit};
-pub use shard::Shard;
+pub use shard::{SHARD_COUNT_VAR, SchedulerShard, Shard, scheduler_shard};
 pub use spec::CampaignSpec;

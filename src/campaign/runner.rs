@@ -3,13 +3,14 @@
 //!
 //! Three stages overlap, joined by bounded channels (one batch in flight between each): a
 //! sampler thread draws the inputs of the next batch and builds its cases, this thread runs the
-//! engine on the current one, and a writer thread encodes the previous one as a Parquet row
-//! group. Memory holds a few batches, whatever the case count. When `cases.parquet` is complete
-//! (still under its temporary name), the statistics are computed from it, and the files are
-//! renamed in the order cases, statistics, exceedance, manifest: the manifest marks a finished
-//! result. Old result files in the directory are removed first, so an error never leaves a mix.
+//! engine on the current one, and a writer thread encodes the previous one as its checkpoint
+//! part (`checkpoint`), one Parquet row group. Memory holds a few batches, whatever the case
+//! count. A rerun of a killed run skips the batches whose parts exist. When every part exists,
+//! `cases.parquet` is assembled from them (still under its temporary name), the statistics are
+//! computed from it, and the files are renamed in the order cases, statistics, exceedance,
+//! manifest: the manifest marks a finished result. Old result files in the directory are
+//! removed first, so an error never leaves a mix.
 
-use std::collections::BTreeMap;
 use std::ops::Range;
 use std::path::{Path, PathBuf};
 use std::sync::mpsc::sync_channel;
@@ -17,16 +18,17 @@ use std::time::Instant;
 
 use rayon::prelude::*;
 
+use super::checkpoint::{Batch, RunIdentity, WorkDir};
 use super::error::CampaignError;
 use super::plan::Campaign;
 use super::shard::Shard;
 use crate::engine::{CaseInput, Engine};
 use crate::error::Error;
 use crate::output::atomic::AtomicFile;
-use crate::output::cases::{CasesWriter, SCHEMA_VERSION, cases_schema, keys};
+use crate::output::cases::{SCHEMA_VERSION, cases_schema, keys};
 use crate::output::statistics::write_statistics;
 use crate::output::{Manifest, OutputError};
-use crate::solver::{Outcome, Status};
+use crate::solver::Outcome;
 
 /// Cases per batch (and per Parquet row group) unless told otherwise.
 pub const DEFAULT_BATCH_SIZE: usize = 65_536;
@@ -49,9 +51,40 @@ pub struct RunOptions {
 
 /// Inputs and cases of one batch, sampled.
 struct Sampled {
-    first: u64,
+    batch: Batch,
     values: Vec<f64>,
     cases: Vec<CaseInput>,
+}
+
+/// One batch computed: its outcomes, how many of them the engine computed on the CPU after a
+/// GPU failure, and why.
+struct Computed {
+    sampled: Sampled,
+    outcomes: Vec<Outcome>,
+    recomputed: u64,
+    device_failure: Option<String>,
+}
+
+/// What a run reports as it goes.
+#[derive(Clone, Copy, Debug, PartialEq, Eq)]
+pub enum RunEvent {
+    /// The output directory held the checkpoint of an interrupted run of the same command:
+    /// `done` of the `total` cases are taken from it, and computing resumes at `from_case`.
+    Resumed {
+        /// The first case still to compute (the end of the range if none is left).
+        from_case: u64,
+        /// Cases already done.
+        done: u64,
+        /// Cases of the run.
+        total: u64,
+    },
+    /// `done` of the `total` cases are computed (after each batch).
+    Progress {
+        /// Cases done.
+        done: u64,
+        /// Cases of the run.
+        total: u64,
+    },
 }
 
 /// Draws cases `range` of `c`: their input values (row-major) and the cases to integrate.
@@ -70,10 +103,11 @@ pub fn sample_batch(c: &Campaign, range: Range<u64>) -> Result<(Vec<f64>, Vec<Ca
     Ok((values, cases))
 }
 
-/// Removes the result files of an earlier run from `dir`.
+/// Removes the result files of an earlier run from `dir`, and the temporary files of one
+/// killed while it wrote them.
 pub(crate) fn clear_results(dir: &Path) -> Result<(), OutputError> {
-    std::fs::create_dir_all(dir).map_err(|source| OutputError::Io { path: dir.to_path_buf(), source })?;
-    for name in RESULT_FILES {
+    std::fs::create_dir_all(dir).map_err(|source| OutputError::CreateDir { path: dir.to_path_buf(), source })?;
+    for name in RESULT_FILES.into_iter().flat_map(|n| [n.to_string(), format!(".{n}.tmp")]) {
         let path = dir.join(name);
         match std::fs::remove_file(&path) {
             Err(e) if e.kind() != std::io::ErrorKind::NotFound => return Err(OutputError::Io { path, source: e }),
@@ -88,13 +122,14 @@ pub(crate) fn commit_all(files: Vec<AtomicFile>) -> Result<(), OutputError> {
     files.into_iter().try_for_each(AtomicFile::commit)
 }
 
-/// Runs shard `opts.shard` of campaign `c` on `engine` into `opts.out_dir`; `progress(done,
-/// total)` is called after each batch. Returns the manifest written.
+/// Runs shard `opts.shard` of campaign `c` on `engine` into `opts.out_dir`, resuming from the
+/// checkpoint of an interrupted run of the same command if the directory holds one; `events`
+/// hears of a resume and of the progress after each batch. Returns the manifest written.
 pub fn run_campaign(
     c: &Campaign,
     engine: &mut dyn Engine,
     opts: &RunOptions,
-    progress: &mut dyn FnMut(u64, u64),
+    events: &mut dyn FnMut(RunEvent),
 ) -> Result<Manifest, Error> {
     if opts.shard.count > c.cases {
         return Err(CampaignError::Shard {
@@ -107,8 +142,23 @@ pub fn run_campaign(
     let range = opts.shard.range(c.cases);
     let total = range.end - range.start;
     let dir = &opts.out_dir;
-    clear_results(dir)?;
     let info = engine.info();
+    let batch = opts.batch_size.max(1) as u64;
+    let identity = RunIdentity {
+        campaign_sha256: c.campaign_sha256.clone(),
+        gear_sha256: c.gear_sha256.clone(),
+        cases_file_sha256: c.cases_file_sha256.clone(),
+        seed: c.seed,
+        cases: c.cases,
+        shard: opts.shard.to_string(),
+        case_range: [range.start, range.end],
+        batch_size: batch,
+        device: info.device.clone(),
+        precision: info.precision.clone(),
+        touchdown_version: env!("CARGO_PKG_VERSION").to_string(),
+    };
+    let (work, resumed) = WorkDir::open(dir, &identity)?;
+    clear_results(dir)?;
     let metadata = vec![
         (keys::SCHEMA_VERSION, SCHEMA_VERSION.to_string()),
         (keys::VERSION, env!("CARGO_PKG_VERSION").to_string()),
@@ -122,56 +172,63 @@ pub fn run_campaign(
         (keys::CAMPAIGN_TOML, c.campaign_toml.clone()),
     ];
     let inputs: Vec<(String, &str)> = c.inputs.iter().map(|i| (i.key.clone(), i.unit)).collect();
-    let cases_path = dir.join("cases.parquet");
-    let batch = opts.batch_size.max(1) as u64;
-    let batches: Vec<Range<u64>> =
-        (range.start..range.end).step_by(batch as usize).map(|s| s..(s + batch).min(range.end)).collect();
+    // Fixed slices of the range, so that a rerun cuts the same batches as the run it resumes.
+    let batches: Vec<Batch> = (range.start..range.end)
+        .step_by(batch as usize)
+        .enumerate()
+        .map(|(index, s)| Batch { index, cases: s..(s + batch).min(range.end) })
+        .collect();
+    let todo: Vec<Batch> = batches.iter().filter(|b| !work.is_done(b)).cloned().collect();
+    let from_case = todo.first().map_or(range.end, |b| b.cases.start);
+    let mut done = total - todo.iter().map(|b| b.cases.end - b.cases.start).sum::<u64>();
+    if resumed {
+        events(RunEvent::Resumed { from_case, done, total });
+    }
 
-    let (cases_file, counts, metric_names) = std::thread::scope(|scope| -> Result<_, Error> {
+    std::thread::scope(|scope| -> Result<_, Error> {
         let (case_tx, case_rx) = sync_channel::<Result<Sampled, CampaignError>>(1);
-        let (out_tx, out_rx) = sync_channel::<(Sampled, Vec<Outcome>)>(1);
+        let (out_tx, out_rx) = sync_channel::<Computed>(1);
         scope.spawn(move || {
-            for r in batches {
+            for b in todo {
                 let sampled =
-                    sample_batch(c, r.clone()).map(|(values, cases)| Sampled { first: r.start, values, cases });
+                    sample_batch(c, b.cases.clone()).map(|(values, cases)| Sampled { batch: b, values, cases });
                 let failed = sampled.is_err();
                 if case_tx.send(sampled).is_err() || failed {
                     break;
                 }
             }
         });
-        let writer = scope.spawn(move || -> Result<_, OutputError> {
-            let mut writer: Option<CasesWriter> = None;
-            let mut counts = [0u64; Status::ALL.len()];
-            for (s, outcomes) in out_rx {
-                let w = match &mut writer {
-                    Some(w) => w,
-                    None => {
-                        let names: Vec<&str> = outcomes[0].metrics().iter().map(|m| m.0).collect();
-                        writer.insert(CasesWriter::create(&cases_path, cases_schema(&inputs, &names), &metadata)?)
-                    }
-                };
-                w.write_cases(s.first, &s.values, &outcomes)?;
-                for o in &outcomes {
-                    counts[o.status as usize] += 1;
-                }
+        let (work, metadata, inputs) = (&work, &metadata, &inputs);
+        let writer = scope.spawn(move || -> Result<(), OutputError> {
+            for Computed { sampled: s, outcomes, recomputed, device_failure } in out_rx {
+                let names: Vec<&str> = outcomes[0].metrics().iter().map(|m| m.0).collect();
+                let schema = cases_schema(inputs, &names);
+                work.write_part(
+                    &s.batch,
+                    schema,
+                    metadata,
+                    &s.values,
+                    &outcomes,
+                    recomputed,
+                    device_failure.as_deref(),
+                )?;
             }
-            let w =
-                writer.ok_or_else(|| OutputError::Encode { path: cases_path.clone(), message: "no cases".into() })?;
-            let names: Vec<String> = metric_columns(w.schema());
-            Ok((w.finish()?, counts, names))
+            Ok(())
         });
         let mut failure = None;
-        let mut done = 0;
         for sampled in case_rx {
             match sampled {
                 Ok(s) => {
+                    let before = engine.cases_recomputed_on_cpu();
                     let outcomes = engine.run_batch(&s.cases);
+                    let recomputed = engine.cases_recomputed_on_cpu() - before;
                     done += outcomes.len() as u64;
-                    if out_tx.send((s, outcomes)).is_err() {
+                    let computed =
+                        Computed { sampled: s, outcomes, recomputed, device_failure: engine.fallback_reason() };
+                    if out_tx.send(computed).is_err() {
                         break;
                     }
-                    progress(done, total);
+                    events(RunEvent::Progress { done, total });
                 }
                 Err(e) => {
                     failure = Some(e);
@@ -181,7 +238,7 @@ pub fn run_campaign(
         }
         drop(out_tx);
         let written = writer.join().map_err(|_| OutputError::Encode {
-            path: dir.join("cases.parquet"),
+            path: dir.join(super::checkpoint::WORK_DIR),
             message: "the writer thread panicked".into(),
         })?;
         if let Some(e) = failure {
@@ -190,13 +247,12 @@ pub fn run_campaign(
         Ok(written?)
     })?;
 
-    let first_metric = c.inputs.len() + 2;
-    let metrics: Vec<(usize, String)> =
-        metric_names.into_iter().enumerate().map(|(k, m)| (first_metric + k, m)).collect();
-    let (stats_file, exc_file) = write_statistics(cases_file.tmp_path(), &metrics, dir)?;
+    let cases = work.assemble(&batches, &dir.join("cases.parquet"), &metadata)?;
+    let names = metric_columns(&cases.schema);
+    let first_metric = cases.schema.fields().len() - names.len();
+    let metrics: Vec<(usize, String)> = names.into_iter().enumerate().map(|(k, m)| (first_metric + k, m)).collect();
+    let (stats_file, exc_file) = write_statistics(cases.file.tmp_path(), &metrics, dir)?;
     let wall_time_s = started.elapsed().as_secs_f64();
-    let status_counts: BTreeMap<String, u64> =
-        Status::ALL.iter().map(|s| (s.as_str().to_string(), counts[*s as usize])).collect();
     let manifest = Manifest {
         campaign: c.name.clone(),
         campaign_file: c.path.display().to_string(),
@@ -216,13 +272,16 @@ pub fn run_campaign(
         precision: info.precision,
         device_note: opts.device_note.clone(),
         wall_time_s,
-        cases_per_second: total as f64 / wall_time_s,
-        status_counts,
-        cases_recomputed_on_cpu: engine.cases_recomputed_on_cpu(),
+        cases_per_second: (range.end - from_case) as f64 / wall_time_s,
+        status_counts: cases.status_counts,
+        cases_recomputed_on_cpu: cases.recomputed_on_cpu,
+        device_failure: cases.device_failure,
+        resumed_from_case: resumed.then_some(from_case),
         merged_from: Vec::new(),
     };
     let manifest_file = manifest.write(dir)?;
-    commit_all(vec![cases_file, stats_file, exc_file, manifest_file])?;
+    commit_all(vec![cases.file, stats_file, exc_file, manifest_file])?;
+    work.remove()?;
     Ok(manifest)
 }
 

@@ -93,4 +93,8 @@ impl Engine for GpuEngine {
     fn cases_recomputed_on_cpu(&self) -> u64 {
         self.recomputed
     }
+
+    fn fallback_reason(&self) -> Option<String> {
+        self.failure.as_ref().map(ToString::to_string)
+    }
 }

@@ -49,14 +49,22 @@ pub struct Manifest {
     pub precision: String,
     /// What `--device` chose and why.
     pub device_note: String,
-    /// Wall time of the run: sampling, integration, Parquet and statistics, s.
+    /// Wall time of the run (of its last attempt, when resumed): sampling, integration, Parquet
+    /// and statistics, s.
     pub wall_time_s: f64,
-    /// Cases in this directory / wall time.
+    /// Cases computed by the run (by its last attempt, when resumed) / wall time.
     pub cases_per_second: f64,
     /// Number of cases of each status.
     pub status_counts: BTreeMap<String, u64>,
     /// Cases that had to be recomputed on the CPU path.
     pub cases_recomputed_on_cpu: u64,
+    /// Why the GPU path sent cases to the CPU (a lost device, a driver error), if it did.
+    #[serde(default)]
+    pub device_failure: Option<String>,
+    /// The first case this run computed when it resumed an interrupted run of the same command
+    /// (the cases before it came from the checkpoint); `null` for a run in one go.
+    #[serde(default)]
+    pub resumed_from_case: Option<u64>,
     /// The shard directories this result was merged from (empty for a run).
     #[serde(default)]
     pub merged_from: Vec<String>,

@@ -21,6 +21,21 @@ pub enum OutputError {
         #[source]
         source: std::io::Error,
     },
+    /// The output directory (or the checkpoint inside it) cannot be created.
+    #[error("cannot create the output directory {}: {source}", path.display())]
+    CreateDir {
+        /// The directory.
+        path: std::path::PathBuf,
+        /// The error.
+        #[source]
+        source: std::io::Error,
+    },
+    /// Another run is writing the output directory.
+    #[error("{}: another touchdown run is writing this directory; wait for it or give another --out", path.display())]
+    Busy {
+        /// The output directory.
+        path: std::path::PathBuf,
+    },
     /// A Parquet or Arrow encoding error.
     #[error("{}: {message}", path.display())]
     Encode {
