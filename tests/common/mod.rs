@@ -1,0 +1,131 @@
+//! Helpers shared by the tests that run the binary on campaigns (`faults`, `slurm`): temporary
+//! directories, the binary, and Parquet files read back row by row.
+
+#![allow(dead_code)] // each test binary uses its own share of these
+
+use std::fs::File;
+use std::path::{Path, PathBuf};
+use std::process::Command;
+
+use arrow_array::Array;
+use arrow_array::cast::AsArray;
+use arrow_array::types::{Float64Type, Int8Type, UInt64Type};
+use arrow_schema::DataType;
+use parquet::arrow::arrow_reader::ParquetRecordBatchReaderBuilder;
+
+/// The repository root.
+pub fn root() -> PathBuf {
+    PathBuf::from(env!("CARGO_MANIFEST_DIR"))
+}
+
+/// A fresh temporary directory, removed on drop.
+pub struct TempDir(pub PathBuf);
+
+impl TempDir {
+    pub fn new(test: &str) -> Self {
+        let dir = std::env::temp_dir().join(format!("touchdown-{test}-{}", std::process::id()));
+        let _ = std::fs::remove_dir_all(&dir);
+        std::fs::create_dir_all(&dir).unwrap();
+        TempDir(dir)
+    }
+    pub fn path(&self, name: &str) -> PathBuf {
+        self.0.join(name)
+    }
+    /// Writes a campaign file whose `gear` is the shipped NACA 1154 gear.
+    pub fn campaign(&self, name: &str, body: &str) -> PathBuf {
+        let gear = root().join("campaigns/gears/naca1154.toml");
+        let path = self.path(name);
+        std::fs::write(&path, body.replace("GEAR", &gear.display().to_string())).unwrap();
+        path
+    }
+}
+
+impl Drop for TempDir {
+    fn drop(&mut self) {
+        let _ = std::fs::remove_dir_all(&self.0);
+    }
+}
+
+/// A Monte Carlo campaign over five scattered inputs of the NACA 1154 gear (`GEAR` is replaced).
+pub const MC: &str = r#"
+name = "test-mc"
+gear = "GEAR"
+cases = 40000
+seed = 42
+
+[inputs]
+sink_rate_mps = { dist = "uniform", min = 1.5, max = 3.5 }
+lift_factor = { dist = "fixed", value = 1.0 }
+"mass.upper_kg" = { dist = "normal", mean = 1094, sd = 40, min = 1000, max = 1150 }
+"strut.discharge_coefficient" = { dist = "normal", mean = 0.9, sd = 0.03, min = 0.8, max = 1.0 }
+"strut.polytropic_exponent" = { dist = "choices", values = [1.0, 1.12, 1.3], weights = [1, 2, 1] }
+"#;
+
+/// The binary, run from the repository root.
+pub fn touchdown() -> Command {
+    let mut cmd = Command::new(env!("CARGO_BIN_EXE_touchdown"));
+    cmd.current_dir(root());
+    cmd
+}
+
+/// `touchdown run CAMPAIGN --device cpu --out OUT` plus `extra`.
+pub fn run_cmd(campaign: &Path, out: &Path, extra: &[&str]) -> Command {
+    let mut cmd = touchdown();
+    cmd.args(["run", campaign.to_str().unwrap(), "--device", "cpu", "--out", out.to_str().unwrap()]).args(extra);
+    cmd
+}
+
+/// The field names and every row of a Parquet file as text, bit-exact (f64 Debug is the
+/// shortest round-trip form), whatever its row groups.
+pub fn rows(path: &Path) -> (Vec<String>, Vec<String>) {
+    let builder = ParquetRecordBatchReaderBuilder::try_new(File::open(path).unwrap()).unwrap();
+    let names = builder.schema().fields().iter().map(|f| f.name().clone()).collect();
+    let mut rows = Vec::new();
+    for batch in builder.build().unwrap() {
+        let batch = batch.unwrap();
+        let mut out = vec![String::new(); batch.num_rows()];
+        for c in batch.columns() {
+            let cell = |i: usize| -> String {
+                if c.is_null(i) {
+                    return "null".into();
+                }
+                match c.data_type() {
+                    DataType::Float64 => format!("{:?}", c.as_primitive::<Float64Type>().value(i)),
+                    DataType::UInt64 => c.as_primitive::<UInt64Type>().value(i).to_string(),
+                    DataType::Utf8 => c.as_string::<i32>().value(i).to_string(),
+                    DataType::Dictionary(..) => {
+                        let d = c.as_dictionary::<Int8Type>();
+                        d.values().as_string::<i32>().value(d.keys().value(i) as usize).to_string()
+                    }
+                    t => panic!("{}: column type {t}", path.display()),
+                }
+            };
+            for (i, r) in out.iter_mut().enumerate() {
+                r.push_str(&cell(i));
+                r.push('|');
+            }
+        }
+        rows.extend(out);
+    }
+    (names, rows)
+}
+
+/// The three result tables of `a` and `b` hold the same columns and rows.
+pub fn assert_same_results(a: &Path, b: &Path) {
+    for file in ["cases.parquet", "statistics.parquet", "exceedance.parquet"] {
+        let (x, y) = (rows(&a.join(file)), rows(&b.join(file)));
+        assert_eq!(x.0, y.0, "{file}: columns");
+        assert!(!x.1.is_empty(), "{file}: no rows");
+        assert!(x.1 == y.1, "{file}: rows differ between {} and {}", a.display(), b.display());
+    }
+}
+
+/// `manifest.json` of `dir`.
+pub fn manifest(dir: &Path) -> serde_json::Value {
+    serde_json::from_str(&std::fs::read_to_string(dir.join("manifest.json")).unwrap()).unwrap()
+}
+
+/// Whether a tool this test needs must be there (CI), rather than skipped without it.
+pub fn required() -> bool {
+    std::env::var("CI").is_ok_and(|v| v == "true")
+}

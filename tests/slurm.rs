@@ -1,0 +1,60 @@
+//! Scale-out on a real Slurm (issue 7): the shipped `deploy/slurm/touchdown-array.sbatch`
+//! submitted as a 4-task job array (numbered from 5, to show that the array's start does not
+//! matter), its shards merged with `touchdown merge`, equal row for row to the unsharded run.
+//!
+//! Needs a Slurm that accepts jobs on this machine (`.ci/start-slurm` starts one). Skips without
+//! `sbatch`, and fails instead under `CI=true`, where `.ci/run` starts Slurm.
+
+mod common;
+
+use std::process::Command;
+
+use common::{MC, TempDir, assert_same_results, manifest, required, root, run_cmd, touchdown};
+
+fn slurm_or_skip() -> bool {
+    match Command::new("sinfo").args(["-h", "-o", "%T"]).output() {
+        Ok(o) if o.status.success() && !o.stdout.is_empty() => true,
+        other if !required() => {
+            eprintln!("skip: no Slurm here (sinfo: {other:?}); .ci/start-slurm starts one");
+            false
+        }
+        other => panic!("a Slurm is required under CI=true (.ci/run starts one): sinfo: {other:?}"),
+    }
+}
+
+#[test]
+fn a_slurm_job_array_merged_equals_the_unsharded_run() {
+    if !slurm_or_skip() {
+        return;
+    }
+    let dir = TempDir::new("slurm");
+    let campaign = dir.campaign("mc.toml", MC);
+    let whole = dir.path("whole");
+    let o = run_cmd(&campaign, &whole, &["--cases", "4000", "--quiet"]).output().unwrap();
+    assert!(o.status.success(), "{}", String::from_utf8_lossy(&o.stderr));
+
+    let sharded = dir.path("sharded");
+    let o = Command::new("sbatch")
+        .args(["--wait", "--array=5-8", "--cpus-per-task=1", "--time=10"])
+        .arg(format!("--output={}/task-%a.log", dir.0.display()))
+        .arg(format!("--chdir={}", dir.0.display()))
+        .arg(root().join("deploy/slurm/touchdown-array.sbatch"))
+        .args([campaign.to_str().unwrap(), sharded.to_str().unwrap(), "--device", "cpu", "--cases", "4000"])
+        .env("TOUCHDOWN", env!("CARGO_BIN_EXE_touchdown"))
+        .output()
+        .expect("sbatch runs");
+    let logs: String =
+        (5..=8).map(|t| std::fs::read_to_string(dir.path(&format!("task-{t}.log"))).unwrap_or_default()).collect();
+    assert!(o.status.success(), "sbatch: {}\n{}\ntask logs:\n{logs}", String::from_utf8_lossy(&o.stderr), o.status);
+    let log = std::fs::read_to_string(dir.path("task-6.log")).unwrap();
+    assert!(log.contains("shard 2/4 from SLURM_ARRAY_TASK_ID=6 SLURM_ARRAY_TASK_MIN=5"), "{log}");
+
+    let shards: Vec<String> = (1..=4).map(|k| sharded.join(format!("shard-{k}-of-4")).display().to_string()).collect();
+    for (k, s) in shards.iter().enumerate() {
+        assert_eq!(manifest(s.as_ref())["shard"], format!("{}/4", k + 1));
+    }
+    let merged = dir.path("merged");
+    let o = touchdown().arg("merge").args(&shards).arg("--out").arg(&merged).output().unwrap();
+    assert!(o.status.success(), "{}", String::from_utf8_lossy(&o.stderr));
+    assert_same_results(&whole, &merged);
+}
