@@ -63,7 +63,8 @@ pub enum Command {
         max_time: f64,
     },
     /// Run a Monte Carlo campaign: cases.parquet, statistics.parquet, exceedance.parquet and
-    /// manifest.json in the output directory.
+    /// manifest.json in the output directory. A run that was interrupted resumes from its last
+    /// completed batch when started again with the same command.
     Run {
         /// Campaign file (TOML).
         campaign: PathBuf,
@@ -83,6 +84,9 @@ pub enum Command {
         #[arg(long, value_name = "S")]
         seed: Option<u64>,
         /// Run only shard K of N: the K-th of N contiguous blocks of case ids (K from 1).
+        /// Without it, a task of a Slurm job array (SLURM_ARRAY_TASK_ID, _MIN, _STEP, _COUNT)
+        /// or of a Kubernetes Indexed Job (JOB_COMPLETION_INDEX, TOUCHDOWN_SHARD_COUNT) runs
+        /// its own shard into DIR/shard-K-of-N.
         #[arg(long, value_name = "K/N")]
         shard: Option<String>,
         /// Print nothing but errors.
