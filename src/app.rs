@@ -1,7 +1,7 @@
 //! Orchestration of the commands: reads inputs, runs the engine, prints results.
 
 use crate::campaign::{
-    Campaign, Overrides, RunEvent, RunOptions, Shard, WORK_DIR, merge, run_campaign, scheduler_shard,
+    Campaign, Overrides, RunEvent, RunOptions, Shard, checkpoint_in, merge, run_campaign, scheduler_shard,
 };
 use crate::cli::{BenchDevice, Cli, Command, DeviceArg, MethodArg};
 use crate::engine::{CaseInput, Engine};
@@ -129,11 +129,9 @@ fn run_cmd(
     };
     let manifest = manifest.map_err(|e| {
         // A runtime failure keeps the completed batches: say how to pick them up.
-        let work = out_dir.join(WORK_DIR);
-        if e.exit_code() == 3 && work.join("checkpoint.json").is_file() {
-            Error::Interrupted { source: Box::new(e), work_dir: work }
-        } else {
-            e
+        match checkpoint_in(&out_dir) {
+            Some(work_dir) if e.exit_code() == 3 => Error::Interrupted { source: Box::new(e), work_dir },
+            _ => e,
         }
     })?;
     if !quiet {

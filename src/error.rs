@@ -24,7 +24,7 @@ pub enum Error {
     Gpu(#[from] crate::gpu::GpuError),
     /// A run that failed at runtime with its completed batches kept in its checkpoint (the
     /// exit code of `source`).
-    #[error("{source}\n  the completed batches are kept in {}: rerun the same command to resume", work_dir.display())]
+    #[error("{source}\n  the batches completed so far are kept in {}: rerun the same command to resume", work_dir.display())]
     Interrupted {
         /// What went wrong.
         source: Box<Error>,

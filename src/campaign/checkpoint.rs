@@ -82,6 +82,16 @@ impl RunIdentity {
     }
 }
 
+/// Cases that the GPU path sent to the CPU path (a lost device, cases the shader handed back),
+/// and why, if the device failed.
+#[derive(Clone, Debug, Default, PartialEq, Eq)]
+pub struct CpuFallback {
+    /// Cases computed on the CPU path.
+    pub cases: u64,
+    /// The device failure, if there was one.
+    pub reason: Option<String>,
+}
+
 /// One batch of a run: its index (the part's number) and its case ids.
 #[derive(Clone, Debug, PartialEq, Eq)]
 pub struct Batch {
@@ -107,9 +117,13 @@ pub struct Assembled {
     /// Cases of each status.
     pub status_counts: BTreeMap<String, u64>,
     /// Cases computed on the CPU path instead of the GPU, over all parts.
-    pub recomputed_on_cpu: u64,
-    /// Why the GPU path sent cases to the CPU, if it did.
-    pub device_failure: Option<String>,
+    pub cpu_fallback: CpuFallback,
+}
+
+/// The checkpoint folder in `out_dir`, if it holds an unfinished run.
+pub fn checkpoint_in(out_dir: &Path) -> Option<PathBuf> {
+    let path = out_dir.join(WORK_DIR);
+    path.join(IDENTITY_FILE).is_file().then_some(path)
 }
 
 fn io(path: &Path) -> impl FnOnce(std::io::Error) -> OutputError + '_ {
@@ -184,8 +198,7 @@ impl WorkDir {
     }
 
     /// Writes `batch`'s part: its input values (row-major) and outcomes in `schema`, with the
-    /// run's file `metadata`, `recomputed` of its cases computed on the CPU after `device_failure`.
-    #[allow(clippy::too_many_arguments)]
+    /// run's file `metadata` and which of its cases went to the CPU path (`cpu`).
     pub fn write_part(
         &self,
         batch: &Batch,
@@ -193,13 +206,12 @@ impl WorkDir {
         metadata: &[(&str, String)],
         values: &[f64],
         outcomes: &[Outcome],
-        recomputed: u64,
-        device_failure: Option<&str>,
+        cpu: &CpuFallback,
     ) -> Result<(), OutputError> {
         let mut metadata = metadata.to_vec();
-        metadata.push((PART_RECOMPUTED, recomputed.to_string()));
-        if let Some(f) = device_failure {
-            metadata.push((PART_DEVICE_FAILURE, f.to_string()));
+        metadata.push((PART_RECOMPUTED, cpu.cases.to_string()));
+        if let Some(reason) = &cpu.reason {
+            metadata.push((PART_DEVICE_FAILURE, reason.clone()));
         }
         let mut w = CasesWriter::create(&self.part_path(batch), schema, &metadata)?;
         w.write_cases(batch.cases.start, values, outcomes)?;
@@ -216,15 +228,15 @@ impl WorkDir {
     ) -> Result<Assembled, OutputError> {
         let mut writer: Option<CasesWriter> = None;
         let mut status_counts: BTreeMap<String, u64> = Status::ALL.iter().map(|s| (s.as_str().into(), 0)).collect();
-        let (mut recomputed_on_cpu, mut device_failure) = (0, None);
+        let mut cpu = CpuFallback::default();
         for batch in batches {
             let path = self.part_path(batch);
             let builder = ParquetRecordBatchReaderBuilder::try_new(File::open(&path).map_err(io(&path))?)
                 .map_err(|e| encode(&path, &e))?;
             let kv = builder.metadata().file_metadata().key_value_metadata().cloned().unwrap_or_default();
             let value = |key: &str| kv.iter().find(|k| k.key == key).and_then(|k| k.value.clone());
-            recomputed_on_cpu += value(PART_RECOMPUTED).and_then(|v| v.parse::<u64>().ok()).unwrap_or(0);
-            device_failure = device_failure.or_else(|| value(PART_DEVICE_FAILURE));
+            cpu.cases += value(PART_RECOMPUTED).and_then(|v| v.parse::<u64>().ok()).unwrap_or(0);
+            cpu.reason = cpu.reason.or_else(|| value(PART_DEVICE_FAILURE));
             let rows = (batch.cases.end - batch.cases.start) as usize;
             let w = match &mut writer {
                 Some(w) => w,
@@ -248,7 +260,7 @@ impl WorkDir {
         }
         let w = writer.ok_or_else(|| encode(cases_path, &"no cases"))?;
         let schema = w.schema().clone();
-        Ok(Assembled { file: w.finish()?, schema, status_counts, recomputed_on_cpu, device_failure })
+        Ok(Assembled { file: w.finish()?, schema, status_counts, cpu_fallback: cpu })
     }
 
     /// Removes the checkpoint once the result is committed.

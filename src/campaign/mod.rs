@@ -18,7 +18,7 @@ mod sampling;
 mod shard;
 mod spec;
 
-pub use checkpoint::WORK_DIR;
+pub use checkpoint::{WORK_DIR, checkpoint_in};
 pub use distributions::{Distribution, Law, U_MAX, U_MIN};
 pub use error::CampaignError;
 pub use merge::merge;

@@ -18,7 +18,7 @@ use std::time::Instant;
 
 use rayon::prelude::*;
 
-use super::checkpoint::{Batch, RunIdentity, WorkDir};
+use super::checkpoint::{Batch, CpuFallback, RunIdentity, WorkDir};
 use super::error::CampaignError;
 use super::plan::Campaign;
 use super::shard::Shard;
@@ -56,13 +56,11 @@ struct Sampled {
     cases: Vec<CaseInput>,
 }
 
-/// One batch computed: its outcomes, how many of them the engine computed on the CPU after a
-/// GPU failure, and why.
+/// One batch computed: its outcomes, and which of them the engine computed on the CPU path.
 struct Computed {
     sampled: Sampled,
     outcomes: Vec<Outcome>,
-    recomputed: u64,
-    device_failure: Option<String>,
+    cpu: CpuFallback,
 }
 
 /// What a run reports as it goes.
@@ -200,18 +198,10 @@ pub fn run_campaign(
         });
         let (work, metadata, inputs) = (&work, &metadata, &inputs);
         let writer = scope.spawn(move || -> Result<(), OutputError> {
-            for Computed { sampled: s, outcomes, recomputed, device_failure } in out_rx {
+            for Computed { sampled: s, outcomes, cpu } in out_rx {
                 let names: Vec<&str> = outcomes[0].metrics().iter().map(|m| m.0).collect();
                 let schema = cases_schema(inputs, &names);
-                work.write_part(
-                    &s.batch,
-                    schema,
-                    metadata,
-                    &s.values,
-                    &outcomes,
-                    recomputed,
-                    device_failure.as_deref(),
-                )?;
+                work.write_part(&s.batch, schema, metadata, &s.values, &outcomes, &cpu)?;
             }
             Ok(())
         });
@@ -221,10 +211,12 @@ pub fn run_campaign(
                 Ok(s) => {
                     let before = engine.cases_recomputed_on_cpu();
                     let outcomes = engine.run_batch(&s.cases);
-                    let recomputed = engine.cases_recomputed_on_cpu() - before;
+                    let cpu = CpuFallback {
+                        cases: engine.cases_recomputed_on_cpu() - before,
+                        reason: engine.fallback_reason(),
+                    };
                     done += outcomes.len() as u64;
-                    let computed =
-                        Computed { sampled: s, outcomes, recomputed, device_failure: engine.fallback_reason() };
+                    let computed = Computed { sampled: s, outcomes, cpu };
                     if out_tx.send(computed).is_err() {
                         break;
                     }
@@ -274,8 +266,8 @@ pub fn run_campaign(
         wall_time_s,
         cases_per_second: (range.end - from_case) as f64 / wall_time_s,
         status_counts: cases.status_counts,
-        cases_recomputed_on_cpu: cases.recomputed_on_cpu,
-        device_failure: cases.device_failure,
+        cases_recomputed_on_cpu: cases.cpu_fallback.cases,
+        device_failure: cases.cpu_fallback.reason,
         resumed_from_case: resumed.then_some(from_case),
         merged_from: Vec::new(),
     };
