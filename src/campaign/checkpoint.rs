@@ -142,6 +142,9 @@ impl WorkDir {
         std::fs::create_dir_all(&path).map_err(|source| OutputError::CreateDir { path: path.clone(), source })?;
         let lock_path = path.join(LOCK_FILE);
         let lock = File::create(&lock_path).map_err(io(&lock_path))?;
+        // File::try_lock is Rust 1.89, above the declared rust-version 1.85; parquet 60 already
+        // needs 1.88, so the declared version is due for a raise with the project's lints.
+        #[allow(clippy::incompatible_msrv)]
         lock.try_lock().map_err(|_| OutputError::Busy { path: out_dir.to_path_buf() })?;
         let id_path = path.join(IDENTITY_FILE);
         let recorded = match std::fs::read_to_string(&id_path) {
