@@ -181,7 +181,7 @@ fn outputs_follow_the_contract() {
     names.sort();
     assert_eq!(
         names,
-        ["cases.parquet", "exceedance.parquet", "manifest.json", "statistics.parquet"],
+        ["cases.parquet", "exceedance.parquet", "manifest.json", "spectrum.parquet", "statistics.parquet"],
         "no temporary file left"
     );
 
@@ -222,9 +222,31 @@ fn outputs_follow_the_contract() {
     assert_eq!(stats.strings("metric"), metric_names);
     let exc = read(&out.join("exceedance.parquet"));
     let cols: Vec<&str> = exc.schema.fields().iter().map(|f| f.name().as_str()).collect();
-    assert_eq!(cols, ["metric", "level", "exceedance_probability", "exceedances_per_1000_landings"]);
+    assert_eq!(
+        cols,
+        [
+            "metric",
+            "level",
+            "exceedance_probability",
+            "exceedances_per_1000_landings",
+            "exceedance_probability_lo",
+            "exceedance_probability_hi"
+        ]
+    );
+    let (p, lo, hi) =
+        (exc.f64s("exceedance_probability"), exc.f64s("exceedance_probability_lo"), exc.f64s("exceedance_probability_hi"));
+    assert!((0..p.len()).all(|i| lo[i] <= p[i] && p[i] <= hi[i]), "every interval holds its estimate");
+    let spectrum = read(&out.join("spectrum.parquet"));
+    let cols: Vec<&str> = spectrum.schema.fields().iter().map(|f| f.name().as_str()).collect();
+    assert_eq!(cols, ["metric", "bin_low", "bin_high", "cases", "probability", "per_1000_landings"]);
+    // Each metric's bins hold each of its cases once.
+    let (bin_metric, bin_cases) = (spectrum.strings("metric"), spectrum.u64s("cases"));
+    for (m, count) in stats.strings("metric").iter().zip(stats.u64s("count")) {
+        let binned: u64 = bin_metric.iter().zip(&bin_cases).filter(|(b, _)| *b == m).map(|(_, c)| *c).sum();
+        assert_eq!(binned, count, "{m}: spectrum cases");
+    }
 
-    for table in [&cases, &stats, &exc] {
+    for table in [&cases, &stats, &exc, &spectrum] {
         for f in table.schema.fields().iter().filter(|f| f.data_type() == &DataType::Float64) {
             assert!(table.f64s(f.name()).iter().flatten().all(|v| v.is_finite()), "{}: NaN or infinity", f.name());
         }
@@ -325,7 +347,7 @@ fn shards_batches_and_threads_give_the_same_rows_and_merge_equals_one_run() {
     args.extend(shards.iter().rev().map(|p| p.to_str().unwrap()));
     args.extend(["--out", merged.to_str().unwrap()]);
     ok(&args, &[]);
-    for file in ["cases.parquet", "statistics.parquet", "exceedance.parquet"] {
+    for file in ["cases.parquet", "statistics.parquet", "exceedance.parquet", "spectrum.parquet"] {
         let (a, b) = (read(&whole.join(file)), read(&merged.join(file)));
         assert_eq!(a.schema.fields(), b.schema.fields(), "{file}: schema");
         assert_eq!(a.dump(), b.dump(), "{file}: rows");
@@ -788,7 +810,9 @@ assert pq.read_metadata(d + "/cases.parquet").metadata[b"touchdown.master_seed"]
 st = pq.read_table(d + "/statistics.parquet")
 ex = pq.read_table(d + "/exceedance.parquet")
 assert st.column_names[:3] == ["metric", "count", "mean"]
-assert ex.column_names == ["metric", "level", "exceedance_probability", "exceedances_per_1000_landings"]
+assert ex.column_names[:4] == ["metric", "level", "exceedance_probability", "exceedances_per_1000_landings"]
+sp = pq.read_table(d + "/spectrum.parquet")
+assert sp.column_names == ["metric", "bin_low", "bin_high", "cases", "probability", "per_1000_landings"]
 con = duckdb.connect()
 n_ok = con.execute(f"select count(*) from '{d}/cases.parquet' where status = 'ok'").fetchone()[0]
 mx = con.execute(f"select max(peak_ground_force_n) from '{d}/cases.parquet'").fetchone()[0]

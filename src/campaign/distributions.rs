@@ -17,6 +17,11 @@
 //! | `choices` | `values = [...]`, optional `weights = [...]` (default equal) |
 //! | `empirical` | `values = [...]` increasing, `cumulative = [...]` from 0 to 1 (inverse CDF linear between points) |
 //! | `grid` | `values = [...]`, or `min`, `max`, `count` (evenly spaced, ends included) |
+//!
+//! Importance sampling: a continuous input may carry `proposal = { dist = ..., ... }`, another
+//! continuous distribution covering the same range. The case's value is then drawn from the
+//! proposal, and the case carries the likelihood ratio target density / proposal density
+//! (`density`) as a factor of its weight.
 
 use std::path::Path;
 
@@ -126,6 +131,27 @@ impl Law {
         }
     }
 
+    fn pdf(&self, x: f64) -> f64 {
+        match *self {
+            Law::Normal { mean, sd } => normal::pdf((x - mean) / sd) / sd,
+            Law::LogNormal { mu, sigma } => {
+                if x <= 0.0 {
+                    0.0
+                } else {
+                    normal::pdf((x.ln() - mu) / sigma) / (x * sigma)
+                }
+            }
+            Law::Weibull { shape, scale, location } => {
+                if x <= location {
+                    0.0
+                } else {
+                    let z = (x - location) / scale;
+                    shape / scale * z.powf(shape - 1.0) * (-z.powf(shape)).exp()
+                }
+            }
+        }
+    }
+
     fn quantile(&self, p: f64) -> f64 {
         match *self {
             Law::Normal { mean, sd } => mean + sd * normal::quantile(p),
@@ -159,6 +185,27 @@ impl Distribution {
         }
     }
 
+    /// The probability density at `x` of a continuous distribution (`None` for the others:
+    /// fixed, choices and grid have no density).
+    pub fn density(&self, x: f64) -> Option<f64> {
+        match self {
+            Distribution::Uniform { min, max } => Some(if (*min..=*max).contains(&x) { 1.0 / (max - min) } else { 0.0 }),
+            Distribution::Continuous { law, lo, hi } => {
+                let mass = law.cdf(*hi) - law.cdf(*lo);
+                Some(if (*lo..=*hi).contains(&x) && mass > 0.0 { law.pdf(x) / mass } else { 0.0 })
+            }
+            Distribution::Empirical { values, cumulative } => {
+                if x < values[0] || x > values[values.len() - 1] {
+                    return Some(0.0);
+                }
+                let i = values.partition_point(|&v| v <= x).clamp(1, values.len() - 1);
+                let dv = values[i] - values[i - 1];
+                Some(if dv > 0.0 { (cumulative[i] - cumulative[i - 1]) / dv } else { 0.0 })
+            }
+            Distribution::Fixed(_) | Distribution::Choices { .. } | Distribution::Grid(_) => None,
+        }
+    }
+
     /// The grid values, if this is a grid axis.
     pub fn grid_values(&self) -> Option<&[f64]> {
         match self {
@@ -189,9 +236,45 @@ impl Distribution {
         }
     }
 
-    /// Reads the entry `inputs.KEY = { dist = ..., ... }` for the input `setter`.
-    pub fn parse(path: &Path, setter: &Setter, value: &Value) -> Result<Distribution, CampaignError> {
-        let reader = Reader { path, setter };
+    /// Reads the entry `inputs.KEY = { dist = ..., ... }` for the input `setter`: its
+    /// distribution, and its importance-sampling proposal if it has one.
+    pub fn parse(path: &Path, setter: &Setter, value: &Value) -> Result<(Distribution, Option<Distribution>), CampaignError> {
+        let Value::Table(t) = value else {
+            return Distribution::parse_in(path, setter, value, "").map(|d| (d, None));
+        };
+        let mut target = t.clone();
+        let Some(proposal) = target.remove("proposal") else {
+            return Distribution::parse_in(path, setter, value, "").map(|d| (d, None));
+        };
+        let reader = Reader { path, setter, prefix: "" };
+        let d = Distribution::parse_in(path, setter, &Value::Table(target), "")?;
+        let q = Distribution::parse_in(path, setter, &proposal, "proposal")?;
+        if d.density(d.range().0).is_none() {
+            return Err(reader.bad(
+                "proposal",
+                "only a continuous input (uniform, normal, lognormal, weibull, empirical) can be importance-sampled",
+            ));
+        }
+        if q.density(q.range().0).is_none() {
+            return Err(reader.bad("proposal.dist", "a proposal must be continuous: uniform, normal, lognormal, weibull or empirical"));
+        }
+        let ((a, b), (qa, qb)) = (d.range(), q.range());
+        if qa > a || qb < b {
+            return Err(reader.bad(
+                "proposal",
+                format!(
+                    "covers [{qa}, {qb}] but the input takes values in [{a}, {b}]: a proposal must cover the whole \
+                     range, or the weights would miss part of it; widen it (for example a uniform over [{a}, {b}])"
+                ),
+            ));
+        }
+        Ok((d, Some(q)))
+    }
+
+    /// Reads one distribution table; `prefix` is its place under the input's key ("" or
+    /// "proposal"), for messages.
+    fn parse_in(path: &Path, setter: &Setter, value: &Value, prefix: &str) -> Result<Distribution, CampaignError> {
+        let reader = Reader { path, setter, prefix };
         let Value::Table(t) = value else {
             return Err(reader.bad(
                 "",
@@ -273,13 +356,17 @@ impl Distribution {
 struct Reader<'a> {
     path: &'a Path,
     setter: &'a Setter,
+    /// Where the table is under the input's key ("" or "proposal").
+    prefix: &'a str,
 }
 
 impl Reader<'_> {
     fn bad(&self, field: &str, problem: impl Into<String>) -> CampaignError {
         let mut key = format!("inputs.\"{}\"", self.setter.key());
-        if !field.is_empty() {
-            key = format!("{key}.{field}");
+        for part in [self.prefix, field] {
+            if !part.is_empty() {
+                key = format!("{key}.{part}");
+            }
         }
         CampaignError::Bad { path: self.path.to_path_buf(), key, problem: problem.into() }
     }

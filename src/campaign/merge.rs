@@ -15,7 +15,7 @@ use arrow_array::types::UInt64Type;
 use parquet::arrow::arrow_reader::ParquetRecordBatchReaderBuilder;
 
 use super::error::CampaignError;
-use super::runner::{clear_results, commit_all, metric_columns};
+use super::runner::{clear_results, commit_all, metric_columns, weight_column};
 use super::shard::Shard;
 use crate::error::Error;
 use crate::output::cases::{CasesWriter, encode, keys};
@@ -167,7 +167,7 @@ pub fn merge(dirs: &[PathBuf], out: &Path) -> Result<Manifest, Error> {
     let names = metric_columns(&schema);
     let first_metric = schema.fields().len() - names.len();
     let metrics: Vec<(usize, String)> = names.into_iter().enumerate().map(|(k, m)| (first_metric + k, m)).collect();
-    let (stats_file, exc_file) = write_statistics(cases_file.tmp_path(), &metrics, out)?;
+    let stats_files = write_statistics(cases_file.tmp_path(), &metrics, weight_column(&schema), out)?;
 
     let m0 = &parts[0].manifest;
     let mut manifest = m0.clone();
@@ -196,6 +196,6 @@ pub fn merge(dirs: &[PathBuf], out: &Path) -> Result<Manifest, Error> {
     }
     manifest.merged_from = parts.iter().map(|p| p.dir.display().to_string()).collect();
     let manifest_file = manifest.write(out)?;
-    commit_all(vec![cases_file, stats_file, exc_file, manifest_file])?;
+    commit_all(std::iter::once(cases_file).chain(stats_files).chain([manifest_file]).collect())?;
     Ok(manifest)
 }

@@ -6,6 +6,11 @@
 
 use std::f64::consts::{PI, SQRT_2};
 
+/// Standard normal density, phi(x).
+pub fn pdf(x: f64) -> f64 {
+    (-0.5 * x * x).exp() / (2.0 * PI).sqrt()
+}
+
 /// Standard normal CDF, Phi(x).
 pub fn cdf(x: f64) -> f64 {
     0.5 * libm::erfc(-x / SQRT_2)

@@ -34,6 +34,10 @@ pub struct Overrides {
     pub seed: Option<u64>,
 }
 
+/// The column of a case's importance-sampling weight, the product over the importance-sampled
+/// inputs of target density / proposal density.
+pub const WEIGHT_COLUMN: &str = "weight";
+
 /// One input of the campaign (an output column of `cases.parquet`).
 #[derive(Clone, Debug)]
 pub struct Input {
@@ -43,6 +47,8 @@ pub struct Input {
     pub unit: &'static str,
     /// Its distribution (`None` for a column of a cases file).
     pub distribution: Option<Distribution>,
+    /// The distribution its values are drawn from instead, when importance-sampled.
+    pub proposal: Option<Distribution>,
 }
 
 /// Where the case inputs come from.
@@ -154,6 +160,7 @@ impl Campaign {
             (Some(table), None) => {
                 let (setters, inputs) = read_inputs(path, &template, table)?;
                 let dists: Vec<Distribution> = inputs.iter().filter_map(|i| i.distribution.clone()).collect();
+                let proposals: Vec<Option<Distribution>> = inputs.iter().map(|i| i.proposal.clone()).collect();
                 let grid = dists
                     .iter()
                     .filter_map(|d| d.grid_values())
@@ -187,7 +194,7 @@ impl Campaign {
                 let seed = overrides.seed.or(spec.seed).ok_or_else(|| {
                     bad("seed", "missing: add seed = <a whole number>, such as seed = 20261212".into())
                 })?;
-                let sampler = Sampler::new(dists, seed, cases, sampling);
+                let sampler = Sampler::new(dists, proposals, seed, cases, sampling);
                 (setters, inputs, cases, seed, Source::Sampler(Box::new(sampler)), None)
             }
             (None, Some(file)) => {
@@ -262,9 +269,24 @@ impl Campaign {
         Ok(campaign)
     }
 
-    /// The lowest and highest value each input's distribution can give.
+    /// The lowest and highest value each input can be drawn at (from its proposal, if it has one).
     fn ranges(&self) -> Vec<(f64, f64)> {
-        self.inputs.iter().filter_map(|i| i.distribution.as_ref()).map(Distribution::range).collect()
+        self.inputs.iter().filter_map(|i| i.proposal.as_ref().or(i.distribution.as_ref())).map(Distribution::range).collect()
+    }
+
+    /// Whether the cases carry importance-sampling weights (some input has a proposal).
+    pub fn weighted(&self) -> bool {
+        self.inputs.iter().any(|i| i.proposal.is_some())
+    }
+
+    /// The value columns of `cases.parquet` before `status`, (name, unit): the inputs, then
+    /// `weight` when the cases are importance-sampled.
+    pub fn value_columns(&self) -> Vec<(String, &'static str)> {
+        let mut columns: Vec<(String, &str)> = self.inputs.iter().map(|i| (i.key.clone(), i.unit)).collect();
+        if self.weighted() {
+            columns.push((WEIGHT_COLUMN.to_string(), "1"));
+        }
+        columns
     }
 
     /// Every case is a valid gear: each row of a cases file, or every combination of the
@@ -295,7 +317,8 @@ impl Campaign {
         })
     }
 
-    /// Writes case `case`'s input values into `out` (one per input, in the inputs' units).
+    /// Writes case `case`'s input values into `out` (one per input, in the inputs' units, then
+    /// its weight when the cases are importance-sampled: see `value_columns`).
     pub fn draw(&self, case: u64, out: &mut [f64]) {
         match &self.source {
             Source::Sampler(s) => s.draw(case, out),
@@ -406,8 +429,8 @@ fn read_inputs(
     let mut seen: HashMap<String, String> = HashMap::new();
     for (key, value) in table {
         let setter = setter(path, template, key, &mut seen)?;
-        let distribution = Distribution::parse(path, &setter, value)?;
-        inputs.push(Input { key: key.clone(), unit: setter.unit(), distribution: Some(distribution) });
+        let (distribution, proposal) = Distribution::parse(path, &setter, value)?;
+        inputs.push(Input { key: key.clone(), unit: setter.unit(), distribution: Some(distribution), proposal });
         setters.push(setter);
     }
     Ok((setters, inputs))
@@ -469,7 +492,7 @@ fn read_cases_file(path: &Path, file_path: &Path, template: &GearTemplate) -> Re
         })?;
         let rule = ColumnRule { takes_units: s.takes_units(), dimension: s.dimension() };
         columns.push(table.column(file_path, i, &rule)?);
-        inputs.push(Input { key: name.clone(), unit: s.unit(), distribution: None });
+        inputs.push(Input { key: name.clone(), unit: s.unit(), distribution: None, proposal: None });
         setters.push(s);
     }
     if setters.is_empty() {

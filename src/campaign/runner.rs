@@ -20,7 +20,7 @@ use rayon::prelude::*;
 
 use super::checkpoint::{Batch, CpuFallback, RunIdentity, WorkDir};
 use super::error::CampaignError;
-use super::plan::Campaign;
+use super::plan::{Campaign, WEIGHT_COLUMN};
 use super::shard::Shard;
 use crate::engine::{CaseInput, Engine};
 use crate::error::Error;
@@ -34,7 +34,8 @@ use crate::solver::Outcome;
 pub const DEFAULT_BATCH_SIZE: usize = 65_536;
 
 /// The files of a finished result, in the order they are renamed into place.
-pub const RESULT_FILES: [&str; 4] = ["cases.parquet", "statistics.parquet", "exceedance.parquet", "manifest.json"];
+pub const RESULT_FILES: [&str; 5] =
+    ["cases.parquet", "statistics.parquet", "exceedance.parquet", "spectrum.parquet", "manifest.json"];
 
 /// How to run a campaign.
 #[derive(Clone, Debug)]
@@ -85,9 +86,10 @@ pub enum RunEvent {
     },
 }
 
-/// Draws cases `range` of `c`: their input values (row-major) and the cases to integrate.
+/// Draws cases `range` of `c`: their input values (row-major, `Campaign::value_columns`) and
+/// the cases to integrate.
 pub fn sample_batch(c: &Campaign, range: Range<u64>) -> Result<(Vec<f64>, Vec<CaseInput>), CampaignError> {
-    let n_in = c.inputs.len();
+    let n_in = c.value_columns().len();
     let mut values = vec![0.0; (range.end - range.start) as usize * n_in];
     let cases = values
         .par_chunks_mut(n_in)
@@ -169,7 +171,7 @@ pub fn run_campaign(
         (keys::SHARD, opts.shard.to_string()),
         (keys::CAMPAIGN_TOML, c.campaign_toml.clone()),
     ];
-    let inputs: Vec<(String, &str)> = c.inputs.iter().map(|i| (i.key.clone(), i.unit)).collect();
+    let inputs = c.value_columns();
     // Fixed slices of the range, so that a rerun cuts the same batches as the run it resumes.
     let batches: Vec<Batch> = (range.start..range.end)
         .step_by(batch as usize)
@@ -243,7 +245,7 @@ pub fn run_campaign(
     let names = metric_columns(&cases.schema);
     let first_metric = cases.schema.fields().len() - names.len();
     let metrics: Vec<(usize, String)> = names.into_iter().enumerate().map(|(k, m)| (first_metric + k, m)).collect();
-    let (stats_file, exc_file) = write_statistics(cases.file.tmp_path(), &metrics, dir)?;
+    let stats_files = write_statistics(cases.file.tmp_path(), &metrics, weight_column(&cases.schema), dir)?;
     let wall_time_s = started.elapsed().as_secs_f64();
     let manifest = Manifest {
         campaign: c.name.clone(),
@@ -272,9 +274,14 @@ pub fn run_campaign(
         merged_from: Vec::new(),
     };
     let manifest_file = manifest.write(dir)?;
-    commit_all(vec![cases.file, stats_file, exc_file, manifest_file])?;
+    commit_all(std::iter::once(cases.file).chain(stats_files).chain([manifest_file]).collect())?;
     work.remove()?;
     Ok(manifest)
+}
+
+/// The index of the importance-sampling weight column of a cases schema, if it has one.
+pub(crate) fn weight_column(schema: &arrow_schema::Schema) -> Option<usize> {
+    schema.fields().iter().position(|f| f.name() == WEIGHT_COLUMN)
 }
 
 /// The metric columns of a cases schema: every column after `status`.

@@ -93,6 +93,8 @@ impl Permutation {
 pub struct Sampler {
     root: ChaCha8Rng,
     dists: Vec<Distribution>,
+    /// Per input, the importance-sampling proposal its value is drawn from, if any.
+    proposals: Vec<Option<Distribution>>,
     /// Per input, its LHS permutation (Latin hypercube only; None for fixed and grid inputs).
     strata: Vec<Option<Permutation>>,
     cases: u64,
@@ -100,9 +102,15 @@ pub struct Sampler {
 }
 
 impl Sampler {
-    /// The sampler of a campaign: its inputs' distributions in sorted key order, its seed, case
-    /// count and sampling.
-    pub fn new(dists: Vec<Distribution>, seed: u64, cases: u64, sampling: Sampling) -> Self {
+    /// The sampler of a campaign: its inputs' distributions in sorted key order with their
+    /// proposals, its seed, case count and sampling.
+    pub fn new(
+        dists: Vec<Distribution>,
+        proposals: Vec<Option<Distribution>>,
+        seed: u64,
+        cases: u64,
+        sampling: Sampling,
+    ) -> Self {
         let grid_size = dists.iter().filter_map(|d| d.grid_values()).map(|v| v.len() as u64).product();
         let strata = dists
             .iter()
@@ -113,7 +121,7 @@ impl Sampler {
                     .then(|| Permutation::new(cases, mix(seed ^ mix(j as u64 + 1))))
             })
             .collect();
-        Sampler { root: ChaCha8Rng::seed_from_u64(seed), dists, strata, cases, grid_size }
+        Sampler { root: ChaCha8Rng::seed_from_u64(seed), dists, proposals, strata, cases, grid_size }
     }
 
     /// The product of the grid sizes (1 without grid inputs).
@@ -121,7 +129,8 @@ impl Sampler {
         self.grid_size
     }
 
-    /// Writes the inputs of case `case` into `out` (one per input, in sorted key order).
+    /// Writes the inputs of case `case` into `out` (one per input, in sorted key order), and
+    /// with importance sampling its weight after them.
     pub fn draw(&self, case: u64, out: &mut [f64]) {
         let mut rng = self.root.clone();
         rng.set_stream(case);
@@ -134,6 +143,7 @@ impl Sampler {
                 point /= n;
             }
         }
+        let mut weight = 1.0;
         for (j, d) in self.dists.iter().enumerate() {
             let u = unit(rng.next_u64());
             if d.grid_values().is_some() {
@@ -143,7 +153,17 @@ impl Sampler {
                 Some(p) => ((p.apply(case) as f64 + u) / self.cases as f64).clamp(U_MIN, U_MAX),
                 None => u,
             };
-            out[j] = d.quantile(u);
+            out[j] = match &self.proposals[j] {
+                None => d.quantile(u),
+                Some(q) => {
+                    let x = q.quantile(u);
+                    weight *= d.density(x).unwrap_or(0.0) / q.density(x).unwrap_or(1.0);
+                    x
+                }
+            };
+        }
+        if self.proposals.iter().any(Option::is_some) {
+            out[self.dists.len()] = weight;
         }
     }
 }
@@ -178,7 +198,7 @@ mod tests {
             Distribution::Uniform { min: 0.0, max: 1.0 },
             Distribution::Grid(vec![10.0, 20.0, 30.0]),
         ];
-        let s = Sampler::new(dists, 7, 12, Sampling::MonteCarlo);
+        let s = Sampler::new(dists, vec![None, None], 7, 12, Sampling::MonteCarlo);
         assert_eq!(s.grid_size(), 6);
         let mut out = [0.0; 3];
         let mut points = Vec::new();

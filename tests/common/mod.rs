@@ -110,9 +110,9 @@ pub fn rows(path: &Path) -> (Vec<String>, Vec<String>) {
     (names, rows)
 }
 
-/// The three result tables of `a` and `b` hold the same columns and rows.
+/// The result tables of `a` and `b` hold the same columns and rows.
 pub fn assert_same_results(a: &Path, b: &Path) {
-    for file in ["cases.parquet", "statistics.parquet", "exceedance.parquet"] {
+    for file in ["cases.parquet", "statistics.parquet", "exceedance.parquet", "spectrum.parquet"] {
         let (x, y) = (rows(&a.join(file)), rows(&b.join(file)));
         assert_eq!(x.0, y.0, "{file}: columns");
         assert!(!x.1.is_empty(), "{file}: no rows");
