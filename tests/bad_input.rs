@@ -32,6 +32,24 @@ const CASES: &[(&str, &[&str], &str, &str)] = &[
         "the pin",
     ),
     (
+        "campaigns/proposal_too_narrow.toml",
+        &["campaigns/proposal_too_narrow.toml"],
+        "inputs.\"sink_rate_mps\".proposal",
+        "covers [1, 3.658] but the input takes values in [0.1, 3.30329354]",
+    ),
+    (
+        "campaigns/proposal_on_choices.toml",
+        &["campaigns/proposal_on_choices.toml"],
+        "inputs.\"strut.polytropic_exponent\".proposal",
+        "only a continuous input",
+    ),
+    (
+        "campaigns/proposal_bad_parameter.toml",
+        &["campaigns/proposal_bad_parameter.toml"],
+        "inputs.\"sink_rate_mps\".proposal.maxx",
+        "unknown parameter of dist = \"uniform\"; did you mean \"max\"?",
+    ),
+    (
         "campaigns/bad_name.toml",
         &["campaigns/bad_name.toml"],
         "name",

@@ -259,7 +259,11 @@ impl Distribution {
             return Err(reader.bad("proposal.dist", "a proposal must be continuous: uniform, normal, lognormal, weibull or empirical"));
         }
         let ((a, b), (qa, qb)) = (d.range(), q.range());
-        if qa > a || qb < b {
+        // The ranges come from the extreme draws: allow for their rounding.
+        let slack = 1e-9 * a.abs().max(b.abs()).max(f64::MIN_POSITIVE);
+        if qa > a + slack || qb < b - slack {
+            // Nine significant digits: the extreme draws carry rounding in the last ones.
+            let (qa, qb, a, b) = (short(qa), short(qb), short(a), short(b));
             return Err(reader.bad(
                 "proposal",
                 format!(
@@ -350,6 +354,11 @@ impl Distribution {
             _ => r.grid(),
         }
     }
+}
+
+/// `x` to nine significant digits, for messages.
+fn short(x: f64) -> f64 {
+    format!("{x:.8e}").parse().unwrap_or(x)
 }
 
 /// Messages and unit rules for one input.
