@@ -70,7 +70,7 @@ fn check_gear(g: &GearParams) {
 fn campaign(path: &Path) {
     let Ok(c) = Campaign::load(path, Overrides::default()) else { return };
     assert!(c.cases >= 1, "accepted a campaign of 0 cases");
-    let mut row = vec![0.0; c.inputs.len()];
+    let mut row = vec![0.0; c.value_columns().len()];
     for case in [0, c.cases - 1] {
         c.draw(case, &mut row);
         assert!(row.iter().all(|v| v.is_finite()), "case {case} drew {row:?}");

@@ -318,7 +318,8 @@ impl Campaign {
     }
 
     /// Writes case `case`'s input values into `out` (one per input, in the inputs' units, then
-    /// its weight when the cases are importance-sampled: see `value_columns`).
+    /// its weight when the cases are importance-sampled): `out` holds one value per entry of
+    /// `value_columns`.
     pub fn draw(&self, case: u64, out: &mut [f64]) {
         match &self.source {
             Source::Sampler(s) => s.draw(case, out),
