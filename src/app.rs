@@ -10,7 +10,7 @@ use crate::model::params::LandingConditions;
 use crate::output::Manifest;
 use crate::solver::{Method, Outcome, SolverOptions, simulate};
 use crate::units::{FT, LBF};
-use crate::{engine, shipped, validate};
+use crate::{engine, report, shipped, validate};
 use indicatif::{ProgressBar, ProgressStyle};
 use std::io::IsTerminal;
 use std::path::{Path, PathBuf};
@@ -43,6 +43,7 @@ pub fn run(cli: Cli) -> Result<(), Error> {
         Command::Validate { failures_only } => validate_all(failures_only),
         Command::Bench { cases, device, adapter } => bench(cases, device, adapter.as_deref()),
         Command::Adapters => adapters(),
+        Command::Report { dir, out } => report_cmd(&dir, out),
     }
 }
 
@@ -306,6 +307,30 @@ fn divergence(outs: &[Outcome], lanes: usize) -> f64 {
         mean += evals.sum::<f64>() / group.len() as f64;
     }
     if mean > 0.0 { slowest / mean } else { 1.0 }
+}
+
+/// `touchdown report`: the report files, a line per re-run case, and exit 1 if a re-run does not
+/// reproduce its stored peak.
+fn report_cmd(dir: &Path, out: Option<PathBuf>) -> Result<(), Error> {
+    let out = out.unwrap_or_else(|| report::default_report_dir(dir));
+    let summary = report::write_report(dir, &out)?;
+    if let Some(why) = &summary.skipped {
+        eprintln!("touchdown: the chosen cases were not re-simulated: {why}");
+    }
+    for r in &summary.reruns {
+        println!(
+            "{:<6} case {}: peak ground force {:.6e} N stored, {:.6e} N re-run (relative difference {:.1e}, tolerance {:.0e})",
+            r.role, r.row.case_id, r.stored_peak_n, r.outcome.peak_ground_force_n, r.relative_difference, r.tolerance
+        );
+    }
+    println!("report     {} ({} files)", out.join("report.html").display(), summary.files.len());
+    if let Some(r) = summary.mismatches().next() {
+        return Err(Error::Failed(format!(
+            "the re-run of {} case {} does not reproduce its stored peak ground force (relative difference {:.1e} > {:.0e})",
+            r.role, r.row.case_id, r.relative_difference, r.tolerance
+        )));
+    }
+    Ok(())
 }
 
 /// `touchdown adapters`: every adapter wgpu finds, headless.

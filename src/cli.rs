@@ -123,6 +123,16 @@ pub enum Command {
     },
     /// List every GPU adapter: name, backend, device type, f64 support, key limits.
     Adapters,
+    /// Plots (PNG and SVG) and a self-contained report.html for a finished campaign: exceedance
+    /// curves, histograms, the worst and the median case re-simulated, statistics, provenance and
+    /// the regulatory checks of DIR/compliance.json.
+    Report {
+        /// The campaign's output directory (of `touchdown run` or `merge`).
+        dir: PathBuf,
+        /// Where to write the report [default: DIR/report/].
+        #[arg(long, value_name = "REPORT_DIR")]
+        out: Option<PathBuf>,
+    },
 }
 
 /// Paths measured by `bench`.

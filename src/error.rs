@@ -3,6 +3,7 @@
 use crate::campaign::CampaignError;
 use crate::gear::GearError;
 use crate::output::OutputError;
+use crate::report::ReportError;
 
 /// Everything that can end a command early.
 #[derive(Debug, thiserror::Error)]
@@ -22,6 +23,9 @@ pub enum Error {
     /// The GPU path could not start or failed (exit 3).
     #[error(transparent)]
     Gpu(#[from] crate::gpu::GpuError),
+    /// A report could not be made (exit 2 for a bad campaign output, else 3).
+    #[error(transparent)]
+    Report(#[from] ReportError),
     /// A check or validation failed (exit 1).
     #[error("{0}")]
     Failed(String),
@@ -35,8 +39,9 @@ impl Error {
             Error::Gear(_)
             | Error::Campaign(_)
             | Error::Input(_)
-            | Error::Output(OutputError::UnknownFormat { .. }) => 2,
-            Error::Output(_) | Error::Gpu(_) => 3,
+            | Error::Output(OutputError::UnknownFormat { .. })
+            | Error::Report(ReportError::Input { .. }) => 2,
+            Error::Output(_) | Error::Gpu(_) | Error::Report(_) => 3,
         }
     }
 }

@@ -4,7 +4,8 @@
 //! the other seed reports; `solver` integrates one landing in f64 with an adaptive Dormand-Prince
 //! method and events; `gear` reads gear files with units; `analytic` holds the closed-form and
 //! dimensionless solutions of the reports used by `validate`; `output` writes result files;
-//! `campaign` runs Monte Carlo campaigns through an `engine`.
+//! `campaign` runs Monte Carlo campaigns through an `engine`; `report` turns a campaign's
+//! results into plots and an HTML summary.
 #![warn(missing_docs)]
 
 pub mod analytic;
@@ -17,6 +18,7 @@ pub mod gear;
 pub mod gpu;
 pub mod model;
 pub mod output;
+pub mod report;
 pub mod shipped;
 pub mod solver;
 pub mod units;

@@ -1,0 +1,23 @@
+//! `touchdown report DIR`: plots and a self-contained HTML summary of a finished campaign.
+//!
+//! `data` reads the campaign output (contract §5) and `compliance` its optional
+//! `compliance.json`; `rerun` re-simulates the worst and the median case with their time
+//! histories; `plots` draws the figures (SVG and PNG) and `html` the page; `generate` ties them
+//! together and writes the report directory atomically. The report reads results and never
+//! changes them.
+
+mod compliance;
+mod data;
+mod error;
+mod generate;
+mod html;
+mod plots;
+mod rerun;
+mod units;
+
+pub use compliance::{Check, Compliance, Verdict};
+pub use data::{CHOICE_METRIC, CaseRow, CaseScan, PLOTTED, RunData, read_run};
+pub use error::ReportError;
+pub use generate::{ReportSummary, default_report_dir, write_report};
+pub use plots::SIZE;
+pub use rerun::{CPU_TOLERANCE, GPU_TOLERANCE, Rerun, load_campaign, resimulate};

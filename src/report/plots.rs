@@ -1,0 +1,414 @@
+//! The report's plots, each drawn once by a routine generic over the plotters backend and
+//! rendered twice: SVG text (inlined in the HTML) and a PNG.
+//!
+//! Text is set in DejaVu Sans, compiled into the binary (`font/`, Bitstream Vera licence) and
+//! registered with plotters' `ab_glyph` backend: the pictures need no system font, so they come
+//! out the same on a bare CI machine. Axes are in the units an engineer reads (kN, mm, g, s);
+//! the data stay SI everywhere else.
+
+use std::error::Error;
+use std::sync::Once;
+
+use plotters::coord::Shift;
+use plotters::prelude::*;
+
+use super::data::{ExceedanceCurve, Histogram};
+use super::error::ReportError;
+use super::rerun::Rerun;
+use super::units::{display, per_1000_label, sig_fixed, wilson_interval};
+use crate::solver::HistoryRow;
+
+/// DejaVu Sans 2.37 (see `font/LICENSE`).
+static FONT: &[u8] = include_bytes!("font/DejaVuSans.ttf");
+
+/// The family name the plots ask plotters for.
+const FAMILY: &str = "sans-serif";
+
+/// Pixel size of every plot (the SVGs scale with the page).
+pub const SIZE: (u32, u32) = (1200, 720);
+
+/// Colours of the worst and the median case.
+const WORST: RGBColor = RGBColor(200, 40, 40);
+const MEDIAN: RGBColor = RGBColor(30, 90, 200);
+const CURVE: RGBColor = RGBColor(20, 60, 150);
+const BAND: RGBColor = RGBColor(120, 160, 230);
+const GREY: RGBColor = RGBColor(110, 110, 110);
+
+/// Font sizes, px: title, axis descriptions, tick labels and legends.
+const TITLE_PX: u32 = 30;
+const AXIS_PX: u32 = 24;
+const TICK_PX: u32 = 20;
+
+/// Length of a legend's line sample, px (the text starts 15 px after it).
+const LEGEND_MARK_PX: i32 = 30;
+
+/// A drawn plot in both formats.
+#[derive(Clone, Debug)]
+pub struct Figure {
+    /// The file stem: the plot is `NAME.svg` and `NAME.png`.
+    pub name: String,
+    /// A one-line caption for the HTML.
+    pub caption: String,
+    /// The SVG document.
+    pub svg: String,
+    /// The PNG file.
+    pub png: Vec<u8>,
+}
+
+/// Something that can draw itself on any plotters backend.
+pub trait Plot {
+    /// Draws the plot on `root`.
+    fn draw<DB: DrawingBackend>(&self, root: &DrawingArea<DB, Shift>) -> Result<(), Box<dyn Error>>
+    where
+        DB::ErrorType: 'static;
+}
+
+/// Renders `plot` as SVG and PNG under the file stem `name`.
+pub fn render(name: &str, caption: String, plot: &impl Plot) -> Result<Figure, ReportError> {
+    static REGISTER: Once = Once::new();
+    REGISTER.call_once(|| {
+        if plotters::style::register_font(FAMILY, FontStyle::Normal, FONT).is_err() {
+            panic!("the bundled DejaVu Sans is a valid TrueType font");
+        }
+    });
+    let fail = |e: Box<dyn Error>| ReportError::Render { name: name.to_string(), message: e.to_string() };
+    let mut svg = String::new();
+    {
+        let root = SVGBackend::with_string(&mut svg, SIZE).into_drawing_area();
+        plot.draw(&root).map_err(fail)?;
+        root.present().map_err(|e| fail(e.into()))?;
+    }
+    let (w, h) = SIZE;
+    let mut rgb = vec![0u8; (w * h * 3) as usize];
+    {
+        let root = BitMapBackend::with_buffer(&mut rgb, SIZE).into_drawing_area();
+        plot.draw(&root).map_err(fail)?;
+        root.present().map_err(|e| fail(e.into()))?;
+    }
+    let mut png = Vec::new();
+    let mut encoder = png::Encoder::new(&mut png, w, h);
+    encoder.set_color(png::ColorType::Rgb);
+    encoder.set_depth(png::BitDepth::Eight);
+    encoder.write_header().and_then(|mut writer| writer.write_image_data(&rgb)).map_err(|e| fail(e.into()))?;
+    Ok(Figure { name: name.to_string(), caption, svg, png })
+}
+
+fn font(px: u32) -> TextStyle<'static> {
+    (FAMILY, px).into_font().into()
+}
+
+/// `lo..hi` widened by 3 % on each side (or by 1 where it is empty), so no line sits on a frame.
+fn padded(lo: f64, hi: f64) -> std::ops::Range<f64> {
+    let pad = if hi > lo { 0.03 * (hi - lo) } else { 1.0f64.max(0.05 * lo.abs()) };
+    (lo - pad)..(hi + pad)
+}
+
+/// An exceedance curve on a log axis with its 95 % band.
+pub struct ExceedancePlot<'a> {
+    /// The curve, from `exceedance.parquet`.
+    pub curve: &'a ExceedanceCurve,
+    /// Cases with a value (statistics `count`), for the Wilson interval.
+    pub count: u64,
+}
+
+impl ExceedancePlot<'_> {
+    /// Whether the band comes from the file's interval columns (else Wilson's, from `count`).
+    pub fn interval_from_file(&self) -> bool {
+        self.curve.points.iter().all(|p| p.interval.is_some())
+    }
+
+    /// (level in display units, exceedances per 1000, band low, band high) per level.
+    fn series(&self) -> Vec<(f64, f64, f64, f64)> {
+        let (_, _, scale) = display(&self.curve.metric);
+        let from_file = self.interval_from_file();
+        self.curve
+            .points
+            .iter()
+            .map(|p| {
+                let (lo, hi) = match p.interval {
+                    Some(i) if from_file => i,
+                    _ => wilson_interval(p.probability, self.count),
+                };
+                (p.level * scale, 1000.0 * p.probability, 1000.0 * lo, 1000.0 * hi)
+            })
+            .collect()
+    }
+}
+
+impl Plot for ExceedancePlot<'_> {
+    fn draw<DB: DrawingBackend>(&self, root: &DrawingArea<DB, Shift>) -> Result<(), Box<dyn Error>>
+    where
+        DB::ErrorType: 'static,
+    {
+        root.fill(&WHITE)?;
+        let (name, unit, _) = display(&self.curve.metric);
+        let series = self.series();
+        // The axis holds the estimate, its band where the estimate is positive, and the upper
+        // bound where it is zero.
+        let smallest = series
+            .iter()
+            .flat_map(|s| [s.1, s.3, if s.1 > 0.0 { s.2 } else { 0.0 }])
+            .filter(|v| *v > 0.0)
+            .fold(1000.0, f64::min);
+        // A log axis cannot show zero: it starts just below the decade under the smallest
+        // positive value (so that decade gets its tick label).
+        let y_min = 0.9 * 10f64.powf(smallest.log10().floor());
+        let y_max = 1000.0 * 1.6;
+        let x_lo = series.first().map_or(0.0, |s| s.0);
+        let x_hi = series.last().map_or(1.0, |s| s.0);
+        let mut chart = ChartBuilder::on(root)
+            .caption(format!("Exceedances of {name}"), font(TITLE_PX))
+            .margin(20)
+            .margin_right(40)
+            .x_label_area_size(70)
+            .y_label_area_size(100)
+            .build_cartesian_2d(padded(x_lo, x_hi), (y_min..y_max).log_scale())?;
+        chart
+            .configure_mesh()
+            .x_desc(format!("{name}, {unit}"))
+            .y_desc("exceedances per 1000 landings")
+            .axis_desc_style(font(AXIS_PX))
+            .label_style(font(TICK_PX))
+            .y_label_formatter(&|v| per_1000_label(*v))
+            .light_line_style(RGBColor(235, 235, 235))
+            .draw()?;
+
+        let band_source = if self.interval_from_file() {
+            "95 % interval (exceedance.parquet)".to_string()
+        } else {
+            format!("95 % interval (Wilson, n = {})", self.count)
+        };
+        let mut band: Vec<(f64, f64)> = series.iter().map(|s| (s.0, s.3.clamp(y_min, y_max))).collect();
+        band.extend(series.iter().rev().map(|s| (s.0, s.2.clamp(y_min, y_max))));
+        chart
+            .draw_series(std::iter::once(Polygon::new(band, BAND.mix(0.35).filled())))?
+            .label(band_source)
+            .legend(|(x, y)| Rectangle::new([(x, y - 8), (x + LEGEND_MARK_PX, y + 8)], BAND.mix(0.35).filled()));
+        chart.draw_series(LineSeries::new(
+            series.iter().map(|s| (s.0, s.3.clamp(y_min, y_max))),
+            BAND.stroke_width(1),
+        ))?;
+
+        // The estimate stops at the first level that no case exceeds; the band's upper edge
+        // carries on, as the bound on what the sample cannot show.
+        let shown: Vec<(f64, f64)> = series.iter().take_while(|s| s.1 > 0.0).map(|s| (s.0, s.1)).collect();
+        chart
+            .draw_series(LineSeries::new(shown, CURVE.stroke_width(3)))?
+            .label("exceedances in the campaign")
+            .legend(|(x, y)| PathElement::new([(x, y), (x + LEGEND_MARK_PX, y)], CURVE.stroke_width(3)));
+        if y_min < 1.0 {
+            let x = padded(x_lo, x_hi);
+            chart
+                .draw_series(DashedLineSeries::new([(x.start, 1.0), (x.end, 1.0)], 10, 6, GREY.stroke_width(2)))?
+                .label("1 per 1000 landings")
+                .legend(|(x, y)| PathElement::new([(x, y), (x + LEGEND_MARK_PX, y)], GREY.stroke_width(2)));
+        }
+        chart
+            .configure_series_labels()
+            .legend_area_size(LEGEND_MARK_PX + 15)
+            .position(SeriesLabelPosition::UpperRight)
+            .label_font(font(TICK_PX))
+            .background_style(WHITE.mix(0.9))
+            .border_style(BLACK)
+            .draw()?;
+        Ok(())
+    }
+}
+
+/// A histogram of one metric, with its median and 99th percentile marked.
+pub struct HistogramPlot<'a> {
+    /// The binned values.
+    pub histogram: &'a Histogram,
+    /// The metric's p50 and p99, SI.
+    pub marks: [(&'static str, Option<f64>); 2],
+    /// Whether the bins hold weights rather than counts.
+    pub weighted: bool,
+}
+
+impl Plot for HistogramPlot<'_> {
+    fn draw<DB: DrawingBackend>(&self, root: &DrawingArea<DB, Shift>) -> Result<(), Box<dyn Error>>
+    where
+        DB::ErrorType: 'static,
+    {
+        root.fill(&WHITE)?;
+        let h = self.histogram;
+        let (name, unit, scale) = display(&h.metric);
+        let total: f64 = h.bins.iter().sum();
+        let share: Vec<f64> = h.bins.iter().map(|b| if total > 0.0 { 100.0 * b / total } else { 0.0 }).collect();
+        let (lo, hi) = (h.min * scale, h.max * scale);
+        // A single value gets one bar of unit width around it.
+        let (lo, hi) = if hi > lo { (lo, hi) } else { (lo - 0.5, hi + 0.5) };
+        let width = (hi - lo) / share.len() as f64;
+        let top = share.iter().fold(0.0, |a: f64, b| a.max(*b)).max(1e-9) * 1.15;
+        let mut chart = ChartBuilder::on(root)
+            .caption(format!("Distribution of {name}"), font(TITLE_PX))
+            .margin(20)
+            .margin_right(40)
+            .x_label_area_size(70)
+            .y_label_area_size(100)
+            .build_cartesian_2d(padded(lo, hi), 0.0..top)?;
+        let y_desc = if self.weighted { "weighted share of landings per bin, %" } else { "landings per bin, %" };
+        chart
+            .configure_mesh()
+            .x_desc(format!("{name}, {unit}"))
+            .y_desc(y_desc)
+            .axis_desc_style(font(AXIS_PX))
+            .label_style(font(TICK_PX))
+            .light_line_style(RGBColor(235, 235, 235))
+            .draw()?;
+        chart.draw_series(share.iter().enumerate().map(|(k, s)| {
+            let x0 = lo + width * k as f64;
+            Rectangle::new([(x0, 0.0), (x0 + width, *s)], BAND.filled())
+        }))?;
+        for ((label, value), color) in self.marks.iter().zip([MEDIAN, WORST]) {
+            let Some(v) = value else { continue };
+            let v = v * scale;
+            chart
+                .draw_series(DashedLineSeries::new([(v, 0.0), (v, top)], 10, 6, color.stroke_width(3)))?
+                .label(format!("{label} = {} {unit}", sig_fixed(v, 4)))
+                .legend(move |(x, y)| PathElement::new([(x, y), (x + LEGEND_MARK_PX, y)], color.stroke_width(3)));
+        }
+        chart
+            .configure_series_labels()
+            .legend_area_size(LEGEND_MARK_PX + 15)
+            .position(SeriesLabelPosition::UpperLeft)
+            .label_font(font(TICK_PX))
+            .background_style(WHITE.mix(0.9))
+            .border_style(BLACK)
+            .draw()?;
+        Ok(())
+    }
+}
+
+/// The legend line of a re-run case.
+fn case_label(r: &Rerun) -> String {
+    format!("{} case {} (peak ground force {} kN)", r.role, r.row.case_id, sig_fixed(r.stored_peak_n / 1e3, 4))
+}
+
+fn case_color(r: &Rerun) -> RGBColor {
+    if r.role == "worst" { WORST } else { MEDIAN }
+}
+
+/// Lower and upper bound of `f` over the histories of `runs`.
+fn bounds(runs: &[Rerun], f: impl Fn(&HistoryRow) -> f64) -> (f64, f64) {
+    runs.iter()
+        .flat_map(|r| r.outcome.history.iter().map(&f))
+        .fold((f64::INFINITY, f64::NEG_INFINITY), |(a, b), v| (a.min(v), b.max(v)))
+}
+
+/// Strut force against stroke for the re-run cases, overlaid.
+pub struct LoadStrokePlot<'a> {
+    /// The re-run cases.
+    pub runs: &'a [Rerun],
+}
+
+impl Plot for LoadStrokePlot<'_> {
+    fn draw<DB: DrawingBackend>(&self, root: &DrawingArea<DB, Shift>) -> Result<(), Box<dyn Error>>
+    where
+        DB::ErrorType: 'static,
+    {
+        root.fill(&WHITE)?;
+        let x = bounds(self.runs, |h| h.stroke_m * 1e3);
+        let y = bounds(self.runs, |h| h.strut_force_n / 1e3);
+        let mut chart = ChartBuilder::on(root)
+            .caption("Strut force against stroke", font(TITLE_PX))
+            .margin(20)
+            .margin_right(40)
+            .x_label_area_size(70)
+            .y_label_area_size(100)
+            .build_cartesian_2d(padded(x.0.min(0.0), x.1), padded(y.0.min(0.0), y.1 * 1.15))?;
+        chart
+            .configure_mesh()
+            .x_desc("stroke, mm")
+            .y_desc("axial strut force, kN")
+            .axis_desc_style(font(AXIS_PX))
+            .label_style(font(TICK_PX))
+            .light_line_style(RGBColor(235, 235, 235))
+            .draw()?;
+        for r in self.runs {
+            let color = case_color(r);
+            let points = r.outcome.history.iter().map(|h| (h.stroke_m * 1e3, h.strut_force_n / 1e3));
+            chart
+                .draw_series(LineSeries::new(points, color.stroke_width(3)))?
+                .label(case_label(r))
+                .legend(move |(x, y)| PathElement::new([(x, y), (x + LEGEND_MARK_PX, y)], color.stroke_width(3)));
+        }
+        chart
+            .configure_series_labels()
+            .legend_area_size(LEGEND_MARK_PX + 15)
+            .position(SeriesLabelPosition::UpperLeft)
+            .label_font(font(TICK_PX))
+            .background_style(WHITE.mix(0.9))
+            .border_style(BLACK)
+            .draw()?;
+        Ok(())
+    }
+}
+
+/// Ground force, strut force and stroke against time for the re-run cases, one panel each.
+pub struct TimeHistoryPlot<'a> {
+    /// The re-run cases.
+    pub runs: &'a [Rerun],
+}
+
+/// A panel of the time-history plot: axis description and the value in display units.
+type Panel = (&'static str, fn(&HistoryRow) -> f64);
+
+const PANELS: [Panel; 3] = [
+    ("ground force, kN", |h| h.ground_force_n / 1e3),
+    ("strut force, kN", |h| h.strut_force_n / 1e3),
+    ("stroke, mm", |h| h.stroke_m * 1e3),
+];
+
+impl Plot for TimeHistoryPlot<'_> {
+    fn draw<DB: DrawingBackend>(&self, root: &DrawingArea<DB, Shift>) -> Result<(), Box<dyn Error>>
+    where
+        DB::ErrorType: 'static,
+    {
+        root.fill(&WHITE)?;
+        let root = root.titled("Time histories of the chosen cases", font(TITLE_PX))?;
+        let t = bounds(self.runs, |h| h.t_s);
+        let panels = root.split_evenly((PANELS.len(), 1));
+        for (k, ((desc, value), area)) in PANELS.iter().zip(&panels).enumerate() {
+            let last = k + 1 == PANELS.len();
+            let y = bounds(self.runs, value);
+            let mut chart = ChartBuilder::on(area)
+                .margin(8)
+                .margin_right(40)
+                .x_label_area_size(if last { 60 } else { 30 })
+                .y_label_area_size(100)
+                .build_cartesian_2d(0.0..t.1.max(1e-3), padded(y.0.min(0.0), y.1 * 1.1))?;
+            let mut mesh = chart.configure_mesh();
+            mesh.y_desc(*desc)
+                .axis_desc_style(font(AXIS_PX - 2))
+                .label_style(font(TICK_PX))
+                .y_labels(5)
+                .light_line_style(RGBColor(235, 235, 235));
+            if last {
+                mesh.x_desc("time from tire contact, s");
+            }
+            mesh.draw()?;
+            for r in self.runs {
+                let color = case_color(r);
+                let points = r.outcome.history.iter().map(|h| (h.t_s, value(h)));
+                let series = chart.draw_series(LineSeries::new(points, color.stroke_width(2)))?;
+                if k == 0 {
+                    series.label(case_label(r)).legend(move |(x, y)| {
+                        PathElement::new([(x, y), (x + LEGEND_MARK_PX, y)], color.stroke_width(3))
+                    });
+                }
+            }
+            if k == 0 {
+                chart
+                    .configure_series_labels()
+                    .legend_area_size(LEGEND_MARK_PX + 15)
+                    .position(SeriesLabelPosition::UpperRight)
+                    .label_font(font(TICK_PX - 2))
+                    .background_style(WHITE.mix(0.9))
+                    .border_style(BLACK)
+                    .draw()?;
+            }
+        }
+        Ok(())
+    }
+}

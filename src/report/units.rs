@@ -1,0 +1,110 @@
+//! How the report shows numbers: display units of the metrics, significant figures, and the
+//! Wilson interval of an exceedance probability.
+
+/// Human name, display unit and factor from SI of a metric, from its name's suffix (contract
+/// §5): forces in kN, lengths in mm, accelerations in g, times in s.
+pub fn display(metric: &str) -> (String, &'static str, f64) {
+    let (stem, unit, scale) =
+        [("_n", "kN", 1e-3), ("_m", "mm", 1e3), ("_mps", "m/s", 1.0), ("_g", "g", 1.0), ("_s", "s", 1.0)]
+            .iter()
+            .find_map(|(suffix, unit, scale)| metric.strip_suffix(suffix).map(|stem| (stem, *unit, *scale)))
+            .unwrap_or((metric, "1", 1.0));
+    let name = match stem {
+        "peak_upper_accel" => "peak upper-mass acceleration".to_string(),
+        "peak_lower_accel" => "peak lower-mass acceleration".to_string(),
+        "max_stroke" => "maximum stroke".to_string(),
+        other => other.replace('_', " "),
+    };
+    (name, unit, scale)
+}
+
+/// `v` to `digits` significant figures without trailing zeros (tables); in plain notation
+/// between 1e-3 and 1e7.
+pub fn sig(v: f64, digits: i32) -> String {
+    let s = sig_fixed(v, digits);
+    if s.contains('.') && !s.contains('e') { s.trim_end_matches('0').trim_end_matches('.').to_string() } else { s }
+}
+
+/// `v` to exactly `digits` significant figures (plot labels, which then line up).
+pub fn sig_fixed(v: f64, digits: i32) -> String {
+    if !v.is_finite() {
+        return v.to_string();
+    }
+    if v == 0.0 {
+        return "0".to_string();
+    }
+    let magnitude = v.abs().log10().floor() as i32;
+    if (-3..7).contains(&magnitude) {
+        format!("{v:.*}", (digits - 1 - magnitude).max(0) as usize)
+    } else {
+        format!("{v:.*e}", (digits - 1).max(0) as usize)
+    }
+}
+
+/// Tick label of a log axis of exceedances per 1000: decades only (1000, 10, 0.1, ...), so the
+/// light lines between them stay unlabelled.
+pub fn per_1000_label(v: f64) -> String {
+    let decade = v.log10();
+    if (decade - decade.round()).abs() > 1e-6 {
+        return String::new();
+    }
+    let d = decade.round() as i32;
+    if d >= 0 { format!("{}", 10f64.powi(d)) } else { format!("{:.*}", (-d) as usize, 10f64.powi(d)) }
+}
+
+/// The 95 % Wilson score interval of a proportion `p` observed in `n` trials. Unlike the
+/// normal approximation it stays inside [0, 1] and is not empty at p = 0, where its upper end
+/// (about 3.84 / n) bounds what a sample of `n` cannot show.
+pub fn wilson_interval(p: f64, n: u64) -> (f64, f64) {
+    if n == 0 {
+        return (0.0, 1.0);
+    }
+    const Z: f64 = 1.959_963_984_540_054;
+    let n = n as f64;
+    let z2n = Z * Z / n;
+    let centre = (p + z2n / 2.0) / (1.0 + z2n);
+    let half = Z / (1.0 + z2n) * (p * (1.0 - p) / n + z2n / (4.0 * n)).sqrt();
+    // The ends are exactly 0 at p = 0 and 1 at p = 1; set them so rounding cannot move them.
+    let lo = if p <= 0.0 { 0.0 } else { (centre - half).max(0.0) };
+    let hi = if p >= 1.0 { 1.0 } else { (centre + half).min(1.0) };
+    (lo, hi)
+}
+
+#[cfg(test)]
+mod tests {
+    use super::*;
+
+    #[test]
+    fn wilson_matches_published_values() {
+        // 0 of 100: upper bound 3.84 / 103.84; 5 of 100: (0.0215, 0.1118) (Newcombe 1998, Table I).
+        let (lo, hi) = wilson_interval(0.0, 100);
+        assert_eq!(lo, 0.0);
+        assert!((hi - 0.036_995).abs() < 1e-5, "{hi}");
+        let (lo, hi) = wilson_interval(0.05, 100);
+        assert!((lo - 0.0215).abs() < 1e-4 && (hi - 0.1118).abs() < 1e-4, "{lo} {hi}");
+        assert_eq!(wilson_interval(1.0, 10).1, 1.0);
+    }
+
+    #[test]
+    fn display_units_follow_the_suffix() {
+        assert_eq!(display("peak_ground_force_n"), ("peak ground force".into(), "kN", 1e-3));
+        assert_eq!(display("max_stroke_m"), ("maximum stroke".into(), "mm", 1e3));
+        assert_eq!(display("max_stroke_rate_mps").1, "m/s");
+        assert_eq!(display("peak_upper_accel_g").1, "g");
+        assert_eq!(display("strut_efficiency").1, "1");
+    }
+
+    #[test]
+    fn labels() {
+        assert_eq!(sig(12345.678, 4), "12346");
+        assert_eq!(sig(1.23456, 4), "1.235");
+        assert_eq!(sig(0.000123456, 3), "1.23e-4");
+        assert_eq!(sig(2.31, 6), "2.31");
+        assert_eq!(sig(0.5, 6), "0.5");
+        assert_eq!(sig(1200.0, 3), "1200");
+        assert_eq!(sig_fixed(31.99515, 4), "32.00");
+        assert_eq!(per_1000_label(1000.0), "1000");
+        assert_eq!(per_1000_label(0.01), "0.01");
+        assert_eq!(per_1000_label(300.0), "");
+    }
+}
