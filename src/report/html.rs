@@ -5,7 +5,7 @@
 
 use std::fmt::Write;
 
-use super::compliance::{Compliance, Verdict};
+use super::compliance::Compliance;
 use super::data::{CHOICE_METRIC, RunData};
 use super::plots::Figure;
 use super::rerun::Rerun;
@@ -225,11 +225,8 @@ fn regulatory(h: &mut String, compliance: Option<&Compliance>) {
         "<table>\n<tr><th>quantity</th><th>unit</th><th>worst</th><th>case</th><th>allowed</th><th>margin</th><th>result</th></tr>\n",
     );
     for k in &c.checks {
-        let class = match k.result {
-            Verdict::Pass => "pass",
-            Verdict::Fail => "fail",
-            Verdict::Report => "report",
-        };
+        // The verdict names its CSS class.
+        let class = k.result.as_str();
         let _ = writeln!(
             h,
             "<tr><td><code>{}</code></td><td>{}</td><td class=\"num\">{}</td><td class=\"num\">{}</td><td class=\"num\">{}</td><td class=\"num\">{}</td><td class=\"{class}\">{}</td></tr>",
