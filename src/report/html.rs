@@ -29,10 +29,11 @@ pub fn esc(s: &str) -> String {
     out
 }
 
-const STYLE: &str = "body{font-family:'DejaVu Sans',Arial,sans-serif;margin:2em auto;max-width:1300px;padding:0 1em;color:#222}\
+const STYLE: &str = "body{font-family:'DejaVu Sans',Arial,sans-serif;margin:2em auto;max-width:1500px;padding:0 1em;color:#222}\
 h1{margin-bottom:0.2em}h2{border-bottom:1px solid #ccc;padding-bottom:0.2em;margin-top:2em}\
 table{border-collapse:collapse;margin:0.5em 0;font-size:0.9em}th,td{border:1px solid #ccc;padding:0.25em 0.6em;text-align:left}\
-td.num{text-align:right;font-variant-numeric:tabular-nums}th{background:#f2f2f2}\
+td.num{text-align:right;font-variant-numeric:tabular-nums;white-space:nowrap}\
+.scroll{overflow-x:auto}.scroll table{font-size:0.8em}th{background:#f2f2f2}\
 .pass{background:#d8f0d8}.fail{background:#f6d0d0;font-weight:bold}.report{background:#eee}\
 .grid{display:grid;grid-template-columns:repeat(auto-fit,minmax(560px,1fr));gap:1em}\
 figure{margin:0}figure svg{width:100%;height:auto;border:1px solid #ddd}figcaption{font-size:0.9em;color:#444}\
@@ -188,7 +189,8 @@ fn num_fixed(v: Option<f64>) -> String {
 
 fn statistics(h: &mut String, data: &RunData) {
     h.push_str("<h2>Statistics</h2>\n<p class=\"note\">From statistics.parquet, in SI units; quantiles interpolate linearly (numpy's default).</p>\n");
-    h.push_str("<table>\n<tr><th>metric</th><th>unit</th><th>count</th><th>mean</th><th>std</th><th>min</th>");
+    // Fifteen columns: the table scrolls sideways on a narrow window rather than run off it.
+    h.push_str("<div class=\"scroll\">\n<table>\n<tr><th>metric</th><th>unit</th><th>count</th><th>mean</th><th>std</th><th>min</th>");
     for (q, _) in QUANTILES {
         let _ = write!(h, "<th>{q}</th>");
     }
@@ -209,7 +211,7 @@ fn statistics(h: &mut String, data: &RunData) {
         }
         let _ = writeln!(h, "<td class=\"num\">{}</td></tr>", num_fixed(s.max));
     }
-    h.push_str("</table>\n");
+    h.push_str("</table>\n</div>\n");
 }
 
 fn regulatory(h: &mut String, compliance: Option<&Compliance>) {

@@ -54,7 +54,9 @@ pub fn tolerance(manifest: &Manifest) -> f64 {
 pub fn load_campaign(manifest: &Manifest) -> Result<Campaign, String> {
     let overrides = Overrides { cases: Some(manifest.cases), seed: Some(manifest.seed) };
     let campaign = Campaign::load(std::path::Path::new(&manifest.campaign_file), overrides)
-        .map_err(|e| format!("the campaign file of the manifest cannot be loaded ({e})"))?;
+        .map_err(|e| {
+            format!("the campaign file of the manifest cannot be loaded ({e}); run the report from the folder the campaign ran in")
+        })?;
     if campaign.campaign_sha256 != manifest.campaign_sha256 {
         return Err(format!("{} has changed since the run (its SHA-256 differs)", manifest.campaign_file));
     }
