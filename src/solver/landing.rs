@@ -229,7 +229,13 @@ fn take_step(
 /// airborne, the strut locked at top-out (which holds it in tension) and lift below the weight,
 /// so that it falls back with the constant acceleration `a = g - L / M`. The root of
 /// `z2 + v t + a t^2 / 2 = 0` is taken in the form without cancellation for either sign of `v`.
-fn flight_time_s(c: &CaseConstants, landing: &LandingConditions, d: &Discrete, in_contact: bool, y: &[f64; N_STATE]) -> Option<f64> {
+fn flight_time_s(
+    c: &CaseConstants,
+    landing: &LandingConditions,
+    d: &Discrete,
+    in_contact: bool,
+    y: &[f64; N_STATE],
+) -> Option<f64> {
     let rigid_at_top_out = matches!(d.phase, Phase::Locked { stroke_m } if stroke_m == 0.0);
     if in_contact || y[ix::Z2] >= 0.0 || !rigid_at_top_out || landing.lift_factor >= 1.0 {
         return None;
