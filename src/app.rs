@@ -10,6 +10,7 @@ use crate::gear::{load_gear, split_assignment};
 use crate::gpu::{self, GpuEngine};
 use crate::model::params::LandingConditions;
 use crate::output::Manifest;
+use crate::output::compliance::Compliance;
 use crate::solver::{Method, Outcome, SolverOptions, simulate};
 use crate::units::{FT, LBF};
 use crate::{engine, shipped, validate};
@@ -149,6 +150,15 @@ fn print_summary(m: &Manifest, out_dir: &Path) {
     println!("statuses   {}", statuses.join(", "));
     println!("wall time  {:.2} s ({:.0} cases/s)", m.wall_time_s, m.cases_per_second);
     println!("device     {} ({}, {}): {}", m.device, m.adapter, m.precision, m.device_note);
+    match Compliance::read(out_dir) {
+        Ok(Some(c)) => {
+            let [rule, checks] = c.summary();
+            println!("compliance {rule}");
+            println!("           {checks}");
+        }
+        Ok(None) => {}
+        Err(e) => println!("compliance {e}"),
+    }
     println!("output     {}", out_dir.display());
 }
 

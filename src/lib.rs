@@ -17,6 +17,7 @@ pub mod gear;
 pub mod gpu;
 pub mod model;
 pub mod output;
+pub mod regulation;
 pub mod shipped;
 pub mod solver;
 pub mod units;

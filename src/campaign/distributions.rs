@@ -17,6 +17,7 @@
 //! | `choices` | `values = [...]`, optional `weights = [...]` (default equal) |
 //! | `empirical` | `values = [...]` increasing, `cumulative = [...]` from 0 to 1 (inverse CDF linear between points) |
 //! | `grid` | `values = [...]`, or `min`, `max`, `count` (evenly spaced, ends included) |
+//! | `part23_descent` | optional `factor` (default 1): a fixed sink rate, `factor` x the old Part 23 limit descent velocity of the gear's `design.wing_loading` (14 CFR 23.473(d); 1.2 for the reserve energy of 23.723(b)) |
 
 use std::path::Path;
 
@@ -24,7 +25,8 @@ use toml::{Table, Value};
 
 use super::error::CampaignError;
 use super::normal;
-use crate::gear::{Setter, parse_quantity};
+use crate::gear::{GearFile, Setter, parse_quantity};
+use crate::regulation::part23_descent_velocity_mps;
 
 /// Smallest and largest uniform draw (`sampling::unit`): (k + 0.5) / 2^52.
 pub const U_MIN: f64 = 0.5 / 4_503_599_627_370_496.0;
@@ -36,7 +38,8 @@ pub const U_MAX: f64 = 1.0 - U_MIN;
 const MAX_GRID_COUNT: i64 = 1_000_000;
 
 /// Distribution names, for the "did you mean" hint.
-const NAMES: [&str; 8] = ["fixed", "uniform", "normal", "lognormal", "weibull", "choices", "empirical", "grid"];
+const NAMES: [&str; 9] =
+    ["fixed", "uniform", "normal", "lognormal", "weibull", "choices", "empirical", "grid", "part23_descent"];
 
 /// The distribution of one input, in the input's unit.
 #[derive(Clone, Debug, PartialEq)]
@@ -189,8 +192,9 @@ impl Distribution {
         }
     }
 
-    /// Reads the entry `inputs.KEY = { dist = ..., ... }` for the input `setter`.
-    pub fn parse(path: &Path, setter: &Setter, value: &Value) -> Result<Distribution, CampaignError> {
+    /// Reads the entry `inputs.KEY = { dist = ..., ... }` for the input `setter` of a campaign
+    /// on `gear` (whose design values `part23_descent` uses).
+    pub fn parse(path: &Path, setter: &Setter, value: &Value, gear: &GearFile) -> Result<Distribution, CampaignError> {
         let reader = Reader { path, setter };
         let Value::Table(t) = value else {
             return Err(reader.bad(
@@ -220,6 +224,7 @@ impl Distribution {
             "choices" => &["values", "weights"],
             "empirical" => &["values", "cumulative"],
             "grid" => &["values", "min", "max", "count"],
+            "part23_descent" => &["factor"],
             other => {
                 let hint = closest(&NAMES, other).map_or(String::new(), |c| format!("did you mean \"{c}\"? "));
                 return Err(reader.bad(
@@ -264,6 +269,7 @@ impl Distribution {
             }
             "choices" => r.choices(),
             "empirical" => r.empirical(),
+            "part23_descent" => r.part23_descent(gear),
             _ => r.grid(),
         }
     }
@@ -485,6 +491,39 @@ impl Fields<'_> {
             return Err(self.reader.bad("cumulative", "must start at 0 and end at 1"));
         }
         Ok(Distribution::Empirical { values, cumulative })
+    }
+
+    /// `factor` x the limit descent velocity of old Part 23 for the gear's wing loading, as a
+    /// fixed sink rate, so that a campaign needs no arithmetic (regulations.md §2.1, §2.4).
+    fn part23_descent(&self, gear: &GearFile) -> Result<Distribution, CampaignError> {
+        let setter = self.reader.setter;
+        if !setter.sets_sink_rate() {
+            let problem = format!(
+                "\"part23_descent\" is a sink rate, and {} is not one: use it for sink_rate_mps (or sink_rate)",
+                setter.key()
+            );
+            return Err(self.reader.bad("dist", problem));
+        }
+        let factor = self.optional_number("factor")?.unwrap_or(1.0);
+        if factor <= 0.0 {
+            let problem = format!(
+                "must be greater than 0, got {factor}: 1.0 gives the limit descent velocity (23.473(d)), 1.2 the \
+                 reserve energy one (23.723(b))"
+            );
+            return Err(self.reader.bad("factor", problem));
+        }
+        let wing_loading_pa = gear.design.wing_loading_pa.ok_or_else(|| {
+            self.reader.bad(
+                "dist",
+                format!(
+                    "\"part23_descent\" takes the descent velocity from the wing loading, but {} has no \
+                     design.wing_loading: add wing_loading = \"<W/S of the airplane> lb/ft^2\" to its [design] table",
+                    gear.path.display()
+                ),
+            )
+        })?;
+        let v_mps = factor * part23_descent_velocity_mps(wing_loading_pa);
+        Ok(Distribution::Fixed(v_mps / setter.to_si(1.0)))
     }
 
     fn grid(&self) -> Result<Distribution, CampaignError> {

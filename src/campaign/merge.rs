@@ -2,9 +2,10 @@
 //!
 //! The shards must come from one campaign (same campaign and gear digests, seed, case count and
 //! shard count N), each shard 1..N exactly once. Their `cases.parquet` rows are concatenated in
-//! shard order, which is case order (shards are contiguous blocks), and the statistics are
-//! computed from the merged file exactly as a run computes them, so the result equals the
-//! unsharded run's row for row.
+//! shard order, which is case order (shards are contiguous blocks), and the statistics (and the
+//! compliance checks, with the criteria of the shards' `compliance.json`) are computed from the
+//! merged file exactly as a run computes them, so the result equals the unsharded run's row for
+//! row.
 
 use std::fs::File;
 use std::path::{Path, PathBuf};
@@ -19,6 +20,7 @@ use super::runner::{clear_results, commit_all, metric_columns};
 use super::shard::Shard;
 use crate::error::Error;
 use crate::output::cases::{CasesWriter, encode, keys};
+use crate::output::compliance::{self, Compliance, Criteria};
 use crate::output::statistics::write_statistics;
 use crate::output::{Manifest, OutputError};
 
@@ -98,9 +100,33 @@ fn check_parts(dirs: &[PathBuf]) -> Result<Vec<Part>, CampaignError> {
     Ok(parts)
 }
 
+/// The criteria of the shards' `compliance.json`, if they have one: all or none of them must.
+fn compliance_criteria(parts: &[Part]) -> Result<Option<Criteria>, CampaignError> {
+    let mut first: Option<Option<Criteria>> = None;
+    for p in parts {
+        let c = Compliance::read(&p.dir)
+            .map_err(|problem| CampaignError::Merge { dir: p.dir.clone(), problem })?
+            .map(|c| c.criteria);
+        match &first {
+            None => first = Some(c),
+            Some(f) if *f != c => {
+                let problem = format!(
+                    "its compliance.json {} that of {}: re-run this shard",
+                    if c.is_some() { "has other criteria than" } else { "is missing, unlike" },
+                    parts[0].dir.display()
+                );
+                return Err(CampaignError::Merge { dir: p.dir.clone(), problem });
+            }
+            Some(_) => {}
+        }
+    }
+    Ok(first.flatten())
+}
+
 /// Merges the shard outputs in `dirs` into `out`; returns the merged manifest.
 pub fn merge(dirs: &[PathBuf], out: &Path) -> Result<Manifest, Error> {
     let parts = check_parts(dirs)?;
+    let criteria = compliance_criteria(&parts)?;
     let same = |a: &Path, b: &Path| a.canonicalize().ok().is_some_and(|a| b.canonicalize().ok() == Some(a));
     if let Some(p) = parts.iter().find(|p| same(&p.dir, out)) {
         let problem = "is also the --out directory: merge into a new directory".to_string();
@@ -168,6 +194,10 @@ pub fn merge(dirs: &[PathBuf], out: &Path) -> Result<Manifest, Error> {
     let first_metric = schema.fields().len() - names.len();
     let metrics: Vec<(usize, String)> = names.into_iter().enumerate().map(|(k, m)| (first_metric + k, m)).collect();
     let (stats_file, exc_file) = write_statistics(cases_file.tmp_path(), &metrics, out)?;
+    let compliance_file = match criteria {
+        Some(c) => Some(compliance::compute(cases_file.tmp_path(), &c, &Shard::WHOLE.to_string())?.write(out)?),
+        None => None,
+    };
 
     let m0 = &parts[0].manifest;
     let mut manifest = m0.clone();
@@ -196,6 +226,6 @@ pub fn merge(dirs: &[PathBuf], out: &Path) -> Result<Manifest, Error> {
     }
     manifest.merged_from = parts.iter().map(|p| p.dir.display().to_string()).collect();
     let manifest_file = manifest.write(out)?;
-    commit_all(vec![cases_file, stats_file, exc_file, manifest_file])?;
+    commit_all([cases_file, stats_file, exc_file], compliance_file, manifest_file)?;
     Ok(manifest)
 }

@@ -13,6 +13,7 @@ mod error;
 mod merge;
 mod normal;
 mod plan;
+mod regulation;
 mod runner;
 mod sampling;
 mod shard;

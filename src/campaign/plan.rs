@@ -20,10 +20,13 @@ use sha2::{Digest, Sha256};
 use super::cases_file::{CasesTable, ColumnRule, RowPlaces};
 use super::distributions::{Distribution, closest, show};
 use super::error::CampaignError;
+use super::regulation::read_regulation;
 use super::sampling::{Sampler, Sampling};
 use super::spec::{CampaignSpec, KEYS};
 use crate::engine::CaseInput;
 use crate::gear::{GearTemplate, Setter};
+use crate::output::compliance::{CaseValue, Criteria};
+use crate::regulation::Regulation;
 
 /// `--cases` and `--seed` of `touchdown run`.
 #[derive(Clone, Copy, Debug, Default, PartialEq, Eq)]
@@ -84,6 +87,8 @@ pub struct Campaign {
     pub sampling: Sampling,
     /// The inputs, in sorted key order (the order of draws and of the output columns).
     pub inputs: Vec<Input>,
+    /// The `[regulation]` table, if the campaign checks a rule (then it writes `compliance.json`).
+    pub regulation: Option<Regulation>,
     template: GearTemplate,
     setters: Vec<Setter>,
     source: Source,
@@ -216,6 +221,7 @@ impl Campaign {
             }
         };
 
+        let regulation = spec.regulation.as_ref().map(|v| read_regulation(path, v)).transpose()?;
         if template.file().landing.sink_rate_mps.is_none() && !setters.iter().any(Setter::sets_sink_rate) {
             return Err(bad(
                 "inputs",
@@ -254,12 +260,95 @@ impl Campaign {
             seed,
             sampling,
             inputs,
+            regulation,
             template,
             setters,
             source,
         };
         campaign.check_ranges()?;
+        campaign.check_lift()?;
         Ok(campaign)
+    }
+
+    /// The input that sets gear parameter or landing condition `parameter`, if any.
+    fn input_of(&self, parameter: &str) -> Option<usize> {
+        self.setters.iter().position(|s| s.parameter() == parameter)
+    }
+
+    /// The lowest and highest value input `j` takes, in its unit.
+    fn input_range(&self, j: usize) -> (f64, f64) {
+        match (&self.source, &self.inputs[j].distribution) {
+            (Source::Table { columns, .. }, _) => columns[j]
+                .iter()
+                .take(self.cases as usize)
+                .fold((f64::INFINITY, f64::NEG_INFINITY), |(a, b), &x| (a.min(x), b.max(x))),
+            (_, Some(d)) => d.range(),
+            (_, None) => unreachable!("a sampled input has a distribution"),
+        }
+    }
+
+    /// The lift / weight of every case lies within what the `[regulation]` kind allows.
+    fn check_lift(&self) -> Result<(), CampaignError> {
+        let Some(reg) = &self.regulation else { return Ok(()) };
+        let (lo, hi, rule) = reg.kind.lift_range();
+        let kind = reg.kind.as_str();
+        let (key, from, (min, max)) = match self.input_of("landing.lift_factor") {
+            Some(j) if matches!(self.source, Source::Table { .. }) => (
+                "cases_file".to_string(),
+                format!("column \"{}\" of the cases file", self.inputs[j].key),
+                self.input_range(j),
+            ),
+            Some(j) => (format!("inputs.\"{}\"", self.inputs[j].key), "the input".to_string(), self.input_range(j)),
+            None => {
+                let l = self.template.landing().lift_factor;
+                let from = format!("the lift_factor of {} ([landing], or the default 1.0)", self.gear_path.display());
+                ("regulation.kind".to_string(), from, (l, l))
+            }
+        };
+        if min >= lo && max <= hi {
+            return Ok(());
+        }
+        let allowed = if lo == hi { format!("exactly {hi}") } else { format!("from {lo} to {hi}") };
+        let fix = if lo == hi {
+            format!("lift_factor = {{ dist = \"fixed\", value = {hi} }}")
+        } else {
+            format!("lift_factor values within [{lo}, {hi}]")
+        };
+        Err(CampaignError::Bad {
+            path: self.path.clone(),
+            key,
+            problem: format!(
+                "lift / weight reaches {min} to {max} in {from}, but [regulation] kind = \"{kind}\" allows {allowed} \
+                 ({rule}): give {fix} in [inputs]"
+            ),
+        })
+    }
+
+    /// What `compliance.json` is computed with, if the campaign has a `[regulation]`: the rule,
+    /// the gear's design values, and where each case's landing parameters are (an input column,
+    /// or the gear file's value).
+    pub fn compliance_criteria(&self) -> Option<Criteria> {
+        let reg = self.regulation.clone()?;
+        let file = self.template.file();
+        let (gear, landing) = (&file.gear, self.template.landing());
+        let value = |parameter: &str, fixed: f64| match self.input_of(parameter) {
+            Some(j) => CaseValue::Column { column: self.inputs[j].key.clone(), to_si: self.setters[j].to_si(1.0) },
+            None => CaseValue::Fixed(fixed),
+        };
+        Some(Criteria {
+            regulation: reg,
+            gear: self.gear_path.display().to_string(),
+            load_factor: file.design.load_factor.metric().to_string(),
+            limit_load_factor: file.design.limit_load_factor,
+            ultimate_ground_force_n: file.design.ultimate_ground_force_n,
+            wing_loading_pa: file.design.wing_loading_pa,
+            sink_rate_mps: value("landing.sink_rate", landing.sink_rate_mps),
+            lift_factor: value("landing.lift_factor", landing.lift_factor),
+            upper_mass_kg: value("mass.upper", gear.mass.upper_kg),
+            lower_mass_kg: value("mass.lower", gear.mass.lower_kg),
+            stroke_limit_m: value("strut.max_stroke", gear.strut.max_stroke_m),
+            inclination_rad: value("strut.inclination", gear.strut.inclination_rad),
+        })
     }
 
     /// The lowest and highest value each input's distribution can give.
@@ -383,6 +472,8 @@ fn type_problem(key: &str, value: &toml::Value) -> Option<String> {
         ("seed", _) => Some(format!("expected a whole number >= 0, such as seed = 20261212, got {shown}")),
         ("inputs", Value::Table(_)) => None,
         ("inputs", _) => Some(format!("expected a table [inputs] of key = {{ dist = ... }}, got {shown}")),
+        ("regulation", Value::Table(_)) => None,
+        ("regulation", _) => Some(format!("expected a table [regulation] with rule, tag and kind, got {shown}")),
         (_, Value::String(_)) => None,
         _ => Some(format!("expected a string in quotes, got {shown}")),
     }
@@ -406,7 +497,7 @@ fn read_inputs(
     let mut seen: HashMap<String, String> = HashMap::new();
     for (key, value) in table {
         let setter = setter(path, template, key, &mut seen)?;
-        let distribution = Distribution::parse(path, &setter, value)?;
+        let distribution = Distribution::parse(path, &setter, value, template.file())?;
         inputs.push(Input { key: key.clone(), unit: setter.unit(), distribution: Some(distribution) });
         setters.push(setter);
     }

@@ -7,9 +7,10 @@
 //! part (`checkpoint`), one Parquet row group. Memory holds a few batches, whatever the case
 //! count. A rerun of a killed run skips the batches whose parts exist. When every part exists,
 //! `cases.parquet` is assembled from them (still under its temporary name), the statistics are
-//! computed from it, and the files are renamed in the order cases, statistics, exceedance,
-//! manifest: the manifest marks a finished result. Old result files in the directory are
-//! removed first, so an error never leaves a mix.
+//! computed from it (and, for a campaign with a `[regulation]`, the compliance checks), and the
+//! files are renamed in the order cases, statistics, exceedance, compliance, manifest: the
+//! manifest marks a finished result. Old result files in the directory are removed first, so an
+//! error never leaves a mix.
 
 use std::ops::Range;
 use std::path::{Path, PathBuf};
@@ -26,6 +27,7 @@ use crate::engine::{CaseInput, Engine};
 use crate::error::Error;
 use crate::output::atomic::AtomicFile;
 use crate::output::cases::{SCHEMA_VERSION, cases_schema, keys};
+use crate::output::compliance;
 use crate::output::statistics::write_statistics;
 use crate::output::{Manifest, OutputError};
 use crate::solver::Outcome;
@@ -33,8 +35,10 @@ use crate::solver::Outcome;
 /// Cases per batch (and per Parquet row group) unless told otherwise.
 pub const DEFAULT_BATCH_SIZE: usize = 65_536;
 
-/// The files of a finished result, in the order they are renamed into place.
-pub const RESULT_FILES: [&str; 4] = ["cases.parquet", "statistics.parquet", "exceedance.parquet", "manifest.json"];
+/// The files of a finished result, in the order they are renamed into place
+/// (`compliance.json` only for a campaign with a `[regulation]`).
+pub const RESULT_FILES: [&str; 5] =
+    ["cases.parquet", "statistics.parquet", "exceedance.parquet", "compliance.json", "manifest.json"];
 
 /// How to run a campaign.
 #[derive(Clone, Debug)]
@@ -115,9 +119,14 @@ pub(crate) fn clear_results(dir: &Path) -> Result<(), OutputError> {
     Ok(())
 }
 
-/// Renames the finished files into place, the manifest last.
-pub(crate) fn commit_all(files: Vec<AtomicFile>) -> Result<(), OutputError> {
-    files.into_iter().try_for_each(AtomicFile::commit)
+/// Renames the finished files into place in the order given: the result files, the compliance
+/// file if there is one, and `manifest` last.
+pub(crate) fn commit_all(
+    files: [AtomicFile; 3],
+    compliance: Option<AtomicFile>,
+    manifest: AtomicFile,
+) -> Result<(), OutputError> {
+    files.into_iter().chain(compliance).chain([manifest]).try_for_each(AtomicFile::commit)
 }
 
 /// Runs shard `opts.shard` of campaign `c` on `engine` into `opts.out_dir`, resuming from the
@@ -244,6 +253,12 @@ pub fn run_campaign(
     let first_metric = cases.schema.fields().len() - names.len();
     let metrics: Vec<(usize, String)> = names.into_iter().enumerate().map(|(k, m)| (first_metric + k, m)).collect();
     let (stats_file, exc_file) = write_statistics(cases.file.tmp_path(), &metrics, dir)?;
+    let compliance_file = match c.compliance_criteria() {
+        Some(criteria) => {
+            Some(compliance::compute(cases.file.tmp_path(), &criteria, &opts.shard.to_string())?.write(dir)?)
+        }
+        None => None,
+    };
     let wall_time_s = started.elapsed().as_secs_f64();
     let manifest = Manifest {
         campaign: c.name.clone(),
@@ -272,7 +287,7 @@ pub fn run_campaign(
         merged_from: Vec::new(),
     };
     let manifest_file = manifest.write(dir)?;
-    commit_all(vec![cases.file, stats_file, exc_file, manifest_file])?;
+    commit_all([cases.file, stats_file, exc_file], compliance_file, manifest_file)?;
     work.remove()?;
     Ok(manifest)
 }

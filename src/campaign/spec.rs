@@ -7,7 +7,8 @@ use std::collections::BTreeMap;
 use serde::Deserialize;
 
 /// Top-level keys of a campaign file, for the unknown-key check and its hint.
-pub const KEYS: [&str; 8] = ["name", "description", "gear", "cases", "seed", "sampling", "inputs", "cases_file"];
+pub const KEYS: [&str; 9] =
+    ["name", "description", "gear", "cases", "seed", "sampling", "inputs", "cases_file", "regulation"];
 
 /// A campaign file.
 #[derive(Clone, Debug, Deserialize)]
@@ -29,4 +30,6 @@ pub struct CampaignSpec {
     pub inputs: Option<BTreeMap<String, toml::Value>>,
     /// A CSV or Parquet table of cases, instead of `inputs`, relative to the campaign file.
     pub cases_file: Option<String>,
+    /// The `[regulation]` table, read by `regulation::read_regulation`.
+    pub regulation: Option<toml::Value>,
 }

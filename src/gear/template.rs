@@ -226,6 +226,12 @@ impl GearTemplate {
         &self.file
     }
 
+    /// The landing of a case without inputs: the gear file's `[landing]`, else the defaults
+    /// (lift / weight 1, no forward speed).
+    pub fn landing(&self) -> LandingConditions {
+        self.file.landing.conditions_or(LANDING_DEFAULTS)
+    }
+
     /// Resolves a campaign input key: a landing condition (`sink_rate_mps`, `lift_factor`,
     /// `forward_speed_mps`) or a dotted gear key that holds one number (`mass.upper_kg`,
     /// `strut.orifice_area`, `tire.loading.1.exponent`).

@@ -2,6 +2,7 @@
 //! complete, so that a reader never sees half a result.
 pub mod atomic;
 pub mod cases;
+pub mod compliance;
 pub mod history;
 pub mod manifest;
 pub mod statistics;
