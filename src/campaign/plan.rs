@@ -308,6 +308,7 @@ impl Campaign {
         if min >= lo && max <= hi {
             return Ok(());
         }
+        let shown = if min == max { format!("is {min}") } else { format!("ranges from {min} to {max}") };
         let allowed = if lo == hi { format!("exactly {hi}") } else { format!("from {lo} to {hi}") };
         let fix = if lo == hi {
             format!("lift_factor = {{ dist = \"fixed\", value = {hi} }}")
@@ -318,8 +319,8 @@ impl Campaign {
             path: self.path.clone(),
             key,
             problem: format!(
-                "lift / weight reaches {min} to {max} in {from}, but [regulation] kind = \"{kind}\" allows {allowed} \
-                 ({rule}): give {fix} in [inputs]"
+                "lift / weight {shown} in {from}, but [regulation] kind = \"{kind}\" allows {allowed} ({rule}): give \
+                 {fix} in [inputs]"
             ),
         })
     }
