@@ -4,7 +4,8 @@
 //! the other seed reports; `solver` integrates one landing in f64 with an adaptive Dormand-Prince
 //! method and events; `gear` reads gear files with units; `analytic` holds the closed-form and
 //! dimensionless solutions of the reports used by `validate`; `output` writes result files;
-//! `campaign` runs Monte Carlo campaigns through an `engine`.
+//! `campaign` runs Monte Carlo campaigns through an `engine`; `regulation` holds what the landing
+//! regulations ask (the kinds of regulatory check, the Part 23 formulas) for `compliance.json`.
 #![warn(missing_docs)]
 
 pub mod analytic;

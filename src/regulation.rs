@@ -3,7 +3,7 @@
 //! loading, the drop-rig equivalents of a landing).
 //!
 //! Sources: `../shared/docs/regulations.md` §1 (Part 25), §2 (Part 23 before Amdt 23-64), with
-//! its tags: [V] read in the cited text, [D] derived there. This paraphrases the rules; a user
+//! its tags: `[V]` read in the cited text, `[D]` derived there. This paraphrases the rules; a user
 //! must check the official current text. Nothing here reads files or runs cases: the campaign
 //! reads `[regulation]` (`campaign::regulation`), and `output::compliance` applies the checks.
 
@@ -91,19 +91,19 @@ pub struct Regulation {
 
 /// The limit descent velocity of old Part 23, m/s, for wing loading `wing_loading_pa`:
 /// V = 4.4 (W/S)^(1/4) ft/s with W/S in lb/ft^2, but not less than 7 ft/s and no more than
-/// 10 ft/s needed (14 CFR 23.473(d) [V]).
+/// 10 ft/s needed (14 CFR 23.473(d) `[V]`).
 pub fn part23_descent_velocity_mps(wing_loading_pa: f64) -> f64 {
     let v_fps = 4.4 * (wing_loading_pa / LB_PER_FT2).powf(0.25);
     v_fps.clamp(7.0, 10.0) * FT
 }
 
 /// The free-drop height that gives sink rate `sink_rate_mps`: h = V^2 / (2 g), m
-/// (regulations.md §2.2, "consistency of (a) with 23.473(d)" [D]).
+/// (regulations.md §2.2, "consistency of (a) with 23.473(d)" `[D]`).
 pub fn drop_height_m(sink_rate_mps: f64) -> f64 {
     sink_rate_mps * sink_rate_mps / (2.0 * G)
 }
 
-/// The drop-test equivalent of one landing (14 CFR 23.725(b), (e) [V]; regulations.md §2.2).
+/// The drop-test equivalent of one landing (14 CFR 23.725(b), (e) `[V]`; regulations.md §2.2).
 #[derive(Clone, Copy, Debug, PartialEq, Serialize, Deserialize)]
 pub struct DropRig {
     /// The case it is computed for.
@@ -183,8 +183,9 @@ mod tests {
         // rounded to 2 decimals there, so V within 0.005 ft/s).
         assert!((fps(part23_descent_velocity_mps(6.41 * LB_PER_FT2)) - 7.0).abs() < 0.005);
         assert!((fps(part23_descent_velocity_mps(26.68 * LB_PER_FT2)) - 10.0).abs() < 0.005);
-        assert_eq!(fps(part23_descent_velocity_mps(3.0 * LB_PER_FT2)), 7.0);
-        assert_eq!(fps(part23_descent_velocity_mps(60.0 * LB_PER_FT2)), 10.0);
+        // Beyond them the clamp holds (up to the round trip through m/s).
+        assert!((fps(part23_descent_velocity_mps(3.0 * LB_PER_FT2)) - 7.0).abs() < 1e-12);
+        assert!((fps(part23_descent_velocity_mps(60.0 * LB_PER_FT2)) - 10.0).abs() < 1e-12);
         // Just inside the clamps the formula itself acts.
         assert!(fps(part23_descent_velocity_mps(7.0 * LB_PER_FT2)) > 7.0);
         assert!(fps(part23_descent_velocity_mps(25.0 * LB_PER_FT2)) < 10.0);

@@ -300,13 +300,13 @@ impl Criteria {
         let (stroke, tire, force, energy) = (stroke?, tire?, force?, energy?);
         let [sink, lift, m1, m2, limit, incl] = self.values().map(values);
         let (sink, lift, m1, m2, limit, incl) = (sink?, lift?, m1?, m2?, limit?, incl?);
-        for row in 0..batch.num_rows() {
+        for (row, status) in statuses.into_iter().enumerate() {
             let id = ids.value(row);
             scan.cases += 1;
-            if statuses[row] == Status::BottomedOut.as_str() {
+            if status == Status::BottomedOut.as_str() {
                 scan.bottomed.add(id);
             }
-            if !has_values(statuses[row]) || load_factor.is_null(row) {
+            if !has_values(status) || load_factor.is_null(row) {
                 scan.without_values.add(id);
                 continue;
             }
