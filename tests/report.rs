@@ -11,8 +11,7 @@ use std::sync::{Arc, OnceLock};
 
 use arrow_array::cast::AsArray;
 use arrow_array::types::{Float64Type, UInt64Type};
-use arrow_array::{Array, ArrayRef, Float64Array, RecordBatch};
-use arrow_schema::{DataType, Field, Schema};
+use arrow_array::{Array, RecordBatch};
 use parquet::arrow::ArrowWriter;
 use parquet::arrow::arrow_reader::ParquetRecordBatchReaderBuilder;
 use touchdown::output::Manifest;
@@ -119,7 +118,7 @@ fn every_plot_is_a_png_of_the_right_size_and_an_svg_with_labelled_axes() {
     has("exceedance_max_stroke_m", "maximum stroke, mm");
     for m in PLOTTED {
         has(&format!("exceedance_{m}"), "exceedances per 1000 landings");
-        has(&format!("exceedance_{m}"), "95 % interval (Wilson, n = 300)");
+        has(&format!("exceedance_{m}"), "95 % interval (exceedance.parquet)");
         has(&format!("histogram_{m}"), "landings per bin, %");
     }
     has("histogram_max_stroke_m", "maximum stroke, mm");
@@ -251,28 +250,27 @@ fn a_compliance_file_renders_its_rows_escaped() {
     assert!(!again.exists(), "nothing is written for a bad compliance file");
 }
 
+/// The band is the file's own interval: an `exceedance.parquet` without the interval columns
+/// (from an older touchdown) is refused, naming the file and the column.
 #[test]
-fn interval_columns_of_the_exceedance_file_are_used_when_present() {
+fn an_exceedance_file_without_intervals_is_exit_2() {
     let dir = copy_of_fixture("intervals");
     let path = dir.join("exceedance.parquet");
     let batches = read_parquet(&path);
-    let mut fields: Vec<Field> = batches[0].schema().fields().iter().map(|f| f.as_ref().clone()).collect();
-    fields.push(Field::new("exceedance_probability_lo", DataType::Float64, false));
-    fields.push(Field::new("exceedance_probability_hi", DataType::Float64, false));
-    let schema = Arc::new(Schema::new(fields));
+    let keep: Vec<usize> = (0..batches[0].num_columns())
+        .filter(|&i| !batches[0].schema().field(i).name().starts_with("exceedance_probability_"))
+        .collect();
+    let schema = Arc::new(batches[0].schema().project(&keep).unwrap());
     let mut writer = ArrowWriter::try_new(File::create(&path).unwrap(), schema.clone(), None).unwrap();
     for b in batches {
-        let p = b.column_by_name("exceedance_probability").unwrap().as_primitive::<Float64Type>();
-        let lo: ArrayRef = Arc::new(p.iter().map(|v| v.map(|v| 0.5 * v)).collect::<Float64Array>());
-        let hi: ArrayRef = Arc::new(p.iter().map(|v| v.map(|v| (2.0 * v).clamp(1e-3, 1.0))).collect::<Float64Array>());
-        let mut columns = b.columns().to_vec();
-        columns.extend([lo, hi]);
-        writer.write(&RecordBatch::try_new(schema.clone(), columns).unwrap()).unwrap();
+        writer.write(&b.project(&keep).unwrap()).unwrap();
     }
     writer.close().unwrap();
-    ok(&["report", dir.to_str().unwrap()]);
-    let texts = svg_texts(&dir.join("report/exceedance_peak_ground_force_n.svg"));
-    assert!(texts.iter().any(|t| t == "95 % interval (exceedance.parquet)"), "{texts:?}");
+    let o = touchdown(&["report", dir.to_str().unwrap()]);
+    let err = String::from_utf8_lossy(&o.stderr);
+    assert_eq!(o.status.code(), Some(2), "{err}");
+    assert!(err.contains("exceedance.parquet") && err.contains("exceedance_probability_lo"), "{err}");
+    assert!(!dir.join("report").exists(), "nothing is written");
 }
 
 #[test]

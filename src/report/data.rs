@@ -33,7 +33,7 @@ pub const HISTOGRAM_BINS: usize = 40;
 /// The optional per-case weight of importance-sampled campaigns (`cases.parquet`).
 pub const WEIGHT_COLUMN: &str = "weight";
 
-/// The optional interval columns of `exceedance.parquet` (probabilities, per level).
+/// The interval columns of `exceedance.parquet` (probabilities, per level).
 pub const INTERVAL_COLUMNS: [&str; 2] = ["exceedance_probability_lo", "exceedance_probability_hi"];
 
 /// The four files every campaign output holds.
@@ -70,8 +70,8 @@ pub struct ExceedancePoint {
     pub level: f64,
     /// Share of the cases above the level.
     pub probability: f64,
-    /// The 95 % interval of the probability from `exceedance.parquet`, where it has one.
-    pub interval: Option<(f64, f64)>,
+    /// The 95 % interval of the probability, from `exceedance.parquet`.
+    pub interval: (f64, f64),
 }
 
 /// The exceedance curve of one metric.
@@ -217,16 +217,10 @@ fn read_exceedance(path: &Path) -> Result<Vec<ExceedanceCurve>, ReportError> {
         let metric = column::<StringArray>(&batch, "metric", path)?;
         let level = column::<Float64Array>(&batch, "level", path)?;
         let p = column::<Float64Array>(&batch, "exceedance_probability", path)?;
-        let bounds = match INTERVAL_COLUMNS.map(|c| batch.column_by_name(c).is_some()) {
-            [true, true] => Some((
-                column::<Float64Array>(&batch, INTERVAL_COLUMNS[0], path)?,
-                column::<Float64Array>(&batch, INTERVAL_COLUMNS[1], path)?,
-            )),
-            _ => None,
-        };
+        let lo = column::<Float64Array>(&batch, INTERVAL_COLUMNS[0], path)?;
+        let hi = column::<Float64Array>(&batch, INTERVAL_COLUMNS[1], path)?;
         for i in 0..batch.num_rows() {
-            let interval =
-                bounds.and_then(|(lo, hi)| (lo.is_valid(i) && hi.is_valid(i)).then(|| (lo.value(i), hi.value(i))));
+            let interval = (lo.value(i), hi.value(i));
             let point = ExceedancePoint { level: level.value(i), probability: p.value(i), interval };
             match curves.last_mut() {
                 Some(c) if c.metric == metric.value(i) => c.points.push(point),

@@ -99,17 +99,12 @@ fn write(path: &Path, bytes: &[u8]) -> Result<(AtomicFile, PathBuf), ReportError
 fn exceedance_figures(data: &RunData) -> Result<Vec<Figure>, ReportError> {
     let mut figs = Vec::new();
     for metric in PLOTTED {
-        let (Some(curve), Some(stats)) = (data.exceedance.iter().find(|c| c.metric == metric), data.stats(metric))
-        else {
+        let Some(curve) = data.exceedance.iter().find(|c| c.metric == metric) else {
             continue;
         };
-        let plot = ExceedancePlot { curve, count: stats.count };
-        let band = if plot.interval_from_file() {
-            "the 95 % interval of exceedance.parquet".to_string()
-        } else {
-            format!("a 95 % Wilson interval from the {} cases with a value", stats.count)
-        };
-        let caption = format!("Exceedances per 1000 landings of {}, with {band}", display(metric).0);
+        let plot = ExceedancePlot { curve };
+        let caption =
+            format!("Exceedances per 1000 landings of {}, with the 95 % interval of exceedance.parquet", display(metric).0);
         figs.push(render(&format!("exceedance_{metric}"), caption, &plot)?);
     }
     Ok(figs)

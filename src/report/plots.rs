@@ -15,7 +15,7 @@ use plotters::prelude::*;
 use super::data::{ExceedanceCurve, Histogram};
 use super::error::ReportError;
 use super::rerun::Rerun;
-use super::units::{display, per_1000_label, sig_fixed, wilson_interval};
+use super::units::{display, per_1000_label, sig_fixed};
 use crate::solver::HistoryRow;
 
 /// DejaVu Sans 2.37 (see `font/LICENSE`).
@@ -107,28 +107,17 @@ fn padded(lo: f64, hi: f64) -> std::ops::Range<f64> {
 pub struct ExceedancePlot<'a> {
     /// The curve, from `exceedance.parquet`.
     pub curve: &'a ExceedanceCurve,
-    /// Cases with a value (statistics `count`), for the Wilson interval.
-    pub count: u64,
 }
 
 impl ExceedancePlot<'_> {
-    /// Whether the band comes from the file's interval columns (else Wilson's, from `count`).
-    pub fn interval_from_file(&self) -> bool {
-        self.curve.points.iter().all(|p| p.interval.is_some())
-    }
-
     /// (level in display units, exceedances per 1000, band low, band high) per level.
     fn series(&self) -> Vec<(f64, f64, f64, f64)> {
         let (_, _, scale) = display(&self.curve.metric);
-        let from_file = self.interval_from_file();
         self.curve
             .points
             .iter()
             .map(|p| {
-                let (lo, hi) = match p.interval {
-                    Some(i) if from_file => i,
-                    _ => wilson_interval(p.probability, self.count),
-                };
+                let (lo, hi) = p.interval;
                 (p.level * scale, 1000.0 * p.probability, 1000.0 * lo, 1000.0 * hi)
             })
             .collect()
@@ -173,11 +162,7 @@ impl Plot for ExceedancePlot<'_> {
             .light_line_style(RGBColor(235, 235, 235))
             .draw()?;
 
-        let band_source = if self.interval_from_file() {
-            "95 % interval (exceedance.parquet)".to_string()
-        } else {
-            format!("95 % interval (Wilson, n = {})", self.count)
-        };
+        let band_source = "95 % interval (exceedance.parquet)";
         let mut band: Vec<(f64, f64)> = series.iter().map(|s| (s.0, s.3.clamp(y_min, y_max))).collect();
         band.extend(series.iter().rev().map(|s| (s.0, s.2.clamp(y_min, y_max))));
         chart

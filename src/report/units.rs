@@ -1,5 +1,4 @@
-//! How the report shows numbers: display units of the metrics, significant figures, and the
-//! Wilson interval of an exceedance probability.
+//! How the report shows numbers: display units of the metrics and significant figures.
 
 /// Human name, display unit and factor from SI of a metric, from its name's suffix (contract
 /// §5): forces in kN, lengths in mm, accelerations in g, times in s.
@@ -52,38 +51,9 @@ pub fn per_1000_label(v: f64) -> String {
     if d >= 0 { format!("{}", 10f64.powi(d)) } else { format!("{:.*}", (-d) as usize, 10f64.powi(d)) }
 }
 
-/// The 95 % Wilson score interval of a proportion `p` observed in `n` trials. Unlike the
-/// normal approximation it stays inside [0, 1] and is not empty at p = 0, where its upper end
-/// (about 3.84 / n) bounds what a sample of `n` cannot show.
-pub fn wilson_interval(p: f64, n: u64) -> (f64, f64) {
-    if n == 0 {
-        return (0.0, 1.0);
-    }
-    const Z: f64 = 1.959_963_984_540_054;
-    let n = n as f64;
-    let z2n = Z * Z / n;
-    let centre = (p + z2n / 2.0) / (1.0 + z2n);
-    let half = Z / (1.0 + z2n) * (p * (1.0 - p) / n + z2n / (4.0 * n)).sqrt();
-    // The ends are exactly 0 at p = 0 and 1 at p = 1; set them so rounding cannot move them.
-    let lo = if p <= 0.0 { 0.0 } else { (centre - half).max(0.0) };
-    let hi = if p >= 1.0 { 1.0 } else { (centre + half).min(1.0) };
-    (lo, hi)
-}
-
 #[cfg(test)]
 mod tests {
     use super::*;
-
-    #[test]
-    fn wilson_matches_published_values() {
-        // 0 of 100: upper bound 3.84 / 103.84; 5 of 100: (0.0215, 0.1118) (Newcombe 1998, Table I).
-        let (lo, hi) = wilson_interval(0.0, 100);
-        assert_eq!(lo, 0.0);
-        assert!((hi - 0.036_995).abs() < 1e-5, "{hi}");
-        let (lo, hi) = wilson_interval(0.05, 100);
-        assert!((lo - 0.0215).abs() < 1e-4 && (hi - 0.1118).abs() < 1e-4, "{lo} {hi}");
-        assert_eq!(wilson_interval(1.0, 10).1, 1.0);
-    }
 
     #[test]
     fn display_units_follow_the_suffix() {
