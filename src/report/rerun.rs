@@ -69,7 +69,7 @@ pub fn load_campaign(manifest: &Manifest) -> Result<Campaign, String> {
 /// Re-simulates case `case_id` of `campaign` with a time history. `stored` are its input values
 /// from `cases.parquet`; `Err` if the campaign draws other values (it is not the same run).
 pub fn resimulate(campaign: &Campaign, case_id: u64, stored: &[f64]) -> Result<Outcome, String> {
-    let mut values = vec![0.0; campaign.inputs.len()];
+    let mut values = vec![0.0; campaign.value_columns().len()];
     campaign.draw(case_id, &mut values);
     for ((input, drawn), kept) in campaign.inputs.iter().zip(&values).zip(stored) {
         if drawn.to_bits() != kept.to_bits() {
