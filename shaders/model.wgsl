@@ -30,12 +30,89 @@ fn net_orifice_area_m2(s_m: f32, sdot_mps: f32) -> f32 {
     return gear.strut.orifice_area_m2[n - 1u];
 }
 
+// mirrors model::strut::hydraulic_diameter_m
+fn hydraulic_diameter_m(area_m2: f32, sdot_mps: f32) -> f32 {
+    let a4 = 4.0 * area_m2 / PI;
+    if sdot_mps < 0.0 && gear.strut.has_extension_orifice != 0u {
+        return sqrt(a4);
+    }
+    let d0 = gear.strut.orifice_diameter_m;
+    return a4 / (d0 + sqrt(max(d0 * d0 - a4, 0.0)));
+}
+
+// mirrors model::strut::metering_unit_reynolds_rate_mps
+fn metering_unit_reynolds_rate_mps(area_m2: f32, hydraulic_diameter_m: f32) -> f32 {
+    return gear.strut.oil_viscosity_pa_s * area_m2
+        / (gear.strut.oil_density_kg_m3 * gear.strut.hydraulic_area_m2 * hydraulic_diameter_m);
+}
+
+// mirrors model::strut::recovery_fraction
+fn recovery_fraction(z: f32) -> f32 {
+    return max(1.0 - exp(-0.95 * (z - 1.15)), 0.0);
+}
+
+// mirrors model::strut::metering_heads: (viscous, kinetic)
+fn metering_heads(z: f32, compression: bool) -> vec2<f32> {
+    let friction = 2.0 * LAMINAR_FANNING_RE * z;
+    if compression {
+        return vec2<f32>(64.0 + friction, gear.strut.compression_kinetic_heads);
+    }
+    return vec2<f32>(friction, 2.25 - recovery_fraction(z));
+}
+
+// mirrors model::strut::metering_force_n
+fn metering_force_n(s_m: f32, sdot_mps: f32) -> f32 {
+    let area = net_orifice_area_m2(s_m, sdot_mps);
+    let ah = gear.strut.hydraulic_area_m2;
+    if gear.strut.has_wahi_discharge == 0u {
+        let cd = select(gear.strut.extension_discharge_coefficient, gear.strut.discharge_coefficient, sdot_mps >= 0.0);
+        let cda = cd * area;
+        return gear.strut.oil_density_kg_m3 * ah * ah * ah * sdot_mps * abs(sdot_mps) / (2.0 * cda * cda);
+    }
+    let d_h = hydraulic_diameter_m(area, sdot_mps);
+    let heads = metering_heads(2.0 * gear.strut.orifice_length_m / d_h, sdot_mps >= 0.0);
+    let heads_rate = heads.x * metering_unit_reynolds_rate_mps(area, d_h) + heads.y * abs(sdot_mps);
+    return gear.strut.oil_density_kg_m3 * ah * ah * ah * sdot_mps * heads_rate / (2.0 * area * area);
+}
+
+// mirrors model::strut::merritt_heads_rate_mps
+fn merritt_heads_rate_mps(c_mps: f32, v_mps: f32) -> f32 {
+    if v_mps >= MERRITT_SWITCH * c_mps {
+        return 1.5 * v_mps + 13.74 * sqrt(c_mps * v_mps);
+    }
+    return 2.28 * v_mps + 64.0 * c_mps;
+}
+
+// mirrors model::strut::snubber_force_n (the snubber is the private gear's; the path flattened)
+fn snubber_force_n(sdot_mps: f32) -> f32 {
+    var path_area_m2 = gear.strut.snubber_extension_area_m2;
+    var path_count = gear.strut.snubber_extension_count;
+    var path_length_m = gear.strut.snubber_extension_length_m;
+    if sdot_mps >= 0.0 {
+        path_area_m2 = gear.strut.snubber_compression_area_m2;
+        path_count = gear.strut.snubber_compression_count;
+        path_length_m = gear.strut.snubber_compression_length_m;
+    }
+    let a = gear.strut.snubber_annulus_area_m2;
+    let v = abs(sdot_mps);
+    var heads_rate: f32;
+    if gear.strut.snubber_has_discharge_coefficient != 0u {
+        let cd = gear.strut.snubber_discharge_coefficient;
+        heads_rate = v / (cd * cd);
+    } else {
+        let c = gear.strut.oil_viscosity_pa_s * path_count * PI * path_length_m / (4.0 * gear.strut.oil_density_kg_m3 * a);
+        heads_rate = merritt_heads_rate_mps(c, v);
+    }
+    return gear.strut.oil_density_kg_m3 * a * a * a * sdot_mps * heads_rate / (2.0 * path_area_m2 * path_area_m2);
+}
+
 // mirrors model::strut::hydraulic_force_n
 fn hydraulic_force_n(s_m: f32, sdot_mps: f32) -> f32 {
-    let cd = select(gear.strut.extension_discharge_coefficient, gear.strut.discharge_coefficient, sdot_mps >= 0.0);
-    let cda = cd * net_orifice_area_m2(s_m, sdot_mps);
-    let ah = gear.strut.hydraulic_area_m2;
-    return gear.strut.oil_density_kg_m3 * ah * ah * ah * sdot_mps * abs(sdot_mps) / (2.0 * cda * cda);
+    let f_h1 = metering_force_n(s_m, sdot_mps);
+    if gear.strut.has_snubber != 0u {
+        return f_h1 + snubber_force_n(sdot_mps);
+    }
+    return f_h1;
 }
 
 // mirrors model::strut::air_volume_ratio

@@ -94,13 +94,17 @@ pub enum Dimension {
     Damping,
     /// Plane angle, rad (`_rad`, or `_deg` in degrees).
     Angle,
+    /// Dynamic viscosity, Pa s (`_pa_s`).
+    DynamicViscosity,
+    /// Kinematic viscosity, m^2/s (`_m2_s`).
+    KinematicViscosity,
     /// A plain number (no unit, no suffix).
     Dimensionless,
 }
 
 impl Dimension {
     /// Every dimension, in declaration order.
-    pub const ALL: [Dimension; 13] = [
+    pub const ALL: [Dimension; 15] = [
         Dimension::Length,
         Dimension::Area,
         Dimension::Volume,
@@ -113,6 +117,8 @@ impl Dimension {
         Dimension::Stiffness,
         Dimension::Damping,
         Dimension::Angle,
+        Dimension::DynamicViscosity,
+        Dimension::KinematicViscosity,
         Dimension::Dimensionless,
     ];
 
@@ -131,6 +137,8 @@ impl Dimension {
             Dimension::Stiffness => Dims::mlt(1, 0, -2),
             Dimension::Damping => Dims::mlt(1, 0, -1),
             Dimension::Angle => Dims::ANGLE,
+            Dimension::DynamicViscosity => Dims::mlt(1, -1, -1),
+            Dimension::KinematicViscosity => Dims::mlt(0, 2, -1),
             Dimension::Dimensionless => Dims::mlt(0, 0, 0),
         }
     }
@@ -150,6 +158,8 @@ impl Dimension {
             Dimension::Stiffness => "a stiffness",
             Dimension::Damping => "a damping coefficient",
             Dimension::Angle => "an angle",
+            Dimension::DynamicViscosity => "a dynamic viscosity",
+            Dimension::KinematicViscosity => "a kinematic viscosity",
             Dimension::Dimensionless => "a plain number",
         }
     }
@@ -169,6 +179,8 @@ impl Dimension {
             Dimension::Stiffness => "21.3e3 lbf/ft",
             Dimension::Damping => "100 lbf*s/ft",
             Dimension::Angle => "3 deg",
+            Dimension::DynamicViscosity => "12 cP",
+            Dimension::KinematicViscosity => "14 cSt",
             Dimension::Dimensionless => "0.9",
         }
     }
@@ -188,6 +200,8 @@ impl Dimension {
             Dimension::Stiffness => "3.1e5",
             Dimension::Damping => "1460",
             Dimension::Angle => "0.052",
+            Dimension::DynamicViscosity => "0.012",
+            Dimension::KinematicViscosity => "1.4e-5",
             Dimension::Dimensionless => "0.9",
         }
     }
@@ -207,6 +221,8 @@ impl Dimension {
             Dimension::Stiffness => "_n_per_m",
             Dimension::Damping => "_n_s_per_m",
             Dimension::Angle => "_rad",
+            Dimension::DynamicViscosity => "_pa_s",
+            Dimension::KinematicViscosity => "_m2_s",
             Dimension::Dimensionless => "",
         }
     }
@@ -226,6 +242,8 @@ impl Dimension {
             Dimension::Stiffness => "N/m",
             Dimension::Damping => "N s/m",
             Dimension::Angle => "rad",
+            Dimension::DynamicViscosity => "Pa s",
+            Dimension::KinematicViscosity => "m^2/s",
             Dimension::Dimensionless => "",
         }
     }
@@ -247,6 +265,8 @@ impl Dimension {
             Dimension::Stiffness => &[("_n_per_m", 1.0)],
             Dimension::Damping => &[("_n_s_per_m", 1.0)],
             Dimension::Angle => &[("_rad", 1.0), ("_deg", DEG)],
+            Dimension::DynamicViscosity => &[("_pa_s", 1.0)],
+            Dimension::KinematicViscosity => &[("_m2_s", 1.0)],
             Dimension::Dimensionless => &[],
         }
     }

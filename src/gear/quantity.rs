@@ -69,6 +69,8 @@ const UNITS: &[Unit] = &[
     unit("ksi", 1e3 * PSI, PRESSURE),
     unit("psf", LBF / (FT * FT), PRESSURE),
     unit("L", 1e-3, VOLUME),
+    unit("cP", 1e-3, Dims::mlt(1, -1, -1)),
+    unit("cSt", 1e-6, Dims::mlt(0, 2, -1)),
     unit("deg", std::f64::consts::PI / 180.0, Dims::ANGLE),
     unit("rad", 1.0, Dims::ANGLE),
     unit("kn", 1852.0 / 3600.0, VELOCITY),

@@ -61,12 +61,28 @@ use Dimension as D;
 use Kind::{Number, Quantities, Quantity, Tables, Text};
 
 /// `[strut.metering_pin]`: the net orifice area at each stroke, either directly (`area`) or as
-/// the annulus between the orifice and the pin (`orifice_diameter`, `pin_diameter`).
+/// the annulus between the orifice and the pin (`orifice_diameter` with the pin's diameter,
+/// `pin_diameter`, or the diametral clearance D_0 - d, `clearance`: Wahi's f1(S), seed 004
+/// eq. (23)).
 pub(crate) const METERING_PIN: &[Field] = &[
     f("stroke", Quantities(D::Length)),
     f("area", Quantities(D::Area)),
     f("orifice_diameter", Quantity(D::Length)),
     f("pin_diameter", Quantities(D::Length)),
+    f("clearance", Quantities(D::Length)),
+];
+
+/// `[strut.snubber]`: the annular chamber and its two flow paths (seed 004 §3.10).
+pub(crate) const SNUBBER: &[Field] = &[
+    f("annulus_area", Quantity(D::Area)),
+    f("compression_orifice_area", Quantity(D::Area)),
+    f("compression_orifice_count", Number),
+    f("compression_orifice_length", Quantity(D::Length)),
+    f("extension_orifice_area", Quantity(D::Area)),
+    f("extension_orifice_count", Number),
+    f("extension_orifice_length", Quantity(D::Length)),
+    f("discharge_law", Text),
+    f("discharge_coefficient", Number),
 ];
 
 /// `[mass]`.
@@ -81,7 +97,13 @@ pub(crate) const STRUT: &[Field] = &[
     f("extension_orifice_area", Quantity(D::Area)),
     f("discharge_coefficient", Number),
     f("extension_discharge_coefficient", Number),
+    f("discharge_law", Text),
+    f("orifice_length", Quantity(D::Length)),
+    f("compression_kinetic_heads", Number),
     f("oil_density", Quantity(D::Density)),
+    alt("oil_viscosity", Quantity(D::DynamicViscosity), "viscosity"),
+    alt("oil_kinematic_viscosity", Quantity(D::KinematicViscosity), "viscosity"),
+    f("snubber", Kind::Table(SNUBBER)),
     f("air_volume", Quantity(D::Volume)),
     f("air_pressure", Quantity(D::Pressure)),
     f("air_pressure_reference", Text),
@@ -307,5 +329,7 @@ mod tests {
     fn groups_pair_the_orifice_forms() {
         let groups: Vec<_> = STRUT.iter().filter(|f| f.group == "orifice").map(|f| f.name).collect();
         assert_eq!(groups, ["orifice_area", "metering_pin"]);
+        let groups: Vec<_> = STRUT.iter().filter(|f| f.group == "viscosity").map(|f| f.name).collect();
+        assert_eq!(groups, ["oil_viscosity", "oil_kinematic_viscosity"]);
     }
 }

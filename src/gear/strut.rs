@@ -1,5 +1,6 @@
-//! The `[strut]` table, read into `StrutParams`: areas, orifice (constant or metering pin), oil,
-//! air spring, end stop, geometry and friction, with the defaults of contract §3.
+//! The `[strut]` table, read into `StrutParams`: areas, orifice (constant or metering pin) and its
+//! discharge law (constant or Wahi's), oil, snubber, air spring, end stop, geometry and friction,
+//! with the defaults of contract §3.
 //!
 //! Defaults derived from other values: the end-stop stiffness is 1000 x the gear weight per
 //! unit of maximum stroke, the end-stop damping sqrt(stiffness x lower mass); a gauge air
@@ -9,7 +10,9 @@ use std::f64::consts::PI;
 
 use super::error::GearError;
 use super::reader::{Bound, Section, Val, sig4};
-use crate::model::params::{MAX_PIN_POINTS, MassParams, OrificeTable, StrutParams};
+use crate::model::params::{
+    MAX_PIN_POINTS, MassParams, OrificeTable, Snubber, SnubberPath, StrutParams, WahiDischarge,
+};
 use crate::units::G;
 
 /// Standard atmosphere, Pa: the default `atmospheric_pressure`.
@@ -33,10 +36,26 @@ pub(crate) fn read_strut(sec: &Section, mass: &MassParams) -> Result<StrutParams
     let pneumatic_area_m2 = required("pneumatic_area", Bound::Positive)?;
     let orifice = read_orifice(sec)?;
     let extension_orifice_area_m2 = optional("extension_orifice_area", Bound::Positive)?;
-    let discharge_coefficient = sec.require_number("discharge_coefficient", cd)?;
-    let extension_discharge_coefficient =
-        sec.number_in("extension_discharge_coefficient", cd)?.unwrap_or(discharge_coefficient);
+    let wahi_discharge = read_discharge_law(sec, &orifice)?;
+    let (discharge_coefficient, extension_discharge_coefficient) = if wahi_discharge.is_some() {
+        (0.0, 0.0)
+    } else {
+        let cd_c = sec.require_number("discharge_coefficient", cd)?;
+        (cd_c, sec.number_in("extension_discharge_coefficient", cd)?.unwrap_or(cd_c))
+    };
     let oil_density_kg_m3 = required("oil_density", Bound::Positive)?;
+    let oil_viscosity_pa_s = read_viscosity(sec, oil_density_kg_m3)?;
+    let snubber = sec.table("snubber")?.map(|t| read_snubber(&t)).transpose()?;
+    let merritt = snubber.is_some_and(|sn| sn.discharge_coefficient.is_none());
+    if (wahi_discharge.is_some() || merritt) && oil_viscosity_pa_s == 0.0 {
+        let law = if wahi_discharge.is_some() { "discharge_law = \"wahi\"" } else { "the snubber's Merritt law" };
+        return Err(sec.missing(
+            "oil_viscosity",
+            &format!(
+                "oil_viscosity = \"12 cP\" or oil_kinematic_viscosity = \"14 cSt\" ({law} needs the Reynolds number)"
+            ),
+        ));
+    }
 
     let air_volume = sec.require_quantity("air_volume")?;
     let air_volume_m3 = sec.check(&air_volume, Bound::Positive)?;
@@ -83,7 +102,10 @@ pub(crate) fn read_strut(sec: &Section, mass: &MassParams) -> Result<StrutParams
         extension_orifice_area_m2,
         discharge_coefficient,
         extension_discharge_coefficient,
+        wahi_discharge,
         oil_density_kg_m3,
+        oil_viscosity_pa_s,
+        snubber,
         air_volume_m3,
         air_pressure_abs_pa,
         atmospheric_pressure_pa,
@@ -100,6 +122,113 @@ pub(crate) fn read_strut(sec: &Section, mass: &MassParams) -> Result<StrutParams
         lower_bearing_static_friction,
         seal_friction_n,
     })
+}
+
+/// `discharge_law`: "constant" (the default: `discharge_coefficient` and
+/// `extension_discharge_coefficient`) or "wahi" (C_d1 from Re, Z and the direction, seed 004
+/// eqs. (24)-(30), which needs `orifice_length`, `compression_kinetic_heads` and the orifice's
+/// hydraulic diameter). Keys of the other law are errors, not silently ignored.
+fn read_discharge_law(sec: &Section, orifice: &OrificeTable) -> Result<Option<WahiDischarge>, GearError> {
+    let law = if sec.has("discharge_law") {
+        sec.require_choice("discharge_law", &["constant", "wahi"])?
+    } else {
+        "constant".to_string()
+    };
+    if law == "constant" {
+        for name in ["orifice_length", "compression_kinetic_heads"] {
+            if sec.has(name) {
+                let problem = "is only used with discharge_law = \"wahi\": add that, or remove this key";
+                return Err(sec.bad(sec.key(name), problem));
+            }
+        }
+        return Ok(None);
+    }
+    for name in ["discharge_coefficient", "extension_discharge_coefficient"] {
+        if sec.has(name) {
+            let problem = "is not used with discharge_law = \"wahi\" (C_d1 follows from the Reynolds number, the \
+                           orifice's length/width and the flow direction): remove it";
+            return Err(sec.bad(sec.key(name), problem));
+        }
+    }
+    if orifice.diameter_m == 0.0 {
+        let problem = "discharge_law = \"wahi\" needs the orifice's hydraulic diameter: give the pin as \
+                       orifice_diameter with pin_diameter or clearance instead of area";
+        return Err(sec.bad(sec.key("metering_pin.area"), problem));
+    }
+    let orifice_length = sec.require_quantity("orifice_length")?;
+    let orifice_length_m = sec.check(&orifice_length, Bound::Positive)?;
+    // Wahi's K = f3(Re/Z) is not tabulated (digest §9 U9): a constant with no default.
+    let compression_kinetic_heads = sec.require_number("compression_kinetic_heads", Bound::Positive)?;
+    Ok(Some(WahiDischarge { orifice_length_m, compression_kinetic_heads }))
+}
+
+/// `oil_viscosity` (dynamic) or `oil_kinematic_viscosity` (times the density), Pa s; 0 when
+/// neither is given.
+fn read_viscosity(sec: &Section, oil_density_kg_m3: f64) -> Result<f64, GearError> {
+    if let Some(v) = sec.quantity("oil_viscosity")? {
+        if sec.has("oil_kinematic_viscosity") {
+            let problem = "give either oil_viscosity (dynamic) or oil_kinematic_viscosity, not both";
+            return Err(sec.bad(&v.key, problem));
+        }
+        return sec.check(&v, Bound::Positive);
+    }
+    match sec.quantity("oil_kinematic_viscosity")? {
+        Some(v) => Ok(sec.check(&v, Bound::Positive)? * oil_density_kg_m3),
+        None => Ok(0.0),
+    }
+}
+
+/// `[strut.snubber]`: the annulus area and, for each direction, the holes' total area, count and
+/// length; `discharge_law` "merritt" (the default, seed 004 eq. (32)) or "constant" with
+/// `discharge_coefficient`.
+fn read_snubber(sn: &Section) -> Result<Snubber, GearError> {
+    let area = |name: &str| -> Result<f64, GearError> { sn.check(&sn.require_quantity(name)?, Bound::Positive) };
+    let annulus_area_m2 = area("annulus_area")?;
+    let law = if sn.has("discharge_law") {
+        sn.require_choice("discharge_law", &["merritt", "constant"])?
+    } else {
+        "merritt".to_string()
+    };
+    let merritt = law == "merritt";
+    let path = |dir: &str| -> Result<SnubberPath, GearError> {
+        let area_m2 = area(&format!("{dir}_orifice_area"))?;
+        let (count_key, length_key) = (format!("{dir}_orifice_count"), format!("{dir}_orifice_length"));
+        if !merritt {
+            if let Some(k) = [&count_key, &length_key].into_iter().find(|k| sn.has(k)) {
+                let problem = "is only used with the snubber's Merritt law: remove it, or the discharge_law";
+                return Err(sn.bad(sn.key(k), problem));
+            }
+            return Ok(SnubberPath { area_m2, count: 1.0, length_m: 0.0 });
+        }
+        let count = sn.require_number(&count_key, Bound::Positive)?;
+        if count.fract() != 0.0 {
+            return Err(sn.bad(sn.key(&count_key), format!("must be a whole number of holes, got {count}")));
+        }
+        let length_m = sn.check(&sn.require_quantity(&length_key)?, Bound::Positive)?;
+        Ok(SnubberPath { area_m2, count, length_m })
+    };
+    let (compression, extension) = (path("compression")?, path("extension")?);
+    let discharge_coefficient = if merritt {
+        if sn.has("discharge_coefficient") {
+            let problem = "is not used with the snubber's Merritt law (C_d2 follows from the Reynolds number): \
+                           remove it, or set discharge_law = \"constant\"";
+            return Err(sn.bad(sn.key("discharge_coefficient"), problem));
+        }
+        None
+    } else {
+        let cd = Bound::Range { lo: 0.0, lo_open: true, hi: 2.0, hi_open: false };
+        Some(sn.require_number("discharge_coefficient", cd)?)
+    };
+    if annulus_area_m2 <= compression.area_m2.max(extension.area_m2) {
+        let problem = format!(
+            "must exceed the snubber's orifice areas ({} and {} m^2): the holes are smaller than the annulus \
+             they drain",
+            sig4(compression.area_m2),
+            sig4(extension.area_m2)
+        );
+        return Err(sn.bad(sn.key("annulus_area"), problem));
+    }
+    Ok(Snubber { annulus_area_m2, compression, extension, discharge_coefficient })
 }
 
 /// The default end-stop stiffness, N/m: 1000 x the gear weight per unit of maximum stroke.
@@ -181,7 +310,12 @@ fn read_metering_pin(pin: &Section) -> Result<OrificeTable, GearError> {
     if stroke[0].v != 0.0 {
         return Err(pin.bad(&stroke[0].key, format!("the first stroke must be 0, got {}", stroke[0].shown)));
     }
-    let mut table = OrificeTable { len: stroke.len(), stroke_m: [0.0; MAX_PIN_POINTS], area_m2: [0.0; MAX_PIN_POINTS] };
+    let mut table = OrificeTable {
+        len: stroke.len(),
+        stroke_m: [0.0; MAX_PIN_POINTS],
+        area_m2: [0.0; MAX_PIN_POINTS],
+        diameter_m: area.orifice_diameter_m,
+    };
     for i in 0..stroke.len() {
         if i > 0 && stroke[i].v <= stroke[i - 1].v {
             let problem = format!("must be strictly increasing, got {} after {}", stroke[i].shown, stroke[i - 1].shown);
@@ -199,6 +333,8 @@ struct PinAreas {
     key: String,
     /// Net orifice area at each point, m^2.
     values: Vec<f64>,
+    /// The hole's diameter D_0, m (0 when the pin is given by its areas).
+    orifice_diameter_m: f64,
 }
 
 impl PinAreas {
@@ -207,11 +343,12 @@ impl PinAreas {
     }
 }
 
-/// `area = [...]`, or the annulus `pi/4 (orifice_diameter^2 - pin_diameter^2)` at each point;
-/// exactly one of the two forms. A pin as wide as its orifice would close it: an error here,
-/// not a division by zero in the hydraulic force.
+/// `area = [...]`, or the annulus `pi/4 (orifice_diameter^2 - pin_diameter^2)` at each point,
+/// the pin given by its diameter or by the diametral clearance (d = D_0 - clearance); exactly
+/// one of the forms. A pin as wide as its orifice would close it: an error here, not a division
+/// by zero in the hydraulic force.
 fn pin_areas(pin: &Section) -> Result<PinAreas, GearError> {
-    let diameters = pin.has("orifice_diameter") || pin.has("pin_diameter");
+    let diameters = pin.has("orifice_diameter") || pin.has("pin_diameter") || pin.has("clearance");
     match (pin.has("area"), diameters) {
         (true, true) => Err(pin.bad(
             pin.key("area"),
@@ -226,11 +363,18 @@ fn pin_areas(pin: &Section) -> Result<PinAreas, GearError> {
                 )
             })?;
             let values = area.iter().map(|a| pin.check(a, Bound::Positive)).collect::<Result<_, _>>()?;
-            Ok(PinAreas { key: pin.key("area"), values })
+            Ok(PinAreas { key: pin.key("area"), values, orifice_diameter_m: 0.0 })
         }
         (false, true) => {
             let hole = pin.require_quantity("orifice_diameter")?;
             let d_hole = pin.check(&hole, Bound::Positive)?;
+            if pin.has("pin_diameter") && pin.has("clearance") {
+                let problem = "give either pin_diameter or clearance (orifice_diameter - pin_diameter), not both";
+                return Err(pin.bad(pin.key("clearance"), problem));
+            }
+            if pin.has("clearance") {
+                return pin_clearances(pin, &hole.shown, d_hole);
+            }
             let pins = pin.require_quantities("pin_diameter")?;
             let mut values = Vec::with_capacity(pins.len());
             for p in &pins {
@@ -245,7 +389,27 @@ fn pin_areas(pin: &Section) -> Result<PinAreas, GearError> {
                 }
                 values.push(PI / 4.0 * (d_hole * d_hole - d_pin * d_pin));
             }
-            Ok(PinAreas { key: pin.key("pin_diameter"), values })
+            Ok(PinAreas { key: pin.key("pin_diameter"), values, orifice_diameter_m: d_hole })
         }
     }
+}
+
+/// The annulus of each diametral clearance Delta D in (0, D_0]: A_n = pi/4 Delta D (2 D_0 -
+/// Delta D), seed 004 eq. (22) [S].
+fn pin_clearances(pin: &Section, hole_shown: &str, d_hole: f64) -> Result<PinAreas, GearError> {
+    let clearances = pin.require_quantities("clearance")?;
+    let mut values = Vec::with_capacity(clearances.len());
+    for c in &clearances {
+        let dd = pin.check(c, Bound::Positive)?;
+        if dd > d_hole {
+            let problem = format!(
+                "the clearance ({}) exceeds the orifice_diameter ({hole_shown}): the clearance is orifice_diameter \
+                 - pin_diameter, at most the hole itself",
+                c.shown
+            );
+            return Err(pin.bad(&c.key, problem));
+        }
+        values.push(PI / 4.0 * dd * (2.0 * d_hole - dd));
+    }
+    Ok(PinAreas { key: pin.key("clearance"), values, orifice_diameter_m: d_hole })
 }

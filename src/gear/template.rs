@@ -48,6 +48,10 @@ enum Fast {
     DischargeCoefficient,
     ExtensionDischargeCoefficient,
     OilDensity,
+    OilViscosity,
+    OilKinematicViscosity,
+    OrificeLength,
+    CompressionKineticHeads,
     AirVolume,
     AirPressure,
     AtmosphericPressure,
@@ -85,6 +89,10 @@ impl Fast {
             "strut.discharge_coefficient" => DischargeCoefficient,
             "strut.extension_discharge_coefficient" => ExtensionDischargeCoefficient,
             "strut.oil_density" => OilDensity,
+            "strut.oil_viscosity" => OilViscosity,
+            "strut.oil_kinematic_viscosity" => OilKinematicViscosity,
+            "strut.orifice_length" => OrificeLength,
+            "strut.compression_kinetic_heads" => CompressionKineticHeads,
             "strut.air_volume" => AirVolume,
             "strut.air_pressure" => AirPressure,
             "strut.atmospheric_pressure" => AtmosphericPressure,
@@ -182,6 +190,9 @@ struct Derived {
     end_stop_damping: bool,
     /// `air_pressure_reference = "gauge"`.
     gauge: bool,
+    /// `oil_kinematic_viscosity`, m^2/s, when the file gives the viscosity that way: the dynamic
+    /// viscosity then follows the density.
+    kinematic_viscosity_m2_s: Option<f64>,
 }
 
 /// A gear file, read and checked once, ready for per-case inputs.
@@ -216,6 +227,7 @@ impl GearTemplate {
             end_stop_stiffness: absent("end_stop_stiffness"),
             end_stop_damping: absent("end_stop_damping"),
             gauge: strut.text("air_pressure_reference")?.as_deref() == Some("gauge"),
+            kinematic_viscosity_m2_s: strut.quantity("oil_kinematic_viscosity")?.map(|v| v.v),
         };
         let air_pressure_pa = strut.require_quantity("air_pressure")?.v;
         Ok(GearTemplate { file, table, derived, air_pressure_pa })
@@ -316,6 +328,7 @@ impl GearTemplate {
         let mut gear = self.file.gear;
         let mut landing = self.file.landing.conditions_or(LANDING_DEFAULTS);
         let mut air_pressure_pa = self.air_pressure_pa;
+        let mut kinematic_viscosity = self.derived.kinematic_viscosity_m2_s;
         for (s, &v) in setters.iter().zip(values) {
             let Some(fast) = s.fast else {
                 return self.apply_exact(setters, values);
@@ -335,6 +348,24 @@ impl GearTemplate {
                 Fast::DischargeCoefficient => st.discharge_coefficient = x,
                 Fast::ExtensionDischargeCoefficient => st.extension_discharge_coefficient = x,
                 Fast::OilDensity => st.oil_density_kg_m3 = x,
+                // Setting one form of the viscosity replaces the other (schema group).
+                Fast::OilViscosity => {
+                    st.oil_viscosity_pa_s = x;
+                    kinematic_viscosity = None;
+                }
+                Fast::OilKinematicViscosity => kinematic_viscosity = Some(x),
+                // A key of a law the gear does not use is an error of the reader, which
+                // `check_extremes` reports before any case runs.
+                Fast::OrificeLength => {
+                    if let Some(w) = &mut st.wahi_discharge {
+                        w.orifice_length_m = x;
+                    }
+                }
+                Fast::CompressionKineticHeads => {
+                    if let Some(w) = &mut st.wahi_discharge {
+                        w.compression_kinetic_heads = x;
+                    }
+                }
                 Fast::AirVolume => st.air_volume_m3 = x,
                 Fast::AirPressure => air_pressure_pa = x,
                 Fast::AtmosphericPressure => st.atmospheric_pressure_pa = x,
@@ -372,6 +403,9 @@ impl GearTemplate {
         }
         if d.end_stop_damping {
             st.end_stop_damping_n_s_per_m = default_end_stop_damping(st.end_stop_stiffness_n_per_m, gear.mass.lower_kg);
+        }
+        if let Some(nu) = kinematic_viscosity {
+            st.oil_viscosity_pa_s = nu * st.oil_density_kg_m3;
         }
         st.air_pressure_abs_pa = if d.gauge { air_pressure_pa + st.atmospheric_pressure_pa } else { air_pressure_pa };
         Ok((gear, landing))

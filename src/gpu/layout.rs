@@ -30,8 +30,8 @@ pub struct MassParams {
     pub _pad1: u32,
 }
 
-/// Mirror of `model::params::StrutParams`, with the orifice table flattened and the optional
-/// extension orifice as a flag.
+/// Mirror of `model::params::StrutParams`, with the orifice table, Wahi's discharge law and the
+/// snubber flattened, and each optional part as a flag.
 #[repr(C)]
 #[derive(Clone, Copy, Debug, Pod, Zeroable)]
 pub struct StrutParams {
@@ -81,8 +81,40 @@ pub struct StrutParams {
     pub seal_friction_n: f32,
     /// Points in the orifice table.
     pub orifice_len: u32,
+    /// Orifice hole diameter D_0, m (0 = not known).
+    pub orifice_diameter_m: f32,
+    /// 1 if C_d1 follows Wahi's law, else 0 (the constant coefficients).
+    pub has_wahi_discharge: u32,
+    /// Wahi: orifice length L_1, m.
+    pub orifice_length_m: f32,
+    /// Wahi: K of eq. (24).
+    pub compression_kinetic_heads: f32,
+    /// Oil dynamic viscosity, Pa s.
+    pub oil_viscosity_pa_s: f32,
+    /// 1 if there is a snubber, else 0.
+    pub has_snubber: u32,
+    /// 1 if the snubber's C_d2 is constant, 0 for Merritt's law.
+    pub snubber_has_discharge_coefficient: u32,
+    /// Snubber: constant C_d2.
+    pub snubber_discharge_coefficient: f32,
+    /// Snubber: annulus area A_2 - A_1, m^2.
+    pub snubber_annulus_area_m2: f32,
+    /// Snubber, compression path: total hole area, m^2.
+    pub snubber_compression_area_m2: f32,
+    /// Snubber, compression path: number of holes.
+    pub snubber_compression_count: f32,
+    /// Snubber, compression path: hole length, m.
+    pub snubber_compression_length_m: f32,
+    /// Snubber, extension path: total hole area, m^2.
+    pub snubber_extension_area_m2: f32,
+    /// Snubber, extension path: number of holes.
+    pub snubber_extension_count: f32,
+    /// Snubber, extension path: hole length, m.
+    pub snubber_extension_length_m: f32,
     /// Padding.
     pub _pad0: u32,
+    /// Padding.
+    pub _pad1: u32,
     /// Orifice table strokes, m.
     pub orifice_stroke_m: [f32; MAX_PIN_POINTS],
     /// Orifice table areas, m^2.
@@ -268,6 +300,16 @@ fn f32s<const N: usize>(a: &[f64; N]) -> [f32; N] {
 
 impl From<&model::StrutParams> for StrutParams {
     fn from(p: &model::StrutParams) -> Self {
+        // Absent laws are zeros behind their flags (the shader never reads them).
+        let wahi =
+            p.wahi_discharge.unwrap_or(model::WahiDischarge { orifice_length_m: 0.0, compression_kinetic_heads: 0.0 });
+        let no_path = model::SnubberPath { area_m2: 0.0, count: 0.0, length_m: 0.0 };
+        let sn = p.snubber.unwrap_or(model::Snubber {
+            annulus_area_m2: 0.0,
+            compression: no_path,
+            extension: no_path,
+            discharge_coefficient: None,
+        });
         StrutParams {
             hydraulic_area_m2: p.hydraulic_area_m2 as f32,
             pneumatic_area_m2: p.pneumatic_area_m2 as f32,
@@ -292,7 +334,23 @@ impl From<&model::StrutParams> for StrutParams {
             lower_bearing_static_friction: p.lower_bearing_static_friction as f32,
             seal_friction_n: p.seal_friction_n as f32,
             orifice_len: p.orifice.len as u32,
+            orifice_diameter_m: p.orifice.diameter_m as f32,
+            has_wahi_discharge: u32::from(p.wahi_discharge.is_some()),
+            orifice_length_m: wahi.orifice_length_m as f32,
+            compression_kinetic_heads: wahi.compression_kinetic_heads as f32,
+            oil_viscosity_pa_s: p.oil_viscosity_pa_s as f32,
+            has_snubber: u32::from(p.snubber.is_some()),
+            snubber_has_discharge_coefficient: u32::from(sn.discharge_coefficient.is_some()),
+            snubber_discharge_coefficient: sn.discharge_coefficient.unwrap_or(0.0) as f32,
+            snubber_annulus_area_m2: sn.annulus_area_m2 as f32,
+            snubber_compression_area_m2: sn.compression.area_m2 as f32,
+            snubber_compression_count: sn.compression.count as f32,
+            snubber_compression_length_m: sn.compression.length_m as f32,
+            snubber_extension_area_m2: sn.extension.area_m2 as f32,
+            snubber_extension_count: sn.extension.count as f32,
+            snubber_extension_length_m: sn.extension.length_m as f32,
             _pad0: 0,
+            _pad1: 0,
             orifice_stroke_m: f32s(&p.orifice.stroke_m),
             orifice_area_m2: f32s(&p.orifice.area_m2),
         }

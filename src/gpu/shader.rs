@@ -5,7 +5,7 @@
 use super::layout::{METHOD_DOPRI5, METHOD_RK4, TIRE_LAW_SEGMENTS, TIRE_LAW_TABLE};
 use crate::model::params::{MAX_PIN_POINTS, MAX_TIRE_SEGMENTS, MAX_TIRE_TABLE};
 use crate::model::state::{N_STATE, ix};
-use crate::model::strut::{END_STOP_DAMPING_RAMP, MIN_AIR_VOLUME_RATIO};
+use crate::model::strut::{END_STOP_DAMPING_RAMP, LAMINAR_FANNING_RE, MERRITT_SWITCH, MIN_AIR_VOLUME_RATIO};
 use crate::solver::Status;
 use crate::solver::events::{DIRECTIONS, Direction, N_EVENTS, ev};
 use crate::solver::peaks::{N_METRICS, metric};
@@ -112,6 +112,9 @@ pub fn shader_source() -> String {
     writeln!(s, "const G: f32 = {G:?};").expect("String");
     writeln!(s, "const MIN_AIR_VOLUME_RATIO: f32 = {MIN_AIR_VOLUME_RATIO:?};").expect("String");
     writeln!(s, "const END_STOP_DAMPING_RAMP: f32 = {END_STOP_DAMPING_RAMP:?};").expect("String");
+    writeln!(s, "const PI: f32 = {:?};", std::f64::consts::PI as f32).expect("String");
+    writeln!(s, "const LAMINAR_FANNING_RE: f32 = {LAMINAR_FANNING_RE:?};").expect("String");
+    writeln!(s, "const MERRITT_SWITCH: f32 = {MERRITT_SWITCH:?};").expect("String");
     for part in PARTS {
         s.push('\n');
         s.push_str(part);

@@ -28,15 +28,62 @@ pub struct OrificeTable {
     pub stroke_m: [f64; MAX_PIN_POINTS],
     /// Net orifice area at each point, m^2, positive.
     pub area_m2: [f64; MAX_PIN_POINTS],
+    /// Diameter D_0 of the round hole (in the orifice plate) that the pin passes through, m; a
+    /// constant orifice is a round hole of its area. 0 = not known (a pin given by its areas
+    /// only). Gives the hydraulic diameter of the Reynolds-dependent C_d law.
+    pub diameter_m: f64,
 }
 
 impl OrificeTable {
-    /// A constant net orifice area.
+    /// A constant net orifice area: a round hole of that area, without a pin.
     pub fn constant(area_m2: f64) -> Self {
-        let mut t = OrificeTable { len: 1, stroke_m: [0.0; MAX_PIN_POINTS], area_m2: [0.0; MAX_PIN_POINTS] };
+        let mut t = OrificeTable {
+            len: 1,
+            stroke_m: [0.0; MAX_PIN_POINTS],
+            area_m2: [0.0; MAX_PIN_POINTS],
+            diameter_m: (4.0 * area_m2 / std::f64::consts::PI).sqrt(),
+        };
         t.area_m2[0] = area_m2;
         t
     }
+}
+
+/// Wahi's discharge coefficient of the metering orifice, C_d1(Re, Z, direction): seed 004
+/// eqs. (24)-(30) as the digest rebuilds them (§3.9).
+#[derive(Clone, Copy, Debug, PartialEq)]
+pub struct WahiDischarge {
+    /// Orifice length L_1 (the land of the orifice plate along the flow), m. Raising it lengthens
+    /// Z = 2 L_1 / D_h: more wall friction, and in extension more pressure recovery.
+    pub orifice_length_m: f64,
+    /// K of eq. (24): velocity heads of kinetic-energy loss in compression. Wahi's curve
+    /// K = f3(Re/Z) is not in the source (digest §9 U9), so it is a constant given by the user;
+    /// at high Re the compression C_d1 tends to 1/sqrt(K).
+    pub compression_kinetic_heads: f64,
+}
+
+/// One flow path of the snubber (annular chamber): a set of equal square-edged round holes.
+#[derive(Clone, Copy, Debug, PartialEq)]
+pub struct SnubberPath {
+    /// Total flow area of the holes, A_or, m^2.
+    pub area_m2: f64,
+    /// Number of holes, n (enters Merritt's C_d2 through the hole diameter).
+    pub count: f64,
+    /// Length of each hole along the flow, L, m.
+    pub length_m: f64,
+}
+
+/// The snubber: oil pushed through the annulus between the cylinders, through the upper-bearing
+/// holes in compression and the snubber (rebound) orifices in extension. Seed 004 §3.10.
+#[derive(Clone, Copy, Debug, PartialEq)]
+pub struct Snubber {
+    /// Area of the annular chamber, A_2 - A_1, m^2 (an explicit input: digest §9 U12).
+    pub annulus_area_m2: f64,
+    /// The path in compression (check valve open: the upper-bearing holes).
+    pub compression: SnubberPath,
+    /// The path in extension (check valve closed: the snubber orifices).
+    pub extension: SnubberPath,
+    /// A constant C_d2 in both directions; `None` = Merritt's law, seed 004 eq. (32).
+    pub discharge_coefficient: Option<f64>,
 }
 
 /// The oleo-pneumatic shock strut (seed 000 §1.3, seed 004 §3.4-3.5).
@@ -52,11 +99,21 @@ pub struct StrutParams {
     /// orifice.
     pub extension_orifice_area_m2: Option<f64>,
     /// Discharge coefficient in compression, C_d. Lowering it raises the hydraulic force.
+    /// Unused (0) with the Wahi law.
     pub discharge_coefficient: f64,
-    /// Discharge coefficient in extension (defaults to the compression value).
+    /// Discharge coefficient in extension (defaults to the compression value). Unused (0) with
+    /// the Wahi law.
     pub extension_discharge_coefficient: f64,
+    /// Wahi's Reynolds-dependent C_d1 of the metering orifice; `None` = the constant
+    /// `discharge_coefficient` and `extension_discharge_coefficient`.
+    pub wahi_discharge: Option<WahiDischarge>,
     /// Oil mass density, kg/m^3.
     pub oil_density_kg_m3: f64,
+    /// Oil dynamic viscosity mu, Pa s; 0 = not given (only the Wahi and Merritt laws use it).
+    /// Raising it lowers the Reynolds numbers and so the discharge coefficients.
+    pub oil_viscosity_pa_s: f64,
+    /// The snubber's hydraulic force F_h2; `None` = no snubber.
+    pub snubber: Option<Snubber>,
     /// Air volume with the strut fully extended, m^3.
     pub air_volume_m3: f64,
     /// Absolute air pressure with the strut fully extended, Pa (converted from gauge on input).
