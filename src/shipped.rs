@@ -5,10 +5,11 @@ use crate::gear::{GearError, GearFile, parse_gear};
 use std::path::Path;
 
 /// (path relative to the repository, contents) of every shipped gear file.
-pub const GEARS: [(&str, &str); 3] = [
+pub const GEARS: [(&str, &str); 4] = [
     ("campaigns/gears/naca1154.toml", include_str!("../campaigns/gears/naca1154.toml")),
     ("campaigns/gears/naca1154-fig3a.toml", include_str!("../campaigns/gears/naca1154-fig3a.toml")),
     ("campaigns/gears/theisen.toml", include_str!("../campaigns/gears/theisen.toml")),
+    ("campaigns/gears/wahi-example.toml", include_str!("../campaigns/gears/wahi-example.toml")),
 ];
 
 /// Load the shipped gear `name` (file stem, e.g. "naca1154") with overrides `KEY=VALUE`.
