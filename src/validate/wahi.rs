@@ -1,13 +1,21 @@
 //! Wahi, "Oleopneumatic Shock Strut Dynamic Analysis and Its Real-Time Simulation", seed 004:
-//! the exact checks of its §7A that concern the physics core (A3, A4, A5, A8, A9, A10).
+//! the exact checks of its §7A (A1-A10), the metering and snubber forces at prescribed rates
+//! against the orifice equations, and the structural finding B2. The paper gives no gear data
+//! (digest §5), so the orifice checks run on the placeholders of `wahi-example.toml`: they test
+//! the equations, not a gear.
 
 use super::check::{Check, Tolerance};
 use super::runs::{gear, landing_fps, linear_tire, run, tight_opts};
-use crate::model::params::LandingConditions;
-use crate::model::strut::air_force_n;
+use std::f64::consts::PI;
+
+use crate::model::params::{GearParams, LandingConditions, StrutParams, WahiDischarge};
+use crate::model::strut::{
+    air_force_n, hydraulic_diameter_m, hydraulic_force_n, merritt_discharge_coefficient, metering_discharge_coefficient,
+    metering_force_n, metering_reynolds_number, net_orifice_area_m2, snubber_force_n,
+};
 use crate::solver::SolverOptions;
 use crate::solver::ode::{dopri5_step, error_norm, step_factor};
-use crate::units::G;
+use crate::units::{G, INCH};
 
 const SRC: &str = "Wahi §7A";
 
@@ -19,7 +27,261 @@ pub fn checks() -> Vec<Check> {
     equations_of_motion(&mut c);
     conservative_energy(&mut c);
     spin_up(&mut c);
+    orifice_geometry(&mut c);
+    metering_discharge(&mut c);
+    snubber_discharge(&mut c);
+    forces_at_prescribed_rates(&mut c);
+    wahi_gear_run(&mut c);
     c
+}
+
+/// The orifice hole D_0 and the clearances Delta D of `wahi-example.toml`'s pin, in, at its
+/// strokes (in): the file's placeholders, restated so the checks do not read them back.
+const PIN_D0_IN: f64 = 0.6;
+const PIN_STROKE_IN: [f64; 4] = [0.0, 3.0, 5.0, 7.2];
+const PIN_CLEARANCE_IN: [f64; 4] = [0.0924, 0.085, 0.072, 0.062];
+
+/// A1: the net area of each clearance, A_n = (pi/4)(D_0^2 - (D_0 - Delta D)^2) (eq. 22 with
+/// d = D_0 - Delta D), and the annulus' hydraulic diameter back from it equals the clearance
+/// (nomenclature L27: Re = (D - d) G_0 / mu). A2: Re_1 at a pin point, eq. (25),
+/// 4 rho Q_1 / (pi mu (2 D_0 - Delta D)) with Q_1 = A_h sdot.
+fn orifice_geometry(c: &mut Vec<Check>) {
+    let s = gear("wahi-example", &[]).strut;
+    let d0 = PIN_D0_IN * INCH;
+    let (mut area_err, mut dh_err) = (0.0f64, 0.0f64);
+    for (i, dd_in) in PIN_CLEARANCE_IN.iter().enumerate() {
+        let dd = dd_in * INCH;
+        let a_n = PI / 4.0 * (d0 * d0 - (d0 - dd) * (d0 - dd));
+        let engine = net_orifice_area_m2(&s, PIN_STROKE_IN[i] * INCH, 1.0);
+        area_err = area_err.max((engine - a_n).abs() / a_n);
+        dh_err = dh_err.max((hydraulic_diameter_m(&s, engine, 1.0) - dd).abs() / dd);
+    }
+    c.push(Check::value(
+        "Wahi A1",
+        "clearance pin net area at its 4 points, worst rel. error",
+        0.0,
+        &format!("{SRC} eq. (22)"),
+        area_err,
+        Tolerance::Absolute(1e-12),
+    ));
+    c.push(Check::value(
+        "Wahi A1",
+        "annulus D_h = diametral clearance, worst rel. error",
+        0.0,
+        &format!("{SRC} nomenclature (D - d)"),
+        dh_err,
+        Tolerance::Absolute(1e-12),
+    ));
+    for (i, sdot) in [(1, 2.0), (2, -0.3)] {
+        let dd = PIN_CLEARANCE_IN[i] * INCH;
+        let q = s.hydraulic_area_m2 * sdot;
+        let expected = 4.0 * s.oil_density_kg_m3 * q.abs() / (PI * s.oil_viscosity_pa_s * (2.0 * d0 - dd));
+        c.push(Check::value(
+            "Wahi A2",
+            &format!("Re_1 at stroke {} in, sdot = {sdot} m/s", PIN_STROKE_IN[i]),
+            expected,
+            &format!("{SRC} eq. (25)"),
+            metering_reynolds_number(&s, PIN_STROKE_IN[i] * INCH, sdot),
+            Tolerance::Relative(1e-12),
+        ));
+    }
+}
+
+/// A6: eq. (29) with f_p = 0 (Re -> infinity): 1/C_d1^2 = 2.25 - F(Z), F from eq. (30), held
+/// at 0 for Z <= 1.15 (digest §9 U10). So C_d1 = 1/1.5 for Z <= 1.15, 1/sqrt(1.25 +
+/// exp(-0.95 x 1.85)) at Z = 3 and 1/sqrt(1.25) as Z -> infinity (digest §3.9 table). Also
+/// eq. (24) at high Re (1/sqrt(K)) and both laws at a finite Re with f_p = 24/Re [I].
+fn metering_discharge(c: &mut Vec<Check>) {
+    let w = WahiDischarge { orifice_length_m: 0.0, compression_kinetic_heads: 1.2346 };
+    let ext = |z: f64| metering_discharge_coefficient(&w, f64::INFINITY, z, false);
+    for (label, z, expected) in [
+        ("Z = 0.5 (F clamped to 0)", 0.5, 1.0 / 1.5),
+        ("Z = 1.15", 1.15, 1.0 / 1.5),
+        ("Z = 3", 3.0, 1.0 / (1.25 + (-0.95f64 * 1.85).exp()).sqrt()),
+        ("Z -> infinity (Z = 1e3)", 1e3, 1.0 / 1.25f64.sqrt()),
+    ] {
+        c.push(Check::value(
+            "Wahi A6",
+            &format!("extension C_d1, f_p = 0, {label}"),
+            expected,
+            &format!("{SRC} eqs. (29)-(30)"),
+            ext(z),
+            Tolerance::Absolute(1e-4),
+        ));
+    }
+    c.push(Check::value(
+        "Wahi A6",
+        "compression C_d1 as Re -> infinity, K = 1.2346",
+        1.0 / 1.2346f64.sqrt(),
+        &format!("{SRC} eq. (24): 1/C_d1^2 -> K"),
+        metering_discharge_coefficient(&w, f64::INFINITY, 5.0, true),
+        Tolerance::Relative(1e-12),
+    ));
+    // Re = 1000, Z = 5: 1/C_d1^2 = 64/Re + 2 (24/Re) Z + K (compression), 2.25 + 2 (24/Re) Z - F(5).
+    let (re, z) = (1000.0, 5.0);
+    let compression = 1.0 / (64.0 / re + 48.0 * z / re + 1.2346f64).sqrt();
+    let extension = 1.0 / (2.25 + 48.0 * z / re - (1.0 - (-0.95f64 * 3.85).exp())).sqrt();
+    for (dir, expected, comp) in [("compression", compression, true), ("extension", extension, false)] {
+        c.push(Check::value(
+            "Wahi C_d1(Re)",
+            &format!("{dir} C_d1 at Re = 1000, Z = 5, f_p = 24/Re"),
+            expected,
+            &format!("{SRC} eqs. (24), (29); f_p laminar (§9 U9)"),
+            metering_discharge_coefficient(&w, re, z, comp),
+            Tolerance::Relative(1e-12),
+        ));
+    }
+}
+
+/// A7: eq. (32) squared (digest §9 U2), C_d2 = (1.5 + 13.74 sqrt(x))^(-1/2) for x = L/(D Re)
+/// <= 0.02 (D Re / L >= 50), and Merritt's low-Re branch (2.28 + 64 x)^(-1/2) above [X].
+fn snubber_discharge(c: &mut Vec<Check>) {
+    for (label, x, expected) in [
+        ("Re -> infinity", 0.0, 1.0 / 1.5f64.sqrt()),
+        ("D Re/L = 50, upper branch", 0.02, 1.0 / (1.5 + 13.74 * 0.02f64.sqrt()).sqrt()),
+        ("D Re/L = 20, low-Re branch", 0.05, 1.0 / (2.28f64 + 64.0 * 0.05).sqrt()),
+        ("D Re/L = 10, low-Re branch", 0.1, 1.0 / (2.28f64 + 64.0 * 0.1).sqrt()),
+    ] {
+        c.push(Check::value(
+            "Wahi A7",
+            &format!("Merritt C_d2, {label}"),
+            expected,
+            &format!("{SRC} eq. (32) squared; Merritt low-Re branch"),
+            merritt_discharge_coefficient(x),
+            Tolerance::Absolute(1e-4),
+        ));
+    }
+    // Just past the switch the low-Re branch takes over: 1/C_d2^2 = 2.28 + 64 x, not 1.5 + ...
+    let x = 0.02 * (1.0 + 1e-9);
+    c.push(Check::value(
+        "Wahi A7",
+        "Merritt C_d2 just past D Re/L = 50, low-Re branch",
+        1.0 / (2.28f64 + 64.0 * x).sqrt(),
+        &format!("{SRC} eq. (32); Merritt low-Re branch"),
+        merritt_discharge_coefficient(x),
+        Tolerance::Absolute(1e-4),
+    ));
+}
+
+/// The metering force at a prescribed stroke and rate, F_h1 = rho A_h^3 sdot |sdot| /
+/// (2 A_n^2 C_d1^2) (eqs. 19-21, density restored, §9 U1), with C_d1 from eqs. (24)/(29) at the
+/// Re of eq. (25) and Z = 2 L_1 / Delta D (eq. 27); the snubber force F_h2 = rho (A_2 - A_1)^3
+/// sdot |sdot| / (2 A_or^2 C_d2^2) (eq. 31) with x = L/(D Re) from the holes' own diameter and
+/// velocity (D = sqrt(4 A_or / (n pi)), V = (A_2 - A_1) |sdot| / A_or). All worked here from
+/// the equations, apart from the engine's functions.
+fn forces_at_prescribed_rates(c: &mut Vec<Check>) {
+    let g = gear("wahi-example", &[]);
+    let s = g.strut;
+    let (rho, mu, ah) = (s.oil_density_kg_m3, s.oil_viscosity_pa_s, s.hydraulic_area_m2);
+    let w = s.wahi_discharge.expect("wahi-example uses Wahi's law");
+    let d0 = PIN_D0_IN * INCH;
+    // At the pin's second point (3 in), where the table holds the clearance exactly.
+    let (stroke, dd) = (PIN_STROKE_IN[1] * INCH, PIN_CLEARANCE_IN[1] * INCH);
+    let a_n = PI / 4.0 * dd * (2.0 * d0 - dd);
+    for sdot in [1.5f64, 0.05, -1.5] {
+        let re = 4.0 * rho * ah * sdot.abs() / (PI * mu * (2.0 * d0 - dd));
+        let z = 2.0 * w.orifice_length_m / dd;
+        let f_p = 24.0 / re;
+        let inv_cd2 = if sdot >= 0.0 {
+            64.0 / re + 2.0 * f_p * z + w.compression_kinetic_heads
+        } else {
+            2.25 + 2.0 * f_p * z - (1.0 - (-0.95 * (z - 1.15)).exp()).max(0.0)
+        };
+        let expected = rho * ah.powi(3) * sdot * sdot.abs() * inv_cd2 / (2.0 * a_n * a_n);
+        c.push(Check::value(
+            "Wahi F_h1",
+            &format!("metering force at 3 in, sdot = {sdot} m/s, N"),
+            expected,
+            &format!("{SRC} eqs. (19)-(30)"),
+            metering_force_n(&s, stroke, sdot),
+            Tolerance::Relative(1e-12),
+        ));
+    }
+    let sn = s.snubber.expect("wahi-example has a snubber");
+    let a = sn.annulus_area_m2;
+    // 1 m/s and 0.5 mm/s: the upper and the low-Re branch of eq. (32) in each direction.
+    for sdot in [1.0f64, 5e-4, -1.0, -5e-4] {
+        let path = if sdot >= 0.0 { sn.compression } else { sn.extension };
+        let d = (4.0 * path.area_m2 / (path.count * PI)).sqrt();
+        let v_hole = a * sdot.abs() / path.area_m2;
+        let x = path.length_m / (d * rho * v_hole * d / mu);
+        let inv_cd2 = if x <= 0.02 { 1.5 + 13.74 * x.sqrt() } else { 2.28 + 64.0 * x };
+        let expected = rho * a.powi(3) * sdot * sdot.abs() * inv_cd2 / (2.0 * path.area_m2 * path.area_m2);
+        c.push(Check::value(
+            "Wahi F_h2",
+            &format!("snubber force, sdot = {sdot} m/s (x = {x:.3e}), N"),
+            expected,
+            &format!("{SRC} eqs. (31)-(32)"),
+            snubber_force_n(&s, &sn, sdot),
+            Tolerance::Relative(1e-12),
+        ));
+    }
+    let (stroke, sdot) = (4.0 * INCH, -0.8);
+    c.push(Check::value(
+        "Wahi F_h",
+        "F_h = F_h1 + F_h2 at 4 in, sdot = -0.8 m/s, N",
+        metering_force_n(&s, stroke, sdot) + snubber_force_n(&s, &sn, sdot),
+        &format!("{SRC} eq. (18)"),
+        hydraulic_force_n(&s, stroke, sdot),
+        Tolerance::Relative(1e-15),
+    ));
+}
+
+/// A8 on the Wahi gear (the upper-mass equation holds with C_d1(Re) and the snubber), and B2
+/// (Fig. 4, L220, structural): through a drop with rebound, C_d1 and Re_1 vary along the stroke,
+/// and the snubber resists the extension (F_h2 opposes sdot).
+fn wahi_gear_run(c: &mut Vec<Check>) {
+    let g = gear("wahi-example", &[]);
+    let l = landing_fps(10.0, 0.8);
+    let o = run(&g, &l, &SolverOptions { record_history: true, ..tight_opts() });
+    c.push(Check::value(
+        "Wahi A8",
+        "upper-mass residual / weight, wahi-example gear",
+        0.0,
+        &format!("{SRC} eqs. (1)-(3)"),
+        upper_mass_residual(&g, &l, &o.history),
+        Tolerance::Absolute(1e-12),
+    ));
+    let s: StrutParams = g.strut;
+    let w = s.wahi_discharge.expect("Wahi's law");
+    let moving: Vec<_> = o.history.iter().filter(|r| r.locked == 0.0 && r.stroke_rate_mps.abs() > 0.05).collect();
+    let cd = |r: &&crate::solver::outcome::HistoryRow| {
+        let (st, sd) = (r.stroke_m, r.stroke_rate_mps);
+        let dh = hydraulic_diameter_m(&s, net_orifice_area_m2(&s, st, sd), sd);
+        metering_discharge_coefficient(&w, metering_reynolds_number(&s, st, sd), 2.0 * w.orifice_length_m / dh, sd >= 0.0)
+    };
+    let (lo, hi) = moving.iter().map(cd).fold((f64::INFINITY, 0.0f64), |(a, b), x| (a.min(x), b.max(x)));
+    let re: Vec<f64> = moving.iter().map(|r| metering_reynolds_number(&s, r.stroke_m, r.stroke_rate_mps)).collect();
+    let re_ratio = re.iter().copied().fold(0.0, f64::max) / re.iter().copied().fold(f64::INFINITY, f64::min);
+    c.push(Check::finding(
+        "Wahi B2",
+        "C_d1 varies > 1 %, Re_1 > 10x through the stroke",
+        "Wahi §7B Fig. 4, L220",
+        hi / lo > 1.01 && re_ratio > 10.0,
+    ));
+    let sn = s.snubber.expect("a snubber");
+    let rebound: Vec<_> = moving.iter().filter(|r| r.stroke_rate_mps < 0.0).collect();
+    c.push(Check::finding(
+        "Wahi B2",
+        "the snubber resists the rebound: F_h2 < 0 while sdot < 0",
+        "Wahi §7B L82, L220 (p_b rises in rebound)",
+        !rebound.is_empty() && rebound.iter().all(|r| snubber_force_n(&s, &sn, r.stroke_rate_mps) < 0.0),
+    ));
+}
+
+/// Largest residual of M1 z1'' = M1 g - L - F_s cos(phi) - F_Na sin(phi) over `history`, per
+/// unit of the gear's weight.
+fn upper_mass_residual(g: &GearParams, l: &LandingConditions, history: &[crate::solver::outcome::HistoryRow]) -> f64 {
+    let (m1, m2) = (g.mass.upper_kg, g.mass.lower_kg);
+    let lift = l.lift_factor * (m1 + m2) * G;
+    let (cp, sp) = (g.strut.inclination_rad.cos(), g.strut.inclination_rad.sin());
+    history
+        .iter()
+        .map(|r| {
+            let a1 = -r.upper_accel_g * G;
+            (m1 * a1 - (m1 * G - lift - r.strut_force_n * cp - r.normal_force_n * sp)).abs() / ((m1 + m2) * G)
+        })
+        .fold(0.0, f64::max)
 }
 
 /// A3: the analog form of the air spring, y' = n (A_a/V0)(y + 1)/(1 - A_a S/V0) S', integrated
