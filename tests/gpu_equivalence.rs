@@ -162,12 +162,17 @@ fn worst(cpu: &Outcome, gpu: &Outcome) -> (f64, &'static str) {
 
 /// Compare the GPU with the CPU reference on the cases of `families` among the first `n`.
 fn compare(families: &[usize], n: u64) {
-    let Some(mut gpu) = gpu_or_skip() else { return };
     let cases: Vec<CaseInput> =
         (0..n).filter(|i| families.contains(&((i % FAMILIES.len() as u64) as usize))).map(case).collect();
+    compare_cases(&cases, |i| FAMILIES[i % FAMILIES.len()]);
+}
+
+/// Compare the GPU with the CPU reference on `cases`; `family` names case i in messages.
+fn compare_cases(cases: &[CaseInput], family: impl Fn(usize) -> &'static str) {
+    let Some(mut gpu) = gpu_or_skip() else { return };
     let n = cases.len();
-    let cpu_out = CpuEngine { opts: SolverOptions::default() }.run_batch(&cases);
-    let gpu_out = gpu.run_batch(&cases);
+    let cpu_out = CpuEngine { opts: SolverOptions::default() }.run_batch(cases);
+    let gpu_out = gpu.run_batch(cases);
     assert!(gpu.failure().is_none(), "the GPU device failed: {:?}", gpu.failure());
     // Long cases (bounces to the 2 s limit) exceed lavapipe's loop budget and come back to the
     // CPU (about 10 % of this set); they must stay a minority, or the GPU path is not doing the
@@ -186,7 +191,7 @@ fn compare(families: &[usize], n: u64) {
             let (c, g) = (&cpu_out[i], &gpu_out[i]);
             format!(
                 "case {i} ({}): cpu {} by {} at {:.4} s, gpu {} by {} at {:.4} s after {} steps, {} rejected",
-                FAMILIES[i % FAMILIES.len()],
+                family(i),
                 c.status.as_str(),
                 c.end_reason.as_str(),
                 c.end_time_s,
@@ -231,7 +236,7 @@ fn compare(families: &[usize], n: u64) {
     eprintln!("{} cases beyond 5e-3:\n{}", over.len(), over[..over.len().min(12)].join("\n"));
     assert!(worst_all.0 <= 5e-3, "case {}: {} differs by {:.2e}", worst_all.2, worst_all.1, worst_all.0);
     assert!(frac >= 0.99, "only {frac:.4} of cases within 1e-3");
-    let second = gpu.run_batch(&cases);
+    let second = gpu.run_batch(cases);
     assert!(
         gpu_out.iter().zip(&second).all(|(a, b)| a == b),
         "the same input twice on the GPU must give bit-identical output"
@@ -300,4 +305,39 @@ fn gpu_matches_cpu_reference_on_naca1154_drops() {
 
 fn gpu_matches_cpu_reference_over_10000_cases() {
     compare(&(0..FAMILIES.len()).collect::<Vec<_>>(), 10_008);
+}
+
+/// Wahi's strut model (seed 004): the shipped `wahi-example` gear, with its Reynolds-dependent
+/// C_d1, its diametral-clearance pin and its snubber (Merritt's C_d2, or a constant one in one
+/// case of four), over sink rates and lift below weight (rebounds, lift-off, bounces), with the
+/// viscosity (warm to very cold oil: Re from about 10 to 1e5), K and the snubber orifices
+/// scattered. The criteria of the 10,000-case test.
+#[test]
+fn gpu_matches_cpu_reference_on_wahi_struts() {
+    let base = base("wahi-example");
+    let cases: Vec<CaseInput> = (0..320u64)
+        .map(|i| {
+            let mut r = Mix(0x3A41_0000 + i);
+            let mut gear = base;
+            let s = &mut gear.strut;
+            s.oil_viscosity_pa_s *= r.uniform(0.5, 60.0);
+            let w = s.wahi_discharge.as_mut().expect("Wahi's law");
+            w.compression_kinetic_heads = r.uniform(1.1, 1.6);
+            w.orifice_length_m *= r.uniform(0.3, 3.0);
+            let sn = s.snubber.as_mut().expect("a snubber");
+            sn.extension.area_m2 *= r.uniform(0.5, 2.0);
+            if i % 4 == 3 {
+                sn.discharge_coefficient = Some(r.uniform(0.6, 0.8));
+            }
+            let landing = LandingConditions {
+                sink_rate_mps: r.uniform(0.5, 4.0),
+                // Lift below weight gives bounces to the time limit, which exceed lavapipe's
+                // loop budget (the pin table's loop runs at every evaluation): one case in eight.
+                lift_factor: if i % 8 == 5 { r.uniform(0.5, 0.9) } else { r.uniform(0.9, 1.0) },
+                forward_speed_mps: 0.0,
+            };
+            CaseInput { gear, landing }
+        })
+        .collect();
+    compare_cases(&cases, |i| if i % 4 == 3 { "wahi-example, constant C_d2" } else { "wahi-example, Merritt C_d2" });
 }
