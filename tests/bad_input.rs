@@ -627,6 +627,42 @@ const CASES: &[(&str, &[&str], &str, &str)] = &[
         "must be > 0, got 0",
     ),
     ("gears/zero_upper_mass.toml", &["gears/zero_upper_mass.toml"], "mass.upper", "must be > 0, got \"0 lb\""),
+    (
+        "gears/wahi_missing_viscosity.toml",
+        &["gears/wahi_missing_viscosity.toml"],
+        "strut.oil_viscosity",
+        "add oil_viscosity",
+    ),
+    (
+        "gears/wahi_with_discharge_coefficient.toml",
+        &["gears/wahi_with_discharge_coefficient.toml"],
+        "strut.discharge_coefficient",
+        "is not used with discharge_law = \"wahi\"",
+    ),
+    (
+        "gears/wahi_pin_by_area.toml",
+        &["gears/wahi_pin_by_area.toml"],
+        "strut.metering_pin.area",
+        "needs the orifice's hydraulic diameter",
+    ),
+    (
+        "gears/pin_clearance_wider_than_orifice.toml",
+        &["gears/pin_clearance_wider_than_orifice.toml"],
+        "strut.metering_pin.clearance[3]",
+        "exceeds the orifice_diameter",
+    ),
+    (
+        "gears/snubber_fractional_count.toml",
+        &["gears/snubber_fractional_count.toml"],
+        "strut.snubber.extension_orifice_count",
+        "must be a whole number of holes",
+    ),
+    (
+        "gears/snubber_holes_larger_than_annulus.toml",
+        &["gears/snubber_holes_larger_than_annulus.toml"],
+        "strut.snubber.annulus_area",
+        "must exceed the snubber's orifice areas",
+    ),
 ];
 
 /// A fresh temporary directory, removed on drop.

@@ -54,13 +54,26 @@ fn check_gear(g: &GearParams) {
         ("strut.oil_density_kg_m3", s.oil_density_kg_m3),
         ("strut.air_volume_m3", s.air_volume_m3),
         ("strut.max_stroke_m", s.max_stroke_m),
-        ("strut.discharge_coefficient", s.discharge_coefficient),
         ("tire.diameter_m", t.diameter_m),
         ("tire.rolling_radius_m", t.rolling_radius_m),
     ] {
         assert!(v.is_finite() && v > 0.0, "accepted a gear with {name} = {v}");
     }
     assert!(s.orifice.area_m2[..s.orifice.len].iter().all(|a| a.is_finite() && *a > 0.0), "orifice {:?}", s.orifice);
+    // A constant C_d > 0, or Wahi's law with everything its Reynolds number needs.
+    match s.wahi_discharge {
+        None => assert!(s.discharge_coefficient > 0.0, "accepted C_d = {}", s.discharge_coefficient),
+        Some(w) => assert!(
+            s.orifice.diameter_m > 0.0 && s.oil_viscosity_pa_s > 0.0 && w.orifice_length_m > 0.0
+                && w.compression_kinetic_heads > 0.0,
+            "accepted an incomplete Wahi law {w:?}"
+        ),
+    }
+    if let Some(sn) = s.snubber {
+        let paths = [sn.compression, sn.extension];
+        assert!(paths.iter().all(|p| p.area_m2 > 0.0 && p.area_m2 < sn.annulus_area_m2), "snubber {sn:?}");
+        assert!(sn.discharge_coefficient.is_some() || s.oil_viscosity_pa_s > 0.0, "Merritt without viscosity");
+    }
     assert!(s.air_volume_m3 > s.pneumatic_area_m2 * s.max_stroke_m, "accepted an air volume the stroke exhausts");
     assert!(s.air_pressure_abs_pa.is_finite() && s.air_pressure_abs_pa >= 0.0);
 }
@@ -70,7 +83,8 @@ fn check_gear(g: &GearParams) {
 fn campaign(path: &Path) {
     let Ok(c) = Campaign::load(path, Overrides::default()) else { return };
     assert!(c.cases >= 1, "accepted a campaign of 0 cases");
-    let mut row = vec![0.0; c.inputs.len()];
+    // One value per input, and the importance-sampling weight after them.
+    let mut row = vec![0.0; c.inputs.len() + usize::from(c.weighted())];
     for case in [0, c.cases - 1] {
         c.draw(case, &mut row);
         assert!(row.iter().all(|v| v.is_finite()), "case {case} drew {row:?}");

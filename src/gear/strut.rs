@@ -221,8 +221,8 @@ fn read_snubber(sn: &Section) -> Result<Snubber, GearError> {
     };
     if annulus_area_m2 <= compression.area_m2.max(extension.area_m2) {
         let problem = format!(
-            "must exceed the snubber's orifice areas ({} and {} m^2): the holes are smaller than the annulus \
-             they drain",
+            "must exceed the snubber's orifice areas ({} and {} m^2): the holes drain the annulus, so they \
+             must be smaller than it",
             sig4(compression.area_m2),
             sig4(extension.area_m2)
         );

@@ -526,6 +526,31 @@ loading = [{ coefficient = "78.6e3 lb", exponent = 1.34 }]
         }
     }
 
+    /// The viscosity keys of Wahi's law: the fast path gives the reader's gear, and a kinematic
+    /// viscosity follows the case's density.
+    #[test]
+    fn viscosity_setters_follow_the_reader() {
+        let wahi = "discharge_law = \"wahi\"\norifice_length = \"0.25 in\"\ncompression_kinetic_heads = 1.2\n";
+        let text = GEAR
+            .replace("discharge_coefficient = 0.9\n", wahi)
+            .replace("[tire]", "oil_kinematic_viscosity = \"14 cSt\"\n[tire]");
+        let t = GearTemplate::parse(&text, Path::new("t.toml")).unwrap();
+        for keys in [
+            &["strut.oil_density_kg_m3", "strut.oil_kinematic_viscosity_m2_s"][..],
+            &["strut.oil_density_kg_m3"],
+            &["strut.oil_viscosity", "strut.orifice_length_m", "strut.compression_kinetic_heads"],
+        ] {
+            let setters: Vec<Setter> = keys.iter().map(|k| t.setter(k).unwrap()).collect();
+            assert!(setters.iter().all(Setter::is_fast));
+            let values = if keys[0] == "strut.oil_viscosity" { vec![0.02, 0.01, 1.4] } else { vec![900.0, 5e-5] };
+            let values = &values[..keys.len()];
+            let fast = t.apply(&setters, values).unwrap();
+            assert_eq!(fast, t.apply_exact(&setters, values).unwrap(), "{keys:?}");
+        }
+        let s = t.apply(&[t.setter("strut.oil_density_kg_m3").unwrap()], &[900.0]).unwrap().0.strut;
+        assert!((s.oil_viscosity_pa_s - 14e-6 * 900.0).abs() < 1e-15, "nu rho with the case's density");
+    }
+
     /// Keys without a setter of their own go through the reader, and so do its checks.
     #[test]
     fn other_keys_go_through_the_reader() {

@@ -344,3 +344,41 @@ fn overrides_in_parse_gear() {
     let e = parse_set(BASE, &[("strut.orifice_area", "3 psi")]).unwrap_err();
     assert!(e.to_string().contains("got \"3 psi\" (a pressure)"), "{e}");
 }
+
+/// Wahi's strut model: the clearance pin, C_d1 law, viscosity and snubber of the shipped
+/// example, converted to SI, and each law's keys refused with the other law.
+#[test]
+fn wahi_strut_keys() {
+    let text = crate::shipped::GEARS.iter().find(|(p, _)| p.ends_with("wahi-example.toml")).unwrap().1;
+    let s = parse(text).unwrap().gear.strut;
+    let (d0, dd) = (0.6 * INCH, 0.0924 * INCH);
+    assert!(close(s.orifice.diameter_m, d0));
+    assert!(close(s.orifice.area_m2[0], std::f64::consts::PI / 4.0 * dd * (2.0 * d0 - dd)), "Wahi eq. (22)");
+    let w = s.wahi_discharge.unwrap();
+    assert!(close(w.orifice_length_m, 0.25 * INCH) && w.compression_kinetic_heads == 1.2346);
+    assert_eq!((s.discharge_coefficient, s.extension_discharge_coefficient), (0.0, 0.0));
+    assert!(close(s.oil_viscosity_pa_s, 14e-6 * s.oil_density_kg_m3), "kinematic x density");
+    let sn = s.snubber.unwrap();
+    assert!(close(sn.annulus_area_m2, 2.0 * INCH * INCH) && sn.discharge_coefficient.is_none());
+    assert_eq!((sn.compression.count, sn.extension.count), (8.0, 4.0));
+    assert!(close(sn.extension.length_m, 0.2 * INCH));
+    // A constant orifice is a round hole of its area; no Wahi keys by default.
+    let b = parse(BASE).unwrap().gear.strut;
+    assert!(close(b.orifice.diameter_m, (4.0 * 0.0005585 * FT * FT / std::f64::consts::PI).sqrt()));
+    assert!(b.wahi_discharge.is_none() && b.snubber.is_none() && b.oil_viscosity_pa_s == 0.0);
+    let e = err(&edit("discharge_coefficient", "discharge_coefficient = 0.9\norifice_length = \"1 in\""));
+    assert!(e.contains("strut.orifice_length: is only used with discharge_law = \"wahi\""), "{e}");
+    let e = parse_set(text, &[("strut.oil_viscosity", "12 cP")]).map(|g| g.gear.strut.oil_viscosity_pa_s);
+    assert!(close(e.unwrap(), 12e-3), "--set of one viscosity form replaces the other");
+    let e = parse_set(text, &[("strut.snubber.discharge_law", "constant")]).unwrap_err().to_string();
+    assert!(e.contains("strut.snubber.compression_orifice_count: is only used with the snubber's Merritt law"), "{e}");
+    let g = parse_set(
+        text,
+        &[
+            ("strut.snubber.discharge_law", "constant"),
+            ("strut.snubber.discharge_coefficient", "0.7"),
+            ("strut.snubber.compression_orifice_count", "1"),
+        ],
+    );
+    assert!(g.unwrap_err().to_string().contains("compression_orifice_count"));
+}
