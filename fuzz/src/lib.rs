@@ -64,7 +64,9 @@ fn check_gear(g: &GearParams) {
     match s.wahi_discharge {
         None => assert!(s.discharge_coefficient > 0.0, "accepted C_d = {}", s.discharge_coefficient),
         Some(w) => assert!(
-            s.orifice.diameter_m > 0.0 && s.oil_viscosity_pa_s > 0.0 && w.orifice_length_m > 0.0
+            s.orifice.diameter_m > 0.0
+                && s.oil_viscosity_pa_s > 0.0
+                && w.orifice_length_m > 0.0
                 && w.compression_kinetic_heads > 0.0,
             "accepted an incomplete Wahi law {w:?}"
         ),

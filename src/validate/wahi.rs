@@ -10,8 +10,8 @@ use std::f64::consts::PI;
 
 use crate::model::params::{GearParams, LandingConditions, StrutParams, WahiDischarge};
 use crate::model::strut::{
-    air_force_n, hydraulic_diameter_m, hydraulic_force_n, merritt_discharge_coefficient, metering_discharge_coefficient,
-    metering_force_n, metering_reynolds_number, net_orifice_area_m2, snubber_force_n,
+    air_force_n, hydraulic_diameter_m, hydraulic_force_n, merritt_discharge_coefficient,
+    metering_discharge_coefficient, metering_force_n, metering_reynolds_number, net_orifice_area_m2, snubber_force_n,
 };
 use crate::solver::SolverOptions;
 use crate::solver::ode::{dopri5_step, error_norm, step_factor};
@@ -248,7 +248,12 @@ fn wahi_gear_run(c: &mut Vec<Check>) {
     let cd = |r: &&crate::solver::outcome::HistoryRow| {
         let (st, sd) = (r.stroke_m, r.stroke_rate_mps);
         let dh = hydraulic_diameter_m(&s, net_orifice_area_m2(&s, st, sd), sd);
-        metering_discharge_coefficient(&w, metering_reynolds_number(&s, st, sd), 2.0 * w.orifice_length_m / dh, sd >= 0.0)
+        metering_discharge_coefficient(
+            &w,
+            metering_reynolds_number(&s, st, sd),
+            2.0 * w.orifice_length_m / dh,
+            sd >= 0.0,
+        )
     };
     let (lo, hi) = moving.iter().map(cd).fold((f64::INFINITY, 0.0f64), |(a, b), x| (a.min(x), b.max(x)));
     let re: Vec<f64> = moving.iter().map(|r| metering_reynolds_number(&s, r.stroke_m, r.stroke_rate_mps)).collect();
