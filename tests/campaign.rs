@@ -634,6 +634,15 @@ fn shipped_campaigns_run() {
     run(Path::new("campaigns/naca1154-n-study.toml"), &out, &[], &[]);
     assert_eq!(read(&out.join("cases.parquet")).f64s("strut.polytropic_exponent"), [1.3, 1.12, 1.0, 0.0].map(Some));
 
+    // Wahi's strut: a more viscous oil lowers Re and with it C_d1 and C_d2 (seed 004 eqs. 24-32),
+    // so at each sink rate (the slower grid key) the peak ground force rises with the viscosity.
+    let out = dir.path("wahi");
+    run(Path::new("campaigns/wahi-viscosity-study.toml"), &out, &[], &[]);
+    let t = read(&out.join("cases.parquet"));
+    assert_eq!(t.rows(), 12);
+    let force: Vec<f64> = t.f64s("peak_ground_force_n").into_iter().map(Option::unwrap).collect();
+    assert!(force.chunks(4).all(|c| c.windows(2).all(|w| w[1] > w[0])), "{force:?}");
+
     let out = dir.path("drop");
     run(Path::new("campaigns/naca1154-drop-tests.toml"), &out, &[], &[]);
     let t = read(&out.join("cases.parquet"));
