@@ -41,14 +41,18 @@ pub fn sig_fixed(v: f64, digits: i32) -> String {
 }
 
 /// Tick label of a log axis of exceedances per 1000: decades only (1000, 10, 0.1, ...), so the
-/// light lines between them stay unlabelled.
+/// light lines between them stay unlabelled; beyond 0.001 and 10^4 as powers of ten (1e-6), which
+/// an importance-sampled tail reaches and plain decimals would not fit beside the axis.
 pub fn per_1000_label(v: f64) -> String {
     let decade = v.log10();
     if (decade - decade.round()).abs() > 1e-6 {
         return String::new();
     }
-    let d = decade.round() as i32;
-    if d >= 0 { format!("{}", 10f64.powi(d)) } else { format!("{:.*}", (-d) as usize, 10f64.powi(d)) }
+    match decade.round() as i32 {
+        d @ 0..=4 => format!("{}", 10f64.powi(d)),
+        d @ -3..=-1 => format!("{:.*}", (-d) as usize, 10f64.powi(d)),
+        d => format!("1e{d}"),
+    }
 }
 
 #[cfg(test)]
@@ -76,5 +80,7 @@ mod tests {
         assert_eq!(per_1000_label(1000.0), "1000");
         assert_eq!(per_1000_label(0.01), "0.01");
         assert_eq!(per_1000_label(300.0), "");
+        assert_eq!(per_1000_label(1e-9), "1e-9");
+        assert_eq!(per_1000_label(1e5), "1e5");
     }
 }
