@@ -36,8 +36,8 @@ pub struct Check {
     pub quantity: String,
     /// Its unit ("1" for a ratio).
     pub unit: String,
-    /// The worst value over the campaign.
-    pub worst: f64,
+    /// The worst value over the campaign (null when no case has one).
+    pub worst: Option<f64>,
     /// The case that gave it.
     pub case_id: Option<u64>,
     /// The allowed value.

@@ -234,7 +234,7 @@ fn regulatory(h: &mut String, compliance: Option<&Compliance>) {
             "<tr><td><code>{}</code></td><td>{}</td><td class=\"num\">{}</td><td class=\"num\">{}</td><td class=\"num\">{}</td><td class=\"num\">{}</td><td class=\"{class}\">{}</td></tr>",
             esc(&k.quantity),
             esc(&k.unit),
-            num(Some(k.worst)),
+            num(k.worst),
             k.case_id.map_or("&ndash;".to_string(), |c| c.to_string()),
             num(k.allowed),
             num(k.margin),
