@@ -115,7 +115,13 @@ struct CaseResult {
     breakout_velocity_mps: f32,
     breakout_accel_mps2: f32,
     breakout_ground_force_n: f32,
+    ground_turning_len: u32,
+    strut_turning_len: u32,
+    ground_turning_truncated: u32,
+    strut_turning_truncated: u32,
     _pad0: u32,
+    ground_turning_n: array<f32, MAX_TURNING_POINTS>,
+    strut_turning_n: array<f32, MAX_TURNING_POINTS>,
 }
 
 // The continuous state (model::state::ix).

@@ -88,9 +88,14 @@ struct Run {
 var<private> run: Run;
 // Run::peaks, a variable of its own: naga passes pointers to whole variables only.
 var<private> peaks: PeakTracker;
+// Run::ground_turning and Run::strut_turning, for the same reason.
+var<private> ground_turning: TurningRecorder;
+var<private> strut_turning: TurningRecorder;
 
 // mirrors Run::sample
 fn run_sample(t: f32, y: State, f: Forces) {
+    turning_sample(&ground_turning, f.ground_force_n);
+    turning_sample(&strut_turning, f.strut_force_n);
     // The energy absorbed up to the largest stroke (see Run::sample).
     if f.stroke_m > run.max_sampled_stroke_m {
         run.max_sampled_stroke_m = f.stroke_m;
@@ -220,8 +225,11 @@ fn simulate(landing: LandingConditions) -> CaseResult {
     let work = max(ke0, m_total * G * len);
     let scale = State(len, len, vel, vel, omega, work, work, work);
 
+    let gate_n = TURNING_GATE_W * m_total * G;
     run = Run();
     peaks = peaks_new();
+    ground_turning = turning_new(gate_n);
+    strut_turning = turning_new(gate_n);
     run.in_contact = 1u;
     run.impacts = 1u;
     run.max_impacts = opts.max_impacts;
@@ -434,6 +442,14 @@ fn simulate(landing: LandingConditions) -> CaseResult {
     r.steps = steps;
     r.rejected_steps = rejected;
     r.evaluations = evaluations;
+    turning_finish(&ground_turning);
+    turning_finish(&strut_turning);
+    r.ground_turning_n = ground_turning.points;
+    r.ground_turning_len = ground_turning.len;
+    r.ground_turning_truncated = ground_turning.truncated;
+    r.strut_turning_n = strut_turning.points;
+    r.strut_turning_len = strut_turning.len;
+    r.strut_turning_truncated = strut_turning.truncated;
     return r;
 }
 

@@ -4,7 +4,7 @@
 //! the other seed reports; `solver` integrates one landing in f64 with an adaptive Dormand-Prince
 //! method and events; `gear` reads gear files with units; `analytic` holds the closed-form and
 //! dimensionless solutions of the reports used by `validate`; `output` writes result files;
-//! `campaign` runs Monte Carlo campaigns through an `engine`.
+//! `campaign` runs Monte Carlo campaigns through an `engine`; `fatigue` counts the load cycles.
 #![warn(missing_docs)]
 
 pub mod analytic;
@@ -13,6 +13,7 @@ pub mod campaign;
 pub mod cli;
 pub mod engine;
 pub mod error;
+pub mod fatigue;
 pub mod gear;
 pub mod gpu;
 pub mod model;

@@ -129,7 +129,13 @@ fn shared_structs_have_the_same_layout() {
             breakout_velocity_mps,
             breakout_accel_mps2,
             breakout_ground_force_n,
+            ground_turning_len,
+            strut_turning_len,
+            ground_turning_truncated,
+            strut_turning_truncated,
             _pad0,
+            ground_turning_n,
+            strut_turning_n,
         }
     );
 }

@@ -8,6 +8,7 @@
 use crate::engine::CaseInput;
 use crate::model::params::{self as model, MAX_PIN_POINTS, MAX_TIRE_SEGMENTS, MAX_TIRE_TABLE, TireLaw};
 use crate::solver::peaks::{N_METRICS, metric};
+use crate::solver::turning::{MAX_TURNING_POINTS, TurningPoints};
 use crate::solver::{Breakout, EndReason, Method, Outcome, SolverOptions, Status, load_factors};
 use bytemuck::{Pod, Zeroable};
 
@@ -250,8 +251,20 @@ pub struct CaseResult {
     pub breakout_accel_mps2: f32,
     /// Breakout ground force, N.
     pub breakout_ground_force_n: f32,
+    /// Valid points of `ground_turning_n`.
+    pub ground_turning_len: u32,
+    /// Valid points of `strut_turning_n`.
+    pub strut_turning_len: u32,
+    /// 1 if ground-force reversals were dropped (a full buffer).
+    pub ground_turning_truncated: u32,
+    /// 1 if strut-force reversals were dropped.
+    pub strut_turning_truncated: u32,
     /// Padding.
     pub _pad0: u32,
+    /// Turning points of the ground force, N (`solver::turning`).
+    pub ground_turning_n: [f32; MAX_TURNING_POINTS],
+    /// Turning points of the strut force, N.
+    pub strut_turning_n: [f32; MAX_TURNING_POINTS],
 }
 
 /// Status code of a case the shader could not finish within the adapter's loop budget: the
@@ -264,6 +277,16 @@ pub const END_REASONS: [EndReason; 5] =
 
 fn f32s<const N: usize>(a: &[f64; N]) -> [f32; N] {
     a.map(|x| x as f32)
+}
+
+/// The turning points of a result's buffer (a length beyond the buffer is never trusted).
+fn turning_points(points: &[f32; MAX_TURNING_POINTS], len: u32, truncated: u32) -> TurningPoints {
+    let mut tp =
+        TurningPoints { len: (len as usize).min(MAX_TURNING_POINTS), truncated: truncated != 0, ..Default::default() };
+    for k in 0..tp.len {
+        tp.points[k] = f64::from(points[k]);
+    }
+    tp
 }
 
 impl From<&model::StrutParams> for StrutParams {
@@ -430,6 +453,16 @@ impl CaseResult {
             steps: self.steps,
             rejected_steps: self.rejected_steps,
             evaluations: self.evaluations,
+            ground_force_turning_points: turning_points(
+                &self.ground_turning_n,
+                self.ground_turning_len,
+                self.ground_turning_truncated,
+            ),
+            strut_force_turning_points: turning_points(
+                &self.strut_turning_n,
+                self.strut_turning_len,
+                self.strut_turning_truncated,
+            ),
             history: Vec::new(),
         }
     }

@@ -9,6 +9,7 @@ use crate::model::strut::{END_STOP_DAMPING_RAMP, MIN_AIR_VOLUME_RATIO};
 use crate::solver::Status;
 use crate::solver::events::{DIRECTIONS, Direction, N_EVENTS, ev};
 use crate::solver::peaks::{N_METRICS, metric};
+use crate::solver::turning::{MAX_TURNING_POINTS, TURNING_GATE_W};
 use crate::units::G;
 use std::fmt::Write;
 
@@ -17,12 +18,13 @@ use std::fmt::Write;
 pub const WORKGROUP_SIZE: u32 = 64;
 
 /// The shader files, in the order they are concatenated.
-const PARTS: [&str; 6] = [
+const PARTS: [&str; 7] = [
     include_str!("../../shaders/common.wgsl"),
     include_str!("../../shaders/model.wgsl"),
     include_str!("../../shaders/ode.wgsl"),
     include_str!("../../shaders/events.wgsl"),
     include_str!("../../shaders/peaks.wgsl"),
+    include_str!("../../shaders/turning.wgsl"),
     include_str!("../../shaders/landing.wgsl"),
 ];
 
@@ -52,6 +54,7 @@ pub fn shader_source() -> String {
     u("MAX_PIN_POINTS", MAX_PIN_POINTS as u32);
     u("MAX_TIRE_SEGMENTS", MAX_TIRE_SEGMENTS as u32);
     u("MAX_TIRE_TABLE", MAX_TIRE_TABLE as u32);
+    u("MAX_TURNING_POINTS", MAX_TURNING_POINTS as u32);
     u("METHOD_DOPRI5", METHOD_DOPRI5);
     u("METHOD_RK4", METHOD_RK4);
     u("TIRE_LAW_SEGMENTS", TIRE_LAW_SEGMENTS);
@@ -111,6 +114,7 @@ pub fn shader_source() -> String {
     writeln!(s, "const EVENT_DIRECTIONS = array<u32, {N_EVENTS}>({});", dirs.join(", ")).expect("String");
     writeln!(s, "const G: f32 = {G:?};").expect("String");
     writeln!(s, "const MIN_AIR_VOLUME_RATIO: f32 = {MIN_AIR_VOLUME_RATIO:?};").expect("String");
+    writeln!(s, "const TURNING_GATE_W: f32 = {TURNING_GATE_W:?};").expect("String");
     writeln!(s, "const END_STOP_DAMPING_RAMP: f32 = {END_STOP_DAMPING_RAMP:?};").expect("String");
     for part in PARTS {
         s.push('\n');

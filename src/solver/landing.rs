@@ -10,6 +10,7 @@ use super::events::{self, N_EVENTS, crossed, ev, event_values};
 use super::ode::{self, Dense, OdeSystem};
 use super::outcome::{Breakout, EndReason, HistoryRow, Outcome, Status, load_factors};
 use super::peaks::{N_METRICS, PeakTracker, metric};
+use super::turning::{TURNING_GATE_W, TurningRecorder};
 use crate::model::forces::{self, CaseConstants, Forces};
 use crate::model::params::{GearParams, LandingConditions};
 use crate::model::state::{Discrete, N_STATE, Phase, ix};
@@ -110,6 +111,9 @@ fn metric_values(y: &[f64; N_STATE], f: &Forces) -> [f64; N_METRICS] {
 /// Bookkeeping of one run besides the integrator state.
 struct Run {
     peaks: PeakTracker,
+    /// Turning points of the ground force and of the strut force.
+    ground_turning: TurningRecorder,
+    strut_turning: TurningRecorder,
     history: Vec<HistoryRow>,
     record: bool,
     /// Dense outputs of the previous and the current (sub)step with the end of their validity,
@@ -133,6 +137,8 @@ struct Run {
 impl Run {
     fn sample(&mut self, ode: &mut LandingOde, t: f64, y: &[f64; N_STATE], f: &Forces) {
         self.record_row(ode, t, y, f);
+        self.ground_turning.sample(f.ground_force_n);
+        self.strut_turning.sample(f.strut_force_n);
         // The energy absorbed up to the largest stroke (where dW/dt = F ds/dt vanishes, so the
         // work at the largest sample is that at the peak to second order). A strut without an
         // air spring may never turn back, so this is not tied to the stroke reversal.
@@ -229,7 +235,13 @@ fn take_step(
 /// airborne, the strut locked at top-out (which holds it in tension) and lift below the weight,
 /// so that it falls back with the constant acceleration `a = g - L / M`. The root of
 /// `z2 + v t + a t^2 / 2 = 0` is taken in the form without cancellation for either sign of `v`.
-fn flight_time_s(c: &CaseConstants, landing: &LandingConditions, d: &Discrete, in_contact: bool, y: &[f64; N_STATE]) -> Option<f64> {
+fn flight_time_s(
+    c: &CaseConstants,
+    landing: &LandingConditions,
+    d: &Discrete,
+    in_contact: bool,
+    y: &[f64; N_STATE],
+) -> Option<f64> {
     let rigid_at_top_out = matches!(d.phase, Phase::Locked { stroke_m } if stroke_m == 0.0);
     if in_contact || y[ix::Z2] >= 0.0 || !rigid_at_top_out || landing.lift_factor >= 1.0 {
         return None;
@@ -298,8 +310,11 @@ pub fn simulate(gear: &GearParams, landing: &LandingConditions, opts: &SolverOpt
     let work = ke0.max(m_total * G * len);
     let scale = [len, len, vel, vel, omega, work, work, work];
 
+    let gate_n = TURNING_GATE_W * m_total * G;
     let mut run = Run {
         peaks: PeakTracker::default(),
+        ground_turning: TurningRecorder::new(gate_n),
+        strut_turning: TurningRecorder::new(gate_n),
         history: Vec::new(),
         record: opts.record_history,
         dense: [None, None],
@@ -484,6 +499,8 @@ pub fn simulate(gear: &GearParams, landing: &LandingConditions, opts: &SolverOpt
         steps,
         rejected_steps: rejected,
         evaluations: ode.evaluations,
+        ground_force_turning_points: run.ground_turning.finish(),
+        strut_force_turning_points: run.strut_turning.finish(),
         history: run.history,
     }
 }

@@ -1,12 +1,14 @@
 //! The CPU reference solver: integrates one landing in f64.
 //!
 //! `ode` holds the generic steppers, `events` the switches of the model, `peaks` the location of
-//! maxima inside steps, `landing` the driver, `outcome` what a case returns.
+//! maxima inside steps, `turning` the turning points for fatigue counting, `landing` the driver,
+//! `outcome` what a case returns.
 pub mod events;
 pub mod landing;
 pub mod ode;
 pub mod outcome;
 pub mod peaks;
+pub mod turning;
 
 pub use landing::{DEFAULT_RTOL, Method, SolverOptions, simulate};
 pub use outcome::{Breakout, EndReason, HistoryRow, Outcome, Status, load_factors};

@@ -1,6 +1,7 @@
 //! What one landing produces: its status, the metrics of the contract (§5) and, on request, a
 //! time history.
 
+use super::turning::TurningPoints;
 use crate::model::params::{GearParams, LandingConditions};
 use crate::units::G;
 
@@ -186,6 +187,10 @@ pub struct Outcome {
     pub rejected_steps: u32,
     /// Evaluations of the equations of motion.
     pub evaluations: u32,
+    /// Turning points of the ground force (`solver::turning`), N.
+    pub ground_force_turning_points: TurningPoints,
+    /// Turning points of the strut force, N.
+    pub strut_force_turning_points: TurningPoints,
     /// Time history (empty unless requested).
     pub history: Vec<HistoryRow>,
 }
