@@ -120,6 +120,25 @@ impl Table {
         }
         out
     }
+    /// A list (of Float32) or Boolean column as text, bit-exact.
+    fn lists(&self, name: &str) -> Vec<String> {
+        let i = self.schema.index_of(name).unwrap();
+        let mut out = Vec::new();
+        for b in &self.batches {
+            let c = b.column(i);
+            for r in 0..c.len() {
+                out.push(match c.data_type() {
+                    _ if c.is_null(r) => "null".into(),
+                    DataType::Boolean => c.as_boolean().value(r).to_string(),
+                    _ => format!(
+                        "{:?}",
+                        c.as_list::<i32>().value(r).as_primitive::<arrow_array::types::Float32Type>().values()
+                    ),
+                });
+            }
+        }
+        out
+    }
     /// Every row as text, bit-exact (f64 Debug is the shortest round-trip form).
     fn dump(&self) -> Vec<String> {
         let mut rows = vec![String::new(); self.rows()];
@@ -127,6 +146,7 @@ impl Table {
             let cells: Vec<String> = match f.data_type() {
                 DataType::Float64 => self.f64s(f.name()).iter().map(|v| format!("{v:?}")).collect(),
                 DataType::UInt64 => self.u64s(f.name()).iter().map(|v| v.to_string()).collect(),
+                DataType::List(_) | DataType::Boolean => self.lists(f.name()),
                 _ => self.strings(f.name()),
             };
             for (r, c) in rows.iter_mut().zip(cells) {
@@ -181,7 +201,7 @@ fn outputs_follow_the_contract() {
     names.sort();
     assert_eq!(
         names,
-        ["cases.parquet", "exceedance.parquet", "manifest.json", "statistics.parquet"],
+        ["cases.parquet", "exceedance.parquet", "manifest.json", "rainflow.parquet", "statistics.parquet"],
         "no temporary file left"
     );
 
@@ -197,11 +217,24 @@ fn outputs_follow_the_contract() {
     }
     assert_eq!(fields[6].name(), "status");
     assert_eq!(fields[6].data_type(), &DataType::Dictionary(Box::new(DataType::Int8), Box::new(DataType::Utf8)));
-    let metric_names: Vec<&str> = fields[7..].iter().map(|f| f.name().as_str()).collect();
+    // The metrics, then the fatigue columns (each case's turning points and their flag).
+    let fatigue = fields.len() - 3;
+    let metric_names: Vec<&str> = fields[7..fatigue].iter().map(|f| f.name().as_str()).collect();
     for m in METRICS {
         assert!(metric_names.contains(&m), "metric column {m} missing");
     }
-    assert!(fields[7..].iter().all(|f| f.data_type() == &DataType::Float64 && f.is_nullable()));
+    assert!(fields[7..fatigue].iter().all(|f| f.data_type() == &DataType::Float64 && f.is_nullable()));
+    let list = DataType::List(std::sync::Arc::new(arrow_schema::Field::new("item", DataType::Float32, false)));
+    let fatigue_columns: Vec<(&str, &DataType)> =
+        fields[fatigue..].iter().map(|f| (f.name().as_str(), f.data_type())).collect();
+    assert_eq!(
+        fatigue_columns,
+        [
+            ("ground_force_turning_points_w", &list),
+            ("strut_force_turning_points_w", &list),
+            ("turning_points_truncated", &DataType::Boolean)
+        ]
+    );
     let unit = |name: &str| fields[cases.schema.index_of(name).unwrap()].metadata().get("unit").cloned();
     assert_eq!(unit("sink_rate_mps").as_deref(), Some("m/s"));
     assert_eq!(unit("mass.upper_kg").as_deref(), Some("kg"));
@@ -223,8 +256,15 @@ fn outputs_follow_the_contract() {
     let exc = read(&out.join("exceedance.parquet"));
     let cols: Vec<&str> = exc.schema.fields().iter().map(|f| f.name().as_str()).collect();
     assert_eq!(cols, ["metric", "level", "exceedance_probability", "exceedances_per_1000_landings"]);
+    let rainflow = read(&out.join("rainflow.parquet"));
+    let cols: Vec<&str> = rainflow.schema.fields().iter().map(|f| f.name().as_str()).collect();
+    assert_eq!(
+        cols,
+        ["force", "range_low_w", "range_high_w", "mean_low_w", "mean_high_w", "cycles", "cycles_per_1000_landings"]
+    );
+    assert_eq!(rainflow.metadata["touchdown.rainflow.cases"], "600");
 
-    for table in [&cases, &stats, &exc] {
+    for table in [&cases, &stats, &exc, &rainflow] {
         for f in table.schema.fields().iter().filter(|f| f.data_type() == &DataType::Float64) {
             assert!(table.f64s(f.name()).iter().flatten().all(|v| v.is_finite()), "{}: NaN or infinity", f.name());
         }
@@ -325,11 +365,17 @@ fn shards_batches_and_threads_give_the_same_rows_and_merge_equals_one_run() {
     args.extend(shards.iter().rev().map(|p| p.to_str().unwrap()));
     args.extend(["--out", merged.to_str().unwrap()]);
     ok(&args, &[]);
-    for file in ["cases.parquet", "statistics.parquet", "exceedance.parquet"] {
+    for file in ["cases.parquet", "statistics.parquet", "exceedance.parquet", "rainflow.parquet"] {
         let (a, b) = (read(&whole.join(file)), read(&merged.join(file)));
         assert_eq!(a.schema.fields(), b.schema.fields(), "{file}: schema");
+        assert!(a.rows() > 0, "{file}: no rows");
         assert_eq!(a.dump(), b.dump(), "{file}: rows");
     }
+    let (a, b) = (read(&whole.join("rainflow.parquet")), read(&merged.join("rainflow.parquet")));
+    for key in ["touchdown.rainflow.cases", "touchdown.rainflow.total_weight", "touchdown.rainflow.truncated_cases"] {
+        assert_eq!(a.metadata[key], b.metadata[key], "{key}");
+    }
+    assert_eq!(a.metadata["touchdown.rainflow.cases"], "3000");
     let a = read(&whole.join("cases.parquet"));
     let b = read(&merged.join("cases.parquet"));
     for key in ["touchdown.shard", "touchdown.master_seed", "touchdown.campaign_toml", "touchdown.cases"] {

@@ -4,7 +4,8 @@
 //!
 //! - `checkpoint.json`: the run's identity ([`RunIdentity`]). A rerun whose identity differs is
 //!   refused (bad input, exit 2) rather than mixing the results of two runs.
-//! - `part-NNNNNN.parquet`: batch N's rows exactly as they go into `cases.parquet`, written
+//! - `part-NNNNNN.parquet`: batch N's rows exactly as they go into `cases.parquet` (with each
+//!   case's turning points, from which `rainflow.parquet` is counted at the end), written
 //!   under a temporary name, synced and renamed, so that a part that exists is complete. Its
 //!   file metadata also says how many of its cases ran on the CPU after a GPU failure.
 //! - `lock`: locked while a run writes the directory, so that two runs cannot share it.
@@ -25,6 +26,7 @@ use parquet::file::reader::{FileReader, SerializedFileReader};
 use serde::{Deserialize, Serialize};
 
 use super::error::CampaignError;
+use crate::engine::CaseInput;
 use crate::error::Error;
 use crate::output::OutputError;
 use crate::output::atomic::AtomicFile;
@@ -200,14 +202,16 @@ impl WorkDir {
         rows == Some((batch.cases.end - batch.cases.start) as i64)
     }
 
-    /// Writes `batch`'s part: its input values (row-major) and outcomes in `schema`, with the
-    /// run's file `metadata` and which of its cases went to the CPU path (`cpu`).
+    /// Writes `batch`'s part: its input values (row-major), cases and outcomes in `schema`, with
+    /// the run's file `metadata` and which of its cases went to the CPU path (`cpu`).
+    #[allow(clippy::too_many_arguments)]
     pub fn write_part(
         &self,
         batch: &Batch,
         schema: SchemaRef,
         metadata: &[(&str, String)],
         values: &[f64],
+        cases: &[CaseInput],
         outcomes: &[Outcome],
         cpu: &CpuFallback,
     ) -> Result<(), OutputError> {
@@ -217,7 +221,7 @@ impl WorkDir {
             metadata.push((PART_DEVICE_FAILURE, reason.clone()));
         }
         let mut w = CasesWriter::create(&self.part_path(batch), schema, &metadata)?;
-        w.write_cases(batch.cases.start, values, outcomes)?;
+        w.write_cases(batch.cases.start, values, cases, outcomes)?;
         w.finish()?.commit()
     }
 

@@ -2,9 +2,9 @@
 //!
 //! The shards must come from one campaign (same campaign and gear digests, seed, case count and
 //! shard count N), each shard 1..N exactly once. Their `cases.parquet` rows are concatenated in
-//! shard order, which is case order (shards are contiguous blocks), and the statistics are
-//! computed from the merged file exactly as a run computes them, so the result equals the
-//! unsharded run's row for row.
+//! shard order, which is case order (shards are contiguous blocks), and the statistics and
+//! rainflow matrices are computed from the merged file exactly as a run computes them, so the
+//! result equals the unsharded run's row for row.
 
 use std::fs::File;
 use std::path::{Path, PathBuf};
@@ -15,11 +15,10 @@ use arrow_array::types::UInt64Type;
 use parquet::arrow::arrow_reader::ParquetRecordBatchReaderBuilder;
 
 use super::error::CampaignError;
-use super::runner::{clear_results, commit_all, metric_columns};
+use super::runner::{clear_results, commit_all, derived_results};
 use super::shard::Shard;
 use crate::error::Error;
 use crate::output::cases::{CasesWriter, encode, keys};
-use crate::output::statistics::write_statistics;
 use crate::output::{Manifest, OutputError};
 
 /// A shard directory with its manifest.
@@ -164,10 +163,7 @@ pub fn merge(dirs: &[PathBuf], out: &Path) -> Result<Manifest, Error> {
     let w = writer.ok_or_else(|| OutputError::Encode { path: cases_path.clone(), message: "no shards".into() })?;
     let schema = w.schema().clone();
     let cases_file = w.finish()?;
-    let names = metric_columns(&schema);
-    let first_metric = schema.fields().len() - names.len();
-    let metrics: Vec<(usize, String)> = names.into_iter().enumerate().map(|(k, m)| (first_metric + k, m)).collect();
-    let (stats_file, exc_file) = write_statistics(cases_file.tmp_path(), &metrics, out)?;
+    let derived = derived_results(cases_file.tmp_path(), &schema, out)?;
 
     let m0 = &parts[0].manifest;
     let mut manifest = m0.clone();
@@ -196,6 +192,6 @@ pub fn merge(dirs: &[PathBuf], out: &Path) -> Result<Manifest, Error> {
     }
     manifest.merged_from = parts.iter().map(|p| p.dir.display().to_string()).collect();
     let manifest_file = manifest.write(out)?;
-    commit_all(vec![cases_file, stats_file, exc_file, manifest_file])?;
+    commit_all(std::iter::once(cases_file).chain(derived).chain([manifest_file]).collect())?;
     Ok(manifest)
 }

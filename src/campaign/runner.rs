@@ -6,9 +6,9 @@
 //! engine on the current one, and a writer thread encodes the previous one as its checkpoint
 //! part (`checkpoint`), one Parquet row group. Memory holds a few batches, whatever the case
 //! count. A rerun of a killed run skips the batches whose parts exist. When every part exists,
-//! `cases.parquet` is assembled from them (still under its temporary name), the statistics are
-//! computed from it, and the files are renamed in the order cases, statistics, exceedance,
-//! manifest: the manifest marks a finished result. Old result files in the directory are
+//! `cases.parquet` is assembled from them (still under its temporary name), the statistics and
+//! the rainflow matrices are computed from it, and the files are renamed in the order cases,
+//! statistics, exceedance, rainflow, manifest: the manifest marks a finished result. Old result files in the directory are
 //! removed first, so an error never leaves a mix.
 
 use std::ops::Range;
@@ -26,6 +26,7 @@ use crate::engine::{CaseInput, Engine};
 use crate::error::Error;
 use crate::output::atomic::AtomicFile;
 use crate::output::cases::{SCHEMA_VERSION, cases_schema, keys};
+use crate::output::rainflow::write_rainflow;
 use crate::output::statistics::write_statistics;
 use crate::output::{Manifest, OutputError};
 use crate::solver::Outcome;
@@ -34,7 +35,8 @@ use crate::solver::Outcome;
 pub const DEFAULT_BATCH_SIZE: usize = 65_536;
 
 /// The files of a finished result, in the order they are renamed into place.
-pub const RESULT_FILES: [&str; 4] = ["cases.parquet", "statistics.parquet", "exceedance.parquet", "manifest.json"];
+pub const RESULT_FILES: [&str; 5] =
+    ["cases.parquet", "statistics.parquet", "exceedance.parquet", "rainflow.parquet", "manifest.json"];
 
 /// How to run a campaign.
 #[derive(Clone, Debug)]
@@ -201,7 +203,7 @@ pub fn run_campaign(
             for Computed { sampled: s, outcomes, cpu } in out_rx {
                 let names: Vec<&str> = outcomes[0].metrics().iter().map(|m| m.0).collect();
                 let schema = cases_schema(inputs, &names);
-                work.write_part(&s.batch, schema, metadata, &s.values, &outcomes, &cpu)?;
+                work.write_part(&s.batch, schema, metadata, &s.values, &s.cases, &outcomes, &cpu)?;
             }
             Ok(())
         });
@@ -240,10 +242,7 @@ pub fn run_campaign(
     })?;
 
     let cases = work.assemble(&batches, &dir.join("cases.parquet"), &metadata)?;
-    let names = metric_columns(&cases.schema);
-    let first_metric = cases.schema.fields().len() - names.len();
-    let metrics: Vec<(usize, String)> = names.into_iter().enumerate().map(|(k, m)| (first_metric + k, m)).collect();
-    let (stats_file, exc_file) = write_statistics(cases.file.tmp_path(), &metrics, dir)?;
+    let derived = derived_results(cases.file.tmp_path(), &cases.schema, dir)?;
     let wall_time_s = started.elapsed().as_secs_f64();
     let manifest = Manifest {
         campaign: c.name.clone(),
@@ -272,14 +271,28 @@ pub fn run_campaign(
         merged_from: Vec::new(),
     };
     let manifest_file = manifest.write(dir)?;
-    commit_all(vec![cases.file, stats_file, exc_file, manifest_file])?;
+    commit_all(std::iter::once(cases.file).chain(derived).chain([manifest_file]).collect())?;
     work.remove()?;
     Ok(manifest)
 }
 
-/// The metric columns of a cases schema: every column after `status`.
-pub(crate) fn metric_columns(schema: &arrow_schema::Schema) -> Vec<String> {
+/// The metric columns of a cases schema, by index and name: every Float64 column after `status`.
+fn metric_columns(schema: &arrow_schema::Schema) -> Vec<(usize, String)> {
     let fields = schema.fields();
     let status = fields.iter().position(|f| f.name() == "status").map_or(fields.len(), |s| s + 1);
-    fields[status..].iter().map(|f| f.name().clone()).collect()
+    (status..fields.len())
+        .filter(|&i| fields[i].data_type() == &arrow_schema::DataType::Float64)
+        .map(|i| (i, fields[i].name().clone()))
+        .collect()
+}
+
+/// The files computed from the finished cases file `cases` (schema `schema`), under their
+/// temporary names in `dir`, in commit order: statistics, exceedance, rainflow.
+pub(crate) fn derived_results(
+    cases: &Path,
+    schema: &arrow_schema::Schema,
+    dir: &Path,
+) -> Result<Vec<AtomicFile>, OutputError> {
+    let (stats_file, exc_file) = write_statistics(cases, &metric_columns(schema), dir)?;
+    Ok(vec![stats_file, exc_file, write_rainflow(cases, dir)?])
 }

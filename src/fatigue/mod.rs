@@ -8,4 +8,4 @@ pub mod rainflow;
 pub mod spectrum;
 
 pub use rainflow::{Cycle, rainflow, reversals};
-pub use spectrum::{FORCES, RangeMeanMatrix, counting_sequence, gag_states};
+pub use spectrum::{FORCES, RangeMeanMatrix, counting_sequence, gag_states, static_weight_n};

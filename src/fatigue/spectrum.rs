@@ -33,11 +33,16 @@ const MEAN_BINS: usize = (MEAN_MAX_W - MEAN_MIN_W) as usize * BINS_PER_W + 2; //
 /// The counted forces, in matrix order.
 pub const FORCES: [&str; 2] = ["ground_force", "strut_force"];
 
+/// The static weight on the gear W = (m1 + m2) g, N: the unit of the bins.
+pub fn static_weight_n(gear: &GearParams) -> f64 {
+    (gear.mass.upper_kg + gear.mass.lower_kg) * G
+}
+
 /// The GAG states of a case's gear, N: (airborne, static on the ground) of each of `FORCES`.
 pub fn gag_states(gear: &GearParams) -> [(f64, f64); 2] {
     let (m1, m2) = (gear.mass.upper_kg, gear.mass.lower_kg);
     let cos_phi = gear.strut.inclination_rad.cos();
-    [(0.0, (m1 + m2) * G), (-m2 * G * cos_phi, m1 * G * cos_phi)]
+    [(0.0, static_weight_n(gear)), (-m2 * G * cos_phi, m1 * G * cos_phi)]
 }
 
 /// The counting sequence of one force, in units of `weight_n`: the airborne state, the
@@ -113,8 +118,9 @@ impl RangeMeanMatrix {
 
     /// The nonzero bins, force by force, by range then mean.
     pub fn bins(&self) -> Vec<Bin> {
+        // Edges as integers over BINS_PER_W, so that they print exactly (0.3, not 0.30000000000000004).
         let edge = |k: usize| k as f64 / BINS_PER_W as f64;
-        let mean_edge = |k: usize| f64::from(MEAN_MIN_W) + edge(k);
+        let mean_edge = |k: usize| (MEAN_MIN_W * BINS_PER_W as i32 + k as i32) as f64 / BINS_PER_W as f64;
         let mut out = Vec::new();
         for (i, &cycles) in self.cycles.iter().enumerate() {
             if cycles == 0.0 {

@@ -2,14 +2,21 @@
 //!
 //! Columns: `case_id` (UInt64), one Float64 per input key named as in the campaign, `status`
 //! (dictionary-encoded Utf8), then every metric of `Outcome::metrics` (Float64, null where the
-//! status has no values). Physical columns carry field metadata `unit`; file metadata keys are
-//! under `touchdown.`. ZSTD compression.
+//! status has no values), then the fatigue columns (`FATIGUE_COLUMNS`): each force's counting
+//! sequence (`fatigue::counting_sequence`: the turning points closed by the ground-air-ground
+//! states, in units of the case's static weight W) as List<Float32>, and whether the turning
+//! points were truncated. A landing has a handful of turning points, so the lists cost a few
+//! tens of bytes a case; f32 resolves 1e-7 W, far below the 0.1 W bins, and the result files
+//! are recomputed from these columns alone (`rainflow.parquet`, after a resume or a merge).
+//! Physical columns carry field metadata `unit`; file metadata keys are under `touchdown.`.
+//! ZSTD compression.
 
 use std::collections::HashMap;
 use std::fs::File;
 use std::path::Path;
 use std::sync::Arc;
 
+use arrow_array::builder::{BooleanBuilder, Float32Builder, ListBuilder};
 use arrow_array::types::Int8Type;
 use arrow_array::{ArrayRef, DictionaryArray, Float64Array, Int8Array, RecordBatch, StringArray, UInt64Array};
 use arrow_schema::{DataType, Field, Schema, SchemaRef};
@@ -20,6 +27,8 @@ use parquet::file::properties::WriterProperties;
 
 use super::OutputError;
 use super::atomic::AtomicFile;
+use crate::engine::CaseInput;
+use crate::fatigue::{counting_sequence, gag_states, static_weight_n};
 use crate::solver::{Outcome, Status};
 
 /// Version of the `cases.parquet` layout (`touchdown.schema_version`).
@@ -64,13 +73,51 @@ fn status_type() -> DataType {
     DataType::Dictionary(Box::new(DataType::Int8), Box::new(DataType::Utf8))
 }
 
+/// The fatigue columns, last: the ground-force and strut-force counting sequences (W), and
+/// whether the turning points were truncated. Null where the status has no values.
+pub const FATIGUE_COLUMNS: [&str; 3] =
+    ["ground_force_turning_points_w", "strut_force_turning_points_w", "turning_points_truncated"];
+
+/// The element field of the turning-point lists.
+fn list_item() -> Arc<Field> {
+    Arc::new(Field::new("item", DataType::Float32, false))
+}
+
 /// The schema of `cases.parquet`: `inputs` are (key, unit), `metrics` the metric names.
 pub fn cases_schema(inputs: &[(String, &str)], metrics: &[&str]) -> SchemaRef {
     let mut fields = vec![Field::new("case_id", DataType::UInt64, false)];
     fields.extend(inputs.iter().map(|(k, u)| with_unit(Field::new(k, DataType::Float64, false), u)));
     fields.push(Field::new("status", status_type(), false));
     fields.extend(metrics.iter().map(|m| with_unit(Field::new(*m, DataType::Float64, true), metric_unit(m))));
+    for name in &FATIGUE_COLUMNS[..2] {
+        fields.push(with_unit(Field::new(*name, DataType::List(list_item()), true), "W"));
+    }
+    fields.push(Field::new(FATIGUE_COLUMNS[2], DataType::Boolean, true));
     Arc::new(Schema::new(fields))
+}
+
+/// The fatigue columns of `outcomes` (of `cases`), in `FATIGUE_COLUMNS` order.
+fn fatigue_columns(cases: &[CaseInput], outcomes: &[Outcome]) -> Vec<ArrayRef> {
+    let mut lists = [(); 2].map(|_| ListBuilder::new(Float32Builder::new()).with_field(list_item()));
+    let mut truncated = BooleanBuilder::new();
+    for (case, o) in cases.iter().zip(outcomes) {
+        if !o.status.has_values() {
+            lists.iter_mut().for_each(|l| l.append_null());
+            truncated.append_null();
+            continue;
+        }
+        let (gag, weight_n) = (gag_states(&case.gear), static_weight_n(&case.gear));
+        let turning = [&o.ground_force_turning_points, &o.strut_force_turning_points];
+        for (k, tp) in turning.iter().enumerate() {
+            for v in counting_sequence(tp.as_slice(), gag[k], weight_n) {
+                lists[k].values().append_value(v as f32);
+            }
+            lists[k].append(true);
+        }
+        truncated.append_value(turning.iter().any(|tp| tp.truncated));
+    }
+    let [mut ground, mut strut] = lists;
+    vec![Arc::new(ground.finish()), Arc::new(strut.finish()), Arc::new(truncated.finish())]
 }
 
 /// Writes `cases.parquet` under its temporary name.
@@ -104,8 +151,14 @@ impl CasesWriter {
     }
 
     /// Writes one row group: cases `first..first + outcomes.len()`, their input values
-    /// (row-major, one per input) and outcomes.
-    pub fn write_cases(&mut self, first: u64, values: &[f64], outcomes: &[Outcome]) -> Result<(), OutputError> {
+    /// (row-major, one per input), the cases and their outcomes.
+    pub fn write_cases(
+        &mut self,
+        first: u64,
+        values: &[f64],
+        cases: &[CaseInput],
+        outcomes: &[Outcome],
+    ) -> Result<(), OutputError> {
         let n = outcomes.len();
         let mut columns: Vec<ArrayRef> = Vec::with_capacity(self.schema.fields().len());
         columns.push(Arc::new(UInt64Array::from_iter_values(first..first + n as u64)));
@@ -117,11 +170,12 @@ impl CasesWriter {
         let status = DictionaryArray::<Int8Type>::try_new(keys, Arc::new(names)).map_err(|e| encode(&self.path, &e))?;
         columns.push(Arc::new(status));
         let metrics: Vec<Vec<(&str, Option<f64>)>> = outcomes.iter().map(Outcome::metrics).collect();
-        let first_metric = self.inputs + 2;
-        for (m, field) in self.schema.fields()[first_metric..].iter().enumerate() {
+        let (first_metric, end) = (self.inputs + 2, self.schema.fields().len() - FATIGUE_COLUMNS.len());
+        for (m, field) in self.schema.fields()[first_metric..end].iter().enumerate() {
             debug_assert!(metrics.first().is_none_or(|row| row[m].0 == field.name()));
             columns.push(Arc::new(metrics.iter().map(|row| row[m].1).collect::<Float64Array>()));
         }
+        columns.extend(fatigue_columns(cases, outcomes));
         let batch = RecordBatch::try_new(self.schema.clone(), columns).map_err(|e| encode(&self.path, &e))?;
         self.write_batch(&batch)
     }

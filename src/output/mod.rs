@@ -4,6 +4,7 @@ pub mod atomic;
 pub mod cases;
 pub mod history;
 pub mod manifest;
+pub mod rainflow;
 pub mod statistics;
 
 pub use history::write_history;

@@ -9,7 +9,7 @@ use std::process::Command;
 
 use arrow_array::Array;
 use arrow_array::cast::AsArray;
-use arrow_array::types::{Float64Type, Int8Type, UInt64Type};
+use arrow_array::types::{Float32Type, Float64Type, Int8Type, UInt64Type};
 use arrow_schema::DataType;
 use parquet::arrow::arrow_reader::ParquetRecordBatchReaderBuilder;
 
@@ -97,6 +97,10 @@ pub fn rows(path: &Path) -> (Vec<String>, Vec<String>) {
                         let d = c.as_dictionary::<Int8Type>();
                         d.values().as_string::<i32>().value(d.keys().value(i) as usize).to_string()
                     }
+                    DataType::Boolean => c.as_boolean().value(i).to_string(),
+                    DataType::List(_) => {
+                        format!("{:?}", c.as_list::<i32>().value(i).as_primitive::<Float32Type>().values())
+                    }
                     t => panic!("{}: column type {t}", path.display()),
                 }
             };
@@ -110,9 +114,9 @@ pub fn rows(path: &Path) -> (Vec<String>, Vec<String>) {
     (names, rows)
 }
 
-/// The three result tables of `a` and `b` hold the same columns and rows.
+/// The four result tables of `a` and `b` hold the same columns and rows.
 pub fn assert_same_results(a: &Path, b: &Path) {
-    for file in ["cases.parquet", "statistics.parquet", "exceedance.parquet"] {
+    for file in ["cases.parquet", "statistics.parquet", "exceedance.parquet", "rainflow.parquet"] {
         let (x, y) = (rows(&a.join(file)), rows(&b.join(file)));
         assert_eq!(x.0, y.0, "{file}: columns");
         assert!(!x.1.is_empty(), "{file}: no rows");
