@@ -1,0 +1,201 @@
+//! Fatigue cycles end to end on the CPU path: the turning points recorded during integration
+//! against the time history, the ground-air-ground cycle of the NACA 1154 drop test, and the
+//! rainflow matrix of `rainflow.parquet` against a count of the cases file by hand.
+
+use std::fs::File;
+use std::path::Path;
+
+use arrow_array::cast::AsArray;
+use arrow_array::types::{Float32Type, Float64Type};
+use arrow_array::{Array, RecordBatch};
+use parquet::arrow::arrow_reader::ParquetRecordBatchReaderBuilder;
+use touchdown::campaign::{Campaign, Overrides, RunOptions, Shard, run_campaign};
+use touchdown::engine::CpuEngine;
+use touchdown::fatigue::{Cycle, counting_sequence, gag_states, rainflow, static_weight_n};
+use touchdown::model::params::{GearParams, LandingConditions};
+use touchdown::shipped;
+use touchdown::solver::turning::{TURNING_GATE_W, turning_points};
+use touchdown::solver::{SolverOptions, simulate};
+use touchdown::units::{FT, G};
+
+fn gear(name: &str, overrides: &[(&str, &str)]) -> GearParams {
+    shipped::gear(name, overrides).expect("shipped gear").gear
+}
+
+fn landing(sink_rate_mps: f64, lift_factor: f64, forward_speed_mps: f64) -> LandingConditions {
+    LandingConditions { sink_rate_mps, lift_factor, forward_speed_mps }
+}
+
+/// Cases with bounces, friction and spin-up, a bottoming hard landing, and the drop test.
+fn cases() -> Vec<(&'static str, GearParams, LandingConditions)> {
+    let friction = [
+        ("strut.inclination", "10 deg"),
+        ("strut.upper_bearing_friction", "0.1"),
+        ("strut.lower_bearing_friction", "0.1"),
+        ("strut.seal_friction", "800 N"),
+    ];
+    vec![
+        ("drop test 11.63 ft/s", gear("naca1154", &[]), landing(11.63 * FT, 1.0, 0.0)),
+        ("bounces, lift 0.8", gear("naca1154", &[]), landing(3.0, 0.8, 0.0)),
+        ("bounces, lift 0.6", gear("naca1154", &[]), landing(2.5, 0.6, 0.0)),
+        ("friction and spin-up", gear("naca1154", &friction), landing(2.0, 0.85, 60.0)),
+        ("bottoming", gear("naca1154", &[]), landing(5.2, 1.0, 0.0)),
+        ("no air spring", gear("theisen", &[]), landing(2.0, 1.0, 0.0)),
+    ]
+}
+
+fn gate_n(g: &GearParams) -> f64 {
+    TURNING_GATE_W * static_weight_n(g)
+}
+
+/// The recorded turning points are exactly those of the sampled time history (every sample the
+/// driver takes is a history row; the extra rows of an exact flight repeat its end values).
+#[test]
+fn recorded_turning_points_are_those_of_the_time_history() {
+    for (name, g, l) in cases() {
+        let o = simulate(&g, &l, &SolverOptions { record_history: true, ..SolverOptions::default() });
+        assert!(o.status.has_values(), "{name}: {:?}", o.status);
+        let ground = turning_points(o.history.iter().map(|r| r.ground_force_n), gate_n(&g));
+        let strut = turning_points(o.history.iter().map(|r| r.strut_force_n), gate_n(&g));
+        assert_eq!(o.ground_force_turning_points, ground, "{name}: ground force");
+        assert_eq!(o.strut_force_turning_points, strut, "{name}: strut force");
+        assert!(!ground.truncated && !strut.truncated, "{name}");
+    }
+}
+
+/// The samples of a default run find the reversals of a run sampled 25 times more densely
+/// (steps of at most 0.2 ms): the same number, at values within 2e-3 W.
+#[test]
+fn turning_points_match_a_dense_time_history() {
+    for (name, g, l) in cases() {
+        let coarse = simulate(&g, &l, &SolverOptions::default());
+        let dense = simulate(&g, &l, &SolverOptions { max_step_s: 2e-4, ..SolverOptions::default() });
+        let w = static_weight_n(&g);
+        for (force, a, b) in [
+            ("ground", &coarse.ground_force_turning_points, &dense.ground_force_turning_points),
+            ("strut", &coarse.strut_force_turning_points, &dense.strut_force_turning_points),
+        ] {
+            assert_eq!(a.len, b.len, "{name} {force}: {:?} vs {:?}", a.as_slice(), b.as_slice());
+            let worst = a.as_slice().iter().zip(b.as_slice()).map(|(x, y)| (x - y).abs() / w).fold(0.0, f64::max);
+            assert!(worst < 2e-3, "{name} {force}: {worst:.2e} W");
+        }
+    }
+}
+
+/// The NACA 1154 drop test (campaigns/gears/naca1154.toml: 11.63 ft/s, lift = weight): one
+/// impact, after which the gear leaves the ground. With the GAG points the ground force reads
+/// 0 (air), P (the impact), 0 (lift-off), 1 W (static on the ground), and E1049 counts, by hand:
+/// Y = 0..P contains the start when the lift-off comes, half a cycle; the residue P, 0, 1 gives
+/// two more halves. So the range P is counted once in all (the GAG cycle) and 0..1 W half a
+/// time. P is the case's peak ground force (its refined peak, within 1e-4).
+#[test]
+fn naca1154_drop_test_has_the_gag_cycle() {
+    let g = gear("naca1154", &[]);
+    let o = simulate(&g, &landing(11.63 * FT, 1.0, 0.0), &SolverOptions::default());
+    let w = static_weight_n(&g);
+    let gag = gag_states(&g);
+    let ground = counting_sequence(o.ground_force_turning_points.as_slice(), gag[0], w);
+    let p = o.peak_ground_force_n / w;
+    assert_eq!(ground.len(), 4, "{ground:?}");
+    assert_eq!((ground[0], ground[2], ground[3]), (0.0, 0.0, 1.0), "{ground:?}");
+    assert!((ground[1] / p - 1.0).abs() < 1e-4, "turning point {} W, peak {p} W", ground[1]);
+    let cycles = rainflow(&ground);
+    let (pk, half) = (ground[1], 0.5);
+    assert_eq!(
+        cycles,
+        [
+            Cycle { range: pk, mean: pk / 2.0, count: half },
+            Cycle { range: pk, mean: pk / 2.0, count: half },
+            Cycle { range: 1.0, mean: 0.5, count: half },
+        ]
+    );
+    // The strut: from the airborne state (holding the wheel, -m2 g) to its peak, the largest
+    // range, and back to its static share m1 g of W; the peak is the case's (within 1e-3).
+    let strut = counting_sequence(o.strut_force_turning_points.as_slice(), gag[1], w);
+    let m2_share = g.mass.lower_kg * G / w;
+    assert!((strut[0] + m2_share).abs() < 1e-6, "{strut:?}");
+    assert!((strut.last().unwrap() - g.mass.upper_kg * G / w).abs() < 1e-12);
+    let largest = rainflow(&strut).into_iter().max_by(|a, b| a.range.total_cmp(&b.range)).unwrap();
+    let expected = o.peak_strut_force_n / w + m2_share;
+    assert!((largest.range / expected - 1.0).abs() < 1e-3, "{largest:?}, expected range {expected}");
+    assert_eq!(largest.count, 0.5);
+}
+
+/// Columns of a Parquet file by name.
+fn read(path: &Path) -> Vec<RecordBatch> {
+    let builder = ParquetRecordBatchReaderBuilder::try_new(File::open(path).unwrap()).unwrap();
+    builder.build().unwrap().map(|b| b.unwrap()).collect()
+}
+
+/// rainflow.parquet of a small Monte Carlo campaign holds every case's half cycles (E1049
+/// counts n - 1 halves for n reversals), scaled to 1000 landings, and its ranges agree with the
+/// cases' own turning points to within a bin.
+#[test]
+fn rainflow_file_counts_every_case() {
+    let dir = std::env::temp_dir().join(format!("touchdown-fatigue-{}", std::process::id()));
+    let _ = std::fs::remove_dir_all(&dir);
+    std::fs::create_dir_all(&dir).unwrap();
+    let campaign_path = dir.join("mc.toml");
+    let gear_path = Path::new(env!("CARGO_MANIFEST_DIR")).join("campaigns/gears/naca1154.toml");
+    std::fs::write(
+        &campaign_path,
+        format!(
+            r#"
+name = "fatigue"
+gear = "{}"
+cases = 500
+seed = 3
+
+[inputs]
+sink_rate_mps = {{ dist = "uniform", min = 0.5, max = 3.5 }}
+lift_factor = {{ dist = "uniform", min = 0.6, max = 1.0 }}
+"#,
+            gear_path.display()
+        ),
+    )
+    .unwrap();
+    let c = Campaign::load(&campaign_path, Overrides::default()).unwrap();
+    let opts = RunOptions { out_dir: dir.join("out"), shard: Shard::WHOLE, batch_size: 128, device_note: "test".into() };
+    run_campaign(&c, &mut CpuEngine { opts: SolverOptions::default() }, &opts, &mut |_| {}).unwrap();
+
+    // The cases' sequences: halves and the sum of ranges, per force.
+    let (mut halves, mut range_sum, mut counted) = ([0.0; 2], [0.0; 2], 0.0);
+    for b in read(&dir.join("out/cases.parquet")) {
+        let schema = b.schema();
+        for (k, name) in ["ground_force_turning_points_w", "strut_force_turning_points_w"].iter().enumerate() {
+            let lists = b.column(schema.index_of(name).unwrap()).as_list::<i32>();
+            for i in (0..b.num_rows()).filter(|&i| !lists.is_null(i)) {
+                counted += 0.5; // once per force
+                let seq: Vec<f64> =
+                    lists.value(i).as_primitive::<Float32Type>().values().iter().map(|v| f64::from(*v)).collect();
+                halves[k] += (seq.len() - 1) as f64;
+                range_sum[k] += rainflow(&seq).iter().map(|c| c.range * c.count).sum::<f64>();
+            }
+        }
+    }
+    let rf = read(&dir.join("out/rainflow.parquet"));
+    for (k, force) in ["ground_force", "strut_force"].iter().enumerate() {
+        let (mut cycles, mut per_1000, mut low, mut high) = (0.0, 0.0, 0.0, 0.0);
+        for b in &rf {
+            let col = |name: &str| b.column(b.schema().index_of(name).unwrap()).clone();
+            let (f, c, p) = (col("force"), col("cycles"), col("cycles_per_1000_landings"));
+            let (lo, hi) = (col("range_low_w"), col("range_high_w"));
+            for i in 0..b.num_rows() {
+                if f.as_string::<i32>().value(i) != *force {
+                    continue;
+                }
+                let n = c.as_primitive::<Float64Type>().value(i);
+                cycles += n;
+                per_1000 += p.as_primitive::<Float64Type>().value(i);
+                low += n * lo.as_primitive::<Float64Type>().value(i);
+                assert!(!hi.is_null(i), "no landing here reaches the overflow bin");
+                high += n * hi.as_primitive::<Float64Type>().value(i);
+            }
+        }
+        assert_eq!(cycles, halves[k] / 2.0, "{force}: every half cycle is in a bin");
+        assert!(counted > 400.0, "most cases have values");
+        assert!((per_1000 - cycles * 1000.0 / counted).abs() < 1e-9 * per_1000, "{force}");
+        assert!(low <= range_sum[k] && range_sum[k] < high, "{force}: {low} <= {} < {high}", range_sum[k]);
+    }
+    std::fs::remove_dir_all(&dir).unwrap();
+}
