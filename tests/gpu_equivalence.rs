@@ -1,13 +1,17 @@
 //! The GPU path on the software adapter (or any adapter): over 10,000 cases spread across the
 //! parameter space of the shipped gears, every status matches the f64 reference, every peak metric
-//! is within 5e-3 relative and 99 % of cases within 1e-3; a rerun is bit-identical; a lost device
-//! falls back to the CPU.
+//! is within 5e-3 relative and 99 % of cases within 1e-3; the turning points of the ground and
+//! strut force and the rainflow matrices agree (`compare_fatigue`); a rerun is bit-identical; a
+//! lost device falls back to the CPU.
 //!
 //! The GPU tests skip when no adapter opens, and fail instead when `CI=true` or
 //! `TOUCHDOWN_REQUIRE_GPU=1` (CI installs lavapipe, so they really run there).
 
 use touchdown::engine::{CaseInput, CpuEngine, Engine};
+use touchdown::fatigue::spectrum::Bin;
+use touchdown::fatigue::{RangeMeanMatrix, counting_sequence, gag_states, static_weight_n};
 use touchdown::gpu::GpuEngine;
+use touchdown::solver::turning::{TURNING_GATE_W, TurningPoints, turning_points};
 use touchdown::model::params::{GearParams, LandingConditions, OrificeTable, TireLaw};
 use touchdown::shipped;
 use touchdown::solver::{Outcome, SolverOptions};
@@ -231,11 +235,117 @@ fn compare(families: &[usize], n: u64) {
     eprintln!("{} cases beyond 5e-3:\n{}", over.len(), over[..over.len().min(12)].join("\n"));
     assert!(worst_all.0 <= 5e-3, "case {}: {} differs by {:.2e}", worst_all.2, worst_all.1, worst_all.0);
     assert!(frac >= 0.99, "only {frac:.4} of cases within 1e-3");
+    compare_fatigue(&cases, &cpu_out, &gpu_out);
     let second = gpu.run_batch(&cases);
     assert!(
         gpu_out.iter().zip(&second).all(|(a, b)| a == b),
         "the same input twice on the GPU must give bit-identical output"
     );
+}
+
+/// Reversals this large (in W) are compared: the recorders' gate is 0.02 W, and a reversal near
+/// it may be kept on one side only, so the lists are compared after a second, larger gate; where
+/// a reversal lies near that one too, the next larger gate decides (at most 1 % of the lists).
+const COMPARED_GATES_W: [f64; 3] = [0.1, 0.15, 0.2];
+
+/// Largest difference of the first and last turning points, in W: one bin of the matrix.
+const END_POINT_TOL_W: f64 = 0.1;
+
+/// `tp` with the reversals below `gate_w` W dropped.
+fn large_reversals(tp: &TurningPoints, weight_n: f64, gate_w: f64) -> Vec<f64> {
+    turning_points(tp.as_slice().iter().copied(), gate_w * weight_n).as_slice().to_vec()
+}
+
+/// Weighted cycles with a range of at least `r` W, per force, from the matrix's bins.
+fn cycles_above(bins: &[Bin], force: &str, r: f64) -> f64 {
+    bins.iter().filter(|b| b.force == force && b.range_low_w >= r - 1e-9).map(|b| b.cycles).sum()
+}
+
+/// The fatigue outputs of the GPU against the CPU reference, over the cases with values:
+/// - turning points: the reversals of at least 0.1 W (`COMPARED_GATES_W`) are the same in
+///   number; the reversals between the ends within 5e-3 relative (the peak metrics'
+///   tolerance) or within the recorders' gate of 0.02 W; the first and last points, which are
+///   no reversals but the states at the case's start and end, within `END_POINT_TOL_W`: the
+///   end value is the running extreme at the end event, and the discrete changes there (a
+///   strut that locks at the top of the rebound) move it at once;
+/// - rainflow matrices (weight 1): the same total cycles within 1 % per force (reversals near
+///   the gate), and at every range level the cycles at or above it within 2 % of the total
+///   (a cycle near a 0.1 W bin edge may fall on the other side of it).
+fn compare_fatigue(cases: &[CaseInput], cpu: &[Outcome], gpu: &[Outcome]) {
+    let (mut same_native, mut compared, mut regated) = (0, 0, 0);
+    let (mut worst_inner, mut worst_end) = ((0.0f64, 0), (0.0f64, 0));
+    let (mut m_cpu, mut m_gpu) = (RangeMeanMatrix::default(), RangeMeanMatrix::default());
+    for (i, case) in cases.iter().enumerate() {
+        let (c, g) = (&cpu[i], &gpu[i]);
+        if !c.status.has_values() {
+            continue;
+        }
+        let w = static_weight_n(&case.gear);
+        let pairs = [
+            (&c.ground_force_turning_points, &g.ground_force_turning_points),
+            (&c.strut_force_turning_points, &g.strut_force_turning_points),
+        ];
+        for (k, (a, b)) in pairs.into_iter().enumerate() {
+            compared += 1;
+            same_native += usize::from(a.len == b.len);
+            let lists = COMPARED_GATES_W.map(|gate| (large_reversals(a, w, gate), large_reversals(b, w, gate)));
+            let Some(at) = lists.iter().position(|(la, lb)| la.len() == lb.len()) else {
+                panic!("case {i} force {k}: the reversals differ at every gate: {lists:?} (W = {w} N)");
+            };
+            regated += usize::from(at > 0);
+            let (la, lb) = &lists[at];
+            for (j, (x, y)) in la.iter().zip(lb).enumerate() {
+                let d = (x - y).abs();
+                if j == 0 || j + 1 == la.len() {
+                    if d / w > worst_end.0 {
+                        worst_end = (d / w, i);
+                    }
+                } else if d > TURNING_GATE_W * w && d / x.abs() > worst_inner.0 {
+                    worst_inner = (d / x.abs(), i);
+                }
+            }
+        }
+        let gag = gag_states(&case.gear);
+        let seqs = |o: &Outcome| {
+            [
+                counting_sequence(o.ground_force_turning_points.as_slice(), gag[0], w),
+                counting_sequence(o.strut_force_turning_points.as_slice(), gag[1], w),
+            ]
+        };
+        let truncated = |o: &Outcome| o.ground_force_turning_points.truncated || o.strut_force_turning_points.truncated;
+        let (sc, sg) = (seqs(c), seqs(g));
+        m_cpu.add_case([&sc[0], &sc[1]], 1.0, truncated(c));
+        m_gpu.add_case([&sg[0], &sg[1]], 1.0, truncated(g));
+    }
+    eprintln!(
+        "turning points: {same_native} of {compared} lists of the same length at the 0.02 W gate, \
+         {regated} compared at a gate above 0.1 W; worst reversal {:.2e} relative (case {}), worst \
+         end point {:.2e} W (case {})",
+        worst_inner.0, worst_inner.1, worst_end.0, worst_end.1
+    );
+    assert!(regated * 100 <= compared, "{regated} of {compared} lists needed a gate above 0.1 W");
+    assert!(worst_inner.0 <= 5e-3, "case {}: a reversal differs by {:.2e}", worst_inner.1, worst_inner.0);
+    assert!(worst_end.0 <= END_POINT_TOL_W, "case {}: an end point differs by {:.2e} W", worst_end.1, worst_end.0);
+    let (bc, bg) = (m_cpu.bins(), m_gpu.bins());
+    for force in ["ground_force", "strut_force"] {
+        let (tc, tg) = (cycles_above(&bc, force, 0.0), cycles_above(&bg, force, 0.0));
+        let mut worst_level = (0.0f64, 0.0);
+        for k in 0..=80 {
+            let r = k as f64 / 10.0;
+            let d = (cycles_above(&bc, force, r) - cycles_above(&bg, force, r)).abs() / tc;
+            if d > worst_level.0 {
+                worst_level = (d, r);
+            }
+        }
+        eprintln!(
+            "{force} cycles: cpu {tc}, gpu {tg}; worst cumulative difference {:.2e} of the total at {} W",
+            worst_level.0, worst_level.1
+        );
+        assert!((tc - tg).abs() <= 0.01 * tc, "{force}: {tc} cycles on the CPU, {tg} on the GPU");
+        assert!(worst_level.0 <= 0.02, "{force}: cycles above {} W differ by {:.2e}", worst_level.1, worst_level.0);
+    }
+    eprintln!("truncated cases: cpu {}, gpu {}", m_cpu.truncated_cases, m_gpu.truncated_cases);
+    assert_eq!(m_cpu.truncated_cases, m_gpu.truncated_cases);
 }
 
 fn naca_drops(n: usize) -> Vec<CaseInput> {
@@ -293,6 +403,7 @@ fn gpu_matches_cpu_reference_on_naca1154_drops() {
         let (w, name) = worst(c, g);
         assert!(w <= 1e-3, "case {i}: {name} differs by {w:.2e}");
     }
+    compare_fatigue(&cases, &cpu, &out);
 }
 
 /// The whole parameter space, as issue 3 asks.

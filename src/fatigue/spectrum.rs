@@ -14,7 +14,8 @@
 //! - Weights: each case counts with its weight (1 unless importance sampling gives another);
 //!   `cycles_per_1000_landings` divides by the total weight of the counted cases.
 
-use super::rainflow::rainflow;
+use super::rainflow::{rainflow, reversals};
+use crate::solver::turning::TURNING_GATE_W;
 use crate::model::params::GearParams;
 use crate::units::G;
 
@@ -46,10 +47,24 @@ pub fn gag_states(gear: &GearParams) -> [(f64, f64); 2] {
 }
 
 /// The counting sequence of one force, in units of `weight_n`: the airborne state, the
-/// turning points (N), the static state.
+/// turning points (N), the static state, as reversals. A turning point within the recorders'
+/// gate of a GAG state is that state (a landing with lift = weight starts in the airborne one),
+/// so that a difference in the last digit makes no extra reversal.
 pub fn counting_sequence(turning_points_n: &[f64], gag: (f64, f64), weight_n: f64) -> Vec<f64> {
-    let all = std::iter::once(gag.0).chain(turning_points_n.iter().copied()).chain([gag.1]);
-    super::rainflow::reversals(all.map(|v| v / weight_n))
+    let gate = TURNING_GATE_W * weight_n;
+    let mut tp = turning_points_n;
+    if let [first, rest @ ..] = tp
+        && (first - gag.0).abs() < gate
+    {
+        tp = rest;
+    }
+    if let [rest @ .., last] = tp
+        && (last - gag.1).abs() < gate
+    {
+        tp = rest;
+    }
+    let all = std::iter::once(gag.0).chain(tp.iter().copied()).chain([gag.1]);
+    reversals(all.map(|v| v / weight_n))
 }
 
 /// One nonzero bin of the matrix: bounds in W (`None`: open) and weighted cycles.
