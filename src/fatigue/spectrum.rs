@@ -15,8 +15,8 @@
 //!   `cycles_per_1000_landings` divides by the total weight of the counted cases.
 
 use super::rainflow::{rainflow, reversals};
-use crate::solver::turning::TURNING_GATE_W;
 use crate::model::params::GearParams;
+use crate::solver::turning::TURNING_GATE_W;
 use crate::units::G;
 
 /// Bins per unit of W (bins 0.1 W wide).
@@ -53,15 +53,11 @@ pub fn gag_states(gear: &GearParams) -> [(f64, f64); 2] {
 pub fn counting_sequence(turning_points_n: &[f64], gag: (f64, f64), weight_n: f64) -> Vec<f64> {
     let gate = TURNING_GATE_W * weight_n;
     let mut tp = turning_points_n;
-    if let [first, rest @ ..] = tp
-        && (first - gag.0).abs() < gate
-    {
-        tp = rest;
+    if tp.first().is_some_and(|v| (v - gag.0).abs() < gate) {
+        tp = &tp[1..];
     }
-    if let [rest @ .., last] = tp
-        && (last - gag.1).abs() < gate
-    {
-        tp = rest;
+    if tp.last().is_some_and(|v| (v - gag.1).abs() < gate) {
+        tp = &tp[..tp.len() - 1];
     }
     let all = std::iter::once(gag.0).chain(tp.iter().copied()).chain([gag.1]);
     reversals(all.map(|v| v / weight_n))
