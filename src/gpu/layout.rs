@@ -283,8 +283,8 @@ fn f32s<const N: usize>(a: &[f64; N]) -> [f32; N] {
 fn turning_points(points: &[f32; MAX_TURNING_POINTS], len: u32, truncated: u32) -> TurningPoints {
     let mut tp =
         TurningPoints { len: (len as usize).min(MAX_TURNING_POINTS), truncated: truncated != 0, ..Default::default() };
-    for k in 0..tp.len {
-        tp.points[k] = f64::from(points[k]);
+    for (p, v) in tp.points.iter_mut().zip(&points[..tp.len]) {
+        *p = f64::from(*v);
     }
     tp
 }
