@@ -4,7 +4,7 @@
 //! (dictionary-encoded Utf8), then every metric of `Outcome::metrics` (Float64, null where the
 //! status has no values), then the fatigue columns (`FATIGUE_COLUMNS`): each force's counting
 //! sequence (`fatigue::counting_sequence`: the turning points closed by the ground-air-ground
-//! states, in units of the case's static weight W) as List<Float32>, and whether the turning
+//! states, in units of the case's static weight W) as `List<Float32>`, and whether the turning
 //! points were truncated. A landing has a handful of turning points, so the lists cost a few
 //! tens of bytes a case; f32 resolves 1e-7 W, far below the 0.1 W bins, and the result files
 //! are recomputed from these columns alone (`rainflow.parquet`, after a resume or a merge).
