@@ -62,8 +62,8 @@ pub enum Command {
         #[arg(long, default_value_t = 2.0)]
         max_time: f64,
     },
-    /// Run a Monte Carlo campaign: cases.parquet, statistics.parquet, exceedance.parquet and
-    /// manifest.json in the output directory. A run that was interrupted resumes from its last
+    /// Run a Monte Carlo campaign: cases.parquet, statistics.parquet, exceedance.parquet,
+    /// rainflow.parquet and manifest.json in the output directory. A run that was interrupted resumes from its last
     /// completed batch when started again with the same command.
     Run {
         /// Campaign file (TOML).
