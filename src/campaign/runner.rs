@@ -8,8 +8,8 @@
 //! count. A rerun of a killed run skips the batches whose parts exist. When every part exists,
 //! `cases.parquet` is assembled from them (still under its temporary name), the statistics and
 //! the rainflow matrices are computed from it, and the files are renamed in the order cases,
-//! statistics, exceedance, rainflow, manifest: the manifest marks a finished result. Old result files in the directory are
-//! removed first, so an error never leaves a mix.
+//! statistics, exceedance, rainflow, manifest: the manifest marks a finished result. Old result
+//! files in the directory are removed first, so an error never leaves a mix.
 
 use std::ops::Range;
 use std::path::{Path, PathBuf};

@@ -168,6 +168,18 @@ mod tests {
         assert_eq!(mean_bin(6.0), MEAN_BINS - 1);
     }
 
+    /// A first or last turning point within the gate (0.02 W) of its GAG state is that state:
+    /// an f32 rounding of the airborne strut force makes no reversal.
+    #[test]
+    fn gag_states_absorb_turning_points_within_the_gate() {
+        let (w, gag) = (1000.0, (-50.0, 950.0));
+        let seq = counting_sequence(&[-50.001, 3000.0, -60.0, 940.0], gag, w);
+        assert_eq!(seq, vec![-0.05, 3.0, -0.06, 0.95]);
+        let seq = counting_sequence(&[-80.0, 3000.0, 200.0], gag, w);
+        // 0.03 W from the airborne state is beyond the gate: the record starts there.
+        assert_eq!(seq, vec![-0.05, -0.08, 3.0, 0.2, 0.95]);
+    }
+
     /// A landing with one peak P = 3 W between the GAG points 0 and 1 W: half a cycle 0..P and
     /// half a cycle P..1 W (E1049's residue), each weighted.
     #[test]
