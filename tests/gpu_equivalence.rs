@@ -1,15 +1,23 @@
 //! The GPU path on the software adapter (or any adapter): over 10,000 cases spread across the
 //! parameter space of the shipped gears, every status matches the f64 reference, every peak metric
 //! is within 5e-3 relative and 99 % of cases within 1e-3; the turning points of the ground and
-//! strut force and the rainflow matrices agree (`compare_fatigue`); a rerun is bit-identical; a
-//! lost device falls back to the CPU.
+//! strut force and the rainflow matrices agree (`compare_fatigue`), also through a campaign's
+//! `rainflow.parquet`; a rerun is bit-identical; a lost device falls back to the CPU.
 //!
 //! The GPU tests skip when no adapter opens, and fail instead when `CI=true` or
 //! `TOUCHDOWN_REQUIRE_GPU=1` (CI installs lavapipe, so they really run there).
 
+use std::fs::File;
+use std::path::Path;
+
+use arrow_array::Array;
+use arrow_array::cast::AsArray;
+use arrow_array::types::Float64Type;
+use parquet::arrow::arrow_reader::ParquetRecordBatchReaderBuilder;
+use touchdown::campaign::{Campaign, Overrides, RunOptions, Shard, run_campaign};
 use touchdown::engine::{CaseInput, CpuEngine, Engine};
 use touchdown::fatigue::spectrum::Bin;
-use touchdown::fatigue::{RangeMeanMatrix, counting_sequence, gag_states, static_weight_n};
+use touchdown::fatigue::{FORCES, RangeMeanMatrix, counting_sequence, gag_states, static_weight_n};
 use touchdown::gpu::GpuEngine;
 use touchdown::model::params::{GearParams, LandingConditions, OrificeTable, TireLaw};
 use touchdown::shipped;
@@ -341,13 +349,21 @@ fn compare_fatigue(cases: &[CaseInput], cpu: &[Outcome], gpu: &[Outcome]) {
     );
     assert!(regated * 100 <= compared, "{regated} of {compared} lists needed a gate above 0.1 W");
     assert!(beyond.len() * 1000 <= compared, "{} of {compared} lists beyond tolerance", beyond.len());
-    let (bc, bg) = (m_cpu.bins(), m_gpu.bins());
-    for force in ["ground_force", "strut_force"] {
-        let (tc, tg) = (cycles_above(&bc, force, 0.0), cycles_above(&bg, force, 0.0));
+    assert_matrices_agree(&m_cpu.bins(), &m_gpu.bins());
+    eprintln!("truncated cases: cpu {}, gpu {}", m_cpu.truncated_cases, m_gpu.truncated_cases);
+    assert_eq!(m_cpu.truncated_cases, m_gpu.truncated_cases);
+}
+
+/// The rainflow matrices `bc` (CPU) and `bg` (GPU) agree: the same total cycles within 0.2 %
+/// per force, and at every range level the cycles at or above it within 0.5 % of the total
+/// (see `compare_fatigue`).
+fn assert_matrices_agree(bc: &[Bin], bg: &[Bin]) {
+    for force in FORCES {
+        let (tc, tg) = (cycles_above(bc, force, 0.0), cycles_above(bg, force, 0.0));
         let mut worst_level = (0.0f64, 0.0);
         for k in 0..=80 {
             let r = k as f64 / 10.0;
-            let d = (cycles_above(&bc, force, r) - cycles_above(&bg, force, r)).abs() / tc;
+            let d = (cycles_above(bc, force, r) - cycles_above(bg, force, r)).abs() / tc;
             if d > worst_level.0 {
                 worst_level = (d, r);
             }
@@ -356,11 +372,65 @@ fn compare_fatigue(cases: &[CaseInput], cpu: &[Outcome], gpu: &[Outcome]) {
             "{force} cycles: cpu {tc}, gpu {tg}; worst cumulative difference {:.2e} of the total at {} W",
             worst_level.0, worst_level.1
         );
+        assert!(tc > 0.0, "{force}: no cycles");
         assert!((tc - tg).abs() <= 2e-3 * tc, "{force}: {tc} cycles on the CPU, {tg} on the GPU");
         assert!(worst_level.0 <= 5e-3, "{force}: cycles above {} W differ by {:.2e}", worst_level.1, worst_level.0);
     }
-    eprintln!("truncated cases: cpu {}, gpu {}", m_cpu.truncated_cases, m_gpu.truncated_cases);
-    assert_eq!(m_cpu.truncated_cases, m_gpu.truncated_cases);
+}
+
+/// The bins of a `rainflow.parquet`.
+fn read_bins(path: &Path) -> Vec<Bin> {
+    let reader = ParquetRecordBatchReaderBuilder::try_new(File::open(path).unwrap()).unwrap().build().unwrap();
+    let mut bins = Vec::new();
+    for b in reader {
+        let b = b.unwrap();
+        let col = |name: &str| b.column(b.schema().index_of(name).unwrap()).clone();
+        let f64_at = |name: &str, i: usize| {
+            let c = col(name);
+            (!c.is_null(i)).then(|| c.as_primitive::<Float64Type>().value(i))
+        };
+        for i in 0..b.num_rows() {
+            let force = col("force").as_string::<i32>().value(i).to_string();
+            bins.push(Bin {
+                force: FORCES.into_iter().find(|f| *f == force).expect("a known force"),
+                range_low_w: f64_at("range_low_w", i).unwrap(),
+                range_high_w: f64_at("range_high_w", i),
+                mean_low_w: f64_at("mean_low_w", i),
+                mean_high_w: f64_at("mean_high_w", i),
+                cycles: f64_at("cycles", i).unwrap(),
+            });
+        }
+    }
+    bins
+}
+
+/// A small Monte Carlo campaign run on the GPU and on the CPU through `run_campaign` (cases
+/// file, counting sequences, rainflow.parquet): the matrices agree as in `compare_fatigue`.
+#[test]
+fn gpu_campaign_rainflow_matches_the_cpu() {
+    let Some(mut gpu) = gpu_or_skip() else { return };
+    let dir = std::env::temp_dir().join(format!("touchdown-gpu-rainflow-{}", std::process::id()));
+    let _ = std::fs::remove_dir_all(&dir);
+    std::fs::create_dir_all(&dir).unwrap();
+    let gear = Path::new(env!("CARGO_MANIFEST_DIR")).join("campaigns/gears/naca1154.toml");
+    let body = format!(
+        "name = \"gpu-rainflow\"\ngear = \"{}\"\ncases = 2000\nseed = 11\n\n[inputs]\n\
+         sink_rate_mps = {{ dist = \"uniform\", min = 0.5, max = 3.5 }}\n\
+         lift_factor = {{ dist = \"uniform\", min = 0.6, max = 1.0 }}\n",
+        gear.display()
+    );
+    std::fs::write(dir.join("c.toml"), body).unwrap();
+    let c = Campaign::load(&dir.join("c.toml"), Overrides::default()).unwrap();
+    let opts = |out: &str| RunOptions {
+        out_dir: dir.join(out),
+        shard: Shard::WHOLE,
+        batch_size: 1000,
+        device_note: "test".into(),
+    };
+    run_campaign(&c, &mut gpu, &opts("gpu"), &mut |_| {}).unwrap();
+    run_campaign(&c, &mut CpuEngine { opts: SolverOptions::default() }, &opts("cpu"), &mut |_| {}).unwrap();
+    assert_matrices_agree(&read_bins(&dir.join("cpu/rainflow.parquet")), &read_bins(&dir.join("gpu/rainflow.parquet")));
+    std::fs::remove_dir_all(&dir).unwrap();
 }
 
 fn naca_drops(n: usize) -> Vec<CaseInput> {
