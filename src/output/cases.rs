@@ -31,8 +31,9 @@ use crate::engine::CaseInput;
 use crate::fatigue::{counting_sequence, gag_states, static_weight_n};
 use crate::solver::{Outcome, Status};
 
-/// Version of the `cases.parquet` layout (`touchdown.schema_version`).
-pub const SCHEMA_VERSION: &str = "1";
+/// Version of the `cases.parquet` layout (`touchdown.schema_version`); 2 added the fatigue
+/// columns.
+pub const SCHEMA_VERSION: &str = "2";
 
 /// File metadata keys.
 pub mod keys {
