@@ -4,9 +4,10 @@
 //! the other seed reports; `solver` integrates one landing in f64 with an adaptive Dormand-Prince
 //! method and events; `gear` reads gear files with units; `analytic` holds the closed-form and
 //! dimensionless solutions of the reports used by `validate`; `output` writes result files;
-//! `campaign` runs Monte Carlo campaigns through an `engine`; `regulation` holds what the landing
-//! regulations ask (the kinds of regulatory check, the Part 23 formulas) for `compliance.json`;
-//! `report` turns a campaign's results into plots and an HTML summary.
+//! `campaign` runs Monte Carlo campaigns through an `engine`; `fatigue` counts the load cycles;
+//! `regulation` holds what the landing regulations ask (the kinds of regulatory check, the Part
+//! 23 formulas) for `compliance.json`; `report` turns a campaign's results into plots and an HTML
+//! summary.
 #![warn(missing_docs)]
 
 pub mod analytic;
@@ -15,6 +16,7 @@ pub mod campaign;
 pub mod cli;
 pub mod engine;
 pub mod error;
+pub mod fatigue;
 pub mod gear;
 pub mod gpu;
 pub mod model;

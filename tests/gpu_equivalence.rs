@@ -1,15 +1,27 @@
 //! The GPU path on the software adapter (or any adapter): over 10,000 cases spread across the
 //! parameter space of the shipped gears, every status matches the f64 reference, every peak metric
-//! is within 5e-3 relative and 99 % of cases within 1e-3; a rerun is bit-identical; a lost device
-//! falls back to the CPU.
+//! is within 5e-3 relative and 99 % of cases within 1e-3; the turning points of the ground and
+//! strut force and the rainflow matrices agree (`compare_fatigue`), also through a campaign's
+//! `rainflow.parquet`; a rerun is bit-identical; a lost device falls back to the CPU.
 //!
 //! The GPU tests skip when no adapter opens, and fail instead when `CI=true` or
 //! `TOUCHDOWN_REQUIRE_GPU=1` (CI installs lavapipe, so they really run there).
 
+use std::fs::File;
+use std::path::Path;
+
+use arrow_array::Array;
+use arrow_array::cast::AsArray;
+use arrow_array::types::Float64Type;
+use parquet::arrow::arrow_reader::ParquetRecordBatchReaderBuilder;
+use touchdown::campaign::{Campaign, Overrides, RunOptions, Shard, run_campaign};
 use touchdown::engine::{CaseInput, CpuEngine, Engine};
+use touchdown::fatigue::spectrum::Bin;
+use touchdown::fatigue::{FORCES, RangeMeanMatrix, counting_sequence, gag_states, static_weight_n};
 use touchdown::gpu::GpuEngine;
 use touchdown::model::params::{GearParams, LandingConditions, OrificeTable, TireLaw};
 use touchdown::shipped;
+use touchdown::solver::turning::{TURNING_GATE_W, TurningPoints, turning_points};
 use touchdown::solver::{Outcome, SolverOptions};
 
 fn gpu_required() -> bool {
@@ -236,11 +248,194 @@ fn compare_cases(cases: &[CaseInput], family: impl Fn(usize) -> &'static str) {
     eprintln!("{} cases beyond 5e-3:\n{}", over.len(), over[..over.len().min(12)].join("\n"));
     assert!(worst_all.0 <= 5e-3, "case {}: {} differs by {:.2e}", worst_all.2, worst_all.1, worst_all.0);
     assert!(frac >= 0.99, "only {frac:.4} of cases within 1e-3");
+    compare_fatigue(cases, &cpu_out, &gpu_out);
     let second = gpu.run_batch(cases);
     assert!(
         gpu_out.iter().zip(&second).all(|(a, b)| a == b),
         "the same input twice on the GPU must give bit-identical output"
     );
+}
+
+/// Reversals this large (in W) are compared: the recorders' gate is 0.02 W, and a reversal near
+/// it may be kept on one side only, so the lists are compared after a second, larger gate; where
+/// a reversal lies near that one too, the next larger gate decides (at most 1 % of the lists).
+const COMPARED_GATES_W: [f64; 3] = [0.1, 0.15, 0.2];
+
+/// Largest difference of the first and last turning points, in W: one bin of the matrix.
+const END_POINT_TOL_W: f64 = 0.1;
+
+/// `tp` with the reversals below `gate_w` W dropped.
+fn large_reversals(tp: &TurningPoints, weight_n: f64, gate_w: f64) -> Vec<f64> {
+    turning_points(tp.as_slice().iter().copied(), gate_w * weight_n).as_slice().to_vec()
+}
+
+/// Weighted cycles with a range of at least `r` W, per force, from the matrix's bins.
+fn cycles_above(bins: &[Bin], force: &str, r: f64) -> f64 {
+    bins.iter().filter(|b| b.force == force && b.range_low_w >= r - 1e-9).map(|b| b.cycles).sum()
+}
+
+/// The fatigue outputs of the GPU against the CPU reference, over the cases with values:
+/// - turning points: the reversals of at least 0.1 W (`COMPARED_GATES_W`) are the same in
+///   number in every list; in 99.9 % of the lists each reversal between the ends is within 5e-3
+///   relative (the peak metrics' tolerance) or within the recorders' gate of 0.02 W, and the
+///   first and last points (no reversals, but the states at the case's start and end) within
+///   `END_POINT_TOL_W`. The rest are bounces: the peak of a second impact hangs on the state
+///   at re-contact, and the end value on the discrete changes at the end event (a strut that
+///   locks at the top of the rebound), which f32 and f64 may order differently;
+/// - rainflow matrices (weight 1): the same total cycles within 0.2 % per force (reversals near
+///   the gate), and at every range level the cycles at or above it within 0.5 % of the total
+///   (a cycle near a 0.1 W bin edge may fall on the other side of it). On lavapipe: 2 of
+///   20,016 lists beyond tolerance (one bounce), totals 1 cycle apart in 17,640 and 20,013,
+///   cumulative differences within 1e-4.
+fn compare_fatigue(cases: &[CaseInput], cpu: &[Outcome], gpu: &[Outcome]) {
+    let (mut same_native, mut compared, mut regated, mut beyond) = (0, 0, 0, Vec::new());
+    let (mut worst_inner, mut worst_end) = ((0.0f64, 0), (0.0f64, 0));
+    let (mut m_cpu, mut m_gpu) = (RangeMeanMatrix::default(), RangeMeanMatrix::default());
+    for (i, case) in cases.iter().enumerate() {
+        let (c, g) = (&cpu[i], &gpu[i]);
+        if !c.status.has_values() {
+            continue;
+        }
+        let w = static_weight_n(&case.gear);
+        let pairs = [
+            (&c.ground_force_turning_points, &g.ground_force_turning_points),
+            (&c.strut_force_turning_points, &g.strut_force_turning_points),
+        ];
+        for (k, (a, b)) in pairs.into_iter().enumerate() {
+            compared += 1;
+            same_native += usize::from(a.len == b.len);
+            let lists = COMPARED_GATES_W.map(|gate| (large_reversals(a, w, gate), large_reversals(b, w, gate)));
+            let Some(at) = lists.iter().position(|(la, lb)| la.len() == lb.len()) else {
+                panic!("case {i} force {k}: the reversals differ at every gate: {lists:?} (W = {w} N)");
+            };
+            regated += usize::from(at > 0);
+            let (la, lb) = &lists[at];
+            let (mut inner, mut end) = (0.0f64, 0.0f64);
+            for (j, (x, y)) in la.iter().zip(lb).enumerate() {
+                let d = (x - y).abs();
+                if j == 0 || j + 1 == la.len() {
+                    end = end.max(d / w);
+                } else if d > TURNING_GATE_W * w {
+                    inner = inner.max(d / x.abs());
+                }
+            }
+            if inner > worst_inner.0 {
+                worst_inner = (inner, i);
+            }
+            if end > worst_end.0 {
+                worst_end = (end, i);
+            }
+            if inner > 5e-3 || end > END_POINT_TOL_W {
+                beyond.push(format!("case {i} ({}) force {k}: cpu {la:?}, gpu {lb:?}", FAMILIES[i % FAMILIES.len()]));
+            }
+        }
+        let gag = gag_states(&case.gear);
+        let seqs = |o: &Outcome| {
+            [
+                counting_sequence(o.ground_force_turning_points.as_slice(), gag[0], w),
+                counting_sequence(o.strut_force_turning_points.as_slice(), gag[1], w),
+            ]
+        };
+        let truncated = |o: &Outcome| o.ground_force_turning_points.truncated || o.strut_force_turning_points.truncated;
+        let (sc, sg) = (seqs(c), seqs(g));
+        m_cpu.add_case([&sc[0], &sc[1]], 1.0, truncated(c));
+        m_gpu.add_case([&sg[0], &sg[1]], 1.0, truncated(g));
+    }
+    eprintln!(
+        "turning points: {same_native} of {compared} lists of the same length at the 0.02 W gate, \
+         {regated} compared at a gate above 0.1 W; worst reversal {:.2e} relative (case {}), worst \
+         end point {:.2e} W (case {}); {} lists beyond tolerance:\n{}",
+        worst_inner.0,
+        worst_inner.1,
+        worst_end.0,
+        worst_end.1,
+        beyond.len(),
+        beyond[..beyond.len().min(8)].join("\n")
+    );
+    assert!(regated * 100 <= compared, "{regated} of {compared} lists needed a gate above 0.1 W");
+    assert!(beyond.len() * 1000 <= compared, "{} of {compared} lists beyond tolerance", beyond.len());
+    assert_matrices_agree(&m_cpu.bins(), &m_gpu.bins());
+    eprintln!("truncated cases: cpu {}, gpu {}", m_cpu.truncated_cases, m_gpu.truncated_cases);
+    assert_eq!(m_cpu.truncated_cases, m_gpu.truncated_cases);
+}
+
+/// The rainflow matrices `bc` (CPU) and `bg` (GPU) agree: the same total cycles within 0.2 %
+/// per force, and at every range level the cycles at or above it within 0.5 % of the total
+/// (see `compare_fatigue`).
+fn assert_matrices_agree(bc: &[Bin], bg: &[Bin]) {
+    for force in FORCES {
+        let (tc, tg) = (cycles_above(bc, force, 0.0), cycles_above(bg, force, 0.0));
+        let mut worst_level = (0.0f64, 0.0);
+        for k in 0..=80 {
+            let r = k as f64 / 10.0;
+            let d = (cycles_above(bc, force, r) - cycles_above(bg, force, r)).abs() / tc;
+            if d > worst_level.0 {
+                worst_level = (d, r);
+            }
+        }
+        eprintln!(
+            "{force} cycles: cpu {tc}, gpu {tg}; worst cumulative difference {:.2e} of the total at {} W",
+            worst_level.0, worst_level.1
+        );
+        assert!(tc > 0.0, "{force}: no cycles");
+        assert!((tc - tg).abs() <= 2e-3 * tc, "{force}: {tc} cycles on the CPU, {tg} on the GPU");
+        assert!(worst_level.0 <= 5e-3, "{force}: cycles above {} W differ by {:.2e}", worst_level.1, worst_level.0);
+    }
+}
+
+/// The bins of a `rainflow.parquet`.
+fn read_bins(path: &Path) -> Vec<Bin> {
+    let reader = ParquetRecordBatchReaderBuilder::try_new(File::open(path).unwrap()).unwrap().build().unwrap();
+    let mut bins = Vec::new();
+    for b in reader {
+        let b = b.unwrap();
+        let col = |name: &str| b.column(b.schema().index_of(name).unwrap()).clone();
+        let f64_at = |name: &str, i: usize| {
+            let c = col(name);
+            (!c.is_null(i)).then(|| c.as_primitive::<Float64Type>().value(i))
+        };
+        for i in 0..b.num_rows() {
+            let force = col("force").as_string::<i32>().value(i).to_string();
+            bins.push(Bin {
+                force: FORCES.into_iter().find(|f| *f == force).expect("a known force"),
+                range_low_w: f64_at("range_low_w", i).unwrap(),
+                range_high_w: f64_at("range_high_w", i),
+                mean_low_w: f64_at("mean_low_w", i),
+                mean_high_w: f64_at("mean_high_w", i),
+                cycles: f64_at("cycles", i).unwrap(),
+            });
+        }
+    }
+    bins
+}
+
+/// A small Monte Carlo campaign run on the GPU and on the CPU through `run_campaign` (cases
+/// file, counting sequences, rainflow.parquet): the matrices agree as in `compare_fatigue`.
+#[test]
+fn gpu_campaign_rainflow_matches_the_cpu() {
+    let Some(mut gpu) = gpu_or_skip() else { return };
+    let dir = std::env::temp_dir().join(format!("touchdown-gpu-rainflow-{}", std::process::id()));
+    let _ = std::fs::remove_dir_all(&dir);
+    std::fs::create_dir_all(&dir).unwrap();
+    let gear = Path::new(env!("CARGO_MANIFEST_DIR")).join("campaigns/gears/naca1154.toml");
+    let body = format!(
+        "name = \"gpu-rainflow\"\ngear = \"{}\"\ncases = 2000\nseed = 11\n\n[inputs]\n\
+         sink_rate_mps = {{ dist = \"uniform\", min = 0.5, max = 3.5 }}\n\
+         lift_factor = {{ dist = \"uniform\", min = 0.6, max = 1.0 }}\n",
+        gear.display()
+    );
+    std::fs::write(dir.join("c.toml"), body).unwrap();
+    let c = Campaign::load(&dir.join("c.toml"), Overrides::default()).unwrap();
+    let opts = |out: &str| RunOptions {
+        out_dir: dir.join(out),
+        shard: Shard::WHOLE,
+        batch_size: 1000,
+        device_note: "test".into(),
+    };
+    run_campaign(&c, &mut gpu, &opts("gpu"), &mut |_| {}).unwrap();
+    run_campaign(&c, &mut CpuEngine { opts: SolverOptions::default() }, &opts("cpu"), &mut |_| {}).unwrap();
+    assert_matrices_agree(&read_bins(&dir.join("cpu/rainflow.parquet")), &read_bins(&dir.join("gpu/rainflow.parquet")));
+    std::fs::remove_dir_all(&dir).unwrap();
 }
 
 fn naca_drops(n: usize) -> Vec<CaseInput> {
@@ -298,6 +493,7 @@ fn gpu_matches_cpu_reference_on_naca1154_drops() {
         let (w, name) = worst(c, g);
         assert!(w <= 1e-3, "case {i}: {name} differs by {w:.2e}");
     }
+    compare_fatigue(&cases, &cpu, &out);
 }
 
 /// The whole parameter space, as issue 3 asks.

@@ -89,6 +89,13 @@ fn importance_sampling_agrees_with_plain_monte_carlo_and_the_exact_tail() {
     let mean_w = w.iter().sum::<f64>() / w.len() as f64;
     assert!((mean_w - 1.0).abs() < 0.05, "mean weight {mean_w}");
 
+    // The fatigue cycles are weighted too: the rainflow matrices' total weight is the cases'.
+    let rainflow = ParquetRecordBatchReaderBuilder::try_new(File::open(is_out.join("rainflow.parquet")).unwrap()).unwrap();
+    let kv = rainflow.metadata().file_metadata().key_value_metadata().unwrap();
+    let total: f64 = kv.iter().find(|k| k.key == "touchdown.rainflow.total_weight").unwrap().value.as_ref().unwrap().parse().unwrap();
+    let sum_w: f64 = w.iter().sum();
+    assert!((total - sum_w).abs() <= 1e-9 * sum_w, "rainflow weight {total} against {sum_w}");
+
     // The importance-sampled exceedance curve of the peak ground force, with its intervals.
     let exc = is_out.join("exceedance.parquet");
     let metric: Vec<String> = {

@@ -2,10 +2,10 @@
 //!
 //! The shards must come from one campaign (same campaign and gear digests, seed, case count and
 //! shard count N), each shard 1..N exactly once. Their `cases.parquet` rows are concatenated in
-//! shard order, which is case order (shards are contiguous blocks), and the statistics (and the
-//! compliance checks, with the criteria of the shards' `compliance.json`) are computed from the
-//! merged file exactly as a run computes them, so the result equals the unsharded run's row for
-//! row.
+//! shard order, which is case order (shards are contiguous blocks), and the statistics, the
+//! rainflow matrices (and the compliance checks, with the criteria of the shards'
+//! `compliance.json`) are computed from the merged file exactly as a run computes them, so the
+//! result equals the unsharded run's row for row.
 
 use std::fs::File;
 use std::path::{Path, PathBuf};
@@ -16,12 +16,11 @@ use arrow_array::types::UInt64Type;
 use parquet::arrow::arrow_reader::ParquetRecordBatchReaderBuilder;
 
 use super::error::CampaignError;
-use super::runner::{clear_results, commit_all, metric_columns, weight_column};
+use super::runner::{clear_results, commit_all, derived_results};
 use super::shard::Shard;
 use crate::error::Error;
 use crate::output::cases::{CasesWriter, encode, keys};
 use crate::output::compliance::{self, Compliance, Criteria};
-use crate::output::statistics::write_statistics;
 use crate::output::{Manifest, OutputError};
 
 /// A shard directory with its manifest.
@@ -190,10 +189,7 @@ pub fn merge(dirs: &[PathBuf], out: &Path) -> Result<Manifest, Error> {
     let w = writer.ok_or_else(|| OutputError::Encode { path: cases_path.clone(), message: "no shards".into() })?;
     let schema = w.schema().clone();
     let cases_file = w.finish()?;
-    let names = metric_columns(&schema);
-    let first_metric = schema.fields().len() - names.len();
-    let metrics: Vec<(usize, String)> = names.into_iter().enumerate().map(|(k, m)| (first_metric + k, m)).collect();
-    let stats_files = write_statistics(cases_file.tmp_path(), &metrics, weight_column(&schema), out)?;
+    let derived = derived_results(cases_file.tmp_path(), &schema, out)?;
     let compliance_file = match criteria {
         Some(c) => Some(compliance::compute(cases_file.tmp_path(), &c, &Shard::WHOLE.to_string())?.write(out)?),
         None => None,
@@ -226,6 +222,6 @@ pub fn merge(dirs: &[PathBuf], out: &Path) -> Result<Manifest, Error> {
     }
     manifest.merged_from = parts.iter().map(|p| p.dir.display().to_string()).collect();
     let manifest_file = manifest.write(out)?;
-    commit_all(std::iter::once(cases_file).chain(stats_files), compliance_file, manifest_file)?;
+    commit_all(std::iter::once(cases_file).chain(derived), compliance_file, manifest_file)?;
     Ok(manifest)
 }

@@ -5,6 +5,7 @@ pub mod cases;
 pub mod compliance;
 pub mod history;
 pub mod manifest;
+pub mod rainflow;
 pub mod statistics;
 
 pub use history::write_history;
