@@ -32,6 +32,12 @@ const CASES: &[(&str, &[&str], &str, &str)] = &[
         "the pin",
     ),
     (
+        "campaigns/proposal_peaked_target.toml",
+        &["campaigns/proposal_peaked_target.toml"],
+        "inputs.\"sink_rate_mps\".proposal",
+        "the input's density is not finite at 0.548308",
+    ),
+    (
         "campaigns/proposal_too_narrow.toml",
         &["campaigns/proposal_too_narrow.toml"],
         "inputs.\"sink_rate_mps\".proposal",

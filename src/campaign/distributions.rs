@@ -281,6 +281,25 @@ impl Distribution {
                 ),
             ));
         }
+        // The weights p/q must be finite wherever the proposal draws: a target too peaked for
+        // a density (a Weibull of enormous shape) or a proposal with a hole in it cannot be
+        // importance-sampled. Checked on a fine grid over the proposal's range.
+        for i in 0..=1000 {
+            let x = qa + (qb - qa) * f64::from(i) / 1000.0;
+            let (pd, qd) = (d.density(x).unwrap_or(0.0), q.density(x).unwrap_or(0.0));
+            if !pd.is_finite() {
+                return Err(reader.bad(
+                    "proposal",
+                    format!("the input's density is not finite at {}: a distribution this peaked cannot be importance-sampled", short(x)),
+                ));
+            }
+            if pd > 0.0 && !(qd > 0.0) {
+                return Err(reader.bad(
+                    "proposal",
+                    format!("has no density at {} where the input has: the weights would be infinite there", short(x)),
+                ));
+            }
+        }
         Ok((d, Some(q)))
     }
 
