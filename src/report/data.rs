@@ -291,8 +291,10 @@ fn scan_cases(path: &Path, manifest: &Manifest, stats: &[MetricStats]) -> Result
         Some(_) => Some(index(WEIGHT_COLUMN, "the case weights", &float)?),
         None => None,
     };
-    // The metrics are the columns after `status`, less the weight.
-    let metrics = (status + 1..schema.fields().len()).filter(|&c| Some(c) != weight).collect();
+    // The metrics are the Float64 columns after `status` (not the fatigue lists), less the weight.
+    let metrics = (status + 1..schema.fields().len())
+        .filter(|&c| Some(c) != weight && schema.field(c).data_type() == &DataType::Float64)
+        .collect();
     let cols = Columns { case_id, status, inputs, metrics };
 
     // Histograms of the plotted metrics that have values, with their column.
