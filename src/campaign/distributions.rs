@@ -293,7 +293,8 @@ impl Distribution {
                     format!("the input's density is not finite at {}: a distribution this peaked cannot be importance-sampled", short(x)),
                 ));
             }
-            if pd > 0.0 && !(qd > 0.0) {
+            // `qd` is never NaN here (the proposal's parameters are finite), so <= 0 means none.
+            if pd > 0.0 && qd <= 0.0 {
                 return Err(reader.bad(
                     "proposal",
                     format!("has no density at {} where the input has: the weights would be infinite there", short(x)),

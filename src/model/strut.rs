@@ -49,7 +49,7 @@ pub fn metering_unit_reynolds_rate_mps(p: &StrutParams, area_m2: f64, hydraulic_
 }
 
 /// Reynolds number Re_1 of the metering orifice at stroke `s_m` and rate `sdot_mps`.
-/// Seed 004 eq. (25) [S].
+/// Seed 004 eq. (25) \[S\].
 pub fn metering_reynolds_number(p: &StrutParams, s_m: f64, sdot_mps: f64) -> f64 {
     let area = net_orifice_area_m2(p, s_m, sdot_mps);
     sdot_mps.abs() / metering_unit_reynolds_rate_mps(p, area, hydraulic_diameter_m(p, area, sdot_mps))
@@ -57,13 +57,13 @@ pub fn metering_reynolds_number(p: &StrutParams, s_m: f64, sdot_mps: f64) -> f64
 
 /// Fanning friction factor times Re of laminar flow between parallel plates, f_p Re = 24, with Re
 /// on the hydraulic diameter. Wahi's f_p = f2(Re) is not tabulated in the source; the laminar law
-/// is the digest's choice (§9 U9) [I]. It underestimates turbulent wall friction, which is a few
+/// is the digest's choice (§9 U9) \[I\]. It underestimates turbulent wall friction, which is a few
 /// per cent of the head at the Reynolds numbers of a stroke.
 pub const LAMINAR_FANNING_RE: f64 = 24.0;
 
 /// Fraction F of the largest pressure recovery that an orifice of length/width Z regains in
 /// extension, F = 1 - exp(-0.95 (Z - 1.15)), held at 0 for Z <= 1.15 where the formula turns
-/// negative (the jet does not reattach). Seed 004 eq. (30) [S], clamp §9 U10 [I].
+/// negative (the jet does not reattach). Seed 004 eq. (30) \[S\], clamp §9 U10 \[I\].
 pub fn recovery_fraction(z: f64) -> f64 {
     (1.0 - (-0.95 * (z - 1.15)).exp()).max(0.0)
 }
@@ -72,7 +72,7 @@ pub fn recovery_fraction(z: f64) -> f64 {
 /// (viscous, kinetic), at Z = 2 L_1 / D_h (eq. 27). Compression, eq. (24):
 /// 64/Re + 2 f_p Z + K; extension, eq. (29): 2.25 + 2 f_p Z - F(Z); f_p = 24/Re. The direction
 /// labels are the paper's (the forms suggest viscous and turbulent regimes instead, §9 U8; the
-/// digest keeps the labels, and so does this law). Seed 004 §3.9 [S]/[R].
+/// digest keeps the labels, and so does this law). Seed 004 §3.9 \[S\]/\[R\].
 pub fn metering_heads(w: &WahiDischarge, z: f64, compression: bool) -> (f64, f64) {
     let friction = 2.0 * LAMINAR_FANNING_RE * z;
     if compression { (64.0 + friction, w.compression_kinetic_heads) } else { (friction, 2.25 - recovery_fraction(z)) }
@@ -110,7 +110,7 @@ pub const MERRITT_SWITCH: f64 = 50.0;
 
 /// |sdot| / C_d2^2 of Merritt's law for a snubber path whose x = L/(D Re) is `c_mps / v_mps`:
 /// 1/C_d2^2 = 1.5 + 13.74 sqrt(x) for D Re / L >= 50 (seed 004 eq. (32), squared as the digest
-/// corrects it, §9 U2), else 2.28 + 64 x (Merritt's laminar branch, [X]: the upper branch alone
+/// corrects it, §9 U2), else 2.28 + 64 x (Merritt's laminar branch, \[X\]: the upper branch alone
 /// would send C_d2 to 0 and the force to sdot^1.5 at low rates). The branches differ by 3 % at
 /// the switch, as in Merritt. With `v_mps` = 1 this is 1/C_d2^2 at x = `c_mps`.
 pub fn merritt_heads_rate_mps(c_mps: f64, v_mps: f64) -> f64 {
@@ -121,14 +121,14 @@ pub fn merritt_heads_rate_mps(c_mps: f64, v_mps: f64) -> f64 {
     }
 }
 
-/// Merritt's C_d2 at x = L/(D Re). Seed 004 eq. (32) [R], §9 U2.
+/// Merritt's C_d2 at x = L/(D Re). Seed 004 eq. (32) \[R\], §9 U2.
 pub fn merritt_discharge_coefficient(x: f64) -> f64 {
     1.0 / merritt_heads_rate_mps(x, 1.0).sqrt()
 }
 
 /// Snubber force F_h2 = rho (A_2 - A_1)^3 sdot |sdot| / (2 A_or^2 C_d2^2): the annulus oil through
 /// the upper-bearing holes in compression, through the snubber orifices in extension (check
-/// valve closed). Seed 004 eq. (31) [R], with the density the OCR lost (§9 U1). With Merritt's
+/// valve closed). Seed 004 eq. (31) \[R\], with the density the OCR lost (§9 U1). With Merritt's
 /// law, x = L/(D Re) = mu n pi L / (4 rho (A_2 - A_1) |sdot|) (the digest's reading of (32)'s
 /// bracket: the hole diameter cancels, "(S)" is |sdot|, §9 U3).
 pub fn snubber_force_n(p: &StrutParams, sn: &Snubber, sdot_mps: f64) -> f64 {
