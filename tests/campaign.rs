@@ -201,7 +201,14 @@ fn outputs_follow_the_contract() {
     names.sort();
     assert_eq!(
         names,
-        ["cases.parquet", "exceedance.parquet", "manifest.json", "rainflow.parquet", "spectrum.parquet", "statistics.parquet"],
+        [
+            "cases.parquet",
+            "exceedance.parquet",
+            "manifest.json",
+            "rainflow.parquet",
+            "spectrum.parquet",
+            "statistics.parquet"
+        ],
         "no temporary file left"
     );
 
@@ -266,8 +273,11 @@ fn outputs_follow_the_contract() {
             "exceedance_probability_hi"
         ]
     );
-    let (p, lo, hi) =
-        (exc.f64s("exceedance_probability"), exc.f64s("exceedance_probability_lo"), exc.f64s("exceedance_probability_hi"));
+    let (p, lo, hi) = (
+        exc.f64s("exceedance_probability"),
+        exc.f64s("exceedance_probability_lo"),
+        exc.f64s("exceedance_probability_hi"),
+    );
     assert!((0..p.len()).all(|i| lo[i] <= p[i] && p[i] <= hi[i]), "every interval holds its estimate");
     let spectrum = read(&out.join("spectrum.parquet"));
     let cols: Vec<&str> = spectrum.schema.fields().iter().map(|f| f.name().as_str()).collect();

@@ -90,9 +90,18 @@ fn importance_sampling_agrees_with_plain_monte_carlo_and_the_exact_tail() {
     assert!((mean_w - 1.0).abs() < 0.05, "mean weight {mean_w}");
 
     // The fatigue cycles are weighted too: the rainflow matrices' total weight is the cases'.
-    let rainflow = ParquetRecordBatchReaderBuilder::try_new(File::open(is_out.join("rainflow.parquet")).unwrap()).unwrap();
+    let rainflow =
+        ParquetRecordBatchReaderBuilder::try_new(File::open(is_out.join("rainflow.parquet")).unwrap()).unwrap();
     let kv = rainflow.metadata().file_metadata().key_value_metadata().unwrap();
-    let total: f64 = kv.iter().find(|k| k.key == "touchdown.rainflow.total_weight").unwrap().value.as_ref().unwrap().parse().unwrap();
+    let total: f64 = kv
+        .iter()
+        .find(|k| k.key == "touchdown.rainflow.total_weight")
+        .unwrap()
+        .value
+        .as_ref()
+        .unwrap()
+        .parse()
+        .unwrap();
     let sum_w: f64 = w.iter().sum();
     assert!((total - sum_w).abs() <= 1e-9 * sum_w, "rainflow weight {total} against {sum_w}");
 
@@ -118,7 +127,11 @@ fn importance_sampling_agrees_with_plain_monte_carlo_and_the_exact_tail() {
     );
     let rows: Vec<usize> = (0..metric.len()).filter(|&i| metric[i] == "peak_ground_force_n").collect();
     let closest = |target: f64| {
-        *rows.iter().filter(|&&i| p[i] > 0.0).min_by(|&&a, &&b| (p[a] / target).ln().abs().total_cmp(&(p[b] / target).ln().abs())).unwrap()
+        *rows
+            .iter()
+            .filter(|&&i| p[i] > 0.0)
+            .min_by(|&&a, &&b| (p[a] / target).ln().abs().total_cmp(&(p[b] / target).ln().abs()))
+            .unwrap()
     };
 
     // At about 1e-3 per landing, the plain run of ten times the cases sees some 60 exceedances:

@@ -192,7 +192,9 @@ impl Distribution {
     /// fixed, choices and grid have no density).
     pub fn density(&self, x: f64) -> Option<f64> {
         match self {
-            Distribution::Uniform { min, max } => Some(if (*min..=*max).contains(&x) { 1.0 / (max - min) } else { 0.0 }),
+            Distribution::Uniform { min, max } => {
+                Some(if (*min..=*max).contains(&x) { 1.0 / (max - min) } else { 0.0 })
+            }
             Distribution::Continuous { law, lo, hi } => {
                 let mass = law.cdf(*hi) - law.cdf(*lo);
                 Some(if (*lo..=*hi).contains(&x) && mass > 0.0 { law.pdf(x) / mass } else { 0.0 })
@@ -265,7 +267,10 @@ impl Distribution {
             ));
         }
         if q.density(q.range().0).is_none() {
-            return Err(reader.bad("proposal.dist", "a proposal must be continuous: uniform, normal, lognormal, weibull or empirical"));
+            return Err(reader.bad(
+                "proposal.dist",
+                "a proposal must be continuous: uniform, normal, lognormal, weibull or empirical",
+            ));
         }
         let ((a, b), (qa, qb)) = (d.range(), q.range());
         // The ranges come from the extreme draws: allow for their rounding.

@@ -362,7 +362,11 @@ impl Campaign {
 
     /// The lowest and highest value each input can be drawn at (from its proposal, if it has one).
     fn ranges(&self) -> Vec<(f64, f64)> {
-        self.inputs.iter().filter_map(|i| i.proposal.as_ref().or(i.distribution.as_ref())).map(Distribution::range).collect()
+        self.inputs
+            .iter()
+            .filter_map(|i| i.proposal.as_ref().or(i.distribution.as_ref()))
+            .map(Distribution::range)
+            .collect()
     }
 
     /// Whether the cases carry importance-sampling weights (some input has a proposal).

@@ -103,8 +103,10 @@ fn exceedance_figures(data: &RunData) -> Result<Vec<Figure>, ReportError> {
             continue;
         };
         let plot = ExceedancePlot { curve };
-        let caption =
-            format!("Exceedances per 1000 landings of {}, with the 95 % interval of exceedance.parquet", display(metric).0);
+        let caption = format!(
+            "Exceedances per 1000 landings of {}, with the 95 % interval of exceedance.parquet",
+            display(metric).0
+        );
         figs.push(render(&format!("exceedance_{metric}"), caption, &plot)?);
     }
     Ok(figs)
