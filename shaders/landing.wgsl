@@ -405,6 +405,10 @@ fn simulate(landing: LandingConditions) -> CaseResult {
         return r;
     }
     r.status = run.failure;
+    // A stroke that grazes the end stop inside a step crosses no event (see solver::landing).
+    if peaks.best[METRIC_STROKE] >= gear.strut.max_stroke_m {
+        run.bottomed = 1u;
+    }
     if run.failure == NO_STATUS {
         if run.bottomed != 0u {
             r.status = STATUS_BOTTOMED_OUT;

@@ -10,6 +10,7 @@
 use std::path::Path;
 
 use proptest::prelude::*;
+use proptest::test_runner::RngSeed;
 use touchdown::gear::{Dimension, GearFile, load_gear, parse_quantity};
 use touchdown::model::params::{LandingConditions, TireLaw};
 use touchdown::solver::{Outcome, SolverOptions, Status, simulate};
@@ -137,7 +138,16 @@ fn raw_metrics(o: &Outcome) -> [(&'static str, f64); 17] {
 }
 
 proptest! {
-    #![proptest_config(ProptestConfig { cases: 256, ..ProptestConfig::default() })]
+    // A fixed seed, so that CI runs the same 256 cases every time; TOUCHDOWN_PROPTEST_SEED=N
+    // explores others.
+    #![proptest_config(ProptestConfig {
+        cases: 256,
+        rng_seed: RngSeed::Fixed(
+            std::env::var("TOUCHDOWN_PROPTEST_SEED").ok().and_then(|s| s.parse().ok()).unwrap_or(20261212)
+        ),
+        failure_persistence: None,
+        ..ProptestConfig::default()
+    })]
 
     /// Random valid gears and landings: no panic, a physical status, finite values, and
     /// statuses consistent with the metrics.
@@ -234,3 +244,34 @@ const UNITS: [(&str, Dimension, f64); 22] = [
     ("slug*ft^2", Dimension::Inertia, SLUG * FT * FT),
     ("deg", Dimension::Angle, std::f64::consts::PI / 180.0),
 ];
+
+/// A counterexample the property test found (in CI, before its seed was fixed): the stroke
+/// grazed the end stop inside one step, 6 um past the maximum stroke, and out again before the
+/// step's end, so no end-stop event fired and the case said `ok`. It is `bottomed_out`.
+#[test]
+fn a_stroke_grazing_the_end_stop_is_bottomed_out() {
+    let p = Perturbation {
+        gear: 0,
+        upper_mass: 1.33182431529884,
+        lower_mass: 1.2083551470044624,
+        hydraulic_area: 1.1820246339894134,
+        pneumatic_area: 1.1329593773183817,
+        orifice_area: 1.2982634693344501,
+        discharge_coefficient: 0.7733156217173042,
+        polytropic_exponent: 1.3862631102161513,
+        air_pressure: 0.5443423494809523,
+        air_volume: 1.0,
+        tire_stiffness: 1.2291256311690202,
+        tire_diameter: 1.1252159315469623,
+        bearing_friction: 0.0032313831665338687,
+    };
+    let l = LandingConditions {
+        sink_rate_mps: 3.4576650939489513,
+        lift_factor: 0.8345705893815125,
+        forward_speed_mps: 33.71259236953164,
+    };
+    let file = perturbed(&p);
+    let o = simulate(&file.gear, &l, &SolverOptions::default());
+    assert!(o.max_stroke_m >= file.gear.strut.max_stroke_m, "stroke {} m", o.max_stroke_m);
+    assert_eq!(o.status, Status::BottomedOut);
+}

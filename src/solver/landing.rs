@@ -450,6 +450,9 @@ pub fn simulate(gear: &GearParams, landing: &LandingConditions, opts: &SolverOpt
     }
 
     let (end_reason, failure) = run.end.unwrap_or((EndReason::TimeLimit, None));
+    // A stroke that grazes the end stop inside a step, out again before its end, crosses no
+    // event; the peak the dense output finds still says the strut reached its maximum.
+    run.bottomed |= run.peaks.best[metric::STROKE] >= gear.strut.max_stroke_m;
     let status = failure.unwrap_or(if run.bottomed {
         Status::BottomedOut
     } else if !run.broke_out {
