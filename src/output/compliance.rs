@@ -48,6 +48,17 @@ pub enum Verdict {
     Report,
 }
 
+impl Verdict {
+    /// The word written in `compliance.json`.
+    pub fn as_str(self) -> &'static str {
+        match self {
+            Verdict::Pass => "pass",
+            Verdict::Fail => "fail",
+            Verdict::Report => "report",
+        }
+    }
+}
+
 /// Where a per-case quantity comes from.
 #[derive(Clone, Debug, PartialEq, Serialize, Deserialize)]
 #[serde(rename_all = "snake_case")]
@@ -113,6 +124,7 @@ pub struct Check {
     /// allowed - worst, in `unit`.
     pub margin_abs: Option<f64>,
     /// What is checked, and against what.
+    #[serde(default)]
     pub description: String,
 }
 

@@ -1,5 +1,6 @@
-//! `compliance.json`: the regulatory checks of a campaign, written beside its results by the
-//! compliance step and rendered by the report as a table.
+//! `compliance.json`: the regulatory checks of a campaign, written beside its results by
+//! `output::compliance` and rendered by the report as a table. The report reads the rows as the
+//! writer's `Check`, and of the rest only what it shows.
 //!
 //! Format: `{"regulation": "14 CFR 25.473(a)(2), (b)", "tag": "[V]", "kind": "limit",
 //! "checks": [{"quantity": "inertia_load_factor", "unit": "1", "worst": 2.31, "case_id": 17,
@@ -11,6 +12,7 @@ use std::path::Path;
 use serde::Deserialize;
 
 use super::error::ReportError;
+pub use crate::output::compliance::{Check, Verdict};
 
 /// The contents of `compliance.json`.
 #[derive(Clone, Debug, PartialEq, Deserialize)]
@@ -27,48 +29,6 @@ pub struct Compliance {
     /// Remarks shown under the table.
     #[serde(default)]
     pub notes: Vec<String>,
-}
-
-/// One checked quantity.
-#[derive(Clone, Debug, PartialEq, Deserialize)]
-pub struct Check {
-    /// The quantity's name.
-    pub quantity: String,
-    /// Its unit ("1" for a ratio).
-    pub unit: String,
-    /// The worst value over the campaign (null when no case has one).
-    pub worst: Option<f64>,
-    /// The case that gave it.
-    pub case_id: Option<u64>,
-    /// The allowed value.
-    pub allowed: Option<f64>,
-    /// The margin (allowed / worst - 1, or as the check defines it).
-    pub margin: Option<f64>,
-    /// The verdict.
-    pub result: Verdict,
-}
-
-/// The verdict of one check.
-#[derive(Clone, Copy, Debug, PartialEq, Eq, Deserialize)]
-#[serde(rename_all = "lowercase")]
-pub enum Verdict {
-    /// Within the allowed value.
-    Pass,
-    /// Beyond it.
-    Fail,
-    /// Reported without an allowed value.
-    Report,
-}
-
-impl Verdict {
-    /// The word shown in the table.
-    pub fn as_str(self) -> &'static str {
-        match self {
-            Verdict::Pass => "pass",
-            Verdict::Fail => "fail",
-            Verdict::Report => "report",
-        }
-    }
 }
 
 impl Compliance {
