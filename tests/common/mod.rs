@@ -1,4 +1,4 @@
-//! Helpers shared by the tests that run the binary on campaigns (`faults`, `slurm`): temporary
+//! Helpers shared by the tests that run the binary on campaigns (`campaign`, `faults`, `slurm`, ...): temporary
 //! directories, the binary, and Parquet files read back row by row.
 
 #![allow(dead_code)] // each test binary uses its own share of these
