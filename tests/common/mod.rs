@@ -1,5 +1,5 @@
-//! Helpers shared by the tests that run the binary on campaigns (`campaign`, `faults`, `slurm`, ...): temporary
-//! directories, the binary, and Parquet files read back row by row.
+//! Helpers shared by the tests that run the binary on campaigns (`campaign`, `faults`, `slurm`,
+//! ...): temporary directories, the binary, and Parquet files read back row by row.
 
 #![allow(dead_code)] // each test binary uses its own share of these
 
