@@ -250,16 +250,14 @@ impl Distribution {
         value: &Value,
         gear: &GearFile,
     ) -> Result<(Distribution, Option<Distribution>), CampaignError> {
-        let Value::Table(t) = value else {
+        let Some((t, proposal)) = value.as_table().and_then(|t| Some((t, t.get("proposal")?))) else {
             return Distribution::parse_in(path, setter, value, "", gear).map(|d| (d, None));
         };
         let mut target = t.clone();
-        let Some(proposal) = target.remove("proposal") else {
-            return Distribution::parse_in(path, setter, value, "", gear).map(|d| (d, None));
-        };
+        target.remove("proposal");
         let reader = Reader { path, setter, prefix: "" };
         let d = Distribution::parse_in(path, setter, &Value::Table(target), "", gear)?;
-        let q = Distribution::parse_in(path, setter, &proposal, "proposal", gear)?;
+        let q = Distribution::parse_in(path, setter, proposal, "proposal", gear)?;
         if d.density(d.range().0).is_none() {
             return Err(reader.bad(
                 "proposal",
