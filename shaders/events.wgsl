@@ -74,7 +74,7 @@ fn event_forces(c: CaseConstants, d: Discrete, y: State) -> Forces {
     f.stroke_rate_mps = (y[IX_V1] - y[IX_V2]) / c.cos_phi;
     if d.locked != 0u {
         let z2 = y[IX_Z2];
-        let fv = tire_force_n(z2, max(d.tire_max_deflection_m, z2));
+        let fv = tire_force_n(z2, max(d.tire_max_deflection_m, z2), d.tire_max_force_n);
         let fh = drag_force_n(c, d, fv);
         let b = fv * c.sin_phi - fh * c.cos_phi - c.m2 * G * c.sin_phi;
         let lk = locked_strut_force_n(c, fv, b);

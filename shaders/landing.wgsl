@@ -209,7 +209,7 @@ fn simulate(landing: LandingConditions) -> CaseResult {
     cc = case_constants(landing);
     let c = cc;
     let no_spin_up = landing.forward_speed_mps <= 0.0 || gear.tire.wheel_inertia_kg_m2 <= 0.0;
-    disc = Discrete(1u, 0.0, 1.0, 0.0, u32(no_spin_up));
+    disc = Discrete(1u, 0.0, 1.0, 0.0, 0.0, u32(no_spin_up));
     evaluations = 0u;
     let v0 = landing.sink_rate_mps;
     var y = State();
@@ -486,7 +486,10 @@ fn apply_events(fired: array<u32, N_EVENTS>, rising: array<u32, N_EVENTS>, t: f3
         }
     }
     if (fired[EV_TIRE_PEAK] != 0u) {
-        disc.tire_max_deflection_m = max(disc.tire_max_deflection_m, y[IX_Z2]);
+        if y[IX_Z2] > disc.tire_max_deflection_m {
+            disc.tire_max_deflection_m = y[IX_Z2];
+            disc.tire_max_force_n = loading_force_n(y[IX_Z2]);
+        }
     }
     if (fired[EV_UPPER_LOWEST] != 0u) {
         run.passed_lowest = 1u;

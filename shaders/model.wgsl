@@ -149,13 +149,16 @@ fn end_stop_force_n(s_m: f32, sdot_mps: f32) -> f32 {
 
 // ---- src/model/tire.rs -----------------------------------------------------------------------
 
-// mirrors model::tire::segment_force_n (a segment is passed as its three numbers)
-fn segment_force_n(k: f32, z0_m: f32, r: f32, z_m: f32) -> f32 {
+// mirrors model::tire::segment_force_n (a segment is passed as its three numbers); `log2_z` is
+// log2(z_m), shared by the segments of one evaluation, as ln z on the CPU
+fn segment_force_n(k: f32, z0_m: f32, r: f32, z_m: f32, log2_z: f32) -> f32 {
     let x = z_m - z0_m;
     if x <= 0.0 {
         return 0.0;
     } else if r == 1.0 {
         return k * x;
+    } else if z0_m == 0.0 {
+        return k * exp2(r * log2_z);
     }
     return k * pow(x, r);
 }
@@ -165,6 +168,11 @@ fn loading_force_n(z_m: f32) -> f32 {
     if z_m <= 0.0 {
         return 0.0;
     }
+    return loading_force_ln(z_m, log2(z_m));
+}
+
+// mirrors model::tire::loading_force_ln (at z_m > 0, with log2 z_m given)
+fn loading_force_ln(z_m: f32, log2_z: f32) -> f32 {
     if gear.tire.law == TIRE_LAW_SEGMENTS {
         // The last segment whose start lies at or below z (the breaks increase), by a fixed-count
         // loop: lavapipe counts every pass of a runtime loop against a limit per invocation.
@@ -174,7 +182,7 @@ fn loading_force_n(z_m: f32) -> f32 {
                 i = k;
             }
         }
-        return segment_force_n(gear.tire.loading_k[i], gear.tire.loading_z0_m[i], gear.tire.loading_r[i], z_m);
+        return segment_force_n(gear.tire.loading_k[i], gear.tire.loading_z0_m[i], gear.tire.loading_r[i], z_m, log2_z);
     }
     let n = gear.tire.table_len;
     // The first point at or beyond z, at least 1 and at most n - 1 (the last segment is extended).
@@ -190,19 +198,22 @@ fn loading_force_n(z_m: f32) -> f32 {
 }
 
 // mirrors model::tire::tire_force_n
-fn tire_force_n(z_m: f32, x_max_m: f32) -> f32 {
-    let f_load = loading_force_n(z_m);
-    if z_m <= 0.0 || z_m >= x_max_m {
+fn tire_force_n(z_m: f32, x_max_m: f32, f_max_n: f32) -> f32 {
+    if z_m <= 0.0 {
+        return 0.0;
+    }
+    let log2_z = log2(z_m);
+    let f_load = loading_force_ln(z_m, log2_z);
+    if z_m >= x_max_m {
         return f_load;
     }
     if gear.tire.law != TIRE_LAW_SEGMENTS || gear.tire.has_hysteresis == 0u {
         return f_load;
     }
-    let f_max = loading_force_n(x_max_m);
-    var f_unload = f_max * pow(z_m / x_max_m, gear.tire.first_unloading_exponent);
+    var f_unload = f_max_n * exp2(gear.tire.first_unloading_exponent * log2(z_m / x_max_m));
     for (var i = 0u; i < MAX_TIRE_SEGMENTS; i++) {
         if i < gear.tire.unloading_len {
-            f_unload = max(f_unload, segment_force_n(gear.tire.unloading_k[i], gear.tire.unloading_z0_m[i], gear.tire.unloading_r[i], z_m));
+            f_unload = max(f_unload, segment_force_n(gear.tire.unloading_k[i], gear.tire.unloading_z0_m[i], gear.tire.unloading_r[i], z_m, log2_z));
         }
     }
     return min(f_load, f_unload);
@@ -228,6 +239,7 @@ struct Discrete {
     locked_stroke_m: f32,
     slip_dir: f32,
     tire_max_deflection_m: f32,
+    tire_max_force_n: f32,
     spun_up: u32,
 }
 
@@ -299,7 +311,7 @@ fn evaluate(c: CaseConstants, d: Discrete, y: State) -> Forces {
     let v2 = y[IX_V2];
     let s = (y[IX_Z1] - z2) / c.cos_phi;
     let sdot = (v1 - v2) / c.cos_phi;
-    let fv = tire_force_n(z2, max(d.tire_max_deflection_m, z2));
+    let fv = tire_force_n(z2, max(d.tire_max_deflection_m, z2), d.tire_max_force_n);
     let fh = drag_force_n(c, d, fv);
     var omega_dot = 0.0;
     if fh > 0.0 {

@@ -99,7 +99,7 @@ pub fn evaluate(gear: &GearParams, c: &CaseConstants, d: &Discrete, y: &[f64; N_
     let (z2, v1, v2) = (y[ix::Z2], y[ix::V1], y[ix::V2]);
     let s = (y[ix::Z1] - z2) / c.cos_phi;
     let sdot = (v1 - v2) / c.cos_phi;
-    let fv = tire::tire_force_n(&gear.tire, z2, d.tire_max_deflection_m.max(z2));
+    let fv = tire::tire_force_n(&gear.tire, z2, d.tire_max_deflection_m.max(z2), d.tire_max_force_n);
     let fh = drag_force_n(gear, c, d, fv);
     let omega_dot = if fh > 0.0 { fh * gear.tire.rolling_radius_m / gear.tire.wheel_inertia_kg_m2 } else { 0.0 };
     // Normal force at the axle less its inertia term: F_N = b + m2 sin(phi) z1'' (eq. 4c).

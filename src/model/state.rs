@@ -45,6 +45,9 @@ pub struct Discrete {
     pub phase: Phase,
     /// Largest tire deflection reached so far (hysteresis memory), m.
     pub tire_max_deflection_m: f64,
+    /// Loading-curve force at that deflection, N: kept with it, so that the unloading curve
+    /// costs no extra power law per evaluation.
+    pub tire_max_force_n: f64,
     /// The wheel has reached rolling speed: no more spin-up drag.
     pub spun_up: bool,
 }

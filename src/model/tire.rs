@@ -3,13 +3,17 @@
 
 use super::params::{MAX_TIRE_SEGMENTS, TireLaw, TireParams, TireSegment};
 
-/// Force of one segment, k (z - z0)^r above z0, else 0.
-pub fn segment_force_n(seg: &TireSegment, z_m: f64) -> f64 {
+/// Force of one segment, k (z - z0)^r above z0, else 0, given `ln_z` = ln z_m. A segment from
+/// zero deflection takes its power as exp(r ln z), so that the segments of one evaluation share
+/// one logarithm: a power costs about three times a logarithm or an exponential.
+pub fn segment_force_n(seg: &TireSegment, z_m: f64, ln_z: f64) -> f64 {
     let x = z_m - seg.z0_m;
     if x <= 0.0 {
         0.0
     } else if seg.r == 1.0 {
         seg.k * x
+    } else if seg.z0_m == 0.0 {
+        seg.k * (seg.r * ln_z).exp()
     } else {
         seg.k * x.powf(seg.r)
     }
@@ -20,13 +24,18 @@ pub fn loading_force_n(law: &TireLaw, z_m: f64) -> f64 {
     if z_m <= 0.0 {
         return 0.0;
     }
+    loading_force_ln(law, z_m, z_m.ln())
+}
+
+/// `loading_force_n` at `z_m > 0` with ln z_m given.
+fn loading_force_ln(law: &TireLaw, z_m: f64, ln_z: f64) -> f64 {
     match law {
         TireLaw::Segments { len, loading, breaks_m, .. } => {
             let mut i = 0;
             while i + 1 < *len && z_m >= breaks_m[i + 1] {
                 i += 1;
             }
-            segment_force_n(&loading[i], z_m)
+            segment_force_n(&loading[i], z_m, ln_z)
         }
         TireLaw::Table { len, deflection_m, force_n } => {
             let n = *len;
@@ -41,23 +50,27 @@ pub fn loading_force_n(law: &TireLaw, z_m: f64) -> f64 {
     }
 }
 
-/// Vertical ground force at deflection `z_m` when the largest deflection so far is `x_max_m`.
+/// Vertical ground force at deflection `z_m` when the largest deflection so far is `x_max_m`,
+/// whose loading force is `f_max_n` (`loading_force_n(&tire.law, x_max_m)`).
 ///
 /// Below `x_max_m` a hysteretic tire follows its unloading curve, the digest author's rule
 /// (seed 000 §4.4): F = min(F_load, max(F_max (z/x_max)^r3, unloading regimes)). The curve is
 /// continuous and increasing in z, so a tire that reloads retraces it up to the loading curve.
-pub fn tire_force_n(tire: &TireParams, z_m: f64, x_max_m: f64) -> f64 {
-    let f_load = loading_force_n(&tire.law, z_m);
-    if z_m <= 0.0 || z_m >= x_max_m {
+pub fn tire_force_n(tire: &TireParams, z_m: f64, x_max_m: f64, f_max_n: f64) -> f64 {
+    if z_m <= 0.0 {
+        return 0.0;
+    }
+    let ln_z = z_m.ln();
+    let f_load = loading_force_ln(&tire.law, z_m, ln_z);
+    if z_m >= x_max_m {
         return f_load;
     }
     let TireLaw::Segments { hysteresis: Some(h), .. } = &tire.law else {
         return f_load;
     };
-    let f_max = loading_force_n(&tire.law, x_max_m);
-    let mut f_unload = f_max * (z_m / x_max_m).powf(h.first_unloading_exponent);
+    let mut f_unload = f_max_n * (h.first_unloading_exponent * (z_m / x_max_m).ln()).exp();
     for seg in &h.unloading[..h.len] {
-        f_unload = f_unload.max(segment_force_n(seg, z_m));
+        f_unload = f_unload.max(segment_force_n(seg, z_m, ln_z));
     }
     f_load.min(f_unload)
 }

@@ -14,6 +14,7 @@ use super::turning::{TURNING_GATE_W, TurningRecorder};
 use crate::model::forces::{self, CaseConstants, Forces};
 use crate::model::params::{GearParams, LandingConditions};
 use crate::model::state::{Discrete, N_STATE, Phase, ix};
+use crate::model::tire;
 use crate::units::G;
 
 /// Integration method.
@@ -294,7 +295,7 @@ fn finish_at_event(
 pub fn simulate(gear: &GearParams, landing: &LandingConditions, opts: &SolverOptions) -> Outcome {
     let c = CaseConstants::new(gear, landing);
     let no_spin_up = landing.forward_speed_mps <= 0.0 || gear.tire.wheel_inertia_kg_m2 <= 0.0;
-    let d = Discrete { phase: Phase::Locked { stroke_m: 0.0 }, tire_max_deflection_m: 0.0, spun_up: no_spin_up };
+    let d = Discrete { phase: Phase::Locked { stroke_m: 0.0 }, tire_max_deflection_m: 0.0, tire_max_force_n: 0.0, spun_up: no_spin_up };
     let mut ode = LandingOde { gear, c, d, last: Forces::default(), evaluations: 0 };
     let v0 = landing.sink_rate_mps;
     let mut y = [0.0; N_STATE];
@@ -542,7 +543,10 @@ fn apply_events(
         }
     }
     if fired[ev::TIRE_PEAK] {
-        ode.d.tire_max_deflection_m = ode.d.tire_max_deflection_m.max(y[ix::Z2]);
+        if y[ix::Z2] > ode.d.tire_max_deflection_m {
+            ode.d.tire_max_deflection_m = y[ix::Z2];
+            ode.d.tire_max_force_n = tire::loading_force_n(&gear.tire.law, y[ix::Z2]);
+        }
     }
     if fired[ev::UPPER_LOWEST] {
         run.passed_lowest = true;
