@@ -207,7 +207,7 @@ fn tire_force_n(z_m: f32, x_max_m: f32, f_max_n: f32) -> f32 {
     if z_m >= x_max_m {
         return f_load;
     }
-    if gear.tire.law != TIRE_LAW_SEGMENTS || gear.tire.has_hysteresis == 0u {
+    if !is_hysteretic() {
         return f_load;
     }
     var f_unload = f_max_n * exp2(gear.tire.first_unloading_exponent * log2(z_m / x_max_m));
@@ -217,6 +217,11 @@ fn tire_force_n(z_m: f32, x_max_m: f32, f_max_n: f32) -> f32 {
         }
     }
     return min(f_load, f_unload);
+}
+
+// mirrors model::tire::is_hysteretic
+fn is_hysteretic() -> bool {
+    return gear.tire.law == TIRE_LAW_SEGMENTS && gear.tire.has_hysteresis != 0u;
 }
 
 // mirrors model::tire::kinks_m: the kink deflection of slot i, or a negative number for none.

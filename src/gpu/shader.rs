@@ -83,6 +83,7 @@ pub fn shader_source() -> String {
         ("AIR_EXHAUSTED", ev::AIR_EXHAUSTED),
         ("BREAKOUT_COMPRESSION", ev::BREAKOUT_COMPRESSION),
         ("BREAKOUT_EXTENSION", ev::BREAKOUT_EXTENSION),
+        ("TIRE_MEMORY", ev::TIRE_MEMORY),
         ("TIRE_KINK", ev::TIRE_KINK),
     ] {
         u(&format!("EV_{name}"), i as u32);

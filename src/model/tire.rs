@@ -75,6 +75,11 @@ pub fn tire_force_n(tire: &TireParams, z_m: f64, x_max_m: f64, f_max_n: f64) -> 
     f_load.min(f_unload)
 }
 
+/// Whether the tire unloads along its own hysteresis curve.
+pub fn is_hysteretic(tire: &TireParams) -> bool {
+    matches!(tire.law, TireLaw::Segments { hysteresis: Some(_), .. })
+}
+
 /// Deflections where the loading law has a kink, which the solver treats as events: where the
 /// first segment's force starts (a dead zone, as Theisen's tire) and each regime break.
 pub fn kinks_m(tire: &TireParams) -> [Option<f64>; MAX_TIRE_SEGMENTS] {

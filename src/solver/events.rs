@@ -13,7 +13,7 @@ use crate::model::strut;
 use crate::units::G;
 
 /// Number of event functions.
-pub const N_EVENTS: usize = 11 + MAX_TIRE_SEGMENTS;
+pub const N_EVENTS: usize = 12 + MAX_TIRE_SEGMENTS;
 
 /// Which sign change of an event function counts.
 #[derive(Clone, Copy, Debug, PartialEq, Eq)]
@@ -50,8 +50,11 @@ pub mod ev {
     pub const BREAKOUT_COMPRESSION: usize = 9;
     /// Locked strut at a stroke: required force below air less static friction (extension).
     pub const BREAKOUT_EXTENSION: usize = 10;
+    /// Tire deflection rising through the largest so far: a hysteretic tire leaves its unloading
+    /// curve for the loading curve, a kink in the ground force.
+    pub const TIRE_MEMORY: usize = 11;
     /// Tire kinks: the start of the first segment's force, then the regime breaks.
-    pub const TIRE_KINK: usize = 11;
+    pub const TIRE_KINK: usize = 12;
 }
 
 /// Direction of each event.
@@ -63,6 +66,7 @@ pub const DIRECTIONS: [Direction; N_EVENTS] = {
     d[ev::SPIN_UP] = Direction::Rising;
     d[ev::STROKE_REVERSAL] = Direction::Falling;
     d[ev::TOP_OUT] = Direction::Falling;
+    d[ev::TIRE_MEMORY] = Direction::Rising;
     d[ev::AIR_EXHAUSTED] = Direction::Falling;
     d[ev::BREAKOUT_COMPRESSION] = Direction::Rising;
     d[ev::BREAKOUT_EXTENSION] = Direction::Rising;
@@ -116,6 +120,9 @@ pub fn event_values(
                 g[ev::BREAKOUT_EXTENSION] = (f.air_force_n - band - f.strut_force_n) / scale;
             }
         }
+    }
+    if d.tire_max_deflection_m > 0.0 && crate::model::tire::is_hysteretic(&gear.tire) {
+        g[ev::TIRE_MEMORY] = y[ix::Z2] - d.tire_max_deflection_m;
     }
     for (i, zk) in crate::model::tire::kinks_m(&gear.tire).iter().enumerate() {
         if let Some(zk) = zk {

@@ -62,7 +62,7 @@ impl Default for SolverOptions {
             method: Method::Dopri5 { rtol: DEFAULT_RTOL },
             max_steps: 100_000,
             max_time_s: 2.0,
-            max_step_s: 5e-3,
+            max_step_s: 1e-2,
             max_impacts: 5,
             record_history: false,
             exact_flights: true,

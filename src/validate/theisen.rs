@@ -19,20 +19,21 @@ pub fn checks() -> Vec<Check> {
     let o = run(&g, &l, &SolverOptions { record_history: true, ..tight_opts() });
     let t1 = 0.0508 * FT / l.sink_rate_mps;
     let contact = o.history.iter().find(|r| r.ground_force_n > 0.0).map_or(f64::NAN, |r| r.t_s);
-    let before = o.history.iter().take_while(|r| r.ground_force_n == 0.0).last().map_or(f64::NAN, |r| r.t_s);
+    // The dead zone's end is a kink event: the solver lands a hair past it, where the force is
+    // already positive.
     c.push(Check::value(
         "Theisen VC9",
-        "last instant with zero ground force, s",
+        "first instant with ground force (end of the dead zone), s",
         t1,
         &format!("{SRC} eqs. (13), (25)"),
-        before,
+        contact,
         Tolerance::Relative(1e-9),
     ));
     c.push(Check::finding(
         "Theisen VC9",
-        "ground force rises right after the dead zone",
+        "no ground force before the dead zone ends",
         &format!("{SRC} eq. (13)"),
-        contact > t1 && contact < t1 + 1e-3,
+        o.history.iter().take_while(|r| r.t_s < t1).all(|r| r.ground_force_n == 0.0),
     ));
     let steady = o
         .history
