@@ -127,7 +127,7 @@ fn air_force_n(s_m: f32) -> f32 {
     if gear.strut.polytropic_exponent == 0.0 {
         pressure = gear.strut.air_pressure_abs_pa;
     } else {
-        pressure = gear.strut.air_pressure_abs_pa * pow(ratio, -gear.strut.polytropic_exponent);
+        pressure = gear.strut.air_pressure_abs_pa * exp2(-gear.strut.polytropic_exponent * log2(ratio));
     }
     return gear.strut.pneumatic_area_m2 * (pressure - gear.strut.atmospheric_pressure_pa);
 }
