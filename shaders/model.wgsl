@@ -16,13 +16,22 @@ fn net_orifice_area_m2(s_m: f32, sdot_mps: f32) -> f32 {
     if n == 1u || s_m <= gear.strut.orifice_stroke_m[0] {
         return gear.strut.orifice_area_m2[0];
     }
-    // The first point beyond the stroke (n = clamped beyond the table), by a fixed-count loop.
-    var i = n;
-    for (var k = MAX_PIN_POINTS - 1u; k >= 1u; k--) {
-        if k < n && s_m < gear.strut.orifice_stroke_m[k] {
-            i = k;
+    // The first point beyond the stroke (n = clamped beyond the table), in [1, n], by a binary
+    // search of fixed count: lavapipe counts every pass of a loop it does not unroll against its
+    // budget per invocation, and a scan of the table ran at every evaluation.
+    var lo = 1u;
+    var hi = n;
+    for (var it = 0u; it < PIN_SEARCH_PASSES; it++) {
+        if lo < hi {
+            let mid = (lo + hi) / 2u;
+            if s_m < gear.strut.orifice_stroke_m[mid] {
+                hi = mid;
+            } else {
+                lo = mid + 1u;
+            }
         }
     }
+    let i = lo;
     if i < n {
         let f = (s_m - gear.strut.orifice_stroke_m[i - 1u]) / (gear.strut.orifice_stroke_m[i] - gear.strut.orifice_stroke_m[i - 1u]);
         return gear.strut.orifice_area_m2[i - 1u] + f * (gear.strut.orifice_area_m2[i] - gear.strut.orifice_area_m2[i - 1u]);
@@ -185,13 +194,21 @@ fn loading_force_ln(z_m: f32, log2_z: f32) -> f32 {
         return segment_force_n(gear.tire.loading_k[i], gear.tire.loading_z0_m[i], gear.tire.loading_r[i], z_m, log2_z);
     }
     let n = gear.tire.table_len;
-    // The first point at or beyond z, at least 1 and at most n - 1 (the last segment is extended).
-    var i = n - 1u;
-    for (var k = MAX_TIRE_TABLE - 2u; k >= 1u; k--) {
-        if k + 1u < n && z_m <= gear.tire.table_deflection_m[k] {
-            i = k;
+    // The first point at or beyond z, at least 1 and at most n - 1 (the last segment is
+    // extended), by a binary search of fixed count (see net_orifice_area_m2).
+    var lo = 1u;
+    var hi = n - 1u;
+    for (var it = 0u; it < TIRE_TABLE_SEARCH_PASSES; it++) {
+        if lo < hi {
+            let mid = (lo + hi) / 2u;
+            if z_m <= gear.tire.table_deflection_m[mid] {
+                hi = mid;
+            } else {
+                lo = mid + 1u;
+            }
         }
     }
+    let i = lo;
     // Linear between points; the last segment is extended beyond the table.
     let f = (z_m - gear.tire.table_deflection_m[i - 1u]) / (gear.tire.table_deflection_m[i] - gear.tire.table_deflection_m[i - 1u]);
     return gear.tire.table_force_n[i - 1u] + f * (gear.tire.table_force_n[i] - gear.tire.table_force_n[i - 1u]);
