@@ -48,8 +48,8 @@ struct StrutParams {
     snubber_extension_area_m2: f32,
     snubber_extension_count: f32,
     snubber_extension_length_m: f32,
-    _pad0: u32,
-    _pad1: u32,
+    upper_bearing_fit_force_n: f32,
+    lower_bearing_fit_force_n: f32,
     orifice_stroke_m: array<f32, MAX_PIN_POINTS>,
     orifice_area_m2: array<f32, MAX_PIN_POINTS>,
 }
@@ -78,10 +78,22 @@ struct TireParams {
     _pad2: u32,
 }
 
+struct AirframeParams {
+    has_wing: u32,
+    wing_mass_kg: f32,
+    wing_stiffness_n_per_m: f32,
+    wing_damping_n_s_per_m: f32,
+    has_fore_aft: u32,
+    fore_aft_stiffness_n_per_m: f32,
+    fore_aft_damping_n_s_per_m: f32,
+    _pad0: u32,
+}
+
 struct GearParams {
     mass: MassParams,
     strut: StrutParams,
     tire: TireParams,
+    airframe: AirframeParams,
 }
 
 struct LandingConditions {

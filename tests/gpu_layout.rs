@@ -71,8 +71,8 @@ fn shared_structs_have_the_same_layout() {
             snubber_extension_area_m2,
             snubber_extension_count,
             snubber_extension_length_m,
-            _pad0,
-            _pad1,
+            upper_bearing_fit_force_n,
+            lower_bearing_fit_force_n,
             orifice_stroke_m,
             orifice_area_m2,
         }
@@ -103,7 +103,20 @@ fn shared_structs_have_the_same_layout() {
             _pad2,
         }
     );
-    assert_same_layout!(m, GearParams { mass, strut, tire });
+    assert_same_layout!(
+        m,
+        AirframeParams {
+            has_wing,
+            wing_mass_kg,
+            wing_stiffness_n_per_m,
+            wing_damping_n_s_per_m,
+            has_fore_aft,
+            fore_aft_stiffness_n_per_m,
+            fore_aft_damping_n_s_per_m,
+            _pad0,
+        }
+    );
+    assert_same_layout!(m, GearParams { mass, strut, tire, airframe });
     assert_same_layout!(m, LandingConditions { sink_rate_mps, lift_factor, forward_speed_mps, _pad0 });
     assert_same_layout!(m, CaseParams { gear, landing });
     assert_same_layout!(
@@ -163,6 +176,7 @@ fn shared_structs_are_padded_to_16_bytes() {
         ("MassParams", size_of::<MassParams>()),
         ("StrutParams", size_of::<StrutParams>()),
         ("TireParams", size_of::<TireParams>()),
+        ("AirframeParams", size_of::<AirframeParams>()),
         ("LandingConditions", size_of::<LandingConditions>()),
         ("CaseParams", size_of::<CaseParams>()),
         ("SolverParams", size_of::<SolverParams>()),

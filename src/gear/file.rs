@@ -10,11 +10,11 @@ use toml::Table;
 
 use super::error::GearError;
 use super::overrides::apply_overrides;
-use super::reader::{Bound, Section};
+use super::reader::{Bound, Section, sig4};
 use super::schema;
 use super::strut::read_strut;
 use super::tire::read_tire;
-use crate::model::params::{GearParams, LandingConditions, MassParams};
+use crate::model::params::{ForeAft, GearParams, LandingConditions, MassParams, WingMode};
 
 /// The `[landing]` table: the gear's reference landing, each value optional (the defaults of
 /// `touchdown case`). All SI.
@@ -153,6 +153,8 @@ pub(crate) fn read_file(table: &Table, path: &Path) -> Result<GearFile, GearErro
     let mass = read_mass(&top.require_table("mass")?)?;
     let strut = read_strut(&top.require_table("strut")?, &mass)?;
     let tire = read_tire(&top.require_table("tire")?)?;
+    let wing = top.table("wing")?.map(|sec| read_wing(&sec, &mass)).transpose()?;
+    let fore_aft = top.table("fore_aft")?.map(|sec| read_fore_aft(&sec, &mass)).transpose()?;
     let landing = match top.table("landing")? {
         Some(sec) => read_landing(&sec)?,
         None => LandingSpec::default(),
@@ -166,7 +168,7 @@ pub(crate) fn read_file(table: &Table, path: &Path) -> Result<GearFile, GearErro
         description,
         source,
         path: path.to_path_buf(),
-        gear: GearParams { mass, strut, tire },
+        gear: GearParams { mass, strut, tire, wing, fore_aft },
         landing,
         design,
     })
@@ -189,6 +191,45 @@ fn read_mass(sec: &Section) -> Result<MassParams, GearError> {
     let upper_kg = sec.check(&sec.require_quantity("upper")?, Bound::Positive)?;
     let lower_kg = sec.check(&sec.require_quantity("lower")?, Bound::Positive)?;
     Ok(MassParams { upper_kg, lower_kg })
+}
+
+/// A spring's damper: `damping` (N s/m) or `damping_ratio` zeta of critical, c = 2 zeta
+/// sqrt(k m) on the mass `mass_kg`; neither is no damping.
+fn read_damping(sec: &Section, stiffness_n_per_m: f64, mass_kg: f64) -> Result<f64, GearError> {
+    if let Some(v) = sec.quantity("damping")? {
+        return sec.check(&v, Bound::NonNegative);
+    }
+    let zeta = sec.number_in("damping_ratio", Bound::NonNegative)?.unwrap_or(0.0);
+    Ok(2.0 * zeta * (stiffness_n_per_m * mass_kg).sqrt())
+}
+
+/// `[wing]`: the wing mass (part of the upper mass, less than it: the rest is the fuselage),
+/// the bending stiffness K_B and its damper (a damping ratio is of the wing mass).
+fn read_wing(sec: &Section, mass: &MassParams) -> Result<WingMode, GearError> {
+    let m = sec.require_quantity("mass")?;
+    let mass_kg = sec.check(&m, Bound::Positive)?;
+    if mass_kg >= mass.upper_kg {
+        return Err(sec.bad(
+            &m.key,
+            format!(
+                "must be less than mass.upper ({} kg): the wing mass is the part of the upper mass at the \
+                 wing-gear interface, the rest is the fuselage; got {}",
+                sig4(mass.upper_kg),
+                m.shown
+            ),
+        ));
+    }
+    let stiffness_n_per_m = sec.check(&sec.require_quantity("stiffness")?, Bound::Positive)?;
+    let damping_n_s_per_m = read_damping(sec, stiffness_n_per_m, mass_kg)?;
+    Ok(WingMode { mass_kg, stiffness_n_per_m, damping_n_s_per_m })
+}
+
+/// `[fore_aft]`: the gear's fore-aft stiffness at the axle and its damper (a damping ratio is
+/// of the lower mass).
+fn read_fore_aft(sec: &Section, mass: &MassParams) -> Result<ForeAft, GearError> {
+    let stiffness_n_per_m = sec.check(&sec.require_quantity("stiffness")?, Bound::Positive)?;
+    let damping_n_s_per_m = read_damping(sec, stiffness_n_per_m, mass.lower_kg)?;
+    Ok(ForeAft { stiffness_n_per_m, damping_n_s_per_m })
 }
 
 fn read_landing(sec: &Section) -> Result<LandingSpec, GearError> {

@@ -120,6 +120,23 @@ pub(crate) const STRUT: &[Field] = &[
     f("upper_bearing_static_friction", Number),
     f("lower_bearing_static_friction", Number),
     f("seal_friction", Quantity(D::Force)),
+    f("upper_bearing_fit_force", Quantity(D::Force)),
+    f("lower_bearing_fit_force", Quantity(D::Force)),
+];
+
+/// `[wing]`: the first wing-bending mode (seed 002 §3.4).
+pub(crate) const WING: &[Field] = &[
+    f("mass", Quantity(D::Mass)),
+    f("stiffness", Quantity(D::Stiffness)),
+    alt("damping", Quantity(D::Damping), "wing_damping"),
+    alt("damping_ratio", Number, "wing_damping"),
+];
+
+/// `[fore_aft]`: the gear's fore-aft compliance at the axle (spin-up and spring-back).
+pub(crate) const FORE_AFT: &[Field] = &[
+    f("stiffness", Quantity(D::Stiffness)),
+    alt("damping", Quantity(D::Damping), "fore_aft_damping"),
+    alt("damping_ratio", Number, "fore_aft_damping"),
 ];
 
 /// One tire segment: power law (`coefficient`, `exponent`) or straight line (`slope`,
@@ -169,6 +186,8 @@ pub(crate) const TOP: &[Field] = &[
     f("tire", Kind::Table(TIRE)),
     f("landing", Kind::Table(LANDING)),
     f("design", Kind::Table(DESIGN)),
+    f("wing", Kind::Table(WING)),
+    f("fore_aft", Kind::Table(FORE_AFT)),
 ];
 
 impl Field {

@@ -94,6 +94,8 @@ pub(crate) fn read_strut(sec: &Section, mass: &MassParams) -> Result<StrutParams
     let lower_bearing_static_friction =
         sec.number_in("lower_bearing_static_friction", fraction)?.unwrap_or(lower_bearing_friction);
     let seal_friction_n = optional("seal_friction", Bound::NonNegative)?.unwrap_or(0.0);
+    let upper_bearing_fit_force_n = optional("upper_bearing_fit_force", Bound::NonNegative)?.unwrap_or(0.0);
+    let lower_bearing_fit_force_n = optional("lower_bearing_fit_force", Bound::NonNegative)?.unwrap_or(0.0);
 
     Ok(StrutParams {
         hydraulic_area_m2,
@@ -121,6 +123,8 @@ pub(crate) fn read_strut(sec: &Section, mass: &MassParams) -> Result<StrutParams
         upper_bearing_static_friction,
         lower_bearing_static_friction,
         seal_friction_n,
+        upper_bearing_fit_force_n,
+        lower_bearing_fit_force_n,
     })
 }
 

@@ -112,10 +112,10 @@ pub struct StrutParams {
     pub snubber_extension_count: f32,
     /// Snubber, extension path: hole length, m.
     pub snubber_extension_length_m: f32,
-    /// Padding.
-    pub _pad0: u32,
-    /// Padding.
-    pub _pad1: u32,
+    /// Fit normal force of the upper bearing, N.
+    pub upper_bearing_fit_force_n: f32,
+    /// Fit normal force of the lower bearing, N.
+    pub lower_bearing_fit_force_n: f32,
     /// Orifice table strokes, m.
     pub orifice_stroke_m: [f32; MAX_PIN_POINTS],
     /// Orifice table areas, m^2.
@@ -170,6 +170,28 @@ pub struct TireParams {
     pub _pad2: u32,
 }
 
+/// Mirror of `model::params::WingMode` and `ForeAft`, each behind its flag.
+#[repr(C)]
+#[derive(Clone, Copy, Debug, Pod, Zeroable)]
+pub struct AirframeParams {
+    /// 1 if there is a wing mode, else 0.
+    pub has_wing: u32,
+    /// Wing mass, kg.
+    pub wing_mass_kg: f32,
+    /// Wing bending stiffness, N/m.
+    pub wing_stiffness_n_per_m: f32,
+    /// Wing bending damping, N s/m.
+    pub wing_damping_n_s_per_m: f32,
+    /// 1 if the gear is compliant fore and aft, else 0.
+    pub has_fore_aft: u32,
+    /// Fore-aft stiffness, N/m.
+    pub fore_aft_stiffness_n_per_m: f32,
+    /// Fore-aft damping, N s/m.
+    pub fore_aft_damping_n_s_per_m: f32,
+    /// Padding.
+    pub _pad0: u32,
+}
+
 /// Mirror of `model::params::GearParams`.
 #[repr(C)]
 #[derive(Clone, Copy, Debug, Pod, Zeroable)]
@@ -180,6 +202,8 @@ pub struct GearParams {
     pub strut: StrutParams,
     /// Tire.
     pub tire: TireParams,
+    /// Wing mode and fore-aft compliance.
+    pub airframe: AirframeParams,
 }
 
 /// Mirror of `model::params::LandingConditions`.
@@ -372,8 +396,8 @@ impl From<&model::StrutParams> for StrutParams {
             snubber_extension_area_m2: sn.extension.area_m2 as f32,
             snubber_extension_count: sn.extension.count as f32,
             snubber_extension_length_m: sn.extension.length_m as f32,
-            _pad0: 0,
-            _pad1: 0,
+            upper_bearing_fit_force_n: p.upper_bearing_fit_force_n as f32,
+            lower_bearing_fit_force_n: p.lower_bearing_fit_force_n as f32,
             orifice_stroke_m: f32s(&p.orifice.stroke_m),
             orifice_area_m2: f32s(&p.orifice.area_m2),
         }
@@ -414,6 +438,25 @@ impl From<&model::TireParams> for TireParams {
     }
 }
 
+impl From<&model::GearParams> for AirframeParams {
+    fn from(g: &model::GearParams) -> Self {
+        // An absent part is zeros behind its flag.
+        let mut a = AirframeParams::zeroed();
+        if let Some(w) = g.wing {
+            a.has_wing = 1;
+            a.wing_mass_kg = w.mass_kg as f32;
+            a.wing_stiffness_n_per_m = w.stiffness_n_per_m as f32;
+            a.wing_damping_n_s_per_m = w.damping_n_s_per_m as f32;
+        }
+        if let Some(fa) = g.fore_aft {
+            a.has_fore_aft = 1;
+            a.fore_aft_stiffness_n_per_m = fa.stiffness_n_per_m as f32;
+            a.fore_aft_damping_n_s_per_m = fa.damping_n_s_per_m as f32;
+        }
+        a
+    }
+}
+
 impl From<&CaseInput> for CaseParams {
     fn from(c: &CaseInput) -> Self {
         let m = &c.gear.mass;
@@ -423,6 +466,7 @@ impl From<&CaseInput> for CaseParams {
                 mass: MassParams { upper_kg: m.upper_kg as f32, lower_kg: m.lower_kg as f32, _pad0: 0, _pad1: 0 },
                 strut: (&c.gear.strut).into(),
                 tire: (&c.gear.tire).into(),
+                airframe: (&c.gear).into(),
             },
             landing: LandingConditions {
                 sink_rate_mps: l.sink_rate_mps as f32,
@@ -496,6 +540,8 @@ impl CaseResult {
             max_stroke_rate_mps: b(metric::STROKE_RATE).max(0.0),
             max_upper_displacement_m: b(metric::UPPER_DISPLACEMENT),
             peak_drag_force_n: b(metric::DRAG_FORCE),
+            peak_spring_back_force_n: b(metric::SPRING_BACK_FORCE),
+            peak_wing_force_n: b(metric::WING_FORCE),
             strut_efficiency: f64::from(self.strut_efficiency),
             energy_error: f64::from(self.energy_error),
             breakout: (self.broke_out != 0).then(|| Breakout {

@@ -68,6 +68,13 @@ pub fn shader_source() -> String {
         ("W_STRUT", ix::W_STRUT),
         ("W_TIRE", ix::W_TIRE),
         ("W_AXIAL", ix::W_AXIAL),
+        ("ZF", ix::ZF),
+        ("VF", ix::VF),
+        ("X", ix::X),
+        ("VX", ix::VX),
+        ("W_WING_DAMPER", ix::W_WING_DAMPER),
+        ("W_FORE_AFT_DAMPER", ix::W_FORE_AFT_DAMPER),
+        ("W_DRAG", ix::W_DRAG),
     ] {
         u(&format!("IX_{name}"), i as u32);
     }
@@ -100,6 +107,8 @@ pub fn shader_source() -> String {
         ("STROKE_RATE", metric::STROKE_RATE),
         ("DRAG_FORCE", metric::DRAG_FORCE),
         ("UPPER_DISPLACEMENT", metric::UPPER_DISPLACEMENT),
+        ("SPRING_BACK_FORCE", metric::SPRING_BACK_FORCE),
+        ("WING_FORCE", metric::WING_FORCE),
     ] {
         u(&format!("METRIC_{name}"), i as u32);
     }

@@ -9,12 +9,17 @@ use crate::units::G;
 /// Case constants derived once from the gear and the landing conditions.
 #[derive(Clone, Copy, Debug)]
 pub struct CaseConstants {
-    /// Upper mass, kg.
+    /// Mass on top of the strut, kg: the upper mass, or with a wing mode its wing mass.
     pub m1: f64,
     /// Lower mass, kg.
     pub m2: f64,
-    /// Lift, N (K_L x total weight, on the upper mass).
+    /// Lift on `m1`, N: K_L x the weight of `m1` and `m2` (the whole weight without a wing mode).
     pub lift_n: f64,
+    /// Fuselage mass, kg: the upper mass less the wing mass (0 without a wing mode).
+    pub m_f: f64,
+    /// Lift on the fuselage, K_L m_f g, N. Lift in proportion to weight leaves the wing
+    /// undeflected in the flight before contact (an engine choice: the TN's lift split is lost).
+    pub lift_f_n: f64,
     /// cos(phi).
     pub cos_phi: f64,
     /// sin(phi).
@@ -26,11 +31,17 @@ pub struct CaseConstants {
 impl CaseConstants {
     /// Derive the constants of one case.
     pub fn new(gear: &GearParams, landing: &LandingConditions) -> Self {
-        let (m1, m2) = (gear.mass.upper_kg, gear.mass.lower_kg);
+        let m2 = gear.mass.lower_kg;
+        let (m1, m_f) = match gear.wing {
+            Some(w) => (w.mass_kg, gear.mass.upper_kg - w.mass_kg),
+            None => (gear.mass.upper_kg, 0.0),
+        };
         CaseConstants {
             m1,
             m2,
             lift_n: landing.lift_factor * (m1 + m2) * G,
+            m_f,
+            lift_f_n: landing.lift_factor * m_f * G,
             cos_phi: gear.strut.inclination_rad.cos(),
             sin_phi: gear.strut.inclination_rad.sin(),
             forward_speed_mps: landing.forward_speed_mps,
@@ -53,19 +64,40 @@ pub struct Forces {
     pub hydraulic_force_n: f64,
     /// Pneumatic force, N.
     pub air_force_n: f64,
-    /// Friction (bearings and seal) plus end stop; when locked, whatever the lock carries
+    /// Friction (bearings, fit and seal) plus end stop; when locked, whatever the lock carries
     /// beyond the air force, N.
     pub friction_force_n: f64,
     /// Total axial strut force, N.
     pub strut_force_n: f64,
     /// Force normal to the strut axis at the axle, F_N, N.
     pub normal_force_n: f64,
-    /// Acceleration of the upper mass, m/s^2 (positive down).
+    /// Acceleration of the mass on the strut, m/s^2 (positive down).
     pub a1_mps2: f64,
     /// Acceleration of the lower mass, m/s^2 (positive down).
     pub a2_mps2: f64,
     /// Angular acceleration of the wheel, rad/s^2.
     pub omega_dot: f64,
+    /// Horizontal (aft) load the gear carries from the axle to the strut, N: the drag load
+    /// without fore-aft compliance, the spring and damper force with it.
+    pub fore_aft_force_n: f64,
+    /// Forward load of the gear after spin-up, -`fore_aft_force_n` (0 before spin-up or without
+    /// compliance), N.
+    pub spring_back_force_n: f64,
+    /// Fore-aft acceleration of the axle, m/s^2 (aft positive).
+    pub ax_mps2: f64,
+    /// Wing bending force F_B (spring and damper), N, pushing the fuselage up and the wing mass
+    /// down; 0 without a wing mode.
+    pub bending_force_n: f64,
+    /// Wing force, N: the bending force, or for a rigid airframe the upward force the strut
+    /// top takes beyond weight less lift, -m1 z1'' (TN D-8080's algebraic sum at the wing-gear
+    /// interface, seed 002 §3.4).
+    pub wing_force_n: f64,
+    /// Fuselage acceleration, m/s^2 (positive down; 0 without a wing mode).
+    pub af_mps2: f64,
+    /// Power dissipated by the wing damper, W.
+    pub wing_damper_power_w: f64,
+    /// Power dissipated by the fore-aft damper, W.
+    pub fore_aft_damper_power_w: f64,
 }
 
 /// Tire drag while the wheel skids: F_H = mu F_V until spin-up. Seed 000 §1.8 [RECON-MED].
@@ -73,21 +105,55 @@ pub fn drag_force_n(gear: &GearParams, c: &CaseConstants, d: &Discrete, ground_f
     if d.spun_up || c.forward_speed_mps <= 0.0 { 0.0 } else { gear.tire.skid_friction * ground_force_n }
 }
 
-/// Locked strut: the common acceleration and the axial force the lock must carry.
-/// Seed 004 eq. (4) and A4: z1'' = z2'' = g - (L + F_V)/(m1 + m2); F_req from the upper mass.
-pub fn locked_strut_force_n(c: &CaseConstants, ground_force_n: f64, b_n: f64) -> (f64, f64, f64) {
-    let a = G - (c.lift_n + ground_force_n) / (c.m1 + c.m2);
+/// Locked strut: the common acceleration and the axial force the lock must carry, with the
+/// wing's bending force `bending_n` on the strut top. Seed 004 eq. (4) and A4:
+/// z1'' = z2'' = g - (L + F_V - F_B)/(m1 + m2); F_req from the upper mass.
+pub fn locked_strut_force_n(c: &CaseConstants, ground_force_n: f64, b_n: f64, bending_n: f64) -> (f64, f64, f64) {
+    let a = G - (c.lift_n + ground_force_n - bending_n) / (c.m1 + c.m2);
     let f_normal = b_n + c.m2 * c.sin_phi * a;
-    let f_req = (c.m1 * G - c.lift_n - c.m1 * a - f_normal * c.sin_phi) / c.cos_phi;
+    let f_req = (c.m1 * G - c.lift_n - c.m1 * a - f_normal * c.sin_phi + bending_n) / c.cos_phi;
     (a, f_normal, f_req)
 }
 
+/// Fit friction of the bearings, N: mu_1 N_fit,1 + mu_2 N_fit,2 with the coefficients given
+/// (kinetic when sliding, static when locked). The bearings' binding normal forces come from
+/// F_N (`strut::bearing_friction_factor`); the fit adds its own normal force to each.
+pub fn fit_friction_n(gear: &GearParams, mu1: f64, mu2: f64) -> f64 {
+    mu1 * gear.strut.upper_bearing_fit_force_n + mu2 * gear.strut.lower_bearing_fit_force_n
+}
+
 /// Static friction band of a locked strut at stroke `s_m`: what friction can hold, N.
-/// Seed 000 eq. (11a) with the static coefficients, plus the seal friction.
+/// Seed 000 eq. (11a) with the static coefficients, plus the fit and seal friction.
 pub fn static_friction_n(gear: &GearParams, s_m: f64, f_normal_n: f64) -> f64 {
     let p = &gear.strut;
-    let k = strut::bearing_friction_factor(p, s_m, p.upper_bearing_static_friction, p.lower_bearing_static_friction);
-    k * f_normal_n.abs() + p.seal_friction_n
+    let (mu1, mu2) = (p.upper_bearing_static_friction, p.lower_bearing_static_friction);
+    let k = strut::bearing_friction_factor(p, s_m, mu1, mu2);
+    k * f_normal_n.abs() + fit_friction_n(gear, mu1, mu2) + p.seal_friction_n
+}
+
+/// The drag load, the wheel's angular acceleration, the gear's fore-aft load and the axle's
+/// fore-aft acceleration: (F_H, omega', F_x, x''). Without compliance F_x = F_H. With it,
+/// m2 x'' = F_H - F_x, F_x = k x + c x'; while the tire skids F_H = mu F_V; once spun up and
+/// on the ground the wheel rolls with the axle, omega r = V - x', so that
+/// (m2 + I/r^2) x'' = -F_x and F_H = -I x'' / r^2: the spring-back.
+pub fn fore_aft_loads(gear: &GearParams, c: &CaseConstants, d: &Discrete, y: &[f64; N_STATE], fv: f64) -> [f64; 4] {
+    let t = &gear.tire;
+    let fh = drag_force_n(gear, c, d, fv);
+    let Some(fa) = gear.fore_aft else {
+        let omega_dot = if fh > 0.0 { fh * t.rolling_radius_m / t.wheel_inertia_kg_m2 } else { 0.0 };
+        return [fh, omega_dot, fh, 0.0];
+    };
+    let f_x = fa.stiffness_n_per_m * y[ix::X] + fa.damping_n_s_per_m * y[ix::VX];
+    let m2 = c.m2;
+    if fh > 0.0 {
+        return [fh, fh * t.rolling_radius_m / t.wheel_inertia_kg_m2, f_x, (fh - f_x) / m2];
+    }
+    if d.spun_up && fv > 0.0 && c.forward_speed_mps > 0.0 && t.wheel_inertia_kg_m2 > 0.0 {
+        let j = t.wheel_inertia_kg_m2 / (t.rolling_radius_m * t.rolling_radius_m);
+        let ax = -f_x / (m2 + j);
+        return [-j * ax, -ax / t.rolling_radius_m, f_x, ax];
+    }
+    [0.0, 0.0, f_x, -f_x / m2]
 }
 
 /// Forces and accelerations at state `y`. The bearing friction depends on F_N, which depends on
@@ -100,21 +166,35 @@ pub fn evaluate(gear: &GearParams, c: &CaseConstants, d: &Discrete, y: &[f64; N_
     let s = (y[ix::Z1] - z2) / c.cos_phi;
     let sdot = (v1 - v2) / c.cos_phi;
     let fv = tire::tire_force_n(&gear.tire, z2, d.tire_max_deflection_m.max(z2));
-    let fh = drag_force_n(gear, c, d, fv);
-    let omega_dot = if fh > 0.0 { fh * gear.tire.rolling_radius_m / gear.tire.wheel_inertia_kg_m2 } else { 0.0 };
+    let [fh, omega_dot, f_x, ax] = fore_aft_loads(gear, c, d, y, fv);
     // Normal force at the axle less its inertia term: F_N = b + m2 sin(phi) z1'' (eq. 4c).
-    let b = fv * c.sin_phi - fh * c.cos_phi - m2 * G * c.sin_phi;
+    let b = fv * c.sin_phi - f_x * c.cos_phi - m2 * G * c.sin_phi;
     let mut f = Forces {
         stroke_m: s,
         stroke_rate_mps: sdot,
         ground_force_n: fv,
         drag_force_n: fh,
         omega_dot,
+        fore_aft_force_n: f_x,
+        ax_mps2: ax,
         ..Forces::default()
     };
+    if let Some(fa) = gear.fore_aft {
+        f.fore_aft_damper_power_w = fa.damping_n_s_per_m * y[ix::VX] * y[ix::VX];
+        if d.spun_up {
+            f.spring_back_force_n = -f_x;
+        }
+    }
+    if let Some(w) = gear.wing {
+        let (dz, dv) = (y[ix::ZF] - y[ix::Z1], y[ix::VF] - v1);
+        f.bending_force_n = w.stiffness_n_per_m * dz + w.damping_n_s_per_m * dv;
+        f.wing_damper_power_w = w.damping_n_s_per_m * dv * dv;
+        f.af_mps2 = G - (c.lift_f_n + f.bending_force_n) / c.m_f;
+    }
+    let f_b = f.bending_force_n;
     match d.phase {
         Phase::Locked { stroke_m } => {
-            let (a, f_normal, f_req) = locked_strut_force_n(c, fv, b);
+            let (a, f_normal, f_req) = locked_strut_force_n(c, fv, b, f_b);
             f.air_force_n = strut::air_force_n(p, stroke_m);
             f.friction_force_n = f_req - f.air_force_n;
             f.strut_force_n = f_req;
@@ -123,14 +203,15 @@ pub fn evaluate(gear: &GearParams, c: &CaseConstants, d: &Discrete, y: &[f64; N_
             f.a2_mps2 = a;
         }
         Phase::Free { slip_dir } => {
+            let (mu1, mu2) = (p.upper_bearing_friction, p.lower_bearing_friction);
             f.hydraulic_force_n = strut::hydraulic_force_n(p, s, sdot);
             f.air_force_n = strut::air_force_n(p, s);
             let f_core = f.hydraulic_force_n
                 + f.air_force_n
                 + strut::end_stop_force_n(p, s, sdot)
-                + slip_dir * p.seal_friction_n;
-            let k = strut::bearing_friction_factor(p, s, p.upper_bearing_friction, p.lower_bearing_friction);
-            let drive = m1 * G - c.lift_n - f_core * c.cos_phi;
+                + slip_dir * (p.seal_friction_n + fit_friction_n(gear, mu1, mu2));
+            let k = strut::bearing_friction_factor(p, s, mu1, mu2);
+            let drive = m1 * G - c.lift_n - f_core * c.cos_phi + f_b;
             let (mut a1, mut f_normal) = (0.0, 0.0);
             for sign_n in [1.0, -1.0] {
                 let cc = slip_dir * k * sign_n * c.cos_phi + c.sin_phi;
@@ -148,10 +229,12 @@ pub fn evaluate(gear: &GearParams, c: &CaseConstants, d: &Discrete, y: &[f64; N_
             f.a2_mps2 = G + (f.strut_force_n * c.cos_phi + f_normal * c.sin_phi - fv) / m2;
         }
     }
+    f.wing_force_n = if gear.wing.is_some() { f_b } else { -m1 * f.a1_mps2 };
     f
 }
 
-/// Time derivative of the state from the forces (the right-hand side of the ODE).
+/// Time derivative of the state from the forces (the right-hand side of the ODE). The wing and
+/// fore-aft states stay 0 when their features are off (their forces and rates are 0).
 pub fn derivative(c: &CaseConstants, y: &[f64; N_STATE], f: &Forces) -> [f64; N_STATE] {
     let (v1, v2) = (y[ix::V1], y[ix::V2]);
     let mut dy = [0.0; N_STATE];
@@ -163,5 +246,12 @@ pub fn derivative(c: &CaseConstants, y: &[f64; N_STATE], f: &Forces) -> [f64; N_
     dy[ix::W_STRUT] = (f.strut_force_n * c.cos_phi + f.normal_force_n * c.sin_phi) * (v1 - v2);
     dy[ix::W_TIRE] = f.ground_force_n * v2;
     dy[ix::W_AXIAL] = f.strut_force_n * f.stroke_rate_mps;
+    dy[ix::ZF] = y[ix::VF];
+    dy[ix::VF] = f.af_mps2;
+    dy[ix::X] = y[ix::VX];
+    dy[ix::VX] = f.ax_mps2;
+    dy[ix::W_WING_DAMPER] = f.wing_damper_power_w;
+    dy[ix::W_FORE_AFT_DAMPER] = f.fore_aft_damper_power_w;
+    dy[ix::W_DRAG] = f.drag_force_n * y[ix::VX];
     dy
 }

@@ -144,6 +144,12 @@ pub struct StrutParams {
     pub lower_bearing_static_friction: f64,
     /// Seal (packing) friction, N: a constant Coulomb force opposing the stroke rate.
     pub seal_friction_n: f64,
+    /// Fit normal force of the upper bearing, N: the normal force its fit (interference or
+    /// preload) presses on the cylinder with no side load, adding mu_1 times it to the friction
+    /// (TN D-8080's "fit friction", seed 002 §3.5; its law is not legible, this is the engine's).
+    pub upper_bearing_fit_force_n: f64,
+    /// Fit normal force of the lower bearing, N (adds mu_2 times it).
+    pub lower_bearing_fit_force_n: f64,
 }
 
 /// One segment of a tire curve: `F = k (z - z0)^r` for `z > z0`, else 0.
@@ -216,6 +222,31 @@ pub struct TireParams {
     pub skid_friction: f64,
 }
 
+/// First wing-bending mode (TN D-8080, seed 002 §3.4): part of the upper mass is a wing mass at
+/// the wing-gear interface, on top of the strut, joined to the rest of the upper mass (the
+/// fuselage) by the wing's bending spring and a damper. The bending force F_B = K_B Z_B + C_B
+/// dZ_B/dt, Z_B the fuselage's displacement relative to the wing mass, is the wing force.
+#[derive(Clone, Copy, Debug, PartialEq)]
+pub struct WingMode {
+    /// Wing mass at the wing-gear interface, kg: part of `MassParams::upper_kg`, the rest being
+    /// the fuselage. Raising it lowers the mode's frequency and makes the strut top heavier.
+    pub mass_kg: f64,
+    /// Bending spring constant K_B, N/m.
+    pub stiffness_n_per_m: f64,
+    /// Bending damper C_B, N s/m.
+    pub damping_n_s_per_m: f64,
+}
+
+/// Fore-aft compliance of the gear at the axle: the lower mass deflects aft under the drag load
+/// against a spring and a damper; after spin-up the stored deflection springs back.
+#[derive(Clone, Copy, Debug, PartialEq)]
+pub struct ForeAft {
+    /// Fore-aft stiffness of the gear at the axle, N/m.
+    pub stiffness_n_per_m: f64,
+    /// Fore-aft damping, N s/m.
+    pub damping_n_s_per_m: f64,
+}
+
 /// A complete gear.
 #[derive(Clone, Copy, Debug, PartialEq)]
 pub struct GearParams {
@@ -225,6 +256,10 @@ pub struct GearParams {
     pub strut: StrutParams,
     /// Tire and wheel.
     pub tire: TireParams,
+    /// The wing's first bending mode; `None` = a rigid airframe.
+    pub wing: Option<WingMode>,
+    /// Fore-aft compliance of the gear; `None` = rigid fore and aft.
+    pub fore_aft: Option<ForeAft>,
 }
 
 /// The conditions of one landing.

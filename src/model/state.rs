@@ -1,7 +1,7 @@
 //! What is integrated (the continuous state) and what switches (the discrete state).
 
 /// Number of continuous state variables.
-pub const N_STATE: usize = 8;
+pub const N_STATE: usize = 15;
 
 /// Indices into the continuous state vector `y`.
 pub mod ix {
@@ -21,6 +21,20 @@ pub mod ix {
     pub const W_TIRE: usize = 6;
     /// Work of the axial strut force over the stroke (integral of F_s ds), J.
     pub const W_AXIAL: usize = 7;
+    /// Fuselage displacement, m (down; with a wing mode, else 0).
+    pub const ZF: usize = 8;
+    /// Fuselage velocity, m/s (with a wing mode, else 0).
+    pub const VF: usize = 9;
+    /// Fore-aft (aft positive) deflection of the axle, m (with fore-aft compliance, else 0).
+    pub const X: usize = 10;
+    /// Its rate, m/s.
+    pub const VX: usize = 11;
+    /// Energy dissipated by the wing's bending damper, J.
+    pub const W_WING_DAMPER: usize = 12;
+    /// Energy dissipated by the fore-aft damper, J.
+    pub const W_FORE_AFT_DAMPER: usize = 13;
+    /// Work of the drag load on the axle's fore-aft motion, J.
+    pub const W_DRAG: usize = 14;
 }
 
 /// Whether the strut telescopes.

@@ -32,8 +32,8 @@ use crate::fatigue::{counting_sequence, gag_states, static_weight_n};
 use crate::solver::{Outcome, Status};
 
 /// Version of the `cases.parquet` layout (`touchdown.schema_version`); 2 added the fatigue
-/// columns.
-pub const SCHEMA_VERSION: &str = "2";
+/// columns, 3 the spring-back and wing-force metrics.
+pub const SCHEMA_VERSION: &str = "3";
 
 /// File metadata keys.
 pub mod keys {

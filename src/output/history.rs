@@ -13,7 +13,7 @@ use std::sync::Arc;
 pub type Column = (&'static str, fn(&HistoryRow) -> f64);
 
 /// Column names (with units) and accessors, in output order.
-pub const COLUMNS: [Column; 17] = [
+pub const COLUMNS: [Column; 21] = [
     ("t_s", |r| r.t_s),
     ("z1_m", |r| r.z1_m),
     ("z2_m", |r| r.z2_m),
@@ -31,6 +31,10 @@ pub const COLUMNS: [Column; 17] = [
     ("upper_accel_g", |r| r.upper_accel_g),
     ("lower_accel_g", |r| r.lower_accel_g),
     ("locked", |r| r.locked),
+    ("fore_aft_deflection_m", |r| r.fore_aft_deflection_m),
+    ("fore_aft_force_n", |r| r.fore_aft_force_n),
+    ("wing_deflection_m", |r| r.wing_deflection_m),
+    ("wing_force_n", |r| r.wing_force_n),
 ];
 
 /// Output formats of a history.

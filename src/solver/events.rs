@@ -94,10 +94,14 @@ pub fn event_values(
     if y[ix::Z2] > 0.0 {
         g[ev::TIRE_PEAK] = y[ix::V2];
     }
-    g[ev::UPPER_LOWEST] = y[ix::V1];
-    g[ev::UPPER_HIGHEST] = y[ix::V1];
+    // With a wing mode the airframe's rebound is the fuselage's, not the wing mass's.
+    let v_upper = if gear.wing.is_some() { y[ix::VF] } else { y[ix::V1] };
+    g[ev::UPPER_LOWEST] = v_upper;
+    g[ev::UPPER_HIGHEST] = v_upper;
     if !d.spun_up && c.forward_speed_mps > 0.0 {
-        g[ev::SPIN_UP] = (y[ix::OMEGA] * gear.tire.rolling_radius_m - c.forward_speed_mps) / c.forward_speed_mps;
+        // The wheel spins up to the axle's ground speed, V - x' with fore-aft compliance.
+        let v_hub = c.forward_speed_mps - y[ix::VX];
+        g[ev::SPIN_UP] = (y[ix::OMEGA] * gear.tire.rolling_radius_m - v_hub) / c.forward_speed_mps;
     }
     match d.phase {
         Phase::Free { slip_dir } => {
@@ -128,8 +132,8 @@ pub fn event_values(
 /// Whether a locked strut at the state's stroke would stay stuck: the force it must carry lies
 /// within the air force plus or minus static friction (seed 000 eq. 11 generalized to any stroke).
 pub fn would_stick(gear: &GearParams, c: &CaseConstants, f: &Forces) -> bool {
-    let b = f.ground_force_n * c.sin_phi - f.drag_force_n * c.cos_phi - c.m2 * G * c.sin_phi;
-    let (_, f_normal, f_req) = locked_strut_force_n(c, f.ground_force_n, b);
+    let b = f.ground_force_n * c.sin_phi - f.fore_aft_force_n * c.cos_phi - c.m2 * G * c.sin_phi;
+    let (_, f_normal, f_req) = locked_strut_force_n(c, f.ground_force_n, b, f.bending_force_n);
     let band = static_friction_n(gear, f.stroke_m, f_normal);
     band > 0.0 && (f_req - strut::air_force_n(&gear.strut, f.stroke_m)).abs() <= band
 }

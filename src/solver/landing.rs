@@ -105,6 +105,8 @@ fn metric_values(y: &[f64; N_STATE], f: &Forces) -> [f64; N_METRICS] {
     m[metric::STROKE_RATE] = f.stroke_rate_mps;
     m[metric::DRAG_FORCE] = f.drag_force_n;
     m[metric::UPPER_DISPLACEMENT] = y[ix::Z1];
+    m[metric::SPRING_BACK_FORCE] = f.spring_back_force_n;
+    m[metric::WING_FORCE] = f.wing_force_n;
     m
 }
 
@@ -181,6 +183,10 @@ impl Run {
             upper_accel_g: -f.a1_mps2 / G,
             lower_accel_g: -f.a2_mps2 / G,
             locked: if matches!(ode.d.phase, Phase::Locked { .. }) { 1.0 } else { 0.0 },
+            fore_aft_deflection_m: y[ix::X],
+            fore_aft_force_n: f.fore_aft_force_n,
+            wing_deflection_m: y[ix::ZF] - y[ix::Z1],
+            wing_force_n: f.wing_force_n,
         });
     }
 }
@@ -237,13 +243,16 @@ fn take_step(
 /// `z2 + v t + a t^2 / 2 = 0` is taken in the form without cancellation for either sign of `v`.
 fn flight_time_s(
     c: &CaseConstants,
+    has_fore_aft: bool,
     landing: &LandingConditions,
     d: &Discrete,
     in_contact: bool,
     y: &[f64; N_STATE],
 ) -> Option<f64> {
     let rigid_at_top_out = matches!(d.phase, Phase::Locked { stroke_m } if stroke_m == 0.0);
-    if in_contact || y[ix::Z2] >= 0.0 || !rigid_at_top_out || landing.lift_factor >= 1.0 {
+    // A wing mode or a fore-aft compliance vibrates in the flight: it is integrated.
+    if c.m_f > 0.0 || has_fore_aft
+        || in_contact || y[ix::Z2] >= 0.0 || !rigid_at_top_out || landing.lift_factor >= 1.0 {
         return None;
     }
     let a = G - c.lift_n / (c.m1 + c.m2);
@@ -300,15 +309,18 @@ pub fn simulate(gear: &GearParams, landing: &LandingConditions, opts: &SolverOpt
     let mut y = [0.0; N_STATE];
     y[ix::V1] = v0;
     y[ix::V2] = v0;
+    if gear.wing.is_some() {
+        y[ix::VF] = v0;
+    }
     let m_total = c.m1 + c.m2;
-    let ke0 = 0.5 * m_total * v0 * v0;
+    let ke0 = 0.5 * (m_total + c.m_f) * v0 * v0;
 
     // Natural scales of the variables, for the absolute tolerances.
     let len = gear.strut.max_stroke_m.max(0.01);
     let vel = v0.max(0.1);
     let omega = (landing.forward_speed_mps / gear.tire.rolling_radius_m).max(1.0);
     let work = ke0.max(m_total * G * len);
-    let scale = [len, len, vel, vel, omega, work, work, work];
+    let scale = [len, len, vel, vel, omega, work, work, work, len, vel, len, vel, work, work, work];
 
     let gate_n = TURNING_GATE_W * m_total * G;
     let mut run = Run {
@@ -354,7 +366,7 @@ pub fn simulate(gear: &GearParams, landing: &LandingConditions, opts: &SolverOpt
             run.end = Some((EndReason::TimeLimit, None));
             break;
         }
-        let flight = if opts.exact_flights { flight_time_s(&c, landing, &ode.d, run.in_contact, &y) } else { None };
+        let flight = if opts.exact_flights { flight_time_s(&c, gear.fore_aft.is_some(), landing, &ode.d, run.in_contact, &y) } else { None };
         if let Some(t_contact) = flight {
             // The whole flight in one step, ending at the contact event (or the time limit).
             let he = t_contact.min(opts.max_time_s - t);
@@ -443,7 +455,7 @@ pub fn simulate(gear: &GearParams, landing: &LandingConditions, opts: &SolverOpt
         if run.end.is_none()
             && y[ix::Z2] < 0.0
             && landing.lift_factor >= 1.0
-            && c.m1 * y[ix::V1] + c.m2 * y[ix::V2] < 0.0
+            && c.m1 * y[ix::V1] + c.m2 * y[ix::V2] + c.m_f * y[ix::VF] < 0.0
         {
             run.end = Some((EndReason::LiftOff, None));
         }
@@ -462,10 +474,11 @@ pub fn simulate(gear: &GearParams, landing: &LandingConditions, opts: &SolverOpt
     });
     let p = &run.peaks;
     // Energy balance (seed 000 V10): kinetic energy + strut and tire work + losses at top-out
-    // = initial kinetic energy + work of gravity and lift.
-    let work_in = (c.m1 * G - c.lift_n) * y[ix::Z1] + c.m2 * G * y[ix::Z2];
-    let ke = 0.5 * c.m1 * y[ix::V1].powi(2) + 0.5 * c.m2 * y[ix::V2].powi(2);
-    let residual = ke + y[ix::W_STRUT] + y[ix::W_TIRE] + run.energy_lost_j - ke0 - work_in;
+    // = initial kinetic energy + work of gravity and lift; with a wing mode also the fuselage's
+    // kinetic energy and the work of gravity and lift on it, the bending spring's energy and the
+    // damper's loss; with fore-aft compliance, the axle's fore-aft kinetic energy, spring energy
+    // and damper loss = the work of the drag load on the axle's fore-aft motion.
+    let (residual, work_in) = energy_residual(gear, &c, &y, run.energy_lost_j, ke0);
     let energy_ref = (ke0 + work_in.abs()).max(f64::MIN_POSITIVE);
     let peak_strut = p.best[metric::STRUT_FORCE];
     let max_stroke = p.best[metric::STROKE].max(0.0);
@@ -489,6 +502,8 @@ pub fn simulate(gear: &GearParams, landing: &LandingConditions, opts: &SolverOpt
         max_stroke_rate_mps: p.best[metric::STROKE_RATE].max(0.0),
         max_upper_displacement_m: p.best[metric::UPPER_DISPLACEMENT],
         peak_drag_force_n: p.best[metric::DRAG_FORCE],
+        peak_spring_back_force_n: p.best[metric::SPRING_BACK_FORCE],
+        peak_wing_force_n: p.best[metric::WING_FORCE],
         strut_efficiency: if peak_strut > 0.0 && max_stroke > 0.0 {
             run.axial_work_at_max_stroke_j / (peak_strut * max_stroke)
         } else {
@@ -506,6 +521,23 @@ pub fn simulate(gear: &GearParams, landing: &LandingConditions, opts: &SolverOpt
         strut_force_turning_points: run.strut_turning.finish(),
         history: run.history,
     }
+}
+
+/// The residual of the energy balance at the end of a case and the work of gravity and lift.
+fn energy_residual(gear: &GearParams, c: &CaseConstants, y: &[f64; N_STATE], lost_j: f64, ke0: f64) -> (f64, f64) {
+    let mut work_in = (c.m1 * G - c.lift_n) * y[ix::Z1] + c.m2 * G * y[ix::Z2];
+    let mut ke = 0.5 * c.m1 * y[ix::V1].powi(2) + 0.5 * c.m2 * y[ix::V2].powi(2);
+    let mut stored = 0.0;
+    if let Some(w) = gear.wing {
+        work_in += (c.m_f * G - c.lift_f_n) * y[ix::ZF];
+        ke += 0.5 * c.m_f * y[ix::VF].powi(2);
+        stored += 0.5 * w.stiffness_n_per_m * (y[ix::ZF] - y[ix::Z1]).powi(2) + y[ix::W_WING_DAMPER];
+    }
+    if let Some(fa) = gear.fore_aft {
+        ke += 0.5 * c.m2 * y[ix::VX].powi(2);
+        stored += 0.5 * fa.stiffness_n_per_m * y[ix::X].powi(2) + y[ix::W_FORE_AFT_DAMPER] - y[ix::W_DRAG];
+    }
+    (ke + y[ix::W_STRUT] + y[ix::W_TIRE] + stored + lost_j - ke0 - work_in, work_in)
 }
 
 /// Carry out the events that fired at time `t`.

@@ -127,6 +127,14 @@ pub struct HistoryRow {
     pub lower_accel_g: f64,
     /// 1 while the strut is locked (rigid), 0 while it telescopes.
     pub locked: f64,
+    /// Fore-aft (aft) deflection of the axle, m.
+    pub fore_aft_deflection_m: f64,
+    /// Fore-aft (aft) load the gear carries, N.
+    pub fore_aft_force_n: f64,
+    /// Wing bending deflection Z_B (fuselage relative to the wing mass, down), m.
+    pub wing_deflection_m: f64,
+    /// Wing force, N.
+    pub wing_force_n: f64,
 }
 
 /// The results of one landing.
@@ -169,6 +177,10 @@ pub struct Outcome {
     pub max_upper_displacement_m: f64,
     /// Largest drag (spin-up) load, N.
     pub peak_drag_force_n: f64,
+    /// Largest forward load of the gear after spin-up (spring-back), N; 0 without compliance.
+    pub peak_spring_back_force_n: f64,
+    /// Largest wing force, N: the bending force with a wing mode, else -m1 z1''.
+    pub peak_wing_force_n: f64,
     /// Energy absorbed by the strut in compression / (peak strut force x max stroke).
     pub strut_efficiency: f64,
     /// Relative residual of the energy balance at the end of the case.
@@ -223,6 +235,9 @@ impl Outcome {
             ("time_breakout_s", self.breakout.and_then(|b| v(b.time_s))),
             ("time_spin_up_s", self.time_spin_up_s.and_then(v)),
             ("end_time_s", Some(self.end_time_s)),
+            // TN D-8080 airframe and spin-up outputs (issue 5).
+            ("peak_spring_back_force_n", v(self.peak_spring_back_force_n)),
+            ("peak_wing_force_n", v(self.peak_wing_force_n)),
         ]
     }
 }

@@ -4,7 +4,7 @@
 //! vertex (dense output). Sampling only at accepted steps was found to be off by about 1e-3.
 
 /// Number of tracked metrics.
-pub const N_METRICS: usize = 9;
+pub const N_METRICS: usize = 11;
 
 /// Indices of the tracked metrics.
 pub mod metric {
@@ -26,6 +26,10 @@ pub mod metric {
     pub const DRAG_FORCE: usize = 7;
     /// Upper-mass displacement, m.
     pub const UPPER_DISPLACEMENT: usize = 8;
+    /// Forward load of the gear after spin-up (spring-back), N.
+    pub const SPRING_BACK_FORCE: usize = 9;
+    /// Wing force, N.
+    pub const WING_FORCE: usize = 10;
 }
 
 /// Best value and a three-sample window of each metric.
