@@ -37,6 +37,14 @@ pub mod ix {
     pub const W_DRAG: usize = 14;
 }
 
+/// Number of state variables a gear uses: the first 8 always, the wing mode's fuselage motion
+/// and damper work, and the fore-aft motion, damper work and drag work when present. The others
+/// stay 0 and are left out of the step-size control's norm, so that a gear without them steps
+/// exactly as before they existed.
+pub fn active_states(gear: &super::params::GearParams) -> usize {
+    8 + if gear.wing.is_some() { 3 } else { 0 } + if gear.fore_aft.is_some() { 4 } else { 0 }
+}
+
 /// Whether the strut telescopes.
 #[derive(Clone, Copy, Debug, PartialEq)]
 pub enum Phase {

@@ -355,6 +355,7 @@ pub fn simulate(gear: &GearParams, landing: &LandingConditions, opts: &SolverOpt
     };
     let h_start = h;
     let atol: [f64; N_STATE] = std::array::from_fn(|i| rtol * scale[i]);
+    let n_active = crate::model::state::active_states(gear);
     let (mut steps, mut rejected) = (0u32, 0u32);
 
     while run.end.is_none() {
@@ -396,7 +397,7 @@ pub fn simulate(gear: &GearParams, landing: &LandingConditions, opts: &SolverOpt
         let step = take_step(&mut ode, opts.method, false, t, &y, &k, h_try);
         let (y1, f1, k1, dense) = (step.y, step.f, step.k, step.dense);
         let err = match opts.method {
-            Method::Dopri5 { .. } => ode::error_norm(&step.err, &y, &y1, rtol, &atol),
+            Method::Dopri5 { .. } => ode::error_norm_of(&step.err, &y, &y1, rtol, &atol, n_active),
             Method::Rk4 { .. } => 0.0,
         };
         if err.is_nan() || err > 1.0 || y1.iter().any(|v| !v.is_finite()) {

@@ -142,13 +142,26 @@ pub fn dopri5_step<const N: usize, S: OdeSystem<N>>(
 
 /// Weighted RMS norm of an error estimate: below 1 means the step is accepted.
 pub fn error_norm<const N: usize>(err: &[f64; N], y0: &[f64; N], y1: &[f64; N], rtol: f64, atol: &[f64; N]) -> f64 {
+    error_norm_of(err, y0, y1, rtol, atol, N)
+}
+
+/// `error_norm` as the RMS over `n_active` variables: the others are idle (identically 0, so
+/// they add nothing to the sum) and must not dilute the norm.
+pub fn error_norm_of<const N: usize>(
+    err: &[f64; N],
+    y0: &[f64; N],
+    y1: &[f64; N],
+    rtol: f64,
+    atol: &[f64; N],
+    n_active: usize,
+) -> f64 {
     let sum: f64 = (0..N)
         .map(|i| {
             let sc = atol[i] + rtol * y0[i].abs().max(y1[i].abs());
             (err[i] / sc).powi(2)
         })
         .sum();
-    (sum / N as f64).sqrt()
+    (sum / n_active as f64).sqrt()
 }
 
 /// Step-size factor after a step with error norm `err` (5th-order method, safety 0.9).
