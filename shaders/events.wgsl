@@ -25,10 +25,14 @@ fn event_values(c: CaseConstants, d: Discrete, y: State, f: Forces) -> Events {
     if y[IX_Z2] > 0.0 {
         e[EV_TIRE_PEAK] = y[IX_V2];
     }
-    e[EV_UPPER_LOWEST] = y[IX_V1];
-    e[EV_UPPER_HIGHEST] = y[IX_V1];
+    // With a wing mode the airframe's rebound is the fuselage's, not the wing mass's.
+    let v_upper = select(y[IX_V1], y[IX_VF], gear.airframe.has_wing != 0u);
+    e[EV_UPPER_LOWEST] = v_upper;
+    e[EV_UPPER_HIGHEST] = v_upper;
     if d.spun_up == 0u && c.forward_speed_mps > 0.0 {
-        e[EV_SPIN_UP] = (y[IX_OMEGA] * gear.tire.rolling_radius_m - c.forward_speed_mps) / c.forward_speed_mps;
+        // The wheel spins up to the axle's ground speed, V - x' with fore-aft compliance.
+        let v_hub = c.forward_speed_mps - y[IX_VX];
+        e[EV_SPIN_UP] = (y[IX_OMEGA] * gear.tire.rolling_radius_m - v_hub) / c.forward_speed_mps;
     }
     if d.locked == 0u {
         e[EV_STROKE_REVERSAL] = d.slip_dir * f.stroke_rate_mps;
@@ -57,8 +61,8 @@ fn event_values(c: CaseConstants, d: Discrete, y: State, f: Forces) -> Events {
 
 // mirrors solver::events::would_stick
 fn would_stick(c: CaseConstants, f: Forces) -> bool {
-    let b = f.ground_force_n * c.sin_phi - f.drag_force_n * c.cos_phi - c.m2 * G * c.sin_phi;
-    let lk = locked_strut_force_n(c, f.ground_force_n, b);
+    let b = f.ground_force_n * c.sin_phi - f.fore_aft_force_n * c.cos_phi - c.m2 * G * c.sin_phi;
+    let lk = locked_strut_force_n(c, f.ground_force_n, b, f.bending_force_n);
     let band = static_friction_n(f.stroke_m, lk.y);
     return band > 0.0 && abs(lk.z - air_force_n(f.stroke_m)) <= band;
 }
@@ -75,9 +79,13 @@ fn event_forces(c: CaseConstants, d: Discrete, y: State) -> Forces {
     if d.locked != 0u {
         let z2 = y[IX_Z2];
         let fv = tire_force_n(z2, max(d.tire_max_deflection_m, z2));
-        let fh = drag_force_n(c, d, fv);
-        let b = fv * c.sin_phi - fh * c.cos_phi - c.m2 * G * c.sin_phi;
-        let lk = locked_strut_force_n(c, fv, b);
+        let f_x = fore_aft_loads(c, d, y, fv).z;
+        let b = fv * c.sin_phi - f_x * c.cos_phi - c.m2 * G * c.sin_phi;
+        var f_b = 0.0;
+        if gear.airframe.has_wing != 0u {
+            f_b = bending_force_n(y);
+        }
+        let lk = locked_strut_force_n(c, fv, b, f_b);
         f.air_force_n = air_force_n(d.locked_stroke_m);
         f.strut_force_n = lk.z;
         f.normal_force_n = lk.y;

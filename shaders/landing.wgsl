@@ -55,6 +55,8 @@ fn metric_values(y: State, f: Forces) -> Metrics {
     m[METRIC_STROKE_RATE] = f.stroke_rate_mps;
     m[METRIC_DRAG_FORCE] = f.drag_force_n;
     m[METRIC_UPPER_DISPLACEMENT] = y[IX_Z1];
+    m[METRIC_SPRING_BACK_FORCE] = f.spring_back_force_n;
+    m[METRIC_WING_FORCE] = f.wing_force_n;
     return m;
 }
 
@@ -191,7 +193,9 @@ fn take_step(t: f32, y: State, k: State, h: f32, flight: bool) -> Step {
 // mirrors solver::landing::flight_time_s (reads `disc` and `run`); -1 for none
 fn flight_time_s(c: CaseConstants, landing: LandingConditions, y: State) -> f32 {
     let rigid_at_top_out = disc.locked != 0u && disc.locked_stroke_m == 0.0;
-    if run.in_contact != 0u || y[IX_Z2] >= 0.0 || !rigid_at_top_out || landing.lift_factor >= 1.0 {
+    // A wing mode or a fore-aft compliance vibrates in the flight: it is integrated.
+    if c.m_f > 0.0 || gear.airframe.has_fore_aft != 0u
+        || run.in_contact != 0u || y[IX_Z2] >= 0.0 || !rigid_at_top_out || landing.lift_factor >= 1.0 {
         return -1.0;
     }
     let a = G - c.lift_n / (c.m1 + c.m2);
@@ -215,15 +219,19 @@ fn simulate(landing: LandingConditions) -> CaseResult {
     var y = State();
     y[IX_V1] = v0;
     y[IX_V2] = v0;
+    if gear.airframe.has_wing != 0u {
+        y[IX_VF] = v0;
+    }
     let m_total = c.m1 + c.m2;
-    let ke0 = 0.5 * m_total * v0 * v0;
+    let ke0 = 0.5 * (m_total + c.m_f) * v0 * v0;
 
     // Natural scales of the variables, for the absolute tolerances.
     let len = max(gear.strut.max_stroke_m, 0.01);
     let vel = max(v0, 0.1);
     let omega = max(landing.forward_speed_mps / gear.tire.rolling_radius_m, 1.0);
     let work = max(ke0, m_total * G * len);
-    let scale = State(len, len, vel, vel, omega, work, work, work);
+    let scale = State(len, len, vel, vel, omega, work, work, work, len, vel, len, vel, work, work, work);
+    let n_active = active_states();
 
     let gate_n = TURNING_GATE_W * m_total * G;
     run = Run();
@@ -309,7 +317,7 @@ fn simulate(landing: LandingConditions) -> CaseResult {
         if !redo {
             var err = 0.0;
             if opts.method == METHOD_DOPRI5 {
-                err = error_norm(step.err, y, step.y, rtol, atol);
+                err = error_norm_of(step.err, y, step.y, rtol, atol, n_active);
             }
             var finite = is_finite_f32(err);
             for (var i = 0u; i < N_STATE; i++) {
@@ -392,7 +400,7 @@ fn simulate(landing: LandingConditions) -> CaseResult {
                 event_h = 0.0;
             }
             // Airborne with lift at least the weight and the centre of mass rising: it never returns.
-            if run.ended == 0u && y[IX_Z2] < 0.0 && landing.lift_factor >= 1.0 && c.m1 * y[IX_V1] + c.m2 * y[IX_V2] < 0.0 {
+            if run.ended == 0u && y[IX_Z2] < 0.0 && landing.lift_factor >= 1.0 && c.m1 * y[IX_V1] + c.m2 * y[IX_V2] + c.m_f * y[IX_VF] < 0.0 {
                 run_end(END_LIFT_OFF, NO_STATUS);
             }
         }
@@ -419,11 +427,11 @@ fn simulate(landing: LandingConditions) -> CaseResult {
         }
     }
     r.end_reason = run.end_reason;
-    // Energy balance (seed 000 V10): kinetic energy + strut and tire work + losses at top-out
-    // = initial kinetic energy + work of gravity and lift.
-    let work_in = (c.m1 * G - c.lift_n) * y[IX_Z1] + c.m2 * G * y[IX_Z2];
-    let ke = 0.5 * c.m1 * y[IX_V1] * y[IX_V1] + 0.5 * c.m2 * y[IX_V2] * y[IX_V2];
-    let residual = ke + y[IX_W_STRUT] + y[IX_W_TIRE] + run.energy_lost_j - ke0 - work_in;
+    // Energy balance (seed 000 V10), with the wing mode and the fore-aft compliance (see
+    // solver::landing::simulate).
+    let balance = energy_residual(c, y, run.energy_lost_j, ke0);
+    let residual = balance.x;
+    let work_in = balance.y;
     let energy_ref = max(ke0 + abs(work_in), 1.17549435e-38);
     let peak_strut = peaks.best[METRIC_STRUT_FORCE];
     let max_stroke = max(peaks.best[METRIC_STROKE], 0.0);
@@ -455,6 +463,24 @@ fn simulate(landing: LandingConditions) -> CaseResult {
     r.strut_turning_len = strut_turning.len;
     r.strut_turning_truncated = strut_turning.truncated;
     return r;
+}
+
+// mirrors solver::landing::energy_residual: (residual, work of gravity and lift)
+fn energy_residual(c: CaseConstants, y: State, lost_j: f32, ke0: f32) -> vec2<f32> {
+    var work_in = (c.m1 * G - c.lift_n) * y[IX_Z1] + c.m2 * G * y[IX_Z2];
+    var ke = 0.5 * c.m1 * y[IX_V1] * y[IX_V1] + 0.5 * c.m2 * y[IX_V2] * y[IX_V2];
+    var stored = 0.0;
+    if gear.airframe.has_wing != 0u {
+        let dz = y[IX_ZF] - y[IX_Z1];
+        work_in += (c.m_f * G - c.lift_f_n) * y[IX_ZF];
+        ke += 0.5 * c.m_f * y[IX_VF] * y[IX_VF];
+        stored += 0.5 * gear.airframe.wing_stiffness_n_per_m * dz * dz + y[IX_W_WING_DAMPER];
+    }
+    if gear.airframe.has_fore_aft != 0u {
+        ke += 0.5 * c.m2 * y[IX_VX] * y[IX_VX];
+        stored += 0.5 * gear.airframe.fore_aft_stiffness_n_per_m * y[IX_X] * y[IX_X] + y[IX_W_FORE_AFT_DAMPER] - y[IX_W_DRAG];
+    }
+    return vec2<f32>(ke + y[IX_W_STRUT] + y[IX_W_TIRE] + stored + lost_j - ke0 - work_in, work_in);
 }
 
 // mirrors the `lock` closure of solver::landing::apply_events: make the strut rigid at stroke

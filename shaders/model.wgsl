@@ -231,6 +231,11 @@ struct Discrete {
     spun_up: u32,
 }
 
+// mirrors model::state::active_states
+fn active_states() -> u32 {
+    return 8u + select(0u, 3u, gear.airframe.has_wing != 0u) + select(0u, 4u, gear.airframe.has_fore_aft != 0u);
+}
+
 // ---- src/model/forces.rs ---------------------------------------------------------------------
 
 // mirrors model::forces::CaseConstants
@@ -238,6 +243,8 @@ struct CaseConstants {
     m1: f32,
     m2: f32,
     lift_n: f32,
+    m_f: f32,
+    lift_f_n: f32,
     cos_phi: f32,
     sin_phi: f32,
     forward_speed_mps: f32,
@@ -245,10 +252,15 @@ struct CaseConstants {
 
 // mirrors model::forces::CaseConstants::new
 fn case_constants(l: LandingConditions) -> CaseConstants {
-    let m1 = gear.mass.upper_kg;
     let m2 = gear.mass.lower_kg;
-    return CaseConstants(m1, m2, l.lift_factor * (m1 + m2) * G, cos(gear.strut.inclination_rad),
-        sin(gear.strut.inclination_rad), l.forward_speed_mps);
+    var m1 = gear.mass.upper_kg;
+    var m_f = 0.0;
+    if gear.airframe.has_wing != 0u {
+        m1 = gear.airframe.wing_mass_kg;
+        m_f = gear.mass.upper_kg - gear.airframe.wing_mass_kg;
+    }
+    return CaseConstants(m1, m2, l.lift_factor * (m1 + m2) * G, m_f, l.lift_factor * m_f * G,
+        cos(gear.strut.inclination_rad), sin(gear.strut.inclination_rad), l.forward_speed_mps);
 }
 
 // mirrors model::forces::Forces
@@ -265,6 +277,14 @@ struct Forces {
     a1_mps2: f32,
     a2_mps2: f32,
     omega_dot: f32,
+    fore_aft_force_n: f32,
+    spring_back_force_n: f32,
+    ax_mps2: f32,
+    bending_force_n: f32,
+    wing_force_n: f32,
+    af_mps2: f32,
+    wing_damper_power_w: f32,
+    fore_aft_damper_power_w: f32,
 }
 
 // mirrors model::forces::drag_force_n
@@ -276,18 +296,53 @@ fn drag_force_n(c: CaseConstants, d: Discrete, ground_force_n: f32) -> f32 {
 }
 
 // mirrors model::forces::locked_strut_force_n: (a, f_normal, f_req)
-fn locked_strut_force_n(c: CaseConstants, ground_force_n: f32, b_n: f32) -> vec3<f32> {
-    let a = G - (c.lift_n + ground_force_n) / (c.m1 + c.m2);
+fn locked_strut_force_n(c: CaseConstants, ground_force_n: f32, b_n: f32, bending_n: f32) -> vec3<f32> {
+    let a = G - (c.lift_n + ground_force_n - bending_n) / (c.m1 + c.m2);
     let f_normal = b_n + c.m2 * c.sin_phi * a;
-    let f_req = (c.m1 * G - c.lift_n - c.m1 * a - f_normal * c.sin_phi) / c.cos_phi;
+    let f_req = (c.m1 * G - c.lift_n - c.m1 * a - f_normal * c.sin_phi + bending_n) / c.cos_phi;
     return vec3<f32>(a, f_normal, f_req);
+}
+
+// mirrors model::forces::fit_friction_n
+fn fit_friction_n(mu1: f32, mu2: f32) -> f32 {
+    return mu1 * gear.strut.upper_bearing_fit_force_n + mu2 * gear.strut.lower_bearing_fit_force_n;
 }
 
 // mirrors model::forces::static_friction_n
 fn static_friction_n(s_m: f32, f_normal_n: f32) -> f32 {
-    let k = bearing_friction_factor(s_m, gear.strut.upper_bearing_static_friction,
-        gear.strut.lower_bearing_static_friction);
-    return k * abs(f_normal_n) + gear.strut.seal_friction_n;
+    let mu1 = gear.strut.upper_bearing_static_friction;
+    let mu2 = gear.strut.lower_bearing_static_friction;
+    let k = bearing_friction_factor(s_m, mu1, mu2);
+    return k * abs(f_normal_n) + fit_friction_n(mu1, mu2) + gear.strut.seal_friction_n;
+}
+
+// mirrors model::forces::bending_force_n (the wing mode is the private gear's)
+fn bending_force_n(y: State) -> f32 {
+    return gear.airframe.wing_stiffness_n_per_m * (y[IX_ZF] - y[IX_Z1])
+        + gear.airframe.wing_damping_n_s_per_m * (y[IX_VF] - y[IX_V1]);
+}
+
+// mirrors model::forces::fore_aft_loads: (F_H, omega', F_x, x'')
+fn fore_aft_loads(c: CaseConstants, d: Discrete, y: State, fv: f32) -> vec4<f32> {
+    let fh = drag_force_n(c, d, fv);
+    if gear.airframe.has_fore_aft == 0u {
+        var omega_dot = 0.0;
+        if fh > 0.0 {
+            omega_dot = fh * gear.tire.rolling_radius_m / gear.tire.wheel_inertia_kg_m2;
+        }
+        return vec4<f32>(fh, omega_dot, fh, 0.0);
+    }
+    let f_x = gear.airframe.fore_aft_stiffness_n_per_m * y[IX_X] + gear.airframe.fore_aft_damping_n_s_per_m * y[IX_VX];
+    let m2 = c.m2;
+    if fh > 0.0 {
+        return vec4<f32>(fh, fh * gear.tire.rolling_radius_m / gear.tire.wheel_inertia_kg_m2, f_x, (fh - f_x) / m2);
+    }
+    if d.spun_up != 0u && fv > 0.0 && c.forward_speed_mps > 0.0 && gear.tire.wheel_inertia_kg_m2 > 0.0 {
+        let j = gear.tire.wheel_inertia_kg_m2 / (gear.tire.rolling_radius_m * gear.tire.rolling_radius_m);
+        let ax = -f_x / (m2 + j);
+        return vec4<f32>(-j * ax, -ax / gear.tire.rolling_radius_m, f_x, ax);
+    }
+    return vec4<f32>(0.0, 0.0, f_x, -f_x / m2);
 }
 
 // mirrors model::forces::evaluate
@@ -300,21 +355,34 @@ fn evaluate(c: CaseConstants, d: Discrete, y: State) -> Forces {
     let s = (y[IX_Z1] - z2) / c.cos_phi;
     let sdot = (v1 - v2) / c.cos_phi;
     let fv = tire_force_n(z2, max(d.tire_max_deflection_m, z2));
-    let fh = drag_force_n(c, d, fv);
-    var omega_dot = 0.0;
-    if fh > 0.0 {
-        omega_dot = fh * gear.tire.rolling_radius_m / gear.tire.wheel_inertia_kg_m2;
-    }
+    let fa = fore_aft_loads(c, d, y, fv);
+    let fh = fa.x;
+    let f_x = fa.z;
     // Normal force at the axle less its inertia term: F_N = b + m2 sin(phi) z1'' (eq. 4c).
-    let b = fv * c.sin_phi - fh * c.cos_phi - m2 * G * c.sin_phi;
+    let b = fv * c.sin_phi - f_x * c.cos_phi - m2 * G * c.sin_phi;
     var f = Forces();
     f.stroke_m = s;
     f.stroke_rate_mps = sdot;
     f.ground_force_n = fv;
     f.drag_force_n = fh;
-    f.omega_dot = omega_dot;
+    f.omega_dot = fa.y;
+    f.fore_aft_force_n = f_x;
+    f.ax_mps2 = fa.w;
+    if gear.airframe.has_fore_aft != 0u {
+        f.fore_aft_damper_power_w = gear.airframe.fore_aft_damping_n_s_per_m * y[IX_VX] * y[IX_VX];
+        if d.spun_up != 0u {
+            f.spring_back_force_n = -f_x;
+        }
+    }
+    if gear.airframe.has_wing != 0u {
+        let dv = y[IX_VF] - v1;
+        f.bending_force_n = bending_force_n(y);
+        f.wing_damper_power_w = gear.airframe.wing_damping_n_s_per_m * dv * dv;
+        f.af_mps2 = G - (c.lift_f_n + f.bending_force_n) / c.m_f;
+    }
+    let f_b = f.bending_force_n;
     if d.locked != 0u {
-        let lk = locked_strut_force_n(c, fv, b);
+        let lk = locked_strut_force_n(c, fv, b, f_b);
         f.air_force_n = air_force_n(d.locked_stroke_m);
         f.friction_force_n = lk.z - f.air_force_n;
         f.strut_force_n = lk.z;
@@ -323,12 +391,14 @@ fn evaluate(c: CaseConstants, d: Discrete, y: State) -> Forces {
         f.a2_mps2 = lk.x;
     } else {
         let slip_dir = d.slip_dir;
+        let mu1 = gear.strut.upper_bearing_friction;
+        let mu2 = gear.strut.lower_bearing_friction;
         f.hydraulic_force_n = hydraulic_force_n(s, sdot);
         f.air_force_n = air_force_n(s);
         let f_core = f.hydraulic_force_n + f.air_force_n + end_stop_force_n(s, sdot)
-            + slip_dir * gear.strut.seal_friction_n;
-        let k = bearing_friction_factor(s, gear.strut.upper_bearing_friction, gear.strut.lower_bearing_friction);
-        let drive = m1 * G - c.lift_n - f_core * c.cos_phi;
+            + slip_dir * (gear.strut.seal_friction_n + fit_friction_n(mu1, mu2));
+        let k = bearing_friction_factor(s, mu1, mu2);
+        let drive = m1 * G - c.lift_n - f_core * c.cos_phi + f_b;
         // The branch F_N >= 0 first, then F_N < 0 if that one is inconsistent (written out: no
         // runtime loop, see loading_force_n).
         var sign_n = 1.0;
@@ -348,6 +418,11 @@ fn evaluate(c: CaseConstants, d: Discrete, y: State) -> Forces {
         f.a1_mps2 = a1;
         f.a2_mps2 = G + (f.strut_force_n * c.cos_phi + f_normal * c.sin_phi - fv) / m2;
     }
+    if gear.airframe.has_wing != 0u {
+        f.wing_force_n = f_b;
+    } else {
+        f.wing_force_n = -m1 * f.a1_mps2;
+    }
     return f;
 }
 
@@ -364,5 +439,12 @@ fn derivative(c: CaseConstants, y: State, f: Forces) -> State {
     dy[IX_W_STRUT] = (f.strut_force_n * c.cos_phi + f.normal_force_n * c.sin_phi) * (v1 - v2);
     dy[IX_W_TIRE] = f.ground_force_n * v2;
     dy[IX_W_AXIAL] = f.strut_force_n * f.stroke_rate_mps;
+    dy[IX_ZF] = y[IX_VF];
+    dy[IX_VF] = f.af_mps2;
+    dy[IX_X] = y[IX_VX];
+    dy[IX_VX] = f.ax_mps2;
+    dy[IX_W_WING_DAMPER] = f.wing_damper_power_w;
+    dy[IX_W_FORE_AFT_DAMPER] = f.fore_aft_damper_power_w;
+    dy[IX_W_DRAG] = f.drag_force_n * y[IX_VX];
     return dy;
 }

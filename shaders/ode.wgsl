@@ -162,15 +162,15 @@ fn dopri5_finish(t0: f32, y0: State, h: f32, st: Stages) -> Dopri5Step {
     return out;
 }
 
-// mirrors solver::ode::error_norm
-fn error_norm(err: State, y0: State, y1: State, rtol: f32, atol: State) -> f32 {
+// mirrors solver::ode::error_norm_of
+fn error_norm_of(err: State, y0: State, y1: State, rtol: f32, atol: State, n_active: u32) -> f32 {
     var sum = 0.0;
     for (var i = 0u; i < N_STATE; i++) {
         let sc = atol[i] + rtol * max(abs(y0[i]), abs(y1[i]));
         let e = err[i] / sc;
         sum += e * e;
     }
-    return sqrt(sum / f32(N_STATE));
+    return sqrt(sum / f32(n_active));
 }
 
 // mirrors solver::ode::step_factor

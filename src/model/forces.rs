@@ -1,7 +1,7 @@
 //! The equations of motion: every force on the two masses and their accelerations, for a
 //! telescoping or a locked strut. Seed 000 eqs. (4)-(17), seed 004 §3.2-3.3 and §3.12.
 
-use super::params::{GearParams, LandingConditions};
+use super::params::{GearParams, LandingConditions, WingMode};
 use super::state::{Discrete, N_STATE, Phase, ix};
 use super::{strut, tire};
 use crate::units::G;
@@ -131,6 +131,12 @@ pub fn static_friction_n(gear: &GearParams, s_m: f64, f_normal_n: f64) -> f64 {
     k * f_normal_n.abs() + fit_friction_n(gear, mu1, mu2) + p.seal_friction_n
 }
 
+/// Wing bending force F_B = K_B Z_B + C_B dZ_B/dt, Z_B = z_f - z1 (seed 002 §3.4: F_B = K_B Z_Be,
+/// with a damper), N: down on the wing mass, up on the fuselage.
+pub fn bending_force_n(w: &WingMode, y: &[f64; N_STATE]) -> f64 {
+    w.stiffness_n_per_m * (y[ix::ZF] - y[ix::Z1]) + w.damping_n_s_per_m * (y[ix::VF] - y[ix::V1])
+}
+
 /// The drag load, the wheel's angular acceleration, the gear's fore-aft load and the axle's
 /// fore-aft acceleration: (F_H, omega', F_x, x''). Without compliance F_x = F_H. With it,
 /// m2 x'' = F_H - F_x, F_x = k x + c x'; while the tire skids F_H = mu F_V; once spun up and
@@ -186,8 +192,8 @@ pub fn evaluate(gear: &GearParams, c: &CaseConstants, d: &Discrete, y: &[f64; N_
         }
     }
     if let Some(w) = gear.wing {
-        let (dz, dv) = (y[ix::ZF] - y[ix::Z1], y[ix::VF] - v1);
-        f.bending_force_n = w.stiffness_n_per_m * dz + w.damping_n_s_per_m * dv;
+        let dv = y[ix::VF] - v1;
+        f.bending_force_n = bending_force_n(&w, y);
         f.wing_damper_power_w = w.damping_n_s_per_m * dv * dv;
         f.af_mps2 = G - (c.lift_f_n + f.bending_force_n) / c.m_f;
     }
