@@ -256,7 +256,10 @@ fn simulate(landing: LandingConditions) -> CaseResult {
     }
     let h_start = h;
     var atol = State();
-    for (var i = 0u; i < N_STATE; i++) {
+    for (var i = 0u; i < N_CORE_STATE; i++) {
+        atol[i] = rtol * scale[i];
+    }
+    for (var i = N_CORE_STATE; i < N_STATE; i++) {
         atol[i] = rtol * scale[i];
     }
     var steps = 0u;
@@ -320,7 +323,10 @@ fn simulate(landing: LandingConditions) -> CaseResult {
                 err = error_norm_of(step.err, y, step.y, rtol, atol, n_active);
             }
             var finite = is_finite_f32(err);
-            for (var i = 0u; i < N_STATE; i++) {
+            for (var i = 0u; i < N_CORE_STATE; i++) {
+                finite = finite && is_finite_f32(step.y[i]);
+            }
+            for (var i = N_CORE_STATE; i < N_STATE; i++) {
                 finite = finite && is_finite_f32(step.y[i]);
             }
             if !finite || err > 1.0 {

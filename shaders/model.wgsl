@@ -233,7 +233,7 @@ struct Discrete {
 
 // mirrors model::state::active_states
 fn active_states() -> u32 {
-    return 8u + select(0u, 3u, gear.airframe.has_wing != 0u) + select(0u, 4u, gear.airframe.has_fore_aft != 0u);
+    return N_CORE_STATE + select(0u, 3u, gear.airframe.has_wing != 0u) + select(0u, 4u, gear.airframe.has_fore_aft != 0u);
 }
 
 // ---- src/model/forces.rs ---------------------------------------------------------------------

@@ -45,32 +45,45 @@ fn peaks_new() -> PeakTracker {
     return p;
 }
 
+// The metric loop of `peaks_push` runs as two loops of fixed trip count, the metrics below
+// METRIC_LOOP_SPLIT and the rest: lavapipe unrolls it at 9 passes of this body but not at 11,
+// and a loop it does not unroll counts every pass against the invocation's budget.
+const METRIC_LOOP_SPLIT: u32 = 9u;
+
+// The body of PeakTracker::push for metric j: its wanted refinement time, or -1.
+fn peaks_push_metric(p: ptr<private, PeakTracker>, j: u32, t: f32, v: f32) -> f32 {
+    var want = -1.0;
+    if v > p.best[j] {
+        p.best[j] = v;
+        p.best_t[j] = t;
+    }
+    p.win_t[j][0] = p.win_t[j][1];
+    p.win_t[j][1] = p.win_t[j][2];
+    p.win_t[j][2] = t;
+    p.win_v[j][0] = p.win_v[j][1];
+    p.win_v[j][1] = p.win_v[j][2];
+    p.win_v[j][2] = v;
+    let wv = p.win_v[j];
+    let wt = p.win_t[j];
+    if p.count >= 3u && wv[1] >= wv[0] && wv[1] >= wv[2] && (wv[1] > wv[0] || wv[1] > wv[2]) {
+        let vx = parabola_vertex(wt, wv);
+        if vx.found != 0u && vx.v > p.best[j] && vx.t != wt[1] {
+            want = vx.t;
+        }
+    }
+    return want;
+}
+
 // mirrors solver::peaks::PeakTracker::push: the wanted refinement time of each metric, or a
 // negative number for none (times are never negative).
 fn peaks_push(p: ptr<private, PeakTracker>, t: f32, values: Metrics) -> Metrics {
     var want = Metrics();
     p.count += 1u;
-    for (var j = 0u; j < N_METRICS; j++) {
-        want[j] = -1.0;
-        let v = values[j];
-        if v > p.best[j] {
-            p.best[j] = v;
-            p.best_t[j] = t;
-        }
-        p.win_t[j][0] = p.win_t[j][1];
-        p.win_t[j][1] = p.win_t[j][2];
-        p.win_t[j][2] = t;
-        p.win_v[j][0] = p.win_v[j][1];
-        p.win_v[j][1] = p.win_v[j][2];
-        p.win_v[j][2] = v;
-        let wv = p.win_v[j];
-        let wt = p.win_t[j];
-        if p.count >= 3u && wv[1] >= wv[0] && wv[1] >= wv[2] && (wv[1] > wv[0] || wv[1] > wv[2]) {
-            let vx = parabola_vertex(wt, wv);
-            if vx.found != 0u && vx.v > p.best[j] && vx.t != wt[1] {
-                want[j] = vx.t;
-            }
-        }
+    for (var j = 0u; j < METRIC_LOOP_SPLIT; j++) {
+        want[j] = peaks_push_metric(p, j, t, values[j]);
+    }
+    for (var j = METRIC_LOOP_SPLIT; j < N_METRICS; j++) {
+        want[j] = peaks_push_metric(p, j, t, values[j]);
     }
     return want;
 }

@@ -36,6 +36,14 @@ fn wahi_exact_checks() {
     assert_all_pass("Wahi", validate::wahi::checks(), 10);
 }
 
+/// TN D-8080 (seed 002): the passive drop P-DROP against the report's printed times and forces,
+/// the energy balance with the wing mode and fore-aft compliance, and their exact free
+/// vibrations (sources in `src/validate/tnd8080.rs`).
+#[test]
+fn tnd8080_drop_test_energy_and_exact_airframe_modes() {
+    assert_all_pass("TN D-8080", validate::tnd8080::checks(), 9);
+}
+
 /// Default settings: every peak within 0.1 % of a 1e-10 run; energy closed to 1e-6 there.
 #[test]
 fn default_settings_converge_to_the_tight_reference() {

@@ -4,7 +4,7 @@
 
 use super::layout::{METHOD_DOPRI5, METHOD_RK4, TIRE_LAW_SEGMENTS, TIRE_LAW_TABLE};
 use crate::model::params::{MAX_PIN_POINTS, MAX_TIRE_SEGMENTS, MAX_TIRE_TABLE};
-use crate::model::state::{N_STATE, ix};
+use crate::model::state::{N_CORE_STATE, N_STATE, ix};
 use crate::model::strut::{END_STOP_DAMPING_RAMP, LAMINAR_FANNING_RE, MERRITT_SWITCH, MIN_AIR_VOLUME_RATIO};
 use crate::solver::Status;
 use crate::solver::events::{DIRECTIONS, Direction, N_EVENTS, ev};
@@ -49,6 +49,7 @@ pub fn shader_source() -> String {
     let mut u = |name: &str, v: u32| writeln!(s, "const {name}: u32 = {v}u;").expect("writing to a String");
     u("WORKGROUP_SIZE", WORKGROUP_SIZE);
     u("N_STATE", N_STATE as u32);
+    u("N_CORE_STATE", N_CORE_STATE as u32);
     u("N_EVENTS", N_EVENTS as u32);
     u("N_METRICS", N_METRICS as u32);
     u("MAX_PIN_POINTS", MAX_PIN_POINTS as u32);

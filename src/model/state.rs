@@ -3,6 +3,10 @@
 /// Number of continuous state variables.
 pub const N_STATE: usize = 15;
 
+/// The state variables every gear uses (the two masses, the wheel and the work integrals);
+/// those after them belong to optional features.
+pub const N_CORE_STATE: usize = 8;
+
 /// Indices into the continuous state vector `y`.
 pub mod ix {
     /// z1, upper-mass displacement, m (positive down).
@@ -42,7 +46,7 @@ pub mod ix {
 /// stay 0 and are left out of the step-size control's norm, so that a gear without them steps
 /// exactly as before they existed.
 pub fn active_states(gear: &super::params::GearParams) -> usize {
-    8 + if gear.wing.is_some() { 3 } else { 0 } + if gear.fore_aft.is_some() { 4 } else { 0 }
+    N_CORE_STATE + if gear.wing.is_some() { 3 } else { 0 } + if gear.fore_aft.is_some() { 4 } else { 0 }
 }
 
 /// Whether the strut telescopes.

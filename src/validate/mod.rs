@@ -6,6 +6,7 @@ pub mod convergence;
 pub mod naca1154;
 pub mod runs;
 pub mod theisen;
+pub mod tnd8080;
 pub mod wahi;
 
 pub use check::{Check, Tolerance};
@@ -16,6 +17,7 @@ pub fn all() -> Vec<Check> {
     checks.extend(crate::analytic::checks());
     checks.extend(theisen::checks());
     checks.extend(wahi::checks());
+    checks.extend(tnd8080::checks());
     checks.extend(convergence::checks());
     checks
 }
