@@ -729,6 +729,43 @@ const CASES: &[(&str, &[&str], &str, &str)] = &[
         "strut.snubber.annulus_area",
         "must exceed the snubber's orifice areas",
     ),
+    (
+        "gears/wing_mass_not_below_upper.toml",
+        &["gears/wing_mass_not_below_upper.toml"],
+        "wing.mass",
+        "must be less than mass.upper (1094 kg)",
+    ),
+    ("gears/wing_zero_stiffness.toml", &["gears/wing_zero_stiffness.toml"], "wing.stiffness", "must be > 0"),
+    (
+        "gears/wing_stiffness_without_unit.toml",
+        &["gears/wing_stiffness_without_unit.toml"],
+        "wing.stiffness",
+        "use stiffness_n_per_m for a number in N/m",
+    ),
+    (
+        "gears/fore_aft_two_dampings.toml",
+        &["gears/fore_aft_two_dampings.toml"],
+        "fore_aft.damping_ratio",
+        "not both",
+    ),
+    (
+        "gears/fore_aft_negative_damping_ratio.toml",
+        &["gears/fore_aft_negative_damping_ratio.toml"],
+        "fore_aft.damping_ratio",
+        "must be >= 0, got -0.05",
+    ),
+    (
+        "gears/fore_aft_missing_stiffness.toml",
+        &["gears/fore_aft_missing_stiffness.toml"],
+        "fore_aft.stiffness",
+        "add stiffness",
+    ),
+    (
+        "gears/negative_fit_force.toml",
+        &["gears/negative_fit_force.toml"],
+        "strut.upper_bearing_fit_force",
+        "must be >= 0, got \"-500 N\"",
+    ),
 ];
 
 /// A fresh temporary directory, removed on drop.

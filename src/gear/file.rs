@@ -196,6 +196,12 @@ fn read_mass(sec: &Section) -> Result<MassParams, GearError> {
 /// A spring's damper: `damping` (N s/m) or `damping_ratio` zeta of critical, c = 2 zeta
 /// sqrt(k m) on the mass `mass_kg`; neither is no damping.
 fn read_damping(sec: &Section, stiffness_n_per_m: f64, mass_kg: f64) -> Result<f64, GearError> {
+    if sec.has("damping") && sec.has("damping_ratio") {
+        return Err(sec.bad(
+            sec.key("damping_ratio"),
+            "give the damper as damping (N s/m) or as damping_ratio (of critical), not both",
+        ));
+    }
     if let Some(v) = sec.quantity("damping")? {
         return sec.check(&v, Bound::NonNegative);
     }
