@@ -36,9 +36,8 @@ fn event_values(c: CaseConstants, d: Discrete, y: State, f: Forces) -> Events {
     }
     if d.locked == 0u {
         e[EV_STROKE_REVERSAL] = d.slip_dir * f.stroke_rate_mps;
-        if d.slip_dir < 0.0 {
-            e[EV_TOP_OUT] = f.stroke_m;
-        }
+        // Armed in either sliding direction (see solver::events::event_values).
+        e[EV_TOP_OUT] = f.stroke_m;
         e[EV_END_STOP] = f.stroke_m - gear.strut.max_stroke_m;
         e[EV_AIR_EXHAUSTED] = air_volume_ratio(f.stroke_m) - MIN_AIR_VOLUME_RATIO;
     } else {

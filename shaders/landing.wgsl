@@ -259,8 +259,36 @@ fn simulate(landing: LandingConditions) -> CaseResult {
     for (var i = 0u; i < N_CORE_STATE; i++) {
         atol[i] = rtol * scale[i];
     }
-    for (var i = N_CORE_STATE; i < N_STATE; i++) {
-        atol[i] = rtol * scale[i];
+    if has_optional_states() {
+        // The optional states written out (see the note above `Dense`).
+        {
+            let i = N_CORE_STATE + 0u;
+            atol[i] = rtol * scale[i];
+        }
+        {
+            let i = N_CORE_STATE + 1u;
+            atol[i] = rtol * scale[i];
+        }
+        {
+            let i = N_CORE_STATE + 2u;
+            atol[i] = rtol * scale[i];
+        }
+        {
+            let i = N_CORE_STATE + 3u;
+            atol[i] = rtol * scale[i];
+        }
+        {
+            let i = N_CORE_STATE + 4u;
+            atol[i] = rtol * scale[i];
+        }
+        {
+            let i = N_CORE_STATE + 5u;
+            atol[i] = rtol * scale[i];
+        }
+        {
+            let i = N_CORE_STATE + 6u;
+            atol[i] = rtol * scale[i];
+        }
     }
     var steps = 0u;
     var rejected = 0u;
@@ -326,8 +354,36 @@ fn simulate(landing: LandingConditions) -> CaseResult {
             for (var i = 0u; i < N_CORE_STATE; i++) {
                 finite = finite && is_finite_f32(step.y[i]);
             }
-            for (var i = N_CORE_STATE; i < N_STATE; i++) {
-                finite = finite && is_finite_f32(step.y[i]);
+            if has_optional_states() {
+                // The optional states written out (see the note above `Dense`).
+                {
+                    let i = N_CORE_STATE + 0u;
+                    finite = finite && is_finite_f32(step.y[i]);
+                }
+                {
+                    let i = N_CORE_STATE + 1u;
+                    finite = finite && is_finite_f32(step.y[i]);
+                }
+                {
+                    let i = N_CORE_STATE + 2u;
+                    finite = finite && is_finite_f32(step.y[i]);
+                }
+                {
+                    let i = N_CORE_STATE + 3u;
+                    finite = finite && is_finite_f32(step.y[i]);
+                }
+                {
+                    let i = N_CORE_STATE + 4u;
+                    finite = finite && is_finite_f32(step.y[i]);
+                }
+                {
+                    let i = N_CORE_STATE + 5u;
+                    finite = finite && is_finite_f32(step.y[i]);
+                }
+                {
+                    let i = N_CORE_STATE + 6u;
+                    finite = finite && is_finite_f32(step.y[i]);
+                }
             }
             if !finite || err > 1.0 {
                 accept = false;

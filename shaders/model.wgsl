@@ -231,6 +231,13 @@ struct Discrete {
     spun_up: u32,
 }
 
+// Whether the case uses any state beyond the first N_CORE_STATE (the loops over the others are
+// skipped otherwise: lavapipe does not unroll them, and their passes would count against the
+// invocation's loop budget of every case).
+fn has_optional_states() -> bool {
+    return gear.airframe.has_wing != 0u || gear.airframe.has_fore_aft != 0u;
+}
+
 // mirrors model::state::active_states
 fn active_states() -> u32 {
     return N_CORE_STATE + select(0u, 3u, gear.airframe.has_wing != 0u) + select(0u, 4u, gear.airframe.has_fore_aft != 0u);

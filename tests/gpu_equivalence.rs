@@ -19,7 +19,7 @@ use touchdown::engine::{CaseInput, CpuEngine, Engine};
 use touchdown::fatigue::spectrum::Bin;
 use touchdown::fatigue::{FORCES, RangeMeanMatrix, counting_sequence, gag_states, static_weight_n};
 use touchdown::gpu::GpuEngine;
-use touchdown::model::params::{GearParams, LandingConditions, OrificeTable, TireLaw};
+use touchdown::model::params::{ForeAft, GearParams, LandingConditions, OrificeTable, TireLaw, WingMode};
 use touchdown::shipped;
 use touchdown::solver::turning::{TURNING_GATE_W, TurningPoints, turning_points};
 use touchdown::solver::{Outcome, SolverOptions};
@@ -141,7 +141,7 @@ fn case(i: u64) -> CaseInput {
 
 /// Metrics compared, with the magnitude below which a difference counts as absolute (a drag load
 /// of 0 N, a stroke rate of 0 m/s).
-const COMPARED: [(&str, f64); 10] = [
+const COMPARED: [(&str, f64); 12] = [
     ("peak_ground_force_n", 1.0),
     ("peak_strut_force_n", 1.0),
     ("peak_upper_accel_g", 1e-3),
@@ -152,6 +152,8 @@ const COMPARED: [(&str, f64); 10] = [
     ("max_upper_displacement_m", 1e-5),
     ("peak_drag_force_n", 1.0),
     ("strut_efficiency", 1e-3),
+    ("peak_spring_back_force_n", 1.0),
+    ("peak_wing_force_n", 1.0),
 ];
 
 /// Largest relative difference of the compared metrics, with the metric's name.
@@ -536,4 +538,55 @@ fn gpu_matches_cpu_reference_on_wahi_struts() {
         })
         .collect();
     compare_cases(&cases, |i| if i % 4 == 3 { "wahi-example, constant C_d2" } else { "wahi-example, Merritt C_d2" });
+}
+
+/// TN D-8080's airframe and spin-up parts (seed 002): the shipped `tnd8080-elastic` gear with its
+/// wing bending mode (wing mass, frequency and damping scattered), its fore-aft compliance
+/// (frequency and damping scattered; spin-up and spring-back at forward speeds up to 70 m/s)
+/// and bearing fit and binding friction on an inclined strut; one case in four has the wing mode
+/// only, one the fore-aft compliance only, and one in eight lift below weight (bounces, the modes
+/// vibrating in flight). The criteria of the 10,000-case test.
+#[test]
+fn gpu_matches_cpu_reference_on_tnd8080_airframe() {
+    let base = base("tnd8080-elastic");
+    let two_pi = 2.0 * std::f64::consts::PI;
+    let cases: Vec<CaseInput> = (0..320u64)
+        .map(|i| {
+            let mut r = Mix(0xD808_0000 + i);
+            let mut gear = base;
+            let m_w = r.uniform(150.0, 400.0);
+            let k_b = m_w * (two_pi * r.uniform(4.0, 9.0)).powi(2);
+            let c_b = 2.0 * r.uniform(0.01, 0.1) * (k_b * m_w).sqrt();
+            gear.wing = Some(WingMode { mass_kg: m_w, stiffness_n_per_m: k_b, damping_n_s_per_m: c_b });
+            let m2 = gear.mass.lower_kg;
+            let k_x = m2 * (two_pi * r.uniform(10.0, 25.0)).powi(2);
+            let c_x = 2.0 * r.uniform(0.02, 0.15) * (k_x * m2).sqrt();
+            gear.fore_aft = Some(ForeAft { stiffness_n_per_m: k_x, damping_n_s_per_m: c_x });
+            match i % 4 {
+                0 => gear.fore_aft = None,
+                1 => gear.wing = None,
+                _ => {}
+            }
+            let s = &mut gear.strut;
+            s.inclination_rad = r.uniform(-0.1, 0.2);
+            let mu = r.uniform(0.0, 0.15);
+            s.upper_bearing_friction = mu;
+            s.lower_bearing_friction = mu;
+            s.upper_bearing_static_friction = mu * r.uniform(1.0, 1.5);
+            s.lower_bearing_static_friction = mu * r.uniform(1.0, 1.5);
+            s.upper_bearing_fit_force_n = r.uniform(0.0, 1000.0);
+            s.lower_bearing_fit_force_n = r.uniform(0.0, 1000.0);
+            let landing = LandingConditions {
+                sink_rate_mps: r.uniform(1.0, 4.0),
+                lift_factor: if i % 8 == 5 { r.uniform(0.6, 0.9) } else { r.uniform(0.9, 1.0) },
+                forward_speed_mps: if i % 16 == 7 { 0.0 } else { r.uniform(20.0, 70.0) },
+            };
+            CaseInput { gear, landing }
+        })
+        .collect();
+    compare_cases(&cases, |i| match i % 4 {
+        0 => "tnd8080-elastic, wing mode only",
+        1 => "tnd8080-elastic, fore-aft compliance only",
+        _ => "tnd8080-elastic, wing mode and fore-aft compliance",
+    });
 }

@@ -28,6 +28,10 @@ const PARTS: [&str; 7] = [
     include_str!("../../shaders/landing.wgsl"),
 ];
 
+// The shader writes the optional state variables out one by one (shaders/ode.wgsl, before
+// `Dense`): seven of them.
+const _: () = assert!(N_STATE - N_CORE_STATE == 7, "shaders/ode.wgsl and landing.wgsl write out 7 optional states");
+
 /// Name of the compute entry point.
 pub const ENTRY_POINT: &str = "simulate_cases";
 

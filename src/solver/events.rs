@@ -40,7 +40,7 @@ pub mod ev {
     pub const SPIN_UP: usize = 4;
     /// Stroke rate through 0 against the sliding direction: stick or reverse.
     pub const STROKE_REVERSAL: usize = 5;
-    /// Stroke falling through 0 while extending: top-out.
+    /// Stroke falling through 0: top-out.
     pub const TOP_OUT: usize = 6;
     /// Stroke through the maximum stroke: end stop.
     pub const END_STOP: usize = 7;
@@ -106,9 +106,10 @@ pub fn event_values(
     match d.phase {
         Phase::Free { slip_dir } => {
             g[ev::STROKE_REVERSAL] = slip_dir * f.stroke_rate_mps;
-            if slip_dir < 0.0 {
-                g[ev::TOP_OUT] = f.stroke_m;
-            }
+            // Armed in either sliding direction: a reversal missed inside a step (the stroke rate
+            // back through 0 within the step after the last one, as a wing mode can make it) must
+            // not let the strut extend beyond top-out.
+            g[ev::TOP_OUT] = f.stroke_m;
             g[ev::END_STOP] = f.stroke_m - p.max_stroke_m;
             g[ev::AIR_EXHAUSTED] = strut::air_volume_ratio(p, f.stroke_m) - strut::MIN_AIR_VOLUME_RATIO;
         }
