@@ -499,6 +499,14 @@ fn simulate(landing: LandingConditions) -> CaseResult {
     let max_stroke = max(peaks.best[METRIC_STROKE], 0.0);
     r.best = peaks.best;
     r.best_t = peaks.best_t;
+    // Untracked without the optional states (peaks_push): no spring-back, and the rigid wing
+    // force -m1 z1'' peaks with the upper-mass acceleration (see solver::landing::simulate).
+    if !has_optional_states() {
+        r.best[METRIC_SPRING_BACK_FORCE] = 0.0;
+        r.best_t[METRIC_SPRING_BACK_FORCE] = 0.0;
+        r.best[METRIC_WING_FORCE] = c.m1 * G * peaks.best[METRIC_UPPER_ACCEL];
+        r.best_t[METRIC_WING_FORCE] = peaks.best_t[METRIC_UPPER_ACCEL];
+    }
     if peak_strut > 0.0 && max_stroke > 0.0 {
         r.strut_efficiency = run.axial_work_at_max_stroke_j / (peak_strut * max_stroke);
     }

@@ -45,9 +45,11 @@ fn peaks_new() -> PeakTracker {
     return p;
 }
 
-// The metric loop of `peaks_push` runs as two loops of fixed trip count, the metrics below
-// METRIC_LOOP_SPLIT and the rest: lavapipe unrolls it at 9 passes of this body but not at 11,
-// and a loop it does not unroll counts every pass against the invocation's budget.
+// The metric loop of `peaks_push` runs as two loops of fixed trip count: the metrics below
+// METRIC_LOOP_SPLIT, and the airframe ones (spring-back, wing force), only for a gear with the
+// optional states (lavapipe counts the passes of loops it does not unroll against the
+// invocation's budget: measured, tracking them for every gear handed back a third of the
+// metering-pin cases). Checked against solver::peaks::metric by src/gpu/shader.rs.
 const METRIC_LOOP_SPLIT: u32 = 9u;
 
 // The body of PeakTracker::push for metric j: its wanted refinement time, or -1.
@@ -82,8 +84,16 @@ fn peaks_push(p: ptr<private, PeakTracker>, t: f32, values: Metrics) -> Metrics 
     for (var j = 0u; j < METRIC_LOOP_SPLIT; j++) {
         want[j] = peaks_push_metric(p, j, t, values[j]);
     }
-    for (var j = METRIC_LOOP_SPLIT; j < N_METRICS; j++) {
-        want[j] = peaks_push_metric(p, j, t, values[j]);
+    // The spring-back and wing-force metrics are tracked only for a gear with the optional
+    // states (see solver::landing::simulate): the others' per-step loop passes stay as they were.
+    if has_optional_states() {
+        for (var j = METRIC_LOOP_SPLIT; j < N_METRICS; j++) {
+            want[j] = peaks_push_metric(p, j, t, values[j]);
+        }
+    } else {
+        for (var j = METRIC_LOOP_SPLIT; j < N_METRICS; j++) {
+            want[j] = -1.0;
+        }
     }
     return want;
 }

@@ -31,6 +31,8 @@ const PARTS: [&str; 7] = [
 // The shader writes the optional state variables out one by one (shaders/ode.wgsl, before
 // `Dense`): seven of them.
 const _: () = assert!(N_STATE - N_CORE_STATE == 7, "shaders/ode.wgsl and landing.wgsl write out 7 optional states");
+// shaders/peaks.wgsl tracks the metrics from METRIC_LOOP_SPLIT = 9 on only for the optional states.
+const _: () = assert!(metric::SPRING_BACK_FORCE == 9 && metric::WING_FORCE == 10 && N_METRICS == 11);
 
 /// Name of the compute entry point.
 pub const ENTRY_POINT: &str = "simulate_cases";

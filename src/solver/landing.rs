@@ -13,7 +13,7 @@ use super::peaks::{N_METRICS, PeakTracker, metric};
 use super::turning::{TURNING_GATE_W, TurningRecorder};
 use crate::model::forces::{self, CaseConstants, Forces};
 use crate::model::params::{GearParams, LandingConditions};
-use crate::model::state::{Discrete, N_STATE, Phase, ix};
+use crate::model::state::{Discrete, N_CORE_STATE, N_STATE, Phase, active_states, ix};
 use crate::units::G;
 
 /// Integration method.
@@ -355,7 +355,7 @@ pub fn simulate(gear: &GearParams, landing: &LandingConditions, opts: &SolverOpt
     };
     let h_start = h;
     let atol: [f64; N_STATE] = std::array::from_fn(|i| rtol * scale[i]);
-    let n_active = crate::model::state::active_states(gear);
+    let n_active = active_states(gear);
     let (mut steps, mut rejected) = (0u32, 0u32);
 
     while run.end.is_none() {
@@ -484,6 +484,14 @@ pub fn simulate(gear: &GearParams, landing: &LandingConditions, opts: &SolverOpt
     let peak_strut = p.best[metric::STRUT_FORCE];
     let max_stroke = p.best[metric::STROKE].max(0.0);
     let (n_ground, n_inertia) = load_factors(gear, landing, p.best[metric::GROUND_FORCE]);
+    // Without the optional states there is no spring-back, and the rigid wing force -m1 z1''
+    // peaks with the upper-mass acceleration: the shader does not track them for such a gear (its
+    // loop budget), so neither is read from the tracker here.
+    let (peak_spring_back_force_n, peak_wing_force_n) = if active_states(gear) > N_CORE_STATE {
+        (p.best[metric::SPRING_BACK_FORCE], p.best[metric::WING_FORCE])
+    } else {
+        (0.0, c.m1 * G * p.best[metric::UPPER_ACCEL])
+    };
     Outcome {
         status,
         end_reason,
@@ -503,8 +511,8 @@ pub fn simulate(gear: &GearParams, landing: &LandingConditions, opts: &SolverOpt
         max_stroke_rate_mps: p.best[metric::STROKE_RATE].max(0.0),
         max_upper_displacement_m: p.best[metric::UPPER_DISPLACEMENT],
         peak_drag_force_n: p.best[metric::DRAG_FORCE],
-        peak_spring_back_force_n: p.best[metric::SPRING_BACK_FORCE],
-        peak_wing_force_n: p.best[metric::WING_FORCE],
+        peak_spring_back_force_n,
+        peak_wing_force_n,
         strut_efficiency: if peak_strut > 0.0 && max_stroke > 0.0 {
             run.axial_work_at_max_stroke_j / (peak_strut * max_stroke)
         } else {
