@@ -742,12 +742,7 @@ const CASES: &[(&str, &[&str], &str, &str)] = &[
         "wing.stiffness",
         "use stiffness_n_per_m for a number in N/m",
     ),
-    (
-        "gears/fore_aft_two_dampings.toml",
-        &["gears/fore_aft_two_dampings.toml"],
-        "fore_aft.damping_ratio",
-        "not both",
-    ),
+    ("gears/fore_aft_two_dampings.toml", &["gears/fore_aft_two_dampings.toml"], "fore_aft.damping_ratio", "not both"),
     (
         "gears/fore_aft_negative_damping_ratio.toml",
         &["gears/fore_aft_negative_damping_ratio.toml"],

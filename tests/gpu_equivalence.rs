@@ -605,4 +605,3 @@ fn gpu_matches_cpu_reference_on_tnd8080_airframe() {
     };
     compare_cases(&cases, family, false);
 }
-

@@ -251,8 +251,8 @@ fn flight_time_s(
 ) -> Option<f64> {
     let rigid_at_top_out = matches!(d.phase, Phase::Locked { stroke_m } if stroke_m == 0.0);
     // A wing mode or a fore-aft compliance vibrates in the flight: it is integrated.
-    if c.m_f > 0.0 || has_fore_aft
-        || in_contact || y[ix::Z2] >= 0.0 || !rigid_at_top_out || landing.lift_factor >= 1.0 {
+    if c.m_f > 0.0 || has_fore_aft || in_contact || y[ix::Z2] >= 0.0 || !rigid_at_top_out || landing.lift_factor >= 1.0
+    {
         return None;
     }
     let a = G - c.lift_n / (c.m1 + c.m2);
@@ -367,7 +367,11 @@ pub fn simulate(gear: &GearParams, landing: &LandingConditions, opts: &SolverOpt
             run.end = Some((EndReason::TimeLimit, None));
             break;
         }
-        let flight = if opts.exact_flights { flight_time_s(&c, gear.fore_aft.is_some(), landing, &ode.d, run.in_contact, &y) } else { None };
+        let flight = if opts.exact_flights {
+            flight_time_s(&c, gear.fore_aft.is_some(), landing, &ode.d, run.in_contact, &y)
+        } else {
+            None
+        };
         if let Some(t_contact) = flight {
             // The whole flight in one step, ending at the contact event (or the time limit).
             let he = t_contact.min(opts.max_time_s - t);

@@ -35,12 +35,10 @@ fn history_opts() -> SolverOptions {
 
 /// First time `value` rises through `level`, linear between history rows.
 fn first_rise(h: &[HistoryRow], value: impl Fn(&HistoryRow) -> f64, level: f64) -> f64 {
-    h.windows(2)
-        .find(|w| value(&w[0]) < level && value(&w[1]) >= level)
-        .map_or(f64::NAN, |w| {
-            let (a, b) = (value(&w[0]), value(&w[1]));
-            w[0].t_s + (level - a) / (b - a) * (w[1].t_s - w[0].t_s)
-        })
+    h.windows(2).find(|w| value(&w[0]) < level && value(&w[1]) >= level).map_or(f64::NAN, |w| {
+        let (a, b) = (value(&w[0]), value(&w[1]));
+        w[0].t_s + (level - a) / (b - a) * (w[1].t_s - w[0].t_s)
+    })
 }
 
 /// V1, P-DROP: 2.7 m/s, lift 10.73 kN, rigid airframe, vertical strut, no drag (TN pp. 23-27).
@@ -127,12 +125,20 @@ fn free_vibration(wn: f64, zeta: f64, x0: f64, v0: f64, t: f64) -> f64 {
 /// Largest |x - x_exact| over the rows `rows`, relative to the largest |x|: the motion of a mass
 /// `m` on a spring `k` and damper `cd` from the first row, `x` and its spring-and-damper force
 /// read from each row.
-fn oscillator_error(rows: &[HistoryRow], x: impl Fn(&HistoryRow) -> f64, force: impl Fn(&HistoryRow) -> f64, m: f64, k: f64, cd: f64) -> f64 {
+fn oscillator_error(
+    rows: &[HistoryRow],
+    x: impl Fn(&HistoryRow) -> f64,
+    force: impl Fn(&HistoryRow) -> f64,
+    m: f64,
+    k: f64,
+    cd: f64,
+) -> f64 {
     let Some(first) = rows.first() else { return f64::NAN };
     let (wn, zeta) = ((k / m).sqrt(), cd / (2.0 * (k * m).sqrt()));
     let (x0, v0) = (x(first), (force(first) - k * x(first)) / cd);
     let amplitude = rows.iter().map(|r| x(r).abs()).fold(0.0, f64::max);
-    let worst = rows.iter().map(|r| (x(r) - free_vibration(wn, zeta, x0, v0, r.t_s - first.t_s)).abs()).fold(0.0, f64::max);
+    let worst =
+        rows.iter().map(|r| (x(r) - free_vibration(wn, zeta, x0, v0, r.t_s - first.t_s)).abs()).fold(0.0, f64::max);
     worst / amplitude
 }
 
