@@ -208,3 +208,36 @@ fn recorded_flight_follows_the_parabola() {
         assert_eq!(w[0].z1_m, w[0].z2_m);
     }
 }
+
+/// Gears without the TN D-8080 parts (no `[wing]`, no `[fore_aft]`, no bearing fit forces)
+/// simulate bit for bit as before those parts existed: regression pins of the outcome, each
+/// computed by commit cbba030 (the engine just before them) with `touchdown case FILE --json`
+/// on its default landing. The last case runs an inclined strut with bearing and seal friction,
+/// spin-up drag and bounces: the normal-force and friction terms the new parts touch.
+#[test]
+fn gears_without_the_airframe_parts_simulate_exactly_as_before_them() {
+    let friction = [
+        ("strut.inclination_deg", "10"),
+        ("strut.upper_bearing_friction", "0.1"),
+        ("strut.lower_bearing_friction", "0.1"),
+        ("strut.seal_friction_n", "500"),
+        ("forward_speed_mps", "40"),
+        ("lift_factor", "0.8"),
+    ];
+    // (gear, overrides, peak ground force N, energy residual, end time s), as cbba030 printed them.
+    let pins: [(&str, &[(&str, &str)], f64, f64, f64); 5] = [
+        ("naca1154", &[], 50387.5605306121, -4.3118520663159876e-07, 0.2662118542214678),
+        ("naca1154-fig3a", &[], 31014.892817543747, -2.803051956467846e-07, 0.2970803980512405),
+        ("wahi-example", &[], 38663.12983588211, -2.2027906504163776e-07, 0.2652085202346906),
+        ("theisen", &[], 30455.826583110622, -2.572390575741576e-07, 0.23523911984450807),
+        ("naca1154", &friction, 58584.025363036635, -4.067691008210154e-07, 2.0),
+    ];
+    for (name, sets, peak_ground_n, energy_error, end_time_s) in pins {
+        let file = shipped::gear(name, sets).expect("shipped gear");
+        assert!(file.gear.wing.is_none() && file.gear.fore_aft.is_none());
+        let o =
+            simulate(&file.gear, &file.landing.conditions_or(LandingConditions::default()), &SolverOptions::default());
+        let got = (o.peak_ground_force_n, o.energy_error, o.end_time_s);
+        assert_eq!(got, (peak_ground_n, energy_error, end_time_s), "{name} {sets:?}");
+    }
+}
