@@ -45,31 +45,54 @@ fn peaks_new() -> PeakTracker {
     return p;
 }
 
+// The metric loop of `peaks_push` runs as two loops of fixed trip count: the metrics below
+// METRIC_LOOP_SPLIT, and the airframe ones (spring-back, wing force), only for a gear with the
+// optional states (lavapipe counts the passes of loops it does not unroll against the
+// invocation's budget: measured, tracking them for every gear handed back a third of the
+// metering-pin cases). Checked against solver::peaks::metric by src/gpu/shader.rs.
+const METRIC_LOOP_SPLIT: u32 = 9u;
+
+// The body of PeakTracker::push for metric j: its wanted refinement time, or -1.
+fn peaks_push_metric(p: ptr<private, PeakTracker>, j: u32, t: f32, v: f32) -> f32 {
+    var want = -1.0;
+    if v > p.best[j] {
+        p.best[j] = v;
+        p.best_t[j] = t;
+    }
+    p.win_t[j][0] = p.win_t[j][1];
+    p.win_t[j][1] = p.win_t[j][2];
+    p.win_t[j][2] = t;
+    p.win_v[j][0] = p.win_v[j][1];
+    p.win_v[j][1] = p.win_v[j][2];
+    p.win_v[j][2] = v;
+    let wv = p.win_v[j];
+    let wt = p.win_t[j];
+    if p.count >= 3u && wv[1] >= wv[0] && wv[1] >= wv[2] && (wv[1] > wv[0] || wv[1] > wv[2]) {
+        let vx = parabola_vertex(wt, wv);
+        if vx.found != 0u && vx.v > p.best[j] && vx.t != wt[1] {
+            want = vx.t;
+        }
+    }
+    return want;
+}
+
 // mirrors solver::peaks::PeakTracker::push: the wanted refinement time of each metric, or a
 // negative number for none (times are never negative).
 fn peaks_push(p: ptr<private, PeakTracker>, t: f32, values: Metrics) -> Metrics {
     var want = Metrics();
     p.count += 1u;
-    for (var j = 0u; j < N_METRICS; j++) {
-        want[j] = -1.0;
-        let v = values[j];
-        if v > p.best[j] {
-            p.best[j] = v;
-            p.best_t[j] = t;
+    for (var j = 0u; j < METRIC_LOOP_SPLIT; j++) {
+        want[j] = peaks_push_metric(p, j, t, values[j]);
+    }
+    // The spring-back and wing-force metrics are tracked only for a gear with the optional
+    // states (see solver::landing::simulate): the others' per-step loop passes stay as they were.
+    if has_optional_states() {
+        for (var j = METRIC_LOOP_SPLIT; j < N_METRICS; j++) {
+            want[j] = peaks_push_metric(p, j, t, values[j]);
         }
-        p.win_t[j][0] = p.win_t[j][1];
-        p.win_t[j][1] = p.win_t[j][2];
-        p.win_t[j][2] = t;
-        p.win_v[j][0] = p.win_v[j][1];
-        p.win_v[j][1] = p.win_v[j][2];
-        p.win_v[j][2] = v;
-        let wv = p.win_v[j];
-        let wt = p.win_t[j];
-        if p.count >= 3u && wv[1] >= wv[0] && wv[1] >= wv[2] && (wv[1] > wv[0] || wv[1] > wv[2]) {
-            let vx = parabola_vertex(wt, wv);
-            if vx.found != 0u && vx.v > p.best[j] && vx.t != wt[1] {
-                want[j] = vx.t;
-            }
+    } else {
+        for (var j = METRIC_LOOP_SPLIT; j < N_METRICS; j++) {
+            want[j] = -1.0;
         }
     }
     return want;

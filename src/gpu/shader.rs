@@ -4,7 +4,7 @@
 
 use super::layout::{METHOD_DOPRI5, METHOD_RK4, TIRE_LAW_SEGMENTS, TIRE_LAW_TABLE};
 use crate::model::params::{MAX_PIN_POINTS, MAX_TIRE_SEGMENTS, MAX_TIRE_TABLE};
-use crate::model::state::{N_STATE, ix};
+use crate::model::state::{N_CORE_STATE, N_STATE, ix};
 use crate::model::strut::{END_STOP_DAMPING_RAMP, LAMINAR_FANNING_RE, MERRITT_SWITCH, MIN_AIR_VOLUME_RATIO};
 use crate::solver::Status;
 use crate::solver::events::{DIRECTIONS, Direction, N_EVENTS, ev};
@@ -27,6 +27,12 @@ const PARTS: [&str; 7] = [
     include_str!("../../shaders/turning.wgsl"),
     include_str!("../../shaders/landing.wgsl"),
 ];
+
+// The shader writes the optional state variables out one by one (shaders/ode.wgsl, before
+// `Dense`): seven of them.
+const _: () = assert!(N_STATE - N_CORE_STATE == 7, "shaders/ode.wgsl and landing.wgsl write out 7 optional states");
+// shaders/peaks.wgsl tracks the metrics from METRIC_LOOP_SPLIT = 9 on only for the optional states.
+const _: () = assert!(metric::SPRING_BACK_FORCE == 9 && metric::WING_FORCE == 10 && N_METRICS == 11);
 
 /// Name of the compute entry point.
 pub const ENTRY_POINT: &str = "simulate_cases";
@@ -54,6 +60,7 @@ pub fn shader_source() -> String {
     let mut u = |name: &str, v: u32| writeln!(s, "const {name}: u32 = {v}u;").expect("writing to a String");
     u("WORKGROUP_SIZE", WORKGROUP_SIZE);
     u("N_STATE", N_STATE as u32);
+    u("N_CORE_STATE", N_CORE_STATE as u32);
     u("N_EVENTS", N_EVENTS as u32);
     u("N_METRICS", N_METRICS as u32);
     u("MAX_PIN_POINTS", MAX_PIN_POINTS as u32);
@@ -76,6 +83,13 @@ pub fn shader_source() -> String {
         ("W_STRUT", ix::W_STRUT),
         ("W_TIRE", ix::W_TIRE),
         ("W_AXIAL", ix::W_AXIAL),
+        ("ZF", ix::ZF),
+        ("VF", ix::VF),
+        ("X", ix::X),
+        ("VX", ix::VX),
+        ("W_WING_DAMPER", ix::W_WING_DAMPER),
+        ("W_FORE_AFT_DAMPER", ix::W_FORE_AFT_DAMPER),
+        ("W_DRAG", ix::W_DRAG),
     ] {
         u(&format!("IX_{name}"), i as u32);
     }
@@ -109,6 +123,8 @@ pub fn shader_source() -> String {
         ("STROKE_RATE", metric::STROKE_RATE),
         ("DRAG_FORCE", metric::DRAG_FORCE),
         ("UPPER_DISPLACEMENT", metric::UPPER_DISPLACEMENT),
+        ("SPRING_BACK_FORCE", metric::SPRING_BACK_FORCE),
+        ("WING_FORCE", metric::WING_FORCE),
     ] {
         u(&format!("METRIC_{name}"), i as u32);
     }

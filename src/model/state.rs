@@ -1,7 +1,11 @@
 //! What is integrated (the continuous state) and what switches (the discrete state).
 
 /// Number of continuous state variables.
-pub const N_STATE: usize = 8;
+pub const N_STATE: usize = 15;
+
+/// The state variables every gear uses (the two masses, the wheel and the work integrals);
+/// those after them belong to optional features.
+pub const N_CORE_STATE: usize = 8;
 
 /// Indices into the continuous state vector `y`.
 pub mod ix {
@@ -21,6 +25,28 @@ pub mod ix {
     pub const W_TIRE: usize = 6;
     /// Work of the axial strut force over the stroke (integral of F_s ds), J.
     pub const W_AXIAL: usize = 7;
+    /// Fuselage displacement, m (down; with a wing mode, else 0).
+    pub const ZF: usize = 8;
+    /// Fuselage velocity, m/s (with a wing mode, else 0).
+    pub const VF: usize = 9;
+    /// Fore-aft (aft positive) deflection of the axle, m (with fore-aft compliance, else 0).
+    pub const X: usize = 10;
+    /// Its rate, m/s.
+    pub const VX: usize = 11;
+    /// Energy dissipated by the wing's bending damper, J.
+    pub const W_WING_DAMPER: usize = 12;
+    /// Energy dissipated by the fore-aft damper, J.
+    pub const W_FORE_AFT_DAMPER: usize = 13;
+    /// Work of the drag load on the axle's fore-aft motion, J.
+    pub const W_DRAG: usize = 14;
+}
+
+/// Number of state variables a gear uses: the first 8 always, the wing mode's fuselage motion
+/// and damper work, and the fore-aft motion, damper work and drag work when present. The others
+/// stay 0 and are left out of the step-size control's norm, so that a gear without them steps
+/// exactly as before they existed.
+pub fn active_states(gear: &super::params::GearParams) -> usize {
+    N_CORE_STATE + if gear.wing.is_some() { 3 } else { 0 } + if gear.fore_aft.is_some() { 4 } else { 0 }
 }
 
 /// Whether the strut telescopes.

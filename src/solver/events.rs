@@ -40,7 +40,7 @@ pub mod ev {
     pub const SPIN_UP: usize = 4;
     /// Stroke rate through 0 against the sliding direction: stick or reverse.
     pub const STROKE_REVERSAL: usize = 5;
-    /// Stroke falling through 0 while extending: top-out.
+    /// Stroke falling through 0: top-out.
     pub const TOP_OUT: usize = 6;
     /// Stroke through the maximum stroke: end stop.
     pub const END_STOP: usize = 7;
@@ -98,17 +98,22 @@ pub fn event_values(
     if y[ix::Z2] > 0.0 {
         g[ev::TIRE_PEAK] = y[ix::V2];
     }
-    g[ev::UPPER_LOWEST] = y[ix::V1];
-    g[ev::UPPER_HIGHEST] = y[ix::V1];
+    // With a wing mode the airframe's rebound is the fuselage's, not the wing mass's.
+    let v_upper = if gear.wing.is_some() { y[ix::VF] } else { y[ix::V1] };
+    g[ev::UPPER_LOWEST] = v_upper;
+    g[ev::UPPER_HIGHEST] = v_upper;
     if !d.spun_up && c.forward_speed_mps > 0.0 {
-        g[ev::SPIN_UP] = (y[ix::OMEGA] * gear.tire.rolling_radius_m - c.forward_speed_mps) / c.forward_speed_mps;
+        // The wheel spins up to the axle's ground speed, V - x' with fore-aft compliance.
+        let v_hub = c.forward_speed_mps - y[ix::VX];
+        g[ev::SPIN_UP] = (y[ix::OMEGA] * gear.tire.rolling_radius_m - v_hub) / c.forward_speed_mps;
     }
     match d.phase {
         Phase::Free { slip_dir } => {
             g[ev::STROKE_REVERSAL] = slip_dir * f.stroke_rate_mps;
-            if slip_dir < 0.0 {
-                g[ev::TOP_OUT] = f.stroke_m;
-            }
+            // Armed in either sliding direction: a reversal missed inside a step (the stroke rate
+            // back through 0 within the step after the last one, as a wing mode can make it) must
+            // not let the strut extend beyond top-out.
+            g[ev::TOP_OUT] = f.stroke_m;
             g[ev::END_STOP] = f.stroke_m - p.max_stroke_m;
             g[ev::AIR_EXHAUSTED] = strut::air_volume_ratio(p, f.stroke_m) - strut::MIN_AIR_VOLUME_RATIO;
         }
@@ -135,8 +140,8 @@ pub fn event_values(
 /// Whether a locked strut at the state's stroke would stay stuck: the force it must carry lies
 /// within the air force plus or minus static friction (seed 000 eq. 11 generalized to any stroke).
 pub fn would_stick(gear: &GearParams, c: &CaseConstants, f: &Forces) -> bool {
-    let b = f.ground_force_n * c.sin_phi - f.drag_force_n * c.cos_phi - c.m2 * G * c.sin_phi;
-    let (_, f_normal, f_req) = locked_strut_force_n(c, f.ground_force_n, b);
+    let b = f.ground_force_n * c.sin_phi - f.fore_aft_force_n * c.cos_phi - c.m2 * G * c.sin_phi;
+    let (_, f_normal, f_req) = locked_strut_force_n(c, f.ground_force_n, b, f.bending_force_n);
     let band = static_friction_n(gear, f.stroke_m, f_normal);
     band > 0.0 && (f_req - strut::air_force_n(&gear.strut, f.stroke_m)).abs() <= band
 }
