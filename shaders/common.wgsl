@@ -78,10 +78,35 @@ struct TireParams {
     _pad2: u32,
 }
 
+struct GroundParams {
+    touchdown_position_m: f32,
+    shape: u32,
+    bump_len: u32,
+    contour_len: u32,
+    has_met_at_stroke: u32,
+    met_at_stroke_m: f32,
+    footprint_half_length_m: f32,
+    footprint_centre_share: f32,
+    wave_len: u32,
+    has_roll_distance: u32,
+    roll_distance_m: f32,
+    _pad0: u32,
+    bump_start_m: array<f32, MAX_BUMPS>,
+    bump_length_m: array<f32, MAX_BUMPS>,
+    bump_height_m: array<f32, MAX_BUMPS>,
+    contour_distance_m: array<f32, MAX_CONTOUR_POINTS>,
+    contour_height_m: array<f32, MAX_CONTOUR_POINTS>,
+    wave_amplitude_m: array<f32, MAX_WAVES>,
+    wave_wavelength_m: array<f32, MAX_WAVES>,
+    wave_frequency_hz: array<f32, MAX_WAVES>,
+    wave_phase_rad: array<f32, MAX_WAVES>,
+}
+
 struct GearParams {
     mass: MassParams,
     strut: StrutParams,
     tire: TireParams,
+    ground: GroundParams,
 }
 
 struct LandingConditions {
@@ -135,7 +160,13 @@ struct CaseResult {
     strut_turning_len: u32,
     ground_turning_truncated: u32,
     strut_turning_truncated: u32,
+    crossed: u32,
+    crossing_stroke_m: f32,
+    crossing_time_s: f32,
     _pad0: u32,
+    _pad1: u32,
+    _pad2: u32,
+    _pad3: u32,
     ground_turning_n: array<f32, MAX_TURNING_POINTS>,
     strut_turning_n: array<f32, MAX_TURNING_POINTS>,
 }

@@ -21,9 +21,9 @@ fn event_values(c: CaseConstants, d: Discrete, y: State, f: Forces) -> Events {
     for (var i = 0u; i < N_EVENTS; i++) {
         e[i] = 1.0;
     }
-    e[EV_CONTACT] = y[IX_Z2];
-    if y[IX_Z2] > 0.0 {
-        e[EV_TIRE_PEAK] = y[IX_V2];
+    e[EV_CONTACT] = f.tire_deflection_m;
+    if f.tire_deflection_m > 0.0 {
+        e[EV_TIRE_PEAK] = f.tire_deflection_rate_mps;
     }
     e[EV_UPPER_LOWEST] = y[IX_V1];
     e[EV_UPPER_HIGHEST] = y[IX_V1];
@@ -49,8 +49,11 @@ fn event_values(c: CaseConstants, d: Discrete, y: State, f: Forces) -> Events {
     for (var i = 0u; i < MAX_TIRE_SEGMENTS; i++) {
         let zk = kink_m(i);
         if zk > 0.0 {
-            e[EV_TIRE_KINK + i] = y[IX_Z2] - zk;
+            e[EV_TIRE_KINK + i] = f.tire_deflection_m - zk;
         }
+    }
+    if gear.ground.has_met_at_stroke != 0u && d.bumps_placed == 0u && !ground_is_flat(c.forward_speed_mps) {
+        e[EV_BUMP_MET] = f.stroke_m - gear.ground.met_at_stroke_m;
     }
     return e;
 }
@@ -68,13 +71,15 @@ fn would_stick(c: CaseConstants, f: Forces) -> bool {
 // `evaluate`, so the event functions take the same values; the free strut's hydraulic force and
 // friction solve, which no event function reads, are left out so that the root finder's loop stays
 // small (a full `evaluate` there made the driver's compiler take many minutes).
-fn event_forces(c: CaseConstants, d: Discrete, y: State) -> Forces {
+fn event_forces(c: CaseConstants, d: Discrete, t_s: f32, y: State) -> Forces {
     var f = Forces();
     f.stroke_m = (y[IX_Z1] - y[IX_Z2]) / c.cos_phi;
     f.stroke_rate_mps = (y[IX_V1] - y[IX_V2]) / c.cos_phi;
+    let contact = ground_contact(c, d, t_s, y[IX_Z2], y[IX_V2]);
+    f.tire_deflection_m = contact.x;
+    f.tire_deflection_rate_mps = contact.y;
     if d.locked != 0u {
-        let z2 = y[IX_Z2];
-        let fv = tire_force_n(z2, max(d.tire_max_deflection_m, z2));
+        let fv = contact.z;
         let fh = drag_force_n(c, d, fv);
         let b = fv * c.sin_phi - fh * c.cos_phi - c.m2 * G * c.sin_phi;
         let lk = locked_strut_force_n(c, fv, b);
@@ -89,7 +94,7 @@ fn event_forces(c: CaseConstants, d: Discrete, y: State) -> Forces {
 // closure that solver::landing::simulate hands to the root finder.
 fn event_value_at(dense: ptr<function, Dense>, theta: f32, e: u32) -> f32 {
     let ys = dense_eval(dense, theta);
-    let fs = event_forces(cc, disc, ys);
+    let fs = event_forces(cc, disc, (*dense).t0 + theta * (*dense).h, ys);
     return event_values(cc, disc, ys, fs)[e];
 }
 

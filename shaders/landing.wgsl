@@ -33,17 +33,17 @@ var<private> evaluations: u32;
 // mirrors LandingOde::rhs
 fn landing_rhs(t: f32, y: State) -> State {
     evaluations += 1u;
-    last = evaluate(cc, disc, y);
+    last = evaluate(cc, disc, t, y);
     return derivative(cc, y, last);
 }
 
 // mirrors LandingOde::forces
-fn landing_forces(y: State) -> Forces {
+fn landing_forces(t: f32, y: State) -> Forces {
     evaluations += 1u;
-    return evaluate(cc, disc, y);
+    return evaluate(cc, disc, t, y);
 }
 
-// mirrors solver::landing::metric_values
+// mirrors solver::landing::metric_values (reads the crossing under way from `run`)
 fn metric_values(y: State, f: Forces) -> Metrics {
     var m = Metrics();
     m[METRIC_GROUND_FORCE] = f.ground_force_n;
@@ -51,10 +51,13 @@ fn metric_values(y: State, f: Forces) -> Metrics {
     m[METRIC_UPPER_ACCEL] = -f.a1_mps2 / G;
     m[METRIC_LOWER_ACCEL] = -f.a2_mps2 / G;
     m[METRIC_STROKE] = f.stroke_m;
-    m[METRIC_TIRE_DEFLECTION] = y[IX_Z2];
+    m[METRIC_TIRE_DEFLECTION] = f.tire_deflection_m;
     m[METRIC_STROKE_RATE] = f.stroke_rate_mps;
     m[METRIC_DRAG_FORCE] = f.drag_force_n;
     m[METRIC_UPPER_DISPLACEMENT] = y[IX_Z1];
+    if run.crossing != 0u {
+        m[METRIC_CROSSING_INCREMENT] = f.ground_force_n - run.crossing_base_n;
+    }
     return m;
 }
 
@@ -83,6 +86,13 @@ struct Run {
     ended: u32,
     end_reason: u32,
     failure: u32,
+    // Rust's t_edge, crossing_base_n (with `crossing` as its Some) and first_crossing (`crossed`).
+    t_edge: f32,
+    crossing: u32,
+    crossing_base_n: f32,
+    crossed: u32,
+    crossing_stroke_m: f32,
+    crossing_time_s: f32,
 }
 
 var<private> run: Run;
@@ -125,7 +135,7 @@ fn run_sample(t: f32, y: State, f: Forces) {
         if q < 2u {
             var dense = run.dense[q];
             let yr = dense_eval(&dense, (tr - dense.t0) / dense.h);
-            let fr = landing_forces(yr);
+            let fr = landing_forces(tr, yr);
             peaks_refine(&peaks, j, tr, metric_values(yr, fr)[j]);
         }
     }
@@ -145,6 +155,34 @@ fn run_end(reason: u32, failure: u32) {
     run.ended = 1u;
     run.end_reason = reason;
     run.failure = failure;
+}
+
+// mirrors Run::at_edge (the end keeps an earlier one, as Rust's get_or_insert)
+fn run_at_edge(t: f32, f: Forces) {
+    let v = cc.forward_speed_mps;
+    let next = next_edge_s(v, disc.bumps_placed, disc.bump_shift_m, t);
+    // Whether a spring is on a bump just after `t`.
+    let probe = t + 0.5 * min(next - t, 1e-3);
+    if on_bump(v, disc.bumps_placed, disc.bump_shift_m, probe) {
+        if run.crossing == 0u {
+            run.crossing = 1u;
+            run.crossing_base_n = f.ground_force_n;
+            if run.crossed == 0u {
+                run.crossed = 1u;
+                run.crossing_stroke_m = f.stroke_m;
+                run.crossing_time_s = t;
+            }
+        }
+    } else {
+        run.crossing = 0u;
+    }
+    if gear.ground.has_roll_distance != 0u && v * t >= gear.ground.roll_distance_m * (1.0 - TIME_EPS) && !ground_is_flat(v) && run.ended == 0u {
+        run_end(END_PROFILE_END, NO_STATUS);
+    }
+    peaks_break_segment(&peaks);
+    run.dense_valid[0] = 0u;
+    run.dense_valid[1] = 0u;
+    run.t_edge = next;
 }
 
 // mirrors solver::landing::Step
@@ -209,7 +247,7 @@ fn simulate(landing: LandingConditions) -> CaseResult {
     cc = case_constants(landing);
     let c = cc;
     let no_spin_up = landing.forward_speed_mps <= 0.0 || gear.tire.wheel_inertia_kg_m2 <= 0.0;
-    disc = Discrete(1u, 0.0, 1.0, 0.0, u32(no_spin_up));
+    disc = Discrete(1u, 0.0, 1.0, 0.0, u32(no_spin_up), u32(gear.ground.has_met_at_stroke == 0u), 0.0);
     evaluations = 0u;
     let v0 = landing.sink_rate_mps;
     var y = State();
@@ -239,6 +277,7 @@ fn simulate(landing: LandingConditions) -> CaseResult {
     var k = landing_rhs(t, y);
     var f = last;
     run_sample(t, y, f);
+    run_at_edge(t, f);
     var g = event_values(cc, disc, y, f);
     var h = opts.dt_s;
     var rtol = 0.0;
@@ -275,12 +314,16 @@ fn simulate(landing: LandingConditions) -> CaseResult {
             run_end(END_TIME_LIMIT, NO_STATUS);
             break;
         }
-        var h_try = min(min(h, opts.max_step_s), opts.max_time_s - t);
+        // Steps end at the bumps' edges (run_at_edge).
+        let to_edge = run.t_edge - t;
+        var h_try = min(min(min(h, opts.max_step_s), opts.max_time_s - t), to_edge);
+        var at_edge = h_try == to_edge;
         if redo {
             h_try = event_h;
+            at_edge = false;
         }
         var flight_s = -1.0;
-        if !redo && opts.exact_flights != 0u {
+        if !redo && opts.exact_flights != 0u && ground_is_flat(c.forward_speed_mps) {
             flight_s = flight_time_s(c, landing, y);
         }
         let flight = flight_s >= 0.0;
@@ -353,13 +396,16 @@ fn simulate(landing: LandingConditions) -> CaseResult {
             // (the forces at the end are those of the step's last stage, FSAL).
             run_push_dense(dense, t + h_try);
             let ym = dense_eval(&dense, 0.5);
-            let fm = landing_forces(ym);
+            let fm = landing_forces(t + 0.5 * h_try, ym);
             run_sample(t + 0.5 * h_try, ym, fm);
-            t += h_try;
+            t = select(t + h_try, run.t_edge, at_edge);
             y = step.y;
             k = step.k;
             f = step.f;
             run_sample(t, y, f);
+            if at_edge {
+                run_at_edge(t, f);
+            }
             if redo {
                 // Every event whose root is here, and the direction of each crossing from the side
                 // it started on (the event state may lie a hair before the root).
@@ -381,6 +427,10 @@ fn simulate(landing: LandingConditions) -> CaseResult {
                 k = landing_rhs(t, y);
                 f = last;
                 run_sample(t, y, f);
+                if fired[EV_BUMP_MET] != 0u {
+                    // The bumps were just laid under the footprint: the crossing starts here.
+                    run_at_edge(t, f);
+                }
                 g = event_values(cc, disc, y, f);
                 // A function that fired starts from 0, which triggers no direction.
                 for (var e = 0u; e < N_EVENTS; e++) {
@@ -392,7 +442,7 @@ fn simulate(landing: LandingConditions) -> CaseResult {
                 event_h = 0.0;
             }
             // Airborne with lift at least the weight and the centre of mass rising: it never returns.
-            if run.ended == 0u && y[IX_Z2] < 0.0 && landing.lift_factor >= 1.0 && c.m1 * y[IX_V1] + c.m2 * y[IX_V2] < 0.0 {
+            if run.ended == 0u && f.tire_deflection_m < 0.0 && landing.lift_factor >= 1.0 && c.m1 * y[IX_V1] + c.m2 * y[IX_V2] < 0.0 {
                 run_end(END_LIFT_OFF, NO_STATUS);
             }
         }
@@ -454,6 +504,9 @@ fn simulate(landing: LandingConditions) -> CaseResult {
     r.strut_turning_n = strut_turning.points;
     r.strut_turning_len = strut_turning.len;
     r.strut_turning_truncated = strut_turning.truncated;
+    r.crossed = run.crossed;
+    r.crossing_stroke_m = run.crossing_stroke_m;
+    r.crossing_time_s = run.crossing_time_s;
     return r;
 }
 
@@ -486,12 +539,13 @@ fn apply_events(fired: array<u32, N_EVENTS>, rising: array<u32, N_EVENTS>, t: f3
         }
     }
     if (fired[EV_TIRE_PEAK] != 0u) {
-        disc.tire_max_deflection_m = max(disc.tire_max_deflection_m, y[IX_Z2]);
+        disc.tire_max_deflection_m = max(disc.tire_max_deflection_m, f.tire_deflection_m);
     }
     if (fired[EV_UPPER_LOWEST] != 0u) {
         run.passed_lowest = 1u;
     }
-    if (fired[EV_UPPER_HIGHEST] != 0u) && run.passed_lowest != 0u && run.in_contact != 0u {
+    let ground_ahead_now = ground_ahead(cc.forward_speed_mps, disc.bumps_placed, disc.bump_shift_m, t);
+    if (fired[EV_UPPER_HIGHEST] != 0u) && run.passed_lowest != 0u && run.in_contact != 0u && !ground_ahead_now {
         run_end(END_REBOUND, NO_STATUS);
     }
     if (fired[EV_SPIN_UP] != 0u) {
@@ -501,6 +555,12 @@ fn apply_events(fired: array<u32, N_EVENTS>, rising: array<u32, N_EVENTS>, t: f3
     }
     if (fired[EV_END_STOP] != 0u) && (rising[EV_END_STOP] != 0u) {
         run.bottomed = 1u;
+    }
+    if (fired[EV_BUMP_MET] != 0u) {
+        // Seed 003 §2.2: the first bump's start is under the fore spring as the stroke reaches s_b.
+        let x_fore = gear.ground.touchdown_position_m + cc.forward_speed_mps * t + gear.ground.footprint_half_length_m;
+        disc.bumps_placed = 1u;
+        disc.bump_shift_m = x_fore - gear.ground.bump_start_m[0];
     }
     if (fired[EV_AIR_EXHAUSTED] != 0u) {
         run_end(END_FAILURE, STATUS_AIR_EXHAUSTED);

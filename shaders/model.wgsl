@@ -229,6 +229,8 @@ struct Discrete {
     slip_dir: f32,
     tire_max_deflection_m: f32,
     spun_up: u32,
+    bumps_placed: u32,
+    bump_shift_m: f32,
 }
 
 // ---- src/model/forces.rs ---------------------------------------------------------------------
@@ -241,6 +243,7 @@ struct CaseConstants {
     cos_phi: f32,
     sin_phi: f32,
     forward_speed_mps: f32,
+    ground_datum_m: f32,
 }
 
 // mirrors model::forces::CaseConstants::new
@@ -248,7 +251,7 @@ fn case_constants(l: LandingConditions) -> CaseConstants {
     let m1 = gear.mass.upper_kg;
     let m2 = gear.mass.lower_kg;
     return CaseConstants(m1, m2, l.lift_factor * (m1 + m2) * G, cos(gear.strut.inclination_rad),
-        sin(gear.strut.inclination_rad), l.forward_speed_mps);
+        sin(gear.strut.inclination_rad), l.forward_speed_mps, datum_m(l.forward_speed_mps));
 }
 
 // mirrors model::forces::Forces
@@ -256,6 +259,8 @@ struct Forces {
     stroke_m: f32,
     stroke_rate_mps: f32,
     ground_force_n: f32,
+    tire_deflection_m: f32,
+    tire_deflection_rate_mps: f32,
     drag_force_n: f32,
     hydraulic_force_n: f32,
     air_force_n: f32,
@@ -275,6 +280,35 @@ fn drag_force_n(c: CaseConstants, d: Discrete, ground_force_n: f32) -> f32 {
     return gear.tire.skid_friction * ground_force_n;
 }
 
+// mirrors model::forces::ground_contact: (deflection, its rate, force)
+fn ground_contact(c: CaseConstants, d: Discrete, t_s: f32, z2: f32, v2: f32) -> vec3<f32> {
+    let x_max = d.tire_max_deflection_m;
+    let v = c.forward_speed_mps;
+    let flat = ground_is_flat(v);
+    let x = gear.ground.touchdown_position_m + v * t_s;
+    // One spring, unweighted, on flat ground or for a point contact: exactly F(z2 + h).
+    let single = flat || gear.ground.footprint_half_length_m <= 0.0;
+    var delta = -3.4e38;
+    var rate = 0.0;
+    var force = 0.0;
+    for (var i = 0u; i < N_SPRINGS; i++) {
+        if !single || i == 1u {
+            var h = vec2<f32>(0.0, 0.0);
+            if !flat {
+                h = elevation_m(v, d.bumps_placed, d.bump_shift_m, x + spring_offset_m(i));
+            }
+            let di = z2 + (h.x - c.ground_datum_m);
+            let fi = tire_force_n(di, max(x_max, di));
+            force += select(spring_weight(i) * fi, fi, single);
+            if di > delta {
+                delta = di;
+                rate = v2 + h.y * v;
+            }
+        }
+    }
+    return vec3<f32>(delta, rate, force);
+}
+
 // mirrors model::forces::locked_strut_force_n: (a, f_normal, f_req)
 fn locked_strut_force_n(c: CaseConstants, ground_force_n: f32, b_n: f32) -> vec3<f32> {
     let a = G - (c.lift_n + ground_force_n) / (c.m1 + c.m2);
@@ -291,7 +325,7 @@ fn static_friction_n(s_m: f32, f_normal_n: f32) -> f32 {
 }
 
 // mirrors model::forces::evaluate
-fn evaluate(c: CaseConstants, d: Discrete, y: State) -> Forces {
+fn evaluate(c: CaseConstants, d: Discrete, t_s: f32, y: State) -> Forces {
     let m1 = c.m1;
     let m2 = c.m2;
     let z2 = y[IX_Z2];
@@ -299,7 +333,8 @@ fn evaluate(c: CaseConstants, d: Discrete, y: State) -> Forces {
     let v2 = y[IX_V2];
     let s = (y[IX_Z1] - z2) / c.cos_phi;
     let sdot = (v1 - v2) / c.cos_phi;
-    let fv = tire_force_n(z2, max(d.tire_max_deflection_m, z2));
+    let contact = ground_contact(c, d, t_s, z2, v2);
+    let fv = contact.z;
     let fh = drag_force_n(c, d, fv);
     var omega_dot = 0.0;
     if fh > 0.0 {
@@ -311,6 +346,8 @@ fn evaluate(c: CaseConstants, d: Discrete, y: State) -> Forces {
     f.stroke_m = s;
     f.stroke_rate_mps = sdot;
     f.ground_force_n = fv;
+    f.tire_deflection_m = contact.x;
+    f.tire_deflection_rate_mps = contact.y;
     f.drag_force_n = fh;
     f.omega_dot = omega_dot;
     if d.locked != 0u {

@@ -103,7 +103,33 @@ fn shared_structs_have_the_same_layout() {
             _pad2,
         }
     );
-    assert_same_layout!(m, GearParams { mass, strut, tire });
+    assert_same_layout!(
+        m,
+        GroundParams {
+            touchdown_position_m,
+            shape,
+            bump_len,
+            contour_len,
+            has_met_at_stroke,
+            met_at_stroke_m,
+            footprint_half_length_m,
+            footprint_centre_share,
+            wave_len,
+            has_roll_distance,
+            roll_distance_m,
+            _pad0,
+            bump_start_m,
+            bump_length_m,
+            bump_height_m,
+            contour_distance_m,
+            contour_height_m,
+            wave_amplitude_m,
+            wave_wavelength_m,
+            wave_frequency_hz,
+            wave_phase_rad,
+        }
+    );
+    assert_same_layout!(m, GearParams { mass, strut, tire, ground });
     assert_same_layout!(m, LandingConditions { sink_rate_mps, lift_factor, forward_speed_mps, _pad0 });
     assert_same_layout!(m, CaseParams { gear, landing });
     assert_same_layout!(
@@ -149,7 +175,13 @@ fn shared_structs_have_the_same_layout() {
             strut_turning_len,
             ground_turning_truncated,
             strut_turning_truncated,
+            crossed,
+            crossing_stroke_m,
+            crossing_time_s,
             _pad0,
+            _pad1,
+            _pad2,
+            _pad3,
             ground_turning_n,
             strut_turning_n,
         }
@@ -163,6 +195,7 @@ fn shared_structs_are_padded_to_16_bytes() {
         ("MassParams", size_of::<MassParams>()),
         ("StrutParams", size_of::<StrutParams>()),
         ("TireParams", size_of::<TireParams>()),
+        ("GroundParams", size_of::<GroundParams>()),
         ("LandingConditions", size_of::<LandingConditions>()),
         ("CaseParams", size_of::<CaseParams>()),
         ("SolverParams", size_of::<SolverParams>()),

@@ -9,11 +9,13 @@ use std::path::{Path, PathBuf};
 use toml::Table;
 
 use super::error::GearError;
+use super::ground::read_ground;
 use super::overrides::apply_overrides;
 use super::reader::{Bound, Section};
 use super::schema;
 use super::strut::read_strut;
 use super::tire::read_tire;
+use crate::model::ground::GroundParams;
 use crate::model::params::{GearParams, LandingConditions, MassParams};
 
 /// The `[landing]` table: the gear's reference landing, each value optional (the defaults of
@@ -153,6 +155,10 @@ pub(crate) fn read_file(table: &Table, path: &Path) -> Result<GearFile, GearErro
     let mass = read_mass(&top.require_table("mass")?)?;
     let strut = read_strut(&top.require_table("strut")?, &mass)?;
     let tire = read_tire(&top.require_table("tire")?)?;
+    let ground = match top.table("ground")? {
+        Some(sec) => read_ground(&sec, &tire)?,
+        None => GroundParams::FLAT,
+    };
     let landing = match top.table("landing")? {
         Some(sec) => read_landing(&sec)?,
         None => LandingSpec::default(),
@@ -166,7 +172,7 @@ pub(crate) fn read_file(table: &Table, path: &Path) -> Result<GearFile, GearErro
         description,
         source,
         path: path.to_path_buf(),
-        gear: GearParams { mass, strut, tire },
+        gear: GearParams { mass, strut, tire, ground },
         landing,
         design,
     })

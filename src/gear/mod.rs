@@ -13,6 +13,7 @@
 mod dimension;
 mod error;
 mod file;
+mod ground;
 mod overrides;
 mod quantity;
 mod reader;

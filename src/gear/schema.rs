@@ -159,6 +159,36 @@ pub(crate) const DESIGN: &[Field] = &[
     f("wing_loading", Quantity(D::Pressure)),
 ];
 
+/// `[[ground.bumps]]`: one cable or runway bump.
+pub(crate) const BUMP: &[Field] = &[
+    f("position", Quantity(D::Length)),
+    f("diameter", Quantity(D::Length)),
+    f("length", Quantity(D::Length)),
+    f("height", Quantity(D::Length)),
+];
+
+/// `[[ground.waves]]`: one runway sinusoid.
+pub(crate) const WAVE: &[Field] = &[
+    f("amplitude", Quantity(D::Length)),
+    f("wavelength", Quantity(D::Length)),
+    f("frequency_hz", Number),
+    f("phase", Quantity(D::Angle)),
+];
+
+/// `[ground]`: the profile under the tire (seed 003 §2, seed 002 §3.10).
+pub(crate) const GROUND: &[Field] = &[
+    f("touchdown_position", Quantity(D::Length)),
+    f("roll_distance", Quantity(D::Length)),
+    f("footprint_half_length", Quantity(D::Length)),
+    f("footprint_centre_share", Number),
+    f("bump_shape", Text),
+    f("met_at_stroke", Quantity(D::Length)),
+    f("contour_distance", Quantities(D::Length)),
+    f("contour_height", Quantities(D::Length)),
+    f("bumps", Tables(BUMP)),
+    f("waves", Tables(WAVE)),
+];
+
 /// The top level of a gear file.
 pub(crate) const TOP: &[Field] = &[
     f("name", Text),
@@ -169,6 +199,7 @@ pub(crate) const TOP: &[Field] = &[
     f("tire", Kind::Table(TIRE)),
     f("landing", Kind::Table(LANDING)),
     f("design", Kind::Table(DESIGN)),
+    f("ground", Kind::Table(GROUND)),
 ];
 
 impl Field {

@@ -6,10 +6,11 @@
 //! Rust and WGSL agree on every offset; `tests/gpu_layout.rs` checks each struct with naga.
 
 use crate::engine::CaseInput;
+use crate::model::ground::{self, ContourShape, MAX_BUMPS, MAX_CONTOUR_POINTS, MAX_WAVES};
 use crate::model::params::{self as model, MAX_PIN_POINTS, MAX_TIRE_SEGMENTS, MAX_TIRE_TABLE, TireLaw};
 use crate::solver::peaks::{N_METRICS, metric};
 use crate::solver::turning::{MAX_TURNING_POINTS, TurningPoints};
-use crate::solver::{Breakout, EndReason, Method, Outcome, SolverOptions, Status, load_factors};
+use crate::solver::{Breakout, Crossing, EndReason, Method, Outcome, SolverOptions, Status, load_factors};
 use bytemuck::{Pod, Zeroable};
 
 /// Tire law codes of `TireParams::law`.
@@ -170,6 +171,94 @@ pub struct TireParams {
     pub _pad2: u32,
 }
 
+/// Contour shape codes of `GroundParams::shape`: the cable envelope.
+pub const GROUND_SHAPE_ENVELOPE: u32 = 0;
+/// A 1-cosine bump or dip.
+pub const GROUND_SHAPE_COSINE: u32 = 1;
+/// The user's contour table.
+pub const GROUND_SHAPE_TABLE: u32 = 2;
+
+/// Mirror of `model::ground::GroundParams`, the bumps and waves flattened into arrays and each
+/// option as a flag.
+#[repr(C)]
+#[derive(Clone, Copy, Debug, Pod, Zeroable)]
+pub struct GroundParams {
+    /// Deck position of the footprint's centre at touchdown, m.
+    pub touchdown_position_m: f32,
+    /// `GROUND_SHAPE_*`.
+    pub shape: u32,
+    /// Number of bumps.
+    pub bump_len: u32,
+    /// Points of the contour table.
+    pub contour_len: u32,
+    /// 1 if the bumps are placed by Bendix's stroke event.
+    pub has_met_at_stroke: u32,
+    /// Stroke at which they are placed, m.
+    pub met_at_stroke_m: f32,
+    /// Footprint half length b, m.
+    pub footprint_half_length_m: f32,
+    /// Centre spring's share of the force.
+    pub footprint_centre_share: f32,
+    /// Number of sinusoids.
+    pub wave_len: u32,
+    /// 1 if the roll ends at `roll_distance_m`.
+    pub has_roll_distance: u32,
+    /// Roll distance, m.
+    pub roll_distance_m: f32,
+    /// Padding.
+    pub _pad0: u32,
+    /// Bump starts, m.
+    pub bump_start_m: [f32; MAX_BUMPS],
+    /// Bump lengths, m.
+    pub bump_length_m: [f32; MAX_BUMPS],
+    /// Bump heights, m.
+    pub bump_height_m: [f32; MAX_BUMPS],
+    /// Contour table distances, m.
+    pub contour_distance_m: [f32; MAX_CONTOUR_POINTS],
+    /// Contour table heights, m.
+    pub contour_height_m: [f32; MAX_CONTOUR_POINTS],
+    /// Sinusoid amplitudes, m.
+    pub wave_amplitude_m: [f32; MAX_WAVES],
+    /// Sinusoid wavelengths, m (0: from the frequency).
+    pub wave_wavelength_m: [f32; MAX_WAVES],
+    /// Sinusoid frequencies at the forward speed, Hz.
+    pub wave_frequency_hz: [f32; MAX_WAVES],
+    /// Sinusoid phases, rad.
+    pub wave_phase_rad: [f32; MAX_WAVES],
+}
+
+impl From<&ground::GroundParams> for GroundParams {
+    fn from(g: &ground::GroundParams) -> Self {
+        GroundParams {
+            touchdown_position_m: g.touchdown_position_m as f32,
+            shape: match g.shape {
+                ContourShape::Envelope => GROUND_SHAPE_ENVELOPE,
+                ContourShape::Cosine => GROUND_SHAPE_COSINE,
+                ContourShape::Table => GROUND_SHAPE_TABLE,
+            },
+            bump_len: g.bump_len as u32,
+            contour_len: g.contour_len as u32,
+            has_met_at_stroke: u32::from(g.met_at_stroke_m.is_some()),
+            met_at_stroke_m: g.met_at_stroke_m.unwrap_or(0.0) as f32,
+            footprint_half_length_m: g.footprint_half_length_m as f32,
+            footprint_centre_share: g.footprint_centre_share as f32,
+            wave_len: g.wave_len as u32,
+            has_roll_distance: u32::from(g.roll_distance_m.is_some()),
+            roll_distance_m: g.roll_distance_m.unwrap_or(0.0) as f32,
+            _pad0: 0,
+            bump_start_m: g.bumps.map(|b| b.start_m as f32),
+            bump_length_m: g.bumps.map(|b| b.length_m as f32),
+            bump_height_m: g.bumps.map(|b| b.height_m as f32),
+            contour_distance_m: f32s(&g.contour_distance_m),
+            contour_height_m: f32s(&g.contour_height_m),
+            wave_amplitude_m: g.waves.map(|w| w.amplitude_m as f32),
+            wave_wavelength_m: g.waves.map(|w| w.wavelength_m as f32),
+            wave_frequency_hz: g.waves.map(|w| w.frequency_hz as f32),
+            wave_phase_rad: g.waves.map(|w| w.phase_rad as f32),
+        }
+    }
+}
+
 /// Mirror of `model::params::GearParams`.
 #[repr(C)]
 #[derive(Clone, Copy, Debug, Pod, Zeroable)]
@@ -180,6 +269,8 @@ pub struct GearParams {
     pub strut: StrutParams,
     /// Tire.
     pub tire: TireParams,
+    /// Ground profile.
+    pub ground: GroundParams,
 }
 
 /// Mirror of `model::params::LandingConditions`.
@@ -291,8 +382,20 @@ pub struct CaseResult {
     pub ground_turning_truncated: u32,
     /// 1 if strut-force reversals were dropped.
     pub strut_turning_truncated: u32,
+    /// 1 if the tire crossed a bump.
+    pub crossed: u32,
+    /// Stroke when the first bump was met, m.
+    pub crossing_stroke_m: f32,
+    /// Time when the first bump was met, s.
+    pub crossing_time_s: f32,
     /// Padding.
     pub _pad0: u32,
+    /// Padding.
+    pub _pad1: u32,
+    /// Padding.
+    pub _pad2: u32,
+    /// Padding.
+    pub _pad3: u32,
     /// Turning points of the ground force, N (`solver::turning`).
     pub ground_turning_n: [f32; MAX_TURNING_POINTS],
     /// Turning points of the strut force, N.
@@ -304,8 +407,14 @@ pub struct CaseResult {
 pub const STATUS_NEEDS_CPU: u32 = 255;
 
 /// End-reason codes written by the shader.
-pub const END_REASONS: [EndReason; 5] =
-    [EndReason::Rebound, EndReason::LiftOff, EndReason::TimeLimit, EndReason::ImpactLimit, EndReason::Failure];
+pub const END_REASONS: [EndReason; 6] = [
+    EndReason::Rebound,
+    EndReason::LiftOff,
+    EndReason::TimeLimit,
+    EndReason::ImpactLimit,
+    EndReason::Failure,
+    EndReason::ProfileEnd,
+];
 
 fn f32s<const N: usize>(a: &[f64; N]) -> [f32; N] {
     a.map(|x| x as f32)
@@ -423,6 +532,7 @@ impl From<&CaseInput> for CaseParams {
                 mass: MassParams { upper_kg: m.upper_kg as f32, lower_kg: m.lower_kg as f32, _pad0: 0, _pad1: 0 },
                 strut: (&c.gear.strut).into(),
                 tire: (&c.gear.tire).into(),
+                ground: (&c.gear.ground).into(),
             },
             landing: LandingConditions {
                 sink_rate_mps: l.sink_rate_mps as f32,
@@ -496,6 +606,11 @@ impl CaseResult {
             max_stroke_rate_mps: b(metric::STROKE_RATE).max(0.0),
             max_upper_displacement_m: b(metric::UPPER_DISPLACEMENT),
             peak_drag_force_n: b(metric::DRAG_FORCE),
+            crossing: (self.crossed != 0).then(|| Crossing {
+                load_increment_n: b(metric::CROSSING_INCREMENT),
+                stroke_m: f64::from(self.crossing_stroke_m),
+                time_s: f64::from(self.crossing_time_s),
+            }),
             strut_efficiency: f64::from(self.strut_efficiency),
             energy_error: f64::from(self.energy_error),
             breakout: (self.broke_out != 0).then(|| Breakout {

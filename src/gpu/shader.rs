@@ -2,7 +2,11 @@
 //! physical constants), then the shader files in dependency order. WGSL has no `#include`, and
 //! generating the constants keeps one source of truth.
 
-use super::layout::{METHOD_DOPRI5, METHOD_RK4, TIRE_LAW_SEGMENTS, TIRE_LAW_TABLE};
+use super::layout::{
+    GROUND_SHAPE_COSINE, GROUND_SHAPE_ENVELOPE, GROUND_SHAPE_TABLE, METHOD_DOPRI5, METHOD_RK4, TIRE_LAW_SEGMENTS,
+    TIRE_LAW_TABLE,
+};
+use crate::model::ground::{MAX_BUMPS, MAX_CONTOUR_POINTS, MAX_WAVES, N_SPRINGS};
 use crate::model::params::{MAX_PIN_POINTS, MAX_TIRE_SEGMENTS, MAX_TIRE_TABLE};
 use crate::model::state::{N_STATE, ix};
 use crate::model::strut::{END_STOP_DAMPING_RAMP, LAMINAR_FANNING_RE, MERRITT_SWITCH, MIN_AIR_VOLUME_RATIO};
@@ -18,8 +22,9 @@ use std::fmt::Write;
 pub const WORKGROUP_SIZE: u32 = 64;
 
 /// The shader files, in the order they are concatenated.
-const PARTS: [&str; 7] = [
+const PARTS: [&str; 8] = [
     include_str!("../../shaders/common.wgsl"),
+    include_str!("../../shaders/ground.wgsl"),
     include_str!("../../shaders/model.wgsl"),
     include_str!("../../shaders/ode.wgsl"),
     include_str!("../../shaders/events.wgsl"),
@@ -59,6 +64,13 @@ pub fn shader_source() -> String {
     u("METHOD_RK4", METHOD_RK4);
     u("TIRE_LAW_SEGMENTS", TIRE_LAW_SEGMENTS);
     u("TIRE_LAW_TABLE", TIRE_LAW_TABLE);
+    u("MAX_BUMPS", MAX_BUMPS as u32);
+    u("MAX_CONTOUR_POINTS", MAX_CONTOUR_POINTS as u32);
+    u("MAX_WAVES", MAX_WAVES as u32);
+    u("N_SPRINGS", N_SPRINGS as u32);
+    u("GROUND_SHAPE_ENVELOPE", GROUND_SHAPE_ENVELOPE);
+    u("GROUND_SHAPE_COSINE", GROUND_SHAPE_COSINE);
+    u("GROUND_SHAPE_TABLE", GROUND_SHAPE_TABLE);
     for (name, i) in [
         ("Z1", ix::Z1),
         ("Z2", ix::Z2),
@@ -84,6 +96,7 @@ pub fn shader_source() -> String {
         ("BREAKOUT_COMPRESSION", ev::BREAKOUT_COMPRESSION),
         ("BREAKOUT_EXTENSION", ev::BREAKOUT_EXTENSION),
         ("TIRE_KINK", ev::TIRE_KINK),
+        ("BUMP_MET", ev::BUMP_MET),
     ] {
         u(&format!("EV_{name}"), i as u32);
     }
@@ -100,6 +113,7 @@ pub fn shader_source() -> String {
         ("STROKE_RATE", metric::STROKE_RATE),
         ("DRAG_FORCE", metric::DRAG_FORCE),
         ("UPPER_DISPLACEMENT", metric::UPPER_DISPLACEMENT),
+        ("CROSSING_INCREMENT", metric::CROSSING_INCREMENT),
     ] {
         u(&format!("METRIC_{name}"), i as u32);
     }

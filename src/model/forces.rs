@@ -1,6 +1,7 @@
 //! The equations of motion: every force on the two masses and their accelerations, for a
 //! telescoping or a locked strut. Seed 000 eqs. (4)-(17), seed 004 §3.2-3.3 and §3.12.
 
+use super::ground::{self, N_SPRINGS};
 use super::params::{GearParams, LandingConditions};
 use super::state::{Discrete, N_STATE, Phase, ix};
 use super::{strut, tire};
@@ -21,6 +22,8 @@ pub struct CaseConstants {
     pub sin_phi: f64,
     /// Forward speed, m/s.
     pub forward_speed_mps: f64,
+    /// Raw ground elevation under the tire at touchdown, m (`ground::datum_m`).
+    pub ground_datum_m: f64,
 }
 
 impl CaseConstants {
@@ -34,6 +37,7 @@ impl CaseConstants {
             cos_phi: gear.strut.inclination_rad.cos(),
             sin_phi: gear.strut.inclination_rad.sin(),
             forward_speed_mps: landing.forward_speed_mps,
+            ground_datum_m: ground::datum_m(&gear.ground, landing.forward_speed_mps),
         }
     }
 }
@@ -47,6 +51,10 @@ pub struct Forces {
     pub stroke_rate_mps: f64,
     /// Vertical ground force on the tire, N.
     pub ground_force_n: f64,
+    /// Tire deflection, m: z2 + h at the most deflected footprint spring.
+    pub tire_deflection_m: f64,
+    /// Rate of `tire_deflection_m`, m/s.
+    pub tire_deflection_rate_mps: f64,
     /// Drag (horizontal ground force, rearward), N.
     pub drag_force_n: f64,
     /// Hydraulic force, N.
@@ -73,6 +81,46 @@ pub fn drag_force_n(gear: &GearParams, c: &CaseConstants, d: &Discrete, ground_f
     if d.spun_up || c.forward_speed_mps <= 0.0 { 0.0 } else { gear.tire.skid_friction * ground_force_n }
 }
 
+/// The tire on the ground at time `t_s`: (deflection of the most deflected spring, its rate,
+/// vertical force). Each spring deflects by delta_i = z2 + h_i (seed 003 eqs. 22-24) and carries
+/// its weight's share of the tire law at delta_i, `sum w_i F(delta_i)` (eqs. 25-28 with one
+/// law for all springs, as no spring curves survive in the source); on flat ground, or for a
+/// point contact, this is F(z2 + h) itself. The hysteresis memory is shared by the springs.
+pub fn ground_contact(
+    gear: &GearParams,
+    c: &CaseConstants,
+    d: &Discrete,
+    t_s: f64,
+    z2: f64,
+    v2: f64,
+) -> (f64, f64, f64) {
+    let g = &gear.ground;
+    let x_max = d.tire_max_deflection_m;
+    let v = c.forward_speed_mps;
+    let flat = g.is_flat(v);
+    let x = g.touchdown_position_m + v * t_s;
+    let offsets = ground::spring_offsets_m(g);
+    let weights = ground::spring_weights(g);
+    // One spring, unweighted, on flat ground or for a point contact: exactly F(z2 + h).
+    let single = flat || g.footprint_half_length_m <= 0.0;
+    let (mut delta, mut rate, mut force) = (f64::NEG_INFINITY, 0.0, 0.0);
+    for i in 0..N_SPRINGS {
+        if single && i != 1 {
+            continue;
+        }
+        let (h, slope) =
+            if flat { (0.0, 0.0) } else { ground::elevation_m(g, v, d.bumps_placed, d.bump_shift_m, x + offsets[i]) };
+        let di = z2 + (h - c.ground_datum_m);
+        let fi = tire::tire_force_n(&gear.tire, di, x_max.max(di));
+        force += if single { fi } else { weights[i] * fi };
+        if di > delta {
+            delta = di;
+            rate = v2 + slope * v;
+        }
+    }
+    (delta, rate, force)
+}
+
 /// Locked strut: the common acceleration and the axial force the lock must carry.
 /// Seed 004 eq. (4) and A4: z1'' = z2'' = g - (L + F_V)/(m1 + m2); F_req from the upper mass.
 pub fn locked_strut_force_n(c: &CaseConstants, ground_force_n: f64, b_n: f64) -> (f64, f64, f64) {
@@ -93,13 +141,13 @@ pub fn static_friction_n(gear: &GearParams, s_m: f64, f_normal_n: f64) -> f64 {
 /// Forces and accelerations at state `y`. The bearing friction depends on F_N, which depends on
 /// the upper-mass acceleration: the implicit system is solved exactly for each sign of F_N and
 /// the consistent branch is kept (seed 000 §1.3 note, seed 004 §3.12 step 6).
-pub fn evaluate(gear: &GearParams, c: &CaseConstants, d: &Discrete, y: &[f64; N_STATE]) -> Forces {
+pub fn evaluate(gear: &GearParams, c: &CaseConstants, d: &Discrete, t_s: f64, y: &[f64; N_STATE]) -> Forces {
     let p = &gear.strut;
     let (m1, m2) = (c.m1, c.m2);
     let (z2, v1, v2) = (y[ix::Z2], y[ix::V1], y[ix::V2]);
     let s = (y[ix::Z1] - z2) / c.cos_phi;
     let sdot = (v1 - v2) / c.cos_phi;
-    let fv = tire::tire_force_n(&gear.tire, z2, d.tire_max_deflection_m.max(z2));
+    let (delta, delta_rate, fv) = ground_contact(gear, c, d, t_s, z2, v2);
     let fh = drag_force_n(gear, c, d, fv);
     let omega_dot = if fh > 0.0 { fh * gear.tire.rolling_radius_m / gear.tire.wheel_inertia_kg_m2 } else { 0.0 };
     // Normal force at the axle less its inertia term: F_N = b + m2 sin(phi) z1'' (eq. 4c).
@@ -108,6 +156,8 @@ pub fn evaluate(gear: &GearParams, c: &CaseConstants, d: &Discrete, y: &[f64; N_
         stroke_m: s,
         stroke_rate_mps: sdot,
         ground_force_n: fv,
+        tire_deflection_m: delta,
+        tire_deflection_rate_mps: delta_rate,
         drag_force_n: fh,
         omega_dot,
         ..Forces::default()

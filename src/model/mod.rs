@@ -2,8 +2,10 @@
 //!
 //! Two masses (seed 000): the upper (sprung) mass above the strut and the lower (unsprung) mass
 //! below it, on a tire. `strut` and `tire` hold the force laws, `forces` the equations of motion,
-//! `state` what is integrated and what switches at events.
+//! `state` what is integrated and what switches at events, `ground` the profile under the tire
+//! (arresting cables, runway bumps and waves).
 pub mod forces;
+pub mod ground;
 pub mod params;
 pub mod state;
 pub mod strut;

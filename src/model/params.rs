@@ -225,6 +225,8 @@ pub struct GearParams {
     pub strut: StrutParams,
     /// Tire and wheel.
     pub tire: TireParams,
+    /// The ground under the tire (`GroundParams::FLAT`: none).
+    pub ground: super::ground::GroundParams,
 }
 
 /// The conditions of one landing.

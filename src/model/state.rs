@@ -47,4 +47,8 @@ pub struct Discrete {
     pub tire_max_deflection_m: f64,
     /// The wheel has reached rolling speed: no more spin-up drag.
     pub spun_up: bool,
+    /// The ground's bumps are in place (from the start, or since Bendix's placement event).
+    pub bumps_placed: bool,
+    /// Shift of the bumps from their given positions along the deck, m (Bendix's placement).
+    pub bump_shift_m: f64,
 }

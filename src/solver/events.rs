@@ -13,7 +13,7 @@ use crate::model::strut;
 use crate::units::G;
 
 /// Number of event functions.
-pub const N_EVENTS: usize = 11 + MAX_TIRE_SEGMENTS;
+pub const N_EVENTS: usize = 12 + MAX_TIRE_SEGMENTS;
 
 /// Which sign change of an event function counts.
 #[derive(Clone, Copy, Debug, PartialEq, Eq)]
@@ -28,9 +28,9 @@ pub enum Direction {
 
 /// The event functions.
 pub mod ev {
-    /// Tire deflection z2: touchdown (rising) and lift-off (falling).
+    /// Tire deflection (z2 + h): touchdown (rising) and lift-off (falling).
     pub const CONTACT: usize = 0;
-    /// Lower-mass velocity falling through 0: largest tire deflection (hysteresis memory).
+    /// Tire deflection rate falling through 0: largest tire deflection (hysteresis memory).
     pub const TIRE_PEAK: usize = 1;
     /// Upper-mass velocity falling through 0: largest upper-mass displacement.
     pub const UPPER_LOWEST: usize = 2;
@@ -52,6 +52,9 @@ pub mod ev {
     pub const BREAKOUT_EXTENSION: usize = 10;
     /// Tire kinks: the start of the first segment's force, then the regime breaks.
     pub const TIRE_KINK: usize = 11;
+    /// Stroke rising through Bendix's s_b while the bumps are not yet placed: they are laid
+    /// under the footprint (seed 003 §2.2).
+    pub const BUMP_MET: usize = 11 + super::MAX_TIRE_SEGMENTS;
 }
 
 /// Direction of each event.
@@ -66,6 +69,7 @@ pub const DIRECTIONS: [Direction; N_EVENTS] = {
     d[ev::AIR_EXHAUSTED] = Direction::Falling;
     d[ev::BREAKOUT_COMPRESSION] = Direction::Rising;
     d[ev::BREAKOUT_EXTENSION] = Direction::Rising;
+    d[ev::BUMP_MET] = Direction::Rising;
     d
 };
 
@@ -90,9 +94,9 @@ pub fn event_values(
 ) -> [f64; N_EVENTS] {
     let p = &gear.strut;
     let mut g = [1.0; N_EVENTS];
-    g[ev::CONTACT] = y[ix::Z2];
-    if y[ix::Z2] > 0.0 {
-        g[ev::TIRE_PEAK] = y[ix::V2];
+    g[ev::CONTACT] = f.tire_deflection_m;
+    if f.tire_deflection_m > 0.0 {
+        g[ev::TIRE_PEAK] = f.tire_deflection_rate_mps;
     }
     g[ev::UPPER_LOWEST] = y[ix::V1];
     g[ev::UPPER_HIGHEST] = y[ix::V1];
@@ -119,7 +123,13 @@ pub fn event_values(
     }
     for (i, zk) in crate::model::tire::kinks_m(&gear.tire).iter().enumerate() {
         if let Some(zk) = zk {
-            g[ev::TIRE_KINK + i] = y[ix::Z2] - zk;
+            g[ev::TIRE_KINK + i] = f.tire_deflection_m - zk;
+        }
+    }
+    let ground = &gear.ground;
+    if let Some(s_b) = ground.met_at_stroke_m {
+        if !d.bumps_placed && !ground.is_flat(c.forward_speed_mps) {
+            g[ev::BUMP_MET] = f.stroke_m - s_b;
         }
     }
     g

@@ -8,10 +8,11 @@
 
 use super::events::{self, N_EVENTS, crossed, ev, event_values};
 use super::ode::{self, Dense, OdeSystem};
-use super::outcome::{Breakout, EndReason, HistoryRow, Outcome, Status, load_factors};
+use super::outcome::{Breakout, Crossing, EndReason, HistoryRow, Outcome, Status, load_factors};
 use super::peaks::{N_METRICS, PeakTracker, metric};
 use super::turning::{TURNING_GATE_W, TurningRecorder};
 use crate::model::forces::{self, CaseConstants, Forces};
+use crate::model::ground;
 use crate::model::params::{GearParams, LandingConditions};
 use crate::model::state::{Discrete, N_STATE, Phase, ix};
 use crate::units::G;
@@ -80,31 +81,34 @@ struct LandingOde<'a> {
 }
 
 impl OdeSystem<N_STATE> for LandingOde<'_> {
-    fn rhs(&mut self, _t: f64, y: &[f64; N_STATE]) -> [f64; N_STATE] {
+    fn rhs(&mut self, t: f64, y: &[f64; N_STATE]) -> [f64; N_STATE] {
         self.evaluations += 1;
-        self.last = forces::evaluate(self.gear, &self.c, &self.d, y);
+        self.last = forces::evaluate(self.gear, &self.c, &self.d, t, y);
         forces::derivative(&self.c, y, &self.last)
     }
 }
 
 impl LandingOde<'_> {
-    fn forces(&mut self, y: &[f64; N_STATE]) -> Forces {
+    fn forces(&mut self, t: f64, y: &[f64; N_STATE]) -> Forces {
         self.evaluations += 1;
-        forces::evaluate(self.gear, &self.c, &self.d, y)
+        forces::evaluate(self.gear, &self.c, &self.d, t, y)
     }
 }
 
-fn metric_values(y: &[f64; N_STATE], f: &Forces) -> [f64; N_METRICS] {
+/// The tracked metrics at one sample; `crossing_base_n` is the ground force at the start of the
+/// bump crossing under way, if one is.
+fn metric_values(y: &[f64; N_STATE], f: &Forces, crossing_base_n: Option<f64>) -> [f64; N_METRICS] {
     let mut m = [0.0; N_METRICS];
     m[metric::GROUND_FORCE] = f.ground_force_n;
     m[metric::STRUT_FORCE] = f.strut_force_n;
     m[metric::UPPER_ACCEL] = -f.a1_mps2 / G;
     m[metric::LOWER_ACCEL] = -f.a2_mps2 / G;
     m[metric::STROKE] = f.stroke_m;
-    m[metric::TIRE_DEFLECTION] = y[ix::Z2];
+    m[metric::TIRE_DEFLECTION] = f.tire_deflection_m;
     m[metric::STROKE_RATE] = f.stroke_rate_mps;
     m[metric::DRAG_FORCE] = f.drag_force_n;
     m[metric::UPPER_DISPLACEMENT] = y[ix::Z1];
+    m[metric::CROSSING_INCREMENT] = crossing_base_n.map_or(0.0, |base| f.ground_force_n - base);
     m
 }
 
@@ -132,6 +136,12 @@ struct Run {
     max_sampled_stroke_m: f64,
     max_impacts: u32,
     end: Option<(EndReason, Option<Status>)>,
+    /// Next time a footprint spring reaches a bump's edge or the roll its end, s.
+    t_edge: f64,
+    /// Ground force at the start of the bump crossing under way, N.
+    crossing_base_n: Option<f64>,
+    /// Stroke and time when the first bump was met.
+    first_crossing: Option<(f64, f64)>,
 }
 
 impl Run {
@@ -146,16 +156,40 @@ impl Run {
             self.max_sampled_stroke_m = f.stroke_m;
             self.axial_work_at_max_stroke_j = y[ix::W_AXIAL];
         }
-        let want = self.peaks.push(t, &metric_values(y, f));
+        let want = self.peaks.push(t, &metric_values(y, f, self.crossing_base_n));
         for (j, tw) in want.iter().enumerate() {
             let Some(tr) = *tw else { continue };
             let Some((dense, _)) = self.dense.iter().flatten().find(|(d, t_end)| tr >= d.t0 && tr <= *t_end) else {
                 continue;
             };
             let yr = dense.eval((tr - dense.t0) / dense.h);
-            let fr = ode.forces(&yr);
-            self.peaks.refine(j, tr, metric_values(&yr, &fr)[j]);
+            let fr = ode.forces(tr, &yr);
+            self.peaks.refine(j, tr, metric_values(&yr, &fr, self.crossing_base_n)[j]);
         }
+    }
+
+    /// A footprint spring at a bump's edge, Bendix's placement, or the start: a crossing begins
+    /// (its base force is taken) or ends, the roll may have reached its end, and the next edge
+    /// is found. No parabola spans an edge: the contour's curvature jumps there.
+    fn at_edge(&mut self, ode: &LandingOde, t: f64, f: &Forces) {
+        let (g, v, d) = (&ode.gear.ground, ode.c.forward_speed_mps, &ode.d);
+        let next = ground::next_edge_s(g, v, d.bumps_placed, d.bump_shift_m, t);
+        // Whether a spring is on a bump just after `t` (inside the interval up to the next edge).
+        let probe = t + 0.5 * (next - t).min(1e-3);
+        if ground::on_bump(g, v, d.bumps_placed, d.bump_shift_m, probe) {
+            if self.crossing_base_n.is_none() {
+                self.crossing_base_n = Some(f.ground_force_n);
+                self.first_crossing.get_or_insert((f.stroke_m, t));
+            }
+        } else {
+            self.crossing_base_n = None;
+        }
+        if g.roll_distance_m.is_some_and(|dist| v * t >= dist * (1.0 - 1e-12)) && !g.is_flat(v) {
+            self.end.get_or_insert((EndReason::ProfileEnd, None));
+        }
+        self.peaks.break_segment();
+        self.dense = [None, None];
+        self.t_edge = next;
     }
 
     /// A row of the time history, if one is recorded.
@@ -268,7 +302,7 @@ fn finish_at_event(
     let te = t + h;
     run.dense = [run.dense[1], Some((step.dense, te))];
     let ym = step.dense.eval(0.5);
-    let fm = ode.forces(&ym);
+    let fm = ode.forces(t + 0.5 * h, &ym);
     run.sample(ode, t + 0.5 * h, &ym, &fm);
     run.sample(ode, te, &step.y, &step.f);
     let mut y = step.y;
@@ -279,6 +313,10 @@ fn finish_at_event(
     let k = ode.rhs(te, &y);
     let f = ode.last;
     run.sample(ode, te, &y, &f);
+    if fired[ev::BUMP_MET] {
+        // The bumps were just laid under the footprint: the crossing starts here.
+        run.at_edge(ode, te, &f);
+    }
     let mut g = event_values(ode.gear, &ode.c, &ode.d, &y, &f);
     // A function that fired starts from 0, which triggers no direction: the event cannot fire
     // again before its function has left zero and crossed back.
@@ -294,7 +332,13 @@ fn finish_at_event(
 pub fn simulate(gear: &GearParams, landing: &LandingConditions, opts: &SolverOptions) -> Outcome {
     let c = CaseConstants::new(gear, landing);
     let no_spin_up = landing.forward_speed_mps <= 0.0 || gear.tire.wheel_inertia_kg_m2 <= 0.0;
-    let d = Discrete { phase: Phase::Locked { stroke_m: 0.0 }, tire_max_deflection_m: 0.0, spun_up: no_spin_up };
+    let d = Discrete {
+        phase: Phase::Locked { stroke_m: 0.0 },
+        tire_max_deflection_m: 0.0,
+        spun_up: no_spin_up,
+        bumps_placed: gear.ground.met_at_stroke_m.is_none(),
+        bump_shift_m: 0.0,
+    };
     let mut ode = LandingOde { gear, c, d, last: Forces::default(), evaluations: 0 };
     let v0 = landing.sink_rate_mps;
     let mut y = [0.0; N_STATE];
@@ -330,12 +374,16 @@ pub fn simulate(gear: &GearParams, landing: &LandingConditions, opts: &SolverOpt
         max_sampled_stroke_m: 0.0,
         max_impacts: opts.max_impacts,
         end: None,
+        t_edge: f64::INFINITY,
+        crossing_base_n: None,
+        first_crossing: None,
     };
 
     let mut t = 0.0;
     let mut k = ode.rhs(t, &y);
     let f = ode.last;
     run.sample(&mut ode, t, &y, &f);
+    run.at_edge(&ode, t, &f);
     let mut g = event_values(gear, &ode.c, &ode.d, &y, &f);
     let (mut h, rtol) = match opts.method {
         Method::Dopri5 { rtol } => (1e-4f64.min(opts.max_step_s), rtol),
@@ -354,7 +402,11 @@ pub fn simulate(gear: &GearParams, landing: &LandingConditions, opts: &SolverOpt
             run.end = Some((EndReason::TimeLimit, None));
             break;
         }
-        let flight = if opts.exact_flights { flight_time_s(&c, landing, &ode.d, run.in_contact, &y) } else { None };
+        let flight = if opts.exact_flights && gear.ground.is_flat(c.forward_speed_mps) {
+            flight_time_s(&c, landing, &ode.d, run.in_contact, &y)
+        } else {
+            None
+        };
         if let Some(t_contact) = flight {
             // The whole flight in one step, ending at the contact event (or the time limit).
             let he = t_contact.min(opts.max_time_s - t);
@@ -367,7 +419,8 @@ pub fn simulate(gear: &GearParams, landing: &LandingConditions, opts: &SolverOpt
                 let n = (he / opts.max_step_s).ceil().max(1.0) as usize;
                 for i in 1..n {
                     let ys = step.dense.eval(i as f64 / n as f64);
-                    run.record_row(&ode, t + he * i as f64 / n as f64, &ys, &forces::evaluate(gear, &c, &ode.d, &ys));
+                    let ts = t + he * i as f64 / n as f64;
+                    run.record_row(&ode, ts, &ys, &forces::evaluate(gear, &c, &ode.d, ts, &ys));
                 }
             }
             let mut fired = [false; N_EVENTS];
@@ -379,7 +432,10 @@ pub fn simulate(gear: &GearParams, landing: &LandingConditions, opts: &SolverOpt
             h = h_start;
             continue;
         }
-        let h_try = h.min(opts.max_step_s).min(opts.max_time_s - t);
+        // Steps end at the bumps' edges (`Run::at_edge`).
+        let to_edge = run.t_edge - t;
+        let h_try = h.min(opts.max_step_s).min(opts.max_time_s - t).min(to_edge);
+        let at_edge = h_try == to_edge;
         // One step: new state, its forces and derivative, the dense output, the error norm.
         let step = take_step(&mut ode, opts.method, false, t, &y, &k, h_try);
         let (y1, f1, k1, dense) = (step.y, step.f, step.k, step.dense);
@@ -408,7 +464,7 @@ pub fn simulate(gear: &GearParams, landing: &LandingConditions, opts: &SolverOpt
                 roots[e] = ode::find_root(
                     |th| {
                         let ys = dense.eval(th);
-                        let fs = forces::evaluate(gear, &ode.c, &ode.d, &ys);
+                        let fs = forces::evaluate(gear, &ode.c, &ode.d, t + th * h_try, &ys);
                         event_values(gear, &ode.c, &ode.d, &ys, &fs)[e]
                     },
                     g[e],
@@ -430,18 +486,21 @@ pub fn simulate(gear: &GearParams, landing: &LandingConditions, opts: &SolverOpt
             h = h_next;
         } else {
             run.dense = [run.dense[1], Some((dense, t + h_try))];
-            let fm = ode.forces(&dense.eval(0.5));
+            let fm = ode.forces(t + 0.5 * h_try, &dense.eval(0.5));
             run.sample(&mut ode, t + 0.5 * h_try, &dense.eval(0.5), &fm);
-            t += h_try;
+            t = if at_edge { run.t_edge } else { t + h_try };
             y = y1;
             k = k1;
             run.sample(&mut ode, t, &y, &f1);
+            if at_edge {
+                run.at_edge(&ode, t, &f1);
+            }
             g = g1;
             h = h_next;
         }
         // Airborne with lift at least the weight and the centre of mass rising: it never returns.
         if run.end.is_none()
-            && y[ix::Z2] < 0.0
+            && ode.last.tire_deflection_m < 0.0
             && landing.lift_factor >= 1.0
             && c.m1 * y[ix::V1] + c.m2 * y[ix::V2] < 0.0
         {
@@ -489,6 +548,11 @@ pub fn simulate(gear: &GearParams, landing: &LandingConditions, opts: &SolverOpt
         max_stroke_rate_mps: p.best[metric::STROKE_RATE].max(0.0),
         max_upper_displacement_m: p.best[metric::UPPER_DISPLACEMENT],
         peak_drag_force_n: p.best[metric::DRAG_FORCE],
+        crossing: run.first_crossing.map(|(stroke_m, time_s)| Crossing {
+            load_increment_n: p.best[metric::CROSSING_INCREMENT],
+            stroke_m,
+            time_s,
+        }),
         strut_efficiency: if peak_strut > 0.0 && max_stroke > 0.0 {
             run.axial_work_at_max_stroke_j / (peak_strut * max_stroke)
         } else {
@@ -542,12 +606,14 @@ fn apply_events(
         }
     }
     if fired[ev::TIRE_PEAK] {
-        ode.d.tire_max_deflection_m = ode.d.tire_max_deflection_m.max(y[ix::Z2]);
+        ode.d.tire_max_deflection_m = ode.d.tire_max_deflection_m.max(f.tire_deflection_m);
     }
     if fired[ev::UPPER_LOWEST] {
         run.passed_lowest = true;
     }
-    if fired[ev::UPPER_HIGHEST] && run.passed_lowest && run.in_contact {
+    let g = &gear.ground;
+    let ground_ahead = ground::ahead(g, c.forward_speed_mps, ode.d.bumps_placed, ode.d.bump_shift_m, t);
+    if fired[ev::UPPER_HIGHEST] && run.passed_lowest && run.in_contact && !ground_ahead {
         run.end = Some((EndReason::Rebound, None));
     }
     if fired[ev::SPIN_UP] {
@@ -556,6 +622,12 @@ fn apply_events(
     }
     if fired[ev::END_STOP] && rising[ev::END_STOP] {
         run.bottomed = true;
+    }
+    if fired[ev::BUMP_MET] {
+        // Seed 003 §2.2: the first bump's start is under the fore spring as the stroke reaches s_b.
+        let x_fore = g.touchdown_position_m + c.forward_speed_mps * t + g.footprint_half_length_m;
+        ode.d.bumps_placed = true;
+        ode.d.bump_shift_m = x_fore - g.bumps[0].start_m;
     }
     if fired[ev::AIR_EXHAUSTED] {
         run.end = Some((EndReason::Failure, Some(Status::AirExhausted)));

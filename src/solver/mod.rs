@@ -11,4 +11,4 @@ pub mod peaks;
 pub mod turning;
 
 pub use landing::{DEFAULT_RTOL, Method, SolverOptions, simulate};
-pub use outcome::{Breakout, EndReason, HistoryRow, Outcome, Status, load_factors};
+pub use outcome::{Breakout, Crossing, EndReason, HistoryRow, Outcome, Status, load_factors};

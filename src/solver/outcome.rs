@@ -60,6 +60,8 @@ pub enum EndReason {
     ImpactLimit,
     /// The case failed (see its status).
     Failure,
+    /// The tire reached the end of the ground profile (`ground.roll_distance`).
+    ProfileEnd,
 }
 
 impl EndReason {
@@ -71,6 +73,7 @@ impl EndReason {
             EndReason::TimeLimit => "time_limit",
             EndReason::ImpactLimit => "impact_limit",
             EndReason::Failure => "failure",
+            EndReason::ProfileEnd => "profile_end",
         }
     }
 }
@@ -88,6 +91,19 @@ pub struct Breakout {
     pub accel_mps2: f64,
     /// Ground force, N.
     pub ground_force_n: f64,
+}
+
+/// The tire's crossings of the ground's bumps (arresting cables).
+#[derive(Clone, Copy, Debug, PartialEq)]
+pub struct Crossing {
+    /// Largest ground force during a crossing less the ground force at that crossing's start,
+    /// N: the load increment the bump adds over the landing's own load at the moment it is met
+    /// (while the landing load still rises, this includes that rise over the crossing's few ms).
+    pub load_increment_n: f64,
+    /// Stroke when the first bump was met (its start under the fore spring), m.
+    pub stroke_m: f64,
+    /// Time when the first bump was met, s.
+    pub time_s: f64,
 }
 
 /// One sample of a time history.
@@ -169,6 +185,9 @@ pub struct Outcome {
     pub max_upper_displacement_m: f64,
     /// Largest drag (spin-up) load, N.
     pub peak_drag_force_n: f64,
+    /// Bump (cable) crossings, if the tire met one: the largest ground-force increment and the
+    /// stroke at the first.
+    pub crossing: Option<Crossing>,
     /// Energy absorbed by the strut in compression / (peak strut force x max stroke).
     pub strut_efficiency: f64,
     /// Relative residual of the energy balance at the end of the case.
@@ -222,6 +241,10 @@ impl Outcome {
             ("energy_error", v(self.energy_error)),
             ("time_breakout_s", self.breakout.and_then(|b| v(b.time_s))),
             ("time_spin_up_s", self.time_spin_up_s.and_then(v)),
+            // Ground inputs (issue 5): arresting cables and runway bumps.
+            ("cable_crossing_load_increment_n", self.crossing.and_then(|c| v(c.load_increment_n))),
+            ("cable_crossing_stroke_m", self.crossing.and_then(|c| v(c.stroke_m))),
+            ("time_cable_crossing_s", self.crossing.and_then(|c| v(c.time_s))),
             ("end_time_s", Some(self.end_time_s)),
         ]
     }

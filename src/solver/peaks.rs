@@ -4,7 +4,7 @@
 //! vertex (dense output). Sampling only at accepted steps was found to be off by about 1e-3.
 
 /// Number of tracked metrics.
-pub const N_METRICS: usize = 9;
+pub const N_METRICS: usize = 10;
 
 /// Indices of the tracked metrics.
 pub mod metric {
@@ -26,6 +26,8 @@ pub mod metric {
     pub const DRAG_FORCE: usize = 7;
     /// Upper-mass displacement, m.
     pub const UPPER_DISPLACEMENT: usize = 8;
+    /// Ground force over its value at the start of the bump crossing under way, N (0 off a bump).
+    pub const CROSSING_INCREMENT: usize = 9;
 }
 
 /// Best value and a three-sample window of each metric.

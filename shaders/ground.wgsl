@@ -1,0 +1,153 @@
+// The ground under the tire: mirrors src/model/ground.rs function by function. The profile is
+// the invocation's private `gear.ground` (landing.wgsl). Loops over bumps and waves run to their
+// counts (lavapipe counts the passes, and a flat ground then costs none); the footprint's three
+// springs are a fixed-count loop.
+
+// mirrors model::ground::GroundParams::is_flat
+fn ground_is_flat(v_mps: f32) -> bool {
+    return (gear.ground.bump_len == 0u && gear.ground.wave_len == 0u) || v_mps <= 0.0;
+}
+
+// mirrors model::ground::contour_m for bump k: (elevation, slope)
+fn contour_m(k: u32, u_m: f32) -> vec2<f32> {
+    let length = gear.ground.bump_length_m[k];
+    let height = gear.ground.bump_height_m[k];
+    if u_m <= 0.0 || u_m >= length {
+        return vec2<f32>(0.0, 0.0);
+    }
+    if gear.ground.shape == GROUND_SHAPE_ENVELOPE {
+        let r = 0.5 * height;
+        let big_r = length * length / (8.0 * height);
+        let w = u_m - 0.5 * length;
+        let root = sqrt((big_r + r) * (big_r + r) - w * w);
+        // r - R + root without the cancellation.
+        return vec2<f32>((4.0 * big_r * r - w * w) / (root + big_r - r), -w / root);
+    }
+    if gear.ground.shape == GROUND_SHAPE_COSINE {
+        let kw = 2.0 * PI / length;
+        return vec2<f32>(0.5 * height * (1.0 - cos(kw * u_m)), 0.5 * height * kw * sin(kw * u_m));
+    }
+    // The table: the first point at or beyond u, at least 1 and at most n - 1, by a fixed-count loop.
+    let n = gear.ground.contour_len;
+    var i = n - 1u;
+    for (var q = MAX_CONTOUR_POINTS - 2u; q >= 1u; q--) {
+        if q + 1u < n && u_m <= gear.ground.contour_distance_m[q] {
+            i = q;
+        }
+    }
+    let dx = gear.ground.contour_distance_m[i] - gear.ground.contour_distance_m[i - 1u];
+    let slope = (gear.ground.contour_height_m[i] - gear.ground.contour_height_m[i - 1u]) / dx;
+    return vec2<f32>(gear.ground.contour_height_m[i - 1u] + slope * (u_m - gear.ground.contour_distance_m[i - 1u]), slope);
+}
+
+// mirrors model::ground::wavelength_m for wave j
+fn wavelength_m(j: u32, v_mps: f32) -> f32 {
+    if gear.ground.wave_wavelength_m[j] > 0.0 {
+        return gear.ground.wave_wavelength_m[j];
+    }
+    return v_mps / gear.ground.wave_frequency_hz[j];
+}
+
+// mirrors model::ground::elevation_m: (raw elevation, slope)
+fn elevation_m(v_mps: f32, placed: u32, shift_m: f32, x_m: f32) -> vec2<f32> {
+    var h = vec2<f32>(0.0, 0.0);
+    if placed != 0u {
+        for (var k = 0u; k < gear.ground.bump_len; k++) {
+            h += contour_m(k, x_m - gear.ground.bump_start_m[k] - shift_m);
+        }
+    }
+    for (var j = 0u; j < gear.ground.wave_len; j++) {
+        let kw = 2.0 * PI / wavelength_m(j, v_mps);
+        let a = gear.ground.wave_amplitude_m[j];
+        let arg = kw * x_m + gear.ground.wave_phase_rad[j];
+        h += vec2<f32>(a * sin(arg), a * kw * cos(arg));
+    }
+    return h;
+}
+
+// mirrors model::ground::spring_offsets_m, for spring i (fore, centre, aft)
+fn spring_offset_m(i: u32) -> f32 {
+    let b = gear.ground.footprint_half_length_m;
+    return select(select(-b, 0.0, i == 1u), b, i == 0u);
+}
+
+// mirrors model::ground::spring_weights, for spring i
+fn spring_weight(i: u32) -> f32 {
+    let side = 0.5 * (1.0 - gear.ground.footprint_centre_share);
+    return select(side, gear.ground.footprint_centre_share, i == 1u);
+}
+
+// mirrors model::ground::datum_m
+fn datum_m(v_mps: f32) -> f32 {
+    if ground_is_flat(v_mps) {
+        return 0.0;
+    }
+    let placed = u32(gear.ground.has_met_at_stroke == 0u);
+    var d = -3.4e38;
+    for (var i = 0u; i < N_SPRINGS; i++) {
+        d = max(d, elevation_m(v_mps, placed, 0.0, gear.ground.touchdown_position_m + spring_offset_m(i)).x);
+    }
+    return d;
+}
+
+// mirrors model::ground::next_edge_s; a huge time for none. EDGE_EPS is f32's resolution of a
+// time (f64: 1e-12).
+const EDGE_EPS: f32 = 1e-6;
+fn next_edge_s(v_mps: f32, placed: u32, shift_m: f32, t_s: f32) -> f32 {
+    var next = 3.4e38;
+    if ground_is_flat(v_mps) {
+        return next;
+    }
+    let after = t_s + EDGE_EPS * max(t_s, 1.0);
+    if gear.ground.has_roll_distance != 0u {
+        let te = gear.ground.roll_distance_m / v_mps;
+        if te > after {
+            next = te;
+        }
+    }
+    if placed != 0u {
+        for (var k = 0u; k < gear.ground.bump_len; k++) {
+            for (var i = 0u; i < N_SPRINGS; i++) {
+                for (var e = 0u; e < 2u; e++) {
+                    let edge = gear.ground.bump_start_m[k] + f32(e) * gear.ground.bump_length_m[k];
+                    let te = (edge + shift_m - spring_offset_m(i) - gear.ground.touchdown_position_m) / v_mps;
+                    if te > after && te < next {
+                        next = te;
+                    }
+                }
+            }
+        }
+    }
+    return next;
+}
+
+// mirrors model::ground::on_bump
+fn on_bump(v_mps: f32, placed: u32, shift_m: f32, t_s: f32) -> bool {
+    if ground_is_flat(v_mps) || placed == 0u {
+        return false;
+    }
+    let x = gear.ground.touchdown_position_m + v_mps * t_s;
+    var on = false;
+    for (var k = 0u; k < gear.ground.bump_len; k++) {
+        for (var i = 0u; i < N_SPRINGS; i++) {
+            let u = x + spring_offset_m(i) - gear.ground.bump_start_m[k] - shift_m;
+            on = on || (u > 0.0 && u < gear.ground.bump_length_m[k]);
+        }
+    }
+    return on;
+}
+
+// mirrors model::ground::ahead
+fn ground_ahead(v_mps: f32, placed: u32, shift_m: f32, t_s: f32) -> bool {
+    if ground_is_flat(v_mps) {
+        return false;
+    }
+    let x_aft = gear.ground.touchdown_position_m + v_mps * t_s - gear.ground.footprint_half_length_m;
+    var more = gear.ground.wave_len > 0u && gear.ground.has_roll_distance != 0u && v_mps * t_s < gear.ground.roll_distance_m;
+    if placed != 0u {
+        for (var k = 0u; k < gear.ground.bump_len; k++) {
+            more = more || x_aft < gear.ground.bump_start_m[k] + shift_m + gear.ground.bump_length_m[k];
+        }
+    }
+    return more;
+}
