@@ -121,6 +121,22 @@ fn next_edge_s(v_mps: f32, placed: u32, shift_m: f32, t_s: f32) -> f32 {
     return next;
 }
 
+// mirrors model::ground::time_limit_s
+fn time_limit_s(v_mps: f32, max_time_s: f32) -> f32 {
+    if gear.ground.has_roll_distance != 0u && !ground_is_flat(v_mps) {
+        return max(max_time_s, gear.ground.roll_distance_m / v_mps);
+    }
+    return max_time_s;
+}
+
+// mirrors model::ground::impact_limit
+fn impact_limit(v_mps: f32, max_impacts: u32) -> u32 {
+    if gear.ground.has_roll_distance != 0u && !ground_is_flat(v_mps) {
+        return 0xffffffffu;
+    }
+    return max_impacts;
+}
+
 // mirrors model::ground::on_bump
 fn on_bump(v_mps: f32, placed: u32, shift_m: f32, t_s: f32) -> bool {
     if ground_is_flat(v_mps) || placed == 0u {

@@ -270,9 +270,10 @@ fn simulate(landing: LandingConditions) -> CaseResult {
     strut_turning = turning_new(gate_n);
     run.in_contact = 1u;
     run.impacts = 1u;
-    run.max_impacts = opts.max_impacts;
+    run.max_impacts = impact_limit(c.forward_speed_mps, opts.max_impacts);
     run.failure = NO_STATUS;
 
+    let t_max = time_limit_s(c.forward_speed_mps, opts.max_time_s);
     var t = 0.0;
     var k = landing_rhs(t, y);
     var f = last;
@@ -310,13 +311,13 @@ fn simulate(landing: LandingConditions) -> CaseResult {
             run_end(END_FAILURE, STATUS_MAX_STEPS);
             break;
         }
-        if !redo && t >= opts.max_time_s * (1.0 - TIME_EPS) {
+        if !redo && t >= t_max * (1.0 - TIME_EPS) {
             run_end(END_TIME_LIMIT, NO_STATUS);
             break;
         }
         // Steps end at the bumps' edges (run_at_edge).
         let to_edge = run.t_edge - t;
-        var h_try = min(min(min(h, opts.max_step_s), opts.max_time_s - t), to_edge);
+        var h_try = min(min(min(h, opts.max_step_s), t_max - t), to_edge);
         var at_edge = h_try == to_edge;
         if redo {
             h_try = event_h;
@@ -330,7 +331,7 @@ fn simulate(landing: LandingConditions) -> CaseResult {
         if flight {
             // The whole flight in one step, accepted as a step redone to its contact event (or
             // ended by the time limit).
-            h_try = min(flight_s, opts.max_time_s - t);
+            h_try = min(flight_s, t_max - t);
             for (var e = 0u; e < N_EVENTS; e++) {
                 event_roots[e] = 2.0;
             }

@@ -19,6 +19,7 @@ use touchdown::engine::{CaseInput, CpuEngine, Engine};
 use touchdown::fatigue::spectrum::Bin;
 use touchdown::fatigue::{FORCES, RangeMeanMatrix, counting_sequence, gag_states, static_weight_n};
 use touchdown::gpu::GpuEngine;
+use touchdown::model::ground::{Bump, ContourShape, Wave};
 use touchdown::model::params::{GearParams, LandingConditions, OrificeTable, TireLaw};
 use touchdown::shipped;
 use touchdown::solver::turning::{TURNING_GATE_W, TurningPoints, turning_points};
@@ -141,7 +142,7 @@ fn case(i: u64) -> CaseInput {
 
 /// Metrics compared, with the magnitude below which a difference counts as absolute (a drag load
 /// of 0 N, a stroke rate of 0 m/s).
-const COMPARED: [(&str, f64); 10] = [
+const COMPARED: [(&str, f64); 12] = [
     ("peak_ground_force_n", 1.0),
     ("peak_strut_force_n", 1.0),
     ("peak_upper_accel_g", 1e-3),
@@ -152,6 +153,8 @@ const COMPARED: [(&str, f64); 10] = [
     ("max_upper_displacement_m", 1e-5),
     ("peak_drag_force_n", 1.0),
     ("strut_efficiency", 1e-3),
+    ("cable_crossing_load_increment_n", 1.0),
+    ("cable_crossing_stroke_m", 1e-5),
 ];
 
 /// Largest relative difference of the compared metrics, with the metric's name.
@@ -536,4 +539,99 @@ fn gpu_matches_cpu_reference_on_wahi_struts() {
         })
         .collect();
     compare_cases(&cases, |i| if i % 4 == 3 { "wahi-example, constant C_d2" } else { "wahi-example, Merritt C_d2" });
+}
+
+/// Arresting cables (seed 003): the shipped `a3j1-main` gear over the report's run matrix (sink
+/// 12-24 ft/s, forward speed 2300-3600 in/s, the 1.5 in cable met at 2-16 in of stroke by
+/// Bendix's event), half with the three-spring footprint and half a point contact; one case in
+/// four lays the cable at a deck position instead (touchdown 0.5-4 m before it), one in eight
+/// has a 1-cosine or a table contour. The criteria of the 10,000-case test.
+#[test]
+fn gpu_matches_cpu_reference_on_cable_crossings() {
+    let base = base("a3j1-main");
+    let cases: Vec<CaseInput> = (0..256u64)
+        .map(|i| {
+            let mut r = Mix(0xCAB1_0000 + i);
+            let mut gear = base;
+            let g = &mut gear.ground;
+            g.met_at_stroke_m = Some(r.uniform(2.0, 16.0) * 0.0254);
+            if i % 2 == 1 {
+                g.footprint_half_length_m = 0.0;
+            }
+            if i % 4 == 2 {
+                g.met_at_stroke_m = None;
+                g.touchdown_position_m = -r.uniform(0.5, 4.0);
+            }
+            if i % 8 == 3 {
+                g.shape = ContourShape::Cosine;
+                g.bumps[0] = Bump { start_m: -0.2, length_m: 0.4, height_m: 0.03 };
+            } else if i % 8 == 7 {
+                g.shape = ContourShape::Table;
+                g.contour_len = 4;
+                g.contour_distance_m[..4].copy_from_slice(&[0.0, 0.1, 0.25, 0.36]);
+                g.contour_height_m[..4].copy_from_slice(&[0.0, 0.03, 0.035, 0.0]);
+                g.bumps[0] = Bump { start_m: -0.18, length_m: 0.36, height_m: 0.0 };
+            }
+            let landing = LandingConditions {
+                sink_rate_mps: r.uniform(12.0, 24.0) * 0.3048,
+                lift_factor: r.uniform(0.9, 1.0),
+                forward_speed_mps: r.uniform(2300.0, 3600.0) * 0.0254,
+            };
+            CaseInput { gear, landing }
+        })
+        .collect();
+    compare_cases(&cases, |i| match i % 8 {
+        3 => "a3j1-main, cosine bump",
+        7 => "a3j1-main, contour table",
+        2 | 6 => "a3j1-main, cable at a deck position",
+        _ => "a3j1-main, cable met at a stroke",
+    });
+}
+
+/// Runways (TN D-8080's sinusoid, seed 002 §3.10; 1-cosine bumps and dips): the NACA 1154 gear
+/// rolling 5-15 m at 20-60 m/s over 0.0254 m at 3 Hz (with a second, shorter wave in half the
+/// cases), or over two 1-cosine bumps or dips; the case ends at the end of the profile. The
+/// criteria of the 10,000-case test.
+#[test]
+fn gpu_matches_cpu_reference_on_runways() {
+    let base = base("naca1154");
+    let cases: Vec<CaseInput> = (0..128u64)
+        .map(|i| {
+            let mut r = Mix(0x5AD0_0000 + i);
+            let mut gear = base;
+            let g = &mut gear.ground;
+            g.roll_distance_m = Some(r.uniform(5.0, 15.0));
+            if i % 2 == 0 {
+                g.wave_len = 1;
+                g.waves[0] =
+                    Wave { amplitude_m: 0.0254, wavelength_m: 0.0, frequency_hz: 3.0, phase_rad: r.uniform(0.0, 6.28) };
+                if i % 4 == 0 {
+                    g.wave_len = 2;
+                    g.waves[1] = Wave {
+                        amplitude_m: 0.005,
+                        wavelength_m: r.uniform(1.0, 4.0),
+                        frequency_hz: 0.0,
+                        phase_rad: 1.0,
+                    };
+                }
+            } else {
+                g.shape = ContourShape::Cosine;
+                g.bump_len = 2;
+                let sign = if i % 4 == 1 { 1.0 } else { -1.0 };
+                g.bumps[0] =
+                    Bump { start_m: r.uniform(1.0, 3.0), length_m: r.uniform(0.5, 3.0), height_m: sign * 0.04 };
+                g.bumps[1] = Bump { start_m: r.uniform(3.5, 4.5), length_m: 1.0, height_m: 0.02 };
+            }
+            let landing = LandingConditions {
+                sink_rate_mps: r.uniform(0.5, 2.5),
+                lift_factor: r.uniform(0.9, 1.0),
+                forward_speed_mps: r.uniform(20.0, 60.0),
+            };
+            CaseInput { gear, landing }
+        })
+        .collect();
+    compare_cases(
+        &cases,
+        |i| if i % 2 == 0 { "naca1154 on a sinusoidal runway" } else { "naca1154 over 1-cosine bumps" },
+    );
 }

@@ -239,6 +239,21 @@ pub fn next_edge_s(g: &GroundParams, v_mps: f64, placed: bool, shift_m: f64, t_s
     next
 }
 
+/// The time limit of a case: the solver's `max_time_s`, or longer, to reach the end of the
+/// profile's roll (a taxi run lasts seconds).
+pub fn time_limit_s(g: &GroundParams, v_mps: f64, max_time_s: f64) -> f64 {
+    match g.roll_distance_m {
+        Some(d) if !g.is_flat(v_mps) => max_time_s.max(d / v_mps),
+        _ => max_time_s,
+    }
+}
+
+/// The most tire contacts of a case: the solver's, or none on a profile with a roll distance,
+/// where the tire may leave a rough runway many times and the roll's end ends the case.
+pub fn impact_limit(g: &GroundParams, v_mps: f64, max_impacts: u32) -> u32 {
+    if g.roll_distance_m.is_some() && !g.is_flat(v_mps) { u32::MAX } else { max_impacts }
+}
+
 /// Whether some footprint spring is on a placed bump at time `t_s`.
 pub fn on_bump(g: &GroundParams, v_mps: f64, placed: bool, shift_m: f64, t_s: f64) -> bool {
     if g.is_flat(v_mps) || !placed {

@@ -372,13 +372,14 @@ pub fn simulate(gear: &GearParams, landing: &LandingConditions, opts: &SolverOpt
         energy_lost_j: 0.0,
         axial_work_at_max_stroke_j: 0.0,
         max_sampled_stroke_m: 0.0,
-        max_impacts: opts.max_impacts,
+        max_impacts: ground::impact_limit(&gear.ground, c.forward_speed_mps, opts.max_impacts),
         end: None,
         t_edge: f64::INFINITY,
         crossing_base_n: None,
         first_crossing: None,
     };
 
+    let t_max = ground::time_limit_s(&gear.ground, c.forward_speed_mps, opts.max_time_s);
     let mut t = 0.0;
     let mut k = ode.rhs(t, &y);
     let f = ode.last;
@@ -398,7 +399,7 @@ pub fn simulate(gear: &GearParams, landing: &LandingConditions, opts: &SolverOpt
             run.end = Some((EndReason::Failure, Some(Status::MaxSteps)));
             break;
         }
-        if t >= opts.max_time_s * (1.0 - 1e-12) {
+        if t >= t_max * (1.0 - 1e-12) {
             run.end = Some((EndReason::TimeLimit, None));
             break;
         }
@@ -409,7 +410,7 @@ pub fn simulate(gear: &GearParams, landing: &LandingConditions, opts: &SolverOpt
         };
         if let Some(t_contact) = flight {
             // The whole flight in one step, ending at the contact event (or the time limit).
-            let he = t_contact.min(opts.max_time_s - t);
+            let he = t_contact.min(t_max - t);
             let step = take_step(&mut ode, opts.method, true, t, &y, &k, he);
             steps += 1;
             // The recorded history gets the flight at the longest step's spacing (the motion
@@ -434,7 +435,7 @@ pub fn simulate(gear: &GearParams, landing: &LandingConditions, opts: &SolverOpt
         }
         // Steps end at the bumps' edges (`Run::at_edge`).
         let to_edge = run.t_edge - t;
-        let h_try = h.min(opts.max_step_s).min(opts.max_time_s - t).min(to_edge);
+        let h_try = h.min(opts.max_step_s).min(t_max - t).min(to_edge);
         let at_edge = h_try == to_edge;
         // One step: new state, its forces and derivative, the dense output, the error norm.
         let step = take_step(&mut ode, opts.method, false, t, &y, &k, h_try);
