@@ -1,7 +1,7 @@
 // The ground under the tire: mirrors src/model/ground.rs function by function. The profile is
-// the invocation's private `gear.ground` (landing.wgsl). Loops over bumps and waves run to their
-// counts (lavapipe counts the passes, and a flat ground then costs none); the footprint's three
-// springs are a fixed-count loop.
+// the invocation's private `gear.ground` (landing.wgsl). Loops run to their counts: lavapipe
+// counts every pass against its budget, and the evaluations between bumps (`Discrete::on_bump`)
+// and on flat ground take none.
 
 // mirrors model::ground::GroundParams::is_flat
 fn ground_is_flat(v_mps: f32) -> bool {
@@ -27,13 +27,11 @@ fn contour_m(k: u32, u_m: f32) -> vec2<f32> {
         let kw = 2.0 * PI / length;
         return vec2<f32>(0.5 * height * (1.0 - cos(kw * u_m)), 0.5 * height * kw * sin(kw * u_m));
     }
-    // The table: the first point at or beyond u, at least 1 and at most n - 1, by a fixed-count loop.
+    // The table: the first point at or beyond u, at least 1 and at most n - 1 (a loop that runs
+    // only here, on a table bump, and ends by its condition).
     let n = gear.ground.contour_len;
-    var i = n - 1u;
-    for (var q = MAX_CONTOUR_POINTS - 2u; q >= 1u; q--) {
-        if q + 1u < n && u_m <= gear.ground.contour_distance_m[q] {
-            i = q;
-        }
+    var i = 1u;
+    for (; i + 1u < n && u_m > gear.ground.contour_distance_m[i]; i++) {
     }
     let dx = gear.ground.contour_distance_m[i] - gear.ground.contour_distance_m[i - 1u];
     let slope = (gear.ground.contour_height_m[i] - gear.ground.contour_height_m[i - 1u]) / dx;
@@ -108,9 +106,11 @@ fn next_edge_s(v_mps: f32, placed: u32, shift_m: f32, t_s: f32) -> f32 {
     if placed != 0u {
         for (var k = 0u; k < gear.ground.bump_len; k++) {
             for (var i = 0u; i < N_SPRINGS; i++) {
-                for (var e = 0u; e < 2u; e++) {
-                    let edge = gear.ground.bump_start_m[k] + f32(e) * gear.ground.bump_length_m[k];
-                    let te = (edge + shift_m - spring_offset_m(i) - gear.ground.touchdown_position_m) / v_mps;
+                let table = gear.ground.shape == GROUND_SHAPE_TABLE;
+                let n_edges = select(2u, gear.ground.contour_len, table);
+                for (var e = 0u; e < n_edges; e++) {
+                    let u = select(f32(e) * gear.ground.bump_length_m[k], gear.ground.contour_distance_m[e], table);
+                    let te = (gear.ground.bump_start_m[k] + u + shift_m - spring_offset_m(i) - gear.ground.touchdown_position_m) / v_mps;
                     if te > after && te < next {
                         next = te;
                     }

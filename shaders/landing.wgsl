@@ -163,7 +163,8 @@ fn run_at_edge(t: f32, f: Forces) {
     let next = next_edge_s(v, disc.bumps_placed, disc.bump_shift_m, t);
     // Whether a spring is on a bump just after `t`.
     let probe = t + 0.5 * min(next - t, 1e-3);
-    if on_bump(v, disc.bumps_placed, disc.bump_shift_m, probe) {
+    disc.on_bump = u32(on_bump(v, disc.bumps_placed, disc.bump_shift_m, probe));
+    if disc.on_bump != 0u {
         if run.crossing == 0u {
             run.crossing = 1u;
             run.crossing_base_n = f.ground_force_n;
@@ -247,7 +248,7 @@ fn simulate(landing: LandingConditions) -> CaseResult {
     cc = case_constants(landing);
     let c = cc;
     let no_spin_up = landing.forward_speed_mps <= 0.0 || gear.tire.wheel_inertia_kg_m2 <= 0.0;
-    disc = Discrete(1u, 0.0, 1.0, 0.0, u32(no_spin_up), u32(gear.ground.has_met_at_stroke == 0u), 0.0);
+    disc = Discrete(1u, 0.0, 1.0, 0.0, u32(no_spin_up), u32(gear.ground.has_met_at_stroke == 0u), 0.0, 0u);
     evaluations = 0u;
     let v0 = landing.sink_rate_mps;
     var y = State();
@@ -388,7 +389,8 @@ fn simulate(landing: LandingConditions) -> CaseResult {
                     h_after_event = h_next;
                 } else {
                     g = g1;
-                    h = h_next;
+                    // A step cut short at an edge says nothing against the step the controller had.
+                    h = select(h_next, max(h_next, h), at_edge);
                 }
             }
         }
@@ -428,8 +430,9 @@ fn simulate(landing: LandingConditions) -> CaseResult {
                 k = landing_rhs(t, y);
                 f = last;
                 run_sample(t, y, f);
-                if fired[EV_BUMP_MET] != 0u {
-                    // The bumps were just laid under the footprint: the crossing starts here.
+                // The bumps were just laid under the footprint (the crossing starts here), or an
+                // event came at an edge (within next_edge_s's resolution).
+                if fired[EV_BUMP_MET] != 0u || t >= run.t_edge - EDGE_EPS * max(t, 1.0) {
                     run_at_edge(t, f);
                 }
                 g = event_values(cc, disc, y, f);

@@ -231,6 +231,7 @@ struct Discrete {
     spun_up: u32,
     bumps_placed: u32,
     bump_shift_m: f32,
+    on_bump: u32,
 }
 
 // ---- src/model/forces.rs ---------------------------------------------------------------------
@@ -284,15 +285,18 @@ fn drag_force_n(c: CaseConstants, d: Discrete, ground_force_n: f32) -> f32 {
 fn ground_contact(c: CaseConstants, d: Discrete, t_s: f32, z2: f32, v2: f32) -> vec3<f32> {
     let x_max = d.tire_max_deflection_m;
     let v = c.forward_speed_mps;
-    let flat = ground_is_flat(v);
+    // Between bumps without waves the ground is level (at the datum) under every spring.
+    let flat = ground_is_flat(v) || (d.on_bump == 0u && gear.ground.wave_len == 0u);
     let x = gear.ground.touchdown_position_m + v * t_s;
-    // One spring, unweighted, on flat ground or for a point contact: exactly F(z2 + h).
+    // One spring, unweighted, on level ground or for a point contact: exactly F(z2 + h).
     let single = flat || gear.ground.footprint_half_length_m <= 0.0;
     var delta = -3.4e38;
     var rate = 0.0;
     var force = 0.0;
-    for (var i = 0u; i < N_SPRINGS; i++) {
-        if !single || i == 1u {
+    let first = select(0u, 1u, single);
+    let last = select(N_SPRINGS, 2u, single);
+    for (var i = first; i < last; i++) {
+        {
             var h = vec2<f32>(0.0, 0.0);
             if !flat {
                 h = elevation_m(v, d.bumps_placed, d.bump_shift_m, x + spring_offset_m(i));

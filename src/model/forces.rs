@@ -97,17 +97,16 @@ pub fn ground_contact(
     let g = &gear.ground;
     let x_max = d.tire_max_deflection_m;
     let v = c.forward_speed_mps;
-    let flat = g.is_flat(v);
+    // Between bumps without waves the ground is level (at the datum) under every spring.
+    let flat = g.is_flat(v) || (!d.on_bump && g.wave_len == 0);
     let x = g.touchdown_position_m + v * t_s;
     let offsets = ground::spring_offsets_m(g);
     let weights = ground::spring_weights(g);
-    // One spring, unweighted, on flat ground or for a point contact: exactly F(z2 + h).
+    // One spring, unweighted, on level ground or for a point contact: exactly F(z2 + h).
     let single = flat || g.footprint_half_length_m <= 0.0;
     let (mut delta, mut rate, mut force) = (f64::NEG_INFINITY, 0.0, 0.0);
-    for i in 0..N_SPRINGS {
-        if single && i != 1 {
-            continue;
-        }
+    let springs = if single { 1..2 } else { 0..N_SPRINGS };
+    for i in springs {
         let (h, slope) =
             if flat { (0.0, 0.0) } else { ground::elevation_m(g, v, d.bumps_placed, d.bump_shift_m, x + offsets[i]) };
         let di = z2 + (h - c.ground_datum_m);

@@ -209,8 +209,9 @@ pub fn datum_m(g: &GroundParams, v_mps: f64) -> f64 {
 }
 
 /// Times after touchdown, later than `t_s`, at which a footprint spring reaches the start or the
-/// end of a placed bump, and the end of the roll: the earliest is returned (infinite if none).
-/// Steps end there, so that no step straddles (or skips) a bump.
+/// end of a placed bump (or any point of a contour table, where its slope jumps), and the end of
+/// the roll: the earliest is returned (infinite if none). Steps end there, so that no step
+/// straddles (or skips) a bump, and no peak's parabola spans a kink.
 pub fn next_edge_s(g: &GroundParams, v_mps: f64, placed: bool, shift_m: f64, t_s: f64) -> f64 {
     if g.is_flat(v_mps) {
         return f64::INFINITY;
@@ -227,8 +228,11 @@ pub fn next_edge_s(g: &GroundParams, v_mps: f64, placed: bool, shift_m: f64, t_s
     if placed {
         for b in &g.bumps[..g.bump_len] {
             for oi in spring_offsets_m(g) {
-                for edge in [b.start_m, b.start_m + b.length_m] {
-                    let te = (edge + shift_m - oi - g.touchdown_position_m) / v_mps;
+                let n_edges = if g.shape == ContourShape::Table { g.contour_len } else { 2 };
+                for e in 0..n_edges {
+                    let u =
+                        if g.shape == ContourShape::Table { g.contour_distance_m[e] } else { e as f64 * b.length_m };
+                    let te = (b.start_m + u + shift_m - oi - g.touchdown_position_m) / v_mps;
                     if te > after && te < next {
                         next = te;
                     }

@@ -51,4 +51,6 @@ pub struct Discrete {
     pub bumps_placed: bool,
     /// Shift of the bumps from their given positions along the deck, m (Bendix's placement).
     pub bump_shift_m: f64,
+    /// Some footprint spring is on a bump (set at the bumps' edges, between which it holds).
+    pub on_bump: bool,
 }

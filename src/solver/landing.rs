@@ -171,12 +171,13 @@ impl Run {
     /// A footprint spring at a bump's edge, Bendix's placement, or the start: a crossing begins
     /// (its base force is taken) or ends, the roll may have reached its end, and the next edge
     /// is found. No parabola spans an edge: the contour's curvature jumps there.
-    fn at_edge(&mut self, ode: &LandingOde, t: f64, f: &Forces) {
+    fn at_edge(&mut self, ode: &mut LandingOde, t: f64, f: &Forces) {
         let (g, v, d) = (&ode.gear.ground, ode.c.forward_speed_mps, &ode.d);
         let next = ground::next_edge_s(g, v, d.bumps_placed, d.bump_shift_m, t);
         // Whether a spring is on a bump just after `t` (inside the interval up to the next edge).
         let probe = t + 0.5 * (next - t).min(1e-3);
-        if ground::on_bump(g, v, d.bumps_placed, d.bump_shift_m, probe) {
+        ode.d.on_bump = ground::on_bump(g, v, d.bumps_placed, d.bump_shift_m, probe);
+        if ode.d.on_bump {
             if self.crossing_base_n.is_none() {
                 self.crossing_base_n = Some(f.ground_force_n);
                 self.first_crossing.get_or_insert((f.stroke_m, t));
@@ -338,6 +339,7 @@ pub fn simulate(gear: &GearParams, landing: &LandingConditions, opts: &SolverOpt
         spun_up: no_spin_up,
         bumps_placed: gear.ground.met_at_stroke_m.is_none(),
         bump_shift_m: 0.0,
+        on_bump: false,
     };
     let mut ode = LandingOde { gear, c, d, last: Forces::default(), evaluations: 0 };
     let v0 = landing.sink_rate_mps;
@@ -384,7 +386,7 @@ pub fn simulate(gear: &GearParams, landing: &LandingConditions, opts: &SolverOpt
     let mut k = ode.rhs(t, &y);
     let f = ode.last;
     run.sample(&mut ode, t, &y, &f);
-    run.at_edge(&ode, t, &f);
+    run.at_edge(&mut ode, t, &f);
     let mut g = event_values(gear, &ode.c, &ode.d, &y, &f);
     let (mut h, rtol) = match opts.method {
         Method::Dopri5 { rtol } => (1e-4f64.min(opts.max_step_s), rtol),
@@ -484,6 +486,11 @@ pub fn simulate(gear: &GearParams, landing: &LandingConditions, opts: &SolverOpt
             // lie a hair before the root).
             let rising: [bool; N_EVENTS] = std::array::from_fn(|e| g[e] < 0.0);
             (t, y, k, g) = finish_at_event(&mut ode, &mut run, t, he, step, &fired, &rising);
+            // An event at an edge (within next_edge_s's resolution) is the edge too.
+            if t >= run.t_edge - 1e-12 * t.max(1.0) {
+                let f = ode.last;
+                run.at_edge(&mut ode, t, &f);
+            }
             h = h_next;
         } else {
             run.dense = [run.dense[1], Some((dense, t + h_try))];
@@ -494,10 +501,11 @@ pub fn simulate(gear: &GearParams, landing: &LandingConditions, opts: &SolverOpt
             k = k1;
             run.sample(&mut ode, t, &y, &f1);
             if at_edge {
-                run.at_edge(&ode, t, &f1);
+                run.at_edge(&mut ode, t, &f1);
             }
             g = g1;
-            h = h_next;
+            // A step cut short at an edge says nothing against the step the controller had.
+            h = if at_edge { h_next.max(h) } else { h_next };
         }
         // Airborne with lift at least the weight and the centre of mass rising: it never returns.
         if run.end.is_none()
