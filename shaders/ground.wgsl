@@ -137,6 +137,11 @@ fn impact_limit(v_mps: f32, max_impacts: u32) -> u32 {
     return max_impacts;
 }
 
+// mirrors model::ground::level_from_now (no edge ahead: next_edge_s's huge time)
+fn level_from_now(v_mps: f32, placed: u32, on_bump_now: u32, t_edge_s: f32) -> bool {
+    return ground_is_flat(v_mps) || (gear.ground.wave_len == 0u && placed != 0u && on_bump_now == 0u && t_edge_s >= 3.4e38);
+}
+
 // mirrors model::ground::on_bump
 fn on_bump(v_mps: f32, placed: u32, shift_m: f32, t_s: f32) -> bool {
     if ground_is_flat(v_mps) || placed == 0u {

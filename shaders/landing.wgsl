@@ -325,7 +325,7 @@ fn simulate(landing: LandingConditions) -> CaseResult {
             at_edge = false;
         }
         var flight_s = -1.0;
-        if !redo && opts.exact_flights != 0u && ground_is_flat(c.forward_speed_mps) {
+        if !redo && opts.exact_flights != 0u && level_from_now(c.forward_speed_mps, disc.bumps_placed, disc.on_bump, run.t_edge) {
             flight_s = flight_time_s(c, landing, y);
         }
         let flight = flight_s >= 0.0;

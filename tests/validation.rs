@@ -36,6 +36,14 @@ fn wahi_exact_checks() {
     assert_all_pass("Wahi", validate::wahi::checks(), 10);
 }
 
+/// Bendix SN-64-1 (seed 003 V9-V11, §2.1, §1.2, V15) and the exact ground checks (a passed
+/// cable is the flat deck bit for bit; a rigid gear over a sinusoid is the closed-form forced
+/// oscillation).
+#[test]
+fn ground_inputs_bendix_and_exact_checks() {
+    assert_all_pass("ground", validate::ground::checks(), 14);
+}
+
 /// Default settings: every peak within 0.1 % of a 1e-10 run; energy closed to 1e-6 there.
 #[test]
 fn default_settings_converge_to_the_tight_reference() {

@@ -258,6 +258,13 @@ pub fn impact_limit(g: &GroundParams, v_mps: f64, max_impacts: u32) -> u32 {
     if g.roll_distance_m.is_some() && !g.is_flat(v_mps) { u32::MAX } else { max_impacts }
 }
 
+/// Whether the ground stays level under the tire for the rest of the case: flat, or no waves,
+/// no spring on a bump, no edge ahead (`t_edge` infinite) and no bump still to be placed. A
+/// bounce's flight can then be taken as one exact step.
+pub fn level_from_now(g: &GroundParams, v_mps: f64, placed: bool, on_bump: bool, t_edge_s: f64) -> bool {
+    g.is_flat(v_mps) || (g.wave_len == 0 && placed && !on_bump && t_edge_s == f64::INFINITY)
+}
+
 /// Whether some footprint spring is on a placed bump at time `t_s`.
 pub fn on_bump(g: &GroundParams, v_mps: f64, placed: bool, shift_m: f64, t_s: f64) -> bool {
     if g.is_flat(v_mps) || !placed {

@@ -405,11 +405,10 @@ pub fn simulate(gear: &GearParams, landing: &LandingConditions, opts: &SolverOpt
             run.end = Some((EndReason::TimeLimit, None));
             break;
         }
-        let flight = if opts.exact_flights && gear.ground.is_flat(c.forward_speed_mps) {
-            flight_time_s(&c, landing, &ode.d, run.in_contact, &y)
-        } else {
-            None
-        };
+        let d = &ode.d;
+        let level = ground::level_from_now(&gear.ground, c.forward_speed_mps, d.bumps_placed, d.on_bump, run.t_edge);
+        let flight =
+            if opts.exact_flights && level { flight_time_s(&c, landing, &ode.d, run.in_contact, &y) } else { None };
         if let Some(t_contact) = flight {
             // The whole flight in one step, ending at the contact event (or the time limit).
             let he = t_contact.min(t_max - t);

@@ -3,6 +3,7 @@
 //! source. `touchdown validate` prints them; the tests assert that they pass.
 pub mod check;
 pub mod convergence;
+pub mod ground;
 pub mod naca1154;
 pub mod runs;
 pub mod theisen;
@@ -16,6 +17,7 @@ pub fn all() -> Vec<Check> {
     checks.extend(crate::analytic::checks());
     checks.extend(theisen::checks());
     checks.extend(wahi::checks());
+    checks.extend(ground::checks());
     checks.extend(convergence::checks());
     checks
 }
