@@ -378,6 +378,30 @@ const CASES: &[(&str, &[&str], &str, &str)] = &[
     ),
     ("campaigns/zero_cases.toml", &["campaigns/zero_cases.toml"], "cases", "cases is 0: give at least one case"),
     (
+        "gears/ground_contour_not_level.toml",
+        &["gears/ground_contour_not_level.toml"],
+        "ground.contour_height",
+        "must be 0 at both ends (a bump rises from the deck)",
+    ),
+    (
+        "gears/ground_cosine_with_diameter.toml",
+        &["gears/ground_cosine_with_diameter.toml"],
+        "ground.bumps[0].diameter",
+        "is for a cable (bump_shape = \"cable\"); a cosine bump has a height",
+    ),
+    (
+        "gears/ground_met_beyond_stroke.toml",
+        &["gears/ground_met_beyond_stroke.toml"],
+        "ground.met_at_stroke",
+        "is not below strut.max_stroke (0.1524 m): the strut could never reach it",
+    ),
+    (
+        "gears/ground_waves_without_roll.toml",
+        &["gears/ground_waves_without_roll.toml"],
+        "ground.roll_distance",
+        "a runway of waves has no end of its own",
+    ),
+    (
         "gears/air_volume_too_small.toml",
         &["gears/air_volume_too_small.toml"],
         "strut.air_volume",

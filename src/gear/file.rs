@@ -156,7 +156,7 @@ pub(crate) fn read_file(table: &Table, path: &Path) -> Result<GearFile, GearErro
     let strut = read_strut(&top.require_table("strut")?, &mass)?;
     let tire = read_tire(&top.require_table("tire")?)?;
     let ground = match top.table("ground")? {
-        Some(sec) => read_ground(&sec, &tire)?,
+        Some(sec) => read_ground(&sec, &tire, strut.max_stroke_m)?,
         None => GroundParams::FLAT,
     };
     let landing = match top.table("landing")? {

@@ -13,8 +13,9 @@ use crate::model::ground::{
 };
 use crate::model::params::TireParams;
 
-/// Reads `[ground]`; `tire` gives the radius of the cable envelope.
-pub(crate) fn read_ground(sec: &Section, tire: &TireParams) -> Result<GroundParams, GearError> {
+/// Reads `[ground]`; `tire` gives the radius of the cable envelope, `max_stroke_m` the strut's
+/// stroke (a cable met beyond it could never be met).
+pub(crate) fn read_ground(sec: &Section, tire: &TireParams, max_stroke_m: f64) -> Result<GroundParams, GearError> {
     let mut g = GroundParams::FLAT;
     if let Some(v) = sec.quantity("touchdown_position")? {
         g.touchdown_position_m = v.v;
@@ -56,6 +57,14 @@ pub(crate) fn read_ground(sec: &Section, tire: &TireParams) -> Result<GroundPara
         let s = sec.check(&v, Bound::Positive)?;
         if g.bump_len == 0 {
             return Err(sec.bad(&v.key, "places the bumps when the stroke reaches it, but [[ground.bumps]] gives none"));
+        }
+        if s >= max_stroke_m {
+            let problem = format!(
+                "{} is not below strut.max_stroke ({} m): the strut could never reach it",
+                v.shown,
+                sig4(max_stroke_m)
+            );
+            return Err(sec.bad(&v.key, problem));
         }
         g.met_at_stroke_m = Some(s);
     }
