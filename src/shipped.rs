@@ -5,13 +5,14 @@ use crate::gear::{GearError, GearFile, parse_gear};
 use std::path::Path;
 
 /// (path relative to the repository, contents) of every shipped gear file.
-pub const GEARS: [(&str, &str); 6] = [
+pub const GEARS: [(&str, &str); 7] = [
     ("campaigns/gears/naca1154.toml", include_str!("../campaigns/gears/naca1154.toml")),
     ("campaigns/gears/naca1154-fig3a.toml", include_str!("../campaigns/gears/naca1154-fig3a.toml")),
     ("campaigns/gears/theisen.toml", include_str!("../campaigns/gears/theisen.toml")),
     ("campaigns/gears/wahi-example.toml", include_str!("../campaigns/gears/wahi-example.toml")),
     ("campaigns/gears/a3j1-main.toml", include_str!("../campaigns/gears/a3j1-main.toml")),
     ("campaigns/gears/naca1154-rollout.toml", include_str!("../campaigns/gears/naca1154-rollout.toml")),
+    ("campaigns/gears/naca1154-rough-runway.toml", include_str!("../campaigns/gears/naca1154-rough-runway.toml")),
 ];
 
 /// Load the shipped gear `name` (file stem, e.g. "naca1154") with overrides `KEY=VALUE`.

@@ -428,19 +428,22 @@ impl Campaign {
 
     /// The case to integrate for input values `values` (from `draw`).
     pub fn case_input(&self, case: u64, values: &[f64]) -> Result<CaseInput, CampaignError> {
-        let (gear, landing) = self
+        let (mut gear, landing) = self
             .template
             .apply(&self.setters, values)
             .map_err(|source| CampaignError::Case { case_id: case, source: Box::new(source) })?;
+        // A random runway's phases come from the case's own stream, after its inputs' words.
+        crate::gear::draw_phases(&mut gear.ground, self.seed, case, self.inputs.len());
         Ok(CaseInput { gear, landing })
     }
 
     /// The case through the gear reader, as `touchdown case --set KEY=VALUE` gives it.
     pub fn case_input_exact(&self, case: u64, values: &[f64]) -> Result<CaseInput, CampaignError> {
-        let (gear, landing) = self
+        let (mut gear, landing) = self
             .template
             .apply_exact(&self.setters, values)
             .map_err(|source| CampaignError::Case { case_id: case, source: Box::new(source) })?;
+        crate::gear::draw_phases(&mut gear.ground, self.seed, case, self.inputs.len());
         Ok(CaseInput { gear, landing })
     }
 }

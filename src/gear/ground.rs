@@ -6,6 +6,8 @@
 //! 2 sqrt(2 R d) long (`model::ground::envelope_length_m`; 14.85 in for seed 003's 1.5 in cable
 //! under the A3J-1's 18.38 in tire, against the report's "about 14 in", §2.1).
 
+use std::f64::consts::PI;
+
 use super::error::GearError;
 use super::reader::{Bound, Section, sig4};
 use crate::model::ground::{
@@ -76,6 +78,11 @@ pub(crate) fn read_ground(sec: &Section, tire: &TireParams, max_stroke_m: f64) -
         g.waves[i] = read_wave(w)?;
     }
     g.wave_len = waves.len();
+    g.random_waves_from = g.wave_len;
+    if let Some(r) = sec.table("roughness")? {
+        read_roughness(&r, &mut g)?;
+        draw_phases(&mut g, 0, 0, 0);
+    }
     match sec.quantity("roll_distance")? {
         Some(v) => {
             let d = sec.check(&v, Bound::Positive)?;
@@ -166,6 +173,62 @@ fn read_bump(sec: &Section, shape: ContourShape, tire: &TireParams, table_length
         }
     };
     Ok(Bump { start_m: centre - 0.5 * length_m, length_m, height_m })
+}
+
+/// Reference spatial frequency n0 of the roughness PSD, cycle/m (ISO 8608).
+pub const PSD_REFERENCE_CYCLES_PER_M: f64 = 0.1;
+
+/// `[ground.roughness]`: N sinusoids over [1 / max_wavelength, 1 / min_wavelength] in equal
+/// logarithmic bands; band k, centred (geometrically) at n_k and dn_k wide, gets the amplitude
+/// sqrt(2 G(n_k) dn_k), so the sum has the PSD's variance in each band (its phases are drawn per
+/// case: `draw_phases`). seed 002 §3.10 [X]: an engine choice, not TN content.
+fn read_roughness(sec: &Section, g: &mut GroundParams) -> Result<(), GearError> {
+    let g0 = sec.check(&sec.require_quantity("psd")?, Bound::Positive)?;
+    let w = sec.number_in("waviness", Bound::Positive)?.unwrap_or(2.0);
+    let lo = sec.check(&sec.require_quantity("min_wavelength")?, Bound::Positive)?;
+    let hi_val = sec.require_quantity("max_wavelength")?;
+    let hi = sec.check(&hi_val, Bound::Positive)?;
+    if hi <= lo {
+        return Err(sec.bad(&hi_val.key, format!("must exceed min_wavelength ({} m), got {}", sig4(lo), hi_val.shown)));
+    }
+    let room = MAX_WAVES - g.wave_len;
+    let n =
+        sec.require_number("sinusoids", Bound::Range { lo: 1.0, lo_open: false, hi: room as f64, hi_open: false })?;
+    if n.fract() != 0.0 {
+        return Err(sec.bad(sec.key("sinusoids"), format!("must be a whole number, got {n}")));
+    }
+    let n = n as usize;
+    let (n_lo, n_hi) = (1.0 / hi, 1.0 / lo);
+    for k in 0..n {
+        let e0 = n_lo * (n_hi / n_lo).powf(k as f64 / n as f64);
+        let e1 = n_lo * (n_hi / n_lo).powf((k + 1) as f64 / n as f64);
+        let nk = (e0 * e1).sqrt();
+        let psd = g0 * (nk / PSD_REFERENCE_CYCLES_PER_M).powf(-w);
+        g.waves[g.wave_len + k] = Wave {
+            amplitude_m: (2.0 * psd * (e1 - e0)).sqrt(),
+            wavelength_m: 1.0 / nk,
+            frequency_hz: 0.0,
+            phase_rad: 0.0,
+        };
+    }
+    g.wave_len += n;
+    Ok(())
+}
+
+/// Draws the phases of the roughness sinusoids of `g` from the random stream of case `case` of
+/// master seed `seed` (`campaign::sampling`: `ChaCha8Rng::seed_from_u64(seed)`, stream `case`),
+/// after the `skip` words its inputs take: one word each, uniform in [0, 2 pi). A gear file read
+/// alone (`touchdown case`) has the phases of case 0 of seed 0.
+pub fn draw_phases(g: &mut GroundParams, seed: u64, case: u64, skip: usize) {
+    use rand_core::{Rng, SeedableRng};
+    let mut rng = rand_chacha::ChaCha8Rng::seed_from_u64(seed);
+    rng.set_stream(case);
+    for _ in 0..skip {
+        rng.next_u64();
+    }
+    for w in &mut g.waves[g.random_waves_from..g.wave_len] {
+        w.phase_rad = 2.0 * PI * ((rng.next_u64() >> 11) as f64 / (1u64 << 53) as f64);
+    }
 }
 
 fn read_wave(sec: &Section) -> Result<Wave, GearError> {

@@ -28,6 +28,7 @@ mod tests;
 pub use dimension::Dimension;
 pub use error::{GearError, QuantityError};
 pub use file::{DesignSpec, GearFile, LandingSpec, LoadFactorKind, load_gear, parse_gear};
+pub use ground::{PSD_REFERENCE_CYCLES_PER_M, draw_phases};
 pub use overrides::split_assignment;
 pub use quantity::parse_quantity;
 pub use template::{GearTemplate, Setter};

@@ -175,6 +175,16 @@ pub(crate) const WAVE: &[Field] = &[
     f("phase", Quantity(D::Angle)),
 ];
 
+/// `[ground.roughness]`: a random runway from a roughness PSD G(n) = psd (n / n0)^-waviness,
+/// n0 = 0.1 cycle/m (the ISO 8608 form), as a sum of sinusoids.
+pub(crate) const ROUGHNESS: &[Field] = &[
+    f("psd", Quantity(D::Volume)),
+    f("waviness", Number),
+    f("min_wavelength", Quantity(D::Length)),
+    f("max_wavelength", Quantity(D::Length)),
+    f("sinusoids", Number),
+];
+
 /// `[ground]`: the profile under the tire (seed 003 §2, seed 002 §3.10).
 pub(crate) const GROUND: &[Field] = &[
     f("touchdown_position", Quantity(D::Length)),
@@ -187,6 +197,7 @@ pub(crate) const GROUND: &[Field] = &[
     f("contour_height", Quantities(D::Length)),
     f("bumps", Tables(BUMP)),
     f("waves", Tables(WAVE)),
+    f("roughness", Kind::Table(ROUGHNESS)),
 ];
 
 /// The top level of a gear file.

@@ -92,6 +92,9 @@ pub struct GroundParams {
     pub waves: [Wave; MAX_WAVES],
     /// Distance rolled after touchdown at which the case ends (the end of the profile), m.
     pub roll_distance_m: Option<f64>,
+    /// The waves from this index on are a roughness PSD's, their phases drawn per case
+    /// (`wave_len`: none).
+    pub random_waves_from: usize,
 }
 
 impl GroundParams {
@@ -110,6 +113,7 @@ impl GroundParams {
         wave_len: 0,
         waves: [Wave { amplitude_m: 0.0, wavelength_m: 0.0, frequency_hz: 0.0, phase_rad: 0.0 }; MAX_WAVES],
         roll_distance_m: None,
+        random_waves_from: 0,
     };
 
     /// Whether the tire meets no profile at forward speed `v_mps` (a tire that does not roll

@@ -21,7 +21,36 @@ pub fn checks() -> Vec<Check> {
     a3j1_findings(&mut c);
     passed_cable_is_flat(&mut c);
     sinusoid_forced_oscillation(&mut c);
+    roughness_psd(&mut c);
     c
+}
+
+/// The shipped random runway: for G(n) = G0 (n/n0)^-2 the sinusoids' variance sum A_k^2 / 2
+/// equals the PSD's integral G0 n0^2 (1/n_lo - 1/n_hi) exactly (band centres geometric), and
+/// each case's phases are its own and reproducible.
+fn roughness_psd(c: &mut Vec<Check>) {
+    let g = gear("naca1154-rough-runway", &[]).ground;
+    let n0 = crate::gear::PSD_REFERENCE_CYCLES_PER_M;
+    let variance: f64 = g.waves[..g.wave_len].iter().map(|w| 0.5 * w.amplitude_m * w.amplitude_m).sum();
+    c.push(Check::value(
+        "ground: roughness",
+        "variance of the 16 sinusoids, m^2",
+        64e-6 * n0 * n0 * (50.0 - 0.5),
+        "exact: integral of G(n) over 1/50..1/0.5 cycle/m",
+        variance,
+        Tolerance::Relative(1e-12),
+    ));
+    let phases = |case: u64| {
+        let mut h = g;
+        crate::gear::draw_phases(&mut h, 8608, case, 1);
+        h.waves.map(|w| w.phase_rad)
+    };
+    c.push(Check::finding(
+        "ground: roughness",
+        "each case draws its own phases, the same on every draw",
+        "campaign generator (case i owns stream i)",
+        phases(3) == phases(3) && phases(3) != phases(4),
+    ));
 }
 
 /// F4H-1 lags (seed 003 §1.2, [R] form): Delta t1 = lambda / (2 v); Delta t2 as printed,
