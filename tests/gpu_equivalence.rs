@@ -542,7 +542,7 @@ fn gpu_matches_cpu_reference_on_wahi_struts() {
 }
 
 /// Arresting cables (seed 003): the shipped `a3j1-main` gear over the report's run matrix (sink
-/// 12-21 of its 12-24 ft/s, forward speed 2300-3600 in/s, the 1.5 in cable met at 2-16 in of stroke by
+/// 12-24 ft/s, forward speed 2300-3600 in/s, the 1.5 in cable met at 2-16 in of stroke by
 /// Bendix's event), half with the three-spring footprint and half a point contact; one case in
 /// four lays the cable at a deck position instead (touchdown 0.5-4 m before it), one in eight
 /// has a 1-cosine or a table contour. The criteria of the 10,000-case test.
@@ -573,9 +573,7 @@ fn gpu_matches_cpu_reference_on_cable_crossings() {
                 g.bumps[0] = Bump { start_m: -0.18, length_m: 0.36, height_m: 0.0 };
             }
             let landing = LandingConditions {
-                // 12-21 ft/s: beyond, this gear bottoms, and its end-stop steps exceed lavapipe's
-                // loop budget (a flat deck too).
-                sink_rate_mps: r.uniform(12.0, 21.0) * 0.3048,
+                sink_rate_mps: r.uniform(12.0, 24.0) * 0.3048,
                 // Lift = weight, as the gear file assumes: lift below it bounces the gear off
                 // the deck to the time limit, beyond lavapipe's loop budget.
                 lift_factor: 1.0,

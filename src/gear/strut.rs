@@ -373,7 +373,7 @@ fn pin_areas(pin: &Section) -> Result<PinAreas, GearError> {
                 return Err(pin.bad(pin.key("clearance"), problem));
             }
             if pin.has("clearance") {
-                return pin_clearances(pin, &hole.shown, d_hole);
+                return pin_clearances(pin, &hole, d_hole);
             }
             let pins = pin.require_quantities("pin_diameter")?;
             let mut values = Vec::with_capacity(pins.len());
@@ -387,7 +387,7 @@ fn pin_areas(pin: &Section) -> Result<PinAreas, GearError> {
                     );
                     return Err(pin.bad(&p.key, problem));
                 }
-                values.push(PI / 4.0 * (d_hole * d_hole - d_pin * d_pin));
+                values.push(finite_area(pin, &hole, PI / 4.0 * (d_hole * d_hole - d_pin * d_pin))?);
             }
             Ok(PinAreas { key: pin.key("pin_diameter"), values, orifice_diameter_m: d_hole })
         }
@@ -396,7 +396,7 @@ fn pin_areas(pin: &Section) -> Result<PinAreas, GearError> {
 
 /// The annulus of each diametral clearance Delta D in (0, D_0]: A_n = pi/4 Delta D (2 D_0 -
 /// Delta D), seed 004 eq. (22) [S].
-fn pin_clearances(pin: &Section, hole_shown: &str, d_hole: f64) -> Result<PinAreas, GearError> {
+fn pin_clearances(pin: &Section, hole: &Val, d_hole: f64) -> Result<PinAreas, GearError> {
     let clearances = pin.require_quantities("clearance")?;
     let mut values = Vec::with_capacity(clearances.len());
     for c in &clearances {
@@ -405,11 +405,21 @@ fn pin_clearances(pin: &Section, hole_shown: &str, d_hole: f64) -> Result<PinAre
             let problem = format!(
                 "the clearance ({}) exceeds the orifice_diameter ({hole_shown}): the clearance is orifice_diameter \
                  - pin_diameter, at most the hole itself",
-                c.shown
+                c.shown,
+                hole_shown = hole.shown
             );
             return Err(pin.bad(&c.key, problem));
         }
-        values.push(PI / 4.0 * dd * (2.0 * d_hole - dd));
+        values.push(finite_area(pin, &hole, PI / 4.0 * dd * (2.0 * d_hole - dd))?);
     }
     Ok(PinAreas { key: pin.key("clearance"), values, orifice_diameter_m: d_hole })
+}
+
+/// A net area from the hole's diameter, if it is a finite number (a hole of 1e300 in is not).
+fn finite_area(pin: &Section, hole: &Val, area_m2: f64) -> Result<f64, GearError> {
+    if area_m2.is_finite() {
+        Ok(area_m2)
+    } else {
+        Err(pin.bad(&hole.key, format!("{} gives a net orifice area beyond any number: give a real hole", hole.shown)))
+    }
 }
