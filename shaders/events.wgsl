@@ -17,10 +17,7 @@ alias Events = array<f32, N_EVENTS>;
 
 // mirrors solver::events::event_values
 fn event_values(c: CaseConstants, d: Discrete, y: State, f: Forces) -> Events {
-    var e = Events();
-    for (var i = 0u; i < N_EVENTS; i++) {
-        e[i] = 1.0;
-    }
+    var e = INACTIVE_EVENTS;
     e[EV_CONTACT] = f.tire_deflection_m;
     if f.tire_deflection_m > 0.0 {
         e[EV_TIRE_PEAK] = f.tire_deflection_rate_mps;
@@ -75,7 +72,7 @@ fn event_forces(c: CaseConstants, d: Discrete, t_s: f32, y: State) -> Forces {
     var f = Forces();
     f.stroke_m = (y[IX_Z1] - y[IX_Z2]) / c.cos_phi;
     f.stroke_rate_mps = (y[IX_V1] - y[IX_V2]) / c.cos_phi;
-    let contact = ground_contact(c, d, t_s, y[IX_Z2], y[IX_V2]);
+    let contact = ground_contact(c, d, t_s, y[IX_Z2], y[IX_V2], d.locked != 0u);
     f.tire_deflection_m = contact.x;
     f.tire_deflection_rate_mps = contact.y;
     if d.locked != 0u {

@@ -281,32 +281,40 @@ fn drag_force_n(c: CaseConstants, d: Discrete, ground_force_n: f32) -> f32 {
     return gear.tire.skid_friction * ground_force_n;
 }
 
-// mirrors model::forces::ground_contact: (deflection, its rate, force)
-fn ground_contact(c: CaseConstants, d: Discrete, t_s: f32, z2: f32, v2: f32) -> vec3<f32> {
+// mirrors model::forces::ground_contact: (deflection, its rate, force); without `with_force`
+// (event_forces of a free strut, where no event reads the force) the tire law is not evaluated,
+// as its loops would count against lavapipe's budget at every root-finder iteration.
+fn ground_contact(c: CaseConstants, d: Discrete, t_s: f32, z2: f32, v2: f32, with_force: bool) -> vec3<f32> {
     let x_max = d.tire_max_deflection_m;
     let v = c.forward_speed_mps;
     // Between bumps without waves the ground is level (at the datum) under every spring.
     let flat = ground_is_flat(v) || (d.on_bump == 0u && gear.ground.wave_len == 0u);
     let x = gear.ground.touchdown_position_m + v * t_s;
-    // One spring, unweighted, on level ground or for a point contact: exactly F(z2 + h).
+    // One spring, unweighted, on level ground or for a point contact: exactly F(z2 + h). The
+    // centre spring comes first, outside the loop over the others (which the loop budget then
+    // never pays for one spring).
     let single = flat || gear.ground.footprint_half_length_m <= 0.0;
-    var delta = -3.4e38;
-    var rate = 0.0;
-    var force = 0.0;
-    let first = select(0u, 1u, single);
-    let last = select(N_SPRINGS, 2u, single);
-    for (var i = first; i < last; i++) {
-        {
-            var h = vec2<f32>(0.0, 0.0);
-            if !flat {
-                h = elevation_m(v, d.bumps_placed, d.bump_shift_m, x + spring_offset_m(i));
+    var h = vec2<f32>(0.0, 0.0);
+    if !flat {
+        h = elevation_m(v, d.bumps_placed, d.bump_shift_m, x);
+    }
+    var delta = z2 + (h.x - c.ground_datum_m);
+    var rate = v2 + h.y * v;
+    var f_centre = 0.0;
+    if with_force {
+        f_centre = tire_force_n(delta, max(x_max, delta));
+    }
+    var force = select(spring_weight(1u) * f_centre, f_centre, single);
+    if !single {
+        for (var i = 0u; i < 3u; i += 2u) {
+            let hi = elevation_m(v, d.bumps_placed, d.bump_shift_m, x + spring_offset_m(i));
+            let di = z2 + (hi.x - c.ground_datum_m);
+            if with_force {
+                force += spring_weight(i) * tire_force_n(di, max(x_max, di));
             }
-            let di = z2 + (h.x - c.ground_datum_m);
-            let fi = tire_force_n(di, max(x_max, di));
-            force += select(spring_weight(i) * fi, fi, single);
             if di > delta {
                 delta = di;
-                rate = v2 + h.y * v;
+                rate = v2 + hi.y * v;
             }
         }
     }
@@ -337,7 +345,7 @@ fn evaluate(c: CaseConstants, d: Discrete, t_s: f32, y: State) -> Forces {
     let v2 = y[IX_V2];
     let s = (y[IX_Z1] - z2) / c.cos_phi;
     let sdot = (v1 - v2) / c.cos_phi;
-    let contact = ground_contact(c, d, t_s, z2, v2);
+    let contact = ground_contact(c, d, t_s, z2, v2, true);
     let fv = contact.z;
     let fh = drag_force_n(c, d, fv);
     var omega_dot = 0.0;

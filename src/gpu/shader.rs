@@ -126,6 +126,11 @@ pub fn shader_source() -> String {
     }
     let dirs: Vec<String> = DIRECTIONS.iter().map(|d| format!("{}u", direction_code(*d))).collect();
     writeln!(s, "const EVENT_DIRECTIONS = array<u32, {N_EVENTS}>({});", dirs.join(", ")).expect("String");
+    // Every event function inactive (1), written out: a loop of N_EVENTS passes in
+    // `event_values`, which the root finder calls at every iteration, would count against
+    // lavapipe's loop budget once N_EVENTS is too large for the driver to unroll it.
+    writeln!(s, "const INACTIVE_EVENTS = array<f32, {N_EVENTS}>({});", vec!["1.0"; N_EVENTS].join(", "))
+        .expect("String");
     writeln!(s, "const G: f32 = {G:?};").expect("String");
     writeln!(s, "const MIN_AIR_VOLUME_RATIO: f32 = {MIN_AIR_VOLUME_RATIO:?};").expect("String");
     writeln!(s, "const TURNING_GATE_W: f32 = {TURNING_GATE_W:?};").expect("String");

@@ -1,7 +1,7 @@
 //! The equations of motion: every force on the two masses and their accelerations, for a
 //! telescoping or a locked strut. Seed 000 eqs. (4)-(17), seed 004 §3.2-3.3 and §3.12.
 
-use super::ground::{self, N_SPRINGS};
+use super::ground;
 use super::params::{GearParams, LandingConditions};
 use super::state::{Discrete, N_STATE, Phase, ix};
 use super::{strut, tire};
@@ -102,19 +102,24 @@ pub fn ground_contact(
     let x = g.touchdown_position_m + v * t_s;
     let offsets = ground::spring_offsets_m(g);
     let weights = ground::spring_weights(g);
-    // One spring, unweighted, on level ground or for a point contact: exactly F(z2 + h).
+    // One spring, unweighted, on level ground or for a point contact: exactly F(z2 + h). The
+    // centre spring comes first, outside the loop over the others (which the shader's loop
+    // budget then never pays for one spring).
     let single = flat || g.footprint_half_length_m <= 0.0;
-    let (mut delta, mut rate, mut force) = (f64::NEG_INFINITY, 0.0, 0.0);
-    let springs = if single { 1..2 } else { 0..N_SPRINGS };
-    for i in springs {
-        let (h, slope) =
-            if flat { (0.0, 0.0) } else { ground::elevation_m(g, v, d.bumps_placed, d.bump_shift_m, x + offsets[i]) };
-        let di = z2 + (h - c.ground_datum_m);
-        let fi = tire::tire_force_n(&gear.tire, di, x_max.max(di));
-        force += if single { fi } else { weights[i] * fi };
-        if di > delta {
-            delta = di;
-            rate = v2 + slope * v;
+    let (h, slope) = if flat { (0.0, 0.0) } else { ground::elevation_m(g, v, d.bumps_placed, d.bump_shift_m, x) };
+    let mut delta = z2 + (h - c.ground_datum_m);
+    let mut rate = v2 + slope * v;
+    let f_centre = tire::tire_force_n(&gear.tire, delta, x_max.max(delta));
+    let mut force = if single { f_centre } else { weights[1] * f_centre };
+    if !single {
+        for i in [0, 2] {
+            let (h, slope) = ground::elevation_m(g, v, d.bumps_placed, d.bump_shift_m, x + offsets[i]);
+            let di = z2 + (h - c.ground_datum_m);
+            force += weights[i] * tire::tire_force_n(&gear.tire, di, x_max.max(di));
+            if di > delta {
+                delta = di;
+                rate = v2 + slope * v;
+            }
         }
     }
     (delta, rate, force)
