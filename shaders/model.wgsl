@@ -263,6 +263,9 @@ struct Discrete {
     tire_max_deflection_m: f32,
     tire_max_force_n: f32,
     spun_up: u32,
+    bumps_placed: u32,
+    bump_shift_m: f32,
+    on_bump: u32,
 }
 
 // Whether the case uses any state beyond the first N_CORE_STATE (the loops over the others are
@@ -289,6 +292,7 @@ struct CaseConstants {
     cos_phi: f32,
     sin_phi: f32,
     forward_speed_mps: f32,
+    ground_datum_m: f32,
 }
 
 // mirrors model::forces::CaseConstants::new
@@ -301,7 +305,8 @@ fn case_constants(l: LandingConditions) -> CaseConstants {
         m_f = gear.mass.upper_kg - gear.airframe.wing_mass_kg;
     }
     return CaseConstants(m1, m2, l.lift_factor * (m1 + m2) * G, m_f, l.lift_factor * m_f * G,
-        cos(gear.strut.inclination_rad), sin(gear.strut.inclination_rad), l.forward_speed_mps);
+        cos(gear.strut.inclination_rad), sin(gear.strut.inclination_rad), l.forward_speed_mps,
+        datum_m(l.forward_speed_mps));
 }
 
 // mirrors model::forces::Forces
@@ -309,6 +314,8 @@ struct Forces {
     stroke_m: f32,
     stroke_rate_mps: f32,
     ground_force_n: f32,
+    tire_deflection_m: f32,
+    tire_deflection_rate_mps: f32,
     drag_force_n: f32,
     hydraulic_force_n: f32,
     air_force_n: f32,
@@ -334,6 +341,46 @@ fn drag_force_n(c: CaseConstants, d: Discrete, ground_force_n: f32) -> f32 {
         return 0.0;
     }
     return gear.tire.skid_friction * ground_force_n;
+}
+
+// mirrors model::forces::ground_contact: (deflection, its rate, force); without `with_force`
+// (event_forces of a free strut, where no event reads the force) the tire law is not evaluated,
+// as its loops would count against lavapipe's budget at every root-finder iteration.
+fn ground_contact(c: CaseConstants, d: Discrete, t_s: f32, z2: f32, v2: f32, with_force: bool) -> vec3<f32> {
+    let x_max = d.tire_max_deflection_m;
+    let v = c.forward_speed_mps;
+    // Between bumps without waves the ground is level (at the datum) under every spring.
+    let flat = ground_is_flat(v) || (d.on_bump == 0u && gear.ground.wave_len == 0u);
+    let x = gear.ground.touchdown_position_m + v * t_s;
+    // One spring, unweighted, on level ground or for a point contact: exactly F(z2 + h). The
+    // centre spring comes first, outside the loop over the others (which the loop budget then
+    // never pays for one spring).
+    let single = flat || gear.ground.footprint_half_length_m <= 0.0;
+    var h = vec2<f32>(0.0, 0.0);
+    if !flat {
+        h = elevation_m(v, d.bumps_placed, d.bump_shift_m, x);
+    }
+    var delta = z2 + (h.x - c.ground_datum_m);
+    var rate = v2 + h.y * v;
+    var f_centre = 0.0;
+    if with_force {
+        f_centre = tire_force_n(delta, max(x_max, delta), d.tire_max_force_n);
+    }
+    var force = select(spring_weight(1u) * f_centre, f_centre, single);
+    if !single {
+        for (var i = 0u; i < 3u; i += 2u) {
+            let hi = elevation_m(v, d.bumps_placed, d.bump_shift_m, x + spring_offset_m(i));
+            let di = z2 + (hi.x - c.ground_datum_m);
+            if with_force {
+                force += spring_weight(i) * tire_force_n(di, max(x_max, di), d.tire_max_force_n);
+            }
+            if di > delta {
+                delta = di;
+                rate = v2 + hi.y * v;
+            }
+        }
+    }
+    return vec3<f32>(delta, rate, force);
 }
 
 // mirrors model::forces::locked_strut_force_n: (a, f_normal, f_req)
@@ -387,7 +434,7 @@ fn fore_aft_loads(c: CaseConstants, d: Discrete, y: State, fv: f32) -> vec4<f32>
 }
 
 // mirrors model::forces::evaluate
-fn evaluate(c: CaseConstants, d: Discrete, y: State) -> Forces {
+fn evaluate(c: CaseConstants, d: Discrete, t_s: f32, y: State) -> Forces {
     let m1 = c.m1;
     let m2 = c.m2;
     let z2 = y[IX_Z2];
@@ -395,7 +442,8 @@ fn evaluate(c: CaseConstants, d: Discrete, y: State) -> Forces {
     let v2 = y[IX_V2];
     let s = (y[IX_Z1] - z2) / c.cos_phi;
     let sdot = (v1 - v2) / c.cos_phi;
-    let fv = tire_force_n(z2, max(d.tire_max_deflection_m, z2), d.tire_max_force_n);
+    let contact = ground_contact(c, d, t_s, z2, v2, true);
+    let fv = contact.z;
     let fa = fore_aft_loads(c, d, y, fv);
     let fh = fa.x;
     let f_x = fa.z;
@@ -405,6 +453,8 @@ fn evaluate(c: CaseConstants, d: Discrete, y: State) -> Forces {
     f.stroke_m = s;
     f.stroke_rate_mps = sdot;
     f.ground_force_n = fv;
+    f.tire_deflection_m = contact.x;
+    f.tire_deflection_rate_mps = contact.y;
     f.drag_force_n = fh;
     f.omega_dot = fa.y;
     f.fore_aft_force_n = f_x;

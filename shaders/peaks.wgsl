@@ -50,7 +50,7 @@ fn peaks_new() -> PeakTracker {
 // optional states (lavapipe counts the passes of loops it does not unroll against the
 // invocation's budget: measured, tracking them for every gear handed back a third of the
 // metering-pin cases). Checked against solver::peaks::metric by src/gpu/shader.rs.
-const METRIC_LOOP_SPLIT: u32 = 9u;
+const METRIC_LOOP_SPLIT: u32 = 10u;
 
 // The body of PeakTracker::push for metric j: its wanted refinement time, or -1.
 fn peaks_push_metric(p: ptr<private, PeakTracker>, j: u32, t: f32, v: f32) -> f32 {

@@ -209,10 +209,10 @@ fn recorded_flight_follows_the_parabola() {
     }
 }
 
-/// Gears without the TN D-8080 parts (no `[wing]`, no `[fore_aft]`, no bearing fit forces)
-/// simulate bit for bit as before those parts existed: regression pins of the outcome, each
-/// computed by commit cbba030 (the engine just before them) with `touchdown case FILE --json`
-/// on its default landing. The last case runs an inclined strut with bearing and seal friction,
+/// Gears without the TN D-8080 parts (no `[wing]`, no `[fore_aft]`, no bearing fit forces) and
+/// without a ground profile simulate bit for bit as before those parts existed: regression pins
+/// of the outcome, each computed by commit c742849 (the engine just before both were merged)
+/// with `touchdown case FILE --json` on its default landing. The last case runs an inclined strut with bearing and seal friction,
 /// spin-up drag and bounces: the normal-force and friction terms the new parts touch.
 #[test]
 fn gears_without_the_airframe_parts_simulate_exactly_as_before_them() {
@@ -224,13 +224,13 @@ fn gears_without_the_airframe_parts_simulate_exactly_as_before_them() {
         ("forward_speed_mps", "40"),
         ("lift_factor", "0.8"),
     ];
-    // (gear, overrides, peak ground force N, energy residual, end time s), as cbba030 printed them.
+    // (gear, overrides, peak ground force N, energy residual, end time s), as c742849 printed them.
     let pins: [(&str, &[(&str, &str)], f64, f64, f64); 5] = [
-        ("naca1154", &[], 50387.5605306121, -4.3118520663159876e-07, 0.2662118542214678),
-        ("naca1154-fig3a", &[], 31014.892817543747, -2.803051956467846e-07, 0.2970803980512405),
-        ("wahi-example", &[], 38663.12983588211, -2.2027906504163776e-07, 0.2652085202346906),
-        ("theisen", &[], 30455.826583110622, -2.572390575741576e-07, 0.23523911984450807),
-        ("naca1154", &friction, 58584.025363036635, -4.067691008210154e-07, 2.0),
+        ("naca1154", &[], 50387.564880074555, -4.2929030273547546e-07, 0.2662118342339729),
+        ("naca1154-fig3a", &[], 31014.894036979967, -2.5031711982302715e-07, 0.2970803878254599),
+        ("wahi-example", &[], 38663.0985628761, -1.992252762114504e-07, 0.2674956821730177),
+        ("theisen", &[], 30455.827420033995, -2.0352869858423225e-07, 0.23772125436222188),
+        ("naca1154", &friction, 58584.026658127026, -4.171013642826947e-07, 2.0),
     ];
     for (name, sets, peak_ground_n, energy_error, end_time_s) in pins {
         let file = shipped::gear(name, sets).expect("shipped gear");

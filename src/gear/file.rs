@@ -9,11 +9,13 @@ use std::path::{Path, PathBuf};
 use toml::Table;
 
 use super::error::GearError;
+use super::ground::read_ground;
 use super::overrides::apply_overrides;
 use super::reader::{Bound, Section, sig4};
 use super::schema;
 use super::strut::read_strut;
 use super::tire::read_tire;
+use crate::model::ground::GroundParams;
 use crate::model::params::{ForeAft, GearParams, LandingConditions, MassParams, WingMode};
 
 /// The `[landing]` table: the gear's reference landing, each value optional (the defaults of
@@ -155,6 +157,10 @@ pub(crate) fn read_file(table: &Table, path: &Path) -> Result<GearFile, GearErro
     let tire = read_tire(&top.require_table("tire")?)?;
     let wing = top.table("wing")?.map(|sec| read_wing(&sec, &mass)).transpose()?;
     let fore_aft = top.table("fore_aft")?.map(|sec| read_fore_aft(&sec, &mass)).transpose()?;
+    let ground = match top.table("ground")? {
+        Some(sec) => read_ground(&sec, &tire, strut.max_stroke_m)?,
+        None => GroundParams::FLAT,
+    };
     let landing = match top.table("landing")? {
         Some(sec) => read_landing(&sec)?,
         None => LandingSpec::default(),
@@ -168,7 +174,7 @@ pub(crate) fn read_file(table: &Table, path: &Path) -> Result<GearFile, GearErro
         description,
         source,
         path: path.to_path_buf(),
-        gear: GearParams { mass, strut, tire, wing, fore_aft },
+        gear: GearParams { mass, strut, tire, wing, fore_aft, ground },
         landing,
         design,
     })

@@ -176,6 +176,47 @@ pub(crate) const DESIGN: &[Field] = &[
     f("wing_loading", Quantity(D::Pressure)),
 ];
 
+/// `[[ground.bumps]]`: one cable or runway bump.
+pub(crate) const BUMP: &[Field] = &[
+    f("position", Quantity(D::Length)),
+    f("diameter", Quantity(D::Length)),
+    f("length", Quantity(D::Length)),
+    f("height", Quantity(D::Length)),
+];
+
+/// `[[ground.waves]]`: one runway sinusoid.
+pub(crate) const WAVE: &[Field] = &[
+    f("amplitude", Quantity(D::Length)),
+    f("wavelength", Quantity(D::Length)),
+    f("frequency_hz", Number),
+    f("phase", Quantity(D::Angle)),
+];
+
+/// `[ground.roughness]`: a random runway from a roughness PSD G(n) = psd (n / n0)^-waviness,
+/// n0 = 0.1 cycle/m (the ISO 8608 form), as a sum of sinusoids.
+pub(crate) const ROUGHNESS: &[Field] = &[
+    f("psd", Quantity(D::Volume)),
+    f("waviness", Number),
+    f("min_wavelength", Quantity(D::Length)),
+    f("max_wavelength", Quantity(D::Length)),
+    f("sinusoids", Number),
+];
+
+/// `[ground]`: the profile under the tire (seed 003 §2, seed 002 §3.10).
+pub(crate) const GROUND: &[Field] = &[
+    f("touchdown_position", Quantity(D::Length)),
+    f("roll_distance", Quantity(D::Length)),
+    f("footprint_half_length", Quantity(D::Length)),
+    f("footprint_centre_share", Number),
+    f("bump_shape", Text),
+    f("met_at_stroke", Quantity(D::Length)),
+    f("contour_distance", Quantities(D::Length)),
+    f("contour_height", Quantities(D::Length)),
+    f("bumps", Tables(BUMP)),
+    f("waves", Tables(WAVE)),
+    f("roughness", Kind::Table(ROUGHNESS)),
+];
+
 /// The top level of a gear file.
 pub(crate) const TOP: &[Field] = &[
     f("name", Text),
@@ -188,6 +229,7 @@ pub(crate) const TOP: &[Field] = &[
     f("design", Kind::Table(DESIGN)),
     f("wing", Kind::Table(WING)),
     f("fore_aft", Kind::Table(FORE_AFT)),
+    f("ground", Kind::Table(GROUND)),
 ];
 
 impl Field {

@@ -2,7 +2,11 @@
 //! physical constants), then the shader files in dependency order. WGSL has no `#include`, and
 //! generating the constants keeps one source of truth.
 
-use super::layout::{METHOD_DOPRI5, METHOD_RK4, TIRE_LAW_SEGMENTS, TIRE_LAW_TABLE};
+use super::layout::{
+    GROUND_SHAPE_COSINE, GROUND_SHAPE_ENVELOPE, GROUND_SHAPE_TABLE, METHOD_DOPRI5, METHOD_RK4, TIRE_LAW_SEGMENTS,
+    TIRE_LAW_TABLE,
+};
+use crate::model::ground::{MAX_BUMPS, MAX_CONTOUR_POINTS, MAX_WAVES, N_SPRINGS};
 use crate::model::params::{MAX_PIN_POINTS, MAX_TIRE_SEGMENTS, MAX_TIRE_TABLE};
 use crate::model::state::{N_CORE_STATE, N_STATE, ix};
 use crate::model::strut::{END_STOP_DAMPING_RAMP, LAMINAR_FANNING_RE, MERRITT_SWITCH, MIN_AIR_VOLUME_RATIO};
@@ -18,8 +22,9 @@ use std::fmt::Write;
 pub const WORKGROUP_SIZE: u32 = 64;
 
 /// The shader files, in the order they are concatenated.
-const PARTS: [&str; 7] = [
+const PARTS: [&str; 8] = [
     include_str!("../../shaders/common.wgsl"),
+    include_str!("../../shaders/ground.wgsl"),
     include_str!("../../shaders/model.wgsl"),
     include_str!("../../shaders/ode.wgsl"),
     include_str!("../../shaders/events.wgsl"),
@@ -31,8 +36,8 @@ const PARTS: [&str; 7] = [
 // The shader writes the optional state variables out one by one (shaders/ode.wgsl, before
 // `Dense`): seven of them.
 const _: () = assert!(N_STATE - N_CORE_STATE == 7, "shaders/ode.wgsl and landing.wgsl write out 7 optional states");
-// shaders/peaks.wgsl tracks the metrics from METRIC_LOOP_SPLIT = 9 on only for the optional states.
-const _: () = assert!(metric::SPRING_BACK_FORCE == 9 && metric::WING_FORCE == 10 && N_METRICS == 11);
+// shaders/peaks.wgsl tracks the metrics from METRIC_LOOP_SPLIT = 10 on only for the optional states.
+const _: () = assert!(metric::SPRING_BACK_FORCE == 10 && metric::WING_FORCE == 11 && N_METRICS == 12);
 
 /// Name of the compute entry point.
 pub const ENTRY_POINT: &str = "simulate_cases";
@@ -74,6 +79,13 @@ pub fn shader_source() -> String {
     u("METHOD_RK4", METHOD_RK4);
     u("TIRE_LAW_SEGMENTS", TIRE_LAW_SEGMENTS);
     u("TIRE_LAW_TABLE", TIRE_LAW_TABLE);
+    u("MAX_BUMPS", MAX_BUMPS as u32);
+    u("MAX_CONTOUR_POINTS", MAX_CONTOUR_POINTS as u32);
+    u("MAX_WAVES", MAX_WAVES as u32);
+    u("N_SPRINGS", N_SPRINGS as u32);
+    u("GROUND_SHAPE_ENVELOPE", GROUND_SHAPE_ENVELOPE);
+    u("GROUND_SHAPE_COSINE", GROUND_SHAPE_COSINE);
+    u("GROUND_SHAPE_TABLE", GROUND_SHAPE_TABLE);
     for (name, i) in [
         ("Z1", ix::Z1),
         ("Z2", ix::Z2),
@@ -107,6 +119,7 @@ pub fn shader_source() -> String {
         ("BREAKOUT_EXTENSION", ev::BREAKOUT_EXTENSION),
         ("TIRE_MEMORY", ev::TIRE_MEMORY),
         ("TIRE_KINK", ev::TIRE_KINK),
+        ("BUMP_MET", ev::BUMP_MET),
     ] {
         u(&format!("EV_{name}"), i as u32);
     }
@@ -125,6 +138,7 @@ pub fn shader_source() -> String {
         ("UPPER_DISPLACEMENT", metric::UPPER_DISPLACEMENT),
         ("SPRING_BACK_FORCE", metric::SPRING_BACK_FORCE),
         ("WING_FORCE", metric::WING_FORCE),
+        ("CROSSING_INCREMENT", metric::CROSSING_INCREMENT),
     ] {
         u(&format!("METRIC_{name}"), i as u32);
     }
@@ -137,6 +151,11 @@ pub fn shader_source() -> String {
     }
     let dirs: Vec<String> = DIRECTIONS.iter().map(|d| format!("{}u", direction_code(*d))).collect();
     writeln!(s, "const EVENT_DIRECTIONS = array<u32, {N_EVENTS}>({});", dirs.join(", ")).expect("String");
+    // Every event function inactive (1), written out: a loop of N_EVENTS passes in
+    // `event_values`, which the root finder calls at every iteration, would count against
+    // lavapipe's loop budget once N_EVENTS is too large for the driver to unroll it.
+    writeln!(s, "const INACTIVE_EVENTS = array<f32, {N_EVENTS}>({});", vec!["1.0"; N_EVENTS].join(", "))
+        .expect("String");
     writeln!(s, "const G: f32 = {G:?};").expect("String");
     writeln!(s, "const MIN_AIR_VOLUME_RATIO: f32 = {MIN_AIR_VOLUME_RATIO:?};").expect("String");
     writeln!(s, "const TURNING_GATE_W: f32 = {TURNING_GATE_W:?};").expect("String");

@@ -1,6 +1,7 @@
 //! The equations of motion: every force on the two masses and their accelerations, for a
 //! telescoping or a locked strut. Seed 000 eqs. (4)-(17), seed 004 §3.2-3.3 and §3.12.
 
+use super::ground;
 use super::params::{GearParams, LandingConditions, WingMode};
 use super::state::{Discrete, N_STATE, Phase, ix};
 use super::{strut, tire};
@@ -26,6 +27,8 @@ pub struct CaseConstants {
     pub sin_phi: f64,
     /// Forward speed, m/s.
     pub forward_speed_mps: f64,
+    /// Raw ground elevation under the tire at touchdown, m (`ground::datum_m`).
+    pub ground_datum_m: f64,
 }
 
 impl CaseConstants {
@@ -45,6 +48,7 @@ impl CaseConstants {
             cos_phi: gear.strut.inclination_rad.cos(),
             sin_phi: gear.strut.inclination_rad.sin(),
             forward_speed_mps: landing.forward_speed_mps,
+            ground_datum_m: ground::datum_m(&gear.ground, landing.forward_speed_mps),
         }
     }
 }
@@ -58,6 +62,10 @@ pub struct Forces {
     pub stroke_rate_mps: f64,
     /// Vertical ground force on the tire, N.
     pub ground_force_n: f64,
+    /// Tire deflection, m: z2 + h at the most deflected footprint spring.
+    pub tire_deflection_m: f64,
+    /// Rate of `tire_deflection_m`, m/s.
+    pub tire_deflection_rate_mps: f64,
     /// Drag (horizontal ground force, rearward), N.
     pub drag_force_n: f64,
     /// Hydraulic force, N.
@@ -103,6 +111,50 @@ pub struct Forces {
 /// Tire drag while the wheel skids: F_H = mu F_V until spin-up. Seed 000 §1.8 [RECON-MED].
 pub fn drag_force_n(gear: &GearParams, c: &CaseConstants, d: &Discrete, ground_force_n: f64) -> f64 {
     if d.spun_up || c.forward_speed_mps <= 0.0 { 0.0 } else { gear.tire.skid_friction * ground_force_n }
+}
+
+/// The tire on the ground at time `t_s`: (deflection of the most deflected spring, its rate,
+/// vertical force). Each spring deflects by delta_i = z2 + h_i (seed 003 eqs. 22-24) and carries
+/// its weight's share of the tire law at delta_i, `sum w_i F(delta_i)` (eqs. 25-28 with one
+/// law for all springs, as no spring curves survive in the source); on flat ground, or for a
+/// point contact, this is F(z2 + h) itself. The hysteresis memory is shared by the springs.
+pub fn ground_contact(
+    gear: &GearParams,
+    c: &CaseConstants,
+    d: &Discrete,
+    t_s: f64,
+    z2: f64,
+    v2: f64,
+) -> (f64, f64, f64) {
+    let g = &gear.ground;
+    let x_max = d.tire_max_deflection_m;
+    let v = c.forward_speed_mps;
+    // Between bumps without waves the ground is level (at the datum) under every spring.
+    let flat = g.is_flat(v) || (!d.on_bump && g.wave_len == 0);
+    let x = g.touchdown_position_m + v * t_s;
+    let offsets = ground::spring_offsets_m(g);
+    let weights = ground::spring_weights(g);
+    // One spring, unweighted, on level ground or for a point contact: exactly F(z2 + h). The
+    // centre spring comes first, outside the loop over the others (which the shader's loop
+    // budget then never pays for one spring).
+    let single = flat || g.footprint_half_length_m <= 0.0;
+    let (h, slope) = if flat { (0.0, 0.0) } else { ground::elevation_m(g, v, d.bumps_placed, d.bump_shift_m, x) };
+    let mut delta = z2 + (h - c.ground_datum_m);
+    let mut rate = v2 + slope * v;
+    let f_centre = tire::tire_force_n(&gear.tire, delta, x_max.max(delta), d.tire_max_force_n);
+    let mut force = if single { f_centre } else { weights[1] * f_centre };
+    if !single {
+        for i in [0, 2] {
+            let (h, slope) = ground::elevation_m(g, v, d.bumps_placed, d.bump_shift_m, x + offsets[i]);
+            let di = z2 + (h - c.ground_datum_m);
+            force += weights[i] * tire::tire_force_n(&gear.tire, di, x_max.max(di), d.tire_max_force_n);
+            if di > delta {
+                delta = di;
+                rate = v2 + slope * v;
+            }
+        }
+    }
+    (delta, rate, force)
 }
 
 /// Locked strut: the common acceleration and the axial force the lock must carry, with the
@@ -165,13 +217,13 @@ pub fn fore_aft_loads(gear: &GearParams, c: &CaseConstants, d: &Discrete, y: &[f
 /// Forces and accelerations at state `y`. The bearing friction depends on F_N, which depends on
 /// the upper-mass acceleration: the implicit system is solved exactly for each sign of F_N and
 /// the consistent branch is kept (seed 000 §1.3 note, seed 004 §3.12 step 6).
-pub fn evaluate(gear: &GearParams, c: &CaseConstants, d: &Discrete, y: &[f64; N_STATE]) -> Forces {
+pub fn evaluate(gear: &GearParams, c: &CaseConstants, d: &Discrete, t_s: f64, y: &[f64; N_STATE]) -> Forces {
     let p = &gear.strut;
     let (m1, m2) = (c.m1, c.m2);
     let (z2, v1, v2) = (y[ix::Z2], y[ix::V1], y[ix::V2]);
     let s = (y[ix::Z1] - z2) / c.cos_phi;
     let sdot = (v1 - v2) / c.cos_phi;
-    let fv = tire::tire_force_n(&gear.tire, z2, d.tire_max_deflection_m.max(z2), d.tire_max_force_n);
+    let (delta, delta_rate, fv) = ground_contact(gear, c, d, t_s, z2, v2);
     let [fh, omega_dot, f_x, ax] = fore_aft_loads(gear, c, d, y, fv);
     // Normal force at the axle less its inertia term: F_N = b + m2 sin(phi) z1'' (eq. 4c).
     let b = fv * c.sin_phi - f_x * c.cos_phi - m2 * G * c.sin_phi;
@@ -179,6 +231,8 @@ pub fn evaluate(gear: &GearParams, c: &CaseConstants, d: &Discrete, y: &[f64; N_
         stroke_m: s,
         stroke_rate_mps: sdot,
         ground_force_n: fv,
+        tire_deflection_m: delta,
+        tire_deflection_rate_mps: delta_rate,
         drag_force_n: fh,
         omega_dot,
         fore_aft_force_n: f_x,

@@ -260,6 +260,8 @@ pub struct GearParams {
     pub wing: Option<WingMode>,
     /// Fore-aft compliance of the gear; `None` = rigid fore and aft.
     pub fore_aft: Option<ForeAft>,
+    /// The ground under the tire (`GroundParams::FLAT`: none).
+    pub ground: super::ground::GroundParams,
 }
 
 /// The conditions of one landing.
