@@ -10,9 +10,9 @@ pub const GEARS: [(&str, &str); 9] = [
     ("campaigns/gears/naca1154-fig3a.toml", include_str!("../campaigns/gears/naca1154-fig3a.toml")),
     ("campaigns/gears/theisen.toml", include_str!("../campaigns/gears/theisen.toml")),
     ("campaigns/gears/wahi-example.toml", include_str!("../campaigns/gears/wahi-example.toml")),
-    ("campaigns/gears/tnd8080-passive.toml", include_str!("../campaigns/gears/tnd8080-passive.toml")),
+    ("campaigns/gears/acolag.toml", include_str!("../campaigns/gears/acolag.toml")),
     ("campaigns/gears/tnd8080-elastic.toml", include_str!("../campaigns/gears/tnd8080-elastic.toml")),
-    ("campaigns/gears/a3j1-main.toml", include_str!("../campaigns/gears/a3j1-main.toml")),
+    ("campaigns/gears/a3j1.toml", include_str!("../campaigns/gears/a3j1.toml")),
     ("campaigns/gears/naca1154-rollout.toml", include_str!("../campaigns/gears/naca1154-rollout.toml")),
     ("campaigns/gears/naca1154-rough-runway.toml", include_str!("../campaigns/gears/naca1154-rough-runway.toml")),
 ];

@@ -642,14 +642,14 @@ fn gpu_matches_cpu_reference_on_tnd8080_airframe() {
     compare_cases(&cases, family, false);
 }
 
-/// Arresting cables (seed 003): the shipped `a3j1-main` gear over the report's run matrix (sink
+/// Arresting cables (seed 003): the shipped `a3j1` gear over the report's run matrix (sink
 /// 12-24 ft/s, forward speed 2300-3600 in/s, the 1.5 in cable met at 2-16 in of stroke by
 /// Bendix's event), half with the three-spring footprint and half a point contact; one case in
 /// four lays the cable at a deck position instead (touchdown 0.5-4 m before it), one in eight
 /// has a 1-cosine or a table contour. The criteria of the 10,000-case test.
 #[test]
 fn gpu_matches_cpu_reference_on_cable_crossings() {
-    let base = base("a3j1-main");
+    let base = base("a3j1");
     let cases: Vec<CaseInput> = (0..256u64)
         .map(|i| {
             let mut r = Mix(0xCAB1_0000 + i);
@@ -684,10 +684,10 @@ fn gpu_matches_cpu_reference_on_cable_crossings() {
         })
         .collect();
     compare_cases(&cases, |i| match i % 8 {
-        3 => "a3j1-main, cosine bump",
-        7 => "a3j1-main, contour table",
-        2 | 6 => "a3j1-main, cable at a deck position",
-        _ => "a3j1-main, cable met at a stroke",
+        3 => "a3j1, cosine bump",
+        7 => "a3j1, contour table",
+        2 | 6 => "a3j1, cable at a deck position",
+        _ => "a3j1, cable met at a stroke",
     }, true);
 }
 

@@ -151,7 +151,7 @@ fn cable_contour(c: &mut Vec<Check>) {
 
 /// §1.2 and §4.5 on the shipped A3J-1 gear, the cable met at 8 in of stroke at 20 ft/s.
 fn a3j1_findings(c: &mut Vec<Check>) {
-    let base = gear("a3j1-main", &[]);
+    let base = gear("a3j1", &[]);
     let l = LandingConditions { sink_rate_mps: 20.0 * FT, lift_factor: 1.0, forward_speed_mps: 2655.0 * INCH };
     let o = simulate(&base, &l, &SolverOptions::default());
     let cr = o.crossing.expect("the cable is met");

@@ -1,5 +1,5 @@
 //! NASA TN D-8080 (ACOLAG), seed 002: the passive vertical drop P-DROP (digest §5.1, §5.2, §7 V1)
-//! on `tnd8080-passive.toml`, and the parts of its model the drop leaves out (the first
+//! on `acolag.toml`, and the parts of its model the drop leaves out (the first
 //! wing-bending mode, fit and binding friction, and the gear's fore-aft compliance for spin-up and
 //! spring-back) on `tnd8080-elastic.toml`: the energy balance with them, and two exact solutions,
 //! the fore-aft free vibration after spin-up and the wing mode in a bounce's flight. The TN's
@@ -59,8 +59,8 @@ fn first_rise(h: &[HistoryRow], value: impl Fn(&HistoryRow) -> f64, level: f64) 
 ///   the wing force (interface sum) follows the strut force (TN L395-397).
 fn passive_drop(c: &mut Vec<Check>) {
     let case = "TN D-8080 V1 P-DROP";
-    let g = gear("tnd8080-passive", &[]);
-    let l = landing_of("tnd8080-passive");
+    let g = gear("acolag", &[]);
+    let l = landing_of("acolag");
     let o = run(&g, &l, &history_opts());
     let t_limit = first_rise(&o.history, |r| r.wing_force_n, 4900.0 * crate::units::LBF);
     c.push(Check::value(
