@@ -71,8 +71,13 @@ fn fixture() -> &'static Fixture {
 
 /// Every plot of a report: the four exceedance curves and histograms and the two case plots.
 fn plot_names() -> Vec<String> {
-    let mut names: Vec<String> =
-        PLOTTED.iter().flat_map(|m| [format!("exceedance_{m}"), format!("histogram_{m}")]).collect();
+    // The fixture's landings meet no bump: the cable-crossing increment has no values, and so
+    // no plots (the page's count of plots checks that too).
+    let mut names: Vec<String> = PLOTTED
+        .iter()
+        .filter(|m| **m != "cable_crossing_load_increment_n")
+        .flat_map(|m| [format!("exceedance_{m}"), format!("histogram_{m}")])
+        .collect();
     names.extend(["load_stroke".to_string(), "time_history".to_string()]);
     names
 }

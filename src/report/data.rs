@@ -21,8 +21,15 @@ use crate::output::Manifest;
 use crate::output::cases::keys;
 use crate::output::statistics::{MetricStats, QUANTILES};
 
-/// The load metrics that get exceedance curves and histograms.
-pub const PLOTTED: [&str; 4] = ["peak_ground_force_n", "peak_strut_force_n", "peak_upper_accel_g", "max_stroke_m"];
+/// The load metrics that get exceedance curves and histograms, where they have values: the
+/// cable-crossing increment only in a campaign whose landings meet a bump.
+pub const PLOTTED: [&str; 5] = [
+    "peak_ground_force_n",
+    "peak_strut_force_n",
+    "peak_upper_accel_g",
+    "max_stroke_m",
+    "cable_crossing_load_increment_n",
+];
 
 /// The metric whose worst and median cases are re-simulated.
 pub const CHOICE_METRIC: &str = "peak_ground_force_n";
