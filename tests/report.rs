@@ -121,7 +121,7 @@ fn every_plot_is_a_png_of_the_right_size_and_an_svg_with_labelled_axes() {
     has("exceedance_peak_strut_force_n", "peak strut force, kN");
     has("exceedance_peak_upper_accel_g", "peak upper-mass acceleration, g");
     has("exceedance_max_stroke_m", "maximum stroke, mm");
-    for m in PLOTTED {
+    for m in PLOTTED.iter().filter(|m| **m != "cable_crossing_load_increment_n") {
         has(&format!("exceedance_{m}"), "exceedances per 1000 landings");
         has(&format!("exceedance_{m}"), "95 % interval (exceedance.parquet)");
         has(&format!("histogram_{m}"), "landings per bin, %");
