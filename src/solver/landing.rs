@@ -87,6 +87,10 @@ impl OdeSystem<N_STATE> for LandingOde<'_> {
         self.last = forces::evaluate(self.gear, &self.c, &self.d, t, y);
         forces::derivative(&self.c, y, &self.last)
     }
+
+    fn moving(&self) -> usize {
+        if active_states(self.gear) > N_CORE_STATE { N_STATE } else { N_CORE_STATE }
+    }
 }
 
 impl LandingOde<'_> {
