@@ -235,8 +235,10 @@ fn compare_cases(cases: &[CaseInput], family: impl Fn(usize) -> &'static str, fa
         *status_count.entry(c.status.as_str()).or_insert(0) += 1;
         let (w, name) = worst(c, g);
         let pick = |o: &Outcome, key: &str| o.metrics().iter().find(|(k, _)| *k == key).and_then(|(_, v)| *v);
-        // The time of the metric's largest value on each path, where it has one.
-        let time_key = format!("time_{}_s", name.trim_end_matches("_n").trim_end_matches("_m").trim_end_matches("_g"));
+        // The time of the metric's largest value on each path, where it has one: the name's stem
+        // without its unit (`peak_ground_force_n` -> `time_peak_ground_force_s`).
+        let stem = name.rsplit_once('_').map_or(name, |(stem, _)| stem);
+        let time_key = format!("time_{stem}_s");
         let times = (pick(c, &time_key), pick(g, &time_key));
         if w > 5e-3 && matches!(times, (Some(a), Some(b)) if (a - b).abs() > PARTED_S) {
             // Two nearly equal extrema (a stick of the strut, a second compression) that f32

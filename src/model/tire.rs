@@ -51,7 +51,8 @@ fn loading_force_ln(law: &TireLaw, z_m: f64, ln_z: f64) -> f64 {
 }
 
 /// Vertical ground force at deflection `z_m` when the largest deflection so far is `x_max_m`,
-/// whose loading force is `f_max_n` (`loading_force_n(&tire.law, x_max_m)`).
+/// whose loading force is `f_max_n` (`loading_force_n(&tire.law, x_max_m)`; unread when
+/// `z_m >= x_max_m`, where the tire is on its loading curve).
 ///
 /// Below `x_max_m` a hysteretic tire follows its unloading curve, the digest author's rule
 /// (seed 000 §4.4): F = min(F_load, max(F_max (z/x_max)^r3, unloading regimes)). The curve is
