@@ -183,8 +183,27 @@ struct CaseResult {
     strut_turning_n: array<f32, MAX_TURNING_POINTS>,
 }
 
-// The continuous state (model::state::ix).
+// The continuous state (model::state::ix). The shader is built in two variants
+// (src/gpu/shader.rs): the core one, for gears without a wing mode or fore-aft compliance, holds
+// only the first N_CORE_STATE variables, which keeps the stages and the dense output small; the
+// airframe one holds all of them. HAS_OPTIONAL_STATES says which.
 alias State = array<f32, N_STATE>;
+
+// An optional state variable (index N_CORE_STATE or more): 0 in the core variant. A function
+// with the index as its argument, because a constant index past the array's end does not compile.
+fn opt_state(y: State, i: u32) -> f32 {
+    if i < N_STATE {
+        return y[i];
+    }
+    return 0.0;
+}
+
+// Set an optional state variable; the core variant has none, and drops the value.
+fn set_opt_state(y: ptr<function, State>, i: u32, v: f32) {
+    if i < N_STATE {
+        (*y)[i] = v;
+    }
+}
 
 // Whether x is a finite number. WGSL lets implementations assume finite floats and drop
 // comparisons like x != x, so the exponent bits are tested instead.

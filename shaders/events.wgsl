@@ -23,12 +23,12 @@ fn event_values(c: CaseConstants, d: Discrete, y: State, f: Forces) -> Events {
         e[EV_TIRE_PEAK] = f.tire_deflection_rate_mps;
     }
     // With a wing mode the airframe's rebound is the fuselage's, not the wing mass's.
-    let v_upper = select(y[IX_V1], y[IX_VF], gear.airframe.has_wing != 0u);
+    let v_upper = select(y[IX_V1], opt_state(y, IX_VF), gear.airframe.has_wing != 0u);
     e[EV_UPPER_LOWEST] = v_upper;
     e[EV_UPPER_HIGHEST] = v_upper;
     if d.spun_up == 0u && c.forward_speed_mps > 0.0 {
         // The wheel spins up to the axle's ground speed, V - x' with fore-aft compliance.
-        let v_hub = c.forward_speed_mps - y[IX_VX];
+        let v_hub = c.forward_speed_mps - opt_state(y, IX_VX);
         e[EV_SPIN_UP] = (y[IX_OMEGA] * gear.tire.rolling_radius_m - v_hub) / c.forward_speed_mps;
     }
     if d.locked == 0u {

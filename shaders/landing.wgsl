@@ -259,7 +259,7 @@ fn simulate(landing: LandingConditions) -> CaseResult {
     y[IX_V1] = v0;
     y[IX_V2] = v0;
     if gear.airframe.has_wing != 0u {
-        y[IX_VF] = v0;
+        set_opt_state(&y, IX_VF, v0);
     }
     let m_total = c.m1 + c.m2;
     let ke0 = 0.5 * (m_total + c.m_f) * v0 * v0;
@@ -269,7 +269,22 @@ fn simulate(landing: LandingConditions) -> CaseResult {
     let vel = max(v0, 0.1);
     let omega = max(landing.forward_speed_mps / gear.tire.rolling_radius_m, 1.0);
     let work = max(ke0, m_total * G * len);
-    let scale = State(len, len, vel, vel, omega, work, work, work, len, vel, len, vel, work, work, work);
+    var scale = State();
+    scale[IX_Z1] = len;
+    scale[IX_Z2] = len;
+    scale[IX_V1] = vel;
+    scale[IX_V2] = vel;
+    scale[IX_OMEGA] = omega;
+    scale[IX_W_STRUT] = work;
+    scale[IX_W_TIRE] = work;
+    scale[IX_W_AXIAL] = work;
+    set_opt_state(&scale, IX_ZF, len);
+    set_opt_state(&scale, IX_VF, vel);
+    set_opt_state(&scale, IX_X, len);
+    set_opt_state(&scale, IX_VX, vel);
+    set_opt_state(&scale, IX_W_WING_DAMPER, work);
+    set_opt_state(&scale, IX_W_FORE_AFT_DAMPER, work);
+    set_opt_state(&scale, IX_W_DRAG, work);
     let n_active = active_states();
 
     let gate_n = TURNING_GATE_W * m_total * G;
@@ -297,39 +312,8 @@ fn simulate(landing: LandingConditions) -> CaseResult {
     }
     let h_start = h;
     var atol = State();
-    for (var i = 0u; i < N_CORE_STATE; i++) {
+    for (var i = 0u; i < N_STATE; i++) {
         atol[i] = rtol * scale[i];
-    }
-    if has_optional_states() {
-        // The optional states written out (see the note above `Dense`).
-        {
-            let i = N_CORE_STATE + 0u;
-            atol[i] = rtol * scale[i];
-        }
-        {
-            let i = N_CORE_STATE + 1u;
-            atol[i] = rtol * scale[i];
-        }
-        {
-            let i = N_CORE_STATE + 2u;
-            atol[i] = rtol * scale[i];
-        }
-        {
-            let i = N_CORE_STATE + 3u;
-            atol[i] = rtol * scale[i];
-        }
-        {
-            let i = N_CORE_STATE + 4u;
-            atol[i] = rtol * scale[i];
-        }
-        {
-            let i = N_CORE_STATE + 5u;
-            atol[i] = rtol * scale[i];
-        }
-        {
-            let i = N_CORE_STATE + 6u;
-            atol[i] = rtol * scale[i];
-        }
     }
     var steps = 0u;
     var rejected = 0u;
@@ -396,39 +380,8 @@ fn simulate(landing: LandingConditions) -> CaseResult {
                 err = error_norm_of(step.err, y, step.y, rtol, atol, n_active);
             }
             var finite = is_finite_f32(err);
-            for (var i = 0u; i < N_CORE_STATE; i++) {
+            for (var i = 0u; i < N_STATE; i++) {
                 finite = finite && is_finite_f32(step.y[i]);
-            }
-            if has_optional_states() {
-                // The optional states written out (see the note above `Dense`).
-                {
-                    let i = N_CORE_STATE + 0u;
-                    finite = finite && is_finite_f32(step.y[i]);
-                }
-                {
-                    let i = N_CORE_STATE + 1u;
-                    finite = finite && is_finite_f32(step.y[i]);
-                }
-                {
-                    let i = N_CORE_STATE + 2u;
-                    finite = finite && is_finite_f32(step.y[i]);
-                }
-                {
-                    let i = N_CORE_STATE + 3u;
-                    finite = finite && is_finite_f32(step.y[i]);
-                }
-                {
-                    let i = N_CORE_STATE + 4u;
-                    finite = finite && is_finite_f32(step.y[i]);
-                }
-                {
-                    let i = N_CORE_STATE + 5u;
-                    finite = finite && is_finite_f32(step.y[i]);
-                }
-                {
-                    let i = N_CORE_STATE + 6u;
-                    finite = finite && is_finite_f32(step.y[i]);
-                }
             }
             if !finite || err > 1.0 {
                 accept = false;
@@ -516,7 +469,7 @@ fn simulate(landing: LandingConditions) -> CaseResult {
                 event_h = 0.0;
             }
             // Airborne with lift at least the weight and the centre of mass rising: it never returns.
-            if run.ended == 0u && f.tire_deflection_m < 0.0 && landing.lift_factor >= 1.0 && c.m1 * y[IX_V1] + c.m2 * y[IX_V2] + c.m_f * y[IX_VF] < 0.0 {
+            if run.ended == 0u && f.tire_deflection_m < 0.0 && landing.lift_factor >= 1.0 && c.m1 * y[IX_V1] + c.m2 * y[IX_V2] + c.m_f * opt_state(y, IX_VF) < 0.0 {
                 run_end(END_LIFT_OFF, NO_STATUS);
             }
         }
@@ -598,14 +551,19 @@ fn energy_residual(c: CaseConstants, y: State, lost_j: f32, ke0: f32) -> vec2<f3
     var ke = 0.5 * c.m1 * y[IX_V1] * y[IX_V1] + 0.5 * c.m2 * y[IX_V2] * y[IX_V2];
     var stored = 0.0;
     if gear.airframe.has_wing != 0u {
-        let dz = y[IX_ZF] - y[IX_Z1];
-        work_in += (c.m_f * G - c.lift_f_n) * y[IX_ZF];
-        ke += 0.5 * c.m_f * y[IX_VF] * y[IX_VF];
-        stored += 0.5 * gear.airframe.wing_stiffness_n_per_m * dz * dz + y[IX_W_WING_DAMPER];
+        let zf = opt_state(y, IX_ZF);
+        let vf = opt_state(y, IX_VF);
+        let dz = zf - y[IX_Z1];
+        work_in += (c.m_f * G - c.lift_f_n) * zf;
+        ke += 0.5 * c.m_f * vf * vf;
+        stored += 0.5 * gear.airframe.wing_stiffness_n_per_m * dz * dz + opt_state(y, IX_W_WING_DAMPER);
     }
     if gear.airframe.has_fore_aft != 0u {
-        ke += 0.5 * c.m2 * y[IX_VX] * y[IX_VX];
-        stored += 0.5 * gear.airframe.fore_aft_stiffness_n_per_m * y[IX_X] * y[IX_X] + y[IX_W_FORE_AFT_DAMPER] - y[IX_W_DRAG];
+        let x = opt_state(y, IX_X);
+        let vx = opt_state(y, IX_VX);
+        ke += 0.5 * c.m2 * vx * vx;
+        stored += 0.5 * gear.airframe.fore_aft_stiffness_n_per_m * x * x + opt_state(y, IX_W_FORE_AFT_DAMPER)
+            - opt_state(y, IX_W_DRAG);
     }
     return vec2<f32>(ke + y[IX_W_STRUT] + y[IX_W_TIRE] + stored + lost_j - ke0 - work_in, work_in);
 }
@@ -702,5 +660,13 @@ fn simulate_cases(@builtin(global_invocation_id) gid: vec3<u32>, @builtin(num_wo
         return;
     }
     gear = cases[i].gear;
+    if !HAS_OPTIONAL_STATES && (gear.airframe.has_wing != 0u || gear.airframe.has_fore_aft != 0u) {
+        // A wing mode or fore-aft compliance needs the airframe variant (the host never sends
+        // one here; should it, the case goes to the CPU rather than being computed without them).
+        var r = CaseResult();
+        r.status = STATUS_NEEDS_CPU;
+        results[i] = r;
+        return;
+    }
     results[i] = simulate(cases[i].landing);
 }

@@ -268,11 +268,10 @@ struct Discrete {
     on_bump: u32,
 }
 
-// Whether the case uses any state beyond the first N_CORE_STATE (the loops over the others are
-// skipped otherwise: lavapipe does not unroll them, and their passes would count against the
-// invocation's loop budget of every case).
+// Whether the case uses any state beyond the first N_CORE_STATE. Only the airframe variant of
+// the shader computes such a case (`simulate_cases` hands it back in the core one).
 fn has_optional_states() -> bool {
-    return gear.airframe.has_wing != 0u || gear.airframe.has_fore_aft != 0u;
+    return HAS_OPTIONAL_STATES && (gear.airframe.has_wing != 0u || gear.airframe.has_fore_aft != 0u);
 }
 
 // mirrors model::state::active_states
@@ -406,8 +405,8 @@ fn static_friction_n(s_m: f32, f_normal_n: f32) -> f32 {
 
 // mirrors model::forces::bending_force_n (the wing mode is the private gear's)
 fn bending_force_n(y: State) -> f32 {
-    return gear.airframe.wing_stiffness_n_per_m * (y[IX_ZF] - y[IX_Z1])
-        + gear.airframe.wing_damping_n_s_per_m * (y[IX_VF] - y[IX_V1]);
+    return gear.airframe.wing_stiffness_n_per_m * (opt_state(y, IX_ZF) - y[IX_Z1])
+        + gear.airframe.wing_damping_n_s_per_m * (opt_state(y, IX_VF) - y[IX_V1]);
 }
 
 // mirrors model::forces::fore_aft_loads: (F_H, omega', F_x, x'')
@@ -420,7 +419,7 @@ fn fore_aft_loads(c: CaseConstants, d: Discrete, y: State, fv: f32) -> vec4<f32>
         }
         return vec4<f32>(fh, omega_dot, fh, 0.0);
     }
-    let f_x = gear.airframe.fore_aft_stiffness_n_per_m * y[IX_X] + gear.airframe.fore_aft_damping_n_s_per_m * y[IX_VX];
+    let f_x = gear.airframe.fore_aft_stiffness_n_per_m * opt_state(y, IX_X) + gear.airframe.fore_aft_damping_n_s_per_m * opt_state(y, IX_VX);
     let m2 = c.m2;
     if fh > 0.0 {
         return vec4<f32>(fh, fh * gear.tire.rolling_radius_m / gear.tire.wheel_inertia_kg_m2, f_x, (fh - f_x) / m2);
@@ -460,13 +459,14 @@ fn evaluate(c: CaseConstants, d: Discrete, t_s: f32, y: State) -> Forces {
     f.fore_aft_force_n = f_x;
     f.ax_mps2 = fa.w;
     if gear.airframe.has_fore_aft != 0u {
-        f.fore_aft_damper_power_w = gear.airframe.fore_aft_damping_n_s_per_m * y[IX_VX] * y[IX_VX];
+        let vx = opt_state(y, IX_VX);
+        f.fore_aft_damper_power_w = gear.airframe.fore_aft_damping_n_s_per_m * vx * vx;
         if d.spun_up != 0u {
             f.spring_back_force_n = -f_x;
         }
     }
     if gear.airframe.has_wing != 0u {
-        let dv = y[IX_VF] - v1;
+        let dv = opt_state(y, IX_VF) - v1;
         f.bending_force_n = bending_force_n(y);
         f.wing_damper_power_w = gear.airframe.wing_damping_n_s_per_m * dv * dv;
         f.af_mps2 = G - (c.lift_f_n + f.bending_force_n) / c.m_f;
@@ -530,12 +530,12 @@ fn derivative(c: CaseConstants, y: State, f: Forces) -> State {
     dy[IX_W_STRUT] = (f.strut_force_n * c.cos_phi + f.normal_force_n * c.sin_phi) * (v1 - v2);
     dy[IX_W_TIRE] = f.ground_force_n * v2;
     dy[IX_W_AXIAL] = f.strut_force_n * f.stroke_rate_mps;
-    dy[IX_ZF] = y[IX_VF];
-    dy[IX_VF] = f.af_mps2;
-    dy[IX_X] = y[IX_VX];
-    dy[IX_VX] = f.ax_mps2;
-    dy[IX_W_WING_DAMPER] = f.wing_damper_power_w;
-    dy[IX_W_FORE_AFT_DAMPER] = f.fore_aft_damper_power_w;
-    dy[IX_W_DRAG] = f.drag_force_n * y[IX_VX];
+    set_opt_state(&dy, IX_ZF, opt_state(y, IX_VF));
+    set_opt_state(&dy, IX_VF, f.af_mps2);
+    set_opt_state(&dy, IX_X, opt_state(y, IX_VX));
+    set_opt_state(&dy, IX_VX, f.ax_mps2);
+    set_opt_state(&dy, IX_W_WING_DAMPER, f.wing_damper_power_w);
+    set_opt_state(&dy, IX_W_FORE_AFT_DAMPER, f.fore_aft_damper_power_w);
+    set_opt_state(&dy, IX_W_DRAG, f.drag_force_n * opt_state(y, IX_VX));
     return dy;
 }

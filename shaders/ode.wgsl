@@ -42,11 +42,8 @@ const D5: f32 = 701980252875.0 / 199316789632.0;
 const D6: f32 = -1453857185.0 / 822651844.0;
 const D7: f32 = 69997945.0 / 29380423.0;
 
-// Loops over the state cover the first N_CORE_STATE variables, which lavapipe unrolls; the
-// optional ones (wing mode, fore-aft compliance) are written out one by one (a second loop was
-// not unrolled, and its passes counted against the invocation's budget of 65,535: a quarter of the
-// cases of gears without them were handed back), and only for a gear that has them
-// (`has_optional_states`). src/gpu/shader.rs checks that there are 7 of them.
+// Loops over the state have a fixed trip count, N_STATE, so that lavapipe unrolls them: it ends
+// every loop of an invocation after 65,535 passes in all, and only unrolled loops do not count.
 
 // mirrors solver::ode::Dense
 struct Dense {
@@ -59,39 +56,8 @@ struct Dense {
 fn dense_eval(d: ptr<function, Dense>, theta: f32) -> State {
     let s = 1.0 - theta;
     var y = State();
-    for (var i = 0u; i < N_CORE_STATE; i++) {
+    for (var i = 0u; i < N_STATE; i++) {
         y[i] = d.r[0][i] + theta * (d.r[1][i] + s * (d.r[2][i] + theta * (d.r[3][i] + s * d.r[4][i])));
-    }
-    if has_optional_states() {
-        // The optional states written out (see the note above `Dense`).
-        {
-            let i = N_CORE_STATE + 0u;
-            y[i] = d.r[0][i] + theta * (d.r[1][i] + s * (d.r[2][i] + theta * (d.r[3][i] + s * d.r[4][i])));
-        }
-        {
-            let i = N_CORE_STATE + 1u;
-            y[i] = d.r[0][i] + theta * (d.r[1][i] + s * (d.r[2][i] + theta * (d.r[3][i] + s * d.r[4][i])));
-        }
-        {
-            let i = N_CORE_STATE + 2u;
-            y[i] = d.r[0][i] + theta * (d.r[1][i] + s * (d.r[2][i] + theta * (d.r[3][i] + s * d.r[4][i])));
-        }
-        {
-            let i = N_CORE_STATE + 3u;
-            y[i] = d.r[0][i] + theta * (d.r[1][i] + s * (d.r[2][i] + theta * (d.r[3][i] + s * d.r[4][i])));
-        }
-        {
-            let i = N_CORE_STATE + 4u;
-            y[i] = d.r[0][i] + theta * (d.r[1][i] + s * (d.r[2][i] + theta * (d.r[3][i] + s * d.r[4][i])));
-        }
-        {
-            let i = N_CORE_STATE + 5u;
-            y[i] = d.r[0][i] + theta * (d.r[1][i] + s * (d.r[2][i] + theta * (d.r[3][i] + s * d.r[4][i])));
-        }
-        {
-            let i = N_CORE_STATE + 6u;
-            y[i] = d.r[0][i] + theta * (d.r[1][i] + s * (d.r[2][i] + theta * (d.r[3][i] + s * d.r[4][i])));
-        }
     }
     return y;
 }
@@ -101,79 +67,13 @@ fn dense_hermite(t0: f32, h: f32, y0: State, f0: State, y1: State, f1: State) ->
     var d = Dense();
     d.t0 = t0;
     d.h = h;
-    for (var i = 0u; i < N_CORE_STATE; i++) {
+    for (var i = 0u; i < N_STATE; i++) {
         let ydiff = y1[i] - y0[i];
         let bspl = h * f0[i] - ydiff;
         d.r[0][i] = y0[i];
         d.r[1][i] = ydiff;
         d.r[2][i] = bspl;
         d.r[3][i] = ydiff - h * f1[i] - bspl;
-    }
-    if has_optional_states() {
-        // The optional states written out (see the note above `Dense`).
-        {
-            let i = N_CORE_STATE + 0u;
-            let ydiff = y1[i] - y0[i];
-            let bspl = h * f0[i] - ydiff;
-            d.r[0][i] = y0[i];
-            d.r[1][i] = ydiff;
-            d.r[2][i] = bspl;
-            d.r[3][i] = ydiff - h * f1[i] - bspl;
-        }
-        {
-            let i = N_CORE_STATE + 1u;
-            let ydiff = y1[i] - y0[i];
-            let bspl = h * f0[i] - ydiff;
-            d.r[0][i] = y0[i];
-            d.r[1][i] = ydiff;
-            d.r[2][i] = bspl;
-            d.r[3][i] = ydiff - h * f1[i] - bspl;
-        }
-        {
-            let i = N_CORE_STATE + 2u;
-            let ydiff = y1[i] - y0[i];
-            let bspl = h * f0[i] - ydiff;
-            d.r[0][i] = y0[i];
-            d.r[1][i] = ydiff;
-            d.r[2][i] = bspl;
-            d.r[3][i] = ydiff - h * f1[i] - bspl;
-        }
-        {
-            let i = N_CORE_STATE + 3u;
-            let ydiff = y1[i] - y0[i];
-            let bspl = h * f0[i] - ydiff;
-            d.r[0][i] = y0[i];
-            d.r[1][i] = ydiff;
-            d.r[2][i] = bspl;
-            d.r[3][i] = ydiff - h * f1[i] - bspl;
-        }
-        {
-            let i = N_CORE_STATE + 4u;
-            let ydiff = y1[i] - y0[i];
-            let bspl = h * f0[i] - ydiff;
-            d.r[0][i] = y0[i];
-            d.r[1][i] = ydiff;
-            d.r[2][i] = bspl;
-            d.r[3][i] = ydiff - h * f1[i] - bspl;
-        }
-        {
-            let i = N_CORE_STATE + 5u;
-            let ydiff = y1[i] - y0[i];
-            let bspl = h * f0[i] - ydiff;
-            d.r[0][i] = y0[i];
-            d.r[1][i] = ydiff;
-            d.r[2][i] = bspl;
-            d.r[3][i] = ydiff - h * f1[i] - bspl;
-        }
-        {
-            let i = N_CORE_STATE + 6u;
-            let ydiff = y1[i] - y0[i];
-            let bspl = h * f0[i] - ydiff;
-            d.r[0][i] = y0[i];
-            d.r[1][i] = ydiff;
-            d.r[2][i] = bspl;
-            d.r[3][i] = ydiff - h * f1[i] - bspl;
-        }
     }
     return d;
 }
@@ -227,71 +127,12 @@ fn rk_stages(t0: f32, y0: State, k1: State, h: f32, method: u32) -> Stages {
         // an invocation after 65,535 passes in all, and only unrolled loops do not count.
         let ks = st.k;
         let row = a[s];
-        for (var i = 0u; i < N_CORE_STATE; i++) {
+        for (var i = 0u; i < N_STATE; i++) {
             var sum = 0.0;
             for (var j = 0u; j < 6u; j++) {
                 sum += row[j] * ks[j][i];
             }
             st.y[i] = y0[i] + h * sum;
-        }
-        if has_optional_states() {
-            // The optional states written out (see the note above `Dense`).
-            {
-                let i = N_CORE_STATE + 0u;
-                var sum = 0.0;
-                for (var j = 0u; j < 6u; j++) {
-                    sum += row[j] * ks[j][i];
-                }
-                st.y[i] = y0[i] + h * sum;
-            }
-            {
-                let i = N_CORE_STATE + 1u;
-                var sum = 0.0;
-                for (var j = 0u; j < 6u; j++) {
-                    sum += row[j] * ks[j][i];
-                }
-                st.y[i] = y0[i] + h * sum;
-            }
-            {
-                let i = N_CORE_STATE + 2u;
-                var sum = 0.0;
-                for (var j = 0u; j < 6u; j++) {
-                    sum += row[j] * ks[j][i];
-                }
-                st.y[i] = y0[i] + h * sum;
-            }
-            {
-                let i = N_CORE_STATE + 3u;
-                var sum = 0.0;
-                for (var j = 0u; j < 6u; j++) {
-                    sum += row[j] * ks[j][i];
-                }
-                st.y[i] = y0[i] + h * sum;
-            }
-            {
-                let i = N_CORE_STATE + 4u;
-                var sum = 0.0;
-                for (var j = 0u; j < 6u; j++) {
-                    sum += row[j] * ks[j][i];
-                }
-                st.y[i] = y0[i] + h * sum;
-            }
-            {
-                let i = N_CORE_STATE + 5u;
-                var sum = 0.0;
-                for (var j = 0u; j < 6u; j++) {
-                    sum += row[j] * ks[j][i];
-                }
-                st.y[i] = y0[i] + h * sum;
-            }
-            {
-                let i = N_CORE_STATE + 6u;
-                var sum = 0.0;
-                for (var j = 0u; j < 6u; j++) {
-                    sum += row[j] * ks[j][i];
-                }
-                st.y[i] = y0[i] + h * sum;
-            }
         }
         st.k[s] = landing_rhs(t0 + c[s] * h, st.y);
     }
@@ -305,7 +146,7 @@ fn dopri5_finish(t0: f32, y0: State, h: f32, st: Stages) -> Dopri5Step {
     out.f_end = st.k[6];
     out.dense.t0 = t0;
     out.dense.h = h;
-    for (var i = 0u; i < N_CORE_STATE; i++) {
+    for (var i = 0u; i < N_STATE; i++) {
         let k1 = st.k[0][i];
         let k3 = st.k[2][i];
         let k4 = st.k[3][i];
@@ -321,183 +162,16 @@ fn dopri5_finish(t0: f32, y0: State, h: f32, st: Stages) -> Dopri5Step {
         out.dense.r[3][i] = ydiff - h * k7 - bspl;
         out.dense.r[4][i] = h * (D1 * k1 + D3 * k3 + D4 * k4 + D5 * k5 + D6 * k6 + D7 * k7);
     }
-    if has_optional_states() {
-        // The optional states written out (see the note above `Dense`).
-        {
-            let i = N_CORE_STATE + 0u;
-            let k1 = st.k[0][i];
-            let k3 = st.k[2][i];
-            let k4 = st.k[3][i];
-            let k5 = st.k[4][i];
-            let k6 = st.k[5][i];
-            let k7 = st.k[6][i];
-            out.err[i] = h * (E1 * k1 + E3 * k3 + E4 * k4 + E5 * k5 + E6 * k6 + E7 * k7);
-            let ydiff = st.y[i] - y0[i];
-            let bspl = h * k1 - ydiff;
-            out.dense.r[0][i] = y0[i];
-            out.dense.r[1][i] = ydiff;
-            out.dense.r[2][i] = bspl;
-            out.dense.r[3][i] = ydiff - h * k7 - bspl;
-            out.dense.r[4][i] = h * (D1 * k1 + D3 * k3 + D4 * k4 + D5 * k5 + D6 * k6 + D7 * k7);
-        }
-        {
-            let i = N_CORE_STATE + 1u;
-            let k1 = st.k[0][i];
-            let k3 = st.k[2][i];
-            let k4 = st.k[3][i];
-            let k5 = st.k[4][i];
-            let k6 = st.k[5][i];
-            let k7 = st.k[6][i];
-            out.err[i] = h * (E1 * k1 + E3 * k3 + E4 * k4 + E5 * k5 + E6 * k6 + E7 * k7);
-            let ydiff = st.y[i] - y0[i];
-            let bspl = h * k1 - ydiff;
-            out.dense.r[0][i] = y0[i];
-            out.dense.r[1][i] = ydiff;
-            out.dense.r[2][i] = bspl;
-            out.dense.r[3][i] = ydiff - h * k7 - bspl;
-            out.dense.r[4][i] = h * (D1 * k1 + D3 * k3 + D4 * k4 + D5 * k5 + D6 * k6 + D7 * k7);
-        }
-        {
-            let i = N_CORE_STATE + 2u;
-            let k1 = st.k[0][i];
-            let k3 = st.k[2][i];
-            let k4 = st.k[3][i];
-            let k5 = st.k[4][i];
-            let k6 = st.k[5][i];
-            let k7 = st.k[6][i];
-            out.err[i] = h * (E1 * k1 + E3 * k3 + E4 * k4 + E5 * k5 + E6 * k6 + E7 * k7);
-            let ydiff = st.y[i] - y0[i];
-            let bspl = h * k1 - ydiff;
-            out.dense.r[0][i] = y0[i];
-            out.dense.r[1][i] = ydiff;
-            out.dense.r[2][i] = bspl;
-            out.dense.r[3][i] = ydiff - h * k7 - bspl;
-            out.dense.r[4][i] = h * (D1 * k1 + D3 * k3 + D4 * k4 + D5 * k5 + D6 * k6 + D7 * k7);
-        }
-        {
-            let i = N_CORE_STATE + 3u;
-            let k1 = st.k[0][i];
-            let k3 = st.k[2][i];
-            let k4 = st.k[3][i];
-            let k5 = st.k[4][i];
-            let k6 = st.k[5][i];
-            let k7 = st.k[6][i];
-            out.err[i] = h * (E1 * k1 + E3 * k3 + E4 * k4 + E5 * k5 + E6 * k6 + E7 * k7);
-            let ydiff = st.y[i] - y0[i];
-            let bspl = h * k1 - ydiff;
-            out.dense.r[0][i] = y0[i];
-            out.dense.r[1][i] = ydiff;
-            out.dense.r[2][i] = bspl;
-            out.dense.r[3][i] = ydiff - h * k7 - bspl;
-            out.dense.r[4][i] = h * (D1 * k1 + D3 * k3 + D4 * k4 + D5 * k5 + D6 * k6 + D7 * k7);
-        }
-        {
-            let i = N_CORE_STATE + 4u;
-            let k1 = st.k[0][i];
-            let k3 = st.k[2][i];
-            let k4 = st.k[3][i];
-            let k5 = st.k[4][i];
-            let k6 = st.k[5][i];
-            let k7 = st.k[6][i];
-            out.err[i] = h * (E1 * k1 + E3 * k3 + E4 * k4 + E5 * k5 + E6 * k6 + E7 * k7);
-            let ydiff = st.y[i] - y0[i];
-            let bspl = h * k1 - ydiff;
-            out.dense.r[0][i] = y0[i];
-            out.dense.r[1][i] = ydiff;
-            out.dense.r[2][i] = bspl;
-            out.dense.r[3][i] = ydiff - h * k7 - bspl;
-            out.dense.r[4][i] = h * (D1 * k1 + D3 * k3 + D4 * k4 + D5 * k5 + D6 * k6 + D7 * k7);
-        }
-        {
-            let i = N_CORE_STATE + 5u;
-            let k1 = st.k[0][i];
-            let k3 = st.k[2][i];
-            let k4 = st.k[3][i];
-            let k5 = st.k[4][i];
-            let k6 = st.k[5][i];
-            let k7 = st.k[6][i];
-            out.err[i] = h * (E1 * k1 + E3 * k3 + E4 * k4 + E5 * k5 + E6 * k6 + E7 * k7);
-            let ydiff = st.y[i] - y0[i];
-            let bspl = h * k1 - ydiff;
-            out.dense.r[0][i] = y0[i];
-            out.dense.r[1][i] = ydiff;
-            out.dense.r[2][i] = bspl;
-            out.dense.r[3][i] = ydiff - h * k7 - bspl;
-            out.dense.r[4][i] = h * (D1 * k1 + D3 * k3 + D4 * k4 + D5 * k5 + D6 * k6 + D7 * k7);
-        }
-        {
-            let i = N_CORE_STATE + 6u;
-            let k1 = st.k[0][i];
-            let k3 = st.k[2][i];
-            let k4 = st.k[3][i];
-            let k5 = st.k[4][i];
-            let k6 = st.k[5][i];
-            let k7 = st.k[6][i];
-            out.err[i] = h * (E1 * k1 + E3 * k3 + E4 * k4 + E5 * k5 + E6 * k6 + E7 * k7);
-            let ydiff = st.y[i] - y0[i];
-            let bspl = h * k1 - ydiff;
-            out.dense.r[0][i] = y0[i];
-            out.dense.r[1][i] = ydiff;
-            out.dense.r[2][i] = bspl;
-            out.dense.r[3][i] = ydiff - h * k7 - bspl;
-            out.dense.r[4][i] = h * (D1 * k1 + D3 * k3 + D4 * k4 + D5 * k5 + D6 * k6 + D7 * k7);
-        }
-    }
     return out;
 }
 
 // mirrors solver::ode::error_norm_of
 fn error_norm_of(err: State, y0: State, y1: State, rtol: f32, atol: State, n_active: u32) -> f32 {
     var sum = 0.0;
-    for (var i = 0u; i < N_CORE_STATE; i++) {
+    for (var i = 0u; i < N_STATE; i++) {
         let sc = atol[i] + rtol * max(abs(y0[i]), abs(y1[i]));
         let e = err[i] / sc;
         sum += e * e;
-    }
-    if has_optional_states() {
-        // The optional states written out (see the note above `Dense`).
-        {
-            let i = N_CORE_STATE + 0u;
-            let sc = atol[i] + rtol * max(abs(y0[i]), abs(y1[i]));
-            let e = err[i] / sc;
-            sum += e * e;
-        }
-        {
-            let i = N_CORE_STATE + 1u;
-            let sc = atol[i] + rtol * max(abs(y0[i]), abs(y1[i]));
-            let e = err[i] / sc;
-            sum += e * e;
-        }
-        {
-            let i = N_CORE_STATE + 2u;
-            let sc = atol[i] + rtol * max(abs(y0[i]), abs(y1[i]));
-            let e = err[i] / sc;
-            sum += e * e;
-        }
-        {
-            let i = N_CORE_STATE + 3u;
-            let sc = atol[i] + rtol * max(abs(y0[i]), abs(y1[i]));
-            let e = err[i] / sc;
-            sum += e * e;
-        }
-        {
-            let i = N_CORE_STATE + 4u;
-            let sc = atol[i] + rtol * max(abs(y0[i]), abs(y1[i]));
-            let e = err[i] / sc;
-            sum += e * e;
-        }
-        {
-            let i = N_CORE_STATE + 5u;
-            let sc = atol[i] + rtol * max(abs(y0[i]), abs(y1[i]));
-            let e = err[i] / sc;
-            sum += e * e;
-        }
-        {
-            let i = N_CORE_STATE + 6u;
-            let sc = atol[i] + rtol * max(abs(y0[i]), abs(y1[i]));
-            let e = err[i] / sc;
-            sum += e * e;
-        }
     }
     return sqrt(sum / f32(n_active));
 }

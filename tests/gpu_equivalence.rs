@@ -260,7 +260,12 @@ fn compare_cases(cases: &[CaseInput], family: impl Fn(usize) -> &'static str, fa
             worst_all = (w, name, i);
         }
         if w > 5e-3 {
-            over.push(format!("case {i}: {name} cpu {:?} gpu {:?} ({})", pick(c, name), pick(g, name), c.end_reason.as_str()));
+            over.push(format!(
+                "case {i}: {name} cpu {:?} gpu {:?} ({})",
+                pick(c, name),
+                pick(g, name),
+                c.end_reason.as_str()
+            ));
         }
         if c.status.has_values() {
             worst_energy = worst_energy.max(g.energy_error.abs());
@@ -346,7 +351,12 @@ fn compare_fatigue(cases: &[CaseInput], cpu: &[Outcome], gpu: &[Outcome]) {
                      bounces: {lists:?} (W = {w} N)",
                     FAMILIES[i % FAMILIES.len()]
                 );
-                parted.push(format!("case {i} ({}): {} impacts on the CPU, {} on the GPU", FAMILIES[i % FAMILIES.len()], c.impacts, g.impacts));
+                parted.push(format!(
+                    "case {i} ({}): {} impacts on the CPU, {} on the GPU",
+                    FAMILIES[i % FAMILIES.len()],
+                    c.impacts,
+                    g.impacts
+                ));
                 continue;
             };
             regated += usize::from(at > 0);
@@ -685,12 +695,16 @@ fn gpu_matches_cpu_reference_on_cable_crossings() {
             CaseInput { gear, landing }
         })
         .collect();
-    compare_cases(&cases, |i| match i % 8 {
-        3 => "a3j1, cosine bump",
-        7 => "a3j1, contour table",
-        2 | 6 => "a3j1, cable at a deck position",
-        _ => "a3j1, cable met at a stroke",
-    }, true);
+    compare_cases(
+        &cases,
+        |i| match i % 8 {
+            3 => "a3j1, cosine bump",
+            7 => "a3j1, contour table",
+            2 | 6 => "a3j1, cable at a deck position",
+            _ => "a3j1, cable met at a stroke",
+        },
+        true,
+    );
 }
 
 /// Runways (TN D-8080's sinusoid, seed 002 §3.10; 1-cosine bumps and dips): the NACA 1154 gear
@@ -714,8 +728,12 @@ fn gpu_matches_cpu_reference_on_runways() {
             g.roll_distance_m = Some(r.uniform(5.0, 15.0));
             if i % 2 == 0 {
                 g.wave_len = 1;
-                g.waves[0] =
-                    Wave { amplitude_m: 0.0254, wavelength_m: 0.0, frequency_hz: 3.0, phase_rad: r.uniform(0.0, 6.28) };
+                g.waves[0] = Wave {
+                    amplitude_m: 0.0254,
+                    wavelength_m: 0.0,
+                    frequency_hz: 3.0,
+                    phase_rad: r.uniform(0.0, std::f64::consts::TAU),
+                };
                 if i % 4 == 0 {
                     g.wave_len = 2;
                     g.waves[1] = Wave {

@@ -4,8 +4,13 @@
 use std::mem::offset_of;
 use touchdown::gpu::layout::*;
 
-fn module() -> naga::Module {
-    let src = touchdown::gpu::shader_source();
+use touchdown::gpu::{Variant, shader_source};
+
+/// Both variants of the shader (the structs shared with the host are the same in each).
+const VARIANTS: [Variant; 2] = [Variant::Core, Variant::Airframe];
+
+fn module(variant: Variant) -> naga::Module {
+    let src = shader_source(variant);
     match naga::front::wgsl::parse_str(&src) {
         Ok(m) => m,
         Err(e) => panic!("WGSL does not parse:\n{}", e.emit_to_string(&src)),
@@ -28,7 +33,7 @@ macro_rules! assert_same_layout {
 
 #[test]
 fn shared_structs_have_the_same_layout() {
-    let m = module();
+    let m = module(Variant::Core);
     assert_same_layout!(m, MassParams { upper_kg, lower_kg, _pad0, _pad1 });
     assert_same_layout!(
         m,
@@ -221,11 +226,13 @@ fn shared_structs_are_padded_to_16_bytes() {
 
 #[test]
 fn shader_validates() {
-    let m = module();
-    let info = naga::valid::Validator::new(naga::valid::ValidationFlags::all(), naga::valid::Capabilities::empty())
-        .validate(&m);
-    if let Err(e) = info {
-        panic!("WGSL does not validate:\n{}", e.emit_to_string(&touchdown::gpu::shader_source()));
+    for variant in VARIANTS {
+        let m = module(variant);
+        let info = naga::valid::Validator::new(naga::valid::ValidationFlags::all(), naga::valid::Capabilities::empty())
+            .validate(&m);
+        if let Err(e) = info {
+            panic!("WGSL ({variant:?}) does not validate:\n{}", e.emit_to_string(&shader_source(variant)));
+        }
     }
 }
 
@@ -233,10 +240,12 @@ fn shader_validates() {
 /// up without a GPU.
 #[test]
 fn shader_compiles_to_spirv() {
-    let m = module();
-    let info = naga::valid::Validator::new(naga::valid::ValidationFlags::all(), naga::valid::Capabilities::empty())
-        .validate(&m)
-        .expect("validates");
-    let words = naga::back::spv::write_vec(&m, &info, &naga::back::spv::Options::default(), None).expect("SPIR-V");
-    assert!(words.len() > 1000);
+    for variant in VARIANTS {
+        let m = module(variant);
+        let info = naga::valid::Validator::new(naga::valid::ValidationFlags::all(), naga::valid::Capabilities::empty())
+            .validate(&m)
+            .expect("validates");
+        let words = naga::back::spv::write_vec(&m, &info, &naga::back::spv::Options::default(), None).expect("SPIR-V");
+        assert!(words.len() > 1000, "{variant:?}");
+    }
 }

@@ -225,7 +225,8 @@ fn gears_without_the_airframe_parts_simulate_exactly_as_before_them() {
         ("lift_factor", "0.8"),
     ];
     // (gear, overrides, peak ground force N, energy residual, end time s), as c742849 printed them.
-    let pins: [(&str, &[(&str, &str)], f64, f64, f64); 5] = [
+    type Pin<'a> = (&'a str, &'a [(&'a str, &'a str)], f64, f64, f64);
+    let pins: [Pin; 5] = [
         ("naca1154", &[], 50387.564880074555, -4.2929030273547546e-07, 0.2662118342339729),
         ("naca1154-fig3a", &[], 31014.894036979967, -2.5031711982302715e-07, 0.2970803878254599),
         ("wahi-example", &[], 38663.0985628761, -1.992252762114504e-07, 0.2674956821730177),

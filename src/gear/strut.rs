@@ -414,7 +414,7 @@ fn pin_clearances(pin: &Section, hole: &Val, d_hole: f64) -> Result<PinAreas, Ge
             );
             return Err(pin.bad(&c.key, problem));
         }
-        values.push(finite_area(pin, &hole, PI / 4.0 * dd * (2.0 * d_hole - dd))?);
+        values.push(finite_area(pin, hole, PI / 4.0 * dd * (2.0 * d_hole - dd))?);
     }
     Ok(PinAreas { key: pin.key("clearance"), values, orifice_diameter_m: d_hole })
 }

@@ -15,4 +15,4 @@ pub mod shader;
 pub use context::GpuError;
 pub use engine::GpuEngine;
 pub use runner::GpuRunner;
-pub use shader::shader_source;
+pub use shader::{Variant, shader_source};

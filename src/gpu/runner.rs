@@ -2,15 +2,20 @@
 //! submissions sized to the adapter, two in flight, so that the device computes one while the
 //! host converts the next and reads back the previous.
 //!
+//! The shader comes in two variants (`shader::Variant`): a campaign's cases with a wing mode or
+//! fore-aft compliance run in the airframe one, compiled when first needed, the others in the
+//! core one.
+//!
 //! Each submission is timed, and the next is sized to take about `TARGET_SUBMISSION_S`: long
 //! enough to amortize the overhead, far below the 1-2 s after which a desktop driver's watchdog
 //! resets the GPU.
 
 use super::context::GpuError;
 use super::layout::{CaseParams, CaseResult, SolverParams};
-use super::shader::{ENTRY_POINT, WORKGROUP_SIZE, shader_source};
+use super::shader::{ENTRY_POINT, Variant, WORKGROUP_SIZE, shader_source};
 use crate::engine::CaseInput;
 use crate::solver::SolverOptions;
+use bytemuck::Zeroable;
 use std::collections::VecDeque;
 use std::sync::mpsc;
 use std::sync::{Arc, Mutex};
@@ -50,7 +55,10 @@ struct InFlight {
 pub struct GpuRunner {
     device: wgpu::Device,
     queue: wgpu::Queue,
-    pipeline: wgpu::ComputePipeline,
+    bindings: wgpu::BindGroupLayout,
+    pipeline_layout: wgpu::PipelineLayout,
+    core: wgpu::ComputePipeline,
+    airframe: Option<wgpu::ComputePipeline>,
     slots: [Option<Slot>; 2],
     max_chunk: usize,
     max_groups_per_dim: u32,
@@ -71,34 +79,20 @@ impl GpuRunner {
         device.set_device_lost_callback(move |reason, msg| {
             f.lock().expect("error slot").get_or_insert(format!("device lost ({reason:?}): {msg}"));
         });
-        let scope = device.push_error_scope(wgpu::ErrorFilter::Validation);
-        // naga's forced loop bound (a 64-bit counter in every loop, against infinite loops) ended
-        // the driver loop after some 60 passes on lavapipe (Mesa 22.3): every loop of this shader
-        // is bounded by its own limits (the step budget, fixed counts), so the guard is switched
-        // off. Index bounds checks stay on.
-        let checks = wgpu::ShaderRuntimeChecks { force_loop_bounding: false, ..wgpu::ShaderRuntimeChecks::checked() };
-        // SAFETY: the one check switched off guards against unbounded loops, and every loop in
-        // the shader has a fixed or budgeted trip count (`SolverParams::max_steps`).
-        let module = unsafe {
-            device.create_shader_module_trusted(
-                wgpu::ShaderModuleDescriptor {
-                    label: Some("landing shader"),
-                    source: wgpu::ShaderSource::Wgsl(shader_source().into()),
-                },
-                checks,
-            )
-        };
-        let pipeline = device.create_compute_pipeline(&wgpu::ComputePipelineDescriptor {
-            label: Some("landing pipeline"),
-            layout: None,
-            module: &module,
-            entry_point: Some(ENTRY_POINT),
-            compilation_options: wgpu::PipelineCompilationOptions::default(),
-            cache: None,
+        let bindings = device.create_bind_group_layout(&wgpu::BindGroupLayoutDescriptor {
+            label: Some("landing bindings"),
+            entries: &[
+                binding_entry(0, wgpu::BufferBindingType::Uniform),
+                binding_entry(1, wgpu::BufferBindingType::Storage { read_only: true }),
+                binding_entry(2, wgpu::BufferBindingType::Storage { read_only: false }),
+            ],
         });
-        if let Some(e) = pollster::block_on(scope.pop()) {
-            return Err(GpuError::Lost(format!("the landing shader does not compile: {e}")));
-        }
+        let pipeline_layout = device.create_pipeline_layout(&wgpu::PipelineLayoutDescriptor {
+            label: Some("landing pipeline layout"),
+            bind_group_layouts: &[Some(&bindings)],
+            immediate_size: 0,
+        });
+        let core = compile(&device, &pipeline_layout, Variant::Core)?;
         let limits = device.limits();
         let per_case = size_of::<CaseParams>().max(size_of::<CaseResult>()) as u64;
         let by_memory = (limits.max_storage_buffer_binding_size.min(limits.max_buffer_size) / per_case) as usize;
@@ -108,7 +102,10 @@ impl GpuRunner {
         Ok(GpuRunner {
             device,
             queue,
-            pipeline,
+            bindings,
+            pipeline_layout,
+            core,
+            airframe: None,
             slots: [None, None],
             max_chunk,
             max_groups_per_dim: limits.max_compute_workgroups_per_dimension,
@@ -155,7 +152,7 @@ impl GpuRunner {
         let staging = buffer("results readback", capacity * size_of::<CaseResult>(), U::MAP_READ | U::COPY_DST);
         let bind = d.create_bind_group(&wgpu::BindGroupDescriptor {
             label: Some("landing bindings"),
-            layout: &self.pipeline.get_bind_group_layout(0),
+            layout: &self.bindings,
             entries: &[
                 wgpu::BindGroupEntry { binding: 0, resource: params.as_entire_binding() },
                 wgpu::BindGroupEntry { binding: 1, resource: cases.as_entire_binding() },
@@ -165,7 +162,7 @@ impl GpuRunner {
         Slot { params, cases, results, staging, bind, capacity }
     }
 
-    fn submit(&mut self, slot: usize, cases: &[CaseInput], opts: &SolverOptions) -> InFlight {
+    fn submit(&mut self, variant: Variant, slot: usize, cases: &[CaseInput], opts: &SolverOptions) -> InFlight {
         let count = cases.len();
         let params: Vec<CaseParams> = cases.iter().map(CaseParams::from).collect();
         let groups = (count as u32).div_ceil(WORKGROUP_SIZE);
@@ -180,7 +177,11 @@ impl GpuRunner {
         {
             let mut pass =
                 enc.begin_compute_pass(&wgpu::ComputePassDescriptor { label: Some("landing"), timestamp_writes: None });
-            pass.set_pipeline(&self.pipeline);
+            let pipeline = match variant {
+                Variant::Core => &self.core,
+                Variant::Airframe => self.airframe.as_ref().expect("airframe pipeline compiled before its cases"),
+            };
+            pass.set_pipeline(pipeline);
             pass.set_bind_group(0, &s.bind, &[]);
             pass.dispatch_workgroups(gx, gy, 1);
         }
@@ -230,6 +231,31 @@ impl GpuRunner {
         // Deliver any pending loss or error callback before trusting the device.
         self.device.poll(wgpu::PollType::Poll).map_err(|e| GpuError::Lost(e.to_string()))?;
         self.check()?;
+        let (core, airframe): (Vec<usize>, Vec<usize>) =
+            (0..cases.len()).partition(|&i| Variant::for_case(&cases[i]) == Variant::Core);
+        if airframe.is_empty() {
+            return self.run_variant(Variant::Core, cases, opts);
+        }
+        if self.airframe.is_none() {
+            self.airframe = Some(compile(&self.device, &self.pipeline_layout, Variant::Airframe)?);
+        }
+        let mut out = vec![CaseResult::zeroed(); cases.len()];
+        for (variant, index) in [(Variant::Core, core), (Variant::Airframe, airframe)] {
+            let subset: Vec<CaseInput> = index.iter().map(|&i| cases[i]).collect();
+            for (i, r) in index.into_iter().zip(self.run_variant(variant, &subset, opts)?) {
+                out[i] = r;
+            }
+        }
+        Ok(out)
+    }
+
+    /// Integrate `cases` in one variant of the shader; results in input order.
+    fn run_variant(
+        &mut self,
+        variant: Variant,
+        cases: &[CaseInput],
+        opts: &SolverOptions,
+    ) -> Result<Vec<CaseResult>, GpuError> {
         let mut out = Vec::with_capacity(cases.len());
         let mut inflight: VecDeque<InFlight> = VecDeque::new();
         let mut pos = 0;
@@ -238,7 +264,7 @@ impl GpuRunner {
             if pos < cases.len() && inflight.len() < 2 {
                 let n = self.chunk.min(cases.len() - pos);
                 let slot = inflight.front().map_or(0, |f| 1 - f.slot);
-                let f = self.submit(slot, &cases[pos..pos + n], opts);
+                let f = self.submit(variant, slot, &cases[pos..pos + n], opts);
                 inflight.push_back(f);
                 pos += n;
                 continue;
@@ -251,5 +277,52 @@ impl GpuRunner {
             last_done = now;
         }
         Ok(out)
+    }
+}
+
+/// A compute shader's buffer binding at `binding`.
+fn binding_entry(binding: u32, ty: wgpu::BufferBindingType) -> wgpu::BindGroupLayoutEntry {
+    wgpu::BindGroupLayoutEntry {
+        binding,
+        visibility: wgpu::ShaderStages::COMPUTE,
+        ty: wgpu::BindingType::Buffer { ty, has_dynamic_offset: false, min_binding_size: None },
+        count: None,
+    }
+}
+
+/// Compile one variant of the landing shader into a pipeline.
+fn compile(
+    device: &wgpu::Device,
+    layout: &wgpu::PipelineLayout,
+    variant: Variant,
+) -> Result<wgpu::ComputePipeline, GpuError> {
+    let scope = device.push_error_scope(wgpu::ErrorFilter::Validation);
+    // naga's forced loop bound (a 64-bit counter in every loop, against infinite loops) ended
+    // the driver loop after some 60 passes on lavapipe (Mesa 22.3): every loop of this shader
+    // is bounded by its own limits (the step budget, fixed counts), so the guard is switched
+    // off. Index bounds checks stay on.
+    let checks = wgpu::ShaderRuntimeChecks { force_loop_bounding: false, ..wgpu::ShaderRuntimeChecks::checked() };
+    // SAFETY: the one check switched off guards against unbounded loops, and every loop in
+    // the shader has a fixed or budgeted trip count (`SolverParams::max_steps`).
+    let module = unsafe {
+        device.create_shader_module_trusted(
+            wgpu::ShaderModuleDescriptor {
+                label: Some("landing shader"),
+                source: wgpu::ShaderSource::Wgsl(shader_source(variant).into()),
+            },
+            checks,
+        )
+    };
+    let pipeline = device.create_compute_pipeline(&wgpu::ComputePipelineDescriptor {
+        label: Some("landing pipeline"),
+        layout: Some(layout),
+        module: &module,
+        entry_point: Some(ENTRY_POINT),
+        compilation_options: wgpu::PipelineCompilationOptions::default(),
+        cache: None,
+    });
+    match pollster::block_on(scope.pop()) {
+        Some(e) => Err(GpuError::Lost(format!("the landing shader ({variant:?}) does not compile: {e}"))),
+        None => Ok(pipeline),
     }
 }

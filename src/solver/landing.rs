@@ -426,8 +426,11 @@ pub fn simulate(gear: &GearParams, landing: &LandingConditions, opts: &SolverOpt
         }
         let d = &ode.d;
         let level = ground::level_from_now(&gear.ground, c.forward_speed_mps, d.bumps_placed, d.on_bump, run.t_edge);
-        let flight =
-            if opts.exact_flights && level { flight_time_s(&c, gear.fore_aft.is_some(), landing, &ode.d, run.in_contact, &y) } else { None };
+        let flight = if opts.exact_flights && level {
+            flight_time_s(&c, gear.fore_aft.is_some(), landing, &ode.d, run.in_contact, &y)
+        } else {
+            None
+        };
         if let Some(t_contact) = flight {
             // The whole flight in one step, ending at the contact event (or the time limit).
             let he = t_contact.min(t_max - t);
@@ -660,11 +663,9 @@ fn apply_events(
             }
         }
     }
-    if fired[ev::TIRE_PEAK] {
-        if f.tire_deflection_m > ode.d.tire_max_deflection_m {
-            ode.d.tire_max_deflection_m = f.tire_deflection_m;
-            ode.d.tire_max_force_n = tire::loading_force_n(&gear.tire.law, f.tire_deflection_m);
-        }
+    if fired[ev::TIRE_PEAK] && f.tire_deflection_m > ode.d.tire_max_deflection_m {
+        ode.d.tire_max_deflection_m = f.tire_deflection_m;
+        ode.d.tire_max_force_n = tire::loading_force_n(&gear.tire.law, f.tire_deflection_m);
     }
     if fired[ev::UPPER_LOWEST] {
         run.passed_lowest = true;
