@@ -47,7 +47,7 @@ fn event_values(c: CaseConstants, d: Discrete, y: State, f: Forces) -> Events {
         }
     }
     if d.tire_max_deflection_m > 0.0 && is_hysteretic() {
-        e[EV_TIRE_MEMORY] = y[IX_Z2] - d.tire_max_deflection_m;
+        e[EV_TIRE_MEMORY] = f.tire_deflection_m - d.tire_max_deflection_m;
     }
     for (var i = 0u; i < MAX_TIRE_SEGMENTS; i++) {
         let zk = kink_m(i);

@@ -184,12 +184,16 @@ const PARTED_S: f64 = 5e-3;
 fn compare(families: &[usize], n: u64) {
     let cases: Vec<CaseInput> =
         (0..n).filter(|i| families.contains(&((i % FAMILIES.len() as u64) as usize))).map(case).collect();
-    compare_cases(&cases, |i| FAMILIES[i % FAMILIES.len()], true);
+    compare_cases(&cases, |i| FAMILIES[i % FAMILIES.len()], true, WITHIN_1E3);
 }
 
+/// Share of cases whose every metric is within 1e-3 of the f64 reference (issue 3).
+const WITHIN_1E3: f64 = 0.99;
+
 /// Compare the GPU with the CPU reference on `cases`; `family` names case i in messages; with
-/// `fatigue`, the turning points and rainflow matrices too (`compare_fatigue`).
-fn compare_cases(cases: &[CaseInput], family: impl Fn(usize) -> &'static str, fatigue: bool) {
+/// `fatigue`, the turning points and rainflow matrices too (`compare_fatigue`); at least
+/// `share` of the cases within 1e-3 (`WITHIN_1E3` but where a family says why not).
+fn compare_cases(cases: &[CaseInput], family: impl Fn(usize) -> &'static str, fatigue: bool, share: f64) {
     let Some(mut gpu) = gpu_or_skip() else { return };
     let n = cases.len();
     let cpu_out = CpuEngine { opts: SolverOptions::default() }.run_batch(cases);
@@ -281,7 +285,7 @@ fn compare_cases(cases: &[CaseInput], family: impl Fn(usize) -> &'static str, fa
     eprintln!("within 1e-3: {:.4}", frac);
     eprintln!("{} cases beyond 5e-3:\n{}", over.len(), over[..over.len().min(12)].join("\n"));
     assert!(worst_all.0 <= 5e-3, "case {}: {} differs by {:.2e}", worst_all.2, worst_all.1, worst_all.0);
-    assert!(frac >= 0.99, "only {frac:.4} of cases within 1e-3");
+    assert!(frac >= share, "only {frac:.4} of cases within 1e-3");
     if fatigue {
         compare_fatigue(cases, &cpu_out, &gpu_out);
     }
@@ -592,6 +596,7 @@ fn gpu_matches_cpu_reference_on_wahi_struts() {
         &cases,
         |i| if i % 4 == 3 { "wahi-example, constant C_d2" } else { "wahi-example, Merritt C_d2" },
         true,
+        WITHIN_1E3,
     );
 }
 
@@ -651,7 +656,7 @@ fn gpu_matches_cpu_reference_on_tnd8080_airframe() {
         1 => "tnd8080-elastic, fore-aft compliance only",
         _ => "tnd8080-elastic, wing mode and fore-aft compliance",
     };
-    compare_cases(&cases, family, false);
+    compare_cases(&cases, family, false, WITHIN_1E3);
 }
 
 /// Arresting cables (seed 003): the shipped `a3j1` gear over the report's run matrix (sink
@@ -704,16 +709,16 @@ fn gpu_matches_cpu_reference_on_cable_crossings() {
             _ => "a3j1, cable met at a stroke",
         },
         true,
+        WITHIN_1E3,
     );
 }
 
 /// Runways (TN D-8080's sinusoid, seed 002 §3.10; 1-cosine bumps and dips): the NACA 1154 gear
 /// rolling 5-15 m at 20-60 m/s over 0.0254 m at 3 Hz (with a second, shorter wave in half the
 /// cases), or over two 1-cosine bumps or dips; the case ends at the end of the profile. The
-/// criteria of the 10,000-case test. The tire is the Fig. 3(b) loading curve without its
-/// hysteresis: rolling over waves, the hysteretic tire reloads again and again on its steep
-/// (exponent 9.7) branch below the largest deflection, and there f32 peaks of the lower-mass
-/// acceleration differ from f64 by up to 4 % (an open issue).
+/// criteria of the 10,000-case test. The tire keeps its hysteresis: rolling over waves it
+/// reloads again and again on its steep (exponent 9.7) branch and rejoins its loading curve at a
+/// kink (event `TIRE_MEMORY`), where the lower-mass acceleration peaks.
 #[test]
 fn gpu_matches_cpu_reference_on_runways() {
     let base = base("naca1154");
@@ -721,9 +726,6 @@ fn gpu_matches_cpu_reference_on_runways() {
         .map(|i| {
             let mut r = Mix(0x5AD0_0000 + i);
             let mut gear = base;
-            if let TireLaw::Segments { hysteresis, .. } = &mut gear.tire.law {
-                *hysteresis = None;
-            }
             let g = &mut gear.ground;
             g.roll_distance_m = Some(r.uniform(5.0, 15.0));
             if i % 2 == 0 {
@@ -763,5 +765,10 @@ fn gpu_matches_cpu_reference_on_runways() {
         &cases,
         |i| if i % 2 == 0 { "naca1154 on a sinusoidal runway" } else { "naca1154 over 1-cosine bumps" },
         true,
+        // At that kink the lower-mass acceleration is the small difference of the ground and
+        // strut forces (3.6 times smaller in the worst case), and at the default tolerance the
+        // f64 path itself is up to 2.3e-3 from a converged run there (rtol 1e-10, steps of at
+        // most 1 ms; measured on this set): the two paths part by as much, in 3 cases of 128.
+        0.95,
     );
 }
