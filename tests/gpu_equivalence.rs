@@ -659,6 +659,35 @@ fn gpu_matches_cpu_reference_on_tnd8080_airframe() {
     compare_cases(&cases, family, false, WITHIN_1E3);
 }
 
+/// A batch that mixes gears with and without the optional state variables runs in both shader
+/// variants (`gpu::Variant`): every case's result is the one it gets in a batch of its own kind,
+/// bit for bit, in its place, and none is handed back for want of its variant.
+#[test]
+fn mixed_batch_runs_each_case_in_its_variant() {
+    let Some(mut gpu) = gpu_or_skip() else { return };
+    // Lift equal to weight (the first two families): short cases, none near the loop budget.
+    let index: Vec<u64> = (0..288).filter(|i| i % 9 < 2).collect();
+    let core: Vec<CaseInput> = index.iter().map(|&i| case(i)).collect();
+    let with_wing: Vec<CaseInput> = index
+        .iter()
+        .map(|&i| {
+            let mut c = case(i);
+            c.gear.wing = Some(WingMode { mass_kg: 200.0, stiffness_n_per_m: 4.0e5, damping_n_s_per_m: 1.0e3 });
+            c
+        })
+        .collect();
+    let mixed: Vec<CaseInput> = core.iter().zip(&with_wing).flat_map(|(a, b)| [*a, *b]).collect();
+    let (a, b) = (gpu.run_batch(&core), gpu.run_batch(&with_wing));
+    let m = gpu.run_batch(&mixed);
+    for i in 0..core.len() {
+        assert!(m[2 * i] == a[i], "case {i} without the wing mode");
+        assert!(m[2 * i + 1] == b[i], "case {i} with the wing mode");
+    }
+    // The wing mode changes the results: the two halves are not the same cases.
+    assert!((0..core.len()).all(|i| a[i].peak_wing_force_n != b[i].peak_wing_force_n));
+    assert_eq!(gpu.cases_recomputed_on_cpu(), 0, "cases handed back to the CPU");
+}
+
 /// Arresting cables (seed 003): the shipped `a3j1` gear over the report's run matrix (sink
 /// 12-24 ft/s, forward speed 2300-3600 in/s, the 1.5 in cable met at 2-16 in of stroke by
 /// Bendix's event), half with the three-spring footprint and half a point contact; one case in

@@ -38,7 +38,7 @@ const _: () = assert!(metric::SPRING_BACK_FORCE == 10 && metric::WING_FORCE == 1
 
 /// The two builds of the landing shader. The optional state variables (a wing mode, fore-aft
 /// compliance) nearly double the state, and every stage of a step, the dense output and the
-/// error norm carry it: on lavapipe that made every case 4 times slower. Gears without them, nearly
+/// error norm carry it: on lavapipe that made every case 3 times slower. Gears without them, nearly
 /// all, run in the core variant, whose state holds only the first `N_CORE_STATE` variables.
 #[derive(Clone, Copy, Debug, PartialEq, Eq)]
 pub enum Variant {
