@@ -66,6 +66,8 @@ struct TireParams {
     unloading_k: array<f32, MAX_TIRE_SEGMENTS>,
     unloading_z0_m: array<f32, MAX_TIRE_SEGMENTS>,
     unloading_r: array<f32, MAX_TIRE_SEGMENTS>,
+    loading_log2_k: array<f32, MAX_TIRE_SEGMENTS>,
+    unloading_log2_k: array<f32, MAX_TIRE_SEGMENTS>,
     first_unloading_exponent: f32,
     table_len: u32,
     rolling_radius_m: f32,

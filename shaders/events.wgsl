@@ -46,8 +46,8 @@ fn event_values(c: CaseConstants, d: Discrete, y: State, f: Forces) -> Events {
             e[EV_BREAKOUT_EXTENSION] = (f.air_force_n - band - f.strut_force_n) / scale;
         }
     }
-    if d.tire_max_deflection_m > 0.0 && is_hysteretic() {
-        e[EV_TIRE_MEMORY] = f.tire_deflection_m - d.tire_max_deflection_m;
+    if d.tire_memory.deflection_m > 0.0 && is_hysteretic() {
+        e[EV_TIRE_MEMORY] = f.tire_deflection_m - d.tire_memory.deflection_m;
     }
     for (var i = 0u; i < MAX_TIRE_SEGMENTS; i++) {
         let zk = kink_m(i);

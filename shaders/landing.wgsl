@@ -252,7 +252,9 @@ fn simulate(landing: LandingConditions) -> CaseResult {
     cc = case_constants(landing);
     let c = cc;
     let no_spin_up = landing.forward_speed_mps <= 0.0 || gear.tire.wheel_inertia_kg_m2 <= 0.0;
-    disc = Discrete(1u, 0.0, 1.0, 0.0, 0.0, u32(no_spin_up), u32(gear.ground.has_met_at_stroke == 0u), 0.0, 0u);
+    // TireMemory::NONE; its logarithms are unread while the deflection is 0.
+    let no_memory = TireMemory(0.0, 0.0, 0.0, 0.0);
+    disc = Discrete(1u, 0.0, 1.0, no_memory, u32(no_spin_up), u32(gear.ground.has_met_at_stroke == 0u), 0.0, 0u);
     evaluations = 0u;
     let v0 = landing.sink_rate_mps;
     var y = State();
@@ -597,9 +599,8 @@ fn apply_events(fired: array<u32, N_EVENTS>, rising: array<u32, N_EVENTS>, t: f3
         }
     }
     if (fired[EV_TIRE_PEAK] != 0u) {
-        if f.tire_deflection_m > disc.tire_max_deflection_m {
-            disc.tire_max_deflection_m = f.tire_deflection_m;
-            disc.tire_max_force_n = loading_force_n(f.tire_deflection_m);
+        if f.tire_deflection_m > disc.tire_memory.deflection_m {
+            disc.tire_memory = tire_memory_at(f.tire_deflection_m);
         }
     }
     if (fired[EV_UPPER_LOWEST] != 0u) {

@@ -180,17 +180,22 @@ fn loading_force_n(z_m: f32) -> f32 {
     return loading_force_ln(z_m, log2(z_m));
 }
 
+// mirrors model::tire::segment_at: the loading segment in force at z_m, by a fixed-count loop
+// (lavapipe counts every pass of a runtime loop against a limit per invocation).
+fn segment_at(z_m: f32) -> u32 {
+    var i = 0u;
+    for (var k = 1u; k < MAX_TIRE_SEGMENTS; k++) {
+        if k < gear.tire.segment_len && z_m >= gear.tire.breaks_m[k] {
+            i = k;
+        }
+    }
+    return i;
+}
+
 // mirrors model::tire::loading_force_ln (at z_m > 0, with log2 z_m given)
 fn loading_force_ln(z_m: f32, log2_z: f32) -> f32 {
     if gear.tire.law == TIRE_LAW_SEGMENTS {
-        // The last segment whose start lies at or below z (the breaks increase), by a fixed-count
-        // loop: lavapipe counts every pass of a runtime loop against a limit per invocation.
-        var i = 0u;
-        for (var k = 1u; k < MAX_TIRE_SEGMENTS; k++) {
-            if k < gear.tire.segment_len && z_m >= gear.tire.breaks_m[k] {
-                i = k;
-            }
-        }
+        let i = segment_at(z_m);
         return segment_force_n(gear.tire.loading_k[i], gear.tire.loading_z0_m[i], gear.tire.loading_r[i], z_m, log2_z);
     }
     let n = gear.tire.table_len;
@@ -214,26 +219,63 @@ fn loading_force_ln(z_m: f32, log2_z: f32) -> f32 {
     return gear.tire.table_force_n[i - 1u] + f * (gear.tire.table_force_n[i] - gear.tire.table_force_n[i - 1u]);
 }
 
+// mirrors model::tire::TireMemory (the logarithms in base 2)
+struct TireMemory {
+    deflection_m: f32,
+    force_n: f32,
+    log2_deflection: f32,
+    log2_force: f32,
+}
+
+// mirrors TireMemory::at
+fn tire_memory_at(x_m: f32) -> TireMemory {
+    let force_n = loading_force_n(x_m);
+    return TireMemory(x_m, force_n, log2(x_m), log2(force_n));
+}
+
 // mirrors model::tire::tire_force_n
-fn tire_force_n(z_m: f32, x_max_m: f32, f_max_n: f32) -> f32 {
+fn tire_force_n(z_m: f32, mem: TireMemory) -> f32 {
     if z_m <= 0.0 {
         return 0.0;
     }
     let log2_z = log2(z_m);
-    let f_load = loading_force_ln(z_m, log2_z);
-    if z_m >= x_max_m {
-        return f_load;
+    if !is_hysteretic() || z_m >= mem.deflection_m {
+        return loading_force_ln(z_m, log2_z);
     }
-    if !is_hysteretic() {
-        return f_load;
-    }
-    var f_unload = f_max_n * exp2(gear.tire.first_unloading_exponent * log2(z_m / x_max_m));
-    for (var i = 0u; i < MAX_TIRE_SEGMENTS; i++) {
-        if i < gear.tire.unloading_len {
-            f_unload = max(f_unload, segment_force_n(gear.tire.unloading_k[i], gear.tire.unloading_z0_m[i], gear.tire.unloading_r[i], z_m, log2_z));
+    let i = segment_at(z_m);
+    var from_zero = gear.tire.loading_z0_m[i] == 0.0;
+    for (var j = 0u; j < MAX_TIRE_SEGMENTS; j++) {
+        if j < gear.tire.unloading_len {
+            from_zero = from_zero && gear.tire.unloading_z0_m[j] == 0.0;
         }
     }
-    return min(f_load, f_unload);
+    if from_zero {
+        // The unloading term with the largest logarithm (MAX_TIRE_SEGMENTS: the steep regime),
+        // then the smaller of it and the loading curve.
+        var log2_unload = mem.log2_force + gear.tire.first_unloading_exponent * (log2_z - mem.log2_deflection);
+        var unload = MAX_TIRE_SEGMENTS;
+        for (var j = 0u; j < MAX_TIRE_SEGMENTS; j++) {
+            let log2_f = gear.tire.unloading_log2_k[j] + gear.tire.unloading_r[j] * log2_z;
+            if j < gear.tire.unloading_len && log2_f > log2_unload {
+                log2_unload = log2_f;
+                unload = j;
+            }
+        }
+        if gear.tire.loading_log2_k[i] + gear.tire.loading_r[i] * log2_z <= log2_unload {
+            return segment_force_n(gear.tire.loading_k[i], gear.tire.loading_z0_m[i], gear.tire.loading_r[i], z_m, log2_z);
+        }
+        if unload < MAX_TIRE_SEGMENTS {
+            return segment_force_n(gear.tire.unloading_k[unload], gear.tire.unloading_z0_m[unload], gear.tire.unloading_r[unload], z_m, log2_z);
+        }
+        return mem.force_n * exp2(gear.tire.first_unloading_exponent * log2(z_m / mem.deflection_m));
+    }
+    var f_unload = mem.force_n * exp2(gear.tire.first_unloading_exponent * log2(z_m / mem.deflection_m));
+    for (var j = 0u; j < MAX_TIRE_SEGMENTS; j++) {
+        if j < gear.tire.unloading_len {
+            f_unload = max(f_unload, segment_force_n(gear.tire.unloading_k[j], gear.tire.unloading_z0_m[j], gear.tire.unloading_r[j], z_m, log2_z));
+        }
+    }
+    return min(segment_force_n(gear.tire.loading_k[i], gear.tire.loading_z0_m[i], gear.tire.loading_r[i], z_m, log2_z), f_unload);
 }
 
 // mirrors model::tire::is_hysteretic
@@ -260,8 +302,7 @@ struct Discrete {
     locked: u32,
     locked_stroke_m: f32,
     slip_dir: f32,
-    tire_max_deflection_m: f32,
-    tire_max_force_n: f32,
+    tire_memory: TireMemory,
     spun_up: u32,
     bumps_placed: u32,
     bump_shift_m: f32,
@@ -346,7 +387,6 @@ fn drag_force_n(c: CaseConstants, d: Discrete, ground_force_n: f32) -> f32 {
 // (event_forces of a free strut, where no event reads the force) the tire law is not evaluated,
 // as its loops would count against lavapipe's budget at every root-finder iteration.
 fn ground_contact(c: CaseConstants, d: Discrete, t_s: f32, z2: f32, v2: f32, with_force: bool) -> vec3<f32> {
-    let x_max = d.tire_max_deflection_m;
     let v = c.forward_speed_mps;
     // Between bumps without waves the ground is level (at the datum) under every spring.
     let flat = ground_is_flat(v) || (d.on_bump == 0u && gear.ground.wave_len == 0u);
@@ -363,7 +403,7 @@ fn ground_contact(c: CaseConstants, d: Discrete, t_s: f32, z2: f32, v2: f32, wit
     var rate = v2 + h.y * v;
     var f_centre = 0.0;
     if with_force {
-        f_centre = tire_force_n(delta, max(x_max, delta), d.tire_max_force_n);
+        f_centre = tire_force_n(delta, d.tire_memory);
     }
     var force = select(spring_weight(1u) * f_centre, f_centre, single);
     if !single {
@@ -371,7 +411,7 @@ fn ground_contact(c: CaseConstants, d: Discrete, t_s: f32, z2: f32, v2: f32, wit
             let hi = elevation_m(v, d.bumps_placed, d.bump_shift_m, x + spring_offset_m(i));
             let di = z2 + (hi.x - c.ground_datum_m);
             if with_force {
-                force += spring_weight(i) * tire_force_n(di, max(x_max, di), d.tire_max_force_n);
+                force += spring_weight(i) * tire_force_n(di, d.tire_memory);
             }
             if di > delta {
                 delta = di;

@@ -96,6 +96,8 @@ fn shared_structs_have_the_same_layout() {
             unloading_k,
             unloading_z0_m,
             unloading_r,
+            loading_log2_k,
+            unloading_log2_k,
             first_unloading_exponent,
             table_len,
             rolling_radius_m,

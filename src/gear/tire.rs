@@ -159,14 +159,14 @@ fn read_segment(sec: &Section, power: bool, diameter_m: f64) -> Result<TireSegme
         forbid(sec, "intercept", why)?;
         let m = sec.check(&sec.require_quantity("coefficient")?, Bound::Positive)?;
         let r = sec.require_number("exponent", Bound::Positive)?;
-        Ok(TireSegment { k: m / diameter_m.powf(r), z0_m: 0.0, r })
+        Ok(TireSegment::new(m / diameter_m.powf(r), 0.0, r))
     } else {
         let why = "is for model = \"power_law\"; a linear segment takes slope and intercept";
         forbid(sec, "coefficient", why)?;
         forbid(sec, "exponent", why)?;
         let slope = sec.check(&sec.require_quantity("slope")?, Bound::Positive)?;
         let intercept = sec.quantity("intercept")?.map_or(0.0, |v| v.v);
-        Ok(TireSegment { k: slope, z0_m: -intercept / slope, r: 1.0 })
+        Ok(TireSegment::new(slope, -intercept / slope, 1.0))
     }
 }
 
@@ -218,8 +218,8 @@ mod tests {
     #[test]
     fn power_law_break_matches_closed_form() {
         let d = 27.0 * INCH;
-        let a = TireSegment { k: 78.6e3 * LBF / d.powf(1.34), z0_m: 0.0, r: 1.34 };
-        let b = TireSegment { k: 813.6e3 * LBF / d.powf(2.80), z0_m: 0.0, r: 2.80 };
+        let a = TireSegment::new(78.6e3 * LBF / d.powf(1.34), 0.0, 1.34);
+        let b = TireSegment::new(813.6e3 * LBF / d.powf(2.80), 0.0, 2.80);
         let z = intersection(&a, &b, 10.0 * d).unwrap();
         let closed = d * (78.6f64 / 813.6).powf(1.0 / 1.46);
         assert!((z - closed).abs() <= 1e-12 * closed, "{z} vs {closed}");
@@ -229,8 +229,8 @@ mod tests {
     #[test]
     fn linear_break_matches_closed_form() {
         // F = 21.3e3 z - 1080 and F = 108.0e3 z - 41.0e3 (lbf, ft) meet at z = 39920 / 86700 ft
-        let a = TireSegment { k: 21.3e3 * LBF / 0.3048, z0_m: 1080.0 / 21.3e3 * 0.3048, r: 1.0 };
-        let b = TireSegment { k: 108.0e3 * LBF / 0.3048, z0_m: 41.0e3 / 108.0e3 * 0.3048, r: 1.0 };
+        let a = TireSegment::new(21.3e3 * LBF / 0.3048, 1080.0 / 21.3e3 * 0.3048, 1.0);
+        let b = TireSegment::new(108.0e3 * LBF / 0.3048, 41.0e3 / 108.0e3 * 0.3048, 1.0);
         let z = intersection(&a, &b, 10.0).unwrap();
         let closed = 39920.0 / 86700.0 * 0.3048;
         assert!((z - closed).abs() <= 1e-12 * closed, "{z} vs {closed}");
@@ -238,8 +238,8 @@ mod tests {
 
     #[test]
     fn parallel_segments_never_meet() {
-        let a = TireSegment { k: 1e5, z0_m: 0.0, r: 1.0 };
-        let b = TireSegment { k: 1e5, z0_m: 0.01, r: 1.0 };
+        let a = TireSegment::new(1e5, 0.0, 1.0);
+        let b = TireSegment::new(1e5, 0.01, 1.0);
         assert_eq!(intersection(&a, &b, 5.0), None);
     }
 }

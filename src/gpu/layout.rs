@@ -12,6 +12,7 @@ use crate::solver::peaks::{N_METRICS, metric};
 use crate::solver::turning::{MAX_TURNING_POINTS, TurningPoints};
 use crate::solver::{Breakout, Crossing, EndReason, Method, Outcome, SolverOptions, Status, load_factors};
 use bytemuck::{Pod, Zeroable};
+use std::f64::consts::LN_2;
 
 /// Tire law codes of `TireParams::law`.
 pub const TIRE_LAW_SEGMENTS: u32 = 0;
@@ -149,6 +150,10 @@ pub struct TireParams {
     pub unloading_z0_m: [f32; MAX_TIRE_SEGMENTS],
     /// Unloading segments: r.
     pub unloading_r: [f32; MAX_TIRE_SEGMENTS],
+    /// Loading segments: log2 k (the shader's powers are exp2 and log2).
+    pub loading_log2_k: [f32; MAX_TIRE_SEGMENTS],
+    /// Unloading segments: log2 k.
+    pub unloading_log2_k: [f32; MAX_TIRE_SEGMENTS],
     /// Exponent of the first unloading regime.
     pub first_unloading_exponent: f32,
     /// Points of the table law.
@@ -526,6 +531,7 @@ impl From<&model::TireParams> for TireParams {
                 g.loading_k = loading.map(|seg| seg.k as f32);
                 g.loading_z0_m = loading.map(|seg| seg.z0_m as f32);
                 g.loading_r = loading.map(|seg| seg.r as f32);
+                g.loading_log2_k = loading.map(|seg| (seg.ln_k / LN_2) as f32);
                 g.breaks_m = f32s(breaks_m);
                 if let Some(h) = hysteresis {
                     g.has_hysteresis = 1;
@@ -534,6 +540,7 @@ impl From<&model::TireParams> for TireParams {
                     g.unloading_k = h.unloading.map(|seg| seg.k as f32);
                     g.unloading_z0_m = h.unloading.map(|seg| seg.z0_m as f32);
                     g.unloading_r = h.unloading.map(|seg| seg.r as f32);
+                    g.unloading_log2_k = h.unloading.map(|seg| (seg.ln_k / LN_2) as f32);
                 }
             }
             TireLaw::Table { len, deflection_m, force_n } => {

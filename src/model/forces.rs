@@ -127,7 +127,6 @@ pub fn ground_contact(
     v2: f64,
 ) -> (f64, f64, f64) {
     let g = &gear.ground;
-    let x_max = d.tire_max_deflection_m;
     let v = c.forward_speed_mps;
     // Between bumps without waves the ground is level (at the datum) under every spring.
     let flat = g.is_flat(v) || (!d.on_bump && g.wave_len == 0);
@@ -141,13 +140,13 @@ pub fn ground_contact(
     let (h, slope) = if flat { (0.0, 0.0) } else { ground::elevation_m(g, v, d.bumps_placed, d.bump_shift_m, x) };
     let mut delta = z2 + (h - c.ground_datum_m);
     let mut rate = v2 + slope * v;
-    let f_centre = tire::tire_force_n(&gear.tire, delta, x_max.max(delta), d.tire_max_force_n);
+    let f_centre = tire::tire_force_n(&gear.tire, delta, &d.tire_memory);
     let mut force = if single { f_centre } else { weights[1] * f_centre };
     if !single {
         for i in [0, 2] {
             let (h, slope) = ground::elevation_m(g, v, d.bumps_placed, d.bump_shift_m, x + offsets[i]);
             let di = z2 + (h - c.ground_datum_m);
-            force += weights[i] * tire::tire_force_n(&gear.tire, di, x_max.max(di), d.tire_max_force_n);
+            force += weights[i] * tire::tire_force_n(&gear.tire, di, &d.tire_memory);
             if di > delta {
                 delta = di;
                 rate = v2 + slope * v;

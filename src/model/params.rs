@@ -164,6 +164,16 @@ pub struct TireSegment {
     pub z0_m: f64,
     /// Exponent r.
     pub r: f64,
+    /// ln k, set by `new`: a hysteretic tire whose segments all start at zero deflection takes
+    /// its force as one exponential of the segments' logarithms (`model::tire::tire_force_n`).
+    pub ln_k: f64,
+}
+
+impl TireSegment {
+    /// The segment `k (z - z0)^r`.
+    pub fn new(k: f64, z0_m: f64, r: f64) -> Self {
+        TireSegment { k, z0_m, r, ln_k: k.ln() }
+    }
 }
 
 /// The tire force-deflection law.

@@ -69,11 +69,8 @@ pub enum Phase {
 pub struct Discrete {
     /// Locked or telescoping.
     pub phase: Phase,
-    /// Largest tire deflection reached so far (hysteresis memory), m.
-    pub tire_max_deflection_m: f64,
-    /// Loading-curve force at that deflection, N: kept with it, so that the unloading curve
-    /// costs no extra power law per evaluation.
-    pub tire_max_force_n: f64,
+    /// The tire's hysteresis memory: its largest deflection so far, with its loading force.
+    pub tire_memory: super::tire::TireMemory,
     /// The wheel has reached rolling speed: no more spin-up drag.
     pub spun_up: bool,
     /// The ground's bumps are in place (from the start, or since Bendix's placement event).

@@ -27,15 +27,20 @@ pub fn loading_force_n(law: &TireLaw, z_m: f64) -> f64 {
     loading_force_ln(law, z_m, z_m.ln())
 }
 
+/// The loading segment in force at `z_m`: the last whose break lies at or below it.
+fn segment_at(len: usize, breaks_m: &[f64; MAX_TIRE_SEGMENTS], z_m: f64) -> usize {
+    let mut i = 0;
+    while i + 1 < len && z_m >= breaks_m[i + 1] {
+        i += 1;
+    }
+    i
+}
+
 /// `loading_force_n` at `z_m > 0` with ln z_m given.
 fn loading_force_ln(law: &TireLaw, z_m: f64, ln_z: f64) -> f64 {
     match law {
         TireLaw::Segments { len, loading, breaks_m, .. } => {
-            let mut i = 0;
-            while i + 1 < *len && z_m >= breaks_m[i + 1] {
-                i += 1;
-            }
-            segment_force_n(&loading[i], z_m, ln_z)
+            segment_force_n(&loading[segment_at(*len, breaks_m, z_m)], z_m, ln_z)
         }
         TireLaw::Table { len, deflection_m, force_n } => {
             let n = *len;
@@ -50,30 +55,74 @@ fn loading_force_ln(law: &TireLaw, z_m: f64, ln_z: f64) -> f64 {
     }
 }
 
-/// Vertical ground force at deflection `z_m` when the largest deflection so far is `x_max_m`,
-/// whose loading force is `f_max_n` (`loading_force_n(&tire.law, x_max_m)`; unread when
-/// `z_m >= x_max_m`, where the tire is on its loading curve).
+/// The hysteresis memory: the largest deflection reached so far and its loading-curve force,
+/// kept with their logarithms for `tire_force_n`'s comparisons.
+#[derive(Clone, Copy, Debug, PartialEq)]
+pub struct TireMemory {
+    /// Largest deflection so far, m (0 before any).
+    pub deflection_m: f64,
+    /// Loading-curve force there, N.
+    pub force_n: f64,
+    /// ln of the deflection.
+    pub ln_deflection: f64,
+    /// ln of the force.
+    pub ln_force: f64,
+}
+
+impl TireMemory {
+    /// No deflection yet (its logarithms are unread: every deflection is at or beyond it).
+    pub const NONE: TireMemory = TireMemory { deflection_m: 0.0, force_n: 0.0, ln_deflection: 0.0, ln_force: 0.0 };
+
+    /// The memory of a largest deflection `x_m > 0`.
+    pub fn at(law: &TireLaw, x_m: f64) -> Self {
+        let force_n = loading_force_n(law, x_m);
+        TireMemory { deflection_m: x_m, force_n, ln_deflection: x_m.ln(), ln_force: force_n.ln() }
+    }
+}
+
+/// Vertical ground force at deflection `z_m`, with the memory `mem` of the largest deflection
+/// (the loading curve at and beyond it, where the memory is unread).
 ///
-/// Below `x_max_m` a hysteretic tire follows its unloading curve, the digest author's rule
-/// (seed 000 §4.4): F = min(F_load, max(F_max (z/x_max)^r3, unloading regimes)). The curve is
-/// continuous and increasing in z, so a tire that reloads retraces it up to the loading curve.
-pub fn tire_force_n(tire: &TireParams, z_m: f64, x_max_m: f64, f_max_n: f64) -> f64 {
+/// Below the largest deflection x_max a hysteretic tire follows its unloading curve, the digest
+/// author's rule (seed 000 §4.4): F = min(F_load, max(F_max (z/x_max)^r3, unloading regimes)).
+/// The curve is continuous and increasing in z, so a tire that reloads retraces it up to the
+/// loading curve. When every segment starts at zero deflection (the NACA power laws) the terms
+/// are compared by their logarithms, ln k + r ln z, and only the one that gives the force is
+/// raised to its power: one exponential rather than one per term (they took a third of an
+/// evaluation's time), and the force is the same product as term by term.
+pub fn tire_force_n(tire: &TireParams, z_m: f64, mem: &TireMemory) -> f64 {
     if z_m <= 0.0 {
         return 0.0;
     }
     let ln_z = z_m.ln();
-    let f_load = loading_force_ln(&tire.law, z_m, ln_z);
-    if z_m >= x_max_m {
-        return f_load;
-    }
-    let TireLaw::Segments { hysteresis: Some(h), .. } = &tire.law else {
-        return f_load;
+    let TireLaw::Segments { len, loading, breaks_m, hysteresis: Some(h) } = &tire.law else {
+        return loading_force_ln(&tire.law, z_m, ln_z);
     };
-    let mut f_unload = f_max_n * (h.first_unloading_exponent * (z_m / x_max_m).ln()).exp();
-    for seg in &h.unloading[..h.len] {
-        f_unload = f_unload.max(segment_force_n(seg, z_m, ln_z));
+    if z_m >= mem.deflection_m {
+        return loading_force_ln(&tire.law, z_m, ln_z);
     }
-    f_load.min(f_unload)
+    let load = &loading[segment_at(*len, breaks_m, z_m)];
+    let unloading = &h.unloading[..h.len];
+    let steep = || mem.force_n * (h.first_unloading_exponent * (z_m / mem.deflection_m).ln()).exp();
+    if load.z0_m == 0.0 && unloading.iter().all(|seg| seg.z0_m == 0.0) {
+        // The unloading term with the largest logarithm (None: the steep regime), then the
+        // smaller of it and the loading curve.
+        let mut ln_unload = mem.ln_force + h.first_unloading_exponent * (ln_z - mem.ln_deflection);
+        let mut unload = None;
+        for seg in unloading {
+            let ln_f = seg.ln_k + seg.r * ln_z;
+            if ln_f > ln_unload {
+                (ln_unload, unload) = (ln_f, Some(seg));
+            }
+        }
+        return if load.ln_k + load.r * ln_z <= ln_unload {
+            segment_force_n(load, z_m, ln_z)
+        } else {
+            unload.map_or_else(steep, |seg| segment_force_n(seg, z_m, ln_z))
+        };
+    }
+    let f_unload = unloading.iter().fold(steep(), |m, seg| m.max(segment_force_n(seg, z_m, ln_z)));
+    segment_force_n(load, z_m, ln_z).min(f_unload)
 }
 
 /// Whether the tire unloads along its own hysteresis curve.

@@ -130,8 +130,8 @@ pub fn event_values(
             }
         }
     }
-    if d.tire_max_deflection_m > 0.0 && crate::model::tire::is_hysteretic(&gear.tire) {
-        g[ev::TIRE_MEMORY] = f.tire_deflection_m - d.tire_max_deflection_m;
+    if d.tire_memory.deflection_m > 0.0 && crate::model::tire::is_hysteretic(&gear.tire) {
+        g[ev::TIRE_MEMORY] = f.tire_deflection_m - d.tire_memory.deflection_m;
     }
     for (i, zk) in crate::model::tire::kinks_m(&gear.tire).iter().enumerate() {
         if let Some(zk) = zk {

@@ -15,7 +15,7 @@ use crate::model::forces::{self, CaseConstants, Forces};
 use crate::model::ground;
 use crate::model::params::{GearParams, LandingConditions};
 use crate::model::state::{Discrete, N_CORE_STATE, N_STATE, Phase, active_states, ix};
-use crate::model::tire;
+use crate::model::tire::TireMemory;
 use crate::units::G;
 
 /// Integration method.
@@ -349,8 +349,7 @@ pub fn simulate(gear: &GearParams, landing: &LandingConditions, opts: &SolverOpt
     let no_spin_up = landing.forward_speed_mps <= 0.0 || gear.tire.wheel_inertia_kg_m2 <= 0.0;
     let d = Discrete {
         phase: Phase::Locked { stroke_m: 0.0 },
-        tire_max_deflection_m: 0.0,
-        tire_max_force_n: 0.0,
+        tire_memory: TireMemory::NONE,
         spun_up: no_spin_up,
         bumps_placed: gear.ground.met_at_stroke_m.is_none(),
         bump_shift_m: 0.0,
@@ -663,9 +662,8 @@ fn apply_events(
             }
         }
     }
-    if fired[ev::TIRE_PEAK] && f.tire_deflection_m > ode.d.tire_max_deflection_m {
-        ode.d.tire_max_deflection_m = f.tire_deflection_m;
-        ode.d.tire_max_force_n = tire::loading_force_n(&gear.tire.law, f.tire_deflection_m);
+    if fired[ev::TIRE_PEAK] && f.tire_deflection_m > ode.d.tire_memory.deflection_m {
+        ode.d.tire_memory = TireMemory::at(&gear.tire.law, f.tire_deflection_m);
     }
     if fired[ev::UPPER_LOWEST] {
         run.passed_lowest = true;

@@ -51,12 +51,12 @@ pub fn single_segment(seg: TireSegment) -> TireLaw {
 /// "Exponential, regime 1 extended (no hysteresis)" of NACA 1154 Fig. 3: 78.6e3 (z/d)^1.34 lb.
 pub fn regime1_only(gear: &GearParams) -> TireLaw {
     let d = gear.tire.diameter_m;
-    single_segment(TireSegment { k: 78.6e3 * LBF / d.powf(1.34), z0_m: 0.0, r: 1.34 })
+    single_segment(TireSegment::new(78.6e3 * LBF / d.powf(1.34), 0.0, 1.34))
 }
 
 /// A linear tire F = a z + b (a in lb/ft, b in lb, as NACA 1154 §1.4 prints them); zero force
 /// below the intercept.
 pub fn linear_tire(a_lb_per_ft: f64, b_lb: f64) -> TireLaw {
     let k = a_lb_per_ft * LBF / FT;
-    single_segment(TireSegment { k, z0_m: -b_lb * LBF / k, r: 1.0 })
+    single_segment(TireSegment::new(k, -b_lb * LBF / k, 1.0))
 }
