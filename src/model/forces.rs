@@ -3,7 +3,7 @@
 
 use super::ground;
 use super::params::{GearParams, LandingConditions, WingMode};
-use super::state::{Discrete, N_STATE, Phase, ix};
+use super::state::{Discrete, Phase, ix, opt, set_opt};
 use super::{strut, tire};
 use crate::units::G;
 
@@ -184,8 +184,8 @@ pub fn static_friction_n(gear: &GearParams, s_m: f64, f_normal_n: f64) -> f64 {
 
 /// Wing bending force F_B = K_B Z_B + C_B dZ_B/dt, Z_B = z_f - z1 (seed 002 §3.4: F_B = K_B Z_Be,
 /// with a damper), N: down on the wing mass, up on the fuselage.
-pub fn bending_force_n(w: &WingMode, y: &[f64; N_STATE]) -> f64 {
-    w.stiffness_n_per_m * (y[ix::ZF] - y[ix::Z1]) + w.damping_n_s_per_m * (y[ix::VF] - y[ix::V1])
+pub fn bending_force_n<const N: usize>(w: &WingMode, y: &[f64; N]) -> f64 {
+    w.stiffness_n_per_m * (opt(y, ix::ZF) - y[ix::Z1]) + w.damping_n_s_per_m * (opt(y, ix::VF) - y[ix::V1])
 }
 
 /// The drag load, the wheel's angular acceleration, the gear's fore-aft load and the axle's
@@ -193,14 +193,20 @@ pub fn bending_force_n(w: &WingMode, y: &[f64; N_STATE]) -> f64 {
 /// m2 x'' = F_H - F_x, F_x = k x + c x'; while the tire skids F_H = mu F_V; once spun up and
 /// on the ground the wheel rolls with the axle, omega r = V - x', so that
 /// (m2 + I/r^2) x'' = -F_x and F_H = -I x'' / r^2: the spring-back.
-pub fn fore_aft_loads(gear: &GearParams, c: &CaseConstants, d: &Discrete, y: &[f64; N_STATE], fv: f64) -> [f64; 4] {
+pub fn fore_aft_loads<const N: usize>(
+    gear: &GearParams,
+    c: &CaseConstants,
+    d: &Discrete,
+    y: &[f64; N],
+    fv: f64,
+) -> [f64; 4] {
     let t = &gear.tire;
     let fh = drag_force_n(gear, c, d, fv);
     let Some(fa) = gear.fore_aft else {
         let omega_dot = if fh > 0.0 { fh * t.rolling_radius_m / t.wheel_inertia_kg_m2 } else { 0.0 };
         return [fh, omega_dot, fh, 0.0];
     };
-    let f_x = fa.stiffness_n_per_m * y[ix::X] + fa.damping_n_s_per_m * y[ix::VX];
+    let f_x = fa.stiffness_n_per_m * opt(y, ix::X) + fa.damping_n_s_per_m * opt(y, ix::VX);
     let m2 = c.m2;
     if fh > 0.0 {
         return [fh, fh * t.rolling_radius_m / t.wheel_inertia_kg_m2, f_x, (fh - f_x) / m2];
@@ -216,7 +222,7 @@ pub fn fore_aft_loads(gear: &GearParams, c: &CaseConstants, d: &Discrete, y: &[f
 /// Forces and accelerations at state `y`. The bearing friction depends on F_N, which depends on
 /// the upper-mass acceleration: the implicit system is solved exactly for each sign of F_N and
 /// the consistent branch is kept (seed 000 §1.3 note, seed 004 §3.12 step 6).
-pub fn evaluate(gear: &GearParams, c: &CaseConstants, d: &Discrete, t_s: f64, y: &[f64; N_STATE]) -> Forces {
+pub fn evaluate<const N: usize>(gear: &GearParams, c: &CaseConstants, d: &Discrete, t_s: f64, y: &[f64; N]) -> Forces {
     let p = &gear.strut;
     let (m1, m2) = (c.m1, c.m2);
     let (z2, v1, v2) = (y[ix::Z2], y[ix::V1], y[ix::V2]);
@@ -239,13 +245,13 @@ pub fn evaluate(gear: &GearParams, c: &CaseConstants, d: &Discrete, t_s: f64, y:
         ..Forces::default()
     };
     if let Some(fa) = gear.fore_aft {
-        f.fore_aft_damper_power_w = fa.damping_n_s_per_m * y[ix::VX] * y[ix::VX];
+        f.fore_aft_damper_power_w = fa.damping_n_s_per_m * opt(y, ix::VX) * opt(y, ix::VX);
         if d.spun_up {
             f.spring_back_force_n = -f_x;
         }
     }
     if let Some(w) = gear.wing {
-        let dv = y[ix::VF] - v1;
+        let dv = opt(y, ix::VF) - v1;
         f.bending_force_n = bending_force_n(&w, y);
         f.wing_damper_power_w = w.damping_n_s_per_m * dv * dv;
         f.af_mps2 = G - (c.lift_f_n + f.bending_force_n) / c.m_f;
@@ -294,9 +300,9 @@ pub fn evaluate(gear: &GearParams, c: &CaseConstants, d: &Discrete, t_s: f64, y:
 
 /// Time derivative of the state from the forces (the right-hand side of the ODE). The wing and
 /// fore-aft states stay 0 when their features are off (their forces and rates are 0).
-pub fn derivative(c: &CaseConstants, y: &[f64; N_STATE], f: &Forces) -> [f64; N_STATE] {
+pub fn derivative<const N: usize>(c: &CaseConstants, y: &[f64; N], f: &Forces) -> [f64; N] {
     let (v1, v2) = (y[ix::V1], y[ix::V2]);
-    let mut dy = [0.0; N_STATE];
+    let mut dy = [0.0; N];
     dy[ix::Z1] = v1;
     dy[ix::Z2] = v2;
     dy[ix::V1] = f.a1_mps2;
@@ -305,12 +311,12 @@ pub fn derivative(c: &CaseConstants, y: &[f64; N_STATE], f: &Forces) -> [f64; N_
     dy[ix::W_STRUT] = (f.strut_force_n * c.cos_phi + f.normal_force_n * c.sin_phi) * (v1 - v2);
     dy[ix::W_TIRE] = f.ground_force_n * v2;
     dy[ix::W_AXIAL] = f.strut_force_n * f.stroke_rate_mps;
-    dy[ix::ZF] = y[ix::VF];
-    dy[ix::VF] = f.af_mps2;
-    dy[ix::X] = y[ix::VX];
-    dy[ix::VX] = f.ax_mps2;
-    dy[ix::W_WING_DAMPER] = f.wing_damper_power_w;
-    dy[ix::W_FORE_AFT_DAMPER] = f.fore_aft_damper_power_w;
-    dy[ix::W_DRAG] = f.drag_force_n * y[ix::VX];
+    set_opt(&mut dy, ix::ZF, opt(y, ix::VF));
+    set_opt(&mut dy, ix::VF, f.af_mps2);
+    set_opt(&mut dy, ix::X, opt(y, ix::VX));
+    set_opt(&mut dy, ix::VX, f.ax_mps2);
+    set_opt(&mut dy, ix::W_WING_DAMPER, f.wing_damper_power_w);
+    set_opt(&mut dy, ix::W_FORE_AFT_DAMPER, f.fore_aft_damper_power_w);
+    set_opt(&mut dy, ix::W_DRAG, f.drag_force_n * opt(y, ix::VX));
     dy
 }

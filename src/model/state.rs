@@ -1,6 +1,7 @@
 //! What is integrated (the continuous state) and what switches (the discrete state).
 
-/// Number of continuous state variables.
+/// Number of continuous state variables, with the optional ones. A gear without them is
+/// integrated with the first `N_CORE_STATE` only (`solver::landing::simulate`).
 pub const N_STATE: usize = 15;
 
 /// The state variables every gear uses (the two masses, the wheel and the work integrals);
@@ -39,6 +40,20 @@ pub mod ix {
     pub const W_FORE_AFT_DAMPER: usize = 13;
     /// Work of the drag load on the axle's fore-aft motion, J.
     pub const W_DRAG: usize = 14;
+}
+
+/// An optional state variable (index `N_CORE_STATE` or more): 0 in a state that holds only the
+/// core variables, as a gear without a wing mode or fore-aft compliance is integrated (mirrors
+/// the shader's `opt_state`).
+pub fn opt<const N: usize>(y: &[f64; N], i: usize) -> f64 {
+    y.get(i).copied().unwrap_or(0.0)
+}
+
+/// Set an optional state variable; a state of the core variables only has none, and drops it.
+pub fn set_opt<const N: usize>(y: &mut [f64; N], i: usize, v: f64) {
+    if let Some(x) = y.get_mut(i) {
+        *x = v;
+    }
 }
 
 /// Number of state variables a gear uses: the first 8 always, the wing mode's fuselage motion

@@ -8,7 +8,7 @@
 
 use crate::model::forces::{CaseConstants, Forces, locked_strut_force_n, static_friction_n};
 use crate::model::params::{GearParams, MAX_TIRE_SEGMENTS};
-use crate::model::state::{Discrete, N_STATE, Phase, ix};
+use crate::model::state::{Discrete, Phase, ix, opt};
 use crate::model::strut;
 use crate::units::G;
 
@@ -89,11 +89,11 @@ pub fn crossed(dir: Direction, g0: f64, g1: f64) -> bool {
 }
 
 /// Values of all event functions; an inactive event reads 1 and never crosses.
-pub fn event_values(
+pub fn event_values<const N: usize>(
     gear: &GearParams,
     c: &CaseConstants,
     d: &Discrete,
-    y: &[f64; N_STATE],
+    y: &[f64; N],
     f: &Forces,
 ) -> [f64; N_EVENTS] {
     let p = &gear.strut;
@@ -103,12 +103,12 @@ pub fn event_values(
         g[ev::TIRE_PEAK] = f.tire_deflection_rate_mps;
     }
     // With a wing mode the airframe's rebound is the fuselage's, not the wing mass's.
-    let v_upper = if gear.wing.is_some() { y[ix::VF] } else { y[ix::V1] };
+    let v_upper = if gear.wing.is_some() { opt(y, ix::VF) } else { y[ix::V1] };
     g[ev::UPPER_LOWEST] = v_upper;
     g[ev::UPPER_HIGHEST] = v_upper;
     if !d.spun_up && c.forward_speed_mps > 0.0 {
         // The wheel spins up to the axle's ground speed, V - x' with fore-aft compliance.
-        let v_hub = c.forward_speed_mps - y[ix::VX];
+        let v_hub = c.forward_speed_mps - opt(y, ix::VX);
         g[ev::SPIN_UP] = (y[ix::OMEGA] * gear.tire.rolling_radius_m - v_hub) / c.forward_speed_mps;
     }
     match d.phase {

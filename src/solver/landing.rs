@@ -14,7 +14,7 @@ use super::turning::{TURNING_GATE_W, TurningRecorder};
 use crate::model::forces::{self, CaseConstants, Forces};
 use crate::model::ground;
 use crate::model::params::{GearParams, LandingConditions};
-use crate::model::state::{Discrete, N_CORE_STATE, N_STATE, Phase, active_states, ix};
+use crate::model::state::{Discrete, N_CORE_STATE, N_STATE, Phase, active_states, ix, opt, set_opt};
 use crate::model::tire::TireMemory;
 use crate::units::G;
 
@@ -81,20 +81,16 @@ struct LandingOde<'a> {
     evaluations: u32,
 }
 
-impl OdeSystem<N_STATE> for LandingOde<'_> {
-    fn rhs(&mut self, t: f64, y: &[f64; N_STATE]) -> [f64; N_STATE] {
+impl<const N: usize> OdeSystem<N> for LandingOde<'_> {
+    fn rhs(&mut self, t: f64, y: &[f64; N]) -> [f64; N] {
         self.evaluations += 1;
         self.last = forces::evaluate(self.gear, &self.c, &self.d, t, y);
         forces::derivative(&self.c, y, &self.last)
     }
-
-    fn moving(&self) -> usize {
-        if active_states(self.gear) > N_CORE_STATE { N_STATE } else { N_CORE_STATE }
-    }
 }
 
 impl LandingOde<'_> {
-    fn forces(&mut self, t: f64, y: &[f64; N_STATE]) -> Forces {
+    fn forces<const N: usize>(&mut self, t: f64, y: &[f64; N]) -> Forces {
         self.evaluations += 1;
         forces::evaluate(self.gear, &self.c, &self.d, t, y)
     }
@@ -102,7 +98,7 @@ impl LandingOde<'_> {
 
 /// The tracked metrics at one sample; `crossing_base_n` is the ground force at the start of the
 /// bump crossing under way, if one is.
-fn metric_values(y: &[f64; N_STATE], f: &Forces, crossing_base_n: Option<f64>) -> [f64; N_METRICS] {
+fn metric_values<const N: usize>(y: &[f64; N], f: &Forces, crossing_base_n: Option<f64>) -> [f64; N_METRICS] {
     let mut m = [0.0; N_METRICS];
     m[metric::GROUND_FORCE] = f.ground_force_n;
     m[metric::STRUT_FORCE] = f.strut_force_n;
@@ -119,8 +115,8 @@ fn metric_values(y: &[f64; N_STATE], f: &Forces, crossing_base_n: Option<f64>) -
     m
 }
 
-/// Bookkeeping of one run besides the integrator state.
-struct Run {
+/// Bookkeeping of one run besides the integrator state (of `N` variables).
+struct Run<const N: usize> {
     peaks: PeakTracker,
     /// Turning points of the ground force and of the strut force.
     ground_turning: TurningRecorder,
@@ -129,7 +125,7 @@ struct Run {
     record: bool,
     /// Dense outputs of the previous and the current (sub)step with the end of their validity,
     /// for refining peaks.
-    dense: [Option<(Dense<N_STATE>, f64)>; 2],
+    dense: [Option<(Dense<N>, f64)>; 2],
     broke_out: bool,
     bottomed: bool,
     passed_lowest: bool,
@@ -151,8 +147,8 @@ struct Run {
     first_crossing: Option<(f64, f64)>,
 }
 
-impl Run {
-    fn sample(&mut self, ode: &mut LandingOde, t: f64, y: &[f64; N_STATE], f: &Forces) {
+impl<const N: usize> Run<N> {
+    fn sample(&mut self, ode: &mut LandingOde, t: f64, y: &[f64; N], f: &Forces) {
         self.record_row(ode, t, y, f);
         self.ground_turning.sample(f.ground_force_n);
         self.strut_turning.sample(f.strut_force_n);
@@ -201,7 +197,7 @@ impl Run {
     }
 
     /// A row of the time history, if one is recorded.
-    fn record_row(&mut self, ode: &LandingOde, t: f64, y: &[f64; N_STATE], f: &Forces) {
+    fn record_row(&mut self, ode: &LandingOde, t: f64, y: &[f64; N], f: &Forces) {
         if !self.record {
             return;
         }
@@ -223,9 +219,9 @@ impl Run {
             upper_accel_g: -f.a1_mps2 / G,
             lower_accel_g: -f.a2_mps2 / G,
             locked: if matches!(ode.d.phase, Phase::Locked { .. }) { 1.0 } else { 0.0 },
-            fore_aft_deflection_m: y[ix::X],
+            fore_aft_deflection_m: opt(y, ix::X),
             fore_aft_force_n: f.fore_aft_force_n,
-            wing_deflection_m: y[ix::ZF] - y[ix::Z1],
+            wing_deflection_m: opt(y, ix::ZF) - y[ix::Z1],
             wing_force_n: f.wing_force_n,
         });
     }
@@ -233,24 +229,24 @@ impl Run {
 
 /// One step of the chosen method: the new state with its forces and derivative, the interpolant
 /// over the step, and the local error estimate (zero for RK4, which has none).
-struct Step {
-    y: [f64; N_STATE],
+struct Step<const N: usize> {
+    y: [f64; N],
     f: Forces,
-    k: [f64; N_STATE],
-    dense: Dense<N_STATE>,
-    err: [f64; N_STATE],
+    k: [f64; N],
+    dense: Dense<N>,
+    err: [f64; N],
 }
 
 /// A `flight` step is the exact motion of the rigid gear in free flight (`flight_time_s`).
-fn take_step(
+fn take_step<const N: usize>(
     ode: &mut LandingOde,
     method: Method,
     flight: bool,
     t: f64,
-    y: &[f64; N_STATE],
-    k: &[f64; N_STATE],
+    y: &[f64; N],
+    k: &[f64; N],
     h: f64,
-) -> Step {
+) -> Step<N> {
     if flight {
         // Constant acceleration; no strut, tire or wheel motion, so no work is done.
         let a = G - ode.c.lift_n / (ode.c.m1 + ode.c.m2);
@@ -262,7 +258,7 @@ fn take_step(
         y1[ix::V2] = y1[ix::V1];
         let k1 = ode.rhs(t + h, &y1);
         // The cubic Hermite interpolant is exact for this quadratic motion.
-        return Step { y: y1, f: ode.last, k: k1, dense: Dense::hermite(t, h, y, k, &y1, &k1), err: [0.0; N_STATE] };
+        return Step { y: y1, f: ode.last, k: k1, dense: Dense::hermite(t, h, y, k, &y1, &k1), err: [0.0; N] };
     }
     match method {
         Method::Dopri5 { .. } => {
@@ -272,7 +268,7 @@ fn take_step(
         Method::Rk4 { .. } => {
             let y1 = ode::rk4_step(ode, t, y, k, h);
             let k1 = ode.rhs(t + h, &y1);
-            Step { y: y1, f: ode.last, k: k1, dense: Dense::hermite(t, h, y, k, &y1, &k1), err: [0.0; N_STATE] }
+            Step { y: y1, f: ode.last, k: k1, dense: Dense::hermite(t, h, y, k, &y1, &k1), err: [0.0; N] }
         }
     }
 }
@@ -281,13 +277,13 @@ fn take_step(
 /// airborne, the strut locked at top-out (which holds it in tension) and lift below the weight,
 /// so that it falls back with the constant acceleration `a = g - L / M`. The root of
 /// `z2 + v t + a t^2 / 2 = 0` is taken in the form without cancellation for either sign of `v`.
-fn flight_time_s(
+fn flight_time_s<const N: usize>(
     c: &CaseConstants,
     has_fore_aft: bool,
     landing: &LandingConditions,
     d: &Discrete,
     in_contact: bool,
-    y: &[f64; N_STATE],
+    y: &[f64; N],
 ) -> Option<f64> {
     let rigid_at_top_out = matches!(d.phase, Phase::Locked { stroke_m } if stroke_m == 0.0);
     // A wing mode or a fore-aft compliance vibrates in the flight: it is integrated.
@@ -305,15 +301,15 @@ fn flight_time_s(
 /// carry out the events that `fired`, and restart the integration there. Returns the new
 /// time, state, derivative and event values.
 #[allow(clippy::too_many_arguments)]
-fn finish_at_event(
+fn finish_at_event<const N: usize>(
     ode: &mut LandingOde,
-    run: &mut Run,
+    run: &mut Run<N>,
     t: f64,
     h: f64,
-    step: Step,
+    step: Step<N>,
     fired: &[bool; N_EVENTS],
     rising: &[bool; N_EVENTS],
-) -> (f64, [f64; N_STATE], [f64; N_STATE], [f64; N_EVENTS]) {
+) -> (f64, [f64; N], [f64; N], [f64; N_EVENTS]) {
     let te = t + h;
     run.dense = [run.dense[1], Some((step.dense, te))];
     let ym = step.dense.eval(0.5);
@@ -345,6 +341,17 @@ fn finish_at_event(
 
 /// Simulate one landing from first tire contact.
 pub fn simulate(gear: &GearParams, landing: &LandingConditions, opts: &SolverOptions) -> Outcome {
+    // A gear without the optional state variables integrates the core ones only: their stages,
+    // interpolants and copies are half the size (the shader's two variants, src/gpu/shader.rs).
+    if active_states(gear) > N_CORE_STATE {
+        simulate_in::<N_STATE>(gear, landing, opts)
+    } else {
+        simulate_in::<N_CORE_STATE>(gear, landing, opts)
+    }
+}
+
+/// `simulate` with a state of `N` variables.
+fn simulate_in<const N: usize>(gear: &GearParams, landing: &LandingConditions, opts: &SolverOptions) -> Outcome {
     let c = CaseConstants::new(gear, landing);
     let no_spin_up = landing.forward_speed_mps <= 0.0 || gear.tire.wheel_inertia_kg_m2 <= 0.0;
     let d = Discrete {
@@ -357,11 +364,11 @@ pub fn simulate(gear: &GearParams, landing: &LandingConditions, opts: &SolverOpt
     };
     let mut ode = LandingOde { gear, c, d, last: Forces::default(), evaluations: 0 };
     let v0 = landing.sink_rate_mps;
-    let mut y = [0.0; N_STATE];
+    let mut y = [0.0; N];
     y[ix::V1] = v0;
     y[ix::V2] = v0;
     if gear.wing.is_some() {
-        y[ix::VF] = v0;
+        set_opt(&mut y, ix::VF, v0);
     }
     let m_total = c.m1 + c.m2;
     let ke0 = 0.5 * (m_total + c.m_f) * v0 * v0;
@@ -410,7 +417,7 @@ pub fn simulate(gear: &GearParams, landing: &LandingConditions, opts: &SolverOpt
         Method::Rk4 { dt_s } => (dt_s, 0.0),
     };
     let h_start = h;
-    let atol: [f64; N_STATE] = std::array::from_fn(|i| rtol * scale[i]);
+    let atol: [f64; N] = std::array::from_fn(|i| rtol * scale[i]);
     let n_active = active_states(gear);
     let (mut steps, mut rejected) = (0u32, 0u32);
 
@@ -531,7 +538,7 @@ pub fn simulate(gear: &GearParams, landing: &LandingConditions, opts: &SolverOpt
         if run.end.is_none()
             && ode.last.tire_deflection_m < 0.0
             && landing.lift_factor >= 1.0
-            && c.m1 * y[ix::V1] + c.m2 * y[ix::V2] + c.m_f * y[ix::VF] < 0.0
+            && c.m1 * y[ix::V1] + c.m2 * y[ix::V2] + c.m_f * opt(&y, ix::VF) < 0.0
         {
             run.end = Some((EndReason::LiftOff, None));
         }
@@ -613,37 +620,44 @@ pub fn simulate(gear: &GearParams, landing: &LandingConditions, opts: &SolverOpt
 }
 
 /// The residual of the energy balance at the end of a case and the work of gravity and lift.
-fn energy_residual(gear: &GearParams, c: &CaseConstants, y: &[f64; N_STATE], lost_j: f64, ke0: f64) -> (f64, f64) {
+fn energy_residual<const N: usize>(
+    gear: &GearParams,
+    c: &CaseConstants,
+    y: &[f64; N],
+    lost_j: f64,
+    ke0: f64,
+) -> (f64, f64) {
     let mut work_in = (c.m1 * G - c.lift_n) * y[ix::Z1] + c.m2 * G * y[ix::Z2];
     let mut ke = 0.5 * c.m1 * y[ix::V1].powi(2) + 0.5 * c.m2 * y[ix::V2].powi(2);
     let mut stored = 0.0;
     if let Some(w) = gear.wing {
-        work_in += (c.m_f * G - c.lift_f_n) * y[ix::ZF];
-        ke += 0.5 * c.m_f * y[ix::VF].powi(2);
-        stored += 0.5 * w.stiffness_n_per_m * (y[ix::ZF] - y[ix::Z1]).powi(2) + y[ix::W_WING_DAMPER];
+        work_in += (c.m_f * G - c.lift_f_n) * opt(y, ix::ZF);
+        ke += 0.5 * c.m_f * opt(y, ix::VF).powi(2);
+        stored += 0.5 * w.stiffness_n_per_m * (opt(y, ix::ZF) - y[ix::Z1]).powi(2) + opt(y, ix::W_WING_DAMPER);
     }
     if let Some(fa) = gear.fore_aft {
-        ke += 0.5 * c.m2 * y[ix::VX].powi(2);
-        stored += 0.5 * fa.stiffness_n_per_m * y[ix::X].powi(2) + y[ix::W_FORE_AFT_DAMPER] - y[ix::W_DRAG];
+        ke += 0.5 * c.m2 * opt(y, ix::VX).powi(2);
+        stored +=
+            0.5 * fa.stiffness_n_per_m * opt(y, ix::X).powi(2) + opt(y, ix::W_FORE_AFT_DAMPER) - opt(y, ix::W_DRAG);
     }
     (ke + y[ix::W_STRUT] + y[ix::W_TIRE] + stored + lost_j - ke0 - work_in, work_in)
 }
 
 /// Carry out the events that fired at time `t`.
-fn apply_events(
+fn apply_events<const N: usize>(
     ode: &mut LandingOde,
-    run: &mut Run,
+    run: &mut Run<N>,
     fired: &[bool; N_EVENTS],
     rising: &[bool; N_EVENTS],
     t: f64,
-    y: &mut [f64; N_STATE],
+    y: &mut [f64; N],
     f: &Forces,
 ) {
     let gear = ode.gear;
     let c = ode.c;
     let m_total = c.m1 + c.m2;
     // Make the strut rigid at stroke `s`, with the momentum-conserving common velocity.
-    let lock = |ode: &mut LandingOde, run: &mut Run, y: &mut [f64; N_STATE], s: f64| {
+    let lock = |ode: &mut LandingOde, run: &mut Run<N>, y: &mut [f64; N], s: f64| {
         let v = (c.m1 * y[ix::V1] + c.m2 * y[ix::V2]) / m_total;
         run.energy_lost_j += 0.5 * c.m1 * c.m2 / m_total * (y[ix::V1] - y[ix::V2]).powi(2);
         y[ix::V1] = v;

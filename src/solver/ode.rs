@@ -9,12 +9,6 @@
 pub trait OdeSystem<const N: usize> {
     /// The derivative at `(t, y)`.
     fn rhs(&mut self, t: f64, y: &[f64; N]) -> [f64; N];
-
-    /// How many leading variables move: the derivatives of the rest are identically 0, so a
-    /// step carries them over unchanged without their arithmetic.
-    fn moving(&self) -> usize {
-        N
-    }
 }
 
 impl<const N: usize, F: FnMut(f64, &[f64; N]) -> [f64; N]> OdeSystem<N> for F {
@@ -115,12 +109,11 @@ pub struct Dopri5Step<const N: usize> {
     pub dense: Dense<N>,
 }
 
-/// `y + h sum a k`, by plain loops: with the optional states (N = 15) the compiler stopped
-/// inlining an `array::from_fn` of an iterator sum, which cost a third of the run time. The sum
-/// starts from -0.0 as `Iterator::sum` does, so the results are the same bits.
-fn axpy<const N: usize>(y: &[f64; N], n: usize, h: f64, terms: &[(f64, &[f64; N])]) -> [f64; N] {
+/// `y + h sum a k`, by plain loops (an `array::from_fn` of an iterator sum was not always
+/// inlined). The sum starts from -0.0 as `Iterator::sum` does.
+fn axpy<const N: usize>(y: &[f64; N], h: f64, terms: &[(f64, &[f64; N])]) -> [f64; N] {
     let mut out = *y;
-    for (i, o) in out[..n].iter_mut().enumerate() {
+    for (i, o) in out.iter_mut().enumerate() {
         let mut s = -0.0;
         for (a, k) in terms {
             s += a * k[i];
@@ -138,19 +131,17 @@ pub fn dopri5_step<const N: usize, S: OdeSystem<N>>(
     k1: &[f64; N],
     h: f64,
 ) -> Dopri5Step<N> {
-    let n = sys.moving();
-    let k2 = sys.rhs(t0 + C2 * h, &axpy(y0, n, h, &[(A21, k1)]));
-    let k3 = sys.rhs(t0 + C3 * h, &axpy(y0, n, h, &[(A31, k1), (A32, &k2)]));
-    let k4 = sys.rhs(t0 + C4 * h, &axpy(y0, n, h, &[(A41, k1), (A42, &k2), (A43, &k3)]));
-    let k5 = sys.rhs(t0 + C5 * h, &axpy(y0, n, h, &[(A51, k1), (A52, &k2), (A53, &k3), (A54, &k4)]));
-    let y6 = axpy(y0, n, h, &[(A61, k1), (A62, &k2), (A63, &k3), (A64, &k4), (A65, &k5)]);
+    let k2 = sys.rhs(t0 + C2 * h, &axpy(y0, h, &[(A21, k1)]));
+    let k3 = sys.rhs(t0 + C3 * h, &axpy(y0, h, &[(A31, k1), (A32, &k2)]));
+    let k4 = sys.rhs(t0 + C4 * h, &axpy(y0, h, &[(A41, k1), (A42, &k2), (A43, &k3)]));
+    let k5 = sys.rhs(t0 + C5 * h, &axpy(y0, h, &[(A51, k1), (A52, &k2), (A53, &k3), (A54, &k4)]));
+    let y6 = axpy(y0, h, &[(A61, k1), (A62, &k2), (A63, &k3), (A64, &k4), (A65, &k5)]);
     let k6 = sys.rhs(t0 + h, &y6);
-    let y = axpy(y0, n, h, &[(A71, k1), (A73, &k3), (A74, &k4), (A75, &k5), (A76, &k6)]);
+    let y = axpy(y0, h, &[(A71, k1), (A73, &k3), (A74, &k4), (A75, &k5), (A76, &k6)]);
     let k7 = sys.rhs(t0 + h, &y);
     let mut err = [0.0; N];
     let mut r = [[0.0; N]; 5];
-    r[0] = *y0;
-    for i in 0..n {
+    for i in 0..N {
         err[i] = h * (E1 * k1[i] + E3 * k3[i] + E4 * k4[i] + E5 * k5[i] + E6 * k6[i] + E7 * k7[i]);
         let ydiff = y[i] - y0[i];
         let bspl = h * k1[i] - ydiff;
@@ -200,11 +191,10 @@ pub fn rk4_step<const N: usize, S: OdeSystem<N>>(
     k1: &[f64; N],
     h: f64,
 ) -> [f64; N] {
-    let n = sys.moving();
-    let k2 = sys.rhs(t0 + 0.5 * h, &axpy(y0, n, h, &[(0.5, k1)]));
-    let k3 = sys.rhs(t0 + 0.5 * h, &axpy(y0, n, h, &[(0.5, &k2)]));
-    let k4 = sys.rhs(t0 + h, &axpy(y0, n, h, &[(1.0, &k3)]));
-    axpy(y0, n, h, &[(1.0 / 6.0, k1), (2.0 / 6.0, &k2), (2.0 / 6.0, &k3), (1.0 / 6.0, &k4)])
+    let k2 = sys.rhs(t0 + 0.5 * h, &axpy(y0, h, &[(0.5, k1)]));
+    let k3 = sys.rhs(t0 + 0.5 * h, &axpy(y0, h, &[(0.5, &k2)]));
+    let k4 = sys.rhs(t0 + h, &axpy(y0, h, &[(1.0, &k3)]));
+    axpy(y0, h, &[(1.0 / 6.0, k1), (2.0 / 6.0, &k2), (2.0 / 6.0, &k3), (1.0 / 6.0, &k4)])
 }
 
 /// Locate a root of `g` on [0, 1] by the Illinois variant of regula falsi, given `g(0) = g0` and
