@@ -661,7 +661,7 @@ fn simulate_cases(@builtin(global_invocation_id) gid: vec3<u32>, @builtin(num_wo
         return;
     }
     gear = cases[i].gear;
-    if !HAS_OPTIONAL_STATES && (gear.airframe.has_wing != 0u || gear.airframe.has_fore_aft != 0u) {
+    if !HAS_OPTIONAL_STATES && active_states() > N_CORE_STATE {
         // A wing mode or fore-aft compliance needs the airframe variant (the host never sends
         // one here; should it, the case goes to the CPU rather than being computed without them).
         var r = CaseResult();

@@ -233,6 +233,11 @@ fn tire_memory_at(x_m: f32) -> TireMemory {
     return TireMemory(x_m, force_n, log2(x_m), log2(force_n));
 }
 
+// mirrors model::tire::steep_force_n
+fn steep_force_n(z_m: f32, mem: TireMemory) -> f32 {
+    return mem.force_n * exp2(gear.tire.first_unloading_exponent * log2(z_m / mem.deflection_m));
+}
+
 // mirrors model::tire::tire_force_n
 fn tire_force_n(z_m: f32, mem: TireMemory) -> f32 {
     if z_m <= 0.0 {
@@ -267,9 +272,9 @@ fn tire_force_n(z_m: f32, mem: TireMemory) -> f32 {
         if unload < MAX_TIRE_SEGMENTS {
             return segment_force_n(gear.tire.unloading_k[unload], gear.tire.unloading_z0_m[unload], gear.tire.unloading_r[unload], z_m, log2_z);
         }
-        return mem.force_n * exp2(gear.tire.first_unloading_exponent * log2(z_m / mem.deflection_m));
+        return steep_force_n(z_m, mem);
     }
-    var f_unload = mem.force_n * exp2(gear.tire.first_unloading_exponent * log2(z_m / mem.deflection_m));
+    var f_unload = steep_force_n(z_m, mem);
     for (var j = 0u; j < MAX_TIRE_SEGMENTS; j++) {
         if j < gear.tire.unloading_len {
             f_unload = max(f_unload, segment_force_n(gear.tire.unloading_k[j], gear.tire.unloading_z0_m[j], gear.tire.unloading_r[j], z_m, log2_z));

@@ -42,8 +42,9 @@ const D5: f32 = 701980252875.0 / 199316789632.0;
 const D6: f32 = -1453857185.0 / 822651844.0;
 const D7: f32 = 69997945.0 / 29380423.0;
 
-// Loops over the state have a fixed trip count, N_STATE, so that lavapipe unrolls them: it ends
+// Loops over the state have a fixed trip count, N_STATE, so that lavapipe can unroll them: it ends
 // every loop of an invocation after 65,535 passes in all, and only unrolled loops do not count.
+// The core variant's 8 are unrolled; for the airframe variant's 15 it is not known.
 
 // mirrors solver::ode::Dense
 struct Dense {

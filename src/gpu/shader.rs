@@ -8,7 +8,7 @@ use super::layout::{
 };
 use crate::model::ground::{MAX_BUMPS, MAX_CONTOUR_POINTS, MAX_WAVES, N_SPRINGS};
 use crate::model::params::{MAX_PIN_POINTS, MAX_TIRE_SEGMENTS, MAX_TIRE_TABLE};
-use crate::model::state::{N_CORE_STATE, N_STATE, active_states, ix};
+use crate::model::state::{N_CORE_STATE, N_STATE, has_optional_states, ix};
 use crate::model::strut::{END_STOP_DAMPING_RAMP, LAMINAR_FANNING_RE, MERRITT_SWITCH, MIN_AIR_VOLUME_RATIO};
 use crate::solver::Status;
 use crate::solver::events::{DIRECTIONS, Direction, N_EVENTS, ev};
@@ -51,7 +51,7 @@ pub enum Variant {
 impl Variant {
     /// The variant that computes `case`.
     pub fn for_case(case: &crate::engine::CaseInput) -> Self {
-        if active_states(&case.gear) > N_CORE_STATE { Variant::Airframe } else { Variant::Core }
+        if has_optional_states(&case.gear) { Variant::Airframe } else { Variant::Core }
     }
 
     /// Number of state variables in this variant's `State`.

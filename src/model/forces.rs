@@ -245,7 +245,8 @@ pub fn evaluate<const N: usize>(gear: &GearParams, c: &CaseConstants, d: &Discre
         ..Forces::default()
     };
     if let Some(fa) = gear.fore_aft {
-        f.fore_aft_damper_power_w = fa.damping_n_s_per_m * opt(y, ix::VX) * opt(y, ix::VX);
+        let vx = opt(y, ix::VX);
+        f.fore_aft_damper_power_w = fa.damping_n_s_per_m * vx * vx;
         if d.spun_up {
             f.spring_back_force_n = -f_x;
         }

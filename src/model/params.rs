@@ -164,8 +164,8 @@ pub struct TireSegment {
     pub z0_m: f64,
     /// Exponent r.
     pub r: f64,
-    /// ln k, set by `new`: a hysteretic tire whose segments all start at zero deflection takes
-    /// its force as one exponential of the segments' logarithms (`model::tire::tire_force_n`).
+    /// ln k, set by `new`: a hysteretic tire whose segments all start at zero deflection compares
+    /// its terms by their logarithms (`model::tire::tire_force_n`).
     pub ln_k: f64,
 }
 

@@ -64,6 +64,13 @@ pub fn active_states(gear: &super::params::GearParams) -> usize {
     N_CORE_STATE + if gear.wing.is_some() { 3 } else { 0 } + if gear.fore_aft.is_some() { 4 } else { 0 }
 }
 
+/// Whether the gear uses any state variable beyond the first `N_CORE_STATE` (a wing mode or
+/// fore-aft compliance): only then is it integrated with all `N_STATE` of them, on the CPU and in
+/// the shader's airframe variant (mirrors the shader's `has_optional_states`).
+pub fn has_optional_states(gear: &super::params::GearParams) -> bool {
+    active_states(gear) > N_CORE_STATE
+}
+
 /// Whether the strut telescopes.
 #[derive(Clone, Copy, Debug, PartialEq)]
 pub enum Phase {

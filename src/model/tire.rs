@@ -1,7 +1,7 @@
 //! Vertical tire force against deflection: NACA 1154 power-law regimes or linear segments with
 //! bottoming and hysteresis, or a table. Seed 000 §1.4.
 
-use super::params::{MAX_TIRE_SEGMENTS, TireLaw, TireParams, TireSegment};
+use super::params::{MAX_TIRE_SEGMENTS, TireHysteresis, TireLaw, TireParams, TireSegment};
 
 /// Force of one segment, k (z - z0)^r above z0, else 0, given `ln_z` = ln z_m. A segment from
 /// zero deflection takes its power as exp(r ln z), so that the segments of one evaluation share
@@ -80,6 +80,11 @@ impl TireMemory {
     }
 }
 
+/// The steep first unloading regime through the largest deflection, F_max (z/x_max)^r3.
+fn steep_force_n(h: &TireHysteresis, z_m: f64, mem: &TireMemory) -> f64 {
+    mem.force_n * (h.first_unloading_exponent * (z_m / mem.deflection_m).ln()).exp()
+}
+
 /// Vertical ground force at deflection `z_m`, with the memory `mem` of the largest deflection
 /// (the loading curve at and beyond it, where the memory is unread).
 ///
@@ -103,7 +108,6 @@ pub fn tire_force_n(tire: &TireParams, z_m: f64, mem: &TireMemory) -> f64 {
     }
     let load = &loading[segment_at(*len, breaks_m, z_m)];
     let unloading = &h.unloading[..h.len];
-    let steep = || mem.force_n * (h.first_unloading_exponent * (z_m / mem.deflection_m).ln()).exp();
     if load.z0_m == 0.0 && unloading.iter().all(|seg| seg.z0_m == 0.0) {
         // The unloading term with the largest logarithm (None: the steep regime), then the
         // smaller of it and the loading curve.
@@ -118,10 +122,10 @@ pub fn tire_force_n(tire: &TireParams, z_m: f64, mem: &TireMemory) -> f64 {
         return if load.ln_k + load.r * ln_z <= ln_unload {
             segment_force_n(load, z_m, ln_z)
         } else {
-            unload.map_or_else(steep, |seg| segment_force_n(seg, z_m, ln_z))
+            unload.map_or_else(|| steep_force_n(h, z_m, mem), |seg| segment_force_n(seg, z_m, ln_z))
         };
     }
-    let f_unload = unloading.iter().fold(steep(), |m, seg| m.max(segment_force_n(seg, z_m, ln_z)));
+    let f_unload = unloading.iter().fold(steep_force_n(h, z_m, mem), |m, seg| m.max(segment_force_n(seg, z_m, ln_z)));
     segment_force_n(load, z_m, ln_z).min(f_unload)
 }
 

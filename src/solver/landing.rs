@@ -14,7 +14,9 @@ use super::turning::{TURNING_GATE_W, TurningRecorder};
 use crate::model::forces::{self, CaseConstants, Forces};
 use crate::model::ground;
 use crate::model::params::{GearParams, LandingConditions};
-use crate::model::state::{Discrete, N_CORE_STATE, N_STATE, Phase, active_states, ix, opt, set_opt};
+use crate::model::state::{
+    Discrete, N_CORE_STATE, N_STATE, Phase, active_states, has_optional_states, ix, opt, set_opt,
+};
 use crate::model::tire::TireMemory;
 use crate::units::G;
 
@@ -343,7 +345,7 @@ fn finish_at_event<const N: usize>(
 pub fn simulate(gear: &GearParams, landing: &LandingConditions, opts: &SolverOptions) -> Outcome {
     // A gear without the optional state variables integrates the core ones only: their stages,
     // interpolants and copies are half the size (the shader's two variants, src/gpu/shader.rs).
-    if active_states(gear) > N_CORE_STATE {
+    if has_optional_states(gear) {
         simulate_in::<N_STATE>(gear, landing, opts)
     } else {
         simulate_in::<N_CORE_STATE>(gear, landing, opts)
@@ -569,7 +571,7 @@ fn simulate_in<const N: usize>(gear: &GearParams, landing: &LandingConditions, o
     // Without the optional states there is no spring-back, and the rigid wing force -m1 z1''
     // peaks with the upper-mass acceleration: the shader does not track them for such a gear (its
     // loop budget), so neither is read from the tracker here.
-    let (peak_spring_back_force_n, peak_wing_force_n) = if active_states(gear) > N_CORE_STATE {
+    let (peak_spring_back_force_n, peak_wing_force_n) = if has_optional_states(gear) {
         (p.best[metric::SPRING_BACK_FORCE], p.best[metric::WING_FORCE])
     } else {
         (0.0, c.m1 * G * p.best[metric::UPPER_ACCEL])
