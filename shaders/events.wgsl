@@ -19,12 +19,16 @@ alias Events = array<f32, N_EVENTS>;
 fn event_values(c: CaseConstants, d: Discrete, y: State, f: Forces) -> Events {
     var e = INACTIVE_EVENTS;
     e[EV_CONTACT] = f.tire_deflection_m;
-    if f.tire_deflection_m > 0.0 {
+    // Only a peak beyond the memory changes it.
+    if f.tire_deflection_m > 0.0 && f.tire_deflection_m >= d.tire_memory.deflection_m && is_hysteretic() {
         e[EV_TIRE_PEAK] = f.tire_deflection_rate_mps;
     }
     // With a wing mode the airframe's rebound is the fuselage's, not the wing mass's.
     let v_upper = select(y[IX_V1], opt_state(y, IX_VF), gear.airframe.has_wing != 0u);
-    e[EV_UPPER_LOWEST] = v_upper;
+    // The first lowest point is the one that counts.
+    if d.passed_lowest == 0u {
+        e[EV_UPPER_LOWEST] = v_upper;
+    }
     e[EV_UPPER_HIGHEST] = v_upper;
     if d.spun_up == 0u && c.forward_speed_mps > 0.0 {
         // The wheel spins up to the axle's ground speed, V - x' with fore-aft compliance.

@@ -71,7 +71,6 @@ struct Run {
     dense_valid: array<u32, 2>,
     broke_out: u32,
     bottomed: u32,
-    passed_lowest: u32,
     in_contact: u32,
     impacts: u32,
     breakout_time_s: f32,
@@ -254,7 +253,7 @@ fn simulate(landing: LandingConditions) -> CaseResult {
     let no_spin_up = landing.forward_speed_mps <= 0.0 || gear.tire.wheel_inertia_kg_m2 <= 0.0;
     // TireMemory::NONE; its logarithms are unread while the deflection is 0.
     let no_memory = TireMemory(0.0, 0.0, 0.0, 0.0);
-    disc = Discrete(1u, 0.0, 1.0, no_memory, u32(no_spin_up), u32(gear.ground.has_met_at_stroke == 0u), 0.0, 0u);
+    disc = Discrete(1u, 0.0, 1.0, no_memory, u32(no_spin_up), u32(gear.ground.has_met_at_stroke == 0u), 0.0, 0u, 0u);
     evaluations = 0u;
     let v0 = landing.sink_rate_mps;
     var y = State();
@@ -604,10 +603,10 @@ fn apply_events(fired: array<u32, N_EVENTS>, rising: array<u32, N_EVENTS>, t: f3
         }
     }
     if (fired[EV_UPPER_LOWEST] != 0u) {
-        run.passed_lowest = 1u;
+        disc.passed_lowest = 1u;
     }
     let ground_ahead_now = ground_ahead(cc.forward_speed_mps, disc.bumps_placed, disc.bump_shift_m, t);
-    if (fired[EV_UPPER_HIGHEST] != 0u) && run.passed_lowest != 0u && run.in_contact != 0u && !ground_ahead_now {
+    if (fired[EV_UPPER_HIGHEST] != 0u) && disc.passed_lowest != 0u && run.in_contact != 0u && !ground_ahead_now {
         run_end(END_REBOUND, NO_STATUS);
     }
     if (fired[EV_SPIN_UP] != 0u) {

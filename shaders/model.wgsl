@@ -312,6 +312,7 @@ struct Discrete {
     bumps_placed: u32,
     bump_shift_m: f32,
     on_bump: u32,
+    passed_lowest: u32,
 }
 
 // Whether the case uses any state beyond the first N_CORE_STATE. Only the airframe variant of

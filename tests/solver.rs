@@ -210,12 +210,19 @@ fn recorded_flight_follows_the_parabola() {
 }
 
 /// Gears without the TN D-8080 parts (no `[wing]`, no `[fore_aft]`, no bearing fit forces) and
-/// without a ground profile simulate bit for bit as before those parts existed: regression pins
-/// of the outcome, each computed by commit c742849 (the engine just before both were merged)
-/// with `touchdown case FILE --json` on its default landing. The last case runs an inclined strut with bearing and seal friction,
-/// spin-up drag and bounces: the normal-force and friction terms the new parts touch.
+/// without a ground profile simulate as before those parts existed: regression pins of the
+/// outcome, each computed by commit c742849 (the engine just before both were merged) with
+/// `touchdown case FILE --json` on its default landing. The last case runs an inclined strut with
+/// bearing and seal friction, spin-up drag and bounces: the normal-force and friction terms the
+/// new parts touch. Until the events that changed nothing (a tire peak below the hysteresis
+/// memory, a second lowest point) stopped cutting steps, and the step-size factor was taken as
+/// exp(-0.2 ln err), the pins held bit for bit; now the steps differ, and the pins hold to the
+/// integration: the peak to 1e-7 relative, the energy residual to 1e-9 and the end time to 1e-5 s
+/// (the largest changes measured: 7e-9, 8e-11 and 6.8e-6 s, the last the rebound's end of
+/// Theisen's gear, located on another step's interpolant). A change of the model moves them by
+/// far more.
 #[test]
-fn gears_without_the_airframe_parts_simulate_exactly_as_before_them() {
+fn gears_without_the_airframe_parts_simulate_as_before_them() {
     let friction = [
         ("strut.inclination_deg", "10"),
         ("strut.upper_bearing_friction", "0.1"),
@@ -239,6 +246,8 @@ fn gears_without_the_airframe_parts_simulate_exactly_as_before_them() {
         let o =
             simulate(&file.gear, &file.landing.conditions_or(LandingConditions::default()), &SolverOptions::default());
         let got = (o.peak_ground_force_n, o.energy_error, o.end_time_s);
-        assert_eq!(got, (peak_ground_n, energy_error, end_time_s), "{name} {sets:?}");
+        assert!((got.0 / peak_ground_n - 1.0).abs() < 1e-7, "{name} {sets:?}: peak {got:?}");
+        assert!((got.1 - energy_error).abs() < 1e-9, "{name} {sets:?}: energy residual {got:?}");
+        assert!((got.2 - end_time_s).abs() < 1e-5, "{name} {sets:?}: end time {got:?}");
     }
 }

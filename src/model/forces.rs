@@ -118,6 +118,8 @@ pub fn drag_force_n(gear: &GearParams, c: &CaseConstants, d: &Discrete, ground_f
 /// its weight's share of the tire law at delta_i, `sum w_i F(delta_i)` (eqs. 25-28 with one
 /// law for all springs, as no spring curves survive in the source); on flat ground, or for a
 /// point contact, this is F(z2 + h) itself. The hysteresis memory is shared by the springs.
+/// Without `with_force` (the event functions of a free strut, which read no force) the tire law
+/// is not evaluated and the force is 0.
 pub fn ground_contact(
     gear: &GearParams,
     c: &CaseConstants,
@@ -125,6 +127,7 @@ pub fn ground_contact(
     t_s: f64,
     z2: f64,
     v2: f64,
+    with_force: bool,
 ) -> (f64, f64, f64) {
     let g = &gear.ground;
     let v = c.forward_speed_mps;
@@ -140,13 +143,15 @@ pub fn ground_contact(
     let (h, slope) = if flat { (0.0, 0.0) } else { ground::elevation_m(g, v, d.bumps_placed, d.bump_shift_m, x) };
     let mut delta = z2 + (h - c.ground_datum_m);
     let mut rate = v2 + slope * v;
-    let f_centre = tire::tire_force_n(&gear.tire, delta, &d.tire_memory);
+    let f_centre = if with_force { tire::tire_force_n(&gear.tire, delta, &d.tire_memory) } else { 0.0 };
     let mut force = if single { f_centre } else { weights[1] * f_centre };
     if !single {
         for i in [0, 2] {
             let (h, slope) = ground::elevation_m(g, v, d.bumps_placed, d.bump_shift_m, x + offsets[i]);
             let di = z2 + (h - c.ground_datum_m);
-            force += weights[i] * tire::tire_force_n(&gear.tire, di, &d.tire_memory);
+            if with_force {
+                force += weights[i] * tire::tire_force_n(&gear.tire, di, &d.tire_memory);
+            }
             if di > delta {
                 delta = di;
                 rate = v2 + slope * v;
@@ -228,7 +233,7 @@ pub fn evaluate<const N: usize>(gear: &GearParams, c: &CaseConstants, d: &Discre
     let (z2, v1, v2) = (y[ix::Z2], y[ix::V1], y[ix::V2]);
     let s = (y[ix::Z1] - z2) / c.cos_phi;
     let sdot = (v1 - v2) / c.cos_phi;
-    let (delta, delta_rate, fv) = ground_contact(gear, c, d, t_s, z2, v2);
+    let (delta, delta_rate, fv) = ground_contact(gear, c, d, t_s, z2, v2, true);
     let [fh, omega_dot, f_x, ax] = fore_aft_loads(gear, c, d, y, fv);
     // Normal force at the axle less its inertia term: F_N = b + m2 sin(phi) z1'' (eq. 4c).
     let b = fv * c.sin_phi - f_x * c.cos_phi - m2 * G * c.sin_phi;

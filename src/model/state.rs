@@ -101,4 +101,6 @@ pub struct Discrete {
     pub bump_shift_m: f64,
     /// Some footprint spring is on a bump (set at the bumps' edges, between which it holds).
     pub on_bump: bool,
+    /// The upper mass has passed its lowest point (the rebound's end is armed).
+    pub passed_lowest: bool,
 }

@@ -6,7 +6,9 @@
 //! too, so that no step straddles them; the orifice switch between compression and extension
 //! C_d is smooth to first order (F_h ~ sdot^2) and coincides with the stroke-rate event.
 
-use crate::model::forces::{CaseConstants, Forces, locked_strut_force_n, static_friction_n};
+use crate::model::forces::{
+    CaseConstants, Forces, bending_force_n, fore_aft_loads, ground_contact, locked_strut_force_n, static_friction_n,
+};
 use crate::model::params::{GearParams, MAX_TIRE_SEGMENTS};
 use crate::model::state::{Discrete, Phase, ix, opt};
 use crate::model::strut;
@@ -30,9 +32,11 @@ pub enum Direction {
 pub mod ev {
     /// Tire deflection (z2 + h): touchdown (rising) and lift-off (falling).
     pub const CONTACT: usize = 0;
-    /// Tire deflection rate falling through 0: largest tire deflection (hysteresis memory).
+    /// Tire deflection rate falling through 0 at or beyond the hysteresis memory: a new largest
+    /// tire deflection (armed for a hysteretic tire only).
     pub const TIRE_PEAK: usize = 1;
-    /// Upper-mass velocity falling through 0: largest upper-mass displacement.
+    /// Upper-mass velocity falling through 0 for the first time: the upper mass has passed its
+    /// lowest point.
     pub const UPPER_LOWEST: usize = 2;
     /// Upper-mass velocity rising through 0: top of the rebound.
     pub const UPPER_HIGHEST: usize = 3;
@@ -99,12 +103,20 @@ pub fn event_values<const N: usize>(
     let p = &gear.strut;
     let mut g = [1.0; N_EVENTS];
     g[ev::CONTACT] = f.tire_deflection_m;
-    if f.tire_deflection_m > 0.0 {
+    // Only a peak beyond the memory changes it: below it (the unloading curve, reached back
+    // through TIRE_MEMORY) a peak would cut a step for nothing.
+    if f.tire_deflection_m > 0.0
+        && f.tire_deflection_m >= d.tire_memory.deflection_m
+        && crate::model::tire::is_hysteretic(&gear.tire)
+    {
         g[ev::TIRE_PEAK] = f.tire_deflection_rate_mps;
     }
     // With a wing mode the airframe's rebound is the fuselage's, not the wing mass's.
     let v_upper = if gear.wing.is_some() { opt(y, ix::VF) } else { y[ix::V1] };
-    g[ev::UPPER_LOWEST] = v_upper;
+    // The first lowest point is the one that counts (it arms the rebound's end).
+    if !d.passed_lowest {
+        g[ev::UPPER_LOWEST] = v_upper;
+    }
     g[ev::UPPER_HIGHEST] = v_upper;
     if !d.spun_up && c.forward_speed_mps > 0.0 {
         // The wheel spins up to the axle's ground speed, V - x' with fore-aft compliance.
@@ -145,6 +157,34 @@ pub fn event_values<const N: usize>(
         }
     }
     g
+}
+
+/// The forces that `event_values` reads, and only those: the kinematics and the tire's
+/// deflection, and for a locked strut the lock's force, its air force and the normal force. They
+/// are `forces::evaluate`'s expressions, so the event functions take the same values, bit for
+/// bit; the free strut's hydraulic and air forces, its friction solve and the tire force, which
+/// no event function reads, are left out of the root finder's iterations.
+pub fn event_forces<const N: usize>(gear: &GearParams, c: &CaseConstants, d: &Discrete, t_s: f64, y: &[f64; N]) -> Forces {
+    let locked = matches!(d.phase, Phase::Locked { .. });
+    let (delta, delta_rate, fv) = ground_contact(gear, c, d, t_s, y[ix::Z2], y[ix::V2], locked);
+    let mut f = Forces {
+        stroke_m: (y[ix::Z1] - y[ix::Z2]) / c.cos_phi,
+        stroke_rate_mps: (y[ix::V1] - y[ix::V2]) / c.cos_phi,
+        ground_force_n: fv,
+        tire_deflection_m: delta,
+        tire_deflection_rate_mps: delta_rate,
+        ..Forces::default()
+    };
+    if let Phase::Locked { stroke_m } = d.phase {
+        let f_x = fore_aft_loads(gear, c, d, y, fv)[2];
+        let b = fv * c.sin_phi - f_x * c.cos_phi - c.m2 * G * c.sin_phi;
+        let f_b = gear.wing.map_or(0.0, |w| bending_force_n(&w, y));
+        let (_, f_normal, f_req) = locked_strut_force_n(c, fv, b, f_b);
+        f.air_force_n = strut::air_force_n(&gear.strut, stroke_m);
+        f.strut_force_n = f_req;
+        f.normal_force_n = f_normal;
+    }
+    f
 }
 
 /// Whether a locked strut at the state's stroke would stay stuck: the force it must carry lies

@@ -130,7 +130,6 @@ struct Run<const N: usize> {
     dense: [Option<(Dense<N>, f64)>; 2],
     broke_out: bool,
     bottomed: bool,
-    passed_lowest: bool,
     in_contact: bool,
     impacts: u32,
     breakout: Option<Breakout>,
@@ -363,6 +362,7 @@ fn simulate_in<const N: usize>(gear: &GearParams, landing: &LandingConditions, o
         bumps_placed: gear.ground.met_at_stroke_m.is_none(),
         bump_shift_m: 0.0,
         on_bump: false,
+        passed_lowest: false,
     };
     let mut ode = LandingOde { gear, c, d, last: Forces::default(), evaluations: 0 };
     let v0 = landing.sink_rate_mps;
@@ -392,7 +392,6 @@ fn simulate_in<const N: usize>(gear: &GearParams, landing: &LandingConditions, o
         dense: [None, None],
         broke_out: false,
         bottomed: false,
-        passed_lowest: false,
         in_contact: true,
         impacts: 1,
         breakout: None,
@@ -496,7 +495,7 @@ fn simulate_in<const N: usize>(gear: &GearParams, landing: &LandingConditions, o
                 roots[e] = ode::find_root(
                     |th| {
                         let ys = dense.eval(th);
-                        let fs = forces::evaluate(gear, &ode.c, &ode.d, t + th * h_try, &ys);
+                        let fs = events::event_forces(gear, &ode.c, &ode.d, t + th * h_try, &ys);
                         event_values(gear, &ode.c, &ode.d, &ys, &fs)[e]
                     },
                     g[e],
@@ -682,11 +681,11 @@ fn apply_events<const N: usize>(
         ode.d.tire_memory = TireMemory::at(&gear.tire.law, f.tire_deflection_m);
     }
     if fired[ev::UPPER_LOWEST] {
-        run.passed_lowest = true;
+        ode.d.passed_lowest = true;
     }
     let g = &gear.ground;
     let ground_ahead = ground::ahead(g, c.forward_speed_mps, ode.d.bumps_placed, ode.d.bump_shift_m, t);
-    if fired[ev::UPPER_HIGHEST] && run.passed_lowest && run.in_contact && !ground_ahead {
+    if fired[ev::UPPER_HIGHEST] && ode.d.passed_lowest && run.in_contact && !ground_ahead {
         run.end = Some((EndReason::Rebound, None));
     }
     if fired[ev::SPIN_UP] {
