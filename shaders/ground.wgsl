@@ -4,8 +4,15 @@
 // and on flat ground take none.
 
 // mirrors model::ground::GroundParams::is_flat
-fn ground_is_flat(v_mps: f32) -> bool {
+fn has_flat_ground(v_mps: f32) -> bool {
     return (gear.ground.bump_len == 0u && gear.ground.wave_len == 0u) || v_mps <= 0.0;
+}
+
+// `has_flat_ground`, known at compile time in a build without the ground profile: every ground
+// is flat there (simulate_cases hands back a case whose ground is not), and the compiler leaves
+// the profile's code out.
+fn ground_is_flat(v_mps: f32) -> bool {
+    return !HAS_GROUND_PROFILE || has_flat_ground(v_mps);
 }
 
 // mirrors model::ground::contour_m for bump k: (elevation, slope)

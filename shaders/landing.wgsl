@@ -660,9 +660,11 @@ fn simulate_cases(@builtin(global_invocation_id) gid: vec3<u32>, @builtin(num_wo
         return;
     }
     gear = cases[i].gear;
-    if !HAS_OPTIONAL_STATES && active_states() > N_CORE_STATE {
-        // A wing mode or fore-aft compliance needs the airframe variant (the host never sends
-        // one here; should it, the case goes to the CPU rather than being computed without them).
+    let needs_profile = !HAS_GROUND_PROFILE && !has_flat_ground(cases[i].landing.forward_speed_mps);
+    if (!HAS_OPTIONAL_STATES && active_states() > N_CORE_STATE) || needs_profile {
+        // A wing mode, fore-aft compliance or a ground profile needs a build with it (the host
+        // never sends one here; should it, the case goes to the CPU rather than being computed
+        // without them).
         var r = CaseResult();
         r.status = STATUS_NEEDS_CPU;
         results[i] = r;

@@ -315,8 +315,8 @@ struct Discrete {
     passed_lowest: u32,
 }
 
-// Whether the case uses any state beyond the first N_CORE_STATE. Only the airframe variant of
-// the shader computes such a case (`simulate_cases` hands it back in the core one).
+// Whether the case uses any state beyond the first N_CORE_STATE. Only a build with them
+// computes such a case (`simulate_cases` hands it back in the others).
 fn has_optional_states() -> bool {
     return HAS_OPTIONAL_STATES && (gear.airframe.has_wing != 0u || gear.airframe.has_fore_aft != 0u);
 }

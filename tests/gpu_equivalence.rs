@@ -659,9 +659,10 @@ fn gpu_matches_cpu_reference_on_tnd8080_airframe() {
     compare_cases(&cases, family, false, WITHIN_1E3);
 }
 
-/// A batch that mixes gears with and without the optional state variables runs in both shader
-/// variants (`gpu::Variant`): every case's result is the one it gets in a batch of its own kind,
-/// bit for bit, in its place, and none is handed back for want of its variant.
+/// A batch that mixes gears with and without the optional state variables, and landings on
+/// level ground and over a bump, runs in the shader's builds for each (`gpu::Variant`): every
+/// case's result is the one it gets in a batch of its own kind, bit for bit, in its place, and
+/// none is handed back for want of its build.
 #[test]
 fn mixed_batch_runs_each_case_in_its_variant() {
     let Some(mut gpu) = gpu_or_skip() else { return };
@@ -676,15 +677,30 @@ fn mixed_batch_runs_each_case_in_its_variant() {
             c
         })
         .collect();
-    let mixed: Vec<CaseInput> = core.iter().zip(&with_wing).flat_map(|(a, b)| [*a, *b]).collect();
-    let (a, b) = (gpu.run_batch(&core), gpu.run_batch(&with_wing));
+    // Rolling at 30 m/s onto a 1-cosine bump 2 cm high, 0.5 to 1 m after touchdown.
+    let over_bump: Vec<CaseInput> = index
+        .iter()
+        .map(|&i| {
+            let mut c = case(i);
+            let g = &mut c.gear.ground;
+            g.shape = ContourShape::Cosine;
+            g.bump_len = 1;
+            g.bumps[0] = Bump { start_m: 0.5 + (i % 5) as f64 * 0.1, length_m: 0.4, height_m: 0.02 };
+            c.landing.forward_speed_mps = 30.0;
+            c
+        })
+        .collect();
+    let mixed: Vec<CaseInput> = (0..core.len()).flat_map(|i| [core[i], with_wing[i], over_bump[i]]).collect();
+    let (a, b, c) = (gpu.run_batch(&core), gpu.run_batch(&with_wing), gpu.run_batch(&over_bump));
     let m = gpu.run_batch(&mixed);
     for i in 0..core.len() {
-        assert!(m[2 * i] == a[i], "case {i} without the wing mode");
-        assert!(m[2 * i + 1] == b[i], "case {i} with the wing mode");
+        assert!(m[3 * i] == a[i], "case {i} without the wing mode");
+        assert!(m[3 * i + 1] == b[i], "case {i} with the wing mode");
+        assert!(m[3 * i + 2] == c[i], "case {i} over the bump");
     }
-    // The wing mode changes the results: the two halves are not the same cases.
+    // The wing mode and the bump change the results: the kinds are not the same cases.
     assert!((0..core.len()).all(|i| a[i].peak_wing_force_n != b[i].peak_wing_force_n));
+    assert!((0..core.len()).all(|i| c[i].crossing.is_some() && a[i].crossing.is_none()));
     assert_eq!(gpu.cases_recomputed_on_cpu(), 0, "cases handed back to the CPU");
 }
 

@@ -6,8 +6,8 @@ use touchdown::gpu::layout::*;
 
 use touchdown::gpu::{Variant, shader_source};
 
-/// Both variants of the shader (the structs shared with the host are the same in each).
-const VARIANTS: [Variant; 2] = [Variant::Core, Variant::Airframe];
+/// Every build of the shader (the structs shared with the host are the same in each).
+const VARIANTS: [Variant; 4] = Variant::ALL;
 
 fn module(variant: Variant) -> naga::Module {
     let src = shader_source(variant);
@@ -33,7 +33,7 @@ macro_rules! assert_same_layout {
 
 #[test]
 fn shared_structs_have_the_same_layout() {
-    let m = module(Variant::Core);
+    let m = module(Variant::PLAIN);
     assert_same_layout!(m, MassParams { upper_kg, lower_kg, _pad0, _pad1 });
     assert_same_layout!(
         m,

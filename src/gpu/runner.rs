@@ -2,9 +2,9 @@
 //! submissions sized to the adapter, two in flight, so that the device computes one while the
 //! host converts the next and reads back the previous.
 //!
-//! The shader comes in two variants (`shader::Variant`): a campaign's cases with a wing mode or
-//! fore-aft compliance run in the airframe one, compiled when first needed, the others in the
-//! core one.
+//! The shader comes in builds specialized to the parts of the model a case uses
+//! (`shader::Variant`): each case runs in the build for its parts, compiled when first needed
+//! (the plain one, for level ground without the optional state variables, at the start).
 //!
 //! Each submission is timed, and the next is sized to take about `TARGET_SUBMISSION_S`: long
 //! enough to amortize the overhead, far below the 1-2 s after which a desktop driver's watchdog
@@ -57,8 +57,8 @@ pub struct GpuRunner {
     queue: wgpu::Queue,
     bindings: wgpu::BindGroupLayout,
     pipeline_layout: wgpu::PipelineLayout,
-    core: wgpu::ComputePipeline,
-    airframe: Option<wgpu::ComputePipeline>,
+    /// The pipeline of each `Variant`, by `Variant::index`, once compiled.
+    pipelines: [Option<wgpu::ComputePipeline>; Variant::ALL.len()],
     slots: [Option<Slot>; 2],
     max_chunk: usize,
     max_groups_per_dim: u32,
@@ -92,7 +92,8 @@ impl GpuRunner {
             bind_group_layouts: &[Some(&bindings)],
             immediate_size: 0,
         });
-        let core = compile(&device, &pipeline_layout, Variant::Core)?;
+        let mut pipelines = [const { None }; Variant::ALL.len()];
+        pipelines[Variant::PLAIN.index()] = Some(compile(&device, &pipeline_layout, Variant::PLAIN)?);
         let limits = device.limits();
         let per_case = size_of::<CaseParams>().max(size_of::<CaseResult>()) as u64;
         let by_memory = (limits.max_storage_buffer_binding_size.min(limits.max_buffer_size) / per_case) as usize;
@@ -104,8 +105,7 @@ impl GpuRunner {
             queue,
             bindings,
             pipeline_layout,
-            core,
-            airframe: None,
+            pipelines,
             slots: [None, None],
             max_chunk,
             max_groups_per_dim: limits.max_compute_workgroups_per_dimension,
@@ -177,10 +177,7 @@ impl GpuRunner {
         {
             let mut pass =
                 enc.begin_compute_pass(&wgpu::ComputePassDescriptor { label: Some("landing"), timestamp_writes: None });
-            let pipeline = match variant {
-                Variant::Core => &self.core,
-                Variant::Airframe => self.airframe.as_ref().expect("airframe pipeline compiled before its cases"),
-            };
+            let pipeline = self.pipelines[variant.index()].as_ref().expect("pipeline compiled before its cases");
             pass.set_pipeline(pipeline);
             pass.set_bind_group(0, &s.bind, &[]);
             pass.dispatch_workgroups(gx, gy, 1);
@@ -231,16 +228,25 @@ impl GpuRunner {
         // Deliver any pending loss or error callback before trusting the device.
         self.device.poll(wgpu::PollType::Poll).map_err(|e| GpuError::Lost(e.to_string()))?;
         self.check()?;
-        let (core, airframe): (Vec<usize>, Vec<usize>) =
-            (0..cases.len()).partition(|&i| Variant::for_case(&cases[i]) == Variant::Core);
-        if airframe.is_empty() {
-            return self.run_variant(Variant::Core, cases, opts);
+        // The cases of each build, in input order.
+        let mut groups: Vec<(Variant, Vec<usize>)> = Vec::new();
+        for (i, case) in cases.iter().enumerate() {
+            let v = Variant::for_case(case);
+            match groups.iter_mut().find(|(g, _)| *g == v) {
+                Some((_, index)) => index.push(i),
+                None => groups.push((v, vec![i])),
+            }
         }
-        if self.airframe.is_none() {
-            self.airframe = Some(compile(&self.device, &self.pipeline_layout, Variant::Airframe)?);
+        for (v, _) in &groups {
+            if self.pipelines[v.index()].is_none() {
+                self.pipelines[v.index()] = Some(compile(&self.device, &self.pipeline_layout, *v)?);
+            }
+        }
+        if let [(v, _)] = groups.as_slice() {
+            return self.run_variant(*v, cases, opts);
         }
         let mut out = vec![CaseResult::zeroed(); cases.len()];
-        for (variant, index) in [(Variant::Core, core), (Variant::Airframe, airframe)] {
+        for (variant, index) in groups {
             let subset: Vec<CaseInput> = index.iter().map(|&i| cases[i]).collect();
             for (i, r) in index.into_iter().zip(self.run_variant(variant, &subset, opts)?) {
                 out[i] = r;

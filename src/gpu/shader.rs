@@ -36,30 +36,56 @@ const PARTS: [&str; 8] = [
 // shaders/peaks.wgsl tracks the metrics from METRIC_LOOP_SPLIT = 10 on only for the optional states.
 const _: () = assert!(metric::SPRING_BACK_FORCE == 10 && metric::WING_FORCE == 11 && N_METRICS == 12);
 
-/// The two builds of the landing shader. The optional state variables (a wing mode, fore-aft
-/// compliance) nearly double the state, and every stage of a step, the dense output and the
-/// error norm carry it: on lavapipe that made every case 3 times slower. Gears without them, nearly
-/// all, run in the core variant, whose state holds only the first `N_CORE_STATE` variables.
-#[derive(Clone, Copy, Debug, PartialEq, Eq)]
-pub enum Variant {
-    /// The first `N_CORE_STATE` state variables only; hands back a case with optional states.
-    Core,
-    /// Every state variable.
-    Airframe,
+/// The builds of the landing shader, each specialized to the parts of the model its cases use.
+///
+/// lavapipe (and any SIMD-style driver) runs both sides of a branch its lanes disagree on, and
+/// on lavapipe every branch: code a case never needs still costs it time unless the build
+/// leaves it out. Two parts are worth a build of their own:
+/// - the optional state variables (a wing mode, fore-aft compliance) nearly double the state, and
+///   every stage of a step, the dense output and the error norm carry it: with them every case
+///   ran 3 times slower;
+/// - a ground profile (bumps, cables, waves under a rolling tire): its elevation, edges and
+///   footprint springs cost a flat-ground case about a quarter of its time.
+///
+/// A build without a part hands back a case that needs it (`STATUS_NEEDS_CPU`) rather than
+/// computing it without; the host sends each case to the build that has its parts
+/// (`Variant::for_case`).
+#[derive(Clone, Copy, Debug, PartialEq, Eq, Hash)]
+pub struct Variant {
+    /// All `N_STATE` state variables, rather than the first `N_CORE_STATE`.
+    pub optional_states: bool,
+    /// The ground may have a profile under the tire.
+    pub ground_profile: bool,
 }
 
 impl Variant {
+    /// Every build.
+    pub const ALL: [Variant; 4] = [
+        Variant { optional_states: false, ground_profile: false },
+        Variant { optional_states: false, ground_profile: true },
+        Variant { optional_states: true, ground_profile: false },
+        Variant { optional_states: true, ground_profile: true },
+    ];
+
+    /// The build without either part: a landing on level ground, as nearly every campaign's.
+    pub const PLAIN: Variant = Variant::ALL[0];
+
     /// The variant that computes `case`.
     pub fn for_case(case: &crate::engine::CaseInput) -> Self {
-        if has_optional_states(&case.gear) { Variant::Airframe } else { Variant::Core }
+        Variant {
+            optional_states: has_optional_states(&case.gear),
+            ground_profile: !case.gear.ground.is_flat(case.landing.forward_speed_mps),
+        }
+    }
+
+    /// Its place in `ALL`.
+    pub fn index(self) -> usize {
+        usize::from(self.optional_states) * 2 + usize::from(self.ground_profile)
     }
 
     /// Number of state variables in this variant's `State`.
     pub fn n_state(self) -> usize {
-        match self {
-            Variant::Core => N_CORE_STATE,
-            Variant::Airframe => N_STATE,
-        }
+        if self.optional_states { N_STATE } else { N_CORE_STATE }
     }
 }
 
@@ -180,7 +206,8 @@ pub fn shader_source(variant: Variant) -> String {
     // lavapipe's loop budget once N_EVENTS is too large for the driver to unroll it.
     writeln!(s, "const INACTIVE_EVENTS = array<f32, {N_EVENTS}>({});", vec!["1.0"; N_EVENTS].join(", "))
         .expect("String");
-    writeln!(s, "const HAS_OPTIONAL_STATES: bool = {};", variant == Variant::Airframe).expect("String");
+    writeln!(s, "const HAS_OPTIONAL_STATES: bool = {};", variant.optional_states).expect("String");
+    writeln!(s, "const HAS_GROUND_PROFILE: bool = {};", variant.ground_profile).expect("String");
     writeln!(s, "const G: f32 = {G:?};").expect("String");
     writeln!(s, "const MIN_AIR_VOLUME_RATIO: f32 = {MIN_AIR_VOLUME_RATIO:?};").expect("String");
     writeln!(s, "const TURNING_GATE_W: f32 = {TURNING_GATE_W:?};").expect("String");

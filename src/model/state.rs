@@ -66,7 +66,7 @@ pub fn active_states(gear: &super::params::GearParams) -> usize {
 
 /// Whether the gear uses any state variable beyond the first `N_CORE_STATE` (a wing mode or
 /// fore-aft compliance): only then is it integrated with all `N_STATE` of them, on the CPU and in
-/// the shader's airframe variant (mirrors the shader's `has_optional_states`).
+/// the shader's builds with them (mirrors the shader's `has_optional_states`).
 pub fn has_optional_states(gear: &super::params::GearParams) -> bool {
     active_states(gear) > N_CORE_STATE
 }

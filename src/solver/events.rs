@@ -164,7 +164,13 @@ pub fn event_values<const N: usize>(
 /// are `forces::evaluate`'s expressions, so the event functions take the same values, bit for
 /// bit; the free strut's hydraulic and air forces, its friction solve and the tire force, which
 /// no event function reads, are left out of the root finder's iterations.
-pub fn event_forces<const N: usize>(gear: &GearParams, c: &CaseConstants, d: &Discrete, t_s: f64, y: &[f64; N]) -> Forces {
+pub fn event_forces<const N: usize>(
+    gear: &GearParams,
+    c: &CaseConstants,
+    d: &Discrete,
+    t_s: f64,
+    y: &[f64; N],
+) -> Forces {
     let locked = matches!(d.phase, Phase::Locked { .. });
     let (delta, delta_rate, fv) = ground_contact(gear, c, d, t_s, y[ix::Z2], y[ix::V2], locked);
     let mut f = Forces {
