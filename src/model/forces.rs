@@ -227,6 +227,7 @@ pub fn fore_aft_loads<const N: usize>(
 /// Forces and accelerations at state `y`. The bearing friction depends on F_N, which depends on
 /// the upper-mass acceleration: the implicit system is solved exactly for each sign of F_N and
 /// the consistent branch is kept (seed 000 §1.3 note, seed 004 §3.12 step 6).
+#[inline(always)]
 pub fn evaluate<const N: usize>(gear: &GearParams, c: &CaseConstants, d: &Discrete, t_s: f64, y: &[f64; N]) -> Forces {
     let p = &gear.strut;
     let (m1, m2) = (c.m1, c.m2);

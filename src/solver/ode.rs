@@ -109,9 +109,11 @@ pub struct Dopri5Step<const N: usize> {
     pub dense: Dense<N>,
 }
 
-/// `y + h sum a k`, by plain loops (an `array::from_fn` of an iterator sum was not always
-/// inlined). The sum starts from -0.0 as `Iterator::sum` does.
-fn axpy<const N: usize>(y: &[f64; N], h: f64, terms: &[(f64, &[f64; N])]) -> [f64; N] {
+/// `y + h sum a k`, by plain loops over arrays of known length, so that they unroll (an
+/// `array::from_fn` of an iterator sum was not always inlined, nor a slice of terms). The sum
+/// starts from -0.0 as `Iterator::sum` does.
+#[inline(always)]
+fn axpy<const N: usize, const K: usize>(y: &[f64; N], h: f64, terms: [(f64, &[f64; N]); K]) -> [f64; N] {
     let mut out = *y;
     for (i, o) in out.iter_mut().enumerate() {
         let mut s = -0.0;
@@ -131,13 +133,13 @@ pub fn dopri5_step<const N: usize, S: OdeSystem<N>>(
     k1: &[f64; N],
     h: f64,
 ) -> Dopri5Step<N> {
-    let k2 = sys.rhs(t0 + C2 * h, &axpy(y0, h, &[(A21, k1)]));
-    let k3 = sys.rhs(t0 + C3 * h, &axpy(y0, h, &[(A31, k1), (A32, &k2)]));
-    let k4 = sys.rhs(t0 + C4 * h, &axpy(y0, h, &[(A41, k1), (A42, &k2), (A43, &k3)]));
-    let k5 = sys.rhs(t0 + C5 * h, &axpy(y0, h, &[(A51, k1), (A52, &k2), (A53, &k3), (A54, &k4)]));
-    let y6 = axpy(y0, h, &[(A61, k1), (A62, &k2), (A63, &k3), (A64, &k4), (A65, &k5)]);
+    let k2 = sys.rhs(t0 + C2 * h, &axpy(y0, h, [(A21, k1)]));
+    let k3 = sys.rhs(t0 + C3 * h, &axpy(y0, h, [(A31, k1), (A32, &k2)]));
+    let k4 = sys.rhs(t0 + C4 * h, &axpy(y0, h, [(A41, k1), (A42, &k2), (A43, &k3)]));
+    let k5 = sys.rhs(t0 + C5 * h, &axpy(y0, h, [(A51, k1), (A52, &k2), (A53, &k3), (A54, &k4)]));
+    let y6 = axpy(y0, h, [(A61, k1), (A62, &k2), (A63, &k3), (A64, &k4), (A65, &k5)]);
     let k6 = sys.rhs(t0 + h, &y6);
-    let y = axpy(y0, h, &[(A71, k1), (A73, &k3), (A74, &k4), (A75, &k5), (A76, &k6)]);
+    let y = axpy(y0, h, [(A71, k1), (A73, &k3), (A74, &k4), (A75, &k5), (A76, &k6)]);
     let k7 = sys.rhs(t0 + h, &y);
     let mut err = [0.0; N];
     let mut r = [[0.0; N]; 5];
@@ -192,10 +194,10 @@ pub fn rk4_step<const N: usize, S: OdeSystem<N>>(
     k1: &[f64; N],
     h: f64,
 ) -> [f64; N] {
-    let k2 = sys.rhs(t0 + 0.5 * h, &axpy(y0, h, &[(0.5, k1)]));
-    let k3 = sys.rhs(t0 + 0.5 * h, &axpy(y0, h, &[(0.5, &k2)]));
-    let k4 = sys.rhs(t0 + h, &axpy(y0, h, &[(1.0, &k3)]));
-    axpy(y0, h, &[(1.0 / 6.0, k1), (2.0 / 6.0, &k2), (2.0 / 6.0, &k3), (1.0 / 6.0, &k4)])
+    let k2 = sys.rhs(t0 + 0.5 * h, &axpy(y0, h, [(0.5, k1)]));
+    let k3 = sys.rhs(t0 + 0.5 * h, &axpy(y0, h, [(0.5, &k2)]));
+    let k4 = sys.rhs(t0 + h, &axpy(y0, h, [(1.0, &k3)]));
+    axpy(y0, h, [(1.0 / 6.0, k1), (2.0 / 6.0, &k2), (2.0 / 6.0, &k3), (1.0 / 6.0, &k4)])
 }
 
 /// Locate a root of `g` on [0, 1] by the Illinois variant of regula falsi, given `g(0) = g0` and

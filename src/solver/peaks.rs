@@ -87,11 +87,10 @@ impl PeakTracker {
                 self.best[j] = v;
                 self.best_t[j] = t;
             }
+            // The window moves by one (written out: `rotate_left` on three elements calls memmove).
             let (wt, wv) = (&mut self.win_t[j], &mut self.win_v[j]);
-            wt.rotate_left(1);
-            wv.rotate_left(1);
-            wt[2] = t;
-            wv[2] = v;
+            *wt = [wt[1], wt[2], t];
+            *wv = [wv[1], wv[2], v];
             if self.count >= 3 && wv[1] >= wv[0] && wv[1] >= wv[2] && (wv[1] > wv[0] || wv[1] > wv[2]) {
                 if let Some((ts, vs)) = parabola_vertex(*wt, *wv) {
                     if vs > self.best[j] && ts != wt[1] {
