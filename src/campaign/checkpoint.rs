@@ -21,6 +21,8 @@ use std::path::{Path, PathBuf};
 use arrow_array::cast::AsArray;
 use arrow_array::types::{Int8Type, UInt64Type};
 use arrow_schema::SchemaRef;
+use bytes::Bytes;
+use parquet::arrow::ProjectionMask;
 use parquet::arrow::arrow_reader::ParquetRecordBatchReaderBuilder;
 use parquet::file::reader::{FileReader, SerializedFileReader};
 use serde::{Deserialize, Serialize};
@@ -30,7 +32,7 @@ use crate::engine::CaseInput;
 use crate::error::Error;
 use crate::output::OutputError;
 use crate::output::atomic::AtomicFile;
-use crate::output::cases::{CasesWriter, encode};
+use crate::output::cases::{CasesConcat, CasesWriter, encode};
 use crate::solver::{Outcome, Status};
 
 /// The checkpoint directory's name inside the output directory.
@@ -233,41 +235,52 @@ impl WorkDir {
         cases_path: &Path,
         metadata: &[(&str, String)],
     ) -> Result<Assembled, OutputError> {
-        let mut writer: Option<CasesWriter> = None;
+        let mut out: Option<(CasesConcat, SchemaRef)> = None;
         let mut status_counts: BTreeMap<String, u64> = Status::ALL.iter().map(|s| (s.as_str().into(), 0)).collect();
         let mut cpu = CpuFallback::default();
         for batch in batches {
             let path = self.part_path(batch);
-            let builder = ParquetRecordBatchReaderBuilder::try_new(File::open(&path).map_err(io(&path))?)
-                .map_err(|e| encode(&path, &e))?;
+            let data = Bytes::from(std::fs::read(&path).map_err(io(&path))?);
+            let builder = ParquetRecordBatchReaderBuilder::try_new(data.clone()).map_err(|e| encode(&path, &e))?;
             let kv = builder.metadata().file_metadata().key_value_metadata().cloned().unwrap_or_default();
             let value = |key: &str| kv.iter().find(|k| k.key == key).and_then(|k| k.value.clone());
             cpu.cases += value(PART_RECOMPUTED).and_then(|v| v.parse::<u64>().ok()).unwrap_or(0);
             cpu.reason = cpu.reason.or_else(|| value(PART_DEVICE_FAILURE));
             let rows = (batch.cases.end - batch.cases.start) as usize;
-            let w = match &mut writer {
-                Some(w) => w,
-                None => writer.insert(CasesWriter::create(cases_path, builder.schema().clone(), metadata)?),
+            let meta = builder.metadata().clone();
+            let (concat, schema) = match &mut out {
+                Some(o) => o,
+                None => {
+                    let schema = builder.schema().clone();
+                    out.insert((CasesConcat::create(cases_path, &meta, &schema, metadata)?, schema))
+                }
             };
-            // One read batch per part, so that each part stays one row group.
-            for rb in builder.with_batch_size(rows.max(1)).build().map_err(|e| encode(&path, &e))? {
+            // Only the case ids and the statuses are decoded: the ids to check the part, the
+            // statuses to count them. The part is then copied as it is (one row group).
+            let status_col = schema.index_of("status").map_err(|e| encode(&path, &e))?;
+            let mask = ProjectionMask::roots(builder.parquet_schema(), [0, status_col]);
+            let batches = builder.with_projection(mask).with_batch_size(rows.max(1)).build();
+            let mut read = 0;
+            for rb in batches.map_err(|e| encode(&path, &e))? {
                 let rb = rb.map_err(|e| encode(&path, &e))?;
                 let ids = rb.column(0).as_primitive::<UInt64Type>();
                 if ids.values().first() != Some(&batch.cases.start) || rb.num_rows() != rows {
                     return Err(encode(&path, &format!("is not the cases {:?}", batch.cases)));
                 }
-                let status = rb.column(w.schema().index_of("status").map_err(|e| encode(&path, &e))?);
-                let status = status.as_dictionary::<Int8Type>();
+                let status = rb.column(1).as_dictionary::<Int8Type>();
                 let names = status.values().as_string::<i32>();
                 for key in status.keys().values() {
                     *status_counts.entry(names.value(*key as usize).to_string()).or_default() += 1;
                 }
-                w.write_batch(&rb)?;
+                read += rb.num_rows();
             }
+            if read != rows || meta.num_row_groups() != 1 {
+                return Err(encode(&path, &format!("is not the cases {:?} in one row group", batch.cases)));
+            }
+            concat.append(&path, &data, &meta)?;
         }
-        let w = writer.ok_or_else(|| encode(cases_path, &"no cases"))?;
-        let schema = w.schema().clone();
-        Ok(Assembled { file: w.finish()?, schema, status_counts, cpu_fallback: cpu })
+        let (concat, schema) = out.ok_or_else(|| encode(cases_path, &"no cases"))?;
+        Ok(Assembled { file: concat.finish()?, schema, status_counts, cpu_fallback: cpu })
     }
 
     /// Removes the checkpoint once the result is committed.

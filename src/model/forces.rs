@@ -25,6 +25,12 @@ pub struct CaseConstants {
     pub cos_phi: f64,
     /// sin(phi).
     pub sin_phi: f64,
+    /// 1 / m2, and 1 / (m1 + m2 sin^2 phi), the free strut's upper-mass inertia without bearing
+    /// friction: the accelerations end every evaluation's chain of dependent operations, where a
+    /// division takes three times a multiplication.
+    pub inv_m2: f64,
+    /// See `inv_m2`.
+    pub inv_free_mass: f64,
     /// Forward speed, m/s.
     pub forward_speed_mps: f64,
     /// Raw ground elevation under the tire at touchdown, m (`ground::datum_m`).
@@ -35,6 +41,7 @@ impl CaseConstants {
     /// Derive the constants of one case.
     pub fn new(gear: &GearParams, landing: &LandingConditions) -> Self {
         let m2 = gear.mass.lower_kg;
+        let sin_phi = gear.strut.inclination_rad.sin();
         let (m1, m_f) = match gear.wing {
             Some(w) => (w.mass_kg, gear.mass.upper_kg - w.mass_kg),
             None => (gear.mass.upper_kg, 0.0),
@@ -46,7 +53,9 @@ impl CaseConstants {
             m_f,
             lift_f_n: landing.lift_factor * m_f * G,
             cos_phi: gear.strut.inclination_rad.cos(),
-            sin_phi: gear.strut.inclination_rad.sin(),
+            sin_phi,
+            inv_m2: 1.0 / m2,
+            inv_free_mass: 1.0 / (m1 + sin_phi * m2 * sin_phi),
             forward_speed_mps: landing.forward_speed_mps,
             ground_datum_m: ground::datum_m(&gear.ground, landing.forward_speed_mps),
         }
@@ -284,13 +293,20 @@ pub fn evaluate<const N: usize>(gear: &GearParams, c: &CaseConstants, d: &Discre
                 + slip_dir * (p.seal_friction_n + fit_friction_n(gear, mu1, mu2));
             let k = strut::bearing_friction_factor(p, s, mu1, mu2);
             let drive = m1 * G - c.lift_n - f_core * c.cos_phi + f_b;
-            let (mut a1, mut f_normal) = (0.0, 0.0);
-            for sign_n in [1.0, -1.0] {
-                let cc = slip_dir * k * sign_n * c.cos_phi + c.sin_phi;
-                a1 = (drive - cc * b) / (m1 + cc * m2 * c.sin_phi);
+            let (mut a1, mut f_normal);
+            if k == 0.0 {
+                // No bearing friction: both branches are this one.
+                a1 = (drive - c.sin_phi * b) * c.inv_free_mass;
                 f_normal = b + m2 * c.sin_phi * a1;
-                if f_normal * sign_n >= 0.0 {
-                    break;
+            } else {
+                (a1, f_normal) = (0.0, 0.0);
+                for sign_n in [1.0, -1.0] {
+                    let cc = slip_dir * k * sign_n * c.cos_phi + c.sin_phi;
+                    a1 = (drive - cc * b) / (m1 + cc * m2 * c.sin_phi);
+                    f_normal = b + m2 * c.sin_phi * a1;
+                    if f_normal * sign_n >= 0.0 {
+                        break;
+                    }
                 }
             }
             let f_friction = slip_dir * k * f_normal.abs();
@@ -298,7 +314,7 @@ pub fn evaluate<const N: usize>(gear: &GearParams, c: &CaseConstants, d: &Discre
             f.strut_force_n = f_core + f_friction;
             f.normal_force_n = f_normal;
             f.a1_mps2 = a1;
-            f.a2_mps2 = G + (f.strut_force_n * c.cos_phi + f_normal * c.sin_phi - fv) / m2;
+            f.a2_mps2 = G + (f.strut_force_n * c.cos_phi + f_normal * c.sin_phi - fv) * c.inv_m2;
         }
     }
     f.wing_force_n = if gear.wing.is_some() { f_b } else { -m1 * f.a1_mps2 };

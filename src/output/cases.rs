@@ -20,10 +20,13 @@ use arrow_array::builder::{BooleanBuilder, Float32Builder, ListBuilder};
 use arrow_array::types::Int8Type;
 use arrow_array::{ArrayRef, DictionaryArray, Float64Array, Int8Array, RecordBatch, StringArray, UInt64Array};
 use arrow_schema::{DataType, Field, Schema, SchemaRef};
-use parquet::arrow::ArrowWriter;
+use bytes::Bytes;
+use parquet::arrow::{ARROW_SCHEMA_META_KEY, ArrowWriter, encode_arrow_schema};
 use parquet::basic::{Compression, ZstdLevel};
-use parquet::file::metadata::KeyValue;
+use parquet::column::writer::ColumnCloseResult;
+use parquet::file::metadata::{KeyValue, ParquetMetaData};
 use parquet::file::properties::WriterProperties;
+use parquet::file::writer::SerializedFileWriter;
 
 use super::OutputError;
 use super::atomic::AtomicFile;
@@ -185,6 +188,70 @@ impl CasesWriter {
     pub fn write_batch(&mut self, batch: &RecordBatch) -> Result<(), OutputError> {
         self.writer.write(batch).map_err(|e| encode(&self.path, &e))?;
         self.writer.flush().map_err(|e| encode(&self.path, &e))
+    }
+
+    /// Writes the footer; the file stays under its temporary name until `commit`.
+    pub fn finish(self) -> Result<AtomicFile, OutputError> {
+        self.writer.close().map_err(|e| encode(&self.path, &e))?;
+        Ok(self.file)
+    }
+}
+
+/// Joins files written by `CasesWriter` with one schema, row group by row group, without
+/// decoding them: their column chunks are copied as they are (`append_column`, as parquet's
+/// `parquet-concat`), several times faster than reading and writing them again. The Arrow
+/// schema (`ARROW:schema`, which readers take the types and the file metadata from) is written
+/// as `ArrowWriter` would; the page indexes are left out (a reader needs none).
+pub struct CasesConcat {
+    file: AtomicFile,
+    writer: SerializedFileWriter<File>,
+    path: std::path::PathBuf,
+}
+
+impl CasesConcat {
+    /// Starts `path` (written as `.cases.parquet.tmp` until `finish` and commit) in the schema of
+    /// the part whose metadata is `first` and Arrow schema `schema`, with the file metadata
+    /// `metadata`.
+    pub fn create(
+        path: &Path,
+        first: &ParquetMetaData,
+        schema: &Schema,
+        metadata: &[(&str, String)],
+    ) -> Result<Self, OutputError> {
+        let mut file = AtomicFile::create(path)?;
+        let mut kv: Vec<KeyValue> = metadata.iter().map(|(k, v)| KeyValue::new(k.to_string(), v.clone())).collect();
+        let arrow = schema.clone().with_metadata(
+            metadata.iter().map(|(k, v)| (k.to_string(), v.clone())).collect::<HashMap<String, String>>(),
+        );
+        kv.push(KeyValue::new(ARROW_SCHEMA_META_KEY.to_string(), encode_arrow_schema(&arrow)));
+        let props = WriterProperties::builder().set_key_value_metadata(Some(kv)).build();
+        let schema = first.file_metadata().schema_descr().root_schema_ptr();
+        let writer = SerializedFileWriter::new(file.take(), schema, Arc::new(props)).map_err(|e| encode(path, &e))?;
+        Ok(CasesConcat { file, writer, path: path.to_path_buf() })
+    }
+
+    /// Appends every row group of the part `part`, read into `data`, whose metadata is `meta`.
+    /// (In memory, so that an error of the copy is one of writing the joined file.)
+    pub fn append(&mut self, part: &Path, data: &Bytes, meta: &ParquetMetaData) -> Result<(), OutputError> {
+        if meta.file_metadata().schema_descr().root_schema() != self.writer.schema_descr().root_schema() {
+            return Err(encode(part, &"has another schema than the first part"));
+        }
+        for rg in meta.row_groups() {
+            let mut out = self.writer.next_row_group().map_err(|e| encode(&self.path, &e))?;
+            for column in rg.columns() {
+                let close = ColumnCloseResult {
+                    bytes_written: column.compressed_size() as u64,
+                    rows_written: rg.num_rows() as u64,
+                    metadata: column.clone(),
+                    bloom_filter: None,
+                    column_index: None,
+                    offset_index: None,
+                };
+                out.append_column(data, close).map_err(|e| encode(&self.path, &e))?;
+            }
+            out.close().map_err(|e| encode(&self.path, &e))?;
+        }
+        Ok(())
     }
 
     /// Writes the footer; the file stays under its temporary name until `commit`.
