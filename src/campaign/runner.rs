@@ -320,7 +320,12 @@ pub(crate) fn derived_results(
     schema: &arrow_schema::Schema,
     dir: &Path,
 ) -> Result<Vec<AtomicFile>, OutputError> {
-    let mut files = write_statistics(cases, &metric_columns(schema), weight_column(schema), dir)?;
-    files.push(write_rainflow(cases, dir)?);
+    // Two readers of the same file, one per core.
+    let (stats, rainflow) = rayon::join(
+        || write_statistics(cases, &metric_columns(schema), weight_column(schema), dir),
+        || write_rainflow(cases, dir),
+    );
+    let mut files = stats?;
+    files.push(rainflow?);
     Ok(files)
 }
