@@ -328,7 +328,10 @@ fn active_states() -> u32 {
 
 // ---- src/model/forces.rs ---------------------------------------------------------------------
 
-// mirrors model::forces::CaseConstants
+// mirrors model::forces::CaseConstants, less its reciprocals `inv_m2` and `inv_free_mass`: the
+// shader divides, as in f32 the reciprocals' extra rounding moved the NACA drops' rainflow matrix
+// (7.8e-3) and one TN D-8080 largest stroke (6.3e-3) past their 5e-3 checks against the f64
+// reference.
 struct CaseConstants {
     m1: f32,
     m2: f32,
