@@ -26,6 +26,7 @@ use parquet::basic::{Compression, ZstdLevel};
 use parquet::column::writer::ColumnCloseResult;
 use parquet::file::metadata::{KeyValue, ParquetMetaData};
 use parquet::file::properties::WriterProperties;
+use parquet::schema::types::ColumnPath;
 use parquet::file::writer::SerializedFileWriter;
 
 use super::OutputError;
@@ -138,8 +139,12 @@ impl CasesWriter {
     /// and the file metadata `metadata`.
     pub fn create(path: &Path, schema: SchemaRef, metadata: &[(&str, String)]) -> Result<Self, OutputError> {
         let mut file = AtomicFile::create(path)?;
+        // Dictionary encoding only for the status: the numbers are nearly all distinct, and a
+        // dictionary of them made the column chunks larger and their encoding slower.
         let props = WriterProperties::builder()
             .set_compression(Compression::ZSTD(ZstdLevel::try_new(1).map_err(|e| encode(path, &e))?))
+            .set_dictionary_enabled(false)
+            .set_column_dictionary_enabled(ColumnPath::from("status"), true)
             .set_key_value_metadata(Some(
                 metadata.iter().map(|(k, v)| KeyValue::new(k.to_string(), v.clone())).collect(),
             ))
