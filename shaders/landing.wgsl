@@ -364,7 +364,8 @@ fn simulate(landing: LandingConditions) -> CaseResult {
                 event_roots[EV_CONTACT] = 1.0;
             }
             event_theta = 1.0;
-            h_after_event = h_start;
+            // The step in use when the gear left the ground: no ramp from h_start again.
+            h_after_event = max(h, h_start);
             steps += 1u;
             redo = true;
         }

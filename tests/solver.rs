@@ -215,12 +215,13 @@ fn recorded_flight_follows_the_parabola() {
 /// `touchdown case FILE --json` on its default landing. The last case runs an inclined strut with
 /// bearing and seal friction, spin-up drag and bounces: the normal-force and friction terms the
 /// new parts touch. Until the events that changed nothing (a tire peak below the hysteresis
-/// memory, a second lowest point) stopped cutting steps, and the step-size factor was taken as
-/// exp(-0.2 ln err), the pins held bit for bit; now the steps differ, and the pins hold to the
-/// integration: the peak to 1e-7 relative, the energy residual to 1e-9 and the end time to 1e-5 s
-/// (the largest changes measured: 7e-9, 8e-11 and 6.8e-6 s, the last the rebound's end of
-/// Theisen's gear, located on another step's interpolant). A change of the model moves them by
-/// far more.
+/// memory, a second lowest point) stopped cutting steps, the step-size factor was taken as
+/// exp(-0.2 ln err), the accelerations were multiplied by reciprocal masses and the step after a
+/// bounce's flight went on from the one at lift-off, the pins held bit for bit; now the steps
+/// differ, and the pins hold to the integration: the peak to 1e-7 relative, the energy residual
+/// (itself about 4e-7, the integration's) to 1e-8 and the end time to 1e-5 s (the largest
+/// changes measured: 7e-9, 1.0e-9 and 6.8e-6 s, the last the rebound's end of Theisen's gear,
+/// located on another step's interpolant). A change of the model moves them by far more.
 #[test]
 fn gears_without_the_airframe_parts_simulate_as_before_them() {
     let friction = [
@@ -247,7 +248,7 @@ fn gears_without_the_airframe_parts_simulate_as_before_them() {
             simulate(&file.gear, &file.landing.conditions_or(LandingConditions::default()), &SolverOptions::default());
         let got = (o.peak_ground_force_n, o.energy_error, o.end_time_s);
         assert!((got.0 / peak_ground_n - 1.0).abs() < 1e-7, "{name} {sets:?}: peak {got:?}");
-        assert!((got.1 - energy_error).abs() < 1e-9, "{name} {sets:?}: energy residual {got:?}");
+        assert!((got.1 - energy_error).abs() < 1e-8, "{name} {sets:?}: energy residual {got:?}");
         assert!((got.2 - end_time_s).abs() < 1e-5, "{name} {sets:?}: end time {got:?}");
     }
 }

@@ -460,7 +460,8 @@ fn simulate_in<const N: usize>(gear: &GearParams, landing: &LandingConditions, o
             rising[ev::CONTACT] = true;
             (t, y, k, g) = finish_at_event(&mut ode, &mut run, t, he, step, &fired, &rising);
             run.history[first_row..].sort_by(|a, b| a.t_s.total_cmp(&b.t_s));
-            h = h_start;
+            // The step in use when the gear left the ground: no ramp from h_start again.
+            h = h.max(h_start);
             continue;
         }
         // Steps end at the bumps' edges (`Run::at_edge`).
