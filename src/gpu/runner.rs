@@ -229,26 +229,24 @@ impl GpuRunner {
         self.device.poll(wgpu::PollType::Poll).map_err(|e| GpuError::Lost(e.to_string()))?;
         self.check()?;
         // The cases of each build, in input order.
-        let mut groups: Vec<(Variant, Vec<usize>)> = Vec::new();
+        let mut groups: [Vec<usize>; Variant::ALL.len()] = Default::default();
         for (i, case) in cases.iter().enumerate() {
-            let v = Variant::for_case(case);
-            match groups.iter_mut().find(|(g, _)| *g == v) {
-                Some((_, index)) => index.push(i),
-                None => groups.push((v, vec![i])),
-            }
+            groups[Variant::for_case(case).index()].push(i);
         }
-        for (v, _) in &groups {
+        let used: Vec<Variant> = Variant::ALL.into_iter().filter(|v| !groups[v.index()].is_empty()).collect();
+        for v in &used {
             if self.pipelines[v.index()].is_none() {
                 self.pipelines[v.index()] = Some(compile(&self.device, &self.pipeline_layout, *v)?);
             }
         }
-        if let [(v, _)] = groups.as_slice() {
+        if let [v] = used.as_slice() {
             return self.run_variant(*v, cases, opts);
         }
         let mut out = vec![CaseResult::zeroed(); cases.len()];
-        for (variant, index) in groups {
+        for v in used {
+            let index = std::mem::take(&mut groups[v.index()]);
             let subset: Vec<CaseInput> = index.iter().map(|&i| cases[i]).collect();
-            for (i, r) in index.into_iter().zip(self.run_variant(variant, &subset, opts)?) {
+            for (i, r) in index.into_iter().zip(self.run_variant(v, &subset, opts)?) {
                 out[i] = r;
             }
         }

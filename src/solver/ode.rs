@@ -181,7 +181,8 @@ pub fn error_norm_of<const N: usize>(
 }
 
 /// Step-size factor after a step with error norm `err` (5th-order method, safety 0.9). The power
-/// err^-0.2 is taken as exp(-0.2 ln err): a third of the cost of `powf`, to the last bits.
+/// err^-0.2 is taken as exp(-0.2 ln err), cheaper than `powf` and equal to it but for the last
+/// bits.
 pub fn step_factor(err: f64) -> f64 {
     if err <= 0.0 { 5.0 } else { (0.9 * (-0.2 * err.ln()).exp()).clamp(0.2, 5.0) }
 }
