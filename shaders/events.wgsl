@@ -94,7 +94,7 @@ fn event_forces(c: CaseConstants, d: Discrete, t_s: f32, y: State) -> Forces {
             f_b = bending_force_n(y);
         }
         let lk = locked_strut_force_n(c, fv, b, f_b);
-        f.air_force_n = air_force_n(d.locked_stroke_m);
+        f.air_force_n = air_force_at_ratio_n(y[IX_Q_AIR]);
         f.strut_force_n = lk.z;
         f.normal_force_n = lk.y;
     }

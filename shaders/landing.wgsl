@@ -257,6 +257,7 @@ fn simulate(landing: LandingConditions) -> CaseResult {
     evaluations = 0u;
     let v0 = landing.sink_rate_mps;
     var y = State();
+    y[IX_Q_AIR] = air_pressure_ratio(0.0);
     y[IX_V1] = v0;
     y[IX_V2] = v0;
     if gear.airframe.has_wing != 0u {
@@ -279,6 +280,7 @@ fn simulate(landing: LandingConditions) -> CaseResult {
     scale[IX_W_STRUT] = work;
     scale[IX_W_TIRE] = work;
     scale[IX_W_AXIAL] = work;
+    scale[IX_Q_AIR] = 1.0;
     set_opt_state(&scale, IX_ZF, len);
     set_opt_state(&scale, IX_VF, vel);
     set_opt_state(&scale, IX_X, len);
@@ -471,7 +473,7 @@ fn simulate(landing: LandingConditions) -> CaseResult {
                 event_h = 0.0;
             }
             // Airborne with lift at least the weight and the centre of mass rising: it never returns.
-            if run.ended == 0u && f.tire_deflection_m < 0.0 && landing.lift_factor >= 1.0 && c.m1 * y[IX_V1] + c.m2 * y[IX_V2] + c.m_f * opt_state(y, IX_VF) < 0.0 {
+            if run.ended == 0u && run.in_contact == 0u && landing.lift_factor >= 1.0 && c.m1 * y[IX_V1] + c.m2 * y[IX_V2] + c.m_f * opt_state(y, IX_VF) < 0.0 {
                 run_end(END_LIFT_OFF, NO_STATUS);
             }
         }
@@ -581,6 +583,7 @@ fn lock_strut(y: ptr<function, State>, s: f32) {
     y[IX_V1] = v;
     y[IX_V2] = v;
     y[IX_Z1] = y[IX_Z2] + s * c.cos_phi;
+    y[IX_Q_AIR] = air_pressure_ratio(s);
     disc.locked = 1u;
     disc.locked_stroke_m = s;
 }

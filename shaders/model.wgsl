@@ -129,16 +129,29 @@ fn air_volume_ratio(s_m: f32) -> f32 {
     return 1.0 - gear.strut.pneumatic_area_m2 * s_m / gear.strut.air_volume_m3;
 }
 
+// mirrors model::strut::air_pressure_ratio
+fn air_pressure_ratio(s_m: f32) -> f32 {
+    if gear.strut.polytropic_exponent == 0.0 {
+        return 1.0;
+    }
+    let ratio = max(air_volume_ratio(s_m), MIN_AIR_VOLUME_RATIO);
+    return exp2(-gear.strut.polytropic_exponent * log2(ratio));
+}
+
+// mirrors model::strut::air_pressure_ratio_rate
+fn air_pressure_ratio_rate(q: f32, s_m: f32, sdot_mps: f32) -> f32 {
+    let volume_m3 = gear.strut.air_volume_m3 * max(air_volume_ratio(s_m), MIN_AIR_VOLUME_RATIO);
+    return gear.strut.polytropic_exponent * q * gear.strut.pneumatic_area_m2 * sdot_mps / volume_m3;
+}
+
+// mirrors model::strut::air_force_at_ratio_n
+fn air_force_at_ratio_n(q: f32) -> f32 {
+    return gear.strut.pneumatic_area_m2 * (gear.strut.air_pressure_abs_pa * q - gear.strut.atmospheric_pressure_pa);
+}
+
 // mirrors model::strut::air_force_n
 fn air_force_n(s_m: f32) -> f32 {
-    let ratio = max(air_volume_ratio(s_m), MIN_AIR_VOLUME_RATIO);
-    var pressure: f32;
-    if gear.strut.polytropic_exponent == 0.0 {
-        pressure = gear.strut.air_pressure_abs_pa;
-    } else {
-        pressure = gear.strut.air_pressure_abs_pa * exp2(-gear.strut.polytropic_exponent * log2(ratio));
-    }
-    return gear.strut.pneumatic_area_m2 * (pressure - gear.strut.atmospheric_pressure_pa);
+    return air_force_at_ratio_n(air_pressure_ratio(s_m));
 }
 
 // mirrors model::strut::bearing_friction_factor
@@ -523,7 +536,7 @@ fn evaluate(c: CaseConstants, d: Discrete, t_s: f32, y: State) -> Forces {
     let f_b = f.bending_force_n;
     if d.locked != 0u {
         let lk = locked_strut_force_n(c, fv, b, f_b);
-        f.air_force_n = air_force_n(d.locked_stroke_m);
+        f.air_force_n = air_force_at_ratio_n(y[IX_Q_AIR]);
         f.friction_force_n = lk.z - f.air_force_n;
         f.strut_force_n = lk.z;
         f.normal_force_n = lk.y;
@@ -534,7 +547,7 @@ fn evaluate(c: CaseConstants, d: Discrete, t_s: f32, y: State) -> Forces {
         let mu1 = gear.strut.upper_bearing_friction;
         let mu2 = gear.strut.lower_bearing_friction;
         f.hydraulic_force_n = hydraulic_force_n(s, sdot);
-        f.air_force_n = air_force_n(s);
+        f.air_force_n = air_force_at_ratio_n(y[IX_Q_AIR]);
         let f_core = f.hydraulic_force_n + f.air_force_n + end_stop_force_n(s, sdot)
             + slip_dir * (gear.strut.seal_friction_n + fit_friction_n(mu1, mu2));
         let k = bearing_friction_factor(s, mu1, mu2);
@@ -579,6 +592,7 @@ fn derivative(c: CaseConstants, y: State, f: Forces) -> State {
     dy[IX_W_STRUT] = (f.strut_force_n * c.cos_phi + f.normal_force_n * c.sin_phi) * (v1 - v2);
     dy[IX_W_TIRE] = f.ground_force_n * v2;
     dy[IX_W_AXIAL] = f.strut_force_n * f.stroke_rate_mps;
+    dy[IX_Q_AIR] = air_pressure_ratio_rate(y[IX_Q_AIR], f.stroke_m, f.stroke_rate_mps);
     set_opt_state(&dy, IX_ZF, opt_state(y, IX_VF));
     set_opt_state(&dy, IX_VF, f.af_mps2);
     set_opt_state(&dy, IX_X, opt_state(y, IX_VX));

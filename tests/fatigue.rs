@@ -87,7 +87,9 @@ fn turning_points_match_a_dense_time_history() {
 /// 0 (air), P (the impact), 0 (lift-off), 1 W (static on the ground), and E1049 counts, by hand:
 /// Y = 0..P contains the start when the lift-off comes, half a cycle; the residue P, 0, 1 gives
 /// two more halves. So the range P is counted once in all (the GAG cycle) and 0..1 W half a
-/// time. P is the case's peak ground force (its refined peak, within 1e-4).
+/// time. P is the case's peak ground force (its refined peak, within 1e-4). The case ends at the
+/// lift-off event, where the tire's deflection is 0 within a rounding error: its force there is
+/// 0 within 1e-6 W, and so are the cycles' ranges and means off the hand count.
 #[test]
 fn naca1154_drop_test_has_the_gag_cycle() {
     let g = gear("naca1154", &[]);
@@ -97,18 +99,20 @@ fn naca1154_drop_test_has_the_gag_cycle() {
     let ground = counting_sequence(o.ground_force_turning_points.as_slice(), gag[0], w);
     let p = o.peak_ground_force_n / w;
     assert_eq!(ground.len(), 4, "{ground:?}");
-    assert_eq!((ground[0], ground[2], ground[3]), (0.0, 0.0, 1.0), "{ground:?}");
+    assert_eq!((ground[0], ground[3]), (0.0, 1.0), "{ground:?}");
+    assert!(ground[2].abs() < 1e-6, "{ground:?}");
     assert!((ground[1] / p - 1.0).abs() < 1e-4, "turning point {} W, peak {p} W", ground[1]);
     let cycles = rainflow(&ground);
     let (pk, half) = (ground[1], 0.5);
-    assert_eq!(
-        cycles,
-        [
-            Cycle { range: pk, mean: pk / 2.0, count: half },
-            Cycle { range: pk, mean: pk / 2.0, count: half },
-            Cycle { range: 1.0, mean: 0.5, count: half },
-        ]
-    );
+    let by_hand = [
+        Cycle { range: pk, mean: pk / 2.0, count: half },
+        Cycle { range: pk, mean: pk / 2.0, count: half },
+        Cycle { range: 1.0, mean: 0.5, count: half },
+    ];
+    assert_eq!(cycles.len(), by_hand.len(), "{cycles:?}");
+    for (c, h) in cycles.iter().zip(&by_hand) {
+        assert!((c.range - h.range).abs() < 1e-6 && (c.mean - h.mean).abs() < 1e-6 && c.count == h.count, "{cycles:?}");
+    }
     // The strut: from the airborne state (holding the wheel, -m2 g) to its peak, the largest
     // range, and back to its static share m1 g of W; the peak is the case's (within 1e-3).
     let strut = counting_sequence(o.strut_force_turning_points.as_slice(), gag[1], w);

@@ -211,17 +211,14 @@ fn recorded_flight_follows_the_parabola() {
 
 /// Gears without the TN D-8080 parts (no `[wing]`, no `[fore_aft]`, no bearing fit forces) and
 /// without a ground profile simulate as before those parts existed: regression pins of the
-/// outcome, each computed by commit c742849 (the engine just before both were merged) with
-/// `touchdown case FILE --json` on its default landing. The last case runs an inclined strut with
-/// bearing and seal friction, spin-up drag and bounces: the normal-force and friction terms the
-/// new parts touch. Until the events that changed nothing (a tire peak below the hysteresis
-/// memory, a second lowest point) stopped cutting steps, the step-size factor was taken as
-/// exp(-0.2 ln err), the accelerations were multiplied by reciprocal masses and the step after a
-/// bounce's flight went on from the one at lift-off, the pins held bit for bit; now the steps
-/// differ, and the pins hold to the integration: the peak to 1e-7 relative, the energy residual
-/// (itself about 4e-7, the integration's) to 1e-8 and the end time to 1e-5 s (the largest
-/// changes measured: 7e-9, 1.0e-9 and 6.8e-6 s, the last the rebound's end of Theisen's gear,
-/// located on another step's interpolant). A change of the model moves them by far more.
+/// converged outcome, each computed by commit c742849 (the engine just before both were merged)
+/// with `touchdown case FILE --rtol 1e-10 --json` on its default landing, and compared with a
+/// run at the same tolerance. The last case runs an inclined strut with bearing and seal friction,
+/// spin-up drag and bounces: the normal-force and friction terms the new parts touch. Converged
+/// runs, not the default tolerance's, so that the pins hold whatever the step sequence (step
+/// control, events, the air pressure integrated as a state): the largest change measured is
+/// 1.1e-9 relative (Wahi's largest stroke); a change of the model moves them by far more. The
+/// energy balance closes to 1e-10 at this tolerance (about 1e-11 measured).
 #[test]
 fn gears_without_the_airframe_parts_simulate_as_before_them() {
     let friction = [
@@ -232,23 +229,25 @@ fn gears_without_the_airframe_parts_simulate_as_before_them() {
         ("forward_speed_mps", "40"),
         ("lift_factor", "0.8"),
     ];
-    // (gear, overrides, peak ground force N, energy residual, end time s), as c742849 printed them.
-    type Pin<'a> = (&'a str, &'a [(&'a str, &'a str)], f64, f64, f64);
+    // (gear, overrides, peak ground force N, peak strut force N, largest stroke m), as c742849
+    // printed them at rtol 1e-10.
+    type Pin<'a> = (&'a str, &'a [(&'a str, &'a str)], [f64; 3]);
     let pins: [Pin; 5] = [
-        ("naca1154", &[], 50387.564880074555, -4.2929030273547546e-07, 0.2662118342339729),
-        ("naca1154-fig3a", &[], 31014.894036979967, -2.5031711982302715e-07, 0.2970803878254599),
-        ("wahi-example", &[], 38663.0985628761, -1.992252762114504e-07, 0.2674956821730177),
-        ("theisen", &[], 30455.827420033995, -2.0352869858423225e-07, 0.23772125436222188),
-        ("naca1154", &friction, 58584.026658127026, -4.171013642826947e-07, 2.0),
+        ("naca1154", &[], [50387.57100573443, 47239.96522120397, 0.16945881514505087]),
+        ("naca1154-fig3a", &[], [31014.89597391787, 28878.55285227809, 0.1548222315103721]),
+        ("wahi-example", &[], [38663.10110312006, 36393.48059758972, 0.15660205523167198]),
+        ("theisen", &[], [30455.828527867285, 28296.791575189192, 0.19303582118743295]),
+        ("naca1154", &friction, [58584.03903499456, 54230.55402744936, 0.16598302658093905]),
     ];
-    for (name, sets, peak_ground_n, energy_error, end_time_s) in pins {
+    let tight = SolverOptions { method: Method::Dopri5 { rtol: 1e-10 }, ..SolverOptions::default() };
+    for (name, sets, pinned) in pins {
         let file = shipped::gear(name, sets).expect("shipped gear");
         assert!(file.gear.wing.is_none() && file.gear.fore_aft.is_none());
-        let o =
-            simulate(&file.gear, &file.landing.conditions_or(LandingConditions::default()), &SolverOptions::default());
-        let got = (o.peak_ground_force_n, o.energy_error, o.end_time_s);
-        assert!((got.0 / peak_ground_n - 1.0).abs() < 1e-7, "{name} {sets:?}: peak {got:?}");
-        assert!((got.1 - energy_error).abs() < 1e-8, "{name} {sets:?}: energy residual {got:?}");
-        assert!((got.2 - end_time_s).abs() < 1e-5, "{name} {sets:?}: end time {got:?}");
+        let o = simulate(&file.gear, &file.landing.conditions_or(LandingConditions::default()), &tight);
+        let got = [o.peak_ground_force_n, o.peak_strut_force_n, o.max_stroke_m];
+        for (g, p) in got.iter().zip(pinned) {
+            assert!((g / p - 1.0).abs() < 1e-8, "{name} {sets:?}: {got:?} against {pinned:?}");
+        }
+        assert!(o.energy_error.abs() < 1e-10, "{name} {sets:?}: energy residual {}", o.energy_error);
     }
 }

@@ -145,6 +145,7 @@ pub fn shader_source(variant: Variant) -> String {
         ("W_STRUT", ix::W_STRUT),
         ("W_TIRE", ix::W_TIRE),
         ("W_AXIAL", ix::W_AXIAL),
+        ("Q_AIR", ix::Q_AIR),
         ("ZF", ix::ZF),
         ("VF", ix::VF),
         ("X", ix::X),

@@ -274,9 +274,9 @@ pub fn evaluate<const N: usize>(gear: &GearParams, c: &CaseConstants, d: &Discre
     }
     let f_b = f.bending_force_n;
     match d.phase {
-        Phase::Locked { stroke_m } => {
+        Phase::Locked { .. } => {
             let (a, f_normal, f_req) = locked_strut_force_n(c, fv, b, f_b);
-            f.air_force_n = strut::air_force_n(p, stroke_m);
+            f.air_force_n = strut::air_force_at_ratio_n(p, y[ix::Q_AIR]);
             f.friction_force_n = f_req - f.air_force_n;
             f.strut_force_n = f_req;
             f.normal_force_n = f_normal;
@@ -286,7 +286,7 @@ pub fn evaluate<const N: usize>(gear: &GearParams, c: &CaseConstants, d: &Discre
         Phase::Free { slip_dir } => {
             let (mu1, mu2) = (p.upper_bearing_friction, p.lower_bearing_friction);
             f.hydraulic_force_n = strut::hydraulic_force_n(p, s, sdot);
-            f.air_force_n = strut::air_force_n(p, s);
+            f.air_force_n = strut::air_force_at_ratio_n(p, y[ix::Q_AIR]);
             let f_core = f.hydraulic_force_n
                 + f.air_force_n
                 + strut::end_stop_force_n(p, s, sdot)
@@ -322,8 +322,9 @@ pub fn evaluate<const N: usize>(gear: &GearParams, c: &CaseConstants, d: &Discre
 }
 
 /// Time derivative of the state from the forces (the right-hand side of the ODE). The wing and
-/// fore-aft states stay 0 when their features are off (their forces and rates are 0).
-pub fn derivative<const N: usize>(c: &CaseConstants, y: &[f64; N], f: &Forces) -> [f64; N] {
+/// fore-aft states stay 0 when their features are off (their forces and rates are 0); the air
+/// pressure holds while the strut is locked (its stroke rate is 0).
+pub fn derivative<const N: usize>(gear: &GearParams, c: &CaseConstants, y: &[f64; N], f: &Forces) -> [f64; N] {
     let (v1, v2) = (y[ix::V1], y[ix::V2]);
     let mut dy = [0.0; N];
     dy[ix::Z1] = v1;
@@ -334,6 +335,7 @@ pub fn derivative<const N: usize>(c: &CaseConstants, y: &[f64; N], f: &Forces) -
     dy[ix::W_STRUT] = (f.strut_force_n * c.cos_phi + f.normal_force_n * c.sin_phi) * (v1 - v2);
     dy[ix::W_TIRE] = f.ground_force_n * v2;
     dy[ix::W_AXIAL] = f.strut_force_n * f.stroke_rate_mps;
+    dy[ix::Q_AIR] = strut::air_pressure_ratio_rate(&gear.strut, y[ix::Q_AIR], f.stroke_m, f.stroke_rate_mps);
     set_opt(&mut dy, ix::ZF, opt(y, ix::VF));
     set_opt(&mut dy, ix::VF, f.af_mps2);
     set_opt(&mut dy, ix::X, opt(y, ix::VX));

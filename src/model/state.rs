@@ -2,11 +2,11 @@
 
 /// Number of continuous state variables, with the optional ones. A gear without them is
 /// integrated with the first `N_CORE_STATE` only (`solver::landing::simulate`).
-pub const N_STATE: usize = 15;
+pub const N_STATE: usize = 16;
 
-/// The state variables every gear uses (the two masses, the wheel and the work integrals);
-/// those after them belong to optional features.
-pub const N_CORE_STATE: usize = 8;
+/// The state variables every gear uses (the two masses, the wheel, the work integrals and the
+/// air pressure); those after them belong to optional features.
+pub const N_CORE_STATE: usize = 9;
 
 /// Indices into the continuous state vector `y`.
 pub mod ix {
@@ -26,20 +26,25 @@ pub mod ix {
     pub const W_TIRE: usize = 6;
     /// Work of the axial strut force over the stroke (integral of F_s ds), J.
     pub const W_AXIAL: usize = 7;
+    /// Air pressure over its value at full extension, p / p_0 (`strut::air_pressure_ratio`).
+    /// Integrated with the motion (`strut::air_pressure_ratio_rate`) rather than raised to the
+    /// polytropic power at each evaluation: that logarithm and exponential took about 8 % of a
+    /// landing's time. Set from the closed form whenever the strut locks.
+    pub const Q_AIR: usize = 8;
     /// Fuselage displacement, m (down; with a wing mode, else 0).
-    pub const ZF: usize = 8;
+    pub const ZF: usize = 9;
     /// Fuselage velocity, m/s (with a wing mode, else 0).
-    pub const VF: usize = 9;
+    pub const VF: usize = 10;
     /// Fore-aft (aft positive) deflection of the axle, m (with fore-aft compliance, else 0).
-    pub const X: usize = 10;
+    pub const X: usize = 11;
     /// Its rate, m/s.
-    pub const VX: usize = 11;
+    pub const VX: usize = 12;
     /// Energy dissipated by the wing's bending damper, J.
-    pub const W_WING_DAMPER: usize = 12;
+    pub const W_WING_DAMPER: usize = 13;
     /// Energy dissipated by the fore-aft damper, J.
-    pub const W_FORE_AFT_DAMPER: usize = 13;
+    pub const W_FORE_AFT_DAMPER: usize = 14;
     /// Work of the drag load on the axle's fore-aft motion, J.
-    pub const W_DRAG: usize = 14;
+    pub const W_DRAG: usize = 15;
 }
 
 /// An optional state variable (index `N_CORE_STATE` or more): 0 in a state that holds only the
@@ -56,7 +61,7 @@ pub fn set_opt<const N: usize>(y: &mut [f64; N], i: usize, v: f64) {
     }
 }
 
-/// Number of state variables a gear uses: the first 8 always, the wing mode's fuselage motion
+/// Number of state variables a gear uses: the first 9 always, the wing mode's fuselage motion
 /// and damper work, and the fore-aft motion, damper work and drag work when present. The others
 /// stay 0 and are left out of the step-size control's norm, so that a gear without them steps
 /// exactly as before they existed.

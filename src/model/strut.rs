@@ -163,19 +163,36 @@ pub fn air_volume_ratio(p: &StrutParams, s_m: f64) -> f64 {
 /// Smallest air volume ratio the model accepts; below it the case ends as `air_exhausted`.
 pub const MIN_AIR_VOLUME_RATIO: f64 = 1e-3;
 
-/// Pneumatic force, polytropic law p v^n = const on the absolute pressure, less the ambient
-/// pressure on the pneumatic area: F_a = A_a (p_0 (v0/v)^n - p_atm). Seed 000 eq. (3)
-/// [RECON-HIGH]; seed 004 §3.4 (absolute pressure in the gas law) \[I\]. The volume ratio is held
-/// at `MIN_AIR_VOLUME_RATIO`, where the solver ends the case, so the force stays finite.
-pub fn air_force_n(p: &StrutParams, s_m: f64) -> f64 {
+/// Absolute air pressure over its value at full extension, p / p_0 = (v0/v)^n at stroke `s_m`:
+/// the polytropic law p v^n = const. Seed 000 eq. (3) [RECON-HIGH]; seed 004 §3.4 (absolute
+/// pressure in the gas law) \[I\]. The volume ratio is held at `MIN_AIR_VOLUME_RATIO`, where
+/// the solver ends the case, so the pressure stays finite.
+pub fn air_pressure_ratio(p: &StrutParams, s_m: f64) -> f64 {
+    if p.polytropic_exponent == 0.0 {
+        return 1.0;
+    }
     let ratio = air_volume_ratio(p, s_m).max(MIN_AIR_VOLUME_RATIO);
-    let pressure = if p.polytropic_exponent == 0.0 {
-        p.air_pressure_abs_pa
-    } else {
-        // ratio^-n as exp(-n ln ratio): half the cost of a general power, as accurate here.
-        p.air_pressure_abs_pa * (-p.polytropic_exponent * ratio.ln()).exp()
-    };
-    p.pneumatic_area_m2 * (pressure - p.atmospheric_pressure_pa)
+    // ratio^-n as exp(-n ln ratio): half the cost of a general power, as accurate here.
+    (-p.polytropic_exponent * ratio.ln()).exp()
+}
+
+/// Rate of the pressure ratio q = p / p_0 at stroke `s_m` and stroke rate `sdot_mps`: from
+/// d(p v^n)/dt = 0, dq/dt = n q A_a sdot / V (the volume held as in `air_pressure_ratio`). The
+/// solver integrates q with the motion (`state::ix::Q_AIR`), which needs no power.
+pub fn air_pressure_ratio_rate(p: &StrutParams, q: f64, s_m: f64, sdot_mps: f64) -> f64 {
+    let volume_m3 = p.air_volume_m3 * air_volume_ratio(p, s_m).max(MIN_AIR_VOLUME_RATIO);
+    p.polytropic_exponent * q * p.pneumatic_area_m2 * sdot_mps / volume_m3
+}
+
+/// Pneumatic force at the pressure ratio `q` = p / p_0, less the ambient pressure on the
+/// pneumatic area: F_a = A_a (p_0 q - p_atm).
+pub fn air_force_at_ratio_n(p: &StrutParams, q: f64) -> f64 {
+    p.pneumatic_area_m2 * (p.air_pressure_abs_pa * q - p.atmospheric_pressure_pa)
+}
+
+/// Pneumatic force at stroke `s_m`, F_a = A_a (p_0 (v0/v)^n - p_atm) (`air_pressure_ratio`).
+pub fn air_force_n(p: &StrutParams, s_m: f64) -> f64 {
+    air_force_at_ratio_n(p, air_pressure_ratio(p, s_m))
 }
 
 /// Bearing friction factor k(s): friction force = k |F_N| for bearing coefficients mu1 (upper)

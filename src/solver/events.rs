@@ -181,12 +181,12 @@ pub fn event_forces<const N: usize>(
         tire_deflection_rate_mps: delta_rate,
         ..Forces::default()
     };
-    if let Phase::Locked { stroke_m } = d.phase {
+    if let Phase::Locked { .. } = d.phase {
         let f_x = fore_aft_loads(gear, c, d, y, fv)[2];
         let b = fv * c.sin_phi - f_x * c.cos_phi - c.m2 * G * c.sin_phi;
         let f_b = gear.wing.map_or(0.0, |w| bending_force_n(&w, y));
         let (_, f_normal, f_req) = locked_strut_force_n(c, fv, b, f_b);
-        f.air_force_n = strut::air_force_n(&gear.strut, stroke_m);
+        f.air_force_n = strut::air_force_at_ratio_n(&gear.strut, y[ix::Q_AIR]);
         f.strut_force_n = f_req;
         f.normal_force_n = f_normal;
     }

@@ -12,7 +12,7 @@ use super::outcome::{Breakout, Crossing, EndReason, HistoryRow, Outcome, Status,
 use super::peaks::{N_METRICS, PeakTracker, metric};
 use super::turning::{TURNING_GATE_W, TurningRecorder};
 use crate::model::forces::{self, CaseConstants, Forces};
-use crate::model::ground;
+use crate::model::{ground, strut};
 use crate::model::params::{GearParams, LandingConditions};
 use crate::model::state::{
     Discrete, N_CORE_STATE, N_STATE, Phase, active_states, has_optional_states, ix, opt, set_opt,
@@ -87,7 +87,7 @@ impl<const N: usize> OdeSystem<N> for LandingOde<'_> {
     fn rhs(&mut self, t: f64, y: &[f64; N]) -> [f64; N] {
         self.evaluations += 1;
         self.last = forces::evaluate(self.gear, &self.c, &self.d, t, y);
-        forces::derivative(&self.c, y, &self.last)
+        forces::derivative(self.gear, &self.c, y, &self.last)
     }
 }
 
@@ -125,9 +125,8 @@ struct Run<const N: usize> {
     strut_turning: TurningRecorder,
     history: Vec<HistoryRow>,
     record: bool,
-    /// Dense outputs of the previous and the current (sub)step with the end of their validity,
-    /// for refining peaks.
-    dense: [Option<(Dense<N>, f64)>; 2],
+    /// Interpolants of the last two (sub)steps, for refining peaks.
+    dense: DenseWindow<N>,
     broke_out: bool,
     bottomed: bool,
     in_contact: bool,
@@ -163,7 +162,7 @@ impl<const N: usize> Run<N> {
         let want = self.peaks.push(t, &metric_values(y, f, self.crossing_base_n));
         for (j, tw) in want.iter().enumerate() {
             let Some(tr) = *tw else { continue };
-            let Some((dense, _)) = self.dense.iter().flatten().find(|(d, t_end)| tr >= d.t0 && tr <= *t_end) else {
+            let Some(dense) = self.dense.at(tr) else {
                 continue;
             };
             let yr = dense.eval((tr - dense.t0) / dense.h);
@@ -193,7 +192,7 @@ impl<const N: usize> Run<N> {
             self.end.get_or_insert((EndReason::ProfileEnd, None));
         }
         self.peaks.break_segment();
-        self.dense = [None, None];
+        self.dense.clear();
         self.t_edge = next;
     }
 
@@ -225,6 +224,34 @@ impl<const N: usize> Run<N> {
             wing_deflection_m: opt(y, ix::ZF) - y[ix::Z1],
             wing_force_n: f.wing_force_n,
         });
+    }
+}
+
+/// The interpolants of the last two (sub)steps with the end of their validity: two slots
+/// written in turn, so that a step's interpolant is copied once.
+struct DenseWindow<const N: usize> {
+    slots: [Option<(Dense<N>, f64)>; 2],
+    /// The slot of the latest.
+    newest: usize,
+}
+
+impl<const N: usize> DenseWindow<N> {
+    fn push(&mut self, dense: &Dense<N>, t_end: f64) {
+        self.newest ^= 1;
+        self.slots[self.newest] = Some((*dense, t_end));
+    }
+
+    fn clear(&mut self) {
+        self.slots = [None, None];
+    }
+
+    /// The interpolant valid at `t`, the earlier one where both are (at their common end).
+    fn at(&self, t: f64) -> Option<&Dense<N>> {
+        [&self.slots[self.newest ^ 1], &self.slots[self.newest]]
+            .into_iter()
+            .flatten()
+            .find(|(d, t_end)| t >= d.t0 && t <= *t_end)
+            .map(|(d, _)| d)
     }
 }
 
@@ -312,7 +339,7 @@ fn finish_at_event<const N: usize>(
     rising: &[bool; N_EVENTS],
 ) -> (f64, [f64; N], [f64; N], [f64; N_EVENTS]) {
     let te = t + h;
-    run.dense = [run.dense[1], Some((step.dense, te))];
+    run.dense.push(&step.dense, te);
     let ym = step.dense.eval(0.5);
     let fm = ode.forces(t + 0.5 * h, &ym);
     run.sample(ode, t + 0.5 * h, &ym, &fm);
@@ -321,7 +348,7 @@ fn finish_at_event<const N: usize>(
     apply_events(ode, run, fired, rising, te, &mut y, &step.f);
     // The discrete state changed: no parabola or refinement may reach back across it.
     run.peaks.break_segment();
-    run.dense = [None, None];
+    run.dense.clear();
     let k = ode.rhs(te, &y);
     let f = ode.last;
     run.sample(ode, te, &y, &f);
@@ -367,6 +394,7 @@ fn simulate_in<const N: usize>(gear: &GearParams, landing: &LandingConditions, o
     let mut ode = LandingOde { gear, c, d, last: Forces::default(), evaluations: 0 };
     let v0 = landing.sink_rate_mps;
     let mut y = [0.0; N];
+    y[ix::Q_AIR] = strut::air_pressure_ratio(&gear.strut, 0.0);
     y[ix::V1] = v0;
     y[ix::V2] = v0;
     if gear.wing.is_some() {
@@ -380,7 +408,8 @@ fn simulate_in<const N: usize>(gear: &GearParams, landing: &LandingConditions, o
     let vel = v0.max(0.1);
     let omega = (landing.forward_speed_mps / gear.tire.rolling_radius_m).max(1.0);
     let work = ke0.max(m_total * G * len);
-    let scale = [len, len, vel, vel, omega, work, work, work, len, vel, len, vel, work, work, work];
+    // In `ix` order; the pressure ratio is 1 at full extension.
+    let scale = [len, len, vel, vel, omega, work, work, work, 1.0, len, vel, len, vel, work, work, work];
 
     let gate_n = TURNING_GATE_W * m_total * G;
     let mut run = Run {
@@ -389,7 +418,7 @@ fn simulate_in<const N: usize>(gear: &GearParams, landing: &LandingConditions, o
         strut_turning: TurningRecorder::new(gate_n),
         history: Vec::new(),
         record: opts.record_history,
-        dense: [None, None],
+        dense: DenseWindow { slots: [None, None], newest: 0 },
         broke_out: false,
         bottomed: false,
         in_contact: true,
@@ -470,9 +499,9 @@ fn simulate_in<const N: usize>(gear: &GearParams, landing: &LandingConditions, o
         let at_edge = h_try == to_edge;
         // One step: new state, its forces and derivative, the dense output, the error norm.
         let step = take_step(&mut ode, opts.method, false, t, &y, &k, h_try);
-        let (y1, f1, k1, dense) = (step.y, step.f, step.k, step.dense);
+        let (y1, f1, k1, dense) = (&step.y, &step.f, &step.k, &step.dense);
         let err = match opts.method {
-            Method::Dopri5 { .. } => ode::error_norm_of(&step.err, &y, &y1, rtol, &atol, n_active),
+            Method::Dopri5 { .. } => ode::error_norm_of(&step.err, &y, y1, rtol, &atol, n_active),
             Method::Rk4 { .. } => 0.0,
         };
         if err.is_nan() || err > 1.0 || y1.iter().any(|v| !v.is_finite()) {
@@ -488,7 +517,7 @@ fn simulate_in<const N: usize>(gear: &GearParams, landing: &LandingConditions, o
             Method::Dopri5 { .. } => h_try * ode::step_factor(err),
             Method::Rk4 { dt_s } => dt_s,
         };
-        let g1 = event_values(gear, &ode.c, &ode.d, &y1, &f1);
+        let g1 = event_values(gear, &ode.c, &ode.d, y1, f1);
         // The earliest event inside the step.
         let mut roots = [f64::INFINITY; N_EVENTS];
         for e in 0..N_EVENTS {
@@ -522,23 +551,26 @@ fn simulate_in<const N: usize>(gear: &GearParams, landing: &LandingConditions, o
             }
             h = h_next;
         } else {
-            run.dense = [run.dense[1], Some((dense, t + h_try))];
-            let fm = ode.forces(t + 0.5 * h_try, &dense.eval(0.5));
-            run.sample(&mut ode, t + 0.5 * h_try, &dense.eval(0.5), &fm);
+            run.dense.push(dense, t + h_try);
+            let ym = dense.eval(0.5);
+            let fm = ode.forces(t + 0.5 * h_try, &ym);
+            run.sample(&mut ode, t + 0.5 * h_try, &ym, &fm);
             t = if at_edge { run.t_edge } else { t + h_try };
-            y = y1;
-            k = k1;
-            run.sample(&mut ode, t, &y, &f1);
+            y = *y1;
+            k = *k1;
+            run.sample(&mut ode, t, &y, f1);
             if at_edge {
-                run.at_edge(&mut ode, t, &f1);
+                run.at_edge(&mut ode, t, f1);
             }
             g = g1;
             // A step cut short at an edge says nothing against the step the controller had.
             h = if at_edge { h_next.max(h) } else { h_next };
         }
         // Airborne with lift at least the weight and the centre of mass rising: it never returns.
+        // Airborne is the contact state, so that a case ends at the lift-off event itself (the
+        // deflection there is 0 within a rounding error of either sign).
         if run.end.is_none()
-            && ode.last.tire_deflection_m < 0.0
+            && !run.in_contact
             && landing.lift_factor >= 1.0
             && c.m1 * y[ix::V1] + c.m2 * y[ix::V2] + c.m_f * opt(&y, ix::VF) < 0.0
         {
@@ -658,13 +690,15 @@ fn apply_events<const N: usize>(
     let gear = ode.gear;
     let c = ode.c;
     let m_total = c.m1 + c.m2;
-    // Make the strut rigid at stroke `s`, with the momentum-conserving common velocity.
+    // Make the strut rigid at stroke `s`, with the momentum-conserving common velocity; the
+    // integrated air pressure is set to the gas law's there, so that no drift carries over.
     let lock = |ode: &mut LandingOde, run: &mut Run<N>, y: &mut [f64; N], s: f64| {
         let v = (c.m1 * y[ix::V1] + c.m2 * y[ix::V2]) / m_total;
         run.energy_lost_j += 0.5 * c.m1 * c.m2 / m_total * (y[ix::V1] - y[ix::V2]).powi(2);
         y[ix::V1] = v;
         y[ix::V2] = v;
         y[ix::Z1] = y[ix::Z2] + s * c.cos_phi;
+        y[ix::Q_AIR] = strut::air_pressure_ratio(&gear.strut, s);
         ode.d.phase = Phase::Locked { stroke_m: s };
     };
     if fired[ev::CONTACT] {

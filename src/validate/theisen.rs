@@ -18,22 +18,29 @@ pub fn checks() -> Vec<Check> {
     let l = landing_fps(8.86, 1.0);
     let o = run(&g, &l, &SolverOptions { record_history: true, ..tight_opts() });
     let t1 = 0.0508 * FT / l.sink_rate_mps;
-    let contact = o.history.iter().find(|r| r.ground_force_n > 0.0).map_or(f64::NAN, |r| r.t_s);
-    // The dead zone's end is a kink event: the solver lands a hair past it, where the force is
-    // already positive.
+    // The dead zone's end is a kink event: the solver lands on it, a rounding error to either
+    // side (where the force is 0 or just positive), so one sample lies at t1 itself.
+    let at_kink = o.history.iter().map(|r| r.t_s).min_by(|a, b| (a - t1).abs().total_cmp(&(b - t1).abs()));
     c.push(Check::value(
         "Theisen VC9",
-        "first instant with ground force (end of the dead zone), s",
+        "sample at the end of the dead zone (a kink event), s",
         t1,
         &format!("{SRC} eqs. (13), (25)"),
-        contact,
+        at_kink.unwrap_or(f64::NAN),
         Tolerance::Relative(1e-9),
     ));
+    let (before, after) = (t1 * (1.0 - 1e-9), t1 * (1.0 + 1e-9));
     c.push(Check::finding(
         "Theisen VC9",
         "no ground force before the dead zone ends",
         &format!("{SRC} eq. (13)"),
-        o.history.iter().take_while(|r| r.t_s < t1).all(|r| r.ground_force_n == 0.0),
+        o.history.iter().take_while(|r| r.t_s < before).all(|r| r.ground_force_n == 0.0),
+    ));
+    c.push(Check::finding(
+        "Theisen VC9",
+        "ground force at the first sample after the dead zone",
+        &format!("{SRC} eq. (13)"),
+        o.history.iter().find(|r| r.t_s > after).is_some_and(|r| r.ground_force_n > 0.0),
     ));
     let steady = o
         .history
