@@ -44,7 +44,7 @@ const D7: f32 = 69997945.0 / 29380423.0;
 
 // Loops over the state have a fixed trip count, N_STATE, so that lavapipe can unroll them: it ends
 // every loop of an invocation after 65,535 passes in all, and only unrolled loops do not count.
-// The 8 of a build without the optional states are unrolled; for the 15 of the others it is not
+// The 9 of a build without the optional states are unrolled; for the 16 of the others it is not
 // known.
 
 // mirrors solver::ode::Dense

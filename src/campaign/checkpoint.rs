@@ -259,9 +259,9 @@ impl WorkDir {
             // statuses to count them. The part is then copied as it is (one row group).
             let status_col = schema.index_of("status").map_err(|e| encode(&path, &e))?;
             let mask = ProjectionMask::roots(builder.parquet_schema(), [0, status_col]);
-            let batches = builder.with_projection(mask).with_batch_size(rows.max(1)).build();
+            let reader = builder.with_projection(mask).with_batch_size(rows.max(1)).build();
             let mut read = 0;
-            for rb in batches.map_err(|e| encode(&path, &e))? {
+            for rb in reader.map_err(|e| encode(&path, &e))? {
                 let rb = rb.map_err(|e| encode(&path, &e))?;
                 let ids = rb.column(0).as_primitive::<UInt64Type>();
                 if ids.values().first() != Some(&batch.cases.start) || rb.num_rows() != rows {
