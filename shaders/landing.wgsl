@@ -124,7 +124,13 @@ fn run_sample(t: f32, y: State, f: Forces) {
     while wanted != 0u {
         let j = firstTrailingBit(wanted);
         wanted &= wanted - 1u;
-        let tr = want[j];
+        // `j` may differ between lanes: arrays are read at it by comparison (see peaks_refine).
+        var tr = 0.0;
+        for (var m = 0u; m < N_METRICS; m++) {
+            if m == j {
+                tr = want[m];
+            }
+        }
         // The interpolant that covers the wanted time, the older one first.
         var q = 2u;
         if run.dense_valid[1] != 0u && tr >= run.dense[1].t0 && tr <= run.dense_end[1] {
@@ -134,10 +140,22 @@ fn run_sample(t: f32, y: State, f: Forces) {
             q = 0u;
         }
         if q < 2u {
-            var dense = run.dense[q];
+            // Chosen by comparison: an index that differs between lanes would read the
+            // interpolants lane by lane.
+            var dense = run.dense[0];
+            if q == 1u {
+                dense = run.dense[1];
+            }
             let yr = dense_eval(&dense, (tr - dense.t0) / dense.h);
             let fr = landing_forces(tr, yr);
-            peaks_refine(&peaks, j, tr, metric_values(yr, fr)[j]);
+            let values = metric_values(yr, fr);
+            var v = 0.0;
+            for (var m = 0u; m < N_METRICS; m++) {
+                if m == j {
+                    v = values[m];
+                }
+            }
+            peaks_refine(&peaks, j, tr, v);
         }
     }
 }
@@ -217,7 +235,7 @@ fn take_step(t: f32, y: State, k: State, h: f32, flight: bool) -> Step {
     let st = rk_stages(t, y, k, h, opts.method);
     s.y = st.y;
     s.f = last;
-    s.k = st.k[st.last];
+    s.k = st.k_end;
     if opts.method == METHOD_DOPRI5 {
         let d = dopri5_finish(t, y, h, st);
         s.dense = d.dense;

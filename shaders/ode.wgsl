@@ -90,53 +90,59 @@ struct Dopri5Step {
 
 // The stages of one explicit Runge-Kutta step, for both methods: ode::dopri5_step's seven
 // evaluations (the first is `k1`, given; the last is at the new point, FSAL), or ode::rk4_step's
-// four followed by the evaluation at the new point that solver::landing::take_step makes. Each
-// row of `a` holds the weights of the stage's input; the last row's input is the new point.
+// four followed by the evaluation at the new point that solver::landing::take_step makes.
 // One loop instead of the stages written out, because drivers inline every call and a single
 // call site of `landing_rhs` keeps the shader small enough to compile quickly; the arithmetic
-// is the same, term by term (a zero weight adds an exact 0).
+// is the same, term by term (a zero weight adds an exact 0). The loop's stage number is the same
+// in every lane, but a driver cannot know it: an array indexed by it would be read and written
+// lane by lane, so the stage's row of weights is chosen by `stage_row` and its derivative is
+// stored by comparing the stage numbers (src/gpu/unroll.rs writes those loops out).
 struct Stages {
     k: array<State, 7>,
     y: State,
-    last: u32,
+    // The derivative at the new point (the last stage's).
+    k_end: State,
+}
+
+// Row `s` of the method's tableau: the weights of the stages' derivatives in the stage's input,
+// then its time as a fraction of the step.
+fn stage_row(method: u32, s: u32) -> array<f32, 7> {
+    var r = array<f32, 7>(0.0, 0.0, 0.0, 0.0, 0.0, 0.0, 1.0);
+    if method == METHOD_DOPRI5 {
+        if s == 1u { r = array<f32, 7>(A21, 0.0, 0.0, 0.0, 0.0, 0.0, C2); }
+        if s == 2u { r = array<f32, 7>(A31, A32, 0.0, 0.0, 0.0, 0.0, C3); }
+        if s == 3u { r = array<f32, 7>(A41, A42, A43, 0.0, 0.0, 0.0, C4); }
+        if s == 4u { r = array<f32, 7>(A51, A52, A53, A54, 0.0, 0.0, C5); }
+        if s == 5u { r = array<f32, 7>(A61, A62, A63, A64, A65, 0.0, 1.0); }
+        if s == 6u { r = array<f32, 7>(A71, 0.0, A73, A74, A75, A76, 1.0); }
+    } else {
+        if s == 1u { r = array<f32, 7>(0.5, 0.0, 0.0, 0.0, 0.0, 0.0, 0.5); }
+        if s == 2u { r = array<f32, 7>(0.0, 0.5, 0.0, 0.0, 0.0, 0.0, 0.5); }
+        if s == 3u { r = array<f32, 7>(0.0, 0.0, 1.0, 0.0, 0.0, 0.0, 1.0); }
+        if s == 4u { r = array<f32, 7>(1.0 / 6.0, 2.0 / 6.0, 2.0 / 6.0, 1.0 / 6.0, 0.0, 0.0, 1.0); }
+    }
+    return r;
 }
 
 fn rk_stages(t0: f32, y0: State, k1: State, h: f32, method: u32) -> Stages {
-    var a: array<array<f32, 6>, 7>;
-    var c: array<f32, 7>;
-    var last = 6u;
-    if method == METHOD_DOPRI5 {
-        a[1] = array<f32, 6>(A21, 0.0, 0.0, 0.0, 0.0, 0.0);
-        a[2] = array<f32, 6>(A31, A32, 0.0, 0.0, 0.0, 0.0);
-        a[3] = array<f32, 6>(A41, A42, A43, 0.0, 0.0, 0.0);
-        a[4] = array<f32, 6>(A51, A52, A53, A54, 0.0, 0.0);
-        a[5] = array<f32, 6>(A61, A62, A63, A64, A65, 0.0);
-        a[6] = array<f32, 6>(A71, 0.0, A73, A74, A75, A76);
-        c = array<f32, 7>(0.0, C2, C3, C4, C5, 1.0, 1.0);
-    } else {
-        a[1] = array<f32, 6>(0.5, 0.0, 0.0, 0.0, 0.0, 0.0);
-        a[2] = array<f32, 6>(0.0, 0.5, 0.0, 0.0, 0.0, 0.0);
-        a[3] = array<f32, 6>(0.0, 0.0, 1.0, 0.0, 0.0, 0.0);
-        a[4] = array<f32, 6>(1.0 / 6.0, 2.0 / 6.0, 2.0 / 6.0, 1.0 / 6.0, 0.0, 0.0);
-        c = array<f32, 7>(0.0, 0.5, 0.5, 1.0, 1.0, 0.0, 0.0);
-        last = 4u;
-    }
+    let last = select(4u, 6u, method == METHOD_DOPRI5);
     var st = Stages();
     st.k[0] = k1;
-    st.last = last;
     for (var s = 1u; s <= last; s++) {
-        // Fixed trip counts, so that the driver unrolls these loops: lavapipe ends every loop of
-        // an invocation after 65,535 passes in all, and only unrolled loops do not count.
-        let ks = st.k;
-        let row = a[s];
+        let row = stage_row(method, s);
         for (var i = 0u; i < N_STATE; i++) {
             var sum = 0.0;
             for (var j = 0u; j < 6u; j++) {
-                sum += row[j] * ks[j][i];
+                sum += row[j] * st.k[j][i];
             }
             st.y[i] = y0[i] + h * sum;
         }
-        st.k[s] = landing_rhs(t0 + c[s] * h, st.y);
+        st.k_end = landing_rhs(t0 + row[6] * h, st.y);
+        for (var j = 1u; j < 7u; j++) {
+            if j == s {
+                st.k[j] = st.k_end;
+            }
+        }
     }
     return st;
 }

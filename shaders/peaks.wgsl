@@ -98,14 +98,26 @@ fn peaks_push(p: ptr<private, PeakTracker>, t: f32, values: Metrics) -> Metrics 
     return want;
 }
 
-// mirrors solver::peaks::PeakTracker::refine
+// mirrors solver::peaks::PeakTracker::refine. `j` may differ between lanes, so metric j's best
+// value and window are read and written by comparing it with each metric (src/gpu/unroll.rs
+// writes those loops out): an array indexed by it would be read lane by lane.
 fn peaks_refine(p: ptr<private, PeakTracker>, j: u32, t: f32, v: f32) {
-    if v > p.best[j] {
-        p.best[j] = v;
-        p.best_t[j] = t;
+    var best = 0.0;
+    var best_t = 0.0;
+    var wt = array<f32, 3>();
+    var wv = array<f32, 3>();
+    for (var m = 0u; m < N_METRICS; m++) {
+        if m == j {
+            best = p.best[m];
+            best_t = p.best_t[m];
+            wt = p.win_t[m];
+            wv = p.win_v[m];
+        }
     }
-    let wt = p.win_t[j];
-    let wv = p.win_v[j];
+    if v > best {
+        best = v;
+        best_t = t;
+    }
     // The refining point lies in one of the two intervals of the window.
     var pts_t = array<f32, 3>(wt[1], t, wt[2]);
     var pts_v = array<f32, 3>(wv[1], v, wv[2]);
@@ -125,9 +137,15 @@ fn peaks_refine(p: ptr<private, PeakTracker>, j: u32, t: f32, v: f32) {
         }
     }
     let vx = parabola_vertex(pt, pv);
-    if vx.found != 0u && vx.v > p.best[j] {
-        p.best[j] = vx.v;
-        p.best_t[j] = vx.t;
+    if vx.found != 0u && vx.v > best {
+        best = vx.v;
+        best_t = vx.t;
+    }
+    for (var m = 0u; m < N_METRICS; m++) {
+        if m == j {
+            p.best[m] = best;
+            p.best_t[m] = best_t;
+        }
     }
 }
 

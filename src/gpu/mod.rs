@@ -11,6 +11,7 @@ pub mod engine;
 pub mod layout;
 pub mod runner;
 pub mod shader;
+mod unroll;
 
 pub use context::GpuError;
 pub use engine::GpuEngine;

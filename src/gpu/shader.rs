@@ -220,5 +220,5 @@ pub fn shader_source(variant: Variant) -> String {
         s.push('\n');
         s.push_str(part);
     }
-    s
+    super::unroll::unroll_fixed_loops(&s)
 }
