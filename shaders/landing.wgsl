@@ -103,8 +103,16 @@ var<private> peaks: PeakTracker;
 var<private> ground_turning: TurningRecorder;
 var<private> strut_turning: TurningRecorder;
 
-// mirrors Run::sample
-fn run_sample(t: f32, y: State, f: Forces) {
+// The refinements a sample wants (times, negative for none) and the windows they refine: the
+// shader refines the two samples of a step after both are pushed (see run_refine).
+struct Wanted {
+    t: Metrics,
+    win_t: array<array<f32, 3>, N_METRICS>,
+    win_v: array<array<f32, 3>, N_METRICS>,
+}
+
+// mirrors Run::sample, up to the refinements (run_refine)
+fn run_sample(t: f32, y: State, f: Forces) -> Wanted {
     turning_sample(&ground_turning, f.ground_force_n);
     turning_sample(&strut_turning, f.strut_force_n);
     // The energy absorbed up to the largest stroke (see Run::sample).
@@ -113,22 +121,45 @@ fn run_sample(t: f32, y: State, f: Forces) {
         run.axial_work_at_max_stroke_j = y[IX_W_AXIAL];
     }
     let want = peaks_push(&peaks, t, metric_values(y, f));
-    // The metrics that want a refinement, then one pass per such metric only (lavapipe counts
-    // every pass of a runtime loop against a limit per invocation).
+    return Wanted(want, peaks.win_t, peaks.win_v);
+}
+
+// The refinements of Run::sample, for a step's two samples at once (`a` the middle's, `b` the
+// end's). lavapipe runs the body of every loop at least once, its lanes masked off or not, and a
+// refinement evaluates the model: one loop for both samples, rather than one each, saves an
+// evaluation at every pass of the driver loop. A metric's window is the one its sample left;
+// only the order in which the best values are raised differs from Rust's, and their maximum
+// does not depend on it.
+fn run_refine(a: Wanted, b: Wanted) {
+    // The wanted refinements, `a`'s in the low bits and `b`'s from bit 16; then one pass per
+    // refinement only (lavapipe counts every pass of a runtime loop against a limit per
+    // invocation).
     var wanted = 0u;
     for (var j = 0u; j < N_METRICS; j++) {
-        if want[j] >= 0.0 {
+        if a.t[j] >= 0.0 {
             wanted |= 1u << j;
+        }
+        if b.t[j] >= 0.0 {
+            wanted |= 1u << (j + 16u);
         }
     }
     while wanted != 0u {
-        let j = firstTrailingBit(wanted);
+        let bit = firstTrailingBit(wanted);
         wanted &= wanted - 1u;
+        let j = bit & 15u;
         // `j` may differ between lanes: arrays are read at it by comparison (see peaks_refine).
+        var w = a;
+        if bit >= 16u {
+            w = b;
+        }
         var tr = 0.0;
+        var wt = array<f32, 3>();
+        var wv = array<f32, 3>();
         for (var m = 0u; m < N_METRICS; m++) {
             if m == j {
-                tr = want[m];
+                tr = w.t[m];
+                wt = w.win_t[m];
+                wv = w.win_v[m];
             }
         }
         // The interpolant that covers the wanted time, the older one first.
@@ -140,8 +171,7 @@ fn run_sample(t: f32, y: State, f: Forces) {
             q = 0u;
         }
         if q < 2u {
-            // Chosen by comparison: an index that differs between lanes would read the
-            // interpolants lane by lane.
+            // Chosen by comparison, as `j`.
             var dense = run.dense[0];
             if q == 1u {
                 dense = run.dense[1];
@@ -155,7 +185,7 @@ fn run_sample(t: f32, y: State, f: Forces) {
                     v = values[m];
                 }
             }
-            peaks_refine(&peaks, j, tr, v);
+            peaks_refine(&peaks, j, tr, v, wt, wv);
         }
     }
 }
@@ -214,33 +244,31 @@ struct Step {
     err: State,
 }
 
-// mirrors solver::landing::take_step
+// mirrors solver::landing::take_step. A flight's one evaluation, at its end, is the stage
+// loop's (rk_stages): lavapipe runs every branch its lanes reach, taken or not, so an evaluation
+// of its own in the flight branch would cost every step of every case.
 fn take_step(t: f32, y: State, k: State, h: f32, flight: bool) -> Step {
     var s = Step();
+    var y_flight = y;
     if flight {
         // Constant acceleration; no strut, tire or wheel motion, so no work is done.
         let a = G - cc.lift_n / (cc.m1 + cc.m2);
         let dz = y[IX_V1] * h + 0.5 * a * h * h;
-        s.y = y;
-        s.y[IX_Z1] += dz;
-        s.y[IX_Z2] += dz;
-        s.y[IX_V1] += a * h;
-        s.y[IX_V2] = s.y[IX_V1];
-        s.k = landing_rhs(t + h, s.y);
-        s.f = last;
-        // The cubic Hermite interpolant is exact for this quadratic motion.
-        s.dense = dense_hermite(t, h, y, k, s.y, s.k);
-        return s;
+        y_flight[IX_Z1] += dz;
+        y_flight[IX_Z2] += dz;
+        y_flight[IX_V1] += a * h;
+        y_flight[IX_V2] = y_flight[IX_V1];
     }
-    let st = rk_stages(t, y, k, h, opts.method);
+    let st = rk_stages(t, y, k, h, opts.method, flight, y_flight);
     s.y = st.y;
     s.f = last;
     s.k = st.k_end;
-    if opts.method == METHOD_DOPRI5 {
+    if opts.method == METHOD_DOPRI5 && !flight {
         let d = dopri5_finish(t, y, h, st);
         s.dense = d.dense;
         s.err = d.err;
     } else {
+        // For a flight, the cubic Hermite interpolant is exact for its quadratic motion.
         s.dense = dense_hermite(t, h, y, k, s.y, s.k);
     }
     return s;
@@ -322,7 +350,8 @@ fn simulate(landing: LandingConditions) -> CaseResult {
     var t = 0.0;
     var k = landing_rhs(t, y);
     var f = last;
-    run_sample(t, y, f);
+    // The first sample: no window to refine yet.
+    _ = run_sample(t, y, f);
     run_at_edge(t, f);
     var g = event_values(cc, disc, y, f);
     var h = opts.dt_s;
@@ -445,12 +474,12 @@ fn simulate(landing: LandingConditions) -> CaseResult {
             run_push_dense(dense, t + h_try);
             let ym = dense_eval(&dense, 0.5);
             let fm = landing_forces(t + 0.5 * h_try, ym);
-            run_sample(t + 0.5 * h_try, ym, fm);
+            let wanted_mid = run_sample(t + 0.5 * h_try, ym, fm);
             t = select(t + h_try, run.t_edge, at_edge);
             y = step.y;
             k = step.k;
             f = step.f;
-            run_sample(t, y, f);
+            run_refine(wanted_mid, run_sample(t, y, f));
             if at_edge {
                 run_at_edge(t, f);
             }
@@ -474,7 +503,8 @@ fn simulate(landing: LandingConditions) -> CaseResult {
                 run.dense_valid[1] = 0u;
                 k = landing_rhs(t, y);
                 f = last;
-                run_sample(t, y, f);
+                // The windows were just emptied: this sample can want no refinement.
+                _ = run_sample(t, y, f);
                 // The bumps were just laid under the footprint (the crossing starts here), or an
                 // event came at an edge (within next_edge_s's resolution).
                 if fired[EV_BUMP_MET] != 0u || t >= run.t_edge - EDGE_EPS * max(t, 1.0) {

@@ -90,7 +90,8 @@ struct Dopri5Step {
 
 // The stages of one explicit Runge-Kutta step, for both methods: ode::dopri5_step's seven
 // evaluations (the first is `k1`, given; the last is at the new point, FSAL), or ode::rk4_step's
-// four followed by the evaluation at the new point that solver::landing::take_step makes.
+// four followed by the evaluation at the new point that solver::landing::take_step makes (or a
+// flight's one evaluation, at its end).
 // One loop instead of the stages written out, because drivers inline every call and a single
 // call site of `landing_rhs` keeps the shader small enough to compile quickly; the arithmetic
 // is the same, term by term (a zero weight adds an exact 0). The loop's stage number is the same
@@ -124,18 +125,23 @@ fn stage_row(method: u32, s: u32) -> array<f32, 7> {
     return r;
 }
 
-fn rk_stages(t0: f32, y0: State, k1: State, h: f32, method: u32) -> Stages {
-    let last = select(4u, 6u, method == METHOD_DOPRI5);
+// A flight (solver::landing::take_step) is one stage: its exact end `y_flight`, evaluated.
+fn rk_stages(t0: f32, y0: State, k1: State, h: f32, method: u32, flight: bool, y_flight: State) -> Stages {
+    let last = select(select(4u, 6u, method == METHOD_DOPRI5), 1u, flight);
     var st = Stages();
     st.k[0] = k1;
     for (var s = 1u; s <= last; s++) {
-        let row = stage_row(method, s);
+        var row = stage_row(method, s);
         for (var i = 0u; i < N_STATE; i++) {
             var sum = 0.0;
             for (var j = 0u; j < 6u; j++) {
                 sum += row[j] * st.k[j][i];
             }
             st.y[i] = y0[i] + h * sum;
+        }
+        if flight {
+            st.y = y_flight;
+            row[6] = 1.0;
         }
         st.k_end = landing_rhs(t0 + row[6] * h, st.y);
         for (var j = 1u; j < 7u; j++) {

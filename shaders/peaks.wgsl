@@ -98,20 +98,17 @@ fn peaks_push(p: ptr<private, PeakTracker>, t: f32, values: Metrics) -> Metrics 
     return want;
 }
 
-// mirrors solver::peaks::PeakTracker::refine. `j` may differ between lanes, so metric j's best
-// value and window are read and written by comparing it with each metric (src/gpu/unroll.rs
-// writes those loops out): an array indexed by it would be read lane by lane.
-fn peaks_refine(p: ptr<private, PeakTracker>, j: u32, t: f32, v: f32) {
+// mirrors solver::peaks::PeakTracker::refine, with metric j's window `wt`, `wv` as its sample
+// left it (see run_refine). `j` may differ between lanes, so metric j's best value is read and
+// written by comparing it with each metric (src/gpu/unroll.rs writes those loops out): an array
+// indexed by it would be read lane by lane.
+fn peaks_refine(p: ptr<private, PeakTracker>, j: u32, t: f32, v: f32, wt: array<f32, 3>, wv: array<f32, 3>) {
     var best = 0.0;
     var best_t = 0.0;
-    var wt = array<f32, 3>();
-    var wv = array<f32, 3>();
     for (var m = 0u; m < N_METRICS; m++) {
         if m == j {
             best = p.best[m];
             best_t = p.best_t[m];
-            wt = p.win_t[m];
-            wv = p.win_v[m];
         }
     }
     if v > best {
