@@ -124,61 +124,165 @@ fn run_sample(t: f32, y: State, f: Forces) -> Wanted {
     return Wanted(want, peaks.win_t, peaks.win_v);
 }
 
-// The refinements of Run::sample, for a step's two samples at once (`a` the middle's, `b` the
-// end's). lavapipe runs the body of every loop at least once, its lanes masked off or not, and a
-// refinement evaluates the model: one loop for both samples, rather than one each, saves an
-// evaluation at every pass of the driver loop. A metric's window is the one its sample left;
-// only the order in which the best values are raised differs from Rust's, and their maximum
-// does not depend on it.
-fn run_refine(a: Wanted, b: Wanted) {
-    // The wanted refinements, `a`'s in the low bits and `b`'s from bit 16; then one pass per
-    // refinement only (lavapipe counts every pass of a runtime loop against a limit per
-    // invocation).
-    var wanted = 0u;
+// The refinements a step's two samples want (`a` the middle's, `b` the end's): `a`'s in the low
+// bits and `b`'s from bit 16.
+fn wanted_bits(a: Wanted, b: Wanted) -> u32 {
+    var bits = 0u;
     for (var j = 0u; j < N_METRICS; j++) {
         if a.t[j] >= 0.0 {
-            wanted |= 1u << j;
+            bits |= 1u << j;
         }
         if b.t[j] >= 0.0 {
-            wanted |= 1u << (j + 16u);
+            bits |= 1u << (j + 16u);
         }
     }
-    while wanted != 0u {
-        let bit = firstTrailingBit(wanted);
-        wanted &= wanted - 1u;
-        let j = bit & 15u;
-        // `j` may differ between lanes: arrays are read at it by comparison (see peaks_refine).
-        var w = a;
-        if bit >= 16u {
-            w = b;
+    return bits;
+}
+
+// The evaluations a pass makes on interpolants besides its stages, in one loop: the roots of the
+// events that crossed in a step (`crossed`, located event by event as solver::landing does, by
+// find_root's Illinois iterations on the step's interpolant `step_dense`), or the refinements
+// of Run::sample for the step's two samples (`refine`, see wanted_bits). A lane needs the one or
+// the other, never both. lavapipe runs the body of every loop at least once, its lanes masked
+// off or not, and every branch: one loop with one evaluation costs a pass one evaluation where
+// a loop of each cost it two. Returns the roots (2 = none, as fractions lie in [0, 1]).
+//
+// A refinement uses the window its sample left; only the order in which the best values are
+// raised differs from Rust's, and their maximum does not depend on it. Event and metric indices
+// may differ between lanes, so arrays are read and written at them by comparison (see
+// peaks_refine).
+fn run_evaluations(step_dense: ptr<function, Dense>, g: Events, g1: Events, crossed: u32, a: Wanted, b: Wanted, refine: u32) -> Events {
+    var roots = Events();
+    for (var e = 0u; e < N_EVENTS; e++) {
+        roots[e] = 2.0;
+    }
+    var pending = crossed;
+    var wanted = refine;
+    // The root finder's state for the event being located (mirrors solver::ode::find_root).
+    var root_event = N_EVENTS;
+    var ra = 0.0;
+    var rb = 1.0;
+    var ga = 0.0;
+    var gb = 0.0;
+    var side = 0;
+    var iterations = 0u;
+    // One pass per evaluation only (lavapipe counts every pass of a runtime loop against a limit
+    // per invocation); the loop ends by its condition only (a `break` inside a loop ended the
+    // caller's loop on lavapipe).
+    while pending != 0u || wanted != 0u {
+        let rooting = pending != 0u;
+        if rooting && root_event == N_EVENTS {
+            // The next crossed event: a bracket of the whole step.
+            root_event = firstTrailingBit(pending);
+            ra = 0.0;
+            rb = 1.0;
+            for (var e = 0u; e < N_EVENTS; e++) {
+                if e == root_event {
+                    ga = g[e];
+                    gb = g1[e];
+                }
+            }
+            side = 0;
+            iterations = 0u;
         }
+        // Where to evaluate: the Illinois iterate on the step, or a wanted refinement time on the
+        // interpolant that covers it.
+        var dense = *step_dense;
+        var theta = 0.0;
+        var j = 0u;
         var tr = 0.0;
         var wt = array<f32, 3>();
         var wv = array<f32, 3>();
-        for (var m = 0u; m < N_METRICS; m++) {
-            if m == j {
-                tr = w.t[m];
-                wt = w.win_t[m];
-                wv = w.win_v[m];
+        var covered = false;
+        if rooting {
+            theta = 0.5 * (ra + rb);
+            if ga != gb {
+                theta = (ra * gb - rb * ga) / (gb - ga);
             }
-        }
-        // The interpolant that covers the wanted time, the older one first.
-        var q = 2u;
-        if run.dense_valid[1] != 0u && tr >= run.dense[1].t0 && tr <= run.dense_end[1] {
-            q = 1u;
-        }
-        if run.dense_valid[0] != 0u && tr >= run.dense[0].t0 && tr <= run.dense_end[0] {
-            q = 0u;
-        }
-        if q < 2u {
-            // Chosen by comparison, as `j`.
-            var dense = run.dense[0];
-            if q == 1u {
+            if !(theta > ra && theta < rb) {
+                theta = 0.5 * (ra + rb);
+            }
+        } else {
+            let bit = firstTrailingBit(wanted);
+            wanted &= wanted - 1u;
+            j = bit & 15u;
+            var w = a;
+            if bit >= 16u {
+                w = b;
+            }
+            for (var m = 0u; m < N_METRICS; m++) {
+                if m == j {
+                    tr = w.t[m];
+                    wt = w.win_t[m];
+                    wv = w.win_v[m];
+                }
+            }
+            // The interpolant that covers the wanted time, the older one first (chosen by
+            // comparison, as `j`).
+            if run.dense_valid[0] != 0u && tr >= run.dense[0].t0 && tr <= run.dense_end[0] {
+                dense = run.dense[0];
+                covered = true;
+            } else if run.dense_valid[1] != 0u && tr >= run.dense[1].t0 && tr <= run.dense_end[1] {
                 dense = run.dense[1];
+                covered = true;
             }
-            let yr = dense_eval(&dense, (tr - dense.t0) / dense.h);
-            let fr = landing_forces(tr, yr);
-            let values = metric_values(yr, fr);
+            theta = (tr - dense.t0) / dense.h;
+        }
+        let ys = dense_eval(&dense, theta);
+        let ts = select(tr, dense.t0 + theta * dense.h, rooting);
+        // All the forces, also for a root, where Rust computes only those event_values reads
+        // (events::event_forces: the same expressions, so the event functions take the same
+        // values) and does not count the evaluation.
+        let fs = evaluate(cc, disc, ts, ys);
+        if !rooting {
+            evaluations += 1u;
+        }
+        if rooting {
+            let values = event_values(cc, disc, ys, fs);
+            var gm = 0.0;
+            for (var e = 0u; e < N_EVENTS; e++) {
+                if e == root_event {
+                    gm = values[e];
+                }
+            }
+            // The side where the event has already happened, so the caller lands just past the
+            // root, unless an iterate hits the root exactly.
+            var root = -1.0;
+            if gm == 0.0 {
+                root = theta;
+            } else {
+                if (gm > 0.0) == (gb > 0.0) {
+                    rb = theta;
+                    gb = gm;
+                    if side == 1 {
+                        ga *= 0.5;
+                    }
+                    side = 1;
+                } else {
+                    ra = theta;
+                    ga = gm;
+                    if side == -1 {
+                        gb *= 0.5;
+                    }
+                    side = -1;
+                }
+                if rb - ra < ROOT_TOL {
+                    root = rb;
+                }
+            }
+            iterations += 1u;
+            if root >= 0.0 || iterations >= 60u {
+                let found = select(rb, root, root >= 0.0);
+                for (var e = 0u; e < N_EVENTS; e++) {
+                    if e == root_event {
+                        roots[e] = found;
+                    }
+                }
+                pending &= ~(1u << root_event);
+                root_event = N_EVENTS;
+            }
+        } else if covered {
+            let values = metric_values(ys, fs);
             var v = 0.0;
             for (var m = 0u; m < N_METRICS; m++) {
                 if m == j {
@@ -188,6 +292,7 @@ fn run_refine(a: Wanted, b: Wanted) {
             peaks_refine(&peaks, j, tr, v, wt, wv);
         }
     }
+    return roots;
 }
 
 // Keep the interpolant of the (sub)step just taken, valid up to `t_end`, and the previous one.
@@ -425,6 +530,8 @@ fn simulate(landing: LandingConditions) -> CaseResult {
         // Whether this pass accepts a step (no `continue`: with it, lavapipe
         // ran some cases wrongly).
         var accept = true;
+        var g1 = g;
+        var crossed_mask = 0u;
         if !redo {
             var err = 0.0;
             if opts.method == METHOD_DOPRI5 {
@@ -447,19 +554,17 @@ fn simulate(landing: LandingConditions) -> CaseResult {
                 if opts.method == METHOD_DOPRI5 {
                     h_next = h_try * step_factor(err);
                 }
-                let g1 = event_values(cc, disc, step.y, step.f);
-                // The earliest event inside the step (2 = none, as fractions lie in [0, 1]).
-                let roots = find_event_roots(&dense, g, g1);
-                var theta_ev = 2.0;
+                g1 = event_values(cc, disc, step.y, step.f);
+                // The events that crossed inside the step (their roots are located below).
+                var directions = EVENT_DIRECTIONS;
                 for (var e = 0u; e < N_EVENTS; e++) {
-                    theta_ev = min(theta_ev, roots[e]);
+                    if crossed(directions[e], g[e], g1[e]) {
+                        crossed_mask |= 1u << e;
+                    }
                 }
-                if theta_ev <= 1.0 {
+                if crossed_mask != 0u {
                     // Redo the step up to the event, so that no stage sees past the switch or kink.
                     accept = false;
-                    event_h = theta_ev * h_try;
-                    event_theta = theta_ev;
-                    event_roots = roots;
                     h_after_event = h_next;
                 } else {
                     g = g1;
@@ -468,18 +573,35 @@ fn simulate(landing: LandingConditions) -> CaseResult {
                 }
             }
         }
+        var wanted_mid = Wanted();
+        var wanted_end = Wanted();
+        var refine = 0u;
         if accept {
             // Accept the step, or the step redone up to an event: sample its middle and its end
             // (the forces at the end are those of the step's last stage, FSAL).
             run_push_dense(dense, t + h_try);
             let ym = dense_eval(&dense, 0.5);
             let fm = landing_forces(t + 0.5 * h_try, ym);
-            let wanted_mid = run_sample(t + 0.5 * h_try, ym, fm);
+            wanted_mid = run_sample(t + 0.5 * h_try, ym, fm);
             t = select(t + h_try, run.t_edge, at_edge);
             y = step.y;
             k = step.k;
             f = step.f;
-            run_refine(wanted_mid, run_sample(t, y, f));
+            wanted_end = run_sample(t, y, f);
+            refine = wanted_bits(wanted_mid, wanted_end);
+        }
+        let roots = run_evaluations(&dense, g, g1, crossed_mask, wanted_mid, wanted_end, refine);
+        if crossed_mask != 0u {
+            // The earliest event inside the step.
+            var theta_ev = 2.0;
+            for (var e = 0u; e < N_EVENTS; e++) {
+                theta_ev = min(theta_ev, roots[e]);
+            }
+            event_h = theta_ev * h_try;
+            event_theta = theta_ev;
+            event_roots = roots;
+        }
+        if accept {
             if at_edge {
                 run_at_edge(t, f);
             }

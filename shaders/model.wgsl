@@ -406,8 +406,8 @@ fn drag_force_n(c: CaseConstants, d: Discrete, ground_force_n: f32) -> f32 {
 }
 
 // mirrors model::forces::ground_contact: (deflection, its rate, force); without `with_force`
-// (event_forces of a free strut, where no event reads the force) the tire law is not evaluated,
-// as its loops would count against lavapipe's budget at every root-finder iteration.
+// the tire law is not evaluated (Rust's event_forces of a free strut, where no event reads the
+// force; the shader's root finder evaluates every force, see run_evaluations).
 fn ground_contact(c: CaseConstants, d: Discrete, t_s: f32, z2: f32, v2: f32, with_force: bool) -> vec3<f32> {
     let v = c.forward_speed_mps;
     // Between bumps without waves the ground is level (at the datum) under every spring.

@@ -1,6 +1,6 @@
 // The Runge-Kutta steppers: mirrors src/solver/ode.rs. WGSL has no generics or closures, so the
 // vector field is always the landing's, `landing_rhs` (landing.wgsl), and the root finder is
-// written for the event functions (`find_event_roots`, events.wgsl).
+// written for the event functions (`run_evaluations`, landing.wgsl).
 
 // Dormand & Prince (1980) coefficients, as in Hairer, Norsett & Wanner, Solving ODEs I, Table 5.2.
 const C2: f32 = 1.0 / 5.0;
