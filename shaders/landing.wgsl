@@ -835,10 +835,14 @@ fn simulate_cases(@builtin(global_invocation_id) gid: vec3<u32>, @builtin(num_wo
     }
     gear = cases[i].gear;
     let needs_profile = !HAS_GROUND_PROFILE && !has_flat_ground(cases[i].landing.forward_speed_mps);
-    if (!HAS_OPTIONAL_STATES && active_states() > N_CORE_STATE) || needs_profile {
-        // A wing mode, fore-aft compliance or a ground profile needs a build with it (the host
-        // never sends one here; should it, the case goes to the CPU rather than being computed
-        // without them).
+    let needs_strut = (!HAS_METERING_PIN && gear.strut.orifice_len > 1u)
+        || (!HAS_WAHI_DISCHARGE && gear.strut.has_wahi_discharge != 0u)
+        || (!HAS_SNUBBER && gear.strut.has_snubber != 0u);
+    let needs_tire = !HAS_TIRE_TABLE && gear.tire.law == TIRE_LAW_TABLE;
+    if (!HAS_OPTIONAL_STATES && active_states() > N_CORE_STATE) || needs_profile || needs_strut || needs_tire {
+        // A wing mode, fore-aft compliance, a ground profile or a strut or tire law beyond the
+        // simplest needs a build with it (gpu::Variant; the host never sends one here; should
+        // it, the case goes to the CPU rather than being computed without them).
         var r = CaseResult();
         r.status = STATUS_NEEDS_CPU;
         results[i] = r;

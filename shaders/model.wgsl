@@ -13,7 +13,8 @@ fn net_orifice_area_m2(s_m: f32, sdot_mps: f32) -> f32 {
         return gear.strut.extension_orifice_area_m2;
     }
     let n = gear.strut.orifice_len;
-    if n == 1u || s_m <= gear.strut.orifice_stroke_m[0] {
+    // A build without metering pins (gpu::Variant) has no table to search.
+    if !HAS_METERING_PIN || n == 1u || s_m <= gear.strut.orifice_stroke_m[0] {
         return gear.strut.orifice_area_m2[0];
     }
     // The first point beyond the stroke (n = clamped beyond the table), in [1, n], by a binary
@@ -73,7 +74,7 @@ fn metering_heads(z: f32, compression: bool) -> vec2<f32> {
 fn metering_force_n(s_m: f32, sdot_mps: f32) -> f32 {
     let area = net_orifice_area_m2(s_m, sdot_mps);
     let ah = gear.strut.hydraulic_area_m2;
-    if gear.strut.has_wahi_discharge == 0u {
+    if !HAS_WAHI_DISCHARGE || gear.strut.has_wahi_discharge == 0u {
         let cd = select(gear.strut.extension_discharge_coefficient, gear.strut.discharge_coefficient, sdot_mps >= 0.0);
         let cda = cd * area;
         return gear.strut.oil_density_kg_m3 * ah * ah * ah * sdot_mps * abs(sdot_mps) / (2.0 * cda * cda);
@@ -118,7 +119,7 @@ fn snubber_force_n(sdot_mps: f32) -> f32 {
 // mirrors model::strut::hydraulic_force_n
 fn hydraulic_force_n(s_m: f32, sdot_mps: f32) -> f32 {
     let f_h1 = metering_force_n(s_m, sdot_mps);
-    if gear.strut.has_snubber != 0u {
+    if HAS_SNUBBER && gear.strut.has_snubber != 0u {
         return f_h1 + snubber_force_n(sdot_mps);
     }
     return f_h1;
@@ -207,7 +208,7 @@ fn segment_at(z_m: f32) -> u32 {
 
 // mirrors model::tire::loading_force_ln (at z_m > 0, with log2 z_m given)
 fn loading_force_ln(z_m: f32, log2_z: f32) -> f32 {
-    if gear.tire.law == TIRE_LAW_SEGMENTS {
+    if !HAS_TIRE_TABLE || gear.tire.law == TIRE_LAW_SEGMENTS {
         let i = segment_at(z_m);
         return segment_force_n(gear.tire.loading_k[i], gear.tire.loading_z0_m[i], gear.tire.loading_r[i], z_m, log2_z);
     }

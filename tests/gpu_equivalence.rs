@@ -18,7 +18,7 @@ use touchdown::campaign::{Campaign, Overrides, RunOptions, Shard, run_campaign};
 use touchdown::engine::{CaseInput, CpuEngine, Engine};
 use touchdown::fatigue::spectrum::Bin;
 use touchdown::fatigue::{FORCES, RangeMeanMatrix, counting_sequence, gag_states, static_weight_n};
-use touchdown::gpu::GpuEngine;
+use touchdown::gpu::{GpuEngine, Variant};
 use touchdown::model::ground::{Bump, ContourShape, Wave};
 use touchdown::model::params::{ForeAft, GearParams, LandingConditions, OrificeTable, TireLaw, WingMode};
 use touchdown::shipped;
@@ -701,6 +701,40 @@ fn mixed_batch_runs_each_case_in_its_variant() {
     // The wing mode and the bump change the results: the kinds are not the same cases.
     assert!((0..core.len()).all(|i| a[i].peak_wing_force_n != b[i].peak_wing_force_n));
     assert!((0..core.len()).all(|i| c[i].crossing.is_some() && a[i].crossing.is_none()));
+    assert_eq!(gpu.cases_recomputed_on_cpu(), 0, "cases handed back to the CPU");
+}
+
+/// The strut's and the tire's laws beyond the simplest have builds of their own (`gpu::Variant`):
+/// a batch that mixes the NACA 1154 gear (constant orifice, power-law tire), metering pins, tire
+/// tables and Wahi's strut (its discharge coefficient, pin and snubber) gives every case the
+/// result of a batch of its own kind, bit for bit, in its place, and none is handed back for want
+/// of its build.
+#[test]
+fn strut_and_tire_laws_run_in_their_builds() {
+    let Some(mut gpu) = gpu_or_skip() else { return };
+    let of_family = |f: u64| -> Vec<CaseInput> { (0..16).map(|i| case(9 * i + f)).collect() };
+    let plain = of_family(0);
+    let pins = of_family(5);
+    let tables = of_family(8);
+    let wahi: Vec<CaseInput> = plain
+        .iter()
+        .map(|c| CaseInput { gear: base("wahi-example"), ..*c })
+        .collect();
+    let kinds = [&plain, &pins, &tables, &wahi];
+    let variants: Vec<Variant> = kinds.iter().map(|k| Variant::for_case(&k[0])).collect();
+    assert_eq!(variants[0], Variant::PLAIN);
+    for (a, va) in variants.iter().enumerate() {
+        assert!(kinds[a].iter().all(|c| Variant::for_case(c) == *va), "kind {a} is one build");
+        assert!(variants[a + 1..].iter().all(|vb| vb != va), "kinds {a} and later share a build");
+    }
+    let alone: Vec<Vec<_>> = kinds.iter().map(|k| gpu.run_batch(k)).collect();
+    let mixed: Vec<CaseInput> = (0..plain.len()).flat_map(|i| kinds.map(|k| k[i])).collect();
+    let m = gpu.run_batch(&mixed);
+    for i in 0..plain.len() {
+        for (kind, results) in alone.iter().enumerate() {
+            assert!(m[kinds.len() * i + kind] == results[i], "case {i} of kind {kind}");
+        }
+    }
     assert_eq!(gpu.cases_recomputed_on_cpu(), 0, "cases handed back to the CPU");
 }
 

@@ -229,7 +229,7 @@ impl GpuRunner {
         self.device.poll(wgpu::PollType::Poll).map_err(|e| GpuError::Lost(e.to_string()))?;
         self.check()?;
         // The cases of each build, in input order.
-        let mut groups: [Vec<usize>; Variant::ALL.len()] = Default::default();
+        let mut groups: [Vec<usize>; Variant::ALL.len()] = std::array::from_fn(|_| Vec::new());
         for (i, case) in cases.iter().enumerate() {
             groups[Variant::for_case(case).index()].push(i);
         }

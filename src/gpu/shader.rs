@@ -7,7 +7,7 @@ use super::layout::{
     TIRE_LAW_TABLE,
 };
 use crate::model::ground::{MAX_BUMPS, MAX_CONTOUR_POINTS, MAX_WAVES, N_SPRINGS};
-use crate::model::params::{MAX_PIN_POINTS, MAX_TIRE_SEGMENTS, MAX_TIRE_TABLE};
+use crate::model::params::{MAX_PIN_POINTS, MAX_TIRE_SEGMENTS, MAX_TIRE_TABLE, TireLaw};
 use crate::model::state::{N_CORE_STATE, N_STATE, has_optional_states, ix};
 use crate::model::strut::{END_STOP_DAMPING_RAMP, LAMINAR_FANNING_RE, MERRITT_SWITCH, MIN_AIR_VOLUME_RATIO};
 use crate::solver::Status;
@@ -40,12 +40,15 @@ const _: () = assert!(metric::SPRING_BACK_FORCE == 10 && metric::WING_FORCE == 1
 ///
 /// lavapipe (and any SIMD-style driver) runs both sides of a branch its lanes disagree on, and
 /// on lavapipe every branch: code a case never needs still costs it time unless the build
-/// leaves it out. Two parts are worth a build of their own:
+/// leaves it out. The parts worth a build of their own:
 /// - the optional state variables (a wing mode, fore-aft compliance) nearly double the state, and
 ///   every stage of a step, the dense output and the error norm carry it: with them every case
 ///   ran 3 times slower;
 /// - a ground profile (bumps, cables, waves under a rolling tire): its elevation, edges and
-///   footprint springs cost a flat-ground case about a quarter of its time.
+///   footprint springs cost a flat-ground case about a quarter of its time;
+/// - the strut's and the tire's laws beyond the simplest (a metering pin's table, Wahi's
+///   discharge coefficient, a snubber, a tabulated tire): left out together, the NACA 1154
+///   gear's cases (a constant orifice and power-law tire segments) ran 25 % faster.
 ///
 /// A build without a part hands back a case that needs it (`STATUS_NEEDS_CPU`) rather than
 /// computing it without; the host sends each case to the build that has its parts
@@ -56,31 +59,69 @@ pub struct Variant {
     pub optional_states: bool,
     /// The ground may have a profile under the tire.
     pub ground_profile: bool,
+    /// The net orifice area may be a metering pin's table over the stroke.
+    pub metering_pin: bool,
+    /// The metering orifice may have Wahi's discharge coefficient.
+    pub wahi_discharge: bool,
+    /// The strut may have a snubber.
+    pub snubber: bool,
+    /// The tire's loading curve may be a table.
+    pub tire_table: bool,
 }
 
-impl Variant {
-    /// Every build.
-    pub const ALL: [Variant; 4] = [
-        Variant { optional_states: false, ground_profile: false },
-        Variant { optional_states: false, ground_profile: true },
-        Variant { optional_states: true, ground_profile: false },
-        Variant { optional_states: true, ground_profile: true },
-    ];
+/// Number of parts a build may have or leave out (the fields of `Variant`).
+const N_PARTS: usize = 6;
 
-    /// The build without either part: a landing on level ground, as nearly every campaign's.
-    pub const PLAIN: Variant = Variant::ALL[0];
+impl Variant {
+    /// Every build, by `index`.
+    pub const ALL: [Variant; 1 << N_PARTS] = {
+        let mut all = [Variant::PLAIN; 1 << N_PARTS];
+        let mut i = 0;
+        while i < all.len() {
+            all[i] = Variant {
+                optional_states: i & 1 != 0,
+                ground_profile: i & 2 != 0,
+                metering_pin: i & 4 != 0,
+                wahi_discharge: i & 8 != 0,
+                snubber: i & 16 != 0,
+                tire_table: i & 32 != 0,
+            };
+            i += 1;
+        }
+        all
+    };
+
+    /// The build without any of the parts: a landing on level ground of a gear with a constant
+    /// orifice and power-law tire segments, as the NACA 1154 gear's.
+    pub const PLAIN: Variant = Variant {
+        optional_states: false,
+        ground_profile: false,
+        metering_pin: false,
+        wahi_discharge: false,
+        snubber: false,
+        tire_table: false,
+    };
 
     /// The variant that computes `case`.
     pub fn for_case(case: &crate::engine::CaseInput) -> Self {
+        let g = &case.gear;
         Variant {
-            optional_states: has_optional_states(&case.gear),
-            ground_profile: !case.gear.ground.is_flat(case.landing.forward_speed_mps),
+            optional_states: has_optional_states(g),
+            ground_profile: !g.ground.is_flat(case.landing.forward_speed_mps),
+            metering_pin: g.strut.orifice.len > 1,
+            wahi_discharge: g.strut.wahi_discharge.is_some(),
+            snubber: g.strut.snubber.is_some(),
+            tire_table: matches!(g.tire.law, TireLaw::Table { .. }),
         }
     }
 
     /// Its place in `ALL`.
     pub fn index(self) -> usize {
-        usize::from(self.optional_states) * 2 + usize::from(self.ground_profile)
+        [self.optional_states, self.ground_profile, self.metering_pin, self.wahi_discharge, self.snubber, self.tire_table]
+            .iter()
+            .enumerate()
+            .map(|(bit, &on)| usize::from(on) << bit)
+            .sum()
     }
 
     /// Number of state variables in this variant's `State`.
@@ -209,6 +250,10 @@ pub fn shader_source(variant: Variant) -> String {
         .expect("String");
     writeln!(s, "const HAS_OPTIONAL_STATES: bool = {};", variant.optional_states).expect("String");
     writeln!(s, "const HAS_GROUND_PROFILE: bool = {};", variant.ground_profile).expect("String");
+    writeln!(s, "const HAS_METERING_PIN: bool = {};", variant.metering_pin).expect("String");
+    writeln!(s, "const HAS_WAHI_DISCHARGE: bool = {};", variant.wahi_discharge).expect("String");
+    writeln!(s, "const HAS_SNUBBER: bool = {};", variant.snubber).expect("String");
+    writeln!(s, "const HAS_TIRE_TABLE: bool = {};", variant.tire_table).expect("String");
     writeln!(s, "const G: f32 = {G:?};").expect("String");
     writeln!(s, "const MIN_AIR_VOLUME_RATIO: f32 = {MIN_AIR_VOLUME_RATIO:?};").expect("String");
     writeln!(s, "const TURNING_GATE_W: f32 = {TURNING_GATE_W:?};").expect("String");
