@@ -23,7 +23,7 @@ use touchdown::model::ground::{Bump, ContourShape, Wave};
 use touchdown::model::params::{ForeAft, GearParams, LandingConditions, OrificeTable, TireLaw, WingMode};
 use touchdown::shipped;
 use touchdown::solver::turning::{TURNING_GATE_W, TurningPoints, turning_points};
-use touchdown::solver::{Outcome, SolverOptions};
+use touchdown::solver::{Method, Outcome, SolverOptions};
 
 fn gpu_required() -> bool {
     std::env::var("CI").is_ok_and(|v| v == "true") || std::env::var("TOUCHDOWN_REQUIRE_GPU").is_ok_and(|v| v == "1")
@@ -736,6 +736,34 @@ fn strut_and_tire_laws_run_in_their_builds() {
         }
     }
     assert_eq!(gpu.cases_recomputed_on_cpu(), 0, "cases handed back to the CPU");
+}
+
+/// The shader's fixed-step RK4 (the report's own method, `Method::Rk4`): the stage loop's rows for
+/// RK4 against the f64 path over NACA 1154 drops of the first family, at a step of 0.1 ms. Both
+/// take the same steps, so only f32 rounding parts them: the statuses agree and the peaks lie
+/// within 2e-5 (measured: 3.7e-6; a stage weight of 0.4 for 0.5 parts them by 1.7e-4).
+#[test]
+fn gpu_rk4_matches_cpu_reference() {
+    let opts = SolverOptions { method: Method::Rk4 { dt_s: 1e-4 }, ..SolverOptions::default() };
+    let Ok(mut gpu) = GpuEngine::new(None, opts) else {
+        assert!(!gpu_required(), "no usable GPU adapter");
+        return;
+    };
+    let cases: Vec<CaseInput> = (0..32).map(|i| case(9 * i)).collect();
+    let cpu = CpuEngine { opts }.run_batch(&cases);
+    let out = gpu.run_batch(&cases);
+    assert_eq!(gpu.cases_recomputed_on_cpu(), 0, "the GPU path fell back: {:?}", gpu.failure());
+    for (i, (c, g)) in cpu.iter().zip(&out).enumerate() {
+        assert_eq!(c.status, g.status, "case {i}");
+        for (name, a, b) in [
+            ("peak ground force", c.peak_ground_force_n, g.peak_ground_force_n),
+            ("peak strut force", c.peak_strut_force_n, g.peak_strut_force_n),
+            ("max stroke", c.max_stroke_m, g.max_stroke_m),
+            ("peak upper acceleration", c.peak_upper_accel_g, g.peak_upper_accel_g),
+        ] {
+            assert!((a - b).abs() <= 2e-5 * a.abs(), "case {i}: {name} {a} (CPU) against {b} (GPU)");
+        }
+    }
 }
 
 /// Arresting cables (seed 003): the shipped `a3j1` gear over the report's run matrix (sink

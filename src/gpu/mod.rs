@@ -2,7 +2,8 @@
 //! (`shaders/`), one case per invocation, run through wgpu on a hardware GPU or headless on a
 //! software adapter (lavapipe), in f32.
 //!
-//! `layout` holds the structs shared with the shader, `shader` assembles its source, `context`
+//! `layout` holds the structs shared with the shader, `shader` assembles its source (`unroll`
+//! writes its loops of fixed trip count out for drivers that do not unroll them), `context`
 //! finds adapters and opens a device, `runner` uploads, dispatches and reads back batches, and
 //! `engine` puts it behind `engine::Engine` with the CPU path as the fallback.
 
