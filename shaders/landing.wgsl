@@ -104,14 +104,14 @@ var<private> ground_turning: TurningRecorder;
 var<private> strut_turning: TurningRecorder;
 
 // The refinements a sample wants (times, negative for none) and the windows they refine: the
-// shader refines the two samples of a step after both are pushed (see run_refine).
+// shader refines the two samples of a step after both are pushed (see run_evaluations).
 struct Wanted {
     t: Metrics,
     win_t: array<array<f32, 3>, N_METRICS>,
     win_v: array<array<f32, 3>, N_METRICS>,
 }
 
-// mirrors Run::sample, up to the refinements (run_refine)
+// mirrors Run::sample, up to the refinements (run_evaluations)
 fn run_sample(t: f32, y: State, f: Forces) -> Wanted {
     turning_sample(&ground_turning, f.ground_force_n);
     turning_sample(&strut_turning, f.strut_force_n);

@@ -99,7 +99,7 @@ fn peaks_push(p: ptr<private, PeakTracker>, t: f32, values: Metrics) -> Metrics 
 }
 
 // mirrors solver::peaks::PeakTracker::refine, with metric j's window `wt`, `wv` as its sample
-// left it (see run_refine). `j` may differ between lanes, so metric j's best value is read and
+// left it (see run_evaluations). `j` may differ between lanes, so metric j's best value is read and
 // written by comparing it with each metric (src/gpu/unroll.rs writes those loops out): an array
 // indexed by it would be read lane by lane.
 fn peaks_refine(p: ptr<private, PeakTracker>, j: u32, t: f32, v: f32, wt: array<f32, 3>, wv: array<f32, 3>) {
