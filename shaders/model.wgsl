@@ -18,8 +18,8 @@ fn net_orifice_area_m2(s_m: f32, sdot_mps: f32) -> f32 {
         return gear.strut.orifice_area_m2[0];
     }
     // The first point beyond the stroke (n = clamped beyond the table), in [1, n], by a binary
-    // search of fixed count: lavapipe counts every pass of a loop it does not unroll against its
-    // budget per invocation, and a scan of the table ran at every evaluation.
+    // search of fixed count (written out by src/gpu/unroll.rs): a scan of the table would take
+    // a pass per point at every evaluation.
     var lo = 1u;
     var hi = n;
     for (var it = 0u; it < PIN_SEARCH_PASSES; it++) {
@@ -194,8 +194,8 @@ fn loading_force_n(z_m: f32) -> f32 {
     return loading_force_ln(z_m, log2(z_m));
 }
 
-// mirrors model::tire::segment_at: the loading segment in force at z_m, by a fixed-count loop
-// (lavapipe counts every pass of a runtime loop against a limit per invocation).
+// mirrors model::tire::segment_at: the loading segment in force at z_m, by a loop of fixed count
+// (written out by src/gpu/unroll.rs; a runtime loop's passes count against lavapipe's budget).
 fn segment_at(z_m: f32) -> u32 {
     var i = 0u;
     for (var k = 1u; k < MAX_TIRE_SEGMENTS; k++) {

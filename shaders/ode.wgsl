@@ -42,10 +42,9 @@ const D5: f32 = 701980252875.0 / 199316789632.0;
 const D6: f32 = -1453857185.0 / 822651844.0;
 const D7: f32 = 69997945.0 / 29380423.0;
 
-// Loops over the state have a fixed trip count, N_STATE, so that lavapipe can unroll them: it ends
-// every loop of an invocation after 65,535 passes in all, and only unrolled loops do not count.
-// The 9 of a build without the optional states are unrolled; for the 16 of the others it is not
-// known.
+// Loops over the state have a fixed trip count, N_STATE: src/gpu/unroll.rs writes them out, so
+// that their arrays stay in registers and their passes do not count against lavapipe's budget of
+// 65,535 loop passes per invocation.
 
 // mirrors solver::ode::Dense
 struct Dense {

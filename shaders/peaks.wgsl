@@ -47,9 +47,9 @@ fn peaks_new() -> PeakTracker {
 
 // The metric loop of `peaks_push` runs as two loops of fixed trip count: the metrics below
 // METRIC_LOOP_SPLIT, and the airframe ones (spring-back, wing force), only for a gear with the
-// optional states (lavapipe counts the passes of loops it does not unroll against the
-// invocation's budget: measured, tracking them for every gear handed back a third of the
-// metering-pin cases). Checked against solver::peaks::metric by src/gpu/shader.rs.
+// optional states, so that a build without them leaves their code out (made when the loops still
+// counted against lavapipe's loop budget: tracking them for every gear then handed back a third
+// of the metering-pin cases). Checked against solver::peaks::metric by src/gpu/shader.rs.
 const METRIC_LOOP_SPLIT: u32 = 10u;
 
 // The body of PeakTracker::push for metric j: its wanted refinement time, or -1.

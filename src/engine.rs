@@ -90,8 +90,10 @@ pub fn select(device: DeviceArg, adapter: Option<&str>, opts: SolverOptions) -> 
             Ok(Selected { note: described(&e), engine: Box::new(e) })
         }
         // A hardware GPU if there is one. A software adapter is not chosen by `auto`: on the
-        // development machine lavapipe ran the GPU path at 5,300 cases/s against the CPU
-        // path's 19,800 (`touchdown bench`); `--device gpu` runs it on request.
+        // development machine lavapipe runs the Monte Carlo campaign's 200,000 cases in 15.6 s
+        // against the CPU path's 10.7 s (it shares the two cores with the sampling and the
+        // output; `touchdown bench`, the integration alone, has lavapipe slightly ahead);
+        // `--device gpu` runs it on request.
         DeviceArg::Auto => {
             let hardware = crate::gpu::context::adapters(&crate::gpu::context::instance())
                 .into_iter()

@@ -243,9 +243,8 @@ pub fn shader_source(variant: Variant) -> String {
     }
     let dirs: Vec<String> = DIRECTIONS.iter().map(|d| format!("{}u", direction_code(*d))).collect();
     writeln!(s, "const EVENT_DIRECTIONS = array<u32, {N_EVENTS}>({});", dirs.join(", ")).expect("String");
-    // Every event function inactive (1), written out: a loop of N_EVENTS passes in
-    // `event_values`, which the root finder calls at every iteration, would count against
-    // lavapipe's loop budget once N_EVENTS is too large for the driver to unroll it.
+    // Every event function inactive (1): where `event_values` starts, as a constant rather than
+    // a loop of N_EVENTS passes.
     writeln!(s, "const INACTIVE_EVENTS = array<f32, {N_EVENTS}>({});", vec!["1.0"; N_EVENTS].join(", "))
         .expect("String");
     writeln!(s, "const HAS_OPTIONAL_STATES: bool = {};", variant.optional_states).expect("String");
