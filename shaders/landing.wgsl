@@ -349,9 +349,9 @@ struct Step {
     err: State,
 }
 
-// mirrors solver::landing::take_step. A flight's one evaluation, at its end, is the stage
-// loop's (rk_stages): lavapipe runs every branch its lanes reach, taken or not, so an evaluation
-// of its own in the flight branch would cost every step of every case.
+// mirrors solver::landing::take_step. A flight's one evaluation, at its end, is the stages'
+// (rk_stages): lavapipe runs every branch its lanes reach, taken or not, so an evaluation of its
+// own in the flight branch would cost every step of every case.
 fn take_step(t: f32, y: State, k: State, h: f32, flight: bool) -> Step {
     var s = Step();
     var y_flight = y;

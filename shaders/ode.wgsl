@@ -91,12 +91,13 @@ struct Dopri5Step {
 // evaluations (the first is `k1`, given; the last is at the new point, FSAL), or ode::rk4_step's
 // four followed by the evaluation at the new point that solver::landing::take_step makes (or a
 // flight's one evaluation, at its end).
-// One loop instead of the stages written out, because drivers inline every call and a single
-// call site of `landing_rhs` keeps the shader small enough to compile quickly; the arithmetic
-// is the same, term by term (a zero weight adds an exact 0). The loop's stage number is the same
-// in every lane, but a driver cannot know it: an array indexed by it would be read and written
-// lane by lane, so the stage's row of weights is chosen by `stage_row` and its derivative is
-// stored by comparing the stage numbers (src/gpu/unroll.rs writes those loops out).
+// Six stages for every method, written out by src/gpu/unroll.rs: lavapipe runs every pass of a
+// loop that any lane needs, and a loop over a stage number it cannot know would read and write
+// the stages' derivatives lane by lane, or blend them all at every pass. Written out, each stage
+// has its own weights, known when the shader is compiled, and zero weights fold away. RK4's
+// stages past its last (and a flight's past its one) repeat that last evaluation, at the same
+// point, so the last stage's results are the method's; only the method's own evaluations are
+// counted.
 struct Stages {
     k: array<State, 7>,
     y: State,
@@ -105,7 +106,7 @@ struct Stages {
 }
 
 // Row `s` of the method's tableau: the weights of the stages' derivatives in the stage's input,
-// then its time as a fraction of the step.
+// then its time as a fraction of the step. RK4's rows from 4 on are its new point.
 fn stage_row(method: u32, s: u32) -> array<f32, 7> {
     var r = array<f32, 7>(0.0, 0.0, 0.0, 0.0, 0.0, 0.0, 1.0);
     if method == METHOD_DOPRI5 {
@@ -119,17 +120,16 @@ fn stage_row(method: u32, s: u32) -> array<f32, 7> {
         if s == 1u { r = array<f32, 7>(0.5, 0.0, 0.0, 0.0, 0.0, 0.0, 0.5); }
         if s == 2u { r = array<f32, 7>(0.0, 0.5, 0.0, 0.0, 0.0, 0.0, 0.5); }
         if s == 3u { r = array<f32, 7>(0.0, 0.0, 1.0, 0.0, 0.0, 0.0, 1.0); }
-        if s == 4u { r = array<f32, 7>(1.0 / 6.0, 2.0 / 6.0, 2.0 / 6.0, 1.0 / 6.0, 0.0, 0.0, 1.0); }
+        if s >= 4u { r = array<f32, 7>(1.0 / 6.0, 2.0 / 6.0, 2.0 / 6.0, 1.0 / 6.0, 0.0, 0.0, 1.0); }
     }
     return r;
 }
 
 // A flight (solver::landing::take_step) is one stage: its exact end `y_flight`, evaluated.
 fn rk_stages(t0: f32, y0: State, k1: State, h: f32, method: u32, flight: bool, y_flight: State) -> Stages {
-    let last = select(select(4u, 6u, method == METHOD_DOPRI5), 1u, flight);
     var st = Stages();
     st.k[0] = k1;
-    for (var s = 1u; s <= last; s++) {
+    for (var s = 1u; s < 7u; s++) {
         var row = stage_row(method, s);
         for (var i = 0u; i < N_STATE; i++) {
             var sum = 0.0;
@@ -142,13 +142,11 @@ fn rk_stages(t0: f32, y0: State, k1: State, h: f32, method: u32, flight: bool, y
             st.y = y_flight;
             row[6] = 1.0;
         }
-        st.k_end = landing_rhs(t0 + row[6] * h, st.y);
-        for (var j = 1u; j < 7u; j++) {
-            if j == s {
-                st.k[j] = st.k_end;
-            }
-        }
+        last = evaluate(cc, disc, t0 + row[6] * h, st.y);
+        st.k_end = derivative(cc, st.y, last);
+        st.k[s] = st.k_end;
     }
+    evaluations += select(select(4u, 6u, method == METHOD_DOPRI5), 1u, flight);
     return st;
 }
 
