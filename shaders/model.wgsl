@@ -172,18 +172,48 @@ fn end_stop_force_n(s_m: f32, sdot_mps: f32) -> f32 {
 
 // ---- src/model/tire.rs -----------------------------------------------------------------------
 
-// mirrors model::tire::segment_force_n (a segment is passed as its three numbers); `log2_z` is
-// log2(z_m), shared by the segments of one evaluation, as ln z on the CPU
-fn segment_force_n(k: f32, z0_m: f32, r: f32, z_m: f32, log2_z: f32) -> f32 {
-    let x = z_m - z0_m;
+// The tire's forces are built from terms k 2^e (a segment's k (z - z0)^r, the steep regime's
+// F_max (z/x_max)^r3), each with its base-2 logarithm: tire_force_n compares the terms by their
+// logarithms, as Rust does for segments from zero deflection, and raises only the one that
+// gives the force. lavapipe runs every branch of every lane, so the term-by-term powers of
+// Rust's other branches (three transcendental functions each, a fifth of an evaluation's code
+// each) would cost every evaluation of every gear; as terms, an evaluation takes one logarithm
+// per segment and one exponential.
+
+// A loading or unloading segment (model::params::TireSegment) with log2 k.
+struct TireSegment {
+    k: f32,
+    log2_k: f32,
+    z0_m: f32,
+    r: f32,
+}
+
+// A force `coefficient` 2^`exponent` and its base-2 logarithm (no force: coefficient 0).
+struct TireTerm {
+    coefficient: f32,
+    exponent: f32,
+    log2_force: f32,
+}
+
+// The logarithm of no force: below every other.
+const NO_FORCE_LOG2: f32 = -3.4028235e38;
+
+// mirrors model::tire::segment_force_n, as a term; `log2_z` is log2(z_m), which the segments
+// from zero deflection share (as ln z on the CPU). k (z - z0) of a linear segment is the same
+// term with r = 1.
+fn segment_term(seg: TireSegment, z_m: f32, log2_z: f32) -> TireTerm {
+    let x = z_m - seg.z0_m;
+    let log2_x = select(log2(max(x, 1.17549435e-38)), log2_z, seg.z0_m == 0.0);
     if x <= 0.0 {
-        return 0.0;
-    } else if r == 1.0 {
-        return k * x;
-    } else if z0_m == 0.0 {
-        return k * exp2(r * log2_z);
+        return TireTerm(0.0, 0.0, NO_FORCE_LOG2);
     }
-    return k * pow(x, r);
+    let e = seg.r * log2_x;
+    return TireTerm(seg.k, e, seg.log2_k + e);
+}
+
+// The force of a term.
+fn term_force_n(t: TireTerm) -> f32 {
+    return t.coefficient * exp2(t.exponent);
 }
 
 // mirrors model::tire::loading_force_n
@@ -194,23 +224,23 @@ fn loading_force_n(z_m: f32) -> f32 {
     return loading_force_ln(z_m, log2(z_m));
 }
 
-// mirrors model::tire::segment_at: the loading segment in force at z_m, by a loop of fixed count
-// (written out by src/gpu/unroll.rs; a runtime loop's passes count against lavapipe's budget).
-fn segment_at(z_m: f32) -> u32 {
-    var i = 0u;
+// mirrors model::tire::segment_at, returning the segment itself (Rust's loading[segment_at(..)]).
+// The segments are read at constant indices, by a loop of fixed count (written out by
+// src/gpu/unroll.rs): an index that differs between lanes would be read lane by lane.
+fn loading_segment_at(z_m: f32) -> TireSegment {
+    var seg = TireSegment(gear.tire.loading_k[0], gear.tire.loading_log2_k[0], gear.tire.loading_z0_m[0], gear.tire.loading_r[0]);
     for (var k = 1u; k < MAX_TIRE_SEGMENTS; k++) {
         if k < gear.tire.segment_len && z_m >= gear.tire.breaks_m[k] {
-            i = k;
+            seg = TireSegment(gear.tire.loading_k[k], gear.tire.loading_log2_k[k], gear.tire.loading_z0_m[k], gear.tire.loading_r[k]);
         }
     }
-    return i;
+    return seg;
 }
 
 // mirrors model::tire::loading_force_ln (at z_m > 0, with log2 z_m given)
 fn loading_force_ln(z_m: f32, log2_z: f32) -> f32 {
     if !HAS_TIRE_TABLE || gear.tire.law == TIRE_LAW_SEGMENTS {
-        let i = segment_at(z_m);
-        return segment_force_n(gear.tire.loading_k[i], gear.tire.loading_z0_m[i], gear.tire.loading_r[i], z_m, log2_z);
+        return term_force_n(segment_term(loading_segment_at(z_m), z_m, log2_z));
     }
     let n = gear.tire.table_len;
     // The first point at or beyond z, at least 1 and at most n - 1 (the last segment is
@@ -247,54 +277,44 @@ fn tire_memory_at(x_m: f32) -> TireMemory {
     return TireMemory(x_m, force_n, log2(x_m), log2(force_n));
 }
 
-// mirrors model::tire::steep_force_n
-fn steep_force_n(z_m: f32, mem: TireMemory) -> f32 {
-    return mem.force_n * exp2(gear.tire.first_unloading_exponent * log2(z_m / mem.deflection_m));
+// mirrors model::tire::steep_force_n, as a term: F_max 2^(r3 log2(z / x_max)). Its logarithm, to
+// compare by, takes the difference of the two logarithms; the force takes the ratio's, which
+// near the largest deflection (z / x_max near 1) keeps the digits that the difference of two
+// nearly equal logarithms loses (r3 amplifies them: with the difference, a reversal near the
+// fatigue gate came out differently on a rough runway).
+fn steep_term(mem: TireMemory, z_m: f32, log2_z: f32) -> TireTerm {
+    let r3 = gear.tire.first_unloading_exponent;
+    return TireTerm(mem.force_n, r3 * log2(z_m / mem.deflection_m), mem.log2_force + r3 * (log2_z - mem.log2_deflection));
 }
 
-// mirrors model::tire::tire_force_n
+// mirrors model::tire::tire_force_n: min(F_load, max(steep regime, unloading segments)) below
+// the largest deflection, every gear by the terms' logarithms (Rust: those of segments from zero
+// deflection; term by term otherwise, the same curve up to rounding).
 fn tire_force_n(z_m: f32, mem: TireMemory) -> f32 {
     if z_m <= 0.0 {
         return 0.0;
     }
     let log2_z = log2(z_m);
-    if !is_hysteretic() || z_m >= mem.deflection_m {
+    if HAS_TIRE_TABLE && gear.tire.law != TIRE_LAW_SEGMENTS {
         return loading_force_ln(z_m, log2_z);
     }
-    let i = segment_at(z_m);
-    var from_zero = gear.tire.loading_z0_m[i] == 0.0;
-    for (var j = 0u; j < MAX_TIRE_SEGMENTS; j++) {
-        if j < gear.tire.unloading_len {
-            from_zero = from_zero && gear.tire.unloading_z0_m[j] == 0.0;
-        }
-    }
-    if from_zero {
-        // The unloading term with the largest logarithm (MAX_TIRE_SEGMENTS: the steep regime),
-        // then the smaller of it and the loading curve.
-        var log2_unload = mem.log2_force + gear.tire.first_unloading_exponent * (log2_z - mem.log2_deflection);
-        var unload = MAX_TIRE_SEGMENTS;
+    var t = segment_term(loading_segment_at(z_m), z_m, log2_z);
+    if is_hysteretic() && z_m < mem.deflection_m {
+        // The unloading term with the largest logarithm (the steep regime first), then the
+        // smaller of it and the loading curve.
+        var unload = steep_term(mem, z_m, log2_z);
         for (var j = 0u; j < MAX_TIRE_SEGMENTS; j++) {
-            let log2_f = gear.tire.unloading_log2_k[j] + gear.tire.unloading_r[j] * log2_z;
-            if j < gear.tire.unloading_len && log2_f > log2_unload {
-                log2_unload = log2_f;
-                unload = j;
+            let seg = TireSegment(gear.tire.unloading_k[j], gear.tire.unloading_log2_k[j], gear.tire.unloading_z0_m[j], gear.tire.unloading_r[j]);
+            let u = segment_term(seg, z_m, log2_z);
+            if j < gear.tire.unloading_len && u.log2_force > unload.log2_force {
+                unload = u;
             }
         }
-        if gear.tire.loading_log2_k[i] + gear.tire.loading_r[i] * log2_z <= log2_unload {
-            return segment_force_n(gear.tire.loading_k[i], gear.tire.loading_z0_m[i], gear.tire.loading_r[i], z_m, log2_z);
-        }
-        if unload < MAX_TIRE_SEGMENTS {
-            return segment_force_n(gear.tire.unloading_k[unload], gear.tire.unloading_z0_m[unload], gear.tire.unloading_r[unload], z_m, log2_z);
-        }
-        return steep_force_n(z_m, mem);
-    }
-    var f_unload = steep_force_n(z_m, mem);
-    for (var j = 0u; j < MAX_TIRE_SEGMENTS; j++) {
-        if j < gear.tire.unloading_len {
-            f_unload = max(f_unload, segment_force_n(gear.tire.unloading_k[j], gear.tire.unloading_z0_m[j], gear.tire.unloading_r[j], z_m, log2_z));
+        if unload.log2_force < t.log2_force {
+            t = unload;
         }
     }
-    return min(segment_force_n(gear.tire.loading_k[i], gear.tire.loading_z0_m[i], gear.tire.loading_r[i], z_m, log2_z), f_unload);
+    return term_force_n(t);
 }
 
 // mirrors model::tire::is_hysteretic
