@@ -103,16 +103,19 @@ var<private> peaks: PeakTracker;
 var<private> ground_turning: TurningRecorder;
 var<private> strut_turning: TurningRecorder;
 
-// The refinements a sample wants (times, negative for none) and the windows they refine: the
-// shader refines the two samples of a step after both are pushed (see run_evaluations).
-struct Wanted {
-    t: Metrics,
-    win_t: array<array<f32, 3>, N_METRICS>,
-    win_v: array<array<f32, 3>, N_METRICS>,
+// The shader refines the two samples of a step after both are pushed (see run_evaluations). The
+// end sample's refinements use the tracker's windows; the middle's, the windows before the end
+// sample moved them, which differ only by the oldest point each: kept here by run_sample.
+struct Oldest {
+    t: f32,
+    v: Metrics,
 }
 
-// mirrors Run::sample, up to the refinements (run_evaluations)
-fn run_sample(t: f32, y: State, f: Forces) -> Wanted {
+var<private> mid_oldest: Oldest;
+
+// mirrors Run::sample, up to the refinements (run_evaluations): the refinement times its
+// sample wants (negative for none)
+fn run_sample(t: f32, y: State, f: Forces) -> Metrics {
     turning_sample(&ground_turning, f.ground_force_n);
     turning_sample(&strut_turning, f.strut_force_n);
     // The energy absorbed up to the largest stroke (see Run::sample).
@@ -120,19 +123,18 @@ fn run_sample(t: f32, y: State, f: Forces) -> Wanted {
         run.max_sampled_stroke_m = f.stroke_m;
         run.axial_work_at_max_stroke_j = y[IX_W_AXIAL];
     }
-    let want = peaks_push(&peaks, t, metric_values(y, f));
-    return Wanted(want, peaks.win_t, peaks.win_v);
+    return peaks_push(&peaks, t, metric_values(y, f));
 }
 
 // The refinements a step's two samples want (`a` the middle's, `b` the end's): `a`'s in the low
 // bits and `b`'s from bit 16.
-fn wanted_bits(a: Wanted, b: Wanted) -> u32 {
+fn wanted_bits(a: Metrics, b: Metrics) -> u32 {
     var bits = 0u;
     for (var j = 0u; j < N_METRICS; j++) {
-        if a.t[j] >= 0.0 {
+        if a[j] >= 0.0 {
             bits |= 1u << j;
         }
-        if b.t[j] >= 0.0 {
+        if b[j] >= 0.0 {
             bits |= 1u << (j + 16u);
         }
     }
@@ -151,7 +153,7 @@ fn wanted_bits(a: Wanted, b: Wanted) -> u32 {
 // raised differs from Rust's, and their maximum does not depend on it. Event and metric indices
 // may differ between lanes, so arrays are read and written at them by comparison (see
 // peaks_refine).
-fn run_evaluations(step_dense: ptr<function, Dense>, g: Events, g1: Events, crossed: u32, a: Wanted, b: Wanted, refine: u32) -> Events {
+fn run_evaluations(step_dense: ptr<function, Dense>, g: Events, g1: Events, crossed: u32, a: Metrics, b: Metrics, refine: u32) -> Events {
     var roots = Events();
     for (var e = 0u; e < N_EVENTS; e++) {
         roots[e] = 2.0;
@@ -206,16 +208,19 @@ fn run_evaluations(step_dense: ptr<function, Dense>, g: Events, g1: Events, cros
             let bit = firstTrailingBit(wanted);
             wanted &= wanted - 1u;
             j = bit & 15u;
-            var w = a;
-            if bit >= 16u {
-                w = b;
-            }
+            let middle = bit < 16u;
+            var oldest_v = 0.0;
             for (var m = 0u; m < N_METRICS; m++) {
                 if m == j {
-                    tr = w.t[m];
-                    wt = w.win_t[m];
-                    wv = w.win_v[m];
+                    tr = select(b[m], a[m], middle);
+                    wv = peaks.win_v[m];
+                    oldest_v = mid_oldest.v[m];
                 }
+            }
+            wt = peaks.win_t;
+            if middle {
+                wt = array<f32, 3>(mid_oldest.t, wt[0], wt[1]);
+                wv = array<f32, 3>(oldest_v, wv[0], wv[1]);
             }
             // The interpolant that covers the wanted time, the older one first (chosen by
             // comparison, as `j`).
@@ -573,8 +578,8 @@ fn simulate(landing: LandingConditions) -> CaseResult {
                 }
             }
         }
-        var wanted_mid = Wanted();
-        var wanted_end = Wanted();
+        var wanted_mid = Metrics();
+        var wanted_end = Metrics();
         var refine = 0u;
         if accept {
             // Accept the step, or the step redone up to an event: sample its middle and its end
@@ -583,6 +588,10 @@ fn simulate(landing: LandingConditions) -> CaseResult {
             let ym = dense_eval(&dense, 0.5);
             let fm = landing_forces(t + 0.5 * h_try, ym);
             wanted_mid = run_sample(t + 0.5 * h_try, ym, fm);
+            mid_oldest.t = peaks.win_t[0];
+            for (var j = 0u; j < N_METRICS; j++) {
+                mid_oldest.v[j] = peaks.win_v[j][0];
+            }
             t = select(t + h_try, run.t_edge, at_edge);
             y = step.y;
             k = step.k;
@@ -814,15 +823,23 @@ fn apply_events(fired: array<u32, N_EVENTS>, rising: array<u32, N_EVENTS>, t: f3
             disc.slip_dir = select(-1.0, 1.0, fired[EV_BREAKOUT_COMPRESSION] != 0u);
         }
     } else {
+        // The strut locks at top-out, or where it sticks at a reversal: one call site of
+        // lock_strut for both (lavapipe runs every branch, so each call would cost every pass).
         let slip_dir = disc.slip_dir;
+        var lock = false;
+        var lock_at_m = 0.0;
         if (fired[EV_TOP_OUT] != 0u) {
-            lock_strut(y, 0.0);
+            lock = true;
         } else if (fired[EV_STROKE_REVERSAL] != 0u) {
             if would_stick(cc, f) {
-                lock_strut(y, max(f.stroke_m, 0.0));
+                lock = true;
+                lock_at_m = max(f.stroke_m, 0.0);
             } else {
                 disc.slip_dir = -slip_dir;
             }
+        }
+        if lock {
+            lock_strut(y, lock_at_m);
         }
     }
 }

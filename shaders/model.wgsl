@@ -271,10 +271,16 @@ struct TireMemory {
     log2_force: f32,
 }
 
-// mirrors TireMemory::at
+// mirrors TireMemory::at (x_m > 0). The logarithm of a segment's force is its term's, which only
+// comparisons read; a table's is taken.
 fn tire_memory_at(x_m: f32) -> TireMemory {
-    let force_n = loading_force_n(x_m);
-    return TireMemory(x_m, force_n, log2(x_m), log2(force_n));
+    let log2_x = log2(x_m);
+    if HAS_TIRE_TABLE && gear.tire.law != TIRE_LAW_SEGMENTS {
+        let force_n = loading_force_ln(x_m, log2_x);
+        return TireMemory(x_m, force_n, log2_x, log2(force_n));
+    }
+    let term = segment_term(loading_segment_at(x_m), x_m, log2_x);
+    return TireMemory(x_m, term_force_n(term), log2_x, term.log2_force);
 }
 
 // mirrors model::tire::steep_force_n, as a term: F_max 2^(r3 log2(z / x_max)). Its logarithm, to

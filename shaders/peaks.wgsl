@@ -5,7 +5,7 @@
 struct PeakTracker {
     best: array<f32, N_METRICS>,
     best_t: array<f32, N_METRICS>,
-    win_t: array<array<f32, 3>, N_METRICS>,
+    win_t: array<f32, 3>,
     win_v: array<array<f32, 3>, N_METRICS>,
     count: u32,
 }
@@ -52,21 +52,19 @@ fn peaks_new() -> PeakTracker {
 // of the metering-pin cases). Checked against solver::peaks::metric by src/gpu/shader.rs.
 const METRIC_LOOP_SPLIT: u32 = 10u;
 
-// The body of PeakTracker::push for metric j: its wanted refinement time, or -1.
+// The body of PeakTracker::push for metric j (the window of times already moved): its wanted
+// refinement time, or -1.
 fn peaks_push_metric(p: ptr<private, PeakTracker>, j: u32, t: f32, v: f32) -> f32 {
     var want = -1.0;
     if v > p.best[j] {
         p.best[j] = v;
         p.best_t[j] = t;
     }
-    p.win_t[j][0] = p.win_t[j][1];
-    p.win_t[j][1] = p.win_t[j][2];
-    p.win_t[j][2] = t;
     p.win_v[j][0] = p.win_v[j][1];
     p.win_v[j][1] = p.win_v[j][2];
     p.win_v[j][2] = v;
     let wv = p.win_v[j];
-    let wt = p.win_t[j];
+    let wt = p.win_t;
     if p.count >= 3u && wv[1] >= wv[0] && wv[1] >= wv[2] && (wv[1] > wv[0] || wv[1] > wv[2]) {
         let vx = parabola_vertex(wt, wv);
         if vx.found != 0u && vx.v > p.best[j] && vx.t != wt[1] {
@@ -81,6 +79,9 @@ fn peaks_push_metric(p: ptr<private, PeakTracker>, j: u32, t: f32, v: f32) -> f3
 fn peaks_push(p: ptr<private, PeakTracker>, t: f32, values: Metrics) -> Metrics {
     var want = Metrics();
     p.count += 1u;
+    p.win_t[0] = p.win_t[1];
+    p.win_t[1] = p.win_t[2];
+    p.win_t[2] = t;
     for (var j = 0u; j < METRIC_LOOP_SPLIT; j++) {
         want[j] = peaks_push_metric(p, j, t, values[j]);
     }
@@ -99,7 +100,7 @@ fn peaks_push(p: ptr<private, PeakTracker>, t: f32, values: Metrics) -> Metrics 
 }
 
 // mirrors solver::peaks::PeakTracker::refine, with metric j's window `wt`, `wv` as its sample
-// left it (see run_evaluations). `j` may differ between lanes, so metric j's best value is read and
+// left it (see run_evaluations: the middle sample's is no longer the tracker's). `j` may differ between lanes, so metric j's best value is read and
 // written by comparing it with each metric (src/gpu/unroll.rs writes those loops out): an array
 // indexed by it would be read lane by lane.
 fn peaks_refine(p: ptr<private, PeakTracker>, j: u32, t: f32, v: f32, wt: array<f32, 3>, wv: array<f32, 3>) {

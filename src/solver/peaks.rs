@@ -34,14 +34,15 @@ pub mod metric {
     pub const WING_FORCE: usize = 11;
 }
 
-/// Best value and a three-sample window of each metric.
+/// Best value and a three-sample window of each metric (every metric is sampled at the same
+/// times: one window of times).
 #[derive(Clone, Debug)]
 pub struct PeakTracker {
     /// Largest value of each metric so far.
     pub best: [f64; N_METRICS],
     /// Time of each largest value, s.
     pub best_t: [f64; N_METRICS],
-    win_t: [[f64; 3]; N_METRICS],
+    win_t: [f64; 3],
     win_v: [[f64; 3]; N_METRICS],
     count: usize,
 }
@@ -68,7 +69,7 @@ impl Default for PeakTracker {
         PeakTracker {
             best: [f64::NEG_INFINITY; N_METRICS],
             best_t: [0.0; N_METRICS],
-            win_t: [[0.0; 3]; N_METRICS],
+            win_t: [0.0; 3],
             win_v: [[0.0; 3]; N_METRICS],
             count: 0,
         }
@@ -81,18 +82,20 @@ impl PeakTracker {
     pub fn push(&mut self, t: f64, values: &[f64; N_METRICS]) -> [Option<f64>; N_METRICS] {
         let mut want = [None; N_METRICS];
         self.count += 1;
+        // The windows move by one (written out: `rotate_left` on three elements calls memmove).
+        let wt = &mut self.win_t;
+        *wt = [wt[1], wt[2], t];
+        let wt = *wt;
         for j in 0..N_METRICS {
             let v = values[j];
             if v > self.best[j] {
                 self.best[j] = v;
                 self.best_t[j] = t;
             }
-            // The window moves by one (written out: `rotate_left` on three elements calls memmove).
-            let (wt, wv) = (&mut self.win_t[j], &mut self.win_v[j]);
-            *wt = [wt[1], wt[2], t];
+            let wv = &mut self.win_v[j];
             *wv = [wv[1], wv[2], v];
             if self.count >= 3 && wv[1] >= wv[0] && wv[1] >= wv[2] && (wv[1] > wv[0] || wv[1] > wv[2]) {
-                if let Some((ts, vs)) = parabola_vertex(*wt, *wv) {
+                if let Some((ts, vs)) = parabola_vertex(wt, *wv) {
                     if vs > self.best[j] && ts != wt[1] {
                         want[j] = Some(ts);
                     }
@@ -109,7 +112,7 @@ impl PeakTracker {
             self.best[j] = v;
             self.best_t[j] = t;
         }
-        let (wt, wv) = (self.win_t[j], self.win_v[j]);
+        let (wt, wv) = (self.win_t, self.win_v[j]);
         // The refining point lies in one of the two intervals of the window.
         let pts =
             if t < wt[1] { ([wt[0], t, wt[1]], [wv[0], v, wv[1]]) } else { ([wt[1], t, wt[2]], [wv[1], v, wv[2]]) };
