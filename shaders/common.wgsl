@@ -131,8 +131,11 @@ struct LandingConditions {
 }
 
 struct CaseParams {
-    gear: GearParams,
     landing: LandingConditions,
+    gear: u32,
+    _pad0: u32,
+    _pad1: u32,
+    _pad2: u32,
 }
 
 struct SolverParams {

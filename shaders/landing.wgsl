@@ -21,6 +21,7 @@ const NO_STATUS: u32 = 0xffffffffu;
 @group(0) @binding(0) var<uniform> opts: SolverParams;
 @group(0) @binding(1) var<storage, read> cases: array<CaseParams>;
 @group(0) @binding(2) var<storage, read_write> results: array<CaseResult>;
+@group(0) @binding(3) var<storage, read> gears: array<GearParams>;
 
 // mirrors solver::landing::LandingOde: the case's gear, constants and discrete state, the forces
 // of the last evaluation and the evaluation count.
@@ -850,7 +851,7 @@ fn simulate_cases(@builtin(global_invocation_id) gid: vec3<u32>, @builtin(num_wo
     if i >= opts.case_count {
         return;
     }
-    gear = cases[i].gear;
+    gear = gears[cases[i].gear];
     let needs_profile = !HAS_GROUND_PROFILE && !has_flat_ground(cases[i].landing.forward_speed_mps);
     let needs_strut = (!HAS_METERING_PIN && gear.strut.orifice_len > 1u)
         || (!HAS_WAHI_DISCHARGE && gear.strut.has_wahi_discharge != 0u)

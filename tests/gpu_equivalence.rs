@@ -738,6 +738,30 @@ fn strut_and_tire_laws_run_in_their_builds() {
     assert_eq!(gpu.cases_recomputed_on_cpu(), 0, "cases handed back to the CPU");
 }
 
+/// A submission uploads each run of cases with the same gear once, the cases holding its index
+/// (gpu::runner): a batch whose gears come in runs, A A B A B B, gives each case what a batch of
+/// that case alone gives, bit for bit.
+#[test]
+fn runs_of_one_gear_share_its_upload() {
+    let Some(mut gpu) = gpu_or_skip() else { return };
+    let (a, b) = (case(3), case(12));
+    assert!(a.gear != b.gear, "two gears");
+    let mixed: Vec<CaseInput> = [0, 0, 1, 0, 1, 1]
+        .iter()
+        .enumerate()
+        .map(|(i, &k)| {
+            let mut c = if k == 0 { a } else { b };
+            c.landing.sink_rate_mps = 1.0 + 0.5 * i as f64;
+            c
+        })
+        .collect();
+    let m = gpu.run_batch(&mixed);
+    for (i, c) in mixed.iter().enumerate() {
+        assert!(gpu.run_batch(&[*c])[0] == m[i], "case {i}");
+    }
+    assert_eq!(gpu.cases_recomputed_on_cpu(), 0, "cases handed back to the CPU");
+}
+
 /// The shader's fixed-step RK4 (the report's own method, `Method::Rk4`): the stage loop's rows for
 /// RK4 against the f64 path over NACA 1154 drops of the first family, at a step of 0.1 ms. Both
 /// take the same steps, so only f32 rounding parts them: the statuses agree and the peaks lie

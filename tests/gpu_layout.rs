@@ -151,7 +151,7 @@ fn shared_structs_have_the_same_layout() {
     );
     assert_same_layout!(m, GearParams { mass, strut, tire, airframe, ground });
     assert_same_layout!(m, LandingConditions { sink_rate_mps, lift_factor, forward_speed_mps, _pad0 });
-    assert_same_layout!(m, CaseParams { gear, landing });
+    assert_same_layout!(m, CaseParams { landing, gear, _pad0, _pad1, _pad2 });
     assert_same_layout!(
         m,
         SolverParams {

@@ -316,14 +316,21 @@ pub struct LandingConditions {
     pub _pad0: u32,
 }
 
-/// Mirror of `engine::CaseInput`: one element of the input storage buffer.
+/// Mirror of `engine::CaseInput`: one element of the input storage buffer, its gear an index
+/// into the gears' buffer (a submission uploads each run of cases with the same gear's gear once).
 #[repr(C)]
 #[derive(Clone, Copy, Debug, Pod, Zeroable)]
 pub struct CaseParams {
-    /// Gear.
-    pub gear: GearParams,
     /// Landing.
     pub landing: LandingConditions,
+    /// Index of the case's gear in the gears' buffer.
+    pub gear: u32,
+    /// Padding.
+    pub _pad0: u32,
+    /// Padding.
+    pub _pad1: u32,
+    /// Padding.
+    pub _pad2: u32,
 }
 
 /// Integration method codes of `SolverParams::method`.
@@ -573,24 +580,34 @@ impl From<&model::GearParams> for AirframeParams {
     }
 }
 
-impl From<&CaseInput> for CaseParams {
-    fn from(c: &CaseInput) -> Self {
-        let m = &c.gear.mass;
+impl From<&model::GearParams> for GearParams {
+    fn from(g: &model::GearParams) -> Self {
+        let m = &g.mass;
+        GearParams {
+            mass: MassParams { upper_kg: m.upper_kg as f32, lower_kg: m.lower_kg as f32, _pad0: 0, _pad1: 0 },
+            strut: (&g.strut).into(),
+            tire: (&g.tire).into(),
+            airframe: g.into(),
+            ground: (&g.ground).into(),
+        }
+    }
+}
+
+impl CaseParams {
+    /// Case `c`, its gear at index `gear` of the gears' buffer.
+    pub fn new(c: &CaseInput, gear: u32) -> Self {
         let l = &c.landing;
         CaseParams {
-            gear: GearParams {
-                mass: MassParams { upper_kg: m.upper_kg as f32, lower_kg: m.lower_kg as f32, _pad0: 0, _pad1: 0 },
-                strut: (&c.gear.strut).into(),
-                tire: (&c.gear.tire).into(),
-                airframe: (&c.gear).into(),
-                ground: (&c.gear.ground).into(),
-            },
             landing: LandingConditions {
                 sink_rate_mps: l.sink_rate_mps as f32,
                 lift_factor: l.lift_factor as f32,
                 forward_speed_mps: l.forward_speed_mps as f32,
                 _pad0: 0,
             },
+            gear,
+            _pad0: 0,
+            _pad1: 0,
+            _pad2: 0,
         }
     }
 }

@@ -11,7 +11,7 @@
 //! resets the GPU.
 
 use super::context::GpuError;
-use super::layout::{CaseParams, CaseResult, SolverParams};
+use super::layout::{CaseParams, CaseResult, GearParams, SolverParams};
 use super::shader::{ENTRY_POINT, Variant, WORKGROUP_SIZE, shader_source};
 use crate::engine::CaseInput;
 use crate::solver::SolverOptions;
@@ -36,6 +36,7 @@ const SUBMISSION_TIMEOUT: Duration = Duration::from_secs(900);
 struct Slot {
     params: wgpu::Buffer,
     cases: wgpu::Buffer,
+    gears: wgpu::Buffer,
     results: wgpu::Buffer,
     staging: wgpu::Buffer,
     bind: wgpu::BindGroup,
@@ -85,6 +86,7 @@ impl GpuRunner {
                 binding_entry(0, wgpu::BufferBindingType::Uniform),
                 binding_entry(1, wgpu::BufferBindingType::Storage { read_only: true }),
                 binding_entry(2, wgpu::BufferBindingType::Storage { read_only: false }),
+                binding_entry(3, wgpu::BufferBindingType::Storage { read_only: true }),
             ],
         });
         let pipeline_layout = device.create_pipeline_layout(&wgpu::PipelineLayoutDescriptor {
@@ -95,7 +97,7 @@ impl GpuRunner {
         let mut pipelines = [const { None }; Variant::ALL.len()];
         pipelines[Variant::PLAIN.index()] = Some(compile(&device, &pipeline_layout, Variant::PLAIN)?);
         let limits = device.limits();
-        let per_case = size_of::<CaseParams>().max(size_of::<CaseResult>()) as u64;
+        let per_case = size_of::<GearParams>().max(size_of::<CaseParams>()).max(size_of::<CaseResult>()) as u64;
         let by_memory = (limits.max_storage_buffer_binding_size.min(limits.max_buffer_size) / per_case) as usize;
         let groups = u64::from(limits.max_compute_workgroups_per_dimension);
         let by_dispatch = (groups * groups * u64::from(WORKGROUP_SIZE)).min(usize::MAX as u64) as usize;
@@ -148,6 +150,8 @@ impl GpuRunner {
         use wgpu::BufferUsages as U;
         let params = buffer("solver params", size_of::<SolverParams>(), U::UNIFORM | U::COPY_DST);
         let cases = buffer("cases", capacity * size_of::<CaseParams>(), U::STORAGE | U::COPY_DST);
+        // Room for a gear per case, as a campaign may vary the gear from case to case.
+        let gears = buffer("gears", capacity * size_of::<GearParams>(), U::STORAGE | U::COPY_DST);
         let results = buffer("results", capacity * size_of::<CaseResult>(), U::STORAGE | U::COPY_SRC);
         let staging = buffer("results readback", capacity * size_of::<CaseResult>(), U::MAP_READ | U::COPY_DST);
         let bind = d.create_bind_group(&wgpu::BindGroupDescriptor {
@@ -157,20 +161,33 @@ impl GpuRunner {
                 wgpu::BindGroupEntry { binding: 0, resource: params.as_entire_binding() },
                 wgpu::BindGroupEntry { binding: 1, resource: cases.as_entire_binding() },
                 wgpu::BindGroupEntry { binding: 2, resource: results.as_entire_binding() },
+                wgpu::BindGroupEntry { binding: 3, resource: gears.as_entire_binding() },
             ],
         });
-        Slot { params, cases, results, staging, bind, capacity }
+        Slot { params, cases, gears, results, staging, bind, capacity }
     }
 
     fn submit(&mut self, variant: Variant, slot: usize, cases: &[CaseInput], opts: &SolverOptions) -> InFlight {
         let count = cases.len();
-        let params: Vec<CaseParams> = cases.iter().map(CaseParams::from).collect();
+        // A run of cases with the same gear (a sweep of landing conditions) uploads it once.
+        let mut gears: Vec<GearParams> = Vec::new();
+        let params: Vec<CaseParams> = cases
+            .iter()
+            .enumerate()
+            .map(|(i, c)| {
+                if i == 0 || c.gear != cases[i - 1].gear {
+                    gears.push((&c.gear).into());
+                }
+                CaseParams::new(c, (gears.len() - 1) as u32)
+            })
+            .collect();
         let groups = (count as u32).div_ceil(WORKGROUP_SIZE);
         let gx = groups.min(self.max_groups_per_dim);
         let gy = groups.div_ceil(gx);
         self.reserve(slot, count);
         let s = self.slots[slot].as_ref().expect("slot reserved");
         self.queue.write_buffer(&s.cases, 0, bytemuck::cast_slice(&params));
+        self.queue.write_buffer(&s.gears, 0, bytemuck::cast_slice(&gears));
         self.queue.write_buffer(&s.params, 0, bytemuck::bytes_of(&SolverParams::new(opts, count as u32)));
         let mut enc =
             self.device.create_command_encoder(&wgpu::CommandEncoderDescriptor { label: Some("landing batch") });
