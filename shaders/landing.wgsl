@@ -856,7 +856,7 @@ fn simulate_cases(@builtin(global_invocation_id) gid: vec3<u32>, @builtin(num_wo
     let needs_strut = (!HAS_METERING_PIN && gear.strut.orifice_len > 1u)
         || (!HAS_WAHI_DISCHARGE && gear.strut.has_wahi_discharge != 0u)
         || (!HAS_SNUBBER && gear.strut.has_snubber != 0u);
-    let needs_tire = !HAS_TIRE_TABLE && gear.tire.law == TIRE_LAW_TABLE;
+    let needs_tire = (!HAS_TIRE_TABLE && gear.tire.law == TIRE_LAW_TABLE) || (!HAS_TIRE_OFFSETS && tire_has_offsets());
     if (!HAS_OPTIONAL_STATES && active_states() > N_CORE_STATE) || needs_profile || needs_strut || needs_tire {
         // A wing mode, fore-aft compliance, a ground profile or a strut or tire law beyond the
         // simplest needs a build with it (gpu::Variant; the host never sends one here; should

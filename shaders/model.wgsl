@@ -203,7 +203,11 @@ const NO_FORCE_LOG2: f32 = -3.4028235e38;
 // term with r = 1.
 fn segment_term(seg: TireSegment, z_m: f32, log2_z: f32) -> TireTerm {
     let x = z_m - seg.z0_m;
-    let log2_x = select(log2(max(x, 1.17549435e-38)), log2_z, seg.z0_m == 0.0);
+    // Only a build with offsets takes a logarithm of its own (gpu::Variant).
+    var log2_x = log2_z;
+    if HAS_TIRE_OFFSETS {
+        log2_x = select(log2(max(x, 1.17549435e-38)), log2_z, seg.z0_m == 0.0);
+    }
     if x <= 0.0 {
         return TireTerm(0.0, 0.0, NO_FORCE_LOG2);
     }
@@ -321,6 +325,19 @@ fn tire_force_n(z_m: f32, mem: TireMemory) -> f32 {
         }
     }
     return term_force_n(t);
+}
+
+// Whether a segment of the loading curve or unloading rule in use starts beyond zero deflection
+// (mirrors gpu::shader's tire_has_offsets).
+fn tire_has_offsets() -> bool {
+    var offsets = false;
+    if gear.tire.law == TIRE_LAW_SEGMENTS {
+        for (var k = 0u; k < MAX_TIRE_SEGMENTS; k++) {
+            offsets = offsets || (k < gear.tire.segment_len && gear.tire.loading_z0_m[k] != 0.0)
+                || (k < gear.tire.unloading_len && gear.tire.unloading_z0_m[k] != 0.0);
+        }
+    }
+    return offsets;
 }
 
 // mirrors model::tire::is_hysteretic

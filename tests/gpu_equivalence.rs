@@ -706,9 +706,9 @@ fn mixed_batch_runs_each_case_in_its_variant() {
 
 /// The strut's and the tire's laws beyond the simplest have builds of their own (`gpu::Variant`):
 /// a batch that mixes the NACA 1154 gear (constant orifice, power-law tire), metering pins, tire
-/// tables and Wahi's strut (its discharge coefficient, pin and snubber) gives every case the
-/// result of a batch of its own kind, bit for bit, in its place, and none is handed back for want
-/// of its build.
+/// tables, Wahi's strut (its discharge coefficient, pin and snubber) and Theisen's tire (a dead
+/// zone: segments that start beyond zero deflection) gives every case the result of a batch of
+/// its own kind, bit for bit, in its place, and none is handed back for want of its build.
 #[test]
 fn strut_and_tire_laws_run_in_their_builds() {
     let Some(mut gpu) = gpu_or_skip() else { return };
@@ -716,11 +716,10 @@ fn strut_and_tire_laws_run_in_their_builds() {
     let plain = of_family(0);
     let pins = of_family(5);
     let tables = of_family(8);
-    let wahi: Vec<CaseInput> = plain
-        .iter()
-        .map(|c| CaseInput { gear: base("wahi-example"), ..*c })
-        .collect();
-    let kinds = [&plain, &pins, &tables, &wahi];
+    let wahi: Vec<CaseInput> = plain.iter().map(|c| CaseInput { gear: base("wahi-example"), ..*c }).collect();
+    // Theisen's tire has a dead zone: segments that start beyond zero deflection.
+    let offsets = of_family(7);
+    let kinds = [&plain, &pins, &tables, &wahi, &offsets];
     let variants: Vec<Variant> = kinds.iter().map(|k| Variant::for_case(&k[0])).collect();
     assert_eq!(variants[0], Variant::PLAIN);
     for (a, va) in variants.iter().enumerate() {

@@ -7,7 +7,7 @@ use touchdown::gpu::layout::*;
 use touchdown::gpu::{Variant, shader_source};
 
 /// Every build of the shader (the structs shared with the host are the same in each).
-const VARIANTS: [Variant; 64] = Variant::ALL;
+const VARIANTS: [Variant; 128] = Variant::ALL;
 
 fn module(variant: Variant) -> naga::Module {
     let src = shader_source(variant);

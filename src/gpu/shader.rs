@@ -48,7 +48,10 @@ const _: () = assert!(metric::SPRING_BACK_FORCE == 10 && metric::WING_FORCE == 1
 ///   footprint springs cost a flat-ground case about a quarter of its time;
 /// - the strut's and the tire's laws beyond the simplest (a metering pin's table, Wahi's
 ///   discharge coefficient, a snubber, a tabulated tire): left out together, the NACA 1154
-///   gear's cases (a constant orifice and power-law tire segments) ran 25 % faster.
+///   gear's cases (a constant orifice and power-law tire segments) ran 25 % faster;
+/// - tire segments that start beyond zero deflection: each takes a logarithm of its own at every
+///   evaluation, where segments from zero share the deflection's (about a tenth of the NACA 1154
+///   gear's time).
 ///
 /// A build without a part hands back a case that needs it (`STATUS_NEEDS_CPU`) rather than
 /// computing it without; the host sends each case to the build that has its parts
@@ -67,10 +70,12 @@ pub struct Variant {
     pub snubber: bool,
     /// The tire's loading curve may be a table.
     pub tire_table: bool,
+    /// The tire's segments may start beyond zero deflection (a dead zone, as Theisen's tire's).
+    pub tire_offsets: bool,
 }
 
 /// Number of parts a build may have or leave out (the fields of `Variant`).
-const N_PARTS: usize = 6;
+const N_PARTS: usize = 7;
 
 impl Variant {
     /// Every build, by `index`.
@@ -85,6 +90,7 @@ impl Variant {
                 wahi_discharge: i & 8 != 0,
                 snubber: i & 16 != 0,
                 tire_table: i & 32 != 0,
+                tire_offsets: i & 64 != 0,
             };
             i += 1;
         }
@@ -100,6 +106,7 @@ impl Variant {
         wahi_discharge: false,
         snubber: false,
         tire_table: false,
+        tire_offsets: false,
     };
 
     /// The variant that computes `case`.
@@ -112,22 +119,39 @@ impl Variant {
             wahi_discharge: g.strut.wahi_discharge.is_some(),
             snubber: g.strut.snubber.is_some(),
             tire_table: matches!(g.tire.law, TireLaw::Table { .. }),
+            tire_offsets: tire_has_offsets(&g.tire.law),
         }
     }
 
     /// Its place in `ALL`.
     pub fn index(self) -> usize {
-        [self.optional_states, self.ground_profile, self.metering_pin, self.wahi_discharge, self.snubber, self.tire_table]
-            .iter()
-            .enumerate()
-            .map(|(bit, &on)| usize::from(on) << bit)
-            .sum()
+        [
+            self.optional_states,
+            self.ground_profile,
+            self.metering_pin,
+            self.wahi_discharge,
+            self.snubber,
+            self.tire_table,
+            self.tire_offsets,
+        ]
+        .iter()
+        .enumerate()
+        .map(|(bit, &on)| usize::from(on) << bit)
+        .sum()
     }
 
     /// Number of state variables in this variant's `State`.
     pub fn n_state(self) -> usize {
         if self.optional_states { N_STATE } else { N_CORE_STATE }
     }
+}
+
+/// Whether a segment of the tire's loading curve or unloading rule in use starts beyond zero
+/// deflection (mirrored by the shader's `tire_has_offsets`).
+fn tire_has_offsets(law: &TireLaw) -> bool {
+    let TireLaw::Segments { len, loading, hysteresis, .. } = law else { return false };
+    let unloading = hysteresis.as_ref().map_or(&[][..], |h| &h.unloading[..h.len]);
+    loading[..*len].iter().chain(unloading).any(|seg| seg.z0_m != 0.0)
 }
 
 /// Name of the compute entry point.
@@ -253,6 +277,7 @@ pub fn shader_source(variant: Variant) -> String {
     writeln!(s, "const HAS_WAHI_DISCHARGE: bool = {};", variant.wahi_discharge).expect("String");
     writeln!(s, "const HAS_SNUBBER: bool = {};", variant.snubber).expect("String");
     writeln!(s, "const HAS_TIRE_TABLE: bool = {};", variant.tire_table).expect("String");
+    writeln!(s, "const HAS_TIRE_OFFSETS: bool = {};", variant.tire_offsets).expect("String");
     writeln!(s, "const G: f32 = {G:?};").expect("String");
     writeln!(s, "const MIN_AIR_VOLUME_RATIO: f32 = {MIN_AIR_VOLUME_RATIO:?};").expect("String");
     writeln!(s, "const TURNING_GATE_W: f32 = {TURNING_GATE_W:?};").expect("String");

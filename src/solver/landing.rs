@@ -12,12 +12,12 @@ use super::outcome::{Breakout, Crossing, EndReason, HistoryRow, Outcome, Status,
 use super::peaks::{N_METRICS, PeakTracker, metric};
 use super::turning::{TURNING_GATE_W, TurningRecorder};
 use crate::model::forces::{self, CaseConstants, Forces};
-use crate::model::{ground, strut};
 use crate::model::params::{GearParams, LandingConditions};
 use crate::model::state::{
     Discrete, N_CORE_STATE, N_STATE, Phase, active_states, has_optional_states, ix, opt, set_opt,
 };
 use crate::model::tire::TireMemory;
+use crate::model::{ground, strut};
 use crate::units::G;
 
 /// Integration method.
