@@ -90,10 +90,12 @@ pub fn select(device: DeviceArg, adapter: Option<&str>, opts: SolverOptions) -> 
             Ok(Selected { note: described(&e), engine: Box::new(e) })
         }
         // A hardware GPU if there is one. A software adapter is not chosen by `auto`: on the
-        // development machine lavapipe runs the Monte Carlo campaign's 200,000 cases in 15.6 s
-        // against the CPU path's 10.7 s (it shares the two cores with the sampling and the
-        // output; `touchdown bench`, the integration alone, has lavapipe slightly ahead);
-        // `--device gpu` runs it on request.
+        // development machine lavapipe runs the Monte Carlo campaign's 100,000 cases in 7.9 s
+        // against the CPU path's 5.4 s when it compiles its shader first (about 4.5 s, once per
+        // machine and build, then cached by Mesa), and 200,000 in 9.0 to 9.5 s against 10.1 to
+        // 10.8 s once compiled: it shares the two cores with the sampling and the output
+        // (`touchdown bench`, the integration alone, has it twice as fast). `--device gpu` runs
+        // it on request.
         DeviceArg::Auto => {
             let hardware = crate::gpu::context::adapters(&crate::gpu::context::instance())
                 .into_iter()
@@ -108,8 +110,8 @@ pub fn select(device: DeviceArg, adapter: Option<&str>, opts: SolverOptions) -> 
                 }),
                 None => Ok(Selected {
                     engine: Box::new(CpuEngine { opts }),
-                    note: "device auto: no hardware GPU; using the CPU reference path (f64), faster here than a \
-                           software adapter (--device gpu runs one)"
+                    note: "device auto: no hardware GPU; using the CPU reference path (f64), as fast here as a \
+                           software adapter and without its shader compilation (--device gpu runs one)"
                         .into(),
                 }),
             }
