@@ -106,7 +106,7 @@ var<private> strut_turning: TurningRecorder;
 
 // The shader refines the two samples of a step after both are pushed (see run_evaluations). The
 // end sample's refinements use the tracker's windows; the middle's, the windows before the end
-// sample moved them, which differ only by the oldest point each: kept here by run_sample.
+// sample moved them, which differ only by the oldest point each: kept here by the pass.
 struct Oldest {
     t: f32,
     v: Metrics,
@@ -460,11 +460,11 @@ fn simulate(landing: LandingConditions) -> CaseResult {
     let t_max = time_limit_s(c.forward_speed_mps, opts.max_time_s);
     var t = 0.0;
     var k = landing_rhs(t, y);
-    var f = last;
+    let f0 = last;
     // The first sample: no window to refine yet.
-    _ = run_sample(t, y, f);
-    run_at_edge(t, f);
-    var g = event_values(cc, disc, y, f);
+    _ = run_sample(t, y, f0);
+    run_at_edge(t, f0);
+    var g = event_values(cc, disc, y, f0);
     var h = opts.dt_s;
     var rtol = 0.0;
     if opts.method == METHOD_DOPRI5 {
@@ -484,8 +484,10 @@ fn simulate(landing: LandingConditions) -> CaseResult {
     // and accepts its steps in one place each, because drivers inline every call and the
     // copies made compiling slow. The order of the operations is the same.
     var event_h = 0.0;
-    var event_theta = 0.0;
-    var event_roots = Events();
+    // The events whose root the step redone ends at (bit e for event e): the roots' fractions
+    // within SAME_ROOT_TOL of the earliest, as a mask rather than the roots themselves, which
+    // lavapipe would carry from pass to pass.
+    var event_fired = 0u;
     var h_after_event = 0.0;
     loop {
         if run.ended != 0u {
@@ -517,13 +519,7 @@ fn simulate(landing: LandingConditions) -> CaseResult {
             // The whole flight in one step, accepted as a step redone to its contact event (or
             // ended by the time limit).
             h_try = min(flight_s, t_max - t);
-            for (var e = 0u; e < N_EVENTS; e++) {
-                event_roots[e] = 2.0;
-            }
-            if h_try == flight_s {
-                event_roots[EV_CONTACT] = 1.0;
-            }
-            event_theta = 1.0;
+            event_fired = select(0u, 1u << EV_CONTACT, h_try == flight_s);
             // The step in use when the gear left the ground: no ramp from h_start again.
             h_after_event = max(h, h_start);
             steps += 1u;
@@ -533,6 +529,9 @@ fn simulate(landing: LandingConditions) -> CaseResult {
         let step = take_step(t, y, k, h_try, flight);
         // The interpolant as a variable of its own, to pass by pointer.
         var dense = step.dense;
+        // The forces at the pass's end: the step's, then those the events leave. Set at every pass
+        // rather than kept from the last (lavapipe would carry every force from pass to pass).
+        var f = step.f;
         // Whether this pass accepts a step (no `continue`: with it, lavapipe
         // ran some cases wrongly).
         var accept = true;
@@ -596,7 +595,6 @@ fn simulate(landing: LandingConditions) -> CaseResult {
             t = select(t + h_try, run.t_edge, at_edge);
             y = step.y;
             k = step.k;
-            f = step.f;
             wanted_end = run_sample(t, y, f);
             refine = wanted_bits(wanted_mid, wanted_end);
         }
@@ -608,8 +606,10 @@ fn simulate(landing: LandingConditions) -> CaseResult {
                 theta_ev = min(theta_ev, roots[e]);
             }
             event_h = theta_ev * h_try;
-            event_theta = theta_ev;
-            event_roots = roots;
+            event_fired = 0u;
+            for (var e = 0u; e < N_EVENTS; e++) {
+                event_fired |= u32(roots[e] <= theta_ev + SAME_ROOT_TOL) << e;
+            }
         }
         if accept {
             if at_edge {
@@ -621,7 +621,7 @@ fn simulate(landing: LandingConditions) -> CaseResult {
                 var fired: array<u32, N_EVENTS>;
                 var rising: array<u32, N_EVENTS>;
                 for (var e = 0u; e < N_EVENTS; e++) {
-                    fired[e] = u32(event_roots[e] <= event_theta + SAME_ROOT_TOL);
+                    fired[e] = (event_fired >> e) & 1u;
                     rising[e] = u32(g[e] < 0.0);
                 }
                 // A flight ends on the ground going down (its start was the lift-off root).
