@@ -761,7 +761,7 @@ fn runs_of_one_gear_share_its_upload() {
     assert_eq!(gpu.cases_recomputed_on_cpu(), 0, "cases handed back to the CPU");
 }
 
-/// The shader's fixed-step RK4 (the report's own method, `Method::Rk4`): the stage loop's rows for
+/// The shader's fixed-step RK4 (the report's own method, `Method::Rk4`): the stages' rows for
 /// RK4 against the f64 path over NACA 1154 drops of the first family, at a step of 0.1 ms. Both
 /// take the same steps, so only f32 rounding parts them: the statuses agree and the peaks lie
 /// within 2e-5 (measured: 3.7e-6; a stage weight of 0.4 for 0.5 parts them by 1.7e-4).
@@ -776,6 +776,7 @@ fn gpu_rk4_matches_cpu_reference() {
     let cpu = CpuEngine { opts }.run_batch(&cases);
     let out = gpu.run_batch(&cases);
     assert_eq!(gpu.cases_recomputed_on_cpu(), 0, "the GPU path fell back: {:?}", gpu.failure());
+    let mut worst = 0.0f64;
     for (i, (c, g)) in cpu.iter().zip(&out).enumerate() {
         assert_eq!(c.status, g.status, "case {i}");
         for (name, a, b) in [
@@ -785,8 +786,10 @@ fn gpu_rk4_matches_cpu_reference() {
             ("peak upper acceleration", c.peak_upper_accel_g, g.peak_upper_accel_g),
         ] {
             assert!((a - b).abs() <= 2e-5 * a.abs(), "case {i}: {name} {a} (CPU) against {b} (GPU)");
+            worst = worst.max((a - b).abs() / a.abs());
         }
     }
+    eprintln!("RK4: worst peak difference {worst:.2e} relative");
 }
 
 /// Arresting cables (seed 003): the shipped `a3j1` gear over the report's run matrix (sink
