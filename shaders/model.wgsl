@@ -174,11 +174,10 @@ fn end_stop_force_n(s_m: f32, sdot_mps: f32) -> f32 {
 
 // The tire's forces are built from terms k 2^e (a segment's k (z - z0)^r, the steep regime's
 // F_max (z/x_max)^r3), each with its base-2 logarithm: tire_force_n compares the terms by their
-// logarithms, as Rust does for segments from zero deflection, and raises only the one that
-// gives the force. lavapipe runs every branch of every lane, so the term-by-term powers of
-// Rust's other branches (three transcendental functions each, a fifth of an evaluation's code
-// each) would cost every evaluation of every gear; as terms, an evaluation takes one logarithm
-// per segment and one exponential.
+// logarithms and raises only the one that gives the force, as Rust does (model::tire::Term). An
+// evaluation takes one exponential, and a logarithm per segment only in a build with segments
+// beyond zero deflection (lavapipe runs every branch, so a power per term cost every evaluation
+// of every gear a fifth of its code).
 
 // A loading or unloading segment (model::params::TireSegment) with log2 k.
 struct TireSegment {
@@ -188,7 +187,8 @@ struct TireSegment {
     r: f32,
 }
 
-// A force `coefficient` 2^`exponent` and its base-2 logarithm (no force: coefficient 0).
+// mirrors model::tire::Term: a force `coefficient` 2^`exponent` and its base-2 logarithm (no
+// force: coefficient 0).
 struct TireTerm {
     coefficient: f32,
     exponent: f32,
@@ -198,9 +198,8 @@ struct TireTerm {
 // The logarithm of no force: below every other.
 const NO_FORCE_LOG2: f32 = -3.4028235e38;
 
-// mirrors model::tire::segment_force_n, as a term; `log2_z` is log2(z_m), which the segments
-// from zero deflection share (as ln z on the CPU). k (z - z0) of a linear segment is the same
-// term with r = 1.
+// mirrors model::tire::segment_term; `log2_z` is log2(z_m), which the segments from zero
+// deflection share (as ln z on the CPU). A linear segment is r = 1.
 fn segment_term(seg: TireSegment, z_m: f32, log2_z: f32) -> TireTerm {
     let x = z_m - seg.z0_m;
     // Only a build with offsets takes a logarithm of its own (gpu::Variant).
@@ -215,7 +214,7 @@ fn segment_term(seg: TireSegment, z_m: f32, log2_z: f32) -> TireTerm {
     return TireTerm(seg.k, e, seg.log2_k + e);
 }
 
-// The force of a term.
+// mirrors Term::force_n
 fn term_force_n(t: TireTerm) -> f32 {
     return t.coefficient * exp2(t.exponent);
 }
@@ -287,19 +286,19 @@ fn tire_memory_at(x_m: f32) -> TireMemory {
     return TireMemory(x_m, term_force_n(term), log2_x, term.log2_force);
 }
 
-// mirrors model::tire::steep_force_n, as a term: F_max 2^(r3 log2(z / x_max)). Its logarithm, to
-// compare by, takes the difference of the two logarithms; the force takes the ratio's, which
-// near the largest deflection (z / x_max near 1) keeps the digits that the difference of two
-// nearly equal logarithms loses (r3 amplifies them: with the difference, a reversal near the
-// fatigue gate came out differently on a rough runway).
+// mirrors model::tire::steep_term: F_max 2^(r3 log2(z / x_max)). Its logarithm, to compare by,
+// takes the difference of the two logarithms, as Rust's exponent does; in f32 the force takes
+// the ratio's, which near the largest deflection (z / x_max near 1) keeps the digits that the
+// difference of two nearly equal logarithms loses (r3 amplifies them: with the difference, a
+// reversal near the fatigue gate came out differently on a rough runway).
 fn steep_term(mem: TireMemory, z_m: f32, log2_z: f32) -> TireTerm {
     let r3 = gear.tire.first_unloading_exponent;
     return TireTerm(mem.force_n, r3 * log2(z_m / mem.deflection_m), mem.log2_force + r3 * (log2_z - mem.log2_deflection));
 }
 
 // mirrors model::tire::tire_force_n: min(F_load, max(steep regime, unloading segments)) below
-// the largest deflection, every gear by the terms' logarithms (Rust: those of segments from zero
-// deflection; term by term otherwise, the same curve up to rounding).
+// the largest deflection, by the terms' logarithms. The loading term is taken first, as Rust
+// takes it before its return at and beyond the largest deflection.
 fn tire_force_n(z_m: f32, mem: TireMemory) -> f32 {
     if z_m <= 0.0 {
         return 0.0;

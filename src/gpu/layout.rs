@@ -317,7 +317,7 @@ pub struct LandingConditions {
 }
 
 /// Mirror of `engine::CaseInput`: one element of the input storage buffer, its gear an index
-/// into the gears' buffer (a submission uploads each run of cases with the same gear's gear once).
+/// into the gears' buffer (a submission uploads the gear of each run of cases that share it once).
 #[repr(C)]
 #[derive(Clone, Copy, Debug, Pod, Zeroable)]
 pub struct CaseParams {

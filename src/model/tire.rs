@@ -3,20 +3,38 @@
 
 use super::params::{MAX_TIRE_SEGMENTS, TireHysteresis, TireLaw, TireParams, TireSegment};
 
-/// Force of one segment, k (z - z0)^r above z0, else 0, given `ln_z` = ln z_m. A segment from
-/// zero deflection takes its power as exp(r ln z), so that the segments of one evaluation share
-/// one logarithm: a power costs about three times a logarithm or an exponential.
-pub fn segment_force_n(seg: &TireSegment, z_m: f64, ln_z: f64) -> f64 {
+/// A force k e^e, kept as its coefficient k and exponent e with its logarithm ln k + e: the
+/// tire's terms (segments, the steep regime) are compared by their logarithms and only the one
+/// that gives the force is raised, one exponential rather than a power per term (a power costs
+/// about three times a logarithm or an exponential; the terms took a third of an evaluation's
+/// time). The shader's `TireTerm`.
+#[derive(Clone, Copy, Debug)]
+struct Term {
+    coefficient: f64,
+    exponent: f64,
+    ln_force: f64,
+}
+
+impl Term {
+    /// No force: below every other.
+    const NONE: Term = Term { coefficient: 0.0, exponent: 0.0, ln_force: f64::NEG_INFINITY };
+
+    fn force_n(self) -> f64 {
+        self.coefficient * self.exponent.exp()
+    }
+}
+
+/// Force of one segment, k (z - z0)^r above z0, else none, as a term, given `ln_z` = ln z_m: the
+/// segments from zero deflection share it, one logarithm per evaluation. A linear segment is
+/// r = 1.
+fn segment_term(seg: &TireSegment, z_m: f64, ln_z: f64) -> Term {
     let x = z_m - seg.z0_m;
     if x <= 0.0 {
-        0.0
-    } else if seg.r == 1.0 {
-        seg.k * x
-    } else if seg.z0_m == 0.0 {
-        seg.k * (seg.r * ln_z).exp()
-    } else {
-        seg.k * x.powf(seg.r)
+        return Term::NONE;
     }
+    let ln_x = if seg.z0_m == 0.0 { ln_z } else { x.ln() };
+    let e = seg.r * ln_x;
+    Term { coefficient: seg.k, exponent: e, ln_force: seg.ln_k + e }
 }
 
 /// Force on the loading (virgin) curve at deflection `z_m`. Seed 000 eq. (5) [RECON-HIGH].
@@ -40,7 +58,7 @@ fn segment_at(len: usize, breaks_m: &[f64; MAX_TIRE_SEGMENTS], z_m: f64) -> usiz
 fn loading_force_ln(law: &TireLaw, z_m: f64, ln_z: f64) -> f64 {
     match law {
         TireLaw::Segments { len, loading, breaks_m, .. } => {
-            segment_force_n(&loading[segment_at(*len, breaks_m, z_m)], z_m, ln_z)
+            segment_term(&loading[segment_at(*len, breaks_m, z_m)], z_m, ln_z).force_n()
         }
         TireLaw::Table { len, deflection_m, force_n } => {
             let n = *len;
@@ -80,9 +98,11 @@ impl TireMemory {
     }
 }
 
-/// The steep first unloading regime through the largest deflection, F_max (z/x_max)^r3.
-fn steep_force_n(h: &TireHysteresis, z_m: f64, mem: &TireMemory) -> f64 {
-    mem.force_n * (h.first_unloading_exponent * (z_m / mem.deflection_m).ln()).exp()
+/// The steep first unloading regime through the largest deflection, F_max (z/x_max)^r3, as a
+/// term, given `ln_z` = ln z_m.
+fn steep_term(h: &TireHysteresis, ln_z: f64, mem: &TireMemory) -> Term {
+    let e = h.first_unloading_exponent * (ln_z - mem.ln_deflection);
+    Term { coefficient: mem.force_n, exponent: e, ln_force: mem.ln_force + e }
 }
 
 /// Vertical ground force at deflection `z_m`, with the memory `mem` of the largest deflection
@@ -91,10 +111,8 @@ fn steep_force_n(h: &TireHysteresis, z_m: f64, mem: &TireMemory) -> f64 {
 /// Below the largest deflection x_max a hysteretic tire follows its unloading curve, the digest
 /// author's rule (seed 000 §4.4): F = min(F_load, max(F_max (z/x_max)^r3, unloading regimes)).
 /// The curve is continuous and increasing in z, so a tire that reloads retraces it up to the
-/// loading curve. When every segment starts at zero deflection (the NACA power laws) the terms
-/// are compared by their logarithms, ln k + r ln z, and only the one that gives the force is
-/// raised to its power: one exponential rather than one per term (they took a third of an
-/// evaluation's time), and the force is the same product as term by term.
+/// loading curve. The terms are compared by their logarithms, ln k + r ln(z - z0), and only the
+/// one that gives the force is raised to its power (`Term`).
 pub fn tire_force_n(tire: &TireParams, z_m: f64, mem: &TireMemory) -> f64 {
     if z_m <= 0.0 {
         return 0.0;
@@ -103,30 +121,17 @@ pub fn tire_force_n(tire: &TireParams, z_m: f64, mem: &TireMemory) -> f64 {
     let TireLaw::Segments { len, loading, breaks_m, hysteresis: Some(h) } = &tire.law else {
         return loading_force_ln(&tire.law, z_m, ln_z);
     };
+    let load = segment_term(&loading[segment_at(*len, breaks_m, z_m)], z_m, ln_z);
     if z_m >= mem.deflection_m {
-        return loading_force_ln(&tire.law, z_m, ln_z);
+        return load.force_n();
     }
-    let load = &loading[segment_at(*len, breaks_m, z_m)];
-    let unloading = &h.unloading[..h.len];
-    if load.z0_m == 0.0 && unloading.iter().all(|seg| seg.z0_m == 0.0) {
-        // The unloading term with the largest logarithm (None: the steep regime), then the
-        // smaller of it and the loading curve.
-        let mut ln_unload = mem.ln_force + h.first_unloading_exponent * (ln_z - mem.ln_deflection);
-        let mut unload = None;
-        for seg in unloading {
-            let ln_f = seg.ln_k + seg.r * ln_z;
-            if ln_f > ln_unload {
-                (ln_unload, unload) = (ln_f, Some(seg));
-            }
-        }
-        return if load.ln_k + load.r * ln_z <= ln_unload {
-            segment_force_n(load, z_m, ln_z)
-        } else {
-            unload.map_or_else(|| steep_force_n(h, z_m, mem), |seg| segment_force_n(seg, z_m, ln_z))
-        };
-    }
-    let f_unload = unloading.iter().fold(steep_force_n(h, z_m, mem), |m, seg| m.max(segment_force_n(seg, z_m, ln_z)));
-    segment_force_n(load, z_m, ln_z).min(f_unload)
+    // The unloading term with the largest logarithm (the steep regime first), then the smaller
+    // of it and the loading curve.
+    let unload = h.unloading[..h.len]
+        .iter()
+        .map(|seg| segment_term(seg, z_m, ln_z))
+        .fold(steep_term(h, ln_z, mem), |u, seg| if seg.ln_force > u.ln_force { seg } else { u });
+    if unload.ln_force < load.ln_force { unload } else { load }.force_n()
 }
 
 /// Whether the tire unloads along its own hysteresis curve.
