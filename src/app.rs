@@ -1,7 +1,7 @@
 //! Orchestration of the commands: reads inputs, runs the engine, prints results.
 
 use crate::campaign::{
-    Campaign, Overrides, RunEvent, RunOptions, Shard, checkpoint_in, merge, run_campaign, scheduler_shard,
+    Campaign, Overrides, RunEvent, RunOptions, Shard, checkpoint_in, merge, run_campaign, scheduler_shard, verify,
 };
 use crate::cli::{BenchDevice, Cli, Command, DeviceArg, MethodArg};
 use crate::engine::{CaseInput, Engine};
@@ -55,11 +55,12 @@ pub fn run(cli: Cli) -> Result<(), Error> {
             };
             run_cmd(&campaign, device, adapter.as_deref(), shard, out, batch_size, quiet)
         }
-        Command::Merge { dirs, out } => {
-            let manifest = merge(&dirs, &out)?;
+        Command::Merge { dirs, out, allow_mixed } => {
+            let manifest = merge(&dirs, &out, allow_mixed)?;
             print_summary(&manifest, &out);
             Ok(())
         }
+        Command::Verify { dir } => verify_cmd(&dir),
         Command::Validate { failures_only } => validate_all(failures_only),
         Command::Bench { cases, device, adapter } => bench(cases, device, adapter.as_deref()),
         Command::Adapters => adapters(),
@@ -88,8 +89,16 @@ fn run_cmd(
             out_dir.display()
         );
     };
+    let rejected = |index: usize, problem: &str| {
+        eprintln!("touchdown: checkpoint part {index} is not used ({problem}): computing its cases again");
+    };
     let manifest = if quiet {
-        run_campaign(campaign, engine.as_mut(), &opts, &mut |_| {})
+        // A rejected part is said even then: the run differs from a plain resume.
+        run_campaign(campaign, engine.as_mut(), &opts, &mut |event| {
+            if let RunEvent::PartRejected { index, problem } = event {
+                rejected(index, &problem)
+            }
+        })
     } else if std::io::stderr().is_terminal() {
         let total = shard.range(campaign.cases).count() as u64;
         let bar = ProgressBar::new(total);
@@ -103,6 +112,7 @@ fn run_cmd(
                 bar.reset();
                 bar.set_position(done);
             }
+            RunEvent::PartRejected { index, problem } => bar.suspend(|| rejected(index, &problem)),
             RunEvent::Progress { done, .. } => bar.set_position(done),
         });
         bar.finish_and_clear();
@@ -115,6 +125,7 @@ fn run_cmd(
                 resumed(from_case, done, total);
                 first = done;
             }
+            RunEvent::PartRejected { index, problem } => rejected(index, &problem),
             RunEvent::Progress { done, total } => {
                 let t = started.elapsed().as_secs_f64();
                 if t - last >= LOG_INTERVAL_S || done == total {
@@ -140,6 +151,23 @@ fn run_cmd(
         print_summary(&manifest, &out_dir);
     }
     Ok(())
+}
+
+/// `touchdown verify`: each check on a line, exit 1 if one fails.
+fn verify_cmd(dir: &Path) -> Result<(), Error> {
+    let v = verify(dir).map_err(|e| Error::Input(e.to_string()))?;
+    for (what, problem) in &v.checks {
+        match problem {
+            None => println!("ok    {what}"),
+            Some(p) => println!("FAIL  {what}: {p}"),
+        }
+    }
+    if v.passed() {
+        println!("{}: verified, {} checks passed", dir.display(), v.checks.len());
+        Ok(())
+    } else {
+        Err(Error::Failed(format!("{}: {} of {} checks failed", dir.display(), v.failures().len(), v.checks.len())))
+    }
 }
 
 /// The closing summary of `run` and `merge` on stdout.

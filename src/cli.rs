@@ -106,6 +106,17 @@ pub enum Command {
         /// Output directory of the merged result.
         #[arg(long, value_name = "DIR")]
         out: PathBuf,
+        /// Merge shards computed on different paths (CPU f64 and GPU f32); each row then
+        /// records its backend and precision.
+        #[arg(long)]
+        allow_mixed: bool,
+    },
+    /// Check a finished campaign output: the manifest's and every file's SHA-256, row counts,
+    /// case ids complete and unique, status counts, no NaN; exit 1 if a check fails.
+    Verify {
+        /// The output directory (of `run` or `merge`).
+        #[arg(value_name = "DIR")]
+        dir: PathBuf,
     },
     /// Run the validation suite from the source reports; exit 1 on any failure.
     Validate {

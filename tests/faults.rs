@@ -22,13 +22,13 @@ use touchdown::engine::{CaseInput, CpuEngine, Engine, EngineInfo};
 use touchdown::gpu::GpuEngine;
 use touchdown::solver::{Outcome, SolverOptions};
 
-/// Completed checkpoint parts in `out`.
+/// Completed checkpoint parts in `out`: those whose digest is written.
 fn parts(out: &Path) -> usize {
     let Ok(dir) = std::fs::read_dir(out.join(WORK_DIR)) else { return 0 };
     dir.filter(|e| {
         let name = e.as_ref().unwrap().file_name();
         let name = name.to_string_lossy();
-        name.starts_with("part-") && name.ends_with(".parquet")
+        name.starts_with("part-") && name.ends_with(".sha256")
     })
     .count()
 }
@@ -64,7 +64,12 @@ fn finish(mut cmd: Command) -> Output {
 fn assert_no_result(out: &Path) {
     for name in RESULT_FILES {
         assert!(!out.join(name).exists(), "{name} left in {}", out.display());
-        assert!(!out.join(format!(".{name}.tmp")).exists(), ".{name}.tmp left in {}", out.display());
+    }
+    if let Ok(entries) = std::fs::read_dir(out) {
+        for e in entries {
+            let name = e.unwrap().file_name().to_string_lossy().into_owned();
+            assert!(!name.ends_with(".tmp"), "{name} left in {}", out.display());
+        }
     }
 }
 
@@ -101,7 +106,7 @@ fn killed_runs_resume_and_end_with_the_uninterrupted_result() {
     let (mut a, mut b) = (manifest(&whole), manifest(&out));
     assert_eq!(a["resumed_from_case"], serde_json::Value::Null);
     assert_eq!(b["resumed_from_case"], done as u64);
-    for key in ["wall_time_s", "cases_per_second", "resumed_from_case"] {
+    for key in ["wall_time_s", "cases_per_second", "resumed_from_case", "manifest_sha256"] {
         a.as_object_mut().unwrap().remove(key);
         b.as_object_mut().unwrap().remove(key);
     }
@@ -183,7 +188,7 @@ fn a_full_disk_exits_3_leaves_no_result_and_the_rerun_resumes() {
     // 16 parts of about 90 kB each, a cases file of about 1.5 MB.
     let args = ["--cases", "8000", "--batch-size", "500", "--quiet"];
     finish(run_cmd(&campaign, &whole, &args));
-    for (limit, file) in [(10_000, format!("{WORK_DIR}/part-000000.parquet")), (200_000, "cases.parquet".to_string())] {
+    for (limit, file) in [(10_000, format!("{WORK_DIR}/part-000000.parquet")), (200_000, format!("{WORK_DIR}/result/cases.parquet"))] {
         let o = with_file_size_limit(run_cmd(&campaign, &out, &args), limit).output().unwrap();
         let stderr = String::from_utf8_lossy(&o.stderr);
         assert_eq!(o.status.code(), Some(3), "{stderr}");

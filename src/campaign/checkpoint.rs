@@ -8,7 +8,14 @@
 //!   case's turning points, from which `rainflow.parquet` is counted at the end), written
 //!   under a temporary name, synced and renamed, so that a part that exists is complete. Its
 //!   file metadata also says how many of its cases ran on the CPU after a GPU failure.
-//! - `lock`: locked while a run writes the directory, so that two runs cannot share it.
+//! - `part-NNNNNN.sha256`: the part's SHA-256, written after it. Checkpoints may sit for days
+//!   on shared storage: a part is reused only if its bytes still have this digest (checked on
+//!   resume and again on the bytes copied into `cases.parquet`), else it is computed again.
+//! - `lock`: locked while a run or a merge writes the directory, so that two cannot share it.
+//! - `result/` and `publish.json`: the finished result being moved into place (`publish`).
+//!
+//! Nothing in the directory is followed through a link: a link where a file of the checkpoint
+//! should be is removed and the file computed again.
 //!
 //! Batches are fixed slices of the case range (`--batch-size`), never sized by timing, so a
 //! rerun cuts the same batches. Every run, interrupted or not, assembles `cases.parquet` from
@@ -33,6 +40,8 @@ use crate::error::Error;
 use crate::output::OutputError;
 use crate::output::atomic::AtomicFile;
 use crate::output::cases::{CasesConcat, CasesWriter, encode};
+use crate::output::digest::{file_sha256, sha256_hex};
+use crate::output::publish;
 use crate::solver::{Outcome, Status};
 
 /// The checkpoint directory's name inside the output directory.
@@ -110,6 +119,19 @@ pub struct WorkDir {
     path: PathBuf,
     /// Held for the life of the run: the lock is released when the file closes (kill -9 too).
     _lock: File,
+    /// Whether this process created the output directory (a refused run removes it again).
+    created_out_dir: bool,
+}
+
+/// What the checkpoint holds for one batch.
+#[derive(Clone, Debug, PartialEq, Eq)]
+pub enum PartState {
+    /// No part: the batch is to be computed.
+    Missing,
+    /// A part whose bytes match its digest and hold the batch's rows.
+    Done,
+    /// A part that failed verification (why): it is removed and the batch computed again.
+    Rejected(String),
 }
 
 /// `cases.parquet` assembled from the parts (under its temporary name) and what the parts say.
@@ -138,28 +160,19 @@ impl WorkDir {
     /// Opens the checkpoint of the run `identity` in `out_dir`, creating both if needed, and
     /// locks it. Returns it and whether it holds an earlier attempt of the same run (a resume).
     /// A checkpoint of another run is refused; a directory without a checkpoint file (killed
-    /// before it was written) is emptied and started afresh.
+    /// before it was written, or left by a merge) is emptied and started afresh. A result move
+    /// that a killed process left unfinished is finished first.
     pub fn open(out_dir: &Path, identity: &RunIdentity) -> Result<(WorkDir, bool), Error> {
-        std::fs::create_dir_all(out_dir)
-            .map_err(|source| OutputError::CreateDir { path: out_dir.to_path_buf(), source })?;
-        let path = out_dir.join(WORK_DIR);
-        std::fs::create_dir_all(&path).map_err(|source| OutputError::CreateDir { path: path.clone(), source })?;
-        let lock_path = path.join(LOCK_FILE);
-        let lock = File::create(&lock_path).map_err(io(&lock_path))?;
-        // File::try_lock is Rust 1.89, above the declared rust-version 1.85; parquet 60 already
-        // needs 1.88, so the declared version is due for a raise with the project's lints.
-        #[allow(clippy::incompatible_msrv)]
-        lock.try_lock().map_err(|_| OutputError::Busy { path: out_dir.to_path_buf() })?;
-        let id_path = path.join(IDENTITY_FILE);
-        let recorded = match std::fs::read_to_string(&id_path) {
-            Ok(text) => Some(serde_json::from_str::<RunIdentity>(&text).map_err(|e| CampaignError::Resume {
-                dir: path.clone(),
+        let work = WorkDir::lock(out_dir)?;
+        let id_path = work.path.join(IDENTITY_FILE);
+        let recorded = match read_regular(&id_path) {
+            Ok(bytes) => Some(serde_json::from_slice::<RunIdentity>(&bytes).map_err(|e| CampaignError::Resume {
+                dir: work.path.clone(),
                 problem: format!("{IDENTITY_FILE} is not a touchdown checkpoint ({e})"),
             })?),
             Err(e) if e.kind() == std::io::ErrorKind::NotFound => None,
             Err(e) => return Err(OutputError::Io { path: id_path, source: e }.into()),
         };
-        let work = WorkDir { path, _lock: lock };
         match recorded {
             Some(r) if r == *identity => Ok((work, true)),
             Some(r) => Err(CampaignError::Resume {
@@ -178,30 +191,110 @@ impl WorkDir {
         }
     }
 
+    /// Creates (if needed) and locks the work directory of `out_dir`, and finishes a result
+    /// move left unfinished there. Shared by `run` and `merge`, so that neither writes a
+    /// directory the other is writing.
+    pub fn lock(out_dir: &Path) -> Result<WorkDir, Error> {
+        let created_out_dir = !out_dir.exists();
+        std::fs::create_dir_all(out_dir)
+            .map_err(|source| OutputError::CreateDir { path: out_dir.to_path_buf(), source })?;
+        let path = out_dir.join(WORK_DIR);
+        match std::fs::symlink_metadata(&path) {
+            Ok(m) if !m.is_dir() => return Err(CampaignError::WorkDirNotDir { path }.into()),
+            Ok(_) => {}
+            Err(_) => {
+                std::fs::create_dir(&path).map_err(|source| OutputError::CreateDir { path: path.clone(), source })?
+            }
+        }
+        let lock_path = path.join(LOCK_FILE);
+        if std::fs::symlink_metadata(&lock_path).is_ok_and(|m| !m.is_file()) {
+            remove_entry(&lock_path)?;
+        }
+        let lock = File::options().create(true).truncate(false).write(true).open(&lock_path).map_err(io(&lock_path))?;
+        // File::try_lock is Rust 1.89, above the declared rust-version 1.85; parquet 60 already
+        // needs 1.88, so the declared version is due for a raise with the project's lints.
+        #[allow(clippy::incompatible_msrv)]
+        lock.try_lock().map_err(|e| match e {
+            std::fs::TryLockError::WouldBlock => OutputError::Busy { path: out_dir.to_path_buf() },
+            std::fs::TryLockError::Error(source) => OutputError::Lock { path: lock_path.clone(), source },
+        })?;
+        publish::recover(&path, out_dir)?;
+        Ok(WorkDir { path, _lock: lock, created_out_dir })
+    }
+
+    /// The directory's path.
+    pub fn path(&self) -> &Path {
+        &self.path
+    }
+
+    /// Whether the directory holds the checkpoint of an unfinished run.
+    pub fn holds_run(&self) -> bool {
+        self.path.join(IDENTITY_FILE).exists()
+    }
+
     /// Removes everything but the lock (the leftovers of an attempt killed before its
-    /// checkpoint file was written).
+    /// checkpoint file was written, or of a merge).
     fn clear(&self) -> Result<(), OutputError> {
         for entry in std::fs::read_dir(&self.path).map_err(io(&self.path))? {
             let entry = entry.map_err(io(&self.path))?;
             if entry.file_name() != LOCK_FILE {
-                std::fs::remove_file(entry.path()).map_err(io(&entry.path()))?;
+                remove_entry(&entry.path())?;
             }
         }
         Ok(())
+    }
+
+    /// Gives the directory up after a refusal (bad input found after it was opened): the
+    /// checkpoint could only hold a run that would be refused again, so nothing of it is kept,
+    /// nor the output directory if this run created it and it is empty.
+    pub fn abandon(self, out_dir: &Path) {
+        let (path, created) = (self.path.clone(), self.created_out_dir);
+        drop(self);
+        let _ = std::fs::remove_dir_all(&path);
+        if created {
+            let _ = std::fs::remove_dir(out_dir);
+        }
     }
 
     fn part_path(&self, batch: &Batch) -> PathBuf {
         self.path.join(format!("part-{:06}.parquet", batch.index))
     }
 
-    /// Whether `batch` is done: its part exists and its footer holds the batch's rows. A part
-    /// that does not read back is computed again.
-    pub fn is_done(&self, batch: &Batch) -> bool {
-        let rows = File::open(self.part_path(batch))
-            .ok()
-            .and_then(|f| SerializedFileReader::new(f).ok())
-            .map(|r| r.metadata().file_metadata().num_rows());
-        rows == Some((batch.cases.end - batch.cases.start) as i64)
+    fn digest_path(&self, batch: &Batch) -> PathBuf {
+        self.path.join(format!("part-{:06}.sha256", batch.index))
+    }
+
+    /// What the checkpoint holds for `batch`: a part that is a regular file (not a link), whose
+    /// bytes have the digest written after it, and whose footer holds the batch's rows, is done;
+    /// a part without its digest was never finished (missing). A part that is not done and its
+    /// digest are removed, to be written again.
+    pub fn part_state(&self, batch: &Batch) -> Result<PartState, OutputError> {
+        let (part, digest) = (self.part_path(batch), self.digest_path(batch));
+        let missing = |e: &std::io::Error| e.kind() == std::io::ErrorKind::NotFound;
+        let state = match (read_regular(&part), read_regular(&digest)) {
+            (Err(e), Err(d)) if missing(&e) && missing(&d) => return Ok(PartState::Missing),
+            // Killed between the part and its digest: the part was never finished.
+            (Ok(_), Err(d)) if missing(&d) => PartState::Missing,
+            (Err(e), _) => PartState::Rejected(format!("cannot be read ({e})")),
+            (Ok(_), Err(e)) => PartState::Rejected(format!("its digest cannot be read ({e})")),
+            (Ok(bytes), Ok(recorded)) => {
+                let rows = SerializedFileReader::new(Bytes::from(bytes.clone()))
+                    .map(|r| r.metadata().file_metadata().num_rows());
+                let computed = sha256_hex(&bytes);
+                if recorded.trim_ascii() != computed.as_bytes() {
+                    PartState::Rejected(format!("its bytes have the digest {computed}, not the one recorded"))
+                } else if rows.as_ref().ok() != Some(&((batch.cases.end - batch.cases.start) as i64)) {
+                    PartState::Rejected(format!("does not hold the {} rows of cases {:?}", batch.cases.end - batch.cases.start, batch.cases))
+                } else {
+                    PartState::Done
+                }
+            }
+        };
+        if state != PartState::Done {
+            remove_entry(&part)?;
+            remove_entry(&digest)?;
+        }
+        Ok(state)
     }
 
     /// Writes `batch`'s part: its input values (row-major), cases and outcomes in `schema`, with
@@ -222,9 +315,15 @@ impl WorkDir {
         if let Some(reason) = &cpu.reason {
             metadata.push((PART_DEVICE_FAILURE, reason.clone()));
         }
-        let mut w = CasesWriter::create(&self.part_path(batch), schema, &metadata)?;
+        let part = self.part_path(batch);
+        let mut w = CasesWriter::create(&part, schema, &metadata)?;
         w.write_cases(batch.cases.start, values, cases, outcomes)?;
-        w.finish()?.commit()
+        w.finish()?.commit()?;
+        let (sha, _) = file_sha256(&part)?;
+        let digest = self.digest_path(batch);
+        let mut file = AtomicFile::create(&digest)?;
+        std::io::Write::write_all(file.file(), format!("{sha}\n").as_bytes()).map_err(io(&digest))?;
+        file.commit()
     }
 
     /// Joins the parts of `batches` (all done) into `cases_path`, one row group each, with the
@@ -240,7 +339,13 @@ impl WorkDir {
         let mut cpu = CpuFallback::default();
         for batch in batches {
             let path = self.part_path(batch);
-            let data = Bytes::from(std::fs::read(&path).map_err(io(&path))?);
+            let data = Bytes::from(read_regular(&path).map_err(io(&path))?);
+            // The bytes copied are the bytes checked: a part changed since the resume's check
+            // stops the run (exit 3), and the rerun computes it again.
+            let recorded = read_regular(&self.digest_path(batch)).map_err(io(&path))?;
+            if recorded.trim_ascii() != sha256_hex(&data).as_bytes() {
+                return Err(encode(&path, &"changed after it was verified: rerun the same command to compute it again"));
+            }
             let builder = ParquetRecordBatchReaderBuilder::try_new(data.clone()).map_err(|e| encode(&path, &e))?;
             let kv = builder.metadata().file_metadata().key_value_metadata().cloned().unwrap_or_default();
             let value = |key: &str| kv.iter().find(|k| k.key == key).and_then(|k| k.value.clone());
@@ -287,6 +392,27 @@ impl WorkDir {
     pub fn remove(self) -> Result<(), OutputError> {
         std::fs::remove_dir_all(&self.path).map_err(io(&self.path))
     }
+}
+
+/// Reads `path` if it is a regular file; a link (or anything else) is refused unread.
+fn read_regular(path: &Path) -> std::io::Result<Vec<u8>> {
+    let meta = std::fs::symlink_metadata(path)?;
+    if !meta.is_file() {
+        return Err(std::io::Error::other("not a regular file (a link, a directory or a device): not followed"));
+    }
+    std::fs::read(path)
+}
+
+/// Removes the entry `path` of the work directory, whatever it is: a link is removed, never
+/// followed; a directory with what it holds.
+fn remove_entry(path: &Path) -> Result<(), OutputError> {
+    let result = match std::fs::symlink_metadata(path) {
+        Ok(m) if m.is_dir() => std::fs::remove_dir_all(path),
+        Ok(_) => std::fs::remove_file(path),
+        Err(e) if e.kind() == std::io::ErrorKind::NotFound => Ok(()),
+        Err(e) => Err(e),
+    };
+    result.map_err(io(path))
 }
 
 #[cfg(test)]

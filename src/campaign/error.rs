@@ -89,6 +89,24 @@ pub enum CampaignError {
         /// What differs.
         problem: String,
     },
+    /// An output directory whose checkpoint folder is a link or a file: never followed.
+    #[error("{}: is not a directory (a link or a file): touchdown keeps its checkpoint there and follows no link; remove it", path.display())]
+    WorkDirNotDir {
+        /// The checkpoint folder.
+        path: PathBuf,
+    },
+    /// A run or merge whose output would replace one of its own input files.
+    #[error(
+        "{}: is an input of this command and would be overwritten by its output in {}: give another --out",
+        input.display(),
+        out_dir.display()
+    )]
+    OutputOverInput {
+        /// The input file.
+        input: PathBuf,
+        /// The output directory.
+        out_dir: PathBuf,
+    },
     /// Directories given to `merge` that are not the shards of one campaign.
     #[error("merge: {}: {problem}", dir.display())]
     Merge {

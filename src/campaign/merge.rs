@@ -5,23 +5,36 @@
 //! shard order, which is case order (shards are contiguous blocks), and the statistics, the
 //! rainflow matrices (and the compliance checks, with the criteria of the shards'
 //! `compliance.json`) are computed from the merged file exactly as a run computes them, so the
-//! result equals the unsharded run's row for row.
+//! result equals the unsharded run's row for row. Each shard must pass `touchdown verify`
+//! first, and shards of different paths (CPU f64, GPU f32) are joined only when asked
+//! (`--allow-mixed`), and then each row says which path computed it.
 
-use std::fs::File;
 use std::path::{Path, PathBuf};
+use std::sync::Arc;
 
-use arrow_array::RecordBatch;
 use arrow_array::cast::AsArray;
 use arrow_array::types::UInt64Type;
+use arrow_array::{RecordBatch, StringArray};
+use arrow_schema::{DataType, Field, Schema, SchemaRef};
+use bytes::Bytes;
+use parquet::arrow::ProjectionMask;
 use parquet::arrow::arrow_reader::ParquetRecordBatchReaderBuilder;
+use parquet::file::metadata::KeyValue;
 
+use super::checkpoint::WorkDir;
 use super::error::CampaignError;
-use super::runner::{clear_results, commit_all, derived_results};
+use super::runner::{RESULT_FILES, check_inputs_apart, derived_results, publish_result};
 use super::shard::Shard;
+use super::verify::verify;
 use crate::error::Error;
-use crate::output::cases::{CasesWriter, encode, keys};
+use crate::output::atomic::AtomicFile;
+use crate::output::cases::{CasesConcat, CasesWriter, encode, keys};
 use crate::output::compliance::{self, Compliance, Criteria};
+use crate::output::publish;
 use crate::output::{Manifest, OutputError};
+
+/// The columns a merge of shards from different paths adds to each row (`--allow-mixed`).
+pub const ROW_PROVENANCE: [&str; 2] = ["backend", "precision"];
 
 /// A shard directory with its manifest.
 struct Part {
@@ -122,8 +135,168 @@ fn compliance_criteria(parts: &[Part]) -> Result<Option<Criteria>, CampaignError
     Ok(first.flatten())
 }
 
-/// Merges the shard outputs in `dirs` into `out`; returns the merged manifest.
-pub fn merge(dirs: &[PathBuf], out: &Path) -> Result<Manifest, Error> {
+/// Refuses shards of different paths or precisions unless `allow_mixed`: a merged result
+/// would otherwise claim one backend for rows that came from two.
+fn check_mixed(parts: &[Part], allow_mixed: bool) -> Result<bool, CampaignError> {
+    let key = |p: &Part| (p.manifest.device.clone(), p.manifest.precision.clone());
+    let mixed = parts.iter().any(|p| key(p) != key(&parts[0]));
+    if mixed && !allow_mixed {
+        let p = parts.iter().find(|p| key(p) != key(&parts[0])).expect("mixed");
+        let problem = format!(
+            "ran on {} ({}), but {} ran on {} ({}): the two paths agree to 5e-3, not bit for bit; rerun the \
+             shard on one path, or give --allow-mixed to merge them with each row's backend and precision",
+            p.manifest.device,
+            p.manifest.precision,
+            parts[0].dir.display(),
+            parts[0].manifest.device,
+            parts[0].manifest.precision
+        );
+        return Err(CampaignError::Merge { dir: p.dir.clone(), problem });
+    }
+    Ok(mixed)
+}
+
+/// Refuses a shard whose files are not what its run wrote (`touchdown verify`).
+fn check_verified(parts: &[Part]) -> Result<(), CampaignError> {
+    for p in parts {
+        let v = verify(&p.dir).map_err(|e| CampaignError::Merge { dir: p.dir.clone(), problem: e.problem })?;
+        if !v.passed() {
+            let problem = format!("fails verification ({}): re-run this shard", v.failures().join("; "));
+            return Err(CampaignError::Merge { dir: p.dir.clone(), problem });
+        }
+    }
+    Ok(())
+}
+
+/// The merged file's metadata: the first shard's, as the unsharded run writes it, with the
+/// backend, adapter and precision of all the shards.
+fn merged_metadata(kv: &[KeyValue], parts: &[Part]) -> Vec<(String, String)> {
+    kv.iter()
+        .filter(|k| k.key != "ARROW:schema")
+        .map(|k| {
+            let v = match k.key.as_str() {
+                keys::SHARD => Shard::WHOLE.to_string(),
+                keys::BACKEND => joined(parts, |m| &m.device),
+                keys::ADAPTER => joined(parts, |m| &m.adapter),
+                keys::PRECISION => joined(parts, |m| &m.precision),
+                _ => k.value.clone().unwrap_or_default(),
+            };
+            (k.key.clone(), v)
+        })
+        .collect()
+}
+
+/// The distinct values of a manifest field over the shards, in shard order, joined by " + ".
+fn joined(parts: &[Part], get: fn(&Manifest) -> &String) -> String {
+    let mut seen: Vec<&str> = Vec::new();
+    for p in parts {
+        if !seen.contains(&get(&p.manifest).as_str()) {
+            seen.push(get(&p.manifest));
+        }
+    }
+    seen.join(" + ")
+}
+
+/// Checks that the cases file of `part` holds its case ids, each once and in order.
+fn check_ids(part: &Part, path: &Path, data: &Bytes) -> Result<(), Error> {
+    let builder = ParquetRecordBatchReaderBuilder::try_new(data.clone()).map_err(|e| encode(path, &e))?;
+    let mask = ProjectionMask::roots(builder.parquet_schema(), [0]);
+    let mut next = part.manifest.case_range[0];
+    for batch in builder.with_projection(mask).build().map_err(|e| encode(path, &e))? {
+        let batch = batch.map_err(|e| encode(path, &e))?;
+        let ids = batch.column(0).as_primitive::<UInt64Type>();
+        if ids.values().iter().enumerate().any(|(i, id)| *id != next + i as u64) {
+            let problem = format!("cases.parquet is not the case ids {next}.. in order: re-run this shard");
+            return Err(CampaignError::Merge { dir: part.dir.clone(), problem }.into());
+        }
+        next += batch.num_rows() as u64;
+    }
+    if next != part.manifest.case_range[1] {
+        let problem =
+            format!("cases.parquet ends at case {next}, its manifest at {}: re-run this shard", part.manifest.case_range[1]);
+        return Err(CampaignError::Merge { dir: part.dir.clone(), problem }.into());
+    }
+    Ok(())
+}
+
+/// Joins the shards' cases into `path`. Shards of one path are copied row group by row group
+/// as they are; mixed shards are re-encoded with two more columns, `backend` and `precision`,
+/// one row group for each of theirs.
+fn merge_cases(parts: &[Part], path: &Path, mixed: bool) -> Result<(AtomicFile, SchemaRef), Error> {
+    let mut concat: Option<(CasesConcat, SchemaRef)> = None;
+    let mut rewrite: Option<CasesWriter> = None;
+    for part in parts {
+        let from = part.dir.join("cases.parquet");
+        let data = Bytes::from(std::fs::read(&from).map_err(|source| OutputError::Io { path: from.clone(), source })?);
+        check_ids(part, &from, &data)?;
+        let builder = ParquetRecordBatchReaderBuilder::try_new(data.clone()).map_err(|e| encode(&from, &e))?;
+        let meta = builder.metadata().clone();
+        let kv = meta.file_metadata().key_value_metadata().cloned().unwrap_or_default();
+        let metadata = merged_metadata(&kv, parts);
+        let metadata: Vec<(&str, String)> = metadata.iter().map(|(k, v)| (k.as_str(), v.clone())).collect();
+        let other_columns = || {
+            let problem = "its cases.parquet has other columns than the first shard's: merge only shards of one campaign";
+            CampaignError::Merge { dir: part.dir.clone(), problem: problem.into() }
+        };
+        if !mixed {
+            let (c, schema) = match &mut concat {
+                Some(c) => c,
+                None => {
+                    let schema = builder.schema().clone();
+                    concat.insert((CasesConcat::create(path, &meta, &schema, &metadata)?, schema))
+                }
+            };
+            if builder.schema().fields() != schema.fields() {
+                return Err(other_columns().into());
+            }
+            c.append(&from, &data, &meta)?;
+            continue;
+        }
+        let w = match &mut rewrite {
+            Some(w) => w,
+            None => {
+                let mut fields: Vec<Field> = builder.schema().fields().iter().map(|f| f.as_ref().clone()).collect();
+                fields.extend(ROW_PROVENANCE.map(|name| Field::new(name, DataType::Utf8, false)));
+                let schema = Arc::new(Schema::new_with_metadata(fields, builder.schema().metadata().clone()));
+                rewrite.insert(CasesWriter::create(path, schema, &metadata)?)
+            }
+        };
+        if builder.schema().fields()[..] != w.schema().fields()[..w.schema().fields().len() - ROW_PROVENANCE.len()] {
+            return Err(other_columns().into());
+        }
+        for rg in 0..meta.num_row_groups() {
+            let rows = meta.row_group(rg).num_rows() as usize;
+            let reader = ParquetRecordBatchReaderBuilder::try_new(data.clone())
+                .map_err(|e| encode(&from, &e))?
+                .with_row_groups(vec![rg])
+                .with_batch_size(rows.max(1))
+                .build()
+                .map_err(|e| encode(&from, &e))?;
+            for batch in reader {
+                let batch = batch.map_err(|e| encode(&from, &e))?;
+                let mut columns = batch.columns().to_vec();
+                for value in [&part.manifest.device, &part.manifest.precision] {
+                    columns.push(Arc::new(StringArray::from(vec![value.as_str(); batch.num_rows()])));
+                }
+                let batch = RecordBatch::try_new(w.schema().clone(), columns).map_err(|e| encode(&from, &e))?;
+                w.write_batch(&batch)?;
+            }
+        }
+    }
+    match (concat, rewrite) {
+        (Some((c, schema)), _) => Ok((c.finish()?, schema)),
+        (None, Some(w)) => {
+            let schema = w.schema().clone();
+            Ok((w.finish()?, schema))
+        }
+        (None, None) => Err(OutputError::Encode { path: path.to_path_buf(), message: "no shards".into() }.into()),
+    }
+}
+
+/// Merges the shard outputs in `dirs` into `out`; returns the merged manifest. Every check
+/// runs before anything is written: a refused merge leaves `out` as it was. The merge locks
+/// `out` as a run does, builds the result aside and moves it over any earlier one whole.
+pub fn merge(dirs: &[PathBuf], out: &Path, allow_mixed: bool) -> Result<Manifest, Error> {
     let parts = check_parts(dirs)?;
     let criteria = compliance_criteria(&parts)?;
     let same = |a: &Path, b: &Path| a.canonicalize().ok().is_some_and(|a| b.canonicalize().ok() == Some(a));
@@ -131,69 +304,42 @@ pub fn merge(dirs: &[PathBuf], out: &Path) -> Result<Manifest, Error> {
         let problem = "is also the --out directory: merge into a new directory".to_string();
         return Err(CampaignError::Merge { dir: p.dir.clone(), problem }.into());
     }
-    clear_results(out)?;
-    let cases_path = out.join("cases.parquet");
-    let mut writer: Option<CasesWriter> = None;
-    for part in &parts {
-        let path = part.dir.join("cases.parquet");
-        let io = |source| OutputError::Io { path: path.clone(), source };
-        let builder =
-            ParquetRecordBatchReaderBuilder::try_new(File::open(&path).map_err(io)?).map_err(|e| encode(&path, &e))?;
-        let w = match &mut writer {
-            Some(w) => w,
-            None => {
-                // The first shard's file metadata, as the unsharded run writes it.
-                let kv = builder.metadata().file_metadata().key_value_metadata().cloned().unwrap_or_default();
-                let metadata: Vec<(&str, String)> = kv
-                    .iter()
-                    .filter(|k| k.key != "ARROW:schema")
-                    .map(|k| {
-                        let v = if k.key == keys::SHARD {
-                            Shard::WHOLE.to_string()
-                        } else {
-                            k.value.clone().unwrap_or_default()
-                        };
-                        (k.key.as_str(), v)
-                    })
-                    .collect();
-                let schema = builder.schema().clone();
-                writer.insert(CasesWriter::create(&cases_path, schema, &metadata)?)
-            }
-        };
-        if builder.schema().fields() != w.schema().fields() {
-            let problem =
-                "its cases.parquet has other columns than the first shard's: merge only shards of one campaign";
-            return Err(CampaignError::Merge { dir: part.dir.clone(), problem: problem.into() }.into());
+    let mixed = check_mixed(&parts, allow_mixed)?;
+    check_verified(&parts)?;
+    let inputs: Vec<PathBuf> = parts.iter().flat_map(|p| RESULT_FILES.map(|n| p.dir.join(n))).collect();
+    check_inputs_apart(out, &inputs.iter().map(PathBuf::as_path).collect::<Vec<_>>())?;
+    let work = WorkDir::lock(out)?;
+    if work.holds_run() {
+        let problem = "holds the checkpoint of an unfinished run: finish that run, or merge into another directory";
+        return Err(CampaignError::Merge { dir: out.to_path_buf(), problem: problem.into() }.into());
+    }
+    match merge_in(&parts, criteria, &work, out, mixed) {
+        Ok(manifest) => {
+            work.remove()?;
+            Ok(manifest)
         }
-        let mut next = part.manifest.case_range[0];
-        for batch in builder.build().map_err(|e| encode(&path, &e))? {
-            let batch = batch.map_err(|e| encode(&path, &e))?;
-            let ids = batch.column(0).as_primitive::<UInt64Type>();
-            if ids.values().iter().enumerate().any(|(i, id)| *id != next + i as u64) {
-                let problem = format!("cases.parquet is not the case ids {next}.. in order: re-run this shard");
-                return Err(CampaignError::Merge { dir: part.dir.clone(), problem }.into());
-            }
-            next += batch.num_rows() as u64;
-            let batch =
-                RecordBatch::try_new(w.schema().clone(), batch.columns().to_vec()).map_err(|e| encode(&path, &e))?;
-            w.write_batch(&batch)?;
-        }
-        if next != part.manifest.case_range[1] {
-            let problem = format!(
-                "cases.parquet ends at case {next}, its manifest at {}: re-run this shard",
-                part.manifest.case_range[1]
-            );
-            return Err(CampaignError::Merge { dir: part.dir.clone(), problem }.into());
+        Err(e) => {
+            work.abandon(out);
+            Err(e)
         }
     }
-    let w = writer.ok_or_else(|| OutputError::Encode { path: cases_path.clone(), message: "no shards".into() })?;
-    let schema = w.schema().clone();
-    let cases_file = w.finish()?;
-    let derived = derived_results(cases_file.tmp_path(), &schema, out)?;
-    let compliance_file = match criteria {
-        Some(c) => Some(compliance::compute(cases_file.tmp_path(), &c, &Shard::WHOLE.to_string())?.write(out)?),
-        None => None,
-    };
+}
+
+/// The merge of `merge` in the locked work directory `work` of `out`.
+fn merge_in(
+    parts: &[Part],
+    criteria: Option<Criteria>,
+    work: &WorkDir,
+    out: &Path,
+    mixed: bool,
+) -> Result<Manifest, Error> {
+    let stage = publish::stage(work.path())?;
+    let (cases_file, schema) = merge_cases(parts, &stage.join("cases.parquet"), mixed)?;
+    let mut files = derived_results(cases_file.tmp_path(), &schema, &stage)?;
+    if let Some(c) = criteria {
+        files.push(compliance::compute(cases_file.tmp_path(), &c, &Shard::WHOLE.to_string())?.write(&stage)?);
+    }
+    files.insert(0, cases_file);
 
     let m0 = &parts[0].manifest;
     let mut manifest = m0.clone();
@@ -204,24 +350,14 @@ pub fn merge(dirs: &[PathBuf], out: &Path) -> Result<Manifest, Error> {
     manifest.cases_recomputed_on_cpu = parts.iter().map(|p| p.manifest.cases_recomputed_on_cpu).sum();
     manifest.device_failure = parts.iter().find_map(|p| p.manifest.device_failure.clone());
     manifest.resumed_from_case = None;
-    let joined = |get: fn(&Manifest) -> &String| {
-        let mut seen: Vec<&str> = Vec::new();
-        for p in &parts {
-            if !seen.contains(&get(&p.manifest).as_str()) {
-                seen.push(get(&p.manifest));
-            }
-        }
-        seen.join(" + ")
-    };
-    manifest.device = joined(|m| &m.device);
-    manifest.adapter = joined(|m| &m.adapter);
-    manifest.precision = joined(|m| &m.precision);
-    manifest.device_note = joined(|m| &m.device_note);
+    manifest.checkpoint_parts_rejected = parts.iter().map(|p| p.manifest.checkpoint_parts_rejected).sum();
+    manifest.device = joined(parts, |m| &m.device);
+    manifest.adapter = joined(parts, |m| &m.adapter);
+    manifest.precision = joined(parts, |m| &m.precision);
+    manifest.device_note = joined(parts, |m| &m.device_note);
     for (status, count) in manifest.status_counts.iter_mut() {
         *count = parts.iter().map(|p| p.manifest.status_counts.get(status).copied().unwrap_or(0)).sum();
     }
     manifest.merged_from = parts.iter().map(|p| p.dir.display().to_string()).collect();
-    let manifest_file = manifest.write(out)?;
-    commit_all(std::iter::once(cases_file).chain(derived), compliance_file, manifest_file)?;
-    Ok(manifest)
+    Ok(publish_result(work, &stage, out, files, manifest)?)
 }

@@ -113,11 +113,15 @@ impl Campaign {
         let bad =
             |key: &str, problem: String| CampaignError::Bad { path: path.to_path_buf(), key: key.into(), problem };
 
-        if spec.name.is_empty() || !spec.name.chars().all(|c| c.is_ascii_alphanumeric() || "._-".contains(c)) {
+        // A name that starts with a letter or digit cannot be "." or "..": the output folder
+        // `output/<name>/` stays inside `output/`.
+        if !spec.name.starts_with(|c: char| c.is_ascii_alphanumeric())
+            || !spec.name.chars().all(|c| c.is_ascii_alphanumeric() || "._-".contains(c))
+        {
             return Err(bad(
                 "name",
                 format!(
-                    "\"{}\" is not a usable name: use letters, digits, '.', '_' and '-' (it names the output folder)",
+                    "\"{}\" is not a usable name: use letters, digits, '.', '_' and '-', starting with a letter or digit (it names the output folder)",
                     spec.name
                 ),
             ));
@@ -372,6 +376,15 @@ impl Campaign {
     /// Whether the cases carry importance-sampling weights (some input has a proposal).
     pub fn weighted(&self) -> bool {
         self.inputs.iter().any(|i| i.proposal.is_some())
+    }
+
+    /// The files this campaign reads: the campaign file, the gear file and the cases file.
+    pub fn input_files(&self) -> Vec<&Path> {
+        let mut files = vec![self.path.as_path(), self.gear_path.as_path()];
+        if let Source::Table { path, .. } = &self.source {
+            files.push(path);
+        }
+        files
     }
 
     /// The value columns of `cases.parquet` before `status`, (name, unit): the inputs, then

@@ -8,9 +8,10 @@
 //! count. A rerun of a killed run skips the batches whose parts exist. When every part exists,
 //! `cases.parquet` is assembled from them (still under its temporary name), the statistics, the
 //! spectrum and the rainflow matrices are computed from it (and, for a campaign with a
-//! `[regulation]`, the compliance checks), and the files are renamed in the order of
-//! `RESULT_FILES`, the manifest last: the manifest marks a finished result. Old result files in
-//! the directory are removed first, so an error never leaves a mix.
+//! `[regulation]`, the compliance checks), all of it in a staging folder of the checkpoint; the
+//! manifest, with the digest of every file, is written last, and the whole result is then
+//! moved over any earlier one (`output::publish`): an earlier result is replaced only by a
+//! complete new one, and an error or a kill never leaves a mix.
 
 use std::ops::Range;
 use std::path::{Path, PathBuf};
@@ -19,13 +20,16 @@ use std::time::Instant;
 
 use rayon::prelude::*;
 
-use super::checkpoint::{Batch, CpuFallback, RunIdentity, WorkDir};
+use super::checkpoint::{Batch, CpuFallback, PartState, RunIdentity, WorkDir};
 use super::error::CampaignError;
 use super::plan::{Campaign, WEIGHT_COLUMN};
 use super::shard::Shard;
 use crate::engine::{CaseInput, Engine};
 use crate::error::Error;
 use crate::output::atomic::AtomicFile;
+use crate::output::digest::file_sha256;
+use crate::output::manifest::FileDigest;
+use crate::output::publish;
 use crate::output::cases::{SCHEMA_VERSION, cases_schema, keys};
 use crate::output::compliance;
 use crate::output::rainflow::write_rainflow;
@@ -76,7 +80,7 @@ struct Computed {
 }
 
 /// What a run reports as it goes.
-#[derive(Clone, Copy, Debug, PartialEq, Eq)]
+#[derive(Clone, Debug, PartialEq, Eq)]
 pub enum RunEvent {
     /// The output directory held the checkpoint of an interrupted run of the same command:
     /// `done` of the `total` cases are taken from it, and computing resumes at `from_case`.
@@ -87,6 +91,14 @@ pub enum RunEvent {
         done: u64,
         /// Cases of the run.
         total: u64,
+    },
+    /// The checkpoint part of batch `index` failed verification (`problem`): it is computed
+    /// again.
+    PartRejected {
+        /// The batch's index (the part's number).
+        index: usize,
+        /// Why it was rejected.
+        problem: String,
     },
     /// `done` of the `total` cases are computed (after each batch).
     Progress {
@@ -114,28 +126,49 @@ pub fn sample_batch(c: &Campaign, range: Range<u64>) -> Result<(Vec<f64>, Vec<Ca
     Ok((values, cases))
 }
 
-/// Removes the result files of an earlier run from `dir`, and the temporary files of one
-/// killed while it wrote them.
-pub(crate) fn clear_results(dir: &Path) -> Result<(), OutputError> {
-    std::fs::create_dir_all(dir).map_err(|source| OutputError::CreateDir { path: dir.to_path_buf(), source })?;
-    for name in RESULT_FILES.into_iter().flat_map(|n| [n.to_string(), format!(".{n}.tmp")]) {
-        let path = dir.join(name);
-        match std::fs::remove_file(&path) {
-            Err(e) if e.kind() != std::io::ErrorKind::NotFound => return Err(OutputError::Io { path, source: e }),
-            _ => {}
+/// Commits `files` (written into the staging folder of `work`), records their digests in
+/// `manifest`, writes it beside them and moves the whole result into `out_dir`.
+pub(crate) fn publish_result(
+    work: &WorkDir,
+    stage: &Path,
+    out_dir: &Path,
+    files: Vec<AtomicFile>,
+    mut manifest: Manifest,
+) -> Result<Manifest, OutputError> {
+    let mut names = Vec::new();
+    for file in files {
+        let name = file.path().file_name().map(|n| n.to_string_lossy().into_owned()).unwrap_or_default();
+        file.commit()?;
+        names.push(name);
+    }
+    manifest.files.clear();
+    for name in &names {
+        let (sha256, bytes) = file_sha256(&stage.join(name))?;
+        manifest.files.insert(name.clone(), FileDigest { sha256, bytes });
+    }
+    manifest.write(stage)?.commit()?;
+    names.push("manifest.json".into());
+    let names: Vec<&str> = names.iter().map(String::as_str).collect();
+    publish::publish(work.path(), out_dir, &names, &RESULT_FILES)?;
+    Ok(manifest)
+}
+
+/// Refuses a run or merge into `out_dir` that would write over one of its own input files.
+pub(crate) fn check_inputs_apart(out_dir: &Path, inputs: &[&Path]) -> Result<(), CampaignError> {
+    let canonical = |p: &Path| p.canonicalize().ok();
+    let written: Vec<PathBuf> = RESULT_FILES
+        .iter()
+        .filter_map(|n| canonical(&out_dir.join(n)))
+        .chain(canonical(&out_dir.join(super::checkpoint::WORK_DIR)))
+        .collect();
+    for input in inputs {
+        if let Some(c) = canonical(input)
+            && written.iter().any(|w| c.starts_with(w))
+        {
+            return Err(CampaignError::OutputOverInput { input: input.to_path_buf(), out_dir: out_dir.to_path_buf() });
         }
     }
     Ok(())
-}
-
-/// Renames the finished files into place in the order given: the result files, the compliance
-/// file if there is one, and `manifest` last.
-pub(crate) fn commit_all(
-    files: impl IntoIterator<Item = AtomicFile>,
-    compliance: Option<AtomicFile>,
-    manifest: AtomicFile,
-) -> Result<(), OutputError> {
-    files.into_iter().chain(compliance).chain([manifest]).try_for_each(AtomicFile::commit)
 }
 
 /// Runs shard `opts.shard` of campaign `c` on `engine` into `opts.out_dir`, resuming from the
@@ -156,7 +189,6 @@ pub fn run_campaign(
     }
     let started = Instant::now();
     let range = opts.shard.range(c.cases);
-    let total = range.end - range.start;
     let dir = &opts.out_dir;
     let info = engine.info();
     let batch = opts.batch_size.max(1) as u64;
@@ -173,8 +205,38 @@ pub fn run_campaign(
         precision: info.precision.clone(),
         touchdown_version: env!("CARGO_PKG_VERSION").to_string(),
     };
+    check_inputs_apart(dir, &c.input_files())?;
     let (work, resumed) = WorkDir::open(dir, &identity)?;
-    clear_results(dir)?;
+    match run_in(c, engine, opts, &identity, &work, resumed, started, events) {
+        Ok(manifest) => {
+            work.remove()?;
+            Ok(manifest)
+        }
+        // A refusal (bad input) would recur: its checkpoint is of no use to a rerun.
+        Err(e) if e.exit_code() == 2 => {
+            work.abandon(dir);
+            Err(e)
+        }
+        Err(e) => Err(e),
+    }
+}
+
+/// The run of `run_campaign` in the opened checkpoint `work`.
+#[allow(clippy::too_many_arguments)]
+fn run_in(
+    c: &Campaign,
+    engine: &mut dyn Engine,
+    opts: &RunOptions,
+    identity: &RunIdentity,
+    work: &WorkDir,
+    resumed: bool,
+    started: Instant,
+    events: &mut dyn FnMut(RunEvent),
+) -> Result<Manifest, Error> {
+    let dir = &opts.out_dir;
+    let info = engine.info();
+    let [start, end] = identity.case_range;
+    let (range, total, batch) = (start..end, end - start, identity.batch_size);
     let metadata = vec![
         (keys::SCHEMA_VERSION, SCHEMA_VERSION.to_string()),
         (keys::VERSION, env!("CARGO_PKG_VERSION").to_string()),
@@ -194,7 +256,19 @@ pub fn run_campaign(
         .enumerate()
         .map(|(index, s)| Batch { index, cases: s..(s + batch).min(range.end) })
         .collect();
-    let todo: Vec<Batch> = batches.iter().filter(|b| !work.is_done(b)).cloned().collect();
+    let mut todo = Vec::new();
+    let mut rejected = 0;
+    for b in &batches {
+        match work.part_state(b)? {
+            PartState::Done => {}
+            PartState::Missing => todo.push(b.clone()),
+            PartState::Rejected(problem) => {
+                events(RunEvent::PartRejected { index: b.index, problem });
+                rejected += 1;
+                todo.push(b.clone());
+            }
+        }
+    }
     let from_case = todo.first().map_or(range.end, |b| b.cases.start);
     let mut done = total - todo.iter().map(|b| b.cases.end - b.cases.start).sum::<u64>();
     if resumed {
@@ -214,7 +288,7 @@ pub fn run_campaign(
                 }
             }
         });
-        let (work, metadata, inputs) = (&work, &metadata, &inputs);
+        let (metadata, inputs) = (&metadata, &inputs);
         let writer = scope.spawn(move || -> Result<(), OutputError> {
             for Computed { sampled: s, outcomes, cpu } in out_rx {
                 let names: Vec<&str> = outcomes[0].metrics().iter().map(|m| m.0).collect();
@@ -257,14 +331,13 @@ pub fn run_campaign(
         Ok(written?)
     })?;
 
-    let cases = work.assemble(&batches, &dir.join("cases.parquet"), &metadata)?;
-    let derived = derived_results(cases.file.tmp_path(), &cases.schema, dir)?;
-    let compliance_file = match c.compliance_criteria() {
-        Some(criteria) => {
-            Some(compliance::compute(cases.file.tmp_path(), &criteria, &opts.shard.to_string())?.write(dir)?)
-        }
-        None => None,
-    };
+    let stage = publish::stage(work.path())?;
+    let cases = work.assemble(&batches, &stage.join("cases.parquet"), &metadata)?;
+    let mut files = derived_results(cases.file.tmp_path(), &cases.schema, &stage)?;
+    if let Some(criteria) = c.compliance_criteria() {
+        files.push(compliance::compute(cases.file.tmp_path(), &criteria, &opts.shard.to_string())?.write(&stage)?);
+    }
+    files.insert(0, cases.file);
     let wall_time_s = started.elapsed().as_secs_f64();
     let manifest = Manifest {
         campaign: c.name.clone(),
@@ -291,11 +364,11 @@ pub fn run_campaign(
         device_failure: cases.cpu_fallback.reason,
         resumed_from_case: resumed.then_some(from_case),
         merged_from: Vec::new(),
+        checkpoint_parts_rejected: rejected,
+        files: Default::default(),
+        manifest_sha256: String::new(),
     };
-    let manifest_file = manifest.write(dir)?;
-    commit_all(std::iter::once(cases.file).chain(derived), compliance_file, manifest_file)?;
-    work.remove()?;
-    Ok(manifest)
+    Ok(publish_result(work, &stage, dir, files, manifest)?)
 }
 
 /// The index of the importance-sampling weight column of a cases schema, if it has one.

@@ -3,6 +3,10 @@
 use super::OutputError;
 use std::fs::File;
 use std::path::{Path, PathBuf};
+use std::sync::atomic::{AtomicU64, Ordering};
+
+/// Temporary files made by this process so far, so that each gets a name of its own.
+static TEMPORARIES: AtomicU64 = AtomicU64::new(0);
 
 /// A file being written under a temporary name beside its final path.
 pub struct AtomicFile {
@@ -12,11 +16,18 @@ pub struct AtomicFile {
 }
 
 impl AtomicFile {
-    /// Create `.<name>.tmp` beside `path`.
+    /// Creates `.<name>.<pid>-<n>.tmp` beside `path`: a name no other process or writer uses,
+    /// created exclusively, so that two writers never share a temporary file and a link planted
+    /// under that name is never followed.
     pub fn create(path: &Path) -> Result<Self, OutputError> {
         let name = path.file_name().map(|n| n.to_string_lossy().into_owned()).unwrap_or_default();
-        let tmp = path.with_file_name(format!(".{name}.tmp"));
-        let file = File::create(&tmp).map_err(|source| OutputError::Io { path: tmp.clone(), source })?;
+        let n = TEMPORARIES.fetch_add(1, Ordering::Relaxed);
+        let tmp = path.with_file_name(format!(".{name}.{}-{n}.tmp", std::process::id()));
+        let file = File::options()
+            .write(true)
+            .create_new(true)
+            .open(&tmp)
+            .map_err(|source| OutputError::Io { path: tmp.clone(), source })?;
         Ok(AtomicFile { tmp, path: path.to_path_buf(), file: Some(file) })
     }
 
@@ -30,6 +41,11 @@ impl AtomicFile {
         &self.tmp
     }
 
+    /// The final path.
+    pub fn path(&self) -> &Path {
+        &self.path
+    }
+
     /// Take the file handle (for writers that own it); `commit` still renames it.
     pub fn take(&mut self) -> File {
         self.file.take().expect("the file is open until commit")
@@ -37,13 +53,23 @@ impl AtomicFile {
 
     /// Flush to disk and move the file to its final name.
     pub fn commit(mut self) -> Result<(), OutputError> {
-        if let Some(f) = self.file.take() {
-            f.sync_all().map_err(|source| OutputError::Io { path: self.tmp.clone(), source })?;
+        match self.file.take() {
+            Some(f) => f.sync_all(),
+            // A writer that took the handle has closed it: sync through a new one.
+            None => File::open(&self.tmp).and_then(|f| f.sync_all()),
         }
+        .map_err(|source| OutputError::Io { path: self.tmp.clone(), source })?;
         std::fs::rename(&self.tmp, &self.path).map_err(|source| OutputError::Io { path: self.path.clone(), source })?;
         self.tmp.clear();
-        Ok(())
+        sync_dir(self.path.parent().unwrap_or(Path::new(".")))
     }
+}
+
+/// Makes the renames and removals in `dir` durable (a crash after a rename can otherwise
+/// bring back the old name).
+pub fn sync_dir(dir: &Path) -> Result<(), OutputError> {
+    let dir = if dir.as_os_str().is_empty() { Path::new(".") } else { dir };
+    File::open(dir).and_then(|d| d.sync_all()).map_err(|source| OutputError::Io { path: dir.to_path_buf(), source })
 }
 
 impl Drop for AtomicFile {

@@ -2,6 +2,9 @@
 //!
 //! Written last, after every result file is complete: a directory with a manifest holds a
 //! finished result. `merge` reads the manifests of the shards to check that they belong together.
+//! The manifest holds the SHA-256 of every other result file and, in `manifest_sha256`, of
+//! itself (its bytes with that digest's 64 characters as zeros), so that `touchdown verify`
+//! finds a flipped bit in any file of a result.
 
 use std::collections::BTreeMap;
 use std::io::Write;
@@ -11,6 +14,7 @@ use serde::{Deserialize, Serialize};
 
 use super::OutputError;
 use super::atomic::AtomicFile;
+use super::digest::sha256_hex;
 
 /// The contents of `manifest.json`.
 #[derive(Clone, Debug, PartialEq, Serialize, Deserialize)]
@@ -68,6 +72,38 @@ pub struct Manifest {
     /// The shard directories this result was merged from (empty for a run).
     #[serde(default)]
     pub merged_from: Vec<String>,
+    /// Checkpoint parts of an interrupted attempt that failed verification on resume (a
+    /// changed digest, a truncated or missing file, a link) and were computed again.
+    #[serde(default)]
+    pub checkpoint_parts_rejected: u64,
+    /// Every other file of the result, by name: its SHA-256 and length.
+    #[serde(default)]
+    pub files: BTreeMap<String, FileDigest>,
+    /// SHA-256 of this file with these 64 characters as zeros; set by `write`.
+    #[serde(default)]
+    pub manifest_sha256: String,
+}
+
+/// The digest of one result file.
+#[derive(Clone, Debug, PartialEq, Eq, Serialize, Deserialize)]
+pub struct FileDigest {
+    /// SHA-256, lowercase hex.
+    pub sha256: String,
+    /// Length in bytes.
+    pub bytes: u64,
+}
+
+/// The key of the manifest's own digest, as it appears in the file.
+const SELF_DIGEST_KEY: &str = "\"manifest_sha256\": \"";
+/// The self digest's placeholder while it is computed.
+const ZEROS: &str = "0000000000000000000000000000000000000000000000000000000000000000";
+
+/// Where the 64 characters of the self digest lie in a manifest's text (its last field; JSON
+/// escapes the quotes of any string value, so the key cannot appear inside one).
+fn self_digest_span(text: &str) -> Option<std::ops::Range<usize>> {
+    let start = text.rfind(SELF_DIGEST_KEY)? + SELF_DIGEST_KEY.len();
+    let end = start + ZEROS.len();
+    (text.get(start..end)?.bytes().all(|b| b.is_ascii_hexdigit()) && text[end..].starts_with('"')).then_some(start..end)
 }
 
 impl Manifest {
@@ -75,9 +111,29 @@ impl Manifest {
     pub fn write(&self, dir: &Path) -> Result<AtomicFile, OutputError> {
         let path = dir.join("manifest.json");
         let mut out = AtomicFile::create(&path)?;
-        let text = serde_json::to_string_pretty(self).map_err(|e| super::cases::encode(&path, &e))?;
+        let unsigned = Manifest { manifest_sha256: ZEROS.into(), ..self.clone() };
+        let mut text = serde_json::to_string_pretty(&unsigned).map_err(|e| super::cases::encode(&path, &e))?;
+        let span = self_digest_span(&text).ok_or_else(|| super::cases::encode(&path, &"no place for the digest"))?;
+        let digest = sha256_hex(text.as_bytes());
+        text.replace_range(span, &digest);
         out.file().write_all(text.as_bytes()).map_err(|source| OutputError::Io { path: path.clone(), source })?;
         Ok(out)
+    }
+
+    /// Checks the manifest text `text` against its own digest: `Err` says what differs.
+    pub fn check_self_digest(text: &str) -> Result<(), String> {
+        let Some(span) = self_digest_span(text) else {
+            return Err("has no manifest_sha256 (written by an older touchdown, or damaged)".into());
+        };
+        let recorded = &text[span.clone()];
+        let mut unsigned = text.to_string();
+        unsigned.replace_range(span, ZEROS);
+        let computed = sha256_hex(unsigned.as_bytes());
+        if computed == recorded {
+            Ok(())
+        } else {
+            Err(format!("its digest is {computed}, its manifest_sha256 says {recorded}: the file has changed"))
+        }
     }
 
     /// Reads `dir/manifest.json`.

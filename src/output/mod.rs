@@ -3,8 +3,10 @@
 pub mod atomic;
 pub mod cases;
 pub mod compliance;
+pub mod digest;
 pub mod history;
 pub mod manifest;
+pub mod publish;
 pub mod rainflow;
 pub mod statistics;
 
@@ -32,11 +34,20 @@ pub enum OutputError {
         #[source]
         source: std::io::Error,
     },
-    /// Another run is writing the output directory.
-    #[error("{}: another touchdown run is writing this directory; wait for it or give another --out", path.display())]
+    /// Another run or merge is writing the output directory.
+    #[error("{}: another touchdown run or merge is writing this directory; wait for it or give another --out", path.display())]
     Busy {
         /// The output directory.
         path: std::path::PathBuf,
+    },
+    /// The output directory's lock cannot be taken for another reason than a holder.
+    #[error("{}: cannot lock the output directory ({source}); touchdown needs a file system with file locks", path.display())]
+    Lock {
+        /// The lock file.
+        path: std::path::PathBuf,
+        /// The error.
+        #[source]
+        source: std::io::Error,
     },
     /// A Parquet or Arrow encoding error.
     #[error("{}: {message}", path.display())]
