@@ -275,3 +275,347 @@ fn a_lost_gpu_device_sends_its_batches_to_the_cpu_and_the_manifest_says_so() {
         cpu_rows[..200].iter().map(head).collect::<Vec<_>>()
     );
 }
+
+// --- Issue 18: nothing lost, nothing silently wrong. ---
+
+/// `touchdown verify DIR`.
+fn verify(dir: &Path) -> Output {
+    common::touchdown().args(["verify", dir.to_str().unwrap()]).output().unwrap()
+}
+
+/// Flips bit `bit` of byte `at` of `path`.
+fn flip_bit(path: &Path, at: usize, bit: u8) {
+    let mut bytes = std::fs::read(path).unwrap();
+    bytes[at] ^= 1 << bit;
+    std::fs::write(path, bytes).unwrap();
+}
+
+/// Every file under `dir` (recursively, links as their targets' names) with its bytes.
+fn snapshot(dir: &Path) -> std::collections::BTreeMap<String, Vec<u8>> {
+    let mut out = std::collections::BTreeMap::new();
+    let mut todo = vec![dir.to_path_buf()];
+    while let Some(d) = todo.pop() {
+        for e in std::fs::read_dir(&d).unwrap() {
+            let path = e.unwrap().path();
+            let name = path.strip_prefix(dir).unwrap().display().to_string();
+            let meta = std::fs::symlink_metadata(&path).unwrap();
+            if meta.is_symlink() {
+                out.insert(name, std::fs::read_link(&path).unwrap().display().to_string().into_bytes());
+            } else if meta.is_dir() {
+                out.insert(name + "/", Vec::new());
+                todo.push(path);
+            } else {
+                out.insert(name, std::fs::read(&path).unwrap());
+            }
+        }
+    }
+    out
+}
+
+/// A checkpoint of 8 parts of 500 cases each, left by a run whose disk filled while it
+/// assembled `cases.parquet` (deterministic, unlike a kill): exit 3.
+fn checkpoint_of_8_parts(campaign: &Path, out: &Path) {
+    let args = ["--cases", "4000", "--batch-size", "500", "--quiet"];
+    let o = with_file_size_limit(run_cmd(campaign, out, &args), 200_000).output().unwrap();
+    assert_eq!(o.status.code(), Some(3), "{}", String::from_utf8_lossy(&o.stderr));
+    assert_eq!(parts(out), 8);
+}
+
+/// Defect 1: a checkpoint part with one flipped bit, a truncated one and one replaced by a link
+/// are never used: the rerun says so, computes them again and ends with the uninterrupted
+/// result, and the manifest counts them.
+#[test]
+fn a_corrupt_checkpoint_part_is_computed_again() {
+    let dir = TempDir::new("faults-corrupt-part");
+    let campaign = dir.campaign("mc.toml", MC);
+    let (whole, out) = (dir.path("whole"), dir.path("out"));
+    let args = ["--cases", "4000", "--batch-size", "500"];
+    finish(run_cmd(&campaign, &whole, &args));
+    checkpoint_of_8_parts(&campaign, &out);
+    let part = |k: usize| out.join(WORK_DIR).join(format!("part-{k:06}.parquet"));
+    let len = std::fs::metadata(part(1)).unwrap().len() as usize;
+    flip_bit(&part(1), len / 2, 3);
+    let bytes = std::fs::read(part(4)).unwrap();
+    std::fs::write(part(4), &bytes[..bytes.len() - 100]).unwrap();
+    let outside = dir.path("outside.parquet");
+    std::fs::write(&outside, std::fs::read(part(6)).unwrap()).unwrap();
+    std::fs::remove_file(part(6)).unwrap();
+    std::os::unix::fs::symlink(&outside, part(6)).unwrap();
+    let before = std::fs::read(&outside).unwrap();
+
+    let o = finish(run_cmd(&campaign, &out, &args));
+    let stderr = String::from_utf8_lossy(&o.stderr);
+    for k in [1, 4, 6] {
+        assert!(stderr.contains(&format!("checkpoint part {k} is not used")), "{stderr}");
+    }
+    assert!(!stderr.contains("checkpoint part 0 "), "{stderr}");
+    assert_same_results(&whole, &out);
+    assert_eq!(manifest(&out)["checkpoint_parts_rejected"], 3);
+    assert_eq!(std::fs::read(&outside).unwrap(), before, "the link's target is left alone");
+    assert!(verify(&out).status.success());
+}
+
+/// `touchdown verify` passes a finished result and finds one flipped bit in any of its files
+/// (exit 1, naming the file); a directory that is no result is bad input (exit 2).
+#[test]
+fn verify_finds_a_flipped_bit_in_any_result_file() {
+    let dir = TempDir::new("faults-verify");
+    let campaign = dir.campaign("mc.toml", MC);
+    let out = dir.path("out");
+    finish(run_cmd(&campaign, &out, &["--cases", "1000", "--quiet"]));
+    let o = verify(&out);
+    assert!(o.status.success(), "{}", String::from_utf8_lossy(&o.stdout));
+    let files: Vec<&str> = RESULT_FILES.iter().copied().filter(|f| out.join(f).exists()).collect();
+    assert_eq!(files.len(), 6, "{files:?}");
+    for file in files {
+        let path = out.join(file);
+        let clean = std::fs::read(&path).unwrap();
+        for at in [0, clean.len() / 3, clean.len() - 1] {
+            flip_bit(&path, at, (at % 8) as u8);
+            let o = verify(&out);
+            let stdout = String::from_utf8_lossy(&o.stdout);
+            assert_eq!(o.status.code(), Some(1), "{file} byte {at}: {stdout}");
+            assert!(stdout.contains(&format!("FAIL  {file}")), "{file} byte {at}: {stdout}");
+            std::fs::write(&path, &clean).unwrap();
+        }
+    }
+    assert!(verify(&out).status.success());
+    let o = verify(&dir.0);
+    assert_eq!(o.status.code(), Some(2));
+    assert!(String::from_utf8_lossy(&o.stderr).contains("no manifest.json"));
+}
+
+/// Defect 5: a rerun of a finished command keeps the finished result until the new one is
+/// complete: killed in the middle, it leaves the old result whole (verified); killed between
+/// any two steps of the final move, the next run finishes the move and ends with the new
+/// result.
+#[test]
+fn a_finished_result_survives_a_rerun_killed_at_any_moment() {
+    let dir = TempDir::new("faults-rerun");
+    let campaign = dir.campaign("mc.toml", MC);
+    let (out, fresh) = (dir.path("out"), dir.path("fresh"));
+    let old = ["--cases", "4000", "--batch-size", "500", "--seed", "1", "--quiet"];
+    let new = ["--cases", "4000", "--batch-size", "500", "--seed", "2", "--quiet"];
+    finish(run_cmd(&campaign, &fresh, &new));
+    finish(run_cmd(&campaign, &out, &old));
+    let finished = snapshot(&out);
+
+    kill_when(spawn(run_cmd(&campaign, &out, &new)), || parts(&out) >= 2);
+    for (name, bytes) in &finished {
+        assert_eq!(std::fs::read(out.join(name)).ok().as_ref(), Some(bytes), "{name} changed");
+    }
+    assert!(verify(&out).status.success(), "the old result is whole");
+    std::fs::remove_dir_all(out.join(WORK_DIR)).unwrap();
+
+    // Steps of the move: the journal, the old manifest out, five data files, stale files,
+    // the new manifest in; then the journal is gone.
+    for step in 1..=9 {
+        let o = run_cmd(&campaign, &out, &new).env("TOUCHDOWN_FAULT", format!("publish:{step}")).output().unwrap();
+        assert!(!o.status.success(), "step {step}: the fault point was reached");
+        assert!(out.join(WORK_DIR).join("publish.json").exists(), "step {step}: the journal is kept");
+        let v = verify(&out);
+        assert_eq!(v.status.code(), Some(1), "step {step}: an unfinished move does not verify");
+        finish(run_cmd(&campaign, &out, &new));
+        assert_same_results(&fresh, &out);
+        assert_eq!(manifest(&out)["seed"], 2, "step {step}");
+        assert!(verify(&out).status.success(), "step {step}: {}", String::from_utf8_lossy(&v.stdout));
+        assert!(!out.join(WORK_DIR).exists(), "step {step}");
+        // Back to the old result for the next step.
+        std::fs::remove_dir_all(&out).unwrap();
+        finish(run_cmd(&campaign, &out, &old));
+    }
+}
+
+/// Defect 5: a cases file in the output folder under a result's name is an input, never
+/// overwritten: the run is refused (exit 2) and the folder left as it was.
+#[test]
+fn an_input_in_the_output_folder_is_never_overwritten() {
+    let dir = TempDir::new("faults-input-out");
+    let out = dir.path("out");
+    std::fs::create_dir_all(&out).unwrap();
+    let column = std::sync::Arc::new(arrow_array::Float64Array::from(vec![2.0, 2.5]));
+    let batch = arrow_array::RecordBatch::try_from_iter([("sink_rate_mps", column as arrow_array::ArrayRef)]).unwrap();
+    let file = std::fs::File::create(out.join("cases.parquet")).unwrap();
+    let mut w = parquet::arrow::ArrowWriter::try_new(file, batch.schema(), None).unwrap();
+    w.write(&batch).unwrap();
+    w.close().unwrap();
+    let campaign = dir.campaign(
+        "table.toml",
+        "name = \"table\"\ngear = \"GEAR\"\ncases_file = \"out/cases.parquet\"\n",
+    );
+    let before = snapshot(&out);
+    let o = run_cmd(&campaign, &out, &[]).output().unwrap();
+    let stderr = String::from_utf8_lossy(&o.stderr);
+    assert_eq!(o.status.code(), Some(2), "{stderr}");
+    assert!(stderr.contains("is an input of this command and would be overwritten"), "{stderr}");
+    assert_eq!(snapshot(&out), before);
+}
+
+/// Defect 2: a campaign named ".." or "." cannot write outside `output/`: refused, and the
+/// working directory's own files are left alone.
+#[test]
+fn a_name_cannot_escape_the_output_folder() {
+    let dir = TempDir::new("faults-name");
+    std::fs::write(dir.path("cases.parquet"), "mine").unwrap();
+    std::fs::write(dir.path("manifest.json"), "mine").unwrap();
+    for name in ["..", ".", ".hidden"] {
+        let campaign = dir.campaign("c.toml", &MC.replace("name = \"test-mc\"", &format!("name = \"{name}\"")));
+        let before = snapshot(&dir.0);
+        let o = common::touchdown()
+            .current_dir(dir.path("."))
+            .args(["run", campaign.to_str().unwrap(), "--device", "cpu", "--cases", "10"])
+            .output()
+            .unwrap();
+        let stderr = String::from_utf8_lossy(&o.stderr);
+        assert_eq!(o.status.code(), Some(2), "{name}: {stderr}");
+        assert!(stderr.contains("name") && stderr.contains("not a usable name"), "{stderr}");
+        assert_eq!(snapshot(&dir.0), before, "{name}");
+    }
+}
+
+/// Shards of `MC` (4000 cases) in `dir/s1`, `dir/s2`, on the path `devices[k]`.
+fn two_shards(dir: &TempDir, campaign: &Path, devices: [&str; 2]) -> [std::path::PathBuf; 2] {
+    [1, 2].map(|k| {
+        let out = dir.path(&format!("s{k}"));
+        let mut cmd = common::touchdown();
+        cmd.args(["run", campaign.to_str().unwrap(), "--out", out.to_str().unwrap(), "--quiet"])
+            .args(["--cases", "4000", "--batch-size", "1000", "--shard", &format!("{k}/2")])
+            .args(["--device", devices[k - 1]]);
+        finish(cmd);
+        out
+    })
+}
+
+fn merge_cmd(shards: &[std::path::PathBuf], out: &Path, extra: &[&str]) -> Command {
+    let mut cmd = common::touchdown();
+    cmd.arg("merge").args(shards).args(["--out", out.to_str().unwrap()]).args(extra);
+    cmd
+}
+
+/// Defect 5 and the merged row groups: a refused merge leaves a finished result in its --out as
+/// it was; an accepted one keeps the shards' row groups (not one per 1,024 rows) and verifies.
+#[test]
+fn a_refused_merge_changes_nothing_and_a_merge_keeps_row_groups() {
+    let dir = TempDir::new("faults-merge");
+    let campaign = dir.campaign("mc.toml", MC);
+    let shards = two_shards(&dir, &campaign, ["cpu", "cpu"]);
+    let out = dir.path("merged");
+    finish(merge_cmd(&shards, &out, &[]));
+    assert!(verify(&out).status.success());
+    let meta = parquet::file::reader::SerializedFileReader::new(std::fs::File::open(out.join("cases.parquet")).unwrap())
+        .unwrap();
+    use parquet::file::reader::FileReader;
+    assert_eq!(meta.metadata().num_row_groups(), 4, "the shards' four batches of 1000");
+    let before = snapshot(&out);
+    let o = merge_cmd(&shards[..1], &out, &[]).output().unwrap();
+    assert_eq!(o.status.code(), Some(2), "{}", String::from_utf8_lossy(&o.stderr));
+    assert_eq!(snapshot(&out), before, "a refused merge leaves --out alone");
+    // A shard with a flipped bit is refused too.
+    let cases = shards[1].join("cases.parquet");
+    let clean = std::fs::read(&cases).unwrap();
+    flip_bit(&cases, clean.len() / 2, 0);
+    let o = merge_cmd(&shards, &out, &[]).output().unwrap();
+    let stderr = String::from_utf8_lossy(&o.stderr);
+    assert_eq!(o.status.code(), Some(2), "{stderr}");
+    assert!(stderr.contains("fails verification") && stderr.contains("cases.parquet"), "{stderr}");
+    assert_eq!(snapshot(&out), before);
+}
+
+/// Defect 5: two merges into one folder at once, and a merge while a run writes it: the lock
+/// lets one writer in at a time (the other exits 3 saying so) and the result verifies.
+#[test]
+fn concurrent_merges_and_runs_take_turns() {
+    let dir = TempDir::new("faults-concurrent");
+    let campaign = dir.campaign("mc.toml", MC);
+    let shards = two_shards(&dir, &campaign, ["cpu", "cpu"]);
+    let out = dir.path("merged");
+    for _ in 0..5 {
+        let children: Vec<Child> = (0..2)
+            .map(|_| merge_cmd(&shards, &out, &[]).stdout(Stdio::null()).stderr(Stdio::piped()).spawn().unwrap())
+            .collect();
+        for child in children {
+            let o = child.wait_with_output().unwrap();
+            let stderr = String::from_utf8_lossy(&o.stderr);
+            assert!(
+                o.status.success() || (o.status.code() == Some(3) && stderr.contains("another touchdown run or merge")),
+                "{stderr}"
+            );
+        }
+        assert!(verify(&out).status.success());
+    }
+    let run_out = dir.path("run");
+    let run = spawn(run_cmd(&campaign, &run_out, &["--cases", "8000", "--batch-size", "500"]));
+    let started = Instant::now();
+    while parts(&run_out) < 1 {
+        assert!(started.elapsed() < Duration::from_secs(60));
+        std::thread::sleep(Duration::from_millis(2));
+    }
+    let o = merge_cmd(&shards, &run_out, &[]).output().unwrap();
+    let stderr = String::from_utf8_lossy(&o.stderr);
+    assert!(o.status.code() == Some(3) && stderr.contains("another touchdown run or merge"), "{stderr}");
+    let o = run.wait_with_output().unwrap();
+    assert!(o.status.success(), "{}", String::from_utf8_lossy(&o.stderr));
+    assert!(verify(&run_out).status.success());
+}
+
+/// Defect 4: shards of the CPU (f64) and GPU (f32) paths are not merged unasked; with
+/// `--allow-mixed` every row records its backend and precision, and the metadata says both.
+#[test]
+fn mixed_shards_are_merged_only_when_asked_and_then_say_so_per_row() {
+    if let Err(e) = GpuEngine::new(None, SolverOptions::default()) {
+        if gpu_required() {
+            panic!("a GPU adapter is required here (CI or TOUCHDOWN_REQUIRE_GPU): {e}");
+        }
+        return eprintln!("skip: {e}");
+    }
+    let dir = TempDir::new("faults-mixed");
+    let campaign = dir.campaign("mc.toml", MC);
+    let shards = two_shards(&dir, &campaign, ["cpu", "gpu"]);
+    let out = dir.path("merged");
+    let o = merge_cmd(&shards, &out, &[]).output().unwrap();
+    let stderr = String::from_utf8_lossy(&o.stderr);
+    assert_eq!(o.status.code(), Some(2), "{stderr}");
+    assert!(stderr.contains("--allow-mixed") && stderr.contains("gpu (f32)"), "{stderr}");
+    assert!(!out.exists(), "a refused merge creates nothing");
+    finish(merge_cmd(&shards, &out, &["--allow-mixed"]));
+    assert!(verify(&out).status.success());
+    let (names, rows) = rows(&out.join("cases.parquet"));
+    assert_eq!(names[names.len() - 2..], ["backend", "precision"]);
+    assert!(rows[0].ends_with("|cpu|f64|") && rows[3999].ends_with("|gpu|f32|"), "{} {}", rows[0], rows[3999]);
+    let m = manifest(&out);
+    assert_eq!((m["device"].as_str(), m["precision"].as_str()), (Some("cpu + gpu"), Some("f64 + f32")));
+}
+
+/// Links planted in the work folder are never followed: a `lock` that links to a file outside
+/// leaves that file as it was, and the run ends with the uninterrupted result.
+#[test]
+fn links_in_the_work_folder_are_not_followed() {
+    let dir = TempDir::new("faults-links");
+    let campaign = dir.campaign("mc.toml", MC);
+    let (whole, out) = (dir.path("whole"), dir.path("out"));
+    let args = ["--cases", "4000", "--batch-size", "500", "--quiet"];
+    finish(run_cmd(&campaign, &whole, &args));
+    checkpoint_of_8_parts(&campaign, &out);
+    let outside = dir.path("precious");
+    std::fs::write(&outside, "precious").unwrap();
+    let lock = out.join(WORK_DIR).join("lock");
+    std::fs::remove_file(&lock).unwrap();
+    std::os::unix::fs::symlink(&outside, &lock).unwrap();
+    let digest = out.join(WORK_DIR).join("part-000002.sha256");
+    std::fs::remove_file(&digest).unwrap();
+    std::os::unix::fs::symlink(&outside, &digest).unwrap();
+    finish(run_cmd(&campaign, &out, &args));
+    assert_eq!(std::fs::read_to_string(&outside).unwrap(), "precious");
+    assert_same_results(&whole, &out);
+    // A work folder that is itself a link is refused.
+    let elsewhere = dir.path("elsewhere");
+    std::fs::create_dir_all(&elsewhere).unwrap();
+    let linked = dir.path("linked");
+    std::fs::create_dir_all(&linked).unwrap();
+    std::os::unix::fs::symlink(&elsewhere, linked.join(WORK_DIR)).unwrap();
+    let o = run_cmd(&campaign, &linked, &args).output().unwrap();
+    let stderr = String::from_utf8_lossy(&o.stderr);
+    assert_eq!(o.status.code(), Some(2), "{stderr}");
+    assert!(stderr.contains("follows no link"), "{stderr}");
+    assert_eq!(std::fs::read_dir(&elsewhere).unwrap().count(), 0);
+}

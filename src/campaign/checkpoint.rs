@@ -199,25 +199,15 @@ impl WorkDir {
         std::fs::create_dir_all(out_dir)
             .map_err(|source| OutputError::CreateDir { path: out_dir.to_path_buf(), source })?;
         let path = out_dir.join(WORK_DIR);
-        match std::fs::symlink_metadata(&path) {
-            Ok(m) if !m.is_dir() => return Err(CampaignError::WorkDirNotDir { path }.into()),
-            Ok(_) => {}
-            Err(_) => {
-                std::fs::create_dir(&path).map_err(|source| OutputError::CreateDir { path: path.clone(), source })?
+        // A writer that finishes removes the folder with its lock file: one that locked the
+        // removed file holds nothing, so it locks again until the file it holds is the one
+        // the folder has.
+        let lock = loop {
+            let lock = lock_file(&path, out_dir)?;
+            if holds_current(&lock, &path.join(LOCK_FILE)) {
+                break lock;
             }
-        }
-        let lock_path = path.join(LOCK_FILE);
-        if std::fs::symlink_metadata(&lock_path).is_ok_and(|m| !m.is_file()) {
-            remove_entry(&lock_path)?;
-        }
-        let lock = File::options().create(true).truncate(false).write(true).open(&lock_path).map_err(io(&lock_path))?;
-        // File::try_lock is Rust 1.89, above the declared rust-version 1.85; parquet 60 already
-        // needs 1.88, so the declared version is due for a raise with the project's lints.
-        #[allow(clippy::incompatible_msrv)]
-        lock.try_lock().map_err(|e| match e {
-            std::fs::TryLockError::WouldBlock => OutputError::Busy { path: out_dir.to_path_buf() },
-            std::fs::TryLockError::Error(source) => OutputError::Lock { path: lock_path.clone(), source },
-        })?;
+        };
         publish::recover(&path, out_dir)?;
         Ok(WorkDir { path, _lock: lock, created_out_dir })
     }
@@ -394,6 +384,52 @@ impl WorkDir {
     }
 }
 
+/// Creates the work folder `path` of `out_dir` if needed and locks its lock file; a link or a
+/// file in the folder's place is refused.
+fn lock_file(path: &Path, out_dir: &Path) -> Result<File, Error> {
+    match std::fs::create_dir(path) {
+        Err(e) if e.kind() != std::io::ErrorKind::AlreadyExists => {
+            return Err(OutputError::CreateDir { path: path.to_path_buf(), source: e }.into());
+        }
+        _ => {}
+    }
+    if !std::fs::symlink_metadata(path).is_ok_and(|m| m.is_dir()) {
+        return Err(CampaignError::WorkDirNotDir { path: path.to_path_buf() }.into());
+    }
+    let lock_path = path.join(LOCK_FILE);
+    if std::fs::symlink_metadata(&lock_path).is_ok_and(|m| !m.is_file()) {
+        remove_entry(&lock_path)?;
+    }
+    let lock = File::options().create(true).truncate(false).write(true).open(&lock_path).map_err(io(&lock_path))?;
+    // File::try_lock is Rust 1.89, above the declared rust-version 1.85; parquet 60 already
+    // needs 1.88, so the declared version is due for a raise with the project's lints.
+    #[allow(clippy::incompatible_msrv)]
+    lock.try_lock().map_err(|e| lock_error(e, out_dir, &lock_path))?;
+    Ok(lock)
+}
+
+/// A failed lock: another holder (busy), or a file system that cannot lock.
+#[allow(clippy::incompatible_msrv)]
+fn lock_error(e: std::fs::TryLockError, out_dir: &Path, lock_path: &Path) -> OutputError {
+    match e {
+        std::fs::TryLockError::WouldBlock => OutputError::Busy { path: out_dir.to_path_buf() },
+        std::fs::TryLockError::Error(source) => OutputError::Lock { path: lock_path.to_path_buf(), source },
+    }
+}
+
+/// Whether the locked file `lock` is still the file at `lock_path`.
+#[cfg(unix)]
+fn holds_current(lock: &File, lock_path: &Path) -> bool {
+    use std::os::unix::fs::MetadataExt;
+    let (held, there) = (lock.metadata(), std::fs::symlink_metadata(lock_path));
+    matches!((held, there), (Ok(h), Ok(t)) if h.ino() == t.ino() && h.dev() == t.dev())
+}
+
+#[cfg(not(unix))]
+fn holds_current(_: &File, lock_path: &Path) -> bool {
+    lock_path.is_file()
+}
+
 /// Reads `path` if it is a regular file; a link (or anything else) is refused unread.
 fn read_regular(path: &Path) -> std::io::Result<Vec<u8>> {
     let meta = std::fs::symlink_metadata(path)?;
@@ -459,5 +495,16 @@ mod tests {
         assert_eq!(e.exit_code(), 2);
         assert!(e.to_string().contains("batch_size 4 there, 5 now"), "{e}");
         std::fs::remove_dir_all(&dir).unwrap();
+    }
+
+    #[test]
+    fn a_lock_that_fails_for_another_reason_than_a_holder_says_so() {
+        let (out, lock) = (Path::new("out"), Path::new("out/.touchdown-work/lock"));
+        let busy = lock_error(std::fs::TryLockError::WouldBlock, out, lock);
+        assert!(busy.to_string().contains("another touchdown run or merge is writing"), "{busy}");
+        let unsupported = std::io::Error::from(std::io::ErrorKind::Unsupported);
+        let e = lock_error(std::fs::TryLockError::Error(unsupported), out, lock);
+        assert!(!e.to_string().contains("another touchdown run"), "{e}");
+        assert!(e.to_string().contains("cannot lock the output directory") && e.to_string().contains("file locks"), "{e}");
     }
 }
