@@ -206,6 +206,15 @@ fn a_full_disk_exits_3_leaves_no_result_and_the_rerun_resumes() {
     let o = finish(run_cmd(&campaign, &out, &args[..4]));
     assert!(String::from_utf8_lossy(&o.stderr).contains("from case 8000 (8000 of 8000 cases done)"));
     assert_same_results(&whole, &out);
+    // The disk fills while the rerun of the finished command assembles its result: exit 3,
+    // and the finished result is still there, whole.
+    let finished = snapshot(&out);
+    let o = with_file_size_limit(run_cmd(&campaign, &out, &args), 200_000).output().unwrap();
+    assert_eq!(o.status.code(), Some(3), "{}", String::from_utf8_lossy(&o.stderr));
+    for (name, bytes) in &finished {
+        assert_eq!(std::fs::read(out.join(name)).ok().as_ref(), Some(bytes), "{name} changed");
+    }
+    assert!(verify(&out).status.success());
 }
 
 fn gpu_required() -> bool {
@@ -424,6 +433,50 @@ fn a_finished_result_survives_a_rerun_killed_at_any_moment() {
         std::fs::remove_dir_all(&out).unwrap();
         finish(run_cmd(&campaign, &out, &old));
     }
+}
+
+/// kill -9 at random moments of a rerun over a finished result (the same pseudo-random
+/// moments each time, spread over a whole run's length): after every kill the directory holds
+/// a whole result that verifies, or a move that the next run finishes; the last run ends with
+/// the new result.
+#[test]
+fn kills_at_random_moments_never_lose_the_result() {
+    let dir = TempDir::new("faults-random-kill");
+    let campaign = dir.campaign("mc.toml", MC);
+    let (out, fresh) = (dir.path("out"), dir.path("fresh"));
+    let old = ["--cases", "4000", "--batch-size", "500", "--seed", "1", "--quiet"];
+    let new = ["--cases", "4000", "--batch-size", "500", "--seed", "2", "--quiet"];
+    let started = Instant::now();
+    finish(run_cmd(&campaign, &fresh, &new));
+    let whole_run = started.elapsed();
+    finish(run_cmd(&campaign, &out, &old));
+    let mut state: u64 = 0x2545_f491_4f6c_dd1d;
+    for k in 0..12 {
+        state = state.wrapping_mul(6_364_136_223_846_793_005).wrapping_add(1_442_695_040_888_963_407);
+        let at = whole_run.mul_f64((state >> 11) as f64 / (1u64 << 53) as f64 * 1.2);
+        let child = spawn(run_cmd(&campaign, &out, &new));
+        let moment = Instant::now();
+        kill_at(child, moment + at);
+        let v = verify(&out);
+        let stdout = String::from_utf8_lossy(&v.stdout);
+        let pending = out.join(WORK_DIR).join("publish.json").exists();
+        assert!(v.status.success() || pending, "kill {k} after {at:?}: {stdout}");
+    }
+    finish(run_cmd(&campaign, &out, &new));
+    assert_same_results(&fresh, &out);
+    assert!(verify(&out).status.success());
+}
+
+/// Kills `child` with SIGKILL at `when`, or lets it end before.
+fn kill_at(mut child: Child, when: Instant) {
+    while Instant::now() < when {
+        if child.try_wait().unwrap().is_some() {
+            return;
+        }
+        std::thread::sleep(Duration::from_millis(1));
+    }
+    let _ = child.kill();
+    let _ = child.wait();
 }
 
 /// Defect 5: a cases file in the output folder under a result's name is an input, never
