@@ -188,7 +188,9 @@ fn a_full_disk_exits_3_leaves_no_result_and_the_rerun_resumes() {
     // 16 parts of about 90 kB each, a cases file of about 1.5 MB.
     let args = ["--cases", "8000", "--batch-size", "500", "--quiet"];
     finish(run_cmd(&campaign, &whole, &args));
-    for (limit, file) in [(10_000, format!("{WORK_DIR}/part-000000.parquet")), (200_000, format!("{WORK_DIR}/result/cases.parquet"))] {
+    for (limit, file) in
+        [(10_000, format!("{WORK_DIR}/part-000000.parquet")), (200_000, format!("{WORK_DIR}/result/cases.parquet"))]
+    {
         let o = with_file_size_limit(run_cmd(&campaign, &out, &args), limit).output().unwrap();
         let stderr = String::from_utf8_lossy(&o.stderr);
         assert_eq!(o.status.code(), Some(3), "{stderr}");
@@ -492,10 +494,8 @@ fn an_input_in_the_output_folder_is_never_overwritten() {
     let mut w = parquet::arrow::ArrowWriter::try_new(file, batch.schema(), None).unwrap();
     w.write(&batch).unwrap();
     w.close().unwrap();
-    let campaign = dir.campaign(
-        "table.toml",
-        "name = \"table\"\ngear = \"GEAR\"\ncases_file = \"out/cases.parquet\"\n",
-    );
+    let campaign =
+        dir.campaign("table.toml", "name = \"table\"\ngear = \"GEAR\"\ncases_file = \"out/cases.parquet\"\n");
     let before = snapshot(&out);
     let o = run_cmd(&campaign, &out, &[]).output().unwrap();
     let stderr = String::from_utf8_lossy(&o.stderr);
@@ -555,8 +555,9 @@ fn a_refused_merge_changes_nothing_and_a_merge_keeps_row_groups() {
     let out = dir.path("merged");
     finish(merge_cmd(&shards, &out, &[]));
     assert!(verify(&out).status.success());
-    let meta = parquet::file::reader::SerializedFileReader::new(std::fs::File::open(out.join("cases.parquet")).unwrap())
-        .unwrap();
+    let meta =
+        parquet::file::reader::SerializedFileReader::new(std::fs::File::open(out.join("cases.parquet")).unwrap())
+            .unwrap();
     use parquet::file::reader::FileReader;
     assert_eq!(meta.metadata().num_row_groups(), 4, "the shards' four batches of 1000");
     let before = snapshot(&out);

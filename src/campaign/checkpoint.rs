@@ -274,7 +274,11 @@ impl WorkDir {
                 if recorded.trim_ascii() != computed.as_bytes() {
                     PartState::Rejected(format!("its bytes have the digest {computed}, not the one recorded"))
                 } else if rows.as_ref().ok() != Some(&((batch.cases.end - batch.cases.start) as i64)) {
-                    PartState::Rejected(format!("does not hold the {} rows of cases {:?}", batch.cases.end - batch.cases.start, batch.cases))
+                    PartState::Rejected(format!(
+                        "does not hold the {} rows of cases {:?}",
+                        batch.cases.end - batch.cases.start,
+                        batch.cases
+                    ))
                 } else {
                     PartState::Done
                 }
@@ -334,7 +338,10 @@ impl WorkDir {
             // stops the run (exit 3), and the rerun computes it again.
             let recorded = read_regular(&self.digest_path(batch)).map_err(io(&path))?;
             if recorded.trim_ascii() != sha256_hex(&data).as_bytes() {
-                return Err(encode(&path, &"changed after it was verified: rerun the same command to compute it again"));
+                return Err(encode(
+                    &path,
+                    &"changed after it was verified: rerun the same command to compute it again",
+                ));
             }
             let builder = ParquetRecordBatchReaderBuilder::try_new(data.clone()).map_err(|e| encode(&path, &e))?;
             let kv = builder.metadata().file_metadata().key_value_metadata().cloned().unwrap_or_default();
@@ -505,6 +512,9 @@ mod tests {
         let unsupported = std::io::Error::from(std::io::ErrorKind::Unsupported);
         let e = lock_error(std::fs::TryLockError::Error(unsupported), out, lock);
         assert!(!e.to_string().contains("another touchdown run"), "{e}");
-        assert!(e.to_string().contains("cannot lock the output directory") && e.to_string().contains("file locks"), "{e}");
+        assert!(
+            e.to_string().contains("cannot lock the output directory") && e.to_string().contains("file locks"),
+            "{e}"
+        );
     }
 }

@@ -212,8 +212,10 @@ fn check_ids(part: &Part, path: &Path, data: &Bytes) -> Result<(), Error> {
         next += batch.num_rows() as u64;
     }
     if next != part.manifest.case_range[1] {
-        let problem =
-            format!("cases.parquet ends at case {next}, its manifest at {}: re-run this shard", part.manifest.case_range[1]);
+        let problem = format!(
+            "cases.parquet ends at case {next}, its manifest at {}: re-run this shard",
+            part.manifest.case_range[1]
+        );
         return Err(CampaignError::Merge { dir: part.dir.clone(), problem }.into());
     }
     Ok(())
@@ -235,7 +237,8 @@ fn merge_cases(parts: &[Part], path: &Path, mixed: bool) -> Result<(AtomicFile, 
         let metadata = merged_metadata(&kv, parts);
         let metadata: Vec<(&str, String)> = metadata.iter().map(|(k, v)| (k.as_str(), v.clone())).collect();
         let other_columns = || {
-            let problem = "its cases.parquet has other columns than the first shard's: merge only shards of one campaign";
+            let problem =
+                "its cases.parquet has other columns than the first shard's: merge only shards of one campaign";
             CampaignError::Merge { dir: part.dir.clone(), problem: problem.into() }
         };
         if !mixed {

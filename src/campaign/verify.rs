@@ -145,7 +145,8 @@ fn check_cases(path: &Path, manifest: &Manifest) -> Result<(), String> {
                 return Err(format!("column {} is NaN in case {}", field.name(), ids.value(row)));
             }
         }
-        let status = batch.column(status_col).as_dictionary_opt::<Int8Type>().ok_or("the status is not a dictionary")?;
+        let status =
+            batch.column(status_col).as_dictionary_opt::<Int8Type>().ok_or("the status is not a dictionary")?;
         let names = status.values().as_string::<i32>();
         for key in status.keys().values() {
             *statuses.entry(names.value(*key as usize).to_string()).or_default() += 1;
