@@ -10,7 +10,7 @@ use crate::gear::{load_gear, split_assignment};
 use crate::gpu::{self, GpuEngine};
 use crate::model::params::LandingConditions;
 use crate::output::Manifest;
-use crate::output::compliance::Compliance;
+use crate::regulation::compliance::Compliance;
 use crate::solver::{Method, Outcome, SolverOptions, simulate};
 use crate::units::{FT, LBF};
 use crate::{engine, report, shipped, validate};

@@ -25,5 +25,6 @@ pub mod regulation;
 pub mod report;
 pub mod shipped;
 pub mod solver;
+pub mod statistics;
 pub mod units;
 pub mod validate;

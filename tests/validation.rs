@@ -23,7 +23,7 @@ fn naca1154_breakout_u0_drop_tests_and_parameter_studies() {
 
 #[test]
 fn generalized_and_theisen_analytic_solutions() {
-    assert_all_pass("analytic", touchdown::analytic::checks(), 50);
+    assert_all_pass("analytic", touchdown::validate::analytic::checks(), 50);
 }
 
 #[test]

@@ -1,4 +1,5 @@
-//! Closed-form and dimensionless solutions from the source reports, used to validate the engine.
+//! Closed-form and dimensionless solutions from the source reports, used to validate the engine
+//! (`validate::analytic` holds the checks built on them).
 //!
 //! - `elliptic`: complete elliptic integrals, Jacobi sn/cn/dn (and sd, cd, nd), E(am u), the
 //!   inverse of cd: the kernel of Theisen's closed form (seed 001 §2.3, App. B; k² = ½).
@@ -10,10 +11,8 @@
 //! - `theisen`: Theisen's system, eqs. (28)-(29) (seed 001), integrated in the smooth ξ-x
 //!   variables of eq. (37).
 //! - `equivalent`: Theisen's closed forms, the equivalent nonlinearization (eqs. 42-52, App. B).
-//! - `checks`: the validation rows (seed 001 VC1, VC3, VC4, VC10, VC11; seed 000 V3).
 //!
 //! The integrations use the steppers of `solver::ode` through the small step loops of `driver`.
-pub mod checks;
 mod driver;
 pub mod elliptic;
 pub mod equivalent;
@@ -21,7 +20,6 @@ pub mod generalized;
 pub mod scales;
 pub mod theisen;
 
-pub use checks::checks;
 pub use equivalent::EquivalentSolution;
 pub use generalized::{
     AdaptiveOptions, GeneralizedSolution, RestThreshold, generalized_solution, rest_threshold, solve_adaptive,

@@ -29,7 +29,7 @@ use super::verify::verify;
 use crate::error::Error;
 use crate::output::atomic::AtomicFile;
 use crate::output::cases::{CasesConcat, CasesWriter, encode, keys};
-use crate::output::compliance::{self, Compliance, Criteria};
+use crate::regulation::compliance::{self, Compliance, Criteria};
 use crate::output::publish;
 use crate::output::{Manifest, OutputError};
 

@@ -25,7 +25,7 @@ use super::sampling::{Sampler, Sampling};
 use super::spec::{CampaignSpec, KEYS};
 use crate::engine::CaseInput;
 use crate::gear::{GearTemplate, Setter};
-use crate::output::compliance::{CaseValue, Criteria};
+use crate::regulation::compliance::{CaseValue, Criteria};
 use crate::regulation::Regulation;
 
 /// `--cases` and `--seed` of `touchdown run`.
@@ -37,9 +37,7 @@ pub struct Overrides {
     pub seed: Option<u64>,
 }
 
-/// The column of a case's importance-sampling weight, the product over the importance-sampled
-/// inputs of target density / proposal density.
-pub const WEIGHT_COLUMN: &str = "weight";
+pub use crate::output::cases::WEIGHT_COLUMN;
 
 /// One input of the campaign (an output column of `cases.parquet`).
 #[derive(Clone, Debug)]

@@ -8,7 +8,7 @@
 //! notes = ["the sprung mass stands for the design landing weight"]   # optional
 //! ```
 //!
-//! A campaign with this table also writes `compliance.json` (`output::compliance`). What each
+//! A campaign with this table also writes `compliance.json` (`regulation::compliance`). What each
 //! kind checks is in `regulation::RegulationKind`; `plan` checks the campaign's lift against it.
 
 use std::path::Path;

@@ -28,7 +28,7 @@ use crate::engine::{CaseInput, Engine};
 use crate::error::Error;
 use crate::output::atomic::AtomicFile;
 use crate::output::cases::{SCHEMA_VERSION, cases_schema, keys};
-use crate::output::compliance;
+use crate::regulation::compliance;
 use crate::output::digest::file_sha256;
 use crate::output::manifest::FileDigest;
 use crate::output::publish;

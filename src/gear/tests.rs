@@ -349,7 +349,7 @@ fn overrides_in_parse_gear() {
 /// example, converted to SI, and each law's keys refused with the other law.
 #[test]
 fn wahi_strut_keys() {
-    let text = crate::shipped::GEARS.iter().find(|(p, _)| p.ends_with("wahi-example.toml")).unwrap().1;
+    let text = include_str!("../../campaigns/gears/wahi-example.toml");
     let s = parse(text).unwrap().gear.strut;
     let (d0, dd) = (0.6 * INCH, 0.0924 * INCH);
     assert!(close(s.orifice.diameter_m, d0));

@@ -39,6 +39,10 @@ use crate::solver::{Outcome, Status};
 /// columns, 3 the spring-back and wing-force metrics.
 pub const SCHEMA_VERSION: &str = "3";
 
+/// The column of a case's importance-sampling weight, the product over the importance-sampled
+/// inputs of target density / proposal density.
+pub const WEIGHT_COLUMN: &str = "weight";
+
 /// File metadata keys.
 pub mod keys {
     /// Layout version.

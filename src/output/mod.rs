@@ -2,7 +2,6 @@
 //! complete, so that a reader never sees half a result.
 pub mod atomic;
 pub mod cases;
-pub mod compliance;
 pub mod digest;
 pub mod history;
 pub mod manifest;

@@ -27,8 +27,7 @@ use parquet::file::properties::WriterProperties;
 
 use super::OutputError;
 use super::atomic::AtomicFile;
-use super::cases::{FATIGUE_COLUMNS, encode};
-use crate::campaign::WEIGHT_COLUMN;
+use super::cases::{FATIGUE_COLUMNS, WEIGHT_COLUMN, encode};
 use crate::fatigue::RangeMeanMatrix;
 use crate::fatigue::spectrum::BINS_PER_W;
 use crate::solver::turning::{MAX_TURNING_POINTS, TURNING_GATE_W};

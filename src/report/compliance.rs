@@ -1,5 +1,5 @@
 //! `compliance.json`: the regulatory checks of a campaign, written beside its results by
-//! `output::compliance` and rendered by the report as a table. The report reads the rows as the
+//! `regulation::compliance` and rendered by the report as a table. The report reads the rows as the
 //! writer's `Check`, and of the rest only what it shows.
 //!
 //! Format: `{"regulation": "14 CFR 25.473(a)(2), (b)", "tag": "[V]", "kind": "limit",
@@ -12,7 +12,7 @@ use std::path::Path;
 use serde::Deserialize;
 
 use super::error::ReportError;
-pub use crate::output::compliance::{Check, Verdict};
+pub use crate::regulation::compliance::{Check, Verdict};
 
 /// The contents of `compliance.json`.
 #[derive(Clone, Debug, PartialEq, Deserialize)]

@@ -19,7 +19,7 @@ use super::compliance::Compliance;
 use super::error::ReportError;
 use crate::output::Manifest;
 use crate::output::cases::keys;
-use crate::output::statistics::{MetricStats, QUANTILES};
+use crate::statistics::{MetricStats, QUANTILES};
 
 /// The load metrics that get exceedance curves and histograms, where they have values: the
 /// cable-crossing increment only in a campaign whose landings meet a bump.
@@ -37,8 +37,7 @@ pub const CHOICE_METRIC: &str = "peak_ground_force_n";
 /// Bins of each histogram.
 pub const HISTOGRAM_BINS: usize = 40;
 
-/// The optional per-case weight of importance-sampled campaigns (`cases.parquet`).
-pub const WEIGHT_COLUMN: &str = "weight";
+use crate::output::cases::WEIGHT_COLUMN;
 
 /// The interval columns of `exceedance.parquet` (probabilities, per level).
 pub const INTERVAL_COLUMNS: [&str; 2] = ["exceedance_probability_lo", "exceedance_probability_hi"];

@@ -16,7 +16,7 @@ use super::rerun::{Rerun, rerun_chosen};
 use super::units::display;
 use crate::output::OutputError;
 use crate::output::atomic::AtomicFile;
-use crate::output::statistics::QUANTILES;
+use crate::statistics::QUANTILES;
 
 /// What `write_report` did.
 #[derive(Debug)]

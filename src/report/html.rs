@@ -11,7 +11,7 @@ use super::plots::Figure;
 use super::rerun::Rerun;
 use super::units::{sig, sig_fixed};
 use crate::output::cases::metric_unit;
-use crate::output::statistics::QUANTILES;
+use crate::statistics::QUANTILES;
 
 /// `s` with the characters that HTML gives a meaning escaped.
 pub fn esc(s: &str) -> String {

@@ -1,6 +1,7 @@
 //! The validation suite: the engine against the numbers and findings of the source reports,
 //! exact analytic solutions, invariants and converged reference runs. Each check names its
 //! source. `touchdown validate` prints them; the tests assert that they pass.
+pub mod analytic;
 pub mod check;
 pub mod convergence;
 pub mod ground;
@@ -15,7 +16,7 @@ pub use check::{Check, Tolerance};
 /// Every check of the suite.
 pub fn all() -> Vec<Check> {
     let mut checks = naca1154::checks();
-    checks.extend(crate::analytic::checks());
+    checks.extend(analytic::checks());
     checks.extend(theisen::checks());
     checks.extend(wahi::checks());
     checks.extend(tnd8080::checks());

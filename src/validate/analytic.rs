@@ -1,14 +1,14 @@
-//! Validation rows of the analytic module: Theisen's closed forms and approximations against
+//! Validation rows of the closed forms of `analytic`: Theisen's closed forms and approximations against
 //! the numerical solution of his system (seed 001 VC1, VC3, VC4, VC10, VC11), and NACA 1154's
 //! generalized solution (seed 000 V3: the report's RK4, invariants, the rest threshold).
 //! Every expected and computed value is computed here; none is a stored engine result.
 
-use super::elliptic::{ellip_e, ellip_k, integral_of_e, jacobi};
-use super::equivalent::{EquivalentSolution, b7_u_m, b9_minimum, b9_u_m, b9_u0p, energy_ratio, equal_energy_h};
-use super::generalized::{AdaptiveOptions, generalized_solution, rest_threshold, solve_adaptive, solve_rk4};
-use super::theisen::{self, TheisenOptions};
+use crate::analytic::elliptic::{ellip_e, ellip_k, integral_of_e, jacobi};
+use crate::analytic::equivalent::{EquivalentSolution, b7_u_m, b9_minimum, b9_u_m, b9_u0p, energy_ratio, equal_energy_h};
+use crate::analytic::generalized::{AdaptiveOptions, generalized_solution, rest_threshold, solve_adaptive, solve_rk4};
+use crate::analytic::theisen::{self, TheisenOptions};
 use crate::solver::ode::find_root;
-use crate::validate::check::{Check, Tolerance};
+use super::check::{Check, Tolerance};
 use std::f64::consts::PI;
 
 const T: &str = "Theisen 1956 (seed 001)";
@@ -35,7 +35,7 @@ pub(crate) fn theisen_vc1(c: &mut Vec<Check>, u0ps: &[f64]) {
     let case = "Theisen VC1";
     let k1 = 1.0 / 9.0;
     let thetas = [0.5, 1.0, 2.0, 3.0];
-    let two_k = 2.0 * ellip_k(super::equivalent::M);
+    let two_k = 2.0 * ellip_k(crate::analytic::equivalent::M);
     for &u in u0ps {
         let cf = EquivalentSolution::exact_k1_ninth(u);
         if !cf.reaches_end() {

@@ -26,10 +26,10 @@ use parquet::arrow::ProjectionMask;
 use parquet::arrow::arrow_reader::ParquetRecordBatchReaderBuilder;
 use serde::{Deserialize, Serialize};
 
-use super::OutputError;
-use super::atomic::AtomicFile;
-use super::cases::encode;
-use crate::regulation::{DropRig, LB_PER_FT2, Regulation, RegulationKind, drop_height_m, part23_descent_velocity_mps};
+use super::{DropRig, LB_PER_FT2, Regulation, RegulationKind, drop_height_m, part23_descent_velocity_mps};
+use crate::output::OutputError;
+use crate::output::atomic::AtomicFile;
+use crate::output::cases::encode;
 use crate::solver::Status;
 use crate::units::{FT, G, INCH};
 

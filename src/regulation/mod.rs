@@ -5,9 +5,12 @@
 //! Sources: `../shared/docs/regulations.md` §1 (Part 25), §2 (Part 23 before Amdt 23-64), with
 //! its tags: `[V]` read in the cited text, `[D]` derived there. This paraphrases the rules; a user
 //! must check the official current text. Nothing here reads files or runs cases: the campaign
-//! reads `[regulation]` (`campaign::regulation`), and `output::compliance` applies the checks.
+//! reads `[regulation]` (`campaign::regulation`), and `compliance` applies the checks to a
+//! finished campaign and writes `compliance.json`.
 
 use serde::{Deserialize, Serialize};
+
+pub mod compliance;
 
 use crate::units::{FT, G, INCH, LBF};
 
