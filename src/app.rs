@@ -1,8 +1,6 @@
 //! Orchestration of the commands: reads inputs, runs the engine, prints results.
 
-use crate::campaign::{
-    Campaign, Overrides, RunEvent, RunOptions, Shard, checkpoint_in, merge, run_campaign, scheduler_shard, verify,
-};
+use crate::campaign::{Campaign, Overrides, Shard, scheduler_shard};
 use crate::cli::{BenchDevice, Cli, Command, DeviceArg, MethodArg};
 use crate::engine::{CaseInput, Engine};
 use crate::error::Error;
@@ -11,6 +9,7 @@ use crate::gpu::{self, GpuEngine};
 use crate::model::params::LandingConditions;
 use crate::output::Manifest;
 use crate::regulation::compliance::Compliance;
+use crate::run::{RunEvent, RunOptions, checkpoint_in, merge, run_campaign, verify};
 use crate::solver::{Method, Outcome, SolverOptions, simulate};
 use crate::units::{FT, LBF};
 use crate::{engine, report, shipped, validate};

@@ -94,7 +94,7 @@ pub enum Command {
         #[arg(long)]
         quiet: bool,
         /// Cases per batch and Parquet row group (results do not depend on it).
-        #[arg(long, value_name = "N", default_value_t = crate::campaign::DEFAULT_BATCH_SIZE)]
+        #[arg(long, value_name = "N", default_value_t = crate::run::DEFAULT_BATCH_SIZE)]
         batch_size: usize,
     },
     /// Merge the output directories of the shards of one campaign into one result, identical to

@@ -23,6 +23,7 @@ pub mod model;
 pub mod output;
 pub mod regulation;
 pub mod report;
+pub mod run;
 pub mod shipped;
 pub mod solver;
 pub mod statistics;

@@ -12,7 +12,8 @@ use arrow_array::types::{Float64Type, UInt64Type};
 use arrow_array::{Array, RecordBatch};
 use arrow_schema::DataType;
 use parquet::arrow::arrow_reader::ParquetRecordBatchReaderBuilder;
-use touchdown::campaign::{Campaign, Overrides, sample_batch};
+use touchdown::campaign::{Campaign, Overrides};
+use touchdown::run::sample_batch;
 
 mod common;
 

@@ -17,9 +17,10 @@ use std::process::{Child, Command, Output, Stdio};
 use std::time::{Duration, Instant};
 
 use common::{MC, TempDir, assert_same_results, manifest, rows, run_cmd};
-use touchdown::campaign::{Campaign, Overrides, RESULT_FILES, RunOptions, Shard, WORK_DIR, run_campaign};
+use touchdown::campaign::{Campaign, Overrides, Shard};
 use touchdown::engine::{CaseInput, CpuEngine, Engine, EngineInfo};
 use touchdown::gpu::GpuEngine;
+use touchdown::run::{RESULT_FILES, RunOptions, WORK_DIR, run_campaign};
 use touchdown::solver::{Outcome, SolverOptions};
 
 /// Completed checkpoint parts in `out`: those whose digest is written.

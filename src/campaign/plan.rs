@@ -25,8 +25,8 @@ use super::sampling::{Sampler, Sampling};
 use super::spec::{CampaignSpec, KEYS};
 use crate::engine::CaseInput;
 use crate::gear::{GearTemplate, Setter};
-use crate::regulation::compliance::{CaseValue, Criteria};
 use crate::regulation::Regulation;
+use crate::regulation::compliance::{CaseValue, Criteria};
 
 /// `--cases` and `--seed` of `touchdown run`.
 #[derive(Clone, Copy, Debug, Default, PartialEq, Eq)]

@@ -3,12 +3,14 @@
 //! generalized solution (seed 000 V3: the report's RK4, invariants, the rest threshold).
 //! Every expected and computed value is computed here; none is a stored engine result.
 
+use super::check::{Check, Tolerance};
 use crate::analytic::elliptic::{ellip_e, ellip_k, integral_of_e, jacobi};
-use crate::analytic::equivalent::{EquivalentSolution, b7_u_m, b9_minimum, b9_u_m, b9_u0p, energy_ratio, equal_energy_h};
+use crate::analytic::equivalent::{
+    EquivalentSolution, b7_u_m, b9_minimum, b9_u_m, b9_u0p, energy_ratio, equal_energy_h,
+};
 use crate::analytic::generalized::{AdaptiveOptions, generalized_solution, rest_threshold, solve_adaptive, solve_rk4};
 use crate::analytic::theisen::{self, TheisenOptions};
 use crate::solver::ode::find_root;
-use super::check::{Check, Tolerance};
 use std::f64::consts::PI;
 
 const T: &str = "Theisen 1956 (seed 001)";

@@ -22,16 +22,15 @@ use parquet::arrow::arrow_reader::ParquetRecordBatchReaderBuilder;
 use parquet::file::metadata::KeyValue;
 
 use super::checkpoint::WorkDir;
-use super::error::CampaignError;
 use super::runner::{RESULT_FILES, check_inputs_apart, derived_results, publish_result};
-use super::shard::Shard;
 use super::verify::verify;
+use crate::campaign::{CampaignError, Shard};
 use crate::error::Error;
 use crate::output::atomic::AtomicFile;
 use crate::output::cases::{CasesConcat, CasesWriter, encode, keys};
-use crate::regulation::compliance::{self, Compliance, Criteria};
 use crate::output::publish;
 use crate::output::{Manifest, OutputError};
+use crate::regulation::compliance::{self, Compliance, Criteria};
 
 /// The columns a merge of shards from different paths adds to each row (`--allow-mixed`).
 pub const ROW_PROVENANCE: [&str; 2] = ["backend", "precision"];

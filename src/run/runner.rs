@@ -21,20 +21,18 @@ use std::time::Instant;
 use rayon::prelude::*;
 
 use super::checkpoint::{Batch, CpuFallback, PartState, RunIdentity, WorkDir};
-use super::error::CampaignError;
-use super::plan::{Campaign, WEIGHT_COLUMN};
-use super::shard::Shard;
+use crate::campaign::{Campaign, CampaignError, Shard, WEIGHT_COLUMN};
 use crate::engine::{CaseInput, Engine};
 use crate::error::Error;
 use crate::output::atomic::AtomicFile;
 use crate::output::cases::{SCHEMA_VERSION, cases_schema, keys};
-use crate::regulation::compliance;
 use crate::output::digest::file_sha256;
 use crate::output::manifest::FileDigest;
 use crate::output::publish;
 use crate::output::rainflow::write_rainflow;
 use crate::output::statistics::write_statistics;
 use crate::output::{Manifest, OutputError};
+use crate::regulation::compliance;
 use crate::solver::Outcome;
 
 /// Cases per batch (and per Parquet row group) unless told otherwise.

@@ -34,7 +34,7 @@ use parquet::arrow::arrow_reader::ParquetRecordBatchReaderBuilder;
 use parquet::file::reader::{FileReader, SerializedFileReader};
 use serde::{Deserialize, Serialize};
 
-use super::error::CampaignError;
+use crate::campaign::CampaignError;
 use crate::engine::CaseInput;
 use crate::error::Error;
 use crate::output::OutputError;
