@@ -208,6 +208,12 @@ const CASES: &[(&str, &[&str], &str, &str)] = &[
         "give either [inputs] or cases_file, not both",
     ),
     (
+        "campaigns/joint_corner_air_volume.toml",
+        &["campaigns/joint_corner_air_volume.toml", "gears/naca1154.toml"],
+        "inputs",
+        "air volume too small for the stroke",
+    ),
+    (
         "campaigns/lift_factor_too_high.toml",
         &["campaigns/lift_factor_too_high.toml"],
         "inputs",
@@ -332,6 +338,12 @@ const CASES: &[(&str, &[&str], &str, &str)] = &[
         &["campaigns/syntax_error.toml"],
         "line 9, column 1",
         "toml syntax error: missing comma between key-value pairs, ex",
+    ),
+    (
+        "campaigns/tire_exponent_crosses_parallel.toml",
+        &["campaigns/tire_exponent_crosses_parallel.toml", "gears/naca1154.toml"],
+        "inputs",
+        "never meets segment 0",
     ),
     (
         "campaigns/unit_missing_in_input.toml",
@@ -856,6 +868,38 @@ fn every_bad_file_exits_2_naming_the_file_the_key_and_the_problem() {
         })
         .collect();
     assert!(failures.is_empty(), "{} of {} corpus files:\n{}", failures.len(), CASES.len(), failures.join("\n"));
+}
+
+/// Inputs that are valid one at a time but not together: 15 varying inputs, of which the air
+/// volume is exhausted within the stroke only at the highest pneumatic area and maximum stroke;
+/// and a tire exponent whose range passes through the other regime's, where the two never meet.
+/// `touchdown run` refuses both before it creates the output folder, naming the inputs that
+/// make the invalid gear with their values.
+#[test]
+fn inputs_invalid_only_together_or_inside_their_ranges_are_refused() {
+    let cases: [(&str, &[&str]); 2] = [
+        (
+            "campaigns/joint_corner_air_volume.toml",
+            &["at strut.max_stroke_m = 0.19, strut.pneumatic_area_m2 = 0.0056 (", "strut.air_volume_m3 = 0.001,"],
+        ),
+        ("campaigns/tire_exponent_crosses_parallel.toml", &["at tire.loading.1.exponent = 1.34 ("]),
+    ];
+    for (file, named) in cases {
+        let tmp = TempDir::new(file);
+        let out = tmp.0.join("out");
+        let o = Command::new(env!("CARGO_BIN_EXE_touchdown"))
+            .current_dir(CORPUS)
+            .args(["run", file, "--device", "cpu", "--out"])
+            .arg(&out)
+            .output()
+            .unwrap();
+        let err = String::from_utf8_lossy(&o.stderr);
+        assert_eq!(o.status.code(), Some(2), "{file}: {err}");
+        for n in named {
+            assert!(err.contains(n), "{file}: {n:?} not in: {err}");
+        }
+        assert!(!out.exists(), "{file}: the output folder was created");
+    }
 }
 
 /// The files of `dir` (relative to the corpus), sorted.

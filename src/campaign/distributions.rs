@@ -221,12 +221,21 @@ impl Distribution {
 
     /// The lowest and highest value any case can take.
     pub fn range(&self) -> (f64, f64) {
-        let span = |v: &[f64]| v.iter().fold((f64::INFINITY, f64::NEG_INFINITY), |(a, b), &x| (a.min(x), b.max(x)));
-        match self {
-            Distribution::Grid(v) => span(v),
+        match self.discrete_values() {
+            Some(v) => (v[0], v[v.len() - 1]),
+            None => (self.quantile(U_MIN), self.quantile(U_MAX)),
+        }
+    }
+
+    /// Every value a case can take, increasing, for a distribution of a few values (fixed, the
+    /// choices of positive weight, a grid); `None` for a continuous one.
+    pub fn discrete_values(&self) -> Option<Vec<f64>> {
+        let mut values = match self {
+            Distribution::Fixed(v) => vec![*v],
+            Distribution::Grid(v) => v.clone(),
             Distribution::Choices { values, cumulative } => {
                 let mut prev = 0.0;
-                let possible: Vec<f64> = values
+                values
                     .iter()
                     .zip(cumulative)
                     .filter_map(|(&v, &c)| {
@@ -234,11 +243,13 @@ impl Distribution {
                         prev = c;
                         (p > 0.0).then_some(v)
                     })
-                    .collect();
-                span(&possible)
+                    .collect()
             }
-            d => (d.quantile(U_MIN), d.quantile(U_MAX)),
-        }
+            _ => return None,
+        };
+        values.sort_by(f64::total_cmp);
+        values.dedup();
+        Some(values)
     }
 
     /// Reads the entry `inputs.KEY = { dist = ..., ... }` for the input `setter` of a campaign

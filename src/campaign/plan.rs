@@ -3,8 +3,9 @@
 //!
 //! `Campaign::load` reads the TOML (`spec`), the gear file, each input's key and distribution
 //! (or the cases file), settles the case count and the seed (with the `--cases` and `--seed`
-//! overrides), and runs the gear reader on every combination of the inputs' extreme values (or
-//! on every row of a cases file), so that no case can come out as an invalid gear.
+//! overrides), and checks through the gear reader that every value the inputs can take makes a
+//! valid gear (`GearTemplate::check_spans`), or every row of a cases file, so that no case can
+//! come out as an invalid gear.
 //!
 //! Case counts: `cases` is required, except with a grid, whose size G is then the default (one
 //! pass over the grid); with a grid, `cases` must be a multiple of G (each pass redraws the
@@ -24,7 +25,7 @@ use super::regulation::read_regulation;
 use super::sampling::{Sampler, Sampling};
 use super::spec::{CampaignSpec, KEYS};
 use crate::engine::CaseInput;
-use crate::gear::{GearTemplate, Setter};
+use crate::gear::{GearTemplate, MAX_READINGS, Setter, Span, SpanError};
 use crate::output::compliance::{CaseValue, Criteria};
 use crate::regulation::Regulation;
 
@@ -360,12 +361,18 @@ impl Campaign {
         })
     }
 
-    /// The lowest and highest value each input can be drawn at (from its proposal, if it has one).
-    fn ranges(&self) -> Vec<(f64, f64)> {
+    /// The values each input can be drawn at (from its proposal, if it has one).
+    fn spans(&self) -> Vec<Span> {
         self.inputs
             .iter()
             .filter_map(|i| i.proposal.as_ref().or(i.distribution.as_ref()))
-            .map(Distribution::range)
+            .map(|d| match d.discrete_values() {
+                Some(values) => Span::Values(values),
+                None => {
+                    let (lo, hi) = d.range();
+                    Span::Range(lo, hi)
+                }
+            })
             .collect()
     }
 
@@ -384,8 +391,8 @@ impl Campaign {
         columns
     }
 
-    /// Every case is a valid gear: each row of a cases file, or every combination of the
-    /// extreme values of the distributions.
+    /// Every case is a valid gear: each row of a cases file, or every value the distributions
+    /// can take (`GearTemplate::check_spans`, exact for any number of inputs).
     fn check_ranges(&self) -> Result<(), CampaignError> {
         if let Source::Table { path, places, .. } = &self.source {
             let n_in = self.inputs.len();
@@ -398,17 +405,33 @@ impl Campaign {
                 })
             });
         }
-        self.template.check_extremes(&self.setters, &self.ranges()).map_err(|(values, e)| {
-            let at: Vec<String> = self.inputs.iter().zip(&values).map(|(i, v)| format!("{} = {v}", i.key)).collect();
-            CampaignError::Bad {
-                path: self.path.clone(),
-                key: "inputs".into(),
-                problem: format!(
-                    "some cases would be invalid gears: at {} the gear reader says: {e}; narrow the ranges or truncate \
-                     them with min/max",
-                    at.join(", ")
-                ),
+        let spans = self.spans();
+        let bad = |problem| CampaignError::Bad { path: self.path.clone(), key: "inputs".into(), problem };
+        self.template.check_spans(&self.setters, &spans).map_err(|e| match e {
+            SpanError::Invalid { values, error } => {
+                let show = |j: usize| format!("{} = {}", self.inputs[j].key, values[j]);
+                let (moved, low): (Vec<usize>, Vec<usize>) =
+                    (0..values.len()).partition(|&j| values[j] != spans[j].lowest());
+                let low = low.into_iter().map(show).collect::<Vec<_>>().join(", ");
+                let at = match (moved.is_empty(), low.is_empty()) {
+                    (true, _) => format!("every input at its lowest ({low})"),
+                    (false, true) => moved.into_iter().map(show).collect::<Vec<_>>().join(", "),
+                    (false, false) => format!(
+                        "{} (each other input at its lowest: {low})",
+                        moved.into_iter().map(show).collect::<Vec<_>>().join(", ")
+                    ),
+                };
+                bad(format!(
+                    "some cases would be invalid gears: at {at} the gear reader says: {error}; narrow the ranges or \
+                     truncate them with min/max"
+                ))
             }
+            SpanError::TooMany { keys } => bad(format!(
+                "{} make more than {MAX_READINGS} combinations of values where the tire's segments meet, each of \
+                 which is checked (a choices or grid exponent or slope on both sides of a neighbouring segment's \
+                 is checked value by value): give these inputs fewer values",
+                keys.join(", ")
+            )),
         })
     }
 

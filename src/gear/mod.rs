@@ -8,7 +8,8 @@
 //!
 //! This module reads and checks; it does not simulate. Its only output types are
 //! `model::params::GearParams` and the optional reference landing `LandingSpec`; `GearTemplate`
-//! applies campaign inputs to a gear read once.
+//! applies campaign inputs to a gear read once, and checks that every case within their spans
+//! is a valid gear (`ranges`).
 
 mod dimension;
 mod error;
@@ -16,6 +17,7 @@ mod file;
 mod ground;
 mod overrides;
 mod quantity;
+mod ranges;
 mod reader;
 mod schema;
 mod strut;
@@ -31,4 +33,5 @@ pub use file::{DesignSpec, GearFile, LandingSpec, LoadFactorKind, load_gear, par
 pub use ground::{PSD_REFERENCE_CYCLES_PER_M, draw_phases};
 pub use overrides::split_assignment;
 pub use quantity::parse_quantity;
+pub use ranges::{MAX_READINGS, Span, SpanError};
 pub use template::{GearTemplate, Setter};

@@ -30,9 +30,6 @@ use crate::model::params::{GearParams, LandingConditions, OrificeTable};
 const LANDING_DEFAULTS: LandingConditions =
     LandingConditions { sink_rate_mps: 0.0, lift_factor: 1.0, forward_speed_mps: 0.0 };
 
-/// Most inputs whose every combination of extremes `check_extremes` tries (2^12 readings).
-const MAX_CORNER_INPUTS: usize = 12;
-
 /// Keys written straight into the parameters, by their place in the schema.
 #[derive(Clone, Copy, Debug, PartialEq, Eq)]
 enum Fast {
@@ -361,7 +358,7 @@ impl GearTemplate {
                 }
                 Fast::OilKinematicViscosity => kinematic_viscosity = Some(x),
                 // A key of a law the gear does not use is an error of the reader, which
-                // `check_extremes` reports before any case runs.
+                // `check_spans` reports before any case runs.
                 Fast::OrificeLength => {
                     if let Some(w) = &mut st.wahi_discharge {
                         w.orifice_length_m = x;
@@ -431,35 +428,6 @@ impl GearTemplate {
         apply_values(&mut table, &sets, &self.file.path)?;
         let file = read_file(&table, &self.file.path)?;
         Ok((file.gear, file.landing.conditions_or(LANDING_DEFAULTS)))
-    }
-
-    /// Checks every case whose inputs lie within `ranges` (lowest, highest value of each input,
-    /// in its unit) through the reader: all combinations of the extremes for up to 12 varying
-    /// inputs (the reader's checks are monotone in each value), else each input's extremes with
-    /// the others at their lowest. The first failing combination comes back with its error.
-    pub fn check_extremes(&self, setters: &[Setter], ranges: &[(f64, f64)]) -> Result<(), (Vec<f64>, GearError)> {
-        let varying: Vec<usize> = (0..ranges.len()).filter(|&j| ranges[j].0 != ranges[j].1).collect();
-        let lows: Vec<f64> = ranges.iter().map(|r| r.0).collect();
-        let try_values = |values: Vec<f64>| self.apply_exact(setters, &values).map(|_| ()).map_err(|e| (values, e));
-        if varying.len() <= MAX_CORNER_INPUTS {
-            for mask in 0u32..(1 << varying.len()) {
-                let mut values = lows.clone();
-                for (bit, &j) in varying.iter().enumerate() {
-                    if mask & (1 << bit) != 0 {
-                        values[j] = ranges[j].1;
-                    }
-                }
-                try_values(values)?;
-            }
-        } else {
-            try_values(lows.clone())?;
-            for &j in &varying {
-                let mut values = lows.clone();
-                values[j] = ranges[j].1;
-                try_values(values)?;
-            }
-        }
-        Ok(())
     }
 }
 
