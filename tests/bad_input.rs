@@ -62,6 +62,18 @@ const CASES: &[(&str, &[&str], &str, &str)] = &[
         "\"my runs/1\" is not a usable name: use letters, digits, '.', ",
     ),
     (
+        "campaigns/cases_1e12.toml",
+        &["campaigns/cases_1e12.toml"],
+        "cases",
+        "cases = 1000000000000 is more than one result can hold",
+    ),
+    (
+        "campaigns/cases_9e18.toml",
+        &["campaigns/cases_9e18.toml"],
+        "cases",
+        "cases = 9000000000000000000 is more than one result can hold",
+    ),
+    (
         "campaigns/cases_bad_case_id.toml",
         &["cases/bad_case_id.csv"],
         "row 1 (line 3), column \"case_id\"",

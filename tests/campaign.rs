@@ -12,7 +12,7 @@ use arrow_array::types::{Float64Type, UInt64Type};
 use arrow_array::{Array, RecordBatch};
 use arrow_schema::DataType;
 use parquet::arrow::arrow_reader::ParquetRecordBatchReaderBuilder;
-use touchdown::campaign::{Campaign, Overrides, sample_batch};
+use touchdown::campaign::{Campaign, MAX_CASES, Overrides, sample_batch};
 
 mod common;
 
@@ -774,6 +774,24 @@ fn campaign_errors_name_file_key_and_fix() {
         touchdown(&["run", path.to_str().unwrap(), "--shard", "4/3", "--out", dir.path("o").to_str().unwrap()], &[]);
     assert_eq!(o.status.code(), Some(2));
     assert!(String::from_utf8_lossy(&o.stderr).contains("--shard 4/3: K must be between 1 and N"));
+}
+
+/// The most cases a campaign may have load at once, Latin hypercube included (its strata are a
+/// keyed permutation evaluated case by case, nothing per case is held), and its last cases draw;
+/// one more case is refused, naming `--cases` and the limit.
+#[test]
+fn the_largest_campaign_loads_at_once_and_a_larger_one_is_refused() {
+    let dir = TempDir::new("max-cases");
+    let text = "name = \"m\"\ngear = \"GEAR\"\ncases = 10\nseed = 1\nsampling = \"latin_hypercube\"\n[inputs]\n\
+                sink_rate_mps = { dist = \"uniform\", min = 1, max = 3 }\n";
+    let path = dir.campaign("m.toml", text);
+    let c = Campaign::load(&path, Overrides { cases: Some(MAX_CASES), seed: None }).unwrap();
+    let (values, cases) = sample_batch(&c, MAX_CASES - 2..MAX_CASES).unwrap();
+    assert_eq!(cases.len(), 2);
+    assert!(values.iter().all(|v| (1.0..=3.0).contains(v)), "{values:?}");
+    let e = Campaign::load(&path, Overrides { cases: Some(MAX_CASES + 1), seed: None }).unwrap_err().to_string();
+    assert!(e.contains("m.toml: cases: --cases = 1000000001 is more than one result can hold"), "{e}");
+    assert!(e.contains("at most 1000000000 cases"), "{e}");
 }
 
 /// A cases file runs exactly its rows; a bad one is an error naming the file, row and column.

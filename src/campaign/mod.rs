@@ -24,7 +24,7 @@ pub use distributions::{Distribution, Law, U_MAX, U_MIN};
 pub use error::CampaignError;
 pub use merge::merge;
 pub use normal::{cdf as normal_cdf, quantile as normal_quantile};
-pub use plan::{Campaign, Input, Overrides, WEIGHT_COLUMN, sha256_hex};
+pub use plan::{Campaign, Input, MAX_CASES, Overrides, WEIGHT_COLUMN, sha256_hex};
 pub use runner::{DEFAULT_BATCH_SIZE, RESULT_FILES, RunEvent, RunOptions, run_campaign, sample_batch};
 pub use sampling::{Permutation, Sampler, Sampling, unit};
 pub use shard::{SHARD_COUNT_VAR, SchedulerShard, Shard, scheduler_shard};

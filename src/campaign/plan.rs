@@ -38,6 +38,12 @@ pub struct Overrides {
     pub seed: Option<u64>,
 }
 
+/// Most cases of one campaign. The statistics of its result sort each metric of every case in
+/// memory (`output::statistics::sorted_column`, 24 bytes a case, 32 with importance weights),
+/// for the whole campaign when its shards are merged: 24 to 32 GB at this limit. A larger
+/// campaign could never finish, so it is refused before anything is written.
+pub const MAX_CASES: u64 = 1_000_000_000;
+
 /// The column of a case's importance-sampling weight, the product over the importance-sampled
 /// inputs of target density / proposal density.
 pub const WEIGHT_COLUMN: &str = "weight";
@@ -194,6 +200,17 @@ impl Campaign {
                         "cases",
                         format!(
                             "{what} = {cases} is not a multiple of the grid size {grid}: give {grid} x the number of repeats, or leave cases out for one pass"
+                        ),
+                    ));
+                }
+                if cases > MAX_CASES {
+                    let grid = if overrides.cases.or(spec.cases).is_none() { " (one pass over the grid)" } else { "" };
+                    return Err(bad(
+                        "cases",
+                        format!(
+                            "{what} = {cases}{grid} is more than one result can hold: its statistics sort each metric \
+                             of all the cases in memory, 24 bytes a case (32 with importance weights), so a campaign \
+                             has at most {MAX_CASES} cases; split a larger study into campaigns with other seeds"
                         ),
                     ));
                 }
