@@ -674,3 +674,17 @@ fn links_in_the_work_folder_are_not_followed() {
     assert!(stderr.contains("follows no link"), "{stderr}");
     assert_eq!(std::fs::read_dir(&elsewhere).unwrap().count(), 0);
 }
+
+/// A batch size that would cut a run into more checkpoint parts than a run keeps is refused
+/// before anything is written (it used to spend memory and file entries before the first case).
+#[test]
+fn too_many_batches_are_refused_before_anything_is_written() {
+    let dir = TempDir::new("faults-batches");
+    let campaign = dir.campaign("mc.toml", MC);
+    let out = dir.path("out");
+    let o = run_cmd(&campaign, &out, &["--cases", "200001", "--batch-size", "2"]).output().unwrap();
+    let stderr = String::from_utf8_lossy(&o.stderr);
+    assert_eq!(o.status.code(), Some(2), "{stderr}");
+    assert!(stderr.contains("--batch-size 2") && stderr.contains("100001 batches"), "{stderr}");
+    assert!(!out.exists());
+}

@@ -38,6 +38,11 @@ use crate::solver::Outcome;
 /// Cases per batch (and per Parquet row group) unless told otherwise.
 pub const DEFAULT_BATCH_SIZE: usize = 65_536;
 
+/// Most batches of one run: each is a checkpoint part (a file and its digest) and an entry in
+/// the run's bookkeeping, so a run of more would spend its memory and the file system's
+/// entries before its first case.
+pub const MAX_BATCHES: u64 = 100_000;
+
 /// The files of a finished result, in the order they are renamed into place
 /// (`compliance.json` only for a campaign with a `[regulation]`).
 pub const RESULT_FILES: [&str; 7] = [
@@ -190,6 +195,16 @@ pub fn run_campaign(
     let dir = &opts.out_dir;
     let info = engine.info();
     let batch = opts.batch_size.max(1) as u64;
+    let batches = (range.end - range.start).div_ceil(batch);
+    if batches > MAX_BATCHES {
+        return Err(Error::Input(format!(
+            "--batch-size {batch}: cuts the {} cases of shard {} into {batches} batches, more than the {MAX_BATCHES} \
+             a run keeps as checkpoint parts: give --batch-size {} or more",
+            range.end - range.start,
+            opts.shard,
+            (range.end - range.start).div_ceil(MAX_BATCHES)
+        )));
+    }
     let identity = RunIdentity {
         campaign_sha256: c.campaign_sha256.clone(),
         gear_sha256: c.gear_sha256.clone(),
