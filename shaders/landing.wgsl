@@ -680,7 +680,7 @@ fn simulate(landing: LandingConditions) -> CaseResult {
         }
     }
     r.end_reason = run.end_reason;
-    // Energy balance (seed 000 V10), with the wing mode and the fore-aft compliance (see
+    // Energy balance, with the wing mode and the fore-aft compliance (see
     // solver::landing::simulate).
     let balance = energy_residual(c, y, run.energy_lost_j, ke0);
     let residual = balance.x;
@@ -802,7 +802,7 @@ fn apply_events(fired: array<u32, N_EVENTS>, rising: array<u32, N_EVENTS>, t: f3
         run.bottomed = 1u;
     }
     if (fired[EV_BUMP_MET] != 0u) {
-        // Seed 003 §2.2: the first bump's start is under the fore spring as the stroke reaches s_b.
+        // Bendix SN-64-1's placement: the first bump's start is under the fore spring as the stroke reaches s_b.
         let x_fore = gear.ground.touchdown_position_m + cc.forward_speed_mps * t + gear.ground.footprint_half_length_m;
         disc.bumps_placed = 1u;
         disc.bump_shift_m = x_fore - gear.ground.bump_start_m[0];

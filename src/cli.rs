@@ -46,7 +46,7 @@ pub enum Command {
         /// Write the time history to FILE (.parquet or .csv).
         #[arg(long, value_name = "FILE")]
         history: Option<PathBuf>,
-        /// Print one JSON object keyed by the contract's metric names.
+        /// Print one JSON object keyed by the metric names of cases.parquet.
         #[arg(long)]
         json: bool,
         /// Integration method.

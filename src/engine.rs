@@ -76,7 +76,7 @@ pub struct Selected {
     pub note: String,
 }
 
-/// Choose the computing path for `--device` and `--adapter` (contract §2): `cpu` the reference
+/// Choose the computing path for `--device` and `--adapter` (docs/reference.md, Commands): `cpu` the reference
 /// path; `gpu` the best adapter (or the one matching `adapter`), an error if there is none;
 /// `auto` a hardware GPU (or the adapter named), else the CPU path, saying which and why.
 pub fn select(device: DeviceArg, adapter: Option<&str>, opts: SolverOptions) -> Result<Selected, Error> {

@@ -1,4 +1,4 @@
-//! The crate's error type and its mapping to the contract's exit codes.
+//! The crate's error type and its mapping to the exit codes of docs/reference.md.
 
 use crate::campaign::CampaignError;
 use crate::gear::GearError;
@@ -41,7 +41,7 @@ pub enum Error {
 }
 
 impl Error {
-    /// The process exit code of the contract (§2): 1 check failed, 2 bad input, 3 runtime.
+    /// The process exit code (docs/reference.md, Exit codes): 1 check failed, 2 bad input, 3 runtime.
     pub fn exit_code(&self) -> u8 {
         match self {
             Error::Failed(_) => 1,

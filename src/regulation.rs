@@ -2,8 +2,8 @@
 //! check a campaign can ask for, and the formulas of old Part 23 (descent velocity from wing
 //! loading, the drop-rig equivalents of a landing).
 //!
-//! Sources: `../shared/docs/regulations.md` §1 (Part 25), §2 (Part 23 before Amdt 23-64), with
-//! its tags: `[V]` read in the cited text, `[D]` derived there. This paraphrases the rules; a user
+//! Sources: 14 CFR Part 25 and CS-25, and 14 CFR Part 23 before Amdt 23-64, with the tags of
+//! docs/reference.md: `[V]` read in the cited text, `[D]` derived from it. This paraphrases the rules; a user
 //! must check the official current text. Nothing here reads files or runs cases: the campaign
 //! reads `[regulation]` (`campaign::regulation`), and `output::compliance` applies the checks.
 
@@ -81,7 +81,7 @@ impl RegulationKind {
 pub struct Regulation {
     /// The regulation and paragraph, as text (`14 CFR 25.473(a)(2), (b)`).
     pub rule: String,
-    /// How sure the citation is: `[V]`, `[D]` or `[U]` (regulations.md).
+    /// How sure the citation is: `[V]`, `[D]` or `[U]` (docs/reference.md, Confidence tags).
     pub tag: String,
     /// Which checks apply.
     pub kind: RegulationKind,
@@ -98,12 +98,12 @@ pub fn part23_descent_velocity_mps(wing_loading_pa: f64) -> f64 {
 }
 
 /// The free-drop height that gives sink rate `sink_rate_mps`: h = V^2 / (2 g), m
-/// (regulations.md §2.2, "consistency of (a) with 23.473(d)" `[D]`).
+/// (14 CFR 23.725(a), consistent with 23.473(d) `[D]`).
 pub fn drop_height_m(sink_rate_mps: f64) -> f64 {
     sink_rate_mps * sink_rate_mps / (2.0 * G)
 }
 
-/// The drop-test equivalent of one landing (14 CFR 23.725(b), (e) `[V]`; regulations.md §2.2).
+/// The drop-test equivalent of one landing (14 CFR 23.725(b), (e) `[V]`).
 #[derive(Clone, Copy, Debug, PartialEq, Serialize, Deserialize)]
 pub struct DropRig {
     /// The case it is computed for.
@@ -177,9 +177,9 @@ mod tests {
 
     #[test]
     fn part23_descent_velocity_and_its_clamps() {
-        // regulations.md §2.2 worked example [D]: W/S = 15 lb/ft^2 gives 4.4 x 15^0.25 = 8.66 ft/s.
+        // A worked example [D]: W/S = 15 lb/ft^2 gives 4.4 x 15^0.25 = 8.66 ft/s.
         assert!((fps(part23_descent_velocity_mps(15.0 * LB_PER_FT2)) - 8.66).abs() < 0.005);
-        // §2.1 [D]: the clamps bind at (7/4.4)^4 = 6.41 and (10/4.4)^4 = 26.68 lb/ft^2 (W/S
+        // 23.473(d) [D]: the clamps bind at (7/4.4)^4 = 6.41 and (10/4.4)^4 = 26.68 lb/ft^2 (W/S
         // rounded to 2 decimals there, so V within 0.005 ft/s).
         assert!((fps(part23_descent_velocity_mps(6.41 * LB_PER_FT2)) - 7.0).abs() < 0.005);
         assert!((fps(part23_descent_velocity_mps(26.68 * LB_PER_FT2)) - 10.0).abs() < 0.005);
@@ -193,7 +193,7 @@ mod tests {
 
     #[test]
     fn drop_heights_of_the_old_rules() {
-        // regulations.md §1.5 [D]: 18.65 in at 10 ft/s, 6.71 in at 6 ft/s, 26.85 in at 12 ft/s.
+        // h = V^2 / (2 g) [D]: 18.65 in at 10 ft/s, 6.71 in at 6 ft/s, 26.85 in at 12 ft/s.
         for (v_fps, h_in) in [(10.0, 18.65), (6.0, 6.71), (12.0, 26.85)] {
             assert!((drop_height_m(v_fps * FT) / INCH - h_in).abs() < 0.005, "{v_fps} ft/s");
         }
@@ -201,7 +201,7 @@ mod tests {
 
     #[test]
     fn effective_weight_of_the_worked_example() {
-        // regulations.md §2.2 worked example [D]: h = 13.94 in, d = 8 in, L = 2/3: W_e/W = 0.757.
+        // A worked example of 23.725 [D]: h = 13.94 in, d = 8 in, L = 2/3: W_e/W = 0.757.
         let (h_m, d_m) = (13.94 * INCH, 8.0 * INCH);
         let sink = (2.0 * G * h_m).sqrt();
         let rig = DropRig::of_case(0, sink, 2.0 / 3.0, 1000.0, d_m, 0.0, 0.0, 2500.0);
@@ -209,7 +209,7 @@ mod tests {
         assert!((rig.effective_weight_n / rig.weight_n - 0.757).abs() < 5e-4, "{}", rig.effective_weight_n);
         // 23.725(e): n = n_j W_e / W + L is F / W + L whatever W_e is.
         assert!((rig.n - (2.5 + 2.0 / 3.0)).abs() < 1e-12);
-        // With L = 1 (the reserve test) W_e = W h / (h + d), regulations.md §2.5 [D].
+        // With L = 1 (the reserve test) W_e = W h / (h + d) [D].
         let rig = DropRig::of_case(0, sink, 1.0, 1000.0, d_m, 0.0, 0.0, 2500.0);
         assert!((rig.effective_weight_n - 1000.0 * 13.94 / 21.94).abs() < 1e-9);
     }

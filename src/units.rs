@@ -1,6 +1,6 @@
 //! Units and sign conventions. Everything inside touchdown is SI.
 //!
-//! Sign conventions (seed digests, README "Unit and sign conventions"):
+//! Sign conventions (docs/user-guide.md, "Units and sign conventions"):
 //! - vertical displacements `z1` (upper mass) and `z2` (lower mass, = tire deflection) are
 //!   positive **downward**, measured from the instant of first tire contact;
 //! - strut stroke `s` is positive in compression, `s = (z1 - z2) / cos(phi)`;

@@ -1,4 +1,4 @@
-//! The bad-input corpus of `tests/bad_input/` through the real binary (contract §2, exit 2).
+//! The bad-input corpus of `tests/bad_input/` through the real binary (docs/reference.md, exit 2).
 //!
 //! Each malformed gear file goes through `touchdown case`, each campaign (and, through its
 //! `cases_file`, each cases file) through `touchdown run`. Every one must exit 2 with one message

@@ -1,4 +1,4 @@
-//! Campaigns end to end (contract §2, §4, §5): campaign files and their errors, distributions,
+//! Campaigns end to end (docs/reference.md): campaign files and their errors, distributions,
 //! the generator's determinism, the output files, sharding and merging, and a reader outside
 //! Rust. Runs on the CPU path (`--device cpu`) and small case counts.
 
@@ -160,8 +160,8 @@ const METRICS: [&str; 12] = [
     "energy_error",
 ];
 
-/// cases.parquet is exactly the contract's table; the other files have their columns; no NaN
-/// anywhere; the manifest has the contract's keys.
+/// cases.parquet is exactly the reference's table; the other files have their columns; no NaN
+/// anywhere; the manifest has the reference's keys.
 #[test]
 fn outputs_follow_the_contract() {
     let dir = TempDir::new("contract");
@@ -663,7 +663,7 @@ fn shipped_campaigns_run() {
     run(Path::new("campaigns/naca1154-n-study.toml"), &out, &[], &[]);
     assert_eq!(read(&out.join("cases.parquet")).f64s("strut.polytropic_exponent"), [1.3, 1.12, 1.0, 0.0].map(Some));
 
-    // Wahi's strut: a more viscous oil lowers Re and with it C_d1 and C_d2 (seed 004 eqs. 24-32),
+    // Wahi's strut: a more viscous oil lowers Re and with it C_d1 and C_d2 (Wahi eqs. 24-32),
     // so at each sink rate (the slower grid key) the peak ground force rises with the viscosity.
     let out = dir.path("wahi");
     run(Path::new("campaigns/wahi-viscosity-study.toml"), &out, &[], &[]);

@@ -1,11 +1,11 @@
-//! The `touchdown` binary end to end (contract §2): `case`, `validate`, `bench`, exit codes.
+//! The `touchdown` binary end to end (docs/reference.md): `case`, `validate`, `bench`, exit codes.
 
 use std::path::{Path, PathBuf};
 use std::process::{Command, Output};
 
 const GEAR: &str = "campaigns/gears/naca1154.toml";
 const FT: f64 = 0.3048;
-/// The metric names of contract §5 that `case --json` must carry.
+/// The founding metric names of cases.parquet that `case --json` must carry.
 const METRICS: [&str; 12] = [
     "peak_ground_force_n",
     "time_peak_ground_force_s",

@@ -7,7 +7,7 @@
 //! tokens such as `nan` or `1e999`, from a fixed seed, for `TOUCHDOWN_FUZZ_SECONDS` (default 30)
 //! seconds. A panic, a broken promise of a parser, or one input that takes more than
 //! `SLOW_INPUT_S` fails the test; the input is saved under `target/fuzz-failures/` to replay with
-//! `cargo fuzz run parsers FILE` (see the README).
+//! `cargo fuzz run parsers FILE` (see the README, Tests).
 
 #[path = "../fuzz/src/lib.rs"]
 mod target;

@@ -560,7 +560,7 @@ fn gpu_matches_cpu_reference_over_10000_cases() {
     compare(&(0..FAMILIES.len()).collect::<Vec<_>>(), 10_008);
 }
 
-/// Wahi's strut model (seed 004): the shipped `wahi-example` gear, with its Reynolds-dependent
+/// Wahi's strut model: the shipped `wahi-example` gear, with its Reynolds-dependent
 /// C_d1, its diametral-clearance pin and its snubber (Merritt's C_d2, or a constant one in one
 /// case of four), over sink rates and lift below weight (rebounds, lift-off, bounces), with the
 /// viscosity (warm to very cold oil: Re from about 10 to 1e5), K and the snubber orifices
@@ -600,7 +600,7 @@ fn gpu_matches_cpu_reference_on_wahi_struts() {
     );
 }
 
-/// TN D-8080's airframe and spin-up parts (seed 002): the shipped `tnd8080-elastic` gear with its
+/// TN D-8080's airframe and spin-up parts: the shipped `tnd8080-elastic` gear with its
 /// wing bending mode (wing mass, frequency and damping scattered), its fore-aft compliance
 /// (frequency and damping scattered; spin-up and spring-back at forward speeds up to 70 m/s)
 /// and bearing fit and binding friction on an inclined strut; one case in four has the wing mode
@@ -792,7 +792,7 @@ fn gpu_rk4_matches_cpu_reference() {
     eprintln!("RK4: worst peak difference {worst:.2e} relative");
 }
 
-/// Arresting cables (seed 003): the shipped `a3j1` gear over the report's run matrix (sink
+/// Arresting cables: the shipped `a3j1` gear over the report's run matrix (sink
 /// 12-24 ft/s, forward speed 2300-3600 in/s, the 1.5 in cable met at 2-16 in of stroke by
 /// Bendix's event), half with the three-spring footprint and half a point contact; one case in
 /// four lays the cable at a deck position instead (touchdown 0.5-4 m before it), one in eight
@@ -846,7 +846,7 @@ fn gpu_matches_cpu_reference_on_cable_crossings() {
     );
 }
 
-/// Runways (TN D-8080's sinusoid, seed 002 §3.10; 1-cosine bumps and dips): the NACA 1154 gear
+/// Runways (TN D-8080's sinusoid; 1-cosine bumps and dips): the NACA 1154 gear
 /// rolling 5-15 m at 20-60 m/s over 0.0254 m at 3 Hz (with a second, shorter wave in half the
 /// cases), or over two 1-cosine bumps or dips; the case ends at the end of the profile. The
 /// criteria of the 10,000-case test. The tire keeps its hysteresis: rolling over waves it

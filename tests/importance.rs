@@ -21,7 +21,7 @@ use touchdown::model::params::LandingConditions;
 use touchdown::shipped;
 use touchdown::solver::{SolverOptions, simulate};
 
-/// Sink rates: Rayleigh through Silsby's 1-in-1000 value with gusts (regulations.md §4.2 (a)),
+/// Sink rates: Rayleigh through Silsby's 1-in-1000 value with gusts (NACA Report 1214),
 /// truncated to 0.1-3.658 m/s, as the shipped Monte Carlo campaign.
 const TARGET: &str = r#"{ dist = "weibull", shape = 2.0, scale = 0.545, min = 0.1, max = 3.658 }"#;
 const PROPOSAL: &str = r#"proposal = { dist = "uniform", min = 0.1, max = 3.658 }"#;

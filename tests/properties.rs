@@ -114,7 +114,7 @@ fn perturbed(p: &Perturbation) -> GearFile {
     load_gear(&base.path, &sets).unwrap_or_else(|e| panic!("a valid perturbation was rejected: {e}"))
 }
 
-/// Every metric of the outcome that the contract reports, by name, as computed (unmasked).
+/// Every metric of the outcome that cases.parquet reports, by name, as computed (unmasked).
 fn raw_metrics(o: &Outcome) -> [(&'static str, f64); 17] {
     [
         ("peak_ground_force_n", o.peak_ground_force_n),

@@ -1,4 +1,4 @@
-//! Regulatory presets and `compliance.json` (issue 6, `../shared/docs/regulations.md`): the
+//! Regulatory presets and `compliance.json` (docs/user-guide.md, Regulatory presets): the
 //! verdicts and worst cases of the limit checks against `cases.parquet`, reserve energy never
 //! passing, the Part 23 descent velocity and its clamps, the 23.725(e) identity, merge, and
 //! every shipped preset. CPU path, a few dozen cases per run.
@@ -172,7 +172,7 @@ fn bottoming_at_limit_conditions_fails() {
     assert_eq!(c["criteria"]["stroke_limit_m"]["column"]["column"], "strut.max_stroke");
 }
 
-/// Reserve energy says "report" or "fail", never "pass" (regulations.md §6): with or without an
+/// Reserve energy says "report" or "fail", never "pass" (the engine cannot see fracture): with or without an
 /// ultimate ground force, below or above it.
 #[test]
 fn reserve_energy_never_passes() {
@@ -227,13 +227,13 @@ fn part23_sink_rate_fps(dir: &TempDir, lb_ft2: f64, factor: f64) -> f64 {
 #[test]
 fn part23_descent_velocity_from_the_wing_loading() {
     let dir = TempDir::new("regulatory-part23-v");
-    // regulations.md §2.1 [D]: the clamps bind at 6.41 and 26.68 lb/ft^2 (2 decimals there).
+    // 23.473(d) [D]: the clamps bind at 6.41 and 26.68 lb/ft^2 (2 decimals there).
     assert!((part23_sink_rate_fps(&dir, 6.41, 1.0) - 7.0).abs() < 0.005);
     assert!((part23_sink_rate_fps(&dir, 26.68, 1.0) - 10.0).abs() < 0.005);
     // Beyond them the clamp holds exactly (up to the round trip through m/s).
     assert!((part23_sink_rate_fps(&dir, 4.0, 1.0) - 7.0).abs() < 1e-12);
     assert!((part23_sink_rate_fps(&dir, 40.0, 1.0) - 10.0).abs() < 1e-12);
-    // regulations.md §2.2 worked example [D]: 15 lb/ft^2 gives 8.66 ft/s; 23.723(b): 1.2 V.
+    // A worked example [D]: 15 lb/ft^2 gives 8.66 ft/s; 23.723(b): 1.2 V.
     let v = part23_sink_rate_fps(&dir, 15.0, 1.0);
     assert!((v - 8.66).abs() < 0.005, "{v}");
     assert!((part23_sink_rate_fps(&dir, 15.0, 1.2) - 1.2 * v).abs() < 1e-12);
@@ -268,7 +268,7 @@ fn drop_rig_load_factor_is_the_inertia_load_factor() {
     let rig = &c["drop_rig"];
     assert_eq!(rig["case_id"].as_u64(), Some(id));
     assert!((rig["n"].as_f64().unwrap() - n_worst).abs() < 1e-12 * n_worst);
-    // h = V^2 / (2 g) at 8.66 ft/s is 13.98 in (regulations.md §2.2 [D]: 3.610 (W/S)^(1/2)).
+    // h = V^2 / (2 g) at 8.66 ft/s is 13.98 in ([D]: 3.610 (W/S)^(1/2)).
     assert!((rig["h_in"].as_f64().unwrap() - 13.98).abs() < 0.01, "{rig}");
     let (h, d, l) = (rig["h_m"].as_f64().unwrap(), rig["d_m"].as_f64().unwrap(), rig["lift_factor"].as_f64().unwrap());
     let we = NACA_WEIGHT_N * (h + (1.0 - l) * d) / (h + d);
@@ -320,7 +320,7 @@ fn every_preset_loads_and_runs() {
             assert!(text.contains("pre-Amdt 23-64 Part 23"), "{name}");
         }
         if name.starts_with("carrier") {
-            assert!(text.contains("carrier-like, not MIL-A-8863 compliant") && text.contains("issue 5"), "{name}");
+            assert!(text.contains("carrier-like, not MIL-A-8863 compliant") && text.contains("cable"), "{name}");
         }
         let out = dir.path(name);
         let summary = run_ok(&path, &out, &[]);

@@ -36,7 +36,7 @@ fn wahi_exact_checks() {
     assert_all_pass("Wahi", validate::wahi::checks(), 10);
 }
 
-/// TN D-8080 (seed 002): the passive drop P-DROP against the report's printed times and forces,
+/// TN D-8080: the passive drop P-DROP against the report's printed times and forces,
 /// the energy balance with the wing mode and fore-aft compliance, and their exact free
 /// vibrations (sources in `src/validate/tnd8080.rs`).
 #[test]
@@ -44,7 +44,7 @@ fn tnd8080_drop_test_energy_and_exact_airframe_modes() {
     assert_all_pass("TN D-8080", validate::tnd8080::checks(), 9);
 }
 
-/// Bendix SN-64-1 (seed 003 V9-V11, §2.1, §1.2, V15) and the exact ground checks (a passed
+/// Bendix SN-64-1 (V9-V11, the cable, the footprint, V15) and the exact ground checks (a passed
 /// cable is the flat deck bit for bit; a rigid gear over a sinusoid is the closed-form forced
 /// oscillation).
 #[test]

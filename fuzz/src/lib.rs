@@ -43,7 +43,7 @@ fn quantities(text: &str) {
     }
 }
 
-/// What the gear reader promises of a gear it accepts (contract §3 and the reader's checks).
+/// What the gear reader promises of a gear it accepts (docs/reference.md, Gear files, and the reader's checks).
 fn check_gear(g: &GearParams) {
     let (m, s, t) = (&g.mass, &g.strut, &g.tire);
     for (name, v) in [

@@ -1,6 +1,6 @@
 //! Validation rows of the analytic module: Theisen's closed forms and approximations against
-//! the numerical solution of his system (seed 001 VC1, VC3, VC4, VC10, VC11), and NACA 1154's
-//! generalized solution (seed 000 V3: the report's RK4, invariants, the rest threshold).
+//! the numerical solution of his system (Theisen's cases VC1, VC3, VC4, VC10, VC11), and NACA 1154's
+//! generalized solution (NACA Report 1154 case V3: the report's RK4, invariants, the rest threshold).
 //! Every expected and computed value is computed here; none is a stored engine result.
 
 use super::elliptic::{ellip_e, ellip_k, integral_of_e, jacobi};
@@ -11,10 +11,10 @@ use crate::solver::ode::find_root;
 use crate::validate::check::{Check, Tolerance};
 use std::f64::consts::PI;
 
-const T: &str = "Theisen 1956 (seed 001)";
-const N: &str = "NACA Rep. 1154 (seed 000)";
+const T: &str = "Theisen 1956";
+const N: &str = "NACA Rep. 1154";
 
-/// Every analytic-module validation row: seed 001 VC1, VC3, VC4, VC10, VC11 and seed 000 V3.
+/// Every analytic-module validation row: Theisen's VC1, VC3, VC4, VC10, VC11 and NACA Report 1154's V3.
 pub fn checks() -> Vec<Check> {
     let mut c = Vec::new();
     theisen_vc1(&mut c, &[1.0, 2.0, 2.39, 5.0, 10.0]);
@@ -49,7 +49,7 @@ pub(crate) fn theisen_vc1(c: &mut Vec<Check>, u0ps: &[f64]) {
             c.push(Check::finding(
                 case,
                 &q,
-                &format!("{T} §2.3 (end needs λ > 2K)"),
+                &format!("{T} pp. 31-34 (end needs λ > 2K)"),
                 n.end.is_none() && n.no_end_certified,
             ));
             continue;
@@ -69,7 +69,7 @@ pub(crate) fn theisen_vc1(c: &mut Vec<Check>, u0ps: &[f64]) {
             case,
             &format!("u1'(θ_end), {tag}"),
             cf.u1p_end(),
-            &format!("{T} §2.3 from eq. (50): -u0'(1-2K/λ)²"),
+            &format!("{T} pp. 31-34 from eq. (50): -u0'(1-2K/λ)²"),
             u1pe,
             1e-5,
         ));
@@ -77,7 +77,7 @@ pub(crate) fn theisen_vc1(c: &mut Vec<Check>, u0ps: &[f64]) {
             case,
             &format!("u1(θ_end) = max stroke, {tag}"),
             cf.u1_end(),
-            &format!("{T} §2.3 from eq. (51b): (2π/H)√(u0'/2H)(1/K-1/λ)"),
+            &format!("{T} pp. 31-34 from eq. (51b): (2π/H)√(u0'/2H)(1/K-1/λ)"),
             u1e,
             1e-5,
         ));
@@ -89,7 +89,7 @@ pub(crate) fn theisen_vc1(c: &mut Vec<Check>, u0ps: &[f64]) {
             case,
             &format!("u_m, {tag}"),
             up,
-            &format!("{T} §2.3 peak (λ-v)cn v = sn v dn v, eq. (44)"),
+            &format!("{T} pp. 31-34 peak (λ-v)cn v = sn v dn v, eq. (44)"),
             n.u_m,
             1e-5,
         ));
@@ -107,7 +107,7 @@ pub(crate) fn theisen_vc1(c: &mut Vec<Check>, u0ps: &[f64]) {
             "Theisen VC10",
             &format!("energy drift, K1=1/9, u0'={u}"),
             0.0,
-            &format!("{T} §1.6 energy identity, VC10 (1e-6)"),
+            &format!("{T} energy identity of the dimensionless system"),
             n.energy_drift,
             Tolerance::Absolute(1e-6),
         ));
@@ -157,7 +157,7 @@ pub(crate) fn theisen_vc3(c: &mut Vec<Check>, u0ps: &[f64]) {
             "Theisen VC10",
             &format!("energy drift, K1=0, u0'={u}"),
             0.0,
-            &format!("{T} §1.6 energy identity, VC10 (1e-6)"),
+            &format!("{T} energy identity of the dimensionless system"),
             n.energy_drift,
             Tolerance::Absolute(1e-6),
         ));
@@ -171,13 +171,13 @@ pub(crate) fn theisen_vc3(c: &mut Vec<Check>, u0ps: &[f64]) {
     c.push(Check::finding(
         case,
         &q,
-        &format!("{T} §2.4 ('its error against the exact u_m grows as u0' falls')"),
+        &format!("{T} App. B ('its error against the exact u_m grows as u0' falls')"),
         grows,
     ));
     let (u_min, um_min) = b9_minimum();
     let is_min = b9_u0p(um_min * 0.9) > u_min && b9_u0p(um_min * 1.1) > u_min && b9_u_m(u_min - 1e-3).is_none();
     let q = format!("(B9) has a minimum u0'={u_min:.6} at u_m={um_min:.6}; no solution below it");
-    c.push(Check::finding(case, &q, &format!("{T} §2.4, App. B"), is_min));
+    c.push(Check::finding(case, &q, &format!("{T} App. B, pp. 59-60"), is_min));
 }
 
 /// VC4: the energy share r = 2/(9 u_m) (eq. 52) flags the analytic solution below u0' ≈ 2.
@@ -185,7 +185,7 @@ pub(crate) fn theisen_vc4(c: &mut Vec<Check>) {
     let case = "Theisen VC4";
     let o = TheisenOptions::default();
     let r_exact = |u: f64| energy_ratio(theisen::solve(u, 0.0, &[], &o).u_m);
-    let src = format!("{T} eq. (52); §2.5 (thesis p. 39: r > ~1/5 ⇔ u0' < 2)");
+    let src = format!("{T} eq. (52) (thesis p. 39: r > ~1/5 ⇔ u0' < 2)");
     for u in [1.0, 1.5] {
         c.push(Check::finding(
             case,
@@ -264,7 +264,7 @@ pub(crate) fn naca_v3(c: &mut Vec<Check>, u0ps: &[f64]) {
             case,
             &format!("η_g = ∫u2 du1/(u2max u1max) vs u0'²/(2 u2max u1max), u0'={u}"),
             eg,
-            &format!("{N} §1.10 identity"),
+            &format!("{N} generalized solution, effectiveness identity"),
             egd,
             1e-6,
         ));
@@ -292,7 +292,7 @@ pub(crate) fn naca_v3_threshold(c: &mut Vec<Check>) {
     let opts = AdaptiveOptions::default();
     let th = rest_threshold(1.3, 1.6, 1e-6, &opts);
     let q = format!("rest threshold u0' (bisection bracket [{:.7}, {:.7}])", th.below, th.above);
-    let src = "issue: threshold near u0' ≈ 1.43 (tol = rounding of 2 decimals); seed 000 §1.10 footnote, §4.4";
+    let src = "NACA Rep. 1154, footnote of the generalized solution; 1.43 a computed reference (2 decimals)";
     c.push(Check::value(case, &q, 1.43, src, th.estimate(), Tolerance::Absolute(0.005)));
     let below = th.below - 0.005;
     let s = solve_adaptive(below, &opts);
@@ -300,7 +300,7 @@ pub(crate) fn naca_v3_threshold(c: &mut Vec<Check>) {
     c.push(Check::finding(
         case,
         &q,
-        &format!("{N} §1.10 footnote, §4.4, V3"),
+        &format!("{N} generalized solution, footnote on the rest threshold"),
         s.rest.is_none() && s.end.is_none() && (s.decay_slope - 1.0).abs() < 0.01,
     ));
     let above = th.above + 0.005;

@@ -2,7 +2,7 @@
 //! `m = k²` in `[0, 1)`, by the arithmetic-geometric mean (AGM) and the descending Landen
 //! transformation (Abramowitz & Stegun 16.4, 17.6).
 //!
-//! Seed 001 (Theisen) writes its closed-form solution with `sd`, `cd` and `nd` at `k² = ½`
+//! Theisen writes his closed-form solution with `sd`, `cd` and `nd` at `k² = ½`
 //! (eqs. 43-51) and needs the inverse of `cd` on `[0, 2K]` (eq. 47); the constants `K(½)` and
 //! `E(½)` enter eqs. (B3) and (51c). Accuracy is about 1e-14 for moderate arguments.
 
@@ -37,7 +37,7 @@ fn check_m(m: f64) {
 }
 
 /// Complete elliptic integral of the first kind, `K(m) = π / (2 AGM(1, √(1-m)))`
-/// (A&S 17.6.1-17.6.2), parameter `m = k²`. Seed 001 eq. (B3): `K(½) ≈ 1.8541`.
+/// (A&S 17.6.1-17.6.2), parameter `m = k²`. Theisen eq. (B3): `K(½) ≈ 1.8541`.
 pub fn ellip_k(m: f64) -> f64 {
     check_m(m);
     let (a, _) = agm_sequence(m);
@@ -45,7 +45,7 @@ pub fn ellip_k(m: f64) -> f64 {
 }
 
 /// Complete elliptic integral of the second kind, `E(m) = K(m) (1 - ½ Σ 2ⁿ c_n²)`
-/// (A&S 17.6.3), parameter `m = k²`. Enters Seed 001 eq. (51c) through `E(2K) = 2E(m)`.
+/// (A&S 17.6.3), parameter `m = k²`. Enters Theisen eq. (51c) through `E(2K) = 2E(m)`.
 pub fn ellip_e(m: f64) -> f64 {
     check_m(m);
     let (a, c) = agm_sequence(m);
@@ -54,7 +54,7 @@ pub fn ellip_e(m: f64) -> f64 {
 }
 
 /// The three Jacobi elliptic functions at one argument, with the derived ratios of Glaisher's
-/// notation used by Seed 001 eqs. (43)-(50).
+/// notation used by Theisen eqs. (43)-(50).
 #[derive(Clone, Copy, Debug, PartialEq)]
 pub struct Jacobi {
     /// sn(u | m).
@@ -66,15 +66,15 @@ pub struct Jacobi {
 }
 
 impl Jacobi {
-    /// sd = sn/dn (Seed 001 eq. 43).
+    /// sd = sn/dn (Theisen eq. 43).
     pub fn sd(&self) -> f64 {
         self.sn / self.dn
     }
-    /// cd = cn/dn (Seed 001 eqs. 45, 47).
+    /// cd = cn/dn (Theisen eqs. 45, 47).
     pub fn cd(&self) -> f64 {
         self.cn / self.dn
     }
-    /// nd = 1/dn (Seed 001 eqs. 48, 50: cn/dn² = cd·nd).
+    /// nd = 1/dn (Theisen eqs. 48, 50: cn/dn² = cd·nd).
     pub fn nd(&self) -> f64 {
         1.0 / self.dn
     }
@@ -98,17 +98,17 @@ pub fn jacobi(u: f64, m: f64) -> Jacobi {
     Jacobi { sn, cn, dn }
 }
 
-/// sd(u | m) = sn/dn (Seed 001 eq. 43; sd(K | ½) = √2, eq. B6).
+/// sd(u | m) = sn/dn (Theisen eq. 43; sd(K | ½) = √2, eq. B6).
 pub fn sd(u: f64, m: f64) -> f64 {
     jacobi(u, m).sd()
 }
 
-/// cd(u | m) = cn/dn (Seed 001 eqs. 45, 47).
+/// cd(u | m) = cn/dn (Theisen eqs. 45, 47).
 pub fn cd(u: f64, m: f64) -> f64 {
     jacobi(u, m).cd()
 }
 
-/// nd(u | m) = 1/dn (Seed 001 eqs. 48, 50).
+/// nd(u | m) = 1/dn (Theisen eqs. 48, 50).
 pub fn nd(u: f64, m: f64) -> f64 {
     jacobi(u, m).nd()
 }
@@ -161,14 +161,14 @@ fn integrate_jacobi(u: f64, m: f64, f: impl Fn(f64) -> f64) -> f64 {
 }
 
 /// Legendre's incomplete integral of the second kind as a function of `u`:
-/// `E(am u, k) = ∫₀ᵘ dn²(t | m) dt` (Seed 001 nomenclature "E(v)", used in eq. 51c), by
+/// `E(am u, k) = ∫₀ᵘ dn²(t | m) dt` (Theisen nomenclature "E(v)", used in eq. 51c), by
 /// composite Gauss-Legendre quadrature. Odd in `u`.
 pub fn legendre_e_of_u(u: f64, m: f64) -> f64 {
     check_m(m);
     integrate_jacobi(u, m, |t| jacobi(t, m).dn.powi(2))
 }
 
-/// `∫₀ᵛ E(am t, k) dt = ∫₀ᵛ (v - s) dn²(s | m) ds` (Seed 001 eq. 51c and fig. 4, which the
+/// `∫₀ᵛ E(am t, k) dt = ∫₀ᵛ (v - s) dn²(s | m) ds` (Theisen eq. 51c and fig. 4, which the
 /// thesis evaluated graphically), by the same quadrature.
 pub fn integral_of_e(v: f64, m: f64) -> f64 {
     check_m(m);
@@ -178,7 +178,7 @@ pub fn integral_of_e(v: f64, m: f64) -> f64 {
 /// The inverse of cd on `[0, 2K]`: the `v` with `cd(v | m) = y`, for `-1 <= y <= 1` (clamped).
 /// cd falls monotonically from 1 at `v = 0` through 0 at `K` to -1 at `2K`, so the root is
 /// bracketed; it is found by the Illinois search `find_root` and polished by one Newton step
-/// with `d cd/dv = -(1-m) sd nd`. Seed 001 eq. (47): `Ω(θ) = cd⁻¹[√2 sin(π/4 - Hθ/2)]`.
+/// with `d cd/dv = -(1-m) sd nd`. Theisen eq. (47): `Ω(θ) = cd⁻¹[√2 sin(π/4 - Hθ/2)]`.
 pub fn inverse_cd(y: f64, m: f64) -> f64 {
     let k2 = 2.0 * ellip_k(m);
     let y = y.clamp(-1.0, 1.0);

@@ -1,4 +1,4 @@
-//! Theisen's "equivalent nonlinearization" (seed 001 §2.1-2.4, App. A-B): the closed-form
+//! Theisen's "equivalent nonlinearization" (Theisen pp. 29-34, App. A-B): the closed-form
 //! solution of the comparison equation (40), `ξ'' + ξ' + (2/9)ξ + 2H²ξ³ = 0`, in Jacobi elliptic
 //! functions with k² = ½ (exact for K1 = 1/9, H = 1), the equal-energy constant H (eq. 42), the
 //! Appendix-B approximation (B7)-(B9) for u_m when K1 = 0, and the energy ratio (eq. 52).
@@ -7,23 +7,23 @@ use super::elliptic::{ellip_k, inverse_cd, jacobi};
 use crate::solver::ode::find_root;
 use std::f64::consts::{FRAC_1_SQRT_2, PI, SQRT_2};
 
-/// The elliptic parameter of the closed-form solution, k² = ½ (seed 001 eq. A18, §2.3).
+/// The elliptic parameter of the closed-form solution, k² = ½ (Theisen eq. A18).
 pub const M: f64 = 0.5;
 
-/// The equal-energy constant H of eq. (42): `H = √(1 - (2/u_m)(1/9 - K1))` (seed 001 §2.1;
+/// The equal-energy constant H of eq. (42): `H = √(1 - (2/u_m)(1/9 - K1))` (Theisen;
 /// eq. B8 for K1 = 0). H = 1 for K1 = 1/9.
 pub fn equal_energy_h(u_m: f64, k1: f64) -> f64 {
     (1.0 - 2.0 / u_m * (1.0 / 9.0 - k1)).sqrt()
 }
 
-/// Energy share of the artificial linear spring, `r = 2/(9 u_m)` (seed 001 eq. 52, K1 = 0);
-/// the thesis distrusts the analytic solution for r ≳ 0.2 (§2.5).
+/// Energy share of the artificial linear spring, `r = 2/(9 u_m)` (Theisen eq. 52, K1 = 0);
+/// the thesis distrusts the analytic solution for r ≳ 0.2 (thesis pp. 38-39).
 pub fn energy_ratio(u_m: f64) -> f64 {
     2.0 / (9.0 * u_m)
 }
 
 /// The closed-form solution of the comparison equation (40), `ξ'' + ξ' + (2/9)ξ + 2H²ξ³ = 0`,
-/// from ξ(0) = 0, ξ'(0) = u0': seed 001 eqs. (43)-(50) with k² = ½ and λ = 3√(2Hu0').
+/// from ξ(0) = 0, ξ'(0) = u0': Theisen eqs. (43)-(50) with k² = ½ and λ = 3√(2Hu0').
 /// It solves eqs. (28)-(29) exactly when K1 = 1/9 (H = 1).
 #[derive(Clone, Copy, Debug)]
 pub struct EquivalentSolution {
@@ -31,28 +31,28 @@ pub struct EquivalentSolution {
     pub u0p: f64,
     /// H (eq. 42).
     pub h: f64,
-    /// λ = 3√(2 H u0') (§2.3).
+    /// λ = 3√(2 H u0').
     pub lambda: f64,
 }
 
 impl EquivalentSolution {
-    /// The solution for a given H. Seed 001 §2.3.
+    /// The solution for a given H. Theisen pp. 31-34.
     pub fn new(u0p: f64, h: f64) -> Self {
         EquivalentSolution { u0p, h, lambda: 3.0 * (2.0 * h * u0p).sqrt() }
     }
 
-    /// The exact case K1 = 1/9, H = 1 (seed 001 §2.1, VC1).
+    /// The exact case K1 = 1/9, H = 1 (Theisen, case VC1).
     pub fn exact_k1_ninth(u0p: f64) -> Self {
         Self::new(u0p, 1.0)
     }
 
-    /// K1 = 0 with H from (B8) and u_m from (B9) (seed 001 App. B, VC3); `None` below the (B9)
+    /// K1 = 0 with H from (B8) and u_m from (B9) (Theisen App. B, case VC3); `None` below the (B9)
     /// minimum.
     pub fn from_b9(u0p: f64) -> Option<Self> {
         b9_u_m(u0p).map(|um| Self::new(u0p, equal_energy_h(um, 0.0)))
     }
 
-    /// Whether the analytic ξ returns to 0 (end of compression): λ > 2K (§2.3).
+    /// Whether the analytic ξ returns to 0 (end of compression): λ > 2K.
     pub fn reaches_end(&self) -> bool {
         self.lambda > 2.0 * ellip_k(M)
     }
@@ -62,12 +62,12 @@ impl EquivalentSolution {
         PI / self.h
     }
 
-    /// u1'(θ_end) = -u0'(1 - 2K/λ)² (§2.3, from eq. 50 at v = 2K).
+    /// u1'(θ_end) = -u0'(1 - 2K/λ)² (from eq. 50 at v = 2K).
     pub fn u1p_end(&self) -> f64 {
         -self.u0p * (1.0 - 2.0 * ellip_k(M) / self.lambda).powi(2)
     }
 
-    /// u1(θ_end) = max stroke = (2π/H) √(u0'/(2H)) (1/K - 1/λ) (§2.3, from eq. 51b with
+    /// u1(θ_end) = max stroke = (2π/H) √(u0'/(2H)) (1/K - 1/λ) (from eq. 51b with
     /// ∫₀^{2K} sd² = 2π/K by Legendre's relation).
     pub fn u1_end(&self) -> f64 {
         let k = ellip_k(M);
@@ -109,7 +109,7 @@ impl EquivalentSolution {
         self.u0p * (e * e * j.cd() * j.nd() + 2.0 * e * j.sd() / self.lambda)
     }
 
-    /// The analytic peak of u: the root v of `(λ - v) cn v = sn v dn v` on (0, K) (§2.3), and
+    /// The analytic peak of u: the root v of `(λ - v) cn v = sn v dn v` on (0, K), and
     /// (θ, u_m) there from eqs. (45) and (44).
     pub fn peak(&self) -> (f64, f64) {
         let k = ellip_k(M);
@@ -131,19 +131,19 @@ impl EquivalentSolution {
 }
 
 /// (B9): u0' as a function of u_m for K1 = 0, `u0' = (1/H)[H√u_m + K/(3√2)]²` with
-/// `H = √(1 - 2/(9u_m))` (B8); defined for u_m > 2/9. Seed 001 App. B [R✓].
+/// `H = √(1 - 2/(9u_m))` (B8); defined for u_m > 2/9. Theisen App. B [R✓].
 pub fn b9_u0p(u_m: f64) -> f64 {
     let h = equal_energy_h(u_m, 0.0);
     (h * u_m.sqrt() + ellip_k(M) / (3.0 * SQRT_2)).powi(2) / h
 }
 
-/// (B7): u_m = (u0'/H)[1 - K/(3√(2Hu0'))]² (seed 001 App. B).
+/// (B7): u_m = (u0'/H)[1 - K/(3√(2Hu0'))]² (Theisen App. B).
 pub fn b7_u_m(u0p: f64, h: f64) -> f64 {
     u0p / h * (1.0 - ellip_k(M) / (3.0 * (2.0 * h * u0p).sqrt())).powi(2)
 }
 
 /// The minimum of (B9) over u_m > 2/9, `(u0'_min, u_m at the minimum)`, by golden-section
-/// search: (B7)-(B9) have no solution for u0' below it (seed 001 §2.4).
+/// search: (B7)-(B9) have no solution for u0' below it (Theisen App. B).
 pub fn b9_minimum() -> (f64, f64) {
     let (mut a, mut b) = (2.0 / 9.0 * (1.0 + 1e-9), 20.0);
     let r = 0.5 * (5f64.sqrt() - 1.0);
@@ -169,7 +169,7 @@ pub fn b9_minimum() -> (f64, f64) {
 }
 
 /// u_m from (B9) for a given u0' (K1 = 0), on the physical branch (u_m above the (B9) minimum,
-/// where u0'(u_m) increases); `None` when u0' is below the minimum. Seed 001 App. B, VC3.
+/// where u0'(u_m) increases); `None` when u0' is below the minimum. Theisen App. B, case VC3.
 pub fn b9_u_m(u0p: f64) -> Option<f64> {
     let (u0_min, um_min) = b9_minimum();
     if u0p < u0_min {

@@ -1,4 +1,4 @@
-//! The generalized (dimensionless) solution of NACA Report 1154, seed 000 §1.10, eq. (21):
+//! The generalized (dimensionless) solution of NACA Report 1154, eq. (21):
 //! upper mass on a quadratic orifice damper, massless lower mass (W2 = 0), linear tire through
 //! the origin, lift = weight. With `w = u1'` (Appendix A, eqs. A27-A31):
 //!
@@ -12,20 +12,20 @@
 //!
 //! **Maximum stroke.** σ' = √u2 >= 0, so the stroke σ = u1 - u2 never decreases during the
 //! compression stroke; at u1,max (w = 0) the tire is still loaded (u2 > 0) and σ is still
-//! growing. The strut velocity and the tire force vanish together when u2 returns to 0 (seed 001
-//! §1.5: "compression ends when z2 returns to 0"), which is where the digest's table takes
+//! growing. The strut velocity and the tire force vanish together when u2 returns to 0 (Theisen:
+//! "compression ends when z2 returns to 0"), which is where the reference table takes
 //! σ_max ("at tire unload, u2 → 0"). So σ_max = σ(θ_end) with u2(θ_end) = 0, θ_end > 0.
 //!
 //! **No rest below a threshold.** u2 can return to 0 only after w < 0. For small u0' the state
 //! is captured by the slow manifold √u2 ≈ w, w' ≈ -w², so w ~ 1/θ never reaches 0 and u1 grows
-//! like ln θ (digest §1.10 footnote, §4.4): no finite u1,max, σ_max or θ_end. `rest_threshold`
-//! bisects for the threshold (computed: u0' ≈ 1.4271083, where the issue quotes ≈ 1.43).
+//! like ln θ: no finite u1,max, σ_max or θ_end. `rest_threshold`
+//! bisects for the threshold (computed: u0' ≈ 1.4271083, against the 1.43 of the reference).
 
 use super::driver::{StepView, run_dopri5, run_rk4};
 
 /// Right-hand side of eq. (21) in first-order form (A29-A31) with the two work integrals:
 /// state `[u1, w, u2, I_s, J_g]`. Uses √max(u2, 0) so that a step past the tire unload stays
-/// defined. Seed 000 eq. (21), App. A eqs. (A30)-(A31) [RECON-HIGH].
+/// defined. NACA Report 1154 eq. (21), App. A eqs. (A30)-(A31) [RECON-HIGH].
 pub fn rhs(y: &[f64; 5]) -> [f64; 5] {
     let (w, u2) = (y[1], y[2]);
     let u2p = u2.max(0.0);
@@ -36,7 +36,7 @@ pub fn rhs(y: &[f64; 5]) -> [f64; 5] {
 /// Start-up series of eq. (21) at small θ (the √u2 start is not Lipschitz), with `a = u0'`:
 /// `u2 = aθ - (2/3)√a θ^{3/2} + θ²/6 - θ^{5/2}/(90√a) + O(θ³)`, `w = a - ∫u2`, `u1 = ∫w`, and
 /// the leading terms of `I_s` and `J_g`. Derived by matching powers of θ^{1/2} in eq. (21);
-/// the first two terms are the seed 001 §5 start-up hint.
+/// the first two terms are Theisen's start-up hint.
 pub fn series_start(u0p: f64, theta: f64) -> [f64; 5] {
     let (a, t) = (u0p, theta);
     let (sa, st) = (a.sqrt(), theta.sqrt());
@@ -71,11 +71,11 @@ impl Default for AdaptiveOptions {
 }
 
 /// A sufficient condition, checked on one state `[u1, w, u2, ..]` of eq. (21), for the upper
-/// mass never to come to rest. In the variables of seed 001 eq. (37) with K1 = 0 (ξ = √u2,
+/// mass never to come to rest. In the variables of Theisen eq. (37) with K1 = 0 (ξ = √u2,
 /// p = dξ/dx = u2' = w - √u2): `ξ'' + ξ' + 2ξ³ = 0`, `E = p²/2 + ξ⁴/2` has `dE/dx = -p²`, and on the
 /// line `p = -ξ/2` the field gives `d(p + ξ/2)/dx = ξ/4 - 2ξ³ > 0` while `ξ² < 1/8`. So the set
 /// `{ξ > 0, p > -ξ/2, E < 1/128}` is invariant, and in it `w = p + ξ > ξ/2 > 0`: w never
-/// reaches 0 (and u2 never returns to 0). Derived here from seed 001 eqs. (31)-(38).
+/// reaches 0 (and u2 never returns to 0). Derived here from Theisen eqs. (31)-(38).
 pub fn never_rests(y: &[f64]) -> bool {
     let u2 = y[2];
     if u2.is_nan() || u2 <= 0.0 {
@@ -86,16 +86,16 @@ pub fn never_rests(y: &[f64]) -> bool {
     p + 0.5 * xi > 0.0 && 0.5 * p * p + 0.5 * u2 * u2 < 1.0 / 128.0
 }
 
-/// The upper mass comes to rest: w = u1' = 0 (u1,max; digest §1.10 effectiveness).
+/// The upper mass comes to rest: w = u1' = 0 (u1,max; the effectiveness).
 #[derive(Clone, Copy, Debug)]
 pub struct Rest {
     /// θ at w = 0.
     pub theta: f64,
     /// u1,max.
     pub u1_max: f64,
-    /// η_g = u0'² / (2 u2,max u1,max) (seed 000 §1.10, identity from lift = weight).
+    /// η_g = u0'² / (2 u2,max u1,max) (NACA Report 1154, identity from lift = weight).
     pub eta_g: f64,
-    /// η_g computed directly, ∫₀^{u1,max} u2 du1 / (u2,max u1,max) (seed 000 §1.10).
+    /// η_g computed directly, ∫₀^{u1,max} u2 du1 / (u2,max u1,max) (NACA Report 1154).
     pub eta_g_direct: f64,
 }
 
@@ -106,7 +106,7 @@ pub struct EndOfCompression {
     pub theta: f64,
     /// σ_max = u1 - u2 at θ_end (module doc: why there).
     pub sigma_max: f64,
-    /// η_s = ∫₀^{σmax} u2 dσ / (u2,max σ_max) (seed 000 §1.10).
+    /// η_s = ∫₀^{σmax} u2 dσ / (u2,max σ_max) (NACA Report 1154).
     pub eta_s: f64,
     /// w = u1' at θ_end (negative).
     pub w: f64,
@@ -125,7 +125,7 @@ pub struct GeneralizedSolution {
     pub rest: Option<Rest>,
     /// End of compression, `None` when not reached.
     pub end: Option<EndOfCompression>,
-    /// max over the steps of |w²/2 + u2²/2 + ∫u2^{3/2}dθ - u0'²/2| / (u0'²/2) (seed 000 V3).
+    /// max over the steps of |w²/2 + u2²/2 + ∫u2^{3/2}dθ - u0'²/2| / (u0'²/2) (NACA Report 1154, case V3).
     pub energy_drift: f64,
     /// Whether the run stopped because `never_rests` held (only with `AdaptiveOptions::certify`).
     pub no_rest_certified: bool,
@@ -134,7 +134,7 @@ pub struct GeneralizedSolution {
     /// w at `theta_last` (≈ 1/θ when the mass never comes to rest).
     pub w_last: f64,
     /// u2/w² at `theta_last` = d(1/w)/dθ: tends to 1 on the slow manifold √u2 ≈ w, where
-    /// w' ≈ -w² and w ≈ 1/(θ + c) (digest §4.4 "w decays like 1/θ").
+    /// w' ≈ -w² and w ≈ 1/(θ + c).
     pub decay_slope: f64,
     /// Times u2 fell through 0 while w > 0, which eq. (21) forbids (u2' = w > 0 at u2 = 0): a
     /// stepper artifact, seen with RK4 at Δθ = 0.08 when the path hugs the stiff slow manifold
@@ -258,20 +258,20 @@ fn run_adaptive(u0p: f64, opts: &AdaptiveOptions, stop_at_rest: bool) -> General
 
 /// Solve eq. (21) for `u0p` with the adaptive Dormand-Prince stepper, started from the series
 /// `series_start` at θ0 = 1e-8·min(u0', 1), events located on the dense output: max u2, w = 0,
-/// u2 = 0 (end). Seed 000 §1.10 eq. (21), V3 [RECON-HIGH].
+/// u2 = 0 (end). NACA Report 1154 eq. (21), case V3 [RECON-HIGH].
 pub fn solve_adaptive(u0p: f64, opts: &AdaptiveOptions) -> GeneralizedSolution {
     run_adaptive(u0p, opts, false)
 }
 
 /// Eq. (21) for `u0p` with the default (tight, rtol 1e-11) adaptive settings: shorthand for
-/// `solve_adaptive(u0p, &AdaptiveOptions::default())`. Seed 000 §1.10 eq. (21), V3.
+/// `solve_adaptive(u0p, &AdaptiveOptions::default())`. NACA Report 1154 eq. (21), case V3.
 pub fn generalized_solution(u0p: f64) -> GeneralizedSolution {
     solve_adaptive(u0p, &AdaptiveOptions::default())
 }
 
 /// Solve eq. (21) with classical fixed-step RK4 of step `dtheta` from θ = 0 (the report used
 /// Δθ = 0.08, App. A eq. A32), events on the cubic Hermite interpolant, up to `theta_max`.
-/// Seed 000 App. A eqs. (A27)-(A32).
+/// NACA Report 1154 App. A eqs. (A27)-(A32).
 pub fn solve_rk4(u0p: f64, dtheta: f64, theta_max: f64) -> GeneralizedSolution {
     let y0 = [0.0, u0p, 0.0, 0.0, 0.0];
     let mut tr = Tracker::new(u0p, false, false, 0.0, y0);
@@ -281,7 +281,7 @@ pub fn solve_rk4(u0p: f64, dtheta: f64, theta_max: f64) -> GeneralizedSolution {
 }
 
 /// Whether the upper mass comes to rest (w = u1' reaches 0) before `opts.theta_max`
-/// (seed 000 §1.10 footnote; §4.4 threshold). Stops at the rest event (or at the
+/// (NACA Report 1154, the generalized solution's footnote). Stops at the rest event (or at the
 /// `never_rests` certificate when `opts.certify`).
 pub fn comes_to_rest(u0p: f64, opts: &AdaptiveOptions) -> bool {
     run_adaptive(u0p, opts, true).rest.is_some()
@@ -311,8 +311,8 @@ impl RestThreshold {
 /// `opts.atol` lowered to 1e-30 for purely relative error control near u2 = w = 0), so
 /// no trial depends on `theta_max`: just below the threshold the path passes very close to
 /// u2 = w = 0 and then creeps along w ≈ 1/(θ + c) with a huge c, which no finite θ limit
-/// resolves. Seed 000 §1.10 footnote and V3 ("at a u0' just below it there is no finite
-/// u1,max, and just above it there is").
+/// resolves. NACA Report 1154, the generalized solution's footnote, and case V3 ("at a u0'
+/// just below it there is no finite u1,max, and just above it there is").
 pub fn rest_threshold(lo: f64, hi: f64, tol: f64, opts: &AdaptiveOptions) -> RestThreshold {
     // Pure relative error control: the deciding states u2 and w pass very close to 0.
     let opts = AdaptiveOptions { certify: true, atol: opts.atol.min(1e-30), ..*opts };

@@ -1,16 +1,16 @@
 //! Closed-form and dimensionless solutions from the source reports, used to validate the engine.
 //!
 //! - `elliptic`: complete elliptic integrals, Jacobi sn/cn/dn (and sd, cd, nd), E(am u), the
-//!   inverse of cd: the kernel of Theisen's closed form (seed 001 §2.3, App. B; k² = ½).
-//! - `generalized`: NACA Report 1154's generalized dimensionless solution, eq. (21) (seed 000
-//!   §1.10): adaptive Dormand-Prince and the report's RK4 at Δθ = 0.08, peaks, strokes,
+//!   inverse of cd: the kernel of Theisen's closed form (Theisen App. B; k² = ½).
+//! - `generalized`: NACA Report 1154's generalized dimensionless solution, eq. (21):
+//!   adaptive Dormand-Prince and the report's RK4 at Δθ = 0.08, peaks, strokes,
 //!   effectivenesses, the energy invariant, and the u0' threshold below which the upper mass
 //!   never comes to rest.
-//! - `scales`: the dimensional scale factors α, β and u0' of seed 000 §1.10.
-//! - `theisen`: Theisen's system, eqs. (28)-(29) (seed 001), integrated in the smooth ξ-x
+//! - `scales`: the dimensional scale factors α, β and u0' of NACA Report 1154.
+//! - `theisen`: Theisen's system, eqs. (28)-(29), integrated in the smooth ξ-x
 //!   variables of eq. (37).
 //! - `equivalent`: Theisen's closed forms, the equivalent nonlinearization (eqs. 42-52, App. B).
-//! - `checks`: the validation rows (seed 001 VC1, VC3, VC4, VC10, VC11; seed 000 V3).
+//! - `checks`: the validation rows (Theisen's cases VC1, VC3, VC4, VC10, VC11; NACA Report 1154's V3).
 //!
 //! The integrations use the steppers of `solver::ode` through the small step loops of `driver`.
 pub mod checks;

@@ -1,9 +1,9 @@
-//! Dimensional scale factors of NACA Report 1154's generalized solution (seed 000 §1.10):
+//! Dimensional scale factors of NACA Report 1154's generalized solution:
 //! `u = α z`, `θ = β t`, with `α = A g / W1`, `β = √(a g / W1)` and the initial-velocity
 //! parameter `u0' = ż0 A √(g / (W1 a))`, where `A = ρ A_h³ / (2 (C_d A_n)²)` is the quadratic
 //! orifice coefficient. Any consistent unit system.
 
-/// Scale factors of the generalized solution (seed 000 §1.10): `u = α z`, `θ = β t`.
+/// Scale factors of the generalized solution (NACA Report 1154): `u = α z`, `θ = β t`.
 #[derive(Clone, Copy, Debug)]
 pub struct GeneralizedScales {
     /// α = A g / W1 (1/length).
@@ -17,7 +17,7 @@ pub struct GeneralizedScales {
 impl GeneralizedScales {
     /// Scale factors from the upper-mass weight `w1` (force), tire spring constant `a`
     /// (force/length), orifice coefficient `damping_a` (force·time²/length²), gravity `g` and
-    /// contact sink speed `zdot0`, in any consistent unit system. Seed 000 §1.10, eqs. after (20).
+    /// contact sink speed `zdot0`, in any consistent unit system. NACA Report 1154, eqs. after (20).
     pub fn new(w1: f64, a: f64, damping_a: f64, g: f64, zdot0: f64) -> Self {
         GeneralizedScales {
             alpha: damping_a * g / w1,
@@ -47,14 +47,14 @@ impl GeneralizedScales {
     }
 }
 
-/// The initial-velocity parameter `u0' = ż0 A √(g / (W1 a))` of seed 000 §1.10 (after eq. 20),
+/// The initial-velocity parameter `u0' = ż0 A √(g / (W1 a))` of NACA Report 1154 (after eq. 20),
 /// from the orifice coefficient `damping_a`, upper-mass weight `w1`, tire spring constant `a`,
 /// sink speed `zdot0` and gravity `g`, in any consistent unit system.
 pub fn initial_velocity_parameter(damping_a: f64, w1: f64, a: f64, zdot0: f64, g: f64) -> f64 {
     GeneralizedScales::new(w1, a, damping_a, g, zdot0).u0p
 }
 
-/// The quadratic orifice coefficient `A = ρ A_h³ / (2 (C_d A_n)²)` (seed 000 §1.3; seed 001
+/// The quadratic orifice coefficient `A = ρ A_h³ / (2 (C_d A_n)²)` (NACA Report 1154; Theisen
 /// eq. 3), from fluid density, hydraulic area, discharge coefficient and net orifice area.
 pub fn orifice_coefficient(rho: f64, a_h: f64, c_d: f64, a_n: f64) -> f64 {
     rho * a_h.powi(3) / (2.0 * (c_d * a_n).powi(2))
@@ -64,7 +64,7 @@ pub fn orifice_coefficient(rho: f64, a_h: f64, c_d: f64, a_n: f64) -> f64 {
 mod tests {
     use super::*;
 
-    /// Table III of seed 000 gives the printed u0' = 2.57 and 2.39 (ρ = 1.65 slug/ft³ inferred)
+    /// Table III of NACA Report 1154 gives the printed u0' = 2.57 and 2.39 (ρ = 1.65 slug/ft³ inferred)
     /// and Δθ = 0.08 ≈ 0.005 s; the scale factors invert consistently.
     #[test]
     fn scale_factors_reproduce_table_iii() {

@@ -1,4 +1,4 @@
-//! Theisen's simplified system (seed 001): upper mass, massless lower mass, quadratic damper in
+//! Theisen's simplified system: upper mass, massless lower mass, quadratic damper in
 //! series with a linear tire, constant lift parameter K1. Dimensionless, eqs. (28)-(30):
 //!
 //! ```text
@@ -9,12 +9,12 @@
 //! `ξ'' + ξ' + 2K1 ξ + 2ξ³ = 0` (eq. 37), `ξ(0) = 0`, `ξ'(0) = u0'` (eq. 39), with
 //! `u' = dξ/dx` (eq. 38) and `u1' = u' + √u = ξ' + ξ` (eq. 31). K1 = 0 is NACA 1154 eq. (21).
 //!
-//! The closed forms of the "equivalent nonlinearization" (§2.1-2.4) are in `equivalent`.
+//! The closed forms of the "equivalent nonlinearization" (thesis pp. 29-34) are in `equivalent`.
 
 use super::driver::run_dopri5;
 /// Eq. (37) in first-order form with the physical quantities as quadratures, independent
 /// variable x: state `[ξ, ξ', θ, u1, u1', I]` with `dθ/dx = 2ξ` (eq. 36b), `du1/dx = 2ξ(ξ' + ξ)`,
-/// `du1'/dx = -2ξ(ξ² + K1)` (eq. 29) and `I = ∫u^{3/2}dθ`, `dI/dx = 2ξ⁴`. Seed 001 eqs. (31)-(39).
+/// `du1'/dx = -2ξ(ξ² + K1)` (eq. 29) and `I = ∫u^{3/2}dθ`, `dI/dx = 2ξ⁴`. Theisen eqs. (31)-(39).
 pub fn rhs(k1: f64, y: &[f64; 6]) -> [f64; 6] {
     let (xi, p) = (y[0], y[1]);
     let xi2 = xi * xi;
@@ -46,7 +46,7 @@ impl Default for TheisenOptions {
 /// neither u1' nor ξ ever to reach 0 again. `E = ξ'²/2 + K1ξ² + ξ⁴/2` has `dE/dx = -ξ'²`; on the
 /// line `ξ' = -ξ/2` the field gives `d(ξ' + ξ/2)/dx = ξ(1/4 - 2K1 - 2ξ²) > 0` while
 /// `ξ² < s = 1/8 - K1`. So `{ξ > 0, ξ' > -ξ/2, E < K1 s + s²/2}` is invariant, and in it
-/// `u1' = ξ' + ξ > ξ/2 > 0` (eq. 31). Derived here from seed 001 eqs. (31)-(39).
+/// `u1' = ξ' + ξ > ξ/2 > 0` (eq. 31). Derived here from Theisen eqs. (31)-(39).
 pub fn never_ends(k1: f64, y: &[f64]) -> bool {
     let (xi, p) = (y[0], y[1]);
     let s = 0.125 - k1;
@@ -74,7 +74,7 @@ pub struct TheisenSolution {
     pub end: Option<(f64, f64, f64)>,
     /// u at the requested sample times, `(θ, u)`; NaN where not reached.
     pub samples: Vec<(f64, f64)>,
-    /// Max relative drift of ½u1'² + ½u² + K1 u1 + ∫u^{3/2}dθ from ½u0'² (seed 001 VC10).
+    /// Max relative drift of ½u1'² + ½u² + K1 u1 + ∫u^{3/2}dθ from ½u0'² (Theisen, case VC10).
     pub energy_drift: f64,
     /// Max |u1' - (ξ' + ξ)| between the integrated u1' and eq. (31).
     pub consistency: f64,
@@ -86,7 +86,7 @@ pub struct TheisenSolution {
 
 /// Integrate eq. (37) with the adaptive Dormand-Prince stepper and locate on the dense output:
 /// u max (ξ' = 0), u1' = 0, end of compression (ξ = 0, x > 0) and u at the sample θs (sorted).
-/// Seed 001 eqs. (28)-(39) [R✓]; invariant of VC10.
+/// Theisen eqs. (28)-(39) [R✓]; invariant of VC10.
 pub fn solve(u0p: f64, k1: f64, samples: &[f64], opts: &TheisenOptions) -> TheisenSolution {
     let y0 = [0.0, u0p, 0.0, 0.0, u0p, 0.0];
     let e0 = 0.5 * u0p * u0p;
@@ -146,7 +146,7 @@ pub fn solve(u0p: f64, k1: f64, samples: &[f64], opts: &TheisenOptions) -> Theis
     sol
 }
 
-/// Bisect for the u0' below which compression never ends (no rebound; seed 001 VC2 and §2.5:
+/// Bisect for the u0' below which compression never ends (no rebound; Theisen, case VC2, thesis pp. 38-39:
 /// "the exact (RK) model with K1 = 0 does not rebound for u0' below a threshold"), between `lo`
 /// (no end) and `hi` (end), to a bracket narrower than `tol`; returns `(below, above)`. Each
 /// trial stops at the end of compression or at the `never_ends` certificate. Needs K1 < 1/8.
@@ -175,7 +175,7 @@ mod tests {
 
     const K1_NINTH: f64 = 1.0 / 9.0;
 
-    /// K1 = 1/9: the numerical solution of eq. (37) reproduces every closed form of §2.3.
+    /// K1 = 1/9: the numerical solution of eq. (37) reproduces every closed form of thesis pp. 31-34.
     #[test]
     fn exact_case_matches_closed_forms() {
         let thetas = [0.1, 0.5, 1.0, 1.5, 2.0, 2.5, 3.0, 3.1];

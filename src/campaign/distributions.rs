@@ -624,7 +624,7 @@ impl Fields<'_> {
     }
 
     /// `factor` x the limit descent velocity of old Part 23 for the gear's wing loading, as a
-    /// fixed sink rate, so that a campaign needs no arithmetic (regulations.md §2.1, §2.4).
+    /// fixed sink rate, so that a campaign needs no arithmetic (14 CFR 23.473(d), 23.723(b)).
     fn part23_descent(&self, gear: &GearFile) -> Result<Distribution, CampaignError> {
         let setter = self.reader.setter;
         if !setter.sets_sink_rate() {

@@ -1,5 +1,5 @@
-//! Monte Carlo campaigns (contract §4): a campaign file, its inputs and how they are drawn,
-//! and the run that streams the cases through an engine into Parquet (contract §5).
+//! Monte Carlo campaigns (docs/reference.md, Campaign files): a campaign file, its inputs and how they are drawn,
+//! and the run that streams the cases through an engine into Parquet (docs/reference.md, Outputs).
 //!
 //! `spec` mirrors the TOML; `plan` checks it into a `Campaign`; `distributions`, `normal` and
 //! `sampling` draw case i's inputs as a pure function of (seed, i); `cases_file` reads a table

@@ -22,7 +22,7 @@ use crate::regulation::{Regulation, RegulationKind};
 /// The keys of `[regulation]`.
 const KEYS: [&str; 4] = ["rule", "tag", "kind", "notes"];
 
-/// The confidence tags of regulations.md.
+/// The confidence tags (docs/reference.md, Confidence tags).
 const TAGS: [&str; 3] = ["[V]", "[D]", "[U]"];
 
 /// Reads `[regulation]` of the campaign file `path`.

@@ -1,4 +1,4 @@
-//! The campaign file as written (serde mirror of contract §4), before any check.
+//! The campaign file as written (serde mirror of docs/reference.md, Campaign files), before any check.
 //!
 //! `plan` turns it into a checked `Campaign`; this module only knows the keys.
 

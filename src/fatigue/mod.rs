@@ -1,4 +1,4 @@
-//! Fatigue cycles (regulations.md §5): rainflow counting of each case's ground-force and
+//! Fatigue cycles (docs/user-guide.md, Fatigue cycles): rainflow counting of each case's ground-force and
 //! strut-force turning points, closed by the ground-air-ground states, aggregated over a
 //! campaign into range x mean matrices (`rainflow.parquet`).
 //!

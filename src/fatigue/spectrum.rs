@@ -2,7 +2,7 @@
 //! (GAG) states, rainflow-counted and binned into a range x mean matrix per force, weighted by
 //! the case's probability.
 //!
-//! - GAG (regulations.md §5): before counting, the airborne state (no ground load) is put
+//! - GAG (ground-air-ground): before counting, the airborne state (no ground load) is put
 //!   before the landing's turning points and the static 1 g ground state after them, so that
 //!   the once-per-flight excursion ground - air - ground closes. For the ground force these
 //!   are 0 and W = (m1 + m2) g. For the strut they are the frictionless static axial force

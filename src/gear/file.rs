@@ -1,7 +1,7 @@
 //! A gear file as a whole: read the TOML, apply `--set` overrides, check every key against the
 //! schema, and build `GearParams` plus the gear's reference landing (`LandingSpec`).
 //!
-//! The layout is contract §3; the per-table rules are in `strut` and `tire`. Nothing here
+//! The layout is docs/reference.md, Gear files; the per-table rules are in `strut` and `tire`. Nothing here
 //! simulates: the result is plain SI parameters.
 
 use std::path::{Path, PathBuf};
@@ -41,7 +41,7 @@ impl LandingSpec {
     }
 }
 
-/// Which load factor a design value is (regulations.md §1.6).
+/// Which load factor a design value is (14 CFR 23.473(d), (e)).
 #[derive(Clone, Copy, Debug, Default, PartialEq, Eq)]
 pub enum LoadFactorKind {
     /// The limit inertia load factor at the centre of gravity, n_ground + L (the default).

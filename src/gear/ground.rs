@@ -3,8 +3,8 @@
 //!
 //! A cable's effective contour defaults to the envelope of a rigid wheel of the tire's free
 //! radius (half `tire.diameter`) over the cable: the cable's diameter high and
-//! 2 sqrt(2 R d) long (`model::ground::envelope_length_m`; 14.85 in for seed 003's 1.5 in cable
-//! under the A3J-1's 18.38 in tire, against the report's "about 14 in", §2.1).
+//! 2 sqrt(2 R d) long (`model::ground::envelope_length_m`; 14.85 in for Bendix SN-64-1's 1.5 in
+//! cable under the A3J-1's 18.38 in tire, against the report's "about 14 in").
 
 use std::f64::consts::PI;
 
@@ -33,7 +33,7 @@ pub(crate) fn read_ground(sec: &Section, tire: &TireParams, max_stroke_m: f64) -
         }
         g.footprint_centre_share = w;
     } else if g.footprint_half_length_m > 0.0 {
-        // Equal springs: the source's spring curves g1, g2 are unreadable (seed 003 §1.4).
+        // Equal springs: the source's spring curves g1, g2 are unreadable (Bendix SN-64-1).
         g.footprint_centre_share = 1.0 / 3.0;
     }
     let shape = sec.text("bump_shape")?;
@@ -181,7 +181,7 @@ pub const PSD_REFERENCE_CYCLES_PER_M: f64 = 0.1;
 /// `[ground.roughness]`: N sinusoids over [1 / max_wavelength, 1 / min_wavelength] in equal
 /// logarithmic bands; band k, centred (geometrically) at n_k and dn_k wide, gets the amplitude
 /// sqrt(2 G(n_k) dn_k), so the sum has the PSD's variance in each band (its phases are drawn per
-/// case: `draw_phases`). seed 002 §3.10 [X]: an engine choice, not TN content.
+/// case: `draw_phases`). An engine choice [X], not NASA TN D-8080 content.
 fn read_roughness(sec: &Section, g: &mut GroundParams) -> Result<(), GearError> {
     let g0 = sec.check(&sec.require_quantity("psd")?, Bound::Positive)?;
     let w = sec.number_in("waviness", Bound::Positive)?.unwrap_or(2.0);

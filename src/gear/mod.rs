@@ -1,4 +1,4 @@
-//! Gear files: TOML with units, read into `model::params` (contract §3).
+//! Gear files: TOML with units, read into `model::params` (docs/reference.md, Gear files).
 //!
 //! A gear file describes one landing gear and the mass it carries. Every physical quantity
 //! carries its unit, either in an SI key suffix with a plain number (`orifice_area_m2 = 5.189e-5`)

@@ -62,7 +62,7 @@ use Kind::{Number, Quantities, Quantity, Tables, Text};
 
 /// `[strut.metering_pin]`: the net orifice area at each stroke, either directly (`area`) or as
 /// the annulus between the orifice and the pin (`orifice_diameter` with the pin's diameter,
-/// `pin_diameter`, or the diametral clearance D_0 - d, `clearance`: Wahi's f1(S), seed 004
+/// `pin_diameter`, or the diametral clearance D_0 - d, `clearance`: Wahi's f1(S), Wahi
 /// eq. (23)).
 pub(crate) const METERING_PIN: &[Field] = &[
     f("stroke", Quantities(D::Length)),
@@ -72,7 +72,7 @@ pub(crate) const METERING_PIN: &[Field] = &[
     f("clearance", Quantities(D::Length)),
 ];
 
-/// `[strut.snubber]`: the annular chamber and its two flow paths (seed 004 §3.10).
+/// `[strut.snubber]`: the annular chamber and its two flow paths (Wahi eqs. (31)-(32)).
 pub(crate) const SNUBBER: &[Field] = &[
     f("annulus_area", Quantity(D::Area)),
     f("compression_orifice_area", Quantity(D::Area)),
@@ -124,7 +124,7 @@ pub(crate) const STRUT: &[Field] = &[
     f("lower_bearing_fit_force", Quantity(D::Force)),
 ];
 
-/// `[wing]`: the first wing-bending mode (seed 002 §3.4).
+/// `[wing]`: the first wing-bending mode (NASA TN D-8080).
 pub(crate) const WING: &[Field] = &[
     f("mass", Quantity(D::Mass)),
     f("stiffness", Quantity(D::Stiffness)),
@@ -168,7 +168,7 @@ pub(crate) const TIRE: &[Field] = &[
 pub(crate) const LANDING: &[Field] =
     &[f("sink_rate", Quantity(D::Velocity)), f("lift_factor", Number), f("forward_speed", Quantity(D::Velocity))];
 
-/// `[design]`: the design values that regulatory checks compare with (regulations.md §1.6, §2).
+/// `[design]`: the design values that regulatory checks compare with (14 CFR 25.473, 25.723, 23.473).
 pub(crate) const DESIGN: &[Field] = &[
     f("limit_load_factor", Number),
     f("load_factor", Text),
@@ -202,7 +202,7 @@ pub(crate) const ROUGHNESS: &[Field] = &[
     f("sinusoids", Number),
 ];
 
-/// `[ground]`: the profile under the tire (seed 003 §2, seed 002 §3.10).
+/// `[ground]`: the profile under the tire (Bendix SN-64-1, NASA TN D-8080).
 pub(crate) const GROUND: &[Field] = &[
     f("touchdown_position", Quantity(D::Length)),
     f("roll_distance", Quantity(D::Length)),

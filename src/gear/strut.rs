@@ -1,6 +1,6 @@
 //! The `[strut]` table, read into `StrutParams`: areas, orifice (constant or metering pin) and its
 //! discharge law (constant or Wahi's), oil, snubber, air spring, end stop, geometry and friction,
-//! with the defaults of contract §3.
+//! with the defaults of docs/reference.md, Gear files.
 //!
 //! Defaults derived from other values: the end-stop stiffness is 1000 x the gear weight per
 //! unit of maximum stroke, the end-stop damping sqrt(stiffness x lower mass); a gauge air
@@ -129,7 +129,7 @@ pub(crate) fn read_strut(sec: &Section, mass: &MassParams) -> Result<StrutParams
 }
 
 /// `discharge_law`: "constant" (the default: `discharge_coefficient` and
-/// `extension_discharge_coefficient`) or "wahi" (C_d1 from Re, Z and the direction, seed 004
+/// `extension_discharge_coefficient`) or "wahi" (C_d1 from Re, Z and the direction, Wahi
 /// eqs. (24)-(30), which needs `orifice_length`, `compression_kinetic_heads` and the orifice's
 /// hydraulic diameter). Keys of the other law are errors, not silently ignored.
 fn read_discharge_law(sec: &Section, orifice: &OrificeTable) -> Result<Option<WahiDischarge>, GearError> {
@@ -161,7 +161,7 @@ fn read_discharge_law(sec: &Section, orifice: &OrificeTable) -> Result<Option<Wa
     }
     let orifice_length = sec.require_quantity("orifice_length")?;
     let orifice_length_m = sec.check(&orifice_length, Bound::Positive)?;
-    // Wahi's K = f3(Re/Z) is not tabulated (digest §9 U9): a constant with no default.
+    // Wahi's K = f3(Re/Z) is not tabulated: a constant with no default.
     let compression_kinetic_heads = sec.require_number("compression_kinetic_heads", Bound::Positive)?;
     Ok(Some(WahiDischarge { orifice_length_m, compression_kinetic_heads }))
 }
@@ -183,7 +183,7 @@ fn read_viscosity(sec: &Section, oil_density_kg_m3: f64) -> Result<f64, GearErro
 }
 
 /// `[strut.snubber]`: the annulus area and, for each direction, the holes' total area, count and
-/// length; `discharge_law` "merritt" (the default, seed 004 eq. (32)) or "constant" with
+/// length; `discharge_law` "merritt" (the default, Wahi eq. (32)) or "constant" with
 /// `discharge_coefficient`.
 fn read_snubber(sn: &Section) -> Result<Snubber, GearError> {
     let area = |name: &str| -> Result<f64, GearError> { sn.check(&sn.require_quantity(name)?, Bound::Positive) };
@@ -399,7 +399,7 @@ fn pin_areas(pin: &Section) -> Result<PinAreas, GearError> {
 }
 
 /// The annulus of each diametral clearance Delta D in (0, D_0]: A_n = pi/4 Delta D (2 D_0 -
-/// Delta D), seed 004 eq. (22) [S].
+/// Delta D), Wahi eq. (22) [S].
 fn pin_clearances(pin: &Section, hole: &Val, d_hole: f64) -> Result<PinAreas, GearError> {
     let clearances = pin.require_quantities("clearance")?;
     let mut values = Vec::with_capacity(clearances.len());

@@ -1,5 +1,5 @@
 //! The equations of motion: every force on the two masses and their accelerations, for a
-//! telescoping or a locked strut. Seed 000 eqs. (4)-(17), seed 004 §3.2-3.3 and §3.12.
+//! telescoping or a locked strut. NACA Report 1154 eqs. (4)-(17), Wahi eqs. (1)-(10).
 
 use super::ground;
 use super::params::{GearParams, LandingConditions, WingMode};
@@ -107,7 +107,7 @@ pub struct Forces {
     pub bending_force_n: f64,
     /// Wing force, N: the bending force, or for a rigid airframe the upward force the strut
     /// top takes beyond weight less lift, -m1 z1'' (TN D-8080's algebraic sum at the wing-gear
-    /// interface, seed 002 §3.4).
+    /// interface, NASA TN D-8080).
     pub wing_force_n: f64,
     /// Fuselage acceleration, m/s^2 (positive down; 0 without a wing mode).
     pub af_mps2: f64,
@@ -117,13 +117,13 @@ pub struct Forces {
     pub fore_aft_damper_power_w: f64,
 }
 
-/// Tire drag while the wheel skids: F_H = mu F_V until spin-up. Seed 000 §1.8 [RECON-MED].
+/// Tire drag while the wheel skids: F_H = mu F_V until spin-up. NACA Report 1154 [RECON-MED].
 pub fn drag_force_n(gear: &GearParams, c: &CaseConstants, d: &Discrete, ground_force_n: f64) -> f64 {
     if d.spun_up || c.forward_speed_mps <= 0.0 { 0.0 } else { gear.tire.skid_friction * ground_force_n }
 }
 
 /// The tire on the ground at time `t_s`: (deflection of the most deflected spring, its rate,
-/// vertical force). Each spring deflects by delta_i = z2 + h_i (seed 003 eqs. 22-24) and carries
+/// vertical force). Each spring deflects by delta_i = z2 + h_i (Bendix SN-64-1 eqs. 22-24) and carries
 /// its weight's share of the tire law at delta_i, `sum w_i F(delta_i)` (eqs. 25-28 with one
 /// law for all springs, as no spring curves survive in the source); on flat ground, or for a
 /// point contact, this is F(z2 + h) itself. The hysteresis memory is shared by the springs.
@@ -171,7 +171,7 @@ pub fn ground_contact(
 }
 
 /// Locked strut: the common acceleration and the axial force the lock must carry, with the
-/// wing's bending force `bending_n` on the strut top. Seed 004 eq. (4) and A4:
+/// wing's bending force `bending_n` on the strut top. Wahi eq. (4) and its check A4:
 /// z1'' = z2'' = g - (L + F_V - F_B)/(m1 + m2); F_req from the upper mass.
 pub fn locked_strut_force_n(c: &CaseConstants, ground_force_n: f64, b_n: f64, bending_n: f64) -> (f64, f64, f64) {
     let a = G - (c.lift_n + ground_force_n - bending_n) / (c.m1 + c.m2);
@@ -188,7 +188,7 @@ pub fn fit_friction_n(gear: &GearParams, mu1: f64, mu2: f64) -> f64 {
 }
 
 /// Static friction band of a locked strut at stroke `s_m`: what friction can hold, N.
-/// Seed 000 eq. (11a) with the static coefficients, plus the fit and seal friction.
+/// NACA Report 1154 eq. (11a) with the static coefficients, plus the fit and seal friction.
 pub fn static_friction_n(gear: &GearParams, s_m: f64, f_normal_n: f64) -> f64 {
     let p = &gear.strut;
     let (mu1, mu2) = (p.upper_bearing_static_friction, p.lower_bearing_static_friction);
@@ -196,7 +196,7 @@ pub fn static_friction_n(gear: &GearParams, s_m: f64, f_normal_n: f64) -> f64 {
     k * f_normal_n.abs() + fit_friction_n(gear, mu1, mu2) + p.seal_friction_n
 }
 
-/// Wing bending force F_B = K_B Z_B + C_B dZ_B/dt, Z_B = z_f - z1 (seed 002 §3.4: F_B = K_B Z_Be,
+/// Wing bending force F_B = K_B Z_B + C_B dZ_B/dt, Z_B = z_f - z1 (NASA TN D-8080: F_B = K_B Z_Be,
 /// with a damper), N: down on the wing mass, up on the fuselage.
 pub fn bending_force_n<const N: usize>(w: &WingMode, y: &[f64; N]) -> f64 {
     w.stiffness_n_per_m * (opt(y, ix::ZF) - y[ix::Z1]) + w.damping_n_s_per_m * (opt(y, ix::VF) - y[ix::V1])
@@ -235,7 +235,7 @@ pub fn fore_aft_loads<const N: usize>(
 
 /// Forces and accelerations at state `y`. The bearing friction depends on F_N, which depends on
 /// the upper-mass acceleration: the implicit system is solved exactly for each sign of F_N and
-/// the consistent branch is kept (seed 000 §1.3 note, seed 004 §3.12 step 6).
+/// the consistent branch is kept (NACA Report 1154 and Wahi solve the same implicit system).
 #[inline(always)]
 pub fn evaluate<const N: usize>(gear: &GearParams, c: &CaseConstants, d: &Discrete, t_s: f64, y: &[f64; N]) -> Forces {
     let p = &gear.strut;

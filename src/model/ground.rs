@@ -1,10 +1,10 @@
 //! The ground under the tire: arresting cables and runway bumps or dips (discrete contours) and
 //! runway waves (sinusoids, one for TN D-8080's 3 Hz runway, many for a roughness PSD), as an
 //! elevation h at each spring of the tire footprint. h is positive up, so it adds to the tire
-//! deflection: delta = z2 + h (seed 003 eqs. 22-24).
+//! deflection: delta = z2 + h (Bendix SN-64-1 eqs. 22-24).
 //!
 //! The contact point moves forward at the forward speed: x(t) = touchdown position + V t. A
-//! footprint of three springs (Bendix, seed 003 §1.2) has them at x + b, x and x - b; a point
+//! footprint of three springs (Bendix SN-64-1) has them at x + b, x and x - b; a point
 //! contact (b = 0) has one. Elevations are measured from the datum under the tire at touchdown
 //! (the highest spring's elevation at t = 0), so every case starts at zero deflection.
 
@@ -77,7 +77,7 @@ pub struct GroundParams {
     pub contour_distance_m: [f64; MAX_CONTOUR_POINTS],
     /// Table heights, m, 0 at both ends.
     pub contour_height_m: [f64; MAX_CONTOUR_POINTS],
-    /// Bendix's placement (seed 003 §2.2): the bumps are laid under the footprint when the
+    /// Bendix's placement (Bendix SN-64-1): the bumps are laid under the footprint when the
     /// stroke reaches this value, m, so that the first bump's start is then under the fore
     /// spring; `None` = at their deck positions from the start.
     pub met_at_stroke_m: Option<f64>,
@@ -327,7 +327,7 @@ mod tests {
             assert!((contour_m(&g, &b, u).0 - plain).abs() < 1e-12);
         }
         assert!(contour_m(&g, &b, 1e-9).0.abs() < 1e-6);
-        // Seed 003 §2.1: a 1.5 in cable under the A3J-1's 18.38 in free radius is about 14 in long.
+        // Bendix SN-64-1: a 1.5 in cable under the A3J-1's 18.38 in free radius is about 14 in long.
         let l_in = envelope_length_m(1.5, 18.38);
         assert!((l_in - 14.85).abs() < 0.01, "{l_in}");
     }

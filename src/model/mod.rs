@@ -1,6 +1,6 @@
 //! The physics of an oleo-pneumatic landing gear during impact: pure functions, no I/O.
 //!
-//! Two masses (seed 000): the upper (sprung) mass above the strut and the lower (unsprung) mass
+//! Two masses (NACA Report 1154): the upper (sprung) mass above the strut and the lower (unsprung) mass
 //! below it, on a tire. `strut` and `tire` hold the force laws, `forces` the equations of motion,
 //! `state` what is integrated and what switches at events, `ground` the profile under the tire
 //! (arresting cables, runway bumps and waves).

@@ -9,7 +9,7 @@ pub const MAX_TIRE_SEGMENTS: usize = 4;
 /// Most points of a tire force-deflection table.
 pub const MAX_TIRE_TABLE: usize = 24;
 
-/// The two masses of the NACA 1154 model (seed 000 §1.1).
+/// The two masses of the NACA 1154 model (NACA Report 1154).
 #[derive(Clone, Copy, Debug, PartialEq)]
 pub struct MassParams {
     /// Upper (sprung) mass carried by this gear, kg. Raising it raises loads and stroke.
@@ -48,15 +48,15 @@ impl OrificeTable {
     }
 }
 
-/// Wahi's discharge coefficient of the metering orifice, C_d1(Re, Z, direction): seed 004
-/// eqs. (24)-(30) as the digest rebuilds them (§3.9).
+/// Wahi's discharge coefficient of the metering orifice, C_d1(Re, Z, direction): Wahi
+/// eqs. (24)-(30), rebuilt from the damaged copy.
 #[derive(Clone, Copy, Debug, PartialEq)]
 pub struct WahiDischarge {
     /// Orifice length L_1 (the land of the orifice plate along the flow), m. Raising it lengthens
     /// Z = 2 L_1 / D_h: more wall friction, and in extension more pressure recovery.
     pub orifice_length_m: f64,
     /// K of eq. (24): velocity heads of kinetic-energy loss in compression. Wahi's curve
-    /// K = f3(Re/Z) is not in the source (digest §9 U9), so it is a constant given by the user;
+    /// K = f3(Re/Z) is not in the source, so it is a constant given by the user;
     /// at high Re the compression C_d1 tends to 1/sqrt(K).
     pub compression_kinetic_heads: f64,
 }
@@ -73,20 +73,20 @@ pub struct SnubberPath {
 }
 
 /// The snubber: oil pushed through the annulus between the cylinders, through the upper-bearing
-/// holes in compression and the snubber (rebound) orifices in extension. Seed 004 §3.10.
+/// holes in compression and the snubber (rebound) orifices in extension. Wahi eqs. (31)-(32).
 #[derive(Clone, Copy, Debug, PartialEq)]
 pub struct Snubber {
-    /// Area of the annular chamber, A_2 - A_1, m^2 (an explicit input: digest §9 U12).
+    /// Area of the annular chamber, A_2 - A_1, m^2 (an explicit input).
     pub annulus_area_m2: f64,
     /// The path in compression (check valve open: the upper-bearing holes).
     pub compression: SnubberPath,
     /// The path in extension (check valve closed: the snubber orifices).
     pub extension: SnubberPath,
-    /// A constant C_d2 in both directions; `None` = Merritt's law, seed 004 eq. (32).
+    /// A constant C_d2 in both directions; `None` = Merritt's law, Wahi eq. (32).
     pub discharge_coefficient: Option<f64>,
 }
 
-/// The oleo-pneumatic shock strut (seed 000 §1.3, seed 004 §3.4-3.5).
+/// The oleo-pneumatic shock strut (NACA Report 1154, Wahi).
 #[derive(Clone, Copy, Debug, PartialEq)]
 pub struct StrutParams {
     /// Hydraulic area A_h, m^2: oil displaced through the orifice per unit stroke.
@@ -146,7 +146,7 @@ pub struct StrutParams {
     pub seal_friction_n: f64,
     /// Fit normal force of the upper bearing, N: the normal force its fit (interference or
     /// preload) presses on the cylinder with no side load, adding mu_1 times it to the friction
-    /// (TN D-8080's "fit friction", seed 002 §3.5; its law is not legible, this is the engine's).
+    /// (TN D-8080's "fit friction"; its law is not legible, this is the engine's).
     pub upper_bearing_fit_force_n: f64,
     /// Fit normal force of the lower bearing, N (adds mu_2 times it).
     pub lower_bearing_fit_force_n: f64,
@@ -155,7 +155,7 @@ pub struct StrutParams {
 /// One segment of a tire curve: `F = k (z - z0)^r` for `z > z0`, else 0.
 ///
 /// The NACA 1154 power law `F = m (z/d)^r` is `k = m / d^r`, `z0 = 0`; a linear segment
-/// `F = a z + b` is `k = a`, `z0 = -b/a`, `r = 1` (seed 000 §1.4).
+/// `F = a z + b` is `k = a`, `z0 = -b/a`, `r = 1` (NACA Report 1154).
 #[derive(Clone, Copy, Debug, PartialEq, Default)]
 pub struct TireSegment {
     /// Coefficient k, N/m^r.
@@ -203,7 +203,7 @@ pub enum TireLaw {
     },
 }
 
-/// NACA 1154 hysteresis (seed 000 §4.4, the digest author's rule): on unloading from the largest
+/// NACA 1154 hysteresis (a rule rebuilt from the report's regimes): on unloading from the largest
 /// deflection reached so far, `x_max` with force `F_max`,
 /// `F = min(F_load(z), max(F_max (z/x_max)^r_first, unloading segments...))`.
 #[derive(Clone, Copy, Debug, PartialEq)]
@@ -232,7 +232,7 @@ pub struct TireParams {
     pub skid_friction: f64,
 }
 
-/// First wing-bending mode (TN D-8080, seed 002 §3.4): part of the upper mass is a wing mass at
+/// First wing-bending mode (NASA TN D-8080): part of the upper mass is a wing mass at
 /// the wing-gear interface, on top of the strut, joined to the rest of the upper mass (the
 /// fuselage) by the wing's bending spring and a damper. The bending force F_B = K_B Z_B + C_B
 /// dZ_B/dt, Z_B the fuselage's displacement relative to the wing mass, is the wing force.

@@ -7,7 +7,7 @@ use super::params::{Snubber, StrutParams, WahiDischarge};
 
 /// Net orifice area at stroke `s_m` for flow in the direction of `sdot_mps`: the metering-pin
 /// table (linear between points, constant beyond) in compression, the rebound orifice in
-/// extension when one is given. Seed 000 §1.3 (A_n = A_o - A_p(s)) [RECON-HIGH].
+/// extension when one is given. NACA Report 1154 (A_n = A_o - A_p(s)) [RECON-HIGH].
 pub fn net_orifice_area_m2(p: &StrutParams, s_m: f64, sdot_mps: f64) -> f64 {
     if sdot_mps < 0.0 {
         if let Some(a) = p.extension_orifice_area_m2 {
@@ -29,7 +29,7 @@ pub fn net_orifice_area_m2(p: &StrutParams, s_m: f64, sdot_mps: f64) -> f64 {
 
 /// Hydraulic diameter D_h of the net orifice area `area_m2` for flow in the direction of
 /// `sdot_mps`, m: the annulus between the hole D_0 and the pin, D_0 - d, which is the diametral
-/// clearance Delta D (seed 004 §2), from A_n = pi/4 (D_0^2 - d^2); a rebound orifice is a round
+/// clearance Delta D (Wahi), from A_n = pi/4 (D_0^2 - d^2); a rebound orifice is a round
 /// hole of its area. Written as (4 A_n / pi) / (D_0 + d), so that a small clearance loses no
 /// digits to cancellation (the shader is f32).
 pub fn hydraulic_diameter_m(p: &StrutParams, area_m2: f64, sdot_mps: f64) -> f64 {
@@ -43,13 +43,13 @@ pub fn hydraulic_diameter_m(p: &StrutParams, area_m2: f64, sdot_mps: f64) -> f64
 
 /// Stroke rate at which the metering orifice's Reynolds number is 1, m/s: with the orifice
 /// velocity A_h |sdot| / A_n, Re_1 = rho (A_h |sdot| / A_n) D_h / mu = |sdot| / this.
-/// Seed 004 eq. (25) and its check A2.
+/// Wahi eq. (25) and its check A2.
 pub fn metering_unit_reynolds_rate_mps(p: &StrutParams, area_m2: f64, hydraulic_diameter_m: f64) -> f64 {
     p.oil_viscosity_pa_s * area_m2 / (p.oil_density_kg_m3 * p.hydraulic_area_m2 * hydraulic_diameter_m)
 }
 
 /// Reynolds number Re_1 of the metering orifice at stroke `s_m` and rate `sdot_mps`.
-/// Seed 004 eq. (25) \[S\].
+/// Wahi eq. (25) \[S\].
 pub fn metering_reynolds_number(p: &StrutParams, s_m: f64, sdot_mps: f64) -> f64 {
     let area = net_orifice_area_m2(p, s_m, sdot_mps);
     sdot_mps.abs() / metering_unit_reynolds_rate_mps(p, area, hydraulic_diameter_m(p, area, sdot_mps))
@@ -57,13 +57,13 @@ pub fn metering_reynolds_number(p: &StrutParams, s_m: f64, sdot_mps: f64) -> f64
 
 /// Fanning friction factor times Re of laminar flow between parallel plates, f_p Re = 24, with Re
 /// on the hydraulic diameter. Wahi's f_p = f2(Re) is not tabulated in the source; the laminar law
-/// is the digest's choice (§9 U9) \[I\]. It underestimates turbulent wall friction, which is a few
+/// is the engine's choice, as the paper gives no f_p \[I\]. It underestimates turbulent wall friction, which is a few
 /// per cent of the head at the Reynolds numbers of a stroke.
 pub const LAMINAR_FANNING_RE: f64 = 24.0;
 
 /// Fraction F of the largest pressure recovery that an orifice of length/width Z regains in
 /// extension, F = 1 - exp(-0.95 (Z - 1.15)), held at 0 for Z <= 1.15 where the formula turns
-/// negative (the jet does not reattach). Seed 004 eq. (30) \[S\], clamp §9 U10 \[I\].
+/// negative (the jet does not reattach). Wahi eq. (30) \[S\], the clamp the engine's \[I\].
 pub fn recovery_fraction(z: f64) -> f64 {
     (1.0 - (-0.95 * (z - 1.15)).exp()).max(0.0)
 }
@@ -71,24 +71,24 @@ pub fn recovery_fraction(z: f64) -> f64 {
 /// Velocity heads lost in the metering orifice, 1/C_d1^2 = viscous / Re_1 + kinetic, as
 /// (viscous, kinetic), at Z = 2 L_1 / D_h (eq. 27). Compression, eq. (24):
 /// 64/Re + 2 f_p Z + K; extension, eq. (29): 2.25 + 2 f_p Z - F(Z); f_p = 24/Re. The direction
-/// labels are the paper's (the forms suggest viscous and turbulent regimes instead, §9 U8; the
-/// digest keeps the labels, and so does this law). Seed 004 §3.9 \[S\]/\[R\].
+/// labels are the paper's (the forms suggest viscous and turbulent regimes instead; this law keeps
+/// the paper's labels). Wahi eqs. (24)-(30) \[S\]/\[R\].
 pub fn metering_heads(w: &WahiDischarge, z: f64, compression: bool) -> (f64, f64) {
     let friction = 2.0 * LAMINAR_FANNING_RE * z;
     if compression { (64.0 + friction, w.compression_kinetic_heads) } else { (friction, 2.25 - recovery_fraction(z)) }
 }
 
 /// Wahi's discharge coefficient C_d1 at Reynolds number `re` (infinite: no viscous loss) and
-/// length/width `z`. Seed 004 eqs. (24), (29).
+/// length/width `z`. Wahi eqs. (24), (29).
 pub fn metering_discharge_coefficient(w: &WahiDischarge, re: f64, z: f64, compression: bool) -> f64 {
     let (viscous, kinetic) = metering_heads(w, z, compression);
     1.0 / (viscous / re + kinetic).sqrt()
 }
 
 /// Hydraulic force of the metering orifice, F_h1 = rho A_h^3 sdot |sdot| / (2 (C_d A_n)^2), with
-/// the constant C_d of each direction (seed 000 eq. (2a) [RECON-HIGH]) or Wahi's C_d1(Re, Z)
-/// (seed 004 eqs. (19)-(30)). Re_1 follows from the stroke rate, a state variable, so the law is
-/// explicit (no algebraic loop: seed 004 §3.12 step 3 evaluates it before the forces). It is
+/// the constant C_d of each direction (NACA Report 1154 eq. (2a) [RECON-HIGH]) or Wahi's C_d1(Re, Z)
+/// (Wahi eqs. (19)-(30)). Re_1 follows from the stroke rate, a state variable, so the law is
+/// explicit (no algebraic loop: it is evaluated before the forces). It is
 /// written as |sdot| / C_d1^2 = viscous v_1 + kinetic |sdot| (v_1 the rate where Re_1 = 1), which
 /// stays finite at sdot = 0 and gives the laminar limit F_h1 ∝ sdot.
 pub fn metering_force_n(p: &StrutParams, s_m: f64, sdot_mps: f64) -> f64 {
@@ -109,8 +109,8 @@ pub fn metering_force_n(p: &StrutParams, s_m: f64, sdot_mps: f64) -> f64 {
 pub const MERRITT_SWITCH: f64 = 50.0;
 
 /// |sdot| / C_d2^2 of Merritt's law for a snubber path whose x = L/(D Re) is `c_mps / v_mps`:
-/// 1/C_d2^2 = 1.5 + 13.74 sqrt(x) for D Re / L >= 50 (seed 004 eq. (32), squared as the digest
-/// corrects it, §9 U2), else 2.28 + 64 x (Merritt's laminar branch, \[X\]: the upper branch alone
+/// 1/C_d2^2 = 1.5 + 13.74 sqrt(x) for D Re / L >= 50 (Wahi eq. (32), read as squared:
+/// the copy's exponent is lost), else 2.28 + 64 x (Merritt's laminar branch, \[X\]: the upper branch alone
 /// would send C_d2 to 0 and the force to sdot^1.5 at low rates). The branches differ by 3 % at
 /// the switch, as in Merritt. With `v_mps` = 1 this is 1/C_d2^2 at x = `c_mps`.
 pub fn merritt_heads_rate_mps(c_mps: f64, v_mps: f64) -> f64 {
@@ -121,16 +121,16 @@ pub fn merritt_heads_rate_mps(c_mps: f64, v_mps: f64) -> f64 {
     }
 }
 
-/// Merritt's C_d2 at x = L/(D Re). Seed 004 eq. (32) \[R\], §9 U2.
+/// Merritt's C_d2 at x = L/(D Re). Wahi eq. (32) \[R\], read as squared.
 pub fn merritt_discharge_coefficient(x: f64) -> f64 {
     1.0 / merritt_heads_rate_mps(x, 1.0).sqrt()
 }
 
 /// Snubber force F_h2 = rho (A_2 - A_1)^3 sdot |sdot| / (2 A_or^2 C_d2^2): the annulus oil through
 /// the upper-bearing holes in compression, through the snubber orifices in extension (check
-/// valve closed). Seed 004 eq. (31) \[R\], with the density the OCR lost (§9 U1). With Merritt's
-/// law, x = L/(D Re) = mu n pi L / (4 rho (A_2 - A_1) |sdot|) (the digest's reading of (32)'s
-/// bracket: the hole diameter cancels, "(S)" is |sdot|, §9 U3).
+/// valve closed). Wahi eq. (31) \[R\], with the density the copy loses. With Merritt's
+/// law, x = L/(D Re) = mu n pi L / (4 rho (A_2 - A_1) |sdot|) (the reading of (32)'s damaged
+/// bracket: the hole diameter cancels, "(S)" is |sdot|).
 pub fn snubber_force_n(p: &StrutParams, sn: &Snubber, sdot_mps: f64) -> f64 {
     let path = if sdot_mps >= 0.0 { sn.compression } else { sn.extension };
     let a = sn.annulus_area_m2;
@@ -146,7 +146,7 @@ pub fn snubber_force_n(p: &StrutParams, sn: &Snubber, sdot_mps: f64) -> f64 {
 }
 
 /// Hydraulic force F_h = F_h1 + F_h2: the metering orifice and, when there is one, the snubber.
-/// Seed 004 eq. (18).
+/// Wahi eq. (18).
 pub fn hydraulic_force_n(p: &StrutParams, s_m: f64, sdot_mps: f64) -> f64 {
     let f_h1 = metering_force_n(p, s_m, sdot_mps);
     match &p.snubber {
@@ -164,7 +164,7 @@ pub fn air_volume_ratio(p: &StrutParams, s_m: f64) -> f64 {
 pub const MIN_AIR_VOLUME_RATIO: f64 = 1e-3;
 
 /// Absolute air pressure over its value at full extension, p / p_0 = (v0/v)^n at stroke `s_m`:
-/// the polytropic law p v^n = const. Seed 000 eq. (3) [RECON-HIGH]; seed 004 §3.4 (absolute
+/// the polytropic law p v^n = const. NACA Report 1154 eq. (3) [RECON-HIGH]; Wahi (absolute
 /// pressure in the gas law) \[I\]. The volume ratio is held at `MIN_AIR_VOLUME_RATIO`, where
 /// the solver ends the case, so the pressure stays finite.
 pub fn air_pressure_ratio(p: &StrutParams, s_m: f64) -> f64 {
@@ -196,7 +196,7 @@ pub fn air_force_n(p: &StrutParams, s_m: f64) -> f64 {
 }
 
 /// Bearing friction factor k(s): friction force = k |F_N| for bearing coefficients mu1 (upper)
-/// and mu2 (lower), k = (mu1 + mu2)(l2 - s)/(l1 + s) + mu2. Seed 000 eq. (4), seed 004 eq. (9)
+/// and mu2 (lower), k = (mu1 + mu2)(l2 - s)/(l1 + s) + mu2. NACA Report 1154 eq. (4), Wahi eq. (9)
 /// [RECON-HIGH].
 pub fn bearing_friction_factor(p: &StrutParams, s_m: f64, mu1: f64, mu2: f64) -> f64 {
     (mu1 + mu2) * (p.axle_to_lower_bearing_m - s_m) / (p.bearing_spacing_m + s_m) + mu2

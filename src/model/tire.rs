@@ -1,5 +1,5 @@
 //! Vertical tire force against deflection: NACA 1154 power-law regimes or linear segments with
-//! bottoming and hysteresis, or a table. Seed 000 §1.4.
+//! bottoming and hysteresis, or a table. NACA Report 1154, Fig. 3.
 
 use super::params::{MAX_TIRE_SEGMENTS, TireHysteresis, TireLaw, TireParams, TireSegment};
 
@@ -37,7 +37,7 @@ fn segment_term(seg: &TireSegment, z_m: f64, ln_z: f64) -> Term {
     Term { coefficient: seg.k, exponent: e, ln_force: seg.ln_k + e }
 }
 
-/// Force on the loading (virgin) curve at deflection `z_m`. Seed 000 eq. (5) [RECON-HIGH].
+/// Force on the loading (virgin) curve at deflection `z_m`. NACA Report 1154 eq. (5) [RECON-HIGH].
 pub fn loading_force_n(law: &TireLaw, z_m: f64) -> f64 {
     if z_m <= 0.0 {
         return 0.0;
@@ -108,8 +108,8 @@ fn steep_term(h: &TireHysteresis, ln_z: f64, mem: &TireMemory) -> Term {
 /// Vertical ground force at deflection `z_m`, with the memory `mem` of the largest deflection
 /// (the loading curve at and beyond it, where the memory is unread).
 ///
-/// Below the largest deflection x_max a hysteretic tire follows its unloading curve, the digest
-/// author's rule (seed 000 §4.4): F = min(F_load, max(F_max (z/x_max)^r3, unloading regimes)).
+/// Below the largest deflection x_max a hysteretic tire follows its unloading curve, a rule
+/// rebuilt from NACA Report 1154's regimes: F = min(F_load, max(F_max (z/x_max)^r3, unloading regimes)).
 /// The curve is continuous and increasing in z, so a tire that reloads retraces it up to the
 /// loading curve. The terms are compared by their logarithms, ln k + r ln(z - z0), and only the
 /// one that gives the force is raised to its power (`Term`).

@@ -1,4 +1,4 @@
-//! `cases.parquet`: one row per case (contract §5), written one row group per batch.
+//! `cases.parquet`: one row per case (docs/reference.md, Outputs), written one row group per batch.
 //!
 //! Columns: `case_id` (UInt64), one Float64 per input key named as in the campaign, `status`
 //! (dictionary-encoded Utf8), then every metric of `Outcome::metrics` (Float64, null where the

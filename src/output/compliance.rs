@@ -12,7 +12,7 @@
 //! "notes", "criteria"}`. `margin` is (allowed - worst) / allowed; `margin_abs` is allowed - worst
 //! in the check's unit. A result is `pass`, `fail` or `report` (the engine shows the value but
 //! cannot judge it). What each kind checks is in `checks`; reserve-energy kinds never pass
-//! (regulations.md §6: the engine cannot see fracture).
+//! (the engine cannot see fracture).
 
 use std::fs::File;
 use std::io::Write;
@@ -412,7 +412,7 @@ pub fn compute(cases: &Path, criteria: &Criteria, shard: &str) -> Result<Complia
         notes.push(
             "reserve energy: the rule asks that the gear not fail (it may yield); the engine cannot see yield or \
              fracture, so these checks are reported, or failed where a computed load exceeds a design value, never \
-             passed (regulations.md §6)"
+             passed"
                 .into(),
         );
         let (stroke, limit) = scan.stroke.best.map_or((None, None), |(_, id, (s, a))| (Some((s, id)), Some(a)));

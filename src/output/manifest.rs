@@ -1,4 +1,4 @@
-//! `manifest.json`: what a campaign run was and how it went (contract §5).
+//! `manifest.json`: what a campaign run was and how it went (docs/reference.md, Outputs).
 //!
 //! Written last, after every result file is complete: a directory with a manifest holds a
 //! finished result. `merge` reads the manifests of the shards to check that they belong together.

@@ -1,4 +1,4 @@
-//! Reading a finished campaign output (contract §5) for the report: the manifest, the
+//! Reading a finished campaign output (docs/reference.md, Outputs) for the report: the manifest, the
 //! statistics and exceedance tables, one streaming pass over `cases.parquet`, and the optional
 //! `compliance.json`.
 //!
@@ -293,7 +293,7 @@ fn scan_cases(path: &Path, manifest: &Manifest, stats: &[MetricStats]) -> Result
         .0;
     let inputs =
         manifest.inputs.iter().map(|k| index(k, "an input of the manifest", &float)).collect::<Result<Vec<_>, _>>()?;
-    let plotted = PLOTTED.map(|m| index(m, "a metric of contract §5", &float));
+    let plotted = PLOTTED.map(|m| index(m, "a metric of cases.parquet", &float));
     let weight = match schema.column_with_name(WEIGHT_COLUMN) {
         Some(_) => Some(index(WEIGHT_COLUMN, "the case weights", &float)?),
         None => None,

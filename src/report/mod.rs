@@ -1,6 +1,6 @@
 //! `touchdown report DIR`: plots and a self-contained HTML summary of a finished campaign.
 //!
-//! `data` reads the campaign output (contract §5) and `compliance` its optional
+//! `data` reads the campaign output (docs/reference.md, Outputs) and `compliance` its optional
 //! `compliance.json`; `rerun` re-simulates the worst and the median case with their time
 //! histories; `plots` draws the figures (SVG and PNG) and `html` the page; `generate` ties them
 //! together and writes the report directory atomically. The report reads results and never

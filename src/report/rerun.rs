@@ -17,7 +17,7 @@ use super::data::{CHOICE_METRIC, CaseRow, CaseScan};
 pub const CPU_TOLERANCE: f64 = 1e-9;
 
 /// Relative agreement of a re-run with a campaign computed on the GPU path (f32): the bound
-/// of the equivalence test (README, "The GPU path").
+/// of the equivalence test (docs/validation.md, the CPU-GPU equivalence suites).
 pub const GPU_TOLERANCE: f64 = 5e-3;
 
 /// One chosen case, re-simulated.

@@ -1,7 +1,7 @@
 //! How the report shows numbers: display units of the metrics and significant figures.
 
-/// Human name, display unit and factor from SI of a metric, from its name's suffix (contract
-/// §5): forces in kN, lengths in mm, accelerations in g, times in s.
+/// Human name, display unit and factor from SI of a metric, from its name's suffix (docs/reference.md,
+/// Outputs): forces in kN, lengths in mm, accelerations in g, times in s.
 pub fn display(metric: &str) -> (String, &'static str, f64) {
     let (stem, unit, scale) =
         [("_n", "kN", 1e-3), ("_m", "mm", 1e3), ("_mps", "m/s", 1.0), ("_g", "g", 1.0), ("_s", "s", 1.0)]

@@ -60,7 +60,7 @@ pub mod ev {
     /// Tire kinks: the start of the first segment's force, then the regime breaks.
     pub const TIRE_KINK: usize = 12;
     /// Stroke rising through Bendix's s_b while the bumps are not yet placed: they are laid
-    /// under the footprint (seed 003 §2.2).
+    /// under the footprint (Bendix SN-64-1's placement).
     pub const BUMP_MET: usize = 12 + super::MAX_TIRE_SEGMENTS;
 }
 
@@ -194,7 +194,7 @@ pub fn event_forces<const N: usize>(
 }
 
 /// Whether a locked strut at the state's stroke would stay stuck: the force it must carry lies
-/// within the air force plus or minus static friction (seed 000 eq. 11 generalized to any stroke).
+/// within the air force plus or minus static friction (NACA Report 1154 eq. 11 generalized to any stroke).
 pub fn would_stick(gear: &GearParams, c: &CaseConstants, f: &Forces) -> bool {
     let b = f.ground_force_n * c.sin_phi - f.fore_aft_force_n * c.cos_phi - c.m2 * G * c.sin_phi;
     let (_, f_normal, f_req) = locked_strut_force_n(c, f.ground_force_n, b, f.bending_force_n);

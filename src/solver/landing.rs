@@ -590,7 +590,7 @@ fn simulate_in<const N: usize>(gear: &GearParams, landing: &LandingConditions, o
         Status::Ok
     });
     let p = &run.peaks;
-    // Energy balance (seed 000 V10): kinetic energy + strut and tire work + losses at top-out
+    // Energy balance: kinetic energy + strut and tire work + losses at top-out
     // = initial kinetic energy + work of gravity and lift; with a wing mode also the fuselage's
     // kinetic energy and the work of gravity and lift on it, the bending spring's energy and the
     // damper's loss; with fore-aft compliance, the axle's fore-aft kinetic energy, spring energy
@@ -731,7 +731,7 @@ fn apply_events<const N: usize>(
         run.bottomed = true;
     }
     if fired[ev::BUMP_MET] {
-        // Seed 003 §2.2: the first bump's start is under the fore spring as the stroke reaches s_b.
+        // Bendix SN-64-1's placement: the first bump's start is under the fore spring as the stroke reaches s_b.
         let x_fore = g.touchdown_position_m + c.forward_speed_mps * t + g.footprint_half_length_m;
         ode.d.bumps_placed = true;
         ode.d.bump_shift_m = x_fore - g.bumps[0].start_m;

@@ -1,11 +1,11 @@
-//! What one landing produces: its status, the metrics of the contract (§5) and, on request, a
+//! What one landing produces: its status, the metrics of cases.parquet and, on request, a
 //! time history.
 
 use super::turning::TurningPoints;
 use crate::model::params::{GearParams, LandingConditions};
 use crate::units::G;
 
-/// How a case ended, as the contract's `status` column. Codes are shared with the GPU path.
+/// How a case ended, as the `status` column of cases.parquet. Codes are shared with the GPU path.
 #[derive(Clone, Copy, Debug, PartialEq, Eq, Hash)]
 #[repr(u32)]
 pub enum Status {
@@ -78,7 +78,7 @@ impl EndReason {
     }
 }
 
-/// The state at the instant the strut first breaks out (seed 000 eqs. 12-15).
+/// The state at the instant the strut first breaks out (NACA Report 1154 eqs. 12-15).
 #[derive(Clone, Copy, Debug, PartialEq)]
 pub struct Breakout {
     /// Time after contact, s.
@@ -165,7 +165,7 @@ pub struct Outcome {
     /// When, s.
     pub time_peak_ground_force_s: f64,
     /// Ground reaction load factor n_ground = F_v,max / W, with W the static weight on the gear
-    /// (both masses): regulations.md §1.6, 23.473(e).
+    /// (both masses): 14 CFR 23.473(e).
     pub ground_load_factor: f64,
     /// Limit inertia load factor at the centre of gravity, n_ground + L (lift / weight).
     pub inertia_load_factor: f64,
@@ -227,7 +227,7 @@ pub struct Outcome {
 }
 
 impl Outcome {
-    /// The per-case metrics under their contract names (§5), in output order; `None` where the
+    /// The per-case metrics under their column names (docs/reference.md, Outputs), in output order; `None` where the
     /// status says the case could not be computed.
     pub fn metrics(&self) -> Vec<(&'static str, Option<f64>)> {
         let ok = self.status.has_values();
@@ -253,12 +253,12 @@ impl Outcome {
             ("energy_error", v(self.energy_error)),
             ("time_breakout_s", self.breakout.and_then(|b| v(b.time_s))),
             ("time_spin_up_s", self.time_spin_up_s.and_then(v)),
-            // Ground inputs (issue 5): arresting cables and runway bumps.
+            // Ground inputs: arresting cables and runway bumps.
             ("cable_crossing_load_increment_n", self.crossing.and_then(|c| v(c.load_increment_n))),
             ("cable_crossing_stroke_m", self.crossing.and_then(|c| v(c.stroke_m))),
             ("time_cable_crossing_s", self.crossing.and_then(|c| v(c.time_s))),
             ("end_time_s", Some(self.end_time_s)),
-            // TN D-8080 airframe and spin-up outputs (issue 5).
+            // TN D-8080 airframe and spin-up outputs.
             ("peak_spring_back_force_n", v(self.peak_spring_back_force_n)),
             ("peak_wing_force_n", v(self.peak_wing_force_n)),
         ]
@@ -267,7 +267,7 @@ impl Outcome {
 
 /// The load factors of a landing whose largest ground force is `peak_ground_force_n`:
 /// (n_ground, n_inertia) with n_ground = F_v,max / W and n_inertia = n_ground + L, for a rigid
-/// airplane with constant lift (regulations.md §1.6, from 23.473(d), (e)).
+/// airplane with constant lift (from 14 CFR 23.473(d), (e)).
 pub fn load_factors(gear: &GearParams, landing: &LandingConditions, peak_ground_force_n: f64) -> (f64, f64) {
     let weight_n = (gear.mass.upper_kg + gear.mass.lower_kg) * G;
     let n_ground = peak_ground_force_n / weight_n;

@@ -1,6 +1,6 @@
 //! Convergence of the default settings: every peak metric of every validation case within
 //! 0.1 % of the same model run at a relative tolerance of 1e-10 (physics-core issue), and the
-//! energy balance (seed 000 V10) closed to 1e-6 at the tight tolerance.
+//! energy balance closed to 1e-6 at the tight tolerance.
 
 use super::check::{Check, Tolerance};
 use super::runs::{default_opts, gear, landing_fps, linear_tire, regime1_only, run, tight_opts};
@@ -86,7 +86,7 @@ pub fn checks() -> Vec<Check> {
             &case,
             "energy balance residual at rtol 1e-10",
             0.0,
-            "NACA 1154 V10 energy check",
+            "energy balance of the NACA Rep. 1154 model",
             t.energy_error,
             Tolerance::Absolute(1e-6),
         ));

@@ -1,6 +1,6 @@
-//! The ground inputs (issue 5) against Bendix SN-64-1 (seed 003) and exact solutions: the
-//! report's printed lag and rate formulas (V9-V11), the effective cable contour (§2.1), its
-//! qualitative findings on the complete A3J-1 model (§1.2, §4.5: V15), a ground that is left
+//! The ground inputs against Bendix SN-64-1 and exact solutions: the
+//! report's printed lag and rate formulas (V9-V11), the effective cable contour, its
+//! qualitative findings on the complete A3J-1 model (V15), a ground that is left
 //! behind equal to the flat deck bit for bit, and a rigid gear on a linear tire rolling over a
 //! sinusoid against the closed-form forced oscillation.
 
@@ -53,7 +53,7 @@ fn roughness_psd(c: &mut Vec<Check>) {
     ));
 }
 
-/// F4H-1 lags (seed 003 §1.2, [R] form): Delta t1 = lambda / (2 v); Delta t2 as printed,
+/// F4H-1 lags (Bendix SN-64-1 Section II, [R] form): Delta t1 = lambda / (2 v); Delta t2 as printed,
 /// (lambda / 4v) [1 - 2 arctan(c lambda / (2 pi m v))], and in the dimensionally consistent
 /// (2/pi) form; lb, in, s.
 fn lags_s(lambda_in: f64, v_in_s: f64, m: f64, c_lb_s_in: f64) -> (f64, f64, f64, f64) {
@@ -66,7 +66,7 @@ fn lags_s(lambda_in: f64, v_in_s: f64, m: f64, c_lb_s_in: f64) -> (f64, f64, f64
 fn printed_formulas(c: &mut Vec<Check>) {
     // V9, p. 2-8/2-9: m = 0.720 lb s^2/in, lambda = 9.0 in, v = 2460 in/s, c = 500 lb s/in.
     let (dt1, arg, dt2_printed, dt2_consistent) = lags_s(9.0, 2460.0, 0.720, 500.0);
-    let p = "seed 003 V9 (p. 2-8, 2-9)";
+    let p = "Bendix SN-64-1 pp. 2-8, 2-9";
     c.push(Check::value("Bendix V9", "F4H-1 lag Delta t1 = lambda/2v, s", 0.00183, p, dt1, Tolerance::Relative(0.01)));
     c.push(Check::value("Bendix V9", "arctan argument c lambda/(2 pi m v)", 0.405, p, arg, Tolerance::Relative(0.01)));
     c.push(Check::value(
@@ -77,17 +77,17 @@ fn printed_formulas(c: &mut Vec<Check>) {
         dt2_printed,
         Tolerance::Relative(0.01),
     ));
-    // The digest's (2/pi) form has no printed value (withheld): the finding that survives
+    // The consistent (2/pi) form has no printed value: the finding that survives
     // either way is that the conventional gear's lag is the shorter.
     c.push(Check::finding(
         "Bendix V9",
         "Delta t2 < Delta t1 in both forms (the (2/pi) form gives the engine's value)",
-        "seed 003 §1.2 (probable slip in the source)",
+        "Bendix SN-64-1 Section II (probable slip in the source)",
         dt2_printed < dt1 && dt2_consistent < dt1,
     ));
     // V10, p. 2-9: run 5, lambda = 22.5 in, v = 2550 in/s [D], m = 0.72.
     let inertia = (2.0 * PI * 2550.0 / 22.5_f64).powi(2) * 0.72;
-    let p = "seed 003 V10 (p. 2-9)";
+    let p = "Bendix SN-64-1 p. 2-9";
     c.push(Check::value(
         "Bendix V10",
         "inertia term (2 pi v/lambda)^2 m, lb/in",
@@ -98,7 +98,7 @@ fn printed_formulas(c: &mut Vec<Check>) {
     ));
     let lag = 22.5 / (2.0 * 2550.0);
     c.push(Check::value("Bendix V10", "lag lambda/2v, s (printed 0.0044)", 0.0044, p, lag, Tolerance::Relative(0.01)));
-    // Against the measured analog lag the digest's tolerance is 10 %; the printed 0.0044 itself
+    // Against the measured analog lag the tolerance is 10 %; the printed 0.0044 itself
     // is 10 % above 0.0040 and the formula's 0.00441 10.3 %: 11 % keeps the report's own claim.
     c.push(Check::value(
         "Bendix V10",
@@ -110,13 +110,13 @@ fn printed_formulas(c: &mut Vec<Check>) {
     ));
     // V11, p. 2-10: the fluid spring A_p^2 B / V_0 of a conventional strut.
     let k = 15.0_f64.powi(2) * 300_000.0 / 50.0;
-    let p = "seed 003 V11 (p. 2-10)";
+    let p = "Bendix SN-64-1 p. 2-10";
     c.push(Check::value("Bendix V11", "fluid spring A_p^2 B / V_0, lb/in", 1.35e6, p, k, Tolerance::Relative(1e-12)));
     c.push(Check::finding("Bendix V11", "k >> (2 pi v/lambda)^2 m: the Delta t2 regime", p, k > 3.0 * inertia));
 }
 
-/// §2.1: the 1.5 in cable's effective bump, "about 1.5 in high and 14 in long", from the
-/// envelope of the A3J-1's 18.38 in free radius; §2.1 [D]: a footprint of springs at +-b sees it
+/// The 1.5 in cable's effective bump, "about 1.5 in high and 14 in long", from the
+/// envelope of the A3J-1's 18.38 in free radius; [D]: a footprint of springs at +-b sees it
 /// over L + 2b (22.5 in in F4H-1 run 5, with b = 4.25 in), here the time between the fore
 /// spring's first edge and the aft spring's last, times the speed.
 fn cable_contour(c: &mut Vec<Check>) {
@@ -125,7 +125,7 @@ fn cable_contour(c: &mut Vec<Check>) {
         "Bendix cable",
         "effective cable bump length, in",
         14.0,
-        "seed 003 §2.1 (Fig. 3-10D axes)",
+        "Bendix SN-64-1 Fig. 3-10D (axes)",
         l / INCH,
         Tolerance::Relative(0.1),
     ));
@@ -143,13 +143,13 @@ fn cable_contour(c: &mut Vec<Check>) {
         "Bendix cable",
         "length over which the footprint meets the cable, L + 2b, in",
         l / INCH + 8.5,
-        "seed 003 §2.1 [D], eqs. 22-24",
+        "Bendix SN-64-1 eqs. 22-24 [D]",
         (last - first) * v / INCH,
         Tolerance::Relative(1e-9),
     ));
 }
 
-/// §1.2 and §4.5 on the shipped A3J-1 gear, the cable met at 8 in of stroke at 20 ft/s.
+/// The report's findings on the shipped A3J-1 gear, the cable met at 8 in of stroke at 20 ft/s.
 fn a3j1_findings(c: &mut Vec<Check>) {
     let base = gear("a3j1", &[]);
     let l = LandingConditions { sink_rate_mps: 20.0 * FT, lift_factor: 1.0, forward_speed_mps: 2655.0 * INCH };
@@ -159,11 +159,11 @@ fn a3j1_findings(c: &mut Vec<Check>) {
         "Bendix placement",
         "stroke at which the cable is met (s_b = 8 in), in",
         8.0,
-        "seed 003 §2.2 (bump brought in at a chosen stroke)",
+        "Bendix SN-64-1 (bump brought in at a chosen stroke)",
         cr.stroke_m / INCH,
         Tolerance::Relative(1e-6),
     ));
-    // §1.2: a single tire spring gives f(delta_0 + h) and over-predicts bump loads; the row of
+    // A single tire spring gives f(delta_0 + h) and over-predicts bump loads; the row of
     // springs deflects only locally.
     let mut point = base;
     point.ground.footprint_half_length_m = 0.0;
@@ -173,11 +173,11 @@ fn a3j1_findings(c: &mut Vec<Check>) {
     c.push(Check::finding(
         "Bendix footprint",
         "a single tire spring over-predicts the cable load increment",
-        "seed 003 §1.2 (tire model upgrade)",
+        "Bendix SN-64-1 Section II (tire model upgrade)",
         inc_point > cr.load_increment_n && cr.load_increment_n > 0.0,
     ));
     // V15, runs 18-19: inclination 0 against 5 deg changes the load-stroke behaviour very little
-    // (the digest's estimate: < about 3 % in peak load).
+    // (estimated: < about 3 % in peak load).
     let mut tilted = base;
     tilted.strut.inclination_rad = 5f64.to_radians();
     let ot = simulate(&tilted, &l, &SolverOptions::default());
@@ -185,7 +185,7 @@ fn a3j1_findings(c: &mut Vec<Check>) {
         "Bendix V15",
         "peak ground force at 5 deg over 0 deg",
         1.0,
-        "seed 003 V15 (runs 18, 19; Fig. 3-12)",
+        "Bendix SN-64-1 runs 18, 19; Fig. 3-12",
         ot.peak_ground_force_n / o.peak_ground_force_n,
         Tolerance::Relative(0.03),
     ));

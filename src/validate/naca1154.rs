@@ -1,4 +1,4 @@
-//! NACA Report 1154 (Milwitzky & Cook, 1953), seed 000: the breakout algebra, the printed
+//! NACA Report 1154 (Milwitzky & Cook, 1953): the breakout algebra, the printed
 //! initial-velocity parameters, the drop tests and the report's parameter studies.
 
 use super::check::{Check, Tolerance};
@@ -181,13 +181,13 @@ fn drop_tests(c: &mut Vec<Check>) {
         c.push(Check::finding(
             &case,
             "hydraulic force dominates at the peak strut force",
-            &format!("{SRC} §4.3"),
+            &format!("{SRC} discussion"),
             peak.hydraulic_force_n > peak.air_force_n,
         ));
         c.push(Check::finding(
             &case,
             "air force dominates at the maximum stroke",
-            &format!("{SRC} §4.3"),
+            &format!("{SRC} discussion"),
             late.air_force_n > late.hydraulic_force_n,
         ));
         c.push(Check::finding(
@@ -206,7 +206,7 @@ fn drop_tests(c: &mut Vec<Check>) {
     c.push(Check::finding(
         "NACA 1154 V5 11.63 ft/s",
         "tire bottoming raises the peak upper-mass accel",
-        &format!("{SRC} §4.3, Fig. 7"),
+        &format!("{SRC} discussion, Fig. 7"),
         with.peak_upper_accel_g > without.peak_upper_accel_g,
     ));
     let z_b = crate::model::tire::kinks_m(&g.tire)[1].expect("bottoming break");
@@ -232,19 +232,19 @@ fn tire_laws(c: &mut Vec<Check>) {
     c.push(Check::finding(
         case,
         "regime-1-only tire gives a higher peak upper accel than exact",
-        &format!("{SRC} §4.3 (ignoring regime 2)"),
+        &format!("{SRC} discussion (ignoring regime 2)"),
         o1.peak_upper_accel_g > oe.peak_upper_accel_g,
     ));
     c.push(Check::finding(
         case,
         "linear-segment tire: higher peak lower-mass accel",
-        &format!("{SRC} §4.3"),
+        &format!("{SRC} discussion"),
         ol.peak_lower_accel_g > oe.peak_lower_accel_g,
     ));
     c.push(Check::finding(
         case,
         "linear and exponential laws agree fairly well (upper peak within 5 %)",
-        &format!("{SRC} §4.3"),
+        &format!("{SRC} discussion"),
         (ol.peak_upper_accel_g / oe.peak_upper_accel_g - 1.0).abs() < 0.05,
     ));
     // The rigid strut (no breakout) shows the largest possible rate of rise.
@@ -264,17 +264,17 @@ fn tire_laws(c: &mut Vec<Check>) {
     c.push(Check::finding(
         case,
         "rigid strut: faster rise and higher ground-force peak",
-        &format!("{SRC} §4.3"),
+        &format!("{SRC} discussion"),
         force_at(&or, t_half) > force_at(&oe, t_half) && or.peak_ground_force_n > oe.peak_ground_force_n,
     ));
-    // Linear segment check of §1.4: regime 1 and approximation II agree closely at z2 = 0.3 ft.
+    // Linear segment check of the report's tire laws: regime 1 and approximation II agree closely at z2 = 0.3 ft.
     let f_exp = loading_force_n(&r1.tire.law, 0.3 * FT);
     let f_lin = loading_force_n(&lin.tire.law, 0.3 * FT);
     c.push(Check::value(
-        "NACA 1154 §1.4",
+        "NACA 1154 tire",
         "regime-1 force at z2 = 0.3 ft vs approx. II, lb",
         f_lin / LBF,
-        "seed 000 §1.4 (z2/d is the variable)",
+        "NACA Rep. 1154 Fig. 3 (z2/d is the variable)",
         f_exp / LBF,
         Tolerance::Relative(0.05),
     ));
@@ -386,7 +386,7 @@ fn simplified_systems(c: &mut Vec<Check>) {
     let s131 = run(&simple("131 lb"), &l, &default_opts());
     let s0 = run(&simple("0.5 lb"), &l, &default_opts());
     let case = "NACA 1154 V9 simplified";
-    let src = format!("{SRC} Fig. 10, §4.3");
+    let src = format!("{SRC} Fig. 10 and its discussion");
     c.push(Check::finding(
         case,
         "no air, linear tire: peak upper accel slightly lower (0-10 %)",
@@ -412,7 +412,7 @@ fn simplified_systems(c: &mut Vec<Check>) {
         (s0.peak_upper_accel_g / s131.peak_upper_accel_g - 1.0).abs() < 0.03,
     ));
     // W2 -> 0 with approximation II is the generalized solution (eq. 21) at u0' = 2.39, converted
-    // with the scale factors of §1.10: peak acceleration = u2_max a / A.
+    // with the generalized solution's scale factors: peak acceleration = u2_max a / A.
     let g = simple("0.5 lb");
     let damping = damping_coefficient(&g);
     let a = 21.3e3 * LBF / FT;
@@ -423,7 +423,7 @@ fn simplified_systems(c: &mut Vec<Check>) {
         "NACA 1154 V9 W2 -> 0",
         "peak upper accel vs generalized solution, g",
         peak_g,
-        &format!("{SRC} eq. (21), §1.10 scale factors"),
+        &format!("{SRC} eq. (21) and its scale factors"),
         s0.peak_upper_accel_g,
         Tolerance::Relative(5e-3),
     ));

@@ -54,7 +54,7 @@ pub fn regime1_only(gear: &GearParams) -> TireLaw {
     single_segment(TireSegment::new(78.6e3 * LBF / d.powf(1.34), 0.0, 1.34))
 }
 
-/// A linear tire F = a z + b (a in lb/ft, b in lb, as NACA 1154 §1.4 prints them); zero force
+/// A linear tire F = a z + b (a in lb/ft, b in lb, as NACA Report 1154 prints them); zero force
 /// below the intercept.
 pub fn linear_tire(a_lb_per_ft: f64, b_lb: f64) -> TireLaw {
     let k = a_lb_per_ft * LBF / FT;

@@ -1,4 +1,4 @@
-//! Theisen (1956), seed 001, with the engine: the dead zone of the tire, and the engine's
+//! Theisen (1956), with the engine: the dead zone of the tire, and the engine's
 //! two-mass model in the limit W2 -> 0 against the thesis's exact solutions.
 
 use super::check::{Check, Tolerance};

@@ -1,9 +1,9 @@
-//! NASA TN D-8080 (ACOLAG), seed 002: the passive vertical drop P-DROP (digest §5.1, §5.2, §7 V1)
+//! NASA TN D-8080 (ACOLAG): the passive vertical drop P-DROP
 //! on `acolag.toml`, and the parts of its model the drop leaves out (the first
 //! wing-bending mode, fit and binding friction, and the gear's fore-aft compliance for spin-up and
 //! spring-back) on `tnd8080-elastic.toml`: the energy balance with them, and two exact solutions,
 //! the fore-aft free vibration after spin-up and the wing mode in a bounce's flight. The TN's
-//! wing, friction and fore-aft data are lost (digest §4.2), so those checks run on the file's
+//! wing, friction and fore-aft data are lost, so those checks run on the file's
 //! marked placeholders: they test the equations, not the airplane.
 
 use super::check::{Check, Tolerance};
@@ -43,20 +43,20 @@ fn first_rise(h: &[HistoryRow], value: impl Fn(&HistoryRow) -> f64, level: f64) 
 
 /// V1, P-DROP: 2.7 m/s, lift 10.73 kN, rigid airframe, vertical strut, no drag (TN pp. 23-27).
 /// - The wing force first exceeds the limit band's upper bound, 21.80 kN (4900 lbf), at about
-///   0.047 s (TN p. 27, L450: control starts there; the passive and active gears are the same up
+///   0.047 s (TN p. 27: control starts there; the passive and active gears are the same up
 ///   to then). The TN's C_d, n, p_at and lift (10.73 or ref. 7's 11.31 kN) are uncertain; varied
 ///   over C_d 0.85-0.95, p_at 0 or 1 atm and either lift, the crossing moves by at most 1.1 ms,
 ///   so 5 ms covers them and the "approximately" of the print.
 /// - Rebound of the upper mass (its velocity reversal) at about 0.16 s in experiment and
-///   simulation (TN p. 25, L377). The same variations move it by 4 ms; it is 0.019 s early
+///   simulation (TN p. 25). The same variations move it by 4 ms; it is 0.019 s early
 ///   here. The reversal is a flat extremum: the upper mass stays within 3 mm of its lowest point
 ///   from 0.124 to 0.161 s, 1 % of the 0.8-ft axis the time was read from; the tolerance is
 ///   0.025 s.
 /// - Peak wing force: the active gear held it at the 21.46 kN limit and "74 %" of the passive
-///   value (TN L442-473), so the passive peak is 21.46 / 0.74 = 29.0 kN; +-10 % (digest V1,
-///   which also spans the 74-75 % and the 21.13-21.80 kN band).
+///   value (TN pp. 27-28), so the passive peak is 21.46 / 0.74 = 29.0 kN; +-10 % (which also
+///   spans the 74-75 % and the 21.13-21.80 kN band).
 /// - With lift near the weight the strut force is the only varying force on the upper mass, so
-///   the wing force (interface sum) follows the strut force (TN L395-397).
+///   the wing force (interface sum) follows the strut force (TN p. 26).
 fn passive_drop(c: &mut Vec<Check>) {
     let case = "TN D-8080 V1 P-DROP";
     let g = gear("acolag", &[]);
@@ -67,7 +67,7 @@ fn passive_drop(c: &mut Vec<Check>) {
         case,
         "time the wing force reaches 21.80 kN, s",
         0.047,
-        &format!("{SRC} p. 27 (L450), limit band L198-201"),
+        &format!("{SRC} p. 27"),
         t_limit,
         Tolerance::Absolute(0.005),
     ));
@@ -76,7 +76,7 @@ fn passive_drop(c: &mut Vec<Check>) {
         case,
         "upper-mass rebound (velocity reversal), s",
         0.16,
-        &format!("{SRC} p. 25 (L377)"),
+        &format!("{SRC} p. 25"),
         t_rebound,
         Tolerance::Absolute(0.025),
     ));
@@ -84,19 +84,19 @@ fn passive_drop(c: &mut Vec<Check>) {
         case,
         "peak wing force = 21.46 kN / 0.74, N",
         21.46e3 / 0.74,
-        &format!("{SRC} pp. 27-28 (L442-473): active 74 % of passive"),
+        &format!("{SRC} pp. 27-28: active 74 % of passive"),
         o.peak_wing_force_n,
         Tolerance::Relative(0.10),
     ));
     c.push(Check::finding(
         case,
         "peak wing force within 1 % of peak strut force (rigid drop)",
-        &format!("{SRC} p. 26 (L395-397)"),
+        &format!("{SRC} p. 26"),
         (o.peak_wing_force_n - o.peak_strut_force_n).abs() <= 0.01 * o.peak_strut_force_n,
     ));
 }
 
-/// The energy balance with the wing mode and the fore-aft compliance (seed 000 V10, extended by
+/// The energy balance with the wing mode and the fore-aft compliance (the NACA Report 1154 balance, extended by
 /// their kinetic and spring energies and damper losses, and the drag load's work on the axle's
 /// fore-aft motion): closed to the integration tolerance, on the ground and through a bounce.
 fn energy_balance(c: &mut Vec<Check>) {
@@ -108,7 +108,7 @@ fn energy_balance(c: &mut Vec<Check>) {
             "TN D-8080 energy",
             &format!("relative energy residual, wing + fore-aft ({what})"),
             0.0,
-            "energy conservation (seed 000 V10 with seed 002 §3.4)",
+            "energy conservation, with the wing mode of TN D-8080",
             o.energy_error,
             Tolerance::Absolute(1e-8),
         ));
@@ -173,7 +173,7 @@ fn fore_aft_free_vibration(c: &mut Vec<Check>) {
     c.push(Check::finding(
         "TN D-8080 spring-back",
         "the gear springs forward after spin-up (spring-back load > 0)",
-        "seed 002 §3.8, issue 5",
+        "TN D-8080 spin-up and spring-back",
         o.peak_spring_back_force_n > 0.0 && spring_back_rows(&o, t_spin),
     ));
 }

@@ -1,7 +1,7 @@
-//! Wahi, "Oleopneumatic Shock Strut Dynamic Analysis and Its Real-Time Simulation", seed 004:
-//! the exact checks of its §7A (A1-A10), the metering and snubber forces at prescribed rates
-//! against the orifice equations, and the structural finding B2. The paper gives no gear data
-//! (digest §5), so the orifice checks run on the placeholders of `wahi-example.toml`: they test
+//! Wahi, "Oleopneumatic Shock Strut Dynamic Analysis and Its Real-Time Simulation":
+//! exact checks derived from its equations (A1-A10), the metering and snubber forces at prescribed rates
+//! against the orifice equations, and the structural finding B2. The paper gives no gear data,
+//! so the orifice checks run on the placeholders of `wahi-example.toml`: they test
 //! the equations, not a gear.
 
 use super::check::{Check, Tolerance};
@@ -17,7 +17,7 @@ use crate::solver::SolverOptions;
 use crate::solver::ode::{dopri5_step, error_norm, step_factor};
 use crate::units::{G, INCH};
 
-const SRC: &str = "Wahi §7A";
+const SRC: &str = "Wahi";
 
 /// All Wahi checks.
 pub fn checks() -> Vec<Check> {
@@ -43,7 +43,7 @@ const PIN_CLEARANCE_IN: [f64; 4] = [0.0924, 0.085, 0.072, 0.062];
 
 /// A1: the net area of each clearance, A_n = (pi/4)(D_0^2 - (D_0 - Delta D)^2) (eq. 22 with
 /// d = D_0 - Delta D), and the annulus' hydraulic diameter back from it equals the clearance
-/// (nomenclature L27: Re = (D - d) G_0 / mu). A2: Re_1 at a pin point, eq. (25),
+/// (the nomenclature: Re = (D - d) G_0 / mu). A2: Re_1 at a pin point, eq. (25),
 /// 4 rho Q_1 / (pi mu (2 D_0 - Delta D)) with Q_1 = A_h sdot.
 fn orifice_geometry(c: &mut Vec<Check>) {
     let s = gear("wahi-example", &[]).strut;
@@ -88,8 +88,8 @@ fn orifice_geometry(c: &mut Vec<Check>) {
 }
 
 /// A6: eq. (29) with f_p = 0 (Re -> infinity): 1/C_d1^2 = 2.25 - F(Z), F from eq. (30), held
-/// at 0 for Z <= 1.15 (digest §9 U10). So C_d1 = 1/1.5 for Z <= 1.15, 1/sqrt(1.25 +
-/// exp(-0.95 x 1.85)) at Z = 3 and 1/sqrt(1.25) as Z -> infinity (digest §3.9 table). Also
+/// at 0 for Z <= 1.15. So C_d1 = 1/1.5 for Z <= 1.15, 1/sqrt(1.25 +
+/// exp(-0.95 x 1.85)) at Z = 3 and 1/sqrt(1.25) as Z -> infinity. Also
 /// eq. (24) at high Re (1/sqrt(K)) and both laws at a finite Re with f_p = 24/Re [I].
 fn metering_discharge(c: &mut Vec<Check>) {
     let w = WahiDischarge { orifice_length_m: 0.0, compression_kinetic_heads: 1.2346 };
@@ -126,14 +126,14 @@ fn metering_discharge(c: &mut Vec<Check>) {
             "Wahi C_d1(Re)",
             &format!("{dir} C_d1 at Re = 1000, Z = 5, f_p = 24/Re"),
             expected,
-            &format!("{SRC} eqs. (24), (29); f_p laminar (§9 U9)"),
+            &format!("{SRC} eqs. (24), (29); f_p laminar (not tabulated by Wahi)"),
             metering_discharge_coefficient(&w, re, z, comp),
             Tolerance::Relative(1e-12),
         ));
     }
 }
 
-/// A7: eq. (32) squared (digest §9 U2), C_d2 = (1.5 + 13.74 sqrt(x))^(-1/2) for x = L/(D Re)
+/// A7: eq. (32) squared, C_d2 = (1.5 + 13.74 sqrt(x))^(-1/2) for x = L/(D Re)
 /// <= 0.02 (D Re / L >= 50), and Merritt's low-Re branch (2.28 + 64 x)^(-1/2) above [X].
 fn snubber_discharge(c: &mut Vec<Check>) {
     for (label, x, expected) in [
@@ -164,7 +164,7 @@ fn snubber_discharge(c: &mut Vec<Check>) {
 }
 
 /// The metering force at a prescribed stroke and rate, F_h1 = rho A_h^3 sdot |sdot| /
-/// (2 A_n^2 C_d1^2) (eqs. 19-21, density restored, §9 U1), with C_d1 from eqs. (24)/(29) at the
+/// (2 A_n^2 C_d1^2) (eqs. 19-21, density restored), with C_d1 from eqs. (24)/(29) at the
 /// Re of eq. (25) and Z = 2 L_1 / Delta D (eq. 27); the snubber force F_h2 = rho (A_2 - A_1)^3
 /// sdot |sdot| / (2 A_or^2 C_d2^2) (eq. 31) with x = L/(D Re) from the holes' own diameter and
 /// velocity (D = sqrt(4 A_or / (n pi)), V = (A_2 - A_1) |sdot| / A_or). All worked here from
@@ -228,7 +228,7 @@ fn forces_at_prescribed_rates(c: &mut Vec<Check>) {
 }
 
 /// A8 on the Wahi gear (the upper-mass equation holds with C_d1(Re) and the snubber), and B2
-/// (Fig. 4, L220, structural): through a drop with rebound, C_d1 and Re_1 vary along the stroke,
+/// (Fig. 4, structural): through a drop with rebound, C_d1 and Re_1 vary along the stroke,
 /// and the snubber resists the extension (F_h2 opposes sdot).
 fn wahi_gear_run(c: &mut Vec<Check>) {
     let g = gear("wahi-example", &[]);
@@ -261,7 +261,7 @@ fn wahi_gear_run(c: &mut Vec<Check>) {
     c.push(Check::finding(
         "Wahi B2",
         "C_d1 varies > 1 %, Re_1 > 10x through the stroke",
-        "Wahi §7B Fig. 4, L220",
+        "Wahi Fig. 4",
         hi / lo > 1.01 && re_ratio > 10.0,
     ));
     let sn = s.snubber.expect("a snubber");
@@ -269,7 +269,7 @@ fn wahi_gear_run(c: &mut Vec<Check>) {
     c.push(Check::finding(
         "Wahi B2",
         "the snubber resists the rebound: F_h2 < 0 while sdot < 0",
-        "Wahi §7B L82, L220 (p_b rises in rebound)",
+        "Wahi, the snubber (p_b rises in rebound)",
         !rebound.is_empty() && rebound.iter().all(|r| snubber_force_n(&s, &sn, r.stroke_rate_mps) < 0.0),
     ));
 }
@@ -484,10 +484,10 @@ fn spin_up(c: &mut Vec<Check>) {
         "Wahi A10",
         "drag impulse until spin-up, N s",
         expected,
-        "NACA 1154 §1.8, Wahi eqs. (12)-(17)",
+        "NACA Rep. 1154 spin-up drag, Wahi eqs. (12)-(17)",
         impulse,
         Tolerance::Relative(1e-4),
     ));
     let after = o.history.iter().filter(|h| h.t_s > t_su + 1e-9).all(|h| h.drag_force_n == 0.0);
-    c.push(Check::finding("Wahi A10", "no drag after spin-up", "NACA 1154 §1.8", after && t_su > 0.0));
+    c.push(Check::finding("Wahi A10", "no drag after spin-up", "NACA Rep. 1154 spin-up drag", after && t_su > 0.0));
 }
