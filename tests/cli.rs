@@ -260,3 +260,33 @@ fn case_rk4_matches_adaptive() {
     let rel = (rk4 - adaptive).abs() / adaptive.abs();
     assert!(rel < 1e-3, "RK4 {rk4} vs adaptive {adaptive}: {:.3} % apart", rel * 100.0);
 }
+
+/// The campaign that the refused options below are given with.
+const CAMPAIGN: &str = "campaigns/naca1154-cd-study.toml";
+
+// Guards a scheduler's task index of u64::MAX, which wrapped to shard 0/4 (issue 18): exit 2
+// naming the variable and its value, nothing written.
+#[test]
+fn a_scheduler_index_past_the_last_shard_is_refused() {
+    let dir = TempDir::new("index-overflow");
+    let out = dir.path("out");
+    for var in ["JOB_COMPLETION_INDEX", "SLURM_ARRAY_TASK_ID"] {
+        let value = u64::MAX.to_string();
+        let o = Command::new(env!("CARGO_BIN_EXE_touchdown"))
+            .args(["run", CAMPAIGN, "--device", "cpu", "--out"])
+            .arg(&out)
+            .current_dir(env!("CARGO_MANIFEST_DIR"))
+            .env_remove("SLURM_ARRAY_TASK_ID")
+            .env_remove("JOB_COMPLETION_INDEX")
+            .env(var, &value)
+            .env("SLURM_ARRAY_TASK_MIN", "0")
+            .env("SLURM_ARRAY_TASK_COUNT", "4")
+            .env("TOUCHDOWN_SHARD_COUNT", "4")
+            .output()
+            .unwrap();
+        let err = stderr(&o);
+        assert_eq!(o.status.code(), Some(2), "{var}={value}: {err}");
+        assert!(err.contains(&format!("{var}={value} is too large to number a shard")), "{err}");
+        assert!(dir.entries().is_empty(), "{var}={value} wrote {:?}", dir.entries());
+    }
+}

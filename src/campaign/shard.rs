@@ -100,12 +100,23 @@ pub fn scheduler_shard(var: &dyn Fn(&str) -> Option<String>) -> Result<Option<Sc
         }
         let bad = |read: &[String], problem: String| CampaignError::SchedulerShard { vars: read.join(" "), problem };
         match (text, default) {
-            (Some(v), _) => {
-                v.trim().parse().map_err(|_| bad(&read, format!("{name} must be a whole number, not {v:?}")))
-            }
+            (Some(v), _) => v.trim().parse().map_err(|e: std::num::ParseIntError| {
+                let problem = match e.kind() {
+                    std::num::IntErrorKind::PosOverflow => {
+                        format!("{name}={v} is too large to number a shard: give --shard K/N instead")
+                    }
+                    _ => format!("{name} must be a whole number, not {v:?}"),
+                };
+                bad(&read, problem)
+            }),
             (None, Some(d)) => Ok(d),
             (None, None) => Err(bad(&read, format!("{name} is not set: give --shard K/N instead"))),
         }
+    };
+    // A shard number past u64::MAX - 1 would wrap to shard 0: refuse it by name and value.
+    let too_large = |read: &[String], name: &str, value: u64| CampaignError::SchedulerShard {
+        vars: read.join(" "),
+        problem: format!("{name}={value} is too large to number a shard: give --shard K/N instead"),
     };
     let (index, count) = if var("SLURM_ARRAY_TASK_ID").is_some() {
         let id = number("SLURM_ARRAY_TASK_ID", None)?;
@@ -113,10 +124,13 @@ pub fn scheduler_shard(var: &dyn Fn(&str) -> Option<String>) -> Result<Option<Sc
         let step = number("SLURM_ARRAY_TASK_STEP", Some(1))?.max(1);
         let count = number("SLURM_ARRAY_TASK_COUNT", None)?;
         let offset = id.checked_sub(min).filter(|o| o % step == 0);
-        (offset.map(|o| o / step + 1), count)
+        let index =
+            offset.map(|o| (o / step).checked_add(1).ok_or_else(|| too_large(&read, "SLURM_ARRAY_TASK_ID", id)));
+        (index.transpose()?, count)
     } else if var("JOB_COMPLETION_INDEX").is_some() {
         let index = number("JOB_COMPLETION_INDEX", None)?;
-        (Some(index + 1), number(SHARD_COUNT_VAR, None)?)
+        let count = number(SHARD_COUNT_VAR, None)?;
+        (Some(index.checked_add(1).ok_or_else(|| too_large(&read, "JOB_COMPLETION_INDEX", index))?), count)
     } else {
         return Ok(None);
     };
@@ -177,6 +191,29 @@ mod tests {
         let e = scheduler_shard(&env(&k8s[..1])).unwrap_err().to_string();
         assert!(e.contains("TOUCHDOWN_SHARD_COUNT is not set"), "{e}");
         assert_eq!(scheduler_shard(&env(&[])).unwrap(), None);
+    }
+
+    #[test]
+    fn scheduler_indices_past_the_last_shard_number_are_refused() {
+        let max = u64::MAX.to_string();
+        let over = "18446744073709551616";
+        let k8s = |index: &str| {
+            scheduler_shard(&env(&[("JOB_COMPLETION_INDEX", index), (SHARD_COUNT_VAR, "4")])).unwrap_err().to_string()
+        };
+        for index in [max.as_str(), over] {
+            let e = k8s(index);
+            assert!(e.contains(&format!("JOB_COMPLETION_INDEX={index} is too large")), "{e}");
+        }
+        let slurm = |id: &str, count: &str| {
+            let vars = [("SLURM_ARRAY_TASK_ID", id), ("SLURM_ARRAY_TASK_MIN", "0"), ("SLURM_ARRAY_TASK_COUNT", count)];
+            scheduler_shard(&env(&vars)).unwrap_err().to_string()
+        };
+        for id in [max.as_str(), over] {
+            let e = slurm(id, "4");
+            assert!(e.contains(&format!("SLURM_ARRAY_TASK_ID={id} is too large")), "{e}");
+        }
+        let e = slurm("0", over);
+        assert!(e.contains(&format!("SLURM_ARRAY_TASK_COUNT={over} is too large")), "{e}");
     }
 
     #[test]
