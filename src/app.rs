@@ -305,10 +305,16 @@ fn bench(cases: usize, device: BenchDevice, adapter: Option<&str>) -> Result<(),
     let opts = SolverOptions::default();
     let mut engines: Vec<Box<dyn Engine>> = Vec::new();
     match device {
-        BenchDevice::Cpu => engines.push(engine::select(DeviceArg::Cpu, None, opts)?.engine),
+        BenchDevice::Cpu => engines.push(engine::select(DeviceArg::Cpu, adapter, opts)?.engine),
         BenchDevice::Auto => engines.push(engine::select(DeviceArg::Auto, adapter, opts)?.engine),
         BenchDevice::Gpu => engines.push(engine::select(DeviceArg::Gpu, adapter, opts)?.engine),
         BenchDevice::All => {
+            if let Some(a) = adapter {
+                return Err(Error::Input(format!(
+                    "--adapter {a:?}: --device all measures the CPU path and every adapter: give --device gpu to \
+                     measure only the adapter named"
+                )));
+            }
             engines.push(engine::select(DeviceArg::Cpu, None, opts)?.engine);
             for a in gpu::context::adapters(&gpu::context::instance()) {
                 let name = a.get_info().name;

@@ -75,7 +75,7 @@ pub enum Command {
         /// Computing path.
         #[arg(long, value_enum, default_value = "auto")]
         device: DeviceArg,
-        /// Use the GPU adapter whose name contains SUBSTRING.
+        /// Use the GPU adapter whose name contains SUBSTRING (not with --device cpu).
         #[arg(long, value_name = "SUBSTRING")]
         adapter: Option<String>,
         /// Number of cases (replaces the campaign's `cases`).
@@ -93,8 +93,13 @@ pub enum Command {
         /// Print nothing but errors.
         #[arg(long)]
         quiet: bool,
-        /// Cases per batch and Parquet row group (results do not depend on it).
-        #[arg(long, value_name = "N", default_value_t = crate::campaign::DEFAULT_BATCH_SIZE)]
+        /// Cases per batch and Parquet row group (results do not depend on it); at least 1.
+        #[arg(
+            long,
+            value_name = "N",
+            default_value_t = crate::campaign::DEFAULT_BATCH_SIZE,
+            value_parser = clap::builder::RangedU64ValueParser::<usize>::new().range(1..)
+        )]
         batch_size: usize,
     },
     /// Merge the output directories of the shards of one campaign into one result, identical to
@@ -122,7 +127,7 @@ pub enum Command {
         /// Computing path: all (CPU and every adapter), cpu, gpu (the best adapter) or auto.
         #[arg(long, value_enum, default_value = "all")]
         device: BenchDevice,
-        /// With --device gpu: the adapter whose name contains SUBSTRING.
+        /// With --device gpu or auto: the adapter whose name contains SUBSTRING.
         #[arg(long, value_name = "SUBSTRING")]
         adapter: Option<String>,
     },

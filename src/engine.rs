@@ -78,13 +78,20 @@ pub struct Selected {
 
 /// Choose the computing path for `--device` and `--adapter` (contract §2): `cpu` the reference
 /// path; `gpu` the best adapter (or the one matching `adapter`), an error if there is none;
-/// `auto` a hardware GPU (or the adapter named), else the CPU path, saying which and why.
+/// `auto` a hardware GPU (or the adapter named), else the CPU path, saying which and why. An
+/// adapter named with `cpu` is bad input: the run would not use what was asked for.
 pub fn select(device: DeviceArg, adapter: Option<&str>, opts: SolverOptions) -> Result<Selected, Error> {
     let described = |e: &GpuEngine| format!("device gpu: {}, f32", e.info().adapter);
     match device {
-        DeviceArg::Cpu => {
-            Ok(Selected { engine: Box::new(CpuEngine { opts }), note: "device cpu: f64 reference path".into() })
-        }
+        DeviceArg::Cpu => match adapter {
+            Some(a) => Err(Error::Input(format!(
+                "--adapter {a:?}: --device cpu runs the CPU reference path, which uses no GPU adapter: drop \
+                 --adapter, or give --device gpu to run on that adapter"
+            ))),
+            None => {
+                Ok(Selected { engine: Box::new(CpuEngine { opts }), note: "device cpu: f64 reference path".into() })
+            }
+        },
         DeviceArg::Gpu => {
             let e = GpuEngine::new(adapter, opts)?;
             Ok(Selected { note: described(&e), engine: Box::new(e) })

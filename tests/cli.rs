@@ -264,6 +264,40 @@ fn case_rk4_matches_adaptive() {
 /// The campaign that the refused options below are given with.
 const CAMPAIGN: &str = "campaigns/naca1154-cd-study.toml";
 
+// Guards `--batch-size 0`, which meant 1 without a word (issue 18): exit 2 naming the option.
+#[test]
+fn batch_size_0_is_refused() {
+    let dir = TempDir::new("batch-size-0");
+    let out = dir.path("out");
+    let args = ["run", CAMPAIGN, "--device", "cpu", "--out", out.to_str().unwrap(), "--batch-size", "0"];
+    assert_bad_input(&args, &["'0'", "--batch-size"], &dir);
+    assert!(dir.entries().is_empty(), "wrote {:?}", dir.entries());
+}
+
+// Guards `--adapter` with the CPU path, which ignored it without a word (issue 18): exit 2 for
+// `run` and `bench` alike, and for `bench --device all`, which measures every adapter.
+#[test]
+fn an_adapter_the_run_would_not_use_is_refused() {
+    let dir = TempDir::new("adapter-cpu");
+    let out = dir.path("out");
+    let out = out.to_str().unwrap();
+    let cases: [(&[&str], &[&str]); 3] = [
+        (
+            &["run", CAMPAIGN, "--device", "cpu", "--adapter", "llvmpipe", "--out", out],
+            &["--adapter \"llvmpipe\"", "--device cpu"],
+        ),
+        (
+            &["bench", "--cases", "10", "--device", "cpu", "--adapter", "llvmpipe"],
+            &["--adapter \"llvmpipe\"", "--device cpu"],
+        ),
+        (&["bench", "--cases", "10", "--adapter", "llvmpipe"], &["--adapter \"llvmpipe\"", "--device all"]),
+    ];
+    for (args, needles) in cases {
+        assert_bad_input(args, needles, &dir);
+        assert!(dir.entries().is_empty(), "{args:?} wrote {:?}", dir.entries());
+    }
+}
+
 // Guards a scheduler's task index of u64::MAX, which wrapped to shard 0/4 (issue 18): exit 2
 // naming the variable and its value, nothing written.
 #[test]
