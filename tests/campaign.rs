@@ -807,6 +807,73 @@ fn cases_file_runs_its_rows() {
     );
 }
 
+/// A Parquet cases file compressed as pyarrow and pandas write them (Snappy by default, or gzip,
+/// LZ4, ZSTD) runs its rows: each written here with the parquet crate, and a Snappy one with
+/// pyarrow itself where it is installed (it skips without, and fails under `CI=true`).
+#[test]
+fn compressed_parquet_cases_files_run() {
+    use arrow_array::{Float64Array, StringArray};
+    use parquet::arrow::ArrowWriter;
+    use parquet::basic::{Compression, GzipLevel, ZstdLevel};
+    use parquet::file::properties::WriterProperties;
+    use std::sync::Arc;
+
+    let dir = TempDir::new("compressed-cases");
+    let campaign = dir.campaign("m.toml", "name = \"m\"\ngear = \"GEAR\"\ncases_file = \"m.parquet\"\n");
+    let schema = Arc::new(arrow_schema::Schema::new(vec![
+        arrow_schema::Field::new("sink_rate", DataType::Utf8, false),
+        arrow_schema::Field::new("strut.discharge_coefficient", DataType::Float64, false),
+    ]));
+    let batch = RecordBatch::try_new(
+        schema.clone(),
+        vec![
+            Arc::new(StringArray::from(vec!["8 ft/s", "2.5 m/s", "9 ft/s"])),
+            Arc::new(Float64Array::from(vec![0.9, 0.8, 0.7])),
+        ],
+    )
+    .unwrap();
+    let expect = |out: &Path, what: &str| {
+        let t = read(&out.join("cases.parquet"));
+        assert_eq!(t.f64s("sink_rate"), [Some(8.0 * 0.3048), Some(2.5), Some(9.0 * 0.3048)], "{what}");
+        assert_eq!(t.f64s("strut.discharge_coefficient"), [Some(0.9), Some(0.8), Some(0.7)], "{what}");
+    };
+    for (name, compression) in [
+        ("snappy", Compression::SNAPPY),
+        ("gzip", Compression::GZIP(GzipLevel::default())),
+        ("lz4", Compression::LZ4_RAW),
+        ("zstd", Compression::ZSTD(ZstdLevel::default())),
+    ] {
+        let props = WriterProperties::builder().set_compression(compression).build();
+        let mut w = ArrowWriter::try_new(File::create(dir.path("m.parquet")).unwrap(), schema.clone(), Some(props))
+            .unwrap_or_else(|e| panic!("{name}: {e}"));
+        w.write(&batch).unwrap();
+        w.close().unwrap();
+        let out = dir.path(&format!("out-{name}"));
+        run(&campaign, &out, &[], &[]);
+        expect(&out, name);
+    }
+
+    let script = "import sys, pyarrow as pa, pyarrow.parquet as pq\n\
+                  pq.write_table(pa.table({'sink_rate': ['8 ft/s', '2.5 m/s', '9 ft/s'], \
+                  'strut.discharge_coefficient': [0.9, 0.8, 0.7]}), sys.argv[1])\n";
+    let written = Command::new("python3").args(["-c", script]).arg(dir.path("m.parquet")).output();
+    match written {
+        Ok(o) if o.status.success() => {
+            let out = dir.path("out-pyarrow");
+            run(&campaign, &out, &[], &[]);
+            expect(&out, "pyarrow");
+        }
+        other => {
+            let why = match other {
+                Ok(o) => String::from_utf8_lossy(&o.stderr).into_owned(),
+                Err(e) => e.to_string(),
+            };
+            assert!(!required(), "CI needs python3 with pyarrow (pip install pyarrow): {why}");
+            eprintln!("skip: the pyarrow-written Snappy file (python3 with pyarrow not found: {why})");
+        }
+    }
+}
+
 /// Whether the interoperability test must run (CI), else it may skip.
 fn required() -> bool {
     std::env::var("CI").is_ok_and(|v| v == "true" || v == "1")
