@@ -1,13 +1,17 @@
 //! The bad-input corpus of `tests/bad_input/` through the real binary (contract §2, exit 2).
 //!
 //! Each malformed gear file goes through `touchdown case`, each campaign (and, through its
-//! `cases_file`, each cases file) through `touchdown run`. Every one must exit 2 with one message
-//! that names the file at fault, the key (or the CSV row, line and column) and the problem, and
-//! must write nothing. The table below says, per file, which key and which problem: a message
-//! that names some other key fails.
+//! `cases_file`, each cases file) through `touchdown run`. Every one must exit 2 within
+//! [`TIMEOUT`] with one message that names the file at fault, the key (or the CSV row, line and
+//! column) and the problem, and must leave its output folder exactly as it was: the folder holds
+//! a file of the user's and an earlier run's result before the run, and the same bytes after it,
+//! with no checkpoint folder. The table below says, per file, which key and which problem: a
+//! message that names some other key fails.
 
+use std::collections::BTreeMap;
 use std::path::{Path, PathBuf};
-use std::process::Command;
+use std::process::{Command, Stdio};
+use std::time::{Duration, Instant};
 
 /// The corpus, laid out as `gears/*.toml`, `campaigns/*.toml` and `cases/*` (the cases files,
 /// each run through the campaign that names it).
@@ -787,6 +791,26 @@ const CASES: &[(&str, &[&str], &str, &str)] = &[
     ),
 ];
 
+/// The longest a refusal may take: more is a hang.
+const TIMEOUT: Duration = Duration::from_secs(60);
+
+/// The most address space a refusing run may map: more is a reader that does not bound what it
+/// reads (it would fill the memory of the machine instead).
+const MEMORY_LIMIT: u64 = 4 << 30;
+
+/// A file of the user's, in the output folder before each run: a refusal leaves it alone.
+const USERS_FILE: (&str, &[u8]) = ("notes.txt", b"the user's own notes\n");
+
+/// An earlier run's finished-looking result in the output folder of each `run`.
+const EARLIER_RUN: [(&str, &[u8]); 3] = [
+    ("cases.parquet", b"PAR1 an earlier run's cases PAR1"),
+    ("statistics.parquet", b"PAR1 an earlier run's statistics PAR1"),
+    ("manifest.json", b"{\"campaign\": \"an earlier run\"}\n"),
+];
+
+/// An earlier history in the output folder of each `case`, the file its `--history` names.
+const EARLIER_HISTORY: (&str, &[u8]) = ("history.csv", b"t_s,ground_force_n\n0,0\n");
+
 /// A fresh temporary directory, removed on drop.
 struct TempDir(PathBuf);
 
@@ -806,21 +830,83 @@ impl Drop for TempDir {
     }
 }
 
-/// Runs `file` of the corpus and checks exit code, message and output; `Err` says what is wrong.
-fn check(file: &str, names: &[&str], key: &str, problem: &str) -> Result<(), String> {
+/// Every file under `dir` (hidden ones too), by path relative to it, with its bytes; folders
+/// with an empty value.
+fn snapshot(dir: &Path) -> BTreeMap<PathBuf, Vec<u8>> {
+    fn walk(root: &Path, dir: &Path, out: &mut BTreeMap<PathBuf, Vec<u8>>) {
+        for e in std::fs::read_dir(dir).unwrap() {
+            let path = e.unwrap().path();
+            let rel = path.strip_prefix(root).unwrap().to_path_buf();
+            if path.is_dir() {
+                out.insert(rel, Vec::new());
+                walk(root, &path, out);
+            } else {
+                out.insert(rel, std::fs::read(&path).unwrap());
+            }
+        }
+    }
+    let mut out = BTreeMap::new();
+    walk(dir, dir, &mut out);
+    out
+}
+
+/// Runs `cmd` with its output in files of `tmp`, in at most [`TIMEOUT`] and [`MEMORY_LIMIT`]:
+/// (exit code, stdout, stderr).
+fn run_bounded(mut cmd: Command, tmp: &Path) -> Result<(Option<i32>, String, String), String> {
+    use std::os::unix::process::CommandExt;
+    let (out_path, err_path) = (tmp.join("stdout"), tmp.join("stderr"));
+    cmd.stdin(Stdio::null())
+        .stdout(std::fs::File::create(&out_path).unwrap())
+        .stderr(std::fs::File::create(&err_path).unwrap());
+    // SAFETY: between fork and exec the closure calls only setrlimit, async-signal-safe.
+    unsafe {
+        cmd.pre_exec(|| {
+            let limit = libc::rlimit { rlim_cur: MEMORY_LIMIT as libc::rlim_t, rlim_max: MEMORY_LIMIT as libc::rlim_t };
+            if libc::setrlimit(libc::RLIMIT_AS, &limit) != 0 {
+                return Err(std::io::Error::last_os_error());
+            }
+            Ok(())
+        });
+    }
+    let mut child = cmd.spawn().map_err(|e| format!("cannot run touchdown: {e}"))?;
+    let started = Instant::now();
+    let status = loop {
+        if let Some(status) = child.try_wait().unwrap() {
+            break status;
+        }
+        if started.elapsed() > TIMEOUT {
+            let _ = child.kill();
+            let _ = child.wait();
+            return Err(format!("did not end within {} s", TIMEOUT.as_secs()));
+        }
+        std::thread::sleep(Duration::from_millis(5));
+    };
+    let read = |p: &Path| String::from_utf8_lossy(&std::fs::read(p).unwrap()).into_owned();
+    Ok((status.code(), read(&out_path), read(&err_path)))
+}
+
+/// Runs `file` of the corpus at `root` and checks exit code, message and output folder; `Err`
+/// says what is wrong.
+fn check_in(root: &Path, file: &str, names: &[&str], key: &str, problem: &str) -> Result<(), String> {
     let tmp = TempDir::new(file);
     let out = tmp.0.join("out");
+    std::fs::create_dir(&out).unwrap();
     let mut cmd = Command::new(env!("CARGO_BIN_EXE_touchdown"));
-    cmd.current_dir(CORPUS);
-    if file.starts_with("gears/") {
-        cmd.args(["case", file, "--history"]).arg(out.join("history.csv"));
+    cmd.current_dir(root);
+    let earlier: &[(&str, &[u8])] = if file.starts_with("gears/") {
+        cmd.args(["case", file, "--history"]).arg(out.join(EARLIER_HISTORY.0));
+        &[EARLIER_HISTORY]
     } else {
         cmd.args(["run", file, "--device", "cpu", "--out"]).arg(&out);
+        &EARLIER_RUN
+    };
+    for (name, bytes) in earlier.iter().chain([&USERS_FILE]) {
+        std::fs::write(out.join(name), bytes).unwrap();
     }
-    let o = cmd.output().map_err(|e| format!("cannot run touchdown: {e}"))?;
-    let err = String::from_utf8_lossy(&o.stderr);
-    if o.status.code() != Some(2) {
-        return Err(format!("exit {:?}, expected 2; stderr: {err}", o.status.code()));
+    let before = snapshot(&out);
+    let (code, stdout, err) = run_bounded(cmd, &tmp.0)?;
+    if code != Some(2) {
+        return Err(format!("exit {code:?}, expected 2; stderr: {err}"));
     }
     if err.lines().count() != 1 || !err.starts_with("touchdown: ") {
         return Err(format!("expected one line \"touchdown: ...\", got: {err}"));
@@ -835,26 +921,53 @@ fn check(file: &str, names: &[&str], key: &str, problem: &str) -> Result<(), Str
             return Err(format!("the key {key:?} should come before the problem {problem:?}: {err}"));
         }
     }
-    if !o.stdout.is_empty() {
-        return Err(format!("stdout is not empty: {}", String::from_utf8_lossy(&o.stdout)));
+    if !stdout.is_empty() {
+        return Err(format!("stdout is not empty: {stdout}"));
     }
-    if out.exists() {
-        let written: Vec<_> = std::fs::read_dir(&out).unwrap().map(|e| e.unwrap().file_name()).collect();
-        if !written.is_empty() {
-            return Err(format!("wrote {written:?}"));
-        }
+    if out.join(".touchdown-work").exists() {
+        return Err("left a checkpoint folder .touchdown-work".into());
+    }
+    let after = snapshot(&out);
+    if after != before {
+        let changed: Vec<_> = before
+            .keys()
+            .chain(after.keys())
+            .filter(|k| before.get(*k) != after.get(*k))
+            .map(|k| k.display().to_string())
+            .collect();
+        return Err(format!("changed the output folder: {changed:?}"));
     }
     Ok(())
 }
 
+/// Checks every case of `cases` at `root` on a few threads; the failures, in table order.
+fn check_all(root: &Path, cases: &[(&str, &[&str], &str, &str)]) -> Vec<String> {
+    let next = std::sync::atomic::AtomicUsize::new(0);
+    let threads = std::thread::available_parallelism().map_or(2, |n| n.get().min(4));
+    let mut failures: Vec<(usize, String)> = std::thread::scope(|s| {
+        let workers: Vec<_> = (0..threads)
+            .map(|_| {
+                s.spawn(|| {
+                    let mut failed = Vec::new();
+                    loop {
+                        let i = next.fetch_add(1, std::sync::atomic::Ordering::Relaxed);
+                        let Some(&(file, names, key, problem)) = cases.get(i) else { return failed };
+                        if let Err(e) = check_in(root, file, names, key, problem) {
+                            failed.push((i, format!("{file}: {e}")));
+                        }
+                    }
+                })
+            })
+            .collect();
+        workers.into_iter().flat_map(|w| w.join().unwrap()).collect()
+    });
+    failures.sort();
+    failures.into_iter().map(|(_, f)| f).collect()
+}
+
 #[test]
 fn every_bad_file_exits_2_naming_the_file_the_key_and_the_problem() {
-    let failures: Vec<String> = CASES
-        .iter()
-        .filter_map(|&(file, names, key, problem)| {
-            check(file, names, key, problem).err().map(|e| format!("{file}: {e}"))
-        })
-        .collect();
+    let failures = check_all(Path::new(CORPUS), CASES);
     assert!(failures.is_empty(), "{} of {} corpus files:\n{}", failures.len(), CASES.len(), failures.join("\n"));
 }
 
