@@ -19,6 +19,7 @@ pub mod error;
 pub mod fatigue;
 pub mod gear;
 pub mod gpu;
+pub mod input;
 pub mod model;
 pub mod output;
 pub mod regulation;

@@ -6,7 +6,8 @@
 //! column) and the problem, and must leave its output folder exactly as it was: the folder holds
 //! a file of the user's and an earlier run's result before the run, and the same bytes after it,
 //! with no checkpoint folder. The table below says, per file, which key and which problem: a
-//! message that names some other key fails.
+//! message that names some other key fails. Inputs that cannot live in git (a named pipe, a
+//! device, a file too large to read) are made in a scratch folder by their own test.
 
 use std::collections::BTreeMap;
 use std::path::{Path, PathBuf};
@@ -543,7 +544,7 @@ const CASES: &[(&str, &[&str], &str, &str)] = &[
         "gears/not_utf8.toml",
         &["gears/not_utf8.toml"],
         "",
-        "cannot read the gear file: stream did not contain valid UTF-8",
+        "cannot read the gear file: is not UTF-8 text (byte 104 is not valid): save it as UTF-8",
     ),
     ("gears/orifice_and_pin.toml", &["gears/orifice_and_pin.toml"], "strut.orifice_area", "give either orifice_area"),
     (
@@ -1002,4 +1003,129 @@ fn the_corpus_is_the_table() {
         let named = format!("cases_file = \"../{f}\"");
         assert!(campaigns.contains(&named), "{f} is run by no campaign of the corpus");
     }
+}
+
+/// Inputs that are not regular files, or are too large to read, are refused by name before a
+/// byte is read: a named pipe (which would block the reader), `/dev/zero` (which never ends),
+/// a folder, and files past the size limits, as the gear file, the campaign file and the cases
+/// file alike.
+#[test]
+fn special_and_oversized_files_are_refused_unread() {
+    use std::os::unix::fs::symlink;
+    let tmp = TempDir::new("special-files");
+    let root = &tmp.0;
+    for dir in ["gears", "campaigns", "cases"] {
+        std::fs::create_dir(root.join(dir)).unwrap();
+    }
+    let fifo = |p: &str| {
+        let c = std::ffi::CString::new(root.join(p).to_str().unwrap()).unwrap();
+        // SAFETY: a valid NUL-terminated path.
+        assert_eq!(unsafe { libc::mkfifo(c.as_ptr(), 0o644) }, 0, "mkfifo {p}");
+    };
+    let sized = |p: &str, len: u64| std::fs::File::create(root.join(p)).unwrap().set_len(len).unwrap();
+    fifo("gears/special_pipe.toml");
+    fifo("campaigns/special_pipe.toml");
+    fifo("cases/special_pipe.csv");
+    symlink("/dev/zero", root.join("gears/special_zero.toml")).unwrap();
+    symlink("/dev/zero", root.join("cases/special_zero.csv")).unwrap();
+    std::fs::create_dir(root.join("gears/special_folder.toml")).unwrap();
+    std::fs::create_dir(root.join("cases/special_folder.parquet")).unwrap();
+    // Sparse: large to the reader, nothing on the disk.
+    sized("gears/special_huge.toml", (4 << 20) + 1);
+    sized("campaigns/special_huge.toml", (4 << 20) + 1);
+    sized("cases/special_huge.csv", (256 << 20) + 1);
+    many_rows_parquet(&root.join("cases/special_many_rows.parquet"));
+    let with_gear = |gear: &str| {
+        format!(
+            "name = \"special\"\ngear = \"../gears/{gear}\"\ncases = 4\nseed = 1\n\n[inputs]\n\
+             sink_rate_mps = {{ dist = \"uniform\", min = 1.0, max = 3.5 }}\n"
+        )
+    };
+    let gear = Path::new(env!("CARGO_MANIFEST_DIR")).join("campaigns/gears/naca1154.toml");
+    let with_cases =
+        |file: &str| format!("name = \"special\"\ngear = \"{}\"\ncases_file = \"../cases/{file}\"\n", gear.display());
+    let campaigns = [
+        ("campaigns/special_gear_pipe.toml", with_gear("special_pipe.toml")),
+        ("campaigns/special_gear_zero.toml", with_gear("special_zero.toml")),
+        ("campaigns/special_gear_folder.toml", with_gear("special_folder.toml")),
+        ("campaigns/special_gear_huge.toml", with_gear("special_huge.toml")),
+        ("campaigns/special_cases_pipe.toml", with_cases("special_pipe.csv")),
+        ("campaigns/special_cases_zero.toml", with_cases("special_zero.csv")),
+        ("campaigns/special_cases_folder.toml", with_cases("special_folder.parquet")),
+        ("campaigns/special_cases_huge.toml", with_cases("special_huge.csv")),
+        ("campaigns/special_cases_many_rows.toml", with_cases("special_many_rows.parquet")),
+    ];
+    for (name, text) in &campaigns {
+        std::fs::write(root.join(name), text).unwrap();
+    }
+    let pipe = "is a named pipe (FIFO), not a regular file";
+    let zero = "is a character device, not a regular file";
+    let folder = "is a directory, not a regular file";
+    let cases: &[(&str, &[&str], &str, &str)] = &[
+        ("gears/special_pipe.toml", &["gears/special_pipe.toml"], "", pipe),
+        ("gears/special_zero.toml", &["gears/special_zero.toml"], "", zero),
+        ("gears/special_folder.toml", &["gears/special_folder.toml"], "", folder),
+        ("gears/special_huge.toml", &["gears/special_huge.toml"], "", "larger than the 4 MiB that a gear file may be"),
+        ("campaigns/special_pipe.toml", &["campaigns/special_pipe.toml"], "", pipe),
+        (
+            "campaigns/special_huge.toml",
+            &["campaigns/special_huge.toml"],
+            "",
+            "larger than the 4 MiB that a campaign file may be",
+        ),
+        (
+            "campaigns/special_gear_pipe.toml",
+            &["campaigns/special_gear_pipe.toml", "gears/special_pipe.toml"],
+            "gear",
+            pipe,
+        ),
+        (
+            "campaigns/special_gear_zero.toml",
+            &["campaigns/special_gear_zero.toml", "gears/special_zero.toml"],
+            "gear",
+            zero,
+        ),
+        (
+            "campaigns/special_gear_folder.toml",
+            &["campaigns/special_gear_folder.toml", "gears/special_folder.toml"],
+            "gear",
+            folder,
+        ),
+        (
+            "campaigns/special_gear_huge.toml",
+            &["campaigns/special_gear_huge.toml", "gears/special_huge.toml"],
+            "gear",
+            "larger than the 4 MiB that a gear file may be",
+        ),
+        ("campaigns/special_cases_pipe.toml", &["cases/special_pipe.csv"], "", pipe),
+        ("campaigns/special_cases_zero.toml", &["cases/special_zero.csv"], "", zero),
+        ("campaigns/special_cases_folder.toml", &["cases/special_folder.parquet"], "", folder),
+        (
+            "campaigns/special_cases_huge.toml",
+            &["cases/special_huge.csv"],
+            "",
+            "larger than the 256 MiB that a cases file may be",
+        ),
+        (
+            "campaigns/special_cases_many_rows.toml",
+            &["cases/special_many_rows.parquet"],
+            "",
+            "has more than 16777216 cells (16777217 rows or more of 1 columns)",
+        ),
+    ];
+    let failures = check_all(root, cases);
+    assert!(failures.is_empty(), "{} of {} special files:\n{}", failures.len(), cases.len(), failures.join("\n"));
+}
+
+/// A Parquet cases file of 2^24 + 1 rows, one past the cells a cases file may hold: a Boolean
+/// column, a few kB on disk.
+fn many_rows_parquet(path: &Path) {
+    use arrow_array::{BooleanArray, RecordBatch};
+    use std::sync::Arc;
+    let column = Arc::new(BooleanArray::from(vec![true; (1 << 24) + 1]));
+    let batch = RecordBatch::try_from_iter([("sink_rate_mps", column as arrow_array::ArrayRef)]).unwrap();
+    let mut w =
+        parquet::arrow::ArrowWriter::try_new(std::fs::File::create(path).unwrap(), batch.schema(), None).unwrap();
+    w.write(&batch).unwrap();
+    w.close().unwrap();
 }

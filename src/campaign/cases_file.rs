@@ -3,9 +3,10 @@
 //! One row per case, one column per input key (the header names it as `[inputs]` would). An
 //! optional `case_id` column must count 0, 1, 2, ... Cells follow the gear-file unit rules: a
 //! bare quantity name takes a value with a unit (`"34.0e3 lb"`; a Utf8 column in Parquet), an
-//! SI-suffixed key or a plain-number key takes a number. The table is read whole, once.
+//! SI-suffixed key or a plain-number key takes a number. The table is read whole, once, through
+//! `input::read` (a regular file of at most 256 MiB), and holds at most [`MAX_CELLS`] cells, so
+//! that no cases file can exhaust the memory.
 
-use std::fs::File;
 use std::path::Path;
 
 use arrow_array::cast::AsArray;
@@ -15,7 +16,13 @@ use arrow_schema::DataType;
 use parquet::arrow::arrow_reader::ParquetRecordBatchReaderBuilder;
 
 use super::error::CampaignError;
+use super::plan::sha256_hex;
 use crate::gear::{Dimension, parse_quantity};
+use crate::input::{self, InputKind};
+
+/// The most cells (rows x columns) a cases file may hold: a million cases of 16 inputs. A cell
+/// is held as read until its column is checked, a few tens of bytes each.
+pub const MAX_CELLS: u64 = 1 << 24;
 
 /// A cell as read: a number, or text (a value with a unit).
 enum Cell {
@@ -32,6 +39,8 @@ pub struct CasesTable {
     pub rows: usize,
     /// Where each row is in the file, for messages.
     pub places: RowPlaces,
+    /// SHA-256 of the bytes read, lower-case hex.
+    pub sha256: String,
 }
 
 /// Where the rows of a cases file are, for messages: "row 1 (line 3)" in a CSV file, whose
@@ -65,11 +74,23 @@ impl CasesTable {
     pub fn read(path: &Path) -> Result<CasesTable, CampaignError> {
         let bad = |problem: String| CampaignError::CasesFile { path: path.to_path_buf(), problem };
         let ext = path.extension().and_then(|e| e.to_str()).map(str::to_ascii_lowercase);
-        let table = match ext.as_deref() {
-            Some("csv") => read_csv(path).map_err(bad)?,
-            Some("parquet") => read_parquet(path).map_err(bad)?,
+        let parse = match ext.as_deref() {
+            Some("csv") => read_csv,
+            Some("parquet") => read_parquet,
             _ => return Err(bad("unknown format: give a .csv or .parquet file".into())),
         };
+        let bytes = input::read(path, InputKind::CasesFile).map_err(|e| {
+            let fix = if e.kind() == std::io::ErrorKind::NotFound {
+                "; give its path relative to the campaign file"
+            } else {
+                ""
+            };
+            bad(format!("cannot read the cases file: {e}{fix}"))
+        })?;
+        let sha256 = sha256_hex(&bytes);
+        let (names, columns, places) = parse(bytes).map_err(bad)?;
+        let rows = columns.first().map_or(0, Vec::len);
+        let table = CasesTable { names, columns, rows, places, sha256 };
         if table.rows == 0 {
             return Err(bad("has no rows: give one row per case".into()));
         }
@@ -129,28 +150,39 @@ impl CasesTable {
     }
 }
 
-fn read_csv(path: &Path) -> Result<CasesTable, String> {
-    let mut reader = csv::ReaderBuilder::new().trim(csv::Trim::All).from_path(path).map_err(csv_problem)?;
+/// The error of a table with more than [`MAX_CELLS`] cells.
+fn too_many_cells(rows: u64, columns: usize) -> String {
+    format!(
+        "has more than {MAX_CELLS} cells ({rows} rows or more of {columns} columns): split it into several \
+         campaigns, or sample the inputs with [inputs]"
+    )
+}
+
+/// A cases file as read: header names, columns of cells, where the rows are.
+type Parsed = (Vec<String>, Vec<Vec<Cell>>, RowPlaces);
+
+fn read_csv(bytes: Vec<u8>) -> Result<Parsed, String> {
+    let mut reader = csv::ReaderBuilder::new().trim(csv::Trim::All).from_reader(bytes.as_slice());
     let names: Vec<String> = reader.headers().map_err(csv_problem)?.iter().map(str::to_string).collect();
     let mut columns: Vec<Vec<Cell>> = names.iter().map(|_| Vec::new()).collect();
     let mut lines = Vec::new();
+    let width = names.len().max(1) as u64;
     for record in reader.records() {
         let record = record.map_err(csv_problem)?;
+        if (lines.len() as u64 + 1) * width > MAX_CELLS {
+            return Err(too_many_cells(lines.len() as u64 + 1, names.len()));
+        }
         lines.push(record.position().map_or(0, csv::Position::line));
         for (col, cell) in record.iter().enumerate() {
             columns[col].push(Cell::Text(cell.to_string()));
         }
     }
-    let rows = columns.first().map_or(0, Vec::len);
-    Ok(CasesTable { names, columns, rows, places: RowPlaces { csv_lines: Some(lines) } })
+    Ok((names, columns, RowPlaces { csv_lines: Some(lines) }))
 }
 
 /// A CSV reading error, with its line and what to do.
 fn csv_problem(e: csv::Error) -> String {
     match e.kind() {
-        csv::ErrorKind::Io(io) => {
-            format!("cannot read the cases file: {io}; give its path relative to the campaign file")
-        }
         csv::ErrorKind::UnequalLengths { pos, expected_len, len } => format!(
             "line {}: has {len} cells but the header has {expected_len} columns: give one cell per column",
             pos.as_ref().map_or(0, csv::Position::line)
@@ -163,26 +195,52 @@ fn csv_problem(e: csv::Error) -> String {
     }
 }
 
-fn read_parquet(path: &Path) -> Result<CasesTable, String> {
-    let file = File::open(path)
-        .map_err(|e| format!("cannot read the cases file: {e}; give its path relative to the campaign file"))?;
-    let builder = ParquetRecordBatchReaderBuilder::try_new(file).map_err(|e| e.to_string())?;
+fn read_parquet(bytes: Vec<u8>) -> Result<Parsed, String> {
+    let builder = ParquetRecordBatchReaderBuilder::try_new(bytes::Bytes::from(bytes)).map_err(|e| e.to_string())?;
     let names: Vec<String> = builder.schema().fields().iter().map(|f| f.name().clone()).collect();
+    // Compressed pages may decode to far more than the file: bound what the footer declares
+    // before decoding, and what is decoded as it comes (the footer may lie).
+    let meta = builder.metadata();
+    let width = names.len().max(1) as u64;
+    let rows = u64::try_from(meta.file_metadata().num_rows()).unwrap_or(u64::MAX);
+    if rows.saturating_mul(width) > MAX_CELLS {
+        return Err(too_many_cells(rows, names.len()));
+    }
+    let limit = InputKind::CasesFile.max_bytes();
+    let too_large = || format!("decodes to more than {} MiB: split it into several campaigns", limit >> 20);
+    let declared: i64 = meta.row_groups().iter().map(|g| g.total_byte_size().max(0)).fold(0, i64::saturating_add);
+    if declared as u64 > limit {
+        return Err(too_large());
+    }
     let mut columns: Vec<Vec<Cell>> = names.iter().map(|_| Vec::new()).collect();
+    let (mut read_rows, mut text_bytes) = (0u64, 0u64);
     for batch in builder.build().map_err(|e| e.to_string())? {
         let batch = batch.map_err(|e| e.to_string())?;
+        read_rows += batch.num_rows() as u64;
+        if read_rows * width > MAX_CELLS {
+            return Err(too_many_cells(read_rows, names.len()));
+        }
         for (col, array) in batch.columns().iter().enumerate() {
-            push_cells(&mut columns[col], array)
+            text_bytes += push_cells(&mut columns[col], array)
                 .map_err(|t| format!("column \"{}\": unsupported type {t}", names[col]))?;
         }
+        if text_bytes > limit {
+            return Err(too_large());
+        }
     }
-    let rows = columns.first().map_or(0, Vec::len);
-    Ok(CasesTable { names, columns, rows, places: RowPlaces { csv_lines: None } })
+    Ok((names, columns, RowPlaces { csv_lines: None }))
 }
 
-/// Appends the cells of one Parquet column chunk; a null is an error later (as NaN).
-fn push_cells(out: &mut Vec<Cell>, a: &ArrayRef) -> Result<(), DataType> {
+/// Appends the cells of one Parquet column chunk, and says how many bytes of text they hold; a
+/// null is an error later (as NaN).
+fn push_cells(out: &mut Vec<Cell>, a: &ArrayRef) -> Result<u64, DataType> {
     let num = |v: Option<f64>| Cell::Number(v.unwrap_or(f64::NAN));
+    let mut text_bytes = 0u64;
+    let mut text = |v: Option<&str>| {
+        let t = v.unwrap_or("");
+        text_bytes += t.len() as u64;
+        Cell::Text(t.to_string())
+    };
     match a.data_type() {
         DataType::Float64 => out.extend(a.as_primitive::<Float64Type>().iter().map(num)),
         DataType::Float32 => out.extend(a.as_primitive::<Float32Type>().iter().map(|v| num(v.map(f64::from)))),
@@ -191,9 +249,9 @@ fn push_cells(out: &mut Vec<Cell>, a: &ArrayRef) -> Result<(), DataType> {
         DataType::UInt64 => {
             out.extend(a.as_primitive::<arrow_array::types::UInt64Type>().iter().map(|v| num(v.map(|x| x as f64))))
         }
-        DataType::Utf8 => out.extend(a.as_string::<i32>().iter().map(|v| Cell::Text(v.unwrap_or("").to_string()))),
-        DataType::LargeUtf8 => out.extend(a.as_string::<i64>().iter().map(|v| Cell::Text(v.unwrap_or("").to_string()))),
+        DataType::Utf8 => out.extend(a.as_string::<i32>().iter().map(&mut text)),
+        DataType::LargeUtf8 => out.extend(a.as_string::<i64>().iter().map(&mut text)),
         t => return Err(t.clone()),
     }
-    Ok(())
+    Ok(text_bytes)
 }

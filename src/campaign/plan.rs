@@ -24,7 +24,8 @@ use super::regulation::read_regulation;
 use super::sampling::{Sampler, Sampling};
 use super::spec::{CampaignSpec, KEYS};
 use crate::engine::CaseInput;
-use crate::gear::{GearTemplate, Setter};
+use crate::gear::{GearError, GearTemplate, Setter};
+use crate::input::{self, InputKind};
 use crate::output::compliance::{CaseValue, Criteria};
 use crate::regulation::Regulation;
 
@@ -103,12 +104,10 @@ pub struct Campaign {
 impl Campaign {
     /// Reads and checks the campaign file at `path` with the command-line `overrides`.
     pub fn load(path: &Path, overrides: Overrides) -> Result<Campaign, CampaignError> {
-        let bytes = std::fs::read(path).map_err(|source| CampaignError::Io { path: path.to_path_buf(), source })?;
-        let text = String::from_utf8(bytes.clone()).map_err(|_| CampaignError::Bad {
-            path: path.to_path_buf(),
-            key: String::new(),
-            problem: "is not UTF-8 text: save the campaign file as UTF-8".into(),
-        })?;
+        let io = |source| CampaignError::Io { path: path.to_path_buf(), source };
+        let bytes = input::read(path, InputKind::Campaign).map_err(io)?;
+        let campaign_sha256 = sha256_hex(&bytes);
+        let text = input::text(bytes).map_err(io)?;
         let spec = read_spec(&text, path)?;
         let bad =
             |key: &str, problem: String| CampaignError::Bad { path: path.to_path_buf(), key: key.into(), problem };
@@ -124,20 +123,24 @@ impl Campaign {
         }
         let dir = path.parent().unwrap_or(Path::new("."));
         let gear_path = dir.join(&spec.gear);
-        let gear_bytes = std::fs::read(&gear_path).map_err(|e| {
-            bad(
-                "gear",
-                format!(
-                    "cannot read the gear file {}: {e}; give its path relative to the campaign file",
-                    gear_path.display()
-                ),
-            )
+        let gear_bytes = input::read(&gear_path, InputKind::Gear).map_err(|e| {
+            let fix = if e.kind() == std::io::ErrorKind::NotFound {
+                "; give its path relative to the campaign file"
+            } else {
+                ""
+            };
+            bad("gear", format!("cannot read the gear file {}: {e}{fix}", gear_path.display()))
         })?;
-        let template = GearTemplate::load(&gear_path).map_err(|source| CampaignError::Gear {
-            path: path.to_path_buf(),
-            key: "gear".into(),
-            source: Box::new(source),
-        })?;
+        // The digest is of the very bytes read, so that the manifest names what ran.
+        let gear_sha256 = sha256_hex(&gear_bytes);
+        let template = input::text(gear_bytes)
+            .map_err(|source| GearError::Io { path: gear_path.clone(), source })
+            .and_then(|text| GearTemplate::parse(&text, &gear_path))
+            .map_err(|source| CampaignError::Gear {
+                path: path.to_path_buf(),
+                key: "gear".into(),
+                source: Box::new(source),
+            })?;
 
         let sampling = match spec.sampling.as_deref() {
             None | Some("monte_carlo") => Sampling::MonteCarlo,
@@ -204,7 +207,7 @@ impl Campaign {
             }
             (None, Some(file)) => {
                 let file_path = dir.join(file);
-                let (setters, inputs, columns, places) = read_cases_file(path, &file_path, &template)?;
+                let (setters, inputs, columns, places, sha) = read_cases_file(path, &file_path, &template)?;
                 let rows = columns.first().map_or(0, Vec::len) as u64;
                 if let Some(n) = spec.cases.filter(|&n| n != rows) {
                     return Err(bad(
@@ -222,9 +225,8 @@ impl Campaign {
                     Some(n) => n,
                     None => rows,
                 };
-                let sha = std::fs::read(&file_path).map(|b| sha256_hex(&b)).ok();
                 let seed = overrides.seed.or(spec.seed).unwrap_or(0);
-                (setters, inputs, cases, seed, Source::Table { path: file_path, places, columns }, sha)
+                (setters, inputs, cases, seed, Source::Table { path: file_path, places, columns }, Some(sha))
             }
         };
 
@@ -259,8 +261,8 @@ impl Campaign {
             description: spec.description,
             path: path.to_path_buf(),
             gear_path,
-            campaign_sha256: sha256_hex(&bytes),
-            gear_sha256: sha256_hex(&gear_bytes),
+            campaign_sha256,
+            gear_sha256,
             cases_file_sha256,
             campaign_toml,
             cases,
@@ -560,8 +562,8 @@ fn setter(
     Ok(s)
 }
 
-/// The setters, inputs and value columns of a cases file, and where its rows are.
-type CasesColumns = (Vec<Setter>, Vec<Input>, Vec<Vec<f64>>, RowPlaces);
+/// The setters, inputs and value columns of a cases file, where its rows are, and its SHA-256.
+type CasesColumns = (Vec<Setter>, Vec<Input>, Vec<Vec<f64>>, RowPlaces, String);
 
 /// Setters, inputs and value columns of a cases file, in sorted key order.
 fn read_cases_file(path: &Path, file_path: &Path, template: &GearTemplate) -> Result<CasesColumns, CampaignError> {
@@ -602,7 +604,7 @@ fn read_cases_file(path: &Path, file_path: &Path, template: &GearTemplate) -> Re
             problem: "has no input columns: give one column per input key, such as sink_rate_mps".into(),
         });
     }
-    Ok((setters, inputs, columns, table.places))
+    Ok((setters, inputs, columns, table.places, table.sha256))
 }
 
 /// SHA-256 of `bytes`, lower-case hex.

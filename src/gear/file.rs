@@ -15,6 +15,7 @@ use super::reader::{Bound, Section, sig4};
 use super::schema;
 use super::strut::read_strut;
 use super::tire::read_tire;
+use crate::input::InputKind;
 use crate::model::ground::GroundParams;
 use crate::model::params::{ForeAft, GearParams, LandingConditions, MassParams, WingMode};
 
@@ -96,7 +97,9 @@ pub struct GearFile {
 /// Reads the gear file at `path` and applies `overrides` (KEY, VALUE pairs, see
 /// `split_assignment`). A missing or unreadable file is an error naming the path.
 pub fn load_gear(path: &Path, overrides: &[(String, String)]) -> Result<GearFile, GearError> {
-    let text = std::fs::read_to_string(path).map_err(|source| GearError::Io { path: path.to_path_buf(), source })?;
+    let text = crate::input::read(path, InputKind::Gear)
+        .and_then(crate::input::text)
+        .map_err(|source| GearError::Io { path: path.to_path_buf(), source })?;
     parse_gear(&text, path, overrides)
 }
 

@@ -23,6 +23,7 @@ use super::overrides::apply_values;
 use super::reader::Section;
 use super::schema::{self, Form, Kind};
 use super::strut::{default_end_stop_damping, default_end_stop_stiffness};
+use crate::input::InputKind;
 use crate::model::params::{GearParams, LandingConditions, OrificeTable};
 
 /// Landing conditions where neither the gear file nor the campaign gives them: level lift,
@@ -208,8 +209,9 @@ pub struct GearTemplate {
 impl GearTemplate {
     /// Reads the gear file at `path`.
     pub fn load(path: &Path) -> Result<Self, GearError> {
-        let text =
-            std::fs::read_to_string(path).map_err(|source| GearError::Io { path: path.to_path_buf(), source })?;
+        let text = crate::input::read(path, InputKind::Gear)
+            .and_then(crate::input::text)
+            .map_err(|source| GearError::Io { path: path.to_path_buf(), source })?;
         Self::parse(&text, path)
     }
 
