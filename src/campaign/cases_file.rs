@@ -91,8 +91,19 @@ impl CasesTable {
         let (names, columns, places) = parse(bytes).map_err(bad)?;
         let rows = columns.first().map_or(0, Vec::len);
         let table = CasesTable { names, columns, rows, places, sha256 };
+        if table.names.is_empty() {
+            return Err(bad(
+                "has no columns: give a header of input keys, such as sink_rate_mps, and a row per case".into()
+            ));
+        }
         if table.rows == 0 {
             return Err(bad("has no rows: give one row per case".into()));
+        }
+        for (j, name) in table.names.iter().enumerate() {
+            if let Some(i) = table.names[..j].iter().position(|n| n == name) {
+                let (i, j) = (i + 1, j + 1);
+                return Err(bad(format!("columns {i} and {j} of the header are both \"{name}\": keep one of them")));
+            }
         }
         Ok(table)
     }
@@ -112,7 +123,7 @@ impl CasesTable {
                 (false, Cell::Number(x)) if x.is_finite() => Ok(*x),
                 (false, Cell::Text(t)) => match t.trim().parse::<f64>() {
                     Ok(x) if x.is_finite() => Ok(x),
-                    _ => Err(bad(row, format!("expected a plain finite number, got \"{t}\""))),
+                    _ => Err(bad(row, format!("expected a plain finite number, got \"{}\"", t.escape_debug()))),
                 },
                 (true, Cell::Text(t)) => {
                     parse_quantity(t, d).map_err(|e| bad(row, e.describe(Some(&format!("{name}{}", d.si_suffix())))))
@@ -164,6 +175,14 @@ type Parsed = (Vec<String>, Vec<Vec<Cell>>, RowPlaces);
 fn read_csv(bytes: Vec<u8>) -> Result<Parsed, String> {
     let mut reader = csv::ReaderBuilder::new().trim(csv::Trim::All).from_reader(bytes.as_slice());
     let names: Vec<String> = reader.headers().map_err(csv_problem)?.iter().map(str::to_string).collect();
+    if let [only] = names.as_slice() {
+        if let Some(sep) = [';', '\t'].into_iter().find(|&c| only.contains(c)) {
+            return Err(format!(
+                "line 1: the header is one column, {:?}, with {sep:?} between keys: separate the cells with commas",
+                only
+            ));
+        }
+    }
     let mut columns: Vec<Vec<Cell>> = names.iter().map(|_| Vec::new()).collect();
     let mut lines = Vec::new();
     let width = names.len().max(1) as u64;
@@ -196,7 +215,8 @@ fn csv_problem(e: csv::Error) -> String {
 }
 
 fn read_parquet(bytes: Vec<u8>) -> Result<Parsed, String> {
-    let builder = ParquetRecordBatchReaderBuilder::try_new(bytes::Bytes::from(bytes)).map_err(|e| e.to_string())?;
+    let builder = ParquetRecordBatchReaderBuilder::try_new(bytes::Bytes::from(bytes))
+        .map_err(|e| format!("is not a readable Parquet file: {e}"))?;
     let names: Vec<String> = builder.schema().fields().iter().map(|f| f.name().clone()).collect();
     // Compressed pages may decode to far more than the file: bound what the footer declares
     // before decoding, and what is decoded as it comes (the footer may lie).
@@ -221,8 +241,13 @@ fn read_parquet(bytes: Vec<u8>) -> Result<Parsed, String> {
             return Err(too_many_cells(read_rows, names.len()));
         }
         for (col, array) in batch.columns().iter().enumerate() {
-            text_bytes += push_cells(&mut columns[col], array)
-                .map_err(|t| format!("column \"{}\": unsupported type {t}", names[col]))?;
+            text_bytes += push_cells(&mut columns[col], array).map_err(|t| {
+                format!(
+                    "column \"{}\": unsupported type {t}: give Float64, Float32, Int64, Int32 or UInt64 numbers, \
+                         or Utf8 text (a value with a unit)",
+                    names[col]
+                )
+            })?;
         }
         if text_bytes > limit {
             return Err(too_large());

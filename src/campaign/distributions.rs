@@ -691,9 +691,11 @@ pub(crate) fn show(v: &Value) -> String {
     match v {
         Value::String(s) => format!("\"{s}\""),
         Value::Integer(i) => i.to_string(),
-        Value::Float(x) => x.to_string(),
+        // `{:?}` keeps a float a float (1000.0 where cases wants 1000) and short (1e300).
+        Value::Float(x) => format!("{x:?}"),
         Value::Boolean(b) => b.to_string(),
         Value::Datetime(d) => d.to_string(),
+        Value::Array(a) if a.is_empty() => "an empty array".to_string(),
         Value::Array(_) => "an array".to_string(),
         Value::Table(_) => "a table".to_string(),
     }

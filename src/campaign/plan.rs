@@ -24,7 +24,7 @@ use super::regulation::read_regulation;
 use super::sampling::{Sampler, Sampling};
 use super::spec::{CampaignSpec, KEYS};
 use crate::engine::CaseInput;
-use crate::gear::{GearError, GearTemplate, Setter};
+use crate::gear::{GearError, GearTemplate, Setter, toml_problem};
 use crate::input::{self, InputKind};
 use crate::output::compliance::{CaseValue, Criteria};
 use crate::regulation::Regulation;
@@ -122,6 +122,11 @@ impl Campaign {
             ));
         }
         let dir = path.parent().unwrap_or(Path::new("."));
+        for (key, value) in [("gear", Some(&spec.gear)), ("cases_file", spec.cases_file.as_ref())] {
+            if value.is_some_and(|v| v.trim().is_empty()) {
+                return Err(bad(key, "is empty: give the file's path, relative to the campaign file".into()));
+            }
+        }
         let gear_path = dir.join(&spec.gear);
         let gear_bytes = input::read(&gear_path, InputKind::Gear).map_err(|e| {
             let fix = if e.kind() == std::io::ErrorKind::NotFound {
@@ -212,7 +217,11 @@ impl Campaign {
                 if let Some(n) = spec.cases.filter(|&n| n != rows) {
                     return Err(bad(
                         "cases",
-                        format!("is {n} but {} has {rows} rows: remove cases or make them agree", file_path.display()),
+                        format!(
+                            "is {n} but {} has {rows} row{}: remove cases or make them agree",
+                            file_path.display(),
+                            if rows == 1 { "" } else { "s" }
+                        ),
                     ));
                 }
                 let cases = match overrides.cases {
@@ -462,7 +471,7 @@ fn read_spec(text: &str, path: &Path) -> Result<CampaignSpec, CampaignError> {
             path: path.to_path_buf(),
             line: before.matches('\n').count() + 1,
             column: before.rsplit('\n').next().map_or(0, |l| l.chars().count()) + 1,
-            message: e.message().trim().replace('\n', "; "),
+            message: toml_problem(&e, text),
         }
     };
     let table: toml::Table = text.parse().map_err(syntax)?;
@@ -547,6 +556,10 @@ fn setter(
     seen: &mut HashMap<String, String>,
 ) -> Result<Setter, CampaignError> {
     let input_key = format!("inputs.\"{key}\"");
+    if key.is_empty() {
+        let problem = "is an empty key: name the input by a gear key or landing condition, such as sink_rate_mps";
+        return Err(CampaignError::Bad { path: path.to_path_buf(), key: input_key, problem: problem.into() });
+    }
     let s = template.setter(key).map_err(|source| CampaignError::Gear {
         path: path.to_path_buf(),
         key: input_key.clone(),

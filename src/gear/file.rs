@@ -192,8 +192,22 @@ fn syntax_error(text: &str, path: &Path, e: &toml::de::Error) -> GearError {
     let before = &text[..offset];
     let line = before.matches('\n').count() + 1;
     let column = before.rsplit('\n').next().map_or(0, |l| l.chars().count()) + 1;
+    GearError::Syntax { path: path.to_path_buf(), line, column, message: toml_problem(e, text) }
+}
+
+/// What the TOML parser says of `e` in `text`, on one line, with the key that a "duplicate key"
+/// repeats, and an integer past TOML's 64 bits in words (the parser names it in the terms of its
+/// own types, "as i128" or "u64 value was too large").
+pub(crate) fn toml_problem(e: &toml::de::Error, text: &str) -> String {
     let message = e.message().trim().replace('\n', "; ");
-    GearError::Syntax { path: path.to_path_buf(), line, column, message }
+    if message.contains("as i128") || message.contains("u64 value was too large") {
+        return format!("integer out of range: TOML integers lie between {} and {}", i64::MIN, i64::MAX);
+    }
+    let key = e.span().and_then(|s| text.get(s)).map(str::trim).filter(|k| !k.is_empty() && !k.contains('\n'));
+    match key {
+        Some(key) if message == "duplicate key" => format!("duplicate key `{key}`: give each key once"),
+        _ => message,
+    }
 }
 
 fn read_mass(sec: &Section) -> Result<MassParams, GearError> {
@@ -267,7 +281,7 @@ fn read_design(sec: &Section) -> Result<DesignSpec, GearError> {
         Some("ground") => LoadFactorKind::Ground,
         Some(other) => {
             return Err(sec.bad(
-                "load_factor",
+                sec.key("load_factor"),
                 format!("\"{other}\" is not a load factor: write \"inertia\" (n_ground + L, the default) or \"ground\" (F_v / W)"),
             ));
         }

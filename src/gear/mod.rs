@@ -27,6 +27,7 @@ mod tests;
 
 pub use dimension::Dimension;
 pub use error::{GearError, QuantityError};
+pub(crate) use file::toml_problem;
 pub use file::{DesignSpec, GearFile, LandingSpec, LoadFactorKind, load_gear, parse_gear};
 pub use ground::{PSD_REFERENCE_CYCLES_PER_M, draw_phases};
 pub use overrides::split_assignment;

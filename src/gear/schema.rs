@@ -263,14 +263,14 @@ pub(crate) fn join(prefix: &str, key: &str) -> String {
     if prefix.is_empty() { key.to_string() } else { format!("{prefix}.{key}") }
 }
 
-/// Every key of the file with its dotted path, through sub-tables (not into arrays of tables).
+/// Every key of the file that holds a value, with its dotted path, through sub-tables (not into
+/// arrays of tables). Tables are left out: no value is written in place of one.
 fn all_keys(fields: &[Field], prefix: &str, out: &mut Vec<String>) {
     for field in fields {
-        for (k, _) in field.forms() {
-            out.push(join(prefix, &k));
-        }
-        if let Kind::Table(sub) = field.kind {
-            all_keys(sub, &join(prefix, field.name), out);
+        match field.kind {
+            Kind::Table(sub) => all_keys(sub, &join(prefix, field.name), out),
+            Tables(_) => {}
+            _ => out.extend(field.forms().into_iter().map(|(k, _)| join(prefix, &k))),
         }
     }
 }
@@ -286,10 +286,15 @@ fn closest<'a>(candidates: impl Iterator<Item = &'a str>, s: &str) -> Option<&'a
 
 /// A hint for the unknown key `leaf` in the table at `prefix` with `fields`.
 pub(crate) fn hint_in_table(fields: &[Field], prefix: &str, leaf: &str) -> Option<String> {
+    let forms: Vec<String> = fields.iter().flat_map(|f| f.forms().into_iter().map(|(k, _)| k)).collect();
     // a quantity with an SI suffix that does not exist: orifice_area_in2
     for field in fields {
         if let Quantity(d) | Quantities(d) = field.kind {
             if leaf.starts_with(&format!("{}_", field.name)) {
+                // unless it is another key cut short: air_pressure_ref
+                if let Some(c) = forms.iter().find(|k| k.starts_with(leaf)) {
+                    return Some(format!("\"{c}\""));
+                }
                 return Some(format!(
                     "{} (a number in {}) or {} = \"{}\" (a string with a unit)",
                     field.si_key(),
@@ -300,7 +305,6 @@ pub(crate) fn hint_in_table(fields: &[Field], prefix: &str, leaf: &str) -> Optio
             }
         }
     }
-    let forms: Vec<String> = fields.iter().flat_map(|f| f.forms().into_iter().map(|(k, _)| k)).collect();
     if let Some(c) = closest(forms.iter().map(String::as_str), leaf) {
         return Some(format!("\"{c}\""));
     }

@@ -292,6 +292,16 @@ impl GearTemplate {
                     .map(|(p, w)| if *p == "#" { w.as_str() } else { p })
                     .collect::<Vec<_>>()
                     .join(".");
+                // An entry that the file's array lacks is refused here, by its key, rather than as
+                // an invalid gear in every case.
+                if place.contains(&"#") {
+                    let probe = [(written.join("."), Value::Float(0.0))];
+                    if let Err(GearError::BadValue { problem, .. }) =
+                        apply_values(&mut self.table.clone(), &probe, path)
+                    {
+                        return Err(bad(problem));
+                    }
+                }
                 return Ok(Setter {
                     key: key.to_string(),
                     dimension,
