@@ -1,13 +1,18 @@
 //! The bad-input corpus of `tests/bad_input/` through the real binary (docs/reference.md, exit 2).
 //!
 //! Each malformed gear file goes through `touchdown case`, each campaign (and, through its
-//! `cases_file`, each cases file) through `touchdown run`. Every one must exit 2 with one message
-//! that names the file at fault, the key (or the CSV row, line and column) and the problem, and
-//! must write nothing. The table below says, per file, which key and which problem: a message
-//! that names some other key fails.
+//! `cases_file`, each cases file) through `touchdown run`. Every one must exit 2 within
+//! [`TIMEOUT`] with one message that names the file at fault, the key (or the CSV row, line and
+//! column) and the problem, and must leave its output folder exactly as it was: the folder holds
+//! a file of the user's and an earlier run's result before the run, and the same bytes after it,
+//! with no checkpoint folder. The table below says, per file, which key and which problem: a
+//! message that names some other key fails. Inputs that cannot live in git (a named pipe, a
+//! device, a file too large to read) are made in a scratch folder by their own test.
 
+use std::collections::BTreeMap;
 use std::path::{Path, PathBuf};
-use std::process::Command;
+use std::process::{Command, Stdio};
+use std::time::{Duration, Instant};
 
 /// The corpus, laid out as `gears/*.toml`, `campaigns/*.toml` and `cases/*` (the cases files,
 /// each run through the campaign that names it).
@@ -15,6 +20,10 @@ const CORPUS: &str = concat!(env!("CARGO_MANIFEST_DIR"), "/tests/bad_input");
 
 /// Files of the table that must not exist: the missing-file cases.
 const MISSING: [&str; 1] = ["gears/no_such_gear.toml"];
+
+/// Files of the table that cannot say on a first line what is wrong with them: an empty file,
+/// and one in UTF-16.
+const UNCOMMENTED: [&str; 3] = ["gears/empty_file.toml", "gears/utf16.toml", "campaigns/campaign_empty_file.toml"];
 
 /// (file run, files the message must name, the key or place it must name followed by ": "
 /// ("" for a problem of the whole file), a fragment of the problem).
@@ -563,7 +572,7 @@ const CASES: &[(&str, &[&str], &str, &str)] = &[
         "gears/not_utf8.toml",
         &["gears/not_utf8.toml"],
         "",
-        "cannot read the gear file: stream did not contain valid UTF-8",
+        "cannot read the gear file: is not UTF-8 text (byte 104 is not valid): save it as UTF-8",
     ),
     ("gears/orifice_and_pin.toml", &["gears/orifice_and_pin.toml"], "strut.orifice_area", "give either orifice_area"),
     (
@@ -809,7 +818,1278 @@ const CASES: &[(&str, &[&str], &str, &str)] = &[
         "strut.upper_bearing_fit_force",
         "must be >= 0, got \"-500 N\"",
     ),
+    // issue 18: a second corpus, across every section of the gear file, every key of the campaign
+    // file and the ways a cases file goes wrong.
+    (
+        "gears/deeply_nested_array.toml",
+        &["gears/deeply_nested_array.toml"],
+        "line 3, column 85",
+        "toml syntax error: cannot recurse further; max recursion dep",
+    ),
+    (
+        "gears/description_number.toml",
+        &["gears/description_number.toml"],
+        "description",
+        "expected a string in quotes, got 5",
+    ),
+    (
+        "gears/design_limit_load_factor_negative.toml",
+        &["gears/design_limit_load_factor_negative.toml"],
+        "design.limit_load_factor",
+        "must be > 0, got -3",
+    ),
+    (
+        "gears/design_ultimate_force_nan.toml",
+        &["gears/design_ultimate_force_nan.toml"],
+        "design.ultimate_ground_force_n",
+        "must be a finite number, got NaN",
+    ),
+    (
+        "gears/design_unknown_key.toml",
+        &["gears/design_unknown_key.toml"],
+        "design.limit_load",
+        "unknown key; did you mean \"limit_load_factor\"?",
+    ),
+    (
+        "gears/design_unknown_load_factor.toml",
+        &["gears/design_unknown_load_factor.toml"],
+        "design.load_factor",
+        "\"gravity\" is not a load factor: write \"inertia\" (n_ground + ",
+    ),
+    (
+        "gears/design_wing_loading_force.toml",
+        &["gears/design_wing_loading_force.toml"],
+        "design.wing_loading",
+        "expected a pressure such as \"90 psi\" or wing_loading_pa = 6.",
+    ),
+    (
+        "gears/empty_file.toml",
+        &["gears/empty_file.toml"],
+        "name",
+        "missing required key; add name = \"<short name of the gear>\" ",
+    ),
+    (
+        "gears/fore_aft_damping_wrong_unit.toml",
+        &["gears/fore_aft_damping_wrong_unit.toml"],
+        "fore_aft.damping",
+        "expected a damping coefficient such as \"100 lbf*s/ft\" or dam",
+    ),
+    (
+        "gears/fore_aft_empty_table.toml",
+        &["gears/fore_aft_empty_table.toml"],
+        "fore_aft.stiffness",
+        "missing required key; add stiffness = \"21.3e3 lbf/ft\" or sti",
+    ),
+    (
+        "gears/fore_aft_stiffness_negative.toml",
+        &["gears/fore_aft_stiffness_negative.toml"],
+        "fore_aft.stiffness",
+        "must be > 0, got \"-5.28e5 N/m\"",
+    ),
+    (
+        "gears/fore_aft_unknown_key.toml",
+        &["gears/fore_aft_unknown_key.toml"],
+        "fore_aft.mass",
+        "unknown key; did you mean \"wing.mass\" (it belongs in [wing])",
+    ),
+    (
+        "gears/ground_bump_without_position.toml",
+        &["gears/ground_bump_without_position.toml"],
+        "ground.bumps[0].position",
+        "missing required key; add position = \"12 in\" or position_m =",
+    ),
+    (
+        "gears/ground_bumps_not_array.toml",
+        &["gears/ground_bumps_not_array.toml"],
+        "ground.bumps",
+        "expected an array of tables [{ ... }, ...], got \"cable\"",
+    ),
+    (
+        "gears/ground_centre_share_above_one.toml",
+        &["gears/ground_centre_share_above_one.toml"],
+        "ground.footprint_centre_share",
+        "must be in (0, 1], got 1.5",
+    ),
+    ("gears/ground_five_bumps.toml", &["gears/ground_five_bumps.toml"], "ground.bumps", "at most 4 bumps, got 5"),
+    (
+        "gears/ground_negative_roll_distance.toml",
+        &["gears/ground_negative_roll_distance.toml"],
+        "ground.roll_distance",
+        "must be > 0, got \"-60 m\"",
+    ),
+    (
+        "gears/ground_roughness_wavelengths_reversed.toml",
+        &["gears/ground_roughness_wavelengths_reversed.toml"],
+        "ground.roughness.max_wavelength",
+        "must exceed min_wavelength (500 m), got \"50 m\"",
+    ),
+    (
+        "gears/ground_roughness_zero_sinusoids.toml",
+        &["gears/ground_roughness_zero_sinusoids.toml"],
+        "ground.roughness.sinusoids",
+        "must be in [1, 16], got 0",
+    ),
+    (
+        "gears/ground_unknown_bump_shape.toml",
+        &["gears/ground_unknown_bump_shape.toml"],
+        "ground.bump_shape",
+        "expected \"cable\", \"cosine\" or \"table\", got \"square\"",
+    ),
+    (
+        "gears/ground_unknown_key.toml",
+        &["gears/ground_unknown_key.toml"],
+        "ground.bump",
+        "unknown key; did you mean \"bumps\"?",
+    ),
+    (
+        "gears/ground_wave_negative_wavelength.toml",
+        &["gears/ground_wave_negative_wavelength.toml"],
+        "ground.waves[0].wavelength",
+        "must be > 0, got \"-10 m\"",
+    ),
+    (
+        "gears/landing_forward_speed_negative.toml",
+        &["gears/landing_forward_speed_negative.toml"],
+        "landing.forward_speed",
+        "must be >= 0, got \"-10 ft/s\"",
+    ),
+    (
+        "gears/landing_lift_factor_negative.toml",
+        &["gears/landing_lift_factor_negative.toml"],
+        "landing.lift_factor",
+        "must be in [0, 2], got -0.5",
+    ),
+    (
+        "gears/landing_sink_rate_pressure.toml",
+        &["gears/landing_sink_rate_pressure.toml"],
+        "landing.sink_rate",
+        "expected a velocity such as \"8.86 ft/s\" or sink_rate_mps = 2",
+    ),
+    (
+        "gears/landing_unknown_key.toml",
+        &["gears/landing_unknown_key.toml"],
+        "landing.sinkrate",
+        "unknown key; did you mean \"sink_rate\"?",
+    ),
+    (
+        "gears/latin1_in_comment.toml",
+        &["gears/latin1_in_comment.toml"],
+        "",
+        "cannot read the gear file: is not UTF-8 text (byte 22 is not",
+    ),
+    (
+        "gears/mass_duplicate_table.toml",
+        &["gears/mass_duplicate_table.toml"],
+        "line 33, column 2",
+        "toml syntax error: duplicate key `mass`: give each key once",
+    ),
+    (
+        "gears/mass_empty_table.toml",
+        &["gears/mass_empty_table.toml"],
+        "mass.upper",
+        "missing required key; add upper = \"2411 lb\" or upper_kg = 10",
+    ),
+    (
+        "gears/mass_lower_nan_string.toml",
+        &["gears/mass_lower_nan_string.toml"],
+        "mass.lower",
+        "\"nan lb\" is not a finite number: give a finite value",
+    ),
+    (
+        "gears/mass_lower_negative_string.toml",
+        &["gears/mass_lower_negative_string.toml"],
+        "mass.lower",
+        "must be > 0, got \"-131 lb\"",
+    ),
+    (
+        "gears/mass_unknown_key.toml",
+        &["gears/mass_unknown_key.toml"],
+        "mass.middle",
+        "unknown key; remove it or check its spelling and table",
+    ),
+    (
+        "gears/mass_upper_array.toml",
+        &["gears/mass_upper_array.toml"],
+        "mass.upper",
+        "expected a mass such as \"2411 lb\", got an array",
+    ),
+    (
+        "gears/mass_upper_boolean.toml",
+        &["gears/mass_upper_boolean.toml"],
+        "mass.upper",
+        "expected a mass such as \"2411 lb\", got true",
+    ),
+    (
+        "gears/mass_upper_inf_literal.toml",
+        &["gears/mass_upper_inf_literal.toml"],
+        "mass.upper_kg",
+        "must be a finite number, got inf",
+    ),
+    (
+        "gears/mass_upper_integer_overflow.toml",
+        &["gears/mass_upper_integer_overflow.toml"],
+        "line 6, column 12",
+        "toml syntax error: integer out of range: TOML integers lie b",
+    ),
+    (
+        "gears/mass_upper_negative_inf.toml",
+        &["gears/mass_upper_negative_inf.toml"],
+        "mass.upper_kg",
+        "must be a finite number, got -inf",
+    ),
+    (
+        "gears/mass_upper_wrong_dimension.toml",
+        &["gears/mass_upper_wrong_dimension.toml"],
+        "mass.upper",
+        "expected a mass such as \"2411 lb\" or upper_kg = 1094, got \"2",
+    ),
+    (
+        "gears/nul_byte.toml",
+        &["gears/nul_byte.toml"],
+        "line 2, column 15",
+        "toml syntax error: invalid basic string, expected non-double",
+    ),
+    (
+        "gears/only_comments.toml",
+        &["gears/only_comments.toml"],
+        "name",
+        "missing required key; add name = \"<short name of the gear>\" ",
+    ),
+    (
+        "gears/pin_area_nan.toml",
+        &["gears/pin_area_nan.toml"],
+        "strut.metering_pin.area[1]",
+        "\"nan in^2\" is not a finite number: give a finite value",
+    ),
+    (
+        "gears/pin_area_wrong_dimension.toml",
+        &["gears/pin_area_wrong_dimension.toml"],
+        "strut.metering_pin.area[0]",
+        "expected an area such as \"0.08 in^2\" or area_m2 = 5.2e-5, go",
+    ),
+    (
+        "gears/pin_diameter_without_orifice.toml",
+        &["gears/pin_diameter_without_orifice.toml"],
+        "strut.metering_pin.orifice_diameter",
+        "missing required key; add orifice_diameter = \"12 in\" or orif",
+    ),
+    (
+        "gears/pin_empty_arrays.toml",
+        &["gears/pin_empty_arrays.toml"],
+        "strut.metering_pin.stroke",
+        "needs 2 to 16 points, got 0",
+    ),
+    (
+        "gears/pin_empty_table.toml",
+        &["gears/pin_empty_table.toml"],
+        "strut.metering_pin.stroke",
+        "missing required key; add stroke = [\"12 in\", ...] or stroke_",
+    ),
+    (
+        "gears/pin_stroke_not_array.toml",
+        &["gears/pin_stroke_not_array.toml"],
+        "strut.metering_pin.stroke",
+        "expected an array such as stroke = [\"12 in\", ...], got \"0 in",
+    ),
+    (
+        "gears/pin_unknown_key.toml",
+        &["gears/pin_unknown_key.toml"],
+        "strut.metering_pin.areas",
+        "unknown key; did you mean \"area\"?",
+    ),
+    (
+        "gears/snubber_constant_without_cd.toml",
+        &["gears/snubber_constant_without_cd.toml"],
+        "strut.snubber.discharge_coefficient",
+        "missing required key; add discharge_coefficient = <a number ",
+    ),
+    (
+        "gears/snubber_empty_table.toml",
+        &["gears/snubber_empty_table.toml"],
+        "strut.snubber.annulus_area",
+        "missing required key; add annulus_area = \"0.08 in^2\" or annu",
+    ),
+    (
+        "gears/snubber_merritt_without_viscosity.toml",
+        &["gears/snubber_merritt_without_viscosity.toml"],
+        "strut.oil_viscosity",
+        "missing required key; add oil_viscosity = \"12 cP\" or oil_kin",
+    ),
+    (
+        "gears/snubber_negative_annulus.toml",
+        &["gears/snubber_negative_annulus.toml"],
+        "strut.snubber.annulus_area",
+        "must be > 0, got \"-2.0 in^2\"",
+    ),
+    (
+        "gears/snubber_unknown_key.toml",
+        &["gears/snubber_unknown_key.toml"],
+        "strut.snubber.annulus",
+        "unknown key; did you mean \"annulus_area\"?",
+    ),
+    (
+        "gears/snubber_unknown_law.toml",
+        &["gears/snubber_unknown_law.toml"],
+        "strut.snubber.discharge_law",
+        "expected \"merritt\" or \"constant\", got \"orifice\"",
+    ),
+    (
+        "gears/strut_air_pressure_nan_literal.toml",
+        &["gears/strut_air_pressure_nan_literal.toml"],
+        "strut.air_pressure_pa",
+        "must be a finite number, got NaN",
+    ),
+    (
+        "gears/strut_air_volume_inf_literal.toml",
+        &["gears/strut_air_volume_inf_literal.toml"],
+        "strut.air_volume_m3",
+        "must be a finite number, got inf",
+    ),
+    (
+        "gears/strut_atmospheric_negative.toml",
+        &["gears/strut_atmospheric_negative.toml"],
+        "strut.atmospheric_pressure",
+        "must be >= 0, got \"-1 psi\"",
+    ),
+    (
+        "gears/strut_bearing_spacing_negative.toml",
+        &["gears/strut_bearing_spacing_negative.toml"],
+        "strut.bearing_spacing",
+        "must be > 0, got \"-0.55 ft\"",
+    ),
+    (
+        "gears/strut_both_viscosities.toml",
+        &["gears/strut_both_viscosities.toml"],
+        "strut.oil_viscosity",
+        "give either oil_viscosity (dynamic) or oil_kinematic_viscosi",
+    ),
+    (
+        "gears/strut_discharge_coefficient_string.toml",
+        &["gears/strut_discharge_coefficient_string.toml"],
+        "strut.discharge_coefficient",
+        "expected a plain number, got \"0.9\"",
+    ),
+    (
+        "gears/strut_discharge_coefficient_zero.toml",
+        &["gears/strut_discharge_coefficient_zero.toml"],
+        "strut.discharge_coefficient",
+        "must be in (0, 2], got 0",
+    ),
+    (
+        "gears/strut_dotted_key_redefined.toml",
+        &["gears/strut_dotted_key_redefined.toml"],
+        "line 10, column 2",
+        "toml syntax error: duplicate key `strut`: give each key once",
+    ),
+    (
+        "gears/strut_empty_table.toml",
+        &["gears/strut_empty_table.toml"],
+        "strut.hydraulic_area",
+        "missing required key; add hydraulic_area = \"0.08 in^2\" or hy",
+    ),
+    (
+        "gears/strut_end_stop_damping_force.toml",
+        &["gears/strut_end_stop_damping_force.toml"],
+        "strut.end_stop_damping",
+        "expected a damping coefficient such as \"100 lbf*s/ft\" or end",
+    ),
+    (
+        "gears/strut_end_stop_stiffness_nan.toml",
+        &["gears/strut_end_stop_stiffness_nan.toml"],
+        "strut.end_stop_stiffness",
+        "\"NaN lbf/ft\" is not a finite number: give a finite value",
+    ),
+    (
+        "gears/strut_extension_cd_too_high.toml",
+        &["gears/strut_extension_cd_too_high.toml"],
+        "strut.extension_discharge_coefficient",
+        "must be in (0, 2], got 3",
+    ),
+    (
+        "gears/strut_extension_orifice_zero.toml",
+        &["gears/strut_extension_orifice_zero.toml"],
+        "strut.extension_orifice_area",
+        "must be > 0, got \"0 in^2\"",
+    ),
+    (
+        "gears/strut_hydraulic_area_volume.toml",
+        &["gears/strut_hydraulic_area_volume.toml"],
+        "strut.hydraulic_area",
+        "expected an area such as \"0.08 in^2\" or hydraulic_area_m2 = ",
+    ),
+    (
+        "gears/strut_inclination_length.toml",
+        &["gears/strut_inclination_length.toml"],
+        "strut.inclination",
+        "expected an angle such as \"3 deg\" or inclination_rad = 0.052",
+    ),
+    (
+        "gears/strut_max_stroke_huge.toml",
+        &["gears/strut_max_stroke_huge.toml"],
+        "strut.air_volume",
+        "air volume too small for the stroke: air_volume \"0.03545 ft^",
+    ),
+    (
+        "gears/strut_max_stroke_negative_si.toml",
+        &["gears/strut_max_stroke_negative_si.toml"],
+        "strut.max_stroke_m",
+        "must be > 0, got -0.18",
+    ),
+    ("gears/strut_not_table.toml", &["gears/strut_not_table.toml"], "strut", "expected a table ([strut]), got 5"),
+    (
+        "gears/strut_oil_density_negative_si.toml",
+        &["gears/strut_oil_density_negative_si.toml"],
+        "strut.oil_density_kg_m3",
+        "must be > 0, got -850",
+    ),
+    (
+        "gears/strut_oil_viscosity_pressure.toml",
+        &["gears/strut_oil_viscosity_pressure.toml"],
+        "strut.oil_viscosity",
+        "expected a dynamic viscosity such as \"12 cP\" or oil_viscosit",
+    ),
+    (
+        "gears/strut_polytropic_negative.toml",
+        &["gears/strut_polytropic_negative.toml"],
+        "strut.polytropic_exponent",
+        "must be in [0, 2], got -1.12",
+    ),
+    (
+        "gears/strut_polytropic_string.toml",
+        &["gears/strut_polytropic_string.toml"],
+        "strut.polytropic_exponent",
+        "expected a plain number, got \"1.12\"",
+    ),
+    (
+        "gears/strut_pressure_reference_number.toml",
+        &["gears/strut_pressure_reference_number.toml"],
+        "strut.air_pressure_reference",
+        "expected a string in quotes, got 1",
+    ),
+    (
+        "gears/strut_seal_friction_negative.toml",
+        &["gears/strut_seal_friction_negative.toml"],
+        "strut.seal_friction",
+        "must be >= 0, got \"-10 lbf\"",
+    ),
+    (
+        "gears/strut_static_friction_negative.toml",
+        &["gears/strut_static_friction_negative.toml"],
+        "strut.upper_bearing_static_friction",
+        "must be >= 0, got -0.1",
+    ),
+    (
+        "gears/strut_unknown_discharge_law.toml",
+        &["gears/strut_unknown_discharge_law.toml"],
+        "strut.discharge_law",
+        "expected \"constant\" or \"wahi\", got \"bernoulli\"",
+    ),
+    (
+        "gears/strut_unknown_key.toml",
+        &["gears/strut_unknown_key.toml"],
+        "strut.air_pressure_ref",
+        "unknown key; did you mean \"air_pressure_reference\"?",
+    ),
+    (
+        "gears/tire_coefficient_wrong_unit.toml",
+        &["gears/tire_coefficient_wrong_unit.toml"],
+        "tire.loading[0].coefficient",
+        "expected a force such as \"1000 lbf\" or coefficient_n = 4448,",
+    ),
+    (
+        "gears/tire_diameter_negative.toml",
+        &["gears/tire_diameter_negative.toml"],
+        "tire.diameter",
+        "must be > 0, got \"-27 in\"",
+    ),
+    (
+        "gears/tire_empty_loading.toml",
+        &["gears/tire_empty_loading.toml"],
+        "tire.loading",
+        "needs 1 to 4 segments, got 0",
+    ),
+    (
+        "gears/tire_empty_table.toml",
+        &["gears/tire_empty_table.toml"],
+        "tire.model",
+        "missing required key; add model = \"power_law\" or \"linear\" or",
+    ),
+    (
+        "gears/tire_exponent_string.toml",
+        &["gears/tire_exponent_string.toml"],
+        "tire.loading[0].exponent",
+        "expected a plain number, got \"1.34\"",
+    ),
+    (
+        "gears/tire_hysteresis_unknown_key.toml",
+        &["gears/tire_hysteresis_unknown_key.toml"],
+        "tire.hysteresis.first_unloading",
+        "unknown key; did you mean \"first_unloading_exponent\"?",
+    ),
+    (
+        "gears/tire_model_number.toml",
+        &["gears/tire_model_number.toml"],
+        "tire.model",
+        "expected a string in quotes, got 3",
+    ),
+    (
+        "gears/tire_rolling_radius_negative.toml",
+        &["gears/tire_rolling_radius_negative.toml"],
+        "tire.rolling_radius",
+        "must be > 0, got \"-12.5 in\"",
+    ),
+    (
+        "gears/tire_segment_not_table.toml",
+        &["gears/tire_segment_not_table.toml"],
+        "tire.loading[1]",
+        "expected a table { ... }, got 2.8",
+    ),
+    (
+        "gears/tire_skid_friction_negative.toml",
+        &["gears/tire_skid_friction_negative.toml"],
+        "tire.skid_friction",
+        "must be >= 0, got -0.5",
+    ),
+    (
+        "gears/tire_table_lengths_differ.toml",
+        &["gears/tire_table_lengths_differ.toml"],
+        "tire.force",
+        "has 2 points but deflection has 3: give one force per deflec",
+    ),
+    (
+        "gears/tire_table_with_loading.toml",
+        &["gears/tire_table_with_loading.toml"],
+        "tire.loading",
+        "is for model = \"power_law\" or \"linear\"; a \"table\" tire takes",
+    ),
+    (
+        "gears/tire_wheel_inertia_mass.toml",
+        &["gears/tire_wheel_inertia_mass.toml"],
+        "tire.wheel_inertia",
+        "expected a moment of inertia such as \"0.5 slug*ft^2\" or whee",
+    ),
+    (
+        "gears/top_level_unknown.toml",
+        &["gears/top_level_unknown.toml"],
+        "gear",
+        "unknown key; remove it or check its spelling and table",
+    ),
+    (
+        "gears/unclosed_inline_table.toml",
+        &["gears/unclosed_inline_table.toml"],
+        "line 27, column 1",
+        "toml syntax error: invalid inline table element, expected ke",
+    ),
+    ("gears/utf16.toml", &["gears/utf16.toml"], "", "cannot read the gear file: is not UTF-8 text (byte 0 is not "),
+    (
+        "gears/wing_damping_ratio_nan.toml",
+        &["gears/wing_damping_ratio_nan.toml"],
+        "wing.damping_ratio",
+        "must be a finite number, got NaN",
+    ),
+    (
+        "gears/wing_empty_table.toml",
+        &["gears/wing_empty_table.toml"],
+        "wing.mass",
+        "missing required key; add mass = \"2411 lb\" or mass_kg = 1094",
+    ),
+    ("gears/wing_mass_negative.toml", &["gears/wing_mass_negative.toml"], "wing.mass", "must be > 0, got \"-250 kg\""),
+    (
+        "gears/wing_stiffness_force.toml",
+        &["gears/wing_stiffness_force.toml"],
+        "wing.stiffness",
+        "expected a stiffness such as \"21.3e3 lbf/ft\" or stiffness_n_",
+    ),
+    (
+        "gears/wing_unknown_key.toml",
+        &["gears/wing_unknown_key.toml"],
+        "wing.frequency",
+        "unknown key; remove it or check its spelling and table",
+    ),
+    (
+        "campaigns/bom_inside_file.toml",
+        &["campaigns/bom_inside_file.toml"],
+        "line 2, column 1",
+        "toml syntax error: invalid unquoted key, expected letters, n",
+    ),
+    (
+        "campaigns/campaign_empty_file.toml",
+        &["campaigns/campaign_empty_file.toml"],
+        "name",
+        "missing required key: add name = \"my-campaign\"",
+    ),
+    (
+        "campaigns/campaign_not_utf8.toml",
+        &["campaigns/campaign_not_utf8.toml"],
+        "",
+        "cannot read the campaign file: is not UTF-8 text (byte 20 is",
+    ),
+    (
+        "campaigns/cases_binary_column_parquet.toml",
+        &["cases/binary_column.parquet"],
+        "column \"sink_rate_mps\"",
+        "unsupported type Binary: give Float64, Float32, Int64, Int32",
+    ),
+    (
+        "campaigns/cases_blank_cell.toml",
+        &["cases/blank_cell.csv"],
+        "row 1 (line 3), column \"sink_rate_mps\"",
+        "expected a plain finite number, got \"\"",
+    ),
+    (
+        "campaigns/cases_bom_unknown_column.toml",
+        &["cases/bom_unknown_column.csv"],
+        "column \"sink_rat\" of the header",
+        "sink_rat: unknown key; did you mean \"sink_rate\"?",
+    ),
+    (
+        "campaigns/cases_boolean.toml",
+        &["campaigns/cases_boolean.toml"],
+        "cases",
+        "expected a whole number of cases >= 0, such as cases = 100_0",
+    ),
+    (
+        "campaigns/cases_boolean_column_parquet.toml",
+        &["cases/boolean_column.parquet"],
+        "column \"sink_rate_mps\"",
+        "unsupported type Boolean: give Float64, Float32, Int64, Int3",
+    ),
+    (
+        "campaigns/cases_case_id_from_one.toml",
+        &["cases/case_id_from_one.csv"],
+        "row 0 (line 2), column \"case_id\"",
+        "is 1, expected 0: case ids count rows from 0 (or drop the co",
+    ),
+    (
+        "campaigns/cases_case_id_negative.toml",
+        &["cases/case_id_negative.csv"],
+        "row 0 (line 2), column \"case_id\"",
+        "is -1, expected 0: case ids count rows from 0 (or drop the c",
+    ),
+    (
+        "campaigns/cases_case_id_text.toml",
+        &["cases/case_id_text.csv"],
+        "row 0 (line 2), column \"case_id\"",
+        "expected a plain finite number, got \"first\"",
+    ),
+    (
+        "campaigns/cases_csv_named_parquet_parquet.toml",
+        &["cases/csv_named_parquet.parquet"],
+        "",
+        "is not a readable Parquet file: Parquet error: Invalid Parqu",
+    ),
+    (
+        "campaigns/cases_date_column_parquet.toml",
+        &["cases/date_column.parquet"],
+        "column \"sink_rate_mps\"",
+        "unsupported type Date32: give Float64, Float32, Int64, Int32",
+    ),
+    (
+        "campaigns/cases_dictionary_column_parquet.toml",
+        &["cases/dictionary_column.parquet"],
+        "column \"sink_rate_mps\"",
+        "unsupported type Dictionary(Int32, Utf8): give Float64, Floa",
+    ),
+    (
+        "campaigns/cases_duplicate_column.toml",
+        &["cases/duplicate_column.csv"],
+        "columns 1 and 2 of the header are both \"sink_rate_mps\"",
+        "keep one of them",
+    ),
+    (
+        "campaigns/cases_empty_file.toml",
+        &["cases/empty_file.csv"],
+        "",
+        "has no columns: give a header of input keys, such as sink_ra",
+    ),
+    (
+        "campaigns/cases_empty_parquet.toml",
+        &["cases/empty.parquet"],
+        "",
+        "is not a readable Parquet file: EOF: Parquet file too small.",
+    ),
+    (
+        "campaigns/cases_file_empty_string.toml",
+        &["campaigns/cases_file_empty_string.toml"],
+        "cases_file",
+        "is empty: give the file's path, relative to the campaign fil",
+    ),
+    (
+        "campaigns/cases_file_number.toml",
+        &["campaigns/cases_file_number.toml"],
+        "cases_file",
+        "expected a string in quotes, got 5",
+    ),
+    (
+        "campaigns/cases_file_rows_mismatch.toml",
+        &["campaigns/cases_file_rows_mismatch.toml", "cases/ok.csv"],
+        "cases",
+        "is 5 but campaigns/../cases/ok.csv has 1 row: remove cases o",
+    ),
+    (
+        "campaigns/cases_float_exponent.toml",
+        &["campaigns/cases_float_exponent.toml"],
+        "cases",
+        "expected a whole number of cases >= 0, such as cases = 100_000, got 1000.0",
+    ),
+    (
+        "campaigns/cases_header_only_with_case_id.toml",
+        &["cases/header_only_with_case_id.csv"],
+        "",
+        "has no rows: give one row per case",
+    ),
+    (
+        "campaigns/cases_hex_number.toml",
+        &["cases/hex_number.csv"],
+        "row 0 (line 2), column \"sink_rate_mps\"",
+        "expected a plain finite number, got \"0x2\"",
+    ),
+    (
+        "campaigns/cases_inf_cell.toml",
+        &["cases/inf_cell.csv"],
+        "row 1 (line 3), column \"sink_rate_mps\"",
+        "expected a plain finite number, got \"inf\"",
+    ),
+    (
+        "campaigns/cases_list_column_parquet.toml",
+        &["cases/list_column.parquet"],
+        "column \"sink_rate_mps\"",
+        "unsupported type List(Float64, field: 'element'): give Float",
+    ),
+    (
+        "campaigns/cases_nan_cell_parquet.toml",
+        &["cases/nan_cell.parquet"],
+        "row 1, column \"sink_rate_mps\"",
+        "must be a finite number, got NaN",
+    ),
+    (
+        "campaigns/cases_negative_mass_column.toml",
+        &["cases/negative_mass_column.csv"],
+        "row 1 (line 3)",
+        "the gear reader says: campaigns/../../../campaigns/gears/nac",
+    ),
+    (
+        "campaigns/cases_no_columns_parquet.toml",
+        &["cases/no_columns.parquet"],
+        "",
+        "has no columns: give a header of input keys, such as sink_ra",
+    ),
+    ("campaigns/cases_no_rows_parquet.toml", &["cases/no_rows.parquet"], "", "has no rows: give one row per case"),
+    (
+        "campaigns/cases_not_utf8_cell.toml",
+        &["cases/not_utf8_cell.csv"],
+        "line 3",
+        "is not UTF-8 text: save the cases file as UTF-8",
+    ),
+    (
+        "campaigns/cases_nul_in_cell.toml",
+        &["cases/nul_in_cell.csv"],
+        "row 1 (line 3), column \"sink_rate_mps\"",
+        "expected a plain finite number, got \"2\\0.5\"",
+    ),
+    (
+        "campaigns/cases_null_cell_parquet.toml",
+        &["cases/null_cell.parquet"],
+        "row 1, column \"sink_rate_mps\"",
+        "must be a finite number, got NaN",
+    ),
+    (
+        "campaigns/cases_number_for_unit_column_parquet.toml",
+        &["cases/number_for_unit_column.parquet"],
+        "row 0, column \"sink_rate\"",
+        "sink_rate is a velocity and takes a value with a unit such a",
+    ),
+    (
+        "campaigns/cases_out_of_range.toml",
+        &["campaigns/cases_out_of_range.toml"],
+        "line 4, column 9",
+        "toml syntax error: integer out of range: TOML integers lie b",
+    ),
+    (
+        "campaigns/cases_semicolons.toml",
+        &["cases/semicolons.csv"],
+        "line 1",
+        "the header is one column, \"sink_rate_mps;lift_factor\", with ",
+    ),
+    (
+        "campaigns/cases_short_row.toml",
+        &["cases/short_row.csv"],
+        "line 3",
+        "has 1 cells but the header has 2 columns: give one cell per ",
+    ),
+    (
+        "campaigns/cases_string.toml",
+        &["campaigns/cases_string.toml"],
+        "cases",
+        "expected a whole number of cases >= 0, such as cases = 100_0",
+    ),
+    (
+        "campaigns/cases_struct_column_parquet.toml",
+        &["cases/struct_column.parquet"],
+        "column \"sink_rate_mps\"",
+        "unsupported type Struct(\"v\": Float64): give Float64, Float32",
+    ),
+    (
+        "campaigns/cases_table_key_column.toml",
+        &["cases/table_key_column.csv"],
+        "column \"strut\" of the header",
+        "strut: strut does not hold one number, so a campaign cannot ",
+    ),
+    (
+        "campaigns/cases_text_for_si_column_parquet.toml",
+        &["cases/text_for_si_column.parquet"],
+        "row 0, column \"sink_rate_mps\"",
+        "expected a plain finite number, got \"fast\"",
+    ),
+    (
+        "campaigns/cases_text_key_column.toml",
+        &["cases/text_key_column.csv"],
+        "column \"name\" of the header",
+        "name: name does not hold one number, so a campaign cannot sa",
+    ),
+    (
+        "campaigns/cases_truncated_parquet.toml",
+        &["cases/truncated.parquet"],
+        "",
+        "is not a readable Parquet file: Parquet error: Invalid Parqu",
+    ),
+    (
+        "campaigns/cases_uint8_negative_like_parquet.toml",
+        &["cases/uint8_negative_like.parquet"],
+        "column \"sink_rate_mps\"",
+        "unsupported type UInt8: give Float64, Float32, Int64, Int32 ",
+    ),
+    (
+        "campaigns/cases_unit_in_si_column.toml",
+        &["cases/unit_in_si_column.csv"],
+        "row 0 (line 2), column \"sink_rate_mps\"",
+        "expected a plain finite number, got \"2 m/s\"",
+    ),
+    (
+        "campaigns/cases_unknown_column_parquet.toml",
+        &["cases/unknown_column.parquet"],
+        "column \"sink_rat\" of the header",
+        "sink_rat: unknown key; did you mean \"sink_rate\"?",
+    ),
+    (
+        "campaigns/cases_unterminated_quote.toml",
+        &["cases/unterminated_quote.csv"],
+        "line 2",
+        "has 1 cells but the header has 2 columns: give one cell per ",
+    ),
+    (
+        "campaigns/cases_wrong_extension_tsv.toml",
+        &["cases/wrong_extension.tsv"],
+        "",
+        "unknown format: give a .csv or .parquet file",
+    ),
+    (
+        "campaigns/choices_empty.toml",
+        &["campaigns/choices_empty.toml"],
+        "inputs.\"sink_rate_mps\".values",
+        "expected a non-empty array [...], got an empty array",
+    ),
+    (
+        "campaigns/choices_negative_weight.toml",
+        &["campaigns/choices_negative_weight.toml"],
+        "inputs.\"sink_rate_mps\".weights",
+        "must not be negative, got -1",
+    ),
+    (
+        "campaigns/choices_value_string.toml",
+        &["campaigns/choices_value_string.toml"],
+        "inputs.\"sink_rate_mps\".values[1]",
+        "sink_rate_mps takes a plain number in m/s, got the string \"f",
+    ),
+    (
+        "campaigns/choices_values_not_array.toml",
+        &["campaigns/choices_values_not_array.toml"],
+        "inputs.\"sink_rate_mps\".values",
+        "expected a non-empty array [...], got 2.0",
+    ),
+    (
+        "campaigns/choices_zero_weights.toml",
+        &["campaigns/choices_zero_weights.toml"],
+        "inputs.\"sink_rate_mps\".weights",
+        "must not all be zero",
+    ),
+    (
+        "campaigns/description_table.toml",
+        &["campaigns/description_table.toml"],
+        "description",
+        "expected a string in quotes, got a table",
+    ),
+    (
+        "campaigns/dist_missing.toml",
+        &["campaigns/dist_missing.toml"],
+        "inputs.\"sink_rate_mps\".dist",
+        "missing: add dist = one of \"fixed\", \"uniform\", \"normal\", \"lo",
+    ),
+    (
+        "campaigns/dist_number.toml",
+        &["campaigns/dist_number.toml"],
+        "inputs.\"sink_rate_mps\".dist",
+        "expected a string such as \"uniform\", got 3",
+    ),
+    (
+        "campaigns/duplicate_key.toml",
+        &["campaigns/duplicate_key.toml"],
+        "line 6, column 1",
+        "toml syntax error: duplicate key `seed`: give each key once",
+    ),
+    (
+        "campaigns/empirical_cumulative_decreasing.toml",
+        &["campaigns/empirical_cumulative_decreasing.toml"],
+        "inputs.\"sink_rate_mps\".cumulative[2]",
+        "must not decrease",
+    ),
+    (
+        "campaigns/empirical_lengths_differ.toml",
+        &["campaigns/empirical_lengths_differ.toml"],
+        "inputs.\"sink_rate_mps\".cumulative",
+        "needs one cumulative probability per value and at least 2 po",
+    ),
+    (
+        "campaigns/empirical_not_increasing.toml",
+        &["campaigns/empirical_not_increasing.toml"],
+        "inputs.\"sink_rate_mps\".values[2]",
+        "must be strictly increasing",
+    ),
+    (
+        "campaigns/fixed_missing_value.toml",
+        &["campaigns/fixed_missing_value.toml"],
+        "inputs.\"sink_rate_mps\".value",
+        "missing: add value = 2.7",
+    ),
+    (
+        "campaigns/fixed_value_string.toml",
+        &["campaigns/fixed_value_string.toml"],
+        "inputs.\"sink_rate_mps\".value",
+        "sink_rate_mps takes a plain number in m/s, got the string \"2",
+    ),
+    (
+        "campaigns/fixed_with_min.toml",
+        &["campaigns/fixed_with_min.toml"],
+        "inputs.\"sink_rate_mps\".min",
+        "unknown parameter of dist = \"fixed\"; it takes \"value\"",
+    ),
+    (
+        "campaigns/gear_empty_file.toml",
+        &["campaigns/gear_empty_file.toml", "gears/empty_file.toml"],
+        "gear",
+        "name: missing required key; add name = \"<short name of the g",
+    ),
+    (
+        "campaigns/gear_empty_string.toml",
+        &["campaigns/gear_empty_string.toml"],
+        "gear",
+        "is empty: give the file's path, relative to the campaign fil",
+    ),
+    (
+        "campaigns/gear_is_folder.toml",
+        &["campaigns/gear_is_folder.toml"],
+        "gear",
+        "cannot read the gear file campaigns/../gears: is a directory",
+    ),
+    (
+        "campaigns/gear_not_utf8.toml",
+        &["campaigns/gear_not_utf8.toml", "gears/not_utf8.toml"],
+        "gear",
+        "cannot read the gear file: is not UTF-8 text (byte 104 is no",
+    ),
+    ("campaigns/gear_number.toml", &["campaigns/gear_number.toml"], "gear", "expected a string in quotes, got 5"),
+    (
+        "campaigns/gear_syntax_error.toml",
+        &["campaigns/gear_syntax_error.toml", "gears/syntax_unclosed_table.toml"],
+        "gear",
+        "line 9, column 7: toml syntax error: unclosed table, expecte",
+    ),
+    (
+        "campaigns/grid_both_forms.toml",
+        &["campaigns/grid_both_forms.toml"],
+        "inputs.\"sink_rate_mps\".min",
+        "give either values = [...] or min, max and count, not both",
+    ),
+    (
+        "campaigns/grid_count_fractional.toml",
+        &["campaigns/grid_count_fractional.toml"],
+        "inputs.\"sink_rate_mps\".count",
+        "expected a whole number >= 1, got 2.5",
+    ),
+    (
+        "campaigns/grid_count_zero.toml",
+        &["campaigns/grid_count_zero.toml"],
+        "inputs.\"sink_rate_mps\".count",
+        "expected a whole number >= 1, got 0",
+    ),
+    (
+        "campaigns/grid_values_empty.toml",
+        &["campaigns/grid_values_empty.toml"],
+        "inputs.\"sink_rate_mps\".values",
+        "expected a non-empty array [...], got an empty array",
+    ),
+    (
+        "campaigns/input_bare_key_wrong_unit.toml",
+        &["campaigns/input_bare_key_wrong_unit.toml"],
+        "inputs.\"sink_rate\".min",
+        "expected a velocity such as \"8.86 ft/s\" or sink_rate_mps = 2",
+    ),
+    (
+        "campaigns/input_key_empty.toml",
+        &["campaigns/input_key_empty.toml"],
+        "inputs.\"\"",
+        "is an empty key: name the input by a gear key or landing con",
+    ),
+    (
+        "campaigns/input_key_index_out_of_range.toml",
+        &["campaigns/input_key_index_out_of_range.toml"],
+        "inputs.\"tire.loading.9.exponent\"",
+        "tire.loading.9.exponent: tire.loading has 2 tables in the fi",
+    ),
+    (
+        "campaigns/input_key_table.toml",
+        &["campaigns/input_key_table.toml"],
+        "inputs.\"tire.loading\"",
+        "tire.loading: tire.loading does not hold one number, so a ca",
+    ),
+    (
+        "campaigns/input_key_text.toml",
+        &["campaigns/input_key_text.toml"],
+        "inputs.\"name\"",
+        "name: name does not hold one number, so a campaign cannot sa",
+    ),
+    (
+        "campaigns/input_sets_upper_mass_twice.toml",
+        &["campaigns/input_sets_upper_mass_twice.toml"],
+        "inputs.\"mass.upper_kg\"",
+        "sets mass.upper like \"mass.upper\" does: keep one of them",
+    ),
+    (
+        "campaigns/inputs_not_table.toml",
+        &["campaigns/inputs_not_table.toml"],
+        "inputs",
+        "expected a table [inputs] of key = { dist = ... }, got 5",
+    ),
+    (
+        "campaigns/lognormal_both_forms.toml",
+        &["campaigns/lognormal_both_forms.toml"],
+        "inputs.\"sink_rate_mps\".median",
+        "give either median and sigma_log, or mean and sd, not both",
+    ),
+    (
+        "campaigns/lognormal_negative_median.toml",
+        &["campaigns/lognormal_negative_median.toml"],
+        "inputs.\"sink_rate_mps\".median",
+        "must be greater than 0, got -2",
+    ),
+    (
+        "campaigns/lognormal_negative_sigma.toml",
+        &["campaigns/lognormal_negative_sigma.toml"],
+        "inputs.\"sink_rate_mps\".sigma_log",
+        "must be greater than 0, got -0.2",
+    ),
+    (
+        "campaigns/name_backslash.toml",
+        &["campaigns/name_backslash.toml"],
+        "name",
+        "\"a\\b\" is not a usable name: use letters, digits, '.', '_' an",
+    ),
+    (
+        "campaigns/name_empty.toml",
+        &["campaigns/name_empty.toml"],
+        "name",
+        "\"\" is not a usable name: use letters, digits, '.', '_' and '",
+    ),
+    (
+        "campaigns/name_missing.toml",
+        &["campaigns/name_missing.toml"],
+        "name",
+        "missing required key: add name = \"my-campaign\"",
+    ),
+    ("campaigns/name_number.toml", &["campaigns/name_number.toml"], "name", "expected a string in quotes, got 5"),
+    (
+        "campaigns/name_slash.toml",
+        &["campaigns/name_slash.toml"],
+        "name",
+        "\"a/b\" is not a usable name: use letters, digits, '.', '_' an",
+    ),
+    (
+        "campaigns/name_space.toml",
+        &["campaigns/name_space.toml"],
+        "name",
+        "\"corpus campaign\" is not a usable name: use letters, digits,",
+    ),
+    (
+        "campaigns/normal_missing_mean.toml",
+        &["campaigns/normal_missing_mean.toml"],
+        "inputs.\"sink_rate_mps\".mean",
+        "missing: add mean = 2.7",
+    ),
+    (
+        "campaigns/normal_sd_zero.toml",
+        &["campaigns/normal_sd_zero.toml"],
+        "inputs.\"sink_rate_mps\".sd",
+        "must be greater than 0, got 0",
+    ),
+    (
+        "campaigns/proposal_fixed.toml",
+        &["campaigns/proposal_fixed.toml"],
+        "inputs.\"sink_rate_mps\".proposal.dist",
+        "a proposal must be continuous: uniform, normal, lognormal, w",
+    ),
+    (
+        "campaigns/proposal_not_table.toml",
+        &["campaigns/proposal_not_table.toml"],
+        "inputs.\"sink_rate_mps\".proposal",
+        "expected a table such as { dist = \"uniform\", min = 2.7, max ",
+    ),
+    (
+        "campaigns/regulation_array.toml",
+        &["campaigns/regulation_array.toml"],
+        "regulation",
+        "expected a table [regulation] with rule, tag and kind, got a",
+    ),
+    (
+        "campaigns/regulation_empty_table.toml",
+        &["campaigns/regulation_empty_table.toml"],
+        "regulation.rule",
+        "missing: add rule = \"14 CFR 25.473(a)(2), (b)\"",
+    ),
+    (
+        "campaigns/regulation_kind_number.toml",
+        &["campaigns/regulation_kind_number.toml"],
+        "regulation.kind",
+        "expected a string in quotes, such as kind = \"limit\", got 1",
+    ),
+    (
+        "campaigns/regulation_note_number.toml",
+        &["campaigns/regulation_note_number.toml"],
+        "regulation.notes[1]",
+        "expected a string in quotes, got 2",
+    ),
+    (
+        "campaigns/regulation_notes_not_array.toml",
+        &["campaigns/regulation_notes_not_array.toml"],
+        "regulation.notes",
+        "expected an array of strings [\"...\"], got \"one note\"",
+    ),
+    (
+        "campaigns/regulation_reserve_with_limit_lift.toml",
+        &["campaigns/regulation_reserve_with_limit_lift.toml"],
+        "inputs.\"lift_factor\"",
+        "lift / weight is 1.2 in the input, but [regulation] kind = \"",
+    ),
+    (
+        "campaigns/regulation_rule_empty.toml",
+        &["campaigns/regulation_rule_empty.toml"],
+        "regulation.rule",
+        "must not be empty: write rule = \"14 CFR 25.473(a)(2), (b)\"",
+    ),
+    (
+        "campaigns/regulation_tag_number.toml",
+        &["campaigns/regulation_tag_number.toml"],
+        "regulation.tag",
+        "expected a string in quotes, such as tag = \"[V]\", got 5",
+    ),
+    (
+        "campaigns/sampling_empty.toml",
+        &["campaigns/sampling_empty.toml"],
+        "sampling",
+        "unknown sampling \"\"; use \"monte_carlo\" or \"latin_hypercube\"",
+    ),
+    (
+        "campaigns/sampling_number.toml",
+        &["campaigns/sampling_number.toml"],
+        "sampling",
+        "expected a string in quotes, got 1",
+    ),
+    (
+        "campaigns/seed_float.toml",
+        &["campaigns/seed_float.toml"],
+        "seed",
+        "expected a whole number >= 0, such as seed = 20261212, got 1.5",
+    ),
+    (
+        "campaigns/seed_negative.toml",
+        &["campaigns/seed_negative.toml"],
+        "seed",
+        "expected a whole number >= 0, such as seed = 20261212, got -1",
+    ),
+    (
+        "campaigns/seed_out_of_range.toml",
+        &["campaigns/seed_out_of_range.toml"],
+        "line 5, column 8",
+        "toml syntax error: integer out of range: TOML integers lie b",
+    ),
+    (
+        "campaigns/seed_string.toml",
+        &["campaigns/seed_string.toml"],
+        "seed",
+        "expected a whole number >= 0, such as seed = 20261212, got \"",
+    ),
+    (
+        "campaigns/uniform_inf_max.toml",
+        &["campaigns/uniform_inf_max.toml"],
+        "inputs.\"sink_rate_mps\".max",
+        "expected a finite number such as 2.7, got inf",
+    ),
+    (
+        "campaigns/uniform_max_string.toml",
+        &["campaigns/uniform_max_string.toml"],
+        "inputs.\"sink_rate_mps\".max",
+        "sink_rate_mps takes a plain number in m/s, got the string \"3",
+    ),
+    (
+        "campaigns/uniform_min_equals_max.toml",
+        &["campaigns/uniform_min_equals_max.toml"],
+        "inputs.\"sink_rate_mps\".min",
+        "must be below max, got min = 2 and max = 2; for a single val",
+    ),
+    (
+        "campaigns/uniform_min_nan_string.toml",
+        &["campaigns/uniform_min_nan_string.toml"],
+        "inputs.\"sink_rate_mps\".min",
+        "sink_rate_mps takes a plain number in m/s, got the string \"n",
+    ),
+    (
+        "campaigns/weibull_nan_location.toml",
+        &["campaigns/weibull_nan_location.toml"],
+        "inputs.\"sink_rate_mps\".location",
+        "expected a finite number such as 2.7, got NaN",
+    ),
+    (
+        "campaigns/weibull_negative_scale.toml",
+        &["campaigns/weibull_negative_scale.toml"],
+        "inputs.\"sink_rate_mps\".scale",
+        "must be greater than 0, got -0.545",
+    ),
+    (
+        "campaigns/weibull_zero_shape.toml",
+        &["campaigns/weibull_zero_shape.toml"],
+        "inputs.\"sink_rate_mps\".shape",
+        "must be greater than 0, got 0",
+    ),
 ];
+
+/// The longest a refusal may take: more is a hang.
+const TIMEOUT: Duration = Duration::from_secs(60);
+
+/// The most address space a refusing run may map: more is a reader that does not bound what it
+/// reads (it would fill the memory of the machine instead).
+const MEMORY_LIMIT: u64 = 4 << 30;
+
+/// A file of the user's, in the output folder before each run: a refusal leaves it alone.
+const USERS_FILE: (&str, &[u8]) = ("notes.txt", b"the user's own notes\n");
+
+/// An earlier run's finished-looking result in the output folder of each `run`.
+const EARLIER_RUN: [(&str, &[u8]); 3] = [
+    ("cases.parquet", b"PAR1 an earlier run's cases PAR1"),
+    ("statistics.parquet", b"PAR1 an earlier run's statistics PAR1"),
+    ("manifest.json", b"{\"campaign\": \"an earlier run\"}\n"),
+];
+
+/// An earlier history in the output folder of each `case`, the file its `--history` names.
+const EARLIER_HISTORY: (&str, &[u8]) = ("history.csv", b"t_s,ground_force_n\n0,0\n");
 
 /// A fresh temporary directory, removed on drop.
 struct TempDir(PathBuf);
@@ -830,21 +2110,83 @@ impl Drop for TempDir {
     }
 }
 
-/// Runs `file` of the corpus and checks exit code, message and output; `Err` says what is wrong.
-fn check(file: &str, names: &[&str], key: &str, problem: &str) -> Result<(), String> {
+/// Every file under `dir` (hidden ones too), by path relative to it, with its bytes; folders
+/// with an empty value.
+fn snapshot(dir: &Path) -> BTreeMap<PathBuf, Vec<u8>> {
+    fn walk(root: &Path, dir: &Path, out: &mut BTreeMap<PathBuf, Vec<u8>>) {
+        for e in std::fs::read_dir(dir).unwrap() {
+            let path = e.unwrap().path();
+            let rel = path.strip_prefix(root).unwrap().to_path_buf();
+            if path.is_dir() {
+                out.insert(rel, Vec::new());
+                walk(root, &path, out);
+            } else {
+                out.insert(rel, std::fs::read(&path).unwrap());
+            }
+        }
+    }
+    let mut out = BTreeMap::new();
+    walk(dir, dir, &mut out);
+    out
+}
+
+/// Runs `cmd` with its output in files of `tmp`, in at most [`TIMEOUT`] and [`MEMORY_LIMIT`]:
+/// (exit code, stdout, stderr).
+fn run_bounded(mut cmd: Command, tmp: &Path) -> Result<(Option<i32>, String, String), String> {
+    use std::os::unix::process::CommandExt;
+    let (out_path, err_path) = (tmp.join("stdout"), tmp.join("stderr"));
+    cmd.stdin(Stdio::null())
+        .stdout(std::fs::File::create(&out_path).unwrap())
+        .stderr(std::fs::File::create(&err_path).unwrap());
+    // SAFETY: between fork and exec the closure calls only setrlimit, async-signal-safe.
+    unsafe {
+        cmd.pre_exec(|| {
+            let limit = libc::rlimit { rlim_cur: MEMORY_LIMIT as libc::rlim_t, rlim_max: MEMORY_LIMIT as libc::rlim_t };
+            if libc::setrlimit(libc::RLIMIT_AS, &limit) != 0 {
+                return Err(std::io::Error::last_os_error());
+            }
+            Ok(())
+        });
+    }
+    let mut child = cmd.spawn().map_err(|e| format!("cannot run touchdown: {e}"))?;
+    let started = Instant::now();
+    let status = loop {
+        if let Some(status) = child.try_wait().unwrap() {
+            break status;
+        }
+        if started.elapsed() > TIMEOUT {
+            let _ = child.kill();
+            let _ = child.wait();
+            return Err(format!("did not end within {} s", TIMEOUT.as_secs()));
+        }
+        std::thread::sleep(Duration::from_millis(5));
+    };
+    let read = |p: &Path| String::from_utf8_lossy(&std::fs::read(p).unwrap()).into_owned();
+    Ok((status.code(), read(&out_path), read(&err_path)))
+}
+
+/// Runs `file` of the corpus at `root` and checks exit code, message and output folder; `Err`
+/// says what is wrong.
+fn check_in(root: &Path, file: &str, names: &[&str], key: &str, problem: &str) -> Result<(), String> {
     let tmp = TempDir::new(file);
     let out = tmp.0.join("out");
+    std::fs::create_dir(&out).unwrap();
     let mut cmd = Command::new(env!("CARGO_BIN_EXE_touchdown"));
-    cmd.current_dir(CORPUS);
-    if file.starts_with("gears/") {
-        cmd.args(["case", file, "--history"]).arg(out.join("history.csv"));
+    cmd.current_dir(root);
+    let earlier: &[(&str, &[u8])] = if file.starts_with("gears/") {
+        cmd.args(["case", file, "--history"]).arg(out.join(EARLIER_HISTORY.0));
+        &[EARLIER_HISTORY]
     } else {
         cmd.args(["run", file, "--device", "cpu", "--out"]).arg(&out);
+        &EARLIER_RUN
+    };
+    for (name, bytes) in earlier.iter().chain([&USERS_FILE]) {
+        std::fs::write(out.join(name), bytes).unwrap();
     }
-    let o = cmd.output().map_err(|e| format!("cannot run touchdown: {e}"))?;
-    let err = String::from_utf8_lossy(&o.stderr);
-    if o.status.code() != Some(2) {
-        return Err(format!("exit {:?}, expected 2; stderr: {err}", o.status.code()));
+    let before = snapshot(&out);
+    let (code, stdout, err) = run_bounded(cmd, &tmp.0)?;
+    if code != Some(2) {
+        return Err(format!("exit {code:?}, expected 2; stderr: {err}"));
     }
     if err.lines().count() != 1 || !err.starts_with("touchdown: ") {
         return Err(format!("expected one line \"touchdown: ...\", got: {err}"));
@@ -859,26 +2201,53 @@ fn check(file: &str, names: &[&str], key: &str, problem: &str) -> Result<(), Str
             return Err(format!("the key {key:?} should come before the problem {problem:?}: {err}"));
         }
     }
-    if !o.stdout.is_empty() {
-        return Err(format!("stdout is not empty: {}", String::from_utf8_lossy(&o.stdout)));
+    if !stdout.is_empty() {
+        return Err(format!("stdout is not empty: {stdout}"));
     }
-    if out.exists() {
-        let written: Vec<_> = std::fs::read_dir(&out).unwrap().map(|e| e.unwrap().file_name()).collect();
-        if !written.is_empty() {
-            return Err(format!("wrote {written:?}"));
-        }
+    if out.join(".touchdown-work").exists() {
+        return Err("left a checkpoint folder .touchdown-work".into());
+    }
+    let after = snapshot(&out);
+    if after != before {
+        let changed: Vec<_> = before
+            .keys()
+            .chain(after.keys())
+            .filter(|k| before.get(*k) != after.get(*k))
+            .map(|k| k.display().to_string())
+            .collect();
+        return Err(format!("changed the output folder: {changed:?}"));
     }
     Ok(())
 }
 
+/// Checks every case of `cases` at `root` on a few threads; the failures, in table order.
+fn check_all(root: &Path, cases: &[(&str, &[&str], &str, &str)]) -> Vec<String> {
+    let next = std::sync::atomic::AtomicUsize::new(0);
+    let threads = std::thread::available_parallelism().map_or(2, |n| n.get().min(4));
+    let mut failures: Vec<(usize, String)> = std::thread::scope(|s| {
+        let workers: Vec<_> = (0..threads)
+            .map(|_| {
+                s.spawn(|| {
+                    let mut failed = Vec::new();
+                    loop {
+                        let i = next.fetch_add(1, std::sync::atomic::Ordering::Relaxed);
+                        let Some(&(file, names, key, problem)) = cases.get(i) else { return failed };
+                        if let Err(e) = check_in(root, file, names, key, problem) {
+                            failed.push((i, format!("{file}: {e}")));
+                        }
+                    }
+                })
+            })
+            .collect();
+        workers.into_iter().flat_map(|w| w.join().unwrap()).collect()
+    });
+    failures.sort();
+    failures.into_iter().map(|(_, f)| f).collect()
+}
+
 #[test]
 fn every_bad_file_exits_2_naming_the_file_the_key_and_the_problem() {
-    let failures: Vec<String> = CASES
-        .iter()
-        .filter_map(|&(file, names, key, problem)| {
-            check(file, names, key, problem).err().map(|e| format!("{file}: {e}"))
-        })
-        .collect();
+    let failures = check_all(Path::new(CORPUS), CASES);
     assert!(failures.is_empty(), "{} of {} corpus files:\n{}", failures.len(), CASES.len(), failures.join("\n"));
 }
 
@@ -928,21 +2297,149 @@ fn files(dir: &str) -> Vec<String> {
 /// at its top what is wrong with it.
 #[test]
 fn the_corpus_is_the_table() {
-    assert!(CASES.len() >= 50, "the corpus holds {} cases", CASES.len());
+    assert!(CASES.len() >= 350, "the corpus holds {} cases", CASES.len());
     let listed: Vec<&str> = CASES.iter().map(|c| c.0).collect();
     for f in files("gears").iter().chain(&files("campaigns")) {
         assert!(listed.contains(&f.as_str()), "{f} is in the corpus but not in the table");
         let bytes = std::fs::read(Path::new(CORPUS).join(f)).unwrap();
         let first = String::from_utf8_lossy(&bytes).lines().next().unwrap_or("").to_string();
-        assert!(first.starts_with("# ") && first.len() > 10, "{f}: the first line says what is wrong: {first:?}");
+        let says = first.starts_with("# ") && first.len() > 10;
+        assert!(says || UNCOMMENTED.contains(&f.as_str()), "{f}: the first line says what is wrong: {first:?}");
     }
     for f in &listed {
         assert_eq!(Path::new(CORPUS).join(f).exists(), !MISSING.contains(f), "{f}");
     }
-    let campaigns: String =
-        files("campaigns").iter().map(|f| std::fs::read_to_string(Path::new(CORPUS).join(f)).unwrap()).collect();
+    let campaigns: String = files("campaigns")
+        .iter()
+        .map(|f| String::from_utf8_lossy(&std::fs::read(Path::new(CORPUS).join(f)).unwrap()).into_owned())
+        .collect();
     for f in files("cases") {
         let named = format!("cases_file = \"../{f}\"");
         assert!(campaigns.contains(&named), "{f} is run by no campaign of the corpus");
     }
+}
+
+/// Inputs that are not regular files, or are too large to read, are refused by name before a
+/// byte is read: a named pipe (which would block the reader), `/dev/zero` (which never ends),
+/// a folder, and files past the size limits, as the gear file, the campaign file and the cases
+/// file alike.
+#[test]
+fn special_and_oversized_files_are_refused_unread() {
+    use std::os::unix::fs::symlink;
+    let tmp = TempDir::new("special-files");
+    let root = &tmp.0;
+    for dir in ["gears", "campaigns", "cases"] {
+        std::fs::create_dir(root.join(dir)).unwrap();
+    }
+    let fifo = |p: &str| {
+        let c = std::ffi::CString::new(root.join(p).to_str().unwrap()).unwrap();
+        // SAFETY: a valid NUL-terminated path.
+        assert_eq!(unsafe { libc::mkfifo(c.as_ptr(), 0o644) }, 0, "mkfifo {p}");
+    };
+    let sized = |p: &str, len: u64| std::fs::File::create(root.join(p)).unwrap().set_len(len).unwrap();
+    fifo("gears/special_pipe.toml");
+    fifo("campaigns/special_pipe.toml");
+    fifo("cases/special_pipe.csv");
+    symlink("/dev/zero", root.join("gears/special_zero.toml")).unwrap();
+    symlink("/dev/zero", root.join("cases/special_zero.csv")).unwrap();
+    std::fs::create_dir(root.join("gears/special_folder.toml")).unwrap();
+    std::fs::create_dir(root.join("cases/special_folder.parquet")).unwrap();
+    // Sparse: large to the reader, nothing on the disk.
+    sized("gears/special_huge.toml", (4 << 20) + 1);
+    sized("campaigns/special_huge.toml", (4 << 20) + 1);
+    sized("cases/special_huge.csv", (256 << 20) + 1);
+    many_rows_parquet(&root.join("cases/special_many_rows.parquet"));
+    let with_gear = |gear: &str| {
+        format!(
+            "name = \"special\"\ngear = \"../gears/{gear}\"\ncases = 4\nseed = 1\n\n[inputs]\n\
+             sink_rate_mps = {{ dist = \"uniform\", min = 1.0, max = 3.5 }}\n"
+        )
+    };
+    let gear = Path::new(env!("CARGO_MANIFEST_DIR")).join("campaigns/gears/naca1154.toml");
+    let with_cases =
+        |file: &str| format!("name = \"special\"\ngear = \"{}\"\ncases_file = \"../cases/{file}\"\n", gear.display());
+    let campaigns = [
+        ("campaigns/special_gear_pipe.toml", with_gear("special_pipe.toml")),
+        ("campaigns/special_gear_zero.toml", with_gear("special_zero.toml")),
+        ("campaigns/special_gear_folder.toml", with_gear("special_folder.toml")),
+        ("campaigns/special_gear_huge.toml", with_gear("special_huge.toml")),
+        ("campaigns/special_cases_pipe.toml", with_cases("special_pipe.csv")),
+        ("campaigns/special_cases_zero.toml", with_cases("special_zero.csv")),
+        ("campaigns/special_cases_folder.toml", with_cases("special_folder.parquet")),
+        ("campaigns/special_cases_huge.toml", with_cases("special_huge.csv")),
+        ("campaigns/special_cases_many_rows.toml", with_cases("special_many_rows.parquet")),
+    ];
+    for (name, text) in &campaigns {
+        std::fs::write(root.join(name), text).unwrap();
+    }
+    let pipe = "is a named pipe (FIFO), not a regular file";
+    let zero = "is a character device, not a regular file";
+    let folder = "is a directory, not a regular file";
+    let cases: &[(&str, &[&str], &str, &str)] = &[
+        ("gears/special_pipe.toml", &["gears/special_pipe.toml"], "", pipe),
+        ("gears/special_zero.toml", &["gears/special_zero.toml"], "", zero),
+        ("gears/special_folder.toml", &["gears/special_folder.toml"], "", folder),
+        ("gears/special_huge.toml", &["gears/special_huge.toml"], "", "larger than the 4 MiB that a gear file may be"),
+        ("campaigns/special_pipe.toml", &["campaigns/special_pipe.toml"], "", pipe),
+        (
+            "campaigns/special_huge.toml",
+            &["campaigns/special_huge.toml"],
+            "",
+            "larger than the 4 MiB that a campaign file may be",
+        ),
+        (
+            "campaigns/special_gear_pipe.toml",
+            &["campaigns/special_gear_pipe.toml", "gears/special_pipe.toml"],
+            "gear",
+            pipe,
+        ),
+        (
+            "campaigns/special_gear_zero.toml",
+            &["campaigns/special_gear_zero.toml", "gears/special_zero.toml"],
+            "gear",
+            zero,
+        ),
+        (
+            "campaigns/special_gear_folder.toml",
+            &["campaigns/special_gear_folder.toml", "gears/special_folder.toml"],
+            "gear",
+            folder,
+        ),
+        (
+            "campaigns/special_gear_huge.toml",
+            &["campaigns/special_gear_huge.toml", "gears/special_huge.toml"],
+            "gear",
+            "larger than the 4 MiB that a gear file may be",
+        ),
+        ("campaigns/special_cases_pipe.toml", &["cases/special_pipe.csv"], "", pipe),
+        ("campaigns/special_cases_zero.toml", &["cases/special_zero.csv"], "", zero),
+        ("campaigns/special_cases_folder.toml", &["cases/special_folder.parquet"], "", folder),
+        (
+            "campaigns/special_cases_huge.toml",
+            &["cases/special_huge.csv"],
+            "",
+            "larger than the 256 MiB that a cases file may be",
+        ),
+        (
+            "campaigns/special_cases_many_rows.toml",
+            &["cases/special_many_rows.parquet"],
+            "",
+            "has more than 16777216 cells (16777217 rows or more of 1 columns)",
+        ),
+    ];
+    let failures = check_all(root, cases);
+    assert!(failures.is_empty(), "{} of {} special files:\n{}", failures.len(), cases.len(), failures.join("\n"));
+}
+
+/// A Parquet cases file of 2^24 + 1 rows, one past the cells a cases file may hold: a Boolean
+/// column, a few kB on disk.
+fn many_rows_parquet(path: &Path) {
+    use arrow_array::{BooleanArray, RecordBatch};
+    use std::sync::Arc;
+    let column = Arc::new(BooleanArray::from(vec![true; (1 << 24) + 1]));
+    let batch = RecordBatch::try_from_iter([("sink_rate_mps", column as arrow_array::ArrayRef)]).unwrap();
+    let mut w =
+        parquet::arrow::ArrowWriter::try_new(std::fs::File::create(path).unwrap(), batch.schema(), None).unwrap();
+    w.write(&batch).unwrap();
+    w.close().unwrap();
 }

@@ -23,6 +23,7 @@ use super::overrides::apply_values;
 use super::reader::Section;
 use super::schema::{self, Form, Kind};
 use super::strut::{default_end_stop_damping, default_end_stop_stiffness};
+use crate::input::InputKind;
 use crate::model::params::{GearParams, LandingConditions, OrificeTable};
 
 /// Landing conditions where neither the gear file nor the campaign gives them: level lift,
@@ -205,8 +206,9 @@ pub struct GearTemplate {
 impl GearTemplate {
     /// Reads the gear file at `path`.
     pub fn load(path: &Path) -> Result<Self, GearError> {
-        let text =
-            std::fs::read_to_string(path).map_err(|source| GearError::Io { path: path.to_path_buf(), source })?;
+        let text = crate::input::read(path, InputKind::Gear)
+            .and_then(crate::input::text)
+            .map_err(|source| GearError::Io { path: path.to_path_buf(), source })?;
         Self::parse(&text, path)
     }
 
@@ -287,6 +289,16 @@ impl GearTemplate {
                     .map(|(p, w)| if *p == "#" { w.as_str() } else { p })
                     .collect::<Vec<_>>()
                     .join(".");
+                // An entry that the file's array lacks is refused here, by its key, rather than as
+                // an invalid gear in every case.
+                if place.contains(&"#") {
+                    let probe = [(written.join("."), Value::Float(0.0))];
+                    if let Err(GearError::BadValue { problem, .. }) =
+                        apply_values(&mut self.table.clone(), &probe, path)
+                    {
+                        return Err(bad(problem));
+                    }
+                }
                 return Ok(Setter {
                     key: key.to_string(),
                     dimension,
