@@ -2,17 +2,18 @@
 
 use crate::campaign::{Campaign, Overrides, Shard, scheduler_shard};
 use crate::cli::{BenchDevice, Cli, Command, DeviceArg, MethodArg};
-use crate::engine::{CaseInput, Engine};
+use crate::engine::Engine;
 use crate::error::Error;
 use crate::gear::{load_gear, split_assignment};
 use crate::gpu::{self, GpuEngine};
+use crate::model::CaseInput;
 use crate::model::params::LandingConditions;
 use crate::output::Manifest;
 use crate::regulation::compliance::Compliance;
 use crate::run::{RunEvent, RunOptions, checkpoint_in, merge, run_campaign, verify};
 use crate::solver::{Method, Outcome, SolverOptions, simulate};
 use crate::units::{FT, LBF};
-use crate::{engine, report, shipped, validate};
+use crate::{device, report, shipped, validate};
 use indicatif::{ProgressBar, ProgressStyle};
 use std::io::IsTerminal;
 use std::path::{Path, PathBuf};
@@ -77,7 +78,7 @@ fn run_cmd(
     batch_size: usize,
     quiet: bool,
 ) -> Result<(), Error> {
-    let engine::Selected { mut engine, note } = engine::select(device, adapter, SolverOptions::default())?;
+    let device::Selected { mut engine, note } = device::select(device, adapter, SolverOptions::default())?;
     if !quiet {
         eprintln!("{note}");
     }
@@ -332,9 +333,9 @@ fn bench(cases: usize, device: BenchDevice, adapter: Option<&str>) -> Result<(),
     let opts = SolverOptions::default();
     let mut engines: Vec<Box<dyn Engine>> = Vec::new();
     match device {
-        BenchDevice::Cpu => engines.push(engine::select(DeviceArg::Cpu, adapter, opts)?.engine),
-        BenchDevice::Auto => engines.push(engine::select(DeviceArg::Auto, adapter, opts)?.engine),
-        BenchDevice::Gpu => engines.push(engine::select(DeviceArg::Gpu, adapter, opts)?.engine),
+        BenchDevice::Cpu => engines.push(device::select(DeviceArg::Cpu, adapter, opts)?.engine),
+        BenchDevice::Auto => engines.push(device::select(DeviceArg::Auto, adapter, opts)?.engine),
+        BenchDevice::Gpu => engines.push(device::select(DeviceArg::Gpu, adapter, opts)?.engine),
         BenchDevice::All => {
             if let Some(a) = adapter {
                 return Err(Error::Input(format!(
@@ -342,7 +343,7 @@ fn bench(cases: usize, device: BenchDevice, adapter: Option<&str>) -> Result<(),
                      measure only the adapter named"
                 )));
             }
-            engines.push(engine::select(DeviceArg::Cpu, None, opts)?.engine);
+            engines.push(device::select(DeviceArg::Cpu, None, opts)?.engine);
             for a in gpu::context::adapters(&gpu::context::instance()) {
                 let name = a.get_info().name;
                 match GpuEngine::new(Some(&name), opts) {

@@ -14,6 +14,7 @@ pub mod analytic;
 pub mod app;
 pub mod campaign;
 pub mod cli;
+pub mod device;
 pub mod engine;
 pub mod error;
 pub mod fatigue;

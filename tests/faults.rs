@@ -18,8 +18,9 @@ use std::time::{Duration, Instant};
 
 use common::{MC, TempDir, assert_same_results, manifest, rows, run_cmd};
 use touchdown::campaign::{Campaign, Overrides, Shard};
-use touchdown::engine::{CaseInput, CpuEngine, Engine, EngineInfo};
+use touchdown::engine::{CpuEngine, Engine, EngineInfo};
 use touchdown::gpu::GpuEngine;
+use touchdown::model::CaseInput;
 use touchdown::run::{RESULT_FILES, RunOptions, WORK_DIR, run_campaign};
 use touchdown::solver::{Outcome, SolverOptions};
 

@@ -24,9 +24,9 @@ use super::error::CampaignError;
 use super::regulation::read_regulation;
 use super::sampling::{Sampler, Sampling};
 use super::spec::{CampaignSpec, KEYS};
-use crate::engine::CaseInput;
 use crate::gear::{GearError, GearTemplate, MAX_READINGS, Setter, Span, SpanError, toml_problem};
 use crate::input::{self, InputKind};
+use crate::model::CaseInput;
 use crate::regulation::Regulation;
 use crate::regulation::compliance::{CaseValue, Criteria};
 

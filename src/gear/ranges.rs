@@ -504,7 +504,8 @@ loading = [{ coefficient = "78.6e3 lb", exponent = 1.34 }, { coefficient = "813.
         let t = GearTemplate::parse(gear, Path::new("t.toml")).unwrap();
         let setters: Vec<Setter> = keys.iter().map(|k| t.setter(k).unwrap()).collect();
         let mut rng = rand_chacha::ChaCha8Rng::seed_from_u64(18);
-        let mut u = || crate::campaign::unit(rng.next_u64());
+        // A uniform number in (0, 1) from the top 52 bits.
+        let mut u = || ((rng.next_u64() >> 12) as f64 + 0.5) / 4_503_599_627_370_496.0;
         let (mut passed, mut refused) = (0, 0);
         for _ in 0..100 {
             let spans: Vec<Span> = limits

@@ -4,7 +4,8 @@
 
 use super::context::{self, AdapterReport, GpuError};
 use super::runner::GpuRunner;
-use crate::engine::{CaseInput, CpuEngine, Engine, EngineInfo};
+use crate::engine::{CpuEngine, Engine, EngineInfo};
+use crate::model::CaseInput;
 use crate::solver::{Outcome, SolverOptions};
 
 /// The landing shader on one adapter, with the CPU path as its fallback.

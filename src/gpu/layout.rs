@@ -5,7 +5,7 @@
 //! Fields are `f32`, `u32` or fixed arrays of them only (never vec3), padded to 16 bytes, so that
 //! Rust and WGSL agree on every offset; `tests/gpu_layout.rs` checks each struct with naga.
 
-use crate::engine::CaseInput;
+use crate::model::CaseInput;
 use crate::model::ground::{self, ContourShape, MAX_BUMPS, MAX_CONTOUR_POINTS, MAX_WAVES};
 use crate::model::params::{self as model, MAX_PIN_POINTS, MAX_TIRE_SEGMENTS, MAX_TIRE_TABLE, TireLaw};
 use crate::solver::peaks::{N_METRICS, metric};

@@ -13,7 +13,7 @@
 use super::context::GpuError;
 use super::layout::{CaseParams, CaseResult, GearParams, SolverParams};
 use super::shader::{ENTRY_POINT, Variant, WORKGROUP_SIZE, shader_source};
-use crate::engine::CaseInput;
+use crate::model::CaseInput;
 use crate::solver::SolverOptions;
 use bytemuck::Zeroable;
 use std::collections::VecDeque;

@@ -110,7 +110,7 @@ impl Variant {
     };
 
     /// The variant that computes `case`.
-    pub fn for_case(case: &crate::engine::CaseInput) -> Self {
+    pub fn for_case(case: &crate::model::CaseInput) -> Self {
         let g = &case.gear;
         Variant {
             optional_states: has_optional_states(g),

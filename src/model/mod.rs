@@ -4,9 +4,12 @@
 //! below it, on a tire. `strut` and `tire` hold the force laws, `forces` the equations of motion,
 //! `state` what is integrated and what switches at events, `ground` the profile under the tire
 //! (arresting cables, runway bumps and waves).
+pub mod case;
 pub mod forces;
 pub mod ground;
 pub mod params;
 pub mod state;
 pub mod strut;
 pub mod tire;
+
+pub use case::CaseInput;

@@ -31,8 +31,8 @@ use parquet::schema::types::ColumnPath;
 
 use super::OutputError;
 use super::atomic::AtomicFile;
-use crate::engine::CaseInput;
 use crate::fatigue::{counting_sequence, gag_states, static_weight_n};
+use crate::model::CaseInput;
 use crate::solver::{Outcome, Status};
 
 /// Version of the `cases.parquet` layout (`touchdown.schema_version`); 2 added the fatigue

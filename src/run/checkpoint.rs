@@ -35,8 +35,8 @@ use parquet::file::reader::{FileReader, SerializedFileReader};
 use serde::{Deserialize, Serialize};
 
 use crate::campaign::CampaignError;
-use crate::engine::CaseInput;
 use crate::error::Error;
+use crate::model::CaseInput;
 use crate::output::OutputError;
 use crate::output::atomic::AtomicFile;
 use crate::output::cases::{CasesConcat, CasesWriter, encode};

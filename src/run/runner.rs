@@ -22,8 +22,9 @@ use rayon::prelude::*;
 
 use super::checkpoint::{Batch, CpuFallback, PartState, RunIdentity, WorkDir};
 use crate::campaign::{Campaign, CampaignError, Shard, WEIGHT_COLUMN};
-use crate::engine::{CaseInput, Engine};
+use crate::engine::Engine;
 use crate::error::Error;
+use crate::model::CaseInput;
 use crate::output::atomic::AtomicFile;
 use crate::output::cases::{SCHEMA_VERSION, cases_schema, keys};
 use crate::output::digest::file_sha256;
