@@ -1,202 +1,21 @@
-//! The structs shared with the WGSL shader, `#[repr(C)]` and `Pod`: the f32 mirrors of the model's
-//! parameter structs (same names and field order as `shaders/common.wgsl`), the solver options and
-//! the per-case result, with the conversions from and to the f64 model types.
-//!
-//! Fields are `f32`, `u32` or fixed arrays of them only (never vec3), padded to 16 bytes, so that
-//! Rust and WGSL agree on every offset; `tests/gpu_layout.rs` checks each struct with naga.
+//! The structs shared with the WGSL shader, declared once (`gpu::wgsl`: the shader's structs are
+//! generated from these declarations): the f32 mirrors of the model's parameter structs, the
+//! solver options and the per-case result, with the conversions from and to the f64 model types.
 
+use super::wgsl::shared_structs;
 use crate::engine::CaseInput;
 use crate::model::ground::{self, ContourShape, MAX_BUMPS, MAX_CONTOUR_POINTS, MAX_WAVES};
 use crate::model::params::{self as model, MAX_PIN_POINTS, MAX_TIRE_SEGMENTS, MAX_TIRE_TABLE, TireLaw};
 use crate::solver::peaks::{N_METRICS, metric};
 use crate::solver::turning::{MAX_TURNING_POINTS, TurningPoints};
 use crate::solver::{Breakout, Crossing, EndReason, Method, Outcome, SolverOptions, Status, load_factors};
-use bytemuck::{Pod, Zeroable};
+use bytemuck::Zeroable;
 use std::f64::consts::LN_2;
 
 /// Tire law codes of `TireParams::law`.
 pub const TIRE_LAW_SEGMENTS: u32 = 0;
 /// A force-deflection table.
 pub const TIRE_LAW_TABLE: u32 = 1;
-
-/// Mirror of `model::params::MassParams`.
-#[repr(C)]
-#[derive(Clone, Copy, Debug, Pod, Zeroable)]
-pub struct MassParams {
-    /// Upper mass, kg.
-    pub upper_kg: f32,
-    /// Lower mass, kg.
-    pub lower_kg: f32,
-    /// Padding.
-    pub _pad0: u32,
-    /// Padding.
-    pub _pad1: u32,
-}
-
-/// Mirror of `model::params::StrutParams`, with the orifice table, Wahi's discharge law and the
-/// snubber flattened, and each optional part as a flag.
-#[repr(C)]
-#[derive(Clone, Copy, Debug, Pod, Zeroable)]
-pub struct StrutParams {
-    /// A_h, m^2.
-    pub hydraulic_area_m2: f32,
-    /// A_a, m^2.
-    pub pneumatic_area_m2: f32,
-    /// 1 if `extension_orifice_area_m2` is given, else 0 (the compression orifice).
-    pub has_extension_orifice: u32,
-    /// Extension orifice area, m^2.
-    pub extension_orifice_area_m2: f32,
-    /// C_d in compression.
-    pub discharge_coefficient: f32,
-    /// C_d in extension.
-    pub extension_discharge_coefficient: f32,
-    /// Oil density, kg/m^3.
-    pub oil_density_kg_m3: f32,
-    /// Air volume at full extension, m^3.
-    pub air_volume_m3: f32,
-    /// Absolute air pressure at full extension, Pa.
-    pub air_pressure_abs_pa: f32,
-    /// Ambient pressure, Pa.
-    pub atmospheric_pressure_pa: f32,
-    /// Polytropic exponent.
-    pub polytropic_exponent: f32,
-    /// Maximum stroke, m.
-    pub max_stroke_m: f32,
-    /// End-stop stiffness, N/m.
-    pub end_stop_stiffness_n_per_m: f32,
-    /// End-stop damping, N s/m.
-    pub end_stop_damping_n_s_per_m: f32,
-    /// Inclination, rad.
-    pub inclination_rad: f32,
-    /// l1, m.
-    pub bearing_spacing_m: f32,
-    /// l2, m.
-    pub axle_to_lower_bearing_m: f32,
-    /// mu_1 (kinetic).
-    pub upper_bearing_friction: f32,
-    /// mu_2 (kinetic).
-    pub lower_bearing_friction: f32,
-    /// mu_1 (static).
-    pub upper_bearing_static_friction: f32,
-    /// mu_2 (static).
-    pub lower_bearing_static_friction: f32,
-    /// Seal friction, N.
-    pub seal_friction_n: f32,
-    /// Points in the orifice table.
-    pub orifice_len: u32,
-    /// Orifice hole diameter D_0, m (0 = not known).
-    pub orifice_diameter_m: f32,
-    /// 1 if C_d1 follows Wahi's law, else 0 (the constant coefficients).
-    pub has_wahi_discharge: u32,
-    /// Wahi: orifice length L_1, m.
-    pub orifice_length_m: f32,
-    /// Wahi: K of eq. (24).
-    pub compression_kinetic_heads: f32,
-    /// Oil dynamic viscosity, Pa s.
-    pub oil_viscosity_pa_s: f32,
-    /// 1 if there is a snubber, else 0.
-    pub has_snubber: u32,
-    /// 1 if the snubber's C_d2 is constant, 0 for Merritt's law.
-    pub snubber_has_discharge_coefficient: u32,
-    /// Snubber: constant C_d2.
-    pub snubber_discharge_coefficient: f32,
-    /// Snubber: annulus area A_2 - A_1, m^2.
-    pub snubber_annulus_area_m2: f32,
-    /// Snubber, compression path: total hole area, m^2.
-    pub snubber_compression_area_m2: f32,
-    /// Snubber, compression path: number of holes.
-    pub snubber_compression_count: f32,
-    /// Snubber, compression path: hole length, m.
-    pub snubber_compression_length_m: f32,
-    /// Snubber, extension path: total hole area, m^2.
-    pub snubber_extension_area_m2: f32,
-    /// Snubber, extension path: number of holes.
-    pub snubber_extension_count: f32,
-    /// Snubber, extension path: hole length, m.
-    pub snubber_extension_length_m: f32,
-    /// Fit normal force of the upper bearing, N.
-    pub upper_bearing_fit_force_n: f32,
-    /// Fit normal force of the lower bearing, N.
-    pub lower_bearing_fit_force_n: f32,
-    /// Orifice table strokes, m.
-    pub orifice_stroke_m: [f32; MAX_PIN_POINTS],
-    /// Orifice table areas, m^2.
-    pub orifice_area_m2: [f32; MAX_PIN_POINTS],
-}
-
-/// Mirror of `model::params::TireParams`: both laws' fields, `law` says which is used.
-#[repr(C)]
-#[derive(Clone, Copy, Debug, Pod, Zeroable)]
-pub struct TireParams {
-    /// `TIRE_LAW_SEGMENTS` or `TIRE_LAW_TABLE`.
-    pub law: u32,
-    /// Number of loading segments.
-    pub segment_len: u32,
-    /// 1 if unloading follows the hysteresis rule.
-    pub has_hysteresis: u32,
-    /// Number of unloading segments.
-    pub unloading_len: u32,
-    /// Loading segments: k, N/m^r.
-    pub loading_k: [f32; MAX_TIRE_SEGMENTS],
-    /// Loading segments: z0, m.
-    pub loading_z0_m: [f32; MAX_TIRE_SEGMENTS],
-    /// Loading segments: exponent r.
-    pub loading_r: [f32; MAX_TIRE_SEGMENTS],
-    /// Start of each loading segment, m.
-    pub breaks_m: [f32; MAX_TIRE_SEGMENTS],
-    /// Unloading segments: k.
-    pub unloading_k: [f32; MAX_TIRE_SEGMENTS],
-    /// Unloading segments: z0, m.
-    pub unloading_z0_m: [f32; MAX_TIRE_SEGMENTS],
-    /// Unloading segments: r.
-    pub unloading_r: [f32; MAX_TIRE_SEGMENTS],
-    /// Loading segments: log2 k (the shader's powers are exp2 and log2).
-    pub loading_log2_k: [f32; MAX_TIRE_SEGMENTS],
-    /// Unloading segments: log2 k.
-    pub unloading_log2_k: [f32; MAX_TIRE_SEGMENTS],
-    /// Exponent of the first unloading regime.
-    pub first_unloading_exponent: f32,
-    /// Points of the table law.
-    pub table_len: u32,
-    /// Rolling radius, m.
-    pub rolling_radius_m: f32,
-    /// Wheel polar inertia, kg m^2.
-    pub wheel_inertia_kg_m2: f32,
-    /// Table deflections, m.
-    pub table_deflection_m: [f32; MAX_TIRE_TABLE],
-    /// Table forces, N.
-    pub table_force_n: [f32; MAX_TIRE_TABLE],
-    /// Skid friction coefficient.
-    pub skid_friction: f32,
-    /// Padding.
-    pub _pad0: u32,
-    /// Padding.
-    pub _pad1: u32,
-    /// Padding.
-    pub _pad2: u32,
-}
-
-/// Mirror of `model::params::WingMode` and `ForeAft`, each behind its flag.
-#[repr(C)]
-#[derive(Clone, Copy, Debug, Pod, Zeroable)]
-pub struct AirframeParams {
-    /// 1 if there is a wing mode, else 0.
-    pub has_wing: u32,
-    /// Wing mass, kg.
-    pub wing_mass_kg: f32,
-    /// Wing bending stiffness, N/m.
-    pub wing_stiffness_n_per_m: f32,
-    /// Wing bending damping, N s/m.
-    pub wing_damping_n_s_per_m: f32,
-    /// 1 if the gear is compliant fore and aft, else 0.
-    pub has_fore_aft: u32,
-    /// Fore-aft stiffness, N/m.
-    pub fore_aft_stiffness_n_per_m: f32,
-    /// Fore-aft damping, N s/m.
-    pub fore_aft_damping_n_s_per_m: f32,
-    /// Padding.
-    pub _pad0: u32,
-}
 
 /// Contour shape codes of `GroundParams::shape`: the cable envelope.
 pub const GROUND_SHAPE_ENVELOPE: u32 = 0;
@@ -205,53 +24,366 @@ pub const GROUND_SHAPE_COSINE: u32 = 1;
 /// The user's contour table.
 pub const GROUND_SHAPE_TABLE: u32 = 2;
 
-/// Mirror of `model::ground::GroundParams`, the bumps and waves flattened into arrays and each
-/// option as a flag.
-#[repr(C)]
-#[derive(Clone, Copy, Debug, Pod, Zeroable)]
-pub struct GroundParams {
-    /// Deck position of the footprint's centre at touchdown, m.
-    pub touchdown_position_m: f32,
-    /// `GROUND_SHAPE_*`.
-    pub shape: u32,
-    /// Number of bumps.
-    pub bump_len: u32,
-    /// Points of the contour table.
-    pub contour_len: u32,
-    /// 1 if the bumps are placed by Bendix's stroke event.
-    pub has_met_at_stroke: u32,
-    /// Stroke at which they are placed, m.
-    pub met_at_stroke_m: f32,
-    /// Footprint half length b, m.
-    pub footprint_half_length_m: f32,
-    /// Centre spring's share of the force.
-    pub footprint_centre_share: f32,
-    /// Number of sinusoids.
-    pub wave_len: u32,
-    /// 1 if the roll ends at `roll_distance_m`.
-    pub has_roll_distance: u32,
-    /// Roll distance, m.
-    pub roll_distance_m: f32,
-    /// Padding.
-    pub _pad0: u32,
-    /// Bump starts, m.
-    pub bump_start_m: [f32; MAX_BUMPS],
-    /// Bump lengths, m.
-    pub bump_length_m: [f32; MAX_BUMPS],
-    /// Bump heights, m.
-    pub bump_height_m: [f32; MAX_BUMPS],
-    /// Contour table distances, m.
-    pub contour_distance_m: [f32; MAX_CONTOUR_POINTS],
-    /// Contour table heights, m.
-    pub contour_height_m: [f32; MAX_CONTOUR_POINTS],
-    /// Sinusoid amplitudes, m.
-    pub wave_amplitude_m: [f32; MAX_WAVES],
-    /// Sinusoid wavelengths, m (0: from the frequency).
-    pub wave_wavelength_m: [f32; MAX_WAVES],
-    /// Sinusoid frequencies at the forward speed, Hz.
-    pub wave_frequency_hz: [f32; MAX_WAVES],
-    /// Sinusoid phases, rad.
-    pub wave_phase_rad: [f32; MAX_WAVES],
+/// Integration method codes of `SolverParams::method`.
+pub const METHOD_DOPRI5: u32 = 0;
+/// Fixed-step RK4.
+pub const METHOD_RK4: u32 = 1;
+
+shared_structs! {
+    /// Mirror of `model::params::MassParams`.
+    pub struct MassParams {
+        /// Upper mass, kg.
+        pub upper_kg: f32,
+        /// Lower mass, kg.
+        pub lower_kg: f32,
+        /// Padding.
+        pub _pad0: u32,
+        /// Padding.
+        pub _pad1: u32,
+    }
+
+    /// Mirror of `model::params::StrutParams`, with the orifice table, Wahi's discharge law and the
+    /// snubber flattened, and each optional part as a flag.
+    pub struct StrutParams {
+        /// A_h, m^2.
+        pub hydraulic_area_m2: f32,
+        /// A_a, m^2.
+        pub pneumatic_area_m2: f32,
+        /// 1 if `extension_orifice_area_m2` is given, else 0 (the compression orifice).
+        pub has_extension_orifice: u32,
+        /// Extension orifice area, m^2.
+        pub extension_orifice_area_m2: f32,
+        /// C_d in compression.
+        pub discharge_coefficient: f32,
+        /// C_d in extension.
+        pub extension_discharge_coefficient: f32,
+        /// Oil density, kg/m^3.
+        pub oil_density_kg_m3: f32,
+        /// Air volume at full extension, m^3.
+        pub air_volume_m3: f32,
+        /// Absolute air pressure at full extension, Pa.
+        pub air_pressure_abs_pa: f32,
+        /// Ambient pressure, Pa.
+        pub atmospheric_pressure_pa: f32,
+        /// Polytropic exponent.
+        pub polytropic_exponent: f32,
+        /// Maximum stroke, m.
+        pub max_stroke_m: f32,
+        /// End-stop stiffness, N/m.
+        pub end_stop_stiffness_n_per_m: f32,
+        /// End-stop damping, N s/m.
+        pub end_stop_damping_n_s_per_m: f32,
+        /// Inclination, rad.
+        pub inclination_rad: f32,
+        /// l1, m.
+        pub bearing_spacing_m: f32,
+        /// l2, m.
+        pub axle_to_lower_bearing_m: f32,
+        /// mu_1 (kinetic).
+        pub upper_bearing_friction: f32,
+        /// mu_2 (kinetic).
+        pub lower_bearing_friction: f32,
+        /// mu_1 (static).
+        pub upper_bearing_static_friction: f32,
+        /// mu_2 (static).
+        pub lower_bearing_static_friction: f32,
+        /// Seal friction, N.
+        pub seal_friction_n: f32,
+        /// Points in the orifice table.
+        pub orifice_len: u32,
+        /// Orifice hole diameter D_0, m (0 = not known).
+        pub orifice_diameter_m: f32,
+        /// 1 if C_d1 follows Wahi's law, else 0 (the constant coefficients).
+        pub has_wahi_discharge: u32,
+        /// Wahi: orifice length L_1, m.
+        pub orifice_length_m: f32,
+        /// Wahi: K of eq. (24).
+        pub compression_kinetic_heads: f32,
+        /// Oil dynamic viscosity, Pa s.
+        pub oil_viscosity_pa_s: f32,
+        /// 1 if there is a snubber, else 0.
+        pub has_snubber: u32,
+        /// 1 if the snubber's C_d2 is constant, 0 for Merritt's law.
+        pub snubber_has_discharge_coefficient: u32,
+        /// Snubber: constant C_d2.
+        pub snubber_discharge_coefficient: f32,
+        /// Snubber: annulus area A_2 - A_1, m^2.
+        pub snubber_annulus_area_m2: f32,
+        /// Snubber, compression path: total hole area, m^2.
+        pub snubber_compression_area_m2: f32,
+        /// Snubber, compression path: number of holes.
+        pub snubber_compression_count: f32,
+        /// Snubber, compression path: hole length, m.
+        pub snubber_compression_length_m: f32,
+        /// Snubber, extension path: total hole area, m^2.
+        pub snubber_extension_area_m2: f32,
+        /// Snubber, extension path: number of holes.
+        pub snubber_extension_count: f32,
+        /// Snubber, extension path: hole length, m.
+        pub snubber_extension_length_m: f32,
+        /// Fit normal force of the upper bearing, N.
+        pub upper_bearing_fit_force_n: f32,
+        /// Fit normal force of the lower bearing, N.
+        pub lower_bearing_fit_force_n: f32,
+        /// Orifice table strokes, m.
+        pub orifice_stroke_m: [f32; MAX_PIN_POINTS],
+        /// Orifice table areas, m^2.
+        pub orifice_area_m2: [f32; MAX_PIN_POINTS],
+    }
+
+    /// Mirror of `model::params::TireParams`: both laws' fields, `law` says which is used.
+    pub struct TireParams {
+        /// `TIRE_LAW_SEGMENTS` or `TIRE_LAW_TABLE`.
+        pub law: u32,
+        /// Number of loading segments.
+        pub segment_len: u32,
+        /// 1 if unloading follows the hysteresis rule.
+        pub has_hysteresis: u32,
+        /// Number of unloading segments.
+        pub unloading_len: u32,
+        /// Loading segments: k, N/m^r.
+        pub loading_k: [f32; MAX_TIRE_SEGMENTS],
+        /// Loading segments: z0, m.
+        pub loading_z0_m: [f32; MAX_TIRE_SEGMENTS],
+        /// Loading segments: exponent r.
+        pub loading_r: [f32; MAX_TIRE_SEGMENTS],
+        /// Start of each loading segment, m.
+        pub breaks_m: [f32; MAX_TIRE_SEGMENTS],
+        /// Unloading segments: k.
+        pub unloading_k: [f32; MAX_TIRE_SEGMENTS],
+        /// Unloading segments: z0, m.
+        pub unloading_z0_m: [f32; MAX_TIRE_SEGMENTS],
+        /// Unloading segments: r.
+        pub unloading_r: [f32; MAX_TIRE_SEGMENTS],
+        /// Loading segments: log2 k (the shader's powers are exp2 and log2).
+        pub loading_log2_k: [f32; MAX_TIRE_SEGMENTS],
+        /// Unloading segments: log2 k.
+        pub unloading_log2_k: [f32; MAX_TIRE_SEGMENTS],
+        /// Exponent of the first unloading regime.
+        pub first_unloading_exponent: f32,
+        /// Points of the table law.
+        pub table_len: u32,
+        /// Rolling radius, m.
+        pub rolling_radius_m: f32,
+        /// Wheel polar inertia, kg m^2.
+        pub wheel_inertia_kg_m2: f32,
+        /// Table deflections, m.
+        pub table_deflection_m: [f32; MAX_TIRE_TABLE],
+        /// Table forces, N.
+        pub table_force_n: [f32; MAX_TIRE_TABLE],
+        /// Skid friction coefficient.
+        pub skid_friction: f32,
+        /// Padding.
+        pub _pad0: u32,
+        /// Padding.
+        pub _pad1: u32,
+        /// Padding.
+        pub _pad2: u32,
+    }
+
+    /// Mirror of `model::params::WingMode` and `ForeAft`, each behind its flag.
+    pub struct AirframeParams {
+        /// 1 if there is a wing mode, else 0.
+        pub has_wing: u32,
+        /// Wing mass, kg.
+        pub wing_mass_kg: f32,
+        /// Wing bending stiffness, N/m.
+        pub wing_stiffness_n_per_m: f32,
+        /// Wing bending damping, N s/m.
+        pub wing_damping_n_s_per_m: f32,
+        /// 1 if the gear is compliant fore and aft, else 0.
+        pub has_fore_aft: u32,
+        /// Fore-aft stiffness, N/m.
+        pub fore_aft_stiffness_n_per_m: f32,
+        /// Fore-aft damping, N s/m.
+        pub fore_aft_damping_n_s_per_m: f32,
+        /// Padding.
+        pub _pad0: u32,
+    }
+
+    /// Mirror of `model::ground::GroundParams`, the bumps and waves flattened into arrays and each
+    /// option as a flag.
+    pub struct GroundParams {
+        /// Deck position of the footprint's centre at touchdown, m.
+        pub touchdown_position_m: f32,
+        /// `GROUND_SHAPE_*`.
+        pub shape: u32,
+        /// Number of bumps.
+        pub bump_len: u32,
+        /// Points of the contour table.
+        pub contour_len: u32,
+        /// 1 if the bumps are placed by Bendix's stroke event.
+        pub has_met_at_stroke: u32,
+        /// Stroke at which they are placed, m.
+        pub met_at_stroke_m: f32,
+        /// Footprint half length b, m.
+        pub footprint_half_length_m: f32,
+        /// Centre spring's share of the force.
+        pub footprint_centre_share: f32,
+        /// Number of sinusoids.
+        pub wave_len: u32,
+        /// 1 if the roll ends at `roll_distance_m`.
+        pub has_roll_distance: u32,
+        /// Roll distance, m.
+        pub roll_distance_m: f32,
+        /// Padding.
+        pub _pad0: u32,
+        /// Bump starts, m.
+        pub bump_start_m: [f32; MAX_BUMPS],
+        /// Bump lengths, m.
+        pub bump_length_m: [f32; MAX_BUMPS],
+        /// Bump heights, m.
+        pub bump_height_m: [f32; MAX_BUMPS],
+        /// Contour table distances, m.
+        pub contour_distance_m: [f32; MAX_CONTOUR_POINTS],
+        /// Contour table heights, m.
+        pub contour_height_m: [f32; MAX_CONTOUR_POINTS],
+        /// Sinusoid amplitudes, m.
+        pub wave_amplitude_m: [f32; MAX_WAVES],
+        /// Sinusoid wavelengths, m (0: from the frequency).
+        pub wave_wavelength_m: [f32; MAX_WAVES],
+        /// Sinusoid frequencies at the forward speed, Hz.
+        pub wave_frequency_hz: [f32; MAX_WAVES],
+        /// Sinusoid phases, rad.
+        pub wave_phase_rad: [f32; MAX_WAVES],
+    }
+
+    /// Mirror of `model::params::GearParams`.
+    pub struct GearParams {
+        /// Masses.
+        pub mass: MassParams,
+        /// Strut.
+        pub strut: StrutParams,
+        /// Tire.
+        pub tire: TireParams,
+        /// Wing mode and fore-aft compliance.
+        pub airframe: AirframeParams,
+        /// Ground profile.
+        pub ground: GroundParams,
+    }
+
+    /// Mirror of `model::params::LandingConditions`.
+    pub struct LandingConditions {
+        /// Sink rate, m/s.
+        pub sink_rate_mps: f32,
+        /// Lift factor.
+        pub lift_factor: f32,
+        /// Forward speed, m/s.
+        pub forward_speed_mps: f32,
+        /// Padding.
+        pub _pad0: u32,
+    }
+
+    /// Mirror of `engine::CaseInput`: one element of the input storage buffer, its gear an index
+    /// into the gears' buffer (a submission uploads the gear of each run of cases that share it once).
+    pub struct CaseParams {
+        /// Landing.
+        pub landing: LandingConditions,
+        /// Index of the case's gear in the gears' buffer.
+        pub gear: u32,
+        /// Padding.
+        pub _pad0: u32,
+        /// Padding.
+        pub _pad1: u32,
+        /// Padding.
+        pub _pad2: u32,
+    }
+
+    /// Mirror of `solver::SolverOptions` (the uniform buffer), with the batch's case count.
+    pub struct SolverParams {
+        /// `METHOD_DOPRI5` or `METHOD_RK4`.
+        pub method: u32,
+        /// Relative tolerance (Dopri5).
+        pub rtol: f32,
+        /// Step (RK4), s.
+        pub dt_s: f32,
+        /// Step budget.
+        pub max_steps: u32,
+        /// Time limit, s.
+        pub max_time_s: f32,
+        /// Longest step, s.
+        pub max_step_s: f32,
+        /// Most tire contacts.
+        pub max_impacts: u32,
+        /// Cases in this dispatch.
+        pub case_count: u32,
+        /// 1 to take a rigid gear's flight as one exact step.
+        pub exact_flights: u32,
+        /// Padding (a uniform struct's size is a multiple of 16 bytes).
+        pub _pad0: u32,
+        /// Padding.
+        pub _pad1: u32,
+        /// Padding.
+        pub _pad2: u32,
+    }
+
+    /// One element of the output storage buffer: everything an `Outcome` needs but the history.
+    pub struct CaseResult {
+        /// `Status` code.
+        pub status: u32,
+        /// `EndReason` code (`END_*` constants).
+        pub end_reason: u32,
+        /// Tire contacts.
+        pub impacts: u32,
+        /// Accepted steps.
+        pub steps: u32,
+        /// Rejected steps.
+        pub rejected_steps: u32,
+        /// Evaluations of the equations of motion.
+        pub evaluations: u32,
+        /// 1 if the strut broke out.
+        pub broke_out: u32,
+        /// 1 if the wheel spun up.
+        pub spun_up: u32,
+        /// Best value of each tracked metric (`solver::peaks::metric`).
+        pub best: [f32; N_METRICS],
+        /// Time of each best value, s.
+        pub best_t: [f32; N_METRICS],
+        /// Strut efficiency.
+        pub strut_efficiency: f32,
+        /// Relative energy residual.
+        pub energy_error: f32,
+        /// Time at which the case ended, s.
+        pub end_time_s: f32,
+        /// Time of spin-up, s.
+        pub time_spin_up_s: f32,
+        /// Breakout time, s.
+        pub breakout_time_s: f32,
+        /// Breakout displacement, m.
+        pub breakout_displacement_m: f32,
+        /// Breakout velocity, m/s.
+        pub breakout_velocity_mps: f32,
+        /// Breakout acceleration, m/s^2.
+        pub breakout_accel_mps2: f32,
+        /// Breakout ground force, N.
+        pub breakout_ground_force_n: f32,
+        /// Valid points of `ground_turning_n`.
+        pub ground_turning_len: u32,
+        /// Valid points of `strut_turning_n`.
+        pub strut_turning_len: u32,
+        /// 1 if ground-force reversals were dropped (a full buffer).
+        pub ground_turning_truncated: u32,
+        /// 1 if strut-force reversals were dropped.
+        pub strut_turning_truncated: u32,
+        /// 1 if the tire crossed a bump.
+        pub crossed: u32,
+        /// Stroke when the first bump was met, m.
+        pub crossing_stroke_m: f32,
+        /// Time when the first bump was met, s.
+        pub crossing_time_s: f32,
+        /// Padding.
+        pub _pad0: u32,
+        /// Padding.
+        pub _pad1: u32,
+        /// Padding.
+        pub _pad2: u32,
+        /// Padding.
+        pub _pad3: u32,
+        /// Turning points of the ground force, N (`solver::turning`).
+        pub ground_turning_n: [f32; MAX_TURNING_POINTS],
+        /// Turning points of the strut force, N.
+        pub strut_turning_n: [f32; MAX_TURNING_POINTS],
+    }
 }
 
 impl From<&ground::GroundParams> for GroundParams {
@@ -284,158 +416,6 @@ impl From<&ground::GroundParams> for GroundParams {
             wave_phase_rad: g.waves.map(|w| w.phase_rad as f32),
         }
     }
-}
-
-/// Mirror of `model::params::GearParams`.
-#[repr(C)]
-#[derive(Clone, Copy, Debug, Pod, Zeroable)]
-pub struct GearParams {
-    /// Masses.
-    pub mass: MassParams,
-    /// Strut.
-    pub strut: StrutParams,
-    /// Tire.
-    pub tire: TireParams,
-    /// Wing mode and fore-aft compliance.
-    pub airframe: AirframeParams,
-    /// Ground profile.
-    pub ground: GroundParams,
-}
-
-/// Mirror of `model::params::LandingConditions`.
-#[repr(C)]
-#[derive(Clone, Copy, Debug, Pod, Zeroable)]
-pub struct LandingConditions {
-    /// Sink rate, m/s.
-    pub sink_rate_mps: f32,
-    /// Lift factor.
-    pub lift_factor: f32,
-    /// Forward speed, m/s.
-    pub forward_speed_mps: f32,
-    /// Padding.
-    pub _pad0: u32,
-}
-
-/// Mirror of `engine::CaseInput`: one element of the input storage buffer, its gear an index
-/// into the gears' buffer (a submission uploads the gear of each run of cases that share it once).
-#[repr(C)]
-#[derive(Clone, Copy, Debug, Pod, Zeroable)]
-pub struct CaseParams {
-    /// Landing.
-    pub landing: LandingConditions,
-    /// Index of the case's gear in the gears' buffer.
-    pub gear: u32,
-    /// Padding.
-    pub _pad0: u32,
-    /// Padding.
-    pub _pad1: u32,
-    /// Padding.
-    pub _pad2: u32,
-}
-
-/// Integration method codes of `SolverParams::method`.
-pub const METHOD_DOPRI5: u32 = 0;
-/// Fixed-step RK4.
-pub const METHOD_RK4: u32 = 1;
-
-/// Mirror of `solver::SolverOptions` (the uniform buffer), with the batch's case count.
-#[repr(C)]
-#[derive(Clone, Copy, Debug, Pod, Zeroable)]
-pub struct SolverParams {
-    /// `METHOD_DOPRI5` or `METHOD_RK4`.
-    pub method: u32,
-    /// Relative tolerance (Dopri5).
-    pub rtol: f32,
-    /// Step (RK4), s.
-    pub dt_s: f32,
-    /// Step budget.
-    pub max_steps: u32,
-    /// Time limit, s.
-    pub max_time_s: f32,
-    /// Longest step, s.
-    pub max_step_s: f32,
-    /// Most tire contacts.
-    pub max_impacts: u32,
-    /// Cases in this dispatch.
-    pub case_count: u32,
-    /// 1 to take a rigid gear's flight as one exact step.
-    pub exact_flights: u32,
-    /// Padding (a uniform struct's size is a multiple of 16 bytes).
-    pub _pad0: u32,
-    /// Padding.
-    pub _pad1: u32,
-    /// Padding.
-    pub _pad2: u32,
-}
-
-/// One element of the output storage buffer: everything an `Outcome` needs but the history.
-#[repr(C)]
-#[derive(Clone, Copy, Debug, Pod, Zeroable)]
-pub struct CaseResult {
-    /// `Status` code.
-    pub status: u32,
-    /// `EndReason` code (`END_*` constants).
-    pub end_reason: u32,
-    /// Tire contacts.
-    pub impacts: u32,
-    /// Accepted steps.
-    pub steps: u32,
-    /// Rejected steps.
-    pub rejected_steps: u32,
-    /// Evaluations of the equations of motion.
-    pub evaluations: u32,
-    /// 1 if the strut broke out.
-    pub broke_out: u32,
-    /// 1 if the wheel spun up.
-    pub spun_up: u32,
-    /// Best value of each tracked metric (`solver::peaks::metric`).
-    pub best: [f32; N_METRICS],
-    /// Time of each best value, s.
-    pub best_t: [f32; N_METRICS],
-    /// Strut efficiency.
-    pub strut_efficiency: f32,
-    /// Relative energy residual.
-    pub energy_error: f32,
-    /// Time at which the case ended, s.
-    pub end_time_s: f32,
-    /// Time of spin-up, s.
-    pub time_spin_up_s: f32,
-    /// Breakout time, s.
-    pub breakout_time_s: f32,
-    /// Breakout displacement, m.
-    pub breakout_displacement_m: f32,
-    /// Breakout velocity, m/s.
-    pub breakout_velocity_mps: f32,
-    /// Breakout acceleration, m/s^2.
-    pub breakout_accel_mps2: f32,
-    /// Breakout ground force, N.
-    pub breakout_ground_force_n: f32,
-    /// Valid points of `ground_turning_n`.
-    pub ground_turning_len: u32,
-    /// Valid points of `strut_turning_n`.
-    pub strut_turning_len: u32,
-    /// 1 if ground-force reversals were dropped (a full buffer).
-    pub ground_turning_truncated: u32,
-    /// 1 if strut-force reversals were dropped.
-    pub strut_turning_truncated: u32,
-    /// 1 if the tire crossed a bump.
-    pub crossed: u32,
-    /// Stroke when the first bump was met, m.
-    pub crossing_stroke_m: f32,
-    /// Time when the first bump was met, s.
-    pub crossing_time_s: f32,
-    /// Padding.
-    pub _pad0: u32,
-    /// Padding.
-    pub _pad1: u32,
-    /// Padding.
-    pub _pad2: u32,
-    /// Padding.
-    pub _pad3: u32,
-    /// Turning points of the ground force, N (`solver::turning`).
-    pub ground_turning_n: [f32; MAX_TURNING_POINTS],
-    /// Turning points of the strut force, N.
-    pub strut_turning_n: [f32; MAX_TURNING_POINTS],
 }
 
 /// Status code of a case the shader could not finish within the adapter's loop budget: the

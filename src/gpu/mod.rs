@@ -2,10 +2,11 @@
 //! (`shaders/`), one case per invocation, run through wgpu on a hardware GPU or headless on a
 //! software adapter (lavapipe), in f32.
 //!
-//! `layout` holds the structs shared with the shader, `shader` assembles its source (`unroll`
-//! writes its loops of fixed trip count out for drivers that do not unroll them), `context`
-//! finds adapters and opens a device, `runner` uploads, dispatches and reads back batches, and
-//! `engine` puts it behind `engine::Engine` with the CPU path as the fallback.
+//! `layout` declares the structs shared with the shader (`wgsl` generates their WGSL from the
+//! declarations), `shader` assembles its source (`unroll` writes its loops of fixed trip count
+//! out for drivers that do not unroll them), `context` finds adapters and opens a device,
+//! `runner` uploads, dispatches and reads back batches, and `engine` puts it behind
+//! `engine::Engine` with the CPU path as the fallback.
 
 pub mod context;
 pub mod engine;
@@ -13,6 +14,7 @@ pub mod layout;
 pub mod runner;
 pub mod shader;
 mod unroll;
+pub mod wgsl;
 
 pub use context::GpuError;
 pub use engine::GpuEngine;

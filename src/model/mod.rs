@@ -6,7 +6,10 @@
 //! (arresting cables, runway bumps and waves).
 pub mod forces;
 pub mod ground;
+mod indices;
 pub mod params;
 pub mod state;
 pub mod strut;
 pub mod tire;
+
+pub(crate) use indices::named_indices;

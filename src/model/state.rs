@@ -10,41 +10,43 @@ pub const N_CORE_STATE: usize = 9;
 
 /// Indices into the continuous state vector `y`.
 pub mod ix {
-    /// z1, upper-mass displacement, m (positive down).
-    pub const Z1: usize = 0;
-    /// z2, lower-mass displacement = tire deflection, m.
-    pub const Z2: usize = 1;
-    /// dz1/dt, m/s.
-    pub const V1: usize = 2;
-    /// dz2/dt, m/s.
-    pub const V2: usize = 3;
-    /// Wheel angular velocity, rad/s.
-    pub const OMEGA: usize = 4;
-    /// Work of the strut's vertical force on the relative motion, J.
-    pub const W_STRUT: usize = 5;
-    /// Work of the ground force on the tire, J.
-    pub const W_TIRE: usize = 6;
-    /// Work of the axial strut force over the stroke (integral of F_s ds), J.
-    pub const W_AXIAL: usize = 7;
-    /// Air pressure over its value at full extension, p / p_0 (`strut::air_pressure_ratio`).
-    /// Integrated with the motion (`strut::air_pressure_ratio_rate`) rather than raised to the
-    /// polytropic power at each evaluation: that logarithm and exponential took about 8 % of a
-    /// landing's time. Set from the closed form whenever the strut locks.
-    pub const Q_AIR: usize = 8;
-    /// Fuselage displacement, m (down; with a wing mode, else 0).
-    pub const ZF: usize = 9;
-    /// Fuselage velocity, m/s (with a wing mode, else 0).
-    pub const VF: usize = 10;
-    /// Fore-aft (aft positive) deflection of the axle, m (with fore-aft compliance, else 0).
-    pub const X: usize = 11;
-    /// Its rate, m/s.
-    pub const VX: usize = 12;
-    /// Energy dissipated by the wing's bending damper, J.
-    pub const W_WING_DAMPER: usize = 13;
-    /// Energy dissipated by the fore-aft damper, J.
-    pub const W_FORE_AFT_DAMPER: usize = 14;
-    /// Work of the drag load on the axle's fore-aft motion, J.
-    pub const W_DRAG: usize = 15;
+    crate::model::named_indices! {
+        /// z1, upper-mass displacement, m (positive down).
+        pub const Z1: usize = 0;
+        /// z2, lower-mass displacement = tire deflection, m.
+        pub const Z2: usize = 1;
+        /// dz1/dt, m/s.
+        pub const V1: usize = 2;
+        /// dz2/dt, m/s.
+        pub const V2: usize = 3;
+        /// Wheel angular velocity, rad/s.
+        pub const OMEGA: usize = 4;
+        /// Work of the strut's vertical force on the relative motion, J.
+        pub const W_STRUT: usize = 5;
+        /// Work of the ground force on the tire, J.
+        pub const W_TIRE: usize = 6;
+        /// Work of the axial strut force over the stroke (integral of F_s ds), J.
+        pub const W_AXIAL: usize = 7;
+        /// Air pressure over its value at full extension, p / p_0 (`strut::air_pressure_ratio`).
+        /// Integrated with the motion (`strut::air_pressure_ratio_rate`) rather than raised to the
+        /// polytropic power at each evaluation: that logarithm and exponential took about 8 % of a
+        /// landing's time. Set from the closed form whenever the strut locks.
+        pub const Q_AIR: usize = 8;
+        /// Fuselage displacement, m (down; with a wing mode, else 0).
+        pub const ZF: usize = 9;
+        /// Fuselage velocity, m/s (with a wing mode, else 0).
+        pub const VF: usize = 10;
+        /// Fore-aft (aft positive) deflection of the axle, m (with fore-aft compliance, else 0).
+        pub const X: usize = 11;
+        /// Its rate, m/s.
+        pub const VX: usize = 12;
+        /// Energy dissipated by the wing's bending damper, J.
+        pub const W_WING_DAMPER: usize = 13;
+        /// Energy dissipated by the fore-aft damper, J.
+        pub const W_FORE_AFT_DAMPER: usize = 14;
+        /// Work of the drag load on the axle's fore-aft motion, J.
+        pub const W_DRAG: usize = 15;
+    }
 }
 
 /// An optional state variable (index `N_CORE_STATE` or more): 0 in a state that holds only the

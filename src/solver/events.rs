@@ -30,38 +30,40 @@ pub enum Direction {
 
 /// The event functions.
 pub mod ev {
-    /// Tire deflection (z2 + h): touchdown (rising) and lift-off (falling).
-    pub const CONTACT: usize = 0;
-    /// Tire deflection rate falling through 0 at or beyond the hysteresis memory: a new largest
-    /// tire deflection (armed for a hysteretic tire only).
-    pub const TIRE_PEAK: usize = 1;
-    /// Upper-mass velocity falling through 0 for the first time: the upper mass has passed its
-    /// lowest point.
-    pub const UPPER_LOWEST: usize = 2;
-    /// Upper-mass velocity rising through 0: top of the rebound.
-    pub const UPPER_HIGHEST: usize = 3;
-    /// Wheel peripheral speed reaching the forward speed: spin-up.
-    pub const SPIN_UP: usize = 4;
-    /// Stroke rate through 0 against the sliding direction: stick or reverse.
-    pub const STROKE_REVERSAL: usize = 5;
-    /// Stroke falling through 0: top-out.
-    pub const TOP_OUT: usize = 6;
-    /// Stroke through the maximum stroke: end stop.
-    pub const END_STOP: usize = 7;
-    /// Air volume ratio falling through its minimum.
-    pub const AIR_EXHAUSTED: usize = 8;
-    /// Locked strut: required force exceeds what air and static friction hold (compression).
-    pub const BREAKOUT_COMPRESSION: usize = 9;
-    /// Locked strut at a stroke: required force below air less static friction (extension).
-    pub const BREAKOUT_EXTENSION: usize = 10;
-    /// Tire deflection rising through the largest so far: a hysteretic tire leaves its unloading
-    /// curve for the loading curve, a kink in the ground force.
-    pub const TIRE_MEMORY: usize = 11;
-    /// Tire kinks: the start of the first segment's force, then the regime breaks.
-    pub const TIRE_KINK: usize = 12;
-    /// Stroke rising through Bendix's s_b while the bumps are not yet placed: they are laid
-    /// under the footprint (seed 003 §2.2).
-    pub const BUMP_MET: usize = 12 + super::MAX_TIRE_SEGMENTS;
+    crate::model::named_indices! {
+        /// Tire deflection (z2 + h): touchdown (rising) and lift-off (falling).
+        pub const CONTACT: usize = 0;
+        /// Tire deflection rate falling through 0 at or beyond the hysteresis memory: a new largest
+        /// tire deflection (armed for a hysteretic tire only).
+        pub const TIRE_PEAK: usize = 1;
+        /// Upper-mass velocity falling through 0 for the first time: the upper mass has passed its
+        /// lowest point.
+        pub const UPPER_LOWEST: usize = 2;
+        /// Upper-mass velocity rising through 0: top of the rebound.
+        pub const UPPER_HIGHEST: usize = 3;
+        /// Wheel peripheral speed reaching the forward speed: spin-up.
+        pub const SPIN_UP: usize = 4;
+        /// Stroke rate through 0 against the sliding direction: stick or reverse.
+        pub const STROKE_REVERSAL: usize = 5;
+        /// Stroke falling through 0: top-out.
+        pub const TOP_OUT: usize = 6;
+        /// Stroke through the maximum stroke: end stop.
+        pub const END_STOP: usize = 7;
+        /// Air volume ratio falling through its minimum.
+        pub const AIR_EXHAUSTED: usize = 8;
+        /// Locked strut: required force exceeds what air and static friction hold (compression).
+        pub const BREAKOUT_COMPRESSION: usize = 9;
+        /// Locked strut at a stroke: required force below air less static friction (extension).
+        pub const BREAKOUT_EXTENSION: usize = 10;
+        /// Tire deflection rising through the largest so far: a hysteretic tire leaves its unloading
+        /// curve for the loading curve, a kink in the ground force.
+        pub const TIRE_MEMORY: usize = 11;
+        /// Tire kinks: the start of the first segment's force, then the regime breaks.
+        pub const TIRE_KINK: usize = 12;
+        /// Stroke rising through Bendix's s_b while the bumps are not yet placed: they are laid
+        /// under the footprint (seed 003 §2.2).
+        pub const BUMP_MET: usize = 12 + super::MAX_TIRE_SEGMENTS;
+    }
 }
 
 /// Direction of each event.

@@ -8,30 +8,32 @@ pub const N_METRICS: usize = 12;
 
 /// Indices of the tracked metrics.
 pub mod metric {
-    /// Vertical ground force, N.
-    pub const GROUND_FORCE: usize = 0;
-    /// Axial strut force, N.
-    pub const STRUT_FORCE: usize = 1;
-    /// Upward acceleration of the upper mass, g.
-    pub const UPPER_ACCEL: usize = 2;
-    /// Upward acceleration of the lower mass, g.
-    pub const LOWER_ACCEL: usize = 3;
-    /// Stroke, m.
-    pub const STROKE: usize = 4;
-    /// Tire deflection, m.
-    pub const TIRE_DEFLECTION: usize = 5;
-    /// Stroke rate, m/s.
-    pub const STROKE_RATE: usize = 6;
-    /// Drag load, N.
-    pub const DRAG_FORCE: usize = 7;
-    /// Upper-mass displacement, m.
-    pub const UPPER_DISPLACEMENT: usize = 8;
-    /// Ground force over its value at the start of the bump crossing under way, N (0 off a bump).
-    pub const CROSSING_INCREMENT: usize = 9;
-    /// Forward load of the gear after spin-up (spring-back), N.
-    pub const SPRING_BACK_FORCE: usize = 10;
-    /// Wing force, N.
-    pub const WING_FORCE: usize = 11;
+    crate::model::named_indices! {
+        /// Vertical ground force, N.
+        pub const GROUND_FORCE: usize = 0;
+        /// Axial strut force, N.
+        pub const STRUT_FORCE: usize = 1;
+        /// Upward acceleration of the upper mass, g.
+        pub const UPPER_ACCEL: usize = 2;
+        /// Upward acceleration of the lower mass, g.
+        pub const LOWER_ACCEL: usize = 3;
+        /// Stroke, m.
+        pub const STROKE: usize = 4;
+        /// Tire deflection, m.
+        pub const TIRE_DEFLECTION: usize = 5;
+        /// Stroke rate, m/s.
+        pub const STROKE_RATE: usize = 6;
+        /// Drag load, N.
+        pub const DRAG_FORCE: usize = 7;
+        /// Upper-mass displacement, m.
+        pub const UPPER_DISPLACEMENT: usize = 8;
+        /// Ground force over its value at the start of the bump crossing under way, N (0 off a bump).
+        pub const CROSSING_INCREMENT: usize = 9;
+        /// Forward load of the gear after spin-up (spring-back), N.
+        pub const SPRING_BACK_FORCE: usize = 10;
+        /// Wing force, N.
+        pub const WING_FORCE: usize = 11;
+    }
 }
 
 /// Best value and a three-sample window of each metric (every metric is sampled at the same
