@@ -63,10 +63,10 @@ pub mod keys {
     pub const SHARD: &str = "touchdown.shard";
 }
 
-/// The unit of a metric, from its name's suffix ("1" for a ratio).
+/// The unit of a metric, as `solver::outcome::METRICS` declares it ("1" for a ratio or a name
+/// that is no metric).
 pub fn metric_unit(name: &str) -> &'static str {
-    let suffixes = [("_mps", "m/s"), ("_n", "N"), ("_s", "s"), ("_g", "g"), ("_m", "m")];
-    suffixes.iter().find(|(s, _)| name.ends_with(s)).map_or("1", |(_, u)| u)
+    crate::solver::outcome::metric_unit(name).unwrap_or("1")
 }
 
 fn with_unit(field: Field, unit: &str) -> Field {

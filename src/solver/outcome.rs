@@ -226,42 +226,74 @@ pub struct Outcome {
     pub history: Vec<HistoryRow>,
 }
 
+/// One per-case metric of the contract (§5), declared once: its name (the column of
+/// `cases.parquet`, the key of `case --json`), its unit and how an `Outcome` gives it.
+#[derive(Clone, Copy, Debug)]
+pub struct Metric {
+    /// Name.
+    pub name: &'static str,
+    /// Unit ("1" for a ratio).
+    pub unit: &'static str,
+    /// Its value, where the case has one.
+    value: fn(&Outcome) -> Option<f64>,
+    /// Whether it is null where the status has no values or it is not finite (all but the end
+    /// time, which every case has).
+    gated: bool,
+}
+
+const fn metric(name: &'static str, unit: &'static str, value: fn(&Outcome) -> Option<f64>) -> Metric {
+    Metric { name, unit, value, gated: true }
+}
+
+/// The per-case metrics, in output order.
+pub const METRICS: [Metric; 26] = [
+    metric("peak_ground_force_n", "N", |o| Some(o.peak_ground_force_n)),
+    metric("time_peak_ground_force_s", "s", |o| Some(o.time_peak_ground_force_s)),
+    metric("ground_load_factor", "1", |o| Some(o.ground_load_factor)),
+    metric("inertia_load_factor", "1", |o| Some(o.inertia_load_factor)),
+    metric("peak_strut_force_n", "N", |o| Some(o.peak_strut_force_n)),
+    metric("time_peak_strut_force_s", "s", |o| Some(o.time_peak_strut_force_s)),
+    metric("peak_upper_accel_g", "g", |o| Some(o.peak_upper_accel_g)),
+    metric("time_peak_upper_accel_s", "s", |o| Some(o.time_peak_upper_accel_s)),
+    metric("peak_lower_accel_g", "g", |o| Some(o.peak_lower_accel_g)),
+    metric("time_peak_lower_accel_s", "s", |o| Some(o.time_peak_lower_accel_s)),
+    metric("max_stroke_m", "m", |o| Some(o.max_stroke_m)),
+    metric("time_max_stroke_s", "s", |o| Some(o.time_max_stroke_s)),
+    metric("max_tire_deflection_m", "m", |o| Some(o.max_tire_deflection_m)),
+    metric("max_stroke_rate_mps", "m/s", |o| Some(o.max_stroke_rate_mps)),
+    metric("max_upper_displacement_m", "m", |o| Some(o.max_upper_displacement_m)),
+    metric("peak_drag_force_n", "N", |o| Some(o.peak_drag_force_n)),
+    metric("strut_efficiency", "1", |o| Some(o.strut_efficiency)),
+    metric("energy_error", "1", |o| Some(o.energy_error)),
+    metric("time_breakout_s", "s", |o| o.breakout.map(|b| b.time_s)),
+    metric("time_spin_up_s", "s", |o| o.time_spin_up_s),
+    // Ground inputs (issue 5): arresting cables and runway bumps.
+    metric("cable_crossing_load_increment_n", "N", |o| o.crossing.map(|c| c.load_increment_n)),
+    metric("cable_crossing_stroke_m", "m", |o| o.crossing.map(|c| c.stroke_m)),
+    metric("time_cable_crossing_s", "s", |o| o.crossing.map(|c| c.time_s)),
+    Metric { gated: false, ..metric("end_time_s", "s", |o| Some(o.end_time_s)) },
+    // TN D-8080 airframe and spin-up outputs (issue 5).
+    metric("peak_spring_back_force_n", "N", |o| Some(o.peak_spring_back_force_n)),
+    metric("peak_wing_force_n", "N", |o| Some(o.peak_wing_force_n)),
+];
+
+/// The unit of the metric `name`, if it is one of `METRICS`.
+pub fn metric_unit(name: &str) -> Option<&'static str> {
+    METRICS.iter().find(|m| m.name == name).map(|m| m.unit)
+}
+
 impl Outcome {
-    /// The per-case metrics under their contract names (§5), in output order; `None` where the
-    /// status says the case could not be computed.
+    /// The per-case metrics (`METRICS`), in output order; `None` where the case has no value, or
+    /// the status says the case could not be computed.
     pub fn metrics(&self) -> Vec<(&'static str, Option<f64>)> {
         let ok = self.status.has_values();
-        let v = |x: f64| if ok && x.is_finite() { Some(x) } else { None };
-        vec![
-            ("peak_ground_force_n", v(self.peak_ground_force_n)),
-            ("time_peak_ground_force_s", v(self.time_peak_ground_force_s)),
-            ("ground_load_factor", v(self.ground_load_factor)),
-            ("inertia_load_factor", v(self.inertia_load_factor)),
-            ("peak_strut_force_n", v(self.peak_strut_force_n)),
-            ("time_peak_strut_force_s", v(self.time_peak_strut_force_s)),
-            ("peak_upper_accel_g", v(self.peak_upper_accel_g)),
-            ("time_peak_upper_accel_s", v(self.time_peak_upper_accel_s)),
-            ("peak_lower_accel_g", v(self.peak_lower_accel_g)),
-            ("time_peak_lower_accel_s", v(self.time_peak_lower_accel_s)),
-            ("max_stroke_m", v(self.max_stroke_m)),
-            ("time_max_stroke_s", v(self.time_max_stroke_s)),
-            ("max_tire_deflection_m", v(self.max_tire_deflection_m)),
-            ("max_stroke_rate_mps", v(self.max_stroke_rate_mps)),
-            ("max_upper_displacement_m", v(self.max_upper_displacement_m)),
-            ("peak_drag_force_n", v(self.peak_drag_force_n)),
-            ("strut_efficiency", v(self.strut_efficiency)),
-            ("energy_error", v(self.energy_error)),
-            ("time_breakout_s", self.breakout.and_then(|b| v(b.time_s))),
-            ("time_spin_up_s", self.time_spin_up_s.and_then(v)),
-            // Ground inputs (issue 5): arresting cables and runway bumps.
-            ("cable_crossing_load_increment_n", self.crossing.and_then(|c| v(c.load_increment_n))),
-            ("cable_crossing_stroke_m", self.crossing.and_then(|c| v(c.stroke_m))),
-            ("time_cable_crossing_s", self.crossing.and_then(|c| v(c.time_s))),
-            ("end_time_s", Some(self.end_time_s)),
-            // TN D-8080 airframe and spin-up outputs (issue 5).
-            ("peak_spring_back_force_n", v(self.peak_spring_back_force_n)),
-            ("peak_wing_force_n", v(self.peak_wing_force_n)),
-        ]
+        METRICS
+            .iter()
+            .map(|m| {
+                let v = (m.value)(self);
+                (m.name, if m.gated { v.filter(|x| ok && x.is_finite()) } else { v })
+            })
+            .collect()
     }
 }
 
@@ -272,4 +304,21 @@ pub fn load_factors(gear: &GearParams, landing: &LandingConditions, peak_ground_
     let weight_n = (gear.mass.upper_kg + gear.mass.lower_kg) * G;
     let n_ground = peak_ground_force_n / weight_n;
     (n_ground, n_ground + landing.lift_factor)
+}
+
+#[cfg(test)]
+mod tests {
+    use super::METRICS;
+
+    /// Every metric's unit is the one its name ends in (the contract's naming rule: `_n` N, `_s`
+    /// s, `_mps` m/s, `_g` g, `_m` m, else a ratio), and no name is declared twice.
+    #[test]
+    fn metric_names_end_in_their_units() {
+        let suffixes = [("_mps", "m/s"), ("_n", "N"), ("_s", "s"), ("_g", "g"), ("_m", "m")];
+        for (i, m) in METRICS.iter().enumerate() {
+            let by_name = suffixes.iter().find(|(s, _)| m.name.ends_with(s)).map_or("1", |(_, u)| u);
+            assert_eq!(m.unit, by_name, "{}", m.name);
+            assert!(METRICS[..i].iter().all(|o| o.name != m.name), "{} twice", m.name);
+        }
+    }
 }
