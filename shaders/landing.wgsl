@@ -31,14 +31,14 @@ var<private> disc: Discrete;
 var<private> last: Forces;
 var<private> evaluations: u32;
 
-// mirrors LandingOde::rhs
+// mirrors solver::landing::LandingOde::rhs
 fn landing_rhs(t: f32, y: State) -> State {
     evaluations += 1u;
     last = evaluate(cc, disc, t, y);
     return derivative(cc, y, last);
 }
 
-// mirrors LandingOde::forces
+// mirrors solver::landing::LandingOde::forces
 fn landing_forces(t: f32, y: State) -> Forces {
     evaluations += 1u;
     return evaluate(cc, disc, t, y);
@@ -114,7 +114,7 @@ struct Oldest {
 
 var<private> mid_oldest: Oldest;
 
-// mirrors Run::sample, up to the refinements (run_evaluations): the refinement times its
+// mirrors solver::landing::Run::sample, up to the refinements (run_evaluations): the refinement times its
 // sample wants (negative for none)
 fn run_sample(t: f32, y: State, f: Forces) -> Metrics {
     turning_sample(&ground_turning, f.ground_force_n);
@@ -317,7 +317,7 @@ fn run_end(reason: u32, failure: u32) {
     run.failure = failure;
 }
 
-// mirrors Run::at_edge (the end keeps an earlier one, as Rust's get_or_insert)
+// mirrors solver::landing::Run::at_edge (the end keeps an earlier one, as Rust's get_or_insert)
 fn run_at_edge(t: f32, f: Forces) {
     let v = cc.forward_speed_mps;
     let next = next_edge_s(v, disc.bumps_placed, disc.bump_shift_m, t);
@@ -752,7 +752,7 @@ fn energy_residual(c: CaseConstants, y: State, lost_j: f32, ke0: f32) -> vec2<f3
     return vec2<f32>(ke + y[IX_W_STRUT] + y[IX_W_TIRE] + stored + lost_j - ke0 - work_in, work_in);
 }
 
-// mirrors the `lock` closure of solver::landing::apply_events: make the strut rigid at stroke
+// mirrors solver::landing::apply_events's `lock` closure: make the strut rigid at stroke
 // `s`, with the momentum-conserving common velocity.
 fn lock_strut(y: ptr<function, State>, s: f32) {
     let c = cc;

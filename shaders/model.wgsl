@@ -214,7 +214,7 @@ fn segment_term(seg: TireSegment, z_m: f32, log2_z: f32) -> TireTerm {
     return TireTerm(seg.k, e, seg.log2_k + e);
 }
 
-// mirrors Term::force_n
+// mirrors model::tire::Term::force_n
 fn term_force_n(t: TireTerm) -> f32 {
     return t.coefficient * exp2(t.exponent);
 }
@@ -274,7 +274,7 @@ struct TireMemory {
     log2_force: f32,
 }
 
-// mirrors TireMemory::at (x_m > 0). The logarithm of a segment's force is its term's, which only
+// mirrors model::tire::TireMemory::at (x_m > 0). The logarithm of a segment's force is its term's, which only
 // comparisons read; a table's is taken.
 fn tire_memory_at(x_m: f32) -> TireMemory {
     let log2_x = log2(x_m);
@@ -327,7 +327,7 @@ fn tire_force_n(z_m: f32, mem: TireMemory) -> f32 {
 }
 
 // Whether a segment of the loading curve or unloading rule in use starts beyond zero deflection
-// (mirrors gpu::shader's tire_has_offsets).
+// (mirrors gpu::shader::tire_has_offsets).
 fn tire_has_offsets() -> bool {
     var offsets = false;
     if gear.tire.law == TIRE_LAW_SEGMENTS {

@@ -12,7 +12,7 @@ struct PeakTracker {
 
 alias Metrics = array<f32, N_METRICS>;
 
-// mirrors Option<(f64, f64)> of solver::peaks::parabola_vertex
+// mirrors solver::peaks::parabola_vertex's Option<(f64, f64)>
 struct Vertex {
     found: u32,
     t: f32,

@@ -12,14 +12,14 @@ struct TurningRecorder {
     direction: f32,
 }
 
-// mirrors TurningRecorder::new
+// mirrors solver::turning::TurningRecorder::new
 fn turning_new(gate: f32) -> TurningRecorder {
     var r = TurningRecorder();
     r.gate = gate;
     return r;
 }
 
-// mirrors TurningPoints::push
+// mirrors solver::turning::TurningPoints::push
 fn turning_push(r: ptr<private, TurningRecorder>, v: f32) {
     if r.len < MAX_TURNING_POINTS {
         r.points[r.len] = v;
@@ -29,7 +29,7 @@ fn turning_push(r: ptr<private, TurningRecorder>, v: f32) {
     }
 }
 
-// mirrors TurningRecorder::sample
+// mirrors solver::turning::TurningRecorder::sample
 fn turning_sample(r: ptr<private, TurningRecorder>, v: f32) {
     var push = false;
     var point = 0.0;
@@ -56,7 +56,7 @@ fn turning_sample(r: ptr<private, TurningRecorder>, v: f32) {
     }
 }
 
-// mirrors TurningRecorder::finish
+// mirrors solver::turning::TurningRecorder::finish
 fn turning_finish(r: ptr<private, TurningRecorder>) {
     if r.direction != 0.0 {
         turning_push(r, r.candidate);
