@@ -7,9 +7,11 @@
 pub mod case;
 pub mod forces;
 pub mod ground;
+mod indices;
 pub mod params;
 pub mod state;
 pub mod strut;
 pub mod tire;
 
 pub use case::CaseInput;
+pub(crate) use indices::named_indices;
