@@ -17,7 +17,7 @@ use std::f64::consts::LN_2;
 use std::fmt::Write;
 use std::path::Path;
 
-use touchdown::engine::CaseInput;
+use touchdown::model::CaseInput;
 use touchdown::gpu::context::{instance, open_device, pick_adapter};
 use touchdown::gpu::layout::GearParams as GpuGear;
 use touchdown::gpu::{Variant, shader_source};
