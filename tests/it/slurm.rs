@@ -2,31 +2,22 @@
 //! submitted as a 4-task job array (numbered from 5, to show that the array's start does not
 //! matter), its shards merged with `touchdown merge`, equal row for row to the unsharded run.
 //!
-//! Needs a Slurm that accepts jobs on this machine (`.ci/start-slurm` starts one). Skips without
-//! `sbatch`, and fails instead under `CI=true`, where `.ci/run` starts Slurm.
-
-mod common;
+//! Needs a Slurm that accepts jobs on this machine (`.ci/start-slurm` starts one): ignored where
+//! `build.rs` finds none, and run (failing without one) under `CI=true`, where `.ci/run` starts
+//! Slurm.
 
 use std::process::Command;
 
-use common::{MC, TempDir, assert_same_results, manifest, required, root, run_cmd, touchdown};
+use crate::common::{MC, TempDir, assert_same_results, manifest, root, run_cmd, touchdown};
 
-fn slurm_or_skip() -> bool {
-    match Command::new("sinfo").args(["-h", "-o", "%T"]).output() {
-        Ok(o) if o.status.success() && !o.stdout.is_empty() => true,
-        other if !required() => {
-            eprintln!("skip: no Slurm here (sinfo: {other:?}); .ci/start-slurm starts one");
-            false
-        }
-        other => panic!("a Slurm is required under CI=true (.ci/run starts one): sinfo: {other:?}"),
-    }
-}
-
+#[cfg_attr(not(touchdown_slurm), ignore = "needs a Slurm that accepts jobs (.ci/start-slurm; CI=true requires one)")]
 #[test]
 fn a_slurm_job_array_merged_equals_the_unsharded_run() {
-    if !slurm_or_skip() {
-        return;
-    }
+    let sinfo = Command::new("sinfo").args(["-h", "-o", "%T"]).output();
+    assert!(
+        sinfo.as_ref().is_ok_and(|o| o.status.success() && !o.stdout.is_empty()),
+        "no Slurm accepts jobs here (sinfo: {sinfo:?}); .ci/start-slurm starts one"
+    );
     let dir = TempDir::new("slurm");
     let campaign = dir.campaign("mc.toml", MC);
     let whole = dir.path("whole");

@@ -128,8 +128,3 @@ pub fn assert_same_results(a: &Path, b: &Path) {
 pub fn manifest(dir: &Path) -> serde_json::Value {
     serde_json::from_str(&std::fs::read_to_string(dir.join("manifest.json")).unwrap()).unwrap()
 }
-
-/// Whether a tool this test needs must be there (CI), rather than skipped without it.
-pub fn required() -> bool {
-    std::env::var("CI").is_ok_and(|v| v == "true")
-}

@@ -3,11 +3,9 @@
 //! passing, the Part 23 descent velocity and its clamps, the 23.725(e) identity, merge, and
 //! every shipped preset. CPU path, a few dozen cases per run.
 
-mod common;
-
 use std::path::{Path, PathBuf};
 
-use common::{TempDir, root, rows, run_cmd, touchdown};
+use crate::common::{TempDir, root, rows, run_cmd, touchdown};
 use serde_json::Value;
 use touchdown::campaign::{Campaign, Overrides};
 use touchdown::regulation::DropRig;

@@ -15,9 +15,7 @@ use parquet::arrow::arrow_reader::ParquetRecordBatchReaderBuilder;
 use touchdown::campaign::{Campaign, MAX_CASES, Overrides};
 use touchdown::run::sample_batch;
 
-mod common;
-
-use common::{TempDir, root};
+use crate::common::{TempDir, root};
 
 const GEAR: &str = "campaigns/gears/naca1154.toml";
 
@@ -827,8 +825,8 @@ fn cases_file_runs_its_rows() {
 }
 
 /// A Parquet cases file compressed as pyarrow and pandas write them (Snappy by default, or gzip,
-/// LZ4, ZSTD) runs its rows: each written here with the parquet crate, and a Snappy one with
-/// pyarrow itself where it is installed (it skips without, and fails under `CI=true`).
+/// LZ4, ZSTD) runs its rows: each written here with the parquet crate (pyarrow's own in
+/// `a_pyarrow_written_cases_file_runs`).
 #[test]
 fn compressed_parquet_cases_files_run() {
     use arrow_array::{Float64Array, StringArray};
@@ -851,11 +849,6 @@ fn compressed_parquet_cases_files_run() {
         ],
     )
     .unwrap();
-    let expect = |out: &Path, what: &str| {
-        let t = read(&out.join("cases.parquet"));
-        assert_eq!(t.f64s("sink_rate"), [Some(8.0 * 0.3048), Some(2.5), Some(9.0 * 0.3048)], "{what}");
-        assert_eq!(t.f64s("strut.discharge_coefficient"), [Some(0.9), Some(0.8), Some(0.7)], "{what}");
-    };
     for (name, compression) in [
         ("snappy", Compression::SNAPPY),
         ("gzip", Compression::GZIP(GzipLevel::default())),
@@ -869,49 +862,38 @@ fn compressed_parquet_cases_files_run() {
         w.close().unwrap();
         let out = dir.path(&format!("out-{name}"));
         run(&campaign, &out, &[], &[]);
-        expect(&out, name);
-    }
-
-    let script = "import sys, pyarrow as pa, pyarrow.parquet as pq\n\
-                  pq.write_table(pa.table({'sink_rate': ['8 ft/s', '2.5 m/s', '9 ft/s'], \
-                  'strut.discharge_coefficient': [0.9, 0.8, 0.7]}), sys.argv[1])\n";
-    let written = Command::new("python3").args(["-c", script]).arg(dir.path("m.parquet")).output();
-    match written {
-        Ok(o) if o.status.success() => {
-            let out = dir.path("out-pyarrow");
-            run(&campaign, &out, &[], &[]);
-            expect(&out, "pyarrow");
-        }
-        other => {
-            let why = match other {
-                Ok(o) => String::from_utf8_lossy(&o.stderr).into_owned(),
-                Err(e) => e.to_string(),
-            };
-            assert!(!required(), "CI needs python3 with pyarrow (pip install pyarrow): {why}");
-            eprintln!("skip: the pyarrow-written Snappy file (python3 with pyarrow not found: {why})");
-        }
+        expect_compressed_cases(&out, name);
     }
 }
 
-/// Whether the interoperability test must run (CI), else it may skip.
-fn required() -> bool {
-    std::env::var("CI").is_ok_and(|v| v == "true" || v == "1")
+/// The rows of the compressed cases files' runs.
+fn expect_compressed_cases(out: &Path, what: &str) {
+    let t = read(&out.join("cases.parquet"));
+    assert_eq!(t.f64s("sink_rate"), [Some(8.0 * 0.3048), Some(2.5), Some(9.0 * 0.3048)], "{what}");
+    assert_eq!(t.f64s("strut.discharge_coefficient"), [Some(0.9), Some(0.8), Some(0.7)], "{what}");
+}
+
+/// A Snappy cases file written by pyarrow itself (the default of pyarrow and pandas) runs its rows.
+#[cfg_attr(not(touchdown_pyarrow), ignore = "needs python3 with pyarrow and duckdb (CI=true requires them)")]
+#[test]
+fn a_pyarrow_written_cases_file_runs() {
+    let dir = TempDir::new("pyarrow-cases");
+    let campaign = dir.campaign("m.toml", "name = \"m\"\ngear = \"GEAR\"\ncases_file = \"m.parquet\"\n");
+    let script = "import sys, pyarrow as pa, pyarrow.parquet as pq\n\
+                  pq.write_table(pa.table({'sink_rate': ['8 ft/s', '2.5 m/s', '9 ft/s'], \
+                  'strut.discharge_coefficient': [0.9, 0.8, 0.7]}), sys.argv[1])\n";
+    let o = Command::new("python3").args(["-c", script]).arg(dir.path("m.parquet")).output().unwrap();
+    assert!(o.status.success(), "python3 with pyarrow: {}", String::from_utf8_lossy(&o.stderr));
+    let out = dir.path("out-pyarrow");
+    run(&campaign, &out, &[], &[]);
+    expect_compressed_cases(&out, "pyarrow");
 }
 
 /// pyarrow (a reader outside Rust) reads every output file: schema, row count, values, and the
 /// unit metadata; DuckDB runs SQL on the cases file.
+#[cfg_attr(not(touchdown_pyarrow), ignore = "needs python3 with pyarrow and duckdb (CI=true requires them)")]
 #[test]
 fn pyarrow_and_duckdb_read_the_outputs() {
-    let probe = Command::new("python3").args(["-c", "import pyarrow, duckdb"]).output();
-    if !probe.as_ref().is_ok_and(|o| o.status.success()) {
-        let why = match &probe {
-            Ok(o) => String::from_utf8_lossy(&o.stderr).into_owned(),
-            Err(e) => e.to_string(),
-        };
-        assert!(!required(), "CI needs python3 with pyarrow and duckdb (pip install pyarrow duckdb): {why}");
-        eprintln!("skip: python3 with pyarrow and duckdb not found ({why})");
-        return;
-    }
     let dir = TempDir::new("pyarrow");
     let out = dir.path("out");
     run(&dir.campaign("mc.toml", MC), &out, &["--cases", "500"], &[]);

@@ -9,7 +9,7 @@
 //! `SLOW_INPUT_S` fails the test; the input is saved under `target/fuzz-failures/` to replay with
 //! `cargo fuzz run parsers FILE` (see the README, Tests).
 
-#[path = "../fuzz/src/lib.rs"]
+#[path = "../../fuzz/src/lib.rs"]
 mod target;
 
 use std::panic::{AssertUnwindSafe, catch_unwind};

@@ -4,8 +4,8 @@
 //! strut force and the rainflow matrices agree (`compare_fatigue`), also through a campaign's
 //! `rainflow.parquet`; a rerun is bit-identical; a lost device falls back to the CPU.
 //!
-//! The GPU tests skip when no adapter opens, and fail instead when `CI=true` or
-//! `TOUCHDOWN_REQUIRE_GPU=1` (CI installs lavapipe, so they really run there).
+//! The tests are ignored where `build.rs` finds no GPU driver, and run (and fail without one)
+//! under `CI=true` or `TOUCHDOWN_REQUIRE_GPU=1` (CI installs lavapipe, so they really run there).
 
 use std::fs::File;
 use std::path::Path;
@@ -27,19 +27,10 @@ use touchdown::shipped;
 use touchdown::solver::turning::{TURNING_GATE_W, TurningPoints, turning_points};
 use touchdown::solver::{Method, Outcome, SolverOptions};
 
-fn gpu_required() -> bool {
-    std::env::var("CI").is_ok_and(|v| v == "true") || std::env::var("TOUCHDOWN_REQUIRE_GPU").is_ok_and(|v| v == "1")
-}
-
-fn gpu_or_skip() -> Option<GpuEngine> {
-    match GpuEngine::new(None, SolverOptions::default()) {
-        Ok(g) => Some(g),
-        Err(e) if !gpu_required() => {
-            eprintln!("skip: {e}");
-            None
-        }
-        Err(e) => panic!("a GPU adapter is required here (CI or TOUCHDOWN_REQUIRE_GPU): {e}"),
-    }
+/// The GPU path on the first adapter (the tests that call it are ignored where `build.rs` finds
+/// no GPU driver).
+fn gpu() -> GpuEngine {
+    GpuEngine::new(None, SolverOptions::default()).unwrap_or_else(|e| panic!("no usable GPU adapter: {e}"))
 }
 
 /// SplitMix64: a small, fixed generator so the case set never changes with a dependency.
@@ -196,7 +187,7 @@ const WITHIN_1E3: f64 = 0.99;
 /// `fatigue`, the turning points and rainflow matrices too (`compare_fatigue`); at least
 /// `share` of the cases within 1e-3 (`WITHIN_1E3` but where a family says why not).
 fn compare_cases(cases: &[CaseInput], family: impl Fn(usize) -> &'static str, fatigue: bool, share: f64) {
-    let Some(mut gpu) = gpu_or_skip() else { return };
+    let mut gpu = gpu();
     let n = cases.len();
     let cpu_out = CpuEngine { opts: SolverOptions::default() }.run_batch(cases);
     let gpu_out = gpu.run_batch(cases);
@@ -470,9 +461,10 @@ fn read_bins(path: &Path) -> Vec<Bin> {
 
 /// A small Monte Carlo campaign run on the GPU and on the CPU through `run_campaign` (cases
 /// file, counting sequences, rainflow.parquet): the matrices agree as in `compare_fatigue`.
+#[cfg_attr(not(touchdown_gpu), ignore = "needs a GPU adapter (a Vulkan driver such as lavapipe; CI=true requires one)")]
 #[test]
 fn gpu_campaign_rainflow_matches_the_cpu() {
-    let Some(mut gpu) = gpu_or_skip() else { return };
+    let mut gpu = gpu();
     let dir = std::env::temp_dir().join(format!("touchdown-gpu-rainflow-{}", std::process::id()));
     let _ = std::fs::remove_dir_all(&dir);
     std::fs::create_dir_all(&dir).unwrap();
@@ -513,9 +505,10 @@ fn naca_drops(n: usize) -> Vec<CaseInput> {
 
 /// The shader builds on the adapter and a batch gives one result per case, each a status the
 /// engine knows, with finite values; the same input twice gives bit-identical output.
+#[cfg_attr(not(touchdown_gpu), ignore = "needs a GPU adapter (a Vulkan driver such as lavapipe; CI=true requires one)")]
 #[test]
 fn gpu_batch_runs_and_is_deterministic() {
-    let Some(mut gpu) = gpu_or_skip() else { return };
+    let mut gpu = gpu();
     let cases = naca_drops(200);
     let a = gpu.run_batch(&cases);
     let b = gpu.run_batch(&cases);
@@ -526,9 +519,10 @@ fn gpu_batch_runs_and_is_deterministic() {
 }
 
 /// A device lost mid-campaign: the batch is recomputed on the CPU reference path and counted.
+#[cfg_attr(not(touchdown_gpu), ignore = "needs a GPU adapter (a Vulkan driver such as lavapipe; CI=true requires one)")]
 #[test]
 fn lost_device_batches_are_recomputed_on_the_cpu() {
-    let Some(mut gpu) = gpu_or_skip() else { return };
+    let mut gpu = gpu();
     let cases = naca_drops(64);
     gpu.destroy_device();
     let out = gpu.run_batch(&cases);
@@ -539,10 +533,11 @@ fn lost_device_batches_are_recomputed_on_the_cpu() {
 
 /// The NACA 1154 gear at lift = weight over the sink rates of the bench (1-4 m/s): every case is
 /// computed on the GPU, every status matches and every peak lies within 1e-3 of the f64 reference.
+#[cfg_attr(not(touchdown_gpu), ignore = "needs a GPU adapter (a Vulkan driver such as lavapipe; CI=true requires one)")]
 #[test]
 
 fn gpu_matches_cpu_reference_on_naca1154_drops() {
-    let Some(mut gpu) = gpu_or_skip() else { return };
+    let mut gpu = gpu();
     let cases = naca_drops(256);
     let cpu = CpuEngine { opts: SolverOptions::default() }.run_batch(&cases);
     let out = gpu.run_batch(&cases);
@@ -556,6 +551,7 @@ fn gpu_matches_cpu_reference_on_naca1154_drops() {
 }
 
 /// The whole parameter space, as issue 3 asks.
+#[cfg_attr(not(touchdown_gpu), ignore = "needs a GPU adapter (a Vulkan driver such as lavapipe; CI=true requires one)")]
 #[test]
 
 fn gpu_matches_cpu_reference_over_10000_cases() {
@@ -567,6 +563,7 @@ fn gpu_matches_cpu_reference_over_10000_cases() {
 /// case of four), over sink rates and lift below weight (rebounds, lift-off, bounces), with the
 /// viscosity (warm to very cold oil: Re from about 10 to 1e5), K and the snubber orifices
 /// scattered. The criteria of the 10,000-case test.
+#[cfg_attr(not(touchdown_gpu), ignore = "needs a GPU adapter (a Vulkan driver such as lavapipe; CI=true requires one)")]
 #[test]
 fn gpu_matches_cpu_reference_on_wahi_struts() {
     let base = base("wahi-example");
@@ -611,6 +608,7 @@ fn gpu_matches_cpu_reference_on_wahi_struts() {
 /// statuses and peaks; not its turning-point lists: the wing mode keeps the strut force reversing
 /// near the recorders' 0.02 W gate, and 3 of the 2000 lists differ beyond the fatigue tolerance
 /// (1 in 1000 allowed), an effect of the gate, not of the peaks.
+#[cfg_attr(not(touchdown_gpu), ignore = "needs a GPU adapter (a Vulkan driver such as lavapipe; CI=true requires one)")]
 #[test]
 fn gpu_matches_cpu_reference_on_tnd8080_airframe() {
     let base = base("tnd8080-elastic");
@@ -665,9 +663,10 @@ fn gpu_matches_cpu_reference_on_tnd8080_airframe() {
 /// level ground and over a bump, runs in the shader's builds for each (`gpu::Variant`): every
 /// case's result is the one it gets in a batch of its own kind, bit for bit, in its place, and
 /// none is handed back for want of its build.
+#[cfg_attr(not(touchdown_gpu), ignore = "needs a GPU adapter (a Vulkan driver such as lavapipe; CI=true requires one)")]
 #[test]
 fn mixed_batch_runs_each_case_in_its_variant() {
-    let Some(mut gpu) = gpu_or_skip() else { return };
+    let mut gpu = gpu();
     // Lift equal to weight (the first two families): short cases, none near the loop budget.
     let index: Vec<u64> = (0..288).filter(|i| i % 9 < 2).collect();
     let core: Vec<CaseInput> = index.iter().map(|&i| case(i)).collect();
@@ -711,9 +710,10 @@ fn mixed_batch_runs_each_case_in_its_variant() {
 /// tables, Wahi's strut (its discharge coefficient, pin and snubber) and Theisen's tire (a dead
 /// zone: segments that start beyond zero deflection) gives every case the result of a batch of
 /// its own kind, bit for bit, in its place, and none is handed back for want of its build.
+#[cfg_attr(not(touchdown_gpu), ignore = "needs a GPU adapter (a Vulkan driver such as lavapipe; CI=true requires one)")]
 #[test]
 fn strut_and_tire_laws_run_in_their_builds() {
-    let Some(mut gpu) = gpu_or_skip() else { return };
+    let mut gpu = gpu();
     let of_family = |f: u64| -> Vec<CaseInput> { (0..16).map(|i| case(9 * i + f)).collect() };
     let plain = of_family(0);
     let pins = of_family(5);
@@ -742,9 +742,10 @@ fn strut_and_tire_laws_run_in_their_builds() {
 /// A submission uploads each run of cases with the same gear once, the cases holding its index
 /// (gpu::runner): a batch whose gears come in runs, A A B A B B, gives each case what a batch of
 /// that case alone gives, bit for bit.
+#[cfg_attr(not(touchdown_gpu), ignore = "needs a GPU adapter (a Vulkan driver such as lavapipe; CI=true requires one)")]
 #[test]
 fn runs_of_one_gear_share_its_upload() {
-    let Some(mut gpu) = gpu_or_skip() else { return };
+    let mut gpu = gpu();
     let (a, b) = (case(3), case(12));
     assert!(a.gear != b.gear, "two gears");
     let mixed: Vec<CaseInput> = [0, 0, 1, 0, 1, 1]
@@ -767,13 +768,11 @@ fn runs_of_one_gear_share_its_upload() {
 /// RK4 against the f64 path over NACA 1154 drops of the first family, at a step of 0.1 ms. Both
 /// take the same steps, so only f32 rounding parts them: the statuses agree and the peaks lie
 /// within 2e-5 (measured: 3.7e-6; a stage weight of 0.4 for 0.5 parts them by 1.7e-4).
+#[cfg_attr(not(touchdown_gpu), ignore = "needs a GPU adapter (a Vulkan driver such as lavapipe; CI=true requires one)")]
 #[test]
 fn gpu_rk4_matches_cpu_reference() {
     let opts = SolverOptions { method: Method::Rk4 { dt_s: 1e-4 }, ..SolverOptions::default() };
-    let Ok(mut gpu) = GpuEngine::new(None, opts) else {
-        assert!(!gpu_required(), "no usable GPU adapter");
-        return;
-    };
+    let mut gpu = GpuEngine::new(None, opts).unwrap_or_else(|e| panic!("no usable GPU adapter: {e}"));
     let cases: Vec<CaseInput> = (0..32).map(|i| case(9 * i)).collect();
     let cpu = CpuEngine { opts }.run_batch(&cases);
     let out = gpu.run_batch(&cases);
@@ -799,6 +798,7 @@ fn gpu_rk4_matches_cpu_reference() {
 /// Bendix's event), half with the three-spring footprint and half a point contact; one case in
 /// four lays the cable at a deck position instead (touchdown 0.5-4 m before it), one in eight
 /// has a 1-cosine or a table contour. The criteria of the 10,000-case test.
+#[cfg_attr(not(touchdown_gpu), ignore = "needs a GPU adapter (a Vulkan driver such as lavapipe; CI=true requires one)")]
 #[test]
 fn gpu_matches_cpu_reference_on_cable_crossings() {
     let base = base("a3j1");
@@ -854,6 +854,7 @@ fn gpu_matches_cpu_reference_on_cable_crossings() {
 /// criteria of the 10,000-case test. The tire keeps its hysteresis: rolling over waves it
 /// reloads again and again on its steep (exponent 9.7) branch and rejoins its loading curve at a
 /// kink (event `TIRE_MEMORY`), where the lower-mass acceleration peaks.
+#[cfg_attr(not(touchdown_gpu), ignore = "needs a GPU adapter (a Vulkan driver such as lavapipe; CI=true requires one)")]
 #[test]
 fn gpu_matches_cpu_reference_on_runways() {
     let base = base("naca1154");

@@ -6,17 +6,15 @@
 //!
 //! The binary runs on the CPU path (`--device cpu`). The disk fills through a file-size limit
 //! on the child (RLIMIT_FSIZE: writes beyond it fail with EFBIG), which works unprivileged and
-//! as root alike. The GPU test skips without an adapter and fails instead under `CI=true` or
-//! `TOUCHDOWN_REQUIRE_GPU=1`.
-
-mod common;
+//! as root alike. The GPU tests are ignored where `build.rs` finds no GPU driver, and run (and
+//! fail without one) under `CI=true` or `TOUCHDOWN_REQUIRE_GPU=1`.
 
 use std::os::unix::process::CommandExt;
 use std::path::Path;
 use std::process::{Child, Command, Output, Stdio};
 use std::time::{Duration, Instant};
 
-use common::{MC, TempDir, assert_same_results, manifest, rows, run_cmd};
+use crate::common::{MC, TempDir, assert_same_results, manifest, rows, run_cmd};
 use touchdown::campaign::{Campaign, Overrides, Shard};
 use touchdown::engine::{CpuEngine, Engine, EngineInfo};
 use touchdown::gpu::GpuEngine;
@@ -221,10 +219,6 @@ fn a_full_disk_exits_3_leaves_no_result_and_the_rerun_resumes() {
     assert!(verify(&out).status.success());
 }
 
-fn gpu_required() -> bool {
-    std::env::var("CI").is_ok_and(|v| v == "true") || std::env::var("TOUCHDOWN_REQUIRE_GPU").is_ok_and(|v| v == "1")
-}
-
 /// The GPU path, whose device is lost before batch `lose_before`.
 struct LosesDevice {
     gpu: GpuEngine,
@@ -252,13 +246,10 @@ impl Engine for LosesDevice {
 
 /// A campaign on the GPU path whose device is lost after its first batch: the later batches
 /// are computed on the CPU path, equal to a CPU run's rows, and the manifest records it.
+#[cfg_attr(not(touchdown_gpu), ignore = "needs a GPU adapter (a Vulkan driver such as lavapipe; CI=true requires one)")]
 #[test]
 fn a_lost_gpu_device_sends_its_batches_to_the_cpu_and_the_manifest_says_so() {
-    let gpu = match GpuEngine::new(None, SolverOptions::default()) {
-        Ok(g) => g,
-        Err(e) if !gpu_required() => return eprintln!("skip: {e}"),
-        Err(e) => panic!("a GPU adapter is required here (CI or TOUCHDOWN_REQUIRE_GPU): {e}"),
-    };
+    let gpu = GpuEngine::new(None, SolverOptions::default()).unwrap_or_else(|e| panic!("no usable GPU adapter: {e}"));
     let dir = TempDir::new("faults-gpu");
     let path = dir.campaign("mc.toml", MC);
     let campaign = Campaign::load(&path, Overrides { cases: Some(600), seed: None }).unwrap();
@@ -293,7 +284,7 @@ fn a_lost_gpu_device_sends_its_batches_to_the_cpu_and_the_manifest_says_so() {
 
 /// `touchdown verify DIR`.
 fn verify(dir: &Path) -> Output {
-    common::touchdown().args(["verify", dir.to_str().unwrap()]).output().unwrap()
+    crate::common::touchdown().args(["verify", dir.to_str().unwrap()]).output().unwrap()
 }
 
 /// Flips bit `bit` of byte `at` of `path`.
@@ -516,7 +507,7 @@ fn a_name_cannot_escape_the_output_folder() {
     for name in ["..", ".", ".hidden"] {
         let campaign = dir.campaign("c.toml", &MC.replace("name = \"test-mc\"", &format!("name = \"{name}\"")));
         let before = snapshot(&dir.0);
-        let o = common::touchdown()
+        let o = crate::common::touchdown()
             .current_dir(dir.path("."))
             .args(["run", campaign.to_str().unwrap(), "--device", "cpu", "--cases", "10"])
             .output()
@@ -532,7 +523,7 @@ fn a_name_cannot_escape_the_output_folder() {
 fn two_shards(dir: &TempDir, campaign: &Path, devices: [&str; 2]) -> [std::path::PathBuf; 2] {
     [1, 2].map(|k| {
         let out = dir.path(&format!("s{k}"));
-        let mut cmd = common::touchdown();
+        let mut cmd = crate::common::touchdown();
         cmd.args(["run", campaign.to_str().unwrap(), "--out", out.to_str().unwrap(), "--quiet"])
             .args(["--cases", "4000", "--batch-size", "1000", "--shard", &format!("{k}/2")])
             .args(["--device", devices[k - 1]]);
@@ -542,7 +533,7 @@ fn two_shards(dir: &TempDir, campaign: &Path, devices: [&str; 2]) -> [std::path:
 }
 
 fn merge_cmd(shards: &[std::path::PathBuf], out: &Path, extra: &[&str]) -> Command {
-    let mut cmd = common::touchdown();
+    let mut cmd = crate::common::touchdown();
     cmd.arg("merge").args(shards).args(["--out", out.to_str().unwrap()]).args(extra);
     cmd
 }
@@ -616,14 +607,9 @@ fn concurrent_merges_and_runs_take_turns() {
 
 /// Defect 4: shards of the CPU (f64) and GPU (f32) paths are not merged unasked; with
 /// `--allow-mixed` every row records its backend and precision, and the metadata says both.
+#[cfg_attr(not(touchdown_gpu), ignore = "needs a GPU adapter (a Vulkan driver such as lavapipe; CI=true requires one)")]
 #[test]
 fn mixed_shards_are_merged_only_when_asked_and_then_say_so_per_row() {
-    if let Err(e) = GpuEngine::new(None, SolverOptions::default()) {
-        if gpu_required() {
-            panic!("a GPU adapter is required here (CI or TOUCHDOWN_REQUIRE_GPU): {e}");
-        }
-        return eprintln!("skip: {e}");
-    }
     let dir = TempDir::new("faults-mixed");
     let campaign = dir.campaign("mc.toml", MC);
     let shards = two_shards(&dir, &campaign, ["cpu", "gpu"]);

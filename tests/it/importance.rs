@@ -6,8 +6,6 @@
 //! with the sink rate, so P(F > level) = P(V > v) with F(v) = level, and P(V > v) is the closed
 //! form of the truncated Weibull sink-rate distribution.
 
-mod common;
-
 use std::fs::File;
 use std::path::Path;
 
@@ -16,7 +14,7 @@ use arrow_array::cast::AsArray;
 use arrow_array::types::Float64Type;
 use parquet::arrow::arrow_reader::ParquetRecordBatchReaderBuilder;
 
-use common::{TempDir, run_cmd};
+use crate::common::{TempDir, run_cmd};
 use touchdown::model::params::LandingConditions;
 use touchdown::shipped;
 use touchdown::solver::{SolverOptions, simulate};

@@ -9,18 +9,18 @@
 //! Two tests need no GPU: every tag names a Rust item that exists, and every tagged function
 //! has a parity case here or a stated reason why not (`NOT_HERE`).
 //!
-//! The GPU test skips when no adapter opens, and fails instead when `CI=true` or
-//! `TOUCHDOWN_REQUIRE_GPU=1`.
+//! The GPU test is ignored where `build.rs` finds no GPU driver, and runs (and fails without
+//! one) under `CI=true` or `TOUCHDOWN_REQUIRE_GPU=1`.
 
 use std::collections::BTreeSet;
 use std::f64::consts::LN_2;
 use std::fmt::Write;
 use std::path::Path;
 
-use touchdown::model::CaseInput;
 use touchdown::gpu::context::{instance, open_device, pick_adapter};
 use touchdown::gpu::layout::GearParams as GpuGear;
 use touchdown::gpu::{Variant, shader_source};
+use touchdown::model::CaseInput;
 use touchdown::model::forces::{
     CaseConstants, Forces, bending_force_n, derivative, drag_force_n, evaluate, fit_friction_n, fore_aft_loads,
     ground_contact, locked_strut_force_n, static_friction_n,
@@ -45,10 +45,6 @@ const SAMPLES: usize = 4096;
 const N_GEARS: usize = 64;
 /// f32's unit roundoff, 2^-24: the relative error of one correctly rounded operation.
 const U: f64 = 5.960_464_477_539_063e-8;
-
-fn gpu_required() -> bool {
-    std::env::var("CI").is_ok_and(|v| v == "true") || std::env::var("TOUCHDOWN_REQUIRE_GPU").is_ok_and(|v| v == "1")
-}
 
 /// SplitMix64: a small, fixed generator so the samples never change with a dependency.
 struct Mix(u64);
@@ -1221,16 +1217,9 @@ struct Harness {
 }
 
 impl Harness {
-    fn new() -> Option<Harness> {
+    fn new() -> Harness {
         let opened = pick_adapter(&instance(), None).and_then(|a| open_device(&a));
-        let (device, queue) = match opened {
-            Ok(d) => d,
-            Err(e) if !gpu_required() => {
-                eprintln!("skip: {e}");
-                return None;
-            }
-            Err(e) => panic!("a GPU adapter is required here (CI or TOUCHDOWN_REQUIRE_GPU): {e}"),
-        };
+        let (device, queue) = opened.unwrap_or_else(|e| panic!("no usable GPU adapter: {e}"));
         let entry = |binding, read_only| wgpu::BindGroupLayoutEntry {
             binding,
             visibility: wgpu::ShaderStages::COMPUTE,
@@ -1250,7 +1239,7 @@ impl Harness {
             bind_group_layouts: &[Some(&bindings)],
             immediate_size: 0,
         });
-        Some(Harness { device, queue, bindings, layout })
+        Harness { device, queue, bindings, layout }
     }
 
     fn buffer(&self, bytes: &[u8], usage: wgpu::BufferUsages) -> wgpu::Buffer {
@@ -1366,9 +1355,10 @@ fn compare(p: &Parity, gears: &[GearParams], args: &[Vec<f64>], gpu: &[f32]) -> 
 }
 
 /// Every mirrored function agrees with its Rust original on every sample, within `Tol`.
+#[cfg_attr(not(touchdown_gpu), ignore = "needs a GPU adapter (a Vulkan driver such as lavapipe; CI=true requires one)")]
 #[test]
 fn mirrored_functions_match_rust() {
-    let Some(h) = Harness::new() else { return };
+    let h = Harness::new();
     let gears = gear_pool();
     let gpu_gears: Vec<GpuGear> = gears.iter().map(GpuGear::from).collect();
     let gear_buffer = h.buffer(bytemuck::cast_slice(&gpu_gears), wgpu::BufferUsages::STORAGE);

@@ -1,0 +1,50 @@
+//! Tells the test suite which optional tools this machine has (a GPU driver, python3 with pyarrow
+//! and DuckDB, a Slurm that accepts jobs), as the cfgs `touchdown_gpu`, `touchdown_pyarrow` and
+//! `touchdown_slurm`. A test that needs a missing tool is then ignored, with the reason, in the
+//! runner's summary, never counted as passed. Under `CI=true` (and for the GPU also
+//! `TOUCHDOWN_REQUIRE_GPU=1`) every tool counts as present, so a missing one fails its tests.
+//! After installing a tool, `touch build.rs` makes cargo look again.
+
+use std::path::Path;
+use std::process::Command;
+
+fn main() {
+    println!("cargo::rerun-if-changed=build.rs");
+    println!("cargo::rerun-if-env-changed=CI");
+    println!("cargo::rerun-if-env-changed=TOUCHDOWN_REQUIRE_GPU");
+    let ci = std::env::var("CI").is_ok_and(|v| v == "true");
+    let require_gpu = std::env::var("TOUCHDOWN_REQUIRE_GPU").is_ok_and(|v| v == "1");
+    let tools = [
+        ("touchdown_gpu", ci || require_gpu || gpu_driver()),
+        ("touchdown_pyarrow", ci || succeeds("python3", &["-c", "import pyarrow, duckdb"])),
+        ("touchdown_slurm", ci || slurm()),
+    ];
+    for (cfg, present) in tools {
+        println!("cargo::rustc-check-cfg=cfg({cfg})");
+        if present {
+            println!("cargo::rustc-cfg={cfg}");
+        }
+    }
+}
+
+/// A Vulkan driver (an installable client driver manifest, as lavapipe's), or Metal or DX12,
+/// which come with the system.
+fn gpu_driver() -> bool {
+    let os = std::env::var("CARGO_CFG_TARGET_OS").unwrap_or_default();
+    if os == "macos" || os == "windows" {
+        return true;
+    }
+    ["/usr/share/vulkan/icd.d", "/etc/vulkan/icd.d", "/usr/local/share/vulkan/icd.d"].iter().any(|dir| {
+        println!("cargo::rerun-if-changed={dir}");
+        Path::new(dir).read_dir().is_ok_and(|mut entries| entries.next().is_some())
+    })
+}
+
+/// A Slurm controller that answers (`sinfo` lists a node state).
+fn slurm() -> bool {
+    Command::new("sinfo").args(["-h", "-o", "%T"]).output().is_ok_and(|o| o.status.success() && !o.stdout.is_empty())
+}
+
+fn succeeds(program: &str, args: &[&str]) -> bool {
+    Command::new(program).args(args).output().is_ok_and(|o| o.status.success())
+}

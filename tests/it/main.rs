@@ -1,0 +1,25 @@
+//! The integration tests, one binary (a clean build links once): each module runs the public
+//! API or the `touchdown` binary on one subject. Tests that need a tool this machine may lack
+//! (a GPU adapter, pyarrow and DuckDB, Slurm) are ignored with the reason where it is missing
+//! (`build.rs` looks), and fail instead under `CI=true`.
+
+mod common;
+
+mod architecture;
+mod bad_input;
+mod campaign;
+mod cli;
+mod fatigue;
+mod faults;
+mod fuzz_parsers;
+mod gear_files;
+mod gpu_equivalence;
+mod gpu_layout;
+mod gpu_parity;
+mod importance;
+mod properties;
+mod regulatory;
+mod report;
+mod slurm;
+mod solver;
+mod validation;
