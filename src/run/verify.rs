@@ -109,7 +109,7 @@ pub fn verify(dir: &Path) -> Result<Verification, NotAnOutput> {
     }
     for name in RESULT_FILES.iter().filter(|n| **n != "manifest.json" && !manifest.files.contains_key(**n)) {
         if dir.join(name).exists() {
-            v.record(format!("{name}"), Err("is in the directory but not in the manifest's result".into()));
+            v.record(name.to_string(), Err("is in the directory but not in the manifest's result".into()));
         }
     }
     if manifest.files.contains_key("cases.parquet") {
