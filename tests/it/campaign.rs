@@ -15,7 +15,7 @@ use parquet::arrow::arrow_reader::ParquetRecordBatchReaderBuilder;
 use touchdown::campaign::{Campaign, MAX_CASES, Overrides};
 use touchdown::run::sample_batch;
 
-use crate::common::{TempDir, root};
+use crate::common::{METRICS, TempDir, root};
 
 const GEAR: &str = "campaigns/gears/naca1154.toml";
 
@@ -143,21 +143,6 @@ lift_factor = { dist = "fixed", value = 1.0 }
 "strut.discharge_coefficient" = { dist = "normal", mean = 0.9, sd = 0.03, min = 0.8, max = 1.0 }
 "strut.polytropic_exponent" = { dist = "choices", values = [1.0, 1.12, 1.3], weights = [1, 2, 1] }
 "#;
-
-const METRICS: [&str; 12] = [
-    "peak_ground_force_n",
-    "time_peak_ground_force_s",
-    "peak_strut_force_n",
-    "peak_upper_accel_g",
-    "time_peak_upper_accel_s",
-    "peak_lower_accel_g",
-    "max_stroke_m",
-    "time_max_stroke_s",
-    "max_tire_deflection_m",
-    "max_stroke_rate_mps",
-    "strut_efficiency",
-    "energy_error",
-];
 
 /// cases.parquet is exactly the reference's table; the other files have their columns; no NaN
 /// anywhere; the manifest has the reference's keys.

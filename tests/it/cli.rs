@@ -3,23 +3,10 @@
 use std::path::{Path, PathBuf};
 use std::process::{Command, Output};
 
+use crate::common::METRICS;
+
 const GEAR: &str = "campaigns/gears/naca1154.toml";
 const FT: f64 = 0.3048;
-/// The founding metric names of cases.parquet that `case --json` must carry.
-const METRICS: [&str; 12] = [
-    "peak_ground_force_n",
-    "time_peak_ground_force_s",
-    "peak_strut_force_n",
-    "peak_upper_accel_g",
-    "time_peak_upper_accel_s",
-    "peak_lower_accel_g",
-    "max_stroke_m",
-    "time_max_stroke_s",
-    "max_tire_deflection_m",
-    "max_stroke_rate_mps",
-    "strut_efficiency",
-    "energy_error",
-];
 
 fn touchdown(args: &[&str]) -> Output {
     Command::new(env!("CARGO_BIN_EXE_touchdown"))

@@ -128,3 +128,43 @@ pub fn assert_same_results(a: &Path, b: &Path) {
 pub fn manifest(dir: &Path) -> serde_json::Value {
     serde_json::from_str(&std::fs::read_to_string(dir.join("manifest.json")).unwrap()).unwrap()
 }
+
+/// SplitMix64: a small, fixed generator so the samples and case sets never change with a dependency.
+pub struct Mix(pub u64);
+
+impl Mix {
+    pub fn next(&mut self) -> f64 {
+        self.0 = self.0.wrapping_add(0x9E37_79B9_7F4A_7C15);
+        let mut z = self.0;
+        z = (z ^ (z >> 30)).wrapping_mul(0xBF58_476D_1CE4_E5B9);
+        z = (z ^ (z >> 27)).wrapping_mul(0x94D0_49BB_1331_11EB);
+        ((z ^ (z >> 31)) >> 11) as f64 / (1u64 << 53) as f64
+    }
+    pub fn uniform(&mut self, a: f64, b: f64) -> f64 {
+        a + (b - a) * self.next()
+    }
+    /// 1 with probability `p`, else 0 (a flag argument).
+    pub fn flag(&mut self, p: f64) -> f64 {
+        f64::from(u8::from(self.next() < p))
+    }
+    /// An integer in [0, n) (an index argument).
+    pub fn index(&mut self, n: usize) -> f64 {
+        (self.next() * n as f64).floor().min(n as f64 - 1.0)
+    }
+}
+
+/// The founding metric names of cases.parquet that `case --json` and every run carry.
+pub const METRICS: [&str; 12] = [
+    "peak_ground_force_n",
+    "time_peak_ground_force_s",
+    "peak_strut_force_n",
+    "peak_upper_accel_g",
+    "time_peak_upper_accel_s",
+    "peak_lower_accel_g",
+    "max_stroke_m",
+    "time_max_stroke_s",
+    "max_tire_deflection_m",
+    "max_stroke_rate_mps",
+    "strut_efficiency",
+    "energy_error",
+];

@@ -10,6 +10,7 @@
 use std::fs::File;
 use std::path::Path;
 
+use crate::common::Mix;
 use arrow_array::Array;
 use arrow_array::cast::AsArray;
 use arrow_array::types::Float64Type;
@@ -31,22 +32,6 @@ use touchdown::solver::{Method, Outcome, SolverOptions};
 /// no GPU driver).
 fn gpu() -> GpuEngine {
     GpuEngine::new(None, SolverOptions::default()).unwrap_or_else(|e| panic!("no usable GPU adapter: {e}"))
-}
-
-/// SplitMix64: a small, fixed generator so the case set never changes with a dependency.
-struct Mix(u64);
-
-impl Mix {
-    fn next(&mut self) -> f64 {
-        self.0 = self.0.wrapping_add(0x9E37_79B9_7F4A_7C15);
-        let mut z = self.0;
-        z = (z ^ (z >> 30)).wrapping_mul(0xBF58_476D_1CE4_E5B9);
-        z = (z ^ (z >> 27)).wrapping_mul(0x94D0_49BB_1331_11EB);
-        ((z ^ (z >> 31)) >> 11) as f64 / (1u64 << 53) as f64
-    }
-    fn uniform(&mut self, a: f64, b: f64) -> f64 {
-        a + (b - a) * self.next()
-    }
 }
 
 fn base(name: &str) -> GearParams {

@@ -17,6 +17,7 @@ use std::f64::consts::LN_2;
 use std::fmt::Write;
 use std::path::Path;
 
+use crate::common::Mix;
 use touchdown::gpu::context::{instance, open_device, pick_adapter};
 use touchdown::gpu::layout::GearParams as GpuGear;
 use touchdown::gpu::{Variant, shader_source};
@@ -45,30 +46,6 @@ const SAMPLES: usize = 4096;
 const N_GEARS: usize = 64;
 /// f32's unit roundoff, 2^-24: the relative error of one correctly rounded operation.
 const U: f64 = 5.960_464_477_539_063e-8;
-
-/// SplitMix64: a small, fixed generator so the samples never change with a dependency.
-struct Mix(u64);
-
-impl Mix {
-    fn next(&mut self) -> f64 {
-        self.0 = self.0.wrapping_add(0x9E37_79B9_7F4A_7C15);
-        let mut z = self.0;
-        z = (z ^ (z >> 30)).wrapping_mul(0xBF58_476D_1CE4_E5B9);
-        z = (z ^ (z >> 27)).wrapping_mul(0x94D0_49BB_1331_11EB);
-        ((z ^ (z >> 31)) >> 11) as f64 / (1u64 << 53) as f64
-    }
-    fn uniform(&mut self, a: f64, b: f64) -> f64 {
-        a + (b - a) * self.next()
-    }
-    /// 1 with probability `p`, else 0 (a flag argument).
-    fn flag(&mut self, p: f64) -> f64 {
-        f64::from(u8::from(self.next() < p))
-    }
-    /// An integer in [0, n) (an index argument).
-    fn index(&mut self, n: usize) -> f64 {
-        (self.next() * n as f64).floor().min(n as f64 - 1.0)
-    }
-}
 
 // ---- The gears -------------------------------------------------------------------------------
 
