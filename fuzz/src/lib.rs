@@ -3,7 +3,7 @@
 //! what each one promises when it accepts an input.
 //!
 //! It is the body of the cargo-fuzz target `parsers` (`fuzz_targets/parsers.rs`) and of the
-//! bounded mutation run in `cargo test` (`tests/fuzz_parsers.rs`, which includes this file as a
+//! bounded mutation run in `cargo test` (`tests/it/fuzz_parsers.rs`, which includes this file as a
 //! module). A panic, or a broken promise (an assertion here), is a bug; an error is the right
 //! answer to most inputs. Files of `tests/bad_input/` and `campaigns/` are good seeds as they
 //! are: the campaign reader runs in a scratch folder laid out so that their gear paths resolve.

@@ -1,6 +1,6 @@
 //! The structs shared with the shader are declared once, in Rust (`shared_structs!`): the macro
 //! defines each `#[repr(C)]` `Pod` struct and its `StructLayout`, from which `gpu::shader` writes
-//! the WGSL `struct` into the prelude and `tests/gpu_layout.rs` checks naga's layout of it, member
+//! the WGSL `struct` into the prelude and `tests/it/gpu_layout.rs` checks naga's layout of it, member
 //! by member. A field is added in one place.
 //!
 //! Field types are `f32`, `u32`, a fixed array `[T; N]` of them with `N` a constant the prelude

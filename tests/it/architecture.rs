@@ -98,3 +98,38 @@ fn the_reader_of_module_names_finds_groups_and_paths() {
     let names: Vec<String> = named_modules(text).into_iter().collect();
     assert_eq!(names, ["a", "c", "d", "g", "h"]);
 }
+
+/// The force-term recipe of `docs/architecture.md` lists the files of the model's code that hold
+/// the term it copies (`seal_friction`): the recipe is current while that list is the files that
+/// do (the tests and the validation rows aside).
+#[test]
+fn the_force_term_recipe_names_the_files_that_hold_such_a_term() {
+    let root = Path::new(env!("CARGO_MANIFEST_DIR"));
+    let doc = std::fs::read_to_string(root.join("docs/architecture.md")).unwrap();
+    let recipe = doc.split("<!-- recipe: force-term -->").nth(1).expect("the recipe is marked");
+    let listed: BTreeSet<String> = recipe
+        .split("1. **The key.**")
+        .next()
+        .unwrap()
+        .lines()
+        .filter_map(|l| l.strip_prefix("- `")?.strip_suffix('`').map(str::to_string))
+        .collect();
+    let mut holding = BTreeSet::new();
+    for dir in ["src", "shaders"] {
+        let mut files = sources(&root.join(dir));
+        files.extend(
+            std::fs::read_dir(root.join(dir))
+                .unwrap()
+                .map(|e| e.unwrap().path())
+                .filter(|p| p.extension().is_some_and(|x| x == "wgsl")),
+        );
+        for file in files {
+            let rel = file.strip_prefix(root).unwrap().display().to_string();
+            let aside = rel.starts_with("src/validate/") || rel.ends_with("/tests.rs");
+            if !aside && std::fs::read_to_string(&file).unwrap().contains("seal_friction") {
+                holding.insert(rel);
+            }
+        }
+    }
+    assert_eq!(listed, holding, "the files the recipe lists, and those that hold seal_friction");
+}

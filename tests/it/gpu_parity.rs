@@ -1068,7 +1068,7 @@ fn parities() -> Vec<Parity> {
 /// What the entry points share: the sample's arguments and results, and the case of
 /// `case_args` built into the shader's private `cc` and `disc` (as `simulate` builds them).
 const HARNESS: &str = "
-// ---- Appended by tests/gpu_parity.rs ----
+// ---- Appended by tests/it/gpu_parity.rs ----
 @group(0) @binding(4) var<storage, read> parity_args: array<f32>;
 @group(0) @binding(5) var<storage, read_write> parity_out: array<f32>;
 var<private> parity_in: u32;
@@ -1496,17 +1496,17 @@ fn mirror_tags_name_existing_rust_items() {
 
 /// The mirrored functions without a parity case of their own, and why.
 const NOT_HERE: [(&str, &str); 13] = [
-    ("landing_rhs", "private to solver::landing; the step's case runs it, and tests/gpu_equivalence.rs every landing"),
-    ("landing_forces", "private to solver::landing; tests/gpu_equivalence.rs runs it in every landing"),
-    ("metric_values", "private to solver::landing; tests/gpu_equivalence.rs compares every metric"),
-    ("run_sample", "private to solver::landing; tests/gpu_equivalence.rs compares every metric"),
-    ("run_at_edge", "private to solver::landing; tests/gpu_equivalence.rs runs the ground profiles"),
+    ("landing_rhs", "private to solver::landing; the step's case runs it, and tests/it/gpu_equivalence.rs every landing"),
+    ("landing_forces", "private to solver::landing; tests/it/gpu_equivalence.rs runs it in every landing"),
+    ("metric_values", "private to solver::landing; tests/it/gpu_equivalence.rs compares every metric"),
+    ("run_sample", "private to solver::landing; tests/it/gpu_equivalence.rs compares every metric"),
+    ("run_at_edge", "private to solver::landing; tests/it/gpu_equivalence.rs runs the ground profiles"),
     ("take_step", "private to solver::landing; its stages are the step's case (rk_stages, dopri5_finish)"),
-    ("flight_time_s", "private to solver::landing; tests/gpu_equivalence.rs runs bounces"),
-    ("simulate", "the whole landing: tests/gpu_equivalence.rs"),
-    ("energy_residual", "private to solver::landing; tests/gpu_equivalence.rs compares the energy error"),
-    ("lock_strut", "a closure of solver::landing::apply_events; tests/gpu_equivalence.rs"),
-    ("apply_events", "private to solver::landing; tests/gpu_equivalence.rs compares every status"),
+    ("flight_time_s", "private to solver::landing; tests/it/gpu_equivalence.rs runs bounces"),
+    ("simulate", "the whole landing: tests/it/gpu_equivalence.rs"),
+    ("energy_residual", "private to solver::landing; tests/it/gpu_equivalence.rs compares the energy error"),
+    ("lock_strut", "a closure of solver::landing::apply_events; tests/it/gpu_equivalence.rs"),
+    ("apply_events", "private to solver::landing; tests/it/gpu_equivalence.rs compares every status"),
     ("loading_force_ln", "covered by loading_force_n's case"),
     ("loading_segment_at", "covered by loading_force_n's case"),
 ];
