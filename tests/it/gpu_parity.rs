@@ -1496,7 +1496,10 @@ fn mirror_tags_name_existing_rust_items() {
 
 /// The mirrored functions without a parity case of their own, and why.
 const NOT_HERE: [(&str, &str); 13] = [
-    ("landing_rhs", "private to solver::landing; the step's case runs it, and tests/it/gpu_equivalence.rs every landing"),
+    (
+        "landing_rhs",
+        "private to solver::landing; the step's case runs it, and tests/it/gpu_equivalence.rs every landing",
+    ),
     ("landing_forces", "private to solver::landing; tests/it/gpu_equivalence.rs runs it in every landing"),
     ("metric_values", "private to solver::landing; tests/it/gpu_equivalence.rs compares every metric"),
     ("run_sample", "private to solver::landing; tests/it/gpu_equivalence.rs compares every metric"),
