@@ -267,12 +267,12 @@ pub const METRICS: [Metric; 26] = [
     metric("energy_error", "1", |o| Some(o.energy_error)),
     metric("time_breakout_s", "s", |o| o.breakout.map(|b| b.time_s)),
     metric("time_spin_up_s", "s", |o| o.time_spin_up_s),
-    // Ground inputs (issue 5): arresting cables and runway bumps.
+    // Ground inputs: arresting cables and runway bumps.
     metric("cable_crossing_load_increment_n", "N", |o| o.crossing.map(|c| c.load_increment_n)),
     metric("cable_crossing_stroke_m", "m", |o| o.crossing.map(|c| c.stroke_m)),
     metric("time_cable_crossing_s", "s", |o| o.crossing.map(|c| c.time_s)),
     Metric { gated: false, ..metric("end_time_s", "s", |o| Some(o.end_time_s)) },
-    // TN D-8080 airframe and spin-up outputs (issue 5).
+    // TN D-8080 airframe and spin-up outputs.
     metric("peak_spring_back_force_n", "N", |o| Some(o.peak_spring_back_force_n)),
     metric("peak_wing_force_n", "N", |o| Some(o.peak_wing_force_n)),
 ];

@@ -818,7 +818,7 @@ const CASES: &[(&str, &[&str], &str, &str)] = &[
         "strut.upper_bearing_fit_force",
         "must be >= 0, got \"-500 N\"",
     ),
-    // issue 18: a second corpus, across every section of the gear file, every key of the campaign
+    // A second corpus, across every section of the gear file, every key of the campaign
     // file and the ways a cases file goes wrong.
     (
         "gears/deeply_nested_array.toml",

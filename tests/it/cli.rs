@@ -251,7 +251,7 @@ fn case_rk4_matches_adaptive() {
 /// The campaign that the refused options below are given with.
 const CAMPAIGN: &str = "campaigns/naca1154-cd-study.toml";
 
-// Guards `--batch-size 0`, which meant 1 without a word (issue 18): exit 2 naming the option.
+// Guards `--batch-size 0`, which meant 1 without a word: exit 2 naming the option.
 #[test]
 fn batch_size_0_is_refused() {
     let dir = TempDir::new("batch-size-0");
@@ -261,7 +261,7 @@ fn batch_size_0_is_refused() {
     assert!(dir.entries().is_empty(), "wrote {:?}", dir.entries());
 }
 
-// Guards `--adapter` with the CPU path, which ignored it without a word (issue 18): exit 2 for
+// Guards `--adapter` with the CPU path, which ignored it without a word: exit 2 for
 // `run` and `bench` alike, and for `bench --device all`, which measures every adapter.
 #[test]
 fn an_adapter_the_run_would_not_use_is_refused() {
@@ -285,7 +285,7 @@ fn an_adapter_the_run_would_not_use_is_refused() {
     }
 }
 
-// Guards a scheduler's task index of u64::MAX, which wrapped to shard 0/4 (issue 18): exit 2
+// Guards a scheduler's task index of u64::MAX, which wrapped to shard 0/4: exit 2
 // naming the variable and its value, nothing written.
 #[test]
 fn a_scheduler_index_past_the_last_shard_is_refused() {

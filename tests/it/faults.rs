@@ -1,4 +1,4 @@
-//! Faults (issue 7): a run killed with SIGKILL at any moment resumes from its last completed
+//! Faults: a run killed with SIGKILL at any moment resumes from its last completed
 //! batch and ends with the uninterrupted result; a rerun with other inputs is refused; an
 //! unwritable output directory and a full disk end the run with exit 3 and no file that could be
 //! mistaken for a result; a GPU device lost mid-campaign sends its batches to the CPU path and
@@ -280,7 +280,7 @@ fn a_lost_gpu_device_sends_its_batches_to_the_cpu_and_the_manifest_says_so() {
     );
 }
 
-// --- Issue 18: nothing lost, nothing silently wrong. ---
+// --- Nothing lost, nothing silently wrong. ---
 
 /// `touchdown verify DIR`.
 fn verify(dir: &Path) -> Output {
@@ -325,7 +325,7 @@ fn checkpoint_of_8_parts(campaign: &Path, out: &Path) {
     assert_eq!(parts(out), 8);
 }
 
-/// Defect 1: a checkpoint part with one flipped bit, a truncated one and one replaced by a link
+/// A checkpoint part with one flipped bit, a truncated one and one replaced by a link
 /// are never used: the rerun says so, computes them again and ends with the uninterrupted
 /// result, and the manifest counts them.
 #[test]
@@ -389,7 +389,7 @@ fn verify_finds_a_flipped_bit_in_any_result_file() {
     assert!(String::from_utf8_lossy(&o.stderr).contains("no manifest.json"));
 }
 
-/// Defect 5: a rerun of a finished command keeps the finished result until the new one is
+/// A rerun of a finished command keeps the finished result until the new one is
 /// complete: killed in the middle, it leaves the old result whole (verified); killed between
 /// any two steps of the final move, the next run finishes the move and ends with the new
 /// result.
@@ -474,7 +474,7 @@ fn kill_at(mut child: Child, when: Instant) {
     let _ = child.wait();
 }
 
-/// Defect 5: a cases file in the output folder under a result's name is an input, never
+/// A cases file in the output folder under a result's name is an input, never
 /// overwritten: the run is refused (exit 2) and the folder left as it was.
 #[test]
 fn an_input_in_the_output_folder_is_never_overwritten() {
@@ -497,7 +497,7 @@ fn an_input_in_the_output_folder_is_never_overwritten() {
     assert_eq!(snapshot(&out), before);
 }
 
-/// Defect 2: a campaign named ".." or "." cannot write outside `output/`: refused, and the
+/// A campaign named ".." or "." cannot write outside `output/`: refused, and the
 /// working directory's own files are left alone.
 #[test]
 fn a_name_cannot_escape_the_output_folder() {
@@ -538,8 +538,8 @@ fn merge_cmd(shards: &[std::path::PathBuf], out: &Path, extra: &[&str]) -> Comma
     cmd
 }
 
-/// Defect 5 and the merged row groups: a refused merge leaves a finished result in its --out as
-/// it was; an accepted one keeps the shards' row groups (not one per 1,024 rows) and verifies.
+/// A refused merge leaves a finished result in its --out as it was; an accepted one keeps the
+/// shards' row groups (not one per 1,024 rows) and verifies.
 #[test]
 fn a_refused_merge_changes_nothing_and_a_merge_keeps_row_groups() {
     let dir = TempDir::new("faults-merge");
@@ -568,7 +568,7 @@ fn a_refused_merge_changes_nothing_and_a_merge_keeps_row_groups() {
     assert_eq!(snapshot(&out), before);
 }
 
-/// Defect 5: two merges into one folder at once, and a merge while a run writes it: the lock
+/// Two merges into one folder at once, and a merge while a run writes it: the lock
 /// lets one writer in at a time (the other exits 3 saying so) and the result verifies.
 #[test]
 fn concurrent_merges_and_runs_take_turns() {
@@ -605,7 +605,7 @@ fn concurrent_merges_and_runs_take_turns() {
     assert!(verify(&run_out).status.success());
 }
 
-/// Defect 4: shards of the CPU (f64) and GPU (f32) paths are not merged unasked; with
+/// Shards of the CPU (f64) and GPU (f32) paths are not merged unasked; with
 /// `--allow-mixed` every row records its backend and precision, and the metadata says both.
 #[cfg_attr(not(touchdown_gpu), ignore = "needs a GPU adapter (a Vulkan driver such as lavapipe; CI=true requires one)")]
 #[test]

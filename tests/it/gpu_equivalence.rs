@@ -165,7 +165,7 @@ fn compare(families: &[usize], n: u64) {
     compare_cases(&cases, |i| FAMILIES[i % FAMILIES.len()], true, WITHIN_1E3);
 }
 
-/// Share of cases whose every metric is within 1e-3 of the f64 reference (issue 3).
+/// Share of cases whose every metric is within 1e-3 of the f64 reference.
 const WITHIN_1E3: f64 = 0.99;
 
 /// Compare the GPU with the CPU reference on `cases`; `family` names case i in messages; with
@@ -535,7 +535,7 @@ fn gpu_matches_cpu_reference_on_naca1154_drops() {
     compare_fatigue(&cases, &cpu, &out);
 }
 
-/// The whole parameter space, as issue 3 asks.
+/// The whole parameter space.
 #[cfg_attr(not(touchdown_gpu), ignore = "needs a GPU adapter (a Vulkan driver such as lavapipe; CI=true requires one)")]
 #[test]
 

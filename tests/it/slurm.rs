@@ -1,4 +1,4 @@
-//! Scale-out on a real Slurm (issue 7): the shipped `deploy/slurm/touchdown-array.sbatch`
+//! Scale-out on a real Slurm: the shipped `deploy/slurm/touchdown-array.sbatch`
 //! submitted as a 4-task job array (numbered from 5, to show that the array's start does not
 //! matter), its shards merged with `touchdown merge`, equal row for row to the unsharded run.
 //!
