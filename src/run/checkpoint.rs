@@ -234,12 +234,15 @@ impl WorkDir {
         Ok(())
     }
 
-    /// Gives the directory up after a refusal (bad input found after it was opened): the
-    /// checkpoint could only hold a run that would be refused again, so nothing of it is kept,
-    /// nor the output directory if this run created it and it is empty.
+    /// Gives the directory up after a refusal (bad input found after it was opened) or a failed
+    /// merge: nothing of it is kept, nor the output directory if this process created it and it
+    /// is empty. A move of a result that has begun is kept whole, for the next command to finish.
     pub fn abandon(self, out_dir: &Path) {
         let (path, created) = (self.path.clone(), self.created_out_dir);
         drop(self);
+        if publish::pending(&path) {
+            return;
+        }
         let _ = std::fs::remove_dir_all(&path);
         if created {
             let _ = std::fs::remove_dir(out_dir);

@@ -675,3 +675,26 @@ fn too_many_batches_are_refused_before_anything_is_written() {
     assert!(stderr.contains("--batch-size 2") && stderr.contains("100001 batches"), "{stderr}");
     assert!(!out.exists());
 }
+
+/// A merge whose move fails half-way (a folder stands where a result file goes) keeps the
+/// journal and the staged result (exit 3), rather than dropping the new result after part of the
+/// old one was replaced; once the folder is gone, the next merge finishes the move and verifies.
+#[test]
+fn a_move_that_fails_half_way_is_kept_for_the_next_command() {
+    let dir = TempDir::new("faults-half-move");
+    let campaign = dir.campaign("mc.toml", MC);
+    let shards = two_shards(&dir, &campaign, ["cpu", "cpu"]);
+    let out = dir.path("merged");
+    finish(merge_cmd(&shards, &out, &[]));
+    std::fs::remove_file(out.join("statistics.parquet")).unwrap();
+    std::fs::create_dir_all(out.join("statistics.parquet").join("blocker")).unwrap();
+    let o = merge_cmd(&shards, &out, &[]).output().unwrap();
+    let stderr = String::from_utf8_lossy(&o.stderr);
+    assert_eq!(o.status.code(), Some(3), "{stderr}");
+    assert!(out.join(WORK_DIR).join("publish.json").exists(), "the journal is kept: {stderr}");
+    assert_eq!(verify(&out).status.code(), Some(1), "a pending move does not verify");
+    std::fs::remove_dir_all(out.join("statistics.parquet")).unwrap();
+    finish(merge_cmd(&shards, &out, &[]));
+    assert!(verify(&out).status.success());
+    assert!(!out.join(WORK_DIR).exists());
+}
