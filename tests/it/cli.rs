@@ -311,3 +311,22 @@ fn a_scheduler_index_past_the_last_shard_is_refused() {
         assert!(dir.entries().is_empty(), "{var}={value} wrote {:?}", dir.entries());
     }
 }
+
+// A reader that stops early (`touchdown validate | head -1`) ends the process as a closed pipe
+// ends any Unix tool (SIGPIPE), never with a panic (exit 101) of the next line printed. The
+// pipe is closed before `validate` has computed its first line.
+#[test]
+fn a_closed_pipe_on_stdout_is_not_a_panic() {
+    use std::os::unix::process::ExitStatusExt;
+    let mut child = crate::common::touchdown()
+        .arg("validate")
+        .stdout(std::process::Stdio::piped())
+        .stderr(std::process::Stdio::piped())
+        .spawn()
+        .unwrap();
+    drop(child.stdout.take());
+    let out = child.wait_with_output().unwrap();
+    let stderr = String::from_utf8_lossy(&out.stderr);
+    assert!(!stderr.contains("panicked"), "{stderr}");
+    assert_eq!(out.status.signal(), Some(libc::SIGPIPE), "{:?}: {stderr}", out.status);
+}
