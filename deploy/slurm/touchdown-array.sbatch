@@ -15,7 +15,9 @@
 #SBATCH --cpus-per-task=4
 #SBATCH --requeue
 #SBATCH --output=touchdown-%A_%a.log
-## The GPU path: ask for one GPU per task (and pass --device gpu).
+## The GPU path: ask for one GPU per task (and pass --device gpu). Pass --device gpu or
+## --device cpu rather than auto on a cluster where only some nodes have a GPU: merge refuses
+## shards of both paths unless given --allow-mixed.
 ##SBATCH --gres=gpu:1
 set -euo pipefail
 
