@@ -2266,7 +2266,8 @@ fn inputs_invalid_only_together_or_inside_their_ranges_are_refused() {
         ("campaigns/tire_exponent_crosses_parallel.toml", &["at tire.loading.1.exponent = 1.34 ("]),
     ];
     for (file, named) in cases {
-        let tmp = TempDir::new(file);
+        // Its own folder: the corpus test runs these files too, at the same time.
+        let tmp = TempDir::new(&format!("together-{file}"));
         let out = tmp.0.join("out");
         let o = Command::new(env!("CARGO_BIN_EXE_touchdown"))
             .current_dir(CORPUS)
