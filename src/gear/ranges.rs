@@ -356,6 +356,7 @@ mod tests {
     use std::path::Path;
 
     use super::*;
+    use crate::gear::scalars;
     use crate::gear::schema::{self, Field, Kind};
 
     const GEAR: &str = r#"
@@ -596,8 +597,8 @@ loading = [{ coefficient = "78.6e3 lb", exponent = 1.34 }, { coefficient = "813.
     }
 
     /// Every key a campaign can sample is in a relation, a set that is not an interval, or
-    /// here, among the keys that only bounds of their own check (the reader's rules, read
-    /// through): a key added to the reader must be placed.
+    /// among the keys that only bounds of their own check: the plain keys of `scalars`, and here
+    /// the others (the reader's rules, read through). A key added to the reader must be placed.
     #[test]
     fn every_key_a_campaign_can_set_is_placed() {
         const ALONE: &[&str] = &[
@@ -620,16 +621,8 @@ loading = [{ coefficient = "78.6e3 lb", exponent = 1.34 }, { coefficient = "813.
             "strut.end_stop_stiffness",
             "strut.end_stop_damping",
             "strut.inclination",
-            "strut.bearing_spacing",
-            "strut.upper_bearing_friction",
-            "strut.lower_bearing_friction",
             "strut.upper_bearing_static_friction",
             "strut.lower_bearing_static_friction",
-            "strut.seal_friction",
-            "strut.upper_bearing_fit_force",
-            "strut.lower_bearing_fit_force",
-            "tire.wheel_inertia",
-            "tire.skid_friction",
             "tire.hysteresis.first_unloading_exponent",
             "tire.hysteresis.unloading.#.coefficient",
             "tire.hysteresis.unloading.#.exponent",
@@ -664,6 +657,7 @@ loading = [{ coefficient = "78.6e3 lb", exponent = 1.34 }, { coefficient = "813.
         let placed = |p: &str| {
             let sampled = p.replace('#', "0");
             ALONE.contains(&p)
+                || scalars::SCALARS.iter().any(|s| s.place() == p)
                 || COUPLED
                     .iter()
                     .flat_map(|r| r.iter())

@@ -3,7 +3,8 @@
 //! One list drives three things: the unknown-key check (with its "did you mean" hint), typed
 //! reading in `reader`, and the resolution of `--set` keys in `overrides`. A quantity key has
 //! several forms: the bare name takes a string with a unit, the name plus its SI suffix takes a
-//! number (`orifice_area`, `orifice_area_m2`; angles also `_deg`).
+//! number (`orifice_area`, `orifice_area_m2`; angles also `_deg`). The plain scalar keys are
+//! declared in `scalars`, each placed here after the key it names.
 
 use std::path::Path;
 
@@ -11,6 +12,7 @@ use toml::{Table, Value};
 
 use super::dimension::Dimension;
 use super::error::GearError;
+use super::scalars;
 
 /// What a key holds.
 #[derive(Clone, Copy, Debug)]
@@ -30,7 +32,7 @@ pub(crate) enum Kind {
 }
 
 /// One key of a table.
-#[derive(Debug)]
+#[derive(Clone, Copy, Debug)]
 pub(crate) struct Field {
     /// The key without an SI suffix.
     pub name: &'static str,
@@ -88,8 +90,12 @@ pub(crate) const SNUBBER: &[Field] = &[
 /// `[mass]`.
 pub(crate) const MASS: &[Field] = &[f("upper", Quantity(D::Mass)), f("lower", Quantity(D::Mass))];
 
-/// `[strut]`.
-pub(crate) const STRUT: &[Field] = &[
+/// `[strut]`: the keys of `STRUT_KEYS` and the plain ones of `scalars`.
+pub(crate) const STRUT: &[Field] =
+    &scalars::with_scalars::<{ STRUT_KEYS.len() + scalars::count("strut") }>(STRUT_KEYS, "strut");
+
+/// The keys of `[strut]` read by rules of their own.
+const STRUT_KEYS: &[Field] = &[
     f("hydraulic_area", Quantity(D::Area)),
     f("pneumatic_area", Quantity(D::Area)),
     alt("orifice_area", Quantity(D::Area), "orifice"),
@@ -113,15 +119,9 @@ pub(crate) const STRUT: &[Field] = &[
     f("end_stop_stiffness", Quantity(D::Stiffness)),
     f("end_stop_damping", Quantity(D::Damping)),
     f("inclination", Quantity(D::Angle)),
-    f("bearing_spacing", Quantity(D::Length)),
     f("axle_to_lower_bearing", Quantity(D::Length)),
-    f("upper_bearing_friction", Number),
-    f("lower_bearing_friction", Number),
     f("upper_bearing_static_friction", Number),
     f("lower_bearing_static_friction", Number),
-    f("seal_friction", Quantity(D::Force)),
-    f("upper_bearing_fit_force", Quantity(D::Force)),
-    f("lower_bearing_fit_force", Quantity(D::Force)),
 ];
 
 /// `[wing]`: the first wing-bending mode (NASA TN D-8080).
@@ -151,13 +151,15 @@ pub(crate) const SEGMENT: &[Field] = &[
 /// `[tire.hysteresis]`.
 pub(crate) const HYSTERESIS: &[Field] = &[f("first_unloading_exponent", Number), f("unloading", Tables(SEGMENT))];
 
-/// `[tire]`.
-pub(crate) const TIRE: &[Field] = &[
+/// `[tire]`: the keys of `TIRE_KEYS` and the plain ones of `scalars`.
+pub(crate) const TIRE: &[Field] =
+    &scalars::with_scalars::<{ TIRE_KEYS.len() + scalars::count("tire") }>(TIRE_KEYS, "tire");
+
+/// The keys of `[tire]` read by rules of their own.
+const TIRE_KEYS: &[Field] = &[
     f("model", Text),
     f("diameter", Quantity(D::Length)),
     f("rolling_radius", Quantity(D::Length)),
-    f("wheel_inertia", Quantity(D::Inertia)),
-    f("skid_friction", Number),
     f("loading", Tables(SEGMENT)),
     f("deflection", Quantities(D::Length)),
     f("force", Quantities(D::Force)),

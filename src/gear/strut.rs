@@ -10,6 +10,7 @@ use std::f64::consts::PI;
 
 use super::error::GearError;
 use super::reader::{Bound, Section, Val, sig4};
+use super::scalars;
 use crate::model::params::{
     MAX_PIN_POINTS, MassParams, OrificeTable, Snubber, SnubberPath, StrutParams, WahiDischarge,
 };
@@ -20,7 +21,7 @@ const STANDARD_ATMOSPHERE_PA: f64 = 101_325.0;
 /// Largest admissible strut inclination from the vertical, rad (exclusive).
 const MAX_INCLINATION_RAD: f64 = PI / 3.0;
 /// Default bearing geometry l1 and l2, m.
-const DEFAULT_BEARING_LENGTH_M: f64 = 1.0;
+pub(crate) const DEFAULT_BEARING_LENGTH_M: f64 = 1.0;
 
 /// Reads `[strut]`; `mass` feeds the end-stop defaults.
 pub(crate) fn read_strut(sec: &Section, mass: &MassParams) -> Result<StrutParams, GearError> {
@@ -84,20 +85,9 @@ pub(crate) fn read_strut(sec: &Section, mass: &MassParams) -> Result<StrutParams
             return Err(sec.bad(&v.key, problem));
         }
     };
-    let bearing_spacing_m = optional("bearing_spacing", Bound::Positive)?.unwrap_or(DEFAULT_BEARING_LENGTH_M);
     let axle_to_lower_bearing_m = read_axle_to_lower_bearing(sec, max_stroke_m)?;
 
-    let upper_bearing_friction = sec.number_in("upper_bearing_friction", fraction)?.unwrap_or(0.0);
-    let lower_bearing_friction = sec.number_in("lower_bearing_friction", fraction)?.unwrap_or(0.0);
-    let upper_bearing_static_friction =
-        sec.number_in("upper_bearing_static_friction", fraction)?.unwrap_or(upper_bearing_friction);
-    let lower_bearing_static_friction =
-        sec.number_in("lower_bearing_static_friction", fraction)?.unwrap_or(lower_bearing_friction);
-    let seal_friction_n = optional("seal_friction", Bound::NonNegative)?.unwrap_or(0.0);
-    let upper_bearing_fit_force_n = optional("upper_bearing_fit_force", Bound::NonNegative)?.unwrap_or(0.0);
-    let lower_bearing_fit_force_n = optional("lower_bearing_fit_force", Bound::NonNegative)?.unwrap_or(0.0);
-
-    Ok(StrutParams {
+    let mut strut = StrutParams {
         hydraulic_area_m2,
         pneumatic_area_m2,
         orifice,
@@ -116,16 +106,17 @@ pub(crate) fn read_strut(sec: &Section, mass: &MassParams) -> Result<StrutParams
         end_stop_stiffness_n_per_m,
         end_stop_damping_n_s_per_m,
         inclination_rad,
-        bearing_spacing_m,
         axle_to_lower_bearing_m,
-        upper_bearing_friction,
-        lower_bearing_friction,
-        upper_bearing_static_friction,
-        lower_bearing_static_friction,
-        seal_friction_n,
-        upper_bearing_fit_force_n,
-        lower_bearing_fit_force_n,
-    })
+        // The plain keys, read next from their declaration.
+        ..StrutParams::default()
+    };
+    scalars::read_strut(sec, &mut strut)?;
+    // The static bearing frictions default to the kinetic ones.
+    strut.upper_bearing_static_friction =
+        sec.number_in("upper_bearing_static_friction", fraction)?.unwrap_or(strut.upper_bearing_friction);
+    strut.lower_bearing_static_friction =
+        sec.number_in("lower_bearing_static_friction", fraction)?.unwrap_or(strut.lower_bearing_friction);
+    Ok(strut)
 }
 
 /// `discharge_law`: "constant" (the default: `discharge_coefficient` and

@@ -21,6 +21,7 @@ use super::error::GearError;
 use super::file::{GearFile, parse_table, read_file};
 use super::overrides::apply_values;
 use super::reader::Section;
+use super::scalars;
 use super::schema::{self, Form, Kind};
 use super::strut::{default_end_stop_damping, default_end_stop_stiffness};
 use crate::input::InputKind;
@@ -34,6 +35,8 @@ const LANDING_DEFAULTS: LandingConditions =
 /// Keys written straight into the parameters, by their place in the schema.
 #[derive(Clone, Copy, Debug, PartialEq, Eq)]
 enum Fast {
+    /// A plain key of `scalars`, by its index there.
+    Plain(usize),
     SinkRate,
     LiftFactor,
     ForwardSpeed,
@@ -58,22 +61,19 @@ enum Fast {
     EndStopStiffness,
     EndStopDamping,
     Inclination,
-    BearingSpacing,
     AxleToLowerBearing,
-    UpperBearingFriction,
-    LowerBearingFriction,
     UpperBearingStaticFriction,
     LowerBearingStaticFriction,
-    SealFriction,
     RollingRadius,
-    WheelInertia,
-    SkidFriction,
 }
 
 impl Fast {
     /// The fast setter of the schema place `table.name`, if it has one.
     fn of(place: &str) -> Option<Fast> {
         use Fast::*;
+        if let Some(i) = scalars::index_of(place) {
+            return Some(Plain(i));
+        }
         Some(match place {
             "landing.sink_rate" => SinkRate,
             "landing.lift_factor" => LiftFactor,
@@ -99,16 +99,10 @@ impl Fast {
             "strut.end_stop_stiffness" => EndStopStiffness,
             "strut.end_stop_damping" => EndStopDamping,
             "strut.inclination" => Inclination,
-            "strut.bearing_spacing" => BearingSpacing,
             "strut.axle_to_lower_bearing" => AxleToLowerBearing,
-            "strut.upper_bearing_friction" => UpperBearingFriction,
-            "strut.lower_bearing_friction" => LowerBearingFriction,
             "strut.upper_bearing_static_friction" => UpperBearingStaticFriction,
             "strut.lower_bearing_static_friction" => LowerBearingStaticFriction,
-            "strut.seal_friction" => SealFriction,
             "tire.rolling_radius" => RollingRadius,
-            "tire.wheel_inertia" => WheelInertia,
-            "tire.skid_friction" => SkidFriction,
             _ => return None,
         })
     }
@@ -351,6 +345,7 @@ impl GearTemplate {
             let x = s.to_si(v);
             let (m, st, t) = (&mut gear.mass, &mut gear.strut, &mut gear.tire);
             match fast {
+                Fast::Plain(i) => *scalars::SCALARS[i].field(&mut gear) = x,
                 Fast::SinkRate => landing.sink_rate_mps = x,
                 Fast::LiftFactor => landing.lift_factor = x,
                 Fast::ForwardSpeed => landing.forward_speed_mps = x,
@@ -389,16 +384,10 @@ impl GearTemplate {
                 Fast::EndStopStiffness => st.end_stop_stiffness_n_per_m = x,
                 Fast::EndStopDamping => st.end_stop_damping_n_s_per_m = x,
                 Fast::Inclination => st.inclination_rad = x,
-                Fast::BearingSpacing => st.bearing_spacing_m = x,
                 Fast::AxleToLowerBearing => st.axle_to_lower_bearing_m = x,
-                Fast::UpperBearingFriction => st.upper_bearing_friction = x,
-                Fast::LowerBearingFriction => st.lower_bearing_friction = x,
                 Fast::UpperBearingStaticFriction => st.upper_bearing_static_friction = x,
                 Fast::LowerBearingStaticFriction => st.lower_bearing_static_friction = x,
-                Fast::SealFriction => st.seal_friction_n = x,
                 Fast::RollingRadius => t.rolling_radius_m = x,
-                Fast::WheelInertia => t.wheel_inertia_kg_m2 = x,
-                Fast::SkidFriction => t.skid_friction = x,
             }
         }
         // The defaults of the reader (strut.rs), recomputed from the values of this case.

@@ -8,6 +8,7 @@
 
 use super::error::GearError;
 use super::reader::{Bound, Section, sig4};
+use super::scalars;
 use crate::model::params::{MAX_TIRE_SEGMENTS, MAX_TIRE_TABLE, TireHysteresis, TireLaw, TireParams, TireSegment};
 
 /// Breaks are searched up to this many tire diameters.
@@ -33,16 +34,14 @@ pub(crate) fn read_tire(sec: &Section) -> Result<TireParams, GearError> {
             r
         }
     };
-    let wheel_inertia_kg_m2 = match sec.quantity("wheel_inertia")? {
-        Some(v) => sec.check(&v, Bound::NonNegative)?,
-        None => 0.0,
-    };
-    let skid_friction = sec.number_in("skid_friction", Bound::NonNegative)?.unwrap_or(0.55);
     let law = match model.as_str() {
         "table" => read_table(sec)?,
         m => read_segments(sec, m == "power_law", diameter_m)?,
     };
-    Ok(TireParams { law, diameter_m, rolling_radius_m, wheel_inertia_kg_m2, skid_friction })
+    // The plain keys, read from their declaration.
+    let mut tire = TireParams { law, diameter_m, rolling_radius_m, ..TireParams::default() };
+    scalars::read_tire(sec, &mut tire)?;
+    Ok(tire)
 }
 
 /// `key` is present but belongs to another tire model.

@@ -20,7 +20,7 @@ pub struct MassParams {
 
 /// Net orifice area: constant, or a metering-pin table against stroke (linear between points,
 /// held constant beyond the ends).
-#[derive(Clone, Copy, Debug, PartialEq)]
+#[derive(Clone, Copy, Debug, PartialEq, Default)]
 pub struct OrificeTable {
     /// Number of valid points (1 = constant area).
     pub len: usize,
@@ -87,7 +87,7 @@ pub struct Snubber {
 }
 
 /// The oleo-pneumatic shock strut (NACA Report 1154, Wahi).
-#[derive(Clone, Copy, Debug, PartialEq)]
+#[derive(Clone, Copy, Debug, PartialEq, Default)]
 pub struct StrutParams {
     /// Hydraulic area A_h, m^2: oil displaced through the orifice per unit stroke.
     pub hydraulic_area_m2: f64,
@@ -203,6 +203,18 @@ pub enum TireLaw {
     },
 }
 
+/// No segments: the base that the gear reader fills, never a tire to simulate.
+impl Default for TireLaw {
+    fn default() -> Self {
+        TireLaw::Segments {
+            len: 0,
+            loading: [TireSegment::default(); MAX_TIRE_SEGMENTS],
+            breaks_m: [0.0; MAX_TIRE_SEGMENTS],
+            hysteresis: None,
+        }
+    }
+}
+
 /// NACA 1154 hysteresis (a rule rebuilt from the report's regimes): on unloading from the largest
 /// deflection reached so far, `x_max` with force `F_max`,
 /// `F = min(F_load(z), max(F_max (z/x_max)^r_first, unloading segments...))`.
@@ -217,7 +229,7 @@ pub struct TireHysteresis {
 }
 
 /// Tire and wheel.
-#[derive(Clone, Copy, Debug, PartialEq)]
+#[derive(Clone, Copy, Debug, PartialEq, Default)]
 pub struct TireParams {
     /// Vertical force-deflection law.
     pub law: TireLaw,
