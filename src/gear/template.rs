@@ -526,6 +526,18 @@ loading = [{ coefficient = "78.6e3 lb", exponent = 1.34 }]
         assert!((s.oil_viscosity_pa_s - 14e-6 * 900.0).abs() < 1e-15, "nu rho with the case's density");
     }
 
+    /// Every plain key of the table has a setter of its own, whichever form it is given in.
+    #[test]
+    fn plain_keys_are_fast() {
+        let t = template("");
+        for s in scalars::SCALARS {
+            for (form, _) in s.schema_field().forms() {
+                let key = format!("{}.{form}", s.place.table());
+                assert!(t.setter(&key).unwrap().is_fast(), "{key}");
+            }
+        }
+    }
+
     /// Keys without a setter of their own go through the reader, and so do its checks.
     #[test]
     fn other_keys_go_through_the_reader() {

@@ -482,13 +482,11 @@ sink_rate_mps = { dist = "fixed", value = 2.7 }
 }
 
 /// The fast setters give bit for bit the gear that the reader gives for the same values, for
-/// every kind of key they cover, on scattered values.
+/// every kind of key they cover and every plain key of the gear-file table, on scattered values.
 #[test]
 fn fast_setters_equal_the_reader() {
     let dir = TempDir::new("fast");
-    let campaign = dir.campaign(
-        "many.toml",
-        r#"
+    let mut body = r#"
 name = "many"
 gear = "GEAR"
 cases = 200
@@ -503,11 +501,14 @@ forward_speed_mps = { dist = "uniform", min = 0, max = 60 }
 "strut.max_stroke" = { dist = "uniform", min = "0.6 ft", max = "0.61 ft" }
 "strut.air_pressure" = { dist = "uniform", min = "6000 lb/ft^2", max = "6500 lb/ft^2" }
 "strut.atmospheric_pressure_pa" = { dist = "uniform", min = 0, max = 101325 }
-"strut.upper_bearing_friction" = { dist = "uniform", min = 0, max = 0.1 }
 "strut.inclination_deg" = { dist = "uniform", min = 0, max = 5 }
-"tire.skid_friction" = { dist = "uniform", min = 0.4, max = 0.6 }
-"#,
-    );
+"#
+    .to_string();
+    // Every plain key, in its SI unit: a range inside every bound the table has.
+    for key in touchdown::gear::plain_keys() {
+        body += &format!("\"{key}\" = {{ dist = \"uniform\", min = 0.05, max = 0.6 }}\n");
+    }
+    let campaign = dir.campaign("many.toml", &body);
     let c = Campaign::load(&campaign, Overrides::default()).unwrap();
     let mut values = vec![0.0; c.inputs.len()];
     for case in 0..200 {
