@@ -202,10 +202,16 @@ impl WorkDir {
         // A writer that finishes removes the folder with its lock file: one that locked the
         // removed file holds nothing, so it locks again until the file it holds is the one
         // the folder has.
+        let mut attempts = 0;
         let lock = loop {
             let lock = lock_file(&path, out_dir)?;
             if holds_current(&lock, &path.join(LOCK_FILE)) {
                 break lock;
+            }
+            attempts += 1;
+            if attempts == 100 {
+                // Removed under every attempt: some other writer keeps finishing there.
+                return Err(OutputError::Busy { path: out_dir.to_path_buf() }.into());
             }
         };
         publish::recover(&path, out_dir)?;
