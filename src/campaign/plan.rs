@@ -16,7 +16,6 @@ use std::collections::{BTreeMap, HashMap};
 use std::path::{Path, PathBuf};
 
 use rayon::prelude::*;
-use sha2::{Digest, Sha256};
 
 use super::cases_file::{CasesTable, ColumnRule, RowPlaces};
 use super::distributions::{Distribution, closest, show};
@@ -27,6 +26,7 @@ use super::spec::{CampaignSpec, KEYS};
 use crate::gear::{GearError, GearTemplate, MAX_READINGS, Setter, Span, SpanError, toml_problem};
 use crate::input::{self, InputKind};
 use crate::model::CaseInput;
+pub use crate::output::digest::sha256_hex;
 use crate::regulation::Regulation;
 use crate::regulation::compliance::{CaseValue, Criteria};
 
@@ -669,9 +669,4 @@ fn read_cases_file(path: &Path, file_path: &Path, template: &GearTemplate) -> Re
         });
     }
     Ok((setters, inputs, columns, table.places, table.sha256))
-}
-
-/// SHA-256 of `bytes`, lower-case hex.
-pub fn sha256_hex(bytes: &[u8]) -> String {
-    Sha256::digest(bytes).iter().map(|b| format!("{b:02x}")).collect()
 }

@@ -12,12 +12,9 @@
 use std::path::{Path, PathBuf};
 use std::sync::Arc;
 
-use arrow_array::cast::AsArray;
-use arrow_array::types::UInt64Type;
 use arrow_array::{RecordBatch, StringArray};
 use arrow_schema::{DataType, Field, Schema, SchemaRef};
 use bytes::Bytes;
-use parquet::arrow::ProjectionMask;
 use parquet::arrow::arrow_reader::ParquetRecordBatchReaderBuilder;
 use parquet::file::metadata::KeyValue;
 
@@ -28,6 +25,7 @@ use crate::campaign::{CampaignError, Shard};
 use crate::error::Error;
 use crate::output::atomic::AtomicFile;
 use crate::output::cases::{CasesConcat, CasesWriter, encode, keys};
+use crate::output::digest::sha256_hex;
 use crate::output::publish;
 use crate::output::{Manifest, OutputError};
 use crate::regulation::compliance::{self, Compliance, Criteria};
@@ -196,25 +194,12 @@ fn joined(parts: &[Part], get: fn(&Manifest) -> &String) -> String {
     seen.join(" + ")
 }
 
-/// Checks that the cases file of `part` holds its case ids, each once and in order.
-fn check_ids(part: &Part, path: &Path, data: &Bytes) -> Result<(), Error> {
-    let builder = ParquetRecordBatchReaderBuilder::try_new(data.clone()).map_err(|e| encode(path, &e))?;
-    let mask = ProjectionMask::roots(builder.parquet_schema(), [0]);
-    let mut next = part.manifest.case_range[0];
-    for batch in builder.with_projection(mask).build().map_err(|e| encode(path, &e))? {
-        let batch = batch.map_err(|e| encode(path, &e))?;
-        let ids = batch.column(0).as_primitive::<UInt64Type>();
-        if ids.values().iter().enumerate().any(|(i, id)| *id != next + i as u64) {
-            let problem = format!("cases.parquet is not the case ids {next}.. in order: re-run this shard");
-            return Err(CampaignError::Merge { dir: part.dir.clone(), problem }.into());
-        }
-        next += batch.num_rows() as u64;
-    }
-    if next != part.manifest.case_range[1] {
-        let problem = format!(
-            "cases.parquet ends at case {next}, its manifest at {}: re-run this shard",
-            part.manifest.case_range[1]
-        );
+/// Checks that the bytes of `part`'s cases file about to be merged are those `verify` checked:
+/// their digest is the one its manifest records (its ids, rows and values were checked then).
+fn check_unchanged(part: &Part, data: &Bytes) -> Result<(), Error> {
+    let recorded = part.manifest.files.get("cases.parquet").map(|f| f.sha256.as_str());
+    if recorded != Some(sha256_hex(data).as_str()) {
+        let problem = "cases.parquet changed after it was verified: merge again".to_string();
         return Err(CampaignError::Merge { dir: part.dir.clone(), problem }.into());
     }
     Ok(())
@@ -229,7 +214,7 @@ fn merge_cases(parts: &[Part], path: &Path, mixed: bool) -> Result<(AtomicFile, 
     for part in parts {
         let from = part.dir.join("cases.parquet");
         let data = Bytes::from(std::fs::read(&from).map_err(|source| OutputError::Io { path: from.clone(), source })?);
-        check_ids(part, &from, &data)?;
+        check_unchanged(part, &data)?;
         let builder = ParquetRecordBatchReaderBuilder::try_new(data.clone()).map_err(|e| encode(&from, &e))?;
         let meta = builder.metadata().clone();
         let kv = meta.file_metadata().key_value_metadata().cloned().unwrap_or_default();
