@@ -46,18 +46,8 @@ fn landing_forces(t: f32, y: State) -> Forces {
 
 // mirrors solver::landing::metric_values (reads the crossing under way from `run`)
 fn metric_values(y: State, f: Forces) -> Metrics {
-    var m = Metrics();
-    m[METRIC_GROUND_FORCE] = f.ground_force_n;
-    m[METRIC_STRUT_FORCE] = f.strut_force_n;
-    m[METRIC_UPPER_ACCEL] = -f.a1_mps2 / G;
-    m[METRIC_LOWER_ACCEL] = -f.a2_mps2 / G;
-    m[METRIC_STROKE] = f.stroke_m;
-    m[METRIC_TIRE_DEFLECTION] = f.tire_deflection_m;
-    m[METRIC_STROKE_RATE] = f.stroke_rate_mps;
-    m[METRIC_DRAG_FORCE] = f.drag_force_n;
+    var m = forces_sample(f);
     m[METRIC_UPPER_DISPLACEMENT] = y[IX_Z1];
-    m[METRIC_SPRING_BACK_FORCE] = f.spring_back_force_n;
-    m[METRIC_WING_FORCE] = f.wing_force_n;
     if run.crossing != 0u {
         m[METRIC_CROSSING_INCREMENT] = f.ground_force_n - run.crossing_base_n;
     }
@@ -688,8 +678,10 @@ fn simulate(landing: LandingConditions) -> CaseResult {
     let energy_ref = max(ke0 + abs(work_in), 1.17549435e-38);
     let peak_strut = peaks.best[METRIC_STRUT_FORCE];
     let max_stroke = max(peaks.best[METRIC_STROKE], 0.0);
-    r.best = peaks.best;
-    r.best_t = peaks.best_t;
+    for (var j = 0u; j < N_METRICS; j++) {
+        r.best[j] = peaks.best[j];
+        r.best_t[j] = peaks.best_t[j];
+    }
     // Untracked without the optional states (peaks_push): no spring-back, and the rigid wing
     // force -m1 z1'' peaks with the upper-mass acceleration (see solver::landing::simulate).
     if !has_optional_states() {

@@ -46,11 +46,8 @@ fn peaks_new() -> PeakTracker {
 }
 
 // The metric loop of `peaks_push` runs as two loops of fixed trip count: the metrics below
-// METRIC_LOOP_SPLIT, and the airframe ones (spring-back, wing force), only for a gear with the
-// optional states, so that a build without them leaves their code out (made when the loops still
-// counted against lavapipe's loop budget: tracking them for every gear then handed back a third
-// of the metering-pin cases). Checked against solver::peaks::metric by src/gpu/shader.rs.
-const METRIC_LOOP_SPLIT: u32 = 10u;
+// METRIC_FIRST_OPTIONAL, and the airframe ones (spring-back, wing force), only for a gear with
+// the optional states, so that a build without them leaves their code out.
 
 // The body of PeakTracker::push for metric j (the window of times already moved): its wanted
 // refinement time, or -1.
@@ -82,17 +79,17 @@ fn peaks_push(p: ptr<private, PeakTracker>, t: f32, values: Metrics) -> Metrics 
     p.win_t[0] = p.win_t[1];
     p.win_t[1] = p.win_t[2];
     p.win_t[2] = t;
-    for (var j = 0u; j < METRIC_LOOP_SPLIT; j++) {
+    for (var j = 0u; j < METRIC_FIRST_OPTIONAL; j++) {
         want[j] = peaks_push_metric(p, j, t, values[j]);
     }
     // The spring-back and wing-force metrics are tracked only for a gear with the optional
     // states (see solver::landing::simulate): the others' per-step loop passes stay as they were.
     if has_optional_states() {
-        for (var j = METRIC_LOOP_SPLIT; j < N_METRICS; j++) {
+        for (var j = METRIC_FIRST_OPTIONAL; j < N_METRICS; j++) {
             want[j] = peaks_push_metric(p, j, t, values[j]);
         }
     } else {
-        for (var j = METRIC_LOOP_SPLIT; j < N_METRICS; j++) {
+        for (var j = METRIC_FIRST_OPTIONAL; j < N_METRICS; j++) {
             want[j] = -1.0;
         }
     }

@@ -6,7 +6,7 @@ use super::wgsl::shared_structs;
 use crate::model::CaseInput;
 use crate::model::ground::{self, ContourShape, MAX_BUMPS, MAX_CONTOUR_POINTS, MAX_WAVES};
 use crate::model::params::{self as model, MAX_PIN_POINTS, MAX_TIRE_SEGMENTS, MAX_TIRE_TABLE, TireLaw};
-use crate::solver::peaks::{N_METRICS, metric};
+use crate::solver::peaks::{N_METRICS, Peaks, metric};
 use crate::solver::turning::{MAX_TURNING_POINTS, TurningPoints};
 use crate::solver::{Breakout, Crossing, EndReason, Method, Outcome, SolverOptions, Status, load_factors};
 use bytemuck::Zeroable;
@@ -335,10 +335,10 @@ shared_structs! {
         pub broke_out: u32,
         /// 1 if the wheel spun up.
         pub spun_up: u32,
-        /// Best value of each tracked metric (`solver::peaks::metric`).
-        pub best: [f32; N_METRICS],
-        /// Time of each best value, s.
-        pub best_t: [f32; N_METRICS],
+        /// Best value of each tracked metric (`solver::peaks::metric`), then padding.
+        pub best: [f32; TRACKED_SLOTS],
+        /// Time of each best value, s, then padding.
+        pub best_t: [f32; TRACKED_SLOTS],
         /// Strut efficiency.
         pub strut_efficiency: f32,
         /// Relative energy residual.
@@ -421,6 +421,10 @@ impl From<&ground::GroundParams> for GroundParams {
 /// Status code of a case the shader could not finish within the adapter's loop budget: the
 /// engine computes it on the CPU path (never reported as a status).
 pub const STATUS_NEEDS_CPU: u32 = 255;
+
+/// Length of `CaseResult`'s two arrays of tracked metrics: `N_METRICS` rounded up to even, so
+/// that the pair keeps the struct a multiple of 16 bytes whatever the number of metrics.
+pub const TRACKED_SLOTS: usize = N_METRICS.next_multiple_of(2);
 
 /// End-reason codes written by the shader.
 pub const END_REASONS: [EndReason; 6] = [
@@ -631,33 +635,19 @@ impl CaseResult {
             (Some(s), Some(e)) => (*s, *e),
             _ => (Status::Diverged, EndReason::Failure),
         };
-        let b = |j: usize| f64::from(self.best[j]);
-        let bt = |j: usize| f64::from(self.best_t[j]);
+        let best: [f64; N_METRICS] = std::array::from_fn(|j| f64::from(self.best[j]));
+        let best_t: [f64; N_METRICS] = std::array::from_fn(|j| f64::from(self.best_t[j]));
+        let peaks = Peaks::from_tracked(&best, &best_t);
         let (ground_load_factor, inertia_load_factor) =
-            load_factors(&case.gear, &case.landing, b(metric::GROUND_FORCE));
+            load_factors(&case.gear, &case.landing, peaks.peak_ground_force_n);
         Outcome {
             status,
             end_reason,
-            peak_ground_force_n: b(metric::GROUND_FORCE),
+            peaks,
             ground_load_factor,
             inertia_load_factor,
-            time_peak_ground_force_s: bt(metric::GROUND_FORCE),
-            peak_strut_force_n: b(metric::STRUT_FORCE),
-            time_peak_strut_force_s: bt(metric::STRUT_FORCE),
-            peak_upper_accel_g: b(metric::UPPER_ACCEL),
-            time_peak_upper_accel_s: bt(metric::UPPER_ACCEL),
-            peak_lower_accel_g: b(metric::LOWER_ACCEL),
-            time_peak_lower_accel_s: bt(metric::LOWER_ACCEL),
-            max_stroke_m: b(metric::STROKE).max(0.0),
-            time_max_stroke_s: bt(metric::STROKE),
-            max_tire_deflection_m: b(metric::TIRE_DEFLECTION),
-            max_stroke_rate_mps: b(metric::STROKE_RATE).max(0.0),
-            max_upper_displacement_m: b(metric::UPPER_DISPLACEMENT),
-            peak_drag_force_n: b(metric::DRAG_FORCE),
-            peak_spring_back_force_n: b(metric::SPRING_BACK_FORCE),
-            peak_wing_force_n: b(metric::WING_FORCE),
             crossing: (self.crossed != 0).then(|| Crossing {
-                load_increment_n: b(metric::CROSSING_INCREMENT),
+                load_increment_n: best[metric::CROSSING_INCREMENT],
                 stroke_m: f64::from(self.crossing_stroke_m),
                 time_s: f64::from(self.crossing_time_s),
             }),

@@ -35,8 +35,8 @@ use crate::fatigue::{counting_sequence, gag_states, static_weight_n};
 use crate::model::CaseInput;
 use crate::solver::{Outcome, Status};
 
-/// Version of the `cases.parquet` layout (`touchdown.schema_version`); 2 added the fatigue
-/// columns, 3 the spring-back and wing-force metrics.
+/// Version of the `cases.parquet` layout (`touchdown.schema_version`): it changes when a column
+/// is renamed or removed or changes its meaning, not when one is added (readers go by name).
 pub const SCHEMA_VERSION: &str = "3";
 
 /// The column of a case's importance-sampling weight, the product over the importance-sampled

@@ -278,7 +278,7 @@ fn chosen_cases(h: &mut String, data: &RunData, chosen: Chosen) {
             h,
             "<td class=\"num\">{}</td><td class=\"num\">{}</td><td class=\"num\">{:.2e}</td><td class=\"num\">{:.0e}</td><td class=\"{class}\">{word}</td></tr>",
             num(Some(r.stored_peak_n)),
-            num(Some(r.outcome.peak_ground_force_n)),
+            num(Some(r.outcome.peaks.peak_ground_force_n)),
             r.relative_difference,
             r.tolerance
         );

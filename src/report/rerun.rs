@@ -96,7 +96,7 @@ pub fn rerun_chosen(manifest: &Manifest, scan: &CaseScan) -> Result<Vec<Rerun>, 
         }
         let stored_peak_n = row.metric(CHOICE_METRIC).expect("chosen cases have a value");
         let outcome = resimulate(&campaign, row.case_id, &row.inputs)?;
-        let relative_difference = (outcome.peak_ground_force_n - stored_peak_n).abs() / stored_peak_n.abs();
+        let relative_difference = (outcome.peaks.peak_ground_force_n - stored_peak_n).abs() / stored_peak_n.abs();
         reruns.push(Rerun {
             role,
             row: row.clone(),

@@ -9,7 +9,7 @@
 use super::events::{self, N_EVENTS, crossed, ev, event_values};
 use super::ode::{self, Dense, OdeSystem};
 use super::outcome::{Breakout, Crossing, EndReason, HistoryRow, Outcome, Status, load_factors};
-use super::peaks::{N_METRICS, PeakTracker, metric};
+use super::peaks::{self, N_METRICS, PeakTracker, Peaks, metric};
 use super::turning::{TURNING_GATE_W, TurningRecorder};
 use crate::model::forces::{self, CaseConstants, Forces};
 use crate::model::params::{GearParams, LandingConditions};
@@ -101,18 +101,8 @@ impl LandingOde<'_> {
 /// The tracked metrics at one sample; `crossing_base_n` is the ground force at the start of the
 /// bump crossing under way, if one is.
 fn metric_values<const N: usize>(y: &[f64; N], f: &Forces, crossing_base_n: Option<f64>) -> [f64; N_METRICS] {
-    let mut m = [0.0; N_METRICS];
-    m[metric::GROUND_FORCE] = f.ground_force_n;
-    m[metric::STRUT_FORCE] = f.strut_force_n;
-    m[metric::UPPER_ACCEL] = -f.a1_mps2 / G;
-    m[metric::LOWER_ACCEL] = -f.a2_mps2 / G;
-    m[metric::STROKE] = f.stroke_m;
-    m[metric::TIRE_DEFLECTION] = f.tire_deflection_m;
-    m[metric::STROKE_RATE] = f.stroke_rate_mps;
-    m[metric::DRAG_FORCE] = f.drag_force_n;
+    let mut m = peaks::forces_sample(f);
     m[metric::UPPER_DISPLACEMENT] = y[ix::Z1];
-    m[metric::SPRING_BACK_FORCE] = f.spring_back_force_n;
-    m[metric::WING_FORCE] = f.wing_force_n;
     m[metric::CROSSING_INCREMENT] = crossing_base_n.map_or(0.0, |base| f.ground_force_n - base);
     m
 }
@@ -597,38 +587,23 @@ fn simulate_in<const N: usize>(gear: &GearParams, landing: &LandingConditions, o
     // and damper loss = the work of the drag load on the axle's fore-aft motion.
     let (residual, work_in) = energy_residual(gear, &c, &y, run.energy_lost_j, ke0);
     let energy_ref = (ke0 + work_in.abs()).max(f64::MIN_POSITIVE);
-    let peak_strut = p.best[metric::STRUT_FORCE];
-    let max_stroke = p.best[metric::STROKE].max(0.0);
-    let (n_ground, n_inertia) = load_factors(gear, landing, p.best[metric::GROUND_FORCE]);
     // Without the optional states there is no spring-back, and the rigid wing force -m1 z1''
     // peaks with the upper-mass acceleration: the shader does not track them for such a gear (its
     // loop budget), so neither is read from the tracker here.
-    let (peak_spring_back_force_n, peak_wing_force_n) = if has_optional_states(gear) {
-        (p.best[metric::SPRING_BACK_FORCE], p.best[metric::WING_FORCE])
-    } else {
-        (0.0, c.m1 * G * p.best[metric::UPPER_ACCEL])
-    };
+    let mut best = p.best;
+    if !has_optional_states(gear) {
+        best[metric::SPRING_BACK_FORCE] = 0.0;
+        best[metric::WING_FORCE] = c.m1 * G * best[metric::UPPER_ACCEL];
+    }
+    let peaks = Peaks::from_tracked(&best, &p.best_t);
+    let (peak_strut, max_stroke) = (peaks.peak_strut_force_n, peaks.max_stroke_m);
+    let (ground_load_factor, inertia_load_factor) = load_factors(gear, landing, peaks.peak_ground_force_n);
     Outcome {
         status,
         end_reason,
-        peak_ground_force_n: p.best[metric::GROUND_FORCE],
-        ground_load_factor: n_ground,
-        inertia_load_factor: n_inertia,
-        time_peak_ground_force_s: p.best_t[metric::GROUND_FORCE],
-        peak_strut_force_n: peak_strut,
-        time_peak_strut_force_s: p.best_t[metric::STRUT_FORCE],
-        peak_upper_accel_g: p.best[metric::UPPER_ACCEL],
-        time_peak_upper_accel_s: p.best_t[metric::UPPER_ACCEL],
-        peak_lower_accel_g: p.best[metric::LOWER_ACCEL],
-        time_peak_lower_accel_s: p.best_t[metric::LOWER_ACCEL],
-        max_stroke_m: max_stroke,
-        time_max_stroke_s: p.best_t[metric::STROKE],
-        max_tire_deflection_m: p.best[metric::TIRE_DEFLECTION],
-        max_stroke_rate_mps: p.best[metric::STROKE_RATE].max(0.0),
-        max_upper_displacement_m: p.best[metric::UPPER_DISPLACEMENT],
-        peak_drag_force_n: p.best[metric::DRAG_FORCE],
-        peak_spring_back_force_n,
-        peak_wing_force_n,
+        peaks,
+        ground_load_factor,
+        inertia_load_factor,
         crossing: run.first_crossing.map(|(stroke_m, time_s)| Crossing {
             load_increment_n: p.best[metric::CROSSING_INCREMENT],
             stroke_m,

@@ -1,6 +1,7 @@
 //! What one landing produces: its status, the metrics of cases.parquet and, on request, a
 //! time history.
 
+use super::peaks::Peaks;
 use super::turning::TurningPoints;
 use crate::model::params::{GearParams, LandingConditions};
 use crate::units::G;
@@ -160,43 +161,13 @@ pub struct Outcome {
     pub status: Status,
     /// What ended it.
     pub end_reason: EndReason,
-    /// Largest vertical ground force, N.
-    pub peak_ground_force_n: f64,
-    /// When, s.
-    pub time_peak_ground_force_s: f64,
+    /// The largest value of each tracked metric, and when.
+    pub peaks: Peaks,
     /// Ground reaction load factor n_ground = F_v,max / W, with W the static weight on the gear
     /// (both masses): 14 CFR 23.473(e).
     pub ground_load_factor: f64,
     /// Limit inertia load factor at the centre of gravity, n_ground + L (lift / weight).
     pub inertia_load_factor: f64,
-    /// Largest axial strut force, N.
-    pub peak_strut_force_n: f64,
-    /// When, s.
-    pub time_peak_strut_force_s: f64,
-    /// Largest upward acceleration of the upper mass, g.
-    pub peak_upper_accel_g: f64,
-    /// When, s.
-    pub time_peak_upper_accel_s: f64,
-    /// Largest upward acceleration of the lower mass, g.
-    pub peak_lower_accel_g: f64,
-    /// When, s.
-    pub time_peak_lower_accel_s: f64,
-    /// Largest stroke, m.
-    pub max_stroke_m: f64,
-    /// When, s.
-    pub time_max_stroke_s: f64,
-    /// Largest tire deflection, m.
-    pub max_tire_deflection_m: f64,
-    /// Largest compression velocity of the strut, m/s.
-    pub max_stroke_rate_mps: f64,
-    /// Largest downward displacement of the upper mass, m.
-    pub max_upper_displacement_m: f64,
-    /// Largest drag (spin-up) load, N.
-    pub peak_drag_force_n: f64,
-    /// Largest forward load of the gear after spin-up (spring-back), N; 0 without compliance.
-    pub peak_spring_back_force_n: f64,
-    /// Largest wing force, N: the bending force with a wing mode, else -m1 z1''.
-    pub peak_wing_force_n: f64,
     /// Bump (cable) crossings, if the tire met one: the largest ground-force increment and the
     /// stroke at the first.
     pub crossing: Option<Crossing>,
@@ -247,22 +218,22 @@ const fn metric(name: &'static str, unit: &'static str, value: fn(&Outcome) -> O
 
 /// The per-case metrics, in output order.
 pub const METRICS: [Metric; 26] = [
-    metric("peak_ground_force_n", "N", |o| Some(o.peak_ground_force_n)),
-    metric("time_peak_ground_force_s", "s", |o| Some(o.time_peak_ground_force_s)),
+    metric("peak_ground_force_n", "N", |o| Some(o.peaks.peak_ground_force_n)),
+    metric("time_peak_ground_force_s", "s", |o| Some(o.peaks.time_peak_ground_force_s)),
     metric("ground_load_factor", "1", |o| Some(o.ground_load_factor)),
     metric("inertia_load_factor", "1", |o| Some(o.inertia_load_factor)),
-    metric("peak_strut_force_n", "N", |o| Some(o.peak_strut_force_n)),
-    metric("time_peak_strut_force_s", "s", |o| Some(o.time_peak_strut_force_s)),
-    metric("peak_upper_accel_g", "g", |o| Some(o.peak_upper_accel_g)),
-    metric("time_peak_upper_accel_s", "s", |o| Some(o.time_peak_upper_accel_s)),
-    metric("peak_lower_accel_g", "g", |o| Some(o.peak_lower_accel_g)),
-    metric("time_peak_lower_accel_s", "s", |o| Some(o.time_peak_lower_accel_s)),
-    metric("max_stroke_m", "m", |o| Some(o.max_stroke_m)),
-    metric("time_max_stroke_s", "s", |o| Some(o.time_max_stroke_s)),
-    metric("max_tire_deflection_m", "m", |o| Some(o.max_tire_deflection_m)),
-    metric("max_stroke_rate_mps", "m/s", |o| Some(o.max_stroke_rate_mps)),
-    metric("max_upper_displacement_m", "m", |o| Some(o.max_upper_displacement_m)),
-    metric("peak_drag_force_n", "N", |o| Some(o.peak_drag_force_n)),
+    metric("peak_strut_force_n", "N", |o| Some(o.peaks.peak_strut_force_n)),
+    metric("time_peak_strut_force_s", "s", |o| Some(o.peaks.time_peak_strut_force_s)),
+    metric("peak_upper_accel_g", "g", |o| Some(o.peaks.peak_upper_accel_g)),
+    metric("time_peak_upper_accel_s", "s", |o| Some(o.peaks.time_peak_upper_accel_s)),
+    metric("peak_lower_accel_g", "g", |o| Some(o.peaks.peak_lower_accel_g)),
+    metric("time_peak_lower_accel_s", "s", |o| Some(o.peaks.time_peak_lower_accel_s)),
+    metric("max_stroke_m", "m", |o| Some(o.peaks.max_stroke_m)),
+    metric("time_max_stroke_s", "s", |o| Some(o.peaks.time_max_stroke_s)),
+    metric("max_tire_deflection_m", "m", |o| Some(o.peaks.max_tire_deflection_m)),
+    metric("max_stroke_rate_mps", "m/s", |o| Some(o.peaks.max_stroke_rate_mps)),
+    metric("max_upper_displacement_m", "m", |o| Some(o.peaks.max_upper_displacement_m)),
+    metric("peak_drag_force_n", "N", |o| Some(o.peaks.peak_drag_force_n)),
     metric("strut_efficiency", "1", |o| Some(o.strut_efficiency)),
     metric("energy_error", "1", |o| Some(o.energy_error)),
     metric("time_breakout_s", "s", |o| o.breakout.map(|b| b.time_s)),
@@ -273,8 +244,8 @@ pub const METRICS: [Metric; 26] = [
     metric("time_cable_crossing_s", "s", |o| o.crossing.map(|c| c.time_s)),
     Metric { gated: false, ..metric("end_time_s", "s", |o| Some(o.end_time_s)) },
     // TN D-8080 airframe and spin-up outputs.
-    metric("peak_spring_back_force_n", "N", |o| Some(o.peak_spring_back_force_n)),
-    metric("peak_wing_force_n", "N", |o| Some(o.peak_wing_force_n)),
+    metric("peak_spring_back_force_n", "N", |o| Some(o.peaks.peak_spring_back_force_n)),
+    metric("peak_wing_force_n", "N", |o| Some(o.peaks.peak_wing_force_n)),
 ];
 
 /// The unit of the metric `name`, if it is one of `METRICS`.

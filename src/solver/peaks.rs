@@ -3,36 +3,140 @@
 //! the true peak between samples, and the driver refines it with one more evaluation at the
 //! vertex (dense output). Sampling only at accepted steps was found to be off by about 1e-3.
 
-/// Number of tracked metrics.
-pub const N_METRICS: usize = 12;
+use crate::model::forces::Forces;
+use crate::units::G;
 
-/// Indices of the tracked metrics.
-pub mod metric {
-    crate::model::named_indices! {
+/// Declares the tracked metrics once, in index order: the indices (`metric`, and the shader's
+/// `METRIC_*` from `metric::NAMED`), `N_METRICS`, the sample of the metrics that are values of
+/// `Forces` in Rust (`forces_sample`) and in WGSL (`FORCES_SAMPLE_WGSL`, the same expression
+/// tokens), and `Peaks`, the outcome's named peaks and their times.
+///
+/// A row `NAME = sample => field [at time_field][, at least floor];` is a metric sampled from the
+/// forces `f` (the expression is valid Rust and WGSL); `field` is the `Peaks` field of its largest
+/// value, `time_field` that of when, and `floor` a least reported value. A row of `set_by_driver`
+/// is sampled by the driver from what it alone knows (`solver::landing::metric_values` and its
+/// mirror). The `optional` rows come last: the shader tracks them only for gears with the
+/// optional states (`metric::FIRST_OPTIONAL`).
+macro_rules! tracked_metrics {
+    (
+        sampled($f:ident) {
+            $($(#[$sdoc:meta])* $sname:ident = $se:expr => $sfield:ident $(at $stime:ident)? $(, at least $slo:expr)?;)*
+        }
+        set_by_driver {
+            $($(#[$ddoc:meta])* $dname:ident $(=> $dfield:ident)?;)*
+        }
+        optional {
+            $($(#[$odoc:meta])* $oname:ident = $oe:expr => $ofield:ident;)*
+        }
+    ) => {
+        /// Indices of the tracked metrics.
+        pub mod metric {
+            #[allow(non_camel_case_types, clippy::upper_case_acronyms)]
+            enum Position { $($sname,)* $($dname,)* $($oname,)* }
+            $($(#[$sdoc])* pub const $sname: usize = Position::$sname as usize;)*
+            $($(#[$ddoc])* pub const $dname: usize = Position::$dname as usize;)*
+            $($(#[$odoc])* pub const $oname: usize = Position::$oname as usize;)*
+
+            /// The first metric tracked only for gears with the optional states.
+            pub const FIRST_OPTIONAL: usize = [$(stringify!($sname),)* $(stringify!($dname),)*].len();
+
+            /// Every index with its name, in index order (the shader's constants).
+            pub const NAMED: &[(&str, usize)] =
+                &[$((stringify!($sname), $sname),)* $((stringify!($dname), $dname),)* $((stringify!($oname), $oname),)*];
+        }
+
+        /// Number of tracked metrics.
+        pub const N_METRICS: usize = metric::NAMED.len();
+
+        /// The tracked metrics that are values of the forces, at one sample (0 for the others,
+        /// which the driver sets).
+        pub fn forces_sample($f: &Forces) -> [f64; N_METRICS] {
+            let mut m = [0.0; N_METRICS];
+            $(m[metric::$sname] = $se;)*
+            $(m[metric::$oname] = $oe;)*
+            m
+        }
+
+        /// `forces_sample` in WGSL, from the same expressions.
+        pub const FORCES_SAMPLE_WGSL: &str = concat!(
+            "// mirrors solver::peaks::forces_sample\n",
+            "fn forces_sample(", stringify!($f), ": Forces) -> Metrics {\n",
+            "    var m = Metrics();\n",
+            $("    m[METRIC_", stringify!($sname), "] = ", stringify!($se), ";\n",)*
+            $("    m[METRIC_", stringify!($oname), "] = ", stringify!($oe), ";\n",)*
+            "    return m;\n",
+            "}\n",
+        );
+
+        /// The largest value of each tracked metric of a case, and when it was reached.
+        #[derive(Clone, Copy, Debug, PartialEq)]
+        pub struct Peaks {
+            $(
+                #[doc = "Largest value of:"]
+                $(#[$sdoc])*
+                pub $sfield: f64,
+                $(
+                    #[doc = concat!("When `", stringify!($sfield), "` was reached, s.")]
+                    pub $stime: f64,
+                )?
+            )*
+            $($(
+                #[doc = concat!("Largest value of `metric::", stringify!($dname), "`.")]
+                pub $dfield: f64,
+            )?)*
+            $(
+                #[doc = "Largest value of:"]
+                $(#[$odoc])*
+                pub $ofield: f64,
+            )*
+        }
+
+        impl Peaks {
+            /// The peaks of the best values `best` reached at times `best_t`.
+            pub fn from_tracked(best: &[f64; N_METRICS], best_t: &[f64; N_METRICS]) -> Peaks {
+                Peaks {
+                    $(
+                        $sfield: best[metric::$sname] $(.max($slo))?,
+                        $($stime: best_t[metric::$sname],)?
+                    )*
+                    $($($dfield: best[metric::$dname],)?)*
+                    $($ofield: best[metric::$oname],)*
+                }
+            }
+        }
+    };
+}
+
+tracked_metrics! {
+    sampled(f) {
         /// Vertical ground force, N.
-        pub const GROUND_FORCE: usize = 0;
+        GROUND_FORCE = f.ground_force_n => peak_ground_force_n at time_peak_ground_force_s;
         /// Axial strut force, N.
-        pub const STRUT_FORCE: usize = 1;
+        STRUT_FORCE = f.strut_force_n => peak_strut_force_n at time_peak_strut_force_s;
         /// Upward acceleration of the upper mass, g.
-        pub const UPPER_ACCEL: usize = 2;
+        UPPER_ACCEL = -f.a1_mps2 / G => peak_upper_accel_g at time_peak_upper_accel_s;
         /// Upward acceleration of the lower mass, g.
-        pub const LOWER_ACCEL: usize = 3;
+        LOWER_ACCEL = -f.a2_mps2 / G => peak_lower_accel_g at time_peak_lower_accel_s;
         /// Stroke, m.
-        pub const STROKE: usize = 4;
+        STROKE = f.stroke_m => max_stroke_m at time_max_stroke_s, at least 0.0;
         /// Tire deflection, m.
-        pub const TIRE_DEFLECTION: usize = 5;
-        /// Stroke rate, m/s.
-        pub const STROKE_RATE: usize = 6;
-        /// Drag load, N.
-        pub const DRAG_FORCE: usize = 7;
-        /// Upper-mass displacement, m.
-        pub const UPPER_DISPLACEMENT: usize = 8;
+        TIRE_DEFLECTION = f.tire_deflection_m => max_tire_deflection_m;
+        /// Compression velocity of the strut, m/s.
+        STROKE_RATE = f.stroke_rate_mps => max_stroke_rate_mps, at least 0.0;
+        /// Drag (spin-up) load, N.
+        DRAG_FORCE = f.drag_force_n => peak_drag_force_n;
+    }
+    set_by_driver {
+        /// Downward displacement of the upper mass, m.
+        UPPER_DISPLACEMENT => max_upper_displacement_m;
         /// Ground force over its value at the start of the bump crossing under way, N (0 off a bump).
-        pub const CROSSING_INCREMENT: usize = 9;
-        /// Forward load of the gear after spin-up (spring-back), N.
-        pub const SPRING_BACK_FORCE: usize = 10;
-        /// Wing force, N.
-        pub const WING_FORCE: usize = 11;
+        CROSSING_INCREMENT;
+    }
+    optional {
+        /// Forward load of the gear after spin-up (spring-back), N; 0 without compliance.
+        SPRING_BACK_FORCE = f.spring_back_force_n => peak_spring_back_force_n;
+        /// Wing force, N: the bending force with a wing mode, else -m1 z1''.
+        WING_FORCE = f.wing_force_n => peak_wing_force_n;
     }
 }
 

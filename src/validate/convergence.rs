@@ -55,13 +55,13 @@ pub fn cases() -> Vec<(String, GearParams, LandingConditions)> {
 /// The peak metrics compared.
 pub fn peaks(o: &Outcome) -> [(&'static str, f64); 7] {
     [
-        ("peak_ground_force_n", o.peak_ground_force_n),
-        ("peak_strut_force_n", o.peak_strut_force_n),
-        ("peak_upper_accel_g", o.peak_upper_accel_g),
-        ("peak_lower_accel_g", o.peak_lower_accel_g),
-        ("max_stroke_m", o.max_stroke_m),
-        ("max_tire_deflection_m", o.max_tire_deflection_m),
-        ("max_stroke_rate_mps", o.max_stroke_rate_mps),
+        ("peak_ground_force_n", o.peaks.peak_ground_force_n),
+        ("peak_strut_force_n", o.peaks.peak_strut_force_n),
+        ("peak_upper_accel_g", o.peaks.peak_upper_accel_g),
+        ("peak_lower_accel_g", o.peaks.peak_lower_accel_g),
+        ("max_stroke_m", o.peaks.max_stroke_m),
+        ("max_tire_deflection_m", o.peaks.max_tire_deflection_m),
+        ("max_stroke_rate_mps", o.peaks.max_stroke_rate_mps),
     ]
 }
 

@@ -186,7 +186,7 @@ fn a3j1_findings(c: &mut Vec<Check>) {
         "peak ground force at 5 deg over 0 deg",
         1.0,
         "Bendix SN-64-1 runs 18, 19; Fig. 3-12",
-        ot.peak_ground_force_n / o.peak_ground_force_n,
+        ot.peaks.peak_ground_force_n / o.peaks.peak_ground_force_n,
         Tolerance::Relative(0.03),
     ));
 }

@@ -147,7 +147,7 @@ fn drop_tests(c: &mut Vec<Check>) {
         let g = gear(name, &[]);
         let o =
             run(&g, &landing_fps(v_fps, 1.0), &crate::solver::SolverOptions { record_history: true, ..default_opts() });
-        let upper_force_lb = o.peak_upper_accel_g * g.mass.upper_kg * G / LBF;
+        let upper_force_lb = o.peaks.peak_upper_accel_g * g.mass.upper_kg * G / LBF;
         c.push(Check::finding(
             &case,
             &format!("peak force on upper mass within Fig. axis ({force_axis_lb} lb)"),
@@ -158,26 +158,26 @@ fn drop_tests(c: &mut Vec<Check>) {
             &case,
             &format!("peak upper-mass accel within Fig. axis ({a1_axis_g} g)"),
             &format!("{SRC} Figs. 6-7"),
-            o.peak_upper_accel_g < a1_axis_g,
+            o.peaks.peak_upper_accel_g < a1_axis_g,
         ));
         c.push(Check::finding(
             &case,
             &format!("peak lower-mass accel within Fig. axis ({a2_axis_g} g)"),
             &format!("{SRC} Figs. 6-7"),
-            o.peak_lower_accel_g < a2_axis_g,
+            o.peaks.peak_lower_accel_g < a2_axis_g,
         ));
         c.push(Check::finding(
             &case,
             "max stroke within Fig. axis (0.6 ft)",
             &format!("{SRC} Figs. 4(b), 5(b)"),
-            o.max_stroke_m < 0.6 * FT,
+            o.peaks.max_stroke_m < 0.6 * FT,
         ));
         // "Through most of the impact the strut force is mainly hydraulic ... late in the stroke
         // the air force exceeds the hydraulic force."
         let at =
             |t: f64| o.history.iter().min_by(|a, b| (a.t_s - t).abs().total_cmp(&(b.t_s - t).abs())).expect("history");
-        let peak = at(o.time_peak_strut_force_s);
-        let late = at(o.time_max_stroke_s);
+        let peak = at(o.peaks.time_peak_strut_force_s);
+        let late = at(o.peaks.time_max_stroke_s);
         c.push(Check::finding(
             &case,
             "hydraulic force dominates at the peak strut force",
@@ -207,14 +207,14 @@ fn drop_tests(c: &mut Vec<Check>) {
         "NACA 1154 V5 11.63 ft/s",
         "tire bottoming raises the peak upper-mass accel",
         &format!("{SRC} discussion, Fig. 7"),
-        with.peak_upper_accel_g > without.peak_upper_accel_g,
+        with.peaks.peak_upper_accel_g > without.peaks.peak_upper_accel_g,
     ));
     let z_b = crate::model::tire::kinks_m(&g.tire)[1].expect("bottoming break");
     c.push(Check::finding(
         "NACA 1154 V5 11.63 ft/s",
         "tire reaches its bottoming regime",
         &format!("{SRC} Fig. 5"),
-        with.max_tire_deflection_m > z_b,
+        with.peaks.max_tire_deflection_m > z_b,
     ));
 }
 
@@ -233,19 +233,19 @@ fn tire_laws(c: &mut Vec<Check>) {
         case,
         "regime-1-only tire gives a higher peak upper accel than exact",
         &format!("{SRC} discussion (ignoring regime 2)"),
-        o1.peak_upper_accel_g > oe.peak_upper_accel_g,
+        o1.peaks.peak_upper_accel_g > oe.peaks.peak_upper_accel_g,
     ));
     c.push(Check::finding(
         case,
         "linear-segment tire: higher peak lower-mass accel",
         &format!("{SRC} discussion"),
-        ol.peak_lower_accel_g > oe.peak_lower_accel_g,
+        ol.peaks.peak_lower_accel_g > oe.peaks.peak_lower_accel_g,
     ));
     c.push(Check::finding(
         case,
         "linear and exponential laws agree fairly well (upper peak within 5 %)",
         &format!("{SRC} discussion"),
-        (ol.peak_upper_accel_g / oe.peak_upper_accel_g - 1.0).abs() < 0.05,
+        (ol.peaks.peak_upper_accel_g / oe.peaks.peak_upper_accel_g - 1.0).abs() < 0.05,
     ));
     // The rigid strut (no breakout) shows the largest possible rate of rise.
     let rigid = gear("naca1154-fig3a", &[("strut.air_pressure", "1e9 Pa")]);
@@ -260,12 +260,12 @@ fn tire_laws(c: &mut Vec<Check>) {
     // The rate of rise: the ground force at half the elastic gear's time to peak.
     let force_at =
         |o: &crate::solver::Outcome, t: f64| o.history.iter().find(|r| r.t_s >= t).map_or(0.0, |r| r.ground_force_n);
-    let t_half = 0.5 * oe.time_peak_ground_force_s;
+    let t_half = 0.5 * oe.peaks.time_peak_ground_force_s;
     c.push(Check::finding(
         case,
         "rigid strut: faster rise and higher ground-force peak",
         &format!("{SRC} discussion"),
-        force_at(&or, t_half) > force_at(&oe, t_half) && or.peak_ground_force_n > oe.peak_ground_force_n,
+        force_at(&or, t_half) > force_at(&oe, t_half) && or.peaks.peak_ground_force_n > oe.peaks.peak_ground_force_n,
     ));
     // Linear segment check of the report's tire laws: regime 1 and approximation II agree closely at z2 = 0.3 ft.
     let f_exp = loading_force_n(&r1.tire.law, 0.3 * FT);
@@ -301,13 +301,13 @@ fn discharge_coefficient(c: &mut Vec<Check>) {
     let up = |f: &dyn Fn(&crate::solver::Outcome) -> f64| outs.windows(2).all(|w| f(&w[1]) > f(&w[0]));
     let case = "NACA 1154 V7 C_d 1.0-0.7";
     let src = format!("{SRC} Fig. 8, Conclusion 3");
-    c.push(Check::finding(case, "peak upper accel rises as C_d falls", &src, up(&|o| o.peak_upper_accel_g)));
-    c.push(Check::finding(case, "peak lower accel falls as C_d falls", &src, down(&|o| o.peak_lower_accel_g)));
-    c.push(Check::finding(case, "max stroke falls as C_d falls", &src, down(&|o| o.max_stroke_m)));
-    c.push(Check::finding(case, "max stroke rate falls as C_d falls", &src, down(&|o| o.max_stroke_rate_mps)));
-    c.push(Check::finding(case, "max tire deflection rises as C_d falls", &src, up(&|o| o.max_tire_deflection_m)));
+    c.push(Check::finding(case, "peak upper accel rises as C_d falls", &src, up(&|o| o.peaks.peak_upper_accel_g)));
+    c.push(Check::finding(case, "peak lower accel falls as C_d falls", &src, down(&|o| o.peaks.peak_lower_accel_g)));
+    c.push(Check::finding(case, "max stroke falls as C_d falls", &src, down(&|o| o.peaks.max_stroke_m)));
+    c.push(Check::finding(case, "max stroke rate falls as C_d falls", &src, down(&|o| o.peaks.max_stroke_rate_mps)));
+    c.push(Check::finding(case, "max tire deflection rises as C_d falls", &src, up(&|o| o.peaks.max_tire_deflection_m)));
     // "Approximately proportional increase": 1.0 -> 0.7 raises the peak by a large fraction.
-    let ratio = outs[3].peak_upper_accel_g / outs[0].peak_upper_accel_g;
+    let ratio = outs[3].peaks.peak_upper_accel_g / outs[0].peaks.peak_upper_accel_g;
     c.push(Check::finding(
         case,
         "peak upper accel C_d 0.7 / C_d 1.0 between 1.1 and 1/0.7",
@@ -323,9 +323,9 @@ fn discharge_coefficient(c: &mut Vec<Check>) {
     c.push(Check::value(
         "NACA 1154 V7",
         "peak upper accel, C_d/2 with 2 A_n vs C_d, g",
-        ob.peak_upper_accel_g,
+        ob.peaks.peak_upper_accel_g,
         &format!("{SRC} eq. (2): only C_d A_n enters"),
-        os.peak_upper_accel_g,
+        os.peaks.peak_upper_accel_g,
         Tolerance::Relative(1e-12),
     ));
 }
@@ -340,7 +340,7 @@ fn polytropic_exponent(c: &mut Vec<Check>) {
     let case = "NACA 1154 V8 n study";
     let src = format!("{SRC} Fig. 9, Conclusion 4");
     let spread =
-        [&o13, &o10].iter().map(|x| (x.peak_upper_accel_g / o112.peak_upper_accel_g - 1.0).abs()).fold(0.0, f64::max);
+        [&o13, &o10].iter().map(|x| (x.peaks.peak_upper_accel_g / o112.peaks.peak_upper_accel_g - 1.0).abs()).fold(0.0, f64::max);
     c.push(Check::value(
         case,
         "peak upper accel spread over n = 1.0..1.3 (within 3 %)",
@@ -349,18 +349,18 @@ fn polytropic_exponent(c: &mut Vec<Check>) {
         spread,
         Tolerance::Absolute(0.03),
     ));
-    c.push(Check::finding(case, "n = 0 enlarges the maximum stroke", &src, o0.max_stroke_m > 1.05 * o112.max_stroke_m));
+    c.push(Check::finding(case, "n = 0 enlarges the maximum stroke", &src, o0.peaks.max_stroke_m > 1.05 * o112.peaks.max_stroke_m));
     c.push(Check::finding(
         case,
         "n = 0 lengthens the time to maximum stroke",
         &src,
-        o0.time_max_stroke_s > o112.time_max_stroke_s,
+        o0.peaks.time_max_stroke_s > o112.peaks.time_max_stroke_s,
     ));
     c.push(Check::finding(
         case,
         "n = 0: peak strut force in good agreement (within 5 %)",
         &src,
-        (o0.peak_strut_force_n / o112.peak_strut_force_n - 1.0).abs() < 0.05,
+        (o0.peaks.peak_strut_force_n / o112.peaks.peak_strut_force_n - 1.0).abs() < 0.05,
     ));
 }
 
@@ -391,25 +391,25 @@ fn simplified_systems(c: &mut Vec<Check>) {
         case,
         "no air, linear tire: peak upper accel slightly lower (0-10 %)",
         &src,
-        s131.peak_upper_accel_g < exact.peak_upper_accel_g && s131.peak_upper_accel_g > 0.9 * exact.peak_upper_accel_g,
+        s131.peaks.peak_upper_accel_g < exact.peaks.peak_upper_accel_g && s131.peaks.peak_upper_accel_g > 0.9 * exact.peaks.peak_upper_accel_g,
     ));
     c.push(Check::finding(
         case,
         "no air, linear tire: peak stroke somewhat higher",
         &src,
-        s131.max_stroke_m > exact.max_stroke_m,
+        s131.peaks.max_stroke_m > exact.peaks.max_stroke_m,
     ));
     c.push(Check::finding(
         case,
         "W2 -> 0 mainly reduces the tire deflection",
         &src,
-        s0.max_tire_deflection_m < s131.max_tire_deflection_m,
+        s0.peaks.max_tire_deflection_m < s131.peaks.max_tire_deflection_m,
     ));
     c.push(Check::finding(
         case,
         "W2 = 131 lb and W2 -> 0 agree closely (peak within 3 %)",
         &src,
-        (s0.peak_upper_accel_g / s131.peak_upper_accel_g - 1.0).abs() < 0.03,
+        (s0.peaks.peak_upper_accel_g / s131.peaks.peak_upper_accel_g - 1.0).abs() < 0.03,
     ));
     // W2 -> 0 with approximation II is the generalized solution (eq. 21) at u0' = 2.39, converted
     // with the generalized solution's scale factors: peak acceleration = u2_max a / A.
@@ -424,7 +424,7 @@ fn simplified_systems(c: &mut Vec<Check>) {
         "peak upper accel vs generalized solution, g",
         peak_g,
         &format!("{SRC} eq. (21) and its scale factors"),
-        s0.peak_upper_accel_g,
+        s0.peaks.peak_upper_accel_g,
         Tolerance::Relative(5e-3),
     ));
 }

@@ -68,7 +68,7 @@ pub fn checks() -> Vec<Check> {
         &format!("peak ground force, W2 -> 0, u0' = {u0:.3}, N"),
         f_max,
         &format!("{SRC} eqs. (22)-(30)"),
-        o0.peak_ground_force_n,
+        o0.peaks.peak_ground_force_n,
         Tolerance::Relative(5e-3),
     ));
 
@@ -89,7 +89,7 @@ pub fn checks() -> Vec<Check> {
         "end of compression (max stroke) time, s",
         std::f64::consts::PI * tau,
         &format!("{SRC} eq. (40), H = 1: theta_end = pi"),
-        o9.time_max_stroke_s,
+        o9.peaks.time_max_stroke_s,
         Tolerance::Relative(5e-3),
     ));
     c.push(Check::value(
@@ -97,7 +97,7 @@ pub fn checks() -> Vec<Check> {
         "max stroke at the end of compression, m",
         u1_end * w1 / (a * G),
         &format!("{SRC} eqs. (43)-(51), K1 = 1/9"),
-        o9.max_stroke_m,
+        o9.peaks.max_stroke_m,
         Tolerance::Relative(5e-3),
     ));
     c

@@ -85,14 +85,14 @@ fn passive_drop(c: &mut Vec<Check>) {
         "peak wing force = 21.46 kN / 0.74, N",
         21.46e3 / 0.74,
         &format!("{SRC} pp. 27-28: active 74 % of passive"),
-        o.peak_wing_force_n,
+        o.peaks.peak_wing_force_n,
         Tolerance::Relative(0.10),
     ));
     c.push(Check::finding(
         case,
         "peak wing force within 1 % of peak strut force (rigid drop)",
         &format!("{SRC} p. 26"),
-        (o.peak_wing_force_n - o.peak_strut_force_n).abs() <= 0.01 * o.peak_strut_force_n,
+        (o.peaks.peak_wing_force_n - o.peaks.peak_strut_force_n).abs() <= 0.01 * o.peaks.peak_strut_force_n,
     ));
 }
 
@@ -174,7 +174,7 @@ fn fore_aft_free_vibration(c: &mut Vec<Check>) {
         "TN D-8080 spring-back",
         "the gear springs forward after spin-up (spring-back load > 0)",
         "TN D-8080 spin-up and spring-back",
-        o.peak_spring_back_force_n > 0.0 && spring_back_rows(&o, t_spin),
+        o.peaks.peak_spring_back_force_n > 0.0 && spring_back_rows(&o, t_spin),
     ));
 }
 

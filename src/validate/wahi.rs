@@ -359,9 +359,9 @@ fn locked_and_vertical(c: &mut Vec<Check>) {
     c.push(Check::value(
         "Wahi A5",
         "phi = 0, no drag: peak upper accel with mu = 0.2 vs mu = 0, g",
-        a.peak_upper_accel_g,
+        a.peaks.peak_upper_accel_g,
         &format!("{SRC} eqs. (9)-(10): F_Na = 0"),
-        b.peak_upper_accel_g,
+        b.peaks.peak_upper_accel_g,
         Tolerance::Relative(1e-14),
     ));
 }

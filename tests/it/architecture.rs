@@ -99,21 +99,25 @@ fn the_reader_of_module_names_finds_groups_and_paths() {
     assert_eq!(names, ["a", "c", "d", "g", "h"]);
 }
 
-/// The force-term recipe of `docs/architecture.md` lists the files of the model's code that hold
-/// the term it copies (`seal_friction`): the recipe is current while that list is the files that
-/// do (the tests and the validation rows aside).
-#[test]
-fn the_force_term_recipe_names_the_files_that_hold_such_a_term() {
+/// The files a recipe of `docs/architecture.md` lists: the `- \`path\`` lines between its marker
+/// and its first step.
+fn recipe_files(recipe: &str, first_step: &str) -> BTreeSet<String> {
     let root = Path::new(env!("CARGO_MANIFEST_DIR"));
     let doc = std::fs::read_to_string(root.join("docs/architecture.md")).unwrap();
-    let recipe = doc.split("<!-- recipe: force-term -->").nth(1).expect("the recipe is marked");
-    let listed: BTreeSet<String> = recipe
-        .split("1. **The key.**")
+    let marker = format!("<!-- recipe: {recipe} -->");
+    let text = doc.split(marker.as_str()).nth(1).expect("the recipe is marked");
+    text.split(first_step)
         .next()
         .unwrap()
         .lines()
         .filter_map(|l| l.strip_prefix("- `")?.strip_suffix('`').map(str::to_string))
-        .collect();
+        .collect()
+}
+
+/// The files of the model's code (`src/`, `shaders/`; the tests and the validation rows aside)
+/// that contain any of `needles`.
+fn files_holding(needles: &[&str]) -> BTreeSet<String> {
+    let root = Path::new(env!("CARGO_MANIFEST_DIR"));
     let mut holding = BTreeSet::new();
     for dir in ["src", "shaders"] {
         let mut files = sources(&root.join(dir));
@@ -126,10 +130,30 @@ fn the_force_term_recipe_names_the_files_that_hold_such_a_term() {
         for file in files {
             let rel = file.strip_prefix(root).unwrap().display().to_string();
             let aside = rel.starts_with("src/validate/") || rel.ends_with("/tests.rs");
-            if !aside && std::fs::read_to_string(&file).unwrap().contains("seal_friction") {
+            let text = std::fs::read_to_string(&file).unwrap();
+            if !aside && needles.iter().any(|n| text.contains(n)) {
                 holding.insert(rel);
             }
         }
     }
-    assert_eq!(listed, holding, "the files the recipe lists, and those that hold seal_friction");
+    holding
+}
+
+/// The force-term recipe lists the files that hold the term it copies (`seal_friction`): the
+/// recipe is current while that list is the files that do.
+#[test]
+fn the_force_term_recipe_names_the_files_that_hold_such_a_term() {
+    let listed = recipe_files("force-term", "1. **The key.**");
+    assert_eq!(listed, files_holding(&["seal_friction"]), "the files the recipe lists, and those that hold seal_friction");
+    assert!(listed.len() <= 5, "a constant force term touches at most 5 files: {listed:?}");
+}
+
+/// The metric recipe lists the files that hold the tracked peak it copies (the drag load: its
+/// index `DRAG_FORCE` and its column `peak_drag_force_n`).
+#[test]
+fn the_metric_recipe_names_the_files_that_hold_such_a_metric() {
+    let listed = recipe_files("metric", "1. **The row.**");
+    let holding = files_holding(&["DRAG_FORCE", "peak_drag_force_n"]);
+    assert_eq!(listed, holding, "the files the recipe lists, and those that hold the drag-load metric");
+    assert!(listed.len() <= 3, "a metric touches at most 3 files: {listed:?}");
 }

@@ -98,7 +98,7 @@ fn naca1154_drop_test_has_the_gag_cycle() {
     let w = static_weight_n(&g);
     let gag = gag_states(&g);
     let ground = counting_sequence(o.ground_force_turning_points.as_slice(), gag[0], w);
-    let p = o.peak_ground_force_n / w;
+    let p = o.peaks.peak_ground_force_n / w;
     assert_eq!(ground.len(), 4, "{ground:?}");
     assert_eq!((ground[0], ground[3]), (0.0, 1.0), "{ground:?}");
     assert!(ground[2].abs() < 1e-6, "{ground:?}");
@@ -121,7 +121,7 @@ fn naca1154_drop_test_has_the_gag_cycle() {
     assert!((strut[0] + m2_share).abs() < 1e-6, "{strut:?}");
     assert!((strut.last().unwrap() - g.mass.upper_kg * G / w).abs() < 1e-12);
     let largest = rainflow(&strut).into_iter().max_by(|a, b| a.range.total_cmp(&b.range)).unwrap();
-    let expected = o.peak_strut_force_n / w + m2_share;
+    let expected = o.peaks.peak_strut_force_n / w + m2_share;
     assert!((largest.range / expected - 1.0).abs() < 1e-3, "{largest:?}, expected range {expected}");
     assert_eq!(largest.count, 0.5);
 }

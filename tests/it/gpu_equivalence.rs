@@ -26,6 +26,7 @@ use touchdown::model::params::{ForeAft, GearParams, LandingConditions, OrificeTa
 use touchdown::run::{RunOptions, run_campaign};
 use touchdown::shipped;
 use touchdown::solver::turning::{TURNING_GATE_W, TurningPoints, turning_points};
+use touchdown::solver::outcome::METRICS;
 use touchdown::solver::{Method, Outcome, SolverOptions};
 
 /// The GPU path on the first adapter (the tests that call it are ignored where `build.rs` finds
@@ -118,30 +119,27 @@ fn case(i: u64) -> CaseInput {
     CaseInput { gear, landing }
 }
 
-/// Metrics compared, with the magnitude below which a difference counts as absolute (a drag load
-/// of 0 N, a stroke rate of 0 m/s).
-const COMPARED: [(&str, f64); 14] = [
-    ("peak_ground_force_n", 1.0),
-    ("peak_strut_force_n", 1.0),
-    ("peak_upper_accel_g", 1e-3),
-    ("peak_lower_accel_g", 1e-3),
-    ("max_stroke_m", 1e-5),
-    ("max_tire_deflection_m", 1e-5),
-    ("max_stroke_rate_mps", 1e-4),
-    ("max_upper_displacement_m", 1e-5),
-    ("peak_drag_force_n", 1.0),
-    ("strut_efficiency", 1e-3),
-    ("peak_spring_back_force_n", 1.0),
-    ("peak_wing_force_n", 1.0),
-    ("cable_crossing_load_increment_n", 1.0),
-    ("cable_crossing_stroke_m", 1e-5),
-];
+/// Metrics compared: every metric of `METRICS` but the times (a time is compared only where its
+/// peak is, `PARTED_S`) and the energy residual (f32's residual is its own), each with the
+/// magnitude below which a difference counts as absolute, by its unit (a drag load of 0 N, a
+/// stroke rate of 0 m/s).
+fn compared() -> impl Iterator<Item = (&'static str, f64)> {
+    METRICS.iter().filter(|m| m.unit != "s" && m.name != "energy_error").map(|m| {
+        let floor = match m.unit {
+            "N" => 1.0,
+            "m" => 1e-5,
+            "m/s" => 1e-4,
+            _ => 1e-3,
+        };
+        (m.name, floor)
+    })
+}
 
 /// Largest relative difference of the compared metrics, with the metric's name.
 fn worst(cpu: &Outcome, gpu: &Outcome) -> (f64, &'static str) {
     let (c, g) = (cpu.metrics(), gpu.metrics());
     let mut w = (0.0, "");
-    for (name, floor) in COMPARED {
+    for (name, floor) in compared() {
         let find = |m: &[(&str, Option<f64>)]| m.iter().find(|(k, _)| *k == name).and_then(|(_, v)| *v);
         let (Some(a), Some(b)) = (find(&c), find(&g)) else {
             assert_eq!(find(&c).is_some(), find(&g).is_some(), "{name}: null on one side only");
@@ -685,7 +683,7 @@ fn mixed_batch_runs_each_case_in_its_variant() {
         assert!(m[3 * i + 2] == c[i], "case {i} over the bump");
     }
     // The wing mode and the bump change the results: the kinds are not the same cases.
-    assert!((0..core.len()).all(|i| a[i].peak_wing_force_n != b[i].peak_wing_force_n));
+    assert!((0..core.len()).all(|i| a[i].peaks.peak_wing_force_n != b[i].peaks.peak_wing_force_n));
     assert!((0..core.len()).all(|i| c[i].crossing.is_some() && a[i].crossing.is_none()));
     assert_eq!(gpu.cases_recomputed_on_cpu(), 0, "cases handed back to the CPU");
 }
@@ -766,10 +764,10 @@ fn gpu_rk4_matches_cpu_reference() {
     for (i, (c, g)) in cpu.iter().zip(&out).enumerate() {
         assert_eq!(c.status, g.status, "case {i}");
         for (name, a, b) in [
-            ("peak ground force", c.peak_ground_force_n, g.peak_ground_force_n),
-            ("peak strut force", c.peak_strut_force_n, g.peak_strut_force_n),
-            ("max stroke", c.max_stroke_m, g.max_stroke_m),
-            ("peak upper acceleration", c.peak_upper_accel_g, g.peak_upper_accel_g),
+            ("peak ground force", c.peaks.peak_ground_force_n, g.peaks.peak_ground_force_n),
+            ("peak strut force", c.peaks.peak_strut_force_n, g.peaks.peak_strut_force_n),
+            ("max stroke", c.peaks.max_stroke_m, g.peaks.max_stroke_m),
+            ("peak upper acceleration", c.peaks.peak_upper_accel_g, g.peaks.peak_upper_accel_g),
         ] {
             assert!((a - b).abs() <= 2e-5 * a.abs(), "case {i}: {name} {a} (CPU) against {b} (GPU)");
             worst = worst.max((a - b).abs() / a.abs());

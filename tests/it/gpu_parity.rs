@@ -37,7 +37,7 @@ use touchdown::model::tire::{self, TireMemory};
 use touchdown::shipped;
 use touchdown::solver::events::{Direction, N_EVENTS, crossed, event_values, would_stick};
 use touchdown::solver::ode::{Dense, Dopri5Step, dopri5_step, error_norm_of, rk4_step, step_factor};
-use touchdown::solver::peaks::{N_METRICS, PeakTracker, parabola_vertex};
+use touchdown::solver::peaks::{N_METRICS, PeakTracker, metric, parabola_vertex};
 use touchdown::solver::turning::{MAX_TURNING_POINTS, TurningRecorder};
 
 /// Samples per function: one dispatch of 64 workgroups.
@@ -453,7 +453,7 @@ fn peak_rust(g: &GearParams, x: &[f64]) -> (Vec<f64>, Vec<f64>) {
     }
     // The airframe metrics are tracked only for a gear with the optional states (the shader's
     // `peaks_push`): compared only there.
-    let tracked = if touchdown::model::state::has_optional_states(g) { N_METRICS } else { 10 };
+    let tracked = if touchdown::model::state::has_optional_states(g) { N_METRICS } else { metric::FIRST_OPTIONAL };
     let keep = |j: usize, v: f64| if j < tracked { v } else { 0.0 };
     (
         (0..N_METRICS).map(|j| keep(j, p.best[j])).collect(),
@@ -1155,7 +1155,7 @@ fn peak_sequence() -> u32 {
             }
         }
     }
-    return select(10u, N_METRICS, has_optional_states());
+    return select(METRIC_FIRST_OPTIONAL, N_METRICS, has_optional_states());
 }
 ";
 

@@ -53,7 +53,7 @@ fn sink_exceedance(v: f64) -> f64 {
 fn peak_force(sink: f64) -> f64 {
     let g = shipped::gear("naca1154", &[]).unwrap().gear;
     let l = LandingConditions { sink_rate_mps: sink, lift_factor: 1.0, forward_speed_mps: 0.0 };
-    simulate(&g, &l, &SolverOptions::default()).peak_ground_force_n
+    simulate(&g, &l, &SolverOptions::default()).peaks.peak_ground_force_n
 }
 
 /// The sink rate whose peak ground force is `level` (bisection; the force grows with it).

@@ -117,20 +117,20 @@ fn perturbed(p: &Perturbation) -> GearFile {
 /// Every metric of the outcome that cases.parquet reports, by name, as computed (unmasked).
 fn raw_metrics(o: &Outcome) -> [(&'static str, f64); 17] {
     [
-        ("peak_ground_force_n", o.peak_ground_force_n),
-        ("time_peak_ground_force_s", o.time_peak_ground_force_s),
-        ("peak_strut_force_n", o.peak_strut_force_n),
-        ("time_peak_strut_force_s", o.time_peak_strut_force_s),
-        ("peak_upper_accel_g", o.peak_upper_accel_g),
-        ("time_peak_upper_accel_s", o.time_peak_upper_accel_s),
-        ("peak_lower_accel_g", o.peak_lower_accel_g),
-        ("time_peak_lower_accel_s", o.time_peak_lower_accel_s),
-        ("max_stroke_m", o.max_stroke_m),
-        ("time_max_stroke_s", o.time_max_stroke_s),
-        ("max_tire_deflection_m", o.max_tire_deflection_m),
-        ("max_stroke_rate_mps", o.max_stroke_rate_mps),
-        ("max_upper_displacement_m", o.max_upper_displacement_m),
-        ("peak_drag_force_n", o.peak_drag_force_n),
+        ("peak_ground_force_n", o.peaks.peak_ground_force_n),
+        ("time_peak_ground_force_s", o.peaks.time_peak_ground_force_s),
+        ("peak_strut_force_n", o.peaks.peak_strut_force_n),
+        ("time_peak_strut_force_s", o.peaks.time_peak_strut_force_s),
+        ("peak_upper_accel_g", o.peaks.peak_upper_accel_g),
+        ("time_peak_upper_accel_s", o.peaks.time_peak_upper_accel_s),
+        ("peak_lower_accel_g", o.peaks.peak_lower_accel_g),
+        ("time_peak_lower_accel_s", o.peaks.time_peak_lower_accel_s),
+        ("max_stroke_m", o.peaks.max_stroke_m),
+        ("time_max_stroke_s", o.peaks.time_max_stroke_s),
+        ("max_tire_deflection_m", o.peaks.max_tire_deflection_m),
+        ("max_stroke_rate_mps", o.peaks.max_stroke_rate_mps),
+        ("max_upper_displacement_m", o.peaks.max_upper_displacement_m),
+        ("peak_drag_force_n", o.peaks.peak_drag_force_n),
         ("strut_efficiency", o.strut_efficiency),
         ("energy_error", o.energy_error),
         ("end_time_s", o.end_time_s),
@@ -163,19 +163,19 @@ proptest! {
             prop_assert!(v.is_finite(), "{name} = {v} with status {}", o.status.as_str());
         }
         prop_assert!(o.metrics().iter().all(|(_, v)| v.is_none_or(f64::is_finite)));
-        for (name, t) in [("ground force", o.time_peak_ground_force_s), ("stroke", o.time_max_stroke_s)] {
+        for (name, t) in [("ground force", o.peaks.time_peak_ground_force_s), ("stroke", o.peaks.time_max_stroke_s)] {
             prop_assert!((0.0..=o.end_time_s).contains(&t), "time of peak {name} {t} outside [0, {}]", o.end_time_s);
         }
-        prop_assert!(o.peak_ground_force_n > 0.0 && o.max_tire_deflection_m > 0.0);
-        prop_assert!(o.max_stroke_m >= 0.0 && o.max_stroke_rate_mps >= 0.0);
+        prop_assert!(o.peaks.peak_ground_force_n > 0.0 && o.peaks.max_tire_deflection_m > 0.0);
+        prop_assert!(o.peaks.max_stroke_m >= 0.0 && o.peaks.max_stroke_rate_mps >= 0.0);
         match o.status {
-            Status::BottomedOut => prop_assert!(o.max_stroke_m >= max_stroke * (1.0 - 1e-9),
-                "bottomed out at a stroke of {} m, below the maximum {max_stroke} m", o.max_stroke_m),
-            Status::NoBreakout => prop_assert!(o.breakout.is_none() && o.max_stroke_m == 0.0,
-                "no breakout but a stroke of {} m", o.max_stroke_m),
+            Status::BottomedOut => prop_assert!(o.peaks.max_stroke_m >= max_stroke * (1.0 - 1e-9),
+                "bottomed out at a stroke of {} m, below the maximum {max_stroke} m", o.peaks.max_stroke_m),
+            Status::NoBreakout => prop_assert!(o.breakout.is_none() && o.peaks.max_stroke_m == 0.0,
+                "no breakout but a stroke of {} m", o.peaks.max_stroke_m),
             _ => {
-                prop_assert!(o.breakout.is_some() && o.max_stroke_m > 0.0);
-                prop_assert!(o.max_stroke_m < max_stroke, "ok at {} m, the maximum stroke is {max_stroke} m", o.max_stroke_m);
+                prop_assert!(o.breakout.is_some() && o.peaks.max_stroke_m > 0.0);
+                prop_assert!(o.peaks.max_stroke_m < max_stroke, "ok at {} m, the maximum stroke is {max_stroke} m", o.peaks.max_stroke_m);
                 prop_assert!(o.energy_error.abs() < ENERGY_TOLERANCE, "energy error {}", o.energy_error);
             }
         }
@@ -272,6 +272,6 @@ fn a_stroke_grazing_the_end_stop_is_bottomed_out() {
     };
     let file = perturbed(&p);
     let o = simulate(&file.gear, &l, &SolverOptions::default());
-    assert!(o.max_stroke_m >= file.gear.strut.max_stroke_m, "stroke {} m", o.max_stroke_m);
+    assert!(o.peaks.max_stroke_m >= file.gear.strut.max_stroke_m, "stroke {} m", o.peaks.max_stroke_m);
     assert_eq!(o.status, Status::BottomedOut);
 }

@@ -52,10 +52,10 @@ fn static_friction_sticks_the_strut_at_a_stroke() {
     let o = simulate(&g, &landing(2.0, 0.7), &with_history());
     let stuck = o.history.iter().find(|r| r.locked == 1.0 && r.stroke_m > 0.05).expect("sticking");
     assert!(
-        (stuck.stroke_m - o.max_stroke_m).abs() < 1e-6 * o.max_stroke_m,
+        (stuck.stroke_m - o.peaks.max_stroke_m).abs() < 1e-6 * o.peaks.max_stroke_m,
         "stuck at {} of {}",
         stuck.stroke_m,
-        o.max_stroke_m
+        o.peaks.max_stroke_m
     );
     assert_eq!(o.status, Status::Ok);
 }
@@ -84,7 +84,7 @@ fn step_budget_is_a_status() {
 fn rigid_gear_is_no_breakout() {
     let o = simulate(&naca(&[("strut.air_pressure", "1e9 Pa")]), &landing(2.7, 1.0), &SolverOptions::default());
     assert_eq!(o.status, Status::NoBreakout);
-    assert!(o.max_stroke_m == 0.0 && o.peak_ground_force_n > 0.0);
+    assert!(o.peaks.max_stroke_m == 0.0 && o.peaks.peak_ground_force_n > 0.0);
 }
 
 /// NACA 1154 V10: classical RK4 at dt = 5 us closes the energy balance to 1e-6 and matches the
@@ -102,10 +102,10 @@ fn fixed_step_rk4_matches_the_adaptive_reference() {
         simulate(&g, &l, &SolverOptions { method: Method::Dopri5 { rtol: 1e-10 }, ..SolverOptions::default() });
     assert!(rk4.energy_error.abs() < 1e-6, "energy {}", rk4.energy_error);
     for (a, b) in [
-        (rk4.peak_upper_accel_g, reference.peak_upper_accel_g),
-        (rk4.peak_lower_accel_g, reference.peak_lower_accel_g),
-        (rk4.max_stroke_m, reference.max_stroke_m),
-        (rk4.peak_ground_force_n, reference.peak_ground_force_n),
+        (rk4.peaks.peak_upper_accel_g, reference.peaks.peak_upper_accel_g),
+        (rk4.peaks.peak_lower_accel_g, reference.peaks.peak_lower_accel_g),
+        (rk4.peaks.max_stroke_m, reference.peaks.max_stroke_m),
+        (rk4.peaks.peak_ground_force_n, reference.peaks.peak_ground_force_n),
     ] {
         assert!((a / b - 1.0).abs() < 1e-3, "rk4 {a} vs {b}");
     }
@@ -141,8 +141,8 @@ fn sweep_gives_finite_physical_results() {
                 for (k, v) in o.metrics() {
                     assert!(v.is_none_or(f64::is_finite), "{what}: {k} = {v:?}");
                 }
-                assert!(o.peak_ground_force_n >= 0.0 && o.max_stroke_m >= 0.0, "{what}");
-                assert!(o.max_stroke_m <= g.strut.max_stroke_m * 1.05, "{what}: stroke {}", o.max_stroke_m);
+                assert!(o.peaks.peak_ground_force_n >= 0.0 && o.peaks.max_stroke_m >= 0.0, "{what}");
+                assert!(o.peaks.max_stroke_m <= g.strut.max_stroke_m * 1.05, "{what}: stroke {}", o.peaks.max_stroke_m);
                 if sink > 0.0 {
                     assert!(o.energy_error.abs() < 1e-4, "{what}: energy {}", o.energy_error);
                 }
@@ -244,7 +244,7 @@ fn gears_without_the_airframe_parts_simulate_as_before_them() {
         let file = shipped::gear(name, sets).expect("shipped gear");
         assert!(file.gear.wing.is_none() && file.gear.fore_aft.is_none());
         let o = simulate(&file.gear, &file.landing.conditions_or(LandingConditions::default()), &tight);
-        let got = [o.peak_ground_force_n, o.peak_strut_force_n, o.max_stroke_m];
+        let got = [o.peaks.peak_ground_force_n, o.peaks.peak_strut_force_n, o.peaks.max_stroke_m];
         for (g, p) in got.iter().zip(pinned) {
             assert!((g / p - 1.0).abs() < 1e-8, "{name} {sets:?}: {got:?} against {pinned:?}");
         }
