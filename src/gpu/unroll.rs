@@ -82,20 +82,25 @@ fn block_len(s: &str) -> Option<usize> {
     None
 }
 
-/// Whether `word` occurs in `s` as a whole identifier.
-fn has_word(s: &str, word: &str) -> bool {
-    s.match_indices(word).any(|(i, _)| {
-        let ident = |c: char| c.is_ascii_alphanumeric() || c == '_';
+/// The text after each occurrence of `word` in `s` as a whole identifier.
+fn after_word<'a>(s: &'a str, word: &'a str) -> impl Iterator<Item = &'a str> {
+    let ident = |c: char| c.is_ascii_alphanumeric() || c == '_';
+    s.match_indices(word).filter_map(move |(i, _)| {
         let before = s[..i].chars().next_back().is_none_or(|c| !ident(c));
-        let after = s[i + word.len()..].chars().next().is_none_or(|c| !ident(c));
-        before && after
+        let after = &s[i + word.len()..];
+        (before && after.chars().next().is_none_or(|c| !ident(c))).then_some(after)
     })
 }
 
-/// Whether a loop body may be written out pass by pass.
+/// Whether a loop body may be written out pass by pass: it does not leave the loop, and its
+/// variable is never assigned (`X = `, `X op= `, `X++`, `X--`; a comparison `X == ` is a read).
 fn unrollable(body: &str, var: &str) -> bool {
-    let leaves = ["break", "continue", "return"].iter().any(|w| has_word(body, w));
-    let assigns = [" =", " +=", " -=", "++", "--"].iter().any(|op| body.contains(&format!("{var}{op}")));
+    let leaves = ["break", "continue", "return"].iter().any(|w| after_word(body, w).next().is_some());
+    let assigns = after_word(body, var).any(|rest| {
+        let rest = rest.trim_start();
+        let compound = ["+=", "-=", "*=", "/=", "%=", "&=", "|=", "^=", "<<=", ">>=", "++", "--"];
+        (rest.starts_with('=') && !rest.starts_with("==")) || compound.iter().any(|op| rest.starts_with(op))
+    });
     !leaves && !assigns
 }
 
@@ -149,5 +154,19 @@ mod tests {
     fn loops_that_leave_or_run_to_a_runtime_bound_are_kept() {
         let src = "fn f() {\n    for (var i = 0u; i < n; i++) {\n        x += 1.0;\n    }\n    for (var i = 0u; i < 4u; i++) {\n        if x > 1.0 { break; }\n    }\n    for (var it = 0u; it < 60u && r < 0.0; it++) {\n        r = 1.0;\n    }\n}\n";
         assert_eq!(unroll_fixed_loops(src), src);
+    }
+
+    /// A body that compares the variable (the shader's `if m == j` selections) reads it; one
+    /// that assigns it in any form is kept as a loop.
+    #[test]
+    fn a_comparison_of_the_variable_is_no_assignment() {
+        let src = "fn f() {\n    for (var m = 0u; m < 2u; m++) {\n        if m == j { x = a[m]; }\n    }\n}\n";
+        let out = unroll_fixed_loops(src);
+        assert!(!out.contains("for (var"), "{out}");
+        assert_eq!(out.matches("if m == j { x = a[m]; }").count(), 2, "{out}");
+        for assign in ["m = 1u;", "m += 1u;", "m++;", "m <<= 1u;"] {
+            let src = format!("fn f() {{\n    for (var m = 0u; m < 2u; m++) {{\n        {assign}\n    }}\n}}\n");
+            assert_eq!(unroll_fixed_loops(&src), src, "{assign}");
+        }
     }
 }
