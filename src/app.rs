@@ -409,7 +409,12 @@ fn report_cmd(dir: &Path, out: Option<PathBuf>) -> Result<(), Error> {
     for r in &summary.reruns {
         println!(
             "{:<6} case {}: peak ground force {:.6e} N stored, {:.6e} N re-run (relative difference {:.1e}, tolerance {:.0e})",
-            r.role, r.row.case_id, r.stored_peak_n, r.outcome.peaks.peak_ground_force_n, r.relative_difference, r.tolerance
+            r.role,
+            r.row.case_id,
+            r.stored_peak_n,
+            r.outcome.peaks.peak_ground_force_n,
+            r.relative_difference,
+            r.tolerance
         );
     }
     println!("report     {} ({} files)", out.join("report.html").display(), summary.files.len());

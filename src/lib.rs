@@ -9,6 +9,8 @@
 //! 23 formulas) for `compliance.json`; `report` turns a campaign's results into plots and an HTML
 //! summary.
 #![warn(missing_docs)]
+// `single` compiles `model` and `solver` a second time, in f32, on purpose.
+#![allow(clippy::duplicate_mod)]
 
 pub mod analytic;
 pub mod app;
@@ -31,3 +33,10 @@ pub mod solver;
 pub mod statistics;
 pub mod units;
 pub mod validate;
+
+/// The float type of the reference model and solver (`model`, `solver`).
+pub type Real = f64;
+use std::f64::consts as real_consts;
+
+#[cfg(not(test))]
+pub mod single;

@@ -1,40 +1,42 @@
 //! The equations of motion: every force on the two masses and their accelerations, for a
 //! telescoping or a locked strut. NACA Report 1154 eqs. (4)-(17), Wahi eqs. (1)-(10).
 
+use super::Real;
+
+use super::G;
 use super::ground;
 use super::params::{GearParams, LandingConditions, WingMode};
 use super::state::{Discrete, Phase, ix, opt, set_opt};
 use super::{strut, tire};
-use crate::units::G;
 
 /// Case constants derived once from the gear and the landing conditions.
 #[derive(Clone, Copy, Debug)]
 pub struct CaseConstants {
     /// Mass on top of the strut, kg: the upper mass, or with a wing mode its wing mass.
-    pub m1: f64,
+    pub m1: Real,
     /// Lower mass, kg.
-    pub m2: f64,
+    pub m2: Real,
     /// Lift on `m1`, N: K_L x the weight of `m1` and `m2` (the whole weight without a wing mode).
-    pub lift_n: f64,
+    pub lift_n: Real,
     /// Fuselage mass, kg: the upper mass less the wing mass (0 without a wing mode).
-    pub m_f: f64,
+    pub m_f: Real,
     /// Lift on the fuselage, K_L m_f g, N. Lift in proportion to weight leaves the wing
     /// undeflected in the flight before contact (an engine choice: the TN's lift split is lost).
-    pub lift_f_n: f64,
+    pub lift_f_n: Real,
     /// cos(phi).
-    pub cos_phi: f64,
+    pub cos_phi: Real,
     /// sin(phi).
-    pub sin_phi: f64,
+    pub sin_phi: Real,
     /// 1 / m2, and 1 / (m1 + m2 sin^2 phi), the free strut's upper-mass inertia without bearing
     /// friction: the accelerations end every evaluation's chain of dependent operations, where a
     /// division takes three times a multiplication.
-    pub inv_m2: f64,
+    pub inv_m2: Real,
     /// See `inv_m2`.
-    pub inv_free_mass: f64,
+    pub inv_free_mass: Real,
     /// Forward speed, m/s.
-    pub forward_speed_mps: f64,
+    pub forward_speed_mps: Real,
     /// Raw ground elevation under the tire at touchdown, m (`ground::datum_m`).
-    pub ground_datum_m: f64,
+    pub ground_datum_m: Real,
 }
 
 impl CaseConstants {
@@ -66,59 +68,59 @@ impl CaseConstants {
 #[derive(Clone, Copy, Debug, Default, PartialEq)]
 pub struct Forces {
     /// Stroke, m.
-    pub stroke_m: f64,
+    pub stroke_m: Real,
     /// Stroke rate, m/s (positive in compression).
-    pub stroke_rate_mps: f64,
+    pub stroke_rate_mps: Real,
     /// Vertical ground force on the tire, N.
-    pub ground_force_n: f64,
+    pub ground_force_n: Real,
     /// Tire deflection, m: z2 + h at the most deflected footprint spring.
-    pub tire_deflection_m: f64,
+    pub tire_deflection_m: Real,
     /// Rate of `tire_deflection_m`, m/s.
-    pub tire_deflection_rate_mps: f64,
+    pub tire_deflection_rate_mps: Real,
     /// Drag (horizontal ground force, rearward), N.
-    pub drag_force_n: f64,
+    pub drag_force_n: Real,
     /// Hydraulic force, N.
-    pub hydraulic_force_n: f64,
+    pub hydraulic_force_n: Real,
     /// Pneumatic force, N.
-    pub air_force_n: f64,
+    pub air_force_n: Real,
     /// Friction (bearings, fit and seal) plus end stop; when locked, whatever the lock carries
     /// beyond the air force, N.
-    pub friction_force_n: f64,
+    pub friction_force_n: Real,
     /// Total axial strut force, N.
-    pub strut_force_n: f64,
+    pub strut_force_n: Real,
     /// Force normal to the strut axis at the axle, F_N, N.
-    pub normal_force_n: f64,
+    pub normal_force_n: Real,
     /// Acceleration of the mass on the strut, m/s^2 (positive down).
-    pub a1_mps2: f64,
+    pub a1_mps2: Real,
     /// Acceleration of the lower mass, m/s^2 (positive down).
-    pub a2_mps2: f64,
+    pub a2_mps2: Real,
     /// Angular acceleration of the wheel, rad/s^2.
-    pub omega_dot: f64,
+    pub omega_dot: Real,
     /// Horizontal (aft) load the gear carries from the axle to the strut, N: the drag load
     /// without fore-aft compliance, the spring and damper force with it.
-    pub fore_aft_force_n: f64,
+    pub fore_aft_force_n: Real,
     /// Forward load of the gear after spin-up, -`fore_aft_force_n` (0 before spin-up or without
     /// compliance), N.
-    pub spring_back_force_n: f64,
+    pub spring_back_force_n: Real,
     /// Fore-aft acceleration of the axle, m/s^2 (aft positive).
-    pub ax_mps2: f64,
+    pub ax_mps2: Real,
     /// Wing bending force F_B (spring and damper), N, pushing the fuselage up and the wing mass
     /// down; 0 without a wing mode.
-    pub bending_force_n: f64,
+    pub bending_force_n: Real,
     /// Wing force, N: the bending force, or for a rigid airframe the upward force the strut
     /// top takes beyond weight less lift, -m1 z1'' (TN D-8080's algebraic sum at the wing-gear
     /// interface, NASA TN D-8080).
-    pub wing_force_n: f64,
+    pub wing_force_n: Real,
     /// Fuselage acceleration, m/s^2 (positive down; 0 without a wing mode).
-    pub af_mps2: f64,
+    pub af_mps2: Real,
     /// Power dissipated by the wing damper, W.
-    pub wing_damper_power_w: f64,
+    pub wing_damper_power_w: Real,
     /// Power dissipated by the fore-aft damper, W.
-    pub fore_aft_damper_power_w: f64,
+    pub fore_aft_damper_power_w: Real,
 }
 
 /// Tire drag while the wheel skids: F_H = mu F_V until spin-up. NACA Report 1154 [RECON-MED].
-pub fn drag_force_n(gear: &GearParams, c: &CaseConstants, d: &Discrete, ground_force_n: f64) -> f64 {
+pub fn drag_force_n(gear: &GearParams, c: &CaseConstants, d: &Discrete, ground_force_n: Real) -> Real {
     if d.spun_up || c.forward_speed_mps <= 0.0 { 0.0 } else { gear.tire.skid_friction * ground_force_n }
 }
 
@@ -133,11 +135,11 @@ pub fn ground_contact(
     gear: &GearParams,
     c: &CaseConstants,
     d: &Discrete,
-    t_s: f64,
-    z2: f64,
-    v2: f64,
+    t_s: Real,
+    z2: Real,
+    v2: Real,
     with_force: bool,
-) -> (f64, f64, f64) {
+) -> (Real, Real, Real) {
     let g = &gear.ground;
     let v = c.forward_speed_mps;
     // Between bumps without waves the ground is level (at the datum) under every spring.
@@ -173,7 +175,7 @@ pub fn ground_contact(
 /// Locked strut: the common acceleration and the axial force the lock must carry, with the
 /// wing's bending force `bending_n` on the strut top. Wahi eq. (4) and its check A4:
 /// z1'' = z2'' = g - (L + F_V - F_B)/(m1 + m2); F_req from the upper mass.
-pub fn locked_strut_force_n(c: &CaseConstants, ground_force_n: f64, b_n: f64, bending_n: f64) -> (f64, f64, f64) {
+pub fn locked_strut_force_n(c: &CaseConstants, ground_force_n: Real, b_n: Real, bending_n: Real) -> (Real, Real, Real) {
     let a = G - (c.lift_n + ground_force_n - bending_n) / (c.m1 + c.m2);
     let f_normal = b_n + c.m2 * c.sin_phi * a;
     let f_req = (c.m1 * G - c.lift_n - c.m1 * a - f_normal * c.sin_phi + bending_n) / c.cos_phi;
@@ -183,13 +185,13 @@ pub fn locked_strut_force_n(c: &CaseConstants, ground_force_n: f64, b_n: f64, be
 /// Fit friction of the bearings, N: mu_1 N_fit,1 + mu_2 N_fit,2 with the coefficients given
 /// (kinetic when sliding, static when locked). The bearings' binding normal forces come from
 /// F_N (`strut::bearing_friction_factor`); the fit adds its own normal force to each.
-pub fn fit_friction_n(gear: &GearParams, mu1: f64, mu2: f64) -> f64 {
+pub fn fit_friction_n(gear: &GearParams, mu1: Real, mu2: Real) -> Real {
     mu1 * gear.strut.upper_bearing_fit_force_n + mu2 * gear.strut.lower_bearing_fit_force_n
 }
 
 /// Static friction band of a locked strut at stroke `s_m`: what friction can hold, N.
 /// NACA Report 1154 eq. (11a) with the static coefficients, plus the fit and seal friction.
-pub fn static_friction_n(gear: &GearParams, s_m: f64, f_normal_n: f64) -> f64 {
+pub fn static_friction_n(gear: &GearParams, s_m: Real, f_normal_n: Real) -> Real {
     let p = &gear.strut;
     let (mu1, mu2) = (p.upper_bearing_static_friction, p.lower_bearing_static_friction);
     let k = strut::bearing_friction_factor(p, s_m, mu1, mu2);
@@ -198,7 +200,7 @@ pub fn static_friction_n(gear: &GearParams, s_m: f64, f_normal_n: f64) -> f64 {
 
 /// Wing bending force F_B = K_B Z_B + C_B dZ_B/dt, Z_B = z_f - z1 (NASA TN D-8080: F_B = K_B Z_Be,
 /// with a damper), N: down on the wing mass, up on the fuselage.
-pub fn bending_force_n<const N: usize>(w: &WingMode, y: &[f64; N]) -> f64 {
+pub fn bending_force_n<const N: usize>(w: &WingMode, y: &[Real; N]) -> Real {
     w.stiffness_n_per_m * (opt(y, ix::ZF) - y[ix::Z1]) + w.damping_n_s_per_m * (opt(y, ix::VF) - y[ix::V1])
 }
 
@@ -211,9 +213,9 @@ pub fn fore_aft_loads<const N: usize>(
     gear: &GearParams,
     c: &CaseConstants,
     d: &Discrete,
-    y: &[f64; N],
-    fv: f64,
-) -> [f64; 4] {
+    y: &[Real; N],
+    fv: Real,
+) -> [Real; 4] {
     let t = &gear.tire;
     let fh = drag_force_n(gear, c, d, fv);
     let Some(fa) = gear.fore_aft else {
@@ -237,7 +239,13 @@ pub fn fore_aft_loads<const N: usize>(
 /// the upper-mass acceleration: the implicit system is solved exactly for each sign of F_N and
 /// the consistent branch is kept (NACA Report 1154 and Wahi solve the same implicit system).
 #[inline(always)]
-pub fn evaluate<const N: usize>(gear: &GearParams, c: &CaseConstants, d: &Discrete, t_s: f64, y: &[f64; N]) -> Forces {
+pub fn evaluate<const N: usize>(
+    gear: &GearParams,
+    c: &CaseConstants,
+    d: &Discrete,
+    t_s: Real,
+    y: &[Real; N],
+) -> Forces {
     let p = &gear.strut;
     let (m1, m2) = (c.m1, c.m2);
     let (z2, v1, v2) = (y[ix::Z2], y[ix::V1], y[ix::V2]);
@@ -324,7 +332,7 @@ pub fn evaluate<const N: usize>(gear: &GearParams, c: &CaseConstants, d: &Discre
 /// Time derivative of the state from the forces (the right-hand side of the ODE). The wing and
 /// fore-aft states stay 0 when their features are off (their forces and rates are 0); the air
 /// pressure holds while the strut is locked (its stroke rate is 0).
-pub fn derivative<const N: usize>(gear: &GearParams, c: &CaseConstants, y: &[f64; N], f: &Forces) -> [f64; N] {
+pub fn derivative<const N: usize>(gear: &GearParams, c: &CaseConstants, y: &[Real; N], f: &Forces) -> [Real; N] {
     let (v1, v2) = (y[ix::V1], y[ix::V2]);
     let mut dy = [0.0; N];
     dy[ix::Z1] = v1;

@@ -8,7 +8,10 @@
 //! contact (b = 0) has one. Elevations are measured from the datum under the tire at touchdown
 //! (the highest spring's elevation at t = 0), so every case starts at zero deflection.
 
-use std::f64::consts::PI;
+use super::Real;
+use super::reference::{FromReference, from_reference};
+
+use super::real_consts::PI;
 
 /// Most bumps (cables, runway bumps or dips) on one ground profile.
 pub const MAX_BUMPS: usize = 4;
@@ -40,31 +43,31 @@ pub enum ContourShape {
 pub struct Bump {
     /// Deck position of the contour's start, m (with a Bendix placement, relative to the first
     /// bump's start).
-    pub start_m: f64,
+    pub start_m: Real,
     /// Length of the contour along the deck, m (> 0).
-    pub length_m: f64,
+    pub length_m: Real,
     /// Height, m (negative: a dip; unused by a table).
-    pub height_m: f64,
+    pub height_m: Real,
 }
 
 /// One sinusoid of a runway: h = A sin(2 pi x / lambda + phase).
 #[derive(Clone, Copy, Debug, Default, PartialEq)]
 pub struct Wave {
     /// Amplitude A, m.
-    pub amplitude_m: f64,
+    pub amplitude_m: Real,
     /// Wavelength lambda, m; 0 = `frequency_hz` at the case's forward speed (lambda = V / f).
-    pub wavelength_m: f64,
+    pub wavelength_m: Real,
     /// Frequency seen by the tire at the forward speed, Hz (with `wavelength_m = 0`).
-    pub frequency_hz: f64,
+    pub frequency_hz: Real,
     /// Phase, rad.
-    pub phase_rad: f64,
+    pub phase_rad: Real,
 }
 
 /// The ground profile of a case. `FLAT` is the model without a profile, exactly.
 #[derive(Clone, Copy, Debug, PartialEq)]
 pub struct GroundParams {
     /// Deck position of the footprint's centre at touchdown, m.
-    pub touchdown_position_m: f64,
+    pub touchdown_position_m: Real,
     /// Shape of the bumps.
     pub shape: ContourShape,
     /// Number of bumps.
@@ -74,24 +77,24 @@ pub struct GroundParams {
     /// Points of the contour table (`ContourShape::Table`).
     pub contour_len: usize,
     /// Table distances from the bump's start, m, increasing from 0.
-    pub contour_distance_m: [f64; MAX_CONTOUR_POINTS],
+    pub contour_distance_m: [Real; MAX_CONTOUR_POINTS],
     /// Table heights, m, 0 at both ends.
-    pub contour_height_m: [f64; MAX_CONTOUR_POINTS],
+    pub contour_height_m: [Real; MAX_CONTOUR_POINTS],
     /// Bendix's placement (Bendix SN-64-1): the bumps are laid under the footprint when the
     /// stroke reaches this value, m, so that the first bump's start is then under the fore
     /// spring; `None` = at their deck positions from the start.
-    pub met_at_stroke_m: Option<f64>,
+    pub met_at_stroke_m: Option<Real>,
     /// Half length b of the footprint (spring spacing), m; 0 = a point contact.
-    pub footprint_half_length_m: f64,
+    pub footprint_half_length_m: Real,
     /// Share of the centre spring in the tire's force (the fore and aft springs share the rest
     /// equally), in (0, 1].
-    pub footprint_centre_share: f64,
+    pub footprint_centre_share: Real,
     /// Number of runway sinusoids.
     pub wave_len: usize,
     /// The sinusoids.
     pub waves: [Wave; MAX_WAVES],
     /// Distance rolled after touchdown at which the case ends (the end of the profile), m.
-    pub roll_distance_m: Option<f64>,
+    pub roll_distance_m: Option<Real>,
     /// The waves from this index on are a roughness PSD's, their phases drawn per case
     /// (`wave_len`: none).
     pub random_waves_from: usize,
@@ -118,7 +121,7 @@ impl GroundParams {
 
     /// Whether the tire meets no profile at forward speed `v_mps` (a tire that does not roll
     /// forward stays on the touchdown point).
-    pub fn is_flat(&self, v_mps: f64) -> bool {
+    pub fn is_flat(&self, v_mps: Real) -> bool {
         (self.bump_len == 0 && self.wave_len == 0) || v_mps <= 0.0
     }
 }
@@ -126,12 +129,12 @@ impl GroundParams {
 /// Length of the envelope contour of a cable of diameter `d_m` under a tire of radius `r_m`:
 /// the axle of a rigid wheel touches the cable while the distance between their axes is at most
 /// R + d/2, i.e. over |u| <= sqrt((R + r)^2 - (R - r)^2) = 2 sqrt(R r), so L = 4 sqrt(R d / 2).
-pub fn envelope_length_m(d_m: f64, r_m: f64) -> f64 {
+pub fn envelope_length_m(d_m: Real, r_m: Real) -> Real {
     4.0 * (r_m * 0.5 * d_m).sqrt()
 }
 
 /// Elevation and slope dh/dx of one bump at distance `u_m` from its start (0 outside it).
-pub fn contour_m(g: &GroundParams, b: &Bump, u_m: f64) -> (f64, f64) {
+pub fn contour_m(g: &GroundParams, b: &Bump, u_m: Real) -> (Real, Real) {
     if u_m <= 0.0 || u_m >= b.length_m {
         return (0.0, 0.0);
     }
@@ -162,13 +165,13 @@ pub fn contour_m(g: &GroundParams, b: &Bump, u_m: f64) -> (f64, f64) {
 }
 
 /// Wavelength of one sinusoid at forward speed `v_mps`, m.
-pub fn wavelength_m(w: &Wave, v_mps: f64) -> f64 {
+pub fn wavelength_m(w: &Wave, v_mps: Real) -> Real {
     if w.wavelength_m > 0.0 { w.wavelength_m } else { v_mps / w.frequency_hz }
 }
 
 /// Raw elevation (before the datum) and slope at deck position `x_m`, with the bumps shifted by
 /// `shift_m` when `placed` (absent otherwise).
-pub fn elevation_m(g: &GroundParams, v_mps: f64, placed: bool, shift_m: f64, x_m: f64) -> (f64, f64) {
+pub fn elevation_m(g: &GroundParams, v_mps: Real, placed: bool, shift_m: Real, x_m: Real) -> (Real, Real) {
     let (mut h, mut slope) = (0.0, 0.0);
     if placed {
         for b in &g.bumps[..g.bump_len] {
@@ -186,26 +189,26 @@ pub fn elevation_m(g: &GroundParams, v_mps: f64, placed: bool, shift_m: f64, x_m
 }
 
 /// Offsets of the footprint springs from its centre, m: fore, centre, aft.
-pub fn spring_offsets_m(g: &GroundParams) -> [f64; N_SPRINGS] {
+pub fn spring_offsets_m(g: &GroundParams) -> [Real; N_SPRINGS] {
     let b = g.footprint_half_length_m;
     [b, 0.0, -b]
 }
 
 /// Weights of the springs in the tire's force (they sum to 1).
-pub fn spring_weights(g: &GroundParams) -> [f64; N_SPRINGS] {
+pub fn spring_weights(g: &GroundParams) -> [Real; N_SPRINGS] {
     let side = 0.5 * (1.0 - g.footprint_centre_share);
     [side, g.footprint_centre_share, side]
 }
 
 /// The datum: the highest spring's raw elevation at touchdown (bumps in place from the start
 /// unless Bendix places them later).
-pub fn datum_m(g: &GroundParams, v_mps: f64) -> f64 {
+pub fn datum_m(g: &GroundParams, v_mps: Real) -> Real {
     if g.is_flat(v_mps) {
         return 0.0;
     }
     let placed = g.met_at_stroke_m.is_none();
     let o = spring_offsets_m(g);
-    let mut d = f64::NEG_INFINITY;
+    let mut d = Real::NEG_INFINITY;
     for oi in o {
         d = d.max(elevation_m(g, v_mps, placed, 0.0, g.touchdown_position_m + oi).0);
     }
@@ -216,13 +219,13 @@ pub fn datum_m(g: &GroundParams, v_mps: f64) -> f64 {
 /// end of a placed bump (or any point of a contour table, where its slope jumps), and the end of
 /// the roll: the earliest is returned (infinite if none). Steps end there, so that no step
 /// straddles (or skips) a bump, and no peak's parabola spans a kink.
-pub fn next_edge_s(g: &GroundParams, v_mps: f64, placed: bool, shift_m: f64, t_s: f64) -> f64 {
+pub fn next_edge_s(g: &GroundParams, v_mps: Real, placed: bool, shift_m: Real, t_s: Real) -> Real {
     if g.is_flat(v_mps) {
-        return f64::INFINITY;
+        return Real::INFINITY;
     }
     // Closer than this counts as the edge reached (the times come from positions, in f64).
     let after = t_s + 1e-12 * t_s.max(1.0);
-    let mut next = f64::INFINITY;
+    let mut next = Real::INFINITY;
     if let Some(d) = g.roll_distance_m {
         let te = d / v_mps;
         if te > after {
@@ -235,7 +238,7 @@ pub fn next_edge_s(g: &GroundParams, v_mps: f64, placed: bool, shift_m: f64, t_s
                 let n_edges = if g.shape == ContourShape::Table { g.contour_len } else { 2 };
                 for e in 0..n_edges {
                     let u =
-                        if g.shape == ContourShape::Table { g.contour_distance_m[e] } else { e as f64 * b.length_m };
+                        if g.shape == ContourShape::Table { g.contour_distance_m[e] } else { e as Real * b.length_m };
                     let te = (b.start_m + u + shift_m - oi - g.touchdown_position_m) / v_mps;
                     if te > after && te < next {
                         next = te;
@@ -249,7 +252,7 @@ pub fn next_edge_s(g: &GroundParams, v_mps: f64, placed: bool, shift_m: f64, t_s
 
 /// The time limit of a case: the solver's `max_time_s`, or longer, to reach the end of the
 /// profile's roll (a taxi run lasts seconds).
-pub fn time_limit_s(g: &GroundParams, v_mps: f64, max_time_s: f64) -> f64 {
+pub fn time_limit_s(g: &GroundParams, v_mps: Real, max_time_s: Real) -> Real {
     match g.roll_distance_m {
         Some(d) if !g.is_flat(v_mps) => max_time_s.max(d / v_mps),
         _ => max_time_s,
@@ -258,19 +261,19 @@ pub fn time_limit_s(g: &GroundParams, v_mps: f64, max_time_s: f64) -> f64 {
 
 /// The most tire contacts of a case: the solver's, or none on a profile with a roll distance,
 /// where the tire may leave a rough runway many times and the roll's end ends the case.
-pub fn impact_limit(g: &GroundParams, v_mps: f64, max_impacts: u32) -> u32 {
+pub fn impact_limit(g: &GroundParams, v_mps: Real, max_impacts: u32) -> u32 {
     if g.roll_distance_m.is_some() && !g.is_flat(v_mps) { u32::MAX } else { max_impacts }
 }
 
 /// Whether the ground stays level under the tire for the rest of the case: flat, or no waves,
 /// no spring on a bump, no edge ahead (`t_edge` infinite) and no bump still to be placed. A
 /// bounce's flight can then be taken as one exact step.
-pub fn level_from_now(g: &GroundParams, v_mps: f64, placed: bool, on_bump: bool, t_edge_s: f64) -> bool {
-    g.is_flat(v_mps) || (g.wave_len == 0 && placed && !on_bump && t_edge_s == f64::INFINITY)
+pub fn level_from_now(g: &GroundParams, v_mps: Real, placed: bool, on_bump: bool, t_edge_s: Real) -> bool {
+    g.is_flat(v_mps) || (g.wave_len == 0 && placed && !on_bump && t_edge_s == Real::INFINITY)
 }
 
 /// Whether some footprint spring is on a placed bump at time `t_s`.
-pub fn on_bump(g: &GroundParams, v_mps: f64, placed: bool, shift_m: f64, t_s: f64) -> bool {
+pub fn on_bump(g: &GroundParams, v_mps: Real, placed: bool, shift_m: Real, t_s: Real) -> bool {
     if g.is_flat(v_mps) || !placed {
         return false;
     }
@@ -287,7 +290,7 @@ pub fn on_bump(g: &GroundParams, v_mps: f64, placed: bool, shift_m: f64, t_s: f6
 
 /// Whether a placed bump still lies ahead of the aft spring at time `t_s`, or the roll has not
 /// reached its end: the ground has more to give, so the landing may not end on its rebound.
-pub fn ahead(g: &GroundParams, v_mps: f64, placed: bool, shift_m: f64, t_s: f64) -> bool {
+pub fn ahead(g: &GroundParams, v_mps: Real, placed: bool, shift_m: Real, t_s: Real) -> bool {
     if g.is_flat(v_mps) {
         return false;
     }
@@ -299,6 +302,25 @@ pub fn ahead(g: &GroundParams, v_mps: f64, placed: bool, shift_m: f64, t_s: f64)
         }
     }
     more
+}
+
+// The reference's ground in this model's float type (`reference`).
+from_reference!(crate::model::ground::Bump => Bump { start_m, length_m, height_m });
+from_reference!(crate::model::ground::Wave => Wave { amplitude_m, wavelength_m, frequency_hz, phase_rad });
+from_reference!(crate::model::ground::GroundParams => GroundParams {
+    touchdown_position_m, shape, bump_len, bumps, contour_len, contour_distance_m, contour_height_m, met_at_stroke_m,
+    footprint_half_length_m, footprint_centre_share, wave_len, waves, roll_distance_m, random_waves_from,
+});
+
+impl FromReference<crate::model::ground::ContourShape> for ContourShape {
+    fn from_reference(r: &crate::model::ground::ContourShape) -> Self {
+        use crate::model::ground::ContourShape as R;
+        match r {
+            R::Envelope => ContourShape::Envelope,
+            R::Cosine => ContourShape::Cosine,
+            R::Table => ContourShape::Table,
+        }
+    }
 }
 
 #[cfg(test)]

@@ -9,9 +9,17 @@ pub mod forces;
 pub mod ground;
 mod indices;
 pub mod params;
+pub mod reference;
 pub mod state;
 pub mod strut;
 pub mod tire;
 
+/// The model's float type: f64 here, f32 in the twin `single::model`.
+pub use super::Real;
+use super::real_consts;
 pub use case::CaseInput;
+
+/// Standard gravity in the model's float type (`units::G`).
+pub const G: Real = crate::units::G as Real;
+#[allow(unused_imports)]
 pub(crate) use indices::named_indices;

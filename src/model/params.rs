@@ -2,6 +2,9 @@
 //!
 //! All fields are SI. Fixed-capacity arrays (no `Vec`) keep the layout copyable into GPU buffers.
 
+use super::Real;
+use super::reference::{FromReference, from_reference};
+
 /// Most points in a metering-pin table (net orifice area versus stroke).
 pub const MAX_PIN_POINTS: usize = 16;
 /// Most segments of a tire loading curve, and of its unloading (hysteresis) curve.
@@ -13,9 +16,9 @@ pub const MAX_TIRE_TABLE: usize = 24;
 #[derive(Clone, Copy, Debug, PartialEq)]
 pub struct MassParams {
     /// Upper (sprung) mass carried by this gear, kg. Raising it raises loads and stroke.
-    pub upper_kg: f64,
+    pub upper_kg: Real,
     /// Lower (unsprung) mass: wheel, tire, axle, inner cylinder, kg.
-    pub lower_kg: f64,
+    pub lower_kg: Real,
 }
 
 /// Net orifice area: constant, or a metering-pin table against stroke (linear between points,
@@ -25,23 +28,23 @@ pub struct OrificeTable {
     /// Number of valid points (1 = constant area).
     pub len: usize,
     /// Stroke at each point, m, strictly increasing.
-    pub stroke_m: [f64; MAX_PIN_POINTS],
+    pub stroke_m: [Real; MAX_PIN_POINTS],
     /// Net orifice area at each point, m^2, positive.
-    pub area_m2: [f64; MAX_PIN_POINTS],
+    pub area_m2: [Real; MAX_PIN_POINTS],
     /// Diameter D_0 of the round hole (in the orifice plate) that the pin passes through, m; a
     /// constant orifice is a round hole of its area. 0 = not known (a pin given by its areas
     /// only). Gives the hydraulic diameter of the Reynolds-dependent C_d law.
-    pub diameter_m: f64,
+    pub diameter_m: Real,
 }
 
 impl OrificeTable {
     /// A constant net orifice area: a round hole of that area, without a pin.
-    pub fn constant(area_m2: f64) -> Self {
+    pub fn constant(area_m2: Real) -> Self {
         let mut t = OrificeTable {
             len: 1,
             stroke_m: [0.0; MAX_PIN_POINTS],
             area_m2: [0.0; MAX_PIN_POINTS],
-            diameter_m: (4.0 * area_m2 / std::f64::consts::PI).sqrt(),
+            diameter_m: (4.0 * area_m2 / super::real_consts::PI).sqrt(),
         };
         t.area_m2[0] = area_m2;
         t
@@ -54,22 +57,22 @@ impl OrificeTable {
 pub struct WahiDischarge {
     /// Orifice length L_1 (the land of the orifice plate along the flow), m. Raising it lengthens
     /// Z = 2 L_1 / D_h: more wall friction, and in extension more pressure recovery.
-    pub orifice_length_m: f64,
+    pub orifice_length_m: Real,
     /// K of eq. (24): velocity heads of kinetic-energy loss in compression. Wahi's curve
     /// K = f3(Re/Z) is not in the source, so it is a constant given by the user;
     /// at high Re the compression C_d1 tends to 1/sqrt(K).
-    pub compression_kinetic_heads: f64,
+    pub compression_kinetic_heads: Real,
 }
 
 /// One flow path of the snubber (annular chamber): a set of equal square-edged round holes.
 #[derive(Clone, Copy, Debug, PartialEq)]
 pub struct SnubberPath {
     /// Total flow area of the holes, A_or, m^2.
-    pub area_m2: f64,
+    pub area_m2: Real,
     /// Number of holes, n (enters Merritt's C_d2 through the hole diameter).
-    pub count: f64,
+    pub count: Real,
     /// Length of each hole along the flow, L, m.
-    pub length_m: f64,
+    pub length_m: Real,
 }
 
 /// The snubber: oil pushed through the annulus between the cylinders, through the upper-bearing
@@ -77,79 +80,79 @@ pub struct SnubberPath {
 #[derive(Clone, Copy, Debug, PartialEq)]
 pub struct Snubber {
     /// Area of the annular chamber, A_2 - A_1, m^2 (an explicit input).
-    pub annulus_area_m2: f64,
+    pub annulus_area_m2: Real,
     /// The path in compression (check valve open: the upper-bearing holes).
     pub compression: SnubberPath,
     /// The path in extension (check valve closed: the snubber orifices).
     pub extension: SnubberPath,
     /// A constant C_d2 in both directions; `None` = Merritt's law, Wahi eq. (32).
-    pub discharge_coefficient: Option<f64>,
+    pub discharge_coefficient: Option<Real>,
 }
 
 /// The oleo-pneumatic shock strut (NACA Report 1154, Wahi).
 #[derive(Clone, Copy, Debug, PartialEq, Default)]
 pub struct StrutParams {
     /// Hydraulic area A_h, m^2: oil displaced through the orifice per unit stroke.
-    pub hydraulic_area_m2: f64,
+    pub hydraulic_area_m2: Real,
     /// Pneumatic area A_a, m^2: air compressed per unit stroke.
-    pub pneumatic_area_m2: f64,
+    pub pneumatic_area_m2: Real,
     /// Net orifice area in compression (constant or metering pin).
     pub orifice: OrificeTable,
     /// Net orifice area in extension (rebound orifice / snubber), m^2; `None` = the compression
     /// orifice.
-    pub extension_orifice_area_m2: Option<f64>,
+    pub extension_orifice_area_m2: Option<Real>,
     /// Discharge coefficient in compression, C_d. Lowering it raises the hydraulic force.
     /// Unused (0) with the Wahi law.
-    pub discharge_coefficient: f64,
+    pub discharge_coefficient: Real,
     /// Discharge coefficient in extension (defaults to the compression value). Unused (0) with
     /// the Wahi law.
-    pub extension_discharge_coefficient: f64,
+    pub extension_discharge_coefficient: Real,
     /// Wahi's Reynolds-dependent C_d1 of the metering orifice; `None` = the constant
     /// `discharge_coefficient` and `extension_discharge_coefficient`.
     pub wahi_discharge: Option<WahiDischarge>,
     /// Oil mass density, kg/m^3.
-    pub oil_density_kg_m3: f64,
+    pub oil_density_kg_m3: Real,
     /// Oil dynamic viscosity mu, Pa s; 0 = not given (only the Wahi and Merritt laws use it).
     /// Raising it lowers the Reynolds numbers and so the discharge coefficients.
-    pub oil_viscosity_pa_s: f64,
+    pub oil_viscosity_pa_s: Real,
     /// The snubber's hydraulic force F_h2; `None` = no snubber.
     pub snubber: Option<Snubber>,
     /// Air volume with the strut fully extended, m^3.
-    pub air_volume_m3: f64,
+    pub air_volume_m3: Real,
     /// Absolute air pressure with the strut fully extended, Pa (converted from gauge on input).
-    pub air_pressure_abs_pa: f64,
+    pub air_pressure_abs_pa: Real,
     /// Ambient pressure acting on the outside of the pneumatic area, Pa.
-    pub atmospheric_pressure_pa: f64,
+    pub atmospheric_pressure_pa: Real,
     /// Polytropic exponent n (1.0 isothermal .. 1.4 adiabatic; 0 = constant pressure).
-    pub polytropic_exponent: f64,
+    pub polytropic_exponent: Real,
     /// Maximum stroke, m: beyond it the stiff end stop acts and the case is `bottomed_out`.
-    pub max_stroke_m: f64,
+    pub max_stroke_m: Real,
     /// End-stop stiffness, N/m.
-    pub end_stop_stiffness_n_per_m: f64,
+    pub end_stop_stiffness_n_per_m: Real,
     /// End-stop damping, N s/m (acts only while the stop is compressed).
-    pub end_stop_damping_n_s_per_m: f64,
+    pub end_stop_damping_n_s_per_m: Real,
     /// Inclination of the strut axis from the vertical, rad.
-    pub inclination_rad: f64,
+    pub inclination_rad: Real,
     /// l1: axial distance between the upper and lower bearings at full extension, m.
-    pub bearing_spacing_m: f64,
+    pub bearing_spacing_m: Real,
     /// l2: axial distance from the axle to the lower bearing at full extension, m.
-    pub axle_to_lower_bearing_m: f64,
+    pub axle_to_lower_bearing_m: Real,
     /// Kinetic friction coefficient of the upper bearing, mu_1.
-    pub upper_bearing_friction: f64,
+    pub upper_bearing_friction: Real,
     /// Kinetic friction coefficient of the lower bearing, mu_2.
-    pub lower_bearing_friction: f64,
+    pub lower_bearing_friction: Real,
     /// Static friction coefficient of the upper bearing (breakout and sticking).
-    pub upper_bearing_static_friction: f64,
+    pub upper_bearing_static_friction: Real,
     /// Static friction coefficient of the lower bearing.
-    pub lower_bearing_static_friction: f64,
+    pub lower_bearing_static_friction: Real,
     /// Seal (packing) friction, N: a constant Coulomb force opposing the stroke rate.
-    pub seal_friction_n: f64,
+    pub seal_friction_n: Real,
     /// Fit normal force of the upper bearing, N: the normal force its fit (interference or
     /// preload) presses on the cylinder with no side load, adding mu_1 times it to the friction
     /// (TN D-8080's "fit friction"; its law is not legible, this is the engine's).
-    pub upper_bearing_fit_force_n: f64,
+    pub upper_bearing_fit_force_n: Real,
     /// Fit normal force of the lower bearing, N (adds mu_2 times it).
-    pub lower_bearing_fit_force_n: f64,
+    pub lower_bearing_fit_force_n: Real,
 }
 
 /// One segment of a tire curve: `F = k (z - z0)^r` for `z > z0`, else 0.
@@ -159,19 +162,19 @@ pub struct StrutParams {
 #[derive(Clone, Copy, Debug, PartialEq, Default)]
 pub struct TireSegment {
     /// Coefficient k, N/m^r.
-    pub k: f64,
+    pub k: Real,
     /// Deflection at which the segment's force is zero, m.
-    pub z0_m: f64,
+    pub z0_m: Real,
     /// Exponent r.
-    pub r: f64,
+    pub r: Real,
     /// ln k, set by `new`: a hysteretic tire whose segments all start at zero deflection compares
     /// its terms by their logarithms (`model::tire::tire_force_n`).
-    pub ln_k: f64,
+    pub ln_k: Real,
 }
 
 impl TireSegment {
     /// The segment `k (z - z0)^r`.
-    pub fn new(k: f64, z0_m: f64, r: f64) -> Self {
+    pub fn new(k: Real, z0_m: Real, r: Real) -> Self {
         TireSegment { k, z0_m, r, ln_k: k.ln() }
     }
 }
@@ -188,7 +191,7 @@ pub enum TireLaw {
         /// Loading segments in order of deflection.
         loading: [TireSegment; MAX_TIRE_SEGMENTS],
         /// Deflection where each loading segment starts (`breaks_m[0] = 0`), m.
-        breaks_m: [f64; MAX_TIRE_SEGMENTS],
+        breaks_m: [Real; MAX_TIRE_SEGMENTS],
         /// Unloading rule; `None` = unload along the loading curve (no hysteresis).
         hysteresis: Option<TireHysteresis>,
     },
@@ -197,9 +200,9 @@ pub enum TireLaw {
         /// Number of points.
         len: usize,
         /// Deflection at each point, m, strictly increasing, first 0.
-        deflection_m: [f64; MAX_TIRE_TABLE],
+        deflection_m: [Real; MAX_TIRE_TABLE],
         /// Force at each point, N, non-decreasing, first 0.
-        force_n: [f64; MAX_TIRE_TABLE],
+        force_n: [Real; MAX_TIRE_TABLE],
     },
 }
 
@@ -221,7 +224,7 @@ impl Default for TireLaw {
 #[derive(Clone, Copy, Debug, PartialEq)]
 pub struct TireHysteresis {
     /// Exponent of the steep first unloading regime through (x_max, F_max) (regime 3: 9.70).
-    pub first_unloading_exponent: f64,
+    pub first_unloading_exponent: Real,
     /// Number of further unloading segments.
     pub len: usize,
     /// Unloading segments (regimes 4 and 5), taken as the largest of them.
@@ -234,14 +237,14 @@ pub struct TireParams {
     /// Vertical force-deflection law.
     pub law: TireLaw,
     /// Overall diameter, m.
-    pub diameter_m: f64,
+    pub diameter_m: Real,
     /// Rolling radius, m: moment arm of the drag load about the axle and the radius at which the
     /// wheel's peripheral speed is reckoned.
-    pub rolling_radius_m: f64,
+    pub rolling_radius_m: Real,
     /// Polar moment of inertia of the wheel assembly about the axle, kg m^2.
-    pub wheel_inertia_kg_m2: f64,
+    pub wheel_inertia_kg_m2: Real,
     /// Tire-runway friction coefficient while the tire skids (spin-up), mu.
-    pub skid_friction: f64,
+    pub skid_friction: Real,
 }
 
 /// First wing-bending mode (NASA TN D-8080): part of the upper mass is a wing mass at
@@ -252,11 +255,11 @@ pub struct TireParams {
 pub struct WingMode {
     /// Wing mass at the wing-gear interface, kg: part of `MassParams::upper_kg`, the rest being
     /// the fuselage. Raising it lowers the mode's frequency and makes the strut top heavier.
-    pub mass_kg: f64,
+    pub mass_kg: Real,
     /// Bending spring constant K_B, N/m.
-    pub stiffness_n_per_m: f64,
+    pub stiffness_n_per_m: Real,
     /// Bending damper C_B, N s/m.
-    pub damping_n_s_per_m: f64,
+    pub damping_n_s_per_m: Real,
 }
 
 /// Fore-aft compliance of the gear at the axle: the lower mass deflects aft under the drag load
@@ -264,9 +267,9 @@ pub struct WingMode {
 #[derive(Clone, Copy, Debug, PartialEq)]
 pub struct ForeAft {
     /// Fore-aft stiffness of the gear at the axle, N/m.
-    pub stiffness_n_per_m: f64,
+    pub stiffness_n_per_m: Real,
     /// Fore-aft damping, N s/m.
-    pub damping_n_s_per_m: f64,
+    pub damping_n_s_per_m: Real,
 }
 
 /// A complete gear.
@@ -290,15 +293,56 @@ pub struct GearParams {
 #[derive(Clone, Copy, Debug, PartialEq)]
 pub struct LandingConditions {
     /// Vertical velocity at first tire contact, m/s (positive down).
-    pub sink_rate_mps: f64,
+    pub sink_rate_mps: Real,
     /// Wing lift / total weight, constant during the impact (K_L).
-    pub lift_factor: f64,
+    pub lift_factor: Real,
     /// Forward (horizontal) speed, m/s; 0 = non-rotating wheel, no spin-up drag.
-    pub forward_speed_mps: f64,
+    pub forward_speed_mps: Real,
 }
 
 impl Default for LandingConditions {
     fn default() -> Self {
         LandingConditions { sink_rate_mps: 3.0, lift_factor: 1.0, forward_speed_mps: 0.0 }
+    }
+}
+
+// The reference's parameters in this model's float type (`reference`).
+from_reference!(crate::model::params::MassParams => MassParams { upper_kg, lower_kg });
+from_reference!(crate::model::params::OrificeTable => OrificeTable { len, stroke_m, area_m2, diameter_m });
+from_reference!(crate::model::params::WahiDischarge => WahiDischarge { orifice_length_m, compression_kinetic_heads });
+from_reference!(crate::model::params::SnubberPath => SnubberPath { area_m2, count, length_m });
+from_reference!(crate::model::params::Snubber => Snubber { annulus_area_m2, compression, extension, discharge_coefficient });
+from_reference!(crate::model::params::StrutParams => StrutParams {
+    hydraulic_area_m2, pneumatic_area_m2, orifice, extension_orifice_area_m2, discharge_coefficient,
+    extension_discharge_coefficient, wahi_discharge, oil_density_kg_m3, oil_viscosity_pa_s, snubber, air_volume_m3,
+    air_pressure_abs_pa, atmospheric_pressure_pa, polytropic_exponent, max_stroke_m, end_stop_stiffness_n_per_m,
+    end_stop_damping_n_s_per_m, inclination_rad, bearing_spacing_m, axle_to_lower_bearing_m, upper_bearing_friction,
+    lower_bearing_friction, upper_bearing_static_friction, lower_bearing_static_friction, seal_friction_n,
+    upper_bearing_fit_force_n, lower_bearing_fit_force_n,
+});
+from_reference!(crate::model::params::TireSegment => TireSegment { k, z0_m, r, ln_k });
+from_reference!(crate::model::params::TireHysteresis => TireHysteresis { first_unloading_exponent, len, unloading });
+from_reference!(crate::model::params::TireParams => TireParams { law, diameter_m, rolling_radius_m, wheel_inertia_kg_m2, skid_friction });
+from_reference!(crate::model::params::WingMode => WingMode { mass_kg, stiffness_n_per_m, damping_n_s_per_m });
+from_reference!(crate::model::params::ForeAft => ForeAft { stiffness_n_per_m, damping_n_s_per_m });
+from_reference!(crate::model::params::GearParams => GearParams { mass, strut, tire, wing, fore_aft, ground });
+from_reference!(crate::model::params::LandingConditions => LandingConditions { sink_rate_mps, lift_factor, forward_speed_mps });
+
+impl FromReference<crate::model::params::TireLaw> for TireLaw {
+    fn from_reference(r: &crate::model::params::TireLaw) -> Self {
+        use crate::model::params::TireLaw as R;
+        match r {
+            R::Segments { len, loading, breaks_m, hysteresis } => TireLaw::Segments {
+                len: *len,
+                loading: FromReference::from_reference(loading),
+                breaks_m: FromReference::from_reference(breaks_m),
+                hysteresis: FromReference::from_reference(hysteresis),
+            },
+            R::Table { len, deflection_m, force_n } => TireLaw::Table {
+                len: *len,
+                deflection_m: FromReference::from_reference(deflection_m),
+                force_n: FromReference::from_reference(force_n),
+            },
+        }
     }
 }

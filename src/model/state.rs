@@ -1,5 +1,7 @@
 //! What is integrated (the continuous state) and what switches (the discrete state).
 
+use super::Real;
+
 /// Number of continuous state variables, with the optional ones. A gear without them is
 /// integrated with the first `N_CORE_STATE` only (`solver::landing::simulate`).
 pub const N_STATE: usize = 16;
@@ -52,12 +54,12 @@ pub mod ix {
 /// An optional state variable (index `N_CORE_STATE` or more): 0 in a state that holds only the
 /// core variables, as a gear without a wing mode or fore-aft compliance is integrated (mirrors
 /// the shader's `opt_state`).
-pub fn opt<const N: usize>(y: &[f64; N], i: usize) -> f64 {
+pub fn opt<const N: usize>(y: &[Real; N], i: usize) -> Real {
     y.get(i).copied().unwrap_or(0.0)
 }
 
 /// Set an optional state variable; a state of the core variables only has none, and drops it.
-pub fn set_opt<const N: usize>(y: &mut [f64; N], i: usize, v: f64) {
+pub fn set_opt<const N: usize>(y: &mut [Real; N], i: usize, v: Real) {
     if let Some(x) = y.get_mut(i) {
         *x = v;
     }
@@ -84,12 +86,12 @@ pub enum Phase {
     /// Rigid (1 DOF): before breakout, after top-out, or stuck by static friction, at a stroke.
     Locked {
         /// The stroke at which the strut is held, m.
-        stroke_m: f64,
+        stroke_m: Real,
     },
     /// Telescoping (2 DOF), sliding in the direction `slip_dir` (+1 compression, -1 extension).
     Free {
         /// Direction of relative motion that friction opposes.
-        slip_dir: f64,
+        slip_dir: Real,
     },
 }
 
@@ -105,7 +107,7 @@ pub struct Discrete {
     /// The ground's bumps are in place (from the start, or since Bendix's placement event).
     pub bumps_placed: bool,
     /// Shift of the bumps from their given positions along the deck, m (Bendix's placement).
-    pub bump_shift_m: f64,
+    pub bump_shift_m: Real,
     /// Some footprint spring is on a bump (set at the bumps' edges, between which it holds).
     pub on_bump: bool,
     /// The upper mass has passed its lowest point (the rebound's end is armed).

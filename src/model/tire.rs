@@ -1,6 +1,8 @@
 //! Vertical tire force against deflection: NACA 1154 power-law regimes or linear segments with
 //! bottoming and hysteresis, or a table. NACA Report 1154, Fig. 3.
 
+use super::Real;
+
 use super::params::{MAX_TIRE_SEGMENTS, TireHysteresis, TireLaw, TireParams, TireSegment};
 
 /// A force k e^e, kept as its coefficient k and exponent e with its logarithm ln k + e: the
@@ -10,16 +12,16 @@ use super::params::{MAX_TIRE_SEGMENTS, TireHysteresis, TireLaw, TireParams, Tire
 /// time). The shader's `TireTerm`.
 #[derive(Clone, Copy, Debug)]
 struct Term {
-    coefficient: f64,
-    exponent: f64,
-    ln_force: f64,
+    coefficient: Real,
+    exponent: Real,
+    ln_force: Real,
 }
 
 impl Term {
     /// No force: below every other.
-    const NONE: Term = Term { coefficient: 0.0, exponent: 0.0, ln_force: f64::NEG_INFINITY };
+    const NONE: Term = Term { coefficient: 0.0, exponent: 0.0, ln_force: Real::NEG_INFINITY };
 
-    fn force_n(self) -> f64 {
+    fn force_n(self) -> Real {
         self.coefficient * self.exponent.exp()
     }
 }
@@ -27,7 +29,7 @@ impl Term {
 /// Force of one segment, k (z - z0)^r above z0, else none, as a term, given `ln_z` = ln z_m: the
 /// segments from zero deflection share it, one logarithm per evaluation. A linear segment is
 /// r = 1.
-fn segment_term(seg: &TireSegment, z_m: f64, ln_z: f64) -> Term {
+fn segment_term(seg: &TireSegment, z_m: Real, ln_z: Real) -> Term {
     let x = z_m - seg.z0_m;
     if x <= 0.0 {
         return Term::NONE;
@@ -38,7 +40,7 @@ fn segment_term(seg: &TireSegment, z_m: f64, ln_z: f64) -> Term {
 }
 
 /// Force on the loading (virgin) curve at deflection `z_m`. NACA Report 1154 eq. (5) [RECON-HIGH].
-pub fn loading_force_n(law: &TireLaw, z_m: f64) -> f64 {
+pub fn loading_force_n(law: &TireLaw, z_m: Real) -> Real {
     if z_m <= 0.0 {
         return 0.0;
     }
@@ -46,7 +48,7 @@ pub fn loading_force_n(law: &TireLaw, z_m: f64) -> f64 {
 }
 
 /// The loading segment in force at `z_m`: the last whose break lies at or below it.
-fn segment_at(len: usize, breaks_m: &[f64; MAX_TIRE_SEGMENTS], z_m: f64) -> usize {
+fn segment_at(len: usize, breaks_m: &[Real; MAX_TIRE_SEGMENTS], z_m: Real) -> usize {
     let mut i = 0;
     while i + 1 < len && z_m >= breaks_m[i + 1] {
         i += 1;
@@ -55,7 +57,7 @@ fn segment_at(len: usize, breaks_m: &[f64; MAX_TIRE_SEGMENTS], z_m: f64) -> usiz
 }
 
 /// `loading_force_n` at `z_m > 0` with ln z_m given.
-fn loading_force_ln(law: &TireLaw, z_m: f64, ln_z: f64) -> f64 {
+fn loading_force_ln(law: &TireLaw, z_m: Real, ln_z: Real) -> Real {
     match law {
         TireLaw::Segments { len, loading, breaks_m, .. } => {
             segment_term(&loading[segment_at(*len, breaks_m, z_m)], z_m, ln_z).force_n()
@@ -78,13 +80,13 @@ fn loading_force_ln(law: &TireLaw, z_m: f64, ln_z: f64) -> f64 {
 #[derive(Clone, Copy, Debug, PartialEq)]
 pub struct TireMemory {
     /// Largest deflection so far, m (0 before any).
-    pub deflection_m: f64,
+    pub deflection_m: Real,
     /// Loading-curve force there, N.
-    pub force_n: f64,
+    pub force_n: Real,
     /// ln of the deflection.
-    pub ln_deflection: f64,
+    pub ln_deflection: Real,
     /// ln of the force.
-    pub ln_force: f64,
+    pub ln_force: Real,
 }
 
 impl TireMemory {
@@ -92,7 +94,7 @@ impl TireMemory {
     pub const NONE: TireMemory = TireMemory { deflection_m: 0.0, force_n: 0.0, ln_deflection: 0.0, ln_force: 0.0 };
 
     /// The memory of a largest deflection `x_m > 0`.
-    pub fn at(law: &TireLaw, x_m: f64) -> Self {
+    pub fn at(law: &TireLaw, x_m: Real) -> Self {
         let force_n = loading_force_n(law, x_m);
         TireMemory { deflection_m: x_m, force_n, ln_deflection: x_m.ln(), ln_force: force_n.ln() }
     }
@@ -100,7 +102,7 @@ impl TireMemory {
 
 /// The steep first unloading regime through the largest deflection, F_max (z/x_max)^r3, as a
 /// term, given `ln_z` = ln z_m.
-fn steep_term(h: &TireHysteresis, ln_z: f64, mem: &TireMemory) -> Term {
+fn steep_term(h: &TireHysteresis, ln_z: Real, mem: &TireMemory) -> Term {
     let e = h.first_unloading_exponent * (ln_z - mem.ln_deflection);
     Term { coefficient: mem.force_n, exponent: e, ln_force: mem.ln_force + e }
 }
@@ -113,7 +115,7 @@ fn steep_term(h: &TireHysteresis, ln_z: f64, mem: &TireMemory) -> Term {
 /// The curve is continuous and increasing in z, so a tire that reloads retraces it up to the
 /// loading curve. The terms are compared by their logarithms, ln k + r ln(z - z0), and only the
 /// one that gives the force is raised to its power (`Term`).
-pub fn tire_force_n(tire: &TireParams, z_m: f64, mem: &TireMemory) -> f64 {
+pub fn tire_force_n(tire: &TireParams, z_m: Real, mem: &TireMemory) -> Real {
     if z_m <= 0.0 {
         return 0.0;
     }
@@ -141,7 +143,7 @@ pub fn is_hysteretic(tire: &TireParams) -> bool {
 
 /// Deflections where the loading law has a kink, which the solver treats as events: where the
 /// first segment's force starts (a dead zone, as Theisen's tire) and each regime break.
-pub fn kinks_m(tire: &TireParams) -> [Option<f64>; MAX_TIRE_SEGMENTS] {
+pub fn kinks_m(tire: &TireParams) -> [Option<Real>; MAX_TIRE_SEGMENTS] {
     let mut k = [None; MAX_TIRE_SEGMENTS];
     if let TireLaw::Segments { len, loading, breaks_m, .. } = &tire.law {
         if loading[0].z0_m > 0.0 {

@@ -6,13 +6,15 @@
 //! too, so that no step straddles them; the orifice switch between compression and extension
 //! C_d is smooth to first order (F_h ~ sdot^2) and coincides with the stroke-rate event.
 
-use crate::model::forces::{
+use super::Real;
+
+use super::G;
+use super::model::forces::{
     CaseConstants, Forces, bending_force_n, fore_aft_loads, ground_contact, locked_strut_force_n, static_friction_n,
 };
-use crate::model::params::{GearParams, MAX_TIRE_SEGMENTS};
-use crate::model::state::{Discrete, Phase, ix, opt};
-use crate::model::strut;
-use crate::units::G;
+use super::model::params::{GearParams, MAX_TIRE_SEGMENTS};
+use super::model::state::{Discrete, Phase, ix, opt};
+use super::model::strut;
 
 /// Number of event functions.
 pub const N_EVENTS: usize = 13 + MAX_TIRE_SEGMENTS;
@@ -84,7 +86,7 @@ pub const DIRECTIONS: [Direction; N_EVENTS] = {
 };
 
 /// Whether `g0 -> g1` is a crossing in direction `dir`.
-pub fn crossed(dir: Direction, g0: f64, g1: f64) -> bool {
+pub fn crossed(dir: Direction, g0: Real, g1: Real) -> bool {
     let rising = g0 < 0.0 && g1 >= 0.0;
     let falling = g0 > 0.0 && g1 <= 0.0;
     match dir {
@@ -99,9 +101,9 @@ pub fn event_values<const N: usize>(
     gear: &GearParams,
     c: &CaseConstants,
     d: &Discrete,
-    y: &[f64; N],
+    y: &[Real; N],
     f: &Forces,
-) -> [f64; N_EVENTS] {
+) -> [Real; N_EVENTS] {
     let p = &gear.strut;
     let mut g = [1.0; N_EVENTS];
     g[ev::CONTACT] = f.tire_deflection_m;
@@ -109,7 +111,7 @@ pub fn event_values<const N: usize>(
     // through TIRE_MEMORY) a peak would cut a step for nothing.
     if f.tire_deflection_m > 0.0
         && f.tire_deflection_m >= d.tire_memory.deflection_m
-        && crate::model::tire::is_hysteretic(&gear.tire)
+        && super::model::tire::is_hysteretic(&gear.tire)
     {
         g[ev::TIRE_PEAK] = f.tire_deflection_rate_mps;
     }
@@ -144,10 +146,10 @@ pub fn event_values<const N: usize>(
             }
         }
     }
-    if d.tire_memory.deflection_m > 0.0 && crate::model::tire::is_hysteretic(&gear.tire) {
+    if d.tire_memory.deflection_m > 0.0 && super::model::tire::is_hysteretic(&gear.tire) {
         g[ev::TIRE_MEMORY] = f.tire_deflection_m - d.tire_memory.deflection_m;
     }
-    for (i, zk) in crate::model::tire::kinks_m(&gear.tire).iter().enumerate() {
+    for (i, zk) in super::model::tire::kinks_m(&gear.tire).iter().enumerate() {
         if let Some(zk) = zk {
             g[ev::TIRE_KINK + i] = f.tire_deflection_m - zk;
         }
@@ -170,8 +172,8 @@ pub fn event_forces<const N: usize>(
     gear: &GearParams,
     c: &CaseConstants,
     d: &Discrete,
-    t_s: f64,
-    y: &[f64; N],
+    t_s: Real,
+    y: &[Real; N],
 ) -> Forces {
     let locked = matches!(d.phase, Phase::Locked { .. });
     let (delta, delta_rate, fv) = ground_contact(gear, c, d, t_s, y[ix::Z2], y[ix::V2], locked);

@@ -6,19 +6,22 @@
 //! from which it cannot come back, or the time and bounce limits. A bounce's flight, where the
 //! gear is one rigid body under gravity and lift, is taken as one exact step.
 
+use super::Real;
+use super::model::reference::{FromReference, from_reference};
+
+use super::G;
 use super::events::{self, N_EVENTS, crossed, ev, event_values};
+use super::model::forces::{self, CaseConstants, Forces};
+use super::model::params::{GearParams, LandingConditions};
+use super::model::state::{
+    Discrete, N_CORE_STATE, N_STATE, Phase, active_states, has_optional_states, ix, opt, set_opt,
+};
+use super::model::tire::TireMemory;
+use super::model::{ground, strut};
 use super::ode::{self, Dense, OdeSystem};
 use super::outcome::{Breakout, Crossing, EndReason, HistoryRow, Outcome, Status, load_factors};
 use super::peaks::{self, N_METRICS, PeakTracker, Peaks, metric};
 use super::turning::{TURNING_GATE_W, TurningRecorder};
-use crate::model::forces::{self, CaseConstants, Forces};
-use crate::model::params::{GearParams, LandingConditions};
-use crate::model::state::{
-    Discrete, N_CORE_STATE, N_STATE, Phase, active_states, has_optional_states, ix, opt, set_opt,
-};
-use crate::model::tire::TireMemory;
-use crate::model::{ground, strut};
-use crate::units::G;
 
 /// Integration method.
 #[derive(Clone, Copy, Debug, PartialEq)]
@@ -27,17 +30,17 @@ pub enum Method {
     /// `rtol` times each variable's natural scale).
     Dopri5 {
         /// Relative tolerance.
-        rtol: f64,
+        rtol: Real,
     },
     /// Classical RK4 at a fixed step, as in the report's own Runge-Kutta runs.
     Rk4 {
         /// Step, s.
-        dt_s: f64,
+        dt_s: Real,
     },
 }
 
 /// Default relative tolerance: every validation peak within 0.1 % of a 1e-10 run (tested).
-pub const DEFAULT_RTOL: f64 = 1e-6;
+pub const DEFAULT_RTOL: Real = 1e-6;
 
 /// Solver settings.
 #[derive(Clone, Copy, Debug, PartialEq)]
@@ -47,9 +50,9 @@ pub struct SolverOptions {
     /// Budget of attempted steps; exhausting it gives status `max_steps`.
     pub max_steps: u32,
     /// Longest simulated time, s.
-    pub max_time_s: f64,
+    pub max_time_s: Real,
     /// Longest step, s (keeps a step from spanning a whole bounce).
-    pub max_step_s: f64,
+    pub max_step_s: Real,
     /// Most tire contacts (the first impact and its bounces).
     pub max_impacts: u32,
     /// Record a time history.
@@ -73,6 +76,20 @@ impl Default for SolverOptions {
     }
 }
 
+// The reference's options in this solver's float type (`model::reference`).
+from_reference!(crate::solver::SolverOptions => SolverOptions {
+    method, max_steps, max_time_s, max_step_s, max_impacts, record_history, exact_flights,
+});
+
+impl FromReference<crate::solver::Method> for Method {
+    fn from_reference(r: &crate::solver::Method) -> Self {
+        match *r {
+            crate::solver::Method::Dopri5 { rtol } => Method::Dopri5 { rtol: rtol as Real },
+            crate::solver::Method::Rk4 { dt_s } => Method::Rk4 { dt_s: dt_s as Real },
+        }
+    }
+}
+
 /// The equations of motion for one case as an ODE system; remembers the forces of its last
 /// evaluation (the end of a step, by FSAL).
 struct LandingOde<'a> {
@@ -84,7 +101,7 @@ struct LandingOde<'a> {
 }
 
 impl<const N: usize> OdeSystem<N> for LandingOde<'_> {
-    fn rhs(&mut self, t: f64, y: &[f64; N]) -> [f64; N] {
+    fn rhs(&mut self, t: Real, y: &[Real; N]) -> [Real; N] {
         self.evaluations += 1;
         self.last = forces::evaluate(self.gear, &self.c, &self.d, t, y);
         forces::derivative(self.gear, &self.c, y, &self.last)
@@ -92,7 +109,7 @@ impl<const N: usize> OdeSystem<N> for LandingOde<'_> {
 }
 
 impl LandingOde<'_> {
-    fn forces<const N: usize>(&mut self, t: f64, y: &[f64; N]) -> Forces {
+    fn forces<const N: usize>(&mut self, t: Real, y: &[Real; N]) -> Forces {
         self.evaluations += 1;
         forces::evaluate(self.gear, &self.c, &self.d, t, y)
     }
@@ -100,7 +117,7 @@ impl LandingOde<'_> {
 
 /// The tracked metrics at one sample; `crossing_base_n` is the ground force at the start of the
 /// bump crossing under way, if one is.
-fn metric_values<const N: usize>(y: &[f64; N], f: &Forces, crossing_base_n: Option<f64>) -> [f64; N_METRICS] {
+fn metric_values<const N: usize>(y: &[Real; N], f: &Forces, crossing_base_n: Option<Real>) -> [Real; N_METRICS] {
     let mut m = peaks::forces_sample(f);
     m[metric::UPPER_DISPLACEMENT] = y[ix::Z1];
     m[metric::CROSSING_INCREMENT] = crossing_base_n.map_or(0.0, |base| f.ground_force_n - base);
@@ -122,23 +139,23 @@ struct Run<const N: usize> {
     in_contact: bool,
     impacts: u32,
     breakout: Option<Breakout>,
-    spin_up: Option<f64>,
-    energy_lost_j: f64,
-    axial_work_at_max_stroke_j: f64,
+    spin_up: Option<Real>,
+    energy_lost_j: Real,
+    axial_work_at_max_stroke_j: Real,
     /// Largest stroke sampled so far, m, where `axial_work_at_max_stroke_j` was taken.
-    max_sampled_stroke_m: f64,
+    max_sampled_stroke_m: Real,
     max_impacts: u32,
     end: Option<(EndReason, Option<Status>)>,
     /// Next time a footprint spring reaches a bump's edge or the roll its end, s.
-    t_edge: f64,
+    t_edge: Real,
     /// Ground force at the start of the bump crossing under way, N.
-    crossing_base_n: Option<f64>,
+    crossing_base_n: Option<Real>,
     /// Stroke and time when the first bump was met.
-    first_crossing: Option<(f64, f64)>,
+    first_crossing: Option<(Real, Real)>,
 }
 
 impl<const N: usize> Run<N> {
-    fn sample(&mut self, ode: &mut LandingOde, t: f64, y: &[f64; N], f: &Forces) {
+    fn sample(&mut self, ode: &mut LandingOde, t: Real, y: &[Real; N], f: &Forces) {
         self.record_row(ode, t, y, f);
         self.ground_turning.sample(f.ground_force_n);
         self.strut_turning.sample(f.strut_force_n);
@@ -164,7 +181,7 @@ impl<const N: usize> Run<N> {
     /// A footprint spring at a bump's edge, Bendix's placement, or the start: a crossing begins
     /// (its base force is taken) or ends, the roll may have reached its end, and the next edge
     /// is found. No parabola spans an edge: the contour's curvature jumps there.
-    fn at_edge(&mut self, ode: &mut LandingOde, t: f64, f: &Forces) {
+    fn at_edge(&mut self, ode: &mut LandingOde, t: Real, f: &Forces) {
         let (g, v, d) = (&ode.gear.ground, ode.c.forward_speed_mps, &ode.d);
         let next = ground::next_edge_s(g, v, d.bumps_placed, d.bump_shift_m, t);
         // Whether a spring is on a bump just after `t` (inside the interval up to the next edge).
@@ -187,7 +204,7 @@ impl<const N: usize> Run<N> {
     }
 
     /// A row of the time history, if one is recorded.
-    fn record_row(&mut self, ode: &LandingOde, t: f64, y: &[f64; N], f: &Forces) {
+    fn record_row(&mut self, ode: &LandingOde, t: Real, y: &[Real; N], f: &Forces) {
         if !self.record {
             return;
         }
@@ -220,13 +237,13 @@ impl<const N: usize> Run<N> {
 /// The interpolants of the last two (sub)steps with the end of their validity: two slots
 /// written in turn, so that a step's interpolant is copied once.
 struct DenseWindow<const N: usize> {
-    slots: [Option<(Dense<N>, f64)>; 2],
+    slots: [Option<(Dense<N>, Real)>; 2],
     /// The slot of the latest.
     newest: usize,
 }
 
 impl<const N: usize> DenseWindow<N> {
-    fn push(&mut self, dense: &Dense<N>, t_end: f64) {
+    fn push(&mut self, dense: &Dense<N>, t_end: Real) {
         self.newest ^= 1;
         self.slots[self.newest] = Some((*dense, t_end));
     }
@@ -236,7 +253,7 @@ impl<const N: usize> DenseWindow<N> {
     }
 
     /// The interpolant valid at `t`, the earlier one where both are (at their common end).
-    fn at(&self, t: f64) -> Option<&Dense<N>> {
+    fn at(&self, t: Real) -> Option<&Dense<N>> {
         [&self.slots[self.newest ^ 1], &self.slots[self.newest]]
             .into_iter()
             .flatten()
@@ -248,11 +265,11 @@ impl<const N: usize> DenseWindow<N> {
 /// One step of the chosen method: the new state with its forces and derivative, the interpolant
 /// over the step, and the local error estimate (zero for RK4, which has none).
 struct Step<const N: usize> {
-    y: [f64; N],
+    y: [Real; N],
     f: Forces,
-    k: [f64; N],
+    k: [Real; N],
     dense: Dense<N>,
-    err: [f64; N],
+    err: [Real; N],
 }
 
 /// A `flight` step is the exact motion of the rigid gear in free flight (`flight_time_s`).
@@ -260,10 +277,10 @@ fn take_step<const N: usize>(
     ode: &mut LandingOde,
     method: Method,
     flight: bool,
-    t: f64,
-    y: &[f64; N],
-    k: &[f64; N],
-    h: f64,
+    t: Real,
+    y: &[Real; N],
+    k: &[Real; N],
+    h: Real,
 ) -> Step<N> {
     if flight {
         // Constant acceleration; no strut, tire or wheel motion, so no work is done.
@@ -301,8 +318,8 @@ fn flight_time_s<const N: usize>(
     landing: &LandingConditions,
     d: &Discrete,
     in_contact: bool,
-    y: &[f64; N],
-) -> Option<f64> {
+    y: &[Real; N],
+) -> Option<Real> {
     let rigid_at_top_out = matches!(d.phase, Phase::Locked { stroke_m } if stroke_m == 0.0);
     // A wing mode or a fore-aft compliance vibrates in the flight: it is integrated.
     if c.m_f > 0.0 || has_fore_aft || in_contact || y[ix::Z2] >= 0.0 || !rigid_at_top_out || landing.lift_factor >= 1.0
@@ -322,12 +339,12 @@ fn flight_time_s<const N: usize>(
 fn finish_at_event<const N: usize>(
     ode: &mut LandingOde,
     run: &mut Run<N>,
-    t: f64,
-    h: f64,
+    t: Real,
+    h: Real,
     step: Step<N>,
     fired: &[bool; N_EVENTS],
     rising: &[bool; N_EVENTS],
-) -> (f64, [f64; N], [f64; N], [f64; N_EVENTS]) {
+) -> (Real, [Real; N], [Real; N], [Real; N_EVENTS]) {
     let te = t + h;
     run.dense.push(&step.dense, te);
     let ym = step.dense.eval(0.5);
@@ -420,7 +437,7 @@ fn simulate_in<const N: usize>(gear: &GearParams, landing: &LandingConditions, o
         max_sampled_stroke_m: 0.0,
         max_impacts: ground::impact_limit(&gear.ground, c.forward_speed_mps, opts.max_impacts),
         end: None,
-        t_edge: f64::INFINITY,
+        t_edge: Real::INFINITY,
         crossing_base_n: None,
         first_crossing: None,
     };
@@ -433,11 +450,11 @@ fn simulate_in<const N: usize>(gear: &GearParams, landing: &LandingConditions, o
     run.at_edge(&mut ode, t, &f);
     let mut g = event_values(gear, &ode.c, &ode.d, &y, &f);
     let (mut h, rtol) = match opts.method {
-        Method::Dopri5 { rtol } => (1e-4f64.min(opts.max_step_s), rtol),
+        Method::Dopri5 { rtol } => ((1e-4 as Real).min(opts.max_step_s), rtol),
         Method::Rk4 { dt_s } => (dt_s, 0.0),
     };
     let h_start = h;
-    let atol: [f64; N] = std::array::from_fn(|i| rtol * scale[i]);
+    let atol: [Real; N] = std::array::from_fn(|i| rtol * scale[i]);
     let n_active = active_states(gear);
     let (mut steps, mut rejected) = (0u32, 0u32);
 
@@ -468,8 +485,8 @@ fn simulate_in<const N: usize>(gear: &GearParams, landing: &LandingConditions, o
             if run.record {
                 let n = (he / opts.max_step_s).ceil().max(1.0) as usize;
                 for i in 1..n {
-                    let ys = step.dense.eval(i as f64 / n as f64);
-                    let ts = t + he * i as f64 / n as f64;
+                    let ys = step.dense.eval(i as Real / n as Real);
+                    let ts = t + he * i as Real / n as Real;
                     run.record_row(&ode, ts, &ys, &forces::evaluate(gear, &c, &ode.d, ts, &ys));
                 }
             }
@@ -509,7 +526,7 @@ fn simulate_in<const N: usize>(gear: &GearParams, landing: &LandingConditions, o
         };
         let g1 = event_values(gear, &ode.c, &ode.d, y1, f1);
         // The earliest event inside the step.
-        let mut roots = [f64::INFINITY; N_EVENTS];
+        let mut roots = [Real::INFINITY; N_EVENTS];
         for e in 0..N_EVENTS {
             if crossed(events::DIRECTIONS[e], g[e], g1[e]) {
                 roots[e] = ode::find_root(
@@ -523,7 +540,7 @@ fn simulate_in<const N: usize>(gear: &GearParams, landing: &LandingConditions, o
                 );
             }
         }
-        let theta_ev = roots.iter().copied().fold(f64::INFINITY, f64::min);
+        let theta_ev = roots.iter().copied().fold(Real::INFINITY, Real::min);
         if theta_ev.is_finite() {
             // Redo the step up to the event, so that no stage sees past the switch or kink.
             let he = theta_ev * h_try;
@@ -586,7 +603,7 @@ fn simulate_in<const N: usize>(gear: &GearParams, landing: &LandingConditions, o
     // damper's loss; with fore-aft compliance, the axle's fore-aft kinetic energy, spring energy
     // and damper loss = the work of the drag load on the axle's fore-aft motion.
     let (residual, work_in) = energy_residual(gear, &c, &y, run.energy_lost_j, ke0);
-    let energy_ref = (ke0 + work_in.abs()).max(f64::MIN_POSITIVE);
+    let energy_ref = (ke0 + work_in.abs()).max(Real::MIN_POSITIVE);
     // Without the optional states there is no spring-back, and the rigid wing force -m1 z1''
     // peaks with the upper-mass acceleration: the shader does not track them for such a gear (its
     // loop budget), so neither is read from the tracker here.
@@ -632,10 +649,10 @@ fn simulate_in<const N: usize>(gear: &GearParams, landing: &LandingConditions, o
 fn energy_residual<const N: usize>(
     gear: &GearParams,
     c: &CaseConstants,
-    y: &[f64; N],
-    lost_j: f64,
-    ke0: f64,
-) -> (f64, f64) {
+    y: &[Real; N],
+    lost_j: Real,
+    ke0: Real,
+) -> (Real, Real) {
     let mut work_in = (c.m1 * G - c.lift_n) * y[ix::Z1] + c.m2 * G * y[ix::Z2];
     let mut ke = 0.5 * c.m1 * y[ix::V1].powi(2) + 0.5 * c.m2 * y[ix::V2].powi(2);
     let mut stored = 0.0;
@@ -658,8 +675,8 @@ fn apply_events<const N: usize>(
     run: &mut Run<N>,
     fired: &[bool; N_EVENTS],
     rising: &[bool; N_EVENTS],
-    t: f64,
-    y: &mut [f64; N],
+    t: Real,
+    y: &mut [Real; N],
     f: &Forces,
 ) {
     let gear = ode.gear;
@@ -667,7 +684,7 @@ fn apply_events<const N: usize>(
     let m_total = c.m1 + c.m2;
     // Make the strut rigid at stroke `s`, with the momentum-conserving common velocity; the
     // integrated air pressure is set to the gas law's there, so that no drift carries over.
-    let lock = |ode: &mut LandingOde, run: &mut Run<N>, y: &mut [f64; N], s: f64| {
+    let lock = |ode: &mut LandingOde, run: &mut Run<N>, y: &mut [Real; N], s: Real| {
         let v = (c.m1 * y[ix::V1] + c.m2 * y[ix::V2]) / m_total;
         run.energy_lost_j += 0.5 * c.m1 * c.m2 / m_total * (y[ix::V1] - y[ix::V2]).powi(2);
         y[ix::V1] = v;

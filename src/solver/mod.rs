@@ -1,8 +1,10 @@
-//! The CPU reference solver: integrates one landing in f64.
+//! The CPU reference solver: integrates one landing in f64 (and, in `single`, in f32).
 //!
 //! `ode` holds the generic steppers, `events` the switches of the model, `peaks` the location of
 //! maxima inside steps, `turning` the turning points for fatigue counting, `landing` the driver,
 //! `outcome` what a case returns.
+use super::model::{self, G, Real};
+
 pub mod events;
 pub mod landing;
 pub mod ode;

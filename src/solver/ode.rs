@@ -5,71 +5,73 @@
 //! `analytic` uses them for the dimensionless systems of the reports. Fixed-size arrays and no
 //! allocation, so that the same algorithm reads one-to-one in the WGSL shader.
 
+use super::Real;
+
 /// A vector field y' = f(t, y) of dimension `N`.
 pub trait OdeSystem<const N: usize> {
     /// The derivative at `(t, y)`.
-    fn rhs(&mut self, t: f64, y: &[f64; N]) -> [f64; N];
+    fn rhs(&mut self, t: Real, y: &[Real; N]) -> [Real; N];
 }
 
-impl<const N: usize, F: FnMut(f64, &[f64; N]) -> [f64; N]> OdeSystem<N> for F {
-    fn rhs(&mut self, t: f64, y: &[f64; N]) -> [f64; N] {
+impl<const N: usize, F: FnMut(Real, &[Real; N]) -> [Real; N]> OdeSystem<N> for F {
+    fn rhs(&mut self, t: Real, y: &[Real; N]) -> [Real; N] {
         self(t, y)
     }
 }
 
 // Dormand & Prince (1980) coefficients, as in Hairer, Norsett & Wanner, Solving ODEs I, Table 5.2.
-const C2: f64 = 1.0 / 5.0;
-const C3: f64 = 3.0 / 10.0;
-const C4: f64 = 4.0 / 5.0;
-const C5: f64 = 8.0 / 9.0;
-const A21: f64 = 1.0 / 5.0;
-const A31: f64 = 3.0 / 40.0;
-const A32: f64 = 9.0 / 40.0;
-const A41: f64 = 44.0 / 45.0;
-const A42: f64 = -56.0 / 15.0;
-const A43: f64 = 32.0 / 9.0;
-const A51: f64 = 19372.0 / 6561.0;
-const A52: f64 = -25360.0 / 2187.0;
-const A53: f64 = 64448.0 / 6561.0;
-const A54: f64 = -212.0 / 729.0;
-const A61: f64 = 9017.0 / 3168.0;
-const A62: f64 = -355.0 / 33.0;
-const A63: f64 = 46732.0 / 5247.0;
-const A64: f64 = 49.0 / 176.0;
-const A65: f64 = -5103.0 / 18656.0;
-const A71: f64 = 35.0 / 384.0;
-const A73: f64 = 500.0 / 1113.0;
-const A74: f64 = 125.0 / 192.0;
-const A75: f64 = -2187.0 / 6784.0;
-const A76: f64 = 11.0 / 84.0;
+const C2: Real = 1.0 / 5.0;
+const C3: Real = 3.0 / 10.0;
+const C4: Real = 4.0 / 5.0;
+const C5: Real = 8.0 / 9.0;
+const A21: Real = 1.0 / 5.0;
+const A31: Real = 3.0 / 40.0;
+const A32: Real = 9.0 / 40.0;
+const A41: Real = 44.0 / 45.0;
+const A42: Real = -56.0 / 15.0;
+const A43: Real = 32.0 / 9.0;
+const A51: Real = 19372.0 / 6561.0;
+const A52: Real = -25360.0 / 2187.0;
+const A53: Real = 64448.0 / 6561.0;
+const A54: Real = -212.0 / 729.0;
+const A61: Real = 9017.0 / 3168.0;
+const A62: Real = -355.0 / 33.0;
+const A63: Real = 46732.0 / 5247.0;
+const A64: Real = 49.0 / 176.0;
+const A65: Real = -5103.0 / 18656.0;
+const A71: Real = 35.0 / 384.0;
+const A73: Real = 500.0 / 1113.0;
+const A74: Real = 125.0 / 192.0;
+const A75: Real = -2187.0 / 6784.0;
+const A76: Real = 11.0 / 84.0;
 // Error weights b - b_hat.
-const E1: f64 = 71.0 / 57600.0;
-const E3: f64 = -71.0 / 16695.0;
-const E4: f64 = 71.0 / 1920.0;
-const E5: f64 = -17253.0 / 339200.0;
-const E6: f64 = 22.0 / 525.0;
-const E7: f64 = -1.0 / 40.0;
+const E1: Real = 71.0 / 57600.0;
+const E3: Real = -71.0 / 16695.0;
+const E4: Real = 71.0 / 1920.0;
+const E5: Real = -17253.0 / 339200.0;
+const E6: Real = 22.0 / 525.0;
+const E7: Real = -1.0 / 40.0;
 // Dense output (Hairer's DOPRI5 `contd5`).
-const D1: f64 = -12715105075.0 / 11282082432.0;
-const D3: f64 = 87487479700.0 / 32700410799.0;
-const D4: f64 = -10690763975.0 / 1880347072.0;
-const D5: f64 = 701980252875.0 / 199316789632.0;
-const D6: f64 = -1453857185.0 / 822651844.0;
-const D7: f64 = 69997945.0 / 29380423.0;
+const D1: Real = -12715105075.0 / 11282082432.0;
+const D3: Real = 87487479700.0 / 32700410799.0;
+const D4: Real = -10690763975.0 / 1880347072.0;
+const D5: Real = 701980252875.0 / 199316789632.0;
+const D6: Real = -1453857185.0 / 822651844.0;
+const D7: Real = 69997945.0 / 29380423.0;
 
 /// Interpolant over one step `[t0, t0 + h]`, evaluated at the fraction `theta` in [0, 1].
 #[derive(Clone, Copy, Debug)]
 pub struct Dense<const N: usize> {
     /// Start of the step.
-    pub t0: f64,
+    pub t0: Real,
     /// Step length.
-    pub h: f64,
-    r: [[f64; N]; 5],
+    pub h: Real,
+    r: [[Real; N]; 5],
 }
 
 impl<const N: usize> Dense<N> {
     /// The interpolated state at `t0 + theta * h`.
-    pub fn eval(&self, theta: f64) -> [f64; N] {
+    pub fn eval(&self, theta: Real) -> [Real; N] {
         let s = 1.0 - theta;
         let r = &self.r;
         let mut y = [0.0; N];
@@ -80,7 +82,7 @@ impl<const N: usize> Dense<N> {
     }
 
     /// Cubic Hermite interpolant from the end values and derivatives (used with RK4).
-    pub fn hermite(t0: f64, h: f64, y0: &[f64; N], f0: &[f64; N], y1: &[f64; N], f1: &[f64; N]) -> Self {
+    pub fn hermite(t0: Real, h: Real, y0: &[Real; N], f0: &[Real; N], y1: &[Real; N], f1: &[Real; N]) -> Self {
         // Same nested form as DOPRI5 with the quartic term zero.
         let mut r = [[0.0; N]; 5];
         for i in 0..N {
@@ -100,11 +102,11 @@ impl<const N: usize> Dense<N> {
 #[derive(Clone, Copy, Debug)]
 pub struct Dopri5Step<const N: usize> {
     /// Solution at `t0 + h`.
-    pub y: [f64; N],
+    pub y: [Real; N],
     /// Local error estimate (5th minus 4th order solution).
-    pub err: [f64; N],
+    pub err: [Real; N],
     /// Derivative at `(t0 + h, y)`.
-    pub f_end: [f64; N],
+    pub f_end: [Real; N],
     /// Interpolant over the step.
     pub dense: Dense<N>,
 }
@@ -113,7 +115,7 @@ pub struct Dopri5Step<const N: usize> {
 /// `array::from_fn` of an iterator sum was not always inlined, nor a slice of terms). The sum
 /// starts from -0.0 as `Iterator::sum` does.
 #[inline(always)]
-fn axpy<const N: usize, const K: usize>(y: &[f64; N], h: f64, terms: [(f64, &[f64; N]); K]) -> [f64; N] {
+fn axpy<const N: usize, const K: usize>(y: &[Real; N], h: Real, terms: [(Real, &[Real; N]); K]) -> [Real; N] {
     let mut out = *y;
     for (i, o) in out.iter_mut().enumerate() {
         let mut s = -0.0;
@@ -128,10 +130,10 @@ fn axpy<const N: usize, const K: usize>(y: &[f64; N], h: f64, terms: [(f64, &[f6
 /// Take one Dormand-Prince 5(4) step of size `h` from `(t0, y0)`, where `k1 = f(t0, y0)`.
 pub fn dopri5_step<const N: usize, S: OdeSystem<N>>(
     sys: &mut S,
-    t0: f64,
-    y0: &[f64; N],
-    k1: &[f64; N],
-    h: f64,
+    t0: Real,
+    y0: &[Real; N],
+    k1: &[Real; N],
+    h: Real,
 ) -> Dopri5Step<N> {
     let k2 = sys.rhs(t0 + C2 * h, &axpy(y0, h, [(A21, k1)]));
     let k3 = sys.rhs(t0 + C3 * h, &axpy(y0, h, [(A31, k1), (A32, &k2)]));
@@ -157,44 +159,50 @@ pub fn dopri5_step<const N: usize, S: OdeSystem<N>>(
 }
 
 /// Weighted RMS norm of an error estimate: below 1 means the step is accepted.
-pub fn error_norm<const N: usize>(err: &[f64; N], y0: &[f64; N], y1: &[f64; N], rtol: f64, atol: &[f64; N]) -> f64 {
+pub fn error_norm<const N: usize>(
+    err: &[Real; N],
+    y0: &[Real; N],
+    y1: &[Real; N],
+    rtol: Real,
+    atol: &[Real; N],
+) -> Real {
     error_norm_of(err, y0, y1, rtol, atol, N)
 }
 
 /// `error_norm` as the RMS over `n_active` variables: the others are idle (identically 0, so
 /// they add nothing to the sum) and must not dilute the norm.
 pub fn error_norm_of<const N: usize>(
-    err: &[f64; N],
-    y0: &[f64; N],
-    y1: &[f64; N],
-    rtol: f64,
-    atol: &[f64; N],
+    err: &[Real; N],
+    y0: &[Real; N],
+    y1: &[Real; N],
+    rtol: Real,
+    atol: &[Real; N],
     n_active: usize,
-) -> f64 {
-    let sum: f64 = (0..N)
+) -> Real {
+    let sum: Real = (0..N)
         .map(|i| {
             let sc = atol[i] + rtol * y0[i].abs().max(y1[i].abs());
             (err[i] / sc).powi(2)
         })
         .sum();
-    (sum / n_active as f64).sqrt()
+    (sum / n_active as Real).sqrt()
 }
 
 /// Step-size factor after a step with error norm `err` (5th-order method, safety 0.9). The power
 /// err^-0.2 is taken as exp(-0.2 ln err), cheaper than `powf` and equal to it but for the last
 /// bits.
-pub fn step_factor(err: f64) -> f64 {
+pub fn step_factor(err: Real) -> Real {
     if err <= 0.0 { 5.0 } else { (0.9 * (-0.2 * err.ln()).exp()).clamp(0.2, 5.0) }
 }
 
 /// One classical 4th-order Runge-Kutta step; returns the new state.
 pub fn rk4_step<const N: usize, S: OdeSystem<N>>(
     sys: &mut S,
-    t0: f64,
-    y0: &[f64; N],
-    k1: &[f64; N],
-    h: f64,
-) -> [f64; N] {
+    t0: Real,
+    y0: &[Real; N],
+    k1: &[Real; N],
+    h: Real,
+) -> [Real; N] {
     let k2 = sys.rhs(t0 + 0.5 * h, &axpy(y0, h, [(0.5, k1)]));
     let k3 = sys.rhs(t0 + 0.5 * h, &axpy(y0, h, [(0.5, &k2)]));
     let k4 = sys.rhs(t0 + h, &axpy(y0, h, [(1.0, &k3)]));
@@ -203,7 +211,7 @@ pub fn rk4_step<const N: usize, S: OdeSystem<N>>(
 
 /// Locate a root of `g` on [0, 1] by the Illinois variant of regula falsi, given `g(0) = g0` and
 /// `g(1) = g1` of opposite signs. Returns the fraction of the interval.
-pub fn find_root(mut g: impl FnMut(f64) -> f64, g0: f64, g1: f64) -> f64 {
+pub fn find_root(mut g: impl FnMut(Real) -> Real, g0: Real, g1: Real) -> Real {
     let (mut a, mut b, mut ga, mut gb) = (0.0, 1.0, g0, g1);
     let mut side = 0i8;
     for _ in 0..60 {

@@ -1,10 +1,12 @@
 //! What one landing produces: its status, the metrics of cases.parquet and, on request, a
 //! time history.
 
+use super::Real;
+
+use super::G;
+use super::model::params::{GearParams, LandingConditions};
 use super::peaks::Peaks;
 use super::turning::TurningPoints;
-use crate::model::params::{GearParams, LandingConditions};
-use crate::units::G;
 
 /// How a case ended, as the `status` column of cases.parquet. Codes are shared with the GPU path.
 #[derive(Clone, Copy, Debug, PartialEq, Eq, Hash)]
@@ -83,15 +85,15 @@ impl EndReason {
 #[derive(Clone, Copy, Debug, PartialEq)]
 pub struct Breakout {
     /// Time after contact, s.
-    pub time_s: f64,
+    pub time_s: Real,
     /// Displacement of the (rigid) gear, m.
-    pub displacement_m: f64,
+    pub displacement_m: Real,
     /// Velocity, m/s (down).
-    pub velocity_mps: f64,
+    pub velocity_mps: Real,
     /// Acceleration just before breakout, m/s^2 (down positive).
-    pub accel_mps2: f64,
+    pub accel_mps2: Real,
     /// Ground force, N.
-    pub ground_force_n: f64,
+    pub ground_force_n: Real,
 }
 
 /// The tire's crossings of the ground's bumps (arresting cables).
@@ -100,58 +102,58 @@ pub struct Crossing {
     /// Largest ground force during a crossing less the ground force at that crossing's start,
     /// N: the load increment the bump adds over the landing's own load at the moment it is met
     /// (while the landing load still rises, this includes that rise over the crossing's few ms).
-    pub load_increment_n: f64,
+    pub load_increment_n: Real,
     /// Stroke when the first bump was met (its start under the fore spring), m.
-    pub stroke_m: f64,
+    pub stroke_m: Real,
     /// Time when the first bump was met, s.
-    pub time_s: f64,
+    pub time_s: Real,
 }
 
 /// One sample of a time history.
 #[derive(Clone, Copy, Debug, Default, PartialEq)]
 pub struct HistoryRow {
     /// Time after contact, s.
-    pub t_s: f64,
+    pub t_s: Real,
     /// Upper-mass displacement, m (down).
-    pub z1_m: f64,
+    pub z1_m: Real,
     /// Lower-mass displacement = tire deflection, m.
-    pub z2_m: f64,
+    pub z2_m: Real,
     /// Upper-mass velocity, m/s.
-    pub v1_mps: f64,
+    pub v1_mps: Real,
     /// Lower-mass velocity, m/s.
-    pub v2_mps: f64,
+    pub v2_mps: Real,
     /// Stroke, m.
-    pub stroke_m: f64,
+    pub stroke_m: Real,
     /// Stroke rate, m/s.
-    pub stroke_rate_mps: f64,
+    pub stroke_rate_mps: Real,
     /// Vertical ground force, N.
-    pub ground_force_n: f64,
+    pub ground_force_n: Real,
     /// Drag load, N.
-    pub drag_force_n: f64,
+    pub drag_force_n: Real,
     /// Axial strut force, N.
-    pub strut_force_n: f64,
+    pub strut_force_n: Real,
     /// Hydraulic force, N.
-    pub hydraulic_force_n: f64,
+    pub hydraulic_force_n: Real,
     /// Air-spring force, N.
-    pub air_force_n: f64,
+    pub air_force_n: Real,
     /// Friction and end-stop force (or the lock's share when locked), N.
-    pub friction_force_n: f64,
+    pub friction_force_n: Real,
     /// Force normal to the strut axis at the axle, N.
-    pub normal_force_n: f64,
+    pub normal_force_n: Real,
     /// Upward acceleration of the upper mass, g.
-    pub upper_accel_g: f64,
+    pub upper_accel_g: Real,
     /// Upward acceleration of the lower mass, g.
-    pub lower_accel_g: f64,
+    pub lower_accel_g: Real,
     /// 1 while the strut is locked (rigid), 0 while it telescopes.
-    pub locked: f64,
+    pub locked: Real,
     /// Fore-aft (aft) deflection of the axle, m.
-    pub fore_aft_deflection_m: f64,
+    pub fore_aft_deflection_m: Real,
     /// Fore-aft (aft) load the gear carries, N.
-    pub fore_aft_force_n: f64,
+    pub fore_aft_force_n: Real,
     /// Wing bending deflection Z_B (fuselage relative to the wing mass, down), m.
-    pub wing_deflection_m: f64,
+    pub wing_deflection_m: Real,
     /// Wing force, N.
-    pub wing_force_n: f64,
+    pub wing_force_n: Real,
 }
 
 /// The results of one landing.
@@ -165,24 +167,24 @@ pub struct Outcome {
     pub peaks: Peaks,
     /// Ground reaction load factor n_ground = F_v,max / W, with W the static weight on the gear
     /// (both masses): 14 CFR 23.473(e).
-    pub ground_load_factor: f64,
+    pub ground_load_factor: Real,
     /// Limit inertia load factor at the centre of gravity, n_ground + L (lift / weight).
-    pub inertia_load_factor: f64,
+    pub inertia_load_factor: Real,
     /// Bump (cable) crossings, if the tire met one: the largest ground-force increment and the
     /// stroke at the first.
     pub crossing: Option<Crossing>,
     /// Energy absorbed by the strut in compression / (peak strut force x max stroke).
-    pub strut_efficiency: f64,
+    pub strut_efficiency: Real,
     /// Relative residual of the energy balance at the end of the case.
-    pub energy_error: f64,
+    pub energy_error: Real,
     /// State at first breakout, if the strut broke out.
     pub breakout: Option<Breakout>,
     /// Time of wheel spin-up, s, if it happened.
-    pub time_spin_up_s: Option<f64>,
+    pub time_spin_up_s: Option<Real>,
     /// Number of tire contacts (1 + bounces).
     pub impacts: u32,
     /// Time at which the case ended, s.
-    pub end_time_s: f64,
+    pub end_time_s: Real,
     /// Accepted steps.
     pub steps: u32,
     /// Rejected steps.
@@ -206,13 +208,13 @@ pub struct Metric {
     /// Unit ("1" for a ratio).
     pub unit: &'static str,
     /// Its value, where the case has one.
-    value: fn(&Outcome) -> Option<f64>,
+    value: fn(&Outcome) -> Option<Real>,
     /// Whether it is null where the status has no values or it is not finite (all but the end
     /// time, which every case has).
     gated: bool,
 }
 
-const fn metric(name: &'static str, unit: &'static str, value: fn(&Outcome) -> Option<f64>) -> Metric {
+const fn metric(name: &'static str, unit: &'static str, value: fn(&Outcome) -> Option<Real>) -> Metric {
     Metric { name, unit, value, gated: true }
 }
 
@@ -256,7 +258,7 @@ pub fn metric_unit(name: &str) -> Option<&'static str> {
 impl Outcome {
     /// The per-case metrics (`METRICS`), in output order; `None` where the case has no value, or
     /// the status says the case could not be computed.
-    pub fn metrics(&self) -> Vec<(&'static str, Option<f64>)> {
+    pub fn metrics(&self) -> Vec<(&'static str, Option<Real>)> {
         let ok = self.status.has_values();
         METRICS
             .iter()
@@ -271,7 +273,7 @@ impl Outcome {
 /// The load factors of a landing whose largest ground force is `peak_ground_force_n`:
 /// (n_ground, n_inertia) with n_ground = F_v,max / W and n_inertia = n_ground + L, for a rigid
 /// airplane with constant lift (from 14 CFR 23.473(d), (e)).
-pub fn load_factors(gear: &GearParams, landing: &LandingConditions, peak_ground_force_n: f64) -> (f64, f64) {
+pub fn load_factors(gear: &GearParams, landing: &LandingConditions, peak_ground_force_n: Real) -> (Real, Real) {
     let weight_n = (gear.mass.upper_kg + gear.mass.lower_kg) * G;
     let n_ground = peak_ground_force_n / weight_n;
     (n_ground, n_ground + landing.lift_factor)

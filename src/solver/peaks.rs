@@ -3,8 +3,10 @@
 //! the true peak between samples, and the driver refines it with one more evaluation at the
 //! vertex (dense output). Sampling only at accepted steps was found to be off by about 1e-3.
 
-use crate::model::forces::Forces;
-use crate::units::G;
+use super::Real;
+
+use super::G;
+use super::model::forces::Forces;
 
 /// Declares the tracked metrics once, in index order: the indices (`metric`, and the shader's
 /// `METRIC_*` from `metric::NAMED`), `N_METRICS`, the sample of the metrics that are values of
@@ -50,7 +52,7 @@ macro_rules! tracked_metrics {
 
         /// The tracked metrics that are values of the forces, at one sample (0 for the others,
         /// which the driver sets).
-        pub fn forces_sample($f: &Forces) -> [f64; N_METRICS] {
+        pub fn forces_sample($f: &Forces) -> [Real; N_METRICS] {
             let mut m = [0.0; N_METRICS];
             $(m[metric::$sname] = $se;)*
             $(m[metric::$oname] = $oe;)*
@@ -74,26 +76,26 @@ macro_rules! tracked_metrics {
             $(
                 #[doc = "Largest value of:"]
                 $(#[$sdoc])*
-                pub $sfield: f64,
+                pub $sfield: Real,
                 $(
                     #[doc = concat!("When `", stringify!($sfield), "` was reached, s.")]
-                    pub $stime: f64,
+                    pub $stime: Real,
                 )?
             )*
             $($(
                 #[doc = concat!("Largest value of `metric::", stringify!($dname), "`.")]
-                pub $dfield: f64,
+                pub $dfield: Real,
             )?)*
             $(
                 #[doc = "Largest value of:"]
                 $(#[$odoc])*
-                pub $ofield: f64,
+                pub $ofield: Real,
             )*
         }
 
         impl Peaks {
             /// The peaks of the best values `best` reached at times `best_t`.
-            pub fn from_tracked(best: &[f64; N_METRICS], best_t: &[f64; N_METRICS]) -> Peaks {
+            pub fn from_tracked(best: &[Real; N_METRICS], best_t: &[Real; N_METRICS]) -> Peaks {
                 Peaks {
                     $(
                         $sfield: best[metric::$sname] $(.max($slo))?,
@@ -145,16 +147,16 @@ tracked_metrics! {
 #[derive(Clone, Debug)]
 pub struct PeakTracker {
     /// Largest value of each metric so far.
-    pub best: [f64; N_METRICS],
+    pub best: [Real; N_METRICS],
     /// Time of each largest value, s.
-    pub best_t: [f64; N_METRICS],
-    win_t: [f64; 3],
-    win_v: [[f64; 3]; N_METRICS],
+    pub best_t: [Real; N_METRICS],
+    win_t: [Real; 3],
+    win_v: [[Real; 3]; N_METRICS],
     count: usize,
 }
 
 /// Vertex of the parabola through three points, if it opens downward; clamped to their span.
-pub fn parabola_vertex(t: [f64; 3], v: [f64; 3]) -> Option<(f64, f64)> {
+pub fn parabola_vertex(t: [Real; 3], v: [Real; 3]) -> Option<(Real, Real)> {
     let (h1, h2) = (t[1] - t[0], t[2] - t[1]);
     if h1 <= 0.0 || h2 <= 0.0 {
         return None;
@@ -173,7 +175,7 @@ pub fn parabola_vertex(t: [f64; 3], v: [f64; 3]) -> Option<(f64, f64)> {
 impl Default for PeakTracker {
     fn default() -> Self {
         PeakTracker {
-            best: [f64::NEG_INFINITY; N_METRICS],
+            best: [Real::NEG_INFINITY; N_METRICS],
             best_t: [0.0; N_METRICS],
             win_t: [0.0; 3],
             win_v: [[0.0; 3]; N_METRICS],
@@ -185,7 +187,7 @@ impl Default for PeakTracker {
 impl PeakTracker {
     /// Add a sample at time `t`. Returns, per metric, the time at which a refining evaluation
     /// is wanted (a parabola vertex that would beat the best value so far).
-    pub fn push(&mut self, t: f64, values: &[f64; N_METRICS]) -> [Option<f64>; N_METRICS] {
+    pub fn push(&mut self, t: Real, values: &[Real; N_METRICS]) -> [Option<Real>; N_METRICS] {
         let mut want = [None; N_METRICS];
         self.count += 1;
         // The windows move by one (written out: `rotate_left` on three elements calls memmove).
@@ -213,7 +215,7 @@ impl PeakTracker {
 
     /// Use a refining sample `v` at `t` for metric `j`: the parabola through it and its two
     /// nearest window neighbours gives the final estimate.
-    pub fn refine(&mut self, j: usize, t: f64, v: f64) {
+    pub fn refine(&mut self, j: usize, t: Real, v: Real) {
         if v > self.best[j] {
             self.best[j] = v;
             self.best_t[j] = t;

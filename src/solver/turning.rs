@@ -11,6 +11,8 @@
 //!
 //! Mirrored by `shaders/turning.wgsl`.
 
+use super::Real;
+
 /// Turning points kept per force and case.
 pub const MAX_TURNING_POINTS: usize = 32;
 
@@ -19,13 +21,13 @@ pub const MAX_TURNING_POINTS: usize = 32;
 /// and GPU paths see the same reversals, and far below the 0.1 W bins of the range-mean matrix:
 /// a cycle it drops would land in the first range bin, and its damage, of order
 /// (0.02 / 3)^3 of the ground-air-ground cycle's for a Basquin exponent of 3, is negligible.
-pub const TURNING_GATE_W: f64 = 0.02;
+pub const TURNING_GATE_W: Real = 0.02;
 
 /// The turning points of one force in one case.
 #[derive(Clone, Copy, Debug, PartialEq)]
 pub struct TurningPoints {
     /// The points, N; `len` of them are valid.
-    pub points: [f64; MAX_TURNING_POINTS],
+    pub points: [Real; MAX_TURNING_POINTS],
     /// Valid points.
     pub len: usize,
     /// Whether reversals were dropped because the buffer was full.
@@ -40,12 +42,12 @@ impl Default for TurningPoints {
 
 impl TurningPoints {
     /// The valid points.
-    pub fn as_slice(&self) -> &[f64] {
+    pub fn as_slice(&self) -> &[Real] {
         &self.points[..self.len]
     }
 
     /// Appends `v`, or flags the points as truncated when the buffer is full.
-    fn push(&mut self, v: f64) {
+    fn push(&mut self, v: Real) {
         if self.len < MAX_TURNING_POINTS {
             self.points[self.len] = v;
             self.len += 1;
@@ -60,22 +62,22 @@ impl TurningPoints {
 pub struct TurningRecorder {
     tp: TurningPoints,
     /// Smallest reversal kept, N.
-    gate: f64,
+    gate: Real,
     /// The running extreme since the last turning point.
-    candidate: f64,
+    candidate: Real,
     /// 1 while the force rises from the last turning point, -1 while it falls, 0 while it has
     /// not yet left the first point by the gate.
-    direction: f64,
+    direction: Real,
 }
 
 impl TurningRecorder {
     /// A recorder that keeps reversals of at least `gate` (N).
-    pub fn new(gate: f64) -> Self {
+    pub fn new(gate: Real) -> Self {
         TurningRecorder { tp: TurningPoints::default(), gate, candidate: 0.0, direction: 0.0 }
     }
 
     /// Takes one sample `v`.
-    pub fn sample(&mut self, v: f64) {
+    pub fn sample(&mut self, v: Real) {
         // The point to append, if any: one append, as in the shader (drivers inline each call).
         let mut point = None;
         if self.tp.len == 0 {
@@ -109,7 +111,7 @@ impl TurningRecorder {
 }
 
 /// The turning points of a sampled history `values` with gate `gate`, as a recorder finds them.
-pub fn turning_points(values: impl IntoIterator<Item = f64>, gate: f64) -> TurningPoints {
+pub fn turning_points(values: impl IntoIterator<Item = Real>, gate: Real) -> TurningPoints {
     let mut r = TurningRecorder::new(gate);
     values.into_iter().for_each(|v| r.sample(v));
     r.finish()

@@ -305,7 +305,12 @@ fn discharge_coefficient(c: &mut Vec<Check>) {
     c.push(Check::finding(case, "peak lower accel falls as C_d falls", &src, down(&|o| o.peaks.peak_lower_accel_g)));
     c.push(Check::finding(case, "max stroke falls as C_d falls", &src, down(&|o| o.peaks.max_stroke_m)));
     c.push(Check::finding(case, "max stroke rate falls as C_d falls", &src, down(&|o| o.peaks.max_stroke_rate_mps)));
-    c.push(Check::finding(case, "max tire deflection rises as C_d falls", &src, up(&|o| o.peaks.max_tire_deflection_m)));
+    c.push(Check::finding(
+        case,
+        "max tire deflection rises as C_d falls",
+        &src,
+        up(&|o| o.peaks.max_tire_deflection_m),
+    ));
     // "Approximately proportional increase": 1.0 -> 0.7 raises the peak by a large fraction.
     let ratio = outs[3].peaks.peak_upper_accel_g / outs[0].peaks.peak_upper_accel_g;
     c.push(Check::finding(
@@ -339,8 +344,10 @@ fn polytropic_exponent(c: &mut Vec<Check>) {
     let (o13, o112, o10, o0) = (o("1.3"), o("1.12"), o("1.0"), o("0"));
     let case = "NACA 1154 V8 n study";
     let src = format!("{SRC} Fig. 9, Conclusion 4");
-    let spread =
-        [&o13, &o10].iter().map(|x| (x.peaks.peak_upper_accel_g / o112.peaks.peak_upper_accel_g - 1.0).abs()).fold(0.0, f64::max);
+    let spread = [&o13, &o10]
+        .iter()
+        .map(|x| (x.peaks.peak_upper_accel_g / o112.peaks.peak_upper_accel_g - 1.0).abs())
+        .fold(0.0, f64::max);
     c.push(Check::value(
         case,
         "peak upper accel spread over n = 1.0..1.3 (within 3 %)",
@@ -349,7 +356,12 @@ fn polytropic_exponent(c: &mut Vec<Check>) {
         spread,
         Tolerance::Absolute(0.03),
     ));
-    c.push(Check::finding(case, "n = 0 enlarges the maximum stroke", &src, o0.peaks.max_stroke_m > 1.05 * o112.peaks.max_stroke_m));
+    c.push(Check::finding(
+        case,
+        "n = 0 enlarges the maximum stroke",
+        &src,
+        o0.peaks.max_stroke_m > 1.05 * o112.peaks.max_stroke_m,
+    ));
     c.push(Check::finding(
         case,
         "n = 0 lengthens the time to maximum stroke",
@@ -391,7 +403,8 @@ fn simplified_systems(c: &mut Vec<Check>) {
         case,
         "no air, linear tire: peak upper accel slightly lower (0-10 %)",
         &src,
-        s131.peaks.peak_upper_accel_g < exact.peaks.peak_upper_accel_g && s131.peaks.peak_upper_accel_g > 0.9 * exact.peaks.peak_upper_accel_g,
+        s131.peaks.peak_upper_accel_g < exact.peaks.peak_upper_accel_g
+            && s131.peaks.peak_upper_accel_g > 0.9 * exact.peaks.peak_upper_accel_g,
     ));
     c.push(Check::finding(
         case,

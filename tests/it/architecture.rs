@@ -144,7 +144,11 @@ fn files_holding(needles: &[&str]) -> BTreeSet<String> {
 #[test]
 fn the_force_term_recipe_names_the_files_that_hold_such_a_term() {
     let listed = recipe_files("force-term", "1. **The key.**");
-    assert_eq!(listed, files_holding(&["seal_friction"]), "the files the recipe lists, and those that hold seal_friction");
+    assert_eq!(
+        listed,
+        files_holding(&["seal_friction"]),
+        "the files the recipe lists, and those that hold seal_friction"
+    );
     assert!(listed.len() <= 5, "a constant force term touches at most 5 files: {listed:?}");
 }
 

@@ -25,8 +25,8 @@ use touchdown::model::ground::{Bump, ContourShape, Wave};
 use touchdown::model::params::{ForeAft, GearParams, LandingConditions, OrificeTable, TireLaw, WingMode};
 use touchdown::run::{RunOptions, run_campaign};
 use touchdown::shipped;
-use touchdown::solver::turning::{TURNING_GATE_W, TurningPoints, turning_points};
 use touchdown::solver::outcome::METRICS;
+use touchdown::solver::turning::{TURNING_GATE_W, TurningPoints, turning_points};
 use touchdown::solver::{Method, Outcome, SolverOptions};
 
 /// The GPU path on the first adapter (the tests that call it are ignored where `build.rs` finds
@@ -890,4 +890,73 @@ fn gpu_matches_cpu_reference_on_runways() {
         // most 1 ms; measured on this set): the two paths part by as much, in 3 cases of 128.
         0.95,
     );
+}
+
+/// Per case, the largest relative difference over the compared metrics of `a` against the
+/// reference `b` (both as f64).
+fn largest_difference(a: &[(&str, Option<f64>)], b: &[(&str, Option<f64>)]) -> f64 {
+    let mut w = 0.0f64;
+    for (name, floor) in compared() {
+        let find = |m: &[(&str, Option<f64>)]| m.iter().find(|(k, _)| *k == name).and_then(|(_, v)| *v);
+        if let (Some(x), Some(r)) = (find(a), find(b)) {
+            w = w.max((x - r).abs() / r.abs().max(floor));
+        }
+    }
+    w
+}
+
+/// The f32 twin of the model on the CPU (`touchdown::single`) splits the GPU path's differences
+/// from the f64 reference into the port's (GPU against the twin: the same operations in the same
+/// order, apart from the drivers' transcendental functions and fused multiply-adds) and f32's
+/// rounding (the twin against f64). With a fixed step (RK4), so that no step-size decision
+/// amplifies a rounding into another step sequence, the port's share must be the smaller: were a
+/// mirrored function wrong, the GPU would leave the twin by more than the twin leaves f64. (On
+/// this set, lavapipe: port median 5e-7 and 99 % 6e-6, precision median 2e-6 and 99 % 1.1e-5.)
+#[cfg_attr(not(touchdown_gpu), ignore = "needs a GPU adapter (a Vulkan driver such as lavapipe; CI=true requires one)")]
+#[test]
+fn the_f32_twin_splits_port_errors_from_precision() {
+    use touchdown::single;
+    use touchdown::single::model::reference::FromReference;
+    let cases: Vec<CaseInput> = (0..3_000u64).map(case).collect();
+    let opts = SolverOptions { method: Method::Rk4 { dt_s: 1e-4 }, ..SolverOptions::default() };
+    let reference = CpuEngine { opts }.run_batch(&cases);
+    let mut gpu = GpuEngine::new(None, opts).unwrap_or_else(|e| panic!("no usable GPU adapter: {e}"));
+    let on_gpu = gpu.run_batch(&cases);
+    let twin_opts = single::solver::SolverOptions::from_reference(&opts);
+    let widen = |m: Vec<(&'static str, Option<f32>)>| -> Vec<(&'static str, Option<f64>)> {
+        m.into_iter().map(|(k, v)| (k, v.map(f64::from))).collect()
+    };
+    let (mut port, mut precision, mut statuses_apart) = (Vec::new(), Vec::new(), 0);
+    for (i, c) in cases.iter().enumerate() {
+        // A case the GPU path handed back is the f64 reference itself.
+        if on_gpu[i] == reference[i] {
+            continue;
+        }
+        let t = single::model::CaseInput::from_reference(c);
+        let twin = single::solver::simulate(&t.gear, &t.landing, &twin_opts);
+        if twin.status as u32 != on_gpu[i].status as u32 {
+            statuses_apart += 1;
+            continue;
+        }
+        let twin_m = widen(twin.metrics());
+        port.push(largest_difference(&on_gpu[i].metrics(), &twin_m));
+        precision.push(largest_difference(&twin_m, &reference[i].metrics()));
+    }
+    let n = port.len();
+    let quantile = |v: &mut Vec<f64>, q: f64| {
+        v.sort_by(f64::total_cmp);
+        v[((n - 1) as f64 * q) as usize]
+    };
+    let (p50, p90, p99) = (quantile(&mut port, 0.5), quantile(&mut port, 0.9), quantile(&mut port, 0.99));
+    let (r50, r90, r99) =
+        (quantile(&mut precision, 0.5), quantile(&mut precision, 0.9), quantile(&mut precision, 0.99));
+    eprintln!("{n} cases on the GPU; {statuses_apart} with another status on the GPU than in the twin");
+    eprintln!("port (GPU vs f32 twin):      median {p50:.2e}, 90 % {p90:.2e}, 99 % {p99:.2e}");
+    eprintln!("precision (f32 twin vs f64): median {r50:.2e}, 90 % {r90:.2e}, 99 % {r99:.2e}");
+    assert!(n * 10 >= cases.len() * 9, "only {n} of {} cases on the GPU", cases.len());
+    assert_eq!(statuses_apart, 0, "cases whose status differs between the GPU and the twin");
+    assert!(p50 * 2.0 <= r50, "the port's median {p50:.2e} is not below half f32's {r50:.2e}");
+    assert!(p90 <= r90 && p99 <= r99, "the port's tail ({p90:.2e}, {p99:.2e}) beyond f32's ({r90:.2e}, {r99:.2e})");
+    let worst = port[n - 1];
+    assert!(worst <= 1e-3, "a case whose GPU result leaves the twin by {worst:.2e}");
 }

@@ -197,7 +197,11 @@ fn the_worst_case_re_run_reproduces_its_stored_peak() {
     let campaign = load_campaign(&m).unwrap();
     let rerun = resimulate(&campaign, worst_id, &inputs).unwrap();
     let rel = (rerun.peaks.peak_ground_force_n - worst).abs() / worst;
-    assert!(rel <= CPU_TOLERANCE, "case {worst_id}: {} re-run vs {worst} stored ({rel:e})", rerun.peaks.peak_ground_force_n);
+    assert!(
+        rel <= CPU_TOLERANCE,
+        "case {worst_id}: {} re-run vs {worst} stored ({rel:e})",
+        rerun.peaks.peak_ground_force_n
+    );
     // The history is this case's: its largest sample lies just under the located peak.
     let sampled = rerun.history.iter().map(|h| h.ground_force_n).fold(f64::NEG_INFINITY, f64::max);
     assert!(sampled <= worst * (1.0 + 1e-9) && sampled > 0.97 * worst, "{sampled} vs {worst}");
