@@ -70,8 +70,9 @@ driver src/solver/landing.rs), for the features this gear uses:
   the peer takes the parabola's value). The tracker lives in the state of a solver that wraps
   ``Tsit5`` (diffrax keeps a solver state only when the step is accepted), a few numbers per
   case. The usual ``SaveAt(steps=True)`` buffer was tried first and dropped: under ``vmap`` a
-  while loop's whole carry is selected at every step, and the buffer made the peer 3.5 times
-  slower (350 against 1,220 cases/s with 4,096 saved steps, measured on one loaded core).
+  while loop's whole carry is selected at every step, so the buffer slows every step (measured
+  on one loaded core, 500 cases: 780 cases/s with 1,024 saved steps a segment against 1,220
+  with this tracker; 353 in a whole run with diffrax's default 4,096).
 
 What is timed for JAX: ``--jax-workers`` processes (default one per core, since touchdown runs
 on every core; ``--jax-workers 1`` is the single-process setup), each of which imports JAX,
@@ -348,9 +349,8 @@ def build_peer(gp: dict, rtol: float, chunk: int, max_steps: int):
         and each local maximum is refined by the vertex of the parabola through it and its two
         neighbours, as touchdown samples and refines. This keeps the peaks in a few numbers per
         case: a `SaveAt(steps=True)` buffer is carried, and under `vmap` selected, whole at every
-        step of the loop, which cost more than the integration (measured: 350 against 1,300
-        cases/s at 4,096 and 256 saved steps). The state also keeps the tracker as it was before
-        the last step, and that step's dense output, for the events (`locate`)."""
+        step of the loop (see the module's docstring). The state also keeps the tracker as it
+        was before the last step, and that step's dense output, for the events (`locate`)."""
 
         solver: diffrax.AbstractSolver
 
