@@ -209,6 +209,7 @@ def read_gear(path: Path) -> dict:
 # ---------------------------------------------------------------------------------------------
 # The JAX + diffrax peer.
 
+RTOL = 1e-6           # touchdown's default tolerance, which a campaign cannot change yet (no [solver])
 MAX_IMPACTS = 5       # touchdown's SolverOptions::max_impacts
 MAX_TIME_S = 2.0      # touchdown's SolverOptions::max_time_s
 MAX_STEP_S = 1e-2     # touchdown's SolverOptions::max_step_s
@@ -532,7 +533,7 @@ def run_jax(gp: dict, a, sink: np.ndarray, lift: np.ndarray) -> dict:
     shares = np.array_split(np.arange(len(sink)), a.jax_workers)
     t_start = time.perf_counter()
     procs = [ctx.Process(target=jax_worker, daemon=True,
-                         args=(i, gp, a.rtol, a.chunk, a.jax_max_steps, sink[ix], lift[ix], ready, go, results))
+                         args=(i, gp, RTOL, a.chunk, a.jax_max_steps, sink[ix], lift[ix], ready, go, results))
              for i, ix in enumerate(shares)]
     for p in procs:
         p.start()
@@ -650,7 +651,6 @@ def main() -> int:
     ap.add_argument("--gear", default=str(REPO / "campaigns" / "gears" / "naca1154-regime1.toml"))
     ap.add_argument("--seed", type=int, default=20260101, help="seed of the cases (numpy PCG64)")
     ap.add_argument("--chunk", type=int, default=500, help="cases per vmapped JAX call (default 500)")
-    ap.add_argument("--rtol", type=float, default=1e-6, help="relative tolerance of both engines (touchdown's default)")
     ap.add_argument("--jax-workers", type=int, default=os.cpu_count(),
                     help="JAX processes, each compiling once and taking a contiguous share of the cases "
                          "(default: one per core, as touchdown uses every core)")
@@ -673,8 +673,6 @@ def main() -> int:
         gp = read_gear(gear)
     except Refused as e:
         die(f"{gear}: {e}", 2)
-    if a.rtol != 1e-6:
-        die("touchdown's campaigns run at rtol 1e-6 (no [solver] table yet): keep --rtol 1e-6", 2)
 
     load_before = os.getloadavg()
     rng = np.random.Generator(np.random.PCG64(a.seed))
@@ -708,7 +706,7 @@ def compare(a, touchdown, gear, gp, sink, lift, load_before, work) -> int:
     if v.returncode != 0 or not v.stdout.startswith("touchdown"):
         die(f"{touchdown} --version did not name touchdown (exit {v.returncode})", 2)
     version = v.stdout.strip()
-    print(f"{version}; gear {gear.name}; {a.cases} cases (seed {a.seed}); rtol {a.rtol}")
+    print(f"{version}; gear {gear.name}; {a.cases} cases (seed {a.seed}); rtol {RTOL}")
     print(f"machine: {os.cpu_count()} cores, {cpu_model()}; "
           f"load average before: {load_before[0]:.2f} {load_before[1]:.2f} {load_before[2]:.2f}")
 
@@ -784,7 +782,7 @@ def compare(a, touchdown, gear, gp, sink, lift, load_before, work) -> int:
     worst = max(acc[name][k][0] for name in acc for k in METRICS)
     if a.json_out:
         Path(a.json_out).write_text(json.dumps(dict(
-            touchdown_version=version, gear=gear.name, machine=f"{os.cpu_count()} cores, {cpu_model()}", cases=a.cases, seed=a.seed, rtol=a.rtol,
+            touchdown_version=version, gear=gear.name, machine=f"{os.cpu_count()} cores, {cpu_model()}", cases=a.cases, seed=a.seed, rtol=RTOL,
             load_before=load_before, load_after=load_after,
             touchdown={dev: dict(wall_s=td[dev]["wall_s"], cases_per_s=a.cases / td[dev]["wall_s"],
                                  adapter=td[dev]["adapter"], precision=td[dev]["precision"],
