@@ -433,7 +433,17 @@ impl Campaign {
     /// Every case is a valid gear: each row of a cases file, or every value the distributions
     /// can take (`GearTemplate::check_spans`, exact for any number of inputs).
     fn check_ranges(&self) -> Result<(), CampaignError> {
-        if let Source::Table { path, places, .. } = &self.source {
+        if let Source::Table { path, places, columns } = &self.source {
+            // The rows lie in the box of their columns' ranges: where every gear of the box is
+            // valid (the exact check of spans), so is every row. Only where the box holds an
+            // invalid gear (which need not be a row) is each row read, to name the first that is.
+            let bounds = columns.iter().map(|c| {
+                let (lo, hi) = c.iter().fold((f64::INFINITY, f64::NEG_INFINITY), |(lo, hi), &v| (lo.min(v), hi.max(v)));
+                Span::Range(lo, hi)
+            });
+            if self.template.check_spans(&self.setters, &bounds.collect::<Vec<_>>()).is_ok() {
+                return Ok(());
+            }
             let n_in = self.inputs.len();
             return (0..self.cases).into_par_iter().try_for_each(|case| {
                 let mut row = vec![0.0; n_in];
