@@ -45,7 +45,6 @@ impl Dims {
             return d.noun().to_string();
         }
         let named = [
-            (Dims::mlt(0, 0, 1), "a time"),
             (Dims::mlt(0, 0, -1), "a frequency"),
             (Dims::mlt(0, 1, -2), "an acceleration"),
             (Dims::mlt(1, 2, -2), "an energy or a torque"),
@@ -98,13 +97,15 @@ pub enum Dimension {
     DynamicViscosity,
     /// Kinematic viscosity, m^2/s (`_m2_s`).
     KinematicViscosity,
+    /// Time, s (`_s`): the solver's limits and steps (`[solver]` of a campaign).
+    Time,
     /// A plain number (no unit, no suffix).
     Dimensionless,
 }
 
 impl Dimension {
     /// Every dimension, in declaration order.
-    pub const ALL: [Dimension; 15] = [
+    pub const ALL: [Dimension; 16] = [
         Dimension::Length,
         Dimension::Area,
         Dimension::Volume,
@@ -119,6 +120,7 @@ impl Dimension {
         Dimension::Angle,
         Dimension::DynamicViscosity,
         Dimension::KinematicViscosity,
+        Dimension::Time,
         Dimension::Dimensionless,
     ];
 
@@ -139,6 +141,7 @@ impl Dimension {
             Dimension::Angle => Dims::ANGLE,
             Dimension::DynamicViscosity => Dims::mlt(1, -1, -1),
             Dimension::KinematicViscosity => Dims::mlt(0, 2, -1),
+            Dimension::Time => Dims::mlt(0, 0, 1),
             Dimension::Dimensionless => Dims::mlt(0, 0, 0),
         }
     }
@@ -160,6 +163,7 @@ impl Dimension {
             Dimension::Angle => "an angle",
             Dimension::DynamicViscosity => "a dynamic viscosity",
             Dimension::KinematicViscosity => "a kinematic viscosity",
+            Dimension::Time => "a time",
             Dimension::Dimensionless => "a plain number",
         }
     }
@@ -181,6 +185,7 @@ impl Dimension {
             Dimension::Angle => "3 deg",
             Dimension::DynamicViscosity => "12 cP",
             Dimension::KinematicViscosity => "14 cSt",
+            Dimension::Time => "0.5 s",
             Dimension::Dimensionless => "0.9",
         }
     }
@@ -202,6 +207,7 @@ impl Dimension {
             Dimension::Angle => "0.052",
             Dimension::DynamicViscosity => "0.012",
             Dimension::KinematicViscosity => "1.4e-5",
+            Dimension::Time => "0.5",
             Dimension::Dimensionless => "0.9",
         }
     }
@@ -223,6 +229,7 @@ impl Dimension {
             Dimension::Angle => "_rad",
             Dimension::DynamicViscosity => "_pa_s",
             Dimension::KinematicViscosity => "_m2_s",
+            Dimension::Time => "_s",
             Dimension::Dimensionless => "",
         }
     }
@@ -244,6 +251,7 @@ impl Dimension {
             Dimension::Angle => "rad",
             Dimension::DynamicViscosity => "Pa s",
             Dimension::KinematicViscosity => "m^2/s",
+            Dimension::Time => "s",
             Dimension::Dimensionless => "",
         }
     }
@@ -267,6 +275,7 @@ impl Dimension {
             Dimension::Angle => &[("_rad", 1.0), ("_deg", DEG)],
             Dimension::DynamicViscosity => &[("_pa_s", 1.0)],
             Dimension::KinematicViscosity => &[("_m2_s", 1.0)],
+            Dimension::Time => &[("_s", 1.0)],
             Dimension::Dimensionless => &[],
         }
     }
