@@ -1,7 +1,7 @@
 //! Orchestration of the commands: reads inputs, runs the engine, prints results.
 
-use crate::campaign::{Campaign, Overrides, Shard, scheduler_shard};
-use crate::cli::{BenchDevice, Cli, Command, DeviceArg, MethodArg};
+use crate::campaign::{Campaign, Overrides, Shard, scheduler_shard, solver_from_flags};
+use crate::cli::{BenchDevice, Cli, Command, DeviceArg};
 use crate::engine::Engine;
 use crate::error::Error;
 use crate::gear::{load_gear, split_assignment};
@@ -11,7 +11,7 @@ use crate::model::params::LandingConditions;
 use crate::output::Manifest;
 use crate::regulation::compliance::Compliance;
 use crate::run::{RunEvent, RunOptions, checkpoint_in, merge, run_campaign, verify};
-use crate::solver::{Method, Outcome, SolverOptions, simulate};
+use crate::solver::{Outcome, SolverOptions, simulate};
 use crate::units::{FT, LBF};
 use crate::{device, report, shipped, validate};
 use indicatif::{ProgressBar, ProgressStyle};
@@ -25,12 +25,9 @@ const LOG_INTERVAL_S: f64 = 5.0;
 /// Run one command.
 pub fn run(cli: Cli) -> Result<(), Error> {
     match cli.command {
-        Command::Case { gear, set, history, json, method, rtol, dt, max_time } => {
-            let method = match method {
-                MethodArg::Dopri5 => Method::Dopri5 { rtol },
-                MethodArg::Rk4 => Method::Rk4 { dt_s: dt },
-            };
-            case(&gear, &set, history.as_deref(), json, method, max_time)
+        Command::Case { gear, set, history, json, solver } => {
+            let opts = solver_from_flags(&solver.given).map_err(Error::Input)?;
+            case(&gear, &set, history.as_deref(), json, opts)
         }
         Command::Run { campaign, out, device, adapter, cases, seed, shard, quiet, batch_size } => {
             let explicit = shard.as_deref().map(Shard::parse).transpose()?;
@@ -78,7 +75,7 @@ fn run_cmd(
     batch_size: usize,
     quiet: bool,
 ) -> Result<(), Error> {
-    let device::Selected { mut engine, note } = device::select(device, adapter, SolverOptions::default())?;
+    let device::Selected { mut engine, note } = device::select(device, adapter, campaign.solver)?;
     if !quiet {
         eprintln!("{note}");
     }
@@ -191,14 +188,7 @@ fn print_summary(m: &Manifest, out_dir: &Path) {
     println!("output     {}", out_dir.display());
 }
 
-fn case(
-    path: &Path,
-    set: &[String],
-    history: Option<&Path>,
-    json: bool,
-    method: Method,
-    max_time_s: f64,
-) -> Result<(), Error> {
+fn case(path: &Path, set: &[String], history: Option<&Path>, json: bool, opts: SolverOptions) -> Result<(), Error> {
     if let Some(h) = history {
         crate::output::history::history_format(h)?;
     }
@@ -215,14 +205,7 @@ fn case(
         lift_factor: file.landing.lift_factor.unwrap_or(1.0),
         forward_speed_mps: file.landing.forward_speed_mps.unwrap_or(0.0),
     };
-    if !(max_time_s > 0.0 && max_time_s.is_finite()) {
-        return Err(Error::Input(format!("--max-time {max_time_s}: must be a positive number of seconds")));
-    }
-    let (Method::Dopri5 { rtol: x } | Method::Rk4 { dt_s: x }) = method;
-    if !(x > 0.0 && x < 1.0) {
-        return Err(Error::Input(format!("--rtol/--dt {x}: must lie between 0 and 1")));
-    }
-    let opts = SolverOptions { method, max_time_s, record_history: history.is_some(), ..SolverOptions::default() };
+    let opts = SolverOptions { record_history: history.is_some(), ..opts };
     let out = simulate(&file.gear, &landing, &opts);
     if let Some(h) = history {
         crate::output::write_history(h, &out.history)?;

@@ -1,6 +1,8 @@
-//! Command-line interface (clap derive types only).
+//! Command-line interface: the clap types (derived, and the solver flags of `case`, built from
+//! `campaign::SOLVER_KEYS`).
 
-use clap::{Parser, Subcommand, ValueEnum};
+use crate::campaign::SOLVER_KEYS;
+use clap::{Arg, ArgAction, ArgMatches, Args, FromArgMatches, Parser, Subcommand, ValueEnum};
 use std::path::PathBuf;
 
 /// touchdown: landing-gear impact simulation.
@@ -10,15 +12,6 @@ pub struct Cli {
     /// What to do.
     #[command(subcommand)]
     pub command: Command,
-}
-
-/// Integration method for `case`.
-#[derive(Debug, Clone, Copy, ValueEnum, PartialEq)]
-pub enum MethodArg {
-    /// Adaptive Dormand-Prince 5(4) (default).
-    Dopri5,
-    /// Classical fixed-step RK4 (the reports' method); set the step with --dt.
-    Rk4,
 }
 
 /// Which computing path to use.
@@ -49,18 +42,9 @@ pub enum Command {
         /// Print one JSON object keyed by the metric names of cases.parquet.
         #[arg(long)]
         json: bool,
-        /// Integration method.
-        #[arg(long, value_enum, default_value = "dopri5")]
-        method: MethodArg,
-        /// Relative tolerance of the adaptive method.
-        #[arg(long, default_value_t = crate::solver::DEFAULT_RTOL)]
-        rtol: f64,
-        /// Fixed step of the RK4 method, s.
-        #[arg(long, default_value_t = 1e-5)]
-        dt: f64,
-        /// Longest simulated time, s.
-        #[arg(long, default_value_t = 2.0)]
-        max_time: f64,
+        /// The solver's options, one flag per key of a campaign's `[solver]` table.
+        #[command(flatten)]
+        solver: SolverFlags,
     },
     /// Run a Monte Carlo campaign: cases.parquet, statistics.parquet, exceedance.parquet,
     /// spectrum.parquet, rainflow.parquet and manifest.json in the output directory. A run that
@@ -167,4 +151,49 @@ pub enum BenchDevice {
     Gpu,
     /// The CPU reference path.
     Cpu,
+}
+
+/// The solver flags of `case`, one per key of a campaign's `[solver]` table
+/// (`campaign::SOLVER_KEYS`: `--method`, `--rtol`, `--dt`, `--max-time`, ...), as typed; the
+/// table reads them (`campaign::solver_from_flags`).
+#[derive(Clone, Debug, Default, PartialEq, Eq)]
+pub struct SolverFlags {
+    /// (key, value as typed) of each flag given.
+    pub given: Vec<(&'static str, String)>,
+}
+
+impl FromArgMatches for SolverFlags {
+    fn from_arg_matches(matches: &ArgMatches) -> Result<Self, clap::Error> {
+        let mut flags = SolverFlags::default();
+        flags.update_from_arg_matches(matches)?;
+        Ok(flags)
+    }
+
+    fn update_from_arg_matches(&mut self, matches: &ArgMatches) -> Result<(), clap::Error> {
+        for key in SOLVER_KEYS {
+            if let Some(value) = matches.get_one::<String>(key.name) {
+                self.given.retain(|(name, _)| *name != key.name);
+                self.given.push((key.name, value.clone()));
+            }
+        }
+        Ok(())
+    }
+}
+
+impl Args for SolverFlags {
+    fn augment_args(cmd: clap::Command) -> clap::Command {
+        cmd.args(SOLVER_KEYS.iter().map(|key| {
+            Arg::new(key.name)
+                .long(key.flag)
+                .value_name(key.kind.value_name())
+                .action(ArgAction::Set)
+                .value_parser(clap::value_parser!(String))
+                .allow_negative_numbers(true)
+                .help(key.flag_help())
+        }))
+    }
+
+    fn augment_args_for_update(cmd: clap::Command) -> clap::Command {
+        Self::augment_args(cmd)
+    }
 }

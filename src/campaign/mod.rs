@@ -3,7 +3,8 @@
 //!
 //! `spec` mirrors the TOML; `plan` checks it into a `Campaign`; `distributions`, `normal` and
 //! `sampling` draw case i's inputs as a pure function of (seed, i); `cases_file` reads a table
-//! of explicit cases; `shard` slices a campaign (or takes the slice a scheduler gives).
+//! of explicit cases; `shard` slices a campaign (or takes the slice a scheduler gives); `solver`
+//! reads the `[solver]` table (and the solver flags of `touchdown case`).
 
 mod cases_file;
 mod distributions;
@@ -13,6 +14,7 @@ mod plan;
 mod regulation;
 mod sampling;
 mod shard;
+mod solver;
 mod spec;
 
 pub use distributions::{Distribution, Law, U_MAX, U_MIN};
@@ -21,4 +23,5 @@ pub use normal::{cdf as normal_cdf, quantile as normal_quantile};
 pub use plan::{Campaign, Input, MAX_CASES, Overrides, WEIGHT_COLUMN, sha256_hex};
 pub use sampling::{Permutation, Sampler, Sampling, unit};
 pub use shard::{SHARD_COUNT_VAR, SchedulerShard, Shard, scheduler_shard};
+pub use solver::{DEFAULT_DT_S, KeyKind, KeyValue, SOLVER_KEYS, SolverKey, solver_from_flags, solver_record};
 pub use spec::CampaignSpec;

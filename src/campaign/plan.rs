@@ -22,6 +22,7 @@ use super::distributions::{Distribution, closest, show};
 use super::error::CampaignError;
 use super::regulation::read_regulation;
 use super::sampling::{Sampler, Sampling};
+use super::solver::{SOLVER_KEYS, read_solver};
 use super::spec::{CampaignSpec, KEYS};
 use crate::gear::{GearError, GearTemplate, MAX_READINGS, Setter, Span, SpanError, toml_problem};
 use crate::input::{self, InputKind};
@@ -29,6 +30,7 @@ use crate::model::CaseInput;
 pub use crate::output::digest::sha256_hex;
 use crate::regulation::Regulation;
 use crate::regulation::compliance::{CaseValue, Criteria};
+use crate::solver::SolverOptions;
 
 /// `--cases` and `--seed` of `touchdown run`.
 #[derive(Clone, Copy, Debug, Default, PartialEq, Eq)]
@@ -101,6 +103,9 @@ pub struct Campaign {
     pub inputs: Vec<Input>,
     /// The `[regulation]` table, if the campaign checks a rule (then it writes `compliance.json`).
     pub regulation: Option<Regulation>,
+    /// The `[solver]` table: the options every case is integrated with (defaults for the keys
+    /// it does not give).
+    pub solver: SolverOptions,
     template: GearTemplate,
     setters: Vec<Setter>,
     source: Source,
@@ -260,6 +265,7 @@ impl Campaign {
         };
 
         let regulation = spec.regulation.as_ref().map(|v| read_regulation(path, v)).transpose()?;
+        let solver = spec.solver.as_ref().map(|v| read_solver(path, v)).transpose()?.unwrap_or_default();
         if template.file().landing.sink_rate_mps.is_none() && !setters.iter().any(Setter::sets_sink_rate) {
             return Err(bad(
                 "inputs",
@@ -299,6 +305,7 @@ impl Campaign {
             sampling,
             inputs,
             regulation,
+            solver,
             template,
             setters,
             source,
@@ -528,7 +535,11 @@ fn read_spec(text: &str, path: &Path) -> Result<CampaignSpec, CampaignError> {
     let table: toml::Table = text.parse().map_err(syntax)?;
     for key in table.keys() {
         if !KEYS.contains(&key.as_str()) {
+            let solver_key = SOLVER_KEYS.iter().any(|k| k.forms().contains(key));
             let problem = match closest(&KEYS, key) {
+                _ if solver_key => {
+                    format!("unknown key; a solver option goes in the [solver] table: [solver] {key} = ...")
+                }
                 Some(c) => format!("unknown key; did you mean \"{c}\"?"),
                 None if key.contains('.') || key.ends_with("_mps") || key.ends_with("_kg") => {
                     "unknown key; input keys go in the [inputs] table".to_string()
@@ -569,6 +580,8 @@ fn type_problem(key: &str, value: &toml::Value) -> Option<String> {
         ("inputs", _) => Some(format!("expected a table [inputs] of key = {{ dist = ... }}, got {shown}")),
         ("regulation", Value::Table(_)) => None,
         ("regulation", _) => Some(format!("expected a table [regulation] with rule, tag and kind, got {shown}")),
+        // `solver::read_solver` says what the table holds.
+        ("solver", _) => None,
         (_, Value::String(_)) => None,
         _ => Some(format!("expected a string in quotes, got {shown}")),
     }

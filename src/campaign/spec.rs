@@ -7,8 +7,8 @@ use std::collections::BTreeMap;
 use serde::Deserialize;
 
 /// Top-level keys of a campaign file, for the unknown-key check and its hint.
-pub const KEYS: [&str; 9] =
-    ["name", "description", "gear", "cases", "seed", "sampling", "inputs", "cases_file", "regulation"];
+pub const KEYS: [&str; 10] =
+    ["name", "description", "gear", "cases", "seed", "sampling", "inputs", "cases_file", "regulation", "solver"];
 
 /// A campaign file.
 #[derive(Clone, Debug, Deserialize)]
@@ -32,4 +32,6 @@ pub struct CampaignSpec {
     pub cases_file: Option<String>,
     /// The `[regulation]` table, read by `regulation::read_regulation`.
     pub regulation: Option<toml::Value>,
+    /// The `[solver]` table, read by `solver::read_solver`.
+    pub solver: Option<toml::Value>,
 }
