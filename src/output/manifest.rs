@@ -45,6 +45,10 @@ pub struct Manifest {
     pub sampling: String,
     /// The input keys, in column order.
     pub inputs: Vec<String>,
+    /// The solver's options every case was integrated with (`campaign::solver_record`: the
+    /// campaign's `[solver]` and the defaults of the keys it does not give), by key.
+    #[serde(default)]
+    pub solver: BTreeMap<String, serde_json::Value>,
     /// `gpu` or `cpu`.
     pub device: String,
     /// Adapter name or CPU description.

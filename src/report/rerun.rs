@@ -3,9 +3,10 @@
 //! Case i is rebuilt the way `campaign::run_campaign` builds it: the campaign file named in the
 //! manifest is loaded with the run's case count and seed, `Campaign::draw` gives case i's input
 //! values (which must equal the row of `cases.parquet` bit for bit), `Campaign::case_input`
-//! turns them into a gear and landing, and `solver::simulate` runs it with the default options
-//! and a recorded history. On the CPU path the peak then agrees with the stored one to rounding;
-//! a campaign run on the GPU (f32) agrees to the tolerance of the GPU path.
+//! turns them into a gear and landing, and `solver::simulate` runs it with the campaign's
+//! `[solver]` options and a recorded history. On the CPU path the peak then agrees with the
+//! stored one to rounding; a campaign run on the GPU (f32) agrees to the tolerance of the GPU
+//! path.
 
 use crate::campaign::{Campaign, Overrides};
 use crate::output::Manifest;
@@ -80,7 +81,7 @@ pub fn resimulate(campaign: &Campaign, case_id: u64, stored: &[f64]) -> Result<O
         }
     }
     let case = campaign.case_input(case_id, &values).map_err(|e| e.to_string())?;
-    let opts = SolverOptions { record_history: true, ..SolverOptions::default() };
+    let opts = SolverOptions { record_history: true, ..campaign.solver };
     Ok(simulate(&case.gear, &case.landing, &opts))
 }
 

@@ -77,21 +77,35 @@ pub struct RunIdentity {
     pub device: String,
     /// `f32` or `f64`.
     pub precision: String,
+    /// The solver's options (`campaign::solver_record`), each value as written in the Parquet
+    /// metadata, so that it compares exactly after a trip through JSON.
+    #[serde(default)]
+    pub solver: BTreeMap<String, String>,
     /// touchdown's version.
     pub touchdown_version: String,
 }
 
 impl RunIdentity {
     /// The fields in which this recorded identity differs from the identity of the run `now`,
-    /// as `name RECORDED there, NOW now`.
+    /// as `name RECORDED there, NOW now`; a table's fields by their dotted names
+    /// (`solver.max_time_s`).
     fn differences(&self, now: &RunIdentity) -> Vec<String> {
-        let (there, now) = (serde_json::json!(self), serde_json::json!(now));
-        let (Some(there), Some(now)) = (there.as_object(), now.as_object()) else { return vec!["format".into()] };
-        there
-            .iter()
-            .filter(|(k, v)| now.get(*k) != Some(v))
-            .map(|(k, v)| format!("{k} {v} there, {} now", now[k]))
-            .collect()
+        fn differ(prefix: &str, there: &serde_json::Value, now: &serde_json::Value, out: &mut Vec<String>) {
+            match (there.as_object(), now.as_object()) {
+                (Some(a), Some(b)) => {
+                    for k in a.keys().chain(b.keys().filter(|k| !a.contains_key(*k))) {
+                        let null = serde_json::Value::Null;
+                        let name = if prefix.is_empty() { k.clone() } else { format!("{prefix}.{k}") };
+                        differ(&name, a.get(k).unwrap_or(&null), b.get(k).unwrap_or(&null), out);
+                    }
+                }
+                _ if there != now => out.push(format!("{prefix} {there} there, {now} now")),
+                _ => {}
+            }
+        }
+        let mut out = Vec::new();
+        differ("", &serde_json::json!(self), &serde_json::json!(now), &mut out);
+        out
     }
 }
 
@@ -483,6 +497,7 @@ mod tests {
             batch_size: 4,
             device: "cpu".into(),
             precision: "f64".into(),
+            solver: BTreeMap::from([("max_time_s".into(), "2.0".into()), ("method".into(), "dopri5".into())]),
             touchdown_version: "0".into(),
         }
     }
@@ -493,6 +508,13 @@ mod tests {
         other.seed = 7;
         assert_eq!(identity().differences(&other), vec!["seed 1 there, 7 now"]);
         assert!(identity().differences(&identity()).is_empty());
+        let mut other = identity();
+        other.solver.insert("max_time_s".into(), "0.5".into());
+        other.solver.insert("max_steps".into(), "7".into());
+        assert_eq!(
+            identity().differences(&other),
+            vec!["solver.max_time_s \"2.0\" there, \"0.5\" now", "solver.max_steps null there, \"7\" now"]
+        );
     }
 
     #[test]

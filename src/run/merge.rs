@@ -9,6 +9,7 @@
 //! first, and shards of different paths (CPU f64, GPU f32) are joined only when asked
 //! (`--allow-mixed`), and then each row says which path computed it.
 
+use std::collections::BTreeMap;
 use std::path::{Path, PathBuf};
 use std::sync::Arc;
 
@@ -59,6 +60,22 @@ fn check_parts(dirs: &[PathBuf]) -> Result<Vec<Part>, CampaignError> {
     let n = parts[0].shard.count;
     for p in &parts[1..] {
         let m = &p.manifest;
+        // Named before the campaign file that holds them: the options are what makes rows differ.
+        if m.solver != m0.solver {
+            let shown = |s: &BTreeMap<String, serde_json::Value>| {
+                s.iter().map(|(k, v)| format!("{k} = {v}")).collect::<Vec<_>>().join(", ")
+            };
+            return Err(merge_err(
+                &p.dir,
+                format!(
+                    "its solver options ({}) differ from those of {} ({}): merge only the shards of one run of one \
+                     campaign",
+                    shown(&m.solver),
+                    parts[0].dir.display(),
+                    shown(&m0.solver)
+                ),
+            ));
+        }
         let differs = [
             ("campaign file (campaign_sha256)", m.campaign_sha256 != m0.campaign_sha256),
             ("gear file (gear_sha256)", m.gear_sha256 != m0.gear_sha256),

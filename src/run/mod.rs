@@ -12,5 +12,8 @@ mod verify;
 
 pub use checkpoint::{WORK_DIR, checkpoint_in};
 pub use merge::{ROW_PROVENANCE, merge};
-pub use runner::{DEFAULT_BATCH_SIZE, MAX_BATCHES, RESULT_FILES, RunEvent, RunOptions, run_campaign, sample_batch};
+pub use runner::{
+    DEFAULT_BATCH_SIZE, MAX_BATCHES, RESULT_FILES, RunEvent, RunOptions, SOLVER_METADATA_PREFIX, run_campaign,
+    sample_batch,
+};
 pub use verify::{NotAnOutput, Verification, verify};

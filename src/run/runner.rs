@@ -21,7 +21,7 @@ use std::time::Instant;
 use rayon::prelude::*;
 
 use super::checkpoint::{Batch, CpuFallback, PartState, RunIdentity, WorkDir};
-use crate::campaign::{Campaign, CampaignError, Shard, WEIGHT_COLUMN};
+use crate::campaign::{Campaign, CampaignError, Shard, WEIGHT_COLUMN, solver_record};
 use crate::engine::Engine;
 use crate::error::Error;
 use crate::model::CaseInput;
@@ -43,6 +43,9 @@ pub const DEFAULT_BATCH_SIZE: usize = 65_536;
 /// the run's bookkeeping, so a run of more would spend its memory and the file system's
 /// entries before its first case.
 pub const MAX_BATCHES: u64 = 100_000;
+
+/// The prefix of the Parquet metadata keys of the solver's options (`touchdown.solver.max_time_s`).
+pub const SOLVER_METADATA_PREFIX: &str = "touchdown.solver.";
 
 /// The files of a finished result, in the order they are renamed into place
 /// (`compliance.json` only for a campaign with a `[regulation]`).
@@ -217,6 +220,7 @@ pub fn run_campaign(
         batch_size: batch,
         device: info.device.clone(),
         precision: info.precision.clone(),
+        solver: solver_record(&c.solver).into_iter().map(|(k, v)| (k, v.to_string())).collect(),
         touchdown_version: env!("CARGO_PKG_VERSION").to_string(),
     };
     check_inputs_apart(dir, &c.input_files())?;
@@ -251,7 +255,9 @@ fn run_in(
     let info = engine.info();
     let [start, end] = identity.case_range;
     let (range, total, batch) = (start..end, end - start, identity.batch_size);
-    let metadata = vec![
+    let solver_keys: Vec<(String, &String)> =
+        identity.solver.iter().map(|(k, v)| (format!("{SOLVER_METADATA_PREFIX}{k}"), v)).collect();
+    let mut metadata = vec![
         (keys::SCHEMA_VERSION, SCHEMA_VERSION.to_string()),
         (keys::VERSION, env!("CARGO_PKG_VERSION").to_string()),
         (keys::BACKEND, info.device.clone()),
@@ -263,6 +269,7 @@ fn run_in(
         (keys::SHARD, opts.shard.to_string()),
         (keys::CAMPAIGN_TOML, c.campaign_toml.clone()),
     ];
+    metadata.extend(solver_keys.iter().map(|(k, v)| (k.as_str(), v.to_string())));
     let inputs = c.value_columns();
     // Fixed slices of the range, so that a rerun cuts the same batches as the run it resumes.
     let batches: Vec<Batch> = (range.start..range.end)
@@ -367,6 +374,7 @@ fn run_in(
         case_range: [range.start, range.end],
         sampling: c.sampling.as_str().to_string(),
         inputs: c.inputs.iter().map(|i| i.key.clone()).collect(),
+        solver: solver_record(&c.solver).into_iter().map(|(k, v)| (k, v.to_json())).collect(),
         device: info.device,
         adapter: info.adapter,
         precision: info.precision,
