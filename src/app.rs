@@ -1,23 +1,23 @@
 //! Orchestration of the commands: reads inputs, runs the engine, prints results.
 
 use crate::campaign::{Campaign, Overrides, Shard, scheduler_shard, solver_from_flags};
-use crate::cli::{BenchDevice, Cli, Command, DeviceArg};
-use crate::engine::Engine;
+use crate::cli::{Cli, Command, DeviceArg};
 use crate::error::Error;
 use crate::gear::{load_gear, split_assignment};
-use crate::gpu::{self, GpuEngine};
-use crate::model::CaseInput;
+use crate::gpu;
 use crate::model::params::LandingConditions;
 use crate::output::Manifest;
 use crate::regulation::compliance::Compliance;
 use crate::run::{RunEvent, RunOptions, checkpoint_in, merge, run_campaign, verify};
 use crate::solver::{Outcome, SolverOptions, simulate};
 use crate::units::{FT, LBF};
-use crate::{device, report, shipped, validate};
+use crate::{device, report, validate};
 use indicatif::{ProgressBar, ProgressStyle};
 use std::io::IsTerminal;
 use std::path::{Path, PathBuf};
 use std::time::{Duration, Instant};
+
+mod bench;
 
 /// Seconds between progress lines when stderr is not a terminal.
 const LOG_INTERVAL_S: f64 = 5.0;
@@ -59,7 +59,9 @@ pub fn run(cli: Cli) -> Result<(), Error> {
         }
         Command::Verify { dir } => verify_cmd(&dir),
         Command::Validate { failures_only } => validate_all(failures_only),
-        Command::Bench { cases, device, adapter } => bench(cases, device, adapter.as_deref()),
+        Command::Bench { campaign, cases, sweep, device, adapter, json } => {
+            bench::bench(&bench::BenchArgs { campaign, cases, sweep, device, adapter, json })
+        }
         Command::Adapters => adapters(),
         Command::Report { dir, out } => report_cmd(&dir, out),
     }
@@ -294,91 +296,6 @@ fn validate_all(failures_only: bool) -> Result<(), Error> {
         return Err(Error::Failed(format!("{failed} validation check(s) failed")));
     }
     Ok(())
-}
-
-/// Throughput on the NACA 1154 gear, sink rates spread over 1 to 4 m/s (the range of the
-/// regulations' limit and reserve-energy sink rates), end to end: upload, integrate, read back.
-fn bench(cases: usize, device: BenchDevice, adapter: Option<&str>) -> Result<(), Error> {
-    if cases == 0 {
-        return Err(Error::Input("--cases 0: give at least one case".into()));
-    }
-    let gear = shipped::gear("naca1154", &[])?.gear;
-    let inputs: Vec<CaseInput> = (0..cases)
-        .map(|i| CaseInput {
-            gear,
-            landing: LandingConditions {
-                sink_rate_mps: 1.0 + 3.0 * (i as f64 + 0.5) / cases as f64,
-                lift_factor: 1.0,
-                forward_speed_mps: 0.0,
-            },
-        })
-        .collect();
-    let opts = SolverOptions::default();
-    let mut engines: Vec<Box<dyn Engine>> = Vec::new();
-    match device {
-        BenchDevice::Cpu => engines.push(device::select(DeviceArg::Cpu, adapter, opts)?.engine),
-        BenchDevice::Auto => engines.push(device::select(DeviceArg::Auto, adapter, opts)?.engine),
-        BenchDevice::Gpu => engines.push(device::select(DeviceArg::Gpu, adapter, opts)?.engine),
-        BenchDevice::All => {
-            if let Some(a) = adapter {
-                return Err(Error::Input(format!(
-                    "--adapter {a:?}: --device all measures the CPU path and every adapter: give --device gpu to \
-                     measure only the adapter named"
-                )));
-            }
-            engines.push(device::select(DeviceArg::Cpu, None, opts)?.engine);
-            for a in gpu::context::adapters(&gpu::context::instance()) {
-                let name = a.get_info().name;
-                match GpuEngine::new(Some(&name), opts) {
-                    Ok(e) => engines.push(Box::new(e)),
-                    Err(e) => println!("gpu  {name}: not usable: {e}"),
-                }
-            }
-        }
-    }
-    for mut e in engines {
-        let info = e.info();
-        if info.device == "gpu" {
-            // The first batch compiles the pipeline's code on some drivers: warm up outside the timing.
-            e.run_batch(&inputs[..inputs.len().min(64)]);
-        }
-        let started = Instant::now();
-        let outs = e.run_batch(&inputs);
-        let wall = started.elapsed().as_secs_f64();
-        let steps: u64 = outs.iter().map(|o| u64::from(o.steps)).sum();
-        let evals: u64 = outs.iter().map(|o| u64::from(o.evaluations)).sum();
-        println!(
-            "{:<4} {} ({})  {cases} cases in {wall:.3} s  {:.0} cases/s  ({:.1} steps, {:.1} evaluations per case)",
-            info.device,
-            info.adapter,
-            info.precision,
-            cases as f64 / wall,
-            steps as f64 / cases as f64,
-            evals as f64 / cases as f64
-        );
-        if info.device == "gpu" {
-            println!(
-                "     divergence: {:.2} (evaluations of the slowest of each 8 neighbouring cases / their mean; lavapipe runs 8 lanes together)",
-                divergence(&outs, 8)
-            );
-        }
-        if e.cases_recomputed_on_cpu() > 0 {
-            println!("     {} cases were recomputed on the CPU after a device failure", e.cases_recomputed_on_cpu());
-        }
-    }
-    Ok(())
-}
-
-/// How much lanes that run together wait for their slowest: over groups of `lanes` neighbouring
-/// cases, the sum of each group's largest evaluation count over the sum of its mean (1 = none).
-fn divergence(outs: &[Outcome], lanes: usize) -> f64 {
-    let (mut slowest, mut mean) = (0.0, 0.0);
-    for group in outs.chunks(lanes) {
-        let evals = group.iter().map(|o| f64::from(o.evaluations));
-        slowest += evals.clone().fold(0.0, f64::max);
-        mean += evals.sum::<f64>() / group.len() as f64;
-    }
-    if mean > 0.0 { slowest / mean } else { 1.0 }
 }
 
 /// `touchdown report`: the report files, a line per re-run case, and exit 1 if a re-run does not

@@ -113,18 +113,30 @@ pub enum Command {
         #[arg(long)]
         failures_only: bool,
     },
-    /// Measure throughput (cases/s) on the NACA 1154 gear with a spread of sink rates: the CPU
-    /// path, and the GPU path on each usable adapter (`--device all`, the default).
+    /// Measure the main job: a campaign (the quick start by default) run end to end as `touchdown
+    /// run` runs it, into a temporary folder that is removed afterwards, on the CPU path and on
+    /// each usable GPU adapter (`--device all`, the default): cases/s, steps and evaluations per
+    /// case, the GPU's divergence and its ratio to the CPU path.
     Bench {
-        /// Number of cases.
-        #[arg(long, default_value_t = 100_000)]
-        cases: usize,
+        /// Campaign file [default: the quick start, campaigns/naca1154-monte-carlo.toml, built in].
+        campaign: Option<PathBuf>,
+        /// Number of cases [default: 20000 for the quick start, the campaign's own for a campaign
+        /// file, 100000 with --sweep].
+        #[arg(long, value_name = "N")]
+        cases: Option<u64>,
+        /// Measure the integration alone instead, on a sweep: the NACA 1154 gear, sink rates
+        /// spread evenly over 1 to 4 m/s, lift equal to weight.
+        #[arg(long)]
+        sweep: bool,
         /// Computing path: all (CPU and every adapter), cpu, gpu (the best adapter) or auto.
         #[arg(long, value_enum, default_value = "all")]
         device: BenchDevice,
         /// With --device gpu or auto: the adapter whose name contains SUBSTRING.
         #[arg(long, value_name = "SUBSTRING")]
         adapter: Option<String>,
+        /// Print one JSON object instead of the lines.
+        #[arg(long)]
+        json: bool,
     },
     /// List every GPU adapter: name, backend, device type, f64 support, key limits.
     Adapters,

@@ -1,8 +1,9 @@
-//! The gear files shipped in `campaigns/gears/`, embedded in the binary so that `validate` and
-//! `bench` run from any directory on exactly the files a user can read.
+//! The gear files shipped in `campaigns/gears/` and the quick-start campaign, embedded in the
+//! binary so that `validate` and `bench` run from any directory on exactly the files a user can
+//! read.
 
 use crate::gear::{GearError, GearFile, parse_gear};
-use std::path::Path;
+use std::path::{Path, PathBuf};
 
 /// (path relative to the repository, contents) of every shipped gear file.
 pub const GEARS: [(&str, &str); 9] = [
@@ -17,6 +18,25 @@ pub const GEARS: [(&str, &str); 9] = [
     ("campaigns/gears/naca1154-rough-runway.toml", include_str!("../campaigns/gears/naca1154-rough-runway.toml")),
 ];
 
+/// (path relative to the repository, contents) of the README's quick-start campaign, which
+/// `touchdown bench` runs by default.
+pub const QUICK_START: (&str, &str) =
+    ("campaigns/naca1154-monte-carlo.toml", include_str!("../campaigns/naca1154-monte-carlo.toml"));
+
+/// Writes the quick-start campaign and the gear file it names into `dir`, laid out as in the
+/// repository, and returns the campaign's path there.
+pub fn write_quick_start(dir: &Path) -> std::io::Result<PathBuf> {
+    let (campaign, text) = QUICK_START;
+    let gear = "campaigns/gears/naca1154.toml";
+    let (_, gear_text) = GEARS.iter().find(|(p, _)| *p == gear).expect("the quick start's gear is shipped");
+    for (path, text) in [(gear, *gear_text), (campaign, text)] {
+        let path = dir.join(path);
+        std::fs::create_dir_all(path.parent().expect("a shipped file lies in a folder"))?;
+        std::fs::write(path, text)?;
+    }
+    Ok(dir.join(campaign))
+}
+
 /// Load the shipped gear `name` (file stem, e.g. "naca1154") with overrides `KEY=VALUE`.
 pub fn gear(name: &str, overrides: &[(&str, &str)]) -> Result<GearFile, GearError> {
     let (path, text) = GEARS
@@ -29,6 +49,12 @@ pub fn gear(name: &str, overrides: &[(&str, &str)]) -> Result<GearFile, GearErro
 
 #[cfg(test)]
 mod tests {
+    /// The quick start names the gear that `write_quick_start` writes beside it.
+    #[test]
+    fn the_quick_start_names_its_gear() {
+        assert!(super::QUICK_START.1.contains("gear = \"gears/naca1154.toml\""));
+    }
+
     /// Every shipped gear file parses.
     #[test]
     fn shipped_gears_parse() {
