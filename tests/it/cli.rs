@@ -231,12 +231,124 @@ fn validate_passes() {
     assert!(words.next().is_some_and(|w| w.starts_with("failed")), "summary: {last:?}");
 }
 
-// Guards the bench command on the CPU path.
+/// `touchdown bench ARGS` run from the empty folder `dir/cwd` with `dir/tmp` as its temporary
+/// directory; requires exit 0 and that both folders are empty again afterwards.
+fn bench_leaving_nothing(dir: &TempDir, args: &[&str]) -> String {
+    let (cwd, tmp) = (dir.path("cwd"), dir.path("tmp"));
+    for d in [&cwd, &tmp] {
+        std::fs::create_dir_all(d).unwrap();
+    }
+    let o = Command::new(env!("CARGO_BIN_EXE_touchdown"))
+        .arg("bench")
+        .args(args)
+        .current_dir(&cwd)
+        .env("TMPDIR", &tmp)
+        .output()
+        .unwrap();
+    assert_eq!(o.status.code(), Some(0), "bench {args:?}: {}", stderr(&o));
+    for d in [&cwd, &tmp] {
+        let left: Vec<_> = std::fs::read_dir(d).unwrap().map(|e| e.unwrap().path()).collect();
+        assert!(left.is_empty(), "bench {args:?} left {left:?}");
+    }
+    stdout(&o)
+}
+
+// Guards the bench of the main job: from any folder, the built-in quick start end to end on
+// the CPU path, one line with its figures, and nothing left behind.
 #[test]
-fn bench_cpu_reports_throughput() {
-    let o = touchdown(&["bench", "--cases", "200", "--device", "cpu"]);
-    assert_eq!(o.status.code(), Some(0), "bench failed: {}", stderr(&o));
-    assert!(stdout(&o).contains("cases/s"), "no cases/s in:\n{}", stdout(&o));
+fn bench_runs_the_quick_start_and_leaves_nothing() {
+    let dir = TempDir::new("bench-quick-start");
+    let out = bench_leaving_nothing(&dir, &["--cases", "200", "--device", "cpu"]);
+    let lines: Vec<&str> = out.lines().collect();
+    assert_eq!(lines.len(), 2, "{out}");
+    assert!(
+        lines[0].starts_with("bench  naca1154-monte-carlo (campaigns/naca1154-monte-carlo.toml, built in): 200 cases"),
+        "{out}"
+    );
+    assert!(lines[1].starts_with("cpu  cpu reference path") && lines[1].contains(" 200 cases in "), "{out}");
+    assert!(lines[1].contains(" cases/s  (") && lines[1].ends_with(" evaluations per case)"), "{out}");
+}
+
+// Guards `bench --json` on a campaign file (its own case count) and on the sweep: every
+// figure of each path, and the ratio only beside a CPU path.
+#[test]
+fn bench_json_gives_each_figure_of_a_campaign_and_of_the_sweep() {
+    let dir = TempDir::new("bench-json");
+    let campaign = std::path::Path::new(env!("CARGO_MANIFEST_DIR")).join("campaigns/naca1154-cd-study.toml");
+    for (args, mode, cases) in [
+        (vec![campaign.to_str().unwrap(), "--device", "cpu", "--json"], "campaign", 4),
+        (vec!["--sweep", "--cases", "300", "--device", "cpu", "--json"], "sweep", 300),
+    ] {
+        let v: serde_json::Value = serde_json::from_str(&bench_leaving_nothing(&dir, &args)).unwrap();
+        assert_eq!((v["mode"].as_str(), v["cases"].as_u64()), (Some(mode), Some(cases)), "{v}");
+        let paths = v["paths"].as_array().unwrap();
+        assert_eq!(paths.len(), 1, "{v}");
+        let p = &paths[0];
+        assert_eq!(
+            (p["device"].as_str(), p["precision"].as_str(), p["cases"].as_u64()),
+            (Some("cpu"), Some("f64"), Some(cases))
+        );
+        for key in ["wall_time_s", "cases_per_second", "steps_per_case", "evaluations_per_case"] {
+            assert!(p[key].as_f64().is_some_and(|x| x > 0.0), "{key}: {v}");
+        }
+        assert!(p["divergence"].is_null() && p["ratio_to_cpu"].is_null(), "{v}");
+        assert_eq!(p["cases_recomputed_on_cpu"], 0);
+    }
+}
+
+// Guards the GPU figures of the bench: on every usable adapter beside the CPU path, the
+// divergence of the campaign's own cases and the ratio to the CPU path of the same run.
+#[cfg_attr(not(touchdown_gpu), ignore = "needs a GPU adapter (a Vulkan driver such as lavapipe; CI=true requires one)")]
+#[test]
+fn bench_gives_the_gpu_divergence_and_ratio() {
+    let dir = TempDir::new("bench-gpu");
+    let v: serde_json::Value =
+        serde_json::from_str(&bench_leaving_nothing(&dir, &["--cases", "300", "--json"])).unwrap();
+    let paths = v["paths"].as_array().unwrap();
+    assert_eq!(paths[0]["device"], "cpu", "{v}");
+    let gpus: Vec<&serde_json::Value> = paths.iter().filter(|p| p["device"] == "gpu").collect();
+    assert!(!gpus.is_empty(), "no GPU path measured: {v}");
+    for p in gpus {
+        assert!(p["divergence"].as_f64().is_some_and(|d| d >= 1.0), "{v}");
+        let ratio = p["ratio_to_cpu"].as_f64().unwrap();
+        let expected = p["cases_per_second"].as_f64().unwrap() / paths[0]["cases_per_second"].as_f64().unwrap();
+        assert!((ratio - expected).abs() <= 1e-12 * expected, "{v}");
+    }
+}
+
+// Guards the bench's refusals: no cases, and a campaign with the sweep, which would ignore it.
+#[test]
+fn bench_refuses_what_it_would_ignore() {
+    let dir = TempDir::new("bench-refused");
+    assert_bad_input(&["bench", "--cases", "0", "--device", "cpu"], &["--cases 0"], &dir);
+    assert_bad_input(&["bench", CAMPAIGN, "--sweep", "--device", "cpu"], &[CAMPAIGN, "--sweep"], &dir);
+}
+
+// Guards the solver flags of `case`, the keys of a campaign's [solver]: each reaches the
+// landing, a time takes a unit, and a value the table refuses is exit 2 naming the flag.
+#[test]
+fn case_solver_flags_reach_the_landing() {
+    for max_time in ["0.05", "50 ms"] {
+        let out = case_json(GEAR, &["--max-time", max_time]);
+        assert_eq!((num(&out, "end_time_s"), out["end_reason"].as_str()), (0.05, Some("time_limit")), "{max_time}");
+    }
+    assert_eq!(case_json(GEAR, &["--max-steps", "10"])["status"], "max_steps");
+    // Without lift at 3.5 m/s the gear bounces once and ends on its second rebound; a limit of
+    // one contact ends it when the tire comes down again.
+    let bounce = ["--set", "sink_rate_mps=3.5", "--set", "lift_factor=0"];
+    let end = |extra: &[&str]| case_json(GEAR, &[&bounce[..], extra].concat())["end_reason"].clone();
+    assert_eq!(end(&[]), "rebound");
+    assert_eq!(end(&["--max-impacts", "1"]), "impact_limit");
+    let dir = TempDir::new("solver-flags");
+    for (args, needles) in [
+        (&["--rtol", "0"][..], &["--rtol 0: must be in (0, 1), got 0"][..]),
+        (&["--dt", "1e-5"], &["--dt 1e-5: is the step of the rk4 method, but the method is dopri5"]),
+        (&["--method", "rk5"], &["--method rk5: unknown method \"rk5\"; did you mean \"rk4\"?"]),
+        (&["--max-time", "-1"], &["--max-time -1: must be a time > 0 s, got -1"]),
+        (&["--max-impacts", "2.5"], &["--max-impacts 2.5: expected a whole number"]),
+    ] {
+        assert_bad_input(&[&["case", GEAR], args].concat(), needles, &dir);
+    }
 }
 
 // Guards the fixed-step RK4 mode against the adaptive default (same peak within 0.1 %).

@@ -135,6 +135,15 @@ fn a_rerun_with_other_inputs_is_refused() {
         assert_eq!(parts(&out), kept, "the checkpoint is left alone");
         assert_no_result(&out);
     }
+    // Other solver options in the campaign's [solver]: refused, naming the option.
+    let text = std::fs::read_to_string(&campaign).unwrap();
+    std::fs::write(&campaign, format!("{text}\n[solver]\nmax_time = \"0.5 s\"\n")).unwrap();
+    let o = run_cmd(&campaign, &out, &args).output().unwrap();
+    let stderr = String::from_utf8_lossy(&o.stderr);
+    assert_eq!(o.status.code(), Some(2), "{stderr}");
+    assert!(stderr.contains("solver.max_time_s \"2.0\" there, \"0.5\" now"), "{stderr}");
+    assert_eq!(parts(&out), kept, "the checkpoint is left alone");
+    std::fs::write(&campaign, text).unwrap();
     finish(run_cmd(&campaign, &out, &args));
     assert_eq!(manifest(&out)["resumed_from_case"], (kept * 500) as u64);
 }

@@ -22,4 +22,5 @@ mod regulatory;
 mod report;
 mod slurm;
 mod solver;
+mod solver_table;
 mod validation;
