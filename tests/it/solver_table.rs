@@ -145,10 +145,17 @@ fn a_merge_refuses_shards_of_other_solver_options() {
 }
 
 /// The reference's `[solver]` table has one row per key of `SOLVER_KEYS`, in its order, each
-/// with its forms: a key added to the table is documented, and a documented key exists.
+/// with its forms, and the flags of `touchdown case` have one row each: a key added to the table
+/// is documented, and a documented key exists.
 #[test]
 fn the_reference_lists_every_solver_key() {
     let text = std::fs::read_to_string(root().join("docs/reference.md")).unwrap();
+    let case = text.split("\n### `touchdown case GEAR.toml`\n").nth(1).expect("a section of touchdown case");
+    let case = case.split("\n#").next().unwrap();
+    for key in SOLVER_KEYS {
+        let row = format!("\n| `--{} ", key.flag);
+        assert!(case.contains(&row), "the flags of touchdown case have no row {row:?}");
+    }
     let section = text.split("\n### `[solver]`\n").nth(1).expect("docs/reference.md has a [solver] section");
     let section = section.split("\n#").next().unwrap();
     let documented: Vec<String> = section
