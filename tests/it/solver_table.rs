@@ -91,7 +91,7 @@ fn the_solver_table_reaches_every_case_and_is_recorded() {
     let stored: Vec<f64> = campaign.inputs.iter().map(|i| column(&short, &i.key)[17].parse().unwrap()).collect();
     let again = resimulate(&campaign, 17, &stored).unwrap();
     let peak: f64 = column(&short, "peak_ground_force_n")[17].parse().unwrap();
-    assert_eq!((again.end_time_s, again.peak_ground_force_n), (0.05, peak));
+    assert_eq!((again.end_time_s, again.peaks.peak_ground_force_n), (0.05, peak));
 
     let budget = dir.path("budget");
     let campaign = dir.campaign("budget.toml", &with_solver("method = \"rk4\"\ndt = \"0.1 ms\"\nmax_steps = 50"));
