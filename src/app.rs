@@ -77,7 +77,23 @@ fn run_cmd(
     batch_size: usize,
     quiet: bool,
 ) -> Result<(), Error> {
-    let device::Selected { mut engine, note } = device::select(device, adapter, campaign.solver)?;
+    let range = shard.range(campaign.cases);
+    let cases = range.end - range.start;
+    // `auto` may time some of the campaign's own cases on each path: the first of the shard.
+    let sample: Vec<crate::model::CaseInput> = if device == DeviceArg::Auto && cases >= device::CALIBRATION_MIN_CASES {
+        let mut row = vec![0.0; campaign.value_columns().len()];
+        let first = range.start..range.start + device::CALIBRATION_CASES as u64;
+        first
+            .filter_map(|case| {
+                campaign.draw(case, &mut row);
+                campaign.case_input(case, &row).ok()
+            })
+            .collect()
+    } else {
+        Vec::new()
+    };
+    let workload = device::Workload { cases, sample: &sample, name: &campaign.name };
+    let device::Selected { mut engine, note } = device::select(device, adapter, campaign.solver, workload)?;
     if !quiet {
         eprintln!("{note}");
     }

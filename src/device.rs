@@ -1,11 +1,36 @@
 //! Choosing the computing path of a command: the CPU reference path or the GPU path on an
 //! adapter, from `--device` and `--adapter`, with a line that says which and why.
 
+use std::path::{Path, PathBuf};
+use std::time::Instant;
+
 use crate::cli::DeviceArg;
 use crate::engine::{CpuEngine, Engine};
 use crate::error::Error;
 use crate::gpu::GpuEngine;
+use crate::model::CaseInput;
+use crate::output::atomic::AtomicFile;
 use crate::solver::SolverOptions;
+
+/// Fewest cases for which `auto` measures a software adapter against the CPU path: below it the
+/// first compilation of the shader (seconds, once per machine and build; then cached by the
+/// driver) could not be repaid.
+pub const CALIBRATION_MIN_CASES: u64 = 20_000;
+
+/// How many of the campaign's own cases `auto` times on each path.
+pub const CALIBRATION_CASES: usize = 2_048;
+
+/// What `auto` may measure: the number of cases to run and some of them (none: nothing to
+/// measure on, as for `case` and `bench`).
+#[derive(Clone, Copy, Default)]
+pub struct Workload<'a> {
+    /// Cases the run will compute.
+    pub cases: u64,
+    /// Some of them, to time each path on (`CALIBRATION_CASES` at most is used).
+    pub sample: &'a [CaseInput],
+    /// The campaign's name, for the record of a calibration.
+    pub name: &'a str,
+}
 
 /// The engine chosen for a run, with a line saying which and why (printed unless `--quiet`).
 pub struct Selected {
@@ -17,9 +42,16 @@ pub struct Selected {
 
 /// Choose the computing path for `--device` and `--adapter` (docs/reference.md, Commands): `cpu` the reference
 /// path; `gpu` the best adapter (or the one matching `adapter`), an error if there is none;
-/// `auto` a hardware GPU (or the adapter named), else the CPU path, saying which and why. An
-/// adapter named with `cpu` is bad input: the run would not use what was asked for.
-pub fn select(device: DeviceArg, adapter: Option<&str>, opts: SolverOptions) -> Result<Selected, Error> {
+/// `auto` a hardware GPU (or the adapter named); failing both, a software adapter where it runs
+/// `workload`'s own cases faster than the CPU path, timed on both, else the CPU path; the note
+/// says which and why, with the figures. An adapter named with `cpu` is bad input: the run would
+/// not use what was asked for.
+pub fn select(
+    device: DeviceArg,
+    adapter: Option<&str>,
+    opts: SolverOptions,
+    workload: Workload,
+) -> Result<Selected, Error> {
     let described = |e: &GpuEngine| format!("device gpu: {}, f32", e.info().adapter);
     match device {
         DeviceArg::Cpu => match adapter {
@@ -35,13 +67,7 @@ pub fn select(device: DeviceArg, adapter: Option<&str>, opts: SolverOptions) -> 
             let e = GpuEngine::new(adapter, opts)?;
             Ok(Selected { note: described(&e), engine: Box::new(e) })
         }
-        // A hardware GPU if there is one. A software adapter is not chosen by `auto`: on the
-        // development machine lavapipe runs the Monte Carlo campaign's 100,000 cases in 7.9 s
-        // against the CPU path's 5.4 s when it compiles its shader first (about 4.5 s, once per
-        // machine and build, then cached by Mesa), and 200,000 in 9.0 to 9.5 s against 10.1 to
-        // 10.8 s once compiled: it shares the two cores with the sampling and the output
-        // (`touchdown bench`, the integration alone, has it twice as fast). `--device gpu` runs
-        // it on request.
+        // A hardware GPU if there is one; else a software adapter only where it measures faster.
         DeviceArg::Auto => {
             let hardware = crate::gpu::context::adapters(&crate::gpu::context::instance())
                 .into_iter()
@@ -54,13 +80,180 @@ pub fn select(device: DeviceArg, adapter: Option<&str>, opts: SolverOptions) -> 
                     engine: Box::new(CpuEngine { opts }),
                     note: format!("device auto: {err}; using the CPU reference path (f64)"),
                 }),
-                None => Ok(Selected {
-                    engine: Box::new(CpuEngine { opts }),
-                    note: "device auto: no hardware GPU; using the CPU reference path (f64), as fast here as a \
-                           software adapter and without its shader compilation (--device gpu runs one)"
-                        .into(),
-                }),
+                None => Ok(calibrated(opts, workload)),
             }
         }
+    }
+}
+
+/// A software adapter's figures from one calibration, kept between runs in the user's cache
+/// folder (`calibration_path`), so that `auto` knows without starting the adapter (its shader
+/// takes seconds to prepare on every start) whether it would pay for a run.
+#[derive(Clone, Debug, PartialEq, serde::Serialize, serde::Deserialize)]
+pub struct Figures {
+    /// The adapter and its driver, as measured.
+    pub adapter: String,
+    /// touchdown's version that measured them.
+    pub version: String,
+    /// The campaign whose cases were timed.
+    pub measured_on: String,
+    /// Cases per second on the adapter, after its start.
+    pub gpu_cases_per_s: f64,
+    /// Cases per second on the CPU path, the same cases.
+    pub cpu_cases_per_s: f64,
+    /// Starting the adapter and preparing its shader, s.
+    pub startup_s: f64,
+}
+
+impl Figures {
+    /// Whether the adapter, started now, would finish `cases` before the CPU path.
+    pub fn gpu_pays(&self, cases: u64) -> bool {
+        let n = cases as f64;
+        self.startup_s + n / self.gpu_cases_per_s < n / self.cpu_cases_per_s
+    }
+
+    fn describe(&self) -> String {
+        format!(
+            "{} {:.0} cases/s after a {:.1} s start, the CPU reference path {:.0} cases/s, measured on {}",
+            self.adapter, self.gpu_cases_per_s, self.startup_s, self.cpu_cases_per_s, self.measured_on
+        )
+    }
+}
+
+/// Where the calibrations are kept: `$XDG_CACHE_HOME/touchdown/calibration.json`, else
+/// `$HOME/.cache/touchdown/calibration.json`; none without either.
+pub fn calibration_path() -> Option<PathBuf> {
+    let base = std::env::var_os("XDG_CACHE_HOME")
+        .filter(|v| !v.is_empty())
+        .map(PathBuf::from)
+        .or_else(|| std::env::var_os("HOME").filter(|v| !v.is_empty()).map(|h| PathBuf::from(h).join(".cache")))?;
+    Some(base.join("touchdown").join("calibration.json"))
+}
+
+/// The kept figures of `adapter` (name and driver) for this version of touchdown.
+fn kept_figures(path: &Path, adapter: &str) -> Option<Figures> {
+    let bytes = std::fs::read(path).ok()?;
+    let all: Vec<Figures> = serde_json::from_slice(&bytes).ok()?;
+    all.into_iter().find(|f| f.adapter == adapter && f.version == env!("CARGO_PKG_VERSION"))
+}
+
+/// Keeps `figures` in `path`, replacing those of the same adapter; a cache that cannot be written
+/// costs the next run a calibration, nothing more.
+fn keep_figures(path: &Path, figures: &Figures) {
+    let mut all: Vec<Figures> =
+        std::fs::read(path).ok().and_then(|b| serde_json::from_slice(&b).ok()).unwrap_or_default();
+    all.retain(|f| f.adapter != figures.adapter);
+    all.push(figures.clone());
+    let write = || -> Option<()> {
+        std::fs::create_dir_all(path.parent()?).ok()?;
+        let mut file = AtomicFile::create(path).ok()?;
+        serde_json::to_writer_pretty(file.file(), &all).ok()?;
+        file.commit().ok()
+    };
+    let _ = write();
+}
+
+/// `auto` without a hardware GPU: a software adapter (lavapipe), which shares the cores with the
+/// run's own work, only where its measured figures say it finishes first. The figures come from
+/// the cache, or else from timing some of the campaign's cases on both paths (then kept).
+/// Campaigns under `CALIBRATION_MIN_CASES` run on the CPU path: a start could not be repaid.
+fn calibrated(opts: SolverOptions, workload: Workload) -> Selected {
+    let cpu = |note: String| Selected { engine: Box::new(CpuEngine { opts }), note };
+    let n = workload.cases;
+    if n < CALIBRATION_MIN_CASES {
+        return cpu(format!(
+            "device auto: no hardware GPU, and {n} cases are too few to repay a software adapter's start \
+             (measured from {CALIBRATION_MIN_CASES}); using the CPU reference path (f64)"
+        ));
+    }
+    let software = crate::gpu::context::adapters(&crate::gpu::context::instance())
+        .first()
+        .map(crate::gpu::context::report)
+        .map(|r| format!("{} ({})", r.name, r.driver));
+    let Some(adapter) = software else {
+        return cpu("device auto: no GPU adapter; using the CPU reference path (f64)".into());
+    };
+    let path = calibration_path();
+    if let Some(kept) = path.as_deref().and_then(|p| kept_figures(p, &adapter)) {
+        let why = kept.describe();
+        if !kept.gpu_pays(n) {
+            return cpu(format!("device auto: cpu, f64 ({n} cases; kept figures: {why})"));
+        }
+        return match GpuEngine::new(None, opts) {
+            Ok(e) => Selected {
+                note: format!("device auto: gpu, f32 ({n} cases; kept figures: {why})"),
+                engine: Box::new(e),
+            },
+            Err(e) => cpu(format!("device auto: {e}; using the CPU reference path (f64)")),
+        };
+    }
+    if workload.sample.is_empty() {
+        return cpu("device auto: no cases to measure a software adapter on; using the CPU reference path (f64)".into());
+    }
+    let sample = &workload.sample[..workload.sample.len().min(CALIBRATION_CASES)];
+    // A start: the adapter, and the builds that the first cases need. The first start on a
+    // machine also compiles the shader into the driver's cache; the second is every later one's.
+    let start = || -> Result<(GpuEngine, f64), String> {
+        let started = Instant::now();
+        let mut gpu = GpuEngine::new(None, opts).map_err(|e| e.to_string())?;
+        gpu.time_uncounted(&sample[..sample.len().min(64)]);
+        Ok((gpu, started.elapsed().as_secs_f64()))
+    };
+    let (mut gpu, startup_s) = match start().and_then(|_| start()) {
+        Ok(started) => started,
+        Err(e) => return cpu(format!("device auto: {e}; using the CPU reference path (f64)")),
+    };
+    let gpu_s = gpu.time_uncounted(sample);
+    let timer = Instant::now();
+    CpuEngine { opts }.run_batch(sample);
+    let cpu_s = timer.elapsed().as_secs_f64();
+    let rate = |s: f64| sample.len() as f64 / s.max(f64::MIN_POSITIVE);
+    let figures = Figures {
+        adapter,
+        version: env!("CARGO_PKG_VERSION").into(),
+        measured_on: format!("{} cases of {}", sample.len(), workload.name),
+        gpu_cases_per_s: rate(gpu_s),
+        cpu_cases_per_s: rate(cpu_s),
+        startup_s,
+    };
+    let kept = match &path {
+        Some(p) => {
+            keep_figures(p, &figures);
+            format!("; kept in {}", p.display())
+        }
+        None => String::new(),
+    };
+    let why = format!("{}{kept}", figures.describe());
+    // The start is spent: the adapter is kept where it runs the cases faster.
+    if gpu_s < cpu_s {
+        Selected { note: format!("device auto: gpu, f32 ({n} cases; measured now: {why})"), engine: Box::new(gpu) }
+    } else {
+        cpu(format!("device auto: cpu, f64 ({n} cases; measured now: {why})"))
+    }
+}
+
+#[cfg(test)]
+mod tests {
+    use super::Figures;
+
+    fn figures(gpu: f64, cpu: f64, startup_s: f64) -> Figures {
+        Figures {
+            adapter: "a".into(),
+            version: "v".into(),
+            measured_on: "m".into(),
+            gpu_cases_per_s: gpu,
+            cpu_cases_per_s: cpu,
+            startup_s,
+        }
+    }
+
+    /// The adapter pays where its start is repaid by its faster cases.
+    #[test]
+    fn the_adapter_pays_only_where_its_start_is_repaid() {
+        let f = figures(18_000.0, 16_000.0, 1.5);
+        // Each case saves 1/16000 - 1/18000 s: 1.5 s is repaid after 216,000 cases.
+        assert!(!f.gpu_pays(100_000));
+        assert!(f.gpu_pays(1_000_000));
+        assert!(!figures(10_000.0, 16_000.0, 0.0).gpu_pays(10_000_000));
     }
 }

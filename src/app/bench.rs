@@ -123,7 +123,9 @@ pub fn bench(args: &BenchArgs) -> Result<(), Error> {
 #[allow(clippy::type_complexity)]
 fn engines(args: &BenchArgs, opts: SolverOptions) -> Result<(Vec<Box<dyn Engine>>, Vec<(String, String)>), Error> {
     let adapter = args.adapter.as_deref();
-    let one = |d: DeviceArg| device::select(d, adapter, opts).map(|s| (vec![s.engine], Vec::new()));
+    let one = |d: DeviceArg| {
+        device::select(d, adapter, opts, device::Workload::default()).map(|s| (vec![s.engine], Vec::new()))
+    };
     match args.device {
         BenchDevice::Cpu => one(DeviceArg::Cpu),
         BenchDevice::Auto => one(DeviceArg::Auto),
@@ -135,7 +137,7 @@ fn engines(args: &BenchArgs, opts: SolverOptions) -> Result<(Vec<Box<dyn Engine>
                      measure only the adapter named"
                 )));
             }
-            let mut engines = vec![device::select(DeviceArg::Cpu, None, opts)?.engine];
+            let mut engines = vec![device::select(DeviceArg::Cpu, None, opts, device::Workload::default())?.engine];
             let mut unusable = Vec::new();
             for a in gpu::context::adapters(&gpu::context::instance()) {
                 let name = a.get_info().name;

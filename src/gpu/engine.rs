@@ -41,6 +41,15 @@ impl GpuEngine {
         self.failure.as_ref()
     }
 
+    /// Wall time of running `cases`, s, without counting them among the run's cases (the
+    /// calibration of `--device auto`): the cases it hands back are timed, not counted.
+    pub fn time_uncounted(&mut self, cases: &[CaseInput]) -> f64 {
+        let (recomputed, started) = (self.recomputed, std::time::Instant::now());
+        self.run_batch(cases);
+        self.recomputed = recomputed;
+        started.elapsed().as_secs_f64()
+    }
+
     /// Simulate a device loss (for tests of the CPU fallback).
     pub fn destroy_device(&self) {
         if let Some(r) = &self.runner {

@@ -442,3 +442,50 @@ fn a_closed_pipe_on_stdout_is_not_a_panic() {
     assert!(!stderr.contains("panicked"), "{stderr}");
     assert_eq!(out.status.signal(), Some(libc::SIGPIPE), "{:?}: {stderr}", out.status);
 }
+
+/// `--device auto` without a hardware GPU times the campaign's own cases on the software adapter
+/// and on the CPU path, keeps the figures in the cache folder, and runs where they say: on the
+/// first run, the faster path (the adapter is started by then); on the next, the adapter only
+/// where its start is repaid (`device::Figures::gpu_pays`), without starting it otherwise.
+#[cfg_attr(not(touchdown_gpu), ignore = "needs a GPU adapter (a Vulkan driver such as lavapipe; CI=true requires one)")]
+#[test]
+fn auto_chooses_a_software_adapter_by_its_measured_figures() {
+    let dir = TempDir::new("auto-calibration");
+    let cases = touchdown::device::CALIBRATION_MIN_CASES;
+    let campaign = dir.path("c.toml");
+    let gear = Path::new(env!("CARGO_MANIFEST_DIR")).join(GEAR);
+    std::fs::write(
+        &campaign,
+        format!(
+            "name = \"auto\"\ngear = \"{}\"\ncases = {cases}\nseed = 3\n\n[inputs]\n\
+             sink_rate_mps = {{ dist = \"uniform\", min = 1.0, max = 4.0 }}\nlift_factor = {{ dist = \"fixed\", value = 1.0 }}\n",
+            gear.display()
+        ),
+    )
+    .unwrap();
+    let cache = dir.path("cache");
+    let run = |out: &str| {
+        let o = Command::new(env!("CARGO_BIN_EXE_touchdown"))
+            .args(["run", campaign.to_str().unwrap(), "--out", dir.path(out).to_str().unwrap()])
+            .env("XDG_CACHE_HOME", &cache)
+            .output()
+            .unwrap();
+        assert!(o.status.success(), "{}", stderr(&o));
+        let note = stderr(&o).lines().find(|l| l.starts_with("device auto:")).expect("the choice is said").to_string();
+        let manifest: serde_json::Value =
+            serde_json::from_slice(&std::fs::read(dir.path(out).join("manifest.json")).unwrap()).unwrap();
+        (note, manifest["device"].as_str().unwrap().to_string(), manifest["device_note"].as_str().unwrap().to_string())
+    };
+    let (note, device, recorded) = run("first");
+    assert!(note.contains("measured now") && note.contains("cases/s"), "{note}");
+    assert_eq!(recorded, note, "the manifest records the choice and its figures");
+    let kept: Vec<touchdown::device::Figures> =
+        serde_json::from_slice(&std::fs::read(cache.join("touchdown/calibration.json")).unwrap()).unwrap();
+    let [f] = kept.as_slice() else { panic!("one adapter's figures: {kept:?}") };
+    assert!(f.gpu_cases_per_s > 0.0 && f.cpu_cases_per_s > 0.0 && f.startup_s > 0.0, "{f:?}");
+    let faster = if f.gpu_cases_per_s > f.cpu_cases_per_s { "gpu" } else { "cpu" };
+    assert_eq!(device, faster, "{note}");
+    let (note, device, _) = run("second");
+    assert!(note.contains("kept figures"), "{note}");
+    assert_eq!(device, if f.gpu_pays(cases) { "gpu" } else { "cpu" }, "{note}");
+}
