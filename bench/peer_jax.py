@@ -11,7 +11,7 @@ What it does, in this order:
    hysteresis or several tire regimes, forward speed, a wing mode, fore-aft compliance, a ground
    profile, another discharge law, a snubber, a rebound orifice) is refused with exit 2.
 2. Draws N cases with a fixed seed (numpy's PCG64): lift factor uniform in [0.67, 1.0] of the
-   weight, sink rate uniform in [1, 4.5] m/s, forward speed 0 (the peer workload of issue 20).
+   weight, sink rate uniform in [1, 4.5] m/s, forward speed 0 (the peer workload).
    Writes them as a touchdown cases file (CSV, every value written with 17 significant digits,
    so that both engines read the same doubles) and a campaign file with ``cases_file``.
 3. Runs ``touchdown run`` on that campaign end to end, once with ``--device cpu`` and once with

@@ -177,7 +177,7 @@ fn compare_cases(cases: &[CaseInput], family: impl Fn(usize) -> &'static str, fa
     assert!(gpu.failure().is_none(), "the GPU device failed: {:?}", gpu.failure());
     // Long cases (bounces to the 2 s limit) exceed lavapipe's loop budget and come back to the
     // CPU (about 10 % of this set); they must stay a minority, or the GPU path is not doing the
-    // work. Issue 3 wants them on the GPU too.
+    // work; resumable cases would keep them on the GPU.
     let handed_back = gpu.cases_recomputed_on_cpu();
     eprintln!("{handed_back} of {n} cases computed on the CPU (beyond the adapter's loop budget)");
     assert!(handed_back * 8 <= n as u64, "{handed_back} of {n} cases handed back to the CPU");
