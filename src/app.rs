@@ -29,7 +29,7 @@ pub fn run(cli: Cli) -> Result<(), Error> {
             let opts = solver_from_flags(&solver.given).map_err(Error::Input)?;
             case(&gear, &set, history.as_deref(), json, opts)
         }
-        Command::Run { campaign, out, device, adapter, cases, seed, shard, quiet, batch_size } => {
+        Command::Run { campaign, out, device, adapter, cases, seed, shard, quiet, timings, batch_size } => {
             let explicit = shard.as_deref().map(Shard::parse).transpose()?;
             // `--shard` wins; else a Slurm array task or Kubernetes Indexed Job takes its shard
             // from the environment, and writes it to a folder of its own inside DIR.
@@ -50,7 +50,7 @@ pub fn run(cli: Cli) -> Result<(), Error> {
                 }
                 (None, None) => Shard::WHOLE,
             };
-            run_cmd(&campaign, device, adapter.as_deref(), shard, out, batch_size, quiet)
+            run_cmd(&campaign, device, adapter.as_deref(), shard, out, batch_size, Say { quiet, timings })
         }
         Command::Merge { dirs, out, allow_mixed } => {
             let manifest = merge(&dirs, &out, allow_mixed)?;
@@ -75,8 +75,9 @@ fn run_cmd(
     shard: Shard,
     out_dir: PathBuf,
     batch_size: usize,
-    quiet: bool,
+    say: Say,
 ) -> Result<(), Error> {
+    let quiet = say.quiet;
     let range = shard.range(campaign.cases);
     let cases = range.end - range.start;
     // `auto` may time some of the campaign's own cases on each path: the first of the shard.
@@ -165,7 +166,35 @@ fn run_cmd(
     if !quiet {
         print_summary(&manifest, &out_dir);
     }
+    if let (true, Some(t)) = (say.timings, manifest.timings) {
+        println!("{}", stage_line(&t, manifest.wall_time_s));
+    }
     Ok(())
+}
+
+/// What `run` prints besides errors.
+#[derive(Clone, Copy)]
+struct Say {
+    /// Nothing but errors (and the stages, with `timings`).
+    quiet: bool,
+    /// The busy time of each stage.
+    timings: bool,
+}
+
+/// The stages' busy times and their shares of the wall time `wall_s` (`--timings`).
+fn stage_line(t: &crate::output::manifest::StageTimings, wall_s: f64) -> String {
+    let stages = [
+        ("sampling", t.sampling_s),
+        ("integration", t.integration_s),
+        ("encoding", t.encoding_s),
+        ("assembly", t.assembly_s),
+        ("results", t.results_s),
+    ];
+    let parts: Vec<String> = stages
+        .iter()
+        .map(|(name, s)| format!("{name} {s:.2} s ({:.0} %)", 100.0 * s / wall_s.max(f64::MIN_POSITIVE)))
+        .collect();
+    format!("stages     {} of {wall_s:.2} s wall (sampling, integration and encoding overlap)", parts.join(", "))
 }
 
 /// `touchdown verify`: each check on a line, exit 1 if one fails.

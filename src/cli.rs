@@ -77,6 +77,10 @@ pub enum Command {
         /// Print nothing but errors.
         #[arg(long)]
         quiet: bool,
+        /// Print how long each stage was busy and its share of the wall time (also kept in
+        /// manifest.json, `timings`), even with --quiet.
+        #[arg(long)]
+        timings: bool,
         /// Cases per batch and Parquet row group (results do not depend on it); at least 1.
         #[arg(
             long,

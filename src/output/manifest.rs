@@ -16,6 +16,23 @@ use super::OutputError;
 use super::atomic::AtomicFile;
 use super::digest::sha256_hex;
 
+/// The busy time of each stage of a run, s (`touchdown run --timings`). Sampling, integration and
+/// encoding run side by side on their own threads (`run::runner`); assembling and the results
+/// follow them.
+#[derive(Clone, Copy, Debug, Default, PartialEq, Serialize, Deserialize)]
+pub struct StageTimings {
+    /// Drawing the cases' inputs and building their gears.
+    pub sampling_s: f64,
+    /// The engine on the batches (the CPU or GPU path, with any cases handed back).
+    pub integration_s: f64,
+    /// Encoding and writing the checkpoint parts.
+    pub encoding_s: f64,
+    /// Assembling `cases.parquet` from the parts.
+    pub assembly_s: f64,
+    /// The statistics, exceedance, spectrum, rainflow and compliance files.
+    pub results_s: f64,
+}
+
 /// The contents of `manifest.json`.
 #[derive(Clone, Debug, PartialEq, Serialize, Deserialize)]
 pub struct Manifest {
@@ -80,6 +97,10 @@ pub struct Manifest {
     /// changed digest, a truncated or missing file, a link) and were computed again.
     #[serde(default)]
     pub checkpoint_parts_rejected: u64,
+    /// How long each stage of the run was busy, s; the stages overlap, so their sum may exceed
+    /// `wall_time_s`. `null` for a merge (each shard's manifest holds its own).
+    #[serde(default)]
+    pub timings: Option<StageTimings>,
     /// Every other file of the result, by name: its SHA-256 and length.
     #[serde(default)]
     pub files: BTreeMap<String, FileDigest>,

@@ -363,5 +363,6 @@ fn merge_in(
         *count = parts.iter().map(|p| p.manifest.status_counts.get(status).copied().unwrap_or(0)).sum();
     }
     manifest.merged_from = parts.iter().map(|p| p.dir.display().to_string()).collect();
+    manifest.timings = None;
     Ok(publish_result(work, &stage, out, files, manifest)?)
 }

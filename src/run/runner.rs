@@ -16,9 +16,7 @@
 use std::ops::Range;
 use std::path::{Path, PathBuf};
 use std::sync::mpsc::sync_channel;
-use std::time::Instant;
-
-use rayon::prelude::*;
+use std::time::{Duration, Instant};
 
 use super::checkpoint::{Batch, CpuFallback, PartState, RunIdentity, WorkDir};
 use crate::campaign::{Campaign, CampaignError, Shard, WEIGHT_COLUMN, solver_record};
@@ -28,7 +26,7 @@ use crate::model::CaseInput;
 use crate::output::atomic::AtomicFile;
 use crate::output::cases::{SCHEMA_VERSION, cases_schema, keys};
 use crate::output::digest::file_sha256;
-use crate::output::manifest::FileDigest;
+use crate::output::manifest::{FileDigest, StageTimings};
 use crate::output::publish;
 use crate::output::rainflow::write_rainflow;
 use crate::output::statistics::write_statistics;
@@ -121,8 +119,10 @@ pub enum RunEvent {
 pub fn sample_batch(c: &Campaign, range: Range<u64>) -> Result<(Vec<f64>, Vec<CaseInput>), CampaignError> {
     let n_in = c.value_columns().len();
     let mut values = vec![0.0; (range.end - range.start) as usize * n_in];
+    // On the sampler's own thread: drawing a case costs a few microseconds, and rayon's pool
+    // is the CPU path's, where this batch would wait behind the one being integrated.
     let cases = values
-        .par_chunks_mut(n_in)
+        .chunks_mut(n_in)
         .enumerate()
         .map(|(k, row)| {
             let case = range.start + k as u64;
@@ -296,34 +296,43 @@ fn run_in(
         events(RunEvent::Resumed { from_case, done, total });
     }
 
-    std::thread::scope(|scope| -> Result<_, Error> {
+    let stages = std::thread::scope(|scope| -> Result<_, Error> {
         let (case_tx, case_rx) = sync_channel::<Result<Sampled, CampaignError>>(1);
         let (out_tx, out_rx) = sync_channel::<Computed>(1);
-        scope.spawn(move || {
+        let sampler = scope.spawn(move || {
+            let mut busy = Duration::ZERO;
             for b in todo {
+                let t = Instant::now();
                 let sampled =
                     sample_batch(c, b.cases.clone()).map(|(values, cases)| Sampled { batch: b, values, cases });
+                busy += t.elapsed();
                 let failed = sampled.is_err();
                 if case_tx.send(sampled).is_err() || failed {
                     break;
                 }
             }
+            busy
         });
         let (metadata, inputs) = (&metadata, &inputs);
-        let writer = scope.spawn(move || -> Result<(), OutputError> {
+        let writer = scope.spawn(move || -> Result<Duration, OutputError> {
+            let mut busy = Duration::ZERO;
             for Computed { sampled: s, outcomes, cpu } in out_rx {
+                let t = Instant::now();
                 let names: Vec<&str> = outcomes[0].metrics().iter().map(|m| m.0).collect();
                 let schema = cases_schema(inputs, &names);
                 work.write_part(&s.batch, schema, metadata, &s.values, &s.cases, &outcomes, &cpu)?;
+                busy += t.elapsed();
             }
-            Ok(())
+            Ok(busy)
         });
-        let mut failure = None;
+        let (mut failure, mut integration) = (None, Duration::ZERO);
         for sampled in case_rx {
             match sampled {
                 Ok(s) => {
                     let before = engine.cases_recomputed_on_cpu();
+                    let t = Instant::now();
                     let outcomes = engine.run_batch(&s.cases);
+                    integration += t.elapsed();
                     let cpu = CpuFallback {
                         cases: engine.cases_recomputed_on_cpu() - before,
                         reason: engine.fallback_reason(),
@@ -342,23 +351,35 @@ fn run_in(
             }
         }
         drop(out_tx);
-        let written = writer.join().map_err(|_| OutputError::Encode {
+        let panicked = |stage: &str| OutputError::Encode {
             path: dir.join(super::checkpoint::WORK_DIR),
-            message: "the writer thread panicked".into(),
-        })?;
+            message: format!("the {stage} thread panicked"),
+        };
+        let encoding = writer.join().map_err(|_| panicked("writer"))?;
+        let sampling = sampler.join().map_err(|_| panicked("sampler"))?;
         if let Some(e) = failure {
             return Err(e.into());
         }
-        Ok(written?)
+        Ok((sampling, integration, encoding?))
     })?;
 
+    let t = Instant::now();
     let stage = publish::stage(work.path())?;
     let cases = work.assemble(&batches, &stage.join("cases.parquet"), &metadata)?;
+    let assembly = t.elapsed();
+    let t = Instant::now();
     let mut files = derived_results(cases.file.tmp_path(), &cases.schema, &stage)?;
     if let Some(criteria) = c.compliance_criteria() {
         files.push(compliance::compute(cases.file.tmp_path(), &criteria, &opts.shard.to_string())?.write(&stage)?);
     }
     files.insert(0, cases.file);
+    let timings = StageTimings {
+        sampling_s: stages.0.as_secs_f64(),
+        integration_s: stages.1.as_secs_f64(),
+        encoding_s: stages.2.as_secs_f64(),
+        assembly_s: assembly.as_secs_f64(),
+        results_s: t.elapsed().as_secs_f64(),
+    };
     let wall_time_s = started.elapsed().as_secs_f64();
     let manifest = Manifest {
         campaign: c.name.clone(),
@@ -387,6 +408,7 @@ fn run_in(
         resumed_from_case: resumed.then_some(from_case),
         merged_from: Vec::new(),
         checkpoint_parts_rejected: rejected,
+        timings: Some(timings),
         files: Default::default(),
         manifest_sha256: String::new(),
     };

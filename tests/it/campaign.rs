@@ -920,3 +920,26 @@ print(json.dumps({"sink": t.column("sink_rate_mps").to_pylist()[:5], "force10": 
     let max = force.iter().flatten().fold(f64::NEG_INFINITY, |a, &b| a.max(b));
     assert_eq!(r["max"].as_f64(), Some(max));
 }
+
+/// `--timings` prints each stage's busy time, also under `--quiet`, and the manifest keeps the
+/// same figures: each at least 0, the engine's no longer than the wall time.
+#[test]
+fn timings_give_each_stage_and_the_manifest_keeps_them() {
+    let dir = TempDir::new("timings");
+    let out = dir.path("out");
+    let o = run(&dir.campaign("mc.toml", MC), &out, &["--cases", "300", "--timings"], &[]);
+    let printed = String::from_utf8_lossy(&o.stdout).into_owned();
+    let line =
+        printed.lines().find(|l| l.starts_with("stages ")).unwrap_or_else(|| panic!("no stages line: {printed}"));
+    for stage in ["sampling", "integration", "encoding", "assembly", "results"] {
+        assert!(line.contains(stage), "{line}");
+    }
+    let m: serde_json::Value = serde_json::from_slice(&std::fs::read(out.join("manifest.json")).unwrap()).unwrap();
+    let t = &m["timings"];
+    let wall = m["wall_time_s"].as_f64().unwrap();
+    for key in ["sampling_s", "integration_s", "encoding_s", "assembly_s", "results_s"] {
+        let v = t[key].as_f64().unwrap_or_else(|| panic!("{key} missing: {t}"));
+        assert!(v >= 0.0 && v <= wall, "{key} = {v}, wall {wall}");
+    }
+    assert!(t["integration_s"].as_f64().unwrap() > 0.0, "{t}");
+}
