@@ -106,7 +106,7 @@ fn killed_runs_resume_and_end_with_the_uninterrupted_result() {
     let (mut a, mut b) = (manifest(&whole), manifest(&out));
     assert_eq!(a["resumed_from_case"], serde_json::Value::Null);
     assert_eq!(b["resumed_from_case"], done as u64);
-    for key in ["wall_time_s", "cases_per_second", "resumed_from_case", "manifest_sha256"] {
+    for key in ["wall_time_s", "cases_per_second", "timings", "resumed_from_case", "manifest_sha256"] {
         a.as_object_mut().unwrap().remove(key);
         b.as_object_mut().unwrap().remove(key);
     }
