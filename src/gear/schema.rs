@@ -87,6 +87,30 @@ pub(crate) const SNUBBER: &[Field] = &[
     f("discharge_coefficient", Number),
 ];
 
+/// `[strut.band_pass]`: Bendix's band-pass valve (report SN-64-1, §III).
+pub(crate) const BAND_PASS: &[Field] = &[
+    f("bulk_modulus", Quantity(D::Pressure)),
+    alt("dynamic_volume", Quantity(D::Volume), "dynamic_volume"),
+    alt("dynamic_volume_table", Kind::Table(DYNAMIC_VOLUME_TABLE), "dynamic_volume"),
+    f("control_volume", Quantity(D::Volume)),
+    f("inlet_area", Quantity(D::Area)),
+    f("outlet_area", Quantity(D::Area)),
+    f("valve_gain", Quantity(D::Length)),
+    f("relief_area", Quantity(D::Area)),
+    f("plunger_area", Quantity(D::Area)),
+    f("plunger_mass", Quantity(D::Mass)),
+    f("spring_rate", Quantity(D::Stiffness)),
+    f("preload", Quantity(D::Force)),
+    alt("damping", Quantity(D::Damping), "plunger_damping"),
+    alt("damping_ratio", Number, "plunger_damping"),
+    f("discharge_coefficient", Number),
+    f("laminar_pressure", Quantity(D::Pressure)),
+];
+
+/// `[strut.band_pass.dynamic_volume_table]`: the dynamic chamber's volume against stroke.
+pub(crate) const DYNAMIC_VOLUME_TABLE: &[Field] =
+    &[f("stroke", Quantities(D::Length)), f("volume", Quantities(D::Volume))];
+
 /// `[mass]`.
 pub(crate) const MASS: &[Field] = &[f("upper", Quantity(D::Mass)), f("lower", Quantity(D::Mass))];
 
@@ -110,6 +134,7 @@ const STRUT_KEYS: &[Field] = &[
     alt("oil_viscosity", Quantity(D::DynamicViscosity), "viscosity"),
     alt("oil_kinematic_viscosity", Quantity(D::KinematicViscosity), "viscosity"),
     f("snubber", Kind::Table(SNUBBER)),
+    f("band_pass", Kind::Table(BAND_PASS)),
     f("air_volume", Quantity(D::Volume)),
     f("air_pressure", Quantity(D::Pressure)),
     f("air_pressure_reference", Text),

@@ -12,7 +12,8 @@ use super::error::GearError;
 use super::reader::{Bound, Section, Val, sig4};
 use super::scalars;
 use crate::model::params::{
-    MAX_PIN_POINTS, MassParams, OrificeTable, Snubber, SnubberPath, StrutParams, WahiDischarge,
+    BandPass, MAX_PIN_POINTS, MAX_VOLUME_POINTS, MassParams, OrificeTable, Snubber, SnubberPath, StrutParams,
+    VolumeTable, WahiDischarge,
 };
 use crate::units::G;
 
@@ -47,6 +48,12 @@ pub(crate) fn read_strut(sec: &Section, mass: &MassParams) -> Result<StrutParams
     let oil_density_kg_m3 = required("oil_density", Bound::Positive)?;
     let oil_viscosity_pa_s = read_viscosity(sec, oil_density_kg_m3)?;
     let snubber = sec.table("snubber")?.map(|t| read_snubber(&t)).transpose()?;
+    let band_pass = sec.table("band_pass")?.map(|t| read_band_pass(&t)).transpose()?;
+    if band_pass.is_some() && wahi_discharge.is_some() {
+        let problem = "cannot be used with the band-pass valve, whose metering orifice has a constant C_d: \
+                       remove one of them";
+        return Err(sec.bad(sec.key("discharge_law"), problem));
+    }
     let merritt = snubber.is_some_and(|sn| sn.discharge_coefficient.is_none());
     if (wahi_discharge.is_some() || merritt) && oil_viscosity_pa_s == 0.0 {
         let law = if wahi_discharge.is_some() { "discharge_law = \"wahi\"" } else { "the snubber's Merritt law" };
@@ -98,6 +105,7 @@ pub(crate) fn read_strut(sec: &Section, mass: &MassParams) -> Result<StrutParams
         oil_density_kg_m3,
         oil_viscosity_pa_s,
         snubber,
+        band_pass,
         air_volume_m3,
         air_pressure_abs_pa,
         atmospheric_pressure_pa,
@@ -170,6 +178,132 @@ fn read_viscosity(sec: &Section, oil_density_kg_m3: f64) -> Result<f64, GearErro
     match sec.quantity("oil_kinematic_viscosity")? {
         Some(v) => Ok(sec.check(&v, Bound::Positive)? * oil_density_kg_m3),
         None => Ok(0.0),
+    }
+}
+
+/// Default laminar pressure of the valve's square-root laws, Pa: below 1 % of the smallest
+/// pressure difference the report works with (its 35 psi null), where the regularized law is
+/// within 3e-5 of the exact one.
+const DEFAULT_LAMINAR_PRESSURE_PA: f64 = 1.0e3;
+
+/// `[strut.band_pass]`: the valve's chambers, bleeds, plunger and spring. Every area, volume
+/// and the plunger's mass must be positive; the preload is what holds the plunger on its seat,
+/// so it must be positive, and a preload needs a spring to set it.
+fn read_band_pass(bp: &Section) -> Result<BandPass, GearError> {
+    let positive = |name: &str| -> Result<f64, GearError> { bp.check(&bp.require_quantity(name)?, Bound::Positive) };
+    let bulk_modulus_pa = positive("bulk_modulus")?;
+    let dynamic_volume = read_dynamic_volume(bp)?;
+    let control_volume_m3 = positive("control_volume")?;
+    let inlet_area_m2 = positive("inlet_area")?;
+    let outlet_area_m2 = positive("outlet_area")?;
+    let valve_gain_m = positive("valve_gain")?;
+    let relief_area_m2 = match bp.quantity("relief_area")? {
+        Some(v) => bp.check(&v, Bound::NonNegative)?,
+        None => 0.0,
+    };
+    let plunger_area_m2 = positive("plunger_area")?;
+    let plunger_mass_kg = positive("plunger_mass")?;
+    let spring_rate_n_per_m = match bp.quantity("spring_rate")? {
+        Some(v) => bp.check(&v, Bound::NonNegative)?,
+        None => 0.0,
+    };
+    let preload_n = match bp.quantity("preload")? {
+        Some(v) => bp.check(&v, Bound::NonNegative)?,
+        None => {
+            return Err(
+                bp.missing("preload", "preload = \"100 lb\" (the spring force that holds the plunger on its seat)")
+            );
+        }
+    };
+    if preload_n == 0.0 {
+        let problem = "must be positive: the preload holds the plunger on its seat, and without it the valve has no \
+                       closed position (it floats open at any P1 > P3)";
+        return Err(bp.bad(bp.key("preload"), problem));
+    }
+    if spring_rate_n_per_m == 0.0 {
+        let problem = "is missing or 0, but preload is given: a preload is the force of a compressed spring, so give \
+                       its rate (spring_rate = \"100 lb/in\")";
+        return Err(bp.bad(bp.key("spring_rate"), problem));
+    }
+    let cd = Bound::Range { lo: 0.0, lo_open: true, hi: 2.0, hi_open: false };
+    let discharge_coefficient = bp.require_number("discharge_coefficient", cd)?;
+    let laminar_pressure_pa = match bp.quantity("laminar_pressure")? {
+        Some(v) => bp.check(&v, Bound::Positive)?,
+        None => DEFAULT_LAMINAR_PRESSURE_PA,
+    };
+    // Eq. (12): the plunger's mode on the control chamber's oil spring and its own.
+    let stiffness = bulk_modulus_pa * plunger_area_m2 * plunger_area_m2 / control_volume_m3 + spring_rate_n_per_m;
+    let critical = 2.0 * (stiffness * plunger_mass_kg).sqrt();
+    let plunger_damping_n_s_per_m = match (bp.quantity("damping")?, bp.number("damping_ratio")?) {
+        (Some(_), Some(_)) => {
+            return Err(bp.bad(bp.key("damping"), "give either damping or damping_ratio, not both"));
+        }
+        (Some(v), None) => bp.check(&v, Bound::NonNegative)?,
+        (None, Some(_)) => critical * bp.require_number("damping_ratio", Bound::NonNegative)?,
+        (None, None) => {
+            return Err(bp.missing(
+                "damping_ratio",
+                "damping_ratio = 0.1 (of critical on the plunger's mode, eq. 12; the report's 10 %) or damping = \"1 lb*s/in\"",
+            ));
+        }
+    };
+    Ok(BandPass {
+        bulk_modulus_pa,
+        dynamic_volume,
+        control_volume_m3,
+        inlet_area_m2,
+        outlet_area_m2,
+        valve_gain_m,
+        relief_area_m2,
+        plunger_area_m2,
+        plunger_mass_kg,
+        spring_rate_n_per_m,
+        preload_n,
+        plunger_damping_n_s_per_m,
+        discharge_coefficient,
+        laminar_pressure_pa,
+    })
+}
+
+/// The dynamic chamber's volume: a constant (`dynamic_volume`) or a table against stroke
+/// (`dynamic_volume_table`, from stroke 0, at most `MAX_VOLUME_POINTS` points).
+fn read_dynamic_volume(bp: &Section) -> Result<VolumeTable, GearError> {
+    let mut t = VolumeTable { len: 1, stroke_m: [0.0; MAX_VOLUME_POINTS], volume_m3: [0.0; MAX_VOLUME_POINTS] };
+    match (bp.has("dynamic_volume"), bp.has("dynamic_volume_table")) {
+        (true, true) => Err(bp.bad(bp.key("dynamic_volume"), "give either dynamic_volume or dynamic_volume_table, not both")),
+        (false, false) => Err(bp.missing(
+            "dynamic_volume",
+            "dynamic_volume = \"200 in^3\" or dynamic_volume_table = { stroke = [\"0 in\", ...], volume = [\"385 in^3\", ...] }",
+        )),
+        (true, false) => {
+            t.volume_m3[0] = bp.check(&bp.require_quantity("dynamic_volume")?, Bound::Positive)?;
+            Ok(t)
+        }
+        (false, true) => {
+            let table = bp.require_table("dynamic_volume_table")?;
+            let stroke = table.require_quantities("stroke")?;
+            let volume = table.require_quantities("volume")?;
+            if stroke.len() != volume.len() {
+                let problem = format!("has {} points but stroke has {}: give one per stroke", volume.len(), stroke.len());
+                return Err(table.bad(table.key("volume"), problem));
+            }
+            if !(2..=MAX_VOLUME_POINTS).contains(&stroke.len()) {
+                let problem = format!("needs 2 to {MAX_VOLUME_POINTS} points, got {}", stroke.len());
+                return Err(table.bad(table.key("stroke"), problem));
+            }
+            if stroke[0].v != 0.0 {
+                return Err(table.bad(&stroke[0].key, format!("the first stroke must be 0, got {}", stroke[0].shown)));
+            }
+            t.len = stroke.len();
+            for i in 0..stroke.len() {
+                if i > 0 && stroke[i].v <= stroke[i - 1].v {
+                    return Err(table.bad(&stroke[i].key, "must be larger than the stroke before it"));
+                }
+                t.stroke_m[i] = stroke[i].v;
+                t.volume_m3[i] = table.check(&volume[i], Bound::Positive)?;
+            }
+            Ok(t)
+        }
     }
 }
 

@@ -11,6 +11,8 @@ pub const MAX_PIN_POINTS: usize = 16;
 pub const MAX_TIRE_SEGMENTS: usize = 4;
 /// Most points of a tire force-deflection table.
 pub const MAX_TIRE_TABLE: usize = 24;
+/// Most points of the band-pass valve's dynamic-chamber volume table.
+pub const MAX_VOLUME_POINTS: usize = 8;
 
 /// The two masses of the NACA 1154 model (NACA Report 1154).
 #[derive(Clone, Copy, Debug, PartialEq)]
@@ -89,6 +91,59 @@ pub struct Snubber {
     pub discharge_coefficient: Option<Real>,
 }
 
+/// The volume of the band-pass strut's dynamic chamber against stroke: linear between points,
+/// held constant beyond the ends (Bendix SN-64-1, Fig. 3-10A's Vp1(s)).
+#[derive(Clone, Copy, Debug, PartialEq, Default)]
+pub struct VolumeTable {
+    /// Number of valid points (1 = constant volume).
+    pub len: usize,
+    /// Stroke at each point, m, strictly increasing.
+    pub stroke_m: [Real; MAX_VOLUME_POINTS],
+    /// Volume at each point, m^3, positive.
+    pub volume_m3: [Real; MAX_VOLUME_POINTS],
+}
+
+/// Bendix's band-pass valve (report SN-64-1, §III, eqs. 1-3): the oil under the metering orifice
+/// (the dynamic chamber, pressure P1) is compressible, and a preloaded plunger opens an extra
+/// orifice from it to the air chamber when P1 outruns the pressure P3 of a control chamber that
+/// follows P1 through an inlet bleed and drains through an outlet bleed. Slow strokes leave
+/// P1 - P3 below the preload and the valve shut; a bump or a cable opens it.
+#[derive(Clone, Copy, Debug, PartialEq, Default)]
+pub struct BandPass {
+    /// Bulk modulus B of the oil, Pa. Lowering it softens both chambers.
+    pub bulk_modulus_pa: Real,
+    /// Volume of the dynamic chamber Vp1(s).
+    pub dynamic_volume: VolumeTable,
+    /// Volume of the control chamber Vp3, m^3. Raising it slows P3 and lowers the plunger's
+    /// frequency.
+    pub control_volume_m3: Real,
+    /// Inlet bleed Ao3 (dynamic to control chamber), m^2.
+    pub inlet_area_m2: Real,
+    /// Outlet bleed Ao2 (control to air chamber), m^2.
+    pub outlet_area_m2: Real,
+    /// Valve gain a_v: orifice area opened per unit of plunger lift, m^2/m.
+    pub valve_gain_m: Real,
+    /// Relief (dump) valve Ao5, open from the air chamber into the dynamic chamber when P2 > P1,
+    /// m^2 (0 = none).
+    pub relief_area_m2: Real,
+    /// Plunger area Ap3, m^2: P1 - P3 acts on it to open the valve.
+    pub plunger_area_m2: Real,
+    /// Plunger mass M3, kg.
+    pub plunger_mass_kg: Real,
+    /// Spring rate ks of the plunger spring, N/m.
+    pub spring_rate_n_per_m: Real,
+    /// Spring preload R, N: the valve opens when (P1 - P3) Ap3 exceeds it.
+    pub preload_n: Real,
+    /// Plunger damping b3, N s/m (from the damping ratio on the plunger's mode, eq. 12).
+    pub plunger_damping_n_s_per_m: Real,
+    /// Discharge coefficient of the bleeds, the valve and the relief valve.
+    pub discharge_coefficient: Real,
+    /// Pressure difference below which the square-root law of every orifice of the valve
+    /// (and of the metering orifice in this strut) turns laminar, Pa: the regularization of
+    /// sqrt at zero, whose slope is infinite there.
+    pub laminar_pressure_pa: Real,
+}
+
 /// The oleo-pneumatic shock strut (NACA Report 1154, Wahi).
 #[derive(Clone, Copy, Debug, PartialEq, Default)]
 pub struct StrutParams {
@@ -153,6 +208,8 @@ pub struct StrutParams {
     pub upper_bearing_fit_force_n: Real,
     /// Fit normal force of the lower bearing, N (adds mu_2 times it).
     pub lower_bearing_fit_force_n: Real,
+    /// Bendix's band-pass valve; `None` = the incompressible orifice of NACA Report 1154.
+    pub band_pass: Option<BandPass>,
 }
 
 /// One segment of a tire curve: `F = k (z - z0)^r` for `z > z0`, else 0.
@@ -318,7 +375,13 @@ from_reference!(crate::model::params::StrutParams => StrutParams {
     air_pressure_abs_pa, atmospheric_pressure_pa, polytropic_exponent, max_stroke_m, end_stop_stiffness_n_per_m,
     end_stop_damping_n_s_per_m, inclination_rad, bearing_spacing_m, axle_to_lower_bearing_m, upper_bearing_friction,
     lower_bearing_friction, upper_bearing_static_friction, lower_bearing_static_friction, seal_friction_n,
-    upper_bearing_fit_force_n, lower_bearing_fit_force_n,
+    upper_bearing_fit_force_n, lower_bearing_fit_force_n, band_pass,
+});
+from_reference!(crate::model::params::VolumeTable => VolumeTable { len, stroke_m, volume_m3 });
+from_reference!(crate::model::params::BandPass => BandPass {
+    bulk_modulus_pa, dynamic_volume, control_volume_m3, inlet_area_m2, outlet_area_m2, valve_gain_m, relief_area_m2,
+    plunger_area_m2, plunger_mass_kg, spring_rate_n_per_m, preload_n, plunger_damping_n_s_per_m, discharge_coefficient,
+    laminar_pressure_pa,
 });
 from_reference!(crate::model::params::TireSegment => TireSegment { k, z0_m, r, ln_k });
 from_reference!(crate::model::params::TireHysteresis => TireHysteresis { first_unloading_exponent, len, unloading });

@@ -1,0 +1,153 @@
+//! Bendix's band-pass valve (report SN-64-1, §III): the compressible dynamic chamber under the
+//! metering orifice, the control chamber and the plunger, eqs. (1)-(3), as rates of the valve's
+//! state and their exact Jacobian, for the landing model and for the report's simplified
+//! one-degree-of-freedom study (eqs. 4-6); and the closed forms of that study: the null
+//! pressures (eqs. 7-8) and the plunger's natural frequency (eq. 12).
+//!
+//! The valve's state is `[P1 - P2, P3 - P2, y, dy/dt]`: the dynamic and control chambers'
+//! pressures over the air chamber's, the plunger's lift (positive opening) and its rate.
+//! Pressures are taken over P2 so that the hydraulic force is `(P1 - P2) A_h` whatever the air
+//! pressure; the air chamber's own rate then enters each chamber's continuity.
+//!
+//! Every orifice follows the square-root law `Q = C_d A sqrt(2 dp / rho)` signed by the flow,
+//! regularized near `dp = 0` as `Q = C_d A sqrt(2/rho) dp / (dp^2 + p_l^2)^(1/4)` with the
+//! laminar pressure `p_l`: smooth, with a finite slope at zero (the digest's advice; the exact
+//! law's infinite slope made implicit steps fail), and within `(p_l/dp)^2 / 4` of the exact law.
+
+use super::Real;
+
+use super::params::{BandPass, StrutParams, VolumeTable};
+use super::strut;
+
+/// Number of the valve's state variables.
+pub const N_VALVE: usize = 4;
+
+/// The valve's state: `[P1 - P2, P3 - P2, y, dy/dt]` (Pa, Pa, m, m/s).
+pub type ValveState = [Real; N_VALVE];
+
+/// What the rest of the strut imposes on the valve at one instant.
+#[derive(Clone, Copy, Debug, PartialEq)]
+pub struct ValveDrive {
+    /// Oil displaced into the dynamic chamber by the stroke, `A_h sdot`, m^3/s (positive in
+    /// compression).
+    pub displaced_flow_m3_s: Real,
+    /// Flow coefficient of the metering orifice in each direction, `C_d A_n sqrt(2/rho)`,
+    /// m^3/s/sqrt(Pa): `[P1 > P2 (compression), P1 < P2 (with the relief valve's)]`.
+    pub main_coefficient: [Real; 2],
+    /// Dynamic-chamber volume Vp1 at the stroke, m^3.
+    pub dynamic_volume_m3: Real,
+    /// Rate of the air pressure P2, Pa/s.
+    pub air_pressure_rate_pa_s: Real,
+    /// Acceleration of the cylinder that holds the valve less gravity, z1'' - g, m/s^2 (down
+    /// positive): the plunger's inertia (its term `M3 (z1'' - g)` in eq. 3). 0 in the simplified
+    /// study, which neglects it as the report does.
+    pub frame_accel_mps2: Real,
+}
+
+/// Flow through an orifice of flow coefficient `coefficient` (`C_d A sqrt(2/rho)`) under the
+/// pressure difference `dp_pa`, regularized below `laminar_pa`: (flow, d flow / d dp).
+#[inline(always)]
+pub fn orifice_flow(coefficient: Real, dp_pa: Real, laminar_pa: Real) -> (Real, Real) {
+    let r2 = dp_pa * dp_pa + laminar_pa * laminar_pa;
+    let root4 = r2.sqrt().sqrt();
+    let q = coefficient * dp_pa / root4;
+    // d/dp of p (p^2 + l^2)^(-1/4) = (p^2/2 + l^2) (p^2 + l^2)^(-5/4).
+    let dq = coefficient * (0.5 * dp_pa * dp_pa + laminar_pa * laminar_pa) / (r2 * root4);
+    (q, dq)
+}
+
+/// `C_d A sqrt(2/rho)` of an orifice of area `area_m2`.
+pub fn flow_coefficient(cd: Real, area_m2: Real, rho: Real) -> Real {
+    cd * area_m2 * (2.0 / rho).sqrt()
+}
+
+/// The dynamic chamber's volume at stroke `s_m`, m^3.
+pub fn dynamic_volume_m3(t: &VolumeTable, s_m: Real) -> Real {
+    if t.len == 1 || s_m <= t.stroke_m[0] {
+        return t.volume_m3[0];
+    }
+    for i in 1..t.len {
+        if s_m < t.stroke_m[i] {
+            let f = (s_m - t.stroke_m[i - 1]) / (t.stroke_m[i] - t.stroke_m[i - 1]);
+            return t.volume_m3[i - 1] + f * (t.volume_m3[i] - t.volume_m3[i - 1]);
+        }
+    }
+    t.volume_m3[t.len - 1]
+}
+
+/// What the landing strut imposes on its valve at stroke `s_m` and rate `sdot_mps`, with the air
+/// pressure rate `p2_rate_pa_s` and the cylinder's acceleration `a1_mps2` (down positive).
+pub fn strut_drive(
+    p: &StrutParams,
+    bp: &BandPass,
+    s_m: Real,
+    sdot_mps: Real,
+    p2_rate_pa_s: Real,
+    a1_mps2: Real,
+) -> ValveDrive {
+    let rho = p.oil_density_kg_m3;
+    let compression = flow_coefficient(p.discharge_coefficient, strut::net_orifice_area_m2(p, s_m, 1.0), rho);
+    let extension = flow_coefficient(p.extension_discharge_coefficient, strut::net_orifice_area_m2(p, s_m, -1.0), rho)
+        + flow_coefficient(bp.discharge_coefficient, bp.relief_area_m2, rho);
+    ValveDrive {
+        displaced_flow_m3_s: p.hydraulic_area_m2 * sdot_mps,
+        main_coefficient: [compression, extension],
+        dynamic_volume_m3: dynamic_volume_m3(&bp.dynamic_volume, s_m),
+        air_pressure_rate_pa_s: p2_rate_pa_s,
+        frame_accel_mps2: a1_mps2 - super::G,
+    }
+}
+
+/// The net force opening the plunger at lift `x[2]`, N: (P1 - P3) Ap3 - R - ks y - b3 y' +
+/// M3 (z1'' - g) (eq. 3 without the seat).
+pub fn opening_force_n(bp: &BandPass, x: &ValveState, frame_accel_mps2: Real) -> Real {
+    bp.plunger_area_m2 * (x[0] - x[1])
+        - bp.preload_n
+        - bp.spring_rate_n_per_m * x[2]
+        - bp.plunger_damping_n_s_per_m * x[3]
+        + bp.plunger_mass_kg * frame_accel_mps2
+}
+
+/// The valve's rates and their Jacobian with respect to its own state, at state `x` with the
+/// plunger on its seat (`seated`, where it stays: y = y' = 0) or lifted. Eqs. (1)-(3):
+///
+/// (Vp1/B) P1' = A_h s' - Q1 - Q3 - Qv - Ap3 y',   Q1 = C1 sqrt*(P1 - P2), Qv = av y sqrt*(P1 - P2)
+/// (Vp3/B) P3' = Q3 + Ap3 y' - Q2,                Q3 = C3 sqrt*(P1 - P3), Q2 = C2 sqrt*(P3 - P2)
+/// M3 y'' = (P1 - P3) Ap3 - R - ks y - b3 y' + M3 (z1'' - g)
+///
+/// (the relief valve is in `drive`'s coefficient for P1 < P2)
+/// less the air pressure's rate P2' in both chambers' rates (the state is over P2).
+pub fn valve_rates(
+    bp: &BandPass,
+    rho: Real,
+    drive: &ValveDrive,
+    x: &ValveState,
+    seated: bool,
+) -> (ValveState, [[Real; N_VALVE]; N_VALVE]) {
+    let (d1, d3, lift, lift_rate) = (x[0], x[1], x[2], x[3]);
+    let lam = bp.laminar_pressure_pa;
+    let main = if d1 >= 0.0 { drive.main_coefficient[0] } else { drive.main_coefficient[1] };
+    let (q1, dq1) = orifice_flow(main, d1, lam);
+    let (q3, dq3) = orifice_flow(flow_coefficient(bp.discharge_coefficient, bp.inlet_area_m2, rho), d1 - d3, lam);
+    let (q2, dq2) = orifice_flow(flow_coefficient(bp.discharge_coefficient, bp.outlet_area_m2, rho), d3, lam);
+    let valve = flow_coefficient(bp.discharge_coefficient, bp.valve_gain_m, rho);
+    let (qv_unit, dqv_unit) = orifice_flow(valve, d1, lam);
+    let k1 = bp.bulk_modulus_pa / drive.dynamic_volume_m3;
+    let k3 = bp.bulk_modulus_pa / bp.control_volume_m3;
+    let a3 = bp.plunger_area_m2;
+    let mut rate = [0.0; N_VALVE];
+    let mut jac = [[0.0; N_VALVE]; N_VALVE];
+    rate[0] =
+        k1 * (drive.displaced_flow_m3_s - q1 - q3 - lift * qv_unit - a3 * lift_rate) - drive.air_pressure_rate_pa_s;
+    rate[1] = k3 * (q3 + a3 * lift_rate - q2) - drive.air_pressure_rate_pa_s;
+    jac[0] = [-k1 * (dq1 + dq3 + lift * dqv_unit), k1 * dq3, -k1 * qv_unit, -k1 * a3];
+    jac[1] = [k3 * dq3, -k3 * (dq3 + dq2), 0.0, k3 * a3];
+    if !seated {
+        let m3 = bp.plunger_mass_kg;
+        rate[2] = lift_rate;
+        rate[3] = opening_force_n(bp, x, drive.frame_accel_mps2) / m3;
+        jac[2] = [0.0, 0.0, 0.0, 1.0];
+        jac[3] = [a3 / m3, -a3 / m3, -bp.spring_rate_n_per_m / m3, -bp.plunger_damping_n_s_per_m / m3];
+    }
+    (rate, jac)
+}
