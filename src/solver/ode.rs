@@ -195,6 +195,175 @@ pub fn step_factor(err: Real) -> Real {
     if err <= 0.0 { 5.0 } else { (0.9 * (-0.2 * err.ln()).exp()).clamp(0.2, 5.0) }
 }
 
+/// Size of the stiff block of a system integrated by `ros34pw2_step`.
+pub const STIFF_BLOCK: usize = 4;
+
+/// A 4 x 4 matrix (the stiff block's Jacobian), by rows.
+pub type Block = [[Real; STIFF_BLOCK]; STIFF_BLOCK];
+
+// Rang & Angermann (2005), ROS34PW2: a Rosenbrock-W method of order 3 (embedded 2), L-stable
+// and stiffly accurate. A W-method keeps its order with any approximation of the Jacobian, so
+// the Jacobian may be that of a stiff block alone (zero elsewhere, the time column included).
+const RW_GAMMA: Real = 0.435866521508459;
+const RW_A21: Real = 0.871_733_043_016_918;
+const RW_A31: Real = 0.844_570_600_153_694_2;
+const RW_A32: Real = -0.112_990_642_364_841_85;
+const RW_G21: Real = -0.871_733_043_016_918;
+const RW_G31: Real = -0.903_380_570_130_440_8;
+const RW_G32: Real = 0.054_180_672_388_095_326;
+const RW_G41: Real = 0.242_123_807_060_953_46;
+const RW_G42: Real = -1.223_250_583_904_514_7;
+const RW_G43: Real = 0.545_260_255_335_102_1;
+// b (the last stage's row of alpha + gamma: stiffly accurate) and b - b_hat.
+const RW_B: [Real; 4] = [0.242_123_807_060_953_46, -1.223_250_583_904_514_7, 1.545_260_255_335_102, RW_GAMMA];
+const RW_E: [Real; 4] = [
+    0.242_123_807_060_953_46 - 0.378_109_031_458_193_7,
+    -1.223_250_583_904_514_7 + 0.096_042_292_212_423_18,
+    1.545_260_255_335_102 - 0.5,
+    RW_GAMMA - 0.217_933_260_754_229_5,
+];
+
+/// The LU factors of `I - h gamma J` on the stiff block, with partial pivoting.
+#[derive(Clone, Copy, Debug)]
+pub struct BlockLu {
+    lu: Block,
+    pivot: [usize; STIFF_BLOCK],
+}
+
+impl BlockLu {
+    /// Factor `I - c J`.
+    pub fn new(c: Real, jac: &Block) -> Self {
+        let mut lu = [[0.0; STIFF_BLOCK]; STIFF_BLOCK];
+        for i in 0..STIFF_BLOCK {
+            for j in 0..STIFF_BLOCK {
+                lu[i][j] = if i == j { 1.0 } else { 0.0 } - c * jac[i][j];
+            }
+        }
+        let mut pivot = [0, 1, 2, 3];
+        for k in 0..STIFF_BLOCK {
+            let mut p = k;
+            for i in k + 1..STIFF_BLOCK {
+                if lu[i][k].abs() > lu[p][k].abs() {
+                    p = i;
+                }
+            }
+            lu.swap(k, p);
+            pivot.swap(k, p);
+            for i in k + 1..STIFF_BLOCK {
+                let m = lu[i][k] / lu[k][k];
+                lu[i][k] = m;
+                for j in k + 1..STIFF_BLOCK {
+                    lu[i][j] -= m * lu[k][j];
+                }
+            }
+        }
+        BlockLu { lu, pivot }
+    }
+
+    /// Solve `(I - c J) x = b`.
+    pub fn solve(&self, b: &[Real; STIFF_BLOCK]) -> [Real; STIFF_BLOCK] {
+        let mut x = [0.0; STIFF_BLOCK];
+        for i in 0..STIFF_BLOCK {
+            let mut s = b[self.pivot[i]];
+            for j in 0..i {
+                s -= self.lu[i][j] * x[j];
+            }
+            x[i] = s;
+        }
+        for i in (0..STIFF_BLOCK).rev() {
+            let mut s = x[i];
+            for j in i + 1..STIFF_BLOCK {
+                s -= self.lu[i][j] * x[j];
+            }
+            x[i] = s / self.lu[i][i];
+        }
+        x
+    }
+}
+
+/// One ROS34PW2 step: the 3rd-order solution, its error estimate, the derivative at the new
+/// point and a cubic Hermite interpolant.
+#[derive(Clone, Copy, Debug)]
+pub struct RosenbrockStep<const N: usize> {
+    /// Solution at `t0 + h`.
+    pub y: [Real; N],
+    /// Local error estimate (3rd minus 2nd order solution).
+    pub err: [Real; N],
+    /// Derivative at `(t0 + h, y)`.
+    pub f_end: [Real; N],
+    /// Interpolant over the step.
+    pub dense: Dense<N>,
+}
+
+/// Take one ROS34PW2 step of size `h` from `(t0, y0)`, where `k1 = f(t0, y0)` and `jac` is the
+/// Jacobian of the rates of `y[offset..offset + 4]` with respect to those variables (the rest of
+/// the Jacobian is taken as zero: they are integrated explicitly). In the form of Hairer &
+/// Wanner, Solving ODEs II, eq. IV.7.4: `(I - h gamma J) u_i = h f(y0 + sum a_ij u_j) + h J
+/// sum g_ij u_j`.
+pub fn ros34pw2_step<const N: usize, S: OdeSystem<N>>(
+    sys: &mut S,
+    offset: usize,
+    t0: Real,
+    y0: &[Real; N],
+    k1: &[Real; N],
+    jac: &Block,
+    h: Real,
+) -> RosenbrockStep<N> {
+    let lu = BlockLu::new(h * RW_GAMMA, jac);
+    // u = h (f + J sum g_j u_j), solved on the block; the explicit variables take it as is.
+    let stage = |f: &[Real; N], coupling: [Real; STIFF_BLOCK]| -> [Real; N] {
+        let mut u = [0.0; N];
+        for i in 0..N {
+            u[i] = h * f[i];
+        }
+        let mut b = [0.0; STIFF_BLOCK];
+        for i in 0..STIFF_BLOCK {
+            let mut jg = 0.0;
+            for j in 0..STIFF_BLOCK {
+                jg += jac[i][j] * coupling[j];
+            }
+            b[i] = u[offset + i] + h * jg;
+        }
+        let x = lu.solve(&b);
+        u[offset..offset + STIFF_BLOCK].copy_from_slice(&x);
+        u
+    };
+    let block = |terms: [(Real, &[Real; N]); 3]| -> [Real; STIFF_BLOCK] {
+        let mut c = [0.0; STIFF_BLOCK];
+        for (g, u) in terms {
+            for i in 0..STIFF_BLOCK {
+                c[i] += g * u[offset + i];
+            }
+        }
+        c
+    };
+    let zero = [0.0; N];
+    let u1 = stage(k1, [0.0; STIFF_BLOCK]);
+    let f2 = sys.rhs(t0 + RW_A21 * h, &axpy(y0, 1.0, [(RW_A21, &u1)]));
+    let u2 = stage(&f2, block([(RW_G21, &u1), (0.0, &zero), (0.0, &zero)]));
+    let f3 = sys.rhs(t0 + (RW_A31 + RW_A32) * h, &axpy(y0, 1.0, [(RW_A31, &u1), (RW_A32, &u2)]));
+    let u3 = stage(&f3, block([(RW_G31, &u1), (RW_G32, &u2), (0.0, &zero)]));
+    let f4 = sys.rhs(t0 + h, &axpy(y0, 1.0, [(1.0, &u3)]));
+    let u4 = stage(&f4, block([(RW_G41, &u1), (RW_G42, &u2), (RW_G43, &u3)]));
+    let us = [&u1, &u2, &u3, &u4];
+    let mut y = *y0;
+    let mut err = [0.0; N];
+    for i in 0..N {
+        for (s, u) in us.iter().enumerate() {
+            y[i] += RW_B[s] * u[i];
+            err[i] += RW_E[s] * u[i];
+        }
+    }
+    let f_end = sys.rhs(t0 + h, &y);
+    RosenbrockStep { y, err, f_end, dense: Dense::hermite(t0, h, y0, k1, &y, &f_end) }
+}
+
+/// Step-size factor after a ROS34PW2 step with error norm `err` (embedded order 2: err^-1/3,
+/// safety 0.9).
+pub fn rosenbrock_step_factor(err: Real) -> Real {
+    if err <= 0.0 { 5.0 } else { (0.9 * (-err.ln() / 3.0).exp()).clamp(0.2, 5.0) }
+}
+
 /// One classical 4th-order Runge-Kutta step; returns the new state.
 pub fn rk4_step<const N: usize, S: OdeSystem<N>>(
     sys: &mut S,
@@ -281,6 +450,63 @@ mod tests {
         };
         let ratio = run(0.1) / run(0.05);
         assert!((ratio - 16.0).abs() < 1.0, "ratio {ratio}");
+    }
+
+    /// The stiff linear system of Prothero & Robinson's kind, y' = J (y - cos t) - sin t with
+    /// eigenvalues down to -1e6, has the exact solution y = cos t from y(0) = 1. ROS34PW2 with
+    /// the exact block Jacobian stays on it at steps 1e5 times the fastest time constant, and
+    /// its global error falls 8-fold (3rd order) when the step halves on a mildly stiff one.
+    #[test]
+    fn ros34pw2_is_stable_on_stiff_problems_and_third_order() {
+        let run = |lambda: [f64; 2], h: f64| {
+            // A coupled pair plus two fast decoupled modes; explicit variable 0 is y' = -y.
+            let jac: Block =
+                [[lambda[0], 0.5, 0.0, 0.0], [0.0, lambda[1], 0.0, 0.0], [0.0, 0.0, -1e6, 0.0], [0.0, 0.0, 1.0, -2e5]];
+            let mut f = |t: f64, y: &[f64; 5]| {
+                let mut d = [-y[0], 0.0, 0.0, 0.0, 0.0];
+                for i in 0..4 {
+                    let mut s = 0.0;
+                    for j in 0..4 {
+                        s += jac[i][j] * (y[1 + j] - t.cos());
+                    }
+                    d[1 + i] = s - t.sin();
+                }
+                d
+            };
+            let (mut t, mut y) = (0.0, [1.0; 5]);
+            let n = (1.0 / h).round() as usize;
+            let mut k = f(t, &y);
+            for _ in 0..n {
+                let st = ros34pw2_step(&mut f, 1, t, &y, &k, &jac, h);
+                (y, k) = (st.y, st.f_end);
+                t += h;
+            }
+            let stiff_err = (1..5).map(|i| (y[i] - t.cos()).abs()).fold(0.0, f64::max);
+            (stiff_err, (y[0] - (-t).exp()).abs())
+        };
+        let (stiff, explicit) = run([-1e3, -50.0], 0.1);
+        assert!(stiff < 1e-3 && explicit < 1e-4, "errors {stiff} {explicit}");
+        let (e1, x1) = run([-2.0, -1.0], 0.02);
+        let (e2, x2) = run([-2.0, -1.0], 0.01);
+        assert!((e1 / e2 - 8.0).abs() < 1.5 && (x1 / x2 - 8.0).abs() < 1.5, "ratios {} {}", e1 / e2, x1 / x2);
+    }
+
+    /// The 4 x 4 factorization with pivoting solves a system whose first pivot is zero.
+    #[test]
+    fn block_lu_pivots() {
+        let jac: Block = [[1.0, 2.0, 0.0, 0.0], [1.0, 1.0, 1.0, 0.0], [0.0, 3.0, 1.0, 1.0], [0.0, 0.0, 1.0, 2.0]];
+        let lu = BlockLu::new(1.0, &jac);
+        let x = [1.0, -2.0, 0.5, 3.0];
+        let mut b = [0.0; 4];
+        for i in 0..4 {
+            for j in 0..4 {
+                b[i] += (if i == j { 1.0 } else { 0.0 } - jac[i][j]) * x[j];
+            }
+        }
+        let got = lu.solve(&b);
+        for i in 0..4 {
+            assert!((got[i] - x[i]).abs() < 1e-12, "{got:?}");
+        }
     }
 
     #[test]
