@@ -50,6 +50,8 @@ fn metric_values(y: State, f: Forces) -> Metrics {
     m[METRIC_UPPER_DISPLACEMENT] = y[IX_Z1];
     if run.crossing != 0u {
         m[METRIC_CROSSING_INCREMENT] = f.ground_force_n - run.crossing_base_n;
+        m[METRIC_CROSSING_STRUT_INCREMENT] = f.strut_force_n - run.crossing_base_strut_n;
+        m[METRIC_CROSSING_PRESSURE_RISE] = f.dynamic_pressure_pa - run.crossing_base_pa;
     }
     return m;
 }
@@ -78,10 +80,13 @@ struct Run {
     ended: u32,
     end_reason: u32,
     failure: u32,
-    // Rust's t_edge, crossing_base_n (with `crossing` as its Some) and first_crossing (`crossed`).
+    // Rust's t_edge, crossing_base (with `crossing` as its Some: ground force, strut force and
+    // dynamic pressure) and first_crossing (`crossed`).
     t_edge: f32,
     crossing: u32,
     crossing_base_n: f32,
+    crossing_base_strut_n: f32,
+    crossing_base_pa: f32,
     crossed: u32,
     crossing_stroke_m: f32,
     crossing_time_s: f32,
@@ -318,6 +323,8 @@ fn run_at_edge(t: f32, f: Forces) {
         if run.crossing == 0u {
             run.crossing = 1u;
             run.crossing_base_n = f.ground_force_n;
+            run.crossing_base_strut_n = f.strut_force_n;
+            run.crossing_base_pa = f.dynamic_pressure_pa;
             if run.crossed == 0u {
                 run.crossed = 1u;
                 run.crossing_stroke_m = f.stroke_m;

@@ -116,15 +116,6 @@ fn snubber_force_n(sdot_mps: f32) -> f32 {
     return gear.strut.oil_density_kg_m3 * a * a * a * sdot_mps * heads_rate / (2.0 * path_area_m2 * path_area_m2);
 }
 
-// mirrors model::strut::hydraulic_force_n
-fn hydraulic_force_n(s_m: f32, sdot_mps: f32) -> f32 {
-    let f_h1 = metering_force_n(s_m, sdot_mps);
-    if HAS_SNUBBER && gear.strut.has_snubber != 0u {
-        return f_h1 + snubber_force_n(sdot_mps);
-    }
-    return f_h1;
-}
-
 // mirrors model::strut::air_volume_ratio
 fn air_volume_ratio(s_m: f32) -> f32 {
     return 1.0 - gear.strut.pneumatic_area_m2 * s_m / gear.strut.air_volume_m3;
@@ -423,6 +414,8 @@ struct Forces {
     tire_deflection_rate_mps: f32,
     drag_force_n: f32,
     hydraulic_force_n: f32,
+    dynamic_pressure_pa: f32,
+    valve_lift_m: f32,
     air_force_n: f32,
     friction_force_n: f32,
     strut_force_n: f32,
@@ -577,8 +570,12 @@ fn evaluate(c: CaseConstants, d: Discrete, t_s: f32, y: State) -> Forces {
         f.af_mps2 = G - (c.lift_f_n + f.bending_force_n) / c.m_f;
     }
     let f_b = f.bending_force_n;
+    let air_gauge_pa = gear.strut.air_pressure_abs_pa * y[IX_Q_AIR] - gear.strut.atmospheric_pressure_pa;
+    // The shader has no band-pass valve (the host computes such a gear's cases): no valve state,
+    // and the valve's drop and lift are 0.
     if d.locked != 0u {
         let lk = locked_strut_force_n(c, fv, b, f_b);
+        f.dynamic_pressure_pa = air_gauge_pa;
         f.air_force_n = air_force_at_ratio_n(y[IX_Q_AIR]);
         f.friction_force_n = lk.z - f.air_force_n;
         f.strut_force_n = lk.z;
@@ -589,7 +586,12 @@ fn evaluate(c: CaseConstants, d: Discrete, t_s: f32, y: State) -> Forces {
         let slip_dir = d.slip_dir;
         let mu1 = gear.strut.upper_bearing_friction;
         let mu2 = gear.strut.lower_bearing_friction;
-        f.hydraulic_force_n = hydraulic_force_n(s, sdot);
+        let f_orifice = metering_force_n(s, sdot);
+        f.hydraulic_force_n = f_orifice;
+        if HAS_SNUBBER && gear.strut.has_snubber != 0u {
+            f.hydraulic_force_n = f_orifice + snubber_force_n(sdot);
+        }
+        f.dynamic_pressure_pa = air_gauge_pa + f_orifice / gear.strut.hydraulic_area_m2;
         f.air_force_n = air_force_at_ratio_n(y[IX_Q_AIR]);
         let f_core = f.hydraulic_force_n + f.air_force_n + end_stop_force_n(s, sdot)
             + slip_dir * (gear.strut.seal_friction_n + fit_friction_n(mu1, mu2));

@@ -231,6 +231,7 @@ fn read_band_pass(bp: &Section) -> Result<BandPass, GearError> {
         Some(v) => bp.check(&v, Bound::Positive)?,
         None => DEFAULT_LAMINAR_PRESSURE_PA,
     };
+    let locked = if bp.has("mode") { bp.require_choice("mode", &["active", "locked"])? == "locked" } else { false };
     // Eq. (12): the plunger's mode on the control chamber's oil spring and its own.
     let stiffness = bulk_modulus_pa * plunger_area_m2 * plunger_area_m2 / control_volume_m3 + spring_rate_n_per_m;
     let critical = 2.0 * (stiffness * plunger_mass_kg).sqrt();
@@ -262,6 +263,7 @@ fn read_band_pass(bp: &Section) -> Result<BandPass, GearError> {
         plunger_damping_n_s_per_m,
         discharge_coefficient,
         laminar_pressure_pa,
+        locked,
     })
 }
 

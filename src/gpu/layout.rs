@@ -648,9 +648,13 @@ impl CaseResult {
             inertia_load_factor,
             crossing: (self.crossed != 0).then(|| Crossing {
                 load_increment_n: best[metric::CROSSING_INCREMENT],
+                strut_increment_n: best[metric::CROSSING_STRUT_INCREMENT],
+                pressure_rise_pa: best[metric::CROSSING_PRESSURE_RISE],
                 stroke_m: f64::from(self.crossing_stroke_m),
                 time_s: f64::from(self.crossing_time_s),
             }),
+            // The shader has no band-pass valve: it hands such a gear's cases back.
+            valve: None,
             strut_efficiency: f64::from(self.strut_efficiency),
             energy_error: f64::from(self.energy_error),
             breakout: (self.broke_out != 0).then(|| Breakout {

@@ -9,7 +9,7 @@ use super::layout::{
 };
 use crate::model::ground::{MAX_BUMPS, MAX_CONTOUR_POINTS, MAX_WAVES, N_SPRINGS};
 use crate::model::params::{MAX_PIN_POINTS, MAX_TIRE_SEGMENTS, MAX_TIRE_TABLE, TireLaw};
-use crate::model::state::{N_CORE_STATE, N_STATE, has_optional_states, ix};
+use crate::model::state::{N_CORE_STATE, N_OPTIONAL_STATE, has_optional_states, ix};
 use crate::model::strut::{END_STOP_DAMPING_RAMP, LAMINAR_FANNING_RE, MERRITT_SWITCH, MIN_AIR_VOLUME_RATIO};
 use crate::solver::Status;
 use crate::solver::events::{DIRECTIONS, Direction, N_EVENTS, ev};
@@ -94,7 +94,7 @@ variant_parts! {
     /// computing it without; the host sends each case to the build that has its parts
     /// (`Variant::for_case`).
     pub struct Variant {
-        /// All `N_STATE` state variables, rather than the first `N_CORE_STATE`.
+        /// The `N_OPTIONAL_STATE` state variables, rather than the first `N_CORE_STATE`.
         pub optional_states: bool,
         /// The ground may have a profile under the tire.
         pub ground_profile: bool,
@@ -148,7 +148,7 @@ impl Variant {
 
     /// Number of state variables in this variant's `State`.
     pub fn n_state(self) -> usize {
-        if self.optional_states { N_STATE } else { N_CORE_STATE }
+        if self.optional_states { N_OPTIONAL_STATE } else { N_CORE_STATE }
     }
 }
 

@@ -25,6 +25,9 @@ pub const N_VALVE: usize = 4;
 /// The valve's state: `[P1 - P2, P3 - P2, y, dy/dt]` (Pa, Pa, m, m/s).
 pub type ValveState = [Real; N_VALVE];
 
+/// The Jacobian of the valve's rates with respect to its state, by rows.
+pub type ValveJacobian = [[Real; N_VALVE]; N_VALVE];
+
 /// What the rest of the strut imposes on the valve at one instant.
 #[derive(Clone, Copy, Debug, PartialEq)]
 pub struct ValveDrive {
@@ -123,7 +126,7 @@ pub fn valve_rates(
     drive: &ValveDrive,
     x: &ValveState,
     seated: bool,
-) -> (ValveState, [[Real; N_VALVE]; N_VALVE]) {
+) -> (ValveState, ValveJacobian) {
     let (d1, d3, lift, lift_rate) = (x[0], x[1], x[2], x[3]);
     let lam = bp.laminar_pressure_pa;
     let main = if d1 >= 0.0 { drive.main_coefficient[0] } else { drive.main_coefficient[1] };

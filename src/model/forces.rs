@@ -4,8 +4,9 @@
 use super::Real;
 
 use super::G;
+use super::band_pass::{self, ValveDrive, ValveState};
 use super::ground;
-use super::params::{GearParams, LandingConditions, WingMode};
+use super::params::{BandPass, GearParams, LandingConditions, WingMode};
 use super::state::{Discrete, Phase, ix, opt, set_opt};
 use super::{strut, tire};
 
@@ -81,6 +82,12 @@ pub struct Forces {
     pub drag_force_n: Real,
     /// Hydraulic force, N.
     pub hydraulic_force_n: Real,
+    /// Gauge pressure of the dynamic chamber, under the metering orifice, Pa: the air pressure
+    /// plus the orifice's pressure drop (its force over the hydraulic area), or with a
+    /// band-pass valve the chamber's own pressure P1.
+    pub dynamic_pressure_pa: Real,
+    /// Lift of the band-pass valve's plunger, m (0 without a valve).
+    pub valve_lift_m: Real,
     /// Pneumatic force, N.
     pub air_force_n: Real,
     /// Friction (bearings, fit and seal) plus end stop; when locked, whatever the lock carries
@@ -281,9 +288,14 @@ pub fn evaluate<const N: usize>(
         f.af_mps2 = G - (c.lift_f_n + f.bending_force_n) / c.m_f;
     }
     let f_b = f.bending_force_n;
+    let air_gauge_pa = p.air_pressure_abs_pa * y[ix::Q_AIR] - p.atmospheric_pressure_pa;
+    // With a band-pass valve the orifice's pressure drop is the dynamic chamber's state.
+    let valve_drop_pa = opt(y, ix::VALVE_DYNAMIC);
+    f.valve_lift_m = opt(y, ix::VALVE_LIFT);
     match d.phase {
         Phase::Locked { .. } => {
             let (a, f_normal, f_req) = locked_strut_force_n(c, fv, b, f_b);
+            f.dynamic_pressure_pa = air_gauge_pa + valve_drop_pa;
             f.air_force_n = strut::air_force_at_ratio_n(p, y[ix::Q_AIR]);
             f.friction_force_n = f_req - f.air_force_n;
             f.strut_force_n = f_req;
@@ -293,7 +305,15 @@ pub fn evaluate<const N: usize>(
         }
         Phase::Free { slip_dir } => {
             let (mu1, mu2) = (p.upper_bearing_friction, p.lower_bearing_friction);
-            f.hydraulic_force_n = strut::hydraulic_force_n(p, s, sdot);
+            let f_orifice = match p.band_pass {
+                Some(_) => valve_drop_pa * p.hydraulic_area_m2,
+                None => strut::metering_force_n(p, s, sdot),
+            };
+            f.hydraulic_force_n = match &p.snubber {
+                Some(sn) => f_orifice + strut::snubber_force_n(p, sn, sdot),
+                None => f_orifice,
+            };
+            f.dynamic_pressure_pa = air_gauge_pa + f_orifice / p.hydraulic_area_m2;
             f.air_force_n = strut::air_force_at_ratio_n(p, y[ix::Q_AIR]);
             let f_core = f.hydraulic_force_n
                 + f.air_force_n
@@ -329,10 +349,43 @@ pub fn evaluate<const N: usize>(
     f
 }
 
+/// The band-pass valve's state in `y`.
+pub fn valve_state<const N: usize>(y: &[Real; N]) -> ValveState {
+    [opt(y, ix::VALVE_DYNAMIC), opt(y, ix::VALVE_CONTROL), opt(y, ix::VALVE_LIFT), opt(y, ix::VALVE_LIFT_RATE)]
+}
+
+/// What the strut imposes on its valve at the forces `f`, with the air pressure ratio's rate
+/// `q_rate` (`strut::air_pressure_ratio_rate`).
+pub fn valve_drive(gear: &GearParams, bp: &BandPass, f: &Forces, q_rate: Real) -> ValveDrive {
+    let p = &gear.strut;
+    band_pass::strut_drive(p, bp, f.stroke_m, f.stroke_rate_mps, p.air_pressure_abs_pa * q_rate, f.a1_mps2)
+}
+
+/// The Jacobian of the valve's rates with respect to its state (`ix::VALVE_DYNAMIC` on), at
+/// state `y` with forces `f`: the stiff block of a band-pass gear's implicit steps.
+pub fn valve_jacobian<const N: usize>(
+    gear: &GearParams,
+    bp: &BandPass,
+    d: &Discrete,
+    y: &[Real; N],
+    f: &Forces,
+) -> band_pass::ValveJacobian {
+    let q_rate = strut::air_pressure_ratio_rate(&gear.strut, y[ix::Q_AIR], f.stroke_m, f.stroke_rate_mps);
+    let drive = valve_drive(gear, bp, f, q_rate);
+    band_pass::valve_rates(bp, gear.strut.oil_density_kg_m3, &drive, &valve_state(y), d.valve_seated).1
+}
+
 /// Time derivative of the state from the forces (the right-hand side of the ODE). The wing and
 /// fore-aft states stay 0 when their features are off (their forces and rates are 0); the air
-/// pressure holds while the strut is locked (its stroke rate is 0).
-pub fn derivative<const N: usize>(gear: &GearParams, c: &CaseConstants, y: &[Real; N], f: &Forces) -> [Real; N] {
+/// pressure holds while the strut is locked (its stroke rate is 0), and the valve's chambers
+/// then drain through their orifices.
+pub fn derivative<const N: usize>(
+    gear: &GearParams,
+    c: &CaseConstants,
+    d: &Discrete,
+    y: &[Real; N],
+    f: &Forces,
+) -> [Real; N] {
     let (v1, v2) = (y[ix::V1], y[ix::V2]);
     let mut dy = [0.0; N];
     dy[ix::Z1] = v1;
@@ -351,5 +404,13 @@ pub fn derivative<const N: usize>(gear: &GearParams, c: &CaseConstants, y: &[Rea
     set_opt(&mut dy, ix::W_WING_DAMPER, f.wing_damper_power_w);
     set_opt(&mut dy, ix::W_FORE_AFT_DAMPER, f.fore_aft_damper_power_w);
     set_opt(&mut dy, ix::W_DRAG, f.drag_force_n * opt(y, ix::VX));
+    if let Some(bp) = &gear.strut.band_pass {
+        let drive = valve_drive(gear, bp, f, dy[ix::Q_AIR]);
+        let (rate, _) =
+            band_pass::valve_rates(bp, gear.strut.oil_density_kg_m3, &drive, &valve_state(y), d.valve_seated);
+        for (i, r) in rate.into_iter().enumerate() {
+            set_opt(&mut dy, ix::VALVE_DYNAMIC + i, r);
+        }
+    }
     dy
 }

@@ -142,6 +142,9 @@ pub struct BandPass {
     /// (and of the metering orifice in this strut) turns laminar, Pa: the regularization of
     /// sqrt at zero, whose slope is infinite there.
     pub laminar_pressure_pa: Real,
+    /// The plunger is held on its seat (`mode = "locked"`): the chambers are the same, the valve
+    /// never opens. The report's runs "without band-pass" against the same strut.
+    pub locked: bool,
 }
 
 /// The oleo-pneumatic shock strut (NACA Report 1154, Wahi).
@@ -381,7 +384,7 @@ from_reference!(crate::model::params::VolumeTable => VolumeTable { len, stroke_m
 from_reference!(crate::model::params::BandPass => BandPass {
     bulk_modulus_pa, dynamic_volume, control_volume_m3, inlet_area_m2, outlet_area_m2, valve_gain_m, relief_area_m2,
     plunger_area_m2, plunger_mass_kg, spring_rate_n_per_m, preload_n, plunger_damping_n_s_per_m, discharge_coefficient,
-    laminar_pressure_pa,
+    laminar_pressure_pa, locked,
 });
 from_reference!(crate::model::params::TireSegment => TireSegment { k, z0_m, r, ln_k });
 from_reference!(crate::model::params::TireHysteresis => TireHysteresis { first_unloading_exponent, len, unloading });

@@ -2,9 +2,13 @@
 
 use super::Real;
 
-/// Number of continuous state variables, with the optional ones. A gear without them is
-/// integrated with the first `N_CORE_STATE` only (`solver::landing::simulate`).
-pub const N_STATE: usize = 16;
+/// Number of continuous state variables, with the optional ones and the band-pass valve's. A
+/// gear without the valve is integrated with the first `N_OPTIONAL_STATE`, and a gear without
+/// any optional feature with the first `N_CORE_STATE` only (`solver::landing::simulate`).
+pub const N_STATE: usize = 20;
+
+/// The state variables of a gear with a wing mode or fore-aft compliance but no band-pass valve.
+pub const N_OPTIONAL_STATE: usize = 16;
 
 /// The state variables every gear uses (the two masses, the wheel, the work integrals and the
 /// air pressure); those after them belong to optional features.
@@ -48,6 +52,15 @@ pub mod ix {
         pub const W_FORE_AFT_DAMPER: usize = 14;
         /// Work of the drag load on the axle's fore-aft motion, J.
         pub const W_DRAG: usize = 15;
+        /// Band-pass valve: dynamic-chamber pressure over the air pressure, P1 - P2, Pa (the
+        /// first of `model::band_pass::ValveState`, which follow in its order).
+        pub const VALVE_DYNAMIC: usize = 16;
+        /// Control-chamber pressure over the air pressure, P3 - P2, Pa.
+        pub const VALVE_CONTROL: usize = 17;
+        /// Plunger lift, m (positive opening).
+        pub const VALVE_LIFT: usize = 18;
+        /// Plunger lift rate, m/s.
+        pub const VALVE_LIFT_RATE: usize = 19;
     }
 }
 
@@ -66,11 +79,14 @@ pub fn set_opt<const N: usize>(y: &mut [Real; N], i: usize, v: Real) {
 }
 
 /// Number of state variables a gear uses: the first 9 always, the wing mode's fuselage motion
-/// and damper work, and the fore-aft motion, damper work and drag work when present. The others
-/// stay 0 and are left out of the step-size control's norm, so that a gear without them steps
-/// exactly as before they existed.
+/// and damper work, the fore-aft motion, damper work and drag work, and the band-pass valve's
+/// four when present. The others stay 0 and are left out of the step-size control's norm, so
+/// that a gear without them steps exactly as before they existed.
 pub fn active_states(gear: &super::params::GearParams) -> usize {
-    N_CORE_STATE + if gear.wing.is_some() { 3 } else { 0 } + if gear.fore_aft.is_some() { 4 } else { 0 }
+    N_CORE_STATE
+        + if gear.wing.is_some() { 3 } else { 0 }
+        + if gear.fore_aft.is_some() { 4 } else { 0 }
+        + if gear.strut.band_pass.is_some() { super::band_pass::N_VALVE } else { 0 }
 }
 
 /// Whether the gear uses any state variable beyond the first `N_CORE_STATE` (a wing mode or
@@ -112,4 +128,6 @@ pub struct Discrete {
     pub on_bump: bool,
     /// The upper mass has passed its lowest point (the rebound's end is armed).
     pub passed_lowest: bool,
+    /// The band-pass valve's plunger rests on its seat (true without a valve).
+    pub valve_seated: bool,
 }

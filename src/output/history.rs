@@ -13,7 +13,7 @@ use std::sync::Arc;
 pub type Column = (&'static str, fn(&HistoryRow) -> f64);
 
 /// Column names (with units) and accessors, in output order.
-pub const COLUMNS: [Column; 21] = [
+pub const COLUMNS: [Column; 24] = [
     ("t_s", |r| r.t_s),
     ("z1_m", |r| r.z1_m),
     ("z2_m", |r| r.z2_m),
@@ -35,6 +35,9 @@ pub const COLUMNS: [Column; 21] = [
     ("fore_aft_force_n", |r| r.fore_aft_force_n),
     ("wing_deflection_m", |r| r.wing_deflection_m),
     ("wing_force_n", |r| r.wing_force_n),
+    ("dynamic_pressure_pa", |r| r.dynamic_pressure_pa),
+    ("control_pressure_pa", |r| r.control_pressure_pa),
+    ("valve_lift_m", |r| r.valve_lift_m),
 ];
 
 /// Output formats of a history.

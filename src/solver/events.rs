@@ -9,15 +9,17 @@
 use super::Real;
 
 use super::G;
+use super::model::band_pass;
 use super::model::forces::{
-    CaseConstants, Forces, bending_force_n, fore_aft_loads, ground_contact, locked_strut_force_n, static_friction_n,
+    CaseConstants, Forces, bending_force_n, evaluate, fore_aft_loads, ground_contact, locked_strut_force_n,
+    static_friction_n, valve_state,
 };
 use super::model::params::{GearParams, MAX_TIRE_SEGMENTS};
 use super::model::state::{Discrete, Phase, ix, opt};
 use super::model::strut;
 
 /// Number of event functions.
-pub const N_EVENTS: usize = 13 + MAX_TIRE_SEGMENTS;
+pub const N_EVENTS: usize = 17 + MAX_TIRE_SEGMENTS;
 
 /// Which sign change of an event function counts.
 #[derive(Clone, Copy, Debug, PartialEq, Eq)]
@@ -65,6 +67,16 @@ pub mod ev {
         /// Stroke rising through Bendix's s_b while the bumps are not yet placed: they are laid
         /// under the footprint (Bendix SN-64-1's placement).
         pub const BUMP_MET: usize = 12 + super::MAX_TIRE_SEGMENTS;
+        /// Band-pass valve on its seat: the net opening force on the plunger rising through 0.
+        pub const VALVE_OPEN: usize = 13 + super::MAX_TIRE_SEGMENTS;
+        /// Band-pass valve lifted: the plunger's lift falling through 0, onto its seat.
+        pub const VALVE_SEAT: usize = 14 + super::MAX_TIRE_SEGMENTS;
+        /// Band-pass valve lifted: the lift rate falling through 0, a largest lift (the valve
+        /// reverses; counted as the instability indicator).
+        pub const VALVE_TURN: usize = 15 + super::MAX_TIRE_SEGMENTS;
+        /// Band-pass strut: the dynamic chamber's pressure through the air pressure, where the
+        /// metering orifice's flow reverses and the relief valve opens or shuts (a kink).
+        pub const VALVE_RELIEF: usize = 16 + super::MAX_TIRE_SEGMENTS;
     }
 }
 
@@ -82,6 +94,9 @@ pub const DIRECTIONS: [Direction; N_EVENTS] = {
     d[ev::BREAKOUT_COMPRESSION] = Direction::Rising;
     d[ev::BREAKOUT_EXTENSION] = Direction::Rising;
     d[ev::BUMP_MET] = Direction::Rising;
+    d[ev::VALVE_OPEN] = Direction::Rising;
+    d[ev::VALVE_SEAT] = Direction::Falling;
+    d[ev::VALVE_TURN] = Direction::Falling;
     d
 };
 
@@ -160,6 +175,16 @@ pub fn event_values<const N: usize>(
             g[ev::BUMP_MET] = f.stroke_m - s_b;
         }
     }
+    if let Some(bp) = &p.band_pass {
+        let x = valve_state(y);
+        if d.valve_seated && !bp.locked {
+            g[ev::VALVE_OPEN] = band_pass::opening_force_n(bp, &[x[0], x[1], 0.0, 0.0], f.a1_mps2 - G) / bp.preload_n;
+        } else {
+            g[ev::VALVE_SEAT] = x[2];
+            g[ev::VALVE_TURN] = x[3];
+        }
+        g[ev::VALVE_RELIEF] = x[0];
+    }
     g
 }
 
@@ -167,7 +192,8 @@ pub fn event_values<const N: usize>(
 /// deflection, and for a locked strut the lock's force, its air force and the normal force. They
 /// are `forces::evaluate`'s expressions, so the event functions take the same values, bit for
 /// bit; the free strut's hydraulic and air forces, its friction solve and the tire force, which
-/// no event function reads, are left out of the root finder's iterations.
+/// no event function reads, are left out of the root finder's iterations. A band-pass valve's
+/// opening force reads the cylinder's acceleration, so its gear takes every force.
 pub fn event_forces<const N: usize>(
     gear: &GearParams,
     c: &CaseConstants,
@@ -175,6 +201,9 @@ pub fn event_forces<const N: usize>(
     t_s: Real,
     y: &[Real; N],
 ) -> Forces {
+    if gear.strut.band_pass.is_some() {
+        return evaluate(gear, c, d, t_s, y);
+    }
     let locked = matches!(d.phase, Phase::Locked { .. });
     let (delta, delta_rate, fv) = ground_contact(gear, c, d, t_s, y[ix::Z2], y[ix::V2], locked);
     let mut f = Forces {

@@ -1,5 +1,7 @@
 //! The landing driver: integrates one case from tire contact to its physical end with the
-//! Dormand-Prince 5(4) method (or fixed-step RK4), locating events and peaks inside steps.
+//! Dormand-Prince 5(4) method (or fixed-step RK4), locating events and peaks inside steps. A gear
+//! with a band-pass valve takes the Rosenbrock-W method ROS34PW2 instead, implicit in the valve's
+//! stiff block.
 //!
 //! Every case has a physical end (`EndReason`), so no integrator chatters on after the loads
 //! are over: the upper mass at the top of its rebound with the tire on the ground, or a lift-off
@@ -14,12 +16,12 @@ use super::events::{self, N_EVENTS, crossed, ev, event_values};
 use super::model::forces::{self, CaseConstants, Forces};
 use super::model::params::{GearParams, LandingConditions};
 use super::model::state::{
-    Discrete, N_CORE_STATE, N_STATE, Phase, active_states, has_optional_states, ix, opt, set_opt,
+    Discrete, N_CORE_STATE, N_OPTIONAL_STATE, N_STATE, Phase, active_states, has_optional_states, ix, opt, set_opt,
 };
 use super::model::tire::TireMemory;
-use super::model::{ground, strut};
+use super::model::{band_pass, ground, strut};
 use super::ode::{self, Dense, OdeSystem};
-use super::outcome::{Breakout, Crossing, EndReason, HistoryRow, Outcome, Status, load_factors};
+use super::outcome::{Breakout, Crossing, EndReason, HistoryRow, Outcome, Status, ValveRecord, load_factors};
 use super::peaks::{self, N_METRICS, PeakTracker, Peaks, metric};
 use super::turning::{TURNING_GATE_W, TurningRecorder};
 
@@ -104,7 +106,7 @@ impl<const N: usize> OdeSystem<N> for LandingOde<'_> {
     fn rhs(&mut self, t: Real, y: &[Real; N]) -> [Real; N] {
         self.evaluations += 1;
         self.last = forces::evaluate(self.gear, &self.c, &self.d, t, y);
-        forces::derivative(self.gear, &self.c, y, &self.last)
+        forces::derivative(self.gear, &self.c, &self.d, y, &self.last)
     }
 }
 
@@ -115,13 +117,36 @@ impl LandingOde<'_> {
     }
 }
 
-/// The tracked metrics at one sample; `crossing_base_n` is the ground force at the start of the
-/// bump crossing under way, if one is.
-fn metric_values<const N: usize>(y: &[Real; N], f: &Forces, crossing_base_n: Option<Real>) -> [Real; N_METRICS] {
+/// What a bump crossing's increments are taken over: the ground force, the strut force and the
+/// dynamic chamber's pressure at its start (N, N, Pa).
+type CrossingBase = [Real; 3];
+
+/// The crossing base of the forces `f`.
+fn crossing_base(f: &Forces) -> CrossingBase {
+    [f.ground_force_n, f.strut_force_n, f.dynamic_pressure_pa]
+}
+
+/// The tracked metrics at one sample; `crossing` holds the values at the start of the bump
+/// crossing under way, if one is.
+fn metric_values<const N: usize>(y: &[Real; N], f: &Forces, crossing: Option<CrossingBase>) -> [Real; N_METRICS] {
     let mut m = peaks::forces_sample(f);
     m[metric::UPPER_DISPLACEMENT] = y[ix::Z1];
-    m[metric::CROSSING_INCREMENT] = crossing_base_n.map_or(0.0, |base| f.ground_force_n - base);
+    if let Some(base) = crossing {
+        m[metric::CROSSING_INCREMENT] = f.ground_force_n - base[0];
+        m[metric::CROSSING_STRUT_INCREMENT] = f.strut_force_n - base[1];
+        m[metric::CROSSING_PRESSURE_RISE] = f.dynamic_pressure_pa - base[2];
+    }
     m
+}
+
+/// The band-pass valve's openings, reversals and time open so far.
+#[derive(Default)]
+struct ValveRecorder {
+    openings: u32,
+    reversals: u32,
+    open_time_s: Real,
+    /// When the valve last opened, while it is open.
+    open_since: Option<Real>,
 }
 
 /// Bookkeeping of one run besides the integrator state (of `N` variables).
@@ -148,8 +173,10 @@ struct Run<const N: usize> {
     end: Option<(EndReason, Option<Status>)>,
     /// Next time a footprint spring reaches a bump's edge or the roll its end, s.
     t_edge: Real,
-    /// Ground force at the start of the bump crossing under way, N.
-    crossing_base_n: Option<Real>,
+    /// The values at the start of the bump crossing under way.
+    crossing_base: Option<CrossingBase>,
+    /// The band-pass valve's record.
+    valve: ValveRecorder,
     /// Stroke and time when the first bump was met.
     first_crossing: Option<(Real, Real)>,
 }
@@ -166,7 +193,7 @@ impl<const N: usize> Run<N> {
             self.max_sampled_stroke_m = f.stroke_m;
             self.axial_work_at_max_stroke_j = y[ix::W_AXIAL];
         }
-        let want = self.peaks.push(t, &metric_values(y, f, self.crossing_base_n));
+        let want = self.peaks.push(t, &metric_values(y, f, self.crossing_base));
         for (j, tw) in want.iter().enumerate() {
             let Some(tr) = *tw else { continue };
             let Some(dense) = self.dense.at(tr) else {
@@ -174,7 +201,7 @@ impl<const N: usize> Run<N> {
             };
             let yr = dense.eval((tr - dense.t0) / dense.h);
             let fr = ode.forces(tr, &yr);
-            self.peaks.refine(j, tr, metric_values(&yr, &fr, self.crossing_base_n)[j]);
+            self.peaks.refine(j, tr, metric_values(&yr, &fr, self.crossing_base)[j]);
         }
     }
 
@@ -188,12 +215,12 @@ impl<const N: usize> Run<N> {
         let probe = t + 0.5 * (next - t).min(1e-3);
         ode.d.on_bump = ground::on_bump(g, v, d.bumps_placed, d.bump_shift_m, probe);
         if ode.d.on_bump {
-            if self.crossing_base_n.is_none() {
-                self.crossing_base_n = Some(f.ground_force_n);
+            if self.crossing_base.is_none() {
+                self.crossing_base = Some(crossing_base(f));
                 self.first_crossing.get_or_insert((f.stroke_m, t));
             }
         } else {
-            self.crossing_base_n = None;
+            self.crossing_base = None;
         }
         if g.roll_distance_m.is_some_and(|dist| v * t >= dist * (1.0 - 1e-12)) && !g.is_flat(v) {
             self.end.get_or_insert((EndReason::ProfileEnd, None));
@@ -230,6 +257,9 @@ impl<const N: usize> Run<N> {
             fore_aft_force_n: f.fore_aft_force_n,
             wing_deflection_m: opt(y, ix::ZF) - y[ix::Z1],
             wing_force_n: f.wing_force_n,
+            dynamic_pressure_pa: f.dynamic_pressure_pa,
+            control_pressure_pa: f.dynamic_pressure_pa - opt(y, ix::VALVE_DYNAMIC) + opt(y, ix::VALVE_CONTROL),
+            valve_lift_m: f.valve_lift_m,
         });
     }
 }
@@ -296,6 +326,15 @@ fn take_step<const N: usize>(
         return Step { y: y1, f: ode.last, k: k1, dense: Dense::hermite(t, h, y, k, &y1, &k1), err: [0.0; N] };
     }
     match method {
+        // A band-pass valve's chambers and plunger are stiff (time constants of 1e-5 to 1e-4 s
+        // against a landing of tenths of a second): their block is integrated implicitly.
+        Method::Dopri5 { .. } if ode.gear.strut.band_pass.is_some() => {
+            let bp = ode.gear.strut.band_pass.as_ref().expect("matched above");
+            let f0 = ode.forces(t, y);
+            let jac = forces::valve_jacobian(ode.gear, bp, &ode.d, y, &f0);
+            let st = ode::ros34pw2_step(ode, ix::VALVE_DYNAMIC, t, y, k, &jac, h);
+            Step { y: st.y, f: ode.last, k: st.f_end, dense: st.dense, err: st.err }
+        }
         Method::Dopri5 { .. } => {
             let st = ode::dopri5_step(ode, t, y, k, h);
             Step { y: st.y, f: ode.last, k: st.f_end, dense: st.dense, err: st.err }
@@ -377,9 +416,12 @@ fn finish_at_event<const N: usize>(
 /// Simulate one landing from first tire contact.
 pub fn simulate(gear: &GearParams, landing: &LandingConditions, opts: &SolverOptions) -> Outcome {
     // A gear without the optional state variables integrates the core ones only: their stages,
-    // interpolants and copies are half the size (the shader's two variants, src/gpu/shader.rs).
-    if has_optional_states(gear) {
+    // interpolants and copies are half the size (the shader's two variants, src/gpu/shader.rs);
+    // only a band-pass valve needs the valve's four.
+    if gear.strut.band_pass.is_some() {
         simulate_in::<N_STATE>(gear, landing, opts)
+    } else if has_optional_states(gear) {
+        simulate_in::<N_OPTIONAL_STATE>(gear, landing, opts)
     } else {
         simulate_in::<N_CORE_STATE>(gear, landing, opts)
     }
@@ -397,6 +439,7 @@ fn simulate_in<const N: usize>(gear: &GearParams, landing: &LandingConditions, o
         bump_shift_m: 0.0,
         on_bump: false,
         passed_lowest: false,
+        valve_seated: true,
     };
     let mut ode = LandingOde { gear, c, d, last: Forces::default(), evaluations: 0 };
     let v0 = landing.sink_rate_mps;
@@ -415,8 +458,14 @@ fn simulate_in<const N: usize>(gear: &GearParams, landing: &LandingConditions, o
     let vel = v0.max(0.1);
     let omega = (landing.forward_speed_mps / gear.tire.rolling_radius_m).max(1.0);
     let work = ke0.max(m_total * G * len);
+    // The valve's pressures on the scale of the static strut pressure, its lift on a millimetre
+    // (the report's lifts are tenths of one) and its rate on 1 m/s.
+    let pressure = (m_total * G / gear.strut.hydraulic_area_m2).max(gear.strut.air_pressure_abs_pa);
     // In `ix` order; the pressure ratio is 1 at full extension.
-    let scale = [len, len, vel, vel, omega, work, work, work, 1.0, len, vel, len, vel, work, work, work];
+    let scale = [
+        len, len, vel, vel, omega, work, work, work, 1.0, len, vel, len, vel, work, work, work, pressure, pressure,
+        1e-3, 1.0,
+    ];
 
     let gate_n = TURNING_GATE_W * m_total * G;
     let mut run = Run {
@@ -438,7 +487,8 @@ fn simulate_in<const N: usize>(gear: &GearParams, landing: &LandingConditions, o
         max_impacts: ground::impact_limit(&gear.ground, c.forward_speed_mps, opts.max_impacts),
         end: None,
         t_edge: Real::INFINITY,
-        crossing_base_n: None,
+        crossing_base: None,
+        valve: ValveRecorder::default(),
         first_crossing: None,
     };
 
@@ -454,6 +504,8 @@ fn simulate_in<const N: usize>(gear: &GearParams, landing: &LandingConditions, o
         Method::Rk4 { dt_s } => (dt_s, 0.0),
     };
     let h_start = h;
+    // The implicit steps are 3rd order (embedded 2nd): their step-size law.
+    let step_factor = if gear.strut.band_pass.is_some() { ode::rosenbrock_step_factor } else { ode::step_factor };
     let atol: [Real; N] = std::array::from_fn(|i| rtol * scale[i]);
     let n_active = active_states(gear);
     let (mut steps, mut rejected) = (0u32, 0u32);
@@ -513,7 +565,7 @@ fn simulate_in<const N: usize>(gear: &GearParams, landing: &LandingConditions, o
         };
         if err.is_nan() || err > 1.0 || y1.iter().any(|v| !v.is_finite()) {
             rejected += 1;
-            h = h_try * if err.is_finite() { ode::step_factor(err) } else { 0.2 };
+            h = h_try * if err.is_finite() { step_factor(err) } else { 0.2 };
             if h < 1e-13 {
                 run.end = Some((EndReason::Failure, Some(Status::Diverged)));
             }
@@ -521,7 +573,7 @@ fn simulate_in<const N: usize>(gear: &GearParams, landing: &LandingConditions, o
         }
         steps += 1;
         let h_next = match opts.method {
-            Method::Dopri5 { .. } => h_try * ode::step_factor(err),
+            Method::Dopri5 { .. } => h_try * step_factor(err),
             Method::Rk4 { dt_s } => dt_s,
         };
         let g1 = event_values(gear, &ode.c, &ode.d, y1, f1);
@@ -623,8 +675,15 @@ fn simulate_in<const N: usize>(gear: &GearParams, landing: &LandingConditions, o
         inertia_load_factor,
         crossing: run.first_crossing.map(|(stroke_m, time_s)| Crossing {
             load_increment_n: p.best[metric::CROSSING_INCREMENT],
+            strut_increment_n: p.best[metric::CROSSING_STRUT_INCREMENT],
+            pressure_rise_pa: p.best[metric::CROSSING_PRESSURE_RISE],
             stroke_m,
             time_s,
+        }),
+        valve: gear.strut.band_pass.map(|_| ValveRecord {
+            open_time_s: run.valve.open_time_s + run.valve.open_since.map_or(0.0, |since| t - since),
+            openings: run.valve.openings,
+            reversals: run.valve.reversals,
         }),
         strut_efficiency: if peak_strut > 0.0 && max_stroke > 0.0 {
             run.axial_work_at_max_stroke_j / (peak_strut * max_stroke)
@@ -730,6 +789,27 @@ fn apply_events<const N: usize>(
     }
     if fired[ev::AIR_EXHAUSTED] {
         run.end = Some((EndReason::Failure, Some(Status::AirExhausted)));
+    }
+    if let Some(bp) = &gear.strut.band_pass {
+        if fired[ev::VALVE_OPEN] && ode.d.valve_seated {
+            ode.d.valve_seated = false;
+            run.valve.openings += 1;
+            run.valve.open_since = Some(t);
+        }
+        if fired[ev::VALVE_TURN] && !ode.d.valve_seated {
+            run.valve.reversals += 1;
+        }
+        if fired[ev::VALVE_SEAT] && !ode.d.valve_seated {
+            // The plunger stops on its seat (no rebound), and stays there unless the net force
+            // already opens it again.
+            y[ix::VALVE_LIFT] = 0.0;
+            y[ix::VALVE_LIFT_RATE] = 0.0;
+            let x = [y[ix::VALVE_DYNAMIC], y[ix::VALVE_CONTROL], 0.0, 0.0];
+            if band_pass::opening_force_n(bp, &x, f.a1_mps2 - G) <= 0.0 {
+                ode.d.valve_seated = true;
+                run.valve.open_time_s += t - run.valve.open_since.take().unwrap_or(t);
+            }
+        }
     }
     match ode.d.phase {
         Phase::Locked { .. } => {

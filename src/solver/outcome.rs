@@ -103,10 +103,28 @@ pub struct Crossing {
     /// N: the load increment the bump adds over the landing's own load at the moment it is met
     /// (while the landing load still rises, this includes that rise over the crossing's few ms).
     pub load_increment_n: Real,
+    /// Largest strut force during a crossing less the strut force at its start, N: the
+    /// airframe side's load increment (what a band-pass valve is meant to cut).
+    pub strut_increment_n: Real,
+    /// Largest dynamic-chamber pressure during a crossing less its value at the crossing's
+    /// start, Pa.
+    pub pressure_rise_pa: Real,
     /// Stroke when the first bump was met (its start under the fore spring), m.
     pub stroke_m: Real,
     /// Time when the first bump was met, s.
     pub time_s: Real,
+}
+
+/// What a band-pass valve did in a landing.
+#[derive(Clone, Copy, Debug, PartialEq)]
+pub struct ValveRecord {
+    /// Time the valve was off its seat, s.
+    pub open_time_s: Real,
+    /// Number of times it left its seat.
+    pub openings: u32,
+    /// Number of largest lifts (the plunger turning back to close): 1 for each clean opening, more
+    /// when it oscillates. The report's "unstable" valve as a number.
+    pub reversals: u32,
 }
 
 /// One sample of a time history.
@@ -154,6 +172,13 @@ pub struct HistoryRow {
     pub wing_deflection_m: Real,
     /// Wing force, N.
     pub wing_force_n: Real,
+    /// Gauge pressure of the dynamic chamber, Pa.
+    pub dynamic_pressure_pa: Real,
+    /// Gauge pressure of the band-pass valve's control chamber, Pa (the dynamic pressure
+    /// without a valve).
+    pub control_pressure_pa: Real,
+    /// Lift of the band-pass valve's plunger, m.
+    pub valve_lift_m: Real,
 }
 
 /// The results of one landing.
@@ -173,6 +198,8 @@ pub struct Outcome {
     /// Bump (cable) crossings, if the tire met one: the largest ground-force increment and the
     /// stroke at the first.
     pub crossing: Option<Crossing>,
+    /// The band-pass valve's record, for a gear with one.
+    pub valve: Option<ValveRecord>,
     /// Energy absorbed by the strut in compression / (peak strut force x max stroke).
     pub strut_efficiency: Real,
     /// Relative residual of the energy balance at the end of the case.
@@ -219,7 +246,7 @@ const fn metric(name: &'static str, unit: &'static str, value: fn(&Outcome) -> O
 }
 
 /// The per-case metrics, in output order.
-pub const METRICS: [Metric; 26] = [
+pub const METRICS: [Metric; 34] = [
     metric("peak_ground_force_n", "N", |o| Some(o.peaks.peak_ground_force_n)),
     metric("time_peak_ground_force_s", "s", |o| Some(o.peaks.time_peak_ground_force_s)),
     metric("ground_load_factor", "1", |o| Some(o.ground_load_factor)),
@@ -248,6 +275,15 @@ pub const METRICS: [Metric; 26] = [
     // TN D-8080 airframe and spin-up outputs.
     metric("peak_spring_back_force_n", "N", |o| Some(o.peaks.peak_spring_back_force_n)),
     metric("peak_wing_force_n", "N", |o| Some(o.peaks.peak_wing_force_n)),
+    // The dynamic chamber, the airframe side of a crossing, and Bendix's band-pass valve.
+    metric("max_dynamic_pressure_pa", "Pa", |o| Some(o.peaks.max_dynamic_pressure_pa)),
+    metric("time_max_dynamic_pressure_s", "s", |o| Some(o.peaks.time_max_dynamic_pressure_s)),
+    metric("cable_crossing_strut_increment_n", "N", |o| o.crossing.map(|c| c.strut_increment_n)),
+    metric("max_pressure_rise_pa", "Pa", |o| o.crossing.map(|c| c.pressure_rise_pa)),
+    metric("max_valve_lift_m", "m", |o| o.valve.map(|_| o.peaks.max_valve_lift_m)),
+    metric("valve_open_time_s", "s", |o| o.valve.map(|v| v.open_time_s)),
+    metric("valve_openings", "1", |o| o.valve.map(|v| v.openings as Real)),
+    metric("valve_reversals", "1", |o| o.valve.map(|v| v.reversals as Real)),
 ];
 
 /// The unit of the metric `name`, if it is one of `METRICS`.

@@ -127,18 +127,26 @@ tracked_metrics! {
         STROKE_RATE = f.stroke_rate_mps => max_stroke_rate_mps, at least 0.0;
         /// Drag (spin-up) load, N.
         DRAG_FORCE = f.drag_force_n => peak_drag_force_n;
+        /// Gauge pressure of the dynamic chamber, Pa.
+        DYNAMIC_PRESSURE = f.dynamic_pressure_pa => max_dynamic_pressure_pa at time_max_dynamic_pressure_s;
     }
     set_by_driver {
         /// Downward displacement of the upper mass, m.
         UPPER_DISPLACEMENT => max_upper_displacement_m;
         /// Ground force over its value at the start of the bump crossing under way, N (0 off a bump).
         CROSSING_INCREMENT;
+        /// Strut force over its value at the start of the bump crossing under way, N (0 off a bump).
+        CROSSING_STRUT_INCREMENT;
+        /// Dynamic-chamber pressure over its value at the start of the crossing under way, Pa.
+        CROSSING_PRESSURE_RISE;
     }
     optional {
         /// Forward load of the gear after spin-up (spring-back), N; 0 without compliance.
         SPRING_BACK_FORCE = f.spring_back_force_n => peak_spring_back_force_n;
         /// Wing force, N: the bending force with a wing mode, else -m1 z1''.
         WING_FORCE = f.wing_force_n => peak_wing_force_n;
+        /// Lift of the band-pass valve's plunger, m; 0 without a valve.
+        VALVE_LIFT = f.valve_lift_m => max_valve_lift_m;
     }
 }
 
