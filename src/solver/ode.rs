@@ -204,23 +204,24 @@ pub type Block = [[Real; STIFF_BLOCK]; STIFF_BLOCK];
 // Rang & Angermann (2005), ROS34PW2: a Rosenbrock-W method of order 3 (embedded 2), L-stable
 // and stiffly accurate. A W-method keeps its order with any approximation of the Jacobian, so
 // the Jacobian may be that of a stiff block alone (zero elsewhere, the time column included).
-const RW_GAMMA: Real = 0.435866521508459;
-const RW_A21: Real = 0.871_733_043_016_918;
-const RW_A31: Real = 0.844_570_600_153_694_2;
-const RW_A32: Real = -0.112_990_642_364_841_85;
-const RW_G21: Real = -0.871_733_043_016_918;
-const RW_G31: Real = -0.903_380_570_130_440_8;
-const RW_G32: Real = 0.054_180_672_388_095_326;
-const RW_G41: Real = 0.242_123_807_060_953_46;
-const RW_G42: Real = -1.223_250_583_904_514_7;
-const RW_G43: Real = 0.545_260_255_335_102_1;
+// Written in f64 and rounded to the mount's float (the f32 twin).
+const RW_GAMMA: Real = 0.435_866_521_508_459_f64 as Real;
+const RW_A21: Real = 0.871_733_043_016_918_f64 as Real;
+const RW_A31: Real = 0.844_570_600_153_694_2_f64 as Real;
+const RW_A32: Real = -0.112_990_642_364_841_85_f64 as Real;
+const RW_G21: Real = -0.871_733_043_016_918_f64 as Real;
+const RW_G31: Real = -0.903_380_570_130_440_8_f64 as Real;
+const RW_G32: Real = 0.054_180_672_388_095_326_f64 as Real;
+const RW_G41: Real = 0.242_123_807_060_953_46_f64 as Real;
+const RW_G42: Real = -1.223_250_583_904_514_7_f64 as Real;
+const RW_G43: Real = 0.545_260_255_335_102_1_f64 as Real;
 // b (the last stage's row of alpha + gamma: stiffly accurate) and b - b_hat.
-const RW_B: [Real; 4] = [0.242_123_807_060_953_46, -1.223_250_583_904_514_7, 1.545_260_255_335_102, RW_GAMMA];
+const RW_B: [Real; 4] = [RW_G41, RW_G42, (0.545_260_255_335_102_1_f64 + 1.0) as Real, RW_GAMMA];
 const RW_E: [Real; 4] = [
-    0.242_123_807_060_953_46 - 0.378_109_031_458_193_7,
-    -1.223_250_583_904_514_7 + 0.096_042_292_212_423_18,
-    1.545_260_255_335_102 - 0.5,
-    RW_GAMMA - 0.217_933_260_754_229_5,
+    (0.242_123_807_060_953_46_f64 - 0.378_109_031_458_193_7) as Real,
+    (-1.223_250_583_904_514_7_f64 + 0.096_042_292_212_423_18) as Real,
+    (1.545_260_255_335_102_f64 - 0.5) as Real,
+    (0.435_866_521_508_459_f64 - 0.217_933_260_754_229_5) as Real,
 ];
 
 /// The LU factors of `I - h gamma J` on the stiff block, with partial pivoting.
@@ -249,11 +250,12 @@ impl BlockLu {
             }
             lu.swap(k, p);
             pivot.swap(k, p);
-            for i in k + 1..STIFF_BLOCK {
-                let m = lu[i][k] / lu[k][k];
-                lu[i][k] = m;
-                for j in k + 1..STIFF_BLOCK {
-                    lu[i][j] -= m * lu[k][j];
+            let pivot_row = lu[k];
+            for row in lu.iter_mut().skip(k + 1) {
+                let m = row[k] / pivot_row[k];
+                row[k] = m;
+                for (a, p) in row.iter_mut().zip(pivot_row).skip(k + 1) {
+                    *a -= m * p;
                 }
             }
         }
@@ -264,18 +266,12 @@ impl BlockLu {
     pub fn solve(&self, b: &[Real; STIFF_BLOCK]) -> [Real; STIFF_BLOCK] {
         let mut x = [0.0; STIFF_BLOCK];
         for i in 0..STIFF_BLOCK {
-            let mut s = b[self.pivot[i]];
-            for j in 0..i {
-                s -= self.lu[i][j] * x[j];
-            }
-            x[i] = s;
+            let below: Real = self.lu[i].iter().zip(&x).take(i).map(|(l, v)| l * v).sum();
+            x[i] = b[self.pivot[i]] - below;
         }
         for i in (0..STIFF_BLOCK).rev() {
-            let mut s = x[i];
-            for j in i + 1..STIFF_BLOCK {
-                s -= self.lu[i][j] * x[j];
-            }
-            x[i] = s / self.lu[i][i];
+            let above: Real = self.lu[i].iter().zip(&x).skip(i + 1).map(|(u, v)| u * v).sum();
+            x[i] = (x[i] - above) / self.lu[i][i];
         }
         x
     }

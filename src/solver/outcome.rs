@@ -320,10 +320,10 @@ mod tests {
     use super::METRICS;
 
     /// Every metric's unit is the one its name ends in (the naming rule of docs/reference.md: `_n` N, `_s`
-    /// s, `_mps` m/s, `_g` g, `_m` m, else a ratio), and no name is declared twice.
+    /// s, `_mps` m/s, `_g` g, `_m` m, `_pa` Pa, else a ratio or a count), and no name is declared twice.
     #[test]
     fn metric_names_end_in_their_units() {
-        let suffixes = [("_mps", "m/s"), ("_n", "N"), ("_s", "s"), ("_g", "g"), ("_m", "m")];
+        let suffixes = [("_mps", "m/s"), ("_n", "N"), ("_s", "s"), ("_g", "g"), ("_m", "m"), ("_pa", "Pa")];
         for (i, m) in METRICS.iter().enumerate() {
             let by_name = suffixes.iter().find(|(s, _)| m.name.ends_with(s)).map_or("1", |(_, u)| u);
             assert_eq!(m.unit, by_name, "{}", m.name);

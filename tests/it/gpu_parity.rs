@@ -31,7 +31,7 @@ use touchdown::model::params::{
     GearParams, LandingConditions, MAX_TIRE_SEGMENTS, OrificeTable, Snubber, SnubberPath, TireLaw, TireSegment,
     WahiDischarge,
 };
-use touchdown::model::state::{Discrete, N_STATE, Phase, active_states, ix};
+use touchdown::model::state::{Discrete, N_OPTIONAL_STATE as N_STATE, Phase, active_states, ix};
 use touchdown::model::strut;
 use touchdown::model::tire::{self, TireMemory};
 use touchdown::shipped;
@@ -318,12 +318,13 @@ fn case_of(g: &GearParams, x: &[f64]) -> (CaseConstants, Discrete, f64, [f64; N_
         bump_shift_m: x[9],
         on_bump: x[10] != 0.0,
         passed_lowest: x[11] != 0.0,
+        valve_seated: true,
     };
     (c, d, x[12], x[CASE_Y..CASE_Y + N_STATE].try_into().expect("a state"))
 }
 
 /// The results of `evaluate`'s case: `Forces`, field by field (`forces_vec`, `put_forces`).
-const EVALUATE_RESULTS: [(&str, usize); 22] = [
+const EVALUATE_RESULTS: [(&str, usize); 24] = [
     ("evaluate: stroke_m", 1),
     ("evaluate: stroke_rate_mps", 1),
     ("evaluate: ground_force_n", 1),
@@ -331,6 +332,8 @@ const EVALUATE_RESULTS: [(&str, usize); 22] = [
     ("evaluate: tire_deflection_rate_mps", 1),
     ("evaluate: drag_force_n", 1),
     ("evaluate: hydraulic_force_n", 1),
+    ("evaluate: dynamic_pressure_pa", 1),
+    ("evaluate: valve_lift_m", 1),
     ("evaluate: air_force_n", 1),
     ("evaluate: friction_force_n", 1),
     ("evaluate: strut_force_n", 1),
@@ -357,6 +360,8 @@ fn forces_vec(f: &Forces) -> Vec<f64> {
         f.tire_deflection_rate_mps,
         f.drag_force_n,
         f.hydraulic_force_n,
+        f.dynamic_pressure_pa,
+        f.valve_lift_m,
         f.air_force_n,
         f.friction_force_n,
         f.strut_force_n,
@@ -402,7 +407,7 @@ fn step_args(r: &mut Mix, g: &GearParams) -> Vec<f64> {
     loop {
         let mut x = case_args(r, g);
         let (c, d, t0, y0) = case_of(g, &x);
-        let mut sys = |t: f64, y: &[f64; N_STATE]| derivative(g, &c, y, &evaluate(g, &c, &d, t, y));
+        let mut sys = |t: f64, y: &[f64; N_STATE]| derivative(g, &c, &d, y, &evaluate(g, &c, &d, t, y));
         let k1 = sys(t0, &y0);
         let mut h = r.uniform(1e-4, 2e-3);
         while h > 1e-6 {
@@ -419,7 +424,7 @@ fn step_args(r: &mut Mix, g: &GearParams) -> Vec<f64> {
 /// The Dormand-Prince step of `step_args`'s case in Rust, with its first stage.
 fn dopri5_case(g: &GearParams, x: &[f64]) -> ([f64; N_STATE], Dopri5Step<N_STATE>) {
     let (c, d, t0, y0) = case_of(g, x);
-    let mut sys = |t: f64, y: &[f64; N_STATE]| derivative(g, &c, y, &evaluate(g, &c, &d, t, y));
+    let mut sys = |t: f64, y: &[f64; N_STATE]| derivative(g, &c, &d, y, &evaluate(g, &c, &d, t, y));
     let k1 = sys(t0, &y0);
     (k1, dopri5_step(&mut sys, t0, &y0, &k1, x[CASE_Y + N_STATE]))
 }
@@ -522,13 +527,18 @@ fn parities() -> Vec<Parity> {
             tol: TIGHT,
         },
         Parity {
-            tests: &["metering_force_n", "hydraulic_force_n", "snubber_force_n"],
+            tests: &["metering_force_n", "snubber_force_n"],
             wgsl: "put(0u, metering_force_n(input(0u), input(1u)));
-                put(1u, hydraulic_force_n(input(0u), input(1u)));",
-            results: &[("metering_force_n", 1), ("hydraulic_force_n (with snubber_force_n)", 1)],
+                var snubber = 0.0;
+                if HAS_SNUBBER && gear.strut.has_snubber != 0u {
+                    snubber = snubber_force_n(input(1u));
+                }
+                put(1u, snubber);",
+            results: &[("metering_force_n", 1), ("snubber_force_n (0 without a snubber)", 1)],
             args: |r, g| vec![stroke(r, g), r.uniform(-6.0, 6.0)],
             rust: |g, x| {
-                vec![strut::metering_force_n(&g.strut, x[0], x[1]), strut::hydraulic_force_n(&g.strut, x[0], x[1])]
+                let snubber = g.strut.snubber.map_or(0.0, |sn| strut::snubber_force_n(&g.strut, &sn, x[1]));
+                vec![strut::metering_force_n(&g.strut, x[0], x[1]), snubber]
             },
             applies: any,
             tol: MODEL,
@@ -860,7 +870,7 @@ fn parities() -> Vec<Parity> {
             args: case_args,
             rust: |g, x| {
                 let (c, d, t, y) = case_of(g, x);
-                derivative(g, &c, &y, &evaluate(g, &c, &d, t, &y)).to_vec()
+                derivative(g, &c, &d, &y, &evaluate(g, &c, &d, t, &y)).to_vec()
             },
             applies: any,
             tol: MODEL,
@@ -990,7 +1000,7 @@ fn parities() -> Vec<Parity> {
             args: step_args,
             rust: |g, x| {
                 let (c, d, t0, y0) = case_of(g, x);
-                let mut sys = |t: f64, y: &[f64; N_STATE]| derivative(g, &c, y, &evaluate(g, &c, &d, t, y));
+                let mut sys = |t: f64, y: &[f64; N_STATE]| derivative(g, &c, &d, y, &evaluate(g, &c, &d, t, y));
                 let k1 = sys(t0, &y0);
                 rk4_step(&mut sys, t0, &y0, &k1, x[CASE_Y + N_STATE]).to_vec()
             },
@@ -1110,12 +1120,13 @@ fn input_case() {
 }
 
 fn put_forces(k: u32, f: Forces) {
-    let v = array<f32, 22>(f.stroke_m, f.stroke_rate_mps, f.ground_force_n, f.tire_deflection_m,
-        f.tire_deflection_rate_mps, f.drag_force_n, f.hydraulic_force_n, f.air_force_n, f.friction_force_n,
+    let v = array<f32, 24>(f.stroke_m, f.stroke_rate_mps, f.ground_force_n, f.tire_deflection_m,
+        f.tire_deflection_rate_mps, f.drag_force_n, f.hydraulic_force_n, f.dynamic_pressure_pa, f.valve_lift_m,
+        f.air_force_n, f.friction_force_n,
         f.strut_force_n, f.normal_force_n, f.a1_mps2, f.a2_mps2, f.omega_dot, f.fore_aft_force_n,
         f.spring_back_force_n, f.ax_mps2, f.bending_force_n, f.wing_force_n, f.af_mps2, f.wing_damper_power_w,
         f.fore_aft_damper_power_w);
-    for (var i = 0u; i < 22u; i++) {
+    for (var i = 0u; i < 24u; i++) {
         put(k + i, v[i]);
     }
 }
