@@ -71,8 +71,12 @@ const COUPLED: &[&[&str]] = &[
 ];
 
 /// Keys that must be whole numbers.
-const WHOLE: &[&str] =
-    &["strut.snubber.compression_orifice_count", "strut.snubber.extension_orifice_count", "ground.roughness.sinusoids"];
+const WHOLE: &[&str] = &[
+    "strut.snubber.compression_orifice_count",
+    "strut.snubber.extension_orifice_count",
+    "ground.roughness.sinusoids",
+    "strut.band_pass.locked",
+];
 
 /// Keys that must not be 0.
 const NONZERO: &[&str] = &["ground.bumps.#.height"];

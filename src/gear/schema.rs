@@ -105,7 +105,7 @@ pub(crate) const BAND_PASS: &[Field] = &[
     alt("damping_ratio", Number, "plunger_damping"),
     f("discharge_coefficient", Number),
     f("laminar_pressure", Quantity(D::Pressure)),
-    f("mode", Text),
+    f("locked", Number),
 ];
 
 /// `[strut.band_pass.dynamic_volume_table]`: the dynamic chamber's volume against stroke.

@@ -231,7 +231,16 @@ fn read_band_pass(bp: &Section) -> Result<BandPass, GearError> {
         Some(v) => bp.check(&v, Bound::Positive)?,
         None => DEFAULT_LAMINAR_PRESSURE_PA,
     };
-    let locked = if bp.has("mode") { bp.require_choice("mode", &["active", "locked"])? == "locked" } else { false };
+    // A number rather than a boolean, so that a campaign can scatter it (with and without the
+    // valve in one campaign).
+    let locked = match bp.number_in("locked", Bound::Range { lo: 0.0, lo_open: false, hi: 1.0, hi_open: false })? {
+        None => false,
+        Some(v) if v == 0.0 || v == 1.0 => v == 1.0,
+        Some(v) => {
+            let problem = format!("must be 0 (the valve works) or 1 (the plunger held on its seat), got {v}");
+            return Err(bp.bad(bp.key("locked"), problem));
+        }
+    };
     // Eq. (12): the plunger's mode on the control chamber's oil spring and its own.
     let stiffness = bulk_modulus_pa * plunger_area_m2 * plunger_area_m2 / control_volume_m3 + spring_rate_n_per_m;
     let critical = 2.0 * (stiffness * plunger_mass_kg).sqrt();

@@ -142,8 +142,8 @@ pub struct BandPass {
     /// (and of the metering orifice in this strut) turns laminar, Pa: the regularization of
     /// sqrt at zero, whose slope is infinite there.
     pub laminar_pressure_pa: Real,
-    /// The plunger is held on its seat (`mode = "locked"`): the chambers are the same, the valve
-    /// never opens. The report's runs "without band-pass" against the same strut.
+    /// The plunger is held on its seat (`locked = 1`): the chambers are the same, the valve never
+    /// opens. The report's runs "without band-pass" against the same strut.
     pub locked: bool,
 }
 
