@@ -11,8 +11,12 @@
 //! - `theisen`: Theisen's system, eqs. (28)-(29), integrated in the smooth ξ-x
 //!   variables of eq. (37).
 //! - `equivalent`: Theisen's closed forms, the equivalent nonlinearization (eqs. 42-52, App. B).
+//! - `band_pass`: Bendix SN-64-1's simplified band-pass model (eqs. 4-12): the null pressures,
+//!   the plunger's frequency, the linearised system's eigenvalues, the bump transient with the
+//!   seat as an event; and the report's F4H-1 lag formulas.
 //!
 //! The integrations use the steppers of `solver::ode` through the small step loops of `driver`.
+pub mod band_pass;
 mod driver;
 pub mod elliptic;
 pub mod equivalent;
