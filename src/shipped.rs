@@ -6,7 +6,7 @@ use crate::gear::{GearError, GearFile, parse_gear};
 use std::path::{Path, PathBuf};
 
 /// (path relative to the repository, contents) of every shipped gear file.
-pub const GEARS: [(&str, &str); 9] = [
+pub const GEARS: [(&str, &str); 10] = [
     ("campaigns/gears/naca1154.toml", include_str!("../campaigns/gears/naca1154.toml")),
     ("campaigns/gears/naca1154-fig3a.toml", include_str!("../campaigns/gears/naca1154-fig3a.toml")),
     ("campaigns/gears/theisen.toml", include_str!("../campaigns/gears/theisen.toml")),
@@ -14,6 +14,7 @@ pub const GEARS: [(&str, &str); 9] = [
     ("campaigns/gears/acolag.toml", include_str!("../campaigns/gears/acolag.toml")),
     ("campaigns/gears/tnd8080-elastic.toml", include_str!("../campaigns/gears/tnd8080-elastic.toml")),
     ("campaigns/gears/a3j1.toml", include_str!("../campaigns/gears/a3j1.toml")),
+    ("campaigns/gears/a3j1-simplified.toml", include_str!("../campaigns/gears/a3j1-simplified.toml")),
     ("campaigns/gears/naca1154-rollout.toml", include_str!("../campaigns/gears/naca1154-rollout.toml")),
     ("campaigns/gears/naca1154-rough-runway.toml", include_str!("../campaigns/gears/naca1154-rough-runway.toml")),
 ];

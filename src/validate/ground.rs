@@ -6,6 +6,10 @@
 
 use super::check::{Check, Tolerance};
 use super::runs::{gear, linear_tire, tight_opts};
+use crate::analytic::band_pass::{
+    fluid_spring_rate, inertia_rate, lag_arctan_argument, lag_compressible_s, lag_conventional_printed_s,
+    lag_conventional_s,
+};
 use std::f64::consts::PI;
 
 use crate::model::ground::{Bump, GroundParams, Wave, envelope_length_m, next_edge_s};
@@ -53,19 +57,14 @@ fn roughness_psd(c: &mut Vec<Check>) {
     ));
 }
 
-/// F4H-1 lags (Bendix SN-64-1 Section II, [R] form): Delta t1 = lambda / (2 v); Delta t2 as printed,
-/// (lambda / 4v) [1 - 2 arctan(c lambda / (2 pi m v))], and in the dimensionally consistent
-/// (2/pi) form; lb, in, s.
-fn lags_s(lambda_in: f64, v_in_s: f64, m: f64, c_lb_s_in: f64) -> (f64, f64, f64, f64) {
-    let arg = c_lb_s_in * lambda_in / (2.0 * PI * m * v_in_s);
-    let quarter = lambda_in / (4.0 * v_in_s);
-    (lambda_in / (2.0 * v_in_s), arg, quarter * (1.0 - 2.0 * arg.atan()), quarter * (1.0 - 2.0 / PI * arg.atan()))
-}
-
 /// V9-V11: the report's printed numbers from its formulas.
 fn printed_formulas(c: &mut Vec<Check>) {
     // V9, p. 2-8/2-9: m = 0.720 lb s^2/in, lambda = 9.0 in, v = 2460 in/s, c = 500 lb s/in.
-    let (dt1, arg, dt2_printed, dt2_consistent) = lags_s(9.0, 2460.0, 0.720, 500.0);
+    let (lambda, v, m, damping) = (9.0, 2460.0, 0.720, 500.0);
+    let dt1 = lag_compressible_s(lambda, v);
+    let arg = lag_arctan_argument(lambda, v, m, damping);
+    let dt2_printed = lag_conventional_printed_s(lambda, v, m, damping);
+    let dt2_consistent = lag_conventional_s(lambda, v, m, damping);
     let p = "Bendix SN-64-1 pp. 2-8, 2-9";
     c.push(Check::value("Bendix V9", "F4H-1 lag Delta t1 = lambda/2v, s", 0.00183, p, dt1, Tolerance::Relative(0.01)));
     c.push(Check::value("Bendix V9", "arctan argument c lambda/(2 pi m v)", 0.405, p, arg, Tolerance::Relative(0.01)));
@@ -77,8 +76,18 @@ fn printed_formulas(c: &mut Vec<Check>) {
         dt2_printed,
         Tolerance::Relative(0.01),
     ));
-    // The consistent (2/pi) form has no printed value: the finding that survives
-    // either way is that the conventional gear's lag is the shorter.
+    // The consistent (2/pi) form has no printed value: it is checked against the phase argument
+    // it comes from, and the finding that survives either way is that the conventional gear's
+    // lag is the shorter.
+    let w = 2.0 * PI * v / lambda;
+    c.push(Check::value(
+        "Bendix V9",
+        "Delta t2 in the consistent (2/pi) form vs the phase lag (pi/2 - arctan(c/(m w)))/w, s",
+        (PI / 2.0 - (damping / (m * w)).atan()) / w,
+        "Bendix SN-64-1 Section II (digest: velocity lags a damper's force by that phase)",
+        dt2_consistent,
+        Tolerance::Relative(1e-12),
+    ));
     c.push(Check::finding(
         "Bendix V9",
         "Delta t2 < Delta t1 in both forms (the (2/pi) form gives the engine's value)",
@@ -86,7 +95,7 @@ fn printed_formulas(c: &mut Vec<Check>) {
         dt2_printed < dt1 && dt2_consistent < dt1,
     ));
     // V10, p. 2-9: run 5, lambda = 22.5 in, v = 2550 in/s [D], m = 0.72.
-    let inertia = (2.0 * PI * 2550.0 / 22.5_f64).powi(2) * 0.72;
+    let inertia = inertia_rate(22.5, 2550.0, 0.72);
     let p = "Bendix SN-64-1 p. 2-9";
     c.push(Check::value(
         "Bendix V10",
@@ -96,7 +105,7 @@ fn printed_formulas(c: &mut Vec<Check>) {
         inertia,
         Tolerance::Relative(0.01),
     ));
-    let lag = 22.5 / (2.0 * 2550.0);
+    let lag = lag_compressible_s(22.5, 2550.0);
     c.push(Check::value("Bendix V10", "lag lambda/2v, s (printed 0.0044)", 0.0044, p, lag, Tolerance::Relative(0.01)));
     // Against the measured analog lag the tolerance is 10 %; the printed 0.0044 itself
     // is 10 % above 0.0040 and the formula's 0.00441 10.3 %: 11 % keeps the report's own claim.
@@ -109,7 +118,7 @@ fn printed_formulas(c: &mut Vec<Check>) {
         Tolerance::Relative(0.11),
     ));
     // V11, p. 2-10: the fluid spring A_p^2 B / V_0 of a conventional strut.
-    let k = 15.0_f64.powi(2) * 300_000.0 / 50.0;
+    let k = fluid_spring_rate(15.0, 300_000.0, 50.0);
     let p = "Bendix SN-64-1 p. 2-10";
     c.push(Check::value("Bendix V11", "fluid spring A_p^2 B / V_0, lb/in", 1.35e6, p, k, Tolerance::Relative(1e-12)));
     c.push(Check::finding("Bendix V11", "k >> (2 pi v/lambda)^2 m: the Delta t2 regime", p, k > 3.0 * inertia));

@@ -2,6 +2,7 @@
 //! exact analytic solutions, invariants and converged reference runs. Each check names its
 //! source. `touchdown validate` prints them; the tests assert that they pass.
 pub mod analytic;
+pub mod bendix;
 pub mod check;
 pub mod convergence;
 pub mod ground;
@@ -21,6 +22,7 @@ pub fn all() -> Vec<Check> {
     checks.extend(wahi::checks());
     checks.extend(tnd8080::checks());
     checks.extend(ground::checks());
+    checks.extend(bendix::checks());
     checks.extend(convergence::checks());
     checks
 }

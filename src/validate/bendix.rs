@@ -1,0 +1,286 @@
+//! Bendix SN-64-1's simplified band-pass model (§III, eqs. 4-12) on `a3j1-simplified.toml`, its
+//! nominal data: the null pressures (V1, V2), the valve-opening differential (V3), the plunger's
+//! frequency against the linearised system (V4, V5), the bump's pressure rise without and with
+//! the band-pass (V6, V7) and the parameter studies' trends (V8). The F4H-1 lag formulas (V9-V11)
+//! are in `validate::ground`.
+//!
+//! Readings taken where the source is ambiguous: rho = 8e-5 lb s^2/in^4 (the OCR's 5e-5 misses
+//! the 35 psi null, a row below shows it), C_d 0.60 on the main orifice (0.85, the complete
+//! model's, misses it too), M3 = 0.00035 lb s^2/in as printed, and the half sine's duration,
+//! which is not legible, taken as 4 ms (the digest's estimate is 3-4 ms; 4 ms is its central
+//! "designed by the criteria" case).
+
+use super::check::{Check, Tolerance};
+use super::runs::gear;
+use crate::analytic::band_pass::{
+    HalfSine, Simplified, Transient, TransientOptions, eigenvalues, linearised, null_pressures,
+    plunger_natural_frequency, transient,
+};
+use crate::units::{INCH, LBF};
+
+const SRC: &str = "Bendix SN-64-1";
+const GEAR: &str = "a3j1-simplified";
+/// Pa per psi.
+const PSI: f64 = LBF / (INCH * INCH);
+
+/// The report's steady stroke rate, 125 in/s.
+fn stroke_rate() -> f64 {
+    125.0 * INCH
+}
+
+/// The report's bump: 0.141 in on 125 in/s, over the 4 ms taken for the illegible duration.
+fn bump() -> HalfSine {
+    HalfSine { stroke_rate_mps: stroke_rate(), amplitude_m: 0.141 * INCH, duration_s: 4e-3 }
+}
+
+/// The simplified model of the shipped gear with overrides.
+fn model(overrides: &[(&str, &str)]) -> Simplified {
+    Simplified::from_gear(&gear(GEAR, overrides), 0.0).expect("the shipped simplified gear has a band-pass valve")
+}
+
+/// The bump's transient on the gear with overrides, the valve active or `locked`.
+fn run(overrides: &[(&str, &str)], locked: bool) -> Transient {
+    transient(&model(overrides), &TransientOptions::new(bump(), locked))
+}
+
+/// The "designed by the criteria" valve (p. 3-25): R = 50 lb, Ao2 = 7.5e-4 in^2, Ao3/Ao2 = 10,
+/// av = 10 in^2/in.
+const CRITERIA: [(&str, &str); 4] = [
+    ("strut.band_pass.preload", "50 lb"),
+    ("strut.band_pass.outlet_area", "7.5e-4 in^2"),
+    ("strut.band_pass.inlet_area", "7.5e-3 in^2"),
+    ("strut.band_pass.valve_gain", "10 in^2/in"),
+];
+
+/// All simplified-model checks.
+pub fn checks() -> Vec<Check> {
+    let mut c = Vec::new();
+    null_and_opening(&mut c);
+    frequency_and_spectrum(&mut c);
+    rises(&mut c);
+    trends(&mut c);
+    c
+}
+
+/// V1-V3: the null pressures and the opening differential.
+fn null_and_opening(c: &mut Vec<Check>) {
+    let p = format!("{SRC} p. 3-19, eq. (7): rho = 8e-5 lb s^2/in^4, C_d 0.6 on Ao1");
+    let across = |ov: &[(&str, &str)]| null_pressures(&model(ov), stroke_rate()).across_plunger_pa / PSI;
+    let nominal = across(&[]);
+    c.push(Check::value(
+        "Bendix V1",
+        "null (P1 - P3)0 at 125 in/s, valve shut, psi (the lowest preload)",
+        35.0,
+        &p,
+        nominal,
+        Tolerance::Relative(0.03),
+    ));
+    // The readings the null decides between.
+    let ocr_rho = across(&[("strut.oil_density", "5e-5 lb*s^2/in^4")]);
+    c.push(Check::finding(
+        "Bendix V1",
+        &format!("the OCR's rho = 5e-5 misses 35 psi by more than 3 % ({ocr_rho:.1} psi)"),
+        &format!("{SRC} p. 3-19 (rho printed 0.00005)"),
+        (ocr_rho / 35.0 - 1.0).abs() > 0.03,
+    ));
+    let cd085 = across(&[("strut.discharge_coefficient", "0.85")]);
+    c.push(Check::finding(
+        "Bendix V1",
+        &format!("the complete model's C_d 0.85 on Ao1 misses 35 psi by more than 3 % ({cd085:.1} psi)"),
+        &format!("{SRC} pp. 3-19, 3-30"),
+        (cd085 / 35.0 - 1.0).abs() > 0.03,
+    ));
+    for (ratio, outlet, inlet) in [(10.0, "0.001 in^2", "0.010 in^2"), (8.0, "0.001 in^2", "0.008 in^2")] {
+        let n = null_pressures(
+            &model(&[("strut.band_pass.outlet_area", outlet), ("strut.band_pass.inlet_area", inlet)]),
+            stroke_rate(),
+        );
+        c.push(Check::value(
+            "Bendix V2",
+            &format!("(P1 - P3)0 / (P1 - P2)0 at Ao3/Ao2 = {ratio}"),
+            1.0 / (1.0 + ratio * ratio),
+            &format!("{SRC} p. 3-20, eqs. (7)-(8): 1/(1 + (Ao3/Ao2)^2)"),
+            n.across_plunger_pa / n.dynamic_pa,
+            Tolerance::Relative(1e-12),
+        ));
+    }
+    // Printed to the unit and to 0.1 psi: within half of the last digit.
+    for (preload, printed, half_digit) in [("100 lb", 127.0, 0.5), ("50 lb", 63.7, 0.05)] {
+        c.push(Check::value(
+            "Bendix V3",
+            &format!("valve-opening differential R/Ap3 at R = {preload}, psi"),
+            printed,
+            &format!("{SRC} p. 3-18 (\"about 120 psi\"; 0.785 in^2 plunger)"),
+            model(&[("strut.band_pass.preload", preload)]).opening_pressure_pa() / PSI,
+            Tolerance::Absolute(half_digit),
+        ));
+    }
+}
+
+/// V4-V5: eq. (12) against the linearised system's complex pair, and its structure.
+fn frequency_and_spectrum(c: &mut Vec<Check>) {
+    let p = format!("{SRC} p. 3-18, eq. (12)");
+    let m = model(&[]);
+    let f = plunger_natural_frequency(&m.valve);
+    let s = eigenvalues(&linearised(&m, stroke_rate()));
+    let pair = s.complex_pair().map_or(f64::NAN, |z| z.norm());
+    c.push(Check::value(
+        "Bendix V4",
+        "linearised complex pair's modulus vs eq. (12), rad/s",
+        f.full_rad_s,
+        &format!("{p}; linearised about the null (p. 3-7)"),
+        pair,
+        Tolerance::Relative(0.1),
+    ));
+    c.push(Check::value(
+        "Bendix V4",
+        "eq. (12) without the spring vs with it (ks Vp3 << B Ap3^2), rad/s",
+        f.full_rad_s,
+        &p,
+        f.approximate_rad_s,
+        Tolerance::Relative(0.02),
+    ));
+    // ks 50 -> 250 lb/in: "only about 5 %" (a spring alone would give sqrt(5) = 2.24).
+    let pair_at = |ks: &str| {
+        let m = model(&[("strut.band_pass.spring_rate", ks)]);
+        eigenvalues(&linearised(&m, stroke_rate())).complex_pair().map_or(f64::NAN, |z| z.norm())
+    };
+    c.push(Check::value(
+        "Bendix V4",
+        "complex pair's modulus, ks 250 over ks 50 lb/in",
+        1.0,
+        &format!("{SRC} p. 3-18 (transient frequency up about 5 %)"),
+        pair_at("250 lb/in") / pair_at("50 lb/in"),
+        Tolerance::Relative(0.05),
+    ));
+    c.push(Check::finding(
+        "Bendix V5",
+        &format!("linearised system: two real roots and one complex pair ({})", s.describe()),
+        &format!("{SRC} p. 3-7"),
+        s.is_two_real_one_pair(),
+    ));
+    c.push(Check::finding(
+        "Bendix V5",
+        "the null is stable: every eigenvalue's real part negative",
+        &format!("{SRC} p. 3-7"),
+        s.values.iter().all(|z| z.re < 0.0),
+    ));
+}
+
+/// V6-V7: the bump's pressure rise without and with the band-pass.
+fn rises(c: &mut Vec<Check>) {
+    let p = format!("{SRC} p. 3-25; half sine of 0.141 in over 4 ms (duration not legible) on 125 in/s");
+    let locked = run(&[], true);
+    c.push(Check::value(
+        "Bendix V6",
+        "max pressure rise dP1, valve locked shut (no band-pass), psi",
+        2400.0,
+        &p,
+        locked.max_rise_pa / PSI,
+        Tolerance::Relative(0.15),
+    ));
+    let criteria_locked = run(&CRITERIA, true);
+    let criteria = run(&CRITERIA, false);
+    c.push(Check::value(
+        "Bendix V7",
+        "max dP1 with the criteria valve (R 50 lb, Ao2 7.5e-4, Ao3/Ao2 10), psi",
+        1200.0,
+        &p,
+        criteria.max_rise_pa / PSI,
+        Tolerance::Relative(0.15),
+    ));
+    c.push(Check::value(
+        "Bendix V7",
+        "max dP1 with the criteria valve over locked (the \"50 %\")",
+        0.5,
+        &format!("{SRC} p. 3-25, summary item 9"),
+        criteria.max_rise_pa / criteria_locked.max_rise_pa,
+        Tolerance::Relative(0.15),
+    ));
+    c.push(Check::finding(
+        "Bendix V7",
+        &format!(
+            "the criteria valve opens and lifts ({:.4} in; Fig. 3-3's scale \"Z3 0.030 in\")",
+            criteria.max_lift_m / INCH
+        ),
+        &format!("{SRC} Fig. 3-3"),
+        criteria.openings >= 1 && criteria.max_lift_m > 0.0 && criteria.max_lift_m < 0.030 * INCH,
+    ));
+}
+
+/// V8: the parameter studies' trends (Figs. 3-4 to 3-9).
+fn trends(c: &mut Vec<Check>) {
+    let p = format!("{SRC} pp. 3-11 to 3-24");
+    let nominal = run(&[], false);
+    let unstable = |t: &Transient| t.reversals > nominal.reversals && t.openings >= nominal.openings;
+    let small_volume = run(&[("strut.band_pass.dynamic_volume", "50 in^3")], false);
+    c.push(Check::finding(
+        "Bendix V8",
+        &format!(
+            "Vp1 = 50 in^3 unstable: {} reversals, {} openings against nominal's {}, {}",
+            small_volume.reversals, small_volume.openings, nominal.reversals, nominal.openings
+        ),
+        &format!("{p}, Fig. 3-4"),
+        unstable(&small_volume),
+    ));
+    let small_bleeds =
+        run(&[("strut.band_pass.outlet_area", "1.43e-4 in^2"), ("strut.band_pass.inlet_area", "1.43e-3 in^2")], false);
+    c.push(Check::finding(
+        "Bendix V8",
+        &format!(
+            "Ao2 = 1.43e-4 in^2 at Ao3/Ao2 = 10 unstable: {} reversals against nominal's {}",
+            small_bleeds.reversals, nominal.reversals
+        ),
+        &format!("{p}, Fig. 3-5"),
+        unstable(&small_bleeds),
+    ));
+    let rise = |ov: &[(&str, &str)]| run(ov, false).max_rise_pa;
+    c.push(Check::value(
+        "Bendix V8",
+        "max dP1, ks 250 over ks 50 lb/in (no effect)",
+        1.0,
+        &format!("{p}, Fig. 3-6D"),
+        rise(&[("strut.band_pass.spring_rate", "250 lb/in")]) / rise(&[("strut.band_pass.spring_rate", "50 lb/in")]),
+        Tolerance::Relative(0.05),
+    ));
+    let lower = |what: &str, ov: &[(&str, &str)], fig: &str| {
+        let r = rise(ov);
+        Check::finding(
+            "Bendix V8",
+            &format!("{what} lowers the rise ({:.0} psi against {:.0})", r / PSI, nominal.max_rise_pa / PSI),
+            &format!("{p}, {fig}"),
+            r < nominal.max_rise_pa,
+        )
+    };
+    c.push(lower("av 15 in^2/in (larger)", &[("strut.band_pass.valve_gain", "15 in^2/in")], "Fig. 3-8"));
+    c.push(lower("Ap3 0.5 in^2 (smaller)", &[("strut.band_pass.plunger_area", "0.5 in^2")], "Fig. 3-7D"));
+    c.push(lower(
+        "Ao2 7.5e-4 in^2 at Ao3/Ao2 = 10 (smaller)",
+        &[("strut.band_pass.outlet_area", "7.5e-4 in^2"), ("strut.band_pass.inlet_area", "7.5e-3 in^2")],
+        "Fig. 3-7C",
+    ));
+    c.push(lower("R 50 lb (smaller)", &[("strut.band_pass.preload", "50 lb")], "Fig. 3-7A"));
+    let lifts: Vec<f64> = ["50 in^3", "100 in^3", "200 in^3", "400 in^3"]
+        .iter()
+        .map(|v| run(&[("strut.band_pass.dynamic_volume", v)], false).max_lift_m)
+        .collect();
+    c.push(Check::finding(
+        "Bendix V8",
+        &format!(
+            "valve stroke falls as Vp1 rises (50-400 in^3: {})",
+            lifts.iter().map(|l| format!("{:.4}", l / INCH)).collect::<Vec<_>>().join(", ")
+        ),
+        &format!("{p}, Fig. 3-6A"),
+        lifts.windows(2).all(|w| w[1] < w[0]),
+    ));
+    // M3: the sweep's "7e-3 optimum, 2-11 acceptable" read as x 1e-4 (the digest's note):
+    // insensitive over 1e-4 to 1.5e-3, and worse at 7e-3.
+    let mass = |m: &str| rise(&[("strut.band_pass.plunger_mass", m)]) / nominal.max_rise_pa;
+    let light = ["1e-4 lb*s^2/in", "7e-4 lb*s^2/in", "1.5e-3 lb*s^2/in"].map(mass);
+    c.push(Check::finding(
+        "Bendix V8",
+        "M3 1e-4 to 1.5e-3 lb s^2/in: rise within 5 % of nominal; 7e-3 raises it by more",
+        &format!("{p}, Figs. 3-6C, 3-9 (sweep read as x 1e-4)"),
+        light.iter().all(|r| (r - 1.0).abs() < 0.05) && mass("7e-3 lb*s^2/in") > 1.05,
+    ));
+}
