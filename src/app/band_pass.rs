@@ -189,6 +189,13 @@ fn analyse(
     Ok((file.name, analysis))
 }
 
+/// `v` to 6 significant digits, without trailing zeros: the flags' values as a reader typed them.
+fn num(v: f64) -> String {
+    let digits = (5 - v.abs().log10().floor() as i32).clamp(0, 12) as usize;
+    let s = format!("{v:.digits$}");
+    if s.contains('.') { s.trim_end_matches('0').trim_end_matches('.').to_string() } else { s }
+}
+
 fn hz(rad_s: f64) -> f64 {
     rad_s / (2.0 * std::f64::consts::PI)
 }
@@ -207,22 +214,22 @@ fn print_analysis(path: &Path, name: &str, a: &Analysis, s: &Settings) {
     let bp = &m.valve;
     println!("gear         {} ({name})", path.display());
     println!(
-        "input        V0 {:.6} in/s, half sine {:.6} in over {:.6} ms (peak rate {:.2} in/s); to {:.6} ms",
-        s.input.stroke_rate_mps / INCH,
-        s.input.amplitude_m / INCH,
-        s.input.duration_s * 1e3,
-        s.input.peak_rate_mps() / INCH,
-        s.end_time_s * 1e3
+        "input        V0 {} in/s, half sine {} in over {} ms (peak rate {} in/s); to {} ms",
+        num(s.input.stroke_rate_mps / INCH),
+        num(s.input.amplitude_m / INCH),
+        num(s.input.duration_s * 1e3),
+        num(s.input.peak_rate_mps() / INCH),
+        num(s.end_time_s * 1e3)
     );
     println!(
-        "strut        at stroke {:.6} in: Ao1 {:.6} in^2 (C_d {}), Ap1 {:.6} in^2, Vp1 {:.6} in^3, rho {:.6e} lb*s^2/in^4 ({:.2} kg/m^3)",
-        s.at_stroke_m / INCH,
-        m.main_area_m2 / (INCH * INCH),
-        m.main_discharge_coefficient,
-        m.hydraulic_area_m2 / (INCH * INCH),
-        m.dynamic_volume_m3 / INCH.powi(3),
+        "strut        at stroke {} in: Ao1 {} in^2 (C_d {}), Ap1 {} in^2, Vp1 {} in^3, rho {:.4e} lb*s^2/in^4 ({} kg/m^3)",
+        num(s.at_stroke_m / INCH),
+        num(m.main_area_m2 / (INCH * INCH)),
+        num(m.main_discharge_coefficient),
+        num(m.hydraulic_area_m2 / (INCH * INCH)),
+        num(m.dynamic_volume_m3 / INCH.powi(3)),
         m.oil_density_kg_m3 / (LBF / INCH.powi(4)),
-        m.oil_density_kg_m3
+        num(m.oil_density_kg_m3)
     );
     println!(
         "null         (P1-P3)0 = {:.4} psi, (P1-P2)0 = {:.2} psi, (P3-P2)0 = {:.2} psi (eqs. 7-8; ratio {:.6} = 1/(1+(Ao3/Ao2)^2))",
@@ -233,10 +240,10 @@ fn print_analysis(path: &Path, name: &str, a: &Analysis, s: &Settings) {
     );
     let opening = m.opening_pressure_pa();
     println!(
-        "opening      R/Ap3 = {:.4} psi (R {:.4} lb on Ap3 {:.4} in^2): {} at the null",
+        "opening      R/Ap3 = {:.4} psi (R {} lb on Ap3 {} in^2): {} at the null",
         opening / PSI,
-        bp.preload_n / LBF,
-        bp.plunger_area_m2 / (INCH * INCH),
+        num(bp.preload_n / LBF),
+        num(bp.plunger_area_m2 / (INCH * INCH)),
         if a.null.across_plunger_pa < opening { "shut" } else { "open" }
     );
     println!(
@@ -286,10 +293,10 @@ fn print_analysis(path: &Path, name: &str, a: &Analysis, s: &Settings) {
 fn print_sweep(path: &Path, key: &str, rows: &[(&str, Analysis)], s: &Settings) {
     println!("gear       {}", path.display());
     println!(
-        "input      V0 {:.6} in/s, half sine {:.6} in over {:.6} ms; one row per value of {key}",
-        s.input.stroke_rate_mps / INCH,
-        s.input.amplitude_m / INCH,
-        s.input.duration_s * 1e3
+        "input      V0 {} in/s, half sine {} in over {} ms; one row per value of {key}",
+        num(s.input.stroke_rate_mps / INCH),
+        num(s.input.amplitude_m / INCH),
+        num(s.input.duration_s * 1e3)
     );
     println!();
     println!(

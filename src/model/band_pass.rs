@@ -1,8 +1,8 @@
 //! Bendix's band-pass valve (report SN-64-1, §III): the compressible dynamic chamber under the
 //! metering orifice, the control chamber and the plunger, eqs. (1)-(3), as rates of the valve's
 //! state and their exact Jacobian, for the landing model and for the report's simplified
-//! one-degree-of-freedom study (eqs. 4-6); and the closed forms of that study: the null
-//! pressures (eqs. 7-8) and the plunger's natural frequency (eq. 12).
+//! one-degree-of-freedom study (eqs. 4-6), whose closed forms (the null pressures, eqs. 7-8, and
+//! the plunger's natural frequency, eq. 12) are in `analytic::band_pass`.
 //!
 //! The valve's state is `[P1 - P2, P3 - P2, y, dy/dt]`: the dynamic and control chambers'
 //! pressures over the air chamber's, the plunger's lift (positive opening) and its rate.

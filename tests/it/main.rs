@@ -7,6 +7,7 @@ mod common;
 
 mod architecture;
 mod bad_input;
+mod band_pass;
 mod campaign;
 mod cli;
 mod fatigue;

@@ -57,3 +57,11 @@ fn ground_inputs_bendix_and_exact_checks() {
 fn default_settings_converge_to_the_tight_reference() {
     assert_all_pass("convergence", validate::convergence::checks(), 100);
 }
+
+/// Bendix SN-64-1's simplified band-pass model (V1-V8): the null, the opening differential,
+/// eq. (12) against the linearised system, the bump's rise locked and with the criteria valve,
+/// and the parameter studies' trends (sources in `src/validate/bendix.rs`).
+#[test]
+fn bendix_simplified_band_pass_model() {
+    assert_all_pass("Bendix simplified", validate::bendix::checks(), 25);
+}
