@@ -104,8 +104,9 @@ impl NullPressures {
 /// Eqs. (7)-(8), the exact square-root law (no laminar region), at stroke rate `sdot_mps`.
 ///
 /// With the flow coefficients `c_i = C_d Ao_i sqrt(2/rho)`, continuity of the control chamber
-/// `c3 sqrt(P1 - P3) = c2 sqrt(P3 - P2)` and of the dynamic chamber `Ap1 sdot = c1 sqrt(P1 - P2)
-/// + c3 sqrt(P1 - P3)` give `(P1 - P3)0 = (Ap1 sdot / (c1 sqrt(1 + (c3/c2)^2) + c3))^2` and
+/// `c3 sqrt(P1 - P3) = c2 sqrt(P3 - P2)` and of the dynamic chamber
+/// `Ap1 sdot = c1 sqrt(P1 - P2) + c3 sqrt(P1 - P3)` give
+/// `(P1 - P3)0 = (Ap1 sdot / (c1 sqrt(1 + (c3/c2)^2) + c3))^2` and
 /// `(P1 - P2)0 = (1 + (c3/c2)^2) (P1 - P3)0`; with one C_d for every orifice this is the
 /// report's `(rho/2) [Ap1 sdot Ao2 / (C_d (Ao1 sqrt(Ao2^2 + Ao3^2) + Ao2 Ao3))]^2`. A negative
 /// rate gives the same pressures negative.
@@ -204,16 +205,15 @@ pub fn eigenvalues(a: &Block) -> Spectrum {
     upper.sort_by(|x, y| x.re.total_cmp(&y.re));
     let mut values = [Complex64::new(f64::NAN, f64::NAN); N_VALVE];
     let n_real = real.len();
-    let mut i = 0;
-    for z in real.iter().copied().chain(upper.iter().flat_map(|z| [*z, z.conj()])).take(N_VALVE) {
-        values[i] = z;
-        i += 1;
+    for (slot, z) in values.iter_mut().zip(real.iter().copied().chain(upper.iter().flat_map(|z| [*z, z.conj()]))) {
+        *slot = z;
     }
     Spectrum { values, real: n_real }
 }
 
 /// Osborne's balancing: `D^-1 A D` with `D` diagonal, by powers of 2 (exact), until every row
 /// and column of the off-diagonal part have comparable norms.
+#[allow(clippy::needless_range_loop)] // each step scales row i and column i together
 fn balance(a: &mut Block) {
     for _ in 0..100 {
         let mut changed = false;
@@ -493,7 +493,7 @@ pub fn transient(m: &Simplified, o: &TransientOptions) -> Transient {
             let mut sys = |ts: f64, xs: &ValveState| rates(ts, xs, seated, pulse).0;
             let step = ros34pw2_step(&mut sys, 0, t, &x, &k1, &jac, h_step);
             let err = error_norm(&step.err, &x, &step.y, o.rtol, &atol);
-            if !(err <= 1.0) {
+            if err.is_nan() || err > 1.0 {
                 r.rejected_steps += 1;
                 h = h_step * if err.is_finite() { rosenbrock_step_factor(err) } else { 0.2 };
                 continue;
@@ -756,6 +756,7 @@ mod tests {
 
     /// Eigenvalues of a matrix of known spectrum, badly scaled as the valve's is.
     #[test]
+    #[allow(clippy::needless_range_loop)] // matrix products and a substitution, by index
     fn eigenvalues_of_a_known_matrix() {
         // Blocks [-3], [-500] and the pair -100 +- 12000 i, under diag(1e7, 1e7, 1e-4, 1).
         let base =
