@@ -638,6 +638,7 @@ mod tests {
             plunger_damping_n_s_per_m: 0.2 * (stiffness * mass).sqrt(),
             discharge_coefficient: 0.6,
             laminar_pressure_pa: 1e3,
+            locked: false,
         };
         Simplified {
             valve,

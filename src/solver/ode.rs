@@ -5,9 +5,6 @@
 //! `analytic` uses them for the dimensionless systems of the reports. Fixed-size arrays and no
 //! allocation, so that the same algorithm reads one-to-one in the WGSL shader.
 
-// ROS34PW2's coefficients are written to f64's digits; the f32 twin (`single`) rounds them.
-#![allow(clippy::excessive_precision)]
-
 use super::Real;
 
 /// A vector field y' = f(t, y) of dimension `N`.
@@ -234,7 +231,6 @@ pub struct BlockLu {
     pivot: [usize; STIFF_BLOCK],
 }
 
-#[allow(clippy::needless_range_loop)] // elimination and substitution by row and column index
 impl BlockLu {
     /// Factor `I - c J`.
     pub fn new(c: Real, jac: &Block) -> Self {
