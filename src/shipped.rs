@@ -6,7 +6,7 @@ use crate::gear::{GearError, GearFile, parse_gear};
 use std::path::{Path, PathBuf};
 
 /// (path relative to the repository, contents) of every shipped gear file.
-pub const GEARS: [(&str, &str); 10] = [
+pub const GEARS: [(&str, &str); 11] = [
     ("campaigns/gears/naca1154.toml", include_str!("../campaigns/gears/naca1154.toml")),
     ("campaigns/gears/naca1154-fig3a.toml", include_str!("../campaigns/gears/naca1154-fig3a.toml")),
     ("campaigns/gears/theisen.toml", include_str!("../campaigns/gears/theisen.toml")),
@@ -15,6 +15,7 @@ pub const GEARS: [(&str, &str); 10] = [
     ("campaigns/gears/tnd8080-elastic.toml", include_str!("../campaigns/gears/tnd8080-elastic.toml")),
     ("campaigns/gears/a3j1.toml", include_str!("../campaigns/gears/a3j1.toml")),
     ("campaigns/gears/a3j1-simplified.toml", include_str!("../campaigns/gears/a3j1-simplified.toml")),
+    ("campaigns/gears/a3j1-band-pass.toml", include_str!("../campaigns/gears/a3j1-band-pass.toml")),
     ("campaigns/gears/naca1154-rollout.toml", include_str!("../campaigns/gears/naca1154-rollout.toml")),
     ("campaigns/gears/naca1154-rough-runway.toml", include_str!("../campaigns/gears/naca1154-rough-runway.toml")),
 ];
@@ -63,5 +64,22 @@ mod tests {
             let stem = std::path::Path::new(path).file_stem().unwrap().to_str().unwrap();
             super::gear(stem, &[]).unwrap_or_else(|e| panic!("{e}"));
         }
+    }
+
+    /// The band-pass A3J-1 gear is the A3J-1 gear with the valve: every key outside
+    /// `[strut.band_pass]`, its name and its description is the same in both files.
+    #[test]
+    fn the_band_pass_a3j1_is_the_a3j1_with_a_valve() {
+        let table = |stem: &str| -> toml::Table {
+            let (_, text) = super::GEARS.iter().find(|(p, _)| p.ends_with(&format!("/{stem}.toml"))).unwrap();
+            let mut t: toml::Table = text.parse().unwrap();
+            t.remove("name");
+            t.remove("description");
+            t
+        };
+        let mut with_valve = table("a3j1-band-pass");
+        let strut = with_valve.get_mut("strut").and_then(|s| s.as_table_mut()).unwrap();
+        assert!(strut.remove("band_pass").is_some(), "the band-pass gear has a valve");
+        assert_eq!(with_valve, table("a3j1"));
     }
 }

@@ -59,7 +59,59 @@ pub fn checks() -> Vec<Check> {
     frequency_and_spectrum(&mut c);
     rises(&mut c);
     trends(&mut c);
+    complete_model(&mut c);
     c
+}
+
+/// V13 on the complete A3J-1 model with the band-pass valve (`a3j1-band-pass.toml`), over the
+/// report's cable-crossing matrix (cable met at 2-16 in of stroke, runs 20-27 and 65-80; sink
+/// 12-23 ft/s, runs 105-116; lift = weight), each case with the valve working and held shut on
+/// the same strut: (a) the band-pass cuts the airframe side's load increment (the strut force
+/// over its value where the cable is met) "by up to 50 %" (Abstract): the largest cut over the
+/// matrix within 30-60 %; (b) it "could not reduce wheel and tire loads to any significant
+/// degree": the peak tire load changes by less than 10 % in every case (the digest's reading).
+fn complete_model(c: &mut Vec<Check>) {
+    use crate::model::params::LandingConditions;
+    use crate::solver::{SolverOptions, simulate};
+    const FT: f64 = 0.3048;
+    let (mut largest_cut, mut largest_tire_change) = (0.0f64, 0.0f64);
+    for sink_fps in [12.0, 16.0, 20.0, 23.0] {
+        for s_b in [2, 4, 6, 8, 10, 12, 14, 16] {
+            let at = format!("{s_b} in");
+            let run = |locked: &str| {
+                let g = gear("a3j1-band-pass", &[("ground.met_at_stroke", &at), ("strut.band_pass.locked", locked)]);
+                let l = LandingConditions {
+                    sink_rate_mps: sink_fps * FT,
+                    lift_factor: 1.0,
+                    forward_speed_mps: 2655.0 * INCH,
+                };
+                simulate(&g, &l, &SolverOptions::default())
+            };
+            let (with, without) = (run("0"), run("1"));
+            if let (Some(a), Some(b)) = (with.crossing, without.crossing) {
+                if b.strut_increment_n > 0.0 {
+                    largest_cut = largest_cut.max(1.0 - a.strut_increment_n / b.strut_increment_n);
+                }
+            }
+            let tire = with.peaks.peak_ground_force_n / without.peaks.peak_ground_force_n - 1.0;
+            largest_tire_change = largest_tire_change.max(tire.abs());
+        }
+    }
+    let src = "Bendix SN-64-1 Abstract, p. 3-38 (runs 20-27, 65-80, 105-116)";
+    c.push(Check::value(
+        "Bendix V13",
+        "largest cut of the strut-force increment at the cable by the band-pass, cable at 2-16 in, sink 12-23 ft/s",
+        0.45,
+        src,
+        largest_cut,
+        Tolerance::Absolute(0.15),
+    ));
+    c.push(Check::finding(
+        "Bendix V13",
+        &format!("the peak tire load changes by less than 10 % (largest change {:.1} %)", 100.0 * largest_tire_change),
+        src,
+        largest_tire_change < 0.10,
+    ));
 }
 
 /// V1-V3: the null pressures and the opening differential.

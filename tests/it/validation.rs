@@ -60,8 +60,9 @@ fn default_settings_converge_to_the_tight_reference() {
 
 /// Bendix SN-64-1's simplified band-pass model (V1-V8): the null, the opening differential,
 /// eq. (12) against the linearised system, the bump's rise locked and with the criteria valve,
-/// and the parameter studies' trends (sources in `src/validate/bendix.rs`).
+/// and the parameter studies' trends; and the complete A3J-1 model's cable crossings with and
+/// without the valve (V13) (sources in `src/validate/bendix.rs`).
 #[test]
-fn bendix_simplified_band_pass_model() {
-    assert_all_pass("Bendix simplified", validate::bendix::checks(), 25);
+fn bendix_simplified_and_complete_band_pass_models() {
+    assert_all_pass("Bendix band-pass", validate::bendix::checks(), 27);
 }
