@@ -111,6 +111,34 @@ pub struct Campaign {
     source: Source,
 }
 
+/// Most values of the input that `[report] compare_by` names: one curve each on a plot.
+pub const MAX_COMPARED_VALUES: usize = 8;
+
+/// `[report] compare_by` must name an input of few values: a grid or choices of at most
+/// `MAX_COMPARED_VALUES`, or a column of a cases file (whose values the report counts).
+fn check_compare_by(path: &Path, key: &str, inputs: &[Input]) -> Result<(), CampaignError> {
+    let bad =
+        |problem: String| CampaignError::Bad { path: path.to_path_buf(), key: "report.compare_by".into(), problem };
+    let Some(input) = inputs.iter().find(|i| i.key == key) else {
+        let names: Vec<&str> = inputs.iter().map(|i| i.key.as_str()).collect();
+        return Err(bad(format!("\"{key}\" is not an input of this campaign; give one of: {}", names.join(", "))));
+    };
+    match &input.distribution {
+        None => Ok(()),
+        Some(d) => match d.discrete_values() {
+            Some(values) if values.len() <= MAX_COMPARED_VALUES => Ok(()),
+            Some(values) => Err(bad(format!(
+                "\"{key}\" has {} values; the report draws one curve per value, at most {MAX_COMPARED_VALUES}",
+                values.len()
+            ))),
+            None => Err(bad(format!(
+                "\"{key}\" is drawn from a continuous distribution; compare by a grid or choices input (the design \
+                 variants, such as a valve on and off)"
+            ))),
+        },
+    }
+}
+
 impl Campaign {
     /// Reads and checks the campaign file at `path` with the command-line `overrides`.
     pub fn load(path: &Path, overrides: Overrides) -> Result<Campaign, CampaignError> {
@@ -264,6 +292,9 @@ impl Campaign {
             }
         };
 
+        if let Some(key) = spec.report.as_ref().and_then(|r| r.compare_by.as_ref()) {
+            check_compare_by(path, key, &inputs)?;
+        }
         let regulation = spec.regulation.as_ref().map(|v| read_regulation(path, v)).transpose()?;
         let solver = spec.solver.as_ref().map(|v| read_solver(path, v)).transpose()?.unwrap_or_default();
         if template.file().landing.sink_rate_mps.is_none() && !setters.iter().any(Setter::sets_sink_rate) {
@@ -592,6 +623,15 @@ fn type_problem(key: &str, value: &toml::Value) -> Option<String> {
         ("regulation", _) => Some(format!("expected a table [regulation] with rule, tag and kind, got {shown}")),
         // `solver::read_solver` says what the table holds.
         ("solver", _) => None,
+        ("report", Value::Table(t)) => match t.iter().find(|(k, _)| k.as_str() != "compare_by") {
+            Some((k, _)) => Some(format!("unknown key {k}: [report] holds compare_by = \"<an input>\"")),
+            None if t.get("compare_by").is_some_and(|v| !v.is_str()) => Some(
+                "compare_by: expected the name of an input in quotes, such as compare_by = \"strut.band_pass.locked\""
+                    .into(),
+            ),
+            None => None,
+        },
+        ("report", _) => Some(format!("expected a table [report] with compare_by = \"<an input>\", got {shown}")),
         (_, Value::String(_)) => None,
         _ => Some(format!("expected a string in quotes, got {shown}")),
     }

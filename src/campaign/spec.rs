@@ -7,8 +7,19 @@ use std::collections::BTreeMap;
 use serde::Deserialize;
 
 /// Top-level keys of a campaign file, for the unknown-key check and its hint.
-pub const KEYS: [&str; 10] =
-    ["name", "description", "gear", "cases", "seed", "sampling", "inputs", "cases_file", "regulation", "solver"];
+pub const KEYS: [&str; 11] = [
+    "name",
+    "description",
+    "gear",
+    "cases",
+    "seed",
+    "sampling",
+    "inputs",
+    "cases_file",
+    "regulation",
+    "solver",
+    "report",
+];
 
 /// A campaign file.
 #[derive(Clone, Debug, Deserialize)]
@@ -34,4 +45,15 @@ pub struct CampaignSpec {
     pub regulation: Option<toml::Value>,
     /// The `[solver]` table, read by `solver::read_solver`.
     pub solver: Option<toml::Value>,
+    /// The `[report]` table: what the report compares.
+    pub report: Option<ReportSpec>,
+}
+
+/// The `[report]` table of a campaign.
+#[derive(Clone, Debug, Deserialize)]
+#[serde(deny_unknown_fields)]
+pub struct ReportSpec {
+    /// An input of few values (a grid or choices: a design variant such as a valve on and off)
+    /// whose values the report draws the exceedance curves of, side by side.
+    pub compare_by: Option<String>,
 }

@@ -19,7 +19,7 @@ use super::compliance::Compliance;
 use super::error::ReportError;
 use crate::output::Manifest;
 use crate::output::cases::keys;
-use crate::statistics::{MetricStats, QUANTILES};
+use crate::statistics::{Column, MetricStats, QUANTILES, exceedance};
 
 /// The load metrics that get exceedance curves and histograms, where they have values: the
 /// cable-crossing increment only in a campaign whose landings meet a bump.
@@ -29,6 +29,18 @@ pub const PLOTTED: [&str; 5] = [
     "peak_upper_accel_g",
     "max_stroke_m",
     "cable_crossing_load_increment_n",
+];
+
+/// The metrics a `[report] compare_by` campaign draws side by side, where they have values: the
+/// plotted loads and what a design variant (a band-pass valve) is meant to change.
+pub const COMPARED: [&str; 7] = [
+    "peak_ground_force_n",
+    "peak_strut_force_n",
+    "peak_upper_accel_g",
+    "max_stroke_m",
+    "cable_crossing_load_increment_n",
+    "cable_crossing_strut_increment_n",
+    "max_pressure_rise_pa",
 ];
 
 /// The metric whose worst and median cases are re-simulated.
@@ -60,6 +72,21 @@ pub struct RunData {
     pub cases: CaseScan,
     /// `compliance.json`, if the directory has one.
     pub compliance: Option<Compliance>,
+    /// The exceedance curves of each value of the campaign's `[report] compare_by` input.
+    pub comparison: Option<Comparison>,
+}
+
+/// The exceedance curves of the `COMPARED` metrics for each value of one input, computed from
+/// `cases.parquet` as `exceedance.parquet`'s are from all the cases (weighted where the file is).
+#[derive(Clone, Debug, PartialEq)]
+pub struct Comparison {
+    /// The input.
+    pub input: String,
+    /// Its values, increasing.
+    pub values: Vec<f64>,
+    /// Per metric with values, its curve at each of `values` (`None` where no case of that value
+    /// has one).
+    pub curves: Vec<(String, Vec<Option<ExceedanceCurve>>)>,
 }
 
 impl RunData {
@@ -163,7 +190,83 @@ pub fn read_run(dir: &Path) -> Result<RunData, ReportError> {
     let cases = scan_cases(&cases_path, &manifest, &statistics)?;
     let compliance_path = dir.join("compliance.json");
     let compliance = compliance_path.is_file().then(|| Compliance::read(&compliance_path)).transpose()?;
-    Ok(RunData { manifest, campaign_toml, statistics, exceedance, cases, compliance })
+    let compare_by = campaign_toml.as_deref().and_then(compare_by);
+    let comparison = compare_by.map(|input| compare(&cases_path, &input)).transpose()?;
+    Ok(RunData { manifest, campaign_toml, statistics, exceedance, cases, compliance, comparison })
+}
+
+/// The input that the campaign file's `[report] compare_by` names.
+fn compare_by(campaign_toml: &str) -> Option<String> {
+    let table: toml::Table = campaign_toml.parse().ok()?;
+    table.get("report")?.get("compare_by")?.as_str().map(str::to_string)
+}
+
+/// The exceedance curves of each value of `input` (a column of `cases.parquet`), from one pass.
+fn compare(path: &Path, input: &str) -> Result<Comparison, ReportError> {
+    // (metric, value bits) -> (value of the metric, weight) of every case with one.
+    let mut samples: Vec<Vec<(u64, f64, f64)>> = vec![Vec::new(); COMPARED.len()];
+    let mut values: Vec<f64> = Vec::new();
+    for batch in read_all(path)? {
+        let by = column::<Float64Array>(&batch, input, path)?;
+        let weight = match batch.column_by_name(WEIGHT_COLUMN) {
+            Some(_) => Some(column::<Float64Array>(&batch, WEIGHT_COLUMN, path)?),
+            None => None,
+        };
+        for (m, metric) in COMPARED.iter().enumerate() {
+            let Some(col) = batch.column_by_name(metric) else { continue };
+            let Some(col) = col.as_any().downcast_ref::<Float64Array>() else { continue };
+            for i in 0..batch.num_rows() {
+                if col.is_null(i) || by.is_null(i) {
+                    continue;
+                }
+                let w = weight.map_or(1.0, |w| w.value(i));
+                samples[m].push((by.value(i).to_bits(), col.value(i), w));
+            }
+        }
+        for i in 0..batch.num_rows() {
+            let v = by.value(i);
+            if !values.contains(&v) {
+                if values.len() == crate::campaign::MAX_COMPARED_VALUES {
+                    let problem = format!(
+                        "column `{input}` ([report] compare_by) has more than {} values: one curve each cannot be read",
+                        crate::campaign::MAX_COMPARED_VALUES
+                    );
+                    return Err(ReportError::input(path, problem));
+                }
+                values.push(v);
+            }
+        }
+    }
+    values.sort_by(f64::total_cmp);
+    let mut curves = Vec::new();
+    for (m, metric) in COMPARED.iter().enumerate() {
+        if samples[m].is_empty() {
+            continue;
+        }
+        let per_value = values
+            .iter()
+            .map(|v| {
+                let mut group: Vec<(f64, f64)> =
+                    samples[m].iter().filter(|s| s.0 == v.to_bits()).map(|s| (s.1, s.2)).collect();
+                if group.is_empty() {
+                    return None;
+                }
+                group.sort_by(|a, b| a.0.total_cmp(&b.0));
+                let weighted = group.iter().any(|g| g.1 != 1.0);
+                let col = Column {
+                    values: group.iter().map(|g| g.0).collect(),
+                    weights: weighted.then(|| group.iter().map(|g| g.1).collect()),
+                };
+                let points = exceedance(&col)
+                    .into_iter()
+                    .map(|e| ExceedancePoint { level: e.level, probability: e.probability, interval: (e.lo, e.hi) })
+                    .collect();
+                Some(ExceedanceCurve { metric: metric.to_string(), points })
+            })
+            .collect();
+        curves.push((metric.to_string(), per_value));
+    }
+    Ok(Comparison { input: input.to_string(), values, curves })
 }
 
 fn read_manifest(path: &Path) -> Result<Manifest, ReportError> {

@@ -8,10 +8,10 @@
 use std::io::Write;
 use std::path::{Path, PathBuf};
 
-use super::data::{PLOTTED, RunData, read_run};
+use super::data::{ExceedanceCurve, PLOTTED, RunData, read_run};
 use super::error::ReportError;
 use super::html::{Chosen, page};
-use super::plots::{ExceedancePlot, Figure, HistogramPlot, LoadStrokePlot, TimeHistoryPlot, render};
+use super::plots::{ComparisonPlot, ExceedancePlot, Figure, HistogramPlot, LoadStrokePlot, TimeHistoryPlot, render};
 use super::rerun::{Rerun, rerun_chosen};
 use super::units::display;
 use crate::output::OutputError;
@@ -108,6 +108,24 @@ fn exceedance_figures(data: &RunData) -> Result<Vec<Figure>, ReportError> {
             display(metric).0
         );
         figs.push(render(&format!("exceedance_{metric}"), caption, &plot)?);
+    }
+    if let Some(cmp) = &data.comparison {
+        for (metric, per_value) in &cmp.curves {
+            let curves: Vec<(String, &ExceedanceCurve)> = cmp
+                .values
+                .iter()
+                .zip(per_value)
+                .filter_map(|(v, c)| c.as_ref().map(|c| (format!("{} = {v}", cmp.input), c)))
+                .collect();
+            let caption = format!(
+                "Exceedances per 1000 landings of {} for each value of {} (the campaign's [report] compare_by), each \
+                 from its own cases",
+                display(metric).0,
+                cmp.input
+            );
+            let plot = ComparisonPlot { input: &cmp.input, curves };
+            figs.push(render(&format!("compare_{metric}"), caption, &plot)?);
+        }
     }
     Ok(figs)
 }

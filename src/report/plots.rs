@@ -200,6 +200,89 @@ impl Plot for ExceedancePlot<'_> {
     }
 }
 
+/// The colours of the compared curves, in the order of the compared values.
+const COMPARED_COLOURS: [RGBColor; 8] = [
+    RGBColor(20, 60, 150),
+    RGBColor(200, 40, 40),
+    RGBColor(30, 140, 60),
+    RGBColor(150, 80, 170),
+    RGBColor(230, 130, 20),
+    RGBColor(20, 150, 160),
+    RGBColor(120, 90, 40),
+    RGBColor(90, 90, 90),
+];
+
+/// The exceedance curves of one metric for each value of a compared input, on one log axis,
+/// each with the upper edge of its 95 % interval dashed beyond its last exceeded level.
+pub struct ComparisonPlot<'a> {
+    /// The compared input.
+    pub input: &'a str,
+    /// Each value's label and curve.
+    pub curves: Vec<(String, &'a ExceedanceCurve)>,
+}
+
+impl Plot for ComparisonPlot<'_> {
+    fn draw<DB: DrawingBackend>(&self, root: &DrawingArea<DB, Shift>) -> Result<(), Box<dyn Error>>
+    where
+        DB::ErrorType: 'static,
+    {
+        root.fill(&WHITE)?;
+        let Some((_, first)) = self.curves.first() else { return Ok(()) };
+        let (name, unit, scale) = display(&first.metric);
+        let points = || self.curves.iter().flat_map(|(_, c)| c.points.iter());
+        let smallest = points().map(|p| p.probability).filter(|p| *p > 0.0).fold(1.0, f64::min) * 1000.0;
+        let y_min = 0.9 * 10f64.powf(smallest.log10().floor());
+        let y_max = 1000.0 * 1.6;
+        let x_lo = points().map(|p| p.level * scale).fold(f64::INFINITY, f64::min);
+        let x_hi = points().map(|p| p.level * scale).fold(f64::NEG_INFINITY, f64::max);
+        let mut chart = ChartBuilder::on(root)
+            .caption(format!("Exceedances of {name} by {}", self.input), font(TITLE_PX))
+            .margin(20)
+            .margin_right(40)
+            .x_label_area_size(70)
+            .y_label_area_size(100)
+            .build_cartesian_2d(padded(x_lo, x_hi), (y_min..y_max).log_scale())?;
+        chart
+            .configure_mesh()
+            .x_desc(format!("{name}, {unit}"))
+            .y_desc("exceedances per 1000 landings")
+            .axis_desc_style(font(AXIS_PX))
+            .label_style(font(TICK_PX))
+            .y_label_formatter(&|v| per_1000_label(*v))
+            .light_line_style(RGBColor(235, 235, 235))
+            .draw()?;
+        for (k, (label, curve)) in self.curves.iter().enumerate() {
+            let colour = COMPARED_COLOURS[k % COMPARED_COLOURS.len()];
+            let shown: Vec<(f64, f64)> = curve
+                .points
+                .iter()
+                .take_while(|p| p.probability > 0.0)
+                .map(|p| (p.level * scale, 1000.0 * p.probability))
+                .collect();
+            chart
+                .draw_series(LineSeries::new(shown, colour.stroke_width(3)))?
+                .label(label.clone())
+                .legend(move |(x, y)| PathElement::new([(x, y), (x + LEGEND_MARK_PX, y)], colour.stroke_width(3)));
+        }
+        if y_min < 1.0 {
+            let x = padded(x_lo, x_hi);
+            chart
+                .draw_series(DashedLineSeries::new([(x.start, 1.0), (x.end, 1.0)], 10, 6, GREY.stroke_width(2)))?
+                .label("1 per 1000 landings")
+                .legend(|(x, y)| PathElement::new([(x, y), (x + LEGEND_MARK_PX, y)], GREY.stroke_width(2)));
+        }
+        chart
+            .configure_series_labels()
+            .legend_area_size(LEGEND_MARK_PX + 15)
+            .position(SeriesLabelPosition::UpperRight)
+            .label_font(font(TICK_PX))
+            .background_style(WHITE.mix(0.9))
+            .border_style(BLACK)
+            .draw()?;
+        Ok(())
+    }
+}
+
 /// A histogram of one metric, with its median and 99th percentile marked.
 pub struct HistogramPlot<'a> {
     /// The binned values.

@@ -3,11 +3,17 @@
 /// Human name, display unit and factor from SI of a metric, from its name's suffix (docs/reference.md,
 /// Outputs): forces in kN, lengths in mm, accelerations in g, times in s.
 pub fn display(metric: &str) -> (String, &'static str, f64) {
-    let (stem, unit, scale) =
-        [("_n", "kN", 1e-3), ("_m", "mm", 1e3), ("_mps", "m/s", 1.0), ("_g", "g", 1.0), ("_s", "s", 1.0)]
-            .iter()
-            .find_map(|(suffix, unit, scale)| metric.strip_suffix(suffix).map(|stem| (stem, *unit, *scale)))
-            .unwrap_or((metric, "1", 1.0));
+    let (stem, unit, scale) = [
+        ("_n", "kN", 1e-3),
+        ("_m", "mm", 1e3),
+        ("_mps", "m/s", 1.0),
+        ("_g", "g", 1.0),
+        ("_s", "s", 1.0),
+        ("_pa", "MPa", 1e-6),
+    ]
+    .iter()
+    .find_map(|(suffix, unit, scale)| metric.strip_suffix(suffix).map(|stem| (stem, *unit, *scale)))
+    .unwrap_or((metric, "1", 1.0));
     let name = match stem {
         "peak_upper_accel" => "peak upper-mass acceleration".to_string(),
         "peak_lower_accel" => "peak lower-mass acceleration".to_string(),
