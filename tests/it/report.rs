@@ -308,3 +308,69 @@ fn a_directory_that_is_not_an_output_is_exit_2_and_nothing_is_written() {
     std::fs::write(manifest.join("manifest.json"), b"{\"campaign\": 3}").unwrap();
     expect_2(&manifest, &["manifest.json", "not a touchdown manifest"]);
 }
+
+/// A campaign's `[report] compare_by`: the report draws one exceedance curve per value of the
+/// input, each from that value's own cases (its largest level is their largest value, its
+/// probabilities their shares), and a `compare_by` that names no discrete input is exit 2.
+#[test]
+fn compare_by_draws_each_value_from_its_own_cases() {
+    let dir = scratch("compare");
+    let gear = root().join("campaigns/gears/naca1154.toml");
+    let head = format!("name = \"compare\"\ngear = \"{}\"\ncases = 200\nseed = 3\n", gear.display());
+    let inputs = "[inputs]\nsink_rate_mps = { dist = \"uniform\", min = 1.0, max = 3.5 }\n\
+                  \"strut.discharge_coefficient\" = { dist = \"grid\", values = [0.7, 0.9] }\n";
+    let campaign = dir.join("compare.toml");
+    std::fs::write(&campaign, format!("{head}{inputs}\n[report]\ncompare_by = \"strut.discharge_coefficient\"\n"))
+        .unwrap();
+    let out = dir.join("out");
+    ok(&["run", campaign.to_str().unwrap(), "--device", "cpu", "--quiet", "--out", out.to_str().unwrap()]);
+    ok(&["report", out.to_str().unwrap()]);
+    assert!(out.join("report/compare_peak_ground_force_n.png").is_file());
+    let svg = svg_texts(&out.join("report/compare_peak_ground_force_n.svg"));
+    assert!(svg.iter().any(|t| t == "strut.discharge_coefficient = 0.7"), "{svg:?}");
+
+    let data = touchdown::report::read_run(&out).unwrap();
+    let cmp = data.comparison.expect("a comparison");
+    assert_eq!(cmp.values, vec![0.7, 0.9]);
+    let (_, curves) = cmp.curves.iter().find(|(m, _)| m == "peak_ground_force_n").unwrap();
+    let mut by_value: [Vec<f64>; 2] = [Vec::new(), Vec::new()];
+    for b in read_parquet(&out.join("cases.parquet")) {
+        let cd = b.column_by_name("strut.discharge_coefficient").unwrap().as_primitive::<Float64Type>();
+        let f = b.column_by_name("peak_ground_force_n").unwrap().as_primitive::<Float64Type>();
+        for i in 0..b.num_rows() {
+            by_value[usize::from(cd.value(i) == 0.9)].push(f.value(i));
+        }
+    }
+    for (values, curve) in by_value.iter().zip(curves) {
+        let curve = curve.as_ref().unwrap();
+        let largest = values.iter().copied().fold(f64::MIN, f64::max);
+        assert_eq!(curve.points.last().unwrap().level, largest);
+        let mid = curve.points[curve.points.len() / 2];
+        let share = values.iter().filter(|v| **v > mid.level).count() as f64 / values.len() as f64;
+        assert_eq!(mid.probability, share);
+    }
+    // A lower C_d raises the loads: its curve lies to the right.
+    let top = |k: usize| curves[k].as_ref().unwrap().points.last().unwrap().level;
+    assert!(top(0) > top(1));
+
+    for (report, named) in [
+        ("compare_by = \"sink_rate\"", "is not an input of this campaign"),
+        ("compare_by = \"sink_rate_mps\"", "continuous distribution"),
+        ("compare_by = 3", "in quotes"),
+        ("bins = 3", "unknown key bins"),
+    ] {
+        std::fs::write(&campaign, format!("{head}{inputs}\n[report]\n{report}\n")).unwrap();
+        let o = touchdown(&[
+            "run",
+            campaign.to_str().unwrap(),
+            "--device",
+            "cpu",
+            "--out",
+            dir.join("bad").to_str().unwrap(),
+        ]);
+        let err = String::from_utf8_lossy(&o.stderr);
+        assert_eq!(o.status.code(), Some(2), "{report}: {err}");
+        assert!(err.contains("report") && err.contains(named), "{report}: {err}");
+        assert!(!dir.join("bad").exists(), "nothing is written");
+    }
+}
