@@ -29,6 +29,60 @@ const UNCOMMENTED: [&str; 3] = ["gears/empty_file.toml", "gears/utf16.toml", "ca
 /// ("" for a problem of the whole file), a fragment of the problem).
 const CASES: &[(&str, &[&str], &str, &str)] = &[
     (
+        "gears/band_pass_missing_inlet_area.toml",
+        &["gears/band_pass_missing_inlet_area.toml"],
+        "strut.band_pass.inlet_area",
+        "missing required key",
+    ),
+    (
+        "gears/band_pass_negative_outlet_area.toml",
+        &["gears/band_pass_negative_outlet_area.toml"],
+        "strut.band_pass.outlet_area",
+        "must be > 0, got \"-0.001 in^2\"",
+    ),
+    (
+        "gears/band_pass_missing_plunger_mass.toml",
+        &["gears/band_pass_missing_plunger_mass.toml"],
+        "strut.band_pass.plunger_mass",
+        "missing required key",
+    ),
+    (
+        "gears/band_pass_preload_without_spring.toml",
+        &["gears/band_pass_preload_without_spring.toml"],
+        "strut.band_pass.spring_rate",
+        "but preload is given",
+    ),
+    (
+        "gears/band_pass_no_seat.toml",
+        &["gears/band_pass_no_seat.toml"],
+        "strut.band_pass.preload",
+        "holds the plunger on its seat",
+    ),
+    (
+        "gears/band_pass_locked_half.toml",
+        &["gears/band_pass_locked_half.toml"],
+        "strut.band_pass.locked",
+        "must be 0 (the valve works) or 1",
+    ),
+    (
+        "gears/band_pass_with_wahi.toml",
+        &["gears/band_pass_with_wahi.toml"],
+        "strut.discharge_law",
+        "cannot be used with the band-pass valve",
+    ),
+    (
+        "campaigns/band_pass_preload_to_zero.toml",
+        &["campaigns/band_pass_preload_to_zero.toml", "gears/a3j1-band-pass.toml"],
+        "strut.band_pass.preload",
+        "holds the plunger on its seat",
+    ),
+    (
+        "campaigns/band_pass_locked_uniform.toml",
+        &["campaigns/band_pass_locked_uniform.toml", "gears/a3j1-band-pass.toml"],
+        "strut.band_pass.locked",
+        "must be 0 (the valve works) or 1",
+    ),
+    (
         "campaigns/bad_gear_file.toml",
         &["campaigns/bad_gear_file.toml", "gears/zero_upper_mass.toml"],
         "mass.upper",
