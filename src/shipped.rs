@@ -6,7 +6,7 @@ use crate::gear::{GearError, GearFile, parse_gear};
 use std::path::{Path, PathBuf};
 
 /// (path relative to the repository, contents) of every shipped gear file.
-pub const GEARS: [(&str, &str); 11] = [
+pub const GEARS: [(&str, &str); 12] = [
     ("campaigns/gears/naca1154.toml", include_str!("../campaigns/gears/naca1154.toml")),
     ("campaigns/gears/naca1154-fig3a.toml", include_str!("../campaigns/gears/naca1154-fig3a.toml")),
     ("campaigns/gears/theisen.toml", include_str!("../campaigns/gears/theisen.toml")),
@@ -16,6 +16,7 @@ pub const GEARS: [(&str, &str); 11] = [
     ("campaigns/gears/a3j1.toml", include_str!("../campaigns/gears/a3j1.toml")),
     ("campaigns/gears/a3j1-simplified.toml", include_str!("../campaigns/gears/a3j1-simplified.toml")),
     ("campaigns/gears/a3j1-band-pass.toml", include_str!("../campaigns/gears/a3j1-band-pass.toml")),
+    ("campaigns/gears/f4h1.toml", include_str!("../campaigns/gears/f4h1.toml")),
     ("campaigns/gears/naca1154-rollout.toml", include_str!("../campaigns/gears/naca1154-rollout.toml")),
     ("campaigns/gears/naca1154-rough-runway.toml", include_str!("../campaigns/gears/naca1154-rough-runway.toml")),
 ];

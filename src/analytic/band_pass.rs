@@ -70,6 +70,7 @@ impl Simplified {
             displaced_flow_m3_s: self.hydraulic_area_m2 * sdot_mps,
             main_coefficient: [c, c],
             dynamic_volume_m3: self.dynamic_volume_m3,
+            added_compliance_m3_per_pa: 0.0,
             air_pressure_rate_pa_s: 0.0,
             frame_accel_mps2: 0.0,
         }

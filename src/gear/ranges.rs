@@ -76,6 +76,7 @@ const WHOLE: &[&str] = &[
     "strut.snubber.extension_orifice_count",
     "ground.roughness.sinusoids",
     "strut.band_pass.locked",
+    "strut.hp_chamber.blocked",
 ];
 
 /// Keys that must not be 0.
@@ -636,6 +637,11 @@ loading = [{ coefficient = "78.6e3 lb", exponent = 1.34 }, { coefficient = "813.
             "strut.band_pass.damping_ratio",
             "strut.band_pass.discharge_coefficient",
             "strut.band_pass.laminar_pressure",
+            "strut.hp_chamber.piston_area",
+            "strut.hp_chamber.gas_volume",
+            "strut.hp_chamber.precharge",
+            "strut.hp_chamber.polytropic_exponent",
+            "strut.hp_chamber.contact_stroke",
             "strut.air_pressure",
             "strut.atmospheric_pressure",
             "strut.polytropic_exponent",

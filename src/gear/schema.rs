@@ -108,6 +108,16 @@ pub(crate) const BAND_PASS: &[Field] = &[
     f("locked", Number),
 ];
 
+/// `[strut.hp_chamber]`: the F4H-1 strut's high-pressure air chamber (Bendix SN-64-1 §II).
+pub(crate) const HP_CHAMBER: &[Field] = &[
+    f("piston_area", Quantity(D::Area)),
+    f("gas_volume", Quantity(D::Volume)),
+    f("precharge", Quantity(D::Pressure)),
+    f("polytropic_exponent", Number),
+    f("contact_stroke", Quantity(D::Length)),
+    f("blocked", Number),
+];
+
 /// `[strut.band_pass.dynamic_volume_table]`: the dynamic chamber's volume against stroke.
 pub(crate) const DYNAMIC_VOLUME_TABLE: &[Field] =
     &[f("stroke", Quantities(D::Length)), f("volume", Quantities(D::Volume))];
@@ -136,6 +146,7 @@ const STRUT_KEYS: &[Field] = &[
     alt("oil_kinematic_viscosity", Quantity(D::KinematicViscosity), "viscosity"),
     f("snubber", Kind::Table(SNUBBER)),
     f("band_pass", Kind::Table(BAND_PASS)),
+    f("hp_chamber", Kind::Table(HP_CHAMBER)),
     f("air_volume", Quantity(D::Volume)),
     f("air_pressure", Quantity(D::Pressure)),
     f("air_pressure_reference", Text),

@@ -12,8 +12,8 @@ use super::error::GearError;
 use super::reader::{Bound, Section, Val, sig4};
 use super::scalars;
 use crate::model::params::{
-    BandPass, MAX_PIN_POINTS, MAX_VOLUME_POINTS, MassParams, OrificeTable, Snubber, SnubberPath, StrutParams,
-    VolumeTable, WahiDischarge,
+    BandPass, HpChamber, MAX_PIN_POINTS, MAX_VOLUME_POINTS, MassParams, OrificeTable, Snubber, SnubberPath,
+    StrutParams, VolumeTable, WahiDischarge,
 };
 use crate::units::G;
 
@@ -73,6 +73,12 @@ pub(crate) fn read_strut(sec: &Section, mass: &MassParams) -> Result<StrutParams
         optional("atmospheric_pressure", Bound::NonNegative)?.unwrap_or(STANDARD_ATMOSPHERE_PA);
     let air_pressure_abs_pa =
         if reference == "gauge" { air_pressure_pa + atmospheric_pressure_pa } else { air_pressure_pa };
+    let hp_chamber = sec.table("hp_chamber")?.map(|t| read_hp_chamber(&t, atmospheric_pressure_pa)).transpose()?;
+    if hp_chamber.is_some() && band_pass.is_none() {
+        let problem = "needs the compressible dynamic chamber of a [strut.band_pass] table, whose pressure pushes \
+                       its piston (give the valve with locked = 1 for a strut without one)";
+        return Err(sec.bad(sec.key("hp_chamber"), problem));
+    }
     let polytropic_exponent =
         sec.require_number("polytropic_exponent", Bound::Range { lo: 0.0, lo_open: false, hi: 2.0, hi_open: false })?;
     let max_stroke_m = required("max_stroke", Bound::Positive)?;
@@ -106,6 +112,7 @@ pub(crate) fn read_strut(sec: &Section, mass: &MassParams) -> Result<StrutParams
         oil_viscosity_pa_s,
         snubber,
         band_pass,
+        hp_chamber,
         air_volume_m3,
         air_pressure_abs_pa,
         atmospheric_pressure_pa,
@@ -274,6 +281,30 @@ fn read_band_pass(bp: &Section) -> Result<BandPass, GearError> {
         laminar_pressure_pa,
         locked,
     })
+}
+
+/// `[strut.hp_chamber]`: a piston area, a gas volume and a gauge precharge (over
+/// `atmospheric_pa`), all positive, the polytropic exponent in [1, 2] (default 1, the report's
+/// isothermal gas), and the stroke at which the tube reaches the piston.
+fn read_hp_chamber(hp: &Section, atmospheric_pa: f64) -> Result<HpChamber, GearError> {
+    let positive = |name: &str| -> Result<f64, GearError> { hp.check(&hp.require_quantity(name)?, Bound::Positive) };
+    let piston_area_m2 = positive("piston_area")?;
+    let gas_volume_m3 = positive("gas_volume")?;
+    let precharge_abs_pa = positive("precharge")? + atmospheric_pa;
+    let polytropic_exponent = hp
+        .number_in("polytropic_exponent", Bound::Range { lo: 1.0, lo_open: false, hi: 2.0, hi_open: false })?
+        .unwrap_or(1.0);
+    let contact_stroke_m = positive("contact_stroke")?;
+    let blocked = match hp.number_in("blocked", Bound::Range { lo: 0.0, lo_open: false, hi: 1.0, hi_open: false })? {
+        None => false,
+        Some(v) if v == 0.0 || v == 1.0 => v == 1.0,
+        Some(v) => {
+            let problem =
+                format!("must be 0 (the oil pushes the piston) or 1 (the blocking valve: only the tube does), got {v}");
+            return Err(hp.bad(hp.key("blocked"), problem));
+        }
+    };
+    Ok(HpChamber { piston_area_m2, gas_volume_m3, precharge_abs_pa, polytropic_exponent, contact_stroke_m, blocked })
 }
 
 /// The dynamic chamber's volume: a constant (`dynamic_volume`) or a table against stroke

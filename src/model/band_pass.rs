@@ -16,7 +16,7 @@
 
 use super::Real;
 
-use super::params::{BandPass, StrutParams, VolumeTable};
+use super::params::{BandPass, HpChamber, StrutParams, VolumeTable};
 use super::strut;
 
 /// Number of the valve's state variables.
@@ -39,6 +39,9 @@ pub struct ValveDrive {
     pub main_coefficient: [Real; 2],
     /// Dynamic-chamber volume Vp1 at the stroke, m^3.
     pub dynamic_volume_m3: Real,
+    /// Compliance the F4H-1's high-pressure chamber adds to the dynamic chamber while the oil
+    /// pushes its piston, m^3/Pa (0 on its stop, when the tube pushes it, or without one).
+    pub added_compliance_m3_per_pa: Real,
     /// Rate of the air pressure P2, Pa/s.
     pub air_pressure_rate_pa_s: Real,
     /// Acceleration of the cylinder that holds the valve less gravity, z1'' - g, m/s^2 (down
@@ -78,8 +81,63 @@ pub fn dynamic_volume_m3(t: &VolumeTable, s_m: Real) -> Real {
     t.volume_m3[t.len - 1]
 }
 
+/// Smallest gas volume ratio of the high-pressure chamber (as the air spring's).
+const MIN_HP_VOLUME_RATIO: Real = 1e-3;
+
+/// Absolute gas pressure of the high-pressure chamber with its piston `x_m` into the gas, Pa.
+pub fn hp_gas_pressure_pa(hp: &HpChamber, x_m: Real) -> Real {
+    let ratio = (1.0 - hp.piston_area_m2 * x_m / hp.gas_volume_m3).max(MIN_HP_VOLUME_RATIO);
+    hp.precharge_abs_pa * (-hp.polytropic_exponent * ratio.ln()).exp()
+}
+
+/// Where the oil of absolute pressure `p1_abs_pa` holds the piston against the gas, m (0 on
+/// its stop: below the precharge, or always with the blocking valve).
+pub fn hp_oil_position_m(hp: &HpChamber, p1_abs_pa: Real) -> Real {
+    if hp.blocked || p1_abs_pa <= hp.precharge_abs_pa {
+        return 0.0;
+    }
+    let ratio = (-(p1_abs_pa / hp.precharge_abs_pa).ln() / hp.polytropic_exponent).exp();
+    hp.gas_volume_m3 / hp.piston_area_m2 * (1.0 - ratio.max(MIN_HP_VOLUME_RATIO))
+}
+
+/// The high-pressure chamber's piston at stroke `s_m` and dynamic pressure `p1_abs_pa`.
+#[derive(Clone, Copy, Debug, PartialEq)]
+pub struct HpPiston {
+    /// Its position into the gas, m.
+    pub position_m: Real,
+    /// The force the tube carries from the gas to the strut, A (P_gas - P1), N (0 unless the
+    /// tube pushes the piston).
+    pub tube_force_n: Real,
+    /// The volume it yields to the oil per unit of pressure while the oil pushes it, A dx/dP1
+    /// = V (p0 / P1)^(1/n) / (n P1), m^3/Pa (0 otherwise).
+    pub compliance_m3_per_pa: Real,
+    /// The tube pushes it: it moves with the stroke, and the oil between the orifice plate and
+    /// the piston is displaced by the difference of their areas only.
+    pub tube_driven: bool,
+}
+
+/// The high-pressure chamber's piston: where the oil or the tube puts it, whichever is further
+/// into the gas (the tube from `contact_stroke_m` on).
+pub fn hp_piston(hp: &HpChamber, s_m: Real, p1_abs_pa: Real) -> HpPiston {
+    let x_tube = s_m - hp.contact_stroke_m;
+    let x_oil = hp_oil_position_m(hp, p1_abs_pa);
+    if x_tube > 0.0 && x_tube >= x_oil {
+        let gas = hp_gas_pressure_pa(hp, x_tube);
+        let tube_force_n = hp.piston_area_m2 * (gas - p1_abs_pa);
+        return HpPiston { position_m: x_tube, tube_force_n, compliance_m3_per_pa: 0.0, tube_driven: true };
+    }
+    let mut piston = HpPiston { position_m: x_oil, tube_force_n: 0.0, compliance_m3_per_pa: 0.0, tube_driven: false };
+    if x_oil > 0.0 {
+        let ratio = (-(p1_abs_pa / hp.precharge_abs_pa).ln() / hp.polytropic_exponent).exp();
+        piston.compliance_m3_per_pa = hp.gas_volume_m3 * ratio / (hp.polytropic_exponent * p1_abs_pa);
+    }
+    piston
+}
+
 /// What the landing strut imposes on its valve at stroke `s_m` and rate `sdot_mps`, with the air
-/// pressure rate `p2_rate_pa_s` and the cylinder's acceleration `a1_mps2` (down positive).
+/// pressure rate `p2_rate_pa_s`, the cylinder's acceleration `a1_mps2` (down positive) and the
+/// dynamic chamber's absolute pressure `p1_abs_pa` (which the high-pressure chamber, if any,
+/// answers).
 pub fn strut_drive(
     p: &StrutParams,
     bp: &BandPass,
@@ -87,15 +145,23 @@ pub fn strut_drive(
     sdot_mps: Real,
     p2_rate_pa_s: Real,
     a1_mps2: Real,
+    p1_abs_pa: Real,
 ) -> ValveDrive {
     let rho = p.oil_density_kg_m3;
     let compression = flow_coefficient(p.discharge_coefficient, strut::net_orifice_area_m2(p, s_m, 1.0), rho);
     let extension = flow_coefficient(p.extension_discharge_coefficient, strut::net_orifice_area_m2(p, s_m, -1.0), rho)
         + flow_coefficient(bp.discharge_coefficient, bp.relief_area_m2, rho);
+    let piston = p.hp_chamber.map(|hp| (hp.piston_area_m2, hp_piston(&hp, s_m, p1_abs_pa)));
+    // A piston that moves with the tube gives the oil back its area times the stroke rate.
+    let piston_flow = match piston {
+        Some((area, hp)) if hp.tube_driven => area * sdot_mps,
+        _ => 0.0,
+    };
     ValveDrive {
-        displaced_flow_m3_s: p.hydraulic_area_m2 * sdot_mps,
+        displaced_flow_m3_s: p.hydraulic_area_m2 * sdot_mps - piston_flow,
         main_coefficient: [compression, extension],
         dynamic_volume_m3: dynamic_volume_m3(&bp.dynamic_volume, s_m),
+        added_compliance_m3_per_pa: piston.map_or(0.0, |(_, hp)| hp.compliance_m3_per_pa),
         air_pressure_rate_pa_s: p2_rate_pa_s,
         frame_accel_mps2: a1_mps2 - super::G,
     }
@@ -135,7 +201,8 @@ pub fn valve_rates(
     let (q2, dq2) = orifice_flow(flow_coefficient(bp.discharge_coefficient, bp.outlet_area_m2, rho), d3, lam);
     let valve = flow_coefficient(bp.discharge_coefficient, bp.valve_gain_m, rho);
     let (qv_unit, dqv_unit) = orifice_flow(valve, d1, lam);
-    let k1 = bp.bulk_modulus_pa / drive.dynamic_volume_m3;
+    // A high-pressure chamber's piston, pushed by the oil, yields volume as the oil compresses.
+    let k1 = 1.0 / (drive.dynamic_volume_m3 / bp.bulk_modulus_pa + drive.added_compliance_m3_per_pa);
     let k3 = bp.bulk_modulus_pa / bp.control_volume_m3;
     let a3 = bp.plunger_area_m2;
     let mut rate = [0.0; N_VALVE];

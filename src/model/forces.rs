@@ -88,7 +88,8 @@ pub struct Forces {
     pub dynamic_pressure_pa: Real,
     /// Lift of the band-pass valve's plunger, m (0 without a valve).
     pub valve_lift_m: Real,
-    /// Pneumatic force, N.
+    /// Pneumatic force, N: the air spring's, and an F4H-1 high-pressure chamber's through the
+    /// orifice-support tube.
     pub air_force_n: Real,
     /// Friction (bearings, fit and seal) plus end stop; when locked, whatever the lock carries
     /// beyond the air force, N.
@@ -292,11 +293,17 @@ pub fn evaluate<const N: usize>(
     // With a band-pass valve the orifice's pressure drop is the dynamic chamber's state.
     let valve_drop_pa = opt(y, ix::VALVE_DYNAMIC);
     f.valve_lift_m = opt(y, ix::VALVE_LIFT);
+    // The F4H-1's high-pressure chamber, once the tube pushes its piston, adds its gas force to
+    // the air spring's (the stepped static air curve).
+    let hp_force_n = match &p.hp_chamber {
+        Some(hp) => band_pass::hp_piston(hp, s, p.air_pressure_abs_pa * y[ix::Q_AIR] + valve_drop_pa).tube_force_n,
+        None => 0.0,
+    };
     match d.phase {
         Phase::Locked { .. } => {
             let (a, f_normal, f_req) = locked_strut_force_n(c, fv, b, f_b);
             f.dynamic_pressure_pa = air_gauge_pa + valve_drop_pa;
-            f.air_force_n = strut::air_force_at_ratio_n(p, y[ix::Q_AIR]);
+            f.air_force_n = strut::air_force_at_ratio_n(p, y[ix::Q_AIR]) + hp_force_n;
             f.friction_force_n = f_req - f.air_force_n;
             f.strut_force_n = f_req;
             f.normal_force_n = f_normal;
@@ -314,7 +321,7 @@ pub fn evaluate<const N: usize>(
                 None => f_orifice,
             };
             f.dynamic_pressure_pa = air_gauge_pa + f_orifice / p.hydraulic_area_m2;
-            f.air_force_n = strut::air_force_at_ratio_n(p, y[ix::Q_AIR]);
+            f.air_force_n = strut::air_force_at_ratio_n(p, y[ix::Q_AIR]) + hp_force_n;
             let f_core = f.hydraulic_force_n
                 + f.air_force_n
                 + strut::end_stop_force_n(p, s, sdot)
@@ -358,7 +365,8 @@ pub fn valve_state<const N: usize>(y: &[Real; N]) -> ValveState {
 /// `q_rate` (`strut::air_pressure_ratio_rate`).
 pub fn valve_drive(gear: &GearParams, bp: &BandPass, f: &Forces, q_rate: Real) -> ValveDrive {
     let p = &gear.strut;
-    band_pass::strut_drive(p, bp, f.stroke_m, f.stroke_rate_mps, p.air_pressure_abs_pa * q_rate, f.a1_mps2)
+    let p1_abs_pa = f.dynamic_pressure_pa + p.atmospheric_pressure_pa;
+    band_pass::strut_drive(p, bp, f.stroke_m, f.stroke_rate_mps, p.air_pressure_abs_pa * q_rate, f.a1_mps2, p1_abs_pa)
 }
 
 /// The Jacobian of the valve's rates with respect to its state (`ix::VALVE_DYNAMIC` on), at

@@ -147,6 +147,29 @@ pub struct BandPass {
     pub locked: bool,
 }
 
+/// The F4H-1 strut's high-pressure air chamber (Bendix SN-64-1 §II): a floating piston between
+/// the dynamic chamber's oil and a high-pressure gas, in series with the orifice flow. The piston
+/// rests on its stop while the oil is below the gas pressure; above it, the oil pushes the
+/// piston into the gas (a second path for the oil, which makes the dynamic pressure lag a bump);
+/// and from `contact_stroke_m` the orifice-support tube pushes it with the stroke, which steps
+/// the static air curve.
+#[derive(Clone, Copy, Debug, PartialEq, Default)]
+pub struct HpChamber {
+    /// Piston area, m^2.
+    pub piston_area_m2: Real,
+    /// Gas volume with the piston on its stop, m^3.
+    pub gas_volume_m3: Real,
+    /// Absolute gas pressure with the piston on its stop, Pa.
+    pub precharge_abs_pa: Real,
+    /// Polytropic exponent of the gas (the report's n = 1).
+    pub polytropic_exponent: Real,
+    /// Stroke at which the orifice-support tube reaches the piston, m.
+    pub contact_stroke_m: Real,
+    /// The report's proposed fix (Fig. 2-10, a blocking valve): the oil cannot push the piston,
+    /// which moves only when the tube reaches it.
+    pub blocked: bool,
+}
+
 /// The oleo-pneumatic shock strut (NACA Report 1154, Wahi).
 #[derive(Clone, Copy, Debug, PartialEq, Default)]
 pub struct StrutParams {
@@ -213,6 +236,8 @@ pub struct StrutParams {
     pub lower_bearing_fit_force_n: Real,
     /// Bendix's band-pass valve; `None` = the incompressible orifice of NACA Report 1154.
     pub band_pass: Option<BandPass>,
+    /// The F4H-1's high-pressure air chamber (with a band-pass table's compressible chamber).
+    pub hp_chamber: Option<HpChamber>,
 }
 
 /// One segment of a tire curve: `F = k (z - z0)^r` for `z > z0`, else 0.
@@ -378,7 +403,10 @@ from_reference!(crate::model::params::StrutParams => StrutParams {
     air_pressure_abs_pa, atmospheric_pressure_pa, polytropic_exponent, max_stroke_m, end_stop_stiffness_n_per_m,
     end_stop_damping_n_s_per_m, inclination_rad, bearing_spacing_m, axle_to_lower_bearing_m, upper_bearing_friction,
     lower_bearing_friction, upper_bearing_static_friction, lower_bearing_static_friction, seal_friction_n,
-    upper_bearing_fit_force_n, lower_bearing_fit_force_n, band_pass,
+    upper_bearing_fit_force_n, lower_bearing_fit_force_n, band_pass, hp_chamber,
+});
+from_reference!(crate::model::params::HpChamber => HpChamber {
+    piston_area_m2, gas_volume_m3, precharge_abs_pa, polytropic_exponent, contact_stroke_m, blocked,
 });
 from_reference!(crate::model::params::VolumeTable => VolumeTable { len, stroke_m, volume_m3 });
 from_reference!(crate::model::params::BandPass => BandPass {

@@ -19,7 +19,7 @@ use super::model::state::{Discrete, Phase, ix, opt};
 use super::model::strut;
 
 /// Number of event functions.
-pub const N_EVENTS: usize = 17 + MAX_TIRE_SEGMENTS;
+pub const N_EVENTS: usize = 19 + MAX_TIRE_SEGMENTS;
 
 /// Which sign change of an event function counts.
 #[derive(Clone, Copy, Debug, PartialEq, Eq)]
@@ -77,6 +77,12 @@ pub mod ev {
         /// Band-pass strut: the dynamic chamber's pressure through the air pressure, where the
         /// metering orifice's flow reverses and the relief valve opens or shuts (a kink).
         pub const VALVE_RELIEF: usize = 16 + super::MAX_TIRE_SEGMENTS;
+        /// F4H-1 high-pressure chamber: the tube reaching the piston, or the oil pushing it
+        /// ahead of the tube (where the piston's driver changes, a kink).
+        pub const HP_CONTACT: usize = 17 + super::MAX_TIRE_SEGMENTS;
+        /// The dynamic pressure through the high-pressure chamber's precharge: below the tube's
+        /// reach, the piston leaves or meets its stop.
+        pub const HP_STOP: usize = 18 + super::MAX_TIRE_SEGMENTS;
     }
 }
 
@@ -185,6 +191,17 @@ pub fn event_values<const N: usize>(
         }
         g[ev::VALVE_RELIEF] = x[0];
     }
+    if let Some(hp) = &p.hp_chamber {
+        let p1_abs = f.dynamic_pressure_pa + p.atmospheric_pressure_pa;
+        let x_tube = f.stroke_m - hp.contact_stroke_m;
+        g[ev::HP_CONTACT] = x_tube - band_pass::hp_oil_position_m(hp, p1_abs);
+        // Armed whatever the tube does (a function armed by the continuous state would cross from
+        // its idle 1 and fire where nothing happens); with the tube on the piston it only cuts a
+        // step.
+        if !hp.blocked {
+            g[ev::HP_STOP] = (p1_abs - hp.precharge_abs_pa) / hp.precharge_abs_pa;
+        }
+    }
     g
 }
 
@@ -232,5 +249,9 @@ pub fn would_stick(gear: &GearParams, c: &CaseConstants, f: &Forces) -> bool {
     let b = f.ground_force_n * c.sin_phi - f.fore_aft_force_n * c.cos_phi - c.m2 * G * c.sin_phi;
     let (_, f_normal, f_req) = locked_strut_force_n(c, f.ground_force_n, b, f.bending_force_n);
     let band = static_friction_n(gear, f.stroke_m, f_normal);
-    band > 0.0 && (f_req - strut::air_force_n(&gear.strut, f.stroke_m)).abs() <= band
+    let p = &gear.strut;
+    let hp_n = p.hp_chamber.map_or(0.0, |hp| {
+        band_pass::hp_piston(&hp, f.stroke_m, f.dynamic_pressure_pa + p.atmospheric_pressure_pa).tube_force_n
+    });
+    band > 0.0 && (f_req - strut::air_force_n(p, f.stroke_m) - hp_n).abs() <= band
 }

@@ -60,7 +60,96 @@ pub fn checks() -> Vec<Check> {
     rises(&mut c);
     trends(&mut c);
     complete_model(&mut c);
+    f4h1(&mut c);
     c
+}
+
+/// The F4H-1 gear (`f4h1.toml`, §II; its data mostly placeholders): (a) its high-pressure
+/// chamber's gas rate is the report's 10,000 lb/in averaged over 2 in (the placeholder's
+/// derivation, checked through the model), and steps the static air curve at 14 in; (b) "in 10
+/// band-pass runs the bump was over before P1 rose appreciably; even a fully opened valve gave
+/// no load reduction" (§4.2): with the chamber floating, the valve changes the peak strut force
+/// by less than 2 % wherever the chamber takes the cable (met at 4-12 in, 17 ft/s); (c) the
+/// report's proposed fix, a blocking valve (Fig. 2-10), gives the valve back its cut: more than
+/// 10 % of the airframe side's increment somewhere over 2-8 in.
+fn f4h1(c: &mut Vec<Check>) {
+    use crate::model::band_pass::hp_piston;
+    use crate::model::params::LandingConditions;
+    use crate::model::strut::air_force_n;
+    use crate::solver::{SolverOptions, simulate};
+    let src = "Bendix SN-64-1 §II, pp. 2-6 to 2-10, Fig. 2-10";
+    let g = gear("f4h1", &[]);
+    let (p, hp) = (&g.strut, g.strut.hp_chamber.expect("the F4H-1 has its chamber"));
+    // Static: the oil at the air pressure, the tube on the piston beyond the contact stroke.
+    let static_force = |s: f64| {
+        let p2 = p.air_pressure_abs_pa * crate::model::strut::air_pressure_ratio(p, s);
+        air_force_n(p, s) + hp_piston(&hp, s, p2).tube_force_n
+    };
+    let (s0, s2) = (hp.contact_stroke_m, hp.contact_stroke_m + 2.0 * INCH);
+    let gas_rate = hp.piston_area_m2
+        * (crate::model::band_pass::hp_gas_pressure_pa(&hp, 2.0 * INCH) - hp.precharge_abs_pa)
+        / (2.0 * INCH);
+    c.push(Check::value(
+        "Bendix F4H-1",
+        "the high-pressure chamber's rate averaged over its first 2 in of compression, lb/in",
+        10_000.0,
+        "Bendix SN-64-1 p. 2-9 (k averaged over 2 in of HP compression)",
+        gas_rate / (LBF / INCH),
+        Tolerance::Relative(0.01),
+    ));
+    let below = (static_force(s0) - static_force(s0 - 2.0 * INCH)) / (2.0 * INCH);
+    let above = (static_force(s2) - static_force(s0)) / (2.0 * INCH);
+    c.push(Check::finding(
+        "Bendix F4H-1",
+        &format!(
+            "the static air curve steps at 14 in: its rate beyond is more than twice the rate before ({:.0} against {:.0} lb/in)",
+            above / (LBF / INCH),
+            below / (LBF / INCH)
+        ),
+        "Bendix SN-64-1 §II (a stepped static air curve, the chamber actuated statically by contact at 14 in)",
+        above > 2.0 * below,
+    ));
+    let l = LandingConditions { sink_rate_mps: 17.0 * 0.3048, lift_factor: 1.0, forward_speed_mps: 2460.0 * INCH };
+    let run = |s_b: u32, blocked: &str, locked: &str| {
+        let at = format!("{s_b} in");
+        let sets = [
+            ("ground.met_at_stroke", at.as_str()),
+            ("strut.hp_chamber.blocked", blocked),
+            ("strut.band_pass.locked", locked),
+        ];
+        simulate(&gear("f4h1", &sets), &l, &SolverOptions::default())
+    };
+    let mut largest_change = 0.0f64;
+    for s_b in [4, 6, 8, 10, 12] {
+        let (with, without) = (run(s_b, "0", "0"), run(s_b, "0", "1"));
+        largest_change =
+            largest_change.max((with.peaks.peak_strut_force_n / without.peaks.peak_strut_force_n - 1.0).abs());
+    }
+    c.push(Check::finding(
+        "Bendix F4H-1",
+        &format!(
+            "with its high-pressure chamber the band-pass changes the peak strut force by < 2 % (largest {:.2} %), cable at 4-12 in",
+            100.0 * largest_change
+        ),
+        src,
+        largest_change < 0.02,
+    ));
+    let mut largest_cut = 0.0f64;
+    for s_b in [2, 4, 6, 8] {
+        let (with, without) = (run(s_b, "1", "0"), run(s_b, "1", "1"));
+        if let (Some(a), Some(b)) = (with.crossing, without.crossing) {
+            largest_cut = largest_cut.max(1.0 - a.strut_increment_n / b.strut_increment_n);
+        }
+    }
+    c.push(Check::finding(
+        "Bendix F4H-1",
+        &format!(
+            "with the blocking valve (Fig. 2-10) the band-pass cuts the strut-force increment by > 10 % (largest {:.1} %), cable at 2-8 in",
+            100.0 * largest_cut
+        ),
+        src,
+        largest_cut > 0.10,
+    ));
 }
 
 /// V13 on the complete A3J-1 model with the band-pass valve (`a3j1-band-pass.toml`), over the
