@@ -221,3 +221,74 @@ pub fn valve_rates(
     }
     (rate, jac)
 }
+
+#[cfg(test)]
+mod tests {
+    use super::*;
+
+    fn chamber() -> HpChamber {
+        HpChamber {
+            piston_area_m2: 0.01,
+            gas_volume_m3: 1.3e-3,
+            precharge_abs_pa: 15e6,
+            polytropic_exponent: 1.1,
+            contact_stroke_m: 0.35,
+            blocked: false,
+        }
+    }
+
+    /// The oil holds the piston where the gas pressure equals its own; its compliance is the
+    /// derivative of that position times the area; below the precharge it rests on its stop.
+    #[test]
+    fn the_oil_pushes_the_piston_to_its_gas_pressure() {
+        let hp = chamber();
+        assert_eq!(
+            hp_piston(&hp, 0.1, 10e6),
+            HpPiston { position_m: 0.0, tube_force_n: 0.0, compliance_m3_per_pa: 0.0, tube_driven: false }
+        );
+        let p1 = 25e6;
+        let piston = hp_piston(&hp, 0.1, p1);
+        assert!(!piston.tube_driven && piston.position_m > 0.0);
+        assert!((hp_gas_pressure_pa(&hp, piston.position_m) / p1 - 1.0).abs() < 1e-12);
+        let dp = 1e3;
+        let numeric =
+            hp.piston_area_m2 * (hp_oil_position_m(&hp, p1 + dp) - hp_oil_position_m(&hp, p1 - dp)) / (2.0 * dp);
+        assert!((piston.compliance_m3_per_pa / numeric - 1.0).abs() < 1e-6);
+        let blocked = HpChamber { blocked: true, ..hp };
+        assert_eq!(hp_piston(&blocked, 0.1, p1).position_m, 0.0);
+    }
+
+    /// Beyond the oil's position the tube pushes the piston: its force is the gas's over the oil's
+    /// on the piston, and the oil sees only the strut's area less the piston's.
+    #[test]
+    fn the_tube_pushes_the_piston_beyond_the_oil() {
+        let hp = chamber();
+        let (s, p1) = (0.40, 16e6);
+        let piston = hp_piston(&hp, s, p1);
+        assert!(piston.tube_driven);
+        assert_eq!(piston.position_m, s - hp.contact_stroke_m);
+        let gas = hp_gas_pressure_pa(&hp, piston.position_m);
+        assert!(gas > p1 && (piston.tube_force_n - hp.piston_area_m2 * (gas - p1)).abs() < 1e-6);
+        let strut = StrutParams {
+            hydraulic_area_m2: 0.012,
+            orifice: crate::model::params::OrificeTable::constant(1e-4),
+            discharge_coefficient: 0.8,
+            extension_discharge_coefficient: 0.8,
+            oil_density_kg_m3: 855.0,
+            hp_chamber: Some(hp),
+            ..StrutParams::default()
+        };
+        let bp = BandPass {
+            bulk_modulus_pa: 1.7e9,
+            dynamic_volume: VolumeTable {
+                len: 1,
+                volume_m3: [1e-3; super::super::params::MAX_VOLUME_POINTS],
+                ..VolumeTable::default()
+            },
+            ..BandPass::default()
+        };
+        let drive = strut_drive(&strut, &bp, s, 2.0, 0.0, 0.0, p1);
+        assert!((drive.displaced_flow_m3_s - (0.012 - 0.01) * 2.0).abs() < 1e-15);
+        assert_eq!(drive.added_compliance_m3_per_pa, 0.0);
+    }
+}

@@ -29,6 +29,30 @@ const UNCOMMENTED: [&str; 3] = ["gears/empty_file.toml", "gears/utf16.toml", "ca
 /// ("" for a problem of the whole file), a fragment of the problem).
 const CASES: &[(&str, &[&str], &str, &str)] = &[
     (
+        "gears/hp_chamber_without_band_pass.toml",
+        &["gears/hp_chamber_without_band_pass.toml"],
+        "strut.hp_chamber",
+        "needs the compressible dynamic chamber",
+    ),
+    (
+        "gears/hp_chamber_blocked_half.toml",
+        &["gears/hp_chamber_blocked_half.toml"],
+        "strut.hp_chamber.blocked",
+        "must be 0 (the oil pushes the piston) or 1",
+    ),
+    (
+        "gears/hp_chamber_missing_contact_stroke.toml",
+        &["gears/hp_chamber_missing_contact_stroke.toml"],
+        "strut.hp_chamber.contact_stroke",
+        "missing required key",
+    ),
+    (
+        "gears/hp_chamber_zero_gas_volume.toml",
+        &["gears/hp_chamber_zero_gas_volume.toml"],
+        "strut.hp_chamber.gas_volume",
+        "must be > 0",
+    ),
+    (
         "gears/band_pass_missing_inlet_area.toml",
         &["gears/band_pass_missing_inlet_area.toml"],
         "strut.band_pass.inlet_area",
