@@ -61,7 +61,29 @@ pub fn checks() -> Vec<Check> {
     trends(&mut c);
     complete_model(&mut c);
     f4h1(&mut c);
+    drop_rig(&mut c);
     c
+}
+
+/// V17: the A3J-1 drop tests' heights (the list of illustrations: 18.7, 27, 36.5, 42, 48, 54 and
+/// 60.5 in) are the free-fall heights of 10, 12, 14, 15, 16, 17 and 18 ft/s, h = v^2 / 2g
+/// (`regulation::drop_height_m`): each height's sink speed within 0.3 %, the heights being
+/// rounded to the inch or half inch (27 and 48 in give 12.03 and 16.04 ft/s).
+fn drop_rig(c: &mut Vec<Check>) {
+    const FT: f64 = 0.3048;
+    let per_m = crate::regulation::drop_height_m(1.0);
+    for (h_in, v_fps) in
+        [(18.7, 10.0), (27.0, 12.0), (36.5, 14.0), (42.0, 15.0), (48.0, 16.0), (54.0, 17.0), (60.5, 18.0)]
+    {
+        c.push(Check::value(
+            "Bendix V17",
+            &format!("free-fall sink speed of the {h_in} in drop, ft/s"),
+            v_fps,
+            "Bendix SN-64-1 list of illustrations (Figs. 4-4 to 4-34)",
+            (h_in * INCH / per_m).sqrt() / FT,
+            Tolerance::Relative(0.003),
+        ));
+    }
 }
 
 /// The F4H-1 gear (`f4h1.toml`, §II; its data mostly placeholders): (a) its high-pressure

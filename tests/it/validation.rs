@@ -64,5 +64,5 @@ fn default_settings_converge_to_the_tight_reference() {
 /// without the valve (V13) (sources in `src/validate/bendix.rs`).
 #[test]
 fn bendix_simplified_and_complete_band_pass_models() {
-    assert_all_pass("Bendix band-pass", validate::bendix::checks(), 31);
+    assert_all_pass("Bendix band-pass", validate::bendix::checks(), 38);
 }
