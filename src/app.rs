@@ -30,31 +30,7 @@ pub fn run(cli: Cli) -> Result<(), Error> {
             let opts = solver_from_flags(&solver.given).map_err(Error::Input)?;
             case(&gear, &set, history.as_deref(), json, opts)
         }
-        Command::BandPass {
-            gear,
-            stroke_rate,
-            amplitude,
-            duration,
-            end_time,
-            at_stroke,
-            locked,
-            set,
-            sweep,
-            history,
-            json,
-        } => band_pass::band_pass(&band_pass::BandPassArgs {
-            gear,
-            stroke_rate,
-            amplitude,
-            duration,
-            end_time,
-            at_stroke,
-            locked,
-            set,
-            sweep,
-            history,
-            json,
-        }),
+        Command::BandPass(args) => band_pass::band_pass(&args),
         Command::Run { campaign, out, device, adapter, cases, seed, shard, quiet, timings, batch_size } => {
             let explicit = shard.as_deref().map(Shard::parse).transpose()?;
             // `--shard` wins; else a Slurm array task or Kubernetes Indexed Job takes its shard

@@ -52,43 +52,7 @@ pub enum Command {
     /// under a bump (a half sine on the steady stroke rate) with the valve active and locked shut.
     /// The main orifice (`orifice_area`, `discharge_coefficient`), Ap1 (`hydraulic_area`) and rho
     /// (`oil_density`) come from `[strut]`, Vp1 from the valve's `dynamic_volume`.
-    BandPass {
-        /// Gear file (TOML with units) with a `[strut.band_pass]` table.
-        gear: PathBuf,
-        /// Steady stroke rate V0 (the report's landing impact).
-        #[arg(long, value_name = "SPEED", default_value = "125 in/s")]
-        stroke_rate: String,
-        /// Amplitude of the half sine's extra stroke (the report's bump).
-        #[arg(long, value_name = "LENGTH", default_value = "0.141 in")]
-        amplitude: String,
-        /// Duration pi/w of the half sine (not legible in the report: about 3-4 ms).
-        #[arg(long, value_name = "TIME", default_value = "4 ms")]
-        duration: String,
-        /// End of the transient [default: 3 durations].
-        #[arg(long, value_name = "TIME")]
-        end_time: Option<String>,
-        /// Take the main orifice and the dynamic volume at this stroke (a metering pin or a
-        /// dynamic_volume_table).
-        #[arg(long, value_name = "LENGTH", default_value = "0 in")]
-        at_stroke: String,
-        /// Only the transient with the valve locked shut (no band-pass).
-        #[arg(long)]
-        locked: bool,
-        /// Override a gear key: KEY=VALUE (repeatable), e.g. strut.band_pass.preload=50lb.
-        #[arg(long = "set", value_name = "KEY=VALUE")]
-        set: Vec<String>,
-        /// Repeat for each value of one gear key, a row per value: KEY=V1,V2,..., e.g.
-        /// strut.band_pass.outlet_area=0.0005in^2,0.00075in^2,0.001in^2.
-        #[arg(long, value_name = "KEY=V1,V2,...")]
-        sweep: Option<String>,
-        /// Write the band-pass transient's time history to FILE (CSV; the locked one with
-        /// --locked).
-        #[arg(long, value_name = "FILE")]
-        history: Option<PathBuf>,
-        /// Print one JSON object (SI units) instead of the lines.
-        #[arg(long)]
-        json: bool,
-    },
+    BandPass(BandPassArgs),
     /// Run a Monte Carlo campaign: cases.parquet, statistics.parquet, exceedance.parquet,
     /// spectrum.parquet, rainflow.parquet and manifest.json in the output directory. A run that
     /// was interrupted resumes from its last
@@ -197,6 +161,46 @@ pub enum Command {
         #[arg(long, value_name = "REPORT_DIR")]
         out: Option<PathBuf>,
     },
+}
+
+/// The flags of `touchdown band-pass`.
+#[derive(Debug, Args)]
+pub struct BandPassArgs {
+    /// Gear file (TOML with units) with a `[strut.band_pass]` table.
+    pub gear: PathBuf,
+    /// Steady stroke rate V0 (the report's landing impact).
+    #[arg(long, value_name = "SPEED", default_value = "125 in/s")]
+    pub stroke_rate: String,
+    /// Amplitude of the half sine's extra stroke (the report's bump).
+    #[arg(long, value_name = "LENGTH", default_value = "0.141 in")]
+    pub amplitude: String,
+    /// Duration pi/w of the half sine (not legible in the report: about 3-4 ms).
+    #[arg(long, value_name = "TIME", default_value = "4 ms")]
+    pub duration: String,
+    /// End of the transient [default: 3 durations].
+    #[arg(long, value_name = "TIME")]
+    pub end_time: Option<String>,
+    /// Take the main orifice and the dynamic volume at this stroke (a metering pin or a
+    /// dynamic_volume_table).
+    #[arg(long, value_name = "LENGTH", default_value = "0 in")]
+    pub at_stroke: String,
+    /// Only the transient with the valve locked shut (no band-pass).
+    #[arg(long)]
+    pub locked: bool,
+    /// Override a gear key: KEY=VALUE (repeatable), e.g. strut.band_pass.preload=50lb.
+    #[arg(long = "set", value_name = "KEY=VALUE")]
+    pub set: Vec<String>,
+    /// Repeat for each value of one gear key, a row per value: KEY=V1,V2,..., e.g.
+    /// strut.band_pass.outlet_area=0.0005in^2,0.00075in^2,0.001in^2.
+    #[arg(long, value_name = "KEY=V1,V2,...")]
+    pub sweep: Option<String>,
+    /// Write the band-pass transient's time history to FILE (CSV; the locked one with
+    /// --locked).
+    #[arg(long, value_name = "FILE")]
+    pub history: Option<PathBuf>,
+    /// Print one JSON object (SI units) instead of the lines.
+    #[arg(long)]
+    pub json: bool,
 }
 
 /// Paths measured by `bench`.

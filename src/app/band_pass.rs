@@ -2,8 +2,9 @@
 //! (`analytic::band_pass`): the closed forms, the linearised system's eigenvalues and the bump
 //! transient with the valve active and locked shut, once or over a sweep of one gear key.
 
+use crate::cli::BandPassArgs;
 use std::io::Write;
-use std::path::{Path, PathBuf};
+use std::path::Path;
 
 use serde_json::{Value, json};
 
@@ -19,32 +20,6 @@ use crate::units::{INCH, LBF};
 
 /// Pa per psi.
 const PSI: f64 = LBF / (INCH * INCH);
-
-/// The flags of `touchdown band-pass`, as typed.
-pub struct BandPassArgs {
-    /// The gear file.
-    pub gear: PathBuf,
-    /// `--stroke-rate`.
-    pub stroke_rate: String,
-    /// `--amplitude`.
-    pub amplitude: String,
-    /// `--duration`.
-    pub duration: String,
-    /// `--end-time`.
-    pub end_time: Option<String>,
-    /// `--at-stroke`.
-    pub at_stroke: String,
-    /// `--locked`.
-    pub locked: bool,
-    /// `--set`.
-    pub set: Vec<String>,
-    /// `--sweep`.
-    pub sweep: Option<String>,
-    /// `--history`.
-    pub history: Option<PathBuf>,
-    /// `--json`.
-    pub json: bool,
-}
 
 /// The flags read: the input and the run's settings, SI.
 struct Settings {

@@ -10,6 +10,7 @@ use std::error::Error;
 use std::sync::Once;
 
 use plotters::coord::Shift;
+use plotters::coord::types::RangedCoordf64;
 use plotters::prelude::*;
 
 use super::data::{ExceedanceCurve, Histogram};
@@ -103,6 +104,65 @@ fn padded(lo: f64, hi: f64) -> std::ops::Range<f64> {
     (lo - pad)..(hi + pad)
 }
 
+/// The chart of an exceedance plot: `title` over a level axis from `x_lo` to `x_hi` (the
+/// metric `name` in `unit`) and a log axis of exceedances per 1000 landings from `y_min`.
+fn exceedance_chart<'a, DB: DrawingBackend>(
+    root: &'a DrawingArea<DB, Shift>,
+    title: String,
+    (name, unit): (&str, &str),
+    (x_lo, x_hi): (f64, f64),
+    y_min: f64,
+) -> Result<ChartContext<'a, DB, Cartesian2d<RangedCoordf64, LogCoord<f64>>>, Box<dyn Error>>
+where
+    DB::ErrorType: 'static,
+{
+    let y_max = 1000.0 * 1.6;
+    let mut chart = ChartBuilder::on(root)
+        .caption(title, font(TITLE_PX))
+        .margin(20)
+        .margin_right(40)
+        .x_label_area_size(70)
+        .y_label_area_size(100)
+        .build_cartesian_2d(padded(x_lo, x_hi), (y_min..y_max).log_scale())?;
+    chart
+        .configure_mesh()
+        .x_desc(format!("{name}, {unit}"))
+        .y_desc("exceedances per 1000 landings")
+        .axis_desc_style(font(AXIS_PX))
+        .label_style(font(TICK_PX))
+        .y_label_formatter(&|v| per_1000_label(*v))
+        .light_line_style(RGBColor(235, 235, 235))
+        .draw()?;
+    Ok(chart)
+}
+
+/// The dashed line at 1 per 1000 landings (where the axis reaches below it) and the legend.
+fn finish_exceedance_chart<'a, DB: DrawingBackend + 'a>(
+    chart: &mut ChartContext<'a, DB, Cartesian2d<RangedCoordf64, LogCoord<f64>>>,
+    (x_lo, x_hi): (f64, f64),
+    y_min: f64,
+) -> Result<(), Box<dyn Error>>
+where
+    DB::ErrorType: 'static,
+{
+    if y_min < 1.0 {
+        let x = padded(x_lo, x_hi);
+        chart
+            .draw_series(DashedLineSeries::new([(x.start, 1.0), (x.end, 1.0)], 10, 6, GREY.stroke_width(2)))?
+            .label("1 per 1000 landings")
+            .legend(|(x, y)| PathElement::new([(x, y), (x + LEGEND_MARK_PX, y)], GREY.stroke_width(2)));
+    }
+    chart
+        .configure_series_labels()
+        .legend_area_size(LEGEND_MARK_PX + 15)
+        .position(SeriesLabelPosition::UpperRight)
+        .label_font(font(TICK_PX))
+        .background_style(WHITE.mix(0.9))
+        .border_style(BLACK)
+        .draw()?;
+    Ok(())
+}
+
 /// An exceedance curve on a log axis with its 95 % band.
 pub struct ExceedancePlot<'a> {
     /// The curve, from `exceedance.parquet`.
@@ -145,22 +205,7 @@ impl Plot for ExceedancePlot<'_> {
         let y_max = 1000.0 * 1.6;
         let x_lo = series.first().map_or(0.0, |s| s.0);
         let x_hi = series.last().map_or(1.0, |s| s.0);
-        let mut chart = ChartBuilder::on(root)
-            .caption(format!("Exceedances of {name}"), font(TITLE_PX))
-            .margin(20)
-            .margin_right(40)
-            .x_label_area_size(70)
-            .y_label_area_size(100)
-            .build_cartesian_2d(padded(x_lo, x_hi), (y_min..y_max).log_scale())?;
-        chart
-            .configure_mesh()
-            .x_desc(format!("{name}, {unit}"))
-            .y_desc("exceedances per 1000 landings")
-            .axis_desc_style(font(AXIS_PX))
-            .label_style(font(TICK_PX))
-            .y_label_formatter(&|v| per_1000_label(*v))
-            .light_line_style(RGBColor(235, 235, 235))
-            .draw()?;
+        let mut chart = exceedance_chart(root, format!("Exceedances of {name}"), (&name, unit), (x_lo, x_hi), y_min)?;
 
         let band_source = "95 % interval (exceedance.parquet)";
         let mut band: Vec<(f64, f64)> = series.iter().map(|s| (s.0, s.3.clamp(y_min, y_max))).collect();
@@ -181,21 +226,7 @@ impl Plot for ExceedancePlot<'_> {
             .draw_series(LineSeries::new(shown, CURVE.stroke_width(3)))?
             .label("exceedances in the campaign")
             .legend(|(x, y)| PathElement::new([(x, y), (x + LEGEND_MARK_PX, y)], CURVE.stroke_width(3)));
-        if y_min < 1.0 {
-            let x = padded(x_lo, x_hi);
-            chart
-                .draw_series(DashedLineSeries::new([(x.start, 1.0), (x.end, 1.0)], 10, 6, GREY.stroke_width(2)))?
-                .label("1 per 1000 landings")
-                .legend(|(x, y)| PathElement::new([(x, y), (x + LEGEND_MARK_PX, y)], GREY.stroke_width(2)));
-        }
-        chart
-            .configure_series_labels()
-            .legend_area_size(LEGEND_MARK_PX + 15)
-            .position(SeriesLabelPosition::UpperRight)
-            .label_font(font(TICK_PX))
-            .background_style(WHITE.mix(0.9))
-            .border_style(BLACK)
-            .draw()?;
+        finish_exceedance_chart(&mut chart, (x_lo, x_hi), y_min)?;
         Ok(())
     }
 }
@@ -232,25 +263,10 @@ impl Plot for ComparisonPlot<'_> {
         let points = || self.curves.iter().flat_map(|(_, c)| c.points.iter());
         let smallest = points().map(|p| p.probability).filter(|p| *p > 0.0).fold(1.0, f64::min) * 1000.0;
         let y_min = 0.9 * 10f64.powf(smallest.log10().floor());
-        let y_max = 1000.0 * 1.6;
         let x_lo = points().map(|p| p.level * scale).fold(f64::INFINITY, f64::min);
         let x_hi = points().map(|p| p.level * scale).fold(f64::NEG_INFINITY, f64::max);
-        let mut chart = ChartBuilder::on(root)
-            .caption(format!("Exceedances of {name} by {}", self.input), font(TITLE_PX))
-            .margin(20)
-            .margin_right(40)
-            .x_label_area_size(70)
-            .y_label_area_size(100)
-            .build_cartesian_2d(padded(x_lo, x_hi), (y_min..y_max).log_scale())?;
-        chart
-            .configure_mesh()
-            .x_desc(format!("{name}, {unit}"))
-            .y_desc("exceedances per 1000 landings")
-            .axis_desc_style(font(AXIS_PX))
-            .label_style(font(TICK_PX))
-            .y_label_formatter(&|v| per_1000_label(*v))
-            .light_line_style(RGBColor(235, 235, 235))
-            .draw()?;
+        let title = format!("Exceedances of {name} by {}", self.input);
+        let mut chart = exceedance_chart(root, title, (&name, unit), (x_lo, x_hi), y_min)?;
         for (k, (label, curve)) in self.curves.iter().enumerate() {
             let colour = COMPARED_COLOURS[k % COMPARED_COLOURS.len()];
             let shown: Vec<(f64, f64)> = curve
@@ -264,21 +280,7 @@ impl Plot for ComparisonPlot<'_> {
                 .label(label.clone())
                 .legend(move |(x, y)| PathElement::new([(x, y), (x + LEGEND_MARK_PX, y)], colour.stroke_width(3)));
         }
-        if y_min < 1.0 {
-            let x = padded(x_lo, x_hi);
-            chart
-                .draw_series(DashedLineSeries::new([(x.start, 1.0), (x.end, 1.0)], 10, 6, GREY.stroke_width(2)))?
-                .label("1 per 1000 landings")
-                .legend(|(x, y)| PathElement::new([(x, y), (x + LEGEND_MARK_PX, y)], GREY.stroke_width(2)));
-        }
-        chart
-            .configure_series_labels()
-            .legend_area_size(LEGEND_MARK_PX + 15)
-            .position(SeriesLabelPosition::UpperRight)
-            .label_font(font(TICK_PX))
-            .background_style(WHITE.mix(0.9))
-            .border_style(BLACK)
-            .draw()?;
+        finish_exceedance_chart(&mut chart, (x_lo, x_hi), y_min)?;
         Ok(())
     }
 }
