@@ -62,6 +62,16 @@ fn event_values(c: CaseConstants, d: Discrete, y: State, f: Forces) -> Events {
     if gear.ground.has_met_at_stroke != 0u && d.bumps_placed == 0u && !ground_is_flat(c.forward_speed_mps) {
         e[EV_BUMP_MET] = f.stroke_m - gear.ground.met_at_stroke_m;
     }
+    if has_band_pass() {
+        let x = valve_state(y);
+        if d.valve_seated != 0u && gear.band_pass.locked == 0u {
+            e[EV_VALVE_OPEN] = opening_force_n(ValveState(x[0], x[1], 0.0, 0.0), f.a1_mps2 - G) / gear.band_pass.preload_n;
+        } else {
+            e[EV_VALVE_SEAT] = x[2];
+            e[EV_VALVE_TURN] = x[3];
+        }
+        e[EV_VALVE_RELIEF] = x[0];
+    }
     return e;
 }
 

@@ -2,6 +2,13 @@
 // the invocation's private `gear.ground` (landing.wgsl). Loops run to their counts: lavapipe
 // counts every pass against its budget, and the evaluations between bumps (`Discrete::on_bump`)
 // and on flat ground take none.
+//
+// A build with the band-pass valve (HAS_BAND_PASS) loops over the bumps, the springs and a
+// contour's points a fixed number of times instead (written out by src/gpu/unroll.rs, beyond the
+// counts masked off): a band-pass case takes some ten times the steps of another, most of them
+// while the valve works on the bump, and its loops' passes took it past lavapipe's budget of
+// 65,535 (at about 600 of its 2,600 steps). A pass beyond the count is a branch that no lane
+// takes, which lavapipe skips.
 
 // mirrors model::ground::GroundParams::is_flat
 fn has_flat_ground(v_mps: f32) -> bool {
@@ -38,7 +45,15 @@ fn contour_m(k: u32, u_m: f32) -> vec2<f32> {
     // only here, on a table bump, and ends by its condition).
     let n = gear.ground.contour_len;
     var i = 1u;
-    for (; i + 1u < n && u_m > gear.ground.contour_distance_m[i]; i++) {
+    if HAS_BAND_PASS {
+        for (var m = 1u; m < MAX_CONTOUR_POINTS; m++) {
+            if i == m && m + 1u < n && u_m > gear.ground.contour_distance_m[m] {
+                i = m + 1u;
+            }
+        }
+    } else {
+        for (; i + 1u < n && u_m > gear.ground.contour_distance_m[i]; i++) {
+        }
     }
     let dx = gear.ground.contour_distance_m[i] - gear.ground.contour_distance_m[i - 1u];
     let slope = (gear.ground.contour_height_m[i] - gear.ground.contour_height_m[i - 1u]) / dx;
@@ -57,9 +72,28 @@ fn wavelength_m(j: u32, v_mps: f32) -> f32 {
 fn elevation_m(v_mps: f32, placed: u32, shift_m: f32, x_m: f32) -> vec2<f32> {
     var h = vec2<f32>(0.0, 0.0);
     if placed != 0u {
-        for (var k = 0u; k < gear.ground.bump_len; k++) {
-            h += contour_m(k, x_m - gear.ground.bump_start_m[k] - shift_m);
+        if HAS_BAND_PASS {
+            for (var k = 0u; k < MAX_BUMPS; k++) {
+                if k < gear.ground.bump_len {
+                    h += contour_m(k, x_m - gear.ground.bump_start_m[k] - shift_m);
+                }
+            }
+        } else {
+            for (var k = 0u; k < gear.ground.bump_len; k++) {
+                h += contour_m(k, x_m - gear.ground.bump_start_m[k] - shift_m);
+            }
         }
+    }
+    if HAS_BAND_PASS {
+        for (var j = 0u; j < MAX_WAVES; j++) {
+            if j < gear.ground.wave_len {
+                let kw = 2.0 * PI / wavelength_m(j, v_mps);
+                let a = gear.ground.wave_amplitude_m[j];
+                let arg = kw * x_m + gear.ground.wave_phase_rad[j];
+                h += vec2<f32>(a * sin(arg), a * kw * cos(arg));
+            }
+        }
+        return h;
     }
     for (var j = 0u; j < gear.ground.wave_len; j++) {
         let kw = 2.0 * PI / wavelength_m(j, v_mps);
@@ -112,19 +146,38 @@ fn next_edge_s(v_mps: f32, placed: u32, shift_m: f32, t_s: f32) -> f32 {
         }
     }
     if placed != 0u {
-        for (var k = 0u; k < gear.ground.bump_len; k++) {
-            for (var i = 0u; i < N_SPRINGS; i++) {
-                let table = gear.ground.shape == GROUND_SHAPE_TABLE;
-                let n_edges = select(2u, gear.ground.contour_len, table);
-                for (var e = 0u; e < n_edges; e++) {
-                    let u = select(f32(e) * gear.ground.bump_length_m[k], gear.ground.contour_distance_m[e], table);
-                    let te = (gear.ground.bump_start_m[k] + u + shift_m - spring_offset_m(i) - gear.ground.touchdown_position_m) / v_mps;
-                    if te > after && te < next {
-                        next = te;
+        let table = gear.ground.shape == GROUND_SHAPE_TABLE;
+        let n_edges = select(2u, gear.ground.contour_len, table);
+        if HAS_BAND_PASS {
+            for (var k = 0u; k < MAX_BUMPS; k++) {
+                for (var i = 0u; i < N_SPRINGS; i++) {
+                    for (var e = 0u; e < MAX_CONTOUR_POINTS; e++) {
+                        if k < gear.ground.bump_len && e < n_edges {
+                            next = edge_time_s(k, i, e, table, shift_m, after, next, v_mps);
+                        }
+                    }
+                }
+            }
+        } else {
+            for (var k = 0u; k < gear.ground.bump_len; k++) {
+                for (var i = 0u; i < N_SPRINGS; i++) {
+                    for (var e = 0u; e < n_edges; e++) {
+                        next = edge_time_s(k, i, e, table, shift_m, after, next, v_mps);
                     }
                 }
             }
         }
+    }
+    return next;
+}
+
+// The body of next_edge_s's loops: the next edge so far, `next`, or spring i's time at edge e of
+// bump k if that is sooner and after `after`.
+fn edge_time_s(k: u32, i: u32, e: u32, table: bool, shift_m: f32, after: f32, next: f32, v_mps: f32) -> f32 {
+    let u = select(f32(e) * gear.ground.bump_length_m[k], gear.ground.contour_distance_m[e], table);
+    let te = (gear.ground.bump_start_m[k] + u + shift_m - spring_offset_m(i) - gear.ground.touchdown_position_m) / v_mps;
+    if te > after && te < next {
+        return te;
     }
     return next;
 }
@@ -157,6 +210,15 @@ fn on_bump(v_mps: f32, placed: u32, shift_m: f32, t_s: f32) -> bool {
     }
     let x = gear.ground.touchdown_position_m + v_mps * t_s;
     var on = false;
+    if HAS_BAND_PASS {
+        for (var k = 0u; k < MAX_BUMPS; k++) {
+            for (var i = 0u; i < N_SPRINGS; i++) {
+                let u = x + spring_offset_m(i) - gear.ground.bump_start_m[k] - shift_m;
+                on = on || (k < gear.ground.bump_len && u > 0.0 && u < gear.ground.bump_length_m[k]);
+            }
+        }
+        return on;
+    }
     for (var k = 0u; k < gear.ground.bump_len; k++) {
         for (var i = 0u; i < N_SPRINGS; i++) {
             let u = x + spring_offset_m(i) - gear.ground.bump_start_m[k] - shift_m;
@@ -174,8 +236,14 @@ fn ground_ahead(v_mps: f32, placed: u32, shift_m: f32, t_s: f32) -> bool {
     let x_aft = gear.ground.touchdown_position_m + v_mps * t_s - gear.ground.footprint_half_length_m;
     var more = gear.ground.wave_len > 0u && gear.ground.has_roll_distance != 0u && v_mps * t_s < gear.ground.roll_distance_m;
     if placed != 0u {
-        for (var k = 0u; k < gear.ground.bump_len; k++) {
-            more = more || x_aft < gear.ground.bump_start_m[k] + shift_m + gear.ground.bump_length_m[k];
+        if HAS_BAND_PASS {
+            for (var k = 0u; k < MAX_BUMPS; k++) {
+                more = more || (k < gear.ground.bump_len && x_aft < gear.ground.bump_start_m[k] + shift_m + gear.ground.bump_length_m[k]);
+            }
+        } else {
+            for (var k = 0u; k < gear.ground.bump_len; k++) {
+                more = more || x_aft < gear.ground.bump_start_m[k] + shift_m + gear.ground.bump_length_m[k];
+            }
         }
     }
     return more;

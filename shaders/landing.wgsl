@@ -35,7 +35,7 @@ var<private> evaluations: u32;
 fn landing_rhs(t: f32, y: State) -> State {
     evaluations += 1u;
     last = evaluate(cc, disc, t, y);
-    return derivative(cc, y, last);
+    return derivative(cc, disc, y, last);
 }
 
 // mirrors solver::landing::LandingOde::forces
@@ -90,6 +90,12 @@ struct Run {
     crossed: u32,
     crossing_stroke_m: f32,
     crossing_time_s: f32,
+    // Rust's valve: ValveRecorder, with `valve_open` as its open_since's Some.
+    valve_openings: u32,
+    valve_reversals: u32,
+    valve_open_time_s: f32,
+    valve_open: u32,
+    valve_open_since_s: f32,
 }
 
 var<private> run: Run;
@@ -354,9 +360,19 @@ struct Step {
 
 // mirrors solver::landing::take_step. A flight's one evaluation, at its end, is the stages'
 // (rk_stages): lavapipe runs every branch its lanes reach, taken or not, so an evaluation of its
-// own in the flight branch would cost every step of every case.
+// own in the flight branch would cost every step of every case. For the same reason a
+// Rosenbrock step's stages are those of the explicit methods, with its own rows.
 fn take_step(t: f32, y: State, k: State, h: f32, flight: bool) -> Step {
     var s = Step();
+    // A band-pass valve's chambers and plunger are stiff: their block is integrated implicitly,
+    // with the Jacobian at the step's start.
+    var method = opts.method;
+    var jac = Block();
+    if has_band_pass() && opts.method == METHOD_DOPRI5 && !flight {
+        let f0 = landing_forces(t, y);
+        jac = valve_jacobian(disc, y, f0);
+        method = METHOD_ROS34PW2;
+    }
     var y_flight = y;
     if flight {
         // Constant acceleration; no strut, tire or wheel motion, so no work is done.
@@ -367,12 +383,16 @@ fn take_step(t: f32, y: State, k: State, h: f32, flight: bool) -> Step {
         y_flight[IX_V1] += a * h;
         y_flight[IX_V2] = y_flight[IX_V1];
     }
-    let st = rk_stages(t, y, k, h, opts.method, flight, y_flight);
+    let st = rk_stages(t, y, k, h, method, flight, y_flight, jac);
     s.y = st.y;
     s.f = last;
     s.k = st.k_end;
-    if opts.method == METHOD_DOPRI5 && !flight {
+    if method == METHOD_DOPRI5 && !flight {
         let d = dopri5_finish(t, y, h, st);
+        s.dense = d.dense;
+        s.err = d.err;
+    } else if method == METHOD_ROS34PW2 {
+        let d = ros34pw2_finish(t, y, k, h, st);
         s.dense = d.dense;
         s.err = d.err;
     } else {
@@ -380,6 +400,15 @@ fn take_step(t: f32, y: State, k: State, h: f32, flight: bool) -> Step {
         s.dense = dense_hermite(t, h, y, k, s.y, s.k);
     }
     return s;
+}
+
+// solver::landing::simulate's `step_factor`: the implicit steps of a band-pass gear are 3rd order
+// (embedded 2nd), with their own step-size law.
+fn landing_step_factor(err: f32) -> f32 {
+    if has_band_pass() {
+        return rosenbrock_step_factor(err);
+    }
+    return step_factor(err);
 }
 
 // mirrors solver::landing::flight_time_s (reads `disc` and `run`); -1 for none
@@ -407,7 +436,7 @@ fn simulate(landing: LandingConditions) -> CaseResult {
     let no_spin_up = landing.forward_speed_mps <= 0.0 || gear.tire.wheel_inertia_kg_m2 <= 0.0;
     // TireMemory::NONE; its logarithms are unread while the deflection is 0.
     let no_memory = TireMemory(0.0, 0.0, 0.0, 0.0);
-    disc = Discrete(1u, 0.0, 1.0, no_memory, u32(no_spin_up), u32(gear.ground.has_met_at_stroke == 0u), 0.0, 0u, 0u);
+    disc = Discrete(1u, 0.0, 1.0, no_memory, u32(no_spin_up), u32(gear.ground.has_met_at_stroke == 0u), 0.0, 0u, 0u, 1u);
     evaluations = 0u;
     let v0 = landing.sink_rate_mps;
     var y = State();
@@ -442,6 +471,13 @@ fn simulate(landing: LandingConditions) -> CaseResult {
     set_opt_state(&scale, IX_W_WING_DAMPER, work);
     set_opt_state(&scale, IX_W_FORE_AFT_DAMPER, work);
     set_opt_state(&scale, IX_W_DRAG, work);
+    // The valve's pressures on the scale of the static strut pressure, its lift on a millimetre
+    // and its rate on 1 m/s (see solver::landing::simulate).
+    let pressure = max(m_total * G / gear.strut.hydraulic_area_m2, gear.strut.air_pressure_abs_pa);
+    set_opt_state(&scale, IX_VALVE_DYNAMIC, pressure);
+    set_opt_state(&scale, IX_VALVE_CONTROL, pressure);
+    set_opt_state(&scale, IX_VALVE_LIFT, 1e-3);
+    set_opt_state(&scale, IX_VALVE_LIFT_RATE, 1.0);
     let n_active = active_states();
 
     let gate_n = TURNING_GATE_W * m_total * G;
@@ -546,7 +582,7 @@ fn simulate(landing: LandingConditions) -> CaseResult {
             if !finite || err > 1.0 {
                 accept = false;
                 rejected += 1u;
-                h = h_try * select(0.2, step_factor(err), is_finite_f32(err));
+                h = h_try * select(0.2, landing_step_factor(err), is_finite_f32(err));
                 if h < H_MIN_REL * max(t, 1e-3) {
                     run_end(END_FAILURE, STATUS_DIVERGED);
                 }
@@ -554,7 +590,7 @@ fn simulate(landing: LandingConditions) -> CaseResult {
                 steps += 1u;
                 var h_next = opts.dt_s;
                 if opts.method == METHOD_DOPRI5 {
-                    h_next = h_try * step_factor(err);
+                    h_next = h_try * landing_step_factor(err);
                 }
                 g1 = event_values(cc, disc, step.y, step.f);
                 // The events that crossed inside the step (their roots are located below).
@@ -725,6 +761,12 @@ fn simulate(landing: LandingConditions) -> CaseResult {
     r.crossed = run.crossed;
     r.crossing_stroke_m = run.crossing_stroke_m;
     r.crossing_time_s = run.crossing_time_s;
+    if gear.band_pass.has_band_pass != 0u {
+        r.has_valve = 1u;
+        r.valve_open_time_s = run.valve_open_time_s + select(0.0, t - run.valve_open_since_s, run.valve_open != 0u);
+        r.valve_openings = run.valve_openings;
+        r.valve_reversals = run.valve_reversals;
+    }
     return r;
 }
 
@@ -809,6 +851,29 @@ fn apply_events(fired: array<u32, N_EVENTS>, rising: array<u32, N_EVENTS>, t: f3
     if (fired[EV_AIR_EXHAUSTED] != 0u) {
         run_end(END_FAILURE, STATUS_AIR_EXHAUSTED);
     }
+    if has_band_pass() {
+        if (fired[EV_VALVE_OPEN] != 0u) && disc.valve_seated != 0u {
+            disc.valve_seated = 0u;
+            run.valve_openings += 1u;
+            run.valve_open = 1u;
+            run.valve_open_since_s = t;
+        }
+        if (fired[EV_VALVE_TURN] != 0u) && disc.valve_seated == 0u {
+            run.valve_reversals += 1u;
+        }
+        if (fired[EV_VALVE_SEAT] != 0u) && disc.valve_seated == 0u {
+            // The plunger stops on its seat (no rebound), and stays there unless the net force
+            // already opens it again.
+            set_opt_state(y, IX_VALVE_LIFT, 0.0);
+            set_opt_state(y, IX_VALVE_LIFT_RATE, 0.0);
+            let x = ValveState(opt_state(*y, IX_VALVE_DYNAMIC), opt_state(*y, IX_VALVE_CONTROL), 0.0, 0.0);
+            if opening_force_n(x, f.a1_mps2 - G) <= 0.0 {
+                disc.valve_seated = 1u;
+                run.valve_open_time_s += t - select(t, run.valve_open_since_s, run.valve_open != 0u);
+                run.valve_open = 0u;
+            }
+        }
+    }
     if disc.locked != 0u {
         if (fired[EV_BREAKOUT_COMPRESSION] != 0u) || (fired[EV_BREAKOUT_EXTENSION] != 0u) {
             if run.broke_out == 0u {
@@ -856,10 +921,11 @@ fn simulate_cases(@builtin(global_invocation_id) gid: vec3<u32>, @builtin(num_wo
         || (!HAS_WAHI_DISCHARGE && gear.strut.has_wahi_discharge != 0u)
         || (!HAS_SNUBBER && gear.strut.has_snubber != 0u);
     let needs_tire = (!HAS_TIRE_TABLE && gear.tire.law == TIRE_LAW_TABLE) || (!HAS_TIRE_OFFSETS && tire_has_offsets());
-    if (!HAS_OPTIONAL_STATES && active_states() > N_CORE_STATE) || needs_profile || needs_strut || needs_tire {
-        // A wing mode, fore-aft compliance, a ground profile or a strut or tire law beyond the
-        // simplest needs a build with it (gpu::Variant; the host never sends one here; should
-        // it, the case goes to the CPU rather than being computed without them).
+    let needs_valve = !HAS_BAND_PASS && gear.band_pass.has_band_pass != 0u;
+    if (!HAS_OPTIONAL_STATES && active_states() > N_CORE_STATE) || needs_profile || needs_strut || needs_tire || needs_valve {
+        // A wing mode, fore-aft compliance, a ground profile, a strut or tire law beyond the
+        // simplest or a band-pass valve needs a build with it (gpu::Variant; the host never sends
+        // one here; should it, the case goes to the CPU rather than being computed without them).
         var r = CaseResult();
         r.status = STATUS_NEEDS_CPU;
         results[i] = r;

@@ -360,17 +360,20 @@ struct Discrete {
     bump_shift_m: f32,
     on_bump: u32,
     passed_lowest: u32,
+    valve_seated: u32,
 }
 
 // Whether the case uses any state beyond the first N_CORE_STATE. Only a build with them
 // computes such a case (`simulate_cases` hands it back in the others).
 fn has_optional_states() -> bool {
-    return HAS_OPTIONAL_STATES && (gear.airframe.has_wing != 0u || gear.airframe.has_fore_aft != 0u);
+    return HAS_OPTIONAL_STATES
+        && (gear.airframe.has_wing != 0u || gear.airframe.has_fore_aft != 0u || gear.band_pass.has_band_pass != 0u);
 }
 
 // mirrors model::state::active_states
 fn active_states() -> u32 {
-    return N_CORE_STATE + select(0u, 3u, gear.airframe.has_wing != 0u) + select(0u, 4u, gear.airframe.has_fore_aft != 0u);
+    return N_CORE_STATE + select(0u, 3u, gear.airframe.has_wing != 0u) + select(0u, 4u, gear.airframe.has_fore_aft != 0u)
+        + select(0u, N_VALVE, gear.band_pass.has_band_pass != 0u);
 }
 
 // ---- src/model/forces.rs ---------------------------------------------------------------------
@@ -465,7 +468,10 @@ fn ground_contact(c: CaseConstants, d: Discrete, t_s: f32, z2: f32, v2: f32, wit
     }
     var force = select(spring_weight(1u) * f_centre, f_centre, single);
     if !single {
-        for (var i = 0u; i < 3u; i += 2u) {
+        // Springs 0 and 2, Rust's `for i in [0, 2]`, by a loop of fixed count (written out by
+        // src/gpu/unroll.rs: no passes against lavapipe's budget).
+        for (var n = 0u; n < 2u; n++) {
+            let i = 2u * n;
             let hi = elevation_m(v, d.bumps_placed, d.bump_shift_m, x + spring_offset_m(i));
             let di = z2 + (hi.x - c.ground_datum_m);
             if with_force {
@@ -571,11 +577,13 @@ fn evaluate(c: CaseConstants, d: Discrete, t_s: f32, y: State) -> Forces {
     }
     let f_b = f.bending_force_n;
     let air_gauge_pa = gear.strut.air_pressure_abs_pa * y[IX_Q_AIR] - gear.strut.atmospheric_pressure_pa;
-    // The shader has no band-pass valve (the host computes such a gear's cases): no valve state,
-    // and the valve's drop and lift are 0.
+    // With a band-pass valve the orifice's pressure drop is the dynamic chamber's state (0, and
+    // the lift too, in a build without the valve's states).
+    let valve_drop_pa = opt_state(y, IX_VALVE_DYNAMIC);
+    f.valve_lift_m = opt_state(y, IX_VALVE_LIFT);
     if d.locked != 0u {
         let lk = locked_strut_force_n(c, fv, b, f_b);
-        f.dynamic_pressure_pa = air_gauge_pa;
+        f.dynamic_pressure_pa = air_gauge_pa + valve_drop_pa;
         f.air_force_n = air_force_at_ratio_n(y[IX_Q_AIR]);
         f.friction_force_n = lk.z - f.air_force_n;
         f.strut_force_n = lk.z;
@@ -586,7 +594,12 @@ fn evaluate(c: CaseConstants, d: Discrete, t_s: f32, y: State) -> Forces {
         let slip_dir = d.slip_dir;
         let mu1 = gear.strut.upper_bearing_friction;
         let mu2 = gear.strut.lower_bearing_friction;
-        let f_orifice = metering_force_n(s, sdot);
+        var f_orifice = 0.0;
+        if has_band_pass() {
+            f_orifice = valve_drop_pa * gear.strut.hydraulic_area_m2;
+        } else {
+            f_orifice = metering_force_n(s, sdot);
+        }
         f.hydraulic_force_n = f_orifice;
         if HAS_SNUBBER && gear.strut.has_snubber != 0u {
             f.hydraulic_force_n = f_orifice + snubber_force_n(sdot);
@@ -624,8 +637,26 @@ fn evaluate(c: CaseConstants, d: Discrete, t_s: f32, y: State) -> Forces {
     return f;
 }
 
+// mirrors model::forces::valve_state
+fn valve_state(y: State) -> ValveState {
+    return ValveState(opt_state(y, IX_VALVE_DYNAMIC), opt_state(y, IX_VALVE_CONTROL), opt_state(y, IX_VALVE_LIFT),
+        opt_state(y, IX_VALVE_LIFT_RATE));
+}
+
+// mirrors model::forces::valve_drive
+fn valve_drive(f: Forces, q_rate: f32) -> ValveDrive {
+    return strut_drive(f.stroke_m, f.stroke_rate_mps, gear.strut.air_pressure_abs_pa * q_rate, f.a1_mps2);
+}
+
+// mirrors model::forces::valve_jacobian
+fn valve_jacobian(d: Discrete, y: State, f: Forces) -> Block {
+    let q_rate = air_pressure_ratio_rate(y[IX_Q_AIR], f.stroke_m, f.stroke_rate_mps);
+    let drive = valve_drive(f, q_rate);
+    return valve_rates(gear.strut.oil_density_kg_m3, drive, valve_state(y), d.valve_seated != 0u).jac;
+}
+
 // mirrors model::forces::derivative
-fn derivative(c: CaseConstants, y: State, f: Forces) -> State {
+fn derivative(c: CaseConstants, d: Discrete, y: State, f: Forces) -> State {
     let v1 = y[IX_V1];
     let v2 = y[IX_V2];
     var dy = State();
@@ -645,5 +676,12 @@ fn derivative(c: CaseConstants, y: State, f: Forces) -> State {
     set_opt_state(&dy, IX_W_WING_DAMPER, f.wing_damper_power_w);
     set_opt_state(&dy, IX_W_FORE_AFT_DAMPER, f.fore_aft_damper_power_w);
     set_opt_state(&dy, IX_W_DRAG, f.drag_force_n * opt_state(y, IX_VX));
+    if has_band_pass() {
+        let drive = valve_drive(f, dy[IX_Q_AIR]);
+        let rate = valve_rates(gear.strut.oil_density_kg_m3, drive, valve_state(y), d.valve_seated != 0u).rate;
+        for (var i = 0u; i < N_VALVE; i++) {
+            set_opt_state(&dy, IX_VALVE_DYNAMIC + i, rate[i]);
+        }
+    }
     return dy;
 }

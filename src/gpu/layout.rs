@@ -5,7 +5,10 @@
 use super::wgsl::shared_structs;
 use crate::model::CaseInput;
 use crate::model::ground::{self, ContourShape, MAX_BUMPS, MAX_CONTOUR_POINTS, MAX_WAVES};
-use crate::model::params::{self as model, MAX_PIN_POINTS, MAX_TIRE_SEGMENTS, MAX_TIRE_TABLE, TireLaw};
+use crate::model::params::{
+    self as model, MAX_PIN_POINTS, MAX_TIRE_SEGMENTS, MAX_TIRE_TABLE, MAX_VOLUME_POINTS, TireLaw,
+};
+use crate::solver::outcome::ValveRecord;
 use crate::solver::peaks::{N_METRICS, Peaks, metric};
 use crate::solver::turning::{MAX_TURNING_POINTS, TurningPoints};
 use crate::solver::{Breakout, Crossing, EndReason, Method, Outcome, SolverOptions, Status, load_factors};
@@ -248,6 +251,47 @@ shared_structs! {
         pub wave_phase_rad: [f32; MAX_WAVES],
     }
 
+    /// Mirror of `model::params::BandPass` behind its flag, the dynamic chamber's volume table
+    /// flattened.
+    pub struct BandPassParams {
+        /// 1 if the strut has a band-pass valve, else 0 (the incompressible orifice).
+        pub has_band_pass: u32,
+        /// 1 if the plunger is held on its seat (`mode = "locked"`), else 0.
+        pub locked: u32,
+        /// Bulk modulus B, Pa.
+        pub bulk_modulus_pa: f32,
+        /// Control-chamber volume Vp3, m^3.
+        pub control_volume_m3: f32,
+        /// Inlet bleed Ao3, m^2.
+        pub inlet_area_m2: f32,
+        /// Outlet bleed Ao2, m^2.
+        pub outlet_area_m2: f32,
+        /// Valve gain a_v, m^2/m.
+        pub valve_gain_m: f32,
+        /// Relief valve Ao5, m^2.
+        pub relief_area_m2: f32,
+        /// Plunger area Ap3, m^2.
+        pub plunger_area_m2: f32,
+        /// Plunger mass M3, kg.
+        pub plunger_mass_kg: f32,
+        /// Plunger spring rate ks, N/m.
+        pub spring_rate_n_per_m: f32,
+        /// Spring preload R, N.
+        pub preload_n: f32,
+        /// Plunger damping b3, N s/m.
+        pub plunger_damping_n_s_per_m: f32,
+        /// C_d of the bleeds, the valve and the relief valve.
+        pub discharge_coefficient: f32,
+        /// Laminar pressure of the regularized square-root laws, Pa.
+        pub laminar_pressure_pa: f32,
+        /// Points of the dynamic chamber's volume table.
+        pub dynamic_volume_len: u32,
+        /// Volume table strokes, m.
+        pub dynamic_volume_stroke_m: [f32; MAX_VOLUME_POINTS],
+        /// Volume table volumes, m^3.
+        pub dynamic_volume_m3: [f32; MAX_VOLUME_POINTS],
+    }
+
     /// Mirror of `model::params::GearParams`.
     pub struct GearParams {
         /// Masses.
@@ -258,6 +302,8 @@ shared_structs! {
         pub tire: TireParams,
         /// Wing mode and fore-aft compliance.
         pub airframe: AirframeParams,
+        /// Band-pass valve (`model::params::StrutParams::band_pass`).
+        pub band_pass: BandPassParams,
         /// Ground profile.
         pub ground: GroundParams,
     }
@@ -371,14 +417,14 @@ shared_structs! {
         pub crossing_stroke_m: f32,
         /// Time when the first bump was met, s.
         pub crossing_time_s: f32,
-        /// Padding.
-        pub _pad0: u32,
-        /// Padding.
-        pub _pad1: u32,
-        /// Padding.
-        pub _pad2: u32,
-        /// Padding.
-        pub _pad3: u32,
+        /// 1 if the strut has a band-pass valve (its record follows), else 0.
+        pub has_valve: u32,
+        /// Time the valve was off its seat, s.
+        pub valve_open_time_s: f32,
+        /// Times the valve left its seat.
+        pub valve_openings: u32,
+        /// Largest lifts of the valve (its reversals).
+        pub valve_reversals: u32,
         /// Turning points of the ground force, N (`solver::turning`).
         pub ground_turning_n: [f32; MAX_TURNING_POINTS],
         /// Turning points of the strut force, N.
@@ -564,6 +610,34 @@ impl From<&model::GearParams> for AirframeParams {
     }
 }
 
+impl From<&Option<model::BandPass>> for BandPassParams {
+    fn from(bp: &Option<model::BandPass>) -> Self {
+        // An absent valve is zeros behind its flag.
+        let Some(bp) = bp else { return BandPassParams::zeroed() };
+        let t = &bp.dynamic_volume;
+        BandPassParams {
+            has_band_pass: 1,
+            locked: u32::from(bp.locked),
+            bulk_modulus_pa: bp.bulk_modulus_pa as f32,
+            control_volume_m3: bp.control_volume_m3 as f32,
+            inlet_area_m2: bp.inlet_area_m2 as f32,
+            outlet_area_m2: bp.outlet_area_m2 as f32,
+            valve_gain_m: bp.valve_gain_m as f32,
+            relief_area_m2: bp.relief_area_m2 as f32,
+            plunger_area_m2: bp.plunger_area_m2 as f32,
+            plunger_mass_kg: bp.plunger_mass_kg as f32,
+            spring_rate_n_per_m: bp.spring_rate_n_per_m as f32,
+            preload_n: bp.preload_n as f32,
+            plunger_damping_n_s_per_m: bp.plunger_damping_n_s_per_m as f32,
+            discharge_coefficient: bp.discharge_coefficient as f32,
+            laminar_pressure_pa: bp.laminar_pressure_pa as f32,
+            dynamic_volume_len: t.len as u32,
+            dynamic_volume_stroke_m: f32s(&t.stroke_m),
+            dynamic_volume_m3: f32s(&t.volume_m3),
+        }
+    }
+}
+
 impl From<&model::GearParams> for GearParams {
     fn from(g: &model::GearParams) -> Self {
         let m = &g.mass;
@@ -572,6 +646,7 @@ impl From<&model::GearParams> for GearParams {
             strut: (&g.strut).into(),
             tire: (&g.tire).into(),
             airframe: g.into(),
+            band_pass: (&g.strut.band_pass).into(),
             ground: (&g.ground).into(),
         }
     }
@@ -653,8 +728,11 @@ impl CaseResult {
                 stroke_m: f64::from(self.crossing_stroke_m),
                 time_s: f64::from(self.crossing_time_s),
             }),
-            // The shader has no band-pass valve: it hands such a gear's cases back.
-            valve: None,
+            valve: (self.has_valve != 0).then(|| ValveRecord {
+                open_time_s: f64::from(self.valve_open_time_s),
+                openings: self.valve_openings,
+                reversals: self.valve_reversals,
+            }),
             strut_efficiency: f64::from(self.strut_efficiency),
             energy_error: f64::from(self.energy_error),
             breakout: (self.broke_out != 0).then(|| Breakout {

@@ -11,7 +11,7 @@
 //! resets the GPU.
 
 use super::context::GpuError;
-use super::layout::{CaseParams, CaseResult, GearParams, STATUS_NEEDS_CPU, SolverParams};
+use super::layout::{CaseParams, CaseResult, GearParams, SolverParams};
 use super::shader::{ENTRY_POINT, Variant, WORKGROUP_SIZE, shader_source};
 use crate::model::CaseInput;
 use crate::solver::SolverOptions;
@@ -59,7 +59,7 @@ pub struct GpuRunner {
     bindings: wgpu::BindGroupLayout,
     pipeline_layout: wgpu::PipelineLayout,
     /// The pipeline of each `Variant`, by `Variant::index`, once compiled.
-    pipelines: [Option<wgpu::ComputePipeline>; Variant::ALL.len()],
+    pipelines: [Option<wgpu::ComputePipeline>; Variant::SLOTS],
     slots: [Option<Slot>; 2],
     max_chunk: usize,
     max_groups_per_dim: u32,
@@ -94,7 +94,7 @@ impl GpuRunner {
             bind_group_layouts: &[Some(&bindings)],
             immediate_size: 0,
         });
-        let mut pipelines = [const { None }; Variant::ALL.len()];
+        let mut pipelines = [const { None }; Variant::SLOTS];
         pipelines[Variant::PLAIN.index()] = Some(compile(&device, &pipeline_layout, Variant::PLAIN)?);
         let limits = device.limits();
         let per_case = size_of::<GearParams>().max(size_of::<CaseParams>()).max(size_of::<CaseResult>()) as u64;
@@ -245,18 +245,10 @@ impl GpuRunner {
         // Deliver any pending loss or error callback before trusting the device.
         self.device.poll(wgpu::PollType::Poll).map_err(|e| GpuError::Lost(e.to_string()))?;
         self.check()?;
-        // The cases of each build, in input order; no build has a band-pass valve, whose cases
-        // go back to the host.
-        let mut groups: [Vec<usize>; Variant::ALL.len()] = std::array::from_fn(|_| Vec::new());
-        let mut out = vec![CaseResult::zeroed(); cases.len()];
-        let mut handed_back = 0;
+        // The cases of each build, in input order.
+        let mut groups: [Vec<usize>; Variant::SLOTS] = std::array::from_fn(|_| Vec::new());
         for (i, case) in cases.iter().enumerate() {
-            if case.gear.strut.band_pass.is_some() {
-                out[i].status = STATUS_NEEDS_CPU;
-                handed_back += 1;
-            } else {
-                groups[Variant::for_case(case).index()].push(i);
-            }
+            groups[Variant::for_case(case).index()].push(i);
         }
         let used: Vec<Variant> = Variant::ALL.into_iter().filter(|v| !groups[v.index()].is_empty()).collect();
         for v in &used {
@@ -264,9 +256,10 @@ impl GpuRunner {
                 self.pipelines[v.index()] = Some(compile(&self.device, &self.pipeline_layout, *v)?);
             }
         }
-        if let ([v], 0) = (used.as_slice(), handed_back) {
+        if let [v] = used.as_slice() {
             return self.run_variant(*v, cases, opts);
         }
+        let mut out = vec![CaseResult::zeroed(); cases.len()];
         for v in used {
             let index = std::mem::take(&mut groups[v.index()]);
             let subset: Vec<CaseInput> = index.iter().map(|&i| cases[i]).collect();

@@ -7,12 +7,14 @@ use super::layout::{
     END_REASONS, GROUND_SHAPE_COSINE, GROUND_SHAPE_ENVELOPE, GROUND_SHAPE_TABLE, METHOD_DOPRI5, METHOD_RK4,
     SHARED_STRUCTS, STATUS_NEEDS_CPU, TIRE_LAW_SEGMENTS, TIRE_LAW_TABLE, TRACKED_SLOTS,
 };
+use crate::model::band_pass::N_VALVE;
 use crate::model::ground::{MAX_BUMPS, MAX_CONTOUR_POINTS, MAX_WAVES, N_SPRINGS};
-use crate::model::params::{MAX_PIN_POINTS, MAX_TIRE_SEGMENTS, MAX_TIRE_TABLE, TireLaw};
-use crate::model::state::{N_CORE_STATE, N_OPTIONAL_STATE, has_optional_states, ix};
+use crate::model::params::{MAX_PIN_POINTS, MAX_TIRE_SEGMENTS, MAX_TIRE_TABLE, MAX_VOLUME_POINTS, TireLaw};
+use crate::model::state::{N_CORE_STATE, N_OPTIONAL_STATE, N_STATE, has_optional_states, ix};
 use crate::model::strut::{END_STOP_DAMPING_RAMP, LAMINAR_FANNING_RE, MERRITT_SWITCH, MIN_AIR_VOLUME_RATIO};
 use crate::solver::Status;
 use crate::solver::events::{DIRECTIONS, Direction, N_EVENTS, ev};
+use crate::solver::ode::STIFF_BLOCK;
 use crate::solver::peaks::{FORCES_SAMPLE_WGSL, N_METRICS, metric};
 use crate::solver::turning::{MAX_TURNING_POINTS, TURNING_GATE_W};
 use crate::units::G;
@@ -23,10 +25,11 @@ use std::fmt::Write;
 pub const WORKGROUP_SIZE: u32 = 64;
 
 /// The shader files, in the order they are concatenated.
-const PARTS: [&str; 8] = [
+const PARTS: [&str; 9] = [
     include_str!("../../shaders/common.wgsl"),
     include_str!("../../shaders/ground.wgsl"),
     include_str!("../../shaders/model.wgsl"),
+    include_str!("../../shaders/band_pass.wgsl"),
     include_str!("../../shaders/ode.wgsl"),
     include_str!("../../shaders/events.wgsl"),
     include_str!("../../shaders/peaks.wgsl"),
@@ -88,7 +91,10 @@ variant_parts! {
     ///   gear's cases (a constant orifice and power-law tire segments) ran 25 % faster;
     /// - tire segments that start beyond zero deflection: each takes a logarithm of its own at every
     ///   evaluation, where segments from zero share the deflection's (about a tenth of the NACA 1154
-    ///   gear's time).
+    ///   gear's time);
+    /// - a band-pass valve: its four state variables, its rates and Jacobian, the LU of its block
+    ///   and the Rosenbrock stages. It comes with the optional states (the valve's follow them in
+    ///   the state): a build with the valve but not them does not exist (`Variant::ALL`).
     ///
     /// A build without a part hands back a case that needs it (`STATUS_NEEDS_CPU`) rather than
     /// computing it without; the host sends each case to the build that has its parts
@@ -108,20 +114,47 @@ variant_parts! {
         pub tire_table: bool,
         /// The tire's segments may start beyond zero deflection (a dead zone, as Theisen's tire's).
         pub tire_offsets: bool,
+        /// The strut may have a band-pass valve: all `N_STATE` state variables, and ROS34PW2 steps
+        /// for the adaptive method.
+        pub band_pass: bool,
     }
 }
 
+/// Number of builds (`Variant::ALL`).
+const N_BUILDS: usize = {
+    let mut n = 0;
+    let mut i = 0;
+    while i < Variant::SLOTS {
+        n += Variant::from_index(i).exists() as usize;
+        i += 1;
+    }
+    n
+};
+
 impl Variant {
-    /// Every build, by `index`.
-    pub const ALL: [Variant; 1 << N_PARTS] = {
-        let mut all = [Variant::PLAIN; 1 << N_PARTS];
-        let mut i = 0;
-        while i < all.len() {
-            all[i] = Variant::from_index(i);
+    /// Every build, in the order of `index`; the last has every part.
+    pub const ALL: [Variant; N_BUILDS] = {
+        let mut all = [Variant::PLAIN; N_BUILDS];
+        let (mut i, mut n) = (0, 0);
+        while i < Variant::SLOTS {
+            if Variant::from_index(i).exists() {
+                all[n] = Variant::from_index(i);
+                n += 1;
+            }
             i += 1;
         }
         all
     };
+
+    /// Length of a table by `index` (one slot for each combination of the parts, whether or not
+    /// it is a build).
+    pub const SLOTS: usize = 1 << N_PARTS;
+
+    /// Whether this combination of parts is a build: a band-pass valve needs the optional states
+    /// before its own (a gear with the valve uses them all, `Variant::for_case`).
+    const fn exists(self) -> bool {
+        !self.band_pass || self.optional_states
+    }
 
     /// The build without any of the parts: a landing on level ground of a gear with a constant
     /// orifice and power-law tire segments, as the NACA 1154 gear's.
@@ -138,17 +171,24 @@ impl Variant {
             snubber: g.strut.snubber.is_some(),
             tire_table: matches!(g.tire.law, TireLaw::Table { .. }),
             tire_offsets: tire_has_offsets(&g.tire.law),
+            band_pass: g.strut.band_pass.is_some(),
         }
     }
 
-    /// Its place in `ALL`.
+    /// Its slot in a table of `SLOTS` (the bits of its parts).
     pub fn index(self) -> usize {
         self.parts().iter().enumerate().map(|(bit, &on)| usize::from(on) << bit).sum()
     }
 
     /// Number of state variables in this variant's `State`.
     pub fn n_state(self) -> usize {
-        if self.optional_states { N_OPTIONAL_STATE } else { N_CORE_STATE }
+        if self.band_pass {
+            N_STATE
+        } else if self.optional_states {
+            N_OPTIONAL_STATE
+        } else {
+            N_CORE_STATE
+        }
     }
 }
 
@@ -200,6 +240,7 @@ pub fn shader_source(variant: Variant) -> String {
     u32_consts!(s; WORKGROUP_SIZE);
     writeln!(s, "const N_STATE: u32 = {}u;", variant.n_state()).expect("writing to a String");
     u32_consts!(s; N_CORE_STATE, N_EVENTS, N_METRICS, TRACKED_SLOTS, MAX_PIN_POINTS, MAX_TIRE_SEGMENTS, MAX_TIRE_TABLE);
+    u32_consts!(s; MAX_VOLUME_POINTS, N_VALVE, STIFF_BLOCK);
     // Halvings that take a binary search over a table's points down to one.
     let passes = [("PIN_SEARCH_PASSES", MAX_PIN_POINTS), ("TIRE_TABLE_SEARCH_PASSES", MAX_TIRE_TABLE)];
     for (name, n) in passes {

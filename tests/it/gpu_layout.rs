@@ -8,8 +8,9 @@ use touchdown::gpu::wgsl::StructLayout;
 
 use touchdown::gpu::{Variant, shader_source};
 
-/// Every build of the shader (the structs shared with the host are the same in each).
-const VARIANTS: [Variant; 128] = Variant::ALL;
+/// Every build of the shader (the structs shared with the host are the same in each): 8 parts,
+/// less the 64 combinations with a band-pass valve but not the optional states.
+const VARIANTS: [Variant; 192] = Variant::ALL;
 
 fn module(variant: Variant) -> naga::Module {
     let src = shader_source(variant);

@@ -865,7 +865,7 @@ fn parities() -> Vec<Parity> {
             tests: &["derivative"],
             wgsl: "input_case();
                 let y = input_state(CASE_Y);
-                put_state(0u, derivative(cc, y, evaluate(cc, disc, input(CASE_T), y)));",
+                put_state(0u, derivative(cc, disc, y, evaluate(cc, disc, input(CASE_T), y)));",
             results: &[("derivative: the state's rates", N_STATE)],
             args: case_args,
             rust: |g, x| {
@@ -995,7 +995,7 @@ fn parities() -> Vec<Parity> {
                 let y0 = input_state(CASE_Y);
                 let t0 = input(CASE_T);
                 let h = input(CASE_Y + N_STATE);
-                put_state(0u, rk_stages(t0, y0, landing_rhs(t0, y0), h, METHOD_RK4, false, y0).y);",
+                put_state(0u, rk_stages(t0, y0, landing_rhs(t0, y0), h, METHOD_RK4, false, y0, Block()).y);",
             results: &[("rk_stages: RK4's new state", N_STATE)],
             args: step_args,
             rust: |g, x| {
@@ -1144,7 +1144,7 @@ fn dopri5_case() -> Dopri5Step {
     let t0 = input(CASE_T);
     let h = input(CASE_Y + N_STATE);
     step_k1 = landing_rhs(t0, y0);
-    return dopri5_finish(t0, y0, h, rk_stages(t0, y0, step_k1, h, METHOD_DOPRI5, false, y0));
+    return dopri5_finish(t0, y0, h, rk_stages(t0, y0, step_k1, h, METHOD_DOPRI5, false, y0, Block()));
 }
 
 // peak_rust's sequence in the private tracker `peaks`; the number of metrics tracked.
