@@ -168,8 +168,14 @@ const WITHIN_1E3: f64 = 0.99;
 
 /// Compare the GPU with the CPU reference on `cases`; `family` names case i in messages; with
 /// `fatigue`, the turning points and rainflow matrices too (`compare_fatigue`); at least
-/// `share` of the cases within 1e-3 (`WITHIN_1E3` but where a family says why not).
-fn compare_cases(cases: &[CaseInput], family: impl Fn(usize) -> &'static str, fatigue: bool, share: f64) {
+/// `share` of the cases within 1e-3 (`WITHIN_1E3` but where a family says why not). Returns both
+/// paths' outcomes and the number of cases the GPU path handed back to the CPU.
+fn compare_cases(
+    cases: &[CaseInput],
+    family: impl Fn(usize) -> &'static str,
+    fatigue: bool,
+    share: f64,
+) -> (Vec<Outcome>, Vec<Outcome>, u64) {
     let mut gpu = gpu();
     let n = cases.len();
     let cpu_out = CpuEngine { opts: SolverOptions::default() }.run_batch(cases);
@@ -270,6 +276,7 @@ fn compare_cases(cases: &[CaseInput], family: impl Fn(usize) -> &'static str, fa
         gpu_out.iter().zip(&second).all(|(a, b)| a == b),
         "the same input twice on the GPU must give bit-identical output"
     );
+    (cpu_out, gpu_out, handed_back)
 }
 
 /// Reversals this large (in W) are compared: the recorders' gate is 0.02 W, and a reversal near
@@ -829,6 +836,49 @@ fn gpu_matches_cpu_reference_on_cable_crossings() {
         true,
         WITHIN_1E3,
     );
+}
+
+/// The A3J-1 gear with Bendix's band-pass valve (`campaigns/gears/a3j1-band-pass.toml`) over the
+/// cable-crossing matrix: 12-24 ft/s, forward speed 2300-3500 in/s, the 1.5 in cable met at 2-16
+/// in of stroke, the valve active in half the cases and held shut in the others. Every case runs
+/// on the GPU (none handed back), with ROS34PW2 steps implicit in the valve's block; the criteria
+/// of the 10,000-case test, and the valve's record: its openings and reversals equal, its time
+/// open within 5e-3 (a duration, which `compared` leaves out with the times).
+#[cfg_attr(not(touchdown_gpu), ignore = "needs a GPU adapter (a Vulkan driver such as lavapipe; CI=true requires one)")]
+#[test]
+fn gpu_matches_cpu_reference_on_band_pass_crossings() {
+    let path = Path::new(env!("CARGO_MANIFEST_DIR")).join("campaigns/gears/a3j1-band-pass.toml");
+    let base = touchdown::gear::load_gear(&path, &[]).expect("the band-pass gear").gear;
+    let cases: Vec<CaseInput> = (0..128u64)
+        .map(|i| {
+            let mut r = Mix(0xBA4D_0000 + i);
+            let mut gear = base;
+            gear.ground.met_at_stroke_m = Some(r.uniform(2.0, 16.0) * 0.0254);
+            if let Some(bp) = &mut gear.strut.band_pass {
+                bp.locked = i % 2 == 1;
+            }
+            let landing = LandingConditions {
+                sink_rate_mps: r.uniform(12.0, 24.0) * 0.3048,
+                // Lift = weight, as the gear file assumes.
+                lift_factor: 1.0,
+                forward_speed_mps: r.uniform(2300.0, 3500.0) * 0.0254,
+            };
+            CaseInput { gear, landing }
+        })
+        .collect();
+    let family = |i: usize| if i % 2 == 1 { "a3j1 band-pass, valve locked" } else { "a3j1 band-pass, valve active" };
+    let (cpu, gpu, handed_back) = compare_cases(&cases, family, true, WITHIN_1E3);
+    assert_eq!(handed_back, 0, "band-pass cases handed back to the CPU");
+    let mut opened = 0;
+    for (i, (c, g)) in cpu.iter().zip(&gpu).enumerate() {
+        let (Some(vc), Some(vg)) = (c.valve, g.valve) else { panic!("case {i}: no valve record") };
+        assert_eq!((vc.openings, vc.reversals), (vg.openings, vg.reversals), "case {i} ({})", family(i));
+        let open = (vc.open_time_s - vg.open_time_s).abs() / vc.open_time_s.max(1e-4);
+        assert!(open <= 5e-3, "case {i}: open {} s on the CPU, {} s on the GPU", vc.open_time_s, vg.open_time_s);
+        opened += usize::from(vc.openings > 0);
+    }
+    // The active valve opens at the cable in every case, and the locked one never.
+    assert_eq!(opened, cases.len() / 2, "cases in which the valve opened");
 }
 
 /// Runways (TN D-8080's sinusoid; 1-cosine bumps and dips): the NACA 1154 gear

@@ -22,21 +22,25 @@ use touchdown::gpu::context::{instance, open_device, pick_adapter};
 use touchdown::gpu::layout::GearParams as GpuGear;
 use touchdown::gpu::{Variant, shader_source};
 use touchdown::model::CaseInput;
+use touchdown::model::band_pass::{self, ValveState};
 use touchdown::model::forces::{
     CaseConstants, Forces, bending_force_n, derivative, drag_force_n, evaluate, fit_friction_n, fore_aft_loads,
-    ground_contact, locked_strut_force_n, static_friction_n,
+    ground_contact, locked_strut_force_n, static_friction_n, valve_drive, valve_jacobian, valve_state,
 };
 use touchdown::model::ground::{self, Bump, ContourShape};
 use touchdown::model::params::{
-    GearParams, LandingConditions, MAX_TIRE_SEGMENTS, OrificeTable, Snubber, SnubberPath, TireLaw, TireSegment,
-    WahiDischarge,
+    BandPass, GearParams, LandingConditions, MAX_TIRE_SEGMENTS, OrificeTable, Snubber, SnubberPath, TireLaw,
+    TireSegment, WahiDischarge,
 };
-use touchdown::model::state::{Discrete, N_OPTIONAL_STATE as N_STATE, Phase, active_states, ix};
+use touchdown::model::state::{Discrete, N_STATE, Phase, active_states, ix};
 use touchdown::model::strut;
 use touchdown::model::tire::{self, TireMemory};
 use touchdown::shipped;
 use touchdown::solver::events::{Direction, N_EVENTS, crossed, event_values, would_stick};
-use touchdown::solver::ode::{Dense, Dopri5Step, dopri5_step, error_norm_of, rk4_step, step_factor};
+use touchdown::solver::ode::{
+    Block, BlockLu, Dense, Dopri5Step, RosenbrockStep, dopri5_step, error_norm_of, rk4_step, ros34pw2_step,
+    rosenbrock_step_factor, step_factor,
+};
 use touchdown::solver::peaks::{N_METRICS, PeakTracker, metric, parabola_vertex};
 use touchdown::solver::turning::{MAX_TURNING_POINTS, TurningRecorder};
 
@@ -61,15 +65,43 @@ const SHIPPED: [&str; 9] = [
     "naca1154-rough-runway",
 ];
 
+/// The band-pass valve of the A3J-1 gear (`campaigns/gears/a3j1-band-pass.toml`).
+fn a3j1_valve() -> BandPass {
+    let path = Path::new(env!("CARGO_MANIFEST_DIR")).join("campaigns/gears/a3j1-band-pass.toml");
+    let gear = touchdown::gear::load_gear(&path, &[]).expect("the band-pass gear").gear;
+    gear.strut.band_pass.expect("a band-pass valve")
+}
+
 /// The gear pool: each shipped gear as it is, then with the parts the shipped gears lack or
 /// have only once (a metering pin with a rebound orifice, bearing, seal and fit friction on an
 /// inclined strut, a tire table, a snubber with a constant C_d, cosine and tabulated bumps under
-/// a footprint, a wing mode and fore-aft compliance), each scattered a little.
+/// a footprint, a wing mode and fore-aft compliance), each scattered a little. Every A3J-1 gear
+/// and the later ACOLAG ones have the band-pass valve (11 of the 64), the A3J-1's with its own
+/// chamber volumes, the ACOLAG's with them scaled to its stroke and area; a third of them locked.
 fn gear_pool() -> Vec<GearParams> {
+    let valve = a3j1_valve();
     (0..N_GEARS)
         .map(|i| {
             let mut r = Mix(0x9A81_0000 + i as u64);
             let mut g = shipped::gear(SHIPPED[i % SHIPPED.len()], &[]).expect("shipped gear").gear;
+            let name = SHIPPED[i % SHIPPED.len()];
+            if name == "a3j1" || (name == "acolag" && i / SHIPPED.len() >= 3) {
+                let mut bp = valve;
+                if name == "acolag" {
+                    let (stroke, area) = (g.strut.max_stroke_m / 0.508, g.strut.hydraulic_area_m2 / 0.013_179);
+                    let t = &mut bp.dynamic_volume;
+                    for k in 0..t.len {
+                        t.stroke_m[k] *= stroke;
+                        t.volume_m3[k] *= stroke * area;
+                    }
+                }
+                bp.bulk_modulus_pa *= r.uniform(0.8, 1.2);
+                bp.valve_gain_m *= r.uniform(0.5, 1.5);
+                bp.preload_n *= r.uniform(0.7, 1.3);
+                bp.plunger_damping_n_s_per_m *= r.uniform(0.5, 2.0);
+                bp.locked = i % 3 == 0;
+                g.strut.band_pass = Some(bp);
+            }
             g.mass.upper_kg *= r.uniform(0.8, 1.2);
             g.mass.lower_kg *= r.uniform(0.8, 1.2);
             let s = &mut g.strut;
@@ -189,7 +221,9 @@ const TIGHT: Tol = Tol { rel: 16.0 * U, floor: 16.0 * U, abs: 0.0 };
 const MODEL: Tol = Tol { rel: 256.0 * U, floor: 256.0 * U, abs: 0.0 };
 /// Results of a large condition number: the air spring near exhaustion, where 1 - A_a s / V_0
 /// keeps only the digits f32 has beyond its cancellation, raised to the polytropic power; a
-/// short wave's phase k x over a long roll, some 10^3 rad, which f32 resolves to 6e-5.
+/// short wave's phase k x over a long roll, some 10^3 rad, which f32 resolves to 6e-5; a
+/// Rosenbrock step's state, whose stages solve I - h gamma J on the valve's stiff block (the
+/// plunger's lift within 1e-4 of f64's, as the f32 twin's on the CPU: 3.4e-5).
 const CONDITIONED: Tol = Tol { rel: 4096.0 * U, floor: 4096.0 * U, abs: 0.0 };
 /// A peak's time, in sample steps: the vertex of a parabola through three samples lies within
 /// about 1 % of a step of the true peak, and where a refined value nearly ties the best so far,
@@ -198,6 +232,13 @@ const PEAK_TIME: Tol = Tol { rel: 0.0, floor: 0.0, abs: 0.01 };
 /// An error estimate over h (|k1| + |k7|), the size of its terms: a difference of the stages'
 /// derivatives, whose rounding in f32 is a few U of h |k| per operation, whatever the error.
 const ERROR_ESTIMATE: Tol = Tol { rel: 0.0, floor: 0.0, abs: 256.0 * U };
+/// A Rosenbrock step's error estimate over the size of its terms, h (|k1| + |k_end|) + |y1 - y0|:
+/// its stages solve I - h gamma J on the valve's block, whose condition (h gamma |J| up to 1e4,
+/// the plunger's lift coupled to pressures by 1e9) the f32 rounding of the state and of J is
+/// amplified by, and the estimate is a difference of the stages. In f32 it keeps some 1e-2 of
+/// the terms' size in the plunger's lift, on the CPU too: the f32 twin's estimate of the lift in
+/// one such step is 1.1e-8 m where f64's is 1.5e-9 m, in an increment of 1.2e-6 m.
+const STIFF_ERROR_ESTIMATE: Tol = Tol { rel: 0.0, floor: 0.0, abs: 524_288.0 * U };
 /// Booleans and codes: exact.
 const EXACT: Tol = Tol { rel: 0.0, floor: 0.0, abs: 0.0 };
 
@@ -267,11 +308,13 @@ fn has_bumps(g: &GearParams) -> bool {
     g.ground.bump_len > 0
 }
 
-/// Arguments 0-12 and the state (13-28) of a case for the force, event and step functions:
+/// Arguments 0-13 and the state (14-33) of a case for the force, event and step functions:
 /// the landing (sink rate, lift factor, forward speed), the discrete state (locked, its stroke,
 /// sliding direction, the tire memory's deflection (0: none), spun up, bumps placed, their
-/// shift, on a bump, past the lowest point), the time, and the state near the strut's and
-/// tire's ranges with the air pressure ratio near its closed form.
+/// shift, on a bump, past the lowest point), the time, the valve on its seat (always without
+/// a valve), and the state near the strut's and tire's ranges with the air pressure ratio near
+/// its closed form and, with a valve, its chambers' pressures up to 4e7 Pa and the plunger's
+/// lift and rate (0 on its seat; every valve state 0 without a valve, as in a landing).
 fn case_args(r: &mut Mix, g: &GearParams) -> Vec<f64> {
     let v = if r.next() < 0.3 { 0.0 } else { r.uniform(1.0, 80.0) };
     let locked_stroke = if r.next() < 0.3 { 0.0 } else { r.uniform(0.0, g.strut.max_stroke_m) };
@@ -279,6 +322,8 @@ fn case_args(r: &mut Mix, g: &GearParams) -> Vec<f64> {
     let slip = if r.next() < 0.5 { 1.0 } else { -1.0 };
     let mut x = vec![r.uniform(0.5, 4.0), r.uniform(0.5, 1.1), v, r.flag(0.3), locked_stroke, slip, memory];
     x.extend([r.flag(0.5), r.flag(0.5), r.uniform(-0.5, 0.5), r.flag(0.5), r.flag(0.5), r.uniform(0.0, 0.5)]);
+    let seated = if g.strut.band_pass.is_some() { r.flag(0.5) } else { 1.0 };
+    x.push(seated);
     let s = r.uniform(-0.02, 1.05) * g.strut.max_stroke_m;
     let z2 = deflection(r);
     let mut y = [0.0; N_STATE];
@@ -297,12 +342,20 @@ fn case_args(r: &mut Mix, g: &GearParams) -> Vec<f64> {
     for k in [ix::VF, ix::VX] {
         y[k] = r.uniform(-2.0, 2.0);
     }
+    if g.strut.band_pass.is_some() {
+        y[ix::VALVE_DYNAMIC] = r.uniform(-2e6, 4e7);
+        y[ix::VALVE_CONTROL] = y[ix::VALVE_DYNAMIC] - r.uniform(-2e6, 2e6);
+        if seated == 0.0 {
+            y[ix::VALVE_LIFT] = r.uniform(0.0, 4e-4);
+            y[ix::VALVE_LIFT_RATE] = r.uniform(-1.0, 1.0);
+        }
+    }
     x.extend(y);
     x
 }
 
 /// The state of `case_args` begins here.
-const CASE_Y: usize = 13;
+const CASE_Y: usize = 14;
 
 /// The case of `case_args` in Rust: constants, discrete state, time, state.
 fn case_of(g: &GearParams, x: &[f64]) -> (CaseConstants, Discrete, f64, [f64; N_STATE]) {
@@ -318,7 +371,7 @@ fn case_of(g: &GearParams, x: &[f64]) -> (CaseConstants, Discrete, f64, [f64; N_
         bump_shift_m: x[9],
         on_bump: x[10] != 0.0,
         passed_lowest: x[11] != 0.0,
-        valve_seated: true,
+        valve_seated: x[13] != 0.0,
     };
     (c, d, x[12], x[CASE_Y..CASE_Y + N_STATE].try_into().expect("a state"))
 }
@@ -416,9 +469,104 @@ fn step_args(r: &mut Mix, g: &GearParams) -> Vec<f64> {
                 x.push(h);
                 return x;
             }
+            // A valve's chambers are stiff: an explicit step stays within some 1e-6 s.
+            h /= 4.0;
+            if h < 1e-9 {
+                break;
+            }
+        }
+    }
+}
+
+fn has_valve(g: &GearParams) -> bool {
+    g.strut.band_pass.is_some()
+}
+
+fn no_valve(g: &GearParams) -> bool {
+    !has_valve(g)
+}
+
+fn valve_of(g: &GearParams) -> BandPass {
+    g.strut.band_pass.expect("a gear with a valve")
+}
+
+/// `case_args` and a ROS34PW2 step that the step-size control could accept there (as
+/// `step_args`, with absolute tolerances of 10 Pa on the valve's pressures); for a gear without
+/// a valve, where the method does not apply, a step of 1e-4 s.
+fn ros_step_args(r: &mut Mix, g: &GearParams) -> Vec<f64> {
+    loop {
+        let mut x = case_args(r, g);
+        if !has_valve(g) {
+            x.push(1e-4);
+            return x;
+        }
+        let mut atol = [1e-6; N_STATE];
+        atol[ix::VALVE_DYNAMIC] = 10.0;
+        atol[ix::VALVE_CONTROL] = 10.0;
+        let mut h = r.uniform(1e-5, 2e-3);
+        while h > 1e-8 {
+            let (_, st) = ros_case(g, &x, h);
+            if error_norm_of(&st.err, &x[CASE_Y..CASE_Y + N_STATE].try_into().unwrap(), &st.y, 1e-4, &atol, N_STATE)
+                <= 1.0
+            {
+                x.push(h);
+                return x;
+            }
             h /= 4.0;
         }
     }
+}
+
+/// The ROS34PW2 step of size `h` of `case_args`'s case in Rust, with its first stage; the
+/// valve's Jacobian at the start, as `solver::landing::take_step` takes it.
+fn ros_case(g: &GearParams, x: &[f64], h: f64) -> ([f64; N_STATE], RosenbrockStep<N_STATE>) {
+    let (c, d, t0, y0) = case_of(g, x);
+    let mut sys = |t: f64, y: &[f64; N_STATE]| derivative(g, &c, &d, y, &evaluate(g, &c, &d, t, y));
+    let k1 = sys(t0, &y0);
+    let jac = valve_jacobian(g, &valve_of(g), &d, &y0, &evaluate(g, &c, &d, t0, &y0));
+    (k1, ros34pw2_step(&mut sys, ix::VALVE_DYNAMIC, t0, &y0, &k1, &jac, h))
+}
+
+/// The valve's drive at a random stroke, rate, air pressure rate and cylinder acceleration
+/// (args 0-3), and its state (4-7, on its seat with arg 8).
+fn valve_args(r: &mut Mix, g: &GearParams) -> Vec<f64> {
+    let seated = r.flag(0.3);
+    let d1 = r.uniform(-2e6, 4e7);
+    let (lift, rate) = if seated != 0.0 { (0.0, 0.0) } else { (r.uniform(0.0, 4e-4), r.uniform(-1.0, 1.0)) };
+    vec![
+        stroke(r, g),
+        r.uniform(-6.0, 6.0),
+        r.uniform(-2e8, 2e8),
+        r.uniform(-600.0, 300.0),
+        d1,
+        d1 - r.uniform(-2e6, 2e6),
+        lift,
+        rate,
+        seated,
+    ]
+}
+
+/// `valve_args`' rates and Jacobian in Rust.
+fn valve_rates_of(g: &GearParams, x: &[f64]) -> (ValveState, band_pass::ValveJacobian) {
+    let bp = valve_of(g);
+    let drive = band_pass::strut_drive(&g.strut, &bp, x[0], x[1], x[2], x[3]);
+    band_pass::valve_rates(&bp, g.strut.oil_density_kg_m3, &drive, &[x[4], x[5], x[6], x[7]], x[8] != 0.0)
+}
+
+/// The LU of a Rosenbrock step's matrix I - h gamma J of the valve's Jacobian at `valve_args`
+/// and a right-hand side of its first stage, h f: the factor (arg 0), the Jacobian by rows (1-16),
+/// the right-hand side (17-20); zeros for a gear without a valve.
+fn block_args(r: &mut Mix, g: &GearParams) -> Vec<f64> {
+    if !has_valve(g) {
+        return vec![0.0; 21];
+    }
+    let x = valve_args(r, g);
+    let (rate, jac) = valve_rates_of(g, &x);
+    let h = 10f64.powf(r.uniform(-6.0, -3.0));
+    let mut out = vec![h * 0.435_866_521_508_459];
+    out.extend(jac.iter().flatten());
+    out.extend(rate.map(|v| h * v));
+    out
 }
 
 /// The Dormand-Prince step of `step_args`'s case in Rust, with its first stage.
@@ -875,6 +1023,130 @@ fn parities() -> Vec<Parity> {
             applies: any,
             tol: MODEL,
         },
+        // ---- model::band_pass ----
+        Parity {
+            tests: &["orifice_flow", "flow_coefficient"],
+            wgsl: "let c = flow_coefficient(input(0u), input(1u), input(2u));
+                put(0u, c);
+                let o = orifice_flow(c, input(3u), input(4u));
+                put(1u, o.x);
+                put(2u, o.y);",
+            results: &[("flow_coefficient", 1), ("orifice_flow: flow, its slope", 2)],
+            // Pressure differences in the laminar range and, of either sign, up to 5e7 Pa (f32's
+            // dp^2 + p_l^2 neither overflows nor, beyond 2^12 p_l, keeps p_l^2: band_pass.wgsl).
+            args: |r, _| {
+                let sign = if r.next() < 0.5 { -1.0 } else { 1.0 };
+                let dp = if r.next() < 0.3 { r.uniform(-3e3, 3e3) } else { sign * 10f64.powf(r.uniform(2.0, 7.7)) };
+                vec![r.uniform(0.5, 0.9), 10f64.powf(r.uniform(-7.0, -3.5)), r.uniform(800.0, 900.0), dp, r.uniform(300.0, 3000.0)]
+            },
+            rust: |_, x| {
+                let c = band_pass::flow_coefficient(x[0], x[1], x[2]);
+                let (q, dq) = band_pass::orifice_flow(c, x[3], x[4]);
+                vec![c, q, dq]
+            },
+            applies: any,
+            tol: TIGHT,
+        },
+        Parity {
+            tests: &["dynamic_volume_m3", "opening_force_n"],
+            wgsl: "put(0u, dynamic_volume_m3(input(0u)));
+                put(1u, opening_force_n(ValveState(input(4u), input(5u), input(6u), input(7u)), input(3u) - G));",
+            results: &[("dynamic_volume_m3", 1), ("opening_force_n", 1)],
+            args: valve_args,
+            rust: |g, x| {
+                let bp = valve_of(g);
+                vec![
+                    band_pass::dynamic_volume_m3(&bp.dynamic_volume, x[0]),
+                    band_pass::opening_force_n(&bp, &[x[4], x[5], x[6], x[7]], x[3] - touchdown::units::G),
+                ]
+            },
+            applies: has_valve,
+            tol: MODEL,
+        },
+        Parity {
+            tests: &["strut_drive"],
+            wgsl: "let d = strut_drive(input(0u), input(1u), input(2u), input(3u));
+                put(0u, d.displaced_flow_m3_s);
+                put(1u, d.main_coefficient.x);
+                put(2u, d.main_coefficient.y);
+                put(3u, d.dynamic_volume_m3);
+                put(4u, d.air_pressure_rate_pa_s);
+                put(5u, d.frame_accel_mps2);",
+            results: &[("strut_drive: displaced flow, main coefficients, volume, P2 rate, frame acceleration", 6)],
+            args: valve_args,
+            rust: |g, x| {
+                let d = band_pass::strut_drive(&g.strut, &valve_of(g), x[0], x[1], x[2], x[3]);
+                vec![
+                    d.displaced_flow_m3_s,
+                    d.main_coefficient[0],
+                    d.main_coefficient[1],
+                    d.dynamic_volume_m3,
+                    d.air_pressure_rate_pa_s,
+                    d.frame_accel_mps2,
+                ]
+            },
+            applies: has_valve,
+            tol: MODEL,
+        },
+        Parity {
+            tests: &["valve_rates"],
+            wgsl: "let d = strut_drive(input(0u), input(1u), input(2u), input(3u));
+                let v = valve_rates(gear.strut.oil_density_kg_m3, d, ValveState(input(4u), input(5u), input(6u), input(7u)),
+                    input(8u) != 0.0);
+                for (var i = 0u; i < 4u; i++) {
+                    put(i, v.rate[i]);
+                    for (var j = 0u; j < 4u; j++) {
+                        put(4u + 4u * i + j, v.jac[i][j]);
+                    }
+                }",
+            results: &[("valve_rates: the rates", 4), ("valve_rates: the Jacobian, by rows", 16)],
+            args: valve_args,
+            rust: |g, x| {
+                let (rate, jac) = valve_rates_of(g, x);
+                let mut out = rate.to_vec();
+                out.extend(jac.iter().flatten());
+                out
+            },
+            applies: has_valve,
+            tol: MODEL,
+        },
+        Parity {
+            tests: &["valve_state", "valve_drive", "valve_jacobian"],
+            wgsl: "input_case();
+                let y = input_state(CASE_Y);
+                let f = evaluate(cc, disc, input(CASE_T), y);
+                let x = valve_state(y);
+                let d = valve_drive(f, air_pressure_ratio_rate(y[IX_Q_AIR], f.stroke_m, f.stroke_rate_mps));
+                let jac = valve_jacobian(disc, y, f);
+                for (var i = 0u; i < 4u; i++) {
+                    put(i, x[i]);
+                    for (var j = 0u; j < 4u; j++) {
+                        put(7u + 4u * i + j, jac[i][j]);
+                    }
+                }
+                put(4u, d.displaced_flow_m3_s);
+                put(5u, d.dynamic_volume_m3);
+                put(6u, d.air_pressure_rate_pa_s);",
+            results: &[
+                ("valve_state", 4),
+                ("valve_drive: displaced flow, volume, P2 rate", 3),
+                ("valve_jacobian, by rows", 16),
+            ],
+            args: case_args,
+            rust: |g, x| {
+                let (c, d, t, y) = case_of(g, x);
+                let f = evaluate(g, &c, &d, t, &y);
+                let bp = valve_of(g);
+                let q_rate = strut::air_pressure_ratio_rate(&g.strut, y[ix::Q_AIR], f.stroke_m, f.stroke_rate_mps);
+                let dr = valve_drive(g, &bp, &f, q_rate);
+                let mut out = valve_state(&y).to_vec();
+                out.extend([dr.displaced_flow_m3_s, dr.dynamic_volume_m3, dr.air_pressure_rate_pa_s]);
+                out.extend(valve_jacobian(g, &bp, &d, &y, &f).iter().flatten());
+                out
+            },
+            applies: has_valve,
+            tol: MODEL,
+        },
         // ---- solver::events ----
         Parity {
             tests: &["crossed"],
@@ -932,12 +1204,13 @@ fn parities() -> Vec<Parity> {
             tol: TIGHT,
         },
         Parity {
-            tests: &["error_norm_of", "step_factor"],
+            tests: &["error_norm_of", "step_factor", "rosenbrock_step_factor"],
             wgsl: "let n = error_norm_of(input_state(0u), input_state(N_STATE), input_state(2u * N_STATE),
                     input(3u * N_STATE), input_state(3u * N_STATE + 1u), u32(input(4u * N_STATE + 1u)));
                 put(0u, n);
-                put(1u, step_factor(n));",
-            results: &[("error_norm_of", 1), ("step_factor", 1)],
+                put(1u, step_factor(n));
+                put(2u, rosenbrock_step_factor(n));",
+            results: &[("error_norm_of", 1), ("step_factor", 1), ("rosenbrock_step_factor", 1)],
             args: |r, _| {
                 let mut x: Vec<f64> = (0..N_STATE).map(|_| r.uniform(-1e-5, 1e-5)).collect();
                 x.extend((0..2 * N_STATE).map(|_| r.uniform(-1.0, 1.0)));
@@ -950,7 +1223,7 @@ fn parities() -> Vec<Parity> {
                 let s = |k: usize| -> [f64; N_STATE] { x[k..k + N_STATE].try_into().unwrap() };
                 let (n_at, atol_at) = (4 * N_STATE + 1, 3 * N_STATE + 1);
                 let n = error_norm_of(&s(0), &s(N_STATE), &s(2 * N_STATE), x[3 * N_STATE], &s(atol_at), x[n_at] as usize);
-                vec![n, step_factor(n)]
+                vec![n, step_factor(n), rosenbrock_step_factor(n)]
             },
             applies: any,
             tol: TIGHT,
@@ -970,7 +1243,8 @@ fn parities() -> Vec<Parity> {
                 out.extend(st.dense.eval(0.5));
                 out
             },
-            applies: any,
+            // A band-pass gear's adaptive steps are ROS34PW2's (its explicit steps are RK4's).
+            applies: no_valve,
             tol: MODEL,
         },
         Parity {
@@ -985,7 +1259,7 @@ fn parities() -> Vec<Parity> {
                 let (k1, st) = dopri5_case(g, x);
                 (0..N_STATE).map(|i| st.err[i] / (st.dense.h * (k1[i].abs() + st.f_end[i].abs()) + 1e-30)).collect()
             },
-            applies: any,
+            applies: no_valve,
             tol: ERROR_ESTIMATE,
         },
         Parity {
@@ -1006,6 +1280,61 @@ fn parities() -> Vec<Parity> {
             },
             applies: any,
             tol: MODEL,
+        },
+        Parity {
+            // The solution of a Rosenbrock stage's system in f32, against f64's: its error is the
+            // matrix's condition (rows in Pa/s and m/s^2, entries from 1 to 1e10) times U, which
+            // partial pivoting keeps within this tier (a ratio of the tolerance is printed).
+            tests: &["block_lu_new", "block_lu_solve"],
+            wgsl: "let lu = block_lu_new(input(0u), input_block(1u));
+                let x = block_lu_solve(lu, vec4<f32>(input(17u), input(18u), input(19u), input(20u)));
+                for (var i = 0u; i < 4u; i++) {
+                    put(i, x[i]);
+                }",
+            results: &[("block_lu_solve of block_lu_new: (I - c J) x = b", 4)],
+            args: block_args,
+            rust: |_, x| {
+                let jac: Block = std::array::from_fn(|i| std::array::from_fn(|j| x[1 + 4 * i + j]));
+                BlockLu::new(x[0], &jac).solve(&[x[17], x[18], x[19], x[20]]).to_vec()
+            },
+            applies: has_valve,
+            tol: CONDITIONED,
+        },
+        Parity {
+            tests: &["ros34pw2_finish", "ros_stage", "block_lu_new", "block_lu_solve"],
+            wgsl: "let step = ros34pw2_case();
+                put_state(0u, step.y);
+                var dense = step.dense;
+                put_state(N_STATE, dense_eval(&dense, 0.5));",
+            results: &[("ros34pw2_finish: the new state", N_STATE), ("dense_eval of its interpolant", N_STATE)],
+            args: ros_step_args,
+            rust: |g, x| {
+                let (_, st) = ros_case(g, x, x[CASE_Y + N_STATE]);
+                let mut out = st.y.to_vec();
+                out.extend(st.dense.eval(0.5));
+                out
+            },
+            applies: has_valve,
+            tol: CONDITIONED,
+        },
+        Parity {
+            tests: &["ros34pw2_finish"],
+            wgsl: "let step = ros34pw2_case();
+                let y0 = input_state(CASE_Y);
+                for (var i = 0u; i < N_STATE; i++) {
+                    let size = step.dense.h * (abs(step_k1[i]) + abs(step.f_end[i])) + abs(step.y[i] - y0[i]);
+                    put(i, step.err[i] / (size + 1e-30));
+                }",
+            results: &[("ros34pw2_finish: the error estimate", N_STATE)],
+            args: ros_step_args,
+            rust: |g, x| {
+                let h = x[CASE_Y + N_STATE];
+                let (k1, st) = ros_case(g, x, h);
+                let size = |i: usize| h * (k1[i].abs() + st.f_end[i].abs()) + (st.y[i] - x[CASE_Y + i]).abs();
+                (0..N_STATE).map(|i| st.err[i] / (size(i) + 1e-30)).collect()
+            },
+            applies: has_valve,
+            tol: STIFF_ERROR_ESTIMATE,
         },
         // ---- solver::peaks and solver::turning ----
         Parity {
@@ -1107,7 +1436,7 @@ fn put_state(k: u32, y: State) {
 }
 
 const CASE_T: u32 = 12u;
-const CASE_Y: u32 = 13u;
+const CASE_Y: u32 = 14u;
 
 fn input_case() {
     cc = case_constants(LandingConditions(input(0u), input(1u), input(2u), 0u));
@@ -1116,7 +1445,7 @@ fn input_case() {
         mem = tire_memory_at(input(6u));
     }
     disc = Discrete(u32(input(3u)), input(4u), input(5u), mem, u32(input(7u)), u32(input(8u)), input(9u),
-        u32(input(10u)), u32(input(11u)));
+        u32(input(10u)), u32(input(11u)), u32(input(13u)));
 }
 
 fn put_forces(k: u32, f: Forces) {
@@ -1145,6 +1474,26 @@ fn dopri5_case() -> Dopri5Step {
     let h = input(CASE_Y + N_STATE);
     step_k1 = landing_rhs(t0, y0);
     return dopri5_finish(t0, y0, h, rk_stages(t0, y0, step_k1, h, METHOD_DOPRI5, false, y0, Block()));
+}
+
+// The ROS34PW2 step of ros_step_args's case (the valve's Jacobian at its start), and its first
+// stage.
+fn ros34pw2_case() -> RosenbrockStep {
+    input_case();
+    let y0 = input_state(CASE_Y);
+    let t0 = input(CASE_T);
+    let h = input(CASE_Y + N_STATE);
+    step_k1 = landing_rhs(t0, y0);
+    let jac = valve_jacobian(disc, y0, evaluate(cc, disc, t0, y0));
+    return ros34pw2_finish(t0, y0, step_k1, h, rk_stages(t0, y0, step_k1, h, METHOD_ROS34PW2, false, y0, jac));
+}
+
+fn input_block(k: u32) -> Block {
+    var j = Block();
+    for (var i = 0u; i < STIFF_BLOCK; i++) {
+        j[i] = vec4<f32>(input(k + 4u * i), input(k + 4u * i + 1u), input(k + 4u * i + 2u), input(k + 4u * i + 3u));
+    }
+    return j;
 }
 
 // peak_rust's sequence in the private tracker `peaks`; the number of metrics tracked.
