@@ -59,7 +59,7 @@ pub struct GpuRunner {
     bindings: wgpu::BindGroupLayout,
     pipeline_layout: wgpu::PipelineLayout,
     /// The pipeline of each `Variant`, by `Variant::index`, once compiled.
-    pipelines: [Option<wgpu::ComputePipeline>; Variant::ALL.len()],
+    pipelines: [Option<wgpu::ComputePipeline>; Variant::SLOTS],
     slots: [Option<Slot>; 2],
     max_chunk: usize,
     max_groups_per_dim: u32,
@@ -94,7 +94,7 @@ impl GpuRunner {
             bind_group_layouts: &[Some(&bindings)],
             immediate_size: 0,
         });
-        let mut pipelines = [const { None }; Variant::ALL.len()];
+        let mut pipelines = [const { None }; Variant::SLOTS];
         pipelines[Variant::PLAIN.index()] = Some(compile(&device, &pipeline_layout, Variant::PLAIN)?);
         let limits = device.limits();
         let per_case = size_of::<GearParams>().max(size_of::<CaseParams>()).max(size_of::<CaseResult>()) as u64;
@@ -245,13 +245,13 @@ impl GpuRunner {
         // Deliver any pending loss or error callback before trusting the device.
         self.device.poll(wgpu::PollType::Poll).map_err(|e| GpuError::Lost(e.to_string()))?;
         self.check()?;
-        // The cases of each build, in input order; no build has a band-pass valve, whose cases
-        // go back to the host.
-        let mut groups: [Vec<usize>; Variant::ALL.len()] = std::array::from_fn(|_| Vec::new());
+        // The cases of each build, in input order; no build has the F4H-1's high-pressure
+        // chamber, whose cases go back to the host.
+        let mut groups: [Vec<usize>; Variant::SLOTS] = std::array::from_fn(|_| Vec::new());
         let mut out = vec![CaseResult::zeroed(); cases.len()];
         let mut handed_back = 0;
         for (i, case) in cases.iter().enumerate() {
-            if case.gear.strut.band_pass.is_some() {
+            if case.gear.strut.hp_chamber.is_some() {
                 out[i].status = STATUS_NEEDS_CPU;
                 handed_back += 1;
             } else {

@@ -168,8 +168,14 @@ const WITHIN_1E3: f64 = 0.99;
 
 /// Compare the GPU with the CPU reference on `cases`; `family` names case i in messages; with
 /// `fatigue`, the turning points and rainflow matrices too (`compare_fatigue`); at least
-/// `share` of the cases within 1e-3 (`WITHIN_1E3` but where a family says why not).
-fn compare_cases(cases: &[CaseInput], family: impl Fn(usize) -> &'static str, fatigue: bool, share: f64) {
+/// `share` of the cases within 1e-3 (`WITHIN_1E3` but where a family says why not). Returns both
+/// paths' outcomes and the number of cases the GPU path handed back to the CPU.
+fn compare_cases(
+    cases: &[CaseInput],
+    family: impl Fn(usize) -> &'static str,
+    fatigue: bool,
+    share: f64,
+) -> (Vec<Outcome>, Vec<Outcome>, u64) {
     let mut gpu = gpu();
     let n = cases.len();
     let cpu_out = CpuEngine { opts: SolverOptions::default() }.run_batch(cases);
@@ -270,6 +276,7 @@ fn compare_cases(cases: &[CaseInput], family: impl Fn(usize) -> &'static str, fa
         gpu_out.iter().zip(&second).all(|(a, b)| a == b),
         "the same input twice on the GPU must give bit-identical output"
     );
+    (cpu_out, gpu_out, handed_back)
 }
 
 /// Reversals this large (in W) are compared: the recorders' gate is 0.02 W, and a reversal near
@@ -387,21 +394,33 @@ fn compare_fatigue(cases: &[CaseInput], cpu: &[Outcome], gpu: &[Outcome]) {
     assert!(parted.len() * 1000 <= compared, "{} of {compared} lists of cases whose bounces parted", parted.len());
     assert!(regated * 100 <= compared, "{regated} of {compared} lists needed a gate above 0.1 W");
     assert!(beyond.len() * 1000 <= compared, "{} of {compared} lists beyond tolerance", beyond.len());
-    assert_matrices_agree(&m_cpu.bins(), &m_gpu.bins());
+    assert_matrices_agree(&m_cpu.bins(), &m_gpu.bins(), STATIC_EDGE_CYCLES_PER_CASE * cases.len() as f64);
     eprintln!("truncated cases: cpu {}, gpu {}", m_cpu.truncated_cases, m_gpu.truncated_cases);
     assert_eq!(m_cpu.truncated_cases, m_gpu.truncated_cases);
 }
 
+/// Cycles per case that may lie on the other side of the 1 W level (the static weight) on the
+/// GPU: a landing's cycle from the air state to the ground state has a range of 1 W but for the
+/// last bits of its end points, on that bin edge, and where f32 and f64 round it differently it
+/// falls on either side. Measured on the band-pass cable crossings (128 cases, lift = weight):
+/// 3.5 of 441 ground-force cycles and 5.5 of 763 strut-force cycles moved across 1 W, and not
+/// one across any other level.
+const STATIC_EDGE_CYCLES_PER_CASE: f64 = 0.05;
+
 /// The rainflow matrices `bc` (CPU) and `bg` (GPU) agree: the same total cycles within 0.2 %
 /// per force, and at every range level the cycles at or above it within 0.5 % of the total
-/// (see `compare_fatigue`).
-fn assert_matrices_agree(bc: &[Bin], bg: &[Bin]) {
+/// (see `compare_fatigue`), at the 1 W level after `edge_cycles` are taken off the difference
+/// (see `STATIC_EDGE_CYCLES_PER_CASE`).
+fn assert_matrices_agree(bc: &[Bin], bg: &[Bin], edge_cycles: f64) {
     for force in FORCES {
         let (tc, tg) = (cycles_above(bc, force, 0.0), cycles_above(bg, force, 0.0));
         let mut worst_level = (0.0f64, 0.0);
         for k in 0..=80 {
             let r = k as f64 / 10.0;
-            let d = (cycles_above(bc, force, r) - cycles_above(bg, force, r)).abs() / tc;
+            let mut d = (cycles_above(bc, force, r) - cycles_above(bg, force, r)).abs() / tc;
+            if k == 10 {
+                d = (d - edge_cycles / tc).max(0.0);
+            }
             if d > worst_level.0 {
                 worst_level = (d, r);
             }
@@ -468,7 +487,11 @@ fn gpu_campaign_rainflow_matches_the_cpu() {
     };
     run_campaign(&c, &mut gpu, &opts("gpu"), &mut |_| {}).unwrap();
     run_campaign(&c, &mut CpuEngine { opts: SolverOptions::default() }, &opts("cpu"), &mut |_| {}).unwrap();
-    assert_matrices_agree(&read_bins(&dir.join("cpu/rainflow.parquet")), &read_bins(&dir.join("gpu/rainflow.parquet")));
+    assert_matrices_agree(
+        &read_bins(&dir.join("cpu/rainflow.parquet")),
+        &read_bins(&dir.join("gpu/rainflow.parquet")),
+        0.0,
+    );
     std::fs::remove_dir_all(&dir).unwrap();
 }
 
@@ -829,6 +852,52 @@ fn gpu_matches_cpu_reference_on_cable_crossings() {
         true,
         WITHIN_1E3,
     );
+}
+
+/// The A3J-1 gear with Bendix's band-pass valve (`campaigns/gears/a3j1-band-pass.toml`) over the
+/// cable-crossing matrix: 12-24 ft/s, forward speed 2300-3500 in/s, the 1.5 in cable met at 2-16
+/// in of stroke, the valve active in half the cases and held shut in the others. Every case runs
+/// on the GPU (none handed back), with ROS34PW2 steps implicit in the valve's block; the criteria
+/// of the 10,000-case test, and the valve's record: its openings and reversals equal, its time
+/// open within 5e-3 (a duration, which `compared` leaves out with the times).
+#[cfg_attr(not(touchdown_gpu), ignore = "needs a GPU adapter (a Vulkan driver such as lavapipe; CI=true requires one)")]
+#[test]
+fn gpu_matches_cpu_reference_on_band_pass_crossings() {
+    let path = Path::new(env!("CARGO_MANIFEST_DIR")).join("campaigns/gears/a3j1-band-pass.toml");
+    let base = touchdown::gear::load_gear(&path, &[]).expect("the band-pass gear").gear;
+    let cases: Vec<CaseInput> = (0..128u64)
+        .map(|i| {
+            let mut r = Mix(0xBA4D_0000 + i);
+            let mut gear = base;
+            gear.ground.met_at_stroke_m = Some(r.uniform(2.0, 16.0) * 0.0254);
+            if let Some(bp) = &mut gear.strut.band_pass {
+                bp.locked = i % 2 == 1;
+            }
+            let landing = LandingConditions {
+                sink_rate_mps: r.uniform(12.0, 24.0) * 0.3048,
+                // Lift = weight, as the gear file assumes.
+                lift_factor: 1.0,
+                forward_speed_mps: r.uniform(2300.0, 3500.0) * 0.0254,
+            };
+            CaseInput { gear, landing }
+        })
+        .collect();
+    let family = |i: usize| if i % 2 == 1 { "a3j1 band-pass, valve locked" } else { "a3j1 band-pass, valve active" };
+    let (cpu, gpu, handed_back) = compare_cases(&cases, family, true, WITHIN_1E3);
+    assert_eq!(handed_back, 0, "band-pass cases handed back to the CPU");
+    let mut opened = 0;
+    for (i, (c, g)) in cpu.iter().zip(&gpu).enumerate() {
+        let (Some(vc), Some(vg)) = (c.valve, g.valve) else { panic!("case {i}: no valve record") };
+        assert_eq!((vc.openings, vc.reversals), (vg.openings, vg.reversals), "case {i} ({})", family(i));
+        let open = (vc.open_time_s - vg.open_time_s).abs() / vc.open_time_s.max(1e-4);
+        assert!(open <= 5e-3, "case {i}: open {} s on the CPU, {} s on the GPU", vc.open_time_s, vg.open_time_s);
+        assert!(vc.openings == 0 || i % 2 == 0, "case {i}: the locked valve opened");
+        opened += usize::from(vc.openings > 0);
+    }
+    // The active valve opens in most cases (57 of the 64; not at the lowest sink rates), so that
+    // its record is compared.
+    eprintln!("the valve opened in {opened} of {} cases", cases.len() / 2);
+    assert!(opened * 4 >= cases.len() / 2 * 3, "the valve opened in {opened} cases only");
 }
 
 /// Runways (TN D-8080's sinusoid; 1-cosine bumps and dips): the NACA 1154 gear
