@@ -104,6 +104,9 @@ fn padded(lo: f64, hi: f64) -> std::ops::Range<f64> {
     (lo - pad)..(hi + pad)
 }
 
+/// An exceedance plot's chart: a linear level axis and a log axis of exceedances.
+type ExceedanceChart<'a, DB> = ChartContext<'a, DB, Cartesian2d<RangedCoordf64, LogCoord<f64>>>;
+
 /// The chart of an exceedance plot: `title` over a level axis from `x_lo` to `x_hi` (the
 /// metric `name` in `unit`) and a log axis of exceedances per 1000 landings from `y_min`.
 fn exceedance_chart<'a, DB: DrawingBackend>(
@@ -112,7 +115,7 @@ fn exceedance_chart<'a, DB: DrawingBackend>(
     (name, unit): (&str, &str),
     (x_lo, x_hi): (f64, f64),
     y_min: f64,
-) -> Result<ChartContext<'a, DB, Cartesian2d<RangedCoordf64, LogCoord<f64>>>, Box<dyn Error>>
+) -> Result<ExceedanceChart<'a, DB>, Box<dyn Error>>
 where
     DB::ErrorType: 'static,
 {
@@ -138,7 +141,7 @@ where
 
 /// The dashed line at 1 per 1000 landings (where the axis reaches below it) and the legend.
 fn finish_exceedance_chart<'a, DB: DrawingBackend + 'a>(
-    chart: &mut ChartContext<'a, DB, Cartesian2d<RangedCoordf64, LogCoord<f64>>>,
+    chart: &mut ExceedanceChart<'a, DB>,
     (x_lo, x_hi): (f64, f64),
     y_min: f64,
 ) -> Result<(), Box<dyn Error>>
