@@ -3,32 +3,16 @@
 //! history, and bad input (the valve's gear keys through `band-pass` and `case`, the flags).
 
 use std::path::{Path, PathBuf};
-use std::process::{Command, Output};
 
 use serde_json::Value;
 use touchdown::analytic::band_pass::{HalfSine, Simplified, TransientOptions, null_pressures, transient};
 use touchdown::units::{INCH, LBF};
 
+use crate::cli::{stderr, stdout, touchdown};
 use crate::common::TempDir;
 
 const GEAR: &str = "campaigns/gears/a3j1-simplified.toml";
 const PSI: f64 = LBF / (INCH * INCH);
-
-fn touchdown(args: &[&str]) -> Output {
-    Command::new(env!("CARGO_BIN_EXE_touchdown"))
-        .args(args)
-        .current_dir(env!("CARGO_MANIFEST_DIR"))
-        .output()
-        .expect("the touchdown binary runs")
-}
-
-fn stdout(o: &Output) -> String {
-    String::from_utf8_lossy(&o.stdout).into_owned()
-}
-
-fn stderr(o: &Output) -> String {
-    String::from_utf8_lossy(&o.stderr).into_owned()
-}
 
 fn json_of(args: &[&str]) -> Value {
     let o = touchdown(args);

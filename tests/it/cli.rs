@@ -8,7 +8,8 @@ use crate::common::METRICS;
 const GEAR: &str = "campaigns/gears/naca1154.toml";
 const FT: f64 = 0.3048;
 
-fn touchdown(args: &[&str]) -> Output {
+/// The binary run with `args` in the repository's folder.
+pub(crate) fn touchdown(args: &[&str]) -> Output {
     Command::new(env!("CARGO_BIN_EXE_touchdown"))
         .args(args)
         .current_dir(env!("CARGO_MANIFEST_DIR"))
@@ -16,11 +17,13 @@ fn touchdown(args: &[&str]) -> Output {
         .expect("the touchdown binary runs")
 }
 
-fn stdout(o: &Output) -> String {
+/// Its standard output as text.
+pub(crate) fn stdout(o: &Output) -> String {
     String::from_utf8_lossy(&o.stdout).into_owned()
 }
 
-fn stderr(o: &Output) -> String {
+/// Its standard error as text.
+pub(crate) fn stderr(o: &Output) -> String {
     String::from_utf8_lossy(&o.stderr).into_owned()
 }
 
