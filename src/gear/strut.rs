@@ -238,16 +238,7 @@ fn read_band_pass(bp: &Section) -> Result<BandPass, GearError> {
         Some(v) => bp.check(&v, Bound::Positive)?,
         None => DEFAULT_LAMINAR_PRESSURE_PA,
     };
-    // A number rather than a boolean, so that a campaign can scatter it (with and without the
-    // valve in one campaign).
-    let locked = match bp.number_in("locked", Bound::Range { lo: 0.0, lo_open: false, hi: 1.0, hi_open: false })? {
-        None => false,
-        Some(v) if v == 0.0 || v == 1.0 => v == 1.0,
-        Some(v) => {
-            let problem = format!("must be 0 (the valve works) or 1 (the plunger held on its seat), got {v}");
-            return Err(bp.bad(bp.key("locked"), problem));
-        }
-    };
+    let locked = read_switch(bp, "locked", "the valve works", "the plunger held on its seat")?;
     // Eq. (12): the plunger's mode on the control chamber's oil spring and its own.
     let stiffness = bulk_modulus_pa * plunger_area_m2 * plunger_area_m2 / control_volume_m3 + spring_rate_n_per_m;
     let critical = 2.0 * (stiffness * plunger_mass_kg).sqrt();
@@ -295,16 +286,18 @@ fn read_hp_chamber(hp: &Section, atmospheric_pa: f64) -> Result<HpChamber, GearE
         .number_in("polytropic_exponent", Bound::Range { lo: 1.0, lo_open: false, hi: 2.0, hi_open: false })?
         .unwrap_or(1.0);
     let contact_stroke_m = positive("contact_stroke")?;
-    let blocked = match hp.number_in("blocked", Bound::Range { lo: 0.0, lo_open: false, hi: 1.0, hi_open: false })? {
-        None => false,
-        Some(v) if v == 0.0 || v == 1.0 => v == 1.0,
-        Some(v) => {
-            let problem =
-                format!("must be 0 (the oil pushes the piston) or 1 (the blocking valve: only the tube does), got {v}");
-            return Err(hp.bad(hp.key("blocked"), problem));
-        }
-    };
+    let blocked = read_switch(hp, "blocked", "the oil pushes the piston", "the blocking valve: only the tube does")?;
     Ok(HpChamber { piston_area_m2, gas_volume_m3, precharge_abs_pa, polytropic_exponent, contact_stroke_m, blocked })
+}
+
+/// An optional switch `name`: 0 (`off`, the default) or 1 (`on`), a number rather than a
+/// boolean so that a campaign can scatter it.
+fn read_switch(sec: &Section, name: &str, off: &str, on: &str) -> Result<bool, GearError> {
+    match sec.number_in(name, Bound::Range { lo: 0.0, lo_open: false, hi: 1.0, hi_open: false })? {
+        None => Ok(false),
+        Some(v) if v == 0.0 || v == 1.0 => Ok(v == 1.0),
+        Some(v) => Err(sec.bad(sec.key(name), format!("must be 0 ({off}) or 1 ({on}), got {v}"))),
+    }
 }
 
 /// The dynamic chamber's volume: a constant (`dynamic_volume`) or a table against stroke
