@@ -310,6 +310,7 @@ fn take_step<const N: usize>(
     t: Real,
     y: &[Real; N],
     k: &[Real; N],
+    f0: &Forces,
     h: Real,
 ) -> Step<N> {
     if flight {
@@ -330,8 +331,7 @@ fn take_step<const N: usize>(
         // against a landing of tenths of a second): their block is integrated implicitly.
         Method::Dopri5 { .. } if ode.gear.strut.band_pass.is_some() => {
             let bp = ode.gear.strut.band_pass.as_ref().expect("matched above");
-            let f0 = ode.forces(t, y);
-            let jac = forces::valve_jacobian(ode.gear, bp, &ode.d, y, &f0);
+            let jac = forces::valve_jacobian(ode.gear, bp, &ode.d, y, f0);
             let st = ode::ros34pw2_step(ode, ix::VALVE_DYNAMIC, t, y, k, &jac, h);
             Step { y: st.y, f: ode.last, k: st.f_end, dense: st.dense, err: st.err }
         }
@@ -383,7 +383,7 @@ fn finish_at_event<const N: usize>(
     step: Step<N>,
     fired: &[bool; N_EVENTS],
     rising: &[bool; N_EVENTS],
-) -> (Real, [Real; N], [Real; N], [Real; N_EVENTS]) {
+) -> (Real, [Real; N], [Real; N], Forces, [Real; N_EVENTS]) {
     let te = t + h;
     run.dense.push(&step.dense, te);
     let ym = step.dense.eval(0.5);
@@ -410,7 +410,7 @@ fn finish_at_event<const N: usize>(
             g[e] = 0.0;
         }
     }
-    (te, y, k, g)
+    (te, y, k, f, g)
 }
 
 /// Simulate one landing from first tire contact.
@@ -495,7 +495,8 @@ fn simulate_in<const N: usize>(gear: &GearParams, landing: &LandingConditions, o
     let t_max = ground::time_limit_s(&gear.ground, c.forward_speed_mps, opts.max_time_s);
     let mut t = 0.0;
     let mut k = ode.rhs(t, &y);
-    let f = ode.last;
+    // The forces at (t, y), with `k`: the Jacobian of an implicit step reads them.
+    let mut f = ode.last;
     run.sample(&mut ode, t, &y, &f);
     run.at_edge(&mut ode, t, &f);
     let mut g = event_values(gear, &ode.c, &ode.d, &y, &f);
@@ -529,7 +530,7 @@ fn simulate_in<const N: usize>(gear: &GearParams, landing: &LandingConditions, o
         if let Some(t_contact) = flight {
             // The whole flight in one step, ending at the contact event (or the time limit).
             let he = t_contact.min(t_max - t);
-            let step = take_step(&mut ode, opts.method, true, t, &y, &k, he);
+            let step = take_step(&mut ode, opts.method, true, t, &y, &k, &f, he);
             steps += 1;
             // The recorded history gets the flight at the longest step's spacing (the motion
             // is exact; these rows are not samples of the peaks).
@@ -546,7 +547,7 @@ fn simulate_in<const N: usize>(gear: &GearParams, landing: &LandingConditions, o
             fired[ev::CONTACT] = he == t_contact;
             let mut rising = [false; N_EVENTS];
             rising[ev::CONTACT] = true;
-            (t, y, k, g) = finish_at_event(&mut ode, &mut run, t, he, step, &fired, &rising);
+            (t, y, k, f, g) = finish_at_event(&mut ode, &mut run, t, he, step, &fired, &rising);
             run.history[first_row..].sort_by(|a, b| a.t_s.total_cmp(&b.t_s));
             // The step in use when the gear left the ground: no ramp from h_start again.
             h = h.max(h_start);
@@ -557,7 +558,7 @@ fn simulate_in<const N: usize>(gear: &GearParams, landing: &LandingConditions, o
         let h_try = h.min(opts.max_step_s).min(t_max - t).min(to_edge);
         let at_edge = h_try == to_edge;
         // One step: new state, its forces and derivative, the dense output, the error norm.
-        let step = take_step(&mut ode, opts.method, false, t, &y, &k, h_try);
+        let step = take_step(&mut ode, opts.method, false, t, &y, &k, &f, h_try);
         let (y1, f1, k1, dense) = (&step.y, &step.f, &step.k, &step.dense);
         let err = match opts.method {
             Method::Dopri5 { .. } => ode::error_norm_of(&step.err, &y, y1, rtol, &atol, n_active),
@@ -596,16 +597,15 @@ fn simulate_in<const N: usize>(gear: &GearParams, landing: &LandingConditions, o
         if theta_ev.is_finite() {
             // Redo the step up to the event, so that no stage sees past the switch or kink.
             let he = theta_ev * h_try;
-            let step = take_step(&mut ode, opts.method, false, t, &y, &k, he);
+            let step = take_step(&mut ode, opts.method, false, t, &y, &k, &f, he);
             // Every event whose root is here (within the root finder's resolution).
             let fired: [bool; N_EVENTS] = std::array::from_fn(|e| roots[e] <= theta_ev + 1e-9);
             // The direction of each crossing, from the side it started on (the event state may
             // lie a hair before the root).
             let rising: [bool; N_EVENTS] = std::array::from_fn(|e| g[e] < 0.0);
-            (t, y, k, g) = finish_at_event(&mut ode, &mut run, t, he, step, &fired, &rising);
+            (t, y, k, f, g) = finish_at_event(&mut ode, &mut run, t, he, step, &fired, &rising);
             // An event at an edge (within next_edge_s's resolution) is the edge too.
             if t >= run.t_edge - 1e-12 * t.max(1.0) {
-                let f = ode.last;
                 run.at_edge(&mut ode, t, &f);
             }
             h = h_next;
@@ -617,6 +617,7 @@ fn simulate_in<const N: usize>(gear: &GearParams, landing: &LandingConditions, o
             t = if at_edge { run.t_edge } else { t + h_try };
             y = *y1;
             k = *k1;
+            f = *f1;
             run.sample(&mut ode, t, &y, f1);
             if at_edge {
                 run.at_edge(&mut ode, t, f1);
