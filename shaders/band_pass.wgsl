@@ -1,5 +1,6 @@
-// Bendix's band-pass valve: mirrors src/model/band_pass.rs function by function. The valve is the
-// private gear's (`gear.band_pass`, behind its flag `has_band_pass`); the state is a vec4
+// Bendix's band-pass valve and the F4H-1's high-pressure chamber: mirrors src/model/band_pass.rs
+// function by function. The valve and the chamber are the private gear's (`gear.band_pass` and
+// `gear.hp_chamber`, behind their flags `has_band_pass` and `has_hp_chamber`); the state is a vec4
 // `[P1 - P2, P3 - P2, y, dy/dt]` and the Jacobian an array of its rows, as in Rust.
 //
 // f32: pressures reach some 5e7 Pa, so an orifice's dp^2 + p_l^2 stays below 1e16, far from f32's
@@ -63,16 +64,64 @@ fn dynamic_volume_m3(s_m: f32) -> f32 {
     return v;
 }
 
-// mirrors model::band_pass::strut_drive (the strut and the valve are the private gear's)
-// The shader has no high-pressure chamber (the host computes such a gear's cases): no piston
-// flow, no added compliance, and `p1_abs_pa` unread.
+// mirrors model::band_pass::hp_gas_pressure_pa (the chamber is the private gear's)
+fn hp_gas_pressure_pa(x_m: f32) -> f32 {
+    let ratio = max(1.0 - gear.hp_chamber.piston_area_m2 * x_m / gear.hp_chamber.gas_volume_m3, MIN_HP_VOLUME_RATIO);
+    return gear.hp_chamber.precharge_abs_pa * exp(-gear.hp_chamber.polytropic_exponent * log(ratio));
+}
+
+// mirrors model::band_pass::hp_oil_position_m
+fn hp_oil_position_m(p1_abs_pa: f32) -> f32 {
+    if gear.hp_chamber.blocked != 0u || p1_abs_pa <= gear.hp_chamber.precharge_abs_pa {
+        return 0.0;
+    }
+    let ratio = exp(-log(p1_abs_pa / gear.hp_chamber.precharge_abs_pa) / gear.hp_chamber.polytropic_exponent);
+    return gear.hp_chamber.gas_volume_m3 / gear.hp_chamber.piston_area_m2 * (1.0 - max(ratio, MIN_HP_VOLUME_RATIO));
+}
+
+// mirrors model::band_pass::HpPiston
+struct HpPiston {
+    position_m: f32,
+    tube_force_n: f32,
+    compliance_m3_per_pa: f32,
+    tube_driven: bool,
+}
+
+// mirrors model::band_pass::hp_piston
+fn hp_piston(s_m: f32, p1_abs_pa: f32) -> HpPiston {
+    let x_tube = s_m - gear.hp_chamber.contact_stroke_m;
+    let x_oil = hp_oil_position_m(p1_abs_pa);
+    if x_tube > 0.0 && x_tube >= x_oil {
+        let gas = hp_gas_pressure_pa(x_tube);
+        let tube_force_n = gear.hp_chamber.piston_area_m2 * (gas - p1_abs_pa);
+        return HpPiston(x_tube, tube_force_n, 0.0, true);
+    }
+    var piston = HpPiston(x_oil, 0.0, 0.0, false);
+    if x_oil > 0.0 {
+        let ratio = exp(-log(p1_abs_pa / gear.hp_chamber.precharge_abs_pa) / gear.hp_chamber.polytropic_exponent);
+        piston.compliance_m3_per_pa = gear.hp_chamber.gas_volume_m3 * ratio / (gear.hp_chamber.polytropic_exponent * p1_abs_pa);
+    }
+    return piston;
+}
+
+// mirrors model::band_pass::strut_drive (the strut, the valve and the chamber are the private gear's)
 fn strut_drive(s_m: f32, sdot_mps: f32, p2_rate_pa_s: f32, a1_mps2: f32, p1_abs_pa: f32) -> ValveDrive {
     let rho = gear.strut.oil_density_kg_m3;
     let compression = flow_coefficient(gear.strut.discharge_coefficient, net_orifice_area_m2(s_m, 1.0), rho);
     let extension = flow_coefficient(gear.strut.extension_discharge_coefficient, net_orifice_area_m2(s_m, -1.0), rho)
         + flow_coefficient(gear.band_pass.discharge_coefficient, gear.band_pass.relief_area_m2, rho);
-    return ValveDrive(gear.strut.hydraulic_area_m2 * sdot_mps, vec2<f32>(compression, extension),
-        dynamic_volume_m3(s_m), 0.0, p2_rate_pa_s, a1_mps2 - G);
+    var piston_flow = 0.0;
+    var added_compliance = 0.0;
+    if has_hp_chamber() {
+        let hp = hp_piston(s_m, p1_abs_pa);
+        // A piston that moves with the tube gives the oil back its area times the stroke rate.
+        if hp.tube_driven {
+            piston_flow = gear.hp_chamber.piston_area_m2 * sdot_mps;
+        }
+        added_compliance = hp.compliance_m3_per_pa;
+    }
+    return ValveDrive(gear.strut.hydraulic_area_m2 * sdot_mps - piston_flow, vec2<f32>(compression, extension),
+        dynamic_volume_m3(s_m), added_compliance, p2_rate_pa_s, a1_mps2 - G);
 }
 
 // mirrors model::band_pass::opening_force_n
@@ -134,4 +183,10 @@ fn valve_rates(rho: f32, drive: ValveDrive, x: ValveState, seated: bool) -> Valv
 // case (`simulate_cases` hands it back in the others).
 fn has_band_pass() -> bool {
     return HAS_BAND_PASS && gear.band_pass.has_band_pass != 0u;
+}
+
+// Whether the case's strut has the F4H-1's high-pressure chamber, which comes with a band-pass
+// valve (the gear reader's rule): its builds compute it.
+fn has_hp_chamber() -> bool {
+    return HAS_BAND_PASS && gear.hp_chamber.has_hp_chamber != 0u;
 }

@@ -11,7 +11,11 @@ const SAME_ROOT_TOL: f32 = 2e-6;
 // The time limit counts as reached this close to it, relative (f64: 1e-12).
 const TIME_EPS: f32 = 1e-6;
 // The step has underflowed when shorter than this fraction of the time (f64: 1e-13 s absolute).
-const H_MIN_REL: f32 = 1e-6;
+// Steps far below f32's resolution of the time are taken, as f64 takes them: the time then
+// stalls (such a step rounds away in t + h) while the state moves, as through the chatter of the
+// F4H-1's high-pressure piston at its stop, where f64 steps by 3e-11 s at 0.07 s (a ratio of
+// 5e-10; a floor of 1e-6 ended those cases as diverged).
+const H_MIN_REL: f32 = 1e-12;
 // No failure status (mirrors Option<Status>::None).
 const NO_STATUS: u32 = 0xffffffffu;
 // lavapipe (Mesa's llvmpipe) ends every loop of an invocation once 65,535 loop passes have run

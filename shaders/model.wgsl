@@ -581,10 +581,16 @@ fn evaluate(c: CaseConstants, d: Discrete, t_s: f32, y: State) -> Forces {
     // the lift too, in a build without the valve's states).
     let valve_drop_pa = opt_state(y, IX_VALVE_DYNAMIC);
     f.valve_lift_m = opt_state(y, IX_VALVE_LIFT);
+    // The F4H-1's high-pressure chamber, once the tube pushes its piston, adds its gas force to
+    // the air spring's (the stepped static air curve).
+    var hp_force_n = 0.0;
+    if has_hp_chamber() {
+        hp_force_n = hp_piston(s, gear.strut.air_pressure_abs_pa * y[IX_Q_AIR] + valve_drop_pa).tube_force_n;
+    }
     if d.locked != 0u {
         let lk = locked_strut_force_n(c, fv, b, f_b);
         f.dynamic_pressure_pa = air_gauge_pa + valve_drop_pa;
-        f.air_force_n = air_force_at_ratio_n(y[IX_Q_AIR]);
+        f.air_force_n = air_force_at_ratio_n(y[IX_Q_AIR]) + hp_force_n;
         f.friction_force_n = lk.z - f.air_force_n;
         f.strut_force_n = lk.z;
         f.normal_force_n = lk.y;
@@ -605,7 +611,7 @@ fn evaluate(c: CaseConstants, d: Discrete, t_s: f32, y: State) -> Forces {
             f.hydraulic_force_n = f_orifice + snubber_force_n(sdot);
         }
         f.dynamic_pressure_pa = air_gauge_pa + f_orifice / gear.strut.hydraulic_area_m2;
-        f.air_force_n = air_force_at_ratio_n(y[IX_Q_AIR]);
+        f.air_force_n = air_force_at_ratio_n(y[IX_Q_AIR]) + hp_force_n;
         let f_core = f.hydraulic_force_n + f.air_force_n + end_stop_force_n(s, sdot)
             + slip_dir * (gear.strut.seal_friction_n + fit_friction_n(mu1, mu2));
         let k = bearing_friction_factor(s, mu1, mu2);

@@ -292,6 +292,26 @@ shared_structs! {
         pub dynamic_volume_m3: [f32; MAX_VOLUME_POINTS],
     }
 
+    /// Mirror of `model::params::HpChamber` behind its flag.
+    pub struct HpChamberParams {
+        /// 1 if the strut has the F4H-1's high-pressure chamber, else 0.
+        pub has_hp_chamber: u32,
+        /// 1 with the blocking valve (`blocked = 1`), else 0.
+        pub blocked: u32,
+        /// Piston area, m^2.
+        pub piston_area_m2: f32,
+        /// Gas volume with the piston on its stop, m^3.
+        pub gas_volume_m3: f32,
+        /// Absolute gas pressure with the piston on its stop, Pa.
+        pub precharge_abs_pa: f32,
+        /// Polytropic exponent of the gas.
+        pub polytropic_exponent: f32,
+        /// Stroke at which the orifice-support tube reaches the piston, m.
+        pub contact_stroke_m: f32,
+        /// Padding.
+        pub _pad0: u32,
+    }
+
     /// Mirror of `model::params::GearParams`.
     pub struct GearParams {
         /// Masses.
@@ -304,6 +324,8 @@ shared_structs! {
         pub airframe: AirframeParams,
         /// Band-pass valve (`model::params::StrutParams::band_pass`).
         pub band_pass: BandPassParams,
+        /// High-pressure chamber (`model::params::StrutParams::hp_chamber`).
+        pub hp_chamber: HpChamberParams,
         /// Ground profile.
         pub ground: GroundParams,
     }
@@ -638,6 +660,23 @@ impl From<&Option<model::BandPass>> for BandPassParams {
     }
 }
 
+impl From<&Option<model::HpChamber>> for HpChamberParams {
+    fn from(hp: &Option<model::HpChamber>) -> Self {
+        // An absent chamber is zeros behind its flag.
+        let Some(hp) = hp else { return HpChamberParams::zeroed() };
+        HpChamberParams {
+            has_hp_chamber: 1,
+            blocked: u32::from(hp.blocked),
+            piston_area_m2: hp.piston_area_m2 as f32,
+            gas_volume_m3: hp.gas_volume_m3 as f32,
+            precharge_abs_pa: hp.precharge_abs_pa as f32,
+            polytropic_exponent: hp.polytropic_exponent as f32,
+            contact_stroke_m: hp.contact_stroke_m as f32,
+            _pad0: 0,
+        }
+    }
+}
+
 impl From<&model::GearParams> for GearParams {
     fn from(g: &model::GearParams) -> Self {
         let m = &g.mass;
@@ -647,6 +686,7 @@ impl From<&model::GearParams> for GearParams {
             tire: (&g.tire).into(),
             airframe: g.into(),
             band_pass: (&g.strut.band_pass).into(),
+            hp_chamber: (&g.strut.hp_chamber).into(),
             ground: (&g.ground).into(),
         }
     }

@@ -11,7 +11,7 @@
 //! resets the GPU.
 
 use super::context::GpuError;
-use super::layout::{CaseParams, CaseResult, GearParams, STATUS_NEEDS_CPU, SolverParams};
+use super::layout::{CaseParams, CaseResult, GearParams, SolverParams};
 use super::shader::{ENTRY_POINT, Variant, WORKGROUP_SIZE, shader_source};
 use crate::model::CaseInput;
 use crate::solver::SolverOptions;
@@ -245,18 +245,10 @@ impl GpuRunner {
         // Deliver any pending loss or error callback before trusting the device.
         self.device.poll(wgpu::PollType::Poll).map_err(|e| GpuError::Lost(e.to_string()))?;
         self.check()?;
-        // The cases of each build, in input order; no build has the F4H-1's high-pressure
-        // chamber, whose cases go back to the host.
+        // The cases of each build, in input order.
         let mut groups: [Vec<usize>; Variant::SLOTS] = std::array::from_fn(|_| Vec::new());
-        let mut out = vec![CaseResult::zeroed(); cases.len()];
-        let mut handed_back = 0;
         for (i, case) in cases.iter().enumerate() {
-            if case.gear.strut.hp_chamber.is_some() {
-                out[i].status = STATUS_NEEDS_CPU;
-                handed_back += 1;
-            } else {
-                groups[Variant::for_case(case).index()].push(i);
-            }
+            groups[Variant::for_case(case).index()].push(i);
         }
         let used: Vec<Variant> = Variant::ALL.into_iter().filter(|v| !groups[v.index()].is_empty()).collect();
         for v in &used {
@@ -264,9 +256,10 @@ impl GpuRunner {
                 self.pipelines[v.index()] = Some(compile(&self.device, &self.pipeline_layout, *v)?);
             }
         }
-        if let ([v], 0) = (used.as_slice(), handed_back) {
+        if let [v] = used.as_slice() {
             return self.run_variant(*v, cases, opts);
         }
+        let mut out = vec![CaseResult::zeroed(); cases.len()];
         for v in used {
             let index = std::mem::take(&mut groups[v.index()]);
             let subset: Vec<CaseInput> = index.iter().map(|&i| cases[i]).collect();

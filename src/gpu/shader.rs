@@ -7,7 +7,7 @@ use super::layout::{
     END_REASONS, GROUND_SHAPE_COSINE, GROUND_SHAPE_ENVELOPE, GROUND_SHAPE_TABLE, METHOD_DOPRI5, METHOD_RK4,
     SHARED_STRUCTS, STATUS_NEEDS_CPU, TIRE_LAW_SEGMENTS, TIRE_LAW_TABLE, TRACKED_SLOTS,
 };
-use crate::model::band_pass::N_VALVE;
+use crate::model::band_pass::{MIN_HP_VOLUME_RATIO, N_VALVE};
 use crate::model::ground::{MAX_BUMPS, MAX_CONTOUR_POINTS, MAX_WAVES, N_SPRINGS};
 use crate::model::params::{MAX_PIN_POINTS, MAX_TIRE_SEGMENTS, MAX_TIRE_TABLE, MAX_VOLUME_POINTS, TireLaw};
 use crate::model::state::{N_CORE_STATE, N_OPTIONAL_STATE, N_STATE, has_optional_states, ix};
@@ -278,7 +278,7 @@ pub fn shader_source(variant: Variant) -> String {
     for (name, on) in PART_NAMES.iter().zip(variant.parts()) {
         writeln!(s, "const HAS_{}: bool = {on};", upper(name)).expect("String");
     }
-    f32_consts!(s; G, MIN_AIR_VOLUME_RATIO, TURNING_GATE_W, END_STOP_DAMPING_RAMP);
+    f32_consts!(s; G, MIN_AIR_VOLUME_RATIO, MIN_HP_VOLUME_RATIO, TURNING_GATE_W, END_STOP_DAMPING_RAMP);
     writeln!(s, "const PI: f32 = {:?};", std::f64::consts::PI as f32).expect("String");
     f32_consts!(s; LAMINAR_FANNING_RE, MERRITT_SWITCH);
     s.push_str("\n// The structs shared with the host, generated from their declarations in src/gpu/layout.rs.\n");

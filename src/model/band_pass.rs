@@ -82,7 +82,7 @@ pub fn dynamic_volume_m3(t: &VolumeTable, s_m: Real) -> Real {
 }
 
 /// Smallest gas volume ratio of the high-pressure chamber (as the air spring's).
-const MIN_HP_VOLUME_RATIO: Real = 1e-3;
+pub const MIN_HP_VOLUME_RATIO: Real = 1e-3;
 
 /// Absolute gas pressure of the high-pressure chamber with its piston `x_m` into the gas, Pa.
 pub fn hp_gas_pressure_pa(hp: &HpChamber, x_m: Real) -> Real {

@@ -169,12 +169,24 @@ const WITHIN_1E3: f64 = 0.99;
 /// Compare the GPU with the CPU reference on `cases`; `family` names case i in messages; with
 /// `fatigue`, the turning points and rainflow matrices too (`compare_fatigue`); at least
 /// `share` of the cases within 1e-3 (`WITHIN_1E3` but where a family says why not). Returns both
-/// paths' outcomes and the number of cases the GPU path handed back to the CPU.
+/// paths' outcomes and the number of cases the GPU path handed back to the CPU (at most an
+/// eighth, `compare_cases_handing_back` says otherwise).
 fn compare_cases(
     cases: &[CaseInput],
     family: impl Fn(usize) -> &'static str,
     fatigue: bool,
     share: f64,
+) -> (Vec<Outcome>, Vec<Outcome>, u64) {
+    compare_cases_handing_back(cases, family, fatigue, share, 1.0 / 8.0)
+}
+
+/// `compare_cases`, with at most `handed_back_share` of the cases handed back to the CPU.
+fn compare_cases_handing_back(
+    cases: &[CaseInput],
+    family: impl Fn(usize) -> &'static str,
+    fatigue: bool,
+    share: f64,
+    handed_back_share: f64,
 ) -> (Vec<Outcome>, Vec<Outcome>, u64) {
     let mut gpu = gpu();
     let n = cases.len();
@@ -186,7 +198,7 @@ fn compare_cases(
     // work; resumable cases would keep them on the GPU.
     let handed_back = gpu.cases_recomputed_on_cpu();
     eprintln!("{handed_back} of {n} cases computed on the CPU (beyond the adapter's loop budget)");
-    assert!(handed_back * 8 <= n as u64, "{handed_back} of {n} cases handed back to the CPU");
+    assert!(handed_back as f64 <= handed_back_share * n as f64, "{handed_back} of {n} cases handed back to the CPU");
     let mut status_count = std::collections::BTreeMap::new();
     let mut within_1e3 = 0;
     let mut worst_all = (0.0, "", 0);
@@ -885,8 +897,19 @@ fn gpu_matches_cpu_reference_on_band_pass_crossings() {
     let family = |i: usize| if i % 2 == 1 { "a3j1 band-pass, valve locked" } else { "a3j1 band-pass, valve active" };
     let (cpu, gpu, handed_back) = compare_cases(&cases, family, true, WITHIN_1E3);
     assert_eq!(handed_back, 0, "band-pass cases handed back to the CPU");
+    let opened = compare_valve_records(&cpu, &gpu, family);
+    // The active valve opens in most cases (57 of the 64; not at the lowest sink rates), so that
+    // its record is compared.
+    eprintln!("the valve opened in {opened} of {} cases", cases.len() / 2);
+    assert!(opened * 4 >= cases.len() / 2 * 3, "the valve opened in {opened} cases only");
+}
+
+/// The valve's record of every case on both paths: its openings and reversals equal, its time
+/// open within 5e-3, and no opening of a locked valve (the odd cases); the number of cases in
+/// which it opened.
+fn compare_valve_records(cpu: &[Outcome], gpu: &[Outcome], family: impl Fn(usize) -> &'static str) -> usize {
     let mut opened = 0;
-    for (i, (c, g)) in cpu.iter().zip(&gpu).enumerate() {
+    for (i, (c, g)) in cpu.iter().zip(gpu).enumerate() {
         let (Some(vc), Some(vg)) = (c.valve, g.valve) else { panic!("case {i}: no valve record") };
         assert_eq!((vc.openings, vc.reversals), (vg.openings, vg.reversals), "case {i} ({})", family(i));
         let open = (vc.open_time_s - vg.open_time_s).abs() / vc.open_time_s.max(1e-4);
@@ -894,10 +917,52 @@ fn gpu_matches_cpu_reference_on_band_pass_crossings() {
         assert!(vc.openings == 0 || i % 2 == 0, "case {i}: the locked valve opened");
         opened += usize::from(vc.openings > 0);
     }
-    // The active valve opens in most cases (57 of the 64; not at the lowest sink rates), so that
-    // its record is compared.
+    opened
+}
+
+/// The F4H-1 gear (`campaigns/gears/f4h1.toml`) over its two shipped campaigns' matrix: its
+/// high-pressure chamber floating (`f4h1-band-pass-cable-crossing.toml`) and blocked
+/// (`f4h1-blocking-valve-cable-crossing.toml`), the band-pass valve working and held shut, the
+/// 1.5 in cable met at 2-12 in of stroke, 12-21 ft/s at 140 mph (scattered 2300-2600 in/s). The
+/// statuses equal and every peak within 5e-3 as in the 10,000-case test, but 98 % of the cases
+/// within 1e-3 rather than 99 % (2 of the 128, by the lower mass's acceleration peak, lie within
+/// 2.4e-3), and the valve's record as in the A3J-1's; not the rainflow matrices, whose
+/// strut-force cycles above the 1 W edge differ by 9e-3 in this set. Every case goes to the GPU,
+/// but on lavapipe 56 of the 128 come back over its loop budget (the floating piston chatters at
+/// its stop, where f64 steps by 3e-11 s); at most half may.
+#[cfg_attr(not(touchdown_gpu), ignore = "needs a GPU adapter (a Vulkan driver such as lavapipe; CI=true requires one)")]
+#[test]
+fn gpu_matches_cpu_reference_on_f4h1_crossings() {
+    let base = base("f4h1");
+    let cases: Vec<CaseInput> = (0..128u64)
+        .map(|i| {
+            let mut r = Mix(0xF4B1_0000 + i);
+            let mut gear = base;
+            gear.ground.met_at_stroke_m = Some(r.uniform(2.0, 12.0) * 0.0254);
+            if let Some(bp) = &mut gear.strut.band_pass {
+                bp.locked = i % 2 == 1;
+            }
+            if let Some(hp) = &mut gear.strut.hp_chamber {
+                hp.blocked = i % 4 >= 2;
+            }
+            let landing = LandingConditions {
+                sink_rate_mps: r.uniform(12.0, 21.0) * 0.3048,
+                // Lift = weight, as the campaigns take it.
+                lift_factor: 1.0,
+                forward_speed_mps: r.uniform(2300.0, 2600.0) * 0.0254,
+            };
+            CaseInput { gear, landing }
+        })
+        .collect();
+    let family = |i: usize| match i % 4 {
+        0 => "f4h1, chamber floating, valve active",
+        1 => "f4h1, chamber floating, valve locked",
+        2 => "f4h1, chamber blocked, valve active",
+        _ => "f4h1, chamber blocked, valve locked",
+    };
+    let (cpu, gpu, _) = compare_cases_handing_back(&cases, family, false, 0.98, 0.5);
+    let opened = compare_valve_records(&cpu, &gpu, family);
     eprintln!("the valve opened in {opened} of {} cases", cases.len() / 2);
-    assert!(opened * 4 >= cases.len() / 2 * 3, "the valve opened in {opened} cases only");
 }
 
 /// Runways (TN D-8080's sinusoid; 1-cosine bumps and dips): the NACA 1154 gear

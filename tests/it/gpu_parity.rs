@@ -29,7 +29,7 @@ use touchdown::model::forces::{
 };
 use touchdown::model::ground::{self, Bump, ContourShape};
 use touchdown::model::params::{
-    BandPass, GearParams, LandingConditions, MAX_TIRE_SEGMENTS, OrificeTable, Snubber, SnubberPath, TireLaw,
+    BandPass, GearParams, HpChamber, LandingConditions, MAX_TIRE_SEGMENTS, OrificeTable, Snubber, SnubberPath, TireLaw,
     TireSegment, WahiDischarge,
 };
 use touchdown::model::state::{Discrete, N_STATE, Phase, active_states, ix};
@@ -72,14 +72,24 @@ fn a3j1_valve() -> BandPass {
     gear.strut.band_pass.expect("a band-pass valve")
 }
 
+/// The high-pressure chamber of the F4H-1 gear (`campaigns/gears/f4h1.toml`) and that gear's
+/// hydraulic area and stroke.
+fn f4h1_chamber() -> (HpChamber, f64, f64) {
+    let strut = shipped::gear("f4h1", &[]).expect("the F4H-1 gear").gear.strut;
+    (strut.hp_chamber.expect("the F4H-1's chamber"), strut.hydraulic_area_m2, strut.max_stroke_m)
+}
+
 /// The gear pool: each shipped gear as it is, then with the parts the shipped gears lack or
 /// have only once (a metering pin with a rebound orifice, bearing, seal and fit friction on an
 /// inclined strut, a tire table, a snubber with a constant C_d, cosine and tabulated bumps under
 /// a footprint, a wing mode and fore-aft compliance), each scattered a little. Every A3J-1 gear
 /// and the later ACOLAG ones have the band-pass valve (11 of the 64), the A3J-1's with its own
 /// chamber volumes, the ACOLAG's with them scaled to its stroke and area; a third of them locked.
+/// Those of rounds 0, 2 and 4 to 6 (8 of the 11) have the F4H-1's high-pressure chamber scaled
+/// to their stroke and area, 3 of them blocked.
 fn gear_pool() -> Vec<GearParams> {
     let valve = a3j1_valve();
+    let (chamber, chamber_area, chamber_stroke) = f4h1_chamber();
     (0..N_GEARS)
         .map(|i| {
             let mut r = Mix(0x9A81_0000 + i as u64);
@@ -190,6 +200,18 @@ fn gear_pool() -> Vec<GearParams> {
                 g.fore_aft = Some(touchdown::model::params::ForeAft {
                     stiffness_n_per_m: r.uniform(2e5, 8e5),
                     damping_n_s_per_m: r.uniform(100.0, 2000.0),
+                });
+            }
+            if g.strut.band_pass.is_some() && round != 1 && round != 3 {
+                // Drawn last, so that the draws above are those of the pool without chambers.
+                let (stroke, area) = (g.strut.max_stroke_m / chamber_stroke, g.strut.hydraulic_area_m2 / chamber_area);
+                g.strut.hp_chamber = Some(HpChamber {
+                    piston_area_m2: chamber.piston_area_m2 * area,
+                    gas_volume_m3: chamber.gas_volume_m3 * area * stroke * r.uniform(0.8, 1.2),
+                    precharge_abs_pa: chamber.precharge_abs_pa * r.uniform(0.7, 1.3),
+                    polytropic_exponent: r.uniform(1.0, 1.3),
+                    contact_stroke_m: chamber.contact_stroke_m * stroke * r.uniform(0.6, 1.0),
+                    blocked: round % 3 == 2,
                 });
             }
             g
@@ -488,6 +510,24 @@ fn no_valve(g: &GearParams) -> bool {
 
 fn valve_of(g: &GearParams) -> BandPass {
     g.strut.band_pass.expect("a gear with a valve")
+}
+
+fn has_hp_chamber(g: &GearParams) -> bool {
+    g.strut.hp_chamber.is_some()
+}
+
+fn hp_of(g: &GearParams) -> HpChamber {
+    g.strut.hp_chamber.expect("a gear with a high-pressure chamber")
+}
+
+/// The high-pressure chamber's arguments: a piston position from a little below its stop to
+/// beyond its smallest gas volume ratio (arg 0), the dynamic chamber's absolute pressure from
+/// below the precharge to three times it (arg 1) and a stroke (arg 2); zeros for a gear without
+/// a chamber.
+fn hp_args(r: &mut Mix, g: &GearParams) -> Vec<f64> {
+    let Some(hp) = g.strut.hp_chamber else { return vec![0.0; 3] };
+    let full = hp.gas_volume_m3 / hp.piston_area_m2;
+    vec![r.uniform(-0.01, 1.01) * full, r.uniform(0.3, 3.0) * hp.precharge_abs_pa, stroke(r, g)]
 }
 
 /// `case_args` and a ROS34PW2 step that the step-size control could accept there (as
@@ -1061,6 +1101,35 @@ fn parities() -> Vec<Parity> {
                 ]
             },
             applies: has_valve,
+            tol: MODEL,
+        },
+        Parity {
+            tests: &["hp_gas_pressure_pa", "hp_oil_position_m"],
+            wgsl: "put(0u, hp_gas_pressure_pa(input(0u)));
+                put(1u, hp_oil_position_m(input(1u)));",
+            results: &[("hp_gas_pressure_pa", 1), ("hp_oil_position_m", 1)],
+            args: hp_args,
+            rust: |g, x| {
+                let hp = hp_of(g);
+                vec![band_pass::hp_gas_pressure_pa(&hp, x[0]), band_pass::hp_oil_position_m(&hp, x[1])]
+            },
+            applies: has_hp_chamber,
+            tol: MODEL,
+        },
+        Parity {
+            tests: &["hp_piston"],
+            wgsl: "let p = hp_piston(input(2u), input(1u));
+                put(0u, p.position_m);
+                put(1u, p.tube_force_n);
+                put(2u, p.compliance_m3_per_pa);
+                put(3u, f32(p.tube_driven));",
+            results: &[("hp_piston: position, tube force, compliance, tube driven", 4)],
+            args: hp_args,
+            rust: |g, x| {
+                let p = band_pass::hp_piston(&hp_of(g), x[2], x[1]);
+                vec![p.position_m, p.tube_force_n, p.compliance_m3_per_pa, b(p.tube_driven)]
+            },
+            applies: has_hp_chamber,
             tol: MODEL,
         },
         Parity {
