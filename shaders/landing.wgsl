@@ -366,14 +366,13 @@ struct Step {
 // (rk_stages): lavapipe runs every branch its lanes reach, taken or not, so an evaluation of its
 // own in the flight branch would cost every step of every case. For the same reason a
 // Rosenbrock step's stages are those of the explicit methods, with its own rows.
-fn take_step(t: f32, y: State, k: State, h: f32, flight: bool) -> Step {
+fn take_step(t: f32, y: State, k: State, f0: Forces, h: f32, flight: bool) -> Step {
     var s = Step();
     // A band-pass valve's chambers and plunger are stiff: their block is integrated implicitly,
-    // with the Jacobian at the step's start.
+    // with the Jacobian at the step's start, from the forces there (`f0`).
     var method = opts.method;
     var jac = Block();
     if has_band_pass() && opts.method == METHOD_DOPRI5 && !flight {
-        let f0 = landing_forces(t, y);
         jac = valve_jacobian(disc, y, f0);
         method = METHOD_ROS34PW2;
     }
@@ -391,7 +390,8 @@ fn take_step(t: f32, y: State, k: State, h: f32, flight: bool) -> Step {
     s.y = st.y;
     s.f = last;
     s.k = st.k_end;
-    if method == METHOD_DOPRI5 && !flight {
+    // A build with the valve takes no DOPRI5 step (its stage loop has not the passes).
+    if !HAS_BAND_PASS && method == METHOD_DOPRI5 && !flight {
         let d = dopri5_finish(t, y, h, st);
         s.dense = d.dense;
         s.err = d.err;
@@ -497,11 +497,13 @@ fn simulate(landing: LandingConditions) -> CaseResult {
     let t_max = time_limit_s(c.forward_speed_mps, opts.max_time_s);
     var t = 0.0;
     var k = landing_rhs(t, y);
-    let f0 = last;
+    // The forces at (t, y), with `k` (Rust's `f`): the Jacobian of an implicit step reads them
+    // (4 of their fields, which the loop carries from pass to pass).
+    var f_k = last;
     // The first sample: no window to refine yet.
-    _ = run_sample(t, y, f0);
-    run_at_edge(t, f0);
-    var g = event_values(cc, disc, y, f0);
+    _ = run_sample(t, y, f_k);
+    run_at_edge(t, f_k);
+    var g = event_values(cc, disc, y, f_k);
     var h = opts.dt_s;
     var rtol = 0.0;
     if opts.method == METHOD_DOPRI5 {
@@ -563,7 +565,7 @@ fn simulate(landing: LandingConditions) -> CaseResult {
             redo = true;
         }
         // One step: new state, its forces and derivative, the dense output, the error norm.
-        let step = take_step(t, y, k, h_try, flight);
+        let step = take_step(t, y, k, f_k, h_try, flight);
         // The interpolant as a variable of its own, to pass by pointer.
         var dense = step.dense;
         // The forces at the pass's end: the step's, then those the events leave. Set at every pass
@@ -689,6 +691,7 @@ fn simulate(landing: LandingConditions) -> CaseResult {
                 h = h_after_event;
                 event_h = 0.0;
             }
+            f_k = f;
             // Airborne with lift at least the weight and the centre of mass rising: it never returns.
             if run.ended == 0u && run.in_contact == 0u && landing.lift_factor >= 1.0 && c.m1 * y[IX_V1] + c.m2 * y[IX_V2] + c.m_f * opt_state(y, IX_VF) < 0.0 {
                 run_end(END_LIFT_OFF, NO_STATUS);

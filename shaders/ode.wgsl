@@ -114,13 +114,14 @@ struct Dopri5Step {
 // Rosenbrock step's stages hold its increments u_s (h f solved on the valve's block) where the
 // explicit methods' hold the derivatives, and its stage inputs are y0 + sum a u (a step weight 1,
 // as Rust's axpy(y0, 1.0, ..)); its new point is y0 + sum b u, term by term.
-// Six stages for every method, written out by src/gpu/unroll.rs: lavapipe runs every pass of a
-// loop that any lane needs, and a loop over a stage number it cannot know would read and write
-// the stages' derivatives lane by lane, or blend them all at every pass. Written out, each stage
-// has its own weights, known when the shader is compiled, and zero weights fold away. RK4's
-// stages past its last (and a flight's past its one) repeat that last evaluation, at the same
-// point, so the last stage's results are the method's; only the method's own evaluations are
-// counted.
+// Six stages for every method (four in a build with the valve, which takes no DOPRI5 step:
+// STAGE_PASSES_END), written out by src/gpu/unroll.rs: lavapipe runs every pass of a loop that
+// any lane needs, and a loop over a stage number it cannot know would read and write the
+// stages' derivatives lane by lane, or blend them all at every pass. Written out, each stage
+// has its own weights, known when the shader is compiled, and sums over the stages before it
+// only. RK4's stages past its last (and a flight's past its one) repeat that last evaluation,
+// at the same point, so the last stage's results are the method's; only the method's own
+// evaluations are counted.
 struct Stages {
     k: array<State, 7>,
     y: State,
@@ -176,12 +177,15 @@ fn rk_stages(t0: f32, y0: State, k1: State, h: f32, method: u32, flight: bool, y
         st.k[0] = ros_stage(k1, vec4<f32>(), lu, jac, h);
         step_weight = 1.0;
     }
-    for (var s = 1u; s < 7u; s++) {
+    for (var s = 1u; s < STAGE_PASSES_END; s++) {
         var row = stage_row(method, s);
         for (var i = 0u; i < N_STATE; i++) {
             var sum = 0.0;
             for (var j = 0u; j < 6u; j++) {
-                sum += row[j] * st.k[j][i];
+                // Every row's weights of the stages from s on are 0.
+                if j < s {
+                    sum += row[j] * st.k[j][i];
+                }
             }
             st.y[i] = y0[i] + step_weight * sum;
         }

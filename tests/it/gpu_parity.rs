@@ -20,7 +20,7 @@ use std::path::Path;
 use crate::common::Mix;
 use touchdown::gpu::context::{instance, open_device, pick_adapter};
 use touchdown::gpu::layout::GearParams as GpuGear;
-use touchdown::gpu::{Variant, shader_source};
+use touchdown::gpu::{Variant, shader_source_every_method};
 use touchdown::model::CaseInput;
 use touchdown::model::band_pass::{self, ValveState};
 use touchdown::model::forces::{
@@ -1593,10 +1593,11 @@ fn peak_sequence() -> u32 {
 }
 ";
 
-/// The shader of every part (`Variant::ALL`'s last build) with the harness and one entry point
-/// `parity_<k>` per case, each with its number of arguments and results.
+/// The shader of every part (`Variant::ALL`'s last build, with DOPRI5's stages, which the builds
+/// with the valve leave out) with the harness and one entry point `parity_<k>` per case, each
+/// with its number of arguments and results.
 fn parity_source(cases: &[(usize, &Parity)]) -> String {
-    let mut s = shader_source(Variant::ALL[Variant::ALL.len() - 1]);
+    let mut s = shader_source_every_method(Variant::ALL[Variant::ALL.len() - 1]);
     s.push_str(HARNESS);
     for (k, (n_args, p)) in cases.iter().enumerate() {
         write!(
