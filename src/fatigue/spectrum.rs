@@ -46,10 +46,17 @@ pub fn gag_states(gear: &GearParams) -> [(f64, f64); 2] {
     [(0.0, static_weight_n(gear)), (-m2 * G * cos_phi, m1 * G * cos_phi)]
 }
 
+/// Turning points within this distance of a GAG state (W) are that state: the ground force at
+/// a lift-off is 0 but for the rounding of the event's location (1e-14 W on the CPU path, 0 on
+/// the GPU's), which would otherwise put the lift-off-to-ground half cycle of 1 W on either side
+/// of that bin edge. Far below the recorders' gate and the matrix's 0.1 W bins.
+const GAG_ROUNDING_W: f64 = 1e-6;
+
 /// The counting sequence of one force, in units of `weight_n`: the airborne state, the
 /// turning points (N), the static state, as reversals. A turning point within the recorders'
 /// gate of a GAG state is that state (a landing with lift = weight starts in the airborne one),
-/// so that a difference in the last digit makes no extra reversal.
+/// so that a difference in the last digit makes no extra reversal; an inner one within
+/// `GAG_ROUNDING_W` of either state is that state.
 pub fn counting_sequence(turning_points_n: &[f64], gag: (f64, f64), weight_n: f64) -> Vec<f64> {
     let gate = TURNING_GATE_W * weight_n;
     let mut tp = turning_points_n;
@@ -59,7 +66,8 @@ pub fn counting_sequence(turning_points_n: &[f64], gag: (f64, f64), weight_n: f6
     if tp.last().is_some_and(|v| (v - gag.1).abs() < gate) {
         tp = &tp[..tp.len() - 1];
     }
-    let all = std::iter::once(gag.0).chain(tp.iter().copied()).chain([gag.1]);
+    let snap = |v: f64| [gag.0, gag.1].into_iter().find(|s| (v - s).abs() < GAG_ROUNDING_W * weight_n).unwrap_or(v);
+    let all = std::iter::once(gag.0).chain(tp.iter().map(|&v| snap(v))).chain([gag.1]);
     reversals(all.map(|v| v / weight_n))
 }
 
@@ -169,7 +177,8 @@ mod tests {
     }
 
     /// A first or last turning point within the gate (0.02 W) of its GAG state is that state:
-    /// an f32 rounding of the airborne strut force makes no reversal.
+    /// an f32 rounding of the airborne strut force makes no reversal. An inner one is a GAG
+    /// state only within a rounding (1e-6 W).
     #[test]
     fn gag_states_absorb_turning_points_within_the_gate() {
         let (w, gag) = (1000.0, (-50.0, 950.0));
@@ -178,6 +187,11 @@ mod tests {
         let seq = counting_sequence(&[-80.0, 3000.0, 200.0], gag, w);
         // 0.03 W from the airborne state is beyond the gate: the record starts there.
         assert_eq!(seq, vec![-0.05, -0.08, 3.0, 0.2, 0.95]);
+        // A lift-off's ground force off 0 by a rounding is the airborne state: the half cycle
+        // back to the ground state is 1 W exactly.
+        let (w, gag) = (1000.0, (0.0, 1000.0));
+        let seq = counting_sequence(&[3000.0, 1.4e-5, 2000.0, 1e-2], gag, w);
+        assert_eq!(seq, vec![0.0, 3.0, 0.0, 2.0, 1e-5, 1.0]);
     }
 
     /// A landing with one peak P = 3 W between the GAG points 0 and 1 W: half a cycle 0..P and

@@ -394,33 +394,21 @@ fn compare_fatigue(cases: &[CaseInput], cpu: &[Outcome], gpu: &[Outcome]) {
     assert!(parted.len() * 1000 <= compared, "{} of {compared} lists of cases whose bounces parted", parted.len());
     assert!(regated * 100 <= compared, "{regated} of {compared} lists needed a gate above 0.1 W");
     assert!(beyond.len() * 1000 <= compared, "{} of {compared} lists beyond tolerance", beyond.len());
-    assert_matrices_agree(&m_cpu.bins(), &m_gpu.bins(), STATIC_EDGE_CYCLES_PER_CASE * cases.len() as f64);
+    assert_matrices_agree(&m_cpu.bins(), &m_gpu.bins());
     eprintln!("truncated cases: cpu {}, gpu {}", m_cpu.truncated_cases, m_gpu.truncated_cases);
     assert_eq!(m_cpu.truncated_cases, m_gpu.truncated_cases);
 }
 
-/// Cycles per case that may lie on the other side of the 1 W level (the static weight) on the
-/// GPU: a landing's cycle from the air state to the ground state has a range of 1 W but for the
-/// last bits of its end points, on that bin edge, and where f32 and f64 round it differently it
-/// falls on either side. Measured on the band-pass cable crossings (128 cases, lift = weight):
-/// 3.5 of 441 ground-force cycles and 5.5 of 763 strut-force cycles moved across 1 W, and not
-/// one across any other level.
-const STATIC_EDGE_CYCLES_PER_CASE: f64 = 0.05;
-
 /// The rainflow matrices `bc` (CPU) and `bg` (GPU) agree: the same total cycles within 0.2 %
 /// per force, and at every range level the cycles at or above it within 0.5 % of the total
-/// (see `compare_fatigue`), at the 1 W level after `edge_cycles` are taken off the difference
-/// (see `STATIC_EDGE_CYCLES_PER_CASE`).
-fn assert_matrices_agree(bc: &[Bin], bg: &[Bin], edge_cycles: f64) {
+/// (see `compare_fatigue`).
+fn assert_matrices_agree(bc: &[Bin], bg: &[Bin]) {
     for force in FORCES {
         let (tc, tg) = (cycles_above(bc, force, 0.0), cycles_above(bg, force, 0.0));
         let mut worst_level = (0.0f64, 0.0);
         for k in 0..=80 {
             let r = k as f64 / 10.0;
-            let mut d = (cycles_above(bc, force, r) - cycles_above(bg, force, r)).abs() / tc;
-            if k == 10 {
-                d = (d - edge_cycles / tc).max(0.0);
-            }
+            let d = (cycles_above(bc, force, r) - cycles_above(bg, force, r)).abs() / tc;
             if d > worst_level.0 {
                 worst_level = (d, r);
             }
@@ -487,11 +475,7 @@ fn gpu_campaign_rainflow_matches_the_cpu() {
     };
     run_campaign(&c, &mut gpu, &opts("gpu"), &mut |_| {}).unwrap();
     run_campaign(&c, &mut CpuEngine { opts: SolverOptions::default() }, &opts("cpu"), &mut |_| {}).unwrap();
-    assert_matrices_agree(
-        &read_bins(&dir.join("cpu/rainflow.parquet")),
-        &read_bins(&dir.join("gpu/rainflow.parquet")),
-        0.0,
-    );
+    assert_matrices_agree(&read_bins(&dir.join("cpu/rainflow.parquet")), &read_bins(&dir.join("gpu/rainflow.parquet")));
     std::fs::remove_dir_all(&dir).unwrap();
 }
 
