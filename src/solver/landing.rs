@@ -302,30 +302,31 @@ struct Step<const N: usize> {
     err: [Real; N],
 }
 
-/// A `flight` step is the exact motion of the rigid gear in free flight (`flight_time_s`).
+/// The exact motion of the rigid gear in free flight over `h` (`flight_time_s`): constant
+/// acceleration, no strut, tire or wheel motion, so no work is done.
+fn flight_step<const N: usize>(ode: &mut LandingOde, t: Real, y: &[Real; N], k: &[Real; N], h: Real) -> Step<N> {
+    let a = G - ode.c.lift_n / (ode.c.m1 + ode.c.m2);
+    let dz = y[ix::V1] * h + 0.5 * a * h * h;
+    let mut y1 = *y;
+    y1[ix::Z1] += dz;
+    y1[ix::Z2] += dz;
+    y1[ix::V1] += a * h;
+    y1[ix::V2] = y1[ix::V1];
+    let k1 = ode.rhs(t + h, &y1);
+    // The cubic Hermite interpolant is exact for this quadratic motion.
+    Step { y: y1, f: ode.last, k: k1, dense: Dense::hermite(t, h, y, k, &y1, &k1), err: [0.0; N] }
+}
+
+/// One step of `method` from `(t, y)`, where `k` and `f0` are the derivative and the forces.
 fn take_step<const N: usize>(
     ode: &mut LandingOde,
     method: Method,
-    flight: bool,
     t: Real,
     y: &[Real; N],
     k: &[Real; N],
     f0: &Forces,
     h: Real,
 ) -> Step<N> {
-    if flight {
-        // Constant acceleration; no strut, tire or wheel motion, so no work is done.
-        let a = G - ode.c.lift_n / (ode.c.m1 + ode.c.m2);
-        let dz = y[ix::V1] * h + 0.5 * a * h * h;
-        let mut y1 = *y;
-        y1[ix::Z1] += dz;
-        y1[ix::Z2] += dz;
-        y1[ix::V1] += a * h;
-        y1[ix::V2] = y1[ix::V1];
-        let k1 = ode.rhs(t + h, &y1);
-        // The cubic Hermite interpolant is exact for this quadratic motion.
-        return Step { y: y1, f: ode.last, k: k1, dense: Dense::hermite(t, h, y, k, &y1, &k1), err: [0.0; N] };
-    }
     match method {
         // A band-pass valve's chambers and plunger are stiff (time constants of 1e-5 to 1e-4 s
         // against a landing of tenths of a second): their block is integrated implicitly.
@@ -530,7 +531,7 @@ fn simulate_in<const N: usize>(gear: &GearParams, landing: &LandingConditions, o
         if let Some(t_contact) = flight {
             // The whole flight in one step, ending at the contact event (or the time limit).
             let he = t_contact.min(t_max - t);
-            let step = take_step(&mut ode, opts.method, true, t, &y, &k, &f, he);
+            let step = flight_step(&mut ode, t, &y, &k, he);
             steps += 1;
             // The recorded history gets the flight at the longest step's spacing (the motion
             // is exact; these rows are not samples of the peaks).
@@ -558,7 +559,7 @@ fn simulate_in<const N: usize>(gear: &GearParams, landing: &LandingConditions, o
         let h_try = h.min(opts.max_step_s).min(t_max - t).min(to_edge);
         let at_edge = h_try == to_edge;
         // One step: new state, its forces and derivative, the dense output, the error norm.
-        let step = take_step(&mut ode, opts.method, false, t, &y, &k, &f, h_try);
+        let step = take_step(&mut ode, opts.method, t, &y, &k, &f, h_try);
         let (y1, f1, k1, dense) = (&step.y, &step.f, &step.k, &step.dense);
         let err = match opts.method {
             Method::Dopri5 { .. } => ode::error_norm_of(&step.err, &y, y1, rtol, &atol, n_active),
@@ -597,7 +598,7 @@ fn simulate_in<const N: usize>(gear: &GearParams, landing: &LandingConditions, o
         if theta_ev.is_finite() {
             // Redo the step up to the event, so that no stage sees past the switch or kink.
             let he = theta_ev * h_try;
-            let step = take_step(&mut ode, opts.method, false, t, &y, &k, &f, he);
+            let step = take_step(&mut ode, opts.method, t, &y, &k, &f, he);
             // Every event whose root is here (within the root finder's resolution).
             let fired: [bool; N_EVENTS] = std::array::from_fn(|e| roots[e] <= theta_ev + 1e-9);
             // The direction of each crossing, from the side it started on (the event state may
