@@ -49,3 +49,37 @@ fn a_slurm_job_array_merged_equals_the_unsharded_run() {
     assert!(o.status.success(), "{}", String::from_utf8_lossy(&o.stderr));
     assert_same_results(&whole, &merged);
 }
+
+/// The shipped `deploy/slurm/submit.sh`: the array and the merge job chained after it with
+/// `--dependency=afterok`, waited for; its `OUT/merged` equals the unsharded run row for row.
+/// A chain whose tasks fail cancels the merge: the script exits 1 and nothing is merged.
+#[cfg_attr(not(touchdown_slurm), ignore = "needs a Slurm that accepts jobs (.ci/start-slurm; CI=true requires one)")]
+#[test]
+fn the_submit_script_merges_after_the_array_and_only_after_its_success() {
+    let dir = TempDir::new("slurm-chain");
+    let campaign = dir.campaign("mc.toml", MC);
+    let whole = dir.path("whole");
+    let o = run_cmd(&campaign, &whole, &["--cases", "3000", "--quiet"]).output().unwrap();
+    assert!(o.status.success(), "{}", String::from_utf8_lossy(&o.stderr));
+
+    let submit = |campaign: &str, out: &std::path::Path| {
+        Command::new(root().join("deploy/slurm/submit.sh"))
+            .args(["--shards", "3", "--cpus-per-task", "1", "--wait", campaign, out.to_str().unwrap()])
+            .args(["--device", "cpu", "--cases", "3000"])
+            .current_dir(&dir.0)
+            .env("TOUCHDOWN", env!("CARGO_BIN_EXE_touchdown"))
+            .env("SBATCH_TIMELIMIT", "10")
+            .output()
+            .expect("submit.sh runs")
+    };
+    let chained = dir.path("chained");
+    let o = submit(campaign.to_str().unwrap(), &chained);
+    assert!(o.status.success(), "submit.sh: {}\n{}", String::from_utf8_lossy(&o.stdout), String::from_utf8_lossy(&o.stderr));
+    assert_same_results(&whole, &chained.join("merged"));
+
+    let failed = dir.path("failed");
+    let o = submit(dir.path("missing.toml").to_str().unwrap(), &failed);
+    assert_eq!(o.status.code(), Some(1), "{}", String::from_utf8_lossy(&o.stderr));
+    assert!(String::from_utf8_lossy(&o.stderr).contains("did not complete (JobState=CANCELLED)"));
+    assert!(!failed.join("merged").exists(), "a merge ran after failed tasks");
+}
