@@ -74,7 +74,12 @@ fn the_submit_script_merges_after_the_array_and_only_after_its_success() {
     };
     let chained = dir.path("chained");
     let o = submit(campaign.to_str().unwrap(), &chained);
-    assert!(o.status.success(), "submit.sh: {}\n{}", String::from_utf8_lossy(&o.stdout), String::from_utf8_lossy(&o.stderr));
+    assert!(
+        o.status.success(),
+        "submit.sh: {}\n{}",
+        String::from_utf8_lossy(&o.stdout),
+        String::from_utf8_lossy(&o.stderr)
+    );
     assert_same_results(&whole, &chained.join("merged"));
 
     let failed = dir.path("failed");
