@@ -10,6 +10,7 @@ use std::process::Command;
 
 fn main() {
     println!("cargo::rerun-if-changed=build.rs");
+    commit();
     println!("cargo::rerun-if-env-changed=CI");
     println!("cargo::rerun-if-env-changed=TOUCHDOWN_REQUIRE_GPU");
     let ci = std::env::var("CI").is_ok_and(|v| v == "true");
@@ -39,6 +40,37 @@ fn gpu_driver() -> bool {
         println!("cargo::rerun-if-changed={dir}");
         Path::new(dir).read_dir().is_ok_and(|mut entries| entries.next().is_some())
     })
+}
+
+/// The commit being built, as `TOUCHDOWN_COMMIT` (`touchdown --version`, the manifest and the
+/// Parquet metadata): the full hash, with `-dirty` where tracked files differ from it, or
+/// `unknown` outside a git checkout (a source archive). Looked at again when HEAD, the index or
+/// a source moves.
+fn commit() {
+    let git = |args: &[&str]| {
+        Command::new("git")
+            .args(args)
+            .output()
+            .ok()
+            .filter(|o| o.status.success())
+            .map(|o| String::from_utf8_lossy(&o.stdout).trim().to_string())
+    };
+    let commit = match git(&["rev-parse", "HEAD"]) {
+        Some(hash) => {
+            let dirty = git(&["status", "--porcelain", "--untracked-files=no"]).is_some_and(|s| !s.is_empty());
+            if dirty { format!("{hash}-dirty") } else { hash }
+        }
+        None => "unknown".to_string(),
+    };
+    println!("cargo::rustc-env=TOUCHDOWN_COMMIT={commit}");
+    if let Some(dir) = git(&["rev-parse", "--absolute-git-dir"]) {
+        for f in ["HEAD", "index"] {
+            println!("cargo::rerun-if-changed={dir}/{f}");
+        }
+    }
+    for tracked in ["src", "shaders", "Cargo.toml", "Cargo.lock"] {
+        println!("cargo::rerun-if-changed={tracked}");
+    }
 }
 
 /// A Slurm controller that answers (`sinfo` lists a node state).

@@ -7,7 +7,7 @@ use std::path::PathBuf;
 
 /// touchdown: landing-gear impact simulation.
 #[derive(Debug, Parser)]
-#[command(name = "touchdown", version, about)]
+#[command(name = "touchdown", version = crate::LONG_VERSION, about)]
 pub struct Cli {
     /// What to do.
     #[command(subcommand)]

@@ -12,6 +12,13 @@
 // `single` compiles `model` and `solver` a second time, in f32, on purpose.
 #![allow(clippy::duplicate_mod)]
 
+/// The commit this binary was built from (`-dirty` with uncommitted changes to tracked files;
+/// `unknown` outside a git checkout), set by `build.rs`.
+pub const COMMIT: &str = env!("TOUCHDOWN_COMMIT");
+
+/// `touchdown --version`: the crate's version and the commit.
+pub const LONG_VERSION: &str = concat!(env!("CARGO_PKG_VERSION"), " (commit ", env!("TOUCHDOWN_COMMIT"), ")");
+
 pub mod analytic;
 pub mod app;
 pub mod campaign;

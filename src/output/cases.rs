@@ -49,6 +49,8 @@ pub mod keys {
     pub const SCHEMA_VERSION: &str = "touchdown.schema_version";
     /// touchdown's version.
     pub const VERSION: &str = "touchdown.version";
+    /// The commit touchdown was built from.
+    pub const COMMIT: &str = "touchdown.commit";
     /// `gpu` or `cpu`.
     pub const BACKEND: &str = "touchdown.backend";
     /// The adapter or CPU description.

@@ -50,6 +50,10 @@ pub struct Manifest {
     pub cases_file_sha256: Option<String>,
     /// touchdown's version.
     pub touchdown_version: String,
+    /// The commit touchdown was built from (`crate::COMMIT`); empty in a manifest written
+    /// before it was recorded.
+    #[serde(default)]
+    pub touchdown_commit: String,
     /// Master seed.
     pub seed: u64,
     /// Cases of the whole campaign.

@@ -107,6 +107,7 @@ fn provenance(h: &mut String, data: &RunData) {
         row(h, "cases file SHA-256", s);
     }
     row(h, "touchdown version", &m.touchdown_version);
+    row(h, "touchdown commit", &m.touchdown_commit);
     row(h, "seed", &m.seed.to_string());
     row(h, "cases (campaign)", &m.cases.to_string());
     row(h, "shard", &m.shard);

@@ -260,6 +260,7 @@ fn run_in(
     let mut metadata = vec![
         (keys::SCHEMA_VERSION, SCHEMA_VERSION.to_string()),
         (keys::VERSION, env!("CARGO_PKG_VERSION").to_string()),
+        (keys::COMMIT, crate::COMMIT.to_string()),
         (keys::BACKEND, info.device.clone()),
         (keys::ADAPTER, info.adapter.clone()),
         (keys::PRECISION, info.precision.clone()),
@@ -389,6 +390,7 @@ fn run_in(
         gear_sha256: c.gear_sha256.clone(),
         cases_file_sha256: c.cases_file_sha256.clone(),
         touchdown_version: env!("CARGO_PKG_VERSION").to_string(),
+        touchdown_commit: crate::COMMIT.to_string(),
         seed: c.seed,
         cases: c.cases,
         shard: opts.shard.to_string(),

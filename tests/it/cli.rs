@@ -492,3 +492,33 @@ fn auto_chooses_a_software_adapter_by_its_measured_figures() {
     assert!(note.contains("kept figures"), "{note}");
     assert_eq!(device, if f.gpu_pays(cases) { "gpu" } else { "cpu" }, "{note}");
 }
+
+/// `touchdown --version` names the commit the binary was built from, the checkout's HEAD (with
+/// `-dirty` only where tracked files differ from it), and a run's manifest records the same.
+#[test]
+fn version_and_manifest_carry_the_commit() {
+    let o = touchdown(&["--version"]);
+    assert!(o.status.success(), "{}", stderr(&o));
+    let line = stdout(&o);
+    assert_eq!(line.trim(), format!("touchdown {} (commit {})", env!("CARGO_PKG_VERSION"), touchdown::COMMIT));
+    let head = Command::new("git").args(["rev-parse", "HEAD"]).current_dir(env!("CARGO_MANIFEST_DIR")).output();
+    if let Some(head) = head.ok().filter(|h| h.status.success()) {
+        let head = String::from_utf8_lossy(&head.stdout).trim().to_string();
+        assert!(touchdown::COMMIT.starts_with(&head), "built from {} but HEAD is {head}", touchdown::COMMIT);
+    }
+    let dir = TempDir::new("commit");
+    let out = dir.path("out");
+    let o = touchdown(&[
+        "run",
+        "campaigns/naca1154-monte-carlo.toml",
+        "--cases",
+        "50",
+        "--device",
+        "cpu",
+        "--quiet",
+        "--out",
+        out.to_str().unwrap(),
+    ]);
+    assert!(o.status.success(), "{}", stderr(&o));
+    assert_eq!(crate::common::manifest(&out)["touchdown_commit"], touchdown::COMMIT);
+}
