@@ -6,13 +6,14 @@ use crate::gear::{GearError, GearFile, parse_gear};
 use std::path::{Path, PathBuf};
 
 /// (path relative to the repository, contents) of every shipped gear file.
-pub const GEARS: [(&str, &str); 12] = [
+pub const GEARS: [(&str, &str); 13] = [
     ("campaigns/gears/naca1154.toml", include_str!("../campaigns/gears/naca1154.toml")),
     ("campaigns/gears/naca1154-fig3a.toml", include_str!("../campaigns/gears/naca1154-fig3a.toml")),
     ("campaigns/gears/theisen.toml", include_str!("../campaigns/gears/theisen.toml")),
     ("campaigns/gears/wahi-example.toml", include_str!("../campaigns/gears/wahi-example.toml")),
     ("campaigns/gears/acolag.toml", include_str!("../campaigns/gears/acolag.toml")),
     ("campaigns/gears/tnd8080-elastic.toml", include_str!("../campaigns/gears/tnd8080-elastic.toml")),
+    ("campaigns/gears/acolag-active.toml", include_str!("../campaigns/gears/acolag-active.toml")),
     ("campaigns/gears/a3j1.toml", include_str!("../campaigns/gears/a3j1.toml")),
     ("campaigns/gears/a3j1-simplified.toml", include_str!("../campaigns/gears/a3j1-simplified.toml")),
     ("campaigns/gears/a3j1-band-pass.toml", include_str!("../campaigns/gears/a3j1-band-pass.toml")),

@@ -56,6 +56,8 @@ const COUPLED: &[&[&str]] = &[
     &["strut.oil_density", "strut.oil_kinematic_viscosity"],
     &["strut.snubber.annulus_area", "strut.snubber.compression_orifice_area", "strut.snubber.extension_orifice_area"],
     &["mass.upper", "wing.mass"],
+    // the accumulator below the reservoir
+    &["strut.active_control.accumulator_pressure", "strut.active_control.reservoir_pressure"],
     &["tire.diameter", "tire.rolling_radius"],
     // a cable at least twice as long as high, by default as long as the tire's envelope over it
     &["tire.diameter", "ground.bumps.#.diameter", "ground.bumps.#.length"],
@@ -77,6 +79,7 @@ const WHOLE: &[&str] = &[
     "ground.roughness.sinusoids",
     "strut.band_pass.locked",
     "strut.hp_chamber.blocked",
+    "strut.active_control.enabled",
 ];
 
 /// Keys that must not be 0.
@@ -642,6 +645,22 @@ loading = [{ coefficient = "78.6e3 lb", exponent = 1.34 }, { coefficient = "813.
             "strut.hp_chamber.precharge",
             "strut.hp_chamber.polytropic_exponent",
             "strut.hp_chamber.contact_stroke",
+            // The active control's keys but its pressures: each bounded on its own.
+            "strut.active_control.limit_force",
+            "strut.active_control.tolerance",
+            "strut.active_control.rollout_limit",
+            "strut.active_control.rollout_tolerance",
+            "strut.active_control.ramp_time",
+            "strut.active_control.bleed_area",
+            "strut.active_control.injection_area",
+            "strut.active_control.discharge_coefficient",
+            "strut.active_control.line_loss_heads",
+            "strut.active_control.line_area",
+            "strut.active_control.head",
+            "strut.active_control.stroke_rate_span",
+            "strut.active_control.force_time",
+            "strut.active_control.sensor_period",
+            "strut.active_control.sensor_damping_ratio",
             "strut.air_pressure",
             "strut.atmospheric_pressure",
             "strut.polytropic_exponent",

@@ -118,6 +118,28 @@ pub(crate) const HP_CHAMBER: &[Field] = &[
     f("blocked", Number),
 ];
 
+/// `[strut.active_control]`: ACOLAG's series-hydraulic active control (NASA TN D-8080 §3.6).
+pub(crate) const ACTIVE_CONTROL: &[Field] = &[
+    f("enabled", Number),
+    f("limit_force", Quantity(D::Force)),
+    f("tolerance", Quantity(D::Force)),
+    f("rollout_limit", Quantity(D::Force)),
+    f("rollout_tolerance", Quantity(D::Force)),
+    f("ramp_time", Quantity(D::Time)),
+    f("bleed_area", Quantity(D::Area)),
+    f("injection_area", Quantity(D::Area)),
+    f("discharge_coefficient", Number),
+    f("accumulator_pressure", Quantity(D::Pressure)),
+    f("reservoir_pressure", Quantity(D::Pressure)),
+    f("line_loss_heads", Number),
+    f("line_area", Quantity(D::Area)),
+    f("head", Quantity(D::Length)),
+    f("stroke_rate_span", Quantity(D::Velocity)),
+    f("force_time", Quantity(D::Time)),
+    f("sensor_period", Quantity(D::Time)),
+    f("sensor_damping_ratio", Number),
+];
+
 /// `[strut.band_pass.dynamic_volume_table]`: the dynamic chamber's volume against stroke.
 pub(crate) const DYNAMIC_VOLUME_TABLE: &[Field] =
     &[f("stroke", Quantities(D::Length)), f("volume", Quantities(D::Volume))];
@@ -147,6 +169,7 @@ const STRUT_KEYS: &[Field] = &[
     f("snubber", Kind::Table(SNUBBER)),
     f("band_pass", Kind::Table(BAND_PASS)),
     f("hp_chamber", Kind::Table(HP_CHAMBER)),
+    f("active_control", Kind::Table(ACTIVE_CONTROL)),
     f("air_volume", Quantity(D::Volume)),
     f("air_pressure", Quantity(D::Pressure)),
     f("air_pressure_reference", Text),

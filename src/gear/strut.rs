@@ -12,8 +12,8 @@ use super::error::GearError;
 use super::reader::{Bound, Section, Val, sig4};
 use super::scalars;
 use crate::model::params::{
-    BandPass, HpChamber, MAX_PIN_POINTS, MAX_VOLUME_POINTS, MassParams, OrificeTable, Snubber, SnubberPath,
-    StrutParams, VolumeTable, WahiDischarge,
+    ActiveControl, BandPass, HpChamber, MAX_PIN_POINTS, MAX_VOLUME_POINTS, MassParams, OrificeTable, Snubber,
+    SnubberPath, StrutParams, VolumeTable, WahiDischarge,
 };
 use crate::units::G;
 
@@ -79,6 +79,12 @@ pub(crate) fn read_strut(sec: &Section, mass: &MassParams) -> Result<StrutParams
                        its piston (give the valve with locked = 1 for a strut without one)";
         return Err(sec.bad(sec.key("hp_chamber"), problem));
     }
+    let active_control = sec.table("active_control")?.map(|t| read_active_control(&t)).transpose()?.flatten();
+    if active_control.is_some() && (band_pass.is_some() || wahi_discharge.is_some()) {
+        let problem = "cannot be used with a band-pass valve or Wahi's discharge law: the control's flow meets the \
+                       metering orifice's square-root law of constant C_d in the piston chamber";
+        return Err(sec.bad(sec.key("active_control"), problem));
+    }
     let polytropic_exponent =
         sec.require_number("polytropic_exponent", Bound::Range { lo: 0.0, lo_open: false, hi: 2.0, hi_open: false })?;
     let max_stroke_m = required("max_stroke", Bound::Positive)?;
@@ -113,6 +119,7 @@ pub(crate) fn read_strut(sec: &Section, mass: &MassParams) -> Result<StrutParams
         snubber,
         band_pass,
         hp_chamber,
+        active_control,
         air_volume_m3,
         air_pressure_abs_pa,
         atmospheric_pressure_pa,
@@ -288,6 +295,86 @@ fn read_hp_chamber(hp: &Section, atmospheric_pa: f64) -> Result<HpChamber, GearE
     let contact_stroke_m = positive("contact_stroke")?;
     let blocked = read_switch(hp, "blocked", "the oil pushes the piston", "the blocking valve: only the tube does")?;
     Ok(HpChamber { piston_area_m2, gas_volume_m3, precharge_abs_pa, polytropic_exponent, contact_stroke_m, blocked })
+}
+
+/// `[strut.active_control]` (NASA TN D-8080 §3.6), or `None` with `enabled = 0` (every key is
+/// still read and checked, so that a campaign's switch finds a mistake in either state). The
+/// limit force is required (the control holds the wing force to it), the pressures are
+/// absolute and the accumulator's must be below the reservoir's, the sensor's period and the
+/// spool's gains positive. The designed impulse is 1/2 limit x ramp time: the momentum the ramp
+/// takes out of the upper mass, so that it comes to rest as the limit reaches roll-out.
+fn read_active_control(ac: &Section) -> Result<Option<ActiveControl>, GearError> {
+    let positive = |name: &str| -> Result<f64, GearError> { ac.check(&ac.require_quantity(name)?, Bound::Positive) };
+    let non_negative = |name: &str, default: f64| -> Result<f64, GearError> {
+        ac.quantity(name)?.map_or(Ok(default), |v| ac.check(&v, Bound::NonNegative))
+    };
+    let enabled = match ac.number_in("enabled", Bound::Range { lo: 0.0, lo_open: false, hi: 1.0, hi_open: false })? {
+        None => true,
+        Some(v) if v == 0.0 || v == 1.0 => v == 1.0,
+        Some(v) => {
+            return Err(ac.bad(ac.key("enabled"), format!("must be 0 (the passive strut) or 1 (the control), got {v}")));
+        }
+    };
+    if !ac.has("limit_force") {
+        return Err(ac.missing(
+            "limit_force",
+            "limit_force = \"4825 lbf\" (the wing force the control holds: TN D-8080's m z0'^2 / (2 s_avail))",
+        ));
+    }
+    let limit_force_n = positive("limit_force")?;
+    let tolerance_n = non_negative("tolerance", 0.0)?;
+    let rollout_limit_n = match ac.quantity("rollout_limit")? {
+        Some(v) => v.v,
+        None => 0.0,
+    };
+    let rollout_tolerance_n = non_negative("rollout_tolerance", tolerance_n)?;
+    let ramp_time_s = positive("ramp_time")?;
+    let bleed_area_m2 = positive("bleed_area")?;
+    let injection_area_m2 = positive("injection_area")?;
+    let cd = Bound::Range { lo: 0.0, lo_open: true, hi: 2.0, hi_open: false };
+    let discharge_coefficient = ac.require_number("discharge_coefficient", cd)?;
+    let accumulator_pressure_pa = positive("accumulator_pressure")?;
+    let reservoir_pressure = ac.require_quantity("reservoir_pressure")?;
+    let reservoir_pressure_pa = ac.check(&reservoir_pressure, Bound::Positive)?;
+    if accumulator_pressure_pa >= reservoir_pressure_pa {
+        let problem = format!(
+            "is {}, not above accumulator_pressure ({} Pa): the high-pressure reservoir injects and the low-pressure \
+             accumulator takes the bleed",
+            reservoir_pressure.shown,
+            sig4(accumulator_pressure_pa)
+        );
+        return Err(ac.bad(&reservoir_pressure.key, problem));
+    }
+    let line_loss_heads = ac.number_in("line_loss_heads", Bound::NonNegative)?.unwrap_or(0.0);
+    let line_area_m2 = match ac.quantity("line_area")? {
+        Some(v) => ac.check(&v, Bound::Positive)?,
+        None => bleed_area_m2.max(injection_area_m2),
+    };
+    let head_m = ac.quantity("head")?.map_or(0.0, |v| v.v);
+    let stroke_rate_span_mps = positive("stroke_rate_span")?;
+    let force_time_s = positive("force_time")?;
+    let sensor_omega_rad_s = 2.0 * PI / positive("sensor_period")?;
+    let sensor_damping_ratio = ac.require_number("sensor_damping_ratio", Bound::Positive)?;
+    Ok(enabled.then_some(ActiveControl {
+        limit_force_n,
+        tolerance_n,
+        rollout_limit_n,
+        rollout_tolerance_n,
+        ramp_time_s,
+        designed_impulse_n_s: 0.5 * (limit_force_n - rollout_limit_n) * ramp_time_s,
+        bleed_area_m2,
+        injection_area_m2,
+        discharge_coefficient,
+        accumulator_pressure_pa,
+        reservoir_pressure_pa,
+        line_loss_heads,
+        line_area_m2,
+        head_m,
+        stroke_rate_span_mps,
+        force_time_s,
+        sensor_omega_rad_s,
+        sensor_damping_ratio,
+    }))
 }
 
 /// An optional switch `name`: 0 (`off`, the default) or 1 (`on`), a number rather than a

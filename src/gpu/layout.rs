@@ -733,6 +733,8 @@ impl CaseResult {
                 openings: self.valve_openings,
                 reversals: self.valve_reversals,
             }),
+            // No build has the active control: its cases are the host's (`GpuRunner::run`).
+            control: None,
             strut_efficiency: f64::from(self.strut_efficiency),
             energy_error: f64::from(self.energy_error),
             breakout: (self.broke_out != 0).then(|| Breakout {

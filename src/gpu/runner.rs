@@ -246,12 +246,12 @@ impl GpuRunner {
         self.device.poll(wgpu::PollType::Poll).map_err(|e| GpuError::Lost(e.to_string()))?;
         self.check()?;
         // The cases of each build, in input order; no build has the F4H-1's high-pressure
-        // chamber, whose cases go back to the host.
+        // chamber or TN D-8080's active control, whose cases go back to the host.
         let mut groups: [Vec<usize>; Variant::SLOTS] = std::array::from_fn(|_| Vec::new());
         let mut out = vec![CaseResult::zeroed(); cases.len()];
         let mut handed_back = 0;
         for (i, case) in cases.iter().enumerate() {
-            if case.gear.strut.hp_chamber.is_some() {
+            if case.gear.strut.hp_chamber.is_some() || case.gear.strut.active_control.is_some() {
                 out[i].status = STATUS_NEEDS_CPU;
                 handed_back += 1;
             } else {

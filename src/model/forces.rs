@@ -4,6 +4,7 @@
 use super::Real;
 
 use super::G;
+use super::active_control;
 use super::band_pass::{self, ValveDrive, ValveState};
 use super::ground;
 use super::params::{BandPass, GearParams, LandingConditions, WingMode};
@@ -125,6 +126,23 @@ pub struct Forces {
     pub wing_damper_power_w: Real,
     /// Power dissipated by the fore-aft damper, W.
     pub fore_aft_damper_power_w: Real,
+    /// Active control: the control flow into the strut, m^3/s (negative: bleed; 0 without a
+    /// control or while the strut is locked). Not in the shader's `Forces` yet.
+    pub control_flow_m3_s: Real,
+    /// Power the control's source delivers to the strut's oil, p_s Q_c, W.
+    pub control_source_power_w: Real,
+    /// Power lost in the valve and the line, (p_s - p_H) Q_c, W.
+    pub control_loss_power_w: Real,
+    /// Power lost in the metering orifice with the control, F_h1 s'_t, W (0 without a control).
+    pub orifice_power_w: Real,
+    /// The spool rate the control commands, 1/s (`active_control::commanded_spool_rate`).
+    pub spool_command_per_s: Real,
+    /// Acceleration of the control sensor's reading, N/s^2.
+    pub sensor_accel_n_s2: Real,
+    /// The active control's limit of the wing force at this instant, N (`active_control::reference_n`).
+    pub control_limit_n: Real,
+    /// The half-width of its band, N.
+    pub control_tolerance_n: Real,
 }
 
 /// Tire drag while the wheel skids: F_H = mu F_V until spin-up. NACA Report 1154 [RECON-MED].
@@ -312,9 +330,10 @@ pub fn evaluate<const N: usize>(
         }
         Phase::Free { slip_dir } => {
             let (mu1, mu2) = (p.upper_bearing_friction, p.lower_bearing_friction);
-            let f_orifice = match p.band_pass {
-                Some(_) => valve_drop_pa * p.hydraulic_area_m2,
-                None => strut::metering_force_n(p, s, sdot),
+            let f_orifice = match (&p.band_pass, &p.active_control) {
+                (Some(_), _) => valve_drop_pa * p.hydraulic_area_m2,
+                (None, Some(ac)) => controlled_orifice_force_n(p, ac, d, y, s, sdot, &mut f),
+                (None, None) => strut::metering_force_n(p, s, sdot),
             };
             f.hydraulic_force_n = match &p.snubber {
                 Some(sn) => f_orifice + strut::snubber_force_n(p, sn, sdot),
@@ -353,7 +372,41 @@ pub fn evaluate<const N: usize>(
         }
     }
     f.wing_force_n = if gear.wing.is_some() { f_b } else { -m1 * f.a1_mps2 };
+    if let Some(ac) = &p.active_control {
+        (f.control_limit_n, f.control_tolerance_n) = active_control::reference_n(ac, d.control, t_s);
+        // The spool is commanded while the strut telescopes (a locked strut passes no flow).
+        if let Phase::Free { .. } = d.phase {
+            let stroke_accel = (f.a1_mps2 - f.a2_mps2) / c.cos_phi;
+            f.spool_command_per_s =
+                active_control::commanded_spool_rate(ac, d.control, t_s, stroke_accel, opt(y, ix::SENSOR));
+        }
+        f.sensor_accel_n_s2 =
+            active_control::sensor_accel(ac, f.wing_force_n, opt(y, ix::SENSOR), opt(y, ix::SENSOR_RATE));
+    }
     f
+}
+
+/// The metering orifice's force with the active control's flow (C2: the orifice takes the
+/// temporary velocity), the flow and the powers of the piston chamber written into `f`.
+fn controlled_orifice_force_n<const N: usize>(
+    p: &super::params::StrutParams,
+    ac: &super::params::ActiveControl,
+    d: &Discrete,
+    y: &[Real; N],
+    s: Real,
+    sdot: Real,
+    f: &mut Forces,
+) -> Real {
+    let air_pa = p.air_pressure_abs_pa * y[ix::Q_AIR];
+    let area = active_control::port_area_m2(ac, d.spool_side, opt(y, ix::SPOOL));
+    let cf = active_control::control_flow(p, ac, d.spool_side, area, s, sdot, air_pa);
+    let f_h1 = strut::metering_force_n(p, s, cf.orifice_rate_mps);
+    let q = cf.flow_m3_s;
+    f.control_flow_m3_s = q;
+    f.control_source_power_w = cf.source_pressure_pa * q;
+    f.control_loss_power_w = (cf.source_pressure_pa - (air_pa + f_h1 / p.hydraulic_area_m2)) * q;
+    f.orifice_power_w = f_h1 * cf.orifice_rate_mps;
+    f_h1
 }
 
 /// The band-pass valve's state in `y`.
@@ -404,7 +457,17 @@ pub fn derivative<const N: usize>(
     dy[ix::W_STRUT] = (f.strut_force_n * c.cos_phi + f.normal_force_n * c.sin_phi) * (v1 - v2);
     dy[ix::W_TIRE] = f.ground_force_n * v2;
     dy[ix::W_AXIAL] = f.strut_force_n * f.stroke_rate_mps;
-    dy[ix::Q_AIR] = strut::air_pressure_ratio_rate(&gear.strut, y[ix::Q_AIR], f.stroke_m, f.stroke_rate_mps);
+    dy[ix::Q_AIR] = match &gear.strut.active_control {
+        None => strut::air_pressure_ratio_rate(&gear.strut, y[ix::Q_AIR], f.stroke_m, f.stroke_rate_mps),
+        Some(_) => active_control::air_pressure_ratio_rate(
+            &gear.strut,
+            y[ix::Q_AIR],
+            f.stroke_m,
+            f.stroke_rate_mps,
+            opt(y, ix::CONTROL_VOLUME),
+            f.control_flow_m3_s,
+        ),
+    };
     set_opt(&mut dy, ix::ZF, opt(y, ix::VF));
     set_opt(&mut dy, ix::VF, f.af_mps2);
     set_opt(&mut dy, ix::X, opt(y, ix::VX));
@@ -419,6 +482,15 @@ pub fn derivative<const N: usize>(
         for (i, r) in rate.into_iter().enumerate() {
             set_opt(&mut dy, ix::VALVE_DYNAMIC + i, r);
         }
+    }
+    if gear.strut.active_control.is_some() {
+        set_opt(&mut dy, ix::CONTROL_VOLUME, f.control_flow_m3_s);
+        set_opt(&mut dy, ix::SPOOL, if d.spool_at_stop { 0.0 } else { f.spool_command_per_s });
+        set_opt(&mut dy, ix::SENSOR, opt(y, ix::SENSOR_RATE));
+        set_opt(&mut dy, ix::SENSOR_RATE, f.sensor_accel_n_s2);
+        set_opt(&mut dy, ix::W_SOURCE, f.control_source_power_w);
+        set_opt(&mut dy, ix::W_CONTROL_LOSS, f.control_loss_power_w);
+        set_opt(&mut dy, ix::W_ORIFICE, f.orifice_power_w);
     }
     dy
 }

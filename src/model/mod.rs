@@ -4,6 +4,7 @@
 //! below it, on a tire. `strut` and `tire` hold the force laws, `forces` the equations of motion,
 //! `state` what is integrated and what switches at events, `ground` the profile under the tire
 //! (arresting cables, runway bumps and waves).
+pub mod active_control;
 pub mod band_pass;
 pub mod case;
 pub mod forces;

@@ -170,6 +170,54 @@ pub struct HpChamber {
     pub blocked: bool,
 }
 
+/// ACOLAG's series-hydraulic active control (NASA TN D-8080 §3.6; `model::active_control`): a
+/// servo valve from the piston chamber to a low-pressure accumulator (bleed) or a high-pressure
+/// reservoir (inject), commanded to hold the wing force within a band about a limit.
+#[derive(Clone, Copy, Debug, PartialEq, Default)]
+pub struct ActiveControl {
+    /// Impact limit of the wing force, N (the TN's 21.46 kN, m z0'^2 / (2 s_avail)). Raising it
+    /// lets more load through and strokes less.
+    pub limit_force_n: Real,
+    /// Half-width of the band about the impact limit, N (the TN's 334 N): the control starts
+    /// when the sensed force exceeds limit + tolerance, and trims the spool only outside it.
+    pub tolerance_n: Real,
+    /// Roll-out limit of the wing force, N (the TN's 0, incremental).
+    pub rollout_limit_n: Real,
+    /// Half-width of the roll-out band, N (the TN's 2134 N), used from the ramp's start.
+    pub rollout_tolerance_n: Real,
+    /// Duration of the limit's linear ramp from the impact to the roll-out value, s.
+    pub ramp_time_s: Real,
+    /// Designed impulse, N s: the ramp starts when the upper mass's remaining momentum m1 z1'
+    /// falls to it (by default 1/2 limit x ramp time, which the ramp takes out).
+    pub designed_impulse_n_s: Real,
+    /// Port area of the valve to the accumulator at full opening, m^2.
+    pub bleed_area_m2: Real,
+    /// Port area of the valve to the reservoir at full opening, m^2.
+    pub injection_area_m2: Real,
+    /// Discharge coefficient C_d,co of the valve's ports.
+    pub discharge_coefficient: Real,
+    /// Absolute pressure of the low-pressure accumulator, Pa.
+    pub accumulator_pressure_pa: Real,
+    /// Absolute pressure of the high-pressure reservoir, Pa.
+    pub reservoir_pressure_pa: Real,
+    /// Line loss in velocity heads K of the line's flow area: dp = K rho (Q/A_L)^2 / 2.
+    pub line_loss_heads: Real,
+    /// Flow area A_L of the control line, m^2.
+    pub line_area_m2: Real,
+    /// Height of the source's fluid level above the strut's, h_0, m: adds rho g h_0.
+    pub head_m: Real,
+    /// Change of stroke rate that strokes the spool from shut to full open, m/s (C4's gain):
+    /// lowering it opens the valve faster for the same change of stroke velocity.
+    pub stroke_rate_span_mps: Real,
+    /// Time in which the spool strokes fully at a force error of one limit force beyond the band,
+    /// s: lowering it trims harder.
+    pub force_time_s: Real,
+    /// Natural frequency of the sensor mass, rad/s.
+    pub sensor_omega_rad_s: Real,
+    /// Damping ratio of the sensor mass (fraction of its critical torsional damping).
+    pub sensor_damping_ratio: Real,
+}
+
 /// The oleo-pneumatic shock strut (NACA Report 1154, Wahi).
 #[derive(Clone, Copy, Debug, PartialEq, Default)]
 pub struct StrutParams {
@@ -238,6 +286,8 @@ pub struct StrutParams {
     pub band_pass: Option<BandPass>,
     /// The F4H-1's high-pressure air chamber (with a band-pass table's compressible chamber).
     pub hp_chamber: Option<HpChamber>,
+    /// ACOLAG's active control; `None` = the passive strut.
+    pub active_control: Option<ActiveControl>,
 }
 
 /// One segment of a tire curve: `F = k (z - z0)^r` for `z > z0`, else 0.
@@ -403,7 +453,12 @@ from_reference!(crate::model::params::StrutParams => StrutParams {
     air_pressure_abs_pa, atmospheric_pressure_pa, polytropic_exponent, max_stroke_m, end_stop_stiffness_n_per_m,
     end_stop_damping_n_s_per_m, inclination_rad, bearing_spacing_m, axle_to_lower_bearing_m, upper_bearing_friction,
     lower_bearing_friction, upper_bearing_static_friction, lower_bearing_static_friction, seal_friction_n,
-    upper_bearing_fit_force_n, lower_bearing_fit_force_n, band_pass, hp_chamber,
+    upper_bearing_fit_force_n, lower_bearing_fit_force_n, band_pass, hp_chamber, active_control,
+});
+from_reference!(crate::model::params::ActiveControl => ActiveControl {
+    limit_force_n, tolerance_n, rollout_limit_n, rollout_tolerance_n, ramp_time_s, designed_impulse_n_s, bleed_area_m2,
+    injection_area_m2, discharge_coefficient, accumulator_pressure_pa, reservoir_pressure_pa, line_loss_heads,
+    line_area_m2, head_m, stroke_rate_span_mps, force_time_s, sensor_omega_rad_s, sensor_damping_ratio,
 });
 from_reference!(crate::model::params::HpChamber => HpChamber {
     piston_area_m2, gas_volume_m3, precharge_abs_pa, polytropic_exponent, contact_stroke_m, blocked,

@@ -2,10 +2,19 @@
 
 use super::Real;
 
-/// Number of continuous state variables, with the optional ones and the band-pass valve's. A
-/// gear without the valve is integrated with the first `N_OPTIONAL_STATE`, and a gear without
-/// any optional feature with the first `N_CORE_STATE` only (`solver::landing::simulate`).
+/// Number of continuous state variables of the shader's largest build: the optional ones and the
+/// band-pass valve's. A gear without the valve is integrated with the first `N_OPTIONAL_STATE`,
+/// and a gear without any optional feature with the first `N_CORE_STATE` only
+/// (`solver::landing::simulate`).
 pub const N_STATE: usize = 20;
+
+/// Number of continuous state variables with ACOLAG's active control, whose follow the valve's:
+/// a gear with the control is integrated with all of them, on the CPU only (the shader has no
+/// build with the control, and hands its cases back).
+pub const N_CONTROL_STATE: usize = N_STATE + N_CONTROL;
+
+/// The active control's state variables (`ix::CONTROL_VOLUME` on).
+pub const N_CONTROL: usize = 7;
 
 /// The state variables of a gear with a wing mode or fore-aft compliance but no band-pass valve.
 pub const N_OPTIONAL_STATE: usize = 16;
@@ -61,6 +70,23 @@ pub mod ix {
         pub const VALVE_LIFT: usize = 18;
         /// Plunger lift rate, m/s.
         pub const VALVE_LIFT_RATE: usize = 19;
+        /// Active control: the cumulative control volume V_c, the net volume the control moved
+        /// into the strut, m^3 (negative: bled out). TN D-8080 (C1).
+        pub const CONTROL_VOLUME: usize = 20;
+        /// The servo valve's spool position, 1 = the bleed port fully open, -1 the injection
+        /// port (`model::active_control::port_area_m2`).
+        pub const SPOOL: usize = 21;
+        /// The control sensor's reading of the wing force, N.
+        pub const SENSOR: usize = 22;
+        /// Its rate, N/s.
+        pub const SENSOR_RATE: usize = 23;
+        /// Work the control's source does on the strut's oil, integral of p_s Q_c dt, J (the
+        /// accumulator's or reservoir's pressure with the head).
+        pub const W_SOURCE: usize = 24;
+        /// Energy lost in the valve and the line, integral of (p_s - p_H) Q_c dt, J.
+        pub const W_CONTROL_LOSS: usize = 25;
+        /// Energy lost in the metering orifice, integral of (p_H - p_a) A_1 s'_t dt, J.
+        pub const W_ORIFICE: usize = 26;
     }
 }
 
@@ -87,6 +113,7 @@ pub fn active_states(gear: &super::params::GearParams) -> usize {
         + if gear.wing.is_some() { 3 } else { 0 }
         + if gear.fore_aft.is_some() { 4 } else { 0 }
         + if gear.strut.band_pass.is_some() { super::band_pass::N_VALVE } else { 0 }
+        + if gear.strut.active_control.is_some() { N_CONTROL } else { 0 }
 }
 
 /// Whether the gear uses any state variable beyond the first `N_CORE_STATE` (a wing mode or
@@ -130,4 +157,11 @@ pub struct Discrete {
     pub passed_lowest: bool,
     /// The band-pass valve's plunger rests on its seat (true without a valve).
     pub valve_seated: bool,
+    /// What the active control does (passive without one).
+    pub control: super::active_control::ControlMode,
+    /// The side of the active control's spool: +1 the accumulator's port (bleed), -1 the
+    /// reservoir's (inject); switched where the spool crosses its centre.
+    pub spool_side: Real,
+    /// The spool rests on its stop at full opening of its side's port.
+    pub spool_at_stop: bool,
 }

@@ -13,7 +13,7 @@ use std::sync::Arc;
 pub type Column = (&'static str, fn(&HistoryRow) -> f64);
 
 /// Column names (with units) and accessors, in output order.
-pub const COLUMNS: [Column; 24] = [
+pub const COLUMNS: [Column; 27] = [
     ("t_s", |r| r.t_s),
     ("z1_m", |r| r.z1_m),
     ("z2_m", |r| r.z2_m),
@@ -38,6 +38,9 @@ pub const COLUMNS: [Column; 24] = [
     ("dynamic_pressure_pa", |r| r.dynamic_pressure_pa),
     ("control_pressure_pa", |r| r.control_pressure_pa),
     ("valve_lift_m", |r| r.valve_lift_m),
+    ("control_flow_lpm", |r| r.control_flow_lpm),
+    ("control_volume_l", |r| r.control_volume_l),
+    ("control_phase", |r| r.control_phase),
 ];
 
 /// Output formats of a history.

@@ -9,17 +9,18 @@
 use super::Real;
 
 use super::G;
+use super::model::active_control::{self, ControlMode};
 use super::model::band_pass;
 use super::model::forces::{
     CaseConstants, Forces, bending_force_n, evaluate, fore_aft_loads, ground_contact, locked_strut_force_n,
     static_friction_n, valve_state,
 };
-use super::model::params::{GearParams, MAX_TIRE_SEGMENTS};
+use super::model::params::{ActiveControl, GearParams, MAX_TIRE_SEGMENTS};
 use super::model::state::{Discrete, Phase, ix, opt};
 use super::model::strut;
 
 /// Number of event functions.
-pub const N_EVENTS: usize = 19 + MAX_TIRE_SEGMENTS;
+pub const N_EVENTS: usize = 23 + MAX_TIRE_SEGMENTS;
 
 /// Which sign change of an event function counts.
 #[derive(Clone, Copy, Debug, PartialEq, Eq)]
@@ -83,6 +84,19 @@ pub mod ev {
         /// The dynamic pressure through the high-pressure chamber's precharge: below the tube's
         /// reach, the piston leaves or meets its stop.
         pub const HP_STOP: usize = 18 + super::MAX_TIRE_SEGMENTS;
+        /// Active control, by its mode: passive, the sensed wing force rising through the limit's
+        /// upper bound (the control starts); impact, the upper mass's momentum falling to the
+        /// designed impulse (the ramp starts); the ramp, the limit reaching the roll-out value.
+        pub const CONTROL_MODE: usize = 19 + super::MAX_TIRE_SEGMENTS;
+        /// Active control: the spool through its centre, where the valve changes its port (low
+        /// to high pressure, or back).
+        pub const CONTROL_SIDE: usize = 20 + super::MAX_TIRE_SEGMENTS;
+        /// Active control: the sensed force through an edge of the band, a kink of the spool
+        /// rate (`active_control::dead_band_n`).
+        pub const CONTROL_BAND: usize = 21 + super::MAX_TIRE_SEGMENTS;
+        /// Active control: the spool reaching its stop at full opening, or on the stop, the
+        /// command turning back from it.
+        pub const SPOOL_STOP: usize = 22 + super::MAX_TIRE_SEGMENTS;
     }
 }
 
@@ -103,6 +117,9 @@ pub const DIRECTIONS: [Direction; N_EVENTS] = {
     d[ev::VALVE_OPEN] = Direction::Rising;
     d[ev::VALVE_SEAT] = Direction::Falling;
     d[ev::VALVE_TURN] = Direction::Falling;
+    d[ev::CONTROL_MODE] = Direction::Rising;
+    d[ev::CONTROL_SIDE] = Direction::Falling;
+    d[ev::SPOOL_STOP] = Direction::Rising;
     d
 };
 
@@ -156,7 +173,11 @@ pub fn event_values<const N: usize>(
             // not let the strut extend beyond top-out.
             g[ev::TOP_OUT] = f.stroke_m;
             g[ev::END_STOP] = f.stroke_m - p.max_stroke_m;
-            g[ev::AIR_EXHAUSTED] = strut::air_volume_ratio(p, f.stroke_m) - strut::MIN_AIR_VOLUME_RATIO;
+            let volume_ratio = match p.active_control {
+                None => strut::air_volume_ratio(p, f.stroke_m),
+                Some(_) => active_control::air_volume_ratio(p, f.stroke_m, opt(y, ix::CONTROL_VOLUME)),
+            };
+            g[ev::AIR_EXHAUSTED] = volume_ratio - strut::MIN_AIR_VOLUME_RATIO;
         }
         Phase::Locked { stroke_m } => {
             let scale = (c.m1 + c.m2) * G;
@@ -202,7 +223,44 @@ pub fn event_values<const N: usize>(
             g[ev::HP_STOP] = (p1_abs - hp.precharge_abs_pa) / hp.precharge_abs_pa;
         }
     }
+    if let Some(ac) = &p.active_control {
+        control_events(gear, ac, d, y, f, &mut g);
+    }
     g
+}
+
+/// The active control's event functions (`ev::CONTROL_MODE` on).
+fn control_events<const N: usize>(
+    gear: &GearParams,
+    ac: &ActiveControl,
+    d: &Discrete,
+    y: &[Real; N],
+    f: &Forces,
+    g: &mut [Real; N_EVENTS],
+) {
+    let sensed = opt(y, ix::SENSOR);
+    let scale = ac.limit_force_n;
+    match d.control {
+        ControlMode::Passive => {
+            g[ev::CONTROL_MODE] = (sensed - ac.limit_force_n - ac.tolerance_n) / scale;
+            return;
+        }
+        ControlMode::Impact => {
+            let momentum = gear.mass.upper_kg * y[ix::V1];
+            g[ev::CONTROL_MODE] = (ac.designed_impulse_n_s - momentum) / ac.designed_impulse_n_s;
+        }
+        // The limit is held at the roll-out value after the ramp, so this reaches 0 and stays.
+        ControlMode::Ramp { .. } => g[ev::CONTROL_MODE] = (ac.rollout_limit_n - f.control_limit_n) / scale,
+        ControlMode::RollOut => {}
+    }
+    let spool = opt(y, ix::SPOOL);
+    g[ev::CONTROL_SIDE] = d.spool_side * spool;
+    g[ev::CONTROL_BAND] = ((sensed - f.control_limit_n).abs() - f.control_tolerance_n) / scale;
+    g[ev::SPOOL_STOP] = if d.spool_at_stop {
+        -d.spool_side * f.spool_command_per_s * ac.force_time_s
+    } else {
+        d.spool_side * spool - 1.0
+    };
 }
 
 /// The forces that `event_values` reads, and only those: the kinematics and the tire's
@@ -210,7 +268,8 @@ pub fn event_values<const N: usize>(
 /// are `forces::evaluate`'s expressions, so the event functions take the same values, bit for
 /// bit; the free strut's hydraulic and air forces, its friction solve and the tire force, which
 /// no event function reads, are left out of the root finder's iterations. A band-pass valve's
-/// opening force reads the cylinder's acceleration, so its gear takes every force.
+/// opening force reads the cylinder's acceleration, and the active control's spool command the
+/// stroke's, so their gears take every force.
 pub fn event_forces<const N: usize>(
     gear: &GearParams,
     c: &CaseConstants,
@@ -218,7 +277,7 @@ pub fn event_forces<const N: usize>(
     t_s: Real,
     y: &[Real; N],
 ) -> Forces {
-    if gear.strut.band_pass.is_some() {
+    if gear.strut.band_pass.is_some() || gear.strut.active_control.is_some() {
         return evaluate(gear, c, d, t_s, y);
     }
     let locked = matches!(d.phase, Phase::Locked { .. });
@@ -253,5 +312,7 @@ pub fn would_stick(gear: &GearParams, c: &CaseConstants, f: &Forces) -> bool {
     let hp_n = p.hp_chamber.map_or(0.0, |hp| {
         band_pass::hp_piston(&hp, f.stroke_m, f.dynamic_pressure_pa + p.atmospheric_pressure_pa).tube_force_n
     });
-    band > 0.0 && (f_req - strut::air_force_n(p, f.stroke_m) - hp_n).abs() <= band
+    // With an active control the air law holds the control volume: the integrated air force.
+    let air_n = if p.active_control.is_some() { f.air_force_n } else { strut::air_force_n(p, f.stroke_m) };
+    band > 0.0 && (f_req - air_n - hp_n).abs() <= band
 }

@@ -13,15 +13,19 @@ use super::model::reference::{FromReference, from_reference};
 
 use super::G;
 use super::events::{self, N_EVENTS, crossed, ev, event_values};
+use super::model::active_control::{self, ControlMode};
 use super::model::forces::{self, CaseConstants, Forces};
 use super::model::params::{GearParams, LandingConditions};
 use super::model::state::{
-    Discrete, N_CORE_STATE, N_OPTIONAL_STATE, N_STATE, Phase, active_states, has_optional_states, ix, opt, set_opt,
+    Discrete, N_CONTROL_STATE, N_CORE_STATE, N_OPTIONAL_STATE, N_STATE, Phase, active_states, has_optional_states, ix,
+    opt, set_opt,
 };
 use super::model::tire::TireMemory;
 use super::model::{band_pass, ground, strut};
 use super::ode::{self, Dense, OdeSystem};
-use super::outcome::{Breakout, Crossing, EndReason, HistoryRow, Outcome, Status, ValveRecord, load_factors};
+use super::outcome::{
+    Breakout, ControlRecord, Crossing, EndReason, HistoryRow, Outcome, Status, ValveRecord, load_factors,
+};
 use super::peaks::{self, N_METRICS, PeakTracker, Peaks, metric};
 use super::turning::{TURNING_GATE_W, TurningRecorder};
 
@@ -149,6 +153,25 @@ struct ValveRecorder {
     open_since: Option<Real>,
 }
 
+/// What the active control did so far: when its phases began and its peak flows, sampled where
+/// the run samples (the steps' ends and middles; not refined between them).
+#[derive(Default)]
+struct ControlRecorder {
+    record: ControlRecord,
+}
+
+impl ControlRecorder {
+    fn sample(&mut self, t: Real, flow_m3_s: Real) {
+        let r = &mut self.record;
+        if flow_m3_s < r.peak_bleed_flow_m3_s {
+            (r.peak_bleed_flow_m3_s, r.time_peak_bleed_flow_s) = (flow_m3_s, t);
+        }
+        if flow_m3_s > r.peak_injection_flow_m3_s {
+            (r.peak_injection_flow_m3_s, r.time_peak_injection_flow_s) = (flow_m3_s, t);
+        }
+    }
+}
+
 /// Bookkeeping of one run besides the integrator state (of `N` variables).
 struct Run<const N: usize> {
     peaks: PeakTracker,
@@ -179,11 +202,14 @@ struct Run<const N: usize> {
     valve: ValveRecorder,
     /// Stroke and time when the first bump was met.
     first_crossing: Option<(Real, Real)>,
+    /// The active control's record.
+    control: ControlRecorder,
 }
 
 impl<const N: usize> Run<N> {
     fn sample(&mut self, ode: &mut LandingOde, t: Real, y: &[Real; N], f: &Forces) {
         self.record_row(ode, t, y, f);
+        self.control.sample(t, f.control_flow_m3_s);
         self.ground_turning.sample(f.ground_force_n);
         self.strut_turning.sample(f.strut_force_n);
         // The energy absorbed up to the largest stroke (where dW/dt = F ds/dt vanishes, so the
@@ -260,9 +286,15 @@ impl<const N: usize> Run<N> {
             dynamic_pressure_pa: f.dynamic_pressure_pa,
             control_pressure_pa: f.dynamic_pressure_pa - opt(y, ix::VALVE_DYNAMIC) + opt(y, ix::VALVE_CONTROL),
             valve_lift_m: f.valve_lift_m,
+            control_flow_lpm: f.control_flow_m3_s * LPM_PER_M3_S,
+            control_volume_l: opt(y, ix::CONTROL_VOLUME) * 1e3,
+            control_phase: ode.d.control.code(ode.d.spool_side),
         });
     }
 }
+
+/// Litres per minute in one m^3/s.
+const LPM_PER_M3_S: Real = 6e4;
 
 /// The interpolants of the last two (sub)steps with the end of their validity: two slots
 /// written in turn, so that a step's interpolant is copied once.
@@ -418,7 +450,9 @@ pub fn simulate(gear: &GearParams, landing: &LandingConditions, opts: &SolverOpt
     // A gear without the optional state variables integrates the core ones only: their stages,
     // interpolants and copies are half the size (the shader's two variants, src/gpu/shader.rs);
     // only a band-pass valve needs the valve's four.
-    if gear.strut.band_pass.is_some() {
+    if gear.strut.active_control.is_some() {
+        simulate_in::<N_CONTROL_STATE>(gear, landing, opts)
+    } else if gear.strut.band_pass.is_some() {
         simulate_in::<N_STATE>(gear, landing, opts)
     } else if has_optional_states(gear) {
         simulate_in::<N_OPTIONAL_STATE>(gear, landing, opts)
@@ -440,6 +474,9 @@ fn simulate_in<const N: usize>(gear: &GearParams, landing: &LandingConditions, o
         on_bump: false,
         passed_lowest: false,
         valve_seated: true,
+        control: ControlMode::Passive,
+        spool_side: 1.0,
+        spool_at_stop: false,
     };
     let mut ode = LandingOde { gear, c, d, last: Forces::default(), evaluations: 0 };
     let v0 = landing.sink_rate_mps;
@@ -461,10 +498,14 @@ fn simulate_in<const N: usize>(gear: &GearParams, landing: &LandingConditions, o
     // The valve's pressures on the scale of the static strut pressure, its lift on a millimetre
     // (the report's lifts are tenths of one) and its rate on 1 m/s.
     let pressure = (m_total * G / gear.strut.hydraulic_area_m2).max(gear.strut.air_pressure_abs_pa);
+    // The control volume on the hydraulic area's over the stroke, the spool on its travel, the
+    // sensed force on the weight and its rate on the weight over a millisecond.
+    let (volume, force) = (gear.strut.hydraulic_area_m2 * len, m_total * G);
     // In `ix` order; the pressure ratio is 1 at full extension.
+    #[rustfmt::skip]
     let scale = [
         len, len, vel, vel, omega, work, work, work, 1.0, len, vel, len, vel, work, work, work, pressure, pressure,
-        1e-3, 1.0,
+        1e-3, 1.0, volume, 1.0, force, 1e3 * force, work, work, work,
     ];
 
     let gate_n = TURNING_GATE_W * m_total * G;
@@ -490,6 +531,7 @@ fn simulate_in<const N: usize>(gear: &GearParams, landing: &LandingConditions, o
         crossing_base: None,
         valve: ValveRecorder::default(),
         first_crossing: None,
+        control: ControlRecorder::default(),
     };
 
     let t_max = ground::time_limit_s(&gear.ground, c.forward_speed_mps, opts.max_time_s);
@@ -681,6 +723,11 @@ fn simulate_in<const N: usize>(gear: &GearParams, landing: &LandingConditions, o
             stroke_m,
             time_s,
         }),
+        control: gear.strut.active_control.map(|_| ControlRecord {
+            control_volume_m3: opt(&y, ix::CONTROL_VOLUME),
+            strut_energy_residual: strut_energy_residual(gear, &c, &y),
+            ..run.control.record
+        }),
         valve: gear.strut.band_pass.map(|_| ValveRecord {
             open_time_s: run.valve.open_time_s + run.valve.open_since.map_or(0.0, |since| t - since),
             openings: run.valve.openings,
@@ -729,6 +776,17 @@ fn energy_residual<const N: usize>(
     (ke + y[ix::W_STRUT] + y[ix::W_TIRE] + stored + lost_j - ke0 - work_in, work_in)
 }
 
+/// The active-control strut's energy balance at the end (`ControlRecord::strut_energy_residual`).
+fn strut_energy_residual<const N: usize>(gear: &GearParams, c: &CaseConstants, y: &[Real; N]) -> Real {
+    let p = &gear.strut;
+    let s = (y[ix::Z1] - y[ix::Z2]) / c.cos_phi;
+    let air_j = active_control::air_energy_j(p, s, opt(y, ix::CONTROL_VOLUME));
+    let work_in = y[ix::W_AXIAL] + p.atmospheric_pressure_pa * p.pneumatic_area_m2 * s + opt(y, ix::W_SOURCE);
+    let losses = opt(y, ix::W_ORIFICE) + opt(y, ix::W_CONTROL_LOSS);
+    let size = y[ix::W_AXIAL].abs() + opt(y, ix::W_SOURCE).abs() + air_j.abs();
+    (work_in - air_j - losses) / size.max(Real::MIN_POSITIVE)
+}
+
 /// Carry out the events that fired at time `t`.
 fn apply_events<const N: usize>(
     ode: &mut LandingOde,
@@ -750,7 +808,10 @@ fn apply_events<const N: usize>(
         y[ix::V1] = v;
         y[ix::V2] = v;
         y[ix::Z1] = y[ix::Z2] + s * c.cos_phi;
-        y[ix::Q_AIR] = strut::air_pressure_ratio(&gear.strut, s);
+        y[ix::Q_AIR] = match gear.strut.active_control {
+            None => strut::air_pressure_ratio(&gear.strut, s),
+            Some(_) => active_control::air_pressure_ratio(&gear.strut, s, opt(y, ix::CONTROL_VOLUME)),
+        };
         ode.d.phase = Phase::Locked { stroke_m: s };
     };
     if fired[ev::CONTACT] {
@@ -812,6 +873,9 @@ fn apply_events<const N: usize>(
             }
         }
     }
+    if gear.strut.active_control.is_some() {
+        control_events(ode, run, fired, t, y, f);
+    }
     match ode.d.phase {
         Phase::Locked { .. } => {
             if fired[ev::BREAKOUT_COMPRESSION] || fired[ev::BREAKOUT_EXTENSION] {
@@ -839,6 +903,63 @@ fn apply_events<const N: usize>(
                     ode.d.phase = Phase::Free { slip_dir: -slip_dir };
                 }
             }
+        }
+    }
+    // Recycling (TN D-8080): after lift-off and full extension the control returns to its impact
+    // mode, the valve shut; the volume it moved stays moved.
+    if gear.strut.active_control.is_some()
+        && ode.d.control != ControlMode::Passive
+        && !run.in_contact
+        && ode.d.phase == (Phase::Locked { stroke_m: 0.0 })
+    {
+        ode.d.control = ControlMode::Passive;
+        (ode.d.spool_side, ode.d.spool_at_stop) = (1.0, false);
+        set_opt(y, ix::SPOOL, 0.0);
+    }
+}
+
+/// Carry out the active control's events that fired at time `t` (TN D-8080's phases).
+fn control_events<const N: usize>(
+    ode: &mut LandingOde,
+    run: &mut Run<N>,
+    fired: &[bool; N_EVENTS],
+    t: Real,
+    y: &mut [Real; N],
+    f: &Forces,
+) {
+    let d = &mut ode.d;
+    let r = &mut run.control.record;
+    if fired[ev::CONTROL_MODE] {
+        match d.control {
+            ControlMode::Passive => {
+                // Active low pressure: the sensed force is over the band, so the spool moves to
+                // bleed, unless the stroke's deceleration already commands it the other way.
+                d.control = ControlMode::Impact;
+                d.spool_side = if f.spool_command_per_s < 0.0 { -1.0 } else { 1.0 };
+                r.time_start_s.get_or_insert(t);
+            }
+            ControlMode::Impact => {
+                d.control = ControlMode::Ramp { start_s: t };
+                r.time_ramp_s.get_or_insert(t);
+            }
+            ControlMode::Ramp { .. } => {
+                d.control = ControlMode::RollOut;
+                r.time_rollout_s.get_or_insert(t);
+            }
+            ControlMode::RollOut => {}
+        }
+    }
+    if fired[ev::CONTROL_SIDE] && d.control != ControlMode::Passive {
+        d.spool_side = -d.spool_side;
+        d.spool_at_stop = false;
+        if d.spool_side < 0.0 && d.control == ControlMode::Impact {
+            r.time_high_pressure_s.get_or_insert(t);
+        }
+    }
+    if fired[ev::SPOOL_STOP] && d.control != ControlMode::Passive {
+        d.spool_at_stop = !d.spool_at_stop;
+        if d.spool_at_stop {
+            set_opt(y, ix::SPOOL, d.spool_side);
         }
     }
 }

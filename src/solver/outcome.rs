@@ -127,6 +127,35 @@ pub struct ValveRecord {
     pub reversals: u32,
 }
 
+/// What an active control did in a landing (TN D-8080's phases and flows). Flows are positive
+/// into the strut (injection), negative out of it (bleed), as the TN prints them.
+#[derive(Clone, Copy, Debug, Default, PartialEq)]
+pub struct ControlRecord {
+    /// When the control started (the sensed wing force over the band), s.
+    pub time_start_s: Option<Real>,
+    /// When the valve first went from low to high pressure in the impact, s.
+    pub time_high_pressure_s: Option<Real>,
+    /// When the ramp to the roll-out limit started (the designed impulse), s.
+    pub time_ramp_s: Option<Real>,
+    /// When the roll-out limit was reached, s.
+    pub time_rollout_s: Option<Real>,
+    /// Largest bleed flow, m^3/s (negative; 0 if it never bled).
+    pub peak_bleed_flow_m3_s: Real,
+    /// When, s.
+    pub time_peak_bleed_flow_s: Real,
+    /// Largest injection flow, m^3/s (0 if it never injected).
+    pub peak_injection_flow_m3_s: Real,
+    /// When, s.
+    pub time_peak_injection_flow_s: Real,
+    /// The net volume the control moved into the strut by the end, m^3 (negative: removed).
+    pub control_volume_m3: Real,
+    /// Residual of the strut's own energy balance at the end, relative to its terms: the axial
+    /// work, the atmosphere's on the pneumatic area and the source's (p_s Q_c) less the air's
+    /// compression energy and the orifice's, valve's and line's losses. Closed for a strut
+    /// without friction, snubber or end stop, whose work is outside these terms.
+    pub strut_energy_residual: Real,
+}
+
 /// One sample of a time history.
 #[derive(Clone, Copy, Debug, Default, PartialEq)]
 pub struct HistoryRow {
@@ -179,6 +208,13 @@ pub struct HistoryRow {
     pub control_pressure_pa: Real,
     /// Lift of the band-pass valve's plunger, m.
     pub valve_lift_m: Real,
+    /// Active control's flow into the strut, L/min (negative: bleed).
+    pub control_flow_lpm: Real,
+    /// Cumulative control volume, the net volume moved into the strut, L.
+    pub control_volume_l: Real,
+    /// Control phase: 0 passive, 1 active low pressure, 2 active high pressure, 3 the ramp to
+    /// roll-out, 4 roll-out (`model::active_control::ControlMode::code`).
+    pub control_phase: Real,
 }
 
 /// The results of one landing.
@@ -200,6 +236,8 @@ pub struct Outcome {
     pub crossing: Option<Crossing>,
     /// The band-pass valve's record, for a gear with one.
     pub valve: Option<ValveRecord>,
+    /// The active control's record, for a gear with one.
+    pub control: Option<ControlRecord>,
     /// Energy absorbed by the strut in compression / (peak strut force x max stroke).
     pub strut_efficiency: Real,
     /// Relative residual of the energy balance at the end of the case.
@@ -246,7 +284,7 @@ const fn metric(name: &'static str, unit: &'static str, value: fn(&Outcome) -> O
 }
 
 /// The per-case metrics, in output order.
-pub const METRICS: [Metric; 34] = [
+pub const METRICS: [Metric; 40] = [
     metric("peak_ground_force_n", "N", |o| Some(o.peaks.peak_ground_force_n)),
     metric("time_peak_ground_force_s", "s", |o| Some(o.peaks.time_peak_ground_force_s)),
     metric("ground_load_factor", "1", |o| Some(o.ground_load_factor)),
@@ -284,6 +322,13 @@ pub const METRICS: [Metric; 34] = [
     metric("valve_open_time_s", "s", |o| o.valve.map(|v| v.open_time_s)),
     metric("valve_openings", "1", |o| o.valve.map(|v| v.openings as Real)),
     metric("valve_reversals", "1", |o| o.valve.map(|v| v.reversals as Real)),
+    // TN D-8080's active control: flows as the TN prints them (bleed negative), in L/min.
+    metric("time_control_start_s", "s", |o| o.control.and_then(|c| c.time_start_s)),
+    metric("peak_bleed_flow_lpm", "L/min", |o| o.control.map(|c| c.peak_bleed_flow_m3_s * 6e4)),
+    metric("time_peak_bleed_flow_s", "s", |o| o.control.map(|c| c.time_peak_bleed_flow_s)),
+    metric("peak_injection_flow_lpm", "L/min", |o| o.control.map(|c| c.peak_injection_flow_m3_s * 6e4)),
+    metric("time_peak_injection_flow_s", "s", |o| o.control.map(|c| c.time_peak_injection_flow_s)),
+    metric("control_volume_l", "L", |o| o.control.map(|c| c.control_volume_m3 * 1e3)),
 ];
 
 /// The unit of the metric `name`, if it is one of `METRICS`.
@@ -320,10 +365,19 @@ mod tests {
     use super::METRICS;
 
     /// Every metric's unit is the one its name ends in (the naming rule of docs/reference.md: `_n` N, `_s`
-    /// s, `_mps` m/s, `_g` g, `_m` m, `_pa` Pa, else a ratio or a count), and no name is declared twice.
+    /// s, `_mps` m/s, `_g` g, `_m` m, `_pa` Pa, `_lpm` L/min, `_l` L, else a ratio or a count), and no name is declared twice.
     #[test]
     fn metric_names_end_in_their_units() {
-        let suffixes = [("_mps", "m/s"), ("_n", "N"), ("_s", "s"), ("_g", "g"), ("_m", "m"), ("_pa", "Pa")];
+        let suffixes = [
+            ("_mps", "m/s"),
+            ("_n", "N"),
+            ("_s", "s"),
+            ("_g", "g"),
+            ("_m", "m"),
+            ("_pa", "Pa"),
+            ("_lpm", "L/min"),
+            ("_l", "L"),
+        ];
         for (i, m) in METRICS.iter().enumerate() {
             let by_name = suffixes.iter().find(|(s, _)| m.name.ends_with(s)).map_or("1", |(_, u)| u);
             assert_eq!(m.unit, by_name, "{}", m.name);

@@ -1,6 +1,7 @@
 //! The validation suite: the engine against the numbers and findings of the source reports,
 //! exact analytic solutions, invariants and converged reference runs. Each check names its
 //! source. `touchdown validate` prints them; the tests assert that they pass.
+pub mod acolag;
 pub mod analytic;
 pub mod bendix;
 pub mod check;
@@ -21,6 +22,7 @@ pub fn all() -> Vec<Check> {
     checks.extend(theisen::checks());
     checks.extend(wahi::checks());
     checks.extend(tnd8080::checks());
+    checks.extend(acolag::checks());
     checks.extend(ground::checks());
     checks.extend(bendix::checks());
     checks.extend(convergence::checks());

@@ -29,6 +29,24 @@ const UNCOMMENTED: [&str; 3] = ["gears/empty_file.toml", "gears/utf16.toml", "ca
 /// ("" for a problem of the whole file), a fragment of the problem).
 const CASES: &[(&str, &[&str], &str, &str)] = &[
     (
+        "gears/active_control_missing_limit_force.toml",
+        &["gears/active_control_missing_limit_force.toml"],
+        "strut.active_control.limit_force",
+        "missing required key",
+    ),
+    (
+        "gears/active_control_accumulator_above_reservoir.toml",
+        &["gears/active_control_accumulator_above_reservoir.toml"],
+        "strut.active_control.reservoir_pressure",
+        "not above accumulator_pressure",
+    ),
+    (
+        "gears/active_control_enabled_half.toml",
+        &["gears/active_control_enabled_half.toml"],
+        "strut.active_control.enabled",
+        "must be 0 (the passive strut) or 1",
+    ),
+    (
         "gears/hp_chamber_without_band_pass.toml",
         &["gears/hp_chamber_without_band_pass.toml"],
         "strut.hp_chamber",

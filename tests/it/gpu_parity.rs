@@ -22,6 +22,7 @@ use touchdown::gpu::context::{instance, open_device, pick_adapter};
 use touchdown::gpu::layout::GearParams as GpuGear;
 use touchdown::gpu::{Variant, shader_source};
 use touchdown::model::CaseInput;
+use touchdown::model::active_control::ControlMode;
 use touchdown::model::band_pass::{self, ValveState};
 use touchdown::model::forces::{
     CaseConstants, Forces, bending_force_n, derivative, drag_force_n, evaluate, fit_friction_n, fore_aft_loads,
@@ -372,6 +373,10 @@ fn case_of(g: &GearParams, x: &[f64]) -> (CaseConstants, Discrete, f64, [f64; N_
         on_bump: x[10] != 0.0,
         passed_lowest: x[11] != 0.0,
         valve_seated: x[13] != 0.0,
+        // No parity gear has the active control (CPU only).
+        control: ControlMode::Passive,
+        spool_side: 1.0,
+        spool_at_stop: false,
     };
     (c, d, x[12], x[CASE_Y..CASE_Y + N_STATE].try_into().expect("a state"))
 }

@@ -44,6 +44,15 @@ fn tnd8080_drop_test_energy_and_exact_airframe_modes() {
     assert_all_pass("TN D-8080", validate::tnd8080::checks(), 9);
 }
 
+/// TN D-8080's active control in A-DROP against P-DROP: the limit force, the control off bit for
+/// bit, the air law with the control volume, the strut's and the landing's energy balances, the
+/// timeline, the peak bleed flow and the active/passive ratios (sources in
+/// `src/validate/acolag.rs`).
+#[test]
+fn acolag_active_control_drop_timeline_ratios_and_exact_checks() {
+    assert_all_pass("TN D-8080 active", validate::acolag::checks(), 15);
+}
+
 /// Bendix SN-64-1 (V9-V11, the cable, the footprint, V15) and the exact ground checks (a passed
 /// cable is the flat deck bit for bit; a rigid gear over a sinusoid is the closed-form forced
 /// oscillation).
