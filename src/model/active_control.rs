@@ -4,15 +4,15 @@
 //! sensor of the wing force so that the force at the wing-gear interface stays within a band
 //! about a limit.
 //!
-//! The TN's control equations are lost but for their structure [R]; this module is that
-//! structure in continuous time, with the engine's choices marked [X]:
+//! The TN's control equations are lost but for their structure; this module is that structure
+//! in continuous time, with the engine's choices marked X:
 //! - (C1) the cumulative control volume V_c (positive injected) takes air volume:
 //!   p_a = p_0 [V_2 / (V_2 - A_2 s - V_c)]^n (`air_volume_ratio`);
 //! - (C2) the orifice passes the piston's displacement plus the control flow, so its law takes
 //!   the temporary velocity s'_t = s' + Q_c / A_1 (`ControlFlow::orifice_rate_mps`);
 //! - (C3) the effective pressure at the valve is the piston chamber's less the line's loss, with
-//!   the hydrostatic head of the source's fluid level above the strut's [X: a quadratic loss of
-//!   K velocity heads in a line of area A_L];
+//!   the hydrostatic head of the source's fluid level above the strut's (X: a quadratic loss of
+//!   K velocity heads in a line of area A_L);
 //! - (C5) Q_c = C_d,co A_co V_eff, V_eff = sqrt(2 |dp| / rho) across the valve;
 //! - (C4) the valve opening follows the change of stroke velocity (the spool rate is the stroke
 //!   acceleration over `stroke_rate_span_mps`), trimmed by the force error beyond the band
