@@ -63,9 +63,15 @@ fn commit() {
         None => "unknown".to_string(),
     };
     println!("cargo::rustc-env=TOUCHDOWN_COMMIT={commit}");
-    if let Some(dir) = git(&["rev-parse", "--absolute-git-dir"]) {
-        for f in ["HEAD", "index"] {
-            println!("cargo::rerun-if-changed={dir}/{f}");
+    // HEAD names a branch, whose ref file (or packed-refs) moves with each commit; the index
+    // with each `git add`. `--git-path` finds them in a worktree too.
+    let branch = git(&["symbolic-ref", "-q", "HEAD"]);
+    for f in ["HEAD", "index", "packed-refs"].iter().copied().chain(branch.as_deref()) {
+        // A path that does not exist would make cargo run this script at every build.
+        if let Some(path) =
+            git(&["rev-parse", "--path-format=absolute", "--git-path", f]).filter(|p| Path::new(p).exists())
+        {
+            println!("cargo::rerun-if-changed={path}");
         }
     }
     for tracked in ["src", "shaders", "Cargo.toml", "Cargo.lock"] {
