@@ -251,3 +251,33 @@ fn gears_without_the_airframe_parts_simulate_as_before_them() {
         assert!(o.energy_error.abs() < 1e-10, "{name} {sets:?}: energy residual {}", o.energy_error);
     }
 }
+
+/// Why the quick start's bounces have no settled end (docs/performance.md, "The settled end"): a gear whose strut
+/// stays locked bounces on its tire without losing energy (below the hysteresis memory the tire's
+/// curve is elastic, and the flight is exact), so every bounce after the first impact comes back
+/// to the same tire deflection, within 0.03 % of the first impact's (the first unloading's
+/// hysteresis is the only loss), and makes a load cycle of at least W - L. Run to 5 s, the
+/// contacts after the first reach the same largest deflection within 1e-5.
+#[test]
+fn a_rigid_gear_bounces_back_to_its_first_deflection() {
+    let opts = SolverOptions { max_time_s: 5.0, max_impacts: 100, ..with_history() };
+    let o = simulate(&naca(&[]), &landing(0.05, 0.99), &opts);
+    assert_eq!(o.status, Status::NoBreakout);
+    // The largest deflection of each contact (a run of rows on the ground).
+    let mut peaks: Vec<f64> = Vec::new();
+    let mut on_ground = false;
+    for r in &o.history {
+        if r.z2_m > 0.0 {
+            if !on_ground {
+                peaks.push(0.0);
+            }
+            let last = peaks.last_mut().expect("a contact");
+            *last = last.max(r.z2_m);
+        }
+        on_ground = r.z2_m > 0.0;
+    }
+    assert!(peaks.len() >= 4 && o.impacts as usize == peaks.len(), "{} contacts, {} impacts", peaks.len(), o.impacts);
+    let (first, second) = (peaks[0], peaks[1]);
+    assert!(second < first && second > (1.0 - 3e-4) * first, "largest deflections {peaks:?}");
+    assert!(peaks[1..].iter().all(|p| (p - second).abs() <= 1e-5 * second), "largest deflections {peaks:?}");
+}
