@@ -1,7 +1,7 @@
 //! Tells the test suite which optional tools this machine has (a GPU driver, python3 with pyarrow
-//! and DuckDB, a Slurm that accepts jobs), as the cfgs `touchdown_gpu`, `touchdown_pyarrow` and
-//! `touchdown_slurm`. A test that needs a missing tool is then ignored, with the reason, in the
-//! runner's summary, never counted as passed. Under `CI=true` (and for the GPU also
+//! and DuckDB, a Slurm that accepts jobs, kubernetes-validate), as the cfgs `touchdown_gpu`,
+//! `touchdown_pyarrow`, `touchdown_slurm` and `touchdown_kubeval`. A test that needs a missing
+//! tool is then ignored, with the reason, in the runner's summary, never counted as passed. Under `CI=true` (and for the GPU also
 //! `TOUCHDOWN_REQUIRE_GPU=1`) every tool counts as present, so a missing one fails its tests.
 //! After installing a tool, `touch build.rs` makes cargo look again.
 
@@ -10,6 +10,7 @@ use std::process::Command;
 
 fn main() {
     println!("cargo::rerun-if-changed=build.rs");
+    commit();
     println!("cargo::rerun-if-env-changed=CI");
     println!("cargo::rerun-if-env-changed=TOUCHDOWN_REQUIRE_GPU");
     let ci = std::env::var("CI").is_ok_and(|v| v == "true");
@@ -18,6 +19,7 @@ fn main() {
         ("touchdown_gpu", ci || require_gpu || gpu_driver()),
         ("touchdown_pyarrow", ci || succeeds("python3", &["-c", "import pyarrow, duckdb"])),
         ("touchdown_slurm", ci || slurm()),
+        ("touchdown_kubeval", ci || succeeds("kubernetes-validate", &["--version"])),
     ];
     for (cfg, present) in tools {
         println!("cargo::rustc-check-cfg=cfg({cfg})");
@@ -38,6 +40,43 @@ fn gpu_driver() -> bool {
         println!("cargo::rerun-if-changed={dir}");
         Path::new(dir).read_dir().is_ok_and(|mut entries| entries.next().is_some())
     })
+}
+
+/// The commit being built, as `TOUCHDOWN_COMMIT` (`touchdown --version`, the manifest and the
+/// Parquet metadata): the full hash, with `-dirty` where tracked files differ from it, or
+/// `unknown` outside a git checkout (a source archive). Looked at again when HEAD, the index or
+/// a source moves.
+fn commit() {
+    let git = |args: &[&str]| {
+        Command::new("git")
+            .args(args)
+            .output()
+            .ok()
+            .filter(|o| o.status.success())
+            .map(|o| String::from_utf8_lossy(&o.stdout).trim().to_string())
+    };
+    let commit = match git(&["rev-parse", "HEAD"]) {
+        Some(hash) => {
+            let dirty = git(&["status", "--porcelain", "--untracked-files=no"]).is_some_and(|s| !s.is_empty());
+            if dirty { format!("{hash}-dirty") } else { hash }
+        }
+        None => "unknown".to_string(),
+    };
+    println!("cargo::rustc-env=TOUCHDOWN_COMMIT={commit}");
+    // HEAD names a branch, whose ref file (or packed-refs) moves with each commit; the index
+    // with each `git add`. `--git-path` finds them in a worktree too.
+    let branch = git(&["symbolic-ref", "-q", "HEAD"]);
+    for f in ["HEAD", "index", "packed-refs"].iter().copied().chain(branch.as_deref()) {
+        // A path that does not exist would make cargo run this script at every build.
+        if let Some(path) =
+            git(&["rev-parse", "--path-format=absolute", "--git-path", f]).filter(|p| Path::new(p).exists())
+        {
+            println!("cargo::rerun-if-changed={path}");
+        }
+    }
+    for tracked in ["src", "shaders", "Cargo.toml", "Cargo.lock"] {
+        println!("cargo::rerun-if-changed={tracked}");
+    }
 }
 
 /// A Slurm controller that answers (`sinfo` lists a node state).
