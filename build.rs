@@ -1,6 +1,7 @@
 //! Tells the test suite which optional tools this machine has (a GPU driver, python3 with pyarrow
-//! and DuckDB, a Slurm that accepts jobs, kubernetes-validate), as the cfgs `touchdown_gpu`,
-//! `touchdown_pyarrow`, `touchdown_slurm` and `touchdown_kubeval`. A test that needs a missing
+//! and DuckDB, a Slurm that accepts jobs, kubernetes-validate, the Python package of this
+//! commit), as the cfgs `touchdown_gpu`, `touchdown_pyarrow`, `touchdown_slurm`,
+//! `touchdown_kubeval` and `touchdown_python`. A test that needs a missing
 //! tool is then ignored, with the reason, in the runner's summary, never counted as passed. Under `CI=true` (and for the GPU also
 //! `TOUCHDOWN_REQUIRE_GPU=1`) every tool counts as present, so a missing one fails its tests.
 //! After installing a tool, `touch build.rs` makes cargo look again.
@@ -10,7 +11,7 @@ use std::process::Command;
 
 fn main() {
     println!("cargo::rerun-if-changed=build.rs");
-    commit();
+    let commit = commit();
     println!("cargo::rerun-if-env-changed=CI");
     println!("cargo::rerun-if-env-changed=TOUCHDOWN_REQUIRE_GPU");
     let ci = std::env::var("CI").is_ok_and(|v| v == "true");
@@ -20,6 +21,7 @@ fn main() {
         ("touchdown_pyarrow", ci || succeeds("python3", &["-c", "import pyarrow, duckdb"])),
         ("touchdown_slurm", ci || slurm()),
         ("touchdown_kubeval", ci || succeeds("kubernetes-validate", &["--version"])),
+        ("touchdown_python", ci || python_package_of(&commit)),
     ];
     for (cfg, present) in tools {
         println!("cargo::rustc-check-cfg=cfg({cfg})");
@@ -46,7 +48,7 @@ fn gpu_driver() -> bool {
 /// Parquet metadata): the full hash, with `-dirty` where tracked files differ from it, or
 /// `unknown` outside a git checkout (a source archive). Looked at again when HEAD, the index or
 /// a source moves.
-fn commit() {
+fn commit() -> String {
     let git = |args: &[&str]| {
         Command::new("git")
             .args(args)
@@ -77,6 +79,17 @@ fn commit() {
     for tracked in ["src", "shaders", "Cargo.toml", "Cargo.lock"] {
         println!("cargo::rerun-if-changed={tracked}");
     }
+    commit
+}
+
+/// The Python package (`pip install ./python`) built from `commit`, with pytest, pandas and
+/// polars: a package of another commit would test other code than this build's.
+fn python_package_of(commit: &str) -> bool {
+    let probe = "import touchdown, pytest, pandas, polars; print(touchdown.COMMIT)";
+    Command::new("python3")
+        .args(["-c", probe])
+        .output()
+        .is_ok_and(|o| o.status.success() && String::from_utf8_lossy(&o.stdout).trim() == commit)
 }
 
 /// A Slurm controller that answers (`sinfo` lists a node state).

@@ -20,6 +20,7 @@ pub const COMMIT: &str = env!("TOUCHDOWN_COMMIT");
 pub const LONG_VERSION: &str = concat!(env!("CARGO_PKG_VERSION"), " (commit ", env!("TOUCHDOWN_COMMIT"), ")");
 
 pub mod analytic;
+pub mod api;
 pub mod app;
 pub mod campaign;
 pub mod cli;

@@ -20,6 +20,7 @@ mod gpu_parity;
 mod importance;
 mod kubernetes;
 mod properties;
+mod python;
 mod regulatory;
 mod report;
 mod slurm;

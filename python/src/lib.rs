@@ -1,0 +1,118 @@
+//! `touchdown._native`: the engine's entry points for the Python package (`touchdown/`), through
+//! `touchdown::api`, so that Python gets the CLI's numbers and its error messages. The Python
+//! layer builds the pyarrow tables and the result object; this module hands over plain values.
+
+use pyo3::create_exception;
+use pyo3::exceptions::PyException;
+use pyo3::prelude::*;
+use std::path::PathBuf;
+use touchdown::api::{CampaignRun, case_record, run_campaign_quietly, simulate_gear_file};
+use touchdown::cli::DeviceArg;
+use touchdown::error::Error;
+use touchdown::output::history::COLUMNS;
+use touchdown::solver::SolverOptions;
+use touchdown::validate::Tolerance;
+
+create_exception!(_native, TouchdownError, PyException, "A touchdown command failed.");
+create_exception!(
+    _native,
+    InputError,
+    TouchdownError,
+    "Bad input: a gear file, campaign file, key or value (the CLI's exit code 2)."
+);
+create_exception!(_native, CheckFailed, TouchdownError, "A check or the validation failed (the CLI's exit code 1).");
+create_exception!(
+    _native,
+    RuntimeFailure,
+    TouchdownError,
+    "Writing an output or the GPU path failed (the CLI's exit code 3)."
+);
+
+/// The Python exception of an engine error, by the CLI's exit code, with the CLI's message.
+fn raise(e: Error) -> PyErr {
+    let message = e.to_string();
+    match e.exit_code() {
+        1 => CheckFailed::new_err(message),
+        2 => InputError::new_err(message),
+        _ => RuntimeFailure::new_err(message),
+    }
+}
+
+/// A time history as (column name, values) pairs, in SI units.
+type HistoryColumns = Vec<(&'static str, Vec<f64>)>;
+
+/// One landing: the record of `touchdown case --json` as JSON text, and with `history` the time
+/// history as (column name, values) pairs in SI units.
+#[pyfunction]
+#[pyo3(signature = (gear, overrides, history))]
+fn case(
+    py: Python<'_>,
+    gear: PathBuf,
+    overrides: Vec<String>,
+    history: bool,
+) -> PyResult<(String, Option<HistoryColumns>)> {
+    let run = py.detach(|| simulate_gear_file(&gear, &overrides, SolverOptions::default(), history)).map_err(raise)?;
+    let record = serde_json::Value::Object(case_record(&run)).to_string();
+    let columns = history
+        .then(|| COLUMNS.iter().map(|(name, get)| (*name, run.outcome.history.iter().map(get).collect())).collect());
+    Ok((record, columns))
+}
+
+/// Run a campaign to its output directory without progress output; returns the directory.
+#[pyfunction]
+#[pyo3(signature = (campaign, cases, seed, device, adapter, out))]
+fn run(
+    py: Python<'_>,
+    campaign: PathBuf,
+    cases: Option<u64>,
+    seed: Option<u64>,
+    device: &str,
+    adapter: Option<String>,
+    out: Option<PathBuf>,
+) -> PyResult<PathBuf> {
+    let device = match device {
+        "auto" => DeviceArg::Auto,
+        "gpu" => DeviceArg::Gpu,
+        "cpu" => DeviceArg::Cpu,
+        other => return Err(InputError::new_err(format!("device {other:?}: give \"auto\", \"gpu\" or \"cpu\""))),
+    };
+    let request = CampaignRun { campaign: &campaign, cases, seed, device, adapter: adapter.as_deref(), out };
+    let (dir, _) = py.detach(|| run_campaign_quietly(&request)).map_err(raise)?;
+    Ok(dir)
+}
+
+/// One validation check: case, quantity, expected, computed, source, the tolerance's kind
+/// ("relative", "absolute" or "holds") and size, and whether it passed.
+type CheckRow = (String, String, f64, f64, String, &'static str, Option<f64>, bool);
+
+/// The validation suite, a row per check.
+#[pyfunction]
+fn validate(py: Python<'_>) -> Vec<CheckRow> {
+    py.detach(touchdown::validate::all)
+        .into_iter()
+        .map(|c| {
+            let passed = c.passed();
+            let (kind, size) = match c.tolerance {
+                Tolerance::Relative(t) => ("relative", Some(t)),
+                Tolerance::Absolute(t) => ("absolute", Some(t)),
+                Tolerance::Holds => ("holds", None),
+            };
+            (c.case, c.quantity, c.expected, c.computed, c.source, kind, size, passed)
+        })
+        .collect()
+}
+
+/// The native module.
+#[pymodule]
+fn _native(m: &Bound<'_, PyModule>) -> PyResult<()> {
+    m.add("__version__", env!("CARGO_PKG_VERSION"))?;
+    m.add("COMMIT", touchdown::COMMIT)?;
+    m.add("TouchdownError", m.py().get_type::<TouchdownError>())?;
+    m.add("InputError", m.py().get_type::<InputError>())?;
+    m.add("CheckFailed", m.py().get_type::<CheckFailed>())?;
+    m.add("RuntimeFailure", m.py().get_type::<RuntimeFailure>())?;
+    m.add_function(wrap_pyfunction!(case, m)?)?;
+    m.add_function(wrap_pyfunction!(run, m)?)?;
+    m.add_function(wrap_pyfunction!(validate, m)?)?;
+    Ok(())
+}
