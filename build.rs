@@ -1,6 +1,7 @@
 //! Tells the test suite which optional tools this machine has (a GPU driver, python3 with pyarrow
-//! and DuckDB, a Slurm that accepts jobs, kubernetes-validate), as the cfgs `touchdown_gpu`,
-//! `touchdown_pyarrow`, `touchdown_slurm` and `touchdown_kubeval`. A test that needs a missing
+//! and DuckDB, a Slurm that accepts jobs, kubernetes-validate, Chromium with poppler's
+//! pdftotext), as the cfgs `touchdown_gpu`, `touchdown_pyarrow`, `touchdown_slurm`,
+//! `touchdown_kubeval` and `touchdown_chromium`. A test that needs a missing
 //! tool is then ignored, with the reason, in the runner's summary, never counted as passed. Under `CI=true` (and for the GPU also
 //! `TOUCHDOWN_REQUIRE_GPU=1`) every tool counts as present, so a missing one fails its tests.
 //! After installing a tool, `touch build.rs` makes cargo look again.
@@ -20,6 +21,7 @@ fn main() {
         ("touchdown_pyarrow", ci || succeeds("python3", &["-c", "import pyarrow, duckdb"])),
         ("touchdown_slurm", ci || slurm()),
         ("touchdown_kubeval", ci || succeeds("kubernetes-validate", &["--version"])),
+        ("touchdown_chromium", ci || (succeeds("chromium", &["--version"]) && succeeds("pdftotext", &["-v"]))),
     ];
     for (cfg, present) in tools {
         println!("cargo::rustc-check-cfg=cfg({cfg})");

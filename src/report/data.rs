@@ -49,6 +49,14 @@ pub const CHOICE_METRIC: &str = "peak_ground_force_n";
 /// Bins of each histogram.
 pub const HISTOGRAM_BINS: usize = 40;
 
+/// Most rows of a sweep's case matrix: the first cases in case order (the governing case is
+/// kept beyond them), so that a large grid still gives a page that opens.
+pub const MATRIX_ROWS: usize = 1000;
+
+/// The `dist` of the inputs that draw nothing: a campaign whose inputs are all of these is a
+/// sweep (a grid, a regulatory preset), every case fixed by its inputs.
+const DETERMINISTIC: [&str; 3] = ["fixed", "grid", "part23_descent"];
+
 use crate::output::cases::WEIGHT_COLUMN;
 
 /// The interval columns of `exceedance.parquet` (probabilities, per level).
@@ -74,6 +82,9 @@ pub struct RunData {
     pub compliance: Option<Compliance>,
     /// The exceedance curves of each value of the campaign's `[report] compare_by` input.
     pub comparison: Option<Comparison>,
+    /// Whether the campaign is a sweep: every input `fixed`, `grid` or `part23_descent`, so its
+    /// cases are a matrix of chosen conditions, not a sample (shown as a case matrix).
+    pub sweep: bool,
 }
 
 /// The exceedance curves of the `COMPARED` metrics for each value of one input, computed from
@@ -162,6 +173,9 @@ pub struct CaseScan {
     pub worst: Option<CaseRow>,
     /// The case whose `CHOICE_METRIC` lies closest to its median (p50).
     pub median: Option<CaseRow>,
+    /// For a sweep, its first `MATRIX_ROWS` cases in case order, and the case that
+    /// `compliance.json`'s checks name first if it comes later; empty for a sample.
+    pub rows: Vec<CaseRow>,
 }
 
 /// Reads the campaign output in `dir`.
@@ -187,12 +201,26 @@ pub fn read_run(dir: &Path) -> Result<RunData, ReportError> {
         .file_metadata()
         .key_value_metadata()
         .and_then(|kv| kv.iter().find(|k| k.key == keys::CAMPAIGN_TOML).and_then(|k| k.value.clone()));
-    let cases = scan_cases(&cases_path, &manifest, &statistics)?;
     let compliance_path = dir.join("compliance.json");
     let compliance = compliance_path.is_file().then(|| Compliance::read(&compliance_path)).transpose()?;
+    let sweep = campaign_toml.as_deref().is_some_and(is_sweep);
+    // The case a sweep's compliance checks name first is kept even beyond the matrix's rows.
+    let keep = compliance.as_ref().and_then(|c| c.checks.iter().find_map(|k| k.case_id));
+    let cases = scan_cases(&cases_path, &manifest, &statistics, sweep.then_some(keep))?;
     let compare_by = campaign_toml.as_deref().and_then(compare_by);
     let comparison = compare_by.map(|input| compare(&cases_path, &input)).transpose()?;
-    Ok(RunData { manifest, campaign_toml, statistics, exceedance, cases, compliance, comparison })
+    Ok(RunData { manifest, campaign_toml, statistics, exceedance, cases, compliance, comparison, sweep })
+}
+
+/// Whether the campaign file draws nothing: it has `[inputs]` and each is `fixed`, `grid` or
+/// `part23_descent` (a bare number is fixed). A cases file may hold a sample: not a sweep.
+fn is_sweep(campaign_toml: &str) -> bool {
+    let Ok(table) = campaign_toml.parse::<toml::Table>() else { return false };
+    let Some(inputs) = table.get("inputs").and_then(|i| i.as_table()) else { return false };
+    inputs.values().all(|v| match v.get("dist") {
+        Some(d) => d.as_str().is_some_and(|d| DETERMINISTIC.contains(&d)),
+        None => !v.is_table(),
+    })
 }
 
 /// The input that the campaign file's `[report] compare_by` names.
@@ -375,7 +403,14 @@ fn case_row(batch: &RecordBatch, i: usize, cols: &Columns, path: &Path) -> Resul
     })
 }
 
-fn scan_cases(path: &Path, manifest: &Manifest, stats: &[MetricStats]) -> Result<CaseScan, ReportError> {
+/// One pass over the cases; `matrix` (for a sweep) asks for its rows, with the case to keep
+/// beyond `MATRIX_ROWS`.
+fn scan_cases(
+    path: &Path,
+    manifest: &Manifest,
+    stats: &[MetricStats],
+    matrix: Option<Option<u64>>,
+) -> Result<CaseScan, ReportError> {
     let builder = open(path)?;
     let schema = builder.schema().clone();
     let index = |name: &str, want: &str, ty: &DataType| -> Result<usize, ReportError> {
@@ -421,6 +456,7 @@ fn scan_cases(path: &Path, manifest: &Manifest, stats: &[MetricStats]) -> Result
     // (value, row) of the worst case and (distance to p50, row) of the median one.
     let mut worst: Option<(f64, CaseRow)> = None;
     let mut median: Option<(f64, CaseRow)> = None;
+    let mut rows = Vec::new();
 
     let reader = builder.build().map_err(|e| ReportError::input(path, format!("cannot read: {e}")))?;
     for batch in reader {
@@ -438,6 +474,14 @@ fn scan_cases(path: &Path, manifest: &Manifest, stats: &[MetricStats]) -> Result
                 let Some(v) = v else { continue };
                 let bin = if width > 0.0 { ((v - h.min) / width * HISTOGRAM_BINS as f64) as usize } else { 0 };
                 h.bins[bin.min(HISTOGRAM_BINS - 1)] += weight_at(i);
+            }
+        }
+        if let Some(keep) = matrix {
+            let ids = batch.column(cols.case_id).as_primitive::<UInt64Type>();
+            for i in 0..batch.num_rows() {
+                if rows.len() < MATRIX_ROWS || Some(ids.value(i)) == keep {
+                    rows.push(case_row(&batch, i, &cols, path)?);
+                }
             }
         }
         for (i, v) in batch.column(choice).as_primitive::<Float64Type>().iter().enumerate() {
@@ -459,5 +503,6 @@ fn scan_cases(path: &Path, manifest: &Manifest, stats: &[MetricStats]) -> Result
         histograms: histograms.into_iter().map(|(_, h)| h).collect(),
         worst: worst.map(|w| w.1),
         median: median.map(|m| m.1),
+        rows,
     })
 }

@@ -11,6 +11,7 @@ use std::path::{Path, PathBuf};
 use super::data::{ExceedanceCurve, PLOTTED, RunData, read_run};
 use super::error::ReportError;
 use super::html::{Chosen, page};
+use super::key::rare;
 use super::plots::{ComparisonPlot, ExceedancePlot, Figure, HistogramPlot, LoadStrokePlot, TimeHistoryPlot, render};
 use super::rerun::{Rerun, rerun_chosen};
 use super::units::display;
@@ -49,8 +50,9 @@ pub fn write_report(dir: &Path, out: &Path) -> Result<ReportSummary, ReportError
         Ok(r) => (r, None),
         Err(why) => (Vec::new(), Some(why)),
     };
-    let exceedance = exceedance_figures(&data)?;
-    let histograms = histogram_figures(&data)?;
+    // A sweep's cases are no sample: its case matrix replaces the Monte Carlo plots.
+    let (exceedance, histograms) =
+        if data.sweep { (Vec::new(), Vec::new()) } else { (exceedance_figures(&data)?, histogram_figures(&data)?) };
     let cases = if reruns.is_empty() {
         Vec::new()
     } else {
@@ -102,9 +104,9 @@ fn exceedance_figures(data: &RunData) -> Result<Vec<Figure>, ReportError> {
         let Some(curve) = data.exceedance.iter().find(|c| c.metric == metric) else {
             continue;
         };
-        let plot = ExceedancePlot { curve };
+        let plot = ExceedancePlot { curve, one_in_1000: rare(data, metric, 1e-3).map(|r| r.value) };
         let caption = format!(
-            "Exceedances per 1000 landings of {}, with the 95 % interval of exceedance.parquet",
+            "Exceedances per 1000 landings of {}, with the 95 % interval of exceedance.parquet and the 1-in-1000 value",
             display(metric).0
         );
         figs.push(render(&format!("exceedance_{metric}"), caption, &plot)?);

@@ -6,11 +6,11 @@
 use std::fmt::Write;
 
 use super::compliance::Compliance;
-use super::data::{CHOICE_METRIC, RunData};
+use super::data::{CHOICE_METRIC, MATRIX_ROWS, PLOTTED, RunData};
+use super::key::{MAX_INTERVAL_RATIO, RARE, governing, rare};
 use super::plots::Figure;
 use super::rerun::Rerun;
-use super::units::{sig, sig_fixed};
-use crate::output::cases::metric_unit;
+use super::units::{display, si_unit, sig, sig_fixed};
 use crate::statistics::QUANTILES;
 
 /// `s` with the characters that HTML gives a meaning escaped.
@@ -29,15 +29,24 @@ pub fn esc(s: &str) -> String {
     out
 }
 
+/// The page's style. Wide tables (statistics, case matrix) are `.wide`: small type, headers
+/// that wrap, metric names that break anywhere and no fixed widths, so that their every column
+/// stays in a 1024 px window and on a landscape A4 or Letter page. Printed, the page is
+/// landscape, the key results come first, and no row or figure is split across pages.
 const STYLE: &str = "body{font-family:'DejaVu Sans',Arial,sans-serif;margin:2em auto;max-width:1500px;padding:0 1em;color:#222}\
 h1{margin-bottom:0.2em}h2{border-bottom:1px solid #ccc;padding-bottom:0.2em;margin-top:2em}\
 table{border-collapse:collapse;margin:0.5em 0;font-size:0.9em}th,td{border:1px solid #ccc;padding:0.25em 0.6em;text-align:left}\
-td.num{text-align:right;font-variant-numeric:tabular-nums;white-space:nowrap}\
-.scroll{overflow-x:auto}.scroll table{font-size:0.8em}th{background:#f2f2f2}\
+td.num{text-align:right;font-variant-numeric:tabular-nums;white-space:nowrap}th{background:#f2f2f2}\
+table.wide{font-size:0.66em}.wide th,.wide td{padding:0.15em 0.25em}.wide th{vertical-align:bottom}.wide code{overflow-wrap:anywhere}\
 .pass{background:#d8f0d8}.fail{background:#f6d0d0;font-weight:bold}.report{background:#eee}\
+tr.governing td{background:#fff1c2;font-weight:bold}\
+.key{border:2px solid #336;background:#f7f8fc;padding:0.2em 1em 0.6em;margin:1em 0}.key h2{margin-top:0.5em}\
 .grid{display:grid;grid-template-columns:repeat(auto-fit,minmax(560px,1fr));gap:1em}\
 figure{margin:0}figure svg{width:100%;height:auto;border:1px solid #ddd}figcaption{font-size:0.9em;color:#444}\
-code{font-size:0.95em}.note{color:#555}";
+code{font-size:0.95em}.note{color:#555}\
+@page{size:landscape;margin:10mm}\
+@media print{body{margin:0;max-width:none;padding:0;font-size:9pt}h2{break-after:avoid;margin-top:1.2em}\
+table.wide{font-size:7.5pt}tr,figure,.key{break-inside:avoid}.grid{display:block}figure{margin-bottom:1em}figure svg{width:auto;max-width:100%;max-height:160mm}}";
 
 /// What the page shows about the re-simulated cases.
 pub enum Chosen<'a> {
@@ -47,7 +56,9 @@ pub enum Chosen<'a> {
     Skipped(&'a str),
 }
 
-/// The whole page.
+/// The whole page: the key results first; then the provenance and the inputs; for a sample
+/// the statistics, the checks and the exceedance and distribution plots, for a sweep the case
+/// matrix and the checks; last the chosen cases.
 pub fn page(data: &RunData, exceedance: &[Figure], histograms: &[Figure], cases: &[Figure], chosen: Chosen) -> String {
     let m = &data.manifest;
     let mut h = String::new();
@@ -64,26 +75,225 @@ pub fn page(data: &RunData, exceedance: &[Figure], histograms: &[Figure], cases:
     }
     let n = m.case_range[1] - m.case_range[0];
     let _ = writeln!(h, "<p class=\"note\">{n} landings, touchdown {}.</p>", esc(&m.touchdown_version));
+    key_results(&mut h, data);
     provenance(&mut h, data);
     inputs(&mut h, data);
-    statistics(&mut h, data);
-    regulatory(&mut h, data.compliance.as_ref());
-    h.push_str("<h2>Exceedance curves</h2>\n");
-    h.push_str(
-        "<p class=\"note\">Landings per 1000 in which the metric is strictly above the level, with a 95 % confidence \
-         band. A log axis cannot show zero: each curve stops at the first level that no case exceeds, and the band's \
-         upper edge continues as the bound on the rate the sample cannot rule out.</p>\n",
-    );
-    figures(&mut h, exceedance);
-    h.push_str("<h2>Distributions of the peaks</h2>\n");
-    if data.cases.weighted {
-        h.push_str("<p class=\"note\">Weighted by the <code>weight</code> column of cases.parquet.</p>\n");
+    if data.sweep {
+        case_matrix(&mut h, data);
+        regulatory(&mut h, data.compliance.as_ref());
+    } else {
+        statistics(&mut h, data);
+        regulatory(&mut h, data.compliance.as_ref());
+        h.push_str("<h2>Exceedance curves</h2>\n");
+        h.push_str(
+            "<p class=\"note\">Landings per 1000 in which the metric is strictly above the level, with a 95 % confidence \
+             band, down to the smallest probability the run can show (about 1 / N for N plain Monte Carlo cases). A log \
+             axis cannot show zero: each curve stops at the first level that no case exceeds, and the band's upper edge \
+             continues as the bound on the rate the sample cannot rule out. A red dot marks the 1-in-1000 value where \
+             the run can estimate it.</p>\n",
+        );
+        figures(&mut h, exceedance);
+        h.push_str("<h2>Distributions of the peaks</h2>\n");
+        if data.cases.weighted {
+            h.push_str("<p class=\"note\">Weighted by the <code>weight</code> column of cases.parquet.</p>\n");
+        }
+        figures(&mut h, histograms);
     }
-    figures(&mut h, histograms);
     chosen_cases(&mut h, data, chosen);
     figures(&mut h, cases);
     h.push_str("</body>\n</html>\n");
     h
+}
+
+/// A value in a metric's display unit, to 4 significant figures.
+fn shown(metric: &str, v: f64) -> String {
+    sig(v * display(metric).2, 4)
+}
+
+/// The box at the top: for a sample each plotted metric's 1-in-1000 and 1-in-a-million values
+/// with their intervals (or why not), for a sweep its governing case; and the verdicts.
+fn key_results(h: &mut String, data: &RunData) {
+    h.push_str("<section class=\"key\" id=\"key-results\">\n<h2>Key results</h2>\n");
+    if data.sweep {
+        match governing(data) {
+            Some(g) => {
+                let (name, unit, _) = display(&g.metric);
+                let mut value = g.row.metric(&g.metric).map_or("&ndash;".to_string(), |v| esc(&shown(&g.metric, v)));
+                // A ratio has no unit to print.
+                if unit != "1" {
+                    value = format!("{value} {}", esc(unit));
+                }
+                let inputs: Vec<String> = data
+                    .manifest
+                    .inputs
+                    .iter()
+                    .zip(&g.row.inputs)
+                    .map(|(k, v)| format!("<code>{}</code> = {}", esc(k), esc(&sig(*v, 6))))
+                    .collect();
+                let _ = writeln!(
+                    h,
+                    "<p>Governing case <b>{}</b> of {} (highlighted in the case matrix): {} <b>{value}</b> \
+                     (<code>{}</code>), at {}.</p>",
+                    g.row.case_id,
+                    data.manifest.case_range[1] - data.manifest.case_range[0],
+                    esc(&name),
+                    esc(&g.metric),
+                    inputs.join(", ")
+                );
+            }
+            None => h.push_str("<p>No case has a value of the governing metric.</p>\n"),
+        }
+        h.push_str(
+            "<p class=\"note\">A sweep's cases are chosen conditions, not a sample of landings: it has no \
+             probabilities, so no 1-in-1000 value.</p>\n",
+        );
+    } else {
+        rare_values(h, data);
+    }
+    verdicts(h, data.compliance.as_ref());
+    h.push_str("</section>\n");
+}
+
+fn rare_values(h: &mut String, data: &RunData) {
+    h.push_str("<table class=\"wide\">\n<tr><th>metric</th><th>unit</th>");
+    for (_, name) in RARE {
+        let _ = write!(h, "<th>{name} landings [95 % interval]</th>");
+    }
+    h.push_str("<th>largest in the run</th></tr>\n");
+    for metric in PLOTTED {
+        let Some(stats) = data.stats(metric).filter(|s| s.count > 0) else { continue };
+        let (name, unit, _) = display(metric);
+        let _ = write!(h, "<tr><td>{} (<code>{metric}</code>)</td><td>{}</td>", esc(&name), esc(unit));
+        for (p, _) in RARE {
+            match rare(data, metric, p) {
+                Some(r) => {
+                    let _ = write!(
+                        h,
+                        "<td class=\"num\"><b>{}</b> [{}, {}]</td>",
+                        esc(&shown(metric, r.value)),
+                        esc(&shown(metric, r.interval.0)),
+                        esc(&shown(metric, r.interval.1))
+                    );
+                }
+                None => {
+                    let _ = write!(h, "<td>not estimable from {} cases</td>", stats.count);
+                }
+            }
+        }
+        let _ = writeln!(
+            h,
+            "<td class=\"num\">{}</td></tr>",
+            stats.max.map_or("&ndash;".into(), |v| esc(&shown(metric, v)))
+        );
+    }
+    h.push_str("</table>\n");
+    let _ = writeln!(
+        h,
+        "<p class=\"note\">The 1-in-1000 value is the p999 of the statistics table; the 1-in-a-million value is read \
+         off the exceedance curve. The interval runs between the levels where the 95 % band of exceedance.parquet \
+         crosses the probability. A value is quoted only where the run estimates it: some case lies beyond it and the \
+         band there spans at most a factor {MAX_INTERVAL_RATIO} in probability, which for plain Monte Carlo takes about \
+         ten cases beyond the value (10,000 cases for 1 in 1000, ten million for 1 in a million); importance sampling \
+         reaches further with fewer.</p>"
+    );
+}
+
+/// The verdicts of `compliance.json` in one line each.
+fn verdicts(h: &mut String, compliance: Option<&Compliance>) {
+    let Some(c) = compliance else {
+        h.push_str("<p>No regulatory check was configured for this campaign.</p>\n");
+        return;
+    };
+    let _ = writeln!(h, "<p>{} {}: compliance verdicts</p>\n<ul>", esc(&c.regulation), esc(&c.tag));
+    for k in &c.checks {
+        let case = k.case_id.map_or(String::new(), |c| format!(", case {c}"));
+        let allowed = k.allowed.map_or(String::new(), |a| format!(", allowed {}", sig(a, 6)));
+        let _ = writeln!(
+            h,
+            "<li><span class=\"{}\">{}</span> <code>{}</code>: {} {}{}{}</li>",
+            k.result.as_str(),
+            k.result.as_str(),
+            esc(&k.quantity),
+            num(k.worst),
+            esc(&k.unit),
+            esc(&allowed),
+            case
+        );
+    }
+    h.push_str("</ul>\n");
+}
+
+/// A sweep's cases, one row each: the inputs that vary, the status and the main results, the
+/// governing case highlighted.
+fn case_matrix(h: &mut String, data: &RunData) {
+    let rows = &data.cases.rows;
+    h.push_str("<h2>Case matrix</h2>\n");
+    let Some(first) = rows.first() else {
+        h.push_str("<p>The run has no cases.</p>\n");
+        return;
+    };
+    let inputs = &data.manifest.inputs;
+    let varies: Vec<usize> =
+        (0..inputs.len()).filter(|&k| rows.iter().any(|r| r.inputs[k] != first.inputs[k])).collect();
+    let fixed: Vec<String> = (0..inputs.len())
+        .filter(|k| !varies.contains(k))
+        .map(|k| format!("<code>{}</code> = {}", esc(&inputs[k]), esc(&sig(first.inputs[k], 6))))
+        .collect();
+    let governing = governing(data);
+    // The quantities the checks name, then the plotted loads, each where some case has a value.
+    let mut metrics: Vec<String> = Vec::new();
+    let checked = data.compliance.iter().flat_map(|c| c.checks.iter().map(|k| k.quantity.clone()));
+    for m in checked.chain(PLOTTED.iter().map(|m| m.to_string())) {
+        if !metrics.contains(&m) && rows.iter().any(|r| r.metric(&m).is_some()) {
+            metrics.push(m);
+        }
+    }
+    let total = data.manifest.case_range[1] - data.manifest.case_range[0];
+    let _ = write!(h, "<p>Every case of the sweep, in case order, with its inputs and results (SI units)");
+    if let Some(g) = &governing {
+        let _ = write!(
+            h,
+            "; the governing case, which gives the <code>{}</code> of the key results, is highlighted",
+            esc(&g.metric)
+        );
+    }
+    h.push_str(".</p>\n");
+    if rows.len() < total as usize {
+        let _ = writeln!(
+            h,
+            "<p class=\"note\">The first {MATRIX_ROWS} of the {total} cases (and the governing case); cases.parquet holds them all.</p>"
+        );
+    }
+    if !fixed.is_empty() {
+        let _ = writeln!(h, "<p>In every case: {}.</p>", fixed.join(", "));
+    }
+    h.push_str("<table class=\"wide\" id=\"case-matrix\">\n<tr><th>case_id</th>");
+    for &k in &varies {
+        let _ = write!(h, "<th><code>{}</code></th>", breakable(&inputs[k]));
+    }
+    h.push_str("<th>status</th>");
+    for m in &metrics {
+        let _ = write!(h, "<th><code>{}</code>, {}</th>", breakable(m), esc(si_unit(m)));
+    }
+    h.push_str("</tr>\n");
+    for r in rows {
+        let is_governing = governing.as_ref().is_some_and(|g| g.row.case_id == r.case_id);
+        let class = if is_governing { " class=\"governing\"" } else { "" };
+        let _ = write!(h, "<tr{class}><td class=\"num\">{}</td>", r.case_id);
+        for &k in &varies {
+            let _ = write!(h, "<td class=\"num\">{}</td>", num(Some(r.inputs[k])));
+        }
+        let _ = write!(h, "<td>{}</td>", esc(&r.status));
+        for m in &metrics {
+            let _ = write!(h, "<td class=\"num\">{}</td>", num(r.metric(m)));
+        }
+        h.push_str("</tr>\n");
+    }
+    h.push_str(
+        "</table>\n<p class=\"note\">statistics.parquet and exceedance.parquet summarize these cases too, but \
+                a sweep's shares of cases are not probabilities of landings: the report draws no exceedance curve or \
+                histogram for it.</p>\n",
+    );
 }
 
 /// The campaign file the run used, as a TOML table, if `cases.parquet` recorded it.
@@ -178,6 +388,11 @@ fn inputs(h: &mut String, data: &RunData) {
     h.push_str("</table>\n");
 }
 
+/// A column name, escaped, that may wrap after each `_` and `.` (a narrow table's header).
+fn breakable(name: &str) -> String {
+    esc(name).replace('_', "_<wbr>").replace('.', ".<wbr>")
+}
+
 /// A value to 6 significant figures, trailing zeros dropped; a dash for none.
 fn num(v: Option<f64>) -> String {
     v.map_or("&ndash;".to_string(), |v| esc(&sig(v, 6)))
@@ -190,8 +405,7 @@ fn num_fixed(v: Option<f64>) -> String {
 
 fn statistics(h: &mut String, data: &RunData) {
     h.push_str("<h2>Statistics</h2>\n<p class=\"note\">From statistics.parquet, in SI units; quantiles interpolate linearly (numpy's default).</p>\n");
-    // Fifteen columns: the table scrolls sideways on a narrow window rather than run off it.
-    h.push_str("<div class=\"scroll\">\n<table>\n<tr><th>metric</th><th>unit</th><th>count</th><th>mean</th><th>std</th><th>min</th>");
+    h.push_str("<table class=\"wide\" id=\"statistics\">\n<tr><th>metric</th><th>unit</th><th>count</th><th>mean</th><th>std</th><th>min</th>");
     for (q, _) in QUANTILES {
         let _ = write!(h, "<th>{q}</th>");
     }
@@ -201,7 +415,7 @@ fn statistics(h: &mut String, data: &RunData) {
             h,
             "<tr><td><code>{}</code></td><td>{}</td><td class=\"num\">{}</td><td class=\"num\">{}</td><td class=\"num\">{}</td><td class=\"num\">{}</td>",
             esc(&s.metric),
-            esc(metric_unit(&s.metric)),
+            esc(si_unit(&s.metric)),
             s.count,
             num_fixed(s.mean),
             num_fixed(s.std),
@@ -212,7 +426,7 @@ fn statistics(h: &mut String, data: &RunData) {
         }
         let _ = writeln!(h, "<td class=\"num\">{}</td></tr>", num_fixed(s.max));
     }
-    h.push_str("</table>\n</div>\n");
+    h.push_str("</table>\n");
 }
 
 fn regulatory(h: &mut String, compliance: Option<&Compliance>) {
@@ -263,9 +477,9 @@ fn chosen_cases(h: &mut String, data: &RunData, chosen: Chosen) {
          the CPU path with their time histories from the campaign file; the re-run must reproduce the stored peak \
          within the tolerance of the device that ran the campaign.</p>"
     );
-    h.push_str("<table>\n<tr><th>case</th><th>case_id</th><th>status</th>");
+    h.push_str("<table class=\"wide\">\n<tr><th>case</th><th>case_id</th><th>status</th>");
     for key in &data.manifest.inputs {
-        let _ = write!(h, "<th><code>{}</code></th>", esc(key));
+        let _ = write!(h, "<th><code>{}</code></th>", breakable(key));
     }
     h.push_str("<th>stored peak ground force, N</th><th>re-run, N</th><th>relative difference</th><th>tolerance</th><th>reproduced</th></tr>\n");
     for r in runs {

@@ -11,8 +11,10 @@ mod data;
 mod error;
 mod generate;
 mod html;
+mod key;
 mod plots;
 mod rerun;
+mod supersample;
 mod units;
 
 pub use compliance::{Check, Compliance, Verdict};

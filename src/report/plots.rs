@@ -1,7 +1,8 @@
 //! The report's plots, each drawn once by a routine generic over the plotters backend and
 //! rendered twice: SVG text (inlined in the HTML) and a PNG.
 //!
-//! Text is set in DejaVu Sans, compiled into the binary (`font/`, Bitstream Vera licence) and
+//! The PNG is drawn three times as large and averaged down (`supersample`), so its lines and
+//! text are anti-aliased as the SVG's are. Text is set in DejaVu Sans, compiled into the binary (`font/`, Bitstream Vera licence) and
 //! registered with plotters' `ab_glyph` backend: the pictures need no system font, so they come
 //! out the same on a bare CI machine. Axes are in the units an engineer reads (kN, mm, g, s);
 //! the data stay SI everywhere else.
@@ -12,10 +13,13 @@ use std::sync::Once;
 use plotters::coord::Shift;
 use plotters::coord::types::RangedCoordf64;
 use plotters::prelude::*;
+use plotters::style::text_anchor::{HPos, Pos, VPos};
 
 use super::data::{ExceedanceCurve, Histogram};
 use super::error::ReportError;
+use super::key::smallest_shown;
 use super::rerun::Rerun;
+use super::supersample::{FACTOR, Supersampled, downsample};
 use super::units::{display, per_1000_label, sig_fixed};
 use crate::solver::HistoryRow;
 
@@ -80,12 +84,15 @@ pub fn render(name: &str, caption: String, plot: &impl Plot) -> Result<Figure, R
         root.present().map_err(|e| fail(e.into()))?;
     }
     let (w, h) = SIZE;
-    let mut rgb = vec![0u8; (w * h * 3) as usize];
+    let large_size = (w * FACTOR, h * FACTOR);
+    let mut large = vec![0u8; (large_size.0 * large_size.1 * 3) as usize];
     {
-        let root = BitMapBackend::with_buffer(&mut rgb, SIZE).into_drawing_area();
+        let backend = Supersampled::new(BitMapBackend::with_buffer(&mut large, large_size));
+        let root = backend.into_drawing_area();
         plot.draw(&root).map_err(fail)?;
         root.present().map_err(|e| fail(e.into()))?;
     }
+    let rgb = downsample(&large, SIZE);
     let mut png = Vec::new();
     let mut encoder = png::Encoder::new(&mut png, w, h);
     encoder.set_color(png::ColorType::Rgb);
@@ -166,10 +173,13 @@ where
     Ok(())
 }
 
-/// An exceedance curve on a log axis with its 95 % band.
+/// An exceedance curve on a log axis with its 95 % band, down to the smallest probability the
+/// run can show (`key::smallest_shown`), with its 1-in-1000 value marked where the run can estimate it.
 pub struct ExceedancePlot<'a> {
     /// The curve, from `exceedance.parquet`.
     pub curve: &'a ExceedanceCurve,
+    /// The value exceeded in 1 landing in 1000, SI, if estimable (`key::rare_value`).
+    pub one_in_1000: Option<f64>,
 }
 
 impl ExceedancePlot<'_> {
@@ -187,24 +197,24 @@ impl ExceedancePlot<'_> {
     }
 }
 
+/// The bottom of a log axis of exceedances per 1000 that reaches `smallest`: just below its
+/// decade, so that the decade gets its tick label.
+fn log_floor(smallest: f64) -> f64 {
+    0.9 * 10f64.powf(smallest.log10().floor())
+}
+
 impl Plot for ExceedancePlot<'_> {
     fn draw<DB: DrawingBackend>(&self, root: &DrawingArea<DB, Shift>) -> Result<(), Box<dyn Error>>
     where
         DB::ErrorType: 'static,
     {
         root.fill(&WHITE)?;
-        let (name, unit, _) = display(&self.curve.metric);
+        let (name, unit, scale) = display(&self.curve.metric);
         let series = self.series();
-        // The axis holds the estimate, its band where the estimate is positive, and the upper
-        // bound where it is zero.
-        let smallest = series
-            .iter()
-            .flat_map(|s| [s.1, s.3, if s.1 > 0.0 { s.2 } else { 0.0 }])
-            .filter(|v| *v > 0.0)
-            .fold(1000.0, f64::min);
-        // A log axis cannot show zero: it starts just below the decade under the smallest
-        // positive value (so that decade gets its tick label).
-        let y_min = 0.9 * 10f64.powf(smallest.log10().floor());
+        // The axis ends at the smallest probability the run can show: the band's lower edge
+        // beyond it says only that the sample cannot see further, and is cut there.
+        let smallest = smallest_shown(self.curve).map_or(1000.0, |p| (1000.0 * p).min(1000.0));
+        let y_min = log_floor(smallest);
         let y_max = 1000.0 * 1.6;
         let x_lo = series.first().map_or(0.0, |s| s.0);
         let x_hi = series.last().map_or(1.0, |s| s.0);
@@ -222,13 +232,22 @@ impl Plot for ExceedancePlot<'_> {
             BAND.stroke_width(1),
         ))?;
 
-        // The estimate stops at the first level that no case exceeds; the band's upper edge
-        // carries on, as the bound on what the sample cannot show.
-        let shown: Vec<(f64, f64)> = series.iter().take_while(|s| s.1 > 0.0).map(|s| (s.0, s.1)).collect();
+        // The estimate stops at the first level that no case exceeds, or below the axis; the
+        // band's upper edge carries on, as the bound on what the sample cannot show.
+        let shown: Vec<(f64, f64)> =
+            series.iter().take_while(|s| s.1 > 0.0 && s.1 >= y_min).map(|s| (s.0, s.1)).collect();
         chart
             .draw_series(LineSeries::new(shown, CURVE.stroke_width(3)))?
             .label("exceedances in the campaign")
             .legend(|(x, y)| PathElement::new([(x, y), (x + LEGEND_MARK_PX, y)], CURVE.stroke_width(3)));
+        if let Some(v) = self.one_in_1000 {
+            let v = v * scale;
+            chart.draw_series(DashedLineSeries::new([(v, y_min), (v, 1.0)], 6, 6, WORST.stroke_width(2)))?;
+            chart.draw_series(std::iter::once(Circle::new((v, 1.0), 8, WORST.filled())))?;
+            let label = format!("1 in 1000: {} {unit}", sig_fixed(v, 4));
+            let style = font(TICK_PX + 2).color(&WORST).pos(Pos::new(HPos::Left, VPos::Bottom));
+            chart.plotting_area().draw(&(EmptyElement::at((v, 1.0)) + Text::new(label, (12, -12), style)))?;
+        }
         finish_exceedance_chart(&mut chart, (x_lo, x_hi), y_min)?;
         Ok(())
     }
@@ -264,8 +283,8 @@ impl Plot for ComparisonPlot<'_> {
         let Some((_, first)) = self.curves.first() else { return Ok(()) };
         let (name, unit, scale) = display(&first.metric);
         let points = || self.curves.iter().flat_map(|(_, c)| c.points.iter());
-        let smallest = points().map(|p| p.probability).filter(|p| *p > 0.0).fold(1.0, f64::min) * 1000.0;
-        let y_min = 0.9 * 10f64.powf(smallest.log10().floor());
+        let smallest = self.curves.iter().filter_map(|(_, c)| smallest_shown(c)).fold(1.0, f64::min) * 1000.0;
+        let y_min = log_floor(smallest);
         let x_lo = points().map(|p| p.level * scale).fold(f64::INFINITY, f64::min);
         let x_hi = points().map(|p| p.level * scale).fold(f64::NEG_INFINITY, f64::max);
         let title = format!("Exceedances of {name} by {}", self.input);

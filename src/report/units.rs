@@ -1,4 +1,11 @@
-//! How the report shows numbers: display units of the metrics and significant figures.
+//! How the report shows numbers: the units of the metrics (SI, as `cases.parquet` records
+//! them, and the display units of the plots and the key results) and significant figures.
+//! Every unit string the report prints comes from here.
+
+/// The SI unit of a metric column, as `cases.parquet` records it (`1` for a ratio).
+pub fn si_unit(metric: &str) -> &'static str {
+    crate::output::cases::metric_unit(metric)
+}
 
 /// Human name, display unit and factor from SI of a metric, from its name's suffix (docs/reference.md,
 /// Outputs): forces in kN, lengths in mm, accelerations in g, times in s.
