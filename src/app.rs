@@ -1,7 +1,7 @@
 //! Orchestration of the commands: reads inputs, runs the engine, prints results.
 
 use crate::campaign::{Campaign, Overrides, Shard, scheduler_shard, solver_from_flags};
-use crate::cli::{Cli, Command, DeviceArg};
+use crate::cli::{Cli, Command, DeviceArg, Verbosity};
 use crate::error::Error;
 use crate::gear::{load_gear, split_assignment};
 use crate::gpu;
@@ -25,13 +25,15 @@ const LOG_INTERVAL_S: f64 = 5.0;
 
 /// Run one command.
 pub fn run(cli: Cli) -> Result<(), Error> {
+    let say = Say(cli.verbosity());
+    let threads = cpu_threads(cli.threads)?;
     match cli.command {
         Command::Case { gear, set, history, json, solver } => {
             let opts = solver_from_flags(&solver.given).map_err(Error::Input)?;
             case(&gear, &set, history.as_deref(), json, opts)
         }
         Command::BandPass(args) => band_pass::band_pass(&args),
-        Command::Run { campaign, out, device, adapter, cases, seed, shard, quiet, timings, batch_size } => {
+        Command::Run { campaign, out, device, adapter, cases, seed, shard, timings, batch_size } => {
             let explicit = shard.as_deref().map(Shard::parse).transpose()?;
             // `--shard` wins; else a Slurm array task or Kubernetes Indexed Job takes its shard
             // from the environment, and writes it to a folder of its own inside DIR.
@@ -45,41 +47,101 @@ pub fn run(cli: Cli) -> Result<(), Error> {
                 (Some(s), _) => s,
                 (None, Some(s)) => {
                     out = out.join(format!("shard-{}-of-{}", s.shard.index, s.shard.count));
-                    if !quiet {
-                        eprintln!("shard {} from {}: writing {}", s.shard, s.source, out.display());
-                    }
+                    say.note(&format!("shard {} from {}: writing {}", s.shard, s.source, out.display()));
                     s.shard
                 }
                 (None, None) => Shard::WHOLE,
             };
-            run_cmd(&campaign, device, adapter.as_deref(), shard, out, batch_size, Say { quiet, timings })
+            say.detail(&threads.describe());
+            let run = RunCmd { device, adapter: adapter.as_deref(), shard, out_dir: out, batch_size, timings };
+            run_cmd(&campaign, run, say)
         }
         Command::Merge { dirs, out, allow_mixed } => {
             let manifest = merge(&dirs, &out, allow_mixed)?;
-            print_summary(&manifest, &out);
+            if !say.quiet() {
+                print_summary(&manifest, &out);
+            }
             Ok(())
         }
         Command::Verify { dir } => verify_cmd(&dir),
-        Command::Validate { failures_only } => validate_all(failures_only),
+        Command::Validate { failures_only, json } => validate_all(failures_only, json),
         Command::Bench { campaign, cases, sweep, device, adapter, json } => {
-            bench::bench(&bench::BenchArgs { campaign, cases, sweep, device, adapter, json })
+            say.detail(&threads.describe());
+            let say = bench::BenchSay { verbose: say.0 == Verbosity::Verbose };
+            bench::bench(&bench::BenchArgs { campaign, cases, sweep, device, adapter, json }, say)
         }
-        Command::Adapters => adapters(),
+        Command::Adapters { json } => adapters(json, say),
         Command::Report { dir, out } => report_cmd(&dir, out),
+        Command::Completions { shell } => {
+            use clap::CommandFactory;
+            clap_complete::generate(shell, &mut Cli::command(), "touchdown", &mut std::io::stdout());
+            Ok(())
+        }
     }
 }
 
-/// `touchdown run`: the campaign through the chosen engine, with progress on stderr.
-fn run_cmd(
-    campaign: &Campaign,
+/// The CPU path's threads and where their count came from.
+struct Threads {
+    count: usize,
+    source: &'static str,
+}
+
+impl Threads {
+    /// The `-v` line.
+    fn describe(&self) -> String {
+        let plural = if self.count == 1 { "" } else { "s" };
+        format!("cpu path: {} thread{plural} ({})", self.count, self.source)
+    }
+}
+
+/// Sizes the CPU path's pool (rayon's global one): `--threads N`, else `RAYON_NUM_THREADS`
+/// (rayon's own variable, read by rayon; 0 means every core), else every core. A
+/// `RAYON_NUM_THREADS` that is not a whole number, which rayon would ignore without a word, is
+/// bad input.
+fn cpu_threads(flag: Option<usize>) -> Result<Threads, Error> {
+    let source = match flag {
+        Some(n) => {
+            rayon::ThreadPoolBuilder::new()
+                .num_threads(n)
+                .build_global()
+                .map_err(|e| Error::Runtime(format!("--threads {n}: the CPU path's threads cannot start: {e}")))?;
+            "--threads"
+        }
+        None => match std::env::var("RAYON_NUM_THREADS") {
+            Err(std::env::VarError::NotPresent) => "every core",
+            // As rayon parses it.
+            Ok(v) => match v.parse::<usize>() {
+                Ok(0) => "every core, RAYON_NUM_THREADS=0",
+                Ok(_) => "RAYON_NUM_THREADS",
+                Err(_) => {
+                    return Err(Error::Input(format!(
+                        "RAYON_NUM_THREADS={v:?}: expected a whole number of threads for the CPU path (0 or unset: \
+                         every core)"
+                    )));
+                }
+            },
+            Err(std::env::VarError::NotUnicode(v)) => {
+                return Err(Error::Input(format!("RAYON_NUM_THREADS={v:?}: expected a whole number of threads")));
+            }
+        },
+    };
+    Ok(Threads { count: rayon::current_num_threads(), source })
+}
+
+/// The options of `touchdown run` beside its campaign.
+struct RunCmd<'a> {
     device: DeviceArg,
-    adapter: Option<&str>,
+    adapter: Option<&'a str>,
     shard: Shard,
     out_dir: PathBuf,
     batch_size: usize,
-    say: Say,
-) -> Result<(), Error> {
-    let quiet = say.quiet;
+    /// `--timings`.
+    timings: bool,
+}
+
+/// `touchdown run`: the campaign through the chosen engine, with progress on stderr.
+fn run_cmd(campaign: &Campaign, run: RunCmd, say: Say) -> Result<(), Error> {
+    let RunCmd { device, adapter, shard, out_dir, batch_size, timings } = run;
     let range = shard.range(campaign.cases);
     let cases = range.end - range.start;
     // `auto` may time some of the campaign's own cases on each path: the first of the shard.
@@ -96,10 +158,13 @@ fn run_cmd(
         Vec::new()
     };
     let workload = device::Workload { cases, sample: &sample, name: &campaign.name };
-    let device::Selected { mut engine, note } = device::select(device, adapter, campaign.solver, workload)?;
-    if !quiet {
-        eprintln!("{note}");
+    let mut details = Vec::new();
+    let selected = device::select(device, adapter, campaign.solver, workload, &mut details);
+    for line in &details {
+        say.detail(line);
     }
+    let device::Selected { mut engine, note } = selected?;
+    say.note(&note);
     let opts = RunOptions { out_dir: out_dir.clone(), shard, batch_size, device_note: note };
     let resumed = |from_case: u64, done: u64, total: u64| {
         eprintln!(
@@ -110,7 +175,8 @@ fn run_cmd(
     let rejected = |index: usize, problem: &str| {
         eprintln!("touchdown: checkpoint part {index} is not used ({problem}): computing its cases again");
     };
-    let manifest = if quiet {
+    let mut pace = BatchPace { verbose: say.0 == Verbosity::Verbose, at: Instant::now(), done: 0 };
+    let manifest = if say.quiet() {
         // A rejected part is said even then: the run differs from a plain resume.
         run_campaign(campaign, engine.as_mut(), &opts, &mut |event| {
             if let RunEvent::PartRejected { index, problem } = event {
@@ -129,9 +195,15 @@ fn run_cmd(
                 bar.suspend(|| resumed(from_case, done, total));
                 bar.reset();
                 bar.set_position(done);
+                pace.reset(done);
             }
             RunEvent::PartRejected { index, problem } => bar.suspend(|| rejected(index, &problem)),
-            RunEvent::Progress { done, .. } => bar.set_position(done),
+            RunEvent::Progress { done, total } => {
+                if let Some(line) = pace.line(done, total) {
+                    bar.suspend(|| eprintln!("{line}"));
+                }
+                bar.set_position(done);
+            }
         });
         bar.finish_and_clear();
         manifest
@@ -142,9 +214,13 @@ fn run_cmd(
             RunEvent::Resumed { from_case, done, total } => {
                 resumed(from_case, done, total);
                 first = done;
+                pace.reset(done);
             }
             RunEvent::PartRejected { index, problem } => rejected(index, &problem),
             RunEvent::Progress { done, total } => {
+                if let Some(line) = pace.line(done, total) {
+                    eprintln!("{line}");
+                }
                 let t = started.elapsed().as_secs_f64();
                 if t - last >= LOG_INTERVAL_S || done == total {
                     last = t;
@@ -165,22 +241,67 @@ fn run_cmd(
             _ => e,
         }
     })?;
-    if !quiet {
+    if !say.quiet() {
         print_summary(&manifest, &out_dir);
     }
-    if let (true, Some(t)) = (say.timings, manifest.timings) {
+    if let (true, Some(t)) = (timings, manifest.timings) {
         println!("{}", stage_line(&t, manifest.wall_time_s));
     }
     Ok(())
 }
 
-/// What `run` prints besides errors.
+/// `-v`'s line per batch: its cases and the time since the batch before. The stages overlap, so
+/// this is the pipeline's pace, not one batch's integration time.
+struct BatchPace {
+    verbose: bool,
+    /// When the last batch was done, and the cases done then.
+    at: Instant,
+    done: u64,
+}
+
+impl BatchPace {
+    /// `done` cases are taken as done now (a resumed run's).
+    fn reset(&mut self, done: u64) {
+        (self.at, self.done) = (Instant::now(), done);
+    }
+
+    /// The line of the batch that brought the count to `done` of `total` (with `-v`).
+    fn line(&mut self, done: u64, total: u64) -> Option<String> {
+        let (n, s) = (done.saturating_sub(self.done), self.at.elapsed().as_secs_f64());
+        self.reset(done);
+        self.verbose.then(|| {
+            format!(
+                "touchdown: batch of {n} cases in {s:.3} s ({:.0} cases/s), {done}/{total} done",
+                n as f64 / s.max(1e-9)
+            )
+        })
+    }
+}
+
+/// What a command prints on stderr besides its errors and warnings (`-q`, `-v`; docs/reference.md,
+/// Commands).
 #[derive(Clone, Copy)]
-struct Say {
-    /// Nothing but errors (and the stages, with `timings`).
-    quiet: bool,
-    /// The busy time of each stage.
-    timings: bool,
+struct Say(Verbosity);
+
+impl Say {
+    /// With `-q`.
+    fn quiet(self) -> bool {
+        self.0 == Verbosity::Quiet
+    }
+
+    /// A note, such as the computing path chosen: not with `-q`.
+    fn note(self, text: &str) {
+        if !self.quiet() {
+            eprintln!("{text}");
+        }
+    }
+
+    /// A detail, only with `-v`.
+    fn detail(self, text: &str) {
+        if self.0 == Verbosity::Verbose {
+            eprintln!("touchdown: {text}");
+        }
+    }
 }
 
 /// The stages' busy times and their shares of the wall time `wall_s` (`--timings`).
@@ -327,18 +448,22 @@ fn print_table(path: &Path, name: &str, l: &LandingConditions, out: &Outcome, hi
     }
 }
 
-fn validate_all(failures_only: bool) -> Result<(), Error> {
+fn validate_all(failures_only: bool, json: bool) -> Result<(), Error> {
     let started = Instant::now();
     let checks = validate::all();
     let failed = checks.iter().filter(|c| !c.passed()).count();
-    print!("{}", validate::table(&checks, failures_only));
-    println!(
-        "\n{} passed, {} failed ({} checks in {:.1} s)",
-        checks.len() - failed,
-        failed,
-        checks.len(),
-        started.elapsed().as_secs_f64()
-    );
+    let wall_time_s = started.elapsed().as_secs_f64();
+    if json {
+        println!("{}", validate::json(&checks, failures_only, wall_time_s));
+    } else {
+        print!("{}", validate::table(&checks, failures_only));
+        println!(
+            "\n{} passed, {} failed ({} checks in {wall_time_s:.1} s)",
+            checks.len() - failed,
+            failed,
+            checks.len()
+        );
+    }
     if failed > 0 {
         return Err(Error::Failed(format!("{failed} validation check(s) failed")));
     }
@@ -374,14 +499,40 @@ fn report_cmd(dir: &Path, out: Option<PathBuf>) -> Result<(), Error> {
     Ok(())
 }
 
-/// `touchdown adapters`: every adapter wgpu finds, headless.
-fn adapters() -> Result<(), Error> {
-    let list = gpu::context::adapters(&gpu::context::instance());
+/// `touchdown adapters`: every adapter wgpu finds, headless; what the drivers print while they are
+/// probed only with `-v`.
+fn adapters(json: bool, say: Say) -> Result<(), Error> {
+    let (list, driver) = device::captured_stderr(|| {
+        gpu::context::adapters(&gpu::context::instance()).iter().map(gpu::context::report).collect::<Vec<_>>()
+    });
+    for line in device::driver_lines(&driver) {
+        say.detail(&line);
+    }
+    if json {
+        let list: Vec<serde_json::Value> = list
+            .iter()
+            .map(|r| {
+                serde_json::json!({
+                    "name": r.name,
+                    "backend": r.backend,
+                    "device_type": r.device_type,
+                    "software": r.software,
+                    "driver": r.driver,
+                    "f64": r.f64,
+                    "max_storage_buffer_binding_size_bytes": r.max_storage_buffer_binding_size,
+                    "max_buffer_size_bytes": r.max_buffer_size,
+                    "max_compute_workgroups_per_dimension": r.max_compute_workgroups_per_dimension,
+                    "max_compute_invocations_per_workgroup": r.max_compute_invocations_per_workgroup,
+                })
+            })
+            .collect();
+        println!("{}", serde_json::json!({ "adapters": list }));
+        return Ok(());
+    }
     if list.is_empty() {
         println!("no GPU adapter found (for the software adapter on Debian: apt-get install mesa-vulkan-drivers)");
     }
-    for a in &list {
-        let r = gpu::context::report(a);
+    for r in &list {
         println!("{}", r.name);
         println!("  backend      {}", r.backend);
         println!("  device type  {} ({})", r.device_type, if r.software { "software" } else { "hardware" });

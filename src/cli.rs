@@ -9,9 +9,84 @@ use std::path::PathBuf;
 #[derive(Debug, Parser)]
 #[command(name = "touchdown", version = crate::LONG_VERSION, about)]
 pub struct Cli {
+    /// Print only errors, warnings and the command's own output: no progress, no notes, and no
+    /// summary after `run` or `merge`.
+    #[arg(short, long, global = true, conflicts_with = "verbose")]
+    pub quiet: bool,
+    /// Print more on stderr: the CPU path's threads, the GPU adapters probed and what their
+    /// drivers said, each batch's time.
+    #[arg(short, long, global = true, action = ArgAction::Count)]
+    pub verbose: u8,
+    /// Threads of the CPU path, at least 1 [default: RAYON_NUM_THREADS, else every core].
+    #[arg(
+        long,
+        global = true,
+        value_name = "N",
+        value_parser = thread_count
+    )]
+    pub threads: Option<usize>,
     /// What to do.
     #[command(subcommand)]
     pub command: Command,
+}
+
+/// The value of `--threads`: a whole number from 1 (0 would mean what leaving it out means).
+fn thread_count(value: &str) -> Result<usize, String> {
+    match value.parse::<usize>() {
+        Ok(0) => Err("give at least 1 thread, or leave --threads out for every core".into()),
+        Ok(n) => Ok(n),
+        Err(_) => Err("expected a whole number of threads".into()),
+    }
+}
+
+/// Parses the command line as [`Cli`], or exits as clap does (usage errors with exit 2), with
+/// one addition: an unknown subcommand that clap finds nothing like (its Jaro threshold misses
+/// short slips such as `rn` for `run`) gets the subcommand within one edit per three letters.
+pub fn parse() -> Cli {
+    Cli::try_parse().unwrap_or_else(|err| with_near_subcommand(err).exit())
+}
+
+/// `err` with a "similar subcommand" tip, where it is an unknown subcommand without one and a
+/// subcommand is near enough (Levenshtein distance at most a third of its length, and 1 at least).
+fn with_near_subcommand(mut err: clap::Error) -> clap::Error {
+    use clap::error::{ContextKind, ContextValue, ErrorKind};
+    if err.kind() != ErrorKind::InvalidSubcommand || err.get(ContextKind::SuggestedSubcommand).is_some() {
+        return err;
+    }
+    let Some(ContextValue::String(typed)) = err.get(ContextKind::InvalidSubcommand).cloned() else { return err };
+    let cmd = <Cli as clap::CommandFactory>::command();
+    let near = cmd
+        .get_subcommands()
+        .map(|c| c.get_name())
+        .map(|name| (strsim::levenshtein(&typed, name), name))
+        .filter(|(d, name)| *d <= (name.len() / 3).max(1))
+        .min();
+    if let Some((_, name)) = near {
+        err.insert(ContextKind::SuggestedSubcommand, ContextValue::Strings(vec![name.to_string()]));
+    }
+    err
+}
+
+/// How much a command prints besides its own output (`-q`, `-v`).
+#[derive(Debug, Clone, Copy, PartialEq, Eq, PartialOrd, Ord)]
+pub enum Verbosity {
+    /// `-q`: errors, warnings and the command's own output.
+    Quiet,
+    /// The default: also the notes (the computing path chosen) and the progress.
+    Normal,
+    /// `-v`: also the details (threads, adapters probed, drivers' messages, batch times).
+    Verbose,
+}
+
+impl Cli {
+    /// The verbosity that `-q` and `-v` ask for (more than one `-v` is one).
+    pub fn verbosity(&self) -> Verbosity {
+        match (self.quiet, self.verbose) {
+            (true, _) => Verbosity::Quiet,
+            (false, 0) => Verbosity::Normal,
+            (false, _) => Verbosity::Verbose,
+        }
+    }
 }
 
 /// Which computing path to use.
@@ -81,9 +156,6 @@ pub enum Command {
         /// its own shard into DIR/shard-K-of-N.
         #[arg(long, value_name = "K/N")]
         shard: Option<String>,
-        /// Print nothing but errors.
-        #[arg(long)]
-        quiet: bool,
         /// Print how long each stage was busy and its share of the wall time (also kept in
         /// manifest.json, `timings`), even with --quiet.
         #[arg(long)]
@@ -123,6 +195,9 @@ pub enum Command {
         /// Print only failures and the summary.
         #[arg(long)]
         failures_only: bool,
+        /// Print one JSON object (the checks and the counts) instead of the table.
+        #[arg(long)]
+        json: bool,
     },
     /// Measure the main job: a campaign (the quick start by default) run end to end as `touchdown
     /// run` runs it, into a temporary folder that is removed afterwards, on the CPU path and on
@@ -150,7 +225,18 @@ pub enum Command {
         json: bool,
     },
     /// List every GPU adapter: name, backend, device type, f64 support, key limits.
-    Adapters,
+    Adapters {
+        /// Print one JSON object instead of the lines.
+        #[arg(long)]
+        json: bool,
+    },
+    /// Print a completion script for SHELL on stdout (docs/reference.md says where each shell
+    /// reads it from).
+    Completions {
+        /// The shell.
+        #[arg(value_enum)]
+        shell: clap_complete::Shell,
+    },
     /// Plots (PNG and SVG) and a self-contained report.html for a finished campaign: exceedance
     /// curves, histograms, the worst and the median case re-simulated, statistics, provenance and
     /// the regulatory checks of DIR/compliance.json.

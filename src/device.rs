@@ -32,7 +32,7 @@ pub struct Workload<'a> {
     pub name: &'a str,
 }
 
-/// The engine chosen for a run, with a line saying which and why (printed unless `--quiet`).
+/// The engine chosen for a run, with a line saying which and why (printed unless `-q`).
 pub struct Selected {
     /// The computing path.
     pub engine: Box<dyn Engine>,
@@ -46,11 +46,33 @@ pub struct Selected {
 /// `workload`'s own cases faster than the CPU path, timed on both, else the CPU path; the note
 /// says which and why, with the figures. An adapter named with `cpu` is bad input: the run would
 /// not use what was asked for.
+///
+/// The drivers' own messages while the adapters are probed and started do not reach stderr:
+/// they go to `details` (see [`captured_stderr`]), with a line per adapter `auto` found, for
+/// `-v`; also when the choice fails.
 pub fn select(
     device: DeviceArg,
     adapter: Option<&str>,
     opts: SolverOptions,
     workload: Workload,
+    details: &mut Vec<String>,
+) -> Result<Selected, Error> {
+    if device == DeviceArg::Cpu {
+        // No adapter is probed for the CPU path.
+        return select_path(device, adapter, opts, workload, details);
+    }
+    let (selected, driver) = captured_stderr(|| select_path(device, adapter, opts, workload, details));
+    details.extend(driver_lines(&driver));
+    selected
+}
+
+/// [`select`] without capturing the drivers' messages.
+fn select_path(
+    device: DeviceArg,
+    adapter: Option<&str>,
+    opts: SolverOptions,
+    workload: Workload,
+    details: &mut Vec<String>,
 ) -> Result<Selected, Error> {
     let described = |e: &GpuEngine| format!("device gpu: {}, f32", e.info().adapter);
     match device {
@@ -69,10 +91,19 @@ pub fn select(
         }
         // A hardware GPU if there is one; else a software adapter only where it measures faster.
         DeviceArg::Auto => {
-            let hardware = crate::gpu::context::adapters(&crate::gpu::context::instance())
-                .into_iter()
-                .find(|a| !crate::gpu::context::is_software(a))
-                .map(|a| a.get_info().name);
+            let found = crate::gpu::context::adapters(&crate::gpu::context::instance());
+            for a in &found {
+                let r = crate::gpu::context::report(a);
+                let kind = if r.software { "software" } else { "hardware" };
+                details.push(format!("adapter found: {} ({}, {kind}, {})", r.name, r.backend, r.driver));
+            }
+            if found.is_empty() && adapter.is_none() {
+                return Ok(Selected {
+                    engine: Box::new(CpuEngine { opts }),
+                    note: "device auto: no GPU adapter found; using the CPU reference path (f64)".into(),
+                });
+            }
+            let hardware = found.into_iter().find(|a| !crate::gpu::context::is_software(a)).map(|a| a.get_info().name);
             let wanted = adapter.map(str::to_string).or(hardware);
             match wanted.map(|name| GpuEngine::new(Some(&name), opts)) {
                 Some(Ok(e)) => Ok(Selected { note: format!("device auto: {}", described(&e)), engine: Box::new(e) }),
@@ -82,6 +113,95 @@ pub fn select(
                 }),
                 None => Ok(calibrated(opts, workload)),
             }
+        }
+    }
+}
+
+/// The lines of what a driver wrote, without blank ones, each marked as the driver's.
+pub fn driver_lines(text: &str) -> impl Iterator<Item = String> + '_ {
+    text.lines().filter(|l| !l.trim().is_empty()).map(|l| format!("driver: {l}"))
+}
+
+/// Runs `f` with the process's standard error (descriptor 2, which C code writes to as well)
+/// redirected to an unlinked temporary file, and returns `f`'s value and what was written
+/// there. GPU drivers and Vulkan layers print to it from C whatever the outcome: Mesa's
+/// device-selection layer, for one, prints "error: XDG_RUNTIME_DIR is invalid or not set in the
+/// environment." on each adapter enumeration on a node without a login session, though nothing
+/// is wrong for a headless run. Where the file cannot be made, nothing is captured. A panic in
+/// `f` puts the captured text back on stderr, with the panic's message.
+pub fn captured_stderr<T>(f: impl FnOnce() -> T) -> (T, String) {
+    match Redirect::start() {
+        Some(mut redirect) => {
+            let value = f();
+            redirect.restore();
+            (value, redirect.captured())
+        }
+        None => (f(), String::new()),
+    }
+}
+
+/// Descriptor 2 redirected to `file`, and its original kept in `saved` (-1 once restored).
+struct Redirect {
+    file: std::fs::File,
+    #[cfg(unix)]
+    saved: libc::c_int,
+}
+
+impl Redirect {
+    #[cfg(unix)]
+    fn start() -> Option<Redirect> {
+        use std::os::fd::AsRawFd;
+        let nanos = std::time::SystemTime::now().duration_since(std::time::UNIX_EPOCH).map_or(0, |d| d.subsec_nanos());
+        let path = std::env::temp_dir().join(format!(".touchdown-stderr-{}-{nanos}", std::process::id()));
+        let file = std::fs::OpenOptions::new().read(true).write(true).create_new(true).open(&path).ok()?;
+        // Unlinked at once: nothing is left behind, whatever happens to the process.
+        std::fs::remove_file(&path).ok()?;
+        // SAFETY: dup and dup2 on descriptor 2, which the process holds, and on `file`'s own.
+        let saved = unsafe { libc::dup(2) };
+        if saved < 0 {
+            return None;
+        }
+        // SAFETY: as above.
+        if unsafe { libc::dup2(file.as_raw_fd(), 2) } < 0 {
+            // SAFETY: `saved` is the descriptor just made.
+            unsafe { libc::close(saved) };
+            return None;
+        }
+        Some(Redirect { file, saved })
+    }
+
+    #[cfg(not(unix))]
+    fn start() -> Option<Redirect> {
+        None
+    }
+
+    /// Descriptor 2 back to what it was.
+    fn restore(&mut self) {
+        #[cfg(unix)]
+        if self.saved >= 0 {
+            // SAFETY: `saved` is the original descriptor 2, duplicated in `start` and not closed.
+            unsafe {
+                libc::dup2(self.saved, 2);
+                libc::close(self.saved);
+            }
+            self.saved = -1;
+        }
+    }
+
+    /// What was written to the file.
+    fn captured(&mut self) -> String {
+        use std::io::{Read, Seek, SeekFrom};
+        let mut bytes = Vec::new();
+        let _ = self.file.seek(SeekFrom::Start(0)).and_then(|_| self.file.read_to_end(&mut bytes));
+        String::from_utf8_lossy(&bytes).into_owned()
+    }
+}
+
+impl Drop for Redirect {
+    fn drop(&mut self) {
+        self.restore();
+        if std::thread::panicking() {
+            eprint!("{}", self.captured());
         }
     }
 }

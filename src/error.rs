@@ -35,6 +35,9 @@ pub enum Error {
     /// A report could not be made (exit 2 for a bad campaign output, else 3).
     #[error(transparent)]
     Report(#[from] ReportError),
+    /// Another runtime failure, such as threads that cannot start (exit 3).
+    #[error("{0}")]
+    Runtime(String),
     /// A check or validation failed (exit 1).
     #[error("{0}")]
     Failed(String),
@@ -50,7 +53,7 @@ impl Error {
             | Error::Input(_)
             | Error::Output(OutputError::UnknownFormat { .. })
             | Error::Report(ReportError::Input { .. }) => 2,
-            Error::Output(_) | Error::Gpu(_) | Error::Report(_) => 3,
+            Error::Output(_) | Error::Gpu(_) | Error::Report(_) | Error::Runtime(_) => 3,
             Error::Interrupted { source, .. } => source.exit_code(),
         }
     }

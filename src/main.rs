@@ -1,6 +1,5 @@
-use clap::Parser;
 use std::process::ExitCode;
-use touchdown::{app, cli::Cli};
+use touchdown::{app, cli};
 
 fn main() -> ExitCode {
     // Output piped into a reader that stops early (`| head`) ends the process like any Unix
@@ -10,7 +9,7 @@ fn main() -> ExitCode {
     unsafe {
         libc::signal(libc::SIGPIPE, libc::SIG_DFL);
     }
-    let cli = Cli::parse();
+    let cli = cli::parse();
     match app::run(cli) {
         Ok(()) => ExitCode::SUCCESS,
         Err(err) => {

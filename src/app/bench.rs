@@ -48,6 +48,12 @@ pub struct BenchArgs {
     pub json: bool,
 }
 
+/// `-v`: the threads, the adapters probed and their drivers' messages on stderr.
+pub struct BenchSay {
+    /// Whether to print them.
+    pub verbose: bool,
+}
+
 /// One path measured.
 struct Measured {
     info: EngineInfo,
@@ -77,7 +83,7 @@ struct Job {
 }
 
 /// `touchdown bench`.
-pub fn bench(args: &BenchArgs) -> Result<(), Error> {
+pub fn bench(args: &BenchArgs, say: BenchSay) -> Result<(), Error> {
     if args.cases == Some(0) {
         return Err(Error::Input("--cases 0: give at least one case".into()));
     }
@@ -91,7 +97,7 @@ pub fn bench(args: &BenchArgs) -> Result<(), Error> {
     let scratch = Scratch::create()?;
     let (job, measured, unusable) = if args.sweep {
         let cases = args.cases.unwrap_or(SWEEP_CASES);
-        let (engines, unusable) = engines(args, SolverOptions::default())?;
+        let (engines, unusable) = engines(args, SolverOptions::default(), &say)?;
         let job = Job { mode: "sweep", campaign: None, cases };
         (job, sweep(engines, cases)?, unusable)
     } else {
@@ -105,7 +111,7 @@ pub fn bench(args: &BenchArgs) -> Result<(), Error> {
         };
         let default_cases = built_in.then_some(QUICK_START_CASES);
         let campaign = Campaign::load(&path, Overrides { cases: args.cases.or(default_cases), seed: None })?;
-        let (engines, unusable) = engines(args, campaign.solver)?;
+        let (engines, unusable) = engines(args, campaign.solver, &say)?;
         let job =
             Job { mode: "campaign", campaign: Some((campaign.name.clone(), shown, built_in)), cases: campaign.cases };
         (job, runs(&campaign, engines, &scratch.0)?, unusable)
@@ -121,34 +127,51 @@ pub fn bench(args: &BenchArgs) -> Result<(), Error> {
 /// The engines `--device` and `--adapter` ask for, with `opts`, and the adapters of `--device
 /// all` that cannot be used, with why.
 #[allow(clippy::type_complexity)]
-fn engines(args: &BenchArgs, opts: SolverOptions) -> Result<(Vec<Box<dyn Engine>>, Vec<(String, String)>), Error> {
+fn engines(
+    args: &BenchArgs,
+    opts: SolverOptions,
+    say: &BenchSay,
+) -> Result<(Vec<Box<dyn Engine>>, Vec<(String, String)>), Error> {
     let adapter = args.adapter.as_deref();
-    let one = |d: DeviceArg| {
-        device::select(d, adapter, opts, device::Workload::default()).map(|s| (vec![s.engine], Vec::new()))
+    let mut details = Vec::new();
+    let chosen = match args.device {
+        BenchDevice::Cpu => Some(DeviceArg::Cpu),
+        BenchDevice::Auto => Some(DeviceArg::Auto),
+        BenchDevice::Gpu => Some(DeviceArg::Gpu),
+        BenchDevice::All => None,
     };
-    match args.device {
-        BenchDevice::Cpu => one(DeviceArg::Cpu),
-        BenchDevice::Auto => one(DeviceArg::Auto),
-        BenchDevice::Gpu => one(DeviceArg::Gpu),
-        BenchDevice::All => {
+    let result = match chosen {
+        Some(d) => device::select(d, adapter, opts, device::Workload::default(), &mut details)
+            .map(|s| (vec![s.engine], Vec::new())),
+        None => {
             if let Some(a) = adapter {
                 return Err(Error::Input(format!(
                     "--adapter {a:?}: --device all measures the CPU path and every adapter: give --device gpu to \
                      measure only the adapter named"
                 )));
             }
-            let mut engines = vec![device::select(DeviceArg::Cpu, None, opts, device::Workload::default())?.engine];
+            let cpu = device::select(DeviceArg::Cpu, None, opts, device::Workload::default(), &mut details)?;
+            let mut engines = vec![cpu.engine];
             let mut unusable = Vec::new();
-            for a in gpu::context::adapters(&gpu::context::instance()) {
-                let name = a.get_info().name;
-                match GpuEngine::new(Some(&name), opts) {
-                    Ok(e) => engines.push(Box::new(e)),
-                    Err(e) => unusable.push((name, e.to_string())),
+            let ((), driver) = device::captured_stderr(|| {
+                for a in gpu::context::adapters(&gpu::context::instance()) {
+                    let name = a.get_info().name;
+                    match GpuEngine::new(Some(&name), opts) {
+                        Ok(e) => engines.push(Box::new(e)),
+                        Err(e) => unusable.push((name, e.to_string())),
+                    }
                 }
-            }
+            });
+            details.extend(device::driver_lines(&driver));
             Ok((engines, unusable))
         }
+    };
+    if say.verbose {
+        for line in &details {
+            eprintln!("touchdown: {line}");
+        }
     }
+    result
 }
 
 /// The campaign run end to end on each engine, each into its own folder of `scratch`, removed

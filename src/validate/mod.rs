@@ -58,3 +58,39 @@ pub fn table(checks: &[Check], failures_only: bool) -> String {
     }
     s
 }
+
+/// The checks as one JSON object (docs/reference.md, `touchdown validate`): `checks` (only the
+/// failed ones with `failures_only`), each with `case`, `quantity`, `expected`, `computed`,
+/// `tolerance_kind`, `tolerance`, `passed` and `source`; then `passed`, `failed` and `checks_run`
+/// over the whole suite, and `wall_time_s`. A number that is not finite is `null`.
+pub fn json(checks: &[Check], failures_only: bool, wall_time_s: f64) -> serde_json::Value {
+    let rows: Vec<serde_json::Value> = checks
+        .iter()
+        .filter(|c| !failures_only || !c.passed())
+        .map(|c| {
+            let (kind, tol) = match c.tolerance {
+                Tolerance::Relative(t) => ("relative", Some(t)),
+                Tolerance::Absolute(t) => ("absolute", Some(t)),
+                Tolerance::Holds => ("holds", None),
+            };
+            serde_json::json!({
+                "case": c.case,
+                "quantity": c.quantity,
+                "expected": c.expected,
+                "computed": c.computed,
+                "tolerance_kind": kind,
+                "tolerance": tol,
+                "passed": c.passed(),
+                "source": c.source,
+            })
+        })
+        .collect();
+    let failed = checks.iter().filter(|c| !c.passed()).count();
+    serde_json::json!({
+        "checks": rows,
+        "passed": checks.len() - failed,
+        "failed": failed,
+        "checks_run": checks.len(),
+        "wall_time_s": wall_time_s,
+    })
+}
