@@ -1,4 +1,6 @@
-//! The `touchdown` binary end to end (docs/reference.md): `case`, `validate`, `bench`, exit codes.
+//! The `touchdown` binary end to end (docs/reference.md): `case`, `validate`, `bench`, `adapters`,
+//! `completions`, the global flags (`-q`, `-v`, `--threads`), the choice of `--device auto`
+//! without a driver, suggestions, exit codes.
 
 use std::path::{Path, PathBuf};
 use std::process::{Command, Output};
@@ -294,6 +296,8 @@ fn bench_json_gives_each_figure_of_a_campaign_and_of_the_sweep() {
         for key in ["wall_time_s", "cases_per_second", "steps_per_case", "evaluations_per_case"] {
             assert!(p[key].as_f64().is_some_and(|x| x > 0.0), "{key}: {v}");
         }
+        let rate = cases as f64 / p["wall_time_s"].as_f64().unwrap();
+        assert!((p["cases_per_second"].as_f64().unwrap() - rate).abs() <= 1e-9 * rate, "cases / wall_time_s: {v}");
         assert!(p["divergence"].is_null() && p["ratio_to_cpu"].is_null(), "{v}");
         assert_eq!(p["cases_recomputed_on_cpu"], 0);
     }
@@ -521,4 +525,277 @@ fn version_and_manifest_carry_the_commit() {
     ]);
     assert!(o.status.success(), "{}", stderr(&o));
     assert_eq!(crate::common::manifest(&out)["touchdown_commit"], touchdown::COMMIT);
+}
+
+/// The binary run with `args` from the repository, with `unset` removed from its environment and
+/// then `set` added.
+fn touchdown_with(args: &[&str], set: &[(&str, &str)], unset: &[&str]) -> Output {
+    let mut cmd = Command::new(env!("CARGO_BIN_EXE_touchdown"));
+    cmd.args(args).current_dir(env!("CARGO_MANIFEST_DIR"));
+    for k in unset {
+        cmd.env_remove(k);
+    }
+    for (k, v) in set {
+        cmd.env(k, v);
+    }
+    cmd.output().expect("the touchdown binary runs")
+}
+
+/// What hides every Vulkan driver from the loader: a node without a GPU driver.
+const NO_DRIVER: [(&str, &str); 2] = [("VK_ICD_FILENAMES", "/nonexistent"), ("VK_DRIVER_FILES", "/nonexistent")];
+
+/// The subcommands, as clap declares them.
+fn subcommands() -> Vec<String> {
+    let cmd = <touchdown::cli::Cli as clap::CommandFactory>::command();
+    cmd.get_subcommands().map(|c| c.get_name().to_string()).collect()
+}
+
+// Guards `completions`: a script for each shell on stdout that names every subcommand, and a
+// bash script that bash parses.
+#[test]
+fn completions_name_every_subcommand_and_bash_parses_its_script() {
+    let names = subcommands();
+    assert!(names.len() >= 10 && names.iter().any(|n| n == "completions"), "{names:?}");
+    for shell in ["bash", "zsh", "fish", "elvish", "powershell"] {
+        let o = touchdown(&["completions", shell]);
+        assert!(o.status.success(), "{shell}: {}", stderr(&o));
+        assert!(o.stderr.is_empty(), "{shell}: {}", stderr(&o));
+        let script = stdout(&o);
+        for name in &names {
+            assert!(script.contains(name.as_str()), "the {shell} script does not name {name}");
+        }
+    }
+    let script = stdout(&touchdown(&["completions", "bash"]));
+    let path = std::env::temp_dir().join(format!("touchdown-completions-{}.bash", std::process::id()));
+    std::fs::write(&path, &script).unwrap();
+    let parsed = Command::new("bash").arg("-n").arg(&path).output().expect("bash runs");
+    let _ = std::fs::remove_file(&path);
+    assert!(parsed.status.success(), "bash -n: {}", String::from_utf8_lossy(&parsed.stderr));
+    assert!(script.contains("complete -F _touchdown"), "not a bash completion: {}", &script[..200.min(script.len())]);
+    assert_eq!(touchdown(&["completions", "tcsh"]).status.code(), Some(2), "an unknown shell is a usage error");
+}
+
+// Guards `validate --json`: one object whose checks are the table's rows in order, each check's
+// `passed` as its tolerance says, the counts those of the rows, and the exit code of the table.
+#[test]
+fn validate_json_is_the_table_as_data() {
+    let (table, json) = (touchdown(&["validate"]), touchdown(&["validate", "--json"]));
+    assert_eq!(json.status.code(), table.status.code(), "{}", stderr(&json));
+    let v: serde_json::Value = serde_json::from_str(&stdout(&json)).expect("one JSON document");
+    let checks = v["checks"].as_array().unwrap();
+    let rows: Vec<String> =
+        stdout(&table).lines().skip(1).take_while(|l| !l.trim().is_empty()).map(String::from).collect();
+    assert_eq!(checks.len(), rows.len(), "a check per row of the table");
+    let mut failed = 0;
+    for (c, row) in checks.iter().zip(&rows) {
+        let text = |k: &str| c[k].as_str().unwrap_or_else(|| panic!("{k}: {c}")).to_string();
+        for k in ["case", "quantity", "source"] {
+            assert!(row.contains(&text(k)), "row {row:?} lacks the {k} of {c}");
+        }
+        let (expected, computed) = (c["expected"].as_f64(), c["computed"].as_f64());
+        let passed = match (text("tolerance_kind").as_str(), c["tolerance"].as_f64(), expected, computed) {
+            ("relative", Some(t), Some(e), Some(x)) => (x - e).abs() <= t * e.abs(),
+            ("absolute", Some(t), Some(e), Some(x)) => (x - e).abs() <= t,
+            ("holds", None, Some(e), Some(x)) => e == 1.0 && x == 1.0,
+            _ if computed.is_none() => false,
+            _ => panic!("a malformed check: {c}"),
+        };
+        assert_eq!(c["passed"].as_bool(), Some(passed), "{c}");
+        assert_eq!(row.contains(" pass "), passed, "{row} against {c}");
+        failed += usize::from(!passed);
+    }
+    assert_eq!((v["failed"].as_u64(), v["passed"].as_u64()), (Some(failed as u64), Some((rows.len() - failed) as u64)));
+    assert_eq!(v["checks_run"].as_u64(), Some(rows.len() as u64));
+    assert!(v["wall_time_s"].as_f64().is_some_and(|s| s > 0.0), "{}", v["wall_time_s"]);
+    let summary = stdout(&table).lines().last().unwrap().to_string();
+    assert!(summary.starts_with(&format!("{} passed, {failed} failed ({} checks", rows.len() - failed, rows.len())));
+    let only: serde_json::Value =
+        serde_json::from_str(&stdout(&touchdown(&["validate", "--json", "--failures-only"]))).unwrap();
+    assert_eq!(only["checks"].as_array().unwrap().len(), failed, "--failures-only keeps the failed checks");
+    assert_eq!(only["checks_run"], v["checks_run"]);
+}
+
+// Guards `adapters --json` where no driver is installed: an empty list, and the line that says so.
+#[test]
+fn adapters_json_without_a_driver_is_an_empty_list() {
+    let json = touchdown_with(&["adapters", "--json"], &NO_DRIVER, &[]);
+    assert!(json.status.success(), "{}", stderr(&json));
+    let v: serde_json::Value = serde_json::from_str(&stdout(&json)).expect("one JSON document");
+    assert_eq!(v, serde_json::json!({ "adapters": [] }));
+    let lines = touchdown_with(&["adapters"], &NO_DRIVER, &[]);
+    assert!(stdout(&lines).starts_with("no GPU adapter found"), "{}", stdout(&lines));
+}
+
+// Guards `adapters --json` against the lines: the same adapters, each with its figures.
+#[cfg_attr(not(touchdown_gpu), ignore = "needs a GPU adapter (a Vulkan driver such as lavapipe; CI=true requires one)")]
+#[test]
+fn adapters_json_gives_what_the_lines_give() {
+    let v: serde_json::Value = serde_json::from_str(&stdout(&touchdown(&["adapters", "--json"]))).unwrap();
+    let lines = stdout(&touchdown(&["adapters"]));
+    let adapters = v["adapters"].as_array().unwrap();
+    assert!(!adapters.is_empty(), "{v}");
+    let names: Vec<&str> = lines.lines().filter(|l| !l.starts_with(' ')).collect();
+    assert_eq!(names, adapters.iter().map(|a| a["name"].as_str().unwrap()).collect::<Vec<_>>());
+    for a in adapters {
+        let bytes = a["max_storage_buffer_binding_size_bytes"].as_u64().unwrap();
+        assert!(lines.contains(&format!("max storage buffer binding  {bytes} bytes")), "{a}\n{lines}");
+        assert!(lines.contains(&format!("backend      {}", a["backend"].as_str().unwrap())), "{a}");
+        assert!(a["f64"].is_boolean() && a["software"].is_boolean(), "{a}");
+    }
+}
+
+// Guards the verbosity levels on `run`: the default says the path and the progress on stderr and
+// the summary on stdout; `-q` prints nothing; `-v` adds the threads and a line per batch and
+// changes nothing on stdout; `-q` keeps what `case` prints, its own output; `-q -v` is refused.
+#[test]
+fn quiet_and_verbose_levels() {
+    let dir = TempDir::new("verbosity");
+    let out = dir.path("out");
+    let run = |extra: &[&str]| {
+        let args = [&["run", CAMPAIGN, "--device", "cpu", "--out", out.to_str().unwrap(), "--batch-size", "2"], extra];
+        let o = touchdown(&args.concat());
+        assert!(o.status.success(), "{extra:?}: {}", stderr(&o));
+        std::fs::remove_dir_all(&out).unwrap();
+        (stdout(&o), stderr(&o))
+    };
+    let summary_keys =
+        |s: &str| s.lines().map(|l| l.split_whitespace().next().unwrap_or("").to_string()).collect::<Vec<_>>();
+    let (normal_out, normal_err) = run(&[]);
+    assert_eq!(normal_err.lines().next(), Some("device cpu: f64 reference path"), "{normal_err}");
+    assert!(normal_err.contains("touchdown: 4/4 cases (100.0 %)"), "{normal_err}");
+    assert_eq!(summary_keys(&normal_out), ["campaign", "statuses", "wall", "device", "output"], "{normal_out}");
+    for q in ["-q", "--quiet"] {
+        assert_eq!(run(&[q]), (String::new(), String::new()), "{q} prints nothing on a run that goes well");
+    }
+    let (verbose_out, verbose_err) = run(&["-v", "--threads", "1"]);
+    assert_eq!(summary_keys(&verbose_out), summary_keys(&normal_out));
+    assert!(verbose_err.contains("touchdown: cpu path: 1 thread (--threads)\n"), "{verbose_err}");
+    let batches: Vec<&str> = verbose_err.lines().filter(|l| l.starts_with("touchdown: batch of 2 cases in ")).collect();
+    assert_eq!(batches.len(), 2, "a line per batch of 2 of the 4 cases: {verbose_err}");
+    assert!(batches[1].ends_with("cases/s), 4/4 done"), "{verbose_err}");
+    for line in normal_err.lines() {
+        assert!(verbose_err.contains(line) || line.contains("cases/s"), "-v lost {line:?}: {verbose_err}");
+    }
+    let case = |extra: &[&str]| touchdown(&[&["case", GEAR], extra].concat());
+    let (plain, quiet) = (case(&[]), case(&["-q"]));
+    assert!(!plain.stdout.is_empty() && plain.stdout == quiet.stdout, "-q keeps the case's table");
+    let o = touchdown(&["-q", "-v", "case", GEAR]);
+    assert_eq!(o.status.code(), Some(2), "-q with -v");
+    assert!(stderr(&o).contains("'--quiet' cannot be used with '--verbose"), "{}", stderr(&o));
+}
+
+// Guards `--threads`: the CPU path's pool has the count asked for, as the manifest records it
+// (and `-v` says), over RAYON_NUM_THREADS, which is honoured without the flag; a count of 0, a
+// non-number and a RAYON_NUM_THREADS that rayon would ignore are exit 2, with nothing written.
+#[test]
+fn threads_size_the_cpu_path_and_the_manifest_records_them() {
+    let dir = TempDir::new("threads");
+    let out = dir.path("out");
+    let recorded = |args: &[&str], env: &[(&str, &str)]| {
+        let run = [&["run", CAMPAIGN, "--device", "cpu", "-v", "--out", out.to_str().unwrap()], args].concat();
+        let o = touchdown_with(&run, env, &["RAYON_NUM_THREADS"]);
+        assert!(o.status.success(), "{args:?} {env:?}: {}", stderr(&o));
+        let adapter = crate::common::manifest(&out)["adapter"].as_str().unwrap().to_string();
+        std::fs::remove_dir_all(&out).unwrap();
+        let said = stderr(&o).lines().find(|l| l.starts_with("touchdown: cpu path: ")).unwrap().to_string();
+        (adapter, said)
+    };
+    // More threads than this machine's cores, so that the count cannot be the default's.
+    assert_eq!(
+        recorded(&["--threads", "7"], &[]),
+        ("cpu reference path, 7 threads".into(), "touchdown: cpu path: 7 threads (--threads)".into())
+    );
+    assert_eq!(recorded(&[], &[("RAYON_NUM_THREADS", "5")]).0, "cpu reference path, 5 threads");
+    assert_eq!(recorded(&["--threads", "3"], &[("RAYON_NUM_THREADS", "5")]).0, "cpu reference path, 3 threads");
+    let cores = std::thread::available_parallelism().unwrap().get();
+    assert_eq!(
+        recorded(&[], &[]),
+        (
+            format!("cpu reference path, {cores} threads"),
+            format!("touchdown: cpu path: {cores} thread{} (every core)", if cores == 1 { "" } else { "s" })
+        )
+    );
+    for (args, env, needle) in [
+        (&["--threads", "0"][..], &[][..], "give at least 1 thread"),
+        (&["--threads", "two"], &[], "expected a whole number of threads"),
+        (&[], &[("RAYON_NUM_THREADS", "two")], "RAYON_NUM_THREADS=\"two\": expected a whole number"),
+    ] {
+        let run = [&["run", CAMPAIGN, "--device", "cpu", "--out", out.to_str().unwrap()], args].concat();
+        let o = touchdown_with(&run, env, &["RAYON_NUM_THREADS"]);
+        assert_eq!(o.status.code(), Some(2), "{args:?} {env:?}: {}", stderr(&o));
+        assert!(stderr(&o).contains(needle), "{args:?} {env:?}: {}", stderr(&o));
+        assert!(dir.entries().is_empty(), "{args:?} {env:?} wrote {:?}", dir.entries());
+    }
+}
+
+// Guards `--device auto` on a node without a GPU driver: one note that says so, the run on the
+// CPU path, and no "error:" on stderr; `--device gpu` there is the clear error of exit 3.
+#[test]
+fn auto_without_a_driver_says_so_in_one_note() {
+    let dir = TempDir::new("no-driver");
+    let out = dir.path("out");
+    let run = |device: &str| {
+        let args = ["run", CAMPAIGN, "--device", device, "--out", out.to_str().unwrap()];
+        touchdown_with(&args, &NO_DRIVER, &["XDG_RUNTIME_DIR"])
+    };
+    let auto = run("auto");
+    let err = stderr(&auto);
+    assert!(auto.status.success(), "{err}");
+    assert!(!err.contains("error"), "{err}");
+    let notes: Vec<&str> = err.lines().filter(|l| l.starts_with("device ")).collect();
+    assert_eq!(notes, ["device auto: no GPU adapter found; using the CPU reference path (f64)"], "{err}");
+    assert_eq!(crate::common::manifest(&out)["device"], "cpu");
+    std::fs::remove_dir_all(&out).unwrap();
+    let gpu = run("gpu");
+    assert_eq!(gpu.status.code(), Some(3), "{}", stderr(&gpu));
+    assert_eq!(
+        stderr(&gpu).trim(),
+        "touchdown: no usable GPU adapter (no adapter found: install a Vulkan driver, e.g. mesa-vulkan-drivers for the software adapter lavapipe)"
+    );
+    assert!(dir.entries().is_empty(), "{:?}", dir.entries());
+}
+
+// Guards `--device auto` and `adapters` where a driver is installed but the node has no login
+// session (no XDG_RUNTIME_DIR): Mesa's device-selection layer prints "error: XDG_RUNTIME_DIR is
+// invalid or not set" on each probe; none of it reaches stderr but with `-v`, marked as the
+// driver's.
+#[cfg_attr(not(touchdown_gpu), ignore = "needs a GPU adapter (a Vulkan driver such as lavapipe; CI=true requires one)")]
+#[test]
+fn the_drivers_messages_stay_off_stderr_on_a_headless_node() {
+    let dir = TempDir::new("headless");
+    let out = dir.path("out");
+    let run = ["run", CAMPAIGN, "--out", out.to_str().unwrap()];
+    for args in [&run[..], &["adapters"], &["adapters", "--json"]] {
+        let o = touchdown_with(args, &[], &["XDG_RUNTIME_DIR"]);
+        assert!(o.status.success(), "{args:?}: {}", stderr(&o));
+        assert!(!stderr(&o).contains("error"), "{args:?}: {}", stderr(&o));
+        let _ = std::fs::remove_dir_all(&out);
+        let o = touchdown_with(&[&["-v"], args].concat(), &[], &["XDG_RUNTIME_DIR"]);
+        for line in stderr(&o).lines().filter(|l| l.contains("error")) {
+            assert!(line.starts_with("touchdown: driver: "), "{args:?} -v: {line:?} is not marked as the driver's");
+        }
+        let _ = std::fs::remove_dir_all(&out);
+    }
+    let o = touchdown_with(&["run", CAMPAIGN, "-v", "--out", out.to_str().unwrap()], &[], &["XDG_RUNTIME_DIR"]);
+    assert!(stderr(&o).contains("touchdown: adapter found: "), "-v names the adapters probed: {}", stderr(&o));
+}
+
+// Guards the suggestions for a mistyped subcommand (also a short slip clap's own measure misses)
+// and a mistyped flag, and none for a word like no subcommand.
+#[test]
+fn mistyped_subcommands_and_flags_get_a_suggestion() {
+    for (args, tip) in [
+        (&["rn"][..], "tip: a similar subcommand exists: 'run'"),
+        (&["vrify", "x"], "tip: a similar subcommand exists: 'verify'"),
+        (&["benhc"], "'bench'"),
+        (&["run", CAMPAIGN, "--devce", "cpu"], "tip: a similar argument exists: '--device'"),
+        (&["case", GEAR, "--jsn"], "tip: a similar argument exists: '--json'"),
+    ] {
+        let o = touchdown(args);
+        assert_eq!(o.status.code(), Some(2), "{args:?}");
+        assert!(stderr(&o).contains(tip), "{args:?}: {}", stderr(&o));
+    }
+    let o = touchdown(&["zzzz"]);
+    assert_eq!(o.status.code(), Some(2));
+    assert!(stderr(&o).contains("unrecognized subcommand 'zzzz'") && !stderr(&o).contains("tip:"), "{}", stderr(&o));
 }
