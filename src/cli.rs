@@ -230,8 +230,11 @@ pub enum Command {
         #[arg(long)]
         json: bool,
     },
-    /// Print a completion script for SHELL on stdout (docs/reference.md says where each shell
-    /// reads it from).
+    /// Print the completion script for SHELL on stdout.
+    #[command(after_help = "Install it where the shell reads it, e.g.:
+  bash  touchdown completions bash > ~/.local/share/bash-completion/completions/touchdown
+  zsh   touchdown completions zsh > ~/.zfunc/_touchdown   (with fpath+=~/.zfunc before compinit)
+  fish  touchdown completions fish > ~/.config/fish/completions/touchdown.fish")]
     Completions {
         /// The shell.
         #[arg(value_enum)]
