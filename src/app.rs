@@ -95,7 +95,7 @@ impl Threads {
 }
 
 /// Sizes the CPU path's pool (rayon's global one): `--threads N`, else `RAYON_NUM_THREADS`
-/// (rayon's own variable, read by rayon; 0 means every core), else every core. A
+/// (rayon's own variable, read by rayon; 0 or empty means every core), else every core. A
 /// `RAYON_NUM_THREADS` that is not a whole number, which rayon would ignore without a word, is
 /// bad input.
 fn cpu_threads(flag: Option<usize>) -> Result<Threads, Error> {
@@ -109,14 +109,15 @@ fn cpu_threads(flag: Option<usize>) -> Result<Threads, Error> {
         }
         None => match std::env::var("RAYON_NUM_THREADS") {
             Err(std::env::VarError::NotPresent) => "every core",
+            Ok(v) if v.is_empty() => "every core",
             // As rayon parses it.
             Ok(v) => match v.parse::<usize>() {
                 Ok(0) => "every core, RAYON_NUM_THREADS=0",
                 Ok(_) => "RAYON_NUM_THREADS",
                 Err(_) => {
                     return Err(Error::Input(format!(
-                        "RAYON_NUM_THREADS={v:?}: expected a whole number of threads for the CPU path (0 or unset: \
-                         every core)"
+                        "RAYON_NUM_THREADS={v:?}: expected a whole number of threads for the CPU path (0, empty or \
+                         unset: every core)"
                     )));
                 }
             },
@@ -279,7 +280,7 @@ impl BatchPace {
 }
 
 /// What a command prints on stderr besides its errors and warnings (`-q`, `-v`; docs/reference.md,
-/// Commands).
+/// Global options).
 #[derive(Clone, Copy)]
 struct Say(Verbosity);
 
