@@ -69,14 +69,15 @@ pub fn case_record(run: &CaseRun) -> serde_json::Map<String, serde_json::Value> 
     m
 }
 
-/// The engine for `--device` and `--adapter` on the cases `range` of `campaign`, with its note.
-/// `auto` times the first `device::CALIBRATION_CASES` of the range on each path when the run is
-/// long enough for the timing to pay.
+/// The engine for `--device` and `--adapter` on the cases `range` of `campaign`, with its note;
+/// what `-v` would add goes to `details`. `auto` times the first `device::CALIBRATION_CASES` of
+/// the range on each path when the run is long enough for the timing to pay.
 pub fn select_engine(
     campaign: &Campaign,
     device: DeviceArg,
     adapter: Option<&str>,
     range: std::ops::Range<u64>,
+    details: &mut Vec<String>,
 ) -> Result<device::Selected, Error> {
     let cases = range.end - range.start;
     let sample: Vec<CaseInput> = if device == DeviceArg::Auto && cases >= device::CALIBRATION_MIN_CASES {
@@ -91,7 +92,7 @@ pub fn select_engine(
         Vec::new()
     };
     let workload = device::Workload { cases, sample: &sample, name: &campaign.name };
-    device::select(device, adapter, campaign.solver, workload)
+    device::select(device, adapter, campaign.solver, workload, details)
 }
 
 /// What a whole campaign run is given from outside its file.
@@ -115,7 +116,7 @@ pub struct CampaignRun<'a> {
 pub fn run_campaign_quietly(run: &CampaignRun) -> Result<(PathBuf, Manifest), Error> {
     let campaign = Campaign::load(run.campaign, Overrides { cases: run.cases, seed: run.seed })?;
     let out_dir = run.out.clone().unwrap_or_else(|| PathBuf::from("output").join(&campaign.name));
-    let selected = select_engine(&campaign, run.device, run.adapter, 0..campaign.cases)?;
+    let selected = select_engine(&campaign, run.device, run.adapter, 0..campaign.cases, &mut Vec::new())?;
     let mut engine = selected.engine;
     let opts = RunOptions {
         out_dir: out_dir.clone(),

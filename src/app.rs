@@ -3,15 +3,14 @@
 use crate::campaign::{Campaign, Overrides, Shard, scheduler_shard, solver_from_flags};
 use crate::cli::{Cli, Command, DeviceArg, Verbosity};
 use crate::error::Error;
-use crate::gear::{load_gear, split_assignment};
 use crate::gpu;
 use crate::model::params::LandingConditions;
 use crate::output::Manifest;
 use crate::regulation::compliance::Compliance;
 use crate::run::{RunEvent, RunOptions, checkpoint_in, merge, run_campaign, verify};
-use crate::solver::{Outcome, SolverOptions, simulate};
+use crate::solver::{Outcome, SolverOptions};
 use crate::units::{FT, LBF};
-use crate::{device, report, validate};
+use crate::{api, device, report, validate};
 use indicatif::{ProgressBar, ProgressStyle};
 use std::io::IsTerminal;
 use std::path::{Path, PathBuf};
@@ -144,23 +143,8 @@ struct RunCmd<'a> {
 fn run_cmd(campaign: &Campaign, run: RunCmd, say: Say) -> Result<(), Error> {
     let RunCmd { device, adapter, shard, out_dir, batch_size, timings } = run;
     let range = shard.range(campaign.cases);
-    let cases = range.end - range.start;
-    // `auto` may time some of the campaign's own cases on each path: the first of the shard.
-    let sample: Vec<crate::model::CaseInput> = if device == DeviceArg::Auto && cases >= device::CALIBRATION_MIN_CASES {
-        let mut row = vec![0.0; campaign.value_columns().len()];
-        let first = range.start..range.start + device::CALIBRATION_CASES as u64;
-        first
-            .filter_map(|case| {
-                campaign.draw(case, &mut row);
-                campaign.case_input(case, &row).ok()
-            })
-            .collect()
-    } else {
-        Vec::new()
-    };
-    let workload = device::Workload { cases, sample: &sample, name: &campaign.name };
     let mut details = Vec::new();
-    let selected = device::select(device, adapter, campaign.solver, workload, &mut details);
+    let selected = api::select_engine(campaign, device, adapter, range, &mut details);
     for line in &details {
         say.detail(line);
     }
@@ -363,46 +347,16 @@ fn case(path: &Path, set: &[String], history: Option<&Path>, json: bool, opts: S
     if let Some(h) = history {
         crate::output::history::history_format(h)?;
     }
-    let overrides = set.iter().map(|s| split_assignment(s)).collect::<Result<Vec<_>, _>>()?;
-    let file = load_gear(path, &overrides)?;
-    let sink_rate_mps = file.landing.sink_rate_mps.ok_or_else(|| {
-        Error::Input(format!(
-            "{}: no sink rate: add --set sink_rate_mps=VALUE or `sink_rate = \"...\"` under [landing]",
-            path.display()
-        ))
-    })?;
-    let landing = LandingConditions {
-        sink_rate_mps,
-        lift_factor: file.landing.lift_factor.unwrap_or(1.0),
-        forward_speed_mps: file.landing.forward_speed_mps.unwrap_or(0.0),
-    };
-    let opts = SolverOptions { record_history: history.is_some(), ..opts };
-    let out = simulate(&file.gear, &landing, &opts);
+    let run = api::simulate_gear_file(path, set, opts, history.is_some())?;
     if let Some(h) = history {
-        crate::output::write_history(h, &out.history)?;
+        crate::output::write_history(h, &run.outcome.history)?;
     }
     if json {
-        print_json(&file.name, &landing, &out);
+        println!("{}", serde_json::Value::Object(api::case_record(&run)));
     } else {
-        print_table(path, &file.name, &landing, &out, history);
+        print_table(path, &run.gear_name, &run.landing, &run.outcome, history);
     }
     Ok(())
-}
-
-fn print_json(name: &str, landing: &LandingConditions, out: &Outcome) {
-    let mut m = serde_json::Map::new();
-    m.insert("gear".into(), name.into());
-    m.insert("sink_rate_mps".into(), landing.sink_rate_mps.into());
-    m.insert("lift_factor".into(), landing.lift_factor.into());
-    m.insert("forward_speed_mps".into(), landing.forward_speed_mps.into());
-    m.insert("status".into(), out.status.as_str().into());
-    m.insert("end_reason".into(), out.end_reason.as_str().into());
-    for (k, v) in out.metrics() {
-        m.insert(k.into(), v.map_or(serde_json::Value::Null, Into::into));
-    }
-    m.insert("impacts".into(), out.impacts.into());
-    m.insert("steps".into(), out.steps.into());
-    println!("{}", serde_json::Value::Object(m));
 }
 
 /// The metric in the units of the source reports, for a reader who thinks in them.
