@@ -257,7 +257,7 @@ fn case(path: &Path, set: &[String], history: Option<&Path>, json: bool, opts: S
     let opts = SolverOptions { record_history: history.is_some(), ..opts };
     let out = simulate(&file.gear, &landing, &opts);
     if let Some(h) = history {
-        crate::output::write_history(h, &out.history)?;
+        crate::output::write_history(h, &out.history, path)?;
     }
     if json {
         print_json(&file.name, &landing, &out);

@@ -34,7 +34,7 @@ pub(crate) use file::toml_problem;
 pub use file::{DesignSpec, GearFile, LandingSpec, LoadFactorKind, load_gear, parse_gear};
 pub use ground::{PSD_REFERENCE_CYCLES_PER_M, draw_phases};
 pub use overrides::split_assignment;
-pub use quantity::parse_quantity;
+pub use quantity::{DIMENSIONLESS, parse_quantity, unit_in_si};
 pub use ranges::{MAX_READINGS, Span, SpanError};
 pub use scalars::plain_keys;
 pub use template::{GearTemplate, Setter};

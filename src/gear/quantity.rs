@@ -9,6 +9,10 @@
 //! the pound-force gives that dimension, the pound-force is taken: `"78.6e3 lb"` is a force where
 //! a force is expected and `"6264 lb/ft^2"` a pressure. `lbm` is always a mass, `lbf` always a
 //! force. The factors come from `crate::units` (exact definitions); g is never written here.
+//!
+//! `g` is the gram; standard gravity, as an acceleration, is `gn` (the SI brochure's g_n), the
+//! spelling the output files use too (`peak_upper_accel_g` is in `gn`). `1` alone is the unit of
+//! a plain number. Every unit string an output file writes reads back here (`unit_in_si`).
 
 use super::dimension::{Dimension, Dims};
 use super::error::QuantityError;
@@ -32,6 +36,7 @@ const FORCE: Dims = Dims::mlt(1, 1, -2);
 const PRESSURE: Dims = Dims::mlt(1, -1, -2);
 const VOLUME: Dims = Dims::mlt(0, 3, 0);
 const VELOCITY: Dims = Dims::mlt(0, 1, -1);
+const ACCELERATION: Dims = Dims::mlt(0, 1, -2);
 /// The international mile, m (exact: 5280 ft).
 const MILE: f64 = 5280.0 * FT;
 /// The pound-force per square inch, Pa.
@@ -77,6 +82,7 @@ const UNITS: &[Unit] = &[
     unit("kt", 1852.0 / 3600.0, VELOCITY),
     unit("fps", FT, VELOCITY),
     unit("mph", MILE / 3600.0, VELOCITY),
+    unit("gn", G, ACCELERATION),
 ];
 
 /// Common spellings that are not unit names here, and what to write instead.
@@ -151,6 +157,23 @@ pub fn parse_quantity(text: &str, dim: Dimension) -> Result<f64, QuantityError> 
     finite(number * factor, t)
 }
 
+/// The unit of a plain number, as the output files write it.
+pub const DIMENSIONLESS: &str = "1";
+
+/// The size in SI of the unit expression `unit` (`"kN"`, `"L/min"`, `"gn"`, `"1"`) and a
+/// phrase naming its dimension (`"a force"`, `"an acceleration"`, `"a plain number"`): how a
+/// reader of an output file's `unit` takes its values to SI.
+///
+/// ```
+/// use touchdown::gear::unit_in_si;
+/// assert_eq!(unit_in_si("gn").unwrap(), (9.80665, "an acceleration".to_string()));
+/// assert_eq!(unit_in_si("g").unwrap().1, "a mass");
+/// ```
+pub fn unit_in_si(unit: &str) -> Result<(f64, String), QuantityError> {
+    let (factor, dims, _) = parse_unit(unit.trim(), Lb::Mass, unit)?;
+    Ok((factor, dims.describe()))
+}
+
 /// Whether `t` starts with NaN or infinity spelled as a word (`NaN ft^3`, `-inf psi`), which
 /// deserves "not finite" rather than "no number".
 fn names_non_finite(t: &str) -> bool {
@@ -198,6 +221,9 @@ fn number_end(t: &str) -> usize {
 
 /// Reads a unit expression: (SI factor, dimensions, whether it contains a bare `lb`).
 fn parse_unit(expr: &str, lb: Lb, text: &str) -> Result<(f64, Dims, bool), QuantityError> {
+    if expr == DIMENSIONLESS {
+        return Ok((1.0, Dims::default(), false));
+    }
     let bad = |detail: String| QuantityError::BadExpression { text: text.to_string(), detail };
     let chars: Vec<char> = expr.chars().collect();
     let (mut factor, mut dims, mut uses_lb) = (1.0_f64, Dims::default(), false);
@@ -341,6 +367,7 @@ mod tests {
             ("1 fps", Velocity, 0.3048),
             ("1 kn", Velocity, 1852.0 / 3600.0),
             ("1 mph", Velocity, 1609.344 / 3600.0),
+            ("0.5 1", Dimensionless, 0.5),
             ("1 km/h", Velocity, 1.0 / 3.6),
             ("1 kg*m^2", Inertia, 1.0),
             ("1 slug*ft^2", Inertia, 1.3558179483314),
@@ -355,6 +382,18 @@ mod tests {
             let got = q(text, dim);
             assert!(close(got, want), "{text}: got {got:e}, want {want:e}");
         }
+    }
+
+    /// `gn` is standard gravity and `g` stays the gram: a gram where an acceleration is meant
+    /// is refused by its dimension, never read as 9.8 m/s^2.
+    #[test]
+    fn standard_gravity_is_gn_and_g_is_the_gram() {
+        assert_eq!(unit_in_si("gn").unwrap(), (9.80665, "an acceleration".to_string()));
+        assert_eq!(unit_in_si("g").unwrap(), (1e-3, "a mass".to_string()));
+        assert_eq!(unit_in_si("1").unwrap(), (1.0, "a plain number".to_string()));
+        let e = parse_quantity("3 gn", Mass).unwrap_err();
+        assert!(e.to_string().ends_with("(an acceleration)"), "{e}");
+        assert!(unit_in_si("1/s*1").is_err(), "1 is a unit only on its own");
     }
 
     #[test]

@@ -31,6 +31,7 @@ use parquet::schema::types::ColumnPath;
 
 use super::OutputError;
 use super::atomic::AtomicFile;
+use super::schema::with_unit;
 use crate::fatigue::{counting_sequence, gag_states, static_weight_n};
 use crate::model::CaseInput;
 use crate::solver::{Outcome, Status};
@@ -67,16 +68,82 @@ pub mod keys {
     pub const CASES: &str = "touchdown.cases";
     /// The shard, `K/N`.
     pub const SHARD: &str = "touchdown.shard";
+    /// SHA-256 of the campaign file.
+    pub const CAMPAIGN_SHA256: &str = "touchdown.campaign_sha256";
+    /// The gear file, as the campaign names it.
+    pub const GEAR: &str = "touchdown.gear";
+    /// SHA-256 of the gear file.
+    pub const GEAR_SHA256: &str = "touchdown.gear_sha256";
+    /// `true` for an importance-sampled campaign (its rows carry a `weight`), else `false`.
+    pub const WEIGHTED: &str = "touchdown.weighted";
+    /// The weight column's name, `weight` (weighted campaigns only).
+    pub const WEIGHT_COLUMN: &str = "touchdown.weight_column";
+    /// How to use the weights, in words (weighted campaigns only).
+    pub const WEIGHTING: &str = "touchdown.weighting";
+    /// Kish's effective sample size of the weights, (sum w)^2 / sum w^2 (weighted campaigns only).
+    pub const EFFECTIVE_SAMPLE_SIZE: &str = "touchdown.effective_sample_size";
 }
+
+/// The running sums of a weight column, for Kish's effective sample size.
+#[derive(Clone, Copy, Debug, Default, PartialEq)]
+pub struct WeightSums {
+    /// Sum of the weights.
+    pub sum: f64,
+    /// Sum of their squares.
+    pub sum_squares: f64,
+}
+
+impl WeightSums {
+    /// Adds the weights `w`, in order (the sums of a run and of its merged shards then agree
+    /// to the bit).
+    pub fn add(&mut self, w: &Float64Array) {
+        for w in w.iter().flatten() {
+            self.sum += w;
+            self.sum_squares += w * w;
+        }
+    }
+
+    /// Kish's effective sample size, (sum w)^2 / sum w^2: the number of equally weighted cases
+    /// that would give the same variance of a mean (0 without weights).
+    pub fn effective_sample_size(&self) -> f64 {
+        if self.sum_squares > 0.0 { self.sum * self.sum / self.sum_squares } else { 0.0 }
+    }
+
+    /// The file metadata of a finished weighted cases file with these sums.
+    pub fn metadata(&self) -> KeyValue {
+        KeyValue::new(keys::EFFECTIVE_SAMPLE_SIZE.to_string(), self.effective_sample_size().to_string())
+    }
+}
+
+/// The file metadata that says whether a campaign is weighted and, if so, how to use the
+/// weights (its effective sample size is added when the file is complete: `WeightSums`).
+pub fn weighting_metadata(weighted: bool) -> Vec<(&'static str, String)> {
+    let mut kv = vec![(keys::WEIGHTED, weighted.to_string())];
+    if weighted {
+        kv.push((keys::WEIGHT_COLUMN, WEIGHT_COLUMN.to_string()));
+        kv.push((keys::WEIGHTING, super::schema::WEIGHTING_CASES.to_string()));
+    }
+    kv
+}
+
+/// `field`, whose values are multiples of the case's static weight W: unit `1`, and field
+/// metadata `reference` saying of what (W is no unit of the parser: it differs case by case).
+pub fn in_static_weights(field: Field) -> Field {
+    let field = with_unit(field, crate::gear::DIMENSIONLESS);
+    let mut metadata = field.metadata().clone();
+    metadata.insert(REFERENCE_KEY.to_string(), STATIC_WEIGHT.to_string());
+    field.with_metadata(metadata)
+}
+
+/// The field metadata key of what a ratio column is a multiple of.
+pub const REFERENCE_KEY: &str = "reference";
+/// What the `_w` columns are multiples of.
+pub const STATIC_WEIGHT: &str = "W, the case's static weight (m1 + m2) gn";
 
 /// The unit of a metric, as `solver::outcome::METRICS` declares it ("1" for a ratio or a name
 /// that is no metric).
 pub fn metric_unit(name: &str) -> &'static str {
     crate::solver::outcome::metric_unit(name).unwrap_or("1")
-}
-
-fn with_unit(field: Field, unit: &str) -> Field {
-    field.with_metadata(HashMap::from([("unit".to_string(), if unit.is_empty() { "1" } else { unit }.to_string())]))
 }
 
 /// The dictionary type of `status`.
@@ -101,7 +168,7 @@ pub fn cases_schema(inputs: &[(String, &str)], metrics: &[&str]) -> SchemaRef {
     fields.push(Field::new("status", status_type(), false));
     fields.extend(metrics.iter().map(|m| with_unit(Field::new(*m, DataType::Float64, true), metric_unit(m))));
     for name in &FATIGUE_COLUMNS[..2] {
-        fields.push(with_unit(Field::new(*name, DataType::List(list_item()), true), "W"));
+        fields.push(in_static_weights(Field::new(*name, DataType::List(list_item()), true)));
     }
     fields.push(Field::new(FATIGUE_COLUMNS[2], DataType::Boolean, true));
     Arc::new(Schema::new(fields))
@@ -201,6 +268,11 @@ impl CasesWriter {
         self.writer.flush().map_err(|e| encode(&self.path, &e))
     }
 
+    /// Adds file metadata known only once every row is written (`WeightSums::metadata`).
+    pub fn append_metadata(&mut self, kv: KeyValue) {
+        self.writer.append_key_value_metadata(kv);
+    }
+
     /// Writes the footer; the file stays under its temporary name until `commit`.
     pub fn finish(self) -> Result<AtomicFile, OutputError> {
         self.writer.close().map_err(|e| encode(&self.path, &e))?;
@@ -263,6 +335,11 @@ impl CasesConcat {
             out.close().map_err(|e| encode(&self.path, &e))?;
         }
         Ok(())
+    }
+
+    /// Adds file metadata known only once every row is written (`WeightSums::metadata`).
+    pub fn append_metadata(&mut self, kv: KeyValue) {
+        self.writer.append_key_value_metadata(kv);
     }
 
     /// Writes the footer; the file stays under its temporary name until `commit`.

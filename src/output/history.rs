@@ -1,46 +1,53 @@
 //! Time history of one landing as Parquet or CSV (by the file's extension).
+//!
+//! Each column is named with its unit (`t_s`, `upper_accel_g`); the Parquet file also carries
+//! it as field metadata `unit` and the gear file, its SHA-256 and the commit as file metadata.
 
 use super::OutputError;
 use super::atomic::AtomicFile;
+use super::cases::keys;
+use super::digest::file_sha256;
+use super::schema::{STANDARD_GRAVITY, key_values, with_unit};
 use crate::solver::outcome::HistoryRow;
 use arrow_array::{ArrayRef, Float64Array, RecordBatch};
-use arrow_schema::{DataType, Field, Schema};
+use arrow_schema::{DataType, Field, Schema, SchemaRef};
+use parquet::file::properties::WriterProperties;
 use std::io::Write;
 use std::path::Path;
 use std::sync::Arc;
 
-/// A history column: its name (with unit) and how to read it from a row.
-pub type Column = (&'static str, fn(&HistoryRow) -> f64);
+/// A history column: its name (with unit), its unit and how to read it from a row.
+pub type Column = (&'static str, &'static str, fn(&HistoryRow) -> f64);
 
-/// Column names (with units) and accessors, in output order.
+/// Column names (with units), units and accessors, in output order.
 pub const COLUMNS: [Column; 27] = [
-    ("t_s", |r| r.t_s),
-    ("z1_m", |r| r.z1_m),
-    ("z2_m", |r| r.z2_m),
-    ("v1_mps", |r| r.v1_mps),
-    ("v2_mps", |r| r.v2_mps),
-    ("stroke_m", |r| r.stroke_m),
-    ("stroke_rate_mps", |r| r.stroke_rate_mps),
-    ("ground_force_n", |r| r.ground_force_n),
-    ("drag_force_n", |r| r.drag_force_n),
-    ("strut_force_n", |r| r.strut_force_n),
-    ("hydraulic_force_n", |r| r.hydraulic_force_n),
-    ("air_force_n", |r| r.air_force_n),
-    ("friction_force_n", |r| r.friction_force_n),
-    ("normal_force_n", |r| r.normal_force_n),
-    ("upper_accel_g", |r| r.upper_accel_g),
-    ("lower_accel_g", |r| r.lower_accel_g),
-    ("locked", |r| r.locked),
-    ("fore_aft_deflection_m", |r| r.fore_aft_deflection_m),
-    ("fore_aft_force_n", |r| r.fore_aft_force_n),
-    ("wing_deflection_m", |r| r.wing_deflection_m),
-    ("wing_force_n", |r| r.wing_force_n),
-    ("dynamic_pressure_pa", |r| r.dynamic_pressure_pa),
-    ("control_pressure_pa", |r| r.control_pressure_pa),
-    ("valve_lift_m", |r| r.valve_lift_m),
-    ("control_flow_lpm", |r| r.control_flow_lpm),
-    ("control_volume_l", |r| r.control_volume_l),
-    ("control_phase", |r| r.control_phase),
+    ("t_s", "s", |r| r.t_s),
+    ("z1_m", "m", |r| r.z1_m),
+    ("z2_m", "m", |r| r.z2_m),
+    ("v1_mps", "m/s", |r| r.v1_mps),
+    ("v2_mps", "m/s", |r| r.v2_mps),
+    ("stroke_m", "m", |r| r.stroke_m),
+    ("stroke_rate_mps", "m/s", |r| r.stroke_rate_mps),
+    ("ground_force_n", "N", |r| r.ground_force_n),
+    ("drag_force_n", "N", |r| r.drag_force_n),
+    ("strut_force_n", "N", |r| r.strut_force_n),
+    ("hydraulic_force_n", "N", |r| r.hydraulic_force_n),
+    ("air_force_n", "N", |r| r.air_force_n),
+    ("friction_force_n", "N", |r| r.friction_force_n),
+    ("normal_force_n", "N", |r| r.normal_force_n),
+    ("upper_accel_g", STANDARD_GRAVITY, |r| r.upper_accel_g),
+    ("lower_accel_g", STANDARD_GRAVITY, |r| r.lower_accel_g),
+    ("locked", "1", |r| r.locked),
+    ("fore_aft_deflection_m", "m", |r| r.fore_aft_deflection_m),
+    ("fore_aft_force_n", "N", |r| r.fore_aft_force_n),
+    ("wing_deflection_m", "m", |r| r.wing_deflection_m),
+    ("wing_force_n", "N", |r| r.wing_force_n),
+    ("dynamic_pressure_pa", "Pa", |r| r.dynamic_pressure_pa),
+    ("control_pressure_pa", "Pa", |r| r.control_pressure_pa),
+    ("valve_lift_m", "m", |r| r.valve_lift_m),
+    ("control_flow_lpm", "L/min", |r| r.control_flow_lpm),
+    ("control_volume_l", "L", |r| r.control_volume_l),
+    ("control_phase", "1", |r| r.control_phase),
 ];
 
 /// Output formats of a history.
@@ -62,20 +69,20 @@ pub fn history_format(path: &Path) -> Result<HistoryFormat, OutputError> {
     }
 }
 
-/// Write a history to `path`: `.parquet` or `.csv`.
-pub fn write_history(path: &Path, rows: &[HistoryRow]) -> Result<(), OutputError> {
+/// Write a history of a landing of the gear file `gear` to `path`: `.parquet` or `.csv`.
+pub fn write_history(path: &Path, rows: &[HistoryRow], gear: &Path) -> Result<(), OutputError> {
     match history_format(path)? {
-        HistoryFormat::Parquet => write_parquet(path, rows),
+        HistoryFormat::Parquet => write_parquet(path, rows, gear),
         HistoryFormat::Csv => write_csv(path, rows),
     }
 }
 
 fn write_csv(path: &Path, rows: &[HistoryRow]) -> Result<(), OutputError> {
     let mut out = AtomicFile::create(path)?;
-    let mut text = COLUMNS.iter().map(|(n, _)| *n).collect::<Vec<_>>().join(",");
+    let mut text = COLUMNS.iter().map(|(n, _, _)| *n).collect::<Vec<_>>().join(",");
     text.push('\n');
     for r in rows {
-        let line: Vec<String> = COLUMNS.iter().map(|(_, get)| format!("{:e}", get(r))).collect();
+        let line: Vec<String> = COLUMNS.iter().map(|(_, _, get)| format!("{:e}", get(r))).collect();
         text.push_str(&line.join(","));
         text.push('\n');
     }
@@ -83,18 +90,35 @@ fn write_csv(path: &Path, rows: &[HistoryRow]) -> Result<(), OutputError> {
     out.commit()
 }
 
-fn write_parquet(path: &Path, rows: &[HistoryRow]) -> Result<(), OutputError> {
+/// The schema of a history's Parquet file.
+pub fn history_schema() -> SchemaRef {
+    Arc::new(Schema::new(
+        COLUMNS.iter().map(|(n, u, _)| with_unit(Field::new(*n, DataType::Float64, false), u)).collect::<Vec<_>>(),
+    ))
+}
+
+fn write_parquet(path: &Path, rows: &[HistoryRow], gear: &Path) -> Result<(), OutputError> {
     let encode = |e: &dyn std::fmt::Display| OutputError::Encode { path: path.to_path_buf(), message: e.to_string() };
-    let schema = Arc::new(Schema::new(
-        COLUMNS.iter().map(|(n, _)| Field::new(*n, DataType::Float64, false)).collect::<Vec<_>>(),
-    ));
+    let schema = history_schema();
     let arrays: Vec<ArrayRef> = COLUMNS
         .iter()
-        .map(|(_, get)| Arc::new(Float64Array::from_iter_values(rows.iter().map(get))) as ArrayRef)
+        .map(|(_, _, get)| Arc::new(Float64Array::from_iter_values(rows.iter().map(get))) as ArrayRef)
         .collect();
     let batch = RecordBatch::try_new(schema.clone(), arrays).map_err(|e| encode(&e))?;
+    let (gear_sha256, _) = file_sha256(gear)?;
+    // `case` integrates on the CPU path, in f64.
+    let metadata = [
+        (keys::GEAR, gear.display().to_string()),
+        (keys::GEAR_SHA256, gear_sha256),
+        (keys::VERSION, env!("CARGO_PKG_VERSION").to_string()),
+        (keys::COMMIT, crate::COMMIT.to_string()),
+        (keys::BACKEND, "cpu".to_string()),
+        (keys::PRECISION, "f64".to_string()),
+    ]
+    .map(|(k, v)| (k.to_string(), v));
+    let props = WriterProperties::builder().set_key_value_metadata(Some(key_values(&metadata))).build();
     let mut out = AtomicFile::create(path)?;
-    let mut writer = parquet::arrow::ArrowWriter::try_new(out.take(), schema, None).map_err(|e| encode(&e))?;
+    let mut writer = parquet::arrow::ArrowWriter::try_new(out.take(), schema, Some(props)).map_err(|e| encode(&e))?;
     writer.write(&batch).map_err(|e| encode(&e))?;
     writer.close().map_err(|e| encode(&e))?;
     out.commit()

@@ -66,6 +66,14 @@ pub struct Manifest {
     pub sampling: String,
     /// The input keys, in column order.
     pub inputs: Vec<String>,
+    /// Whether the campaign is importance-sampled: every case carries a `weight`, and every
+    /// statistic of the cases must weight by it.
+    #[serde(default)]
+    pub weighted: bool,
+    /// Kish's effective sample size of the weights, (sum w)^2 / sum w^2, over the cases of this
+    /// directory; `null` for an unweighted campaign.
+    #[serde(default)]
+    pub effective_sample_size: Option<f64>,
     /// The solver's options every case was integrated with (`campaign::solver_record`: the
     /// campaign's `[solver]` and the defaults of the keys it does not give), by key.
     #[serde(default)]

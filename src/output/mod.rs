@@ -7,6 +7,7 @@ pub mod history;
 pub mod manifest;
 pub mod publish;
 pub mod rainflow;
+pub mod schema;
 pub mod statistics;
 
 pub use history::write_history;

@@ -2,15 +2,17 @@
 //! cycles (`fatigue::spectrum`), counted from a finished `cases.parquet`.
 //!
 //! The cases file is read back in case order, its fatigue columns only (`FATIGUE_COLUMNS`),
-//! and each case with values is rainflow-counted and added with weight 1 (`cases.parquet` has no
-//! weight column yet; `RangeMeanMatrix::add_case` takes one for importance sampling). The sum
+//! and each case with values is rainflow-counted and added with its weight (1 unless the
+//! campaign is importance-sampled: the `weight` column). The sum
 //! runs case by case in case order, so the file depends on neither batches, shards nor threads.
 //!
 //! Columns: `force` (`ground_force` | `strut_force`), `range_low_w`, `range_high_w` (null: the
 //! overflow bin), `mean_low_w` (null: underflow), `mean_high_w` (null: overflow), `cycles`
 //! (weighted; half cycles count 0.5), `cycles_per_1000_landings` (1000 cycles / total weight).
-//! Only nonzero bins are written. File metadata (`touchdown.rainflow.*`): the gate, the bin
-//! width, the cases counted, their total weight and how many were truncated.
+//! Only nonzero bins are written. The `_w` columns have unit `1` and field metadata
+//! `reference` (W, the case's static weight); the cycles are plain numbers. File metadata: the
+//! cases file's provenance, then (`touchdown.rainflow.*`) the gate, the bin width, the cases
+//! counted, their total weight and how many were truncated.
 
 use std::fs::File;
 use std::path::Path;
@@ -27,9 +29,11 @@ use parquet::file::properties::WriterProperties;
 
 use super::OutputError;
 use super::atomic::AtomicFile;
-use super::cases::{FATIGUE_COLUMNS, WEIGHT_COLUMN, encode};
+use super::cases::{FATIGUE_COLUMNS, WEIGHT_COLUMN, encode, in_static_weights};
+use super::schema::{key_values, with_unit};
 use crate::fatigue::RangeMeanMatrix;
 use crate::fatigue::spectrum::BINS_PER_W;
+use crate::gear::DIMENSIONLESS;
 use crate::solver::turning::{MAX_TURNING_POINTS, TURNING_GATE_W};
 
 /// File metadata keys of `rainflow.parquet`.
@@ -82,22 +86,25 @@ pub fn count_cases(cases: &Path) -> Result<RangeMeanMatrix, OutputError> {
     Ok(m)
 }
 
-fn rainflow_schema() -> SchemaRef {
-    let f = |name: &str, nullable: bool| Field::new(name, DataType::Float64, nullable);
+/// The schema of `rainflow.parquet`: the bin edges in multiples of W, the cycles plain numbers.
+pub fn rainflow_schema() -> SchemaRef {
+    let w = |name: &str, nullable: bool| in_static_weights(Field::new(name, DataType::Float64, nullable));
+    let cycles = |name: &str| with_unit(Field::new(name, DataType::Float64, false), DIMENSIONLESS);
     Arc::new(Schema::new(vec![
         Field::new("force", DataType::Utf8, false),
-        f("range_low_w", false),
-        f("range_high_w", true),
-        f("mean_low_w", true),
-        f("mean_high_w", true),
-        f("cycles", false),
-        f("cycles_per_1000_landings", false),
+        w("range_low_w", false),
+        w("range_high_w", true),
+        w("mean_low_w", true),
+        w("mean_high_w", true),
+        cycles("cycles"),
+        cycles("cycles_per_1000_landings"),
     ]))
 }
 
-/// Counts the finished cases file `cases` and writes `rainflow.parquet` to `dir`, under its
-/// temporary name until commit.
-pub fn write_rainflow(cases: &Path, dir: &Path) -> Result<AtomicFile, OutputError> {
+/// Counts the finished cases file `cases` and writes `rainflow.parquet` to `dir` with the
+/// cases file's provenance `provenance` and the counting's own metadata, under its temporary
+/// name until commit.
+pub fn write_rainflow(cases: &Path, dir: &Path, provenance: &[(String, String)]) -> Result<AtomicFile, OutputError> {
     let m = count_cases(cases)?;
     let path = dir.join("rainflow.parquet");
     let bins = m.bins();
@@ -123,9 +130,11 @@ pub fn write_rainflow(cases: &Path, dir: &Path) -> Result<AtomicFile, OutputErro
         (keys::TOTAL_WEIGHT, m.weight.to_string()),
         (keys::TRUNCATED_CASES, m.truncated_cases.to_string()),
     ];
-    let props = WriterProperties::builder()
-        .set_key_value_metadata(Some(metadata.iter().map(|(k, v)| KeyValue::new(k.to_string(), v.clone())).collect()))
-        .build();
+    let kv = key_values(provenance)
+        .into_iter()
+        .chain(metadata.iter().map(|(k, v)| KeyValue::new(k.to_string(), v.clone())))
+        .collect();
+    let props = WriterProperties::builder().set_key_value_metadata(Some(kv)).build();
     let mut out = AtomicFile::create(&path)?;
     let mut writer = ArrowWriter::try_new(out.take(), batch.schema(), Some(props)).map_err(|e| encode(&path, &e))?;
     writer.write(&batch).map_err(|e| encode(&path, &e))?;

@@ -26,7 +26,7 @@ use std::fs::File;
 use std::path::{Path, PathBuf};
 
 use arrow_array::cast::AsArray;
-use arrow_array::types::{Int8Type, UInt64Type};
+use arrow_array::types::{Float64Type, Int8Type, UInt64Type};
 use arrow_schema::SchemaRef;
 use bytes::Bytes;
 use parquet::arrow::ProjectionMask;
@@ -39,7 +39,7 @@ use crate::error::Error;
 use crate::model::CaseInput;
 use crate::output::OutputError;
 use crate::output::atomic::AtomicFile;
-use crate::output::cases::{CasesConcat, CasesWriter, encode};
+use crate::output::cases::{CasesConcat, CasesWriter, WEIGHT_COLUMN, WeightSums, encode};
 use crate::output::digest::{file_sha256, sha256_hex};
 use crate::output::publish;
 use crate::solver::{Outcome, Status};
@@ -158,6 +158,8 @@ pub struct Assembled {
     pub status_counts: BTreeMap<String, u64>,
     /// Cases computed on the CPU path instead of the GPU, over all parts.
     pub cpu_fallback: CpuFallback,
+    /// The sums of the weight column, for an importance-sampled campaign.
+    pub weights: Option<WeightSums>,
 }
 
 /// The checkpoint folder in `out_dir`, if it holds an unfinished run.
@@ -344,7 +346,8 @@ impl WorkDir {
     }
 
     /// Joins the parts of `batches` (all done) into `cases_path`, one row group each, with the
-    /// run's file `metadata`; counts statuses and CPU recomputations as it goes.
+    /// run's file `metadata`; counts statuses and CPU recomputations, and sums the weights of a
+    /// weighted campaign (its effective sample size goes into the file metadata), as it goes.
     pub fn assemble(
         &self,
         batches: &[Batch],
@@ -354,6 +357,7 @@ impl WorkDir {
         let mut out: Option<(CasesConcat, SchemaRef)> = None;
         let mut status_counts: BTreeMap<String, u64> = Status::ALL.iter().map(|s| (s.as_str().into(), 0)).collect();
         let mut cpu = CpuFallback::default();
+        let mut weights: Option<WeightSums> = None;
         for batch in batches {
             let path = self.part_path(batch);
             let data = Bytes::from(read_regular(&path).map_err(io(&path))?);
@@ -380,10 +384,13 @@ impl WorkDir {
                     out.insert((CasesConcat::create(cases_path, &meta, &schema, metadata)?, schema))
                 }
             };
-            // Only the case ids and the statuses are decoded: the ids to check the part, the
-            // statuses to count them. The part is then copied as it is (one row group).
+            // Only the case ids, the statuses and any weights are decoded: the ids to check the
+            // part, the statuses to count them, the weights to sum them. The part is then copied
+            // as it is (one row group).
             let status_col = schema.index_of("status").map_err(|e| encode(&path, &e))?;
-            let mask = ProjectionMask::roots(builder.parquet_schema(), [0, status_col]);
+            let weight_col = schema.index_of(WEIGHT_COLUMN).ok();
+            let roots = [0, status_col].into_iter().chain(weight_col);
+            let mask = ProjectionMask::roots(builder.parquet_schema(), roots);
             let reader = builder.with_projection(mask).with_batch_size(rows.max(1)).build();
             let mut read = 0;
             for rb in reader.map_err(|e| encode(&path, &e))? {
@@ -392,7 +399,11 @@ impl WorkDir {
                 if ids.values().first() != Some(&batch.cases.start) || rb.num_rows() != rows {
                     return Err(encode(&path, &format!("is not the cases {:?}", batch.cases)));
                 }
-                let status = rb.column(1).as_dictionary::<Int8Type>();
+                if let Some(w) = rb.column_by_name(WEIGHT_COLUMN) {
+                    weights.get_or_insert_default().add(w.as_primitive::<Float64Type>());
+                }
+                let status = rb.column_by_name("status").ok_or_else(|| encode(&path, &"has no status"))?;
+                let status = status.as_dictionary::<Int8Type>();
                 let names = status.values().as_string::<i32>();
                 for key in status.keys().values() {
                     *status_counts.entry(names.value(*key as usize).to_string()).or_default() += 1;
@@ -404,8 +415,11 @@ impl WorkDir {
             }
             concat.append(&path, &data, &meta)?;
         }
-        let (concat, schema) = out.ok_or_else(|| encode(cases_path, &"no cases"))?;
-        Ok(Assembled { file: concat.finish()?, schema, status_counts, cpu_fallback: cpu })
+        let (mut concat, schema) = out.ok_or_else(|| encode(cases_path, &"no cases"))?;
+        if let Some(w) = &weights {
+            concat.append_metadata(w.metadata());
+        }
+        Ok(Assembled { file: concat.finish()?, schema, status_counts, cpu_fallback: cpu, weights })
     }
 
     /// Removes the checkpoint once the result is committed.

@@ -13,9 +13,12 @@ use std::collections::BTreeMap;
 use std::path::{Path, PathBuf};
 use std::sync::Arc;
 
+use arrow_array::cast::AsArray;
+use arrow_array::types::Float64Type;
 use arrow_array::{RecordBatch, StringArray};
 use arrow_schema::{DataType, Field, Schema, SchemaRef};
 use bytes::Bytes;
+use parquet::arrow::ProjectionMask;
 use parquet::arrow::arrow_reader::ParquetRecordBatchReaderBuilder;
 use parquet::file::metadata::KeyValue;
 
@@ -25,7 +28,7 @@ use super::verify::verify;
 use crate::campaign::{CampaignError, Shard};
 use crate::error::Error;
 use crate::output::atomic::AtomicFile;
-use crate::output::cases::{CasesConcat, CasesWriter, encode, keys};
+use crate::output::cases::{CasesConcat, CasesWriter, WEIGHT_COLUMN, WeightSums, encode, keys};
 use crate::output::digest::sha256_hex;
 use crate::output::publish;
 use crate::output::{Manifest, OutputError};
@@ -185,8 +188,9 @@ fn check_verified(parts: &[Part]) -> Result<(), CampaignError> {
 /// The merged file's metadata: the first shard's, as the unsharded run writes it, with the
 /// backend, adapter and precision of all the shards.
 fn merged_metadata(kv: &[KeyValue], parts: &[Part]) -> Vec<(String, String)> {
+    // The effective sample size is the merged cases', added when they are all written.
     kv.iter()
-        .filter(|k| k.key != "ARROW:schema")
+        .filter(|k| k.key != "ARROW:schema" && k.key != keys::EFFECTIVE_SAMPLE_SIZE)
         .map(|k| {
             let v = match k.key.as_str() {
                 keys::SHARD => Shard::WHOLE.to_string(),
@@ -222,16 +226,33 @@ fn check_unchanged(part: &Part, data: &Bytes) -> Result<(), Error> {
     Ok(())
 }
 
+/// Adds the weights of the cases file `data` (read from `from`), if it has a weight column.
+fn add_weights(sums: &mut Option<WeightSums>, data: &Bytes, from: &Path) -> Result<(), OutputError> {
+    let builder = ParquetRecordBatchReaderBuilder::try_new(data.clone()).map_err(|e| encode(from, &e))?;
+    let Ok(column) = builder.schema().index_of(WEIGHT_COLUMN) else { return Ok(()) };
+    let mask = ProjectionMask::roots(builder.parquet_schema(), [column]);
+    for batch in builder.with_projection(mask).build().map_err(|e| encode(from, &e))? {
+        let batch = batch.map_err(|e| encode(from, &e))?;
+        sums.get_or_insert_default().add(batch.column(0).as_primitive::<Float64Type>());
+    }
+    Ok(())
+}
+
+/// The merged cases file, its schema and the sums of its weights (a weighted campaign's).
+type Merged = (AtomicFile, SchemaRef, Option<WeightSums>);
+
 /// Joins the shards' cases into `path`. Shards of one path are copied row group by row group
 /// as they are; mixed shards are re-encoded with two more columns, `backend` and `precision`,
 /// one row group for each of theirs.
-fn merge_cases(parts: &[Part], path: &Path, mixed: bool) -> Result<(AtomicFile, SchemaRef), Error> {
+fn merge_cases(parts: &[Part], path: &Path, mixed: bool) -> Result<Merged, Error> {
     let mut concat: Option<(CasesConcat, SchemaRef)> = None;
     let mut rewrite: Option<CasesWriter> = None;
+    let mut weights: Option<WeightSums> = None;
     for part in parts {
         let from = part.dir.join("cases.parquet");
         let data = Bytes::from(std::fs::read(&from).map_err(|source| OutputError::Io { path: from.clone(), source })?);
         check_unchanged(part, &data)?;
+        add_weights(&mut weights, &data, &from)?;
         let builder = ParquetRecordBatchReaderBuilder::try_new(data.clone()).map_err(|e| encode(&from, &e))?;
         let meta = builder.metadata().clone();
         let kv = meta.file_metadata().key_value_metadata().cloned().unwrap_or_default();
@@ -288,10 +309,18 @@ fn merge_cases(parts: &[Part], path: &Path, mixed: bool) -> Result<(AtomicFile, 
         }
     }
     match (concat, rewrite) {
-        (Some((c, schema)), _) => Ok((c.finish()?, schema)),
-        (None, Some(w)) => {
+        (Some((mut c, schema)), _) => {
+            if let Some(w) = &weights {
+                c.append_metadata(w.metadata());
+            }
+            Ok((c.finish()?, schema, weights))
+        }
+        (None, Some(mut w)) => {
+            if let Some(sums) = &weights {
+                w.append_metadata(sums.metadata());
+            }
             let schema = w.schema().clone();
-            Ok((w.finish()?, schema))
+            Ok((w.finish()?, schema, weights))
         }
         (None, None) => Err(OutputError::Encode { path: path.to_path_buf(), message: "no shards".into() }.into()),
     }
@@ -338,7 +367,7 @@ fn merge_in(
     mixed: bool,
 ) -> Result<Manifest, Error> {
     let stage = publish::stage(work.path())?;
-    let (cases_file, schema) = merge_cases(parts, &stage.join("cases.parquet"), mixed)?;
+    let (cases_file, schema, weights) = merge_cases(parts, &stage.join("cases.parquet"), mixed)?;
     let mut files = derived_results(cases_file.tmp_path(), &schema, &stage)?;
     if let Some(c) = criteria {
         files.push(compliance::compute(cases_file.tmp_path(), &c, &Shard::WHOLE.to_string())?.write(&stage)?);
@@ -362,6 +391,7 @@ fn merge_in(
     for (status, count) in manifest.status_counts.iter_mut() {
         *count = parts.iter().map(|p| p.manifest.status_counts.get(status).copied().unwrap_or(0)).sum();
     }
+    manifest.effective_sample_size = weights.map(|w| w.effective_sample_size());
     manifest.merged_from = parts.iter().map(|p| p.dir.display().to_string()).collect();
     manifest.timings = None;
     Ok(publish_result(work, &stage, out, files, manifest)?)

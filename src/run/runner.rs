@@ -24,11 +24,12 @@ use crate::engine::Engine;
 use crate::error::Error;
 use crate::model::CaseInput;
 use crate::output::atomic::AtomicFile;
-use crate::output::cases::{SCHEMA_VERSION, cases_schema, keys};
+use crate::output::cases::{SCHEMA_VERSION, cases_schema, keys, weighting_metadata};
 use crate::output::digest::file_sha256;
 use crate::output::manifest::{FileDigest, StageTimings};
 use crate::output::publish;
 use crate::output::rainflow::write_rainflow;
+use crate::output::schema::provenance_of;
 use crate::output::statistics::write_statistics;
 use crate::output::{Manifest, OutputError};
 use crate::regulation::compliance;
@@ -266,11 +267,15 @@ fn run_in(
         (keys::PRECISION, info.precision.clone()),
         (keys::MASTER_SEED, c.seed.to_string()),
         (keys::CAMPAIGN, c.name.clone()),
+        (keys::CAMPAIGN_SHA256, c.campaign_sha256.clone()),
+        (keys::GEAR, c.gear_path.display().to_string()),
+        (keys::GEAR_SHA256, c.gear_sha256.clone()),
         (keys::CASES, c.cases.to_string()),
         (keys::SHARD, opts.shard.to_string()),
         (keys::CAMPAIGN_TOML, c.campaign_toml.clone()),
     ];
     metadata.extend(solver_keys.iter().map(|(k, v)| (k.as_str(), v.to_string())));
+    metadata.extend(weighting_metadata(c.weighted()));
     let inputs = c.value_columns();
     // Fixed slices of the range, so that a rerun cuts the same batches as the run it resumes.
     let batches: Vec<Batch> = (range.start..range.end)
@@ -397,6 +402,8 @@ fn run_in(
         case_range: [range.start, range.end],
         sampling: c.sampling.as_str().to_string(),
         inputs: c.inputs.iter().map(|i| i.key.clone()).collect(),
+        weighted: c.weighted(),
+        effective_sample_size: cases.weights.map(|w| w.effective_sample_size()),
         solver: solver_record(&c.solver).into_iter().map(|(k, v)| (k, v.to_json())).collect(),
         device: info.device,
         adapter: info.adapter,
@@ -433,16 +440,18 @@ fn metric_columns(schema: &arrow_schema::Schema) -> Vec<(usize, String)> {
 }
 
 /// The files computed from the finished cases file `cases` (schema `schema`), under their
-/// temporary names in `dir`, in commit order: statistics, exceedance, spectrum, rainflow.
+/// temporary names in `dir`, in commit order: statistics, exceedance, spectrum, rainflow; each
+/// with the cases file's provenance.
 pub(crate) fn derived_results(
     cases: &Path,
     schema: &arrow_schema::Schema,
     dir: &Path,
 ) -> Result<Vec<AtomicFile>, OutputError> {
+    let provenance = provenance_of(cases)?;
     // Two readers of the same file, one per core.
     let (stats, rainflow) = rayon::join(
-        || write_statistics(cases, &metric_columns(schema), weight_column(schema), dir),
-        || write_rainflow(cases, dir),
+        || write_statistics(cases, &metric_columns(schema), weight_column(schema), dir, &provenance),
+        || write_rainflow(cases, dir, &provenance),
     );
     let mut files = stats?;
     files.push(rainflow?);

@@ -270,7 +270,8 @@ pub struct Outcome {
 pub struct Metric {
     /// Name.
     pub name: &'static str,
-    /// Unit ("1" for a ratio).
+    /// Unit, in the vocabulary of the gear files' values (`gear::unit_in_si` reads it): "1"
+    /// for a ratio or a count, "gn" for standard gravity.
     pub unit: &'static str,
     /// Its value, where the case has one.
     value: fn(&Outcome) -> Option<Real>,
@@ -291,9 +292,9 @@ pub const METRICS: [Metric; 40] = [
     metric("inertia_load_factor", "1", |o| Some(o.inertia_load_factor)),
     metric("peak_strut_force_n", "N", |o| Some(o.peaks.peak_strut_force_n)),
     metric("time_peak_strut_force_s", "s", |o| Some(o.peaks.time_peak_strut_force_s)),
-    metric("peak_upper_accel_g", "g", |o| Some(o.peaks.peak_upper_accel_g)),
+    metric("peak_upper_accel_g", "gn", |o| Some(o.peaks.peak_upper_accel_g)),
     metric("time_peak_upper_accel_s", "s", |o| Some(o.peaks.time_peak_upper_accel_s)),
-    metric("peak_lower_accel_g", "g", |o| Some(o.peaks.peak_lower_accel_g)),
+    metric("peak_lower_accel_g", "gn", |o| Some(o.peaks.peak_lower_accel_g)),
     metric("time_peak_lower_accel_s", "s", |o| Some(o.peaks.time_peak_lower_accel_s)),
     metric("max_stroke_m", "m", |o| Some(o.peaks.max_stroke_m)),
     metric("time_max_stroke_s", "s", |o| Some(o.peaks.time_max_stroke_s)),
@@ -365,14 +366,14 @@ mod tests {
     use super::METRICS;
 
     /// Every metric's unit is the one its name ends in (the naming rule of docs/reference.md: `_n` N, `_s`
-    /// s, `_mps` m/s, `_g` g, `_m` m, `_pa` Pa, `_lpm` L/min, `_l` L, else a ratio or a count), and no name is declared twice.
+    /// s, `_mps` m/s, `_g` gn (standard gravity), `_m` m, `_pa` Pa, `_lpm` L/min, `_l` L, else a ratio or a count), and no name is declared twice.
     #[test]
     fn metric_names_end_in_their_units() {
         let suffixes = [
             ("_mps", "m/s"),
             ("_n", "N"),
             ("_s", "s"),
-            ("_g", "g"),
+            ("_g", "gn"),
             ("_m", "m"),
             ("_pa", "Pa"),
             ("_lpm", "L/min"),
