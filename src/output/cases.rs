@@ -31,7 +31,7 @@ use parquet::schema::types::ColumnPath;
 
 use super::OutputError;
 use super::atomic::AtomicFile;
-use super::schema::with_unit;
+use super::schema::{key_values, with_unit};
 use crate::fatigue::{counting_sequence, gag_states, static_weight_n};
 use crate::model::CaseInput;
 use crate::solver::{Outcome, Status};
@@ -163,7 +163,7 @@ fn list_item() -> Arc<Field> {
 
 /// The schema of `cases.parquet`: `inputs` are (key, unit), `metrics` the metric names.
 pub fn cases_schema(inputs: &[(String, &str)], metrics: &[&str]) -> SchemaRef {
-    let mut fields = vec![Field::new("case_id", DataType::UInt64, false)];
+    let mut fields = vec![with_unit(Field::new("case_id", DataType::UInt64, false), crate::gear::DIMENSIONLESS)];
     fields.extend(inputs.iter().map(|(k, u)| with_unit(Field::new(k, DataType::Float64, false), u)));
     fields.push(Field::new("status", status_type(), false));
     fields.extend(metrics.iter().map(|m| with_unit(Field::new(*m, DataType::Float64, true), metric_unit(m))));
@@ -218,9 +218,7 @@ impl CasesWriter {
             .set_compression(Compression::ZSTD(ZstdLevel::try_new(1).map_err(|e| encode(path, &e))?))
             .set_dictionary_enabled(false)
             .set_column_dictionary_enabled(ColumnPath::from("status"), true)
-            .set_key_value_metadata(Some(
-                metadata.iter().map(|(k, v)| KeyValue::new(k.to_string(), v.clone())).collect(),
-            ))
+            .set_key_value_metadata(Some(key_values(&schema, &owned(metadata))))
             .build();
         let writer = ArrowWriter::try_new(file.take(), schema.clone(), Some(props)).map_err(|e| encode(path, &e))?;
         let inputs = schema.fields().iter().position(|f| f.name() == "status").map_or(0, |s| s - 1);
@@ -302,9 +300,11 @@ impl CasesConcat {
         metadata: &[(&str, String)],
     ) -> Result<Self, OutputError> {
         let mut file = AtomicFile::create(path)?;
-        let mut kv: Vec<KeyValue> = metadata.iter().map(|(k, v)| KeyValue::new(k.to_string(), v.clone())).collect();
+        let mut kv = key_values(schema, &owned(metadata));
         let arrow = schema.clone().with_metadata(
-            metadata.iter().map(|(k, v)| (k.to_string(), v.clone())).collect::<HashMap<String, String>>(),
+            kv.iter()
+                .map(|k| (k.key.clone(), k.value.clone().unwrap_or_default()))
+                .collect::<HashMap<String, String>>(),
         );
         kv.push(KeyValue::new(ARROW_SCHEMA_META_KEY.to_string(), encode_arrow_schema(&arrow)));
         let props = WriterProperties::builder().set_key_value_metadata(Some(kv)).build();
@@ -347,6 +347,11 @@ impl CasesConcat {
         self.writer.close().map_err(|e| encode(&self.path, &e))?;
         Ok(self.file)
     }
+}
+
+/// `metadata` with owned keys.
+fn owned(metadata: &[(&str, String)]) -> Vec<(String, String)> {
+    metadata.iter().map(|(k, v)| (k.to_string(), v.clone())).collect()
 }
 
 /// An encoding error on `path`.

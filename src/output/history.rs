@@ -116,7 +116,7 @@ fn write_parquet(path: &Path, rows: &[HistoryRow], gear: &Path) -> Result<(), Ou
         (keys::PRECISION, "f64".to_string()),
     ]
     .map(|(k, v)| (k.to_string(), v));
-    let props = WriterProperties::builder().set_key_value_metadata(Some(key_values(&metadata))).build();
+    let props = WriterProperties::builder().set_key_value_metadata(Some(key_values(&schema, &metadata))).build();
     let mut out = AtomicFile::create(path)?;
     let mut writer = parquet::arrow::ArrowWriter::try_new(out.take(), schema, Some(props)).map_err(|e| encode(&e))?;
     writer.write(&batch).map_err(|e| encode(&e))?;

@@ -24,7 +24,6 @@ use arrow_array::{Array, ArrayRef, Float64Array, RecordBatch, StringArray};
 use arrow_schema::{DataType, Field, Schema, SchemaRef};
 use parquet::arrow::arrow_reader::ParquetRecordBatchReaderBuilder;
 use parquet::arrow::{ArrowWriter, ProjectionMask};
-use parquet::file::metadata::KeyValue;
 use parquet::file::properties::WriterProperties;
 
 use super::OutputError;
@@ -130,10 +129,9 @@ pub fn write_rainflow(cases: &Path, dir: &Path, provenance: &[(String, String)])
         (keys::TOTAL_WEIGHT, m.weight.to_string()),
         (keys::TRUNCATED_CASES, m.truncated_cases.to_string()),
     ];
-    let kv = key_values(provenance)
-        .into_iter()
-        .chain(metadata.iter().map(|(k, v)| KeyValue::new(k.to_string(), v.clone())))
-        .collect();
+    let metadata: Vec<(String, String)> =
+        provenance.iter().cloned().chain(metadata.map(|(k, v)| (k.to_string(), v))).collect();
+    let kv = key_values(&batch.schema(), &metadata);
     let props = WriterProperties::builder().set_key_value_metadata(Some(kv)).build();
     let mut out = AtomicFile::create(&path)?;
     let mut writer = ArrowWriter::try_new(out.take(), batch.schema(), Some(props)).map_err(|e| encode(&path, &e))?;

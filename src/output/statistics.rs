@@ -113,7 +113,7 @@ fn metric_columns<'a>(metrics: impl Iterator<Item = &'a str> + Clone) -> [ArrayR
 
 fn write_table(path: &Path, batch: &RecordBatch, metadata: &[(String, String)]) -> Result<AtomicFile, OutputError> {
     let mut out = AtomicFile::create(path)?;
-    let props = WriterProperties::builder().set_key_value_metadata(Some(key_values(metadata))).build();
+    let props = WriterProperties::builder().set_key_value_metadata(Some(key_values(&batch.schema(), metadata))).build();
     let mut writer =
         parquet::arrow::ArrowWriter::try_new(out.take(), batch.schema(), Some(props)).map_err(|e| encode(path, &e))?;
     writer.write(batch).map_err(|e| encode(path, &e))?;
