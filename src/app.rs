@@ -66,6 +66,9 @@ pub fn run(cli: Cli) -> Result<(), Error> {
         }
         Command::Adapters => adapters(),
         Command::Report { dir, out } => report_cmd(&dir, out),
+        Command::Export { dir, format, out } => {
+            crate::export::export(&dir, format, out.as_deref()).map(|p| println!("exported {}", p.display()))
+        }
     }
 }
 

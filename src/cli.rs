@@ -161,6 +161,19 @@ pub enum Command {
         #[arg(long, value_name = "REPORT_DIR")]
         out: Option<PathBuf>,
     },
+    /// The Parquet files of a finished, verified campaign output for spreadsheets: one CSV file
+    /// each (and provenance.csv), or one xlsx workbook (a sheet each, and a provenance sheet);
+    /// a row of units under the column names. Exit 2 if DIR fails `touchdown verify`.
+    Export {
+        /// The campaign's output directory (of `touchdown run` or `merge`).
+        dir: PathBuf,
+        /// csv or xlsx.
+        #[arg(long, value_enum)]
+        format: crate::export::ExportFormat,
+        /// Where to write [default: DIR/export/ for csv, DIR/export.xlsx for xlsx].
+        #[arg(long, value_name = "PATH")]
+        out: Option<PathBuf>,
+    },
 }
 
 /// The flags of `touchdown band-pass`.

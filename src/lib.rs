@@ -26,6 +26,7 @@ pub mod cli;
 pub mod device;
 pub mod engine;
 pub mod error;
+pub mod export;
 pub mod fatigue;
 pub mod gear;
 pub mod gpu;
