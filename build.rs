@@ -1,5 +1,5 @@
-//! Tells the test suite which optional tools this machine has (a GPU driver, python3 with pyarrow
-//! and DuckDB, a Slurm that accepts jobs, kubernetes-validate), as the cfgs `touchdown_gpu`,
+//! Tells the test suite which optional tools this machine has (a GPU driver, python3 with pyarrow,
+//! DuckDB, pandas, polars and openpyxl, a Slurm that accepts jobs, kubernetes-validate), as the cfgs `touchdown_gpu`,
 //! `touchdown_pyarrow`, `touchdown_slurm` and `touchdown_kubeval`. A test that needs a missing
 //! tool is then ignored, with the reason, in the runner's summary, never counted as passed. Under `CI=true` (and for the GPU also
 //! `TOUCHDOWN_REQUIRE_GPU=1`) every tool counts as present, so a missing one fails its tests.
@@ -17,7 +17,7 @@ fn main() {
     let require_gpu = std::env::var("TOUCHDOWN_REQUIRE_GPU").is_ok_and(|v| v == "1");
     let tools = [
         ("touchdown_gpu", ci || require_gpu || gpu_driver()),
-        ("touchdown_pyarrow", ci || succeeds("python3", &["-c", "import pyarrow, duckdb"])),
+        ("touchdown_pyarrow", ci || succeeds("python3", &["-c", "import pyarrow, duckdb, pandas, polars, openpyxl"])),
         ("touchdown_slurm", ci || slurm()),
         ("touchdown_kubeval", ci || succeeds("kubernetes-validate", &["--version"])),
     ];

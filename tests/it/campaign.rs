@@ -213,7 +213,10 @@ fn outputs_follow_the_contract() {
     let cols: Vec<&str> = stats.schema.fields().iter().map(|f| f.name().as_str()).collect();
     assert_eq!(
         cols,
-        ["metric", "count", "mean", "std", "min", "p01", "p05", "p10", "p50", "p90", "p95", "p99", "p999", "max"]
+        [
+            "metric", "unit", "count", "mean", "std", "min", "p01", "p05", "p10", "p50", "p90", "p95", "p99", "p999",
+            "max"
+        ]
     );
     assert_eq!(stats.strings("metric"), metric_names);
     let exc = read(&out.join("exceedance.parquet"));
@@ -222,6 +225,7 @@ fn outputs_follow_the_contract() {
         cols,
         [
             "metric",
+            "unit",
             "level",
             "exceedance_probability",
             "exceedances_per_1000_landings",
@@ -237,7 +241,7 @@ fn outputs_follow_the_contract() {
     assert!((0..p.len()).all(|i| lo[i] <= p[i] && p[i] <= hi[i]), "every interval holds its estimate");
     let spectrum = read(&out.join("spectrum.parquet"));
     let cols: Vec<&str> = spectrum.schema.fields().iter().map(|f| f.name().as_str()).collect();
-    assert_eq!(cols, ["metric", "bin_low", "bin_high", "cases", "probability", "per_1000_landings"]);
+    assert_eq!(cols, ["metric", "unit", "bin_low", "bin_high", "cases", "probability", "per_1000_landings"]);
     // Each metric's bins hold each of its cases once.
     let (bin_metric, bin_cases) = (spectrum.strings("metric"), spectrum.u64s("cases"));
     for (m, count) in stats.strings("metric").iter().zip(stats.u64s("count")) {
@@ -901,10 +905,10 @@ assert s.field("sink_rate_mps").metadata[b"unit"] == b"m/s"
 assert pq.read_metadata(d + "/cases.parquet").metadata[b"touchdown.master_seed"] == b"42"
 st = pq.read_table(d + "/statistics.parquet")
 ex = pq.read_table(d + "/exceedance.parquet")
-assert st.column_names[:3] == ["metric", "count", "mean"]
-assert ex.column_names[:4] == ["metric", "level", "exceedance_probability", "exceedances_per_1000_landings"]
+assert st.column_names[:4] == ["metric", "unit", "count", "mean"]
+assert ex.column_names[:5] == ["metric", "unit", "level", "exceedance_probability", "exceedances_per_1000_landings"]
 sp = pq.read_table(d + "/spectrum.parquet")
-assert sp.column_names == ["metric", "bin_low", "bin_high", "cases", "probability", "per_1000_landings"]
+assert sp.column_names == ["metric", "unit", "bin_low", "bin_high", "cases", "probability", "per_1000_landings"]
 con = duckdb.connect()
 n_ok = con.execute(f"select count(*) from '{d}/cases.parquet' where status = 'ok'").fetchone()[0]
 mx = con.execute(f"select max(peak_ground_force_n) from '{d}/cases.parquet'").fetchone()[0]

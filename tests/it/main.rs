@@ -1,6 +1,6 @@
 //! The integration tests, one binary (a clean build links once): each module runs the public
 //! API or the `touchdown` binary on one subject. Tests that need a tool this machine may lack
-//! (a GPU adapter, pyarrow and DuckDB, Slurm, kubernetes-validate) are ignored with the reason where it is missing
+//! (a GPU adapter, python3 with pyarrow, DuckDB, pandas, polars and openpyxl, Slurm, kubernetes-validate) are ignored with the reason where it is missing
 //! (`build.rs` looks), and fail instead under `CI=true`.
 
 mod common;
@@ -19,6 +19,7 @@ mod gpu_layout;
 mod gpu_parity;
 mod importance;
 mod kubernetes;
+mod outputs;
 mod properties;
 mod regulatory;
 mod report;
