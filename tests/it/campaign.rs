@@ -202,8 +202,20 @@ fn outputs_follow_the_contract() {
     assert_eq!(unit("sink_rate_mps").as_deref(), Some("m/s"));
     assert_eq!(unit("mass.upper_kg").as_deref(), Some("kg"));
     assert_eq!(unit("peak_ground_force_n").as_deref(), Some("N"));
-    assert_eq!(unit("peak_upper_accel_g").as_deref(), Some("g"));
-    for key in ["schema_version", "version", "backend", "adapter", "master_seed", "campaign_toml"] {
+    // Standard gravity: `g` is the gram, for the outputs as for the gear files.
+    assert_eq!(unit("peak_upper_accel_g").as_deref(), Some("gn"));
+    for key in [
+        "schema_version",
+        "version",
+        "backend",
+        "adapter",
+        "master_seed",
+        "campaign_toml",
+        "campaign_sha256",
+        "gear_sha256",
+        "weighted",
+        "units",
+    ] {
         assert!(cases.metadata.contains_key(&format!("touchdown.{key}")), "file metadata touchdown.{key}");
     }
     assert_eq!(cases.metadata["touchdown.master_seed"], "42");
