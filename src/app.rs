@@ -76,6 +76,9 @@ pub fn run(cli: Cli) -> Result<(), Error> {
             clap_complete::generate(shell, &mut Cli::command(), "touchdown", &mut std::io::stdout());
             Ok(())
         }
+        Command::Export { dir, format, out } => {
+            crate::export::export(&dir, format, out.as_deref()).map(|p| println!("exported {}", p.display()))
+        }
     }
 }
 
@@ -349,7 +352,7 @@ fn case(path: &Path, set: &[String], history: Option<&Path>, json: bool, opts: S
     }
     let run = api::simulate_gear_file(path, set, opts, history.is_some())?;
     if let Some(h) = history {
-        crate::output::write_history(h, &run.outcome.history)?;
+        crate::output::write_history(h, &run.outcome.history, path)?;
     }
     if json {
         println!("{}", serde_json::Value::Object(api::case_record(&run)));

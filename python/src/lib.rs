@@ -38,11 +38,11 @@ fn raise(e: Error) -> PyErr {
     }
 }
 
-/// A time history as (column name, values) pairs, in SI units.
-type HistoryColumns = Vec<(&'static str, Vec<f64>)>;
+/// A time history as (column name, unit, values) triples, in SI units.
+type HistoryColumns = Vec<(&'static str, &'static str, Vec<f64>)>;
 
 /// One landing: the record of `touchdown case --json` as JSON text, and with `history` the time
-/// history as (column name, values) pairs in SI units.
+/// history as (column name, unit, values) triples in SI units.
 #[pyfunction]
 #[pyo3(signature = (gear, overrides, history))]
 fn case(

@@ -52,11 +52,20 @@ def test_overrides_take_units_and_dotted_keys():
     assert by_unit["peak_ground_force_n"] == pytest.approx(in_si["peak_ground_force_n"], rel=1e-12)
 
 
-def test_history_is_a_table_with_units():
+def test_history_is_a_table_with_units(tmp_path):
     record, history = touchdown.case(GEAR, sink_rate_mps=3.0, history=True)
     assert history.num_rows > 10
     assert history.schema.field("ground_force_n").metadata[b"unit"] == b"N"
     assert history.schema.field("t_s").metadata[b"unit"] == b"s"
+    assert history.schema.field("upper_accel_g").metadata[b"unit"] == b"gn"
+    # The units of `case --history FILE.parquet`, field by field.
+    written = tmp_path / "history.parquet"
+    cli("case", GEAR, "--set", "sink_rate_mps=3.0", "--history", written)
+    on_disk = pq.read_table(written)
+    assert on_disk.schema.names == history.schema.names
+    for name in history.schema.names:
+        assert on_disk.schema.field(name).metadata[b"unit"] == history.schema.field(name).metadata[b"unit"], name
+    assert on_disk.select(history.schema.names).cast(history.schema).equals(history)
     ground = history.column("ground_force_n").to_pylist()
     # The recorded steps bracket the peak, which the event finder places between them.
     assert max(ground) <= record["peak_ground_force_n"] * (1 + 1e-12)
@@ -84,7 +93,7 @@ def test_run_writes_the_cli_output(tmp_path):
     for name in ("cases", "statistics", "exceedance", "spectrum", "rainflow"):
         assert result.table(name).equals(pq.read_table(tmp_path / "cli" / f"{name}.parquet")), name
     assert result.manifest["cases"] == 3000
-    assert not result.weighted
+    assert not result.weighted and result.effective_sample_size == 3000
     stats = result.to_pandas("statistics").set_index("metric")
     for metric in ("peak_ground_force_n", "max_stroke_m", "ground_load_factor"):
         assert result.one_in(metric, 1000) == stats.loc[metric, "p999"]
@@ -96,6 +105,9 @@ def test_run_writes_the_cli_output(tmp_path):
 def test_an_importance_sampled_run_is_weighted(tmp_path):
     result = touchdown.run(RARE_TAIL, cases=4000, device="cpu", out=tmp_path / "tail")
     assert result.weighted
+    w = result.cases.column("weight").to_numpy()
+    assert result.effective_sample_size == pytest.approx(w.sum() ** 2 / (w * w).sum(), rel=1e-12)
+    assert 1 < result.effective_sample_size < 4000
     stats = result.to_pandas("statistics").set_index("metric")
     weighted = result.one_in("peak_ground_force_n", 1000)
     assert weighted == pytest.approx(stats.loc["peak_ground_force_n", "p999"], rel=1e-12)

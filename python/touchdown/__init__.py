@@ -80,18 +80,9 @@ def case(
     record = json.loads(record_json)
     if not history:
         return record
-    fields = [pa.field(name, pa.float64(), nullable=False, metadata={"unit": _unit(name)}) for name, _ in columns]
-    table = pa.Table.from_arrays([pa.array(values, pa.float64()) for _, values in columns], schema=pa.schema(fields))
+    fields = [pa.field(name, pa.float64(), nullable=False, metadata={"unit": unit}) for name, unit, _ in columns]
+    table = pa.Table.from_arrays([pa.array(values, pa.float64()) for *_, values in columns], schema=pa.schema(fields))
     return record, table
-
-
-def _unit(column: str) -> str:
-    """The SI unit of a history column, from its name's suffix (docs/reference.md, Outputs)."""
-    for suffix, unit in (("_mps", "m/s"), ("_lpm", "L/min"), ("_pa", "Pa"), ("_n", "N"), ("_m", "m"),
-                         ("_s", "s"), ("_g", "g0"), ("_l", "L")):
-        if column.endswith(suffix):
-            return unit
-    return "1"
 
 
 def run(
@@ -158,6 +149,13 @@ class Output:
     def weighted(self) -> bool:
         """Whether the cases carry importance-sampling weights (a ``weight`` column)."""
         return "weight" in self.cases.schema.names
+
+    @property
+    def effective_sample_size(self) -> float:
+        """Kish's effective sample size of a weighted campaign, (sum w)^2 / sum w^2, from the
+        manifest; the number of cases of an unweighted one."""
+        ess = self.manifest.get("effective_sample_size")
+        return float(self.cases.num_rows if ess is None else ess)
 
     def to_pandas(self, name: str = "cases"):
         """A table as a pandas DataFrame (needs pandas)."""
