@@ -53,8 +53,9 @@ fn case(
 ) -> PyResult<(String, Option<HistoryColumns>)> {
     let run = py.detach(|| simulate_gear_file(&gear, &overrides, SolverOptions::default(), history)).map_err(raise)?;
     let record = serde_json::Value::Object(case_record(&run)).to_string();
-    let columns = history
-        .then(|| COLUMNS.iter().map(|(name, get)| (*name, run.outcome.history.iter().map(get).collect())).collect());
+    let columns = history.then(|| {
+        COLUMNS.iter().map(|(name, unit, get)| (*name, *unit, run.outcome.history.iter().map(get).collect())).collect()
+    });
     Ok((record, columns))
 }
 
