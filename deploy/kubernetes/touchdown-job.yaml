@@ -44,8 +44,8 @@ spec:
         seccompProfile: { type: RuntimeDefault }
       containers:
         - name: touchdown
-          # An image holding the touchdown binary (on the PATH) and the campaigns/ folder in
-          # /opt/touchdown.
+          # The image of the repository's Dockerfile (the touchdown binary on the PATH, the
+          # campaigns/ folder in /opt/touchdown, user 10001), pushed to your registry.
           image: registry.example.com/touchdown:0.1.0
           workingDir: /opt/touchdown
           command: ["touchdown", "run", "campaigns/naca1154-monte-carlo.toml",

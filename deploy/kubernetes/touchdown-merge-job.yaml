@@ -24,7 +24,7 @@ spec:
         seccompProfile: { type: RuntimeDefault }
       containers:
         - name: merge
-          image: registry.example.com/touchdown:0.1.0
+          image: registry.example.com/touchdown:0.1.0   # the Dockerfile's image, as the Job's
           command: ["touchdown", "merge",
                     "/results/naca1154-monte-carlo/shard-1-of-4",
                     "/results/naca1154-monte-carlo/shard-2-of-4",

@@ -8,13 +8,14 @@ pub fn si_unit(metric: &str) -> &'static str {
 }
 
 /// Human name, display unit and factor from SI of a metric, from its name's suffix (docs/reference.md,
-/// Outputs): forces in kN, lengths in mm, accelerations in g, times in s.
+/// Outputs): forces in kN, lengths in mm, accelerations in standard gravities (`gn`, the unit
+/// the outputs and the gear files spell so), times in s.
 pub fn display(metric: &str) -> (String, &'static str, f64) {
     let (stem, unit, scale) = [
         ("_n", "kN", 1e-3),
         ("_m", "mm", 1e3),
         ("_mps", "m/s", 1.0),
-        ("_g", "g", 1.0),
+        ("_g", crate::output::schema::STANDARD_GRAVITY, 1.0),
         ("_s", "s", 1.0),
         ("_pa", "MPa", 1e-6),
     ]
@@ -77,7 +78,7 @@ mod tests {
         assert_eq!(display("peak_ground_force_n"), ("peak ground force".into(), "kN", 1e-3));
         assert_eq!(display("max_stroke_m"), ("maximum stroke".into(), "mm", 1e3));
         assert_eq!(display("max_stroke_rate_mps").1, "m/s");
-        assert_eq!(display("peak_upper_accel_g").1, "g");
+        assert_eq!(display("peak_upper_accel_g").1, "gn");
         assert_eq!(display("strut_efficiency").1, "1");
     }
 

@@ -120,7 +120,7 @@ fn every_plot_is_a_png_of_the_right_size_and_an_svg_with_labelled_axes() {
     };
     has("exceedance_peak_ground_force_n", "peak ground force, kN");
     has("exceedance_peak_strut_force_n", "peak strut force, kN");
-    has("exceedance_peak_upper_accel_g", "peak upper-mass acceleration, g");
+    has("exceedance_peak_upper_accel_g", "peak upper-mass acceleration, gn");
     has("exceedance_max_stroke_m", "maximum stroke, mm");
     for m in PLOTTED.iter().filter(|m| **m != "cable_crossing_load_increment_n") {
         has(&format!("exceedance_{m}"), "exceedances per 1000 landings");
@@ -404,7 +404,7 @@ fn preset() -> &'static Path {
 const SHOWN: [(&str, &str, f64); 4] = [
     ("peak_ground_force_n", "kN", 1e-3),
     ("peak_strut_force_n", "kN", 1e-3),
-    ("peak_upper_accel_g", "g", 1.0),
+    ("peak_upper_accel_g", "gn", 1.0),
     ("max_stroke_m", "mm", 1e3),
 ];
 
