@@ -37,6 +37,7 @@ pub mod output;
 pub mod regulation;
 pub mod report;
 pub mod run;
+pub mod sensitivity;
 pub mod shipped;
 pub mod solver;
 pub mod statistics;
