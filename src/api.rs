@@ -114,7 +114,7 @@ pub struct CampaignRun<'a> {
 /// Run a whole campaign (no shard) without progress output, resuming an interrupted run as
 /// `touchdown run` does; returns the output directory and its manifest.
 pub fn run_campaign_quietly(run: &CampaignRun) -> Result<(PathBuf, Manifest), Error> {
-    let campaign = Campaign::load(run.campaign, Overrides { cases: run.cases, seed: run.seed })?;
+    let campaign = Campaign::load(run.campaign, Overrides { cases: run.cases, seed: run.seed, sampling: None })?;
     let out_dir = run.out.clone().unwrap_or_else(|| PathBuf::from("output").join(&campaign.name));
     let selected = select_engine(&campaign, run.device, run.adapter, 0..campaign.cases, &mut Vec::new())?;
     let mut engine = selected.engine;

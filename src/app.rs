@@ -40,7 +40,7 @@ pub fn run(cli: Cli) -> Result<(), Error> {
                 Some(_) => None,
                 None => scheduler_shard(&|k| std::env::var(k).ok())?,
             };
-            let campaign = Campaign::load(&campaign, Overrides { cases, seed })?;
+            let campaign = Campaign::load(&campaign, Overrides { cases, seed, sampling: None })?;
             let mut out = out.unwrap_or_else(|| PathBuf::from("output").join(&campaign.name));
             let shard = match (explicit, scheduled) {
                 (Some(s), _) => s,

@@ -21,7 +21,7 @@ pub use distributions::{Distribution, Law, U_MAX, U_MIN};
 pub use error::CampaignError;
 pub use normal::{cdf as normal_cdf, quantile as normal_quantile};
 pub use plan::{Campaign, Input, MAX_CASES, MAX_COMPARED_VALUES, Overrides, WEIGHT_COLUMN, sha256_hex};
-pub use sampling::{Permutation, Sampler, Sampling, unit};
+pub use sampling::{Permutation, Sampler, Sampling, saltelli_place, unit};
 pub use shard::{SHARD_COUNT_VAR, SchedulerShard, Shard, scheduler_shard};
 pub use solver::{DEFAULT_DT_S, KeyKind, KeyValue, SOLVER_KEYS, SolverKey, solver_from_flags, solver_record};
 pub use spec::CampaignSpec;

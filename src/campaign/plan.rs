@@ -32,13 +32,15 @@ use crate::regulation::Regulation;
 use crate::regulation::compliance::{CaseValue, Criteria};
 use crate::solver::SolverOptions;
 
-/// `--cases` and `--seed` of `touchdown run`.
+/// `--cases` and `--seed` of `touchdown run`, and the sampling of `touchdown sensitivity`.
 #[derive(Clone, Copy, Debug, Default, PartialEq, Eq)]
 pub struct Overrides {
     /// Replaces `cases`.
     pub cases: Option<u64>,
     /// Replaces `seed`.
     pub seed: Option<u64>,
+    /// Replaces `sampling`.
+    pub sampling: Option<Sampling>,
 }
 
 /// Most cases of one campaign. The statistics of its result sort each metric of every case in
@@ -189,17 +191,19 @@ impl Campaign {
                 source: Box::new(source),
             })?;
 
-        let sampling = match spec.sampling.as_deref() {
-            None | Some("monte_carlo") => Sampling::MonteCarlo,
-            Some("latin_hypercube") => Sampling::LatinHypercube,
-            Some(other) => {
-                let names = ["monte_carlo", "latin_hypercube"];
-                let hint = closest(&names, other).map_or(String::new(), |c| format!("did you mean \"{c}\"? "));
-                return Err(bad(
+        let sampling = match (overrides.sampling, spec.sampling.as_deref()) {
+            (Some(sampling), _) => sampling,
+            (None, None) => Sampling::MonteCarlo,
+            (None, Some(name)) => Sampling::parse(name).ok_or_else(|| {
+                let names = ["monte_carlo", "latin_hypercube", "saltelli"];
+                let hint = closest(&names, name).map_or(String::new(), |c| format!("did you mean \"{c}\"? "));
+                bad(
                     "sampling",
-                    format!("unknown sampling \"{other}\"; {hint}use \"monte_carlo\" or \"latin_hypercube\""),
-                ));
-            }
+                    format!(
+                        "unknown sampling \"{name}\"; {hint}use \"monte_carlo\", \"latin_hypercube\" or \"saltelli\""
+                    ),
+                )
+            })?,
         };
 
         let (setters, inputs, cases, seed, source, cases_file_sha256) = match (&spec.inputs, &spec.cases_file) {
@@ -260,10 +264,21 @@ impl Campaign {
                 let seed = overrides.seed.or(spec.seed).ok_or_else(|| {
                     bad("seed", "missing: add seed = <a whole number>, such as seed = 20261212".into())
                 })?;
+                if sampling == Sampling::Saltelli {
+                    check_saltelli(path, &inputs, cases, what)?;
+                }
                 let sampler = Sampler::new(dists, proposals, seed, cases, sampling);
                 (setters, inputs, cases, seed, Source::Sampler(Box::new(sampler)), None)
             }
             (None, Some(file)) => {
+                if sampling == Sampling::Saltelli {
+                    return Err(bad(
+                        "sampling",
+                        "a cases file fixes its cases, but a Saltelli sample (touchdown sensitivity) draws its own \
+                         from the distributions of [inputs]: give [inputs] instead of cases_file"
+                            .into(),
+                    ));
+                }
                 let file_path = dir.join(file);
                 let (setters, inputs, columns, places, sha) = read_cases_file(path, &file_path, &template)?;
                 let rows = columns.first().map_or(0, Vec::len) as u64;
@@ -307,9 +322,9 @@ impl Campaign {
             ));
         }
 
-        let campaign_toml = match (overrides.cases, overrides.seed) {
-            (None, None) => text.clone(),
-            (c, s) => {
+        let campaign_toml = match (overrides.cases, overrides.seed, overrides.sampling) {
+            (None, None, None) => text.clone(),
+            (c, s, m) => {
                 let mut t = text.clone();
                 t += "\n# overrides:";
                 if let Some(c) = c {
@@ -317,6 +332,9 @@ impl Campaign {
                 }
                 if let Some(s) = s {
                     t += &format!(" --seed {s}");
+                }
+                if let Some(m) = m {
+                    t += &format!(" sampling = \"{}\"", m.as_str());
                 }
                 t += "\n";
                 t
@@ -344,6 +362,15 @@ impl Campaign {
         campaign.check_ranges()?;
         campaign.check_lift()?;
         Ok(campaign)
+    }
+
+    /// The indices of the scattered inputs (those not fixed), in sorted key order: the columns
+    /// of a Saltelli sample's matrices (`sampling::saltelli_place`).
+    pub fn scattered(&self) -> Vec<usize> {
+        match &self.source {
+            Source::Sampler(s) => s.scattered().to_vec(),
+            Source::Table { .. } => Vec::new(),
+        }
     }
 
     /// The input that sets gear parameter or landing condition `parameter`, if any.
@@ -556,6 +583,47 @@ impl Campaign {
         crate::gear::draw_phases(&mut gear.ground, self.seed, case, self.inputs.len());
         Ok(CaseInput { gear, landing })
     }
+}
+
+/// A Saltelli sample needs scattered inputs, none of them a grid or importance-sampled, and
+/// `cases` (`what`: `cases` or `--cases`) a whole number of rows of k + 2 cases.
+fn check_saltelli(path: &Path, inputs: &[Input], cases: u64, what: &str) -> Result<(), CampaignError> {
+    let bad = |key: String, problem: String| CampaignError::Bad { path: path.to_path_buf(), key, problem };
+    for input in inputs {
+        let key = format!("inputs.\"{}\"", input.key);
+        if input.distribution.as_ref().is_some_and(|d| d.grid_values().is_some()) {
+            return Err(bad(
+                key,
+                "is a grid, but a Saltelli sample draws every input from its distribution: give it as choices \
+                 (values = [...]) to scatter it, or fixed"
+                    .into(),
+            ));
+        }
+        if input.proposal.is_some() {
+            return Err(bad(
+                key,
+                "has a proposal, but the Sobol indices are estimated from the inputs' own distributions: remove \
+                 the proposal"
+                    .into(),
+            ));
+        }
+    }
+    let k = inputs.iter().filter(|i| !matches!(i.distribution, Some(Distribution::Fixed(_)))).count() as u64;
+    if k == 0 {
+        return Err(bad("inputs".into(), "has no scattered input: a sensitivity analysis needs at least one".into()));
+    }
+    if cases % (k + 2) != 0 {
+        return Err(bad(
+            "cases".into(),
+            format!(
+                "{what} = {cases} is not a multiple of k + 2 = {} (the matrices A, B and one per scattered input): \
+                 give {} x the number of base samples",
+                k + 2,
+                k + 2
+            ),
+        ));
+    }
+    Ok(())
 }
 
 /// The TOML, with unknown top-level keys reported with a hint before serde reads the rest.

@@ -12,6 +12,13 @@
 //! `u = (pi_j(i) + u_i) / N`, so each stratum of each input holds exactly one case, and any
 //! shard computes its cases alone.
 //!
+//! Saltelli (`sampling = "saltelli"`, the sample of `touchdown sensitivity`): with k scattered
+//! (not fixed) inputs, case `c` is row `r = c / (k + 2)` of matrix `m = c mod (k + 2)`: m = 0 is
+//! the base matrix A, m = 1 the base matrix B, m = 2 + i the matrix AB_i, A with the i-th
+//! scattered input's column from B. Row r owns the stream `set_stream(r)`; every input, in sorted
+//! key order, takes two words of it, A's and then B's, so a row's k + 2 cases share their draws
+//! and each case still computes alone. Grid inputs and importance sampling are refused there.
+//!
 //! Grid inputs form a full factorial: with G the product of the grid sizes, case i takes grid
 //! point `i mod G`, the last grid key (in sorted order) varying fastest; cases `k G .. (k+1) G`
 //! are repeat k, with the random inputs drawn anew.
@@ -28,6 +35,8 @@ pub enum Sampling {
     MonteCarlo,
     /// Latin hypercube over the campaign's cases, per input.
     LatinHypercube,
+    /// The base matrices A and B and the matrices AB_i of a Sobol sensitivity analysis.
+    Saltelli,
 }
 
 impl Sampling {
@@ -36,8 +45,21 @@ impl Sampling {
         match self {
             Sampling::MonteCarlo => "monte_carlo",
             Sampling::LatinHypercube => "latin_hypercube",
+            Sampling::Saltelli => "saltelli",
         }
     }
+
+    /// The sampling of name `name` (as `as_str` writes it).
+    pub fn parse(name: &str) -> Option<Sampling> {
+        [Sampling::MonteCarlo, Sampling::LatinHypercube, Sampling::Saltelli].into_iter().find(|s| s.as_str() == name)
+    }
+}
+
+/// The Saltelli matrix of case `case` with `scattered` scattered inputs, and its row: matrix 0
+/// is A, 1 is B, 2 + i is AB_i.
+pub fn saltelli_place(case: u64, scattered: usize) -> (usize, u64) {
+    let per_row = scattered as u64 + 2;
+    ((case % per_row) as usize, case / per_row)
 }
 
 /// The uniform number in (0, 1) of one 64-bit word.
@@ -99,6 +121,9 @@ pub struct Sampler {
     strata: Vec<Option<Permutation>>,
     cases: u64,
     grid_size: u64,
+    sampling: Sampling,
+    /// The indices of the scattered (not fixed) inputs, in sorted key order.
+    scattered: Vec<usize>,
 }
 
 impl Sampler {
@@ -121,7 +146,40 @@ impl Sampler {
                     .then(|| Permutation::new(cases, mix(seed ^ mix(j as u64 + 1))))
             })
             .collect();
-        Sampler { root: ChaCha8Rng::seed_from_u64(seed), dists, proposals, strata, cases, grid_size }
+        let scattered = (0..dists.len()).filter(|&j| !matches!(dists[j], Distribution::Fixed(_))).collect();
+        Sampler {
+            root: ChaCha8Rng::seed_from_u64(seed),
+            dists,
+            proposals,
+            strata,
+            cases,
+            grid_size,
+            sampling,
+            scattered,
+        }
+    }
+
+    /// The indices of the scattered (not fixed) inputs, in sorted key order: the columns of
+    /// the Saltelli matrices.
+    pub fn scattered(&self) -> &[usize] {
+        &self.scattered
+    }
+
+    /// Case `case` of a Saltelli sample (no grids, no proposals: `Campaign::load` refuses them).
+    fn draw_saltelli(&self, case: u64, out: &mut [f64]) {
+        let (matrix, row) = saltelli_place(case, self.scattered.len());
+        let from_b = match matrix {
+            0 => None,
+            1 => Some(usize::MAX),
+            m => Some(self.scattered[m - 2]),
+        };
+        let mut rng = self.root.clone();
+        rng.set_stream(row);
+        for (j, d) in self.dists.iter().enumerate() {
+            let (a, b) = (unit(rng.next_u64()), unit(rng.next_u64()));
+            let u = if from_b == Some(usize::MAX) || from_b == Some(j) { b } else { a };
+            out[j] = d.quantile(u);
+        }
     }
 
     /// The product of the grid sizes (1 without grid inputs).
@@ -132,6 +190,9 @@ impl Sampler {
     /// Writes the inputs of case `case` into `out` (one per input, in sorted key order), and
     /// with importance sampling its weight after them.
     pub fn draw(&self, case: u64, out: &mut [f64]) {
+        if self.sampling == Sampling::Saltelli {
+            return self.draw_saltelli(case, out);
+        }
         let mut rng = self.root.clone();
         rng.set_stream(case);
         let mut point = case % self.grid_size;
@@ -209,5 +270,31 @@ mod tests {
         let one: Vec<(f64, f64)> = [1.0, 2.0].iter().flat_map(|&a| [10.0, 20.0, 30.0].map(|b| (a, b))).collect();
         assert_eq!(points[..6], one[..]);
         assert_eq!(points[6..], one[..], "the second repeat enumerates the grid again");
+    }
+
+    #[test]
+    fn saltelli_matrices_share_their_rows_and_swap_one_column() {
+        let dists = vec![
+            Distribution::Uniform { min: 0.0, max: 1.0 },
+            Distribution::Fixed(5.0),
+            Distribution::Uniform { min: 10.0, max: 20.0 },
+        ];
+        let rows = 3u64;
+        let s = Sampler::new(dists, vec![None; 3], 9, rows * 4, Sampling::Saltelli);
+        assert_eq!(s.scattered(), [0, 2]);
+        let case = |c: u64| {
+            let mut out = [0.0; 3];
+            s.draw(c, &mut out);
+            out
+        };
+        for r in 0..rows {
+            let [a, b, ab0, ab2] = [0, 1, 2, 3].map(|m| case(r * 4 + m));
+            assert_eq!(saltelli_place(r * 4 + 3, 2), (3, r));
+            assert!(a[0] != b[0] && a[2] != b[2], "A and B are drawn apart");
+            assert_eq!([a[1], b[1]], [5.0, 5.0]);
+            assert_eq!(ab0, [b[0], 5.0, a[2]], "AB_0 is A with the first scattered column of B");
+            assert_eq!(ab2, [a[0], 5.0, b[2]], "AB_1 is A with the second scattered column of B");
+            assert_ne!(a, case((r + 1) % rows * 4), "rows are drawn apart");
+        }
     }
 }

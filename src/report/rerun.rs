@@ -53,7 +53,9 @@ pub fn tolerance(manifest: &Manifest) -> f64 {
 /// The campaign of `manifest`, loaded with its case count and seed, provided its campaign and
 /// gear files are unchanged since the run. `Err` says why it cannot be.
 pub fn load_campaign(manifest: &Manifest) -> Result<Campaign, String> {
-    let overrides = Overrides { cases: Some(manifest.cases), seed: Some(manifest.seed) };
+    // A Saltelli sample of `touchdown sensitivity` may have been drawn from a campaign of another sampling.
+    let sampling = crate::campaign::Sampling::parse(&manifest.sampling);
+    let overrides = Overrides { cases: Some(manifest.cases), seed: Some(manifest.seed), sampling };
     let campaign = Campaign::load(std::path::Path::new(&manifest.campaign_file), overrides)
         .map_err(|e| {
             format!("the campaign file of the manifest cannot be loaded ({e}); run the report from the folder the campaign ran in")

@@ -67,6 +67,9 @@ pub struct RunIdentity {
     pub seed: u64,
     /// Cases of the campaign (after `--cases`).
     pub cases: u64,
+    /// How the inputs are drawn (`touchdown sensitivity` draws a campaign as a Saltelli sample).
+    #[serde(default = "monte_carlo")]
+    pub sampling: String,
     /// `K/N`.
     pub shard: String,
     /// The shard's case ids.
@@ -83,6 +86,11 @@ pub struct RunIdentity {
     pub solver: BTreeMap<String, String>,
     /// touchdown's version.
     pub touchdown_version: String,
+}
+
+/// The sampling of a checkpoint written before the identity recorded one.
+fn monte_carlo() -> String {
+    crate::campaign::Sampling::MonteCarlo.as_str().to_string()
 }
 
 impl RunIdentity {
@@ -506,6 +514,7 @@ mod tests {
             cases_file_sha256: None,
             seed: 1,
             cases: 10,
+            sampling: "monte_carlo".into(),
             shard: "1/1".into(),
             case_range: [0, 10],
             batch_size: 4,

@@ -216,6 +216,7 @@ pub fn run_campaign(
         cases_file_sha256: c.cases_file_sha256.clone(),
         seed: c.seed,
         cases: c.cases,
+        sampling: c.sampling.as_str().to_string(),
         shard: opts.shard.to_string(),
         case_range: [range.start, range.end],
         batch_size: batch,

@@ -786,11 +786,11 @@ fn the_largest_campaign_loads_at_once_and_a_larger_one_is_refused() {
     let text = "name = \"m\"\ngear = \"GEAR\"\ncases = 10\nseed = 1\nsampling = \"latin_hypercube\"\n[inputs]\n\
                 sink_rate_mps = { dist = \"uniform\", min = 1, max = 3 }\n";
     let path = dir.campaign("m.toml", text);
-    let c = Campaign::load(&path, Overrides { cases: Some(MAX_CASES), seed: None }).unwrap();
+    let c = Campaign::load(&path, Overrides { cases: Some(MAX_CASES), seed: None, sampling: None }).unwrap();
     let (values, cases) = sample_batch(&c, MAX_CASES - 2..MAX_CASES).unwrap();
     assert_eq!(cases.len(), 2);
     assert!(values.iter().all(|v| (1.0..=3.0).contains(v)), "{values:?}");
-    let e = Campaign::load(&path, Overrides { cases: Some(MAX_CASES + 1), seed: None }).unwrap_err().to_string();
+    let e = Campaign::load(&path, Overrides { cases: Some(MAX_CASES + 1), seed: None, sampling: None }).unwrap_err().to_string();
     assert!(e.contains("m.toml: cases: --cases = 1000000001 is more than one result can hold"), "{e}");
     assert!(e.contains("at most 1000000000 cases"), "{e}");
 }

@@ -261,7 +261,7 @@ fn a_lost_gpu_device_sends_its_batches_to_the_cpu_and_the_manifest_says_so() {
     let gpu = GpuEngine::new(None, SolverOptions::default()).unwrap_or_else(|e| panic!("no usable GPU adapter: {e}"));
     let dir = TempDir::new("faults-gpu");
     let path = dir.campaign("mc.toml", MC);
-    let campaign = Campaign::load(&path, Overrides { cases: Some(600), seed: None }).unwrap();
+    let campaign = Campaign::load(&path, Overrides { cases: Some(600), seed: None, sampling: None }).unwrap();
     let opts = |out: &str| RunOptions {
         out_dir: dir.path(out),
         shard: Shard::WHOLE,
