@@ -18,6 +18,7 @@ use std::time::{Duration, Instant};
 
 mod band_pass;
 mod bench;
+mod sensitivity;
 
 /// Seconds between progress lines when stderr is not a terminal.
 const LOG_INTERVAL_S: f64 = 5.0;
@@ -54,6 +55,10 @@ pub fn run(cli: Cli) -> Result<(), Error> {
             say.detail(&threads.describe());
             let run = RunCmd { device, adapter: adapter.as_deref(), shard, out_dir: out, batch_size, timings };
             run_cmd(&campaign, run, say)
+        }
+        Command::Sensitivity(args) => {
+            say.detail(&threads.describe());
+            sensitivity::sensitivity(&args, say)
         }
         Command::Merge { dirs, out, allow_mixed } => {
             let manifest = merge(&dirs, &out, allow_mixed)?;

@@ -169,6 +169,11 @@ pub enum Command {
         )]
         batch_size: usize,
     },
+    /// Sobol sensitivity indices: runs (or resumes) the campaign as a Saltelli sample of N
+    /// (k + 2) cases (its k scattered inputs; a campaign output like any other), then writes the
+    /// first-order and total index of every metric with respect to each input, with bootstrap
+    /// intervals, to DIR/sensitivity.parquet and prints them for the main loads.
+    Sensitivity(SensitivityArgs),
     /// Merge the output directories of the shards of one campaign into one result, identical to
     /// an unsharded run.
     Merge {
@@ -263,6 +268,41 @@ pub enum Command {
         #[arg(long, value_name = "PATH")]
         out: Option<PathBuf>,
     },
+}
+
+/// The flags of `touchdown sensitivity`.
+#[derive(Debug, Args)]
+pub struct SensitivityArgs {
+    /// Campaign file (TOML) with [inputs] (not a cases file, no grids, no proposals).
+    pub campaign: PathBuf,
+    /// Rows N of the base matrices A and B [default: the campaign's cases / (k + 2) with
+    /// sampling = "saltelli", else 1024].
+    #[arg(
+        long,
+        value_name = "N",
+        value_parser = clap::builder::RangedU64ValueParser::<u64>::new().range(2..)
+    )]
+    pub base_samples: Option<u64>,
+    /// Bootstrap resamples of the intervals; at least 10.
+    #[arg(
+        long,
+        value_name = "B",
+        default_value_t = 1000,
+        value_parser = clap::builder::RangedU64ValueParser::<usize>::new().range(10..)
+    )]
+    pub bootstrap: usize,
+    /// Master seed of the sample and the bootstrap (replaces the campaign's `seed`).
+    #[arg(long, value_name = "S")]
+    pub seed: Option<u64>,
+    /// Output directory [default: output/CAMPAIGN_NAME-sensitivity/].
+    #[arg(long, value_name = "DIR")]
+    pub out: Option<PathBuf>,
+    /// Computing path.
+    #[arg(long, value_enum, default_value = "auto")]
+    pub device: DeviceArg,
+    /// Use the GPU adapter whose name contains SUBSTRING (not with --device cpu).
+    #[arg(long, value_name = "SUBSTRING")]
+    pub adapter: Option<String>,
 }
 
 /// The flags of `touchdown band-pass`.

@@ -110,7 +110,8 @@ pub fn bench(args: &BenchArgs, say: BenchSay) -> Result<(), Error> {
             }
         };
         let default_cases = built_in.then_some(QUICK_START_CASES);
-        let campaign = Campaign::load(&path, Overrides { cases: args.cases.or(default_cases), seed: None, sampling: None })?;
+        let campaign =
+            Campaign::load(&path, Overrides { cases: args.cases.or(default_cases), seed: None, sampling: None })?;
         let (engines, unusable) = engines(args, campaign.solver, &say)?;
         let job =
             Job { mode: "campaign", campaign: Some((campaign.name.clone(), shown, built_in)), cases: campaign.cases };

@@ -790,7 +790,9 @@ fn the_largest_campaign_loads_at_once_and_a_larger_one_is_refused() {
     let (values, cases) = sample_batch(&c, MAX_CASES - 2..MAX_CASES).unwrap();
     assert_eq!(cases.len(), 2);
     assert!(values.iter().all(|v| (1.0..=3.0).contains(v)), "{values:?}");
-    let e = Campaign::load(&path, Overrides { cases: Some(MAX_CASES + 1), seed: None, sampling: None }).unwrap_err().to_string();
+    let e = Campaign::load(&path, Overrides { cases: Some(MAX_CASES + 1), seed: None, sampling: None })
+        .unwrap_err()
+        .to_string();
     assert!(e.contains("m.toml: cases: --cases = 1000000001 is more than one result can hold"), "{e}");
     assert!(e.contains("at most 1000000000 cases"), "{e}");
 }

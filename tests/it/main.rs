@@ -24,6 +24,7 @@ mod properties;
 mod python;
 mod regulatory;
 mod report;
+mod sensitivity;
 mod slurm;
 mod solver;
 mod solver_table;
