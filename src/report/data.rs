@@ -85,6 +85,8 @@ pub struct RunData {
     /// Whether the campaign is a sweep: every input `fixed`, `grid` or `part23_descent`, so its
     /// cases are a matrix of chosen conditions, not a sample (shown as a case matrix).
     pub sweep: bool,
+    /// `sensitivity.parquet` (of `touchdown sensitivity`), if the directory has one.
+    pub sensitivity: Option<Vec<crate::sensitivity::SensitivityRow>>,
 }
 
 /// The exceedance curves of the `COMPARED` metrics for each value of one input, computed from
@@ -209,7 +211,9 @@ pub fn read_run(dir: &Path) -> Result<RunData, ReportError> {
     let cases = scan_cases(&cases_path, &manifest, &statistics, sweep.then_some(keep))?;
     let compare_by = campaign_toml.as_deref().and_then(compare_by);
     let comparison = compare_by.map(|input| compare(&cases_path, &input)).transpose()?;
-    Ok(RunData { manifest, campaign_toml, statistics, exceedance, cases, compliance, comparison, sweep })
+    let sensitivity_path = dir.join(crate::sensitivity::SENSITIVITY_FILE);
+    let sensitivity = sensitivity_path.is_file().then(|| crate::sensitivity::read(&sensitivity_path)).transpose()?;
+    Ok(RunData { manifest, campaign_toml, statistics, exceedance, cases, compliance, comparison, sweep, sensitivity })
 }
 
 /// Whether the campaign file draws nothing: it has `[inputs]` and each is `fixed`, `grid` or

@@ -83,6 +83,7 @@ pub fn page(data: &RunData, exceedance: &[Figure], histograms: &[Figure], cases:
         regulatory(&mut h, data.compliance.as_ref());
     } else {
         statistics(&mut h, data);
+        sensitivity(&mut h, data);
         regulatory(&mut h, data.compliance.as_ref());
         h.push_str("<h2>Exceedance curves</h2>\n");
         h.push_str(
@@ -425,6 +426,44 @@ fn statistics(h: &mut String, data: &RunData) {
             let _ = write!(h, "<td class=\"num\">{}</td>", num_fixed(q));
         }
         let _ = writeln!(h, "<td class=\"num\">{}</td></tr>", num_fixed(s.max));
+    }
+    h.push_str("</table>\n");
+}
+
+/// The Sobol indices of the main loads (sensitivity.parquet), each with a bar of its total index.
+fn sensitivity(h: &mut String, data: &RunData) {
+    let Some(rows) = &data.sensitivity else { return };
+    h.push_str(
+        "<h2>Sensitivity</h2>\n<p class=\"note\">From sensitivity.parquet: the share of each load's variance that \
+        an input explains alone (first order S<sub>i</sub>) and together with its interactions (total ST<sub>i</sub>), \
+        with 95 % bootstrap intervals; an index within its interval of 0 is no evidence of influence. The bar is \
+        ST<sub>i</sub>.</p>\n",
+    );
+    h.push_str(
+        "<table id=\"sensitivity\">\n<tr><th>metric</th><th>input</th><th>S<sub>i</sub></th><th>95 %</th>\
+        <th>ST<sub>i</sub></th><th>95 %</th><th></th></tr>\n",
+    );
+    for metric in crate::sensitivity::MAIN_METRICS {
+        let mut of: Vec<_> = rows.iter().filter(|r| r.metric == metric).collect();
+        of.sort_by(|a, b| b.indices.total.value.total_cmp(&a.indices.total.value));
+        for r in of {
+            let (f, t) = (r.indices.first_order, r.indices.total);
+            let width = (100.0 * t.value).clamp(0.0, 100.0);
+            let _ = writeln!(
+                h,
+                "<tr><td><code>{}</code></td><td><code>{}</code></td><td class=\"num\">{}</td><td class=\"num\">{} to {}</td>\
+                 <td class=\"num\">{}</td><td class=\"num\">{} to {}</td><td><div style=\"background:#4a78b0;height:0.8em;\
+                 width:{width:.1}px\"></div></td></tr>",
+                esc(&r.metric),
+                esc(&r.input),
+                sig(f.value, 3),
+                sig(f.lo, 3),
+                sig(f.hi, 3),
+                sig(t.value, 3),
+                sig(t.lo, 3),
+                sig(t.hi, 3)
+            );
+        }
     }
     h.push_str("</table>\n");
 }

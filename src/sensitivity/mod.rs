@@ -11,5 +11,5 @@ mod output;
 
 pub use estimator::{CONFIDENCE, Estimate, Indices, SaltelliValues, sobol_indices};
 pub use output::{
-    MAIN_METRICS, SENSITIVITY_FILE, Sensitivity, SensitivityRow, compute, keys, sensitivity_schema, write,
+    MAIN_METRICS, SENSITIVITY_FILE, Sensitivity, SensitivityRow, compute, keys, read, sensitivity_schema, write,
 };

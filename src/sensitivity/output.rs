@@ -19,7 +19,7 @@ use parquet::arrow::ProjectionMask;
 use parquet::arrow::arrow_reader::ParquetRecordBatchReaderBuilder;
 use parquet::file::properties::WriterProperties;
 
-use super::estimator::{CONFIDENCE, Indices, SaltelliValues, sobol_indices};
+use super::estimator::{CONFIDENCE, Estimate, Indices, SaltelliValues, sobol_indices};
 use crate::campaign::saltelli_place;
 use crate::gear::DIMENSIONLESS;
 use crate::output::OutputError;
@@ -195,4 +195,32 @@ pub fn write(dir: &Path, cases: &Path, s: &Sensitivity) -> Result<(), OutputErro
     writer.write(&batch).map_err(|e| encode(&path, &e))?;
     writer.close().map_err(|e| encode(&path, &e))?;
     out.commit()
+}
+
+/// The rows of the `sensitivity.parquet` at `path` (as `write` wrote them).
+pub fn read(path: &Path) -> Result<Vec<SensitivityRow>, OutputError> {
+    let io = |source| OutputError::Io { path: path.to_path_buf(), source };
+    let builder =
+        ParquetRecordBatchReaderBuilder::try_new(File::open(path).map_err(io)?).map_err(|e| encode(path, &e))?;
+    if builder.schema().fields() != sensitivity_schema().fields() {
+        return Err(encode(path, &"not the columns of a sensitivity.parquet of this version"));
+    }
+    let mut rows = Vec::new();
+    for batch in builder.build().map_err(|e| encode(path, &e))? {
+        let batch = batch.map_err(|e| encode(path, &e))?;
+        let text = |i: usize| batch.column(i).as_string::<i32>().clone();
+        let f = |i: usize| batch.column(i).as_primitive::<Float64Type>().clone();
+        let (metric, input, base) = (text(0), text(1), batch.column(9).as_primitive::<UInt64Type>().clone());
+        let v: Vec<Float64Array> = (3..9).map(f).collect();
+        for r in 0..batch.num_rows() {
+            let estimate = |j: usize| Estimate { value: v[j].value(r), lo: v[j + 1].value(r), hi: v[j + 2].value(r) };
+            rows.push(SensitivityRow {
+                metric: metric.value(r).to_string(),
+                input: input.value(r).to_string(),
+                indices: Indices { first_order: estimate(0), total: estimate(3) },
+                base_samples: base.value(r),
+            });
+        }
+    }
+    Ok(rows)
 }

@@ -110,6 +110,18 @@ fn sensitivity_of_the_quick_start_adds_up_and_ranks_the_sink_rate_first() {
     let again = sensitivity(&one, "cpu");
     assert!(String::from_utf8_lossy(&again.stderr).contains("sample is complete"));
     assert!(bytes(&one) == bytes(&two));
+
+    // The report of the sample shows the indices, and re-simulates its chosen cases from the
+    // Saltelli draws (the manifest's sampling, not the campaign file's).
+    let o = touchdown().arg("report").arg(&one).output().unwrap();
+    assert!(o.status.success(), "{}", String::from_utf8_lossy(&o.stderr));
+    let html = std::fs::read_to_string(one.join("report/report.html")).unwrap();
+    let section = &html[html.find("<table id=\"sensitivity\">").expect("a sensitivity table")..];
+    let section = &section[..section.find("</table>").unwrap()];
+    let first = section.split("<tr><td>").nth(1).expect("a row of indices");
+    assert!(first.contains("peak_ground_force_n") && first.contains("sink_rate_mps"), "{section}");
+    let printed = String::from_utf8_lossy(&o.stdout);
+    assert!(printed.matches("re-run (relative difference 0.0e0").count() == 2, "{printed}");
 }
 
 #[cfg_attr(not(touchdown_gpu), ignore = "needs a GPU adapter (a Vulkan driver such as lavapipe; CI=true requires one)")]
