@@ -12,7 +12,8 @@ use crate::run::{DEFAULT_BATCH_SIZE, verify};
 use crate::sensitivity::{self, MAIN_METRICS, SENSITIVITY_FILE, Sensitivity};
 
 /// Rows N of the base matrices without `--base-samples` (and without a Saltelli campaign file):
-/// at k = 5 inputs, 7168 cases, whose indices come within about +-0.05.
+/// at k = 5 inputs, 7168 cases; on the quick start the total indices then come within about
+/// +-0.06 (the first orders, noisier, within about +-0.3).
 const DEFAULT_BASE_SAMPLES: u64 = 1024;
 
 /// Runs `touchdown sensitivity`.
