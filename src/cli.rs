@@ -273,7 +273,7 @@ pub enum Command {
 /// The flags of `touchdown sensitivity`.
 #[derive(Debug, Args)]
 pub struct SensitivityArgs {
-    /// Campaign file (TOML) with [inputs] (not a cases file, no grids, no proposals).
+    /// Campaign file (TOML) with `[inputs]` (not a cases file, no grids, no proposals).
     pub campaign: PathBuf,
     /// Rows N of the base matrices A and B [default: the campaign's cases / (k + 2) with
     /// sampling = "saltelli", else 1024].

@@ -2091,7 +2091,7 @@ const CASES: &[(&str, &[&str], &str, &str)] = &[
         "campaigns/sampling_empty.toml",
         &["campaigns/sampling_empty.toml"],
         "sampling",
-        "unknown sampling \"\"; use \"monte_carlo\" or \"latin_hypercube\"",
+        "unknown sampling \"\"; use \"monte_carlo\", \"latin_hypercube\" or \"saltelli\"",
     ),
     (
         "campaigns/sampling_number.toml",

@@ -21,6 +21,14 @@ fn indices(dir: &Path) -> HashMap<(String, String), [f64; 6]> {
         .collect()
 }
 
+/// The file metadata of a Parquet file.
+fn file_metadata(path: &Path) -> HashMap<String, String> {
+    use parquet::file::reader::{FileReader, SerializedFileReader};
+    let reader = SerializedFileReader::new(std::fs::File::open(path).unwrap()).unwrap();
+    let kv = reader.metadata().file_metadata().key_value_metadata().cloned().unwrap_or_default();
+    kv.into_iter().filter_map(|k| Some((k.key, k.value?))).collect()
+}
+
 /// `touchdown sensitivity` of the quick start with N = 512 into `out`, on `device`.
 fn sensitivity(out: &Path, device: &str) -> Output {
     let quick = root().join("campaigns/naca1154-monte-carlo.toml");
@@ -102,6 +110,16 @@ fn sensitivity_of_the_quick_start_adds_up_and_ranks_the_sink_rate_first() {
     let manifest = crate::common::manifest(&one);
     assert_eq!(manifest["sampling"], "saltelli");
     assert_eq!(manifest["cases"], 512 * 7);
+    let kv = file_metadata(&one.join("sensitivity.parquet"));
+    assert_eq!(kv["touchdown.campaign_sha256"], manifest["campaign_sha256"].as_str().unwrap());
+    assert_eq!(kv["touchdown.sensitivity.base_samples"], "512");
+    assert_eq!(kv["touchdown.sensitivity.bootstrap"], "300");
+    let units: HashMap<String, String> = serde_json::from_str(&kv["touchdown.units"]).unwrap();
+    assert_eq!(units["first_order"], "1");
+    assert_eq!(units["total_hi"], "1");
+    // The metrics of the features this gear lacks have no variance: no indices.
+    let skipped: Vec<String> = serde_json::from_str(&kv["touchdown.sensitivity.skipped_metrics"]).unwrap();
+    assert!(skipped.contains(&"max_valve_lift_m".to_string()) && !skipped.contains(&"max_stroke_m".to_string()));
 
     sensitivity(&two, "cpu");
     let bytes = |d: &Path| std::fs::read(d.join("sensitivity.parquet")).unwrap();
