@@ -192,3 +192,40 @@ lift_factor = { dist = "uniform", min = 0.9, max = 1.0 }
         assert!(!out.exists(), "{}: wrote {}", campaign.display(), out.display());
     }
 }
+
+// A Saltelli campaign file runs in shards like any campaign; `sensitivity` on their merge takes
+// the sample as it is and gives the indices of one unsharded sample.
+#[test]
+fn a_sharded_saltelli_sample_gives_the_indices_of_one_run() {
+    let dir = TempDir::new("sensitivity-shards");
+    let body = crate::common::MC.replace("cases = 40000", "cases = 384\nsampling = \"saltelli\"");
+    let campaign = dir.campaign("saltelli.toml", &body);
+    let shard = |k: &str| {
+        let out = dir.path(&format!("shard-{k}"));
+        let o = crate::common::run_cmd(&campaign, &out, &["--shard", &format!("{k}/2"), "-q"]).output().unwrap();
+        assert!(o.status.success(), "{}", String::from_utf8_lossy(&o.stderr));
+        out
+    };
+    let (one, two, merged) = (shard("1"), shard("2"), dir.path("merged"));
+    let o = touchdown().arg("merge").args([&one, &two]).arg("--out").arg(&merged).output().unwrap();
+    assert!(o.status.success(), "{}", String::from_utf8_lossy(&o.stderr));
+    let run = |out: &Path, extra: &[&str]| {
+        let o = touchdown()
+            .arg("sensitivity")
+            .arg(&campaign)
+            .args(["--device", "cpu", "--bootstrap", "50", "--out"])
+            .arg(out)
+            .args(extra)
+            .output()
+            .unwrap();
+        assert!(o.status.success(), "{}", String::from_utf8_lossy(&o.stderr));
+        String::from_utf8_lossy(&o.stderr).into_owned()
+    };
+    assert!(run(&merged, &[]).contains("sample is complete"), "the merged sample ran again");
+    let whole = dir.path("whole");
+    // 384 cases = 64 rows of k + 2 = 6 (four scattered inputs, lift_factor fixed).
+    assert!(!run(&whole, &["--base-samples", "64"]).contains("sample is complete"));
+    let table = |d: &Path| rows(&d.join("sensitivity.parquet"));
+    assert_eq!(table(&merged), table(&whole));
+    assert_eq!(table(&whole).1.len() % 4, 0, "one row per metric and scattered input");
+}
