@@ -21,12 +21,13 @@ use super::cases_file::{CasesTable, ColumnRule, RowPlaces};
 use super::distributions::{Distribution, closest, show};
 use super::error::CampaignError;
 use super::regulation::read_regulation;
-use super::sampling::{Sampler, Sampling};
+use super::sampling::{Sampler, Sampling, saltelli_place};
 use super::solver::{SOLVER_KEYS, read_solver};
 use super::spec::{CampaignSpec, KEYS};
 use crate::gear::{GearError, GearTemplate, MAX_READINGS, Setter, Span, SpanError, toml_problem};
 use crate::input::{self, InputKind};
 use crate::model::CaseInput;
+use crate::model::params::GearParams;
 pub use crate::output::digest::sha256_hex;
 use crate::regulation::Regulation;
 use crate::regulation::compliance::{CaseValue, Criteria};
@@ -569,8 +570,7 @@ impl Campaign {
             .template
             .apply(&self.setters, values)
             .map_err(|source| CampaignError::Case { case_id: case, source: Box::new(source) })?;
-        // A random runway's phases come from the case's own stream, after its inputs' words.
-        crate::gear::draw_phases(&mut gear.ground, self.seed, case, self.inputs.len());
+        self.draw_runway(case, &mut gear);
         Ok(CaseInput { gear, landing })
     }
 
@@ -580,8 +580,23 @@ impl Campaign {
             .template
             .apply_exact(&self.setters, values)
             .map_err(|source| CampaignError::Case { case_id: case, source: Box::new(source) })?;
-        crate::gear::draw_phases(&mut gear.ground, self.seed, case, self.inputs.len());
+        self.draw_runway(case, &mut gear);
         Ok(CaseInput { gear, landing })
+    }
+
+    /// A random runway's phases. A case's come from its own stream, after its inputs' words. In
+    /// a Saltelli sample they come from its row's stream after the inputs' two words each: A's
+    /// phases for A and every AB_i, then B's for B, so that f(A) and f(AB_i) differ in the i-th
+    /// input alone and the runway stays out of every input's index.
+    fn draw_runway(&self, case: u64, gear: &mut GearParams) {
+        let g = &mut gear.ground;
+        if self.sampling != Sampling::Saltelli {
+            return crate::gear::draw_phases(g, self.seed, case, self.inputs.len());
+        }
+        let (matrix, row) = saltelli_place(case, self.scattered().len());
+        let a_phases = 2 * self.inputs.len();
+        let skip = if matrix == 1 { a_phases + (g.wave_len - g.random_waves_from) } else { a_phases };
+        crate::gear::draw_phases(g, self.seed, row, skip);
     }
 }
 

@@ -229,3 +229,32 @@ fn a_sharded_saltelli_sample_gives_the_indices_of_one_run() {
     assert_eq!(table(&merged), table(&whole));
     assert_eq!(table(&whole).1.len() % 4, 0, "one row per metric and scattered input");
 }
+
+// On a random runway the phases are a hidden input: f(A) and f(AB_i) must meet the same runway
+// (B another), or the runway's variance would be counted in every input's index.
+#[test]
+fn a_saltelli_sample_keeps_the_runway_of_a_for_every_ab_matrix() {
+    use touchdown::campaign::{Campaign, Overrides, Sampling};
+    let path = root().join("campaigns/naca1154-rough-runway.toml");
+    let overrides = Overrides { cases: Some(30), seed: None, sampling: Some(Sampling::Saltelli) };
+    let campaign = Campaign::load(&path, overrides).unwrap();
+    let per_row = campaign.scattered().len() as u64 + 2;
+    let phases = |case: u64| {
+        let mut row = vec![0.0; campaign.value_columns().len()];
+        campaign.draw(case, &mut row);
+        let g = campaign.case_input(case, &row).unwrap().gear.ground;
+        let random: Vec<f64> = g.waves[g.random_waves_from..g.wave_len].iter().map(|w| w.phase_rad).collect();
+        assert_eq!(random.len(), 16);
+        random
+    };
+    for r in 0..30 / per_row {
+        let a = phases(r * per_row);
+        assert_ne!(a, phases(r * per_row + 1), "row {r}: B drew A's runway");
+        for m in 2..per_row {
+            assert_eq!(a, phases(r * per_row + m), "row {r}: AB_{} met another runway than A", m - 2);
+        }
+        if r > 0 {
+            assert_ne!(a, phases((r - 1) * per_row), "rows {r} and {} share a runway", r - 1);
+        }
+    }
+}
