@@ -174,6 +174,21 @@ pub enum Command {
     /// first-order and total index of every metric with respect to each input, with bootstrap
     /// intervals, to DIR/sensitivity.parquet and prints them for the main loads.
     Sensitivity(SensitivityArgs),
+    /// Calibrate gear keys to measured drop tests: weighted least squares on their time
+    /// histories (Levenberg-Marquardt, each iteration's candidates one parallel batch of
+    /// landings); writes the fitted gear file, fit.json (values, standard errors, correlations,
+    /// residuals per test and channel), residuals.csv and overlay plots of test and fit.
+    Fit {
+        /// Fit file (TOML): the gear, [[keys]] to fit and [[tests]] with their CSVs.
+        fit: PathBuf,
+        /// Output directory [default: output/NAME-fit/, the fit file's `name`].
+        #[arg(long, value_name = "DIR")]
+        out: Option<PathBuf>,
+        /// Computing path: auto and cpu run the CPU path; gpu is refused, since the GPU path
+        /// records no time history.
+        #[arg(long, value_enum, default_value = "auto")]
+        device: DeviceArg,
+    },
     /// Merge the output directories of the shards of one campaign into one result, identical to
     /// an unsharded run.
     Merge {

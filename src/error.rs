@@ -17,6 +17,9 @@ pub enum Error {
     /// Other bad input (exit 2).
     #[error("{0}")]
     Input(String),
+    /// A bad fit file or drop test (exit 2), or a fit whose model fails (exit 3).
+    #[error(transparent)]
+    Fit(#[from] crate::fit::FitError),
     /// Writing an output failed (exit 3).
     #[error(transparent)]
     Output(#[from] OutputError),
@@ -54,6 +57,13 @@ impl Error {
             | Error::Output(OutputError::UnknownFormat { .. })
             | Error::Report(ReportError::Input { .. }) => 2,
             Error::Output(_) | Error::Gpu(_) | Error::Report(_) | Error::Runtime(_) => 3,
+            Error::Fit(e) => {
+                if e.is_input() {
+                    2
+                } else {
+                    3
+                }
+            }
             Error::Interrupted { source, .. } => source.exit_code(),
         }
     }

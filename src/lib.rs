@@ -29,6 +29,7 @@ pub mod engine;
 pub mod error;
 pub mod export;
 pub mod fatigue;
+pub mod fit;
 pub mod gear;
 pub mod gpu;
 pub mod input;

@@ -23,5 +23,6 @@ pub use normal::{cdf as normal_cdf, quantile as normal_quantile};
 pub use plan::{Campaign, Input, MAX_CASES, MAX_COMPARED_VALUES, Overrides, WEIGHT_COLUMN, sha256_hex};
 pub use sampling::{Permutation, Sampler, Sampling, saltelli_place, unit};
 pub use shard::{SHARD_COUNT_VAR, SchedulerShard, Shard, scheduler_shard};
+pub(crate) use solver::read_solver;
 pub use solver::{DEFAULT_DT_S, KeyKind, KeyValue, SOLVER_KEYS, SolverKey, solver_from_flags, solver_record};
 pub use spec::CampaignSpec;

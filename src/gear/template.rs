@@ -170,6 +170,27 @@ impl Setter {
     pub fn is_fast(&self) -> bool {
         self.fast.is_some()
     }
+
+    /// The key as a `--set` writes it, in the key's own unit (a bare quantity name becomes its
+    /// SI form: `strut.seal_friction` is `strut.seal_friction_n`).
+    pub fn override_key(&self) -> &str {
+        &self.override_key
+    }
+
+    /// Every key of the gear file that gives the same parameter, or one of its group, in the
+    /// key's table (`orifice_area`, `orifice_area_m2` and `metering_pin` for
+    /// `strut.orifice_area`), for a parameter `table.name`; empty for a deeper one.
+    pub fn file_forms(&self) -> Vec<String> {
+        let Some((table, name)) = self.parameter.split_once('.') else { return Vec::new() };
+        let Some((field, _)) = schema::find(schema::TOP, table) else { return Vec::new() };
+        let Kind::Table(fields) = field.kind else { return Vec::new() };
+        let Some((own, _)) = schema::find(fields, name) else { return Vec::new() };
+        fields
+            .iter()
+            .filter(|f| f.name == own.name || (!own.group.is_empty() && f.group == own.group))
+            .flat_map(|f| f.forms().into_iter().map(|(k, _)| k))
+            .collect()
+    }
 }
 
 /// Which derived values the gear file leaves to their defaults.
@@ -329,6 +350,46 @@ impl GearTemplate {
                 _ => return Err(bad(format!("{here} is a value, not a table, so it has no keys"))),
             }
         }
+    }
+
+    /// The value that the gear file (with its defaults) gives the key of a fast setter, in the
+    /// key's unit; `None` for a key without one, or of a law the gear does not use.
+    pub fn value(&self, s: &Setter) -> Option<f64> {
+        let (gear, landing) = (&self.file.gear, self.landing());
+        let (m, st, t) = (&gear.mass, &gear.strut, &gear.tire);
+        let si = match s.fast? {
+            Fast::Plain(i) => *scalars::SCALARS[i].field(&mut gear.clone()),
+            Fast::SinkRate => landing.sink_rate_mps,
+            Fast::LiftFactor => landing.lift_factor,
+            Fast::ForwardSpeed => landing.forward_speed_mps,
+            Fast::UpperMass => m.upper_kg,
+            Fast::LowerMass => m.lower_kg,
+            Fast::HydraulicArea => st.hydraulic_area_m2,
+            Fast::PneumaticArea => st.pneumatic_area_m2,
+            Fast::OrificeArea if st.orifice.len == 1 => st.orifice.area_m2[0],
+            Fast::OrificeArea => return None,
+            Fast::ExtensionOrificeArea => st.extension_orifice_area_m2?,
+            Fast::DischargeCoefficient => st.discharge_coefficient,
+            Fast::ExtensionDischargeCoefficient => st.extension_discharge_coefficient,
+            Fast::OilDensity => st.oil_density_kg_m3,
+            Fast::OilViscosity => st.oil_viscosity_pa_s,
+            Fast::OilKinematicViscosity => st.oil_viscosity_pa_s / st.oil_density_kg_m3,
+            Fast::OrificeLength => st.wahi_discharge.as_ref()?.orifice_length_m,
+            Fast::CompressionKineticHeads => st.wahi_discharge.as_ref()?.compression_kinetic_heads,
+            Fast::AirVolume => st.air_volume_m3,
+            Fast::AirPressure => self.air_pressure_pa,
+            Fast::AtmosphericPressure => st.atmospheric_pressure_pa,
+            Fast::PolytropicExponent => st.polytropic_exponent,
+            Fast::MaxStroke => st.max_stroke_m,
+            Fast::EndStopStiffness => st.end_stop_stiffness_n_per_m,
+            Fast::EndStopDamping => st.end_stop_damping_n_s_per_m,
+            Fast::Inclination => st.inclination_rad,
+            Fast::AxleToLowerBearing => st.axle_to_lower_bearing_m,
+            Fast::UpperBearingStaticFriction => st.upper_bearing_static_friction,
+            Fast::LowerBearingStaticFriction => st.lower_bearing_static_friction,
+            Fast::RollingRadius => t.rolling_radius_m,
+        };
+        Some(si / s.to_si(1.0))
     }
 
     /// The gear and landing of one case: `values[j]` (in `setters[j]`'s unit) applied in order.

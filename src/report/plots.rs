@@ -504,3 +504,62 @@ impl Plot for TimeHistoryPlot<'_> {
         Ok(())
     }
 }
+
+/// A measured channel of a drop test and the fitted model's, against time (`touchdown fit`).
+pub struct OverlayPlot<'a> {
+    /// The plot's title.
+    pub title: String,
+    /// The value axis' description, with its unit.
+    pub y_desc: String,
+    /// Times from tire contact, s.
+    pub t_s: &'a [f64],
+    /// The measured values.
+    pub measured: &'a [f64],
+    /// The fitted model's values at the same times.
+    pub model: &'a [f64],
+}
+
+impl Plot for OverlayPlot<'_> {
+    fn draw<DB: DrawingBackend>(&self, root: &DrawingArea<DB, Shift>) -> Result<(), Box<dyn Error>>
+    where
+        DB::ErrorType: 'static,
+    {
+        root.fill(&WHITE)?;
+        let span = |v: &[f64]| v.iter().fold((f64::INFINITY, f64::NEG_INFINITY), |(a, b), &x| (a.min(x), b.max(x)));
+        let (t0, t1) = span(self.t_s);
+        let (m0, m1) = span(self.measured);
+        let (f0, f1) = span(self.model);
+        let mut chart = ChartBuilder::on(root)
+            .caption(&self.title, font(TITLE_PX))
+            .margin(20)
+            .margin_right(40)
+            .x_label_area_size(70)
+            .y_label_area_size(110)
+            .build_cartesian_2d(padded(t0, t1), padded(m0.min(f0), m1.max(f1)))?;
+        chart
+            .configure_mesh()
+            .x_desc("time from tire contact, s")
+            .y_desc(&self.y_desc)
+            .axis_desc_style(font(AXIS_PX))
+            .label_style(font(TICK_PX))
+            .light_line_style(RGBColor(235, 235, 235))
+            .draw()?;
+        let series = [("test", self.measured, GREY, 4), ("fit", self.model, WORST, 2)];
+        for (label, values, color, width) in series {
+            let points = self.t_s.iter().copied().zip(values.iter().copied());
+            chart
+                .draw_series(LineSeries::new(points, color.stroke_width(width)))?
+                .label(label)
+                .legend(move |(x, y)| PathElement::new([(x, y), (x + LEGEND_MARK_PX, y)], color.stroke_width(3)));
+        }
+        chart
+            .configure_series_labels()
+            .legend_area_size(LEGEND_MARK_PX + 15)
+            .position(SeriesLabelPosition::UpperRight)
+            .label_font(font(TICK_PX))
+            .background_style(WHITE.mix(0.9))
+            .border_style(BLACK)
+            .draw()?;
+        Ok(())
+    }
+}

@@ -1,0 +1,78 @@
+//! `touchdown fit`: the fit file's keys fitted to its drop tests on the CPU path, the outputs
+//! written into DIR, and a summary on stdout.
+
+use std::path::{Path, PathBuf};
+use std::time::Instant;
+
+use super::Say;
+use crate::cli::DeviceArg;
+use crate::error::Error;
+use crate::fit::{self, load_fit, write_outputs};
+
+/// Runs `touchdown fit`.
+pub(super) fn fit(path: &Path, out: Option<PathBuf>, device: DeviceArg, say: Say) -> Result<(), Error> {
+    if device == DeviceArg::Gpu {
+        return Err(Error::Input(
+            "--device gpu: touchdown fit compares time histories, and the GPU path returns only each landing's \
+             metrics, no history: use --device cpu (or auto)"
+                .into(),
+        ));
+    }
+    let plan = load_fit(path)?;
+    let out = out.unwrap_or_else(|| PathBuf::from("output").join(format!("{}-fit", plan.name)));
+    let points: usize = plan.tests.iter().map(|t| t.channels.len() * t.data.t_s.len()).sum();
+    say.note(&format!(
+        "fitting {} keys to {} tests ({points} measured values) on the CPU path",
+        plan.keys.len(),
+        plan.tests.len()
+    ));
+    let started = Instant::now();
+    let result = fit::fit(&plan)?;
+    let wall_s = started.elapsed().as_secs_f64();
+    let files = write_outputs(&plan, &result, &out)?;
+    let lm = &result.lm;
+    println!(
+        "fit        {}: {} ({}) after {} iterations, {} candidates x {} tests, {wall_s:.2} s",
+        plan.name,
+        if lm.stop.converged() { "converged" } else { "not converged" },
+        lm.stop.as_str(),
+        lm.iterations,
+        lm.evaluations,
+        plan.tests.len()
+    );
+    println!(
+        "cost       {:.6e} (from {:.6e}), s^2 {:.4e} on {} degrees of freedom",
+        result.cost,
+        lm.cost_history[0],
+        result.residual_variance,
+        result.points - result.keys.len()
+    );
+    println!();
+    println!("{:<36} {:>14} {:>14} {:>12}  unit", "key", "initial", "fitted", "std. error");
+    for k in &result.keys {
+        let se = k.standard_error.map_or_else(|| "unknown".into(), |s| format!("{s:.3e}"));
+        let bound = if k.at_bound { "  (at a bound)" } else { "" };
+        println!("{:<36} {:>14.6} {:>14.8} {se:>12}  {}{bound}", k.key, k.initial, k.value, k.unit);
+    }
+    println!();
+    println!("{:<20} {:<20} {:>14}  unit", "test", "channel", "rms residual");
+    for t in &result.tests {
+        for c in &t.channels {
+            println!("{:<20} {:<20} {:>14.6e}  {}", t.name, c.name, c.rms, c.unit);
+        }
+        if t.past_end > 0 {
+            println!(
+                "{:<20} {} times past the end of the model's landing (their model value is its last)",
+                t.name, t.past_end
+            );
+        }
+    }
+    println!("output     {} ({} files)", out.display(), files.len());
+    if !lm.stop.converged() {
+        eprintln!(
+            "touchdown: the fit did not converge in {} iterations: raise [options] max_iterations or start nearer",
+            lm.iterations
+        );
+    }
+    Ok(())
+}
