@@ -157,11 +157,21 @@ pub fn read_drop_test(path: &Path) -> Result<DropTestData, FitError> {
         let record = record.map_err(|e| table(e.to_string()))?;
         let row = record.position().map_or(0, |p| p.line() as usize);
         if record.len() != headers.len() {
-            return Err(table(format!(
-                "row {row} has {} fields, but the header has {} columns: give every row a value in each column",
-                record.len(),
-                headers.len()
-            )));
+            // The first column without a value, or the first value without a column.
+            let (column, what) = match headers.get(record.len()) {
+                Some(h) => (h.clone(), "no value"),
+                None => (format!("{} (past the header's last)", headers.len() + 1), "a value without a column"),
+            };
+            return Err(FitError::Data {
+                path: path.to_path_buf(),
+                row,
+                column,
+                problem: format!(
+                    "{what}: the row has {} fields and the header {}; give every row a value in each column",
+                    record.len(),
+                    headers.len()
+                ),
+            });
         }
         for (j, cell) in record.iter().enumerate() {
             let data = |problem| FitError::Data { path: path.to_path_buf(), row, column: headers[j].clone(), problem };

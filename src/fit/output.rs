@@ -256,7 +256,8 @@ pub fn fitted_gear_text(plan: &FitPlan, fit: &FitResult) -> String {
         fit.points
     );
     for k in &fit.keys {
-        out += &format!("#   {} = {:?} {} ({}; was {:?})\n", k.key, k.value, k.unit, se_text(k), k.initial);
+        let unit = if k.unit.is_empty() { String::new() } else { format!(" {}", k.unit) };
+        out += &format!("#   {} = {:?}{unit} ({}; was {:?})\n", k.key, k.value, se_text(k), k.initial);
     }
     out += "\n";
     let mut table = String::new();

@@ -77,6 +77,10 @@ pub struct FitPlan {
     pub lm: LmOptions,
 }
 
+/// A test's fitted channels (indices into its CSV's), their weights, and whether each weight
+/// comes from a given noise.
+type Weighted = (Vec<usize>, Vec<f64>, Vec<bool>);
+
 /// The closest of `known` to `key`, as a hint.
 fn hint(known: &[&str], key: &str) -> String {
     known
@@ -236,7 +240,7 @@ impl Reader<'_> {
             };
             let min = value("min")?.unwrap_or(f64::NEG_INFINITY);
             let max = value("max")?.unwrap_or(f64::INFINITY);
-            if !(min < max) || !(min..=max).contains(&initial) {
+            if min >= max || !(min..=max).contains(&initial) {
                 return Err(
                     self.bad(&at, format!("needs min < max with initial between them; got {min}, {max} and {initial}"))
                 );
@@ -322,12 +326,7 @@ impl Reader<'_> {
 
     /// The fitted channels of a test and their weights: 1 / noise where `noise` gives it, else
     /// 1 / the channel's range in the test.
-    fn channels(
-        &self,
-        t: &Table,
-        at: &str,
-        data: &DropTestData,
-    ) -> Result<(Vec<usize>, Vec<f64>, Vec<bool>), FitError> {
+    fn channels(&self, t: &Table, at: &str, data: &DropTestData) -> Result<Weighted, FitError> {
         let in_file: Vec<&str> = data.channels.iter().map(|c| c.name.as_str()).collect();
         let chosen: Vec<usize> = match t.get("channels") {
             None => (0..data.channels.len()).collect(),
@@ -372,7 +371,7 @@ impl Reader<'_> {
                 }
                 None => {
                     let range = c.range();
-                    if !(range > 0.0) {
+                    if range <= 0.0 {
                         return Err(FitError::Data {
                             path: data.path.clone(),
                             row: 1,

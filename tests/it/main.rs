@@ -12,6 +12,7 @@ mod campaign;
 mod cli;
 mod fatigue;
 mod faults;
+mod fit;
 mod fuzz_parsers;
 mod gear_files;
 mod gpu_equivalence;
