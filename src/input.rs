@@ -18,6 +18,10 @@ pub enum InputKind {
     Campaign,
     /// A `cases_file` (CSV or Parquet).
     CasesFile,
+    /// A fit file (TOML).
+    Fit,
+    /// A measured drop test of a fit (CSV).
+    DropTest,
 }
 
 impl InputKind {
@@ -26,8 +30,8 @@ impl InputKind {
     /// `campaign`'s cases-file reader).
     pub const fn max_bytes(self) -> u64 {
         match self {
-            InputKind::Gear | InputKind::Campaign => 4 << 20,
-            InputKind::CasesFile => 256 << 20,
+            InputKind::Gear | InputKind::Campaign | InputKind::Fit => 4 << 20,
+            InputKind::CasesFile | InputKind::DropTest => 256 << 20,
         }
     }
 
@@ -37,6 +41,11 @@ impl InputKind {
         match self {
             InputKind::Gear => format!("is larger than the {limit} MiB that a gear file may be"),
             InputKind::Campaign => format!("is larger than the {limit} MiB that a campaign file may be"),
+            InputKind::Fit => format!("is larger than the {limit} MiB that a fit file may be"),
+            InputKind::DropTest => format!(
+                "is larger than the {limit} MiB that a drop test may be: resample it to fewer rows (the fit's \
+                 landings are resampled onto its times)"
+            ),
             InputKind::CasesFile => format!(
                 "is larger than the {limit} MiB that a cases file may be: split it into several campaigns, or \
                  sample the inputs with [inputs]"

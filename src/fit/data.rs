@@ -129,7 +129,7 @@ fn read_header(header: &str) -> Result<(usize, String, f64), String> {
 /// Reads the drop test at `path`.
 pub fn read_drop_test(path: &Path) -> Result<DropTestData, FitError> {
     let io = |source| FitError::Io { path: path.to_path_buf(), what: "drop test", source };
-    let bytes = crate::input::read(path, InputKind::CasesFile).map_err(io)?;
+    let bytes = crate::input::read(path, InputKind::DropTest).map_err(io)?;
     let table = |problem: String| FitError::Table { path: path.to_path_buf(), problem };
     let mut reader = csv::ReaderBuilder::new().has_headers(false).flexible(true).from_reader(&bytes[..]);
     let mut records = reader.records();

@@ -94,7 +94,7 @@ fn hint(known: &[&str], key: &str) -> String {
 /// Reads a fit file: the gear, the keys and every drop test's CSV.
 pub fn load_fit(path: &Path) -> Result<FitPlan, FitError> {
     let io = |source| FitError::Io { path: path.to_path_buf(), what: "fit file", source };
-    let text = crate::input::read(path, InputKind::Campaign).and_then(crate::input::text).map_err(io)?;
+    let text = crate::input::read(path, InputKind::Fit).and_then(crate::input::text).map_err(io)?;
     let table: Table = text.parse().map_err(|e: toml::de::Error| {
         let mut offset = e.span().map_or(0, |s| s.start.min(text.len()));
         while !text.is_char_boundary(offset) {
@@ -181,12 +181,11 @@ impl Reader<'_> {
         };
         let gear = self.text(table, "", "gear")?.ok_or_else(|| self.bad("gear", "missing: name the gear file"))?;
         let gear_path = self.relative(gear);
-        let template = GearTemplate::load(&gear_path).map_err(|e| self.gear("gear", e))?;
-        let gear_text = std::fs::read_to_string(&gear_path).map_err(|source| FitError::Io {
-            path: gear_path.clone(),
-            what: "gear file",
-            source,
-        })?;
+        // Read once: the fitted gear file is this text with the fitted keys set.
+        let gear_text = crate::input::read(&gear_path, InputKind::Gear)
+            .and_then(crate::input::text)
+            .map_err(|source| self.gear("gear", GearError::Io { path: gear_path.clone(), source }))?;
+        let template = GearTemplate::parse(&gear_text, &gear_path).map_err(|e| self.gear("gear", e))?;
         let keys = self.keys(table, &template)?;
         let tests = self.tests(table, &template, &keys)?;
         let (solver, lm) = self.options(table)?;
