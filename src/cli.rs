@@ -179,7 +179,7 @@ pub enum Command {
     /// landings); writes the fitted gear file, fit.json (values, standard errors, correlations,
     /// residuals per test and channel), residuals.csv and overlay plots of test and fit.
     Fit {
-        /// Fit file (TOML): the gear, [[keys]] to fit and [[tests]] with their CSVs.
+        /// Fit file (TOML): the gear, `[[keys]]` to fit and `[[tests]]` with their CSVs.
         fit: PathBuf,
         /// Output directory [default: output/NAME-fit/, the fit file's `name`].
         #[arg(long, value_name = "DIR")]

@@ -11,9 +11,15 @@
 //! and 10 mu at once and keeps the best that lowers the cost; when none does, mu grows by 100
 //! and the three are tried again. The cost is the sum of the squared weighted residuals.
 
-/// What the fit evaluates: the residual vectors of a batch of candidate parameter vectors, in
-/// order; `Err` for a candidate whose residuals cannot be computed (its landing failed).
-pub type Evaluate<'a> = dyn FnMut(&[Vec<f64>]) -> Vec<Result<Vec<f64>, String>> + 'a;
+/// What the fit evaluates. `Err` is a candidate whose residuals cannot be computed (its
+/// landing failed).
+pub trait Residuals {
+    /// The residuals at `x`, the base of an iteration, which also fixes what the residuals of
+    /// the iteration's other candidates leave out (set to 0).
+    fn rebase(&mut self, x: &[f64]) -> Result<Vec<f64>, String>;
+    /// The residual vectors of a batch of candidates, in order, as of the last `rebase`.
+    fn eval(&mut self, xs: &[Vec<f64>]) -> Vec<Result<Vec<f64>, String>>;
+}
 
 /// Options of the iteration.
 #[derive(Clone, Copy, Debug)]
@@ -105,7 +111,7 @@ fn sum_sq(r: &[f64]) -> f64 {
 }
 
 /// Minimises the sum of squared residuals over `params` (bounds projected).
-pub fn minimise(params: &[Param], opts: LmOptions, eval: &mut Evaluate) -> Result<LmResult, String> {
+pub fn minimise(params: &[Param], opts: LmOptions, f: &mut dyn Residuals) -> Result<LmResult, String> {
     let p = params.len();
     let clamp = |x: &mut [f64]| {
         for (v, q) in x.iter_mut().zip(params) {
@@ -115,7 +121,7 @@ pub fn minimise(params: &[Param], opts: LmOptions, eval: &mut Evaluate) -> Resul
     let mut x: Vec<f64> = params.iter().map(|q| q.initial).collect();
     clamp(&mut x);
     let mut evaluations = 1;
-    let mut r = eval(std::slice::from_ref(&x)).remove(0).map_err(|e| format!("at the initial values: {e}"))?;
+    let mut r = f.rebase(&x).map_err(|e| format!("at the initial values: {e}"))?;
     let mut cost = sum_sq(&r);
     let mut cost_history = vec![cost];
     let mut mu = 1e-3;
@@ -129,7 +135,7 @@ pub fn minimise(params: &[Param], opts: LmOptions, eval: &mut Evaluate) -> Resul
             break Stop::MaxIterations;
         }
         iterations += 1;
-        let jac = jacobian(params, opts, &x, &r, eval, &mut evaluations)?;
+        let jac = jacobian(params, opts, &x, &r, f, &mut evaluations)?;
         let (a, g) = normal_equations(&jac, &r, p);
         let mut outcome = None;
         // mu grows by 100 per round where no damping lowers the cost: 1e12 is a step of ~1e-12
@@ -146,26 +152,29 @@ pub fn minimise(params: &[Param], opts: LmOptions, eval: &mut Evaluate) -> Resul
                 })
                 .collect();
             evaluations += trials.len();
-            let results = eval(&trials);
+            let results = f.eval(&trials);
             let best = results
                 .into_iter()
                 .enumerate()
-                .filter_map(|(i, res)| res.ok().map(|rn| (i, sum_sq(&rn), rn)))
-                .filter(|(_, c, _)| c.is_finite() && *c < cost)
+                .filter_map(|(i, res)| res.ok().map(|rn| (i, sum_sq(&rn))))
+                .filter(|(_, c)| c.is_finite() && *c < cost)
                 .min_by(|a, b| a.1.total_cmp(&b.1));
             match best {
-                Some((i, c, rn)) => outcome = Some((trials[i].clone(), c, rn, mus[i])),
+                Some((i, c)) => outcome = Some((trials[i].clone(), c, mus[i])),
                 None => mu *= 100.0,
             }
         }
-        let Some((xn, cn, rn, m)) = outcome else {
+        let Some((xn, cn, m)) = outcome else {
             jac_at_x = Some(jac);
             break Stop::NoDescent;
         };
         let moved =
             xn.iter().zip(&x).zip(params).map(|((a, b), q)| (a - b).abs() / b.abs().max(q.typical)).fold(0.0, f64::max);
         let fell = (cost - cn) / cost;
-        (x, r, cost, mu) = (xn, rn, cn, m.max(1e-12));
+        // The new base fixes the next iteration's mask: its cost under that mask.
+        evaluations += 1;
+        r = f.rebase(&xn)?;
+        (x, cost, mu) = (xn, sum_sq(&r), m.max(1e-12));
         cost_history.push(cost);
         if fell < opts.ftol {
             break Stop::CostConverged;
@@ -176,7 +185,7 @@ pub fn minimise(params: &[Param], opts: LmOptions, eval: &mut Evaluate) -> Resul
     };
     let jacobian = match jac_at_x {
         Some(j) => j,
-        None => jacobian(params, opts, &x, &r, eval, &mut evaluations)?,
+        None => jacobian(params, opts, &x, &r, f, &mut evaluations)?,
     };
     Ok(LmResult { x, residuals: r, jacobian, cost_history, iterations, evaluations, stop })
 }
@@ -188,7 +197,7 @@ fn jacobian(
     opts: LmOptions,
     x: &[f64],
     r: &[f64],
-    eval: &mut Evaluate,
+    f: &mut dyn Residuals,
     evaluations: &mut usize,
 ) -> Result<Vec<Vec<f64>>, String> {
     let steps: Vec<f64> = x
@@ -208,7 +217,7 @@ fn jacobian(
         .collect();
     *evaluations += candidates.len();
     let mut jac = vec![vec![0.0; x.len()]; r.len()];
-    for (j, res) in eval(&candidates).into_iter().enumerate() {
+    for (j, res) in f.eval(&candidates).into_iter().enumerate() {
         let rj = res.map_err(|e| format!("in the finite difference of key {}: {e}", j + 1))?;
         for (row, (a, b)) in jac.iter_mut().zip(rj.iter().zip(r)) {
             row[j] = (a - b) / steps[j];
@@ -307,9 +316,17 @@ mod tests {
     fn recovers_an_exponential_and_respects_bounds() {
         let t: Vec<f64> = (0..30).map(|i| i as f64 * 0.1).collect();
         let data: Vec<f64> = t.iter().map(|t| 2.0 * (-1.3 * t).exp()).collect();
-        let mut eval = |xs: &[Vec<f64>]| -> Vec<Result<Vec<f64>, String>> {
-            xs.iter().map(|x| Ok(t.iter().zip(&data).map(|(t, d)| x[0] * (-x[1] * t).exp() - d).collect())).collect()
-        };
+        struct Decay(Vec<f64>, Vec<f64>);
+        impl Residuals for Decay {
+            fn rebase(&mut self, x: &[f64]) -> Result<Vec<f64>, String> {
+                self.eval(&[x.to_vec()]).remove(0)
+            }
+            fn eval(&mut self, xs: &[Vec<f64>]) -> Vec<Result<Vec<f64>, String>> {
+                let (t, data) = (&self.0, &self.1);
+                xs.iter().map(|x| Ok(t.iter().zip(data).map(|(t, d)| x[0] * (-x[1] * t).exp() - d).collect())).collect()
+            }
+        }
+        let mut eval = Decay(t, data);
         let opts = LmOptions { max_iterations: 100, rel_step: 1e-7, ftol: 1e-14, xtol: 1e-12 };
         let params = [
             Param { initial: 1.0, min: 0.0, max: 10.0, typical: 1.0 },

@@ -10,7 +10,7 @@ use std::path::{Path, PathBuf};
 use serde_json::{Value, json};
 
 use super::lm::{LmResult, gram, spd_inverse};
-use super::problem::Modelled;
+use super::problem::{Mask, Modelled};
 use super::spec::FitPlan;
 use crate::gear::GearTemplate;
 use crate::output::OutputError;
@@ -45,8 +45,10 @@ pub struct ChannelFit {
     pub weight: f64,
     /// Whether the weight is 1 / the given noise (else 1 / the channel's range).
     pub from_noise: bool,
-    /// Root mean square of model - measured, in `unit`.
+    /// Root mean square of model - measured over the values fitted, in `unit`.
     pub rms: f64,
+    /// Whether each value is in the fit (else next to a jump of the model, left out).
+    pub in_fit: Vec<bool>,
     /// The model's values at the test's times, in `unit`.
     pub model: Vec<f64>,
     /// The measured values, in `unit`.
@@ -66,6 +68,8 @@ pub struct TestFit {
     pub past_end: usize,
     /// Rows of the CSV left out at jumps (a time given twice).
     pub rows_at_jumps: usize,
+    /// Values left out next to a jump of the fitted model.
+    pub near_model_jumps: usize,
     /// Its channels.
     pub channels: Vec<ChannelFit>,
 }
@@ -79,7 +83,7 @@ pub struct FitResult {
     pub correlation: Vec<Vec<Option<f64>>>,
     /// The weighted sum of squared residuals at the fit.
     pub cost: f64,
-    /// Measured values in the fit.
+    /// Measured values in the fit (those next to a jump of the model left out).
     pub points: usize,
     /// Residual variance s^2 = cost / (points - keys), which scales the covariance.
     pub residual_variance: f64,
@@ -90,11 +94,12 @@ pub struct FitResult {
 }
 
 /// The standard errors and correlations of the fit `lm` of `plan`, and each test's channels.
-pub fn summarise(plan: &FitPlan, lm: LmResult) -> Result<FitResult, String> {
+/// `mask` is what the last iteration left out, test by test.
+pub fn summarise(plan: &FitPlan, lm: LmResult, mask: &Mask) -> Result<FitResult, String> {
     let p = plan.keys.len();
-    let points = lm.residuals.len();
+    let points = lm.residuals.len() - mask.iter().flatten().filter(|m| **m).count();
     let cost = lm.cost();
-    let s2 = cost / (points - p) as f64;
+    let s2 = cost / points.saturating_sub(p).max(1) as f64;
     let cov = spd_inverse(&gram(&lm.jacobian, p));
     let se: Vec<Option<f64>> = (0..p).map(|i| cov.as_ref().map(|c| (s2 * c[i][i]).sqrt())).collect();
     let correlation =
@@ -114,24 +119,33 @@ pub fn summarise(plan: &FitPlan, lm: LmResult) -> Result<FitResult, String> {
         })
         .collect();
     let mut tests = Vec::new();
-    for test in &plan.tests {
-        let Modelled { values, past_end } = plan.model(test, &lm.x)?;
+    for (test, left_out) in plan.tests.iter().zip(mask) {
+        let Modelled { values, past_end, .. } = plan.model(test, &lm.x)?;
+        let n = test.data.t_s.len();
         let channels = test
             .channels
             .iter()
             .zip(&values)
             .zip(test.weights.iter().zip(&test.from_noise))
-            .map(|((&j, model), (&w, &from_noise))| {
+            .zip(left_out.chunks(n))
+            .map(|(((&j, model), (&w, &from_noise)), out)| {
                 let c = &test.data.channels[j];
                 let model: Vec<f64> = model.iter().map(|v| v / c.factor).collect();
                 let measured: Vec<f64> = c.values.iter().map(|v| v / c.factor).collect();
-                let ss: f64 = model.iter().zip(&measured).map(|(a, b)| (a - b) * (a - b)).sum();
+                let in_fit: Vec<bool> = out.iter().map(|o| !o).collect();
+                let (ss, count) = model
+                    .iter()
+                    .zip(&measured)
+                    .zip(&in_fit)
+                    .filter(|(_, k)| **k)
+                    .fold((0.0, 0usize), |(s, n), ((a, b), _)| (s + (a - b) * (a - b), n + 1));
                 ChannelFit {
                     name: c.name.clone(),
                     unit: c.unit.clone(),
                     weight: w * c.factor,
                     from_noise,
-                    rms: (ss / model.len() as f64).sqrt(),
+                    rms: (ss / count.max(1) as f64).sqrt(),
+                    in_fit,
                     model,
                     measured,
                 }
@@ -143,6 +157,7 @@ pub fn summarise(plan: &FitPlan, lm: LmResult) -> Result<FitResult, String> {
             t_s: test.data.t_s.clone(),
             past_end,
             rows_at_jumps: test.data.rows_at_jumps,
+            near_model_jumps: left_out.iter().filter(|m| **m).count(),
             channels,
         });
     }
@@ -199,6 +214,7 @@ pub fn fit_json(plan: &FitPlan, fit: &FitResult) -> Value {
                 "points": t.t_s.len(),
                 "points_past_model_end": t.past_end,
                 "rows_at_jumps_left_out": t.rows_at_jumps,
+                "values_near_model_jumps_left_out": t.near_model_jumps,
                 "channels": channels,
             })
         })

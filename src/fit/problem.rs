@@ -6,6 +6,12 @@
 //! interpolated linearly between its rows (the solver's steps, at most `max_step` apart); a
 //! test time past the model's last row takes the last row's value (the model's landing ended
 //! earlier, at the top of its rebound), and before the first row, the first.
+//!
+//! A channel of the model may jump (the upper mass's acceleration when the strut's friction
+//! reverses at the largest stroke). A measured value next to a jump compares with one side of it
+//! in one candidate and with the other side in the next, so a finite difference across it sees a
+//! cliff, not a slope. Each iteration therefore leaves out the measured values within one
+//! `max_step` of a jump of the model at its base values (`Mask`), for all its candidates alike.
 
 use rayon::prelude::*;
 
@@ -14,13 +20,30 @@ use crate::output::history::COLUMNS;
 use crate::solver::{HistoryRow, Status, simulate};
 
 /// The model's values of one test's fitted channels at its times, in the history columns'
-/// units, channel by channel; and how many of the times lie past the model's last row.
+/// units, channel by channel; how many of the times lie past the model's last row; and which
+/// values lie next to a jump of the model.
 pub struct Modelled {
     /// `values[k][i]`: fitted channel k at the test's time i.
     pub values: Vec<Vec<f64>>,
     /// Times past the end of the model's history.
     pub past_end: usize,
+    /// `near_jump[k][i]`: whether time i lies within one `max_step` of a jump of channel k.
+    pub near_jump: Vec<Vec<bool>>,
 }
+
+/// The measured values left out of an iteration, test by test, in the order of its residuals
+/// (channel by channel): those next to a jump of the model at the iteration's base values.
+pub type Mask = Vec<Vec<bool>>;
+
+/// One test's residuals and its own mask.
+type Part = (Vec<f64>, Vec<bool>);
+
+/// A candidate's residuals and its own mask, or why its landing failed.
+type Scored = Result<(Vec<f64>, Mask), String>;
+
+/// A jump of a weighted channel smaller than this is rounding, not a jump (the weighted
+/// residuals are relative errors, and the fits reach 1e-6 of them).
+const JUMP_TOLERANCE: f64 = 1e-6;
 
 impl FitPlan {
     /// The landing of `test` with the fitted keys at `x` (key units).
@@ -35,42 +58,70 @@ impl FitPlan {
         let h = &out.history;
         let last_t = h.last().map_or(f64::NEG_INFINITY, |r| r.t_s);
         let past_end = test.data.t_s.iter().filter(|&&t| t > last_t).count();
-        let values = test
-            .channels
-            .iter()
-            .map(|&j| {
-                let get = COLUMNS[test.data.channels[j].column].2;
-                test.data.t_s.iter().map(|&t| interpolate(h, t, get)).collect()
-            })
-            .collect();
-        Ok(Modelled { values, past_end })
+        let t = &test.data.t_s;
+        let guard = self.solver.max_step_s;
+        let (mut values, mut near_jump) = (Vec::new(), Vec::new());
+        for (&j, w) in test.channels.iter().zip(&test.weights) {
+            let get = COLUMNS[test.data.channels[j].column].2;
+            values.push(t.iter().map(|&t| interpolate(h, t, get)).collect());
+            let jumps: Vec<f64> = h
+                .windows(2)
+                .filter(|p| p[0].t_s == p[1].t_s && (w * (get(&p[1]) - get(&p[0]))).abs() > JUMP_TOLERANCE)
+                .map(|p| p[0].t_s)
+                .collect();
+            near_jump.push(t.iter().map(|&t| jumps.iter().any(|tj| (t - tj).abs() <= guard)).collect());
+        }
+        Ok(Modelled { values, past_end, near_jump })
     }
 
-    /// The weighted residuals of `test` at `x`: w (model - measured), channel by channel.
-    fn test_residuals(&self, test: &Test, x: &[f64]) -> Result<Vec<f64>, String> {
+    /// The weighted residuals of `test` at `x`, w (model - measured) channel by channel, 0
+    /// where `mask` leaves a value out (all of them kept without one); and the mask at `x`.
+    fn test_residuals(&self, test: &Test, x: &[f64], mask: Option<&[bool]>) -> Result<Part, String> {
         let m = self.model(test, x)?;
         let mut r = Vec::with_capacity(test.channels.len() * test.data.t_s.len());
         for ((&j, w), model) in test.channels.iter().zip(&test.weights).zip(&m.values) {
             r.extend(model.iter().zip(&test.data.channels[j].values).map(|(a, b)| w * (a - b)));
         }
-        Ok(r)
+        let own: Vec<bool> = m.near_jump.concat();
+        for (v, &out) in r.iter_mut().zip(mask.unwrap_or(&own)) {
+            if out {
+                *v = 0.0;
+            }
+        }
+        Ok((r, own))
     }
 
-    /// The residuals of every test, concatenated, for each candidate of a batch.
-    pub fn residuals(&self, candidates: &[Vec<f64>]) -> Vec<Result<Vec<f64>, String>> {
+    /// The residuals of every test, concatenated, for each candidate of a batch, with the
+    /// values that `mask` leaves out at 0.
+    pub fn residuals(&self, candidates: &[Vec<f64>], mask: &Mask) -> Vec<Result<Vec<f64>, String>> {
+        self.batch(candidates, Some(mask)).into_iter().map(|c| c.map(|(r, _)| r)).collect()
+    }
+
+    /// The mask of the candidate `x` (its own jumps), and its residuals under it.
+    pub fn rebase(&self, x: &[f64]) -> Result<(Vec<f64>, Mask), String> {
+        self.batch(&[x.to_vec()], None).remove(0)
+    }
+
+    /// Each candidate's residuals (every test's, concatenated) and its own mask, test by test.
+    fn batch(&self, candidates: &[Vec<f64>], mask: Option<&Mask>) -> Vec<Scored> {
         let n = self.tests.len();
-        let parts: Vec<Result<Vec<f64>, String>> = (0..candidates.len() * n)
+        let parts: Vec<Result<Part, String>> = (0..candidates.len() * n)
             .into_par_iter()
-            .map(|k| self.test_residuals(&self.tests[k % n], &candidates[k / n]))
+            .map(|k| {
+                let test = k % n;
+                self.test_residuals(&self.tests[test], &candidates[k / n], mask.map(|m| m[test].as_slice()))
+            })
             .collect();
         parts
             .chunks(n)
             .map(|c| {
-                let mut all = Vec::new();
+                let (mut all, mut masks) = (Vec::new(), Vec::new());
                 for part in c {
-                    all.extend_from_slice(part.as_ref().map_err(Clone::clone)?);
+                    let (r, m) = part.as_ref().map_err(Clone::clone)?;
+                    all.extend_from_slice(r);
+                    masks.push(m.clone());
                 }
-                Ok(all)
+                Ok((all, masks))
             })
             .collect()
     }

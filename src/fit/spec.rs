@@ -20,9 +20,11 @@ use crate::solver::{Method, SolverOptions};
 /// finite-difference step, so the differences see the keys and not the step control.
 pub const FIT_RTOL: f64 = 1e-9;
 /// Longest solver step in a fit unless `[options] max_step` gives one, s: the model's history
-/// is interpolated linearly onto the tests' times, and at this spacing that interpolation
-/// errs by ~1e-6 of a drop's stroke.
-pub const FIT_MAX_STEP_S: f64 = 1e-4;
+/// is interpolated linearly onto the tests' times. At 0.1 ms that interpolation moved two
+/// strongly correlated keys (the upper and lower bearing friction, correlation -0.99) by 1e-4
+/// of their values in a clean synthetic fit; at 0.05 ms by 2e-5. A 2 s landing then takes
+/// 40,000 steps, within the default step budget.
+pub const FIT_MAX_STEP_S: f64 = 5e-5;
 /// The defaults of `[options]`.
 pub const DEFAULT_LM: LmOptions = LmOptions { max_iterations: 50, rel_step: 1e-5, ftol: 1e-10, xtol: 1e-8 };
 

@@ -172,7 +172,7 @@ impl Setter {
     }
 
     /// The key as a `--set` writes it, in the key's own unit (a bare quantity name becomes its
-    /// SI form: `strut.seal_friction` is `strut.seal_friction_n`).
+    /// SI form: `strut.orifice_area` is `strut.orifice_area_m2`).
     pub fn override_key(&self) -> &str {
         &self.override_key
     }
