@@ -22,9 +22,9 @@ pub(super) fn fit(path: &Path, out: Option<PathBuf>, device: DeviceArg, say: Say
     let out = out.unwrap_or_else(|| PathBuf::from("output").join(format!("{}-fit", plan.name)));
     let points: usize = plan.tests.iter().map(|t| t.channels.len() * t.data.t_s.len()).sum();
     say.note(&format!(
-        "fitting {} keys to {} tests ({points} measured values) on the CPU path",
-        plan.keys.len(),
-        plan.tests.len()
+        "fitting {} to {} ({points} measured values) on the CPU path",
+        count(plan.keys.len(), "key"),
+        count(plan.tests.len(), "test")
     ));
     let started = Instant::now();
     let result = fit::fit(&plan)?;
@@ -32,13 +32,13 @@ pub(super) fn fit(path: &Path, out: Option<PathBuf>, device: DeviceArg, say: Say
     let files = write_outputs(&plan, &result, &out)?;
     let lm = &result.lm;
     println!(
-        "fit        {}: {} ({}) after {} iterations, {} candidates x {} tests, {wall_s:.2} s",
+        "fit        {}: {} ({}) after {}, {} candidates x {}, {wall_s:.2} s",
         plan.name,
         if lm.stop.converged() { "converged" } else { "not converged" },
         lm.stop.as_str(),
-        lm.iterations,
+        count(lm.iterations, "iteration"),
         lm.evaluations,
-        plan.tests.len()
+        count(plan.tests.len(), "test")
     );
     println!(
         "cost       {:.6e} (from {:.6e}), s^2 {:.4e} on {} degrees of freedom",
@@ -75,4 +75,9 @@ pub(super) fn fit(path: &Path, out: Option<PathBuf>, device: DeviceArg, say: Say
         );
     }
     Ok(())
+}
+
+/// `n thing` or `n things`.
+fn count(n: usize, thing: &str) -> String {
+    if n == 1 { format!("1 {thing}") } else { format!("{n} {thing}s") }
 }

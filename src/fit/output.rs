@@ -264,7 +264,7 @@ pub fn fitted_gear_text(plan: &FitPlan, fit: &FitResult) -> String {
         None => "standard error unknown: not identifiable".to_string(),
     };
     let mut out = format!(
-        "# Fitted by touchdown fit {} from {}, {} keys to {} tests ({} measured values):\n",
+        "# Fitted by touchdown fit {} from {}: {} key(s) to {} test(s), {} measured values:\n",
         env!("CARGO_PKG_VERSION"),
         plan.path.display(),
         fit.keys.len(),

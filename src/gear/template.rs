@@ -612,6 +612,23 @@ loading = [{ coefficient = "78.6e3 lb", exponent = 1.34 }]
         assert!(t.apply_exact(&[cd], &[2.5]).unwrap_err().to_string().contains("must be in (0, 2]"));
     }
 
+    /// The file's value of a key, in the key's unit: what a fit starts from.
+    #[test]
+    fn values_of_the_file_in_the_keys_units() {
+        let t = template("");
+        let value = |key: &str| t.value(&t.setter(key).unwrap());
+        assert_eq!(value("strut.discharge_coefficient"), Some(0.9));
+        assert_eq!(value("mass.upper_kg"), Some(2411.0 * crate::units::LB));
+        assert_eq!(value("strut.max_stroke"), Some(0.6 * crate::units::FT));
+        assert_eq!(value("strut.upper_bearing_static_friction"), Some(0.05), "the default: the kinetic value");
+        assert_eq!(value("strut.lower_bearing_fit_force_n"), Some(0.0));
+        assert!((value("strut.inclination_deg").unwrap()).abs() < 1e-15);
+        assert_eq!(value("tire.loading.0.exponent"), None, "no setter of its own");
+        let s = t.setter("strut.polytropic_exponent").unwrap();
+        let (gear, _) = t.apply(std::slice::from_ref(&s), &[t.value(&s).unwrap()]).unwrap();
+        assert_eq!(gear, t.file().gear, "the file's value applied gives the file's gear");
+    }
+
     #[test]
     fn keys_resolve_with_their_units() {
         let t = template("");
