@@ -325,6 +325,26 @@ fn fit_refuses_unknown_keys_and_the_gpu_path() {
     .unwrap();
     let m = refused(&path, &[]);
     assert!(m.contains("tests.0.channels.0") && m.contains("not a channel"), "{m}");
+    let bounds = "[[keys]]\nkey = \"strut.discharge_coefficient\"\ninitial = 0.9\nmin = 1.0\n";
+    let m = refused(&write("bounds.toml", bounds, ""), &[]);
+    assert!(m.contains("bounds.toml: keys.0: needs min < max with initial between them"), "{m}");
+    let path = dir.path("sets.toml");
+    let test = "[[tests]]\ncsv = \"t.csv\"\nsink_rate_mps = 2.5\n";
+    std::fs::write(
+        &path,
+        format!("gear = \"gear.toml\"\n{good}{test}set = {{ \"strut.discharge_coefficient\" = 0.7 }}\n"),
+    )
+    .unwrap();
+    let m = refused(&path, &[]);
+    assert!(m.contains("tests.0.set.\"strut.discharge_coefficient\": a fitted key"), "{m}");
+    std::fs::write(&path, format!("gear = \"gear.toml\"\n{good}{test}noise = {{ stroke = \"1 lbf\" }}\n")).unwrap();
+    let m = refused(&path, &[]);
+    assert!(m.contains("tests.0.noise.stroke: lbf is a force, but the channel is a length"), "{m}");
+    std::fs::write(dir.path("flat.csv"), "time [s],stroke [in],ground_force [N]\n0,0,5\n0.01,0.5,5\n").unwrap();
+    std::fs::write(&path, format!("gear = \"gear.toml\"\n{good}[[tests]]\ncsv = \"flat.csv\"\nsink_rate_mps = 2.5\n"))
+        .unwrap();
+    let m = refused(&path, &[]);
+    assert!(m.contains("flat.csv, row 1, column \"ground_force [N]\": constant"), "{m}");
     let m = refused(&write("gpu.toml", good, ""), &["--device", "gpu"]);
     assert!(m.contains("--device gpu") && m.contains("no history"), "{m}");
 }
