@@ -18,6 +18,7 @@ use std::time::{Duration, Instant};
 
 mod band_pass;
 mod bench;
+mod optimize;
 mod sensitivity;
 
 /// Seconds between progress lines when stderr is not a terminal.
@@ -59,6 +60,10 @@ pub fn run(cli: Cli) -> Result<(), Error> {
         Command::Sensitivity(args) => {
             say.detail(&threads.describe());
             sensitivity::sensitivity(&args, say)
+        }
+        Command::Optimize(args) => {
+            say.detail(&threads.describe());
+            optimize::optimize(&args, say)
         }
         Command::Merge { dirs, out, allow_mixed } => {
             let manifest = merge(&dirs, &out, allow_mixed)?;

@@ -174,6 +174,12 @@ pub enum Command {
     /// first-order and total index of every metric with respect to each input, with bootstrap
     /// intervals, to DIR/sensitivity.parquet and prints them for the main loads.
     Sensitivity(SensitivityArgs),
+    /// Optimise a gear's metering pin (its net area or diametral clearance at N knots) and any
+    /// gear keys by differential evolution, to maximise or minimise a landing metric weighted
+    /// over design conditions, subject to the largest stroke and to no bottoming: writes the
+    /// optimised gear file, the history, the load-stroke curves before and after, a page and a
+    /// summary into DIR.
+    Optimize(OptimizeArgs),
     /// Merge the output directories of the shards of one campaign into one result, identical to
     /// an unsharded run.
     Merge {
@@ -303,6 +309,35 @@ pub struct SensitivityArgs {
     /// Use the GPU adapter whose name contains SUBSTRING (not with --device cpu).
     #[arg(long, value_name = "SUBSTRING")]
     pub adapter: Option<String>,
+}
+
+/// The flags of `touchdown optimize`.
+#[derive(Debug, Args)]
+pub struct OptimizeArgs {
+    /// Optimisation file (TOML).
+    pub file: PathBuf,
+    /// Output directory [default: output/NAME/, the optimisation's `name`].
+    #[arg(long, value_name = "DIR")]
+    pub out: Option<PathBuf>,
+    /// Computing path.
+    #[arg(long, value_enum, default_value = "auto")]
+    pub device: DeviceArg,
+    /// Use the GPU adapter whose name contains SUBSTRING (not with --device cpu).
+    #[arg(long, value_name = "SUBSTRING")]
+    pub adapter: Option<String>,
+    /// Seed of the search (replaces `[search] seed`).
+    #[arg(long, value_name = "S")]
+    pub seed: Option<u64>,
+    /// Candidates per generation, at least 4 (replaces `[search] population`).
+    #[arg(
+        long,
+        value_name = "N",
+        value_parser = clap::builder::RangedU64ValueParser::<usize>::new().range(4..=100_000)
+    )]
+    pub population: Option<usize>,
+    /// Generations after the first population (replaces `[search] generations`).
+    #[arg(long, value_name = "N")]
+    pub generations: Option<usize>,
 }
 
 /// The flags of `touchdown band-pass`.

@@ -33,6 +33,7 @@ pub mod gear;
 pub mod gpu;
 pub mod input;
 pub mod model;
+pub mod optimize;
 pub mod output;
 pub mod regulation;
 pub mod report;

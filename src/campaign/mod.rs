@@ -18,6 +18,7 @@ mod solver;
 mod spec;
 
 pub use distributions::{Distribution, Law, U_MAX, U_MIN};
+pub(crate) use distributions::{closest, show};
 pub use error::CampaignError;
 pub use normal::{cdf as normal_cdf, quantile as normal_quantile};
 pub use plan::{Campaign, Input, MAX_CASES, MAX_COMPARED_VALUES, Overrides, WEIGHT_COLUMN, sha256_hex};

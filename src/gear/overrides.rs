@@ -12,8 +12,10 @@ use std::path::Path;
 
 use toml::{Table, Value};
 
+use super::dimension::Dimension;
 use super::error::GearError;
-use super::schema::{self, Field, Kind};
+use super::quantity::parse_quantity;
+use super::schema::{self, Field, Form, Kind};
 
 /// Splits `KEY=VALUE` at the first `=`, trimming both sides.
 ///
@@ -132,11 +134,55 @@ fn apply_one(root: &mut Table, key: &str, value: Value, path: &Path) -> Result<(
                 fields = sub;
                 i += 2;
             }
+            Kind::Quantities(dim) if i + 2 == segs.len() => {
+                let index = segs[i + 1].parse::<usize>().map_err(|_| {
+                    bad(format!("{here} is an array: set one of its numbers by index (from 0), as {here}.0"))
+                })?;
+                return set_element(cur, field, (seg, index), dim, value).map_err(bad);
+            }
             _ => {
                 return Err(bad(format!("{here} is a value, not a table, so it has no keys to set")));
             }
         }
     }
+}
+
+/// Sets number `index` of the array of quantities `field` (written as `seg`, whose form gives
+/// the unit of a plain number: SI for the bare name) in whichever form `table` holds the array:
+/// a string with the SI unit where the file gives values with units, a number in the unit of
+/// an SI-suffixed form.
+fn set_element(
+    table: &mut Table,
+    field: &Field,
+    (seg, index): (&str, usize),
+    dim: Dimension,
+    value: Value,
+) -> Result<(), String> {
+    let factor = |form: Form| match form {
+        Form::Si(f) => f,
+        Form::Bare => 1.0,
+    };
+    let given = field.forms().into_iter().find(|(k, _)| k == seg).map_or(Form::Bare, |(_, f)| f);
+    let here = format!("{}.{index}", field.name);
+    let si = match &value {
+        Value::Float(x) => x * factor(given),
+        Value::Integer(n) => *n as f64 * factor(given),
+        Value::String(s) => parse_quantity(s, dim).map_err(|e| format!("{here}: {}", e.describe(None)))?,
+        _ => return Err(format!("{here}: expected a number or a quantity with its unit")),
+    };
+    let Some((key, form)) = field.forms().into_iter().find(|(k, _)| matches!(table.get(k), Some(Value::Array(_))))
+    else {
+        return Err(format!("the file has no {} array to set a number of", field.name));
+    };
+    let Some(Value::Array(items)) = table.get_mut(&key) else { unreachable!("found as an array above") };
+    let len = items.len();
+    let slot =
+        items.get_mut(index).ok_or_else(|| format!("{key} has {len} values (indices from 0), so no value {index}"))?;
+    *slot = match form {
+        Form::Bare if dim != Dimension::Dimensionless => Value::String(format!("{si:?} {}", dim.si_unit())),
+        _ => Value::Float(si / factor(form)),
+    };
+    Ok(())
 }
 
 #[cfg(test)]

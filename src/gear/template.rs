@@ -122,6 +122,8 @@ pub struct Setter {
     /// with the index), whatever the key's form.
     parameter: String,
     fast: Option<Fast>,
+    /// Every form of the key's field, as the gear file may give it (`upper`, `upper_kg`).
+    forms: Vec<String>,
 }
 
 impl Setter {
@@ -169,6 +171,16 @@ impl Setter {
     /// Whether this input has a setter of its own (else each case goes through the reader).
     pub fn is_fast(&self) -> bool {
         self.fast.is_some()
+    }
+
+    /// Where a value of this key goes in the gear file: the path of its table (array entries
+    /// by index), the key written (the SI form for a bare quantity name, whose values are SI)
+    /// and every form of the field, which it replaces. For a key of one value, not an element
+    /// of an array (`strut.metering_pin.area.3`).
+    pub fn place_in_file(&self) -> (Vec<String>, String, Vec<String>) {
+        let (table, leaf) = self.override_key.rsplit_once('.').unwrap_or(("", &self.override_key));
+        let table = table.split('.').filter(|s| !s.is_empty()).map(str::to_string).collect();
+        (table, leaf.to_string(), self.forms.clone())
     }
 }
 
@@ -300,6 +312,35 @@ impl GearTemplate {
                     override_key: written.join("."),
                     parameter,
                     fast,
+                    forms: field.forms().into_iter().map(|(k, _)| k).collect(),
+                });
+            }
+            // One number of an array of quantities (a metering pin's knot): `area.3`.
+            if let (Kind::Quantities(dimension), Some(index)) = (field.kind, segs.get(i + 1)) {
+                let index = index.parse::<usize>().ok().filter(|_| i + 2 == segs.len()).ok_or_else(|| {
+                    bad(format!("{here} is an array: give one of its numbers by index (from 0), as {here}.0"))
+                })?;
+                let factor = match form {
+                    Form::Si(f) => Some(f),
+                    Form::Bare => None,
+                };
+                place.push(field.name);
+                let parameter = format!("{}.{index}", place.join("."));
+                let mut written = written;
+                written.push(format!("{seg}.{index}"));
+                let override_key = written.join(".");
+                let probe = [(override_key.clone(), Value::Float(0.0))];
+                if let Err(GearError::BadValue { problem, .. }) = apply_values(&mut self.table.clone(), &probe, path) {
+                    return Err(bad(problem));
+                }
+                return Ok(Setter {
+                    key: key.to_string(),
+                    dimension,
+                    factor,
+                    override_key,
+                    parameter,
+                    fast: None,
+                    forms: Vec::new(),
                 });
             }
             place.push(field.name);

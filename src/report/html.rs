@@ -33,7 +33,7 @@ pub fn esc(s: &str) -> String {
 /// that wrap, metric names that break anywhere and no fixed widths, so that their every column
 /// stays in a 1024 px window and on a landscape A4 or Letter page. Printed, the page is
 /// landscape, the key results come first, and no row or figure is split across pages.
-const STYLE: &str = "body{font-family:'DejaVu Sans',Arial,sans-serif;margin:2em auto;max-width:1500px;padding:0 1em;color:#222}\
+pub(crate) const STYLE: &str = "body{font-family:'DejaVu Sans',Arial,sans-serif;margin:2em auto;max-width:1500px;padding:0 1em;color:#222}\
 h1{margin-bottom:0.2em}h2{border-bottom:1px solid #ccc;padding-bottom:0.2em;margin-top:2em}\
 table{border-collapse:collapse;margin:0.5em 0;font-size:0.9em}th,td{border:1px solid #ccc;padding:0.25em 0.6em;text-align:left}\
 td.num{text-align:right;font-variant-numeric:tabular-nums;white-space:nowrap}th{background:#f2f2f2}\
@@ -540,7 +540,8 @@ fn chosen_cases(h: &mut String, data: &RunData, chosen: Chosen) {
     h.push_str("</table>\n");
 }
 
-fn figures(h: &mut String, figs: &[Figure]) {
+/// The figures in a grid, each SVG inlined with its caption.
+pub(crate) fn figures(h: &mut String, figs: &[Figure]) {
     h.push_str("<div class=\"grid\">\n");
     for f in figs {
         // The SVG is plotters' output: its text is already escaped.

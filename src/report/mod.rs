@@ -21,5 +21,6 @@ pub use compliance::{Check, Compliance, Verdict};
 pub use data::{CHOICE_METRIC, CaseRow, CaseScan, PLOTTED, RunData, read_run};
 pub use error::ReportError;
 pub use generate::{ReportSummary, default_report_dir, write_report};
-pub use plots::SIZE;
+pub(crate) use html::{STYLE, esc, figures};
+pub use plots::{Figure, LinePlot, Plot, SIZE, render};
 pub use rerun::{CPU_TOLERANCE, GPU_TOLERANCE, Rerun, load_campaign, resimulate};

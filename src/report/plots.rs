@@ -504,3 +504,67 @@ impl Plot for TimeHistoryPlot<'_> {
         Ok(())
     }
 }
+
+/// Lines on linear axes: the optimiser's load-stroke curves before and after, its objective
+/// against the generation.
+pub struct LinePlot {
+    /// The title.
+    pub title: String,
+    /// The horizontal axis's description (with its unit).
+    pub x_desc: String,
+    /// The vertical axis's description (with its unit).
+    pub y_desc: String,
+    /// Labelled lines of (x, y) points, in display units; non-finite points are left out.
+    pub series: Vec<(String, Vec<(f64, f64)>)>,
+}
+
+impl Plot for LinePlot {
+    fn draw<DB: DrawingBackend>(&self, root: &DrawingArea<DB, Shift>) -> Result<(), Box<dyn Error>>
+    where
+        DB::ErrorType: 'static,
+    {
+        root.fill(&WHITE)?;
+        let finite =
+            |s: &Vec<(f64, f64)>| s.iter().copied().filter(|(x, y)| x.is_finite() && y.is_finite()).collect::<Vec<_>>();
+        let series: Vec<(&String, Vec<(f64, f64)>)> = self.series.iter().map(|(l, s)| (l, finite(s))).collect();
+        let span = |f: fn(&(f64, f64)) -> f64| {
+            series
+                .iter()
+                .flat_map(|(_, s)| s.iter().map(f))
+                .fold((f64::INFINITY, f64::NEG_INFINITY), |(a, b), v| (a.min(v), b.max(v)))
+        };
+        let (x, y) = (span(|p| p.0), span(|p| p.1));
+        let (x, y) = if x.0.is_finite() { (x, y) } else { ((0.0, 1.0), (0.0, 1.0)) };
+        let mut chart = ChartBuilder::on(root)
+            .caption(&self.title, font(TITLE_PX))
+            .margin(20)
+            .margin_right(40)
+            .x_label_area_size(70)
+            .y_label_area_size(100)
+            .build_cartesian_2d(padded(x.0, x.1), padded(y.0, y.1 + 0.1 * (y.1 - y.0)))?;
+        chart
+            .configure_mesh()
+            .x_desc(&self.x_desc)
+            .y_desc(&self.y_desc)
+            .axis_desc_style(font(AXIS_PX))
+            .label_style(font(TICK_PX))
+            .light_line_style(RGBColor(235, 235, 235))
+            .draw()?;
+        for (k, (label, points)) in series.into_iter().enumerate() {
+            let colour = [GREY, CURVE, WORST, MEDIAN][k % 4];
+            chart
+                .draw_series(LineSeries::new(points, colour.stroke_width(3)))?
+                .label(label.clone())
+                .legend(move |(x, y)| PathElement::new([(x, y), (x + LEGEND_MARK_PX, y)], colour.stroke_width(3)));
+        }
+        chart
+            .configure_series_labels()
+            .legend_area_size(LEGEND_MARK_PX + 15)
+            .position(SeriesLabelPosition::LowerRight)
+            .label_font(font(TICK_PX))
+            .background_style(WHITE.mix(0.9))
+            .border_style(BLACK)
+            .draw()?;
+        Ok(())
+    }
+}
