@@ -62,11 +62,13 @@ pub(super) fn optimize(args: &OptimizeArgs, say: Say) -> Result<(), Error> {
     println!("gear file    {:.6} (feasible: {})", base.objective, base.score.feasible());
     println!("optimised    {:.6} (feasible: {})", best.objective, best.score.feasible());
     println!(
-        "search       seed {}, population {}, {} generations: {} landings, {:.0} landings/s in the engine, {:.2} s wall",
+        "search       seed {}, population {}, {} generations: {} landings ({:.0} evaluations each), {:.0} landings/s in \
+         the engine, {:.2} s wall",
         problem.settings.seed,
         problem.settings.population,
         problem.generations,
         optimum.landings,
+        optimum.evaluations as f64 / optimum.landings.max(1) as f64,
         optimum.landings as f64 / optimum.integration_s.max(f64::MIN_POSITIVE),
         optimum.wall_s
     );

@@ -98,6 +98,8 @@ pub struct Optimum {
     pub history: Vec<GenerationRecord>,
     /// Candidate landings computed (the baseline's not counted).
     pub landings: u64,
+    /// Evaluations of the equations of motion in those landings.
+    pub evaluations: u64,
     /// Seconds spent in `Engine::run_batch`.
     pub integration_s: f64,
     /// Seconds of the whole search.
@@ -198,8 +200,9 @@ impl Problem {
         Evaluation { objective, score: Score { objective: minimised, violation }, conditions }
     }
 
-    /// Every candidate of `designs` at every condition, as one batch; seconds in the engine.
-    fn evaluate(&self, engine: &mut dyn Engine, designs: &[Option<Design>]) -> (Vec<Evaluation>, f64) {
+    /// Every candidate of `designs` at every condition, as one batch; the seconds in the engine
+    /// and the evaluations of the equations of motion.
+    fn evaluate(&self, engine: &mut dyn Engine, designs: &[Option<Design>]) -> (Vec<Evaluation>, (f64, u64)) {
         let per = self.conditions.len();
         let mut cases = Vec::with_capacity(designs.len() * per);
         let mut valid = Vec::with_capacity(designs.len());
@@ -212,9 +215,20 @@ impl Problem {
                 Err(_) => valid.push(false),
             }
         }
+        // Condition by condition, so that neighbouring lanes of a GPU run the same landing of
+        // candidates that grow alike as the population converges.
+        let n = cases.len() / per.max(1);
+        let order: Vec<usize> = (0..per).flat_map(|k| (0..n).map(move |c| c * per + k)).collect();
+        let sorted: Vec<CaseInput> = order.iter().map(|&i| cases[i]).collect();
         let started = Instant::now();
-        let outcomes = engine.run_batch(&cases);
+        let computed = engine.run_batch(&sorted);
         let seconds = started.elapsed().as_secs_f64();
+        let mut outcomes = vec![None; cases.len()];
+        for (i, o) in order.into_iter().zip(computed) {
+            outcomes[i] = Some(o);
+        }
+        let outcomes: Vec<Outcome> = outcomes.into_iter().map(|o| o.expect("one outcome per case")).collect();
+        let work = outcomes.iter().map(|o| u64::from(o.evaluations)).sum();
         let mut chunks = outcomes.chunks(per);
         let evaluations = valid
             .iter()
@@ -227,7 +241,7 @@ impl Problem {
                 },
             })
             .collect();
-        (evaluations, seconds)
+        (evaluations, (seconds, work))
     }
 }
 
@@ -235,14 +249,18 @@ impl Problem {
 /// `problem.generations` generations, each one batch; `progress` sees each generation's record.
 pub fn optimise(problem: &Problem, engine: &mut dyn Engine, progress: &mut dyn FnMut(&GenerationRecord)) -> Optimum {
     let started = Instant::now();
-    let (mut landings, mut integration_s) = (0u64, 0.0);
+    let (mut landings, mut integration_s, mut work) = (0u64, 0.0, 0u64);
     let per = problem.conditions.len() as u64;
-    let (baseline, seconds) = problem.evaluate(engine, &[None]);
-    integration_s += seconds;
-    let (mut evo, first) = Evolution::initial(problem.settings, problem.dimension(), &[problem.start()]);
+    let start = problem.start();
+    // The gear as it is, and the first candidate: a batch not counted in the figures, which
+    // also builds the GPU's shader variants (seconds on a software adapter, once).
+    let (warm, _) = problem.evaluate(engine, &[None, Some(problem.decode(&start))]);
+    let baseline = warm.into_iter().next().expect("the baseline's evaluation");
+    let (mut evo, first) = Evolution::initial(problem.settings, problem.dimension(), &[start]);
     let designs: Vec<Option<Design>> = first.iter().map(|u| Some(problem.decode(u))).collect();
-    let (mut evaluations, seconds) = problem.evaluate(engine, &designs);
+    let (mut evaluations, (seconds, evals)) = problem.evaluate(engine, &designs);
     integration_s += seconds;
+    work += evals;
     landings += per * designs.len() as u64;
     evo.scores = evaluations.iter().map(|e| e.score).collect();
     let mut history = Vec::with_capacity(problem.generations + 1);
@@ -270,8 +288,9 @@ pub fn optimise(problem: &Problem, engine: &mut dyn Engine, progress: &mut dyn F
     for generation in 1..=problem.generations {
         let trials = evo.trials();
         let designs: Vec<Option<Design>> = trials.iter().map(|u| Some(problem.decode(u))).collect();
-        let (trial_evaluations, seconds) = problem.evaluate(engine, &designs);
+        let (trial_evaluations, (seconds, evals)) = problem.evaluate(engine, &designs);
         integration_s += seconds;
+        work += evals;
         landings += per * designs.len() as u64;
         let scores: Vec<Score> = trial_evaluations.iter().map(|e| e.score).collect();
         for (i, e) in trial_evaluations.into_iter().enumerate() {
@@ -286,9 +305,10 @@ pub fn optimise(problem: &Problem, engine: &mut dyn Engine, progress: &mut dyn F
     Optimum {
         design: problem.decode(&evo.members[best]),
         evaluation: evaluations[best].clone(),
-        baseline: baseline.into_iter().next().expect("the baseline's evaluation"),
+        baseline,
         history,
         landings,
+        evaluations: work,
         integration_s,
         wall_s: started.elapsed().as_secs_f64(),
     }

@@ -355,6 +355,7 @@ fn summary_json(problem: &Problem, optimum: &Optimum, engine: &EngineInfo, plott
         "differential_weight": problem.settings.differential_weight,
         "crossover": problem.settings.crossover,
         "landings": optimum.landings,
+        "evaluations_per_landing": optimum.evaluations as f64 / optimum.landings.max(1) as f64,
         "integration_s": optimum.integration_s,
         "wall_s": optimum.wall_s,
         "landings_per_second": optimum.landings as f64 / optimum.integration_s.max(f64::MIN_POSITIVE),

@@ -16,8 +16,20 @@ use crate::model::params::{MAX_PIN_POINTS, OrificeTable};
 use crate::solver::outcome::metric_unit;
 
 /// The top-level keys.
-const KEYS: [&str; 10] =
-    ["name", "description", "gear", "objective", "goal", "pin", "variables", "conditions", "constraints", "search"];
+const KEYS: [&str; 11] = [
+    "name",
+    "description",
+    "gear",
+    "objective",
+    "goal",
+    "pin",
+    "variables",
+    "conditions",
+    "grid",
+    "constraints",
+    "search",
+];
+const GRID_KEYS: [&str; 3] = ["key", "values", "weights"];
 const PIN_KEYS: [&str; 9] = [
     "knots",
     "variable",
@@ -498,6 +510,12 @@ fn read_conditions(
     template: &GearTemplate,
     variables: &[Variable],
 ) -> Result<Vec<Condition>, CampaignError> {
+    if let Some(grid) = table.get("grid") {
+        if table.contains_key("conditions") {
+            return Err(r.bad("grid", "give either [[conditions]] or [[grid]], not both"));
+        }
+        return read_grid(r, grid, template, variables);
+    }
     let items = match table.get("conditions") {
         None => {
             if template.file().landing.sink_rate_mps.is_none() {
@@ -557,6 +575,91 @@ fn read_conditions(
         return Err(r.bad("conditions", "every weight is 0: give at least one condition a positive weight"));
     }
     Ok(out)
+}
+
+/// `[[grid]]`: each entry a key with its values and their weights; the conditions are every
+/// combination, each weighted by the product of its values' weights.
+fn read_grid(
+    r: &Reader,
+    grid: &Value,
+    template: &GearTemplate,
+    variables: &[Variable],
+) -> Result<Vec<Condition>, CampaignError> {
+    let axes = grid.as_array().filter(|a| !a.is_empty()).ok_or_else(|| {
+        r.bad("grid", "expected an array of tables: [[grid]] key = \"sink_rate\", values = [...], weights = [...]")
+    })?;
+    let mut conditions = vec![Condition { setters: Vec::new(), values: Vec::new(), weight: 1.0, label: String::new() }];
+    for (i, axis) in axes.iter().enumerate() {
+        let at = format!("grid.{i}");
+        let t = r.table(axis, &at)?;
+        r.known(&at, t, &GRID_KEYS)?;
+        let key =
+            r.text(t, &at, "key")?.ok_or_else(|| r.bad(&join(&at, "key"), "missing: give a landing or gear key"))?;
+        let setter = template.setter(&key).map_err(|e| CampaignError::Gear {
+            path: r.path.to_path_buf(),
+            key: join(&at, "key"),
+            source: Box::new(e),
+        })?;
+        if variables.iter().any(|x| x.setter.parameter() == setter.parameter())
+            || conditions[0].setters.iter().any(|s| s.parameter() == setter.parameter())
+        {
+            return Err(r.bad(&join(&at, "key"), format!("{key} is already a variable or a grid axis")));
+        }
+        let values = t
+            .get("values")
+            .and_then(Value::as_array)
+            .filter(|a| !a.is_empty())
+            .ok_or_else(|| r.bad(&join(&at, "values"), "missing: give an array of values"))?;
+        let weights: Vec<f64> = match t.get("weights") {
+            None => vec![1.0; values.len()],
+            Some(Value::Array(w)) if w.len() == values.len() => w
+                .iter()
+                .enumerate()
+                .map(|(j, w)| match w {
+                    Value::Integer(n) if *n >= 0 => Ok(*n as f64),
+                    Value::Float(x) if *x >= 0.0 && x.is_finite() => Ok(*x),
+                    _ => Err(r.bad(&format!("{at}.weights.{j}"), "expected a number of at least 0")),
+                })
+                .collect::<Result<_, _>>()?,
+            Some(_) => {
+                return Err(r.bad(&join(&at, "weights"), format!("expected {} numbers, one per value", values.len())));
+            }
+        };
+        let mut next = Vec::with_capacity(conditions.len() * values.len());
+        for c in &conditions {
+            for (j, (v, w)) in values.iter().zip(&weights).enumerate() {
+                let x = r.key_value(v, &format!("{at}.values.{j}"), &setter)?;
+                let shown = v.as_str().map_or(show(v), str::to_string);
+                let label = if c.label.is_empty() {
+                    format!("{key} = {shown}")
+                } else {
+                    format!("{}, {key} = {shown}", c.label)
+                };
+                let mut c = c.clone();
+                c.setters.push(setter.clone());
+                c.values.push(x);
+                c.weight *= w;
+                c.label = label;
+                next.push(c);
+            }
+        }
+        conditions = next;
+    }
+    for (i, c) in conditions.iter().enumerate() {
+        let has_sink = c.setters.iter().any(Setter::sets_sink_rate) || template.file().landing.sink_rate_mps.is_some();
+        if !has_sink {
+            return Err(r.bad("grid", "no sink rate: give a sink_rate axis (the gear file's [landing] has none)"));
+        }
+        template.apply_exact(&c.setters, &c.values).map_err(|e| CampaignError::Gear {
+            path: r.path.to_path_buf(),
+            key: format!("grid (condition {i}: {})", c.label),
+            source: Box::new(e),
+        })?;
+    }
+    if conditions.iter().all(|c| c.weight == 0.0) {
+        return Err(r.bad("grid", "every weight is 0: give at least one value a positive weight"));
+    }
+    Ok(conditions)
 }
 
 fn read_constraints(r: &Reader, table: &Table, template: &GearTemplate) -> Result<f64, CampaignError> {
