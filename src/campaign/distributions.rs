@@ -442,19 +442,19 @@ impl Reader<'_> {
         let s = self.setter;
         let d = s.dimension();
         match (s.takes_units(), v) {
-            (true, Value::String(text)) => parse_quantity(text, d)
-                .map_err(|e| self.bad(field, e.describe(Some(&format!("{}{}", s.key(), d.si_suffix()))))),
+            (true, Value::String(text)) => {
+                parse_quantity(text, d).map_err(|e| self.bad(field, e.describe(Some(&s.si_key()))))
+            }
             (true, Value::Integer(_) | Value::Float(_)) => Err(self.bad(
                 field,
                 format!(
                     "{} is {} and takes a value with a unit such as \"{}\", got the plain number {}; write the unit \
-                     in a string, or use the key \"{}{}\" for numbers in {}",
+                     in a string, or use the key \"{}\" for numbers in {}",
                     s.key(),
                     d.noun(),
                     d.example(),
                     show(v),
-                    s.key(),
-                    d.si_suffix(),
+                    s.si_key(),
                     d.si_unit()
                 ),
             )),

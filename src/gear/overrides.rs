@@ -257,6 +257,25 @@ mod tests {
     }
 
     #[test]
+    fn pin_knots_by_index_in_the_files_form() {
+        let file = "[strut]\nmetering_pin = { stroke = [\"0 in\", \"1 in\"], area = [\"0.1 in^2\", \"0.2 in^2\"] }";
+        let t = applied(file, &[("strut.metering_pin.area.1", "3e-5")]).unwrap();
+        assert_eq!(t["strut"]["metering_pin"]["area"][1], Value::String("3e-5 m^2".into()));
+        let t = applied(file, &[("strut.metering_pin.area_m2.0", "4e-5")]).unwrap();
+        assert_eq!(t["strut"]["metering_pin"]["area"][0], Value::String("4e-5 m^2".into()));
+        let si = "[strut]\nmetering_pin = { stroke_m = [0, 0.1], area_m2 = [1e-4, 5e-5] }";
+        let t = applied(si, &[("strut.metering_pin.area.1", "0.0775 in^2")]).unwrap();
+        let a = t["strut"]["metering_pin"]["area_m2"][1].as_float().unwrap();
+        assert!((a - 0.0775 * 0.0254 * 0.0254).abs() < 1e-18, "{a}");
+        let e = applied(file, &[("strut.metering_pin.area.2", "3e-5")]).unwrap_err();
+        assert!(e.to_string().contains("area has 2 values (indices from 0), so no value 2"), "{e}");
+        let e = applied(file, &[("strut.metering_pin.area.x", "3e-5")]).unwrap_err();
+        assert!(e.to_string().contains("set one of its numbers by index"), "{e}");
+        let e = applied("[strut]\norifice_area = \"0.1 in^2\"", &[("strut.metering_pin.area.0", "3e-5")]).unwrap_err();
+        assert!(e.to_string().contains("no area array"), "{e}");
+    }
+
+    #[test]
     fn unknown_override_keys_get_a_hint() {
         let e = applied("", &[("strut.dischage_coefficient", "0.7")]).unwrap_err();
         assert_eq!(

@@ -173,6 +173,16 @@ impl Setter {
         self.fast.is_some()
     }
 
+    /// The key in its SI form, for numbers in SI (`strut.orifice_area_m2`; an array element's
+    /// index stays last, `strut.metering_pin.area_m2.3`).
+    pub fn si_key(&self) -> String {
+        let suffix = self.dimension.si_suffix();
+        match self.key.rsplit_once('.') {
+            Some((head, i)) if i.parse::<usize>().is_ok() => format!("{head}{suffix}.{i}"),
+            _ => format!("{}{suffix}", self.key),
+        }
+    }
+
     /// Where a value of this key goes in the gear file: the path of its table (array entries
     /// by index), the key written (the SI form for a bare quantity name, whose values are SI)
     /// and every form of the field, which it replaces. For a key of one value, not an element

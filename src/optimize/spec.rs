@@ -314,7 +314,7 @@ impl Reader<'_> {
             },
             Some(v) => Err(self.bad(
                 &k,
-                format!("expected a {} with its unit, e.g. \"{}\", got {}", dim.noun(), dim.example(), show(v)),
+                format!("expected {} with its unit, e.g. \"{}\", got {}", dim.noun(), dim.example(), show(v)),
             )),
         }
     }
@@ -355,7 +355,7 @@ impl Reader<'_> {
                 let d = setter.dimension();
                 return Err(self.bad(
                     at,
-                    format!("expected a {} with its unit, e.g. \"{}\", got {}", d.noun(), d.example(), show(v)),
+                    format!("expected {} with its unit, e.g. \"{}\", got {}", d.noun(), d.example(), show(v)),
                 ));
             }
             _ => return Err(self.bad(at, format!("expected a number, got {}", show(v)))),

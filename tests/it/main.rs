@@ -19,6 +19,7 @@ mod gpu_layout;
 mod gpu_parity;
 mod importance;
 mod kubernetes;
+mod optimize;
 mod outputs;
 mod properties;
 mod python;
