@@ -10,7 +10,7 @@ use std::path::{Path, PathBuf};
 use serde_json::{Value, json};
 
 use super::gearfile::{Edit, edit, toml_float, toml_string};
-use super::{Design, Evaluation, Optimum, PinVariable, Problem};
+use super::{Design, Evaluation, GenerationRecord, Optimum, PinVariable, Problem};
 use crate::engine::EngineInfo;
 use crate::error::Error;
 use crate::gear::parse_gear;
@@ -79,7 +79,7 @@ pub fn write_outputs(
         },
     )?;
     let o = &problem.objective;
-    let per_generation = |f: fn(&super::GenerationRecord) -> f64| {
+    let per_generation = |f: fn(&GenerationRecord) -> f64| {
         optimum.history.iter().map(|r| (r.generation as f64, f(r))).collect::<Vec<_>>()
     };
     let objective_plot = render(
