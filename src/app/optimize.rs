@@ -18,7 +18,7 @@ pub(super) fn optimize(args: &OptimizeArgs, say: Say) -> Result<(), Error> {
     let overrides = SearchOverrides { seed: args.seed, population: args.population, generations: args.generations };
     let problem = optimize::load(&args.file, overrides)?;
     let out = args.out.clone().unwrap_or_else(|| PathBuf::from("output").join(&problem.name));
-    let sample = problem.cases(None)?;
+    let sample = problem.first_cases();
     let per = problem.conditions.len() as u64;
     let cases = per * (problem.settings.population * (problem.generations + 1)) as u64;
     let workload = Workload { cases, sample: &sample, name: &problem.name };

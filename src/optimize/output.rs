@@ -41,7 +41,7 @@ pub fn write_outputs(
     out: &Path,
 ) -> Result<Vec<PathBuf>, Error> {
     let gear_text = gear_file(problem, optimum, engine)?;
-    let history = history_csv(optimum);
+    let history = history_csv(optimum, problem.objective.unit);
     // The load-stroke curves at the condition of the largest weight, on the CPU path (f64).
     let k = (0..problem.conditions.len())
         .fold(0, |b, i| if problem.conditions[i].weight > problem.conditions[b].weight { i } else { b });
@@ -256,12 +256,13 @@ fn num(x: f64) -> String {
     if x.is_finite() { format!("{x:.6}") } else { "none".into() }
 }
 
-/// One line per generation, under a line of units (as `touchdown export` writes its CSVs).
-fn history_csv(optimum: &Optimum) -> String {
+/// One line per generation, under a line of units (as `touchdown export` writes its CSVs; the
+/// objective's unit for the objective).
+fn history_csv(optimum: &Optimum, unit: &str) -> String {
     let mut s = String::from(
         "generation,landings,best_objective,mean_objective,feasible,infeasible,best_violation,elapsed_s\n",
     );
-    s.push_str(",1,objective,objective,1,1,1,s\n");
+    let _ = writeln!(s, "1,1,{unit},{unit},1,1,1,s");
     let cell = |x: f64| if x.is_finite() { format!("{x:?}") } else { String::new() };
     for r in &optimum.history {
         let _ = writeln!(
@@ -414,6 +415,30 @@ fn page(problem: &Problem, optimum: &Optimum, figs: &[Figure]) -> String {
         num(optimum.baseline.objective),
         num(optimum.evaluation.objective)
     );
+    if let (Some(p), Some(knots)) = (&problem.pin, &optimum.design.pin) {
+        let strut = &problem.template.file().gear.strut;
+        let t = p.table(knots);
+        h.push_str("<h2>Metering pin</h2>\n<table>\n<tr><th>knot</th><th>stroke, mm</th><th>net area before, mm^2</th><th>net area after, mm^2</th>");
+        if matches!(p.variable, PinVariable::Clearance { .. }) {
+            h.push_str("<th>diametral clearance, mm</th>");
+        }
+        h.push_str("</tr>\n");
+        for (i, &s) in p.stroke_m.iter().enumerate() {
+            let before = crate::model::strut::net_orifice_area_m2(strut, s, 1.0);
+            let _ = write!(
+                h,
+                "<tr><td class=\"num\">{i}</td><td class=\"num\">{:.2}</td><td class=\"num\">{:.3}</td><td class=\"num\">{:.3}</td>",
+                s * 1e3,
+                before * 1e6,
+                t.area_m2[i] * 1e6
+            );
+            if matches!(p.variable, PinVariable::Clearance { .. }) {
+                let _ = write!(h, "<td class=\"num\">{:.4}</td>", knots[i] * 1e3);
+            }
+            h.push_str("</tr>\n");
+        }
+        h.push_str("</table>\n");
+    }
     h.push_str("<h2>Plots</h2>\n");
     figures(&mut h, figs);
     h.push_str("</body>\n</html>\n");

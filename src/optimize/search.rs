@@ -145,6 +145,13 @@ impl Problem {
             .collect()
     }
 
+    /// The cases of the first population (the same for a seed), for `--device auto` to time
+    /// each path on; candidates that the gear reader refuses are left out.
+    pub fn first_cases(&self) -> Vec<CaseInput> {
+        let (_, first) = Evolution::initial(self.settings, self.dimension(), &[self.start()]);
+        first.iter().filter_map(|u| self.cases(Some(&self.decode(u))).ok()).flatten().collect()
+    }
+
     /// The variables' setters and values, then the condition's.
     fn assignments(&self, design: &Design, condition: Option<&Condition>) -> (Vec<crate::gear::Setter>, Vec<f64>) {
         let mut setters: Vec<_> = self.variables.iter().map(|v| v.setter.clone()).collect();
