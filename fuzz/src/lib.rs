@@ -1,6 +1,6 @@
 //! The fuzz target of touchdown's input parsers: one function that feeds the same bytes to the
-//! unit parser, the gear-file reader, the campaign reader and the cases-file reader, and checks
-//! what each one promises when it accepts an input.
+//! unit parser, the gear-file reader, the campaign reader, the cases-file reader and the
+//! optimisation-file reader, and checks what each one promises when it accepts an input.
 //!
 //! It is the body of the cargo-fuzz target `parsers` (`fuzz_targets/parsers.rs`) and of the
 //! bounded mutation run in `cargo test` (`tests/it/fuzz_parsers.rs`, which includes this file as a
@@ -14,6 +14,7 @@ use std::sync::OnceLock;
 use touchdown::campaign::{Campaign, Overrides};
 use touchdown::gear::{Dimension, parse_gear, parse_quantity};
 use touchdown::model::params::GearParams;
+use touchdown::optimize::SearchOverrides;
 use touchdown::shipped::GEARS;
 
 /// Feeds `data` (as text, invalid UTF-8 replaced) to every parser and checks their promises.
@@ -26,6 +27,7 @@ pub fn parse_everything(data: &[u8]) {
     let dir = scratch();
     write(&dir.campaign, data);
     campaign(&dir.campaign);
+    optimisation(&dir.campaign);
     write(&dir.cases_file, data);
     campaign(&dir.cases_campaign);
 }
@@ -92,6 +94,22 @@ fn campaign(path: &Path) {
         if let Err(e) = c.case_input(case, &row) {
             panic!("accepted a campaign whose case {case} is not a valid gear: {e}");
         }
+    }
+}
+
+/// Loads the optimisation file at `path`; if it is accepted, it has something to optimise,
+/// conditions of finite weights not all 0 and pin bounds in order, and the corners of its box
+/// decode into gears or into an error, never a panic.
+fn optimisation(path: &Path) {
+    let Ok(p) = touchdown::optimize::load(path, SearchOverrides::default()) else { return };
+    assert!(p.dimension() >= 1, "accepted an optimisation with nothing to optimise");
+    let weights = p.conditions.iter().map(|c| c.weight);
+    assert!(weights.clone().all(|w| w.is_finite() && w >= 0.0) && weights.clone().any(|w| w > 0.0), "weights");
+    if let Some(pin) = &p.pin {
+        assert!(pin.lo > 0.0 && pin.lo < pin.hi && pin.hi.is_finite(), "pin bounds {} and {}", pin.lo, pin.hi);
+    }
+    for x in [0.0, 1.0] {
+        let _ = p.cases(Some(&p.decode(&vec![x; p.dimension()])));
     }
 }
 

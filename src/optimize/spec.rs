@@ -47,6 +47,11 @@ const VARIABLE_KEYS: [&str; 3] = ["key", "min", "max"];
 const CONSTRAINT_KEYS: [&str; 1] = ["max_stroke"];
 const SEARCH_KEYS: [&str; 5] = ["population", "generations", "seed", "differential_weight", "crossover"];
 
+/// Most design conditions (a grid's combinations): each is a landing of every candidate.
+pub const MAX_CONDITIONS: usize = 10_000;
+/// Most landings in one generation (population x conditions), one batch held in memory.
+pub const MAX_BATCH: usize = 250_000;
+
 /// Defaults of `[search]`.
 pub const DEFAULT_POPULATION: usize = 40;
 /// Generations after the first population.
@@ -255,6 +260,15 @@ pub fn load(path: &Path, overrides: SearchOverrides) -> Result<Problem, Campaign
     let conditions = read_conditions(&r, &table, &template, &variables)?;
     let max_stroke_m = read_constraints(&r, &table, &template)?;
     let (settings, generations) = read_search(&r, &table, overrides)?;
+    if settings.population.saturating_mul(conditions.len()) > MAX_BATCH {
+        let problem = format!(
+            "{} candidates x {} conditions is more than {MAX_BATCH} landings a generation: lower the population or \
+             the conditions",
+            settings.population,
+            conditions.len()
+        );
+        return Err(r.bad("search.population", problem));
+    }
     Ok(Problem {
         name,
         description,
@@ -532,8 +546,8 @@ fn read_conditions(
         }
         Some(v) => v.as_array().ok_or_else(|| r.bad("conditions", "expected an array of tables: [[conditions]]"))?,
     };
-    if items.is_empty() {
-        return Err(r.bad("conditions", "is empty: give at least one condition"));
+    if items.is_empty() || items.len() > MAX_CONDITIONS {
+        return Err(r.bad("conditions", format!("give 1 to {MAX_CONDITIONS} conditions, got {}", items.len())));
     }
     let mut out = Vec::new();
     for (i, item) in items.iter().enumerate() {
@@ -625,6 +639,9 @@ fn read_grid(
                 return Err(r.bad(&join(&at, "weights"), format!("expected {} numbers, one per value", values.len())));
             }
         };
+        if conditions.len().saturating_mul(values.len()) > MAX_CONDITIONS {
+            return Err(r.bad(&join(&at, "values"), format!("the grid has more than {MAX_CONDITIONS} combinations")));
+        }
         let mut next = Vec::with_capacity(conditions.len() * values.len());
         for c in &conditions {
             for (j, (v, w)) in values.iter().zip(&weights).enumerate() {

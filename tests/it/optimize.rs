@@ -143,13 +143,17 @@ fn a_seed_fixes_the_result() {
     assert_ne!(a.1, c.1);
 }
 
-/// The GPU path runs the search (f32) and the gear file it writes holds up on the CPU path.
+/// The GPU path runs the search (f32), the same for a seed, and the gear file it writes holds
+/// up on the CPU path.
 #[test]
 #[cfg_attr(not(touchdown_gpu), ignore = "needs a GPU adapter (a Vulkan driver such as lavapipe; CI=true requires one)")]
 fn the_gpu_path_optimises_too() {
     let dir = TempDir::new("opt-gpu");
-    let out = dir.path("out");
+    let (out, again) = (dir.path("out"), dir.path("again"));
     optimize(SINGLE, &out, &["--device", "gpu"]);
+    optimize(SINGLE, &again, &["--device", "gpu"]);
+    let gear = |d: &Path| std::fs::read_to_string(d.join("gear.toml")).unwrap();
+    assert_eq!(gear(&out), gear(&again), "the same seed on the GPU path");
     let s = summary(&out);
     assert_eq!(s["device"], "gpu");
     assert_eq!(s["precision"], "f32");
