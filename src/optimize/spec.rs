@@ -568,6 +568,9 @@ fn read_conditions(
             if variables.iter().any(|x| x.setter.parameter() == setter.parameter()) {
                 return Err(r.bad(&k, "is also a variable: a condition cannot fix it"));
             }
+            if setters.iter().any(|s: &Setter| s.parameter() == setter.parameter()) {
+                return Err(r.bad(&k, "sets what another key of this condition sets: give it once"));
+            }
             values.push(r.key_value(v, &k, &setter)?);
             setters.push(setter);
             label.push(format!("{key} = {}", v.as_str().map_or(show(v), str::to_string)));

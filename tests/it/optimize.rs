@@ -126,6 +126,59 @@ fn grid_pin_trades_design_point_for_the_grid() {
     assert!(single_there > grid_there + 0.01, "at 11.63 ft/s: {single_there} against {grid_there}");
 }
 
+/// A monotone pin given by its diametral clearance, with a minimum pin diameter, and a gear key
+/// beside it, for the least peak ground force: the file holds both within their bounds and
+/// gives the optimum through `touchdown case`.
+#[test]
+fn a_clearance_pin_and_a_gear_key_minimise_the_peak_load() {
+    let dir = TempDir::new("opt-keys");
+    let gear = root().join("campaigns/gears/naca1154.toml");
+    let file = dir.path("keys.toml");
+    let body = format!(
+        r#"name = "keys"
+gear = "{}"
+objective = "peak_ground_force_n"
+[pin]
+knots = 6
+variable = "clearance"
+orifice_diameter = "0.5 in"
+min_pin_diameter = "0.1 in"
+min_clearance = "0.02 in"
+shape = "monotone"
+[[variables]]
+key = "strut.air_pressure"
+min = "5000 lb/ft^2"
+max = "8000 lb/ft^2"
+[[conditions]]
+sink_rate = "11.63 ft/s"
+[search]
+population = 20
+generations = 25
+"#,
+        gear.display()
+    );
+    std::fs::write(&file, body).unwrap();
+    let out = dir.path("out");
+    optimize(file.to_str().unwrap(), &out, &["--device", "cpu"]);
+    let s = summary(&out);
+    let (best, base) = (s["optimum"]["objective"].as_f64().unwrap(), s["baseline"]["objective"].as_f64().unwrap());
+    assert!(best < 0.9 * base, "{best} N against {base} N");
+    let run = case(&out.join("gear.toml"), &[]);
+    assert_eq!(run["peak_ground_force_n"].as_f64(), Some(best));
+    assert_eq!(run["status"], "ok");
+    let floats = |v: &serde_json::Value| v.as_array().unwrap().iter().map(|x| x.as_f64().unwrap()).collect::<Vec<_>>();
+    let (areas, clearances) = (floats(&s["pin"]["area_m2"]), floats(&s["pin"]["clearance_m"]));
+    assert!(areas.windows(2).all(|w| w[1] <= w[0]), "monotone: {areas:?}");
+    let inch = 0.0254;
+    assert!(clearances.iter().all(|c| (0.02 * inch..=0.4 * inch).contains(c)), "{clearances:?}");
+    let pressure = s["variables"][0]["value"].as_f64().unwrap();
+    let psf = 4.4482216152605 / (0.3048 * 0.3048);
+    assert!((5000.0 * psf..=8000.0 * psf).contains(&pressure), "{pressure} Pa");
+    let text = std::fs::read_to_string(out.join("gear.toml")).unwrap();
+    assert!(text.contains(&format!("\nair_pressure_pa = {pressure:?}\n")), "{text}");
+    assert!(text.contains("# was: air_pressure = \"6264 lb/ft^2\""), "{text}");
+}
+
 /// The same seed gives the same search and the same gear file; another seed another search.
 #[test]
 fn a_seed_fixes_the_result() {
