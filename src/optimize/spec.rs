@@ -10,6 +10,7 @@ use toml::{Table, Value};
 
 use super::de::Settings;
 use crate::campaign::{CampaignError, closest, sha256_hex, show};
+use crate::error::Error;
 use crate::gear::{Dimension, GearTemplate, Setter, parse_quantity};
 use crate::input::InputKind;
 use crate::model::params::{MAX_PIN_POINTS, OrificeTable};
@@ -30,7 +31,7 @@ const KEYS: [&str; 11] = [
     "search",
 ];
 const GRID_KEYS: [&str; 3] = ["key", "values", "weights"];
-const PIN_KEYS: [&str; 9] = [
+const PIN_KEYS: [&str; 10] = [
     "knots",
     "variable",
     "shape",
@@ -40,9 +41,8 @@ const PIN_KEYS: [&str; 9] = [
     "orifice_diameter",
     "min_clearance",
     "max_clearance",
+    "min_pin_diameter",
 ];
-/// `min_pin_diameter` too: kept apart so that `PIN_KEYS` reads as the table's own order.
-const PIN_EXTRA_KEYS: [&str; 1] = ["min_pin_diameter"];
 const VARIABLE_KEYS: [&str; 3] = ["key", "min", "max"];
 const CONSTRAINT_KEYS: [&str; 1] = ["max_stroke"];
 const SEARCH_KEYS: [&str; 5] = ["population", "generations", "seed", "differential_weight", "crossover"];
@@ -230,13 +230,25 @@ pub struct SearchOverrides {
 }
 
 /// Reads and checks the optimisation file at `path`.
-pub fn load(path: &Path, overrides: SearchOverrides) -> Result<Problem, CampaignError> {
-    let io = |source| CampaignError::Io { path: path.to_path_buf(), source };
-    let bytes = crate::input::read(path, InputKind::Campaign).map_err(io)?;
-    let text = crate::input::text(bytes.clone()).map_err(io)?;
+pub fn load(path: &Path, overrides: SearchOverrides) -> Result<Problem, Error> {
+    let io =
+        |what: &str, p: &Path, e: std::io::Error| Error::Input(format!("{}: cannot read the {what}: {e}", p.display()));
+    let bytes = crate::input::read(path, InputKind::Campaign).map_err(|e| io("optimisation file", path, e))?;
+    let text = crate::input::text(bytes.clone()).map_err(|e| io("optimisation file", path, e))?;
     let r = Reader { path };
-    let table: Table =
-        text.parse().map_err(|e: toml::de::Error| r.bad("(file)", crate::gear::toml_problem(&e, &text)))?;
+    let table: Table = text.parse().map_err(|e: toml::de::Error| {
+        let mut offset = e.span().map_or(0, |s| s.start.min(text.len()));
+        while !text.is_char_boundary(offset) {
+            offset -= 1;
+        }
+        let before = &text[..offset];
+        CampaignError::Syntax {
+            path: path.to_path_buf(),
+            line: before.matches('\n').count() + 1,
+            column: before.rsplit('\n').next().map_or(0, |l| l.chars().count()) + 1,
+            message: crate::gear::toml_problem(&e, &text),
+        }
+    })?;
     r.known("", &table, &KEYS)?;
     let name = r.text(&table, "", "name")?.ok_or_else(|| r.bad("name", "missing: give the optimisation a name"))?;
     let description = r.text(&table, "", "description")?;
@@ -249,13 +261,12 @@ pub fn load(path: &Path, overrides: SearchOverrides) -> Result<Problem, Campaign
         key: "gear".into(),
         source: Box::new(e),
     })?;
-    let gear_bytes =
-        std::fs::read(&gear_path).map_err(|source| CampaignError::Io { path: gear_path.clone(), source })?;
+    let gear_bytes = std::fs::read(&gear_path).map_err(|e| io("gear file", &gear_path, e))?;
     let objective = read_objective(&r, &table)?;
     let pin = table.get("pin").map(|v| read_pin(&r, v, &template)).transpose()?;
     let variables = read_variables(&r, &table, &template, pin.is_some())?;
     if pin.is_none() && variables.is_empty() {
-        return Err(r.bad("pin", "nothing to optimise: give a [pin] table or [[variables]]"));
+        return Err(r.bad("pin", "nothing to optimise: give a [pin] table or [[variables]]").into());
     }
     let conditions = read_conditions(&r, &table, &template, &variables)?;
     let max_stroke_m = read_constraints(&r, &table, &template)?;
@@ -267,7 +278,7 @@ pub fn load(path: &Path, overrides: SearchOverrides) -> Result<Problem, Campaign
             settings.population,
             conditions.len()
         );
-        return Err(r.bad("search.population", problem));
+        return Err(r.bad("search.population", problem).into());
     }
     Ok(Problem {
         name,
@@ -404,8 +415,7 @@ fn read_objective(r: &Reader, table: &Table) -> Result<Objective, CampaignError>
 
 fn read_pin(r: &Reader, v: &Value, template: &GearTemplate) -> Result<PinSpec, CampaignError> {
     let t = r.table(v, "pin")?;
-    let keys: Vec<&str> = PIN_KEYS.iter().chain(&PIN_EXTRA_KEYS).copied().collect();
-    r.known("pin", t, &keys)?;
+    r.known("pin", t, &PIN_KEYS)?;
     let knots = r
         .whole(t, "pin", "knots", 2, MAX_PIN_POINTS as i64)?
         .ok_or_else(|| r.bad("pin.knots", format!("missing: give the number of knots, 2 to {MAX_PIN_POINTS}")))?
