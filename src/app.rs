@@ -19,6 +19,7 @@ use std::time::{Duration, Instant};
 mod band_pass;
 mod bench;
 mod fit;
+mod optimize;
 mod sensitivity;
 
 /// Seconds between progress lines when stderr is not a terminal.
@@ -64,6 +65,10 @@ pub fn run(cli: Cli) -> Result<(), Error> {
         Command::Fit { fit, out, device } => {
             say.detail(&threads.describe());
             fit::fit(&fit, out, device, say)
+        }
+        Command::Optimize(args) => {
+            say.detail(&threads.describe());
+            optimize::optimize(&args, say)
         }
         Command::Merge { dirs, out, allow_mixed } => {
             let manifest = merge(&dirs, &out, allow_mixed)?;

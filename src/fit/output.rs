@@ -15,7 +15,7 @@ use super::spec::FitPlan;
 use crate::gear::GearTemplate;
 use crate::output::OutputError;
 use crate::output::atomic::AtomicFile;
-use crate::report::{OverlayPlot, render};
+use crate::report::{LinePlot, render};
 
 /// One fitted key.
 #[derive(Clone, Debug)]
@@ -357,12 +357,12 @@ pub fn write_outputs(plan: &FitPlan, fit: &FitResult, out: &Path) -> Result<Vec<
     ];
     for t in &fit.tests {
         for c in &t.channels {
-            let plot = OverlayPlot {
+            let line = |values: &[f64]| t.t_s.iter().copied().zip(values.iter().copied()).collect();
+            let plot = LinePlot {
                 title: format!("{}: {}, test and fit", t.name, c.name.replace('_', " ")),
+                x_desc: "time from tire contact, s".into(),
                 y_desc: format!("{}, {}", c.name.replace('_', " "), c.unit),
-                t_s: &t.t_s,
-                measured: &c.measured,
-                model: &c.model,
+                series: vec![("test".into(), line(&c.measured)), ("fit".into(), line(&c.model))],
             };
             let stem = format!("{}-{}", t.name, c.name);
             let fig = render(&stem, String::new(), &plot)

@@ -12,8 +12,10 @@ use std::path::Path;
 
 use toml::{Table, Value};
 
+use super::dimension::Dimension;
 use super::error::GearError;
-use super::schema::{self, Field, Kind};
+use super::quantity::parse_quantity;
+use super::schema::{self, Field, Form, Kind};
 
 /// Splits `KEY=VALUE` at the first `=`, trimming both sides.
 ///
@@ -132,11 +134,55 @@ fn apply_one(root: &mut Table, key: &str, value: Value, path: &Path) -> Result<(
                 fields = sub;
                 i += 2;
             }
+            Kind::Quantities(dim) if i + 2 == segs.len() => {
+                let index = segs[i + 1].parse::<usize>().map_err(|_| {
+                    bad(format!("{here} is an array: set one of its numbers by index (from 0), as {here}.0"))
+                })?;
+                return set_element(cur, field, (seg, index), dim, value).map_err(bad);
+            }
             _ => {
                 return Err(bad(format!("{here} is a value, not a table, so it has no keys to set")));
             }
         }
     }
+}
+
+/// Sets number `index` of the array of quantities `field` (written as `seg`, whose form gives
+/// the unit of a plain number: SI for the bare name) in whichever form `table` holds the array:
+/// a string with the SI unit where the file gives values with units, a number in the unit of
+/// an SI-suffixed form.
+fn set_element(
+    table: &mut Table,
+    field: &Field,
+    (seg, index): (&str, usize),
+    dim: Dimension,
+    value: Value,
+) -> Result<(), String> {
+    let factor = |form: Form| match form {
+        Form::Si(f) => f,
+        Form::Bare => 1.0,
+    };
+    let given = field.forms().into_iter().find(|(k, _)| k == seg).map_or(Form::Bare, |(_, f)| f);
+    let here = format!("{}.{index}", field.name);
+    let si = match &value {
+        Value::Float(x) => x * factor(given),
+        Value::Integer(n) => *n as f64 * factor(given),
+        Value::String(s) => parse_quantity(s, dim).map_err(|e| format!("{here}: {}", e.describe(None)))?,
+        _ => return Err(format!("{here}: expected a number or a quantity with its unit")),
+    };
+    let Some((key, form)) = field.forms().into_iter().find(|(k, _)| matches!(table.get(k), Some(Value::Array(_))))
+    else {
+        return Err(format!("the file has no {} array to set a number of", field.name));
+    };
+    let Some(Value::Array(items)) = table.get_mut(&key) else { unreachable!("found as an array above") };
+    let len = items.len();
+    let slot =
+        items.get_mut(index).ok_or_else(|| format!("{key} has {len} values (indices from 0), so no value {index}"))?;
+    *slot = match form {
+        Form::Bare if dim != Dimension::Dimensionless => Value::String(format!("{si:?} {}", dim.si_unit())),
+        _ => Value::Float(si / factor(form)),
+    };
+    Ok(())
 }
 
 #[cfg(test)]
@@ -208,6 +254,25 @@ mod tests {
         assert!(e.to_string().contains("has 2 tables"), "{e}");
         let e = applied(file, &[("tire.loading.exponent", "2.5")]).unwrap_err();
         assert!(e.to_string().contains("tire.loading.0.coefficient"), "{e}");
+    }
+
+    #[test]
+    fn pin_knots_by_index_in_the_files_form() {
+        let file = "[strut]\nmetering_pin = { stroke = [\"0 in\", \"1 in\"], area = [\"0.1 in^2\", \"0.2 in^2\"] }";
+        let t = applied(file, &[("strut.metering_pin.area.1", "3e-5")]).unwrap();
+        assert_eq!(t["strut"]["metering_pin"]["area"][1], Value::String("3e-5 m^2".into()));
+        let t = applied(file, &[("strut.metering_pin.area_m2.0", "4e-5")]).unwrap();
+        assert_eq!(t["strut"]["metering_pin"]["area"][0], Value::String("4e-5 m^2".into()));
+        let si = "[strut]\nmetering_pin = { stroke_m = [0, 0.1], area_m2 = [1e-4, 5e-5] }";
+        let t = applied(si, &[("strut.metering_pin.area.1", "0.0775 in^2")]).unwrap();
+        let a = t["strut"]["metering_pin"]["area_m2"][1].as_float().unwrap();
+        assert!((a - 0.0775 * 0.0254 * 0.0254).abs() < 1e-18, "{a}");
+        let e = applied(file, &[("strut.metering_pin.area.2", "3e-5")]).unwrap_err();
+        assert!(e.to_string().contains("area has 2 values (indices from 0), so no value 2"), "{e}");
+        let e = applied(file, &[("strut.metering_pin.area.x", "3e-5")]).unwrap_err();
+        assert!(e.to_string().contains("set one of its numbers by index"), "{e}");
+        let e = applied("[strut]\norifice_area = \"0.1 in^2\"", &[("strut.metering_pin.area.0", "3e-5")]).unwrap_err();
+        assert!(e.to_string().contains("no area array"), "{e}");
     }
 
     #[test]
