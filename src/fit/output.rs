@@ -13,6 +13,7 @@ use super::lm::{LmResult, gram, spd_inverse};
 use super::problem::{Mask, Modelled};
 use super::spec::FitPlan;
 use crate::gear::GearTemplate;
+use crate::gear::edit::{Edit, edit, toml_float};
 use crate::output::OutputError;
 use crate::output::atomic::AtomicFile;
 use crate::report::{LinePlot, render};
@@ -245,88 +246,45 @@ pub fn fit_json(plan: &FitPlan, fit: &FitResult) -> Value {
     })
 }
 
-/// A TOML table header's name (`[strut]` is `strut`, `[[ground.bumps]]` is `ground.bumps`).
-fn header_name(line: &str) -> Option<String> {
-    let l = line.trim();
-    let inner = l
-        .strip_prefix("[[")
-        .and_then(|r| r.split("]]").next())
-        .or_else(|| l.strip_prefix('[').and_then(|r| r.split(']').next()))?;
-    Some(inner.trim().to_string())
-}
-
-/// The gear file's text with the fitted keys set: each line that gave one of them (in any
-/// form) is commented out, and the fitted values go under their table's header with their
-/// standard errors; a header comment says what was fitted from what.
-pub fn fitted_gear_text(plan: &FitPlan, fit: &FitResult) -> String {
+/// The gear file's text with the fitted keys set in place (`gear::edit`: each replaced line kept
+/// as a comment above its new value, with the standard error), under a header that says what
+/// was fitted from what.
+pub fn fitted_gear_text(plan: &FitPlan, fit: &FitResult) -> Result<String, String> {
     let se_text = |k: &FittedKey| match k.standard_error {
         Some(se) => format!("standard error {se:.3e}"),
         None => "standard error unknown: not identifiable".to_string(),
     };
-    let mut out = format!(
-        "# Fitted by touchdown fit {} from {}: {} key(s) to {} test(s), {} measured values:\n",
+    let mut header = vec![format!(
+        "Fitted by touchdown fit {} from {}: {} key(s) to {} test(s), {} measured values:",
         env!("CARGO_PKG_VERSION"),
         plan.path.display(),
         fit.keys.len(),
         fit.tests.len(),
         fit.points
-    );
-    for k in &fit.keys {
-        let unit = if k.unit.is_empty() { String::new() } else { format!(" {}", k.unit) };
-        out += &format!("#   {} = {:?}{unit} ({}; was {:?})\n", k.key, k.value, se_text(k), k.initial);
-    }
-    out += "\n";
-    let mut table = String::new();
-    let mut written = vec![false; fit.keys.len()];
-    let lines_of = |t: &str, written: &mut Vec<bool>| -> String {
-        let mut s = String::new();
-        for (i, (k, f)) in plan.keys.iter().zip(&fit.keys).enumerate() {
-            let (tab, _) = k.setter.override_key().split_once('.').expect("fitted keys are table.key");
-            if tab == t && !written[i] {
-                let leaf = &k.setter.override_key()[tab.len() + 1..];
-                s += &format!("{leaf} = {:?}  # fitted: {}\n", f.value, se_text(f));
-                written[i] = true;
-            }
-        }
-        s
-    };
-    for line in plan.gear_text.lines() {
-        if let Some(name) = header_name(line).filter(|_| line.trim_start().starts_with('[')) {
-            table = name;
-            out += line;
-            out += "\n";
-            out += &lines_of(&table, &mut written);
-            continue;
-        }
-        let key = line.split_once('=').map(|(k, _)| k.trim().trim_matches('"').to_string());
-        let fitted = key.is_some_and(|key| {
-            plan.keys.iter().any(|k| {
-                k.setter.override_key().starts_with(&format!("{table}.")) && k.setter.file_forms().contains(&key)
-            })
+    )];
+    let mut edits = Vec::new();
+    for (k, f) in plan.keys.iter().zip(&fit.keys) {
+        let unit = if f.unit.is_empty() { String::new() } else { format!(" {}", f.unit) };
+        header.push(format!("  {} = {:?}{unit} ({}; was {:?})", f.key, f.value, se_text(f), f.initial));
+        let (table, leaf, forms) = k.setter.place_in_file();
+        edits.push(Edit {
+            table,
+            replaces: forms,
+            line: format!("{leaf} = {}", toml_float(f.value)),
+            comment: Some(format!("fitted: {}", se_text(f))),
         });
-        if fitted {
-            out += "# fitted, see above: ";
-        }
-        out += line;
-        out += "\n";
     }
-    for t in ["mass", "strut", "tire"] {
-        let rest = lines_of(t, &mut written);
-        if !rest.is_empty() {
-            out += &format!("\n[{t}]\n{rest}");
-        }
-    }
-    out
+    edit(&plan.gear_text, &header, &edits)
 }
 
 /// Writes the outputs of `fit` into `out`: `<gear name>-fitted.toml`, fit.json, residuals.csv
 /// and `TEST-CHANNEL.svg` / `.png`; returns the files written.
 pub fn write_outputs(plan: &FitPlan, fit: &FitResult, out: &Path) -> Result<Vec<PathBuf>, OutputError> {
-    let gear_text = fitted_gear_text(plan, fit);
     let gear_name = format!("{}-fitted.toml", plan.template.file().name);
     // The fitted gear must read back with its fitted values: the reader checks every key.
     let gear_path = out.join(&gear_name);
     let fitted = |message: String| OutputError::Encode { path: gear_path.clone(), message };
+    let gear_text = fitted_gear_text(plan, fit).map_err(fitted)?;
     let back = GearTemplate::parse(&gear_text, &gear_path).map_err(|e| fitted(e.to_string()))?;
     for (k, f) in plan.keys.iter().zip(&fit.keys) {
         let v = back.value(&k.setter).unwrap_or(f64::NAN);

@@ -221,7 +221,7 @@ impl Reader<'_> {
                     self.bad(key_at, format!("{key} is a landing condition, which each test gives; fit gear keys"))
                 );
             }
-            if !setter.is_fast() || setter.file_forms().is_empty() {
+            if !setter.is_fast() || setter.place_in_file().2.is_empty() {
                 return Err(self.bad(
                     key_at,
                     format!(

@@ -9,9 +9,11 @@
 //! This module reads and checks; it does not simulate. Its only output types are
 //! `model::params::GearParams` and the optional reference landing `LandingSpec`; `GearTemplate`
 //! applies campaign inputs to a gear read once, and checks that every case within their spans
-//! is a valid gear (`ranges`).
+//! is a valid gear (`ranges`); `edit` writes new values into a gear file's own text (the files
+//! that `optimize` and `fit` write).
 
 mod dimension;
+pub mod edit;
 mod error;
 mod file;
 mod ground;

@@ -173,27 +173,6 @@ impl Setter {
         self.fast.is_some()
     }
 
-    /// The key as a `--set` writes it, in the key's own unit (a bare quantity name becomes its
-    /// SI form: `strut.orifice_area` is `strut.orifice_area_m2`).
-    pub fn override_key(&self) -> &str {
-        &self.override_key
-    }
-
-    /// Every key of the gear file that gives the same parameter, or one of its group, in the
-    /// key's table (`orifice_area`, `orifice_area_m2` and `metering_pin` for
-    /// `strut.orifice_area`), for a parameter `table.name`; empty for a deeper one.
-    pub fn file_forms(&self) -> Vec<String> {
-        let Some((table, name)) = self.parameter.split_once('.') else { return Vec::new() };
-        let Some((field, _)) = schema::find(schema::TOP, table) else { return Vec::new() };
-        let Kind::Table(fields) = field.kind else { return Vec::new() };
-        let Some((own, _)) = schema::find(fields, name) else { return Vec::new() };
-        fields
-            .iter()
-            .filter(|f| f.name == own.name || (!own.group.is_empty() && f.group == own.group))
-            .flat_map(|f| f.forms().into_iter().map(|(k, _)| k))
-            .collect()
-    }
-
     /// The key in its SI form, for numbers in SI (`strut.orifice_area_m2`; an array element's
     /// index stays last, `strut.metering_pin.area_m2.3`).
     pub fn si_key(&self) -> String {

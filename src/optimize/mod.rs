@@ -5,11 +5,10 @@
 //!
 //! `spec` reads the optimisation file, `de` proposes each generation, `search` decodes the
 //! candidates into cases and runs each generation (every candidate at every condition) through
-//! `Engine::run_batch` as one batch, `gearfile` writes the optimum into the gear file's own text,
+//! `Engine::run_batch` as one batch, `gear::edit` writes the optimum into the gear file's own text,
 //! and `output` writes that file, the history, the plots, a page and the summary.
 
 pub mod de;
-mod gearfile;
 mod output;
 mod search;
 pub mod spec;

@@ -9,10 +9,10 @@ use std::path::{Path, PathBuf};
 
 use serde_json::{Value, json};
 
-use super::gearfile::{Edit, edit, toml_float, toml_string};
 use super::{Design, Evaluation, GenerationRecord, Optimum, PinVariable, Problem};
 use crate::engine::EngineInfo;
 use crate::error::Error;
+use crate::gear::edit::{Edit, edit, toml_float, toml_string};
 use crate::gear::parse_gear;
 use crate::input::InputKind;
 use crate::output::OutputError;

@@ -1,7 +1,7 @@
-//! The optimised gear file: the original text with the optimised keys rewritten in place, so
-//! that its comments, units and layout survive. Each rewritten line keeps the line it replaces
-//! as a comment above it; a key the file did not have goes after the last key of its table.
-//! The positions come from the TOML parser's spans.
+//! A gear file with new values (the optimised or fitted keys): the original text with the keys
+//! rewritten in place, so that its comments, units and layout survive. Each rewritten line
+//! keeps the line it replaces as a comment above it; a key the file did not have goes after the
+//! last key of its table. The positions come from the TOML parser's spans.
 
 use std::ops::Range;
 
