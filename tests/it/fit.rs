@@ -135,10 +135,8 @@ fn fit_recovers_keys_from_a_clean_synthetic_test_to_1e_4() {
     assert_eq!(s.lower_bearing_friction, 0.1, "keys not fitted keep their values");
     let text = std::fs::read_to_string(&fitted_gear).unwrap();
     // Each fitted key in place, the line it replaces kept as a comment above it.
-    let c_d = format!(
-        "# was: discharge_coefficient = 0.9       # C_d used by the report (\"rounded approach orifices\")\n# fitted: standard error "
-    );
-    assert!(text.contains(&c_d), "{text}");
+    let c_d = "# was: discharge_coefficient = 0.9       # C_d used by the report (\"rounded approach orifices\")\n# fitted: standard error ";
+    assert!(text.contains(c_d), "{text}");
     assert!(text.contains(&format!("\ndischarge_coefficient = {:?}\n", fitted(&json)[0].0)), "{text}");
     assert!(text.contains("# was: seal_friction = \"400 N\""), "{text}");
 
