@@ -26,6 +26,12 @@ const NO_STATUS: u32 = 0xffffffffu;
 @group(0) @binding(1) var<storage, read> cases: array<CaseParams>;
 @group(0) @binding(2) var<storage, read_write> results: array<CaseResult>;
 @group(0) @binding(3) var<storage, read> gears: array<GearParams>;
+// The batch's sample times and each case's samples, case by case (read and written only in a
+// build with HAS_SAMPLES).
+@group(0) @binding(6) var<storage, read> sample_times: array<f32>;
+@group(0) @binding(7) var<storage, read_write> samples: array<SampleRow>;
+// The case this invocation integrates (its samples' place).
+var<private> case_index: u32;
 
 // mirrors solver::landing::LandingOde: the case's gear, constants and discrete state, the forces
 // of the last evaluation and the evaluation count.
@@ -100,6 +106,8 @@ struct Run {
     valve_open_time_s: f32,
     valve_open: u32,
     valve_open_since_s: f32,
+    // Rust's next_sample.
+    next_sample: u32,
 }
 
 var<private> run: Run;
@@ -320,6 +328,55 @@ fn run_end(reason: u32, failure: u32) {
     run.ended = 1u;
     run.end_reason = reason;
     run.failure = failure;
+}
+
+// mirrors solver::landing::history_row (no active control on the GPU path: its flow, volume and
+// phase are 0, as the CPU path's are for a gear without one)
+fn history_row(t: f32, y: State, f: Forces) -> SampleRow {
+    var r = SampleRow();
+    r.t_s = t;
+    r.z1_m = y[IX_Z1];
+    r.z2_m = y[IX_Z2];
+    r.v1_mps = y[IX_V1];
+    r.v2_mps = y[IX_V2];
+    r.stroke_m = f.stroke_m;
+    r.stroke_rate_mps = f.stroke_rate_mps;
+    r.ground_force_n = f.ground_force_n;
+    r.drag_force_n = f.drag_force_n;
+    r.strut_force_n = f.strut_force_n;
+    r.hydraulic_force_n = f.hydraulic_force_n;
+    r.air_force_n = f.air_force_n;
+    r.friction_force_n = f.friction_force_n;
+    r.normal_force_n = f.normal_force_n;
+    r.upper_accel_g = -f.a1_mps2 / G;
+    r.lower_accel_g = -f.a2_mps2 / G;
+    r.locked = f32(disc.locked);
+    r.fore_aft_deflection_m = opt_state(y, IX_X);
+    r.fore_aft_force_n = f.fore_aft_force_n;
+    r.wing_deflection_m = opt_state(y, IX_ZF) - y[IX_Z1];
+    r.wing_force_n = f.wing_force_n;
+    r.dynamic_pressure_pa = f.dynamic_pressure_pa;
+    r.control_pressure_pa = f.dynamic_pressure_pa - opt_state(y, IX_VALVE_DYNAMIC) + opt_state(y, IX_VALVE_CONTROL);
+    r.valve_lift_m = f.valve_lift_m;
+    return r;
+}
+
+// mirrors solver::landing::Run::take_samples
+fn run_take_samples(t_end: f32, dense: ptr<function, Dense>) {
+    loop {
+        if run.next_sample >= opts.n_samples {
+            break;
+        }
+        let ts = sample_times[run.next_sample];
+        if ts > t_end {
+            break;
+        }
+        let tr = max(ts, 0.0);
+        let yr = dense_eval(dense, clamp((tr - (*dense).t0) / (*dense).h, 0.0, 1.0));
+        let fr = evaluate(cc, disc, tr, yr);
+        samples[case_index * opts.n_samples + run.next_sample] = history_row(tr, yr, fr);
+        run.next_sample += 1u;
+    }
 }
 
 // mirrors solver::landing::Run::at_edge (the end keeps an earlier one, as Rust's get_or_insert)
@@ -623,6 +680,9 @@ fn simulate(landing: LandingConditions) -> CaseResult {
         if accept {
             // Accept the step, or the step redone up to an event: sample its middle and its end
             // (the forces at the end are those of the step's last stage, FSAL).
+            if HAS_SAMPLES {
+                run_take_samples(select(t + h_try, run.t_edge, at_edge), &dense);
+            }
             run_push_dense(dense, t + h_try);
             let ym = dense_eval(&dense, 0.5);
             let fm = landing_forces(t + 0.5 * h_try, ym);
@@ -699,6 +759,13 @@ fn simulate(landing: LandingConditions) -> CaseResult {
         }
     }
 
+    if HAS_SAMPLES {
+        // The times past the end: the state at the end (see solver::landing::simulate_sampled).
+        let end_row = history_row(t, y, f_k);
+        for (var j = run.next_sample; j < opts.n_samples; j++) {
+            samples[case_index * opts.n_samples + j] = end_row;
+        }
+    }
     var r = CaseResult();
     // A loop ended by the driver: the case never reached its end.
     if run.ended == 0u {
@@ -923,6 +990,7 @@ fn simulate_cases(@builtin(global_invocation_id) gid: vec3<u32>, @builtin(num_wo
         return;
     }
     gear = gears[cases[i].gear];
+    case_index = i;
     let needs_profile = !HAS_GROUND_PROFILE && !has_flat_ground(cases[i].landing.forward_speed_mps);
     let needs_strut = (!HAS_METERING_PIN && gear.strut.orifice_len > 1u)
         || (!HAS_WAHI_DISCHARGE && gear.strut.has_wahi_discharge != 0u)

@@ -25,6 +25,9 @@ pub trait Engine: Send {
     fn info(&self) -> EngineInfo;
     /// Integrate every case; results in input order.
     fn run_batch(&mut self, cases: &[CaseInput]) -> Vec<Outcome>;
+    /// `run_batch`, with each outcome's `samples` at `sample_times` (s from contact, finite and
+    /// ascending, the same for every case; `solver::simulate_sampled` says what a row holds).
+    fn run_sampled(&mut self, cases: &[CaseInput], sample_times: &[f64]) -> Vec<Outcome>;
     /// Cases that had to be computed on the CPU path instead (a lost GPU device, or cases the
     /// shader handed back), so far.
     fn cases_recomputed_on_cpu(&self) -> u64 {
@@ -54,4 +57,17 @@ impl Engine for CpuEngine {
     fn run_batch(&mut self, cases: &[CaseInput]) -> Vec<Outcome> {
         cases.par_iter().map(|c| crate::solver::simulate(&c.gear, &c.landing, &self.opts)).collect()
     }
+
+    fn run_sampled(&mut self, cases: &[CaseInput], sample_times: &[f64]) -> Vec<Outcome> {
+        assert_sample_times(sample_times);
+        cases
+            .par_iter()
+            .map(|c| crate::solver::simulate_sampled(&c.gear, &c.landing, &self.opts, sample_times))
+            .collect()
+    }
+}
+
+/// Sample times are the caller's to check: a time that is not finite, or out of order, is a bug.
+pub(crate) fn assert_sample_times(times: &[f64]) {
+    assert!(times.iter().all(|t| t.is_finite()) && times.is_sorted(), "sample times must be finite and ascending");
 }

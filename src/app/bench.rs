@@ -273,6 +273,10 @@ impl Engine for Counted<'_> {
         outs
     }
 
+    fn run_sampled(&mut self, cases: &[CaseInput], sample_times: &[f64]) -> Vec<Outcome> {
+        self.engine.run_sampled(cases, sample_times)
+    }
+
     fn cases_recomputed_on_cpu(&self) -> u64 {
         self.engine.cases_recomputed_on_cpu()
     }

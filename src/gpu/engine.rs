@@ -69,23 +69,36 @@ impl Engine for GpuEngine {
     }
 
     fn run_batch(&mut self, cases: &[CaseInput]) -> Vec<Outcome> {
+        self.run_sampled(cases, &[])
+    }
+
+    fn run_sampled(&mut self, cases: &[CaseInput], sample_times: &[f64]) -> Vec<Outcome> {
+        crate::engine::assert_sample_times(sample_times);
+        let times: Vec<f32> = sample_times.iter().map(|&t| t as f32).collect();
+        let n = times.len();
         if let Some(runner) = &mut self.runner {
-            match runner.run(cases, &self.opts) {
+            match runner.run(cases, &self.opts, &times) {
                 Ok(results) => {
                     // Cases the shader handed back (out of the adapter's loop budget) are
                     // computed on the CPU path, together, and counted.
-                    let back: Vec<usize> = (0..results.len()).filter(|&i| results[i].needs_cpu()).collect();
+                    let r = &results.cases;
+                    let back: Vec<usize> = (0..r.len()).filter(|&i| r[i].needs_cpu()).collect();
                     let redo: Vec<CaseInput> = back.iter().map(|&i| cases[i]).collect();
-                    let mut cpu = self.cpu.run_batch(&redo).into_iter();
+                    let mut cpu = self.cpu.run_sampled(&redo, sample_times).into_iter();
                     self.recomputed += back.len() as u64;
-                    return results
+                    return r
                         .iter()
                         .zip(cases)
-                        .map(|(r, case)| {
+                        .enumerate()
+                        .map(|(i, (r, case))| {
                             if r.needs_cpu() {
                                 cpu.next().expect("one CPU result per case handed back")
                             } else {
-                                r.to_outcome(case)
+                                let rows = &results.samples[i * n..(i + 1) * n];
+                                Outcome {
+                                    samples: rows.iter().map(|s| s.to_history_row()).collect(),
+                                    ..r.to_outcome(case)
+                                }
                             }
                         })
                         .collect();
@@ -98,7 +111,7 @@ impl Engine for GpuEngine {
             }
         }
         self.recomputed += cases.len() as u64;
-        self.cpu.run_batch(cases)
+        self.cpu.run_sampled(cases, sample_times)
     }
 
     fn cases_recomputed_on_cpu(&self) -> u64 {

@@ -11,7 +11,7 @@ use crate::model::params::{
 use crate::solver::outcome::ValveRecord;
 use crate::solver::peaks::{N_METRICS, Peaks, metric};
 use crate::solver::turning::{MAX_TURNING_POINTS, TurningPoints};
-use crate::solver::{Breakout, Crossing, EndReason, Method, Outcome, SolverOptions, Status, load_factors};
+use crate::solver::{Breakout, Crossing, EndReason, HistoryRow, Method, Outcome, SolverOptions, Status, load_factors};
 use bytemuck::Zeroable;
 use std::f64::consts::LN_2;
 
@@ -377,12 +377,73 @@ shared_structs! {
         pub case_count: u32,
         /// 1 to take a rigid gear's flight as one exact step.
         pub exact_flights: u32,
-        /// Padding (a uniform struct's size is a multiple of 16 bytes).
-        pub _pad0: u32,
+        /// Sample times of every case (`sample_times`; 0 in a build without samples).
+        pub n_samples: u32,
         /// Padding.
         pub _pad1: u32,
         /// Padding.
         pub _pad2: u32,
+    }
+
+    /// Mirror of `solver::HistoryRow` (one element of the samples' storage buffer, case by case,
+    /// time by time), field for field: see its documentation for each.
+    pub struct SampleRow {
+        /// `HistoryRow::t_s`.
+        pub t_s: f32,
+        /// `HistoryRow::z1_m`.
+        pub z1_m: f32,
+        /// `HistoryRow::z2_m`.
+        pub z2_m: f32,
+        /// `HistoryRow::v1_mps`.
+        pub v1_mps: f32,
+        /// `HistoryRow::v2_mps`.
+        pub v2_mps: f32,
+        /// `HistoryRow::stroke_m`.
+        pub stroke_m: f32,
+        /// `HistoryRow::stroke_rate_mps`.
+        pub stroke_rate_mps: f32,
+        /// `HistoryRow::ground_force_n`.
+        pub ground_force_n: f32,
+        /// `HistoryRow::drag_force_n`.
+        pub drag_force_n: f32,
+        /// `HistoryRow::strut_force_n`.
+        pub strut_force_n: f32,
+        /// `HistoryRow::hydraulic_force_n`.
+        pub hydraulic_force_n: f32,
+        /// `HistoryRow::air_force_n`.
+        pub air_force_n: f32,
+        /// `HistoryRow::friction_force_n`.
+        pub friction_force_n: f32,
+        /// `HistoryRow::normal_force_n`.
+        pub normal_force_n: f32,
+        /// `HistoryRow::upper_accel_g`.
+        pub upper_accel_g: f32,
+        /// `HistoryRow::lower_accel_g`.
+        pub lower_accel_g: f32,
+        /// `HistoryRow::locked`.
+        pub locked: f32,
+        /// `HistoryRow::fore_aft_deflection_m`.
+        pub fore_aft_deflection_m: f32,
+        /// `HistoryRow::fore_aft_force_n`.
+        pub fore_aft_force_n: f32,
+        /// `HistoryRow::wing_deflection_m`.
+        pub wing_deflection_m: f32,
+        /// `HistoryRow::wing_force_n`.
+        pub wing_force_n: f32,
+        /// `HistoryRow::dynamic_pressure_pa`.
+        pub dynamic_pressure_pa: f32,
+        /// `HistoryRow::control_pressure_pa`.
+        pub control_pressure_pa: f32,
+        /// `HistoryRow::valve_lift_m`.
+        pub valve_lift_m: f32,
+        /// `HistoryRow::control_flow_lpm`.
+        pub control_flow_lpm: f32,
+        /// `HistoryRow::control_volume_l`.
+        pub control_volume_l: f32,
+        /// `HistoryRow::control_phase`.
+        pub control_phase: f32,
+        /// Padding.
+        pub _pad0: u32,
     }
 
     /// One element of the output storage buffer: everything an `Outcome` needs but the history.
@@ -712,8 +773,8 @@ impl CaseParams {
 }
 
 impl SolverParams {
-    /// The options for a dispatch of `case_count` cases.
-    pub fn new(opts: &SolverOptions, case_count: u32) -> Self {
+    /// The options for a dispatch of `case_count` cases, each sampled at `n_samples` times.
+    pub fn new(opts: &SolverOptions, case_count: u32, n_samples: u32) -> Self {
         let (method, rtol, dt_s) = match opts.method {
             Method::Dopri5 { rtol } => (METHOD_DOPRI5, rtol as f32, 0.0),
             Method::Rk4 { dt_s } => (METHOD_RK4, 0.0, dt_s as f32),
@@ -728,7 +789,7 @@ impl SolverParams {
             max_impacts: opts.max_impacts,
             case_count,
             exact_flights: u32::from(opts.exact_flights),
-            _pad0: 0,
+            n_samples,
             _pad1: 0,
             _pad2: 0,
         }
@@ -801,6 +862,42 @@ impl CaseResult {
                 self.strut_turning_truncated,
             ),
             history: Vec::new(),
+            samples: Vec::new(),
+        }
+    }
+}
+
+impl SampleRow {
+    /// The history row this sample is.
+    pub fn to_history_row(&self) -> HistoryRow {
+        HistoryRow {
+            t_s: f64::from(self.t_s),
+            z1_m: f64::from(self.z1_m),
+            z2_m: f64::from(self.z2_m),
+            v1_mps: f64::from(self.v1_mps),
+            v2_mps: f64::from(self.v2_mps),
+            stroke_m: f64::from(self.stroke_m),
+            stroke_rate_mps: f64::from(self.stroke_rate_mps),
+            ground_force_n: f64::from(self.ground_force_n),
+            drag_force_n: f64::from(self.drag_force_n),
+            strut_force_n: f64::from(self.strut_force_n),
+            hydraulic_force_n: f64::from(self.hydraulic_force_n),
+            air_force_n: f64::from(self.air_force_n),
+            friction_force_n: f64::from(self.friction_force_n),
+            normal_force_n: f64::from(self.normal_force_n),
+            upper_accel_g: f64::from(self.upper_accel_g),
+            lower_accel_g: f64::from(self.lower_accel_g),
+            locked: f64::from(self.locked),
+            fore_aft_deflection_m: f64::from(self.fore_aft_deflection_m),
+            fore_aft_force_n: f64::from(self.fore_aft_force_n),
+            wing_deflection_m: f64::from(self.wing_deflection_m),
+            wing_force_n: f64::from(self.wing_force_n),
+            dynamic_pressure_pa: f64::from(self.dynamic_pressure_pa),
+            control_pressure_pa: f64::from(self.control_pressure_pa),
+            valve_lift_m: f64::from(self.valve_lift_m),
+            control_flow_lpm: f64::from(self.control_flow_lpm),
+            control_volume_l: f64::from(self.control_volume_l),
+            control_phase: f64::from(self.control_phase),
         }
     }
 }

@@ -19,4 +19,4 @@ pub mod wgsl;
 pub use context::GpuError;
 pub use engine::GpuEngine;
 pub use runner::GpuRunner;
-pub use shader::{Variant, shader_source, shader_source_every_method};
+pub use shader::{Variant, sampled_shader_source, shader_source, shader_source_every_method};

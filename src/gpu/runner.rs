@@ -11,8 +11,8 @@
 //! resets the GPU.
 
 use super::context::GpuError;
-use super::layout::{CaseParams, CaseResult, GearParams, STATUS_NEEDS_CPU, SolverParams};
-use super::shader::{ENTRY_POINT, Variant, WORKGROUP_SIZE, shader_source};
+use super::layout::{CaseParams, CaseResult, GearParams, STATUS_NEEDS_CPU, SampleRow, SolverParams};
+use super::shader::{ENTRY_POINT, Variant, WORKGROUP_SIZE, sampled_shader_source, shader_source};
 use crate::model::CaseInput;
 use crate::solver::SolverOptions;
 use bytemuck::Zeroable;
@@ -39,8 +39,15 @@ struct Slot {
     gears: wgpu::Buffer,
     results: wgpu::Buffer,
     staging: wgpu::Buffer,
+    /// The sample times, the samples and their readback (a row's size each while none are
+    /// asked for).
+    sample_times: wgpu::Buffer,
+    samples: wgpu::Buffer,
+    samples_staging: wgpu::Buffer,
     bind: wgpu::BindGroup,
     capacity: usize,
+    /// Sample rows the slot holds per case.
+    sample_capacity: usize,
 }
 
 /// A submission waiting for its results.
@@ -50,6 +57,18 @@ struct InFlight {
     submission: wgpu::SubmissionIndex,
     submitted: Instant,
     mapped: mpsc::Receiver<Result<(), wgpu::BufferAsyncError>>,
+    /// Sample rows per case, and their readback's mapping, if there are any.
+    n_samples: usize,
+    samples_mapped: Option<mpsc::Receiver<Result<(), wgpu::BufferAsyncError>>>,
+}
+
+/// What a batch gives back: each case's result and its samples, case by case.
+#[derive(Default)]
+pub struct Results {
+    /// One per case, in input order.
+    pub cases: Vec<CaseResult>,
+    /// `n_samples` rows per case, in input order (empty without sample times).
+    pub samples: Vec<SampleRow>,
 }
 
 /// The landing shader on one device.
@@ -58,10 +77,13 @@ pub struct GpuRunner {
     queue: wgpu::Queue,
     bindings: wgpu::BindGroupLayout,
     pipeline_layout: wgpu::PipelineLayout,
-    /// The pipeline of each `Variant`, by `Variant::index`, once compiled.
-    pipelines: [Option<wgpu::ComputePipeline>; Variant::SLOTS],
+    /// The pipeline of each `Variant`, by `Variant::index`, once compiled: without samples, then
+    /// with them.
+    pipelines: [[Option<wgpu::ComputePipeline>; Variant::SLOTS]; 2],
     slots: [Option<Slot>; 2],
     max_chunk: usize,
+    /// Largest storage buffer binding, bytes (the samples' buffer bounds a sampled submission).
+    max_binding: u64,
     max_groups_per_dim: u32,
     chunk: usize,
     /// The first error the device reported outside a scope, or its loss.
@@ -87,6 +109,8 @@ impl GpuRunner {
                 binding_entry(1, wgpu::BufferBindingType::Storage { read_only: true }),
                 binding_entry(2, wgpu::BufferBindingType::Storage { read_only: false }),
                 binding_entry(3, wgpu::BufferBindingType::Storage { read_only: true }),
+                binding_entry(6, wgpu::BufferBindingType::Storage { read_only: true }),
+                binding_entry(7, wgpu::BufferBindingType::Storage { read_only: false }),
             ],
         });
         let pipeline_layout = device.create_pipeline_layout(&wgpu::PipelineLayoutDescriptor {
@@ -94,8 +118,8 @@ impl GpuRunner {
             bind_group_layouts: &[Some(&bindings)],
             immediate_size: 0,
         });
-        let mut pipelines = [const { None }; Variant::SLOTS];
-        pipelines[Variant::PLAIN.index()] = Some(compile(&device, &pipeline_layout, Variant::PLAIN)?);
+        let mut pipelines = [[const { None }; Variant::SLOTS], [const { None }; Variant::SLOTS]];
+        pipelines[0][Variant::PLAIN.index()] = Some(compile(&device, &pipeline_layout, Variant::PLAIN, false)?);
         let limits = device.limits();
         let per_case = size_of::<GearParams>().max(size_of::<CaseParams>()).max(size_of::<CaseResult>()) as u64;
         let by_memory = (limits.max_storage_buffer_binding_size.min(limits.max_buffer_size) / per_case) as usize;
@@ -110,6 +134,7 @@ impl GpuRunner {
             pipelines,
             slots: [None, None],
             max_chunk,
+            max_binding: limits.max_storage_buffer_binding_size.min(limits.max_buffer_size),
             max_groups_per_dim: limits.max_compute_workgroups_per_dimension,
             chunk: FIRST_CHUNK.min(max_chunk),
             failure,
@@ -128,16 +153,22 @@ impl GpuRunner {
         }
     }
 
-    /// Make sure slot `i` holds at least `count` cases.
-    fn reserve(&mut self, i: usize, count: usize) {
-        if self.slots[i].as_ref().is_none_or(|s| s.capacity < count) {
+    /// Make sure slot `i` holds at least `count` cases of `n_samples` samples each.
+    fn reserve(&mut self, i: usize, count: usize, n_samples: usize) {
+        if self.slots[i].as_ref().is_none_or(|s| s.capacity < count || s.sample_capacity < n_samples) {
             // Room for a full submission, so that a slot is made once.
-            let capacity = count.max(self.chunk);
-            self.slots[i] = Some(self.make_slot(capacity));
+            let capacity = count.max(self.chunk.min(self.sampled_chunk(n_samples)));
+            self.slots[i] = Some(self.make_slot(capacity, n_samples));
         }
     }
 
-    fn make_slot(&self, capacity: usize) -> Slot {
+    /// Most cases of `n_samples` samples each whose samples fit one buffer.
+    fn sampled_chunk(&self, n_samples: usize) -> usize {
+        let row = (n_samples * size_of::<SampleRow>()).max(1) as u64;
+        (self.max_binding / row).max(1) as usize
+    }
+
+    fn make_slot(&self, capacity: usize, n_samples: usize) -> Slot {
         let d = &self.device;
         let buffer = |label, size: usize, usage| {
             d.create_buffer(&wgpu::BufferDescriptor {
@@ -154,6 +185,10 @@ impl GpuRunner {
         let gears = buffer("gears", capacity * size_of::<GearParams>(), U::STORAGE | U::COPY_DST);
         let results = buffer("results", capacity * size_of::<CaseResult>(), U::STORAGE | U::COPY_SRC);
         let staging = buffer("results readback", capacity * size_of::<CaseResult>(), U::MAP_READ | U::COPY_DST);
+        let rows = size_of::<SampleRow>() * (capacity * n_samples).max(1);
+        let sample_times = buffer("sample times", 4 * n_samples.max(4), U::STORAGE | U::COPY_DST);
+        let samples = buffer("samples", rows, U::STORAGE | U::COPY_SRC);
+        let samples_staging = buffer("samples readback", rows, U::MAP_READ | U::COPY_DST);
         let bind = d.create_bind_group(&wgpu::BindGroupDescriptor {
             label: Some("landing bindings"),
             layout: &self.bindings,
@@ -162,12 +197,33 @@ impl GpuRunner {
                 wgpu::BindGroupEntry { binding: 1, resource: cases.as_entire_binding() },
                 wgpu::BindGroupEntry { binding: 2, resource: results.as_entire_binding() },
                 wgpu::BindGroupEntry { binding: 3, resource: gears.as_entire_binding() },
+                wgpu::BindGroupEntry { binding: 6, resource: sample_times.as_entire_binding() },
+                wgpu::BindGroupEntry { binding: 7, resource: samples.as_entire_binding() },
             ],
         });
-        Slot { params, cases, gears, results, staging, bind, capacity }
+        Slot {
+            params,
+            cases,
+            gears,
+            results,
+            staging,
+            sample_times,
+            samples,
+            samples_staging,
+            bind,
+            capacity,
+            sample_capacity: n_samples,
+        }
     }
 
-    fn submit(&mut self, variant: Variant, slot: usize, cases: &[CaseInput], opts: &SolverOptions) -> InFlight {
+    fn submit(
+        &mut self,
+        variant: Variant,
+        slot: usize,
+        cases: &[CaseInput],
+        opts: &SolverOptions,
+        sample_times: &[f32],
+    ) -> InFlight {
         let count = cases.len();
         // A run of cases with the same gear (a sweep of landing conditions) uploads it once.
         let mut gears: Vec<GearParams> = Vec::new();
@@ -184,49 +240,60 @@ impl GpuRunner {
         let groups = (count as u32).div_ceil(WORKGROUP_SIZE);
         let gx = groups.min(self.max_groups_per_dim);
         let gy = groups.div_ceil(gx);
-        self.reserve(slot, count);
+        let n_samples = sample_times.len();
+        self.reserve(slot, count, n_samples);
         let s = self.slots[slot].as_ref().expect("slot reserved");
         self.queue.write_buffer(&s.cases, 0, bytemuck::cast_slice(&params));
         self.queue.write_buffer(&s.gears, 0, bytemuck::cast_slice(&gears));
-        self.queue.write_buffer(&s.params, 0, bytemuck::bytes_of(&SolverParams::new(opts, count as u32)));
+        let solver = SolverParams::new(opts, count as u32, n_samples as u32);
+        self.queue.write_buffer(&s.params, 0, bytemuck::bytes_of(&solver));
+        if n_samples > 0 {
+            self.queue.write_buffer(&s.sample_times, 0, bytemuck::cast_slice(sample_times));
+        }
         let mut enc =
             self.device.create_command_encoder(&wgpu::CommandEncoderDescriptor { label: Some("landing batch") });
         {
             let mut pass =
                 enc.begin_compute_pass(&wgpu::ComputePassDescriptor { label: Some("landing"), timestamp_writes: None });
-            let pipeline = self.pipelines[variant.index()].as_ref().expect("pipeline compiled before its cases");
+            let pipeline = self.pipelines[usize::from(n_samples > 0)][variant.index()]
+                .as_ref()
+                .expect("pipeline compiled before its cases");
             pass.set_pipeline(pipeline);
             pass.set_bind_group(0, &s.bind, &[]);
             pass.dispatch_workgroups(gx, gy, 1);
         }
         let bytes = (count * size_of::<CaseResult>()) as u64;
         enc.copy_buffer_to_buffer(&s.results, 0, &s.staging, 0, bytes);
+        let sample_bytes = (count * n_samples * size_of::<SampleRow>()) as u64;
+        if n_samples > 0 {
+            enc.copy_buffer_to_buffer(&s.samples, 0, &s.samples_staging, 0, sample_bytes);
+        }
         let submission = self.queue.submit([enc.finish()]);
-        let (tx, mapped) = mpsc::channel();
-        s.staging.slice(..bytes).map_async(wgpu::MapMode::Read, move |r| {
-            // The receiver waits for exactly this message; it cannot be gone before it arrives.
-            let _ = tx.send(r);
-        });
-        InFlight { slot, count, submission, submitted: Instant::now(), mapped }
+        let map = |buffer: &wgpu::Buffer, bytes: u64| {
+            let (tx, mapped) = mpsc::channel();
+            buffer.slice(..bytes).map_async(wgpu::MapMode::Read, move |r| {
+                // The receiver waits for exactly this message; it cannot be gone before it arrives.
+                let _ = tx.send(r);
+            });
+            mapped
+        };
+        let mapped = map(&s.staging, bytes);
+        let samples_mapped = (n_samples > 0).then(|| map(&s.samples_staging, sample_bytes));
+        InFlight { slot, count, submission, submitted: Instant::now(), mapped, n_samples, samples_mapped }
     }
 
-    fn collect(&mut self, f: InFlight, out: &mut Vec<CaseResult>) -> Result<(), GpuError> {
+    fn collect(&mut self, f: InFlight, out: &mut Results) -> Result<(), GpuError> {
         self.device
             .poll(wgpu::PollType::Wait { submission_index: Some(f.submission), timeout: Some(SUBMISSION_TIMEOUT) })
             .map_err(|e| GpuError::Lost(e.to_string()))?;
         self.check()?;
-        match f.mapped.recv_timeout(SUBMISSION_TIMEOUT) {
-            Ok(Ok(())) => {}
-            Ok(Err(e)) => return Err(GpuError::Lost(format!("reading results back: {e}"))),
-            Err(_) => return Err(GpuError::Lost("results never came back".into())),
-        }
         let s = self.slots[f.slot].as_ref().expect("slot in flight");
         let bytes = (f.count * size_of::<CaseResult>()) as u64;
-        {
-            let view = s.staging.slice(..bytes).get_mapped_range().map_err(|e| GpuError::Lost(e.to_string()))?;
-            out.extend_from_slice(bytemuck::cast_slice(&view));
+        read_back(&f.mapped, &s.staging, bytes, &mut out.cases)?;
+        if let Some(mapped) = &f.samples_mapped {
+            let bytes = (f.count * f.n_samples * size_of::<SampleRow>()) as u64;
+            read_back(mapped, &s.samples_staging, bytes, &mut out.samples)?;
         }
-        s.staging.unmap();
         Ok(())
     }
 
@@ -240,19 +307,30 @@ impl GpuRunner {
         }
     }
 
-    /// Integrate every case; results in input order.
-    pub fn run(&mut self, cases: &[CaseInput], opts: &SolverOptions) -> Result<Vec<CaseResult>, GpuError> {
+    /// Integrate every case; results in input order, with the samples at `sample_times` (s,
+    /// ascending; none if empty).
+    pub fn run(
+        &mut self,
+        cases: &[CaseInput],
+        opts: &SolverOptions,
+        sample_times: &[f32],
+    ) -> Result<Results, GpuError> {
         // Deliver any pending loss or error callback before trusting the device.
         self.device.poll(wgpu::PollType::Poll).map_err(|e| GpuError::Lost(e.to_string()))?;
         self.check()?;
         // The cases of each build, in input order; no build has TN D-8080's active control, whose
         // cases go back to the host.
         let mut groups: [Vec<usize>; Variant::SLOTS] = std::array::from_fn(|_| Vec::new());
-        let mut out = vec![CaseResult::zeroed(); cases.len()];
+        let n_samples = sample_times.len();
+        let sampled = usize::from(n_samples > 0);
+        let mut out = Results {
+            cases: vec![CaseResult::zeroed(); cases.len()],
+            samples: vec![SampleRow::zeroed(); cases.len() * n_samples],
+        };
         let mut handed_back = 0;
         for (i, case) in cases.iter().enumerate() {
             if case.gear.strut.active_control.is_some() {
-                out[i].status = STATUS_NEEDS_CPU;
+                out.cases[i].status = STATUS_NEEDS_CPU;
                 handed_back += 1;
             } else {
                 groups[Variant::for_case(case).index()].push(i);
@@ -260,18 +338,22 @@ impl GpuRunner {
         }
         let used: Vec<Variant> = Variant::ALL.into_iter().filter(|v| !groups[v.index()].is_empty()).collect();
         for v in &used {
-            if self.pipelines[v.index()].is_none() {
-                self.pipelines[v.index()] = Some(compile(&self.device, &self.pipeline_layout, *v)?);
+            if self.pipelines[sampled][v.index()].is_none() {
+                let pipeline = compile(&self.device, &self.pipeline_layout, *v, n_samples > 0)?;
+                self.pipelines[sampled][v.index()] = Some(pipeline);
             }
         }
         if let ([v], 0) = (used.as_slice(), handed_back) {
-            return self.run_variant(*v, cases, opts);
+            return self.run_variant(*v, cases, opts, sample_times);
         }
         for v in used {
             let index = std::mem::take(&mut groups[v.index()]);
             let subset: Vec<CaseInput> = index.iter().map(|&i| cases[i]).collect();
-            for (i, r) in index.into_iter().zip(self.run_variant(v, &subset, opts)?) {
-                out[i] = r;
+            let part = self.run_variant(v, &subset, opts, sample_times)?;
+            for (k, i) in index.into_iter().enumerate() {
+                out.cases[i] = part.cases[k];
+                out.samples[i * n_samples..(i + 1) * n_samples]
+                    .copy_from_slice(&part.samples[k * n_samples..(k + 1) * n_samples]);
             }
         }
         Ok(out)
@@ -283,16 +365,20 @@ impl GpuRunner {
         variant: Variant,
         cases: &[CaseInput],
         opts: &SolverOptions,
-    ) -> Result<Vec<CaseResult>, GpuError> {
-        let mut out = Vec::with_capacity(cases.len());
+        sample_times: &[f32],
+    ) -> Result<Results, GpuError> {
+        let mut out = Results {
+            cases: Vec::with_capacity(cases.len()),
+            samples: Vec::with_capacity(cases.len() * sample_times.len()),
+        };
         let mut inflight: VecDeque<InFlight> = VecDeque::new();
         let mut pos = 0;
         let mut last_done = Instant::now();
         while pos < cases.len() || !inflight.is_empty() {
             if pos < cases.len() && inflight.len() < 2 {
-                let n = self.chunk.min(cases.len() - pos);
+                let n = self.chunk.min(self.sampled_chunk(sample_times.len())).min(cases.len() - pos);
                 let slot = inflight.front().map_or(0, |f| 1 - f.slot);
-                let f = self.submit(variant, slot, &cases[pos..pos + n], opts);
+                let f = self.submit(variant, slot, &cases[pos..pos + n], opts, sample_times);
                 inflight.push_back(f);
                 pos += n;
                 continue;
@@ -306,6 +392,26 @@ impl GpuRunner {
         }
         Ok(out)
     }
+}
+
+/// Wait for the mapping `mapped` of `staging`, append its first `bytes` to `out` and unmap it.
+fn read_back<T: bytemuck::Pod>(
+    mapped: &mpsc::Receiver<Result<(), wgpu::BufferAsyncError>>,
+    staging: &wgpu::Buffer,
+    bytes: u64,
+    out: &mut Vec<T>,
+) -> Result<(), GpuError> {
+    match mapped.recv_timeout(SUBMISSION_TIMEOUT) {
+        Ok(Ok(())) => {}
+        Ok(Err(e)) => return Err(GpuError::Lost(format!("reading results back: {e}"))),
+        Err(_) => return Err(GpuError::Lost("results never came back".into())),
+    }
+    {
+        let view = staging.slice(..bytes).get_mapped_range().map_err(|e| GpuError::Lost(e.to_string()))?;
+        out.extend_from_slice(bytemuck::cast_slice(&view));
+    }
+    staging.unmap();
+    Ok(())
 }
 
 /// A compute shader's buffer binding at `binding`.
@@ -323,6 +429,7 @@ fn compile(
     device: &wgpu::Device,
     layout: &wgpu::PipelineLayout,
     variant: Variant,
+    samples: bool,
 ) -> Result<wgpu::ComputePipeline, GpuError> {
     let scope = device.push_error_scope(wgpu::ErrorFilter::Validation);
     // naga's forced loop bound (a 64-bit counter in every loop, against infinite loops) ended
@@ -336,7 +443,9 @@ fn compile(
         device.create_shader_module_trusted(
             wgpu::ShaderModuleDescriptor {
                 label: Some("landing shader"),
-                source: wgpu::ShaderSource::Wgsl(shader_source(variant).into()),
+                source: wgpu::ShaderSource::Wgsl(
+                    if samples { sampled_shader_source(variant) } else { shader_source(variant) }.into(),
+                ),
             },
             checks,
         )

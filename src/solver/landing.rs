@@ -180,6 +180,10 @@ struct Run<const N: usize> {
     strut_turning: TurningRecorder,
     history: Vec<HistoryRow>,
     record: bool,
+    /// The times samples are asked at (ascending), the next one still to take, and the rows.
+    sample_times: Vec<Real>,
+    next_sample: usize,
+    samples: Vec<HistoryRow>,
     /// Interpolants of the last two (sub)steps, for refining peaks.
     dense: DenseWindow<N>,
     broke_out: bool,
@@ -258,38 +262,59 @@ impl<const N: usize> Run<N> {
 
     /// A row of the time history, if one is recorded.
     fn record_row(&mut self, ode: &LandingOde, t: Real, y: &[Real; N], f: &Forces) {
-        if !self.record {
-            return;
+        if self.record {
+            self.history.push(history_row(ode, t, y, f));
         }
-        self.history.push(HistoryRow {
-            t_s: t,
-            z1_m: y[ix::Z1],
-            z2_m: y[ix::Z2],
-            v1_mps: y[ix::V1],
-            v2_mps: y[ix::V2],
-            stroke_m: f.stroke_m,
-            stroke_rate_mps: f.stroke_rate_mps,
-            ground_force_n: f.ground_force_n,
-            drag_force_n: f.drag_force_n,
-            strut_force_n: f.strut_force_n,
-            hydraulic_force_n: f.hydraulic_force_n,
-            air_force_n: f.air_force_n,
-            friction_force_n: f.friction_force_n,
-            normal_force_n: f.normal_force_n,
-            upper_accel_g: -f.a1_mps2 / G,
-            lower_accel_g: -f.a2_mps2 / G,
-            locked: if matches!(ode.d.phase, Phase::Locked { .. }) { 1.0 } else { 0.0 },
-            fore_aft_deflection_m: opt(y, ix::X),
-            fore_aft_force_n: f.fore_aft_force_n,
-            wing_deflection_m: opt(y, ix::ZF) - y[ix::Z1],
-            wing_force_n: f.wing_force_n,
-            dynamic_pressure_pa: f.dynamic_pressure_pa,
-            control_pressure_pa: f.dynamic_pressure_pa - opt(y, ix::VALVE_DYNAMIC) + opt(y, ix::VALVE_CONTROL),
-            valve_lift_m: f.valve_lift_m,
-            control_flow_lpm: f.control_flow_m3_s * LPM_PER_M3_S,
-            control_volume_l: opt(y, ix::CONTROL_VOLUME) * 1e3,
-            control_phase: ode.d.control.code(ode.d.spool_side),
-        });
+    }
+
+    /// The samples asked for up to `t_end`, the end of a step accepted with the interpolant
+    /// `dense`: each from the interpolant at its time, with the forces evaluated there (not
+    /// counted among the evaluations, so that sampling leaves the outcome as it is). A time
+    /// before the start takes the start (the row's time is then 0).
+    fn take_samples(&mut self, ode: &LandingOde, t_end: Real, dense: &Dense<N>) {
+        while let Some(&ts) = self.sample_times.get(self.next_sample) {
+            if ts > t_end {
+                break;
+            }
+            let tr = ts.max(0.0);
+            let yr = dense.eval(((tr - dense.t0) / dense.h).clamp(0.0, 1.0));
+            let fr = forces::evaluate(ode.gear, &ode.c, &ode.d, tr, &yr);
+            self.samples.push(history_row(ode, tr, &yr, &fr));
+            self.next_sample += 1;
+        }
+    }
+}
+
+/// The history's row at `(t, y)` with the forces `f` there.
+fn history_row<const N: usize>(ode: &LandingOde, t: Real, y: &[Real; N], f: &Forces) -> HistoryRow {
+    HistoryRow {
+        t_s: t,
+        z1_m: y[ix::Z1],
+        z2_m: y[ix::Z2],
+        v1_mps: y[ix::V1],
+        v2_mps: y[ix::V2],
+        stroke_m: f.stroke_m,
+        stroke_rate_mps: f.stroke_rate_mps,
+        ground_force_n: f.ground_force_n,
+        drag_force_n: f.drag_force_n,
+        strut_force_n: f.strut_force_n,
+        hydraulic_force_n: f.hydraulic_force_n,
+        air_force_n: f.air_force_n,
+        friction_force_n: f.friction_force_n,
+        normal_force_n: f.normal_force_n,
+        upper_accel_g: -f.a1_mps2 / G,
+        lower_accel_g: -f.a2_mps2 / G,
+        locked: if matches!(ode.d.phase, Phase::Locked { .. }) { 1.0 } else { 0.0 },
+        fore_aft_deflection_m: opt(y, ix::X),
+        fore_aft_force_n: f.fore_aft_force_n,
+        wing_deflection_m: opt(y, ix::ZF) - y[ix::Z1],
+        wing_force_n: f.wing_force_n,
+        dynamic_pressure_pa: f.dynamic_pressure_pa,
+        control_pressure_pa: f.dynamic_pressure_pa - opt(y, ix::VALVE_DYNAMIC) + opt(y, ix::VALVE_CONTROL),
+        valve_lift_m: f.valve_lift_m,
+        control_flow_lpm: f.control_flow_m3_s * LPM_PER_M3_S,
+        control_volume_l: opt(y, ix::CONTROL_VOLUME) * 1e3,
+        control_phase: ode.d.control.code(ode.d.spool_side),
     }
 }
 
@@ -418,6 +443,7 @@ fn finish_at_event<const N: usize>(
     rising: &[bool; N_EVENTS],
 ) -> (Real, [Real; N], [Real; N], Forces, [Real; N_EVENTS]) {
     let te = t + h;
+    run.take_samples(ode, te, &step.dense);
     run.dense.push(&step.dense, te);
     let ym = step.dense.eval(0.5);
     let fm = ode.forces(t + 0.5 * h, &ym);
@@ -448,22 +474,41 @@ fn finish_at_event<const N: usize>(
 
 /// Simulate one landing from first tire contact.
 pub fn simulate(gear: &GearParams, landing: &LandingConditions, opts: &SolverOptions) -> Outcome {
+    simulate_sampled(gear, landing, opts, &[])
+}
+
+/// `simulate`, with the outcome's `samples` taken at `sample_times` (s from contact, ascending):
+/// one row each, from the dense output of the step that spans it, with the forces evaluated
+/// there; a time at an event takes the state just before it. A time past the case's end takes
+/// the state at the end, at the end's time (so that its `t_s` is less than the time asked).
+pub fn simulate_sampled(
+    gear: &GearParams,
+    landing: &LandingConditions,
+    opts: &SolverOptions,
+    sample_times: &[Real],
+) -> Outcome {
+    debug_assert!(sample_times.is_sorted(), "sample times ascending");
     // A gear without the optional state variables integrates the core ones only: their stages,
     // interpolants and copies are half the size (the shader's two variants, src/gpu/shader.rs);
     // only a band-pass valve needs the valve's four.
     if gear.strut.active_control.is_some() {
-        simulate_in::<N_CONTROL_STATE>(gear, landing, opts)
+        simulate_in::<N_CONTROL_STATE>(gear, landing, opts, sample_times)
     } else if gear.strut.band_pass.is_some() {
-        simulate_in::<N_STATE>(gear, landing, opts)
+        simulate_in::<N_STATE>(gear, landing, opts, sample_times)
     } else if has_optional_states(gear) {
-        simulate_in::<N_OPTIONAL_STATE>(gear, landing, opts)
+        simulate_in::<N_OPTIONAL_STATE>(gear, landing, opts, sample_times)
     } else {
-        simulate_in::<N_CORE_STATE>(gear, landing, opts)
+        simulate_in::<N_CORE_STATE>(gear, landing, opts, sample_times)
     }
 }
 
 /// `simulate` with a state of `N` variables.
-fn simulate_in<const N: usize>(gear: &GearParams, landing: &LandingConditions, opts: &SolverOptions) -> Outcome {
+fn simulate_in<const N: usize>(
+    gear: &GearParams,
+    landing: &LandingConditions,
+    opts: &SolverOptions,
+    sample_times: &[Real],
+) -> Outcome {
     let c = CaseConstants::new(gear, landing);
     let no_spin_up = landing.forward_speed_mps <= 0.0 || gear.tire.wheel_inertia_kg_m2 <= 0.0;
     let d = Discrete {
@@ -516,6 +561,9 @@ fn simulate_in<const N: usize>(gear: &GearParams, landing: &LandingConditions, o
         strut_turning: TurningRecorder::new(gate_n),
         history: Vec::new(),
         record: opts.record_history,
+        sample_times: sample_times.to_vec(),
+        next_sample: 0,
+        samples: Vec::with_capacity(sample_times.len()),
         dense: DenseWindow { slots: [None, None], newest: 0 },
         broke_out: false,
         bottomed: false,
@@ -653,6 +701,7 @@ fn simulate_in<const N: usize>(gear: &GearParams, landing: &LandingConditions, o
             }
             h = h_next;
         } else {
+            run.take_samples(&ode, if at_edge { run.t_edge } else { t + h_try }, dense);
             run.dense.push(dense, t + h_try);
             let ym = dense.eval(0.5);
             let fm = ode.forces(t + 0.5 * h_try, &ym);
@@ -682,6 +731,9 @@ fn simulate_in<const N: usize>(gear: &GearParams, landing: &LandingConditions, o
     }
 
     let (end_reason, failure) = run.end.unwrap_or((EndReason::TimeLimit, None));
+    // The times past the end: the state at the end.
+    let end_row = history_row(&ode, t, &y, &f);
+    run.samples.resize(sample_times.len(), end_row);
     // A stroke that grazes the end stop inside a step, out again before its end, crosses no
     // event; the peak the dense output finds still says the strut reached its maximum.
     run.bottomed |= run.peaks.best[metric::STROKE] >= gear.strut.max_stroke_m;
@@ -750,6 +802,7 @@ fn simulate_in<const N: usize>(gear: &GearParams, landing: &LandingConditions, o
         ground_force_turning_points: run.ground_turning.finish(),
         strut_force_turning_points: run.strut_turning.finish(),
         history: run.history,
+        samples: run.samples,
     }
 }
 

@@ -12,5 +12,5 @@ pub mod outcome;
 pub mod peaks;
 pub mod turning;
 
-pub use landing::{DEFAULT_RTOL, Method, SolverOptions, simulate};
+pub use landing::{DEFAULT_RTOL, Method, SolverOptions, simulate, simulate_sampled};
 pub use outcome::{Breakout, Crossing, EndReason, HistoryRow, Outcome, Status, load_factors};

@@ -262,6 +262,9 @@ pub struct Outcome {
     pub strut_force_turning_points: TurningPoints,
     /// Time history (empty unless requested).
     pub history: Vec<HistoryRow>,
+    /// The history at the times asked for (`solver::simulate_sampled`, `Engine::run_sampled`),
+    /// one row per time; empty unless asked for.
+    pub samples: Vec<HistoryRow>,
 }
 
 /// One per-case metric (docs/reference.md, Outputs), declared once: its name (the column of

@@ -245,6 +245,9 @@ impl Engine for LosesDevice {
         self.lose_before = self.lose_before.wrapping_sub(1);
         self.gpu.run_batch(cases)
     }
+    fn run_sampled(&mut self, cases: &[CaseInput], sample_times: &[f64]) -> Vec<Outcome> {
+        self.gpu.run_sampled(cases, sample_times)
+    }
     fn cases_recomputed_on_cpu(&self) -> u64 {
         self.gpu.cases_recomputed_on_cpu()
     }
