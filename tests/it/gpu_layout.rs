@@ -6,7 +6,7 @@ use std::mem::offset_of;
 use touchdown::gpu::layout::*;
 use touchdown::gpu::wgsl::StructLayout;
 
-use touchdown::gpu::{Variant, shader_source};
+use touchdown::gpu::{Variant, sampled_shader_source, shader_source};
 
 /// Every build of the shader (the structs shared with the host are the same in each): 8 parts,
 /// less the 64 combinations with a band-pass valve but not the optional states.
@@ -69,6 +69,29 @@ fn shader_validates() {
             panic!("WGSL ({variant:?}) does not validate:\n{}", e.emit_to_string(&shader_source(variant)));
         }
     }
+}
+
+/// Every build that writes samples validates and compiles to SPIR-V too.
+#[test]
+fn sampled_builds_validate_and_compile() {
+    for variant in VARIANTS {
+        let src = sampled_shader_source(variant);
+        let m = naga::front::wgsl::parse_str(&src).unwrap_or_else(|e| panic!("{}", e.emit_to_string(&src)));
+        let info = naga::valid::Validator::new(naga::valid::ValidationFlags::all(), naga::valid::Capabilities::empty())
+            .validate(&m)
+            .unwrap_or_else(|e| panic!("sampled WGSL ({variant:?}) does not validate:\n{}", e.emit_to_string(&src)));
+        let opts = naga::back::spv::Options::default();
+        naga::back::spv::write_vec(&m, &info, &opts, None)
+            .unwrap_or_else(|e| panic!("sampled WGSL ({variant:?}) does not compile to SPIR-V: {e}"));
+    }
+}
+
+/// A sample row is a history row: the same fields, in the order of the history's columns.
+#[test]
+fn sample_rows_are_history_rows() {
+    let fields: Vec<&str> = SampleRow::LAYOUT.fields.iter().map(|f| f.name).filter(|n| !n.starts_with('_')).collect();
+    let columns: Vec<&str> = touchdown::output::history::COLUMNS.iter().map(|c| c.0).collect();
+    assert_eq!(fields, columns);
 }
 
 /// The shader compiles to SPIR-V (what wgpu hands the Vulkan driver), so a backend failure shows

@@ -1935,7 +1935,7 @@ fn mirror_tags_name_existing_rust_items() {
 }
 
 /// The mirrored functions without a parity case of their own, and why.
-const NOT_HERE: [(&str, &str); 13] = [
+const NOT_HERE: [(&str, &str); 15] = [
     (
         "landing_rhs",
         "private to solver::landing; the step's case runs it, and tests/it/gpu_equivalence.rs every landing",
@@ -1952,6 +1952,8 @@ const NOT_HERE: [(&str, &str); 13] = [
     ("apply_events", "private to solver::landing; tests/it/gpu_equivalence.rs compares every status"),
     ("loading_force_ln", "covered by loading_force_n's case"),
     ("loading_segment_at", "covered by loading_force_n's case"),
+    ("history_row", "private to solver::landing; tests/it/gpu_samples.rs compares every column of the samples"),
+    ("run_take_samples", "private to solver::landing; tests/it/gpu_samples.rs compares the samples of whole landings"),
 ];
 
 /// Every mirrored WGSL function has a parity case or a reason in `NOT_HERE`, and every name a

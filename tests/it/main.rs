@@ -18,6 +18,7 @@ mod gear_files;
 mod gpu_equivalence;
 mod gpu_layout;
 mod gpu_parity;
+mod gpu_samples;
 mod importance;
 mod kubernetes;
 mod optimize;
