@@ -184,8 +184,8 @@ pub enum Command {
         /// Output directory [default: output/NAME-fit/, the fit file's `name`].
         #[arg(long, value_name = "DIR")]
         out: Option<PathBuf>,
-        /// Computing path: auto and cpu run the CPU path; gpu is refused, since the GPU path
-        /// records no time history.
+        /// Computing path: auto and cpu run the CPU path (f64); gpu runs every candidate's
+        /// landings on the GPU path (f32), sampled at the tests' times.
         #[arg(long, value_enum, default_value = "auto")]
         device: DeviceArg,
     },

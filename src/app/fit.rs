@@ -1,33 +1,45 @@
-//! `touchdown fit`: the fit file's keys fitted to its drop tests on the CPU path, the outputs
-//! written into DIR, and a summary on stdout.
+//! `touchdown fit`: the fit file's keys fitted to its drop tests on the CPU path (`--device
+//! cpu` or `auto`) or with the candidates' landings on the GPU path (`--device gpu`), the
+//! outputs written into DIR, and a summary on stdout.
 
 use std::path::{Path, PathBuf};
 use std::time::Instant;
 
 use super::Say;
 use crate::cli::DeviceArg;
+use crate::engine::Engine;
 use crate::error::Error;
 use crate::fit::{self, load_fit, write_outputs};
+use crate::gpu::GpuEngine;
 
 /// Runs `touchdown fit`.
 pub(super) fn fit(path: &Path, out: Option<PathBuf>, device: DeviceArg, say: Say) -> Result<(), Error> {
-    if device == DeviceArg::Gpu {
-        return Err(Error::Input(
-            "--device gpu: touchdown fit compares time histories, and the GPU path returns only each landing's \
-             metrics, no history: use --device cpu (or auto)"
-                .into(),
-        ));
-    }
-    let plan = load_fit(path)?;
+    let mut plan = load_fit(path)?;
+    // auto is the CPU path: a fit's batches are a few candidates times its tests, far below the
+    // thousands of cases from which a GPU pays, and the f64 path is the reference.
+    let mut gpu = match device {
+        DeviceArg::Gpu => {
+            let solver = plan.on_gpu();
+            Some(GpuEngine::new(None, solver)?)
+        }
+        DeviceArg::Cpu | DeviceArg::Auto => None,
+    };
+    let path_name = match &gpu {
+        Some(g) => format!("the GPU path ({})", g.info().adapter),
+        None => "the CPU path".to_string(),
+    };
     let out = out.unwrap_or_else(|| PathBuf::from("output").join(format!("{}-fit", plan.name)));
     let points: usize = plan.tests.iter().map(|t| t.channels.len() * t.data.t_s.len()).sum();
     say.note(&format!(
-        "fitting {} to {} ({points} measured values) on the CPU path",
+        "fitting {} to {} ({points} measured values) on {path_name}",
         count(plan.keys.len(), "key"),
         count(plan.tests.len(), "test")
     ));
     let started = Instant::now();
-    let result = fit::fit(&plan)?;
+    let result = fit::fit_on(&plan, gpu.as_mut().map(|g| g as &mut dyn Engine))?;
+    if let Some(reason) = gpu.as_ref().and_then(|g| g.fallback_reason()) {
+        say.note(&format!("the GPU device failed, and the fit went on on the CPU path: {reason}"));
+    }
     let wall_s = started.elapsed().as_secs_f64();
     let files = write_outputs(&plan, &result, &out)?;
     let lm = &result.lm;

@@ -12,10 +12,17 @@
 //! in one candidate and with the other side in the next, so a finite difference across it sees a
 //! cliff, not a slope. Each iteration therefore leaves out the measured values within one
 //! `max_step` of a jump of the model at its base values (`Mask`), for all its candidates alike.
+//!
+//! On an engine (`residuals_on`, `touchdown fit --device gpu`), each test's landings of every
+//! candidate are one batch sampled at the test's times (`Engine::run_sampled`): the model's
+//! values there are the steps' dense output, not the history's lines. The GPU path records no
+//! history, so the mask stays the CPU path's, from its history at each base.
 
 use rayon::prelude::*;
 
 use super::spec::{FitPlan, Test};
+use crate::engine::Engine;
+use crate::model::CaseInput;
 use crate::output::history::COLUMNS;
 use crate::solver::{HistoryRow, Status, simulate};
 
@@ -59,7 +66,7 @@ impl FitPlan {
         let last_t = h.last().map_or(f64::NEG_INFINITY, |r| r.t_s);
         let past_end = test.data.t_s.iter().filter(|&&t| t > last_t).count();
         let t = &test.data.t_s;
-        let guard = self.solver.max_step_s;
+        let guard = self.jump_guard_s;
         let (mut values, mut near_jump) = (Vec::new(), Vec::new());
         for (&j, w) in test.channels.iter().zip(&test.weights) {
             let get = COLUMNS[test.data.channels[j].column].2;
@@ -95,6 +102,50 @@ impl FitPlan {
     /// values that `mask` leaves out at 0.
     pub fn residuals(&self, candidates: &[Vec<f64>], mask: &Mask) -> Vec<Result<Vec<f64>, String>> {
         self.batch(candidates, Some(mask)).into_iter().map(|c| c.map(|(r, _)| r)).collect()
+    }
+
+    /// `residuals` with the landings on `engine`: each test's, of every candidate, one batch
+    /// sampled at the test's times; a time past a landing's end takes its end (as the history's
+    /// last row).
+    pub fn residuals_on(
+        &self,
+        engine: &mut dyn Engine,
+        candidates: &[Vec<f64>],
+        mask: &Mask,
+    ) -> Vec<Result<Vec<f64>, String>> {
+        let mut out: Vec<Result<Vec<f64>, String>> = vec![Ok(Vec::new()); candidates.len()];
+        for (test, left_out) in self.tests.iter().zip(mask) {
+            let setters: Vec<_> = test.setters.iter().chain(self.keys.iter().map(|k| &k.setter)).cloned().collect();
+            let (mut cases, mut which) = (Vec::new(), Vec::new());
+            for (c, x) in candidates.iter().enumerate() {
+                let values: Vec<f64> = test.values.iter().chain(x).copied().collect();
+                match self.template.apply(&setters, &values) {
+                    Ok((gear, landing)) => {
+                        cases.push(CaseInput { gear, landing });
+                        which.push(c);
+                    }
+                    Err(e) => out[c] = Err(e.to_string()),
+                }
+            }
+            for (c, o) in which.into_iter().zip(engine.run_sampled(&cases, &test.data.t_s)) {
+                let Ok(r) = &mut out[c] else { continue };
+                if matches!(o.status, Status::MaxSteps | Status::Diverged | Status::AirExhausted) {
+                    out[c] = Err(format!("the landing of test {} ends with status {}", test.name, o.status.as_str()));
+                    continue;
+                }
+                let start = r.len();
+                for (&j, w) in test.channels.iter().zip(&test.weights) {
+                    let (get, measured) = (COLUMNS[test.data.channels[j].column].2, &test.data.channels[j].values);
+                    r.extend(o.samples.iter().zip(measured).map(|(s, b)| w * (get(s) - b)));
+                }
+                for (v, &out) in r[start..].iter_mut().zip(left_out) {
+                    if out {
+                        *v = 0.0;
+                    }
+                }
+            }
+        }
+        out
     }
 
     /// The mask of the candidate `x` (its own jumps), and its residuals under it.

@@ -25,6 +25,18 @@ pub const FIT_RTOL: f64 = 1e-9;
 /// of their values in a clean synthetic fit; at 0.05 ms by 2e-5. A 2 s landing then takes
 /// 40,000 steps, within the default step budget.
 pub const FIT_MAX_STEP_S: f64 = 5e-5;
+/// The solver's relative tolerance on the GPU path (f32, `--device gpu`): f32 resolves 6e-8, and
+/// at 1e-5 (steps of at most `FIT_GPU_MAX_STEP_S`) a drop's sampled ground force is within 2e-6
+/// of its peak of the f64 path's at `FIT_RTOL`, and its difference over a change of 1e-3 in the
+/// discharge coefficient within 0.1 % of f64's (lavapipe, the NACA 1154 gear with friction).
+pub const FIT_GPU_RTOL: f64 = 1e-5;
+/// Longest solver step on the GPU path, s: the samples are the dense output, so the step need
+/// not be `FIT_MAX_STEP_S` (which serves the history's lines), and fewer steps gather less f32
+/// rounding.
+pub const FIT_GPU_MAX_STEP_S: f64 = 1e-3;
+/// Smallest finite-difference step on the GPU path, relative: a difference over 1e-5 of a key
+/// is within f32's noise (5 to 10 % off f64's), over 1e-3 within 0.1 %.
+pub const FIT_GPU_REL_STEP: f64 = 1e-3;
 /// The defaults of `[options]`.
 pub const DEFAULT_LM: LmOptions = LmOptions { max_iterations: 50, rel_step: 1e-5, ftol: 1e-10, xtol: 1e-8 };
 
@@ -77,6 +89,9 @@ pub struct FitPlan {
     pub solver: SolverOptions,
     /// The iteration's options.
     pub lm: LmOptions,
+    /// A measured value this near a jump of the model, s, is left out of an iteration: the
+    /// solver's longest step (`on_gpu` widens it to the GPU path's).
+    pub jump_guard_s: f64,
 }
 
 /// A test's fitted channels (indices into its CSV's), their weights, and whether each weight
@@ -198,7 +213,19 @@ impl Reader<'_> {
                 format!("{residuals} measured values for {} keys: a fit needs more values than keys", keys.len()),
             ));
         }
-        Ok(FitPlan { name, path: self.path.to_path_buf(), gear_path, template, gear_text, keys, tests, solver, lm })
+        let jump_guard_s = solver.max_step_s;
+        Ok(FitPlan {
+            name,
+            path: self.path.to_path_buf(),
+            gear_path,
+            template,
+            gear_text,
+            keys,
+            tests,
+            solver,
+            lm,
+            jump_guard_s,
+        })
     }
 
     fn keys(&self, table: &Table, template: &GearTemplate) -> Result<Vec<FitKey>, FitError> {
@@ -468,4 +495,21 @@ impl Reader<'_> {
 
 fn join(at: &str, key: &str) -> String {
     if at.is_empty() { key.to_string() } else { format!("{at}.{key}") }
+}
+
+impl FitPlan {
+    /// The solver options for the GPU path (f32): the adaptive method at `FIT_GPU_RTOL` with
+    /// steps of at most `FIT_GPU_MAX_STEP_S` (a fixed step is kept), no history. The iteration
+    /// takes finite differences of at least `FIT_GPU_REL_STEP`, and leaves out the values within
+    /// `FIT_GPU_MAX_STEP_S` of a jump: a difference over 1e-3 of a key moves an event by some
+    /// 1e-4 s, past the CPU path's guard of one of its steps.
+    pub fn on_gpu(&mut self) -> SolverOptions {
+        let method = match self.solver.method {
+            Method::Dopri5 { .. } => Method::Dopri5 { rtol: FIT_GPU_RTOL },
+            m => m,
+        };
+        self.lm.rel_step = self.lm.rel_step.max(FIT_GPU_REL_STEP);
+        self.jump_guard_s = self.jump_guard_s.max(FIT_GPU_MAX_STEP_S);
+        SolverOptions { method, max_step_s: FIT_GPU_MAX_STEP_S, record_history: false, ..self.solver }
+    }
 }
