@@ -238,6 +238,48 @@ fn fit_recovers_keys_from_noisy_tests_within_two_standard_errors_and_is_determin
     }
 }
 
+/// Largest relative error of the fitted keys of `json` from the true values.
+fn largest_error(json: &Value) -> f64 {
+    KEYS.iter().zip(fitted(json)).map(|((_, truth, _), (value, _))| (value - truth).abs() / truth).fold(0.0, f64::max)
+}
+
+/// On the GPU path (`--device gpu`, f32: the candidates' landings sampled at the tests' times,
+/// rtol 1e-5, differences over 1e-3 of each key): the clean tests' keys recovered to
+/// `GPU_CLEAN_TOL`, where f32's rounding of the model (some 1e-6 of a channel's range per
+/// value) bounds it, not the f64 path's 1e-4; on the noisy tests each key within the CPU fit's
+/// standard error of the CPU fit's value, with standard errors alike (within 10 %).
+#[cfg_attr(not(touchdown_gpu), ignore = "needs a GPU adapter (a Vulkan driver such as lavapipe; CI=true requires one)")]
+#[test]
+fn fit_on_the_gpu_recovers_the_clean_keys_and_agrees_with_the_cpu_within_standard_errors() {
+    const GPU_CLEAN_TOL: f64 = 1e-3;
+    let dir = TempDir::new("fit-gpu");
+    let gear = gear(&dir);
+    let clean = synthetic_tests(&dir, &gear);
+    let json = run_fit(&fit_file(&dir, "clean.toml", &clean, true), &dir.path("clean"), &["--device", "gpu"]);
+    assert_eq!(json["converged"], true, "{json}");
+    let error = largest_error(&json);
+    eprintln!("clean tests on the GPU path: largest relative error {error:.2e}, {:?}", fitted(&json));
+    assert!(error < GPU_CLEAN_TOL, "clean keys on the GPU path: {:?}", fitted(&json));
+
+    let csvs: Vec<PathBuf> = clean
+        .iter()
+        .zip([11, 12])
+        .map(|(c, seed)| {
+            let path = dir.path(&format!("noisy-{seed}.csv"));
+            noisy(c, &path, seed);
+            path
+        })
+        .collect();
+    let fit = fit_file(&dir, "noisy.toml", &csvs, false);
+    let cpu = run_fit(&fit, &dir.path("cpu"), &["--device", "cpu"]);
+    let gpu = run_fit(&fit, &dir.path("gpu"), &["--device", "gpu"]);
+    for ((key, ..), ((c, c_se), (g, g_se))) in KEYS.iter().zip(fitted(&cpu).into_iter().zip(fitted(&gpu))) {
+        eprintln!("{key}: CPU {c} +- {c_se:.3e}, GPU {g} +- {g_se:.3e}, apart {:.2} SE", (g - c).abs() / c_se);
+        assert!((g - c).abs() < c_se, "{key}: GPU {g} +- {g_se}, CPU {c} +- {c_se}");
+        assert!((g_se / c_se - 1.0).abs() < 0.1, "{key}: standard errors {g_se} (GPU) and {c_se} (CPU)");
+    }
+}
+
 /// `touchdown fit` on `fit` fails with exit 2; its message.
 fn refused(fit: &Path, extra: &[&str]) -> String {
     let out = touchdown()
@@ -294,7 +336,7 @@ fn fit_refuses_bad_drop_tests_naming_file_column_and_row() {
 }
 
 #[test]
-fn fit_refuses_unknown_keys_and_the_gpu_path() {
+fn fit_refuses_unknown_keys() {
     let dir = TempDir::new("fit-bad-key");
     gear(&dir);
     std::fs::write(dir.path("t.csv"), "time [s],stroke [in]\n0,0\n0.01,0.5\n0.02,0.9\n0.03,1.1\n").unwrap();
@@ -348,6 +390,4 @@ fn fit_refuses_unknown_keys_and_the_gpu_path() {
         .unwrap();
     let m = refused(&path, &[]);
     assert!(m.contains("flat.csv, row 1, column \"ground_force [N]\": constant"), "{m}");
-    let m = refused(&write("gpu.toml", good, ""), &["--device", "gpu"]);
-    assert!(m.contains("--device gpu") && m.contains("no history"), "{m}");
 }
