@@ -20,7 +20,9 @@ pub(super) fn fit(path: &Path, out: Option<PathBuf>, device: DeviceArg, say: Say
     let mut gpu = match device {
         DeviceArg::Gpu => {
             let solver = plan.on_gpu();
-            Some(GpuEngine::new(None, solver)?)
+            let gpu = GpuEngine::new(None, solver)?;
+            plan.device = Some((gpu.info(), solver));
+            Some(gpu)
         }
         DeviceArg::Cpu | DeviceArg::Auto => None,
     };

@@ -220,9 +220,22 @@ pub fn fit_json(plan: &FitPlan, fit: &FitResult) -> Value {
             })
         })
         .collect();
-    let (rtol, method) = match plan.solver.method {
-        crate::solver::Method::Dopri5 { rtol } => (num(rtol), "dopri5"),
-        crate::solver::Method::Rk4 { .. } => (Value::Null, "rk4"),
+    let solver = |o: &crate::solver::SolverOptions| {
+        let (rtol, method) = match o.method {
+            crate::solver::Method::Dopri5 { rtol } => (num(rtol), "dopri5"),
+            crate::solver::Method::Rk4 { .. } => (Value::Null, "rk4"),
+        };
+        json!({ "method": method, "rtol": rtol, "max_step_s": o.max_step_s })
+    };
+    // The CPU path's record leaves its thread count out, so that a fit gives the same bytes on any.
+    let device = match &plan.device {
+        Some((info, o)) => json!({
+            "device": info.device,
+            "adapter": info.adapter,
+            "precision": info.precision,
+            "solver": solver(o),
+        }),
+        None => json!({ "device": "cpu", "precision": "f64" }),
     };
     json!({
         "fit_file": plan.path.display().to_string(),
@@ -238,7 +251,8 @@ pub fn fit_json(plan: &FitPlan, fit: &FitResult) -> Value {
         "cost_history": fit.lm.cost_history,
         "stop": fit.lm.stop.as_str(),
         "converged": fit.lm.stop.converged(),
-        "solver": { "method": method, "rtol": rtol, "max_step_s": plan.solver.max_step_s },
+        "solver": solver(&plan.solver),
+        "device": device,
         "rel_step": plan.lm.rel_step,
         "tests": tests,
         "version": env!("CARGO_PKG_VERSION"),

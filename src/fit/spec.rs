@@ -12,6 +12,7 @@ use toml::{Table, Value};
 use super::data::{DropTestData, channel_names, read_drop_test};
 use super::error::FitError;
 use super::lm::{LmOptions, Param};
+use crate::engine::EngineInfo;
 use crate::gear::{Dimension, GearError, GearTemplate, Setter, parse_quantity, toml_problem, unit_in_si};
 use crate::input::InputKind;
 use crate::solver::{Method, SolverOptions};
@@ -92,6 +93,9 @@ pub struct FitPlan {
     /// A measured value this near a jump of the model, s, is left out of an iteration: the
     /// solver's longest step (`on_gpu` widens it to the GPU path's).
     pub jump_guard_s: f64,
+    /// Where the candidates' landings run, when not the CPU path (set with `on_gpu`'s
+    /// options by `touchdown fit --device gpu`): the engine's record and its solver options.
+    pub device: Option<(EngineInfo, SolverOptions)>,
 }
 
 /// A test's fitted channels (indices into its CSV's), their weights, and whether each weight
@@ -225,6 +229,7 @@ impl Reader<'_> {
             solver,
             lm,
             jump_guard_s,
+            device: None,
         })
     }
 

@@ -257,6 +257,8 @@ fn fit_on_the_gpu_recovers_the_clean_keys_and_agrees_with_the_cpu_within_standar
     let clean = synthetic_tests(&dir, &gear);
     let json = run_fit(&fit_file(&dir, "clean.toml", &clean, true), &dir.path("clean"), &["--device", "gpu"]);
     assert_eq!(json["converged"], true, "{json}");
+    assert_eq!((&json["device"]["device"], &json["device"]["precision"]), (&"gpu".into(), &"f32".into()), "{json}");
+    assert_eq!(json["device"]["solver"]["rtol"], 1e-5);
     let error = largest_error(&json);
     eprintln!("clean tests on the GPU path: largest relative error {error:.2e}, {:?}", fitted(&json));
     assert!(error < GPU_CLEAN_TOL, "clean keys on the GPU path: {:?}", fitted(&json));
@@ -273,6 +275,7 @@ fn fit_on_the_gpu_recovers_the_clean_keys_and_agrees_with_the_cpu_within_standar
     let fit = fit_file(&dir, "noisy.toml", &csvs, false);
     let cpu = run_fit(&fit, &dir.path("cpu"), &["--device", "cpu"]);
     let gpu = run_fit(&fit, &dir.path("gpu"), &["--device", "gpu"]);
+    assert_eq!(cpu["device"], serde_json::json!({ "device": "cpu", "precision": "f64" }));
     for ((key, ..), ((c, c_se), (g, g_se))) in KEYS.iter().zip(fitted(&cpu).into_iter().zip(fitted(&gpu))) {
         eprintln!("{key}: CPU {c} +- {c_se:.3e}, GPU {g} +- {g_se:.3e}, apart {:.2} SE", (g - c).abs() / c_se);
         assert!((g - c).abs() < c_se, "{key}: GPU {g} +- {g_se}, CPU {c} +- {c_se}");
