@@ -66,8 +66,9 @@ fn metric_values(y: State, f: Forces) -> Metrics {
     return m;
 }
 
-// mirrors solver::landing::Run (no time history on the GPU path). The two interpolants are
-// Rust's `dense: [Option<(Dense, f64)>; 2]`; `end`/`failure` are Rust's `end`.
+// mirrors solver::landing::Run (the time history is the CPU path's alone; samples at given
+// times are run_take_samples'). The two interpolants are Rust's
+// `dense: [Option<(Dense, f64)>; 2]`; `end`/`failure` are Rust's `end`.
 struct Run {
     dense: array<Dense, 2>,
     dense_end: array<f32, 2>,
