@@ -62,9 +62,9 @@ pub fn run(cli: Cli) -> Result<(), Error> {
             say.detail(&threads.describe());
             sensitivity::sensitivity(&args, say)
         }
-        Command::Fit { fit, out, device } => {
+        Command::Fit { fit, out, device, adapter } => {
             say.detail(&threads.describe());
-            fit::fit(&fit, out, device, say)
+            fit::fit(&fit, out, device, adapter.as_deref(), say)
         }
         Command::Optimize(args) => {
             say.detail(&threads.describe());

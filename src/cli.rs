@@ -188,6 +188,9 @@ pub enum Command {
         /// landings on the GPU path (f32), sampled at the tests' times.
         #[arg(long, value_enum, default_value = "auto")]
         device: DeviceArg,
+        /// With --device gpu: the GPU adapter whose name contains SUBSTRING.
+        #[arg(long, value_name = "SUBSTRING")]
+        adapter: Option<String>,
     },
     /// Optimise a gear's metering pin (its net area or diametral clearance at N knots) and any
     /// gear keys by differential evolution, to maximise or minimise a landing metric weighted

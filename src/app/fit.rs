@@ -7,20 +7,38 @@ use std::time::Instant;
 
 use super::Say;
 use crate::cli::DeviceArg;
+use crate::device::captured_stderr;
 use crate::engine::Engine;
 use crate::error::Error;
 use crate::fit::{self, load_fit, write_outputs};
 use crate::gpu::GpuEngine;
 
 /// Runs `touchdown fit`.
-pub(super) fn fit(path: &Path, out: Option<PathBuf>, device: DeviceArg, say: Say) -> Result<(), Error> {
+pub(super) fn fit(
+    path: &Path,
+    out: Option<PathBuf>,
+    device: DeviceArg,
+    adapter: Option<&str>,
+    say: Say,
+) -> Result<(), Error> {
+    if let (Some(a), DeviceArg::Cpu | DeviceArg::Auto) = (adapter, device) {
+        return Err(Error::Input(format!(
+            "--adapter {a:?}: touchdown fit runs the CPU path unless --device gpu, which uses no GPU adapter: \
+             drop --adapter, or give --device gpu to fit on that adapter"
+        )));
+    }
     let mut plan = load_fit(path)?;
     // auto is the CPU path: a fit's batches are a few candidates times its tests, far below the
     // thousands of cases from which a GPU pays, and the f64 path is the reference.
     let mut gpu = match device {
         DeviceArg::Gpu => {
             let solver = plan.on_gpu();
-            let gpu = GpuEngine::new(None, solver)?;
+            // The drivers' messages while the adapter starts go to the details, as for `run`.
+            let (gpu, driver) = captured_stderr(|| GpuEngine::new(adapter, solver));
+            if !driver.trim().is_empty() {
+                say.detail(driver.trim_end());
+            }
+            let gpu = gpu?;
             plan.device = Some((gpu.info(), solver));
             Some(gpu)
         }

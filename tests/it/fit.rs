@@ -339,7 +339,7 @@ fn fit_refuses_bad_drop_tests_naming_file_column_and_row() {
 }
 
 #[test]
-fn fit_refuses_unknown_keys() {
+fn fit_refuses_unknown_keys_and_an_adapter_it_would_ignore() {
     let dir = TempDir::new("fit-bad-key");
     gear(&dir);
     std::fs::write(dir.path("t.csv"), "time [s],stroke [in]\n0,0\n0.01,0.5\n0.02,0.9\n0.03,1.1\n").unwrap();
@@ -393,4 +393,6 @@ fn fit_refuses_unknown_keys() {
         .unwrap();
     let m = refused(&path, &[]);
     assert!(m.contains("flat.csv, row 1, column \"ground_force [N]\": constant"), "{m}");
+    let m = refused(&write("adapter.toml", good, ""), &["--adapter", "llvmpipe"]);
+    assert!(m.contains("--adapter \"llvmpipe\"") && m.contains("--device gpu"), "{m}");
 }
