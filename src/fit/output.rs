@@ -295,16 +295,16 @@ pub fn fitted_gear_text(plan: &FitPlan, fit: &FitResult) -> Result<String, Strin
 /// and `TEST-CHANNEL.svg` / `.png`; returns the files written.
 pub fn write_outputs(plan: &FitPlan, fit: &FitResult, out: &Path) -> Result<Vec<PathBuf>, OutputError> {
     let gear_name = format!("{}-fitted.toml", plan.template.file().name);
-    // The fitted gear must read back with its fitted values: the reader checks every key.
+    // The fitted gear must read back as the fitted gear: the reader checks every key.
     let gear_path = out.join(&gear_name);
     let fitted = |message: String| OutputError::Encode { path: gear_path.clone(), message };
     let gear_text = fitted_gear_text(plan, fit).map_err(fitted)?;
     let back = GearTemplate::parse(&gear_text, &gear_path).map_err(|e| fitted(e.to_string()))?;
-    for (k, f) in plan.keys.iter().zip(&fit.keys) {
-        let v = back.value(&k.setter).unwrap_or(f64::NAN);
-        if (v - f.value).abs() > 1e-12 * f.value.abs().max(f64::MIN_POSITIVE) {
-            return Err(fitted(format!("{} reads back as {v}, not {}", k.setter.key(), f.value)));
-        }
+    let setters: Vec<_> = plan.keys.iter().map(|k| k.setter.clone()).collect();
+    let values: Vec<f64> = fit.keys.iter().map(|k| k.value).collect();
+    let (expected, _) = plan.template.apply(&setters, &values).map_err(|e| fitted(e.to_string()))?;
+    if back.file().gear != expected {
+        return Err(fitted("the fitted gear file reads back as another gear than the fitted values give".into()));
     }
     let json = serde_json::to_string_pretty(&fit_json(plan, fit)).expect("fit.json serialises") + "\n";
     let mut csv = String::from("test,channel,unit,t_s,measured,model,residual,weighted_residual\n");

@@ -253,11 +253,13 @@ impl Reader<'_> {
                     self.bad(key_at, format!("{key} is a landing condition, which each test gives; fit gear keys"))
                 );
             }
-            if !setter.is_fast() || setter.place_in_file().2.is_empty() {
+            if setter.place_in_file().2.is_empty() {
                 return Err(self.bad(
                     key_at,
                     format!(
-                        "{key} cannot be fitted: a fit sets keys of [mass], [strut] and [tire] that hold one number"
+                        "{key} cannot be fitted: it is one number of an array, and a fit sets keys that \
+                         hold one number (an entry of an array of tables, such as tire.loading.0.coefficient, \
+                         is one)"
                     ),
                 ));
             }

@@ -382,12 +382,14 @@ impl GearTemplate {
         }
     }
 
-    /// The value that the gear file (with its defaults) gives the key of a fast setter, in the
-    /// key's unit; `None` for a key without one, or of a law the gear does not use.
+    /// The value that the gear file (with its defaults) gives the key, in the key's unit; for a
+    /// key without a fast setter, the value the file writes (`written_value`). `None` for a key
+    /// of a law the gear does not use, or that the file does not give.
     pub fn value(&self, s: &Setter) -> Option<f64> {
         let (gear, landing) = (&self.file.gear, self.landing());
         let (m, st, t) = (&gear.mass, &gear.strut, &gear.tire);
-        let si = match s.fast? {
+        let Some(fast) = s.fast else { return self.written_value(s) };
+        let si = match fast {
             Fast::Plain(i) => *scalars::SCALARS[i].field(&mut gear.clone()),
             Fast::SinkRate => landing.sink_rate_mps,
             Fast::LiftFactor => landing.lift_factor,
@@ -420,6 +422,35 @@ impl GearTemplate {
             Fast::RollingRadius => t.rolling_radius_m,
         };
         Some(si / s.to_si(1.0))
+    }
+
+    /// The value the gear file writes for a key without a fast setter (a tire regime's
+    /// `tire.loading.0.coefficient`), in the key's unit: the number of the key's own form, or the
+    /// quantity of its bare form; `None` where the file writes neither.
+    fn written_value(&self, s: &Setter) -> Option<f64> {
+        let (path, own, forms) = s.place_in_file();
+        let mut table = &self.table;
+        let mut items: Option<&Vec<Value>> = None;
+        for seg in &path {
+            let next = match items {
+                Some(a) => a.get(seg.parse::<usize>().ok()?)?,
+                None => table.get(seg)?,
+            };
+            match next {
+                Value::Table(t) => (table, items) = (t, None),
+                Value::Array(a) => items = Some(a),
+                _ => return None,
+            }
+        }
+        if items.is_some() {
+            return None;
+        }
+        forms.iter().find_map(|form| match table.get(form)? {
+            Value::Float(x) if *form == own => Some(*x),
+            Value::Integer(i) if *form == own => Some(*i as f64),
+            Value::String(q) => Some(super::parse_quantity(q, s.dimension).ok()? / s.to_si(1.0)),
+            _ => None,
+        })
     }
 
     /// The gear and landing of one case: `values[j]` (in `setters[j]`'s unit) applied in order.
@@ -653,7 +684,11 @@ loading = [{ coefficient = "78.6e3 lb", exponent = 1.34 }]
         assert_eq!(value("strut.upper_bearing_static_friction"), Some(0.05), "the default: the kinetic value");
         assert_eq!(value("strut.lower_bearing_fit_force_n"), Some(0.0));
         assert!((value("strut.inclination_deg").unwrap()).abs() < 1e-15);
-        assert_eq!(value("tire.loading.0.exponent"), None, "no setter of its own");
+        // Keys without a setter of their own: the number or the quantity the file writes.
+        assert_eq!(value("tire.loading.0.exponent"), Some(1.34));
+        assert!((value("tire.loading.0.coefficient").unwrap() / (78.6e3 * crate::units::LBF) - 1.0).abs() < 1e-15);
+        let bleed = t.setter("strut.extension_orifice_area").unwrap();
+        assert_eq!(t.value(&bleed), None, "a value the file does not give");
         let s = t.setter("strut.polytropic_exponent").unwrap();
         let (gear, _) = t.apply(std::slice::from_ref(&s), &[t.value(&s).unwrap()]).unwrap();
         assert_eq!(gear, t.file().gear, "the file's value applied gives the file's gear");

@@ -395,4 +395,42 @@ fn fit_refuses_unknown_keys_and_an_adapter_it_would_ignore() {
     assert!(m.contains("flat.csv, row 1, column \"ground_force [N]\": constant"), "{m}");
     let m = refused(&write("adapter.toml", good, ""), &["--adapter", "llvmpipe"]);
     assert!(m.contains("--adapter \"llvmpipe\"") && m.contains("--device gpu"), "{m}");
+    std::fs::copy(root().join("campaigns/gears/wahi-example.toml"), dir.path("pin.toml")).unwrap();
+    let knot = "[[keys]]\nkey = \"strut.metering_pin.clearance.1\"\n";
+    std::fs::write(&path, format!("gear = \"pin.toml\"\n{knot}{test}")).unwrap();
+    let m = refused(&path, &[]);
+    assert!(m.contains("sets.toml: keys.0.key") && m.contains("one number of an array"), "{m}");
+}
+
+// A tire regime's coefficient has no setter of its own (the reader derives the regimes' breaks
+// from it): the fit sets it through the gear reader, starts from the file's value ("78.6e3 lb")
+// and writes the fitted value into its entry of `loading`.
+#[test]
+fn fit_recovers_a_tire_regime_coefficient_through_the_gear_reader() {
+    let dir = TempDir::new("fit-tire");
+    let gear = gear(&dir);
+    let csv = dir.path("tire.csv");
+    let truth_lb = 80.0e3;
+    let o = touchdown()
+        .args(["case", gear.to_str().unwrap(), "--rtol", "1e-10", "--history", csv.to_str().unwrap()])
+        .arg(format!("--set=tire.loading.0.coefficient={truth_lb} lb"))
+        .output()
+        .unwrap();
+    assert!(o.status.success(), "{}", String::from_utf8_lossy(&o.stderr));
+    let keys = "[[keys]]\nkey = \"tire.loading.0.coefficient\"\n[[keys]]\nkey = \"strut.discharge_coefficient\"\ninitial = 0.8\n";
+    let test = "[[tests]]\ncsv = \"tire.csv\"\nsink_rate = \"11.63 ft/s\"\nchannels = [\"ground_force\", \"stroke\"]\n";
+    let fit = dir.path("tire.toml");
+    std::fs::write(&fit, format!("name = \"tire\"\ngear = \"gear.toml\"\n{keys}{test}")).unwrap();
+    let out = dir.path("out");
+    let json = run_fit(&fit, &out, &[]);
+    let initial = json["keys"][0]["initial"].as_f64().unwrap();
+    assert!((initial / (78.6e3 * 4.4482216152605) - 1.0).abs() < 1e-12, "started at {initial} N, not the file's");
+    let truth = [truth_lb * 4.4482216152605, 0.9];
+    for ((value, _), truth) in fitted(&json).into_iter().zip(truth) {
+        assert!((value / truth - 1.0).abs() < 1e-4, "fitted {value}, true {truth}");
+    }
+    let file = touchdown::gear::load_gear(&out.join("naca1154-fitted.toml"), &[]).unwrap();
+    let text = std::fs::read_to_string(out.join("naca1154-fitted.toml")).unwrap();
+    assert!(text.contains(&format!("{{ coefficient_n = {:?}, exponent = 1.34 }}", fitted(&json)[0].0)), "{text}");
+    assert_eq!(file.gear.strut.discharge_coefficient, fitted(&json)[1].0);
 }
