@@ -258,3 +258,46 @@ fn a_saltelli_sample_keeps_the_runway_of_a_for_every_ab_matrix() {
         }
     }
 }
+
+// NACA Rep. 1154's C_d study (Fig. 8) varies C_d from 0.7 to 1.0. Scattered over that range
+// instead of the quick start's +-0.03, C_d ranks second to the sink rate for the peak loads:
+// its total index above every other input's, and for the peak ground force above the others'
+// intervals.
+#[test]
+fn over_the_reports_cd_range_the_sink_rate_and_cd_rank_first() {
+    let dir = TempDir::new("sensitivity-cd-range");
+    let quick = std::fs::read_to_string(root().join("campaigns/naca1154-monte-carlo.toml")).unwrap();
+    let gear = root().join("campaigns/gears/naca1154.toml");
+    let body: String = quick
+        .lines()
+        .map(|l| match l.split('=').next().unwrap().trim() {
+            "gear" => format!("gear = {:?}", gear.display().to_string()),
+            "\"strut.discharge_coefficient\"" => {
+                "\"strut.discharge_coefficient\" = { dist = \"uniform\", min = 0.7, max = 1.0 }".into()
+            }
+            _ => l.to_string(),
+        })
+        .collect::<Vec<_>>()
+        .join("\n");
+    assert!(body.contains("min = 0.7, max = 1.0"), "the quick start's C_d line moved");
+    let campaign = dir.path("cd-range.toml");
+    std::fs::write(&campaign, body).unwrap();
+    let out = dir.path("out");
+    let args = ["--base-samples", "512", "--bootstrap", "300", "--device", "cpu", "--out", out.to_str().unwrap()];
+    let o = touchdown().arg("sensitivity").arg(&campaign).args(args).output().unwrap();
+    assert!(o.status.success(), "{}", String::from_utf8_lossy(&o.stderr));
+    let all = indices(&out);
+    let others = ["lift_factor", "mass.upper_kg", "strut.polytropic_exponent"];
+    for metric in ["peak_ground_force_n", "peak_strut_force_n", "peak_upper_accel_g"] {
+        let of = |input: &str| all[&(metric.to_string(), input.to_string())];
+        let (sink, cd) = (of("sink_rate_mps"), of("strut.discharge_coefficient"));
+        assert!(sink[4] > cd[5], "{metric}: sink rate {sink:?} not above C_d {cd:?}");
+        for input in others {
+            assert!(cd[3] > of(input)[3], "{metric}: C_d {cd:?} not above {input} {:?}", of(input));
+        }
+    }
+    let of = |input: &str| all[&("peak_ground_force_n".to_string(), input.to_string())];
+    for input in others {
+        assert!(of("strut.discharge_coefficient")[4] > of(input)[5], "{input}: {:?}", of(input));
+    }
+}
