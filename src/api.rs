@@ -127,3 +127,165 @@ pub fn run_campaign_quietly(run: &CampaignRun) -> Result<(PathBuf, Manifest), Er
     let manifest = run_campaign(&campaign, engine.as_mut(), &opts, &mut |_: RunEvent| {})?;
     Ok((out_dir, manifest))
 }
+
+/// A line a design-loop command gives as it goes, as the CLI prints it on stderr: a `Note`
+/// (not with `-q`) or a `Detail` (with `-v`).
+pub enum Said<'a> {
+    /// Progress and the computing path chosen.
+    Note(&'a str),
+    /// What `-v` adds (the drivers' messages, the calibration).
+    Detail(&'a str),
+}
+
+/// Generations of `optimize` between progress notes.
+const PROGRESS_EVERY: usize = 10;
+
+/// A finished `touchdown optimize`: its problem, its optimum and where the outputs went.
+pub struct OptimizeRun {
+    /// The optimisation file, read and checked.
+    pub problem: crate::optimize::Problem,
+    /// The best design and the search's history.
+    pub optimum: crate::optimize::Optimum,
+    /// The path that computed the landings.
+    pub engine: crate::engine::EngineInfo,
+    /// Why that path (the `--device` note).
+    pub device_note: String,
+    /// Landings the GPU path handed to the CPU path, and why, if any did.
+    pub recomputed_on_cpu: (u64, Option<String>),
+    /// The output directory and the files written into it.
+    pub out: PathBuf,
+    /// The files written.
+    pub files: Vec<PathBuf>,
+}
+
+impl OptimizeRun {
+    /// The CLI's exit-1 failure where no candidate met the constraints (the outputs are
+    /// written all the same).
+    pub fn infeasible(&self) -> Option<Error> {
+        (!self.optimum.evaluation.score.feasible()).then(|| {
+            Error::Failed(format!(
+                "no candidate met the constraints (largest stroke at most {} m, no bottoming): see {}",
+                self.problem.max_stroke_m,
+                self.out.join("summary.json").display()
+            ))
+        })
+    }
+}
+
+/// Run the optimisation of `args` (as `touchdown optimize`, without its printout) and write
+/// its outputs; `say` gets the progress lines. An optimum that meets no constraint is returned,
+/// not refused: `optimum.evaluation.score.feasible()` says.
+pub fn optimize_file(args: &crate::cli::OptimizeArgs, say: &mut dyn FnMut(Said)) -> Result<OptimizeRun, Error> {
+    use crate::optimize::{self, GenerationRecord, SearchOverrides};
+    let overrides = SearchOverrides { seed: args.seed, population: args.population, generations: args.generations };
+    let problem = optimize::load(&args.file, overrides)?;
+    let out = args.out.clone().unwrap_or_else(|| PathBuf::from("output").join(&problem.name));
+    let sample = problem.first_cases();
+    let per = problem.conditions.len() as u64;
+    let cases = per * (problem.settings.population * (problem.generations + 1)) as u64;
+    let workload = device::Workload { cases, sample: &sample, name: &problem.name };
+    let mut details = Vec::new();
+    let selected =
+        device::select(args.device, args.adapter.as_deref(), SolverOptions::default(), workload, &mut details);
+    for line in &details {
+        say(Said::Detail(line));
+    }
+    let device::Selected { mut engine, note } = selected?;
+    say(Said::Note(&note));
+    let o = problem.objective;
+    let mut progress = |r: &GenerationRecord| {
+        if r.generation % PROGRESS_EVERY == 0 || r.generation == problem.generations {
+            say(Said::Note(&format!(
+                "touchdown: generation {}/{}: best {} {:.6}, mean {:.6}, {} of {} feasible, {} landings in {:.1} s",
+                r.generation,
+                problem.generations,
+                o.metric,
+                r.best_objective,
+                r.mean_objective,
+                r.feasible,
+                r.feasible + r.infeasible,
+                r.landings,
+                r.elapsed_s
+            )));
+        }
+    };
+    let optimum = optimize::optimise(&problem, engine.as_mut(), &mut progress);
+    let recomputed_on_cpu = (engine.cases_recomputed_on_cpu(), engine.fallback_reason());
+    let files = optimize::write_outputs(&problem, &optimum, &engine.info(), &out)?;
+    Ok(OptimizeRun { problem, optimum, engine: engine.info(), device_note: note, recomputed_on_cpu, out, files })
+}
+
+/// A finished `touchdown fit`: its plan, its result and where the outputs went.
+pub struct FitRun {
+    /// The fit file, read and checked.
+    pub plan: crate::fit::FitPlan,
+    /// The fitted values, their standard errors and the residuals.
+    pub result: crate::fit::FitResult,
+    /// Wall time of the fit itself, s.
+    pub wall_s: f64,
+    /// The output directory.
+    pub out: PathBuf,
+    /// The files written.
+    pub files: Vec<PathBuf>,
+}
+
+/// Fit the keys of the fit file at `path` to its drop tests (as `touchdown fit`, without its
+/// printout) and write the outputs into `out` (`output/<name>-fit` when absent): on the CPU
+/// path with `auto` and `cpu`, the candidates' landings on the GPU adapter with `gpu`.
+pub fn fit_file(
+    path: &Path,
+    out: Option<PathBuf>,
+    device: DeviceArg,
+    adapter: Option<&str>,
+    say: &mut dyn FnMut(Said),
+) -> Result<FitRun, Error> {
+    use crate::engine::Engine;
+    use crate::gpu::GpuEngine;
+    if let (Some(a), DeviceArg::Cpu | DeviceArg::Auto) = (adapter, device) {
+        return Err(Error::Input(format!(
+            "--adapter {a:?}: touchdown fit runs the CPU path unless --device gpu, which uses no GPU adapter: \
+             drop --adapter, or give --device gpu to fit on that adapter"
+        )));
+    }
+    let mut plan = crate::fit::load_fit(path)?;
+    // auto is the CPU path: a fit's batches are a few candidates times its tests, far below the
+    // thousands of cases from which a GPU pays, and the f64 path is the reference.
+    let mut gpu = match device {
+        DeviceArg::Gpu => {
+            let solver = plan.on_gpu();
+            // The drivers' messages while the adapter starts go to the details, as for `run`.
+            let (gpu, driver) = device::captured_stderr(|| GpuEngine::new(adapter, solver));
+            if !driver.trim().is_empty() {
+                say(Said::Detail(driver.trim_end()));
+            }
+            let gpu = gpu?;
+            plan.device = Some((gpu.info(), solver));
+            Some(gpu)
+        }
+        DeviceArg::Cpu | DeviceArg::Auto => None,
+    };
+    let path_name = match &gpu {
+        Some(g) => format!("the GPU path ({})", g.info().adapter),
+        None => "the CPU path".to_string(),
+    };
+    let out = out.unwrap_or_else(|| PathBuf::from("output").join(format!("{}-fit", plan.name)));
+    let points: usize = plan.tests.iter().map(|t| t.channels.len() * t.data.t_s.len()).sum();
+    say(Said::Note(&format!(
+        "fitting {} to {} ({points} measured values) on {path_name}",
+        count(plan.keys.len(), "key"),
+        count(plan.tests.len(), "test")
+    )));
+    let started = std::time::Instant::now();
+    let result = crate::fit::fit_on(&plan, gpu.as_mut().map(|g| g as &mut dyn Engine))?;
+    if let Some(reason) = gpu.as_ref().and_then(|g| g.fallback_reason()) {
+        say(Said::Note(&format!("the GPU device failed, and the fit went on on the CPU path: {reason}")));
+    }
+    let wall_s = started.elapsed().as_secs_f64();
+    let files = crate::fit::write_outputs(&plan, &result, &out)?;
+    Ok(FitRun { plan, result, wall_s, out, files })
+}
+
+/// `n thing` or `n things`.
+pub fn count(n: usize, thing: &str) -> String {
+    if n == 1 { format!("1 {thing}") } else { format!("{n} {thing}s") }
+}

@@ -6,8 +6,8 @@ use pyo3::create_exception;
 use pyo3::exceptions::PyException;
 use pyo3::prelude::*;
 use std::path::PathBuf;
-use touchdown::api::{CampaignRun, case_record, run_campaign_quietly, simulate_gear_file};
-use touchdown::cli::DeviceArg;
+use touchdown::api::{CampaignRun, case_record, fit_file, optimize_file, run_campaign_quietly, simulate_gear_file};
+use touchdown::cli::{DeviceArg, OptimizeArgs};
 use touchdown::error::Error;
 use touchdown::output::history::COLUMNS;
 use touchdown::solver::SolverOptions;
@@ -59,6 +59,16 @@ fn case(
     Ok((record, columns))
 }
 
+/// The `--device` of `device`: "auto", "gpu" or "cpu".
+fn device_arg(device: &str) -> PyResult<DeviceArg> {
+    match device {
+        "auto" => Ok(DeviceArg::Auto),
+        "gpu" => Ok(DeviceArg::Gpu),
+        "cpu" => Ok(DeviceArg::Cpu),
+        other => Err(InputError::new_err(format!("device {other:?}: give \"auto\", \"gpu\" or \"cpu\""))),
+    }
+}
+
 /// Run a campaign to its output directory without progress output; returns the directory.
 #[pyfunction]
 #[pyo3(signature = (campaign, cases, seed, device, adapter, out))]
@@ -71,15 +81,52 @@ fn run(
     adapter: Option<String>,
     out: Option<PathBuf>,
 ) -> PyResult<PathBuf> {
-    let device = match device {
-        "auto" => DeviceArg::Auto,
-        "gpu" => DeviceArg::Gpu,
-        "cpu" => DeviceArg::Cpu,
-        other => return Err(InputError::new_err(format!("device {other:?}: give \"auto\", \"gpu\" or \"cpu\""))),
-    };
+    let device = device_arg(device)?;
     let request = CampaignRun { campaign: &campaign, cases, seed, device, adapter: adapter.as_deref(), out };
     let (dir, _) = py.detach(|| run_campaign_quietly(&request)).map_err(raise)?;
     Ok(dir)
+}
+
+/// Optimise as `touchdown optimize` does, without progress output; returns the output
+/// directory. An optimum that meets no constraint raises `CheckFailed` once its outputs are
+/// written, as the CLI exits with 1.
+#[pyfunction]
+#[pyo3(signature = (file, out, device, adapter, seed, population, generations))]
+#[allow(clippy::too_many_arguments)]
+fn optimize(
+    py: Python<'_>,
+    file: PathBuf,
+    out: Option<PathBuf>,
+    device: &str,
+    adapter: Option<String>,
+    seed: Option<u64>,
+    population: Option<usize>,
+    generations: Option<usize>,
+) -> PyResult<PathBuf> {
+    if let Some(n) = population.filter(|n| !(4..=100_000).contains(n)) {
+        return Err(InputError::new_err(format!("population {n}: give a whole number from 4 to 100000")));
+    }
+    let args = OptimizeArgs { file, out, device: device_arg(device)?, adapter, seed, population, generations };
+    let run = py.detach(|| optimize_file(&args, &mut |_| {})).map_err(raise)?;
+    match run.infeasible() {
+        Some(e) => Err(raise(e)),
+        None => Ok(run.out),
+    }
+}
+
+/// Fit as `touchdown fit` does, without its printout; returns the output directory.
+#[pyfunction]
+#[pyo3(signature = (file, out, device, adapter))]
+fn fit(
+    py: Python<'_>,
+    file: PathBuf,
+    out: Option<PathBuf>,
+    device: &str,
+    adapter: Option<String>,
+) -> PyResult<PathBuf> {
+    let device = device_arg(device)?;
+    let run = py.detach(|| fit_file(&file, out, device, adapter.as_deref(), &mut |_| {})).map_err(raise)?;
+    Ok(run.out)
 }
 
 /// One validation check: case, quantity, expected, computed, source, the tolerance's kind
@@ -114,6 +161,8 @@ fn _native(m: &Bound<'_, PyModule>) -> PyResult<()> {
     m.add("RuntimeFailure", m.py().get_type::<RuntimeFailure>())?;
     m.add_function(wrap_pyfunction!(case, m)?)?;
     m.add_function(wrap_pyfunction!(run, m)?)?;
+    m.add_function(wrap_pyfunction!(optimize, m)?)?;
+    m.add_function(wrap_pyfunction!(fit, m)?)?;
     m.add_function(wrap_pyfunction!(validate, m)?)?;
     Ok(())
 }

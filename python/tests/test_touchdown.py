@@ -143,3 +143,42 @@ def test_the_user_guide_shows_the_example_as_it_is():
     example = (ROOT / "python" / "examples" / "one_in_1000.py").read_text(encoding="utf-8").rstrip("\n")
     guide = (ROOT / "docs" / "user-guide.md").read_text(encoding="utf-8")
     assert f"```python\n{example}\n```" in guide
+
+
+PIN = ROOT / "campaigns" / "naca1154-pin-optimize.toml"
+
+
+def test_optimize_gives_the_clis_optimum(tmp_path):
+    args = ["--device", "cpu", "--generations", "8", "--seed", "3"]
+    cli("optimize", PIN, "--out", tmp_path / "cli", *args)
+    result = touchdown.optimize(PIN, tmp_path / "py", "cpu", generations=8, seed=3)
+    with open(tmp_path / "cli" / "summary.json", encoding="utf-8") as f:
+        expected = json.load(f)
+    assert result.summary["optimum"] == expected["optimum"]
+    assert (result.gear_file).read_text() == (tmp_path / "cli" / "gear.toml").read_text()
+    # The optimised gear file is a gear file: its landing has the optimum's efficiency.
+    record = touchdown.case(result.gear_file)
+    assert record["strut_efficiency"] == pytest.approx(result.summary["optimum"]["objective"], rel=1e-12)
+    with pytest.raises(touchdown.InputError, match="population 2"):
+        touchdown.optimize(PIN, tmp_path / "bad", "cpu", population=2)
+
+
+def test_fit_recovers_the_key_of_a_synthetic_test_as_the_cli_does(tmp_path):
+    test = tmp_path / "drop.csv"
+    cli("case", GEAR, "--rtol", "1e-10", "--history", test, "--set", "strut.discharge_coefficient=0.85")
+    shutil.copy(GEAR, tmp_path / "gear.toml")
+    spec = tmp_path / "fit.toml"
+    spec.write_text(
+        'name = "cd"\ngear = "gear.toml"\n\n[[keys]]\nkey = "strut.discharge_coefficient"\n\n'
+        '[[tests]]\ncsv = "drop.csv"\nsink_rate = "11.63 ft/s"\nchannels = ["ground_force", "stroke"]\n'
+    )
+    cli("fit", spec, "--out", tmp_path / "cli")
+    result = touchdown.fit(spec, tmp_path / "py")
+    with open(tmp_path / "cli" / "fit.json", encoding="utf-8") as f:
+        assert result.result == json.load(f)
+    assert result.values["strut.discharge_coefficient"] == pytest.approx(0.85, rel=1e-4)
+    assert result.standard_errors["strut.discharge_coefficient"] > 0
+    assert result.gear_file.name == "naca1154-fitted.toml"
+    with pytest.raises(touchdown.InputError, match="keys.0.key"):
+        spec.write_text(spec.read_text().replace("discharge_coefficient", "dischage_coefficient"))
+        touchdown.fit(spec, tmp_path / "bad")

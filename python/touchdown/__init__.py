@@ -1,7 +1,8 @@
-"""touchdown from Python: one landing, a Monte Carlo campaign, the validation suite.
+"""touchdown from Python: one landing, a Monte Carlo campaign, the design loop (a metering pin
+optimised, gear keys fitted to drop tests), the validation suite.
 
 The numbers are the CLI's: every function calls the same engine entry points as ``touchdown case``,
-``touchdown run`` and ``touchdown validate``, and raises the CLI's error messages as exceptions
+``touchdown run``, ``touchdown optimize``, ``touchdown fit`` and ``touchdown validate``, and raises the CLI's error messages as exceptions
 (:class:`InputError` where the CLI exits with 2, :class:`CheckFailed` for 1,
 :class:`RuntimeFailure` for 3). Units are SI, as in the CLI's outputs.
 
@@ -28,8 +29,12 @@ __all__ = [
     "case",
     "run",
     "open_output",
+    "optimize",
+    "fit",
     "validate",
     "Output",
+    "Optimisation",
+    "Fit",
     "Check",
     "TouchdownError",
     "InputError",
@@ -217,6 +222,85 @@ def _weighted_quantile(x: np.ndarray, w: np.ndarray, p: float) -> float:
         return float(x[-1])
     t = (p * span - below[k]) / w[k] if w[k] > 0 else 0.0
     return float(x[k] + t * (x[k + 1] - x[k]))
+
+
+@dataclass(frozen=True)
+class Optimisation:
+    """A finished ``touchdown optimize``: its output directory (``gear.toml``, ``history.csv``,
+    the plots, ``report.html``) and ``summary.json`` as a dict."""
+
+    dir: Path
+    summary: dict
+
+    @property
+    def gear_file(self) -> Path:
+        """The optimised gear file, which :func:`case` takes."""
+        return self.dir / "gear.toml"
+
+
+def optimize(
+    file: PathLike,
+    out: Optional[PathLike] = None,
+    device: str = "auto",
+    *,
+    seed: Optional[int] = None,
+    population: Optional[int] = None,
+    generations: Optional[int] = None,
+    adapter: Optional[str] = None,
+) -> Optimisation:
+    """Run the optimisation file ``file`` as ``touchdown optimize`` does, without progress output.
+
+    ``seed``, ``population`` and ``generations`` replace the file's ``[search]`` values; the
+    outputs go to ``out``, by default ``output/<name>``. Where no candidate meets the
+    constraints, the outputs are written and :class:`CheckFailed` is raised, as the CLI exits 1.
+    """
+    out_arg = None if out is None else os.fspath(out)
+    directory = Path(_native.optimize(os.fspath(file), out_arg, device, adapter, seed, population, generations))
+    with open(directory / "summary.json", encoding="utf-8") as f:
+        return Optimisation(directory, json.load(f))
+
+
+@dataclass(frozen=True)
+class Fit:
+    """A finished ``touchdown fit``: its output directory (the fitted gear file,
+    ``residuals.csv``, the overlay plots) and ``fit.json`` as a dict (:attr:`result`)."""
+
+    dir: Path
+    result: dict
+
+    @property
+    def values(self) -> dict:
+        """Each fitted key's value, in the key's unit (``fit.json``'s ``keys``)."""
+        return {k["key"]: k["value"] for k in self.result["keys"]}
+
+    @property
+    def standard_errors(self) -> dict:
+        """Each fitted key's standard error (``None`` where the tests do not identify it)."""
+        return {k["key"]: k["standard_error"] for k in self.result["keys"]}
+
+    @property
+    def gear_file(self) -> Path:
+        """The fitted gear file, which :func:`case` takes."""
+        return next(self.dir.glob("*-fitted.toml"))
+
+
+def fit(
+    file: PathLike,
+    out: Optional[PathLike] = None,
+    device: str = "auto",
+    *,
+    adapter: Optional[str] = None,
+) -> Fit:
+    """Fit the keys of the fit file ``file`` to its drop tests as ``touchdown fit`` does.
+
+    ``device`` is ``"auto"`` or ``"cpu"`` (the CPU path) or ``"gpu"`` (the candidates' landings
+    on the adapter whose name contains ``adapter``); the outputs go to ``out``, by default
+    ``output/<name>-fit``.
+    """
+    out_arg = None if out is None else os.fspath(out)
+    directory = Path(_native.fit(os.fspath(file), out_arg, device, adapter))
+    with open(directory / "fit.json", encoding="utf-8") as f:
+        return Fit(directory, json.load(f))
 
 
 @dataclass(frozen=True)

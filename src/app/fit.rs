@@ -1,17 +1,13 @@
-//! `touchdown fit`: the fit file's keys fitted to its drop tests on the CPU path (`--device
-//! cpu` or `auto`) or with the candidates' landings on the GPU path (`--device gpu`), the
-//! outputs written into DIR, and a summary on stdout.
+//! `touchdown fit`: the fit file's keys fitted to its drop tests (`api::fit_file`: on the CPU
+//! path with `--device cpu` or `auto`, the candidates' landings on the GPU path with `--device
+//! gpu`), the outputs written into DIR, and a summary on stdout.
 
 use std::path::{Path, PathBuf};
-use std::time::Instant;
 
 use super::Say;
+use crate::api::{FitRun, Said, count, fit_file};
 use crate::cli::DeviceArg;
-use crate::device::captured_stderr;
-use crate::engine::Engine;
 use crate::error::Error;
-use crate::fit::{self, load_fit, write_outputs};
-use crate::gpu::GpuEngine;
 
 /// Runs `touchdown fit`.
 pub(super) fn fit(
@@ -21,47 +17,10 @@ pub(super) fn fit(
     adapter: Option<&str>,
     say: Say,
 ) -> Result<(), Error> {
-    if let (Some(a), DeviceArg::Cpu | DeviceArg::Auto) = (adapter, device) {
-        return Err(Error::Input(format!(
-            "--adapter {a:?}: touchdown fit runs the CPU path unless --device gpu, which uses no GPU adapter: \
-             drop --adapter, or give --device gpu to fit on that adapter"
-        )));
-    }
-    let mut plan = load_fit(path)?;
-    // auto is the CPU path: a fit's batches are a few candidates times its tests, far below the
-    // thousands of cases from which a GPU pays, and the f64 path is the reference.
-    let mut gpu = match device {
-        DeviceArg::Gpu => {
-            let solver = plan.on_gpu();
-            // The drivers' messages while the adapter starts go to the details, as for `run`.
-            let (gpu, driver) = captured_stderr(|| GpuEngine::new(adapter, solver));
-            if !driver.trim().is_empty() {
-                say.detail(driver.trim_end());
-            }
-            let gpu = gpu?;
-            plan.device = Some((gpu.info(), solver));
-            Some(gpu)
-        }
-        DeviceArg::Cpu | DeviceArg::Auto => None,
-    };
-    let path_name = match &gpu {
-        Some(g) => format!("the GPU path ({})", g.info().adapter),
-        None => "the CPU path".to_string(),
-    };
-    let out = out.unwrap_or_else(|| PathBuf::from("output").join(format!("{}-fit", plan.name)));
-    let points: usize = plan.tests.iter().map(|t| t.channels.len() * t.data.t_s.len()).sum();
-    say.note(&format!(
-        "fitting {} to {} ({points} measured values) on {path_name}",
-        count(plan.keys.len(), "key"),
-        count(plan.tests.len(), "test")
-    ));
-    let started = Instant::now();
-    let result = fit::fit_on(&plan, gpu.as_mut().map(|g| g as &mut dyn Engine))?;
-    if let Some(reason) = gpu.as_ref().and_then(|g| g.fallback_reason()) {
-        say.note(&format!("the GPU device failed, and the fit went on on the CPU path: {reason}"));
-    }
-    let wall_s = started.elapsed().as_secs_f64();
-    let files = write_outputs(&plan, &result, &out)?;
+    let FitRun { plan, result, wall_s, out, files } = fit_file(path, out, device, adapter, &mut |said| match said {
+        Said::Note(line) => say.note(line),
+        Said::Detail(line) => say.detail(line),
+    })?;
     let lm = &result.lm;
     println!(
         "fit        {}: {} ({}) after {}, {} candidates x {}, {wall_s:.2} s",
@@ -107,9 +66,4 @@ pub(super) fn fit(
         );
     }
     Ok(())
-}
-
-/// `n thing` or `n things`.
-fn count(n: usize, thing: &str) -> String {
-    if n == 1 { format!("1 {thing}") } else { format!("{n} {thing}s") }
 }

@@ -1,61 +1,28 @@
-//! `touchdown optimize`: the optimisation file read and checked, the engine chosen, the search
-//! run with a line per ten generations, then the outputs written and the result printed.
-
-use std::path::PathBuf;
+//! `touchdown optimize`: the search of `api::optimize_file` (the optimisation file read and
+//! checked, the engine chosen, a line per ten generations, the outputs written), then the result
+//! printed.
 
 use super::Say;
+use crate::api::{OptimizeRun, Said, optimize_file};
 use crate::cli::OptimizeArgs;
-use crate::device::{self, Workload};
 use crate::error::Error;
-use crate::optimize::{self, GenerationRecord, SearchOverrides};
-use crate::solver::SolverOptions;
-
-/// Generations between progress lines.
-const PROGRESS_EVERY: usize = 10;
 
 /// Runs `touchdown optimize`.
 pub(super) fn optimize(args: &OptimizeArgs, say: Say) -> Result<(), Error> {
-    let overrides = SearchOverrides { seed: args.seed, population: args.population, generations: args.generations };
-    let problem = optimize::load(&args.file, overrides)?;
-    let out = args.out.clone().unwrap_or_else(|| PathBuf::from("output").join(&problem.name));
-    let sample = problem.first_cases();
-    let per = problem.conditions.len() as u64;
-    let cases = per * (problem.settings.population * (problem.generations + 1)) as u64;
-    let workload = Workload { cases, sample: &sample, name: &problem.name };
-    let mut details = Vec::new();
-    let selected =
-        device::select(args.device, args.adapter.as_deref(), SolverOptions::default(), workload, &mut details);
-    for line in &details {
-        say.detail(line);
-    }
-    let device::Selected { mut engine, note } = selected?;
-    say.note(&note);
-    let o = problem.objective;
-    let mut progress = |r: &GenerationRecord| {
-        if r.generation % PROGRESS_EVERY == 0 || r.generation == problem.generations {
-            say.note(&format!(
-                "touchdown: generation {}/{}: best {} {:.6}, mean {:.6}, {} of {} feasible, {} landings in {:.1} s",
-                r.generation,
-                problem.generations,
-                o.metric,
-                r.best_objective,
-                r.mean_objective,
-                r.feasible,
-                r.feasible + r.infeasible,
-                r.landings,
-                r.elapsed_s
-            ));
-        }
-    };
-    let optimum = optimize::optimise(&problem, engine.as_mut(), &mut progress);
-    if engine.cases_recomputed_on_cpu() > 0 {
+    let run = optimize_file(args, &mut |said| match said {
+        Said::Note(line) => say.note(line),
+        Said::Detail(line) => say.detail(line),
+    })?;
+    let failed = run.infeasible();
+    let OptimizeRun { problem, optimum, engine: info, device_note: note, recomputed_on_cpu, out, files } = run;
+    if recomputed_on_cpu.0 > 0 {
         eprintln!(
             "touchdown: {} landings were computed on the CPU path instead{}",
-            engine.cases_recomputed_on_cpu(),
-            engine.fallback_reason().map_or(String::new(), |r| format!(" ({r})"))
+            recomputed_on_cpu.0,
+            recomputed_on_cpu.1.map_or(String::new(), |r| format!(" ({r})"))
         );
     }
-    let files = optimize::write_outputs(&problem, &optimum, &engine.info(), &out)?;
+    let o = problem.objective;
     let (best, base) = (&optimum.evaluation, &optimum.baseline);
     let goal = if o.maximise { "maximise" } else { "minimise" };
     println!("optimisation {} ({goal} {}, {} condition(s))", problem.name, o.metric, problem.conditions.len());
@@ -72,15 +39,7 @@ pub(super) fn optimize(args: &OptimizeArgs, say: Say) -> Result<(), Error> {
         optimum.landings as f64 / optimum.integration_s.max(f64::MIN_POSITIVE),
         optimum.wall_s
     );
-    let info = engine.info();
     println!("device       {} ({}, {}): {note}", info.device, info.adapter, info.precision);
     println!("output       {} ({} files)", out.display(), files.len());
-    if !best.score.feasible() {
-        return Err(Error::Failed(format!(
-            "no candidate met the constraints (largest stroke at most {} m, no bottoming): see {}",
-            problem.max_stroke_m,
-            out.join("summary.json").display()
-        )));
-    }
-    Ok(())
+    failed.map_or(Ok(()), Err)
 }
