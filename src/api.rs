@@ -286,6 +286,6 @@ pub fn fit_file(
 }
 
 /// `n thing` or `n things`.
-pub fn count(n: usize, thing: &str) -> String {
+pub(crate) fn count(n: usize, thing: &str) -> String {
     if n == 1 { format!("1 {thing}") } else { format!("{n} {thing}s") }
 }

@@ -275,7 +275,8 @@ fn keep_figures(path: &Path, figures: &Figures) {
 
 /// `auto` without a hardware GPU: a software adapter (lavapipe), which shares the cores with the
 /// run's own work, only where its measured figures say it finishes first. The figures come from
-/// the cache, or else from timing some of the campaign's cases on both paths (then kept).
+/// the cache, or else from timing some of the campaign's cases on both paths (kept where they
+/// were `CALIBRATION_CASES`).
 /// Campaigns under `CALIBRATION_MIN_CASES` run on the CPU path: a start could not be repaid.
 fn calibrated(opts: SolverOptions, workload: Workload) -> Selected {
     let cpu = |note: String| Selected { engine: Box::new(CpuEngine { opts }), note };
@@ -336,12 +337,14 @@ fn calibrated(opts: SolverOptions, workload: Workload) -> Selected {
         cpu_cases_per_s: rate(cpu_s),
         startup_s,
     };
+    // Figures of fewer cases (the first generation of `touchdown optimize`) decide for their own
+    // run only: a later campaign would take them for its own.
     let kept = match &path {
-        Some(p) => {
+        Some(p) if sample.len() == CALIBRATION_CASES => {
             keep_figures(p, &figures);
             format!("; kept in {}", p.display())
         }
-        None => String::new(),
+        _ => String::new(),
     };
     let why = format!("{}{kept}", figures.describe());
     // The start is spent: the adapter is kept where it runs the cases faster.

@@ -218,6 +218,27 @@ fn the_gpu_path_optimises_too() {
     assert_eq!(run["status"], "ok");
 }
 
+/// `--device auto` measures the paths on the first generation (480 landings of the grid), and
+/// that decides for the search alone: fewer cases than a calibration's are not kept for later
+/// runs, which would take them for their own campaign's.
+#[test]
+#[cfg_attr(not(touchdown_gpu), ignore = "needs a GPU adapter (a Vulkan driver such as lavapipe; CI=true requires one)")]
+fn auto_keeps_no_figures_measured_on_one_generation() {
+    let dir = TempDir::new("opt-auto");
+    let cache = dir.path("cache");
+    let o = touchdown()
+        .args(["optimize", GRID, "--out", dir.path("out").to_str().unwrap(), "--generations", "41"])
+        .env("XDG_RUNTIME_DIR", std::env::temp_dir())
+        .env("XDG_CACHE_HOME", &cache)
+        .output()
+        .unwrap();
+    let err = String::from_utf8_lossy(&o.stderr);
+    assert!(o.status.success(), "{err}");
+    assert!(err.contains("device auto:") && err.contains("measured now") && err.contains("480 cases"), "{err}");
+    assert!(!err.contains("kept in"), "{err}");
+    assert!(!cache.join("touchdown/calibration.json").exists(), "one generation's figures were kept");
+}
+
 /// A bad optimisation file is refused with exit 2, a message naming the file and the key, and
 /// nothing written.
 #[test]
