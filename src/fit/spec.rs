@@ -102,14 +102,10 @@ pub struct FitPlan {
 /// comes from a given noise.
 type Weighted = (Vec<usize>, Vec<f64>, Vec<bool>);
 
-/// The closest of `known` to `key`, as a hint.
+/// The closest of `known` to `key` (`campaign::closest`, as for every input file), as a hint.
 fn hint(known: &[&str], key: &str) -> String {
-    known
-        .iter()
-        .map(|k| (strsim::jaro_winkler(k, key), k))
-        .filter(|(s, _)| *s >= 0.8)
-        .max_by(|a, b| a.0.total_cmp(&b.0))
-        .map_or_else(|| format!("the keys here are {}", known.join(", ")), |(_, k)| format!("did you mean {k:?}?"))
+    crate::campaign::closest(known, key)
+        .map_or_else(|| format!("the keys here are {}", known.join(", ")), |k| format!("did you mean {k:?}?"))
 }
 
 /// Reads a fit file: the gear, the keys and every drop test's CSV.
