@@ -79,10 +79,10 @@ pub fn run(cli: Cli) -> Result<(), Error> {
         }
         Command::Verify { dir } => verify_cmd(&dir),
         Command::Validate { failures_only, json } => validate_all(failures_only, json),
-        Command::Bench { campaign, cases, sweep, device, adapter, json } => {
+        Command::Bench { campaign, cases, sweep, device, adapter, lane_order, json } => {
             say.detail(&threads.describe());
             let say = bench::BenchSay { verbose: say.0 == Verbosity::Verbose };
-            bench::bench(&bench::BenchArgs { campaign, cases, sweep, device, adapter, json }, say)
+            bench::bench(&bench::BenchArgs { campaign, cases, sweep, device, adapter, lane_order, json }, say)
         }
         Command::Adapters { json } => adapters(json, say),
         Command::Report { dir, out } => report_cmd(&dir, out),

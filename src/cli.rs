@@ -249,6 +249,10 @@ pub enum Command {
         /// With --device gpu or auto: the adapter whose name contains SUBSTRING.
         #[arg(long, value_name = "SUBSTRING")]
         adapter: Option<String>,
+        /// How a GPU path orders each batch's cases for dispatch: by their predicted cost (as
+        /// `run` does), in case order, or both, one after the other, for their ratio.
+        #[arg(long, value_enum, default_value = "cost")]
+        lane_order: LaneOrderArg,
         /// Print one JSON object instead of the lines.
         #[arg(long)]
         json: bool,
@@ -396,6 +400,17 @@ pub struct BandPassArgs {
     /// Print one JSON object (SI units) instead of the lines.
     #[arg(long)]
     pub json: bool,
+}
+
+/// `bench --lane-order`.
+#[derive(Debug, Clone, Copy, ValueEnum, PartialEq)]
+pub enum LaneOrderArg {
+    /// By each case's predicted cost, longest first.
+    Cost,
+    /// In case order.
+    Case,
+    /// Each GPU path twice: by cost, then in case order.
+    Both,
 }
 
 /// Paths measured by `bench`.

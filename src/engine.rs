@@ -3,6 +3,7 @@
 //! The campaign runner and the benchmark see only `Engine` (`gpu::GpuEngine` is the GPU path;
 //! `device::select` picks one from the `--device` and `--adapter` options).
 
+use crate::gpu::order::LaneOrder;
 use crate::model::CaseInput;
 use crate::solver::{Outcome, SolverOptions};
 use rayon::prelude::*;
@@ -35,6 +36,14 @@ pub trait Engine: Send {
     }
     /// Why cases went to the CPU path instead (the device failure), if they did.
     fn fallback_reason(&self) -> Option<String> {
+        None
+    }
+    /// How a GPU path orders each batch's cases for dispatch (the CPU path has no lanes that
+    /// wait for each other, and ignores it).
+    fn set_lane_order(&mut self, _order: LaneOrder) {}
+    /// On a GPU path, how long its lanes waited for the slowest of their group since the last
+    /// call (`gpu::order::Divergence`, in dispatch order); `None` on the CPU path.
+    fn take_lane_divergence(&mut self) -> Option<f64> {
         None
     }
 }

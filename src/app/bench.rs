@@ -8,9 +8,10 @@ use std::path::{Path, PathBuf};
 use std::time::Instant;
 
 use crate::campaign::{Campaign, Overrides, Shard};
-use crate::cli::{BenchDevice, DeviceArg};
+use crate::cli::{BenchDevice, DeviceArg, LaneOrderArg};
 use crate::engine::{Engine, EngineInfo};
 use crate::error::Error;
+use crate::gpu::order::{LANES, LaneOrder};
 use crate::gpu::{self, GpuEngine};
 use crate::model::CaseInput;
 use crate::model::params::LandingConditions;
@@ -29,9 +30,6 @@ pub const SWEEP_CASES: u64 = 100_000;
 /// some drivers.
 const WARM_UP_CASES: u64 = 64;
 
-/// Invocations that lavapipe advances together: the divergence is over groups of this many.
-const LANES: usize = 8;
-
 /// The flags of `touchdown bench`.
 pub struct BenchArgs {
     /// The campaign file, or `None` for the quick start.
@@ -44,6 +42,8 @@ pub struct BenchArgs {
     pub device: BenchDevice,
     /// `--adapter`.
     pub adapter: Option<String>,
+    /// `--lane-order`.
+    pub lane_order: LaneOrderArg,
     /// `--json`.
     pub json: bool,
 }
@@ -61,8 +61,9 @@ struct Measured {
     wall_s: f64,
     steps: u64,
     evaluations: u64,
-    /// Only on a GPU, whose lanes wait for each other.
-    divergence: Option<f64>,
+    /// Only on a GPU, whose lanes wait for each other: the order its cases were dispatched
+    /// in, and the divergence of its lanes as dispatched and as it would be in case order.
+    lanes: Option<(LaneOrder, f64, f64)>,
     recomputed_on_cpu: u64,
 }
 
@@ -99,7 +100,7 @@ pub fn bench(args: &BenchArgs, say: BenchSay) -> Result<(), Error> {
         let cases = args.cases.unwrap_or(SWEEP_CASES);
         let (engines, unusable) = engines(args, SolverOptions::default(), &say)?;
         let job = Job { mode: "sweep", campaign: None, cases };
-        (job, sweep(engines, cases)?, unusable)
+        (job, sweep(engines, cases, args.lane_order)?, unusable)
     } else {
         let (path, shown, built_in) = match &args.campaign {
             Some(p) => (p.clone(), p.display().to_string(), false),
@@ -115,7 +116,7 @@ pub fn bench(args: &BenchArgs, say: BenchSay) -> Result<(), Error> {
         let (engines, unusable) = engines(args, campaign.solver, &say)?;
         let job =
             Job { mode: "campaign", campaign: Some((campaign.name.clone(), shown, built_in)), cases: campaign.cases };
-        (job, runs(&campaign, engines, &scratch.0)?, unusable)
+        (job, runs(&campaign, engines, args.lane_order, &scratch.0)?, unusable)
     };
     if args.json {
         println!("{}", json(&job, &measured, &unusable));
@@ -175,46 +176,79 @@ fn engines(
     result
 }
 
+/// The lane orders to measure `engine` in: none on the CPU path.
+fn lane_orders(engine: &dyn Engine, arg: LaneOrderArg) -> Vec<Option<LaneOrder>> {
+    if engine.info().device != "gpu" {
+        return vec![None];
+    }
+    match arg {
+        LaneOrderArg::Cost => vec![Some(LaneOrder::Cost)],
+        LaneOrderArg::Case => vec![Some(LaneOrder::Case)],
+        LaneOrderArg::Both => vec![Some(LaneOrder::Cost), Some(LaneOrder::Case)],
+    }
+}
+
 /// The campaign run end to end on each engine, each into its own folder of `scratch`, removed
 /// once measured.
-fn runs(campaign: &Campaign, engines: Vec<Box<dyn Engine>>, scratch: &Path) -> Result<Vec<Measured>, Error> {
+fn runs(
+    campaign: &Campaign,
+    engines: Vec<Box<dyn Engine>>,
+    lane_order: LaneOrderArg,
+    scratch: &Path,
+) -> Result<Vec<Measured>, Error> {
     let mut measured = Vec::new();
-    for (i, mut engine) in engines.into_iter().enumerate() {
-        let info = engine.info();
-        if info.device == "gpu" {
-            let (_, cases) = sample_batch(campaign, 0..WARM_UP_CASES.min(campaign.cases))?;
-            engine.run_batch(&cases);
+    for mut engine in engines {
+        for order in lane_orders(engine.as_ref(), lane_order) {
+            let out_dir = scratch.join(format!("out-{}", measured.len()));
+            measured.push(run_once(campaign, engine.as_mut(), order, out_dir)?);
         }
-        let out_dir = scratch.join(format!("out-{i}"));
-        let opts = RunOptions {
-            out_dir: out_dir.clone(),
-            shard: Shard::WHOLE,
-            batch_size: DEFAULT_BATCH_SIZE,
-            device_note: "touchdown bench".into(),
-        };
-        let mut counted = Counted { engine: engine.as_mut(), steps: 0, evaluations: 0, lanes: Lanes::default() };
-        let started = Instant::now();
-        let manifest = run_campaign(campaign, &mut counted, &opts, &mut |_| {})?;
-        let wall_s = started.elapsed().as_secs_f64();
-        let Counted { steps, evaluations, lanes, .. } = counted;
-        measured.push(Measured {
-            divergence: (info.device == "gpu").then(|| lanes.divergence()),
-            info,
-            cases: campaign.cases,
-            wall_s,
-            steps,
-            evaluations,
-            recomputed_on_cpu: manifest.cases_recomputed_on_cpu,
-        });
-        std::fs::remove_dir_all(&out_dir).map_err(|source| OutputError::Io { path: out_dir, source })?;
     }
     Ok(measured)
+}
+
+/// The campaign on `engine` into `out_dir`, removed once measured; its lanes in `order` on a
+/// GPU path.
+fn run_once(
+    campaign: &Campaign,
+    engine: &mut dyn Engine,
+    order: Option<LaneOrder>,
+    out_dir: PathBuf,
+) -> Result<Measured, Error> {
+    let info = engine.info();
+    if let Some(order) = order {
+        let (_, cases) = sample_batch(campaign, 0..WARM_UP_CASES.min(campaign.cases))?;
+        engine.run_batch(&cases);
+        engine.set_lane_order(order);
+        engine.take_lane_divergence();
+    }
+    let opts = RunOptions {
+        out_dir: out_dir.clone(),
+        shard: Shard::WHOLE,
+        batch_size: DEFAULT_BATCH_SIZE,
+        device_note: "touchdown bench".into(),
+    };
+    let mut counted = Counted { engine, steps: 0, evaluations: 0, lanes: Lanes::default() };
+    let started = Instant::now();
+    let manifest = run_campaign(campaign, &mut counted, &opts, &mut |_| {})?;
+    let wall_s = started.elapsed().as_secs_f64();
+    let Counted { engine, steps, evaluations, lanes } = counted;
+    let dispatched = engine.take_lane_divergence();
+    std::fs::remove_dir_all(&out_dir).map_err(|source| OutputError::Io { path: out_dir, source })?;
+    Ok(Measured {
+        lanes: order.zip(dispatched).map(|(o, d)| (o, d, lanes.divergence())),
+        info,
+        cases: campaign.cases,
+        wall_s,
+        steps,
+        evaluations,
+        recomputed_on_cpu: manifest.cases_recomputed_on_cpu,
+    })
 }
 
 /// The sweep on each engine: the NACA 1154 gear, sink rates spread evenly over 1 to 4 m/s (the
 /// range of the regulations' limit and reserve-energy sink rates), lift equal to weight, as one
 /// batch: upload, integration and readback, without sampling or output.
-fn sweep(engines: Vec<Box<dyn Engine>>, cases: u64) -> Result<Vec<Measured>, Error> {
+fn sweep(engines: Vec<Box<dyn Engine>>, cases: u64, lane_order: LaneOrderArg) -> Result<Vec<Measured>, Error> {
     let gear = shipped::gear("naca1154", &[])?.gear;
     let inputs: Vec<CaseInput> = (0..cases)
         .map(|i| CaseInput {
@@ -228,27 +262,38 @@ fn sweep(engines: Vec<Box<dyn Engine>>, cases: u64) -> Result<Vec<Measured>, Err
         .collect();
     let mut measured = Vec::new();
     for mut engine in engines {
-        let info = engine.info();
-        if info.device == "gpu" {
-            engine.run_batch(&inputs[..inputs.len().min(WARM_UP_CASES as usize)]);
+        for order in lane_orders(engine.as_ref(), lane_order) {
+            measured.push(sweep_once(engine.as_mut(), order, &inputs)?);
         }
-        let before = engine.cases_recomputed_on_cpu();
-        let started = Instant::now();
-        let outs = engine.run_batch(&inputs);
-        let wall_s = started.elapsed().as_secs_f64();
-        let mut lanes = Lanes::default();
-        lanes.add(&outs);
-        measured.push(Measured {
-            divergence: (info.device == "gpu").then(|| lanes.divergence()),
-            info,
-            cases,
-            wall_s,
-            steps: outs.iter().map(|o| u64::from(o.steps)).sum(),
-            evaluations: outs.iter().map(|o| u64::from(o.evaluations)).sum(),
-            recomputed_on_cpu: engine.cases_recomputed_on_cpu() - before,
-        });
     }
     Ok(measured)
+}
+
+/// The sweep's `inputs` on `engine`, its lanes in `order` on a GPU path.
+fn sweep_once(engine: &mut dyn Engine, order: Option<LaneOrder>, inputs: &[CaseInput]) -> Result<Measured, Error> {
+    let info = engine.info();
+    let cases = inputs.len() as u64;
+    if let Some(order) = order {
+        engine.run_batch(&inputs[..inputs.len().min(WARM_UP_CASES as usize)]);
+        engine.set_lane_order(order);
+        engine.take_lane_divergence();
+    }
+    let before = engine.cases_recomputed_on_cpu();
+    let started = Instant::now();
+    let outs = engine.run_batch(inputs);
+    let wall_s = started.elapsed().as_secs_f64();
+    let mut lanes = Lanes::default();
+    lanes.add(&outs);
+    let dispatched = engine.take_lane_divergence();
+    Ok(Measured {
+        lanes: order.zip(dispatched).map(|(o, d)| (o, d, lanes.divergence())),
+        info,
+        cases,
+        wall_s,
+        steps: outs.iter().map(|o| u64::from(o.steps)).sum(),
+        evaluations: outs.iter().map(|o| u64::from(o.evaluations)).sum(),
+        recomputed_on_cpu: engine.cases_recomputed_on_cpu() - before,
+    })
 }
 
 /// An engine that counts the steps and evaluations of what it integrates, and how its
@@ -327,6 +372,13 @@ fn ratio_to_cpu(m: &Measured, all: &[Measured]) -> Option<f64> {
     (m.info.device != "cpu").then(|| m.cases_per_s() / cpu.cases_per_s())
 }
 
+/// The cost-ordered run's cases/s over this case-ordered run's, for the same adapter in this run.
+fn ratio_to_cost_order(m: &Measured, all: &[Measured]) -> Option<f64> {
+    let (LaneOrder::Case, ..) = m.lanes? else { return None };
+    let cost = all.iter().find(|c| c.info == m.info && matches!(c.lanes, Some((LaneOrder::Cost, ..))))?;
+    Some(cost.cases_per_s() / m.cases_per_s())
+}
+
 fn print_lines(job: &Job, measured: &[Measured], unusable: &[(String, String)]) {
     match &job.campaign {
         Some((name, file, built_in)) => println!(
@@ -355,11 +407,18 @@ fn print_lines(job: &Job, measured: &[Measured], unusable: &[(String, String)]) 
             m.steps as f64 / m.cases as f64,
             m.evaluations as f64 / m.cases as f64
         );
-        if let Some(d) = m.divergence {
+        if let Some((order, dispatched, case_order)) = m.lanes {
+            let how = match order {
+                LaneOrder::Cost => format!("dispatched by predicted cost; {case_order:.2} in case order"),
+                LaneOrder::Case => "dispatched in case order".to_string(),
+            };
             println!(
-                "     divergence: {d:.2} (evaluations of the slowest of each {LANES} neighbouring cases / their mean; \
-                 lavapipe runs {LANES} lanes together)"
+                "     divergence: {dispatched:.2} ({how}) (evaluations of the slowest of each {LANES} neighbouring \
+                 lanes / their mean; lavapipe runs {LANES} lanes together)"
             );
+        }
+        if let Some(r) = ratio_to_cost_order(m, measured) {
+            println!("     cost order/case order: {r:.2} (cases/s, measured in this run)");
         }
         if let Some(r) = ratio_to_cpu(m, measured) {
             println!("     {}/cpu: {r:.2} (its cases/s over the CPU path's, measured in this run)", m.info.device);
@@ -383,7 +442,9 @@ fn json(job: &Job, measured: &[Measured], unusable: &[(String, String)]) -> serd
                 "cases_per_second": m.cases_per_s(),
                 "steps_per_case": m.steps as f64 / m.cases as f64,
                 "evaluations_per_case": m.evaluations as f64 / m.cases as f64,
-                "divergence": m.divergence,
+                "lane_order": m.lanes.map(|l| match l.0 { LaneOrder::Cost => "cost", LaneOrder::Case => "case" }),
+                "divergence": m.lanes.map(|l| l.1),
+                "case_order_divergence": m.lanes.map(|l| l.2),
                 "ratio_to_cpu": ratio_to_cpu(m, measured),
                 "cases_recomputed_on_cpu": m.recomputed_on_cpu,
             })

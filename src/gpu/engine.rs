@@ -3,6 +3,7 @@
 //! loop budget), is computed on the CPU reference path and counted.
 
 use super::context::{self, AdapterReport, GpuError};
+use super::order::LaneOrder;
 use super::runner::GpuRunner;
 use crate::engine::{CpuEngine, Engine, EngineInfo};
 use crate::model::CaseInput;
@@ -120,5 +121,15 @@ impl Engine for GpuEngine {
 
     fn fallback_reason(&self) -> Option<String> {
         self.failure.as_ref().map(ToString::to_string)
+    }
+
+    fn set_lane_order(&mut self, order: LaneOrder) {
+        if let Some(r) = &mut self.runner {
+            r.set_lane_order(order);
+        }
+    }
+
+    fn take_lane_divergence(&mut self) -> Option<f64> {
+        self.runner.as_mut().and_then(GpuRunner::take_divergence)
     }
 }

@@ -11,6 +11,7 @@
 pub mod context;
 pub mod engine;
 pub mod layout;
+pub mod order;
 pub mod runner;
 pub mod shader;
 mod unroll;

@@ -12,6 +12,7 @@
 
 use super::context::GpuError;
 use super::layout::{CaseParams, CaseResult, GearParams, STATUS_NEEDS_CPU, SampleRow, SolverParams};
+use super::order::{CostModel, Divergence, INPUT_WORDS, LaneOrder, input_word};
 use super::shader::{ENTRY_POINT, Variant, WORKGROUP_SIZE, sampled_shader_source, shader_source};
 use crate::model::CaseInput;
 use crate::solver::SolverOptions;
@@ -25,6 +26,9 @@ use std::time::{Duration, Instant};
 pub const TARGET_SUBMISSION_S: f64 = 0.1;
 /// Cases in the first submission, before any timing is known.
 const FIRST_CHUNK: usize = 8192;
+/// Cases in the first submission of a build whose cases are ordered by a cost model not yet
+/// fitted: enough for the fit, few enough that the rest of the batch is sorted by it.
+const PILOT_CHUNK: usize = 2048;
 /// Fewest cases in a submission.
 const MIN_CHUNK: usize = 1024;
 /// Most cases in a submission, whatever the limits allow (bounds host and device memory).
@@ -88,6 +92,9 @@ pub struct GpuRunner {
     chunk: usize,
     /// The first error the device reported outside a scope, or its loss.
     failure: Arc<Mutex<Option<String>>>,
+    /// How cases are ordered for dispatch.
+    order: LaneOrder,
+    divergence: Divergence,
 }
 
 impl GpuRunner {
@@ -138,6 +145,8 @@ impl GpuRunner {
             max_groups_per_dim: limits.max_compute_workgroups_per_dimension,
             chunk: FIRST_CHUNK.min(max_chunk),
             failure,
+            order: LaneOrder::default(),
+            divergence: Divergence::default(),
         })
     }
 
@@ -216,25 +225,29 @@ impl GpuRunner {
         }
     }
 
+    /// Submit the cases `order` of `batch`, in that order.
     fn submit(
         &mut self,
         variant: Variant,
         slot: usize,
-        cases: &[CaseInput],
+        batch: &Converted,
+        order: &[u32],
         opts: &SolverOptions,
         sample_times: &[f32],
     ) -> InFlight {
-        let count = cases.len();
+        let count = order.len();
         // A run of cases with the same gear (a sweep of landing conditions) uploads it once.
         let mut gears: Vec<GearParams> = Vec::new();
-        let params: Vec<CaseParams> = cases
+        let mut last = None;
+        let params: Vec<CaseParams> = order
             .iter()
-            .enumerate()
-            .map(|(i, c)| {
-                if i == 0 || c.gear != cases[i - 1].gear {
-                    gears.push((&c.gear).into());
+            .map(|&i| {
+                let c = batch.cases[i as usize];
+                if last != Some(c.gear) {
+                    gears.push(batch.gears[c.gear as usize]);
+                    last = Some(c.gear);
                 }
-                CaseParams::new(c, (gears.len() - 1) as u32)
+                CaseParams { gear: (gears.len() - 1) as u32, ..c }
             })
             .collect();
         let groups = (count as u32).div_ceil(WORKGROUP_SIZE);
@@ -344,11 +357,12 @@ impl GpuRunner {
             }
         }
         if let ([v], 0) = (used.as_slice(), handed_back) {
-            return self.run_variant(*v, cases, opts, sample_times);
+            let all: Vec<&CaseInput> = cases.iter().collect();
+            return self.run_variant(*v, &all, opts, sample_times);
         }
         for v in used {
             let index = std::mem::take(&mut groups[v.index()]);
-            let subset: Vec<CaseInput> = index.iter().map(|&i| cases[i]).collect();
+            let subset: Vec<&CaseInput> = index.iter().map(|&i| &cases[i]).collect();
             let part = self.run_variant(v, &subset, opts, sample_times)?;
             for (k, i) in index.into_iter().enumerate() {
                 out.cases[i] = part.cases[k];
@@ -363,34 +377,129 @@ impl GpuRunner {
     fn run_variant(
         &mut self,
         variant: Variant,
-        cases: &[CaseInput],
+        cases: &[&CaseInput],
         opts: &SolverOptions,
         sample_times: &[f32],
     ) -> Result<Results, GpuError> {
-        let mut out = Results {
-            cases: Vec::with_capacity(cases.len()),
-            samples: Vec::with_capacity(cases.len() * sample_times.len()),
+        let batch = Converted::new(cases);
+        let n_samples = sample_times.len();
+        let mut order: Vec<u32> = (0..cases.len() as u32).collect();
+        // The model is the batch's own, so that the order, and so which cases reach the
+        // adapter's loop budget (which counts the inner loops of a lane's neighbours too), is a
+        // function of the batch alone: the same batch gives the same bytes.
+        let mut model = match self.order {
+            LaneOrder::Case => None,
+            LaneOrder::Cost => batch.cost_model(),
         };
-        let mut inflight: VecDeque<InFlight> = VecDeque::new();
+        // Whether `order` from `pos` on follows the model's latest fit.
+        let mut sorted = false;
+        let mut dispatched: Vec<CaseResult> = Vec::with_capacity(cases.len());
+        let mut samples: Vec<SampleRow> = Vec::with_capacity(cases.len() * n_samples);
+        let mut inflight: VecDeque<(InFlight, usize)> = VecDeque::new();
         let mut pos = 0;
         let mut last_done = Instant::now();
         while pos < cases.len() || !inflight.is_empty() {
-            if pos < cases.len() && inflight.len() < 2 {
-                let n = self.chunk.min(self.sampled_chunk(sample_times.len())).min(cases.len() - pos);
-                let slot = inflight.front().map_or(0, |f| 1 - f.slot);
-                let f = self.submit(variant, slot, &cases[pos..pos + n], opts, sample_times);
-                inflight.push_back(f);
+            // A model not yet fitted learns from a small first submission alone.
+            let learning = model.as_ref().is_some_and(|m| !m.is_fitted());
+            if pos < cases.len() && inflight.len() < if learning { 1 } else { 2 } {
+                if let Some(m) = model.as_ref().filter(|m| m.is_fitted() && !sorted) {
+                    batch.sort_longest_first(m, &mut order[pos..]);
+                    sorted = true;
+                }
+                let most = if learning { PILOT_CHUNK } else { self.chunk };
+                let n = most.min(self.sampled_chunk(n_samples)).min(cases.len() - pos);
+                let slot = inflight.front().map_or(0, |(f, _)| 1 - f.slot);
+                let f = self.submit(variant, slot, &batch, &order[pos..pos + n], opts, sample_times);
+                inflight.push_back((f, pos));
                 pos += n;
                 continue;
             }
-            let f = inflight.pop_front().expect("a submission in flight");
+            let (f, start) = inflight.pop_front().expect("a submission in flight");
             let (count, started) = (f.count, f.submitted.max(last_done));
-            self.collect(f, &mut out)?;
+            let mut part = Results::default();
+            self.collect(f, &mut part)?;
+            self.divergence.add(part.cases.iter().map(|r| r.evaluations));
+            if let Some(m) = &mut model {
+                for (k, r) in part.cases.iter().enumerate() {
+                    m.add(|w| batch.word(order[start + k] as usize, w), r.evaluations);
+                }
+                m.refit();
+                sorted = false;
+            }
+            dispatched.extend(part.cases);
+            samples.extend(part.samples);
             let now = Instant::now();
             self.adapt(count, (now - started).as_secs_f64());
             last_done = now;
         }
+        // Back into input order.
+        let mut out = Results {
+            cases: vec![CaseResult::zeroed(); cases.len()],
+            samples: vec![SampleRow::zeroed(); cases.len() * n_samples],
+        };
+        for (k, &i) in order.iter().enumerate() {
+            let i = i as usize;
+            out.cases[i] = dispatched[k];
+            out.samples[i * n_samples..(i + 1) * n_samples]
+                .copy_from_slice(&samples[k * n_samples..(k + 1) * n_samples]);
+        }
         Ok(out)
+    }
+
+    /// How long lanes waited for the slowest of their group, over every case run since the
+    /// last call.
+    pub fn take_divergence(&mut self) -> Option<f64> {
+        std::mem::take(&mut self.divergence).ratio()
+    }
+
+    /// Order the cases of later batches by `order`.
+    pub fn set_lane_order(&mut self, order: LaneOrder) {
+        self.order = order;
+    }
+}
+
+/// A batch in the shader's structs: each case, its gear an index into `gears`, which holds each
+/// run of cases with the same gear once.
+struct Converted {
+    cases: Vec<CaseParams>,
+    gears: Vec<GearParams>,
+}
+
+impl Converted {
+    fn new(cases: &[&CaseInput]) -> Self {
+        let mut gears: Vec<GearParams> = Vec::new();
+        let cases = cases
+            .iter()
+            .enumerate()
+            .map(|(i, c)| {
+                if i == 0 || c.gear != cases[i - 1].gear {
+                    gears.push((&c.gear).into());
+                }
+                CaseParams::new(c, (gears.len() - 1) as u32)
+            })
+            .collect();
+        Converted { cases, gears }
+    }
+
+    /// Word `w` of case `i`'s input words.
+    fn word(&self, i: usize, w: usize) -> u32 {
+        let c = &self.cases[i];
+        input_word(c, &self.gears[c.gear as usize], w)
+    }
+
+    fn cost_model(&self) -> Option<CostModel> {
+        CostModel::for_batch(|i, w| self.word(i, w), self.cases.len(), INPUT_WORDS)
+    }
+
+    /// Sort `order` by the cost `model` predicts, longest first (so that the batch ends on its
+    /// shortest cases, which wait least for each other).
+    fn sort_longest_first(&self, model: &CostModel, order: &mut [u32]) {
+        let mut keyed: Vec<(f64, u32)> =
+            order.iter().map(|&i| (model.predict(|w| self.word(i as usize, w)).unwrap_or(0.0), i)).collect();
+        keyed.sort_by(|a, b| b.0.total_cmp(&a.0).then(a.1.cmp(&b.1)));
+        for (o, (_, i)) in order.iter_mut().zip(keyed) {
+            *o = i;
+        }
     }
 }
 

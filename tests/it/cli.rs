@@ -303,18 +303,26 @@ fn bench_json_gives_each_figure_of_a_campaign_and_of_the_sweep() {
     }
 }
 
-// Guards the GPU figures of the bench: on every usable adapter beside the CPU path, the
-// divergence of the campaign's own cases and the ratio to the CPU path of the same run.
+// Guards the GPU figures of the bench: on every usable adapter beside the CPU path, measured in
+// both lane orders, the divergence of the campaign's own cases as dispatched and in case order
+// (the same in both runs, and the dispatched one in the case-ordered run) and the ratio to the
+// CPU path of the same run.
 #[cfg_attr(not(touchdown_gpu), ignore = "needs a GPU adapter (a Vulkan driver such as lavapipe; CI=true requires one)")]
 #[test]
 fn bench_gives_the_gpu_divergence_and_ratio() {
     let dir = TempDir::new("bench-gpu");
     let v: serde_json::Value =
-        serde_json::from_str(&bench_leaving_nothing(&dir, &["--cases", "300", "--json"])).unwrap();
+        serde_json::from_str(&bench_leaving_nothing(&dir, &["--cases", "300", "--lane-order", "both", "--json"]))
+            .unwrap();
     let paths = v["paths"].as_array().unwrap();
     assert_eq!(paths[0]["device"], "cpu", "{v}");
     let gpus: Vec<&serde_json::Value> = paths.iter().filter(|p| p["device"] == "gpu").collect();
-    assert!(!gpus.is_empty(), "no GPU path measured: {v}");
+    assert!(!gpus.is_empty() && gpus.len() % 2 == 0, "no GPU path measured in both orders: {v}");
+    for pair in gpus.chunks(2) {
+        assert_eq!((&pair[0]["lane_order"], &pair[1]["lane_order"]), (&"cost".into(), &"case".into()), "{v}");
+        assert_eq!(pair[0]["case_order_divergence"], pair[1]["case_order_divergence"], "{v}");
+        assert_eq!(pair[1]["divergence"], pair[1]["case_order_divergence"], "{v}");
+    }
     for p in gpus {
         assert!(p["divergence"].as_f64().is_some_and(|d| d >= 1.0), "{v}");
         let ratio = p["ratio_to_cpu"].as_f64().unwrap();

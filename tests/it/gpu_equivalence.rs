@@ -19,6 +19,7 @@ use touchdown::campaign::{Campaign, Overrides, Shard};
 use touchdown::engine::{CpuEngine, Engine};
 use touchdown::fatigue::spectrum::Bin;
 use touchdown::fatigue::{FORCES, RangeMeanMatrix, counting_sequence, gag_states, static_weight_n};
+use touchdown::gpu::order::LaneOrder;
 use touchdown::gpu::{GpuEngine, Variant};
 use touchdown::model::CaseInput;
 use touchdown::model::ground::{Bump, ContourShape, Wave};
@@ -1077,4 +1078,36 @@ fn the_f32_twin_splits_port_errors_from_precision() {
     assert!(p90 <= r90 && p99 <= r99, "the port's tail ({p90:.2e}, {p99:.2e}) beyond f32's ({r90:.2e}, {r99:.2e})");
     let worst = port[n - 1];
     assert!(worst <= 1e-3, "a case whose GPU result leaves the twin by {worst:.2e}");
+}
+
+/// Cases dispatched by their predicted cost (`gpu::order`, what `run` does) give each case what
+/// the case order gives, bit for bit, over a batch that mixes builds; and on the quick start's
+/// cases, whose lengths vary most with lift, the lanes wait less for their slowest: the
+/// divergence as dispatched falls below nine tenths of the case order's.
+#[cfg_attr(not(touchdown_gpu), ignore = "needs a GPU adapter (a Vulkan driver such as lavapipe; CI=true requires one)")]
+#[test]
+fn cost_ordered_dispatch_changes_no_result_and_cuts_the_lanes_wait() {
+    let dir = crate::common::TempDir::new("cost-order");
+    let file = shipped::write_quick_start(&dir.0).expect("quick start written");
+    let campaign = Campaign::load(&file, Overrides { cases: Some(12_000), seed: None, sampling: None }).expect("loads");
+    let (_, mut cases) = touchdown::run::sample_batch(&campaign, 0..12_000).expect("sampled");
+    // A few cases of other builds among them, so that the batch is split by build too.
+    for i in (0..cases.len()).step_by(97) {
+        cases[i] = case(i as u64 % 64);
+    }
+    let mut gpu = gpu();
+    gpu.set_lane_order(LaneOrder::Case);
+    let in_case_order = gpu.run_batch(&cases);
+    let case_order = gpu.take_lane_divergence().expect("a GPU path");
+    gpu.set_lane_order(LaneOrder::Cost);
+    let by_cost = gpu.run_batch(&cases);
+    let dispatched = gpu.take_lane_divergence().expect("a GPU path");
+    assert_eq!(gpu.cases_recomputed_on_cpu(), 0, "cases handed back to the CPU");
+    for (i, (a, b)) in in_case_order.iter().zip(&by_cost).enumerate() {
+        assert!(a == b, "case {i}: the dispatch order changed its result");
+    }
+    assert!(
+        dispatched < 0.9 * case_order,
+        "divergence {dispatched:.3} as dispatched by cost against {case_order:.3} in case order"
+    );
 }
