@@ -3,7 +3,6 @@
 //! The campaign runner and the benchmark see only `Engine` (`gpu::GpuEngine` is the GPU path;
 //! `device::select` picks one from the `--device` and `--adapter` options).
 
-use crate::gpu::order::LaneOrder;
 use crate::model::CaseInput;
 use crate::solver::{Outcome, SolverOptions};
 use rayon::prelude::*;
@@ -18,6 +17,16 @@ pub struct EngineInfo {
     pub adapter: String,
     /// Floating-point precision of the integration: `f32` or `f64`.
     pub precision: String,
+}
+
+/// How a GPU path orders a batch's cases for dispatch (`gpu::order`).
+#[derive(Clone, Copy, Debug, PartialEq, Eq, Default)]
+pub enum LaneOrder {
+    /// In their input order.
+    Case,
+    /// By their predicted cost, longest first.
+    #[default]
+    Cost,
 }
 
 /// A computing path.

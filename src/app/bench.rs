@@ -9,9 +9,10 @@ use std::time::Instant;
 
 use crate::campaign::{Campaign, Overrides, Shard};
 use crate::cli::{BenchDevice, DeviceArg, LaneOrderArg};
+use crate::engine::LaneOrder;
 use crate::engine::{Engine, EngineInfo};
 use crate::error::Error;
-use crate::gpu::order::{LANES, LaneOrder};
+use crate::gpu::order::LANES;
 use crate::gpu::{self, GpuEngine};
 use crate::model::CaseInput;
 use crate::model::params::LandingConditions;

@@ -3,9 +3,8 @@
 //! loop budget), is computed on the CPU reference path and counted.
 
 use super::context::{self, AdapterReport, GpuError};
-use super::order::LaneOrder;
 use super::runner::GpuRunner;
-use crate::engine::{CpuEngine, Engine, EngineInfo};
+use crate::engine::{CpuEngine, Engine, EngineInfo, LaneOrder};
 use crate::model::CaseInput;
 use crate::solver::{Outcome, SolverOptions};
 

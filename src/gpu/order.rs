@@ -25,16 +25,6 @@ const WORD_PROBE: usize = 1024;
 /// that turns out collinear from making the solve singular).
 const RIDGE: f64 = 1e-9;
 
-/// How a batch's cases are ordered for dispatch.
-#[derive(Clone, Copy, Debug, PartialEq, Eq, Default)]
-pub enum LaneOrder {
-    /// In their input order.
-    Case,
-    /// By their predicted cost, longest first.
-    #[default]
-    Cost,
-}
-
 /// Word `w` of a case's input words, as the shader receives them: its landing conditions, then
 /// its gear.
 pub fn input_word(case: &CaseParams, gear: &GearParams, w: usize) -> u32 {

@@ -12,8 +12,9 @@
 
 use super::context::GpuError;
 use super::layout::{CaseParams, CaseResult, GearParams, STATUS_NEEDS_CPU, SampleRow, SolverParams};
-use super::order::{CostModel, Divergence, INPUT_WORDS, LaneOrder, input_word};
+use super::order::{CostModel, Divergence, INPUT_WORDS, input_word};
 use super::shader::{ENTRY_POINT, Variant, WORKGROUP_SIZE, sampled_shader_source, shader_source};
+use crate::engine::LaneOrder;
 use crate::model::CaseInput;
 use crate::solver::SolverOptions;
 use bytemuck::Zeroable;
