@@ -15,6 +15,21 @@ fn has_flat_ground(v_mps: f32) -> bool {
     return (gear.ground.bump_len == 0u && gear.ground.wave_len == 0u) || v_mps <= 0.0;
 }
 
+// mirrors model::ground::GroundParams::has_platform
+fn has_platform() -> bool {
+    return gear.ground.platform_half_amplitude_m != 0.0;
+}
+
+// mirrors model::ground::platform_m: (elevation, rate)
+fn platform_m(t_s: f32) -> vec2<f32> {
+    if !HAS_GROUND_PROFILE || !has_platform() {
+        return vec2<f32>(0.0, 0.0);
+    }
+    let w = 2.0 * PI * gear.ground.platform_frequency_hz;
+    let a = gear.ground.platform_half_amplitude_m;
+    return vec2<f32>(a * sin(w * t_s), a * w * cos(w * t_s));
+}
+
 // `has_flat_ground`, known at compile time in a build without the ground profile: every ground
 // is flat there (simulate_cases hands back a case whose ground is not), and the compiler leaves
 // the profile's code out.
@@ -200,7 +215,8 @@ fn impact_limit(v_mps: f32, max_impacts: u32) -> u32 {
 
 // mirrors model::ground::level_from_now (no edge ahead: next_edge_s's huge time)
 fn level_from_now(v_mps: f32, placed: u32, on_bump_now: u32, t_edge_s: f32) -> bool {
-    return ground_is_flat(v_mps) || (gear.ground.wave_len == 0u && placed != 0u && on_bump_now == 0u && t_edge_s >= 3.4e38);
+    let level = ground_is_flat(v_mps) || (gear.ground.wave_len == 0u && placed != 0u && on_bump_now == 0u && t_edge_s >= 3.4e38);
+    return !(HAS_GROUND_PROFILE && has_platform()) && level;
 }
 
 // mirrors model::ground::on_bump
@@ -230,11 +246,12 @@ fn on_bump(v_mps: f32, placed: u32, shift_m: f32, t_s: f32) -> bool {
 
 // mirrors model::ground::ahead
 fn ground_ahead(v_mps: f32, placed: u32, shift_m: f32, t_s: f32) -> bool {
+    let platform = HAS_GROUND_PROFILE && has_platform();
     if ground_is_flat(v_mps) {
-        return false;
+        return platform;
     }
     let x_aft = gear.ground.touchdown_position_m + v_mps * t_s - gear.ground.footprint_half_length_m;
-    var more = gear.ground.wave_len > 0u && gear.ground.has_roll_distance != 0u && v_mps * t_s < gear.ground.roll_distance_m;
+    var more = platform || (gear.ground.wave_len > 0u && gear.ground.has_roll_distance != 0u && v_mps * t_s < gear.ground.roll_distance_m);
     if placed != 0u {
         if HAS_BAND_PASS {
             for (var k = 0u; k < MAX_BUMPS; k++) {

@@ -992,7 +992,7 @@ fn simulate_cases(@builtin(global_invocation_id) gid: vec3<u32>, @builtin(num_wo
     }
     gear = gears[cases[i].gear];
     case_index = i;
-    let needs_profile = !HAS_GROUND_PROFILE && !has_flat_ground(cases[i].landing.forward_speed_mps);
+    let needs_profile = !HAS_GROUND_PROFILE && (!has_flat_ground(cases[i].landing.forward_speed_mps) || has_platform());
     let needs_strut = (!HAS_METERING_PIN && gear.strut.orifice_len > 1u)
         || (!HAS_WAHI_DISCHARGE && gear.strut.has_wahi_discharge != 0u)
         || (!HAS_SNUBBER && gear.strut.has_snubber != 0u);

@@ -460,8 +460,9 @@ fn ground_contact(c: CaseConstants, d: Discrete, t_s: f32, z2: f32, v2: f32, wit
     if !flat {
         h = elevation_m(v, d.bumps_placed, d.bump_shift_m, x);
     }
-    var delta = z2 + (h.x - c.ground_datum_m);
-    var rate = v2 + h.y * v;
+    let p = platform_m(t_s);
+    var delta = z2 + (h.x - c.ground_datum_m) + p.x;
+    var rate = v2 + h.y * v + p.y;
     var f_centre = 0.0;
     if with_force {
         f_centre = tire_force_n(delta, d.tire_memory);
@@ -473,13 +474,13 @@ fn ground_contact(c: CaseConstants, d: Discrete, t_s: f32, z2: f32, v2: f32, wit
         for (var n = 0u; n < 2u; n++) {
             let i = 2u * n;
             let hi = elevation_m(v, d.bumps_placed, d.bump_shift_m, x + spring_offset_m(i));
-            let di = z2 + (hi.x - c.ground_datum_m);
+            let di = z2 + (hi.x - c.ground_datum_m) + p.x;
             if with_force {
                 force += spring_weight(i) * tire_force_n(di, d.tire_memory);
             }
             if di > delta {
                 delta = di;
-                rate = v2 + hi.y * v;
+                rate = v2 + hi.y * v + p.y;
             }
         }
     }

@@ -83,6 +83,10 @@ pub(crate) fn read_ground(sec: &Section, tire: &TireParams, max_stroke_m: f64) -
         read_roughness(&r, &mut g)?;
         draw_phases(&mut g, 0, 0, 0);
     }
+    if let Some(p) = sec.table("platform")? {
+        g.platform_half_amplitude_m = p.check(&p.require_quantity("half_amplitude")?, Bound::Positive)?;
+        g.platform_frequency_hz = p.require_number("frequency_hz", Bound::Positive)?;
+    }
     match sec.quantity("roll_distance")? {
         Some(v) => {
             let d = sec.check(&v, Bound::Positive)?;

@@ -264,6 +264,10 @@ pub(crate) const ROUGHNESS: &[Field] = &[
     f("sinusoids", Number),
 ];
 
+/// `[ground.platform]`: a drop platform moving as A sin(2 pi f t) from touchdown (NASA TN
+/// D-8080's A-DROP-OSC).
+pub(crate) const PLATFORM: &[Field] = &[f("half_amplitude", Quantity(D::Length)), f("frequency_hz", Number)];
+
 /// `[ground]`: the profile under the tire (Bendix SN-64-1, NASA TN D-8080).
 pub(crate) const GROUND: &[Field] = &[
     f("touchdown_position", Quantity(D::Length)),
@@ -277,6 +281,7 @@ pub(crate) const GROUND: &[Field] = &[
     f("bumps", Tables(BUMP)),
     f("waves", Tables(WAVE)),
     f("roughness", Kind::Table(ROUGHNESS)),
+    f("platform", Kind::Table(PLATFORM)),
 ];
 
 /// The top level of a gear file.

@@ -229,8 +229,16 @@ shared_structs! {
         pub has_roll_distance: u32,
         /// Roll distance, m.
         pub roll_distance_m: f32,
+        /// Drop platform's half amplitude, m (0: none).
+        pub platform_half_amplitude_m: f32,
+        /// Drop platform's frequency, Hz.
+        pub platform_frequency_hz: f32,
         /// Padding.
         pub _pad0: u32,
+        /// Padding.
+        pub _pad1: u32,
+        /// Padding.
+        pub _pad2: u32,
         /// Bump starts, m.
         pub bump_start_m: [f32; MAX_BUMPS],
         /// Bump lengths, m.
@@ -533,7 +541,11 @@ impl From<&ground::GroundParams> for GroundParams {
             wave_len: g.wave_len as u32,
             has_roll_distance: u32::from(g.roll_distance_m.is_some()),
             roll_distance_m: g.roll_distance_m.unwrap_or(0.0) as f32,
+            platform_half_amplitude_m: g.platform_half_amplitude_m as f32,
+            platform_frequency_hz: g.platform_frequency_hz as f32,
             _pad0: 0,
+            _pad1: 0,
+            _pad2: 0,
             bump_start_m: g.bumps.map(|b| b.start_m as f32),
             bump_length_m: g.bumps.map(|b| b.length_m as f32),
             bump_height_m: g.bumps.map(|b| b.height_m as f32),

@@ -102,7 +102,7 @@ variant_parts! {
     pub struct Variant {
         /// The `N_OPTIONAL_STATE` state variables, rather than the first `N_CORE_STATE`.
         pub optional_states: bool,
-        /// The ground may have a profile under the tire.
+        /// The ground may have a profile under the tire, or be a moving drop platform.
         pub ground_profile: bool,
         /// The net orifice area may be a metering pin's table over the stroke.
         pub metering_pin: bool,
@@ -165,7 +165,7 @@ impl Variant {
         let g = &case.gear;
         Variant {
             optional_states: has_optional_states(g),
-            ground_profile: !g.ground.is_flat(case.landing.forward_speed_mps),
+            ground_profile: !g.ground.is_flat(case.landing.forward_speed_mps) || g.ground.has_platform(),
             metering_pin: g.strut.orifice.len > 1,
             wahi_discharge: g.strut.wahi_discharge.is_some(),
             snubber: g.strut.snubber.is_some(),

@@ -178,20 +178,21 @@ pub fn ground_contact(
     // budget then never pays for one spring).
     let single = flat || g.footprint_half_length_m <= 0.0;
     let (h, slope) = if flat { (0.0, 0.0) } else { ground::elevation_m(g, v, d.bumps_placed, d.bump_shift_m, x) };
-    let mut delta = z2 + (h - c.ground_datum_m);
-    let mut rate = v2 + slope * v;
+    let (h_platform, platform_rate) = ground::platform_m(g, t_s);
+    let mut delta = z2 + (h - c.ground_datum_m) + h_platform;
+    let mut rate = v2 + slope * v + platform_rate;
     let f_centre = if with_force { tire::tire_force_n(&gear.tire, delta, &d.tire_memory) } else { 0.0 };
     let mut force = if single { f_centre } else { weights[1] * f_centre };
     if !single {
         for i in [0, 2] {
             let (h, slope) = ground::elevation_m(g, v, d.bumps_placed, d.bump_shift_m, x + offsets[i]);
-            let di = z2 + (h - c.ground_datum_m);
+            let di = z2 + (h - c.ground_datum_m) + h_platform;
             if with_force {
                 force += weights[i] * tire::tire_force_n(&gear.tire, di, &d.tire_memory);
             }
             if di > delta {
                 delta = di;
-                rate = v2 + slope * v;
+                rate = v2 + slope * v + platform_rate;
             }
         }
     }

@@ -7,6 +7,9 @@
 //! footprint of three springs (Bendix SN-64-1) has them at x + b, x and x - b; a point
 //! contact (b = 0) has one. Elevations are measured from the datum under the tire at touchdown
 //! (the highest spring's elevation at t = 0), so every case starts at zero deflection.
+//!
+//! A drop platform (NASA TN D-8080's A-DROP-OSC) moves the whole ground in time instead:
+//! h_p(t) = A sin(2 pi f t), upward (into the tire) from touchdown, under every spring alike.
 
 use super::Real;
 use super::reference::{FromReference, from_reference};
@@ -98,6 +101,10 @@ pub struct GroundParams {
     /// The waves from this index on are a roughness PSD's, their phases drawn per case
     /// (`wave_len`: none).
     pub random_waves_from: usize,
+    /// Half amplitude A of the drop platform's motion, m (0 = a fixed ground).
+    pub platform_half_amplitude_m: Real,
+    /// Frequency f of the drop platform's motion, Hz.
+    pub platform_frequency_hz: Real,
 }
 
 impl GroundParams {
@@ -117,13 +124,32 @@ impl GroundParams {
         waves: [Wave { amplitude_m: 0.0, wavelength_m: 0.0, frequency_hz: 0.0, phase_rad: 0.0 }; MAX_WAVES],
         roll_distance_m: None,
         random_waves_from: 0,
+        platform_half_amplitude_m: 0.0,
+        platform_frequency_hz: 0.0,
     };
 
     /// Whether the tire meets no profile at forward speed `v_mps` (a tire that does not roll
-    /// forward stays on the touchdown point).
+    /// forward stays on the touchdown point). A drop platform moves the ground in time, not
+    /// along it: see `has_platform`.
     pub fn is_flat(&self, v_mps: Real) -> bool {
         (self.bump_len == 0 && self.wave_len == 0) || v_mps <= 0.0
     }
+
+    /// Whether the ground is a drop platform moving in time.
+    pub fn has_platform(&self) -> bool {
+        self.platform_half_amplitude_m != 0.0
+    }
+}
+
+/// The drop platform's elevation and its rate at time `t_s` after touchdown: A sin(w t) and
+/// A w cos(w t), w = 2 pi f (both 0 without a platform).
+pub fn platform_m(g: &GroundParams, t_s: Real) -> (Real, Real) {
+    if !g.has_platform() {
+        return (0.0, 0.0);
+    }
+    let w = 2.0 * PI * g.platform_frequency_hz;
+    let a = g.platform_half_amplitude_m;
+    (a * (w * t_s).sin(), a * w * (w * t_s).cos())
 }
 
 /// Length of the envelope contour of a cable of diameter `d_m` under a tire of radius `r_m`:
@@ -265,11 +291,11 @@ pub fn impact_limit(g: &GroundParams, v_mps: Real, max_impacts: u32) -> u32 {
     if g.roll_distance_m.is_some() && !g.is_flat(v_mps) { u32::MAX } else { max_impacts }
 }
 
-/// Whether the ground stays level under the tire for the rest of the case: flat, or no waves,
-/// no spring on a bump, no edge ahead (`t_edge` infinite) and no bump still to be placed. A
-/// bounce's flight can then be taken as one exact step.
+/// Whether the ground stays level under the tire for the rest of the case: no platform, and
+/// flat, or no waves, no spring on a bump, no edge ahead (`t_edge` infinite) and no bump still
+/// to be placed. A bounce's flight can then be taken as one exact step.
 pub fn level_from_now(g: &GroundParams, v_mps: Real, placed: bool, on_bump: bool, t_edge_s: Real) -> bool {
-    g.is_flat(v_mps) || (g.wave_len == 0 && placed && !on_bump && t_edge_s == Real::INFINITY)
+    !g.has_platform() && (g.is_flat(v_mps) || (g.wave_len == 0 && placed && !on_bump && t_edge_s == Real::INFINITY))
 }
 
 /// Whether some footprint spring is on a placed bump at time `t_s`.
@@ -289,13 +315,14 @@ pub fn on_bump(g: &GroundParams, v_mps: Real, placed: bool, shift_m: Real, t_s: 
 }
 
 /// Whether a placed bump still lies ahead of the aft spring at time `t_s`, or the roll has not
-/// reached its end: the ground has more to give, so the landing may not end on its rebound.
+/// reached its end, or the ground is a moving platform: the ground has more to give, so the
+/// landing may not end on its rebound.
 pub fn ahead(g: &GroundParams, v_mps: Real, placed: bool, shift_m: Real, t_s: Real) -> bool {
     if g.is_flat(v_mps) {
-        return false;
+        return g.has_platform();
     }
     let x_aft = g.touchdown_position_m + v_mps * t_s - g.footprint_half_length_m;
-    let mut more = g.wave_len > 0 && g.roll_distance_m.is_some_and(|d| v_mps * t_s < d);
+    let mut more = g.has_platform() || (g.wave_len > 0 && g.roll_distance_m.is_some_and(|d| v_mps * t_s < d));
     if placed {
         for b in &g.bumps[..g.bump_len] {
             more |= x_aft < b.start_m + shift_m + b.length_m;
@@ -310,6 +337,7 @@ from_reference!(crate::model::ground::Wave => Wave { amplitude_m, wavelength_m, 
 from_reference!(crate::model::ground::GroundParams => GroundParams {
     touchdown_position_m, shape, bump_len, bumps, contour_len, contour_distance_m, contour_height_m, met_at_stroke_m,
     footprint_half_length_m, footprint_centre_share, wave_len, waves, roll_distance_m, random_waves_from,
+    platform_half_amplitude_m, platform_frequency_hz,
 });
 
 impl FromReference<crate::model::ground::ContourShape> for ContourShape {

@@ -35,7 +35,45 @@ pub fn checks() -> Vec<Check> {
     exact(&mut c, &g_active, &g_off, &l, &active);
     timeline(&mut c, &active);
     ratios(&mut c, &active, &passive);
+    drop_onto_a_moving_platform(&mut c, &g_active, &g_off, &l);
     c
+}
+
+/// V3, A-DROP-OSC (TN p. 28, Fig. 10): the drop onto a platform moving as 0.0254 m sin(2 pi 10 Hz
+/// t), upward at touchdown. The passive gear's first wing-force rise (its largest value before
+/// 0.075 s, while the platform is past its crest and moving away) stays below the control's
+/// 21.80 kN activation bound, and the active gear's control starts in the
+/// fourth quarter of the first ground cycle (0.075-0.100 s). The active/passive ratios (64 % wing
+/// force, +25 % stroke) are not checks: the placeholders, calibrated on A-DROP, bottom the active
+/// strut here (docs/validation.md).
+fn drop_onto_a_moving_platform(c: &mut Vec<Check>, g_active: &GearParams, g_off: &GearParams, l: &LandingConditions) {
+    const CASE: &str = "TN D-8080 V3 A-DROP-OSC";
+    let on_platform = |g: &GearParams| {
+        let mut g = *g;
+        g.ground.platform_half_amplitude_m = 0.0254;
+        g.ground.platform_frequency_hz = 10.0;
+        g
+    };
+    let opts = SolverOptions { record_history: true, max_time_s: 0.3, ..tight_opts() };
+    let passive = run(&on_platform(g_off), l, &opts);
+    let first_rise =
+        passive.history.iter().take_while(|r| r.t_s < 0.075).map(|r| r.wing_force_n).fold(f64::NEG_INFINITY, f64::max);
+    c.push(Check::finding(
+        CASE,
+        &format!("passive: the wing force before 0.075 s (largest {first_rise:.0} N) stays below the 21.80 kN bound"),
+        &format!("{SRC} p. 28: \"below the 21.80 kN upper bound\", no activation"),
+        first_rise < 21.80e3,
+    ));
+    let active = run(&on_platform(g_active), l, &opts);
+    let start = active.control.and_then(|r| r.time_start_s).unwrap_or(f64::NAN);
+    c.push(Check::value(
+        CASE,
+        "control start, s (the fourth quarter of the first 10 Hz cycle)",
+        0.0875,
+        &format!("{SRC} p. 28: 0.075-0.100 s"),
+        start,
+        Tolerance::Absolute(0.0125),
+    ));
 }
 
 /// The shipped file's landing.

@@ -1014,6 +1014,18 @@ const CASES: &[(&str, &[&str], &str, &str)] = &[
         "must be > 0, got \"-60 m\"",
     ),
     (
+        "gears/ground_platform_negative_amplitude.toml",
+        &["gears/ground_platform_negative_amplitude.toml"],
+        "ground.platform.half_amplitude",
+        "must be > 0, got \"-0.0254 m\"",
+    ),
+    (
+        "gears/ground_platform_no_frequency.toml",
+        &["gears/ground_platform_no_frequency.toml"],
+        "ground.platform.frequency_hz",
+        "missing required key",
+    ),
+    (
         "gears/ground_roughness_wavelengths_reversed.toml",
         &["gears/ground_roughness_wavelengths_reversed.toml"],
         "ground.roughness.max_wavelength",

@@ -661,6 +661,33 @@ fn gpu_matches_cpu_reference_on_tnd8080_airframe() {
     compare_cases(&cases, family, false, WITHIN_1E3);
 }
 
+/// Drops onto a moving platform (`[ground.platform]`, TN D-8080's A-DROP-OSC): TN D-8080's passive
+/// gear with its wing mode, and the NACA 1154 gear, at sink rates 1-4 m/s, lift 0.8-1 of the
+/// weight, half amplitudes 5-40 mm and 3-15 Hz, run to the 2 s time limit (the tire leaves the
+/// platform and meets it again): every status matches, every peak lies within 5e-3 of the f64 reference and
+/// 99 % within 1e-3.
+#[cfg_attr(not(touchdown_gpu), ignore = "needs a GPU adapter (a Vulkan driver such as lavapipe; CI=true requires one)")]
+#[test]
+fn gpu_matches_cpu_reference_on_platform_drops() {
+    let gears = [base("acolag"), base("naca1154")];
+    let cases: Vec<CaseInput> = (0..400u64)
+        .map(|i| {
+            let mut r = Mix(0x0DC0_0000 + i);
+            let mut gear = gears[i as usize % 2];
+            gear.ground.platform_half_amplitude_m = r.uniform(0.005, 0.04);
+            gear.ground.platform_frequency_hz = r.uniform(3.0, 15.0);
+            let landing = LandingConditions {
+                sink_rate_mps: r.uniform(1.0, 4.0),
+                lift_factor: r.uniform(0.8, 1.0),
+                forward_speed_mps: 0.0,
+            };
+            CaseInput { gear, landing }
+        })
+        .collect();
+    let family = |i: usize| if i % 2 == 0 { "acolag on a platform" } else { "naca1154 on a platform" };
+    compare_cases(&cases, family, false, WITHIN_1E3);
+}
+
 /// A batch that mixes gears with and without the optional state variables, and landings on
 /// level ground and over a bump, runs in the shader's builds for each (`gpu::Variant`): every
 /// case's result is the one it gets in a batch of its own kind, bit for bit, in its place, and

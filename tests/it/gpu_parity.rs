@@ -215,6 +215,12 @@ fn gear_pool() -> Vec<GearParams> {
                     blocked: round % 3 == 2,
                 });
             }
+            if i % 8 == 5 {
+                // A drop platform (TN D-8080's A-DROP-OSC), set without a draw, so that the draws
+                // above are those of the pool without platforms.
+                g.ground.platform_half_amplitude_m = 0.0254 * (1 + i % 3) as f64;
+                g.ground.platform_frequency_hz = 5.0 + (i % 11) as f64;
+            }
             g
         })
         .collect()
@@ -1477,6 +1483,22 @@ fn parities() -> Vec<Parity> {
             rust: turning_rust,
             applies: any,
             tol: TIGHT,
+        },
+        // ---- model::ground, after the rest so that their samples stay the same ----
+        Parity {
+            tests: &["has_platform", "platform_m"],
+            wgsl: "let p = platform_m(input(0u));
+                put(0u, f32(has_platform()));
+                put(1u, p.x);
+                put(2u, p.y);",
+            results: &[("has_platform", 1), ("platform_m: elevation, rate", 2)],
+            args: |r, _| vec![r.uniform(0.0, 0.5)],
+            rust: |g, x| {
+                let (h, rate) = ground::platform_m(&g.ground, x[0]);
+                vec![b(g.ground.has_platform()), h, rate]
+            },
+            applies: |g| g.ground.has_platform(),
+            tol: CONDITIONED,
         },
     ]
 }

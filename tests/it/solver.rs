@@ -281,3 +281,46 @@ fn a_rigid_gear_bounces_back_to_its_first_deflection() {
     assert!(second < first && second > (1.0 - 3e-4) * first, "largest deflections {peaks:?}");
     assert!(peaks[1..].iter().all(|p| (p - second).abs() <= 1e-5 * second), "largest deflections {peaks:?}");
 }
+
+/// A drop onto a moving platform (`[ground.platform]`, NASA TN D-8080's A-DROP-OSC) against the
+/// exact solution of a forced oscillator: a rigid gear (the strut never breaks out) of mass M on
+/// a linear tire k, lift equal to weight, the ground moving as A sin(w t) from touchdown:
+/// M z'' = -k (z + A sin w t), z(0) = 0, z'(0) = v0, so z = B sin w t + D sin wn t with
+/// wn^2 = k/M, B = -A / (1 - (w/wn)^2), D = (v0 - B w)/wn, and the ground force k (z + A sin w t)
+/// until it first returns to zero. Every recorded ground force of that contact lies within 2e-6
+/// of the largest.
+#[test]
+fn a_rigid_gear_on_a_moving_platform_is_the_forced_oscillator() {
+    let text =
+        std::fs::read_to_string(crate::common::root().join("campaigns/gears/naca1154.toml")).expect("shipped gear");
+    let tire_start = text.find("[tire]").expect("a [tire] table");
+    let landing_start = text.find("[landing]").expect("a [landing] table");
+    let (k, a, f_hz, v0) = (2.0e5, 0.0254, 10.0, 1.5);
+    let text = format!(
+        "{}[tire]\nmodel = \"linear\"\ndiameter = \"27 in\"\nloading = [ {{ slope = \"{k} N/m\", intercept = \"0 N\" }} ]\n\n\
+         [ground.platform]\nhalf_amplitude = \"{a} m\"\nfrequency_hz = {f_hz}\n\n{}",
+        &text[..tire_start],
+        &text[landing_start..]
+    );
+    let gear = touchdown::gear::parse_gear(
+        &text,
+        std::path::Path::new("platform.toml"),
+        &[("strut.air_pressure".into(), "1e9 Pa".into())],
+    )
+    .expect("gear reads")
+    .gear;
+    let out = simulate(&gear, &landing(v0, 1.0), &SolverOptions { max_time_s: 0.4, ..with_history() });
+    assert_eq!(out.status, Status::NoBreakout);
+    let m = gear.mass.upper_kg + gear.mass.lower_kg;
+    let (w, wn) = (2.0 * std::f64::consts::PI * f_hz, (k / m).sqrt());
+    let b = -a / (1.0 - (w / wn).powi(2));
+    let d = (v0 - b * w) / wn;
+    let exact = |t: f64| k * (b * (w * t).sin() + d * (wn * t).sin() + a * (w * t).sin());
+    let rows: Vec<_> = out.history.iter().take_while(|r| r.t_s == 0.0 || r.ground_force_n > 0.0).collect();
+    let peak = rows.iter().map(|r| r.ground_force_n).fold(0.0, f64::max);
+    assert!(rows.len() > 20 && peak > 1e3, "{} rows, peak {peak}", rows.len());
+    for r in &rows {
+        let e = exact(r.t_s);
+        assert!((r.ground_force_n - e).abs() <= 2e-6 * peak, "t = {}: {} against {e}", r.t_s, r.ground_force_n);
+    }
+}
