@@ -15,8 +15,9 @@ fn crossed(dir: u32, g0: f32, g1: f32) -> bool {
 
 alias Events = array<f32, N_EVENTS>;
 
-// mirrors solver::events::event_values
-fn event_values(c: CaseConstants, d: Discrete, y: State, f: Forces) -> Events {
+// mirrors solver::events::event_values (`f` evaluated at time `t_s`, which the active control's
+// fields of the forces read, see control_forces)
+fn event_values(c: CaseConstants, d: Discrete, t_s: f32, y: State, f: Forces) -> Events {
     var e = INACTIVE_EVENTS;
     e[EV_CONTACT] = f.tire_deflection_m;
     // Only a peak beyond the memory changes it.
@@ -40,7 +41,11 @@ fn event_values(c: CaseConstants, d: Discrete, y: State, f: Forces) -> Events {
         // Armed in either sliding direction (see solver::events::event_values).
         e[EV_TOP_OUT] = f.stroke_m;
         e[EV_END_STOP] = f.stroke_m - gear.strut.max_stroke_m;
-        e[EV_AIR_EXHAUSTED] = air_volume_ratio(f.stroke_m) - MIN_AIR_VOLUME_RATIO;
+        var volume_ratio = air_volume_ratio(f.stroke_m);
+        if has_active_control() {
+            volume_ratio = control_air_volume_ratio(f.stroke_m, opt_state(y, IX_CONTROL_VOLUME));
+        }
+        e[EV_AIR_EXHAUSTED] = volume_ratio - MIN_AIR_VOLUME_RATIO;
     } else {
         let stroke_m = d.locked_stroke_m;
         let scale = (c.m1 + c.m2) * G;
@@ -81,6 +86,9 @@ fn event_values(c: CaseConstants, d: Discrete, y: State, f: Forces) -> Events {
             e[EV_HP_STOP] = (p1_abs - gear.hp_chamber.precharge_abs_pa) / gear.hp_chamber.precharge_abs_pa;
         }
     }
+    if has_active_control() {
+        e = control_events(e, y, control_forces(d, t_s, y, f));
+    }
     return e;
 }
 
@@ -93,7 +101,12 @@ fn would_stick(c: CaseConstants, f: Forces) -> bool {
     if has_hp_chamber() {
         hp_n = hp_piston(f.stroke_m, f.dynamic_pressure_pa + gear.strut.atmospheric_pressure_pa).tube_force_n;
     }
-    return band > 0.0 && abs(lk.z - air_force_n(f.stroke_m) - hp_n) <= band;
+    // With an active control the air law holds the control volume: the integrated air force.
+    var air_n = air_force_n(f.stroke_m);
+    if has_active_control() {
+        air_n = f.air_force_n;
+    }
+    return band > 0.0 && abs(lk.z - air_n - hp_n) <= band;
 }
 
 // events::event_forces (the forces that event_values reads, and only those), find_root and the

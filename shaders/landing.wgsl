@@ -45,7 +45,7 @@ var<private> evaluations: u32;
 fn landing_rhs(t: f32, y: State) -> State {
     evaluations += 1u;
     last = evaluate(cc, disc, t, y);
-    return derivative(cc, disc, y, last);
+    return derivative(cc, disc, t, y, last);
 }
 
 // mirrors solver::landing::LandingOde::forces
@@ -131,6 +131,9 @@ var<private> mid_oldest: Oldest;
 // mirrors solver::landing::Run::sample, up to the refinements (run_evaluations): the refinement times its
 // sample wants (negative for none)
 fn run_sample(t: f32, y: State, f: Forces) -> Metrics {
+    if has_active_control() {
+        control_sample(t, control_forces(disc, t, y, f).control_flow_m3_s);
+    }
     turning_sample(&ground_turning, f.ground_force_n);
     turning_sample(&strut_turning, f.strut_force_n);
     // The energy absorbed up to the largest stroke (see Run::sample).
@@ -258,7 +261,7 @@ fn run_evaluations(step_dense: ptr<function, Dense>, g: Events, g1: Events, cros
             evaluations += 1u;
         }
         if rooting {
-            let values = event_values(cc, disc, ys, fs);
+            let values = event_values(cc, disc, ts, ys, fs);
             var gm = 0.0;
             for (var e = 0u; e < N_EVENTS; e++) {
                 if e == root_event {
@@ -331,8 +334,7 @@ fn run_end(reason: u32, failure: u32) {
     run.failure = failure;
 }
 
-// mirrors solver::landing::history_row (no active control on the GPU path: its flow, volume and
-// phase are 0, as the CPU path's are for a gear without one)
+// mirrors solver::landing::history_row
 fn history_row(t: f32, y: State, f: Forces) -> SampleRow {
     var r = SampleRow();
     r.t_s = t;
@@ -359,6 +361,11 @@ fn history_row(t: f32, y: State, f: Forces) -> SampleRow {
     r.dynamic_pressure_pa = f.dynamic_pressure_pa;
     r.control_pressure_pa = f.dynamic_pressure_pa - opt_state(y, IX_VALVE_DYNAMIC) + opt_state(y, IX_VALVE_CONTROL);
     r.valve_lift_m = f.valve_lift_m;
+    if has_active_control() {
+        r.control_flow_lpm = control_forces(disc, t, y, f).control_flow_m3_s * LPM_PER_M3_S;
+        r.control_volume_l = opt_state(y, IX_CONTROL_VOLUME) * 1e3;
+        r.control_phase = control_mode_code(control.mode, control.spool_side);
+    }
     return r;
 }
 
@@ -540,6 +547,21 @@ fn simulate(landing: LandingConditions) -> CaseResult {
     set_opt_state(&scale, IX_VALVE_CONTROL, pressure);
     set_opt_state(&scale, IX_VALVE_LIFT, 1e-3);
     set_opt_state(&scale, IX_VALVE_LIFT_RATE, 1.0);
+    // The control volume on the hydraulic area's over the stroke, the spool on its travel, the
+    // sensed force on the weight and its rate on the weight over a millisecond (see
+    // solver::landing::simulate).
+    if has_active_control() {
+        let force = m_total * G;
+        set_opt_state(&scale, IX_CONTROL_VOLUME, gear.strut.hydraulic_area_m2 * len);
+        set_opt_state(&scale, IX_SPOOL, 1.0);
+        set_opt_state(&scale, IX_SENSOR, force);
+        set_opt_state(&scale, IX_SENSOR_RATE, 1e3 * force);
+        set_opt_state(&scale, IX_W_SOURCE, work);
+        set_opt_state(&scale, IX_W_CONTROL_LOSS, work);
+        set_opt_state(&scale, IX_W_ORIFICE, work);
+        control = ControlState(ControlMode(CONTROL_PASSIVE, 0.0), 1.0, 0u);
+        control_recorder = ControlRecorder();
+    }
     let n_active = active_states();
 
     let gate_n = TURNING_GATE_W * m_total * G;
@@ -561,7 +583,7 @@ fn simulate(landing: LandingConditions) -> CaseResult {
     // The first sample: no window to refine yet.
     _ = run_sample(t, y, f_k);
     run_at_edge(t, f_k);
-    var g = event_values(cc, disc, y, f_k);
+    var g = event_values(cc, disc, t, y, f_k);
     var h = opts.dt_s;
     var rtol = 0.0;
     if opts.method == METHOD_DOPRI5 {
@@ -656,7 +678,7 @@ fn simulate(landing: LandingConditions) -> CaseResult {
                 if opts.method == METHOD_DOPRI5 {
                     h_next = h_try * landing_step_factor(err);
                 }
-                g1 = event_values(cc, disc, step.y, step.f);
+                g1 = event_values(cc, disc, t + h_try, step.y, step.f);
                 // The events that crossed inside the step (their roots are located below).
                 var directions = EVENT_DIRECTIONS;
                 for (var e = 0u; e < N_EVENTS; e++) {
@@ -742,7 +764,7 @@ fn simulate(landing: LandingConditions) -> CaseResult {
                 if fired[EV_BUMP_MET] != 0u || t >= run.t_edge - EDGE_EPS * max(t, 1.0) {
                     run_at_edge(t, f);
                 }
-                g = event_values(cc, disc, y, f);
+                g = event_values(cc, disc, t, y, f);
                 // A function that fired starts from 0, which triggers no direction.
                 for (var e = 0u; e < N_EVENTS; e++) {
                     if fired[e] != 0u {
@@ -842,6 +864,20 @@ fn simulate(landing: LandingConditions) -> CaseResult {
         r.valve_openings = run.valve_openings;
         r.valve_reversals = run.valve_reversals;
     }
+    if has_active_control() {
+        r.has_control = 1u;
+        r.control_times_set = control_recorder.times_set;
+        r.time_control_start_s = control_recorder.time_start_s;
+        r.time_high_pressure_s = control_recorder.time_high_pressure_s;
+        r.time_ramp_s = control_recorder.time_ramp_s;
+        r.time_rollout_s = control_recorder.time_rollout_s;
+        r.peak_bleed_flow_m3_s = control_recorder.peak_bleed_flow_m3_s;
+        r.time_peak_bleed_flow_s = control_recorder.time_peak_bleed_flow_s;
+        r.peak_injection_flow_m3_s = control_recorder.peak_injection_flow_m3_s;
+        r.time_peak_injection_flow_s = control_recorder.time_peak_injection_flow_s;
+        r.control_volume_m3 = opt_state(y, IX_CONTROL_VOLUME);
+        r.strut_energy_residual = strut_energy_residual(c, y);
+    }
     return r;
 }
 
@@ -879,7 +915,11 @@ fn lock_strut(y: ptr<function, State>, s: f32) {
     y[IX_V1] = v;
     y[IX_V2] = v;
     y[IX_Z1] = y[IX_Z2] + s * c.cos_phi;
-    y[IX_Q_AIR] = air_pressure_ratio(s);
+    if has_active_control() {
+        y[IX_Q_AIR] = control_air_pressure_ratio(s, opt_state(*y, IX_CONTROL_VOLUME));
+    } else {
+        y[IX_Q_AIR] = air_pressure_ratio(s);
+    }
     disc.locked = 1u;
     disc.locked_stroke_m = s;
 }
@@ -949,6 +989,9 @@ fn apply_events(fired: array<u32, N_EVENTS>, rising: array<u32, N_EVENTS>, t: f3
             }
         }
     }
+    if has_active_control() {
+        apply_control_events(fired, t, y, control_forces(disc, t, *y, f));
+    }
     if disc.locked != 0u {
         if (fired[EV_BREAKOUT_COMPRESSION] != 0u) || (fired[EV_BREAKOUT_EXTENSION] != 0u) {
             if run.broke_out == 0u {
@@ -982,6 +1025,13 @@ fn apply_events(fired: array<u32, N_EVENTS>, rising: array<u32, N_EVENTS>, t: f3
             lock_strut(y, lock_at_m);
         }
     }
+    // Recycling (TN D-8080): after lift-off and full extension the control returns to its impact
+    // mode, the valve shut; the volume it moved stays moved.
+    if has_active_control() && control.mode.code != CONTROL_PASSIVE && run.in_contact == 0u && disc.locked != 0u
+        && disc.locked_stroke_m == 0.0 {
+        control = ControlState(ControlMode(CONTROL_PASSIVE, 0.0), 1.0, 0u);
+        set_opt_state(y, IX_SPOOL, 0.0);
+    }
 }
 
 @compute @workgroup_size(WORKGROUP_SIZE)
@@ -998,9 +1048,11 @@ fn simulate_cases(@builtin(global_invocation_id) gid: vec3<u32>, @builtin(num_wo
         || (!HAS_SNUBBER && gear.strut.has_snubber != 0u);
     let needs_tire = (!HAS_TIRE_TABLE && gear.tire.law == TIRE_LAW_TABLE) || (!HAS_TIRE_OFFSETS && tire_has_offsets());
     let needs_valve = !HAS_BAND_PASS && gear.band_pass.has_band_pass != 0u;
-    if (!HAS_OPTIONAL_STATES && active_states() > N_CORE_STATE) || needs_profile || needs_strut || needs_tire || needs_valve {
+    let needs_control = !HAS_ACTIVE_CONTROL && gear.active_control.has_active_control != 0u;
+    if (!HAS_OPTIONAL_STATES && active_states() > N_CORE_STATE) || needs_profile || needs_strut || needs_tire || needs_valve
+        || needs_control {
         // A wing mode, fore-aft compliance, a ground profile, a strut or tire law beyond the
-        // simplest or a band-pass valve needs a build with it (gpu::Variant; the host never sends
+        // simplest, a band-pass valve or an active control needs a build with it (gpu::Variant; the host never sends
         // one here; should it, the case goes to the CPU rather than being computed without them).
         var r = CaseResult();
         r.status = STATUS_NEEDS_CPU;

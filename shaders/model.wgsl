@@ -367,13 +367,15 @@ struct Discrete {
 // computes such a case (`simulate_cases` hands it back in the others).
 fn has_optional_states() -> bool {
     return HAS_OPTIONAL_STATES
-        && (gear.airframe.has_wing != 0u || gear.airframe.has_fore_aft != 0u || gear.band_pass.has_band_pass != 0u);
+        && (gear.airframe.has_wing != 0u || gear.airframe.has_fore_aft != 0u || gear.band_pass.has_band_pass != 0u
+            || gear.active_control.has_active_control != 0u);
 }
 
 // mirrors model::state::active_states
 fn active_states() -> u32 {
     return N_CORE_STATE + select(0u, 3u, gear.airframe.has_wing != 0u) + select(0u, 4u, gear.airframe.has_fore_aft != 0u)
-        + select(0u, N_VALVE, gear.band_pass.has_band_pass != 0u);
+        + select(0u, N_VALVE, gear.band_pass.has_band_pass != 0u)
+        + select(0u, N_CONTROL, gear.active_control.has_active_control != 0u);
 }
 
 // ---- src/model/forces.rs ---------------------------------------------------------------------
@@ -604,6 +606,8 @@ fn evaluate(c: CaseConstants, d: Discrete, t_s: f32, y: State) -> Forces {
         var f_orifice = 0.0;
         if has_band_pass() {
             f_orifice = valve_drop_pa * gear.strut.hydraulic_area_m2;
+        } else if has_active_control() {
+            f_orifice = controlled_orifice_force_n(control.spool_side, y, s, sdot).force_n;
         } else {
             f_orifice = metering_force_n(s, sdot);
         }
@@ -663,8 +667,9 @@ fn valve_jacobian(d: Discrete, y: State, f: Forces) -> Block {
     return valve_rates(gear.strut.oil_density_kg_m3, drive, valve_state(y), d.valve_seated != 0u).jac;
 }
 
-// mirrors model::forces::derivative
-fn derivative(c: CaseConstants, d: Discrete, y: State, f: Forces) -> State {
+// mirrors model::forces::derivative (`f` evaluated at time `t_s`, which the active control's
+// fields of the forces read, see control_forces)
+fn derivative(c: CaseConstants, d: Discrete, t_s: f32, y: State, f: Forces) -> State {
     let v1 = y[IX_V1];
     let v2 = y[IX_V2];
     var dy = State();
@@ -690,6 +695,12 @@ fn derivative(c: CaseConstants, d: Discrete, y: State, f: Forces) -> State {
         for (var i = 0u; i < N_VALVE; i++) {
             set_opt_state(&dy, IX_VALVE_DYNAMIC + i, rate[i]);
         }
+    }
+    if has_active_control() {
+        let cf = control_forces(d, t_s, y, f);
+        dy[IX_Q_AIR] = control_air_pressure_ratio_rate(y[IX_Q_AIR], f.stroke_m, f.stroke_rate_mps,
+            opt_state(y, IX_CONTROL_VOLUME), cf.control_flow_m3_s);
+        dy = control_derivative(dy, y, cf);
     }
     return dy;
 }

@@ -203,7 +203,7 @@ fn rk_stages(t0: f32, y0: State, k1: State, h: f32, method: u32, flight: bool, y
             row[6] = 1.0;
         }
         last = evaluate(cc, disc, t0 + row[6] * h, st.y);
-        st.k_end = derivative(cc, disc, st.y, last);
+        st.k_end = derivative(cc, disc, t0 + row[6] * h, st.y, last);
         st.k[s] = st.k_end;
         if rosenbrock && s < 4u {
             let g = ros_coupling_row(s);

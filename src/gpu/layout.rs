@@ -8,7 +8,7 @@ use crate::model::ground::{self, ContourShape, MAX_BUMPS, MAX_CONTOUR_POINTS, MA
 use crate::model::params::{
     self as model, MAX_PIN_POINTS, MAX_TIRE_SEGMENTS, MAX_TIRE_TABLE, MAX_VOLUME_POINTS, TireLaw,
 };
-use crate::solver::outcome::ValveRecord;
+use crate::solver::outcome::{ControlRecord, ValveRecord};
 use crate::solver::peaks::{N_METRICS, Peaks, metric};
 use crate::solver::turning::{MAX_TURNING_POINTS, TurningPoints};
 use crate::solver::{Breakout, Crossing, EndReason, HistoryRow, Method, Outcome, SolverOptions, Status, load_factors};
@@ -320,6 +320,50 @@ shared_structs! {
         pub _pad0: u32,
     }
 
+    /// Mirror of `model::params::ActiveControl` behind its flag.
+    pub struct ActiveControlParams {
+        /// 1 if the strut has TN D-8080's active control, else 0.
+        pub has_active_control: u32,
+        /// Impact limit of the wing force, N.
+        pub limit_force_n: f32,
+        /// Half-width of the impact band, N.
+        pub tolerance_n: f32,
+        /// Roll-out limit, N.
+        pub rollout_limit_n: f32,
+        /// Half-width of the roll-out band, N.
+        pub rollout_tolerance_n: f32,
+        /// Ramp time, s.
+        pub ramp_time_s: f32,
+        /// Designed impulse, N s.
+        pub designed_impulse_n_s: f32,
+        /// Bleed port area at full opening, m^2.
+        pub bleed_area_m2: f32,
+        /// Injection port area at full opening, m^2.
+        pub injection_area_m2: f32,
+        /// C_d,co of the ports.
+        pub discharge_coefficient: f32,
+        /// Accumulator pressure, absolute, Pa.
+        pub accumulator_pressure_pa: f32,
+        /// Reservoir pressure, absolute, Pa.
+        pub reservoir_pressure_pa: f32,
+        /// Line loss K, velocity heads.
+        pub line_loss_heads: f32,
+        /// Line flow area A_L, m^2.
+        pub line_area_m2: f32,
+        /// Head of the source's fluid level h_0, m.
+        pub head_m: f32,
+        /// Stroke-rate span of the spool, m/s.
+        pub stroke_rate_span_mps: f32,
+        /// Force time of the trim, s.
+        pub force_time_s: f32,
+        /// Sensor natural frequency, rad/s.
+        pub sensor_omega_rad_s: f32,
+        /// Sensor damping ratio.
+        pub sensor_damping_ratio: f32,
+        /// Padding.
+        pub _pad0: u32,
+    }
+
     /// Mirror of `model::params::GearParams`.
     pub struct GearParams {
         /// Masses.
@@ -334,6 +378,8 @@ shared_structs! {
         pub band_pass: BandPassParams,
         /// High-pressure chamber (`model::params::StrutParams::hp_chamber`).
         pub hp_chamber: HpChamberParams,
+        /// TN D-8080's active control (`model::params::StrutParams::active_control`).
+        pub active_control: ActiveControlParams,
         /// Ground profile.
         pub ground: GroundParams,
     }
@@ -516,6 +562,31 @@ shared_structs! {
         pub valve_openings: u32,
         /// Largest lifts of the valve (its reversals).
         pub valve_reversals: u32,
+        /// 1 if the strut has an active control (its record follows), else 0.
+        pub has_control: u32,
+        /// Which of the control's phase times are set (`ControlRecord`'s `Some`s): bit 0 the
+        /// start, 1 the high pressure, 2 the ramp, 3 the roll-out.
+        pub control_times_set: u32,
+        /// `ControlRecord::time_start_s`, s.
+        pub time_control_start_s: f32,
+        /// `ControlRecord::time_high_pressure_s`, s.
+        pub time_high_pressure_s: f32,
+        /// `ControlRecord::time_ramp_s`, s.
+        pub time_ramp_s: f32,
+        /// `ControlRecord::time_rollout_s`, s.
+        pub time_rollout_s: f32,
+        /// Largest bleed flow, m^3/s (negative).
+        pub peak_bleed_flow_m3_s: f32,
+        /// When, s.
+        pub time_peak_bleed_flow_s: f32,
+        /// Largest injection flow, m^3/s.
+        pub peak_injection_flow_m3_s: f32,
+        /// When, s.
+        pub time_peak_injection_flow_s: f32,
+        /// Control volume at the end, m^3.
+        pub control_volume_m3: f32,
+        /// `ControlRecord::strut_energy_residual`.
+        pub strut_energy_residual: f32,
         /// Turning points of the ground force, N (`solver::turning`).
         pub ground_turning_n: [f32; MAX_TURNING_POINTS],
         /// Turning points of the strut force, N.
@@ -750,6 +821,35 @@ impl From<&Option<model::HpChamber>> for HpChamberParams {
     }
 }
 
+impl From<&Option<model::ActiveControl>> for ActiveControlParams {
+    fn from(ac: &Option<model::ActiveControl>) -> Self {
+        // An absent control is zeros behind its flag.
+        let Some(ac) = ac else { return ActiveControlParams::zeroed() };
+        ActiveControlParams {
+            has_active_control: 1,
+            limit_force_n: ac.limit_force_n as f32,
+            tolerance_n: ac.tolerance_n as f32,
+            rollout_limit_n: ac.rollout_limit_n as f32,
+            rollout_tolerance_n: ac.rollout_tolerance_n as f32,
+            ramp_time_s: ac.ramp_time_s as f32,
+            designed_impulse_n_s: ac.designed_impulse_n_s as f32,
+            bleed_area_m2: ac.bleed_area_m2 as f32,
+            injection_area_m2: ac.injection_area_m2 as f32,
+            discharge_coefficient: ac.discharge_coefficient as f32,
+            accumulator_pressure_pa: ac.accumulator_pressure_pa as f32,
+            reservoir_pressure_pa: ac.reservoir_pressure_pa as f32,
+            line_loss_heads: ac.line_loss_heads as f32,
+            line_area_m2: ac.line_area_m2 as f32,
+            head_m: ac.head_m as f32,
+            stroke_rate_span_mps: ac.stroke_rate_span_mps as f32,
+            force_time_s: ac.force_time_s as f32,
+            sensor_omega_rad_s: ac.sensor_omega_rad_s as f32,
+            sensor_damping_ratio: ac.sensor_damping_ratio as f32,
+            _pad0: 0,
+        }
+    }
+}
+
 impl From<&model::GearParams> for GearParams {
     fn from(g: &model::GearParams) -> Self {
         let m = &g.mass;
@@ -760,6 +860,7 @@ impl From<&model::GearParams> for GearParams {
             airframe: g.into(),
             band_pass: (&g.strut.band_pass).into(),
             hp_chamber: (&g.strut.hp_chamber).into(),
+            active_control: (&g.strut.active_control).into(),
             ground: (&g.ground).into(),
         }
     }
@@ -846,8 +947,21 @@ impl CaseResult {
                 openings: self.valve_openings,
                 reversals: self.valve_reversals,
             }),
-            // No build has the active control: its cases are the host's (`GpuRunner::run`).
-            control: None,
+            control: (self.has_control != 0).then(|| {
+                let time = |bit: u32, t: f32| (self.control_times_set >> bit & 1 != 0).then_some(f64::from(t));
+                ControlRecord {
+                    time_start_s: time(0, self.time_control_start_s),
+                    time_high_pressure_s: time(1, self.time_high_pressure_s),
+                    time_ramp_s: time(2, self.time_ramp_s),
+                    time_rollout_s: time(3, self.time_rollout_s),
+                    peak_bleed_flow_m3_s: f64::from(self.peak_bleed_flow_m3_s),
+                    time_peak_bleed_flow_s: f64::from(self.time_peak_bleed_flow_s),
+                    peak_injection_flow_m3_s: f64::from(self.peak_injection_flow_m3_s),
+                    time_peak_injection_flow_s: f64::from(self.time_peak_injection_flow_s),
+                    control_volume_m3: f64::from(self.control_volume_m3),
+                    strut_energy_residual: f64::from(self.strut_energy_residual),
+                }
+            }),
             strut_efficiency: f64::from(self.strut_efficiency),
             energy_error: f64::from(self.energy_error),
             breakout: (self.broke_out != 0).then(|| Breakout {

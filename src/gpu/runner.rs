@@ -11,7 +11,7 @@
 //! resets the GPU.
 
 use super::context::GpuError;
-use super::layout::{CaseParams, CaseResult, GearParams, STATUS_NEEDS_CPU, SampleRow, SolverParams};
+use super::layout::{CaseParams, CaseResult, GearParams, SampleRow, SolverParams};
 use super::order::{CostModel, Divergence, INPUT_WORDS, input_word};
 use super::shader::{ENTRY_POINT, Variant, WORKGROUP_SIZE, sampled_shader_source, shader_source};
 use crate::engine::LaneOrder;
@@ -332,8 +332,7 @@ impl GpuRunner {
         // Deliver any pending loss or error callback before trusting the device.
         self.device.poll(wgpu::PollType::Poll).map_err(|e| GpuError::Lost(e.to_string()))?;
         self.check()?;
-        // The cases of each build, in input order; no build has TN D-8080's active control, whose
-        // cases go back to the host.
+        // The cases of each build, in input order.
         let mut groups: [Vec<usize>; Variant::SLOTS] = std::array::from_fn(|_| Vec::new());
         let n_samples = sample_times.len();
         let sampled = usize::from(n_samples > 0);
@@ -341,14 +340,8 @@ impl GpuRunner {
             cases: vec![CaseResult::zeroed(); cases.len()],
             samples: vec![SampleRow::zeroed(); cases.len() * n_samples],
         };
-        let mut handed_back = 0;
         for (i, case) in cases.iter().enumerate() {
-            if case.gear.strut.active_control.is_some() {
-                out.cases[i].status = STATUS_NEEDS_CPU;
-                handed_back += 1;
-            } else {
-                groups[Variant::for_case(case).index()].push(i);
-            }
+            groups[Variant::for_case(case).index()].push(i);
         }
         let used: Vec<Variant> = Variant::ALL.into_iter().filter(|v| !groups[v.index()].is_empty()).collect();
         for v in &used {
@@ -357,7 +350,7 @@ impl GpuRunner {
                 self.pipelines[sampled][v.index()] = Some(pipeline);
             }
         }
-        if let ([v], 0) = (used.as_slice(), handed_back) {
+        if let [v] = used.as_slice() {
             let all: Vec<&CaseInput> = cases.iter().collect();
             return self.run_variant(*v, &all, opts, sample_times);
         }

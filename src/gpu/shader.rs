@@ -10,10 +10,13 @@ use super::layout::{
 use crate::model::band_pass::{MIN_HP_VOLUME_RATIO, N_VALVE};
 use crate::model::ground::{MAX_BUMPS, MAX_CONTOUR_POINTS, MAX_WAVES, N_SPRINGS};
 use crate::model::params::{MAX_PIN_POINTS, MAX_TIRE_SEGMENTS, MAX_TIRE_TABLE, MAX_VOLUME_POINTS, TireLaw};
-use crate::model::state::{N_CORE_STATE, N_OPTIONAL_STATE, N_STATE, has_optional_states, ix};
+use crate::model::state::{
+    N_CONTROL, N_CONTROL_STATE, N_CORE_STATE, N_OPTIONAL_STATE, N_STATE, has_optional_states, ix,
+};
 use crate::model::strut::{END_STOP_DAMPING_RAMP, LAMINAR_FANNING_RE, MERRITT_SWITCH, MIN_AIR_VOLUME_RATIO};
 use crate::solver::Status;
 use crate::solver::events::{DIRECTIONS, Direction, N_EVENTS, ev};
+use crate::solver::landing::LPM_PER_M3_S;
 use crate::solver::ode::STIFF_BLOCK;
 use crate::solver::peaks::{FORCES_SAMPLE_WGSL, N_METRICS, metric};
 use crate::solver::turning::{MAX_TURNING_POINTS, TURNING_GATE_W};
@@ -25,11 +28,12 @@ use std::fmt::Write;
 pub const WORKGROUP_SIZE: u32 = 64;
 
 /// The shader files, in the order they are concatenated.
-const PARTS: [&str; 9] = [
+const PARTS: [&str; 10] = [
     include_str!("../../shaders/common.wgsl"),
     include_str!("../../shaders/ground.wgsl"),
     include_str!("../../shaders/model.wgsl"),
     include_str!("../../shaders/band_pass.wgsl"),
+    include_str!("../../shaders/active_control.wgsl"),
     include_str!("../../shaders/ode.wgsl"),
     include_str!("../../shaders/events.wgsl"),
     include_str!("../../shaders/peaks.wgsl"),
@@ -94,7 +98,10 @@ variant_parts! {
     ///   gear's time);
     /// - a band-pass valve: its four state variables, its rates and Jacobian, the LU of its block
     ///   and the Rosenbrock stages. It comes with the optional states (the valve's follow them in
-    ///   the state): a build with the valve but not them does not exist (`Variant::ALL`).
+    ///   the state): a build with the valve but not them does not exist (`Variant::ALL`);
+    /// - TN D-8080's active control: its seven state variables after the valve's, its flow's
+    ///   exact solve, its sensor and its four events. It too comes with the optional states, and
+    ///   never with the valve (a gear has one or the other, `gear::strut`).
     ///
     /// A build without a part hands back a case that needs it (`STATUS_NEEDS_CPU`) rather than
     /// computing it without; the host sends each case to the build that has its parts
@@ -117,6 +124,8 @@ variant_parts! {
         /// The strut may have a band-pass valve: all `N_STATE` state variables, and ROS34PW2 steps
         /// for the adaptive method.
         pub band_pass: bool,
+        /// The strut may have TN D-8080's active control: all `N_CONTROL_STATE` state variables.
+        pub active_control: bool,
     }
 }
 
@@ -150,10 +159,11 @@ impl Variant {
     /// it is a build).
     pub const SLOTS: usize = 1 << N_PARTS;
 
-    /// Whether this combination of parts is a build: a band-pass valve needs the optional states
-    /// before its own (a gear with the valve uses them all, `Variant::for_case`).
+    /// Whether this combination of parts is a build: a band-pass valve and an active control
+    /// each need the optional states before their own (a gear with either uses them all,
+    /// `Variant::for_case`), and no gear has both.
     const fn exists(self) -> bool {
-        !self.band_pass || self.optional_states
+        (!self.band_pass || self.optional_states) && (!self.active_control || (self.optional_states && !self.band_pass))
     }
 
     /// The build without any of the parts: a landing on level ground of a gear with a constant
@@ -172,6 +182,7 @@ impl Variant {
             tire_table: matches!(g.tire.law, TireLaw::Table { .. }),
             tire_offsets: tire_has_offsets(&g.tire.law),
             band_pass: g.strut.band_pass.is_some(),
+            active_control: g.strut.active_control.is_some(),
         }
     }
 
@@ -182,7 +193,9 @@ impl Variant {
 
     /// Number of state variables in this variant's `State`.
     pub fn n_state(self) -> usize {
-        if self.band_pass {
+        if self.active_control {
+            N_CONTROL_STATE
+        } else if self.band_pass {
             N_STATE
         } else if self.optional_states {
             N_OPTIONAL_STATE
@@ -259,7 +272,7 @@ fn assemble(variant: Variant, stage_passes_end: u32, samples: bool) -> String {
     u32_consts!(s; WORKGROUP_SIZE);
     writeln!(s, "const N_STATE: u32 = {}u;", variant.n_state()).expect("writing to a String");
     u32_consts!(s; N_CORE_STATE, N_EVENTS, N_METRICS, TRACKED_SLOTS, MAX_PIN_POINTS, MAX_TIRE_SEGMENTS, MAX_TIRE_TABLE);
-    u32_consts!(s; MAX_VOLUME_POINTS, N_VALVE, STIFF_BLOCK);
+    u32_consts!(s; MAX_VOLUME_POINTS, N_VALVE, N_CONTROL, STIFF_BLOCK);
     // The passes of a step's stage loop (`rk_stages`) end here: DOPRI5's six stages after the
     // first; a build with the valve takes no DOPRI5 step (a band-pass gear's adaptive steps are
     // ROS34PW2's), and ROS34PW2's three stages and new point, RK4's and a flight's take four.
@@ -304,6 +317,7 @@ fn assemble(variant: Variant, stage_passes_end: u32, samples: bool) -> String {
     writeln!(s, "const HAS_SAMPLES: bool = {samples};").expect("String");
     f32_consts!(s; G, MIN_AIR_VOLUME_RATIO, MIN_HP_VOLUME_RATIO, TURNING_GATE_W, END_STOP_DAMPING_RAMP);
     writeln!(s, "const PI: f32 = {:?};", std::f64::consts::PI as f32).expect("String");
+    f32_consts!(s; LPM_PER_M3_S);
     f32_consts!(s; LAMINAR_FANNING_RE, MERRITT_SWITCH);
     s.push_str("\n// The structs shared with the host, generated from their declarations in src/gpu/layout.rs.\n");
     for st in SHARED_STRUCTS {

@@ -20,8 +20,8 @@
 //!
 //! The valve's flow and the orifice's meet in the piston chamber, whose pressure both set: the
 //! two square-root laws are solved together, exactly (`control_flow`), so that no algebraic loop
-//! and no lag of one step (the TN's sampled scheme) enters. Not mirrored in WGSL yet: the GPU
-//! path hands an active-control gear's cases back to the host.
+//! and no lag of one step (the TN's sampled scheme) enters. Mirrored in WGSL function by function
+//! (`shaders/active_control.wgsl`), in the shader's builds with the control.
 
 use super::G;
 use super::Real;
@@ -114,7 +114,7 @@ pub fn air_energy_j(p: &StrutParams, s_m: Real, v_c_m3: Real) -> Real {
 
 /// Square-root-law resistance of the metering orifice in each direction, R = rho / (2 (C_d A_n)^2),
 /// Pa/(m^3/s)^2: (compression, extension).
-fn orifice_resistances(p: &StrutParams, s_m: Real) -> (Real, Real) {
+pub fn orifice_resistances(p: &StrutParams, s_m: Real) -> (Real, Real) {
     let cda_c = p.discharge_coefficient * strut::net_orifice_area_m2(p, s_m, 1.0);
     let cda_e = p.extension_discharge_coefficient * strut::net_orifice_area_m2(p, s_m, -1.0);
     (p.oil_density_kg_m3 / (2.0 * cda_c * cda_c), p.oil_density_kg_m3 / (2.0 * cda_e * cda_e))
@@ -145,7 +145,7 @@ pub fn source_pressure_pa(ac: &ActiveControl, rho: Real, side: Real) -> Real {
 
 /// The root in [lo, hi] (or the nearest to it) of a q^2 + b q + c = 0, roots taken without
 /// cancellation.
-fn root_in(a: Real, b: Real, c: Real, lo: Real, hi: Real) -> Real {
+pub fn root_in(a: Real, b: Real, c: Real, lo: Real, hi: Real) -> Real {
     let pick = |r: Real| r.clamp(lo, hi);
     let dist = |r: Real| (r - pick(r)).abs();
     if a == 0.0 {

@@ -127,7 +127,8 @@ pub struct Forces {
     /// Power dissipated by the fore-aft damper, W.
     pub fore_aft_damper_power_w: Real,
     /// Active control: the control flow into the strut, m^3/s (negative: bleed; 0 without a
-    /// control or while the strut is locked). Not in the shader's `Forces` yet.
+    /// control or while the strut is locked). This and the next seven are the shader's
+    /// `ControlForces` (`shaders/active_control.wgsl`), outside its `Forces`.
     pub control_flow_m3_s: Real,
     /// Power the control's source delivers to the strut's oil, p_s Q_c, W.
     pub control_source_power_w: Real,
@@ -389,7 +390,7 @@ pub fn evaluate<const N: usize>(
 
 /// The metering orifice's force with the active control's flow (C2: the orifice takes the
 /// temporary velocity), the flow and the powers of the piston chamber written into `f`.
-fn controlled_orifice_force_n<const N: usize>(
+pub fn controlled_orifice_force_n<const N: usize>(
     p: &super::params::StrutParams,
     ac: &super::params::ActiveControl,
     d: &Discrete,

@@ -9,8 +9,8 @@ use super::Real;
 pub const N_STATE: usize = 20;
 
 /// Number of continuous state variables with ACOLAG's active control, whose follow the valve's:
-/// a gear with the control is integrated with all of them, on the CPU only (the shader has no
-/// build with the control, and hands its cases back).
+/// a gear with the control is integrated with all of them, on the CPU and in the shader's builds
+/// with the control (`gpu::Variant::active_control`).
 pub const N_CONTROL_STATE: usize = N_STATE + N_CONTROL;
 
 /// The active control's state variables (`ix::CONTROL_VOLUME` on).

@@ -319,7 +319,7 @@ fn history_row<const N: usize>(ode: &LandingOde, t: Real, y: &[Real; N], f: &For
 }
 
 /// Litres per minute in one m^3/s.
-const LPM_PER_M3_S: Real = 6e4;
+pub const LPM_PER_M3_S: Real = 6e4;
 
 /// The interpolants of the last two (sub)steps with the end of their validity: two slots
 /// written in turn, so that a step's interpolant is copied once.

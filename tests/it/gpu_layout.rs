@@ -8,9 +8,10 @@ use touchdown::gpu::wgsl::StructLayout;
 
 use touchdown::gpu::{Variant, sampled_shader_source, shader_source};
 
-/// Every build of the shader (the structs shared with the host are the same in each): 8 parts,
-/// less the 64 combinations with a band-pass valve but not the optional states.
-const VARIANTS: [Variant; 192] = Variant::ALL;
+/// Every build of the shader (the structs shared with the host are the same in each): 9 parts
+/// (512 combinations), less the 192 with a band-pass valve or the active control but not the
+/// optional states and the 64 with both the valve and the control.
+const VARIANTS: [Variant; 256] = Variant::ALL;
 
 fn module(variant: Variant) -> naga::Module {
     let src = shader_source(variant);
