@@ -129,6 +129,10 @@ fn compared() -> impl Iterator<Item = (&'static str, f64)> {
             "N" => 1.0,
             "m" => 1e-5,
             "m/s" => 1e-4,
+            // The active control's net volume is the difference of the volumes it bled and
+            // injected (some 0.2-0.5 L each in ACOLAG's landings, on a swept volume of 0.8 L): a
+            // net of a few millilitres is compared on a tenth of a litre.
+            "L" => 0.1,
             _ => 1e-3,
         };
         (m.name, floor)
@@ -1136,4 +1140,93 @@ fn cost_ordered_dispatch_changes_no_result_and_cuts_the_lanes_wait() {
         dispatched < 0.9 * case_order,
         "divergence {dispatched:.3} as dispatched by cost against {case_order:.3} in case order"
     );
+}
+
+/// The active control's record of every case on both paths: the same phases reached (start, high
+/// pressure, ramp, roll-out), each at a time within 5e-3 of the case's end time of the CPU's, and
+/// the number of cases in which the control started. The flows' peaks and the control volume are
+/// metrics, compared with the others by `compare_cases`.
+fn compare_control_records(cpu: &[Outcome], gpu: &[Outcome], family: impl Fn(usize) -> String) -> usize {
+    let mut started = 0;
+    for (i, (c, g)) in cpu.iter().zip(gpu).enumerate() {
+        let (rc, rg) = match (c.control, g.control) {
+            (Some(rc), Some(rg)) => (rc, rg),
+            (None, None) => continue,
+            _ => panic!("case {i} ({}): a control record on one path only", family(i)),
+        };
+        let phases = |r: &touchdown::solver::outcome::ControlRecord| {
+            [r.time_start_s, r.time_high_pressure_s, r.time_ramp_s, r.time_rollout_s]
+        };
+        for (k, (tc, tg)) in phases(&rc).into_iter().zip(phases(&rg)).enumerate() {
+            match (tc, tg) {
+                (Some(tc), Some(tg)) => assert!(
+                    (tc - tg).abs() <= 5e-3 * c.end_time_s,
+                    "case {i} ({}): phase {k} at {tc} s on the CPU, {tg} s on the GPU",
+                    family(i)
+                ),
+                (None, None) => {}
+                _ => panic!("case {i} ({}): phase {k} {tc:?} on the CPU, {tg:?} on the GPU", family(i)),
+            }
+        }
+        started += usize::from(rc.time_start_s.is_some());
+    }
+    started
+}
+
+/// TN D-8080's drop pair (`campaigns/acolag-drop-pair.toml`: A-DROP with the active control,
+/// P-DROP without) on both paths: every case on the GPU (none handed back, the active one in the
+/// build with the control), the statuses equal and every peak within 5e-3 of the f64 reference
+/// (99 % of cases within 1e-3), and the control's record as on the CPU.
+#[cfg_attr(not(touchdown_gpu), ignore = "needs a GPU adapter (a Vulkan driver such as lavapipe; CI=true requires one)")]
+#[test]
+fn gpu_matches_cpu_reference_on_the_active_control_drop_pair() {
+    let path = Path::new(env!("CARGO_MANIFEST_DIR")).join("campaigns/acolag-drop-pair.toml");
+    let c = Campaign::load(&path, Overrides::default()).expect("the drop pair");
+    let (_, cases) = touchdown::run::sample_batch(&c, 0..c.cases).expect("its cases");
+    assert!(cases.iter().any(|k| k.gear.strut.active_control.is_some()), "an active case");
+    assert!(cases.iter().any(|k| Variant::for_case(k).active_control), "the active case's build has the control");
+    let family = |i: usize| if i == 1 { "A-DROP, control on" } else { "P-DROP, control off" };
+    let (cpu, gpu, handed_back) = compare_cases(&cases, family, true, WITHIN_1E3);
+    assert_eq!(handed_back, 0, "active-control cases handed back to the CPU");
+    assert_eq!(compare_control_records(&cpu, &gpu, |i| family(i).to_string()), 1, "the control started in A-DROP");
+}
+
+/// The ACOLAG active gear (`campaigns/gears/acolag-active.toml`) scattered: sink rate 1.5-3.5 m/s,
+/// upper and lower masses +-15 %, lift factor 0.85-1.0, the impact limit 0.8-1.2 of its value
+/// and its band 0.5-2 times, the control off in a quarter of the cases (the passive twin). 160
+/// cases, all on the GPU; the criteria of the drop pair, but 98 % of the cases within 1e-3 rather
+/// than 99 %: the control's peak flows are taken at the steps' ends and middles, not refined
+/// between them (`solver::landing::ControlRecorder`), so they carry the sampling of each path's
+/// own steps (2 of the 160 cases, by their injection peak, lie within 1.5e-3, and one within
+/// 1.8e-3 by the lower mass's acceleration peak).
+#[cfg_attr(not(touchdown_gpu), ignore = "needs a GPU adapter (a Vulkan driver such as lavapipe; CI=true requires one)")]
+#[test]
+fn gpu_matches_cpu_reference_on_scattered_active_control_landings() {
+    let base = base("acolag-active");
+    let cases: Vec<CaseInput> = (0..160u64)
+        .map(|i| {
+            let mut r = Mix(0xAC01_0000 + i);
+            let mut gear = base;
+            gear.mass.upper_kg *= r.uniform(0.85, 1.15);
+            gear.mass.lower_kg *= r.uniform(0.85, 1.15);
+            if i % 4 == 3 {
+                gear.strut.active_control = None;
+            } else if let Some(ac) = &mut gear.strut.active_control {
+                ac.limit_force_n *= r.uniform(0.8, 1.2);
+                ac.tolerance_n *= r.uniform(0.5, 2.0);
+            }
+            let landing = LandingConditions {
+                sink_rate_mps: r.uniform(1.5, 3.5),
+                lift_factor: r.uniform(0.85, 1.0),
+                forward_speed_mps: 0.0,
+            };
+            CaseInput { gear, landing }
+        })
+        .collect();
+    let family = |i: usize| if i % 4 == 3 { "acolag, control off" } else { "acolag, control on" };
+    let (cpu, gpu, handed_back) = compare_cases(&cases, family, true, 0.98);
+    assert_eq!(handed_back, 0, "active-control cases handed back to the CPU");
+    let started = compare_control_records(&cpu, &gpu, |i| family(i).to_string());
+    eprintln!("the control started in {started} of {} cases", cases.len() / 4 * 3);
+    assert!(started * 2 >= cases.len() / 4 * 3, "the control started in {started} cases only");
 }
