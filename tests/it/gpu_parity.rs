@@ -22,18 +22,19 @@ use touchdown::gpu::context::{instance, open_device, pick_adapter};
 use touchdown::gpu::layout::GearParams as GpuGear;
 use touchdown::gpu::{Variant, shader_source_every_method};
 use touchdown::model::CaseInput;
-use touchdown::model::active_control::ControlMode;
+use touchdown::model::active_control::{self, ControlMode};
 use touchdown::model::band_pass::{self, ValveState};
 use touchdown::model::forces::{
-    CaseConstants, Forces, bending_force_n, derivative, drag_force_n, evaluate, fit_friction_n, fore_aft_loads,
-    ground_contact, locked_strut_force_n, static_friction_n, valve_drive, valve_jacobian, valve_state,
+    CaseConstants, Forces, bending_force_n, controlled_orifice_force_n, derivative, drag_force_n, evaluate,
+    fit_friction_n, fore_aft_loads, ground_contact, locked_strut_force_n, static_friction_n, valve_drive,
+    valve_jacobian, valve_state,
 };
 use touchdown::model::ground::{self, Bump, ContourShape};
 use touchdown::model::params::{
-    BandPass, GearParams, HpChamber, LandingConditions, MAX_TIRE_SEGMENTS, OrificeTable, Snubber, SnubberPath, TireLaw,
-    TireSegment, WahiDischarge,
+    ActiveControl, BandPass, GearParams, HpChamber, LandingConditions, MAX_TIRE_SEGMENTS, OrificeTable, Snubber,
+    SnubberPath, TireLaw, TireSegment, WahiDischarge,
 };
-use touchdown::model::state::{Discrete, N_STATE, Phase, active_states, ix};
+use touchdown::model::state::{Discrete, N_CONTROL, N_CONTROL_STATE, N_STATE, Phase, active_states, ix};
 use touchdown::model::strut;
 use touchdown::model::tire::{self, TireMemory};
 use touchdown::shipped;
@@ -1064,7 +1065,7 @@ fn parities() -> Vec<Parity> {
             tests: &["derivative"],
             wgsl: "input_case();
                 let y = input_state(CASE_Y);
-                put_state(0u, derivative(cc, disc, y, evaluate(cc, disc, input(CASE_T), y)));",
+                put_state(0u, derivative(cc, disc, input(CASE_T), y, evaluate(cc, disc, input(CASE_T), y)));",
             results: &[("derivative: the state's rates", N_STATE)],
             args: case_args,
             rust: |g, x| {
@@ -1253,7 +1254,7 @@ fn parities() -> Vec<Parity> {
                 let y = input_state(CASE_Y);
                 let f = evaluate(cc, disc, input(CASE_T), y);
                 put(0u, f32(would_stick(cc, f)));
-                let e = event_values(cc, disc, y, f);
+                let e = event_values(cc, disc, input(CASE_T), y, f);
                 for (var k = 0u; k < N_EVENTS; k++) {
                     put(1u + k, e[k]);
                 }",
@@ -1620,11 +1621,24 @@ fn peak_sequence() -> u32 {
 }
 ";
 
-/// The shader of every part (`Variant::ALL`'s last build, with DOPRI5's stages, which the builds
-/// with the valve leave out) with the harness and one entry point `parity_<k>` per case, each
-/// with its number of arguments and results.
-fn parity_source(cases: &[(usize, &Parity)]) -> String {
-    let mut s = shader_source_every_method(Variant::ALL[Variant::ALL.len() - 1]);
+/// The build of every part but the active control (`every_part_with_the_valve`), the last of
+/// `Variant::ALL`'s with the valve.
+fn every_part_with_the_valve() -> Variant {
+    Variant::ALL.into_iter().rfind(|v| v.band_pass).expect("a build with the valve")
+}
+
+/// The build of every part but the valve, with the active control (`Variant::ALL`'s last).
+fn every_part_with_the_control() -> Variant {
+    let v = Variant::ALL[Variant::ALL.len() - 1];
+    assert!(v.active_control && v.optional_states && !v.band_pass, "{v:?}");
+    v
+}
+
+/// The shader of `variant` (with DOPRI5's stages, which the builds with the valve leave out) with
+/// the harness and one entry point `parity_<k>` per case, each with its number of arguments and
+/// results.
+fn parity_source(variant: Variant, cases: &[(usize, &Parity)]) -> String {
+    let mut s = shader_source_every_method(variant);
     s.push_str(HARNESS);
     for (k, (n_args, p)) in cases.iter().enumerate() {
         write!(
@@ -1793,15 +1807,380 @@ fn compare(p: &Parity, gears: &[GearParams], args: &[Vec<f64>], gpu: &[f32]) -> 
     worst
 }
 
-/// Every mirrored function agrees with its Rust original on every sample, within `Tol`.
+/// Every mirrored function agrees with its Rust original on every sample, within `Tol`, in the
+/// build of every part with the valve (the active control's functions: `control_functions_match_rust`).
 #[cfg_attr(not(touchdown_gpu), ignore = "needs a GPU adapter (a Vulkan driver such as lavapipe; CI=true requires one)")]
 #[test]
 fn mirrored_functions_match_rust() {
+    check_parities(every_part_with_the_valve(), &gear_pool(), &parities());
+}
+
+/// The active control's mirrored functions agree with their Rust originals on every sample,
+/// within `Tol`, in the build of every part with the control, on the gear pool with the ACOLAG
+/// control on each gear (`control_pool`).
+#[cfg_attr(not(touchdown_gpu), ignore = "needs a GPU adapter (a Vulkan driver such as lavapipe; CI=true requires one)")]
+#[test]
+fn control_functions_match_rust() {
+    check_parities(every_part_with_the_control(), &control_pool(), &control_parities());
+}
+
+// ---- The active control -------------------------------------------------------------------
+
+/// The gear pool with the ACOLAG active control (`campaigns/gears/acolag-active.toml`) on every
+/// gear, its impact limit and its roll-out band scaled to the gear's weight and its port and line
+/// areas to the gear's hydraulic area, each scattered a little; the valve, the F4H-1 chamber
+/// and Wahi's discharge law taken off (a gear with the control has none of them, `gear::strut`),
+/// Wahi's gears with the active gear's discharge coefficients.
+fn control_pool() -> Vec<GearParams> {
+    let active = shipped::gear("acolag-active", &[]).expect("the active gear").gear;
+    let base = active.strut.active_control.expect("its control");
+    let (weight, area) = ((active.mass.upper_kg + active.mass.lower_kg) * 9.80665, active.strut.hydraulic_area_m2);
+    gear_pool()
+        .into_iter()
+        .enumerate()
+        .map(|(i, mut g)| {
+            let mut r = Mix(0xAC_0000 + i as u64);
+            let (w, a) = ((g.mass.upper_kg + g.mass.lower_kg) * 9.80665 / weight, g.strut.hydraulic_area_m2 / area);
+            let mut ac = base;
+            for f in
+                [&mut ac.limit_force_n, &mut ac.tolerance_n, &mut ac.rollout_tolerance_n, &mut ac.designed_impulse_n_s]
+            {
+                *f *= w * r.uniform(0.8, 1.2);
+            }
+            for f in [&mut ac.bleed_area_m2, &mut ac.injection_area_m2, &mut ac.line_area_m2] {
+                *f *= a * r.uniform(0.7, 1.3);
+            }
+            ac.head_m *= r.uniform(0.0, 2.0);
+            ac.line_loss_heads *= r.uniform(0.5, 2.0);
+            ac.sensor_omega_rad_s *= r.uniform(0.7, 1.3);
+            g.strut.band_pass = None;
+            g.strut.hp_chamber = None;
+            if g.strut.wahi_discharge.take().is_some() {
+                // Wahi's law set C_d; without it, the strut's are the active gear's.
+                g.strut.discharge_coefficient = active.strut.discharge_coefficient;
+                g.strut.extension_discharge_coefficient = active.strut.extension_discharge_coefficient;
+            }
+            g.strut.active_control = Some(ac);
+            g
+        })
+        .collect()
+}
+
+fn control_of(g: &GearParams) -> ActiveControl {
+    g.strut.active_control.expect("a control-pool gear")
+}
+
+/// The mode of code `code` (the shader's CONTROL_*), the ramp from `start_s`.
+fn mode_of(code: f64, start_s: f64) -> ControlMode {
+    match code as u32 {
+        0 => ControlMode::Passive,
+        1 => ControlMode::Impact,
+        2 => ControlMode::Ramp { start_s },
+        _ => ControlMode::RollOut,
+    }
+}
+
+/// A control volume, m^3: up to a fifth of the strut's swept volume either way.
+fn control_volume(r: &mut Mix, g: &GearParams) -> f64 {
+    r.uniform(-0.2, 0.2) * g.strut.hydraulic_area_m2 * g.strut.max_stroke_m
+}
+
+/// `case_args` and the control's: its seven state variables (`ix::CONTROL_VOLUME` on, after the
+/// valve's, which are 0 without a valve), then the mode's code, the ramp's start, the spool's
+/// side and whether it rests on its stop (its position then its side's stop).
+fn control_case_args(r: &mut Mix, g: &GearParams) -> Vec<f64> {
+    let mut x = case_args(r, g);
+    let ac = control_of(g);
+    let side = if r.next() < 0.5 { 1.0 } else { -1.0 };
+    let at_stop = r.flag(0.2);
+    let spool = if at_stop != 0.0 { side } else { r.uniform(-1.0, 1.0) };
+    x.extend([control_volume(r, g), spool, ac.limit_force_n * r.uniform(0.0, 2.0), r.uniform(-1e6, 1e6)]);
+    x.extend([r.uniform(-5e3, 5e3), r.uniform(0.0, 5e3), r.uniform(0.0, 5e4)]);
+    let code = (r.next() * 4.0).floor().min(3.0);
+    // The ramp started before the case's time (argument 12).
+    x.extend([code, r.uniform(0.0, x[12]), side, at_stop]);
+    x
+}
+
+/// The case of `control_case_args` in Rust.
+fn control_case_of(g: &GearParams, x: &[f64]) -> (CaseConstants, Discrete, f64, [f64; N_CONTROL_STATE]) {
+    let (c, mut d, t, y20) = case_of(g, x);
+    let mut y = [0.0; N_CONTROL_STATE];
+    y[..N_STATE].copy_from_slice(&y20);
+    let k = CASE_Y + N_STATE;
+    y[N_STATE..].copy_from_slice(&x[k..k + N_CONTROL]);
+    let m = k + N_CONTROL;
+    d.control = mode_of(x[m], x[m + 1]);
+    d.spool_side = x[m + 2];
+    d.spool_at_stop = x[m + 3] != 0.0;
+    (c, d, t, y)
+}
+
+/// The control's fields of `Forces`, as the shader's `ControlForces`.
+fn control_forces_vec(f: &Forces) -> Vec<f64> {
+    vec![
+        f.control_flow_m3_s,
+        f.control_source_power_w,
+        f.control_loss_power_w,
+        f.orifice_power_w,
+        f.spool_command_per_s,
+        f.sensor_accel_n_s2,
+        f.control_limit_n,
+        f.control_tolerance_n,
+    ]
+}
+
+/// The active control's functions (`shaders/active_control.wgsl`), in the build with the control
+/// on `control_pool`'s gears.
+fn control_parities() -> Vec<Parity> {
+    vec![
+        Parity {
+            tests: &[
+                "control_air_volume_ratio",
+                "control_air_pressure_ratio",
+                "control_air_pressure_ratio_rate",
+                "air_energy_j",
+            ],
+            wgsl: "let s = input(0u);
+                let v = input(1u);
+                put(0u, control_air_volume_ratio(s, v));
+                put(1u, control_air_pressure_ratio(s, v));
+                put(2u, control_air_pressure_ratio_rate(input(2u), s, input(3u), v, input(4u)));
+                put(3u, air_energy_j(s, v));",
+            results: &[
+                ("air_volume_ratio", 1),
+                ("air_pressure_ratio", 1),
+                ("air_pressure_ratio_rate", 1),
+                ("air_energy_j", 1),
+            ],
+            // The stroke from an air volume ratio of 0.06 (near exhaustion) to 1.05 with the
+            // control volume.
+            args: |r, g| {
+                let p = &g.strut;
+                let v_c = control_volume(r, g);
+                let s = ((1.0 - r.uniform(0.06, 1.05)) * p.air_volume_m3 - v_c) / p.pneumatic_area_m2;
+                vec![s, v_c, r.uniform(0.5, 20.0), r.uniform(-3.0, 3.0), r.uniform(-0.02, 0.02)]
+            },
+            rust: |g, x| {
+                let p = &g.strut;
+                vec![
+                    active_control::air_volume_ratio(p, x[0], x[1]),
+                    active_control::air_pressure_ratio(p, x[0], x[1]),
+                    active_control::air_pressure_ratio_rate(p, x[2], x[0], x[3], x[1], x[4]),
+                    active_control::air_energy_j(p, x[0], x[1]),
+                ]
+            },
+            applies: any,
+            tol: CONDITIONED,
+        },
+        Parity {
+            tests: &["orifice_resistances", "path_conductance", "port_area_m2", "source_pressure_pa"],
+            wgsl: "let r = orifice_resistances(input(0u));
+                put(0u, r.x);
+                put(1u, r.y);
+                put(2u, path_conductance(gear.strut.oil_density_kg_m3, input(1u)));
+                put(3u, port_area_m2(input(2u), input(3u)));
+                put(4u, source_pressure_pa(gear.strut.oil_density_kg_m3, input(2u)));",
+            results: &[
+                ("orifice_resistances", 2),
+                ("path_conductance", 1),
+                ("port_area_m2", 1),
+                ("source_pressure_pa", 1),
+            ],
+            args: |r, g| {
+                let side = if r.next() < 0.5 { 1.0 } else { -1.0 };
+                vec![stroke(r, g), r.uniform(0.0, control_of(g).bleed_area_m2), side, r.uniform(-1.2, 1.2)]
+            },
+            rust: |g, x| {
+                let (p, ac) = (&g.strut, control_of(g));
+                let (r_c, r_e) = active_control::orifice_resistances(p, x[0]);
+                vec![
+                    r_c,
+                    r_e,
+                    active_control::path_conductance(&ac, p.oil_density_kg_m3, x[1]),
+                    active_control::port_area_m2(&ac, x[2], x[3]),
+                    active_control::source_pressure_pa(&ac, p.oil_density_kg_m3, x[2]),
+                ]
+            },
+            applies: any,
+            tol: MODEL,
+        },
+        Parity {
+            tests: &["control_flow", "root_in"],
+            wgsl: "let cf = control_flow(input(0u), input(1u), input(2u), input(3u), input(4u));
+                put(0u, cf.flow_m3_s);
+                put(1u, cf.orifice_rate_mps);
+                put(2u, cf.source_pressure_pa);",
+            results: &[
+                ("control_flow: flow_m3_s", 1),
+                ("control_flow: orifice_rate_mps", 1),
+                ("control_flow: source_pressure_pa", 1),
+            ],
+            // Either port, shut in a tenth of the samples, at the strut's stroke rates and air
+            // pressures (from the accumulator's to beyond the reservoir's).
+            args: |r, g| {
+                let ac = control_of(g);
+                let side = if r.next() < 0.5 { 1.0 } else { -1.0 };
+                let full = if side > 0.0 { ac.bleed_area_m2 } else { ac.injection_area_m2 };
+                let area = if r.next() < 0.1 { 0.0 } else { full * r.uniform(0.0, 1.0) };
+                vec![side, area, stroke(r, g), r.uniform(-3.0, 3.0), r.uniform(2e5, 2.5e7)]
+            },
+            rust: |g, x| {
+                let cf = active_control::control_flow(&g.strut, &control_of(g), x[0], x[1], x[2], x[3], x[4]);
+                vec![cf.flow_m3_s, cf.orifice_rate_mps, cf.source_pressure_pa]
+            },
+            applies: any,
+            tol: MODEL,
+        },
+        Parity {
+            tests: &["reference_n", "dead_band_n", "commanded_spool_rate", "sensor_accel", "control_mode_code"],
+            wgsl: "let mode = ControlMode(u32(input(0u)), input(1u));
+                let t = input(2u);
+                let r = reference_n(mode, t);
+                put(0u, r.x);
+                put(1u, r.y);
+                put(2u, dead_band_n(input(3u), r.y));
+                put(3u, commanded_spool_rate(mode, t, input(4u), input(5u)));
+                put(4u, sensor_accel(input(6u), input(5u), input(7u)));
+                put(5u, control_mode_code(mode, input(8u)));",
+            results: &[
+                ("reference_n", 2),
+                ("dead_band_n", 1),
+                ("commanded_spool_rate", 1),
+                ("sensor_accel", 1),
+                ("ControlMode::code", 1),
+            ],
+            // Every mode, the ramp from before its start to after its end, force errors within and
+            // beyond the band.
+            args: |r, g| {
+                let ac = control_of(g);
+                let code = (r.next() * 4.0).floor().min(3.0);
+                let start = r.uniform(0.0, 0.2);
+                let side = if r.next() < 0.5 { 1.0 } else { -1.0 };
+                vec![
+                    code,
+                    start,
+                    start + r.uniform(-0.2, 2.0) * ac.ramp_time_s,
+                    r.uniform(-3.0, 3.0) * ac.tolerance_n,
+                    r.uniform(-500.0, 500.0),
+                    ac.limit_force_n * r.uniform(0.0, 2.0),
+                    ac.limit_force_n * r.uniform(-1.0, 3.0),
+                    r.uniform(-1e6, 1e6),
+                    side,
+                ]
+            },
+            rust: |g, x| {
+                let ac = control_of(g);
+                let mode = mode_of(x[0], x[1]);
+                let (limit, tol) = active_control::reference_n(&ac, mode, x[2]);
+                vec![
+                    limit,
+                    tol,
+                    active_control::dead_band_n(x[3], tol),
+                    active_control::commanded_spool_rate(&ac, mode, x[2], x[4], x[5]),
+                    active_control::sensor_accel(&ac, x[6], x[5], x[7]),
+                    mode.code(x[8]),
+                ]
+            },
+            applies: any,
+            tol: MODEL,
+        },
+        Parity {
+            tests: &["controlled_orifice_force_n"],
+            wgsl: "var y = State();
+                y[IX_Q_AIR] = input(4u);
+                y[IX_SPOOL] = input(1u);
+                let o = controlled_orifice_force_n(input(0u), y, input(2u), input(3u));
+                put(0u, o.force_n);
+                put(1u, o.flow_m3_s);
+                put(2u, o.source_power_w);
+                put(3u, o.loss_power_w);
+                put(4u, o.orifice_power_w);",
+            results: &[
+                ("controlled_orifice_force_n", 1),
+                ("control_flow_m3_s", 1),
+                ("control_source_power_w", 1),
+                ("control_loss_power_w", 1),
+                ("orifice_power_w", 1),
+            ],
+            args: |r, g| {
+                let side = if r.next() < 0.5 { 1.0 } else { -1.0 };
+                let s = stroke(r, g);
+                let q = strut::air_pressure_ratio(&g.strut, s.max(0.0)) * r.uniform(0.9, 1.1);
+                vec![side, r.uniform(-1.1, 1.1), s, r.uniform(-3.0, 3.0), q]
+            },
+            rust: |g, x| {
+                let mut y = [0.0; N_CONTROL_STATE];
+                y[ix::Q_AIR] = x[4];
+                y[ix::SPOOL] = x[1];
+                let d = Discrete {
+                    phase: Phase::Free { slip_dir: 1.0 },
+                    tire_memory: TireMemory::NONE,
+                    spun_up: false,
+                    bumps_placed: true,
+                    bump_shift_m: 0.0,
+                    on_bump: false,
+                    passed_lowest: false,
+                    valve_seated: true,
+                    control: ControlMode::Impact,
+                    spool_side: x[0],
+                    spool_at_stop: false,
+                };
+                let mut f = Forces::default();
+                let f_h1 = controlled_orifice_force_n(&g.strut, &control_of(g), &d, &y, x[2], x[3], &mut f);
+                vec![f_h1, f.control_flow_m3_s, f.control_source_power_w, f.control_loss_power_w, f.orifice_power_w]
+            },
+            applies: any,
+            tol: MODEL,
+        },
+        Parity {
+            tests: &["control_forces", "control_derivative", "control_events"],
+            wgsl: "input_case();
+                let y = input_state(CASE_Y);
+                let k = CASE_Y + N_STATE;
+                control = ControlState(ControlMode(u32(input(k)), input(k + 1u)), input(k + 2u), u32(input(k + 3u)));
+                let t = input(CASE_T);
+                let f = evaluate(cc, disc, t, y);
+                let cf = control_forces(disc, t, y, f);
+                let v = array<f32, 8>(cf.control_flow_m3_s, cf.control_source_power_w, cf.control_loss_power_w,
+                    cf.orifice_power_w, cf.spool_command_per_s, cf.sensor_accel_n_s2, cf.control_limit_n,
+                    cf.control_tolerance_n);
+                for (var i = 0u; i < 8u; i++) {
+                    put(i, v[i]);
+                }
+                put_forces(8u, f);
+                put_state(32u, derivative(cc, disc, t, y, f));
+                let e = event_values(cc, disc, t, y, f);
+                for (var i = 0u; i < N_EVENTS; i++) {
+                    put(32u + N_STATE + i, e[i]);
+                }",
+            results: &[
+                ("evaluate with the control: its fields (control_forces)", 8),
+                ("evaluate with the control", 24),
+                ("derivative with the control (control_derivative)", N_CONTROL_STATE),
+                ("event_values with the control (control_events)", N_EVENTS),
+            ],
+            args: control_case_args,
+            rust: |g, x| {
+                let (c, d, t, y) = control_case_of(g, x);
+                let f = evaluate(g, &c, &d, t, &y);
+                let mut out = control_forces_vec(&f);
+                out.extend(forces_vec(&f));
+                out.extend(derivative(g, &c, &d, &y, &f));
+                out.extend(event_values(g, &c, &d, &y, &f));
+                out
+            },
+            applies: any,
+            tol: MODEL,
+        },
+    ]
+}
+
+/// Run `cases` on `gears` in the build `variant` and compare each with Rust.
+fn check_parities(variant: Variant, gears: &[GearParams], cases: &[Parity]) {
     let h = Harness::new();
-    let gears = gear_pool();
     let gpu_gears: Vec<GpuGear> = gears.iter().map(GpuGear::from).collect();
     let gear_buffer = h.buffer(bytemuck::cast_slice(&gpu_gears), wgpu::BufferUsages::STORAGE);
-    let cases = parities();
     // The arguments of each case's samples, rounded to f32 for both sides.
     let args: Vec<Vec<Vec<f64>>> = cases
         .iter()
@@ -1821,7 +2200,7 @@ fn mirrored_functions_match_rust() {
             (a[0].len(), p)
         })
         .collect();
-    let src = parity_source(&shapes);
+    let src = parity_source(variant, &shapes);
     // As the runner compiles the landing shader (gpu::runner::compile): every loop here is
     // bounded by its own counts.
     let checks = wgpu::ShaderRuntimeChecks { force_loop_bounding: false, ..wgpu::ShaderRuntimeChecks::checked() };
@@ -1837,7 +2216,7 @@ fn mirrored_functions_match_rust() {
     for (k, p) in cases.iter().enumerate() {
         let flat: Vec<f32> = args[k].iter().flatten().map(|a| *a as f32).collect();
         let gpu = h.run(&module, &format!("parity_{k}"), &gear_buffer, &flat, p.n_out());
-        for w in compare(p, &gears, &args[k], &gpu) {
+        for w in compare(p, gears, &args[k], &gpu) {
             let name = p.result_name(w.result);
             eprintln!("{name:<96} {:>9.4} of its tolerance", w.ratio);
             if w.ratio > 1.0 {
@@ -1957,7 +2336,7 @@ fn mirror_tags_name_existing_rust_items() {
 }
 
 /// The mirrored functions without a parity case of their own, and why.
-const NOT_HERE: [(&str, &str); 15] = [
+const NOT_HERE: [(&str, &str); 18] = [
     (
         "landing_rhs",
         "private to solver::landing; the step's case runs it, and tests/it/gpu_equivalence.rs every landing",
@@ -1976,6 +2355,12 @@ const NOT_HERE: [(&str, &str); 15] = [
     ("loading_segment_at", "covered by loading_force_n's case"),
     ("history_row", "private to solver::landing; tests/it/gpu_samples.rs compares every column of the samples"),
     ("run_take_samples", "private to solver::landing; tests/it/gpu_samples.rs compares the samples of whole landings"),
+    (
+        "control_sample",
+        "private to solver::landing; tests/it/gpu_equivalence.rs compares the control's peak flows in its landings",
+    ),
+    ("apply_control_events", "private to solver::landing; tests/it/gpu_equivalence.rs compares the control's phases"),
+    ("strut_energy_residual", "private to solver::landing; the control's landings of tests/it/gpu_equivalence.rs"),
 ];
 
 /// Every mirrored WGSL function has a parity case or a reason in `NOT_HERE`, and every name a
@@ -1983,7 +2368,7 @@ const NOT_HERE: [(&str, &str); 15] = [
 #[test]
 fn every_mirrored_function_has_a_parity_case() {
     let mirrored: BTreeSet<String> = tags().into_iter().filter_map(|(_, f, _)| f).collect();
-    let cases = parities();
+    let cases: Vec<Parity> = parities().into_iter().chain(control_parities()).collect();
     let tested: BTreeSet<String> = cases.iter().flat_map(|p| p.tests.iter().map(|s| s.to_string())).collect();
     let exempt: BTreeSet<String> = NOT_HERE.iter().map(|(f, _)| f.to_string()).collect();
     let untested: Vec<&String> = mirrored.iter().filter(|f| !tested.contains(*f) && !exempt.contains(*f)).collect();
