@@ -254,3 +254,55 @@ fn widen_row(r: &touchdown::single::solver::HistoryRow) -> HistoryRow {
         control_phase: r.control_phase.into(),
     }
 }
+
+/// The GPU path's samples of the ACOLAG active gear (`campaigns/gears/acolag-active.toml`, its
+/// build with the control): 40 drops at 1.5-3.5 m/s, lift 0.85-1.0, every one on the GPU, the
+/// statuses equal and the samples the f64 reference's within 5e-3 of each channel's range (99.9 %
+/// of the values, as for the other gears), the control's flow, volume and phase among them. One
+/// case may part from the reference (its own samples beyond 5e-3 in more than 1 % of the
+/// values), and one does: at 2.77 m/s and lift 0.897 the spool crosses its centre late in the
+/// ramp (0.178 s) and turns back at once; the f64 path injects briefly and bleeds again, while
+/// on the GPU the valve stays shut from there on, and the roll-out that follows differs (its
+/// peaks, before, agree within 1e-5).
+#[cfg_attr(not(touchdown_gpu), ignore = "needs a GPU adapter (a Vulkan driver such as lavapipe; CI=true requires one)")]
+#[test]
+fn gpu_samples_of_the_active_control_match_the_f64_reference() {
+    let gear = base("acolag-active");
+    let cases: Vec<CaseInput> = (0..40u64)
+        .map(|i| {
+            let mut r = Mix(0xAC5A_0000 + i);
+            let landing = LandingConditions {
+                sink_rate_mps: r.uniform(1.5, 3.5),
+                lift_factor: r.uniform(0.85, 1.0),
+                forward_speed_mps: 0.0,
+            };
+            CaseInput { gear, landing }
+        })
+        .collect();
+    let t = times();
+    let opts = SolverOptions::default();
+    let reference = CpuEngine { opts }.run_sampled(&cases, &t);
+    let mut gpu = GpuEngine::new(None, opts).unwrap_or_else(|e| panic!("no usable GPU adapter: {e}"));
+    let on_gpu = gpu.run_sampled(&cases, &t);
+    assert!(gpu.failure().is_none(), "the GPU device failed: {:?}", gpu.failure());
+    assert_eq!(gpu.cases_recomputed_on_cpu(), 0, "active-control cases handed back to the CPU");
+    let (mut apart, mut dt_max, mut phases, mut parted) = (Vec::new(), 0.0f64, 0, Vec::new());
+    for i in 0..cases.len() {
+        assert_eq!(on_gpu[i].status, reference[i].status, "case {i}: status");
+        let (mut g, dt) = sample_differences(&on_gpu[i].samples, &reference[i].samples);
+        dt_max = dt_max.max(dt);
+        phases += on_gpu[i].samples.iter().filter(|r| r.control_phase > 0.0).count();
+        if quantile(&mut g, 0.99) > 5e-3 {
+            parted.push(i);
+        } else {
+            apart.extend(g);
+        }
+    }
+    let (g50, g999) = (quantile(&mut apart, 0.5), quantile(&mut apart, 0.999));
+    eprintln!("GPU vs f64: median {g50:.2e}, 99.9 % {g999:.2e}; {phases} samples with the control active");
+    eprintln!("cases whose samples part from the reference: {parted:?}");
+    assert!(parted.len() <= 1, "{} of {} cases part from the reference: {parted:?}", parted.len(), cases.len());
+    assert!(phases > 0, "the control never active in the samples");
+    assert!(g999 <= 5e-3, "GPU samples leave the f64 reference by {g999:.2e} (99.9 %)");
+    assert!(dt_max <= 1e-3, "the samples' times differ by {dt_max:.2e} s");
+}
