@@ -153,15 +153,15 @@ fn control_flow(side: f32, area_m2: f32, s_m: f32, sdot_mps: f32, air_pa: f32) -
     let k_e = g * r.y;
     let e = g * (source_pressure_pa - air_pa);
     // The breaks in order, lo <= hi: Q = 0 and Q = -u.
-    var lo = 0.0;
+    var lo: f32 = 0.0;
     var hi = -u;
     if u > 0.0 {
         lo = -u;
         hi = 0.0;
     }
     // sigma_q Q^2 + k sigma_w (u + Q)^2 = e in the interval where phi meets e.
-    var sq = 1.0;
-    var sw = -1.0;
+    var sq: f32 = 1.0;
+    var sw: f32 = -1.0;
     var k = k_e;
     var q_lo = lo;
     var q_hi = hi;
