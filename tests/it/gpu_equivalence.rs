@@ -192,9 +192,21 @@ fn compare_cases_handing_back(
     share: f64,
     handed_back_share: f64,
 ) -> (Vec<Outcome>, Vec<Outcome>, u64) {
-    let mut gpu = gpu();
+    compare_cases_with(SolverOptions::default(), cases, family, fatigue, share, handed_back_share)
+}
+
+/// `compare_cases_handing_back` with the solver options `opts` on both paths (a campaign's own).
+fn compare_cases_with(
+    opts: SolverOptions,
+    cases: &[CaseInput],
+    family: impl Fn(usize) -> &'static str,
+    fatigue: bool,
+    share: f64,
+    handed_back_share: f64,
+) -> (Vec<Outcome>, Vec<Outcome>, u64) {
+    let mut gpu = GpuEngine::new(None, opts).unwrap_or_else(|e| panic!("no usable GPU adapter: {e}"));
     let n = cases.len();
-    let cpu_out = CpuEngine { opts: SolverOptions::default() }.run_batch(cases);
+    let cpu_out = CpuEngine { opts }.run_batch(cases);
     let gpu_out = gpu.run_batch(cases);
     assert!(gpu.failure().is_none(), "the GPU device failed: {:?}", gpu.failure());
     // Long cases (bounces to the 2 s limit) exceed lavapipe's loop budget and come back to the
@@ -1173,22 +1185,32 @@ fn compare_control_records(cpu: &[Outcome], gpu: &[Outcome], family: impl Fn(usi
     started
 }
 
-/// TN D-8080's drop pair (`campaigns/acolag-drop-pair.toml`: A-DROP with the active control,
-/// P-DROP without) on both paths: every case on the GPU (none handed back, the active one in the
+/// TN D-8080's shipped drop pairs on both paths (`campaigns/acolag-drop-pair.toml`: A-DROP with
+/// the active control, P-DROP without; `campaigns/acolag-drop-osc-pair.toml`: the same onto the
+/// platform oscillating at 10 Hz): every case on the GPU (none handed back, the active one in the
 /// build with the control), the statuses equal and every peak within 5e-3 of the f64 reference
-/// (99 % of cases within 1e-3), and the control's record as on the CPU.
+/// (99 % of cases within 1e-3), and the control's record as on the CPU; each under its campaign's
+/// solver options (at the default 2 s, the oscillating platform's roll-out outlasts lavapipe's
+/// loop budget, and the active case comes back to the CPU for that).
 #[cfg_attr(not(touchdown_gpu), ignore = "needs a GPU adapter (a Vulkan driver such as lavapipe; CI=true requires one)")]
 #[test]
-fn gpu_matches_cpu_reference_on_the_active_control_drop_pair() {
-    let path = Path::new(env!("CARGO_MANIFEST_DIR")).join("campaigns/acolag-drop-pair.toml");
-    let c = Campaign::load(&path, Overrides::default()).expect("the drop pair");
-    let (_, cases) = touchdown::run::sample_batch(&c, 0..c.cases).expect("its cases");
-    assert!(cases.iter().any(|k| k.gear.strut.active_control.is_some()), "an active case");
-    assert!(cases.iter().any(|k| Variant::for_case(k).active_control), "the active case's build has the control");
-    let family = |i: usize| if i == 1 { "A-DROP, control on" } else { "P-DROP, control off" };
-    let (cpu, gpu, handed_back) = compare_cases(&cases, family, true, WITHIN_1E3);
-    assert_eq!(handed_back, 0, "active-control cases handed back to the CPU");
-    assert_eq!(compare_control_records(&cpu, &gpu, |i| family(i).to_string()), 1, "the control started in A-DROP");
+fn gpu_matches_cpu_reference_on_the_active_control_drop_pairs() {
+    for (file, active, passive) in [
+        ("campaigns/acolag-drop-pair.toml", "A-DROP, control on", "P-DROP, control off"),
+        ("campaigns/acolag-drop-osc-pair.toml", "A-DROP-OSC, control on", "its passive twin"),
+    ] {
+        let path = Path::new(env!("CARGO_MANIFEST_DIR")).join(file);
+        let c = Campaign::load(&path, Overrides::default()).expect("the drop pair");
+        let (_, cases) = touchdown::run::sample_batch(&c, 0..c.cases).expect("its cases");
+        let on = |k: &CaseInput| k.gear.strut.active_control.is_some();
+        assert_eq!(cases.iter().filter(|k| on(k)).count(), 1, "{file}: one active case");
+        assert!(cases.iter().filter(|k| on(k)).all(|k| Variant::for_case(k).active_control), "its build");
+        let family = |i: usize| if on(&cases[i]) { active } else { passive };
+        // The campaign's own solver options (the oscillating pair ends at 0.3 s).
+        let (cpu, gpu, handed_back) = compare_cases_with(c.solver, &cases, family, true, WITHIN_1E3, 0.0);
+        assert_eq!(handed_back, 0, "{file}: active-control cases handed back to the CPU");
+        assert_eq!(compare_control_records(&cpu, &gpu, |i| family(i).to_string()), 1, "{file}: the control started");
+    }
 }
 
 /// The ACOLAG active gear (`campaigns/gears/acolag-active.toml`) scattered: sink rate 1.5-3.5 m/s,
