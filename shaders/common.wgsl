@@ -22,9 +22,3 @@ fn set_opt_state(y: ptr<function, State>, i: u32, v: f32) {
         (*y)[i] = v;
     }
 }
-
-// Whether x is a finite number. WGSL lets implementations assume finite floats and drop
-// comparisons like x != x, so the exponent bits are tested instead.
-fn is_finite_f32(x: f32) -> bool {
-    return (bitcast<u32>(x) & 0x7f800000u) != 0x7f800000u;
-}

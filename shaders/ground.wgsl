@@ -129,9 +129,6 @@ fn datum_m(v_mps: f32) -> f32 {
     return d;
 }
 
-// f32's resolution of a time, for next_edge_s (f64: 1e-12).
-const EDGE_EPS: f32 = 1e-6;
-
 // mirrors model::ground::next_edge_s; a huge time for none.
 fn next_edge_s(v_mps: f32, placed: u32, shift_m: f32, t_s: f32) -> f32 {
     var next = 3.4e38;

@@ -1,21 +1,9 @@
 // The landing driver and the entry point: mirrors src/solver/landing.rs. One invocation
-// integrates one case from tire contact to its physical end, in f32.
-//
-// Where f64 uses tolerances near its precision, f32 needs its own (all named here):
-// f32 resolves about 6e-8 of a quantity.
+// integrates one case from tire contact to its physical end, in f32 (read as f64 in an f64
+// build, src/gpu/precision.rs). The constants chosen for f32's resolution (ROOT_TOL,
+// SAME_ROOT_TOL, TIME_EPS, H_MIN_REL, H_MIN_S, EDGE_EPS) are declared there, with their f64
+// values.
 
-// Resolution of event roots, as a fraction of the step (f64: 1e-13).
-const ROOT_TOL: f32 = 1e-6;
-// Roots this close to the earliest count as simultaneous (f64: 1e-9).
-const SAME_ROOT_TOL: f32 = 2e-6;
-// The time limit counts as reached this close to it, relative (f64: 1e-12).
-const TIME_EPS: f32 = 1e-6;
-// The step has underflowed when shorter than this fraction of the time (f64: 1e-13 s absolute).
-// Steps far below f32's resolution of the time are taken, as f64 takes them: the time then
-// stalls (such a step rounds away in t + h) while the state moves, as through the chatter of the
-// F4H-1's high-pressure piston at its stop, where f64 steps by 3e-11 s at 0.07 s (a ratio of
-// 5e-10; a floor of 1e-6 ended those cases as diverged).
-const H_MIN_REL: f32 = 1e-12;
 // No failure status (mirrors Option<Status>::None).
 const NO_STATUS: u32 = 0xffffffffu;
 // lavapipe (Mesa's llvmpipe) ends every loop of an invocation once 65,535 loop passes have run
@@ -639,15 +627,15 @@ fn simulate(landing: LandingConditions) -> CaseResult {
             if opts.method == METHOD_DOPRI5 {
                 err = error_norm_of(step.err, y, step.y, rtol, atol, n_active);
             }
-            var finite = is_finite_f32(err);
+            var finite = is_finite(err);
             for (var i = 0u; i < N_STATE; i++) {
-                finite = finite && is_finite_f32(step.y[i]);
+                finite = finite && is_finite(step.y[i]);
             }
             if !finite || err > 1.0 {
                 accept = false;
                 rejected += 1u;
-                h = h_try * select(0.2, landing_step_factor(err), is_finite_f32(err));
-                if h < H_MIN_REL * max(t, 1e-3) {
+                h = h_try * select(0.2, landing_step_factor(err), is_finite(err));
+                if h < max(H_MIN_REL * max(t, 1e-3), H_MIN_S) {
                     run_end(END_FAILURE, STATUS_DIVERGED);
                 }
             } else {
@@ -960,7 +948,7 @@ fn apply_events(fired: array<u32, N_EVENTS>, rising: array<u32, N_EVENTS>, t: f3
                 run.breakout_ground_force_n = f.ground_force_n;
             }
             disc.locked = 0u;
-            disc.slip_dir = select(-1.0, 1.0, fired[EV_BREAKOUT_COMPRESSION] != 0u);
+            disc.slip_dir = select(-1.0f, 1.0f, fired[EV_BREAKOUT_COMPRESSION] != 0u);
         }
     } else {
         // The strut locks at top-out, or where it sticks at a reversal: one call site of

@@ -259,7 +259,7 @@ fn block_lu_new(c: f32, jac: Block) -> BlockLu {
     var lu = Block();
     for (var i = 0u; i < STIFF_BLOCK; i++) {
         for (var j = 0u; j < STIFF_BLOCK; j++) {
-            lu[i][j] = select(0.0, 1.0, i == j) - c * jac[i][j];
+            lu[i][j] = select(0.0f, 1.0f, i == j) - c * jac[i][j];
         }
     }
     var pivot = array<u32, STIFF_BLOCK>(0u, 1u, 2u, 3u);

@@ -40,7 +40,7 @@ fn turning_sample(r: ptr<private, TurningRecorder>, v: f32) {
     } else if r.direction == 0.0 {
         let first = r.points[0];
         if abs(v - first) >= r.gate {
-            r.direction = select(-1.0, 1.0, v > first);
+            r.direction = select(-1.0f, 1.0f, v > first);
             r.candidate = v;
         }
     } else if (v - r.candidate) * r.direction > 0.0 {

@@ -23,7 +23,8 @@ pub enum Error {
     /// Writing an output failed (exit 3).
     #[error(transparent)]
     Output(#[from] OutputError),
-    /// The GPU path could not start or failed (exit 3).
+    /// The GPU path could not start or failed (exit 3; exit 2 for `--precision f64` on an adapter
+    /// without f64).
     #[error(transparent)]
     Gpu(#[from] crate::gpu::GpuError),
     /// A run that failed at runtime with its completed batches kept in its checkpoint (the
@@ -55,7 +56,8 @@ impl Error {
             | Error::Campaign(_)
             | Error::Input(_)
             | Error::Output(OutputError::UnknownFormat { .. })
-            | Error::Report(ReportError::Input { .. }) => 2,
+            | Error::Report(ReportError::Input { .. })
+            | Error::Gpu(crate::gpu::GpuError::NoF64 { .. }) => 2,
             Error::Output(_) | Error::Gpu(_) | Error::Report(_) | Error::Runtime(_) => 3,
             Error::Fit(e) => {
                 if e.is_input() {

@@ -1,6 +1,7 @@
 //! Adapters and devices: lists every wgpu adapter, picks one for `--device`/`--adapter`, and
 //! opens a headless device on it (no window, no surface, no display server).
 
+use super::precision::Precision;
 use wgpu::{Adapter, Backends, DeviceType, Features, Instance, InstanceDescriptor};
 
 /// What can go wrong on the GPU path.
@@ -23,6 +24,15 @@ pub enum GpuError {
         adapter: String,
         /// The driver's message.
         message: String,
+    },
+    /// `--precision f64` on an adapter without `SHADER_F64`.
+    #[error(
+        "--precision f64: adapter {adapter} has no 64-bit floats in shaders (SHADER_F64; `touchdown adapters` lists \
+         each adapter's): give --precision f32, or --adapter with one that has them"
+    )]
+    NoF64 {
+        /// Adapter name.
+        adapter: String,
     },
     /// The device was lost or reported an error during a batch.
     #[error("GPU device lost or failed: {0}")]
@@ -113,11 +123,19 @@ pub fn pick_adapter(instance: &Instance, wanted: Option<&str>) -> Result<Adapter
 }
 
 /// Open a device for compute on `adapter`, with the adapter's own buffer and dispatch limits
-/// (the defaults cap storage buffers at 128 MiB).
-pub fn open_device(adapter: &Adapter) -> Result<(wgpu::Device, wgpu::Queue), GpuError> {
+/// (the defaults cap storage buffers at 128 MiB), and `SHADER_F64` for `Precision::F64` (an
+/// adapter without it is refused, `GpuError::NoF64`).
+pub fn open_device(adapter: &Adapter, precision: Precision) -> Result<(wgpu::Device, wgpu::Queue), GpuError> {
+    let features = match precision {
+        Precision::F32 => Features::empty(),
+        Precision::F64 => Features::SHADER_F64,
+    };
+    if !adapter.features().contains(features) {
+        return Err(GpuError::NoF64 { adapter: adapter.get_info().name });
+    }
     let desc = wgpu::DeviceDescriptor {
         label: Some("touchdown"),
-        required_features: Features::empty(),
+        required_features: features,
         required_limits: adapter.limits(),
         experimental_features: wgpu::ExperimentalFeatures::disabled(),
         memory_hints: wgpu::MemoryHints::Performance,

@@ -3,14 +3,16 @@
 //! loop budget), is computed on the CPU reference path and counted.
 
 use super::context::{self, AdapterReport, GpuError};
+use super::precision::Precision;
 use super::runner::GpuRunner;
 use crate::engine::{CpuEngine, Engine, EngineInfo};
 use crate::model::CaseInput;
 use crate::solver::{Outcome, SolverOptions};
 
-/// The landing shader on one adapter, with the CPU path as its fallback.
+/// The landing shader on one adapter, in f32 or f64, with the CPU path as its fallback.
 pub struct GpuEngine {
     runner: Option<GpuRunner>,
+    precision: Precision,
     adapter: AdapterReport,
     opts: SolverOptions,
     cpu: CpuEngine,
@@ -20,14 +22,20 @@ pub struct GpuEngine {
 
 impl GpuEngine {
     /// Open the best adapter whose name contains `adapter` (any adapter if `None`, hardware
-    /// first) and build the pipeline.
+    /// first) and build the pipeline, in f32.
     pub fn new(adapter: Option<&str>, opts: SolverOptions) -> Result<Self, GpuError> {
+        Self::with_precision(adapter, opts, Precision::F32)
+    }
+
+    /// `new` in `precision`: f64 needs an adapter with `SHADER_F64` (`GpuError::NoF64`).
+    pub fn with_precision(adapter: Option<&str>, opts: SolverOptions, precision: Precision) -> Result<Self, GpuError> {
         let instance = context::instance();
         let a = context::pick_adapter(&instance, adapter)?;
         let report = context::report(&a);
-        let (device, queue) = context::open_device(&a)?;
+        let (device, queue) = context::open_device(&a, precision)?;
         Ok(GpuEngine {
-            runner: Some(GpuRunner::new(device, queue)?),
+            runner: Some(GpuRunner::new(device, queue, precision)?),
+            precision,
             adapter: report,
             opts,
             cpu: CpuEngine { opts },
@@ -64,7 +72,7 @@ impl Engine for GpuEngine {
         EngineInfo {
             device: "gpu".into(),
             adapter: format!("{} ({}, {kind})", self.adapter.name, self.adapter.backend),
-            precision: "f32".into(),
+            precision: self.precision.as_str().into(),
         }
     }
 
@@ -74,10 +82,9 @@ impl Engine for GpuEngine {
 
     fn run_sampled(&mut self, cases: &[CaseInput], sample_times: &[f64]) -> Vec<Outcome> {
         crate::engine::assert_sample_times(sample_times);
-        let times: Vec<f32> = sample_times.iter().map(|&t| t as f32).collect();
-        let n = times.len();
+        let n = sample_times.len();
         if let Some(runner) = &mut self.runner {
-            match runner.run(cases, &self.opts, &times) {
+            match runner.run(cases, &self.opts, sample_times) {
                 Ok(results) => {
                     // Cases the shader handed back (out of the adapter's loop budget) are
                     // computed on the CPU path, together, and counted.

@@ -1,6 +1,8 @@
 //! The structs shared with the WGSL shader, declared once (`gpu::wgsl`: the shader's structs are
 //! generated from these declarations): the f32 mirrors of the model's parameter structs, the
-//! solver options and the per-case result, with the conversions from and to the f64 model types.
+//! solver options and the per-case result, their f64 twins in `wide` (the f64 build's), and the
+//! conversions from the f64 model types to the wide structs and from them to the outcome (an f32
+//! build's go through the wide structs, `gpu::wgsl`).
 
 use super::wgsl::shared_structs;
 use crate::model::CaseInput;
@@ -515,34 +517,34 @@ shared_structs! {
     }
 }
 
-impl From<&ground::GroundParams> for GroundParams {
+impl From<&ground::GroundParams> for wide::GroundParams {
     fn from(g: &ground::GroundParams) -> Self {
-        GroundParams {
-            touchdown_position_m: g.touchdown_position_m as f32,
+        wide::GroundParams {
+            touchdown_position_m: g.touchdown_position_m,
             shape: match g.shape {
-                ContourShape::Envelope => GROUND_SHAPE_ENVELOPE,
-                ContourShape::Cosine => GROUND_SHAPE_COSINE,
-                ContourShape::Table => GROUND_SHAPE_TABLE,
+                ContourShape::Envelope => u64::from(GROUND_SHAPE_ENVELOPE),
+                ContourShape::Cosine => u64::from(GROUND_SHAPE_COSINE),
+                ContourShape::Table => u64::from(GROUND_SHAPE_TABLE),
             },
-            bump_len: g.bump_len as u32,
-            contour_len: g.contour_len as u32,
-            has_met_at_stroke: u32::from(g.met_at_stroke_m.is_some()),
-            met_at_stroke_m: g.met_at_stroke_m.unwrap_or(0.0) as f32,
-            footprint_half_length_m: g.footprint_half_length_m as f32,
-            footprint_centre_share: g.footprint_centre_share as f32,
-            wave_len: g.wave_len as u32,
-            has_roll_distance: u32::from(g.roll_distance_m.is_some()),
-            roll_distance_m: g.roll_distance_m.unwrap_or(0.0) as f32,
+            bump_len: g.bump_len as u64,
+            contour_len: g.contour_len as u64,
+            has_met_at_stroke: u64::from(g.met_at_stroke_m.is_some()),
+            met_at_stroke_m: g.met_at_stroke_m.unwrap_or(0.0),
+            footprint_half_length_m: g.footprint_half_length_m,
+            footprint_centre_share: g.footprint_centre_share,
+            wave_len: g.wave_len as u64,
+            has_roll_distance: u64::from(g.roll_distance_m.is_some()),
+            roll_distance_m: g.roll_distance_m.unwrap_or(0.0),
             _pad0: 0,
-            bump_start_m: g.bumps.map(|b| b.start_m as f32),
-            bump_length_m: g.bumps.map(|b| b.length_m as f32),
-            bump_height_m: g.bumps.map(|b| b.height_m as f32),
-            contour_distance_m: f32s(&g.contour_distance_m),
-            contour_height_m: f32s(&g.contour_height_m),
-            wave_amplitude_m: g.waves.map(|w| w.amplitude_m as f32),
-            wave_wavelength_m: g.waves.map(|w| w.wavelength_m as f32),
-            wave_frequency_hz: g.waves.map(|w| w.frequency_hz as f32),
-            wave_phase_rad: g.waves.map(|w| w.phase_rad as f32),
+            bump_start_m: g.bumps.map(|b| b.start_m),
+            bump_length_m: g.bumps.map(|b| b.length_m),
+            bump_height_m: g.bumps.map(|b| b.height_m),
+            contour_distance_m: g.contour_distance_m,
+            contour_height_m: g.contour_height_m,
+            wave_amplitude_m: g.waves.map(|w| w.amplitude_m),
+            wave_wavelength_m: g.waves.map(|w| w.wavelength_m),
+            wave_frequency_hz: g.waves.map(|w| w.frequency_hz),
+            wave_phase_rad: g.waves.map(|w| w.phase_rad),
         }
     }
 }
@@ -565,21 +567,15 @@ pub const END_REASONS: [EndReason; 6] = [
     EndReason::ProfileEnd,
 ];
 
-fn f32s<const N: usize>(a: &[f64; N]) -> [f32; N] {
-    a.map(|x| x as f32)
-}
-
 /// The turning points of a result's buffer (a length beyond the buffer is never trusted).
-fn turning_points(points: &[f32; MAX_TURNING_POINTS], len: u32, truncated: u32) -> TurningPoints {
+fn turning_points(points: &[f64; MAX_TURNING_POINTS], len: u64, truncated: u64) -> TurningPoints {
     let mut tp =
         TurningPoints { len: (len as usize).min(MAX_TURNING_POINTS), truncated: truncated != 0, ..Default::default() };
-    for (p, v) in tp.points.iter_mut().zip(&points[..tp.len]) {
-        *p = f64::from(*v);
-    }
+    tp.points[..tp.len].copy_from_slice(&points[..tp.len]);
     tp
 }
 
-impl From<&model::StrutParams> for StrutParams {
+impl From<&model::StrutParams> for wide::StrutParams {
     fn from(p: &model::StrutParams) -> Self {
         // Absent laws are zeros behind their flags (the shader never reads them).
         let wahi =
@@ -591,158 +587,158 @@ impl From<&model::StrutParams> for StrutParams {
             extension: no_path,
             discharge_coefficient: None,
         });
-        StrutParams {
-            hydraulic_area_m2: p.hydraulic_area_m2 as f32,
-            pneumatic_area_m2: p.pneumatic_area_m2 as f32,
-            has_extension_orifice: u32::from(p.extension_orifice_area_m2.is_some()),
-            extension_orifice_area_m2: p.extension_orifice_area_m2.unwrap_or(0.0) as f32,
-            discharge_coefficient: p.discharge_coefficient as f32,
-            extension_discharge_coefficient: p.extension_discharge_coefficient as f32,
-            oil_density_kg_m3: p.oil_density_kg_m3 as f32,
-            air_volume_m3: p.air_volume_m3 as f32,
-            air_pressure_abs_pa: p.air_pressure_abs_pa as f32,
-            atmospheric_pressure_pa: p.atmospheric_pressure_pa as f32,
-            polytropic_exponent: p.polytropic_exponent as f32,
-            max_stroke_m: p.max_stroke_m as f32,
-            end_stop_stiffness_n_per_m: p.end_stop_stiffness_n_per_m as f32,
-            end_stop_damping_n_s_per_m: p.end_stop_damping_n_s_per_m as f32,
-            inclination_rad: p.inclination_rad as f32,
-            bearing_spacing_m: p.bearing_spacing_m as f32,
-            axle_to_lower_bearing_m: p.axle_to_lower_bearing_m as f32,
-            upper_bearing_friction: p.upper_bearing_friction as f32,
-            lower_bearing_friction: p.lower_bearing_friction as f32,
-            upper_bearing_static_friction: p.upper_bearing_static_friction as f32,
-            lower_bearing_static_friction: p.lower_bearing_static_friction as f32,
-            seal_friction_n: p.seal_friction_n as f32,
-            orifice_len: p.orifice.len as u32,
-            orifice_diameter_m: p.orifice.diameter_m as f32,
-            has_wahi_discharge: u32::from(p.wahi_discharge.is_some()),
-            orifice_length_m: wahi.orifice_length_m as f32,
-            compression_kinetic_heads: wahi.compression_kinetic_heads as f32,
-            oil_viscosity_pa_s: p.oil_viscosity_pa_s as f32,
-            has_snubber: u32::from(p.snubber.is_some()),
-            snubber_has_discharge_coefficient: u32::from(sn.discharge_coefficient.is_some()),
-            snubber_discharge_coefficient: sn.discharge_coefficient.unwrap_or(0.0) as f32,
-            snubber_annulus_area_m2: sn.annulus_area_m2 as f32,
-            snubber_compression_area_m2: sn.compression.area_m2 as f32,
-            snubber_compression_count: sn.compression.count as f32,
-            snubber_compression_length_m: sn.compression.length_m as f32,
-            snubber_extension_area_m2: sn.extension.area_m2 as f32,
-            snubber_extension_count: sn.extension.count as f32,
-            snubber_extension_length_m: sn.extension.length_m as f32,
-            upper_bearing_fit_force_n: p.upper_bearing_fit_force_n as f32,
-            lower_bearing_fit_force_n: p.lower_bearing_fit_force_n as f32,
-            orifice_stroke_m: f32s(&p.orifice.stroke_m),
-            orifice_area_m2: f32s(&p.orifice.area_m2),
+        wide::StrutParams {
+            hydraulic_area_m2: p.hydraulic_area_m2,
+            pneumatic_area_m2: p.pneumatic_area_m2,
+            has_extension_orifice: u64::from(p.extension_orifice_area_m2.is_some()),
+            extension_orifice_area_m2: p.extension_orifice_area_m2.unwrap_or(0.0),
+            discharge_coefficient: p.discharge_coefficient,
+            extension_discharge_coefficient: p.extension_discharge_coefficient,
+            oil_density_kg_m3: p.oil_density_kg_m3,
+            air_volume_m3: p.air_volume_m3,
+            air_pressure_abs_pa: p.air_pressure_abs_pa,
+            atmospheric_pressure_pa: p.atmospheric_pressure_pa,
+            polytropic_exponent: p.polytropic_exponent,
+            max_stroke_m: p.max_stroke_m,
+            end_stop_stiffness_n_per_m: p.end_stop_stiffness_n_per_m,
+            end_stop_damping_n_s_per_m: p.end_stop_damping_n_s_per_m,
+            inclination_rad: p.inclination_rad,
+            bearing_spacing_m: p.bearing_spacing_m,
+            axle_to_lower_bearing_m: p.axle_to_lower_bearing_m,
+            upper_bearing_friction: p.upper_bearing_friction,
+            lower_bearing_friction: p.lower_bearing_friction,
+            upper_bearing_static_friction: p.upper_bearing_static_friction,
+            lower_bearing_static_friction: p.lower_bearing_static_friction,
+            seal_friction_n: p.seal_friction_n,
+            orifice_len: p.orifice.len as u64,
+            orifice_diameter_m: p.orifice.diameter_m,
+            has_wahi_discharge: u64::from(p.wahi_discharge.is_some()),
+            orifice_length_m: wahi.orifice_length_m,
+            compression_kinetic_heads: wahi.compression_kinetic_heads,
+            oil_viscosity_pa_s: p.oil_viscosity_pa_s,
+            has_snubber: u64::from(p.snubber.is_some()),
+            snubber_has_discharge_coefficient: u64::from(sn.discharge_coefficient.is_some()),
+            snubber_discharge_coefficient: sn.discharge_coefficient.unwrap_or(0.0),
+            snubber_annulus_area_m2: sn.annulus_area_m2,
+            snubber_compression_area_m2: sn.compression.area_m2,
+            snubber_compression_count: sn.compression.count,
+            snubber_compression_length_m: sn.compression.length_m,
+            snubber_extension_area_m2: sn.extension.area_m2,
+            snubber_extension_count: sn.extension.count,
+            snubber_extension_length_m: sn.extension.length_m,
+            upper_bearing_fit_force_n: p.upper_bearing_fit_force_n,
+            lower_bearing_fit_force_n: p.lower_bearing_fit_force_n,
+            orifice_stroke_m: p.orifice.stroke_m,
+            orifice_area_m2: p.orifice.area_m2,
         }
     }
 }
 
-impl From<&model::TireParams> for TireParams {
+impl From<&model::TireParams> for wide::TireParams {
     fn from(t: &model::TireParams) -> Self {
-        let mut g = TireParams::zeroed();
-        g.rolling_radius_m = t.rolling_radius_m as f32;
-        g.wheel_inertia_kg_m2 = t.wheel_inertia_kg_m2 as f32;
-        g.skid_friction = t.skid_friction as f32;
+        let mut g = wide::TireParams::zeroed();
+        g.rolling_radius_m = t.rolling_radius_m;
+        g.wheel_inertia_kg_m2 = t.wheel_inertia_kg_m2;
+        g.skid_friction = t.skid_friction;
         match &t.law {
             TireLaw::Segments { len, loading, breaks_m, hysteresis } => {
-                g.law = TIRE_LAW_SEGMENTS;
-                g.segment_len = *len as u32;
-                g.loading_k = loading.map(|seg| seg.k as f32);
-                g.loading_z0_m = loading.map(|seg| seg.z0_m as f32);
-                g.loading_r = loading.map(|seg| seg.r as f32);
-                g.loading_log2_k = loading.map(|seg| (seg.ln_k / LN_2) as f32);
-                g.breaks_m = f32s(breaks_m);
+                g.law = u64::from(TIRE_LAW_SEGMENTS);
+                g.segment_len = *len as u64;
+                g.loading_k = loading.map(|seg| seg.k);
+                g.loading_z0_m = loading.map(|seg| seg.z0_m);
+                g.loading_r = loading.map(|seg| seg.r);
+                g.loading_log2_k = loading.map(|seg| seg.ln_k / LN_2);
+                g.breaks_m = *breaks_m;
                 if let Some(h) = hysteresis {
                     g.has_hysteresis = 1;
-                    g.first_unloading_exponent = h.first_unloading_exponent as f32;
-                    g.unloading_len = h.len as u32;
-                    g.unloading_k = h.unloading.map(|seg| seg.k as f32);
-                    g.unloading_z0_m = h.unloading.map(|seg| seg.z0_m as f32);
-                    g.unloading_r = h.unloading.map(|seg| seg.r as f32);
-                    g.unloading_log2_k = h.unloading.map(|seg| (seg.ln_k / LN_2) as f32);
+                    g.first_unloading_exponent = h.first_unloading_exponent;
+                    g.unloading_len = h.len as u64;
+                    g.unloading_k = h.unloading.map(|seg| seg.k);
+                    g.unloading_z0_m = h.unloading.map(|seg| seg.z0_m);
+                    g.unloading_r = h.unloading.map(|seg| seg.r);
+                    g.unloading_log2_k = h.unloading.map(|seg| seg.ln_k / LN_2);
                 }
             }
             TireLaw::Table { len, deflection_m, force_n } => {
-                g.law = TIRE_LAW_TABLE;
-                g.table_len = *len as u32;
-                g.table_deflection_m = f32s(deflection_m);
-                g.table_force_n = f32s(force_n);
+                g.law = u64::from(TIRE_LAW_TABLE);
+                g.table_len = *len as u64;
+                g.table_deflection_m = *deflection_m;
+                g.table_force_n = *force_n;
             }
         }
         g
     }
 }
 
-impl From<&model::GearParams> for AirframeParams {
+impl From<&model::GearParams> for wide::AirframeParams {
     fn from(g: &model::GearParams) -> Self {
         // An absent part is zeros behind its flag.
-        let mut a = AirframeParams::zeroed();
+        let mut a = wide::AirframeParams::zeroed();
         if let Some(w) = g.wing {
             a.has_wing = 1;
-            a.wing_mass_kg = w.mass_kg as f32;
-            a.wing_stiffness_n_per_m = w.stiffness_n_per_m as f32;
-            a.wing_damping_n_s_per_m = w.damping_n_s_per_m as f32;
+            a.wing_mass_kg = w.mass_kg;
+            a.wing_stiffness_n_per_m = w.stiffness_n_per_m;
+            a.wing_damping_n_s_per_m = w.damping_n_s_per_m;
         }
         if let Some(fa) = g.fore_aft {
             a.has_fore_aft = 1;
-            a.fore_aft_stiffness_n_per_m = fa.stiffness_n_per_m as f32;
-            a.fore_aft_damping_n_s_per_m = fa.damping_n_s_per_m as f32;
+            a.fore_aft_stiffness_n_per_m = fa.stiffness_n_per_m;
+            a.fore_aft_damping_n_s_per_m = fa.damping_n_s_per_m;
         }
         a
     }
 }
 
-impl From<&Option<model::BandPass>> for BandPassParams {
+impl From<&Option<model::BandPass>> for wide::BandPassParams {
     fn from(bp: &Option<model::BandPass>) -> Self {
         // An absent valve is zeros behind its flag.
-        let Some(bp) = bp else { return BandPassParams::zeroed() };
+        let Some(bp) = bp else { return wide::BandPassParams::zeroed() };
         let t = &bp.dynamic_volume;
-        BandPassParams {
+        wide::BandPassParams {
             has_band_pass: 1,
-            locked: u32::from(bp.locked),
-            bulk_modulus_pa: bp.bulk_modulus_pa as f32,
-            control_volume_m3: bp.control_volume_m3 as f32,
-            inlet_area_m2: bp.inlet_area_m2 as f32,
-            outlet_area_m2: bp.outlet_area_m2 as f32,
-            valve_gain_m: bp.valve_gain_m as f32,
-            relief_area_m2: bp.relief_area_m2 as f32,
-            plunger_area_m2: bp.plunger_area_m2 as f32,
-            plunger_mass_kg: bp.plunger_mass_kg as f32,
-            spring_rate_n_per_m: bp.spring_rate_n_per_m as f32,
-            preload_n: bp.preload_n as f32,
-            plunger_damping_n_s_per_m: bp.plunger_damping_n_s_per_m as f32,
-            discharge_coefficient: bp.discharge_coefficient as f32,
-            laminar_pressure_pa: bp.laminar_pressure_pa as f32,
-            dynamic_volume_len: t.len as u32,
-            dynamic_volume_stroke_m: f32s(&t.stroke_m),
-            dynamic_volume_m3: f32s(&t.volume_m3),
+            locked: u64::from(bp.locked),
+            bulk_modulus_pa: bp.bulk_modulus_pa,
+            control_volume_m3: bp.control_volume_m3,
+            inlet_area_m2: bp.inlet_area_m2,
+            outlet_area_m2: bp.outlet_area_m2,
+            valve_gain_m: bp.valve_gain_m,
+            relief_area_m2: bp.relief_area_m2,
+            plunger_area_m2: bp.plunger_area_m2,
+            plunger_mass_kg: bp.plunger_mass_kg,
+            spring_rate_n_per_m: bp.spring_rate_n_per_m,
+            preload_n: bp.preload_n,
+            plunger_damping_n_s_per_m: bp.plunger_damping_n_s_per_m,
+            discharge_coefficient: bp.discharge_coefficient,
+            laminar_pressure_pa: bp.laminar_pressure_pa,
+            dynamic_volume_len: t.len as u64,
+            dynamic_volume_stroke_m: t.stroke_m,
+            dynamic_volume_m3: t.volume_m3,
         }
     }
 }
 
-impl From<&Option<model::HpChamber>> for HpChamberParams {
+impl From<&Option<model::HpChamber>> for wide::HpChamberParams {
     fn from(hp: &Option<model::HpChamber>) -> Self {
         // An absent chamber is zeros behind its flag.
-        let Some(hp) = hp else { return HpChamberParams::zeroed() };
-        HpChamberParams {
+        let Some(hp) = hp else { return wide::HpChamberParams::zeroed() };
+        wide::HpChamberParams {
             has_hp_chamber: 1,
-            blocked: u32::from(hp.blocked),
-            piston_area_m2: hp.piston_area_m2 as f32,
-            gas_volume_m3: hp.gas_volume_m3 as f32,
-            precharge_abs_pa: hp.precharge_abs_pa as f32,
-            polytropic_exponent: hp.polytropic_exponent as f32,
-            contact_stroke_m: hp.contact_stroke_m as f32,
+            blocked: u64::from(hp.blocked),
+            piston_area_m2: hp.piston_area_m2,
+            gas_volume_m3: hp.gas_volume_m3,
+            precharge_abs_pa: hp.precharge_abs_pa,
+            polytropic_exponent: hp.polytropic_exponent,
+            contact_stroke_m: hp.contact_stroke_m,
             _pad0: 0,
         }
     }
 }
 
-impl From<&model::GearParams> for GearParams {
+impl From<&model::GearParams> for wide::GearParams {
     fn from(g: &model::GearParams) -> Self {
         let m = &g.mass;
-        GearParams {
-            mass: MassParams { upper_kg: m.upper_kg as f32, lower_kg: m.lower_kg as f32, _pad0: 0, _pad1: 0 },
+        wide::GearParams {
+            mass: wide::MassParams { upper_kg: m.upper_kg, lower_kg: m.lower_kg, _pad0: 0, _pad1: 0 },
             strut: (&g.strut).into(),
             tire: (&g.tire).into(),
             airframe: g.into(),
@@ -753,18 +749,25 @@ impl From<&model::GearParams> for GearParams {
     }
 }
 
-impl CaseParams {
+impl From<&model::GearParams> for GearParams {
+    /// The f32 build's gear: the wide one, rounded.
+    fn from(g: &model::GearParams) -> Self {
+        (&wide::GearParams::from(g)).into()
+    }
+}
+
+impl wide::CaseParams {
     /// Case `c`, its gear at index `gear` of the gears' buffer.
     pub fn new(c: &CaseInput, gear: u32) -> Self {
         let l = &c.landing;
-        CaseParams {
-            landing: LandingConditions {
-                sink_rate_mps: l.sink_rate_mps as f32,
-                lift_factor: l.lift_factor as f32,
-                forward_speed_mps: l.forward_speed_mps as f32,
+        wide::CaseParams {
+            landing: wide::LandingConditions {
+                sink_rate_mps: l.sink_rate_mps,
+                lift_factor: l.lift_factor,
+                forward_speed_mps: l.forward_speed_mps,
                 _pad0: 0,
             },
-            gear,
+            gear: u64::from(gear),
             _pad0: 0,
             _pad1: 0,
             _pad2: 0,
@@ -772,40 +775,40 @@ impl CaseParams {
     }
 }
 
-impl SolverParams {
+impl wide::SolverParams {
     /// The options for a dispatch of `case_count` cases, each sampled at `n_samples` times.
     pub fn new(opts: &SolverOptions, case_count: u32, n_samples: u32) -> Self {
         let (method, rtol, dt_s) = match opts.method {
-            Method::Dopri5 { rtol } => (METHOD_DOPRI5, rtol as f32, 0.0),
-            Method::Rk4 { dt_s } => (METHOD_RK4, 0.0, dt_s as f32),
+            Method::Dopri5 { rtol } => (METHOD_DOPRI5, rtol, 0.0),
+            Method::Rk4 { dt_s } => (METHOD_RK4, 0.0, dt_s),
         };
-        SolverParams {
-            method,
+        wide::SolverParams {
+            method: u64::from(method),
             rtol,
             dt_s,
-            max_steps: opts.max_steps,
-            max_time_s: opts.max_time_s as f32,
-            max_step_s: opts.max_step_s as f32,
-            max_impacts: opts.max_impacts,
-            case_count,
-            exact_flights: u32::from(opts.exact_flights),
-            n_samples,
+            max_steps: u64::from(opts.max_steps),
+            max_time_s: opts.max_time_s,
+            max_step_s: opts.max_step_s,
+            max_impacts: u64::from(opts.max_impacts),
+            case_count: u64::from(case_count),
+            exact_flights: u64::from(opts.exact_flights),
+            n_samples: u64::from(n_samples),
             _pad1: 0,
             _pad2: 0,
         }
     }
 }
 
-impl CaseResult {
+impl wide::CaseResult {
     /// Whether the shader handed this case back to the CPU path.
     pub fn needs_cpu(&self) -> bool {
-        self.status == STATUS_NEEDS_CPU
+        self.status == u64::from(STATUS_NEEDS_CPU)
     }
 
     /// The `Outcome` of this result (no history), as `solver::simulate` builds it. A result with
     /// codes the shader never writes is reported as `diverged`, never trusted.
     pub fn to_outcome(&self, case: &CaseInput) -> Outcome {
-        let known = Status::ALL.iter().find(|s| **s as u32 == self.status);
+        let known = Status::ALL.iter().find(|s| **s as u64 == self.status);
         let end = END_REASONS.get(self.end_reason as usize);
         let (status, end_reason) = match (known, end) {
             (Some(s), Some(e)) => (*s, *e),
@@ -826,31 +829,31 @@ impl CaseResult {
                 load_increment_n: best[metric::CROSSING_INCREMENT],
                 strut_increment_n: best[metric::CROSSING_STRUT_INCREMENT],
                 pressure_rise_pa: best[metric::CROSSING_PRESSURE_RISE],
-                stroke_m: f64::from(self.crossing_stroke_m),
-                time_s: f64::from(self.crossing_time_s),
+                stroke_m: self.crossing_stroke_m,
+                time_s: self.crossing_time_s,
             }),
             valve: (self.has_valve != 0).then(|| ValveRecord {
-                open_time_s: f64::from(self.valve_open_time_s),
-                openings: self.valve_openings,
-                reversals: self.valve_reversals,
+                open_time_s: self.valve_open_time_s,
+                openings: self.valve_openings as u32,
+                reversals: self.valve_reversals as u32,
             }),
             // No build has the active control: its cases are the host's (`GpuRunner::run`).
             control: None,
-            strut_efficiency: f64::from(self.strut_efficiency),
-            energy_error: f64::from(self.energy_error),
+            strut_efficiency: self.strut_efficiency,
+            energy_error: self.energy_error,
             breakout: (self.broke_out != 0).then(|| Breakout {
-                time_s: f64::from(self.breakout_time_s),
-                displacement_m: f64::from(self.breakout_displacement_m),
-                velocity_mps: f64::from(self.breakout_velocity_mps),
-                accel_mps2: f64::from(self.breakout_accel_mps2),
-                ground_force_n: f64::from(self.breakout_ground_force_n),
+                time_s: self.breakout_time_s,
+                displacement_m: self.breakout_displacement_m,
+                velocity_mps: self.breakout_velocity_mps,
+                accel_mps2: self.breakout_accel_mps2,
+                ground_force_n: self.breakout_ground_force_n,
             }),
-            time_spin_up_s: (self.spun_up != 0).then(|| f64::from(self.time_spin_up_s)),
-            impacts: self.impacts,
-            end_time_s: f64::from(self.end_time_s),
-            steps: self.steps,
-            rejected_steps: self.rejected_steps,
-            evaluations: self.evaluations,
+            time_spin_up_s: (self.spun_up != 0).then(|| self.time_spin_up_s),
+            impacts: self.impacts as u32,
+            end_time_s: self.end_time_s,
+            steps: self.steps as u32,
+            rejected_steps: self.rejected_steps as u32,
+            evaluations: self.evaluations as u32,
             ground_force_turning_points: turning_points(
                 &self.ground_turning_n,
                 self.ground_turning_len,
@@ -867,37 +870,37 @@ impl CaseResult {
     }
 }
 
-impl SampleRow {
+impl wide::SampleRow {
     /// The history row this sample is.
     pub fn to_history_row(&self) -> HistoryRow {
         HistoryRow {
-            t_s: f64::from(self.t_s),
-            z1_m: f64::from(self.z1_m),
-            z2_m: f64::from(self.z2_m),
-            v1_mps: f64::from(self.v1_mps),
-            v2_mps: f64::from(self.v2_mps),
-            stroke_m: f64::from(self.stroke_m),
-            stroke_rate_mps: f64::from(self.stroke_rate_mps),
-            ground_force_n: f64::from(self.ground_force_n),
-            drag_force_n: f64::from(self.drag_force_n),
-            strut_force_n: f64::from(self.strut_force_n),
-            hydraulic_force_n: f64::from(self.hydraulic_force_n),
-            air_force_n: f64::from(self.air_force_n),
-            friction_force_n: f64::from(self.friction_force_n),
-            normal_force_n: f64::from(self.normal_force_n),
-            upper_accel_g: f64::from(self.upper_accel_g),
-            lower_accel_g: f64::from(self.lower_accel_g),
-            locked: f64::from(self.locked),
-            fore_aft_deflection_m: f64::from(self.fore_aft_deflection_m),
-            fore_aft_force_n: f64::from(self.fore_aft_force_n),
-            wing_deflection_m: f64::from(self.wing_deflection_m),
-            wing_force_n: f64::from(self.wing_force_n),
-            dynamic_pressure_pa: f64::from(self.dynamic_pressure_pa),
-            control_pressure_pa: f64::from(self.control_pressure_pa),
-            valve_lift_m: f64::from(self.valve_lift_m),
-            control_flow_lpm: f64::from(self.control_flow_lpm),
-            control_volume_l: f64::from(self.control_volume_l),
-            control_phase: f64::from(self.control_phase),
+            t_s: self.t_s,
+            z1_m: self.z1_m,
+            z2_m: self.z2_m,
+            v1_mps: self.v1_mps,
+            v2_mps: self.v2_mps,
+            stroke_m: self.stroke_m,
+            stroke_rate_mps: self.stroke_rate_mps,
+            ground_force_n: self.ground_force_n,
+            drag_force_n: self.drag_force_n,
+            strut_force_n: self.strut_force_n,
+            hydraulic_force_n: self.hydraulic_force_n,
+            air_force_n: self.air_force_n,
+            friction_force_n: self.friction_force_n,
+            normal_force_n: self.normal_force_n,
+            upper_accel_g: self.upper_accel_g,
+            lower_accel_g: self.lower_accel_g,
+            locked: self.locked,
+            fore_aft_deflection_m: self.fore_aft_deflection_m,
+            fore_aft_force_n: self.fore_aft_force_n,
+            wing_deflection_m: self.wing_deflection_m,
+            wing_force_n: self.wing_force_n,
+            dynamic_pressure_pa: self.dynamic_pressure_pa,
+            control_pressure_pa: self.control_pressure_pa,
+            valve_lift_m: self.valve_lift_m,
+            control_flow_lpm: self.control_flow_lpm,
+            control_volume_l: self.control_volume_l,
+            control_phase: self.control_phase,
         }
     }
 }

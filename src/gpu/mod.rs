@@ -11,6 +11,7 @@
 pub mod context;
 pub mod engine;
 pub mod layout;
+pub mod precision;
 pub mod runner;
 pub mod shader;
 mod unroll;
@@ -18,5 +19,6 @@ pub mod wgsl;
 
 pub use context::GpuError;
 pub use engine::GpuEngine;
+pub use precision::Precision;
 pub use runner::GpuRunner;
-pub use shader::{Variant, sampled_shader_source, shader_source, shader_source_every_method};
+pub use shader::{Variant, sampled_shader_source, shader_source, shader_source_every_method, source};

@@ -11,11 +11,12 @@
 //! resets the GPU.
 
 use super::context::GpuError;
-use super::layout::{CaseParams, CaseResult, GearParams, STATUS_NEEDS_CPU, SampleRow, SolverParams};
-use super::shader::{ENTRY_POINT, Variant, WORKGROUP_SIZE, sampled_shader_source, shader_source};
+use super::layout::{self, STATUS_NEEDS_CPU, wide};
+use super::precision::Precision;
+use super::shader::{ENTRY_POINT, Variant, WORKGROUP_SIZE, source};
 use crate::model::CaseInput;
 use crate::solver::SolverOptions;
-use bytemuck::Zeroable;
+use bytemuck::{Pod, Zeroable};
 use std::collections::VecDeque;
 use std::sync::mpsc;
 use std::sync::{Arc, Mutex};
@@ -62,17 +63,43 @@ struct InFlight {
     samples_mapped: Option<mpsc::Receiver<Result<(), wgpu::BufferAsyncError>>>,
 }
 
-/// What a batch gives back: each case's result and its samples, case by case.
+/// What a batch gives back: each case's result and its samples, case by case, in the wide
+/// structs whatever the build's precision.
 #[derive(Default)]
 pub struct Results {
     /// One per case, in input order.
-    pub cases: Vec<CaseResult>,
+    pub cases: Vec<wide::CaseResult>,
     /// `n_samples` rows per case, in input order (empty without sample times).
-    pub samples: Vec<SampleRow>,
+    pub samples: Vec<wide::SampleRow>,
+}
+
+/// The size of one `W` (a wide struct) in `precision`'s buffers: its own, or its f32 build's `N`.
+fn size_in<W, N>(precision: Precision) -> usize {
+    match precision {
+        Precision::F32 => size_of::<N>(),
+        Precision::F64 => size_of::<W>(),
+    }
+}
+
+/// `items` as the bytes of `precision`'s buffers: as they are in f64, narrowed to `N` in f32.
+fn encode<W: Pod, N: Pod + for<'a> From<&'a W>>(precision: Precision, items: &[W]) -> Vec<u8> {
+    match precision {
+        Precision::F32 => bytemuck::cast_slice(&items.iter().map(N::from).collect::<Vec<N>>()).to_vec(),
+        Precision::F64 => bytemuck::cast_slice(items).to_vec(),
+    }
+}
+
+/// The wide structs that the bytes of `precision`'s buffers hold (`N`s widened in f32).
+fn decode<W: Pod + for<'a> From<&'a N>, N: Pod>(precision: Precision, bytes: &[u8]) -> Vec<W> {
+    match precision {
+        Precision::F32 => bytemuck::pod_collect_to_vec::<u8, N>(bytes).iter().map(W::from).collect(),
+        Precision::F64 => bytemuck::pod_collect_to_vec(bytes),
+    }
 }
 
 /// The landing shader on one device.
 pub struct GpuRunner {
+    precision: Precision,
     device: wgpu::Device,
     queue: wgpu::Queue,
     bindings: wgpu::BindGroupLayout,
@@ -91,8 +118,9 @@ pub struct GpuRunner {
 }
 
 impl GpuRunner {
-    /// Compile the shader and build the pipeline on `device`.
-    pub fn new(device: wgpu::Device, queue: wgpu::Queue) -> Result<Self, GpuError> {
+    /// Compile the shader in `precision` and build the pipeline on `device` (opened with
+    /// `SHADER_F64` for f64).
+    pub fn new(device: wgpu::Device, queue: wgpu::Queue, precision: Precision) -> Result<Self, GpuError> {
         let failure = Arc::new(Mutex::new(None::<String>));
         let f = failure.clone();
         device.on_uncaptured_error(Arc::new(move |e| {
@@ -119,14 +147,18 @@ impl GpuRunner {
             immediate_size: 0,
         });
         let mut pipelines = [[const { None }; Variant::SLOTS], [const { None }; Variant::SLOTS]];
-        pipelines[0][Variant::PLAIN.index()] = Some(compile(&device, &pipeline_layout, Variant::PLAIN, false)?);
+        pipelines[0][Variant::PLAIN.index()] =
+            Some(compile(&device, &pipeline_layout, Variant::PLAIN, false, precision)?);
         let limits = device.limits();
-        let per_case = size_of::<GearParams>().max(size_of::<CaseParams>()).max(size_of::<CaseResult>()) as u64;
+        let per_case = size_in::<wide::GearParams, layout::GearParams>(precision)
+            .max(size_in::<wide::CaseParams, layout::CaseParams>(precision))
+            .max(size_in::<wide::CaseResult, layout::CaseResult>(precision)) as u64;
         let by_memory = (limits.max_storage_buffer_binding_size.min(limits.max_buffer_size) / per_case) as usize;
         let groups = u64::from(limits.max_compute_workgroups_per_dimension);
         let by_dispatch = (groups * groups * u64::from(WORKGROUP_SIZE)).min(usize::MAX as u64) as usize;
         let max_chunk = MAX_CHUNK.min(by_memory).min(by_dispatch).max(1);
         Ok(GpuRunner {
+            precision,
             device,
             queue,
             bindings,
@@ -164,11 +196,22 @@ impl GpuRunner {
 
     /// Most cases of `n_samples` samples each whose samples fit one buffer.
     fn sampled_chunk(&self, n_samples: usize) -> usize {
-        let row = (n_samples * size_of::<SampleRow>()).max(1) as u64;
+        let row = (n_samples * self.sample_size()).max(1) as u64;
         (self.max_binding / row).max(1) as usize
     }
 
+    /// Bytes of one sample row in this precision's buffers.
+    fn sample_size(&self) -> usize {
+        size_in::<wide::SampleRow, layout::SampleRow>(self.precision)
+    }
+
+    /// Bytes of one case's result in this precision's buffers.
+    fn result_size(&self) -> usize {
+        size_in::<wide::CaseResult, layout::CaseResult>(self.precision)
+    }
+
     fn make_slot(&self, capacity: usize, n_samples: usize) -> Slot {
+        let p = self.precision;
         let d = &self.device;
         let buffer = |label, size: usize, usage| {
             d.create_buffer(&wgpu::BufferDescriptor {
@@ -179,14 +222,18 @@ impl GpuRunner {
             })
         };
         use wgpu::BufferUsages as U;
-        let params = buffer("solver params", size_of::<SolverParams>(), U::UNIFORM | U::COPY_DST);
-        let cases = buffer("cases", capacity * size_of::<CaseParams>(), U::STORAGE | U::COPY_DST);
+        let solver_size = size_in::<wide::SolverParams, layout::SolverParams>(p);
+        let params = buffer("solver params", solver_size, U::UNIFORM | U::COPY_DST);
+        let case_size = size_in::<wide::CaseParams, layout::CaseParams>(p);
+        let cases = buffer("cases", capacity * case_size, U::STORAGE | U::COPY_DST);
         // Room for a gear per case, as a campaign may vary the gear from case to case.
-        let gears = buffer("gears", capacity * size_of::<GearParams>(), U::STORAGE | U::COPY_DST);
-        let results = buffer("results", capacity * size_of::<CaseResult>(), U::STORAGE | U::COPY_SRC);
-        let staging = buffer("results readback", capacity * size_of::<CaseResult>(), U::MAP_READ | U::COPY_DST);
-        let rows = size_of::<SampleRow>() * (capacity * n_samples).max(1);
-        let sample_times = buffer("sample times", 4 * n_samples.max(4), U::STORAGE | U::COPY_DST);
+        let gear_size = size_in::<wide::GearParams, layout::GearParams>(p);
+        let gears = buffer("gears", capacity * gear_size, U::STORAGE | U::COPY_DST);
+        let results = buffer("results", capacity * self.result_size(), U::STORAGE | U::COPY_SRC);
+        let staging = buffer("results readback", capacity * self.result_size(), U::MAP_READ | U::COPY_DST);
+        let rows = self.sample_size() * (capacity * n_samples).max(1);
+        let time_size = size_in::<f64, f32>(p);
+        let sample_times = buffer("sample times", time_size * n_samples.max(4), U::STORAGE | U::COPY_DST);
         let samples = buffer("samples", rows, U::STORAGE | U::COPY_SRC);
         let samples_staging = buffer("samples readback", rows, U::MAP_READ | U::COPY_DST);
         let bind = d.create_bind_group(&wgpu::BindGroupDescriptor {
@@ -222,19 +269,20 @@ impl GpuRunner {
         slot: usize,
         cases: &[CaseInput],
         opts: &SolverOptions,
-        sample_times: &[f32],
+        sample_times: &[f64],
     ) -> InFlight {
         let count = cases.len();
+        let p = self.precision;
         // A run of cases with the same gear (a sweep of landing conditions) uploads it once.
-        let mut gears: Vec<GearParams> = Vec::new();
-        let params: Vec<CaseParams> = cases
+        let mut gears: Vec<wide::GearParams> = Vec::new();
+        let params: Vec<wide::CaseParams> = cases
             .iter()
             .enumerate()
             .map(|(i, c)| {
                 if i == 0 || c.gear != cases[i - 1].gear {
                     gears.push((&c.gear).into());
                 }
-                CaseParams::new(c, (gears.len() - 1) as u32)
+                wide::CaseParams::new(c, (gears.len() - 1) as u32)
             })
             .collect();
         let groups = (count as u32).div_ceil(WORKGROUP_SIZE);
@@ -243,12 +291,18 @@ impl GpuRunner {
         let n_samples = sample_times.len();
         self.reserve(slot, count, n_samples);
         let s = self.slots[slot].as_ref().expect("slot reserved");
-        self.queue.write_buffer(&s.cases, 0, bytemuck::cast_slice(&params));
-        self.queue.write_buffer(&s.gears, 0, bytemuck::cast_slice(&gears));
-        let solver = SolverParams::new(opts, count as u32, n_samples as u32);
-        self.queue.write_buffer(&s.params, 0, bytemuck::bytes_of(&solver));
+        self.queue.write_buffer(&s.cases, 0, &encode::<_, layout::CaseParams>(p, &params));
+        self.queue.write_buffer(&s.gears, 0, &encode::<_, layout::GearParams>(p, &gears));
+        let solver = wide::SolverParams::new(opts, count as u32, n_samples as u32);
+        self.queue.write_buffer(&s.params, 0, &encode::<_, layout::SolverParams>(p, &[solver]));
         if n_samples > 0 {
-            self.queue.write_buffer(&s.sample_times, 0, bytemuck::cast_slice(sample_times));
+            let times = match p {
+                Precision::F32 => {
+                    bytemuck::cast_slice(&sample_times.iter().map(|&t| t as f32).collect::<Vec<f32>>()).to_vec()
+                }
+                Precision::F64 => bytemuck::cast_slice(sample_times).to_vec(),
+            };
+            self.queue.write_buffer(&s.sample_times, 0, &times);
         }
         let mut enc =
             self.device.create_command_encoder(&wgpu::CommandEncoderDescriptor { label: Some("landing batch") });
@@ -262,9 +316,9 @@ impl GpuRunner {
             pass.set_bind_group(0, &s.bind, &[]);
             pass.dispatch_workgroups(gx, gy, 1);
         }
-        let bytes = (count * size_of::<CaseResult>()) as u64;
+        let bytes = (count * self.result_size()) as u64;
         enc.copy_buffer_to_buffer(&s.results, 0, &s.staging, 0, bytes);
-        let sample_bytes = (count * n_samples * size_of::<SampleRow>()) as u64;
+        let sample_bytes = (count * n_samples * self.sample_size()) as u64;
         if n_samples > 0 {
             enc.copy_buffer_to_buffer(&s.samples, 0, &s.samples_staging, 0, sample_bytes);
         }
@@ -288,11 +342,14 @@ impl GpuRunner {
             .map_err(|e| GpuError::Lost(e.to_string()))?;
         self.check()?;
         let s = self.slots[f.slot].as_ref().expect("slot in flight");
-        let bytes = (f.count * size_of::<CaseResult>()) as u64;
-        read_back(&f.mapped, &s.staging, bytes, &mut out.cases)?;
+        let p = self.precision;
+        let bytes = (f.count * self.result_size()) as u64;
+        let results = read_back(&f.mapped, &s.staging, bytes)?;
+        out.cases.extend(decode::<wide::CaseResult, layout::CaseResult>(p, &results));
         if let Some(mapped) = &f.samples_mapped {
-            let bytes = (f.count * f.n_samples * size_of::<SampleRow>()) as u64;
-            read_back(mapped, &s.samples_staging, bytes, &mut out.samples)?;
+            let bytes = (f.count * f.n_samples * self.sample_size()) as u64;
+            let samples = read_back(mapped, &s.samples_staging, bytes)?;
+            out.samples.extend(decode::<wide::SampleRow, layout::SampleRow>(p, &samples));
         }
         Ok(())
     }
@@ -313,7 +370,7 @@ impl GpuRunner {
         &mut self,
         cases: &[CaseInput],
         opts: &SolverOptions,
-        sample_times: &[f32],
+        sample_times: &[f64],
     ) -> Result<Results, GpuError> {
         // Deliver any pending loss or error callback before trusting the device.
         self.device.poll(wgpu::PollType::Poll).map_err(|e| GpuError::Lost(e.to_string()))?;
@@ -324,13 +381,13 @@ impl GpuRunner {
         let n_samples = sample_times.len();
         let sampled = usize::from(n_samples > 0);
         let mut out = Results {
-            cases: vec![CaseResult::zeroed(); cases.len()],
-            samples: vec![SampleRow::zeroed(); cases.len() * n_samples],
+            cases: vec![wide::CaseResult::zeroed(); cases.len()],
+            samples: vec![wide::SampleRow::zeroed(); cases.len() * n_samples],
         };
         let mut handed_back = 0;
         for (i, case) in cases.iter().enumerate() {
             if case.gear.strut.active_control.is_some() {
-                out.cases[i].status = STATUS_NEEDS_CPU;
+                out.cases[i].status = u64::from(STATUS_NEEDS_CPU);
                 handed_back += 1;
             } else {
                 groups[Variant::for_case(case).index()].push(i);
@@ -339,7 +396,7 @@ impl GpuRunner {
         let used: Vec<Variant> = Variant::ALL.into_iter().filter(|v| !groups[v.index()].is_empty()).collect();
         for v in &used {
             if self.pipelines[sampled][v.index()].is_none() {
-                let pipeline = compile(&self.device, &self.pipeline_layout, *v, n_samples > 0)?;
+                let pipeline = compile(&self.device, &self.pipeline_layout, *v, n_samples > 0, self.precision)?;
                 self.pipelines[sampled][v.index()] = Some(pipeline);
             }
         }
@@ -365,7 +422,7 @@ impl GpuRunner {
         variant: Variant,
         cases: &[CaseInput],
         opts: &SolverOptions,
-        sample_times: &[f32],
+        sample_times: &[f64],
     ) -> Result<Results, GpuError> {
         let mut out = Results {
             cases: Vec::with_capacity(cases.len()),
@@ -394,24 +451,23 @@ impl GpuRunner {
     }
 }
 
-/// Wait for the mapping `mapped` of `staging`, append its first `bytes` to `out` and unmap it.
-fn read_back<T: bytemuck::Pod>(
+/// Wait for the mapping `mapped` of `staging`, copy its first `bytes` and unmap it.
+fn read_back(
     mapped: &mpsc::Receiver<Result<(), wgpu::BufferAsyncError>>,
     staging: &wgpu::Buffer,
     bytes: u64,
-    out: &mut Vec<T>,
-) -> Result<(), GpuError> {
+) -> Result<Vec<u8>, GpuError> {
     match mapped.recv_timeout(SUBMISSION_TIMEOUT) {
         Ok(Ok(())) => {}
         Ok(Err(e)) => return Err(GpuError::Lost(format!("reading results back: {e}"))),
         Err(_) => return Err(GpuError::Lost("results never came back".into())),
     }
-    {
+    let out = {
         let view = staging.slice(..bytes).get_mapped_range().map_err(|e| GpuError::Lost(e.to_string()))?;
-        out.extend_from_slice(bytemuck::cast_slice(&view));
-    }
+        view.to_vec()
+    };
     staging.unmap();
-    Ok(())
+    Ok(out)
 }
 
 /// A compute shader's buffer binding at `binding`.
@@ -430,6 +486,7 @@ fn compile(
     layout: &wgpu::PipelineLayout,
     variant: Variant,
     samples: bool,
+    precision: Precision,
 ) -> Result<wgpu::ComputePipeline, GpuError> {
     let scope = device.push_error_scope(wgpu::ErrorFilter::Validation);
     // naga's forced loop bound (a 64-bit counter in every loop, against infinite loops) ended
@@ -443,9 +500,7 @@ fn compile(
         device.create_shader_module_trusted(
             wgpu::ShaderModuleDescriptor {
                 label: Some("landing shader"),
-                source: wgpu::ShaderSource::Wgsl(
-                    if samples { sampled_shader_source(variant) } else { shader_source(variant) }.into(),
-                ),
+                source: wgpu::ShaderSource::Wgsl(source(variant, samples, precision).into()),
             },
             checks,
         )
@@ -459,7 +514,10 @@ fn compile(
         cache: None,
     });
     match pollster::block_on(scope.pop()) {
-        Some(e) => Err(GpuError::Lost(format!("the landing shader ({variant:?}) does not compile: {e}"))),
+        Some(e) => Err(GpuError::Lost(format!(
+            "the landing shader ({variant:?}, {}) does not compile: {e}",
+            precision.as_str()
+        ))),
         None => Ok(pipeline),
     }
 }

@@ -6,7 +6,7 @@ use std::mem::offset_of;
 use touchdown::gpu::layout::*;
 use touchdown::gpu::wgsl::StructLayout;
 
-use touchdown::gpu::{Variant, sampled_shader_source, shader_source};
+use touchdown::gpu::{Precision, Variant, sampled_shader_source, shader_source, source};
 
 /// Every build of the shader (the structs shared with the host are the same in each): 8 parts,
 /// less the 64 combinations with a band-pass valve but not the optional states.
@@ -18,6 +18,17 @@ fn module(variant: Variant) -> naga::Module {
         Ok(m) => m,
         Err(e) => panic!("WGSL does not parse:\n{}", e.emit_to_string(&src)),
     }
+}
+
+/// The f64 build of `variant`, parsed and validated with 64-bit floats (`SHADER_F64`) and nothing
+/// else, with naga's record of it.
+fn f64_module(variant: Variant, samples: bool) -> (naga::Module, naga::valid::ModuleInfo) {
+    let src = source(variant, samples, Precision::F64);
+    let m = naga::front::wgsl::parse_str(&src).unwrap_or_else(|e| panic!("{}", e.emit_to_string(&src)));
+    let info = naga::valid::Validator::new(naga::valid::ValidationFlags::all(), naga::valid::Capabilities::FLOAT64)
+        .validate(&m)
+        .unwrap_or_else(|e| panic!("f64 WGSL ({variant:?}) does not validate:\n{}", e.emit_to_string(&src)));
+    (m, info)
 }
 
 /// naga's layout of the WGSL struct `name`: its span and each member's (name, offset, size).
@@ -43,6 +54,73 @@ fn shared_structs_have_the_same_layout() {
                 st.fields.iter().map(|f| (f.name.to_string(), f.offset as u32, f.size as u32)).collect();
             assert_eq!((st.size as u32, rust), wgsl_struct(&m, st.name), "{} ({variant:?})", st.name);
         }
+    }
+}
+
+/// The wide structs have, in the f64 builds, the layout Rust gives them (each `u64` a `u32` of 8
+/// bytes, `gpu::wgsl`).
+#[test]
+fn wide_structs_have_the_same_layout_in_f64() {
+    assert_eq!(wide::SHARED_STRUCTS.len(), SHARED_STRUCTS.len());
+    for (variant, samples) in [(Variant::PLAIN, false), (Variant::ALL[Variant::ALL.len() - 1], true)] {
+        let (m, _) = f64_module(variant, samples);
+        for st in wide::SHARED_STRUCTS {
+            let rust: Vec<(String, u32, u32)> =
+                st.fields.iter().map(|f| (f.name.to_string(), f.offset as u32, f.size as u32)).collect();
+            assert_eq!((st.size as u32, rust), wgsl_struct(&m, st.name), "{} ({variant:?})", st.name);
+        }
+    }
+}
+
+/// Every f64 build validates with `SHADER_F64` alone, compiles to SPIR-V, and calls none of the
+/// GLSL.std.450 functions that Vulkan has for 16- and 32-bit floats only (exp, log, pow, the
+/// trigonometric and hyperbolic ones) on a 64-bit float: those go through the shader's own f64
+/// functions (`gpu::precision`).
+#[test]
+fn f64_builds_validate_and_call_no_32_bit_builtin_on_f64() {
+    use naga::MathFunction as M;
+    let narrow_only = [
+        M::Exp,
+        M::Exp2,
+        M::Log,
+        M::Log2,
+        M::Pow,
+        M::Sin,
+        M::Cos,
+        M::Tan,
+        M::Asin,
+        M::Acos,
+        M::Atan,
+        M::Atan2,
+        M::Sinh,
+        M::Cosh,
+        M::Tanh,
+        M::Asinh,
+        M::Acosh,
+        M::Atanh,
+    ];
+    let builds = VARIANTS.iter().map(|v| (*v, false)).chain([(VARIANTS[VARIANTS.len() - 1], true)]);
+    for (variant, samples) in builds {
+        let (m, info) = f64_module(variant, samples);
+        let functions = m.functions.iter().map(|(h, f)| (f, &info[h]));
+        let entries = m.entry_points.iter().enumerate().map(|(i, e)| (&e.function, info.get_entry_point(i)));
+        let mut narrow_calls = 0;
+        for (f, fi) in functions.chain(entries) {
+            for (_, e) in f.expressions.iter() {
+                if let naga::Expression::Math { fun, arg, .. } = e {
+                    let width = fi[*arg].ty.inner_with(&m.types).scalar().map(|s| s.width);
+                    if narrow_only.contains(fun) {
+                        assert_eq!(width, Some(4), "{fun:?} on a {width:?}-byte float ({variant:?})");
+                        narrow_calls += 1;
+                    }
+                }
+            }
+        }
+        // The f64 functions' first guesses (and their non-finite cases) are the f32 builtins'.
+        assert!(narrow_calls > 0, "{variant:?}");
+        let words = naga::back::spv::write_vec(&m, &info, &naga::back::spv::Options::default(), None)
+            .unwrap_or_else(|e| panic!("f64 WGSL ({variant:?}) does not compile to SPIR-V: {e}"));
+        assert!(words.len() > 1000, "{variant:?}");
     }
 }
 

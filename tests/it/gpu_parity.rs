@@ -20,7 +20,7 @@ use std::path::Path;
 use crate::common::Mix;
 use touchdown::gpu::context::{instance, open_device, pick_adapter};
 use touchdown::gpu::layout::GearParams as GpuGear;
-use touchdown::gpu::{Variant, shader_source_every_method};
+use touchdown::gpu::{Precision, Variant, shader_source_every_method};
 use touchdown::model::CaseInput;
 use touchdown::model::active_control::ControlMode;
 use touchdown::model::band_pass::{self, ValveState};
@@ -1635,7 +1635,7 @@ struct Harness {
 
 impl Harness {
     fn new() -> Harness {
-        let opened = pick_adapter(&instance(), None).and_then(|a| open_device(&a));
+        let opened = pick_adapter(&instance(), None).and_then(|a| open_device(&a, Precision::F32));
         let (device, queue) = opened.unwrap_or_else(|e| panic!("no usable GPU adapter: {e}"));
         let entry = |binding, read_only| wgpu::BindGroupLayoutEntry {
             binding,
