@@ -76,6 +76,7 @@ pub fn select_engine(
     campaign: &Campaign,
     device: DeviceArg,
     adapter: Option<&str>,
+    precision: crate::gpu::Precision,
     range: std::ops::Range<u64>,
     details: &mut Vec<String>,
 ) -> Result<device::Selected, Error> {
@@ -92,7 +93,7 @@ pub fn select_engine(
         Vec::new()
     };
     let workload = device::Workload { cases, sample: &sample, name: &campaign.name };
-    device::select(device, adapter, campaign.solver, workload, details)
+    device::select(device, adapter, campaign.solver, precision, workload, details)
 }
 
 /// What a whole campaign run is given from outside its file.
@@ -107,6 +108,8 @@ pub struct CampaignRun<'a> {
     pub device: DeviceArg,
     /// A substring of the GPU adapter's name.
     pub adapter: Option<&'a str>,
+    /// The GPU path's float type.
+    pub precision: crate::gpu::Precision,
     /// The output directory; `output/<campaign name>` when absent, as for `touchdown run`.
     pub out: Option<PathBuf>,
 }
@@ -116,7 +119,8 @@ pub struct CampaignRun<'a> {
 pub fn run_campaign_quietly(run: &CampaignRun) -> Result<(PathBuf, Manifest), Error> {
     let campaign = Campaign::load(run.campaign, Overrides { cases: run.cases, seed: run.seed, sampling: None })?;
     let out_dir = run.out.clone().unwrap_or_else(|| PathBuf::from("output").join(&campaign.name));
-    let selected = select_engine(&campaign, run.device, run.adapter, 0..campaign.cases, &mut Vec::new())?;
+    let selected =
+        select_engine(&campaign, run.device, run.adapter, run.precision, 0..campaign.cases, &mut Vec::new())?;
     let mut engine = selected.engine;
     let opts = RunOptions {
         out_dir: out_dir.clone(),
@@ -185,8 +189,14 @@ pub fn optimize_file(args: &crate::cli::OptimizeArgs, say: &mut dyn FnMut(Said))
     let cases = per * (problem.settings.population * (problem.generations + 1)) as u64;
     let workload = device::Workload { cases, sample: &sample, name: &problem.name };
     let mut details = Vec::new();
-    let selected =
-        device::select(args.device, args.adapter.as_deref(), SolverOptions::default(), workload, &mut details);
+    let selected = device::select(
+        args.device,
+        args.adapter.as_deref(),
+        SolverOptions::default(),
+        args.precision,
+        workload,
+        &mut details,
+    );
     for line in &details {
         say(Said::Detail(line));
     }

@@ -35,7 +35,7 @@ pub fn run(cli: Cli) -> Result<(), Error> {
             case(&gear, &set, history.as_deref(), json, opts)
         }
         Command::BandPass(args) => band_pass::band_pass(&args),
-        Command::Run { campaign, out, device, adapter, cases, seed, shard, timings, batch_size } => {
+        Command::Run { campaign, out, device, adapter, precision, cases, seed, shard, timings, batch_size } => {
             let explicit = shard.as_deref().map(Shard::parse).transpose()?;
             // `--shard` wins; else a Slurm array task or Kubernetes Indexed Job takes its shard
             // from the environment, and writes it to a folder of its own inside DIR.
@@ -55,7 +55,8 @@ pub fn run(cli: Cli) -> Result<(), Error> {
                 (None, None) => Shard::WHOLE,
             };
             say.detail(&threads.describe());
-            let run = RunCmd { device, adapter: adapter.as_deref(), shard, out_dir: out, batch_size, timings };
+            let run =
+                RunCmd { device, adapter: adapter.as_deref(), precision, shard, out_dir: out, batch_size, timings };
             run_cmd(&campaign, run, say)
         }
         Command::Sensitivity(args) => {
@@ -79,10 +80,10 @@ pub fn run(cli: Cli) -> Result<(), Error> {
         }
         Command::Verify { dir } => verify_cmd(&dir),
         Command::Validate { failures_only, json } => validate_all(failures_only, json),
-        Command::Bench { campaign, cases, sweep, device, adapter, json } => {
+        Command::Bench { campaign, cases, sweep, device, adapter, precision, json } => {
             say.detail(&threads.describe());
             let say = bench::BenchSay { verbose: say.0 == Verbosity::Verbose };
-            bench::bench(&bench::BenchArgs { campaign, cases, sweep, device, adapter, json }, say)
+            bench::bench(&bench::BenchArgs { campaign, cases, sweep, device, adapter, precision, json }, say)
         }
         Command::Adapters { json } => adapters(json, say),
         Command::Report { dir, out } => report_cmd(&dir, out),
@@ -150,6 +151,7 @@ fn cpu_threads(flag: Option<usize>) -> Result<Threads, Error> {
 struct RunCmd<'a> {
     device: DeviceArg,
     adapter: Option<&'a str>,
+    precision: crate::gpu::Precision,
     shard: Shard,
     out_dir: PathBuf,
     batch_size: usize,
@@ -159,10 +161,10 @@ struct RunCmd<'a> {
 
 /// `touchdown run`: the campaign through the chosen engine, with progress on stderr.
 fn run_cmd(campaign: &Campaign, run: RunCmd, say: Say) -> Result<(), Error> {
-    let RunCmd { device, adapter, shard, out_dir, batch_size, timings } = run;
+    let RunCmd { device, adapter, precision, shard, out_dir, batch_size, timings } = run;
     let range = shard.range(campaign.cases);
     let mut details = Vec::new();
-    let selected = api::select_engine(campaign, device, adapter, range, &mut details);
+    let selected = api::select_engine(campaign, device, adapter, precision, range, &mut details);
     for line in &details {
         say.detail(line);
     }

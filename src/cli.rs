@@ -144,6 +144,10 @@ pub enum Command {
         /// Use the GPU adapter whose name contains SUBSTRING (not with --device cpu).
         #[arg(long, value_name = "SUBSTRING")]
         adapter: Option<String>,
+        /// Float type of the GPU path: f32, or f64 on an adapter with SHADER_F64 (`touchdown
+        /// adapters`; exit 2 on one without). The CPU path is f64 whatever this says.
+        #[arg(long, value_enum, default_value = "f32")]
+        precision: crate::gpu::Precision,
         /// Number of cases (replaces the campaign's `cases`).
         #[arg(long, value_name = "N")]
         cases: Option<u64>,
@@ -249,6 +253,10 @@ pub enum Command {
         /// With --device gpu or auto: the adapter whose name contains SUBSTRING.
         #[arg(long, value_name = "SUBSTRING")]
         adapter: Option<String>,
+        /// Float type of the GPU path: f32, or f64 on an adapter with SHADER_F64 (`touchdown
+        /// adapters`; with --device all, the adapters without it are listed as unusable). The CPU path is f64 whatever this says.
+        #[arg(long, value_enum, default_value = "f32")]
+        precision: crate::gpu::Precision,
         /// Print one JSON object instead of the lines.
         #[arg(long)]
         json: bool,
@@ -327,6 +335,10 @@ pub struct SensitivityArgs {
     /// Use the GPU adapter whose name contains SUBSTRING (not with --device cpu).
     #[arg(long, value_name = "SUBSTRING")]
     pub adapter: Option<String>,
+    /// Float type of the GPU path: f32, or f64 on an adapter with SHADER_F64 (`touchdown
+    /// adapters`; exit 2 on one without). The CPU path is f64 whatever this says.
+    #[arg(long, value_enum, default_value = "f32")]
+    pub precision: crate::gpu::Precision,
 }
 
 /// The flags of `touchdown optimize`.
@@ -343,6 +355,10 @@ pub struct OptimizeArgs {
     /// Use the GPU adapter whose name contains SUBSTRING (not with --device cpu).
     #[arg(long, value_name = "SUBSTRING")]
     pub adapter: Option<String>,
+    /// Float type of the GPU path: f32, or f64 on an adapter with SHADER_F64 (`touchdown
+    /// adapters`; exit 2 on one without). The CPU path is f64 whatever this says.
+    #[arg(long, value_enum, default_value = "f32")]
+    pub precision: crate::gpu::Precision,
     /// Seed of the search (replaces `[search] seed`).
     #[arg(long, value_name = "S")]
     pub seed: Option<u64>,

@@ -7,7 +7,7 @@ use std::time::Instant;
 use crate::cli::DeviceArg;
 use crate::engine::{CpuEngine, Engine};
 use crate::error::Error;
-use crate::gpu::GpuEngine;
+use crate::gpu::{GpuEngine, Precision};
 use crate::model::CaseInput;
 use crate::output::atomic::AtomicFile;
 use crate::solver::SolverOptions;
@@ -40,12 +40,13 @@ pub struct Selected {
     pub note: String,
 }
 
-/// Choose the computing path for `--device` and `--adapter` (docs/reference.md, Commands): `cpu` the reference
-/// path; `gpu` the best adapter (or the one matching `adapter`), an error if there is none;
-/// `auto` a hardware GPU (or the adapter named); failing both, a software adapter where it runs
-/// `workload`'s own cases faster than the CPU path, timed on both, else the CPU path; the note
-/// says which and why, with the figures. An adapter named with `cpu` is bad input: the run would
-/// not use what was asked for.
+/// Choose the computing path for `--device`, `--adapter` and `--precision` (docs/reference.md,
+/// Commands): `cpu` the reference path; `gpu` the best adapter (or the one matching `adapter`)
+/// in `precision`, an error if there is none (or, for f64, if it has no `SHADER_F64`); `auto` a
+/// hardware GPU (or the adapter named); failing both, in f32 a software adapter where it runs
+/// `workload`'s own cases faster than the CPU path, timed on both, else the CPU path, and in f64
+/// the CPU path (f64 too, and the reference); the note says which and why, with the figures. An
+/// adapter named with `cpu` is bad input: the run would not use what was asked for.
 ///
 /// The drivers' own messages while the adapters are probed and started do not reach stderr:
 /// they go to `details` (see [`captured_stderr`]), with a line per adapter `auto` found, for
@@ -54,14 +55,15 @@ pub fn select(
     device: DeviceArg,
     adapter: Option<&str>,
     opts: SolverOptions,
+    precision: Precision,
     workload: Workload,
     details: &mut Vec<String>,
 ) -> Result<Selected, Error> {
     if device == DeviceArg::Cpu {
         // No adapter is probed for the CPU path.
-        return select_path(device, adapter, opts, workload, details);
+        return select_path(device, adapter, opts, precision, workload, details);
     }
-    let (selected, driver) = captured_stderr(|| select_path(device, adapter, opts, workload, details));
+    let (selected, driver) = captured_stderr(|| select_path(device, adapter, opts, precision, workload, details));
     details.extend(driver_lines(&driver));
     selected
 }
@@ -71,10 +73,11 @@ fn select_path(
     device: DeviceArg,
     adapter: Option<&str>,
     opts: SolverOptions,
+    precision: Precision,
     workload: Workload,
     details: &mut Vec<String>,
 ) -> Result<Selected, Error> {
-    let described = |e: &GpuEngine| format!("device gpu: {}, f32", e.info().adapter);
+    let described = |e: &GpuEngine| format!("device gpu: {}, {}", e.info().adapter, precision.as_str());
     match device {
         DeviceArg::Cpu => match adapter {
             Some(a) => Err(Error::Input(format!(
@@ -86,7 +89,7 @@ fn select_path(
             }
         },
         DeviceArg::Gpu => {
-            let e = GpuEngine::new(adapter, opts)?;
+            let e = GpuEngine::with_precision(adapter, opts, precision)?;
             Ok(Selected { note: described(&e), engine: Box::new(e) })
         }
         // A hardware GPU if there is one; else a software adapter only where it measures faster.
@@ -105,11 +108,15 @@ fn select_path(
             }
             let hardware = found.into_iter().find(|a| !crate::gpu::context::is_software(a)).map(|a| a.get_info().name);
             let wanted = adapter.map(str::to_string).or(hardware);
-            match wanted.map(|name| GpuEngine::new(Some(&name), opts)) {
+            match wanted.map(|name| GpuEngine::with_precision(Some(&name), opts, precision)) {
                 Some(Ok(e)) => Ok(Selected { note: format!("device auto: {}", described(&e)), engine: Box::new(e) }),
                 Some(Err(err)) => Ok(Selected {
                     engine: Box::new(CpuEngine { opts }),
                     note: format!("device auto: {err}; using the CPU reference path (f64)"),
+                }),
+                None if precision == Precision::F64 => Ok(Selected {
+                    engine: Box::new(CpuEngine { opts }),
+                    note: "device auto: no hardware GPU; using the CPU reference path (f64, as asked)".into(),
                 }),
                 None => Ok(calibrated(opts, workload)),
             }

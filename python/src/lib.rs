@@ -82,7 +82,15 @@ fn run(
     out: Option<PathBuf>,
 ) -> PyResult<PathBuf> {
     let device = device_arg(device)?;
-    let request = CampaignRun { campaign: &campaign, cases, seed, device, adapter: adapter.as_deref(), out };
+    let request = CampaignRun {
+        campaign: &campaign,
+        cases,
+        seed,
+        device,
+        adapter: adapter.as_deref(),
+        precision: touchdown::gpu::Precision::F32,
+        out,
+    };
     let (dir, _) = py.detach(|| run_campaign_quietly(&request)).map_err(raise)?;
     Ok(dir)
 }

@@ -44,6 +44,8 @@ pub struct BenchArgs {
     pub device: BenchDevice,
     /// `--adapter`.
     pub adapter: Option<String>,
+    /// `--precision`.
+    pub precision: crate::gpu::Precision,
     /// `--json`.
     pub json: bool,
 }
@@ -142,7 +144,7 @@ fn engines(
         BenchDevice::All => None,
     };
     let result = match chosen {
-        Some(d) => device::select(d, adapter, opts, device::Workload::default(), &mut details)
+        Some(d) => device::select(d, adapter, opts, args.precision, device::Workload::default(), &mut details)
             .map(|s| (vec![s.engine], Vec::new())),
         None => {
             if let Some(a) = adapter {
@@ -151,13 +153,14 @@ fn engines(
                      measure only the adapter named"
                 )));
             }
-            let cpu = device::select(DeviceArg::Cpu, None, opts, device::Workload::default(), &mut details)?;
+            let cpu =
+                device::select(DeviceArg::Cpu, None, opts, args.precision, device::Workload::default(), &mut details)?;
             let mut engines = vec![cpu.engine];
             let mut unusable = Vec::new();
             let ((), driver) = device::captured_stderr(|| {
                 for a in gpu::context::adapters(&gpu::context::instance()) {
                     let name = a.get_info().name;
-                    match GpuEngine::new(Some(&name), opts) {
+                    match GpuEngine::with_precision(Some(&name), opts, args.precision) {
                         Ok(e) => engines.push(Box::new(e)),
                         Err(e) => unusable.push((name, e.to_string())),
                     }

@@ -52,6 +52,7 @@ pub(super) fn sensitivity(args: &SensitivityArgs, say: Say) -> Result<(), Error>
         let run = RunCmd {
             device: args.device,
             adapter: args.adapter.as_deref(),
+            precision: args.precision,
             shard: Shard::WHOLE,
             out_dir: out.clone(),
             batch_size: DEFAULT_BATCH_SIZE,

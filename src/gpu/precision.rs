@@ -371,7 +371,7 @@ mod tests {
     fn widen_renames_whole_identifiers_only() {
         let src = "fn f(x: f32) -> f32 {\n    var a = 0.0;\n    let b = -1e-6;\n    var n = 0;\n    let c = log2(x) + exp(1e-3) * x.log2_k + f32(2u) + select(0.0f, 1e-3f, n == 0xff);\n    return a;\n}\n";
         let out = widen(src);
-        let body = &out[..out.find("// ---- f64").expect("the f64 functions")];
+        let body = out.strip_suffix(F64_MATH).expect("the f64 functions last");
         assert_eq!(
             body,
             "fn f(x: f64) -> f64 {\n    var a: f64 = 0.0;\n    let b: f64 = -1e-6;\n    var n = 0;\n    let c = log2_f64(x) + exp_f64(1e-3) * x.log2_k + f64(2u) + select(0.0lf, 1e-3lf, n == 0xff);\n    return a;\n}\n"

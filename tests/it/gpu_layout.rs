@@ -57,8 +57,9 @@ fn shared_structs_have_the_same_layout() {
     }
 }
 
-/// The wide structs have, in the f64 builds, the layout Rust gives them (each `u64` a `u32` of 8
-/// bytes, `gpu::wgsl`).
+/// The wide structs have, in the f64 builds, the layout Rust gives them: the same size and, member
+/// by member, the same name, offset and room up to the next member (each `u64` a `u32` of 8 bytes,
+/// `@size(8)`, `gpu::wgsl`).
 #[test]
 fn wide_structs_have_the_same_layout_in_f64() {
     assert_eq!(wide::SHARED_STRUCTS.len(), SHARED_STRUCTS.len());
@@ -67,7 +68,11 @@ fn wide_structs_have_the_same_layout_in_f64() {
         for st in wide::SHARED_STRUCTS {
             let rust: Vec<(String, u32, u32)> =
                 st.fields.iter().map(|f| (f.name.to_string(), f.offset as u32, f.size as u32)).collect();
-            assert_eq!((st.size as u32, rust), wgsl_struct(&m, st.name), "{} ({variant:?})", st.name);
+            let (span, members) = wgsl_struct(&m, st.name);
+            let ends: Vec<u32> = members.iter().skip(1).map(|(_, offset, _)| *offset).chain([span]).collect();
+            let slots: Vec<(String, u32, u32)> =
+                members.into_iter().zip(ends).map(|((name, offset, _), end)| (name, offset, end - offset)).collect();
+            assert_eq!((st.size as u32, rust), (span, slots), "{} ({variant:?})", st.name);
         }
     }
 }
