@@ -114,7 +114,16 @@ fn optimize(
     if let Some(n) = population.filter(|n| !(4..=100_000).contains(n)) {
         return Err(InputError::new_err(format!("population {n}: give a whole number from 4 to 100000")));
     }
-    let args = OptimizeArgs { file, out, device: device_arg(device)?, adapter, seed, population, generations };
+    let args = OptimizeArgs {
+        file,
+        out,
+        device: device_arg(device)?,
+        adapter,
+        precision: touchdown::gpu::Precision::F32,
+        seed,
+        population,
+        generations,
+    };
     let run = py.detach(|| optimize_file(&args, &mut |_| {})).map_err(raise)?;
     match run.infeasible() {
         Some(e) => Err(raise(e)),

@@ -814,8 +814,8 @@ impl wide::CaseResult {
             (Some(s), Some(e)) => (*s, *e),
             _ => (Status::Diverged, EndReason::Failure),
         };
-        let best: [f64; N_METRICS] = std::array::from_fn(|j| f64::from(self.best[j]));
-        let best_t: [f64; N_METRICS] = std::array::from_fn(|j| f64::from(self.best_t[j]));
+        let best: [f64; N_METRICS] = std::array::from_fn(|j| self.best[j]);
+        let best_t: [f64; N_METRICS] = std::array::from_fn(|j| self.best_t[j]);
         let peaks = Peaks::from_tracked(&best, &best_t);
         let (ground_load_factor, inertia_load_factor) =
             load_factors(&case.gear, &case.landing, peaks.peak_ground_force_n);
@@ -832,7 +832,7 @@ impl wide::CaseResult {
                 stroke_m: self.crossing_stroke_m,
                 time_s: self.crossing_time_s,
             }),
-            valve: (self.has_valve != 0).then(|| ValveRecord {
+            valve: (self.has_valve != 0).then_some(ValveRecord {
                 open_time_s: self.valve_open_time_s,
                 openings: self.valve_openings as u32,
                 reversals: self.valve_reversals as u32,
@@ -841,14 +841,14 @@ impl wide::CaseResult {
             control: None,
             strut_efficiency: self.strut_efficiency,
             energy_error: self.energy_error,
-            breakout: (self.broke_out != 0).then(|| Breakout {
+            breakout: (self.broke_out != 0).then_some(Breakout {
                 time_s: self.breakout_time_s,
                 displacement_m: self.breakout_displacement_m,
                 velocity_mps: self.breakout_velocity_mps,
                 accel_mps2: self.breakout_accel_mps2,
                 ground_force_n: self.breakout_ground_force_n,
             }),
-            time_spin_up_s: (self.spun_up != 0).then(|| self.time_spin_up_s),
+            time_spin_up_s: (self.spun_up != 0).then_some(self.time_spin_up_s),
             impacts: self.impacts as u32,
             end_time_s: self.end_time_s,
             steps: self.steps as u32,

@@ -189,7 +189,8 @@ fn typed_line(line: &str) -> Option<String> {
 ///
 /// - exp: x = n ln 2 + r, |r| <= ln 2 / 2, with ln 2 in two parts (fdlibm's, the first with
 ///   trailing zero bits so that n ln2_hi is exact), e^r by its Taylor series to r^13 (remainder
-///   below 2e-17 relative), scaled by 2^n in two halves so that neither leaves f64's range.
+///   below 2e-17 relative), scaled by 2^n in two halves so that neither leaves f64's range;
+///   beyond the range, infinity (the f32 builtin's) or 0.
 /// - log: x = m 2^e with m within f32's range (e = 0 unless x is beyond 1e+-30, so that log x
 ///   near 1 keeps its digits), log m from the f32 builtin refined by one Halley step
 ///   y += 2 (m - e^y) / (m + e^y), which takes f32's 1e-7 to below f64's rounding.
@@ -200,7 +201,7 @@ fn typed_line(line: &str) -> Option<String> {
 ///
 /// A non-finite argument, and for the logarithms a non-positive one, goes to the f32 builtin,
 /// whose answer (an infinity, a NaN, 0) is f64's.
-const F64_MATH: &str = "
+pub const F64_MATH: &str = "
 // ---- f64 forms of the builtins that Vulkan has in 32 bits only (src/gpu/precision.rs) ---------
 
 // Whether x is a finite number: the test on the exponent bits of its f32 rounding (WGSL has no
@@ -218,7 +219,7 @@ const PIO2_2: f64 = 6.07710050630396597660e-11;
 const PIO2_3: f64 = 2.02226624871116645580e-21;
 const INV_PIO2: f64 = 0.6366197723675814;
 
-// e^r 2^n for |r| <= ln 2 / 2 (|n| <= 2100).
+// e^r 2^n for |r| <= ln 2 / 2 (|n| <= 1075), 2^n in two halves that are each within f64's range.
 fn exp_reduced(r: f64, n: i32) -> f64 {
     var p: f64 = 1.0 / 6227020800.0;
     p = p * r + 1.0 / 479001600.0;
@@ -239,23 +240,28 @@ fn exp_reduced(r: f64, n: i32) -> f64 {
 }
 
 fn exp_f64(x: f64) -> f64 {
-    if !is_finite(x) {
+    // Beyond f64's range e^x is infinite (as the f32 builtin's, and a NaN stays one) or 0, never
+    // left to ldexp, whose overflow GLSL leaves undefined.
+    if !is_finite(x) || x > 709.782712893384 {
         return f64(exp(f32(x)));
     }
-    // Beyond +-1000 e^x is infinite or 0 in f64; the clamp keeps n an i32 of f64's range.
-    let xc = clamp(x, -1000.0, 1000.0);
-    let n = round(xc * INV_LN2);
-    let r = (xc - n * LN2_HI) - n * LN2_LO;
+    if x < -745.1332191019412 {
+        return 0.0;
+    }
+    let n = round(x * INV_LN2);
+    let r = (x - n * LN2_HI) - n * LN2_LO;
     return exp_reduced(r, i32(n));
 }
 
 fn exp2_f64(x: f64) -> f64 {
-    if !is_finite(x) {
+    if !is_finite(x) || x >= 1024.0 {
         return f64(exp2(f32(x)));
     }
-    let xc = clamp(x, -1500.0, 1500.0);
-    let n = round(xc);
-    return exp_reduced((xc - n) * LN2_F64, i32(n));
+    if x < -1075.0 {
+        return 0.0;
+    }
+    let n = round(x);
+    return exp_reduced((x - n) * LN2_F64, i32(n));
 }
 
 // (e, log m) with x = m 2^e, m within f32's range, for a finite x > 0: e is 0 (no rounding of

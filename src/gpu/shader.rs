@@ -311,7 +311,12 @@ fn assemble(variant: Variant, stage_passes_end: u32, samples: bool, precision: P
     }
     writeln!(s, "const HAS_SAMPLES: bool = {samples};").expect("String");
     f32_consts!(s; G, MIN_AIR_VOLUME_RATIO, MIN_HP_VOLUME_RATIO, TURNING_GATE_W, END_STOP_DAMPING_RAMP);
-    writeln!(s, "const PI: f32 = {:?};", std::f64::consts::PI as f32).expect("String");
+    // pi in the build's float type, printed as such (f32's rounding in an f32 build).
+    match precision {
+        Precision::F32 => writeln!(s, "const PI: f32 = {:?};", std::f64::consts::PI as f32),
+        Precision::F64 => writeln!(s, "const PI: f32 = {:?};", std::f64::consts::PI),
+    }
+    .expect("String");
     f32_consts!(s; LAMINAR_FANNING_RE, MERRITT_SWITCH);
     s.push_str(&precision::prelude(precision));
     s.push_str("\n// The structs shared with the host, generated from their declarations in src/gpu/layout.rs.\n");

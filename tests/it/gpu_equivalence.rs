@@ -560,16 +560,10 @@ fn gpu_matches_cpu_reference_over_10000_cases() {
     compare(&(0..FAMILIES.len()).collect::<Vec<_>>(), 10_008);
 }
 
-/// Wahi's strut model: the shipped `wahi-example` gear, with its Reynolds-dependent
-/// C_d1, its diametral-clearance pin and its snubber (Merritt's C_d2, or a constant one in one
-/// case of four), over sink rates and lift below weight (rebounds, lift-off, bounces), with the
-/// viscosity (warm to very cold oil: Re from about 10 to 1e5), K and the snubber orifices
-/// scattered. The criteria of the 10,000-case test.
-#[cfg_attr(not(touchdown_gpu), ignore = "needs a GPU adapter (a Vulkan driver such as lavapipe; CI=true requires one)")]
-#[test]
-fn gpu_matches_cpu_reference_on_wahi_struts() {
+/// The cases of `gpu_matches_cpu_reference_on_wahi_struts`.
+fn wahi_cases() -> Vec<CaseInput> {
     let base = base("wahi-example");
-    let cases: Vec<CaseInput> = (0..320u64)
+    (0..320u64)
         .map(|i| {
             let mut r = Mix(0x3A41_0000 + i);
             let mut gear = base;
@@ -592,7 +586,18 @@ fn gpu_matches_cpu_reference_on_wahi_struts() {
             };
             CaseInput { gear, landing }
         })
-        .collect();
+        .collect()
+}
+
+/// Wahi's strut model: the shipped `wahi-example` gear, with its Reynolds-dependent
+/// C_d1, its diametral-clearance pin and its snubber (Merritt's C_d2, or a constant one in one
+/// case of four), over sink rates and lift below weight (rebounds, lift-off, bounces), with the
+/// viscosity (warm to very cold oil: Re from about 10 to 1e5), K and the snubber orifices
+/// scattered. The criteria of the 10,000-case test.
+#[cfg_attr(not(touchdown_gpu), ignore = "needs a GPU adapter (a Vulkan driver such as lavapipe; CI=true requires one)")]
+#[test]
+fn gpu_matches_cpu_reference_on_wahi_struts() {
+    let cases = wahi_cases();
     compare_cases(
         &cases,
         |i| if i % 4 == 3 { "wahi-example, constant C_d2" } else { "wahi-example, Merritt C_d2" },
@@ -601,22 +606,12 @@ fn gpu_matches_cpu_reference_on_wahi_struts() {
     );
 }
 
-/// TN D-8080's airframe and spin-up parts: the shipped `tnd8080-elastic` gear with its
-/// wing bending mode (wing mass, frequency and damping scattered), its fore-aft compliance
-/// (frequency and damping scattered; spin-up and spring-back at forward speeds up to 70 m/s)
-/// and bearing fit and binding friction on an inclined strut; one case in four has the wing mode
-/// only, one the fore-aft compliance only, and one in eight lift below weight (bounces, the modes
-/// vibrating in flight), the others lift equal to weight. The criteria of the 10,000-case test on
-/// statuses and peaks; not its turning-point lists: the wing mode keeps the strut force reversing
-/// near the recorders' 0.02 W gate, and 3 of the 2000 lists differ beyond the fatigue tolerance
-/// (1 in 1000 allowed), an effect of the gate, not of the peaks.
-#[cfg_attr(not(touchdown_gpu), ignore = "needs a GPU adapter (a Vulkan driver such as lavapipe; CI=true requires one)")]
-#[test]
-fn gpu_matches_cpu_reference_on_tnd8080_airframe() {
+/// The cases of `gpu_matches_cpu_reference_on_tnd8080_airframe`.
+fn tnd8080_cases() -> Vec<CaseInput> {
     let base = base("tnd8080-elastic");
     let two_pi = 2.0 * std::f64::consts::PI;
     // 1000 cases: the fatigue comparison allows one turning-point list in 1000 beyond tolerance.
-    let cases: Vec<CaseInput> = (0..1000u64)
+    (0..1000u64)
         .map(|i| {
             let mut r = Mix(0xD808_0000 + i);
             let mut gear = base;
@@ -652,7 +647,22 @@ fn gpu_matches_cpu_reference_on_tnd8080_airframe() {
             };
             CaseInput { gear, landing }
         })
-        .collect();
+        .collect()
+}
+
+/// TN D-8080's airframe and spin-up parts: the shipped `tnd8080-elastic` gear with its
+/// wing bending mode (wing mass, frequency and damping scattered), its fore-aft compliance
+/// (frequency and damping scattered; spin-up and spring-back at forward speeds up to 70 m/s)
+/// and bearing fit and binding friction on an inclined strut; one case in four has the wing mode
+/// only, one the fore-aft compliance only, and one in eight lift below weight (bounces, the modes
+/// vibrating in flight), the others lift equal to weight. The criteria of the 10,000-case test on
+/// statuses and peaks; not its turning-point lists: the wing mode keeps the strut force reversing
+/// near the recorders' 0.02 W gate, and 3 of the 2000 lists differ beyond the fatigue tolerance
+/// (1 in 1000 allowed), an effect of the gate, not of the peaks.
+#[cfg_attr(not(touchdown_gpu), ignore = "needs a GPU adapter (a Vulkan driver such as lavapipe; CI=true requires one)")]
+#[test]
+fn gpu_matches_cpu_reference_on_tnd8080_airframe() {
+    let cases = tnd8080_cases();
     let family = |i: usize| match i % 4 {
         0 => "tnd8080-elastic, wing mode only",
         1 => "tnd8080-elastic, fore-aft compliance only",
@@ -795,16 +805,10 @@ fn gpu_rk4_matches_cpu_reference() {
     eprintln!("RK4: worst peak difference {worst:.2e} relative");
 }
 
-/// Arresting cables: the shipped `a3j1` gear over the report's run matrix (sink
-/// 12-24 ft/s, forward speed 2300-3600 in/s, the 1.5 in cable met at 2-16 in of stroke by
-/// Bendix's event), half with the three-spring footprint and half a point contact; one case in
-/// four lays the cable at a deck position instead (touchdown 0.5-4 m before it), one in eight
-/// has a 1-cosine or a table contour. The criteria of the 10,000-case test.
-#[cfg_attr(not(touchdown_gpu), ignore = "needs a GPU adapter (a Vulkan driver such as lavapipe; CI=true requires one)")]
-#[test]
-fn gpu_matches_cpu_reference_on_cable_crossings() {
+/// The cases of `gpu_matches_cpu_reference_on_cable_crossings`.
+fn cable_cases() -> Vec<CaseInput> {
     let base = base("a3j1");
-    let cases: Vec<CaseInput> = (0..256u64)
+    (0..256u64)
         .map(|i| {
             let mut r = Mix(0xCAB1_0000 + i);
             let mut gear = base;
@@ -836,7 +840,18 @@ fn gpu_matches_cpu_reference_on_cable_crossings() {
             };
             CaseInput { gear, landing }
         })
-        .collect();
+        .collect()
+}
+
+/// Arresting cables: the shipped `a3j1` gear over the report's run matrix (sink
+/// 12-24 ft/s, forward speed 2300-3600 in/s, the 1.5 in cable met at 2-16 in of stroke by
+/// Bendix's event), half with the three-spring footprint and half a point contact; one case in
+/// four lays the cable at a deck position instead (touchdown 0.5-4 m before it), one in eight
+/// has a 1-cosine or a table contour. The criteria of the 10,000-case test.
+#[cfg_attr(not(touchdown_gpu), ignore = "needs a GPU adapter (a Vulkan driver such as lavapipe; CI=true requires one)")]
+#[test]
+fn gpu_matches_cpu_reference_on_cable_crossings() {
+    let cases = cable_cases();
     compare_cases(
         &cases,
         |i| match i % 8 {
@@ -850,18 +865,11 @@ fn gpu_matches_cpu_reference_on_cable_crossings() {
     );
 }
 
-/// The A3J-1 gear with Bendix's band-pass valve (`campaigns/gears/a3j1-band-pass.toml`) over the
-/// cable-crossing matrix: 12-24 ft/s, forward speed 2300-3500 in/s, the 1.5 in cable met at 2-16
-/// in of stroke, the valve active in half the cases and held shut in the others. Every case runs
-/// on the GPU (none handed back), with ROS34PW2 steps implicit in the valve's block; the criteria
-/// of the 10,000-case test, and the valve's record: its openings and reversals equal, its time
-/// open within 5e-3 (a duration, which `compared` leaves out with the times).
-#[cfg_attr(not(touchdown_gpu), ignore = "needs a GPU adapter (a Vulkan driver such as lavapipe; CI=true requires one)")]
-#[test]
-fn gpu_matches_cpu_reference_on_band_pass_crossings() {
+/// The cases of `gpu_matches_cpu_reference_on_band_pass_crossings`.
+fn band_pass_cases() -> Vec<CaseInput> {
     let path = Path::new(env!("CARGO_MANIFEST_DIR")).join("campaigns/gears/a3j1-band-pass.toml");
     let base = touchdown::gear::load_gear(&path, &[]).expect("the band-pass gear").gear;
-    let cases: Vec<CaseInput> = (0..128u64)
+    (0..128u64)
         .map(|i| {
             let mut r = Mix(0xBA4D_0000 + i);
             let mut gear = base;
@@ -877,7 +885,19 @@ fn gpu_matches_cpu_reference_on_band_pass_crossings() {
             };
             CaseInput { gear, landing }
         })
-        .collect();
+        .collect()
+}
+
+/// The A3J-1 gear with Bendix's band-pass valve (`campaigns/gears/a3j1-band-pass.toml`) over the
+/// cable-crossing matrix: 12-24 ft/s, forward speed 2300-3500 in/s, the 1.5 in cable met at 2-16
+/// in of stroke, the valve active in half the cases and held shut in the others. Every case runs
+/// on the GPU (none handed back), with ROS34PW2 steps implicit in the valve's block; the criteria
+/// of the 10,000-case test, and the valve's record: its openings and reversals equal, its time
+/// open within 5e-3 (a duration, which `compared` leaves out with the times).
+#[cfg_attr(not(touchdown_gpu), ignore = "needs a GPU adapter (a Vulkan driver such as lavapipe; CI=true requires one)")]
+#[test]
+fn gpu_matches_cpu_reference_on_band_pass_crossings() {
+    let cases = band_pass_cases();
     let family = |i: usize| if i % 2 == 1 { "a3j1 band-pass, valve locked" } else { "a3j1 band-pass, valve active" };
     let (cpu, gpu, handed_back) = compare_cases(&cases, family, true, WITHIN_1E3);
     assert_eq!(handed_back, 0, "band-pass cases handed back to the CPU");
@@ -904,21 +924,10 @@ fn compare_valve_records(cpu: &[Outcome], gpu: &[Outcome], family: impl Fn(usize
     opened
 }
 
-/// The F4H-1 gear (`campaigns/gears/f4h1.toml`) over its two shipped campaigns' matrix: its
-/// high-pressure chamber floating (`f4h1-band-pass-cable-crossing.toml`) and blocked
-/// (`f4h1-blocking-valve-cable-crossing.toml`), the band-pass valve working and held shut, the
-/// 1.5 in cable met at 2-12 in of stroke, 12-21 ft/s at 140 mph (scattered 2300-2600 in/s). The
-/// statuses equal and every peak within 5e-3 as in the 10,000-case test, but 98 % of the cases
-/// within 1e-3 rather than 99 % (2 of the 128, by the lower mass's acceleration peak, lie within
-/// 2.4e-3), and the valve's record as in the A3J-1's; not the rainflow matrices, whose
-/// strut-force cycles above the 1 W edge differ by 9e-3 in this set. Every case goes to the GPU,
-/// but on lavapipe 56 of the 128 come back over its loop budget (the floating piston chatters at
-/// its stop, where f64 steps by 3e-11 s); at most half may.
-#[cfg_attr(not(touchdown_gpu), ignore = "needs a GPU adapter (a Vulkan driver such as lavapipe; CI=true requires one)")]
-#[test]
-fn gpu_matches_cpu_reference_on_f4h1_crossings() {
+/// The cases of `gpu_matches_cpu_reference_on_f4h1_crossings`.
+fn f4h1_cases() -> Vec<CaseInput> {
     let base = base("f4h1");
-    let cases: Vec<CaseInput> = (0..128u64)
+    (0..128u64)
         .map(|i| {
             let mut r = Mix(0xF4B1_0000 + i);
             let mut gear = base;
@@ -937,7 +946,23 @@ fn gpu_matches_cpu_reference_on_f4h1_crossings() {
             };
             CaseInput { gear, landing }
         })
-        .collect();
+        .collect()
+}
+
+/// The F4H-1 gear (`campaigns/gears/f4h1.toml`) over its two shipped campaigns' matrix: its
+/// high-pressure chamber floating (`f4h1-band-pass-cable-crossing.toml`) and blocked
+/// (`f4h1-blocking-valve-cable-crossing.toml`), the band-pass valve working and held shut, the
+/// 1.5 in cable met at 2-12 in of stroke, 12-21 ft/s at 140 mph (scattered 2300-2600 in/s). The
+/// statuses equal and every peak within 5e-3 as in the 10,000-case test, but 98 % of the cases
+/// within 1e-3 rather than 99 % (2 of the 128, by the lower mass's acceleration peak, lie within
+/// 2.4e-3), and the valve's record as in the A3J-1's; not the rainflow matrices, whose
+/// strut-force cycles above the 1 W edge differ by 9e-3 in this set. Every case goes to the GPU,
+/// but on lavapipe 56 of the 128 come back over its loop budget (the floating piston chatters at
+/// its stop, where f64 steps by 3e-11 s); at most half may.
+#[cfg_attr(not(touchdown_gpu), ignore = "needs a GPU adapter (a Vulkan driver such as lavapipe; CI=true requires one)")]
+#[test]
+fn gpu_matches_cpu_reference_on_f4h1_crossings() {
+    let cases = f4h1_cases();
     let family = |i: usize| match i % 4 {
         0 => "f4h1, chamber floating, valve active",
         1 => "f4h1, chamber floating, valve locked",
@@ -949,17 +974,10 @@ fn gpu_matches_cpu_reference_on_f4h1_crossings() {
     eprintln!("the valve opened in {opened} of {} cases", cases.len() / 2);
 }
 
-/// Runways (TN D-8080's sinusoid; 1-cosine bumps and dips): the NACA 1154 gear
-/// rolling 5-15 m at 20-60 m/s over 0.0254 m at 3 Hz (with a second, shorter wave in half the
-/// cases), or over two 1-cosine bumps or dips; the case ends at the end of the profile. The
-/// criteria of the 10,000-case test. The tire keeps its hysteresis: rolling over waves it
-/// reloads again and again on its steep (exponent 9.7) branch and rejoins its loading curve at a
-/// kink (event `TIRE_MEMORY`), where the lower-mass acceleration peaks.
-#[cfg_attr(not(touchdown_gpu), ignore = "needs a GPU adapter (a Vulkan driver such as lavapipe; CI=true requires one)")]
-#[test]
-fn gpu_matches_cpu_reference_on_runways() {
+/// The cases of `gpu_matches_cpu_reference_on_runways`.
+fn runway_cases() -> Vec<CaseInput> {
     let base = base("naca1154");
-    let cases: Vec<CaseInput> = (0..128u64)
+    (0..128u64)
         .map(|i| {
             let mut r = Mix(0x5AD0_0000 + i);
             let mut gear = base;
@@ -997,7 +1015,19 @@ fn gpu_matches_cpu_reference_on_runways() {
             };
             CaseInput { gear, landing }
         })
-        .collect();
+        .collect()
+}
+
+/// Runways (TN D-8080's sinusoid; 1-cosine bumps and dips): the NACA 1154 gear
+/// rolling 5-15 m at 20-60 m/s over 0.0254 m at 3 Hz (with a second, shorter wave in half the
+/// cases), or over two 1-cosine bumps or dips; the case ends at the end of the profile. The
+/// criteria of the 10,000-case test. The tire keeps its hysteresis: rolling over waves it
+/// reloads again and again on its steep (exponent 9.7) branch and rejoins its loading curve at a
+/// kink (event `TIRE_MEMORY`), where the lower-mass acceleration peaks.
+#[cfg_attr(not(touchdown_gpu), ignore = "needs a GPU adapter (a Vulkan driver such as lavapipe; CI=true requires one)")]
+#[test]
+fn gpu_matches_cpu_reference_on_runways() {
+    let cases = runway_cases();
     compare_cases(
         &cases,
         |i| if i % 2 == 0 { "naca1154 on a sinusoidal runway" } else { "naca1154 over 1-cosine bumps" },
@@ -1077,4 +1107,79 @@ fn the_f32_twin_splits_port_errors_from_precision() {
     assert!(p90 <= r90 && p99 <= r99, "the port's tail ({p90:.2e}, {p99:.2e}) beyond f32's ({r90:.2e}, {r99:.2e})");
     let worst = port[n - 1];
     assert!(worst <= 1e-3, "a case whose GPU result leaves the twin by {worst:.2e}");
+}
+
+/// Largest relative difference (`worst`) over `cases` between the CPU reference `cpu` and `gpu`,
+/// with its metric and case, after asserting every status equal; and the largest difference of
+/// the peaks' times, s (compared nowhere: at a flat peak its time hangs on the square root of
+/// the value's rounding).
+fn worst_of(cpu: &[Outcome], gpu: &[Outcome], set: &str) -> ((f64, &'static str, usize), f64) {
+    let mut w = (0.0, "", 0);
+    let mut times = 0.0f64;
+    for (i, (c, g)) in cpu.iter().zip(gpu).enumerate() {
+        assert_eq!(
+            (c.status, c.end_reason),
+            (g.status, g.end_reason),
+            "{set}, case {i}: cpu at {} s, gpu at {} s",
+            c.end_time_s,
+            g.end_time_s
+        );
+        let (rel, name) = worst(c, g);
+        if rel > w.0 {
+            w = (rel, name, i);
+        }
+        for ((name, a), (_, b)) in c.metrics().iter().zip(g.metrics().iter()) {
+            if let (Some(a), Some(b), true) = (a, b, name.starts_with("time_")) {
+                times = times.max((a - b).abs());
+            }
+        }
+    }
+    (w, times)
+}
+
+/// The GPU path in f64 (`--precision f64`, on an adapter with SHADER_F64) agrees with the CPU
+/// reference within 1e-9 on the equivalence set: a share of each family of the 10,000-case test
+/// (24 cases each) and of each shipped gear's set of the tests above (Wahi's strut, TN D-8080's
+/// airframe, the A3J-1's cables and its band-pass valve, the F4H-1, runways; every 3rd to 21st
+/// case, a step prime to their families' periods so that every family is in). Every status and
+/// end reason is the reference's, and every compared metric (`compared`, each relative to its
+/// scale as in the f32 tests) within 1e-9. The shader's constants chosen for f32's resolution
+/// take the CPU path's values in f64 (`gpu::precision`), and its exp, log, pow, sin and cos are
+/// its own f64 functions, so what remains is rounding: on lavapipe the worst of the set is
+/// printed, about 1e-11 (the figure in docs/validation.md). Cases beyond lavapipe's loop budget
+/// come back to the CPU as in f32 (most of the F4H-1's floating-piston cases), and are counted.
+#[cfg_attr(not(touchdown_gpu), ignore = "needs a GPU adapter (a Vulkan driver such as lavapipe; CI=true requires one)")]
+#[test]
+fn gpu_f64_matches_cpu_reference_within_1e9() {
+    let opts = SolverOptions::default();
+    let mut gpu = GpuEngine::with_precision(None, opts, touchdown::gpu::Precision::F64)
+        .unwrap_or_else(|e| panic!("no usable GPU adapter with f64: {e}"));
+    let subset = |cases: Vec<CaseInput>, step: usize| -> Vec<CaseInput> { cases.into_iter().step_by(step).collect() };
+    let sets = [
+        ("families of the 10,000-case test", (0..24 * FAMILIES.len() as u64).map(case).collect()),
+        ("wahi-example", subset(wahi_cases(), 7)),
+        ("tnd8080-elastic", subset(tnd8080_cases(), 21)),
+        ("a3j1 cable crossings", subset(cable_cases(), 5)),
+        ("a3j1 band-pass crossings", subset(band_pass_cases(), 3)),
+        ("f4h1 crossings", subset(f4h1_cases(), 3)),
+        ("runways", subset(runway_cases(), 3)),
+    ];
+    let mut on_gpu = 0;
+    for (set, cases) in &sets {
+        let before = gpu.cases_recomputed_on_cpu();
+        let cpu = CpuEngine { opts }.run_batch(cases);
+        let out = gpu.run_batch(cases);
+        assert!(gpu.failure().is_none(), "the GPU device failed: {:?}", gpu.failure());
+        let handed_back = (gpu.cases_recomputed_on_cpu() - before) as usize;
+        on_gpu += cases.len() - handed_back;
+        let ((w, name, i), times) = worst_of(&cpu, &out, set);
+        eprintln!(
+            "{set}: {} cases, {handed_back} handed back to the CPU; worst {w:.2e} ({name}, case {i}); \
+             peak times within {times:.1e} s",
+            cases.len()
+        );
+        assert!(w <= 1e-9, "{set}, case {i}: {name} differs by {w:.2e} in f64");
+        assert!(handed_back * 2 <= cases.len(), "{set}: {handed_back} of {} cases handed back", cases.len());
+    }
+    eprintln!("{on_gpu} cases computed on the GPU in f64");
 }

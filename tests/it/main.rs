@@ -16,6 +16,7 @@ mod fit;
 mod fuzz_parsers;
 mod gear_files;
 mod gpu_equivalence;
+mod gpu_f64;
 mod gpu_layout;
 mod gpu_parity;
 mod gpu_samples;
