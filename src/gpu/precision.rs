@@ -191,16 +191,19 @@ fn typed_line(line: &str) -> Option<String> {
 ///   trailing zero bits so that n ln2_hi is exact), e^r by its Taylor series to r^13 (remainder
 ///   below 2e-17 relative), scaled by 2^n in two halves so that neither leaves f64's range;
 ///   beyond the range, infinity (the f32 builtin's) or 0.
-/// - log: x = m 2^e with m within f32's range (e = 0 unless x is beyond 1e+-30, so that log x
-///   near 1 keeps its digits), log m from the f32 builtin refined by one Halley step
-///   y += 2 (m - e^y) / (m + e^y), which takes f32's 1e-7 to below f64's rounding.
+/// - log: x = m 2^e with m in about [sqrt(1/2), sqrt(2)] (e from the f32 builtin's log2, 0 near
+///   x = 1 so that log x there keeps its digits), log m = 2 atanh((m - 1) / (m + 1)) by its
+///   series to the 23rd power (a guess refined through exp would keep only its absolute digits
+///   near x = 1: 4e-13 relative at 1.0002).
 /// - sin, cos: x = n pi/2 + r, |r| <= pi/4, with pi/2 in three parts (fdlibm's), r's Taylor
 ///   series to r^15 (sin) and r^16 (cos), by quadrant. Accurate for |x| below about 1e6 (the
 ///   model's arguments are phases of a few thousand radians at most).
 /// - exp2, log2, pow from the same parts.
 ///
 /// A non-finite argument, and for the logarithms a non-positive one, goes to the f32 builtin,
-/// whose answer (an infinity, a NaN, 0) is f64's.
+/// whose answer (an infinity, a NaN, 0) is f64's. None has a loop: lavapipe counts every loop pass
+/// of an invocation against its budget of 65,535, and a loop in a function the model calls at
+/// every evaluation sent long cases back to the CPU.
 pub const F64_MATH: &str = "
 // ---- f64 forms of the builtins that Vulkan has in 32 bits only (src/gpu/precision.rs) ---------
 
@@ -264,30 +267,40 @@ fn exp2_f64(x: f64) -> f64 {
     return exp_reduced((x - n) * LN2_F64, i32(n));
 }
 
-// (e, log m) with x = m 2^e, m within f32's range, for a finite x > 0: e is 0 (no rounding of
-// x, so that log x near 1 keeps its digits) unless x is beyond 1e+-30, and log m is the f32
-// builtin's refined by one Halley step. (naga's frexp of an f64 needs 64-bit integers.)
+// (e, log m) with x = m 2^e, m in about [sqrt(1/2), sqrt(2)], for a finite x > 0. x is first
+// brought within f32's range by powers of two chosen by comparison (2^512 to 2^64: straight-line
+// code, as lavapipe counts every loop pass against its budget), e is then the f32 builtin's log2
+// rounded (0 near x = 1, so that m is x and log x keeps its digits), and log m is
+// 2 atanh(s) = 2 (s + s^3/3 + ...) with s = (m - 1) / (m + 1), |s| < 0.18, to s^23 (the next
+// term below 1e-17 of the sum).
 fn log_parts(x: f64) -> vec2<f64> {
     var m = x;
     var e: f64 = 0.0;
-    loop {
-        if m >= 1e-30 {
-            break;
-        }
-        m = ldexp(m, 200);
-        e = e - 200.0;
-    }
-    loop {
-        if m <= 1e30 {
-            break;
-        }
-        m = ldexp(m, -200);
-        e = e + 200.0;
-    }
-    var y = f64(log(f32(m)));
-    let ey = exp_f64(y);
-    y = y + 2.0 * (m - ey) / (m + ey);
-    return vec2<f64>(e, y);
+    if m < 0x1p-512 { m = ldexp(m, 512); e = e - 512.0; }
+    if m < 0x1p-256 { m = ldexp(m, 256); e = e - 256.0; }
+    if m < 0x1p-128 { m = ldexp(m, 128); e = e - 128.0; }
+    if m < 0x1p-64 { m = ldexp(m, 64); e = e - 64.0; }
+    if m > 0x1p512 { m = ldexp(m, -512); e = e + 512.0; }
+    if m > 0x1p256 { m = ldexp(m, -256); e = e + 256.0; }
+    if m > 0x1p128 { m = ldexp(m, -128); e = e + 128.0; }
+    if m > 0x1p64 { m = ldexp(m, -64); e = e + 64.0; }
+    let k = round(f64(log2(f32(m))));
+    m = ldexp(m, -i32(k));
+    let s = (m - 1.0) / (m + 1.0);
+    let s2 = s * s;
+    var p: f64 = 1.0 / 23.0;
+    p = p * s2 + 1.0 / 21.0;
+    p = p * s2 + 1.0 / 19.0;
+    p = p * s2 + 1.0 / 17.0;
+    p = p * s2 + 1.0 / 15.0;
+    p = p * s2 + 1.0 / 13.0;
+    p = p * s2 + 1.0 / 11.0;
+    p = p * s2 + 1.0 / 9.0;
+    p = p * s2 + 1.0 / 7.0;
+    p = p * s2 + 1.0 / 5.0;
+    p = p * s2 + 1.0 / 3.0;
+    p = p * s2 + 1.0;
+    return vec2<f64>(e + k, 2.0 * s * p);
 }
 
 fn log_f64(x: f64) -> f64 {
@@ -306,10 +319,10 @@ fn log2_f64(x: f64) -> f64 {
     return p.x + p.y * INV_LN2;
 }
 
+// x^y = e^(y log x): with the logarithm's and the exponential's answers at 0, infinities,
+// negative numbers and NaN, pow's (0^-0.2 = inf, inf^-0.2 = 0, NaN); but 0^0 and inf^0 are NaN
+// (the shader raises to constant, non-zero powers).
 fn pow_f64(x: f64, y: f64) -> f64 {
-    if !(x > 0.0) || !is_finite(x) || !is_finite(y) {
-        return f64(pow(f32(x), f32(y)));
-    }
     return exp_f64(y * log_f64(x));
 }
 

@@ -799,3 +799,44 @@ fn mistyped_subcommands_and_flags_get_a_suggestion() {
     assert_eq!(o.status.code(), Some(2));
     assert!(stderr(&o).contains("unrecognized subcommand 'zzzz'") && !stderr(&o).contains("tip:"), "{}", stderr(&o));
 }
+
+/// `--precision f64` runs the GPU path in f64 and records it: `run --device gpu --precision f64`
+/// in the manifest's `precision` and the Parquet metadata's `touchdown.precision`, the note
+/// `device gpu: ADAPTER, f64`; `bench --device gpu --precision f64` in its JSON; the default is
+/// f32; and a precision that does not exist is a usage error (exit 2).
+#[cfg_attr(not(touchdown_gpu), ignore = "needs a GPU adapter (a Vulkan driver such as lavapipe; CI=true requires one)")]
+#[test]
+fn precision_f64_runs_the_gpu_path_in_f64_and_records_it() {
+    let dir = TempDir::new("precision-f64");
+    for (precision, out) in [(Some("f64"), "f64"), (None, "f32")] {
+        let mut args = vec!["run", CAMPAIGN, "--cases", "64", "--device", "gpu", "--out"];
+        let out_dir = dir.path(out);
+        args.push(out_dir.to_str().unwrap());
+        if let Some(p) = precision {
+            args.extend(["--precision", p]);
+        }
+        let o = Command::new(env!("CARGO_BIN_EXE_touchdown")).args(&args).output().unwrap();
+        assert!(o.status.success(), "{}", stderr(&o));
+        let note = stderr(&o).lines().find(|l| l.starts_with("device gpu:")).expect("the choice is said").to_string();
+        assert!(note.ends_with(&format!(", {out}")), "{note}");
+        let manifest: serde_json::Value =
+            serde_json::from_slice(&std::fs::read(out_dir.join("manifest.json")).unwrap()).unwrap();
+        assert_eq!((manifest["device"].as_str(), manifest["precision"].as_str()), (Some("gpu"), Some(out)));
+        let file = std::fs::File::open(out_dir.join("cases.parquet")).unwrap();
+        let meta = parquet::file::reader::SerializedFileReader::new(file).unwrap();
+        let kv = parquet::file::reader::FileReader::metadata(&meta).file_metadata().key_value_metadata().cloned();
+        let recorded =
+            kv.unwrap_or_default().into_iter().find(|e| e.key == "touchdown.precision").and_then(|e| e.value);
+        assert_eq!(recorded.as_deref(), Some(out));
+    }
+    let v: serde_json::Value = serde_json::from_str(&bench_leaving_nothing(
+        &dir,
+        &["--sweep", "--cases", "128", "--device", "gpu", "--precision", "f64", "--json"],
+    ))
+    .unwrap();
+    let paths = v["paths"].as_array().unwrap();
+    assert_eq!((paths.len(), paths[0]["precision"].as_str()), (1, Some("f64")), "{v}");
+    let o =
+        Command::new(env!("CARGO_BIN_EXE_touchdown")).args(["run", CAMPAIGN, "--precision", "f16"]).output().unwrap();
+    assert_eq!(o.status.code(), Some(2), "{}", stderr(&o));
+}
