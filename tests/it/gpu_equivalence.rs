@@ -1109,45 +1109,61 @@ fn the_f32_twin_splits_port_errors_from_precision() {
     assert!(worst <= 1e-3, "a case whose GPU result leaves the twin by {worst:.2e}");
 }
 
-/// Largest relative difference (`worst`) over `cases` between the CPU reference `cpu` and `gpu`,
-/// with its metric and case, after asserting every status equal; and the largest difference of
-/// the peaks' times, s (compared nowhere: at a flat peak its time hangs on the square root of
-/// the value's rounding).
-fn worst_of(cpu: &[Outcome], gpu: &[Outcome], set: &str) -> ((f64, &'static str, usize), f64) {
-    let mut w = (0.0, "", 0);
-    let mut times = 0.0f64;
-    for (i, (c, g)) in cpu.iter().zip(gpu).enumerate() {
-        assert_eq!(
-            (c.status, c.end_reason),
-            (g.status, g.end_reason),
-            "{set}, case {i}: cpu at {} s, gpu at {} s",
-            c.end_time_s,
-            g.end_time_s
-        );
-        let (rel, name) = worst(c, g);
-        if rel > w.0 {
-            w = (rel, name, i);
-        }
-        for ((name, a), (_, b)) in c.metrics().iter().zip(g.metrics().iter()) {
-            if let (Some(a), Some(b), true) = (a, b, name.starts_with("time_")) {
-                times = times.max((a - b).abs());
-            }
+/// How far the CPU reference's own results move, case by case, when the sink rate or the upper
+/// mass moves by 1 to 4 ulps (1 + k 2^-52, k = 1..4): the largest `worst` over the eight;
+/// infinite where a status or end reason moves. Where the step sequence hangs on the last bits (steps rejected at a cable's
+/// edges, a piston chattering at its stop) no f64 port can follow the reference closer.
+fn own_spread(cases: &[CaseInput], cpu: &[Outcome], opts: SolverOptions) -> Vec<f64> {
+    let mut spread = vec![0.0f64; cases.len()];
+    for k in 1..=8 {
+        let moved: Vec<CaseInput> = cases
+            .iter()
+            .map(|c| {
+                let mut m = *c;
+                let by = 1.0 + f64::from(1 + k % 4) * f64::EPSILON;
+                if k <= 4 {
+                    m.landing.sink_rate_mps *= by;
+                } else {
+                    m.gear.mass.upper_kg *= by;
+                }
+                m
+            })
+            .collect();
+        let runs = CpuEngine { opts }.run_batch(&moved);
+        for (i, o) in runs.iter().enumerate() {
+            let w = if (o.status, o.end_reason) == (cpu[i].status, cpu[i].end_reason) {
+                worst(&cpu[i], o).0
+            } else {
+                f64::INFINITY
+            };
+            spread[i] = spread[i].max(w);
         }
     }
-    (w, times)
+    spread
 }
 
-/// The GPU path in f64 (`--precision f64`, on an adapter with SHADER_F64) agrees with the CPU
-/// reference within 1e-9 on the equivalence set: a share of each family of the 10,000-case test
-/// (24 cases each) and of each shipped gear's set of the tests above (Wahi's strut, TN D-8080's
-/// airframe, the A3J-1's cables and its band-pass valve, the F4H-1, runways; every 3rd to 21st
-/// case, a step prime to their families' periods so that every family is in). Every status and
-/// end reason is the reference's, and every compared metric (`compared`, each relative to its
-/// scale as in the f32 tests) within 1e-9. The shader's constants chosen for f32's resolution
-/// take the CPU path's values in f64 (`gpu::precision`), and its exp, log, pow, sin and cos are
-/// its own f64 functions, so what remains is rounding: on lavapipe the worst of the set is
-/// printed, about 1e-11 (the figure in docs/validation.md). Cases beyond lavapipe's loop budget
-/// come back to the CPU as in f32 (most of the F4H-1's floating-piston cases), and are counted.
+/// The f64 criterion: a case agrees within 1e-9, or within `SPREAD_FACTOR` times the reference's
+/// own spread (`own_spread`) where that is larger.
+const F64_TOL: f64 = 1e-9;
+
+/// See `F64_TOL`.
+const SPREAD_FACTOR: f64 = 4.0;
+
+/// The GPU path in f64 (`--precision f64`, on an adapter with SHADER_F64) against the CPU
+/// reference on the equivalence set: a share of each family of the 10,000-case test (24 cases
+/// each) and of each shipped gear's set of the tests above (Wahi's strut, TN D-8080's airframe,
+/// the A3J-1's cables and its band-pass valve, the F4H-1, runways; every 3rd to 21st case, a step
+/// prime to their families' periods so that every family is in). Every status and end reason is
+/// the reference's, and every compared metric (`compared`, each relative to its scale as in the
+/// f32 tests) within 1e-9, or, in a case whose reference itself moves by more under a change of
+/// its sink rate by a few ulps (`own_spread`), within 4 times that: the cable crossings (the
+/// CPU path rejects a quarter of its steps at the cable's edges; its largest stroke moves by up
+/// to 6.6e-9 there) and the F4H-1's floating piston (its chatter at the stop: 3,500 steps, whose
+/// count moves by 4 % and the largest stroke by 1e-6). The shader's constants chosen for f32's
+/// resolution take the CPU path's values in f64 (`gpu::precision`), and its exp, log, pow, sin and
+/// cos are its own f64 functions, so what remains is rounding. The figures of each set are
+/// printed (docs/validation.md has lavapipe's). Cases beyond lavapipe's loop budget come back to
+/// the CPU as in f32, and are counted.
 #[cfg_attr(not(touchdown_gpu), ignore = "needs a GPU adapter (a Vulkan driver such as lavapipe; CI=true requires one)")]
 #[test]
 fn gpu_f64_matches_cpu_reference_within_1e9() {
@@ -1164,22 +1180,52 @@ fn gpu_f64_matches_cpu_reference_within_1e9() {
         ("f4h1 crossings", subset(f4h1_cases(), 3)),
         ("runways", subset(runway_cases(), 3)),
     ];
-    let mut on_gpu = 0;
+    let (mut on_gpu, mut beyond) = (0, Vec::new());
     for (set, cases) in &sets {
         let before = gpu.cases_recomputed_on_cpu();
         let cpu = CpuEngine { opts }.run_batch(cases);
         let out = gpu.run_batch(cases);
         assert!(gpu.failure().is_none(), "the GPU device failed: {:?}", gpu.failure());
         let handed_back = (gpu.cases_recomputed_on_cpu() - before) as usize;
-        on_gpu += cases.len() - handed_back;
-        let ((w, name, i), times) = worst_of(&cpu, &out, set);
-        eprintln!(
-            "{set}: {} cases, {handed_back} handed back to the CPU; worst {w:.2e} ({name}, case {i}); \
-             peak times within {times:.1e} s",
-            cases.len()
-        );
-        assert!(w <= 1e-9, "{set}, case {i}: {name} differs by {w:.2e} in f64");
         assert!(handed_back * 2 <= cases.len(), "{set}: {handed_back} of {} cases handed back", cases.len());
+        on_gpu += cases.len() - handed_back;
+        let spread = own_spread(cases, &cpu, opts);
+        let (mut w_max, mut loose, mut ratio_max, mut times) = ((0.0f64, "", 0), 0, 0.0f64, 0.0f64);
+        for (i, (c, g)) in cpu.iter().zip(&out).enumerate() {
+            assert_eq!(
+                (c.status, c.end_reason),
+                (g.status, g.end_reason),
+                "{set}, case {i}: cpu at {} s, gpu at {} s",
+                c.end_time_s,
+                g.end_time_s
+            );
+            let (w, name) = worst(c, g);
+            let tol = F64_TOL.max(SPREAD_FACTOR * spread[i]);
+            loose += usize::from(tol > F64_TOL);
+            ratio_max = ratio_max.max(w / tol);
+            if w > w_max.0 {
+                w_max = (w, name, i);
+            }
+            if w > tol {
+                beyond.push(format!("{set}, case {i}: {name} differs by {w:.2e} (own spread {:.2e})", spread[i]));
+            }
+            // The peaks' times are compared nowhere: at a flat peak the time hangs on the square
+            // root of the value's rounding, and two nearly equal extrema trade places.
+            for ((key, a), (_, b)) in c.metrics().iter().zip(g.metrics().iter()) {
+                if let (Some(a), Some(b), true) = (a, b, key.starts_with("time_")) {
+                    times = times.max((a - b).abs());
+                }
+            }
+        }
+        let (w, name, i) = w_max;
+        eprintln!(
+            "{set}: {} cases, {handed_back} handed back to the CPU; worst {w:.2e} ({name}, case {i}, own spread \
+             {:.2e}); {loose} cases held to their own spread, worst at {ratio_max:.2} of its tolerance; peak times \
+             within {times:.1e} s",
+            cases.len(),
+            spread[i]
+        );
     }
     eprintln!("{on_gpu} cases computed on the GPU in f64");
+    assert!(beyond.is_empty(), "{}", beyond.join("\n"));
 }
