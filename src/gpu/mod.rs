@@ -1,6 +1,7 @@
 //! The GPU path: the landing model and its adaptive integrator in WGSL compute shaders
 //! (`shaders/`), one case per invocation, run through wgpu on a hardware GPU or headless on a
-//! software adapter (lavapipe), in f32.
+//! software adapter (lavapipe), in f32, or in f64 on an adapter with `SHADER_F64` (`precision`:
+//! the f64 build is generated from the same source).
 //!
 //! `layout` declares the structs shared with the shader (`wgsl` generates their WGSL from the
 //! declarations), `shader` assembles its source (`unroll` writes its loops of fixed trip count
