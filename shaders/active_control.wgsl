@@ -42,9 +42,9 @@ fn control_mode_code(mode: ControlMode, side: f32) -> f32 {
         return 0.0;
     }
     if mode.code == CONTROL_IMPACT {
-        return select(2.0, 1.0, side > 0.0);
+        return select(2.0f, 1.0f, side > 0.0);
     }
-    return select(4.0, 3.0, mode.code == CONTROL_RAMP);
+    return select(4.0f, 3.0f, mode.code == CONTROL_RAMP);
 }
 
 // mirrors model::active_control::ControlFlow
@@ -381,7 +381,7 @@ fn apply_control_events(fired: array<u32, N_EVENTS>, t: f32, y: ptr<function, St
             // Active low pressure: the sensed force is over the band, so the spool moves to
             // bleed, unless the stroke's deceleration already commands it the other way.
             control.mode = ControlMode(CONTROL_IMPACT, 0.0);
-            control.spool_side = select(1.0, -1.0, cf.spool_command_per_s < 0.0);
+            control.spool_side = select(1.0f, -1.0f, cf.spool_command_per_s < 0.0);
             control_record_time(0u, t);
         } else if mode == CONTROL_IMPACT {
             control.mode = ControlMode(CONTROL_RAMP, t);

@@ -144,6 +144,10 @@ pub enum Command {
         /// Use the GPU adapter whose name contains SUBSTRING (not with --device cpu).
         #[arg(long, value_name = "SUBSTRING")]
         adapter: Option<String>,
+        /// Float type of the GPU path: f32, or f64 on an adapter with SHADER_F64 (`touchdown
+        /// adapters`; exit 2 on one without). The CPU path is f64 whatever this says.
+        #[arg(long, value_enum, default_value = "f32")]
+        precision: crate::gpu::Precision,
         /// Number of cases (replaces the campaign's `cases`).
         #[arg(long, value_name = "N")]
         cases: Option<u64>,
@@ -253,6 +257,10 @@ pub enum Command {
         /// `run` does), in case order, or both, one after the other, for their ratio.
         #[arg(long, value_enum, default_value = "cost")]
         lane_order: LaneOrderArg,
+        /// Float type of the GPU path: f32, or f64 on an adapter with SHADER_F64 (`touchdown
+        /// adapters`; with --device all, the adapters without it are listed as unusable). The CPU path is f64 whatever this says.
+        #[arg(long, value_enum, default_value = "f32")]
+        precision: crate::gpu::Precision,
         /// Print one JSON object instead of the lines.
         #[arg(long)]
         json: bool,
@@ -331,6 +339,10 @@ pub struct SensitivityArgs {
     /// Use the GPU adapter whose name contains SUBSTRING (not with --device cpu).
     #[arg(long, value_name = "SUBSTRING")]
     pub adapter: Option<String>,
+    /// Float type of the GPU path: f32, or f64 on an adapter with SHADER_F64 (`touchdown
+    /// adapters`; exit 2 on one without). The CPU path is f64 whatever this says.
+    #[arg(long, value_enum, default_value = "f32")]
+    pub precision: crate::gpu::Precision,
 }
 
 /// The flags of `touchdown optimize`.
@@ -347,6 +359,10 @@ pub struct OptimizeArgs {
     /// Use the GPU adapter whose name contains SUBSTRING (not with --device cpu).
     #[arg(long, value_name = "SUBSTRING")]
     pub adapter: Option<String>,
+    /// Float type of the GPU path: f32, or f64 on an adapter with SHADER_F64 (`touchdown
+    /// adapters`; exit 2 on one without). The CPU path is f64 whatever this says.
+    #[arg(long, value_enum, default_value = "f32")]
+    pub precision: crate::gpu::Precision,
     /// Seed of the search (replaces `[search] seed`).
     #[arg(long, value_name = "S")]
     pub seed: Option<u64>,

@@ -12,7 +12,7 @@
 //! case nearest that budget is handed back to the CPU path can depend on its neighbours; the
 //! same batch always gives the same bytes.)
 
-use super::layout::{CaseParams, GearParams};
+use super::layout::wide::{CaseParams, GearParams, LandingConditions};
 
 /// Invocations a software adapter (lavapipe) advances together; the divergence is counted over
 /// groups of this many neighbouring invocations.
@@ -25,18 +25,18 @@ const WORD_PROBE: usize = 1024;
 /// that turns out collinear from making the solve singular).
 const RIDGE: f64 = 1e-9;
 
-/// Word `w` of a case's input words, as the shader receives them: its landing conditions, then
-/// its gear.
-pub fn input_word(case: &CaseParams, gear: &GearParams, w: usize) -> u32 {
-    let landing: &[u32] = bytemuck::cast_slice(std::slice::from_ref(&case.landing));
+/// Word `w` of a case's input words, as the shader receives them in f64 (every field of the wide
+/// structs is 8 bytes): its landing conditions, then its gear.
+pub fn input_word(case: &CaseParams, gear: &GearParams, w: usize) -> u64 {
+    let landing: &[u64] = bytemuck::cast_slice(std::slice::from_ref(&case.landing));
     match landing.get(w) {
         Some(&x) => x,
-        None => bytemuck::cast_slice::<GearParams, u32>(std::slice::from_ref(gear))[w - landing.len()],
+        None => bytemuck::cast_slice::<GearParams, u64>(std::slice::from_ref(gear))[w - landing.len()],
     }
 }
 
 /// Input words of a case: `input_word`'s count.
-pub const INPUT_WORDS: usize = (size_of::<super::layout::LandingConditions>() + size_of::<GearParams>()) / 4;
+pub const INPUT_WORDS: usize = (size_of::<LandingConditions>() + size_of::<GearParams>()) / 8;
 
 /// A least-squares fit of the evaluations of a case to its input words.
 pub struct CostModel {
@@ -56,11 +56,11 @@ impl CostModel {
     /// A model on the words that vary among (the first cases of) a batch of `count` cases,
     /// given word w of case i as `word(i, w)` for w below `n_words`; `None` if no word varies,
     /// since then every case costs alike.
-    pub fn for_batch(word: impl Fn(usize, usize) -> u32, count: usize, n_words: usize) -> Option<CostModel> {
-        let probe: Vec<Vec<u32>> =
+    pub fn for_batch(word: impl Fn(usize, usize) -> u64, count: usize, n_words: usize) -> Option<CostModel> {
+        let probe: Vec<Vec<u64>> =
             (0..count.min(WORD_PROBE)).map(|i| (0..n_words).map(|w| word(i, w)).collect()).collect();
         let first = probe.first()?;
-        let value = |bits: u32| f64::from(f32::from_bits(bits));
+        let value = f64::from_bits;
         let mut words = Vec::new();
         let (mut centre, mut scale) = (Vec::new(), Vec::new());
         for w in 0..first.len() {
@@ -87,11 +87,11 @@ impl CostModel {
     }
 
     /// The regression's terms for a case whose word w is `word(w)`.
-    fn terms(&self, word: impl Fn(usize) -> u32) -> Vec<f64> {
+    fn terms(&self, word: impl Fn(usize) -> u64) -> Vec<f64> {
         let mut t = Vec::with_capacity(1 + 2 * self.words.len());
         t.push(1.0);
         for (k, &w) in self.words.iter().enumerate() {
-            let z = (f64::from(f32::from_bits(word(w))) - self.centre[k]) / self.scale[k];
+            let z = (f64::from_bits(word(w)) - self.centre[k]) / self.scale[k];
             t.push(z);
             t.push(z * z);
         }
@@ -99,14 +99,14 @@ impl CostModel {
     }
 
     /// Add a case whose word w is `word(w)` and that cost `evaluations`.
-    pub fn add(&mut self, word: impl Fn(usize) -> u32, evaluations: u32) {
+    pub fn add(&mut self, word: impl Fn(usize) -> u64, evaluations: u64) {
         let t = self.terms(word);
         let n = t.len();
         for i in 0..n {
             for j in 0..n {
                 self.xtx[i * n + j] += t[i] * t[j];
             }
-            self.xty[i] += t[i] * f64::from(evaluations);
+            self.xty[i] += t[i] * evaluations as f64;
         }
     }
 
@@ -123,7 +123,7 @@ impl CostModel {
 
     /// The predicted evaluations of a case whose word w is `word(w)`, if the model has been
     /// fitted.
-    pub fn predict(&self, word: impl Fn(usize) -> u32) -> Option<f64> {
+    pub fn predict(&self, word: impl Fn(usize) -> u64) -> Option<f64> {
         let coef = self.coef.as_ref()?;
         Some(self.terms(word).iter().zip(coef).map(|(t, c)| t * c).sum())
     }
@@ -174,12 +174,12 @@ pub struct Divergence {
 impl Divergence {
     /// Add the evaluations of one submission's invocations, in dispatch order (a submission
     /// starts a new group).
-    pub fn add(&mut self, evaluations: impl Iterator<Item = u32>) {
+    pub fn add(&mut self, evaluations: impl Iterator<Item = u64>) {
         let mut group = Vec::with_capacity(LANES);
-        let close = |group: &mut Vec<u32>, d: &mut Divergence| {
+        let close = |group: &mut Vec<u64>, d: &mut Divergence| {
             if let Some(&max) = group.iter().max() {
-                d.slowest += f64::from(max);
-                d.mean += group.iter().map(|&e| f64::from(e)).sum::<f64>() / group.len() as f64;
+                d.slowest += max as f64;
+                d.mean += group.iter().map(|&e| e as f64).sum::<f64>() / group.len() as f64;
                 group.clear();
             }
         };
@@ -224,17 +224,17 @@ mod tests {
     #[test]
     fn the_cost_model_recovers_a_quadratic_cost_and_ranks_by_it() {
         // Two varying words (as f32 bits) and a constant one; cost = 100 + 40 u - 10 v^2.
-        let word = |i: usize| -> Vec<u32> {
-            let u = (i % 17) as f32 * 0.1;
-            let v = (i % 5) as f32 - 2.0;
-            vec![u.to_bits(), 7.0f32.to_bits(), v.to_bits()]
+        let word = |i: usize| -> Vec<u64> {
+            let u = (i % 17) as f64 * 0.1;
+            let v = (i % 5) as f64 - 2.0;
+            vec![u.to_bits(), 7.0f64.to_bits(), v.to_bits()]
         };
         let cost = |i: usize| 100.0 + 40.0 * ((i % 17) as f64 * 0.1) - 10.0 * ((i % 5) as f64 - 2.0).powi(2);
         let mut m = CostModel::for_batch(|i, w| word(i)[w], 200, 3).expect("two words vary");
         assert_eq!(m.words, vec![0, 2]);
         assert!(!m.is_fitted());
         for i in 0..200 {
-            m.add(|w| word(i)[w], cost(i).round() as u32);
+            m.add(|w| word(i)[w], cost(i).round() as u64);
         }
         m.refit();
         for i in [3, 50, 111] {
@@ -245,7 +245,7 @@ mod tests {
 
     #[test]
     fn no_varying_word_gives_no_model() {
-        assert!(CostModel::for_batch(|_, w| w as u32, 50, 3).is_none());
+        assert!(CostModel::for_batch(|_, w| w as u64, 50, 3).is_none());
     }
 
     #[test]
