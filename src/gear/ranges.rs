@@ -697,6 +697,8 @@ loading = [{ coefficient = "78.6e3 lb", exponent = 1.34 }, { coefficient = "813.
             "ground.waves.#.phase",
             "ground.roughness.psd",
             "ground.roughness.waviness",
+            "ground.platform.half_amplitude",
+            "ground.platform.frequency_hz",
         ];
         let mut all = Vec::new();
         places(schema::TOP, "", &mut all);
