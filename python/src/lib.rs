@@ -69,9 +69,19 @@ fn device_arg(device: &str) -> PyResult<DeviceArg> {
     }
 }
 
+/// The `--precision` of `precision`: "f32" or "f64".
+fn precision_arg(precision: &str) -> PyResult<touchdown::gpu::Precision> {
+    match precision {
+        "f32" => Ok(touchdown::gpu::Precision::F32),
+        "f64" => Ok(touchdown::gpu::Precision::F64),
+        other => Err(InputError::new_err(format!("precision {other:?}: give \"f32\" or \"f64\""))),
+    }
+}
+
 /// Run a campaign to its output directory without progress output; returns the directory.
 #[pyfunction]
-#[pyo3(signature = (campaign, cases, seed, device, adapter, out))]
+#[pyo3(signature = (campaign, cases, seed, device, adapter, out, precision))]
+#[allow(clippy::too_many_arguments)]
 fn run(
     py: Python<'_>,
     campaign: PathBuf,
@@ -80,6 +90,7 @@ fn run(
     device: &str,
     adapter: Option<String>,
     out: Option<PathBuf>,
+    precision: &str,
 ) -> PyResult<PathBuf> {
     let device = device_arg(device)?;
     let request = CampaignRun {
@@ -88,7 +99,7 @@ fn run(
         seed,
         device,
         adapter: adapter.as_deref(),
-        precision: touchdown::gpu::Precision::F32,
+        precision: precision_arg(precision)?,
         out,
     };
     let (dir, _) = py.detach(|| run_campaign_quietly(&request)).map_err(raise)?;
@@ -99,7 +110,7 @@ fn run(
 /// directory. An optimum that meets no constraint raises `CheckFailed` once its outputs are
 /// written, as the CLI exits with 1.
 #[pyfunction]
-#[pyo3(signature = (file, out, device, adapter, seed, population, generations))]
+#[pyo3(signature = (file, out, device, adapter, seed, population, generations, precision))]
 #[allow(clippy::too_many_arguments)]
 fn optimize(
     py: Python<'_>,
@@ -110,6 +121,7 @@ fn optimize(
     seed: Option<u64>,
     population: Option<usize>,
     generations: Option<usize>,
+    precision: &str,
 ) -> PyResult<PathBuf> {
     if let Some(n) = population.filter(|n| !(4..=100_000).contains(n)) {
         return Err(InputError::new_err(format!("population {n}: give a whole number from 4 to 100000")));
@@ -119,7 +131,7 @@ fn optimize(
         out,
         device: device_arg(device)?,
         adapter,
-        precision: touchdown::gpu::Precision::F32,
+        precision: precision_arg(precision)?,
         seed,
         population,
         generations,

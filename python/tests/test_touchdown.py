@@ -85,6 +85,8 @@ def test_errors_raise_the_cli_message():
         touchdown.case(ROOT / "no-such-gear.toml", sink_rate_mps=3.0)
     with pytest.raises(touchdown.InputError, match="device"):
         touchdown.run(QUICK_START, cases=10, device="tpu")
+    with pytest.raises(touchdown.InputError, match="precision"):
+        touchdown.run(QUICK_START, cases=10, device="cpu", precision="f16")
 
 
 def test_run_writes_the_cli_output(tmp_path):

@@ -98,16 +98,19 @@ def run(
     *,
     seed: Optional[int] = None,
     adapter: Optional[str] = None,
+    precision: str = "f32",
 ) -> "Output":
     """Run the campaign file ``campaign`` as ``touchdown run`` does, without progress output.
 
     ``cases`` and ``seed`` replace the campaign's; ``device`` is ``"auto"``, ``"gpu"`` or
-    ``"cpu"``; ``adapter`` picks a GPU adapter by a substring of its name. The results go to
+    ``"cpu"``; ``adapter`` picks a GPU adapter by a substring of its name; ``precision`` is the
+    GPU path's float type, ``"f32"`` or ``"f64"`` (an adapter with f64, as ``--precision``;
+    the CPU path is f64 whatever it says). The results go to
     ``out``, by default ``output/<campaign name>`` as for the CLI; an interrupted run resumes.
     Returns the finished output directory as an :class:`Output`.
     """
     out_arg = None if out is None else os.fspath(out)
-    directory = _native.run(os.fspath(campaign), cases, seed, device, adapter, out_arg)
+    directory = _native.run(os.fspath(campaign), cases, seed, device, adapter, out_arg, precision)
     return Output(Path(directory))
 
 
@@ -247,15 +250,19 @@ def optimize(
     population: Optional[int] = None,
     generations: Optional[int] = None,
     adapter: Optional[str] = None,
+    precision: str = "f32",
 ) -> Optimisation:
     """Run the optimisation file ``file`` as ``touchdown optimize`` does, without progress output.
 
-    ``seed``, ``population`` and ``generations`` replace the file's ``[search]`` values; the
+    ``precision`` is the GPU path's float type, as for :func:`run`. ``seed``, ``population``
+    and ``generations`` replace the file's ``[search]`` values; the
     outputs go to ``out``, by default ``output/<name>``. Where no candidate meets the
     constraints, the outputs are written and :class:`CheckFailed` is raised, as the CLI exits 1.
     """
     out_arg = None if out is None else os.fspath(out)
-    directory = Path(_native.optimize(os.fspath(file), out_arg, device, adapter, seed, population, generations))
+    directory = Path(
+        _native.optimize(os.fspath(file), out_arg, device, adapter, seed, population, generations, precision)
+    )
     with open(directory / "summary.json", encoding="utf-8") as f:
         return Optimisation(directory, json.load(f))
 
