@@ -220,7 +220,7 @@ impl Drop for Redirect {
 pub struct Figures {
     /// The adapter and its driver, as measured.
     pub adapter: String,
-    /// touchdown's version that measured them.
+    /// The build of touchdown that measured them: its version and commit (`build_id`).
     pub version: String,
     /// The campaign whose cases were timed.
     pub measured_on: String,
@@ -261,7 +261,12 @@ pub fn calibration_path() -> Option<PathBuf> {
 fn kept_figures(path: &Path, adapter: &str) -> Option<Figures> {
     let bytes = std::fs::read(path).ok()?;
     let all: Vec<Figures> = serde_json::from_slice(&bytes).ok()?;
-    all.into_iter().find(|f| f.adapter == adapter && f.version == env!("CARGO_PKG_VERSION"))
+    all.into_iter().find(|f| f.adapter == adapter && f.version == build_id())
+}
+
+/// The build whose figures a run may take: another commit integrates at another speed.
+fn build_id() -> String {
+    format!("{} ({})", env!("CARGO_PKG_VERSION"), crate::COMMIT)
 }
 
 /// Keeps `figures` in `path`, replacing those of the same adapter; a cache that cannot be written
@@ -338,7 +343,7 @@ fn calibrated(opts: SolverOptions, workload: Workload) -> Selected {
     let rate = |s: f64| sample.len() as f64 / s.max(f64::MIN_POSITIVE);
     let figures = Figures {
         adapter,
-        version: env!("CARGO_PKG_VERSION").into(),
+        version: build_id(),
         measured_on: format!("{} cases of {}", sample.len(), workload.name),
         gpu_cases_per_s: rate(gpu_s),
         cpu_cases_per_s: rate(cpu_s),
