@@ -5,7 +5,8 @@
 //!
 //! `layout` declares the structs shared with the shader (`wgsl` generates their WGSL from the
 //! declarations), `shader` assembles its source (`unroll` writes its loops of fixed trip count
-//! out for drivers that do not unroll them), `context` finds adapters and opens a device,
+//! out for drivers that do not unroll them, `prune` takes out the code of the parts a build
+//! lacks), `context` finds adapters and opens a device,
 //! `runner` uploads, dispatches and reads back batches, and `engine` puts it behind
 //! `engine::Engine` with the CPU path as the fallback.
 
@@ -14,6 +15,7 @@ pub mod engine;
 pub mod layout;
 pub mod order;
 pub mod precision;
+mod prune;
 pub mod runner;
 pub mod shader;
 mod unroll;

@@ -261,14 +261,17 @@ pub fn sampled_shader_source(variant: Variant) -> String {
 }
 
 /// The source of `variant` in `precision`, with the samples (`sampled_shader_source`) or
-/// without (`shader_source`).
+/// without (`shader_source`), as the driver gets it: without the code of the parts the build
+/// lacks (`prune`).
 pub fn source(variant: Variant, samples: bool, precision: Precision) -> String {
-    assemble(variant, if variant.band_pass { 5 } else { 7 }, samples, precision)
+    let s = assemble(variant, if variant.band_pass { 5 } else { 7 }, samples, precision);
+    super::prune::prune_dead_code(&s, ENTRY_POINT)
 }
 
 /// `shader_source` with the stage loop of every method, DOPRI5's six passes included, which a
 /// build with the valve leaves out (its other stages are the same): the parity tests run every
-/// mirrored function, DOPRI5's step too, in the build of every part.
+/// mirrored function, DOPRI5's step too, in the build of every part; every function is kept,
+/// called or not (no `prune`).
 pub fn shader_source_every_method(variant: Variant) -> String {
     assemble(variant, 7, false, Precision::F32)
 }

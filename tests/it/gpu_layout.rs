@@ -191,3 +191,25 @@ fn shader_compiles_to_spirv() {
         assert!(words.len() > 1000, "{variant:?}");
     }
 }
+
+/// A build's source holds no code of the parts it lacks (`gpu::prune`): the plain build has none
+/// of the band-pass valve's, the active control's, the snubber's or the samples' functions, each
+/// of which a build with its part has.
+#[test]
+fn builds_hold_no_code_of_the_parts_they_lack() {
+    let plain = shader_source(Variant::PLAIN);
+    let every = touchdown::gpu::shader_source_every_method(Variant::PLAIN);
+    let with = |f: fn(&Variant) -> bool| shader_source(*VARIANTS.iter().find(|v| f(v)).expect("such a build"));
+    let parts: [(&str, String); 4] = [
+        ("fn block_lu_new(", with(|v| v.band_pass)),
+        ("fn control_forces(", with(|v| v.active_control)),
+        ("fn snubber_force_n(", with(|v| v.snubber)),
+        ("fn history_row(", sampled_shader_source(Variant::PLAIN)),
+    ];
+    for (f, build_with_it) in &parts {
+        assert!(!plain.contains(f), "the plain build holds {f}");
+        assert!(every.contains(f), "the unpruned source lacks {f}");
+        assert!(build_with_it.contains(f), "a build with its part lacks {f}");
+    }
+    assert!(plain.len() * 10 < every.len() * 7, "{} of {} bytes", plain.len(), every.len());
+}
