@@ -363,6 +363,11 @@ fn print_summary(m: &Manifest, out_dir: &Path) {
         Ok(None) => {}
         Err(e) => println!("compliance {e}"),
     }
+    match crate::output::fatigue::Fatigue::read(out_dir) {
+        Ok(Some(f)) => println!("fatigue    {}", f.summary()),
+        Ok(None) => {}
+        Err(e) => println!("fatigue    {e}"),
+    }
     println!("output     {}", out_dir.display());
 }
 

@@ -9,6 +9,7 @@
 mod cases_file;
 mod distributions;
 mod error;
+mod fatigue;
 mod normal;
 mod plan;
 mod regulation;

@@ -20,15 +20,18 @@ use rayon::prelude::*;
 use super::cases_file::{CasesTable, ColumnRule, RowPlaces};
 use super::distributions::{Distribution, closest, show};
 use super::error::CampaignError;
+use super::fatigue::read_fatigue;
 use super::regulation::read_regulation;
 use super::sampling::{Sampler, Sampling, saltelli_place};
 use super::solver::{SOLVER_KEYS, read_solver};
 use super::spec::{CampaignSpec, KEYS};
+use crate::fatigue::WingFatigue;
 use crate::gear::{GearError, GearTemplate, MAX_READINGS, Setter, Span, SpanError, toml_problem};
 use crate::input::{self, InputKind};
 use crate::model::CaseInput;
 use crate::model::params::GearParams;
 pub use crate::output::digest::sha256_hex;
+use crate::output::fatigue::FatigueCriteria;
 use crate::regulation::Regulation;
 use crate::regulation::compliance::{CaseValue, Criteria};
 use crate::solver::SolverOptions;
@@ -106,6 +109,12 @@ pub struct Campaign {
     pub inputs: Vec<Input>,
     /// The `[regulation]` table, if the campaign checks a rule (then it writes `compliance.json`).
     pub regulation: Option<Regulation>,
+    /// The `[fatigue]` table, if the campaign estimates the wing's fatigue life (then it writes
+    /// `fatigue.json`).
+    pub fatigue: Option<WingFatigue>,
+    /// `[report] compare_by`, if given: the input whose values the report and `fatigue.json`
+    /// compare.
+    pub compare_by: Option<String>,
     /// The `[solver]` table: the options every case is integrated with (defaults for the keys
     /// it does not give).
     pub solver: SolverOptions,
@@ -312,6 +321,8 @@ impl Campaign {
             check_compare_by(path, key, &inputs)?;
         }
         let regulation = spec.regulation.as_ref().map(|v| read_regulation(path, v)).transpose()?;
+        let fatigue = spec.fatigue.as_ref().map(|v| read_fatigue(path, v)).transpose()?;
+        let compare_by = spec.report.as_ref().and_then(|r| r.compare_by.clone());
         let solver = spec.solver.as_ref().map(|v| read_solver(path, v)).transpose()?.unwrap_or_default();
         if template.file().landing.sink_rate_mps.is_none() && !setters.iter().any(Setter::sets_sink_rate) {
             return Err(bad(
@@ -355,6 +366,8 @@ impl Campaign {
             sampling,
             inputs,
             regulation,
+            fatigue,
+            compare_by,
             solver,
             template,
             setters,
@@ -428,6 +441,12 @@ impl Campaign {
                  {fix} in [inputs]"
             ),
         })
+    }
+
+    /// What `fatigue.json` is computed with, if the campaign has a `[fatigue]` table: the table
+    /// and the `[report] compare_by` input that groups the cases.
+    pub fn fatigue_criteria(&self) -> Option<FatigueCriteria> {
+        Some(FatigueCriteria { fatigue: self.fatigue?, compare_by: self.compare_by.clone() })
     }
 
     /// What `compliance.json` is computed with, if the campaign has a `[regulation]`: the rule,
@@ -704,6 +723,10 @@ fn type_problem(key: &str, value: &toml::Value) -> Option<String> {
         ("inputs", _) => Some(format!("expected a table [inputs] of key = {{ dist = ... }}, got {shown}")),
         ("regulation", Value::Table(_)) => None,
         ("regulation", _) => Some(format!("expected a table [regulation] with rule, tag and kind, got {shown}")),
+        ("fatigue", Value::Table(_)) => None,
+        ("fatigue", _) => Some(format!(
+            "expected a table [fatigue] with reference_stress, reference_wing_force, sn_exponent and sn_coefficient, got {shown}"
+        )),
         // `solver::read_solver` says what the table holds.
         ("solver", _) => None,
         ("report", Value::Table(t)) => match t.iter().find(|(k, _)| k.as_str() != "compare_by") {

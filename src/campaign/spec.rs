@@ -7,7 +7,7 @@ use std::collections::BTreeMap;
 use serde::Deserialize;
 
 /// Top-level keys of a campaign file, for the unknown-key check and its hint.
-pub const KEYS: [&str; 11] = [
+pub const KEYS: [&str; 12] = [
     "name",
     "description",
     "gear",
@@ -17,6 +17,7 @@ pub const KEYS: [&str; 11] = [
     "inputs",
     "cases_file",
     "regulation",
+    "fatigue",
     "solver",
     "report",
 ];
@@ -43,6 +44,8 @@ pub struct CampaignSpec {
     pub cases_file: Option<String>,
     /// The `[regulation]` table, read by `regulation::read_regulation`.
     pub regulation: Option<toml::Value>,
+    /// The `[fatigue]` table, read by `fatigue::read_fatigue`.
+    pub fatigue: Option<toml::Value>,
     /// The `[solver]` table, read by `solver::read_solver`.
     pub solver: Option<toml::Value>,
     /// The `[report]` table: what the report compares.

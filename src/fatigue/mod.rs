@@ -3,9 +3,13 @@
 //! campaign into range x mean matrices (`rainflow.parquet`).
 //!
 //! `rainflow` is the ASTM E1049 count; `spectrum` the GAG states, the bins and the weighted
-//! sum. The turning points themselves are recorded by the solver (`solver::turning`).
+//! sum. The turning points themselves are recorded by the solver (`solver::turning`). `life` is
+//! the wing fatigue estimate of TN D-8080 §5.3 (`fatigue.json`, written by `output::fatigue`).
+pub mod life;
 pub mod rainflow;
 pub mod spectrum;
+
+pub use life::{GroupTally, WingFatigue};
 
 pub use rainflow::{Cycle, rainflow, reversals};
 pub use spectrum::{FORCES, RangeMeanMatrix, counting_sequence, gag_states, static_weight_n};

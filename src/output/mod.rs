@@ -3,6 +3,7 @@
 pub mod atomic;
 pub mod cases;
 pub mod digest;
+pub mod fatigue;
 pub mod history;
 pub mod manifest;
 pub mod publish;

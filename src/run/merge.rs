@@ -4,7 +4,7 @@
 //! shard count N), each shard 1..N exactly once. Their `cases.parquet` rows are concatenated in
 //! shard order, which is case order (shards are contiguous blocks), and the statistics, the
 //! rainflow matrices (and the compliance checks, with the criteria of the shards'
-//! `compliance.json`) are computed from the merged file exactly as a run computes them, so the
+//! `compliance.json`, and the fatigue estimate, with those of their `fatigue.json`) are computed from the merged file exactly as a run computes them, so the
 //! result equals the unsharded run's row for row. Each shard must pass `touchdown verify`
 //! first, and shards of different paths (CPU f64, GPU f32) are joined only when asked
 //! (`--allow-mixed`), and then each row says which path computed it.
@@ -30,6 +30,7 @@ use crate::error::Error;
 use crate::output::atomic::AtomicFile;
 use crate::output::cases::{CasesConcat, CasesWriter, WEIGHT_COLUMN, WeightSums, encode, keys};
 use crate::output::digest::sha256_hex;
+use crate::output::fatigue::{self, Fatigue, FatigueCriteria};
 use crate::output::publish;
 use crate::output::{Manifest, OutputError};
 use crate::regulation::compliance::{self, Compliance, Criteria};
@@ -141,6 +142,29 @@ fn compliance_criteria(parts: &[Part]) -> Result<Option<Criteria>, CampaignError
             Some(f) if *f != c => {
                 let problem = format!(
                     "its compliance.json {} that of {}: re-run this shard",
+                    if c.is_some() { "has other criteria than" } else { "is missing, unlike" },
+                    parts[0].dir.display()
+                );
+                return Err(CampaignError::Merge { dir: p.dir.clone(), problem });
+            }
+            Some(_) => {}
+        }
+    }
+    Ok(first.flatten())
+}
+
+/// The criteria of the shards' `fatigue.json`, if they have one: all or none of them must.
+fn fatigue_criteria(parts: &[Part]) -> Result<Option<FatigueCriteria>, CampaignError> {
+    let mut first: Option<Option<FatigueCriteria>> = None;
+    for p in parts {
+        let c = Fatigue::read(&p.dir)
+            .map_err(|problem| CampaignError::Merge { dir: p.dir.clone(), problem })?
+            .map(|f| f.criteria);
+        match &first {
+            None => first = Some(c),
+            Some(f) if *f != c => {
+                let problem = format!(
+                    "its fatigue.json {} that of {}: re-run this shard",
                     if c.is_some() { "has other criteria than" } else { "is missing, unlike" },
                     parts[0].dir.display()
                 );
@@ -332,6 +356,7 @@ fn merge_cases(parts: &[Part], path: &Path, mixed: bool) -> Result<Merged, Error
 pub fn merge(dirs: &[PathBuf], out: &Path, allow_mixed: bool) -> Result<Manifest, Error> {
     let parts = check_parts(dirs)?;
     let criteria = compliance_criteria(&parts)?;
+    let fatigue = fatigue_criteria(&parts)?;
     let same = |a: &Path, b: &Path| a.canonicalize().ok().is_some_and(|a| b.canonicalize().ok() == Some(a));
     if let Some(p) = parts.iter().find(|p| same(&p.dir, out)) {
         let problem = "is also the --out directory: merge into a new directory".to_string();
@@ -346,7 +371,7 @@ pub fn merge(dirs: &[PathBuf], out: &Path, allow_mixed: bool) -> Result<Manifest
         let problem = "holds the checkpoint of an unfinished run: finish that run, or merge into another directory";
         return Err(CampaignError::Merge { dir: out.to_path_buf(), problem: problem.into() }.into());
     }
-    match merge_in(&parts, criteria, &work, out, mixed) {
+    match merge_in(&parts, criteria, fatigue, &work, out, mixed) {
         Ok(manifest) => {
             work.remove()?;
             Ok(manifest)
@@ -362,6 +387,7 @@ pub fn merge(dirs: &[PathBuf], out: &Path, allow_mixed: bool) -> Result<Manifest
 fn merge_in(
     parts: &[Part],
     criteria: Option<Criteria>,
+    fatigue: Option<FatigueCriteria>,
     work: &WorkDir,
     out: &Path,
     mixed: bool,
@@ -371,6 +397,9 @@ fn merge_in(
     let mut files = derived_results(cases_file.tmp_path(), &schema, &stage)?;
     if let Some(c) = criteria {
         files.push(compliance::compute(cases_file.tmp_path(), &c, &Shard::WHOLE.to_string())?.write(&stage)?);
+    }
+    if let Some(c) = fatigue {
+        files.push(fatigue::compute(cases_file.tmp_path(), &c, &Shard::WHOLE.to_string())?.write(&stage)?);
     }
     files.insert(0, cases_file);
 

@@ -8,7 +8,7 @@
 //! count. A rerun of a killed run skips the batches whose parts exist. When every part exists,
 //! `cases.parquet` is assembled from them (still under its temporary name), the statistics, the
 //! spectrum and the rainflow matrices are computed from it (and, for a campaign with a
-//! `[regulation]`, the compliance checks), all of it in a staging folder of the checkpoint; the
+//! `[regulation]`, the compliance checks; with a `[fatigue]` table, the wing fatigue estimate), all of it in a staging folder of the checkpoint; the
 //! manifest, with the digest of every file, is written last, and the whole result is then
 //! moved over any earlier one (`output::publish`): an earlier result is replaced only by a
 //! complete new one, and an error or a kill never leaves a mix.
@@ -26,6 +26,7 @@ use crate::model::CaseInput;
 use crate::output::atomic::AtomicFile;
 use crate::output::cases::{SCHEMA_VERSION, cases_schema, keys, weighting_metadata};
 use crate::output::digest::file_sha256;
+use crate::output::fatigue;
 use crate::output::manifest::{FileDigest, StageTimings};
 use crate::output::publish;
 use crate::output::rainflow::write_rainflow;
@@ -47,14 +48,16 @@ pub const MAX_BATCHES: u64 = 100_000;
 pub const SOLVER_METADATA_PREFIX: &str = "touchdown.solver.";
 
 /// The files of a finished result, in the order they are renamed into place
-/// (`compliance.json` only for a campaign with a `[regulation]`).
-pub const RESULT_FILES: [&str; 7] = [
+/// (`compliance.json` only for a campaign with a `[regulation]`, `fatigue.json` only for one with
+/// a `[fatigue]` table).
+pub const RESULT_FILES: [&str; 8] = [
     "cases.parquet",
     "statistics.parquet",
     "exceedance.parquet",
     "spectrum.parquet",
     "rainflow.parquet",
     "compliance.json",
+    "fatigue.json",
     "manifest.json",
 ];
 
@@ -378,6 +381,9 @@ fn run_in(
     let mut files = derived_results(cases.file.tmp_path(), &cases.schema, &stage)?;
     if let Some(criteria) = c.compliance_criteria() {
         files.push(compliance::compute(cases.file.tmp_path(), &criteria, &opts.shard.to_string())?.write(&stage)?);
+    }
+    if let Some(criteria) = c.fatigue_criteria() {
+        files.push(fatigue::compute(cases.file.tmp_path(), &criteria, &opts.shard.to_string())?.write(&stage)?);
     }
     files.insert(0, cases.file);
     let timings = StageTimings {
