@@ -1,6 +1,6 @@
 //! Reading a finished campaign output (docs/reference.md, Outputs) for the report: the manifest, the
 //! statistics and exceedance tables, one streaming pass over `cases.parquet`, and the optional
-//! `compliance.json`.
+//! `compliance.json` and `fatigue.json`.
 //!
 //! The cases are never held in memory: the pass over `cases.parquet` bins the plotted metrics
 //! (over each metric's [min, max] from `statistics.parquet`) and keeps only the rows of the
@@ -19,6 +19,7 @@ use super::compliance::Compliance;
 use super::error::ReportError;
 use crate::output::Manifest;
 use crate::output::cases::keys;
+use crate::output::fatigue::{FILE as FATIGUE_FILE, Fatigue};
 use crate::statistics::{Column, MetricStats, QUANTILES, exceedance};
 
 /// The load metrics that get exceedance curves and histograms, where they have values: the
@@ -32,9 +33,11 @@ pub const PLOTTED: [&str; 5] = [
 ];
 
 /// The metrics a `[report] compare_by` campaign draws side by side, where they have values: the
-/// plotted loads and what a design variant (a band-pass valve) is meant to change.
-pub const COMPARED: [&str; 7] = [
+/// plotted loads, the wing force (what an active gear is meant to limit) and what a design variant
+/// (a band-pass valve) is meant to change.
+pub const COMPARED: [&str; 8] = [
     "peak_ground_force_n",
+    "peak_wing_force_n",
     "peak_strut_force_n",
     "peak_upper_accel_g",
     "max_stroke_m",
@@ -80,6 +83,8 @@ pub struct RunData {
     pub cases: CaseScan,
     /// `compliance.json`, if the directory has one.
     pub compliance: Option<Compliance>,
+    /// `fatigue.json`, if the directory has one.
+    pub fatigue: Option<Fatigue>,
     /// The exceedance curves of each value of the campaign's `[report] compare_by` input.
     pub comparison: Option<Comparison>,
     /// Whether the campaign is a sweep: every input `fixed`, `grid` or `part23_descent`, so its
@@ -205,6 +210,7 @@ pub fn read_run(dir: &Path) -> Result<RunData, ReportError> {
         .and_then(|kv| kv.iter().find(|k| k.key == keys::CAMPAIGN_TOML).and_then(|k| k.value.clone()));
     let compliance_path = dir.join("compliance.json");
     let compliance = compliance_path.is_file().then(|| Compliance::read(&compliance_path)).transpose()?;
+    let fatigue = Fatigue::read(dir).map_err(|problem| ReportError::input(dir.join(FATIGUE_FILE), problem))?;
     let sweep = campaign_toml.as_deref().is_some_and(is_sweep);
     // The case a sweep's compliance checks name first is kept even beyond the matrix's rows.
     let keep = compliance.as_ref().and_then(|c| c.checks.iter().find_map(|k| k.case_id));
@@ -213,7 +219,18 @@ pub fn read_run(dir: &Path) -> Result<RunData, ReportError> {
     let comparison = compare_by.map(|input| compare(&cases_path, &input)).transpose()?;
     let sensitivity_path = dir.join(crate::sensitivity::SENSITIVITY_FILE);
     let sensitivity = sensitivity_path.is_file().then(|| crate::sensitivity::read(&sensitivity_path)).transpose()?;
-    Ok(RunData { manifest, campaign_toml, statistics, exceedance, cases, compliance, comparison, sweep, sensitivity })
+    Ok(RunData {
+        manifest,
+        campaign_toml,
+        statistics,
+        exceedance,
+        cases,
+        compliance,
+        fatigue,
+        comparison,
+        sweep,
+        sensitivity,
+    })
 }
 
 /// Whether the campaign file draws nothing: it has `[inputs]` and each is `fixed`, `grid` or

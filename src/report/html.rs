@@ -81,10 +81,12 @@ pub fn page(data: &RunData, exceedance: &[Figure], histograms: &[Figure], cases:
     if data.sweep {
         case_matrix(&mut h, data);
         regulatory(&mut h, data.compliance.as_ref());
+        wing_fatigue(&mut h, data);
     } else {
         statistics(&mut h, data);
         sensitivity(&mut h, data);
         regulatory(&mut h, data.compliance.as_ref());
+        wing_fatigue(&mut h, data);
         h.push_str("<h2>Exceedance curves</h2>\n");
         h.push_str(
             "<p class=\"note\">Landings per 1000 in which the metric is strictly above the level, with a 95 % confidence \
@@ -498,6 +500,91 @@ fn regulatory(h: &mut String, compliance: Option<&Compliance>) {
     h.push_str("</table>\n");
     for note in &c.notes {
         let _ = writeln!(h, "<p class=\"note\">{}</p>", esc(note));
+    }
+}
+
+/// The largest value of `metric` among the cases of each compared value (the top level of its
+/// exceedance curve), in the comparison's order.
+fn largest_per_value(data: &RunData, metric: &str) -> Option<Vec<Option<f64>>> {
+    let cmp = data.comparison.as_ref()?;
+    let (_, curves) = cmp.curves.iter().find(|(m, _)| m == metric)?;
+    Some(curves.iter().map(|c| c.as_ref().and_then(|c| c.points.iter().map(|p| p.level).reduce(f64::max))).collect())
+}
+
+/// A `[report] compare_by` campaign's wing-force and stroke ratios against its first value (from
+/// the cases), and `fatigue.json`'s estimate where the campaign has a `[fatigue]` table.
+fn wing_fatigue(h: &mut String, data: &RunData) {
+    let ratio = |v: Option<f64>, base: Option<f64>| Some(v? / base?);
+    if let Some(cmp) = &data.comparison {
+        let wing = largest_per_value(data, "peak_wing_force_n");
+        let stroke = largest_per_value(data, "max_stroke_m");
+        h.push_str("<h2>Active against baseline</h2>\n");
+        let _ = writeln!(
+            h,
+            "<p class=\"note\">The largest peak wing force and stroke of each value of <code>{}</code> ([report] \
+             compare_by), over those of its first value, {} (for an active gear's pair: the passive one).</p>",
+            esc(&cmp.input),
+            esc(&sig(cmp.values[0], 6))
+        );
+        h.push_str("<table id=\"ratios\">
+<tr><th>value</th><th>largest peak wing force, N</th><th><code>wing_force_ratio</code></th><th>largest stroke, m</th><th><code>stroke_ratio</code></th></tr>\n");
+        let at = |v: &Option<Vec<Option<f64>>>, i: usize| v.as_ref().and_then(|v| v[i]);
+        for (i, value) in cmp.values.iter().enumerate() {
+            let _ = writeln!(
+                h,
+                "<tr><td class=\"num\">{}</td><td class=\"num\">{}</td><td class=\"num\">{}</td><td class=\"num\">{}</td><td class=\"num\">{}</td></tr>",
+                esc(&sig(*value, 6)),
+                num(at(&wing, i)),
+                num(ratio(at(&wing, i), at(&wing, 0))),
+                num(at(&stroke, i)),
+                num(ratio(at(&stroke, i), at(&stroke, 0)))
+            );
+        }
+        h.push_str("</table>\n");
+    }
+    let Some(f) = &data.fatigue else { return };
+    let w = &f.criteria.fatigue;
+    h.push_str("<h2>Wing fatigue (TN D-8080 §5.3)</h2>\n");
+    let _ = writeln!(
+        h,
+        "<p class=\"note\">From fatigue.json: each landing's peak wing force F is one fully reversed cycle at the wing \
+             stress &sigma; = {} MPa &times; F / {} kN, and N = A &sigma;<sup>&minus;{}</sup> with A = {} Pa<sup>{}</sup>. \
+             The life at the largest peak is the TN's estimate; Miner's life is 1 / the weighted mean damage per landing \
+             (with its relative standard error as a sample estimate). Ratios are against the first group.</p>",
+        esc(&sig(w.reference_stress_pa * 1e-6, 6)),
+        esc(&sig(w.reference_wing_force_n * 1e-3, 6)),
+        esc(&sig(w.sn_exponent, 6)),
+        esc(&sig(w.sn_coefficient, 4)),
+        esc(&sig(w.sn_exponent, 6))
+    );
+    h.push_str("<table id=\"fatigue\">
+<tr><th>group</th><th>landings</th><th>largest peak wing force, N</th><th>case</th><th>stress, MPa</th><th>life at it, cycles</th><th><code>life_ratio</code></th><th>Miner's life, landings</th><th>rel. std. error</th><th><code>spectrum_life_ratio</code></th></tr>\n");
+    for g in &f.groups {
+        let group = match (&f.criteria.compare_by, g.value) {
+            (Some(by), Some(v)) => format!("<code>{}</code> = {}", esc(by), esc(&sig(v, 6))),
+            _ => "all landings".to_string(),
+        };
+        let _ = writeln!(
+            h,
+            "<tr><td>{group}</td><td class=\"num\">{}</td><td class=\"num\">{}</td><td class=\"num\">{}</td><td class=\"num\">{}</td><td class=\"num\">{}</td><td class=\"num\">{}</td><td class=\"num\">{}</td><td class=\"num\">{}</td><td class=\"num\">{}</td></tr>",
+            g.cases,
+            num(g.peak_wing_force_n),
+            g.case_id.map_or("&ndash;".to_string(), |c| c.to_string()),
+            num(g.stress_pa.map(|s| s * 1e-6)),
+            num(g.life_cycles),
+            num(g.life_ratio),
+            num(g.spectrum_life_landings),
+            num(g.spectrum_life_relative_error),
+            num(g.spectrum_life_ratio)
+        );
+    }
+    h.push_str("</table>\n");
+    if f.cases_without_value > 0 {
+        let _ = writeln!(
+            h,
+            "<p class=\"note\">{} landings without a peak wing force (their status has no values) are not counted.</p>",
+            f.cases_without_value
+        );
     }
 }
 
