@@ -27,12 +27,21 @@ pub const GEARS: [(&str, &str); 13] = [
 pub const QUICK_START: (&str, &str) =
     ("campaigns/naca1154-monte-carlo.toml", include_str!("../campaigns/naca1154-monte-carlo.toml"));
 
+/// (path relative to the repository, contents) of TN D-8080's drop pair A-DROP and P-DROP,
+/// whose ratios and fatigue lives `validate` computes as a run does.
+pub const ACOLAG_DROP_PAIR: (&str, &str) =
+    ("campaigns/acolag-drop-pair.toml", include_str!("../campaigns/acolag-drop-pair.toml"));
+
 /// Writes the quick-start campaign and the gear file it names into `dir`, laid out as in the
 /// repository, and returns the campaign's path there.
 pub fn write_quick_start(dir: &Path) -> std::io::Result<PathBuf> {
-    let (campaign, text) = QUICK_START;
-    let gear = "campaigns/gears/naca1154.toml";
-    let (_, gear_text) = GEARS.iter().find(|(p, _)| *p == gear).expect("the quick start's gear is shipped");
+    write_campaign(dir, QUICK_START, "campaigns/gears/naca1154.toml")
+}
+
+/// Writes the shipped campaign `(path, text)` and its shipped gear file `gear` into `dir`, laid
+/// out as in the repository, and returns the campaign's path there.
+pub fn write_campaign(dir: &Path, (campaign, text): (&str, &str), gear: &str) -> std::io::Result<PathBuf> {
+    let (_, gear_text) = GEARS.iter().find(|(p, _)| *p == gear).expect("the campaign's gear is shipped");
     for (path, text) in [(gear, *gear_text), (campaign, text)] {
         let path = dir.join(path);
         std::fs::create_dir_all(path.parent().expect("a shipped file lies in a folder"))?;
@@ -57,6 +66,7 @@ mod tests {
     #[test]
     fn the_quick_start_names_its_gear() {
         assert!(super::QUICK_START.1.contains("gear = \"gears/naca1154.toml\""));
+        assert!(super::ACOLAG_DROP_PAIR.1.contains("gear = \"gears/acolag-active.toml\""));
     }
 
     /// Every shipped gear file parses.

@@ -140,7 +140,7 @@ mod tests {
         assert!((f.life_cycles(241e6) - 34_000.0).abs() < 1e-8);
         // Half the stress: 2^5 the life.
         assert!((f.life_cycles(120.5e6) / 34_000.0 - 32.0).abs() < 1e-12);
-        assert!((f.life_ratio(0.74) - 4.511_524).abs() < 1e-6);
+        assert!((f.life_ratio(0.74) - 4.506_521).abs() < 1e-6);
         assert!((f.damage(29e3) - 1.0 / 34_000.0).abs() < 1e-18);
         assert_eq!(f.damage(0.0), 0.0);
         assert_eq!(f.damage(-5.0), 0.0);

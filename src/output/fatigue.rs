@@ -295,7 +295,7 @@ mod tests {
         assert_eq!(p.wing_force_ratio, Some(1.0));
         assert!((a.wing_force_ratio.unwrap() - 0.74).abs() < 1e-15);
         assert!((a.stroke_ratio.unwrap() - 1.16).abs() < 1e-12);
-        assert!((a.life_ratio.unwrap() - 4.511_524).abs() < 1e-6);
+        assert!((a.life_ratio.unwrap() - 4.506_521).abs() < 1e-6);
         // One landing per group: Miner's life is the life at its peak.
         assert!((a.spectrum_life_ratio.unwrap() / a.life_ratio.unwrap() - 1.0).abs() < 1e-12);
         assert!((a.life_cycles.unwrap() / p.life_cycles.unwrap() - a.life_ratio.unwrap()).abs() < 1e-9);

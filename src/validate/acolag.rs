@@ -7,11 +7,19 @@
 //! The TN's A-DROP figures (digest §5.4, §7 V2) are compared with the tolerances of V2. The
 //! control's gains, pressures and ramp are placeholders (see the gear file); docs/validation.md
 //! says which of these checks the placeholders were calibrated on and which are predictions.
+//! V8, the fatigue arithmetic of §5.3, and the A-DROP ratios and life ratio of the shipped pair
+//! are computed by the code that writes `fatigue.json`.
 
 use super::check::{Check, Tolerance};
 use super::runs::{gear, run, tight_opts};
+use crate::campaign::{Campaign, Overrides};
+use crate::engine::{CpuEngine, Engine};
+use crate::fatigue::WingFatigue;
 use crate::model::active_control;
 use crate::model::params::{GearParams, LandingConditions};
+use crate::output::fatigue::{Fatigue, FatigueGroup, Landing, STROKE, WING_FORCE};
+use crate::run::sample_batch;
+use crate::shipped;
 use crate::solver::{HistoryRow, Outcome, SolverOptions};
 use crate::units::LBF;
 
@@ -36,7 +44,120 @@ pub fn checks() -> Vec<Check> {
     timeline(&mut c, &active);
     ratios(&mut c, &active, &passive);
     drop_onto_a_moving_platform(&mut c, &g_active, &g_off, &l);
+    match shipped_pair() {
+        Ok((fatigue, estimate)) => {
+            fatigue_arithmetic(&mut c, &fatigue);
+            shipped_pair_ratios(&mut c, &estimate);
+        }
+        Err(problem) => c.push(Check::finding(
+            "TN D-8080 V8 fatigue",
+            &format!("the shipped drop pair loads and runs ({problem})"),
+            "campaigns/acolag-drop-pair.toml",
+            false,
+        )),
+    }
     c
+}
+
+/// The shipped drop pair (`campaigns/acolag-drop-pair.toml`) loaded as `touchdown run` loads it
+/// (from a scratch copy of the embedded files), its cases run on the CPU path under its solver
+/// options, and its fatigue estimate computed as `fatigue.json`'s (`Fatigue::of`): its
+/// `[fatigue]` table and that estimate.
+fn shipped_pair() -> Result<(WingFatigue, Fatigue), String> {
+    let nanos = std::time::SystemTime::now().duration_since(std::time::UNIX_EPOCH).map_or(0, |d| d.subsec_nanos());
+    let dir = std::env::temp_dir().join(format!("touchdown-validate-{}-{nanos}", std::process::id()));
+    let loaded = (|| -> Result<_, String> {
+        let path = shipped::write_campaign(&dir, shipped::ACOLAG_DROP_PAIR, "campaigns/gears/acolag-active.toml")
+            .map_err(|e| e.to_string())?;
+        Campaign::load(&path, Overrides::default()).map_err(|e| e.to_string())
+    })();
+    let _ = std::fs::remove_dir_all(&dir);
+    let campaign = loaded?;
+    let criteria = campaign.fatigue_criteria().ok_or("the campaign has no [fatigue] table")?;
+    let by = criteria.compare_by.clone().ok_or("the campaign has no [report] compare_by")?;
+    let column = campaign.value_columns().iter().position(|c| c.0 == by).ok_or("compare_by is not an input")?;
+    let (values, cases) = sample_batch(&campaign, 0..campaign.cases).map_err(|e| e.to_string())?;
+    let outcomes = CpuEngine { opts: campaign.solver }.run_batch(&cases);
+    let width = values.len() / cases.len();
+    let landings = outcomes.iter().enumerate().map(|(i, o)| {
+        let metric = |name: &str| o.metrics().into_iter().find(|m| m.0 == name).and_then(|m| m.1);
+        Landing {
+            case_id: i as u64,
+            group: Some(values[i * width + column]),
+            peak_wing_force_n: metric(WING_FORCE),
+            max_stroke_m: metric(STROKE),
+            weight: 1.0,
+        }
+    });
+    Ok((criteria.fatigue, Fatigue::of(&criteria, "1/1", landings)))
+}
+
+/// V8 (TN p. 27, digest §5.3): the S-N law of the shipped pair's `[fatigue]` table, as
+/// `fatigue.json` evaluates it. A = 2.76e46 Pa^5 is the digest's reading of 241 MPa -> 34,000
+/// cycles, to its three digits (0.5 %); 154,000 is the TN's 34,000 x 4.5 rounded (1 %).
+fn fatigue_arithmetic(c: &mut Vec<Check>, f: &WingFatigue) {
+    const CASE: &str = "TN D-8080 V8 fatigue";
+    let src = format!("{SRC} p. 27 (§5.3)");
+    let life = f.life_cycles(241e6);
+    c.push(Check::value(
+        CASE,
+        "life at 241 MPa fully reversed, cycles (N = A sigma^-5, A of the shipped [fatigue])",
+        34_000.0,
+        &format!("{src}: 241 MN/m^2 (35,000 psi), 34,000 cycles"),
+        life,
+        Tolerance::Relative(0.005),
+    ));
+    c.push(Check::value(
+        CASE,
+        "life ratio at 74 % of the wing force (N(0.74 sigma) / N(sigma))",
+        4.51,
+        &format!("{src}: about 4.5 times longer; (1/0.74)^5 = 4.51"),
+        f.life_cycles(0.74 * 241e6) / life,
+        Tolerance::Relative(0.001),
+    ));
+    c.push(Check::value(
+        CASE,
+        "life at 0.74 x 241 MPa, cycles",
+        154_000.0,
+        &format!("{src}: 154,000 cycles"),
+        f.life_cycles(0.74 * 241e6),
+        Tolerance::Relative(0.01),
+    ));
+}
+
+/// The A-DROP ratios as `fatigue.json` gives them for the shipped pair, run to the TN's 0.18 s:
+/// the largest wing force and stroke of the active gear over the passive's (V2's +-3 pp about
+/// the TN's 74-75 % and +15-17 %), and the life ratio that follows, whose tolerance is V2's
+/// wing-force band carried through the fifth power (0.71^-5 = 5.55, 0.78^-5 = 3.46: +-1.05).
+fn shipped_pair_ratios(c: &mut Vec<Check>, estimate: &Fatigue) {
+    const CASE: &str = "TN D-8080 V2 A-DROP pair";
+    let src = format!("{SRC} pp. 27-28, 33; campaigns/acolag-drop-pair.toml");
+    let active = estimate.groups.iter().find(|g| g.value == Some(1.0));
+    let get = |f: fn(&FatigueGroup) -> Option<f64>| active.and_then(f).unwrap_or(f64::NAN);
+    c.push(Check::value(
+        CASE,
+        "wing_force_ratio, active / passive (fatigue.json)",
+        0.745,
+        &format!("{src}: 74 % (conclusions 75 %)"),
+        get(|g| g.wing_force_ratio),
+        Tolerance::Absolute(0.035),
+    ));
+    c.push(Check::value(
+        CASE,
+        "stroke_ratio, largest stroke to 0.18 s, active / passive (fatigue.json)",
+        1.16,
+        &format!("{src}: +17 % at 0.18 s (conclusions +15 %)"),
+        get(|g| g.stroke_ratio),
+        Tolerance::Absolute(0.03),
+    ));
+    c.push(Check::value(
+        CASE,
+        "life_ratio, active / passive at their peak wing forces (fatigue.json)",
+        4.51,
+        &format!("{src}; p. 27: 34,000 vs 154,000 cycles"),
+        get(|g| g.life_ratio),
+        Tolerance::Absolute(1.05),
+    ));
 }
 
 /// V3, A-DROP-OSC (TN p. 28, Fig. 10): the drop onto a platform moving as 0.0254 m sin(2 pi 10 Hz

@@ -113,6 +113,24 @@ const CASES: &[(&str, &[&str], &str, &str)] = &[
         "cannot be used with the band-pass valve",
     ),
     (
+        "campaigns/fatigue_zero_exponent.toml",
+        &["campaigns/fatigue_zero_exponent.toml"],
+        "fatigue.sn_exponent",
+        "must be above 0",
+    ),
+    (
+        "campaigns/fatigue_negative_coefficient.toml",
+        &["campaigns/fatigue_negative_coefficient.toml"],
+        "fatigue.sn_coefficient",
+        "must be above 0",
+    ),
+    (
+        "campaigns/fatigue_missing_reference_stress.toml",
+        &["campaigns/fatigue_missing_reference_stress.toml"],
+        "fatigue.reference_stress",
+        "missing",
+    ),
+    (
         "campaigns/band_pass_preload_to_zero.toml",
         &["campaigns/band_pass_preload_to_zero.toml", "gears/a3j1-band-pass.toml"],
         "strut.band_pass.preload",

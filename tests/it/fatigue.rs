@@ -1,6 +1,8 @@
 //! Fatigue cycles end to end on the CPU path: the turning points recorded during integration
 //! against the time history, the ground-air-ground cycle of the NACA 1154 drop test, and the
-//! rainflow matrix of `rainflow.parquet` against a count of the cases file by hand.
+//! rainflow matrix of `rainflow.parquet` against a count of the cases file by hand; the wing
+//! fatigue estimate of `fatigue.json` (TN D-8080 §5.3) against the law evaluated on the cases
+//! file, through verify, the report, merge and resume.
 
 use std::fs::File;
 use std::path::Path;
@@ -204,4 +206,150 @@ lift_factor = {{ dist = "uniform", min = 0.6, max = 1.0 }}
         assert!(low <= range_sum[k] && range_sum[k] < high, "{force}: {low} <= {} < {high}", range_sum[k]);
     }
     std::fs::remove_dir_all(&dir).unwrap();
+}
+
+/// The float column `name` of a cases file, row by row (`None` for a null).
+fn column_of(path: &Path, name: &str) -> Vec<Option<f64>> {
+    read(path)
+        .iter()
+        .flat_map(|b| {
+            let c = b.column(b.schema().index_of(name).unwrap()).as_primitive::<Float64Type>().clone();
+            (0..c.len()).map(move |i| (!c.is_null(i)).then(|| c.value(i)))
+        })
+        .collect()
+}
+
+fn fatigue_json(dir: &Path) -> serde_json::Value {
+    serde_json::from_str(&std::fs::read_to_string(dir.join("fatigue.json")).unwrap()).unwrap()
+}
+
+/// `fatigue.json` of the shipped drop pair against TN D-8080 §5.3's law evaluated here on the
+/// cases file's peaks (sigma = 241 MPa F / 29.0 kN, N = 2.76e46 Pa^5 sigma^-5, the campaign's
+/// [fatigue]); the life ratio is the ratio of the two lives, not r^-5. The file is in the
+/// manifest, `verify` passes and fails once it changes, and the report shows its table and the
+/// ratios; a campaign without [fatigue] writes none.
+#[test]
+fn fatigue_json_is_the_tn_law_at_the_peaks_of_the_cases() {
+    let dir = crate::common::TempDir::new("fatigue-pair");
+    let out = dir.path("pair");
+    let campaign = crate::common::root().join("campaigns/acolag-drop-pair.toml");
+    let o = crate::common::run_cmd(&campaign, &out, &[]).output().unwrap();
+    assert!(o.status.success(), "{}", String::from_utf8_lossy(&o.stderr));
+    assert!(String::from_utf8_lossy(&o.stdout).contains("fatigue    strut.active_control.enabled = 0: "));
+    let cases = out.join("cases.parquet");
+    let enabled = column_of(&cases, "strut.active_control.enabled");
+    let force = column_of(&cases, "peak_wing_force_n");
+    let stroke = column_of(&cases, "max_stroke_m");
+    assert_eq!(enabled, [Some(0.0), Some(1.0)]);
+    let life = |f: f64| 2.76e46 * (241e6 * f / 29.0e3).powi(-5);
+    let f = fatigue_json(&out);
+    assert_eq!(f["criteria"]["compare_by"], "strut.active_control.enabled");
+    let g = f["groups"].as_array().unwrap();
+    assert_eq!(g.len(), 2);
+    let close = |v: &serde_json::Value, want: f64| {
+        let v = v.as_f64().unwrap();
+        assert!((v - want).abs() <= 1e-12 * want.abs(), "{v} against {want}");
+    };
+    let (fp, fa) = (force[0].unwrap(), force[1].unwrap());
+    for (k, f) in [fp, fa].into_iter().enumerate() {
+        assert_eq!(g[k]["value"], k as f64);
+        assert_eq!(g[k]["case_id"], k as u64);
+        close(&g[k]["peak_wing_force_n"], f);
+        close(&g[k]["stress_pa"], 241e6 * f / 29.0e3);
+        close(&g[k]["life_cycles"], life(f));
+        // One landing per gear: Miner's life is the life at its peak.
+        close(&g[k]["spectrum_life_landings"], life(f));
+        assert_eq!(g[k]["spectrum_life_relative_error"], serde_json::Value::Null);
+    }
+    close(&g[1]["wing_force_ratio"], fa / fp);
+    close(&g[1]["stroke_ratio"], stroke[1].unwrap() / stroke[0].unwrap());
+    close(&g[1]["life_ratio"], life(fa) / life(fp));
+    close(&g[0]["life_ratio"], 1.0);
+    // The engine's A-DROP: the active wing force well below the passive, the stroke above.
+    assert!(fa / fp < 0.85 && stroke[1].unwrap() > stroke[0].unwrap(), "{fa} {fp}");
+
+    assert!(crate::common::manifest(&out)["files"]["fatigue.json"]["sha256"].is_string());
+    let verify = |d: &Path| crate::common::touchdown().args(["verify", d.to_str().unwrap()]).output().unwrap();
+    assert!(verify(&out).status.success());
+    let report = dir.path("report");
+    let o = crate::common::touchdown()
+        .args(["report", out.to_str().unwrap(), "--out", report.to_str().unwrap()])
+        .output()
+        .unwrap();
+    assert!(o.status.success(), "{}", String::from_utf8_lossy(&o.stderr));
+    let html = std::fs::read_to_string(report.join("report.html")).unwrap();
+    for want in ["<table id=\"fatigue\">", "<table id=\"ratios\">", "Wing fatigue (TN D-8080 §5.3)"] {
+        assert!(html.contains(want), "report.html lacks {want}");
+    }
+    let text = std::fs::read_to_string(out.join("fatigue.json")).unwrap();
+    std::fs::write(out.join("fatigue.json"), text.replacen("\"cases\": 2", "\"cases\": 3", 1)).unwrap();
+    let o = verify(&out);
+    assert_eq!(o.status.code(), Some(1));
+    assert!(String::from_utf8_lossy(&o.stdout).contains("FAIL  fatigue.json digest"));
+
+    let osc = dir.path("osc");
+    let campaign = crate::common::root().join("campaigns/acolag-drop-osc-pair.toml");
+    assert!(crate::common::run_cmd(&campaign, &osc, &[]).output().unwrap().status.success());
+    assert!(!osc.join("fatigue.json").exists(), "no [fatigue], no fatigue.json");
+}
+
+/// The ACOLAG Monte Carlo campaign's `fatigue.json` (importance-weighted, two groups) is the
+/// same, number for number, after two shards are merged and after a run killed with SIGKILL is
+/// resumed, as from one uninterrupted run; and its groups are the cases file's.
+#[test]
+fn fatigue_json_survives_shards_merge_and_resume() {
+    let dir = crate::common::TempDir::new("fatigue-mc");
+    let campaign = crate::common::root().join("campaigns/acolag-monte-carlo.toml");
+    let run = |out: &str, extra: &[&str]| {
+        let o = crate::common::run_cmd(&campaign, &dir.path(out), extra).output().unwrap();
+        assert!(o.status.success(), "{}", String::from_utf8_lossy(&o.stderr));
+    };
+    let cases = ["--cases", "4000", "--batch-size", "250"];
+    run("whole", &cases);
+    let whole = fatigue_json(&dir.path("whole"));
+    let g = whole["groups"].as_array().unwrap();
+    assert_eq!(g.len(), 2);
+    assert_eq!((g[0]["cases"].as_u64(), g[1]["cases"].as_u64()), (Some(2000), Some(2000)));
+    // The weights are the cases file's, group by group.
+    let path = dir.path("whole/cases.parquet");
+    let (enabled, weight) = (column_of(&path, "strut.active_control.enabled"), column_of(&path, "weight"));
+    for (k, group) in g.iter().enumerate() {
+        let sum: f64 =
+            enabled.iter().zip(&weight).filter(|(e, _)| **e == Some(k as f64)).map(|(_, w)| w.unwrap()).sum();
+        assert!((group["weight"].as_f64().unwrap() / sum - 1.0).abs() < 1e-12);
+        assert!(group["spectrum_life_relative_error"].as_f64().unwrap() > 0.0);
+    }
+
+    // The report draws both gears' wing-force exceedance curves on one plot.
+    let report = dir.path("report");
+    let o = crate::common::touchdown()
+        .args(["report", dir.path("whole").to_str().unwrap(), "--out", report.to_str().unwrap()])
+        .output()
+        .unwrap();
+    assert!(o.status.success(), "{}", String::from_utf8_lossy(&o.stderr));
+    let svg = std::fs::read_to_string(report.join("compare_peak_wing_force_n.svg")).unwrap();
+    for want in ["strut.active_control.enabled = 0", "strut.active_control.enabled = 1"] {
+        assert!(svg.contains(want), "the wing-force plot lacks {want}");
+    }
+
+    for k in ["1/2", "2/2"] {
+        run(&format!("shard{}", &k[..1]), &[&cases[..], &["--shard", k]].concat());
+    }
+    let merged = dir.path("merged");
+    let o = crate::common::touchdown()
+        .args(["merge", dir.path("shard1").to_str().unwrap(), dir.path("shard2").to_str().unwrap()])
+        .args(["--out", merged.to_str().unwrap()])
+        .output()
+        .unwrap();
+    assert!(o.status.success(), "{}", String::from_utf8_lossy(&o.stderr));
+    assert_eq!(fatigue_json(&merged), whole, "merged");
+    assert_eq!(fatigue_json(&dir.path("shard2"))["shard"], "2/2");
+
+    let killed = dir.path("killed");
+    let cmd = || crate::common::run_cmd(&campaign, &killed, &cases);
+    crate::faults::kill_when(crate::faults::spawn(cmd()), || crate::faults::parts(&killed) >= 1);
+    assert!(!killed.join("fatigue.json").exists());
+    let o = cmd().output().unwrap();
+    assert!(String::from_utf8_lossy(&o.stderr).contains("resuming the interrupted run"));
+    assert_eq!(fatigue_json(&killed), whole, "resumed");
 }

@@ -23,7 +23,7 @@ use touchdown::run::{RESULT_FILES, RunOptions, WORK_DIR, run_campaign};
 use touchdown::solver::{Outcome, SolverOptions};
 
 /// Completed checkpoint parts in `out`: those whose digest is written.
-fn parts(out: &Path) -> usize {
+pub(crate) fn parts(out: &Path) -> usize {
     let Ok(dir) = std::fs::read_dir(out.join(WORK_DIR)) else { return 0 };
     dir.filter(|e| {
         let name = e.as_ref().unwrap().file_name();
@@ -33,12 +33,12 @@ fn parts(out: &Path) -> usize {
     .count()
 }
 
-fn spawn(mut cmd: Command) -> Child {
+pub(crate) fn spawn(mut cmd: Command) -> Child {
     cmd.stdout(Stdio::null()).stderr(Stdio::piped()).spawn().expect("the touchdown binary starts")
 }
 
 /// Waits until `ready` holds, then kills `child` with SIGKILL; returns its stderr.
-fn kill_when(mut child: Child, ready: impl Fn() -> bool) -> String {
+pub(crate) fn kill_when(mut child: Child, ready: impl Fn() -> bool) -> String {
     let started = Instant::now();
     while !ready() {
         assert!(
