@@ -1,4 +1,4 @@
-//! The wing fatigue estimate of NASA TN D-8080 §5.3 (seed 002 §5.3 [S], its form [D]): the wing
+//! The wing fatigue estimate of NASA TN D-8080 §5.3 (seed 002 §5.3 \[S\], its form \[D\]): the wing
 //! stress in proportion to the wing force, sigma = sigma_ref F / F_ref, and the S-N law
 //! N = A sigma^-m (m = 5 in the TN, A in Pa^m), each landing's peak wing force taken as one fully
 //! reversed cycle, as the TN takes the passive gear's.

@@ -353,3 +353,33 @@ fn fatigue_json_survives_shards_merge_and_resume() {
     assert!(String::from_utf8_lossy(&o.stderr).contains("resuming the interrupted run"));
     assert_eq!(fatigue_json(&killed), whole, "resumed");
 }
+
+/// `campaigns/acolag-monte-carlo.toml` on the GPU path, 2,000 of its cases: none handed back to
+/// the CPU (`cases_recomputed_on_cpu` = 0, the active cases in the build with the control), the
+/// statuses of the CPU path's run, and each group's `fatigue.json` numbers within 5e-3 of its
+/// (the equivalence suite's bound on a peak; the lives go as the fifth power of the force).
+#[cfg_attr(not(touchdown_gpu), ignore = "needs a GPU adapter (a Vulkan driver such as lavapipe; CI=true requires one)")]
+#[test]
+fn the_acolag_monte_carlo_campaign_runs_on_the_gpu_with_no_case_handed_back() {
+    let dir = crate::common::TempDir::new("fatigue-mc-gpu");
+    let campaign = crate::common::root().join("campaigns/acolag-monte-carlo.toml");
+    let run = |out: &str, device: &str| {
+        let mut cmd = crate::common::touchdown();
+        cmd.args(["run", campaign.to_str().unwrap(), "--cases", "2000", "--device", device]);
+        let o = cmd.args(["--out", dir.path(out).to_str().unwrap()]).output().unwrap();
+        assert!(o.status.success(), "{}", String::from_utf8_lossy(&o.stderr));
+        (crate::common::manifest(&dir.path(out)), fatigue_json(&dir.path(out)))
+    };
+    let (cpu_manifest, cpu) = run("cpu", "cpu");
+    let (gpu_manifest, gpu) = run("gpu", "gpu");
+    assert_eq!(gpu_manifest["device"], "gpu");
+    assert_eq!(gpu_manifest["cases_recomputed_on_cpu"], 0, "{}", gpu_manifest["device_failure"]);
+    assert_eq!(gpu_manifest["status_counts"], cpu_manifest["status_counts"]);
+    for (c, g) in cpu["groups"].as_array().unwrap().iter().zip(gpu["groups"].as_array().unwrap()) {
+        assert_eq!(c["cases"], g["cases"]);
+        for key in ["peak_wing_force_n", "max_stroke_m", "wing_force_ratio", "stroke_ratio", "spectrum_life_ratio"] {
+            let (c, g) = (c[key].as_f64().unwrap(), g[key].as_f64().unwrap());
+            assert!((g - c).abs() <= 5e-3 * c.abs(), "{key}: GPU {g}, CPU {c}");
+        }
+    }
+}

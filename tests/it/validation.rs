@@ -47,10 +47,10 @@ fn tnd8080_drop_test_energy_and_exact_airframe_modes() {
 /// TN D-8080's active control in A-DROP against P-DROP: the limit force, the control off bit for
 /// bit, the air law with the control volume, the strut's and the landing's energy balances, the
 /// timeline, the peak bleed flow and the active/passive ratios (sources in
-/// `src/validate/acolag.rs`).
+/// `src/validate/acolag.rs`), with V8 and the shipped pair's ratios by the fatigue code.
 #[test]
 fn acolag_active_control_drop_timeline_ratios_and_exact_checks() {
-    assert_all_pass("TN D-8080 active", validate::acolag::checks(), 15);
+    assert_all_pass("TN D-8080 active", validate::acolag::checks(), 23);
 }
 
 /// Bendix SN-64-1 (V9-V11, the cable, the footprint, V15) and the exact ground checks (a passed
