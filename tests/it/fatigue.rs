@@ -344,6 +344,18 @@ fn fatigue_json_survives_shards_merge_and_resume() {
     assert!(o.status.success(), "{}", String::from_utf8_lossy(&o.stderr));
     assert_eq!(fatigue_json(&merged), whole, "merged");
     assert_eq!(fatigue_json(&dir.path("shard2"))["shard"], "2/2");
+    // A shard whose fatigue.json is gone: refused (exit 2) naming it, nothing written.
+    std::fs::remove_file(dir.path("shard2/fatigue.json")).unwrap();
+    let refused = dir.path("refused");
+    let o = crate::common::touchdown()
+        .args(["merge", dir.path("shard1").to_str().unwrap(), dir.path("shard2").to_str().unwrap()])
+        .args(["--out", refused.to_str().unwrap()])
+        .output()
+        .unwrap();
+    let stderr = String::from_utf8_lossy(&o.stderr);
+    assert_eq!(o.status.code(), Some(2), "{stderr}");
+    assert!(stderr.contains("shard2") && stderr.contains("fatigue.json"), "{stderr}");
+    assert!(!refused.join("fatigue.json").exists() && !refused.join("manifest.json").exists());
 
     let killed = dir.path("killed");
     let cmd = || crate::common::run_cmd(&campaign, &killed, &cases);
