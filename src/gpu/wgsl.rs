@@ -131,9 +131,54 @@ macro_rules! widen {
 }
 pub(crate) use widen;
 
-/// Defines structs shared with the shader, each `#[repr(C)]`, `Pod` and padded to 16 bytes, with
-/// its `LAYOUT`, and `SHARED_STRUCTS`: every layout, in declaration order (the prelude's); and the
-/// same in the module `wide` for the f64 build, with the conversions both ways.
+/// A field type as written: the f32 build's structs hold their fields' declared types.
+macro_rules! same_type {
+    ($ty:tt) => {
+        $ty
+    };
+}
+pub(crate) use same_type;
+
+/// One shared struct, `#[repr(C)]`, `Pod`, padded to 16 bytes, with its `LAYOUT`: each field's
+/// Rust type from the macro `$rust` and its WGSL type from `$wgsl` (the f32 build's or the wide
+/// one's), so that both builds' structs are declared by the same text.
+macro_rules! shared_struct {
+    ($rust:ident, $wgsl:ident;
+        $(#[$doc:meta])*
+        pub struct $name:ident {
+            $($(#[$field_doc:meta])* pub $field:ident: $ty:tt,)*
+        }
+    ) => {
+        $(#[$doc])*
+        #[repr(C)]
+        #[derive(Clone, Copy, Debug, bytemuck::Pod, bytemuck::Zeroable)]
+        pub struct $name {
+            $($(#[$field_doc])* pub $field: $crate::gpu::wgsl::$rust!($ty),)*
+        }
+
+        impl $name {
+            /// The layout the shader's struct must have (`gpu::wgsl`).
+            pub const LAYOUT: $crate::gpu::wgsl::StructLayout = $crate::gpu::wgsl::StructLayout {
+                name: stringify!($name),
+                size: size_of::<$name>(),
+                fields: &[$($crate::gpu::wgsl::FieldLayout {
+                    name: stringify!($field),
+                    wgsl_type: $crate::gpu::wgsl::$wgsl!($ty),
+                    offset: std::mem::offset_of!($name, $field),
+                    size: size_of::<$crate::gpu::wgsl::$rust!($ty)>(),
+                }),*],
+            };
+        }
+
+        // Arrays of the struct then need no padding rules of their own.
+        const _: () = assert!(size_of::<$name>() % 16 == 0, concat!(stringify!($name), " is not padded to 16 bytes"));
+    };
+}
+pub(crate) use shared_struct;
+
+/// Defines structs shared with the shader (`shared_struct`), and `SHARED_STRUCTS`: every layout,
+/// in declaration order (the prelude's); and the same in the module `wide` for the f64 build,
+/// with the conversions both ways.
 macro_rules! shared_structs {
     ($(
         $(#[$doc:meta])*
@@ -142,29 +187,12 @@ macro_rules! shared_structs {
         }
     )*) => {
         $(
-            $(#[$doc])*
-            #[repr(C)]
-            #[derive(Clone, Copy, Debug, bytemuck::Pod, bytemuck::Zeroable)]
-            pub struct $name {
-                $($(#[$field_doc])* pub $field: $ty,)*
+            $crate::gpu::wgsl::shared_struct! { same_type, wgsl_type;
+                $(#[$doc])*
+                pub struct $name {
+                    $($(#[$field_doc])* pub $field: $ty,)*
+                }
             }
-
-            impl $name {
-                /// The layout the shader's struct must have (`gpu::wgsl`).
-                pub const LAYOUT: $crate::gpu::wgsl::StructLayout = $crate::gpu::wgsl::StructLayout {
-                    name: stringify!($name),
-                    size: size_of::<$name>(),
-                    fields: &[$($crate::gpu::wgsl::FieldLayout {
-                        name: stringify!($field),
-                        wgsl_type: $crate::gpu::wgsl::wgsl_type!($ty),
-                        offset: std::mem::offset_of!($name, $field),
-                        size: size_of::<$ty>(),
-                    }),*],
-                };
-            }
-
-            // Arrays of the struct then need no padding rules of their own.
-            const _: () = assert!(size_of::<$name>() % 16 == 0, concat!(stringify!($name), " is not padded to 16 bytes"));
         )*
 
         /// Every struct shared with the shader, in the order the prelude declares them.
@@ -176,25 +204,11 @@ macro_rules! shared_structs {
             #[allow(unused_imports)]
             use super::*;
             $(
-                $(#[$doc])*
-                #[repr(C)]
-                #[derive(Clone, Copy, Debug, bytemuck::Pod, bytemuck::Zeroable)]
-                pub struct $name {
-                    $($(#[$field_doc])* pub $field: $crate::gpu::wgsl::wide_type!($ty),)*
-                }
-
-                impl $name {
-                    /// The layout the f64 shader's struct must have (`gpu::wgsl`).
-                    pub const LAYOUT: $crate::gpu::wgsl::StructLayout = $crate::gpu::wgsl::StructLayout {
-                        name: stringify!($name),
-                        size: size_of::<$name>(),
-                        fields: &[$($crate::gpu::wgsl::FieldLayout {
-                            name: stringify!($field),
-                            wgsl_type: $crate::gpu::wgsl::wide_wgsl_type!($ty),
-                            offset: std::mem::offset_of!($name, $field),
-                            size: size_of::<$crate::gpu::wgsl::wide_type!($ty)>(),
-                        }),*],
-                    };
+                $crate::gpu::wgsl::shared_struct! { wide_type, wide_wgsl_type;
+                    $(#[$doc])*
+                    pub struct $name {
+                        $($(#[$field_doc])* pub $field: $ty,)*
+                    }
                 }
 
                 impl From<&super::$name> for $name {
