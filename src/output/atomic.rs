@@ -80,3 +80,25 @@ impl Drop for AtomicFile {
         }
     }
 }
+
+/// Writes `value` as pretty JSON to `path` under a temporary name (renamed on commit): the JSON
+/// result files beside the Parquet ones (`compliance.json`, `fatigue.json`).
+pub fn write_json<T: serde::Serialize>(value: &T, path: &Path) -> Result<AtomicFile, OutputError> {
+    use std::io::Write;
+    let mut out = AtomicFile::create(path)?;
+    let text = serde_json::to_string_pretty(value).map_err(|e| super::cases::encode(path, &e))?;
+    out.file().write_all(text.as_bytes()).map_err(|source| OutputError::Io { path: path.to_path_buf(), source })?;
+    Ok(out)
+}
+
+/// Reads the JSON result file `path`, a touchdown `kind` file ("compliance"); `Ok(None)` if there
+/// is none.
+pub fn read_json<T: serde::de::DeserializeOwned>(path: &Path, kind: &str) -> Result<Option<T>, String> {
+    match std::fs::read_to_string(path) {
+        Err(e) if e.kind() == std::io::ErrorKind::NotFound => Ok(None),
+        Err(e) => Err(format!("cannot read {}: {e}", path.display())),
+        Ok(text) => serde_json::from_str(&text)
+            .map(Some)
+            .map_err(|e| format!("{}: not a touchdown {kind} file: {e}", path.display())),
+    }
+}

@@ -16,7 +16,6 @@
 //! "spectrum_life_ratio"}]}`. A number the group cannot give is null.
 
 use std::fs::File;
-use std::io::Write;
 use std::path::Path;
 
 use arrow_array::Array;
@@ -27,7 +26,7 @@ use parquet::arrow::arrow_reader::ParquetRecordBatchReaderBuilder;
 use serde::{Deserialize, Serialize};
 
 use super::OutputError;
-use super::atomic::AtomicFile;
+use super::atomic::{AtomicFile, read_json, write_json};
 use super::cases::{WEIGHT_COLUMN, encode};
 use crate::fatigue::{GroupTally, WingFatigue};
 
@@ -179,23 +178,12 @@ impl Fatigue {
 
     /// Writes `dir/fatigue.json` under a temporary name (renamed on commit).
     pub fn write(&self, dir: &Path) -> Result<AtomicFile, OutputError> {
-        let path = dir.join(FILE);
-        let mut out = AtomicFile::create(&path)?;
-        let text = serde_json::to_string_pretty(self).map_err(|e| encode(&path, &e))?;
-        out.file().write_all(text.as_bytes()).map_err(|source| OutputError::Io { path: path.clone(), source })?;
-        Ok(out)
+        write_json(self, &dir.join(FILE))
     }
 
     /// Reads `dir/fatigue.json`; `Ok(None)` if there is none.
     pub fn read(dir: &Path) -> Result<Option<Fatigue>, String> {
-        let path = dir.join(FILE);
-        match std::fs::read_to_string(&path) {
-            Err(e) if e.kind() == std::io::ErrorKind::NotFound => Ok(None),
-            Err(e) => Err(format!("cannot read {}: {e}", path.display())),
-            Ok(text) => serde_json::from_str(&text)
-                .map(Some)
-                .map_err(|e| format!("{}: not a touchdown fatigue file: {e}", path.display())),
-        }
+        read_json(&dir.join(FILE), "fatigue")
     }
 
     /// One line for the summary of `run` and `merge`: each group's life at its largest peak,

@@ -15,7 +15,6 @@
 //! (the engine cannot see fracture).
 
 use std::fs::File;
-use std::io::Write;
 use std::path::Path;
 
 use arrow_array::cast::AsArray;
@@ -28,7 +27,7 @@ use serde::{Deserialize, Serialize};
 
 use super::{DropRig, LB_PER_FT2, Regulation, RegulationKind, drop_height_m, part23_descent_velocity_mps};
 use crate::output::OutputError;
-use crate::output::atomic::AtomicFile;
+use crate::output::atomic::{AtomicFile, read_json, write_json};
 use crate::output::cases::encode;
 use crate::solver::Status;
 use crate::units::{FT, G, INCH};
@@ -556,23 +555,12 @@ pub fn compute(cases: &Path, criteria: &Criteria, shard: &str) -> Result<Complia
 impl Compliance {
     /// Writes `dir/compliance.json` under a temporary name (renamed on commit).
     pub fn write(&self, dir: &Path) -> Result<AtomicFile, OutputError> {
-        let path = dir.join(FILE);
-        let mut out = AtomicFile::create(&path)?;
-        let text = serde_json::to_string_pretty(self).map_err(|e| encode(&path, &e))?;
-        out.file().write_all(text.as_bytes()).map_err(|source| OutputError::Io { path: path.clone(), source })?;
-        Ok(out)
+        write_json(self, &dir.join(FILE))
     }
 
     /// Reads `dir/compliance.json`; `Ok(None)` if there is none.
     pub fn read(dir: &Path) -> Result<Option<Compliance>, String> {
-        let path = dir.join(FILE);
-        match std::fs::read_to_string(&path) {
-            Err(e) if e.kind() == std::io::ErrorKind::NotFound => Ok(None),
-            Err(e) => Err(format!("cannot read {}: {e}", path.display())),
-            Ok(text) => serde_json::from_str(&text)
-                .map(Some)
-                .map_err(|e| format!("{}: not a touchdown compliance file: {e}", path.display())),
-        }
+        read_json(&dir.join(FILE), "compliance")
     }
 
     /// Two lines for the summary of `run` and `merge`.
