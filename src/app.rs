@@ -16,6 +16,7 @@ use std::io::IsTerminal;
 use std::path::{Path, PathBuf};
 use std::time::{Duration, Instant};
 
+mod airplane;
 mod band_pass;
 mod bench;
 mod fit;
@@ -34,6 +35,7 @@ pub fn run(cli: Cli) -> Result<(), Error> {
             let opts = solver_from_flags(&solver.given).map_err(Error::Input)?;
             case(&gear, &set, history.as_deref(), json, opts)
         }
+        Command::Airplane(args) => airplane::airplane(&args),
         Command::BandPass(args) => band_pass::band_pass(&args),
         Command::Run { campaign, out, device, adapter, precision, cases, seed, shard, timings, batch_size } => {
             let explicit = shard.as_deref().map(Shard::parse).transpose()?;

@@ -121,6 +121,9 @@ pub enum Command {
         #[command(flatten)]
         solver: SolverFlags,
     },
+    /// Land a whole airplane (an airplane file with its gear files) on the CPU path and print
+    /// each gear's peaks and the airframe's. The flags override the file's `[landing]`.
+    Airplane(AirplaneArgs),
     /// Bendix SN-64-1's simplified band-pass model (eqs. 4-12) on a gear with a
     /// `[strut.band_pass]` valve: the null pressures, the valve-opening differential R/Ap3, the
     /// plunger's frequency (eq. 12), the eigenvalues of the linearised system, and the transient
@@ -414,6 +417,40 @@ pub struct BandPassArgs {
     #[arg(long, value_name = "FILE")]
     pub history: Option<PathBuf>,
     /// Print one JSON object (SI units) instead of the lines.
+    #[arg(long)]
+    pub json: bool,
+}
+
+/// `touchdown airplane`.
+#[derive(Debug, Args)]
+pub struct AirplaneArgs {
+    /// Airplane file (TOML with units).
+    pub airplane: PathBuf,
+    /// Sink rate at first contact, with its unit ("10 ft/s").
+    #[arg(long, value_name = "SPEED")]
+    pub sink_rate: Option<String>,
+    /// Forward speed along the runway ("140 kn").
+    #[arg(long, value_name = "SPEED")]
+    pub forward_speed: Option<String>,
+    /// Lateral speed, to the right ("2 m/s"): a drift landing.
+    #[arg(long, value_name = "SPEED")]
+    pub lateral_speed: Option<String>,
+    /// Pitch attitude, nose up ("6 deg").
+    #[arg(long, value_name = "ANGLE")]
+    pub pitch: Option<String>,
+    /// Roll attitude, right wing down ("3 deg"): a one-gear landing.
+    #[arg(long, value_name = "ANGLE")]
+    pub roll: Option<String>,
+    /// Yaw from the runway, nose right ("5 deg"): a crab.
+    #[arg(long, value_name = "ANGLE")]
+    pub yaw: Option<String>,
+    /// Lift over weight at touchdown, 0 to 2.
+    #[arg(long, value_name = "FACTOR")]
+    pub lift_factor: Option<f64>,
+    /// Longest simulated time ("1 s") [default: 1 s].
+    #[arg(long, value_name = "TIME")]
+    pub max_time: Option<String>,
+    /// Print one JSON object (SI units) instead of the table.
     #[arg(long)]
     pub json: bool,
 }

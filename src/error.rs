@@ -11,6 +11,9 @@ pub enum Error {
     /// A bad gear file or override (exit 2).
     #[error(transparent)]
     Gear(#[from] GearError),
+    /// A bad airplane file, or a gear file it names (exit 2).
+    #[error(transparent)]
+    Airplane(#[from] crate::airframe::AirplaneError),
     /// A bad campaign file, cases file, shard or merge (exit 2).
     #[error(transparent)]
     Campaign(#[from] CampaignError),
@@ -53,6 +56,7 @@ impl Error {
         match self {
             Error::Failed(_) => 1,
             Error::Gear(_)
+            | Error::Airplane(_)
             | Error::Campaign(_)
             | Error::Input(_)
             | Error::Output(OutputError::UnknownFormat { .. })

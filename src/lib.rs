@@ -19,6 +19,7 @@ pub const COMMIT: &str = env!("TOUCHDOWN_COMMIT");
 /// `touchdown --version`: the crate's version and the commit.
 pub const LONG_VERSION: &str = concat!(env!("CARGO_PKG_VERSION"), " (commit ", env!("TOUCHDOWN_COMMIT"), ")");
 
+pub mod airframe;
 pub mod analytic;
 pub mod api;
 pub mod app;

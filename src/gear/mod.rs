@@ -32,11 +32,14 @@ mod tests;
 
 pub use dimension::Dimension;
 pub use error::{GearError, QuantityError};
+pub(crate) use file::parse_table as parse_gear_table;
 pub(crate) use file::toml_problem;
 pub use file::{DesignSpec, GearFile, LandingSpec, LoadFactorKind, load_gear, parse_gear};
 pub use ground::{PSD_REFERENCE_CYCLES_PER_M, draw_phases};
 pub use overrides::split_assignment;
 pub use quantity::{DIMENSIONLESS, parse_quantity, unit_in_si};
 pub use ranges::{MAX_READINGS, Span, SpanError};
+pub(crate) use reader::{Bound, Section};
 pub use scalars::plain_keys;
+pub(crate) use schema::{Field, Kind, check_unknown_in};
 pub use template::{GearTemplate, Setter};

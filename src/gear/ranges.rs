@@ -599,7 +599,7 @@ loading = [{ coefficient = "78.6e3 lb", exponent = 1.34 }, { coefficient = "813.
                 Kind::Number | Kind::Quantity(_) => out.push(place),
                 Kind::Table(sub) => places(sub, &place, out),
                 Kind::Tables(sub) => places(sub, &format!("{place}.#"), out),
-                Kind::Text | Kind::Quantities(_) => {}
+                Kind::Text | Kind::Flag | Kind::Quantities(_) => {}
             }
         }
     }

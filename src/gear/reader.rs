@@ -78,6 +78,11 @@ impl<'a> Section<'a> {
         Section { path, prefix: String::new(), table, fields: schema::TOP }
     }
 
+    /// The top level of a parsed file of another schema (an airplane file).
+    pub fn top_of(path: &'a Path, table: &'a Table, fields: &'static [Field]) -> Self {
+        Section { path, prefix: String::new(), table, fields }
+    }
+
     /// The dotted key of `name` in this table.
     pub fn key(&self, name: &str) -> String {
         schema::join(&self.prefix, name)
@@ -259,6 +264,15 @@ impl<'a> Section<'a> {
             None => Ok(None),
             Some((_, _, Value::String(s))) => Ok(Some(s.clone())),
             Some((k, _, v)) => Err(self.bad(self.key(&k), format!("expected a string in quotes, got {}", show(v)))),
+        }
+    }
+
+    /// A boolean, `true` or `false`.
+    pub fn flag(&self, name: &str) -> Result<Option<bool>, GearError> {
+        match self.single(name)? {
+            None => Ok(None),
+            Some((_, _, Value::Boolean(b))) => Ok(Some(*b)),
+            Some((k, _, v)) => Err(self.bad(self.key(&k), format!("expected true or false, got {}", show(v)))),
         }
     }
 

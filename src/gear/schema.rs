@@ -29,6 +29,8 @@ pub(crate) enum Kind {
     Table(&'static [Field]),
     /// An array of tables.
     Tables(&'static [Field]),
+    /// A boolean (`true` or `false`; an airplane file's `[locks]`).
+    Flag,
 }
 
 /// One key of a table.
@@ -351,8 +353,15 @@ fn closest<'a>(candidates: impl Iterator<Item = &'a str>, s: &str) -> Option<&'a
         .map(|(_, c)| c)
 }
 
-/// A hint for the unknown key `leaf` in the table at `prefix` with `fields`.
+/// A hint for the unknown key `leaf` in the table at `prefix` with `fields`, of a gear file.
+#[cfg(test)]
 pub(crate) fn hint_in_table(fields: &[Field], prefix: &str, leaf: &str) -> Option<String> {
+    hint_in_file(fields, prefix, leaf, TOP)
+}
+
+/// `hint_in_table` for a file whose top level is `top` (a gear or an airplane file): the
+/// right key in the wrong table is looked for in that file's own tables.
+fn hint_in_file(fields: &[Field], prefix: &str, leaf: &str, top: &[Field]) -> Option<String> {
     let forms: Vec<String> = fields.iter().flat_map(|f| f.forms().into_iter().map(|(k, _)| k)).collect();
     // a quantity with an SI suffix that does not exist: orifice_area_in2
     for field in fields {
@@ -377,7 +386,7 @@ pub(crate) fn hint_in_table(fields: &[Field], prefix: &str, leaf: &str) -> Optio
     }
     // the right key in the wrong table
     let mut everywhere = Vec::new();
-    all_keys(TOP, "", &mut everywhere);
+    all_keys(top, "", &mut everywhere);
     everywhere.iter().find_map(|k| {
         let (table, key_leaf) = k.rsplit_once('.').unwrap_or(("", k));
         (key_leaf == leaf && table != prefix).then(|| match table {
@@ -403,21 +412,32 @@ pub(crate) fn hint_for_dotted(key: &str) -> Option<String> {
 
 /// Checks that every key of `table` (and of its sub-tables) is in the schema.
 pub(crate) fn check_unknown(table: &Table, fields: &[Field], prefix: &str, path: &Path) -> Result<(), GearError> {
+    check_unknown_in(table, fields, prefix, path, TOP)
+}
+
+/// `check_unknown` in a file whose top level is `top` (for the hints).
+pub(crate) fn check_unknown_in(
+    table: &Table,
+    fields: &[Field],
+    prefix: &str,
+    path: &Path,
+    top: &[Field],
+) -> Result<(), GearError> {
     for (key, value) in table {
         let Some((field, _)) = find(fields, key) else {
             return Err(GearError::UnknownKey {
                 path: path.to_path_buf(),
                 key: join(prefix, key),
-                hint: hint_in_table(fields, prefix, key),
+                hint: hint_in_file(fields, prefix, key, top),
                 from_set: false,
             });
         };
         match (field.kind, value) {
-            (Kind::Table(sub), Value::Table(t)) => check_unknown(t, sub, &join(prefix, key), path)?,
+            (Kind::Table(sub), Value::Table(t)) => check_unknown_in(t, sub, &join(prefix, key), path, top)?,
             (Tables(sub), Value::Array(items)) => {
                 for (i, item) in items.iter().enumerate() {
                     if let Value::Table(t) = item {
-                        check_unknown(t, sub, &format!("{}[{i}]", join(prefix, key)), path)?;
+                        check_unknown_in(t, sub, &format!("{}[{i}]", join(prefix, key)), path, top)?;
                     }
                 }
             }

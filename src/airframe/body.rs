@@ -1,0 +1,523 @@
+//! The rigid airframe in six degrees of freedom with its gears: the state, and every force and
+//! acceleration at one instant.
+//!
+//! Generalized speeds u = (V, Omega, s' of each telescoping strut): the body c.g.'s velocity in
+//! earth axes (x forward along the runway, z down), the body rates in body axes, and the strut
+//! rates. Each unsprung mass slides along its strut's axis; a locked strut carries it with the
+//! body. With the partial velocities J_i of each axle, the mass matrix is
+//! M = diag(m_b, m_b, m_b, I_b) + sum m2 J_i^T J_i and the generalized forces
+//! Q = (m_b g + L, M_aero - Omega x I_b Omega + gear moments) + sum J_i^T (m2 g + G_i - m2 c_i),
+//! with -F_s on each strut's row (Kane's equations). The bearings' friction depends on the
+//! normal force at the strut, which depends on the accelerations: the system is solved again
+//! with the friction of the last solution until it holds to rounding (the friction factor is
+//! small, so each pass shrinks the change). A locked motion of `[locks]` drops its row; what
+//! the lock then carries is the row's residual, an external force that the momentum balance
+//! counts.
+
+use nalgebra::{DMatrix, DVector, Matrix3, Quaternion, UnitQuaternion, Vector3};
+
+use super::file::Airplane;
+use super::mount::{GearDiscrete, GearMount, horizontal_force_n};
+use crate::model::state::Phase;
+use crate::units::G;
+
+/// Index of the c.g. position (earth axes, 3) in the state.
+pub const POS: usize = 0;
+/// The attitude quaternion (w, x, y, z), body to earth.
+pub const QUAT: usize = 3;
+/// The c.g. velocity, earth axes.
+pub const VEL: usize = 7;
+/// The body rates p, q, r.
+pub const RATE: usize = 10;
+/// The first gear's variables; gear i's are at `GEAR0 + GEAR_VARS * i`.
+pub const GEAR0: usize = 13;
+/// Variables per gear: stroke, stroke rate, wheel spin, strut work.
+pub const GEAR_VARS: usize = 4;
+/// Stroke (offset in a gear's variables), m.
+pub const S: usize = 0;
+/// Stroke rate, m/s.
+pub const SDOT: usize = 1;
+/// Wheel spin about its axle, rad/s (forward rolling positive).
+pub const SPIN: usize = 2;
+/// Work of the strut force over the stroke, integral of F_s s' dt, J.
+pub const W_STRUT: usize = 3;
+/// Work of every external force and moment (gravity, lift, ground, locks), J.
+pub const W_EXT: usize = GEAR0 + GEAR_VARS * super::MAX_GEARS;
+/// Integral of the external forces, earth axes, N s.
+pub const P_IMP: usize = W_EXT + 1;
+/// Integral of the external moments about the earth origin, earth axes, N m s.
+pub const H_IMP: usize = P_IMP + 3;
+/// State length.
+pub const N: usize = H_IMP + 3;
+
+/// The state vector.
+pub type State = [f64; N];
+
+/// The index of gear `i`'s variable `v`.
+pub const fn gx(i: usize, v: usize) -> usize {
+    GEAR0 + GEAR_VARS * i + v
+}
+
+/// The airframe's constants: the sprung body and its gears.
+#[derive(Clone, Debug)]
+pub struct Body {
+    /// Sprung mass: the airplane less every unsprung mass, kg.
+    pub mass_kg: f64,
+    /// The sprung body's inertia about its own c.g., body axes.
+    pub inertia: Matrix3<f64>,
+    /// The sprung body's c.g. from the airplane file's datum, body axes, m.
+    pub cg_datum_m: Vector3<f64>,
+    /// The gears.
+    pub gears: Vec<GearMount>,
+    /// The whole airplane's weight, N.
+    pub weight_n: f64,
+    /// The locked generalized speeds (V x, V y; p, q, r).
+    pub locked: [bool; 6],
+    /// Lift over weight at touchdown, its residual and decay time (s).
+    pub lift: (f64, f64, Option<f64>),
+    /// Pitching moment at touchdown, N m.
+    pub pitching_moment_n_m: f64,
+    /// Forward speed at touchdown (whether wheels must spin up), m/s.
+    pub forward_speed_mps: f64,
+}
+
+impl Body {
+    /// The sprung body of `a`: its mass, c.g. and inertia are the whole airplane's less each
+    /// unsprung mass at its fully extended axle (parallel axes), so that with the struts
+    /// extended the whole matches the file.
+    pub fn new(a: &Airplane) -> Result<Body, String> {
+        let cg = Vector3::from(a.cg_m);
+        let unsprung: Vec<(f64, Vector3<f64>)> =
+            a.mounts.iter().map(|m| (m.gear.mass.lower_kg, Vector3::from(m.position_m))).collect();
+        let m_b = a.mass_kg - unsprung.iter().map(|u| u.0).sum::<f64>();
+        let cg_b = (a.mass_kg * cg - unsprung.iter().map(|(m, r)| *m * r).sum::<Vector3<f64>>()) / m_b;
+        let shift = |m: f64, d: Vector3<f64>| m * (Matrix3::identity() * d.dot(&d) - d * d.transpose());
+        let mut inertia = Matrix3::from_fn(|r, c| a.inertia_kg_m2[r][c]);
+        for (m, r) in &unsprung {
+            inertia -= shift(*m, r - cg);
+        }
+        inertia -= shift(m_b, cg_b - cg);
+        let rows: [[f64; 3]; 3] = std::array::from_fn(|r| std::array::from_fn(|c| inertia[(r, c)]));
+        if !super::file::positive_definite(&rows) {
+            return Err(format!(
+                "{}: airframe.ixx: the inertia less the gears' unsprung masses at their axles is not positive \
+                 definite: the inertia is too small for the gear layout",
+                a.path.display()
+            ));
+        }
+        let gears = a.mounts.iter().map(|m| GearMount::new(m, Vector3::from(m.position_m) - cg_b)).collect();
+        let l = &a.locks;
+        Ok(Body {
+            mass_kg: m_b,
+            inertia,
+            cg_datum_m: cg_b,
+            gears,
+            weight_n: a.mass_kg * G,
+            locked: [l.fore_aft, l.lateral, false, l.roll, l.pitch, l.yaw],
+            lift: (a.aero.lift_factor, a.aero.lift_residual_factor, a.aero.lift_decay_time_s),
+            pitching_moment_n_m: a.aero.pitching_moment_n_m,
+            forward_speed_mps: a.conditions.forward_speed_mps,
+        })
+    }
+
+    /// Lift over its value at touchdown at time `t` after first contact.
+    pub fn lift_ratio(&self, t_s: f64) -> f64 {
+        let (k, residual, tau) = self.lift;
+        match tau {
+            Some(tau) if k > 0.0 => (residual + (k - residual) * (-t_s / tau).exp()) / k,
+            _ => 1.0,
+        }
+    }
+
+    /// Lift at time `t`, N (up, at the c.g.).
+    pub fn lift_n(&self, t_s: f64) -> f64 {
+        self.lift.0 * self.weight_n * self.lift_ratio(t_s)
+    }
+
+    /// The whole airplane's mass, kg.
+    pub fn total_mass_kg(&self) -> f64 {
+        self.weight_n / G
+    }
+}
+
+/// The attitude of state `y` (normalized).
+pub fn attitude(y: &State) -> UnitQuaternion<f64> {
+    UnitQuaternion::from_quaternion(Quaternion::new(y[QUAT], y[QUAT + 1], y[QUAT + 2], y[QUAT + 3]))
+}
+
+/// Writes the attitude `q` into `y`.
+pub fn set_attitude(y: &mut State, q: &UnitQuaternion<f64>) {
+    let c = q.as_ref().coords;
+    // nalgebra stores (x, y, z, w).
+    y[QUAT] = c[3];
+    y[QUAT + 1] = c[0];
+    y[QUAT + 2] = c[1];
+    y[QUAT + 3] = c[2];
+}
+
+fn v3(y: &State, i: usize) -> Vector3<f64> {
+    Vector3::new(y[i], y[i + 1], y[i + 2])
+}
+
+/// One gear's forces and kinematics at an instant.
+#[derive(Clone, Copy, Debug, Default, PartialEq)]
+pub struct GearForces {
+    /// Stroke, m.
+    pub stroke_m: f64,
+    /// Stroke rate, m/s.
+    pub stroke_rate_mps: f64,
+    /// Tire deflection measured vertically under the axle, m (negative: off the ground).
+    pub deflection_m: f64,
+    /// Its rate, m/s.
+    pub deflection_rate_mps: f64,
+    /// Vertical ground force (up), N.
+    pub vertical_n: f64,
+    /// Drag, rearward along the wheel's heading, N.
+    pub drag_n: f64,
+    /// Side force, to the wheel's right, N.
+    pub side_n: f64,
+    /// Axial strut force (compression positive): what the lock carries when locked, N.
+    pub strut_n: f64,
+    /// Magnitude of the force normal to the strut at the axle, N.
+    pub normal_n: f64,
+    /// Air force at the stroke, N.
+    pub air_n: f64,
+    /// Sliding speed of the contact point along the heading (forward positive), m/s.
+    pub slip_long_mps: f64,
+    /// Wheel spin acceleration, rad/s^2.
+    pub spin_accel: f64,
+    /// Stroke acceleration, m/s^2 (0 when locked).
+    pub stroke_accel: f64,
+    /// Axle position, earth axes, m.
+    pub axle_e: Vector3<f64>,
+    /// Axle velocity, earth axes, m/s.
+    pub axle_vel_e: Vector3<f64>,
+    /// The ground force on the tire, earth axes, N.
+    pub ground_e: Vector3<f64>,
+    /// The contact point, earth axes, m.
+    pub contact_e: Vector3<f64>,
+}
+
+/// Everything at one instant.
+#[derive(Clone, Copy, Debug, Default)]
+pub struct Eval {
+    /// Per gear.
+    pub gears: [GearForces; super::MAX_GEARS],
+    /// Body c.g. acceleration, earth axes, m/s^2.
+    pub accel_e: Vector3<f64>,
+    /// Body angular acceleration, body axes, rad/s^2.
+    pub alpha_b: Vector3<f64>,
+    /// Load factor at the body c.g., body axes: (g - a)/|g| in the body's x, y and -z (so that
+    /// n_z is 1 at rest, up positive).
+    pub load_factor: Vector3<f64>,
+    /// Power of every external force and moment, W.
+    pub power_ext_w: f64,
+    /// Sum of the external forces, earth axes, N.
+    pub force_ext_e: Vector3<f64>,
+    /// Sum of the external moments about the earth origin, earth axes, N m.
+    pub moment_ext_e: Vector3<f64>,
+}
+
+/// The partial velocities of gear `i`'s axle (3 x n, earth axes) at stroke offset `rho` from the
+/// c.g., with its strut's column `col` when it telescopes.
+fn partials(r: &Matrix3<f64>, rho: &Vector3<f64>, axis_e: &Vector3<f64>, n: usize, col: Option<usize>) -> DMatrix<f64> {
+    let mut j = DMatrix::zeros(3, n);
+    let cross = -r * rho.cross_matrix();
+    for a in 0..3 {
+        j[(a, a)] = 1.0;
+        for b in 0..3 {
+            j[(a, 3 + b)] = cross[(a, b)];
+        }
+        if let Some(c) = col {
+            j[(a, c)] = -axis_e[a];
+        }
+    }
+    j
+}
+
+/// The mass matrix, the generalized forces and the velocity terms of one instant: what both the
+/// accelerations and the impulses of a lock are solved from.
+pub struct System {
+    /// Indices of the telescoping struts, in the order of their rows (6 + j).
+    pub free: Vec<usize>,
+    /// Mass matrix.
+    pub mass: DMatrix<f64>,
+    /// Generalized forces without the strut's own force (that row's -F_s is added by the solve).
+    pub forces: DVector<f64>,
+    /// Each gear's axle partial velocities.
+    pub partials: Vec<DMatrix<f64>>,
+    /// Each gear's axle acceleration at zero generalized acceleration, earth axes.
+    pub bias_e: Vec<Vector3<f64>>,
+    /// Each gear's forces (kinematic and ground parts filled).
+    pub gears: [GearForces; super::MAX_GEARS],
+    /// Rotation body to earth.
+    pub rot: Matrix3<f64>,
+    /// The strut's core force of each free strut (`GearMount::core_force_n`), N.
+    pub core_n: Vec<f64>,
+}
+
+/// Assemble the system at `(t, y)` with the discrete state `d`.
+pub fn assemble(b: &Body, d: &[GearDiscrete], t_s: f64, y: &State) -> System {
+    let q = attitude(y);
+    let rot = *q.to_rotation_matrix().matrix();
+    let p = v3(y, POS);
+    let vel = v3(y, VEL);
+    let omega = v3(y, RATE);
+    let free: Vec<usize> = (0..b.gears.len()).filter(|&i| matches!(d[i].phase, Phase::Free { .. })).collect();
+    let n = 6 + free.len();
+    let g_e = Vector3::new(0.0, 0.0, G);
+    let mut mass = DMatrix::zeros(n, n);
+    for k in 0..3 {
+        mass[(k, k)] = b.mass_kg;
+    }
+    mass.view_mut((3, 3), (3, 3)).copy_from(&b.inertia);
+    let mut forces = DVector::zeros(n);
+    let lift = b.lift_n(t_s);
+    let f_body = b.mass_kg * g_e - Vector3::new(0.0, 0.0, lift);
+    let m_aero = Vector3::new(0.0, b.pitching_moment_n_m * b.lift_ratio(t_s), 0.0);
+    let gyro = omega.cross(&(b.inertia * omega));
+    for k in 0..3 {
+        forces[k] = f_body[k];
+        forces[3 + k] = m_aero[k] - gyro[k];
+    }
+    let mut gears = [GearForces::default(); super::MAX_GEARS];
+    let mut parts = Vec::with_capacity(b.gears.len());
+    let mut bias = Vec::with_capacity(b.gears.len());
+    let mut core = Vec::with_capacity(free.len());
+    let up = Vector3::new(0.0, 0.0, 1.0);
+    for (i, m) in b.gears.iter().enumerate() {
+        let (s, sdot) = (y[gx(i, S)], y[gx(i, SDOT)]);
+        let rho = m.axle_at(s);
+        let axis_e = rot * m.axis_b;
+        let col = free.iter().position(|&k| k == i).map(|j| 6 + j);
+        let j = partials(&rot, &rho, &axis_e, n, col);
+        let axle_e = p + rot * rho;
+        let axle_vel = vel + rot * (omega.cross(&rho) - sdot * m.axis_b);
+        let c_e = rot * (omega.cross(&omega.cross(&rho)) - 2.0 * sdot * omega.cross(&m.axis_b));
+        // The tire: deflection measured vertically from the runway (z = 0) under the axle.
+        let tire = &m.gear.tire;
+        let delta = axle_e.z + m.free_radius_m();
+        let fv = m.tire_force_n(delta, &d[i].tire_memory);
+        // The contact point at the rolling radius under the axle, moving with the wheel.
+        let arm = tire.rolling_radius_m * up;
+        let spin_axis_e = rot * m.spin_axis_b;
+        let omega_e = rot * omega;
+        let spin = y[gx(i, SPIN)];
+        let wheel_omega = omega_e + (spin - omega_e.dot(&spin_axis_e)) * spin_axis_e;
+        let contact_vel = axle_vel + wheel_omega.cross(&arm);
+        let heading = {
+            let h = rot * m.heading_b;
+            Vector3::new(h.x, h.y, 0.0).normalize()
+        };
+        let lateral = up.cross(&heading);
+        let (u_s, v_s) = (contact_vel.dot(&heading), contact_vel.dot(&lateral));
+        let (drag, side) = horizontal_force_n(m, d[i].spun_up, fv, u_s, v_s, axle_vel.dot(&heading));
+        let ground_e = -fv * up - drag * heading + side * lateral;
+        // The wheel takes the contact moment about its axle; the rest, and the reaction to its
+        // spin's turning with the body, go through the strut into the body.
+        let m_contact = arm.cross(&ground_e);
+        let i_w = tire.wheel_inertia_kg_m2;
+        let about_axle = spin_axis_e.dot(&m_contact);
+        let spin_accel = if i_w > 0.0 { about_axle / i_w } else { 0.0 };
+        let to_body_e = m_contact - about_axle * spin_axis_e;
+        let gyro_wheel_b = i_w * spin * omega.cross(&m.spin_axis_b);
+        let moment_b = rot.transpose() * to_body_e - gyro_wheel_b;
+        let applied = m.m2 * g_e + ground_e - m.m2 * c_e;
+        forces += j.transpose() * applied;
+        for k in 0..3 {
+            forces[3 + k] += moment_b[k];
+        }
+        if let Phase::Free { slip_dir } = d[i].phase {
+            let f_core = m.core_force_n(s, sdot, slip_dir);
+            core.push(f_core);
+            forces[col.expect("a free strut has its row")] -= f_core;
+        }
+        mass += m.m2 * j.transpose() * &j;
+        gears[i] = GearForces {
+            stroke_m: s,
+            stroke_rate_mps: sdot,
+            deflection_m: delta,
+            deflection_rate_mps: axle_vel.z,
+            vertical_n: fv,
+            drag_n: drag,
+            side_n: side,
+            air_n: m.air_force_n(s),
+            slip_long_mps: u_s,
+            spin_accel,
+            axle_e,
+            axle_vel_e: axle_vel,
+            ground_e,
+            contact_e: axle_e + arm,
+            ..GearForces::default()
+        };
+        parts.push(j);
+        bias.push(c_e);
+    }
+    System { free, mass, forces, partials: parts, bias_e: bias, gears, rot, core_n: core }
+}
+
+/// The rows of the mass matrix that move (the generalized speeds not locked).
+pub fn moving_rows(b: &Body, n: usize) -> Vec<usize> {
+    (0..n).filter(|&k| k >= 6 || !b.locked[k]).collect()
+}
+
+/// Forces and accelerations at `(t, y)`: the generalized accelerations (full length, locked rows
+/// 0) and the instant's `Eval`.
+pub fn evaluate(b: &Body, d: &[GearDiscrete], t_s: f64, y: &State) -> (DVector<f64>, Eval) {
+    let sys = assemble(b, d, t_s, y);
+    let n = sys.forces.len();
+    let rows = moving_rows(b, n);
+    let reduced = DMatrix::from_fn(rows.len(), rows.len(), |r, c| sys.mass[(rows[r], rows[c])]);
+    let chol = reduced.cholesky().expect("the mass matrix of a rigid body with point masses is positive definite");
+    let mut friction = vec![0.0; sys.free.len()];
+    let mut udot = DVector::zeros(n);
+    let mut normal = [0.0; super::MAX_GEARS];
+    let mut axial = [0.0; super::MAX_GEARS];
+    let g_e = Vector3::new(0.0, 0.0, G);
+    for _pass in 0..100 {
+        let mut q = sys.forces.clone();
+        for (j, fr) in friction.iter().enumerate() {
+            q[6 + j] -= fr;
+        }
+        let rhs = DVector::from_iterator(rows.len(), rows.iter().map(|&r| q[r]));
+        let x = chol.solve(&rhs);
+        udot.fill(0.0);
+        for (k, &r) in rows.iter().enumerate() {
+            udot[r] = x[k];
+        }
+        for (i, m) in b.gears.iter().enumerate() {
+            let a = &sys.partials[i] * &udot;
+            let accel = Vector3::new(a[0], a[1], a[2]) + sys.bias_e[i];
+            // The force of the strut on the unsprung mass, in body axes: its axial part is the
+            // strut force, the rest the normal force of the bearings.
+            let f_b = sys.rot.transpose() * (m.m2 * accel - m.m2 * g_e - sys.gears[i].ground_e);
+            axial[i] = f_b.dot(&m.axis_b);
+            normal[i] = (f_b - axial[i] * m.axis_b).norm();
+        }
+        let mut change: f64 = 0.0;
+        let mut size: f64 = 1.0;
+        for (j, &i) in sys.free.iter().enumerate() {
+            let Phase::Free { slip_dir } = d[i].phase else { unreachable!("free struts are free") };
+            let s = y[gx(i, S)];
+            let new = slip_dir * b.gears[i].bearing_factor(s) * normal[i];
+            change = change.max((new - friction[j]).abs());
+            size = size.max(sys.core_n[j].abs()).max(new.abs());
+            friction[j] = new;
+        }
+        if change <= 1e-15 * size {
+            break;
+        }
+    }
+    let mut e = Eval { gears: sys.gears, ..Eval::default() };
+    for (i, gf) in e.gears.iter_mut().take(b.gears.len()).enumerate() {
+        gf.normal_n = normal[i];
+        gf.strut_n = match sys.free.iter().position(|&k| k == i) {
+            Some(j) => sys.core_n[j] + friction[j],
+            None => axial[i],
+        };
+        if let Some(j) = sys.free.iter().position(|&k| k == i) {
+            gf.stroke_accel = udot[6 + j];
+        }
+    }
+    // What the locks carry: the residual of their rows, M u' - Q.
+    let mut q = sys.forces.clone();
+    for (j, fr) in friction.iter().enumerate() {
+        q[6 + j] -= fr;
+    }
+    let lock = &sys.mass * &udot - q;
+    let lock_force_e = Vector3::new(lock[0], lock[1], lock[2]);
+    let lock_moment_b = Vector3::new(lock[3], lock[4], lock[5]);
+    let accel_e = Vector3::new(udot[0], udot[1], udot[2]);
+    e.accel_e = accel_e;
+    e.alpha_b = Vector3::new(udot[3], udot[4], udot[5]);
+    let specific_b = sys.rot.transpose() * (accel_e - g_e) / G;
+    e.load_factor = Vector3::new(specific_b.x, specific_b.y, -specific_b.z);
+    // The external forces, their power and their moments about the earth origin.
+    let p = v3(y, POS);
+    let vel = v3(y, VEL);
+    let omega = v3(y, RATE);
+    let lift_e = Vector3::new(0.0, 0.0, -b.lift_n(t_s));
+    let m_aero_b = Vector3::new(0.0, b.pitching_moment_n_m * b.lift_ratio(t_s), 0.0);
+    let mut force = b.mass_kg * g_e + lift_e + lock_force_e;
+    let mut moment = p.cross(&(b.mass_kg * g_e + lift_e + lock_force_e)) + sys.rot * (m_aero_b + lock_moment_b);
+    let mut power = (b.mass_kg * g_e + lift_e + lock_force_e).dot(&vel) + (m_aero_b + lock_moment_b).dot(&omega);
+    for (i, m) in b.gears.iter().enumerate() {
+        let gf = &e.gears[i];
+        let w = m.m2 * g_e;
+        force += w + gf.ground_e;
+        moment += gf.axle_e.cross(&w) + gf.contact_e.cross(&gf.ground_e);
+        power += w.dot(&gf.axle_vel_e) + gf.ground_e.dot(&contact_velocity(b, i, y, &sys.rot, gf));
+    }
+    e.force_ext_e = force;
+    e.moment_ext_e = moment;
+    e.power_ext_w = power;
+    (udot, e)
+}
+
+/// The velocity of gear `i`'s contact point (a point of the wheel), earth axes.
+fn contact_velocity(b: &Body, i: usize, y: &State, rot: &Matrix3<f64>, gf: &GearForces) -> Vector3<f64> {
+    let m = &b.gears[i];
+    let omega_e = rot * v3(y, RATE);
+    let spin_axis_e = rot * m.spin_axis_b;
+    let wheel = omega_e + (y[gx(i, SPIN)] - omega_e.dot(&spin_axis_e)) * spin_axis_e;
+    gf.axle_vel_e + wheel.cross(&(gf.contact_e - gf.axle_e))
+}
+
+/// The time derivative of the state.
+pub fn derivative(b: &Body, d: &[GearDiscrete], y: &State, udot: &DVector<f64>, e: &Eval) -> State {
+    let mut dy = [0.0; N];
+    let q = Quaternion::new(y[QUAT], y[QUAT + 1], y[QUAT + 2], y[QUAT + 3]);
+    let omega = v3(y, RATE);
+    let qdot = q * Quaternion::from_imag(omega) * 0.5;
+    dy[QUAT] = qdot.w;
+    dy[QUAT + 1] = qdot.i;
+    dy[QUAT + 2] = qdot.j;
+    dy[QUAT + 3] = qdot.k;
+    for k in 0..3 {
+        dy[POS + k] = y[VEL + k];
+        dy[VEL + k] = udot[k];
+        dy[RATE + k] = udot[3 + k];
+        dy[P_IMP + k] = e.force_ext_e[k];
+        dy[H_IMP + k] = e.moment_ext_e[k];
+    }
+    for i in 0..b.gears.len() {
+        let gf = &e.gears[i];
+        if matches!(d[i].phase, Phase::Free { .. }) {
+            dy[gx(i, S)] = y[gx(i, SDOT)];
+            dy[gx(i, SDOT)] = gf.stroke_accel;
+        }
+        dy[gx(i, SPIN)] = gf.spin_accel;
+        dy[gx(i, W_STRUT)] = gf.strut_n * gf.stroke_rate_mps;
+    }
+    dy[W_EXT] = e.power_ext_w;
+    dy
+}
+
+/// Kinetic energy of the airplane: body, unsprung masses and wheel spins, J.
+pub fn kinetic_energy(b: &Body, y: &State) -> f64 {
+    let rot = *attitude(y).to_rotation_matrix().matrix();
+    let (vel, omega) = (v3(y, VEL), v3(y, RATE));
+    let mut ke = 0.5 * b.mass_kg * vel.norm_squared() + 0.5 * omega.dot(&(b.inertia * omega));
+    for (i, m) in b.gears.iter().enumerate() {
+        let rho = m.axle_at(y[gx(i, S)]);
+        let v = vel + rot * (omega.cross(&rho) - y[gx(i, SDOT)] * m.axis_b);
+        ke += 0.5 * m.m2 * v.norm_squared() + 0.5 * m.gear.tire.wheel_inertia_kg_m2 * y[gx(i, SPIN)].powi(2);
+    }
+    ke
+}
+
+/// Linear momentum and angular momentum about the earth origin, earth axes.
+pub fn momentum(b: &Body, y: &State) -> (Vector3<f64>, Vector3<f64>) {
+    let rot = *attitude(y).to_rotation_matrix().matrix();
+    let (p, vel, omega) = (v3(y, POS), v3(y, VEL), v3(y, RATE));
+    let mut lin = b.mass_kg * vel;
+    let mut ang = p.cross(&(b.mass_kg * vel)) + rot * (b.inertia * omega);
+    for (i, m) in b.gears.iter().enumerate() {
+        let rho = m.axle_at(y[gx(i, S)]);
+        let v = vel + rot * (omega.cross(&rho) - y[gx(i, SDOT)] * m.axis_b);
+        let r = p + rot * rho;
+        lin += m.m2 * v;
+        ang += r.cross(&(m.m2 * v)) + rot * (m.gear.tire.wheel_inertia_kg_m2 * y[gx(i, SPIN)] * m.spin_axis_b);
+    }
+    (lin, ang)
+}

@@ -1,0 +1,711 @@
+//! The landing driver of the airframe: Dormand-Prince 5(4) (`solver::ode`) on the body and all
+//! its gears, with each gear's events (contact and lift-off, breakout, sticking, top-out, spin-up,
+//! the tire's kinks and hysteresis memory) located on the dense output as the single gear's
+//! driver does, and the peaks found inside steps by a golden-section search on it.
+
+use nalgebra::{DMatrix, DVector, UnitQuaternion, Vector3};
+
+use super::MAX_GEARS;
+use super::body::{self, Body, Eval, GEAR_VARS, H_IMP, N, P_IMP, POS, RATE, S, SDOT, SPIN, State, VEL, W_EXT, gx};
+use super::file::Airplane;
+use super::mount::GearDiscrete;
+use super::outcome::{AirframeOutcome, Contact, EndReason, GearOutcome, Status};
+use crate::model::params::MAX_TIRE_SEGMENTS;
+use crate::model::state::Phase;
+use crate::model::tire::{self, TireMemory};
+use crate::solver::events::{Direction, crossed};
+use crate::solver::ode::{self, Dense, OdeSystem};
+use crate::units::G;
+
+/// Solver settings of an airframe landing.
+#[derive(Clone, Copy, Debug, PartialEq)]
+pub struct AirframeOptions {
+    /// Relative tolerance of the step-size control (absolute: this times each variable's scale).
+    pub rtol: f64,
+    /// Longest simulated time, s.
+    pub max_time_s: f64,
+    /// Longest step, s.
+    pub max_step_s: f64,
+    /// Budget of attempted steps.
+    pub max_steps: u32,
+    /// End at the top of the c.g.'s rebound with a tire on the ground (the single gear's end of a
+    /// drop); otherwise the landing runs to lift-off or the time limit.
+    pub end_at_rebound: bool,
+}
+
+impl Default for AirframeOptions {
+    fn default() -> Self {
+        AirframeOptions { rtol: 1e-6, max_time_s: 1.0, max_step_s: 1e-2, max_steps: 200_000, end_at_rebound: false }
+    }
+}
+
+/// Events per gear.
+const EV_GEAR: usize = 9 + MAX_TIRE_SEGMENTS;
+/// A gear's events (offsets).
+mod gev {
+    pub const CONTACT: usize = 0;
+    pub const TIRE_PEAK: usize = 1;
+    pub const TIRE_MEMORY: usize = 2;
+    pub const SPIN_UP: usize = 3;
+    pub const BREAKOUT_COMPRESSION: usize = 4;
+    pub const BREAKOUT_EXTENSION: usize = 5;
+    pub const STROKE_REVERSAL: usize = 6;
+    pub const TOP_OUT: usize = 7;
+    pub const END_STOP: usize = 8;
+    pub const KINK: usize = 9;
+}
+/// The c.g.'s vertical velocity falling through 0: past its lowest point.
+const CG_LOWEST: usize = EV_GEAR * MAX_GEARS;
+/// Rising through 0: the top of the rebound.
+const CG_HIGHEST: usize = CG_LOWEST + 1;
+const N_EVENTS: usize = CG_HIGHEST + 1;
+
+fn direction(e: usize) -> Direction {
+    if e == CG_LOWEST {
+        return Direction::Falling;
+    }
+    if e == CG_HIGHEST {
+        return Direction::Rising;
+    }
+    match e % EV_GEAR {
+        gev::TIRE_PEAK | gev::STROKE_REVERSAL | gev::TOP_OUT => Direction::Falling,
+        gev::TIRE_MEMORY | gev::SPIN_UP | gev::BREAKOUT_COMPRESSION | gev::BREAKOUT_EXTENSION => Direction::Rising,
+        _ => Direction::Both,
+    }
+}
+
+/// The discrete state of the landing.
+#[derive(Clone, Debug)]
+struct Discrete {
+    gears: Vec<GearDiscrete>,
+    passed_lowest: bool,
+}
+
+/// The equations as an ODE system for `solver::ode`.
+struct Sys<'a> {
+    b: &'a Body,
+    d: &'a Discrete,
+    evaluations: u32,
+}
+
+impl OdeSystem<N> for Sys<'_> {
+    fn rhs(&mut self, t: f64, y: &[f64; N]) -> [f64; N] {
+        self.evaluations += 1;
+        let (udot, e) = body::evaluate(self.b, &self.d.gears, t, y);
+        body::derivative(self.b, &self.d.gears, y, &udot, &e)
+    }
+}
+
+/// The event functions at `(y, e)`; an inactive one reads 1.
+fn event_values(b: &Body, d: &Discrete, y: &State, e: &Eval) -> [f64; N_EVENTS] {
+    let mut g = [1.0; N_EVENTS];
+    for (i, m) in b.gears.iter().enumerate() {
+        let base = EV_GEAR * i;
+        let (gf, gd) = (&e.gears[i], &d.gears[i]);
+        let hysteretic = tire::is_hysteretic(&m.gear.tire);
+        g[base + gev::CONTACT] = gf.deflection_m;
+        if gf.deflection_m > 0.0 && gf.deflection_m >= gd.tire_memory.deflection_m && hysteretic {
+            g[base + gev::TIRE_PEAK] = gf.deflection_rate_mps;
+        }
+        if gd.tire_memory.deflection_m > 0.0 && hysteretic {
+            g[base + gev::TIRE_MEMORY] = gf.deflection_m - gd.tire_memory.deflection_m;
+        }
+        for (k, zk) in tire::kinks_m(&m.gear.tire).iter().enumerate() {
+            if let Some(zk) = zk {
+                g[base + gev::KINK + k] = gf.deflection_m - zk;
+            }
+        }
+        if !gd.spun_up && b.forward_speed_mps > 0.0 {
+            g[base + gev::SPIN_UP] = -gf.slip_long_mps / b.forward_speed_mps;
+        }
+        match gd.phase {
+            Phase::Locked { stroke_m } => {
+                let band = m.static_band_n(stroke_m, gf.normal_n);
+                g[base + gev::BREAKOUT_COMPRESSION] = (gf.strut_n - gf.air_n - band) / b.weight_n;
+                if stroke_m > 0.0 {
+                    g[base + gev::BREAKOUT_EXTENSION] = (gf.air_n - band - gf.strut_n) / b.weight_n;
+                }
+            }
+            Phase::Free { slip_dir } => {
+                g[base + gev::STROKE_REVERSAL] = slip_dir * gf.stroke_rate_mps;
+                g[base + gev::TOP_OUT] = gf.stroke_m;
+                g[base + gev::END_STOP] = gf.stroke_m - m.gear.strut.max_stroke_m;
+            }
+        }
+    }
+    if !d.passed_lowest {
+        g[CG_LOWEST] = y[VEL + 2];
+    }
+    g[CG_HIGHEST] = y[VEL + 2];
+    g
+}
+
+/// Tracked metrics: per gear, then the airframe's.
+const GEAR_METRICS: usize = 6;
+mod gm {
+    pub const VERTICAL: usize = 0;
+    pub const DRAG: usize = 1;
+    pub const SIDE_RIGHT: usize = 2;
+    pub const SIDE_LEFT: usize = 3;
+    pub const STRUT: usize = 4;
+    pub const STROKE: usize = 5;
+}
+const AF: usize = GEAR_METRICS * MAX_GEARS;
+mod am {
+    pub const ACCEL_UP: usize = 0;
+    pub const NX_POS: usize = 1;
+    pub const NX_NEG: usize = 2;
+    pub const NY_POS: usize = 3;
+    pub const NY_NEG: usize = 4;
+    pub const NZ: usize = 5;
+    pub const ROLL_RATE: usize = 6;
+    pub const PITCH_RATE: usize = 7;
+}
+const N_METRICS: usize = AF + 8;
+
+fn metrics(b: &Body, y: &State, e: &Eval) -> [f64; N_METRICS] {
+    let mut m = [f64::NEG_INFINITY; N_METRICS];
+    for i in 0..b.gears.len() {
+        let gf = &e.gears[i];
+        let base = GEAR_METRICS * i;
+        m[base + gm::VERTICAL] = gf.vertical_n;
+        m[base + gm::DRAG] = gf.drag_n;
+        m[base + gm::SIDE_RIGHT] = gf.side_n;
+        m[base + gm::SIDE_LEFT] = -gf.side_n;
+        m[base + gm::STRUT] = gf.strut_n;
+        m[base + gm::STROKE] = gf.stroke_m;
+    }
+    m[AF + am::ACCEL_UP] = -e.accel_e.z / G;
+    m[AF + am::NX_POS] = e.load_factor.x;
+    m[AF + am::NX_NEG] = -e.load_factor.x;
+    m[AF + am::NY_POS] = e.load_factor.y;
+    m[AF + am::NY_NEG] = -e.load_factor.y;
+    m[AF + am::NZ] = e.load_factor.z;
+    m[AF + am::ROLL_RATE] = y[RATE].abs();
+    m[AF + am::PITCH_RATE] = y[RATE + 1].abs();
+    m
+}
+
+/// The largest value of each metric, when, and each gear's side force over its vertical force
+/// at its peak vertical force.
+struct Peaks {
+    best: [f64; N_METRICS],
+    best_t: [f64; N_METRICS],
+    side_ratio: [f64; MAX_GEARS],
+}
+
+impl Peaks {
+    fn consider(&mut self, b: &Body, t: f64, y: &State, e: &Eval, only: Option<usize>) {
+        for (j, v) in metrics(b, y, e).into_iter().enumerate() {
+            if only.is_some_and(|o| o != j) || v <= self.best[j] {
+                continue;
+            }
+            self.best[j] = v;
+            self.best_t[j] = t;
+            if j < AF && j % GEAR_METRICS == gm::VERTICAL && v > 0.0 {
+                let i = j / GEAR_METRICS;
+                self.side_ratio[i] = e.gears[i].side_n / v;
+            }
+        }
+    }
+}
+
+/// The interpolants of the current step and the one before it (cleared at events).
+struct Window {
+    prev: Option<Dense<N>>,
+    cur: Option<Dense<N>>,
+}
+
+impl Window {
+    fn at(&self, t: f64) -> Option<&Dense<N>> {
+        [&self.cur, &self.prev].into_iter().flatten().find(|d| t >= d.t0 - 1e-15 && t <= d.t0 + d.h + 1e-15)
+    }
+}
+
+/// Samples and refines the peaks over an accepted step `[t0, t0 + h]` with interpolant `dense`.
+fn sample_step(b: &Body, d: &Discrete, peaks: &mut Peaks, win: &Window, t0: f64, h: f64) {
+    const THETAS: [f64; 5] = [0.0, 0.25, 0.5, 0.75, 1.0];
+    let dense = win.cur.as_ref().expect("the current step's interpolant");
+    let evals: Vec<(State, Eval)> = THETAS
+        .iter()
+        .map(|&th| {
+            let y = dense.eval(th);
+            let e = body::evaluate(b, &d.gears, t0 + th * h, &y).1;
+            (y, e)
+        })
+        .collect();
+    let vals: Vec<[f64; N_METRICS]> = evals.iter().map(|(y, e)| metrics(b, y, e)).collect();
+    for (k, (y, e)) in evals.iter().enumerate() {
+        peaks.consider(b, t0 + THETAS[k] * h, y, e, None);
+    }
+    #[allow(clippy::needless_range_loop)] // j indexes each of the five samples' metrics
+    for j in 0..N_METRICS {
+        if !vals[0][j].is_finite() {
+            continue;
+        }
+        let jm = (0..5).max_by(|&a, &c| vals[a][j].total_cmp(&vals[c][j])).expect("five samples");
+        // A maximum at the step's end lies in the next step; at its start it may lie in the
+        // one before.
+        let (lo, hi) = match jm {
+            4 => continue,
+            0 if win.prev.is_some() && vals[0][j] > vals[1][j] => {
+                let p = win.prev.as_ref().expect("checked");
+                (p.t0 + 0.75 * p.h, t0 + 0.25 * h)
+            }
+            0 => continue,
+            k => (t0 + THETAS[k - 1] * h, t0 + THETAS[k + 1] * h),
+        };
+        let f = |t: f64| -> Option<(State, Eval, f64)> {
+            let dn = win.at(t)?;
+            let y = dn.eval(((t - dn.t0) / dn.h).clamp(0.0, 1.0));
+            let e = body::evaluate(b, &d.gears, t, &y).1;
+            let v = metrics(b, &y, &e)[j];
+            Some((y, e, v))
+        };
+        let (mut a, mut c) = (lo, hi);
+        let r = 0.5 * (5f64.sqrt() - 1.0);
+        let (mut x1, mut x2) = (c - r * (c - a), a + r * (c - a));
+        let (Some(mut f1), Some(mut f2)) = (f(x1), f(x2)) else { continue };
+        for _ in 0..40 {
+            if f1.2 > f2.2 {
+                c = x2;
+                (x2, f2) = (x1, f1);
+                x1 = c - r * (c - a);
+                let Some(v) = f(x1) else { break };
+                f1 = v;
+            } else {
+                a = x1;
+                (x1, f1) = (x2, f2);
+                x2 = a + r * (c - a);
+                let Some(v) = f(x2) else { break };
+                f2 = v;
+            }
+        }
+        let (t, (y, e, _)) = if f1.2 > f2.2 { (x1, f1) } else { (x2, f2) };
+        peaks.consider(b, t, &y, &e, Some(j));
+    }
+}
+
+/// What happened so far besides the state.
+struct Record {
+    contacts: Vec<Contact>,
+    first_contact: [Option<(f64, [f64; 3])>; MAX_GEARS],
+    spin_up: [Option<f64>; MAX_GEARS],
+    breakout: [Option<f64>; MAX_GEARS],
+    bottomed: bool,
+    energy_lost_j: f64,
+}
+
+/// Roll, pitch and yaw (3-2-1 Euler angles) of an attitude, deg.
+fn euler_deg(q: &UnitQuaternion<f64>) -> [f64; 3] {
+    let (r, p, y) = q.euler_angles();
+    [r.to_degrees(), p.to_degrees(), y.to_degrees()]
+}
+
+/// Lock strut `i` at stroke `s_lock` with the momentum-conserving impulse of the lock: the
+/// generalized speeds jump by -lambda M^-1 e_i, with lambda making the strut rate 0. The impulse
+/// that locked body motions then carry goes into the momentum integrals; the kinetic energy lost
+/// into `lost`.
+fn lock_strut(b: &Body, d: &mut Discrete, t: f64, y: &mut State, i: usize, s_lock: f64, lost: &mut f64) {
+    let sys = body::assemble(b, &d.gears, t, y);
+    let n = sys.forces.len();
+    let rows = body::moving_rows(b, n);
+    let col = 6 + sys.free.iter().position(|&k| k == i).expect("locking a free strut");
+    let reduced = DMatrix::from_fn(rows.len(), rows.len(), |r, c| sys.mass[(rows[r], rows[c])]);
+    let chol = reduced.cholesky().expect("positive definite mass matrix");
+    let kc = rows.iter().position(|&r| r == col).expect("a strut's row moves");
+    let mut unit = DVector::zeros(rows.len());
+    unit[kc] = 1.0;
+    let w = chol.solve(&unit);
+    let lambda = y[gx(i, SDOT)] / w[kc];
+    let mut du = DVector::zeros(n);
+    for (k, &r) in rows.iter().enumerate() {
+        du[r] = -lambda * w[k];
+    }
+    let impulse = &sys.mass * &du;
+    let ke0 = body::kinetic_energy(b, y);
+    for k in 0..3 {
+        y[VEL + k] += du[k];
+        y[RATE + k] += du[3 + k];
+    }
+    for (j, &g) in sys.free.iter().enumerate() {
+        y[gx(g, SDOT)] += du[6 + j];
+    }
+    y[gx(i, SDOT)] = 0.0;
+    y[gx(i, S)] = s_lock;
+    d.gears[i].phase = Phase::Locked { stroke_m: s_lock };
+    *lost += ke0 - body::kinetic_energy(b, y);
+    // The locked rows' share of the impulse is the locks': external.
+    let p = Vector3::new(y[POS], y[POS + 1], y[POS + 2]);
+    let mut lin = Vector3::zeros();
+    let mut ang_b = Vector3::zeros();
+    for k in 0..3 {
+        if b.locked[k] {
+            lin[k] = impulse[k];
+        }
+        if b.locked[3 + k] {
+            ang_b[k] = impulse[3 + k];
+        }
+    }
+    let ang = p.cross(&lin) + sys.rot * ang_b;
+    for k in 0..3 {
+        y[P_IMP + k] += lin[k];
+        y[H_IMP + k] += ang[k];
+    }
+}
+
+/// Whether strut `i`, telescoping at state `y`, would stay stuck if locked where it is: the force
+/// it must carry within the air force plus or minus static friction (the single gear's rule).
+fn would_stick(b: &Body, d: &Discrete, t: f64, y: &State, i: usize) -> bool {
+    let mut locked = d.gears.clone();
+    let s = y[gx(i, S)].max(0.0);
+    locked[i].phase = Phase::Locked { stroke_m: s };
+    let mut y = *y;
+    y[gx(i, SDOT)] = 0.0;
+    let e = body::evaluate(b, &locked, t, &y).1;
+    let gf = &e.gears[i];
+    let band = b.gears[i].static_band_n(s, gf.normal_n);
+    band > 0.0 && (gf.strut_n - gf.air_n).abs() <= band
+}
+
+/// Carry out the events that fired at `t`.
+#[allow(clippy::too_many_arguments)]
+fn apply_events(
+    b: &Body,
+    d: &mut Discrete,
+    rec: &mut Record,
+    fired: &[bool; N_EVENTS],
+    rising: &[bool; N_EVENTS],
+    t: f64,
+    y: &mut State,
+    e: &Eval,
+) {
+    for i in 0..b.gears.len() {
+        let base = EV_GEAR * i;
+        let gf = e.gears[i];
+        if fired[base + gev::CONTACT] {
+            let on = rising[base + gev::CONTACT];
+            d.gears[i].in_contact = on;
+            rec.contacts.push(Contact { time_s: t, gear: b.gears[i].name.clone(), touchdown: on });
+            if on && rec.first_contact[i].is_none() {
+                rec.first_contact[i] = Some((t, euler_deg(&body::attitude(y))));
+            }
+        }
+        if fired[base + gev::TIRE_PEAK] && gf.deflection_m > d.gears[i].tire_memory.deflection_m {
+            d.gears[i].tire_memory = TireMemory::at(&b.gears[i].gear.tire.law, gf.deflection_m);
+        }
+        if fired[base + gev::SPIN_UP] {
+            d.gears[i].spun_up = true;
+            rec.spin_up[i] = Some(t);
+        }
+        if fired[base + gev::END_STOP] && rising[base + gev::END_STOP] {
+            rec.bottomed = true;
+        }
+        match d.gears[i].phase {
+            Phase::Locked { .. } => {
+                if fired[base + gev::BREAKOUT_COMPRESSION] || fired[base + gev::BREAKOUT_EXTENSION] {
+                    rec.breakout[i].get_or_insert(t);
+                    let slip_dir = if fired[base + gev::BREAKOUT_COMPRESSION] { 1.0 } else { -1.0 };
+                    d.gears[i].phase = Phase::Free { slip_dir };
+                }
+            }
+            Phase::Free { slip_dir } => {
+                if fired[base + gev::TOP_OUT] {
+                    lock_strut(b, d, t, y, i, 0.0, &mut rec.energy_lost_j);
+                } else if fired[base + gev::STROKE_REVERSAL] {
+                    if would_stick(b, d, t, y, i) {
+                        let s = y[gx(i, S)].max(0.0);
+                        lock_strut(b, d, t, y, i, s, &mut rec.energy_lost_j);
+                    } else {
+                        d.gears[i].phase = Phase::Free { slip_dir: -slip_dir };
+                    }
+                }
+            }
+        }
+    }
+    if fired[CG_LOWEST] {
+        d.passed_lowest = true;
+    }
+}
+
+/// The initial state of a landing of `a`: the attitude and speeds of its conditions, every strut
+/// extended and locked, the lowest tire just touching the runway (z = 0).
+fn initial(a: &Airplane, b: &Body) -> (State, Discrete) {
+    let c = &a.conditions;
+    let q = UnitQuaternion::from_euler_angles(c.roll_rad, c.pitch_rad, c.yaw_rad);
+    let rot = *q.to_rotation_matrix().matrix();
+    let mut y = [0.0; N];
+    body::set_attitude(&mut y, &q);
+    let z = b.gears.iter().map(|m| (rot * m.axle_b).z + m.free_radius_m()).fold(f64::NEG_INFINITY, f64::max);
+    y[POS + 2] = -z;
+    y[VEL] = c.forward_speed_mps;
+    y[VEL + 1] = c.lateral_speed_mps;
+    y[VEL + 2] = c.sink_rate_mps;
+    y[RATE..RATE + 3].copy_from_slice(&c.rates_rad_s);
+    let gears = b
+        .gears
+        .iter()
+        .map(|m| {
+            let delta = (rot * m.axle_b).z + m.free_radius_m() - z;
+            GearDiscrete {
+                phase: Phase::Locked { stroke_m: 0.0 },
+                tire_memory: TireMemory::NONE,
+                spun_up: c.forward_speed_mps <= 0.0 || m.gear.tire.wheel_inertia_kg_m2 <= 0.0,
+                in_contact: delta >= 0.0,
+            }
+        })
+        .collect();
+    (y, Discrete { gears, passed_lowest: false })
+}
+
+/// Land the airplane `a`: from the first tire contact to the end of the landing.
+pub fn land(a: &Airplane, opts: &AirframeOptions) -> Result<AirframeOutcome, String> {
+    let b = Body::new(a)?;
+    let (y0, d0) = initial(a, &b);
+    Ok(run(a, &b, y0, d0, opts))
+}
+
+fn run(a: &Airplane, b: &Body, mut y: State, mut d: Discrete, opts: &AirframeOptions) -> AirframeOutcome {
+    let ng = b.gears.len();
+    let mut rec = Record {
+        contacts: Vec::new(),
+        first_contact: [None; MAX_GEARS],
+        spin_up: [None; MAX_GEARS],
+        breakout: [None; MAX_GEARS],
+        bottomed: false,
+        energy_lost_j: 0.0,
+    };
+    let attitude0 = euler_deg(&body::attitude(&y));
+    for i in 0..ng {
+        if d.gears[i].in_contact {
+            rec.contacts.push(Contact { time_s: 0.0, gear: b.gears[i].name.clone(), touchdown: true });
+            rec.first_contact[i] = Some((0.0, attitude0));
+        }
+    }
+    let ke0 = body::kinetic_energy(b, &y);
+    let (p0, h0) = body::momentum(b, &y);
+    // Natural scales for the absolute tolerances.
+    let c = &a.conditions;
+    let stroke = b.gears.iter().map(|m| m.gear.strut.max_stroke_m).fold(0.01, f64::max);
+    let vel = c.sink_rate_mps.max(c.forward_speed_mps).max(0.1);
+    let omega = b.gears.iter().map(|m| c.forward_speed_mps / m.gear.tire.rolling_radius_m).fold(1.0, f64::max);
+    let work = ke0.max(b.weight_n * stroke);
+    let length = b.gears.iter().map(|m| m.axle_b.norm()).fold(1.0, f64::max);
+    let mut scale = [1.0; N];
+    for k in 0..3 {
+        scale[POS + k] = stroke;
+        scale[VEL + k] = vel;
+        scale[RATE + k] = vel / length;
+        scale[P_IMP + k] = b.total_mass_kg() * vel;
+        scale[H_IMP + k] = b.total_mass_kg() * vel * length;
+    }
+    for i in 0..MAX_GEARS {
+        scale[gx(i, S)] = stroke;
+        scale[gx(i, SDOT)] = vel;
+        scale[gx(i, SPIN)] = omega;
+        scale[gx(i, body::W_STRUT)] = work;
+    }
+    scale[W_EXT] = work;
+    let atol: [f64; N] = std::array::from_fn(|i| opts.rtol * scale[i]);
+    let n_active = body::GEAR0 + GEAR_VARS * ng + 7;
+
+    let mut peaks =
+        Peaks { best: [f64::NEG_INFINITY; N_METRICS], best_t: [0.0; N_METRICS], side_ratio: [0.0; MAX_GEARS] };
+    let mut t = 0.0;
+    let mut evaluations = 0u32;
+    let (mut k, mut e) = {
+        let mut sys = Sys { b, d: &d, evaluations: 0 };
+        let k = sys.rhs(t, &y);
+        evaluations += sys.evaluations;
+        (k, body::evaluate(b, &d.gears, t, &y).1)
+    };
+    peaks.consider(b, t, &y, &e, None);
+    let mut g = event_values(b, &d, &y, &e);
+    let mut h = 1e-4f64.min(opts.max_step_s);
+    let (mut steps, mut rejected) = (0u32, 0u32);
+    let mut win = Window { prev: None, cur: None };
+    let mut end: Option<(EndReason, Status)> = None;
+    while end.is_none() {
+        if steps + rejected >= opts.max_steps {
+            end = Some((EndReason::Failure, Status::MaxSteps));
+            break;
+        }
+        if t >= opts.max_time_s * (1.0 - 1e-12) {
+            end = Some((EndReason::TimeLimit, Status::Ok));
+            break;
+        }
+        let h_try = h.min(opts.max_step_s).min(opts.max_time_s - t);
+        let mut sys = Sys { b, d: &d, evaluations: 0 };
+        let st = ode::dopri5_step(&mut sys, t, &y, &k, h_try);
+        let err = ode::error_norm_of(&st.err, &y, &st.y, opts.rtol, &atol, n_active);
+        if err.is_nan() || err > 1.0 || st.y.iter().any(|v| !v.is_finite()) {
+            evaluations += sys.evaluations;
+            rejected += 1;
+            h = h_try * if err.is_finite() { ode::step_factor(err) } else { 0.2 };
+            if h < 1e-13 {
+                end = Some((EndReason::Failure, Status::Diverged));
+            }
+            continue;
+        }
+        steps += 1;
+        let h_next = h_try * ode::step_factor(err);
+        let e1 = body::evaluate(b, &d.gears, t + h_try, &st.y).1;
+        let g1 = event_values(b, &d, &st.y, &e1);
+        let mut roots = [f64::INFINITY; N_EVENTS];
+        for ev in 0..N_EVENTS {
+            if crossed(direction(ev), g[ev], g1[ev]) {
+                roots[ev] = ode::find_root(
+                    |th| {
+                        let ys = st.dense.eval(th);
+                        let es = body::evaluate(b, &d.gears, t + th * h_try, &ys).1;
+                        event_values(b, &d, &ys, &es)[ev]
+                    },
+                    g[ev],
+                    g1[ev],
+                );
+            }
+        }
+        let theta = roots.iter().copied().fold(f64::INFINITY, f64::min);
+        if theta.is_finite() {
+            let he = theta * h_try;
+            let st = ode::dopri5_step(&mut sys, t, &y, &k, he);
+            evaluations += sys.evaluations;
+            win.prev = win.cur.take();
+            win.cur = Some(st.dense);
+            sample_step(b, &d, &mut peaks, &win, t, he);
+            let fired: [bool; N_EVENTS] = std::array::from_fn(|ev| roots[ev] <= theta + 1e-9);
+            let rising: [bool; N_EVENTS] = std::array::from_fn(|ev| g[ev] < 0.0);
+            t += he;
+            y = st.y;
+            let e_at = body::evaluate(b, &d.gears, t, &y).1;
+            apply_events(b, &mut d, &mut rec, &fired, &rising, t, &mut y, &e_at);
+            if fired[CG_HIGHEST] && opts.end_at_rebound && d.passed_lowest && d.gears.iter().any(|gd| gd.in_contact) {
+                end = Some((EndReason::Rebound, Status::Ok));
+            }
+            win = Window { prev: None, cur: None };
+            let mut sys = Sys { b, d: &d, evaluations: 0 };
+            k = sys.rhs(t, &y);
+            evaluations += sys.evaluations;
+            e = body::evaluate(b, &d.gears, t, &y).1;
+            peaks.consider(b, t, &y, &e, None);
+            g = event_values(b, &d, &y, &e);
+            for ev in 0..N_EVENTS {
+                if fired[ev] {
+                    g[ev] = 0.0;
+                }
+            }
+            h = h_next;
+        } else {
+            evaluations += sys.evaluations;
+            win.prev = win.cur.take();
+            win.cur = Some(st.dense);
+            sample_step(b, &d, &mut peaks, &win, t, h_try);
+            t += h_try;
+            y = st.y;
+            renormalize(&mut y);
+            k = st.f_end;
+            e = e1;
+            g = g1;
+            h = h_next;
+        }
+        let lift_holds = b.lift_n(t) >= b.weight_n;
+        if end.is_none() && lift_holds && d.gears.iter().all(|gd| !gd.in_contact) && y[VEL + 2] < 0.0 {
+            end = Some((EndReason::LiftOff, Status::Ok));
+        }
+    }
+    let (end_reason, mut status) = end.unwrap_or((EndReason::TimeLimit, Status::Ok));
+    for i in 0..ng {
+        if peaks.best[GEAR_METRICS * i + gm::STROKE] >= b.gears[i].gear.strut.max_stroke_m {
+            rec.bottomed = true;
+        }
+    }
+    if status == Status::Ok && rec.bottomed {
+        status = Status::BottomedOut;
+    }
+    // The balances: kinetic energy + strut work + what the locks took = initial + external work;
+    // momentum change = the integrated external forces and moments.
+    let ke = body::kinetic_energy(b, &y);
+    let strut_work: f64 = (0..ng).map(|i| y[gx(i, body::W_STRUT)]).sum();
+    let energy_residual = ke + strut_work + rec.energy_lost_j - ke0 - y[W_EXT];
+    let (p1, h1) = body::momentum(b, &y);
+    let p_imp = Vector3::new(y[P_IMP], y[P_IMP + 1], y[P_IMP + 2]);
+    let h_imp = Vector3::new(y[H_IMP], y[H_IMP + 1], y[H_IMP + 2]);
+    let p_ref = b.total_mass_kg() * vel;
+    let h_ref = p_ref * length + h0.norm();
+    let gears = (0..ng)
+        .map(|i| {
+            let base = GEAR_METRICS * i;
+            let side_right = peaks.best[base + gm::SIDE_RIGHT];
+            let side_left = peaks.best[base + gm::SIDE_LEFT];
+            let (side, side_t) = if side_right >= side_left {
+                (side_right, peaks.best_t[base + gm::SIDE_RIGHT])
+            } else {
+                (-side_left, peaks.best_t[base + gm::SIDE_LEFT])
+            };
+            GearOutcome {
+                name: b.gears[i].name.clone(),
+                peak_vertical_n: peaks.best[base + gm::VERTICAL],
+                time_peak_vertical_s: peaks.best_t[base + gm::VERTICAL],
+                peak_drag_n: peaks.best[base + gm::DRAG].max(0.0),
+                time_peak_drag_s: peaks.best_t[base + gm::DRAG],
+                peak_side_n: side,
+                time_peak_side_s: side_t,
+                side_to_vertical_at_peak: peaks.side_ratio[i],
+                peak_strut_n: peaks.best[base + gm::STRUT],
+                time_peak_strut_s: peaks.best_t[base + gm::STRUT],
+                max_stroke_m: peaks.best[base + gm::STROKE].max(0.0),
+                time_max_stroke_s: peaks.best_t[base + gm::STROKE],
+                spin_up_drag_n: peaks.best[base + gm::DRAG].max(0.0),
+                time_spin_up_s: rec.spin_up[i],
+                time_breakout_s: rec.breakout[i],
+                first_contact_s: rec.first_contact[i].map(|c| c.0),
+                attitude_at_contact_deg: rec.first_contact[i].map(|c| c.1),
+                final_vertical_n: e.gears[i].vertical_n,
+                final_contact_m: [e.gears[i].contact_e.x, e.gears[i].contact_e.y, e.gears[i].contact_e.z],
+                final_stroke_m: y[gx(i, S)],
+            }
+        })
+        .collect();
+    let q = body::attitude(&y);
+    let rot = *q.to_rotation_matrix().matrix();
+    // The whole airplane's c.g. at the end: the body's and the unsprung masses'.
+    let mut cg = b.mass_kg * Vector3::new(y[POS], y[POS + 1], y[POS + 2]);
+    for (i, m) in b.gears.iter().enumerate() {
+        cg += m.m2 * (Vector3::new(y[POS], y[POS + 1], y[POS + 2]) + rot * m.axle_at(y[gx(i, S)]));
+    }
+    cg /= b.total_mass_kg();
+    AirframeOutcome {
+        airplane: a.name.clone(),
+        status,
+        end_reason,
+        end_time_s: t,
+        gears,
+        peak_cg_accel_up_g: peaks.best[AF + am::ACCEL_UP],
+        time_peak_cg_accel_up_s: peaks.best_t[AF + am::ACCEL_UP],
+        load_factor_x: [-peaks.best[AF + am::NX_NEG], peaks.best[AF + am::NX_POS]],
+        load_factor_y: [-peaks.best[AF + am::NY_NEG], peaks.best[AF + am::NY_POS]],
+        peak_load_factor_z: peaks.best[AF + am::NZ],
+        peak_roll_rate_deg_s: peaks.best[AF + am::ROLL_RATE].to_degrees(),
+        peak_pitch_rate_deg_s: peaks.best[AF + am::PITCH_RATE].to_degrees(),
+        final_attitude_deg: euler_deg(&q),
+        final_rates_deg_s: [y[RATE].to_degrees(), y[RATE + 1].to_degrees(), y[RATE + 2].to_degrees()],
+        final_cg_m: [cg.x, cg.y, cg.z],
+        final_cg_accel_mps2: [e.accel_e.x, e.accel_e.y, e.accel_e.z],
+        contacts: rec.contacts,
+        energy_error: energy_residual / ke0.max(f64::MIN_POSITIVE),
+        momentum_error: (p1 - p0 - p_imp).norm() / p_ref,
+        angular_momentum_error: (h1 - h0 - h_imp).norm() / h_ref,
+        energy_lost_at_locks_j: rec.energy_lost_j,
+        initial_kinetic_energy_j: ke0,
+        weight_n: b.weight_n,
+        steps,
+        rejected_steps: rejected,
+        evaluations,
+    }
+}
+
+/// Brings the attitude quaternion back to unit length (it drifts by the integration's error).
+fn renormalize(y: &mut State) {
+    let q = body::attitude(y);
+    body::set_attitude(y, &q);
+}

@@ -1,0 +1,17 @@
+//! The whole airplane on the CPU path: a rigid airframe in six degrees of freedom on N gears.
+//!
+//! Data flow: `file` reads the airplane file (and each gear file it names) into `Airplane`;
+//! `body` derives the sprung body and holds the state and the equations of motion; `mount`
+//! places each gear's strut and tire laws (the single gear's, `model`) in body axes; `landing`
+//! integrates a landing with events and peaks; `outcome` holds its results. f64 throughout; the
+//! GPU path and campaigns do not carry the airframe yet.
+
+pub mod body;
+pub mod file;
+pub mod landing;
+pub mod mount;
+pub mod outcome;
+
+pub use file::{Airplane, AirplaneError, MAX_GEARS, load_airplane, parse_airplane};
+pub use landing::{AirframeOptions, land};
+pub use outcome::{AirframeOutcome, GearOutcome};

@@ -1,0 +1,154 @@
+//! One gear on the airframe: where its axle is, how its strut and wheel are oriented, and the
+//! forces of its strut and tire at one instant. The force laws are the single gear's own
+//! (`model::strut`, `model::tire`, `model::forces`); this file only places them in body axes.
+
+use nalgebra::Vector3;
+
+use super::file::{Cornering, Mount};
+use crate::model::forces::{fit_friction_n, static_friction_n};
+use crate::model::params::GearParams;
+use crate::model::state::Phase;
+use crate::model::strut;
+use crate::model::tire::{self, TireMemory};
+
+/// A gear's constants in the body's axes (from the body's c.g.).
+#[derive(Clone, Debug)]
+pub struct GearMount {
+    /// The gear's name.
+    pub name: String,
+    /// The gear file's parameters.
+    pub gear: GearParams,
+    /// Axle at full extension from the body's c.g., body axes, m.
+    pub axle_b: Vector3<f64>,
+    /// Unit vector along the strut from its top to the axle, body axes. The gear file's
+    /// `strut.inclination` tilts it in the x-z plane, positive with the axle ahead of the top
+    /// (the single gear's sign, so that its normal force is the same).
+    pub axis_b: Vector3<f64>,
+    /// The wheel's axle (spin axis), pointing to the wheel's left, body axes: forward rolling is
+    /// a positive spin.
+    pub spin_axis_b: Vector3<f64>,
+    /// The wheel's heading, body axes.
+    pub heading_b: Vector3<f64>,
+    /// Unsprung mass, kg.
+    pub m2: f64,
+    /// The side-force law.
+    pub cornering: Cornering,
+    /// Friction limit on the runway.
+    pub friction: f64,
+}
+
+impl GearMount {
+    /// The mount of `m`, whose axle is at `axle_b` from the body's c.g.
+    pub fn new(m: &Mount, axle_b: Vector3<f64>) -> Self {
+        let phi = m.gear.strut.inclination_rad;
+        let (toe, camber) = (m.toe_rad, m.camber_rad);
+        let heading_b = Vector3::new(toe.cos(), toe.sin(), 0.0);
+        let left = Vector3::new(toe.sin(), -toe.cos(), 0.0);
+        // Camber turns the axle about the heading: the top of the wheel to the right for a
+        // positive angle tilts the left-pointing axle downwards.
+        let spin_axis_b = left * camber.cos() + heading_b.cross(&left) * camber.sin();
+        GearMount {
+            name: m.name.clone(),
+            gear: m.gear,
+            axle_b,
+            axis_b: Vector3::new(phi.sin(), 0.0, phi.cos()),
+            spin_axis_b,
+            heading_b,
+            m2: m.gear.mass.lower_kg,
+            cornering: m.cornering,
+            friction: m.friction,
+        }
+    }
+
+    /// Free radius of the tire (half its diameter), m: the tire touches when the axle is this high.
+    pub fn free_radius_m(&self) -> f64 {
+        0.5 * self.gear.tire.diameter_m
+    }
+
+    /// The axle at stroke `s`, from the body's c.g., body axes.
+    pub fn axle_at(&self, s_m: f64) -> Vector3<f64> {
+        self.axle_b - s_m * self.axis_b
+    }
+
+    /// The strut's force without the bearings' friction (which needs the normal force): the
+    /// orifice, the air spring, the end stop, and the seal and fit friction against the
+    /// sliding direction. The single gear's `f_core` (`model::forces::evaluate`).
+    pub fn core_force_n(&self, s_m: f64, sdot_mps: f64, slip_dir: f64) -> f64 {
+        let p = &self.gear.strut;
+        let (mu1, mu2) = (p.upper_bearing_friction, p.lower_bearing_friction);
+        strut::hydraulic_force_n(p, s_m, sdot_mps)
+            + strut::air_force_n(p, s_m)
+            + strut::end_stop_force_n(p, s_m, sdot_mps)
+            + slip_dir * (p.seal_friction_n + fit_friction_n(&self.gear, mu1, mu2))
+    }
+
+    /// The bearings' friction factor k(s): friction = k |F_N| (NACA Report 1154 eq. 4).
+    pub fn bearing_factor(&self, s_m: f64) -> f64 {
+        let p = &self.gear.strut;
+        strut::bearing_friction_factor(p, s_m, p.upper_bearing_friction, p.lower_bearing_friction)
+    }
+
+    /// What static friction holds at stroke `s` with the normal force `n` (the single gear's band).
+    pub fn static_band_n(&self, s_m: f64, normal_n: f64) -> f64 {
+        static_friction_n(&self.gear, s_m, normal_n)
+    }
+
+    /// Air force at stroke `s`, N.
+    pub fn air_force_n(&self, s_m: f64) -> f64 {
+        strut::air_force_n(&self.gear.strut, s_m)
+    }
+
+    /// The vertical tire force at deflection `delta`, with the tire's memory.
+    pub fn tire_force_n(&self, delta_m: f64, memory: &TireMemory) -> f64 {
+        tire::tire_force_n(&self.gear.tire, delta_m, memory)
+    }
+}
+
+/// The discrete state of one gear, changed only at events.
+#[derive(Clone, Copy, Debug, PartialEq)]
+pub struct GearDiscrete {
+    /// Locked or telescoping (the single gear's phases).
+    pub phase: Phase,
+    /// The tire's hysteresis memory.
+    pub tire_memory: TireMemory,
+    /// The wheel has reached rolling speed.
+    pub spun_up: bool,
+    /// The tire is on the ground.
+    pub in_contact: bool,
+}
+
+/// The horizontal ground force of a tire on the runway, in its heading and lateral directions
+/// (drag rearward positive, side force to the right positive), N.
+///
+/// Before spin-up the tire skids: friction x the vertical force against the contact point's
+/// sliding velocity (the single gear's skid drag, now with a lateral part). After it the wheel
+/// rolls free (no drag, as the single gear's without fore-aft compliance) and the side force is
+/// the cornering stiffness times the slip angle, limited by friction x the vertical force.
+pub fn horizontal_force_n(
+    m: &GearMount,
+    spun_up: bool,
+    fv: f64,
+    slip_long_mps: f64,
+    slip_lat_mps: f64,
+    rolling_speed_mps: f64,
+) -> (f64, f64) {
+    if fv <= 0.0 {
+        return (0.0, 0.0);
+    }
+    let limit = m.friction * fv;
+    if !spun_up {
+        let speed = slip_long_mps.hypot(slip_lat_mps);
+        if speed == 0.0 {
+            return (0.0, 0.0);
+        }
+        return (limit * slip_long_mps / speed, -limit * slip_lat_mps / speed);
+    }
+    // The slip angle from the lateral velocity over the rolling speed (held above 1 mm/s, where
+    // a wheel at rest has no angle to speak of).
+    let alpha = slip_lat_mps.atan2(rolling_speed_mps.abs().max(1e-3));
+    let c = match m.cornering {
+        Cornering::PerLoad(k) => k * fv,
+        Cornering::Absolute(k) => k,
+    };
+    (0.0, (-c * alpha).clamp(-limit, limit))
+}

@@ -1,0 +1,228 @@
+//! What an airframe landing gives: each gear's peaks and the airframe's, the sequence of
+//! contacts, and the balances that check the integration.
+
+use serde_json::{Map, Value, json};
+
+/// Why the landing ended.
+#[derive(Clone, Copy, Debug, PartialEq, Eq)]
+pub enum EndReason {
+    /// The time limit.
+    TimeLimit,
+    /// Every tire off the ground with lift at least the weight and the c.g. rising.
+    LiftOff,
+    /// The top of the c.g.'s rebound with a tire on the ground (`AirframeOptions::end_at_rebound`).
+    Rebound,
+    /// The integration failed (see the status).
+    Failure,
+}
+
+impl EndReason {
+    /// The name printed and written.
+    pub fn as_str(self) -> &'static str {
+        match self {
+            EndReason::TimeLimit => "time_limit",
+            EndReason::LiftOff => "lift_off",
+            EndReason::Rebound => "rebound",
+            EndReason::Failure => "failure",
+        }
+    }
+}
+
+/// How the landing went.
+#[derive(Clone, Copy, Debug, PartialEq, Eq)]
+pub enum Status {
+    /// Integrated to its end.
+    Ok,
+    /// A strut reached its maximum stroke.
+    BottomedOut,
+    /// The step budget ran out.
+    MaxSteps,
+    /// The step size collapsed.
+    Diverged,
+}
+
+impl Status {
+    /// The name printed and written (as `cases.parquet`'s statuses).
+    pub fn as_str(self) -> &'static str {
+        match self {
+            Status::Ok => "ok",
+            Status::BottomedOut => "bottomed_out",
+            Status::MaxSteps => "max_steps",
+            Status::Diverged => "diverged",
+        }
+    }
+}
+
+/// A tire touching the ground or leaving it.
+#[derive(Clone, Debug, PartialEq)]
+pub struct Contact {
+    /// When, s from first contact.
+    pub time_s: f64,
+    /// The gear's name.
+    pub gear: String,
+    /// Touchdown (true) or lift-off.
+    pub touchdown: bool,
+}
+
+/// One gear's results.
+#[derive(Clone, Debug, PartialEq)]
+pub struct GearOutcome {
+    /// The gear's name.
+    pub name: String,
+    /// Peak vertical ground force, N, and when, s.
+    pub peak_vertical_n: f64,
+    /// See `peak_vertical_n`.
+    pub time_peak_vertical_s: f64,
+    /// Peak drag (rearward), N, and when.
+    pub peak_drag_n: f64,
+    /// See `peak_drag_n`.
+    pub time_peak_drag_s: f64,
+    /// Side force of the largest magnitude, N (to the wheel's right positive), and when.
+    pub peak_side_n: f64,
+    /// See `peak_side_n`.
+    pub time_peak_side_s: f64,
+    /// Side force over vertical force at the peak vertical force (25.485's ratio).
+    pub side_to_vertical_at_peak: f64,
+    /// Peak axial strut force, N, and when.
+    pub peak_strut_n: f64,
+    /// See `peak_strut_n`.
+    pub time_peak_strut_s: f64,
+    /// Maximum stroke, m, and when.
+    pub max_stroke_m: f64,
+    /// See `max_stroke_m`.
+    pub time_max_stroke_s: f64,
+    /// Peak drag while the wheel spins up, N (all the drag: a free-rolling wheel has none after).
+    pub spin_up_drag_n: f64,
+    /// When the wheel reached rolling speed, s.
+    pub time_spin_up_s: Option<f64>,
+    /// When the strut first broke out, s.
+    pub time_breakout_s: Option<f64>,
+    /// First tire contact, s.
+    pub first_contact_s: Option<f64>,
+    /// Roll, pitch and yaw at first contact, deg.
+    pub attitude_at_contact_deg: Option<[f64; 3]>,
+    /// Vertical ground force at the end, N.
+    pub final_vertical_n: f64,
+    /// Contact point at the end, earth axes, m.
+    pub final_contact_m: [f64; 3],
+    /// Stroke at the end, m.
+    pub final_stroke_m: f64,
+}
+
+/// An airframe landing's results.
+#[derive(Clone, Debug, PartialEq)]
+pub struct AirframeOutcome {
+    /// The airplane's name.
+    pub airplane: String,
+    /// How it went.
+    pub status: Status,
+    /// Why it ended.
+    pub end_reason: EndReason,
+    /// When, s.
+    pub end_time_s: f64,
+    /// Per gear, in the file's order.
+    pub gears: Vec<GearOutcome>,
+    /// Peak upward acceleration of the body's c.g., earth axes, g, and when.
+    pub peak_cg_accel_up_g: f64,
+    /// See `peak_cg_accel_up_g`.
+    pub time_peak_cg_accel_up_s: f64,
+    /// Least and largest load factor along the body's x axis (forward).
+    pub load_factor_x: [f64; 2],
+    /// Least and largest load factor along the body's y axis (right).
+    pub load_factor_y: [f64; 2],
+    /// Largest load factor along the body's -z axis (up; 1 at rest).
+    pub peak_load_factor_z: f64,
+    /// Peak |roll rate|, deg/s.
+    pub peak_roll_rate_deg_s: f64,
+    /// Peak |pitch rate|, deg/s.
+    pub peak_pitch_rate_deg_s: f64,
+    /// Roll, pitch and yaw at the end, deg.
+    pub final_attitude_deg: [f64; 3],
+    /// Body rates p, q, r at the end, deg/s.
+    pub final_rates_deg_s: [f64; 3],
+    /// The whole airplane's c.g. at the end, earth axes, m.
+    pub final_cg_m: [f64; 3],
+    /// The body c.g.'s acceleration at the end, earth axes, m/s^2.
+    pub final_cg_accel_mps2: [f64; 3],
+    /// Every touchdown and lift-off, in order.
+    pub contacts: Vec<Contact>,
+    /// Energy balance residual over the initial kinetic energy.
+    pub energy_error: f64,
+    /// |change of linear momentum - integrated external forces| over the initial momentum scale.
+    pub momentum_error: f64,
+    /// The same for the angular momentum about the earth origin.
+    pub angular_momentum_error: f64,
+    /// Kinetic energy lost in the strut locks' impulses, J.
+    pub energy_lost_at_locks_j: f64,
+    /// Kinetic energy at first contact, J.
+    pub initial_kinetic_energy_j: f64,
+    /// The whole airplane's weight, N.
+    pub weight_n: f64,
+    /// Accepted steps.
+    pub steps: u32,
+    /// Rejected steps.
+    pub rejected_steps: u32,
+    /// Right-hand-side evaluations of the steps (not the peak and event searches').
+    pub evaluations: u32,
+}
+
+fn opt(v: Option<f64>) -> Value {
+    v.map_or(Value::Null, |x| json!(x))
+}
+
+impl AirframeOutcome {
+    /// One JSON object: the airframe's values, and per gear an object keyed by its name.
+    pub fn to_json(&self) -> Value {
+        let mut gears = Map::new();
+        for g in &self.gears {
+            gears.insert(
+                g.name.clone(),
+                json!({
+                    "peak_vertical_n": g.peak_vertical_n,
+                    "time_peak_vertical_s": g.time_peak_vertical_s,
+                    "peak_drag_n": g.peak_drag_n,
+                    "time_peak_drag_s": g.time_peak_drag_s,
+                    "peak_side_n": g.peak_side_n,
+                    "time_peak_side_s": g.time_peak_side_s,
+                    "side_to_vertical_at_peak": g.side_to_vertical_at_peak,
+                    "peak_strut_n": g.peak_strut_n,
+                    "time_peak_strut_s": g.time_peak_strut_s,
+                    "max_stroke_m": g.max_stroke_m,
+                    "time_max_stroke_s": g.time_max_stroke_s,
+                    "spin_up_drag_n": g.spin_up_drag_n,
+                    "time_spin_up_s": opt(g.time_spin_up_s),
+                    "time_breakout_s": opt(g.time_breakout_s),
+                    "first_contact_s": opt(g.first_contact_s),
+                    "attitude_at_contact_deg": g.attitude_at_contact_deg.map_or(Value::Null, |a| json!(a)),
+                }),
+            );
+        }
+        let contacts: Vec<Value> = self
+            .contacts
+            .iter()
+            .map(|c| json!({"time_s": c.time_s, "gear": c.gear, "event": if c.touchdown { "touchdown" } else { "lift_off" }}))
+            .collect();
+        json!({
+            "airplane": self.airplane,
+            "status": self.status.as_str(),
+            "end_reason": self.end_reason.as_str(),
+            "end_time_s": self.end_time_s,
+            "peak_cg_accel_up_g": self.peak_cg_accel_up_g,
+            "time_peak_cg_accel_up_s": self.time_peak_cg_accel_up_s,
+            "load_factor_x_min": self.load_factor_x[0],
+            "load_factor_x_max": self.load_factor_x[1],
+            "load_factor_y_min": self.load_factor_y[0],
+            "load_factor_y_max": self.load_factor_y[1],
+            "peak_load_factor_z": self.peak_load_factor_z,
+            "peak_roll_rate_deg_s": self.peak_roll_rate_deg_s,
+            "peak_pitch_rate_deg_s": self.peak_pitch_rate_deg_s,
+            "energy_error": self.energy_error,
+            "momentum_error": self.momentum_error,
+            "angular_momentum_error": self.angular_momentum_error,
+            "steps": self.steps,
+            "rejected_steps": self.rejected_steps,
+            "contacts": contacts,
+            "gears": gears,
+        })
+    }
+}
