@@ -598,10 +598,10 @@ fn read_mount(sec: &Section, airplane: &Path, geo: &Geometry, runway: Option<f64
 
 /// The first feature of a gear file that the airframe does not carry, in words with its key.
 fn unsupported(g: &GearParams) -> Option<&'static str> {
-    if g.fore_aft.is_some() {
-        Some("[fore_aft] (a gear with fore-aft compliance)")
-    } else if g.wing.is_some() {
+    if g.wing.is_some() {
         Some("[wing] (a wing mode)")
+    } else if g.fore_aft.is_some() {
+        Some("[fore_aft] (a gear with fore-aft compliance)")
     } else if g.strut.band_pass.is_some() {
         Some("[strut.band_pass] (a band-pass valve)")
     } else if g.strut.hp_chamber.is_some() {

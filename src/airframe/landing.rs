@@ -709,3 +709,168 @@ fn renormalize(y: &mut State) {
     let q = body::attitude(y);
     body::set_attitude(y, &q);
 }
+
+/// The airplane at rest on all its gears (`settle`).
+#[derive(Clone, Debug, PartialEq)]
+pub struct Settled {
+    /// Each gear's vertical ground force, N.
+    pub vertical_n: Vec<f64>,
+    /// Each gear's contact point, earth axes, m.
+    pub contact_m: Vec<[f64; 3]>,
+    /// Each gear's stroke, m.
+    pub stroke_m: Vec<f64>,
+    /// The whole airplane's c.g., earth axes, m.
+    pub cg_m: [f64; 3],
+    /// Roll, pitch and yaw, deg.
+    pub attitude_deg: [f64; 3],
+    /// Largest remaining acceleration, g (of the c.g., of the attitude times the airplane's
+    /// size, of a strut).
+    pub residual_g: f64,
+}
+
+/// The state at rest with c.g. height `z`, roll, pitch and strokes `x[3..]`, and its struts free
+/// without friction (a static stroke is the air spring's).
+fn rest_state(b: &Body, x: &[f64]) -> (State, Vec<GearDiscrete>) {
+    let mut y = [0.0; N];
+    body::set_attitude(&mut y, &UnitQuaternion::from_euler_angles(x[1], x[2], 0.0));
+    y[POS + 2] = x[0];
+    let mut d = Vec::new();
+    for i in 0..b.gears.len() {
+        y[gx(i, S)] = x[3 + i];
+        d.push(GearDiscrete {
+            phase: Phase::Free { slip_dir: 0.0 },
+            tire_memory: TireMemory::NONE,
+            spun_up: true,
+            in_contact: true,
+        });
+    }
+    (y, d)
+}
+
+/// The accelerations at rest that must vanish: the c.g.'s vertical, roll and pitch (times the
+/// airplane's size) and each strut's, in g.
+fn rest_residual(b: &Body, x: &[f64], length: f64) -> Vec<f64> {
+    let (y, d) = rest_state(b, x);
+    let (udot, _) = body::evaluate(b, &d, 0.0, &y);
+    let mut r = vec![udot[2] / G, udot[3] * length / G, udot[4] * length / G];
+    r.extend((0..b.gears.len()).map(|j| udot[6 + j] / G));
+    r
+}
+
+/// The first guess of the rest state: the reactions of the lever rule at the fully extended
+/// geometry (least squares beyond three gears), each strut's stroke where its air force carries
+/// its reaction and each tire's deflection where it does, and the plane through the three or more
+/// contact points for the height, roll and pitch (small angles).
+fn rest_guess(b: &Body) -> Option<Vec<f64>> {
+    let ng = b.gears.len();
+    let cg = b.gears.iter().fold(b.mass_kg * Vector3::zeros(), |acc, m| acc + m.m2 * m.axle_b) / b.total_mass_kg();
+    let lift = b.lift_n(0.0);
+    let load = b.weight_n - lift;
+    let a = DMatrix::from_fn(3, ng, |r, c| match r {
+        0 => 1.0,
+        1 => b.gears[c].axle_b.x - cg.x,
+        _ => b.gears[c].axle_b.y - cg.y,
+    });
+    let reactions = a.clone().svd(true, true).solve(&DVector::from_column_slice(&[load, 0.0, 0.0]), 1e-12).ok()?;
+    // The root of an increasing function on [lo, hi] by bisection.
+    let root = |f: &dyn Fn(f64) -> f64, lo: f64, hi: f64| {
+        let (mut lo, mut hi) = (lo, hi);
+        for _ in 0..100 {
+            let mid = 0.5 * (lo + hi);
+            if f(mid) > 0.0 { hi = mid } else { lo = mid }
+        }
+        0.5 * (lo + hi)
+    };
+    let mut x = vec![0.0; 3 + ng];
+    let mut rows = Vec::new();
+    for (i, m) in b.gears.iter().enumerate() {
+        let r = reactions[i].max(0.0);
+        let s = root(&|s| m.air_force_n(s) - r, 0.0, m.gear.strut.max_stroke_m);
+        let delta = root(&|z| m.tire_force_n(z, &TireMemory::NONE) - r, 0.0, m.free_radius_m());
+        x[3 + i] = s;
+        // The bottom of the tire in body axes, which the runway meets.
+        let p = m.axle_at(s);
+        rows.push((p.x, p.y, p.z + m.free_radius_m() - delta));
+    }
+    // z_cg - pitch x + roll y + z_b = 0 at every contact, in the least-squares sense.
+    let m = DMatrix::from_fn(ng, 3, |r, c| [1.0, -rows[r].0, rows[r].1][c]);
+    let rhs = DVector::from_iterator(ng, rows.iter().map(|r| -r.2));
+    let sol = m.svd(true, true).solve(&rhs, 1e-12).ok()?;
+    (x[0], x[2], x[1]) = (sol[0], sol[1], sol[2]);
+    Some(x)
+}
+
+/// The airplane of `a` settled at rest on every gear with the lift of its conditions: the
+/// height, roll, pitch and strokes where every acceleration vanishes, by Newton's method with a
+/// finite-difference Jacobian (the struts' air springs hold the load; friction is left out, so
+/// the static strokes are the air curves'). An error where the gears cannot hold it.
+pub fn settle(a: &Airplane) -> Result<Settled, String> {
+    let mut b = Body::new(a)?;
+    b.locked = [false; 6];
+    b.forward_speed_mps = 0.0;
+    let ng = b.gears.len();
+    let length = b.gears.iter().map(|m| m.axle_b.norm()).fold(1.0, f64::max);
+    let mut x = rest_guess(&b).ok_or("the gears cannot hold the airplane at rest: its c.g. is not over them")?;
+    let norm = |r: &[f64]| r.iter().fold(0.0f64, |m, v| m.max(v.abs()));
+    let mut r = rest_residual(&b, &x, length);
+    for _ in 0..200 {
+        if norm(&r) < 1e-13 {
+            break;
+        }
+        let n = x.len();
+        let mut jac = DMatrix::zeros(n, n);
+        for k in 0..n {
+            let dx = 1e-7 * x[k].abs().max(1e-3);
+            let mut xp = x.clone();
+            xp[k] += dx;
+            let rp = rest_residual(&b, &xp, length);
+            for i in 0..n {
+                jac[(i, k)] = (rp[i] - r[i]) / dx;
+            }
+        }
+        let step =
+            jac.lu().solve(&DVector::from_column_slice(&r)).ok_or("the gears cannot hold the airplane at rest")?;
+        // Halve the step until the residual falls (the tire forces vanish off the ground).
+        let mut lambda = 1.0;
+        loop {
+            // A strut does not extend beyond top-out: the iterate is held there (the other
+            // root of the air spring's law, at a negative stroke, is not the airplane's).
+            let xt: Vec<f64> = (0..n)
+                .map(|k| x[k] - lambda * step[k])
+                .enumerate()
+                .map(|(k, v)| if k >= 3 { v.max(0.0) } else { v })
+                .collect();
+            let rt = rest_residual(&b, &xt, length);
+            if norm(&rt) < norm(&r) || lambda < 1e-6 {
+                (x, r) = (xt, rt);
+                break;
+            }
+            lambda *= 0.5;
+        }
+    }
+    if norm(&r) > 1e-9 {
+        return Err(format!(
+            "{}: the airplane does not settle on its gears (residual {:.2e} g)",
+            a.path.display(),
+            norm(&r)
+        ));
+    }
+    let (y, d) = rest_state(&b, &x);
+    let (_, e) = body::evaluate(&b, &d, 0.0, &y);
+    let q = body::attitude(&y);
+    let rot = *q.to_rotation_matrix().matrix();
+    let p = Vector3::new(y[POS], y[POS + 1], y[POS + 2]);
+    let mut cg = b.mass_kg * p;
+    for (i, m) in b.gears.iter().enumerate() {
+        cg += m.m2 * (p + rot * m.axle_at(y[gx(i, S)]));
+    }
+    cg /= b.total_mass_kg();
+    Ok(Settled {
+        vertical_n: (0..ng).map(|i| e.gears[i].vertical_n).collect(),
+        contact_m: (0..ng).map(|i| e.gears[i].contact_e.into()).collect(),
+        stroke_m: (0..ng).map(|i| y[gx(i, S)]).collect(),
+        cg_m: cg.into(),
+        attitude_deg: euler_deg(&q),
+        residual_g: norm(&r),
+    })
+}

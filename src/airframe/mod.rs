@@ -13,5 +13,5 @@ pub mod mount;
 pub mod outcome;
 
 pub use file::{Airplane, AirplaneError, MAX_GEARS, load_airplane, parse_airplane};
-pub use landing::{AirframeOptions, land};
+pub use landing::{AirframeOptions, Settled, land, settle};
 pub use outcome::{AirframeOutcome, GearOutcome};

@@ -5,6 +5,7 @@
 
 mod common;
 
+mod airframe;
 mod architecture;
 mod bad_input;
 mod band_pass;

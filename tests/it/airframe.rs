@@ -1,0 +1,318 @@
+//! The whole airplane on the CPU path (`touchdown::airframe`): the exact reduction to the single
+//! gear, the energy and momentum balances, the hand statics of a settled airplane, the roll of a
+//! one-gear landing, the side forces of a drift landing, and the bad airplane files.
+
+use std::path::{Path, PathBuf};
+use std::process::Command;
+
+use touchdown::airframe::{self, AirframeOptions, AirframeOutcome, Airplane, parse_airplane};
+use touchdown::gear::load_gear;
+use touchdown::solver::{Method, SolverOptions, simulate};
+
+fn root() -> PathBuf {
+    PathBuf::from(env!("CARGO_MANIFEST_DIR"))
+}
+
+/// An airplane file on the shipped TN D-8080 airplane's geometry with the gears `main` and
+/// `nose` (paths) and the extra tables `extra` appended.
+fn airplane_text(main: &Path, nose: &Path, landing: &str, extra: &str) -> String {
+    airplane_with_nose_at(main, nose, "1.47 m", landing, extra)
+}
+
+/// `airplane_text` with the nose gear's axle at height `nose_z` (body z).
+fn airplane_with_nose_at(main: &Path, nose: &Path, nose_z: &str, landing: &str, extra: &str) -> String {
+    format!(
+        r#"
+name = "test"
+[airframe]
+mass = "5000 lb"
+cg = ["-2.6 m", "0 m", "0.3 m"]
+ixx = "5800 kg*m^2"
+iyy = "8200 kg*m^2"
+izz = "13500 kg*m^2"
+ixz = "300 kg*m^2"
+[envelope]
+cg_forward = "-2.45 m"
+cg_aft = "-2.75 m"
+cg_z_min = "0.1 m"
+cg_z_max = "0.4 m"
+[geometry]
+x_forward = "0 m"
+x_aft = "-8.5 m"
+half_span = "6 m"
+z_top = "-1 m"
+z_bottom = "2 m"
+[[gear]]
+name = "nose"
+gear = "{nose}"
+position = ["-0.7 m", "0 m", "{nose_z}"]
+cornering_coefficient = 6.0
+[[gear]]
+name = "left_main"
+gear = "{main}"
+position = ["-2.8 m", "-1.6 m", "1.45 m"]
+cornering_coefficient = 6.0
+friction = 0.8
+[[gear]]
+name = "right_main"
+gear = "{main}"
+position = ["-2.8 m", "1.6 m", "1.45 m"]
+cornering_coefficient = 6.0
+friction = 0.8
+[landing]
+{landing}
+{extra}
+"#,
+        main = main.display(),
+        nose = nose.display(),
+    )
+}
+
+fn gear(name: &str) -> PathBuf {
+    root().join("campaigns/gears").join(name)
+}
+
+fn parse(text: &str) -> Airplane {
+    parse_airplane(text, &root().join("tests/airframe.toml")).unwrap_or_else(|e| panic!("{e}"))
+}
+
+/// The balances that every landing must close: energy to 1e-6 of the initial kinetic energy,
+/// linear and angular momentum to 1e-6 of their scales.
+fn assert_balances(o: &AirframeOutcome, what: &str) {
+    assert!(o.energy_error.abs() < 1e-6, "{what}: energy error {:e}", o.energy_error);
+    assert!(o.momentum_error < 1e-6, "{what}: momentum error {:e}", o.momentum_error);
+    assert!(o.angular_momentum_error < 1e-6, "{what}: angular momentum error {:e}", o.angular_momentum_error);
+}
+
+fn rel(a: f64, b: f64) -> f64 {
+    (a - b).abs() / b.abs().max(f64::MIN_POSITIVE)
+}
+
+/// The symmetric two-point level landing, pitch, roll and fore-aft speed locked (the single
+/// gear's forward speed is constant), nose gear in the air: each main is the single gear of
+/// NACA Report 1154 under half the airplane's sprung mass (the airplane less both mains'
+/// unsprung masses, the nose gear's rigid with it at top-out). Both at rtol 1e-12; peaks to 1e-9.
+fn two_point_equals_single_gear(main: &Path, landing: &str) {
+    let nose = gear("tnd8080-nose.toml");
+    // The nose gear shortened to clear the runway in the level landing.
+    let a = parse(&airplane_with_nose_at(
+        main,
+        &nose,
+        "1.1 m",
+        landing,
+        "[locks]\npitch = true\nroll = true\nfore_aft = true\n",
+    ));
+    // The mains' friction limit is the single gear's skid friction.
+    let mut a = a;
+    for m in &mut a.mounts {
+        m.friction = m.gear.tire.skid_friction;
+    }
+    let opts = AirframeOptions { rtol: 1e-12, max_time_s: 1.0, end_at_rebound: true, ..AirframeOptions::default() };
+    let o = airframe::land(&a, &opts).unwrap();
+    assert_balances(&o, "two-point");
+    let mut g = load_gear(main, &[]).unwrap().gear;
+    // The airframe's pitch tilts the strut in earth axes: the single gear's inclination.
+    g.strut.inclination_rad += a.conditions.pitch_rad;
+    let m2 = g.mass.lower_kg;
+    g.mass.upper_kg = 0.5 * (a.mass_kg - 2.0 * m2);
+    let c = &a.conditions;
+    let landing = touchdown::model::params::LandingConditions {
+        sink_rate_mps: c.sink_rate_mps,
+        lift_factor: a.aero.lift_factor,
+        forward_speed_mps: c.forward_speed_mps,
+    };
+    let s = simulate(
+        &g,
+        &landing,
+        &SolverOptions { method: Method::Dopri5 { rtol: 1e-12 }, max_steps: 2_000_000, ..SolverOptions::default() },
+    );
+    let p = &s.peaks;
+    assert_eq!(o.gears[0].first_contact_s, None, "the nose gear stays in the air");
+    for m in &o.gears[1..] {
+        let pairs = [
+            ("vertical force", m.peak_vertical_n, p.peak_ground_force_n),
+            ("strut force", m.peak_strut_n, p.peak_strut_force_n),
+            ("stroke", m.max_stroke_m, p.max_stroke_m),
+            ("drag", m.peak_drag_n, p.peak_drag_force_n),
+            ("c.g. acceleration", o.peak_cg_accel_up_g, p.peak_upper_accel_g),
+        ];
+        for (what, got, want) in pairs {
+            if want == 0.0 {
+                assert!(got.abs() < 1e-9, "{} {what}: {got} where the single gear has 0", m.name);
+            } else {
+                assert!(
+                    rel(got, want) < 1e-9,
+                    "{} {what}: {got} vs the single gear's {want} ({:e})",
+                    m.name,
+                    rel(got, want)
+                );
+            }
+        }
+        assert!((m.time_peak_vertical_s - p.time_peak_ground_force_s).abs() < 1e-6, "{} time of peak", m.name);
+        assert_eq!(m.time_spin_up_s.is_some(), s.time_spin_up_s.is_some());
+        if let (Some(a), Some(b)) = (m.time_spin_up_s, s.time_spin_up_s) {
+            assert!((a - b).abs() < 1e-8, "{} spin-up at {a} vs {b}", m.name);
+        }
+    }
+}
+
+#[test]
+fn two_point_landing_equals_the_single_gear_naca1154() {
+    two_point_equals_single_gear(&gear("naca1154.toml"), "sink_rate = \"8.86 ft/s\"\nforward_speed = \"45.7 m/s\"");
+}
+
+/// The same with an inclined strut, bearing and seal friction: the normal force at the strut
+/// and its friction come from the airframe's coupled solve, and must equal the single gear's.
+#[test]
+fn two_point_landing_equals_the_single_gear_inclined_with_friction() {
+    let text = std::fs::read_to_string(gear("naca1154.toml")).unwrap();
+    let text = text
+        .replace("inclination = \"0 deg\"", "inclination = \"8 deg\"\nseal_friction = \"300 N\"")
+        .replace("upper_bearing_friction = 0.0", "upper_bearing_friction = 0.1")
+        .replace("lower_bearing_friction = 0.0", "lower_bearing_friction = 0.1");
+    let dir = std::env::temp_dir().join(format!("touchdown-airframe-{}", std::process::id()));
+    std::fs::create_dir_all(&dir).unwrap();
+    let main = dir.join("inclined.toml");
+    std::fs::write(&main, text).unwrap();
+    two_point_equals_single_gear(&main, "sink_rate = \"8.86 ft/s\"\npitch = \"3 deg\"");
+    let _ = std::fs::remove_dir_all(&dir);
+}
+
+/// Every motion free, an asymmetric landing (roll, yaw, drift, rates): the energy balance and
+/// the momentum balances close.
+#[test]
+fn free_landing_balances_energy_and_momentum() {
+    let text = airplane_text(
+        &gear("naca1154.toml"),
+        &gear("tnd8080-nose.toml"),
+        "sink_rate = \"2.7 m/s\"\nforward_speed = \"45 m/s\"\nlateral_speed = \"1 m/s\"\npitch = \"1 deg\"\n\
+         roll = \"2 deg\"\nyaw = \"3 deg\"\npitch_rate_deg_s = -4.0\nroll_rate_deg_s = 1.0",
+        "",
+    );
+    let a = parse(&text);
+    let o = airframe::land(&a, &AirframeOptions { rtol: 1e-9, max_time_s: 0.8, ..AirframeOptions::default() }).unwrap();
+    assert!(o.gears.iter().all(|g| g.first_contact_s.is_some()), "every gear touches: {:?}", o.contacts);
+    assert_balances(&o, "free landing");
+}
+
+/// The airplane settled at rest on its three gears, without lift: each vertical reaction equals
+/// the hand statics (force and the two moments about the c.g., the lever rule of a three-point
+/// support) at the settled contact points and c.g., to 1e-6. The file's geometry gives the same
+/// nose reaction to the settled attitude's small change of lever arms.
+#[test]
+fn settled_airplane_matches_the_hand_statics() {
+    let text = airplane_text(&gear("naca1154.toml"), &gear("tnd8080-nose.toml"), "lift_factor = 0.0", "");
+    let a = parse(&text);
+    let s = airframe::settle(&a).unwrap();
+    assert!(s.residual_g < 1e-9);
+    let w = a.mass_kg * touchdown::units::G;
+    // Hand statics: sum R = W, sum R (x - x_cg) = 0, sum R (y - y_cg) = 0.
+    let m = nalgebra::Matrix3::from_fn(|r, c| match r {
+        0 => 1.0,
+        1 => s.contact_m[c][0] - s.cg_m[0],
+        _ => s.contact_m[c][1] - s.cg_m[1],
+    });
+    let hand = m.lu().solve(&nalgebra::Vector3::new(w, 0.0, 0.0)).unwrap();
+    for i in 0..3 {
+        assert!(rel(s.vertical_n[i], hand[i]) < 1e-6, "gear {i}: {} vs hand {}", s.vertical_n[i], hand[i]);
+    }
+    // The file's geometry: the nose carries W (x_main - x_cg) / (x_main - x_nose).
+    let nose_file = w * (-2.8 - -2.6f64) / (-2.8 - -0.7f64);
+    assert!(rel(s.vertical_n[0], nose_file) < 5e-2, "{} vs {nose_file} from the file's geometry", s.vertical_n[0]);
+    assert!(rel(s.vertical_n[1], s.vertical_n[2]) < 1e-9, "the mains share alike");
+}
+
+/// A one-gear landing: right wing down, the right main touches first and the airplane rolls
+/// left (away from it); mirrored, the other way.
+#[test]
+fn one_gear_landing_rolls_away_from_the_gear() {
+    for (roll, first, other) in [(3.0f64, 2, 1), (-3.0, 1, 2)] {
+        let text = airplane_text(
+            &gear("naca1154.toml"),
+            &gear("tnd8080-nose.toml"),
+            &format!("sink_rate = \"2.7 m/s\"\nforward_speed = \"45 m/s\"\nroll = \"{roll} deg\""),
+            "",
+        );
+        let a = parse(&text);
+        let o =
+            airframe::land(&a, &AirframeOptions { rtol: 1e-9, max_time_s: 0.5, ..AirframeOptions::default() }).unwrap();
+        assert_balances(&o, "one-gear landing");
+        assert_eq!(o.contacts[0].gear, o.gears[first].name, "{:?}", o.contacts);
+        assert_eq!(o.gears[first].first_contact_s, Some(0.0));
+        let second = o.gears[other].first_contact_s.expect("the other main touches later");
+        let at_second = o.gears[other].attitude_at_contact_deg.unwrap()[0];
+        assert!(
+            second > 0.0 && at_second.abs() < roll.abs() - 0.1,
+            "roll {at_second} deg at the second contact, {second} s"
+        );
+        assert_eq!(at_second.signum(), roll.signum(), "it rolls level, not through");
+    }
+}
+
+/// A drift landing (the airplane sliding to the right over the runway): the side forces on both
+/// mains push left, inward at the right main and outward at the left main, as the 25.485 side
+/// load condition has them (0.8 of the vertical reaction inward on one side, 0.6 outward on the
+/// other). The dynamic ratios are printed beside those factors; the signs are the test.
+#[test]
+fn drift_landing_side_forces_have_the_regulation_signs() {
+    let text = airplane_text(
+        &gear("naca1154.toml"),
+        &gear("tnd8080-nose.toml"),
+        "sink_rate = \"2.7 m/s\"\nforward_speed = \"45 m/s\"\nlateral_speed = \"1.5 m/s\"",
+        "",
+    );
+    let a = parse(&text);
+    let o = airframe::land(&a, &AirframeOptions { rtol: 1e-9, max_time_s: 0.5, ..AirframeOptions::default() }).unwrap();
+    assert_balances(&o, "drift landing");
+    let (left, right) = (&o.gears[1], &o.gears[2]);
+    println!(
+        "drift landing: side/vertical at the peak vertical force: right main (inward) {:.3}, left main (outward) {:.3}; \
+         25.485's static factors 0.8 inward, 0.6 outward",
+        -right.side_to_vertical_at_peak, -left.side_to_vertical_at_peak
+    );
+    assert!(
+        right.peak_side_n < 0.0 && right.side_to_vertical_at_peak < 0.0,
+        "right main inward (to the left): {right:?}"
+    );
+    assert!(left.peak_side_n < 0.0 && left.side_to_vertical_at_peak < 0.0, "left main outward (to the left): {left:?}");
+}
+
+/// The shipped airplanes land and close their balances.
+#[test]
+fn shipped_airplanes_land() {
+    for file in ["tnd8080.toml", "transport-twin.toml"] {
+        let a = airframe::load_airplane(&root().join("campaigns/airplanes").join(file)).unwrap();
+        let o = airframe::land(&a, &AirframeOptions { rtol: 1e-8, ..AirframeOptions::default() }).unwrap();
+        assert_balances(&o, file);
+        assert!(o.gears.iter().skip(1).all(|g| g.peak_vertical_n > 0.0), "{file}: the mains touch");
+    }
+}
+
+/// The bad airplane files of tests/bad_input/airplanes: exit 2, one message naming the file, the
+/// key and the problem.
+#[test]
+fn bad_airplane_files_exit_2_naming_the_key() {
+    let cases = [
+        ("gear_outside_airframe.toml", "gear[2].position", "outside the airframe's box"),
+        ("cg_outside_envelope.toml", "airframe.cg", "outside the envelope"),
+        ("cg_override_outside_envelope.toml", "landing.cg_x", "outside the envelope"),
+        ("singular_inertia.toml", "airframe.ixz", "not positive definite"),
+        ("unknown_key.toml", "airframe.ixxx", "did you mean \"ixx\"?"),
+        ("missing_gear_file.toml", "gear[0].gear", "cannot read the gear file"),
+        ("gear_with_wing_mode.toml", "gear[1].gear", "a wing mode"),
+        ("gear_with_ground_profile.toml", "gear[1].gear", "a ground profile"),
+        ("gear_with_fore_aft.toml", "gear[1].gear", "fore-aft compliance"),
+    ];
+    let dir = root().join("tests/bad_input/airplanes");
+    for (file, key, problem) in cases {
+        let path = dir.join(file);
+        assert!(path.exists(), "{file}");
+        let o = Command::new(env!("CARGO_BIN_EXE_touchdown")).arg("airplane").arg(&path).output().unwrap();
+        let err = String::from_utf8_lossy(&o.stderr);
+        assert_eq!(o.status.code(), Some(2), "{file}: {err}");
+        assert!(err.contains(file), "{file}: the message names the file: {err}");
+        assert!(err.contains(&format!("{key}: ")), "{file}: the message names {key}: {err}");
+        assert!(err.contains(problem), "{file}: the message says {problem:?}: {err}");
+        assert!(o.stdout.is_empty(), "{file}: nothing printed");
+    }
+}
