@@ -521,3 +521,67 @@ pub fn momentum(b: &Body, y: &State) -> (Vector3<f64>, Vector3<f64>) {
     }
     (lin, ang)
 }
+
+#[cfg(test)]
+mod tests {
+    use super::*;
+
+    fn shipped() -> (Airplane, Body) {
+        let path = std::path::Path::new(env!("CARGO_MANIFEST_DIR")).join("campaigns/airplanes/transport-twin.toml");
+        let a = super::super::load_airplane(&path).unwrap();
+        let b = Body::new(&a).unwrap();
+        (a, b)
+    }
+
+    /// The sprung body and the unsprung masses at their extended axles make up the file's
+    /// airplane again: mass, c.g. and inertia.
+    #[test]
+    fn sprung_body_and_gears_are_the_whole_airplane() {
+        let (a, b) = shipped();
+        let cg = Vector3::from(a.cg_m);
+        let mut mass = b.mass_kg;
+        let mut first = b.mass_kg * b.cg_datum_m;
+        let shift = |m: f64, d: Vector3<f64>| m * (Matrix3::identity() * d.dot(&d) - d * d.transpose());
+        let mut inertia = b.inertia + shift(b.mass_kg, b.cg_datum_m - cg);
+        for (m, g) in a.mounts.iter().zip(&b.gears) {
+            mass += g.m2;
+            first += g.m2 * Vector3::from(m.position_m);
+            inertia += shift(g.m2, Vector3::from(m.position_m) - cg);
+        }
+        assert!((mass - a.mass_kg).abs() < 1e-9);
+        assert!((first / mass - cg).norm() < 1e-12);
+        let file = Matrix3::from_fn(|r, c| a.inertia_kg_m2[r][c]);
+        assert!((inertia - file).norm() < 1e-6 * file.norm());
+    }
+
+    #[test]
+    fn lift_decays_to_its_residual() {
+        let (_, b) = shipped();
+        assert_eq!(b.lift_ratio(0.0), 1.0);
+        assert!((b.lift_ratio(0.5) - (0.2 + 0.8 * (-1f64).exp())).abs() < 1e-15);
+        assert!((b.lift_ratio(50.0) - 0.2).abs() < 1e-15);
+    }
+
+    /// At rest in the air with no lift the body falls at g and nothing turns.
+    #[test]
+    fn free_fall_without_lift() {
+        let (_, mut b) = shipped();
+        b.lift.0 = 0.0;
+        let mut y = [0.0; N];
+        set_attitude(&mut y, &UnitQuaternion::identity());
+        y[POS + 2] = -10.0;
+        let d: Vec<GearDiscrete> = b
+            .gears
+            .iter()
+            .map(|_| GearDiscrete {
+                phase: Phase::Locked { stroke_m: 0.0 },
+                tire_memory: crate::model::tire::TireMemory::NONE,
+                spun_up: true,
+                in_contact: false,
+            })
+            .collect();
+        let (udot, e) = evaluate(&b, &d, 0.0, &y);
+        assert!((udot[2] - G).abs() < 1e-12 && udot.rows(3, 3).norm() < 1e-12, "{udot}");
+        assert!((e.load_factor.z).abs() < 1e-12);
+    }
+}

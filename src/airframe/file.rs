@@ -614,3 +614,47 @@ fn unsupported(g: &GearParams) -> Option<&'static str> {
         None
     }
 }
+
+#[cfg(test)]
+mod tests {
+    use super::*;
+
+    #[test]
+    fn positive_definite_tensors() {
+        assert!(positive_definite(&[[5800.0, 0.0, -300.0], [0.0, 8200.0, 0.0], [-300.0, 0.0, 13500.0]]));
+        // Ixz^2 = Ixx Izz: singular.
+        let ixz = (5800.0f64 * 13500.0).sqrt();
+        assert!(!positive_definite(&[[5800.0, 0.0, -ixz], [0.0, 8200.0, 0.0], [-ixz, 0.0, 13500.0]]));
+        assert!(!positive_definite(&[[1.0, 0.0, 0.0], [0.0, -1.0, 0.0], [0.0, 0.0, 1.0]]));
+    }
+
+    /// The shipped TN D-8080 airplane with one line replaced.
+    fn tnd8080_with(from: &str, to: &str) -> Result<Airplane, AirplaneError> {
+        let path = Path::new(env!("CARGO_MANIFEST_DIR")).join("campaigns/airplanes/tnd8080.toml");
+        let text = std::fs::read_to_string(&path).unwrap();
+        assert!(text.contains(from), "{from}");
+        parse_airplane(&text.replacen(from, to, 1), &path)
+    }
+
+    #[test]
+    fn shipped_airplane_reads_in_si() {
+        let a = tnd8080_with("name = \"tnd8080\"", "name = \"tnd8080\"").unwrap();
+        assert!((a.mass_kg - 5000.0 * 0.45359237).abs() < 1e-9);
+        assert_eq!(a.mounts.len(), 3);
+        assert_eq!(a.mounts[1].gear_path.file_name().unwrap(), "naca1154.toml");
+        assert_eq!(a.inertia_kg_m2[0][2], -300.0);
+        assert!((a.conditions.pitch_rad - 2f64.to_radians()).abs() < 1e-15);
+    }
+
+    #[test]
+    fn keys_are_named_in_errors() {
+        let e = tnd8080_with("ixx = ", "ixy = \"0 kg*m^2\"\nixz_kg = 1\nixx = ").unwrap_err().to_string();
+        assert!(e.contains("airframe.ixz_kg: unknown key"), "{e}");
+        let e = tnd8080_with("[aero]", "[locks]\npitch = 1\n[aero]").unwrap_err().to_string();
+        assert!(e.contains("locks.pitch: expected true or false, got 1"), "{e}");
+        let e = tnd8080_with("friction = 0.8                    # 25.473(e)", "friction = -1").unwrap_err().to_string();
+        assert!(e.contains("gear[0].friction: must be >= 0"), "{e}");
+        let e = tnd8080_with("pitch = \"2 deg\"", "pitch = \"2 psi\"").unwrap_err().to_string();
+        assert!(e.contains("landing.pitch: expected an angle"), "{e}");
+    }
+}

@@ -5,7 +5,7 @@
 use nalgebra::Vector3;
 
 use super::file::{Cornering, Mount};
-use crate::model::forces::{fit_friction_n, static_friction_n};
+use crate::model::forces::{sliding_force_n, static_friction_n};
 use crate::model::params::GearParams;
 use crate::model::state::Phase;
 use crate::model::strut;
@@ -70,16 +70,13 @@ impl GearMount {
         self.axle_b - s_m * self.axis_b
     }
 
-    /// The strut's force without the bearings' friction (which needs the normal force): the
-    /// orifice, the air spring, the end stop, and the seal and fit friction against the
-    /// sliding direction. The single gear's `f_core` (`model::forces::evaluate`).
+    /// The strut's force without the bearings' friction (`model::forces::sliding_force_n`), with
+    /// the air force of the gas law at the stroke (the single gear integrates its pressure ratio
+    /// instead; the two agree to the tolerance).
     pub fn core_force_n(&self, s_m: f64, sdot_mps: f64, slip_dir: f64) -> f64 {
         let p = &self.gear.strut;
-        let (mu1, mu2) = (p.upper_bearing_friction, p.lower_bearing_friction);
-        strut::hydraulic_force_n(p, s_m, sdot_mps)
-            + strut::air_force_n(p, s_m)
-            + strut::end_stop_force_n(p, s_m, sdot_mps)
-            + slip_dir * (p.seal_friction_n + fit_friction_n(&self.gear, mu1, mu2))
+        let (hydraulic, air) = (strut::hydraulic_force_n(p, s_m, sdot_mps), strut::air_force_n(p, s_m));
+        sliding_force_n(&self.gear, hydraulic, air, s_m, sdot_mps, slip_dir)
     }
 
     /// The bearings' friction factor k(s): friction = k |F_N| (NACA Report 1154 eq. 4).
@@ -151,4 +148,37 @@ pub fn horizontal_force_n(
         Cornering::Absolute(k) => k,
     };
     (0.0, (-c * alpha).clamp(-limit, limit))
+}
+
+#[cfg(test)]
+mod tests {
+    use super::*;
+
+    #[test]
+    fn skid_opposes_the_slip_and_cornering_is_limited() {
+        let path = std::path::Path::new(env!("CARGO_MANIFEST_DIR")).join("campaigns/airplanes/tnd8080.toml");
+        let a = super::super::load_airplane(&path).unwrap();
+        let m = GearMount::new(&a.mounts[1], Vector3::zeros());
+        // Skidding forward and to the right: friction x load back and to the left.
+        let (drag, side) = horizontal_force_n(&m, false, 1000.0, 3.0, 4.0, 45.0);
+        assert!((drag - 0.8 * 1000.0 * 0.6).abs() < 1e-9 && (side + 0.8 * 1000.0 * 0.8).abs() < 1e-9);
+        // Rolling with a small slip angle: cornering stiffness x angle, against the slip.
+        let (drag, side) = horizontal_force_n(&m, true, 1000.0, 0.0, 0.45, 45.0);
+        assert_eq!(drag, 0.0);
+        assert!((side + 6.0 * 1000.0 * (0.01f64).atan()).abs() < 1e-9);
+        // A large one: the friction limit.
+        assert_eq!(horizontal_force_n(&m, true, 1000.0, 0.0, 45.0, 45.0).1, -800.0);
+        assert_eq!(horizontal_force_n(&m, true, 0.0, 0.0, 45.0, 45.0), (0.0, 0.0));
+    }
+
+    #[test]
+    fn camber_tilts_the_axle_about_the_heading() {
+        let path = std::path::Path::new(env!("CARGO_MANIFEST_DIR")).join("campaigns/airplanes/tnd8080.toml");
+        let a = super::super::load_airplane(&path).unwrap();
+        let mut mount = a.mounts[2].clone();
+        mount.camber_rad = 0.1;
+        let m = GearMount::new(&mount, Vector3::zeros());
+        assert!((m.spin_axis_b - Vector3::new(0.0, -(0.1f64).cos(), -(0.1f64).sin())).norm() < 1e-15);
+        assert!(m.spin_axis_b.dot(&m.heading_b).abs() < 1e-15);
+    }
 }

@@ -217,6 +217,25 @@ pub fn fit_friction_n(gear: &GearParams, mu1: Real, mu2: Real) -> Real {
     mu1 * gear.strut.upper_bearing_fit_force_n + mu2 * gear.strut.lower_bearing_fit_force_n
 }
 
+/// The axial force of a telescoping strut besides its bearings' friction (which needs the
+/// normal force): the hydraulic and air forces given, the end stop, and the seal and fit
+/// friction against the sliding direction `slip_dir`. Also the airframe's gears' (`airframe::mount`).
+pub fn sliding_force_n(
+    gear: &GearParams,
+    hydraulic_n: Real,
+    air_n: Real,
+    s_m: Real,
+    sdot_mps: Real,
+    slip_dir: Real,
+) -> Real {
+    let p = &gear.strut;
+    let (mu1, mu2) = (p.upper_bearing_friction, p.lower_bearing_friction);
+    hydraulic_n
+        + air_n
+        + strut::end_stop_force_n(p, s_m, sdot_mps)
+        + slip_dir * (p.seal_friction_n + fit_friction_n(gear, mu1, mu2))
+}
+
 /// Static friction band of a locked strut at stroke `s_m`: what friction can hold, N.
 /// NACA Report 1154 eq. (11a) with the static coefficients, plus the fit and seal friction.
 pub fn static_friction_n(gear: &GearParams, s_m: Real, f_normal_n: Real) -> Real {
@@ -343,10 +362,7 @@ pub fn evaluate<const N: usize>(
             };
             f.dynamic_pressure_pa = air_gauge_pa + f_orifice / p.hydraulic_area_m2;
             f.air_force_n = strut::air_force_at_ratio_n(p, y[ix::Q_AIR]) + hp_force_n;
-            let f_core = f.hydraulic_force_n
-                + f.air_force_n
-                + strut::end_stop_force_n(p, s, sdot)
-                + slip_dir * (p.seal_friction_n + fit_friction_n(gear, mu1, mu2));
+            let f_core = sliding_force_n(gear, f.hydraulic_force_n, f.air_force_n, s, sdot, slip_dir);
             let k = strut::bearing_friction_factor(p, s, mu1, mu2);
             let drive = m1 * G - c.lift_n - f_core * c.cos_phi + f_b;
             let (mut a1, mut f_normal);
