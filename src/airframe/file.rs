@@ -652,7 +652,8 @@ mod tests {
         assert!(e.contains("airframe.ixz_kg: unknown key"), "{e}");
         let e = tnd8080_with("[aero]", "[locks]\npitch = 1\n[aero]").unwrap_err().to_string();
         assert!(e.contains("locks.pitch: expected true or false, got 1"), "{e}");
-        let e = tnd8080_with("friction = 0.8                    # 25.473(e)", "friction = -1").unwrap_err().to_string();
+        let e =
+            tnd8080_with("friction = 0.8                    # 25.473(e)", "friction = -1 #").unwrap_err().to_string();
         assert!(e.contains("gear[0].friction: must be >= 0"), "{e}");
         let e = tnd8080_with("pitch = \"2 deg\"", "pitch = \"2 psi\"").unwrap_err().to_string();
         assert!(e.contains("landing.pitch: expected an angle"), "{e}");

@@ -222,7 +222,9 @@ impl Window {
     }
 }
 
-/// Samples and refines the peaks over an accepted step `[t0, t0 + h]` with interpolant `dense`.
+/// Samples and refines the peaks over an accepted step `[t0, t0 + h]` whose interpolant is the
+/// window's current one: a golden-section search around each interior maximum (a few lines,
+/// and it needs no derivative of the metric).
 fn sample_step(b: &Body, d: &Discrete, peaks: &mut Peaks, win: &Window, t0: f64, h: f64) {
     const THETAS: [f64; 5] = [0.0, 0.25, 0.5, 0.75, 1.0];
     let dense = win.cur.as_ref().expect("the current step's interpolant");
@@ -772,7 +774,8 @@ fn rest_guess(b: &Body) -> Option<Vec<f64>> {
         _ => b.gears[c].axle_b.y - cg.y,
     });
     let reactions = a.clone().svd(true, true).solve(&DVector::from_column_slice(&[load, 0.0, 0.0]), 1e-12).ok()?;
-    // The root of an increasing function on [lo, hi] by bisection.
+    // The root of an increasing function on [lo, hi] by bisection (a few lines; no root
+    // finder in the tree takes a closure over a bracket without a derivative).
     let root = |f: &dyn Fn(f64) -> f64, lo: f64, hi: f64| {
         let (mut lo, mut hi) = (lo, hi);
         for _ in 0..100 {
