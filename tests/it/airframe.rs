@@ -316,3 +316,41 @@ fn bad_airplane_files_exit_2_naming_the_key() {
         assert!(o.stdout.is_empty(), "{file}: nothing printed");
     }
 }
+
+/// `touchdown airplane --json`: one object with the airframe's values and an object per gear,
+/// the flags overriding the file; a flag of the wrong dimension is exit 2 naming it.
+#[test]
+fn airplane_command_prints_json_and_refuses_bad_flags() {
+    let file = root().join("campaigns/airplanes/tnd8080.toml");
+    let o = Command::new(env!("CARGO_BIN_EXE_touchdown"))
+        .arg("airplane")
+        .arg(&file)
+        .args(["--json", "--roll", "2 deg", "--sink-rate", "8 ft/s", "--max-time", "0.3 s"])
+        .output()
+        .unwrap();
+    assert_eq!(o.status.code(), Some(0), "{}", String::from_utf8_lossy(&o.stderr));
+    let v: serde_json::Value = serde_json::from_slice(&o.stdout).unwrap();
+    assert_eq!(v["airplane"], "tnd8080");
+    assert_eq!(v["contacts"][0]["gear"], "right_main", "right wing down: the right main first");
+    let right = &v["gears"]["right_main"];
+    assert!(right["peak_vertical_n"].as_f64().unwrap() > 0.0);
+    let attitude = right["attitude_at_contact_deg"].as_array().unwrap();
+    assert!((attitude[0].as_f64().unwrap() - 2.0).abs() < 1e-9, "{attitude:?}");
+    assert!(v["energy_error"].as_f64().unwrap().abs() < 1e-6);
+    for (flag, value, message) in [
+        ("--sink-rate", "3 psi", "--sink-rate \"3 psi\": expected a velocity"),
+        ("--roll", "3", "--roll \"3\": expected an angle"),
+        ("--lift-factor", "3", "--lift-factor: must be in [0, 2]"),
+    ] {
+        let o = Command::new(env!("CARGO_BIN_EXE_touchdown"))
+            .arg("airplane")
+            .arg(&file)
+            .args([flag, value])
+            .output()
+            .unwrap();
+        let err = String::from_utf8_lossy(&o.stderr);
+        assert_eq!(o.status.code(), Some(2), "{flag} {value}: {err}");
+        assert!(err.contains(message), "{flag} {value}: {err}");
+        assert!(o.stdout.is_empty());
+    }
+}
