@@ -368,7 +368,11 @@ pub fn evaluate(b: &Body, d: &[GearDiscrete], t_s: f64, y: &State) -> (DVector<f
     let n = sys.forces.len();
     let rows = moving_rows(b, n);
     let reduced = DMatrix::from_fn(rows.len(), rows.len(), |r, c| sys.mass[(rows[r], rows[c])]);
-    let chol = reduced.cholesky().expect("the mass matrix of a rigid body with point masses is positive definite");
+    // Positive definite for any rigid body with point masses; only extreme inputs (masses or
+    // inertias hundreds of orders apart) lose it to rounding, and then the step fails (NaN).
+    let Some(chol) = reduced.cholesky() else {
+        return (DVector::from_element(n, f64::NAN), Eval::default());
+    };
     let mut friction = vec![0.0; sys.free.len()];
     let mut udot = DVector::zeros(n);
     let mut normal = [0.0; super::MAX_GEARS];

@@ -314,7 +314,11 @@ fn lock_strut(b: &Body, d: &mut Discrete, t: f64, y: &mut State, i: usize, s_loc
     let rows = body::moving_rows(b, n);
     let col = 6 + sys.free.iter().position(|&k| k == i).expect("locking a free strut");
     let reduced = DMatrix::from_fn(rows.len(), rows.len(), |r, c| sys.mass[(rows[r], rows[c])]);
-    let chol = reduced.cholesky().expect("positive definite mass matrix");
+    let Some(chol) = reduced.cholesky() else {
+        // Lost to rounding (`body::evaluate`): the landing fails at its next step.
+        y[VEL] = f64::NAN;
+        return;
+    };
     let kc = rows.iter().position(|&r| r == col).expect("a strut's row moves");
     let mut unit = DVector::zeros(rows.len());
     unit[kc] = 1.0;
@@ -814,7 +818,9 @@ pub fn settle(a: &Airplane) -> Result<Settled, String> {
     let ng = b.gears.len();
     let length = b.gears.iter().map(|m| m.axle_b.norm()).fold(1.0, f64::max);
     let mut x = rest_guess(&b).ok_or("the gears cannot hold the airplane at rest: its c.g. is not over them")?;
-    let norm = |r: &[f64]| r.iter().fold(0.0f64, |m, v| m.max(v.abs()));
+    // The largest |residual|, NaN if any is (f64::max would drop it).
+    let norm =
+        |r: &[f64]| r.iter().fold(0.0f64, |m, v| if v.is_nan() || m.is_nan() { f64::NAN } else { m.max(v.abs()) });
     let mut r = rest_residual(&b, &x, length);
     for _ in 0..200 {
         if norm(&r) < 1e-13 {
@@ -851,7 +857,7 @@ pub fn settle(a: &Airplane) -> Result<Settled, String> {
             lambda *= 0.5;
         }
     }
-    if norm(&r) > 1e-9 {
+    if norm(&r).is_nan() || norm(&r) > 1e-9 {
         return Err(format!(
             "{}: the airplane does not settle on its gears (residual {:.2e} g)",
             a.path.display(),

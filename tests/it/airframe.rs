@@ -354,3 +354,44 @@ fn airplane_command_prints_json_and_refuses_bad_flags() {
         assert!(o.stdout.is_empty());
     }
 }
+
+/// Every number of the shipped airplane file replaced in turn by an extreme or wrong one: the
+/// reader answers Ok (and its landing a result) or a message naming the file, never a panic.
+#[test]
+fn airplane_reader_never_panics_on_mutated_numbers() {
+    let path = root().join("campaigns/airplanes/transport-twin.toml");
+    let text = std::fs::read_to_string(&path).unwrap();
+    let numbers = ["0", "-0.5", "1e300", "-1e300", "nan", "inf", "1e-300", "\"x\"", "true"];
+    let mut tried = 0;
+    for (i, line) in text.lines().enumerate() {
+        let Some((key, value)) = line.split_once(" = ") else { continue };
+        if key.starts_with('#') {
+            continue;
+        }
+        for n in numbers {
+            // The number inside a quantity string, or the whole value.
+            let value = value.split('#').next().unwrap().trim();
+            let new = match value.strip_prefix('"').and_then(|v| v.split_once(' ')) {
+                Some((_, unit)) => format!("\"{n} {unit}"),
+                None => n.to_string(),
+            };
+            let mutated: Vec<String> = text
+                .lines()
+                .enumerate()
+                .map(|(j, l)| if j == i { format!("{key} = {new}") } else { l.to_string() })
+                .collect();
+            match parse_airplane(&mutated.join("\n"), &path) {
+                // A few steps of its landing: an answer, never a panic.
+                Ok(a) => {
+                    let _ = airframe::land(
+                        &a,
+                        &AirframeOptions { max_time_s: 1e-3, max_steps: 50, ..AirframeOptions::default() },
+                    );
+                }
+                Err(e) => assert!(e.to_string().contains("transport-twin.toml"), "line {i} {n}: {e}"),
+            }
+            tried += 1;
+        }
+    }
+    assert!(tried > 200, "{tried}");
+}
