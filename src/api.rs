@@ -119,14 +119,17 @@ pub struct CampaignRun<'a> {
 pub fn run_campaign_quietly(run: &CampaignRun) -> Result<(PathBuf, Manifest), Error> {
     let campaign = Campaign::load(run.campaign, Overrides { cases: run.cases, seed: run.seed, sampling: None })?;
     let out_dir = run.out.clone().unwrap_or_else(|| PathBuf::from("output").join(&campaign.name));
+    let starting = std::time::Instant::now();
     let selected =
         select_engine(&campaign, run.device, run.adapter, run.precision, 0..campaign.cases, &mut Vec::new())?;
+    let engine_start_s = starting.elapsed().as_secs_f64();
     let mut engine = selected.engine;
     let opts = RunOptions {
         out_dir: out_dir.clone(),
         shard: Shard::WHOLE,
         batch_size: crate::run::DEFAULT_BATCH_SIZE,
         device_note: selected.note,
+        engine_start_s,
     };
     let manifest = run_campaign(&campaign, engine.as_mut(), &opts, &mut |_: RunEvent| {})?;
     Ok((out_dir, manifest))

@@ -169,13 +169,15 @@ fn run_cmd(campaign: &Campaign, run: RunCmd, say: Say) -> Result<(), Error> {
     let RunCmd { device, adapter, precision, shard, out_dir, batch_size, timings } = run;
     let range = shard.range(campaign.cases);
     let mut details = Vec::new();
+    let starting = Instant::now();
     let selected = api::select_engine(campaign, device, adapter, precision, range, &mut details);
+    let engine_start_s = starting.elapsed().as_secs_f64();
     for line in &details {
         say.detail(line);
     }
     let device::Selected { mut engine, note } = selected?;
     say.note(&note);
-    let opts = RunOptions { out_dir: out_dir.clone(), shard, batch_size, device_note: note };
+    let opts = RunOptions { out_dir: out_dir.clone(), shard, batch_size, device_note: note, engine_start_s };
     let resumed = |from_case: u64, done: u64, total: u64| {
         eprintln!(
             "touchdown: resuming the interrupted run in {} from case {from_case} ({done} of {total} cases done)",
@@ -327,7 +329,11 @@ fn stage_line(t: &crate::output::manifest::StageTimings, wall_s: f64) -> String 
         .iter()
         .map(|(name, s)| format!("{name} {s:.2} s ({:.0} %)", 100.0 * s / wall_s.max(f64::MIN_POSITIVE)))
         .collect();
-    format!("stages     {} of {wall_s:.2} s wall (sampling, integration and encoding overlap)", parts.join(", "))
+    format!(
+        "stages     {} of {wall_s:.2} s wall (sampling, integration and encoding overlap), after a {:.2} s start",
+        parts.join(", "),
+        t.start_s
+    )
 }
 
 /// `touchdown verify`: each check on a line, exit 1 if one fails.
@@ -354,7 +360,13 @@ fn print_summary(m: &Manifest, out_dir: &Path) {
         m.status_counts.iter().filter(|(_, c)| **c > 0).map(|(s, c)| format!("{s} {c}")).collect();
     println!("campaign   {} ({n} of {} cases, shard {}, seed {})", m.campaign, m.cases, m.shard, m.seed);
     println!("statuses   {}", statuses.join(", "));
-    println!("wall time  {:.2} s ({:.0} cases/s)", m.wall_time_s, m.cases_per_second);
+    match m.timings {
+        Some(t) if t.start_s >= 0.05 => println!(
+            "wall time  {:.2} s ({:.0} cases/s), after a {:.2} s start (the device chosen and its engine started)",
+            m.wall_time_s, m.cases_per_second, t.start_s
+        ),
+        _ => println!("wall time  {:.2} s ({:.0} cases/s)", m.wall_time_s, m.cases_per_second),
+    }
     println!("device     {} ({}, {}): {}", m.device, m.adapter, m.precision, m.device_note);
     match Compliance::read(out_dir) {
         Ok(Some(c)) => {

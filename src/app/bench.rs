@@ -230,6 +230,7 @@ fn run_once(
         shard: Shard::WHOLE,
         batch_size: DEFAULT_BATCH_SIZE,
         device_note: "touchdown bench".into(),
+        engine_start_s: 0.0,
     };
     let mut counted = Counted { engine, steps: 0, evaluations: 0, lanes: Lanes::default() };
     let started = Instant::now();

@@ -31,6 +31,10 @@ pub struct StageTimings {
     pub assembly_s: f64,
     /// The statistics, exceedance, spectrum, rainflow and compliance files.
     pub results_s: f64,
+    /// Before the run: choosing the device and starting the engine (`--device auto`'s
+    /// measurement, a GPU's shader compiled into its pipeline); not part of `wall_time_s`.
+    #[serde(default)]
+    pub start_s: f64,
 }
 
 /// The contents of `manifest.json`.

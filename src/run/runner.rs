@@ -72,6 +72,9 @@ pub struct RunOptions {
     pub batch_size: usize,
     /// What `--device` chose and why (recorded in the manifest).
     pub device_note: String,
+    /// How long choosing the device and starting the engine took before this run, s (recorded
+    /// in the manifest's timings).
+    pub engine_start_s: f64,
 }
 
 /// Inputs and cases of one batch, sampled.
@@ -392,6 +395,7 @@ fn run_in(
         encoding_s: stages.2.as_secs_f64(),
         assembly_s: assembly.as_secs_f64(),
         results_s: t.elapsed().as_secs_f64(),
+        start_s: opts.engine_start_s,
     };
     let wall_time_s = started.elapsed().as_secs_f64();
     let manifest = Manifest {

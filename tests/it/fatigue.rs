@@ -162,8 +162,13 @@ lift_factor = {{ dist = "uniform", min = 0.6, max = 1.0 }}
     )
     .unwrap();
     let c = Campaign::load(&campaign_path, Overrides::default()).unwrap();
-    let opts =
-        RunOptions { out_dir: dir.join("out"), shard: Shard::WHOLE, batch_size: 128, device_note: "test".into() };
+    let opts = RunOptions {
+        out_dir: dir.join("out"),
+        shard: Shard::WHOLE,
+        batch_size: 128,
+        device_note: "test".into(),
+        engine_start_s: 0.0,
+    };
     run_campaign(&c, &mut CpuEngine { opts: SolverOptions::default() }, &opts, &mut |_| {}).unwrap();
 
     // The cases' sequences: halves and the sum of ranges, per force.

@@ -270,6 +270,7 @@ fn a_lost_gpu_device_sends_its_batches_to_the_cpu_and_the_manifest_says_so() {
         shard: Shard::WHOLE,
         batch_size: 200,
         device_note: "test".into(),
+        engine_start_s: 0.0,
     };
     let mut lost = LosesDevice { gpu, lose_before: 1 };
     let m = run_campaign(&campaign, &mut lost, &opts("gpu"), &mut |_| {}).unwrap();

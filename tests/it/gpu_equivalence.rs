@@ -500,6 +500,7 @@ fn gpu_campaign_rainflow_matches_the_cpu() {
         shard: Shard::WHOLE,
         batch_size: 1000,
         device_note: "test".into(),
+        engine_start_s: 0.0,
     };
     run_campaign(&c, &mut gpu, &opts("gpu"), &mut |_| {}).unwrap();
     run_campaign(&c, &mut CpuEngine { opts: SolverOptions::default() }, &opts("cpu"), &mut |_| {}).unwrap();
