@@ -435,14 +435,16 @@ impl GpuRunner {
         let batch = Converted::new(cases);
         let n_samples = sample_times.len();
         let mut order: Vec<u32> = (0..cases.len() as u32).collect();
-        // The model is the batch's own, so that the order, and so which cases reach the
+        // The model is the batch's own, fitted to the pilot submission (the batch's first cases,
+        // run alone) and the rest sorted by it once: so the order, and so which cases reach the
         // adapter's loop budget (which counts the inner loops of a lane's neighbours too), is a
-        // function of the batch alone: the same batch gives the same bytes.
+        // function of the batch alone, whatever sizes the later submissions take: the same batch
+        // gives the same bytes. Refitting after every submission and sorting the rest again
+        // took a tenth of the run's time on two cores, for an order no better.
         let mut model = match self.order {
             LaneOrder::Case => None,
             LaneOrder::Cost => batch.cost_model(),
         };
-        // Whether `order` from `pos` on follows the model's latest fit.
         let mut sorted = false;
         let mut dispatched: Vec<wide::CaseResult> = Vec::with_capacity(cases.len());
         let mut samples: Vec<wide::SampleRow> = Vec::with_capacity(cases.len() * n_samples);
@@ -470,12 +472,11 @@ impl GpuRunner {
             let mut part = Results::default();
             self.collect(f, &mut part)?;
             self.divergence.add(part.cases.iter().map(|r| r.evaluations));
-            if let Some(m) = &mut model {
+            if let Some(m) = model.as_mut().filter(|m| !m.is_fitted()) {
                 for (k, r) in part.cases.iter().enumerate() {
                     m.add(|w| batch.word(order[start + k] as usize, w), r.evaluations);
                 }
                 m.refit();
-                sorted = false;
             }
             dispatched.extend(part.cases);
             samples.extend(part.samples);
