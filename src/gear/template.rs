@@ -65,6 +65,9 @@ enum Fast {
     UpperBearingStaticFriction,
     LowerBearingStaticFriction,
     RollingRadius,
+    /// `strut.active_control.enabled`: the file's control (read with the file) or none; only
+    /// for a file whose control is on, so that its parameters were read.
+    ActiveControlEnabled,
 }
 
 impl Fast {
@@ -76,6 +79,7 @@ impl Fast {
         }
         Some(match place {
             "landing.sink_rate" => SinkRate,
+            "strut.active_control.enabled" => ActiveControlEnabled,
             "landing.lift_factor" => LiftFactor,
             "landing.forward_speed" => ForwardSpeed,
             "mass.upper" => UpperMass,
@@ -298,7 +302,8 @@ impl GearTemplate {
                 };
                 place.push(field.name);
                 written.push(leaf);
-                let fast = Fast::of(&place.join("."));
+                let fast = Fast::of(&place.join("."))
+                    .filter(|f| *f != Fast::ActiveControlEnabled || self.file.gear.strut.active_control.is_some());
                 let parameter = place
                     .iter()
                     .zip(&written)
@@ -420,6 +425,7 @@ impl GearTemplate {
             Fast::UpperBearingStaticFriction => st.upper_bearing_static_friction,
             Fast::LowerBearingStaticFriction => st.lower_bearing_static_friction,
             Fast::RollingRadius => t.rolling_radius_m,
+            Fast::ActiveControlEnabled => f64::from(u8::from(st.active_control.is_some())),
         };
         Some(si / s.to_si(1.0))
     }
@@ -510,6 +516,10 @@ impl GearTemplate {
                 Fast::UpperBearingStaticFriction => st.upper_bearing_static_friction = x,
                 Fast::LowerBearingStaticFriction => st.lower_bearing_static_friction = x,
                 Fast::RollingRadius => t.rolling_radius_m = x,
+                // 0 or 1; anything else is the reader's error to give.
+                Fast::ActiveControlEnabled if x == 0.0 => st.active_control = None,
+                Fast::ActiveControlEnabled if x == 1.0 => st.active_control = self.file.gear.strut.active_control,
+                Fast::ActiveControlEnabled => return self.apply_exact(setters, values),
             }
         }
         // The defaults of the reader (strut.rs), recomputed from the values of this case.
@@ -621,6 +631,24 @@ loading = [{ coefficient = "78.6e3 lb", exponent = 1.34 }]
             }
             assert_eq!(s.air_pressure_abs_pa, 3.1e5 + 9.0e4, "a gauge pressure plus the atmosphere");
         }
+    }
+
+    /// ACOLAG's switch takes the fast path and gives the reader's gear, passive and active, with
+    /// another fast key beside it; a value other than 0 or 1 is the reader's error.
+    #[test]
+    fn the_control_switch_is_fast_and_gives_the_readers_gear() {
+        let path = Path::new(concat!(env!("CARGO_MANIFEST_DIR"), "/campaigns/gears/acolag-active.toml"));
+        let t = GearTemplate::parse(&std::fs::read_to_string(path).unwrap(), path).unwrap();
+        let setters: Vec<Setter> =
+            ["strut.active_control.enabled", "mass.upper_kg"].iter().map(|k| t.setter(k).unwrap()).collect();
+        assert!(setters.iter().all(Setter::is_fast));
+        for enabled in [0.0, 1.0] {
+            let values = [enabled, 1000.0];
+            let fast = t.apply(&setters, &values).unwrap();
+            assert_eq!(fast, t.apply_exact(&setters, &values).unwrap(), "enabled = {enabled}");
+            assert_eq!(fast.0.strut.active_control.is_some(), enabled == 1.0);
+        }
+        assert!(t.apply(&setters, &[0.5, 1000.0]).is_err());
     }
 
     /// The viscosity keys of Wahi's law: the fast path gives the reader's gear, and a kinematic
