@@ -424,8 +424,17 @@ pub struct BandPassArgs {
 /// `touchdown airplane`.
 #[derive(Debug, Args)]
 pub struct AirplaneArgs {
-    /// Airplane file (TOML with units).
-    pub airplane: PathBuf,
+    /// Airplane file (TOML with units); not needed with `--condition list`.
+    pub airplane: Option<PathBuf>,
+    /// A certification landing condition of 14 CFR 25.479-25.487 (level-two-point,
+    /// level-three-point, tail-down, one-gear, drift, rebound; `list` prints them): sets the
+    /// landing from the rule and the file's `[conditions]`; the other flags override it.
+    #[arg(long, value_name = "NAME")]
+    pub condition: Option<String>,
+    /// The design weight of the condition (25.473(a)): `landing` (10 ft/s) or `takeoff` (6 ft/s,
+    /// the file's `[conditions] takeoff_weight`); only with `--condition`.
+    #[arg(long, value_enum, value_name = "WEIGHT")]
+    pub weight: Option<WeightArg>,
     /// Sink rate at first contact, with its unit ("10 ft/s").
     #[arg(long, value_name = "SPEED")]
     pub sink_rate: Option<String>,
@@ -453,6 +462,15 @@ pub struct AirplaneArgs {
     /// Print one JSON object (SI units) instead of the table.
     #[arg(long)]
     pub json: bool,
+}
+
+/// `airplane --weight`.
+#[derive(Debug, Clone, Copy, ValueEnum, PartialEq)]
+pub enum WeightArg {
+    /// The design landing weight, 10 ft/s.
+    Landing,
+    /// The design takeoff weight, 6 ft/s.
+    Takeoff,
 }
 
 /// `bench --lane-order`.

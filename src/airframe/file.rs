@@ -89,6 +89,22 @@ const LOCKS: &[Field] = &[
     f("fore_aft", Kind::Flag),
 ];
 
+const CONDITIONS: &[Field] = &[
+    f("landing_weight", Kind::Quantity(D::Mass)),
+    f("takeoff_weight", Kind::Quantity(D::Mass)),
+    f("two_point_margin", Kind::Quantity(D::Angle)),
+    f("tail_down_pitch", Kind::Quantity(D::Angle)),
+    f("one_gear_roll", Kind::Quantity(D::Angle)),
+    f("drift_lateral_speed", Kind::Quantity(D::Velocity)),
+];
+
+const DESIGN: &[Field] = &[
+    f("gear", Kind::Text),
+    f("vertical", Kind::Quantity(D::Force)),
+    f("drag", Kind::Quantity(D::Force)),
+    f("side", Kind::Quantity(D::Force)),
+];
+
 /// The top level of an airplane file.
 const TOP: &[Field] = &[
     f("name", Kind::Text),
@@ -101,6 +117,8 @@ const TOP: &[Field] = &[
     f("aero", Kind::Table(AERO)),
     f("landing", Kind::Table(LANDING)),
     f("locks", Kind::Table(LOCKS)),
+    f("conditions", Kind::Table(CONDITIONS)),
+    f("design", Kind::Tables(DESIGN)),
 ];
 
 /// Anything wrong with an airplane file or a gear file it names. Every variant is bad input
@@ -241,6 +259,37 @@ pub struct Conditions {
     pub runway_friction: Option<f64>,
 }
 
+/// What the certification presets read from the file (`[conditions]`), SI; each `None` where
+/// the file does not give it.
+#[derive(Clone, Copy, Debug, Default, PartialEq)]
+pub struct PresetKeys {
+    /// Design landing weight, as a mass, kg (25.473(a)(2)).
+    pub landing_weight_kg: Option<f64>,
+    /// Design takeoff weight, as a mass, kg (25.473(a)(3)).
+    pub takeoff_weight_kg: Option<f64>,
+    /// Pitch above the three-point attitude at which the nose gear "just clears" (25.479(c)(1)), rad.
+    pub two_point_margin_rad: Option<f64>,
+    /// The lesser of the stalling and the tail-clearance attitude (25.481(a)(2)), rad.
+    pub tail_down_pitch_rad: Option<f64>,
+    /// Roll of the one-gear landing, right wing down positive (25.483), rad.
+    pub one_gear_roll_rad: Option<f64>,
+    /// Lateral speed of the drift landing, to the right positive (25.485), m/s.
+    pub drift_lateral_speed_mps: Option<f64>,
+}
+
+/// One gear's limit loads (`[[design]]`), N; each `None` where the file does not give it.
+#[derive(Clone, Debug, PartialEq)]
+pub struct DesignLoads {
+    /// The gear's `name`.
+    pub gear: String,
+    /// Limit vertical ground load, N.
+    pub vertical_n: Option<f64>,
+    /// Limit drag load (rearward), N.
+    pub drag_n: Option<f64>,
+    /// Limit side load, either way, N.
+    pub side_n: Option<f64>,
+}
+
 /// An airplane file, read and checked. SI.
 #[derive(Clone, Debug, PartialEq)]
 pub struct Airplane {
@@ -271,6 +320,10 @@ pub struct Airplane {
     pub conditions: Conditions,
     /// The locked motions.
     pub locks: Locks,
+    /// The certification presets' keys.
+    pub preset_keys: PresetKeys,
+    /// The gears' limit loads, in the file's order.
+    pub design: Vec<DesignLoads>,
 }
 
 /// Reads the airplane file at `path` and every gear file it names.
@@ -349,6 +402,29 @@ pub fn parse_airplane(text: &str, path: &Path) -> Result<Airplane, AirplaneError
             )
             .into());
     }
+    let preset_keys = match top.table("conditions")? {
+        Some(sec) => read_conditions(&sec)?,
+        None => PresetKeys::default(),
+    };
+    let mut design: Vec<DesignLoads> = Vec::new();
+    for sec in top.tables("design")?.unwrap_or_default() {
+        let d = read_design(&sec)?;
+        if !mounts.iter().any(|m| m.name == d.gear) {
+            let names: Vec<&str> = mounts.iter().map(|m| m.name.as_str()).collect();
+            return Err(sec
+                .bad(
+                    sec.key("gear"),
+                    format!("\"{}\" is no gear of this airplane (its gears: {})", d.gear, names.join(", ")),
+                )
+                .into());
+        }
+        if design.iter().any(|o| o.gear == d.gear) {
+            return Err(sec
+                .bad(sec.key("gear"), format!("\"{}\" has two [[design]] tables: merge them", d.gear))
+                .into());
+        }
+        design.push(d);
+    }
     Ok(Airplane {
         name,
         description: top.text("description")?,
@@ -363,7 +439,32 @@ pub fn parse_airplane(text: &str, path: &Path) -> Result<Airplane, AirplaneError
         aero,
         conditions,
         locks,
+        preset_keys,
+        design,
     })
+}
+
+fn read_conditions(sec: &Section) -> Result<PresetKeys, GearError> {
+    let positive = |n: &str| sec.quantity(n)?.map(|v| sec.check(&v, Bound::Positive)).transpose();
+    let angle = Bound::Range { lo: -30f64.to_radians(), lo_open: false, hi: 30f64.to_radians(), hi_open: false };
+    let within = |n: &str| sec.quantity(n)?.map(|v| sec.check(&v, angle)).transpose();
+    Ok(PresetKeys {
+        landing_weight_kg: positive("landing_weight")?,
+        takeoff_weight_kg: positive("takeoff_weight")?,
+        two_point_margin_rad: sec
+            .quantity("two_point_margin")?
+            .map(|v| sec.check(&v, Bound::NonNegative))
+            .transpose()?,
+        tail_down_pitch_rad: within("tail_down_pitch")?,
+        one_gear_roll_rad: within("one_gear_roll")?,
+        drift_lateral_speed_mps: sec.quantity("drift_lateral_speed")?.map(|v| v.v),
+    })
+}
+
+fn read_design(sec: &Section) -> Result<DesignLoads, GearError> {
+    let gear = sec.text("gear")?.ok_or_else(|| sec.missing("gear", "gear = \"<the name of one [[gear]]>\""))?;
+    let limit = |n: &str| sec.quantity(n)?.map(|v| sec.check(&v, Bound::Positive)).transpose();
+    Ok(DesignLoads { gear, vertical_n: limit("vertical")?, drag_n: limit("drag")?, side_n: limit("side")? })
 }
 
 impl Default for Conditions {

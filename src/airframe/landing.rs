@@ -31,11 +31,21 @@ pub struct AirframeOptions {
     /// End at the top of the c.g.'s rebound with a tire on the ground (the single gear's end of a
     /// drop); otherwise the landing runs to lift-off or the time limit.
     pub end_at_rebound: bool,
+    /// Carry a landing past its lift-off until every strut is back at full extension (the
+    /// top-out of 25.487's rebound), or to the time limit.
+    pub end_at_top_out: bool,
 }
 
 impl Default for AirframeOptions {
     fn default() -> Self {
-        AirframeOptions { rtol: 1e-6, max_time_s: 1.0, max_step_s: 1e-2, max_steps: 200_000, end_at_rebound: false }
+        AirframeOptions {
+            rtol: 1e-6,
+            max_time_s: 1.0,
+            max_step_s: 1e-2,
+            max_steps: 200_000,
+            end_at_rebound: false,
+            end_at_top_out: false,
+        }
     }
 }
 
@@ -294,6 +304,7 @@ struct Record {
     first_contact: [Option<(f64, [f64; 3])>; MAX_GEARS],
     spin_up: [Option<f64>; MAX_GEARS],
     breakout: [Option<f64>; MAX_GEARS],
+    top_out: [Option<(f64, f64)>; MAX_GEARS],
     bottomed: bool,
     energy_lost_j: f64,
 }
@@ -417,6 +428,7 @@ fn apply_events(
             }
             Phase::Free { slip_dir } => {
                 if fired[base + gev::TOP_OUT] {
+                    rec.top_out[i].get_or_insert((t, -y[gx(i, SDOT)]));
                     lock_strut(b, d, t, y, i, 0.0, &mut rec.energy_lost_j);
                 } else if fired[base + gev::STROKE_REVERSAL] {
                     if would_stick(b, d, t, y, i) {
@@ -478,6 +490,7 @@ fn run(a: &Airplane, b: &Body, mut y: State, mut d: Discrete, opts: &AirframeOpt
         first_contact: [None; MAX_GEARS],
         spin_up: [None; MAX_GEARS],
         breakout: [None; MAX_GEARS],
+        top_out: [None; MAX_GEARS],
         bottomed: false,
         energy_lost_j: 0.0,
     };
@@ -615,7 +628,9 @@ fn run(a: &Airplane, b: &Body, mut y: State, mut d: Discrete, opts: &AirframeOpt
             h = h_next;
         }
         let lift_holds = b.lift_n(t) >= b.weight_n;
-        if end.is_none() && lift_holds && d.gears.iter().all(|gd| !gd.in_contact) && y[VEL + 2] < 0.0 {
+        let topped_out = !opts.end_at_top_out
+            || d.gears.iter().all(|gd| matches!(gd.phase, Phase::Locked { stroke_m } if stroke_m == 0.0));
+        if end.is_none() && lift_holds && topped_out && d.gears.iter().all(|gd| !gd.in_contact) && y[VEL + 2] < 0.0 {
             end = Some((EndReason::LiftOff, Status::Ok));
         }
     }
@@ -664,6 +679,8 @@ fn run(a: &Airplane, b: &Body, mut y: State, mut d: Discrete, opts: &AirframeOpt
                 spin_up_drag_n: peaks.best[base + gm::DRAG].max(0.0),
                 time_spin_up_s: rec.spin_up[i],
                 time_breakout_s: rec.breakout[i],
+                time_top_out_s: rec.top_out[i].map(|c| c.0),
+                top_out_rate_mps: rec.top_out[i].map(|c| c.1),
                 first_contact_s: rec.first_contact[i].map(|c| c.0),
                 attitude_at_contact_deg: rec.first_contact[i].map(|c| c.1),
                 final_vertical_n: e.gears[i].vertical_n,

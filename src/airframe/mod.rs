@@ -11,7 +11,8 @@ pub mod file;
 pub mod landing;
 pub mod mount;
 pub mod outcome;
+pub mod preset;
 
-pub use file::{Airplane, AirplaneError, MAX_GEARS, load_airplane, parse_airplane};
+pub use file::{Airplane, AirplaneError, DesignLoads, MAX_GEARS, PresetKeys, load_airplane, parse_airplane};
 pub use landing::{AirframeOptions, Settled, land, settle};
 pub use outcome::{AirframeOutcome, GearOutcome};

@@ -97,6 +97,12 @@ pub struct GearOutcome {
     pub time_spin_up_s: Option<f64>,
     /// When the strut first broke out, s.
     pub time_breakout_s: Option<f64>,
+    /// When the strut first came back to full extension after breaking out (the top-out of
+    /// 25.487's rebound), s.
+    pub time_top_out_s: Option<f64>,
+    /// The strut's extension speed as it reached full extension then, m/s (the unsprung mass's
+    /// speed relative to the airframe).
+    pub top_out_rate_mps: Option<f64>,
     /// First tire contact, s.
     pub first_contact_s: Option<f64>,
     /// Roll, pitch and yaw at first contact, deg.
@@ -192,6 +198,8 @@ impl AirframeOutcome {
                     "spin_up_drag_n": g.spin_up_drag_n,
                     "time_spin_up_s": opt(g.time_spin_up_s),
                     "time_breakout_s": opt(g.time_breakout_s),
+                    "time_top_out_s": opt(g.time_top_out_s),
+                    "top_out_rate_mps": opt(g.top_out_rate_mps),
                     "first_contact_s": opt(g.first_contact_s),
                     "attitude_at_contact_deg": g.attitude_at_contact_deg.map_or(Value::Null, |a| json!(a)),
                 }),

@@ -1,8 +1,11 @@
 //! `touchdown airplane`: one landing of a whole airplane, its per-gear table and the airframe's
 //! peaks.
 
-use crate::airframe::{AirframeOptions, AirframeOutcome, load_airplane};
-use crate::cli::AirplaneArgs;
+use serde_json::{Value, json};
+
+use crate::airframe::preset::{self, PRESETS, Preset, Setting, Weight};
+use crate::airframe::{AirframeOptions, AirframeOutcome, Airplane, load_airplane};
+use crate::cli::{AirplaneArgs, WeightArg};
 use crate::error::Error;
 use crate::gear::{Dimension, parse_quantity};
 
@@ -13,9 +16,64 @@ fn flag(name: &str, text: &Option<String>, dim: Dimension) -> Result<Option<f64>
         .transpose()
 }
 
+/// The preset's values, with a flag's value in place of one where given.
+struct Landing {
+    preset: Option<Preset>,
+    settings: Vec<Setting>,
+}
+
+impl Landing {
+    /// Record that `--name` set `value` (SI).
+    fn flag(&mut self, name: &'static str, value: f64, unit: &'static str) {
+        if self.preset.is_none() {
+            return;
+        }
+        let origin = format!("--{name}");
+        match self.settings.iter_mut().find(|s| s.name == name) {
+            Some(s) => {
+                s.value = value;
+                s.origin = origin;
+            }
+            None => self.settings.push(Setting { name, value, unit, origin }),
+        }
+    }
+}
+
+fn print_presets() {
+    println!("{:<18} {:<20} sets", "condition", "rule");
+    for (_, name, rule, what) in PRESETS {
+        println!("{name:<18} {rule:<20} {what}");
+    }
+    println!(
+        "every preset: sink 10 ft/s at the design landing weight (--weight takeoff: 6 ft/s at the design takeoff \
+         weight), 25.473(a); lift = weight, 25.473(b); the file's forward speed"
+    );
+}
+
 /// Run `touchdown airplane`.
 pub fn airplane(args: &AirplaneArgs) -> Result<(), Error> {
-    let mut a = load_airplane(&args.airplane)?;
+    if args.condition.as_deref() == Some("list") {
+        print_presets();
+        return Ok(());
+    }
+    let path = args
+        .airplane
+        .as_deref()
+        .ok_or_else(|| Error::Input("airplane: missing the airplane file (AIRPLANE.toml)".into()))?;
+    let mut a = load_airplane(path)?;
+    let preset = args.condition.as_deref().map(Preset::parse).transpose().map_err(Error::Input)?;
+    let weight = match (args.weight, preset) {
+        (Some(_), None) => {
+            return Err(Error::Input("--weight: only with --condition (it picks the preset's design weight)".into()));
+        }
+        (Some(WeightArg::Takeoff), Some(_)) => Weight::Takeoff,
+        _ => Weight::Landing,
+    };
+    let settings = match preset {
+        Some(p) => preset::apply(&mut a, p, weight)?,
+        None => Vec::new(),
+    };
+    let mut landing = Landing { preset, settings };
     let c = &mut a.conditions;
     let speed = |n, t| flag(n, t, Dimension::Velocity);
     let angle = |n, t| flag(n, t, Dimension::Angle);
@@ -24,32 +82,39 @@ pub fn airplane(args: &AirplaneArgs) -> Result<(), Error> {
             return Err(Error::Input(format!("--sink-rate: must be >= 0, got {v} m/s")));
         }
         c.sink_rate_mps = v;
+        landing.flag("sink-rate", v, "m/s");
     }
     if let Some(v) = speed("forward-speed", &args.forward_speed)? {
         if v < 0.0 {
             return Err(Error::Input(format!("--forward-speed: must be >= 0, got {v} m/s")));
         }
         c.forward_speed_mps = v;
+        landing.flag("forward-speed", v, "m/s");
     }
     if let Some(v) = speed("lateral-speed", &args.lateral_speed)? {
         c.lateral_speed_mps = v;
+        landing.flag("lateral-speed", v, "m/s");
     }
     if let Some(v) = angle("pitch", &args.pitch)? {
         c.pitch_rad = v;
+        landing.flag("pitch", v, "rad");
     }
     if let Some(v) = angle("roll", &args.roll)? {
         c.roll_rad = v;
+        landing.flag("roll", v, "rad");
     }
     if let Some(v) = angle("yaw", &args.yaw)? {
         c.yaw_rad = v;
+        landing.flag("yaw", v, "rad");
     }
     if let Some(k) = args.lift_factor {
         if !(0.0..=2.0).contains(&k) {
             return Err(Error::Input(format!("--lift-factor: must be in [0, 2], got {k}")));
         }
         a.aero.lift_factor = k;
+        landing.flag("lift-factor", k, "");
     }
-    let mut opts = AirframeOptions::default();
+    let mut opts = AirframeOptions { end_at_top_out: preset == Some(Preset::Rebound), ..AirframeOptions::default() };
     if let Some(t) = flag("max-time", &args.max_time, Dimension::Time)? {
         if t <= 0.0 {
             return Err(Error::Input(format!("--max-time: must be > 0, got {t} s")));
@@ -57,15 +122,166 @@ pub fn airplane(args: &AirplaneArgs) -> Result<(), Error> {
         opts.max_time_s = t;
     }
     let out = crate::airframe::land(&a, &opts).map_err(Error::Input)?;
+    // 25.485 combines its side factors with half the level landing's maximum vertical
+    // reaction: that landing is the same one without the drift.
+    let level = match preset {
+        Some(Preset::Drift) => {
+            let mut l = a.clone();
+            l.conditions.lateral_speed_mps = 0.0;
+            Some(crate::airframe::land(&l, &opts).map_err(Error::Input)?)
+        }
+        _ => None,
+    };
+    let extra = match (preset, &level) {
+        (Some(Preset::Drift), Some(level)) => Some(drift(&a, &out, level)?),
+        (Some(Preset::Rebound), _) => Some(rebound(&a, &out)),
+        _ => None,
+    };
+    let checks = preset::compliance(&a, &out);
     if args.json {
-        println!("{}", out.to_json());
+        let mut j = out.to_json();
+        if let Some(p) = preset {
+            let settings: Vec<Value> = landing
+                .settings
+                .iter()
+                .map(|s| json!({"name": s.name, "value": s.value, "unit": s.unit, "origin": s.origin}))
+                .collect();
+            j["condition"] = json!({"name": p.name(), "rule": p.rule(), "settings": settings});
+        }
+        if let Some(x) = &extra {
+            j[x.key] = Value::Array(x.rows.iter().map(|r| r.json.clone()).collect());
+        }
+        if !a.design.is_empty() {
+            j["compliance"] = Value::Array(
+                checks
+                    .iter()
+                    .map(|c| {
+                        json!({"gear": c.gear, "load": c.load, "peak_n": c.peak_n, "limit_n": c.limit_n,
+                               "margin": if c.margin.is_finite() { json!(c.margin) } else { Value::Null }, "pass": c.pass})
+                    })
+                    .collect(),
+            );
+            j["compliance_result"] = json!(if checks.iter().all(|c| c.pass) { "pass" } else { "fail" });
+        }
+        println!("{j}");
     } else {
-        print_table(&args.airplane, &a, &out);
+        if let Some(p) = preset {
+            println!("condition  {} ({})", p.name(), p.rule());
+            for s in &landing.settings {
+                let shown = match s.unit {
+                    "rad" => format!("{:.4} deg", s.value.to_degrees()),
+                    "" => format!("{}", s.value),
+                    u => format!("{:.4} {u}", s.value),
+                };
+                println!("  {:<14} {:>14}  {}", s.name, shown, s.origin);
+            }
+        }
+        print_table(path, &a, &out);
+        if let Some(x) = &extra {
+            println!();
+            println!("{}", x.title);
+            for r in &x.rows {
+                println!("  {}", r.text);
+            }
+        }
+        if !a.design.is_empty() {
+            println!();
+            println!("compliance: each gear's peak against its limit load ([[design]]), margin = limit / peak - 1");
+            println!("  {:<12} {:<9} {:>12} {:>12} {:>9} result", "gear", "load", "peak_n", "limit_n", "margin");
+            for c in &checks {
+                println!(
+                    "  {:<12} {:<9} {:>12.1} {:>12.1} {:>9.3} {}",
+                    c.gear,
+                    c.load,
+                    c.peak_n,
+                    c.limit_n,
+                    c.margin,
+                    if c.pass { "pass" } else { "FAIL" }
+                );
+            }
+            let failed = checks.iter().filter(|c| !c.pass).count();
+            println!("  {} passed, {failed} failed", checks.len() - failed);
+        }
     }
     Ok(())
 }
 
-fn print_table(path: &std::path::Path, a: &crate::airframe::Airplane, o: &AirframeOutcome) {
+/// One line of a preset's report, as text and as JSON.
+struct Row {
+    text: String,
+    json: Value,
+}
+
+/// A preset's report beside the landing: its title, its JSON key and its rows.
+struct Extra {
+    title: &'static str,
+    key: &'static str,
+    rows: Vec<Row>,
+}
+
+/// 25.485 beside the drift landing: each main's side force, inward or outward, its dynamic
+/// ratio to the vertical force, and the rule's static loads on half the level landing's peak.
+fn drift(a: &Airplane, o: &AirframeOutcome, level: &AirframeOutcome) -> Result<Extra, Error> {
+    let r = preset::roles(a)?;
+    let mut rows = Vec::new();
+    for (i, y_sign) in [(r.left, -1.0), (r.right, 1.0)] {
+        let g = &o.gears[i];
+        // A side force toward the centre line is inward: against the gear's own side.
+        let inward = g.peak_side_n * y_sign < 0.0;
+        let factor = if inward { preset::SIDE_INWARD } else { preset::SIDE_OUTWARD };
+        let vertical = preset::SIDE_VERTICAL_SHARE * level.gears[i].peak_vertical_n;
+        let dir = if inward { "inward" } else { "outward" };
+        rows.push(Row {
+            text: format!(
+                "{:<12} side {:>10.1} N {:<7}  dynamic side/vertical at peak {:>6.3}, peak side / peak vertical {:>6.3}; \
+                 rule {factor} x {vertical:.1} N (0.5 F_v,max of the level landing) = {:.1} N",
+                g.name,
+                g.peak_side_n,
+                dir,
+                g.side_to_vertical_at_peak,
+                g.peak_side_n.abs() / g.peak_vertical_n.max(f64::MIN_POSITIVE),
+                factor * vertical
+            ),
+            json: json!({
+                "gear": g.name, "peak_side_n": g.peak_side_n, "direction": dir,
+                "side_to_vertical_at_peak": g.side_to_vertical_at_peak,
+                "peak_side_to_peak_vertical": g.peak_side_n.abs() / g.peak_vertical_n.max(f64::MIN_POSITIVE),
+                "rule_factor": factor, "rule_vertical_n": vertical, "rule_side_n": factor * vertical,
+            }),
+        });
+    }
+    Ok(Extra {
+        title: "25.485 side load: the drift landing's side forces beside the rule's static factors (0.8 inward, 0.6 outward on 0.5 F_v,max)",
+        key: "drift",
+        rows,
+    })
+}
+
+/// 25.487 beside the landing: the rule's 20 g on each gear's unsprung mass, downward (the way
+/// it moves at full extension), and the top-out the run shows.
+fn rebound(a: &Airplane, o: &AirframeOutcome) -> Extra {
+    let rows = a
+        .mounts
+        .iter()
+        .zip(&o.gears)
+        .map(|(m, g)| {
+            let m2 = m.gear.mass.lower_kg;
+            let load = preset::REBOUND_G * m2 * crate::units::G;
+            let seen = match (g.time_top_out_s, g.top_out_rate_mps) {
+                (Some(t), Some(v)) => format!("top-out at {t:.4} s, extending at {v:.3} m/s"),
+                _ => "no top-out in the run (lengthen --max-time)".to_string(),
+            };
+            Row {
+                text: format!("{:<12} unsprung {m2:.1} kg: rule 20 g = {load:.1} N down; {seen}", g.name),
+                json: json!({"gear": g.name, "unsprung_kg": m2, "rule_load_n": load,
+                             "time_top_out_s": g.time_top_out_s, "top_out_rate_mps": g.top_out_rate_mps}),
+            }
+        })
+        .collect();
+    Extra { title: "25.487 rebound: 20 g on the unsprung mass (static) beside the run's top-out", key: "rebound", rows }
+}
+
+fn print_table(path: &std::path::Path, a: &Airplane, o: &AirframeOutcome) {
     let c = &a.conditions;
     println!("airplane   {} ({})", path.display(), a.name);
     println!(

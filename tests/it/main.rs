@@ -6,6 +6,7 @@
 mod common;
 
 mod airframe;
+mod airframe_presets;
 mod architecture;
 mod bad_input;
 mod band_pass;

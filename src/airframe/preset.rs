@@ -1,0 +1,365 @@
+//! The certification landing conditions of 14 CFR 25.473 and 25.479-25.487 as presets of
+//! `touchdown airplane`: each sets the landing from the airplane file and the rule, and says
+//! where every value came from. The rule's numbers: /work/shared/docs/regulations.md §1.
+
+use nalgebra::{UnitQuaternion, Vector3};
+
+use super::file::{Airplane, Mount};
+use crate::gear::GearError;
+
+/// 10 ft/s, the limit descent velocity at the design landing weight (25.473(a)(2)), m/s.
+pub const SINK_LANDING_MPS: f64 = 10.0 * 0.3048;
+/// 6 ft/s, the limit descent velocity at the design takeoff weight (25.473(a)(3)), m/s.
+pub const SINK_TAKEOFF_MPS: f64 = 6.0 * 0.3048;
+/// The pitch above the three-point attitude at which the nose gear "just clears" when the
+/// file gives no `[conditions] two_point_margin`: a PLACEHOLDER (the rule gives no number).
+pub const DEFAULT_TWO_POINT_MARGIN_DEG: f64 = 1.0;
+/// The roll of the one-gear landing without `[conditions] one_gear_roll`: the bank equalled or
+/// exceeded once in 1,000 transport landings without gusts (NACA Report 1214, Silsby).
+pub const DEFAULT_ONE_GEAR_ROLL_DEG: f64 = 4.8;
+/// The drift speed without `[conditions] drift_lateral_speed`: a PLACEHOLDER (no source read
+/// gives a design drift speed), m/s.
+pub const DEFAULT_DRIFT_MPS: f64 = 2.0;
+/// 25.485's static side factors on the vertical load: inward and outward.
+pub const SIDE_INWARD: f64 = 0.8;
+/// See `SIDE_INWARD`.
+pub const SIDE_OUTWARD: f64 = 0.6;
+/// 25.485's vertical load, a share of the level landing's maximum vertical reaction.
+pub const SIDE_VERTICAL_SHARE: f64 = 0.5;
+/// 25.487's load factor on the unsprung weights at rebound.
+pub const REBOUND_G: f64 = 20.0;
+
+/// A landing condition of Part 25.
+#[derive(Clone, Copy, Debug, PartialEq, Eq)]
+pub enum Preset {
+    /// 25.479(c)(1): mains touching, the nose gear just clear.
+    LevelTwoPoint,
+    /// 25.479(c)(2): nose and mains touching together.
+    LevelThreePoint,
+    /// 25.481(a)(2): the stalling or the tail-clearance attitude, whichever is less.
+    TailDown,
+    /// 25.483: one main gear, level attitude, rolled.
+    OneGear,
+    /// 25.485: level attitude, mains only, with drift.
+    Drift,
+    /// 25.487: the level landing to the rebound, with 20 g on the unsprung masses.
+    Rebound,
+}
+
+/// Every preset, its name, its paragraph and what it sets (`--condition list`).
+pub const PRESETS: &[(Preset, &str, &str, &str)] = &[
+    (
+        Preset::LevelTwoPoint,
+        "level-two-point",
+        "14 CFR 25.479(c)(1)",
+        "mains touching with the nose gear just clear: the three-point attitude plus [conditions] two_point_margin (1 deg)",
+    ),
+    (
+        Preset::LevelThreePoint,
+        "level-three-point",
+        "14 CFR 25.479(c)(2)",
+        "nose and mains touching together: the three-point attitude",
+    ),
+    (
+        Preset::TailDown,
+        "tail-down",
+        "14 CFR 25.481(a)(2)",
+        "the lesser of the stalling and the tail-clearance attitude: [conditions] tail_down_pitch (required)",
+    ),
+    (
+        Preset::OneGear,
+        "one-gear",
+        "14 CFR 25.483",
+        "the two-point attitude rolled onto the right main: [conditions] one_gear_roll (4.8 deg)",
+    ),
+    (
+        Preset::Drift,
+        "drift",
+        "14 CFR 25.485",
+        "the two-point attitude drifting right: [conditions] drift_lateral_speed (2 m/s); the static side factors 0.8 inward, 0.6 outward beside",
+    ),
+    (
+        Preset::Rebound,
+        "rebound",
+        "14 CFR 25.487",
+        "the two-point landing to the top-out; the rule's 20 g on each gear's unsprung mass beside",
+    ),
+];
+
+impl Preset {
+    /// The preset of a name (`PRESETS`), or the list of names.
+    pub fn parse(name: &str) -> Result<Preset, String> {
+        PRESETS.iter().find(|p| p.1 == name).map(|p| p.0).ok_or_else(|| {
+            let names: Vec<&str> = PRESETS.iter().map(|p| p.1).collect();
+            format!("--condition \"{name}\": no such preset; the presets are {} (or list)", names.join(", "))
+        })
+    }
+
+    /// The preset's name.
+    pub fn name(self) -> &'static str {
+        PRESETS.iter().find(|p| p.0 == self).map_or("", |p| p.1)
+    }
+
+    /// The paragraph it applies.
+    pub fn rule(self) -> &'static str {
+        PRESETS.iter().find(|p| p.0 == self).map_or("", |p| p.2)
+    }
+}
+
+/// Which design weight the preset lands at (25.473(a)).
+#[derive(Clone, Copy, Debug, PartialEq, Eq)]
+pub enum Weight {
+    /// The design landing weight at 10 ft/s.
+    Landing,
+    /// The design takeoff weight at 6 ft/s.
+    Takeoff,
+}
+
+/// One value of the landing and where it came from.
+#[derive(Clone, Debug, PartialEq)]
+pub struct Setting {
+    /// The value's name (the flag's, without `--`).
+    pub name: &'static str,
+    /// The value in SI.
+    pub value: f64,
+    /// Its SI unit.
+    pub unit: &'static str,
+    /// Where it came from: the rule, a key of the file, a stated default, or a flag.
+    pub origin: String,
+}
+
+/// The airplane's gears in the roles of the rule: the nose gear and the left and right mains.
+#[derive(Clone, Copy, Debug, PartialEq, Eq)]
+pub struct Roles {
+    /// Index of the nose gear.
+    pub nose: usize,
+    /// Index of the left main (y < 0).
+    pub left: usize,
+    /// Index of the right main (y > 0).
+    pub right: usize,
+}
+
+/// The nose gear (the one gear ahead of the c.g.) and the two mains (the gears aft of it off
+/// the centre line, one each side), or an error naming `gear`.
+pub fn roles(a: &Airplane) -> Result<Roles, GearError> {
+    let x_cg = a.cg_m[0];
+    let ahead: Vec<usize> = (0..a.mounts.len()).filter(|&i| a.mounts[i].position_m[0] > x_cg).collect();
+    let side = |sign: f64| -> Vec<usize> {
+        (0..a.mounts.len())
+            .filter(|&i| a.mounts[i].position_m[0] <= x_cg && a.mounts[i].position_m[1] * sign > 0.0)
+            .collect()
+    };
+    let (left, right) = (side(-1.0), side(1.0));
+    if ahead.len() != 1 || left.len() != 1 || right.len() != 1 {
+        return Err(GearError::BadValue {
+            path: a.path.clone(),
+            key: "gear".into(),
+            problem: format!(
+                "the certification presets need a nose-wheel airplane: one gear ahead of the c.g. (this file has {}) and \
+                 one main aft of it on each side (left {}, right {})",
+                ahead.len(),
+                left.len(),
+                right.len()
+            ),
+        });
+    }
+    Ok(Roles { nose: ahead[0], left: left[0], right: right[0] })
+}
+
+/// Height of a gear's tire bottom below the datum, earth axes, at pitch `theta` (roll and yaw
+/// 0), struts fully extended, m: where `airframe::land` puts the first contact.
+fn tire_bottom(m: &Mount, theta: f64) -> f64 {
+    let rot = UnitQuaternion::from_euler_angles(0.0, theta, 0.0);
+    let [x, y, z] = m.position_m;
+    (rot * Vector3::new(x, y, z)).z + 0.5 * m.gear.tire.diameter_m
+}
+
+/// The three-point attitude: the pitch at which the nose tire and the lower main tire touch
+/// together, rad. Bisection on [-30, 30] deg, where the nose's height less the mains' falls as
+/// the pitch rises (the nose gear lies ahead): a root to rounding in 60 halvings, with no
+/// derivative to get wrong.
+pub fn three_point_pitch(a: &Airplane, r: &Roles) -> Result<f64, GearError> {
+    let gap = |theta: f64| {
+        tire_bottom(&a.mounts[r.nose], theta)
+            - tire_bottom(&a.mounts[r.left], theta).max(tire_bottom(&a.mounts[r.right], theta))
+    };
+    let (mut lo, mut hi) = (-30f64.to_radians(), 30f64.to_radians());
+    if gap(lo) < 0.0 || gap(hi) > 0.0 {
+        return Err(GearError::BadValue {
+            path: a.path.clone(),
+            key: format!("gear[{}].position", r.nose),
+            problem: "no pitch within 30 deg puts the nose and the main tires on the runway together".into(),
+        });
+    }
+    for _ in 0..60 {
+        let mid = 0.5 * (lo + hi);
+        if gap(mid) > 0.0 {
+            lo = mid;
+        } else {
+            hi = mid;
+        }
+    }
+    Ok(0.5 * (lo + hi))
+}
+
+/// The error for a key that a preset needs and the file lacks.
+fn missing(a: &Airplane, name: &str, fix: &str) -> GearError {
+    GearError::Missing { path: a.path.clone(), key: format!("conditions.{name}"), fix: fix.into() }
+}
+
+/// Sets `a`'s landing to preset `p` at weight `w`: the sink rate of 25.473(a), lift = weight
+/// (25.473(b)), the preset's attitude and lateral speed, no rates; the forward speed and the
+/// runway are the file's. At another weight than the file's, the inertia scales with the mass
+/// (the radii of gyration kept: the file gives one inertia). Returns each value set, with its
+/// origin.
+pub fn apply(a: &mut Airplane, p: Preset, w: Weight) -> Result<Vec<Setting>, GearError> {
+    let r = roles(a)?;
+    let k = a.preset_keys;
+    let rule = p.rule();
+    let mut out = Vec::new();
+    let mut set = |name: &'static str, value: f64, unit: &'static str, origin: String| {
+        out.push(Setting { name, value, unit, origin });
+    };
+    let (sink, mass, mass_origin) = match w {
+        Weight::Landing => match k.landing_weight_kg {
+            Some(m) => (SINK_LANDING_MPS, m, "conditions.landing_weight".to_string()),
+            None => {
+                (SINK_LANDING_MPS, a.mass_kg, "the file's airframe mass (no conditions.landing_weight)".to_string())
+            }
+        },
+        Weight::Takeoff => {
+            let m = k.takeoff_weight_kg.ok_or_else(|| {
+                missing(
+                    a,
+                    "takeoff_weight",
+                    "--weight takeoff lands at the design takeoff weight (25.473(a)(3)): add takeoff_weight = \
+                     \"<mass>\" to [conditions]",
+                )
+            })?;
+            (SINK_TAKEOFF_MPS, m, "conditions.takeoff_weight".to_string())
+        }
+    };
+    let unsprung: f64 = a.mounts.iter().map(|m| m.gear.mass.lower_kg).sum();
+    if mass <= unsprung {
+        return Err(GearError::BadValue {
+            path: a.path.clone(),
+            key: mass_origin,
+            problem: format!(
+                "must exceed the gears' unsprung masses ({unsprung} kg in all): it is the whole airplane's"
+            ),
+        });
+    }
+    let scale = mass / a.mass_kg;
+    for row in &mut a.inertia_kg_m2 {
+        for v in row {
+            *v *= scale;
+        }
+    }
+    a.mass_kg = mass;
+    set("mass", mass, "kg", mass_origin);
+    let weight_rule = match w {
+        Weight::Landing => "25.473(a)(2): 10 ft/s at the design landing weight",
+        Weight::Takeoff => "25.473(a)(3): 6 ft/s at the design takeoff weight",
+    };
+    a.conditions.sink_rate_mps = sink;
+    set("sink-rate", sink, "m/s", weight_rule.into());
+    a.aero.lift_factor = 1.0;
+    set("lift-factor", 1.0, "", "25.473(b): lift not exceeding the weight".into());
+    let three = three_point_pitch(a, &r)?;
+    let (margin, margin_origin) = match k.two_point_margin_rad {
+        Some(m) => (m, "conditions.two_point_margin"),
+        None => (DEFAULT_TWO_POINT_MARGIN_DEG.to_radians(), "default two_point_margin 1 deg"),
+    };
+    let two_point = three + margin;
+    let (pitch, pitch_origin) = match p {
+        Preset::LevelThreePoint => (three, format!("{rule}: the three-point attitude of the gears' positions")),
+        Preset::TailDown => {
+            let t = k.tail_down_pitch_rad.ok_or_else(|| {
+                missing(
+                    a,
+                    "tail_down_pitch",
+                    "the tail-down preset (25.481(a)(2)) lands at the lesser of the stalling and the tail-clearance \
+                     attitude: add tail_down_pitch = \"<angle>\" to [conditions]",
+                )
+            })?;
+            if t <= three {
+                return Err(GearError::BadValue {
+                    path: a.path.clone(),
+                    key: "conditions.tail_down_pitch".into(),
+                    problem: format!(
+                        "{:.3} deg is not above the three-point attitude {:.3} deg: the nose gear would touch first",
+                        t.to_degrees(),
+                        three.to_degrees()
+                    ),
+                });
+            }
+            (t, format!("{rule}: conditions.tail_down_pitch"))
+        }
+        _ => (
+            two_point,
+            format!("25.479(c)(1): the three-point attitude {:.3} deg + {margin_origin}", three.to_degrees()),
+        ),
+    };
+    a.conditions.pitch_rad = pitch;
+    set("pitch", pitch, "rad", pitch_origin);
+    let (roll, roll_origin) = match (p, k.one_gear_roll_rad) {
+        (Preset::OneGear, Some(v)) => (v, format!("{rule}: conditions.one_gear_roll")),
+        (Preset::OneGear, None) => (
+            DEFAULT_ONE_GEAR_ROLL_DEG.to_radians(),
+            format!("{rule}: default 4.8 deg (once in 1,000 landings, NACA Report 1214)"),
+        ),
+        _ => (0.0, format!("{rule}: wings level")),
+    };
+    a.conditions.roll_rad = roll;
+    set("roll", roll, "rad", roll_origin);
+    a.conditions.yaw_rad = 0.0;
+    set("yaw", 0.0, "rad", format!("{rule}: no crab"));
+    let (lateral, lateral_origin) = match (p, k.drift_lateral_speed_mps) {
+        (Preset::Drift, Some(v)) => (v, format!("{rule}: conditions.drift_lateral_speed")),
+        (Preset::Drift, None) => (DEFAULT_DRIFT_MPS, format!("{rule}: default 2 m/s to the right (PLACEHOLDER)")),
+        _ => (0.0, format!("{rule}: no drift")),
+    };
+    a.conditions.lateral_speed_mps = lateral;
+    set("lateral-speed", lateral, "m/s", lateral_origin);
+    a.conditions.rates_rad_s = [0.0; 3];
+    let f = a.conditions.forward_speed_mps;
+    set("forward-speed", f, "m/s", "the file's landing.forward_speed (the rule: VL1 to 1.25 VL2)".into());
+    Ok(out)
+}
+
+/// One check of a gear's peak against its limit load (`[[design]]`).
+#[derive(Clone, Debug, PartialEq)]
+pub struct Check {
+    /// The gear's name.
+    pub gear: String,
+    /// `vertical`, `drag` or `side`.
+    pub load: &'static str,
+    /// The landing's peak, N (the side load's magnitude).
+    pub peak_n: f64,
+    /// The limit load, N.
+    pub limit_n: f64,
+    /// Margin of safety, limit / peak - 1 (infinite for a zero peak).
+    pub margin: f64,
+    /// Whether the peak is at most the limit.
+    pub pass: bool,
+}
+
+/// The compliance table: every limit load of the file against the landing's peak.
+pub fn compliance(a: &Airplane, o: &super::AirframeOutcome) -> Vec<Check> {
+    let mut out = Vec::new();
+    for d in &a.design {
+        let Some(g) = o.gears.iter().find(|g| g.name == d.gear) else { continue };
+        let loads = [
+            ("vertical", d.vertical_n, g.peak_vertical_n.max(0.0)),
+            ("drag", d.drag_n, g.peak_drag_n),
+            ("side", d.side_n, g.peak_side_n.abs()),
+        ];
+        for (load, limit, peak) in loads {
+            if let Some(limit_n) = limit {
+                let margin = if peak > 0.0 { limit_n / peak - 1.0 } else { f64::INFINITY };
+                out.push(Check { gear: d.gear.clone(), load, peak_n: peak, limit_n, margin, pass: peak <= limit_n });
+            }
+        }
+    }
+    out
+}

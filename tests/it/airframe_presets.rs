@@ -1,0 +1,234 @@
+//! The certification presets of `touchdown airplane --condition` (14 CFR 25.473, 25.479-25.487)
+//! end to end on both shipped airplanes: what each sets, the contacts and signs its rule asks
+//! for, the `[[design]]` compliance table, and the keys a preset needs.
+
+use std::path::{Path, PathBuf};
+use std::process::{Command, Output};
+
+use serde_json::Value;
+
+use crate::common::{TempDir, root};
+
+fn airplane(file: &Path, args: &[&str]) -> Output {
+    Command::new(env!("CARGO_BIN_EXE_touchdown")).arg("airplane").arg(file).args(args).output().unwrap()
+}
+
+/// `touchdown airplane FILE ARGS --json`, which must exit 0.
+fn json(file: &Path, args: &[&str]) -> Value {
+    let o = airplane(file, &[args, &["--json"]].concat());
+    assert_eq!(o.status.code(), Some(0), "{args:?}: {}", String::from_utf8_lossy(&o.stderr));
+    serde_json::from_slice(&o.stdout).unwrap()
+}
+
+fn shipped(name: &str) -> PathBuf {
+    root().join("campaigns/airplanes").join(format!("{name}.toml"))
+}
+
+/// A copy of a shipped airplane file in `dir`, with its gear files found from the shipped
+/// folder, `from` replaced by `to` and `extra` appended.
+fn variant(dir: &Path, name: &str, from: &str, to: &str, extra: &str) -> PathBuf {
+    let text = std::fs::read_to_string(shipped(name)).unwrap();
+    assert!(text.contains(from), "{from}");
+    let gears = root().join("campaigns/gears");
+    let text = text.replace("../gears/", &format!("{}/", gears.display())).replacen(from, to, 1);
+    let path = dir.join(format!("{name}.toml"));
+    std::fs::write(&path, format!("{text}\n{extra}")).unwrap();
+    path
+}
+
+fn f(v: &Value) -> f64 {
+    v.as_f64().unwrap_or_else(|| panic!("not a number: {v}"))
+}
+
+fn setting<'a>(v: &'a Value, name: &str) -> &'a Value {
+    v["condition"]["settings"].as_array().unwrap().iter().find(|s| s["name"] == name).unwrap()
+}
+
+/// Each preset on each shipped airplane: exit 0, a landing that integrates to its end (no
+/// `diverged`, `max_steps` or `failure`) with closed balances, the rule's sink rate and lift,
+/// and the contacts and signs of its paragraph.
+#[test]
+fn every_preset_lands_both_shipped_airplanes_as_its_rule_asks() {
+    for plane in ["tnd8080", "transport-twin"] {
+        let file = shipped(plane);
+        for preset in ["level-two-point", "level-three-point", "tail-down", "one-gear", "drift", "rebound"] {
+            let what = format!("{plane} {preset}");
+            let v = json(&file, &["--condition", preset]);
+            assert_eq!(v["condition"]["name"], preset, "{what}");
+            assert!(matches!(v["status"].as_str(), Some("ok" | "bottomed_out")), "{what}: {}", v["status"]);
+            assert_ne!(v["end_reason"], "failure", "{what}");
+            for b in ["energy_error", "momentum_error", "angular_momentum_error"] {
+                assert!(f(&v[b]).abs() < 1e-6, "{what}: {b} {}", v[b]);
+            }
+            let sink = setting(&v, "sink-rate");
+            assert!((f(&sink["value"]) - 3.048).abs() < 1e-12, "{what}");
+            assert!(sink["origin"].as_str().unwrap().starts_with("25.473(a)(2)"), "{what}");
+            assert_eq!(f(&setting(&v, "lift-factor")["value"]), 1.0, "{what}");
+            let g = &v["gears"];
+            let first = |gear: &str| g[gear]["first_contact_s"].as_f64();
+            let contacts = v["contacts"].as_array().unwrap();
+            match preset {
+                "level-two-point" | "rebound" => {
+                    assert_eq!(first("left_main"), Some(0.0), "{what}");
+                    assert_eq!(first("right_main"), Some(0.0), "{what}");
+                    // Just clear: the nose gear comes down after the mains.
+                    assert!(first("nose").is_none_or(|t| t > 1e-3), "{what}: nose {:?}", first("nose"));
+                }
+                "level-three-point" => {
+                    for gear in ["nose", "left_main", "right_main"] {
+                        assert!(first(gear).is_some_and(|t| t < 1e-6), "{what}: {gear} {:?}", first(gear));
+                    }
+                }
+                "tail-down" => {
+                    assert_ne!(contacts[0]["gear"], "nose", "{what}");
+                    assert!(first("nose").is_none_or(|t| t > first("left_main").unwrap() + 1e-3), "{what}");
+                    let pitch = f(&setting(&v, "pitch")["value"]).to_degrees();
+                    assert!(pitch > 9.9, "{what}: {pitch}");
+                }
+                "one-gear" => {
+                    assert_eq!(contacts[0]["gear"], "right_main", "{what}");
+                    assert!(contacts.iter().filter(|c| c["time_s"] == 0.0).count() == 1, "{what}: {contacts:?}");
+                    // The right main's reaction rolls the right wing up: the left main comes
+                    // down at less roll than the landing's 4.8 deg (right wing down).
+                    let roll0 = f(&setting(&v, "roll")["value"]).to_degrees();
+                    assert!((roll0 - 4.8).abs() < 1e-12, "{what}");
+                    let roll_at_left = f(&g["left_main"]["attitude_at_contact_deg"][0]);
+                    assert!(roll_at_left < roll0 - 0.1, "{what}: {roll_at_left}");
+                }
+                "drift" => {
+                    // Drifting right, the tires push left: inward on the right main, outward on
+                    // the left (25.485's one side inward, the other outward), and the side
+                    // forces' roll loads the inward main more.
+                    let rows = v["drift"].as_array().unwrap();
+                    let row = |gear: &str| rows.iter().find(|r| r["gear"] == gear).unwrap();
+                    let (left, right) = (row("left_main"), row("right_main"));
+                    assert_eq!(right["direction"], "inward", "{what}");
+                    assert_eq!(left["direction"], "outward", "{what}");
+                    assert!(f(&right["peak_side_n"]) < 0.0 && f(&left["peak_side_n"]) < 0.0, "{what}");
+                    assert_eq!(f(&right["rule_factor"]), 0.8);
+                    assert_eq!(f(&left["rule_factor"]), 0.6);
+                    assert!(f(&g["right_main"]["peak_vertical_n"]) > f(&g["left_main"]["peak_vertical_n"]), "{what}");
+                    for r in [left, right] {
+                        let rule = f(&r["rule_factor"]) * f(&r["rule_vertical_n"]);
+                        assert!((f(&r["rule_side_n"]) - rule).abs() <= 1e-9 * rule, "{what}");
+                        assert!(f(&r["rule_vertical_n"]) > 0.0, "{what}");
+                    }
+                }
+                _ => unreachable!(),
+            }
+            if preset == "rebound" {
+                for r in v["rebound"].as_array().unwrap() {
+                    let load = 20.0 * f(&r["unsprung_kg"]) * 9.80665;
+                    assert!((f(&r["rule_load_n"]) - load).abs() <= 1e-9 * load, "{what}");
+                    assert!(f(&r["time_top_out_s"]) > 0.0 && f(&r["top_out_rate_mps"]) > 0.0, "{what}: {r}");
+                }
+            }
+        }
+    }
+}
+
+/// A flag overrides the preset's value and is named as its origin; `--weight takeoff` lands at
+/// 6 ft/s and the file's takeoff weight.
+#[test]
+fn flags_override_presets_and_say_so() {
+    let file = shipped("transport-twin");
+    let v = json(&file, &["--condition", "level-two-point", "--pitch", "3 deg"]);
+    let pitch = setting(&v, "pitch");
+    assert!((f(&pitch["value"]) - 3f64.to_radians()).abs() < 1e-15);
+    assert_eq!(pitch["origin"], "--pitch");
+    assert_eq!(setting(&v, "sink-rate")["origin"].as_str().unwrap().get(..12), Some("25.473(a)(2)"));
+    let v = json(&file, &["--condition", "level-two-point", "--weight", "takeoff"]);
+    assert!((f(&setting(&v, "sink-rate")["value"]) - 6.0 * 0.3048).abs() < 1e-12);
+    assert_eq!(f(&setting(&v, "mass")["value"]), 79000.0);
+    assert_eq!(setting(&v, "mass")["origin"], "conditions.takeoff_weight");
+    let o = airplane(&file, &["--condition", "list"]);
+    assert_eq!(o.status.code(), Some(0));
+    let text = String::from_utf8_lossy(&o.stdout);
+    for p in
+        ["level-two-point 25.479", "level-three-point 25.479", "tail-down 25.481", "one-gear 25.483", "drift 25.485"]
+    {
+        let (name, rule) = p.split_once(' ').unwrap();
+        assert!(text.lines().any(|l| l.starts_with(name) && l.contains(rule)), "{p}: {text}");
+    }
+}
+
+/// A preset needing a key the file lacks, an unknown preset, `--weight` without a preset and
+/// a `[[design]]` of no gear: exit 2 naming the key, nothing on stdout.
+#[test]
+fn presets_refuse_what_they_lack_naming_the_key() {
+    let dir = TempDir::new("presets-refuse");
+    let no_tail = variant(dir.0.as_path(), "tnd8080", "tail_down_pitch = \"10.5 deg\"", "", "");
+    let other = dir.0.as_path().join("other");
+    std::fs::create_dir(&other).unwrap();
+    let no_design_gear = variant(
+        &other,
+        "tnd8080",
+        "name = \"tnd8080\"",
+        "name = \"tnd8080\"",
+        "[[design]]\ngear = \"tail\"\nvertical = \"1 kN\"\n",
+    );
+    let cases: [(&Path, &[&str], &str); 5] = [
+        (&no_tail, &["--condition", "tail-down"], "tnd8080.toml: conditions.tail_down_pitch: missing required key"),
+        (
+            &shipped("tnd8080"),
+            &["--condition", "one-gear", "--weight", "takeoff"],
+            "conditions.takeoff_weight: missing",
+        ),
+        (&shipped("tnd8080"), &["--condition", "level"], "--condition \"level\": no such preset"),
+        (&shipped("tnd8080"), &["--weight", "takeoff"], "--weight: only with --condition"),
+        (&no_design_gear, &[], "tnd8080.toml: design[0].gear: \"tail\" is no gear of this airplane"),
+    ];
+    for (file, args, message) in cases {
+        let o = airplane(file, args);
+        let err = String::from_utf8_lossy(&o.stderr);
+        assert_eq!(o.status.code(), Some(2), "{args:?}: {err}");
+        assert!(err.contains(message), "{args:?}: {err}");
+        assert!(o.stdout.is_empty(), "{args:?}");
+    }
+    // A tail-down attitude at or below the three-point attitude would land the nose first.
+    let low =
+        variant(dir.0.as_path(), "transport-twin", "tail_down_pitch = \"10 deg\"", "tail_down_pitch = \"-2 deg\"", "");
+    let o = airplane(&low, &["--condition", "tail-down"]);
+    let err = String::from_utf8_lossy(&o.stderr);
+    assert_eq!(o.status.code(), Some(2), "{err}");
+    assert!(err.contains("conditions.tail_down_pitch: -2.000 deg is not above the three-point attitude"), "{err}");
+}
+
+/// The compliance table: a limit set below the landing's computed peak fails, one above passes,
+/// with margin limit / peak - 1; a failed limit is a result (exit 0), as `run`'s compliance.
+#[test]
+fn compliance_table_flags_a_limit_below_the_peak() {
+    let file = shipped("transport-twin");
+    let base = json(&file, &["--condition", "level-two-point"]);
+    assert!(base.get("compliance").is_none());
+    let g = &base["gears"]["left_main"];
+    let (vertical, drag) = (f(&g["peak_vertical_n"]), f(&g["peak_drag_n"]));
+    assert!(vertical > 0.0 && drag > 0.0);
+    let design = format!(
+        "[[design]]\ngear = \"left_main\"\nvertical = \"{} N\"\ndrag = \"{} N\"\n[[design]]\ngear = \"nose\"\nside = \"1 kN\"\n",
+        0.99 * vertical,
+        1.01 * drag
+    );
+    let dir = TempDir::new("presets-compliance");
+    let path =
+        variant(dir.0.as_path(), "transport-twin", "name = \"transport-twin\"", "name = \"transport-twin\"", &design);
+    let v = json(&path, &["--condition", "level-two-point"]);
+    let checks = v["compliance"].as_array().unwrap();
+    assert_eq!(checks.len(), 3, "{checks:?}");
+    let check = |gear: &str, load: &str| checks.iter().find(|c| c["gear"] == gear && c["load"] == load).unwrap();
+    let cv = check("left_main", "vertical");
+    assert_eq!(cv["pass"], false);
+    assert!((f(&cv["peak_n"]) - vertical).abs() <= 1e-9 * vertical);
+    assert!((f(&cv["margin"]) - (0.99 - 1.0)).abs() < 1e-9, "{cv}");
+    let cd = check("left_main", "drag");
+    assert_eq!(cd["pass"], true);
+    assert!((f(&cd["margin"]) - 0.01).abs() < 1e-9, "{cd}");
+    // No drift: the nose gear's side force stays far below 1 kN.
+    assert_eq!(check("nose", "side")["pass"], true);
+    assert_eq!(v["compliance_result"], "fail");
+    let o = airplane(&path, &["--condition", "level-two-point"]);
+    assert_eq!(o.status.code(), Some(0));
+    let text = String::from_utf8_lossy(&o.stdout);
+    assert!(text.lines().any(|l| l.contains("left_main") && l.contains("vertical") && l.ends_with("FAIL")), "{text}");
+    assert!(text.contains("2 passed, 1 failed"), "{text}");
+}
