@@ -209,9 +209,8 @@ fn missing(a: &Airplane, name: &str, fix: &str) -> GearError {
 
 /// Sets `a`'s landing to preset `p` at weight `w`: the sink rate of 25.473(a), lift = weight
 /// (25.473(b)), the preset's attitude and lateral speed, no rates; the forward speed and the
-/// runway are the file's. At another weight than the file's, the inertia scales with the mass
-/// (the radii of gyration kept: the file gives one inertia). Returns each value set, with its
-/// origin.
+/// runway are the file's. At another weight than the file's, the inertia and c.g. are kept, as
+/// for `[landing] mass`. Returns each value set, with its origin.
 pub fn apply(a: &mut Airplane, p: Preset, w: Weight) -> Result<Vec<Setting>, GearError> {
     let r = roles(a)?;
     let k = a.preset_keys;
@@ -248,12 +247,6 @@ pub fn apply(a: &mut Airplane, p: Preset, w: Weight) -> Result<Vec<Setting>, Gea
                 "must exceed the gears' unsprung masses ({unsprung} kg in all): it is the whole airplane's"
             ),
         });
-    }
-    let scale = mass / a.mass_kg;
-    for row in &mut a.inertia_kg_m2 {
-        for v in row {
-            *v *= scale;
-        }
     }
     a.mass_kg = mass;
     set("mass", mass, "kg", mass_origin);

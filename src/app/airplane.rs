@@ -189,13 +189,15 @@ pub fn airplane(args: &AirplaneArgs) -> Result<(), Error> {
             println!("compliance: each gear's peak against its limit load ([[design]]), margin = limit / peak - 1");
             println!("  {:<12} {:<9} {:>12} {:>12} {:>9} result", "gear", "load", "peak_n", "limit_n", "margin");
             for c in &checks {
+                // A peak near zero (a side load without drift) has a meaningless margin.
+                let margin = if c.margin < 1e3 { format!("{:.3}", c.margin) } else { ">1000".to_string() };
                 println!(
-                    "  {:<12} {:<9} {:>12.1} {:>12.1} {:>9.3} {}",
+                    "  {:<12} {:<9} {:>12.1} {:>12.1} {:>9} {}",
                     c.gear,
                     c.load,
                     c.peak_n,
                     c.limit_n,
-                    c.margin,
+                    margin,
                     if c.pass { "pass" } else { "FAIL" }
                 );
             }

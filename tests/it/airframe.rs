@@ -302,6 +302,8 @@ fn bad_airplane_files_exit_2_naming_the_key() {
         ("gear_with_wing_mode.toml", "gear[1].gear", "a wing mode"),
         ("gear_with_ground_profile.toml", "gear[1].gear", "a ground profile"),
         ("gear_with_fore_aft.toml", "gear[1].gear", "fore-aft compliance"),
+        ("design_of_no_gear.toml", "design[0].gear", "\"tail\" is no gear of this airplane"),
+        ("design_load_not_a_force.toml", "design[0].vertical", "expected a force"),
     ];
     let dir = root().join("tests/bad_input/airplanes");
     for (file, key, problem) in cases {
