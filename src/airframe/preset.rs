@@ -1,6 +1,6 @@
 //! The certification landing conditions of 14 CFR 25.473 and 25.479-25.487 as presets of
 //! `touchdown airplane`: each sets the landing from the airplane file and the rule, and says
-//! where every value came from. The rule's numbers: /work/shared/docs/regulations.md §1.
+//! where every value came from; the rule's numbers are those of the paragraphs cited.
 
 use nalgebra::{UnitQuaternion, Vector3};
 
