@@ -150,20 +150,7 @@ fn else_brace(s: &str, at: usize) -> Option<usize> {
 
 /// The `}` that closes the `{` at `open`.
 fn matching_brace(s: &str, open: usize) -> Option<usize> {
-    let mut depth = 0usize;
-    for (i, c) in s[open..].char_indices() {
-        match c {
-            '{' => depth += 1,
-            '}' => {
-                depth -= 1;
-                if depth == 0 {
-                    return Some(open + i);
-                }
-            }
-            _ => {}
-        }
-    }
-    None
+    super::unroll::block_len(&s[open + 1..]).map(|len| open + 1 + len)
 }
 
 /// A function's name and the span of its text, from `fn` to its closing `}`.

@@ -65,7 +65,7 @@ fn header(s: &str, consts: &HashMap<String, u32>) -> Option<Header> {
 }
 
 /// The length of the block that starts just after an opening `{`, up to and without its `}`.
-fn block_len(s: &str) -> Option<usize> {
+pub(super) fn block_len(s: &str) -> Option<usize> {
     let mut depth = 1usize;
     for (i, c) in s.char_indices() {
         match c {
