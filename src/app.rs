@@ -484,8 +484,8 @@ fn print_summary(m: &Manifest, out_dir: &Path) {
         Ok(None) => {}
         Err(e) => println!("compliance {e}"),
     }
-    match crate::output::atomic::read_json::<crate::run::airplane_cases::Design>(
-        &out_dir.join(crate::run::airplane_cases::DESIGN_FILE),
+    match crate::output::atomic::read_json::<crate::output::design::Design>(
+        &out_dir.join(crate::output::design::DESIGN_FILE),
         "design.json",
     ) {
         Ok(Some(d)) if d.checks.is_empty() => {
@@ -597,14 +597,10 @@ fn validate_all(failures_only: bool, json: bool) -> Result<(), Error> {
 /// `touchdown report`: the report files, a line per re-run case, and exit 1 if a re-run does not
 /// reproduce its stored peak.
 fn report_cmd(dir: &Path, out: Option<PathBuf>) -> Result<(), Error> {
-    if Manifest::read(dir).is_ok_and(|m| m.airplane.is_some()) {
-        return Err(Error::Input(format!(
-            "{}: is an airplane campaign's result, which touchdown report does not draw yet: read its cases.parquet, \
-             exceedance.parquet and design.json (touchdown export writes them as CSV or XLSX)",
-            dir.display()
-        )));
-    }
     let out = out.unwrap_or_else(|| report::default_report_dir(dir));
+    if Manifest::read(dir).is_ok_and(|m| m.airplane.is_some()) {
+        return airplane_report(dir, &out);
+    }
     let summary = report::write_report(dir, &out)?;
     if let Some(why) = &summary.skipped {
         eprintln!("touchdown: the chosen cases were not re-simulated: {why}");
@@ -625,6 +621,29 @@ fn report_cmd(dir: &Path, out: Option<PathBuf>) -> Result<(), Error> {
         return Err(Error::Failed(format!(
             "the re-run of {} case {} does not reproduce its stored peak ground force (relative difference {:.1e} > {:.0e})",
             r.role, r.row.case_id, r.relative_difference, r.tolerance
+        )));
+    }
+    Ok(())
+}
+
+/// `touchdown report` on an airplane campaign's result: as `report_cmd`, a line per re-landed
+/// governing case and exit 1 if one does not reproduce its stored value.
+fn airplane_report(dir: &Path, out: &Path) -> Result<(), Error> {
+    let summary = report::write_airplane_report(dir, out)?;
+    if let Some(why) = &summary.skipped {
+        eprintln!("touchdown: the governing landings were not re-landed: {why}");
+    }
+    for r in &summary.reruns {
+        println!(
+            "case {} ({}): {} {:.6e} stored, {:.6e} re-run (relative difference {:.1e}, tolerance {:.0e})",
+            r.case_id, r.role, r.column, r.stored, r.rerun, r.relative_difference, r.tolerance
+        );
+    }
+    println!("report     {} ({} files)", out.join("report.html").display(), summary.files.len());
+    if let Some(r) = summary.mismatches().next() {
+        return Err(Error::Failed(format!(
+            "the re-landing of case {} does not reproduce its stored {} (relative difference {:.1e} > {:.0e})",
+            r.case_id, r.column, r.relative_difference, r.tolerance
         )));
     }
     Ok(())

@@ -483,6 +483,10 @@ pub struct AirplaneArgs {
     /// Longest simulated time ("1 s") [default: 1 s].
     #[arg(long, value_name = "TIME")]
     pub max_time: Option<String>,
+    /// Write the landing's time history to FILE (.parquet or .csv): each gear's forces and
+    /// stroke, the c.g.'s acceleration and the attitude.
+    #[arg(long, value_name = "FILE")]
+    pub history: Option<PathBuf>,
     /// Print one JSON object (SI units) instead of the table.
     #[arg(long)]
     pub json: bool,

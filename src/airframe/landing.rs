@@ -9,7 +9,7 @@ use super::MAX_GEARS;
 use super::body::{self, Body, Eval, GEAR_VARS, H_IMP, N, P_IMP, POS, RATE, S, SDOT, SPIN, State, VEL, W_EXT, gx};
 use super::file::Airplane;
 use super::mount::GearDiscrete;
-use super::outcome::{AirframeOutcome, Contact, EndReason, GearOutcome, Status};
+use super::outcome::{AirframeOutcome, AirframeSample, Contact, EndReason, GearOutcome, GearSample, Status};
 use crate::model::params::MAX_TIRE_SEGMENTS;
 use crate::model::state::Phase;
 use crate::model::tire::{self, TireMemory};
@@ -34,6 +34,8 @@ pub struct AirframeOptions {
     /// Carry a landing past its lift-off until every strut is back at full extension (the
     /// top-out of 25.487's rebound), or to the time limit.
     pub end_at_top_out: bool,
+    /// Keep the landing's time history (`AirframeOutcome::history`).
+    pub record_history: bool,
 }
 
 impl Default for AirframeOptions {
@@ -45,6 +47,7 @@ impl Default for AirframeOptions {
             max_steps: 200_000,
             end_at_rebound: false,
             end_at_top_out: false,
+            record_history: false,
         }
     }
 }
@@ -259,7 +262,14 @@ fn potential_gain(vals: &[[f64; N_METRICS]], j: usize) -> Option<f64> {
 /// Samples and refines the peaks over an accepted step `[t0, t0 + h]` whose interpolant is the
 /// window's current one: a golden-section search around each interior maximum (a few lines,
 /// and it needs no derivative of the metric).
-fn sample_step(b: &Body, d: &Discrete, peaks: &mut Peaks, win: &Window, t0: f64, h: f64) {
+fn sample_step(
+    b: &Body,
+    d: &Discrete,
+    peaks: &mut Peaks,
+    win: &Window,
+    (t0, h): (f64, f64),
+    history: Option<&mut Vec<AirframeSample>>,
+) {
     const THETAS: [f64; 5] = [0.0, 0.25, 0.5, 0.75, 1.0];
     let dense = win.cur.as_ref().expect("the current step's interpolant");
     let evals: Vec<(State, Eval)> = THETAS
@@ -273,6 +283,10 @@ fn sample_step(b: &Body, d: &Discrete, peaks: &mut Peaks, win: &Window, t0: f64,
     let vals: Vec<[f64; N_METRICS]> = evals.iter().map(|(y, e)| metrics(b, y, e)).collect();
     for (k, (y, e)) in evals.iter().enumerate() {
         peaks.consider(b, t0 + THETAS[k] * h, y, e, None);
+    }
+    // The step's end is the next step's start (or, after an event, the state before it).
+    if let Some(history) = history {
+        history.extend(evals[..4].iter().zip(THETAS).map(|((y, e), th)| sample(b, t0 + th * h, y, e)));
     }
     #[allow(clippy::needless_range_loop)] // j indexes each of the five samples' metrics
     for j in 0..N_METRICS {
@@ -479,6 +493,27 @@ fn apply_events(
     }
 }
 
+/// The recorded instant `t` of state `y` with its evaluation `e`.
+fn sample(b: &Body, t: f64, y: &State, e: &Eval) -> AirframeSample {
+    let [roll, pitch, _] = euler_deg(&body::attitude(y));
+    AirframeSample {
+        t_s: t,
+        gears: e.gears[..b.gears.len()]
+            .iter()
+            .map(|g| GearSample {
+                vertical_n: g.vertical_n,
+                drag_n: g.drag_n,
+                side_n: g.side_n,
+                strut_n: g.strut_n,
+                stroke_m: g.stroke_m,
+            })
+            .collect(),
+        cg_accel_up_g: -e.accel_e.z / G,
+        load_factor_z: e.load_factor.z,
+        roll_pitch_deg: [roll, pitch],
+    }
+}
+
 /// The longest step that reaches, and does not pass, the next bump edge under a tire or the
 /// end of the runway's profile (`roll_end`, the c.g.'s travel), from the instant `e` with the
 /// c.g. at earth x `x_cg`: the single gear's steps end at the same places. An edge less than a
@@ -617,6 +652,7 @@ fn run(a: &Airplane, b: &Body, mut y: State, mut d: Discrete, opts: &AirframeOpt
     let mut h = 1e-4f64.min(opts.max_step_s);
     let (mut steps, mut rejected) = (0u32, 0u32);
     let mut win = Window { prev: None, cur: None };
+    let mut history = Vec::new();
     let mut end: Option<(EndReason, Status)> = None;
     let roll_end = b.gears.first().and_then(|m| m.gear.ground.roll_distance_m);
     while end.is_none() {
@@ -670,7 +706,7 @@ fn run(a: &Airplane, b: &Body, mut y: State, mut d: Discrete, opts: &AirframeOpt
             evaluations += sys.evaluations;
             win.prev = win.cur.take();
             win.cur = Some(st.dense);
-            sample_step(b, &d, &mut peaks, &win, t, he);
+            sample_step(b, &d, &mut peaks, &win, (t, he), opts.record_history.then_some(&mut history));
             let fired: [bool; N_EVENTS] = std::array::from_fn(|ev| roots[ev] <= theta + 1e-9);
             let rising: [bool; N_EVENTS] = std::array::from_fn(|ev| g[ev] < 0.0);
             t += he;
@@ -697,7 +733,7 @@ fn run(a: &Airplane, b: &Body, mut y: State, mut d: Discrete, opts: &AirframeOpt
             evaluations += sys.evaluations;
             win.prev = win.cur.take();
             win.cur = Some(st.dense);
-            sample_step(b, &d, &mut peaks, &win, t, h_try);
+            sample_step(b, &d, &mut peaks, &win, (t, h_try), opts.record_history.then_some(&mut history));
             t += h_try;
             y = st.y;
             renormalize(&mut y);
@@ -714,6 +750,9 @@ fn run(a: &Airplane, b: &Body, mut y: State, mut d: Discrete, opts: &AirframeOpt
         }
     }
     let (end_reason, mut status) = end.unwrap_or((EndReason::TimeLimit, Status::Ok));
+    if opts.record_history {
+        history.push(sample(b, t, &y, &e));
+    }
     for i in 0..ng {
         if peaks.best[GEAR_METRICS * i + gm::STROKE] >= b.gears[i].gear.strut.max_stroke_m {
             rec.bottomed = true;
@@ -805,6 +844,7 @@ fn run(a: &Airplane, b: &Body, mut y: State, mut d: Discrete, opts: &AirframeOpt
         steps,
         rejected_steps: rejected,
         evaluations,
+        history,
     }
 }
 

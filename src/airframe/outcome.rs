@@ -3,6 +3,9 @@
 
 use serde_json::{Map, Value, json};
 
+use crate::output::history::TableColumn;
+use crate::output::schema::STANDARD_GRAVITY;
+
 /// Why the landing ended.
 #[derive(Clone, Copy, Debug, PartialEq, Eq)]
 pub enum EndReason {
@@ -181,6 +184,39 @@ pub struct AirframeOutcome {
     pub rejected_steps: u32,
     /// Right-hand-side evaluations of the steps (not the peak and event searches').
     pub evaluations: u32,
+    /// The time history, when `AirframeOptions::record_history` asks for it (else empty): the
+    /// dense output at each accepted step's start and quarters, and the end.
+    pub history: Vec<AirframeSample>,
+}
+
+/// One gear at an instant of a recorded landing.
+#[derive(Clone, Copy, Debug, Default, PartialEq)]
+pub struct GearSample {
+    /// Vertical ground force (up), N.
+    pub vertical_n: f64,
+    /// Drag, rearward along the wheel's heading, N.
+    pub drag_n: f64,
+    /// Side force, to the wheel's right, N.
+    pub side_n: f64,
+    /// Axial strut force (compression positive), N.
+    pub strut_n: f64,
+    /// Stroke, m.
+    pub stroke_m: f64,
+}
+
+/// The airplane at an instant of a recorded landing.
+#[derive(Clone, Debug, PartialEq)]
+pub struct AirframeSample {
+    /// Time from first contact, s.
+    pub t_s: f64,
+    /// Per gear, in the file's order.
+    pub gears: Vec<GearSample>,
+    /// Upward acceleration of the body's c.g., earth axes, g.
+    pub cg_accel_up_g: f64,
+    /// Load factor along the body's -z axis (up; 1 at rest).
+    pub load_factor_z: f64,
+    /// Roll (right wing down) and pitch (nose up), deg.
+    pub roll_pitch_deg: [f64; 2],
 }
 
 fn opt(v: Option<f64>) -> Value {
@@ -245,5 +281,44 @@ impl AirframeOutcome {
             "contacts": contacts,
             "gears": gears,
         })
+    }
+}
+
+/// A gear's channel of an airframe history: its column suffix (with unit), its unit and how to
+/// read it from a sample.
+pub type GearChannel = (&'static str, &'static str, fn(&GearSample) -> f64);
+
+/// Each gear's channels of an airframe history, in output order.
+pub const GEAR_CHANNELS: [GearChannel; 5] = [
+    ("vertical_force_n", "N", |g| g.vertical_n),
+    ("drag_force_n", "N", |g| g.drag_n),
+    ("side_force_n", "N", |g| g.side_n),
+    ("strut_force_n", "N", |g| g.strut_n),
+    ("stroke_m", "m", |g| g.stroke_m),
+];
+
+impl AirframeOutcome {
+    /// The history columns of a landing recorded with `record_history`: the time, per gear
+    /// (prefixed with its name) its `GEAR_CHANNELS`, then the c.g.'s upward acceleration, the
+    /// load factor and the attitude.
+    pub fn history_columns(&self) -> Vec<TableColumn> {
+        let o = self;
+        let h = &o.history;
+        let col = |name: String, unit, f: &dyn Fn(&AirframeSample) -> f64| TableColumn {
+            name,
+            unit,
+            values: h.iter().map(f).collect(),
+        };
+        let mut cols = vec![col("t_s".into(), "s", &|s| s.t_s)];
+        for (i, g) in o.gears.iter().enumerate() {
+            for (suffix, unit, get) in GEAR_CHANNELS {
+                cols.push(col(format!("{}_{suffix}", g.name), unit, &|s| get(&s.gears[i])));
+            }
+        }
+        cols.push(col("cg_accel_up_g".into(), STANDARD_GRAVITY, &|s| s.cg_accel_up_g));
+        cols.push(col("load_factor_z".into(), "1", &|s| s.load_factor_z));
+        cols.push(col("roll_deg".into(), "deg", &|s| s.roll_pitch_deg[0]));
+        cols.push(col("pitch_deg".into(), "deg", &|s| s.roll_pitch_deg[1]));
+        cols
     }
 }

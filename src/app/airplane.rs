@@ -140,7 +140,14 @@ pub fn airplane(args: &AirplaneArgs) -> Result<(), Error> {
         input.apply(&mut a, v);
         landing.flag(name, si, input.parameter_unit());
     }
-    let mut opts = AirframeOptions { end_at_top_out: preset == Some(Preset::Rebound), ..AirframeOptions::default() };
+    if let Some(h) = &args.history {
+        crate::output::history::history_format(h)?;
+    }
+    let mut opts = AirframeOptions {
+        end_at_top_out: preset == Some(Preset::Rebound),
+        record_history: args.history.is_some(),
+        ..AirframeOptions::default()
+    };
     if let Some(t) = flag("max-time", &args.max_time, Dimension::Time)? {
         if t <= 0.0 {
             return Err(Error::Input(format!("--max-time: must be > 0, got {t} s")));
@@ -148,6 +155,10 @@ pub fn airplane(args: &AirplaneArgs) -> Result<(), Error> {
         opts.max_time_s = t;
     }
     let out = crate::airframe::land(&a, &opts).map_err(Error::Input)?;
+    if let Some(h) = &args.history {
+        crate::output::history::write_table(h, &out.history_columns(), path)?;
+    }
+    let opts = AirframeOptions { record_history: false, ..opts };
     // 25.485 combines its side factors with half the level landing's maximum vertical
     // reaction: that landing is the same one without the drift.
     let level = match preset {

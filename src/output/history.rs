@@ -71,18 +71,38 @@ pub fn history_format(path: &Path) -> Result<HistoryFormat, OutputError> {
 
 /// Write a history of a landing of the gear file `gear` to `path`: `.parquet` or `.csv`.
 pub fn write_history(path: &Path, rows: &[HistoryRow], gear: &Path) -> Result<(), OutputError> {
+    let columns: Vec<TableColumn> = COLUMNS
+        .iter()
+        .map(|(name, unit, get)| TableColumn { name: name.to_string(), unit, values: rows.iter().map(get).collect() })
+        .collect();
+    write_table(path, &columns, gear)
+}
+
+/// A column of a history table: its name (with unit), its unit and its values.
+pub struct TableColumn {
+    /// The column's name, its unit last (`t_s`).
+    pub name: String,
+    /// The unit, as the field metadata `unit` carries it.
+    pub unit: &'static str,
+    /// One value per instant.
+    pub values: Vec<f64>,
+}
+
+/// Write the history `columns` (all of one length) of a landing computed from the input file
+/// `input` (a gear or an airplane file) on the CPU path to `path`: `.parquet` or `.csv`.
+pub fn write_table(path: &Path, columns: &[TableColumn], input: &Path) -> Result<(), OutputError> {
     match history_format(path)? {
-        HistoryFormat::Parquet => write_parquet(path, rows, gear),
-        HistoryFormat::Csv => write_csv(path, rows),
+        HistoryFormat::Parquet => write_parquet(path, columns, input),
+        HistoryFormat::Csv => write_csv(path, columns),
     }
 }
 
-fn write_csv(path: &Path, rows: &[HistoryRow]) -> Result<(), OutputError> {
+fn write_csv(path: &Path, columns: &[TableColumn]) -> Result<(), OutputError> {
     let mut out = AtomicFile::create(path)?;
-    let mut text = COLUMNS.iter().map(|(n, _, _)| *n).collect::<Vec<_>>().join(",");
+    let mut text = columns.iter().map(|c| c.name.as_str()).collect::<Vec<_>>().join(",");
     text.push('\n');
-    for r in rows {
-        let line: Vec<String> = COLUMNS.iter().map(|(_, _, get)| format!("{:e}", get(r))).collect();
+    for r in 0..columns.first().map_or(0, |c| c.values.len()) {
+        let line: Vec<String> = columns.iter().map(|c| format!("{:e}", c.values[r])).collect();
         text.push_str(&line.join(","));
         text.push('\n');
     }
@@ -90,26 +110,28 @@ fn write_csv(path: &Path, rows: &[HistoryRow]) -> Result<(), OutputError> {
     out.commit()
 }
 
-/// The schema of a history's Parquet file.
+/// The schema of a single gear's history file.
 pub fn history_schema() -> SchemaRef {
+    table_schema(COLUMNS.iter().map(|(n, u, _)| (*n, *u)))
+}
+
+fn table_schema<'a>(columns: impl Iterator<Item = (&'a str, &'a str)>) -> SchemaRef {
     Arc::new(Schema::new(
-        COLUMNS.iter().map(|(n, u, _)| with_unit(Field::new(*n, DataType::Float64, false), u)).collect::<Vec<_>>(),
+        columns.map(|(n, u)| with_unit(Field::new(n, DataType::Float64, false), u)).collect::<Vec<_>>(),
     ))
 }
 
-fn write_parquet(path: &Path, rows: &[HistoryRow], gear: &Path) -> Result<(), OutputError> {
+fn write_parquet(path: &Path, columns: &[TableColumn], input: &Path) -> Result<(), OutputError> {
     let encode = |e: &dyn std::fmt::Display| OutputError::Encode { path: path.to_path_buf(), message: e.to_string() };
-    let schema = history_schema();
-    let arrays: Vec<ArrayRef> = COLUMNS
-        .iter()
-        .map(|(_, _, get)| Arc::new(Float64Array::from_iter_values(rows.iter().map(get))) as ArrayRef)
-        .collect();
+    let schema = table_schema(columns.iter().map(|c| (c.name.as_str(), c.unit)));
+    let arrays: Vec<ArrayRef> =
+        columns.iter().map(|c| Arc::new(Float64Array::from(c.values.clone())) as ArrayRef).collect();
     let batch = RecordBatch::try_new(schema.clone(), arrays).map_err(|e| encode(&e))?;
-    let (gear_sha256, _) = file_sha256(gear)?;
-    // `case` integrates on the CPU path, in f64.
+    let (input_sha256, _) = file_sha256(input)?;
+    // `case` and `airplane` integrate on the CPU path, in f64.
     let metadata = [
-        (keys::GEAR, gear.display().to_string()),
-        (keys::GEAR_SHA256, gear_sha256),
+        (keys::GEAR, input.display().to_string()),
+        (keys::GEAR_SHA256, input_sha256),
         (keys::VERSION, env!("CARGO_PKG_VERSION").to_string()),
         (keys::COMMIT, crate::COMMIT.to_string()),
         (keys::BACKEND, "cpu".to_string()),

@@ -2,6 +2,7 @@
 //! complete, so that a reader never sees half a result.
 pub mod atomic;
 pub mod cases;
+pub mod design;
 pub mod digest;
 pub mod fatigue;
 pub mod history;

@@ -318,12 +318,12 @@ fn compare(path: &Path, input: &str) -> Result<Comparison, ReportError> {
     Ok(Comparison { input: input.to_string(), values, curves })
 }
 
-fn read_manifest(path: &Path) -> Result<Manifest, ReportError> {
+pub(super) fn read_manifest(path: &Path) -> Result<Manifest, ReportError> {
     let text = std::fs::read_to_string(path).map_err(|e| ReportError::input(path, format!("cannot read: {e}")))?;
     serde_json::from_str(&text).map_err(|e| ReportError::input(path, format!("not a touchdown manifest: {e}")))
 }
 
-fn open(path: &Path) -> Result<ParquetRecordBatchReaderBuilder<File>, ReportError> {
+pub(super) fn open(path: &Path) -> Result<ParquetRecordBatchReaderBuilder<File>, ReportError> {
     let file = File::open(path).map_err(|e| ReportError::input(path, format!("cannot read: {e}")))?;
     ParquetRecordBatchReaderBuilder::try_new(file)
         .map_err(|e| ReportError::input(path, format!("not a Parquet file: {e}")))
@@ -345,7 +345,7 @@ fn column<'a, T: Array + 'static>(batch: &'a RecordBatch, name: &str, path: &Pat
     })
 }
 
-fn read_statistics(path: &Path) -> Result<Vec<MetricStats>, ReportError> {
+pub(super) fn read_statistics(path: &Path) -> Result<Vec<MetricStats>, ReportError> {
     let mut rows = Vec::new();
     for batch in read_all(path)? {
         let metric = column::<StringArray>(&batch, "metric", path)?;
@@ -369,7 +369,7 @@ fn read_statistics(path: &Path) -> Result<Vec<MetricStats>, ReportError> {
     Ok(rows)
 }
 
-fn read_exceedance(path: &Path) -> Result<Vec<ExceedanceCurve>, ReportError> {
+pub(super) fn read_exceedance(path: &Path) -> Result<Vec<ExceedanceCurve>, ReportError> {
     let mut curves: Vec<ExceedanceCurve> = Vec::new();
     for batch in read_all(path)? {
         let metric = column::<StringArray>(&batch, "metric", path)?;
@@ -390,7 +390,7 @@ fn read_exceedance(path: &Path) -> Result<Vec<ExceedanceCurve>, ReportError> {
 }
 
 /// The `status` of row `i`: dictionary-encoded as touchdown writes it, or plain text.
-fn status_at(status: &ArrayRef, i: usize, path: &Path) -> Result<String, ReportError> {
+pub(super) fn status_at(status: &ArrayRef, i: usize, path: &Path) -> Result<String, ReportError> {
     if let Some(d) = status.as_dictionary_opt::<Int8Type>() {
         if let Some(names) = d.values().as_string_opt::<i32>() {
             return Ok(names.value(d.keys().value(i) as usize).to_string());

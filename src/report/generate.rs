@@ -75,10 +75,20 @@ pub fn write_report(dir: &Path, out: &Path) -> Result<ReportSummary, ReportError
         None => Chosen::Rerun(&reruns),
     };
     let html = page(&data, &exceedance, &histograms, &cases, chosen);
+    let files = write_files(out, exceedance.iter().chain(&histograms).chain(&cases), &html)?;
+    Ok(ReportSummary { files, reruns, skipped })
+}
 
+/// Writes every figure of `figs` (SVG and PNG) and then `report.html` into `out`, each under a
+/// temporary name renamed once all are written; the files, in that order.
+pub(super) fn write_files<'a>(
+    out: &Path,
+    figs: impl Iterator<Item = &'a Figure>,
+    html: &str,
+) -> Result<Vec<PathBuf>, ReportError> {
     std::fs::create_dir_all(out).map_err(|source| OutputError::Io { path: out.to_path_buf(), source })?;
     let mut pending: Vec<(AtomicFile, PathBuf)> = Vec::new();
-    for f in exceedance.iter().chain(&histograms).chain(&cases) {
+    for f in figs {
         pending.push(write(&out.join(format!("{}.svg", f.name)), f.svg.as_bytes())?);
         pending.push(write(&out.join(format!("{}.png", f.name)), &f.png)?);
     }
@@ -88,7 +98,7 @@ pub fn write_report(dir: &Path, out: &Path) -> Result<ReportSummary, ReportError
         file.commit()?;
         files.push(path);
     }
-    Ok(ReportSummary { files, reruns, skipped })
+    Ok(files)
 }
 
 /// `bytes` written to a temporary file that becomes `path` on commit.

@@ -11,7 +11,8 @@ use super::key::{MAX_INTERVAL_RATIO, RARE, governing, rare};
 use super::plots::Figure;
 use super::rerun::Rerun;
 use super::units::{display, si_unit, sig, sig_fixed};
-use crate::statistics::QUANTILES;
+use crate::output::manifest::Manifest;
+use crate::statistics::{MetricStats, QUANTILES};
 
 /// `s` with the characters that HTML gives a meaning escaped.
 pub fn esc(s: &str) -> String {
@@ -76,14 +77,14 @@ pub fn page(data: &RunData, exceedance: &[Figure], histograms: &[Figure], cases:
     let n = m.case_range[1] - m.case_range[0];
     let _ = writeln!(h, "<p class=\"note\">{n} landings, touchdown {}.</p>", esc(&m.touchdown_version));
     key_results(&mut h, data);
-    provenance(&mut h, data);
-    inputs(&mut h, data);
+    provenance(&mut h, &data.manifest);
+    inputs(&mut h, &data.manifest, campaign_table(data).as_ref(), &data.cases.input_ranges);
     if data.sweep {
         case_matrix(&mut h, data);
         regulatory(&mut h, data.compliance.as_ref());
         wing_fatigue(&mut h, data);
     } else {
-        statistics(&mut h, data);
+        statistics(&mut h, &data.statistics);
         sensitivity(&mut h, data);
         regulatory(&mut h, data.compliance.as_ref());
         wing_fatigue(&mut h, data);
@@ -304,18 +305,21 @@ fn campaign_table(data: &RunData) -> Option<toml::Table> {
     data.campaign_toml.as_deref()?.parse().ok()
 }
 
-fn row(h: &mut String, key: &str, value: &str) {
+pub(super) fn row(h: &mut String, key: &str, value: &str) {
     let _ = writeln!(h, "<tr><th>{}</th><td>{}</td></tr>", esc(key), esc(value));
 }
 
-fn provenance(h: &mut String, data: &RunData) {
-    let m = &data.manifest;
+/// The provenance table: the files, versions, seed, device and counts of the run (`</table>`
+/// left to the caller, who may add rows).
+pub(super) fn provenance_rows(h: &mut String, m: &Manifest) {
     h.push_str("<h2>Provenance</h2>\n<table>\n");
     row(h, "campaign", &m.campaign);
     row(h, "campaign file", &m.campaign_file);
     row(h, "campaign SHA-256", &m.campaign_sha256);
-    row(h, "gear file", &m.gear);
-    row(h, "gear SHA-256", &m.gear_sha256);
+    // An airplane campaign's manifest holds its airplane file where a gear campaign's holds the gear file.
+    let input = if m.airplane.is_some() { "airplane" } else { "gear" };
+    row(h, &format!("{input} file"), &m.gear);
+    row(h, &format!("{input} SHA-256"), &m.gear_sha256);
     if let Some(s) = &m.cases_file_sha256 {
         row(h, "cases file SHA-256", s);
     }
@@ -342,6 +346,10 @@ fn provenance(h: &mut String, data: &RunData) {
     if !m.merged_from.is_empty() {
         row(h, "merged from", &m.merged_from.join(", "));
     }
+}
+
+fn provenance(h: &mut String, m: &Manifest) {
+    provenance_rows(h, m);
     h.push_str("</table>\n");
 }
 
@@ -364,11 +372,11 @@ fn inline(v: &toml::Value) -> String {
     }
 }
 
-fn inputs(h: &mut String, data: &RunData) {
-    let m = &data.manifest;
-    let table = campaign_table(data);
-    let dists = table.as_ref().and_then(|t| t.get("inputs")).and_then(|i| i.as_table());
-    let cases_file = table.as_ref().and_then(|t| t.get("cases_file")).and_then(|c| c.as_str().map(str::to_string));
+/// The inputs table: each input's distribution in the campaign file `table` and the range of
+/// its values in the cases (`ranges`, in the manifest's order).
+pub(super) fn inputs(h: &mut String, m: &Manifest, table: Option<&toml::Table>, ranges: &[(f64, f64)]) {
+    let dists = table.and_then(|t| t.get("inputs")).and_then(|i| i.as_table());
+    let cases_file = table.and_then(|t| t.get("cases_file")).and_then(|c| c.as_str().map(str::to_string));
     h.push_str("<h2>Inputs</h2>\n");
     if let Some(f) = &cases_file {
         let _ = writeln!(h, "<p>Each case is one row of the cases file <code>{}</code>.</p>", esc(f));
@@ -382,7 +390,7 @@ fn inputs(h: &mut String, data: &RunData) {
             (None, Some(_)) => "column of the cases file".to_string(),
             (None, None) => "not recorded".to_string(),
         };
-        let (lo, hi) = data.cases.input_ranges.get(k).copied().unwrap_or((f64::NAN, f64::NAN));
+        let (lo, hi) = ranges.get(k).copied().unwrap_or((f64::NAN, f64::NAN));
         let _ = writeln!(
             h,
             "<tr><td><code>{}</code></td><td><code>{}</code></td><td class=\"num\">{}</td><td class=\"num\">{}</td></tr>",
@@ -396,12 +404,12 @@ fn inputs(h: &mut String, data: &RunData) {
 }
 
 /// A column name, escaped, that may wrap after each `_` and `.` (a narrow table's header).
-fn breakable(name: &str) -> String {
+pub(super) fn breakable(name: &str) -> String {
     esc(name).replace('_', "_<wbr>").replace('.', ".<wbr>")
 }
 
 /// A value to 6 significant figures, trailing zeros dropped; a dash for none.
-fn num(v: Option<f64>) -> String {
+pub(super) fn num(v: Option<f64>) -> String {
     v.map_or("&ndash;".to_string(), |v| esc(&sig(v, 6)))
 }
 
@@ -410,14 +418,15 @@ fn num_fixed(v: Option<f64>) -> String {
     v.map_or("&ndash;".to_string(), |v| esc(&sig_fixed(v, 6)))
 }
 
-fn statistics(h: &mut String, data: &RunData) {
+/// The statistics table, one row per metric of statistics.parquet.
+pub(super) fn statistics(h: &mut String, stats: &[MetricStats]) {
     h.push_str("<h2>Statistics</h2>\n<p class=\"note\">From statistics.parquet, in SI units; quantiles interpolate linearly (numpy's default).</p>\n");
     h.push_str("<table class=\"wide\" id=\"statistics\">\n<tr><th>metric</th><th>unit</th><th>count</th><th>mean</th><th>std</th><th>min</th>");
     for (q, _) in QUANTILES {
         let _ = write!(h, "<th>{q}</th>");
     }
     h.push_str("<th>max</th></tr>\n");
-    for s in &data.statistics {
+    for s in stats {
         let _ = write!(
             h,
             "<tr><td><code>{}</code></td><td>{}</td><td class=\"num\">{}</td><td class=\"num\">{}</td><td class=\"num\">{}</td><td class=\"num\">{}</td>",

@@ -6,6 +6,7 @@
 //! together and writes the report directory atomically. The report reads results and never
 //! changes them.
 
+mod airplane;
 mod compliance;
 mod data;
 mod error;
@@ -17,6 +18,7 @@ mod rerun;
 mod supersample;
 mod units;
 
+pub use airplane::{AirplaneReportSummary, AirplaneRerun, write_airplane_report};
 pub use compliance::{Check, Compliance, Verdict};
 pub use data::{CHOICE_METRIC, CaseRow, CaseScan, PLOTTED, RunData, read_run};
 pub use error::ReportError;

@@ -21,18 +21,14 @@ use arrow_array::{Array, ArrayRef, DictionaryArray, Float64Array, Int8Array, Rec
 use arrow_schema::{DataType, Field, Schema, SchemaRef};
 use parquet::arrow::ProjectionMask;
 use parquet::arrow::arrow_reader::ParquetRecordBatchReaderBuilder;
-use serde::{Deserialize, Serialize};
 
 use crate::airframe::outcome::{AirframeOutcome, EndReason, GearOutcome, Status};
 use crate::airframe::{Airplane, DesignLoads};
 use crate::gear::DIMENSIONLESS;
 use crate::output::OutputError;
-use crate::output::atomic::{AtomicFile, write_json};
 use crate::output::cases::{WEIGHT_COLUMN, encode};
+use crate::output::design::{Design, DesignCheck};
 use crate::output::schema::{STANDARD_GRAVITY, with_unit};
-
-/// The name of `design.json`.
-pub const DESIGN_FILE: &str = "design.json";
 
 /// Every status of an airframe landing, in the order of its dictionary keys.
 pub const STATUSES: [Status; 4] = [Status::Ok, Status::BottomedOut, Status::MaxSteps, Status::Diverged];
@@ -171,58 +167,6 @@ pub fn airplane_rows(
         columns.push(Arc::new(outcomes.iter().map(|o| gated(o, (m.2)(o))).collect::<Float64Array>()));
     }
     RecordBatch::try_new(schema.clone(), columns).map_err(|e| encode(path, &e))
-}
-
-/// One check of `design.json`: a gear's limit load against the campaign's cases.
-#[derive(Clone, Debug, PartialEq, Serialize, Deserialize)]
-pub struct DesignCheck {
-    /// The gear's name.
-    pub gear: String,
-    /// `vertical`, `drag` or `side`.
-    pub load: String,
-    /// The column of `cases.parquet` checked (the side load's magnitude is checked).
-    pub column: String,
-    /// The limit load, N.
-    pub limit_n: f64,
-    /// The largest load over the cases with values, N (`null` when no case has one).
-    pub worst_n: Option<f64>,
-    /// The case of the largest load.
-    pub worst_case_id: Option<u64>,
-    /// Margin of safety of the worst case, limit / worst - 1 (`null` for a zero worst load).
-    pub margin: Option<f64>,
-    /// Cases whose load exceeds the limit.
-    pub exceedances: u64,
-    /// Exceedances over the cases with values (weighted by the importance-sampling weights
-    /// when the campaign has them).
-    pub exceedance_probability: f64,
-    /// No case exceeds the limit.
-    pub pass: bool,
-}
-
-/// `design.json`: every `[[design]]` limit load of the airplane file against the campaign.
-#[derive(Clone, Debug, PartialEq, Serialize, Deserialize)]
-pub struct Design {
-    /// The airplane file.
-    pub airplane: String,
-    /// The preset the campaign set its base landing with, if any.
-    pub condition: Option<String>,
-    /// Its paragraph.
-    pub rule: Option<String>,
-    /// Cases in the file.
-    pub cases: u64,
-    /// Cases whose status has values (those checked).
-    pub cases_with_values: u64,
-    /// One row per gear and load given.
-    pub checks: Vec<DesignCheck>,
-    /// `pass` when every check passes, else `fail`.
-    pub result: String,
-}
-
-impl Design {
-    /// Writes `design.json` into `dir` under its temporary name.
-    pub fn write(&self, dir: &Path) -> Result<AtomicFile, OutputError> {
-        write_json(self, &dir.join(DESIGN_FILE))
-    }
 }
 
 /// The limit loads of `a` checked against the finished cases file `cases`.

@@ -523,3 +523,76 @@ fn airplane_reader_never_panics_on_mutated_numbers() {
     }
     assert!(tried > 200, "{tried}");
 }
+
+/// A landing's time history (`record_history`, `touchdown airplane --history`) samples the
+/// landing it belongs to and changes nothing else: every other result is the unrecorded
+/// landing's, bit for bit; the samples run from first contact to the end; each gear's largest
+/// sampled vertical force lies just under its located peak; and the file has a column per gear
+/// and channel, with its unit.
+#[test]
+fn the_time_history_samples_the_landing_without_changing_it() {
+    let landing = "sink_rate = \"2.7 m/s\"\nforward_speed = \"45 m/s\"\nlateral_speed = \"1 m/s\"\npitch = \"1 deg\"\n\
+                   roll = \"2 deg\"\nyaw = \"3 deg\"";
+    let (main, nose) = (gear("naca1154.toml"), gear("tnd8080-nose.toml"));
+    let a = parse(&airplane_text(&main, &nose, landing, ""));
+    let opts = AirframeOptions { max_time_s: 0.8, ..AirframeOptions::default() };
+    let plain = airframe::land(&a, &opts).unwrap();
+    let recorded = airframe::land(&a, &AirframeOptions { record_history: true, ..opts }).unwrap();
+    let h = &recorded.history;
+    assert!(plain.history.is_empty());
+    assert_eq!(AirframeOutcome { history: Vec::new(), ..recorded.clone() }, plain, "recording changed the landing");
+    assert_eq!(h[0].t_s, 0.0);
+    assert_eq!(h.last().unwrap().t_s, recorded.end_time_s);
+    assert!(h.windows(2).all(|w| w[1].t_s > w[0].t_s), "the samples' times increase");
+    assert!(h.len() > 4 * recorded.steps as usize / 2, "{} samples of {} steps", h.len(), recorded.steps);
+    for (i, g) in recorded.gears.iter().enumerate() {
+        let sampled = h.iter().map(|s| s.gears[i].vertical_n).fold(f64::NEG_INFINITY, f64::max);
+        let peak = g.peak_vertical_n;
+        assert!(sampled <= peak * (1.0 + 1e-12) && sampled > 0.97 * peak, "{}: sampled {sampled}, peak {peak}", g.name);
+    }
+    let up = h.iter().map(|s| s.cg_accel_up_g).fold(f64::NEG_INFINITY, f64::max);
+    assert!(up <= recorded.peak_cg_accel_up_g * (1.0 + 1e-12) && up > 0.97 * recorded.peak_cg_accel_up_g);
+
+    // The command's file, as CSV and as Parquet.
+    let dir = std::env::temp_dir().join(format!("touchdown-airplane-history-{}", std::process::id()));
+    std::fs::create_dir_all(&dir).unwrap();
+    let plane = root().join("campaigns/airplanes/tnd8080.toml");
+    for name in ["h.csv", "h.parquet"] {
+        let path = dir.join(name);
+        let o = Command::new(env!("CARGO_BIN_EXE_touchdown"))
+            .args(["airplane", plane.to_str().unwrap(), "--condition", "level-three-point", "--history"])
+            .arg(&path)
+            .output()
+            .unwrap();
+        assert!(o.status.success(), "{}", String::from_utf8_lossy(&o.stderr));
+        let names: Vec<String> = if name.ends_with(".csv") {
+            let text = std::fs::read_to_string(&path).unwrap();
+            let rows: Vec<&str> = text.lines().collect();
+            assert!(rows.len() > 100, "{} rows", rows.len());
+            rows[0].split(',').map(str::to_string).collect()
+        } else {
+            let file = std::fs::File::open(&path).unwrap();
+            let reader = parquet::arrow::arrow_reader::ParquetRecordBatchReaderBuilder::try_new(file).unwrap();
+            let schema = reader.schema().clone();
+            let unit = |c: &str| schema.field_with_name(c).unwrap().metadata().get("unit").cloned();
+            assert_eq!(unit("nose_vertical_force_n").as_deref(), Some("N"));
+            assert_eq!(unit("right_main_stroke_m").as_deref(), Some("m"));
+            assert_eq!(unit("pitch_deg").as_deref(), Some("deg"));
+            schema.fields().iter().map(|f| f.name().clone()).collect()
+        };
+        assert_eq!(names[0], "t_s");
+        for g in ["nose", "left_main", "right_main"] {
+            for c in ["vertical_force_n", "drag_force_n", "side_force_n", "strut_force_n", "stroke_m"] {
+                assert!(names.contains(&format!("{g}_{c}")), "{name}: no {g}_{c} in {names:?}");
+            }
+        }
+        assert!(names.ends_with(&["cg_accel_up_g", "load_factor_z", "roll_deg", "pitch_deg"].map(String::from)));
+    }
+    let o = Command::new(env!("CARGO_BIN_EXE_touchdown"))
+        .args(["airplane", plane.to_str().unwrap(), "--history", dir.join("h.txt").to_str().unwrap()])
+        .output()
+        .unwrap();
+    assert_eq!(o.status.code(), Some(2), "an unknown history format is bad input");
+    assert!(!dir.join("h.txt").exists());
+    std::fs::remove_dir_all(&dir).unwrap();
+}

@@ -229,11 +229,17 @@ fn each_case_equals_touchdown_airplane_run_alone_with_its_inputs() {
         finish(run_cmd(&campaign, &out, &["--cases", "3"]).output().unwrap());
         let (cols, _) = columns(&out.join("cases.parquet"));
         assert_eq!(num(&cols, "case_id"), [Some(0.0), Some(1.0), Some(2.0)]);
+        // The campaign's [solver] max_time, as the flag of the same name.
+        let file: toml::Table = std::fs::read_to_string(&campaign).unwrap().parse().unwrap();
+        let max_time = file.get("solver").and_then(|s| s.get("max_time")).and_then(|t| t.as_str()).map(str::to_string);
         let campaign = campaign.display();
         for i in 0..3 {
             let mut args: Vec<String> = vec!["airplane".into(), airplane.display().to_string(), "--json".into()];
             if let Some(c) = condition {
                 args.extend(["--condition".to_string(), c.to_string()]);
+            }
+            if let Some(t) = max_time.as_deref() {
+                args.extend(["--max-time".to_string(), t.to_string()]);
             }
             for &(column, flag, unit) in flags {
                 let v = num(&cols, column)[i].unwrap();
@@ -390,9 +396,9 @@ fn touchdown_sha256(bytes: &[u8]) -> String {
 /// A campaign on a copy of the TN D-8080 airplane with `[[design]]` limit loads: one the
 /// landings exceed (the nose's vertical), one they do not (a main's). `design.json` holds, for
 /// each, the worst case and the exceedances that the cases file itself shows.
-#[test]
-fn design_json_holds_the_worst_case_and_the_exceedances_of_the_cases() {
-    let dir = TempDir::new("airplane-campaign-design");
+/// The shipped TN D-8080 airplane with three limit loads (the nose gear's 14 kN exceeded), and a
+/// six-case three-point campaign of it whose landings end at `max_time` or earlier.
+fn design_campaign(dir: &TempDir, max_time: &str) -> PathBuf {
     let text = std::fs::read_to_string(root().join("campaigns/airplanes/tnd8080.toml")).unwrap();
     let gears = root().join("campaigns/gears");
     let airplane = dir.path("plane.toml");
@@ -401,10 +407,19 @@ fn design_json_holds_the_worst_case_and_the_exceedances_of_the_cases() {
     let campaign = dir.path("c.toml");
     std::fs::write(
         &campaign,
-        "name = \"d\"\nairplane = \"plane.toml\"\ncondition = \"level-three-point\"\ncases = 6\nseed = 3\n\n[inputs]\n\
-         sink_rate_mps = { dist = \"uniform\", min = 1.0, max = 3.0 }\n\n[solver]\nmax_time = \"0.3 s\"\n",
+        format!(
+            "name = \"d\"\nairplane = \"plane.toml\"\ncondition = \"level-three-point\"\ncases = 6\nseed = 3\n\n[inputs]\n\
+             sink_rate_mps = {{ dist = \"uniform\", min = 1.0, max = 3.0 }}\n\n[solver]\nmax_time = \"{max_time}\"\n"
+        ),
     )
     .unwrap();
+    campaign
+}
+
+#[test]
+fn design_json_holds_the_worst_case_and_the_exceedances_of_the_cases() {
+    let dir = TempDir::new("airplane-campaign-design");
+    let campaign = design_campaign(&dir, "0.3 s");
     let out = dir.path("out");
     let o = finish(run_cmd(&campaign, &out, &[]).output().unwrap());
     let stdout = String::from_utf8_lossy(&o.stdout);
@@ -581,4 +596,90 @@ fn bad_airplane_campaigns_exit_2_naming_the_file_and_key_and_write_nothing() {
     let stderr = String::from_utf8_lossy(&o.stderr);
     assert_eq!(o.status.code(), Some(2), "{stderr}");
     assert!(stderr.contains(&format!("{}: airplane: names an airplane", path.display())), "{stderr}");
+}
+
+/// The report of an airplane campaign's result: the limit loads of design.json in its table,
+/// each gear's case of largest peak vertical force (found here from cases.parquet) and the worst
+/// case of the side limit re-landed with their time histories and reproduced to 1e-9, the
+/// exceedance plots per load; a design.json whose stored worst case the re-landing does not
+/// reproduce is exit 1; a landing cut short by the time limit near its peak is flagged.
+#[test]
+fn the_report_of_an_airplane_campaign_re_lands_its_governing_cases_and_tables_its_limit_loads() {
+    let dir = TempDir::new("airplane-campaign-report");
+    let campaign = design_campaign(&dir, "1 s");
+    let out = dir.path("out");
+    finish(run_cmd(&campaign, &out, &[]).output().unwrap());
+    let o = finish(touchdown().args(["report", out.to_str().unwrap()]).output().unwrap());
+    let stdout = String::from_utf8_lossy(&o.stdout);
+    let (cols, _) = columns(&out.join("cases.parquet"));
+    let ids = num(&cols, "case_id");
+    let mut re_landed = Vec::new();
+    for g in ["nose", "left_main", "right_main"] {
+        let v = num(&cols, &format!("{g}_peak_vertical_force_n"));
+        let worst = (0..v.len()).max_by(|&a, &b| v[a].unwrap().total_cmp(&v[b].unwrap())).unwrap();
+        let id = ids[worst].unwrap() as u64;
+        let line = stdout
+            .lines()
+            .find(|l| l.contains(&format!("(largest {g} peak vertical force)")))
+            .unwrap_or_else(|| panic!("no line for {g}: {stdout}"));
+        assert!(line.starts_with(&format!("case {id} ")), "{g}'s worst is case {id}: {line}");
+        re_landed.push(id);
+    }
+    let side = stdout.lines().find(|l| l.contains("(worst right_main side load against its limit)")).expect(&stdout);
+    for line in stdout.lines().filter(|l| l.starts_with("case ")) {
+        let rel: f64 = line.split("relative difference ").nth(1).unwrap().split(',').next().unwrap().parse().unwrap();
+        assert!(rel <= 1e-9, "{line}");
+    }
+    let report = out.join("report");
+    let html = std::fs::read_to_string(report.join("report.html")).unwrap();
+    let design: Value = serde_json::from_str(&std::fs::read_to_string(out.join("design.json")).unwrap()).unwrap();
+    let table = html.split("<table id=\"design\">").nth(1).unwrap().split("</table>").next().unwrap();
+    let rows: Vec<&str> = table.split("<tr>").skip(2).collect();
+    assert_eq!(rows.len(), 3, "{table}");
+    for (row, check) in rows.iter().zip(design["checks"].as_array().unwrap()) {
+        assert!(row.starts_with(&format!(
+            "<td>{}</td><td>{}</td>",
+            check["gear"].as_str().unwrap(),
+            check["load"].as_str().unwrap()
+        )));
+        let verdict = if check["pass"].as_bool().unwrap() { ">pass<" } else { ">FAIL<" };
+        assert!(row.contains(verdict), "{row}");
+        assert!(row.contains(&format!(">{}<", check["exceedances"])), "{row}");
+    }
+    assert!(!html.contains("reached the time limit"), "these landings lift off before 1 s");
+    for name in [
+        "exceedance_peak_vertical_force_n.png",
+        "exceedance_peak_side_force_n.svg",
+        "exceedance_peak_load_factor_z.png",
+    ] {
+        assert!(report.join(name).is_file(), "{name}");
+    }
+    for id in &re_landed {
+        assert!(report.join(format!("history_{id}_vertical_force.svg")).is_file(), "history of case {id}");
+        assert!(html.contains(&format!("Case {id}: each gear")), "the page shows case {id}'s history");
+    }
+
+    // A stored worst side load the landing does not give: the re-landing says so, exit 1.
+    let side_id: u64 = side.split_whitespace().nth(1).unwrap().parse().unwrap();
+    let mut tampered = design.clone();
+    let check = tampered["checks"].as_array_mut().unwrap().iter_mut().find(|c| c["load"] == "side").unwrap();
+    assert_eq!(check["worst_case_id"], side_id);
+    check["worst_n"] = serde_json::json!(check["worst_n"].as_f64().unwrap() * 1.001);
+    std::fs::write(out.join("design.json"), tampered.to_string()).unwrap();
+    let o = touchdown().args(["report", out.to_str().unwrap()]).output().unwrap();
+    assert_eq!(o.status.code(), Some(1), "{}", String::from_utf8_lossy(&o.stdout));
+    let stderr = String::from_utf8_lossy(&o.stderr);
+    assert!(
+        stderr.contains(&format!("case {side_id} does not reproduce its stored right_main_peak_side_force_n")),
+        "{stderr}"
+    );
+
+    // Landings stopped at 20 ms, their mains still loading: every one is flagged.
+    let short = TempDir::new("airplane-campaign-report-short");
+    let campaign = design_campaign(&short, "0.02 s");
+    let out = short.path("out");
+    finish(run_cmd(&campaign, &out, &[]).output().unwrap());
+    finish(touchdown().args(["report", out.to_str().unwrap()]).output().unwrap());
+    let html = std::fs::read_to_string(out.join("report/report.html")).unwrap();
+    assert!(html.contains("6 landings (cases 0, 1, 2, 3, 4, 5) reached the time limit"), "not flagged");
 }

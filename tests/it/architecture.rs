@@ -129,10 +129,13 @@ fn files_holding(needles: &[&str]) -> BTreeSet<String> {
         );
         for file in files {
             let rel = file.strip_prefix(root).unwrap().display().to_string();
-            // The airplane campaign's columns name each gear's drag `<gear>_peak_drag_force_n`:
-            // the airframe's metric, not the single gear's that the recipe adds.
-            let aside =
-                rel.starts_with("src/validate/") || rel.ends_with("/tests.rs") || rel == "src/run/airplane_cases.rs";
+            // The airplane campaign's columns (and its report) name each gear's drag
+            // `<gear>_peak_drag_force_n`: the airframe's metric, not the single gear's that the
+            // recipe adds.
+            let aside = rel.starts_with("src/validate/")
+                || rel.ends_with("/tests.rs")
+                || rel == "src/run/airplane_cases.rs"
+                || rel == "src/report/airplane.rs";
             let text = std::fs::read_to_string(&file).unwrap();
             if !aside && needles.iter().any(|n| text.contains(n)) {
                 holding.insert(rel);
