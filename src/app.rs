@@ -58,23 +58,8 @@ pub fn run(cli: Cli) -> Result<(), Error> {
                 return airplane_run_cmd(&campaign, cases, seed, run, say);
             }
             let explicit = shard.as_deref().map(Shard::parse).transpose()?;
-            // `--shard` wins; else a Slurm array task or Kubernetes Indexed Job takes its shard
-            // from the environment, and writes it to a folder of its own inside DIR.
-            let scheduled = match explicit {
-                Some(_) => None,
-                None => scheduler_shard(&|k| std::env::var(k).ok())?,
-            };
             let campaign = Campaign::load(&campaign, Overrides { cases, seed, sampling: None })?;
-            let mut out = out.unwrap_or_else(|| PathBuf::from("output").join(&campaign.name));
-            let shard = match (explicit, scheduled) {
-                (Some(s), _) => s,
-                (None, Some(s)) => {
-                    out = out.join(format!("shard-{}-of-{}", s.shard.index, s.shard.count));
-                    say.note(&format!("shard {} from {}: writing {}", s.shard, s.source, out.display()));
-                    s.shard
-                }
-                (None, None) => Shard::WHOLE,
-            };
+            let (shard, out) = shard_and_out(explicit, out, &campaign.name, say)?;
             say.detail(&threads.describe());
             let run =
                 RunCmd { device, adapter: adapter.as_deref(), precision, shard, out_dir: out, batch_size, timings };
@@ -281,6 +266,29 @@ fn run_cmd(campaign: &Campaign, run: RunCmd, say: Say) -> Result<(), Error> {
     Ok(())
 }
 
+/// The shard a run takes and its output directory (`--out`, else `output/NAME`): `--shard`
+/// wins; else a Slurm array task or Kubernetes Indexed Job takes its shard from the environment
+/// and writes it to a folder of its own inside the directory; else the whole campaign.
+fn shard_and_out(
+    explicit: Option<Shard>,
+    out: Option<PathBuf>,
+    name: &str,
+    say: Say,
+) -> Result<(Shard, PathBuf), Error> {
+    let out = out.unwrap_or_else(|| PathBuf::from("output").join(name));
+    if let Some(s) = explicit {
+        return Ok((s, out));
+    }
+    match scheduler_shard(&|k| std::env::var(k).ok())? {
+        Some(s) => {
+            let out = out.join(format!("shard-{}-of-{}", s.shard.index, s.shard.count));
+            say.note(&format!("shard {} from {}: writing {}", s.shard, s.source, out.display()));
+            Ok((s.shard, out))
+        }
+        None => Ok((Shard::WHOLE, out)),
+    }
+}
+
 /// The options of `touchdown run` beside an airplane campaign.
 struct AirplaneRun<'a> {
     device: DeviceArg,
@@ -291,9 +299,8 @@ struct AirplaneRun<'a> {
     timings: bool,
 }
 
-/// `touchdown run` of an airplane campaign: the whole campaign on the CPU path (the airframe has
-/// no GPU path and no shards yet: `--device gpu`, `--adapter`, `--shard` and a scheduler's
-/// shard are refused), with progress lines on stderr.
+/// `touchdown run` of an airplane campaign, or of its shard, on the CPU path (the airframe has no
+/// GPU path yet: `--device gpu` and `--adapter` are refused), with progress lines on stderr.
 fn airplane_run_cmd(
     path: &Path,
     cases: Option<u64>,
@@ -302,15 +309,7 @@ fn airplane_run_cmd(
     say: Say,
 ) -> Result<(), Error> {
     let refuse = |flag: &str, why: &str| Err(Error::Input(format!("{}: {flag}: {why}", path.display())));
-    if let Some(s) = run.shard {
-        return refuse(
-            &format!("--shard {s}"),
-            "an airplane campaign runs whole (its shards cannot be merged yet): remove --shard",
-        );
-    }
-    if let Some(s) = scheduler_shard(&|k| std::env::var(k).ok())? {
-        return refuse(&s.source, "an airplane campaign runs whole (no shards): run it as one task");
-    }
+    let explicit = run.shard.map(Shard::parse).transpose()?;
     if run.device == DeviceArg::Gpu {
         return refuse("--device gpu", "the airframe has no GPU path yet: use --device auto or cpu");
     }
@@ -318,13 +317,13 @@ fn airplane_run_cmd(
         return refuse("--adapter", "the airframe has no GPU path yet, so no adapter to pick: remove it");
     }
     let c = AirplaneCampaign::load(path, cases, seed)?;
-    let out_dir = run.out.unwrap_or_else(|| PathBuf::from("output").join(&c.name));
+    let (shard, out_dir) = shard_and_out(explicit, run.out, &c.name, say)?;
     let note = match run.device {
         DeviceArg::Auto => "auto: the CPU path (the airframe has no GPU path yet)".to_string(),
         _ => "--device cpu".to_string(),
     };
     say.note(&note);
-    let opts = AirplaneRunOptions { out_dir: out_dir.clone(), batch_size: run.batch_size, device_note: note };
+    let opts = AirplaneRunOptions { out_dir: out_dir.clone(), shard, batch_size: run.batch_size, device_note: note };
     let started = Instant::now();
     let mut last = 0.0;
     let manifest = run_airplane_campaign(&c, &opts, &mut |event| match event {

@@ -136,7 +136,7 @@ pub enum Command {
     /// was interrupted resumes from its last
     /// completed batch when started again with the same command. A campaign that names an
     /// `airplane` scatters a whole airplane's landing on the CPU path (its columns per gear,
-    /// design.json for the airplane file's `[[design]]`; no shards, no GPU path yet).
+    /// design.json for the airplane file's `[[design]]`; no GPU path yet).
     Run {
         /// Campaign file (TOML).
         campaign: PathBuf,

@@ -6,33 +6,40 @@
 //!
 //! The stages run one after the other on this thread (the landings on rayon's pool): an
 //! airframe landing costs milliseconds, against microseconds to draw or encode a case, so
-//! overlapping them as the gear runner does would gain nothing worth its threads. There are
-//! no shards: the whole campaign runs in one directory.
+//! overlapping them as the gear runner does would gain nothing worth its threads. A shard runs
+//! its block of cases as a gear campaign's does, and `merge` joins the shards.
 
-use std::path::PathBuf;
+use std::path::{Path, PathBuf};
+
+use arrow_schema::Schema;
 use std::time::{Duration, Instant};
 
-use super::airplane_cases::{END_REASONS, airplane_rows, airplane_schema, compute_design, status_names};
+use super::airplane_cases::{
+    DesignLimit, END_REASONS, airplane_rows, airplane_schema, compute_design, design_limits, status_names,
+};
 use super::checkpoint::{RunIdentity, WorkDir};
 use super::runner::{
     MAX_BATCHES, RunEvent, batches_to_do, check_inputs_apart, in_work_dir, metric_columns, publish_result,
     weight_column,
 };
 use crate::airframe::batch::{AirplaneCase, run_airplane_batch};
-use crate::campaign::AirplaneCampaign;
+use crate::campaign::{AirplaneCampaign, Shard};
 use crate::error::Error;
-use crate::output::Manifest;
+use crate::output::atomic::AtomicFile;
 use crate::output::cases::{SCHEMA_VERSION, keys, weighting_metadata};
 use crate::output::manifest::{AirplaneRecord, GearRecord, StageTimings};
 use crate::output::publish;
 use crate::output::schema::provenance_of;
 use crate::output::statistics::write_statistics;
+use crate::output::{Manifest, OutputError};
 
 /// How to run an airplane campaign.
 #[derive(Clone, Debug)]
 pub struct AirplaneRunOptions {
     /// Output directory (created if needed).
     pub out_dir: PathBuf,
+    /// Which block of the cases to run.
+    pub shard: Shard,
     /// Cases per batch and row group.
     pub batch_size: usize,
     /// What `--device` chose and why (recorded in the manifest).
@@ -55,13 +62,14 @@ pub fn run_airplane_campaign(
     let started = Instant::now();
     let dir = &opts.out_dir;
     let batch = opts.batch_size.max(1) as u64;
-    let batches_n = c.cases.div_ceil(batch);
+    let range = opts.shard.range(c.cases);
+    let n = range.end - range.start;
+    let batches_n = n.div_ceil(batch);
     if batches_n > MAX_BATCHES {
         return Err(Error::Input(format!(
-            "--batch-size {batch}: cuts the {} cases into {batches_n} batches, more than the {MAX_BATCHES} a run keeps \
+            "--batch-size {batch}: cuts the {n} cases into {batches_n} batches, more than the {MAX_BATCHES} a run keeps \
              as checkpoint parts: give --batch-size {} or more",
-            c.cases,
-            c.cases.div_ceil(MAX_BATCHES)
+            n.div_ceil(MAX_BATCHES)
         )));
     }
     let identity = RunIdentity {
@@ -71,8 +79,8 @@ pub fn run_airplane_campaign(
         seed: c.seed,
         cases: c.cases,
         sampling: c.sampling.as_str().to_string(),
-        shard: "1/1".into(),
-        case_range: [0, c.cases],
+        shard: opts.shard.to_string(),
+        case_range: [range.start, range.end],
         batch_size: batch,
         device: "cpu".into(),
         precision: "f64".into(),
@@ -81,6 +89,24 @@ pub fn run_airplane_campaign(
     };
     check_inputs_apart(dir, &c.input_files())?;
     in_work_dir(dir, &identity, |work, resumed| run_in(c, opts, &identity, work, resumed, started, events))
+}
+
+/// The airplane file, its limit loads and the campaign's preset (name and rule) that
+/// `design.json` checks and names.
+pub(super) type DesignOf<'a> = (&'a str, &'a [DesignLimit], Option<(&'a str, &'a str)>);
+
+/// What a run, or a merge, of an airplane campaign derives from its finished `cases` (of
+/// `schema`) into `stage`: the statistics and `design.json`.
+pub(super) fn airplane_results(
+    cases: &Path,
+    schema: &Schema,
+    stage: &Path,
+    (airplane, limits, condition): DesignOf,
+) -> Result<Vec<AtomicFile>, OutputError> {
+    let provenance = provenance_of(cases)?;
+    let mut files = write_statistics(cases, &metric_columns(schema), weight_column(schema), stage, &provenance)?;
+    files.push(compute_design(cases, airplane, limits, condition)?.write(stage)?);
+    Ok(files)
 }
 
 fn run_in(
@@ -93,7 +119,9 @@ fn run_in(
     events: &mut dyn FnMut(RunEvent),
 ) -> Result<Manifest, Error> {
     let dir = &opts.out_dir;
-    let (total, batch) = (c.cases, identity.batch_size);
+    let batch = identity.batch_size;
+    let range = opts.shard.range(c.cases);
+    let total = range.end - range.start;
     let solver_keys: Vec<(String, String)> = identity
         .solver
         .iter()
@@ -112,7 +140,7 @@ fn run_in(
         (keys::GEAR, c.airplane_path.display().to_string()),
         (keys::GEAR_SHA256, c.airplane_sha256.clone()),
         (keys::CASES, c.cases.to_string()),
-        (keys::SHARD, "1/1".to_string()),
+        (keys::SHARD, opts.shard.to_string()),
         (keys::CAMPAIGN_TOML, c.campaign_toml.clone()),
     ];
     metadata.extend(solver_keys.iter().map(|(k, v)| (k.as_str(), v.clone())));
@@ -120,9 +148,10 @@ fn run_in(
     let inputs = c.value_columns();
     let names: Vec<&str> = c.base.mounts.iter().map(|m| m.name.as_str()).collect();
     let schema = airplane_schema(&inputs, &names);
-    let (batches, todo, rejected) = batches_to_do(work, 0..total, batch, events)?;
-    let from_case = todo.first().map_or(total, |b| b.cases.start);
+    let (batches, todo, rejected) = batches_to_do(work, range.clone(), batch, events)?;
+    let from_case = todo.first().map_or(range.end, |b| b.cases.start);
     let mut done = total - todo.iter().map(|b| b.cases.end - b.cases.start).sum::<u64>();
+    let computed = total - done;
     if resumed {
         events(RunEvent::Resumed { from_case, done, total });
     }
@@ -163,16 +192,10 @@ fn run_in(
     let cases = work.assemble(&batches, &stage.join("cases.parquet"), &metadata, &statuses, &end_reasons)?;
     let assembly = t.elapsed();
     let t = Instant::now();
-    let provenance = provenance_of(cases.file.tmp_path())?;
-    let mut files = write_statistics(
-        cases.file.tmp_path(),
-        &metric_columns(&cases.schema),
-        weight_column(&cases.schema),
-        &stage,
-        &provenance,
-    )?;
+    let airplane = c.base.path.display().to_string();
+    let limits = design_limits(&c.base);
     let condition = c.condition.map(|p| (p.name(), p.rule()));
-    files.push(compute_design(cases.file.tmp_path(), &c.base, condition)?.write(&stage)?);
+    let mut files = airplane_results(cases.file.tmp_path(), &cases.schema, &stage, (&airplane, &limits, condition))?;
     files.insert(0, cases.file);
     let timings = StageTimings {
         sampling_s: sampling.as_secs_f64(),
@@ -217,8 +240,8 @@ fn run_in(
         touchdown_commit: crate::COMMIT.to_string(),
         seed: c.seed,
         cases: c.cases,
-        shard: "1/1".into(),
-        case_range: [0, total],
+        shard: opts.shard.to_string(),
+        case_range: [range.start, range.end],
         sampling: c.sampling.as_str().to_string(),
         inputs: c.inputs.iter().map(|i| i.key.clone()).collect(),
         weighted: c.weighted(),
@@ -229,7 +252,7 @@ fn run_in(
         precision: "f64".into(),
         device_note: opts.device_note.clone(),
         wall_time_s,
-        cases_per_second: (total - from_case) as f64 / wall_time_s,
+        cases_per_second: computed as f64 / wall_time_s,
         status_counts: cases.status_counts,
         end_reason_counts: cases.end_reason_counts,
         cases_recomputed_on_cpu: 0,

@@ -169,34 +169,64 @@ pub fn airplane_rows(
     RecordBatch::try_new(schema.clone(), columns).map_err(|e| encode(path, &e))
 }
 
-/// The limit loads of `a` checked against the finished cases file `cases`.
-pub fn compute_design(cases: &Path, a: &Airplane, condition: Option<(&str, &str)>) -> Result<Design, OutputError> {
-    let io = |source| OutputError::Io { path: cases.to_path_buf(), source };
-    let builder =
-        ParquetRecordBatchReaderBuilder::try_new(File::open(cases).map_err(io)?).map_err(|e| encode(cases, &e))?;
-    let schema = builder.schema().clone();
-    let wanted: Vec<(&DesignLoads, &str, f64, String)> = a
-        .design
+/// One limit load to check: the gear, the load (`vertical`, `drag`, `side`), the limit (N) and
+/// the column of `cases.parquet` it bounds.
+#[derive(Clone, Debug, PartialEq)]
+pub struct DesignLimit {
+    /// The gear's name.
+    pub gear: String,
+    /// `vertical`, `drag` or `side`.
+    pub load: String,
+    /// The limit load, N.
+    pub limit_n: f64,
+    /// The column checked.
+    pub column: String,
+}
+
+/// Every `[[design]]` limit load of `a`, in the file's order (vertical, drag, side per gear).
+pub fn design_limits(a: &Airplane) -> Vec<DesignLimit> {
+    a.design
         .iter()
-        .flat_map(|d| {
+        .flat_map(|d: &DesignLoads| {
             [
                 ("vertical", d.vertical_n, "peak_vertical_force_n"),
                 ("drag", d.drag_n, "peak_drag_force_n"),
                 ("side", d.side_n, "peak_side_force_n"),
             ]
             .into_iter()
-            .filter_map(move |(load, limit, suffix)| Some((d, load, limit?, format!("{}_{suffix}", d.gear))))
+            .filter_map(move |(load, limit, suffix)| {
+                Some(DesignLimit {
+                    gear: d.gear.clone(),
+                    load: load.into(),
+                    limit_n: limit?,
+                    column: format!("{}_{suffix}", d.gear),
+                })
+            })
         })
-        .collect();
+        .collect()
+}
+
+/// The limit loads `limits` of the airplane file `airplane` checked against the finished cases
+/// file `cases` of a campaign with the preset `condition` (name and rule).
+pub fn compute_design(
+    cases: &Path,
+    airplane: &str,
+    limits: &[DesignLimit],
+    condition: Option<(&str, &str)>,
+) -> Result<Design, OutputError> {
+    let io = |source| OutputError::Io { path: cases.to_path_buf(), source };
+    let builder =
+        ParquetRecordBatchReaderBuilder::try_new(File::open(cases).map_err(io)?).map_err(|e| encode(cases, &e))?;
+    let schema = builder.schema().clone();
     let index = |name: &str| schema.index_of(name).map_err(|e| encode(cases, &e));
     let mut roots = vec![0, index("status")?];
     let weight = schema.index_of(WEIGHT_COLUMN).ok();
     roots.extend(weight);
-    for w in &wanted {
-        roots.push(index(&w.3)?);
+    for w in limits {
+        roots.push(index(&w.column)?);
     }
     let mask = ProjectionMask::roots(builder.parquet_schema(), roots);
-    let mut worst: Vec<(Option<f64>, Option<u64>, u64, f64)> = vec![(None, None, 0, 0.0); wanted.len()];
+    let mut worst: Vec<(Option<f64>, Option<u64>, u64, f64)> = vec![(None, None, 0, 0.0); limits.len()];
     let (mut rows, mut with_values, mut total_weight) = (0u64, 0u64, 0.0);
     for batch in builder.with_projection(mask).build().map_err(|e| encode(cases, &e))? {
         let batch = batch.map_err(|e| encode(cases, &e))?;
@@ -216,8 +246,8 @@ pub fn compute_design(cases: &Path, a: &Airplane, condition: Option<(&str, &str)
             with_values += 1;
             let wr = w.as_ref().map_or(1.0, |w| w.value(r));
             total_weight += wr;
-            for (k, want) in wanted.iter().enumerate() {
-                let col = batch.column_by_name(&want.3).expect("projected").as_primitive::<Float64Type>();
+            for (k, want) in limits.iter().enumerate() {
+                let col = batch.column_by_name(&want.column).expect("projected").as_primitive::<Float64Type>();
                 if col.is_null(r) {
                     continue;
                 }
@@ -226,24 +256,24 @@ pub fn compute_design(cases: &Path, a: &Airplane, condition: Option<(&str, &str)
                 if slot.0.is_none_or(|x| v > x) {
                     (slot.0, slot.1) = (Some(v), Some(ids.value(r)));
                 }
-                if v > want.2 {
+                if v > want.limit_n {
                     slot.2 += 1;
                     slot.3 += wr;
                 }
             }
         }
     }
-    let checks: Vec<DesignCheck> = wanted
+    let checks: Vec<DesignCheck> = limits
         .iter()
         .zip(&worst)
         .map(|(w, &(worst_n, worst_case_id, exceedances, weight_over))| DesignCheck {
-            gear: w.0.gear.clone(),
-            load: w.1.to_string(),
-            column: w.3.clone(),
-            limit_n: w.2,
+            gear: w.gear.clone(),
+            load: w.load.clone(),
+            column: w.column.clone(),
+            limit_n: w.limit_n,
             worst_n,
             worst_case_id,
-            margin: worst_n.filter(|&x| x > 0.0).map(|x| w.2 / x - 1.0),
+            margin: worst_n.filter(|&x| x > 0.0).map(|x| w.limit_n / x - 1.0),
             exceedances,
             exceedance_probability: if total_weight > 0.0 { weight_over / total_weight } else { 0.0 },
             pass: exceedances == 0,
@@ -251,7 +281,7 @@ pub fn compute_design(cases: &Path, a: &Airplane, condition: Option<(&str, &str)
         .collect();
     let result = if checks.iter().all(|c| c.pass) { "pass" } else { "fail" };
     Ok(Design {
-        airplane: a.path.display().to_string(),
+        airplane: airplane.to_string(),
         condition: condition.map(|c| c.0.to_string()),
         rule: condition.map(|c| c.1.to_string()),
         cases: rows,

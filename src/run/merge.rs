@@ -22,13 +22,16 @@ use parquet::arrow::ProjectionMask;
 use parquet::arrow::arrow_reader::ParquetRecordBatchReaderBuilder;
 use parquet::file::metadata::KeyValue;
 
+use super::airplane::airplane_results;
+use super::airplane_cases::DesignLimit;
 use super::checkpoint::WorkDir;
 use super::runner::{RESULT_FILES, check_inputs_apart, derived_results, publish_result};
 use super::verify::verify;
 use crate::campaign::{CampaignError, Shard};
 use crate::error::Error;
-use crate::output::atomic::AtomicFile;
+use crate::output::atomic::{AtomicFile, read_json};
 use crate::output::cases::{CasesConcat, CasesWriter, WEIGHT_COLUMN, WeightSums, encode, keys};
+use crate::output::design::{DESIGN_FILE, Design};
 use crate::output::digest::sha256_hex;
 use crate::output::fatigue::{self, Fatigue, FatigueCriteria};
 use crate::output::publish;
@@ -56,12 +59,6 @@ fn check_parts(dirs: &[PathBuf]) -> Result<Vec<Part>, CampaignError> {
         let manifest = Manifest::read(dir).map_err(|e| {
             merge_err(dir, format!("{e}; give the output directory of a finished `touchdown run --shard`"))
         })?;
-        if manifest.airplane.is_some() {
-            return Err(merge_err(
-                dir,
-                "is an airplane campaign's result, which runs whole (no shards): there is nothing to merge".into(),
-            ));
-        }
         let shard = Shard::parse(&manifest.shard).map_err(|e| merge_err(dir, format!("manifest.json: {e}")))?;
         parts.push(Part { dir: dir.clone(), manifest, shard });
     }
@@ -400,7 +397,32 @@ fn merge_in(
 ) -> Result<Manifest, Error> {
     let stage = publish::stage(work.path())?;
     let (cases_file, schema, weights) = merge_cases(parts, &stage.join("cases.parquet"), mixed)?;
-    let mut files = derived_results(cases_file.tmp_path(), &schema, &stage)?;
+    let mut files = match &parts[0].manifest.airplane {
+        // An airplane campaign's shards check the limit loads of its first shard's design.json
+        // (one airplane file: their digests are equal).
+        Some(_) => {
+            let path = parts[0].dir.join(DESIGN_FILE);
+            let design: Design = read_json(&path, DESIGN_FILE)
+                .map_err(|problem| CampaignError::Merge { dir: parts[0].dir.clone(), problem })?
+                .ok_or_else(|| CampaignError::Merge {
+                    dir: parts[0].dir.clone(),
+                    problem: format!("has no {DESIGN_FILE}: not a finished airplane campaign's shard"),
+                })?;
+            let limits: Vec<DesignLimit> = design
+                .checks
+                .iter()
+                .map(|c| DesignLimit {
+                    gear: c.gear.clone(),
+                    load: c.load.clone(),
+                    limit_n: c.limit_n,
+                    column: c.column.clone(),
+                })
+                .collect();
+            let condition = design.condition.as_deref().zip(design.rule.as_deref());
+            airplane_results(cases_file.tmp_path(), &schema, &stage, (&design.airplane, &limits, condition))?
+        }
+        None => derived_results(cases_file.tmp_path(), &schema, &stage)?,
+    };
     if let Some(c) = criteria {
         files.push(compliance::compute(cases_file.tmp_path(), &c, &Shard::WHOLE.to_string())?.write(&stage)?);
     }

@@ -498,7 +498,7 @@ fn a_killed_airplane_run_resumes_and_a_rerun_with_other_inputs_is_refused() {
 /// Bad airplane campaigns exit 2 with a message naming the campaign file and the key, before
 /// any output directory exists: an unknown input, a gear key the airframe cannot scatter, a
 /// preset that does not exist, both `gear` and `airplane`, values outside what the airplane
-/// accepts, a solver key the airframe has not, and `--shard`/`--device gpu`.
+/// accepts, a solver key the airframe has not, and `--device gpu`.
 #[test]
 fn bad_airplane_campaigns_exit_2_naming_the_file_and_key_and_write_nothing() {
     let dir = TempDir::new("airplane-campaign-bad");
@@ -553,7 +553,6 @@ fn bad_airplane_campaigns_exit_2_naming_the_file_and_key_and_write_nothing() {
             &[],
         ),
         (base.replace("seed = 11", "seed = 11\nfatigue = 1"), "fatigue", "is a key of a gear campaign", &[]),
-        (base.clone(), "--shard 1/2", "an airplane campaign runs whole", &["--shard", "1/2"]),
     ];
     for (i, (body, key, problem, extra)) in cases.iter().enumerate() {
         let path = dir.path(&format!("bad{i}.toml"));
@@ -682,4 +681,62 @@ fn the_report_of_an_airplane_campaign_re_lands_its_governing_cases_and_tables_it
     finish(touchdown().args(["report", out.to_str().unwrap()]).output().unwrap());
     let html = std::fs::read_to_string(out.join("report/report.html")).unwrap();
     assert!(html.contains("6 landings (cases 0, 1, 2, 3, 4, 5) reached the time limit"), "not flagged");
+}
+
+/// An airplane campaign run in three shards (two by `--shard`, one as a Slurm array's task into
+/// its own folder) and merged equals the whole run: `cases.parquet`, the statistics and
+/// exceedance tables row for row, `design.json` (checked again over the merged cases) and the
+/// manifest's counts; the merged result verifies and its report re-lands its governing cases. A
+/// shard that is not one is exit 2.
+#[test]
+fn an_airplane_campaign_run_in_shards_and_merged_equals_the_whole_run() {
+    let dir = TempDir::new("airplane-campaign-shards");
+    let campaign = design_campaign(&dir, "0.3 s");
+    let whole = dir.path("whole");
+    finish(run_cmd(&campaign, &whole, &[]).output().unwrap());
+    let shards = dir.path("shards");
+    for k in [1, 3] {
+        let out = shards.join(format!("shard-{k}-of-3"));
+        finish(run_cmd(&campaign, &out, &["--shard", &format!("{k}/3")]).output().unwrap());
+    }
+    let o = finish(
+        run_cmd(&campaign, &shards, &[])
+            .env("SLURM_ARRAY_TASK_ID", "2")
+            .env("SLURM_ARRAY_TASK_MIN", "1")
+            .env("SLURM_ARRAY_TASK_COUNT", "3")
+            .output()
+            .unwrap(),
+    );
+    assert!(String::from_utf8_lossy(&o.stderr).contains("shard 2/3 from"), "{}", String::from_utf8_lossy(&o.stderr));
+    let parts: Vec<PathBuf> = (1..=3).map(|k| shards.join(format!("shard-{k}-of-3"))).collect();
+    for (k, p) in parts.iter().enumerate() {
+        let m = manifest(p);
+        assert_eq!(m["shard"], format!("{}/3", k + 1));
+        assert_eq!(m["case_range"], serde_json::json!([2 * k, 2 * k + 2]), "{}", p.display());
+    }
+    let merged = dir.path("merged");
+    let mut args = vec!["merge".to_string()];
+    args.extend(parts.iter().map(|p| p.display().to_string()));
+    args.extend(["--out".to_string(), merged.display().to_string()]);
+    finish(touchdown().args(&args).output().unwrap());
+    for f in ["cases.parquet", "statistics.parquet", "exceedance.parquet"] {
+        assert_eq!(rows(&merged.join(f)), rows(&whole.join(f)), "{f}");
+    }
+    let json =
+        |d: &Path| -> Value { serde_json::from_str(&std::fs::read_to_string(d.join("design.json")).unwrap()).unwrap() };
+    assert_eq!(json(&merged), json(&whole));
+    let (m, w) = (manifest(&merged), manifest(&whole));
+    for key in ["shard", "case_range", "status_counts", "end_reason_counts", "airplane", "solver"] {
+        assert_eq!(m[key], w[key], "manifest {key}");
+    }
+    assert_eq!(m["merged_from"].as_array().unwrap().len(), 3);
+    finish(touchdown().args(["verify", merged.to_str().unwrap()]).output().unwrap());
+    let o = finish(touchdown().args(["report", merged.to_str().unwrap()]).output().unwrap());
+    assert!(String::from_utf8_lossy(&o.stdout).contains("(largest nose peak vertical force)"));
+
+    let out = dir.path("bad-shard");
+    let o = run_cmd(&campaign, &out, &["--shard", "4/3"]).output().unwrap();
+    assert_eq!(o.status.code(), Some(2));
+    assert!(String::from_utf8_lossy(&o.stderr).contains("--shard 4/3"), "{}", String::from_utf8_lossy(&o.stderr));
+    assert!(!out.exists());
 }
