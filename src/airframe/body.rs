@@ -280,6 +280,25 @@ pub struct Eval {
     pub moment_ext_e: Vector3<f64>,
 }
 
+/// J^T v of a partial-velocity matrix `j` (3 x n) and an earth-axes vector `v`, in the order
+/// nalgebra's product takes (`v[0] j[0, r]`, then the other rows added), without its
+/// temporaries: the assembly's hot path.
+fn transposed_times(j: &DMatrix<f64>, v: &Vector3<f64>) -> DVector<f64> {
+    DVector::from_fn(j.ncols(), |r, _| v[0] * j[(0, r)] + v[1] * j[(1, r)] + v[2] * j[(2, r)])
+}
+
+/// J x of a partial-velocity matrix `j` (3 x n) and generalized speeds `x`, column by column as
+/// nalgebra's product takes them.
+fn times(j: &DMatrix<f64>, x: &DVector<f64>) -> Vector3<f64> {
+    let mut a = Vector3::new(x[0] * j[(0, 0)], x[0] * j[(1, 0)], x[0] * j[(2, 0)]);
+    for c in 1..j.ncols() {
+        for k in 0..3 {
+            a[k] += x[c] * j[(k, c)];
+        }
+    }
+    a
+}
+
 /// The partial velocities of gear `i`'s axle (3 x n, earth axes) at offset `rho` from the c.g.,
 /// with its strut's column `col` when it telescopes and its fore-aft column `(column, aft
 /// direction)` when it is compliant.
@@ -433,7 +452,7 @@ pub fn assemble(b: &Body, d: &[GearDiscrete], t_s: f64, y: &State) -> System {
         let gyro_wheel_b = i_w * spin * omega.cross(&m.spin_axis_b);
         let moment_b = contact_b - gyro_wheel_b;
         let applied = m.m2 * g_e + ground_e - m.m2 * c_e;
-        forces += j.transpose() * applied;
+        forces += transposed_times(&j, &applied);
         for k in 0..3 {
             forces[3 + k] += moment_b[k];
         }
@@ -444,7 +463,7 @@ pub fn assemble(b: &Body, d: &[GearDiscrete], t_s: f64, y: &State) -> System {
             if d[i].spun_up && fv > 0.0 && b.forward_speed_mps > 0.0 && i_w > 0.0 {
                 let unit_e = -heading;
                 let (about_unit, unit_b) = on_wheel(&unit_e);
-                let mut unit_force = j.transpose() * unit_e;
+                let mut unit_force = transposed_times(&j, &unit_e);
                 for k in 0..3 {
                     unit_force[3 + k] += unit_b[k];
                 }
@@ -463,7 +482,19 @@ pub fn assemble(b: &Body, d: &[GearDiscrete], t_s: f64, y: &State) -> System {
             core.push(f_core);
             forces[col.expect("a free strut has its row")] -= f_core;
         }
-        mass += m.m2 * j.transpose() * &j;
+        // m2 J^T J, the unsprung mass's share, summed over the three rows in turn; J has columns
+        // only for the body's six speeds, the strut and the fore-aft deflection (the other
+        // products are zeros).
+        let nonzero = || (0..6).chain(col).chain(fa_col);
+        for r in nonzero() {
+            for c in nonzero() {
+                let mut sum = m.m2 * j[(0, r)] * j[(0, c)];
+                for a in 1..3 {
+                    sum += m.m2 * j[(a, r)] * j[(a, c)];
+                }
+                mass[(r, c)] += sum;
+            }
+        }
         gears[i] = GearForces {
             stroke_m: s,
             stroke_rate_mps: sdot,
@@ -507,12 +538,21 @@ pub fn evaluate(b: &Body, d: &[GearDiscrete], t_s: f64, y: &State) -> (DVector<f
     let Some(chol) = reduced.cholesky() else {
         return (DVector::from_element(n, f64::NAN), Eval::default());
     };
-    let solve = |q: &DVector<f64>| -> DVector<f64> {
-        let x = chol.solve(&DVector::from_iterator(rows.len(), rows.iter().map(|&r| q[r])));
-        let mut full = DVector::zeros(n);
+    // M^-1 q into `full` (locked rows 0), through the moving rows' factor; `x` is its scratch.
+    let solve_into = |q: &DVector<f64>, x: &mut DVector<f64>, full: &mut DVector<f64>| {
+        for (k, &r) in rows.iter().enumerate() {
+            x[k] = q[r];
+        }
+        chol.solve_mut(x);
+        full.fill(0.0);
         for (k, &r) in rows.iter().enumerate() {
             full[r] = x[k];
         }
+    };
+    let mut scratch = DVector::zeros(rows.len());
+    let solve = |q: &DVector<f64>| -> DVector<f64> {
+        let mut full = DVector::zeros(n);
+        solve_into(q, &mut DVector::zeros(rows.len()), &mut full);
         full
     };
     // The rolling wheels' drags F: M u' = Q + sum F_j f_j with r_i omega_i' = h_i . a_i, where
@@ -522,8 +562,7 @@ pub fn evaluate(b: &Body, d: &[GearDiscrete], t_s: f64, y: &State) -> (DVector<f
     let w: Vec<DVector<f64>> = sys.rolling.iter().map(|r| solve(&r.unit_force)).collect();
     let heading_rate = |i: usize, v: &DVector<f64>| -> f64 {
         let r = &sys.rolling[i];
-        let a = &sys.partials[r.gear] * v;
-        r.heading_e.dot(&Vector3::new(a[0], a[1], a[2]))
+        r.heading_e.dot(&times(&sys.partials[r.gear], v))
     };
     let a_roll = DMatrix::from_fn(k_roll, k_roll, |i, j| {
         let own = if i == j { sys.rolling[i].radius_m * sys.rolling[i].spin_per_drag } else { 0.0 };
@@ -537,12 +576,13 @@ pub fn evaluate(b: &Body, d: &[GearDiscrete], t_s: f64, y: &State) -> (DVector<f
     let mut axial = [0.0; super::MAX_GEARS];
     let g_e = Vector3::new(0.0, 0.0, G);
     let mut ground = [Vector3::zeros(); super::MAX_GEARS];
+    let mut q = sys.forces.clone();
     for _pass in 0..100 {
-        let mut q = sys.forces.clone();
+        q.copy_from(&sys.forces);
         for (j, fr) in friction.iter().enumerate() {
             q[6 + j] -= fr;
         }
-        udot = solve(&q);
+        solve_into(&q, &mut scratch, &mut udot);
         if k_roll > 0 {
             let rhs = DVector::from_fn(k_roll, |i, _| {
                 let r = &sys.rolling[i];
@@ -560,8 +600,7 @@ pub fn evaluate(b: &Body, d: &[GearDiscrete], t_s: f64, y: &State) -> (DVector<f
             ground[r.gear] -= drag[j] * r.heading_e;
         }
         for (i, m) in b.gears.iter().enumerate() {
-            let a = &sys.partials[i] * &udot;
-            let accel = Vector3::new(a[0], a[1], a[2]) + sys.bias_e[i];
+            let accel = times(&sys.partials[i], &udot) + sys.bias_e[i];
             // The force of the strut on the unsprung mass, in body axes: its axial part is the
             // strut force, the rest the normal force of the bearings.
             let f_b = sys.rot.transpose() * (m.m2 * accel - m.m2 * g_e - ground[i]);
