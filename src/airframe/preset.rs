@@ -6,6 +6,7 @@
 use nalgebra::{UnitQuaternion, Vector3};
 
 use super::file::{Airplane, Mount};
+use super::outcome::AirframeOutcome;
 use crate::gear::GearError;
 use crate::regulation::{RegulationKind, part23_descent_velocity_mps};
 
@@ -222,6 +223,48 @@ pub fn roles(a: &Airplane) -> Result<Roles, GearError> {
         });
     }
     Ok(Roles { nose: ahead[0], left: left[0], right: right[0] })
+}
+
+/// 25.485's static side load at one main beside its drift landing's dynamic side force.
+#[derive(Clone, Copy, Debug, PartialEq)]
+pub struct DriftSide {
+    /// The gear's index.
+    pub gear: usize,
+    /// The drift landing's side force is toward the centre line (against the gear's own side).
+    pub inward: bool,
+    /// The rule's factor: `SIDE_INWARD` or `SIDE_OUTWARD`.
+    pub factor: f64,
+    /// F_v,max: the peak vertical force of the level landing (the same without the drift), N.
+    pub level_peak_vertical_n: f64,
+    /// The rule's side load, factor x `vertical_n()`, with the sign of the dynamic side force
+    /// (to the wheel's right positive), N.
+    pub side_n: f64,
+}
+
+impl DriftSide {
+    /// 0.5 F_v,max: the vertical load the rule's factor takes, N.
+    pub fn vertical_n(&self) -> f64 {
+        SIDE_VERTICAL_SHARE * self.level_peak_vertical_n
+    }
+}
+
+/// 25.485 at the left and right mains of `a` (`roles`): the drift landing `drift`'s side force
+/// directions, and the rule's side loads on half the peak vertical force of `level`, the same
+/// landing without the drift.
+pub fn drift_sides(
+    a: &Airplane,
+    drift: &AirframeOutcome,
+    level: &AirframeOutcome,
+) -> Result<[DriftSide; 2], GearError> {
+    let r = roles(a)?;
+    Ok([(r.left, -1.0), (r.right, 1.0)].map(|(i, y_sign): (usize, f64)| {
+        let side = drift.gears[i].peak_side_n;
+        let inward = side * y_sign < 0.0;
+        let factor = if inward { SIDE_INWARD } else { SIDE_OUTWARD };
+        let level_peak_vertical_n = level.gears[i].peak_vertical_n;
+        let side_n = (factor * SIDE_VERTICAL_SHARE * level_peak_vertical_n).copysign(side);
+        DriftSide { gear: i, inward, factor, level_peak_vertical_n, side_n }
+    }))
 }
 
 /// Height of a gear's tire bottom below the datum, earth axes, at pitch `theta` (roll and yaw

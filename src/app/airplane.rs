@@ -262,15 +262,11 @@ struct Extra {
 /// 25.485 beside the drift landing: each main's side force, inward or outward, its dynamic
 /// ratio to the vertical force, and the rule's static loads on half the level landing's peak.
 fn drift(a: &Airplane, o: &AirframeOutcome, level: &AirframeOutcome) -> Result<Extra, Error> {
-    let r = preset::roles(a)?;
     let mut rows = Vec::new();
-    for (i, y_sign) in [(r.left, -1.0), (r.right, 1.0)] {
-        let g = &o.gears[i];
-        // A side force toward the centre line is inward: against the gear's own side.
-        let inward = g.peak_side_n * y_sign < 0.0;
-        let factor = if inward { preset::SIDE_INWARD } else { preset::SIDE_OUTWARD };
-        let vertical = preset::SIDE_VERTICAL_SHARE * level.gears[i].peak_vertical_n;
-        let dir = if inward { "inward" } else { "outward" };
+    for d in preset::drift_sides(a, o, level)? {
+        let g = &o.gears[d.gear];
+        let dir = if d.inward { "inward" } else { "outward" };
+        let (factor, vertical) = (d.factor, d.vertical_n());
         rows.push(Row {
             text: format!(
                 "{:<12} side {:>10.1} N {:<7}  dynamic side/vertical at peak {:>6.3}, peak side / peak vertical {:>6.3}; \

@@ -15,14 +15,16 @@ use arrow_schema::Schema;
 use std::time::{Duration, Instant};
 
 use super::airplane_cases::{
-    DesignLimit, END_REASONS, airplane_rows, airplane_schema, compute_design, design_limits, status_names,
+    DesignLimit, DriftRows, END_REASONS, airplane_rows, airplane_schema, compute_design, design_limits, status_names,
 };
 use super::checkpoint::{RunIdentity, WorkDir};
 use super::runner::{
     MAX_BATCHES, RunEvent, batches_to_do, check_inputs_apart, in_work_dir, metric_columns, publish_result,
     weight_column,
 };
+use crate::airframe::AirframeOutcome;
 use crate::airframe::batch::{AirplaneCase, run_airplane_batch};
+use crate::airframe::preset::{Preset, drift_sides, roles};
 use crate::campaign::{AirplaneCampaign, Shard};
 use crate::error::Error;
 use crate::output::atomic::AtomicFile;
@@ -91,6 +93,31 @@ pub fn run_airplane_campaign(
     in_work_dir(dir, &identity, |work, resumed| run_in(c, opts, &identity, work, resumed, started, events))
 }
 
+/// 25.485's rows of each drift case of `cases` (landed as `drift`): the case landed again without
+/// its lateral speed, the rule's factor on half that level landing's peak vertical force.
+fn level_rows(
+    c: &AirplaneCampaign,
+    cases: &[AirplaneCase],
+    drift: &[AirframeOutcome],
+) -> Result<Vec<DriftRows>, Error> {
+    let level: Vec<AirplaneCase> = cases
+        .iter()
+        .map(|case| {
+            let mut airplane = case.airplane.clone();
+            airplane.conditions.lateral_speed_mps = 0.0;
+            AirplaneCase { case_id: case.case_id, airplane }
+        })
+        .collect();
+    run_airplane_batch(&level, &c.options)
+        .into_iter()
+        .zip(level.iter().zip(drift))
+        .map(|(l, (case, d))| {
+            let l = l.map_err(|e| Error::Input(format!("case {} without its drift: {e}", case.case_id)))?;
+            Ok((drift_sides(&case.airplane, d, &l)?, l.status))
+        })
+        .collect()
+}
+
 /// The airplane file, its limit loads and the campaign's preset (name and rule) that
 /// `design.json` checks and names.
 pub(super) type DesignOf<'a> = (&'a str, &'a [DesignLimit], Option<(&'a str, &'a str)>);
@@ -147,7 +174,16 @@ fn run_in(
     metadata.extend(weighting_metadata(c.weighted()));
     let inputs = c.value_columns();
     let names: Vec<&str> = c.base.mounts.iter().map(|m| m.name.as_str()).collect();
-    let schema = airplane_schema(&inputs, &names);
+    // A drift campaign lands each case again without its drift, for 25.485's static side loads.
+    let drift = c.condition == Some(Preset::Drift);
+    let mains = match drift {
+        true => {
+            let r = roles(&c.base)?;
+            vec![names[r.left], names[r.right]]
+        }
+        false => Vec::new(),
+    };
+    let schema = airplane_schema(&inputs, &names, &mains);
     let (batches, todo, rejected) = batches_to_do(work, range.clone(), batch, events)?;
     let from_case = todo.first().map_or(range.end, |b| b.cases.start);
     let mut done = total - todo.iter().map(|b| b.cases.end - b.cases.start).sum::<u64>();
@@ -175,9 +211,13 @@ fn run_in(
             .zip(&cases)
             .map(|(o, case)| o.map_err(|e| Error::Input(format!("case {}: {e}", case.case_id))))
             .collect::<Result<Vec<_>, _>>()?;
+        let drift_rows = match drift {
+            true => level_rows(c, &cases, &outcomes)?,
+            false => Vec::new(),
+        };
         integration += t.elapsed();
         let t = Instant::now();
-        let rows = airplane_rows(&schema, b.cases.start, &values, &outcomes, &dir.join(super::WORK_DIR))?;
+        let rows = airplane_rows(&schema, b.cases.start, &values, &outcomes, &drift_rows, &dir.join(super::WORK_DIR))?;
         work.write_part_rows(&b, &metadata, &rows)?;
         encoding += t.elapsed();
         done += outcomes.len() as u64;

@@ -23,6 +23,7 @@ use parquet::arrow::ProjectionMask;
 use parquet::arrow::arrow_reader::ParquetRecordBatchReaderBuilder;
 
 use crate::airframe::outcome::{AirframeOutcome, EndReason, GearOutcome, Status};
+use crate::airframe::preset::DriftSide;
 use crate::airframe::{Airplane, DesignLoads};
 use crate::gear::DIMENSIONLESS;
 use crate::output::OutputError;
@@ -104,8 +105,14 @@ pub fn metric_names(gears: &[&str]) -> Vec<(String, &'static str)> {
     out
 }
 
-/// The schema of an airplane campaign's `cases.parquet`: `inputs` are (key, unit).
-pub fn airplane_schema(inputs: &[(String, &str)], gears: &[&str]) -> SchemaRef {
+/// The columns of a `drift` campaign after the airframe's, for each main (`<main>_...`):
+/// 25.485's static side load (its factor on half the level landing's peak vertical force, with
+/// the sign of the drift landing's side force) and that level landing's peak vertical force.
+pub const DRIFT_COLUMNS: [&str; 2] = ["rule_side_force_n", "level_peak_vertical_force_n"];
+
+/// The schema of an airplane campaign's `cases.parquet`: `inputs` are (key, unit); `drift_mains`
+/// the two mains of a `drift` campaign (their `DRIFT_COLUMNS`), else empty.
+pub fn airplane_schema(inputs: &[(String, &str)], gears: &[&str], drift_mains: &[&str]) -> SchemaRef {
     let mut fields = vec![with_unit(Field::new("case_id", DataType::UInt64, false), DIMENSIONLESS)];
     fields.extend(inputs.iter().map(|(k, u)| with_unit(Field::new(k, DataType::Float64, false), u)));
     fields.push(Field::new("status", dictionary(), false));
@@ -113,6 +120,11 @@ pub fn airplane_schema(inputs: &[(String, &str)], gears: &[&str]) -> SchemaRef {
     fields.push(Field::new("contact_order", DataType::Utf8, false));
     for (name, unit) in metric_names(gears) {
         fields.push(with_unit(Field::new(name, DataType::Float64, true), unit));
+    }
+    for main in drift_mains {
+        for c in DRIFT_COLUMNS {
+            fields.push(with_unit(Field::new(format!("{main}_{c}"), DataType::Float64, true), "N"));
+        }
     }
     Arc::new(Schema::new(fields))
 }
@@ -128,13 +140,19 @@ fn contact_order(o: &AirframeOutcome) -> String {
     seen.join(" ")
 }
 
+/// A `drift` case's 25.485 rows at its two mains, with the status of its level landing (the
+/// values are null where either landing has none).
+pub type DriftRows = ([DriftSide; 2], Status);
+
 /// The rows of cases `first..first + outcomes.len()` in `schema`: their input values
-/// (row-major, one per input column) and outcomes.
+/// (row-major, one per input column) and outcomes, and a `drift` campaign's `drift` rows (one
+/// per case; empty otherwise).
 pub fn airplane_rows(
     schema: &SchemaRef,
     first: u64,
     values: &[f64],
     outcomes: &[AirframeOutcome],
+    drift: &[DriftRows],
     path: &Path,
 ) -> Result<RecordBatch, OutputError> {
     let n = outcomes.len();
@@ -165,6 +183,16 @@ pub fn airplane_rows(
     }
     for m in AIRFRAME_METRICS {
         columns.push(Arc::new(outcomes.iter().map(|o| gated(o, (m.2)(o))).collect::<Float64Array>()));
+    }
+    if !drift.is_empty() {
+        for k in 0..2 {
+            let value =
+                |o: &AirframeOutcome, (_, level): &DriftRows, v: f64| gated(o, Some(v)).filter(|_| has_values(*level));
+            let rows = outcomes.iter().zip(drift);
+            columns.push(Arc::new(rows.clone().map(|(o, d)| value(o, d, d.0[k].side_n)).collect::<Float64Array>()));
+            columns
+                .push(Arc::new(rows.map(|(o, d)| value(o, d, d.0[k].level_peak_vertical_n)).collect::<Float64Array>()));
+        }
     }
     RecordBatch::try_new(schema.clone(), columns).map_err(|e| encode(path, &e))
 }

@@ -186,6 +186,18 @@ fn each_case_equals_touchdown_airplane_run_alone_with_its_inputs() {
         ),
     )
     .unwrap();
+    // A 25.485 drift campaign, its lateral speed scattered both ways.
+    let drift = dir.path("drift.toml");
+    std::fs::write(
+        &drift,
+        format!(
+            "name = \"drift\"\nairplane = \"{}\"\ncondition = \"drift\"\ncases = 3\nseed = 13\n\n[inputs]\n\
+             lateral_speed_mps = {{ dist = \"uniform\", min = -2.0, max = 2.0 }}\n\
+             sink_rate_mps = {{ dist = \"uniform\", min = 1.5, max = 3.0 }}\n",
+            root().join("campaigns/airplanes/tnd8080.toml").display()
+        ),
+    )
+    .unwrap();
     let plans = [
         (
             shipped("airplane-tnd8080-three-point-monte-carlo.toml"),
@@ -206,6 +218,12 @@ fn each_case_equals_touchdown_airplane_run_alone_with_its_inputs() {
                 [..],
         ),
         (deck, deck_plane, Some("carrier-deck"), &[("runway_position", "runway-position", "m")][..]),
+        (
+            drift,
+            shipped("airplanes/tnd8080.toml"),
+            Some("drift"),
+            &[("lateral_speed_mps", "lateral-speed", "m/s"), ("sink_rate_mps", "sink-rate", "m/s")][..],
+        ),
         (
             every,
             shipped("airplanes/tnd8080.toml"),
@@ -292,6 +310,19 @@ fn each_case_equals_touchdown_airplane_run_alone_with_its_inputs() {
                 let (a, b) = (num(&cols, key)[i].unwrap(), alone[key].as_f64().unwrap());
                 assert!(close(a, b), "{what}: {key} {a:?} in the campaign, {b:?} alone");
                 compared += 1;
+            }
+            // A drift campaign's 25.485 columns are the command's drift rows.
+            if condition == Some("drift") {
+                for row in alone["drift"].as_array().unwrap() {
+                    let g = row["gear"].as_str().unwrap();
+                    let side = row["rule_side_n"].as_f64().unwrap().copysign(row["peak_side_n"].as_f64().unwrap());
+                    let level = 2.0 * row["rule_vertical_n"].as_f64().unwrap();
+                    for (column, b) in [("rule_side_force_n", side), ("level_peak_vertical_force_n", level)] {
+                        let a = num(&cols, &format!("{g}_{column}"))[i].unwrap();
+                        assert!(close(a, b), "{what}: {g}_{column} {a:?} in the campaign, {b:?} alone");
+                        compared += 1;
+                    }
+                }
             }
             assert!(compared >= 40, "{what}: only {compared} values compared");
         }
