@@ -225,6 +225,11 @@ pub fn roles(a: &Airplane) -> Result<Roles, GearError> {
     Ok(Roles { nose: ahead[0], left: left[0], right: right[0] })
 }
 
+/// The columns of a `drift` campaign after the airframe's, for each main (`<main>_...`):
+/// 25.485's static side load (`DriftSide::side_n`) and the level landing's peak vertical force
+/// (`DriftSide::level_peak_vertical_n`).
+pub const DRIFT_COLUMNS: [&str; 2] = ["rule_side_force_n", "level_peak_vertical_force_n"];
+
 /// 25.485's static side load at one main beside its drift landing's dynamic side force.
 #[derive(Clone, Copy, Debug, PartialEq)]
 pub struct DriftSide {

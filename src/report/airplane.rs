@@ -25,6 +25,7 @@ use super::plots::{ComparisonPlot, ExceedancePlot, Figure, LinePlot, render};
 use super::rerun::CPU_TOLERANCE;
 use super::units::{display, sig};
 use crate::airframe::outcome::{EndReason, GEAR_CHANNELS};
+use crate::airframe::preset::DRIFT_COLUMNS;
 use crate::airframe::{AirframeOptions, AirframeOutcome};
 use crate::campaign::AirplaneCampaign;
 use crate::output::Manifest;
@@ -505,6 +506,7 @@ fn page(
     h.push_str("</table>\n");
     inputs(&mut h, m, data.campaign_toml.as_ref(), &data.scan.input_ranges);
     contact_orders(&mut h, data);
+    drift_sides(&mut h, data);
     statistics(&mut h, &data.statistics);
     h.push_str("<h2>Exceedance curves</h2>\n");
     h.push_str(
@@ -656,6 +658,42 @@ fn contact_orders(h: &mut String, data: &AirplaneData) {
             num(s.quantiles[at("p99")]),
             num(s.max),
             num(s.min)
+        );
+    }
+    h.push_str("</table>\n");
+}
+
+/// A drift campaign's 25.485 table: per main the largest dynamic side force against the
+/// largest of the rule's static side loads (`DRIFT_COLUMNS`), both as magnitudes.
+fn drift_sides(h: &mut String, data: &AirplaneData) {
+    let largest = |metric: &str| {
+        let s = data.stats(metric)?;
+        Some(s.min?.abs().max(s.max?.abs()))
+    };
+    let rows: Vec<(&String, Option<f64>, f64)> = data
+        .gears
+        .iter()
+        .filter_map(|g| {
+            Some((g, largest(&format!("{g}_peak_side_force_n")), largest(&format!("{g}_{}", DRIFT_COLUMNS[0]))?))
+        })
+        .collect();
+    if rows.is_empty() {
+        return;
+    }
+    h.push_str(
+        "<h2>25.485 side loads</h2>\n<p class=\"note\">Each landing again without its drift: the rule's static side \
+         load is 0.8 (inward) or 0.6 (outward) of half that level landing's peak vertical force, beside the drift \
+         landing's own side force; the largest magnitudes over the landings.</p>\n<table id=\"drift\">\n<tr><th>main</th>\
+         <th>largest dynamic side force, kN</th><th>largest static side load (25.485), kN</th><th>dynamic / static</th></tr>\n",
+    );
+    for (g, dynamic, rule) in rows {
+        let _ = writeln!(
+            h,
+            "<tr><td>{}</td><td class=\"num\">{}</td><td class=\"num\">{}</td><td class=\"num\">{}</td></tr>",
+            esc(g),
+            num(dynamic.map(|v| v * 1e-3)),
+            num(Some(rule * 1e-3)),
+            num(dynamic.map(|d| d / rule))
         );
     }
     h.push_str("</table>\n");

@@ -23,7 +23,7 @@ use parquet::arrow::ProjectionMask;
 use parquet::arrow::arrow_reader::ParquetRecordBatchReaderBuilder;
 
 use crate::airframe::outcome::{AirframeOutcome, EndReason, GearOutcome, Status};
-use crate::airframe::preset::DriftSide;
+use crate::airframe::preset::{DRIFT_COLUMNS, DriftSide};
 use crate::airframe::{Airplane, DesignLoads};
 use crate::gear::DIMENSIONLESS;
 use crate::output::OutputError;
@@ -104,11 +104,6 @@ pub fn metric_names(gears: &[&str]) -> Vec<(String, &'static str)> {
     out.extend(AIRFRAME_METRICS.iter().map(|m| (m.0.to_string(), m.1)));
     out
 }
-
-/// The columns of a `drift` campaign after the airframe's, for each main (`<main>_...`):
-/// 25.485's static side load (its factor on half the level landing's peak vertical force, with
-/// the sign of the drift landing's side force) and that level landing's peak vertical force.
-pub const DRIFT_COLUMNS: [&str; 2] = ["rule_side_force_n", "level_peak_vertical_force_n"];
 
 /// The schema of an airplane campaign's `cases.parquet`: `inputs` are (key, unit); `drift_mains`
 /// the two mains of a `drift` campaign (their `DRIFT_COLUMNS`), else empty.

@@ -771,3 +771,37 @@ fn an_airplane_campaign_run_in_shards_and_merged_equals_the_whole_run() {
     assert!(String::from_utf8_lossy(&o.stderr).contains("--shard 4/3"), "{}", String::from_utf8_lossy(&o.stderr));
     assert!(!out.exists());
 }
+
+/// A drift campaign's report tables, per main, the largest dynamic side force and the largest
+/// of 25.485's static side loads, each the largest magnitude of its column in `cases.parquet`.
+#[test]
+fn a_drift_campaigns_report_sets_the_static_side_loads_beside_the_dynamic_ones() {
+    let dir = TempDir::new("airplane-campaign-drift-report");
+    let campaign = dir.path("drift.toml");
+    std::fs::write(
+        &campaign,
+        format!(
+            "name = \"drift\"\nairplane = \"{}\"\ncondition = \"drift\"\ncases = 4\nseed = 13\n\n[inputs]\n\
+             lateral_speed_mps = {{ dist = \"uniform\", min = -2.0, max = 2.0 }}\n",
+            root().join("campaigns/airplanes/tnd8080.toml").display()
+        ),
+    )
+    .unwrap();
+    let out = dir.path("out");
+    finish(run_cmd(&campaign, &out, &[]).output().unwrap());
+    finish(touchdown().args(["report", out.to_str().unwrap()]).output().unwrap());
+    let (cols, _) = columns(&out.join("cases.parquet"));
+    let html = std::fs::read_to_string(out.join("report/report.html")).unwrap();
+    let table = html.split("<table id=\"drift\">").nth(1).expect("a drift table").split("</table>").next().unwrap();
+    let largest = |column: &str| num(&cols, column).iter().map(|v| v.unwrap().abs()).fold(0.0, f64::max);
+    for main in ["left_main", "right_main"] {
+        let row = table.split("<tr>").find(|r| r.starts_with(&format!("<td>{main}</td>"))).expect(main);
+        let cells: Vec<f64> =
+            row.split("<td class=\"num\">").skip(1).map(|c| c.split('<').next().unwrap().parse().unwrap()).collect();
+        let (dynamic, rule) =
+            (largest(&format!("{main}_peak_side_force_n")), largest(&format!("{main}_rule_side_force_n")));
+        assert!((cells[0] - dynamic * 1e-3).abs() <= 1e-5 * cells[0], "{main}: {row}");
+        assert!((cells[1] - rule * 1e-3).abs() <= 1e-5 * cells[1], "{main}: {row}");
+        assert!(rule > 0.0 && dynamic > 0.0);
+    }
+}
