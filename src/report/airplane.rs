@@ -19,7 +19,7 @@ use parquet::arrow::ProjectionMask;
 use super::data::{ExceedanceCurve, open, read_exceedance, read_manifest, read_statistics, status_at};
 use super::error::ReportError;
 use super::generate::write_files;
-use super::html::{STYLE, breakable, esc, figures, inputs, num, provenance_rows, row, statistics};
+use super::html::{breakable, esc, figures, inputs, num, page_head, provenance_rows, row, statistics};
 use super::key::rare_value;
 use super::plots::{ComparisonPlot, ExceedancePlot, Figure, LinePlot, render};
 use super::rerun::CPU_TOLERANCE;
@@ -474,15 +474,7 @@ fn page(
 ) -> String {
     let m = &data.manifest;
     let mut h = String::new();
-    let _ = write!(
-        h,
-        "<!DOCTYPE html>\n<html lang=\"en\">\n<head>\n<meta charset=\"utf-8\">\n<title>{}: touchdown report</title>\n<style>{STYLE}</style>\n</head>\n<body>\n",
-        esc(&m.campaign)
-    );
-    let _ = writeln!(h, "<h1>{}</h1>", esc(&m.campaign));
-    if let Some(d) = data.campaign_toml.as_ref().and_then(|t| t.get("description")).and_then(|d| d.as_str()) {
-        let _ = writeln!(h, "<p>{}</p>", esc(d));
-    }
+    page_head(&mut h, &m.campaign, data.campaign_toml.as_ref());
     let a = m.airplane.as_ref().expect("an airplane campaign's manifest, checked on reading");
     let condition = a.condition.as_deref().unwrap_or("no preset (the airplane file's landing)");
     let _ = writeln!(

@@ -63,17 +63,8 @@ pub enum Chosen<'a> {
 pub fn page(data: &RunData, exceedance: &[Figure], histograms: &[Figure], cases: &[Figure], chosen: Chosen) -> String {
     let m = &data.manifest;
     let mut h = String::new();
-    let _ = write!(
-        h,
-        "<!DOCTYPE html>\n<html lang=\"en\">\n<head>\n<meta charset=\"utf-8\">\n<title>{}: touchdown report</title>\n<style>{STYLE}</style>\n</head>\n<body>\n",
-        esc(&m.campaign)
-    );
-    let _ = writeln!(h, "<h1>{}</h1>", esc(&m.campaign));
-    if let Some(d) =
-        campaign_table(data).and_then(|t| t.get("description").and_then(|d| d.as_str().map(str::to_string)))
-    {
-        let _ = writeln!(h, "<p>{}</p>", esc(&d));
-    }
+    let table = campaign_table(data);
+    page_head(&mut h, &m.campaign, table.as_ref());
     let n = m.case_range[1] - m.case_range[0];
     let _ = writeln!(h, "<p class=\"note\">{n} landings, touchdown {}.</p>", esc(&m.touchdown_version));
     key_results(&mut h, data);
@@ -107,6 +98,19 @@ pub fn page(data: &RunData, exceedance: &[Figure], histograms: &[Figure], cases:
     figures(&mut h, cases);
     h.push_str("</body>\n</html>\n");
     h
+}
+
+/// The page's head and title, the campaign's name and the description of its file `table`.
+pub(super) fn page_head(h: &mut String, campaign: &str, table: Option<&toml::Table>) {
+    let _ = write!(
+        h,
+        "<!DOCTYPE html>\n<html lang=\"en\">\n<head>\n<meta charset=\"utf-8\">\n<title>{}: touchdown report</title>\n<style>{STYLE}</style>\n</head>\n<body>\n",
+        esc(campaign)
+    );
+    let _ = writeln!(h, "<h1>{}</h1>", esc(campaign));
+    if let Some(d) = table.and_then(|t| t.get("description")).and_then(|d| d.as_str()) {
+        let _ = writeln!(h, "<p>{}</p>", esc(d));
+    }
 }
 
 /// A value in a metric's display unit, to 4 significant figures.
