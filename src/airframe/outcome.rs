@@ -223,7 +223,29 @@ fn opt(v: Option<f64>) -> Value {
     v.map_or(Value::Null, |x| json!(x))
 }
 
+/// A peak this close to the end of a landing stopped by its time limit (as a share of the
+/// simulated time) may be cut short by it: the motion goes on past the limit.
+pub const LATE_SHARE: f64 = 0.05;
+
+/// Whether a peak at `peak_time_s` of a landing that ended for `end_reason` at `end_time_s` may
+/// lie beyond its time limit.
+pub fn peak_cut_short(end_reason: &str, end_time_s: f64, peak_time_s: f64) -> bool {
+    end_reason == EndReason::TimeLimit.as_str() && peak_time_s >= (1.0 - LATE_SHARE) * end_time_s
+}
+
 impl AirframeOutcome {
+    /// The gears whose peak vertical force may lie beyond the time limit (`peak_cut_short`).
+    pub fn gears_cut_short(&self) -> Vec<&str> {
+        self.gears
+            .iter()
+            .filter(|g| {
+                g.first_contact_s.is_some()
+                    && peak_cut_short(self.end_reason.as_str(), self.end_time_s, g.time_peak_vertical_s)
+            })
+            .map(|g| g.name.as_str())
+            .collect()
+    }
+
     /// One JSON object: the airframe's values, and per gear an object keyed by its name.
     pub fn to_json(&self) -> Value {
         let mut gears = Map::new();

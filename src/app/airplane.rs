@@ -155,6 +155,16 @@ pub fn airplane(args: &AirplaneArgs) -> Result<(), Error> {
         opts.max_time_s = t;
     }
     let out = crate::airframe::land(&a, &opts).map_err(Error::Input)?;
+    let late = out.gears_cut_short();
+    if !late.is_empty() {
+        eprintln!(
+            "touchdown: the landing reached --max-time ({} s) with the peak vertical force of {} in its last {:.0} %: \
+             it may lie beyond it; raise --max-time",
+            opts.max_time_s,
+            late.join(", "),
+            100.0 * crate::airframe::outcome::LATE_SHARE
+        );
+    }
     if let Some(h) = &args.history {
         crate::output::history::write_table(h, &out.history_columns(), path)?;
     }

@@ -24,7 +24,7 @@ use super::key::rare_value;
 use super::plots::{ComparisonPlot, ExceedancePlot, Figure, LinePlot, render};
 use super::rerun::CPU_TOLERANCE;
 use super::units::{display, sig};
-use crate::airframe::outcome::{EndReason, GEAR_CHANNELS};
+use crate::airframe::outcome::{GEAR_CHANNELS, LATE_SHARE, peak_cut_short};
 use crate::airframe::preset::DRIFT_COLUMNS;
 use crate::airframe::{AirframeOptions, AirframeOutcome};
 use crate::campaign::AirplaneCampaign;
@@ -55,10 +55,6 @@ const AIRFRAME_PEAKS: [&str; 8] = [
     "peak_roll_rate_deg_s",
     "peak_pitch_rate_deg_s",
 ];
-
-/// A peak this close to the time limit (as a share of the simulated time) of a landing still in
-/// motion there may be cut short by it.
-const LATE_SHARE: f64 = 0.05;
 
 /// A governing landing re-landed on the CPU path with its time history.
 #[derive(Clone, Debug)]
@@ -262,7 +258,6 @@ fn scan_cases(path: &Path, manifest: &Manifest, gears: &[String], wanted: &[u64]
             .collect::<Result<_, _>>()?;
         let end_time =
             floats("end_time_s").ok_or_else(|| ReportError::input(path, "column `end_time_s` is not Float64"))?;
-        let time_limit = EndReason::TimeLimit.as_str();
         let peak_times: Vec<_> = gears
             .iter()
             .map(|g| {
@@ -275,10 +270,11 @@ fn scan_cases(path: &Path, manifest: &Manifest, gears: &[String], wanted: &[u64]
         };
         for r in 0..batch.num_rows() {
             scan.cases += 1;
+            let end = status_at(col("end_reason"), r, path)?;
             let late = |c: &arrow_array::Float64Array| {
-                !c.is_null(r) && !end_time.is_null(r) && c.value(r) >= (1.0 - LATE_SHARE) * end_time.value(r)
+                !c.is_null(r) && !end_time.is_null(r) && peak_cut_short(&end, end_time.value(r), c.value(r))
             };
-            if status_at(col("end_reason"), r, path)? == time_limit && peak_times.iter().any(late) {
+            if peak_times.iter().any(late) {
                 scan.truncated.push(ids.value(r));
             }
             if wanted.contains(&ids.value(r)) {

@@ -528,7 +528,7 @@ fn airplane_reader_never_panics_on_mutated_numbers() {
 /// landing it belongs to and changes nothing else: every other result is the unrecorded
 /// landing's, bit for bit; the samples run from first contact to the end; each gear's largest
 /// sampled vertical force lies just under its located peak; and the file has a column per gear
-/// and channel, with its unit.
+/// and channel, with its unit. A landing stopped with its peaks at the time limit is flagged.
 #[test]
 fn the_time_history_samples_the_landing_without_changing_it() {
     let landing = "sink_rate = \"2.7 m/s\"\nforward_speed = \"45 m/s\"\nlateral_speed = \"1 m/s\"\npitch = \"1 deg\"\n\
@@ -565,6 +565,7 @@ fn the_time_history_samples_the_landing_without_changing_it() {
             .output()
             .unwrap();
         assert!(o.status.success(), "{}", String::from_utf8_lossy(&o.stderr));
+        assert!(!String::from_utf8_lossy(&o.stderr).contains("reached --max-time"), "it lifts off before 1 s");
         let names: Vec<String> = if name.ends_with(".csv") {
             let text = std::fs::read_to_string(&path).unwrap();
             let rows: Vec<&str> = text.lines().collect();
@@ -588,6 +589,16 @@ fn the_time_history_samples_the_landing_without_changing_it() {
         }
         assert!(names.ends_with(&["cg_accel_up_g", "load_factor_z", "roll_deg", "pitch_deg"].map(String::from)));
     }
+    // Stopped at 20 ms, the gears still loading: the command says their peaks may lie beyond.
+    let o = Command::new(env!("CARGO_BIN_EXE_touchdown"))
+        .args(["airplane", plane.to_str().unwrap(), "--condition", "level-three-point", "--max-time", "0.02 s"])
+        .output()
+        .unwrap();
+    let stderr = String::from_utf8_lossy(&o.stderr);
+    assert!(
+        stderr.contains("reached --max-time (0.02 s) with the peak vertical force of nose, left_main, right_main"),
+        "{stderr}"
+    );
     let o = Command::new(env!("CARGO_BIN_EXE_touchdown"))
         .args(["airplane", plane.to_str().unwrap(), "--history", dir.join("h.txt").to_str().unwrap()])
         .output()
