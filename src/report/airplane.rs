@@ -248,23 +248,21 @@ fn scan_cases(path: &Path, manifest: &Manifest, gears: &[String], wanted: &[u64]
     for batch in reader {
         let batch = batch.map_err(|e| ReportError::input(path, format!("cannot read: {e}")))?;
         let col = |name: &str| batch.column_by_name(name).expect("projected");
-        let floats = |name: &str| col(name).as_primitive_opt::<Float64Type>().cloned();
+        let floats = |name: &str| {
+            col(name)
+                .as_primitive_opt::<Float64Type>()
+                .cloned()
+                .ok_or_else(|| ReportError::input(path, format!("column `{name}` is not Float64")))
+        };
         let ids = col("case_id").as_primitive::<UInt64Type>().clone();
         let orders = col("contact_order").as_string::<i32>().clone();
-        let input_cols: Vec<_> = manifest
-            .inputs
-            .iter()
-            .map(|k| floats(k).ok_or_else(|| ReportError::input(path, format!("column `{k}` is not Float64"))))
-            .collect::<Result<_, _>>()?;
-        let end_time =
-            floats("end_time_s").ok_or_else(|| ReportError::input(path, "column `end_time_s` is not Float64"))?;
-        let peak_times: Vec<_> = gears
-            .iter()
-            .map(|g| {
-                let name = format!("{g}_time_peak_vertical_force_s");
-                floats(&name).ok_or_else(|| ReportError::input(path, format!("column `{name}` is not Float64")))
-            })
-            .collect::<Result<_, _>>()?;
+        let input_cols: Vec<_> = manifest.inputs.iter().map(|k| floats(k)).collect::<Result<_, _>>()?;
+        let end_time = floats("end_time_s")?;
+        let per_gear = |suffix: &str| -> Result<Vec<_>, ReportError> {
+            gears.iter().map(|g| floats(&format!("{g}_{suffix}"))).collect()
+        };
+        let (vertical_cols, peak_time_cols) =
+            (per_gear("peak_vertical_force_n")?, per_gear("time_peak_vertical_force_s")?);
         let inputs_at = |r: usize| -> Vec<f64> {
             input_cols.iter().map(|c| if c.is_null(r) { f64::NAN } else { c.value(r) }).collect()
         };
@@ -274,27 +272,27 @@ fn scan_cases(path: &Path, manifest: &Manifest, gears: &[String], wanted: &[u64]
             let late = |c: &arrow_array::Float64Array| {
                 !c.is_null(r) && !end_time.is_null(r) && peak_cut_short(&end, end_time.value(r), c.value(r))
             };
-            if peak_times.iter().any(late) {
+            if peak_time_cols.iter().any(late) {
                 scan.truncated.push(ids.value(r));
             }
             if wanted.contains(&ids.value(r)) {
                 scan.rows.insert(ids.value(r), (status_at(col("status"), r, path)?, inputs_at(r)));
             }
-            *scan.contact_orders.entry(orders.value(r).to_string()).or_default() += 1;
+            match scan.contact_orders.get_mut(orders.value(r)) {
+                Some(n) => *n += 1,
+                None => _ = scan.contact_orders.insert(orders.value(r).to_string(), 1),
+            }
             for (range, c) in scan.input_ranges.iter_mut().zip(&input_cols) {
                 if !c.is_null(r) {
                     *range = (range.0.min(c.value(r)), range.1.max(c.value(r)));
                 }
             }
-            for (g, largest) in gears.iter().zip(scan.largest_vertical.iter_mut()) {
-                let column = format!("{g}_peak_vertical_force_n");
-                let c = floats(&column)
-                    .ok_or_else(|| ReportError::input(path, format!("column `{column}` is not Float64")))?;
+            for ((g, c), largest) in gears.iter().zip(&vertical_cols).zip(scan.largest_vertical.iter_mut()) {
                 if c.is_null(r) || largest.as_ref().is_some_and(|l| c.value(r) <= l.value) {
                     continue;
                 }
                 *largest = Some(Largest {
-                    column,
+                    column: format!("{g}_peak_vertical_force_n"),
                     value: c.value(r),
                     case_id: ids.value(r),
                     status: status_at(col("status"), r, path)?,
@@ -362,7 +360,11 @@ fn rerun_governing(data: &AirplaneData) -> Result<Vec<AirplaneRerun>, String> {
                 ));
             }
         }
-        let outcome = crate::airframe::land(&c.case_airplane(&values), &opts)?;
+        // A case that governs several loads is landed once.
+        let outcome = match reruns.iter().find(|r: &&AirplaneRerun| r.case_id == l.case_id) {
+            Some(r) => r.outcome.clone(),
+            None => crate::airframe::land(&c.case_airplane(&values), &opts)?,
+        };
         let value = value_of(&outcome, &l.column)
             .ok_or_else(|| format!("the re-landing of case {} has no {}", l.case_id, l.column))?;
         let rerun = if magnitude { value.abs() } else { value };
