@@ -7,8 +7,10 @@
 // No failure status (mirrors Option<Status>::None).
 const NO_STATUS: u32 = 0xffffffffu;
 // lavapipe (Mesa's llvmpipe) ends every loop of an invocation once 65,535 loop passes have run
-// in all, inner loops included. A case cut short that way leaves the driver loop without having
-// ended, and is handed back (STATUS_NEEDS_CPU) for the engine to compute on the CPU path.
+// in all, inner loops included, counted for its SIMD group of 8 lanes together. A case cut short
+// that way (STATUS_CUT) runs again from its last snapshot in a later dispatch, each lane with a
+// budget of driver passes after which it saves its state and stops (STATUS_SUSPENDED): see
+// gpu::runner.
 
 @group(0) @binding(0) var<uniform> opts: SolverParams;
 @group(0) @binding(1) var<storage, read> cases: array<CaseParams>;
@@ -20,6 +22,21 @@ const NO_STATUS: u32 = 0xffffffffu;
 @group(0) @binding(7) var<storage, read_write> samples: array<SampleRow>;
 // The case this invocation integrates (its samples' place).
 var<private> case_index: u32;
+
+// One invocation of a dispatch that resumes cases: its case, the slot of its snapshot and the
+// driver passes it may run before it saves its state.
+struct Lane {
+    case_at: u32,
+    snapshot: u32,
+    budget: u32,
+    _pad: u32,
+}
+
+@group(0) @binding(8) var<storage, read> lanes: array<Lane>;
+@group(0) @binding(9) var<storage, read_write> snapshots: array<Snapshot>;
+// No snapshot (a batch's first dispatch), and no budget.
+const NO_SNAPSHOT: u32 = 0xffffffffu;
+const NO_BUDGET: u32 = 0xffffffffu;
 
 // mirrors solver::landing::LandingOde: the case's gear, constants and discrete state, the forces
 // of the last evaluation and the evaluation count.
@@ -115,6 +132,44 @@ struct Oldest {
 }
 
 var<private> mid_oldest: Oldest;
+
+// A case between two dispatches: what the driver loop carries from one pass to the next (the
+// loop's own variables and the private ones it does not set afresh in each pass). What the
+// start computes from the case alone (its constants, scales and tolerances, the state it
+// started from) is computed again on resuming. The host knows its size only
+// (gpu::runner::snapshot_stride).
+struct Snapshot {
+    valid: u32,
+    t: f32,
+    h: f32,
+    event_h: f32,
+    h_after_event: f32,
+    steps: u32,
+    rejected: u32,
+    event_fired: u32,
+    evaluations: u32,
+    y: State,
+    k: State,
+    g: Events,
+    f_k: Forces,
+    disc: Discrete,
+    run: Run,
+    peaks: PeakTracker,
+    ground_turning: TurningRecorder,
+    strut_turning: TurningRecorder,
+    control: ControlState,
+    control_recorder: ControlRecorder,
+}
+
+// Whether lavapipe's loop limiter has run out for this invocation's SIMD group: a loop of
+// `probe_passes` (2) passes then stops after its first. Elsewhere it runs its two passes.
+fn loop_budget_spent() -> bool {
+    var passes = 0u;
+    while passes < opts.probe_passes {
+        passes += 1u;
+    }
+    return passes < opts.probe_passes;
+}
 
 // mirrors solver::landing::Run::sample, up to the refinements (run_evaluations): the refinement times its
 // sample wants (negative for none)
@@ -527,8 +582,9 @@ fn rest_spool_side(f: Forces) -> f32 {
     return select(1.0f, -1.0f, f.tire_deflection_rate_mps < 0.0);
 }
 
-// mirrors solver::landing::simulate (the case's gear is already in `gear`)
-fn simulate(landing: LandingConditions) -> CaseResult {
+// mirrors solver::landing::simulate (the case's gear is already in `gear`), from the start or
+// from the snapshot in `slot`, for at most `budget` passes of the driver loop
+fn simulate(landing: LandingConditions, slot: u32, budget: u32) -> CaseResult {
     cc = case_constants(landing);
     let c = cc;
     let no_spin_up = landing.forward_speed_mps <= 0.0 || gear.tire.wheel_inertia_kg_m2 <= 0.0;
@@ -671,10 +727,39 @@ fn simulate(landing: LandingConditions) -> CaseResult {
     // lavapipe would carry from pass to pass.
     var event_fired = 0u;
     var h_after_event = 0.0;
+    if slot != NO_SNAPSHOT && snapshots[slot].valid != 0u {
+        let s = snapshots[slot];
+        t = s.t;
+        h = s.h;
+        event_h = s.event_h;
+        h_after_event = s.h_after_event;
+        steps = s.steps;
+        rejected = s.rejected;
+        event_fired = s.event_fired;
+        evaluations = s.evaluations;
+        y = s.y;
+        k = s.k;
+        g = s.g;
+        f_k = s.f_k;
+        disc = s.disc;
+        run = s.run;
+        peaks = s.peaks;
+        ground_turning = s.ground_turning;
+        strut_turning = s.strut_turning;
+        control = s.control;
+        control_recorder = s.control_recorder;
+    }
+    // Driver passes in this dispatch; whether the case stops at its budget, and whether the loop
+    // limiter cut the pass in which it ended.
+    var passes = 0u;
+    var suspended = false;
+    var cut = false;
     loop {
-        if run.ended != 0u {
+        suspended = run.ended == 0u && passes >= budget;
+        if run.ended != 0u || suspended {
             break;
         }
+        passes += 1u;
         var redo = event_h > 0.0;
         if !redo && steps + rejected >= opts.max_steps {
             run_end(END_FAILURE, STATUS_MAX_STEPS);
@@ -843,20 +928,38 @@ fn simulate(landing: LandingConditions) -> CaseResult {
                 run_end(END_LIFT_OFF, NO_STATUS);
             }
         }
+        // A pass the limiter cut short computed nonsense, which may have ended the case.
+        if run.ended != 0u {
+            cut = loop_budget_spent();
+        }
     }
 
-    if HAS_SAMPLES {
+    var r = CaseResult();
+    if suspended {
+        snapshots[slot] = Snapshot(1u, t, h, event_h, h_after_event, steps, rejected, event_fired, evaluations, y, k, g,
+            f_k, disc, run, peaks, ground_turning, strut_turning, control, control_recorder);
+        r.status = STATUS_SUSPENDED;
+        r.steps = passes;
+        return r;
+    }
+    // A loop that left without an end or a budget: the limiter ended it.
+    if run.ended == 0u || cut {
+        r.status = STATUS_CUT;
+        r.steps = passes;
+        return r;
+    }
+    if HAS_SAMPLES && run.next_sample < opts.n_samples {
         // The times past the end: the state at the end (see solver::landing::simulate_sampled).
         let end_row = history_row(t, y, f_k);
         for (var j = run.next_sample; j < opts.n_samples; j++) {
             samples[case_index * opts.n_samples + j] = end_row;
         }
-    }
-    var r = CaseResult();
-    // A loop ended by the driver: the case never reached its end.
-    if run.ended == 0u {
-        r.status = STATUS_NEEDS_CPU;
-        return r;
+        // A neighbour's case that outlasted the limiter cuts this loop short too.
+        if loop_budget_spent() {
+            r.status = STATUS_CUT;
+            r.steps = passes;
+            return r;
+        }
     }
     r.status = run.failure;
     // A stroke that grazes the end stop inside a step crosses no event (see solver::landing).
@@ -1114,9 +1217,18 @@ fn apply_events(fired: array<u32, N_EVENTS>, rising: array<u32, N_EVENTS>, t: f3
 
 @compute @workgroup_size(WORKGROUP_SIZE)
 fn simulate_cases(@builtin(global_invocation_id) gid: vec3<u32>, @builtin(num_workgroups) groups: vec3<u32>) {
-    let i = gid.x + gid.y * groups.x * WORKGROUP_SIZE;
-    if i >= opts.case_count {
+    let lane = gid.x + gid.y * groups.x * WORKGROUP_SIZE;
+    if lane >= opts.case_count {
         return;
+    }
+    // A resuming dispatch's lanes name their cases; its results are the lanes', in their order.
+    var i = lane;
+    var slot = NO_SNAPSHOT;
+    var budget = NO_BUDGET;
+    if opts.resuming != 0u {
+        i = lanes[lane].case_at;
+        slot = lanes[lane].snapshot;
+        budget = lanes[lane].budget;
     }
     gear = gears[cases[i].gear];
     case_index = i;
@@ -1134,8 +1246,8 @@ fn simulate_cases(@builtin(global_invocation_id) gid: vec3<u32>, @builtin(num_wo
         // one here; should it, the case goes to the CPU rather than being computed without them).
         var r = CaseResult();
         r.status = STATUS_NEEDS_CPU;
-        results[i] = r;
+        results[lane] = r;
         return;
     }
-    results[i] = simulate(cases[i].landing);
+    results[lane] = simulate(cases[i].landing, slot, budget);
 }

@@ -1,6 +1,7 @@
 //! The GPU path behind `engine::Engine`: batches go to the shader; a batch the device fails on
-//! (a lost device, a driver error), and any case the shader hands back (out of the adapter's
-//! loop budget), is computed on the CPU reference path and counted.
+//! (a lost device, a driver error), and any case the shader hands back (a part its build lacks,
+//! or a single pass past the adapter's loop budget), is computed on the CPU reference path and
+//! counted.
 
 use super::context::{self, AdapterReport, GpuError};
 use super::precision::Precision;
@@ -56,6 +57,14 @@ impl GpuEngine {
         self.run_batch(cases);
         self.recomputed = recomputed;
         started.elapsed().as_secs_f64()
+    }
+
+    /// Run every case of later batches in dispatches of at most `budget` driver passes, each
+    /// resumed from the last (`GpuRunner::force_pass_budget`; tests of the resumption).
+    pub fn force_pass_budget(&mut self, budget: Option<u32>) {
+        if let Some(r) = &mut self.runner {
+            r.force_pass_budget(budget);
+        }
     }
 
     /// Simulate a device loss (for tests of the CPU fallback).

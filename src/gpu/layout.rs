@@ -468,10 +468,13 @@ shared_structs! {
         pub exact_flights: u32,
         /// Sample times of every case (`sample_times`; 0 in a build without samples).
         pub n_samples: u32,
-        /// Padding.
-        pub _pad1: u32,
-        /// Padding.
-        pub _pad2: u32,
+        /// 1 in a dispatch that resumes cases (`lanes` names each invocation's case, its
+        /// snapshot and its pass budget), 0 in a batch's first dispatch (invocation i runs case
+        /// i to its end).
+        pub resuming: u32,
+        /// Passes of the shader's probe of lavapipe's loop limiter (`loop_budget_spent`): 2,
+        /// from the host so that no compiler can count them.
+        pub probe_passes: u32,
     }
 
     /// Mirror of `solver::HistoryRow` (one element of the samples' storage buffer, case by case,
@@ -665,9 +668,18 @@ impl From<&ground::GroundParams> for wide::GroundParams {
     }
 }
 
-/// Status code of a case the shader could not finish within the adapter's loop budget: the
-/// engine computes it on the CPU path (never reported as a status).
+/// Status code of a case the GPU path cannot finish: its build lacks a part it needs, or it was
+/// cut short by the adapter's loop limiter even at a budget of one pass a dispatch. The engine
+/// computes it on the CPU path (never reported as a status).
 pub const STATUS_NEEDS_CPU: u32 = 255;
+/// Status code of a case that stopped at its pass budget and left its state in its snapshot, to
+/// resume in the next dispatch (never leaves `gpu::runner`). Its `steps` are the passes it ran.
+pub const STATUS_SUSPENDED: u32 = 254;
+/// Status code of a case whose dispatch lavapipe's loop limiter cut short (65,535 loop passes
+/// an invocation, its SIMD neighbours' included): its results are not to be trusted, and it
+/// runs again from its last snapshot with a smaller budget (never leaves `gpu::runner`). Its
+/// `steps` are the passes it ran before the cut.
+pub const STATUS_CUT: u32 = 253;
 
 /// Length of `CaseResult`'s two arrays of tracked metrics: `N_METRICS` rounded up to even, so
 /// that the pair keeps the struct a multiple of 16 bytes whatever the number of metrics.
@@ -954,8 +966,8 @@ impl wide::SolverParams {
             case_count: u64::from(case_count),
             exact_flights: u64::from(opts.exact_flights),
             n_samples: u64::from(n_samples),
-            _pad1: 0,
-            _pad2: 0,
+            resuming: 0,
+            probe_passes: 2,
         }
     }
 }

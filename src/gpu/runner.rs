@@ -9,12 +9,21 @@
 //! Each submission is timed, and the next is sized to take about `TARGET_SUBMISSION_S`: long
 //! enough to amortize the overhead, far below the 1-2 s after which a desktop driver's watchdog
 //! resets the GPU.
+//!
+//! lavapipe ends every loop of an invocation after 65,535 passes in all (for its SIMD group of 8
+//! lanes together), which a long case passes (a roll-out over a rough runway, a chattering
+//! valve). Such a case comes back cut (`STATUS_CUT`) and runs again, alone with the others cut,
+//! in dispatches of a budget of driver passes each: at its budget it saves its state in a
+//! snapshot and stops (`STATUS_SUSPENDED`), and the next dispatch resumes it there. A case cut
+//! again goes back to its last snapshot with half the budget (`finish_cut_cases`). The split
+//! changes no result: a case resumed is bit for bit the case run straight through.
 
 use super::context::GpuError;
 use super::layout::{self, wide};
+use super::layout::{STATUS_CUT, STATUS_NEEDS_CPU, STATUS_SUSPENDED};
 use super::order::{CostModel, Divergence, INPUT_WORDS, input_word};
 use super::precision::Precision;
-use super::shader::{ENTRY_POINT, Variant, WORKGROUP_SIZE, source};
+use super::shader::{ENTRY_POINT, Variant, WORKGROUP_SIZE, snapshot_stride, source};
 use crate::engine::LaneOrder;
 use crate::model::CaseInput;
 use crate::solver::SolverOptions;
@@ -37,6 +46,11 @@ const MIN_CHUNK: usize = 1024;
 const MAX_CHUNK: usize = 1 << 20;
 /// Longest wait for one submission before the device counts as lost.
 const SUBMISSION_TIMEOUT: Duration = Duration::from_secs(900);
+/// Bytes of one lane of a resuming dispatch (the shader's `Lane`: case, snapshot, budget, pad).
+const LANE_BYTES: usize = 16;
+/// Bytes of the buffer bound as the snapshots of a batch's first dispatch, which writes none:
+/// at least one snapshot of the largest build (a test holds it).
+pub const SNAPSHOT_PLACEHOLDER_BYTES: u64 = 1 << 16;
 
 /// Buffers of one submission in flight.
 struct Slot {
@@ -50,6 +64,8 @@ struct Slot {
     sample_times: wgpu::Buffer,
     samples: wgpu::Buffer,
     samples_staging: wgpu::Buffer,
+    /// The lanes of a dispatch that resumes cases of this slot.
+    lanes: wgpu::Buffer,
     bind: wgpu::BindGroup,
     capacity: usize,
     /// Sample rows the slot holds per case.
@@ -123,6 +139,13 @@ pub struct GpuRunner {
     /// How cases are ordered for dispatch.
     order: LaneOrder,
     divergence: Divergence,
+    /// What a batch's first dispatch binds as lanes and snapshots, which it does not read.
+    no_lanes: wgpu::Buffer,
+    no_snapshots: wgpu::Buffer,
+    /// The snapshot stride of each build, once a case of it was resumed, by `Variant::index`.
+    snapshot_strides: [Option<u64>; Variant::SLOTS],
+    /// Every case run again in dispatches of this many driver passes (tests of the resumption).
+    forced_budget: Option<u32>,
 }
 
 impl GpuRunner {
@@ -147,6 +170,8 @@ impl GpuRunner {
                 binding_entry(3, wgpu::BufferBindingType::Storage { read_only: true }),
                 binding_entry(6, wgpu::BufferBindingType::Storage { read_only: true }),
                 binding_entry(7, wgpu::BufferBindingType::Storage { read_only: false }),
+                binding_entry(8, wgpu::BufferBindingType::Storage { read_only: true }),
+                binding_entry(9, wgpu::BufferBindingType::Storage { read_only: false }),
             ],
         });
         let pipeline_layout = device.create_pipeline_layout(&wgpu::PipelineLayoutDescriptor {
@@ -165,6 +190,16 @@ impl GpuRunner {
         let groups = u64::from(limits.max_compute_workgroups_per_dimension);
         let by_dispatch = (groups * groups * u64::from(WORKGROUP_SIZE)).min(usize::MAX as u64) as usize;
         let max_chunk = MAX_CHUNK.min(by_memory).min(by_dispatch).max(1);
+        let placeholder = |label, size| {
+            device.create_buffer(&wgpu::BufferDescriptor {
+                label: Some(label),
+                size,
+                usage: wgpu::BufferUsages::STORAGE,
+                mapped_at_creation: false,
+            })
+        };
+        let no_lanes = placeholder("no lanes", LANE_BYTES as u64);
+        let no_snapshots = placeholder("no snapshots", SNAPSHOT_PLACEHOLDER_BYTES);
         Ok(GpuRunner {
             precision,
             device,
@@ -180,6 +215,10 @@ impl GpuRunner {
             failure,
             order: LaneOrder::default(),
             divergence: Divergence::default(),
+            no_lanes,
+            no_snapshots,
+            snapshot_strides: [None; Variant::SLOTS],
+            forced_budget: None,
         })
     }
 
@@ -246,18 +285,12 @@ impl GpuRunner {
         let sample_times = buffer("sample times", time_size * n_samples.max(4), U::STORAGE | U::COPY_DST);
         let samples = buffer("samples", rows, U::STORAGE | U::COPY_SRC);
         let samples_staging = buffer("samples readback", rows, U::MAP_READ | U::COPY_DST);
-        let bind = d.create_bind_group(&wgpu::BindGroupDescriptor {
-            label: Some("landing bindings"),
-            layout: &self.bindings,
-            entries: &[
-                wgpu::BindGroupEntry { binding: 0, resource: params.as_entire_binding() },
-                wgpu::BindGroupEntry { binding: 1, resource: cases.as_entire_binding() },
-                wgpu::BindGroupEntry { binding: 2, resource: results.as_entire_binding() },
-                wgpu::BindGroupEntry { binding: 3, resource: gears.as_entire_binding() },
-                wgpu::BindGroupEntry { binding: 6, resource: sample_times.as_entire_binding() },
-                wgpu::BindGroupEntry { binding: 7, resource: samples.as_entire_binding() },
-            ],
-        });
+        let lanes = buffer("lanes", capacity * LANE_BYTES, U::STORAGE | U::COPY_DST);
+        let bind = self.bind_group(
+            [&params, &cases, &results, &gears, &sample_times, &samples],
+            &self.no_lanes,
+            &self.no_snapshots,
+        );
         Slot {
             params,
             cases,
@@ -267,10 +300,26 @@ impl GpuRunner {
             sample_times,
             samples,
             samples_staging,
+            lanes,
             bind,
             capacity,
             sample_capacity: n_samples,
         }
+    }
+
+    /// The bindings of a dispatch: a slot's buffers of bindings 0-3, 6 and 7, in that order, then
+    /// its `lanes` and `snapshots`.
+    fn bind_group(&self, slot: [&wgpu::Buffer; 6], lanes: &wgpu::Buffer, snapshots: &wgpu::Buffer) -> wgpu::BindGroup {
+        let entries: Vec<wgpu::BindGroupEntry> = [0, 1, 2, 3, 6, 7, 8, 9]
+            .into_iter()
+            .zip(slot.into_iter().chain([lanes, snapshots]))
+            .map(|(binding, buffer)| wgpu::BindGroupEntry { binding, resource: buffer.as_entire_binding() })
+            .collect();
+        self.device.create_bind_group(&wgpu::BindGroupDescriptor {
+            label: Some("landing bindings"),
+            layout: &self.bindings,
+            entries: &entries,
+        })
     }
 
     /// Submit the cases `order` of `batch`, in that order.
@@ -366,6 +415,151 @@ impl GpuRunner {
             out.samples.extend(decode::<wide::SampleRow, layout::SampleRow>(p, &samples));
         }
         Ok(())
+    }
+
+    /// Run again the cases of the submission just collected from `slot` (`part`) that the loop
+    /// limiter cut short, each from its start with half the driver passes it had run, in
+    /// dispatches that resume each from its snapshot until it ends. A case cut again goes back to
+    /// its snapshot with half the passes it ran; one cut in a single pass is handed back to the
+    /// CPU path (`STATUS_NEEDS_CPU`). Their results and samples replace those in `part`.
+    fn finish_cut_cases(
+        &mut self,
+        variant: Variant,
+        slot: usize,
+        opts: &SolverOptions,
+        n_samples: usize,
+        part: &mut Results,
+    ) -> Result<(), GpuError> {
+        let pending: Vec<(u32, u32)> = match self.forced_budget {
+            Some(budget) => {
+                (0..part.cases.len()).filter(|&k| !part.cases[k].needs_cpu()).map(|k| (k as u32, budget)).collect()
+            }
+            None => (0..part.cases.len())
+                .filter(|&k| part.cases[k].status == u64::from(STATUS_CUT))
+                .map(|k| (k as u32, halved(part.cases[k].steps)))
+                .collect(),
+        };
+        if pending.is_empty() {
+            return Ok(());
+        }
+        let stride = match self.snapshot_strides[variant.index()] {
+            Some(stride) => stride,
+            None => *self.snapshot_strides[variant.index()].insert(snapshot_stride(variant, self.precision)),
+        };
+        let piece = (self.max_binding / stride).max(1) as usize;
+        for cases in pending.chunks(piece) {
+            self.resume_piece(variant, slot, opts, n_samples, stride, cases, part)?;
+        }
+        Ok(())
+    }
+
+    /// `finish_cut_cases` for `cases` (case in the submission, first budget), each with the
+    /// snapshot of its place in `cases`.
+    #[allow(clippy::too_many_arguments)]
+    fn resume_piece(
+        &mut self,
+        variant: Variant,
+        slot: usize,
+        opts: &SolverOptions,
+        n_samples: usize,
+        stride: u64,
+        cases: &[(u32, u32)],
+        part: &mut Results,
+    ) -> Result<(), GpuError> {
+        let p = self.precision;
+        // Zeroed: no snapshot is valid, so each case starts from its start.
+        let snapshots = self.device.create_buffer(&wgpu::BufferDescriptor {
+            label: Some("snapshots"),
+            size: stride * cases.len() as u64,
+            usage: wgpu::BufferUsages::STORAGE,
+            mapped_at_creation: false,
+        });
+        let s = self.slots[slot].as_ref().expect("slot collected");
+        let bind = self.bind_group(
+            [&s.params, &s.cases, &s.results, &s.gears, &s.sample_times, &s.samples],
+            &s.lanes,
+            &snapshots,
+        );
+        let pipeline = self.pipelines[usize::from(n_samples > 0)][variant.index()].as_ref().expect("compiled");
+        // (case, snapshot, budget) of each lane still running.
+        let mut live: Vec<[u32; 3]> = cases.iter().enumerate().map(|(j, &(k, budget))| [k, j as u32, budget]).collect();
+        while !live.is_empty() {
+            let lanes: Vec<u32> = live.iter().flat_map(|&[k, j, budget]| [k, j, budget, 0]).collect();
+            self.queue.write_buffer(&s.lanes, 0, bytemuck::cast_slice(&lanes));
+            let solver = wide::SolverParams {
+                resuming: 1,
+                ..wide::SolverParams::new(opts, live.len() as u32, n_samples as u32)
+            };
+            self.queue.write_buffer(&s.params, 0, &encode::<_, layout::SolverParams>(p, &[solver]));
+            let mut enc =
+                self.device.create_command_encoder(&wgpu::CommandEncoderDescriptor { label: Some("resumed cases") });
+            {
+                let mut pass = enc
+                    .begin_compute_pass(&wgpu::ComputePassDescriptor { label: Some("resume"), timestamp_writes: None });
+                pass.set_pipeline(pipeline);
+                pass.set_bind_group(0, &bind, &[]);
+                let groups = (live.len() as u32).div_ceil(WORKGROUP_SIZE);
+                let gx = groups.min(self.max_groups_per_dim);
+                pass.dispatch_workgroups(gx, groups.div_ceil(gx), 1);
+            }
+            let bytes = (live.len() * self.result_size()) as u64;
+            enc.copy_buffer_to_buffer(&s.results, 0, &s.staging, 0, bytes);
+            let submission = self.queue.submit([enc.finish()]);
+            let results = self.wait_and_read(submission, &s.staging, bytes)?;
+            let mut next = Vec::new();
+            for (&[k, j, budget], r) in live.iter().zip(decode::<wide::CaseResult, layout::CaseResult>(p, &results)) {
+                let status = r.status as u32;
+                if status == STATUS_SUSPENDED {
+                    next.push([k, j, budget]);
+                } else if status == STATUS_CUT && budget > 1 {
+                    next.push([k, j, halved(r.steps).min(budget / 2)]);
+                } else if status == STATUS_CUT {
+                    part.cases[k as usize] = wide::CaseResult { status: u64::from(STATUS_NEEDS_CPU), ..r };
+                } else {
+                    part.cases[k as usize] = r;
+                }
+            }
+            live = next;
+        }
+        if n_samples > 0 {
+            // Each case's rows, which every dispatch of it wrote in turn, read back in a row.
+            let row = (n_samples * self.sample_size()) as u64;
+            let mut enc =
+                self.device.create_command_encoder(&wgpu::CommandEncoderDescriptor { label: Some("resumed samples") });
+            for (j, &(k, _)) in cases.iter().enumerate() {
+                enc.copy_buffer_to_buffer(&s.samples, u64::from(k) * row, &s.samples_staging, j as u64 * row, row);
+            }
+            let submission = self.queue.submit([enc.finish()]);
+            let rows = decode::<wide::SampleRow, layout::SampleRow>(
+                p,
+                &self.wait_and_read(submission, &s.samples_staging, row * cases.len() as u64)?,
+            );
+            for (j, &(k, _)) in cases.iter().enumerate() {
+                let k = k as usize;
+                part.samples[k * n_samples..(k + 1) * n_samples]
+                    .copy_from_slice(&rows[j * n_samples..(j + 1) * n_samples]);
+            }
+        }
+        Ok(())
+    }
+
+    /// Wait for `submission`, then read the first `bytes` of `staging` back.
+    fn wait_and_read(
+        &self,
+        submission: wgpu::SubmissionIndex,
+        staging: &wgpu::Buffer,
+        bytes: u64,
+    ) -> Result<Vec<u8>, GpuError> {
+        let (tx, mapped) = mpsc::channel();
+        staging.slice(..bytes).map_async(wgpu::MapMode::Read, move |r| {
+            // The receiver waits for exactly this message; it cannot be gone before it arrives.
+            let _ = tx.send(r);
+        });
+        self.device
+            .poll(wgpu::PollType::Wait { submission_index: Some(submission), timeout: Some(SUBMISSION_TIMEOUT) })
+            .map_err(|e| GpuError::Lost(e.to_string()))?;
+        self.check()?;
+        read_back(&mapped, staging, bytes)
     }
 
     /// Size the next submission from the rate of the one just finished.
@@ -468,9 +662,10 @@ impl GpuRunner {
                 continue;
             }
             let (f, start) = inflight.pop_front().expect("a submission in flight");
-            let (count, started) = (f.count, f.submitted.max(last_done));
+            let (count, started, slot) = (f.count, f.submitted.max(last_done), f.slot);
             let mut part = Results::default();
             self.collect(f, &mut part)?;
+            self.finish_cut_cases(variant, slot, opts, n_samples, &mut part)?;
             self.divergence.add(part.cases.iter().map(|r| r.evaluations));
             if let Some(m) = model.as_mut().filter(|m| !m.is_fitted()) {
                 for (k, r) in part.cases.iter().enumerate() {
@@ -508,6 +703,19 @@ impl GpuRunner {
     pub fn set_lane_order(&mut self, order: LaneOrder) {
         self.order = order;
     }
+
+    /// Run every case of later batches again in dispatches of at most `budget` driver passes,
+    /// each resumed from the last one's snapshot (`None`: only the cases the loop limiter cut).
+    /// For tests of the resumption, which must change no result.
+    pub fn force_pass_budget(&mut self, budget: Option<u32>) {
+        self.forced_budget = budget;
+    }
+}
+
+/// Half the driver passes a case ran before the loop limiter cut it, at least one: its next
+/// budget.
+fn halved(passes: u64) -> u32 {
+    u32::try_from(passes / 2).unwrap_or(u32::MAX).max(1)
 }
 
 /// A batch in the shader's structs: each case, its gear an index into `gears`, which holds each

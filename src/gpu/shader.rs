@@ -5,7 +5,7 @@
 
 use super::layout::{
     GROUND_SHAPE_COSINE, GROUND_SHAPE_ENVELOPE, GROUND_SHAPE_TABLE, METHOD_DOPRI5, METHOD_RK4, SHARED_STRUCTS,
-    STATUS_NEEDS_CPU, TIRE_LAW_SEGMENTS, TIRE_LAW_TABLE, TRACKED_SLOTS, wide,
+    STATUS_CUT, STATUS_NEEDS_CPU, STATUS_SUSPENDED, TIRE_LAW_SEGMENTS, TIRE_LAW_TABLE, TRACKED_SLOTS, wide,
 };
 use super::precision::{self, Precision};
 use crate::model::band_pass::{MIN_HP_VOLUME_RATIO, N_VALVE};
@@ -268,6 +268,21 @@ pub fn source(variant: Variant, samples: bool, precision: Precision) -> String {
     super::prune::prune_dead_code(&s, ENTRY_POINT)
 }
 
+/// Bytes between two snapshots in the shader's `snapshots` array (its `Snapshot` struct, which
+/// the host never reads), from naga's layout of `variant`'s source in `precision`.
+pub fn snapshot_stride(variant: Variant, precision: Precision) -> u64 {
+    use wgpu::naga;
+    let module = naga::front::wgsl::parse_str(&source(variant, false, precision)).expect("the shader parses");
+    let mut layouter = naga::proc::Layouter::default();
+    layouter.update(module.to_ctx()).expect("the shader's types have a layout");
+    let (handle, _) = module
+        .types
+        .iter()
+        .find(|(_, ty)| ty.name.as_deref() == Some("Snapshot"))
+        .expect("the shader declares Snapshot");
+    u64::from(layouter[handle].to_stride())
+}
+
 /// `shader_source` with the stage loop of every method, DOPRI5's six passes included, which a
 /// build with the valve leaves out (its other stages are the same): the parity tests run every
 /// mirrored function, DOPRI5's step too, in the build of every part; every function is kept,
@@ -312,7 +327,7 @@ fn assemble(variant: Variant, stage_passes_end: u32, samples: bool, precision: P
     for st in Status::ALL {
         writeln!(s, "const STATUS_{}: u32 = {}u;", upper(st.as_str()), st as u32).expect("writing to a String");
     }
-    u32_consts!(s; STATUS_NEEDS_CPU);
+    u32_consts!(s; STATUS_NEEDS_CPU, STATUS_SUSPENDED, STATUS_CUT);
     for (i, e) in EndReason::ALL.iter().enumerate() {
         writeln!(s, "const END_{}: u32 = {i}u;", upper(e.as_str())).expect("writing to a String");
     }

@@ -237,9 +237,9 @@ pub fn recompute_reason(recomputed: u64, device_failure: Option<&str>) -> Option
             "the GPU device failed ({f}): its batches from then on, and any case the shader handed back before, \
              were computed on the CPU path"
         ),
-        None => "the shader handed these cases back unfinished: each needed more loop passes than the adapter runs \
-                 in one invocation (lavapipe ends an invocation's loops after 65,535 passes), so each was computed on \
-                 the CPU path, its results the f64 reference's"
+        None => "the shader handed these cases back unfinished: the adapter's loop limiter cut each short even in \
+                 a dispatch of a single loop pass (lavapipe ends an invocation's loops after 65,535 passes, its SIMD \
+                 neighbours' included), so each was computed on the CPU path, its results the f64 reference's"
             .to_string(),
     })
 }

@@ -124,6 +124,18 @@ pub fn assert_same_results(a: &Path, b: &Path) {
     }
 }
 
+/// A Float64 column of a Parquet file (nulls as NaN).
+pub fn column_f64(path: &Path, name: &str) -> Vec<f64> {
+    let builder = ParquetRecordBatchReaderBuilder::try_new(File::open(path).unwrap()).unwrap();
+    let mut out = Vec::new();
+    for batch in builder.build().unwrap() {
+        let batch = batch.unwrap();
+        let c = batch.column_by_name(name).unwrap().as_primitive::<Float64Type>();
+        out.extend(c.iter().map(|v| v.unwrap_or(f64::NAN)));
+    }
+    out
+}
+
 /// `manifest.json` of `dir`.
 pub fn manifest(dir: &Path) -> serde_json::Value {
     serde_json::from_str(&std::fs::read_to_string(dir.join("manifest.json")).unwrap()).unwrap()

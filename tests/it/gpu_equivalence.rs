@@ -172,49 +172,32 @@ const WITHIN_1E3: f64 = 0.99;
 
 /// Compare the GPU with the CPU reference on `cases`; `family` names case i in messages; with
 /// `fatigue`, the turning points and rainflow matrices too (`compare_fatigue`); at least
-/// `share` of the cases within 1e-3 (`WITHIN_1E3` but where a family says why not). Returns both
-/// paths' outcomes and the number of cases the GPU path handed back to the CPU (at most an
-/// eighth, `compare_cases_handing_back` says otherwise).
+/// `share` of the cases within 1e-3 (`WITHIN_1E3` but where a family says why not). Every case
+/// is computed on the GPU: a case that lavapipe's loop limiter cuts resumes there, and none is
+/// handed back to the CPU. Returns both paths' outcomes.
 fn compare_cases(
     cases: &[CaseInput],
     family: impl Fn(usize) -> &'static str,
     fatigue: bool,
     share: f64,
-) -> (Vec<Outcome>, Vec<Outcome>, u64) {
-    compare_cases_handing_back(cases, family, fatigue, share, 1.0 / 8.0)
+) -> (Vec<Outcome>, Vec<Outcome>) {
+    compare_cases_with(SolverOptions::default(), cases, family, fatigue, share)
 }
 
-/// `compare_cases`, with at most `handed_back_share` of the cases handed back to the CPU.
-fn compare_cases_handing_back(
-    cases: &[CaseInput],
-    family: impl Fn(usize) -> &'static str,
-    fatigue: bool,
-    share: f64,
-    handed_back_share: f64,
-) -> (Vec<Outcome>, Vec<Outcome>, u64) {
-    compare_cases_with(SolverOptions::default(), cases, family, fatigue, share, handed_back_share)
-}
-
-/// `compare_cases_handing_back` with the solver options `opts` on both paths (a campaign's own).
+/// `compare_cases` with the solver options `opts` on both paths (a campaign's own).
 fn compare_cases_with(
     opts: SolverOptions,
     cases: &[CaseInput],
     family: impl Fn(usize) -> &'static str,
     fatigue: bool,
     share: f64,
-    handed_back_share: f64,
-) -> (Vec<Outcome>, Vec<Outcome>, u64) {
+) -> (Vec<Outcome>, Vec<Outcome>) {
     let mut gpu = GpuEngine::new(None, opts).unwrap_or_else(|e| panic!("no usable GPU adapter: {e}"));
     let n = cases.len();
     let cpu_out = CpuEngine { opts }.run_batch(cases);
     let gpu_out = gpu.run_batch(cases);
     assert!(gpu.failure().is_none(), "the GPU device failed: {:?}", gpu.failure());
-    // Long cases (bounces to the 2 s limit) exceed lavapipe's loop budget and come back to the
-    // CPU (about 10 % of this set); they must stay a minority, or the GPU path is not doing the
-    // work; resumable cases would keep them on the GPU.
-    let handed_back = gpu.cases_recomputed_on_cpu();
-    eprintln!("{handed_back} of {n} cases computed on the CPU (beyond the adapter's loop budget)");
-    assert!(handed_back as f64 <= handed_back_share * n as f64, "{handed_back} of {n} cases handed back to the CPU");
+    assert_eq!(gpu.cases_recomputed_on_cpu(), 0, "cases of {n} handed back to the CPU");
     let mut status_count = std::collections::BTreeMap::new();
     let mut within_1e3 = 0;
     let mut worst_all = (0.0, "", 0);
@@ -304,7 +287,7 @@ fn compare_cases_with(
         gpu_out.iter().zip(&second).all(|(a, b)| a == b),
         "the same input twice on the GPU must give bit-identical output"
     );
-    (cpu_out, gpu_out, handed_back)
+    (cpu_out, gpu_out)
 }
 
 /// Reversals this large (in W) are compared: the recorders' gate is 0.02 W, and a reversal near
@@ -738,7 +721,7 @@ fn braked_cases() -> Vec<CaseInput> {
 /// antiskid scattered (from torque-limited to antiskid-limited): the criteria of the 10,000-case
 /// test on statuses and peaks. The hardest antiskids make the wheel's equation stiff, and about
 /// one roll-out in four of those (25 of the 300 cases on lavapipe) runs past the adapter's loop
-/// budget and is handed back, within the eighth the suite allows.
+/// budget, and resumes on the GPU.
 #[cfg_attr(not(touchdown_gpu), ignore = "needs a GPU adapter (a Vulkan driver such as lavapipe; CI=true requires one)")]
 #[test]
 fn gpu_matches_cpu_reference_on_braked_wheels() {
@@ -765,8 +748,7 @@ fn gpu_matches_cpu_reference_on_the_braked_rollout_campaign() {
     // the waves the tire reloads on its steep hysteresis branch, where the lower mass's
     // acceleration peaks as a small difference of forces (measured: 98.5 % within 1e-3, the worst
     // 2.2e-3 by that acceleration).
-    let (cpu, gpu, handed_back) = compare_cases_with(c.solver, &cases, |_| "braked roll-out", false, 0.95, 0.0);
-    assert_eq!(handed_back, 0, "braked roll-outs handed back to the CPU");
+    let (cpu, gpu) = compare_cases_with(c.solver, &cases, |_| "braked roll-out", false, 0.95);
     for (k, (a, b)) in cases.iter().zip(cpu.iter().zip(&gpu)) {
         let mu = k.gear.brake.expect("a brake").peak_friction;
         for o in [a, b] {
@@ -775,15 +757,17 @@ fn gpu_matches_cpu_reference_on_the_braked_rollout_campaign() {
     }
 }
 
-/// A GPU run's manifest says why it recomputed cases on the CPU: the shipped roll-outs over the
-/// 3 Hz sinusoid (`campaigns/naca1154-rollout-sinusoid.toml`, 100 m of roll) outlast lavapipe's
-/// loop budget in part (20 of the 60 on lavapipe), and each such case is counted with its reason,
-/// also in the run's summary; a CPU run has neither.
+/// The shipped roll-outs over the 3 Hz sinusoid (`campaigns/naca1154-rollout-sinusoid.toml`,
+/// 100 m of roll) outlast lavapipe's loop budget in part (a third of them, cut by its loop
+/// limiter), and yet a GPU run computes all of them on the GPU, resuming each cut case from its
+/// snapshots: its manifest counts no case recomputed on the CPU and gives no reason, nor does its
+/// summary, and every peak lies within the tolerance of the other roll-outs of the CPU run's.
 #[cfg_attr(not(touchdown_gpu), ignore = "needs a GPU adapter (a Vulkan driver such as lavapipe; CI=true requires one)")]
 #[test]
-fn a_gpu_run_says_why_it_recomputed_cases_on_the_cpu() {
-    let dir = crate::common::TempDir::new("recomputed-why");
+fn a_gpu_run_finishes_the_cases_the_loop_limiter_cuts_on_the_gpu() {
+    let dir = crate::common::TempDir::new("cut-cases");
     let campaign = Path::new(env!("CARGO_MANIFEST_DIR")).join("campaigns/naca1154-rollout-sinusoid.toml");
+    let mut peaks = Vec::new();
     for device in ["gpu", "cpu"] {
         let out = dir.path(device);
         let o = crate::common::touchdown()
@@ -792,17 +776,15 @@ fn a_gpu_run_says_why_it_recomputed_cases_on_the_cpu() {
             .unwrap();
         assert!(o.status.success(), "{}", String::from_utf8_lossy(&o.stderr));
         let m = crate::common::manifest(&out);
-        let recomputed = m["cases_recomputed_on_cpu"].as_u64().unwrap();
+        assert_eq!(m["cases_recomputed_on_cpu"].as_u64(), Some(0), "{device}: {m}");
+        assert!(m.get("recomputed_on_cpu_because").is_none(), "{device}: {m}");
         let stdout = String::from_utf8_lossy(&o.stdout);
-        if recomputed == 0 {
-            assert!(m.get("recomputed_on_cpu_because").is_none(), "{device}: {m}");
-            assert!(!stdout.contains("recomputed on the CPU path"), "{device}: {stdout}");
-        } else {
-            let why = m["recomputed_on_cpu_because"].as_str().unwrap_or_else(|| panic!("{device}: no reason in {m}"));
-            assert!(why.contains("loop passes") && m["device_failure"].is_null(), "{device}: {why}");
-            assert!(stdout.contains(&format!("{recomputed} cases recomputed on the CPU path: {why}")), "{stdout}");
-        }
-        assert!(device == "gpu" || recomputed == 0, "the CPU path recomputes nothing");
+        assert!(!stdout.contains("recomputed on the CPU path"), "{device}: {stdout}");
+        peaks.push(crate::common::column_f64(&out.join("cases.parquet"), "peak_ground_force_n"));
+    }
+    assert_eq!(peaks[0].len(), 60);
+    for (k, (g, c)) in peaks[0].iter().zip(&peaks[1]).enumerate() {
+        assert!((g - c).abs() <= 1e-3 * c.abs(), "case {k}: peak ground force {g} on the GPU, {c} on the CPU");
     }
 }
 
@@ -1061,8 +1043,7 @@ fn band_pass_cases() -> Vec<CaseInput> {
 fn gpu_matches_cpu_reference_on_band_pass_crossings() {
     let cases = band_pass_cases();
     let family = |i: usize| if i % 2 == 1 { "a3j1 band-pass, valve locked" } else { "a3j1 band-pass, valve active" };
-    let (cpu, gpu, handed_back) = compare_cases(&cases, family, true, WITHIN_1E3);
-    assert_eq!(handed_back, 0, "band-pass cases handed back to the CPU");
+    let (cpu, gpu) = compare_cases(&cases, family, true, WITHIN_1E3);
     let opened = compare_valve_records(&cpu, &gpu, family);
     // The active valve opens in most cases (57 of the 64; not at the lowest sink rates), so that
     // its record is compared.
@@ -1131,7 +1112,7 @@ fn gpu_matches_cpu_reference_on_f4h1_crossings() {
         2 => "f4h1, chamber blocked, valve active",
         _ => "f4h1, chamber blocked, valve locked",
     };
-    let (cpu, gpu, _) = compare_cases_handing_back(&cases, family, false, 0.99, 0.0);
+    let (cpu, gpu) = compare_cases(&cases, family, false, 0.99);
     let opened = compare_valve_records(&cpu, &gpu, family);
     eprintln!("the valve opened in {opened} of {} cases", cases.len() / 2);
 }
@@ -1356,8 +1337,7 @@ fn gpu_matches_cpu_reference_on_the_active_control_drop_pairs() {
         assert!(cases.iter().filter(|k| on(k)).all(|k| Variant::for_case(k).active_control), "its build");
         let family = |i: usize| if on(&cases[i]) { active } else { passive };
         // The campaign's own solver options (the oscillating pair ends at 0.3 s).
-        let (cpu, gpu, handed_back) = compare_cases_with(c.solver, &cases, family, true, WITHIN_1E3, 0.0);
-        assert_eq!(handed_back, 0, "{file}: active-control cases handed back to the CPU");
+        let (cpu, gpu) = compare_cases_with(c.solver, &cases, family, true, WITHIN_1E3);
         assert_eq!(compare_control_records(&cpu, &gpu, |i| family(i).to_string()), 1, "{file}: the control started");
     }
 }
@@ -1386,8 +1366,7 @@ fn gpu_matches_cpu_reference_on_the_rollout_pair() {
     let on = |k: &CaseInput| k.gear.strut.active_control.is_some();
     assert_eq!(cases.iter().filter(|k| on(k)).count(), 1, "one active case");
     let family = |i: usize| if on(&cases[i]) { "A-ROLL, control on" } else { "P-ROLL, control off" };
-    let (cpu, gpu, handed_back) = compare_cases_with(opts, &cases, family, true, WITHIN_1E3, 0.0);
-    assert_eq!(handed_back, 0, "roll-out cases handed back to the CPU");
+    let (cpu, gpu) = compare_cases_with(opts, &cases, family, true, WITHIN_1E3);
     for (i, (a, b)) in cpu.iter().zip(&gpu).enumerate() {
         assert_eq!(a.end_reason, b.end_reason, "case {i} ({})", family(i));
         assert!(
@@ -1432,8 +1411,7 @@ fn gpu_matches_cpu_reference_on_scattered_active_control_landings() {
         })
         .collect();
     let family = |i: usize| if i % 4 == 3 { "acolag, control off" } else { "acolag, control on" };
-    let (cpu, gpu, handed_back) = compare_cases(&cases, family, true, 0.98);
-    assert_eq!(handed_back, 0, "active-control cases handed back to the CPU");
+    let (cpu, gpu) = compare_cases(&cases, family, true, 0.98);
     let started = compare_control_records(&cpu, &gpu, |i| family(i).to_string());
     eprintln!("the control started in {started} of {} cases", cases.len() / 4 * 3);
     assert!(started * 2 >= cases.len() / 4 * 3, "the control started in {started} cases only");
@@ -1492,8 +1470,8 @@ const SPREAD_FACTOR: f64 = 4.0;
 /// count moves by 4 % and the largest stroke by 1e-6). The shader's constants chosen for f32's
 /// resolution take the CPU path's values in f64 (`gpu::precision`), and its exp, log, pow, sin and
 /// cos are its own f64 functions, so what remains is rounding. The figures of each set are
-/// printed (docs/validation.md has lavapipe's). Cases beyond lavapipe's loop budget come back to
-/// the CPU as in f32, and are counted.
+/// printed (docs/validation.md has lavapipe's). Cases beyond lavapipe's loop budget resume on the
+/// GPU as in f32: none is handed back.
 #[cfg_attr(not(touchdown_gpu), ignore = "needs a GPU adapter (a Vulkan driver such as lavapipe; CI=true requires one)")]
 #[test]
 fn gpu_f64_matches_cpu_reference_within_1e9() {
@@ -1510,15 +1488,13 @@ fn gpu_f64_matches_cpu_reference_within_1e9() {
         ("f4h1 crossings", subset(f4h1_cases(), 3)),
         ("runways", subset(runway_cases(), 3)),
     ];
-    let (mut on_gpu, mut beyond) = (0, Vec::new());
+    let mut beyond = Vec::new();
     for (set, cases) in &sets {
         let before = gpu.cases_recomputed_on_cpu();
         let cpu = CpuEngine { opts }.run_batch(cases);
         let out = gpu.run_batch(cases);
         assert!(gpu.failure().is_none(), "the GPU device failed: {:?}", gpu.failure());
-        let handed_back = (gpu.cases_recomputed_on_cpu() - before) as usize;
-        assert!(handed_back * 2 <= cases.len(), "{set}: {handed_back} of {} cases handed back", cases.len());
-        on_gpu += cases.len() - handed_back;
+        assert_eq!(gpu.cases_recomputed_on_cpu(), before, "{set}: cases handed back to the CPU");
         let spread = own_spread(cases, &cpu, opts);
         let (mut w_max, mut loose, mut ratio_max, mut times) = ((0.0f64, "", 0), 0, 0.0f64, 0.0f64);
         for (i, (c, g)) in cpu.iter().zip(&out).enumerate() {
@@ -1549,13 +1525,53 @@ fn gpu_f64_matches_cpu_reference_within_1e9() {
         }
         let (w, name, i) = w_max;
         eprintln!(
-            "{set}: {} cases, {handed_back} handed back to the CPU; worst {w:.2e} ({name}, case {i}, own spread \
+            "{set}: {} cases, all on the GPU; worst {w:.2e} ({name}, case {i}, own spread \
              {:.2e}); {loose} cases held to their own spread, worst at {ratio_max:.2} of its tolerance; peak times \
              within {times:.1e} s",
             cases.len(),
             spread[i]
         );
     }
-    eprintln!("{on_gpu} cases computed on the GPU in f64");
     assert!(beyond.is_empty(), "{}", beyond.join("\n"));
+}
+
+/// A case split into dispatches, each resuming it from the snapshot the last one left
+/// (`GpuEngine::force_pass_budget`: what a case cut by lavapipe's loop limiter goes through),
+/// gives bit for bit what it gives run straight through, its status, peaks, records, turning
+/// points and samples alike: a pass at a time and 13 at a time, over cases of every build the
+/// shipped gears use (the pool's families, band-pass and F4H-1 crossings, runways, brakes, the
+/// wing mode and fore-aft compliance, the active control).
+#[cfg_attr(not(touchdown_gpu), ignore = "needs a GPU adapter (a Vulkan driver such as lavapipe; CI=true requires one)")]
+#[test]
+fn a_case_resumed_pass_by_pass_equals_the_case_run_straight_through() {
+    let mut cases: Vec<CaseInput> = (0..FAMILIES.len() as u64 * 2).map(case).collect();
+    let control = base("acolag-active");
+    for some in [band_pass_cases(), f4h1_cases(), runway_cases(), braked_cases(), tnd8080_cases()] {
+        cases.extend(some.into_iter().step_by(7).take(4));
+    }
+    cases.extend((0..3).map(|i| CaseInput {
+        gear: control,
+        landing: LandingConditions {
+            sink_rate_mps: 2.0 + 0.5 * f64::from(i),
+            lift_factor: 0.9,
+            forward_speed_mps: 0.0,
+        },
+    }));
+    let times: Vec<f64> = (0..60).map(|k| 0.005 * f64::from(k)).collect();
+    let mut gpu = gpu();
+    let straight = gpu.run_sampled(&cases, &times);
+    let unsampled = gpu.run_batch(&cases);
+    assert_eq!(gpu.cases_recomputed_on_cpu(), 0, "cases handed back to the CPU");
+    for budget in [1, 13] {
+        gpu.force_pass_budget(Some(budget));
+        let resumed = gpu.run_sampled(&cases, &times);
+        for (i, (a, b)) in straight.iter().zip(&resumed).enumerate() {
+            assert!(a == b, "case {i} resumed every {budget} passes: {:?} against {:?}", b.peaks, a.peaks);
+        }
+    }
+    let resumed = gpu.run_batch(&cases);
+    for (i, (a, b)) in unsampled.iter().zip(&resumed).enumerate() {
+        assert!(a == b, "case {i} resumed every 13 passes, unsampled: {:?} against {:?}", b.peaks, a.peaks);
+    }
+    assert_eq!(gpu.cases_recomputed_on_cpu(), 0, "cases handed back to the CPU");
 }

@@ -160,24 +160,19 @@ fn gpu_samples_match_the_f64_reference() {
     let plain = gpu.run_batch(&cases);
     let on_gpu = gpu.run_sampled(&cases, &t);
     assert!(gpu.failure().is_none(), "the GPU device failed: {:?}", gpu.failure());
-    let (mut apart, mut on_device, mut dt_max) = (Vec::new(), 0, 0.0f64);
+    assert_eq!(gpu.cases_recomputed_on_cpu(), 0, "cases handed back to the CPU");
+    let (mut apart, mut dt_max) = (Vec::new(), 0.0f64);
     for i in 0..cases.len() {
         assert_eq!(unsampled(&on_gpu[i]), plain[i], "case {i}: sampling changed the GPU outcome");
         assert_eq!(on_gpu[i].samples.len(), t.len());
-        // A case the GPU path handed back is the f64 reference itself.
-        if on_gpu[i] == reference[i] {
-            continue;
-        }
         assert_eq!(on_gpu[i].status, reference[i].status, "case {i}: status");
         let (g, dt) = sample_differences(&on_gpu[i].samples, &reference[i].samples);
         apart.extend(g);
         dt_max = dt_max.max(dt);
-        on_device += 1;
     }
     let (g50, g999, g_max) = (quantile(&mut apart, 0.5), quantile(&mut apart, 0.999), quantile(&mut apart, 1.0));
-    eprintln!("{on_device} cases on the GPU, {} sampled values", apart.len());
+    eprintln!("{} cases on the GPU, {} sampled values", cases.len(), apart.len());
     eprintln!("GPU vs f64: median {g50:.2e}, 99.9 % {g999:.2e}, largest {g_max:.2e}; times apart by {dt_max:.2e} s");
-    assert!(on_device * 10 >= cases.len() * 9, "only {on_device} of {} cases on the GPU", cases.len());
     assert!(g999 <= 5e-3, "GPU samples leave the f64 reference by {g999:.2e} (99.9 %)");
     assert!(dt_max <= 1e-3, "the samples' times differ by {dt_max:.2e} s");
 }
@@ -200,25 +195,21 @@ fn gpu_samples_match_the_f32_twin() {
     let on_gpu = gpu.run_sampled(&cases, &t);
     let twin_opts = single::solver::SolverOptions::from_reference(&opts);
     let t32: Vec<f32> = t.iter().map(|&x| x as f32).collect();
-    let (mut port, mut precision, mut on_device) = (Vec::new(), Vec::new(), 0);
+    assert_eq!(gpu.cases_recomputed_on_cpu(), 0, "cases handed back to the CPU");
+    let (mut port, mut precision) = (Vec::new(), Vec::new());
     for (i, c) in cases.iter().enumerate() {
-        if on_gpu[i] == reference[i] {
-            continue;
-        }
         let tc = single::model::CaseInput::from_reference(c);
         let twin = single::solver::simulate_sampled(&tc.gear, &tc.landing, &twin_opts, &t32);
         assert_eq!(twin.status as u32, on_gpu[i].status as u32, "case {i}: status");
         let twin_rows: Vec<HistoryRow> = twin.samples.iter().map(widen_row).collect();
         port.extend(sample_differences(&on_gpu[i].samples, &twin_rows).0);
         precision.extend(sample_differences(&twin_rows, &reference[i].samples).0);
-        on_device += 1;
     }
     let (p50, p99) = (quantile(&mut port, 0.5), quantile(&mut port, 0.99));
     let (r50, r99) = (quantile(&mut precision, 0.5), quantile(&mut precision, 0.99));
-    eprintln!("{on_device} cases on the GPU, {} sampled values", port.len());
+    eprintln!("{} cases on the GPU, {} sampled values", cases.len(), port.len());
     eprintln!("port (GPU vs f32 twin):      median {p50:.2e}, 99 % {p99:.2e}, largest {:.2e}", port[port.len() - 1]);
     eprintln!("precision (f32 twin vs f64): median {r50:.2e}, 99 % {r99:.2e}");
-    assert!(on_device * 10 >= cases.len() * 9, "only {on_device} of {} cases on the GPU", cases.len());
     assert!(p50 * 2.0 <= r50 && p99 <= r99, "the port's ({p50:.2e}, {p99:.2e}) beyond f32's ({r50:.2e}, {r99:.2e})");
 }
 

@@ -7,14 +7,12 @@
 //! form of the truncated Weibull sink-rate distribution.
 
 use std::fs::File;
-use std::path::Path;
 
 use arrow_array::Array;
 use arrow_array::cast::AsArray;
-use arrow_array::types::Float64Type;
 use parquet::arrow::arrow_reader::ParquetRecordBatchReaderBuilder;
 
-use crate::common::{TempDir, run_cmd};
+use crate::common::{TempDir, column_f64, run_cmd};
 use touchdown::model::params::LandingConditions;
 use touchdown::shipped;
 use touchdown::solver::{SolverOptions, simulate};
@@ -29,18 +27,6 @@ fn campaign(cases: u64, sink: &str) -> String {
         "name = \"is\"\ngear = \"GEAR\"\ncases = {cases}\nseed = 20261212\n[inputs]\n\
          lift_factor = {{ dist = \"fixed\", value = 1.0 }}\nsink_rate_mps = {sink}\n"
     )
-}
-
-/// A Float64 column of a Parquet file (nulls as NaN).
-fn column(path: &Path, name: &str) -> Vec<f64> {
-    let builder = ParquetRecordBatchReaderBuilder::try_new(File::open(path).unwrap()).unwrap();
-    let mut out = Vec::new();
-    for batch in builder.build().unwrap() {
-        let batch = batch.unwrap();
-        let c = batch.column_by_name(name).unwrap().as_primitive::<Float64Type>();
-        out.extend(c.iter().map(|v| v.unwrap_or(f64::NAN)));
-    }
-    out
 }
 
 /// P(V > v) of the truncated Weibull sink rate, exactly.
@@ -83,7 +69,7 @@ fn importance_sampling_agrees_with_plain_monte_carlo_and_the_exact_tail() {
     }
 
     // The weights average 1 over the proposal (their expectation).
-    let w = column(&is_out.join("cases.parquet"), "weight");
+    let w = column_f64(&is_out.join("cases.parquet"), "weight");
     let mean_w = w.iter().sum::<f64>() / w.len() as f64;
     assert!((mean_w - 1.0).abs() < 0.05, "mean weight {mean_w}");
 
@@ -118,10 +104,10 @@ fn importance_sampling_agrees_with_plain_monte_carlo_and_the_exact_tail() {
             .collect()
     };
     let (level, p, lo, hi) = (
-        column(&exc, "level"),
-        column(&exc, "exceedance_probability"),
-        column(&exc, "exceedance_probability_lo"),
-        column(&exc, "exceedance_probability_hi"),
+        column_f64(&exc, "level"),
+        column_f64(&exc, "exceedance_probability"),
+        column_f64(&exc, "exceedance_probability_lo"),
+        column_f64(&exc, "exceedance_probability_hi"),
     );
     let rows: Vec<usize> = (0..metric.len()).filter(|&i| metric[i] == "peak_ground_force_n").collect();
     let closest = |target: f64| {
@@ -135,7 +121,7 @@ fn importance_sampling_agrees_with_plain_monte_carlo_and_the_exact_tail() {
     // At about 1e-3 per landing, the plain run of ten times the cases sees some 60 exceedances:
     // the two estimates agree within their combined 95 % interval.
     let i = closest(1e-3);
-    let mc_forces: Vec<f64> = column(&mc_out.join("cases.parquet"), "peak_ground_force_n");
+    let mc_forces: Vec<f64> = column_f64(&mc_out.join("cases.parquet"), "peak_ground_force_n");
     let n = mc_forces.len() as f64;
     let p_mc = mc_forces.iter().filter(|&&f| f > level[i]).count() as f64 / n;
     let se_is = (hi[i] - lo[i]) / (2.0 * 1.96);
