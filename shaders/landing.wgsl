@@ -23,8 +23,8 @@ const NO_STATUS: u32 = 0xffffffffu;
 // The case this invocation integrates (its samples' place).
 var<private> case_index: u32;
 
-// One invocation of a dispatch that resumes cases: its case, the slot of its snapshot and the
-// driver passes it may run before it saves its state.
+// One invocation of a dispatch that resumes cases (a RESUMABLE build): its case, the slot of its
+// snapshot and the driver passes it may run before it saves its state.
 struct Lane {
     case_at: u32,
     snapshot: u32,
@@ -727,7 +727,7 @@ fn simulate(landing: LandingConditions, slot: u32, budget: u32) -> CaseResult {
     // lavapipe would carry from pass to pass.
     var event_fired = 0u;
     var h_after_event = 0.0;
-    if slot != NO_SNAPSHOT && snapshots[slot].valid != 0u {
+    if RESUMABLE && slot != NO_SNAPSHOT && snapshots[slot].valid != 0u {
         let s = snapshots[slot];
         t = s.t;
         h = s.h;
@@ -755,7 +755,7 @@ fn simulate(landing: LandingConditions, slot: u32, budget: u32) -> CaseResult {
     var suspended = false;
     var cut = false;
     loop {
-        suspended = run.ended == 0u && passes >= budget;
+        suspended = RESUMABLE && run.ended == 0u && passes >= budget;
         if run.ended != 0u || suspended {
             break;
         }

@@ -25,4 +25,4 @@ pub use context::GpuError;
 pub use engine::GpuEngine;
 pub use precision::Precision;
 pub use runner::GpuRunner;
-pub use shader::{Variant, sampled_shader_source, shader_source, shader_source_every_method, source};
+pub use shader::{Variant, resumable_source, sampled_shader_source, shader_source, shader_source_every_method, source};

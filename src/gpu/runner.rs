@@ -13,8 +13,9 @@
 //! lavapipe ends every loop of an invocation after 65,535 passes in all (for its SIMD group of 8
 //! lanes together), which a long case passes (a roll-out over a rough runway, a chattering
 //! valve). Such a case comes back cut (`STATUS_CUT`) and runs again, alone with the others cut,
-//! in dispatches of a budget of driver passes each: at its budget it saves its state in a
-//! snapshot and stops (`STATUS_SUSPENDED`), and the next dispatch resumes it there. A case cut
+//! in dispatches of a budget of driver passes each, in the build's resumable pipeline
+//! (`shader::resumable_source`): at its budget it saves its state in a snapshot and stops
+//! (`STATUS_SUSPENDED`), and the next dispatch resumes it there. A case cut
 //! again goes back to its last snapshot with half the budget (`finish_cut_cases`). The split
 //! changes no result: a case resumed is bit for bit the case run straight through.
 
@@ -23,7 +24,7 @@ use super::layout::{self, wide};
 use super::layout::{STATUS_CUT, STATUS_NEEDS_CPU, STATUS_SUSPENDED};
 use super::order::{CostModel, Divergence, INPUT_WORDS, input_word};
 use super::precision::Precision;
-use super::shader::{ENTRY_POINT, Variant, WORKGROUP_SIZE, snapshot_stride, source};
+use super::shader::{ENTRY_POINT, Variant, WORKGROUP_SIZE, resumable_source, snapshot_stride, source};
 use crate::engine::LaneOrder;
 use crate::model::CaseInput;
 use crate::solver::SolverOptions;
@@ -125,9 +126,9 @@ pub struct GpuRunner {
     queue: wgpu::Queue,
     bindings: wgpu::BindGroupLayout,
     pipeline_layout: wgpu::PipelineLayout,
-    /// The pipeline of each `Variant`, by `Variant::index`, once compiled: without samples, then
-    /// with them.
-    pipelines: [[Option<wgpu::ComputePipeline>; Variant::SLOTS]; 2],
+    /// The pipeline of each `Variant`, by `Variant::index`, once compiled, by `flavour`: without
+    /// samples and with them, each straight (a batch's first dispatch) and resumable.
+    pipelines: [[Option<wgpu::ComputePipeline>; Variant::SLOTS]; 4],
     slots: [Option<Slot>; 2],
     max_chunk: usize,
     /// Largest storage buffer binding, bytes (the samples' buffer bounds a sampled submission).
@@ -179,9 +180,9 @@ impl GpuRunner {
             bind_group_layouts: &[Some(&bindings)],
             immediate_size: 0,
         });
-        let mut pipelines = [[const { None }; Variant::SLOTS], [const { None }; Variant::SLOTS]];
-        pipelines[0][Variant::PLAIN.index()] =
-            Some(compile(&device, &pipeline_layout, Variant::PLAIN, false, precision)?);
+        let mut pipelines = [const { [const { None }; Variant::SLOTS] }; 4];
+        pipelines[flavour(false, false)][Variant::PLAIN.index()] =
+            Some(compile(&device, &pipeline_layout, Variant::PLAIN, false, false, precision)?);
         let limits = device.limits();
         let per_case = size_in::<wide::GearParams, layout::GearParams>(precision)
             .max(size_in::<wide::CaseParams, layout::CaseParams>(precision))
@@ -372,7 +373,7 @@ impl GpuRunner {
         {
             let mut pass =
                 enc.begin_compute_pass(&wgpu::ComputePassDescriptor { label: Some("landing"), timestamp_writes: None });
-            let pipeline = self.pipelines[usize::from(n_samples > 0)][variant.index()]
+            let pipeline = self.pipelines[flavour(n_samples > 0, false)][variant.index()]
                 .as_ref()
                 .expect("pipeline compiled before its cases");
             pass.set_pipeline(pipeline);
@@ -446,6 +447,11 @@ impl GpuRunner {
             Some(stride) => stride,
             None => *self.snapshot_strides[variant.index()].insert(snapshot_stride(variant, self.precision)),
         };
+        let resumable = flavour(n_samples > 0, true);
+        if self.pipelines[resumable][variant.index()].is_none() {
+            let pipeline = compile(&self.device, &self.pipeline_layout, variant, n_samples > 0, true, self.precision)?;
+            self.pipelines[resumable][variant.index()] = Some(pipeline);
+        }
         let piece = (self.max_binding / stride).max(1) as usize;
         for cases in pending.chunks(piece) {
             self.resume_piece(variant, slot, opts, n_samples, stride, cases, part)?;
@@ -480,7 +486,7 @@ impl GpuRunner {
             &s.lanes,
             &snapshots,
         );
-        let pipeline = self.pipelines[usize::from(n_samples > 0)][variant.index()].as_ref().expect("compiled");
+        let pipeline = self.pipelines[flavour(n_samples > 0, true)][variant.index()].as_ref().expect("compiled");
         // (case, snapshot, budget) of each lane still running.
         let mut live: Vec<[u32; 3]> = cases.iter().enumerate().map(|(j, &(k, budget))| [k, j as u32, budget]).collect();
         while !live.is_empty() {
@@ -586,7 +592,7 @@ impl GpuRunner {
         // The cases of each build, in input order.
         let mut groups: [Vec<usize>; Variant::SLOTS] = std::array::from_fn(|_| Vec::new());
         let n_samples = sample_times.len();
-        let sampled = usize::from(n_samples > 0);
+        let sampled = flavour(n_samples > 0, false);
         let mut out = Results {
             cases: vec![wide::CaseResult::zeroed(); cases.len()],
             samples: vec![wide::SampleRow::zeroed(); cases.len() * n_samples],
@@ -597,7 +603,7 @@ impl GpuRunner {
         let used: Vec<Variant> = Variant::ALL.into_iter().filter(|v| !groups[v.index()].is_empty()).collect();
         for v in &used {
             if self.pipelines[sampled][v.index()].is_none() {
-                let pipeline = compile(&self.device, &self.pipeline_layout, *v, n_samples > 0, self.precision)?;
+                let pipeline = compile(&self.device, &self.pipeline_layout, *v, n_samples > 0, false, self.precision)?;
                 self.pipelines[sampled][v.index()] = Some(pipeline);
             }
         }
@@ -792,12 +798,19 @@ fn binding_entry(binding: u32, ty: wgpu::BufferBindingType) -> wgpu::BindGroupLa
     }
 }
 
-/// Compile one variant of the landing shader into a pipeline.
+/// The slot in `GpuRunner::pipelines` of the builds with samples or not, resumable or not.
+fn flavour(samples: bool, resumable: bool) -> usize {
+    usize::from(samples) + 2 * usize::from(resumable)
+}
+
+/// Compile one variant of the landing shader into a pipeline: with samples or not, resumable
+/// (`shader::resumable_source`) or not.
 fn compile(
     device: &wgpu::Device,
     layout: &wgpu::PipelineLayout,
     variant: Variant,
     samples: bool,
+    resumable: bool,
     precision: Precision,
 ) -> Result<wgpu::ComputePipeline, GpuError> {
     let scope = device.push_error_scope(wgpu::ErrorFilter::Validation);
@@ -812,7 +825,14 @@ fn compile(
         device.create_shader_module_trusted(
             wgpu::ShaderModuleDescriptor {
                 label: Some("landing shader"),
-                source: wgpu::ShaderSource::Wgsl(source(variant, samples, precision).into()),
+                source: wgpu::ShaderSource::Wgsl(
+                    if resumable {
+                        resumable_source(variant, samples, precision)
+                    } else {
+                        source(variant, samples, precision)
+                    }
+                    .into(),
+                ),
             },
             checks,
         )

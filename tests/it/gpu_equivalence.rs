@@ -676,8 +676,8 @@ fn braked_cases() -> Vec<CaseInput> {
     let rollout = {
         let mut g = base("naca1154-rollout");
         g.ground.static_start = true;
-        // 30 m of roll (0.6 to 1.5 s): a hard-braked wheel under its antiskid is stiff (a time
-        // constant under a millisecond), and 2 s of its steps exceed lavapipe's loop budget.
+        // 30 m of roll (0.6 to 1.5 s), to keep the set short: a hard-braked wheel under its
+        // antiskid is stiff (a time constant under a millisecond), and takes many steps.
         g.ground.roll_distance_m = Some(30.0);
         g
     };
@@ -1344,35 +1344,25 @@ fn gpu_matches_cpu_reference_on_the_active_control_drop_pairs() {
 
 /// TN D-8080's roll-out pair (`campaigns/acolag-rollout-pair.toml`: A-ROLL with the control in its
 /// roll-out mode, P-ROLL without), both starting at rest in static equilibrium at 44.5 m/s onto the
-/// step-down bump: the campaign's cases on both paths over the first 0.6 s (the bump, the step at
-/// 0.083 s and three cycles after it), every case on the GPU (none handed back), the statuses
-/// equal, every peak within 5e-3 (99 % of cases within 1e-3) and the control's record as on the
-/// CPU. The campaign's 2 s are not compared on lavapipe: the placeholder roll-out control strokes
-/// the active strut to its stop at 0.70 s (docs/validation.md, V7), and on the stop the case takes
-/// more steps than the software adapter's loop budget (65,535 passes an invocation), so it comes
-/// back to the CPU; the passive case runs its 2 s on the GPU (`touchdown run ... --device gpu`).
+/// step-down bump, to the campaign's 2 s: every case on the GPU (none handed back), the statuses
+/// and end reasons equal, every peak within 5e-3 (99 % of cases within 1e-3) and the control's
+/// record as on the CPU. The placeholder roll-out control strokes the active strut to its stop at
+/// 0.70 s (docs/validation.md, V7), and on the stop the case takes more steps than lavapipe's loop
+/// budget (65,535 passes an invocation): it resumes on the GPU.
 #[cfg_attr(not(touchdown_gpu), ignore = "needs a GPU adapter (a Vulkan driver such as lavapipe; CI=true requires one)")]
 #[test]
 fn gpu_matches_cpu_reference_on_the_rollout_pair() {
     let path = Path::new(env!("CARGO_MANIFEST_DIR")).join("campaigns/acolag-rollout-pair.toml");
     let c = Campaign::load(&path, Overrides::default()).expect("the roll-out pair");
-    let (_, mut cases) = touchdown::run::sample_batch(&c, 0..c.cases).expect("its cases");
-    let t_end_s = 0.6;
-    for k in &mut cases {
-        assert!(k.gear.ground.static_start, "a roll-out starts at rest");
-        k.gear.ground.roll_distance_m = Some(t_end_s * k.landing.forward_speed_mps);
-    }
-    let opts = SolverOptions { max_time_s: t_end_s, ..c.solver };
+    let (_, cases) = touchdown::run::sample_batch(&c, 0..c.cases).expect("its cases");
+    assert!(cases.iter().all(|k| k.gear.ground.static_start), "a roll-out starts at rest");
     let on = |k: &CaseInput| k.gear.strut.active_control.is_some();
     assert_eq!(cases.iter().filter(|k| on(k)).count(), 1, "one active case");
     let family = |i: usize| if on(&cases[i]) { "A-ROLL, control on" } else { "P-ROLL, control off" };
-    let (cpu, gpu) = compare_cases_with(opts, &cases, family, true, WITHIN_1E3);
+    let (cpu, gpu) = compare_cases_with(c.solver, &cases, family, true, WITHIN_1E3);
     for (i, (a, b)) in cpu.iter().zip(&gpu).enumerate() {
         assert_eq!(a.end_reason, b.end_reason, "case {i} ({})", family(i));
-        assert!(
-            (a.end_time_s - t_end_s).abs() < 1e-9 && (b.end_time_s - t_end_s).abs() < 1e-5,
-            "case {i}: the roll's end"
-        );
+        assert!((a.end_time_s - 2.0).abs() < 1e-9 && (b.end_time_s - 2.0).abs() < 1e-5, "case {i}: the roll's end");
     }
     // The control runs from the start in its roll-out mode: no phase of the impact is entered.
     assert_eq!(compare_control_records(&cpu, &gpu, |i| family(i).to_string()), 0, "no impact control");

@@ -214,14 +214,22 @@ fn builds_hold_no_code_of_the_parts_they_lack() {
     assert!(plain.len() * 10 < every.len() * 7, "{} of {} bytes", plain.len(), every.len());
 }
 
-/// A snapshot of the largest builds (every part, with the valve or with the active control) in
-/// f64 fits the buffer a batch's first dispatch binds as its snapshots, which naga's layout of
-/// the shader sizes and the runner cannot check before it binds it.
+/// The resumable builds of the largest (every part, with the valve or with the active control)
+/// validate in f64, with samples and without, and a snapshot of each fits the buffer a batch's
+/// first dispatch binds as its snapshots, which naga's layout of the shader sizes and the runner
+/// cannot check before it binds it.
 #[test]
 fn the_placeholder_snapshots_hold_a_snapshot_of_every_build() {
     let control = Variant::ALL[Variant::ALL.len() - 1];
     let valve = Variant { band_pass: true, active_control: false, ..control };
     for variant in [control, valve] {
+        for samples in [false, true] {
+            let src = touchdown::gpu::resumable_source(variant, samples, Precision::F64);
+            let m = naga::front::wgsl::parse_str(&src).unwrap_or_else(|e| panic!("{}", e.emit_to_string(&src)));
+            naga::valid::Validator::new(naga::valid::ValidationFlags::all(), naga::valid::Capabilities::FLOAT64)
+                .validate(&m)
+                .unwrap_or_else(|e| panic!("resumable {variant:?} does not validate:\n{}", e.emit_to_string(&src)));
+        }
         let stride = touchdown::gpu::shader::snapshot_stride(variant, Precision::F64);
         assert!(stride <= touchdown::gpu::runner::SNAPSHOT_PLACEHOLDER_BYTES, "{variant:?}: {stride} bytes");
         assert!(stride > 1000, "{variant:?}: {stride} bytes, less than its state and stages");
