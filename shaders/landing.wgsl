@@ -137,7 +137,7 @@ var<private> mid_oldest: Oldest;
 // loop's own variables and the private ones it does not set afresh in each pass). What the
 // start computes from the case alone (its constants, scales and tolerances, the state it
 // started from) is computed again on resuming. The host knows its size only
-// (gpu::runner::snapshot_stride).
+// (gpu::shader::snapshot_stride).
 struct Snapshot {
     valid: u32,
     t: f32,
