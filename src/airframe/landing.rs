@@ -98,17 +98,27 @@ struct Discrete {
     passed_lowest: bool,
 }
 
-/// The equations as an ODE system for `solver::ode`.
+/// The equations as an ODE system for `solver::ode`; remembers the instant of its last
+/// evaluation, which for a Dormand-Prince step is its end (FSAL), so that the driver need not
+/// evaluate it again.
 struct Sys<'a> {
     b: &'a Body,
     d: &'a Discrete,
     evaluations: u32,
+    last: Eval,
+}
+
+impl<'a> Sys<'a> {
+    fn new(b: &'a Body, d: &'a Discrete) -> Self {
+        Sys { b, d, evaluations: 0, last: Eval::default() }
+    }
 }
 
 impl OdeSystem<N> for Sys<'_> {
     fn rhs(&mut self, t: f64, y: &[f64; N]) -> [f64; N] {
         self.evaluations += 1;
         let (udot, e) = body::evaluate(self.b, &self.d.gears, t, y);
+        self.last = e;
         body::derivative(self.b, &self.d.gears, y, &udot, &e)
     }
 }
@@ -264,13 +274,15 @@ fn potential_gain(vals: &[[f64; N_METRICS]], j: usize) -> Option<f64> {
 
 /// Samples and refines the peaks over an accepted step `[t0, t0 + h]` whose interpolant is the
 /// window's current one: a golden-section search around each interior maximum (a few lines,
-/// and it needs no derivative of the metric).
+/// and it needs no derivative of the metric). `end` is the step's end state and its
+/// evaluation, taken for the last sample where the interpolant gives that state to the bit.
 fn sample_step(
     b: &Body,
     d: &Discrete,
     peaks: &mut Peaks,
     win: &Window,
     (t0, h): (f64, f64),
+    end: &(State, Eval),
     history: Option<&mut Vec<AirframeSample>>,
 ) {
     const THETAS: [f64; 5] = [0.0, 0.25, 0.5, 0.75, 1.0];
@@ -279,6 +291,9 @@ fn sample_step(
         .iter()
         .map(|&th| {
             let y = dense.eval(th);
+            if th == 1.0 && y == end.0 {
+                return *end;
+            }
             let e = body::evaluate(b, &d.gears, t0 + th * h, &y).1;
             (y, e)
         })
@@ -321,28 +336,98 @@ fn sample_step(
             let v = metrics(b, &y, &e)[j];
             Some((y, e, v))
         };
-        let (mut a, mut c) = (lo, hi);
-        let r = 0.5 * (5f64.sqrt() - 1.0);
-        let (mut x1, mut x2) = (c - r * (c - a), a + r * (c - a));
-        let (Some(mut f1), Some(mut f2)) = (f(x1), f(x2)) else { continue };
-        for _ in 0..40 {
-            if f1.2 > f2.2 {
-                c = x2;
-                (x2, f2) = (x1, f1);
-                x1 = c - r * (c - a);
-                let Some(v) = f(x1) else { break };
-                f1 = v;
-            } else {
-                a = x1;
-                (x1, f1) = (x2, f2);
-                x2 = a + r * (c - a);
-                let Some(v) = f(x2) else { break };
-                f2 = v;
-            }
-        }
-        let (t, (y, e, _)) = if f1.2 > f2.2 { (x1, f1) } else { (x2, f2) };
+        let start = (t0 + THETAS[jm] * h, (evals[jm].0, evals[jm].1, vals[jm][j]));
+        let (t, (y, e, _)) = brent_max((lo, hi), start, PEAK_TIME_TOL * (hi - lo), f, |p| p.2);
         peaks.consider(b, t, &y, &e, Some(j));
     }
+}
+
+/// The peak search's time tolerance, as a fraction of its bracket: the peak's time to a
+/// billionth of a step, its value to rounding (a smooth maximum's value errs by the square).
+const PEAK_TIME_TOL: f64 = 1e-6;
+
+/// The maximum of `f` on the bracket `(lo, hi)` around `start` (its time and its point, whose
+/// `value` is above those at the bracket's ends), to within `tol` in time: Brent's method
+/// (R. P. Brent, "Algorithms for Minimization without Derivatives", 1973, ch. 5, procedure
+/// `localmin`), parabolic steps through the three best points where they fall well inside the
+/// bracket and golden-section steps where they do not. A smooth maximum takes a handful of
+/// evaluations where golden sections alone take forty; a kinked one (a friction-limited drag)
+/// no more than golden sections. `f` may decline a time (None): the search ends with the best
+/// so far. Written out rather than taken from a crate: it is fifty lines, and the optimisation
+/// crates that hold it bring far more.
+fn brent_max<P: Clone>(
+    (lo, hi): (f64, f64),
+    start: (f64, P),
+    tol: f64,
+    mut f: impl FnMut(f64) -> Option<P>,
+    value: impl Fn(&P) -> f64,
+) -> (f64, P) {
+    // The square of the golden ratio's reciprocal, (3 - sqrt 5) / 2.
+    const GOLD: f64 = 0.381_966_011_250_105_1;
+    let (mut a, mut b) = (lo, hi);
+    let (mut x, mut best) = start;
+    let mut fx = -value(&best);
+    let (mut w, mut fw, mut v, mut fv) = (x, fx, x, fx);
+    let (mut d, mut e) = (0.0f64, 0.0f64);
+    let tol1 = tol / 3.0;
+    let tol2 = 2.0 * tol1;
+    loop {
+        let xm = 0.5 * (a + b);
+        if (x - xm).abs() <= tol2 - 0.5 * (b - a) {
+            break;
+        }
+        let mut golden = true;
+        if e.abs() > tol1 {
+            // The parabola through (x, fx), (w, fw), (v, fv): its vertex at x + p / q.
+            let r = (x - w) * (fx - fv);
+            let mut q = (x - v) * (fx - fw);
+            let mut p = (x - v) * q - (x - w) * r;
+            q = 2.0 * (q - r);
+            if q > 0.0 {
+                p = -p;
+            }
+            q = q.abs();
+            let e_before = e;
+            e = d;
+            // Taken only when it moves less than half the step before last and stays inside.
+            if p.abs() < (0.5 * q * e_before).abs() && p > q * (a - x) && p < q * (b - x) {
+                d = p / q;
+                let u = x + d;
+                if u - a < tol2 || b - u < tol2 {
+                    d = tol1.copysign(xm - x);
+                }
+                golden = false;
+            }
+        }
+        if golden {
+            e = if x >= xm { a - x } else { b - x };
+            d = GOLD * e;
+        }
+        let u = if d.abs() >= tol1 { x + d } else { x + tol1.copysign(d) };
+        let Some(pu) = f(u) else { break };
+        let fu = -value(&pu);
+        if fu <= fx {
+            if u >= x {
+                a = x;
+            } else {
+                b = x;
+            }
+            (v, fv, w, fw) = (w, fw, x, fx);
+            (x, fx, best) = (u, fu, pu);
+        } else {
+            if u < x {
+                a = u;
+            } else {
+                b = u;
+            }
+            if fu <= fw || w == x {
+                (v, fv, w, fw) = (w, fw, u, fu);
+            } else if fu <= fv || v == x || v == w {
+                (v, fv) = (u, fu);
+            }
+        }
+    }
+    (x, best)
 }
 
 /// What happened so far besides the state.
@@ -659,10 +744,10 @@ fn run(a: &Airplane, b: &Body, mut y: State, mut d: Discrete, opts: &AirframeOpt
     let mut t = 0.0;
     let mut evaluations = 0u32;
     let (mut k, mut e) = {
-        let mut sys = Sys { b, d: &d, evaluations: 0 };
+        let mut sys = Sys::new(b, &d);
         let k = sys.rhs(t, &y);
         evaluations += sys.evaluations;
-        (k, body::evaluate(b, &d.gears, t, &y).1)
+        (k, sys.last)
     };
     peaks.consider(b, t, &y, &e, None);
     let mut g = event_values(b, &d, &y, &e);
@@ -686,7 +771,7 @@ fn run(a: &Airplane, b: &Body, mut y: State, mut d: Discrete, opts: &AirframeOpt
             break;
         }
         let h_try = h.min(opts.max_step_s).min(opts.max_time_s - t).min(runway_step_s(b, &e, roll_end, y[POS]));
-        let mut sys = Sys { b, d: &d, evaluations: 0 };
+        let mut sys = Sys::new(b, &d);
         let st = ode::dopri5_step(&mut sys, t, &y, &k, h_try);
         let err = ode::error_norm_of(&st.err, &y, &st.y, opts.rtol, &atol, n_active);
         if err.is_nan() || err > 1.0 || st.y.iter().any(|v| !v.is_finite()) {
@@ -700,7 +785,8 @@ fn run(a: &Airplane, b: &Body, mut y: State, mut d: Discrete, opts: &AirframeOpt
         }
         steps += 1;
         let h_next = h_try * ode::step_factor(err);
-        let e1 = body::evaluate(b, &d.gears, t + h_try, &st.y).1;
+        // The step's last stage: (t + h_try, st.y).
+        let e1 = sys.last;
         let g1 = event_values(b, &d, &st.y, &e1);
         let mut roots = [f64::INFINITY; N_EVENTS];
         for ev in 0..N_EVENTS {
@@ -723,7 +809,8 @@ fn run(a: &Airplane, b: &Body, mut y: State, mut d: Discrete, opts: &AirframeOpt
             evaluations += sys.evaluations;
             win.prev = win.cur.take();
             win.cur = Some(st.dense);
-            sample_step(b, &d, &mut peaks, &win, (t, he), opts.record_history.then_some(&mut history));
+            let end_eval = (st.y, sys.last);
+            sample_step(b, &d, &mut peaks, &win, (t, he), &end_eval, opts.record_history.then_some(&mut history));
             let fired: [bool; N_EVENTS] = std::array::from_fn(|ev| roots[ev] <= theta + 1e-9);
             let rising: [bool; N_EVENTS] = std::array::from_fn(|ev| g[ev] < 0.0);
             t += he;
@@ -734,10 +821,10 @@ fn run(a: &Airplane, b: &Body, mut y: State, mut d: Discrete, opts: &AirframeOpt
                 end = Some((EndReason::Rebound, Status::Ok));
             }
             win = Window { prev: None, cur: None };
-            let mut sys = Sys { b, d: &d, evaluations: 0 };
+            let mut sys = Sys::new(b, &d);
             k = sys.rhs(t, &y);
             evaluations += sys.evaluations;
-            e = body::evaluate(b, &d.gears, t, &y).1;
+            e = sys.last;
             peaks.consider(b, t, &y, &e, None);
             g = event_values(b, &d, &y, &e);
             for ev in 0..N_EVENTS {
@@ -750,7 +837,7 @@ fn run(a: &Airplane, b: &Body, mut y: State, mut d: Discrete, opts: &AirframeOpt
             evaluations += sys.evaluations;
             win.prev = win.cur.take();
             win.cur = Some(st.dense);
-            sample_step(b, &d, &mut peaks, &win, (t, h_try), opts.record_history.then_some(&mut history));
+            sample_step(b, &d, &mut peaks, &win, (t, h_try), &(st.y, e1), opts.record_history.then_some(&mut history));
             t += h_try;
             y = st.y;
             renormalize(&mut y);
@@ -1048,4 +1135,56 @@ pub fn settle(a: &Airplane) -> Result<Settled, String> {
         attitude_deg: euler_deg(&q),
         residual_g: norm(&r),
     })
+}
+
+#[cfg(test)]
+mod tests {
+    use super::{PEAK_TIME_TOL, brent_max};
+
+    /// Counts the evaluations of the search for the maximum of `f` on `(lo, hi)` from `x0`.
+    fn search(f: impl Fn(f64) -> f64, (lo, hi): (f64, f64), x0: f64, tol: f64) -> (f64, f64, u32) {
+        let mut n = 0;
+        let (t, v) = brent_max(
+            (lo, hi),
+            (x0, f(x0)),
+            tol,
+            |t| {
+                n += 1;
+                Some(f(t))
+            },
+            |v| *v,
+        );
+        (t, v, n)
+    }
+
+    /// A smooth maximum is found to the peak search's tolerance in a few evaluations, where
+    /// golden sections alone take 29 to shrink the bracket to it (0.618^29 = 1e-6).
+    #[test]
+    fn a_smooth_maximum_takes_a_few_evaluations() {
+        let f = |t: f64| (3.0 * t).sin() * (-t).exp();
+        // f' = 0 where tan 3t = 3.
+        let t_max = 3f64.atan() / 3.0;
+        let bracket = (0.2, 0.6);
+        let (t, v, n) = search(f, bracket, 0.4, PEAK_TIME_TOL * (bracket.1 - bracket.0));
+        assert!((t - t_max).abs() < PEAK_TIME_TOL * 0.4, "t {t}, expected {t_max}");
+        assert!((v - f(t_max)).abs() <= 1e-12 * f(t_max));
+        assert!(n <= 12, "{n} evaluations");
+    }
+
+    /// A kink (the top of a friction-limited force) is found by golden-section steps.
+    #[test]
+    fn a_kinked_maximum_is_found_too() {
+        let f = |t: f64| 1.0 - (t - 0.3).abs();
+        let (t, _, n) = search(f, (0.1, 0.5), 0.2, 1e-9);
+        assert!((t - 0.3).abs() < 1e-9, "t {t}");
+        assert!(n <= 60, "{n} evaluations");
+    }
+
+    /// A time the function declines ends the search with the best point so far.
+    #[test]
+    fn a_declined_time_ends_with_the_best_so_far() {
+        let f = |t: f64| -(t - 0.3) * (t - 0.3);
+        let (t, v) = brent_max((0.0, 1.0), (0.25, f(0.25)), 1e-9, |t| (t < 0.5).then(|| f(t)), |v| *v);
+        assert!(v >= f(0.25) && (0.0..0.5).contains(&t));
+    }
 }
