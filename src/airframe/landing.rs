@@ -336,18 +336,29 @@ fn sample_step(
             let v = metrics(b, &y, &e)[j];
             Some((y, e, v))
         };
+        // The bracket's ends: the neighbouring samples, or the previous step's three-quarter
+        // point, which must lie below the step's start for the start to be a maximum (else the
+        // previous step's own samples and search held it).
+        let lo_value = match jm {
+            0 => match f(lo) {
+                Some(p) if p.2 < vals[0][j] => p.2,
+                _ => continue,
+            },
+            k => vals[k - 1][j],
+        };
         let start = (t0 + THETAS[jm] * h, (evals[jm].0, evals[jm].1, vals[jm][j]));
-        let (t, (y, e, _)) = brent_max((lo, hi), start, PEAK_TIME_TOL * (hi - lo), f, |p| p.2);
+        let ends = [(lo, lo_value), (hi, vals[jm + 1][j])];
+        let (t, (y, e, _)) = brent_max(ends, start, PEAK_TIME_TOL * (hi - lo), f, |p| p.2);
         peaks.consider(b, t, &y, &e, Some(j));
     }
 }
 
-/// The peak search's time tolerance, as a fraction of its bracket: the peak's time to a
-/// billionth of a step, its value to rounding (a smooth maximum's value errs by the square).
+/// The peak search's time tolerance, as a fraction of its bracket: a smooth maximum's value
+/// errs by the square of its time's error, below rounding here.
 const PEAK_TIME_TOL: f64 = 1e-6;
 
-/// The maximum of `f` on the bracket `(lo, hi)` around `start` (its time and its point, whose
-/// `value` is above those at the bracket's ends), to within `tol` in time: Brent's method
+/// The maximum of `f` on the bracket between `ends` (each a time and its value) around `start`
+/// (its time and its point, whose `value` is above the ends'), to within `tol` in time: Brent's method
 /// (R. P. Brent, "Algorithms for Minimization without Derivatives", 1973, ch. 5, procedure
 /// `localmin`), parabolic steps through the three best points where they fall well inside the
 /// bracket and golden-section steps where they do not. A smooth maximum takes a handful of
@@ -356,7 +367,7 @@ const PEAK_TIME_TOL: f64 = 1e-6;
 /// so far. Written out rather than taken from a crate: it is fifty lines, and the optimisation
 /// crates that hold it bring far more.
 fn brent_max<P: Clone>(
-    (lo, hi): (f64, f64),
+    [(lo, f_lo), (hi, f_hi)]: [(f64, f64); 2],
     start: (f64, P),
     tol: f64,
     mut f: impl FnMut(f64) -> Option<P>,
@@ -367,8 +378,10 @@ fn brent_max<P: Clone>(
     let (mut a, mut b) = (lo, hi);
     let (mut x, mut best) = start;
     let mut fx = -value(&best);
-    let (mut w, mut fw, mut v, mut fv) = (x, fx, x, fx);
-    let (mut d, mut e) = (0.0f64, 0.0f64);
+    // The ends are the first second- and third-best points, so that the first step can be a
+    // parabola's.
+    let (mut w, mut fw, mut v, mut fv) = if f_lo >= f_hi { (lo, -f_lo, hi, -f_hi) } else { (hi, -f_hi, lo, -f_lo) };
+    let (mut d, mut e) = (hi - lo, hi - lo);
     let tol1 = tol / 3.0;
     let tol2 = 2.0 * tol1;
     loop {
@@ -1145,7 +1158,7 @@ mod tests {
     fn search(f: impl Fn(f64) -> f64, (lo, hi): (f64, f64), x0: f64, tol: f64) -> (f64, f64, u32) {
         let mut n = 0;
         let (t, v) = brent_max(
-            (lo, hi),
+            [(lo, f(lo)), (hi, f(hi))],
             (x0, f(x0)),
             tol,
             |t| {
@@ -1184,7 +1197,8 @@ mod tests {
     #[test]
     fn a_declined_time_ends_with_the_best_so_far() {
         let f = |t: f64| -(t - 0.3) * (t - 0.3);
-        let (t, v) = brent_max((0.0, 1.0), (0.25, f(0.25)), 1e-9, |t| (t < 0.5).then(|| f(t)), |v| *v);
+        let (t, v) =
+            brent_max([(0.0, f(0.0)), (1.0, f(1.0))], (0.25, f(0.25)), 1e-9, |t| (t < 0.5).then(|| f(t)), |v| *v);
         assert!(v >= f(0.25) && (0.0..0.5).contains(&t));
     }
 }
