@@ -18,7 +18,7 @@
 //! the lock then carries is the row's residual, an external force that the momentum balance
 //! counts.
 
-use nalgebra::{DMatrix, DVector, Matrix3, Quaternion, UnitQuaternion, Vector3};
+use nalgebra::{DMatrix, DVector, Matrix3, Quaternion, SMatrix, UnitQuaternion, Vector3};
 
 use super::file::Airplane;
 use super::mount::{GearDiscrete, GearMount, brake_torque_n_m, horizontal_force_n};
@@ -319,18 +319,33 @@ pub struct Eval {
     pub moment_ext_e: Vector3<f64>,
 }
 
-/// J^T v of a partial-velocity matrix `j` (3 x n) and an earth-axes vector `v`, in the order
-/// nalgebra's product takes (`v[0] j[0, r]`, then the other rows added), without its
-/// temporaries: the assembly's hot path.
-fn transposed_times(j: &DMatrix<f64>, v: &Vector3<f64>) -> DVector<f64> {
-    DVector::from_fn(j.ncols(), |r, _| v[0] * j[(0, r)] + v[1] * j[(1, r)] + v[2] * j[(2, r)])
+/// Most generalized speeds: the body's six, and a strut, a fore-aft deflection and a wing mass
+/// per gear.
+const MAX_SPEEDS: usize = 6 + 3 * super::MAX_GEARS;
+
+/// The partial velocities of a point (3 x n, earth axes), in a matrix of the most speeds a body
+/// can have: the first n columns are its own, the rest zeros. Fixed in size, so that the
+/// assembly's hot path allocates none.
+type Partials = SMatrix<f64, 3, MAX_SPEEDS>;
+
+/// J^T v of a partial-velocity matrix `j` (3 x n, n = `n`) and an earth-axes vector `v`, in
+/// the order nalgebra's product takes (`v[0] j[0, r]`, then the other rows added).
+fn transposed_times(j: &Partials, v: &Vector3<f64>, n: usize) -> DVector<f64> {
+    DVector::from_fn(n, |r, _| v[0] * j[(0, r)] + v[1] * j[(1, r)] + v[2] * j[(2, r)])
 }
 
-/// J x of a partial-velocity matrix `j` (3 x n) and generalized speeds `x`, column by column as
-/// nalgebra's product takes them.
-fn times(j: &DMatrix<f64>, x: &DVector<f64>) -> Vector3<f64> {
+/// Adds J^T v (`transposed_times`) to the generalized forces `q`, in place.
+fn add_transposed_times(q: &mut DVector<f64>, j: &Partials, v: &Vector3<f64>) {
+    for (r, qr) in q.iter_mut().enumerate() {
+        *qr += v[0] * j[(0, r)] + v[1] * j[(1, r)] + v[2] * j[(2, r)];
+    }
+}
+
+/// J x of a partial-velocity matrix `j` (3 x n) and generalized speeds `x` (n of them), column
+/// by column as nalgebra's product takes them.
+fn times(j: &Partials, x: &DVector<f64>) -> Vector3<f64> {
     let mut a = Vector3::new(x[0] * j[(0, 0)], x[0] * j[(1, 0)], x[0] * j[(2, 0)]);
-    for c in 1..j.ncols() {
+    for c in 1..x.len() {
         for k in 0..3 {
             a[k] += x[c] * j[(k, c)];
         }
@@ -346,12 +361,11 @@ fn partials(
     r: &Matrix3<f64>,
     rho: &Vector3<f64>,
     axis_e: &Vector3<f64>,
-    n: usize,
     col: Option<usize>,
     fore_aft: Option<(usize, Vector3<f64>)>,
     wing: Option<(usize, Vector3<f64>)>,
-) -> DMatrix<f64> {
-    let mut j = DMatrix::zeros(3, n);
+) -> Partials {
+    let mut j = Partials::zeros();
     let cross = -r * rho.cross_matrix();
     for a in 0..3 {
         j[(a, a)] = 1.0;
@@ -418,8 +432,8 @@ pub struct System {
     pub mass: DMatrix<f64>,
     /// Generalized forces without the strut's own force (that row's -F_s is added by the solve).
     pub forces: DVector<f64>,
-    /// Each gear's axle partial velocities.
-    pub partials: Vec<DMatrix<f64>>,
+    /// Each gear's axle partial velocities (the first n columns).
+    partials: [Partials; super::MAX_GEARS],
     /// Each gear's axle acceleration at zero generalized acceleration, earth axes.
     pub bias_e: Vec<Vector3<f64>>,
     /// Each gear's forces (kinematic and ground parts filled).
@@ -457,7 +471,7 @@ pub fn assemble(b: &Body, d: &[GearDiscrete], t_s: f64, y: &State) -> System {
         forces[3 + k] = m_aero[k] - gyro[k];
     }
     let mut gears = [GearForces::default(); super::MAX_GEARS];
-    let mut parts = Vec::with_capacity(b.gears.len());
+    let mut parts = [Partials::zeros(); super::MAX_GEARS];
     let mut bias = Vec::with_capacity(b.gears.len());
     let mut core = Vec::with_capacity(free.len());
     let mut rolling = Vec::new();
@@ -474,7 +488,6 @@ pub fn assemble(b: &Body, d: &[GearDiscrete], t_s: f64, y: &State) -> System {
             &rot,
             &rho,
             &axis_e,
-            n,
             col,
             fa_col.map(|c| (c, -(rot * m.forward_b))),
             wing_col.map(|c| (c, down_e)),
@@ -519,7 +532,7 @@ pub fn assemble(b: &Body, d: &[GearDiscrete], t_s: f64, y: &State) -> System {
         let gyro_wheel_b = i_w * spin * omega.cross(&m.spin_axis_b);
         let moment_b = contact_b - gyro_wheel_b + brake_n_m * m.spin_axis_b;
         let applied = m.m2 * g_e + ground_e - m.m2 * c_e;
-        forces += transposed_times(&j, &applied);
+        add_transposed_times(&mut forces, &j, &applied);
         for k in 0..3 {
             forces[3 + k] += moment_b[k];
         }
@@ -530,7 +543,7 @@ pub fn assemble(b: &Body, d: &[GearDiscrete], t_s: f64, y: &State) -> System {
             if d[i].spun_up && fv > 0.0 && b.forward_speed_mps > 0.0 && i_w > 0.0 && m.gear.brake.is_none() {
                 let unit_e = -heading;
                 let (about_unit, unit_b) = on_wheel(&unit_e);
-                let mut unit_force = transposed_times(&j, &unit_e);
+                let mut unit_force = transposed_times(&j, &unit_e, n);
                 for k in 0..3 {
                     unit_force[3 + k] += unit_b[k];
                 }
@@ -558,11 +571,11 @@ pub fn assemble(b: &Body, d: &[GearDiscrete], t_s: f64, y: &State) -> System {
         if let (Some(w), Some(c)) = (m.gear.wing, wing_col) {
             let (z_w, vz_w) = (y[gx(i, Z_W)], y[gx(i, VZ_W)]);
             let rho_w = wing_rho(b, i, y);
-            let jw = partials(&rot, &rho_w, &axis_e, n, None, None, Some((c, down_e)));
+            let jw = partials(&rot, &rho_w, &axis_e, None, None, Some((c, down_e)));
             let slide_w = vz_w * BODY_Z;
             let c_w = rot * (omega.cross(&omega.cross(&rho_w)) + 2.0 * omega.cross(&slide_w));
             let applied_w = w.mass_kg * g_e - Vector3::new(0.0, 0.0, b.wing_lift_n(i, t_s)) - w.mass_kg * c_w;
-            forces += transposed_times(&jw, &applied_w);
+            add_transposed_times(&mut forces, &jw, &applied_w);
             add_point_mass(&mut mass, w.mass_kg, &jw, || (0..6).chain(Some(c)));
             let spring_n = w.stiffness_n_per_m * z_w + w.damping_n_s_per_m * vz_w;
             forces[c] -= spring_n;
@@ -592,7 +605,7 @@ pub fn assemble(b: &Body, d: &[GearDiscrete], t_s: f64, y: &State) -> System {
             contact_e: axle_e + arm,
             ..GearForces::default()
         };
-        parts.push(j);
+        parts[i] = j;
         bias.push(c_e);
     }
     System { free, mass, forces, partials: parts, bias_e: bias, gears, rot, core_n: core, rolling }
@@ -600,7 +613,7 @@ pub fn assemble(b: &Body, d: &[GearDiscrete], t_s: f64, y: &State) -> System {
 
 /// Adds a point mass `m` of partial velocities `j` to the mass matrix, m J^T J, summed over J's
 /// three rows in turn and only over its nonzero columns `cols` (the other products are zeros).
-fn add_point_mass<I: Iterator<Item = usize>>(mass: &mut DMatrix<f64>, m: f64, j: &DMatrix<f64>, cols: impl Fn() -> I) {
+fn add_point_mass<I: Iterator<Item = usize>>(mass: &mut DMatrix<f64>, m: f64, j: &Partials, cols: impl Fn() -> I) {
     for r in cols() {
         for c in cols() {
             let mut sum = m * j[(0, r)] * j[(0, c)];
@@ -737,15 +750,22 @@ pub fn evaluate(b: &Body, d: &[GearDiscrete], t_s: f64, y: &State) -> (DVector<f
             gf.stroke_accel = udot[6 + j];
         }
     }
-    // What the locks carry: the residual of their rows, M u' - Q.
-    let mut q = sys.forces.clone();
+    // What the locks carry: the residual of their rows, M u' - Q, the body's six (the product
+    // summed column by column, as nalgebra's).
+    q.copy_from(&sys.forces);
     for (j, fr) in friction.iter().enumerate() {
         q[6 + j] -= fr;
     }
     for (j, r) in sys.rolling.iter().enumerate() {
         q += drag[j] * &r.unit_force;
     }
-    let lock = &sys.mass * &udot - q;
+    let lock: [f64; 6] = std::array::from_fn(|r| {
+        let mut mu = sys.mass[(r, 0)] * udot[0];
+        for c in 1..n {
+            mu += sys.mass[(r, c)] * udot[c];
+        }
+        mu - q[r]
+    });
     let lock_force_e = Vector3::new(lock[0], lock[1], lock[2]);
     let lock_moment_b = Vector3::new(lock[3], lock[4], lock[5]);
     let accel_e = Vector3::new(udot[0], udot[1], udot[2]);
