@@ -2,12 +2,14 @@
 //! given) runs end to end as `touchdown run` runs it (`run::run_campaign`: sampling,
 //! integration, the checkpoint parts, `cases.parquet`, the statistics and the manifest) into a
 //! temporary folder that is removed afterwards, once on each path; `--sweep` measures the
-//! integration alone on a sweep of sink rates, as the bench did before it ran campaigns.
+//! integration alone on a sweep of sink rates, as the bench did before it ran campaigns. An
+//! airplane campaign runs on the CPU path (the airframe has none other yet), beside the quick
+//! start on the same path: its gear landings/s against the single gear's cases/s of the run.
 
 use std::path::{Path, PathBuf};
 use std::time::Instant;
 
-use crate::campaign::{Campaign, Overrides, Shard};
+use crate::campaign::{AirplaneCampaign, Campaign, Overrides, Shard, names_airplane};
 use crate::cli::{BenchDevice, DeviceArg, LaneOrderArg};
 use crate::engine::LaneOrder;
 use crate::engine::{Engine, EngineInfo};
@@ -17,7 +19,9 @@ use crate::gpu::{self, GpuEngine};
 use crate::model::CaseInput;
 use crate::model::params::LandingConditions;
 use crate::output::OutputError;
-use crate::run::{DEFAULT_BATCH_SIZE, RunOptions, run_campaign, sample_batch};
+use crate::run::{
+    AirplaneRunOptions, DEFAULT_BATCH_SIZE, RunOptions, run_airplane_campaign, run_campaign, sample_batch,
+};
 use crate::solver::{Outcome, SolverOptions};
 use crate::{device, shipped};
 
@@ -98,6 +102,9 @@ pub fn bench(args: &BenchArgs, say: BenchSay) -> Result<(), Error> {
             c.display()
         )));
     }
+    if let Some(path) = args.campaign.as_deref().filter(|p| is_airplane_campaign(p)) {
+        return airplane_bench(path, args, &say);
+    }
     let scratch = Scratch::create()?;
     let (job, measured, unusable) = if args.sweep {
         let cases = args.cases.unwrap_or(SWEEP_CASES);
@@ -125,6 +132,100 @@ pub fn bench(args: &BenchArgs, say: BenchSay) -> Result<(), Error> {
         println!("{}", json(&job, &measured, &unusable));
     } else {
         print_lines(&job, &measured, &unusable);
+    }
+    Ok(())
+}
+
+/// Whether the campaign file at `path` names an airplane (unreadable files are left to the gear
+/// campaign's reader to refuse).
+fn is_airplane_campaign(path: &Path) -> bool {
+    crate::input::read(path, crate::input::InputKind::Campaign)
+        .ok()
+        .and_then(|b| crate::input::text(b).ok())
+        .is_some_and(|t| names_airplane(&t))
+}
+
+/// `touchdown bench` of the airplane campaign at `path`: its landings end to end on the CPU
+/// path, as `touchdown run` runs them, then the built-in quick start on the same path, so that
+/// the airframe's gear landings/s (landings/s times its gears) stand beside the single gear's
+/// cases/s measured in the same run.
+fn airplane_bench(path: &Path, args: &BenchArgs, say: &BenchSay) -> Result<(), Error> {
+    let refuse = |flag: &str, why: &str| Err(Error::Input(format!("{}: {flag}: {why}", path.display())));
+    if args.device == BenchDevice::Gpu {
+        return refuse("--device gpu", "the airframe has no GPU path yet: use --device cpu, auto or all");
+    }
+    if args.adapter.is_some() {
+        return refuse("--adapter", "the airframe has no GPU path yet, so no adapter to pick: remove it");
+    }
+    let c = AirplaneCampaign::load(path, args.cases, None)?;
+    let gears = c.base.mounts.len();
+    let scratch = Scratch::create()?;
+    let out_dir = scratch.0.join("airplane");
+    let opts = AirplaneRunOptions {
+        out_dir: out_dir.clone(),
+        shard: Shard::WHOLE,
+        batch_size: DEFAULT_BATCH_SIZE,
+        device_note: "touchdown bench".into(),
+    };
+    let started = Instant::now();
+    run_airplane_campaign(&c, &opts, &mut |_| {})?;
+    let wall_s = started.elapsed().as_secs_f64();
+    std::fs::remove_dir_all(&out_dir).map_err(|source| OutputError::Io { path: out_dir, source })?;
+    let written =
+        shipped::write_quick_start(&scratch.0).map_err(|source| OutputError::Io { path: scratch.0.clone(), source })?;
+    let quick = Campaign::load(&written, Overrides { cases: Some(QUICK_START_CASES), seed: None, sampling: None })?;
+    let cpu_args = BenchArgs { campaign: None, device: BenchDevice::Cpu, adapter: None, ..*args };
+    let (mut engines, _) = engines(&cpu_args, quick.solver, say)?;
+    let single = run_once(&quick, engines[0].as_mut(), None, scratch.0.join("quick-start"))?;
+    let landings_per_s = c.cases as f64 / wall_s;
+    let per_gear = landings_per_s * gears as f64;
+    let ratio = per_gear / single.cases_per_s();
+    let threads = rayon::current_num_threads();
+    if args.json {
+        let v = serde_json::json!({
+            "mode": "airplane",
+            "campaign": c.name,
+            "campaign_file": path.display().to_string(),
+            "cases": c.cases,
+            "gears": gears,
+            "paths": [{
+                "device": "cpu",
+                "adapter": format!("{threads} CPU threads (rayon)"),
+                "precision": "f64",
+                "cases": c.cases,
+                "wall_time_s": wall_s,
+                "cases_per_second": landings_per_s,
+                "gear_landings_per_second": per_gear,
+            }],
+            "single_gear": {
+                "campaign": quick.name,
+                "cases": single.cases,
+                "wall_time_s": single.wall_s,
+                "cases_per_second": single.cases_per_s(),
+            },
+            "gear_landings_over_single_gear": ratio,
+        });
+        println!("{v}");
+    } else {
+        println!(
+            "bench  {} ({}): {} airplane landings on {gears} gears, end to end as `touchdown run` runs them (output \
+             removed), on the CPU path: the airframe has no GPU path yet",
+            c.name,
+            path.display(),
+            c.cases
+        );
+        println!(
+            "cpu  {threads} CPU threads (rayon) (f64)  {} landings in {wall_s:.3} s  {landings_per_s:.0} landings/s  \
+             {per_gear:.0} gear landings/s",
+            c.cases
+        );
+        println!(
+            "     single gear: the quick start (built in), {} cases on the same path in {:.3} s: {:.0} cases/s",
+            single.cases,
+            single.wall_s,
+            single.cases_per_s()
+        );
+        println!("     gear landings/s over the single gear's cases/s: {ratio:.3} (measured in this run)");
     }
     Ok(())
 }

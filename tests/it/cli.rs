@@ -303,6 +303,37 @@ fn bench_json_gives_each_figure_of_a_campaign_and_of_the_sweep() {
     }
 }
 
+// Guards the bench of an airplane campaign: its landings on the CPU path beside the quick start
+// on the same path, the gear landings/s its landings/s times its gears, and their ratio to the
+// single gear's cases/s of the run; nothing left behind; no GPU path to ask for.
+#[test]
+fn bench_of_an_airplane_campaign_sets_its_gear_landings_beside_the_single_gear() {
+    let dir = TempDir::new("bench-airplane");
+    let campaign = std::path::Path::new(env!("CARGO_MANIFEST_DIR"))
+        .join("campaigns/airplane-tnd8080-three-point-monte-carlo.toml");
+    let campaign = campaign.to_str().unwrap();
+    let v: serde_json::Value =
+        serde_json::from_str(&bench_leaving_nothing(&dir, &[campaign, "--cases", "20", "--json"])).unwrap();
+    assert_eq!((v["mode"].as_str(), v["cases"].as_u64(), v["gears"].as_u64()), (Some("airplane"), Some(20), Some(3)));
+    let p = &v["paths"].as_array().unwrap()[0];
+    assert_eq!((p["device"].as_str(), p["cases"].as_u64()), (Some("cpu"), Some(20)), "{v}");
+    let rate = 20.0 / p["wall_time_s"].as_f64().unwrap();
+    assert!((p["cases_per_second"].as_f64().unwrap() - rate).abs() <= 1e-9 * rate, "{v}");
+    let per_gear = p["gear_landings_per_second"].as_f64().unwrap();
+    assert!((per_gear - 3.0 * rate).abs() <= 1e-9 * rate, "{v}");
+    let single = &v["single_gear"];
+    assert_eq!((single["campaign"].as_str(), single["cases"].as_u64()), (Some("naca1154-monte-carlo"), Some(20_000)));
+    let ratio = per_gear / single["cases_per_second"].as_f64().unwrap();
+    assert!((v["gear_landings_over_single_gear"].as_f64().unwrap() - ratio).abs() <= 1e-12 * ratio, "{v}");
+    let text = bench_leaving_nothing(&dir, &[campaign, "--cases", "10", "--device", "cpu"]);
+    let lines: Vec<&str> = text.lines().collect();
+    assert_eq!(lines.len(), 4, "{text}");
+    assert!(lines[0].contains(": 10 airplane landings on 3 gears"), "{text}");
+    assert!(lines[1].contains(" landings/s ") && lines[1].ends_with(" gear landings/s"), "{text}");
+    assert!(lines[3].starts_with("     gear landings/s over the single gear's cases/s: "), "{text}");
+    assert_bad_input(&["bench", campaign, "--device", "gpu"], &[campaign, "--device gpu", "no GPU path"], &dir);
+}
+
 // Guards the GPU figures of the bench: on every usable adapter beside the CPU path, measured in
 // both lane orders, the divergence of the campaign's own cases as dispatched and in case order
 // (the same in both runs, and the dispatched one in the case-ordered run) and the ratio to the
