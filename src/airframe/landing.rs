@@ -353,6 +353,9 @@ fn sample_step(
     }
 }
 
+/// Most steps of one peak search.
+const MAX_SEARCH_STEPS: usize = 100;
+
 /// The peak search's time tolerance, as a fraction of its bracket: a smooth maximum's value
 /// errs by the square of its time's error, below rounding here.
 const PEAK_TIME_TOL: f64 = 1e-6;
@@ -384,7 +387,9 @@ fn brent_max<P: Clone>(
     let (mut d, mut e) = (hi - lo, hi - lo);
     let tol1 = tol / 3.0;
     let tol2 = 2.0 * tol1;
-    loop {
+    // Golden sections alone reach 1e-9 of the bracket in 43 steps; the cap only guards against
+    // a metric that is no number (NaN compares false everywhere).
+    for _ in 0..MAX_SEARCH_STEPS {
         let xm = 0.5 * (a + b);
         if (x - xm).abs() <= tol2 - 0.5 * (b - a) {
             break;
@@ -1191,6 +1196,14 @@ mod tests {
         let (t, _, n) = search(f, (0.1, 0.5), 0.2, 1e-9);
         assert!((t - 0.3).abs() < 1e-9, "t {t}");
         assert!(n <= 60, "{n} evaluations");
+    }
+
+    /// A metric that is no number ends the search within its cap, at its start.
+    #[test]
+    fn a_metric_that_is_no_number_ends_the_search_at_its_start() {
+        let (t, v, n) = search(|t| if t == 0.4 { 1.0 } else { f64::NAN }, (0.2, 0.6), 0.4, 1e-12);
+        assert_eq!((t, v), (0.4, 1.0));
+        assert!(n <= super::MAX_SEARCH_STEPS as u32, "{n} evaluations");
     }
 
     /// A time the function declines ends the search with the best point so far.
