@@ -273,8 +273,8 @@ fn potential_gain(vals: &[[f64; N_METRICS]], j: usize) -> Option<f64> {
 }
 
 /// Samples and refines the peaks over an accepted step `[t0, t0 + h]` whose interpolant is the
-/// window's current one: a golden-section search around each interior maximum (a few lines,
-/// and it needs no derivative of the metric). `end` is the step's end state and its
+/// window's current one: a search (`brent_max`) around each interior maximum that could beat
+/// the best so far (it needs no derivative of the metric). `end` is the step's end state and its
 /// evaluation, taken for the last sample where the interpolant gives that state to the bit.
 fn sample_step(
     b: &Body,
@@ -365,11 +365,11 @@ const PEAK_TIME_TOL: f64 = 1e-6;
 /// (R. P. Brent, "Algorithms for Minimization without Derivatives", 1973, ch. 5, procedure
 /// `localmin`), parabolic steps through the three best points where they fall well inside the
 /// bracket and golden-section steps where they do not. A smooth maximum takes a handful of
-/// evaluations where golden sections alone take forty; a kinked one (a friction-limited drag)
-/// no more than golden sections. `f` may decline a time (None): the search ends with the best
+/// evaluations where golden sections alone take some thirty (to 1e-6 of the bracket); a kinked
+/// one (a friction-limited drag) no more than golden sections. `f` may decline a time (None): the search ends with the best
 /// so far. Written out rather than taken from a crate: it is fifty lines, and the optimisation
 /// crates that hold it bring far more.
-fn brent_max<P: Clone>(
+fn brent_max<P>(
     [(lo, f_lo), (hi, f_hi)]: [(f64, f64); 2],
     start: (f64, P),
     tol: f64,
