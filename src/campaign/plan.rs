@@ -689,8 +689,8 @@ fn read_spec(text: &str, path: &Path) -> Result<CampaignSpec, CampaignError> {
         let problem = if table.contains_key("gear") {
             "give either gear (a gear campaign) or airplane (an airplane campaign), not both"
         } else {
-            "names an airplane: an airplane campaign runs with touchdown run, and this command takes a gear campaign \
-             (gear = \"gears/...toml\")"
+            "names an airplane: an airplane campaign runs with touchdown run (and touchdown bench), and this command \
+             takes a gear campaign (gear = \"gears/...toml\")"
         };
         return Err(CampaignError::Bad { path: path.to_path_buf(), key: "airplane".into(), problem: problem.into() });
     }

@@ -626,10 +626,15 @@ fn bad_airplane_campaigns_exit_2_naming_the_file_and_key_and_write_nothing() {
         assert!(o.stdout.is_empty(), "{flag}");
     }
     // A gear campaign's command on an airplane campaign says which command runs it.
-    let o = touchdown().args(["bench", path.to_str().unwrap(), "--device", "cpu"]).output().unwrap();
+    let o = touchdown()
+        .args(["sensitivity", path.to_str().unwrap(), "--device", "cpu", "--out", dir.path("sobol").to_str().unwrap()])
+        .output()
+        .unwrap();
     let stderr = String::from_utf8_lossy(&o.stderr);
     assert_eq!(o.status.code(), Some(2), "{stderr}");
     assert!(stderr.contains(&format!("{}: airplane: names an airplane", path.display())), "{stderr}");
+    assert!(stderr.contains("runs with touchdown run (and touchdown bench)"), "{stderr}");
+    assert!(!dir.path("sobol").exists());
 }
 
 /// The report of an airplane campaign's result: the limit loads of design.json in its table,
