@@ -21,7 +21,8 @@
 use nalgebra::{DMatrix, DVector, Matrix3, Quaternion, SMatrix, UnitQuaternion, Vector3};
 
 use super::file::Airplane;
-use super::mount::{GearDiscrete, GearMount, brake_torque_n_m, horizontal_force_n};
+use super::mount::{ControlState, GearDiscrete, GearMount, brake_torque_n_m, horizontal_force_n};
+use crate::model::active_control;
 use crate::model::state::Phase;
 use crate::model::tire::TireMemory;
 use crate::units::G;
@@ -37,9 +38,10 @@ pub const RATE: usize = 10;
 /// The first gear's variables; gear i's are at `GEAR0 + GEAR_VARS * i`.
 pub const GEAR0: usize = 13;
 /// Variables per gear: stroke, stroke rate, wheel spin, strut work, fore-aft deflection, its
-/// rate, the fore-aft spring's and damper's work, the brake's work, and a wing mode's deflection,
-/// its rate and its spring's and damper's work.
-pub const GEAR_VARS: usize = 11;
+/// rate, the fore-aft spring's and damper's work, the brake's work, a wing mode's deflection,
+/// its rate and its spring's and damper's work, and an active control's volume, spool and
+/// sensor.
+pub const GEAR_VARS: usize = 15;
 /// Stroke (offset in a gear's variables), m.
 pub const S: usize = 0;
 /// Stroke rate, m/s.
@@ -64,6 +66,17 @@ pub const Z_W: usize = 8;
 pub const VZ_W: usize = 9;
 /// Work of the wing's bending spring and damper, integral of (K z_w + C z_w') z_w' dt, J.
 pub const W_WING: usize = 10;
+/// An active control's (a gear's `[strut.active_control]`) cumulative control volume V_c, the
+/// net volume it moved into the strut, m^3 (negative: bled out; TN D-8080 (C1)).
+pub const CONTROL_VOLUME: usize = 11;
+/// The control's spool position, 1 = the bleed port fully open, -1 the injection port.
+pub const SPOOL: usize = 12;
+/// The control sensor's reading of the interface force, N (`GearForces::interface_n`).
+pub const SENSOR: usize = 13;
+/// Its rate, N/s.
+pub const SENSOR_RATE: usize = 14;
+/// The active control's variables, the last of a gear's.
+pub const CONTROL_VARS: usize = GEAR_VARS - CONTROL_VOLUME;
 /// Work of every external force and moment (gravity, lift, ground, locks), J.
 pub const W_EXT: usize = GEAR0 + GEAR_VARS * super::MAX_GEARS;
 /// Integral of the external forces, earth axes, N s.
@@ -285,6 +298,28 @@ pub struct GearForces {
     pub brake_power_w: f64,
     /// Stroke acceleration, m/s^2 (0 when locked).
     pub stroke_accel: f64,
+    /// An active control's flow into the strut, m^3/s (negative: bleed; 0 without a control or
+    /// while the strut is locked).
+    pub control_flow_m3_s: f64,
+    /// The force an active control senses, N: the accelerometer's reading at the gear's
+    /// wing-gear interface (the body's point at the fully extended axle) times the airplane's
+    /// mass on the gear (its gear file's `mass.upper`), up positive: -m_c a_z, the single
+    /// gear's rigid wing force -m_1 z_1''. 0 without a control.
+    pub interface_n: f64,
+    /// The interface's velocity, earth z (down positive), m/s: with the mass on the gear, the
+    /// momentum that the impact-to-roll-out transition compares with the designed impulse.
+    pub interface_down_mps: f64,
+    /// The spool rate the control commands, 1/s (`active_control::commanded_spool_rate`).
+    pub spool_command_per_s: f64,
+    /// Acceleration of the control sensor's reading, N/s^2.
+    pub sensor_accel_n_s2: f64,
+    /// The control's limit and its tolerance at this instant, N (`active_control::reference_n`).
+    pub control_limit_n: f64,
+    /// The tolerance, N.
+    pub control_tolerance_n: f64,
+    /// The time since the control's ramp started over the ramp's time (0 outside the ramp):
+    /// the ramp ends where it reaches 1.
+    pub ramp_fraction: f64,
     /// Fore-aft deflection acceleration, m/s^2 (0 without compliance).
     pub fore_aft_accel: f64,
     /// The wheel has spun up (the discrete state's, for the metrics).
@@ -557,8 +592,21 @@ pub fn assemble(b: &Body, d: &[GearDiscrete], t_s: f64, y: &State) -> System {
                 });
             }
         }
+        let control = m.gear.strut.active_control.map(|_| ControlState {
+            volume_m3: y[gx(i, CONTROL_VOLUME)],
+            spool: y[gx(i, SPOOL)],
+            side: d[i].spool_side,
+        });
+        let mut control_flow_m3_s = 0.0;
         if let Phase::Free { slip_dir } = d[i].phase {
-            let f_core = m.core_force_n(s, sdot, slip_dir);
+            let f_core = match &control {
+                Some(cs) => {
+                    let (f, q) = m.controlled_core_force_n(s, sdot, slip_dir, cs);
+                    control_flow_m3_s = q;
+                    f
+                }
+                None => m.core_force_n(s, sdot, slip_dir),
+            };
             core.push(f_core);
             forces[col.expect("a free strut has its row")] -= f_core;
         }
@@ -590,7 +638,12 @@ pub fn assemble(b: &Body, d: &[GearDiscrete], t_s: f64, y: &State) -> System {
             vertical_n: fv,
             drag_n: drag,
             side_n: side,
-            air_n: m.air_force_n(s),
+            air_n: match &control {
+                Some(cs) => m.controlled_air_force_n(s, cs.volume_m3),
+                None => m.air_force_n(s),
+            },
+            control_flow_m3_s,
+            interface_down_mps: (vel + rot * omega.cross(&m.axle_b)).z,
             fore_aft_n,
             wing_n,
             spun_up: d[i].spun_up,
@@ -750,6 +803,28 @@ pub fn evaluate(b: &Body, d: &[GearDiscrete], t_s: f64, y: &State) -> (DVector<f
             gf.stroke_accel = udot[6 + j];
         }
     }
+    let accel_e = Vector3::new(udot[0], udot[1], udot[2]);
+    let alpha_b = Vector3::new(udot[3], udot[4], udot[5]);
+    let omega = v3(y, RATE);
+    for (i, m) in b.gears.iter().enumerate() {
+        let Some(ac) = &m.gear.strut.active_control else { continue };
+        let gf = &mut e.gears[i];
+        let r = m.axle_b;
+        let interface_accel = accel_e + sys.rot * (alpha_b.cross(&r) + omega.cross(&omega.cross(&r)));
+        gf.interface_n = -m.gear.mass.upper_kg * interface_accel.z;
+        let mode = d[i].control;
+        (gf.control_limit_n, gf.control_tolerance_n) = active_control::reference_n(ac, mode, t_s, 0.0);
+        if let active_control::ControlMode::Ramp { start_s } = mode {
+            gf.ramp_fraction = (t_s - start_s) / ac.ramp_time_s;
+        }
+        let sensed = y[gx(i, SENSOR)];
+        // The spool is commanded while the strut telescopes (a locked strut passes no flow).
+        if let Phase::Free { .. } = d[i].phase {
+            gf.spool_command_per_s =
+                active_control::commanded_spool_rate(ac, mode, t_s, gf.stroke_accel, sensed, 0.0);
+        }
+        gf.sensor_accel_n_s2 = active_control::sensor_accel(ac, gf.interface_n, sensed, y[gx(i, SENSOR_RATE)]);
+    }
     // What the locks carry: the residual of their rows, M u' - Q, the body's six (the product
     // summed column by column, as nalgebra's).
     q.copy_from(&sys.forces);
@@ -768,15 +843,13 @@ pub fn evaluate(b: &Body, d: &[GearDiscrete], t_s: f64, y: &State) -> (DVector<f
     });
     let lock_force_e = Vector3::new(lock[0], lock[1], lock[2]);
     let lock_moment_b = Vector3::new(lock[3], lock[4], lock[5]);
-    let accel_e = Vector3::new(udot[0], udot[1], udot[2]);
     e.accel_e = accel_e;
-    e.alpha_b = Vector3::new(udot[3], udot[4], udot[5]);
+    e.alpha_b = alpha_b;
     let specific_b = sys.rot.transpose() * (accel_e - g_e) / G;
     e.load_factor = Vector3::new(specific_b.x, specific_b.y, -specific_b.z);
     // The external forces, their power and their moments about the earth origin.
     let p = v3(y, POS);
     let vel = v3(y, VEL);
-    let omega = v3(y, RATE);
     let lift_e = Vector3::new(0.0, 0.0, -b.body_lift_n(t_s));
     let m_aero_b = Vector3::new(0.0, b.pitching_moment_n_m * b.lift_ratio(t_s), 0.0);
     let mut force = b.mass_kg * g_e + lift_e + lock_force_e;
@@ -854,6 +927,12 @@ pub fn derivative(b: &Body, d: &[GearDiscrete], y: &State, udot: &DVector<f64>, 
             dy[gx(i, Z_W)] = y[gx(i, VZ_W)];
             dy[gx(i, VZ_W)] = gf.wing_accel;
             dy[gx(i, W_WING)] = -gf.wing_n * y[gx(i, VZ_W)];
+        }
+        if b.gears[i].gear.strut.active_control.is_some() {
+            dy[gx(i, CONTROL_VOLUME)] = gf.control_flow_m3_s;
+            dy[gx(i, SPOOL)] = if d[i].spool_at_stop { 0.0 } else { gf.spool_command_per_s };
+            dy[gx(i, SENSOR)] = y[gx(i, SENSOR_RATE)];
+            dy[gx(i, SENSOR_RATE)] = gf.sensor_accel_n_s2;
         }
     }
     dy[W_EXT] = e.power_ext_w;
@@ -948,12 +1027,7 @@ mod tests {
         let d: Vec<GearDiscrete> = b
             .gears
             .iter()
-            .map(|_| GearDiscrete {
-                phase: Phase::Locked { stroke_m: 0.0 },
-                tire_memory: crate::model::tire::TireMemory::NONE,
-                spun_up: true,
-                in_contact: false,
-            })
+            .map(|_| GearDiscrete::extended(true, false))
             .collect();
         let (udot, e) = evaluate(&b, &d, 0.0, &y);
         assert!((udot[2] - G).abs() < 1e-12 && udot.rows(3, 3).norm() < 1e-12, "{udot}");

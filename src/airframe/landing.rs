@@ -6,11 +6,14 @@
 use nalgebra::{DMatrix, DVector, UnitQuaternion, Vector3};
 
 use super::MAX_GEARS;
-use super::body::{self, Body, Eval, GEAR_VARS, H_IMP, N, P_IMP, POS, RATE, S, SDOT, SPIN, State, VEL, W_EXT, gx};
+use super::body::{self, Body, Eval, GEAR_VARS, GearForces, H_IMP, N, P_IMP, POS, RATE, S, SDOT, SPIN, State, VEL, W_EXT, gx};
 use super::file::Airplane;
 use super::mount::GearDiscrete;
-use super::outcome::{AirframeOutcome, AirframeSample, Contact, EndReason, GearOutcome, GearSample, Status};
-use crate::model::params::MAX_TIRE_SEGMENTS;
+use super::outcome::{
+    AirframeOutcome, AirframeSample, Contact, EndReason, GearControl, GearOutcome, GearSample, Status,
+};
+use crate::model::active_control::ControlMode;
+use crate::model::params::{ActiveControl, MAX_TIRE_SEGMENTS};
 use crate::model::state::Phase;
 use crate::model::tire::{self, TireMemory};
 use crate::solver::events::{Direction, crossed};
@@ -57,7 +60,7 @@ impl Default for AirframeOptions {
 const SPIN_UP_SLIP_SHARE: f64 = 0.01;
 
 /// Events per gear.
-const EV_GEAR: usize = 9 + MAX_TIRE_SEGMENTS;
+const EV_GEAR: usize = 13 + MAX_TIRE_SEGMENTS;
 /// A gear's events (offsets).
 mod gev {
     pub const CONTACT: usize = 0;
@@ -69,7 +72,17 @@ mod gev {
     pub const STROKE_REVERSAL: usize = 6;
     pub const TOP_OUT: usize = 7;
     pub const END_STOP: usize = 8;
-    pub const KINK: usize = 9;
+    /// Active control, by its mode (the single gear's `ev::CONTROL_MODE`): passive, the sensed
+    /// force rising through the limit's upper bound; impact, the momentum at the interface
+    /// falling to the designed impulse; the ramp, its end.
+    pub const CONTROL_MODE: usize = 9;
+    /// The spool through its centre, where the valve changes its port.
+    pub const CONTROL_SIDE: usize = 10;
+    /// The sensed force through an edge of the band, a kink of the spool rate.
+    pub const CONTROL_BAND: usize = 11;
+    /// The spool reaching its stop at full opening, or on the stop, its command turning back.
+    pub const SPOOL_STOP: usize = 12;
+    pub const KINK: usize = 13;
 }
 /// The c.g.'s vertical velocity falling through 0: past its lowest point.
 const CG_LOWEST: usize = EV_GEAR * MAX_GEARS;
@@ -85,8 +98,13 @@ fn direction(e: usize) -> Direction {
         return Direction::Rising;
     }
     match e % EV_GEAR {
-        gev::TIRE_PEAK | gev::STROKE_REVERSAL | gev::TOP_OUT => Direction::Falling,
-        gev::TIRE_MEMORY | gev::SPIN_UP | gev::BREAKOUT_COMPRESSION | gev::BREAKOUT_EXTENSION => Direction::Rising,
+        gev::TIRE_PEAK | gev::STROKE_REVERSAL | gev::TOP_OUT | gev::CONTROL_SIDE => Direction::Falling,
+        gev::TIRE_MEMORY
+        | gev::SPIN_UP
+        | gev::BREAKOUT_COMPRESSION
+        | gev::BREAKOUT_EXTENSION
+        | gev::CONTROL_MODE
+        | gev::SPOOL_STOP => Direction::Rising,
         _ => Direction::Both,
     }
 }
@@ -163,6 +181,9 @@ fn event_values(b: &Body, d: &Discrete, y: &State, e: &Eval) -> [f64; N_EVENTS] 
                 g[base + gev::END_STOP] = gf.stroke_m - m.gear.strut.max_stroke_m;
             }
         }
+        if let Some(ac) = &m.gear.strut.active_control {
+            control_events(ac, m.gear.mass.upper_kg, gd, &y[gx(i, 0)..gx(i + 1, 0)], gf, &mut g[base..base + EV_GEAR]);
+        }
     }
     if !d.passed_lowest {
         g[CG_LOWEST] = y[VEL + 2];
@@ -171,8 +192,40 @@ fn event_values(b: &Body, d: &Discrete, y: &State, e: &Eval) -> [f64; N_EVENTS] 
     g
 }
 
+/// An active control's event functions into its gear's `g` (`gev::CONTROL_MODE` on), from the
+/// gear's variables `v` (the single gear's `solver::events::control_events`, with the mass on
+/// the gear `mass_kg` and the interface's velocity for the upper mass's, and the ramp's end by
+/// its time).
+fn control_events(ac: &ActiveControl, mass_kg: f64, gd: &GearDiscrete, v: &[f64], gf: &GearForces, g: &mut [f64]) {
+    let sensed = v[body::SENSOR];
+    let scale = ac.limit_force_n;
+    match gd.control {
+        ControlMode::Passive => {
+            g[gev::CONTROL_MODE] = (sensed - ac.limit_force_n - ac.tolerance_n) / scale;
+            return;
+        }
+        ControlMode::Impact => {
+            let momentum = mass_kg * gf.interface_down_mps;
+            g[gev::CONTROL_MODE] = (ac.designed_impulse_n_s - momentum) / ac.designed_impulse_n_s;
+        }
+        // The ramp's time, where its limit reaches the roll-out value and is held there. (The
+        // single gear's function, the limit's distance from that value, stays 0 past the end,
+        // and its root finder lands anywhere up to a step late.)
+        ControlMode::Ramp { .. } => g[gev::CONTROL_MODE] = gf.ramp_fraction - 1.0,
+        ControlMode::RollOut => {}
+    }
+    let spool = v[body::SPOOL];
+    g[gev::CONTROL_SIDE] = gd.spool_side * spool;
+    g[gev::CONTROL_BAND] = ((sensed - gf.control_limit_n).abs() - gf.control_tolerance_n) / scale;
+    g[gev::SPOOL_STOP] = if gd.spool_at_stop {
+        -gd.spool_side * gf.spool_command_per_s * ac.force_time_s
+    } else {
+        gd.spool_side * spool - 1.0
+    };
+}
+
 /// Tracked metrics: per gear, then the airframe's.
-const GEAR_METRICS: usize = 9;
+const GEAR_METRICS: usize = 11;
 mod gm {
     pub const VERTICAL: usize = 0;
     pub const DRAG: usize = 1;
@@ -186,6 +239,10 @@ mod gm {
     pub const SPRING_BACK: usize = 7;
     /// A wing mode's bending force, up on the wing mass.
     pub const WING: usize = 8;
+    /// An active control's bleed flow, out of the strut.
+    pub const BLEED: usize = 9;
+    /// Its injection flow, into the strut.
+    pub const INJECTION: usize = 10;
 }
 const AF: usize = GEAR_METRICS * MAX_GEARS;
 mod am {
@@ -215,6 +272,10 @@ fn metrics(b: &Body, y: &State, e: &Eval) -> [f64; N_METRICS] {
         let compliant = b.gears[i].gear.fore_aft.is_some();
         m[base + gm::SPRING_BACK] = if compliant && gf.spun_up { -gf.fore_aft_n } else { f64::NEG_INFINITY };
         m[base + gm::WING] = if b.gears[i].gear.wing.is_some() { gf.wing_n } else { f64::NEG_INFINITY };
+        if b.gears[i].gear.strut.active_control.is_some() {
+            m[base + gm::BLEED] = -gf.control_flow_m3_s;
+            m[base + gm::INJECTION] = gf.control_flow_m3_s;
+        }
     }
     m[AF + am::ACCEL_UP] = -e.accel_e.z / G;
     m[AF + am::NX_POS] = e.load_factor.x;
@@ -451,12 +512,23 @@ fn brent_max<P>(
 /// What happened so far besides the state.
 struct Record {
     contacts: Vec<Contact>,
+    /// Each gear's active control: when its phases began.
+    control: [ControlTimes; MAX_GEARS],
     first_contact: [Option<(f64, [f64; 3])>; MAX_GEARS],
     spin_up: [Option<f64>; MAX_GEARS],
     breakout: [Option<f64>; MAX_GEARS],
     top_out: [Option<(f64, f64)>; MAX_GEARS],
     bottomed: bool,
     energy_lost_j: f64,
+}
+
+/// When an active control's phases began (TN D-8080 §3.6), s.
+#[derive(Clone, Copy, Debug, Default)]
+struct ControlTimes {
+    start: Option<f64>,
+    high_pressure: Option<f64>,
+    ramp: Option<f64>,
+    rollout: Option<f64>,
 }
 
 /// Roll, pitch and yaw (3-2-1 Euler angles) of an attitude, deg.
@@ -574,6 +646,9 @@ fn apply_events(
         if fired[base + gev::END_STOP] && rising[base + gev::END_STOP] {
             rec.bottomed = true;
         }
+        if b.gears[i].gear.strut.active_control.is_some() {
+            apply_control_events(&mut d.gears[i], &mut rec.control[i], &fired[base..base + EV_GEAR], t, y, i, &gf);
+        }
         match d.gears[i].phase {
             Phase::Locked { .. } => {
                 if fired[base + gev::BREAKOUT_COMPRESSION] || fired[base + gev::BREAKOUT_EXTENSION] {
@@ -597,8 +672,67 @@ fn apply_events(
             }
         }
     }
+    // Recycling (TN D-8080): after lift-off and full extension the control returns to its impact
+    // mode, the valve shut; the volume it moved stays moved.
+    for (i, gd) in d.gears.iter_mut().enumerate() {
+        if b.gears[i].gear.strut.active_control.is_some()
+            && gd.control != ControlMode::Passive
+            && !gd.in_contact
+            && gd.phase == (Phase::Locked { stroke_m: 0.0 })
+        {
+            gd.control = ControlMode::Passive;
+            (gd.spool_side, gd.spool_at_stop) = (1.0, false);
+            y[gx(i, body::SPOOL)] = 0.0;
+        }
+    }
     if fired[CG_LOWEST] {
         d.passed_lowest = true;
+    }
+}
+
+/// Carry out gear `i`'s active-control events that fired at time `t` (its `fired` slice; the
+/// single gear's `solver::landing::control_events`).
+fn apply_control_events(
+    gd: &mut GearDiscrete,
+    times: &mut ControlTimes,
+    fired: &[bool],
+    t: f64,
+    y: &mut State,
+    i: usize,
+    gf: &GearForces,
+) {
+    if fired[gev::CONTROL_MODE] {
+        match gd.control {
+            ControlMode::Passive => {
+                // Active low pressure: the sensed force is over the band, so the spool moves to
+                // bleed, unless the stroke's deceleration already commands it the other way.
+                gd.control = ControlMode::Impact;
+                gd.spool_side = if gf.spool_command_per_s < 0.0 { -1.0 } else { 1.0 };
+                times.start.get_or_insert(t);
+            }
+            ControlMode::Impact => {
+                gd.control = ControlMode::Ramp { start_s: t };
+                times.ramp.get_or_insert(t);
+            }
+            ControlMode::Ramp { .. } => {
+                gd.control = ControlMode::RollOut;
+                times.rollout.get_or_insert(t);
+            }
+            ControlMode::RollOut => {}
+        }
+    }
+    if fired[gev::CONTROL_SIDE] && gd.control != ControlMode::Passive {
+        gd.spool_side = -gd.spool_side;
+        gd.spool_at_stop = false;
+        if gd.spool_side < 0.0 && gd.control == ControlMode::Impact {
+            times.high_pressure.get_or_insert(t);
+        }
+    }
+    if fired[gev::SPOOL_STOP] && gd.control != ControlMode::Passive {
+        gd.spool_at_stop = !gd.spool_at_stop;
+        if gd.spool_at_stop {
+            y[gx(i, body::SPOOL)] = gd.spool_side;
+        }
     }
 }
 
@@ -678,12 +812,10 @@ fn initial(a: &Airplane, b: &Body) -> (State, Discrete) {
         .zip(&depth)
         .map(|(m, depth)| {
             let delta = depth - z;
-            GearDiscrete {
-                phase: Phase::Locked { stroke_m: 0.0 },
-                tire_memory: TireMemory::NONE,
-                spun_up: c.forward_speed_mps <= 0.0 || m.gear.tire.wheel_inertia_kg_m2 <= 0.0,
-                in_contact: delta >= 0.0,
-            }
+            GearDiscrete::extended(
+                c.forward_speed_mps <= 0.0 || m.gear.tire.wheel_inertia_kg_m2 <= 0.0,
+                delta >= 0.0,
+            )
         })
         .collect();
     (y, Discrete { gears, passed_lowest: false })
@@ -700,6 +832,7 @@ fn run(a: &Airplane, b: &Body, mut y: State, mut d: Discrete, opts: &AirframeOpt
     let ng = b.gears.len();
     let mut rec = Record {
         contacts: Vec::new(),
+        control: [ControlTimes::default(); MAX_GEARS],
         first_contact: [None; MAX_GEARS],
         spin_up: [None; MAX_GEARS],
         breakout: [None; MAX_GEARS],
@@ -743,18 +876,28 @@ fn run(a: &Airplane, b: &Body, mut y: State, mut d: Discrete, opts: &AirframeOpt
         scale[gx(i, body::Z_W)] = stroke;
         scale[gx(i, body::VZ_W)] = vel;
         scale[gx(i, body::W_WING)] = work;
+        // The single gear's: the control volume on the hydraulic area's over the stroke, the
+        // spool on its travel, the sensed force on the weight and its rate on the weight over a
+        // millisecond.
+        let force = b.weight_n;
+        scale[gx(i, body::CONTROL_VOLUME)] = b.gears.get(i).map_or(1.0, |m| m.gear.strut.hydraulic_area_m2) * stroke;
+        scale[gx(i, body::SPOOL)] = 1.0;
+        scale[gx(i, body::SENSOR)] = force;
+        scale[gx(i, body::SENSOR_RATE)] = 1e3 * force;
     }
     scale[W_EXT] = work;
     let atol: [f64; N] = std::array::from_fn(|i| opts.rtol * scale[i]);
     // Every variable in play: a rigid gear's fore-aft ones, an unbraked gear's brake work and a
     // gear's wing mode's variables without one stay 0 and count for nothing.
     let fore_aft_vars = body::W_BRAKE - body::X;
-    let wing_vars = GEAR_VARS - body::Z_W;
+    let wing_vars = body::CONTROL_VOLUME - body::Z_W;
     let unbraked = b.gears.iter().filter(|m| m.gear.brake.is_none()).count();
+    let uncontrolled = b.gears.iter().filter(|m| m.gear.strut.active_control.is_none()).count();
     let n_active = body::GEAR0 + GEAR_VARS * ng
         - fore_aft_vars * (ng - b.compliant.len())
         - unbraked
         - wing_vars * (ng - b.winged.len())
+        - body::CONTROL_VARS * uncontrolled
         + 7;
 
     let mut peaks =
@@ -925,6 +1068,22 @@ fn run(a: &Airplane, b: &Body, mut y: State, mut d: Discrete, opts: &AirframeOpt
                 time_peak_spring_back_s: peaks.best_t[base + gm::SPRING_BACK],
                 peak_wing_n: b.gears[i].gear.wing.map(|_| peaks.best[base + gm::WING]),
                 time_peak_wing_s: b.gears[i].gear.wing.map(|_| peaks.best_t[base + gm::WING]),
+                control: b.gears[i].gear.strut.active_control.map(|_| {
+                    let times = rec.control[i];
+                    // The peaks' metrics start at minus infinity: a control that never bled has 0.
+                    let flow = |j: usize| peaks.best[base + j].max(0.0);
+                    GearControl {
+                        time_start_s: times.start,
+                        time_high_pressure_s: times.high_pressure,
+                        time_ramp_s: times.ramp,
+                        time_rollout_s: times.rollout,
+                        peak_bleed_flow_m3_s: -flow(gm::BLEED),
+                        time_peak_bleed_flow_s: peaks.best_t[base + gm::BLEED],
+                        peak_injection_flow_m3_s: flow(gm::INJECTION),
+                        time_peak_injection_flow_s: peaks.best_t[base + gm::INJECTION],
+                        control_volume_m3: y[gx(i, body::CONTROL_VOLUME)],
+                    }
+                }),
                 time_spin_up_s: rec.spin_up[i],
                 time_breakout_s: rec.breakout[i],
                 time_top_out_s: rec.top_out[i].map(|c| c.0),
@@ -1009,12 +1168,7 @@ fn rest_state(b: &Body, x: &[f64]) -> (State, Vec<GearDiscrete>) {
     let mut d = Vec::new();
     for i in 0..b.gears.len() {
         y[gx(i, S)] = x[3 + i];
-        d.push(GearDiscrete {
-            phase: Phase::Free { slip_dir: 0.0 },
-            tire_memory: TireMemory::NONE,
-            spun_up: true,
-            in_contact: true,
-        });
+        d.push(GearDiscrete { phase: Phase::Free { slip_dir: 0.0 }, ..GearDiscrete::extended(true, true) });
     }
     (y, d)
 }

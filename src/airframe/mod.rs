@@ -18,4 +18,4 @@ pub mod preset;
 
 pub use file::{Airplane, AirplaneError, DesignLoads, MAX_GEARS, PresetKeys, load_airplane, parse_airplane};
 pub use landing::{AirframeOptions, Settled, land, settle};
-pub use outcome::{AirframeOutcome, AirframeSample, GearOutcome, GearSample};
+pub use outcome::{AirframeOutcome, AirframeSample, GearControl, GearOutcome, GearSample};

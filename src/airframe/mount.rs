@@ -5,6 +5,7 @@
 use nalgebra::Vector3;
 
 use super::file::{Cornering, Mount};
+use crate::model::active_control::{self, ControlMode};
 use crate::model::brake;
 use crate::model::forces::{sliding_force_n, static_friction_n};
 use crate::model::ground::{self, GroundParams};
@@ -83,6 +84,32 @@ impl GearMount {
         let p = &self.gear.strut;
         let (hydraulic, air) = (strut::hydraulic_force_n(p, s_m, sdot_mps), strut::air_force_n(p, s_m));
         sliding_force_n(&self.gear, hydraulic, air, s_m, sdot_mps, slip_dir)
+    }
+
+    /// The strut's force without the bearings' friction with its active control
+    /// (`model::active_control`): the metering orifice at the temporary velocity that the
+    /// control's flow makes (C2), the air law with the control volume `v_c_m3` in the strut
+    /// (C1), the port of `side` open at `spool`; and the control flow into the strut, m^3/s.
+    /// The single gear's `forces::controlled_orifice_force_n` and its snubber.
+    pub fn controlled_core_force_n(&self, s_m: f64, sdot_mps: f64, slip_dir: f64, control: &ControlState) -> (f64, f64) {
+        let p = &self.gear.strut;
+        let ac = self.gear.strut.active_control.as_ref().expect("a controlled strut");
+        let air_n = self.controlled_air_force_n(s_m, control.volume_m3);
+        let air_pa = p.air_pressure_abs_pa * active_control::air_pressure_ratio(p, s_m, control.volume_m3);
+        let area = active_control::port_area_m2(ac, control.side, control.spool);
+        let cf = active_control::control_flow(p, ac, control.side, area, s_m, sdot_mps, air_pa);
+        let orifice_n = strut::metering_force_n(p, s_m, cf.orifice_rate_mps);
+        let hydraulic_n = match &p.snubber {
+            Some(sn) => orifice_n + strut::snubber_force_n(p, sn, sdot_mps),
+            None => orifice_n,
+        };
+        (sliding_force_n(&self.gear, hydraulic_n, air_n, s_m, sdot_mps, slip_dir), cf.flow_m3_s)
+    }
+
+    /// Air force at stroke `s` with the control volume `v_c_m3` in the strut (C1), N.
+    pub fn controlled_air_force_n(&self, s_m: f64, v_c_m3: f64) -> f64 {
+        let p = &self.gear.strut;
+        strut::air_force_at_ratio_n(p, active_control::air_pressure_ratio(p, s_m, v_c_m3))
     }
 
     /// The bearings' friction factor k(s): friction = k |F_N| (NACA Report 1154 eq. 4).
@@ -164,6 +191,18 @@ pub fn has_profile(g: &GroundParams) -> bool {
     g.bump_len > 0 || g.wave_len > 0
 }
 
+/// What an active control's strut holds at an instant: its state variables and the spool's
+/// side.
+#[derive(Clone, Copy, Debug, PartialEq)]
+pub struct ControlState {
+    /// The cumulative control volume V_c, m^3 (negative: bled out).
+    pub volume_m3: f64,
+    /// The spool's position (+1 the bleed port fully open, -1 the injection port).
+    pub spool: f64,
+    /// The spool's side: +1 the accumulator's port, -1 the reservoir's.
+    pub side: f64,
+}
+
 /// The discrete state of one gear, changed only at events.
 #[derive(Clone, Copy, Debug, PartialEq)]
 pub struct GearDiscrete {
@@ -175,6 +214,29 @@ pub struct GearDiscrete {
     pub spun_up: bool,
     /// The tire is on the ground.
     pub in_contact: bool,
+    /// What the active control does (passive without one; the single gear's
+    /// `state::Discrete::control`).
+    pub control: ControlMode,
+    /// The side of the control's spool: +1 bleed, -1 inject; switched where the spool crosses
+    /// its centre.
+    pub spool_side: f64,
+    /// The spool rests on its stop at full opening of its side's port.
+    pub spool_at_stop: bool,
+}
+
+impl GearDiscrete {
+    /// A gear locked at full extension with the tire's memory empty, its control passive.
+    pub fn extended(spun_up: bool, in_contact: bool) -> Self {
+        GearDiscrete {
+            phase: Phase::Locked { stroke_m: 0.0 },
+            tire_memory: TireMemory::NONE,
+            spun_up,
+            in_contact,
+            control: ControlMode::Passive,
+            spool_side: 1.0,
+            spool_at_stop: false,
+        }
+    }
 }
 
 /// The horizontal ground force of a tire on the runway, in its heading and lateral directions

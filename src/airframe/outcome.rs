@@ -6,6 +6,7 @@ use serde_json::{Map, Value, json};
 use crate::gear::DIMENSIONLESS;
 use crate::output::history::TableColumn;
 use crate::output::schema::STANDARD_GRAVITY;
+use crate::solver::landing::LPM_PER_M3_S;
 
 /// Why the landing ended.
 #[derive(Clone, Copy, Debug, PartialEq, Eq)]
@@ -113,6 +114,8 @@ pub struct GearOutcome {
     pub peak_wing_n: Option<f64>,
     /// When.
     pub time_peak_wing_s: Option<f64>,
+    /// What the gear's active control did (`[strut.active_control]`); `None` without one.
+    pub control: Option<GearControl>,
     /// When the wheel reached rolling speed, s.
     pub time_spin_up_s: Option<f64>,
     /// When the strut first broke out, s.
@@ -133,6 +136,31 @@ pub struct GearOutcome {
     pub final_contact_m: [f64; 3],
     /// Stroke at the end, m.
     pub final_stroke_m: f64,
+}
+
+/// What a gear's active control did in a landing: TN D-8080's phases and flows (the single
+/// gear's `solver::ControlRecord` but its strut's own energy balance). Flows are the TN's
+/// signs: positive into the strut.
+#[derive(Clone, Copy, Debug, Default, PartialEq)]
+pub struct GearControl {
+    /// When the control started (the sensed force over the band), s.
+    pub time_start_s: Option<f64>,
+    /// When the valve first went from low to high pressure in the impact, s.
+    pub time_high_pressure_s: Option<f64>,
+    /// When the ramp to the roll-out limit started (the designed impulse), s.
+    pub time_ramp_s: Option<f64>,
+    /// When the roll-out limit was reached, s.
+    pub time_rollout_s: Option<f64>,
+    /// Largest bleed flow, m^3/s (negative; 0 if it never bled).
+    pub peak_bleed_flow_m3_s: f64,
+    /// When, s.
+    pub time_peak_bleed_flow_s: f64,
+    /// Largest injection flow, m^3/s (0 if it never injected).
+    pub peak_injection_flow_m3_s: f64,
+    /// When, s.
+    pub time_peak_injection_flow_s: f64,
+    /// The net volume the control moved into the strut by the end, m^3 (negative: removed).
+    pub control_volume_m3: f64,
 }
 
 /// An airframe landing's results.
@@ -275,6 +303,15 @@ impl AirframeOutcome {
                     "time_peak_spring_back_s": opt((g.peak_spring_back_n > 0.0).then_some(g.time_peak_spring_back_s)),
                     "peak_wing_force_n": opt(g.peak_wing_n),
                     "time_peak_wing_force_s": opt(g.time_peak_wing_s),
+                    "time_control_start_s": opt(g.control.and_then(|c| c.time_start_s)),
+                    "time_high_pressure_s": opt(g.control.and_then(|c| c.time_high_pressure_s)),
+                    "time_ramp_s": opt(g.control.and_then(|c| c.time_ramp_s)),
+                    "time_rollout_s": opt(g.control.and_then(|c| c.time_rollout_s)),
+                    "peak_bleed_flow_lpm": opt(g.control.map(|c| c.peak_bleed_flow_m3_s * LPM_PER_M3_S)),
+                    "time_peak_bleed_flow_s": opt(g.control.map(|c| c.time_peak_bleed_flow_s)),
+                    "peak_injection_flow_lpm": opt(g.control.map(|c| c.peak_injection_flow_m3_s * LPM_PER_M3_S)),
+                    "time_peak_injection_flow_s": opt(g.control.map(|c| c.time_peak_injection_flow_s)),
+                    "control_volume_l": opt(g.control.map(|c| c.control_volume_m3 * 1e3)),
                     "time_spin_up_s": opt(g.time_spin_up_s),
                     "time_breakout_s": opt(g.time_breakout_s),
                     "time_top_out_s": opt(g.time_top_out_s),

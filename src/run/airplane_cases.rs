@@ -30,6 +30,7 @@ use crate::output::OutputError;
 use crate::output::cases::{WEIGHT_COLUMN, encode};
 use crate::output::design::{Design, DesignCheck};
 use crate::output::schema::{STANDARD_GRAVITY, with_unit};
+use crate::solver::landing::LPM_PER_M3_S;
 
 /// Every status of an airframe landing, in the order of its dictionary keys.
 pub const STATUSES: [Status; 4] = [Status::Ok, Status::BottomedOut, Status::MaxSteps, Status::Diverged];
@@ -65,6 +66,16 @@ pub const GEAR_METRICS: &[GearMetric] = &[
     }),
     ("peak_wing_force_n", "N", |g| g.peak_wing_n),
     ("time_peak_wing_force_s", "s", |g| g.first_contact_s.and(g.time_peak_wing_s)),
+    // An active control's (TN D-8080's) timeline and flows, the single gear's columns.
+    ("time_control_start_s", "s", |g| g.control.and_then(|c| c.time_start_s)),
+    ("time_high_pressure_s", "s", |g| g.control.and_then(|c| c.time_high_pressure_s)),
+    ("time_ramp_s", "s", |g| g.control.and_then(|c| c.time_ramp_s)),
+    ("time_rollout_s", "s", |g| g.control.and_then(|c| c.time_rollout_s)),
+    ("peak_bleed_flow_lpm", "L/min", |g| g.control.map(|c| c.peak_bleed_flow_m3_s * LPM_PER_M3_S)),
+    ("time_peak_bleed_flow_s", "s", |g| g.control.map(|c| c.time_peak_bleed_flow_s)),
+    ("peak_injection_flow_lpm", "L/min", |g| g.control.map(|c| c.peak_injection_flow_m3_s * LPM_PER_M3_S)),
+    ("time_peak_injection_flow_s", "s", |g| g.control.map(|c| c.time_peak_injection_flow_s)),
+    ("control_volume_l", "L", |g| g.control.map(|c| c.control_volume_m3 * 1e3)),
     ("time_spin_up_s", "s", |g| g.time_spin_up_s),
     ("time_breakout_s", "s", |g| g.time_breakout_s),
     ("time_top_out_s", "s", |g| g.time_top_out_s),

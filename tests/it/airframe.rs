@@ -100,6 +100,15 @@ fn two_point_equals_single_gear(main: &Path, landing: &str) -> AirframeOutcome {
 /// airplane's `[runway]`, and the single gear gets them as its `[ground]` with its touchdown
 /// position moved to the mains' (the airplane's is that of the point under its file's datum).
 fn two_point_on_runway_equals_single_gear(main: &Path, landing: &str, runway: Option<&str>) -> AirframeOutcome {
+    two_point_and_single_gear(main, landing, runway).0
+}
+
+/// `two_point_on_runway_equals_single_gear`, with the single gear's outcome beside the airframe's.
+fn two_point_and_single_gear(
+    main: &Path,
+    landing: &str,
+    runway: Option<&str>,
+) -> (AirframeOutcome, touchdown::solver::Outcome) {
     let nose = gear("tnd8080-nose.toml");
     // The single gear has no lateral motion: locking it (and yaw) keeps the airframe's lateral
     // speed 0 exactly, where rounding would leave some 1e-18 m/s, which the skid's direction,
@@ -201,7 +210,7 @@ fn two_point_on_runway_equals_single_gear(main: &Path, landing: &str, runway: Op
             );
         }
     }
-    o
+    (o, s)
 }
 
 /// The NACA 1154 gear under TN D-8080's wing mode (the `tnd8080-elastic.toml` wing: 250 kg, 6
@@ -280,6 +289,95 @@ fn two_point_landing_with_fore_aft_compliance_equals_the_single_gear() {
             m.spin_up_drag_n
         );
     }
+    let _ = std::fs::remove_dir_all(&dir);
+}
+
+/// TN D-8080's active gear (`acolag-active.toml`) with the airplane's mass on each main gear
+/// (its `mass.upper`, which the control's sensor and designed impulse take) set to half the
+/// TN airplane's sprung mass, (5000 - 2 x 131) / 2 = 2369 lb, as the two-point comparison's
+/// single gear has it; written into a scratch directory named for `what`: (directory, file).
+fn active_main(what: &str, extra: &str) -> (PathBuf, PathBuf) {
+    let text = std::fs::read_to_string(gear("acolag-active.toml")).unwrap();
+    assert!(text.contains("upper = \"2411 lb\""));
+    let dir = std::env::temp_dir().join(format!("touchdown-airframe-{what}-{}", std::process::id()));
+    std::fs::create_dir_all(&dir).unwrap();
+    let main = dir.join("active.toml");
+    std::fs::write(&main, format!("{}\n{extra}", text.replacen("upper = \"2411 lb\"", "upper = \"2369 lb\"", 1)))
+        .unwrap();
+    (dir, main)
+}
+
+/// ACOLAG's active control on both mains: each main is the single active gear under half the
+/// airplane's sprung mass (its tire's hysteresis on, the wheel spun up from rest at 45.7 m/s),
+/// peaks to 1e-9 and the control's timeline (start, low to high pressure, ramp, roll-out) and
+/// its peak flows and final volume to the same tolerance as its peaks' times. The control acts:
+/// it starts, transfers to injection and reaches the ramp within the landing.
+#[test]
+fn two_point_landing_with_active_control_equals_the_single_gear() {
+    let (dir, main) = active_main("active", "");
+    let (o, s) = two_point_and_single_gear(&main, "sink_rate = \"2.5 m/s\"\nforward_speed = \"45.7 m/s\"", None);
+    let want = s.control.expect("the single gear's control record");
+    let ramp_s = load_gear(&main, &[]).unwrap().gear.strut.active_control.expect("a control").ramp_time_s;
+    for m in &o.gears[1..] {
+        let got = m.control.expect("a controlled main's record");
+        let times = [
+            ("control start", got.time_start_s, want.time_start_s),
+            ("low to high pressure", got.time_high_pressure_s, want.time_high_pressure_s),
+            ("ramp", got.time_ramp_s, want.time_ramp_s),
+            // The ramp's end by its time (the single gear's event lands up to a step late).
+            ("roll-out", got.time_rollout_s, want.time_ramp_s.map(|t| t + ramp_s)),
+        ];
+        for (what, got, want) in times {
+            let (Some(got), Some(want)) = (got, want) else {
+                panic!("{} {what}: {got:?} vs the single gear's {want:?}", m.name);
+            };
+            assert!((got - want).abs() < 1e-8, "{} {what} at {got} s vs the single gear's {want} s", m.name);
+        }
+        // The single gear samples its flows at its steps' samples without refining them; the
+        // airframe refines each peak: the two agree to the sampling's error.
+        let flows = [
+            ("bleed", got.peak_bleed_flow_m3_s, want.peak_bleed_flow_m3_s),
+            ("injection", got.peak_injection_flow_m3_s, want.peak_injection_flow_m3_s),
+        ];
+        for (what, got, want) in flows {
+            assert!(want.abs() > 1e-3, "{what}: the control moves fluid ({want} m^3/s)");
+            assert!(got.abs() >= want.abs() * (1.0 - 1e-9), "{} {what}: {got} below the sampled {want}", m.name);
+            assert!(rel(got, want) < 1e-4, "{} {what} flow: {got} vs the single gear's {want}", m.name);
+        }
+        assert!(
+            (got.control_volume_m3 - want.control_volume_m3).abs() < 1e-9 * want.control_volume_m3.abs().max(1e-4),
+            "{} control volume: {} vs the single gear's {}",
+            m.name,
+            got.control_volume_m3,
+            want.control_volume_m3
+        );
+    }
+    let _ = std::fs::remove_dir_all(&dir);
+}
+
+/// The active mains in a free landing (pitch 10.5 deg, bank and rates, a drift): the balances
+/// close, and each main's control starts near A-DROP's 0.047 s, the sensed force meeting the
+/// limit's upper bound.
+#[test]
+fn free_landing_on_active_mains_balances_energy_and_momentum() {
+    let (dir, main) = active_main("active-free", "");
+    let text = airplane_text(
+        &main,
+        &gear("tnd8080-nose.toml"),
+        "sink_rate = \"2.7 m/s\"\nforward_speed = \"45.7 m/s\"\nlateral_speed = \"0.5 m/s\"\npitch = \"10.5 deg\"\n\
+         roll = \"1 deg\"\nroll_rate_deg_s = 1.0",
+        "",
+    );
+    let a = parse(&text);
+    let o = airframe::land(&a, &AirframeOptions { rtol: 1e-9, max_time_s: 0.3, ..AirframeOptions::default() }).unwrap();
+    assert_balances(&o, "free landing on active mains");
+    for m in &o.gears[1..] {
+        let c = m.control.expect("a controlled main's record");
+        let start = c.time_start_s.expect("the control starts");
+        assert!((0.03..0.07).contains(&start), "{} starts at {start} s", m.name);
+        assert!(c.peak_bleed_flow_m3_s < 0.0 && c.time_high_pressure_s.is_some(), "{}: {c:?}", m.name);
+    }
+    assert!(o.gears[0].control.is_none());
     let _ = std::fs::remove_dir_all(&dir);
 }
 
@@ -594,6 +692,7 @@ fn bad_airplane_files_exit_2_naming_the_key() {
         ("unknown_key.toml", "airframe.ixxx", "did you mean \"ixx\"?"),
         ("missing_gear_file.toml", "gear[0].gear", "cannot read the gear file"),
         ("gear_with_band_pass.toml", "gear[1].gear", "a band-pass valve"),
+        ("gear_with_active_control_on_wing.toml", "gear[1].gear", "active control on a wing mode"),
         ("gear_with_ground_profile.toml", "gear[1].gear", "a ground profile"),
         ("design_of_no_gear.toml", "design[0].gear", "\"tail\" is no gear of this airplane"),
         ("design_load_not_a_force.toml", "design[0].vertical", "expected a force"),

@@ -370,6 +370,9 @@ fn cases_parquet_has_per_gear_columns_with_units_and_the_manifest_the_airplane()
         ("nose_time_spin_up_s", "s"),
         ("right_main_first_contact_s", "s"),
         ("left_main_peak_wing_force_n", "N"),
+        ("left_main_peak_bleed_flow_lpm", "L/min"),
+        ("nose_control_volume_l", "L"),
+        ("right_main_time_high_pressure_s", "s"),
         ("nose_time_peak_wing_force_s", "s"),
         ("left_main_pitch_at_contact_deg", "deg"),
         ("left_main_top_out_rate_mps", "m/s"),
@@ -384,9 +387,10 @@ fn cases_parquet_has_per_gear_columns_with_units_and_the_manifest_the_airplane()
         assert_eq!(units.get(name).cloned().flatten().as_deref(), Some(unit), "{name} in {names:?}");
     }
     let after_contacts = field_order.iter().position(|n| n == "contact_order").unwrap() + 1;
-    assert_eq!(field_order.len() - after_contacts, 3 * 24 + 13, "24 columns per gear and 13 of the airframe");
-    // No gear of this airplane has a wing mode: its wing force is null.
+    assert_eq!(field_order.len() - after_contacts, 3 * 33 + 13, "33 columns per gear and 13 of the airframe");
+    // No gear of this airplane has a wing mode or an active control: their columns are null.
     assert!(num(&cols, "left_main_peak_wing_force_n").iter().all(Option::is_none));
+    assert!(num(&cols, "right_main_peak_bleed_flow_lpm").iter().all(Option::is_none));
     for name in &field_order[after_contacts..] {
         assert!(units[name].is_some(), "{name} has no unit");
         assert!(matches!(cols[name], Col::Num(_)), "{name}");
