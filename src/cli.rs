@@ -480,6 +480,10 @@ pub struct AirplaneArgs {
     /// file's `[runway]` profile (as its `touchdown_position`).
     #[arg(long, value_name = "LENGTH", allow_hyphen_values = true)]
     pub runway_position: Option<String>,
+    /// Every gear's active control on (1) or off (0, the passive gear), for gear files with a
+    /// `[strut.active_control]` (as an airplane campaign's `strut.active_control.enabled`).
+    #[arg(long, value_name = "0|1")]
+    pub active_control: Option<f64>,
     /// Longest simulated time ("1 s") [default: 1 s].
     #[arg(long, value_name = "TIME")]
     pub max_time: Option<String>,

@@ -6,7 +6,7 @@ use crate::gear::{GearError, GearFile, parse_gear};
 use std::path::{Path, PathBuf};
 
 /// (path relative to the repository, contents) of every shipped gear file.
-pub const GEARS: [(&str, &str); 14] = [
+pub const GEARS: [(&str, &str); 15] = [
     ("campaigns/gears/naca1154.toml", include_str!("../campaigns/gears/naca1154.toml")),
     ("campaigns/gears/naca1154-fig3a.toml", include_str!("../campaigns/gears/naca1154-fig3a.toml")),
     ("campaigns/gears/theisen.toml", include_str!("../campaigns/gears/theisen.toml")),
@@ -21,7 +21,15 @@ pub const GEARS: [(&str, &str); 14] = [
     ("campaigns/gears/f4h1.toml", include_str!("../campaigns/gears/f4h1.toml")),
     ("campaigns/gears/naca1154-rollout.toml", include_str!("../campaigns/gears/naca1154-rollout.toml")),
     ("campaigns/gears/naca1154-rough-runway.toml", include_str!("../campaigns/gears/naca1154-rough-runway.toml")),
+    ("campaigns/gears/tnd8080-nose.toml", include_str!("../campaigns/gears/tnd8080-nose.toml")),
 ];
+
+/// (path relative to the repository, contents) of TN D-8080's airplane on its ACOLAG mains,
+/// whose landings P-LAND and A-LAND `validate` lands, and the shipped gear files it names.
+pub const TND8080_ACOLAG: ((&str, &str), [&str; 2]) = (
+    ("campaigns/airplanes/tnd8080-acolag.toml", include_str!("../campaigns/airplanes/tnd8080-acolag.toml")),
+    ["campaigns/gears/tnd8080-nose.toml", "campaigns/gears/acolag-active.toml"],
+);
 
 /// (path relative to the repository, contents) of the README's quick-start campaign, which
 /// `touchdown bench` runs by default.
@@ -51,6 +59,21 @@ pub fn write_campaign(dir: &Path, (campaign, text): (&str, &str), gear: &str) ->
     Ok(dir.join(campaign))
 }
 
+/// Writes the shipped airplane file `((path, text), gears)` and the shipped gear files it names
+/// into `dir`, laid out as in the repository, and returns the airplane file's path there.
+pub fn write_airplane(dir: &Path, ((airplane, text), gears): ((&str, &str), [&str; 2])) -> std::io::Result<PathBuf> {
+    for gear in gears {
+        let (_, gear_text) = GEARS.iter().find(|(p, _)| *p == gear).expect("the airplane's gears are shipped");
+        let path = dir.join(gear);
+        std::fs::create_dir_all(path.parent().expect("a shipped file lies in a folder"))?;
+        std::fs::write(path, gear_text)?;
+    }
+    let path = dir.join(airplane);
+    std::fs::create_dir_all(path.parent().expect("a shipped file lies in a folder"))?;
+    std::fs::write(&path, text)?;
+    Ok(path)
+}
+
 /// Load the shipped gear `name` (file stem, e.g. "naca1154") with overrides `KEY=VALUE`.
 pub fn gear(name: &str, overrides: &[(&str, &str)]) -> Result<GearFile, GearError> {
     let (path, text) = GEARS
@@ -68,6 +91,11 @@ mod tests {
     fn the_quick_start_names_its_gear() {
         assert!(super::QUICK_START.1.contains("gear = \"gears/naca1154.toml\""));
         assert!(super::ACOLAG_DROP_PAIR.1.contains("gear = \"gears/acolag-active.toml\""));
+        let ((_, airplane), gears) = super::TND8080_ACOLAG;
+        for g in gears {
+            let name = std::path::Path::new(g).file_name().unwrap().to_str().unwrap();
+            assert!(airplane.contains(&format!("gear = \"../gears/{name}\"")), "{g}");
+        }
     }
 
     /// Every shipped gear file parses.

@@ -820,8 +820,7 @@ pub fn evaluate(b: &Body, d: &[GearDiscrete], t_s: f64, y: &State) -> (DVector<f
         let sensed = y[gx(i, SENSOR)];
         // The spool is commanded while the strut telescopes (a locked strut passes no flow).
         if let Phase::Free { .. } = d[i].phase {
-            gf.spool_command_per_s =
-                active_control::commanded_spool_rate(ac, mode, t_s, gf.stroke_accel, sensed, 0.0);
+            gf.spool_command_per_s = active_control::commanded_spool_rate(ac, mode, t_s, gf.stroke_accel, sensed, 0.0);
         }
         gf.sensor_accel_n_s2 = active_control::sensor_accel(ac, gf.interface_n, sensed, y[gx(i, SENSOR_RATE)]);
     }
@@ -1024,11 +1023,7 @@ mod tests {
         let mut y = [0.0; N];
         set_attitude(&mut y, &UnitQuaternion::identity());
         y[POS + 2] = -10.0;
-        let d: Vec<GearDiscrete> = b
-            .gears
-            .iter()
-            .map(|_| GearDiscrete::extended(true, false))
-            .collect();
+        let d: Vec<GearDiscrete> = b.gears.iter().map(|_| GearDiscrete::extended(true, false)).collect();
         let (udot, e) = evaluate(&b, &d, 0.0, &y);
         assert!((udot[2] - G).abs() < 1e-12 && udot.rows(3, 3).norm() < 1e-12, "{udot}");
         assert!((e.load_factor.z).abs() < 1e-12);

@@ -170,7 +170,8 @@ pub struct Mount {
     pub name: String,
     /// The gear file, as resolved from the airplane file's folder.
     pub gear_path: PathBuf,
-    /// The gear file's parameters (its `[mass] upper` is not used: the airframe is the sprung mass).
+    /// The gear file's parameters (its `[mass] upper` is no mass of the airframe, the sprung mass:
+    /// only an active control reads it, as the airplane's mass on the gear).
     pub gear: GearParams,
     /// Axle with the strut fully extended, body axes from the datum (x forward, y right, z down), m.
     pub position_m: [f64; 3],

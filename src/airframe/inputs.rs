@@ -42,6 +42,10 @@ pub enum Landing {
     /// The runway position under the airplane file's datum at touchdown, m (`[runway]
     /// touchdown_position`): where the profile's cables and bumps meet the tires.
     RunwayPosition,
+    /// Every gear's active control on (1) or off (0, the passive gear bit for bit): the single
+    /// gear's `strut.active_control.enabled`, so that a grid lands the active airplane and its
+    /// passive twin in one campaign.
+    ActiveControl,
 }
 
 /// Every key form: the key, its landing value, its dimension and the factor from its unit to SI
@@ -73,6 +77,7 @@ const FORMS: &[(&str, Landing, Dimension, Option<f64>)] = &[
     ("runway_friction", Landing::RunwayFriction, Dimension::Dimensionless, Some(1.0)),
     ("runway_position", Landing::RunwayPosition, Dimension::Length, None),
     ("runway_position_m", Landing::RunwayPosition, Dimension::Length, Some(1.0)),
+    ("strut.active_control.enabled", Landing::ActiveControl, Dimension::Dimensionless, Some(1.0)),
 ];
 
 /// One degree, rad.
@@ -127,6 +132,9 @@ impl LandingInput {
             Landing::Mass => si > a.mounts.iter().map(|m| m.gear.mass.lower_kg).sum::<f64>(),
             Landing::CgX => (a.envelope.cg_aft_m..=a.envelope.cg_forward_m).contains(&si),
             Landing::RunwayPosition => a.mounts.iter().any(|m| super::mount::has_profile(&m.gear.ground)),
+            Landing::ActiveControl => {
+                (si == 0.0 || si == 1.0) && a.mounts.iter().any(|m| m.gear.strut.active_control.is_some())
+            }
             _ => true,
         };
         if ok && si.is_finite() {
@@ -147,6 +155,11 @@ impl LandingInput {
             Landing::RunwayPosition if si.is_finite() => {
                 "places the runway's profile, and the airplane file has no [runway] with bumps or waves".into()
             }
+            Landing::ActiveControl if a.mounts.iter().all(|m| m.gear.strut.active_control.is_none()) => {
+                "switches the gears' active control, and no gear file of this airplane has [strut.active_control]"
+                    .into()
+            }
+            Landing::ActiveControl => "must be 0 (the control off) or 1 (on)".into(),
             _ => "must be a finite number".into(),
         })
     }
@@ -177,6 +190,13 @@ impl LandingInput {
             Landing::RunwayPosition => {
                 for m in &mut a.mounts {
                     m.gear.ground.touchdown_position_m = si;
+                }
+            }
+            Landing::ActiveControl => {
+                if si == 0.0 {
+                    for m in &mut a.mounts {
+                        m.gear.strut.active_control = None;
+                    }
                 }
             }
         }
@@ -220,6 +240,11 @@ impl LandingInput {
     /// A value in the key's unit, in SI.
     pub fn to_si(&self, v: f64) -> f64 {
         self.factor.map_or(v, |f| v * f)
+    }
+
+    /// Whether the key is a switch (0 or 1) rather than a quantity.
+    pub fn is_switch(&self) -> bool {
+        self.landing == Landing::ActiveControl
     }
 
     /// Whether the key sets the sink rate.

@@ -6,7 +6,9 @@
 use nalgebra::{DMatrix, DVector, UnitQuaternion, Vector3};
 
 use super::MAX_GEARS;
-use super::body::{self, Body, Eval, GEAR_VARS, GearForces, H_IMP, N, P_IMP, POS, RATE, S, SDOT, SPIN, State, VEL, W_EXT, gx};
+use super::body::{
+    self, Body, Eval, GEAR_VARS, GearForces, H_IMP, N, P_IMP, POS, RATE, S, SDOT, SPIN, State, VEL, W_EXT, gx,
+};
 use super::file::Airplane;
 use super::mount::GearDiscrete;
 use super::outcome::{
@@ -17,6 +19,7 @@ use crate::model::params::{ActiveControl, MAX_TIRE_SEGMENTS};
 use crate::model::state::Phase;
 use crate::model::tire::{self, TireMemory};
 use crate::solver::events::{Direction, crossed};
+use crate::solver::landing::LPM_PER_M3_S;
 use crate::solver::ode::{self, Dense, OdeSystem};
 use crate::units::G;
 
@@ -738,20 +741,29 @@ fn apply_control_events(
 
 /// The recorded instant `t` of state `y` with its evaluation `e`.
 fn sample(b: &Body, t: f64, y: &State, e: &Eval) -> AirframeSample {
-    let [roll, pitch, _] = euler_deg(&body::attitude(y));
+    let q = body::attitude(y);
+    let [roll, pitch, _] = euler_deg(&q);
+    let accel_b = q.inverse_transform_vector(&e.accel_e) / G;
     AirframeSample {
         t_s: t,
         gears: e.gears[..b.gears.len()]
             .iter()
-            .map(|g| GearSample {
+            .enumerate()
+            .map(|(i, g)| GearSample {
                 vertical_n: g.vertical_n,
                 drag_n: g.drag_n,
                 side_n: g.side_n,
                 strut_n: g.strut_n,
                 stroke_m: g.stroke_m,
+                control_lpm_l: b.gears[i]
+                    .gear
+                    .strut
+                    .active_control
+                    .map(|_| (g.control_flow_m3_s * LPM_PER_M3_S, y[gx(i, body::CONTROL_VOLUME)] * 1e3)),
             })
             .collect(),
         cg_accel_up_g: -e.accel_e.z / G,
+        cg_accel_body_g: [accel_b.x, accel_b.z],
         load_factor_z: e.load_factor.z,
         roll_pitch_deg: [roll, pitch],
     }
@@ -812,10 +824,7 @@ fn initial(a: &Airplane, b: &Body) -> (State, Discrete) {
         .zip(&depth)
         .map(|(m, depth)| {
             let delta = depth - z;
-            GearDiscrete::extended(
-                c.forward_speed_mps <= 0.0 || m.gear.tire.wheel_inertia_kg_m2 <= 0.0,
-                delta >= 0.0,
-            )
+            GearDiscrete::extended(c.forward_speed_mps <= 0.0 || m.gear.tire.wheel_inertia_kg_m2 <= 0.0, delta >= 0.0)
         })
         .collect();
     (y, Discrete { gears, passed_lowest: false })

@@ -91,7 +91,13 @@ impl GearMount {
     /// control's flow makes (C2), the air law with the control volume `v_c_m3` in the strut
     /// (C1), the port of `side` open at `spool`; and the control flow into the strut, m^3/s.
     /// The single gear's `forces::controlled_orifice_force_n` and its snubber.
-    pub fn controlled_core_force_n(&self, s_m: f64, sdot_mps: f64, slip_dir: f64, control: &ControlState) -> (f64, f64) {
+    pub fn controlled_core_force_n(
+        &self,
+        s_m: f64,
+        sdot_mps: f64,
+        slip_dir: f64,
+        control: &ControlState,
+    ) -> (f64, f64) {
         let p = &self.gear.strut;
         let ac = self.gear.strut.active_control.as_ref().expect("a controlled strut");
         let air_n = self.controlled_air_force_n(s_m, control.volume_m3);

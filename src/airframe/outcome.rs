@@ -236,6 +236,9 @@ pub struct GearSample {
     pub strut_n: f64,
     /// Stroke, m.
     pub stroke_m: f64,
+    /// An active control's flow into the strut, L/min (negative: bleed), and the net volume it
+    /// moved in so far, L; `None` without a control.
+    pub control_lpm_l: Option<(f64, f64)>,
 }
 
 /// The airplane at an instant of a recorded landing.
@@ -249,6 +252,9 @@ pub struct AirframeSample {
     pub cg_accel_up_g: f64,
     /// Load factor along the body's -z axis (up; 1 at rest).
     pub load_factor_z: f64,
+    /// The body c.g.'s acceleration along the body's x (forward) and z (down) axes, g: TN
+    /// D-8080's X_b and Z_b accelerations (Fig. 8).
+    pub cg_accel_body_g: [f64; 2],
     /// Roll (right wing down) and pitch (nose up), deg.
     pub roll_pitch_deg: [f64; 2],
 }
@@ -366,8 +372,15 @@ impl AirframeOutcome {
             for (suffix, unit, get) in GEAR_CHANNELS {
                 cols.push(col(format!("{}_{suffix}", g.name), unit, &|s| get(&s.gears[i])));
             }
+            if g.control.is_some() {
+                let control = |s: &AirframeSample| s.gears[i].control_lpm_l.unwrap_or_default();
+                cols.push(col(format!("{}_control_flow_lpm", g.name), "L/min", &|s| control(s).0));
+                cols.push(col(format!("{}_control_volume_l", g.name), "L", &|s| control(s).1));
+            }
         }
         cols.push(col("cg_accel_up_g".into(), STANDARD_GRAVITY, &|s| s.cg_accel_up_g));
+        cols.push(col("cg_accel_xb_g".into(), STANDARD_GRAVITY, &|s| s.cg_accel_body_g[0]));
+        cols.push(col("cg_accel_zb_g".into(), STANDARD_GRAVITY, &|s| s.cg_accel_body_g[1]));
         cols.push(col("load_factor_z".into(), DIMENSIONLESS, &|s| s.load_factor_z));
         cols.push(col("roll_deg".into(), "deg", &|s| s.roll_pitch_deg[0]));
         cols.push(col("pitch_deg".into(), "deg", &|s| s.roll_pitch_deg[1]));

@@ -126,6 +126,7 @@ pub fn airplane(args: &AirplaneArgs) -> Result<(), Error> {
         ("pitch-rate", "pitch_rate_deg_s", args.pitch_rate),
         ("yaw-rate", "yaw_rate_deg_s", args.yaw_rate),
         ("runway-friction", "runway_friction", args.runway_friction),
+        ("active-control", "strut.active_control.enabled", args.active_control),
     ];
     let quantities = [
         ("mass", "mass", flag("mass", &args.mass, Dimension::Mass)?),

@@ -221,8 +221,18 @@ impl AirplaneCampaign {
             let (distribution, proposal) = Distribution::parse(path, &li, value, None)?;
             let (lo, hi) = proposal.as_ref().unwrap_or(&distribution).range();
             // The extreme draws: every distribution is monotone in its uniform number, and the
-            // rules are intervals.
-            for v in [lo, hi] {
+            // rules are intervals, but a switch's, whose every value is checked.
+            let draws = match (li.is_switch(), distribution.discrete_values()) {
+                (false, _) => vec![lo, hi],
+                (true, Some(values)) if proposal.is_none() => values,
+                (true, _) => {
+                    return Err(bad(
+                        &input_key,
+                        format!("switches {}: give it as a grid, choices or a fixed value of 0 and 1", li.parameter()),
+                    ));
+                }
+            };
+            for v in draws {
                 if let Err(rule) = li.allows(&base, li.to_si(v)) {
                     return Err(bad(
                         &input_key,

@@ -338,9 +338,13 @@ pub const METRICS: [Metric; 40] = [
     metric("valve_reversals", "1", |o| o.valve.map(|v| v.reversals as Real)),
     // TN D-8080's active control: flows as the TN prints them (bleed negative), in L/min.
     metric("time_control_start_s", "s", |o| o.control.and_then(|c| c.time_start_s)),
-    metric("peak_bleed_flow_lpm", "L/min", |o| o.control.map(|c| c.peak_bleed_flow_m3_s * super::landing::LPM_PER_M3_S)),
+    metric("peak_bleed_flow_lpm", "L/min", |o| {
+        o.control.map(|c| c.peak_bleed_flow_m3_s * super::landing::LPM_PER_M3_S)
+    }),
     metric("time_peak_bleed_flow_s", "s", |o| o.control.map(|c| c.time_peak_bleed_flow_s)),
-    metric("peak_injection_flow_lpm", "L/min", |o| o.control.map(|c| c.peak_injection_flow_m3_s * super::landing::LPM_PER_M3_S)),
+    metric("peak_injection_flow_lpm", "L/min", |o| {
+        o.control.map(|c| c.peak_injection_flow_m3_s * super::landing::LPM_PER_M3_S)
+    }),
     metric("time_peak_injection_flow_s", "s", |o| o.control.map(|c| c.time_peak_injection_flow_s)),
     metric("control_volume_l", "L", |o| o.control.map(|c| c.control_volume_m3 * 1e3)),
 ];

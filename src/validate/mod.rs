@@ -2,6 +2,7 @@
 //! exact analytic solutions, invariants and converged reference runs. Each check names its
 //! source. `touchdown validate` prints them; the tests assert that they pass.
 pub mod acolag;
+pub mod acolag_airplane;
 pub mod analytic;
 pub mod bendix;
 pub mod check;
@@ -24,6 +25,7 @@ pub fn all() -> Vec<Check> {
     checks.extend(wahi::checks());
     checks.extend(tnd8080::checks());
     checks.extend(acolag::checks());
+    checks.extend(acolag_airplane::checks());
     checks.extend(rollout::checks());
     checks.extend(ground::checks());
     checks.extend(bendix::checks());

@@ -857,7 +857,12 @@ fn the_time_history_samples_the_landing_without_changing_it() {
                 assert!(names.contains(&format!("{g}_{c}")), "{name}: no {g}_{c} in {names:?}");
             }
         }
-        assert!(names.ends_with(&["cg_accel_up_g", "load_factor_z", "roll_deg", "pitch_deg"].map(String::from)));
+        assert!(
+            names.ends_with(
+                &["cg_accel_up_g", "cg_accel_xb_g", "cg_accel_zb_g", "load_factor_z", "roll_deg", "pitch_deg"]
+                    .map(String::from)
+            )
+        );
     }
     // Stopped at 20 ms, the gears still loading: the command says their peaks may lie beyond.
     let o = Command::new(env!("CARGO_BIN_EXE_touchdown"))
@@ -876,4 +881,23 @@ fn the_time_history_samples_the_landing_without_changing_it() {
     assert_eq!(o.status.code(), Some(2), "an unknown history format is bad input");
     assert!(!dir.join("h.txt").exists());
     std::fs::remove_dir_all(&dir).unwrap();
+}
+
+/// The TN D-8080 airplane on its ACOLAG mains (`tnd8080-acolag.toml`) is `tnd8080.toml` but its
+/// mains' gear file, its friction and its landing: its airframe, envelope, geometry, aero, nose
+/// gear and the mains' mounting are that file's, so that the placeholders are declared once in
+/// effect (the files cannot include one another).
+#[test]
+fn the_acolag_airplane_is_the_tnd8080_airplane_on_other_mains() {
+    let dir = root().join("campaigns/airplanes");
+    let base = airframe::load_airplane(&dir.join("tnd8080.toml")).unwrap();
+    let acolag = airframe::load_airplane(&dir.join("tnd8080-acolag.toml")).unwrap();
+    assert_eq!((acolag.mass_kg, acolag.cg_m, acolag.inertia_kg_m2), (base.mass_kg, base.cg_m, base.inertia_kg_m2));
+    assert_eq!((acolag.envelope, acolag.geometry, acolag.aero), (base.envelope, base.geometry, base.aero));
+    assert_eq!(acolag.mounts[0], base.mounts[0], "the nose gear");
+    for (a, b) in acolag.mounts.iter().zip(&base.mounts).skip(1) {
+        assert_eq!((&a.name, a.position_m, a.cornering), (&b.name, b.position_m, b.cornering));
+        assert_eq!(a.gear_path.file_name().unwrap(), "acolag-active.toml");
+        assert!(a.gear.strut.active_control.is_some());
+    }
 }

@@ -92,7 +92,7 @@ fn shipped(name: &str) -> PathBuf {
 }
 
 /// The column suffix of each gear metric and the key of `touchdown airplane --json` it is.
-const GEAR_KEYS: [(&str, &str); 19] = [
+const GEAR_KEYS: [(&str, &str); 28] = [
     ("peak_vertical_force_n", "peak_vertical_n"),
     ("time_peak_vertical_force_s", "time_peak_vertical_s"),
     ("peak_drag_force_n", "peak_drag_n"),
@@ -112,6 +112,15 @@ const GEAR_KEYS: [(&str, &str); 19] = [
     ("time_top_out_s", "time_top_out_s"),
     ("top_out_rate_mps", "top_out_rate_mps"),
     ("first_contact_s", "first_contact_s"),
+    ("time_control_start_s", "time_control_start_s"),
+    ("time_high_pressure_s", "time_high_pressure_s"),
+    ("time_ramp_s", "time_ramp_s"),
+    ("time_rollout_s", "time_rollout_s"),
+    ("peak_bleed_flow_lpm", "peak_bleed_flow_lpm"),
+    ("time_peak_bleed_flow_s", "time_peak_bleed_flow_s"),
+    ("peak_injection_flow_lpm", "peak_injection_flow_lpm"),
+    ("time_peak_injection_flow_s", "time_peak_injection_flow_s"),
+    ("control_volume_l", "control_volume_l"),
 ];
 
 /// The airframe's columns, which are `touchdown airplane --json`'s keys of the same name.
@@ -219,6 +228,12 @@ fn each_case_equals_touchdown_airplane_run_alone_with_its_inputs() {
         ),
         (deck, deck_plane, Some("carrier-deck"), &[("runway_position", "runway-position", "m")][..]),
         (
+            shipped("airplane-tnd8080-acolag-land-pair.toml"),
+            shipped("airplanes/tnd8080-acolag.toml"),
+            None,
+            &[("strut.active_control.enabled", "active-control", "")][..],
+        ),
+        (
             drift,
             shipped("airplanes/tnd8080.toml"),
             Some("drift"),
@@ -244,14 +259,16 @@ fn each_case_equals_touchdown_airplane_run_alone_with_its_inputs() {
     ];
     for (campaign, airplane, condition, flags) in plans {
         let out = dir.path(&format!("out-{}", campaign.file_name().unwrap().to_str().unwrap()));
-        finish(run_cmd(&campaign, &out, &["--cases", "3"]).output().unwrap());
+        // Three cases, or a grid's two.
+        let cases = if flags.iter().any(|f| f.0 == "strut.active_control.enabled") { 2 } else { 3 };
+        finish(run_cmd(&campaign, &out, &["--cases", &cases.to_string()]).output().unwrap());
         let (cols, _) = columns(&out.join("cases.parquet"));
-        assert_eq!(num(&cols, "case_id"), [Some(0.0), Some(1.0), Some(2.0)]);
+        assert_eq!(num(&cols, "case_id"), (0..cases).map(|i| Some(i as f64)).collect::<Vec<_>>());
         // The campaign's [solver] max_time, as the flag of the same name.
         let file: toml::Table = std::fs::read_to_string(&campaign).unwrap().parse().unwrap();
         let max_time = file.get("solver").and_then(|s| s.get("max_time")).and_then(|t| t.as_str()).map(str::to_string);
         let campaign = campaign.display();
-        for i in 0..3 {
+        for i in 0..cases {
             let mut args: Vec<String> = vec!["airplane".into(), airplane.display().to_string(), "--json".into()];
             if let Some(c) = condition {
                 args.extend(["--condition".to_string(), c.to_string()]);
@@ -592,6 +609,33 @@ fn bad_airplane_campaigns_exit_2_naming_the_file_and_key_and_write_nothing() {
             &[],
         ),
         (base.replace("seed = 11", "seed = 11\nfatigue = 1"), "fatigue", "is a key of a gear campaign", &[]),
+        (
+            base.replace(
+                "pitch_rate_deg_s =",
+                "\"strut.active_control.enabled\" = { dist = \"fixed\", value = 1 }\nx =",
+            ),
+            "inputs.\"strut.active_control.enabled\"",
+            "no gear file of this airplane has [strut.active_control]",
+            &[],
+        ),
+        (
+            base.replace("campaigns/airplanes/tnd8080.toml", "campaigns/airplanes/tnd8080-acolag.toml").replace(
+                "pitch_rate_deg_s =",
+                "\"strut.active_control.enabled\" = { dist = \"grid\", values = [0, 0.5] }\nx =",
+            ),
+            "inputs.\"strut.active_control.enabled\"",
+            "must be 0 (the control off) or 1 (on)",
+            &[],
+        ),
+        (
+            base.replace("campaigns/airplanes/tnd8080.toml", "campaigns/airplanes/tnd8080-acolag.toml").replace(
+                "pitch_rate_deg_s =",
+                "\"strut.active_control.enabled\" = { dist = \"uniform\", min = 0, max = 1 }\nx =",
+            ),
+            "inputs.\"strut.active_control.enabled\"",
+            "give it as a grid, choices or a fixed value of 0 and 1",
+            &[],
+        ),
     ];
     for (i, (body, key, problem, extra)) in cases.iter().enumerate() {
         let path = dir.path(&format!("bad{i}.toml"));
@@ -622,6 +666,7 @@ fn bad_airplane_campaigns_exit_2_naming_the_file_and_key_and_write_nothing() {
         ("--cg-x=-3 m", "--cg-x: must lie in the c.g. envelope [-2.75, -2.45] m"),
         ("--mass=10 kg", "--mass: must exceed the gears' unsprung masses"),
         ("--runway-friction=-0.1", "--runway-friction: must be >= 0"),
+        ("--active-control=1", "--active-control: switches the gears' active control, and no gear file"),
     ] {
         let o = touchdown().args(["airplane", plane.to_str().unwrap(), flag]).output().unwrap();
         let stderr = String::from_utf8_lossy(&o.stderr);
