@@ -14,7 +14,7 @@ use toml::Value;
 
 use super::distributions::{Distribution, InputKey, closest, show};
 use super::error::CampaignError;
-use super::plan::{Input, MAX_CASES, WEIGHT_COLUMN, check_name, syntax_error, type_problem};
+use super::plan::{Input, MAX_CASES, WEIGHT_COLUMN, check_compare_by, check_name, syntax_error, type_problem};
 use super::sampling::{Sampler, Sampling};
 use super::solver::read_solver;
 use crate::airframe::inputs::{self, Landing, LandingInput};
@@ -24,8 +24,19 @@ use crate::input::{self as file_input, InputKind};
 use crate::output::digest::sha256_hex;
 
 /// Top-level keys of an airplane campaign.
-pub const AIRPLANE_KEYS: [&str; 10] =
-    ["name", "description", "airplane", "condition", "weight", "cases", "seed", "sampling", "inputs", "solver"];
+pub const AIRPLANE_KEYS: [&str; 11] = [
+    "name",
+    "description",
+    "airplane",
+    "condition",
+    "weight",
+    "cases",
+    "seed",
+    "sampling",
+    "inputs",
+    "solver",
+    "report",
+];
 
 /// Keys of `[solver]` that the airframe's landing takes (its `AirframeOptions`).
 const SOLVER_FORMS: [&str; 4] = ["rtol", "max_time", "max_time_s", "max_steps"];
@@ -91,7 +102,7 @@ impl AirplaneCampaign {
             if !AIRPLANE_KEYS.contains(&key.as_str()) {
                 let problem = match key.as_str() {
                     "gear" => "give either gear (a gear campaign) or airplane (an airplane campaign), not both".into(),
-                    "cases_file" | "regulation" | "fatigue" | "report" => format!(
+                    "cases_file" | "regulation" | "fatigue" => format!(
                         "is a key of a gear campaign, which an airplane campaign does not take (its compliance is \
                          the airplane file's [[design]], written to design.json); an airplane campaign has {}",
                         AIRPLANE_KEYS.join(", ")
@@ -246,6 +257,10 @@ impl AirplaneCampaign {
             }
             ins.push(Input { key: key.clone(), unit: li.unit(), distribution: Some(distribution), proposal });
             landing.push(li);
+        }
+        let compare_by = table.get("report").and_then(|r| r.get("compare_by")).and_then(Value::as_str);
+        if let Some(key) = compare_by {
+            check_compare_by(path, key, &ins)?;
         }
 
         let cases = match cases.or(table.get("cases").and_then(Value::as_integer).map(|c| c as u64)) {

@@ -128,7 +128,7 @@ pub const MAX_COMPARED_VALUES: usize = 8;
 
 /// `[report] compare_by` must name an input of few values: a grid or choices of at most
 /// `MAX_COMPARED_VALUES`, or a column of a cases file (whose values the report counts).
-fn check_compare_by(path: &Path, key: &str, inputs: &[Input]) -> Result<(), CampaignError> {
+pub(super) fn check_compare_by(path: &Path, key: &str, inputs: &[Input]) -> Result<(), CampaignError> {
     let bad =
         |problem: String| CampaignError::Bad { path: path.to_path_buf(), key: "report.compare_by".into(), problem };
     let Some(input) = inputs.iter().find(|i| i.key == key) else {

@@ -16,7 +16,9 @@ use arrow_array::cast::AsArray;
 use arrow_array::types::{Float64Type, UInt64Type};
 use parquet::arrow::ProjectionMask;
 
-use super::data::{ExceedanceCurve, open, read_exceedance, read_manifest, read_statistics, status_at};
+use super::data::{
+    Comparison, ExceedanceCurve, compare, open, read_exceedance, read_manifest, read_statistics, status_at,
+};
 use super::error::ReportError;
 use super::generate::write_files;
 use super::html::{breakable, esc, figures, inputs, num, page_head, provenance_rows, row, statistics};
@@ -142,7 +144,15 @@ struct AirplaneData {
     design: Design,
     gears: Vec<String>,
     scan: AirplaneScan,
+    /// Each gear's `COMPARED_LOADS` and the airframe's for each value of the campaign's `[report]
+    /// compare_by` input.
+    comparison: Option<Comparison>,
 }
+
+/// Each gear's loads that a `[report] compare_by` airplane campaign draws for each value, by
+/// column suffix: for an active gear's pair, the strut force that its control limits (on a rigid
+/// airframe with lift near the weight, the TN's wing force), and its cost in stroke.
+const COMPARED_LOADS: [&str; 3] = ["peak_strut_force_n", "peak_vertical_force_n", "max_stroke_m"];
 
 impl AirplaneData {
     fn stats(&self, metric: &str) -> Option<&MetricStats> {
@@ -169,7 +179,8 @@ pub fn write_airplane_report(dir: &Path, out: &Path) -> Result<AirplaneReportSum
         Ok(r) => (r, None),
         Err(why) => (Vec::new(), Some(why)),
     };
-    let exceedance = exceedance_figures(&data)?;
+    let mut exceedance = exceedance_figures(&data)?;
+    exceedance.extend(comparison_figures(&data)?);
     let histories = history_figures(&data, &reruns)?;
     let html = page(&data, &exceedance, &histories, &reruns, skipped.as_deref());
     let files = write_files(out, exceedance.iter().chain(&histories), &html)?;
@@ -204,6 +215,15 @@ fn read_airplane_run(dir: &Path) -> Result<AirplaneData, ReportError> {
         .and_then(|t| t.parse().ok());
     let wanted: Vec<u64> = design.checks.iter().filter_map(|c| c.worst_case_id).collect();
     let scan = scan_cases(&cases_path, &manifest, &gears, &wanted)?;
+    let compare_by = campaign_toml
+        .as_ref()
+        .and_then(|t: &toml::Table| t.get("report")?.get("compare_by")?.as_str().map(str::to_string));
+    let metrics: Vec<String> = gears
+        .iter()
+        .flat_map(|g| COMPARED_LOADS.iter().map(move |m| format!("{g}_{m}")))
+        .chain(["peak_cg_accel_up_g".to_string()])
+        .collect();
+    let comparison = compare_by.map(|input| compare(&cases_path, &input, &metrics)).transpose()?;
     Ok(AirplaneData {
         statistics: read_statistics(&dir.join("statistics.parquet"))?,
         exceedance: read_exceedance(&dir.join("exceedance.parquet"))?,
@@ -212,6 +232,7 @@ fn read_airplane_run(dir: &Path) -> Result<AirplaneData, ReportError> {
         design,
         gears,
         scan,
+        comparison,
     })
 }
 
@@ -428,6 +449,82 @@ fn exceedance_figures(data: &AirplaneData) -> Result<Vec<Figure>, ReportError> {
     Ok(figs)
 }
 
+/// The gear (of `gears`) whose column `metric` is, and the column's suffix; the airframe's
+/// columns have none.
+fn split_gear<'a>(gears: &'a [String], metric: &'a str) -> (Option<&'a str>, &'a str) {
+    gears
+        .iter()
+        .find_map(|g| metric.strip_prefix(g.as_str()).and_then(|r| r.strip_prefix('_')).map(|m| (Some(g.as_str()), m)))
+        .unwrap_or((None, metric))
+}
+
+/// A `[report] compare_by` campaign's curves: each compared load, one curve per value.
+fn comparison_figures(data: &AirplaneData) -> Result<Vec<Figure>, ReportError> {
+    let Some(cmp) = &data.comparison else { return Ok(Vec::new()) };
+    let mut figs = Vec::new();
+    for (metric, per_value) in &cmp.curves {
+        let (gear, suffix) = split_gear(&data.gears, metric);
+        // Each curve under the load's plain name, so the axis reads "peak strut force".
+        let curves: Vec<(String, ExceedanceCurve)> = cmp
+            .values
+            .iter()
+            .zip(per_value)
+            .filter_map(|(v, c)| {
+                let c = c.as_ref()?;
+                Some((
+                    format!("{} = {v}", cmp.input),
+                    ExceedanceCurve { metric: suffix.to_string(), points: c.points.clone() },
+                ))
+            })
+            .collect();
+        let of = gear.map_or("the airframe's".to_string(), |g| format!("{g}'s"));
+        let caption = format!(
+            "Exceedances per 1000 landings of {of} {} for each value of {} (the campaign's [report] compare_by), each \
+             from its own cases",
+            display(suffix).0,
+            cmp.input
+        );
+        let plot = ComparisonPlot { input: &cmp.input, curves: curves.iter().map(|(l, c)| (l.clone(), c)).collect() };
+        figs.push(render(&format!("compare_{metric}"), caption, &plot)?);
+    }
+    Ok(figs)
+}
+
+/// A `[report] compare_by` campaign's largest value of each compared load per value of its input,
+/// and its ratio to the first value's (for an active gear's pair: the passive one).
+fn compared_loads(h: &mut String, data: &AirplaneData) {
+    let Some(cmp) = &data.comparison else { return };
+    h.push_str("<h2>Against the first value</h2>\n");
+    let _ = writeln!(
+        h,
+        "<p class=\"note\">The largest value of each load among the cases of each value of <code>{}</code> ([report] \
+         compare_by), and its ratio to that of the first value, {}.</p>",
+        esc(&cmp.input),
+        esc(&sig(cmp.values[0], 6))
+    );
+    h.push_str("<table id=\"compared\">\n<tr><th>load</th>");
+    for v in &cmp.values {
+        let _ = write!(h, "<th>{} = {}: largest</th><th>ratio</th>", esc(&cmp.input), esc(&sig(*v, 6)));
+    }
+    h.push_str("</tr>\n");
+    for (metric, per_value) in &cmp.curves {
+        let largest: Vec<Option<f64>> = per_value
+            .iter()
+            .map(|c| c.as_ref().and_then(|c| c.points.iter().map(|p| p.level).reduce(f64::max)))
+            .collect();
+        let (gear, suffix) = split_gear(&data.gears, metric);
+        let name = format!("{} {}", gear.unwrap_or("airframe"), display(suffix).0);
+        let _ = write!(h, "<tr><td>{}</td>", esc(&name));
+        for v in &largest {
+            // A ratio to a load the first value never had (an untouched gear's) says nothing.
+            let ratio = v.zip(largest[0].filter(|&base| base > 0.0)).map(|(v, base)| v / base);
+            let _ = write!(h, "<td class=\"num\">{}</td><td class=\"num\">{}</td>", shown(suffix, *v), num(ratio));
+        }
+        h.push_str("</tr>\n");
+    }
+    h.push_str("</table>\n");
+}
+
 /// For each re-landed case, each gear's vertical force against time; for the first (the largest
 /// vertical load of the first gear) every channel of the history (`GEAR_CHANNELS`).
 fn history_figures(data: &AirplaneData, reruns: &[AirplaneRerun]) -> Result<Vec<Figure>, ReportError> {
@@ -498,6 +595,7 @@ fn page(
     contact_orders(&mut h, data);
     drift_sides(&mut h, data);
     statistics(&mut h, &data.statistics);
+    compared_loads(&mut h, data);
     h.push_str("<h2>Exceedance curves</h2>\n");
     h.push_str(
         "<p class=\"note\">Landings per 1000 in which the value is strictly above the level, down to the smallest \

@@ -216,7 +216,7 @@ pub fn read_run(dir: &Path) -> Result<RunData, ReportError> {
     let keep = compliance.as_ref().and_then(|c| c.checks.iter().find_map(|k| k.case_id));
     let cases = scan_cases(&cases_path, &manifest, &statistics, sweep.then_some(keep))?;
     let compare_by = campaign_toml.as_deref().and_then(compare_by);
-    let comparison = compare_by.map(|input| compare(&cases_path, &input)).transpose()?;
+    let comparison = compare_by.map(|input| compare(&cases_path, &input, &COMPARED)).transpose()?;
     let sensitivity_path = dir.join(crate::sensitivity::SENSITIVITY_FILE);
     let sensitivity = sensitivity_path.is_file().then(|| crate::sensitivity::read(&sensitivity_path)).transpose()?;
     Ok(RunData {
@@ -250,10 +250,11 @@ fn compare_by(campaign_toml: &str) -> Option<String> {
     table.get("report")?.get("compare_by")?.as_str().map(str::to_string)
 }
 
-/// The exceedance curves of each value of `input` (a column of `cases.parquet`), from one pass.
-fn compare(path: &Path, input: &str) -> Result<Comparison, ReportError> {
+/// The exceedance curves of each of `metrics` for each value of `input` (columns of
+/// `cases.parquet`), from one pass.
+pub(super) fn compare<M: AsRef<str>>(path: &Path, input: &str, metrics: &[M]) -> Result<Comparison, ReportError> {
     // (metric, value bits) -> (value of the metric, weight) of every case with one.
-    let mut samples: Vec<Vec<(u64, f64, f64)>> = vec![Vec::new(); COMPARED.len()];
+    let mut samples: Vec<Vec<(u64, f64, f64)>> = vec![Vec::new(); metrics.len()];
     let mut values: Vec<f64> = Vec::new();
     for batch in read_all(path)? {
         let by = column::<Float64Array>(&batch, input, path)?;
@@ -261,8 +262,8 @@ fn compare(path: &Path, input: &str) -> Result<Comparison, ReportError> {
             Some(_) => Some(column::<Float64Array>(&batch, WEIGHT_COLUMN, path)?),
             None => None,
         };
-        for (m, metric) in COMPARED.iter().enumerate() {
-            let Some(col) = batch.column_by_name(metric) else { continue };
+        for (m, metric) in metrics.iter().enumerate() {
+            let Some(col) = batch.column_by_name(metric.as_ref()) else { continue };
             let Some(col) = col.as_any().downcast_ref::<Float64Array>() else { continue };
             for i in 0..batch.num_rows() {
                 if col.is_null(i) || by.is_null(i) {
@@ -288,7 +289,8 @@ fn compare(path: &Path, input: &str) -> Result<Comparison, ReportError> {
     }
     values.sort_by(f64::total_cmp);
     let mut curves = Vec::new();
-    for (m, metric) in COMPARED.iter().enumerate() {
+    for (m, metric) in metrics.iter().enumerate() {
+        let metric = metric.as_ref();
         if samples[m].is_empty() {
             continue;
         }

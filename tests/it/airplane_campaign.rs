@@ -772,6 +772,47 @@ fn the_report_of_an_airplane_campaign_re_lands_its_governing_cases_and_tables_it
     assert!(html.contains("6 landings (cases 0, 1, 2, 3, 4, 5) reached the time limit"), "not flagged");
 }
 
+/// The report of a `[report] compare_by` airplane campaign: the shipped P-LAND / A-LAND pair, its
+/// mains' largest strut force per value of the control's switch and their ratio in the table
+/// (against cases.parquet's), and one curve per value of each compared load. A compare_by that
+/// names no input is exit 2.
+#[test]
+fn the_report_of_a_compare_by_airplane_campaign_sets_the_active_gear_beside_the_passive() {
+    let dir = TempDir::new("airplane-campaign-compare");
+    let text = std::fs::read_to_string(shipped("airplane-tnd8080-acolag-land-pair.toml")).unwrap();
+    let campaign = dir.path("pair.toml");
+    let plane = root().join("campaigns/airplanes/tnd8080-acolag.toml");
+    let text = text.replace("airplanes/tnd8080-acolag.toml", &plane.display().to_string());
+    std::fs::write(&campaign, format!("{text}\n[report]\ncompare_by = \"strut.active_control.enabled\"\n")).unwrap();
+    let out = dir.path("out");
+    finish(run_cmd(&campaign, &out, &[]).output().unwrap());
+    finish(touchdown().args(["report", out.to_str().unwrap()]).output().unwrap());
+    let (cols, _) = columns(&out.join("cases.parquet"));
+    let enabled = num(&cols, "strut.active_control.enabled");
+    let strut = num(&cols, "left_main_peak_strut_force_n");
+    let of = |e: f64| strut[enabled.iter().position(|v| *v == Some(e)).unwrap()].unwrap();
+    let ratio = of(1.0) / of(0.0);
+    assert!((0.75..0.9).contains(&ratio), "the control limits the strut force: {ratio}");
+    let report = out.join("report");
+    let html = std::fs::read_to_string(report.join("report.html")).unwrap();
+    let table = html.split("<table id=\"compared\">").nth(1).unwrap().split("</table>").next().unwrap();
+    let row = table.split("<tr>").find(|r| r.starts_with("<td>left_main peak strut force")).expect(table);
+    // Cells: the load, then per value its largest and the ratio (6 significant figures).
+    let cells: Vec<&str> = row.split("<td class=\"num\">").skip(1).map(|c| c.split('<').next().unwrap()).collect();
+    let shown: f64 = cells[3].parse().unwrap_or_else(|e| panic!("{e}: {row}"));
+    assert!((shown - ratio).abs() <= 1e-5 * ratio, "the ratio {ratio} in {row}");
+    assert_eq!(cells[1], "1", "the first value's own ratio: {row}");
+    for name in ["compare_left_main_peak_strut_force_n.svg", "compare_right_main_max_stroke_m.png"] {
+        assert!(report.join(name).is_file(), "{name}");
+    }
+    let bad = dir.path("bad.toml");
+    std::fs::write(&bad, format!("{text}\n[report]\ncompare_by = \"sink_rate_mps\"\n")).unwrap();
+    let o = run_cmd(&bad, &dir.path("bad-out"), &[]).output().unwrap();
+    let stderr = String::from_utf8_lossy(&o.stderr);
+    assert_eq!(o.status.code(), Some(2), "{stderr}");
+    assert!(stderr.contains("report.compare_by: \"sink_rate_mps\" is not an input of this campaign"), "{stderr}");
+}
+
 /// An airplane campaign run in three shards (two by `--shard`, one as a Slurm array's task into
 /// its own folder) and merged equals the whole run: `cases.parquet`, the statistics and
 /// exceedance tables row for row, `design.json` (checked again over the merged cases) and the
