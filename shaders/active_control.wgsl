@@ -201,6 +201,14 @@ fn reference_n(mode: ControlMode, t_s: f32) -> vec2<f32> {
     return vec2<f32>(gear.active_control.limit_force_n, gear.active_control.tolerance_n);
 }
 
+// mirrors model::active_control::ramp_fraction
+fn ramp_fraction(mode: ControlMode, t_s: f32) -> f32 {
+    if mode.code == CONTROL_RAMP {
+        return (t_s - mode.start_s) / gear.active_control.ramp_time_s;
+    }
+    return 0.0;
+}
+
 // mirrors model::active_control::dead_band_n
 fn dead_band_n(error_n: f32, tol_n: f32) -> f32 {
     if error_n > tol_n {
@@ -229,7 +237,7 @@ fn sensor_accel(wing_force_n: f32, sensed_n: f32, sensed_rate: f32) -> f32 {
 
 // ---- The control's parts of src/model/forces.rs ----------------------------------------------
 
-// mirrors model::forces::Forces' control_flow_m3_s to control_tolerance_n
+// mirrors model::forces::Forces' control_flow_m3_s to control_ramp_fraction
 struct ControlForces {
     control_flow_m3_s: f32,
     control_source_power_w: f32,
@@ -239,6 +247,7 @@ struct ControlForces {
     sensor_accel_n_s2: f32,
     control_limit_n: f32,
     control_tolerance_n: f32,
+    control_ramp_fraction: f32,
 }
 
 // What controlled_orifice_force_n gives: the orifice's force F_h1, the flow Q_c and the powers
@@ -277,6 +286,7 @@ fn control_forces(d: Discrete, t_s: f32, y: State, f: Forces) -> ControlForces {
     let reference = reference_n(control.mode, t_s);
     cf.control_limit_n = reference.x;
     cf.control_tolerance_n = reference.y;
+    cf.control_ramp_fraction = ramp_fraction(control.mode, t_s);
     // The spool is commanded while the strut telescopes (a locked strut passes no flow).
     if d.locked == 0u {
         let o = controlled_orifice_force_n(control.spool_side, y, f.stroke_m, f.stroke_rate_mps);
@@ -306,7 +316,8 @@ fn control_derivative(dy0: State, y: State, cf: ControlForces) -> State {
 
 // ---- The control's parts of src/solver/events.rs and landing.rs ------------------------------
 
-// mirrors solver::events::control_events (the mode and the spool are `control`'s)
+// mirrors model::active_control::event_functions, as solver::events::control_events calls it
+// (the mode and the spool are `control`'s)
 fn control_events(g0: Events, y: State, cf: ControlForces) -> Events {
     var g = g0;
     let sensed = opt_state(y, IX_SENSOR);
@@ -320,8 +331,8 @@ fn control_events(g0: Events, y: State, cf: ControlForces) -> Events {
         let momentum = gear.mass.upper_kg * y[IX_V1];
         g[EV_CONTROL_MODE] = (gear.active_control.designed_impulse_n_s - momentum) / gear.active_control.designed_impulse_n_s;
     } else if mode == CONTROL_RAMP {
-        // The limit is held at the roll-out value after the ramp, so this reaches 0 and stays.
-        g[EV_CONTROL_MODE] = (rollout_reference_n() - cf.control_limit_n) / scale;
+        // By its time (the limit, held at the roll-out value past the ramp's end, gives no crossing).
+        g[EV_CONTROL_MODE] = cf.control_ramp_fraction - 1.0;
     }
     let spool = opt_state(y, IX_SPOOL);
     let side = control.spool_side;
@@ -379,7 +390,8 @@ fn control_record_time(bit: u32, t: f32) {
     }
 }
 
-// mirrors solver::landing::control_events, with the forces' control fields `cf` at the event
+// mirrors model::active_control::apply_events, as solver::landing::control_events calls it and
+// records the phases, with the forces' control fields `cf` at the event
 fn apply_control_events(fired: array<u32, N_EVENTS>, t: f32, y: ptr<function, State>, cf: ControlForces) {
     if fired[EV_CONTROL_MODE] != 0u {
         let mode = control.mode.code;

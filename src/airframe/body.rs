@@ -814,9 +814,7 @@ pub fn evaluate(b: &Body, d: &[GearDiscrete], t_s: f64, y: &State) -> (DVector<f
         gf.interface_n = -m.gear.mass.upper_kg * interface_accel.z;
         let mode = d[i].control;
         (gf.control_limit_n, gf.control_tolerance_n) = active_control::reference_n(ac, mode, t_s, 0.0);
-        if let active_control::ControlMode::Ramp { start_s } = mode {
-            gf.ramp_fraction = (t_s - start_s) / ac.ramp_time_s;
-        }
+        gf.ramp_fraction = active_control::ramp_fraction(ac, mode, t_s);
         let sensed = y[gx(i, SENSOR)];
         // The spool is commanded while the strut telescopes (a locked strut passes no flow).
         if let Phase::Free { .. } = d[i].phase {

@@ -14,7 +14,7 @@ use super::mount::GearDiscrete;
 use super::outcome::{
     AirframeOutcome, AirframeSample, Contact, EndReason, GearControl, GearOutcome, GearSample, Status,
 };
-use crate::model::active_control::ControlMode;
+use crate::model::active_control::{self, ControlInstant, ControlMode};
 use crate::model::params::{ActiveControl, MAX_TIRE_SEGMENTS};
 use crate::model::state::Phase;
 use crate::model::tire::{self, TireMemory};
@@ -75,15 +75,12 @@ mod gev {
     pub const STROKE_REVERSAL: usize = 6;
     pub const TOP_OUT: usize = 7;
     pub const END_STOP: usize = 8;
-    /// Active control, by its mode (the single gear's `ev::CONTROL_MODE`): passive, the sensed
-    /// force rising through the limit's upper bound; impact, the momentum at the interface
-    /// falling to the designed impulse; the ramp, its end.
+    /// An active control's `active_control::N_EVENTS` event functions from here, in
+    /// `active_control::event_functions`' order: its mode (rising), the spool through its
+    /// centre (falling), the sensed force through an edge of the band (either way) and the
+    /// spool's stop (rising).
     pub const CONTROL_MODE: usize = 9;
-    /// The spool through its centre, where the valve changes its port.
     pub const CONTROL_SIDE: usize = 10;
-    /// The sensed force through an edge of the band, a kink of the spool rate.
-    pub const CONTROL_BAND: usize = 11;
-    /// The spool reaching its stop at full opening, or on the stop, its command turning back.
     pub const SPOOL_STOP: usize = 12;
     pub const KINK: usize = 13;
 }
@@ -195,36 +192,21 @@ fn event_values(b: &Body, d: &Discrete, y: &State, e: &Eval) -> [f64; N_EVENTS] 
     g
 }
 
-/// An active control's event functions into its gear's `g` (`gev::CONTROL_MODE` on), from the
-/// gear's variables `v` (the single gear's `solver::events::control_events`, with the mass on
-/// the gear `mass_kg` and the interface's velocity for the upper mass's, and the ramp's end by
-/// its time).
+/// An active control's event functions into its gear's `g` (`gev::CONTROL_MODE` on, in
+/// `active_control::event_functions`' order), from the gear's variables `v`, with the mass on
+/// the gear `mass_kg` times the interface's speed for the momentum.
 fn control_events(ac: &ActiveControl, mass_kg: f64, gd: &GearDiscrete, v: &[f64], gf: &GearForces, g: &mut [f64]) {
-    let sensed = v[body::SENSOR];
-    let scale = ac.limit_force_n;
-    match gd.control {
-        ControlMode::Passive => {
-            g[gev::CONTROL_MODE] = (sensed - ac.limit_force_n - ac.tolerance_n) / scale;
-            return;
-        }
-        ControlMode::Impact => {
-            let momentum = mass_kg * gf.interface_down_mps;
-            g[gev::CONTROL_MODE] = (ac.designed_impulse_n_s - momentum) / ac.designed_impulse_n_s;
-        }
-        // The ramp's time, where its limit reaches the roll-out value and is held there. (The
-        // single gear's function, the limit's distance from that value, stays 0 past the end,
-        // and its root finder lands anywhere up to a step late.)
-        ControlMode::Ramp { .. } => g[gev::CONTROL_MODE] = gf.ramp_fraction - 1.0,
-        ControlMode::RollOut => {}
-    }
-    let spool = v[body::SPOOL];
-    g[gev::CONTROL_SIDE] = gd.spool_side * spool;
-    g[gev::CONTROL_BAND] = ((sensed - gf.control_limit_n).abs() - gf.control_tolerance_n) / scale;
-    g[gev::SPOOL_STOP] = if gd.spool_at_stop {
-        -gd.spool_side * gf.spool_command_per_s * ac.force_time_s
-    } else {
-        gd.spool_side * spool - 1.0
+    let at = ControlInstant {
+        sensed_n: v[body::SENSOR],
+        spool: v[body::SPOOL],
+        spool_command_per_s: gf.spool_command_per_s,
+        limit_n: gf.control_limit_n,
+        tolerance_n: gf.control_tolerance_n,
+        momentum_n_s: mass_kg * gf.interface_down_mps,
+        ramp_fraction: gf.ramp_fraction,
     };
+    let values = active_control::event_functions(ac, gd.control, gd.spool_side, gd.spool_at_stop, &at);
+    g[gev::CONTROL_MODE..gev::CONTROL_MODE + active_control::N_EVENTS].copy_from_slice(&values);
 }
 
 /// Tracked metrics: per gear, then the airframe's.
@@ -675,16 +657,14 @@ fn apply_events(
             }
         }
     }
-    // Recycling (TN D-8080): after lift-off and full extension the control returns to its impact
-    // mode, the valve shut; the volume it moved stays moved.
+    // Recycled after lift-off and full extension (`active_control::recycle`).
     for (i, gd) in d.gears.iter_mut().enumerate() {
         if b.gears[i].gear.strut.active_control.is_some()
             && gd.control != ControlMode::Passive
             && !gd.in_contact
             && gd.phase == (Phase::Locked { stroke_m: 0.0 })
         {
-            gd.control = ControlMode::Passive;
-            (gd.spool_side, gd.spool_at_stop) = (1.0, false);
+            active_control::recycle(&mut gd.control, &mut gd.spool_side, &mut gd.spool_at_stop);
             y[gx(i, body::SPOOL)] = 0.0;
         }
     }
@@ -693,8 +673,8 @@ fn apply_events(
     }
 }
 
-/// Carry out gear `i`'s active-control events that fired at time `t` (its `fired` slice; the
-/// single gear's `solver::landing::control_events`).
+/// Carry out gear `i`'s active-control events that fired at time `t` (its `fired` slice), and
+/// record when each phase began.
 fn apply_control_events(
     gd: &mut GearDiscrete,
     times: &mut ControlTimes,
@@ -704,38 +684,27 @@ fn apply_control_events(
     i: usize,
     gf: &GearForces,
 ) {
-    if fired[gev::CONTROL_MODE] {
-        match gd.control {
-            ControlMode::Passive => {
-                // Active low pressure: the sensed force is over the band, so the spool moves to
-                // bleed, unless the stroke's deceleration already commands it the other way.
-                gd.control = ControlMode::Impact;
-                gd.spool_side = if gf.spool_command_per_s < 0.0 { -1.0 } else { 1.0 };
-                times.start.get_or_insert(t);
-            }
-            ControlMode::Impact => {
-                gd.control = ControlMode::Ramp { start_s: t };
-                times.ramp.get_or_insert(t);
-            }
-            ControlMode::Ramp { .. } => {
-                gd.control = ControlMode::RollOut;
-                times.rollout.get_or_insert(t);
-            }
-            ControlMode::RollOut => {}
+    let mine: [bool; active_control::N_EVENTS] = std::array::from_fn(|k| fired[gev::CONTROL_MODE + k]);
+    let s = active_control::apply_events(
+        &mut gd.control,
+        &mut gd.spool_side,
+        &mut gd.spool_at_stop,
+        mine,
+        t,
+        gf.spool_command_per_s,
+    );
+    for (began, time) in [
+        (s.started, &mut times.start),
+        (s.high_pressure, &mut times.high_pressure),
+        (s.ramp, &mut times.ramp),
+        (s.rollout, &mut times.rollout),
+    ] {
+        if began {
+            time.get_or_insert(t);
         }
     }
-    if fired[gev::CONTROL_SIDE] && gd.control != ControlMode::Passive {
-        gd.spool_side = -gd.spool_side;
-        gd.spool_at_stop = false;
-        if gd.spool_side < 0.0 && gd.control == ControlMode::Impact {
-            times.high_pressure.get_or_insert(t);
-        }
-    }
-    if fired[gev::SPOOL_STOP] && gd.control != ControlMode::Passive {
-        gd.spool_at_stop = !gd.spool_at_stop;
-        if gd.spool_at_stop {
-            y[gx(i, body::SPOOL)] = gd.spool_side;
-        }
+    if s.spool_on_stop {
+        y[gx(i, body::SPOOL)] = gd.spool_side;
     }
 }
 

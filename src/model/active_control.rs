@@ -269,6 +269,140 @@ pub fn sensor_accel(ac: &ActiveControl, wing_force_n: Real, sensed_n: Real, sens
     w * w * (wing_force_n - sensed_n) - 2.0 * ac.sensor_damping_ratio * w * sensed_rate
 }
 
+/// What the control's event functions read at an instant besides its discrete state.
+#[derive(Clone, Copy, Debug, Default, PartialEq)]
+pub struct ControlInstant {
+    /// The sensor's reading, N.
+    pub sensed_n: Real,
+    /// The spool's position.
+    pub spool: Real,
+    /// The spool rate the control commands, 1/s.
+    pub spool_command_per_s: Real,
+    /// The limit and its tolerance at the instant, N (`reference_n`).
+    pub limit_n: Real,
+    /// See `limit_n`.
+    pub tolerance_n: Real,
+    /// The momentum at the wing-gear interface, down positive, N s: the upper mass's (the single
+    /// gear), the mass on the gear times the interface's speed (the airframe).
+    pub momentum_n_s: Real,
+    /// The time since the ramp started over the ramp's time (`ramp_fraction`).
+    pub ramp_fraction: Real,
+}
+
+/// The time since the ramp of `mode` started over the ramp's time at `t_s`, not held at 1
+/// (0 outside the ramp): the ramp ends where it reaches 1.
+pub fn ramp_fraction(ac: &ActiveControl, mode: ControlMode, t_s: Real) -> Real {
+    match mode {
+        ControlMode::Ramp { start_s } => (t_s - start_s) / ac.ramp_time_s,
+        _ => 0.0,
+    }
+}
+
+/// The number of the control's event functions (`event_functions`).
+pub const N_EVENTS: usize = 4;
+
+/// The control's event functions in the order: its mode (passive: the sensed force rising
+/// through the limit's upper bound; impact: the momentum at the interface falling to the designed
+/// impulse; the ramp: its time running out), the spool through its centre (the valve changes its
+/// port), the sensed force through an edge of the band (a kink of the spool rate), and the spool
+/// reaching its stop at full opening (on the stop: its command turning back). While passive only
+/// the first is active; an inactive one reads 1.
+pub fn event_functions(
+    ac: &ActiveControl,
+    mode: ControlMode,
+    spool_side: Real,
+    spool_at_stop: bool,
+    at: &ControlInstant,
+) -> [Real; N_EVENTS] {
+    let mut g = [1.0; N_EVENTS];
+    let scale = ac.limit_force_n;
+    match mode {
+        ControlMode::Passive => {
+            g[0] = (at.sensed_n - ac.limit_force_n - ac.tolerance_n) / scale;
+            return g;
+        }
+        ControlMode::Impact => g[0] = (ac.designed_impulse_n_s - at.momentum_n_s) / ac.designed_impulse_n_s,
+        // By its time: the limit, held at the roll-out value past the ramp's end, would stay at
+        // that value and give the root finder no crossing.
+        ControlMode::Ramp { .. } => g[0] = at.ramp_fraction - 1.0,
+        ControlMode::RollOut => {}
+    }
+    g[1] = spool_side * at.spool;
+    g[2] = ((at.sensed_n - at.limit_n).abs() - at.tolerance_n) / scale;
+    g[3] = if spool_at_stop {
+        -spool_side * at.spool_command_per_s * ac.force_time_s
+    } else {
+        spool_side * at.spool - 1.0
+    };
+    g
+}
+
+/// What the control's events changed (`apply_events`): the phases that began, for the record,
+/// and the spool reaching its stop, where its position is to be set to its side.
+#[derive(Clone, Copy, Debug, Default, PartialEq)]
+pub struct Switched {
+    /// The control started (the impact's active low pressure).
+    pub started: bool,
+    /// The valve went from low to high pressure in the impact.
+    pub high_pressure: bool,
+    /// The ramp to the roll-out limit started.
+    pub ramp: bool,
+    /// The roll-out limit was reached.
+    pub rollout: bool,
+    /// The spool came onto its stop.
+    pub spool_on_stop: bool,
+}
+
+/// Carry out the control's events that fired at time `t_s` (`fired` in `event_functions`'
+/// order) on its discrete state, with the spool rate commanded there (TN D-8080's phases).
+pub fn apply_events(
+    mode: &mut ControlMode,
+    spool_side: &mut Real,
+    spool_at_stop: &mut bool,
+    fired: [bool; N_EVENTS],
+    t_s: Real,
+    spool_command_per_s: Real,
+) -> Switched {
+    let mut s = Switched::default();
+    if fired[0] {
+        match *mode {
+            ControlMode::Passive => {
+                // Active low pressure: the sensed force is over the band, so the spool moves to
+                // bleed, unless the stroke's deceleration already commands it the other way.
+                *mode = ControlMode::Impact;
+                *spool_side = if spool_command_per_s < 0.0 { -1.0 } else { 1.0 };
+                s.started = true;
+            }
+            ControlMode::Impact => {
+                *mode = ControlMode::Ramp { start_s: t_s };
+                s.ramp = true;
+            }
+            ControlMode::Ramp { .. } => {
+                *mode = ControlMode::RollOut;
+                s.rollout = true;
+            }
+            ControlMode::RollOut => {}
+        }
+    }
+    if fired[1] && *mode != ControlMode::Passive {
+        *spool_side = -*spool_side;
+        *spool_at_stop = false;
+        s.high_pressure = *spool_side < 0.0 && *mode == ControlMode::Impact;
+    }
+    if fired[3] && *mode != ControlMode::Passive {
+        *spool_at_stop = !*spool_at_stop;
+        s.spool_on_stop = *spool_at_stop;
+    }
+    s
+}
+
+/// Recycling (TN D-8080): after lift-off and full extension the control returns to its impact
+/// mode, the valve shut (the caller sets the spool to 0); the volume it moved stays moved.
+pub fn recycle(mode: &mut ControlMode, spool_side: &mut Real, spool_at_stop: &mut bool) {
+    *mode = ControlMode::Passive;
+    (*spool_side, *spool_at_stop) = (1.0, false);
+}
+
 #[cfg(test)]
 mod tests {
     use super::*;

@@ -128,7 +128,7 @@ pub struct Forces {
     /// Power dissipated by the fore-aft damper, W.
     pub fore_aft_damper_power_w: Real,
     /// Active control: the control flow into the strut, m^3/s (negative: bleed; 0 without a
-    /// control or while the strut is locked). This and the next seven are the shader's
+    /// control or while the strut is locked). This and the next eight are the shader's
     /// `ControlForces` (`shaders/active_control.wgsl`), outside its `Forces`.
     pub control_flow_m3_s: Real,
     /// Power the control's source delivers to the strut's oil, p_s Q_c, W.
@@ -145,6 +145,9 @@ pub struct Forces {
     pub control_limit_n: Real,
     /// The half-width of its band, N.
     pub control_tolerance_n: Real,
+    /// The time since the control's ramp started over the ramp's time
+    /// (`active_control::ramp_fraction`).
+    pub control_ramp_fraction: Real,
 }
 
 /// Tire drag while the wheel skids: F_H = mu F_V until spin-up. NACA Report 1154 [RECON-MED].
@@ -427,6 +430,7 @@ pub fn evaluate<const N: usize>(
     if let Some(ac) = &p.active_control {
         let rest_wing_n = c.m_f * G - c.lift_f_n;
         (f.control_limit_n, f.control_tolerance_n) = active_control::reference_n(ac, d.control, t_s, rest_wing_n);
+        f.control_ramp_fraction = active_control::ramp_fraction(ac, d.control, t_s);
         // The spool is commanded while the strut telescopes (a locked strut passes no flow).
         if let Phase::Free { .. } = d.phase {
             let stroke_accel = (f.a1_mps2 - f.a2_mps2) / c.cos_phi;

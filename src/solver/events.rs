@@ -9,7 +9,7 @@
 use super::Real;
 
 use super::G;
-use super::model::active_control::{self, ControlMode};
+use super::model::active_control::{self, ControlInstant};
 use super::model::band_pass;
 use super::model::forces::{
     CaseConstants, Forces, bending_force_n, evaluate, fore_aft_loads, ground_contact, locked_strut_force_n,
@@ -86,7 +86,7 @@ pub mod ev {
         pub const HP_STOP: usize = 18 + super::MAX_TIRE_SEGMENTS;
         /// Active control, by its mode: passive, the sensed wing force rising through the limit's
         /// upper bound (the control starts); impact, the upper mass's momentum falling to the
-        /// designed impulse (the ramp starts); the ramp, the limit reaching the roll-out value.
+        /// designed impulse (the ramp starts); the ramp, its time running out (the roll-out limit).
         pub const CONTROL_MODE: usize = 19 + super::MAX_TIRE_SEGMENTS;
         /// Active control: the spool through its centre, where the valve changes its port (low
         /// to high pressure, or back).
@@ -224,47 +224,32 @@ pub fn event_values<const N: usize>(
         }
     }
     if let Some(ac) = &p.active_control {
-        control_events(gear, c, ac, d, y, f, &mut g);
+        control_events(gear, ac, d, y, f, &mut g);
     }
     g
 }
 
-/// The active control's event functions (`ev::CONTROL_MODE` on).
+/// The active control's event functions (`ev::CONTROL_MODE` on, in
+/// `active_control::event_functions`' order), with the upper mass's momentum at the interface.
 fn control_events<const N: usize>(
     gear: &GearParams,
-    c: &CaseConstants,
     ac: &ActiveControl,
     d: &Discrete,
     y: &[Real; N],
     f: &Forces,
     g: &mut [Real; N_EVENTS],
 ) {
-    let sensed = opt(y, ix::SENSOR);
-    let scale = ac.limit_force_n;
-    match d.control {
-        ControlMode::Passive => {
-            g[ev::CONTROL_MODE] = (sensed - ac.limit_force_n - ac.tolerance_n) / scale;
-            return;
-        }
-        ControlMode::Impact => {
-            let momentum = gear.mass.upper_kg * y[ix::V1];
-            g[ev::CONTROL_MODE] = (ac.designed_impulse_n_s - momentum) / ac.designed_impulse_n_s;
-        }
-        // The limit is held at the roll-out value after the ramp, so this reaches 0 and stays.
-        ControlMode::Ramp { .. } => {
-            let rest_wing_n = c.m_f * G - c.lift_f_n;
-            g[ev::CONTROL_MODE] = (active_control::rollout_reference_n(ac, rest_wing_n) - f.control_limit_n) / scale;
-        }
-        ControlMode::RollOut => {}
-    }
-    let spool = opt(y, ix::SPOOL);
-    g[ev::CONTROL_SIDE] = d.spool_side * spool;
-    g[ev::CONTROL_BAND] = ((sensed - f.control_limit_n).abs() - f.control_tolerance_n) / scale;
-    g[ev::SPOOL_STOP] = if d.spool_at_stop {
-        -d.spool_side * f.spool_command_per_s * ac.force_time_s
-    } else {
-        d.spool_side * spool - 1.0
+    let at = ControlInstant {
+        sensed_n: opt(y, ix::SENSOR),
+        spool: opt(y, ix::SPOOL),
+        spool_command_per_s: f.spool_command_per_s,
+        limit_n: f.control_limit_n,
+        tolerance_n: f.control_tolerance_n,
+        momentum_n_s: gear.mass.upper_kg * y[ix::V1],
+        ramp_fraction: f.control_ramp_fraction,
     };
+    let values = active_control::event_functions(ac, d.control, d.spool_side, d.spool_at_stop, &at);
+    g[ev::CONTROL_MODE..ev::CONTROL_MODE + active_control::N_EVENTS].copy_from_slice(&values);
 }
 
 /// The forces that `event_values` reads, and only those: the kinematics and the tire's

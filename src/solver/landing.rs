@@ -1049,20 +1049,19 @@ fn apply_events<const N: usize>(
             }
         }
     }
-    // Recycling (TN D-8080): after lift-off and full extension the control returns to its impact
-    // mode, the valve shut; the volume it moved stays moved.
+    // Recycled after lift-off and full extension (`active_control::recycle`).
     if gear.strut.active_control.is_some()
         && ode.d.control != ControlMode::Passive
         && !run.in_contact
         && ode.d.phase == (Phase::Locked { stroke_m: 0.0 })
     {
-        ode.d.control = ControlMode::Passive;
-        (ode.d.spool_side, ode.d.spool_at_stop) = (1.0, false);
+        active_control::recycle(&mut ode.d.control, &mut ode.d.spool_side, &mut ode.d.spool_at_stop);
         set_opt(y, ix::SPOOL, 0.0);
     }
 }
 
-/// Carry out the active control's events that fired at time `t` (TN D-8080's phases).
+/// Carry out the active control's events that fired at time `t` (TN D-8080's phases), and
+/// record when each phase began.
 fn control_events<const N: usize>(
     ode: &mut LandingOde,
     run: &mut Run<N>,
@@ -1072,38 +1071,27 @@ fn control_events<const N: usize>(
     f: &Forces,
 ) {
     let d = &mut ode.d;
+    let mine: [bool; active_control::N_EVENTS] = std::array::from_fn(|k| fired[ev::CONTROL_MODE + k]);
+    let s = active_control::apply_events(
+        &mut d.control,
+        &mut d.spool_side,
+        &mut d.spool_at_stop,
+        mine,
+        t,
+        f.spool_command_per_s,
+    );
     let r = &mut run.control.record;
-    if fired[ev::CONTROL_MODE] {
-        match d.control {
-            ControlMode::Passive => {
-                // Active low pressure: the sensed force is over the band, so the spool moves to
-                // bleed, unless the stroke's deceleration already commands it the other way.
-                d.control = ControlMode::Impact;
-                d.spool_side = if f.spool_command_per_s < 0.0 { -1.0 } else { 1.0 };
-                r.time_start_s.get_or_insert(t);
-            }
-            ControlMode::Impact => {
-                d.control = ControlMode::Ramp { start_s: t };
-                r.time_ramp_s.get_or_insert(t);
-            }
-            ControlMode::Ramp { .. } => {
-                d.control = ControlMode::RollOut;
-                r.time_rollout_s.get_or_insert(t);
-            }
-            ControlMode::RollOut => {}
+    for (began, time) in [
+        (s.started, &mut r.time_start_s),
+        (s.high_pressure, &mut r.time_high_pressure_s),
+        (s.ramp, &mut r.time_ramp_s),
+        (s.rollout, &mut r.time_rollout_s),
+    ] {
+        if began {
+            time.get_or_insert(t);
         }
     }
-    if fired[ev::CONTROL_SIDE] && d.control != ControlMode::Passive {
-        d.spool_side = -d.spool_side;
-        d.spool_at_stop = false;
-        if d.spool_side < 0.0 && d.control == ControlMode::Impact {
-            r.time_high_pressure_s.get_or_insert(t);
-        }
-    }
-    if fired[ev::SPOOL_STOP] && d.control != ControlMode::Passive {
-        d.spool_at_stop = !d.spool_at_stop;
-        if d.spool_at_stop {
-            set_opt(y, ix::SPOOL, d.spool_side);
-        }
+    if s.spool_on_stop {
+        set_opt(y, ix::SPOOL, d.spool_side);
     }
 }

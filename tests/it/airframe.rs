@@ -324,8 +324,9 @@ fn two_point_landing_with_active_control_equals_the_single_gear() {
             ("control start", got.time_start_s, want.time_start_s),
             ("low to high pressure", got.time_high_pressure_s, want.time_high_pressure_s),
             ("ramp", got.time_ramp_s, want.time_ramp_s),
-            // The ramp's end by its time (the single gear's event lands up to a step late).
-            ("roll-out", got.time_rollout_s, want.time_ramp_s.map(|t| t + ramp_s)),
+            ("roll-out", got.time_rollout_s, want.time_rollout_s),
+            // The ramp ends at its time on both paths.
+            ("the ramp's end", want.time_rollout_s, want.time_ramp_s.map(|t| t + ramp_s)),
         ];
         for (what, got, want) in times {
             let (Some(got), Some(want)) = (got, want) else {
