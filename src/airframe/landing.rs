@@ -613,7 +613,8 @@ fn apply_events(
     for i in 0..b.gears.len() {
         let base = EV_GEAR * i;
         let gf = e.gears[i];
-        if fired[base + gev::CONTACT] {
+        // A tire that starts on a rising profile meets it again at once: no second touchdown.
+        if fired[base + gev::CONTACT] && rising[base + gev::CONTACT] != d.gears[i].in_contact {
             let on = rising[base + gev::CONTACT];
             d.gears[i].in_contact = on;
             rec.contacts.push(Contact { time_s: t, gear: b.gears[i].name.clone(), touchdown: on });

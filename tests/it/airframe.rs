@@ -531,6 +531,27 @@ fn free_landing_over_a_cable_and_waves_balances_energy_and_momentum() {
     }
 }
 
+/// The contacts of a landing alternate per gear, touchdown first: the TN D-8080 airplane's mains
+/// (P-LAND's attitude) touching a rising sinusoid at its zero (the TN's 3 Hz, 0.0254 m wave, in
+/// phase at touchdown) meet it once.
+#[test]
+fn contacts_alternate_on_a_rising_runway() {
+    let dir = root().join("campaigns/airplanes");
+    let text = std::fs::read_to_string(dir.join("tnd8080-acolag.toml")).unwrap();
+    let runway = "[runway]\nroll_distance = \"60 m\"\n[[runway.waves]]\namplitude = \"0.0254 m\"\nfrequency_hz = 3.0\n";
+    let mut a = parse_airplane(&format!("{text}\n{runway}"), &dir.join("wavy.toml")).unwrap();
+    for m in &mut a.mounts {
+        m.gear.strut.active_control = None;
+    }
+    let o = airframe::land(&a, &AirframeOptions { max_time_s: 0.3, ..AirframeOptions::default() }).unwrap();
+    for g in &o.gears {
+        let events: Vec<bool> = o.contacts.iter().filter(|c| c.gear == g.name).map(|c| c.touchdown).collect();
+        assert!(events.iter().step_by(2).all(|&t| t), "{}: {:?}", g.name, o.contacts);
+        assert!(events.iter().skip(1).step_by(2).all(|&t| !t), "{}: {:?}", g.name, o.contacts);
+    }
+    assert!(o.contacts.iter().filter(|c| c.touchdown).count() >= 2, "{:?}", o.contacts);
+}
+
 /// A free asymmetric landing (roll, yaw, drift, rates) on mains with fore-aft compliance: the
 /// rolling wheels' constraint drag is applied where the balances count it, so they close.
 #[test]
