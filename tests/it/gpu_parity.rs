@@ -2123,6 +2123,7 @@ fn control_parities() -> Vec<Parity> {
                 "sensor_accel",
                 "control_mode_code",
                 "rollout_reference_n",
+                "ramp_fraction",
             ],
             // The wing force at rest is the constants' m_f g - L_f: given here as -L_f alone.
             wgsl: "cc.m_f = 0.0;
@@ -2136,7 +2137,8 @@ fn control_parities() -> Vec<Parity> {
                 put(3u, commanded_spool_rate(mode, t, input(4u), input(5u)));
                 put(4u, sensor_accel(input(6u), input(5u), input(7u)));
                 put(5u, control_mode_code(mode, input(8u)));
-                put(6u, rollout_reference_n());",
+                put(6u, rollout_reference_n());
+                put(7u, ramp_fraction(mode, t));",
             results: &[
                 ("reference_n", 2),
                 ("dead_band_n", 1),
@@ -2144,6 +2146,7 @@ fn control_parities() -> Vec<Parity> {
                 ("sensor_accel", 1),
                 ("ControlMode::code", 1),
                 ("rollout_reference_n", 1),
+                ("ramp_fraction", 1),
             ],
             // Every mode, the ramp from before its start to after its end, force errors within and
             // beyond the band.
@@ -2177,6 +2180,7 @@ fn control_parities() -> Vec<Parity> {
                     active_control::sensor_accel(&ac, x[6], x[5], x[7]),
                     mode.code(x[8]),
                     active_control::rollout_reference_n(&ac, x[9]),
+                    active_control::ramp_fraction(&ac, mode, x[2]),
                 ]
             },
             applies: any,
