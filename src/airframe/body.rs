@@ -307,7 +307,8 @@ pub struct GearForces {
     /// gear's rigid wing force -m_1 z_1''. 0 without a control.
     pub interface_n: f64,
     /// The interface's velocity, earth z (down positive), m/s: with the mass on the gear, the
-    /// momentum that the impact-to-roll-out transition compares with the designed impulse.
+    /// momentum that the impact-to-roll-out transition compares with the designed impulse (0
+    /// without a control).
     pub interface_down_mps: f64,
     /// The spool rate the control commands, 1/s (`active_control::commanded_spool_rate`).
     pub spool_command_per_s: f64,
@@ -592,16 +593,18 @@ pub fn assemble(b: &Body, d: &[GearDiscrete], t_s: f64, y: &State) -> System {
                 });
             }
         }
-        let control = m.gear.strut.active_control.map(|_| ControlState {
-            volume_m3: y[gx(i, CONTROL_VOLUME)],
-            spool: y[gx(i, SPOOL)],
-            side: d[i].spool_side,
+        // An active control's state, and its air pressure ratio (once: the strut force and the
+        // air force both take it).
+        let control = m.gear.strut.active_control.map(|_| {
+            let volume_m3 = y[gx(i, CONTROL_VOLUME)];
+            let state = ControlState { volume_m3, spool: y[gx(i, SPOOL)], side: d[i].spool_side };
+            (state, m.controlled_air_ratio(s, volume_m3))
         });
         let mut control_flow_m3_s = 0.0;
         if let Phase::Free { slip_dir } = d[i].phase {
             let f_core = match &control {
-                Some(cs) => {
-                    let (f, q) = m.controlled_core_force_n(s, sdot, slip_dir, cs);
+                Some((cs, q_air)) => {
+                    let (f, q) = m.controlled_core_force_n(s, sdot, slip_dir, cs, *q_air);
                     control_flow_m3_s = q;
                     f
                 }
@@ -639,11 +642,11 @@ pub fn assemble(b: &Body, d: &[GearDiscrete], t_s: f64, y: &State) -> System {
             drag_n: drag,
             side_n: side,
             air_n: match &control {
-                Some(cs) => m.controlled_air_force_n(s, cs.volume_m3),
+                Some((_, q_air)) => crate::model::strut::air_force_at_ratio_n(&m.gear.strut, *q_air),
                 None => m.air_force_n(s),
             },
             control_flow_m3_s,
-            interface_down_mps: (vel + rot * omega.cross(&m.axle_b)).z,
+            interface_down_mps: if control.is_some() { (vel + rot * omega.cross(&m.axle_b)).z } else { 0.0 },
             fore_aft_n,
             wing_n,
             spun_up: d[i].spun_up,

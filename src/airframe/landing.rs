@@ -694,16 +694,7 @@ fn apply_control_events(
         t,
         gf.spool_command_per_s,
     );
-    for (began, time) in [
-        (s.started, &mut times.start),
-        (s.high_pressure, &mut times.high_pressure),
-        (s.ramp, &mut times.ramp),
-        (s.rollout, &mut times.rollout),
-    ] {
-        if began {
-            time.get_or_insert(t);
-        }
-    }
+    s.record(t, [&mut times.start, &mut times.high_pressure, &mut times.ramp, &mut times.rollout]);
     if s.spool_on_stop {
         y[gx(i, body::SPOOL)] = gd.spool_side;
     }

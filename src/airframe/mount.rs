@@ -87,35 +87,36 @@ impl GearMount {
     }
 
     /// The strut's force without the bearings' friction with its active control
-    /// (`model::active_control`): the metering orifice at the temporary velocity that the
-    /// control's flow makes (C2), the air law with the control volume `v_c_m3` in the strut
-    /// (C1), the port of `side` open at `spool`; and the control flow into the strut, m^3/s.
-    /// The single gear's `forces::controlled_orifice_force_n` and its snubber.
+    /// (`model::active_control`), at the air pressure ratio `q_air` that the control volume
+    /// gives (`controlled_air_ratio`, C1): the metering orifice at the temporary velocity that
+    /// the control's flow makes (C2), the port of the control's side open at its spool; and the
+    /// control flow into the strut, m^3/s. The single gear's `forces::controlled_orifice_force_n`
+    /// and its snubber.
     pub fn controlled_core_force_n(
         &self,
         s_m: f64,
         sdot_mps: f64,
         slip_dir: f64,
         control: &ControlState,
+        q_air: f64,
     ) -> (f64, f64) {
         let p = &self.gear.strut;
         let ac = self.gear.strut.active_control.as_ref().expect("a controlled strut");
-        let air_n = self.controlled_air_force_n(s_m, control.volume_m3);
-        let air_pa = p.air_pressure_abs_pa * active_control::air_pressure_ratio(p, s_m, control.volume_m3);
         let area = active_control::port_area_m2(ac, control.side, control.spool);
+        let air_pa = p.air_pressure_abs_pa * q_air;
         let cf = active_control::control_flow(p, ac, control.side, area, s_m, sdot_mps, air_pa);
         let orifice_n = strut::metering_force_n(p, s_m, cf.orifice_rate_mps);
         let hydraulic_n = match &p.snubber {
             Some(sn) => orifice_n + strut::snubber_force_n(p, sn, sdot_mps),
             None => orifice_n,
         };
+        let air_n = strut::air_force_at_ratio_n(p, q_air);
         (sliding_force_n(&self.gear, hydraulic_n, air_n, s_m, sdot_mps, slip_dir), cf.flow_m3_s)
     }
 
-    /// Air force at stroke `s` with the control volume `v_c_m3` in the strut (C1), N.
-    pub fn controlled_air_force_n(&self, s_m: f64, v_c_m3: f64) -> f64 {
-        let p = &self.gear.strut;
-        strut::air_force_at_ratio_n(p, active_control::air_pressure_ratio(p, s_m, v_c_m3))
+    /// The air pressure ratio at stroke `s` with the control volume `v_c_m3` in the strut (C1).
+    pub fn controlled_air_ratio(&self, s_m: f64, v_c_m3: f64) -> f64 {
+        active_control::air_pressure_ratio(&self.gear.strut, s_m, v_c_m3)
     }
 
     /// The bearings' friction factor k(s): friction = k |F_N| (NACA Report 1154 eq. 4).

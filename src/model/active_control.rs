@@ -353,6 +353,20 @@ pub struct Switched {
     pub spool_on_stop: bool,
 }
 
+impl Switched {
+    /// Writes `t_s` into the record's time of each phase that began (start, low to high
+    /// pressure, ramp, roll-out), where none is written yet.
+    pub fn record(&self, t_s: Real, [start, high_pressure, ramp, rollout]: [&mut Option<Real>; 4]) {
+        for (began, time) in
+            [(self.started, start), (self.high_pressure, high_pressure), (self.ramp, ramp), (self.rollout, rollout)]
+        {
+            if began {
+                time.get_or_insert(t_s);
+            }
+        }
+    }
+}
+
 /// Carry out the control's events that fired at time `t_s` (`fired` in `event_functions`'
 /// order) on its discrete state, with the spool rate commanded there (TN D-8080's phases).
 pub fn apply_events(

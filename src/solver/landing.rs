@@ -1081,16 +1081,7 @@ fn control_events<const N: usize>(
         f.spool_command_per_s,
     );
     let r = &mut run.control.record;
-    for (began, time) in [
-        (s.started, &mut r.time_start_s),
-        (s.high_pressure, &mut r.time_high_pressure_s),
-        (s.ramp, &mut r.time_ramp_s),
-        (s.rollout, &mut r.time_rollout_s),
-    ] {
-        if began {
-            time.get_or_insert(t);
-        }
-    }
+    s.record(t, [&mut r.time_start_s, &mut r.time_high_pressure_s, &mut r.time_ramp_s, &mut r.time_rollout_s]);
     if s.spool_on_stop {
         set_opt(y, ix::SPOOL, d.spool_side);
     }
