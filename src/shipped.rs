@@ -41,6 +41,13 @@ pub const QUICK_START: (&str, &str) =
 pub const ACOLAG_DROP_PAIR: (&str, &str) =
     ("campaigns/acolag-drop-pair.toml", include_str!("../campaigns/acolag-drop-pair.toml"));
 
+/// (path relative to the repository, contents) of TN D-8080's A-LAND-SIN and its passive twin:
+/// `TND8080_ACOLAG`'s airplane on the campaign's sinusoidal runway, which `validate` lands.
+pub const ACOLAG_LAND_SIN_PAIR: (&str, &str) = (
+    "campaigns/airplane-tnd8080-acolag-land-sin-pair.toml",
+    include_str!("../campaigns/airplane-tnd8080-acolag-land-sin-pair.toml"),
+);
+
 /// Writes the quick-start campaign and the gear file it names into `dir`, laid out as in the
 /// repository, and returns the campaign's path there.
 pub fn write_quick_start(dir: &Path) -> std::io::Result<PathBuf> {

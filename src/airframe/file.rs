@@ -713,6 +713,20 @@ fn read_mount(sec: &Section, airplane: &Path, geo: &Geometry, runway: Option<f64
     })
 }
 
+/// The top level of a file that holds only a `[runway]` (an airplane campaign's).
+const RUNWAY_ONLY: &[Field] = &[f("runway", Kind::Table(GROUND_FIELDS))];
+
+/// Lays the runway `runway` of the file `path` (an airplane campaign's `[runway]`) under every
+/// gear of `airplane` in place of its own file's: the same keys and checks as the airplane
+/// file's `[runway]`, and an error names `path` and the key there (`runway.waves[0].amplitude`).
+pub fn replace_runway(airplane: &mut Airplane, path: &Path, runway: &Table) -> Result<(), GearError> {
+    let mut top = Table::new();
+    top.insert("runway".into(), toml::Value::Table(runway.clone()));
+    check_unknown_in(&top, RUNWAY_ONLY, "", path, RUNWAY_ONLY)?;
+    let sec = Section::top_of(path, &top, RUNWAY_ONLY).table("runway")?.expect("inserted above");
+    read_runway(&sec, &mut airplane.mounts)
+}
+
 /// The runway's profile (`[runway]`, the keys of a gear file's `[ground]`) under every gear:
 /// read once per gear with its own tire, which sets a cable's envelope; a roughness spectrum's
 /// phases are the same under every gear (one runway: those of case 0 of seed 0 here, each case's

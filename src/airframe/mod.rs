@@ -16,6 +16,8 @@ pub mod mount;
 pub mod outcome;
 pub mod preset;
 
-pub use file::{Airplane, AirplaneError, DesignLoads, MAX_GEARS, PresetKeys, load_airplane, parse_airplane};
+pub use file::{
+    Airplane, AirplaneError, DesignLoads, MAX_GEARS, PresetKeys, load_airplane, parse_airplane, replace_runway,
+};
 pub use landing::{AirframeOptions, Settled, land, settle};
 pub use outcome::{AirframeOutcome, AirframeSample, GearControl, GearOutcome, GearSample};

@@ -19,17 +19,18 @@ use super::sampling::{Sampler, Sampling};
 use super::solver::read_solver;
 use crate::airframe::inputs::{self, Landing, LandingInput};
 use crate::airframe::preset::{self, PRESETS, Preset, Setting, Weight};
-use crate::airframe::{AirframeOptions, Airplane, load_airplane};
+use crate::airframe::{AirframeOptions, Airplane, load_airplane, replace_runway};
 use crate::input::{self as file_input, InputKind};
 use crate::output::digest::sha256_hex;
 
 /// Top-level keys of an airplane campaign.
-pub const AIRPLANE_KEYS: [&str; 11] = [
+pub const AIRPLANE_KEYS: [&str; 12] = [
     "name",
     "description",
     "airplane",
     "condition",
     "weight",
+    "runway",
     "cases",
     "seed",
     "sampling",
@@ -141,6 +142,10 @@ impl AirplaneCampaign {
             .map_err(|e| bad("airplane", format!("cannot read the airplane file {}: {e}", airplane_path.display())))?;
         let airplane_sha256 = sha256_hex(&airplane_bytes);
         let mut base = load_airplane(&airplane_path).map_err(|e| bad("airplane", e.to_string()))?;
+        // The campaign's runway replaces the airplane file's before anything reads the profile.
+        if let Some(Value::Table(runway)) = table.get("runway") {
+            replace_runway(&mut base, path, runway).map_err(|e| CampaignError::Table(Box::new(e)))?;
+        }
         let mut gear_files = Vec::new();
         for m in &base.mounts {
             let bytes = std::fs::read(&m.gear_path)

@@ -54,6 +54,10 @@ pub enum CampaignError {
         #[source]
         source: Box<GearError>,
     },
+    /// A table of the campaign file read by a gear or airplane file's reader (an airplane
+    /// campaign's `[runway]`): the error names the campaign file and the dotted key itself.
+    #[error(transparent)]
+    Table(Box<GearError>),
     /// A `cases_file` that cannot be read or does not fit the campaign.
     #[error("{}: {problem}", path.display())]
     CasesFile {

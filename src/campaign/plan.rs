@@ -756,6 +756,8 @@ pub(super) fn type_problem(key: &str, value: &toml::Value) -> Option<String> {
             None => None,
         },
         ("report", _) => Some(format!("expected a table [report] with compare_by = \"<an input>\", got {shown}")),
+        ("runway", Value::Table(_)) => None,
+        ("runway", _) => Some(format!("expected a table [runway] with an airplane file's [runway] keys, got {shown}")),
         (_, Value::String(_)) => None,
         _ => Some(format!("expected a string in quotes, got {shown}")),
     }

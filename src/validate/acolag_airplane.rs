@@ -1,6 +1,7 @@
 //! NASA TN D-8080 (ACOLAG): the landing impacts P-LAND and A-LAND of the whole airplane
 //! (`airplanes/tnd8080-acolag.toml`: the TN airplane on its active mains, and its passive twin
-//! with the control off), on the airframe's path.
+//! with the control off), on the airframe's path, and A-LAND-SIN, the same pair on the shipped
+//! campaign's sinusoidal runway.
 //!
 //! The TN's Fig. 6 (geometry, inertias, nose gear, aerodynamics) is lost, so the airframe is a
 //! PLACEHOLDER and the digest (§7 V4, V5) asks only for trends and ratios: those are held here,
@@ -10,12 +11,14 @@
 
 use super::check::{Check, Tolerance};
 use crate::airframe::{self, AirframeOptions, AirframeOutcome, Airplane, GearControl};
+use crate::campaign::AirplaneCampaign;
 use crate::shipped;
 use crate::solver::landing::LPM_PER_M3_S;
 
 const SRC: &str = "TN D-8080";
 const A_LAND: &str = "TN D-8080 V5 A-LAND";
 const P_LAND: &str = "TN D-8080 V4 P-LAND";
+const A_LAND_SIN: &str = "TN D-8080 V6 A-LAND-SIN";
 /// The nose gear's contact in the TN's A-LAND and P-LAND, after which it compares nothing, s.
 const END_S: f64 = 0.18;
 
@@ -46,14 +49,28 @@ pub fn checks() -> Vec<Check> {
     }
     active_landing(&mut c, &active, &passive);
     passive_landing(&mut c, &passive);
+    match uneven_landings() {
+        Ok((active, passive)) => uneven_landing(&mut c, &active, &passive),
+        Err(problem) => c.push(Check::finding(
+            A_LAND_SIN,
+            &format!("the shipped campaign loads and lands ({problem})"),
+            "campaigns/airplane-tnd8080-acolag-land-sin-pair.toml",
+            false,
+        )),
+    }
     c
+}
+
+/// A scratch folder of this process for the shipped files.
+fn scratch(what: &str) -> std::path::PathBuf {
+    let nanos = std::time::SystemTime::now().duration_since(std::time::UNIX_EPOCH).map_or(0, |d| d.subsec_nanos());
+    std::env::temp_dir().join(format!("touchdown-validate-{what}-{}-{nanos}", std::process::id()))
 }
 
 /// The shipped airplane (from a scratch copy of the embedded files) landed as its `[landing]`
 /// says to 0.18 s with its history, the control on and off: (active, passive).
 fn landings() -> Result<(AirframeOutcome, AirframeOutcome), String> {
-    let nanos = std::time::SystemTime::now().duration_since(std::time::UNIX_EPOCH).map_or(0, |d| d.subsec_nanos());
-    let dir = std::env::temp_dir().join(format!("touchdown-validate-airplane-{}-{nanos}", std::process::id()));
+    let dir = scratch("airplane");
     let loaded = (|| -> Result<Airplane, String> {
         let path = shipped::write_airplane(&dir, shipped::TND8080_ACOLAG).map_err(|e| e.to_string())?;
         airframe::load_airplane(&path).map_err(|e| e.to_string())
@@ -152,4 +169,105 @@ fn passive_landing(c: &mut Vec<Check>, passive: &AirframeOutcome) {
         &format!("{SRC} p. 26, Fig. 8(d)"),
         !skid.is_empty() && !rolling.is_empty() && skid.iter().all(|&a| a < 0.0) && rolling.iter().all(|&a| a > 0.0),
     ));
+}
+
+/// The shipped A-LAND-SIN pair (from scratch copies of the embedded files) landed as `touchdown
+/// run` lands its two cases, to 1e-9 with the history: (active, passive).
+fn uneven_landings() -> Result<(AirframeOutcome, AirframeOutcome), String> {
+    let dir = scratch("airplane-sin");
+    let loaded = (|| -> Result<AirplaneCampaign, String> {
+        shipped::write_airplane(&dir, shipped::TND8080_ACOLAG).map_err(|e| e.to_string())?;
+        let (path, text) = shipped::ACOLAG_LAND_SIN_PAIR;
+        std::fs::write(dir.join(path), text).map_err(|e| e.to_string())?;
+        AirplaneCampaign::load(&dir.join(path), None, None).map_err(|e| e.to_string())
+    })();
+    let _ = std::fs::remove_dir_all(&dir);
+    let c = loaded?;
+    let opts = AirframeOptions { rtol: 1e-9, record_history: true, ..c.options };
+    let land = |case: u64| -> Result<AirframeOutcome, String> {
+        let mut values = vec![0.0; c.value_columns().len()];
+        c.draw(case, &mut values);
+        airframe::land(&c.case_airplane(case, &values), &opts)
+    };
+    let (passive, active) = (land(0)?, land(1)?);
+    Ok((active, passive))
+}
+
+/// A-LAND-SIN against its passive twin (TN pp. 30-31, Fig. 13; digest §5.4, §7 V6,
+/// qualitative). The runway's half amplitude is calibrated on the first check, the control's
+/// start within the surface's first quarter cycle; the rest are predictions:
+/// - the high-pressure mode follows (the next half cycle, in phase with the wing motion, takes
+///   the force below the band) before the ramp;
+/// - its injection peak, +432 L/min (+114 gal/min) printed: +-20 % (V5's flows);
+/// - with it the ground force rises above the passive gear's (the TN's "the active ground force
+///   exceeds the passive"): the mean vertical force over the high-pressure phase, transfer to
+///   ramp, as its impulse over the phase's length;
+/// - the active mains' tires leave the runway first (the TN's "tire bounce").
+fn uneven_landing(c: &mut Vec<Check>, active: &AirframeOutcome, passive: &AirframeOutcome) {
+    for o in [active, passive] {
+        c.push(Check::value(
+            A_LAND_SIN,
+            "relative energy residual of the airplane's landing",
+            0.0,
+            "energy conservation (mechanical)",
+            o.energy_error,
+            Tolerance::Absolute(1e-6),
+        ));
+    }
+    let r = control(active);
+    // 10 Hz (the campaign's runway): a quarter cycle is 25 ms.
+    c.push(Check::value(
+        A_LAND_SIN,
+        "control start within the runway's first quarter cycle, s (CALIBRATED: the amplitude)",
+        0.0125,
+        &format!("{SRC} p. 30: low-pressure mode started within the first quarter cycle"),
+        r.time_start_s.unwrap_or(f64::NAN),
+        Tolerance::Absolute(0.0125),
+    ));
+    let (start, high, ramp) = (r.time_start_s, r.time_high_pressure_s, r.time_ramp_s);
+    let ordered = matches!((start, high, ramp), (Some(s), Some(h), Some(p)) if s < h && h < p);
+    c.push(Check::finding(
+        A_LAND_SIN,
+        "the high-pressure mode after the bleed and before the impact-to-roll-out ramp",
+        &format!("{SRC} p. 30"),
+        ordered,
+    ));
+    c.push(Check::value(
+        A_LAND_SIN,
+        "peak injection flow, L/min",
+        432.0,
+        &format!("{SRC} p. 31: +432 L/min (+114 gal/min) high pressure"),
+        r.peak_injection_flow_m3_s * LPM_PER_M3_S,
+        Tolerance::Relative(0.20),
+    ));
+    let (from, to) = (high.unwrap_or(f64::NAN), ramp.unwrap_or(f64::NAN));
+    let (a, p) = (mean_vertical_n(active, from, to), mean_vertical_n(passive, from, to));
+    c.push(Check::finding(
+        A_LAND_SIN,
+        &format!(
+            "mean vertical ground force over the high-pressure phase above the passive's ({a:.0} against {p:.0} N)"
+        ),
+        &format!("{SRC} p. 31: after activation the active ground force exceeds the passive"),
+        a > p,
+    ));
+    let leaves =
+        |o: &AirframeOutcome| o.contacts.iter().find(|k| k.gear == "left_main" && !k.touchdown).map(|k| k.time_s);
+    let (la, lp) = (leaves(active), leaves(passive));
+    let shown = |t: Option<f64>| t.map_or("never".into(), |t| format!("{t:.3} s"));
+    c.push(Check::finding(
+        A_LAND_SIN,
+        &format!("the active main's tire leaves the runway first ({} against {})", shown(la), shown(lp)),
+        &format!("{SRC} p. 31: the tire bounce"),
+        matches!((la, lp), (Some(a), Some(p)) if a < p) || (la.is_some() && lp.is_none()),
+    ));
+}
+
+/// The left main's vertical ground force averaged over `[from, to]` of the history (trapezoids
+/// between its samples), N.
+fn mean_vertical_n(o: &AirframeOutcome, from: f64, to: f64) -> f64 {
+    let i = o.gears.iter().position(|g| g.name == "left_main").expect("a left main");
+    let s: Vec<(f64, f64)> =
+        o.history.iter().filter(|s| s.t_s >= from && s.t_s <= to).map(|s| (s.t_s, s.gears[i].vertical_n)).collect();
+    let area: f64 = s.windows(2).map(|w| 0.5 * (w[0].1 + w[1].1) * (w[1].0 - w[0].0)).sum();
+    area / (s.last().map_or(f64::NAN, |l| l.0) - s.first().map_or(f64::NAN, |f| f.0))
 }

@@ -195,6 +195,21 @@ fn each_case_equals_touchdown_airplane_run_alone_with_its_inputs() {
         ),
     )
     .unwrap();
+    // A-LAND-SIN's pair: its campaign's [runway] is the airplane file's own [runway].
+    let sin_pair = shipped("airplane-tnd8080-acolag-land-sin-pair.toml");
+    let sin_text = std::fs::read_to_string(&sin_pair).unwrap();
+    let runway = &sin_text[sin_text.find("[runway]").unwrap()..sin_text.find("[solver]").unwrap()];
+    let acolag = std::fs::read_to_string(shipped("airplanes/tnd8080-acolag.toml")).unwrap();
+    let sin_plane = dir.path("tnd8080-acolag-sin.toml");
+    std::fs::write(
+        &sin_plane,
+        format!(
+            "{}
+{runway}",
+            acolag.replace("../gears/", &format!("{}/", gears.display()))
+        ),
+    )
+    .unwrap();
     // A 25.485 drift campaign, its lateral speed scattered both ways.
     let drift = dir.path("drift.toml");
     std::fs::write(
@@ -233,6 +248,7 @@ fn each_case_equals_touchdown_airplane_run_alone_with_its_inputs() {
             None,
             &[("strut.active_control.enabled", "active-control", "")][..],
         ),
+        (sin_pair, sin_plane, None, &[("strut.active_control.enabled", "active-control", "")][..]),
         (
             drift,
             shipped("airplanes/tnd8080.toml"),
@@ -344,6 +360,14 @@ fn each_case_equals_touchdown_airplane_run_alone_with_its_inputs() {
             assert!(compared >= 40, "{what}: only {compared} values compared");
         }
     }
+    // The runway is what sets A-LAND-SIN apart from A-LAND: the same airplane and landing.
+    let peak = |name: &str| {
+        let (cols, _) = columns(&dir.path(&format!("out-{name}")).join("cases.parquet"));
+        num(&cols, "left_main_peak_vertical_force_n")[1].unwrap()
+    };
+    let (flat, uneven) =
+        (peak("airplane-tnd8080-acolag-land-pair.toml"), peak("airplane-tnd8080-acolag-land-sin-pair.toml"));
+    assert!((uneven / flat - 1.0).abs() > 0.1, "A-LAND {flat} N, A-LAND-SIN {uneven} N");
 }
 
 /// The columns of an airplane campaign's `cases.parquet` in order, each physical one with its
@@ -634,6 +658,22 @@ fn bad_airplane_campaigns_exit_2_naming_the_file_and_key_and_write_nothing() {
             ),
             "inputs.\"strut.active_control.enabled\"",
             "give it as a grid, choices or a fixed value of 0 and 1",
+            &[],
+        ),
+        // The campaign's [runway] is read as an airplane file's, and named in the campaign file.
+        (base.replace("seed = 11", "seed = 11\nrunway = 3"), "runway", "expected a table [runway]", &[]),
+        (
+            format!(
+                "{base}\n[runway]\nroll_distance = \"20 m\"\n[[runway.waves]]\namplitud = \"1 cm\"\nfrequency_hz = 10\n"
+            ),
+            "runway.waves[0].amplitud",
+            "unknown key",
+            &[],
+        ),
+        (
+            format!("{base}\n[runway.platform]\nhalf_amplitude = \"1 in\"\nfrequency_hz = 10\n"),
+            "runway.platform",
+            "not on an airplane's runway",
             &[],
         ),
     ];
