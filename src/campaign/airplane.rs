@@ -14,6 +14,7 @@ use toml::Value;
 
 use super::distributions::{Distribution, InputKey, closest, show};
 use super::error::CampaignError;
+use super::fatigue::read_airplane_fatigue;
 use super::plan::{Input, MAX_CASES, WEIGHT_COLUMN, check_compare_by, check_name, syntax_error, type_problem};
 use super::sampling::{Sampler, Sampling};
 use super::solver::read_solver;
@@ -22,9 +23,10 @@ use crate::airframe::preset::{self, PRESETS, Preset, Setting, Weight};
 use crate::airframe::{AirframeOptions, Airplane, load_airplane, replace_runway};
 use crate::input::{self as file_input, InputKind};
 use crate::output::digest::sha256_hex;
+use crate::output::fatigue::{FatigueColumns, FatigueCriteria};
 
 /// Top-level keys of an airplane campaign.
-pub const AIRPLANE_KEYS: [&str; 12] = [
+pub const AIRPLANE_KEYS: [&str; 13] = [
     "name",
     "description",
     "airplane",
@@ -37,6 +39,7 @@ pub const AIRPLANE_KEYS: [&str; 12] = [
     "inputs",
     "solver",
     "report",
+    "fatigue",
 ];
 
 /// Keys of `[solver]` that the airframe's landing takes (its `AirframeOptions`).
@@ -46,6 +49,23 @@ const SOLVER_FORMS: [&str; 4] = ["rtol", "max_time", "max_time_s", "max_steps"];
 /// airplane campaign). Text that is no TOML table is left to the campaign reader to refuse.
 pub fn names_airplane(text: &str) -> bool {
     text.parse::<toml::Table>().is_ok_and(|t| t.contains_key("airplane"))
+}
+
+/// The loads an airplane campaign's `[fatigue]` may take, each with its gear's stroke column:
+/// each gear's peak strut and vertical forces, and a wing mode's bending force.
+fn fatigue_loads(a: &Airplane) -> Vec<FatigueColumns> {
+    let mut loads = Vec::new();
+    for m in &a.mounts {
+        let stroke = format!("{}_max_stroke_m", m.name);
+        let mut suffixes = vec!["peak_strut_force_n", "peak_vertical_force_n"];
+        if m.gear.wing.is_some() {
+            suffixes.push("peak_wing_force_n");
+        }
+        for suffix in suffixes {
+            loads.push(FatigueColumns { load: format!("{}_{suffix}", m.name), stroke: stroke.clone() });
+        }
+    }
+    loads
 }
 
 /// An airplane campaign, checked and ready to run.
@@ -85,6 +105,8 @@ pub struct AirplaneCampaign {
     pub options: AirframeOptions,
     /// The airplane with the preset applied: every case starts from it.
     pub base: Airplane,
+    /// What `fatigue.json` is computed with, if the campaign has a `[fatigue]`.
+    pub fatigue: Option<FatigueCriteria>,
     landing: Vec<LandingInput>,
     sampler: Sampler,
 }
@@ -103,7 +125,7 @@ impl AirplaneCampaign {
             if !AIRPLANE_KEYS.contains(&key.as_str()) {
                 let problem = match key.as_str() {
                     "gear" => "give either gear (a gear campaign) or airplane (an airplane campaign), not both".into(),
-                    "cases_file" | "regulation" | "fatigue" => format!(
+                    "cases_file" | "regulation" => format!(
                         "is a key of a gear campaign, which an airplane campaign does not take (its compliance is \
                          the airplane file's [[design]], written to design.json); an airplane campaign has {}",
                         AIRPLANE_KEYS.join(", ")
@@ -267,6 +289,14 @@ impl AirplaneCampaign {
         if let Some(key) = compare_by {
             check_compare_by(path, key, &ins)?;
         }
+        let fatigue = match table.get("fatigue") {
+            Some(v) => {
+                let (fatigue, columns) = read_airplane_fatigue(path, v, &fatigue_loads(&base))?;
+                let compare_by = compare_by.map(str::to_string);
+                Some(FatigueCriteria { fatigue, compare_by, columns: Some(columns) })
+            }
+            None => None,
+        };
 
         let cases = match cases.or(table.get("cases").and_then(Value::as_integer).map(|c| c as u64)) {
             Some(0) => return Err(bad("cases", "is 0: give at least one case".into())),
@@ -344,6 +374,7 @@ impl AirplaneCampaign {
             settings,
             options,
             base,
+            fatigue,
             landing,
             sampler,
         };

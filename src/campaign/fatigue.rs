@@ -9,7 +9,13 @@
 //! sn_coefficient = "2.76e46 Pa^5"     # A, a pressure unit to the power m
 //! ```
 //!
-//! A campaign with this table also writes `fatigue.json` (`output::fatigue`).
+//! A campaign with this table also writes `fatigue.json` (`output::fatigue`). An airplane
+//! campaign's table names its load column too (`read_airplane_fatigue`):
+//!
+//! ```toml
+//! [fatigue]
+//! load = "left_main_peak_strut_force_n"   # the load at the wing attachment, per landing
+//! ```
 
 use std::path::Path;
 
@@ -19,23 +25,72 @@ use super::distributions::{closest, show};
 use super::error::CampaignError;
 use crate::fatigue::WingFatigue;
 use crate::gear::{Dimension, parse_quantity, unit_in_si};
+use crate::output::fatigue::FatigueColumns;
 
 /// The keys of `[fatigue]`.
 const KEYS: [&str; 4] = ["reference_stress", "reference_wing_force", "sn_exponent", "sn_coefficient"];
 
-/// Reads `[fatigue]` of the campaign file `path`.
-pub(crate) fn read_fatigue(path: &Path, value: &Value) -> Result<WingFatigue, CampaignError> {
-    let bad = |key: &str, problem: String| CampaignError::Bad {
+/// The error about `[fatigue]`'s `key` ("" for the table) in the campaign file `path`.
+fn bad(path: &Path, key: &str, problem: String) -> CampaignError {
+    CampaignError::Bad {
         path: path.to_path_buf(),
         key: if key.is_empty() { "fatigue".into() } else { format!("fatigue.{key}") },
         problem,
+    }
+}
+
+/// Reads `[fatigue]` of the campaign file `path`.
+pub(crate) fn read_fatigue(path: &Path, value: &Value) -> Result<WingFatigue, CampaignError> {
+    read_law(path, value, &KEYS)
+}
+
+/// Reads an airplane campaign's `[fatigue]` of the campaign file `path`: the law, and `load`,
+/// one of `loads` (the load columns of the airplane's gears, each with its gear's stroke column).
+pub(crate) fn read_airplane_fatigue(
+    path: &Path,
+    value: &Value,
+    loads: &[FatigueColumns],
+) -> Result<(WingFatigue, FatigueColumns), CampaignError> {
+    let keys: Vec<&str> = std::iter::once("load").chain(KEYS).collect();
+    let fatigue = read_law(path, value, &keys)?;
+    let names: Vec<&str> = loads.iter().map(|c| c.load.as_str()).collect();
+    let example = format!("load = \"{}\"", names.first().copied().unwrap_or("left_main_peak_strut_force_n"));
+    let columns = match value.get("load") {
+        Some(Value::String(load)) => loads.iter().find(|c| c.load == *load).cloned().ok_or_else(|| {
+            let hint = closest(&names, load).map_or(String::new(), |c| format!("did you mean \"{c}\"? "));
+            bad(
+                path,
+                "load",
+                format!("\"{load}\" is no load column of this airplane; {hint}it has {}", names.join(", ")),
+            )
+        })?,
+        Some(v) => {
+            return Err(bad(
+                path,
+                "load",
+                format!("expected a column's name in quotes, such as {example}, got {}", show(v)),
+            ));
+        }
+        None => {
+            return Err(bad(
+                path,
+                "load",
+                format!("missing: add {example}, the column whose peak each landing's cycle has"),
+            ));
+        }
     };
+    Ok((fatigue, columns))
+}
+
+/// The law of `[fatigue]` (the table `value`, whose keys are `keys`).
+fn read_law(path: &Path, value: &Value, keys: &[&str]) -> Result<WingFatigue, CampaignError> {
+    let bad = |key: &str, problem: String| bad(path, key, problem);
     let Value::Table(t) = value else {
-        return Err(bad("", format!("expected a table [fatigue] with {}, got {}", KEYS.join(", "), show(value))));
+        return Err(bad("", format!("expected a table [fatigue] with {}, got {}", keys.join(", "), show(value))));
     };
-    if let Some(k) = t.keys().find(|k| !KEYS.contains(&k.as_str())) {
-        let hint = closest(&KEYS, k).map_or(String::new(), |c| format!("did you mean \"{c}\"? "));
-        return Err(bad(k, format!("unknown key; {hint}[fatigue] has {}", KEYS.join(", "))));
+    if let Some(k) = t.keys().find(|k| !keys.contains(&k.as_str())) {
+        let hint = closest(keys, k).map_or(String::new(), |c| format!("did you mean \"{c}\"? "));
+        return Err(bad(k, format!("unknown key; {hint}[fatigue] has {}", keys.join(", "))));
     }
     let text = |key: &str, example: &str| -> Result<String, CampaignError> {
         match t.get(key) {

@@ -435,7 +435,7 @@ impl Campaign {
     /// What `fatigue.json` is computed with, if the campaign has a `[fatigue]` table: the table
     /// and the `[report] compare_by` input that groups the cases.
     pub fn fatigue_criteria(&self) -> Option<FatigueCriteria> {
-        Some(FatigueCriteria { fatigue: self.fatigue?, compare_by: self.compare_by.clone() })
+        Some(FatigueCriteria { fatigue: self.fatigue?, compare_by: self.compare_by.clone(), columns: None })
     }
 
     /// What `compliance.json` is computed with, if the campaign has a `[regulation]`: the rule,

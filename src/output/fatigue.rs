@@ -8,8 +8,13 @@
 //! order: ties go to the lowest case id and the sums run in case order, so `merge` (with the
 //! `criteria` every shard's file carries) computes the unsharded run's file bit for bit.
 //!
+//! An airplane campaign's estimate reads the load column its `[fatigue] load` names (a gear's
+//! `<gear>_peak_strut_force_n`, say: the load at that gear's wing attachment) and that gear's
+//! `<gear>_max_stroke_m`; `wing_force` in the names below is then that load.
+//!
 //! Shape (fields may be added, never renamed): `{"criteria": {"fatigue": {"reference_stress_pa",
-//! "reference_wing_force_n", "sn_coefficient", "sn_exponent"}, "compare_by"}, "shard", "cases",
+//! "reference_wing_force_n", "sn_coefficient", "sn_exponent"}, "compare_by", "columns": {"load",
+//! "stroke"} (an airplane campaign's only)}, "shard", "cases",
 //! "cases_without_value", "groups": [{"value", "cases", "weight", "peak_wing_force_n",
 //! "case_id", "mean_peak_wing_force_n", "stress_pa", "life_cycles", "damage_per_landing",
 //! "spectrum_life_landings", "spectrum_life_relative_error", "max_stroke_m", "wing_force_ratio", "stroke_ratio", "life_ratio",
@@ -45,6 +50,26 @@ pub struct FatigueCriteria {
     pub fatigue: WingFatigue,
     /// The `[report] compare_by` input whose values are the groups (`None`: one group).
     pub compare_by: Option<String>,
+    /// An airplane campaign's load and stroke columns (`None`: the single gear's
+    /// `peak_wing_force_n` and `max_stroke_m`).
+    #[serde(default, skip_serializing_if = "Option::is_none")]
+    pub columns: Option<FatigueColumns>,
+}
+
+/// The columns of `cases.parquet` whose peaks make the cycles and the stroke ratio.
+#[derive(Clone, Debug, PartialEq, Serialize, Deserialize)]
+pub struct FatigueColumns {
+    /// The load column (`left_main_peak_strut_force_n`).
+    pub load: String,
+    /// Its gear's stroke column (`left_main_max_stroke_m`).
+    pub stroke: String,
+}
+
+impl FatigueCriteria {
+    /// The load column and the stroke column the estimate reads.
+    pub fn load_and_stroke(&self) -> (&str, &str) {
+        self.columns.as_ref().map_or((WING_FORCE, STROKE), |c| (c.load.as_str(), c.stroke.as_str()))
+    }
 }
 
 /// One group's estimate.
@@ -219,7 +244,8 @@ pub fn compute(cases: &Path, criteria: &FatigueCriteria, shard: &str) -> Result<
             message: format!("has no column {name}, which the fatigue estimate ([fatigue]) needs"),
         })
     };
-    let mut names = vec!["case_id", WING_FORCE, STROKE];
+    let (load_column, stroke_column) = criteria.load_and_stroke();
+    let mut names = vec!["case_id", load_column, stroke_column];
     names.extend(criteria.compare_by.as_deref());
     let weighted = schema.index_of(WEIGHT_COLUMN).is_ok();
     if weighted {
@@ -232,8 +258,8 @@ pub fn compute(cases: &Path, criteria: &FatigueCriteria, shard: &str) -> Result<
         let batch = batch.map_err(|e| encode(cases, &e))?;
         let col = |name: &str| batch.column_by_name(name).expect("a projected column");
         let ids = col("case_id").as_primitive::<UInt64Type>();
-        let force = col(WING_FORCE).as_primitive::<Float64Type>();
-        let stroke = col(STROKE).as_primitive::<Float64Type>();
+        let force = col(load_column).as_primitive::<Float64Type>();
+        let stroke = col(stroke_column).as_primitive::<Float64Type>();
         let group = criteria.compare_by.as_deref().map(|c| col(c).as_primitive::<Float64Type>());
         let weight = weighted.then(|| col(WEIGHT_COLUMN).as_primitive::<Float64Type>());
         let at = |a: &arrow_array::Float64Array, i: usize| (!a.is_null(i)).then(|| a.value(i));
@@ -263,6 +289,7 @@ mod tests {
                 sn_exponent: 5.0,
             },
             compare_by: compare_by.map(str::to_string),
+            columns: None,
         }
     }
 

@@ -21,7 +21,7 @@ use super::data::{
 };
 use super::error::ReportError;
 use super::generate::write_files;
-use super::html::{breakable, esc, figures, inputs, num, page_head, provenance_rows, row, statistics};
+use super::html::{breakable, esc, fatigue_table, figures, inputs, num, page_head, provenance_rows, row, statistics};
 use super::key::rare_value;
 use super::plots::{ComparisonPlot, ExceedancePlot, Figure, LinePlot, render};
 use super::rerun::CPU_TOLERANCE;
@@ -33,6 +33,7 @@ use crate::campaign::AirplaneCampaign;
 use crate::output::Manifest;
 use crate::output::atomic::read_json;
 use crate::output::cases::keys;
+use crate::output::fatigue::{FILE as FATIGUE_FILE, Fatigue};
 
 use crate::output::design::{DESIGN_FILE, Design};
 use crate::statistics::{MetricStats, QUANTILES};
@@ -147,6 +148,8 @@ struct AirplaneData {
     /// Each gear's `COMPARED_LOADS` and the airframe's for each value of the campaign's `[report]
     /// compare_by` input.
     comparison: Option<Comparison>,
+    /// `fatigue.json`, if the campaign has a `[fatigue]`.
+    fatigue: Option<Fatigue>,
 }
 
 /// Each gear's loads that a `[report] compare_by` airplane campaign draws for each value, by
@@ -224,6 +227,7 @@ fn read_airplane_run(dir: &Path) -> Result<AirplaneData, ReportError> {
         .chain(["peak_cg_accel_up_g".to_string()])
         .collect();
     let comparison = compare_by.map(|input| compare(&cases_path, &input, &metrics)).transpose()?;
+    let fatigue = Fatigue::read(dir).map_err(|problem| ReportError::input(dir.join(FATIGUE_FILE), problem))?;
     Ok(AirplaneData {
         statistics: read_statistics(&dir.join("statistics.parquet"))?,
         exceedance: read_exceedance(&dir.join("exceedance.parquet"))?,
@@ -233,6 +237,7 @@ fn read_airplane_run(dir: &Path) -> Result<AirplaneData, ReportError> {
         gears,
         scan,
         comparison,
+        fatigue,
     })
 }
 
@@ -596,6 +601,9 @@ fn page(
     drift_sides(&mut h, data);
     statistics(&mut h, &data.statistics);
     compared_loads(&mut h, data);
+    if let Some(f) = &data.fatigue {
+        fatigue_table(&mut h, f);
+    }
     h.push_str("<h2>Exceedance curves</h2>\n");
     h.push_str(
         "<p class=\"note\">Landings per 1000 in which the value is strictly above the level, down to the smallest \

@@ -11,6 +11,7 @@ use super::key::{MAX_INTERVAL_RATIO, RARE, governing, rare};
 use super::plots::Figure;
 use super::rerun::Rerun;
 use super::units::{display, si_unit, sig, sig_fixed};
+use crate::output::fatigue::Fatigue;
 use crate::output::manifest::Manifest;
 use crate::statistics::{MetricStats, QUANTILES};
 
@@ -559,12 +560,23 @@ fn wing_fatigue(h: &mut String, data: &RunData) {
         }
         h.push_str("</table>\n");
     }
-    let Some(f) = &data.fatigue else { return };
+    if let Some(f) = &data.fatigue {
+        fatigue_table(h, f);
+    }
+}
+
+/// `fatigue.json`'s estimate: the law, and each group's largest peak, its life, Miner's life and
+/// the ratios against the first group (a gear campaign's or an airplane campaign's).
+pub(super) fn fatigue_table(h: &mut String, f: &Fatigue) {
     let w = &f.criteria.fatigue;
+    let load = match &f.criteria.columns {
+        Some(c) => format!("<code>{}</code>", esc(&c.load)),
+        None => "wing force".to_string(),
+    };
     h.push_str("<h2>Wing fatigue (TN D-8080 §5.3)</h2>\n");
     let _ = writeln!(
         h,
-        "<p class=\"note\">From fatigue.json: each landing's peak wing force F is one fully reversed cycle at the wing \
+        "<p class=\"note\">From fatigue.json: each landing's peak {load} F is one fully reversed cycle at the wing \
              stress &sigma; = {} MPa &times; F / {} kN, and N = A &sigma;<sup>&minus;{}</sup> with A = {} Pa<sup>{}</sup>. \
              The life at the largest peak is the TN's estimate; Miner's life is 1 / the weighted mean damage per landing \
              (with its relative standard error as a sample estimate). Ratios are against the first group.</p>",
@@ -574,8 +586,11 @@ fn wing_fatigue(h: &mut String, data: &RunData) {
         esc(&sig(w.sn_coefficient, 4)),
         esc(&sig(w.sn_exponent, 6))
     );
-    h.push_str("<table id=\"fatigue\">
-<tr><th>group</th><th>landings</th><th>largest peak wing force, N</th><th>case</th><th>stress, MPa</th><th>life at it, cycles</th><th><code>life_ratio</code></th><th>Miner's life, landings</th><th>rel. std. error</th><th><code>spectrum_life_ratio</code></th></tr>\n");
+    let _ = write!(
+        h,
+        "<table id=\"fatigue\">
+<tr><th>group</th><th>landings</th><th>largest peak {load}, N</th><th>case</th><th>stress, MPa</th><th>life at it, cycles</th><th><code>life_ratio</code></th><th>Miner's life, landings</th><th>rel. std. error</th><th><code>spectrum_life_ratio</code></th></tr>\n"
+    );
     for g in &f.groups {
         let group = match (&f.criteria.compare_by, g.value) {
             (Some(by), Some(v)) => format!("<code>{}</code> = {}", esc(by), esc(&sig(v, 6))),
@@ -599,7 +614,7 @@ fn wing_fatigue(h: &mut String, data: &RunData) {
     if f.cases_without_value > 0 {
         let _ = writeln!(
             h,
-            "<p class=\"note\">{} landings without a peak wing force (their status has no values) are not counted.</p>",
+            "<p class=\"note\">{} landings without a peak {load} (their status has no values) are not counted.</p>",
             f.cases_without_value
         );
     }

@@ -29,6 +29,7 @@ use crate::campaign::{AirplaneCampaign, Shard};
 use crate::error::Error;
 use crate::output::atomic::AtomicFile;
 use crate::output::cases::{SCHEMA_VERSION, keys, weighting_metadata};
+use crate::output::fatigue;
 use crate::output::manifest::{AirplaneRecord, GearRecord, StageTimings};
 use crate::output::publish;
 use crate::output::schema::provenance_of;
@@ -236,6 +237,9 @@ fn run_in(
     let limits = design_limits(&c.base);
     let condition = c.condition.map(|p| (p.name(), p.rule()));
     let mut files = airplane_results(cases.file.tmp_path(), &cases.schema, &stage, (&airplane, &limits, condition))?;
+    if let Some(criteria) = &c.fatigue {
+        files.push(fatigue::compute(cases.file.tmp_path(), criteria, &opts.shard.to_string())?.write(&stage)?);
+    }
     files.insert(0, cases.file);
     let timings = StageTimings {
         sampling_s: sampling.as_secs_f64(),

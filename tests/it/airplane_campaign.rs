@@ -528,6 +528,10 @@ fn design_json_holds_the_worst_case_and_the_exceedances_of_the_cases() {
 }
 
 /// A small airplane campaign for the resume tests: six cases, one batch each.
+/// TN D-8080 §5.3's law as an airplane campaign's `[fatigue]`, less its `load`.
+const FATIGUE: &str = "[fatigue]\nreference_stress = \"241 MPa\"\nreference_wing_force = \"29.0 kN\"\nsn_exponent = 5\n\
+                       sn_coefficient = \"2.76e46 Pa^5\"\n";
+
 const SMALL: &str = "name = \"small\"\nairplane = \"AIRPLANE\"\ncondition = \"level-two-point\"\ncases = 6\nseed = 11\n\n\
                      [inputs]\nsink_rate_mps = { dist = \"uniform\", min = 1.5, max = 3.0 }\n\
                      pitch_rate_deg_s = { dist = \"normal\", mean = 0.0, sd = 1.0 }\n\n[solver]\nmax_time = \"0.3 s\"\n";
@@ -632,7 +636,26 @@ fn bad_airplane_campaigns_exit_2_naming_the_file_and_key_and_write_nothing() {
             "is no option of the airframe's landing",
             &[],
         ),
-        (base.replace("seed = 11", "seed = 11\nfatigue = 1"), "fatigue", "is a key of a gear campaign", &[]),
+        (base.replace("seed = 11", "seed = 11\nfatigue = 1"), "fatigue", "expected a table [fatigue]", &[]),
+        (format!("{base}\n{FATIGUE}"), "fatigue.load", "missing: add load = \"nose_peak_strut_force_n\"", &[]),
+        (
+            format!("{base}\n{FATIGUE}load = \"left_main_peak_strut_force\"\n"),
+            "fatigue.load",
+            "is no load column of this airplane; did you mean \"left_main_peak_strut_force_n\"",
+            &[],
+        ),
+        (
+            format!("{base}\n{FATIGUE}load = \"left_main_peak_wing_force_n\"\n"),
+            "fatigue.load",
+            "is no load column of this airplane",
+            &[],
+        ),
+        (
+            format!("{base}\n{FATIGUE}load = \"left_main_peak_strut_force_n\"\nsn_exponant = 5\n"),
+            "fatigue.sn_exponant",
+            "unknown key; did you mean \"sn_exponent\"",
+            &[],
+        ),
         (
             base.replace(
                 "pitch_rate_deg_s =",
@@ -823,18 +846,47 @@ fn the_report_of_a_compare_by_airplane_campaign_sets_the_active_gear_beside_the_
     let campaign = dir.path("pair.toml");
     let plane = root().join("campaigns/airplanes/tnd8080-acolag.toml");
     let text = text.replace("airplanes/tnd8080-acolag.toml", &plane.display().to_string());
-    std::fs::write(&campaign, format!("{text}\n[report]\ncompare_by = \"strut.active_control.enabled\"\n")).unwrap();
+    std::fs::write(
+        &campaign,
+        format!(
+            "{text}\n[report]\ncompare_by = \"strut.active_control.enabled\"\n\n{FATIGUE}\
+             load = \"left_main_peak_strut_force_n\"\n"
+        ),
+    )
+    .unwrap();
     let out = dir.path("out");
-    finish(run_cmd(&campaign, &out, &[]).output().unwrap());
+    let o = finish(run_cmd(&campaign, &out, &[]).output().unwrap());
     finish(touchdown().args(["report", out.to_str().unwrap()]).output().unwrap());
     let (cols, _) = columns(&out.join("cases.parquet"));
     let enabled = num(&cols, "strut.active_control.enabled");
     let strut = num(&cols, "left_main_peak_strut_force_n");
-    let of = |e: f64| strut[enabled.iter().position(|v| *v == Some(e)).unwrap()].unwrap();
+    let stroke = num(&cols, "left_main_max_stroke_m");
+    let at = |e: f64| enabled.iter().position(|v| *v == Some(e)).unwrap();
+    let of = |e: f64| strut[at(e)].unwrap();
     let ratio = of(1.0) / of(0.0);
     assert!((0.75..0.9).contains(&ratio), "the control limits the strut force: {ratio}");
+    // fatigue.json: the TN's law at each group's peak of the named load, written out here.
+    let fatigue: Value = serde_json::from_str(&std::fs::read_to_string(out.join("fatigue.json")).unwrap()).unwrap();
+    assert_eq!(fatigue["criteria"]["columns"]["load"], "left_main_peak_strut_force_n");
+    assert_eq!(fatigue["criteria"]["columns"]["stroke"], "left_main_max_stroke_m");
+    let life = |force: f64| 2.76e46 * (241e6 * force / 29e3).powi(-5);
+    let groups = fatigue["groups"].as_array().unwrap();
+    assert_eq!(groups.len(), 2);
+    for (g, e) in groups.iter().zip([0.0, 1.0]) {
+        let f = |k: &str| g[k].as_f64().unwrap();
+        assert_eq!((f("value"), f("peak_wing_force_n"), f("max_stroke_m")), (e, of(e), stroke[at(e)].unwrap()));
+        assert!((f("life_cycles") / life(of(e)) - 1.0).abs() < 1e-12, "{g}");
+    }
+    let life_ratio = groups[1]["life_ratio"].as_f64().unwrap();
+    assert!((life_ratio / ratio.powi(-5) - 1.0).abs() < 1e-12, "{life_ratio} against {ratio}^-5");
+    assert!(String::from_utf8_lossy(&o.stdout).contains("fatigue    strut.active_control.enabled = 0:"));
+    assert!(manifest(&out)["files"]["fatigue.json"].is_object());
+    finish(touchdown().args(["verify", out.to_str().unwrap()]).output().unwrap());
     let report = out.join("report");
     let html = std::fs::read_to_string(report.join("report.html")).unwrap();
+    let table =
+        html.split("<table id=\"fatigue\">").nth(1).expect("the fatigue table").split("</table>").next().unwrap();
+    assert!(table.contains("largest peak <code>left_main_peak_strut_force_n</code>, N"), "{table}");
     let table = html.split("<table id=\"compared\">").nth(1).unwrap().split("</table>").next().unwrap();
     let row = table.split("<tr>").find(|r| r.starts_with("<td>left_main peak strut force")).expect(table);
     // Cells: the load, then per value its largest and the ratio (6 significant figures).
@@ -862,6 +914,9 @@ fn the_report_of_a_compare_by_airplane_campaign_sets_the_active_gear_beside_the_
 fn an_airplane_campaign_run_in_shards_and_merged_equals_the_whole_run() {
     let dir = TempDir::new("airplane-campaign-shards");
     let campaign = design_campaign(&dir, "0.3 s");
+    // With a fatigue estimate, which merge computes again over the merged cases.
+    let text = std::fs::read_to_string(&campaign).unwrap();
+    std::fs::write(&campaign, format!("{text}\n{FATIGUE}load = \"right_main_peak_vertical_force_n\"\n")).unwrap();
     let whole = dir.path("whole");
     finish(run_cmd(&campaign, &whole, &[]).output().unwrap());
     let shards = dir.path("shards");
@@ -895,6 +950,13 @@ fn an_airplane_campaign_run_in_shards_and_merged_equals_the_whole_run() {
     let json =
         |d: &Path| -> Value { serde_json::from_str(&std::fs::read_to_string(d.join("design.json")).unwrap()).unwrap() };
     assert_eq!(json(&merged), json(&whole));
+    let fatigue = |d: &Path| -> Value {
+        let mut f: Value = serde_json::from_str(&std::fs::read_to_string(d.join("fatigue.json")).unwrap()).unwrap();
+        f["shard"] = Value::Null;
+        f
+    };
+    assert_eq!(fatigue(&merged), fatigue(&whole));
+    assert_eq!(fatigue(&whole)["groups"][0]["cases"], 6);
     let (m, w) = (manifest(&merged), manifest(&whole));
     for key in ["shard", "case_range", "status_counts", "end_reason_counts", "airplane", "solver"] {
         assert_eq!(m[key], w[key], "manifest {key}");
