@@ -71,7 +71,7 @@ pub const W_WING: usize = 10;
 pub const CONTROL_VOLUME: usize = 11;
 /// The control's spool position, 1 = the bleed port fully open, -1 the injection port.
 pub const SPOOL: usize = 12;
-/// The control sensor's reading of the interface force, N (`GearForces::interface_n`).
+/// The control sensor's reading of the force it senses, N (`GearForces::sensor_input_n`).
 pub const SENSOR: usize = 13;
 /// Its rate, N/s.
 pub const SENSOR_RATE: usize = 14;
@@ -232,6 +232,18 @@ impl Body {
         m.gear.wing.map_or(0.0, |w| self.lift.0 * self.lift_ratio(t_s) * (w.mass_kg + m.m2) * G)
     }
 
+    /// The bending force of gear `i`'s wing mode at rest at time `t` (0 without one), N: its
+    /// gear file's fuselage (`mass.upper` less the wing mass) under the lift over weight of
+    /// the instant, `m_f g - L_f` of the single gear (`model::forces::CaseConstants`), which
+    /// its active control's roll-out reference takes.
+    pub fn rest_wing_n(&self, i: usize, t_s: f64) -> f64 {
+        let g = &self.gears[i].gear;
+        g.wing.map_or(0.0, |w| {
+            let m_f = g.mass.upper_kg - w.mass_kg;
+            m_f * G - self.lift.0 * self.lift_ratio(t_s) * m_f * G
+        })
+    }
+
     /// The whole airplane's mass, kg.
     pub fn total_mass_kg(&self) -> f64 {
         self.weight_n / G
@@ -301,15 +313,18 @@ pub struct GearForces {
     /// An active control's flow into the strut, m^3/s (negative: bleed; 0 without a control or
     /// while the strut is locked).
     pub control_flow_m3_s: f64,
-    /// The force an active control senses, N: the accelerometer's reading at the gear's
-    /// wing-gear interface (the body's point at the fully extended axle) times the airplane's
-    /// mass on the gear (its gear file's `mass.upper`), up positive: -m_c a_z, the single
-    /// gear's rigid wing force -m_1 z_1''. 0 without a control.
-    pub interface_n: f64,
-    /// The interface's velocity, earth z (down positive), m/s: with the mass on the gear, the
+    /// The force an active control senses, N, up positive (0 without a control). On a rigid
+    /// wing, the accelerometer's reading at the gear's wing-gear interface (the body's point at
+    /// the fully extended axle) times the airplane's mass on the gear (its gear file's
+    /// `mass.upper`): -m_c a_z, the single gear's rigid wing force -m_1 z_1''. With a wing
+    /// mode, its bending force `wing_n`, the single gear's F_B: the interface is then the wing
+    /// mass's, which the strut hangs from.
+    pub sensor_input_n: f64,
+    /// The sensed point's velocity, earth z (down positive), m/s: the interface's, or with a
+    /// wing mode the wing mass's (the single gear's z_1'). With the mass on the gear, the
     /// momentum that the impact-to-roll-out transition compares with the designed impulse (0
     /// without a control).
-    pub interface_down_mps: f64,
+    pub sensed_down_mps: f64,
     /// The spool rate the control commands, 1/s (`active_control::commanded_spool_rate`).
     pub spool_command_per_s: f64,
     /// Acceleration of the control sensor's reading, N/s^2.
@@ -619,6 +634,7 @@ pub fn assemble(b: &Body, d: &[GearDiscrete], t_s: f64, y: &State) -> System {
         // The wing mass: its weight, its share of the lift and its inertia on its own partials,
         // and the bending spring and damper between it and the body on its row.
         let mut wing_n = 0.0;
+        let mut wing_down_mps = 0.0;
         if let (Some(w), Some(c)) = (m.gear.wing, wing_col) {
             let (z_w, vz_w) = (y[gx(i, Z_W)], y[gx(i, VZ_W)]);
             let rho_w = wing_rho(b, i, y);
@@ -632,6 +648,10 @@ pub fn assemble(b: &Body, d: &[GearDiscrete], t_s: f64, y: &State) -> System {
             forces[c] -= spring_n;
             // The single gear's F_B = K (z_f - z_1) + C (z_f' - z_1'): up on the wing mass.
             wing_n = -spring_n;
+            if control.is_some() {
+                // The wing mass's velocity on its partials (`wing_point`'s), earth z.
+                wing_down_mps = (vel + rot * (omega.cross(&rho_w) + slide_w)).z;
+            }
         }
         gears[i] = GearForces {
             stroke_m: s,
@@ -646,7 +666,11 @@ pub fn assemble(b: &Body, d: &[GearDiscrete], t_s: f64, y: &State) -> System {
                 None => m.air_force_n(s),
             },
             control_flow_m3_s,
-            interface_down_mps: if control.is_some() { (vel + rot * omega.cross(&m.axle_b)).z } else { 0.0 },
+            sensed_down_mps: match (&control, m.gear.wing) {
+                (None, _) => 0.0,
+                (Some(_), Some(_)) => wing_down_mps,
+                (Some(_), None) => (vel + rot * omega.cross(&m.axle_b)).z,
+            },
             fore_aft_n,
             wing_n,
             spun_up: d[i].spun_up,
@@ -812,18 +836,30 @@ pub fn evaluate(b: &Body, d: &[GearDiscrete], t_s: f64, y: &State) -> (DVector<f
     for (i, m) in b.gears.iter().enumerate() {
         let Some(ac) = &m.gear.strut.active_control else { continue };
         let gf = &mut e.gears[i];
-        let r = m.axle_b;
-        let interface_accel = accel_e + sys.rot * (alpha_b.cross(&r) + omega.cross(&omega.cross(&r)));
-        gf.interface_n = -m.gear.mass.upper_kg * interface_accel.z;
+        // The single gear's: with a wing mode the sensor reads F_B, and the roll-out reference
+        // is its value at rest, the fuselage's weight less its lift.
+        let rest_wing_n = match m.gear.wing {
+            Some(_) => {
+                gf.sensor_input_n = gf.wing_n;
+                b.rest_wing_n(i, t_s)
+            }
+            None => {
+                let r = m.axle_b;
+                let interface_accel = accel_e + sys.rot * (alpha_b.cross(&r) + omega.cross(&omega.cross(&r)));
+                gf.sensor_input_n = -m.gear.mass.upper_kg * interface_accel.z;
+                0.0
+            }
+        };
         let mode = d[i].control;
-        (gf.control_limit_n, gf.control_tolerance_n) = active_control::reference_n(ac, mode, t_s, 0.0);
+        (gf.control_limit_n, gf.control_tolerance_n) = active_control::reference_n(ac, mode, t_s, rest_wing_n);
         gf.ramp_fraction = active_control::ramp_fraction(ac, mode, t_s);
         let sensed = y[gx(i, SENSOR)];
         // The spool is commanded while the strut telescopes (a locked strut passes no flow).
         if let Phase::Free { .. } = d[i].phase {
-            gf.spool_command_per_s = active_control::commanded_spool_rate(ac, mode, t_s, gf.stroke_accel, sensed, 0.0);
+            gf.spool_command_per_s =
+                active_control::commanded_spool_rate(ac, mode, t_s, gf.stroke_accel, sensed, rest_wing_n);
         }
-        gf.sensor_accel_n_s2 = active_control::sensor_accel(ac, gf.interface_n, sensed, y[gx(i, SENSOR_RATE)]);
+        gf.sensor_accel_n_s2 = active_control::sensor_accel(ac, gf.sensor_input_n, sensed, y[gx(i, SENSOR_RATE)]);
     }
     // What the locks carry: the residual of their rows, M u' - Q, the body's six (the product
     // summed column by column, as nalgebra's).

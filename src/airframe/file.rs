@@ -745,8 +745,6 @@ fn unsupported(g: &GearParams) -> Option<&'static str> {
         Some("[strut.band_pass] (a band-pass valve)")
     } else if g.strut.hp_chamber.is_some() {
         Some("[strut.hp_chamber] (a high-pressure chamber)")
-    } else if g.strut.active_control.is_some() && g.wing.is_some() {
-        Some("[strut.active_control] with [wing] (active control on a wing mode)")
     } else if g.ground != GroundParams::FLAT {
         Some("[ground] (a ground profile: an airplane's runway goes in its own file's [runway])")
     } else {

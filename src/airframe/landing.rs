@@ -194,7 +194,7 @@ fn event_values(b: &Body, d: &Discrete, y: &State, e: &Eval) -> [f64; N_EVENTS] 
 
 /// An active control's event functions into its gear's `g` (`gev::CONTROL_MODE` on, in
 /// `active_control::event_functions`' order), from the gear's variables `v`, with the mass on
-/// the gear `mass_kg` times the interface's speed for the momentum.
+/// the gear `mass_kg` times the sensed point's speed (`GearForces::sensed_down_mps`) for the momentum.
 fn control_events(ac: &ActiveControl, mass_kg: f64, gd: &GearDiscrete, v: &[f64], gf: &GearForces, g: &mut [f64]) {
     let at = ControlInstant {
         sensed_n: v[body::SENSOR],
@@ -202,7 +202,7 @@ fn control_events(ac: &ActiveControl, mass_kg: f64, gd: &GearDiscrete, v: &[f64]
         spool_command_per_s: gf.spool_command_per_s,
         limit_n: gf.control_limit_n,
         tolerance_n: gf.control_tolerance_n,
-        momentum_n_s: mass_kg * gf.interface_down_mps,
+        momentum_n_s: mass_kg * gf.sensed_down_mps,
         ramp_fraction: gf.ramp_fraction,
     };
     let values = active_control::event_functions(ac, gd.control, gd.spool_side, gd.spool_at_stop, &at);

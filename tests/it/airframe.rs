@@ -216,8 +216,11 @@ fn two_point_and_single_gear(
 /// The NACA 1154 gear under TN D-8080's wing mode (the `tnd8080-elastic.toml` wing: 250 kg, 6
 /// Hz, 3 % damping), written into a scratch directory named for `what`: (directory, gear file).
 fn winged_main(what: &str) -> (PathBuf, PathBuf) {
-    naca_with(what, "winged.toml", "[wing]\nmass = \"250 kg\"\nstiffness = \"3.55e5 N/m\"\ndamping_ratio = 0.03\n")
+    naca_with(what, "winged.toml", TND8080_WING)
 }
+
+/// TN D-8080's wing mode, the `tnd8080-elastic.toml` wing: 250 kg, 6 Hz, 3 % damping.
+const TND8080_WING: &str = "[wing]\nmass = \"250 kg\"\nstiffness = \"3.55e5 N/m\"\ndamping_ratio = 0.03\n";
 
 /// Mains with a wing mode: each strut hangs from its wing mass, which the bending spring and
 /// damper join to the body; each main is the single gear's with the same `[wing]`, peaks and the
@@ -316,8 +319,16 @@ fn active_main(what: &str, extra: &str) -> (PathBuf, PathBuf) {
 fn two_point_landing_with_active_control_equals_the_single_gear() {
     let (dir, main) = active_main("active", "");
     let (o, s) = two_point_and_single_gear(&main, "sink_rate = \"2.5 m/s\"\nforward_speed = \"45.7 m/s\"", None);
+    assert_control_equals_single_gear(&main, &o, &s);
+    let _ = std::fs::remove_dir_all(&dir);
+}
+
+/// The control's timeline of each main of `o` (start, low to high pressure, ramp, roll-out) is
+/// the single gear's `s` to 1e-8 s, its peak flows to the single gear's sampling and its final
+/// volume to 1e-9: the control acts, transfers to injection and reaches roll-out.
+fn assert_control_equals_single_gear(main: &Path, o: &AirframeOutcome, s: &touchdown::solver::Outcome) {
     let want = s.control.expect("the single gear's control record");
-    let ramp_s = load_gear(&main, &[]).unwrap().gear.strut.active_control.expect("a control").ramp_time_s;
+    let ramp_s = load_gear(main, &[]).unwrap().gear.strut.active_control.expect("a control").ramp_time_s;
     for m in &o.gears[1..] {
         let got = m.control.expect("a controlled main's record");
         let times = [
@@ -353,6 +364,24 @@ fn two_point_landing_with_active_control_equals_the_single_gear() {
             want.control_volume_m3
         );
     }
+}
+
+/// ACOLAG's active control on mains with TN D-8080's wing mode: the sensor reads the bending
+/// force F_B, the roll-out reference is the fuselage's weight less its lift, and the momentum
+/// is the wing mass's. Each main is the single active gear with the same `[wing]`: peaks and
+/// the wing force's to 1e-9, the control's timeline to 1e-8 s and its volume to 1e-9, at lift
+/// equal to the weight (a roll-out reference of 0) and below it (0.1 of the fuselage's weight).
+#[test]
+fn two_point_landing_with_active_control_on_a_wing_mode_equals_the_single_gear() {
+    let (dir, main) = active_main("active-winged", TND8080_WING);
+    for landing in [
+        "sink_rate = \"2.5 m/s\"\nforward_speed = \"45.7 m/s\"",
+        "sink_rate = \"2.5 m/s\"\nforward_speed = \"45.7 m/s\"\nlift_factor = 0.9",
+    ] {
+        let (o, s) = two_point_and_single_gear(&main, landing, None);
+        assert!(o.gears[1..].iter().all(|g| g.peak_wing_n.is_some_and(|f| f > 1000.0)), "{:?}", o.gears);
+        assert_control_equals_single_gear(&main, &o, &s);
+    }
     let _ = std::fs::remove_dir_all(&dir);
 }
 
@@ -379,6 +408,33 @@ fn free_landing_on_active_mains_balances_energy_and_momentum() {
         assert!(c.peak_bleed_flow_m3_s < 0.0 && c.time_high_pressure_s.is_some(), "{}: {c:?}", m.name);
     }
     assert!(o.gears[0].control.is_none());
+    let _ = std::fs::remove_dir_all(&dir);
+}
+
+/// The active mains on wing modes in the free landing of
+/// `free_landing_on_active_mains_balances_energy_and_momentum`: the wing masses' motion and the
+/// control's flows enter the balances, which close; the control starts on the bending force and
+/// reaches high pressure and roll-out.
+#[test]
+fn free_landing_on_active_mains_with_wing_modes_balances_energy_and_momentum() {
+    let (dir, main) = active_main("active-winged-free", TND8080_WING);
+    let text = airplane_text(
+        &main,
+        &gear("tnd8080-nose.toml"),
+        "sink_rate = \"2.7 m/s\"\nforward_speed = \"45.7 m/s\"\nlateral_speed = \"0.5 m/s\"\npitch = \"10.5 deg\"\n\
+         roll = \"1 deg\"\nroll_rate_deg_s = 1.0\nlift_factor = 0.9",
+        "",
+    );
+    let a = parse(&text);
+    let o = airframe::land(&a, &AirframeOptions { rtol: 1e-9, max_time_s: 0.3, ..AirframeOptions::default() }).unwrap();
+    assert_balances(&o, "free landing on active mains with wing modes");
+    for m in &o.gears[1..] {
+        assert!(m.peak_wing_n.is_some_and(|f| f > 1000.0), "{}: {:?}", m.name, m.peak_wing_n);
+        let c = m.control.expect("a controlled main's record");
+        assert!(c.time_start_s.is_some(), "{}: the control starts: {c:?}", m.name);
+        assert!(c.peak_bleed_flow_m3_s < 0.0 && c.time_high_pressure_s.is_some(), "{}: {c:?}", m.name);
+        assert!(c.time_rollout_s.is_some(), "{}: the control reaches roll-out: {c:?}", m.name);
+    }
     let _ = std::fs::remove_dir_all(&dir);
 }
 
@@ -714,7 +770,6 @@ fn bad_airplane_files_exit_2_naming_the_key() {
         ("unknown_key.toml", "airframe.ixxx", "did you mean \"ixx\"?"),
         ("missing_gear_file.toml", "gear[0].gear", "cannot read the gear file"),
         ("gear_with_band_pass.toml", "gear[1].gear", "a band-pass valve"),
-        ("gear_with_active_control_on_wing.toml", "gear[1].gear", "active control on a wing mode"),
         ("gear_with_ground_profile.toml", "gear[1].gear", "a ground profile"),
         ("design_of_no_gear.toml", "design[0].gear", "\"tail\" is no gear of this airplane"),
         ("design_load_not_a_force.toml", "design[0].vertical", "expected a force"),
