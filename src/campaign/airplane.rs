@@ -15,7 +15,9 @@ use toml::Value;
 use super::distributions::{Distribution, InputKey, closest, show};
 use super::error::CampaignError;
 use super::fatigue::read_airplane_fatigue;
-use super::plan::{Input, MAX_CASES, WEIGHT_COLUMN, check_compare_by, check_name, syntax_error, type_problem};
+use super::plan::{
+    Input, MAX_CASES, WEIGHT_COLUMN, check_compare_by, check_name, paired_problem, syntax_error, type_problem,
+};
 use super::sampling::{Sampler, Sampling};
 use super::solver::read_solver;
 use crate::airframe::inputs::{self, Landing, LandingInput};
@@ -26,7 +28,7 @@ use crate::output::digest::sha256_hex;
 use crate::output::fatigue::{FatigueColumns, FatigueCriteria};
 
 /// Top-level keys of an airplane campaign.
-pub const AIRPLANE_KEYS: [&str; 13] = [
+pub const AIRPLANE_KEYS: [&str; 14] = [
     "name",
     "description",
     "airplane",
@@ -36,6 +38,7 @@ pub const AIRPLANE_KEYS: [&str; 13] = [
     "cases",
     "seed",
     "sampling",
+    "paired",
     "inputs",
     "solver",
     "report",
@@ -341,8 +344,13 @@ impl AirplaneCampaign {
         if cases % grid != 0 {
             return Err(bad("cases", format!("{cases} is not a multiple of the grid size {grid}")));
         }
+        let paired = table.get("paired").and_then(Value::as_bool) == Some(true);
+        let has_grid = dists.iter().any(|d| d.grid_values().is_some());
+        if let Some(problem) = paired_problem(paired, has_grid, sampling) {
+            return Err(bad("paired", problem));
+        }
         let proposals = ins.iter().map(|i| i.proposal.clone()).collect();
-        let sampler = Sampler::new(dists, proposals, seed, cases, sampling);
+        let sampler = Sampler::new(dists, proposals, seed, cases, sampling, paired);
         let campaign_toml = match (cases_override(&table, cases), seed_override(&table, seed)) {
             (false, false) => text.clone(),
             (c, s) => {
@@ -434,8 +442,8 @@ impl AirplaneCampaign {
     /// The airplane of case `case` with input values `values` (from `draw`): the base airplane
     /// with each input set, as `touchdown airplane` sets its flags after the preset, on its own
     /// random runway where the runway has a roughness spectrum: the phases from the case's stream
-    /// after its inputs' words, as a gear campaign's (`gear::draw_phases`), the same under every
-    /// gear.
+    /// after its inputs' words (its pass's with paired draws), as a gear campaign's
+    /// (`gear::draw_phases`), the same under every gear.
     pub fn case_airplane(&self, case: u64, values: &[f64]) -> Airplane {
         let mut a = self.base.clone();
         for (li, &v) in self.landing.iter().zip(values) {
@@ -444,7 +452,7 @@ impl AirplaneCampaign {
         for m in &mut a.mounts {
             let g = &mut m.gear.ground;
             if g.random_waves_from < g.wave_len {
-                crate::gear::draw_phases(g, self.seed, case, self.inputs.len());
+                crate::gear::draw_phases(g, self.seed, self.sampler.stream(case), self.inputs.len());
             }
         }
         a

@@ -265,10 +265,20 @@ impl Campaign {
                 if sampling == Sampling::Saltelli {
                     check_saltelli(path, &inputs, cases, what)?;
                 }
-                let sampler = Sampler::new(dists, proposals, seed, cases, sampling);
+                let paired = spec.paired == Some(true);
+                if let Some(problem) = paired_problem(paired, has_grid, sampling) {
+                    return Err(bad("paired", problem));
+                }
+                let sampler = Sampler::new(dists, proposals, seed, cases, sampling, paired);
                 (setters, inputs, cases, seed, Source::Sampler(Box::new(sampler)), None)
             }
             (None, Some(file)) => {
+                if spec.paired == Some(true) {
+                    return Err(bad(
+                        "paired",
+                        "a cases file fixes every case's values: there are no draws to pair".into(),
+                    ));
+                }
                 if sampling == Sampling::Saltelli {
                     return Err(bad(
                         "sampling",
@@ -599,7 +609,11 @@ impl Campaign {
     fn draw_runway(&self, case: u64, gear: &mut GearParams) {
         let g = &mut gear.ground;
         if self.sampling != Sampling::Saltelli {
-            return crate::gear::draw_phases(g, self.seed, case, self.inputs.len());
+            let stream = match &self.source {
+                Source::Sampler(s) => s.stream(case),
+                Source::Table { .. } => case,
+            };
+            return crate::gear::draw_phases(g, self.seed, stream, self.inputs.len());
         }
         let (matrix, row) = saltelli_place(case, self.scattered().len());
         let a_phases = 2 * self.inputs.len();
@@ -642,6 +656,23 @@ pub(crate) fn syntax_error(text: &str, path: &Path, e: &toml::de::Error) -> Camp
 
 /// A Saltelli sample needs scattered inputs, none of them a grid or importance-sampled, and
 /// `cases` (`what`: `cases` or `--cases`) a whole number of rows of k + 2 cases.
+/// Why `paired = true` cannot be (None where it can, or is false): it pairs the points of a
+/// grid, and a Saltelli sample's rows are paired by their own rule.
+pub(super) fn paired_problem(paired: bool, has_grid: bool, sampling: Sampling) -> Option<String> {
+    match (paired, has_grid, sampling) {
+        (false, _, _) => None,
+        (true, _, Sampling::Saltelli) => {
+            Some("a Saltelli sample (touchdown sensitivity) pairs its own matrices' rows: leave paired out".into())
+        }
+        (true, false, _) => Some(
+            "pairs the points of a grid, and no input is a grid: give the variants to compare as a grid (such as \
+             \"strut.active_control.enabled\" = { dist = \"grid\", values = [0, 1] })"
+                .into(),
+        ),
+        (true, true, _) => None,
+    }
+}
+
 fn check_saltelli(path: &Path, inputs: &[Input], cases: u64, what: &str) -> Result<(), CampaignError> {
     let bad = |key: String, problem: String| CampaignError::Bad { path: path.to_path_buf(), key, problem };
     for input in inputs {
@@ -756,6 +787,8 @@ pub(super) fn type_problem(key: &str, value: &toml::Value) -> Option<String> {
             None => None,
         },
         ("report", _) => Some(format!("expected a table [report] with compare_by = \"<an input>\", got {shown}")),
+        ("paired", Value::Boolean(_)) => None,
+        ("paired", _) => Some(format!("expected true or false, got {shown}")),
         ("runway", Value::Table(_)) => None,
         ("runway", _) => Some(format!("expected a table [runway] with an airplane file's [runway] keys, got {shown}")),
         (_, Value::String(_)) => None,

@@ -119,8 +119,11 @@ pub struct Sampler {
     proposals: Vec<Option<Distribution>>,
     /// Per input, its LHS permutation (Latin hypercube only; None for fixed and grid inputs).
     strata: Vec<Option<Permutation>>,
-    cases: u64,
+    /// The draws' streams: the cases, or with paired draws the grid's passes.
+    streams: u64,
     grid_size: u64,
+    /// Whether every point of a pass over the grid takes the same draws (`stream`).
+    paired: bool,
     sampling: Sampling,
     /// The indices of the scattered (not fixed) inputs, in sorted key order.
     scattered: Vec<usize>,
@@ -128,22 +131,25 @@ pub struct Sampler {
 
 impl Sampler {
     /// The sampler of a campaign: its inputs' distributions in sorted key order with their
-    /// proposals, its seed, case count and sampling.
+    /// proposals, its seed, case count (a multiple of the grid's size) and sampling, and
+    /// whether the grid's points are paired (`stream`).
     pub fn new(
         dists: Vec<Distribution>,
         proposals: Vec<Option<Distribution>>,
         seed: u64,
         cases: u64,
         sampling: Sampling,
+        paired: bool,
     ) -> Self {
-        let grid_size = dists.iter().filter_map(|d| d.grid_values()).map(|v| v.len() as u64).product();
+        let grid_size: u64 = dists.iter().filter_map(|d| d.grid_values()).map(|v| v.len() as u64).product();
+        let streams = if paired { cases / grid_size } else { cases };
         let strata = dists
             .iter()
             .enumerate()
             .map(|(j, d)| {
                 let random = !matches!(d, Distribution::Fixed(_) | Distribution::Grid(_));
                 (sampling == Sampling::LatinHypercube && random)
-                    .then(|| Permutation::new(cases, mix(seed ^ mix(j as u64 + 1))))
+                    .then(|| Permutation::new(streams, mix(seed ^ mix(j as u64 + 1))))
             })
             .collect();
         let scattered = (0..dists.len()).filter(|&j| !matches!(dists[j], Distribution::Fixed(_))).collect();
@@ -152,8 +158,9 @@ impl Sampler {
             dists,
             proposals,
             strata,
-            cases,
+            streams,
             grid_size,
+            paired,
             sampling,
             scattered,
         }
@@ -187,14 +194,23 @@ impl Sampler {
         self.grid_size
     }
 
+    /// The random stream of case `case`'s draws (its scattered inputs, then a random runway's
+    /// phases): its own, or with paired draws its pass's over the grid, `case / grid_size`, so
+    /// that every point of the grid lands the same draws (common random numbers) and the grid's
+    /// values differ by themselves alone.
+    pub fn stream(&self, case: u64) -> u64 {
+        if self.paired { case / self.grid_size } else { case }
+    }
+
     /// Writes the inputs of case `case` into `out` (one per input, in sorted key order), and
     /// with importance sampling its weight after them.
     pub fn draw(&self, case: u64, out: &mut [f64]) {
         if self.sampling == Sampling::Saltelli {
             return self.draw_saltelli(case, out);
         }
+        let stream = self.stream(case);
         let mut rng = self.root.clone();
-        rng.set_stream(case);
+        rng.set_stream(stream);
         let mut point = case % self.grid_size;
         // Grid digits from the last grid input (fastest) backwards.
         for (j, d) in self.dists.iter().enumerate().rev() {
@@ -211,7 +227,7 @@ impl Sampler {
                 continue;
             }
             let u = match &self.strata[j] {
-                Some(p) => ((p.apply(case) as f64 + u) / self.cases as f64).clamp(U_MIN, U_MAX),
+                Some(p) => ((p.apply(stream) as f64 + u) / self.streams as f64).clamp(U_MIN, U_MAX),
                 None => u,
             };
             out[j] = match &self.proposals[j] {
@@ -259,7 +275,7 @@ mod tests {
             Distribution::Uniform { min: 0.0, max: 1.0 },
             Distribution::Grid(vec![10.0, 20.0, 30.0]),
         ];
-        let s = Sampler::new(dists, vec![None, None], 7, 12, Sampling::MonteCarlo);
+        let s = Sampler::new(dists, vec![None, None], 7, 12, Sampling::MonteCarlo, false);
         assert_eq!(s.grid_size(), 6);
         let mut out = [0.0; 3];
         let mut points = Vec::new();
@@ -272,6 +288,49 @@ mod tests {
         assert_eq!(points[6..], one[..], "the second repeat enumerates the grid again");
     }
 
+    /// Paired draws: each pass over the grid lands one draw of the scattered inputs at every
+    /// point, the passes independent; a Latin hypercube then stratifies the passes, and without
+    /// pairing the points of a pass draw apart.
+    #[test]
+    fn paired_points_of_a_pass_share_their_draws() {
+        let dists = || {
+            vec![
+                Distribution::Uniform { min: 0.0, max: 1.0 },
+                Distribution::Grid(vec![0.0, 1.0]),
+                Distribution::Uniform { min: 10.0, max: 20.0 },
+            ]
+        };
+        let draws = |s: &Sampler| -> Vec<[f64; 3]> {
+            (0..40)
+                .map(|case| {
+                    let mut out = [0.0; 3];
+                    s.draw(case, &mut out);
+                    out
+                })
+                .collect()
+        };
+        for sampling in [Sampling::MonteCarlo, Sampling::LatinHypercube] {
+            let d = draws(&Sampler::new(dists(), vec![None; 3], 7, 40, sampling, true));
+            for (pass, pair) in d.chunks(2).enumerate() {
+                assert_eq!((pair[0][1], pair[1][1]), (0.0, 1.0));
+                assert_eq!((pair[0][0], pair[0][2]), (pair[1][0], pair[1][2]), "{sampling:?} pass {pass}");
+            }
+            let firsts: Vec<f64> = d.chunks(2).map(|p| p[0][0]).collect();
+            assert!(firsts.windows(2).all(|w| w[0] != w[1]), "{sampling:?}: the passes draw apart");
+            if sampling == Sampling::LatinHypercube {
+                // One pass in each twentieth of the first input's range.
+                let mut strata: Vec<usize> = firsts.iter().map(|u| (u * 20.0) as usize).collect();
+                strata.sort_unstable();
+                assert_eq!(strata, (0..20).collect::<Vec<_>>());
+            }
+            let apart = draws(&Sampler::new(dists(), vec![None; 3], 7, 40, sampling, false));
+            assert!(apart.chunks(2).all(|p| p[0][0] != p[1][0]), "{sampling:?}: unpaired points draw apart");
+            if sampling == Sampling::MonteCarlo {
+                assert_eq!(apart[0], d[0], "the first case is the same either way");
+            }
+        }
+    }
+
     #[test]
     fn saltelli_matrices_share_their_rows_and_swap_one_column() {
         let dists = vec![
@@ -280,7 +339,7 @@ mod tests {
             Distribution::Uniform { min: 10.0, max: 20.0 },
         ];
         let rows = 3u64;
-        let s = Sampler::new(dists, vec![None; 3], 9, rows * 4, Sampling::Saltelli);
+        let s = Sampler::new(dists, vec![None; 3], 9, rows * 4, Sampling::Saltelli, false);
         assert_eq!(s.scattered(), [0, 2]);
         let case = |c: u64| {
             let mut out = [0.0; 3];

@@ -7,13 +7,14 @@ use std::collections::BTreeMap;
 use serde::Deserialize;
 
 /// Top-level keys of a campaign file, for the unknown-key check and its hint.
-pub const KEYS: [&str; 12] = [
+pub const KEYS: [&str; 13] = [
     "name",
     "description",
     "gear",
     "cases",
     "seed",
     "sampling",
+    "paired",
     "inputs",
     "cases_file",
     "regulation",
@@ -38,6 +39,8 @@ pub struct CampaignSpec {
     pub seed: Option<u64>,
     /// `monte_carlo` (default) or `latin_hypercube`.
     pub sampling: Option<String>,
+    /// Whether every point of the grid takes the same draws of the other inputs.
+    pub paired: Option<bool>,
     /// Input key -> distribution table, in sorted key order.
     pub inputs: Option<BTreeMap<String, toml::Value>>,
     /// A CSV or Parquet table of cases, instead of `inputs`, relative to the campaign file.

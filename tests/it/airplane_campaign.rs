@@ -683,6 +683,12 @@ fn bad_airplane_campaigns_exit_2_naming_the_file_and_key_and_write_nothing() {
             "give it as a grid, choices or a fixed value of 0 and 1",
             &[],
         ),
+        (
+            base.replace("seed = 11", "seed = 11\npaired = true"),
+            "paired",
+            "pairs the points of a grid, and no input is a grid",
+            &[],
+        ),
         // The campaign's [runway] is read as an airplane file's, and named in the campaign file.
         (base.replace("seed = 11", "seed = 11\nrunway = 3"), "runway", "expected a table [runway]", &[]),
         (

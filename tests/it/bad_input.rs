@@ -2142,6 +2142,24 @@ const CASES: &[(&str, &[&str], &str, &str)] = &[
         "expected a string in quotes, such as tag = \"[V]\", got 5",
     ),
     (
+        "campaigns/paired_without_grid.toml",
+        &["campaigns/paired_without_grid.toml"],
+        "paired",
+        "pairs the points of a grid, and no input is a grid",
+    ),
+    (
+        "campaigns/paired_not_boolean.toml",
+        &["campaigns/paired_not_boolean.toml"],
+        "paired",
+        "expected true or false, got \"yes\"",
+    ),
+    (
+        "campaigns/paired_cases_file.toml",
+        &["campaigns/paired_cases_file.toml"],
+        "paired",
+        "a cases file fixes every case's values: there are no draws to pair",
+    ),
+    (
         "campaigns/sampling_empty.toml",
         &["campaigns/sampling_empty.toml"],
         "sampling",

@@ -300,7 +300,10 @@ fn fatigue_json_is_the_tn_law_at_the_peaks_of_the_cases() {
 
 /// The ACOLAG Monte Carlo campaign's `fatigue.json` (importance-weighted, two groups) is the
 /// same, number for number, after two shards are merged and after a run killed with SIGKILL is
-/// resumed, as from one uninterrupted run; and its groups are the cases file's.
+/// resumed, as from one uninterrupted run; and its groups are the cases file's. Its draws are
+/// paired: each pass drops the passive and the active gear at the same sink rate, weight and
+/// importance weight, so where the control never starts the pair is one gear (its peaks within
+/// the solver's tolerance) and Miner's lives agree far inside their sampling error.
 #[test]
 fn fatigue_json_survives_shards_merge_and_resume() {
     let dir = crate::common::TempDir::new("fatigue-mc");
@@ -324,6 +327,27 @@ fn fatigue_json_survives_shards_merge_and_resume() {
         assert!((group["weight"].as_f64().unwrap() / sum - 1.0).abs() < 1e-12);
         assert!(group["spectrum_life_relative_error"].as_f64().unwrap() > 0.0);
     }
+    let (wing, start) = (column_of(&path, "peak_wing_force_n"), column_of(&path, "time_control_start_s"));
+    let paired = ["sink_rate_mps", "mass.upper_kg", "weight"].map(|c| column_of(&path, c));
+    let mut idle = 0;
+    for k in (0..enabled.len()).step_by(2) {
+        assert_eq!((enabled[k], enabled[k + 1]), (Some(0.0), Some(1.0)));
+        for column in &paired {
+            assert_eq!(column[k], column[k + 1], "pass {}", k / 2);
+        }
+        if start[k + 1].is_none() {
+            idle += 1;
+            let (p, a) = (wing[k].unwrap(), wing[k + 1].unwrap());
+            assert!((a / p - 1.0).abs() < 1e-4, "pass {}: an idle control, {a} N against the passive {p} N", k / 2);
+        }
+    }
+    assert!(idle > 1000, "{idle} passes with an idle control");
+    let ratio = g[1]["spectrum_life_ratio"].as_f64().unwrap();
+    assert!(
+        (ratio - 1.0).abs() < 1e-3,
+        "Miner's life ratio {ratio}, its error {}",
+        g[1]["spectrum_life_relative_error"]
+    );
 
     // The report draws both gears' wing-force exceedance curves on one plot.
     let report = dir.path("report");
