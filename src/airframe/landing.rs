@@ -12,7 +12,7 @@ use super::body::{
 use super::file::Airplane;
 use super::mount::GearDiscrete;
 use super::outcome::{
-    AirframeOutcome, AirframeSample, Contact, EndReason, GearControl, GearOutcome, GearSample, Status,
+    AirframeOutcome, AirframeSample, Contact, ControlSample, EndReason, GearControl, GearOutcome, GearSample, Status,
 };
 use crate::model::active_control::{self, ControlInstant, ControlMode};
 use crate::model::params::{ActiveControl, MAX_TIRE_SEGMENTS};
@@ -350,7 +350,7 @@ fn sample_step(
     }
     // The step's end is the next step's start (or, after an event, the state before it).
     if let Some(history) = history {
-        history.extend(evals[..4].iter().zip(THETAS).map(|((y, e), th)| sample(b, t0 + th * h, y, e)));
+        history.extend(evals[..4].iter().zip(THETAS).map(|((y, e), th)| sample(b, &d.gears, t0 + th * h, y, e)));
     }
     #[allow(clippy::needless_range_loop)] // j indexes each of the five samples' metrics
     for j in 0..N_METRICS {
@@ -700,8 +700,8 @@ fn apply_control_events(
     }
 }
 
-/// The recorded instant `t` of state `y` with its evaluation `e`.
-fn sample(b: &Body, t: f64, y: &State, e: &Eval) -> AirframeSample {
+/// The recorded instant `t` of state `y` with its evaluation `e`, the gears' discrete state `d`.
+fn sample(b: &Body, d: &[GearDiscrete], t: f64, y: &State, e: &Eval) -> AirframeSample {
     let q = body::attitude(y);
     let [roll, pitch, _] = euler_deg(&q);
     let accel_b = q.inverse_transform_vector(&e.accel_e) / G;
@@ -716,11 +716,12 @@ fn sample(b: &Body, t: f64, y: &State, e: &Eval) -> AirframeSample {
                 side_n: g.side_n,
                 strut_n: g.strut_n,
                 stroke_m: g.stroke_m,
-                control_lpm_l: b.gears[i]
-                    .gear
-                    .strut
-                    .active_control
-                    .map(|_| (g.control_flow_m3_s * LPM_PER_M3_S, y[gx(i, body::CONTROL_VOLUME)] * 1e3)),
+                control: b.gears[i].gear.strut.active_control.map(|_| ControlSample {
+                    flow_lpm: g.control_flow_m3_s * LPM_PER_M3_S,
+                    volume_l: y[gx(i, body::CONTROL_VOLUME)] * 1e3,
+                    phase: d[i].control.code(d[i].spool_side),
+                }),
+                wing: b.gears[i].gear.wing.map(|_| (g.wing_n, -y[gx(i, body::Z_W)])),
             })
             .collect(),
         cg_accel_up_g: -e.accel_e.z / G,
@@ -986,7 +987,7 @@ fn run(a: &Airplane, b: &Body, mut y: State, mut d: Discrete, opts: &AirframeOpt
     }
     let (end_reason, mut status) = end.unwrap_or((EndReason::TimeLimit, Status::Ok));
     if opts.record_history {
-        history.push(sample(b, t, &y, &e));
+        history.push(sample(b, &d.gears, t, &y, &e));
     }
     for i in 0..ng {
         if peaks.best[GEAR_METRICS * i + gm::STROKE] >= b.gears[i].gear.strut.max_stroke_m {

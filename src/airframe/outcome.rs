@@ -236,9 +236,24 @@ pub struct GearSample {
     pub strut_n: f64,
     /// Stroke, m.
     pub stroke_m: f64,
-    /// An active control's flow into the strut, L/min (negative: bleed), and the net volume it
-    /// moved in so far, L; `None` without a control.
-    pub control_lpm_l: Option<(f64, f64)>,
+    /// An active control's state; `None` without a control.
+    pub control: Option<ControlSample>,
+    /// A wing mode's bending force, up on the wing mass, N (the single gear's `wing_force_n`),
+    /// and its deflection, the body relative to the wing mass along the body's z axis, down, m
+    /// (the single gear's `wing_deflection_m`, z_f - z_1); `None` without a wing mode.
+    pub wing: Option<(f64, f64)>,
+}
+
+/// An active control at an instant of a recorded landing.
+#[derive(Clone, Copy, Debug, Default, PartialEq)]
+pub struct ControlSample {
+    /// Its flow into the strut, L/min (negative: bleed).
+    pub flow_lpm: f64,
+    /// The net volume it moved in so far, L.
+    pub volume_l: f64,
+    /// Its phase's code (`model::active_control::ControlMode::code`): 0 passive, 1 active low
+    /// pressure, 2 active high pressure, 3 the ramp, 4 roll-out.
+    pub phase: f64,
 }
 
 /// The airplane at an instant of a recorded landing.
@@ -357,8 +372,8 @@ impl AirframeOutcome {
     }
 
     /// The history columns of a landing recorded with `record_history`: the time, per gear
-    /// (prefixed with its name) its `GEAR_CHANNELS`, then the c.g.'s upward acceleration, the
-    /// load factor and the attitude.
+    /// (prefixed with its name) its `GEAR_CHANNELS` and an active control's and a wing mode's
+    /// channels, then the c.g.'s accelerations, the load factor and the attitude.
     pub fn history_columns(&self) -> Vec<TableColumn> {
         let o = self;
         let h = &o.history;
@@ -373,9 +388,15 @@ impl AirframeOutcome {
                 cols.push(col(format!("{}_{suffix}", g.name), unit, &|s| get(&s.gears[i])));
             }
             if g.control.is_some() {
-                let control = |s: &AirframeSample| s.gears[i].control_lpm_l.unwrap_or_default();
-                cols.push(col(format!("{}_control_flow_lpm", g.name), "L/min", &|s| control(s).0));
-                cols.push(col(format!("{}_control_volume_l", g.name), "L", &|s| control(s).1));
+                let control = |s: &AirframeSample| s.gears[i].control.unwrap_or_default();
+                cols.push(col(format!("{}_control_flow_lpm", g.name), "L/min", &|s| control(s).flow_lpm));
+                cols.push(col(format!("{}_control_volume_l", g.name), "L", &|s| control(s).volume_l));
+                cols.push(col(format!("{}_control_phase", g.name), DIMENSIONLESS, &|s| control(s).phase));
+            }
+            if g.peak_wing_n.is_some() {
+                let wing = |s: &AirframeSample| s.gears[i].wing.unwrap_or_default();
+                cols.push(col(format!("{}_wing_force_n", g.name), "N", &|s| wing(s).0));
+                cols.push(col(format!("{}_wing_deflection_m", g.name), "m", &|s| wing(s).1));
             }
         }
         cols.push(col("cg_accel_up_g".into(), STANDARD_GRAVITY, &|s| s.cg_accel_up_g));

@@ -121,7 +121,7 @@ fn active_landing(c: &mut Vec<Check>, active: &AirframeOutcome, passive: &Airfra
         "net control volume at 0.18 s, L",
         -0.130,
         &format!("{SRC} p. 30: 0.130 L (0.0046 ft^3) removed"),
-        final_value(active, |g| g.control_lpm_l.map_or(f64::NAN, |v| v.1)),
+        final_value(active, |g| g.control.map_or(f64::NAN, |c| c.volume_l)),
         Tolerance::Relative(0.20),
     ));
     let main = |o: &AirframeOutcome| o.gears.iter().find(|g| g.name == "left_main").cloned().expect("a left main");

@@ -426,15 +426,33 @@ fn free_landing_on_active_mains_with_wing_modes_balances_energy_and_momentum() {
         "",
     );
     let a = parse(&text);
-    let o = airframe::land(&a, &AirframeOptions { rtol: 1e-9, max_time_s: 0.3, ..AirframeOptions::default() }).unwrap();
+    let opts = AirframeOptions { rtol: 1e-9, max_time_s: 0.3, record_history: true, ..AirframeOptions::default() };
+    let o = airframe::land(&a, &opts).unwrap();
     assert_balances(&o, "free landing on active mains with wing modes");
+    let columns = o.history_columns();
+    let column = |name: &str| &columns.iter().find(|c| c.name == name).unwrap_or_else(|| panic!("{name}")).values;
+    let t = column("t_s");
     for m in &o.gears[1..] {
-        assert!(m.peak_wing_n.is_some_and(|f| f > 1000.0), "{}: {:?}", m.name, m.peak_wing_n);
+        let peak = m.peak_wing_n.expect("a wing mode's peak");
+        assert!(peak > 1000.0, "{}: {peak}", m.name);
         let c = m.control.expect("a controlled main's record");
         assert!(c.time_start_s.is_some(), "{}: the control starts: {c:?}", m.name);
         assert!(c.peak_bleed_flow_m3_s < 0.0 && c.time_high_pressure_s.is_some(), "{}: {c:?}", m.name);
-        assert!(c.time_rollout_s.is_some(), "{}: the control reaches roll-out: {c:?}", m.name);
+        let rollout = c.time_rollout_s.unwrap_or_else(|| panic!("{}: the control reaches roll-out: {c:?}", m.name));
+        // The history's phase codes: passive, the impact's sides, the ramp, roll-out, in that
+        // order, each where the record puts it; the wing force's samples below its refined peak.
+        let phase = column(&format!("{}_control_phase", m.name));
+        assert_eq!((phase[0], phase[phase.len() - 1]), (0.0, 4.0), "{}", m.name);
+        let rank = |p: f64| if p == 2.0 { 1.0 } else { p };
+        assert!(phase.windows(2).all(|w| rank(w[1]) >= rank(w[0])), "{}: {phase:?}", m.name);
+        let first = |code: f64| t[phase.iter().position(|&p| p == code).unwrap()];
+        assert!(first(2.0) >= c.time_high_pressure_s.unwrap() && first(4.0) >= rollout, "{}", m.name);
+        let wing = column(&format!("{}_wing_force_n", m.name));
+        let largest = wing.iter().copied().fold(f64::MIN, f64::max);
+        assert!(largest <= peak * (1.0 + 1e-12) && largest > 0.98 * peak, "{}: {largest} against {peak}", m.name);
+        assert!(column(&format!("{}_wing_deflection_m", m.name)).iter().any(|&z| z != 0.0));
     }
+    assert!(!columns.iter().any(|c| c.name.starts_with("nose_control") || c.name.starts_with("nose_wing")));
     let _ = std::fs::remove_dir_all(&dir);
 }
 
