@@ -404,6 +404,7 @@ pub fn parse_airplane(text: &str, path: &Path) -> Result<Airplane, AirplaneError
         }
         mounts.push(m);
     }
+    check_nose_gears(&gears, &mounts, &envelope)?;
     if let Some(sec) = top.table("runway")? {
         read_runway(&sec, &mut mounts)?;
     }
@@ -550,6 +551,32 @@ fn read_envelope(sec: &Section) -> Result<Envelope, GearError> {
         return Err(sec.bad(sec.key("cg_z_max"), "must not be less than cg_z_min (z is down)"));
     }
     Ok(e)
+}
+
+/// A gear named as a nose gear (its name starts with `nose`) must lie ahead of the c.g.
+/// envelope's forward limit and of every other gear: one behind them is a mistake of position or
+/// of name (a tail wheel is named otherwise).
+fn check_nose_gears(sections: &[Section], mounts: &[Mount], e: &Envelope) -> Result<(), GearError> {
+    for (sec, m) in sections.iter().zip(mounts) {
+        if !m.name.to_lowercase().starts_with("nose") {
+            continue;
+        }
+        let x = m.position_m[0];
+        let behind = match mounts.iter().find(|o| o.name != m.name && o.position_m[0] >= x) {
+            Some(o) => format!("the gear \"{}\" at x = {} m", o.name, o.position_m[0]),
+            None if x <= e.cg_forward_m => format!("the c.g. envelope's forward limit, x = {} m", e.cg_forward_m),
+            None => continue,
+        };
+        return Err(sec.bad(
+            sec.key("position"),
+            format!(
+                "the nose gear \"{}\" at x = {x} m is not ahead of {behind}: a nose gear lies ahead of the c.g. \
+                 and of the mains (body x forward); give its position, or another name to a gear that is none",
+                m.name
+            ),
+        ));
+    }
+    Ok(())
 }
 
 fn check_envelope(top: &Section, e: &Envelope, cg: [f64; 3], key: &str) -> Result<(), GearError> {

@@ -782,6 +782,8 @@ fn shipped_airplanes_land() {
 fn bad_airplane_files_exit_2_naming_the_key() {
     let cases = [
         ("gear_outside_airframe.toml", "gear[2].position", "outside the airframe's box"),
+        ("nose_behind_mains.toml", "gear[0].position", "is not ahead of the gear \"left_main\" at x = -2.8 m"),
+        ("nose_behind_cg.toml", "gear[0].position", "is not ahead of the c.g. envelope's forward limit"),
         ("cg_outside_envelope.toml", "airframe.cg", "outside the envelope"),
         ("cg_override_outside_envelope.toml", "landing.cg_x", "outside the envelope"),
         ("singular_inertia.toml", "airframe.ixz", "not positive definite"),
