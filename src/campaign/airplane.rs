@@ -145,6 +145,11 @@ impl AirplaneCampaign {
                 ("airplane" | "condition" | "weight", v) => {
                     Some(format!("expected a string in quotes, got {}", show(v)))
                 }
+                ("fatigue", v) if !v.is_table() => Some(format!(
+                    "expected a table [fatigue] with load, reference_stress, reference_wing_force, sn_exponent and \
+                     sn_coefficient, got {}",
+                    show(v)
+                )),
                 _ => type_problem(key, value),
             };
             if let Some(problem) = problem {

@@ -636,7 +636,7 @@ fn bad_airplane_campaigns_exit_2_naming_the_file_and_key_and_write_nothing() {
             "is no option of the airframe's landing",
             &[],
         ),
-        (base.replace("seed = 11", "seed = 11\nfatigue = 1"), "fatigue", "expected a table [fatigue]", &[]),
+        (base.replace("seed = 11", "seed = 11\nfatigue = 1"), "fatigue", "expected a table [fatigue] with load,", &[]),
         (format!("{base}\n{FATIGUE}"), "fatigue.load", "missing: add load = \"nose_peak_strut_force_n\"", &[]),
         (
             format!("{base}\n{FATIGUE}load = \"left_main_peak_strut_force\"\n"),
