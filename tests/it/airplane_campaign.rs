@@ -841,10 +841,11 @@ fn the_report_of_an_airplane_campaign_re_lands_its_governing_cases_and_tables_it
     assert!(html.contains("6 landings (cases 0, 1, 2, 3, 4, 5) reached the time limit"), "not flagged");
 }
 
-/// The report of a `[report] compare_by` airplane campaign: the shipped P-LAND / A-LAND pair, its
-/// mains' largest strut force per value of the control's switch and their ratio in the table
-/// (against cases.parquet's), and one curve per value of each compared load. A compare_by that
-/// names no input is exit 2.
+/// The report of a `[report] compare_by` airplane campaign: the shipped P-LAND / A-LAND pair
+/// (its own compare_by) with a `[fatigue]`, its mains' largest strut force per value of the
+/// control's switch and their ratio in the table (against cases.parquet's), one curve per value
+/// of each compared load, and `fatigue.json` as the TN's law at each group's peak. A compare_by
+/// that names no input is exit 2.
 #[test]
 fn the_report_of_a_compare_by_airplane_campaign_sets_the_active_gear_beside_the_passive() {
     let dir = TempDir::new("airplane-campaign-compare");
@@ -852,14 +853,8 @@ fn the_report_of_a_compare_by_airplane_campaign_sets_the_active_gear_beside_the_
     let campaign = dir.path("pair.toml");
     let plane = root().join("campaigns/airplanes/tnd8080-acolag.toml");
     let text = text.replace("airplanes/tnd8080-acolag.toml", &plane.display().to_string());
-    std::fs::write(
-        &campaign,
-        format!(
-            "{text}\n[report]\ncompare_by = \"strut.active_control.enabled\"\n\n{FATIGUE}\
-             load = \"left_main_peak_strut_force_n\"\n"
-        ),
-    )
-    .unwrap();
+    assert!(text.contains("[report]\ncompare_by = \"strut.active_control.enabled\""), "the pair compares its groups");
+    std::fs::write(&campaign, format!("{text}\n{FATIGUE}load = \"left_main_peak_strut_force_n\"\n")).unwrap();
     let out = dir.path("out");
     let o = finish(run_cmd(&campaign, &out, &[]).output().unwrap());
     finish(touchdown().args(["report", out.to_str().unwrap()]).output().unwrap());
@@ -904,7 +899,11 @@ fn the_report_of_a_compare_by_airplane_campaign_sets_the_active_gear_beside_the_
         assert!(report.join(name).is_file(), "{name}");
     }
     let bad = dir.path("bad.toml");
-    std::fs::write(&bad, format!("{text}\n[report]\ncompare_by = \"sink_rate_mps\"\n")).unwrap();
+    std::fs::write(
+        &bad,
+        text.replace("compare_by = \"strut.active_control.enabled\"", "compare_by = \"sink_rate_mps\""),
+    )
+    .unwrap();
     let o = run_cmd(&bad, &dir.path("bad-out"), &[]).output().unwrap();
     let stderr = String::from_utf8_lossy(&o.stderr);
     assert_eq!(o.status.code(), Some(2), "{stderr}");
