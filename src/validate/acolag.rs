@@ -64,15 +64,11 @@ pub fn checks() -> Vec<Check> {
 /// options, and its fatigue estimate computed as `fatigue.json`'s (`Fatigue::of`): its
 /// `[fatigue]` table and that estimate.
 fn shipped_pair() -> Result<(WingFatigue, Fatigue), String> {
-    let nanos = std::time::SystemTime::now().duration_since(std::time::UNIX_EPOCH).map_or(0, |d| d.subsec_nanos());
-    let dir = std::env::temp_dir().join(format!("touchdown-validate-{}-{nanos}", std::process::id()));
-    let loaded = (|| -> Result<_, String> {
-        let path = shipped::write_campaign(&dir, shipped::ACOLAG_DROP_PAIR, "campaigns/gears/acolag-active.toml")
+    let campaign = super::in_scratch("drop-pair", |dir| -> Result<_, String> {
+        let path = shipped::write_campaign(dir, shipped::ACOLAG_DROP_PAIR, "campaigns/gears/acolag-active.toml")
             .map_err(|e| e.to_string())?;
         Campaign::load(&path, Overrides::default()).map_err(|e| e.to_string())
-    })();
-    let _ = std::fs::remove_dir_all(&dir);
-    let campaign = loaded?;
+    })?;
     let criteria = campaign.fatigue_criteria().ok_or("the campaign has no [fatigue] table")?;
     let by = criteria.compare_by.clone().ok_or("the campaign has no [report] compare_by")?;
     let column = campaign.value_columns().iter().position(|c| c.0 == by).ok_or("compare_by is not an input")?;

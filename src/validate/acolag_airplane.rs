@@ -10,6 +10,7 @@
 //! nose gear's contact) is in docs/validation.md with its reason, not here.
 
 use super::check::{Check, Tolerance};
+use super::in_scratch;
 use crate::airframe::{self, AirframeOptions, AirframeOutcome, Airplane, GearControl};
 use crate::campaign::AirplaneCampaign;
 use crate::shipped;
@@ -61,22 +62,13 @@ pub fn checks() -> Vec<Check> {
     c
 }
 
-/// A scratch folder of this process for the shipped files.
-fn scratch(what: &str) -> std::path::PathBuf {
-    let nanos = std::time::SystemTime::now().duration_since(std::time::UNIX_EPOCH).map_or(0, |d| d.subsec_nanos());
-    std::env::temp_dir().join(format!("touchdown-validate-{what}-{}-{nanos}", std::process::id()))
-}
-
 /// The shipped airplane (from a scratch copy of the embedded files) landed as its `[landing]`
 /// says to 0.18 s with its history, the control on and off: (active, passive).
 fn landings() -> Result<(AirframeOutcome, AirframeOutcome), String> {
-    let dir = scratch("airplane");
-    let loaded = (|| -> Result<Airplane, String> {
-        let path = shipped::write_airplane(&dir, shipped::TND8080_ACOLAG).map_err(|e| e.to_string())?;
+    let active = in_scratch("airplane", |dir| -> Result<Airplane, String> {
+        let path = shipped::write_airplane(dir, shipped::TND8080_ACOLAG).map_err(|e| e.to_string())?;
         airframe::load_airplane(&path).map_err(|e| e.to_string())
-    })();
-    let _ = std::fs::remove_dir_all(&dir);
-    let active = loaded?;
+    })?;
     let mut passive = active.clone();
     for m in &mut passive.mounts {
         m.gear.strut.active_control = None;
@@ -174,15 +166,12 @@ fn passive_landing(c: &mut Vec<Check>, passive: &AirframeOutcome) {
 /// The shipped A-LAND-SIN pair (from scratch copies of the embedded files) landed as `touchdown
 /// run` lands its two cases, to 1e-9 with the history: (active, passive).
 fn uneven_landings() -> Result<(AirframeOutcome, AirframeOutcome), String> {
-    let dir = scratch("airplane-sin");
-    let loaded = (|| -> Result<AirplaneCampaign, String> {
-        shipped::write_airplane(&dir, shipped::TND8080_ACOLAG).map_err(|e| e.to_string())?;
+    let c = in_scratch("airplane-sin", |dir| -> Result<AirplaneCampaign, String> {
+        shipped::write_airplane(dir, shipped::TND8080_ACOLAG).map_err(|e| e.to_string())?;
         let (path, text) = shipped::ACOLAG_LAND_SIN_PAIR;
         std::fs::write(dir.join(path), text).map_err(|e| e.to_string())?;
         AirplaneCampaign::load(&dir.join(path), None, None).map_err(|e| e.to_string())
-    })();
-    let _ = std::fs::remove_dir_all(&dir);
-    let c = loaded?;
+    })?;
     let opts = AirframeOptions { rtol: 1e-9, record_history: true, ..c.options };
     let land = |case: u64| -> Result<AirframeOutcome, String> {
         let mut values = vec![0.0; c.value_columns().len()];

@@ -17,6 +17,16 @@ pub mod wahi;
 
 pub use check::{Check, Tolerance};
 
+/// `load(dir)` on a scratch folder of this process (the shipped files written there are read as
+/// a run reads them), the folder removed whatever it returns.
+fn in_scratch<T>(what: &str, load: impl FnOnce(&std::path::Path) -> Result<T, String>) -> Result<T, String> {
+    let nanos = std::time::SystemTime::now().duration_since(std::time::UNIX_EPOCH).map_or(0, |d| d.subsec_nanos());
+    let dir = std::env::temp_dir().join(format!("touchdown-validate-{what}-{}-{nanos}", std::process::id()));
+    let loaded = load(&dir);
+    let _ = std::fs::remove_dir_all(&dir);
+    loaded
+}
+
 /// Every check of the suite.
 pub fn all() -> Vec<Check> {
     let mut checks = naca1154::checks();
